@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(legd VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the caller chose otherwise: the daemon runs per scan, and the
+# benchmarks and timing-sensitive integration tests assume optimised code.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(LEGD_WERROR "Treat warnings in project code as errors (the test configuration)" OFF)
+option(LEGD_BUILD_TESTS "Build the test suite" ON)
+
+find_package(Threads REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(absl CONFIG REQUIRED)
+find_package(Eigen3 CONFIG REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+find_package(CURL REQUIRED)
+find_program(GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)
+
+include(cmake/legd_warnings.cmake)
+include(cmake/legd_version.cmake)
+
+add_subdirectory(proto)
+add_subdirectory(server)
+add_subdirectory(client)
+
+if(LEGD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,55 @@
+#include "client/status_text.h"
+
+#include <cstdio>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/strip.h"
+#include "google/protobuf/util/json_util.h"
+#include "google/protobuf/util/time_util.h"
+
+namespace legd::client {
+namespace {
+
+std::string Duration(double seconds) {
+  const int64_t s = static_cast<int64_t>(seconds);
+  if (s < 60) return absl::StrFormat("%.1fs", seconds);
+  if (s < 3600) return absl::StrFormat("%dm%02ds", s / 60, s % 60);
+  return absl::StrFormat("%dh%02dm%02ds", s / 3600, (s / 60) % 60, s % 60);
+}
+
+}  // namespace
+
+std::string FormatStatus(const v1::GetStatusResponse& st) {
+  std::string out;
+  absl::StrAppend(&out, "legd ", st.version(), " (", st.git_commit(), "), gRPC ",
+                  st.grpc_version(), ", protobuf ", st.protobuf_version(), "\n");
+  absl::StrAppend(&out, "up ", Duration(st.uptime_seconds()), " since ",
+                  google::protobuf::util::TimeUtil::ToString(st.start_time()), "\n");
+  absl::StrAppend(&out, "config    ",
+                  st.config().config_file().empty() ? "<built-in defaults>"
+                                                    : st.config().config_file(),
+                  "\n");
+  absl::StrAppend(&out, "gRPC      ", st.config().grpc_listen_address(), "\n");
+  absl::StrAppend(&out, "metrics   http://", st.config().metrics_listen_address(), "/metrics\n");
+  absl::StrAppend(&out, "components:\n");
+  for (const auto& c : st.components()) {
+    const std::string state(
+        absl::StripPrefix(v1::ComponentState_Name(c.state()), "COMPONENT_STATE_"));
+    absl::StrAppend(&out, absl::StrFormat("  %-14s %-9s %s\n", c.name(), state, c.detail()));
+  }
+  return out;
+}
+
+std::string FormatStatusJson(const v1::GetStatusResponse& st) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  options.always_print_primitive_fields = true;
+  std::string json;
+  // Printing a well-formed message cannot fail; an empty result would show it.
+  (void)google::protobuf::util::MessageToJsonString(st, &json, options);
+  return json;
+}
+
+}  // namespace legd::client

@@ -1,0 +1,38 @@
+# All generated protobuf and gRPC code lives in this one library target.
+set(LEGD_PROTOS
+  legd/v1/field_rules.proto
+  legd/v1/config.proto
+  legd/v1/daemon.proto
+  grpc/health/v1/health.proto
+)
+set(LEGD_GRPC_PROTOS
+  legd/v1/daemon.proto
+  grpc/health/v1/health.proto
+)
+
+set(_gen ${CMAKE_CURRENT_BINARY_DIR})
+# Any proto may import another, so each regenerates when any changes.
+list(TRANSFORM LEGD_PROTOS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE LEGD_PROTOS_ABS)
+set(_srcs)
+foreach(p ${LEGD_PROTOS})
+  get_filename_component(_dir ${p} DIRECTORY)
+  get_filename_component(_name ${p} NAME_WE)
+  set(_out ${_gen}/${_dir}/${_name}.pb.cc ${_gen}/${_dir}/${_name}.pb.h)
+  set(_plugin_args)
+  if(p IN_LIST LEGD_GRPC_PROTOS)
+    list(APPEND _out ${_gen}/${_dir}/${_name}.grpc.pb.cc ${_gen}/${_dir}/${_name}.grpc.pb.h)
+    set(_plugin_args --grpc_out=${_gen} --plugin=protoc-gen-grpc=${GRPC_CPP_PLUGIN})
+  endif()
+  add_custom_command(
+    OUTPUT ${_out}
+    COMMAND protobuf::protoc --cpp_out=${_gen} ${_plugin_args}
+            -I ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${p}
+    DEPENDS ${LEGD_PROTOS_ABS} protobuf::protoc
+    COMMENT "protoc ${p}")
+  list(FILTER _out INCLUDE REGEX "\\.cc$")
+  list(APPEND _srcs ${_out})
+endforeach()
+
+add_library(legd_proto STATIC ${_srcs})
+target_include_directories(legd_proto PUBLIC ${_gen})
+target_link_libraries(legd_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)

@@ -1,0 +1,45 @@
+# legd_core: configuration, logging, metrics interface and component state:
+# the pieces every part of the daemon and the tools share.
+add_library(legd_core STATIC
+  common/logging.cc
+  config/config_loader.cc
+  config/config_validator.cc
+  config/host_port.cc
+  daemon/component_registry.cc
+  metrics/null_registry.cc
+)
+target_include_directories(legd_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_core
+  PUBLIC legd_proto absl::status absl::statusor absl::strings absl::synchronization absl::time
+         spdlog::spdlog
+  PRIVATE legd_warnings)
+
+# Prometheus-cpp is used in this one library only, behind metrics/metrics.h.
+add_library(legd_metrics_prometheus STATIC
+  metrics/prometheus/metrics_http_server.cc
+  metrics/prometheus/prometheus_registry.cc
+)
+target_link_libraries(legd_metrics_prometheus
+  PUBLIC legd_core prometheus-cpp::core
+  PRIVATE prometheus-cpp::pull legd_warnings)
+
+add_library(legd_rpc STATIC
+  rpc/daemon_service.cc
+  rpc/grpc_server.cc
+)
+target_link_libraries(legd_rpc
+  PUBLIC legd_core gRPC::grpc++
+  PRIVATE gRPC::grpc++_reflection legd_warnings)
+
+add_library(legd_app STATIC
+  app/heartbeat.cc
+  app/legd_app.cc
+  app/termination_signals.cc
+)
+target_link_libraries(legd_app
+  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_version Threads::Threads
+  PRIVATE legd_warnings)
+
+add_executable(legd main.cc)
+target_link_libraries(legd PRIVATE legd_app absl::flags absl::flags_parse absl::flags_usage
+  legd_warnings)

@@ -1,0 +1,37 @@
+#include "server/app/heartbeat.h"
+
+namespace legd {
+
+Heartbeat::Heartbeat(absl::Duration period, std::function<std::string()> make_line,
+                     std::ostream* out)
+    : period_(period), make_line_(std::move(make_line)), out_(out) {
+  thread_ = std::thread([this] { Run(); });
+}
+
+Heartbeat::~Heartbeat() { Stop(); }
+
+void Heartbeat::Stop() {
+  {
+    absl::MutexLock lock(&mu_);
+    stop_ = true;
+  }
+  if (thread_.joinable()) thread_.join();
+}
+
+void Heartbeat::Run() {
+  absl::Time next = absl::Now() + period_;
+  while (true) {
+    {
+      absl::MutexLock lock(&mu_);
+      // Await with a deadline wakes as soon as stop_ is set.
+      if (mu_.AwaitWithDeadline(absl::Condition(&stop_), next)) return;
+    }
+    *out_ << make_line_() << std::endl;
+    // Fixed-rate, not fixed-delay, so the lines do not drift.
+    next += period_;
+    const absl::Time now = absl::Now();
+    if (next < now) next = now + period_;
+  }
+}
+
+}  // namespace legd

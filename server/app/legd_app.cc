@@ -1,0 +1,135 @@
+#include "server/app/legd_app.h"
+
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "google/protobuf/stubs/common.h"
+#include "google/protobuf/util/time_util.h"
+#include "grpcpp/grpcpp.h"
+#include "legd/version.h"
+#include "server/common/logging.h"
+
+namespace legd {
+namespace {
+
+google::protobuf::Timestamp ToProto(absl::Time t) {
+  return google::protobuf::util::TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(t));
+}
+
+}  // namespace
+
+LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock)
+    : config_(config),
+      config_file_(std::move(config_file)),
+      clock_(clock),
+      start_time_(clock->Now()),
+      components_(clock, &metrics_),
+      daemon_service_(this) {}
+
+absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
+                                                        const std::string& config_file,
+                                                        const Clock* clock) {
+  std::unique_ptr<LegdApp> app(new LegdApp(config, config_file, clock));
+  app->RegisterBuildMetrics();
+
+  app->components_.Set("metrics", v1::COMPONENT_STATE_STARTING);
+  auto metrics_http = metrics::MetricsHttpServer::Start(config.server().metrics_address(),
+                                                        app->metrics_);
+  if (!metrics_http.ok()) {
+    app->components_.Set("metrics", v1::COMPONENT_STATE_FAILED,
+                         std::string(metrics_http.status().message()));
+    return metrics_http.status();
+  }
+  app->metrics_http_ = std::move(*metrics_http);
+  app->metrics_listen_address_ = app->metrics_http_->listen_address();
+  app->components_.Set("metrics", v1::COMPONENT_STATE_RUNNING,
+                       absl::StrCat("http://", app->metrics_http_->listen_address(), "/metrics"));
+
+  // Until a sensor source exists the pipeline has nothing to run on; say so
+  // rather than pretend.
+  app->components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
+
+  app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
+  auto grpc = GrpcServer::Start(config.server(),
+                                {{v1::Daemon::service_full_name(), &app->daemon_service_}});
+  if (!grpc.ok()) {
+    app->components_.Set("grpc_server", v1::COMPONENT_STATE_FAILED,
+                         std::string(grpc.status().message()));
+    return grpc.status();
+  }
+  app->grpc_ = std::move(*grpc);
+  app->grpc_listen_address_ = app->grpc_->listen_address();
+  app->components_.Set("grpc_server", v1::COMPONENT_STATE_RUNNING,
+                       app->grpc_->listen_address());
+  app->grpc_->SetServing(true);
+  return app;
+}
+
+LegdApp::~LegdApp() { Stop(); }
+
+void LegdApp::RegisterBuildMetrics() {
+  metrics_
+      .NewGaugeFamily("legd_build_info", "Always 1; the labels say which legd build is running")
+      ->Add({{"version", kVersion},
+             {"git_commit", kGitCommit},
+             {"grpc_version", grpc::Version()}})
+      ->Set(1);
+  // The standard process metric, so dashboards compute uptime and spot restarts.
+  metrics_
+      .NewGaugeFamily("process_start_time_seconds",
+                      "Start time of the process since the Unix epoch, in seconds")
+      ->Add({})
+      ->Set(absl::ToDoubleSeconds(start_time_ - absl::UnixEpoch()));
+}
+
+void LegdApp::Stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  auto log = GetLogger("daemon");
+  log->info("stopping");
+  // Health first, so load balancers and `legctl health` see NOT_SERVING while
+  // the rest winds down.
+  if (grpc_ != nullptr) grpc_->SetServing(false);
+  // civetweb polls its listening socket in 2 s quanta, so stopping the metrics
+  // server takes up to 2 s; it runs beside the gRPC shutdown so that the
+  // whole stop stays under 3 s.
+  std::thread metrics_stop([this] { metrics_http_.reset(); });
+  if (grpc_ != nullptr) {
+    components_.Set("grpc_server", v1::COMPONENT_STATE_STOPPED, "shutting down");
+    grpc_->Shutdown(absl::Seconds(config_.server().shutdown_deadline_seconds()));
+  }
+  metrics_stop.join();
+  components_.Set("metrics", v1::COMPONENT_STATE_STOPPED);
+  log->info("stopped");
+}
+
+v1::GetStatusResponse LegdApp::GetStatus() const {
+  v1::GetStatusResponse r;
+  r.set_version(kVersion);
+  r.set_git_commit(kGitCommit);
+  r.set_grpc_version(grpc::Version());
+  r.set_protobuf_version(google::protobuf::internal::VersionString(GOOGLE_PROTOBUF_VERSION));
+  *r.mutable_start_time() = ToProto(start_time_);
+  r.set_uptime_seconds(absl::ToDoubleSeconds(clock_->Now() - start_time_));
+  auto* c = r.mutable_config();
+  c->set_config_file(config_file_);
+  *c->mutable_effective() = config_;
+  c->set_grpc_listen_address(grpc_listen_address_);
+  c->set_metrics_listen_address(metrics_listen_address_);
+  for (const auto& e : components_.Snapshot()) {
+    auto* s = r.add_components();
+    s->set_name(e.name);
+    s->set_state(e.state);
+    s->set_detail(e.detail);
+    *s->mutable_since() = ToProto(e.since);
+  }
+  return r;
+}
+
+std::string LegdApp::HeartbeatLine() const {
+  const int64_t up = absl::ToInt64Seconds(clock_->Now() - start_time_);
+  return absl::StrCat("legd up ", up, "s | grpc ", grpc_listen_address_, " | metrics ",
+                      metrics_listen_address_, " | ", components_.Summary());
+}
+
+}  // namespace legd

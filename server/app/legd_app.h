@@ -1,0 +1,62 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "legd/v1/config.pb.h"
+#include "server/common/clock.h"
+#include "server/daemon/component_registry.h"
+#include "server/metrics/prometheus/metrics_http_server.h"
+#include "server/metrics/prometheus/prometheus_registry.h"
+#include "server/rpc/daemon_service.h"
+#include "server/rpc/grpc_server.h"
+#include "server/rpc/status_provider_interface.h"
+
+namespace legd {
+
+// The running daemon: builds its parts from the config, starts them in order
+// and stops them in reverse. main() only parses flags, calls Start, waits for
+// a signal and calls Stop.
+class LegdApp final : public StatusProviderInterface {
+ public:
+  // Starts metrics, then gRPC, then marks the daemon SERVING. A port that
+  // cannot be bound is UNAVAILABLE naming it.
+  static absl::StatusOr<std::unique_ptr<LegdApp>> Start(const v1::DaemonConfig& config,
+                                                        const std::string& config_file,
+                                                        const Clock* clock);
+  ~LegdApp() override;
+
+  // Health to NOT_SERVING, then (later: motors to zero, sources stopped), then
+  // the gRPC server shut down within the configured deadline. Idempotent.
+  void Stop();
+
+  v1::GetStatusResponse GetStatus() const override;
+
+  // One line for the heartbeat.
+  std::string HeartbeatLine() const;
+
+  const std::string& grpc_listen_address() const { return grpc_listen_address_; }
+  const std::string& metrics_listen_address() const { return metrics_listen_address_; }
+
+ private:
+  LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock);
+  void RegisterBuildMetrics();
+
+  const v1::DaemonConfig config_;
+  const std::string config_file_;
+  const Clock* clock_;
+  const absl::Time start_time_;
+  metrics::PrometheusRegistry metrics_;
+  ComponentRegistry components_;
+  DaemonService daemon_service_;
+  std::unique_ptr<metrics::MetricsHttpServer> metrics_http_;
+  std::unique_ptr<GrpcServer> grpc_;
+  // Copied at start so status and heartbeat never touch a server being stopped.
+  std::string grpc_listen_address_;
+  std::string metrics_listen_address_;
+  bool stopped_ = false;
+};
+
+}  // namespace legd

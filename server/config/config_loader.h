@@ -1,0 +1,37 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "google/protobuf/message.h"
+#include "legd/v1/config.pb.h"
+
+namespace legd {
+
+// Parses text-format protobuf strictly into `message`: an unknown field, a
+// bad enum value or a syntax error fails with "SOURCE:LINE:COLUMN: what".
+// `source` names the input in messages (a file path, "<flags>").
+absl::Status ParseTextConfig(absl::string_view text, absl::string_view source,
+                             google::protobuf::Message* message);
+
+// Reads a file and parses it as above. A missing or unreadable file is
+// NOT_FOUND / PERMISSION_DENIED naming the path.
+absl::Status LoadTextConfigFile(const std::string& path, google::protobuf::Message* message);
+
+// Values given on the command line; each one, when present, wins over the file.
+struct DaemonConfigOverrides {
+  std::optional<std::string> grpc_address;
+  std::optional<std::string> metrics_address;
+  std::optional<v1::LogLevel> log_level;
+};
+
+// The effective daemon config: the file (or nothing), then the overrides,
+// then every default made explicit, then validated against the schema rules.
+// Every error is INVALID_ARGUMENT or NOT_FOUND and names the field or file.
+absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::string>& path,
+                                                   const DaemonConfigOverrides& overrides);
+
+}  // namespace legd

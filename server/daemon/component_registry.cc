@@ -1,0 +1,59 @@
+#include "server/daemon/component_registry.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
+#include "server/common/logging.h"
+
+namespace legd {
+
+std::string ComponentStateName(v1::ComponentState state) {
+  return std::string(absl::StripPrefix(v1::ComponentState_Name(state), "COMPONENT_STATE_"));
+}
+
+ComponentRegistry::ComponentRegistry(const Clock* clock, metrics::Registry* metrics)
+    : clock_(clock),
+      state_gauge_(metrics->NewGaugeFamily(
+          "legd_component_state",
+          "Component state as the legd.v1.ComponentState number (2 = RUNNING, 4 = FAILED)")) {}
+
+void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
+                            const std::string& detail) {
+  {
+    absl::MutexLock lock(&mu_);
+    Entry& e = entries_[name];
+    if (e.name == name && e.state == state && e.detail == detail) return;
+    e.name = name;
+    e.state = state;
+    e.detail = detail;
+    e.since = clock_->Now();
+  }
+  state_gauge_->Add({{"component", name}})->Set(static_cast<double>(state));
+  auto log = GetLogger("daemon");
+  const std::string line =
+      absl::StrCat(name, " is ", ComponentStateName(state), detail.empty() ? "" : ": ", detail);
+  if (state == v1::COMPONENT_STATE_FAILED) {
+    log->error(line);
+  } else if (state == v1::COMPONENT_STATE_DEGRADED) {
+    log->warn(line);
+  } else {
+    log->info(line);
+  }
+}
+
+std::vector<ComponentRegistry::Entry> ComponentRegistry::Snapshot() const {
+  absl::MutexLock lock(&mu_);
+  std::vector<Entry> out;
+  out.reserve(entries_.size());
+  for (const auto& [name, e] : entries_) out.push_back(e);
+  return out;
+}
+
+std::string ComponentRegistry::Summary() const {
+  const auto entries = Snapshot();
+  return absl::StrJoin(entries, " ", [](std::string* out, const Entry& e) {
+    absl::StrAppend(out, e.name, "=", ComponentStateName(e.state));
+  });
+}
+
+}  // namespace legd

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "legd/v1/daemon.pb.h"
+#include "server/common/clock.h"
+#include "server/metrics/metrics.h"
+
+namespace legd {
+
+// The state of each part of the daemon, for GetStatus, the heartbeat and the
+// legd_component_state gauge. Every change is logged once: one line per
+// state change, never per scan. Thread-safe.
+class ComponentRegistry {
+ public:
+  struct Entry {
+    std::string name;
+    v1::ComponentState state = v1::COMPONENT_STATE_UNSPECIFIED;
+    std::string detail;
+    absl::Time since;
+  };
+
+  ComponentRegistry(const Clock* clock, metrics::Registry* metrics);
+
+  // Records a state; logs and updates the gauge only when state or detail change.
+  void Set(const std::string& name, v1::ComponentState state, const std::string& detail = "");
+
+  // All components in name order.
+  std::vector<Entry> Snapshot() const;
+
+  // "grpc_server=RUNNING metrics=RUNNING ..." for the heartbeat line.
+  std::string Summary() const;
+
+ private:
+  const Clock* clock_;
+  metrics::Family<metrics::Gauge>* state_gauge_;
+  mutable absl::Mutex mu_;
+  std::map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
+};
+
+// "RUNNING" for COMPONENT_STATE_RUNNING, etc.
+std::string ComponentStateName(v1::ComponentState state);
+
+}  // namespace legd

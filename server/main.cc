@@ -1,0 +1,125 @@
+// legd: the leg-tracking daemon. Parses flags and the config, starts the
+// parts, waits for SIGINT/SIGTERM and stops them in order.
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/flags/usage_config.h"
+#include "absl/strings/str_cat.h"
+#include "google/protobuf/text_format.h"
+#include "legd/version.h"
+#include "server/app/exit_codes.h"
+#include "server/app/heartbeat.h"
+#include "server/app/legd_app.h"
+#include "server/app/termination_signals.h"
+#include "server/common/logging.h"
+#include "server/config/config_loader.h"
+
+ABSL_FLAG(std::optional<std::string>, config, std::nullopt,
+          "Text-format legd.v1.DaemonConfig file; without it, built-in defaults");
+ABSL_FLAG(std::optional<std::string>, grpc_address, std::nullopt,
+          "gRPC listen address host:port (default 127.0.0.1:50051, or the config's "
+          "server.grpc_address); port 0 picks a free port");
+ABSL_FLAG(std::optional<std::string>, metrics_address, std::nullopt,
+          "Prometheus /metrics listen address host:port (default 127.0.0.1:9464, or the "
+          "config's server.metrics_address)");
+ABSL_FLAG(std::optional<std::string>, log_level, std::nullopt,
+          "trace|debug|info|warn|error|off (default info, or the config's logging.level)");
+ABSL_FLAG(bool, print_config, false,
+          "Print the complete effective config as text proto and exit");
+ABSL_FLAG(std::string, ready_file, "",
+          "Once serving, write the bound addresses here as JSON (for supervisors and tests "
+          "that start legd on port 0)");
+
+namespace {
+
+bool WriteReadyFile(const std::string& path, const legd::LegdApp& app) {
+  // Write then rename, so a reader never sees half a file.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << "{\"grpc_address\": \"" << app.grpc_listen_address() << "\", \"metrics_address\": \""
+        << app.metrics_listen_address() << "\", \"pid\": " << getpid() << "}\n";
+    if (!out) return false;
+  }
+  return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "legd: LiDAR leg detection, people tracking and person following daemon.\n"
+      "Usage: legd [--config=FILE] [--grpc_address=H:P] [--metrics_address=H:P] "
+      "[--log_level=L] [--print_config]");
+  absl::FlagsUsageConfig usage_config;
+  usage_config.version_string = [] {
+    return absl::StrCat("legd ", legd::kVersion, " (", legd::kGitCommit, ")\n");
+  };
+  absl::SetFlagsUsageConfig(usage_config);
+  // Before any thread exists, so every thread inherits the blocked mask.
+  legd::BlockTerminationSignals();
+  absl::ParseCommandLine(argc, argv);
+  auto log = legd::GetLogger("legd");
+
+  legd::DaemonConfigOverrides overrides;
+  overrides.grpc_address = absl::GetFlag(FLAGS_grpc_address);
+  overrides.metrics_address = absl::GetFlag(FLAGS_metrics_address);
+  if (const auto level = absl::GetFlag(FLAGS_log_level)) {
+    legd::v1::LogLevel parsed;
+    if (auto s = legd::ParseLogLevel(*level, &parsed); !s.ok()) {
+      std::cerr << "legd: --log_level: " << s.message() << "\n";
+      return legd::kExitConfigError;
+    }
+    overrides.log_level = parsed;
+  }
+  const auto config_path = absl::GetFlag(FLAGS_config);
+  auto config = legd::BuildDaemonConfig(config_path, overrides);
+  if (!config.ok()) {
+    std::cerr << "legd: " << config.status().message() << "\n";
+    return legd::ExitCodeFor(config.status());
+  }
+  if (absl::GetFlag(FLAGS_print_config)) {
+    std::string text;
+    google::protobuf::TextFormat::PrintToString(*config, &text);
+    std::cout << text;
+    return legd::kExitOk;
+  }
+  legd::SetLogLevel(config->logging().level());
+  log->info("legd {} ({}) starting, config {}", legd::kVersion, legd::kGitCommit,
+            config_path.value_or("<built-in defaults>"));
+
+  legd::RealClock clock;
+  auto app = legd::LegdApp::Start(*config, config_path.value_or(""), &clock);
+  if (!app.ok()) {
+    log->critical("cannot start: {}", std::string(app.status().message()));
+    return legd::ExitCodeFor(app.status());
+  }
+  log->info("serving gRPC on {} and metrics on http://{}/metrics", (*app)->grpc_listen_address(),
+            (*app)->metrics_listen_address());
+  if (const std::string ready = absl::GetFlag(FLAGS_ready_file); !ready.empty()) {
+    if (!WriteReadyFile(ready, **app)) {
+      log->critical("cannot write --ready_file {}", ready);
+      return legd::kExitRuntimeError;
+    }
+  }
+
+  std::optional<legd::Heartbeat> heartbeat;
+  if (const double period = config->heartbeat().period_seconds(); period > 0) {
+    heartbeat.emplace(absl::Seconds(period), [&app] { return (*app)->HeartbeatLine(); },
+                      &std::cout);
+  }
+
+  const int sig = legd::WaitForTerminationSignal();
+  log->info("received {}, shutting down", sig == SIGINT ? "SIGINT" : "SIGTERM");
+  heartbeat.reset();
+  (*app)->Stop();
+  return legd::kExitOk;
+}

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace legd::metrics {
+
+// The project's own small metrics interface. The core and the edges record
+// through it; only server/metrics/prometheus/ knows about prometheus-cpp, and
+// the null registry lets any component run (and be tested) with no exporter.
+// Names follow Prometheus conventions: legd_ prefix, base units, _seconds and
+// _total suffixes, few and bounded label values.
+
+using Labels = std::map<std::string, std::string>;
+
+class Counter {
+ public:
+  virtual ~Counter() = default;
+  virtual void Increment(double by = 1.0) = 0;
+};
+
+class Gauge {
+ public:
+  virtual ~Gauge() = default;
+  virtual void Set(double value) = 0;
+};
+
+class Histogram {
+ public:
+  virtual ~Histogram() = default;
+  virtual void Observe(double value) = 0;
+};
+
+// A metric name with a fixed set of label keys; Add() returns the child for
+// one set of label values. Returned pointers live as long as the registry.
+template <typename Metric>
+class Family {
+ public:
+  virtual ~Family() = default;
+  virtual Metric* Add(const Labels& labels) = 0;
+};
+
+class Registry {
+ public:
+  virtual ~Registry() = default;
+  virtual Family<Counter>* NewCounterFamily(const std::string& name, const std::string& help) = 0;
+  virtual Family<Gauge>* NewGaugeFamily(const std::string& name, const std::string& help) = 0;
+  virtual Family<Histogram>* NewHistogramFamily(const std::string& name, const std::string& help,
+                                                const std::vector<double>& bucket_bounds) = 0;
+};
+
+// A registry whose metrics record nothing.
+std::unique_ptr<Registry> CreateNullRegistry();
+
+}  // namespace legd::metrics

@@ -1,0 +1,21 @@
+#pragma once
+
+#include "legd/v1/daemon.grpc.pb.h"
+#include "server/rpc/status_provider_interface.h"
+
+namespace legd {
+
+// legd.v1.Daemon over the callback API.
+class DaemonService final : public v1::Daemon::CallbackService {
+ public:
+  explicit DaemonService(const StatusProviderInterface* status) : status_(status) {}
+
+  grpc::ServerUnaryReactor* GetStatus(grpc::CallbackServerContext* context,
+                                      const v1::GetStatusRequest* request,
+                                      v1::GetStatusResponse* response) override;
+
+ private:
+  const StatusProviderInterface* status_;
+};
+
+}  // namespace legd

@@ -1,0 +1,65 @@
+# Tests mirror the source tree: tests/server/config/config_loader_test.cc
+# tests server/config/config_loader.cc, and so on.
+
+add_library(legd_testing STATIC
+  testing/subprocess.cc
+  testing/daemon_process.cc
+)
+target_include_directories(legd_testing PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_testing PUBLIC absl::status absl::statusor absl::time absl::strings
+  PRIVATE CURL::libcurl legd_warnings)
+
+# Where tests find binaries, the source tree and the shared data (never
+# copied into the repository).
+set(LEGD_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test data")
+set(LEGD_TEST_ENV
+  "LEGD_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "LEGD_DATA_DIR=${LEGD_DATA_DIR}")
+
+# legd_test(NAME SOURCES... LIBS ... [LABELS ...] [TIMEOUT s])
+function(legd_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} legd_testing GTest::gmock GTest::gtest_main
+    legd_warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT ${T_TIMEOUT}
+    LABELS "${T_LABELS}")
+endfunction()
+
+legd_test(config_test LABELS unit SOURCES
+  server/config/config_loader_test.cc
+  server/config/config_validator_test.cc
+  server/config/host_port_test.cc
+  LIBS legd_core)
+legd_test(daemon_parts_test LABELS unit SOURCES
+  server/daemon/component_registry_test.cc
+  server/app/heartbeat_test.cc
+  server/app/logging_test.cc
+  LIBS legd_app)
+legd_test(metrics_test LABELS unit SOURCES
+  server/metrics/prometheus_registry_test.cc
+  LIBS legd_metrics_prometheus)
+legd_test(rpc_test LABELS unit SOURCES
+  server/rpc/grpc_server_test.cc
+  LIBS legd_rpc legd_client)
+legd_test(client_test LABELS unit SOURCES
+  client/status_text_test.cc
+  LIBS legd_client)
+
+legd_test(daemon_integration_test LABELS integration TIMEOUT 300 SOURCES
+  integration/daemon_integration_test.cc
+  LIBS legd_client)
+add_dependencies(daemon_integration_test legd legctl)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME deploy_test
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v deploy_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/deploy)
+set_tests_properties(deploy_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 120
+  LABELS deploy)

@@ -1,0 +1,210 @@
+// Starts the real legd binary and drives it from outside, as a supervisor,
+// legctl, Prometheus and a second instance would.
+
+#include <signal.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "absl/strings/match.h"
+#include "client/daemon_client.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/daemon_process.h"
+
+namespace legd {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::BinaryPath;
+using testing::DaemonProcess;
+using testing::RunCommand;
+
+class DaemonIntegrationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::MakeTempDir();
+    ASSERT_FALSE(dir_.empty());
+    auto d = DaemonProcess::Start(dir_);
+    ASSERT_TRUE(d.ok()) << d.status();
+    daemon_ = std::move(*d);
+  }
+  void TearDown() override {
+    daemon_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  std::string dir_;
+  std::unique_ptr<DaemonProcess> daemon_;
+};
+
+TEST_F(DaemonIntegrationTest, LegctlHealthReportsServing) {
+  const auto r = RunCommand(
+      {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "health"}, dir_);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("SERVING"));
+  const auto per_service = RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
+                                       "--service=legd.v1.Daemon", "health"},
+                                      dir_);
+  EXPECT_EQ(per_service.exit_code, 0) << per_service.err;
+  const auto unknown = RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
+                                   "--service=no.such.Service", "health"},
+                                  dir_);
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_THAT(unknown.err, HasSubstr("unknown"));
+}
+
+TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
+  client::DaemonClient client(daemon_->grpc_address(), absl::Seconds(5));
+  auto st = client.GetStatus();
+  ASSERT_TRUE(st.ok()) << st.status();
+  EXPECT_FALSE(st->version().empty());
+  EXPECT_EQ(st->grpc_version(), "1.51.1");
+  EXPECT_GE(st->uptime_seconds(), 0.0);
+  EXPECT_EQ(st->config().grpc_listen_address(), daemon_->grpc_address());
+  EXPECT_EQ(st->config().metrics_listen_address(), daemon_->metrics_address());
+  EXPECT_EQ(st->config().effective().heartbeat().period_seconds(), 1.0);
+  std::map<std::string, v1::ComponentState> states;
+  for (const auto& c : st->components()) states[c.name()] = c.state();
+  EXPECT_EQ(states["grpc_server"], v1::COMPONENT_STATE_RUNNING);
+  EXPECT_EQ(states["metrics"], v1::COMPONENT_STATE_RUNNING);
+
+  const auto text = RunCommand(
+      {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "status"}, dir_);
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("grpc_server"));
+  const auto json = RunCommand(
+      {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "status", "--json"}, dir_);
+  EXPECT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_THAT(json.out, HasSubstr("\"uptime_seconds\""));
+}
+
+TEST_F(DaemonIntegrationTest, MetricsEndpointPassesPromtool) {
+  auto body = testing::HttpGet("http://" + daemon_->metrics_address() + "/metrics",
+                               absl::Seconds(5));
+  ASSERT_TRUE(body.ok()) << body.status();
+  EXPECT_THAT(*body, HasSubstr("legd_build_info{"));
+  EXPECT_THAT(*body, HasSubstr("process_start_time_seconds "));
+  EXPECT_THAT(*body, HasSubstr("legd_component_state{component=\"grpc_server\"} 2"));
+  const std::string path = dir_ + "/metrics.txt";
+  {
+    std::ofstream out(path);
+    out << *body;
+  }
+  // promtool reads the exposition on stdin; run it through sh for the redirect.
+  const auto r = RunCommand({"/bin/sh", "-c", "promtool check metrics < " + path}, dir_);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+}
+
+TEST_F(DaemonIntegrationTest, HeartbeatOncePerSecond) {
+  absl::SleepFor(absl::Milliseconds(2600));
+  const std::string out = daemon_->process().Stdout();
+  int lines = 0;
+  for (size_t pos = 0; (pos = out.find("legd up ", pos)) != std::string::npos; ++pos) ++lines;
+  // ~2.6 s of a 1 s heartbeat: 2 lines, tolerant of a slow start.
+  EXPECT_GE(lines, 1);
+  EXPECT_LE(lines, 3);
+}
+
+TEST_F(DaemonIntegrationTest, SigtermExitsCleanlyWithinThreeSeconds) {
+  const absl::Time start = absl::Now();
+  daemon_->process().Signal(SIGTERM);
+  const auto code = daemon_->process().Wait(absl::Seconds(3));
+  ASSERT_TRUE(code.has_value()) << "legd still running 3 s after SIGTERM";
+  EXPECT_EQ(*code, 0) << daemon_->process().Stderr();
+  EXPECT_LT(absl::Now() - start, absl::Seconds(3));
+  EXPECT_THAT(daemon_->process().Stderr(), HasSubstr("received SIGTERM"));
+  // Once stopped, the client reports it unreachable with a one-line error.
+  const auto r = RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
+                             "--timeout_seconds=1", "health"},
+                            dir_);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("unreachable"));
+}
+
+TEST_F(DaemonIntegrationTest, SigintAlsoStops) {
+  daemon_->process().Signal(SIGINT);
+  const auto code = daemon_->process().Wait(absl::Seconds(3));
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0);
+}
+
+TEST_F(DaemonIntegrationTest, SecondInstanceOnSamePortFails) {
+  const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=" + daemon_->grpc_address(),
+                             "--metrics_address=127.0.0.1:0"},
+                            dir_, absl::Seconds(10));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("address already in use"));
+  // And the first is unharmed.
+  client::DaemonClient client(daemon_->grpc_address(), absl::Seconds(5));
+  auto health = client.CheckHealth();
+  ASSERT_TRUE(health.ok()) << health.status();
+  EXPECT_EQ(*health, grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+TEST_F(DaemonIntegrationTest, SecondInstanceOnSameMetricsPortFails) {
+  const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                             "--metrics_address=" + daemon_->metrics_address()},
+                            dir_, absl::Seconds(10));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot serve metrics"));
+}
+
+TEST(DaemonStartupTest, BadConfigExitsWithCodeTwoNamingTheField) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string path = dir + "/bad.textproto";
+  {
+    std::ofstream out(path);
+    out << "server { grpc_adress: \"127.0.0.1:1\" }\n";
+  }
+  auto r = RunCommand({BinaryPath("legd"), "--config=" + path}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("grpc_adress"));
+  {
+    std::ofstream out(path);
+    out << "heartbeat { period_seconds: -1 }\n";
+  }
+  r = RunCommand({BinaryPath("legd"), "--config=" + path}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("heartbeat.period_seconds"));
+  r = RunCommand({BinaryPath("legd"), "--config=" + dir + "/missing.textproto"}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("missing.textproto"));
+  r = RunCommand({BinaryPath("legd"), "--log_level=loud"}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("loud"));
+  r = RunCommand({BinaryPath("legd"), "--grpc_address=nohost"}, dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("server.grpc_address"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DaemonStartupTest, PrintConfigShowsEveryDefaultAndFlagOverrides) {
+  const std::string dir = testing::MakeTempDir();
+  const auto r = RunCommand(
+      {BinaryPath("legd"), "--print_config", "--grpc_address=0.0.0.0:6000"}, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("grpc_address: \"0.0.0.0:6000\""));
+  EXPECT_THAT(r.out, HasSubstr("metrics_address: \"127.0.0.1:9464\""));
+  EXPECT_THAT(r.out, HasSubstr("period_seconds: 1"));
+  EXPECT_THAT(r.out, HasSubstr("level: LOG_LEVEL_INFO"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(LegctlTest, UnreachableDaemonGivesOneLineAndNonZero) {
+  const std::string dir = testing::MakeTempDir();
+  // Port 1 on loopback: nothing listens there.
+  const auto r = RunCommand(
+      {BinaryPath("legctl"), "--address=127.0.0.1:1", "--timeout_seconds=1", "status"}, dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("unreachable"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  const auto usage = RunCommand({BinaryPath("legctl"), "frobnicate"}, dir);
+  EXPECT_EQ(usage.exit_code, 2);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace legd

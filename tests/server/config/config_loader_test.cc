@@ -1,0 +1,155 @@
+#include "server/config/config_loader.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/subprocess.h"
+
+namespace legd {
+namespace {
+
+using ::testing::HasSubstr;
+
+absl::StatusOr<v1::DaemonConfig> FromText(const std::string& text) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string path = dir + "/c.textproto";
+  {
+    std::ofstream out(path);
+    out << text;
+  }
+  auto c = BuildDaemonConfig(path, {});
+  std::filesystem::remove_all(dir);
+  return c;
+}
+
+TEST(ConfigLoaderTest, DefaultsWithoutAFile) {
+  auto c = BuildDaemonConfig(std::nullopt, {});
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->server().grpc_address(), "127.0.0.1:50051");
+  EXPECT_EQ(c->server().metrics_address(), "127.0.0.1:9464");
+  EXPECT_EQ(c->logging().level(), v1::LOG_LEVEL_INFO);
+  // Defaults are made explicit, so printing shows them.
+  EXPECT_TRUE(c->server().has_keepalive_time_seconds());
+  EXPECT_TRUE(c->heartbeat().has_period_seconds());
+}
+
+TEST(ConfigLoaderTest, FileValuesAndFlagOverrides) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string path = dir + "/c.textproto";
+  {
+    std::ofstream out(path);
+    out << "# comment\nserver { grpc_address: \"0.0.0.0:7000\" metrics_address: \"0.0.0.0:7001\" }\n"
+           "logging { level: LOG_LEVEL_DEBUG }\n";
+  }
+  auto c = BuildDaemonConfig(path, {});
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->server().grpc_address(), "0.0.0.0:7000");
+  EXPECT_EQ(c->logging().level(), v1::LOG_LEVEL_DEBUG);
+
+  DaemonConfigOverrides o;
+  o.grpc_address = "127.0.0.1:0";
+  o.log_level = v1::LOG_LEVEL_WARN;
+  c = BuildDaemonConfig(path, o);
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->server().grpc_address(), "127.0.0.1:0");
+  EXPECT_EQ(c->server().metrics_address(), "0.0.0.0:7001");
+  EXPECT_EQ(c->logging().level(), v1::LOG_LEVEL_WARN);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ConfigLoaderTest, UnknownFieldNamesTheFieldAndLine) {
+  auto c = FromText("server {\n  grpc_adress: \"x:1\"\n}\n");
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(c.status().message(), HasSubstr("grpc_adress"));
+  EXPECT_THAT(c.status().message(), HasSubstr(":2:"));
+}
+
+TEST(ConfigLoaderTest, UnknownTopLevelSection) {
+  auto c = FromText("motors { }\n");
+  ASSERT_FALSE(c.ok());
+  EXPECT_THAT(c.status().message(), HasSubstr("motors"));
+}
+
+TEST(ConfigLoaderTest, BadEnumValue) {
+  auto c = FromText("logging { level: LOUD }\n");
+  ASSERT_FALSE(c.ok());
+  EXPECT_THAT(c.status().message(), HasSubstr("LOUD"));
+}
+
+TEST(ConfigLoaderTest, UnspecifiedEnumRejected) {
+  auto c = FromText("logging { level: LOG_LEVEL_UNSPECIFIED }\n");
+  ASSERT_FALSE(c.ok());
+  EXPECT_THAT(c.status().message(), HasSubstr("logging.level"));
+}
+
+TEST(ConfigLoaderTest, WrongTypeAndSyntaxErrors) {
+  EXPECT_FALSE(FromText("heartbeat { period_seconds: \"one\" }\n").ok());
+  EXPECT_FALSE(FromText("heartbeat { period_seconds: 1 \n").ok());
+  EXPECT_FALSE(FromText("server { keepalive_time_seconds: 1e400 }\n").ok());
+}
+
+TEST(ConfigLoaderTest, OutOfRangeValuesNameFieldAndBound) {
+  struct Case {
+    std::string text, field, bound;
+  };
+  const Case cases[] = {
+      {"heartbeat { period_seconds: -1 }", "heartbeat.period_seconds", "minimum 0"},
+      {"heartbeat { period_seconds: 4000 }", "heartbeat.period_seconds", "maximum 3600"},
+      {"server { keepalive_time_seconds: 0.5 }", "server.keepalive_time_seconds", "minimum 1"},
+      {"server { shutdown_deadline_seconds: 5 }", "server.shutdown_deadline_seconds",
+       "maximum 2.5"},
+      {"server { keepalive_timeout_seconds: nan }", "server.keepalive_timeout_seconds", "NaN"},
+      {"server { keepalive_timeout_seconds: inf }", "server.keepalive_timeout_seconds",
+       "maximum"},
+  };
+  for (const auto& c : cases) {
+    auto r = FromText(c.text);
+    ASSERT_FALSE(r.ok()) << c.text;
+    EXPECT_THAT(r.status().message(), HasSubstr(c.field)) << c.text;
+    EXPECT_THAT(r.status().message(), HasSubstr(c.bound)) << c.text;
+  }
+}
+
+TEST(ConfigLoaderTest, BadAddresses) {
+  for (const char* a : {"", "localhost", ":80", "host:", "host:99999", "host:-1", "::1:80",
+                        "[::1:80", "host:8a"}) {
+    DaemonConfigOverrides o;
+    o.grpc_address = a;
+    auto r = BuildDaemonConfig(std::nullopt, o);
+    ASSERT_FALSE(r.ok()) << a;
+    EXPECT_THAT(r.status().message(), HasSubstr("server.grpc_address")) << a;
+  }
+  DaemonConfigOverrides ok;
+  ok.grpc_address = "[::1]:0";
+  EXPECT_TRUE(BuildDaemonConfig(std::nullopt, ok).ok());
+}
+
+TEST(ConfigLoaderTest, MissingFileIsNotFoundNamingThePath) {
+  auto r = BuildDaemonConfig(std::string("/nonexistent/legd.textproto"), {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(r.status().message(), HasSubstr("/nonexistent/legd.textproto"));
+}
+
+// Every config file the project ships must load, so a schema change that
+// breaks one fails here rather than in a deployment.
+TEST(ConfigLoaderTest, EveryShippedConfigParses) {
+  int count = 0;
+  for (const char* sub : {"deploy", "config"}) {
+    const std::filesystem::path root = std::filesystem::path(testing::SourceDir()) / sub;
+    if (!std::filesystem::exists(root)) continue;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
+      if (e.path().extension() != ".textproto") continue;
+      ++count;
+      auto c = BuildDaemonConfig(e.path().string(), {});
+      EXPECT_TRUE(c.ok()) << e.path() << ": " << c.status();
+    }
+  }
+  EXPECT_GE(count, 1) << "no shipped configs found under " << testing::SourceDir();
+}
+
+}  // namespace
+}  // namespace legd

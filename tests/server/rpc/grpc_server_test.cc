@@ -1,0 +1,90 @@
+#include "server/rpc/grpc_server.h"
+
+#include "client/daemon_client.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "server/config/config_validator.h"
+#include "server/rpc/daemon_service.h"
+
+namespace legd {
+namespace {
+
+using ::testing::HasSubstr;
+using Serving = grpc::health::v1::HealthCheckResponse;
+
+class FakeStatus final : public StatusProviderInterface {
+ public:
+  v1::GetStatusResponse GetStatus() const override {
+    v1::GetStatusResponse r;
+    r.set_version("9.9.9");
+    r.set_uptime_seconds(42);
+    auto* c = r.add_components();
+    c->set_name("source");
+    c->set_state(v1::COMPONENT_STATE_DEGRADED);
+    return r;
+  }
+};
+
+v1::ServerConfig LoopbackConfig(const std::string& address = "127.0.0.1:0") {
+  v1::DaemonConfig c;
+  c.mutable_server()->set_grpc_address(address);
+  MaterializeDefaults(&c);
+  return c.server();
+}
+
+class GrpcServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto s = GrpcServer::Start(LoopbackConfig(), {{"legd.v1.Daemon", &service_}});
+    ASSERT_TRUE(s.ok()) << s.status();
+    server_ = std::move(*s);
+  }
+  FakeStatus status_;
+  DaemonService service_{&status_};
+  std::unique_ptr<GrpcServer> server_;
+};
+
+TEST_F(GrpcServerTest, BindsAFreePortAndServesGetStatusThroughTheHandler) {
+  EXPECT_GT(server_->port(), 0);
+  client::DaemonClient client(server_->listen_address(), absl::Seconds(5));
+  auto st = client.GetStatus();
+  ASSERT_TRUE(st.ok()) << st.status();
+  EXPECT_EQ(st->version(), "9.9.9");
+  EXPECT_EQ(st->uptime_seconds(), 42);
+  ASSERT_EQ(st->components_size(), 1);
+  EXPECT_EQ(st->components(0).state(), v1::COMPONENT_STATE_DEGRADED);
+}
+
+TEST_F(GrpcServerTest, HealthFollowsSetServingOverallAndPerService) {
+  client::DaemonClient client(server_->listen_address(), absl::Seconds(5));
+  EXPECT_EQ(*client.CheckHealth(), Serving::NOT_SERVING);
+  server_->SetServing(true);
+  EXPECT_EQ(*client.CheckHealth(), Serving::SERVING);
+  EXPECT_EQ(*client.CheckHealth("legd.v1.Daemon"), Serving::SERVING);
+  auto unknown = client.CheckHealth("legd.v1.Nope");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.status().code(), absl::StatusCode::kNotFound);
+  server_->SetServing(false);
+  EXPECT_EQ(*client.CheckHealth("legd.v1.Daemon"), Serving::NOT_SERVING);
+}
+
+TEST_F(GrpcServerTest, SecondServerOnTheSamePortIsRefused) {
+  FakeStatus other_status;
+  DaemonService other(&other_status);
+  auto s = GrpcServer::Start(LoopbackConfig(server_->listen_address()),
+                             {{"legd.v1.Daemon", &other}});
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(s.status().message(), HasSubstr(server_->listen_address()));
+}
+
+TEST_F(GrpcServerTest, ShutdownEndsServingAndIsIdempotent) {
+  const std::string address = server_->listen_address();
+  server_->Shutdown(absl::Milliseconds(500));
+  server_->Shutdown(absl::Milliseconds(500));
+  client::DaemonClient client(address, absl::Seconds(1));
+  EXPECT_FALSE(client.GetStatus().ok());
+}
+
+}  // namespace
+}  // namespace legd

@@ -1,0 +1,78 @@
+#include "tests/testing/daemon_process.h"
+
+#include <curl/curl.h>
+
+#include <regex>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+
+namespace legd::testing {
+namespace {
+
+std::string JsonString(const std::string& json, const std::string& key) {
+  std::smatch m;
+  const std::regex re("\"" + key + "\"\\s*:\\s*\"([^\"]*)\"");
+  return std::regex_search(json, m, re) ? m[1].str() : std::string();
+}
+
+size_t Append(char* data, size_t size, size_t n, void* out) {
+  static_cast<std::string*>(out)->append(data, size * n);
+  return size * n;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<DaemonProcess>> DaemonProcess::Start(
+    const std::string& work_dir, const std::vector<std::string>& extra_args,
+    absl::Duration timeout) {
+  static int counter = 0;
+  const std::string ready = absl::StrCat(work_dir, "/ready", ++counter, ".json");
+  std::vector<std::string> argv = {BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                                   "--metrics_address=127.0.0.1:0",
+                                   absl::StrCat("--ready_file=", ready)};
+  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+  auto d = std::unique_ptr<DaemonProcess>(new DaemonProcess());
+  d->process_ = std::make_unique<Subprocess>(argv, work_dir);
+  const absl::Time deadline = absl::Now() + timeout;
+  while (absl::Now() < deadline) {
+    const std::string json = ReadFile(ready);
+    if (!json.empty()) {
+      d->grpc_address_ = JsonString(json, "grpc_address");
+      d->metrics_address_ = JsonString(json, "metrics_address");
+      return d;
+    }
+    if (!d->process_->Running()) {
+      return absl::InternalError(absl::StrCat("legd exited before serving; stderr:\n",
+                                              d->process_->Stderr()));
+    }
+    absl::SleepFor(absl::Milliseconds(20));
+  }
+  return absl::DeadlineExceededError(
+      absl::StrCat("legd not serving after ", absl::FormatDuration(timeout), "; stderr:\n",
+                   d->process_->Stderr()));
+}
+
+absl::StatusOr<std::string> HttpGet(const std::string& url, absl::Duration timeout) {
+  CURL* curl = curl_easy_init();
+  if (curl == nullptr) return absl::InternalError("curl_easy_init failed");
+  std::string body;
+  curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
+  curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, Append);
+  curl_easy_setopt(curl, CURLOPT_WRITEDATA, &body);
+  curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(absl::ToInt64Milliseconds(timeout)));
+  curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
+  const CURLcode rc = curl_easy_perform(curl);
+  long http_code = 0;
+  curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &http_code);
+  curl_easy_cleanup(curl);
+  if (rc != CURLE_OK) {
+    return absl::UnavailableError(absl::StrCat("GET ", url, ": ", curl_easy_strerror(rc)));
+  }
+  if (http_code != 200) {
+    return absl::InternalError(absl::StrCat("GET ", url, ": HTTP ", http_code));
+  }
+  return body;
+}
+
+}  // namespace legd::testing
