@@ -28,10 +28,13 @@ find_program(GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)
 
 include(cmake/legd_warnings.cmake)
 include(cmake/legd_version.cmake)
+include(cmake/legd_rosbag.cmake)
 
 add_subdirectory(proto)
 add_subdirectory(server)
+add_subdirectory(drivers)
 add_subdirectory(client)
+add_subdirectory(tools)
 
 if(LEGD_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,8 @@
 # All generated protobuf and gRPC code lives in this one library target.
 set(LEGD_PROTOS
   legd/v1/field_rules.proto
+  legd/v1/perception.proto
+  legd/v1/leg_model.proto
   legd/v1/config.proto
   legd/v1/daemon.proto
   grpc/health/v1/health.proto

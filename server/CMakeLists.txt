@@ -1,3 +1,5 @@
+add_subdirectory(perception)
+
 # legd_core: configuration, logging, metrics interface and component state:
 # the pieces every part of the daemon and the tools share.
 add_library(legd_core STATIC
@@ -43,3 +45,7 @@ target_link_libraries(legd_app
 add_executable(legd main.cc)
 target_link_libraries(legd PRIVATE legd_app absl::flags absl::flags_parse absl::flags_usage
   legd_warnings)
+
+# Reading and writing model files: the I/O edge of the perception core.
+add_library(legd_model_store STATIC model_store/model_file.cc)
+target_link_libraries(legd_model_store PUBLIC legd_perception PRIVATE absl::strings legd_warnings)

@@ -1,0 +1,4 @@
+add_library(legd_bag STATIC bag_reader.cc)
+target_include_directories(legd_bag PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_bag PUBLIC legd_perception absl::status absl::time
+  PRIVATE legd_rosbag absl::strings legd_warnings)

@@ -1,0 +1,185 @@
+#include "server/perception/cluster_features.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "Eigen/Dense"
+
+namespace legd::perception {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+double Norm(double x, double y) { return std::sqrt(x * x + y * y); }
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// sqrt of a quantity that is >= 0 in exact arithmetic but may round below it.
+double SafeSqrt(double v) { return v > 0 ? std::sqrt(v) : 0.0; }
+
+// Replaces a non-finite value (which only degenerate input could produce) by 0,
+// so that no NaN ever leaves this file.
+double Finite(double v) { return std::isfinite(v) ? v : 0.0; }
+
+}  // namespace
+
+ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
+  ClusterFeatures f;
+  const auto& p = c.points;
+  const size_t n = p.size();
+  if (n == 0) return f;
+  f.num_points = static_cast<double>(n);
+
+  double mx = 0, my = 0;
+  std::vector<double> xs(n), ys(n);
+  for (size_t i = 0; i < n; ++i) {
+    mx += p[i].x;
+    my += p[i].y;
+    xs[i] = p[i].x;
+    ys[i] = p[i].y;
+  }
+  mx /= n;
+  my /= n;
+  const double medx = Median(xs), medy = Median(ys);
+
+  double sum_sq = 0, sum_med = 0;
+  for (const auto& q : p) {
+    sum_sq += (q.x - mx) * (q.x - mx) + (q.y - my) * (q.y - my);
+    sum_med += Norm(q.x - medx, q.y - medy);
+  }
+  f.std_m = n > 1 ? SafeSqrt(sum_sq / (n - 1)) : 0.0;
+  f.avg_median_dev_m = sum_med / n;
+
+  // Occlusion: the neighbouring beam is valid and nearer means something in
+  // front hides part of the object.
+  const int first = p.front().beam, last = p.back().beam;
+  const int nb = static_cast<int>(scan.ranges_m.size());
+  if (first > 0 && scan.IsValidRange(scan.ranges_m[first - 1]) &&
+      scan.ranges_m[first - 1] > p.front().range) {
+    f.occluded_right = 0;
+  }
+  if (last + 1 < nb && scan.IsValidRange(scan.ranges_m[last + 1]) &&
+      scan.ranges_m[last + 1] > p.back().range) {
+    f.occluded_left = 0;
+  }
+
+  f.width_m = Norm(p.back().x - p.front().x, p.back().y - p.front().y);
+
+  // Linearity: the smallest eigenvalue of the scatter matrix is the sum of
+  // squared distances to the best-fit line through the mean.
+  double sxx = 0, syy = 0, sxy = 0;
+  for (const auto& q : p) {
+    sxx += (q.x - mx) * (q.x - mx);
+    syy += (q.y - my) * (q.y - my);
+    sxy += (q.x - mx) * (q.y - my);
+  }
+  const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
+  f.linearity_m2 = std::max(0.0, 0.5 * tr - SafeSqrt(0.25 * tr * tr - det));
+
+  // Circle by linear least squares: [-2x -2y 1] (xc, yc, c)^T = -(x^2 + y^2).
+  // Fewer than 3 points or collinear points have no circle: radius and
+  // circularity stay 0.
+  if (n >= 3) {
+    Eigen::MatrixXd A(n, 3);
+    Eigen::VectorXd b(n);
+    for (size_t i = 0; i < n; ++i) {
+      // Centred on the mean for conditioning; the radius is translation-invariant.
+      const double x = p[i].x - mx, y = p[i].y - my;
+      A(i, 0) = -2 * x;
+      A(i, 1) = -2 * y;
+      A(i, 2) = 1;
+      b(i) = -(x * x + y * y);
+    }
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    qr.setThreshold(1e-9);
+    if (qr.rank() == 3) {
+      const Eigen::Vector3d s = qr.solve(b);
+      const double r = SafeSqrt(s(0) * s(0) + s(1) * s(1) - s(2));
+      double circ = 0;
+      for (size_t i = 0; i < n; ++i) {
+        const double d = r - Norm(p[i].x - mx - s(0), p[i].y - my - s(1));
+        circ += d * d;
+      }
+      f.radius_m = Finite(r);
+      f.circularity_m2 = Finite(circ);
+    }
+  }
+
+  // Boundary length and regularity over the n - 1 segments, with leg_tracker's
+  // normalisation by the number of points.
+  double sum_l = 0, sum_l2 = 0;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double l = Norm(p[i + 1].x - p[i].x, p[i + 1].y - p[i].y);
+    sum_l += l;
+    sum_l2 += l * l;
+  }
+  f.girth_m = sum_l;
+  f.boundary_length_m = sum_l;
+  f.boundary_regularity_m = n > 1 ? SafeSqrt((sum_l2 - sum_l * sum_l / n) / (n - 1)) : 0.0;
+
+  // Curvature and angular difference over consecutive triples.
+  double curv = 0, ang = 0;
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const double ax = p[i - 1].x - p[i].x, ay = p[i - 1].y - p[i].y;
+    const double bx = p[i + 1].x - p[i].x, by = p[i + 1].y - p[i].y;
+    const double l1 = Norm(ax, ay), l2 = Norm(bx, by);
+    const double l3 = Norm(p[i + 1].x - p[i - 1].x, p[i + 1].y - p[i - 1].y);
+    const double area = 0.5 * std::abs(ax * by - ay * bx);
+    if (l1 > 0 && l2 > 0 && l3 > 0) curv += 4 * area / (l1 * l2 * l3);
+    double theta = std::atan2(bx * ay - by * ax, bx * ax + by * ay);
+    if (theta < 0) theta += kTwoPi;
+    ang += theta;
+  }
+  f.mean_curvature = Finite(curv / n);
+  f.mean_angular_difference_rad = Finite(ang / n);
+
+  // Inscribed angle at each inner point between the first and the last point.
+  double s_iav = 0, s_iav2 = 0;
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const double ax = p.front().x - p[i].x, ay = p.front().y - p[i].y;
+    const double bx = p.back().x - p[i].x, by = p.back().y - p[i].y;
+    const double na = Norm(ax, ay), nbn = Norm(bx, by);
+    double theta = 0;
+    if (na > 0 && nbn > 0) {
+      theta = std::acos(std::clamp((ax * bx + ay * by) / (na * nbn), -1.0, 1.0));
+    }
+    s_iav += theta;
+    s_iav2 += theta * theta;
+  }
+  f.iav_rad = s_iav / n;
+  f.iav_std_rad = n > 1 ? SafeSqrt((s_iav2 - s_iav * s_iav / n) / (n - 1)) : 0.0;
+
+  f.distance_m = Norm(medx, medy);
+  f.distance_per_point_m = f.distance_m / n;
+
+  f.mean_spacing_m = n > 1 ? sum_l / (n - 1) : 0.0;
+  const double expected = f.distance_m * std::abs(scan.angle_increment_rad);
+  f.spacing_ratio = expected > 0 ? f.mean_spacing_m / expected : 0.0;
+  return f;
+}
+
+std::vector<double> FeatureVector(const ClusterFeatures& f, FeatureSet set) {
+  if (set == FeatureSet::kPaper) return {f.girth_m, f.width_m};
+  return {f.num_points,      f.std_m,          f.avg_median_dev_m,
+          f.occluded_right,  f.occluded_left,  f.width_m,
+          f.linearity_m2,    f.circularity_m2, f.radius_m,
+          f.boundary_length_m, f.boundary_regularity_m, f.mean_curvature,
+          f.mean_angular_difference_rad, f.iav_rad, f.iav_std_rad,
+          f.mean_spacing_m,  f.spacing_ratio};
+}
+
+std::vector<std::string> FeatureNames(FeatureSet set) {
+  if (set == FeatureSet::kPaper) return {"girth_m", "width_m"};
+  return {"num_points",     "std_m",          "avg_median_dev_m",
+          "occluded_right", "occluded_left",  "width_m",
+          "linearity_m2",   "circularity_m2", "radius_m",
+          "boundary_length_m", "boundary_regularity_m", "mean_curvature",
+          "mean_angular_difference_rad", "iav_rad", "iav_std_rad",
+          "mean_spacing_m", "spacing_ratio"};
+}
+
+}  // namespace legd::perception

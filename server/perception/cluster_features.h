@@ -1,0 +1,58 @@
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "server/perception/laser_scan.h"
+#include "server/perception/point_cluster.h"
+
+namespace legd::perception {
+
+// Geometric features of one cluster. Every value is finite for every cluster
+// (1 and 2 points, collinear or coincident points included): where a feature
+// is undefined its documented fallback is used (docs/algorithm.md).
+struct ClusterFeatures {
+  // The paper's features (Eq. 3).
+  double girth_m = 0;  // G: sum of distances between consecutive points
+  double width_m = 0;  // W: distance from first to last point
+
+  // The Arras / leg_tracker set (leg-detection.md §1.3, leg_tracker order).
+  double num_points = 0;
+  double std_m = 0;                  // sqrt(sum |p - mean|^2 / (n - 1))
+  double avg_median_dev_m = 0;       // sum |p - median| / n
+  double occluded_right = 1;         // 0 when the beam before the first point is valid and farther
+  double occluded_left = 1;          // 0 when the beam after the last point is valid and farther
+  double linearity_m2 = 0;           // sum of squared residuals to the best line
+  double circularity_m2 = 0;         // sum of squared residuals to the LS circle
+  double radius_m = 0;               // LS circle radius (leg_tracker leaves it 0; we fit it)
+  double boundary_length_m = 0;      // = girth
+  double boundary_regularity_m = 0;  // std of consecutive distances (leg_tracker's formula)
+  double mean_curvature = 0;         // 1/m
+  double mean_angular_difference_rad = 0;
+  double iav_rad = 0;                // inscribed angle mean
+  double iav_std_rad = 0;
+  double distance_m = 0;             // |median|
+  double distance_per_point_m = 0;
+
+  // Ours: point spacing relative to what the scanner gives at that range on a
+  // surface facing it (mean consecutive distance / (distance * |dtheta|)).
+  // Resolution- and range-independent; legs (round, small) and flat clutter differ.
+  double mean_spacing_m = 0;
+  double spacing_ratio = 0;
+};
+
+// Computes the features of `cluster`, taken from `scan` (needed for the
+// occlusion flags and the beam spacing).
+ClusterFeatures ComputeFeatures(const PointCluster& cluster, const LaserScan& scan);
+
+// Named feature vectors, the inputs of the kernel classifiers.
+enum class FeatureSet {
+  kPaper,  // (G, W)
+  kRich,   // 17 Arras/leg_tracker features minus the two range ones, plus girth and spacing
+};
+
+std::vector<double> FeatureVector(const ClusterFeatures& f, FeatureSet set);
+std::vector<std::string> FeatureNames(FeatureSet set);
+
+}  // namespace legd::perception

@@ -1,0 +1,44 @@
+#include "server/perception/leg_classifier_factory.h"
+
+#include "absl/strings/str_cat.h"
+#include "server/perception/geometric_classifier.h"
+#include "server/perception/svdd/svdd_classifier.h"
+
+namespace legd::perception {
+namespace {
+
+v1::ModelKind ModelKindFor(v1::ClassifierKind kind) {
+  switch (kind) {
+    case v1::CLASSIFIER_KIND_SVDD: return v1::MODEL_KIND_SVDD;
+    case v1::CLASSIFIER_KIND_DWSVDD: return v1::MODEL_KIND_DWSVDD;
+    case v1::CLASSIFIER_KIND_DEFAULT: return v1::MODEL_KIND_DEFAULT;
+    default: return v1::MODEL_KIND_UNSPECIFIED;
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<LegClassifierInterface>> CreateLegClassifier(
+    const v1::ClassifierConfig& config, const v1::LegModel* model) {
+  if (config.kind() == v1::CLASSIFIER_KIND_GEOMETRIC) {
+    return std::make_unique<GeometricClassifier>(config.geometric());
+  }
+  const v1::ModelKind want = ModelKindFor(config.kind());
+  if (want == v1::MODEL_KIND_UNSPECIFIED) {
+    return absl::InvalidArgumentError("classifier kind unspecified");
+  }
+  if (model == nullptr) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(v1::ClassifierKind_Name(config.kind()), " needs a model file"));
+  }
+  if (model->kind() != want) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "classifier ", v1::ClassifierKind_Name(config.kind()), " given a model of kind ",
+        v1::ModelKind_Name(model->kind())));
+  }
+  auto c = SvddClassifier::Create(*model, config.score_threshold());
+  if (!c.ok()) return c.status();
+  return std::unique_ptr<LegClassifierInterface>(std::move(*c));
+}
+
+}  // namespace legd::perception

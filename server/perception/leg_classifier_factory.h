@@ -1,0 +1,18 @@
+#pragma once
+
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "legd/v1/leg_model.pb.h"
+#include "legd/v1/perception.pb.h"
+#include "server/perception/leg_classifier_interface.h"
+
+namespace legd::perception {
+
+// The classifier the config asks for. `model` is required for every kind but
+// geometric and must be of that kind (a dwsvdd config with an svdd model is an
+// error, not a silent substitution).
+absl::StatusOr<std::unique_ptr<LegClassifierInterface>> CreateLegClassifier(
+    const v1::ClassifierConfig& config, const v1::LegModel* model);
+
+}  // namespace legd::perception

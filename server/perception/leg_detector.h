@@ -1,0 +1,25 @@
+#pragma once
+
+#include <vector>
+
+#include "legd/v1/perception.pb.h"
+#include "server/perception/cluster_features.h"
+#include "server/perception/laser_scan.h"
+#include "server/perception/leg_classifier_interface.h"
+#include "server/perception/point_cluster.h"
+
+namespace legd::perception {
+
+struct LegCandidate {
+  PointCluster cluster;
+  ClusterFeatures features;
+  LegScore score;
+};
+
+// One scan in, classified clusters out: segment -> features -> classify.
+// Pure; the classifier is borrowed.
+std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
+                                            const v1::SegmentationConfig& segmentation,
+                                            const LegClassifierInterface& classifier);
+
+}  // namespace legd::perception

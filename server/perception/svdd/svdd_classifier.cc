@@ -1,0 +1,112 @@
+#include "server/perception/svdd/svdd_classifier.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace legd::perception {
+namespace {
+
+constexpr int kMaxDims = 64;
+
+bool AllFinite(const google::protobuf::RepeatedField<double>& v) {
+  for (double x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<SvddClassifier>> SvddClassifier::Create(
+    const v1::LegModel& model, double score_threshold) {
+  auto bad = [](const std::string& why) {
+    return absl::InvalidArgumentError(absl::StrCat("leg model: ", why));
+  };
+  std::unique_ptr<SvddClassifier> c(new SvddClassifier(model));
+  switch (model.feature_set()) {
+    case v1::FEATURE_SET_PAPER: c->set_ = FeatureSet::kPaper; break;
+    case v1::FEATURE_SET_RICH: c->set_ = FeatureSet::kRich; break;
+    default: return bad("unknown feature set");
+  }
+  switch (model.kernel()) {
+    case v1::KERNEL_KIND_RBF: c->kernel_ = KernelType::kRbf; break;
+    case v1::KERNEL_KIND_LINEAR: c->kernel_ = KernelType::kLinear; break;
+    default: return bad("unknown kernel");
+  }
+  if (model.kind() == v1::MODEL_KIND_UNSPECIFIED) return bad("unknown model kind");
+  c->dims_ = static_cast<int>(FeatureNames(c->set_).size());
+  if (c->dims_ > kMaxDims) return bad("too many features");
+  if (model.feature_mean_size() != c->dims_ || model.feature_scale_size() != c->dims_) {
+    return bad(absl::StrCat("normalisation has ", model.feature_mean_size(), "/",
+                            model.feature_scale_size(), " entries, the feature set ", c->dims_));
+  }
+  if (!AllFinite(model.feature_mean()) || !AllFinite(model.feature_scale())) {
+    return bad("non-finite normalisation");
+  }
+  for (double s : model.feature_scale()) {
+    if (!(s > 0)) return bad("feature scale must be > 0");
+  }
+  if (model.support_vectors_size() == 0) return bad("no support vectors");
+  if (!std::isfinite(model.r_squared()) || !std::isfinite(model.self_term()) ||
+      !std::isfinite(model.gamma()) || !std::isfinite(model.score_slope()) ||
+      !std::isfinite(model.density_max_knn_distance())) {
+    return bad("non-finite parameter");
+  }
+  const int n = model.support_vectors_size();
+  c->sv_.resize(n, c->dims_);
+  c->coef_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& sv = model.support_vectors(i);
+    if (sv.x_size() != c->dims_ || !AllFinite(sv.x()) || !std::isfinite(sv.coefficient())) {
+      return bad(absl::StrCat("support vector ", i, " is malformed"));
+    }
+    for (int d = 0; d < c->dims_; ++d) c->sv_(i, d) = sv.x(d);
+    c->coef_(i) = sv.coefficient();
+  }
+  c->density_ref_.resize(model.density_reference_size(), c->dims_);
+  for (int i = 0; i < model.density_reference_size(); ++i) {
+    const auto& r = model.density_reference(i);
+    if (r.x_size() != c->dims_ || !AllFinite(r.x())) {
+      return bad(absl::StrCat("density reference ", i, " is malformed"));
+    }
+    for (int d = 0; d < c->dims_; ++d) c->density_ref_(i, d) = r.x(d);
+  }
+  c->score_threshold_ = score_threshold;
+  return c;
+}
+
+std::string SvddClassifier::name() const {
+  switch (model_.kind()) {
+    case v1::MODEL_KIND_SVDD: return "svdd";
+    case v1::MODEL_KIND_DWSVDD: return "dwsvdd";
+    default: return "default";
+  }
+}
+
+double SvddClassifier::Distance2(const double* z) const {
+  const double g = model_.gamma();
+  double acc = 0;
+  for (int i = 0; i < sv_.rows(); ++i) acc += coef_(i) * KernelValue(kernel_, g, sv_.row(i).data(), z, dims_);
+  return KernelValue(kernel_, g, z, z, dims_) - 2.0 * acc + model_.self_term();
+}
+
+LegScore SvddClassifier::Classify(const ClusterFeatures& f) const {
+  const std::vector<double> x = FeatureVector(f, set_);
+  double z[kMaxDims];
+  for (int d = 0; d < dims_; ++d) z[d] = (x[d] - model_.feature_mean(d)) / model_.feature_scale(d);
+  const double d2 = Distance2(z);
+  const double r2 = model_.r_squared();
+  // Relative margin, so the slope means the same for any R^2.
+  const double margin = (r2 - d2) / (std::abs(r2) > 1e-12 ? std::abs(r2) : 1.0);
+  LegScore s;
+  s.score = 1.0 / (1.0 + std::exp(-model_.score_slope() * margin));
+  if (!std::isfinite(s.score)) s.score = margin > 0 ? 1.0 : 0.0;
+  s.is_leg = s.score >= score_threshold_;
+  s.decision_value = r2 - d2;
+  s.density_weight = DensityWeightOf(z, density_ref_, static_cast<int>(model_.density_k()),
+                                     model_.density_max_knn_distance());
+  return s;
+}
+
+}  // namespace legd::perception

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "legd/v1/leg_model.pb.h"
+#include "server/perception/leg_classifier_interface.h"
+#include "server/perception/svdd/density_weight.h"
+#include "server/perception/svdd/kernel.h"
+
+namespace legd::perception {
+
+// Any trained SVDD-family model (svdd, dwsvdd, default) at detection time:
+// normalise the features, compute the kernel distance to the centre,
+//   D(z) = K(z,z) - 2 sum_i c_i K(sv_i, z) + W,
+// compare it with R^2 and report the calibrated score and rho.
+class SvddClassifier final : public LegClassifierInterface {
+ public:
+  // Checks the model for consistency (sizes, finite values, known kinds).
+  static absl::StatusOr<std::unique_ptr<SvddClassifier>> Create(const v1::LegModel& model,
+                                                                 double score_threshold);
+
+  LegScore Classify(const ClusterFeatures& f) const override;
+  std::string name() const override;
+
+  // The kernel distance to the centre for already-normalised features.
+  double Distance2(const double* z) const;
+  const v1::LegModel& model() const { return model_; }
+
+ private:
+  explicit SvddClassifier(const v1::LegModel& model) : model_(model) {}
+  v1::LegModel model_;
+  FeatureSet set_ = FeatureSet::kPaper;
+  KernelType kernel_ = KernelType::kRbf;
+  int dims_ = 0;
+  double score_threshold_ = 0.5;
+  RowMatrix sv_;
+  Eigen::VectorXd coef_;
+  RowMatrix density_ref_;
+};
+
+}  // namespace legd::perception

@@ -1,0 +1,64 @@
+#include "tools/train/cross_validation.h"
+
+#include <algorithm>
+#include <set>
+
+#include "tools/train/roc.h"
+
+namespace legd::train {
+
+std::vector<Fold> MakeFolds(const std::vector<LabelledCluster>& positives,
+                            const std::vector<LabelledCluster>& negatives) {
+  std::set<int> pos_groups, neg_groups;
+  for (const auto& p : positives) pos_groups.insert(p.group);
+  for (const auto& n : negatives) neg_groups.insert(n.group);
+  const std::vector<int> pg(pos_groups.begin(), pos_groups.end());
+  const std::vector<int> ng(neg_groups.begin(), neg_groups.end());
+  std::vector<Fold> folds(pg.size());
+  for (size_t f = 0; f < pg.size(); ++f) {
+    const int held_neg = ng.empty() ? -1 : ng[f % ng.size()];
+    for (const auto& p : positives) {
+      (p.group == pg[f] ? folds[f].test_pos : folds[f].train_pos).push_back(p.features);
+    }
+    for (const auto& n : negatives) {
+      (n.group == held_neg ? folds[f].test_neg : folds[f].train_neg).push_back(n.features);
+    }
+  }
+  return folds;
+}
+
+absl::StatusOr<Evaluation> CrossValidate(const std::vector<Fold>& folds,
+                                         const ClassifierMaker& make) {
+  Evaluation e;
+  if (folds.empty()) return e;
+  for (const auto& f : folds) {
+    auto clf = make(f.train_pos, f.train_neg);
+    if (!clf.ok()) return clf.status();
+    std::vector<double> sp, sn;
+    int tp = 0, fp = 0;
+    for (const auto& x : f.test_pos) {
+      const auto s = (*clf)->Classify(x);
+      sp.push_back(s.decision_value);
+      tp += s.is_leg;
+    }
+    for (const auto& x : f.test_neg) {
+      const auto s = (*clf)->Classify(x);
+      sn.push_back(s.decision_value);
+      fp += s.is_leg;
+    }
+    e.roc_auc += RocAuc(sp, sn);
+    e.tpr_at_1pct += TprAtFpr(sp, sn, 0.01);
+    e.tpr_at_5pct += TprAtFpr(sp, sn, 0.05);
+    e.decision_tpr += sp.empty() ? 0 : static_cast<double>(tp) / sp.size();
+    e.decision_fpr += sn.empty() ? 0 : static_cast<double>(fp) / sn.size();
+  }
+  const double k = static_cast<double>(folds.size());
+  e.roc_auc /= k;
+  e.tpr_at_1pct /= k;
+  e.tpr_at_5pct /= k;
+  e.decision_tpr /= k;
+  e.decision_fpr /= k;
+  return e;
+}
+
+}  // namespace legd::train

@@ -1,0 +1,86 @@
+#include "tools/train/labelled_clusters.h"
+
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "drivers/bag/bag_reader.h"
+#include "server/perception/scan_segmenter.h"
+
+namespace legd::train {
+
+absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
+    const std::string& path, int group, const v1::SegmentationConfig& segmentation,
+    double match_radius_m, PositiveBagStats* stats) {
+  std::vector<LabelledCluster> out;
+  std::vector<drivers::Position2d> labels;
+  bool have_labels = false;
+  *stats = {};
+  drivers::BagVisitor v;
+  v.on_pose_array = [&](const std::string&, absl::Time, const std::vector<drivers::Position2d>& p) {
+    labels = p;
+    have_labels = true;
+  };
+  v.on_scan = [&](const std::string&, absl::Time, const std::string&, perception::LaserScan scan) {
+    ++stats->scans;
+    if (!have_labels) return;  // a scan without its label array has no ground truth
+    have_labels = false;
+    stats->labels += static_cast<int>(labels.size());
+    auto clusters = perception::SegmentScan(scan, segmentation);
+    std::vector<bool> used(clusters.size(), false);
+    for (const auto& l : labels) {
+      int best = -1;
+      double best_d = match_radius_m;
+      for (size_t i = 0; i < clusters.size(); ++i) {
+        const double d = std::hypot(clusters[i].mean_x - l.x, clusters[i].mean_y - l.y);
+        if (!used[i] && d <= best_d) {
+          best_d = d;
+          best = static_cast<int>(i);
+        }
+      }
+      if (best < 0) continue;
+      used[best] = true;
+      ++stats->matched;
+      LabelledCluster c;
+      c.features = perception::ComputeFeatures(clusters[best], scan);
+      c.is_leg = true;
+      c.group = group;
+      c.range_m = std::hypot(clusters[best].mean_x, clusters[best].mean_y);
+      out.push_back(c);
+    }
+  };
+  if (auto s = drivers::ReadBag(path, {"/training_scan", "/leg_cluster_positions"}, v); !s.ok()) {
+    return s;
+  }
+  if (stats->scans == 0) return absl::NotFoundError(absl::StrCat(path, ": no /training_scan"));
+  return out;
+}
+
+absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
+    const std::string& path, const std::vector<std::string>& topics, int base_group,
+    const v1::SegmentationConfig& segmentation, double max_range_m) {
+  std::vector<LabelledCluster> out;
+  drivers::BagVisitor v;
+  v.on_scan = [&](const std::string& topic, absl::Time, const std::string&,
+                  perception::LaserScan scan) {
+    int index = 0;
+    for (size_t i = 0; i < topics.size(); ++i) {
+      if (topics[i] == topic) index = static_cast<int>(i);
+    }
+    for (const auto& c : perception::SegmentScan(scan, segmentation)) {
+      const double r = std::hypot(c.mean_x, c.mean_y);
+      if (r > max_range_m) continue;
+      LabelledCluster lc;
+      lc.features = perception::ComputeFeatures(c, scan);
+      lc.is_leg = false;
+      lc.group = base_group + index;
+      lc.range_m = r;
+      out.push_back(lc);
+    }
+  };
+  if (auto s = drivers::ReadBag(path, topics, v); !s.ok()) return s;
+  if (out.empty()) return absl::NotFoundError(absl::StrCat(path, ": no clusters on ", topics.size(), " topics"));
+  return out;
+}
+
+}  // namespace legd::train

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "legd/v1/perception.pb.h"
+#include "server/perception/cluster_features.h"
+
+namespace legd::train {
+
+// One cluster with its features and where it came from.
+struct LabelledCluster {
+  perception::ClusterFeatures features;
+  bool is_leg = false;
+  int group = 0;  // cross-validation group: the positive bag, or the negative laser
+  double range_m = 0;
+};
+
+struct PositiveBagStats {
+  int scans = 0;
+  int labels = 0;
+  int matched = 0;  // labels with a cluster whose mean lies within the match radius
+};
+
+// Positives from a leg_tracker *_extracted bag: LaserScans on /training_scan,
+// each preceded by a PoseArray on /leg_cluster_positions holding the means of
+// its leg clusters. Segments every scan with `segmentation` and keeps each
+// cluster whose mean lies within match_radius_m of a label (nearest label,
+// each label used once).
+absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
+    const std::string& path, int group, const v1::SegmentationConfig& segmentation,
+    double match_radius_m, PositiveBagStats* stats);
+
+// Negatives from a people-free bag: every cluster on each of `topics` whose
+// mean lies within max_range_m; the group is base_group + the topic's index,
+// so negatives are held out by laser.
+absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
+    const std::string& path, const std::vector<std::string>& topics, int base_group,
+    const v1::SegmentationConfig& segmentation, double max_range_m);
+
+}  // namespace legd::train

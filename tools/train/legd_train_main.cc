@@ -1,0 +1,228 @@
+// legd-train: trains the leg classifiers from the labelled leg_tracker bags,
+// picks hyper-parameters by leave-one-bag-out cross-validation, writes the
+// models and prints a side-by-side report of geometric, svdd, dwsvdd and default.
+
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/time/clock.h"
+#include "legd/version.h"
+#include "legd/v1/config.pb.h"
+#include "server/config/config_validator.h"
+#include "server/model_store/model_file.h"
+#include "server/perception/geometric_classifier.h"
+#include "server/perception/svdd/svdd_classifier.h"
+#include "tools/train/cross_validation.h"
+#include "tools/train/labelled_clusters.h"
+#include "tools/train/svdd_trainer.h"
+
+ABSL_FLAG(std::string, data_dir, "", "Shared data folder (default: $LEGD_DATA_DIR or ../shared/data)");
+ABSL_FLAG(std::string, output_dir, "models", "Where the .legmodel files are written");
+ABSL_FLAG(std::string, positive_bags,
+          "positive_1_extracted,positive_2_extracted,positive_3_extracted,positive_4_extracted,"
+          "positive_6_extracted,positive_7_extracted",
+          "Labelled bags under leg_tracker/ (names without .bag), one CV group each");
+ABSL_FLAG(std::string, negative_bag, "negative_2", "People-free bag under leg_tracker/");
+ABSL_FLAG(double, max_range_m, 5.0,
+          "Negatives farther than this are dropped (every labelled leg lies within 5 m)");
+ABSL_FLAG(int, max_negatives, 2000, "Outliers per training run (seeded subsample)");
+ABSL_FLAG(uint64_t, seed, 1, "Seed for every random choice");
+ABSL_FLAG(std::string, grid, "full", "full | quick (one setting per classifier, for tests)");
+ABSL_FLAG(std::string, report_file, "", "Also write the report as Markdown here");
+
+namespace {
+
+using legd::train::Evaluation;
+using legd::train::SvddTrainOptions;
+namespace p = legd::perception;
+
+struct Candidate {
+  SvddTrainOptions options;
+  std::string label;
+};
+
+std::vector<Candidate> Grid(legd::v1::ModelKind kind, bool quick, uint64_t seed, int max_neg) {
+  const auto set = kind == legd::v1::MODEL_KIND_DEFAULT ? p::FeatureSet::kRich : p::FeatureSet::kPaper;
+  const double dims = static_cast<double>(p::FeatureNames(set).size());
+  std::vector<double> nus = {0.05, 0.1, 0.2}, gs = {0.3, 1.0, 3.0};
+  std::vector<int> ks = {5, 15};
+  if (quick) {
+    nus = {0.1};
+    gs = {1.0};
+    ks = {10};
+  }
+  if (kind == legd::v1::MODEL_KIND_SVDD) ks = {10};
+  std::vector<Candidate> out;
+  for (double nu : nus) {
+    for (double g : gs) {
+      for (int k : ks) {
+        Candidate c;
+        c.options.kind = kind;
+        c.options.feature_set = set;
+        c.options.nu = nu;
+        c.options.gamma = g / dims;
+        c.options.knn_k = k;
+        c.options.seed = seed;
+        c.options.max_negatives = max_neg;
+        c.label = kind == legd::v1::MODEL_KIND_SVDD
+                      ? absl::StrFormat("nu=%.2f gamma=%.3f", nu, g / dims)
+                      : absl::StrFormat("nu=%.2f gamma=%.3f k=%d", nu, g / dims, k);
+        out.push_back(c);
+      }
+    }
+  }
+  return out;
+}
+
+std::string Row(const std::string& name, const Evaluation& e, const std::string& params) {
+  return absl::StrFormat("| %-9s | %.3f | %5.1f %% | %5.1f %% | %5.1f %% / %5.1f %% | %s |", name,
+                         e.roc_auc, 100 * e.tpr_at_1pct, 100 * e.tpr_at_5pct,
+                         100 * e.decision_tpr, 100 * e.decision_fpr, params);
+}
+
+int Fail(const absl::Status& s) {
+  std::cerr << "legd-train: " << s.message() << "\n";
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "legd-train: train the leg classifiers from labelled leg_tracker bags and report\n"
+      "leave-one-bag-out ROC AUC for geometric, svdd, dwsvdd and default.");
+  absl::ParseCommandLine(argc, argv);
+  std::string data = absl::GetFlag(FLAGS_data_dir);
+  if (data.empty()) data = std::getenv("LEGD_DATA_DIR") ? std::getenv("LEGD_DATA_DIR") : "../shared/data";
+  const bool quick = absl::GetFlag(FLAGS_grid) == "quick";
+  if (!quick && absl::GetFlag(FLAGS_grid) != "full") {
+    std::cerr << "legd-train: --grid must be full or quick\n";
+    return 2;
+  }
+  const uint64_t seed = absl::GetFlag(FLAGS_seed);
+  const absl::Time start = absl::Now();
+
+  // The segmentation leg_tracker used to make the labels.
+  legd::v1::DaemonConfig defaults;
+  legd::MaterializeDefaults(&defaults);
+  const auto& seg = defaults.perception().segmentation();
+
+  std::vector<legd::train::LabelledCluster> positives, negatives;
+  std::vector<std::string> files;
+  int group = 0;
+  for (const auto& name : absl::StrSplit(absl::GetFlag(FLAGS_positive_bags), ',', absl::SkipEmpty())) {
+    const std::string path = absl::StrCat(data, "/leg_tracker/", name, ".bag");
+    legd::train::PositiveBagStats st;
+    auto got = legd::train::LoadPositiveBag(path, group++, seg, 0.1, &st);
+    if (!got.ok()) return Fail(got.status());
+    std::cout << absl::StrFormat("positives: %s: %d scans, %d/%d labels matched\n", name, st.scans,
+                                 st.matched, st.labels);
+    positives.insert(positives.end(), got->begin(), got->end());
+    files.push_back(absl::StrCat("leg_tracker/", name, ".bag"));
+  }
+  const std::string neg_path =
+      absl::StrCat(data, "/leg_tracker/", absl::GetFlag(FLAGS_negative_bag), ".bag");
+  auto neg = legd::train::LoadNegativeBag(neg_path, {"/left_scan", "/right_scan", "/rear_scan"}, 0,
+                                          seg, absl::GetFlag(FLAGS_max_range_m));
+  if (!neg.ok()) return Fail(neg.status());
+  negatives = std::move(*neg);
+  files.push_back(absl::StrCat("leg_tracker/", absl::GetFlag(FLAGS_negative_bag), ".bag"));
+  std::cout << absl::StrFormat("negatives: %d clusters within %.1f m on 3 lasers\n",
+                               negatives.size(), absl::GetFlag(FLAGS_max_range_m));
+  if (positives.empty()) return Fail(absl::InvalidArgumentError("no positives"));
+
+  const auto folds = legd::train::MakeFolds(positives, negatives);
+  std::cout << "cross-validation: " << folds.size() << " folds, each holding out one positive bag "
+            << "and one laser of negatives\n";
+
+  std::vector<std::string> rows;
+  // geometric: nothing to train.
+  {
+    legd::v1::GeometricRules rules = defaults.perception().classifier().geometric();
+    auto e = legd::train::CrossValidate(
+        folds, [&](const auto&, const auto&) -> absl::StatusOr<std::unique_ptr<p::LegClassifierInterface>> {
+          return std::make_unique<p::GeometricClassifier>(rules);
+        });
+    if (!e.ok()) return Fail(e.status());
+    rows.push_back(Row("geometric", *e, "rules: width 0.02-0.25 m, girth <= 0.45 m, >= 3 points"));
+  }
+
+  std::vector<double> all_auc;
+  for (auto kind : {legd::v1::MODEL_KIND_SVDD, legd::v1::MODEL_KIND_DWSVDD,
+                    legd::v1::MODEL_KIND_DEFAULT}) {
+    const std::string kname = kind == legd::v1::MODEL_KIND_SVDD     ? "svdd"
+                              : kind == legd::v1::MODEL_KIND_DWSVDD ? "dwsvdd"
+                                                                    : "default";
+    const auto grid = Grid(kind, quick, seed, absl::GetFlag(FLAGS_max_negatives));
+    int best = -1;
+    Evaluation best_e;
+    for (size_t gi = 0; gi < grid.size(); ++gi) {
+      const auto& cand = grid[gi];
+      const absl::Time t0 = absl::Now();
+      auto e = legd::train::CrossValidate(
+          folds, [&](const auto& tp, const auto& tn)
+                     -> absl::StatusOr<std::unique_ptr<p::LegClassifierInterface>> {
+            auto m = legd::train::TrainSvdd(tp, tn, cand.options);
+            if (!m.ok()) return m.status();
+            auto c = p::SvddClassifier::Create(*m, 0.5);
+            if (!c.ok()) return c.status();
+            return std::unique_ptr<p::LegClassifierInterface>(std::move(*c));
+          });
+      if (!e.ok()) {
+        std::cout << absl::StrFormat("[%s %d/%d] %s: skipped (%s)\n", kname, gi + 1, grid.size(),
+                                     cand.label, e.status().message());
+        continue;
+      }
+      std::cout << absl::StrFormat("[%s %d/%d] %s: AUC %.3f (%.1f s)\n", kname, gi + 1,
+                                   grid.size(), cand.label, e->roc_auc,
+                                   absl::ToDoubleSeconds(absl::Now() - t0))
+                << std::flush;
+      if (best < 0 || e->roc_auc > best_e.roc_auc) {
+        best = static_cast<int>(gi);
+        best_e = *e;
+      }
+    }
+    if (best < 0) return Fail(absl::InternalError(absl::StrCat(kname, ": every setting failed")));
+    // The final model learns from everything with the chosen setting.
+    std::vector<p::ClusterFeatures> all_pos, all_neg;
+    for (const auto& x : positives) all_pos.push_back(x.features);
+    for (const auto& x : negatives) all_neg.push_back(x.features);
+    auto model = legd::train::TrainSvdd(all_pos, all_neg, grid[best].options);
+    if (!model.ok()) return Fail(model.status());
+    auto* s = model->mutable_summary();
+    s->set_tool_version(absl::StrCat("legd-train ", legd::kVersion));
+    s->set_cv_roc_auc(best_e.roc_auc);
+    for (const auto& f : files) s->add_training_files(f);
+    const std::string out = absl::StrCat(absl::GetFlag(FLAGS_output_dir), "/", kname, ".legmodel");
+    if (auto w = legd::WriteLegModelFile(out, *model); !w.ok()) return Fail(w);
+    std::cout << absl::StrFormat("%s: chose %s; wrote %s (%d support vectors, R^2 %.4f, %d SMO "
+                                 "iterations%s)\n",
+                                 kname, grid[best].label, out, model->support_vectors_size(),
+                                 model->r_squared(), s->smo_iterations(),
+                                 s->smo_converged() ? "" : ", NOT converged");
+    rows.push_back(Row(kname, best_e, grid[best].label));
+  }
+
+  const std::string header =
+      "| classifier | ROC AUC | TPR @ 1 % FPR | TPR @ 5 % FPR | TPR / FPR at own decision | "
+      "chosen setting |\n|---|---|---|---|---|---|";
+  const std::string table = absl::StrCat(header, "\n", absl::StrJoin(rows, "\n"), "\n");
+  std::cout << "\nleave-one-bag-out results (" << positives.size() << " legs, " << negatives.size()
+            << " clutter clusters, means over " << folds.size() << " folds):\n"
+            << table;
+  std::cout << absl::StrFormat("done in %.1f s\n", absl::ToDoubleSeconds(absl::Now() - start));
+  if (const std::string rf = absl::GetFlag(FLAGS_report_file); !rf.empty()) {
+    std::ofstream(rf) << table;
+  }
+  return 0;
+}
