@@ -63,3 +63,17 @@ add_test(NAME deploy_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/deploy)
 set_tests_properties(deploy_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 120
   LABELS deploy)
+
+legd_test(perception_test LABELS unit SOURCES
+  server/perception/cluster_features_test.cc
+  server/perception/scan_segmenter_test.cc
+  server/perception/smo_solver_test.cc
+  server/perception/model_codec_test.cc
+  LIBS legd_perception legd_core)
+legd_test(train_test LABELS unit SOURCES
+  tools/train/svdd_trainer_test.cc
+  LIBS legd_train)
+legd_test(train_real_data_test LABELS data TIMEOUT 600 SOURCES
+  tools/train/real_data_test.cc
+  LIBS legd_train legd_core legd_model_store)
+add_dependencies(train_real_data_test legd-train)

@@ -47,11 +47,32 @@ double FitSlope(const std::vector<double>& m, const std::vector<int>& y) {
   return a;
 }
 
+absl::StatusOr<v1::LegModel> TrainSvddImpl(
+    const std::vector<perception::ClusterFeatures>& targets,
+    const std::vector<perception::ClusterFeatures>& negatives_in, const SvddTrainOptions& o,
+    const DensityOverride* rho_override);
+
 }  // namespace
 
 absl::StatusOr<v1::LegModel> TrainSvdd(const std::vector<perception::ClusterFeatures>& targets,
-                                       const std::vector<perception::ClusterFeatures>& negatives_in,
+                                       const std::vector<perception::ClusterFeatures>& negatives,
                                        const SvddTrainOptions& o) {
+  return TrainSvddImpl(targets, negatives, o, nullptr);
+}
+
+absl::StatusOr<v1::LegModel> TrainSvddWithDensity(
+    const std::vector<perception::ClusterFeatures>& targets,
+    const std::vector<perception::ClusterFeatures>& negatives, const SvddTrainOptions& o,
+    const DensityOverride& rho) {
+  return TrainSvddImpl(targets, negatives, o, &rho);
+}
+
+namespace {
+
+absl::StatusOr<v1::LegModel> TrainSvddImpl(
+    const std::vector<perception::ClusterFeatures>& targets,
+    const std::vector<perception::ClusterFeatures>& negatives_in, const SvddTrainOptions& o,
+    const DensityOverride* rho_override) {
   if (targets.size() < 2) return absl::InvalidArgumentError("SVDD: need at least 2 targets");
   if (!(o.nu > 0 && o.nu <= 1)) return absl::InvalidArgumentError("SVDD: nu must be in (0, 1]");
   const auto set = o.feature_set;
@@ -96,6 +117,14 @@ absl::StatusOr<v1::LegModel> TrainSvdd(const std::vector<perception::ClusterFeat
     auto knn = perception::KthNeighbourDistances(N, k);
     if (!knn.ok()) return knn.status();
     rho_n = perception::DensityWeights(*knn);
+  }
+  if (rho_override != nullptr) {
+    if (rho_override->targets.size() != rho_t.size() ||
+        (use_negatives && rho_override->negatives.size() != rho_n.size())) {
+      return absl::InvalidArgumentError("SVDD: density override has the wrong size");
+    }
+    rho_t = rho_override->targets;
+    if (use_negatives) rho_n = rho_override->negatives;
   }
 
   const double C = 1.0 / (o.nu * n_t);
@@ -186,4 +215,5 @@ absl::StatusOr<v1::LegModel> TrainSvdd(const std::vector<perception::ClusterFeat
   return m;
 }
 
+}  // namespace
 }  // namespace legd::train

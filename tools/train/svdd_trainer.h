@@ -39,4 +39,16 @@ absl::StatusOr<v1::LegModel> TrainSvdd(const std::vector<perception::ClusterFeat
                                        const std::vector<perception::ClusterFeatures>& negatives,
                                        const SvddTrainOptions& options);
 
+// The same with the density weights given instead of computed (one per
+// target, and one per negative after subsampling when outliers are used), so
+// tests can pin rho, e.g. to 1 everywhere.
+struct DensityOverride {
+  std::vector<double> targets;
+  std::vector<double> negatives;
+};
+absl::StatusOr<v1::LegModel> TrainSvddWithDensity(
+    const std::vector<perception::ClusterFeatures>& targets,
+    const std::vector<perception::ClusterFeatures>& negatives, const SvddTrainOptions& options,
+    const DensityOverride& rho);
+
 }  // namespace legd::train

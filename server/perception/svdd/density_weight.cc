@@ -34,9 +34,13 @@ absl::StatusOr<std::vector<double>> KthNeighbourDistances(const RowMatrix& X, in
 }
 
 std::vector<double> DensityWeights(const std::vector<double>& knn) {
-  const double dmax = knn.empty() ? 0.0 : *std::max_element(knn.begin(), knn.end());
   std::vector<double> rho(knn.size(), 1.0);
-  if (!(dmax > 0)) return rho;
+  if (knn.empty()) return rho;
+  const auto [lo, hi] = std::minmax_element(knn.begin(), knn.end());
+  const double dmax = *hi;
+  // Equal distances carry no density information; Eq. 2 would give every
+  // sample rho = 0 and no feasible description, so all weigh the same.
+  if (!(dmax > 0) || *hi - *lo <= 1e-12 * dmax) return rho;
   for (size_t i = 0; i < knn.size(); ++i) rho[i] = 1.0 - knn[i] / dmax;
   return rho;
 }

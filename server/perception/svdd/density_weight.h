@@ -14,8 +14,9 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 absl::StatusOr<std::vector<double>> KthNeighbourDistances(const RowMatrix& X, int k);
 
 // The paper's density weight (Eq. 2): rho_i = 1 - d_k(x_i) / max_j d_k(x_j),
-// in [0, 1]: 1 in the densest place, 0 for the sparsest sample. When every
-// k-NN distance is 0 (identical samples) every rho is 1.
+// in [0, 1]: near 1 in the densest place, 0 for the sparsest sample (whose
+// bound C rho is then 0: it may lie outside at no cost). When all k-NN
+// distances are equal (including all 0) every rho is 1.
 std::vector<double> DensityWeights(const std::vector<double>& knn_distances);
 
 // rho for a new point against a reference set: 1 - d_k(x, ref) / d_max, clamped

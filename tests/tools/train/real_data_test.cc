@@ -1,0 +1,97 @@
+// On the real leg_tracker bags in ../shared/data (LEGD_DATA_DIR).
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "gtest/gtest.h"
+#include "legd/v1/config.pb.h"
+#include "server/config/config_validator.h"
+#include "server/model_store/model_file.h"
+#include "server/perception/leg_classifier_factory.h"
+#include "tests/testing/subprocess.h"
+#include "tools/train/labelled_clusters.h"
+
+namespace legd::train {
+namespace {
+
+std::string DataDir() {
+  const char* d = std::getenv("LEGD_DATA_DIR");
+  return d != nullptr ? d : "../shared/data";
+}
+
+v1::SegmentationConfig Segmentation() {
+  v1::DaemonConfig c;
+  MaterializeDefaults(&c);
+  return c.perception().segmentation();
+}
+
+TEST(RealDataTest, EveryLabelMatchesALegTrackerCluster) {
+  int labels = 0, matched = 0, group = 0;
+  for (const char* bag : {"positive_1_extracted", "positive_2_extracted", "positive_3_extracted",
+                          "positive_4_extracted", "positive_6_extracted", "positive_7_extracted"}) {
+    PositiveBagStats st;
+    auto got = LoadPositiveBag(DataDir() + "/leg_tracker/" + bag + ".bag", group++, Segmentation(),
+                               0.1, &st);
+    ASSERT_TRUE(got.ok()) << got.status();
+    labels += st.labels;
+    matched += st.matched;
+    for (const auto& c : *got) EXPECT_LT(c.range_m, 5.0);
+  }
+  EXPECT_EQ(labels, 1852);
+  EXPECT_EQ(matched, 1852);
+}
+
+TEST(RealDataTest, MissingAndCorruptBagsAreErrors) {
+  PositiveBagStats st;
+  EXPECT_FALSE(LoadPositiveBag("/nonexistent.bag", 0, Segmentation(), 0.1, &st).ok());
+  const std::string dir = testing::MakeTempDir();
+  const std::string path = dir + "/junk.bag";
+  {
+    std::ofstream(path) << "#ROSBAG V2.0\ngarbage";
+  }
+  EXPECT_FALSE(LoadPositiveBag(path, 0, Segmentation(), 0.1, &st).ok());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RealDataTest, ShippedModelsLoadAsTheirKind) {
+  const std::string models = testing::SourceDir() + "/models/";
+  const std::pair<const char*, v1::ClassifierKind> kinds[] = {
+      {"svdd.legmodel", v1::CLASSIFIER_KIND_SVDD},
+      {"dwsvdd.legmodel", v1::CLASSIFIER_KIND_DWSVDD},
+      {"default.legmodel", v1::CLASSIFIER_KIND_DEFAULT}};
+  for (const auto& [file, kind] : kinds) {
+    auto m = ReadLegModelFile(models + file);
+    ASSERT_TRUE(m.ok()) << m.status();
+    v1::ClassifierConfig cfg;
+    cfg.set_kind(kind);
+    cfg.set_score_threshold(0.5);
+    EXPECT_TRUE(perception::CreateLegClassifier(cfg, &*m).ok()) << file;
+    EXPECT_EQ(m->summary().num_positives(), 1852u) << file;
+  }
+}
+
+// The shipped models are what legd-train makes with the fixed seed: a quick
+// run on a subset twice gives byte-identical files.
+TEST(RealDataTest, LegdTrainIsReproducible) {
+  const std::string dir = testing::MakeTempDir();
+  std::string out[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string o = dir + "/run" + std::to_string(run);
+    std::filesystem::create_directories(o);
+    const auto r = testing::RunCommand(
+        {testing::BinaryPath("legd-train"), "--data_dir=" + DataDir(), "--output_dir=" + o,
+         "--grid=quick", "--positive_bags=positive_2_extracted,positive_3_extracted",
+         "--max_negatives=300"},
+        dir, absl::Minutes(5));
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("| default"), std::string::npos) << r.out;
+    out[run] = testing::ReadFile(o + "/default.legmodel");
+  }
+  EXPECT_FALSE(out[0].empty());
+  EXPECT_EQ(out[0], out[1]);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace legd::train
