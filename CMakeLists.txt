@@ -35,6 +35,7 @@ add_subdirectory(server)
 add_subdirectory(drivers)
 add_subdirectory(client)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 if(LEGD_BUILD_TESTS)
   enable_testing()

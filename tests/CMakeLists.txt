@@ -77,3 +77,11 @@ legd_test(train_real_data_test LABELS data TIMEOUT 600 SOURCES
   tools/train/real_data_test.cc
   LIBS legd_train legd_core legd_model_store)
 add_dependencies(train_real_data_test legd-train)
+
+# The benchmark binary runs (briefly) so it cannot rot; its timings are read
+# from a real run, never asserted here.
+add_test(NAME bench_smoke_test
+  COMMAND legd-bench --benchmark_min_time=0.001 --benchmark_filter=LegTracker768|R2000_3600/3
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_smoke_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 300
+  LABELS bench)

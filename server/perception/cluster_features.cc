@@ -12,10 +12,14 @@ constexpr double kTwoPi = 6.283185307179586;
 
 double Norm(double x, double y) { return std::sqrt(x * x + y * y); }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+double Median(std::vector<double>* v) {
+  const size_t n = v->size();
+  auto mid = v->begin() + n / 2;
+  std::nth_element(v->begin(), mid, v->end());
+  if (n % 2 == 1) return *mid;
+  // Even count: the mean of the two middle values; the lower one is the
+  // largest element left of mid after nth_element.
+  return 0.5 * (*mid + *std::max_element(v->begin(), mid));
 }
 
 // sqrt of a quantity that is >= 0 in exact arithmetic but may round below it.
@@ -25,26 +29,58 @@ double SafeSqrt(double v) { return v > 0 ? std::sqrt(v) : 0.0; }
 // so that no NaN ever leaves this file.
 double Finite(double v) { return std::isfinite(v) ? v : 0.0; }
 
+struct Median2d {
+  double x = 0;
+  double y = 0;
+};
+
+// The cheap features (see ComputeBasicFeatures); returns the component-wise
+// median, which the full set needs too.
+Median2d FillBasicFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatures* f) {
+  const auto& p = c.points;
+  const size_t n = p.size();
+  f->num_points = static_cast<double>(n);
+  double sum_l = 0;
+  for (size_t i = 0; i + 1 < n; ++i) sum_l += Norm(p[i + 1].x - p[i].x, p[i + 1].y - p[i].y);
+  f->girth_m = f->boundary_length_m = sum_l;
+  f->width_m = Norm(p.back().x - p.front().x, p.back().y - p.front().y);
+  std::vector<double> xs(n), ys(n);
+  for (size_t i = 0; i < n; ++i) {
+    xs[i] = p[i].x;
+    ys[i] = p[i].y;
+  }
+  const Median2d med{Median(&xs), Median(&ys)};
+  f->distance_m = Norm(med.x, med.y);
+  f->distance_per_point_m = f->distance_m / n;
+  f->mean_spacing_m = n > 1 ? sum_l / (n - 1) : 0.0;
+  const double expected = f->distance_m * std::abs(scan.angle_increment_rad);
+  f->spacing_ratio = expected > 0 ? f->mean_spacing_m / expected : 0.0;
+  return med;
+}
+
 }  // namespace
+
+ClusterFeatures ComputeBasicFeatures(const PointCluster& c, const LaserScan& scan) {
+  ClusterFeatures f;
+  if (!c.points.empty()) FillBasicFeatures(c, scan, &f);
+  return f;
+}
 
 ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
   ClusterFeatures f;
   const auto& p = c.points;
   const size_t n = p.size();
   if (n == 0) return f;
-  f.num_points = static_cast<double>(n);
+  const Median2d med = FillBasicFeatures(c, scan, &f);
+  const double medx = med.x, medy = med.y;
 
   double mx = 0, my = 0;
-  std::vector<double> xs(n), ys(n);
-  for (size_t i = 0; i < n; ++i) {
-    mx += p[i].x;
-    my += p[i].y;
-    xs[i] = p[i].x;
-    ys[i] = p[i].y;
+  for (const auto& q : p) {
+    mx += q.x;
+    my += q.y;
   }
   mx /= n;
   my /= n;
-  const double medx = Median(xs), medy = Median(ys);
 
   double sum_sq = 0, sum_med = 0;
   for (const auto& q : p) {
@@ -67,8 +103,6 @@ ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
     f.occluded_left = 0;
   }
 
-  f.width_m = Norm(p.back().x - p.front().x, p.back().y - p.front().y);
-
   // Linearity: the smallest eigenvalue of the scatter matrix is the sum of
   // squared distances to the best-fit line through the mean.
   double sxx = 0, syy = 0, sxy = 0;
@@ -84,20 +118,22 @@ ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
   // Fewer than 3 points or collinear points have no circle: radius and
   // circularity stay 0.
   if (n >= 3) {
-    Eigen::MatrixXd A(n, 3);
-    Eigen::VectorXd b(n);
+    // Normal equations A^T A s = A^T b, accumulated in O(n) with no
+    // allocation; centring on the mean keeps them well conditioned (the
+    // radius is translation-invariant).
+    Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
     for (size_t i = 0; i < n; ++i) {
-      // Centred on the mean for conditioning; the radius is translation-invariant.
       const double x = p[i].x - mx, y = p[i].y - my;
-      A(i, 0) = -2 * x;
-      A(i, 1) = -2 * y;
-      A(i, 2) = 1;
-      b(i) = -(x * x + y * y);
+      const Eigen::Vector3d row(-2 * x, -2 * y, 1);
+      AtA.noalias() += row * row.transpose();
+      Atb += row * (-(x * x + y * y));
     }
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-    qr.setThreshold(1e-9);
-    if (qr.rank() == 3) {
-      const Eigen::Vector3d s = qr.solve(b);
+    Eigen::FullPivLU<Eigen::Matrix3d> lu(AtA);
+    // Collinear points make A^T A singular (relative to its scale).
+    lu.setThreshold(1e-10);
+    if (lu.rank() == 3) {
+      const Eigen::Vector3d s = lu.solve(Atb);
       const double r = SafeSqrt(s(0) * s(0) + s(1) * s(1) - s(2));
       double circ = 0;
       for (size_t i = 0; i < n; ++i) {
@@ -109,16 +145,14 @@ ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
     }
   }
 
-  // Boundary length and regularity over the n - 1 segments, with leg_tracker's
+  // Boundary regularity over the n - 1 segments, with leg_tracker's
   // normalisation by the number of points.
-  double sum_l = 0, sum_l2 = 0;
+  const double sum_l = f.girth_m;
+  double sum_l2 = 0;
   for (size_t i = 0; i + 1 < n; ++i) {
     const double l = Norm(p[i + 1].x - p[i].x, p[i + 1].y - p[i].y);
-    sum_l += l;
     sum_l2 += l * l;
   }
-  f.girth_m = sum_l;
-  f.boundary_length_m = sum_l;
   f.boundary_regularity_m = n > 1 ? SafeSqrt((sum_l2 - sum_l * sum_l / n) / (n - 1)) : 0.0;
 
   // Curvature and angular difference over consecutive triples.
@@ -152,13 +186,6 @@ ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
   }
   f.iav_rad = s_iav / n;
   f.iav_std_rad = n > 1 ? SafeSqrt((s_iav2 - s_iav * s_iav / n) / (n - 1)) : 0.0;
-
-  f.distance_m = Norm(medx, medy);
-  f.distance_per_point_m = f.distance_m / n;
-
-  f.mean_spacing_m = n > 1 ? sum_l / (n - 1) : 0.0;
-  const double expected = f.distance_m * std::abs(scan.angle_increment_rad);
-  f.spacing_ratio = expected > 0 ? f.mean_spacing_m / expected : 0.0;
   return f;
 }
 

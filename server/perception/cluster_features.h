@@ -46,6 +46,10 @@ struct ClusterFeatures {
 // occlusion flags and the beam spacing).
 ClusterFeatures ComputeFeatures(const PointCluster& cluster, const LaserScan& scan);
 
+// Only the cheap ones: girth, width, number of points, boundary length,
+// distance (|median|), distance per point and mean spacing; the rest stay 0.
+ClusterFeatures ComputeBasicFeatures(const PointCluster& cluster, const LaserScan& scan);
+
 // Named feature vectors, the inputs of the kernel classifiers.
 enum class FeatureSet {
   kPaper,  // (G, W)

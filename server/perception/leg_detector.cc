@@ -6,14 +6,20 @@ namespace legd::perception {
 
 std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
                                             const v1::SegmentationConfig& segmentation,
-                                            const LegClassifierInterface& classifier) {
+                                            const LegClassifierInterface& classifier,
+                                            double max_candidate_width_m) {
   std::vector<PointCluster> clusters = SegmentScan(scan, segmentation);
   std::vector<LegCandidate> out;
   out.reserve(clusters.size());
   for (auto& c : clusters) {
     LegCandidate cand;
-    cand.features = ComputeFeatures(c, scan);
-    cand.score = classifier.Classify(cand.features);
+    cand.features = ComputeBasicFeatures(c, scan);
+    if (max_candidate_width_m <= 0 || cand.features.width_m <= max_candidate_width_m) {
+      cand.features = ComputeFeatures(c, scan);
+      cand.score = classifier.Classify(cand.features);
+    } else {
+      cand.score.decision_value = -cand.features.width_m;  // ranks below every candidate
+    }
     cand.cluster = std::move(c);
     out.push_back(std::move(cand));
   }

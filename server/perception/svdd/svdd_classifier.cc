@@ -1,5 +1,6 @@
 #include "server/perception/svdd/svdd_classifier.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -84,11 +85,42 @@ std::string SvddClassifier::name() const {
   }
 }
 
+namespace {
+
+// |ref_j - z|^2 for every row j of a column-major reference matrix.
+Eigen::ArrayXf SquaredDistances(const Eigen::MatrixXf& ref, const double* z) {
+  Eigen::ArrayXf d2 = (ref.col(0).array() - static_cast<float>(z[0])).square();
+  for (Eigen::Index c = 1; c < ref.cols(); ++c) {
+    d2 += (ref.col(c).array() - static_cast<float>(z[c])).square();
+  }
+  return d2;
+}
+
+}  // namespace
+
 double SvddClassifier::Distance2(const double* z) const {
-  const double g = model_.gamma();
-  double acc = 0;
-  for (int i = 0; i < sv_.rows(); ++i) acc += coef_(i) * KernelValue(kernel_, g, sv_.row(i).data(), z, dims_);
-  return KernelValue(kernel_, g, z, z, dims_) - 2.0 * acc + model_.self_term();
+  // All support vectors at once with a vectorised exp: this is the per-scan
+  // hot spot of the kernel classifiers.
+  double acc;
+  if (kernel_ == KernelType::kLinear) {
+    const Eigen::Map<const Eigen::VectorXd> zv(z, dims_);
+    acc = coef_.matrix().cast<double>().dot(sv_.cast<double>() * zv);
+  } else {
+    const float g = static_cast<float>(model_.gamma());
+    acc = (coef_ * (-g * SquaredDistances(sv_, z)).exp()).cast<double>().sum();
+  }
+  return KernelValue(kernel_, model_.gamma(), z, z, dims_) - 2.0 * acc + model_.self_term();
+}
+
+double SvddClassifier::DensityWeight(const double* z) const {
+  const int n = static_cast<int>(density_ref_.rows());
+  const double dmax = model_.density_max_knn_distance();
+  if (n == 0 || !(dmax > 0)) return 1.0;
+  Eigen::ArrayXf d2 = SquaredDistances(density_ref_, z);
+  const int k = std::clamp(static_cast<int>(model_.density_k()), 1, n);
+  std::nth_element(d2.data(), d2.data() + (k - 1), d2.data() + n);
+  const double dk = std::sqrt(static_cast<double>(d2(k - 1)));
+  return std::clamp(1.0 - dk / dmax, 0.0, 1.0);
 }
 
 LegScore SvddClassifier::Classify(const ClusterFeatures& f) const {
@@ -104,8 +136,7 @@ LegScore SvddClassifier::Classify(const ClusterFeatures& f) const {
   if (!std::isfinite(s.score)) s.score = margin > 0 ? 1.0 : 0.0;
   s.is_leg = s.score >= score_threshold_;
   s.decision_value = r2 - d2;
-  s.density_weight = DensityWeightOf(z, density_ref_, static_cast<int>(model_.density_k()),
-                                     model_.density_max_knn_distance());
+  s.density_weight = DensityWeight(z);
   return s;
 }
 

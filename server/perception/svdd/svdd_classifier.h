@@ -5,7 +5,6 @@
 #include "absl/status/statusor.h"
 #include "legd/v1/leg_model.pb.h"
 #include "server/perception/leg_classifier_interface.h"
-#include "server/perception/svdd/density_weight.h"
 #include "server/perception/svdd/kernel.h"
 
 namespace legd::perception {
@@ -25,6 +24,8 @@ class SvddClassifier final : public LegClassifierInterface {
 
   // The kernel distance to the centre for already-normalised features.
   double Distance2(const double* z) const;
+  // rho of normalised features against the stored reference (as DensityWeightOf).
+  double DensityWeight(const double* z) const;
   const v1::LegModel& model() const { return model_; }
 
  private:
@@ -34,9 +35,17 @@ class SvddClassifier final : public LegClassifierInterface {
   KernelType kernel_ = KernelType::kRbf;
   int dims_ = 0;
   double score_threshold_ = 0.5;
-  RowMatrix sv_;
-  Eigen::VectorXd coef_;
-  RowMatrix density_ref_;
+  // Column-major on purpose: column c holds feature c of every support vector,
+  // so the squared distances accumulate one feature at a time over
+  // contiguous memory, which the compiler vectorises (no GEMV setup cost for
+  // these tiny dimensions).
+  // Single precision for the kernel sums: SSE does four float exps per
+  // instruction against two doubles, and 1e-7 relative error in K is far
+  // below anything a leg decision could notice. Training's calibration
+  // goes through this same code, so scores match what legd computes.
+  Eigen::MatrixXf sv_;
+  Eigen::ArrayXf coef_;
+  Eigen::MatrixXf density_ref_;
 };
 
 }  // namespace legd::perception

@@ -104,3 +104,22 @@ TEST(ClusterFeaturesTest, NamesMatchVectors) {
 
 }  // namespace
 }  // namespace legd::perception
+
+namespace legd::perception {
+namespace {
+
+TEST(ClusterFeaturesTest, BasicFeaturesAgreeWithTheFullSet) {
+  const LaserScan scan = testing::EmptyScan(100, -1.0, 0.01);
+  const auto c = testing::ClusterOf({{1, 0}, {1.02, 0.05}, {1.05, 0.09}, {1.04, 0.12}});
+  const auto full = ComputeFeatures(c, scan);
+  const auto basic = ComputeBasicFeatures(c, scan);
+  EXPECT_EQ(basic.girth_m, full.girth_m);
+  EXPECT_EQ(basic.width_m, full.width_m);
+  EXPECT_EQ(basic.num_points, full.num_points);
+  EXPECT_EQ(basic.distance_m, full.distance_m);
+  EXPECT_EQ(basic.spacing_ratio, full.spacing_ratio);
+  EXPECT_EQ(basic.linearity_m2, 0);  // not computed
+}
+
+}  // namespace
+}  // namespace legd::perception

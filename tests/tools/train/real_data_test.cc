@@ -95,3 +95,25 @@ TEST(RealDataTest, LegdTrainIsReproducible) {
 
 }  // namespace
 }  // namespace legd::train
+
+namespace legd::train {
+namespace {
+
+// The full run with the default flags writes exactly the shipped models.
+TEST(RealDataTest, LegdTrainReproducesTheShippedModels) {
+  const std::string dir = testing::MakeTempDir();
+  const auto r = testing::RunCommand({testing::BinaryPath("legd-train"),
+                                      "--data_dir=" + DataDir(), "--output_dir=" + dir},
+                                     dir, absl::Minutes(15));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (const char* file : {"svdd.legmodel", "dwsvdd.legmodel", "default.legmodel"}) {
+    const std::string shipped = testing::ReadFile(testing::SourceDir() + "/models/" + file);
+    ASSERT_FALSE(shipped.empty()) << file;
+    EXPECT_TRUE(testing::ReadFile(dir + "/" + file) == shipped)
+        << file << " differs from models/" << file << ": re-run legd-train and commit";
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace legd::train

@@ -1,0 +1,180 @@
+// legd-bench: per-scan cost of the perception core (segmentation + features +
+// classification) on real and synthetic scans. Run from the source root, or
+// set LEGD_DATA_DIR and LEGD_MODELS_DIR.
+//   build/bin/legd-bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/synthetic_scan.h"
+#include "drivers/bag/bag_reader.h"
+#include "legd/v1/config.pb.h"
+#include "server/config/config_validator.h"
+#include "server/model_store/model_file.h"
+#include "server/perception/leg_classifier_factory.h"
+#include "server/perception/leg_detector.h"
+#include "server/perception/scan_segmenter.h"
+
+namespace {
+
+using legd::perception::LaserScan;
+
+std::string Env(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? v : fallback;
+}
+
+legd::v1::PerceptionConfig Defaults() {
+  legd::v1::DaemonConfig c;
+  legd::MaterializeDefaults(&c);
+  return c.perception();
+}
+
+struct Classifiers {
+  std::vector<std::pair<std::string, std::unique_ptr<legd::perception::LegClassifierInterface>>> all;
+};
+
+Classifiers& LoadClassifiers() {
+  static Classifiers* c = [] {
+    auto* out = new Classifiers();
+    const std::string dir = Env("LEGD_MODELS_DIR", "models");
+    const std::pair<const char*, legd::v1::ClassifierKind> kinds[] = {
+        {"geometric", legd::v1::CLASSIFIER_KIND_GEOMETRIC},
+        {"svdd", legd::v1::CLASSIFIER_KIND_SVDD},
+        {"dwsvdd", legd::v1::CLASSIFIER_KIND_DWSVDD},
+        {"default", legd::v1::CLASSIFIER_KIND_DEFAULT}};
+    for (const auto& [name, kind] : kinds) {
+      auto cfg = Defaults().classifier();
+      cfg.set_kind(kind);
+      legd::v1::LegModel model;
+      if (kind != legd::v1::CLASSIFIER_KIND_GEOMETRIC) {
+        auto m = legd::ReadLegModelFile(dir + "/" + name + ".legmodel");
+        if (!m.ok()) {
+          std::cerr << "legd-bench: " << m.status().message() << "\n";
+          std::exit(1);
+        }
+        model = *m;
+      }
+      auto clf = legd::perception::CreateLegClassifier(cfg, &model);
+      if (!clf.ok()) {
+        std::cerr << "legd-bench: " << clf.status().message() << "\n";
+        std::exit(1);
+      }
+      out->all.emplace_back(name, std::move(*clf));
+    }
+    return out;
+  }();
+  return *c;
+}
+
+const std::vector<LaserScan>& LegTrackerScans() {
+  static std::vector<LaserScan>* scans = [] {
+    auto* out = new std::vector<LaserScan>();
+    const std::string path =
+        Env("LEGD_DATA_DIR", "../shared/data") + "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
+    legd::drivers::BagVisitor v;
+    v.on_scan = [&](const std::string&, absl::Time, const std::string&, LaserScan s) {
+      out->push_back(std::move(s));
+    };
+    if (auto s = legd::drivers::ReadBag(path, {"/scan"}, v); !s.ok() || out->empty()) {
+      std::cerr << "legd-bench: " << s.message() << " (set LEGD_DATA_DIR)\n";
+      std::exit(1);
+    }
+    return out;
+  }();
+  return *scans;
+}
+
+void RunPerception(benchmark::State& state, const std::vector<LaserScan>& scans) {
+  const auto& clf = *LoadClassifiers().all.at(state.range(0)).second;
+  const auto seg = Defaults().segmentation();
+  const double gate = Defaults().classifier().max_candidate_width_m();
+  size_t i = 0, clusters = 0;
+  for (auto _ : state) {
+    auto out = legd::perception::DetectLegClusters(scans[i], seg, clf, gate);
+    clusters += out.size();
+    benchmark::DoNotOptimize(out.data());
+    i = (i + 1) % scans.size();
+  }
+  state.SetLabel(LoadClassifiers().all.at(state.range(0)).first);
+  state.counters["clusters_per_scan"] =
+      benchmark::Counter(static_cast<double>(clusters) / state.iterations());
+  state.counters["beams"] = static_cast<double>(scans[0].ranges_m.size());
+}
+
+std::vector<LaserScan> Synthetic(int samples) {
+  std::vector<LaserScan> out;
+  for (uint64_t seed = 1; seed <= 32; ++seed) out.push_back(legd::bench::SyntheticR2000Scan(samples, seed));
+  return out;
+}
+
+void BM_Perception_LegTracker768(benchmark::State& state) { RunPerception(state, LegTrackerScans()); }
+void BM_Perception_R2000_3600(benchmark::State& state) {
+  static const auto scans = Synthetic(3600);
+  RunPerception(state, scans);
+}
+void BM_Perception_R2000_8400(benchmark::State& state) {
+  static const auto scans = Synthetic(8400);
+  RunPerception(state, scans);
+}
+
+// Stage by stage on the synthetic 3600-beam scans: where the time goes.
+void BM_Stage_Segment_R2000_3600(benchmark::State& state) {
+  static const auto scans = Synthetic(3600);
+  const auto seg = Defaults().segmentation();
+  size_t i = 0;
+  for (auto _ : state) {
+    auto c = legd::perception::SegmentScan(scans[i], seg);
+    benchmark::DoNotOptimize(c.data());
+    i = (i + 1) % scans.size();
+  }
+}
+void BM_Stage_Features_R2000_3600(benchmark::State& state) {
+  static const auto scans = Synthetic(3600);
+  static const auto clusters = [] {
+    std::vector<std::vector<legd::perception::PointCluster>> out;
+    for (const auto& s : scans) out.push_back(legd::perception::SegmentScan(s, Defaults().segmentation()));
+    return out;
+  }();
+  size_t i = 0;
+  for (auto _ : state) {
+    for (const auto& c : clusters[i]) {
+      auto f = legd::perception::ComputeFeatures(c, scans[i]);
+      benchmark::DoNotOptimize(f);
+    }
+    i = (i + 1) % scans.size();
+  }
+}
+// One Classify call on a typical leg's features.
+void BM_Stage_ClassifyOne(benchmark::State& state) {
+  const auto& clf = *LoadClassifiers().all.at(state.range(0)).second;
+  legd::perception::ClusterFeatures f;
+  f.num_points = 8;
+  f.girth_m = 0.18;
+  f.width_m = 0.11;
+  f.distance_m = 1.5;
+  f.mean_spacing_m = 0.02;
+  f.spacing_ratio = 2;
+  for (auto _ : state) {
+    auto s = clf.Classify(f);
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetLabel(LoadClassifiers().all.at(state.range(0)).first);
+}
+BENCHMARK(BM_Stage_ClassifyOne)->DenseRange(0, 3);
+BENCHMARK(BM_Stage_Segment_R2000_3600)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Stage_Features_R2000_3600)->Unit(benchmark::kMicrosecond);
+
+// Arg = classifier: 0 geometric, 1 svdd, 2 dwsvdd, 3 default.
+BENCHMARK(BM_Perception_LegTracker768)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Perception_R2000_3600)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Perception_R2000_8400)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
