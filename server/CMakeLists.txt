@@ -1,4 +1,6 @@
 add_subdirectory(perception)
+add_subdirectory(tracking)
+add_subdirectory(evaluation)
 
 # legd_core: configuration, logging, metrics interface and component state:
 # the pieces every part of the daemon and the tools share.

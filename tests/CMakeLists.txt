@@ -85,3 +85,7 @@ add_test(NAME bench_smoke_test
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_smoke_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 300
   LABELS bench)
+
+legd_test(evaluation_test LABELS conformance SOURCES
+  server/evaluation/clear_mot_conformance_test.cc
+  LIBS legd_evaluation)
