@@ -51,8 +51,8 @@ void ExpectNearOrBothNan(double got, double want, double tol, const std::string&
   EXPECT_NEAR(got, want, tol) << what;
 }
 
-MotSummary RunUnitCase(const json& c, const MotConventions& conv) {
-  ClearMotAccumulator acc(conv);
+// Feeds every frame of a unit case to `acc`.
+void FeedUnitCase(const json& c, ClearMotAccumulator* acc) {
   for (const auto& f : c["frames"]) {
     std::vector<int64_t> oids, hids;
     for (const auto& o : f["oids"]) oids.push_back(static_cast<int64_t>(Num(o)));
@@ -61,8 +61,13 @@ MotSummary RunUnitCase(const json& c, const MotConventions& conv) {
     for (size_t i = 0; i < oids.size(); ++i) {
       for (size_t j = 0; j < hids.size(); ++j) d(i, j) = Num(f["dist"][i][j]);
     }
-    acc.UpdateDistances(f["frame"].get<int64_t>(), oids, hids, d);
+    acc->UpdateDistances(f["frame"].get<int64_t>(), oids, hids, d);
   }
+}
+
+MotSummary RunUnitCase(const json& c, const MotConventions& conv) {
+  ClearMotAccumulator acc(conv);
+  FeedUnitCase(c, &acc);
   return acc.Summary();
 }
 
@@ -100,16 +105,7 @@ TEST(ClearMotConformanceTest, PyMotMetricsEventSequences) {
   for (const auto& c : LoadJson("unit_cases.json")["cases"]) {
     if (!c.contains("mot_events")) continue;
     ClearMotAccumulator acc(MotConventions::PyMotMetrics(INFINITY));
-    for (const auto& f : c["frames"]) {
-      std::vector<int64_t> oids, hids;
-      for (const auto& o : f["oids"]) oids.push_back(static_cast<int64_t>(Num(o)));
-      for (const auto& h : f["hids"]) hids.push_back(static_cast<int64_t>(Num(h)));
-      Eigen::MatrixXd d(oids.size(), hids.size());
-      for (size_t i = 0; i < oids.size(); ++i) {
-        for (size_t j = 0; j < hids.size(); ++j) d(i, j) = Num(f["dist"][i][j]);
-      }
-      acc.UpdateDistances(f["frame"].get<int64_t>(), oids, hids, d);
-    }
+    FeedUnitCase(c, &acc);
     // Compare as multisets per frame (the order within a frame may differ).
     std::multiset<std::string> want, got;
     for (const auto& e : c["mot_events"]) {
