@@ -3,6 +3,7 @@ set(LEGD_PROTOS
   legd/v1/field_rules.proto
   legd/v1/perception.proto
   legd/v1/leg_model.proto
+  legd/v1/tracking.proto
   legd/v1/config.proto
   legd/v1/daemon.proto
   grpc/health/v1/health.proto

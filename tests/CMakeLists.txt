@@ -89,3 +89,6 @@ set_tests_properties(bench_smoke_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" 
 legd_test(evaluation_test LABELS conformance SOURCES
   server/evaluation/clear_mot_conformance_test.cc
   LIBS legd_evaluation)
+legd_test(tracking_test LABELS unit SOURCES
+  server/tracking/people_tracker_test.cc
+  LIBS legd_tracking legd_core)

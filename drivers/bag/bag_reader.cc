@@ -3,7 +3,12 @@
 #include <exception>
 
 #include "absl/strings/str_cat.h"
+#include <cmath>
+#include <cstring>
+
 #include "geometry_msgs/PoseArray.h"
+#include "nav_msgs/Odometry.h"
+#include "tf2_msgs/TFMessage.h"
 #include "rosbag/bag.h"
 #include "rosbag/view.h"
 #include "sensor_msgs/LaserScan.h"
@@ -14,6 +19,13 @@ namespace {
 absl::Time ToAbsl(const ros::Time& t) {
   return absl::FromUnixSeconds(t.sec) + absl::Nanoseconds(t.nsec);
 }
+
+// Heading of a quaternion about z (the planar part of the rotation).
+double Yaw(double qx, double qy, double qz, double qw) {
+  return std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
+}
+
+constexpr size_t kPersonBytes = 7 * 8 + 4;
 
 }  // namespace
 
@@ -49,6 +61,39 @@ absl::Status ReadBag(const std::string& path, const std::vector<std::string>& to
         out.reserve(poses->poses.size());
         for (const auto& p : poses->poses) out.push_back({p.position.x, p.position.y});
         visitor.on_pose_array(m.getTopic(), t, out);
+      } else if (auto odom = m.instantiate<nav_msgs::Odometry>(); odom != nullptr) {
+        if (!visitor.on_odometry) continue;
+        const auto& p = odom->pose.pose;
+        visitor.on_odometry(m.getTopic(), t, ToAbsl(odom->header.stamp),
+                            {p.position.x, p.position.y,
+                             Yaw(p.orientation.x, p.orientation.y, p.orientation.z,
+                                 p.orientation.w)});
+      } else if (auto tf = m.instantiate<tf2_msgs::TFMessage>(); tf != nullptr) {
+        if (!visitor.on_transforms) continue;
+        std::vector<Transform2d> out;
+        for (const auto& ts : tf->transforms) {
+          const auto& q = ts.transform.rotation;
+          out.push_back({ts.header.frame_id, ts.child_frame_id, ToAbsl(ts.header.stamp),
+                         {ts.transform.translation.x, ts.transform.translation.y,
+                          Yaw(q.x, q.y, q.z, q.w)}});
+        }
+        visitor.on_transforms(m.getTopic(), t, out);
+      } else if (m.getDataType() == "leg_tracker/Person") {
+        if (!visitor.on_person) continue;
+        if (m.size() != kPersonBytes) {
+          return absl::DataLossError(absl::StrCat(path, ": leg_tracker/Person of ", m.size(),
+                                                  " bytes, expected ", kPersonBytes));
+        }
+        std::vector<uint8_t> buf(m.size());
+        ros::serialization::OStream os(buf.data(), static_cast<uint32_t>(buf.size()));
+        m.write(os);
+        double pose[7];
+        std::memcpy(pose, buf.data(), sizeof(pose));
+        PersonRecord rec;
+        std::memcpy(&rec.id, buf.data() + sizeof(pose), sizeof(rec.id));
+        rec.x = pose[0];
+        rec.y = pose[1];
+        visitor.on_person(m.getTopic(), t, rec);
       } else {
         return absl::InvalidArgumentError(absl::StrCat(
             path, ": topic ", m.getTopic(), " has unsupported type ", m.getDataType()));

@@ -1,0 +1,328 @@
+#include "server/tracking/people_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "server/tracking/hungarian.h"
+
+namespace legd::tracking {
+namespace {
+
+constexpr double kMaxLegStdM = 0.9;  // leg_tracker's max_std
+
+struct Point2 {
+  double x, y;
+};
+
+Point2 ToFixed(const SensorPose& p, double x, double y) {
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  return {p.x + c * x - s * y, p.y + s * x + c * y};
+}
+
+Point2 ToSensor(const SensorPose& p, double x, double y) {
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  const double dx = x - p.x, dy = y - p.y;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+}  // namespace
+
+struct PeopleTracker::LegTrack {
+  uint64_t id;
+  ConstantVelocityKalman kf;
+  double birth_x, birth_y;
+  double confidence;
+  absl::Time last_seen;
+  int hits = 1;
+  bool matched_now = true;
+  int detection = -1;  // index of this scan's detection, or -1
+  uint64_t owner = 0;  // person id, 0 = free
+};
+
+struct PeopleTracker::Person {
+  uint64_t id;
+  ConstantVelocityKalman kf;
+  std::vector<LegTrack*> legs;
+  absl::Time last_update;
+  int updates = 1;
+  bool occluded = false;
+};
+
+PeopleTracker::PeopleTracker(const v1::TrackerConfig& c)
+    : cfg_(c),
+      map_(c.map_resolution_m(), c.map_size_m(), c.map_hit_log_odds(), c.map_free_log_odds(),
+           c.map_clamp_log_odds()) {}
+
+PeopleTracker::~PeopleTracker() = default;
+
+size_t PeopleTracker::num_leg_tracks() const { return legs_.size(); }
+size_t PeopleTracker::num_people() const { return people_.size(); }
+
+bool PeopleTracker::Occluded(double fx, double fy, const perception::LaserScan& scan,
+                             const SensorPose& pose) const {
+  const Point2 s = ToSensor(pose, fx, fy);
+  const double r = std::hypot(s.x, s.y);
+  if (r < 1e-6 || scan.ranges_m.empty() || scan.angle_increment_rad == 0) return false;
+  const double beam = (std::atan2(s.y, s.x) - scan.angle_min_rad) / scan.angle_increment_rad;
+  // Half a typical person width either side of the bearing.
+  const int half = static_cast<int>(std::ceil(std::atan2(0.15, r) / std::abs(scan.angle_increment_rad)));
+  const int centre = static_cast<int>(std::lround(beam));
+  const int n = static_cast<int>(scan.ranges_m.size());
+  for (int b = centre - half; b <= centre + half; ++b) {
+    if (b < 0 || b >= n) continue;
+    const float range = scan.ranges_m[b];
+    if (scan.IsValidRange(range) && range < r - cfg_.occlusion_margin_m()) return true;
+  }
+  return false;
+}
+
+std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const perception::LaserScan& scan,
+                                                 const std::vector<LegDetection>& dets,
+                                                 const std::optional<SensorPose>& pose_in) {
+  const SensorPose pose = pose_in.value_or(SensorPose{});
+  const double dt = last_time_ ? absl::ToDoubleSeconds(time - *last_time_) : 0.0;
+  last_time_ = time;
+  for (auto& l : legs_) {
+    l->kf.Predict(dt);
+    l->matched_now = false;
+    l->detection = -1;
+  }
+  for (auto& p : people_) p->kf.Predict(dt);
+
+  // 1. Clusters to leg tracks.
+  std::vector<Point2> fixed(dets.size());
+  for (size_t j = 0; j < dets.size(); ++j) fixed[j] = ToFixed(pose, dets[j].x, dets[j].y);
+  Eigen::MatrixXd cost(legs_.size(), dets.size());
+  for (size_t i = 0; i < legs_.size(); ++i) {
+    for (size_t j = 0; j < dets.size(); ++j) {
+      const double m = legs_[i]->kf.Mahalanobis(fixed[j].x, fixed[j].y, cfg_.leg_association_spread_m());
+      cost(i, j) = m <= cfg_.leg_gate_mahalanobis() ? m : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  std::vector<bool> det_used(dets.size(), false);
+  for (const auto& [i, j] : SolveAssignment(cost)) {
+    LegTrack& l = *legs_[i];
+    l.kf.Update(fixed[j].x, fixed[j].y);
+    const double a = cfg_.leg_confidence_rate();
+    l.confidence = (1 - a) * l.confidence + a * dets[j].score;
+    l.last_seen = time;
+    ++l.hits;
+    l.matched_now = true;
+    l.detection = static_cast<int>(j);
+    det_used[j] = true;
+  }
+  for (size_t j = 0; j < dets.size(); ++j) {
+    if (det_used[j]) continue;
+    auto l = std::make_unique<LegTrack>(LegTrack{
+        next_leg_id_++,
+        ConstantVelocityKalman(fixed[j].x, fixed[j].y, cfg_.leg_acceleration_noise_mps2(),
+                               cfg_.leg_measurement_noise_m()),
+        fixed[j].x, fixed[j].y, dets[j].score, time});
+    l->detection = static_cast<int>(j);
+    legs_.push_back(std::move(l));
+  }
+
+  // 2. Leg deletion (coasting longer when hidden).
+  for (auto& l : legs_) {
+    if (l->matched_now) continue;
+    const double unseen = absl::ToDoubleSeconds(time - l->last_seen);
+    const double limit = Occluded(l->kf.x(), l->kf.y(), scan, pose) ? cfg_.leg_occluded_max_coast_s()
+                                                                      : cfg_.leg_max_coast_s();
+    if (unseen > limit || l->kf.PositionStd() > kMaxLegStdM) l->hits = -1;  // mark dead
+  }
+  for (auto& p : people_) {
+    p->legs.erase(std::remove_if(p->legs.begin(), p->legs.end(), [](LegTrack* l) { return l->hits < 0; }),
+                  p->legs.end());
+  }
+  legs_.erase(std::remove_if(legs_.begin(), legs_.end(), [](const auto& l) { return l->hits < 0; }),
+              legs_.end());
+
+  // 3. People keep, release and adopt legs.
+  const double pair_d = cfg_.max_leg_pairing_distance_m();
+  for (auto& p : people_) {
+    std::vector<LegTrack*> kept;
+    for (LegTrack* l : p->legs) {
+      if (std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y()) <= pair_d) {
+        kept.push_back(l);
+      } else {
+        l->owner = 0;
+      }
+    }
+    p->legs = kept;
+  }
+  std::sort(people_.begin(), people_.end(),
+            [](const auto& a, const auto& b) { return a->updates > b->updates; });
+  for (auto& p : people_) {
+    while (p->legs.size() < 2) {
+      LegTrack* best = nullptr;
+      // The search widens with the person's uncertainty while it coasts.
+      double best_d = cfg_.person_leg_radius_m() + p->kf.PositionStd();
+      for (auto& l : legs_) {
+        if (l->owner != 0 || l->confidence < cfg_.min_leg_confidence() || !l->matched_now) continue;
+        const double d = std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y());
+        if (d <= best_d) {
+          best_d = d;
+          best = l.get();
+        }
+      }
+      if (best == nullptr) break;
+      best->owner = p->id;
+      p->legs.push_back(best);
+    }
+  }
+
+  // 4. Person updates from their legs.
+  for (auto& p : people_) {
+    bool any = false;
+    double sx = 0, sy = 0;
+    for (LegTrack* l : p->legs) {
+      any = any || l->matched_now;
+      sx += l->kf.x();
+      sy += l->kf.y();
+    }
+    if (any) {
+      p->kf.Update(sx / p->legs.size(), sy / p->legs.size());
+      p->last_update = time;
+      ++p->updates;
+      p->occluded = false;
+    } else {
+      // Once hidden since its last update, a person keeps the longer
+      // occlusion allowance even after its prediction leaves the shadow:
+      // it may still be walking out of it.
+      p->occluded = p->occluded || Occluded(p->kf.x(), p->kf.y(), scan, pose);
+    }
+  }
+  // Deletion, and duplicates (two people on the same spot): the younger goes.
+  for (auto& p : people_) {
+    const double unseen = absl::ToDoubleSeconds(time - p->last_update);
+    const double limit = p->occluded ? cfg_.person_occluded_max_coast_s() : cfg_.person_max_coast_s();
+    if (unseen > limit) p->updates = -1;
+  }
+  for (size_t a = 0; a < people_.size(); ++a) {
+    for (size_t b = a + 1; b < people_.size(); ++b) {
+      if (people_[a]->updates < 0 || people_[b]->updates < 0) continue;
+      if (std::hypot(people_[a]->kf.x() - people_[b]->kf.x(), people_[a]->kf.y() - people_[b]->kf.y()) <
+          0.3) {
+        people_[b]->updates = -1;  // sorted by updates: b is younger or equal
+      }
+    }
+  }
+  for (auto& p : people_) {
+    if (p->updates >= 0) continue;
+    for (LegTrack* l : p->legs) l->owner = 0;
+  }
+  people_.erase(std::remove_if(people_.begin(), people_.end(), [](const auto& p) { return p->updates < 0; }),
+                people_.end());
+
+  // 5. New people from free leg tracks with evidence that they are people.
+  const auto eligible = [&](const LegTrack& l, bool* moved) {
+    *moved = std::hypot(l.kf.x() - l.birth_x, l.kf.y() - l.birth_y) >= cfg_.min_travel_to_start_m();
+    if (l.owner != 0 || !l.matched_now || l.confidence < cfg_.min_leg_confidence() ||
+        l.hits < static_cast<int>(cfg_.min_leg_age_scans())) {
+      return false;
+    }
+    const double occ = map_.MaxLogOdds(l.kf.x(), l.kf.y(), 0.5 * cfg_.map_resolution_m());
+    if (occ >= cfg_.map_occupied_log_odds()) return false;  // static clutter lives here
+    const bool seen_free = cfg_.start_in_free_space() && occ <= cfg_.map_free_threshold_log_odds();
+    return *moved || seen_free;
+  };
+  const auto near_person = [&](double x, double y) {
+    for (const auto& p : people_) {
+      if (std::hypot(p->kf.x() - x, p->kf.y() - y) < cfg_.person_leg_radius_m()) return true;
+    }
+    return false;
+  };
+  std::vector<LegTrack*> cand;
+  std::vector<bool> cand_moved;
+  for (auto& l : legs_) {
+    bool moved = false;
+    if (eligible(*l, &moved) && !near_person(l->kf.x(), l->kf.y())) {
+      cand.push_back(l.get());
+      cand_moved.push_back(moved);
+    }
+  }
+  struct PairCand {
+    double d;
+    size_t a, b;
+  };
+  std::vector<PairCand> pairs;
+  for (size_t a = 0; a < cand.size(); ++a) {
+    for (size_t b = a + 1; b < cand.size(); ++b) {
+      const double d = std::hypot(cand[a]->kf.x() - cand[b]->kf.x(), cand[a]->kf.y() - cand[b]->kf.y());
+      if (d <= pair_d) pairs.push_back({d, a, b});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const PairCand& x, const PairCand& y) { return x.d < y.d; });
+  std::vector<bool> taken(cand.size(), false);
+  const auto start_person = [&](std::vector<LegTrack*> legs) {
+    double sx = 0, sy = 0;
+    for (LegTrack* l : legs) {
+      sx += l->kf.x();
+      sy += l->kf.y();
+    }
+    auto p = std::make_unique<Person>(Person{
+        next_person_id_++,
+        ConstantVelocityKalman(sx / legs.size(), sy / legs.size(),
+                               cfg_.person_acceleration_noise_mps2(), cfg_.person_measurement_noise_m(),
+                               0.8),
+        legs, time});
+    for (LegTrack* l : legs) l->owner = p->id;
+    people_.push_back(std::move(p));
+  };
+  for (const auto& pc : pairs) {
+    if (taken[pc.a] || taken[pc.b]) continue;
+    taken[pc.a] = taken[pc.b] = true;
+    start_person({cand[pc.a], cand[pc.b]});
+  }
+  if (cfg_.allow_single_leg_start()) {
+    for (size_t a = 0; a < cand.size(); ++a) {
+      if (taken[a] || !cand_moved[a] || near_person(cand[a]->kf.x(), cand[a]->kf.y())) continue;
+      start_person({cand[a]});
+    }
+  }
+
+  // 6. The map learns from this scan, except from points of people's legs.
+  std::vector<bool> person_beam(scan.ranges_m.size(), false);
+  for (const auto& l : legs_) {
+    if (l->owner == 0 || l->detection < 0) continue;
+    for (int b : dets[l->detection].beams) {
+      if (b >= 0 && b < static_cast<int>(person_beam.size())) person_beam[b] = true;
+    }
+  }
+  std::vector<double> xs, ys;
+  std::vector<bool> hit;
+  for (const auto& p : perception::ValidPoints(scan)) {
+    const Point2 f = ToFixed(pose, p.x, p.y);
+    xs.push_back(f.x);
+    ys.push_back(f.y);
+    hit.push_back(!person_beam[p.beam]);
+  }
+  map_.Recentre(pose.x, pose.y);
+  map_.Integrate(pose.x, pose.y, xs, ys, hit, cfg_.map_max_ray_m());
+
+  // 7. Report.
+  std::vector<TrackedPerson> out;
+  for (const auto& p : people_) {
+    if (p->updates < static_cast<int>(cfg_.confirm_updates())) continue;
+    TrackedPerson t;
+    t.id = p->id;
+    t.state = p->occluded ? PersonState::kOccluded : PersonState::kConfirmed;
+    t.x = p->kf.x();
+    t.y = p->kf.y();
+    t.vx = p->kf.vx();
+    t.vy = p->kf.vy();
+    const Point2 s = ToSensor(pose, t.x, t.y);
+    t.sensor_x = s.x;
+    t.sensor_y = s.y;
+    double conf = 0;
+    for (LegTrack* l : p->legs) conf += l->confidence;
+    t.legs = static_cast<int>(p->legs.size());
+    t.confidence = p->legs.empty() ? 0.0 : std::min(1.0, conf / p->legs.size());
+    out.push_back(t);
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  return out;
+}
+
+}  // namespace legd::tracking

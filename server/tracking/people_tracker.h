@@ -1,0 +1,79 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "absl/time/time.h"
+#include "legd/v1/tracking.pb.h"
+#include "server/perception/laser_scan.h"
+#include "server/tracking/constant_velocity_kalman.h"
+#include "server/tracking/occupancy_grid.h"
+
+namespace legd::tracking {
+
+// A planar pose of the sensor in the fixed (odometry) frame.
+struct SensorPose {
+  double x = 0;
+  double y = 0;
+  double yaw = 0;
+};
+
+// One classified cluster of this scan, in the sensor frame.
+struct LegDetection {
+  double x = 0;
+  double y = 0;
+  double score = 0;        // calibrated leg score in [0, 1]
+  std::vector<int> beams;  // the scan beams of its points (for the map)
+};
+
+enum class PersonState { kTentative, kConfirmed, kOccluded };
+
+struct TrackedPerson {
+  uint64_t id = 0;
+  PersonState state = PersonState::kTentative;
+  double x = 0, y = 0;    // fixed frame, metres
+  double vx = 0, vy = 0;  // fixed frame, m/s
+  double sensor_x = 0, sensor_y = 0;  // in this scan's sensor frame
+  double confidence = 0;  // [0, 1]
+  int legs = 0;           // leg tracks feeding it now (0-2)
+};
+
+// The multi-person tracker (docs/tracking.md): every cluster feeds a
+// constant-velocity leg track (global nearest neighbour by Hungarian
+// assignment on Mahalanobis distance with a gate); people are made of one or
+// two leg tracks that show motion or stand where the local occupancy map saw
+// free space, never where it is persistently occupied; tracks hidden behind
+// nearer returns coast longer. Pure: time comes with each scan, no I/O.
+class PeopleTracker {
+ public:
+  explicit PeopleTracker(const v1::TrackerConfig& config);
+  ~PeopleTracker();
+
+  // One scan. `pose` is the sensor in the fixed frame (from odometry); without
+  // it the sensor frame is taken as fixed. Returns the people to report
+  // (confirmed and occluded; tentative ones are kept internal).
+  std::vector<TrackedPerson> Update(absl::Time time, const perception::LaserScan& scan,
+                                    const std::vector<LegDetection>& detections,
+                                    const std::optional<SensorPose>& pose);
+
+  size_t num_leg_tracks() const;
+  size_t num_people() const;
+
+ private:
+  struct LegTrack;
+  struct Person;
+  bool Occluded(double fx, double fy, const perception::LaserScan& scan,
+                const SensorPose& pose) const;
+
+  v1::TrackerConfig cfg_;
+  std::optional<absl::Time> last_time_;
+  std::vector<std::unique_ptr<LegTrack>> legs_;
+  std::vector<std::unique_ptr<Person>> people_;
+  uint64_t next_leg_id_ = 1;
+  uint64_t next_person_id_ = 1;
+  OccupancyGrid map_;
+};
+
+}  // namespace legd::tracking

@@ -1,0 +1,197 @@
+// The tracker on synthetic scenes: ray-cast legs (6 cm circles with a gait)
+// and leg-like clutter, segmented by the real segmenter; every cluster gets
+// the same high leg score, as a per-scan classifier would give a chair leg.
+
+#include "server/tracking/people_tracker.h"
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "gtest/gtest.h"
+#include "legd/v1/config.pb.h"
+#include "server/config/config_validator.h"
+#include "server/perception/scan_segmenter.h"
+#include "tests/server/perception/perception_test_util.h"
+
+namespace legd::tracking {
+namespace {
+
+using perception::LaserScan;
+
+struct Walker {
+  std::function<std::pair<double, double>(double)> centre;  // position at time t
+  double heading = 0;                                       // walking direction (rad)
+};
+
+v1::DaemonConfig Defaults() {
+  v1::DaemonConfig c;
+  MaterializeDefaults(&c);
+  return c;
+}
+
+// Two legs 0.2 m apart across the heading, swinging +-0.15 m along it.
+void AddPerson(LaserScan* s, const Walker& w, double t) {
+  const auto [cx, cy] = w.centre(t);
+  const double hx = std::cos(w.heading), hy = std::sin(w.heading);
+  const double swing = 0.15 * std::sin(2 * M_PI * 0.9 * t);
+  for (int side : {-1, 1}) {
+    const double along = side * swing;
+    perception::testing::AddCircle(s, cx + along * hx - side * 0.1 * hy,
+                                   cy + along * hy + side * 0.1 * hx, 0.06);
+  }
+}
+
+struct Frame {
+  double t;
+  std::vector<TrackedPerson> people;
+};
+
+// Runs `seconds` at 10 Hz; `scene` draws each scan.
+std::vector<Frame> RunScene(double seconds, const std::function<void(LaserScan*, double)>& scene,
+                       const v1::TrackerConfig& cfg = Defaults().tracker(),
+                       const std::function<bool(int)>& keep_scan = nullptr) {
+  PeopleTracker tracker(cfg);
+  const auto seg = Defaults().perception().segmentation();
+  std::vector<Frame> out;
+  for (int k = 0; k * 0.1 < seconds; ++k) {
+    const double t = k * 0.1;
+    LaserScan s = perception::testing::EmptyScan(1440, -M_PI, 2 * M_PI / 1440);
+    // Walls of a 12 x 12 m room, so rays end somewhere and map free space.
+    for (size_t i = 0; i < s.ranges_m.size(); ++i) {
+      const double a = s.BeamAngle(i), dx = std::cos(a), dy = std::sin(a);
+      double r = 1e9;
+      if (dx > 0) r = std::min(r, 6 / dx);
+      if (dx < 0) r = std::min(r, -6 / dx);
+      if (dy > 0) r = std::min(r, 6 / dy);
+      if (dy < 0) r = std::min(r, -6 / dy);
+      s.ranges_m[i] = static_cast<float>(r);
+    }
+    scene(&s, t);
+    s.acquisition_time = absl::FromUnixSeconds(1000) + absl::Milliseconds(100 * k);
+    std::vector<LegDetection> dets;
+    for (const auto& c : perception::SegmentScan(s, seg)) {
+      if (c.points.size() > 60) continue;  // the walls
+      LegDetection d{c.mean_x, c.mean_y, 0.9, {}};
+      for (const auto& p : c.points) d.beams.push_back(p.beam);
+      dets.push_back(d);
+    }
+    if (keep_scan && !keep_scan(k)) dets.clear();
+    out.push_back({t, tracker.Update(s.acquisition_time, s, dets, std::nullopt)});
+  }
+  return out;
+}
+
+// The id of the reported person nearest (x, y) within `r`, or 0.
+uint64_t IdNear(const Frame& f, double x, double y, double r = 0.5) {
+  uint64_t best = 0;
+  double best_d = r;
+  for (const auto& p : f.people) {
+    const double d = std::hypot(p.sensor_x - x, p.sensor_y - y);
+    if (d < best_d) {
+      best_d = d;
+      best = p.id;
+    }
+  }
+  return best;
+}
+
+TEST(PeopleTrackerTest, TwoPeopleCrossingKeepTheirIds) {
+  const Walker a{[](double t) { return std::make_pair(3.0, -2.0 + 0.8 * t); }, M_PI / 2};
+  const Walker b{[](double t) { return std::make_pair(3.6, 2.0 - 0.8 * t); }, -M_PI / 2};
+  const auto frames = RunScene(5.0, [&](LaserScan* s, double t) {
+    AddPerson(s, a, t);
+    AddPerson(s, b, t);
+  });
+  const auto& early = frames[12];  // 1.2 s: both started
+  const auto& late = frames.back();
+  const uint64_t ida = IdNear(early, a.centre(early.t).first, a.centre(early.t).second);
+  const uint64_t idb = IdNear(early, b.centre(early.t).first, b.centre(early.t).second);
+  ASSERT_NE(ida, 0u);
+  ASSERT_NE(idb, 0u);
+  EXPECT_NE(ida, idb);
+  EXPECT_EQ(IdNear(late, a.centre(late.t).first, a.centre(late.t).second), ida);
+  EXPECT_EQ(IdNear(late, b.centre(late.t).first, b.centre(late.t).second), idb);
+}
+
+TEST(PeopleTrackerTest, TargetHiddenForOneSecondKeepsItsId) {
+  // The target walks across at 4 m; an occluder stands still at 2 m in front
+  // of the middle of its path, hiding it for about a second.
+  const Walker target{[](double t) { return std::make_pair(4.0, -2.0 + 0.7 * t); }, M_PI / 2};
+  const auto frames = RunScene(6.0, [&](LaserScan* s, double t) {
+    AddPerson(s, target, t);
+    perception::testing::AddCircle(s, 2.0, 0.0, 0.25);  // a wide post (not a leg)
+  });
+  const auto& before = frames[15];
+  const uint64_t id = IdNear(before, target.centre(before.t).first, target.centre(before.t).second);
+  ASSERT_NE(id, 0u);
+  const auto& after = frames.back();
+  EXPECT_EQ(IdNear(after, target.centre(after.t).first, target.centre(after.t).second), id);
+}
+
+TEST(PeopleTrackerTest, ChairLegBesideAStandingPersonNeverBecomesAPerson) {
+  // The person walks in, then stands 0.4 m beside a chair leg for 3 s.
+  const Walker p{[](double t) { return std::make_pair(2.5, std::min(0.0, -2.0 + 0.8 * t)); }, M_PI / 2};
+  const auto frames = RunScene(6.0, [&](LaserScan* s, double t) {
+    AddPerson(s, p, t);
+    perception::testing::AddCircle(s, 2.5, 0.55, 0.025);  // chair leg
+    perception::testing::AddCircle(s, 2.9, 0.55, 0.025);  // and its neighbour
+  });
+  int person_frames = 0;
+  for (const auto& f : frames) {
+    for (const auto& q : f.people) {
+      EXPECT_GT(std::hypot(q.sensor_x - 2.5, q.sensor_y - 0.55), 0.25) << "chair leg tracked at t=" << f.t;
+      EXPECT_GT(std::hypot(q.sensor_x - 2.9, q.sensor_y - 0.55), 0.25) << "chair leg tracked at t=" << f.t;
+    }
+    person_frames += IdNear(f, p.centre(f.t).first, p.centre(f.t).second) != 0;
+  }
+  EXPECT_GT(person_frames, 40);  // tracked while walking and while standing
+}
+
+TEST(PeopleTrackerTest, TwoPeopleSideBySideStayTwo) {
+  const Walker a{[](double t) { return std::make_pair(-2.0 + 0.9 * t, 2.0); }, 0};
+  const Walker b{[](double t) { return std::make_pair(-2.0 + 0.9 * t, 2.5); }, 0};
+  const auto frames = RunScene(4.5, [&](LaserScan* s, double t) {
+    AddPerson(s, a, t);
+    AddPerson(s, b, t);
+  });
+  int both = 0, late_frames = 0;
+  for (size_t k = frames.size() / 2; k < frames.size(); ++k) {
+    const auto& f = frames[k];
+    ++late_frames;
+    const uint64_t ia = IdNear(f, a.centre(f.t).first, a.centre(f.t).second, 0.3);
+    const uint64_t ib = IdNear(f, b.centre(f.t).first, b.centre(f.t).second, 0.3);
+    both += ia != 0 && ib != 0 && ia != ib;
+  }
+  EXPECT_GE(both, late_frames * 8 / 10);
+}
+
+TEST(PeopleTrackerTest, FlickeringFalseClusterStartsNoPerson) {
+  // A leg-like object that is seen in every other scan and jitters by 5 cm.
+  const auto frames = RunScene(5.0, [&](LaserScan* s, double t) {
+    const int k = static_cast<int>(std::lround(t * 10));
+    if (k % 2 == 0) perception::testing::AddCircle(s, 3.0 + 0.05 * ((k / 2) % 2), -1.0, 0.05);
+  });
+  for (const auto& f : frames) EXPECT_TRUE(f.people.empty()) << "at t=" << f.t;
+}
+
+TEST(PeopleTrackerTest, EgoMotionKeepsAStaticSceneStatic) {
+  // The sensor drives forward at 1 m/s past two static posts; with its pose
+  // given, the posts do not move in the fixed frame and start nobody.
+  PeopleTracker tracker(Defaults().tracker());
+  const auto seg = Defaults().perception().segmentation();
+  for (int k = 0; k < 40; ++k) {
+    const double sx = 0.1 * k;
+    LaserScan s = perception::testing::EmptyScan(1440, -M_PI, 2 * M_PI / 1440);
+    perception::testing::AddCircle(&s, 3.0 - sx, 1.0, 0.06);
+    perception::testing::AddCircle(&s, 3.0 - sx, 1.25, 0.06);
+    s.acquisition_time = absl::FromUnixSeconds(1000) + absl::Milliseconds(100 * k);
+    std::vector<LegDetection> dets;
+    for (const auto& c : perception::SegmentScan(s, seg)) dets.push_back({c.mean_x, c.mean_y, 0.95, {}});
+    const auto people = tracker.Update(s.acquisition_time, s, dets, SensorPose{sx, 0, 0});
+    EXPECT_TRUE(people.empty()) << "scan " << k;
+  }
+}
+
+}  // namespace
+}  // namespace legd::tracking

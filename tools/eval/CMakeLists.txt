@@ -1,0 +1,8 @@
+add_library(legd_eval STATIC annotated_bag.cc evaluation_run.cc)
+target_include_directories(legd_eval PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_eval PUBLIC legd_bag legd_evaluation legd_tracking legd_perception
+  PRIVATE absl::strings legd_warnings)
+
+add_executable(legd-eval legd_eval_main.cc)
+target_link_libraries(legd-eval PRIVATE legd_eval legd_core legd_model_store absl::flags
+  absl::flags_parse absl::flags_usage absl::str_format legd_warnings)

@@ -1,0 +1,145 @@
+#include "tools/eval/annotated_bag.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "drivers/bag/bag_reader.h"
+
+namespace legd::eval {
+namespace {
+
+struct StampedPose {
+  absl::Time stamp;
+  drivers::Pose2d pose;
+};
+
+double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+std::optional<drivers::Pose2d> Interpolate(const std::vector<StampedPose>& odom, absl::Time t) {
+  if (odom.empty()) return std::nullopt;
+  auto it = std::lower_bound(odom.begin(), odom.end(), t,
+                             [](const StampedPose& p, absl::Time x) { return p.stamp < x; });
+  if (it == odom.begin()) return odom.front().pose;
+  if (it == odom.end()) return odom.back().pose;
+  const StampedPose& b = *it;
+  const StampedPose& a = *(it - 1);
+  const double span = absl::ToDoubleSeconds(b.stamp - a.stamp);
+  const double u = span > 0 ? absl::ToDoubleSeconds(t - a.stamp) / span : 0.0;
+  return drivers::Pose2d{a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
+                         a.pose.yaw + u * WrapAngle(b.pose.yaw - a.pose.yaw)};
+}
+
+tracking::SensorPose Compose(const drivers::Pose2d& a, const drivers::Pose2d& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, WrapAngle(a.yaw + b.yaw)};
+}
+
+}  // namespace
+
+absl::StatusOr<BagUri> ParseBagUri(const std::string& uri) {
+  BagUri out;
+  absl::string_view rest = uri;
+  if (absl::StrContains(rest, "://")) {
+    if (!absl::ConsumePrefix(&rest, "bag://")) {
+      return absl::InvalidArgumentError(absl::StrCat("'", uri, "': only bag:// datasets"));
+    }
+  }
+  const std::vector<absl::string_view> parts = absl::StrSplit(rest, absl::MaxSplits('?', 1));
+  out.path = std::string(parts[0]);
+  if (out.path.empty()) return absl::InvalidArgumentError(absl::StrCat("'", uri, "': no path"));
+  if (parts.size() == 2) {
+    for (absl::string_view kv : absl::StrSplit(parts[1], '&', absl::SkipEmpty())) {
+      const std::vector<absl::string_view> p = absl::StrSplit(kv, absl::MaxSplits('=', 1));
+      if (p.size() != 2) return absl::InvalidArgumentError(absl::StrCat("'", uri, "': bad '", kv, "'"));
+      if (p[0] == "topic") {
+        out.topic = std::string(p[1]);
+      } else if (p[0] == "rate") {
+        if (!absl::SimpleAtod(p[1], &out.rate) || !(out.rate > 0)) {
+          return absl::InvalidArgumentError(absl::StrCat("'", uri, "': rate must be > 0"));
+        }
+      } else {
+        return absl::InvalidArgumentError(
+            absl::StrCat("'", uri, "': unknown parameter '", p[0], "' (want topic or rate)"));
+      }
+    }
+  }
+  return out;
+}
+
+absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
+                                                  const std::string& scan_topic) {
+  AnnotatedDataset ds;
+  ds.path = path;
+  std::map<std::string, std::vector<AnnotatedFrame>> scans;
+  std::map<std::string, std::string> frame_of_topic;
+  std::vector<StampedPose> odom;
+  std::vector<drivers::Transform2d> tfs;
+  std::vector<std::pair<absl::Time, drivers::PersonRecord>> gt;
+  drivers::BagVisitor v;
+  v.on_scan = [&](const std::string& topic, absl::Time t, const std::string& frame,
+                  perception::LaserScan s) {
+    AnnotatedFrame f;
+    f.scan = std::move(s);
+    f.bag_time = t;
+    scans[topic].push_back(std::move(f));
+    frame_of_topic[topic] = frame;
+  };
+  v.on_odometry = [&](const std::string&, absl::Time, absl::Time stamp, const drivers::Pose2d& p) {
+    odom.push_back({stamp, p});
+  };
+  v.on_transforms = [&](const std::string&, absl::Time, const std::vector<drivers::Transform2d>& t) {
+    tfs.insert(tfs.end(), t.begin(), t.end());
+  };
+  v.on_person = [&](const std::string&, absl::Time t, const drivers::PersonRecord& p) {
+    gt.emplace_back(t, p);
+  };
+  std::vector<std::string> topics = {"/odom", "/tf", "/ground_truth_people_tracks"};
+  if (scan_topic.empty()) {
+    topics.push_back("/scan");
+    topics.push_back("/scan_base2");
+  } else {
+    topics.push_back(scan_topic);
+  }
+  if (auto s = drivers::ReadBag(path, topics, v); !s.ok()) return s;
+  if (scans.empty()) return absl::NotFoundError(absl::StrCat(path, ": no LaserScan topic found"));
+  if (scans.size() > 1) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": several scan topics; pick one with ?topic="));
+  }
+  ds.scan_topic = scans.begin()->first;
+  ds.frame_id = frame_of_topic[ds.scan_topic];
+  ds.frames = std::move(scans.begin()->second);
+
+  // Static base -> laser transform (leading slashes differ between tools).
+  const auto bare = [](std::string f) { return std::string(absl::StripPrefix(f, "/")); };
+  std::optional<drivers::Pose2d> base_to_laser;
+  for (const auto& t : tfs) {
+    if (bare(t.child_frame) == bare(ds.frame_id)) base_to_laser = t.pose;
+  }
+  std::sort(odom.begin(), odom.end(),
+            [](const StampedPose& a, const StampedPose& b) { return a.stamp < b.stamp; });
+  ds.has_odometry = !odom.empty();
+  if (ds.has_odometry) {
+    for (auto& f : ds.frames) {
+      const auto base = Interpolate(odom, f.scan.acquisition_time);
+      f.sensor_pose = Compose(*base, base_to_laser.value_or(drivers::Pose2d{}));
+    }
+  }
+
+  // Ground truth to the last scan with bag time <= the record's bag time.
+  ds.ground_truth_records = static_cast<int>(gt.size());
+  for (const auto& [t, p] : gt) {
+    auto it = std::upper_bound(ds.frames.begin(), ds.frames.end(), t,
+                               [](absl::Time x, const AnnotatedFrame& f) { return x < f.bag_time; });
+    if (it == ds.frames.begin()) continue;  // before the first scan: belongs to none
+    (it - 1)->ground_truth.push_back({static_cast<int64_t>(p.id), p.x, p.y});
+  }
+  return ds;
+}
+
+}  // namespace legd::eval

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "server/evaluation/clear_mot.h"
+#include "server/perception/laser_scan.h"
+#include "server/tracking/people_tracker.h"
+
+namespace legd::eval {
+
+// One scan of an annotated bag with what is known about it.
+struct AnnotatedFrame {
+  perception::LaserScan scan;
+  absl::Time bag_time;
+  // The sensor in the odometry frame (odometry interpolated at the scan stamp,
+  // composed with the static base->laser transform); unset without odometry.
+  std::optional<tracking::SensorPose> sensor_pose;
+  // Annotated people in this scan's laser frame.
+  std::vector<evaluation::MotObject> ground_truth;
+};
+
+struct AnnotatedDataset {
+  std::string path;
+  std::string scan_topic;
+  std::string frame_id;
+  bool has_odometry = false;
+  int ground_truth_records = 0;
+  std::vector<AnnotatedFrame> frames;
+};
+
+// Reads a leg_tracker_benchmarks bag: LaserScans on `scan_topic` (empty: the
+// only LaserScan topic, /scan or /scan_base2), /odom, the static transform
+// from /tf, and /ground_truth_people_tracks, each record assigned to the last
+// scan whose bag time is <= its own (data README §1).
+absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
+                                                  const std::string& scan_topic = "");
+
+// Parses "bag://PATH[?topic=/scan]" (a bare path is accepted too).
+struct BagUri {
+  std::string path;
+  std::string topic;
+  double rate = 1.0;
+};
+absl::StatusOr<BagUri> ParseBagUri(const std::string& uri);
+
+}  // namespace legd::eval

@@ -1,0 +1,123 @@
+// legd-eval: CLEAR MOT of detector + tracker on an annotated bag.
+//   legd-eval --dataset=bag://PATH.bag --detector=default [--json]
+
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_format.h"
+#include "legd/v1/config.pb.h"
+#include "nlohmann/json.hpp"
+#include "server/config/config_loader.h"
+#include "server/config/config_validator.h"
+#include "server/model_store/model_file.h"
+#include "server/perception/leg_classifier_factory.h"
+#include "tools/eval/annotated_bag.h"
+#include "tools/eval/evaluation_run.h"
+
+ABSL_FLAG(std::string, dataset, "", "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag");
+ABSL_FLAG(std::string, detector, "default", "geometric | svdd | dwsvdd | default");
+ABSL_FLAG(std::string, models_dir, "models", "Folder with svdd/dwsvdd/default.legmodel");
+ABSL_FLAG(std::string, config, "", "Optional legd config (its perception and tracker sections are used)");
+ABSL_FLAG(std::string, protocol, "leigh2015", "leigh2015 | pymotmetrics");
+ABSL_FLAG(int, first_frame, 0, "First scan to run (0-based)");
+ABSL_FLAG(int, frames, 0, "Number of scans to run (0 = to the end)");
+ABSL_FLAG(bool, json, false, "Print one JSON object instead of text");
+
+namespace {
+
+int Fail(const absl::Status& s, int code = 1) {
+  std::cerr << "legd-eval: " << s.message() << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "legd-eval: CLEAR MOT (MOTA, MOTP, misses, false positives, ID switches) of a leg\n"
+      "detector with legd's tracker on an annotated bag.");
+  absl::ParseCommandLine(argc, argv);
+  const std::string detector = absl::GetFlag(FLAGS_detector);
+  legd::v1::ClassifierKind kind;
+  if (detector == "geometric") {
+    kind = legd::v1::CLASSIFIER_KIND_GEOMETRIC;
+  } else if (detector == "svdd") {
+    kind = legd::v1::CLASSIFIER_KIND_SVDD;
+  } else if (detector == "dwsvdd") {
+    kind = legd::v1::CLASSIFIER_KIND_DWSVDD;
+  } else if (detector == "default") {
+    kind = legd::v1::CLASSIFIER_KIND_DEFAULT;
+  } else {
+    return Fail(absl::InvalidArgumentError("--detector must be geometric, svdd, dwsvdd or default"), 2);
+  }
+  auto uri = legd::eval::ParseBagUri(absl::GetFlag(FLAGS_dataset));
+  if (!uri.ok()) return Fail(uri.status(), 2);
+
+  const std::string cfg_path = absl::GetFlag(FLAGS_config);
+  auto config = legd::BuildDaemonConfig(cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
+  if (!config.ok()) return Fail(config.status(), 2);
+  auto perception = config->perception();
+  perception.mutable_classifier()->set_kind(kind);
+
+  legd::v1::LegModel model;
+  if (kind != legd::v1::CLASSIFIER_KIND_GEOMETRIC) {
+    auto m = legd::ReadLegModelFile(absl::GetFlag(FLAGS_models_dir) + "/" + detector + ".legmodel");
+    if (!m.ok()) return Fail(m.status());
+    model = *m;
+  }
+  auto classifier = legd::perception::CreateLegClassifier(perception.classifier(), &model);
+  if (!classifier.ok()) return Fail(classifier.status());
+
+  if (!absl::GetFlag(FLAGS_json)) std::cerr << "legd-eval: reading " << uri->path << "\n";
+  auto ds = legd::eval::LoadAnnotatedBag(uri->path, uri->topic);
+  if (!ds.ok()) return Fail(ds.status());
+  auto protocol = legd::eval::ProtocolFor(*ds, absl::GetFlag(FLAGS_protocol));
+  if (!protocol.ok()) return Fail(protocol.status(), 2);
+  auto r = legd::eval::Evaluate(*ds, **classifier, perception, config->tracker(), *protocol,
+                                absl::GetFlag(FLAGS_first_frame), absl::GetFlag(FLAGS_frames));
+  if (!r.ok()) return Fail(r.status(), 2);
+
+  const auto& m = r->mot;
+  const double T = protocol->conventions.threshold;
+  const double mota = protocol->ignore_false_positives ? NAN : m.mota();
+  if (absl::GetFlag(FLAGS_json)) {
+    nlohmann::json j;
+    j["dataset"] = uri->path;
+    j["detector"] = detector;
+    j["protocol"] = protocol->name;
+    j["threshold_m"] = T;
+    j["frames"] = r->frames;
+    j["gt"] = m.ground_truth;
+    j["matches"] = m.detections();
+    j["misses"] = m.misses;
+    j["false_positives"] = protocol->ignore_false_positives ? nlohmann::json() : nlohmann::json(m.false_positives);
+    j["id_switches"] = m.switches;
+    j["fragmentations"] = m.fragmentations;
+    j["mota"] = std::isfinite(mota) ? nlohmann::json(mota) : nlohmann::json();
+    j["motp_m"] = std::isfinite(m.motp()) ? nlohmann::json(m.motp()) : nlohmann::json();
+    j["motp_percent_of_threshold"] = std::isfinite(m.motp()) ? nlohmann::json(100 * m.motp() / T) : nlohmann::json();
+    j["median_ms_per_scan"] = r->median_ms_per_scan;
+    j["mean_ms_per_scan"] = r->mean_ms_per_scan;
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << absl::StrFormat(
+      "dataset   %s (%d scans, %d annotated people, odometry %s)\n"
+      "detector  %s, protocol %s, T = %.2f m%s\n"
+      "ID switches %d | misses %d | false positives %s | matches %d of %d\n"
+      "MOTA %s | MOTP %.3f m (%.1f %% of T) | fragmentations %d\n"
+      "per scan  median %.3f ms, mean %.3f ms (detection + tracking)\n",
+      uri->path, r->frames, m.ground_truth, ds->has_odometry ? "yes" : "no", detector,
+      protocol->name, T, protocol->conventions.bearing_window_rad ? ", bearing [-80, 12] deg" : "",
+      m.switches, m.misses,
+      protocol->ignore_false_positives ? std::string("n/a (only the target is annotated)")
+                                       : std::to_string(m.false_positives),
+      m.detections(), m.ground_truth,
+      std::isfinite(mota) ? absl::StrFormat("%.1f %%", 100 * mota) : std::string("n/a"), m.motp(),
+      100 * m.motp() / T, m.fragmentations, r->median_ms_per_scan, r->mean_ms_per_scan);
+  return 0;
+}
