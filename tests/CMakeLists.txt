@@ -88,7 +88,14 @@ set_tests_properties(bench_smoke_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" 
 
 legd_test(evaluation_test LABELS conformance SOURCES
   server/evaluation/clear_mot_conformance_test.cc
-  LIBS legd_evaluation)
+  LIBS legd_evaluation nlohmann_json::nlohmann_json)
 legd_test(tracking_test LABELS unit SOURCES
   server/tracking/people_tracker_test.cc
   LIBS legd_tracking legd_core)
+legd_test(eval_data_test LABELS data TIMEOUT 300 SOURCES
+  tools/eval/annotated_bag_test.cc
+  LIBS legd_eval)
+legd_test(eval_end_to_end_test LABELS data TIMEOUT 300 SOURCES
+  tools/eval/legd_eval_end_to_end_test.cc
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(eval_end_to_end_test legd-eval)

@@ -55,28 +55,38 @@ void OccupancyGrid::Recentre(double sx, double sy) {
 void OccupancyGrid::Integrate(double sx, double sy, const std::vector<double>& xs,
                               const std::vector<double>& ys, const std::vector<bool>& mark_hit,
                               double max_ray_m) {
+  // Cells holding a return of this scan are not cleared by it: at a few
+  // metres neighbouring rays pass within centimetres of a thin chair leg and
+  // would otherwise mark its cell free every scan.
+  std::vector<size_t> hit_cells;
+  std::vector<bool> hit_now(cells_.size(), false);
+  for (size_t k = 0; k < xs.size(); ++k) {
+    int ix, iy;
+    if (!Cell(xs[k], ys[k], &ix, &iy)) continue;
+    const size_t c = static_cast<size_t>(iy) * n_ + ix;
+    hit_now[c] = true;
+    if (mark_hit[k]) hit_cells.push_back(c);
+  }
   for (size_t k = 0; k < xs.size(); ++k) {
     const double dx = xs[k] - sx, dy = ys[k] - sy;
     const double len = std::hypot(dx, dy);
     // Free space up to one cell before the return, sampled at half a cell.
     const double reach = std::min(len - res_, max_ray_m);
     const int steps = static_cast<int>(reach / (0.5 * res_));
-    int last_x = -1, last_y = -1;
+    size_t last = cells_.size();
     for (int s = 1; s <= steps; ++s) {
       const double t = s * 0.5 * res_ / len;
       int ix, iy;
       if (!Cell(sx + t * dx, sy + t * dy, &ix, &iy)) break;
-      if (ix == last_x && iy == last_y) continue;
-      Add(ix, iy, free_);
-      last_x = ix;
-      last_y = iy;
+      const size_t c = static_cast<size_t>(iy) * n_ + ix;
+      if (c == last) continue;
+      last = c;
+      if (!hit_now[c]) Add(ix, iy, free_);
     }
   }
-  for (size_t k = 0; k < xs.size(); ++k) {
-    if (!mark_hit[k]) continue;
-    int ix, iy;
-    if (Cell(xs[k], ys[k], &ix, &iy)) Add(ix, iy, hit_);
-  }
+  std::sort(hit_cells.begin(), hit_cells.end());
+  hit_cells.erase(std::unique(hit_cells.begin(), hit_cells.end()), hit_cells.end());
+  for (size_t c : hit_cells) Add(static_cast<int>(c % n_), static_cast<int>(c / n_), hit_);
 }
 
 double OccupancyGrid::LogOdds(double x, double y) const {

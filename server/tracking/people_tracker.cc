@@ -216,8 +216,9 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
                 people_.end());
 
   // 5. New people from free leg tracks with evidence that they are people.
-  const auto eligible = [&](const LegTrack& l, bool* moved) {
+  const auto eligible = [&](const LegTrack& l, bool* moved, bool* seen_free_out) {
     *moved = std::hypot(l.kf.x() - l.birth_x, l.kf.y() - l.birth_y) >= cfg_.min_travel_to_start_m();
+    *seen_free_out = false;
     if (l.owner != 0 || !l.matched_now || l.confidence < cfg_.min_leg_confidence() ||
         l.hits < static_cast<int>(cfg_.min_leg_age_scans())) {
       return false;
@@ -225,6 +226,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
     const double occ = map_.MaxLogOdds(l.kf.x(), l.kf.y(), 0.5 * cfg_.map_resolution_m());
     if (occ >= cfg_.map_occupied_log_odds()) return false;  // static clutter lives here
     const bool seen_free = cfg_.start_in_free_space() && occ <= cfg_.map_free_threshold_log_odds();
+    *seen_free_out = seen_free;
     return *moved || seen_free;
   };
   const auto near_person = [&](double x, double y) {
@@ -234,12 +236,12 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
     return false;
   };
   std::vector<LegTrack*> cand;
-  std::vector<bool> cand_moved;
+  std::vector<bool> cand_strong;  // moved and seen free: enough for a single leg
   for (auto& l : legs_) {
-    bool moved = false;
-    if (eligible(*l, &moved) && !near_person(l->kf.x(), l->kf.y())) {
+    bool moved = false, free = false;
+    if (eligible(*l, &moved, &free) && !near_person(l->kf.x(), l->kf.y())) {
       cand.push_back(l.get());
-      cand_moved.push_back(moved);
+      cand_strong.push_back(moved && free);
     }
   }
   struct PairCand {
@@ -277,7 +279,10 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
   }
   if (cfg_.allow_single_leg_start()) {
     for (size_t a = 0; a < cand.size(); ++a) {
-      if (taken[a] || !cand_moved[a] || near_person(cand[a]->kf.x(), cand[a]->kf.y())) continue;
+      // One leg alone is weak evidence: a track hopping between two chair
+      // legs "travels", and a flickering return can clear its own cell. So
+      // it needs both: it moved, and into a place the map saw free.
+      if (taken[a] || !cand_strong[a] || near_person(cand[a]->kf.x(), cand[a]->kf.y())) continue;
       start_person({cand[a]});
     }
   }

@@ -5,4 +5,4 @@ target_link_libraries(legd_eval PUBLIC legd_bag legd_evaluation legd_tracking le
 
 add_executable(legd-eval legd_eval_main.cc)
 target_link_libraries(legd-eval PRIVATE legd_eval legd_core legd_model_store absl::flags
-  absl::flags_parse absl::flags_usage absl::str_format legd_warnings)
+  absl::flags_parse absl::flags_usage absl::str_format nlohmann_json::nlohmann_json legd_warnings)

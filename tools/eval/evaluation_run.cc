@@ -34,7 +34,8 @@ absl::StatusOr<EvalResult> Evaluate(const AnnotatedDataset& ds,
                                     const perception::LegClassifierInterface& classifier,
                                     const v1::PerceptionConfig& perception,
                                     const v1::TrackerConfig& tracker_config,
-                                    const EvalProtocol& protocol, int first, int count) {
+                                    const EvalProtocol& protocol, int first, int count,
+                                    std::ostream* trace) {
   const int n = static_cast<int>(ds.frames.size());
   if (first < 0 || first >= n) {
     return absl::OutOfRangeError(absl::StrCat("first frame ", first, " outside 0..", n - 1));
@@ -60,6 +61,22 @@ absl::StatusOr<EvalResult> Evaluate(const AnnotatedDataset& ds,
     std::vector<evaluation::MotObject> hyp;
     for (const auto& p : people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
     acc.UpdatePositions(k, f.ground_truth, hyp);
+    if (trace != nullptr && (!f.ground_truth.empty() || !hyp.empty())) {
+      *trace << "frame " << k << " gt";
+      for (const auto& g : f.ground_truth) {
+        // The best leg score among clusters within 0.4 m: can the detector see this person?
+        double best = -1;
+        for (const auto& c : cands) {
+          if (std::hypot(c.cluster.mean_x - g.x, c.cluster.mean_y - g.y) < 0.4) best = std::max(best, c.score.score);
+        }
+        *trace << " " << g.id << "@(" << g.x << "," << g.y << ")s" << best;
+      }
+      *trace << " | people";
+      for (const auto& h : hyp) *trace << " " << h.id << "@(" << h.x << "," << h.y << ")";
+      int legs = 0;
+      for (const auto& c : cands) legs += c.score.is_leg;
+      *trace << " | clusters " << cands.size() << " legs " << legs << "\n";
+    }
   }
   EvalResult r;
   r.mot = acc.Summary();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <ostream>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -39,6 +40,7 @@ absl::StatusOr<EvalResult> Evaluate(const AnnotatedDataset& ds,
                                     const perception::LegClassifierInterface& classifier,
                                     const v1::PerceptionConfig& perception,
                                     const v1::TrackerConfig& tracker, const EvalProtocol& protocol,
-                                    int first_frame = 0, int frame_count = 0);
+                                    int first_frame = 0, int frame_count = 0,
+                                    std::ostream* trace = nullptr);
 
 }  // namespace legd::eval

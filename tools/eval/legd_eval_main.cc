@@ -26,6 +26,7 @@ ABSL_FLAG(std::string, protocol, "leigh2015", "leigh2015 | pymotmetrics");
 ABSL_FLAG(int, first_frame, 0, "First scan to run (0-based)");
 ABSL_FLAG(int, frames, 0, "Number of scans to run (0 = to the end)");
 ABSL_FLAG(bool, json, false, "Print one JSON object instead of text");
+ABSL_FLAG(bool, trace, false, "Print ground truth and tracked people per frame on stderr");
 
 namespace {
 
@@ -78,7 +79,8 @@ int main(int argc, char** argv) {
   auto protocol = legd::eval::ProtocolFor(*ds, absl::GetFlag(FLAGS_protocol));
   if (!protocol.ok()) return Fail(protocol.status(), 2);
   auto r = legd::eval::Evaluate(*ds, **classifier, perception, config->tracker(), *protocol,
-                                absl::GetFlag(FLAGS_first_frame), absl::GetFlag(FLAGS_frames));
+                                absl::GetFlag(FLAGS_first_frame), absl::GetFlag(FLAGS_frames),
+                                absl::GetFlag(FLAGS_trace) ? &std::cerr : nullptr);
   if (!r.ok()) return Fail(r.status(), 2);
 
   const auto& m = r->mot;

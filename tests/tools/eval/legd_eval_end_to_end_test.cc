@@ -1,0 +1,71 @@
+// legd-eval as a user runs it, on a slice of general_tracking_moving_1 (the
+// scans that hold ground truth), checked against the documented result
+// within a band: a tracker change that moves the figures a lot must update
+// docs/accuracy.md on purpose.
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "tests/testing/subprocess.h"
+
+namespace legd::eval {
+namespace {
+
+std::string Bag() {
+  const char* d = std::getenv("LEGD_DATA_DIR");
+  return std::string(d != nullptr ? d : "../shared/data") +
+         "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
+}
+
+nlohmann::json RunEval(const std::vector<std::string>& extra, const std::string& dir) {
+  std::vector<std::string> argv = {testing::BinaryPath("legd-eval"), "--dataset=bag://" + Bag(),
+                                   "--models_dir=" + testing::SourceDir() + "/models", "--json"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const auto r = testing::RunCommand(argv, dir, absl::Minutes(5));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+TEST(LegdEvalEndToEndTest, SliceOfMoving1WithinTheDocumentedBand) {
+  const std::string dir = testing::MakeTempDir();
+  // Scans 120..419 hold all of the ground truth (133..404).
+  const auto j = RunEval({"--detector=default", "--first_frame=120", "--frames=300"}, dir);
+  for (const char* key : {"dataset", "detector", "frames", "gt", "matches", "misses",
+                          "false_positives", "id_switches", "mota", "motp_m"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["frames"].get<int>(), 300);
+  EXPECT_EQ(j["gt"].get<int>(), 133);  // inside the [-80, 12] degree window
+  EXPECT_EQ(j["matches"].get<int>() + j["misses"].get<int>(), 133);
+  // Documented in docs/accuracy.md (whole bag); the slice holds every
+  // ground-truth scan, so the figures are close to the whole-bag ones.
+  // Measured on this slice: MOTA 0.195 (38 matches, 95 misses, 12 false
+  // positives, 0 switches); the band allows small numeric drift only.
+  EXPECT_GE(j["mota"].get<double>(), 0.10) << j.dump();
+  EXPECT_LE(j["mota"].get<double>(), 0.30) << j.dump();
+  EXPECT_GE(j["matches"].get<int>(), 25) << j.dump();
+  EXPECT_LE(j["false_positives"].get<int>(), 30) << j.dump();
+  EXPECT_LT(j["motp_m"].get<double>(), 0.3);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(LegdEvalEndToEndTest, BadArgumentsAreUsageErrors) {
+  const std::string dir = testing::MakeTempDir();
+  auto r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=bag://" + Bag(),
+                                "--detector=magic"},
+                               dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("--detector"));
+  r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=bag:///no/such.bag",
+                           "--models_dir=" + testing::SourceDir() + "/models"},
+                          dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("/no/such.bag"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace legd::eval
