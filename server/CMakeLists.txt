@@ -1,6 +1,7 @@
 add_subdirectory(perception)
 add_subdirectory(tracking)
 add_subdirectory(evaluation)
+add_subdirectory(pipeline)
 
 # legd_core: configuration, logging, metrics interface and component state:
 # the pieces every part of the daemon and the tools share.
@@ -36,12 +37,15 @@ target_link_libraries(legd_rpc
   PRIVATE gRPC::grpc++_reflection legd_warnings)
 
 add_library(legd_app STATIC
+  app/bag_replay_source.cc
   app/heartbeat.cc
   app/legd_app.cc
+  app/scan_processor.cc
   app/termination_signals.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_version Threads::Threads
+  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_evaluation
+         legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 
 add_executable(legd main.cc)

@@ -32,6 +32,9 @@ ABSL_FLAG(std::optional<std::string>, metrics_address, std::nullopt,
           "config's server.metrics_address)");
 ABSL_FLAG(std::optional<std::string>, log_level, std::nullopt,
           "trace|debug|info|warn|error|off (default info, or the config's logging.level)");
+ABSL_FLAG(std::optional<std::string>, lidar, std::nullopt,
+          "Scan source: bag://PATH[?topic=/scan&rate=1.0] (default: the config's "
+          "source.lidar_uri; empty = none)");
 ABSL_FLAG(bool, print_config, false,
           "Print the complete effective config as text proto and exit");
 ABSL_FLAG(std::string, ready_file, "",
@@ -72,6 +75,7 @@ int main(int argc, char** argv) {
   legd::DaemonConfigOverrides overrides;
   overrides.grpc_address = absl::GetFlag(FLAGS_grpc_address);
   overrides.metrics_address = absl::GetFlag(FLAGS_metrics_address);
+  overrides.lidar_uri = absl::GetFlag(FLAGS_lidar);
   if (const auto level = absl::GetFlag(FLAGS_log_level)) {
     legd::v1::LogLevel parsed;
     if (auto s = legd::ParseLogLevel(*level, &parsed); !s.ok()) {

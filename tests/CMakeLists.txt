@@ -93,9 +93,13 @@ legd_test(tracking_test LABELS unit SOURCES
   server/tracking/people_tracker_test.cc
   LIBS legd_tracking legd_core)
 legd_test(eval_data_test LABELS data TIMEOUT 300 SOURCES
-  tools/eval/annotated_bag_test.cc
-  LIBS legd_eval)
+  drivers/bag/annotated_bag_test.cc
+  LIBS legd_bag)
 legd_test(eval_end_to_end_test LABELS data TIMEOUT 300 SOURCES
   tools/eval/legd_eval_end_to_end_test.cc
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(eval_end_to_end_test legd-eval)
+legd_test(bag_source_integration_test LABELS integration TIMEOUT 300 SOURCES
+  integration/bag_source_integration_test.cc
+  LIBS legd_client nlohmann_json::nlohmann_json)
+add_dependencies(bag_source_integration_test legd legd-eval)

@@ -45,9 +45,7 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   app->components_.Set("metrics", v1::COMPONENT_STATE_RUNNING,
                        absl::StrCat("http://", app->metrics_http_->listen_address(), "/metrics"));
 
-  // Until a sensor source exists the pipeline has nothing to run on; say so
-  // rather than pretend.
-  app->components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
+  if (auto s = app->StartSource(); !s.ok()) return s;
 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
   auto grpc = GrpcServer::Start(config.server(),
@@ -66,6 +64,38 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
 }
 
 LegdApp::~LegdApp() { Stop(); }
+
+absl::Status LegdApp::StartSource() {
+  const std::string& uri = config_.source().lidar_uri();
+  if (uri.empty()) {
+    // Without a source the pipeline has nothing to run on; say so rather
+    // than pretend.
+    components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
+    return absl::OkStatus();
+  }
+  auto bag = drivers::ParseBagUri(uri);
+  if (!bag.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("source.lidar_uri: ", bag.status().message()));
+  }
+  auto processor = ScanProcessor::Create(config_, bag->path, &metrics_);
+  if (!processor.ok()) return processor.status();
+  processor_ = std::move(*processor);
+  components_.Set("source", v1::COMPONENT_STATE_STARTING, absl::StrCat("loading ", uri));
+  source_ = std::make_unique<BagReplaySource>(
+      *bag,
+      [this](const drivers::AnnotatedFrame& f, size_t k, const drivers::AnnotatedDataset&) {
+        processor_->Process(f, k);
+      },
+      [this](bool running, bool failed, const std::string& detail) {
+        components_.Set("source",
+                        failed    ? v1::COMPONENT_STATE_FAILED
+                        : running ? v1::COMPONENT_STATE_RUNNING
+                                  : v1::COMPONENT_STATE_STOPPED,
+                        detail);
+      });
+  source_->Start();
+  return absl::OkStatus();
+}
 
 void LegdApp::RegisterBuildMetrics() {
   metrics_
@@ -90,6 +120,9 @@ void LegdApp::Stop() {
   // Health first, so load balancers and `legctl health` see NOT_SERVING while
   // the rest winds down.
   if (grpc_ != nullptr) grpc_->SetServing(false);
+  // Sources stop before the servers, so no scan is processed half-way
+  // through the shutdown.
+  if (source_ != nullptr) source_->Stop();
   // civetweb polls its listening socket in 2 s quanta, so stopping the metrics
   // server takes up to 2 s; it runs beside the gRPC shutdown so that the
   // whole stop stays under 3 s.
@@ -128,8 +161,12 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
 
 std::string LegdApp::HeartbeatLine() const {
   const int64_t up = absl::ToInt64Seconds(clock_->Now() - start_time_);
-  return absl::StrCat("legd up ", up, "s | grpc ", grpc_listen_address_, " | metrics ",
-                      metrics_listen_address_, " | ", components_.Summary());
+  std::string line = absl::StrCat("legd up ", up, "s | grpc ", grpc_listen_address_, " | metrics ",
+                                  metrics_listen_address_, " | ", components_.Summary());
+  if (processor_ != nullptr) {
+    absl::StrAppend(&line, " | scans ", processor_->scans(), " people ", processor_->people());
+  }
+  return line;
 }
 
 }  // namespace legd

@@ -6,6 +6,8 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "legd/v1/config.pb.h"
+#include "server/app/bag_replay_source.h"
+#include "server/app/scan_processor.h"
 #include "server/common/clock.h"
 #include "server/daemon/component_registry.h"
 #include "server/metrics/prometheus/metrics_http_server.h"
@@ -43,6 +45,7 @@ class LegdApp final : public StatusProviderInterface {
  private:
   LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock);
   void RegisterBuildMetrics();
+  absl::Status StartSource();
 
   const v1::DaemonConfig config_;
   const std::string config_file_;
@@ -53,6 +56,8 @@ class LegdApp final : public StatusProviderInterface {
   DaemonService daemon_service_;
   std::unique_ptr<metrics::MetricsHttpServer> metrics_http_;
   std::unique_ptr<GrpcServer> grpc_;
+  std::unique_ptr<ScanProcessor> processor_;
+  std::unique_ptr<BagReplaySource> source_;
   // Copied at start so status and heartbeat never touch a server being stopped.
   std::string grpc_listen_address_;
   std::string metrics_listen_address_;

@@ -81,6 +81,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
     config.mutable_server()->set_metrics_address(*overrides.metrics_address);
   }
   if (overrides.log_level) config.mutable_logging()->set_level(*overrides.log_level);
+  if (overrides.lidar_uri) config.mutable_source()->set_lidar_uri(*overrides.lidar_uri);
   MaterializeDefaults(&config);
   if (auto s = ValidateConfig(config); !s.ok()) {
     return absl::InvalidArgumentError(

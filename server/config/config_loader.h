@@ -26,6 +26,7 @@ struct DaemonConfigOverrides {
   std::optional<std::string> grpc_address;
   std::optional<std::string> metrics_address;
   std::optional<v1::LogLevel> log_level;
+  std::optional<std::string> lidar_uri;
 };
 
 // The effective daemon config: the file (or nothing), then the overrides,

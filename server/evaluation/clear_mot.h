@@ -89,6 +89,8 @@ class ClearMotAccumulator {
                        const std::vector<int64_t>& hids, const Eigen::MatrixXd& distances);
 
   MotSummary Summary() const;
+  // The running counts without the fragmentation pass (cheap; per frame).
+  const MotSummary& running() const { return sum_; }
   const std::vector<MotEvent>& events() const { return events_; }
 
  private:

@@ -1,37 +1,16 @@
 #include "tools/eval/evaluation_run.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "server/perception/leg_detector.h"
-#include "server/tracking/people_tracker.h"
+#include "server/pipeline/perception_pipeline.h"
 
 namespace legd::eval {
 
-absl::StatusOr<EvalProtocol> ProtocolFor(const AnnotatedDataset& ds, const std::string& name) {
-  EvalProtocol p;
-  p.name = name;
-  if (name == "leigh2015") {
-    p.conventions = evaluation::MotConventions::Leigh2015();
-  } else if (name == "pymotmetrics") {
-    p.conventions = evaluation::MotConventions::PyMotMetrics(0.75);
-  } else {
-    return absl::InvalidArgumentError(
-        absl::StrCat("unknown protocol '", name, "' (want leigh2015 or pymotmetrics)"));
-  }
-  if (absl::StrContains(ds.path, "general_tracking")) {
-    constexpr double kDeg = M_PI / 180.0;
-    p.conventions.bearing_window_rad = std::make_pair(-80 * kDeg, 12 * kDeg);
-  }
-  p.ignore_false_positives = absl::StrContains(ds.path, "following");
-  return p;
-}
-
-absl::StatusOr<EvalResult> Evaluate(const AnnotatedDataset& ds,
-                                    const perception::LegClassifierInterface& classifier,
+absl::StatusOr<EvalResult> Evaluate(const drivers::AnnotatedDataset& ds,
+                                    std::unique_ptr<perception::LegClassifierInterface> classifier,
                                     const v1::PerceptionConfig& perception,
                                     const v1::TrackerConfig& tracker_config,
                                     const EvalProtocol& protocol, int first, int count,
@@ -41,23 +20,15 @@ absl::StatusOr<EvalResult> Evaluate(const AnnotatedDataset& ds,
     return absl::OutOfRangeError(absl::StrCat("first frame ", first, " outside 0..", n - 1));
   }
   const int last = count > 0 ? std::min(n, first + count) : n;
-  tracking::PeopleTracker tracker(tracker_config);
+  PerceptionPipeline pipeline(perception, tracker_config, std::move(classifier));
   evaluation::ClearMotAccumulator acc(protocol.conventions);
   std::vector<double> ms;
   for (int k = first; k < last; ++k) {
-    const AnnotatedFrame& f = ds.frames[k];
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto cands = perception::DetectLegClusters(f.scan, perception.segmentation(), classifier,
-                                                     perception.classifier().max_candidate_width_m());
-    std::vector<tracking::LegDetection> dets;
-    dets.reserve(cands.size());
-    for (const auto& c : cands) {
-      tracking::LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}};
-      for (const auto& p : c.cluster.points) d.beams.push_back(p.beam);
-      dets.push_back(std::move(d));
-    }
-    const auto people = tracker.Update(f.scan.acquisition_time, f.scan, dets, f.sensor_pose);
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const drivers::AnnotatedFrame& f = ds.frames[k];
+    const PipelineOutput o = pipeline.Process(f.scan, f.sensor_pose);
+    const auto& cands = o.clusters;
+    const auto& people = o.people;
+    ms.push_back(1000.0 * (o.times.detect_s + o.times.track_s));
     std::vector<evaluation::MotObject> hyp;
     for (const auto& p : people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
     acc.UpdatePositions(k, f.ground_truth, hyp);

@@ -15,7 +15,7 @@
 #include "server/config/config_validator.h"
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
-#include "tools/eval/annotated_bag.h"
+#include "drivers/bag/annotated_bag.h"
 #include "tools/eval/evaluation_run.h"
 
 ABSL_FLAG(std::string, dataset, "", "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag");
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   } else {
     return Fail(absl::InvalidArgumentError("--detector must be geometric, svdd, dwsvdd or default"), 2);
   }
-  auto uri = legd::eval::ParseBagUri(absl::GetFlag(FLAGS_dataset));
+  auto uri = legd::drivers::ParseBagUri(absl::GetFlag(FLAGS_dataset));
   if (!uri.ok()) return Fail(uri.status(), 2);
 
   const std::string cfg_path = absl::GetFlag(FLAGS_config);
@@ -74,11 +74,11 @@ int main(int argc, char** argv) {
   if (!classifier.ok()) return Fail(classifier.status());
 
   if (!absl::GetFlag(FLAGS_json)) std::cerr << "legd-eval: reading " << uri->path << "\n";
-  auto ds = legd::eval::LoadAnnotatedBag(uri->path, uri->topic);
+  auto ds = legd::drivers::LoadAnnotatedBag(uri->path, uri->topic);
   if (!ds.ok()) return Fail(ds.status());
-  auto protocol = legd::eval::ProtocolFor(*ds, absl::GetFlag(FLAGS_protocol));
+  auto protocol = legd::evaluation::ProtocolFor(ds->path, absl::GetFlag(FLAGS_protocol));
   if (!protocol.ok()) return Fail(protocol.status(), 2);
-  auto r = legd::eval::Evaluate(*ds, **classifier, perception, config->tracker(), *protocol,
+  auto r = legd::eval::Evaluate(*ds, std::move(*classifier), perception, config->tracker(), *protocol,
                                 absl::GetFlag(FLAGS_first_frame), absl::GetFlag(FLAGS_frames),
                                 absl::GetFlag(FLAGS_trace) ? &std::cerr : nullptr);
   if (!r.ok()) return Fail(r.status(), 2);

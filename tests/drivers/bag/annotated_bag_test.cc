@@ -1,7 +1,7 @@
 // The annotated benchmark bags as datasets, cross-checked against the plain
 // text conversions in leg_tracker_benchmarks/derived/.
 
-#include "tools/eval/annotated_bag.h"
+#include "drivers/bag/annotated_bag.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -11,7 +11,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace legd::eval {
+namespace legd::drivers {
 namespace {
 
 std::string Bench() {
@@ -95,4 +95,4 @@ TEST(AnnotatedBagTest, UriParsingAndBadInput) {
 }
 
 }  // namespace
-}  // namespace legd::eval
+}  // namespace legd::drivers

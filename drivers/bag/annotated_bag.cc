@@ -1,4 +1,4 @@
-#include "tools/eval/annotated_bag.h"
+#include "drivers/bag/annotated_bag.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,17 +11,17 @@
 #include "absl/strings/strip.h"
 #include "drivers/bag/bag_reader.h"
 
-namespace legd::eval {
+namespace legd::drivers {
 namespace {
 
 struct StampedPose {
   absl::Time stamp;
-  drivers::Pose2d pose;
+  Pose2d pose;
 };
 
 double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
-std::optional<drivers::Pose2d> Interpolate(const std::vector<StampedPose>& odom, absl::Time t) {
+std::optional<Pose2d> Interpolate(const std::vector<StampedPose>& odom, absl::Time t) {
   if (odom.empty()) return std::nullopt;
   auto it = std::lower_bound(odom.begin(), odom.end(), t,
                              [](const StampedPose& p, absl::Time x) { return p.stamp < x; });
@@ -31,11 +31,11 @@ std::optional<drivers::Pose2d> Interpolate(const std::vector<StampedPose>& odom,
   const StampedPose& a = *(it - 1);
   const double span = absl::ToDoubleSeconds(b.stamp - a.stamp);
   const double u = span > 0 ? absl::ToDoubleSeconds(t - a.stamp) / span : 0.0;
-  return drivers::Pose2d{a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
+  return Pose2d{a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
                          a.pose.yaw + u * WrapAngle(b.pose.yaw - a.pose.yaw)};
 }
 
-tracking::SensorPose Compose(const drivers::Pose2d& a, const drivers::Pose2d& b) {
+tracking::SensorPose Compose(const Pose2d& a, const Pose2d& b) {
   const double c = std::cos(a.yaw), s = std::sin(a.yaw);
   return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, WrapAngle(a.yaw + b.yaw)};
 }
@@ -79,9 +79,9 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   std::map<std::string, std::vector<AnnotatedFrame>> scans;
   std::map<std::string, std::string> frame_of_topic;
   std::vector<StampedPose> odom;
-  std::vector<drivers::Transform2d> tfs;
-  std::vector<std::pair<absl::Time, drivers::PersonRecord>> gt;
-  drivers::BagVisitor v;
+  std::vector<Transform2d> tfs;
+  std::vector<std::pair<absl::Time, PersonRecord>> gt;
+  BagVisitor v;
   v.on_scan = [&](const std::string& topic, absl::Time t, const std::string& frame,
                   perception::LaserScan s) {
     AnnotatedFrame f;
@@ -90,13 +90,13 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
     scans[topic].push_back(std::move(f));
     frame_of_topic[topic] = frame;
   };
-  v.on_odometry = [&](const std::string&, absl::Time, absl::Time stamp, const drivers::Pose2d& p) {
+  v.on_odometry = [&](const std::string&, absl::Time, absl::Time stamp, const Pose2d& p) {
     odom.push_back({stamp, p});
   };
-  v.on_transforms = [&](const std::string&, absl::Time, const std::vector<drivers::Transform2d>& t) {
+  v.on_transforms = [&](const std::string&, absl::Time, const std::vector<Transform2d>& t) {
     tfs.insert(tfs.end(), t.begin(), t.end());
   };
-  v.on_person = [&](const std::string&, absl::Time t, const drivers::PersonRecord& p) {
+  v.on_person = [&](const std::string&, absl::Time t, const PersonRecord& p) {
     gt.emplace_back(t, p);
   };
   std::vector<std::string> topics = {"/odom", "/tf", "/ground_truth_people_tracks"};
@@ -106,7 +106,7 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   } else {
     topics.push_back(scan_topic);
   }
-  if (auto s = drivers::ReadBag(path, topics, v); !s.ok()) return s;
+  if (auto s = ReadBag(path, topics, v); !s.ok()) return s;
   if (scans.empty()) return absl::NotFoundError(absl::StrCat(path, ": no LaserScan topic found"));
   if (scans.size() > 1) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": several scan topics; pick one with ?topic="));
@@ -117,7 +117,7 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
 
   // Static base -> laser transform (leading slashes differ between tools).
   const auto bare = [](std::string f) { return std::string(absl::StripPrefix(f, "/")); };
-  std::optional<drivers::Pose2d> base_to_laser;
+  std::optional<Pose2d> base_to_laser;
   for (const auto& t : tfs) {
     if (bare(t.child_frame) == bare(ds.frame_id)) base_to_laser = t.pose;
   }
@@ -127,7 +127,7 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   if (ds.has_odometry) {
     for (auto& f : ds.frames) {
       const auto base = Interpolate(odom, f.scan.acquisition_time);
-      f.sensor_pose = Compose(*base, base_to_laser.value_or(drivers::Pose2d{}));
+      f.sensor_pose = Compose(*base, base_to_laser.value_or(Pose2d{}));
     }
   }
 
@@ -142,4 +142,4 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   return ds;
 }
 
-}  // namespace legd::eval
+}  // namespace legd::drivers

@@ -10,7 +10,7 @@
 #include "server/perception/laser_scan.h"
 #include "server/tracking/people_tracker.h"
 
-namespace legd::eval {
+namespace legd::drivers {
 
 // One scan of an annotated bag with what is known about it.
 struct AnnotatedFrame {
@@ -47,4 +47,4 @@ struct BagUri {
 };
 absl::StatusOr<BagUri> ParseBagUri(const std::string& uri);
 
-}  // namespace legd::eval
+}  // namespace legd::drivers

@@ -1,0 +1,88 @@
+#include "server/app/scan_processor.h"
+
+#include "absl/strings/str_cat.h"
+#include "server/model_store/model_file.h"
+#include "server/perception/leg_classifier_factory.h"
+
+namespace legd {
+namespace {
+
+// Per-stage latency buckets: 10 us to 100 ms, the range between a fast
+// classifier on a small scan and a scan period.
+const std::vector<double> kLatencyBuckets = {1e-5, 2.5e-5, 5e-5, 1e-4, 2.5e-4, 5e-4,
+                                             1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2, 1e-1};
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
+    const v1::DaemonConfig& config, const std::string& dataset_path, metrics::Registry* m) {
+  std::unique_ptr<ScanProcessor> p(new ScanProcessor());
+  const auto& cls = config.perception().classifier();
+  v1::LegModel model;
+  if (cls.kind() != v1::CLASSIFIER_KIND_GEOMETRIC) {
+    auto read = ReadLegModelFile(cls.model_path());
+    if (!read.ok()) {
+      return absl::Status(read.status().code(),
+                          absl::StrCat("perception.classifier.model_path: ", read.status().message()));
+    }
+    model = *read;
+  }
+  auto classifier = perception::CreateLegClassifier(cls, &model);
+  if (!classifier.ok()) return classifier.status();
+  p->pipeline_ = std::make_unique<PerceptionPipeline>(config.perception(), config.tracker(),
+                                                      std::move(*classifier));
+  auto protocol = evaluation::ProtocolFor(dataset_path, config.source().mot_protocol());
+  if (!protocol.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("source.mot_protocol: ", protocol.status().message()));
+  }
+  p->protocol_ = *protocol;
+  p->mot_ = std::make_unique<evaluation::ClearMotAccumulator>(p->protocol_.conventions);
+
+  p->scans_total_ = m->NewCounterFamily("legd_scans_total", "Scans processed")->Add({});
+  auto* lat = m->NewHistogramFamily("legd_stage_latency_seconds",
+                                    "Wall-clock time of each per-scan stage", kLatencyBuckets);
+  p->detect_latency_ = lat->Add({{"stage", "detect"}});
+  p->track_latency_ = lat->Add({{"stage", "track"}});
+  p->people_gauge_ = m->NewGaugeFamily("legd_tracked_people", "People reported in the last scan")->Add({});
+  p->clusters_gauge_ = m->NewGaugeFamily("legd_clusters", "Clusters in the last scan")->Add({});
+  const auto counter = [m](const char* name, const char* help) {
+    return m->NewCounterFamily(name, help)->Add({});
+  };
+  p->mot_gt_ = counter("legd_mot_ground_truth_total", "Annotated objects seen (CLEAR MOT g)");
+  p->mot_matches_ = counter("legd_mot_matches_total", "Correspondences, switches included (CLEAR MOT c)");
+  p->mot_misses_ = counter("legd_mot_misses_total", "Annotated objects without a track");
+  p->mot_fp_ = counter("legd_mot_false_positives_total",
+                       "Tracks without an annotated object (0 when only the target is annotated)");
+  p->mot_switches_ = counter("legd_mot_id_switches_total", "Identity switches");
+  p->mot_distance_ = counter("legd_mot_match_distance_meters_total",
+                             "Sum of correspondence distances, metres (MOTP = this / matches)");
+  return p;
+}
+
+void ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t index) {
+  const PipelineOutput out = pipeline_->Process(f.scan, f.sensor_pose);
+  detect_latency_->Observe(out.times.detect_s);
+  track_latency_->Observe(out.times.track_s);
+  scans_total_->Increment();
+  people_gauge_->Set(static_cast<double>(out.people.size()));
+  clusters_gauge_->Set(static_cast<double>(out.clusters.size()));
+  ++scans_;
+  people_ = out.people.size();
+
+  std::vector<evaluation::MotObject> hyp;
+  for (const auto& p : out.people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
+  mot_->UpdatePositions(static_cast<int64_t>(index), f.ground_truth, hyp);
+  const evaluation::MotSummary& s = mot_->running();
+  mot_gt_->Increment(static_cast<double>(s.ground_truth - last_.ground_truth));
+  mot_matches_->Increment(static_cast<double>(s.detections() - last_.detections()));
+  mot_misses_->Increment(static_cast<double>(s.misses - last_.misses));
+  if (!protocol_.ignore_false_positives) {
+    mot_fp_->Increment(static_cast<double>(s.false_positives - last_.false_positives));
+  }
+  mot_switches_->Increment(static_cast<double>(s.switches - last_.switches));
+  mot_distance_->Increment(s.distance_sum - last_.distance_sum);
+  last_ = s;
+}
+
+}  // namespace legd

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+
+#include "absl/status/statusor.h"
+#include "drivers/bag/annotated_bag.h"
+#include "legd/v1/config.pb.h"
+#include "server/evaluation/benchmark_protocol.h"
+#include "server/evaluation/clear_mot.h"
+#include "server/metrics/metrics.h"
+#include "server/pipeline/perception_pipeline.h"
+
+namespace legd {
+
+// The daemon's per-scan work on the source thread: runs the pipeline,
+// records stage latencies, counts scans and people, and keeps the online
+// CLEAR MOT counters whenever a frame carries ground truth. The counters are
+// the same accumulator and protocol legd-eval uses, so they agree with it.
+class ScanProcessor {
+ public:
+  static absl::StatusOr<std::unique_ptr<ScanProcessor>> Create(const v1::DaemonConfig& config,
+                                                               const std::string& dataset_path,
+                                                               metrics::Registry* metrics);
+
+  void Process(const drivers::AnnotatedFrame& frame, size_t index);
+
+  uint64_t scans() const { return scans_.load(); }
+  uint64_t people() const { return people_.load(); }
+
+ private:
+  ScanProcessor() = default;
+
+  std::unique_ptr<PerceptionPipeline> pipeline_;
+  evaluation::BenchmarkProtocol protocol_;
+  std::unique_ptr<evaluation::ClearMotAccumulator> mot_;
+  evaluation::MotSummary last_;
+  std::atomic<uint64_t> scans_{0};
+  std::atomic<uint64_t> people_{0};
+
+  metrics::Counter* scans_total_ = nullptr;
+  metrics::Histogram* detect_latency_ = nullptr;
+  metrics::Histogram* track_latency_ = nullptr;
+  metrics::Gauge* people_gauge_ = nullptr;
+  metrics::Gauge* clusters_gauge_ = nullptr;
+  metrics::Counter* mot_gt_ = nullptr;
+  metrics::Counter* mot_matches_ = nullptr;
+  metrics::Counter* mot_misses_ = nullptr;
+  metrics::Counter* mot_fp_ = nullptr;
+  metrics::Counter* mot_switches_ = nullptr;
+  metrics::Counter* mot_distance_ = nullptr;
+};
+
+}  // namespace legd

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "legd/v1/perception.pb.h"
+#include "legd/v1/tracking.pb.h"
+#include "server/perception/leg_classifier_interface.h"
+#include "server/perception/leg_detector.h"
+#include "server/tracking/people_tracker.h"
+
+namespace legd {
+
+// Wall-clock cost of each stage of one scan, for metrics and tools.
+struct StageTimes {
+  double detect_s = 0;  // segmentation + features + classification
+  double track_s = 0;
+};
+
+struct PipelineOutput {
+  std::vector<perception::LegCandidate> clusters;
+  std::vector<tracking::TrackedPerson> people;
+  StageTimes times;
+};
+
+// One scan in, classified clusters and tracked people out: the per-scan work
+// of the daemon, shared with legd-eval so offline figures are the daemon's.
+// Pure apart from timing the stages with a monotonic clock.
+class PerceptionPipeline {
+ public:
+  PerceptionPipeline(const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker,
+                     std::unique_ptr<perception::LegClassifierInterface> classifier);
+
+  PipelineOutput Process(const perception::LaserScan& scan,
+                         const std::optional<tracking::SensorPose>& pose);
+
+  const perception::LegClassifierInterface& classifier() const { return *classifier_; }
+
+ private:
+  v1::PerceptionConfig perception_;
+  std::unique_ptr<perception::LegClassifierInterface> classifier_;
+  tracking::PeopleTracker tracker_;
+};
+
+}  // namespace legd

@@ -1,0 +1,106 @@
+// legd replaying an annotated bag as its LiDAR: the online CLEAR MOT counters
+// on /metrics must equal what legd-eval computes for the same data.
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "client/daemon_client.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "tests/testing/daemon_process.h"
+
+namespace legd {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Bag() {
+  const char* d = std::getenv("LEGD_DATA_DIR");
+  return std::string(d != nullptr ? d : "../shared/data") +
+         "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
+}
+
+std::map<std::string, double> ParseMetrics(const std::string& text) {
+  std::map<std::string, double> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t sp = line.rfind(' ');
+    out[line.substr(0, sp)] = std::stod(line.substr(sp + 1));
+  }
+  return out;
+}
+
+TEST(BagSourceIntegrationTest, OnlineMotCountersEqualLegdEval) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string models = testing::SourceDir() + "/models/default.legmodel";
+  const std::string cfg = dir + "/legd.textproto";
+  {
+    std::ofstream(cfg) << "perception { classifier { model_path: \"" << models << "\" } }\n";
+  }
+  auto d = testing::DaemonProcess::Start(
+      dir, {"--config=" + cfg, "--lidar=bag://" + Bag() + "?rate=40"});
+  ASSERT_TRUE(d.ok()) << d.status();
+  // Wait (bounded) for the end of the bag.
+  client::DaemonClient client((*d)->grpc_address(), absl::Seconds(5));
+  bool finished = false;
+  for (int i = 0; i < 600 && !finished; ++i) {
+    auto st = client.GetStatus();
+    ASSERT_TRUE(st.ok()) << st.status();
+    for (const auto& c : st->components()) {
+      ASSERT_NE(c.state(), v1::COMPONENT_STATE_FAILED) << c.detail();
+      if (c.name() == "source" && c.state() == v1::COMPONENT_STATE_STOPPED) finished = true;
+    }
+    if (!finished) absl::SleepFor(absl::Milliseconds(100));
+  }
+  ASSERT_TRUE(finished) << (*d)->process().Stderr();
+  auto body = testing::HttpGet("http://" + (*d)->metrics_address() + "/metrics", absl::Seconds(5));
+  ASSERT_TRUE(body.ok()) << body.status();
+  const auto m = ParseMetrics(*body);
+
+  const auto r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=bag://" + Bag(),
+                                      "--models_dir=" + testing::SourceDir() + "/models", "--json"},
+                                     dir, absl::Minutes(5));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(m.at("legd_scans_total"), j["frames"].get<double>());
+  EXPECT_EQ(m.at("legd_mot_ground_truth_total"), j["gt"].get<double>());
+  EXPECT_EQ(m.at("legd_mot_matches_total"), j["matches"].get<double>());
+  EXPECT_EQ(m.at("legd_mot_misses_total"), j["misses"].get<double>());
+  EXPECT_EQ(m.at("legd_mot_false_positives_total"), j["false_positives"].get<double>());
+  EXPECT_EQ(m.at("legd_mot_id_switches_total"), j["id_switches"].get<double>());
+  EXPECT_NEAR(m.at("legd_mot_match_distance_meters_total") / m.at("legd_mot_matches_total"),
+              j["motp_m"].get<double>(), 1e-9);
+  EXPECT_EQ(m.at("legd_stage_latency_seconds_count{stage=\"detect\"}"), j["frames"].get<double>());
+
+  const std::string path = dir + "/metrics.txt";
+  std::ofstream(path) << *body;
+  const auto lint = testing::RunCommand({"/bin/sh", "-c", "promtool check metrics < " + path}, dir);
+  EXPECT_EQ(lint.exit_code, 0) << lint.out << lint.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BagSourceIntegrationTest, BadSourcesAreConfigErrors) {
+  const std::string dir = testing::MakeTempDir();
+  auto r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                                "--metrics_address=127.0.0.1:0", "--lidar=r2000://192.0.2.1"},
+                               dir, absl::Seconds(20));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("source.lidar_uri"));
+  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                           "--metrics_address=127.0.0.1:0", "--lidar=bag://" + Bag(),
+                           "--config=/dev/null"},
+                          dir, absl::Seconds(20));
+  // Run from a temp dir, the default relative model path does not resolve.
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("model_path"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace legd
