@@ -52,9 +52,23 @@ legd_test(client_test LABELS unit SOURCES
   client/status_text_test.cc
   LIBS legd_client)
 
+# Server reflection's protocol, generated for the test client only.
+set(_refl_dir ${CMAKE_CURRENT_BINARY_DIR}/proto)
+set(_refl_src ${CMAKE_CURRENT_SOURCE_DIR}/proto/grpc/reflection/v1alpha/reflection.proto)
+set(_refl_out ${_refl_dir}/grpc/reflection/v1alpha/reflection.pb.cc
+  ${_refl_dir}/grpc/reflection/v1alpha/reflection.grpc.pb.cc)
+add_custom_command(OUTPUT ${_refl_out}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_refl_dir}
+  COMMAND protobuf::protoc --cpp_out=${_refl_dir} --grpc_out=${_refl_dir}
+          --plugin=protoc-gen-grpc=${GRPC_CPP_PLUGIN} -I ${CMAKE_CURRENT_SOURCE_DIR}/proto ${_refl_src}
+  DEPENDS ${_refl_src} protobuf::protoc)
+add_library(legd_test_reflection_proto STATIC ${_refl_out})
+target_include_directories(legd_test_reflection_proto PUBLIC ${_refl_dir})
+target_link_libraries(legd_test_reflection_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
 legd_test(daemon_integration_test LABELS integration TIMEOUT 300 SOURCES
   integration/daemon_integration_test.cc
-  LIBS legd_client)
+  LIBS legd_client legd_test_reflection_proto)
 add_dependencies(daemon_integration_test legd legctl)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
