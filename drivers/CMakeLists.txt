@@ -1,1 +1,2 @@
 add_subdirectory(bag)
+add_subdirectory(r2000)

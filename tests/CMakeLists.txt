@@ -117,3 +117,6 @@ legd_test(bag_source_integration_test LABELS integration TIMEOUT 300 SOURCES
   integration/bag_source_integration_test.cc
   LIBS legd_client nlohmann_json::nlohmann_json)
 add_dependencies(bag_source_integration_test legd legd-eval)
+legd_test(r2000_test LABELS unit SOURCES
+  drivers/r2000/r2000_packet_test.cc
+  LIBS legd_r2000)
