@@ -10,6 +10,7 @@ add_library(legd_core STATIC
   config/config_loader.cc
   config/config_validator.cc
   config/host_port.cc
+  config/source_uri.cc
   daemon/component_registry.cc
   metrics/null_registry.cc
 )
@@ -38,13 +39,15 @@ target_link_libraries(legd_rpc
 
 add_library(legd_app STATIC
   app/bag_replay_source.cc
+  app/capture_replay_source.cc
+  app/replay_source.cc
   app/heartbeat.cc
   app/legd_app.cc
   app/scan_processor.cc
   app/termination_signals.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_evaluation
+  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_evaluation
          legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 

@@ -113,10 +113,10 @@ legd_test(eval_end_to_end_test LABELS data TIMEOUT 300 SOURCES
   tools/eval/legd_eval_end_to_end_test.cc
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(eval_end_to_end_test legd-eval)
-legd_test(bag_source_integration_test LABELS integration TIMEOUT 300 SOURCES
-  integration/bag_source_integration_test.cc
+legd_test(source_integration_test LABELS integration TIMEOUT 300 SOURCES
+  integration/source_integration_test.cc
   LIBS legd_client nlohmann_json::nlohmann_json)
-add_dependencies(bag_source_integration_test legd legd-eval)
+add_dependencies(source_integration_test legd legd-eval)
 legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_packet_test.cc
   LIBS legd_r2000)

@@ -10,6 +10,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "drivers/bag/bag_reader.h"
+#include "server/config/source_uri.h"
 
 namespace legd::drivers {
 namespace {
@@ -43,32 +44,18 @@ tracking::SensorPose Compose(const Pose2d& a, const Pose2d& b) {
 }  // namespace
 
 absl::StatusOr<BagUri> ParseBagUri(const std::string& uri) {
+  auto u = ParseSourceUri(uri, "bag");
+  if (!u.ok()) return u.status();
+  if (u->scheme != "bag") {
+    return absl::InvalidArgumentError(absl::StrCat("'", uri, "': only bag:// datasets"));
+  }
+  if (auto s = CheckUriKeys(*u, {"topic", "rate"}); !s.ok()) return s;
   BagUri out;
-  absl::string_view rest = uri;
-  if (absl::StrContains(rest, "://")) {
-    if (!absl::ConsumePrefix(&rest, "bag://")) {
-      return absl::InvalidArgumentError(absl::StrCat("'", uri, "': only bag:// datasets"));
-    }
-  }
-  const std::vector<absl::string_view> parts = absl::StrSplit(rest, absl::MaxSplits('?', 1));
-  out.path = std::string(parts[0]);
-  if (out.path.empty()) return absl::InvalidArgumentError(absl::StrCat("'", uri, "': no path"));
-  if (parts.size() == 2) {
-    for (absl::string_view kv : absl::StrSplit(parts[1], '&', absl::SkipEmpty())) {
-      const std::vector<absl::string_view> p = absl::StrSplit(kv, absl::MaxSplits('=', 1));
-      if (p.size() != 2) return absl::InvalidArgumentError(absl::StrCat("'", uri, "': bad '", kv, "'"));
-      if (p[0] == "topic") {
-        out.topic = std::string(p[1]);
-      } else if (p[0] == "rate") {
-        if (!absl::SimpleAtod(p[1], &out.rate) || !(out.rate > 0)) {
-          return absl::InvalidArgumentError(absl::StrCat("'", uri, "': rate must be > 0"));
-        }
-      } else {
-        return absl::InvalidArgumentError(
-            absl::StrCat("'", uri, "': unknown parameter '", p[0], "' (want topic or rate)"));
-      }
-    }
-  }
+  out.path = u->path;
+  if (auto it = u->params.find("topic"); it != u->params.end()) out.topic = it->second;
+  auto rate = PositiveParam(*u, "rate", 1.0);
+  if (!rate.ok()) return rate.status();
+  out.rate = *rate;
   return out;
 }
 

@@ -1,43 +1,21 @@
 #pragma once
 
-#include <functional>
-#include <memory>
-#include <string>
-#include <thread>
-
-#include "absl/status/status.h"
-#include "absl/synchronization/mutex.h"
-#include "drivers/bag/annotated_bag.h"
+#include "server/app/replay_source.h"
 
 namespace legd {
 
-// Replays a recorded bag as the daemon's LiDAR source, on its own thread:
-// scans at their recorded spacing divided by `rate`, each with its odometry
-// pose and ground truth. Loading happens on the thread, so Start returns at
-// once; `on_state` reports loading, running, finished or the error.
-class BagReplaySource {
+// Replays a recorded ROS 1 bag (bag://PATH?topic=&rate=): scans at their
+// recorded spacing divided by `rate`, each with its odometry pose and ground
+// truth. Loading happens on the source thread, so Start returns at once.
+class BagReplaySource final : public ReplaySource {
  public:
-  using FrameCallback = std::function<void(const drivers::AnnotatedFrame& frame, size_t index,
-                                           const drivers::AnnotatedDataset& dataset)>;
-  using StateCallback = std::function<void(bool running, bool failed, const std::string& detail)>;
-
-  BagReplaySource(drivers::BagUri uri, FrameCallback on_frame, StateCallback on_state);
-  ~BagReplaySource();
-
-  void Start();
-  // Returns promptly even in the middle of a long wait between scans.
-  void Stop();
+  BagReplaySource(drivers::BagUri uri, FrameCallback on_frame, StateCallback on_state)
+      : ReplaySource(std::move(on_frame), std::move(on_state)), uri_(std::move(uri)) {}
+  ~BagReplaySource() override { Stop(); }
 
  private:
-  void Run();
-  bool SleepUntil(absl::Time t);  // false when stopped
-
+  void Run() override;
   const drivers::BagUri uri_;
-  const FrameCallback on_frame_;
-  const StateCallback on_state_;
-  absl::Mutex mu_;
-  bool stop_ ABSL_GUARDED_BY(mu_) = false;
-  std::thread thread_;
 };
 
 }  // namespace legd

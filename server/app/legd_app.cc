@@ -1,5 +1,6 @@
 #include "server/app/legd_app.h"
 
+#include <fstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -7,7 +8,11 @@
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/grpcpp.h"
 #include "legd/version.h"
+#include "drivers/r2000/capture_file.h"
+#include "server/app/bag_replay_source.h"
+#include "server/app/capture_replay_source.h"
 #include "server/common/logging.h"
+#include "server/config/source_uri.h"
 
 namespace legd {
 namespace {
@@ -73,26 +78,56 @@ absl::Status LegdApp::StartSource() {
     components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
     return absl::OkStatus();
   }
-  auto bag = drivers::ParseBagUri(uri);
-  if (!bag.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("source.lidar_uri: ", bag.status().message()));
+  const auto config_error = [](const absl::Status& s) {
+    return absl::Status(s.code() == absl::StatusCode::kNotFound ? s.code()
+                                                               : absl::StatusCode::kInvalidArgument,
+                        absl::StrCat("source.lidar_uri: ", s.message()));
+  };
+  auto parsed = ParseSourceUri(uri);
+  if (!parsed.ok()) return config_error(parsed.status());
+  ScanSourceInterface::FrameCallback on_frame = [this](const drivers::AnnotatedFrame& f, size_t k) {
+    processor_->Process(f, k);
+  };
+  ScanSourceInterface::StateCallback on_state = [this](bool running, bool failed,
+                                                       const std::string& detail) {
+    components_.Set("source",
+                    failed    ? v1::COMPONENT_STATE_FAILED
+                    : running ? v1::COMPONENT_STATE_RUNNING
+                              : v1::COMPONENT_STATE_STOPPED,
+                    detail);
+  };
+  std::unique_ptr<ScanSourceInterface> source;
+  if (parsed->scheme == "bag") {
+    auto bag = drivers::ParseBagUri(uri);
+    if (!bag.ok()) return config_error(bag.status());
+    if (!std::ifstream(bag->path).good()) {
+      return config_error(absl::NotFoundError(absl::StrCat("cannot read bag '", bag->path, "'")));
+    }
+    source = std::make_unique<BagReplaySource>(*bag, on_frame, on_state);
+  } else if (parsed->scheme == "capture") {
+    if (auto s = CheckUriKeys(*parsed, {"loop", "rate"}); !s.ok()) return config_error(s);
+    CaptureReplaySource::Options o;
+    o.path = parsed->path;
+    auto loop = BoolParam(*parsed, "loop", false);
+    if (!loop.ok()) return config_error(loop.status());
+    auto rate = PositiveParam(*parsed, "rate", 1.0);
+    if (!rate.ok()) return config_error(rate.status());
+    o.loop = *loop;
+    o.rate = *rate;
+    // Small files: read and check them now, so a bad capture stops start-up.
+    auto packets = r2000::ReadCaptureFile(o.path);
+    if (!packets.ok()) return config_error(packets.status());
+    source = std::make_unique<CaptureReplaySource>(o, std::move(*packets), on_frame, on_state);
+  } else {
+    return config_error(absl::InvalidArgumentError(absl::StrCat(
+        "unsupported scheme '", parsed->scheme, "://' (want bag:// or capture://; r2000:// is not "
+        "implemented yet)")));
   }
-  auto processor = ScanProcessor::Create(config_, bag->path, &metrics_);
+  auto processor = ScanProcessor::Create(config_, parsed->path, &metrics_);
   if (!processor.ok()) return processor.status();
   processor_ = std::move(*processor);
-  components_.Set("source", v1::COMPONENT_STATE_STARTING, absl::StrCat("loading ", uri));
-  source_ = std::make_unique<BagReplaySource>(
-      *bag,
-      [this](const drivers::AnnotatedFrame& f, size_t k, const drivers::AnnotatedDataset&) {
-        processor_->Process(f, k);
-      },
-      [this](bool running, bool failed, const std::string& detail) {
-        components_.Set("source",
-                        failed    ? v1::COMPONENT_STATE_FAILED
-                        : running ? v1::COMPONENT_STATE_RUNNING
-                                  : v1::COMPONENT_STATE_STOPPED,
-                        detail);
-      });
+  components_.Set("source", v1::COMPONENT_STATE_STARTING, absl::StrCat("opening ", uri));
+  source_ = std::move(source);
   source_->Start();
   return absl::OkStatus();
 }

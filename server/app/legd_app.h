@@ -6,7 +6,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "legd/v1/config.pb.h"
-#include "server/app/bag_replay_source.h"
+#include "server/app/replay_source.h"
 #include "server/app/scan_processor.h"
 #include "server/common/clock.h"
 #include "server/daemon/component_registry.h"
@@ -57,7 +57,7 @@ class LegdApp final : public StatusProviderInterface {
   std::unique_ptr<metrics::MetricsHttpServer> metrics_http_;
   std::unique_ptr<GrpcServer> grpc_;
   std::unique_ptr<ScanProcessor> processor_;
-  std::unique_ptr<BagReplaySource> source_;
+  std::unique_ptr<ScanSourceInterface> source_;
   // Copied at start so status and heartbeat never touch a server being stopped.
   std::string grpc_listen_address_;
   std::string metrics_listen_address_;

@@ -1,5 +1,8 @@
-// legd replaying an annotated bag as its LiDAR: the online CLEAR MOT counters
-// on /metrics must equal what legd-eval computes for the same data.
+// legd with recorded sources as its LiDAR: an annotated bag, whose online
+// CLEAR MOT counters on /metrics must equal what legd-eval computes for the
+// same data, and a real R2000 capture replayed through the packet layer.
+
+#include <signal.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -93,12 +96,65 @@ TEST(BagSourceIntegrationTest, BadSourcesAreConfigErrors) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("source.lidar_uri"));
   r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                           "--metrics_address=127.0.0.1:0", "--lidar=capture:///no/such/capture.txt"},
+                          dir, absl::Seconds(20));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("/no/such/capture.txt"));
+  const std::string junk = dir + "/junk.txt";
+  std::ofstream(junk) << "5ca2zz\n";
+  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                           "--metrics_address=127.0.0.1:0", "--lidar=capture://" + junk},
+                          dir, absl::Seconds(20));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("junk.txt:1"));
+  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
                            "--metrics_address=127.0.0.1:0", "--lidar=bag://" + Bag(),
                            "--config=/dev/null"},
                           dir, absl::Seconds(20));
   // Run from a temp dir, the default relative model path does not resolve.
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("model_path"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CaptureSourceIntegrationTest, LoopedR2000CaptureStreamsScans) {
+  const std::string dir = testing::MakeTempDir();
+  const char* d = std::getenv("LEGD_DATA_DIR");
+  const std::string capture =
+      std::string(d != nullptr ? d : "../shared/data") + "/r2000/dump_r2000_C_large.txt";
+  auto daemon = testing::DaemonProcess::Start(
+      dir, {"--config=/dev/null", "--lidar=capture://" + capture + "?loop=true&rate=2",
+            "--log_level=warn"});
+  // --config=/dev/null: built-in defaults; the model path is relative, so
+  // point it at the source tree through a config instead.
+  ASSERT_FALSE(daemon.ok()) << "the relative default model path must not resolve from a temp dir";
+  const std::string cfg = dir + "/legd.textproto";
+  std::ofstream(cfg) << "perception { classifier { model_path: \"" << testing::SourceDir()
+                     << "/models/default.legmodel\" } }\n";
+  daemon = testing::DaemonProcess::Start(
+      dir, {"--config=" + cfg, "--lidar=capture://" + capture + "?loop=true&rate=2"});
+  ASSERT_TRUE(daemon.ok()) << daemon.status();
+  double scans = 0;
+  for (int i = 0; i < 200 && scans < 20; ++i) {
+    absl::SleepFor(absl::Milliseconds(50));
+    auto body = testing::HttpGet("http://" + (*daemon)->metrics_address() + "/metrics", absl::Seconds(5));
+    ASSERT_TRUE(body.ok()) << body.status();
+    const auto m = ParseMetrics(*body);
+    if (m.count("legd_scans_total")) scans = m.at("legd_scans_total");
+  }
+  EXPECT_GE(scans, 20) << "a looped capture keeps producing scans";
+  client::DaemonClient client((*daemon)->grpc_address(), absl::Seconds(5));
+  auto st = client.GetStatus();
+  ASSERT_TRUE(st.ok());
+  for (const auto& c : st->components()) {
+    if (c.name() == "source") {
+      EXPECT_EQ(c.state(), v1::COMPONENT_STATE_RUNNING) << c.detail();
+    }
+  }
+  (*daemon)->process().Signal(SIGTERM);
+  const auto code = (*daemon)->process().Wait(absl::Seconds(3));
+  ASSERT_TRUE(code.has_value()) << "stop with a streaming source within 3 s";
+  EXPECT_EQ(*code, 0);
   std::filesystem::remove_all(dir);
 }
 

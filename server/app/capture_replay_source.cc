@@ -1,0 +1,41 @@
+#include "server/app/capture_replay_source.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "drivers/r2000/scan_assembler.h"
+
+namespace legd {
+
+void CaptureReplaySource::Run() {
+  on_state_(true, false,
+            absl::StrCat("capture://", options_.path, " (", packets_.size(), " packets at ",
+                         options_.rate, "x", options_.loop ? ", looping" : "", ")"));
+  const double t0 = packets_.front().header.timestamp_s();
+  // One loop lasts the capture's span plus one packet interval.
+  const double span = packets_.back().header.timestamp_s() - t0 +
+                      (packets_.size() > 1 ? (packets_.back().header.timestamp_s() - t0) /
+                                                 static_cast<double>(packets_.size() - 1)
+                                           : 0.01);
+  const absl::Time wall0 = absl::Now();
+  r2000::ScanAssembler assembler;
+  size_t scans = 0;
+  for (int loop = 0;; ++loop) {
+    for (const auto& p : packets_) {
+      const double when = loop * span + (p.header.timestamp_s() - t0);
+      const absl::Time due = wall0 + absl::Seconds(when / options_.rate);
+      if (!SleepUntil(due)) return;
+      if (auto scan = assembler.Add(p)) {
+        drivers::AnnotatedFrame f;
+        f.scan = std::move(*scan);
+        f.scan.acquisition_time = due;
+        f.bag_time = due;
+        on_frame_(f, scans++);
+      }
+    }
+    if (!options_.loop) break;
+  }
+  on_state_(false, false,
+            absl::StrCat("capture://", options_.path, ": end after ", scans, " scans"));
+}
+
+}  // namespace legd

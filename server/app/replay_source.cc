@@ -1,0 +1,21 @@
+#include "server/app/replay_source.h"
+
+namespace legd {
+
+void ReplaySource::Start() { thread_ = std::thread([this] { Run(); }); }
+
+void ReplaySource::Stop() {
+  {
+    absl::MutexLock lock(&mu_);
+    stop_ = true;
+  }
+  if (thread_.joinable()) thread_.join();
+}
+
+bool ReplaySource::SleepUntil(absl::Time t) {
+  absl::MutexLock lock(&mu_);
+  mu_.AwaitWithDeadline(absl::Condition(&stop_), t);
+  return !stop_;
+}
+
+}  // namespace legd

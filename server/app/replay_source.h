@@ -1,0 +1,52 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <thread>
+
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "drivers/bag/annotated_bag.h"
+
+namespace legd {
+
+// A scan source: delivers frames (scan, optional odometry pose, optional
+// ground truth) on its own thread until stopped. The pipeline cannot tell a
+// bag, a capture or (later) a live sensor apart.
+class ScanSourceInterface {
+ public:
+  using FrameCallback = std::function<void(const drivers::AnnotatedFrame& frame, size_t index)>;
+  // running / failed / detail, for the "source" component.
+  using StateCallback = std::function<void(bool running, bool failed, const std::string& detail)>;
+
+  virtual ~ScanSourceInterface() = default;
+  virtual void Start() = 0;
+  // Returns promptly, also in the middle of a wait between scans.
+  virtual void Stop() = 0;
+};
+
+// The thread, stop flag and paced sleeping that recorded-data sources share.
+// Subclasses implement Run() and must call Stop() in their destructor (the
+// thread uses their members).
+class ReplaySource : public ScanSourceInterface {
+ public:
+  void Start() final;
+  void Stop() final;
+
+ protected:
+  ReplaySource(FrameCallback on_frame, StateCallback on_state)
+      : on_frame_(std::move(on_frame)), on_state_(std::move(on_state)) {}
+  virtual void Run() = 0;
+  // Sleeps until `t`; false when stopped meanwhile.
+  bool SleepUntil(absl::Time t);
+
+  const FrameCallback on_frame_;
+  const StateCallback on_state_;
+
+ private:
+  absl::Mutex mu_;
+  bool stop_ ABSL_GUARDED_BY(mu_) = false;
+  std::thread thread_;
+};
+
+}  // namespace legd

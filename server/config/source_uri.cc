@@ -1,0 +1,72 @@
+#include "server/config/source_uri.h"
+
+#include <vector>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+
+namespace legd {
+
+absl::StatusOr<SourceUri> ParseSourceUri(const std::string& uri, const std::string& default_scheme) {
+  SourceUri out;
+  absl::string_view rest = uri;
+  const size_t sep = rest.find("://");
+  if (sep == absl::string_view::npos) {
+    if (default_scheme.empty()) {
+      return absl::InvalidArgumentError(absl::StrCat("'", uri, "' is not scheme://path"));
+    }
+    out.scheme = default_scheme;
+  } else {
+    out.scheme = std::string(rest.substr(0, sep));
+    rest.remove_prefix(sep + 3);
+  }
+  const std::vector<absl::string_view> parts = absl::StrSplit(rest, absl::MaxSplits('?', 1));
+  out.path = std::string(parts[0]);
+  if (out.path.empty()) return absl::InvalidArgumentError(absl::StrCat("'", uri, "': no path"));
+  if (parts.size() == 2) {
+    for (absl::string_view kv : absl::StrSplit(parts[1], '&', absl::SkipEmpty())) {
+      const std::vector<absl::string_view> p = absl::StrSplit(kv, absl::MaxSplits('=', 1));
+      if (p.size() != 2 || p[0].empty()) {
+        return absl::InvalidArgumentError(absl::StrCat("'", uri, "': bad parameter '", kv, "'"));
+      }
+      out.params[std::string(p[0])] = std::string(p[1]);
+    }
+  }
+  return out;
+}
+
+absl::Status CheckUriKeys(const SourceUri& uri, std::initializer_list<const char*> allowed) {
+  for (const auto& [k, v] : uri.params) {
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || k == a;
+    if (!ok) {
+      return absl::InvalidArgumentError(absl::StrCat(uri.scheme, "://: unknown parameter '", k,
+                                                     "' (want ", absl::StrJoin(allowed, ", "), ")"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<double> PositiveParam(const SourceUri& uri, const std::string& key, double fallback) {
+  const auto it = uri.params.find(key);
+  if (it == uri.params.end()) return fallback;
+  double v = 0;
+  if (!absl::SimpleAtod(it->second, &v) || !(v > 0)) {
+    return absl::InvalidArgumentError(absl::StrCat(uri.scheme, "://: ", key, " must be > 0, got '",
+                                                   it->second, "'"));
+  }
+  return v;
+}
+
+absl::StatusOr<bool> BoolParam(const SourceUri& uri, const std::string& key, bool fallback) {
+  const auto it = uri.params.find(key);
+  if (it == uri.params.end()) return fallback;
+  if (it->second == "true") return true;
+  if (it->second == "false") return false;
+  return absl::InvalidArgumentError(
+      absl::StrCat(uri.scheme, "://: ", key, " must be true or false, got '", it->second, "'"));
+}
+
+}  // namespace legd

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "absl/status/statusor.h"
+
+namespace legd {
+
+// "scheme://path?key=value&key=value": the form of every --lidar URI.
+struct SourceUri {
+  std::string scheme;  // "bag", "capture", "r2000", ...
+  std::string path;    // everything between :// and ?
+  std::map<std::string, std::string> params;
+};
+
+// Parses the form only; each source checks its own keys and values.
+// `default_scheme` applies to a bare path without "://".
+absl::StatusOr<SourceUri> ParseSourceUri(const std::string& uri, const std::string& default_scheme = "");
+
+// Checks that `uri` uses no keys outside `allowed`, naming the first stray one.
+absl::Status CheckUriKeys(const SourceUri& uri, std::initializer_list<const char*> allowed);
+
+// Reads a positive number parameter, or `fallback` when absent.
+absl::StatusOr<double> PositiveParam(const SourceUri& uri, const std::string& key, double fallback);
+// Reads "true"/"false", or `fallback` when absent.
+absl::StatusOr<bool> BoolParam(const SourceUri& uri, const std::string& key, bool fallback);
+
+}  // namespace legd
