@@ -15,6 +15,15 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(LEGD_WERROR "Treat warnings in project code as errors (the test configuration)" OFF)
 option(LEGD_BUILD_TESTS "Build the test suite" ON)
+set(LEGD_SANITIZE "" CACHE STRING "Comma-separated sanitizers for the whole build, e.g. address,undefined or thread")
+if(LEGD_SANITIZE)
+  # Everything, tests included, so a bug in any layer is caught; failures abort.
+  # GCC 12 reports false maybe-uninitialized warnings in instrumented
+  # standard-library code; they would stop the -Werror build.
+  add_compile_options(-fsanitize=${LEGD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g
+    -Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=${LEGD_SANITIZE})
+endif()
 
 find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)

@@ -7,7 +7,7 @@ add_library(legd_testing STATIC
 )
 target_include_directories(legd_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_testing PUBLIC absl::status absl::statusor absl::time absl::strings
-  PRIVATE CURL::libcurl legd_warnings)
+  PRIVATE CURL::libcurl nlohmann_json::nlohmann_json legd_warnings)
 
 # Where tests find binaries, the source tree and the shared data (never
 # copied into the repository).
@@ -87,7 +87,7 @@ legd_test(perception_test LABELS unit SOURCES
 legd_test(train_test LABELS unit SOURCES
   tools/train/svdd_trainer_test.cc
   LIBS legd_train)
-legd_test(train_real_data_test LABELS data TIMEOUT 600 SOURCES
+legd_test(train_real_data_test LABELS "data;slow" TIMEOUT 600 SOURCES
   tools/train/real_data_test.cc
   LIBS legd_train legd_core legd_model_store)
 add_dependencies(train_real_data_test legd-train)

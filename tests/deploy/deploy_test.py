@@ -128,6 +128,10 @@ class DockerfileTest(unittest.TestCase):
         owners = packages_of(list(needed))
         for path, binary in needed.items():
             pkg = owners[path]
+            # A sanitizer build (scripts/test --sanitize=...) links its
+            # runtime; the release image never carries one.
+            if pkg and re.match(r"lib(asan|ubsan|tsan|lsan)\d", pkg):
+                continue
             self.assertIsNotNone(pkg, f"{binary}: no package owns {path}")
             self.assertIn(pkg, packages, f"{binary} needs {path} from {pkg}")
 

@@ -2,18 +2,18 @@
 
 #include <curl/curl.h>
 
-#include <regex>
 
 #include "absl/strings/str_cat.h"
+#include "nlohmann/json.hpp"
 #include "absl/time/clock.h"
 
 namespace legd::testing {
 namespace {
 
 std::string JsonString(const std::string& json, const std::string& key) {
-  std::smatch m;
-  const std::regex re("\"" + key + "\"\\s*:\\s*\"([^\"]*)\"");
-  return std::regex_search(json, m, re) ? m[1].str() : std::string();
+  const auto j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>()
+                                                                : std::string();
 }
 
 size_t Append(char* data, size_t size, size_t n, void* out) {

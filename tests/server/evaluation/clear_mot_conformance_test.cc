@@ -102,7 +102,8 @@ TEST(ClearMotConformanceTest, PyMotMetricsUnitCases) {
 }
 
 TEST(ClearMotConformanceTest, PyMotMetricsEventSequences) {
-  for (const auto& c : LoadJson("unit_cases.json")["cases"]) {
+  const json doc = LoadJson("unit_cases.json");
+  for (const auto& c : doc["cases"]) {
     if (!c.contains("mot_events")) continue;
     ClearMotAccumulator acc(MotConventions::PyMotMetrics(INFINITY));
     FeedUnitCase(c, &acc);
@@ -126,7 +127,8 @@ TEST(ClearMotConformanceTest, PyMotMetricsEventSequences) {
 }
 
 TEST(ClearMotConformanceTest, LeighPortOnUnitCases) {
-  for (const auto& c : LoadJson("unit_cases.json")["cases"]) {
+  const json doc = LoadJson("unit_cases.json");
+  for (const auto& c : doc["cases"]) {
     const std::string name = c["name"];
     MotConventions conv = MotConventions::Leigh2015();
     conv.threshold = INFINITY;
