@@ -29,50 +29,45 @@ double SafeSqrt(double v) { return v > 0 ? std::sqrt(v) : 0.0; }
 // so that no NaN ever leaves this file.
 double Finite(double v) { return std::isfinite(v) ? v : 0.0; }
 
-struct Median2d {
-  double x = 0;
-  double y = 0;
-};
+}  // namespace
 
-// The cheap features (see ComputeBasicFeatures); returns the component-wise
-// median, which the full set needs too.
-Median2d FillBasicFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatures* f) {
+ClusterFeatures ComputeBasicFeatures(const PointCluster& c, const LaserScan& scan) {
+  ClusterFeatures f;
+  if (c.points.empty()) return f;
   const auto& p = c.points;
   const size_t n = p.size();
-  f->num_points = static_cast<double>(n);
+  f.num_points = static_cast<double>(n);
   double sum_l = 0;
   for (size_t i = 0; i + 1 < n; ++i) sum_l += Norm(p[i + 1].x - p[i].x, p[i + 1].y - p[i].y);
-  f->girth_m = f->boundary_length_m = sum_l;
-  f->width_m = Norm(p.back().x - p.front().x, p.back().y - p.front().y);
+  f.girth_m = f.boundary_length_m = sum_l;
+  f.width_m = Norm(p.back().x - p.front().x, p.back().y - p.front().y);
   std::vector<double> xs(n), ys(n);
   for (size_t i = 0; i < n; ++i) {
     xs[i] = p[i].x;
     ys[i] = p[i].y;
   }
-  const Median2d med{Median(&xs), Median(&ys)};
-  f->distance_m = Norm(med.x, med.y);
-  f->distance_per_point_m = f->distance_m / n;
-  f->mean_spacing_m = n > 1 ? sum_l / (n - 1) : 0.0;
-  const double expected = f->distance_m * std::abs(scan.angle_increment_rad);
-  f->spacing_ratio = expected > 0 ? f->mean_spacing_m / expected : 0.0;
-  return med;
-}
-
-}  // namespace
-
-ClusterFeatures ComputeBasicFeatures(const PointCluster& c, const LaserScan& scan) {
-  ClusterFeatures f;
-  if (!c.points.empty()) FillBasicFeatures(c, scan, &f);
+  f.median_x_m = Median(&xs);
+  f.median_y_m = Median(&ys);
+  f.distance_m = Norm(f.median_x_m, f.median_y_m);
+  f.distance_per_point_m = f.distance_m / n;
+  f.mean_spacing_m = n > 1 ? sum_l / (n - 1) : 0.0;
+  const double expected = f.distance_m * std::abs(scan.angle_increment_rad);
+  f.spacing_ratio = expected > 0 ? f.mean_spacing_m / expected : 0.0;
   return f;
 }
 
 ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
-  ClusterFeatures f;
+  ClusterFeatures f = ComputeBasicFeatures(c, scan);
+  CompleteFeatures(c, scan, &f);
+  return f;
+}
+
+void CompleteFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatures* out) {
+  ClusterFeatures& f = *out;
   const auto& p = c.points;
   const size_t n = p.size();
-  if (n == 0) return f;
-  const Median2d med = FillBasicFeatures(c, scan, &f);
-  const double medx = med.x, medy = med.y;
+  if (n == 0) return;
+  const double medx = f.median_x_m, medy = f.median_y_m;
 
   double mx = 0, my = 0;
   for (const auto& q : p) {
@@ -186,7 +181,6 @@ ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
   }
   f.iav_rad = s_iav / n;
   f.iav_std_rad = n > 1 ? SafeSqrt((s_iav2 - s_iav * s_iav / n) / (n - 1)) : 0.0;
-  return f;
 }
 
 std::vector<double> FeatureVector(const ClusterFeatures& f, FeatureSet set) {

@@ -32,6 +32,8 @@ struct ClusterFeatures {
   double mean_angular_difference_rad = 0;
   double iav_rad = 0;                // inscribed angle mean
   double iav_std_rad = 0;
+  double median_x_m = 0;             // component-wise median of the points
+  double median_y_m = 0;
   double distance_m = 0;             // |median|
   double distance_per_point_m = 0;
 
@@ -47,8 +49,13 @@ struct ClusterFeatures {
 ClusterFeatures ComputeFeatures(const PointCluster& cluster, const LaserScan& scan);
 
 // Only the cheap ones: girth, width, number of points, boundary length,
-// distance (|median|), distance per point and mean spacing; the rest stay 0.
+// median, distance (|median|), distance per point and mean spacing; the rest
+// stay 0.
 ClusterFeatures ComputeBasicFeatures(const PointCluster& cluster, const LaserScan& scan);
+
+// Adds the rest to `features`, which must be ComputeBasicFeatures of the same
+// cluster and scan (so a gated pipeline computes the cheap part once).
+void CompleteFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
 
 // Named feature vectors, the inputs of the kernel classifiers.
 enum class FeatureSet {

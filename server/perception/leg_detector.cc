@@ -15,7 +15,7 @@ std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
     LegCandidate cand;
     cand.features = ComputeBasicFeatures(c, scan);
     if (max_candidate_width_m <= 0 || cand.features.width_m <= max_candidate_width_m) {
-      cand.features = ComputeFeatures(c, scan);
+      CompleteFeatures(c, scan, &cand.features);
       cand.score = classifier.Classify(cand.features);
     } else {
       cand.score.decision_value = -cand.features.width_m;  // ranks below every candidate
