@@ -43,24 +43,11 @@ Classifiers& LoadClassifiers() {
   static Classifiers* c = [] {
     auto* out = new Classifiers();
     const std::string dir = Env("LEGD_MODELS_DIR", "models");
-    const std::pair<const char*, legd::v1::ClassifierKind> kinds[] = {
-        {"geometric", legd::v1::CLASSIFIER_KIND_GEOMETRIC},
-        {"svdd", legd::v1::CLASSIFIER_KIND_SVDD},
-        {"dwsvdd", legd::v1::CLASSIFIER_KIND_DWSVDD},
-        {"default", legd::v1::CLASSIFIER_KIND_DEFAULT}};
-    for (const auto& [name, kind] : kinds) {
+    for (const char* name : {"geometric", "svdd", "dwsvdd", "default"}) {
       auto cfg = Defaults().classifier();
-      cfg.set_kind(kind);
-      legd::v1::LegModel model;
-      if (kind != legd::v1::CLASSIFIER_KIND_GEOMETRIC) {
-        auto m = legd::ReadLegModelFile(dir + "/" + name + ".legmodel");
-        if (!m.ok()) {
-          std::cerr << "legd-bench: " << m.status().message() << "\n";
-          std::exit(1);
-        }
-        model = *m;
-      }
-      auto clf = legd::perception::CreateLegClassifier(cfg, &model);
+      cfg.set_kind(*legd::perception::ClassifierKindFromName(name));
+      cfg.set_model_path(dir + "/" + name + ".legmodel");
+      auto clf = legd::LoadLegClassifier(cfg);
       if (!clf.ok()) {
         std::cerr << "legd-bench: " << clf.status().message() << "\n";
         std::exit(1);

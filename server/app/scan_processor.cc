@@ -2,7 +2,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "server/model_store/model_file.h"
-#include "server/perception/leg_classifier_factory.h"
 
 namespace legd {
 namespace {
@@ -17,17 +16,7 @@ const std::vector<double> kLatencyBuckets = {1e-5, 2.5e-5, 5e-5, 1e-4, 2.5e-4, 5
 absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
     const v1::DaemonConfig& config, const std::string& dataset_path, metrics::Registry* m) {
   std::unique_ptr<ScanProcessor> p(new ScanProcessor());
-  const auto& cls = config.perception().classifier();
-  v1::LegModel model;
-  if (cls.kind() != v1::CLASSIFIER_KIND_GEOMETRIC) {
-    auto read = ReadLegModelFile(cls.model_path());
-    if (!read.ok()) {
-      return absl::Status(read.status().code(),
-                          absl::StrCat("perception.classifier.model_path: ", read.status().message()));
-    }
-    model = *read;
-  }
-  auto classifier = perception::CreateLegClassifier(cls, &model);
+  auto classifier = LoadLegClassifier(config.perception().classifier());
   if (!classifier.ok()) return classifier.status();
   p->pipeline_ = std::make_unique<PerceptionPipeline>(config.perception(), config.tracker(),
                                                       std::move(*classifier));

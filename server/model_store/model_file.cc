@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "server/perception/leg_classifier_factory.h"
 #include "server/perception/model_codec.h"
 
 namespace legd {
@@ -24,6 +25,20 @@ absl::StatusOr<v1::LegModel> ReadLegModelFile(const std::string& path) {
       absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
   if (!m.ok()) return absl::Status(m.status().code(), absl::StrCat(path, ": ", m.status().message()));
   return m;
+}
+
+absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> LoadLegClassifier(
+    const v1::ClassifierConfig& config) {
+  v1::LegModel model;
+  if (config.kind() != v1::CLASSIFIER_KIND_GEOMETRIC) {
+    auto read = ReadLegModelFile(config.model_path());
+    if (!read.ok()) {
+      return absl::Status(read.status().code(), absl::StrCat("perception.classifier.model_path: ",
+                                                              read.status().message()));
+    }
+    model = std::move(*read);
+  }
+  return perception::CreateLegClassifier(config, &model);
 }
 
 absl::Status WriteLegModelFile(const std::string& path, const v1::LegModel& model) {

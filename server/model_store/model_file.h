@@ -3,7 +3,11 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include <memory>
+
 #include "legd/v1/leg_model.pb.h"
+#include "legd/v1/perception.pb.h"
+#include "server/perception/leg_classifier_interface.h"
 
 namespace legd {
 
@@ -11,6 +15,12 @@ namespace legd {
 // file is NOT_FOUND, a truncated or corrupt one DATA_LOSS, another format
 // version FAILED_PRECONDITION; every message names the path.
 absl::StatusOr<v1::LegModel> ReadLegModelFile(const std::string& path);
+
+// The classifier `config` asks for, with its model read from
+// config.model_path (geometric needs none). File errors keep their code and
+// are prefixed "perception.classifier.model_path: ".
+absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> LoadLegClassifier(
+    const v1::ClassifierConfig& config);
 
 // Writes atomically (temp file + rename), so a reader never sees half a model.
 absl::Status WriteLegModelFile(const std::string& path, const v1::LegModel& model);

@@ -16,7 +16,28 @@ v1::ModelKind ModelKindFor(v1::ClassifierKind kind) {
   }
 }
 
+constexpr std::pair<const char*, v1::ClassifierKind> kNames[] = {
+    {"geometric", v1::CLASSIFIER_KIND_GEOMETRIC},
+    {"svdd", v1::CLASSIFIER_KIND_SVDD},
+    {"dwsvdd", v1::CLASSIFIER_KIND_DWSVDD},
+    {"default", v1::CLASSIFIER_KIND_DEFAULT}};
+
 }  // namespace
+
+absl::StatusOr<v1::ClassifierKind> ClassifierKindFromName(absl::string_view name) {
+  for (const auto& [n, kind] : kNames) {
+    if (name == n) return kind;
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown classifier '", name, "' (want geometric, svdd, dwsvdd or default)"));
+}
+
+std::string ClassifierName(v1::ClassifierKind kind) {
+  for (const auto& [n, k] : kNames) {
+    if (k == kind) return n;
+  }
+  return "unspecified";
+}
 
 absl::StatusOr<std::unique_ptr<LegClassifierInterface>> CreateLegClassifier(
     const v1::ClassifierConfig& config, const v1::LegModel* model) {

@@ -1,6 +1,9 @@
 #pragma once
 
 #include <memory>
+#include <string>
+
+#include "absl/strings/string_view.h"
 
 #include "absl/status/statusor.h"
 #include "legd/v1/leg_model.pb.h"
@@ -14,5 +17,10 @@ namespace legd::perception {
 // error, not a silent substitution).
 absl::StatusOr<std::unique_ptr<LegClassifierInterface>> CreateLegClassifier(
     const v1::ClassifierConfig& config, const v1::LegModel* model);
+
+// "geometric", "svdd", "dwsvdd", "default": the names tools take on their
+// command lines and the model files' stems in models/.
+absl::StatusOr<v1::ClassifierKind> ClassifierKindFromName(absl::string_view name);
+std::string ClassifierName(v1::ClassifierKind kind);
 
 }  // namespace legd::perception

@@ -8,6 +8,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "legd/v1/config.pb.h"
 #include "nlohmann/json.hpp"
@@ -43,18 +44,8 @@ int main(int argc, char** argv) {
       "detector with legd's tracker on an annotated bag.");
   absl::ParseCommandLine(argc, argv);
   const std::string detector = absl::GetFlag(FLAGS_detector);
-  legd::v1::ClassifierKind kind;
-  if (detector == "geometric") {
-    kind = legd::v1::CLASSIFIER_KIND_GEOMETRIC;
-  } else if (detector == "svdd") {
-    kind = legd::v1::CLASSIFIER_KIND_SVDD;
-  } else if (detector == "dwsvdd") {
-    kind = legd::v1::CLASSIFIER_KIND_DWSVDD;
-  } else if (detector == "default") {
-    kind = legd::v1::CLASSIFIER_KIND_DEFAULT;
-  } else {
-    return Fail(absl::InvalidArgumentError("--detector must be geometric, svdd, dwsvdd or default"), 2);
-  }
+  auto kind = legd::perception::ClassifierKindFromName(detector);
+  if (!kind.ok()) return Fail(absl::InvalidArgumentError(absl::StrCat("--detector: ", kind.status().message())), 2);
   auto uri = legd::drivers::ParseBagUri(absl::GetFlag(FLAGS_dataset));
   if (!uri.ok()) return Fail(uri.status(), 2);
 
@@ -62,15 +53,10 @@ int main(int argc, char** argv) {
   auto config = legd::BuildDaemonConfig(cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
   if (!config.ok()) return Fail(config.status(), 2);
   auto perception = config->perception();
-  perception.mutable_classifier()->set_kind(kind);
-
-  legd::v1::LegModel model;
-  if (kind != legd::v1::CLASSIFIER_KIND_GEOMETRIC) {
-    auto m = legd::ReadLegModelFile(absl::GetFlag(FLAGS_models_dir) + "/" + detector + ".legmodel");
-    if (!m.ok()) return Fail(m.status());
-    model = *m;
-  }
-  auto classifier = legd::perception::CreateLegClassifier(perception.classifier(), &model);
+  perception.mutable_classifier()->set_kind(*kind);
+  perception.mutable_classifier()->set_model_path(absl::GetFlag(FLAGS_models_dir) + "/" + detector +
+                                                  ".legmodel");
+  auto classifier = legd::LoadLegClassifier(perception.classifier());
   if (!classifier.ok()) return Fail(classifier.status());
 
   if (!absl::GetFlag(FLAGS_json)) std::cerr << "legd-eval: reading " << uri->path << "\n";
