@@ -1,5 +1,6 @@
 // The R2000 packet layer on the real captures in ../shared/data/r2000/.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -207,6 +208,11 @@ TEST(R2000AssemblerTest, LossDropsTheScanOrPublishesItWithNaN) {
   std::vector<ScanPacket> lossy(packets.begin() + start, packets.begin() + start + 16);
   ASSERT_EQ(lossy.back().header.first_index + lossy.back().header.num_points_packet, 5040);
   lossy.erase(lossy.begin() + 2);
+  // The next scan's first packet is what shows the scan will not complete
+  // (packets of one scan may arrive out of order).
+  ScanPacket next = lossy.front();
+  ++next.header.scan_number;
+  lossy.push_back(next);
   for (bool publish : {false, true}) {
     ScanAssembler a(publish);
     std::optional<perception::LaserScan> got;
@@ -222,6 +228,57 @@ TEST(R2000AssemblerTest, LossDropsTheScanOrPublishesItWithNaN) {
       EXPECT_GE(nan, 332);
     }
   }
+}
+
+TEST(R2000AssemblerTest, PacketsOfOneScanInAnyOrder) {
+  auto raw = ReadCapture("dump_r2000_C_large.txt");
+  std::vector<ScanPacket> packets;
+  for (const auto& r : raw) packets.push_back(*ParseScanPacket(r));
+  size_t start = 0;
+  while (packets[start].header.packet_number != 1) ++start;
+  std::vector<ScanPacket> scan(packets.begin() + start, packets.begin() + start + 16);
+  ScanAssembler in_order;
+  std::optional<perception::LaserScan> expected;
+  for (const auto& p : scan) {
+    if (auto s = in_order.Add(p)) expected = s;
+  }
+  ASSERT_TRUE(expected.has_value());
+  std::mt19937 rng(5);
+  std::shuffle(scan.begin(), scan.end(), rng);
+  ScanAssembler a;
+  std::optional<perception::LaserScan> got;
+  for (const auto& p : scan) {
+    if (auto s = a.Add(p)) got = s;
+  }
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(a.lost_packets(), 0u);
+  EXPECT_NEAR(got->angle_min_rad, expected->angle_min_rad, 1e-12);
+  EXPECT_NEAR(got->angle_increment_rad, expected->angle_increment_rad, 1e-15);
+  for (size_t i = 0; i < got->ranges_m.size(); ++i) {
+    if (std::isnan(expected->ranges_m[i])) {
+      EXPECT_TRUE(std::isnan(got->ranges_m[i]));
+    } else {
+      EXPECT_EQ(got->ranges_m[i], expected->ranges_m[i]) << i;
+    }
+  }
+}
+
+TEST(R2000AssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) {
+  ScanAssembler a;
+  ScanPacket p;
+  p.header.type = PacketType::kA;
+  p.header.num_points_scan = 4;
+  p.header.packet_number = 1;
+  p.header.angular_increment = 900000;
+  p.distance_mm = {1000, 1000, 1000, 1000};
+  p.header.scan_number = 10;
+  EXPECT_TRUE(a.Add(p).has_value());
+  p.header.scan_number = 13;  // 11 and 12 never came
+  EXPECT_TRUE(a.Add(p).has_value());
+  EXPECT_EQ(a.lost_packets(), 2u);
+  p.header.first_index = 2;   // 2 + 4 points > 4
+  EXPECT_FALSE(a.Add(p).has_value());
+  EXPECT_EQ(a.rejected_packets(), 1u);
 }
 
 TEST(R2000AssemblerTest, ScanNumberWrapAndClockwiseRotation) {
