@@ -1,2 +1,3 @@
+add_subdirectory(net)
 add_subdirectory(bag)
 add_subdirectory(r2000)

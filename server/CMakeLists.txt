@@ -7,6 +7,7 @@ add_subdirectory(pipeline)
 # the pieces every part of the daemon and the tools share.
 add_library(legd_core STATIC
   common/logging.cc
+  common/termination_signals.cc
   config/config_loader.cc
   config/config_validator.cc
   config/host_port.cc
@@ -44,7 +45,6 @@ add_library(legd_app STATIC
   app/heartbeat.cc
   app/legd_app.cc
   app/scan_processor.cc
-  app/termination_signals.cc
 )
 target_link_libraries(legd_app
   PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_evaluation

@@ -3,3 +3,25 @@ add_library(legd_r2000 STATIC capture_file.cc scan_assembler.cc scan_packet.cc s
 target_include_directories(legd_r2000 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_r2000 PUBLIC legd_perception absl::statusor absl::span
   PRIVATE absl::strings legd_warnings)
+
+# PFSDP replies and the sensor's scan settings: pure, shared by driver and emulator.
+add_library(legd_r2000_protocol STATIC pfsdp_reply.cc scan_settings.cc)
+target_include_directories(legd_r2000_protocol PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_r2000_protocol PUBLIC absl::status absl::statusor absl::span
+  nlohmann_json::nlohmann_json PRIVATE absl::strings legd_warnings)
+
+# The emulated device: HTTP via civetweb, scan output over POSIX sockets.
+add_library(legd_r2000_emulator STATIC
+  emulator/emulator_faults_flag.cc
+  emulator/packet_generator.cc
+  emulator/parameter_store.cc
+  emulator/r2000_emulator.cc
+  emulator/static_scene.cc
+)
+target_link_libraries(legd_r2000_emulator
+  PUBLIC legd_r2000 legd_r2000_protocol legd_net absl::synchronization absl::time
+  PRIVATE civetweb::civetweb absl::strings legd_warnings)
+
+add_executable(r2000-emulator emulator/r2000_emulator_main.cc)
+target_link_libraries(r2000-emulator PRIVATE legd_r2000_emulator legd_core absl::flags
+  absl::flags_parse absl::flags_usage legd_warnings)

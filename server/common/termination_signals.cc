@@ -1,4 +1,4 @@
-#include "server/app/termination_signals.h"
+#include "server/common/termination_signals.h"
 
 #include <pthread.h>
 #include <signal.h>

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <netinet/in.h>
+
+#include <cstdint>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+
+namespace legd::net {
+
+// Owns a file descriptor; closes it once.
+class UniqueFd {
+ public:
+  UniqueFd() = default;
+  explicit UniqueFd(int fd) : fd_(fd) {}
+  UniqueFd(UniqueFd&& o) noexcept : fd_(o.release()) {}
+  UniqueFd& operator=(UniqueFd&& o) noexcept;
+  UniqueFd(const UniqueFd&) = delete;
+  UniqueFd& operator=(const UniqueFd&) = delete;
+  ~UniqueFd() { reset(); }
+
+  int get() const { return fd_; }
+  bool valid() const { return fd_ >= 0; }
+  int release();
+  void reset(int fd = -1);
+
+ private:
+  int fd_ = -1;
+};
+
+// An IPv4 socket address from a numeric host or a name ("localhost").
+absl::StatusOr<sockaddr_in> ResolveIpv4(const std::string& host, uint16_t port);
+std::string FormatIpv4(const sockaddr_in& addr);  // "1.2.3.4:port"
+
+// A listening TCP socket on host:port (0: any free port), non-blocking.
+absl::StatusOr<UniqueFd> ListenTcp(const std::string& host, uint16_t port, int backlog = 4);
+// A connected TCP socket within `timeout`, blocking afterwards, TCP_NODELAY.
+absl::StatusOr<UniqueFd> ConnectTcp(const std::string& host, uint16_t port, absl::Duration timeout);
+// A UDP socket bound to host:port (0: any free port).
+absl::StatusOr<UniqueFd> BindUdp(const std::string& host, uint16_t port);
+
+// The local port of a bound socket.
+absl::StatusOr<uint16_t> LocalPort(int fd);
+// The local IPv4 address this host uses to reach `host`, for telling a
+// device where to send UDP (connect() on a UDP socket sends nothing).
+absl::StatusOr<std::string> LocalAddressTowards(const std::string& host);
+
+// Waits until `fd` is readable: true, false on timeout, or an error.
+absl::StatusOr<bool> WaitReadable(int fd, absl::Duration timeout);
+
+}  // namespace legd::net
