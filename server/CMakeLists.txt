@@ -41,13 +41,14 @@ target_link_libraries(legd_rpc
 add_library(legd_app STATIC
   app/bag_replay_source.cc
   app/capture_replay_source.cc
+  app/r2000_source.cc
   app/replay_source.cc
   app/heartbeat.cc
   app/legd_app.cc
   app/scan_processor.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_evaluation
+  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_evaluation
          legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 

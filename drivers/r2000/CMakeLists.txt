@@ -25,3 +25,16 @@ target_link_libraries(legd_r2000_emulator
 add_executable(r2000-emulator emulator/r2000_emulator_main.cc)
 target_link_libraries(r2000-emulator PRIVATE legd_r2000_emulator legd_core absl::flags
   absl::flags_parse absl::flags_usage legd_warnings)
+
+# The live driver: PFSDP over libcurl, scan data over TCP or UDP.
+add_library(legd_r2000_driver STATIC
+  curl_http_client.cc
+  pfsdp_client.cc
+  r2000_driver.cc
+  r2000_options.cc
+  sensor_clock.cc
+  watchdog_feeder.cc
+)
+target_link_libraries(legd_r2000_driver
+  PUBLIC legd_r2000 legd_r2000_protocol legd_net legd_core absl::synchronization absl::time
+  PRIVATE CURL::libcurl absl::strings legd_warnings)

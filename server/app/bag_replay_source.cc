@@ -8,10 +8,10 @@ namespace legd {
 void BagReplaySource::Run() {
   auto ds = drivers::LoadAnnotatedBag(uri_.path, uri_.topic);
   if (!ds.ok()) {
-    on_state_(false, true, std::string(ds.status().message()));
+    on_state_(v1::COMPONENT_STATE_FAILED, std::string(ds.status().message()));
     return;
   }
-  on_state_(true, false,
+  on_state_(v1::COMPONENT_STATE_RUNNING,
             absl::StrCat("bag://", uri_.path, " (", ds->frames.size(), " scans at ", uri_.rate,
                          "x)"));
   const absl::Time wall0 = absl::Now();
@@ -21,7 +21,7 @@ void BagReplaySource::Run() {
     if (!SleepUntil(wall0 + (f.bag_time - bag0) / uri_.rate)) return;
     on_frame_(f, k);
   }
-  on_state_(false, false, absl::StrCat("bag://", uri_.path, ": end of bag after ",
+  on_state_(v1::COMPONENT_STATE_STOPPED, absl::StrCat("bag://", uri_.path, ": end of bag after ",
                                        ds->frames.size(), " scans"));
 }
 

@@ -7,7 +7,7 @@
 namespace legd {
 
 void CaptureReplaySource::Run() {
-  on_state_(true, false,
+  on_state_(v1::COMPONENT_STATE_RUNNING,
             absl::StrCat("capture://", options_.path, " (", packets_.size(), " packets at ",
                          options_.rate, "x", options_.loop ? ", looping" : "", ")"));
   const double t0 = packets_.front().header.timestamp_s();
@@ -34,7 +34,7 @@ void CaptureReplaySource::Run() {
     }
     if (!options_.loop) break;
   }
-  on_state_(false, false,
+  on_state_(v1::COMPONENT_STATE_STOPPED,
             absl::StrCat("capture://", options_.path, ": end after ", scans, " scans"));
 }
 

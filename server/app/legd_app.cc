@@ -11,6 +11,7 @@
 #include "drivers/r2000/capture_file.h"
 #include "server/app/bag_replay_source.h"
 #include "server/app/capture_replay_source.h"
+#include "server/app/r2000_source.h"
 #include "server/common/logging.h"
 #include "server/config/source_uri.h"
 
@@ -88,13 +89,9 @@ absl::Status LegdApp::StartSource() {
   ScanSourceInterface::FrameCallback on_frame = [this](const drivers::AnnotatedFrame& f, size_t k) {
     processor_->Process(f, k);
   };
-  ScanSourceInterface::StateCallback on_state = [this](bool running, bool failed,
+  ScanSourceInterface::StateCallback on_state = [this](v1::ComponentState state,
                                                        const std::string& detail) {
-    components_.Set("source",
-                    failed    ? v1::COMPONENT_STATE_FAILED
-                    : running ? v1::COMPONENT_STATE_RUNNING
-                              : v1::COMPONENT_STATE_STOPPED,
-                    detail);
+    components_.Set("source", state, detail);
   };
   std::unique_ptr<ScanSourceInterface> source;
   if (parsed->scheme == "bag") {
@@ -118,10 +115,15 @@ absl::Status LegdApp::StartSource() {
     auto packets = r2000::ReadCaptureFile(o.path);
     if (!packets.ok()) return config_error(packets.status());
     source = std::make_unique<CaptureReplaySource>(o, std::move(*packets), on_frame, on_state);
+  } else if (parsed->scheme == "r2000") {
+    auto options = r2000::R2000OptionsFromUri(*parsed);
+    if (!options.ok()) return config_error(options.status());
+    // A device that is not there yet is not a start-up error: the source
+    // keeps trying (DEGRADED) until it answers.
+    source = std::make_unique<R2000Source>(*options, &metrics_, on_frame, on_state);
   } else {
     return config_error(absl::InvalidArgumentError(absl::StrCat(
-        "unsupported scheme '", parsed->scheme, "://' (want bag:// or capture://; r2000:// is not "
-        "implemented yet)")));
+        "unsupported scheme '", parsed->scheme, "://' (want bag://, capture:// or r2000://)")));
   }
   auto processor = ScanProcessor::Create(config_, parsed->path, &metrics_);
   if (!processor.ok()) return processor.status();

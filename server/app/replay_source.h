@@ -7,17 +7,18 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "drivers/bag/annotated_bag.h"
+#include "legd/v1/daemon.pb.h"
 
 namespace legd {
 
 // A scan source: delivers frames (scan, optional odometry pose, optional
 // ground truth) on its own thread until stopped. The pipeline cannot tell a
-// bag, a capture or (later) a live sensor apart.
+// bag, a capture or a live sensor apart.
 class ScanSourceInterface {
  public:
   using FrameCallback = std::function<void(const drivers::AnnotatedFrame& frame, size_t index)>;
-  // running / failed / detail, for the "source" component.
-  using StateCallback = std::function<void(bool running, bool failed, const std::string& detail)>;
+  // The "source" component's state and a one-line detail.
+  using StateCallback = std::function<void(v1::ComponentState state, const std::string& detail)>;
 
   virtual ~ScanSourceInterface() = default;
   virtual void Start() = 0;

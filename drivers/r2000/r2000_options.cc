@@ -1,0 +1,75 @@
+#include "drivers/r2000/r2000_options.h"
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "drivers/r2000/scan_settings.h"
+#include "server/config/host_port.h"
+
+namespace legd::r2000 {
+namespace {
+
+absl::StatusOr<int64_t> IntParam(const SourceUri& uri, const std::string& key, int64_t fallback,
+                                 int64_t lo, int64_t hi) {
+  const auto it = uri.params.find(key);
+  if (it == uri.params.end()) return fallback;
+  int64_t v;
+  if (!absl::SimpleAtoi(it->second, &v) || v < lo || v > hi) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(key, "=", it->second, " must be an integer in ", lo, "..", hi));
+  }
+  return v;
+}
+
+}  // namespace
+
+absl::StatusOr<R2000Options> R2000OptionsFromUri(const SourceUri& uri) {
+  if (auto s = CheckUriKeys(uri, {"transport", "packet_type", "scan_frequency_hz", "samples_per_scan",
+                                  "watchdog_timeout_ms", "data_timeout_ms", "publish_incomplete"});
+      !s.ok()) {
+    return s;
+  }
+  R2000Options o;
+  if (uri.path.empty()) return absl::InvalidArgumentError("r2000:// needs a host: r2000://HOST[:PORT]");
+  auto hp = ParseHostPort(uri.path);
+  if (hp.ok()) {
+    if (hp->port == 0) return absl::InvalidArgumentError("r2000:// HTTP port 0 is not a device port");
+    o.host = hp->host;
+    o.http_port = hp->port;
+  } else if (uri.path.find(':') == std::string::npos) {
+    o.host = uri.path;  // the device's default port 80
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat("r2000://", uri.path, ": ", hp.status().message()));
+  }
+  if (const auto t = uri.params.find("transport"); t != uri.params.end()) {
+    if (t->second == "tcp") o.transport = Transport::kTcp;
+    else if (t->second == "udp") o.transport = Transport::kUdp;
+    else return absl::InvalidArgumentError(absl::StrCat("transport=", t->second, " must be tcp or udp"));
+  }
+  if (const auto t = uri.params.find("packet_type"); t != uri.params.end()) {
+    if (t->second == "A") o.packet_type = PacketType::kA;
+    else if (t->second == "B") o.packet_type = PacketType::kB;
+    else if (t->second == "C") o.packet_type = PacketType::kC;
+    else return absl::InvalidArgumentError(absl::StrCat("packet_type=", t->second, " must be A, B or C"));
+  }
+  auto freq = IntParam(uri, "scan_frequency_hz", o.scan_frequency_hz, 10, 50);
+  if (!freq.ok()) return freq.status();
+  auto samples = IntParam(uri, "samples_per_scan", o.samples_per_scan, 72, 25200);
+  if (!samples.ok()) return samples.status();
+  auto watchdog = IntParam(uri, "watchdog_timeout_ms", o.watchdog_timeout_ms, 300, 3600000);
+  if (!watchdog.ok()) return watchdog.status();
+  auto data = IntParam(uri, "data_timeout_ms", 1000, 100, 60000);
+  if (!data.ok()) return data.status();
+  auto incomplete = BoolParam(uri, "publish_incomplete", false);
+  if (!incomplete.ok()) return incomplete.status();
+  o.scan_frequency_hz = static_cast<int>(*freq);
+  o.samples_per_scan = static_cast<int>(*samples);
+  if (auto s = CheckScanSettings(o.scan_frequency_hz, o.samples_per_scan); !s.ok()) {
+    return absl::InvalidArgumentError(s.message());
+  }
+  o.watchdog_timeout_ms = *watchdog;
+  o.data_timeout = absl::Milliseconds(*data);
+  o.publish_incomplete = *incomplete;
+  return o;
+}
+
+}  // namespace legd::r2000
