@@ -116,7 +116,15 @@ add_dependencies(eval_end_to_end_test legd-eval)
 legd_test(source_integration_test LABELS integration TIMEOUT 300 SOURCES
   integration/source_integration_test.cc
   LIBS legd_client nlohmann_json::nlohmann_json)
-add_dependencies(source_integration_test legd legd-eval)
+add_dependencies(source_integration_test legd legd-eval r2000-emulator)
 legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_packet_test.cc
-  LIBS legd_r2000)
+  drivers/r2000/pfsdp_reply_test.cc
+  drivers/r2000/r2000_options_test.cc
+  drivers/r2000/emulator/packet_generator_test.cc
+  drivers/r2000/emulator/parameter_store_test.cc
+  LIBS legd_r2000 legd_r2000_driver legd_r2000_emulator)
+legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
+  drivers/r2000/r2000_driver_test.cc
+  drivers/r2000/emulator/r2000_emulator_test.cc
+  LIBS legd_r2000_driver legd_r2000_emulator)

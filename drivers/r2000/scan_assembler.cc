@@ -1,5 +1,6 @@
 #include "drivers/r2000/scan_assembler.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -8,6 +9,9 @@ namespace {
 
 constexpr double kTenThousandthDegToRad = M_PI / 180.0 / 10000.0;
 
+// How far `a` is ahead of `b` in wrapping scan numbers (negative: behind).
+int Ahead(uint16_t a, uint16_t b) { return static_cast<int16_t>(static_cast<uint16_t>(a - b)); }
+
 }  // namespace
 
 uint64_t ScanAssembler::PacketsFor(size_t points) const {
@@ -15,55 +19,68 @@ uint64_t ScanAssembler::PacketsFor(size_t points) const {
   return (points + per - 1) / per;
 }
 
-void ScanAssembler::Begin(const ScanPacket& p) {
+void ScanAssembler::Begin(Slot* slot, const ScanPacket& p) {
   const PacketHeader& h = p.header;
-  if (have_previous_) {
-    // Whole scans skipped between the previous one and this one.
-    const uint16_t gap = static_cast<uint16_t>(h.scan_number - previous_scan_number_);
-    if (gap > 1 && gap < 0x8000) lost_ += (gap - 1) * PacketsFor(h.num_points_scan);
+  slot->joined_late = !have_newest_;
+  if (have_newest_) {
+    // Whole scans skipped between the newest one and this one.
+    const int gap = Ahead(h.scan_number, newest_scan_number_);
+    if (gap > 1) lost_ += (gap - 1) * PacketsFor(h.num_points_scan);
   }
-  have_previous_ = true;
-  previous_scan_number_ = h.scan_number;
-  active_ = true;
-  first_ = h;
-  seen_.assign(1, false);
-  ranges_.assign(h.num_points_scan, std::numeric_limits<float>::quiet_NaN());
-  intensities_.assign(p.amplitude.empty() ? 0 : h.num_points_scan, 0.0f);
-  received_ = 0;
-  lo_index_ = hi_index_ = h.first_index;
-  lo_angle_ = hi_angle_ = h.first_angle;
+  if (!have_newest_ || Ahead(h.scan_number, newest_scan_number_) > 0) newest_scan_number_ = h.scan_number;
+  have_newest_ = true;
+  slot->active = true;
+  slot->first = h;
+  slot->seen.assign(1, false);
+  slot->ranges.assign(h.num_points_scan, std::numeric_limits<float>::quiet_NaN());
+  slot->intensities.assign(p.amplitude.empty() ? 0 : h.num_points_scan, 0.0f);
+  slot->received = 0;
+  slot->lo_index = slot->hi_index = h.first_index;
+  slot->lo_angle = slot->hi_angle = h.first_angle;
 }
 
-perception::LaserScan ScanAssembler::Finish() {
+std::optional<perception::LaserScan> ScanAssembler::GiveUp(Slot* slot) {
+  ++incomplete_;
+  // A scan joined in the middle (the first after start-up) lost nothing.
+  if (!(slot->joined_late && !(slot->seen.size() > 1 && slot->seen[1]))) {
+    lost_ += PacketsFor(slot->first.num_points_scan - slot->received);
+  }
+  if (publish_incomplete_) return Finish(slot);
+  slot->active = false;
+  return std::nullopt;
+}
+
+perception::LaserScan ScanAssembler::Finish(Slot* slot) {
+  const PacketHeader& first = slot->first;
   perception::LaserScan s;
-  s.sequence = first_.scan_number;
+  s.sequence = first.scan_number;
   // Sensor clock (NTP 32.32), not host time: mapping it needs an offset
   // estimate, which the live source adds.
-  s.acquisition_time = absl::UnixEpoch() + absl::Seconds(first_.timestamp_s());
+  s.acquisition_time = absl::UnixEpoch() + absl::Seconds(first.timestamp_s());
   double inc_tenk;
-  if (hi_index_ != lo_index_) {
+  if (slot->hi_index != slot->lo_index) {
     // Measured across the scan from two packets' first_angle: exact to
     // 1e-4 degree, unlike the rounded per-packet angular_increment.
-    inc_tenk = static_cast<double>(hi_angle_ - lo_angle_) / (hi_index_ - lo_index_);
-  } else if (first_.num_points_scan > 0 &&
-             std::abs(first_.angular_increment) * first_.num_points_scan > 3590000) {
-    inc_tenk = (first_.angular_increment < 0 ? -3600000.0 : 3600000.0) / first_.num_points_scan;
+    inc_tenk = static_cast<double>(slot->hi_angle - slot->lo_angle) / (slot->hi_index - slot->lo_index);
+  } else if (first.num_points_scan > 0 &&
+             std::abs(first.angular_increment) * first.num_points_scan > 3590000) {
+    inc_tenk = (first.angular_increment < 0 ? -3600000.0 : 3600000.0) / first.num_points_scan;
   } else {
-    inc_tenk = first_.angular_increment;
+    inc_tenk = first.angular_increment;
   }
   s.angle_increment_rad = inc_tenk * kTenThousandthDegToRad;
-  s.angle_min_rad = (lo_angle_ - inc_tenk * lo_index_) * kTenThousandthDegToRad;
+  s.angle_min_rad = (slot->lo_angle - inc_tenk * slot->lo_index) * kTenThousandthDegToRad;
   s.range_min_m = 0;
   s.range_max_m = 100;  // beyond the R2000's 30 m; invalid returns are NaN already
-  s.ranges_m = std::move(ranges_);
-  s.intensities = std::move(intensities_);
-  if (first_.scan_frequency_mhz > 0 && first_.num_points_scan > 0) {
-    const double dt = 1000.0 / first_.scan_frequency_mhz / first_.num_points_scan;
+  s.ranges_m = std::move(slot->ranges);
+  s.intensities = std::move(slot->intensities);
+  if (first.scan_frequency_mhz > 0 && first.num_points_scan > 0) {
+    const double dt = 1000.0 / first.scan_frequency_mhz / first.num_points_scan;
     s.beam_time_offset_s.resize(s.ranges_m.size());
     for (size_t i = 0; i < s.ranges_m.size(); ++i) s.beam_time_offset_s[i] = static_cast<float>(i * dt);
   }
-  active_ = false;
-  received_ = 0;
+  slot->active = false;
+  slot->received = 0;
   return s;
 }
 
@@ -74,41 +91,71 @@ std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p) {
     return std::nullopt;
   }
   std::optional<perception::LaserScan> out;
-  const bool repeated = active_ && h.packet_number < seen_.size() && seen_[h.packet_number];
-  if (active_ && (h.scan_number != first_.scan_number ||
-                  h.num_points_scan != first_.num_points_scan || repeated)) {
-    // The scan being built never completed.
-    ++incomplete_;
-    // A scan joined in the middle (the first after start-up) lost nothing.
-    const bool joined_late = !counted_first_ && !(seen_.size() > 1 && seen_[1]);
-    if (!joined_late) lost_ += PacketsFor(first_.num_points_scan - received_);
-    if (publish_incomplete_) out = Finish();
-    active_ = false;
+  Slot* slot = nullptr;
+  for (Slot& s : slots_) {
+    if (s.active && s.first.scan_number == h.scan_number) slot = &s;
   }
-  if (!active_) {
-    if (have_previous_) counted_first_ = true;
-    Begin(p);
+  if (slot != nullptr && (h.num_points_scan != slot->first.num_points_scan ||
+                          (h.packet_number < slot->seen.size() && slot->seen[h.packet_number]))) {
+    // Same number, different scan: a restart, or a capture replayed in a loop.
+    out = GiveUp(slot);
+    Begin(slot, p);
+  } else if (slot == nullptr) {
+    const int behind = have_newest_ ? -Ahead(h.scan_number, newest_scan_number_) : 0;
+    if (behind > 2) {
+      // Far behind: the numbering restarted (a sensor reboot), not a late
+      // packet. Start over.
+      for (Slot& s : slots_) {
+        if (s.active && !out) out = GiveUp(&s);
+        s.active = false;
+      }
+      have_newest_ = false;
+    } else if (behind > 0) {
+      // Older than the scans in flight: that scan was given up already.
+      bool older_than_all = true;
+      for (const Slot& s : slots_) {
+        if (s.active && Ahead(h.scan_number, s.first.scan_number) > 0) older_than_all = false;
+      }
+      if (older_than_all) {
+        ++rejected_;
+        return std::nullopt;
+      }
+    }
+    // A free slot, else the one holding the oldest scan.
+    slot = &slots_[0];
+    for (Slot& s : slots_) {
+      if (!s.active) {
+        slot = &s;
+        break;
+      }
+      if (Ahead(s.first.scan_number, slot->first.scan_number) < 0) slot = &s;
+    }
+    if (slot->active) out = GiveUp(slot);
+    Begin(slot, p);
   }
-  if (h.packet_number >= seen_.size()) seen_.resize(h.packet_number + 1u, false);
-  seen_[h.packet_number] = true;
+  if (h.packet_number >= slot->seen.size()) slot->seen.resize(h.packet_number + 1u, false);
+  slot->seen[h.packet_number] = true;
   points_per_packet_ = std::max(points_per_packet_, p.distance_mm.size());
   for (size_t i = 0; i < p.distance_mm.size(); ++i) {
     const size_t k = h.first_index + i;
-    ranges_[k] = PointRangeM(p, i);
-    if (!intensities_.empty() && i < p.amplitude.size()) intensities_[k] = p.amplitude[i];
+    slot->ranges[k] = PointRangeM(p, i);
+    if (!slot->intensities.empty() && i < p.amplitude.size()) slot->intensities[k] = p.amplitude[i];
   }
-  received_ += p.distance_mm.size();
-  if (h.first_index < lo_index_) {
-    lo_index_ = h.first_index;
-    lo_angle_ = h.first_angle;
+  slot->received += p.distance_mm.size();
+  if (h.first_index < slot->lo_index) {
+    slot->lo_index = h.first_index;
+    slot->lo_angle = h.first_angle;
   }
-  if (h.first_index > hi_index_) {
-    hi_index_ = h.first_index;
-    hi_angle_ = h.first_angle;
+  if (h.first_index > slot->hi_index) {
+    slot->hi_index = h.first_index;
+    slot->hi_angle = h.first_angle;
   }
-  if (received_ >= first_.num_points_scan) {
+  if (slot->received >= slot->first.num_points_scan) {
     ++complete_;
-    return Finish();
+    // A partial scan given up by this packet is dropped in favour of the
+    // complete one; both at once cannot be returned.
+    if (out) ++rejected_;
+    return Finish(slot);
   }
   return out;
 }

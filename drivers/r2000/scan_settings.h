@@ -7,8 +7,7 @@
 
 namespace legd::r2000 {
 
-// samples_per_scan values the R2000 accepts (device-protocols.md §A7; all
-// divide 25200).
+// samples_per_scan values the R2000 accepts (device-protocols.md §A7).
 absl::Span<const int> AllowedSamplesPerScan();
 
 // Checks a scan frequency (10..50 Hz, integer) and samples per scan (the

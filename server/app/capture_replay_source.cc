@@ -19,8 +19,13 @@ void CaptureReplaySource::Run() {
   const absl::Time wall0 = absl::Now();
   r2000::ScanAssembler assembler;
   size_t scans = 0;
+  // Each loop continues the scan numbering, as a sensor that kept running
+  // would; jumping back would look like late packets.
+  const uint16_t numbers = static_cast<uint16_t>(packets_.back().header.scan_number -
+                                                 packets_.front().header.scan_number + 1);
   for (int loop = 0;; ++loop) {
-    for (const auto& p : packets_) {
+    for (r2000::ScanPacket p : packets_) {
+      p.header.scan_number = static_cast<uint16_t>(p.header.scan_number + loop * numbers);
       const double when = loop * span + (p.header.timestamp_s() - t0);
       const absl::Time due = wall0 + absl::Seconds(when / options_.rate);
       if (!SleepUntil(due)) return;

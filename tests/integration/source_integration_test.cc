@@ -1,6 +1,7 @@
 // legd with recorded sources as its LiDAR: an annotated bag, whose online
 // CLEAR MOT counters on /metrics must equal what legd-eval computes for the
-// same data, and a real R2000 capture replayed through the packet layer.
+// same data, a real R2000 capture replayed through the packet layer, and the
+// live R2000 driver against the r2000-emulator binary.
 
 #include <signal.h>
 
@@ -91,10 +92,12 @@ TEST(BagSourceIntegrationTest, OnlineMotCountersEqualLegdEval) {
 TEST(BagSourceIntegrationTest, BadSourcesAreConfigErrors) {
   const std::string dir = testing::MakeTempDir();
   auto r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                                "--metrics_address=127.0.0.1:0", "--lidar=r2000://192.0.2.1"},
+                                "--metrics_address=127.0.0.1:0",
+                                "--lidar=r2000://127.0.0.1?samples_per_scan=1000"},
                                dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("source.lidar_uri"));
+  EXPECT_THAT(r.err, HasSubstr("samples_per_scan"));
   r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
                            "--metrics_address=127.0.0.1:0", "--lidar=capture:///no/such/capture.txt"},
                           dir, absl::Seconds(20));
@@ -155,6 +158,86 @@ TEST(CaptureSourceIntegrationTest, LoopedR2000CaptureStreamsScans) {
   const auto code = (*daemon)->process().Wait(absl::Seconds(3));
   ASSERT_TRUE(code.has_value()) << "stop with a streaming source within 3 s";
   EXPECT_EQ(*code, 0);
+  std::filesystem::remove_all(dir);
+}
+
+// Starts r2000-emulator and reads back its HTTP port.
+std::unique_ptr<testing::Subprocess> StartEmulator(const std::string& dir, int port, int* bound) {
+  const std::string ready = dir + "/emulator.json";
+  std::filesystem::remove(ready);
+  auto p = std::make_unique<testing::Subprocess>(
+      std::vector<std::string>{testing::BinaryPath("r2000-emulator"), "--http_port=" + std::to_string(port),
+                               "--ready_file=" + ready},
+      dir);
+  for (int i = 0; i < 200 && !std::filesystem::exists(ready); ++i) absl::SleepFor(absl::Milliseconds(20));
+  *bound = nlohmann::json::parse(testing::ReadFile(ready))["http_port"].get<int>();
+  return p;
+}
+
+double WaitForMetric(const std::string& metrics_address, const std::string& name, double at_least) {
+  double v = -1;
+  for (int i = 0; i < 300 && v < at_least; ++i) {
+    absl::SleepFor(absl::Milliseconds(50));
+    auto body = testing::HttpGet("http://" + metrics_address + "/metrics", absl::Seconds(5));
+    if (!body.ok()) continue;
+    const auto m = ParseMetrics(*body);
+    if (m.count(name)) v = m.at(name);
+  }
+  return v;
+}
+
+v1::ComponentStatus SourceComponent(const std::string& grpc_address) {
+  client::DaemonClient client(grpc_address, absl::Seconds(5));
+  auto st = client.GetStatus();
+  EXPECT_TRUE(st.ok()) << st.status();
+  for (const auto& c : st->components()) {
+    if (c.name() == "source") return c;
+  }
+  return {};
+}
+
+TEST(R2000SourceIntegrationTest, LegdStreamsFromTheEmulatorAndRidesOutItsRestart) {
+  const std::string dir = testing::MakeTempDir();
+  int port = 0;
+  auto emulator = StartEmulator(dir, 0, &port);
+  const std::string cfg = dir + "/legd.textproto";
+  std::ofstream(cfg) << "perception { classifier { model_path: \"" << testing::SourceDir()
+                     << "/models/default.legmodel\" } }\n";
+  auto daemon = testing::DaemonProcess::Start(
+      dir, {"--config=" + cfg, "--lidar=r2000://127.0.0.1:" + std::to_string(port) + "?scan_frequency_hz=20"});
+  ASSERT_TRUE(daemon.ok()) << daemon.status();
+  const std::string metrics = (*daemon)->metrics_address();
+  EXPECT_GE(WaitForMetric(metrics, "legd_scans_total", 20), 20);
+  EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected", 1), 1);
+  auto source = SourceComponent((*daemon)->grpc_address());
+  EXPECT_EQ(source.state(), v1::COMPONENT_STATE_RUNNING) << source.detail();
+  EXPECT_THAT(source.detail(), HasSubstr("Pepperl+Fuchs"));
+
+  // The device vanishes: legd stays up, degraded, and says why.
+  emulator->Signal(SIGKILL);
+  emulator->Wait(absl::Seconds(5));
+  for (int i = 0; i < 100 && source.state() != v1::COMPONENT_STATE_DEGRADED; ++i) {
+    absl::SleepFor(absl::Milliseconds(50));
+    source = SourceComponent((*daemon)->grpc_address());
+  }
+  EXPECT_EQ(source.state(), v1::COMPONENT_STATE_DEGRADED) << source.detail();
+  EXPECT_THAT(source.detail(), HasSubstr("reconnecting"));
+
+  // It comes back on the same port: legd reconnects by itself.
+  int again = 0;
+  emulator = StartEmulator(dir, port, &again);
+  ASSERT_EQ(again, port);
+  EXPECT_GE(WaitForMetric(metrics, "legd_lidar_reconnects_total", 1), 1);
+  EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected", 1), 1);
+
+  (*daemon)->process().Signal(SIGTERM);
+  const auto code = (*daemon)->process().Wait(absl::Seconds(3));
+  ASSERT_TRUE(code.has_value()) << "stop with a live source within 3 s";
+  EXPECT_EQ(*code, 0);
+  // legd released its handle on the way out.
+  emulator->Signal(SIGTERM);
+  ASSERT_TRUE(emulator->Wait(absl::Seconds(5)).has_value());
+  EXPECT_THAT(emulator->Stdout(), HasSubstr(" 0 handles open"));
   std::filesystem::remove_all(dir);
 }
 

@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <sys/socket.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -87,7 +88,20 @@ R2000Emulator::R2000Emulator(Options options)
       rng_(options_.seed) {}
 
 R2000Emulator::~R2000Emulator() {
-  if (http_ != nullptr) mg_stop(http_);
+  if (http_ != nullptr) {
+    // civetweb's listener polls in 2 s quanta; a connection wakes it, so
+    // stopping takes milliseconds instead of up to 2 s.
+    std::atomic<bool> stopped{false};
+    std::thread stopper([&] {
+      mg_stop(http_);
+      stopped = true;
+    });
+    while (!stopped) {
+      (void)net::ConnectTcp(options_.host, http_port_, absl::Milliseconds(50));
+      absl::SleepFor(absl::Milliseconds(5));
+    }
+    stopper.join();
+  }
   {
     absl::MutexLock l(&mu_);
     stop_ = true;
@@ -226,7 +240,10 @@ R2000Emulator::Reply R2000Emulator::HandleCommand(
       handles_.erase(h->id);
       return Ok();
     }
-    h->last_feed = absl::Now();  // any command on a handle counts as a sign of life
+    if (command == "start_scanoutput" ||
+        (command == "feed_watchdog" && !faults_.ignore_watchdog_feeds)) {
+      h->last_feed = absl::Now();
+    }
     if (command == "start_scanoutput") h->running = true;
     if (command == "stop_scanoutput") h->running = false;
     if (command == "get_scanoutput_config") {

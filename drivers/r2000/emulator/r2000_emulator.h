@@ -31,6 +31,7 @@ struct EmulatorFaults {
   double udp_reorder_probability = 0;  // UDP: a datagram held back behind the next
   bool v100_header = false;            // the 60-byte protocol 1.00 header
   bool stall = false;                  // keep connections open, send nothing
+  bool ignore_watchdog_feeds = false;  // accept feed_watchdog but let the watchdog expire
 };
 
 // An emulated R2000: the PFSDP HTTP command interface (GET only, one reply

@@ -208,9 +208,11 @@ TEST(R2000AssemblerTest, LossDropsTheScanOrPublishesItWithNaN) {
   std::vector<ScanPacket> lossy(packets.begin() + start, packets.begin() + start + 16);
   ASSERT_EQ(lossy.back().header.first_index + lossy.back().header.num_points_packet, 5040);
   lossy.erase(lossy.begin() + 2);
-  // The next scan's first packet is what shows the scan will not complete
-  // (packets of one scan may arrive out of order).
+  // Packets may arrive out of order across one scan boundary, so it takes
+  // the scan after next to show that this one will not complete.
   ScanPacket next = lossy.front();
+  ++next.header.scan_number;
+  lossy.push_back(next);
   ++next.header.scan_number;
   lossy.push_back(next);
   for (bool publish : {false, true}) {
@@ -263,6 +265,33 @@ TEST(R2000AssemblerTest, PacketsOfOneScanInAnyOrder) {
   }
 }
 
+TEST(R2000AssemblerTest, APacketLateAcrossTheScanBoundaryStillCompletesItsScan) {
+  auto raw = ReadCapture("dump_r2000_C_large.txt");
+  std::vector<ScanPacket> packets;
+  for (const auto& r : raw) packets.push_back(*ParseScanPacket(r));
+  size_t start = 0;
+  while (packets[start].header.packet_number != 1) ++start;
+  std::vector<ScanPacket> a(packets.begin() + start, packets.begin() + start + 16);
+  std::vector<ScanPacket> b = a;
+  for (auto& p : b) ++p.header.scan_number;
+  std::vector<ScanPacket> order(a.begin(), a.end() - 1);
+  order.push_back(b[0]);
+  order.push_back(a.back());  // late
+  order.insert(order.end(), b.begin() + 1, b.end());
+  ScanAssembler asm_;
+  int scans = 0;
+  for (const auto& p : order) scans += asm_.Add(p).has_value();
+  EXPECT_EQ(scans, 2);
+  EXPECT_EQ(asm_.incomplete_scans(), 0u);
+  EXPECT_EQ(asm_.lost_packets(), 0u);
+  // A packet of a scan already given up is late and dropped.
+  std::vector<ScanPacket> c = a;
+  for (auto& p : c) p.header.scan_number = static_cast<uint16_t>(p.header.scan_number + 2);
+  for (const auto& p : c) asm_.Add(p);
+  EXPECT_FALSE(asm_.Add(a[3]).has_value());
+  EXPECT_EQ(asm_.rejected_packets(), 1u);
+}
+
 TEST(R2000AssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) {
   ScanAssembler a;
   ScanPacket p;
@@ -276,6 +305,9 @@ TEST(R2000AssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) 
   p.header.scan_number = 13;  // 11 and 12 never came
   EXPECT_TRUE(a.Add(p).has_value());
   EXPECT_EQ(a.lost_packets(), 2u);
+  p.header.scan_number = 0;  // the sensor rebooted: numbering restarts
+  EXPECT_TRUE(a.Add(p).has_value());
+  EXPECT_EQ(a.rejected_packets(), 0u);
   p.header.first_index = 2;   // 2 + 4 points > 4
   EXPECT_FALSE(a.Add(p).has_value());
   EXPECT_EQ(a.rejected_packets(), 1u);
