@@ -128,3 +128,49 @@ legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/r2000/r2000_driver_test.cc
   drivers/r2000/emulator/r2000_emulator_test.cc
   LIBS legd_r2000_driver legd_r2000_emulator)
+
+# libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
+# beside the main build when clang is installed, and run briefly by
+# fuzz_smoke_test on seeds made from the real captures.
+find_program(LEGD_CLANGXX NAMES clang++-14 clang++)
+find_package(PkgConfig)
+if(LEGD_CLANGXX AND PkgConfig_FOUND)
+  pkg_check_modules(LEGD_FUZZ_ABSL REQUIRED absl_status absl_statusor absl_strings absl_span absl_time)
+  set(LEGD_FUZZ_DIR ${CMAKE_BINARY_DIR}/fuzz)
+  function(legd_fuzzer name)
+    set(out ${LEGD_FUZZ_DIR}/${name})
+    set(srcs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${name}.cc)
+    foreach(s ${ARGN})
+      list(APPEND srcs ${PROJECT_SOURCE_DIR}/${s})
+    endforeach()
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${LEGD_FUZZ_DIR}
+      COMMAND ${LEGD_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
+        -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR} ${srcs} -o ${out}
+        ${LEGD_FUZZ_ABSL_LDFLAGS}
+      DEPENDS ${srcs}
+      COMMENT "libFuzzer target ${name} (clang)"
+      VERBATIM)
+    add_custom_target(${name} ALL DEPENDS ${out})
+  endfunction()
+  legd_fuzzer(r2000_stream_fuzzer
+    drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc)
+  legd_fuzzer(pfsdp_reply_fuzzer drivers/r2000/pfsdp_reply.cc)
+  add_test(NAME fuzz_seeds COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/make_seeds.py
+    ${LEGD_FUZZ_DIR}/seeds)
+  set_tests_properties(fuzz_seeds PROPERTIES FIXTURES_SETUP fuzz_seeds ENVIRONMENT "${LEGD_TEST_ENV}"
+    LABELS fuzz)
+  # Each target for a bounded time; any crash, leak or timeout fails the
+  # test and leaves its reproducer in ${LEGD_FUZZ_DIR}/artifacts.
+  add_test(NAME fuzz_smoke_test COMMAND bash -c
+    "set -eo pipefail; mkdir -p artifacts; for f in r2000_stream_fuzzer pfsdp_reply_fuzzer; do \
+       rm -rf corpus/$f; mkdir -p corpus/$f; \
+       ./$f -max_total_time=10 -timeout=5 -rss_limit_mb=2048 -print_final_stats=0 \
+         -artifact_prefix=artifacts/$f- corpus/$f seeds/$f 2>&1 | tail -n 3; \
+     done"
+    WORKING_DIRECTORY ${LEGD_FUZZ_DIR})
+  set_tests_properties(fuzz_smoke_test PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 120
+    LABELS fuzz)
+else()
+  message(STATUS "clang++ not found: libFuzzer targets are not built")
+endif()

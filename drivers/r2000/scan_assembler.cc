@@ -61,9 +61,11 @@ perception::LaserScan ScanAssembler::Finish(Slot* slot) {
   if (slot->hi_index != slot->lo_index) {
     // Measured across the scan from two packets' first_angle: exact to
     // 1e-4 degree, unlike the rounded per-packet angular_increment.
-    inc_tenk = static_cast<double>(slot->hi_angle - slot->lo_angle) / (slot->hi_index - slot->lo_index);
+    // In 64 bits: a hostile packet's angles may be anything (found by fuzzing).
+    inc_tenk = static_cast<double>(int64_t{slot->hi_angle} - slot->lo_angle) /
+               (slot->hi_index - slot->lo_index);
   } else if (first.num_points_scan > 0 &&
-             std::abs(first.angular_increment) * first.num_points_scan > 3590000) {
+             std::abs(int64_t{first.angular_increment}) * first.num_points_scan > 3590000) {
     inc_tenk = (first.angular_increment < 0 ? -3600000.0 : 3600000.0) / first.num_points_scan;
   } else {
     inc_tenk = first.angular_increment;

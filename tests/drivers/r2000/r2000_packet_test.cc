@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "drivers/r2000/scan_assembler.h"
@@ -311,6 +312,30 @@ TEST(R2000AssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) 
   p.header.first_index = 2;   // 2 + 4 points > 4
   EXPECT_FALSE(a.Add(p).has_value());
   EXPECT_EQ(a.rejected_packets(), 1u);
+}
+
+// Found by r2000_stream_fuzzer: first_angle extremes overflowed the
+// increment estimate, and |INT32_MIN| overflowed the full-circle check.
+TEST(R2000AssemblerTest, ExtremeAnglesDoNotOverflow) {
+  ScanAssembler a;
+  ScanPacket p;
+  p.header.type = PacketType::kA;
+  p.header.num_points_scan = 2;
+  p.header.packet_number = 1;
+  p.header.first_angle = std::numeric_limits<int32_t>::min();
+  p.header.angular_increment = std::numeric_limits<int32_t>::min();
+  p.distance_mm = {1000};
+  EXPECT_FALSE(a.Add(p).has_value());
+  p.header.packet_number = 2;
+  p.header.first_index = 1;
+  p.header.first_angle = std::numeric_limits<int32_t>::max();
+  const auto s = a.Add(p);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_TRUE(std::isfinite(s->angle_increment_rad));
+  ScanAssembler b;
+  p.header.num_points_scan = 1;
+  p.header.first_index = 0;
+  EXPECT_TRUE(b.Add(p).has_value());
 }
 
 TEST(R2000AssemblerTest, ScanNumberWrapAndClockwiseRotation) {
