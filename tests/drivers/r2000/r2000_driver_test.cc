@@ -87,6 +87,7 @@ struct FaultCase {
   const char* name;
   Transport transport;
   EmulatorFaults faults;
+  PacketType packet_type = PacketType::kC;
 };
 
 class R2000DriverFaultTest : public ::testing::TestWithParam<FaultCase> {};
@@ -94,6 +95,7 @@ class R2000DriverFaultTest : public ::testing::TestWithParam<FaultCase> {};
 TEST_P(R2000DriverFaultTest, StreamsWholeCorrectScans) {
   DriverHarness h(GetParam().faults);
   h.options.transport = GetParam().transport;
+  h.options.packet_type = GetParam().packet_type;
   h.Start();
   ASSERT_TRUE(h.WaitForScans(20)) << h.driver->state().last_error;
   h.driver->Stop();
@@ -123,6 +125,8 @@ INSTANTIATE_TEST_SUITE_P(
     AllModes, R2000DriverFaultTest,
     ::testing::Values(
         FaultCase{"tcp", Transport::kTcp, {}}, FaultCase{"udp", Transport::kUdp, {}},
+        FaultCase{"tcp_type_a", Transport::kTcp, {}, PacketType::kA},
+        FaultCase{"udp_type_b", Transport::kUdp, {}, PacketType::kB},
         FaultCase{"tcp_split", Transport::kTcp, Faults([](EmulatorFaults* f) { f->split_writes = true; })},
         FaultCase{"tcp_garbage", Transport::kTcp,
                   Faults([](EmulatorFaults* f) { f->garbage_probability = 0.3; f->split_writes = true; })},

@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/pfsdp_reply.h"
+#include "drivers/r2000/stream_framer.h"
 #include "gtest/gtest.h"
 
 namespace legd::r2000 {
@@ -112,6 +113,38 @@ TEST_F(R2000EmulatorTest, AnUnfedWatchdogDropsTheHandle) {
   EXPECT_EQ(emu_->open_handles(), 0);
   EXPECT_EQ(emu_->stats().watchdog_expiries, 1u);
   EXPECT_EQ(emu_->HandleCommand("feed_watchdog", {{"handle", id}}).body["error_code"], kPfsdpInvalidHandle);
+}
+
+TEST_F(R2000EmulatorTest, TcpOutputFlagsNewSettingsAfterAFrequencyChange) {
+  const auto r = emu_->HandleCommand("request_handle_tcp", {{"packet_type", "C"}});
+  ASSERT_EQ(r.body["error_code"], 0);
+  const std::string id = r.body["handle"];
+  auto fd = net::ConnectTcp("127.0.0.1", r.body["port"].get<uint16_t>(), absl::Seconds(2));
+  ASSERT_TRUE(fd.ok()) << fd.status();
+  ASSERT_EQ(emu_->HandleCommand("start_scanoutput", {{"handle", id}}).body["error_code"], 0);
+  ASSERT_EQ(emu_->HandleCommand("set_parameter", {{"scan_frequency", "50"}}).body["error_code"], 0);
+  StreamFramer framer;
+  std::vector<uint8_t> buf(65536), packet;
+  bool flagged = false, at_50_hz = false;
+  for (int i = 0; i < 200 && !(flagged && at_50_hz); ++i) {
+    if (!*net::WaitReadable(fd->get(), absl::Seconds(1))) break;
+    const ssize_t n = recv(fd->get(), buf.data(), buf.size(), 0);
+    ASSERT_GT(n, 0);
+    framer.Append(absl::MakeConstSpan(buf.data(), static_cast<size_t>(n)));
+    while (framer.Next(&packet)) {
+      auto p = ParseScanPacket(packet);
+      ASSERT_TRUE(p.ok()) << p.status();
+      EXPECT_EQ(p->header.header_size, 76);
+      EXPECT_EQ(p->header.num_points_scan, 3600);
+      if (p->header.scan_frequency_mhz == 50000) {
+        at_50_hz = true;
+        flagged |= (p->header.status_flags & kNewSettings) && (p->header.status_flags & kUnstableRotation);
+      }
+    }
+  }
+  EXPECT_TRUE(at_50_hz);
+  EXPECT_TRUE(flagged) << "new_settings and unstable_rotation after the change";
+  EXPECT_EQ(emu_->HandleCommand("release_handle", {{"handle", id}}).body["error_code"], 0);
 }
 
 }  // namespace
