@@ -134,7 +134,7 @@ legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
 # fuzz_smoke_test on seeds made from the real captures.
 find_program(LEGD_CLANGXX NAMES clang++-14 clang++)
 find_package(PkgConfig)
-if(LEGD_CLANGXX AND PkgConfig_FOUND)
+if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   pkg_check_modules(LEGD_FUZZ_ABSL REQUIRED absl_status absl_statusor absl_strings absl_span absl_time)
   set(LEGD_FUZZ_DIR ${CMAKE_BINARY_DIR}/fuzz)
   function(legd_fuzzer name)
