@@ -5,6 +5,7 @@ set(LEGD_PROTOS
   legd/v1/leg_model.proto
   legd/v1/tracking.proto
   legd/v1/config.proto
+  legd/v1/scenario.proto
   legd/v1/daemon.proto
   grpc/health/v1/health.proto
 )

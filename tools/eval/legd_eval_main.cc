@@ -8,6 +8,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "legd/v1/config.pb.h"
@@ -18,8 +19,11 @@
 #include "server/perception/leg_classifier_factory.h"
 #include "drivers/bag/annotated_bag.h"
 #include "tools/eval/evaluation_run.h"
+#include "tools/eval/sim_dataset.h"
 
-ABSL_FLAG(std::string, dataset, "", "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag");
+ABSL_FLAG(std::string, dataset, "",
+          "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag, or "
+          "sim://SCENARIO[?seed=N&duration_seconds=D] of a simulated scenario");
 ABSL_FLAG(std::string, detector, "default", "geometric | svdd | dwsvdd | default");
 ABSL_FLAG(std::string, models_dir, "models", "Folder with svdd/dwsvdd/default.legmodel");
 ABSL_FLAG(std::string, config, "", "Optional legd config (its perception and tracker sections are used)");
@@ -46,8 +50,17 @@ int main(int argc, char** argv) {
   const std::string detector = absl::GetFlag(FLAGS_detector);
   auto kind = legd::perception::ClassifierKindFromName(detector);
   if (!kind.ok()) return Fail(absl::InvalidArgumentError(absl::StrCat("--detector: ", kind.status().message())), 2);
-  auto uri = legd::drivers::ParseBagUri(absl::GetFlag(FLAGS_dataset));
-  if (!uri.ok()) return Fail(uri.status(), 2);
+  const std::string dataset = absl::GetFlag(FLAGS_dataset);
+  const bool simulated = absl::StartsWith(dataset, "sim://");
+  absl::StatusOr<legd::drivers::BagUri> uri;
+  absl::StatusOr<legd::sim::SimUri> sim_uri;
+  if (simulated) {
+    sim_uri = legd::sim::LoadSimUri(dataset);
+    if (!sim_uri.ok()) return Fail(sim_uri.status(), 2);
+  } else {
+    uri = legd::drivers::ParseBagUri(dataset);
+    if (!uri.ok()) return Fail(uri.status(), 2);
+  }
 
   const std::string cfg_path = absl::GetFlag(FLAGS_config);
   auto config = legd::BuildDaemonConfig(cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
@@ -59,8 +72,17 @@ int main(int argc, char** argv) {
   auto classifier = legd::LoadLegClassifier(perception.classifier());
   if (!classifier.ok()) return Fail(classifier.status());
 
-  if (!absl::GetFlag(FLAGS_json)) std::cerr << "legd-eval: reading " << uri->path << "\n";
-  auto ds = legd::drivers::LoadAnnotatedBag(uri->path, uri->topic);
+  absl::StatusOr<legd::drivers::AnnotatedDataset> ds;
+  if (simulated) {
+    if (!absl::GetFlag(FLAGS_json)) {
+      std::cerr << "legd-eval: simulating " << sim_uri->scenario_name << " (seed " << sim_uri->seed << ", "
+                << sim_uri->duration_s << " s)\n";
+    }
+    ds = legd::eval::SimulateDataset(*sim_uri);
+  } else {
+    if (!absl::GetFlag(FLAGS_json)) std::cerr << "legd-eval: reading " << uri->path << "\n";
+    ds = legd::drivers::LoadAnnotatedBag(uri->path, uri->topic);
+  }
   if (!ds.ok()) return Fail(ds.status());
   auto protocol = legd::evaluation::ProtocolFor(ds->path, absl::GetFlag(FLAGS_protocol));
   if (!protocol.ok()) return Fail(protocol.status(), 2);
@@ -74,7 +96,7 @@ int main(int argc, char** argv) {
   const double mota = protocol->ignore_false_positives ? NAN : m.mota();
   if (absl::GetFlag(FLAGS_json)) {
     nlohmann::json j;
-    j["dataset"] = uri->path;
+    j["dataset"] = ds->path;
     j["detector"] = detector;
     j["protocol"] = protocol->name;
     j["threshold_m"] = T;
@@ -99,7 +121,7 @@ int main(int argc, char** argv) {
       "ID switches %d | misses %d | false positives %s | matches %d of %d\n"
       "MOTA %s | MOTP %.3f m (%.1f %% of T) | fragmentations %d\n"
       "per scan  median %.3f ms, mean %.3f ms (detection + tracking)\n",
-      uri->path, r->frames, m.ground_truth, ds->has_odometry ? "yes" : "no", detector,
+      ds->path, r->frames, m.ground_truth, ds->has_odometry ? "yes" : "no", detector,
       protocol->name, T, protocol->conventions.bearing_window_rad ? ", bearing [-80, 12] deg" : "",
       m.switches, m.misses,
       protocol->ignore_false_positives ? std::string("n/a (only the target is annotated)")

@@ -1,0 +1,17 @@
+# The simulated world: pure (no I/O, threads or sockets) except the
+# scenario loader, which reads files.
+file(GLOB LEGD_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.textproto)
+set(_embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cc)
+add_custom_command(OUTPUT ${_embedded}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios -DOUTPUT=${_embedded}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_scenarios.cmake
+  DEPENDS ${LEGD_SCENARIO_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_scenarios.cmake
+  COMMENT "Embedding sim/scenarios")
+
+add_library(legd_sim STATIC lidar_simulator.cc sim_session.cc walker.cc world.cc)
+target_include_directories(legd_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_sim PUBLIC legd_proto legd_perception legd_evaluation PRIVATE legd_warnings)
+
+add_library(legd_sim_scenarios STATIC scenario_loader.cc sim_uri.cc ${_embedded})
+target_link_libraries(legd_sim_scenarios PUBLIC legd_proto legd_core absl::statusor
+  PRIVATE legd_r2000_protocol legd_warnings)

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "legd/v1/scenario.pb.h"
+#include "server/evaluation/clear_mot.h"
+#include "server/perception/laser_scan.h"
+#include "sim/world.h"
+
+namespace legd::sim {
+
+// One simulated scan and what was really there.
+struct SimScan {
+  double time_s = 0;
+  Pose2 robot;                     // the sensor in the world frame
+  std::vector<float> ranges_m;     // beam i at -π + i·2π/N, counter-clockwise; NaN: no echo
+  std::vector<float> intensities;  // R2000-like amplitudes, 32..4095
+  // People hit by at least min_ground_truth_points beams, in the sensor frame.
+  std::vector<evaluation::MotObject> ground_truth;
+};
+
+// A 2D LiDAR with the R2000's geometry (360°, samples and frequency from the
+// LidarSpec) casting rays into the World, so occlusion arises by itself.
+// Gaussian range noise, a maximum range, and optional mixed pixels: at a
+// depth edge a beam may return a blend of the two surfaces, as real
+// scanners do. The scan is a snapshot of one instant.
+class LidarSimulator {
+ public:
+  LidarSimulator(const v1::LidarSpec& spec, uint32_t seed);
+
+  // `samples` 0: the spec's samples_per_scan.
+  SimScan Scan(const World& world, int samples = 0);
+
+  int samples_per_scan() const { return spec_.samples_per_scan(); }
+  double scan_period_s() const { return 1.0 / spec_.scan_frequency_hz(); }
+
+ private:
+  const v1::LidarSpec spec_;
+  std::mt19937 rng_;
+};
+
+// The scan as the perception pipeline takes it.
+perception::LaserScan ToLaserScan(const SimScan& scan, uint64_t sequence, double max_range_m);
+
+}  // namespace legd::sim

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "legd/v1/scenario.pb.h"
+
+namespace legd::sim {
+
+// sim://SCENARIO[?seed=N&duration_seconds=D]: a built-in scenario's name or
+// a scenario file's path, the seed (default 1) and, for legd-eval, how long
+// to run (default: the scenario's duration_seconds).
+struct SimUri {
+  std::string scenario_name;
+  v1::Scenario scenario;  // loaded and validated
+  uint32_t seed = 1;
+  double duration_s = 0;
+};
+
+// Parses and loads; unknown keys and bad values are INVALID_ARGUMENT.
+absl::StatusOr<SimUri> LoadSimUri(const std::string& uri);
+
+}  // namespace legd::sim
