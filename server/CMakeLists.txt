@@ -42,13 +42,14 @@ add_library(legd_app STATIC
   app/bag_replay_source.cc
   app/capture_replay_source.cc
   app/r2000_source.cc
+  app/sim_source.cc
   app/replay_source.cc
   app/heartbeat.cc
   app/legd_app.cc
   app/scan_processor.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_evaluation
+  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_sim_device legd_sim_scenarios legd_evaluation
          legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 
@@ -57,5 +58,17 @@ target_link_libraries(legd PRIVATE legd_app absl::flags absl::flags_parse absl::
   legd_warnings)
 
 # Reading and writing model files: the I/O edge of the perception core.
-add_library(legd_model_store STATIC model_store/model_file.cc)
+# The shipped models (models/*.legmodel) compiled in, so legd needs no
+# model file unless one is configured.
+set(_model_srcs)
+foreach(m default svdd dwsvdd)
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/embedded_model_${m}.cc)
+  add_custom_command(OUTPUT ${_out}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${PROJECT_SOURCE_DIR}/models/${m}.legmodel -DOUTPUT=${_out}
+      -DSYMBOL=model_${m} -P ${PROJECT_SOURCE_DIR}/cmake/legd_embed_file.cmake
+    DEPENDS ${PROJECT_SOURCE_DIR}/models/${m}.legmodel ${PROJECT_SOURCE_DIR}/cmake/legd_embed_file.cmake
+    COMMENT "Embedding models/${m}.legmodel")
+  list(APPEND _model_srcs ${_out})
+endforeach()
+add_library(legd_model_store STATIC model_store/model_file.cc ${_model_srcs})
 target_link_libraries(legd_model_store PUBLIC legd_perception PRIVATE absl::strings legd_warnings)

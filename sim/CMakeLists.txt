@@ -15,3 +15,8 @@ target_link_libraries(legd_sim PUBLIC legd_proto legd_perception legd_evaluation
 add_library(legd_sim_scenarios STATIC scenario_loader.cc sim_uri.cc ${_embedded})
 target_link_libraries(legd_sim_scenarios PUBLIC legd_proto legd_core absl::statusor
   PRIVATE legd_r2000_protocol legd_warnings)
+
+# The world as the R2000 emulator's scene (legd's built-in simulation).
+add_library(legd_sim_device STATIC sim_scene.cc)
+target_link_libraries(legd_sim_device PUBLIC legd_sim legd_r2000_emulator absl::synchronization
+  PRIVATE legd_warnings)

@@ -12,6 +12,7 @@
 #include "server/app/bag_replay_source.h"
 #include "server/app/capture_replay_source.h"
 #include "server/app/r2000_source.h"
+#include "server/app/sim_source.h"
 #include "server/common/logging.h"
 #include "server/config/source_uri.h"
 
@@ -73,7 +74,7 @@ LegdApp::~LegdApp() { Stop(); }
 
 absl::Status LegdApp::StartSource() {
   const std::string& uri = config_.source().lidar_uri();
-  if (uri.empty()) {
+  if (uri.empty() || uri == "none") {
     // Without a source the pipeline has nothing to run on; say so rather
     // than pretend.
     components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
@@ -115,6 +116,12 @@ absl::Status LegdApp::StartSource() {
     auto packets = r2000::ReadCaptureFile(o.path);
     if (!packets.ok()) return config_error(packets.status());
     source = std::make_unique<CaptureReplaySource>(o, std::move(*packets), on_frame, on_state);
+  } else if (parsed->scheme == "sim") {
+    auto sim_uri = sim::LoadSimUri(uri);
+    if (!sim_uri.ok()) return config_error(sim_uri.status());
+    auto sim = SimSource::Create(*sim_uri, &metrics_, on_frame, on_state);
+    if (!sim.ok()) return sim.status();
+    source = std::move(*sim);
   } else if (parsed->scheme == "r2000") {
     auto options = r2000::R2000OptionsFromUri(*parsed);
     if (!options.ok()) return config_error(options.status());
@@ -123,7 +130,7 @@ absl::Status LegdApp::StartSource() {
     source = std::make_unique<R2000Source>(*options, &metrics_, on_frame, on_state);
   } else {
     return config_error(absl::InvalidArgumentError(absl::StrCat(
-        "unsupported scheme '", parsed->scheme, "://' (want bag://, capture:// or r2000://)")));
+        "unsupported scheme '", parsed->scheme, "://' (want sim://, r2000://, bag://, capture:// or none)")));
   }
   auto processor = ScanProcessor::Create(config_, parsed->path, &metrics_);
   if (!processor.ok()) return processor.status();

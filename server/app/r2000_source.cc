@@ -6,9 +6,11 @@
 namespace legd {
 
 R2000Source::R2000Source(r2000::R2000Options options, metrics::Registry* metrics,
-                         FrameCallback on_frame, StateCallback on_state)
-    : uri_(absl::StrCat("r2000://", options.host, ":", options.http_port)),
+                         FrameCallback on_frame, StateCallback on_state, Annotator annotate,
+                         std::string label)
+    : uri_(label.empty() ? absl::StrCat("r2000://", options.host, ":", options.http_port) : std::move(label)),
       on_frame_(std::move(on_frame)),
+      annotate_(std::move(annotate)),
       on_state_(std::move(on_state)),
       connected_(metrics->NewGaugeFamily("legd_lidar_connected",
                                          "1 while the LiDAR streams scans, 0 otherwise")->Add({})),
@@ -29,6 +31,7 @@ R2000Source::R2000Source(r2000::R2000Options options, metrics::Registry* metrics
             drivers::AnnotatedFrame f;
             f.bag_time = scan.acquisition_time;
             f.scan = std::move(scan);
+            if (annotate_) annotate_(&f);
             on_frame_(f, frames_++);
           },
           [this](const r2000::R2000Driver::State& s) { OnState(s); }) {}

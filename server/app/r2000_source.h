@@ -14,8 +14,13 @@ namespace legd {
 // its counters become legd_lidar_* metrics.
 class R2000Source final : public ScanSourceInterface {
  public:
+  // Fills in what the sensor cannot know (the simulation's ground truth and
+  // pose) before a frame goes on; may be null.
+  using Annotator = std::function<void(drivers::AnnotatedFrame* frame)>;
+
+  // `label` names the source in its state detail (default r2000://HOST:PORT).
   R2000Source(r2000::R2000Options options, metrics::Registry* metrics, FrameCallback on_frame,
-              StateCallback on_state);
+              StateCallback on_state, Annotator annotate = nullptr, std::string label = "");
   ~R2000Source() override { Stop(); }
 
   void Start() override { driver_.Start(); }
@@ -26,6 +31,7 @@ class R2000Source final : public ScanSourceInterface {
 
   const std::string uri_;
   const FrameCallback on_frame_;
+  const Annotator annotate_;
   const StateCallback on_state_;
   metrics::Gauge* connected_;
   metrics::Gauge* scan_rate_;

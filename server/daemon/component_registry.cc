@@ -23,10 +23,14 @@ void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
     absl::MutexLock lock(&mu_);
     Entry& e = entries_[name];
     if (e.name == name && e.state == state && e.detail == detail) return;
+    const bool changed = e.name != name || e.state != state;
     e.name = name;
     e.state = state;
     e.detail = detail;
-    e.since = clock_->Now();
+    if (changed) e.since = clock_->Now();
+    // A running part refreshes its detail (rates, counts) often; only a
+    // change of state, or news while not running, is worth a log line.
+    if (!changed && state == v1::COMPONENT_STATE_RUNNING) return;
   }
   state_gauge_->Add({{"component", name}})->Set(static_cast<double>(state));
   auto log = GetLogger("daemon");

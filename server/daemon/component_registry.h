@@ -27,7 +27,8 @@ class ComponentRegistry {
 
   ComponentRegistry(const Clock* clock, metrics::Registry* metrics);
 
-  // Records a state; logs and updates the gauge only when state or detail change.
+  // Records a state and detail. Logs on a change of state, and on a new
+  // detail while not RUNNING (a running part's detail refreshes its rates).
   void Set(const std::string& name, v1::ComponentState state, const std::string& detail = "");
 
   // All components in name order.

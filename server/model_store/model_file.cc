@@ -11,6 +11,30 @@
 #include "server/perception/model_codec.h"
 
 namespace legd {
+namespace embedded {
+// Generated from models/*.legmodel (server/CMakeLists.txt).
+extern const unsigned char model_default[], model_svdd[], model_dwsvdd[];
+extern const size_t model_default_size, model_svdd_size, model_dwsvdd_size;
+}  // namespace embedded
+
+absl::StatusOr<v1::LegModel> BuiltInLegModel(v1::ClassifierKind kind) {
+  absl::Span<const uint8_t> bytes;
+  switch (kind) {
+    case v1::CLASSIFIER_KIND_DEFAULT:
+      bytes = absl::MakeConstSpan(embedded::model_default, embedded::model_default_size);
+      break;
+    case v1::CLASSIFIER_KIND_SVDD:
+      bytes = absl::MakeConstSpan(embedded::model_svdd, embedded::model_svdd_size);
+      break;
+    case v1::CLASSIFIER_KIND_DWSVDD:
+      bytes = absl::MakeConstSpan(embedded::model_dwsvdd, embedded::model_dwsvdd_size);
+      break;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat("no built-in model for classifier ",
+                                                     perception::ClassifierName(kind)));
+  }
+  return perception::DecodeLegModel(bytes);
+}
 
 absl::StatusOr<v1::LegModel> ReadLegModelFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -31,7 +55,8 @@ absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> LoadLegClass
     const v1::ClassifierConfig& config) {
   v1::LegModel model;
   if (config.kind() != v1::CLASSIFIER_KIND_GEOMETRIC) {
-    auto read = ReadLegModelFile(config.model_path());
+    auto read = config.model_path().empty() ? BuiltInLegModel(config.kind())
+                                            : ReadLegModelFile(config.model_path());
     if (!read.ok()) {
       return absl::Status(read.status().code(), absl::StrCat("perception.classifier.model_path: ",
                                                               read.status().message()));

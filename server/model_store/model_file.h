@@ -16,9 +16,14 @@ namespace legd {
 // version FAILED_PRECONDITION; every message names the path.
 absl::StatusOr<v1::LegModel> ReadLegModelFile(const std::string& path);
 
+// The model shipped for `kind` (models/<kind>.legmodel of this build,
+// compiled in).
+absl::StatusOr<v1::LegModel> BuiltInLegModel(v1::ClassifierKind kind);
+
 // The classifier `config` asks for, with its model read from
-// config.model_path (geometric needs none). File errors keep their code and
-// are prefixed "perception.classifier.model_path: ".
+// config.model_path, or the built-in one when that is empty (geometric needs
+// none). File errors keep their code and are prefixed
+// "perception.classifier.model_path: ".
 absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> LoadLegClassifier(
     const v1::ClassifierConfig& config);
 

@@ -110,13 +110,24 @@ TEST(BagSourceIntegrationTest, BadSourcesAreConfigErrors) {
                           dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("junk.txt:1"));
+  const std::string cfg = dir + "/missing_model.textproto";
+  std::ofstream(cfg) << "perception { classifier { model_path: \"/no/such.legmodel\" } }\n";
   r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                           "--metrics_address=127.0.0.1:0", "--lidar=bag://" + Bag(),
-                           "--config=/dev/null"},
+                           "--metrics_address=127.0.0.1:0", "--lidar=bag://" + Bag(), "--config=" + cfg},
                           dir, absl::Seconds(20));
-  // Run from a temp dir, the default relative model path does not resolve.
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("model_path"));
+  EXPECT_THAT(r.err, HasSubstr("/no/such.legmodel"));
+  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                           "--metrics_address=127.0.0.1:0", "--lidar=sim://atlantis"},
+                          dir, absl::Seconds(20));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("no built-in scenario 'atlantis'"));
+  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                           "--metrics_address=127.0.0.1:0", "--lidar=sim://messy_indoor?speed=9"},
+                          dir, absl::Seconds(20));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("speed"));
   std::filesystem::remove_all(dir);
 }
 
@@ -125,17 +136,9 @@ TEST(CaptureSourceIntegrationTest, LoopedR2000CaptureStreamsScans) {
   const char* d = std::getenv("LEGD_DATA_DIR");
   const std::string capture =
       std::string(d != nullptr ? d : "../shared/data") + "/r2000/dump_r2000_C_large.txt";
+  // --config=/dev/null: built-in defaults, the built-in model.
   auto daemon = testing::DaemonProcess::Start(
-      dir, {"--config=/dev/null", "--lidar=capture://" + capture + "?loop=true&rate=2",
-            "--log_level=warn"});
-  // --config=/dev/null: built-in defaults; the model path is relative, so
-  // point it at the source tree through a config instead.
-  ASSERT_FALSE(daemon.ok()) << "the relative default model path must not resolve from a temp dir";
-  const std::string cfg = dir + "/legd.textproto";
-  std::ofstream(cfg) << "perception { classifier { model_path: \"" << testing::SourceDir()
-                     << "/models/default.legmodel\" } }\n";
-  daemon = testing::DaemonProcess::Start(
-      dir, {"--config=" + cfg, "--lidar=capture://" + capture + "?loop=true&rate=2"});
+      dir, {"--config=/dev/null", "--lidar=capture://" + capture + "?loop=true&rate=2"});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
   double scans = 0;
   for (int i = 0; i < 200 && scans < 20; ++i) {

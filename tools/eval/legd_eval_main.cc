@@ -25,7 +25,8 @@ ABSL_FLAG(std::string, dataset, "",
           "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag, or "
           "sim://SCENARIO[?seed=N&duration_seconds=D] of a simulated scenario");
 ABSL_FLAG(std::string, detector, "default", "geometric | svdd | dwsvdd | default");
-ABSL_FLAG(std::string, models_dir, "models", "Folder with svdd/dwsvdd/default.legmodel");
+ABSL_FLAG(std::string, models_dir, "",
+          "Folder with svdd/dwsvdd/default.legmodel (empty: the models built into legd-eval)");
 ABSL_FLAG(std::string, config, "", "Optional legd config (its perception and tracker sections are used)");
 ABSL_FLAG(std::string, protocol, "leigh2015", "leigh2015 | pymotmetrics");
 ABSL_FLAG(int, first_frame, 0, "First scan to run (0-based)");
@@ -67,8 +68,10 @@ int main(int argc, char** argv) {
   if (!config.ok()) return Fail(config.status(), 2);
   auto perception = config->perception();
   perception.mutable_classifier()->set_kind(*kind);
-  perception.mutable_classifier()->set_model_path(absl::GetFlag(FLAGS_models_dir) + "/" + detector +
-                                                  ".legmodel");
+  const std::string models_dir = absl::GetFlag(FLAGS_models_dir);
+  perception.mutable_classifier()->set_model_path(
+      models_dir.empty() || *kind == legd::v1::CLASSIFIER_KIND_GEOMETRIC ? ""
+                                                                         : models_dir + "/" + detector + ".legmodel");
   auto classifier = legd::LoadLegClassifier(perception.classifier());
   if (!classifier.ok()) return Fail(classifier.status());
 

@@ -464,10 +464,10 @@ void R2000Emulator::SendUdp(Handle* h, const std::string& bytes) {
 void R2000Emulator::ServeScan() {
   const int samples = params_.samples_per_scan();
   std::vector<float> ranges, amplitudes;
-  scene_->Render(absl::ToDoubleSeconds(absl::Now() - boot_time_), samples, &ranges, &amplitudes);
+  const uint16_t number = scan_number_++;
+  scene_->Render(absl::ToDoubleSeconds(absl::Now() - boot_time_), number, samples, &ranges, &amplitudes);
   if (!params_.emitter_on()) std::fill(ranges.begin(), ranges.end(), std::nanf(""));
   const uint64_t stamp = NtpNow();
-  const uint16_t number = scan_number_++;
   ++stats_.scans;
   uint32_t flags = 0;
   if (settings_changed_scans_ > 0) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 namespace legd::r2000 {
@@ -12,8 +13,9 @@ class ScanSceneInterface {
  public:
   virtual ~ScanSceneInterface() = default;
   // Called from the emulator's scan thread once per scan, `time_s` after the
-  // emulator started.
-  virtual void Render(double time_s, int samples, std::vector<float>* ranges_m,
+  // emulator started; `scan_number` is the one the scan's packets carry, so
+  // a scene can file what it rendered (ground truth) under it.
+  virtual void Render(double time_s, uint16_t scan_number, int samples, std::vector<float>* ranges_m,
                       std::vector<float>* amplitudes) = 0;
 };
 
@@ -21,7 +23,7 @@ class ScanSceneInterface {
 // person's two legs: enough structure to check a whole driver path.
 class StaticScene final : public ScanSceneInterface {
  public:
-  void Render(double time_s, int samples, std::vector<float>* ranges_m,
+  void Render(double time_s, uint16_t scan_number, int samples, std::vector<float>* ranges_m,
               std::vector<float>* amplitudes) override;
 };
 

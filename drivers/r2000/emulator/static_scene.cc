@@ -22,7 +22,7 @@ double RayCircle(double dx, double dy, const Circle& c) {
 
 }  // namespace
 
-void StaticScene::Render(double /*time_s*/, int samples, std::vector<float>* ranges_m,
+void StaticScene::Render(double /*time_s*/, uint16_t /*scan_number*/, int samples, std::vector<float>* ranges_m,
                          std::vector<float>* amplitudes) {
   // Room walls at x = -3, x = 7, y = -4, y = 4 (sensor at the origin).
   constexpr double kXMin = -3, kXMax = 7, kYMin = -4, kYMax = 4;

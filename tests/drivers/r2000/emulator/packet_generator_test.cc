@@ -27,7 +27,7 @@ class PacketGeneratorTest : public ::testing::TestWithParam<PacketType> {};
 TEST_P(PacketGeneratorTest, ScanSurvivesEncodeParseAssemble) {
   StaticScene scene;
   std::vector<float> ranges, amps;
-  scene.Render(0, 5040, &ranges, &amps);
+  scene.Render(0, 0, 5040, &ranges, &amps);
   ranges[100] = std::nanf("");  // a beam with no echo
   ScanOutputSettings s;
   s.packet_type = GetParam();

@@ -1,0 +1,34 @@
+#include "sim/sim_scene.h"
+
+namespace legd::sim {
+
+SimScene::SimScene(const v1::Scenario& scenario, uint32_t seed)
+    : world_(scenario, seed), lidar_(scenario.lidar(), seed ^ 0x9E3779B9u) {}
+
+void SimScene::Render(double time_s, uint16_t scan_number, int samples, std::vector<float>* ranges_m,
+                      std::vector<float>* amplitudes) {
+  absl::MutexLock l(&mu_);
+  world_.AdvanceTo(time_s);
+  SimScan scan = lidar_.Scan(world_, samples);
+  *ranges_m = std::move(scan.ranges_m);
+  *amplitudes = std::move(scan.intensities);
+  Entry& e = recent_[scan_number % recent_.size()];
+  e.valid = true;
+  e.scan_number = scan_number;
+  e.truth.people = std::move(scan.ground_truth);
+  e.truth.robot = scan.robot;
+}
+
+std::optional<SimScene::Truth> SimScene::TruthFor(uint16_t scan_number) const {
+  absl::MutexLock l(&mu_);
+  const Entry& e = recent_[scan_number % recent_.size()];
+  if (!e.valid || e.scan_number != scan_number) return std::nullopt;
+  return e.truth;
+}
+
+void SimScene::SetWheelSpeeds(double left_mps, double right_mps) {
+  absl::MutexLock l(&mu_);
+  world_.SetWheelSpeeds(left_mps, right_mps);
+}
+
+}  // namespace legd::sim
