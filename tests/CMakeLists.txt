@@ -174,3 +174,8 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
 else()
   message(STATUS "clang++ not found: libFuzzer targets are not built")
 endif()
+
+legd_test(sim_test LABELS unit SOURCES
+  sim/world_test.cc
+  sim/scenario_loader_test.cc
+  LIBS legd_sim legd_sim_scenarios legd_perception)

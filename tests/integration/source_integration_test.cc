@@ -244,5 +244,24 @@ TEST(R2000SourceIntegrationTest, LegdStreamsFromTheEmulatorAndRidesOutItsRestart
   std::filesystem::remove_all(dir);
 }
 
+TEST(SimSourceIntegrationTest, TheDefaultSourceIsTheSimulationThroughTheDriver) {
+  const std::string dir = testing::MakeTempDir();
+  auto daemon = testing::DaemonProcess::Start(dir, {"--config=/dev/null"});
+  ASSERT_TRUE(daemon.ok()) << daemon.status();
+  const std::string metrics = (*daemon)->metrics_address();
+  EXPECT_GE(WaitForMetric(metrics, "legd_mot_ground_truth_total", 50), 50);
+  EXPECT_GE(WaitForMetric(metrics, "legd_mot_matches_total", 10), 10);
+  EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected", 1), 1);
+  const auto source = SourceComponent((*daemon)->grpc_address());
+  EXPECT_EQ(source.state(), v1::COMPONENT_STATE_RUNNING) << source.detail();
+  EXPECT_THAT(source.detail(), HasSubstr("sim://messy_indoor"));
+  EXPECT_THAT(source.detail(), HasSubstr("R2000 emulator on 127.0.0.1:"));
+  (*daemon)->process().Signal(SIGTERM);
+  const auto code = (*daemon)->process().Wait(absl::Seconds(3));
+  ASSERT_TRUE(code.has_value()) << "stop with the simulation running within 3 s";
+  EXPECT_EQ(*code, 0);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace legd
