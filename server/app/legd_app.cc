@@ -1,9 +1,11 @@
 #include "server/app/legd_app.h"
 
+#include <cmath>
 #include <fstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "google/protobuf/stubs/common.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/grpcpp.h"
@@ -209,6 +211,9 @@ std::string LegdApp::HeartbeatLine() const {
                                   metrics_listen_address_, " | ", components_.Summary());
   if (processor_ != nullptr) {
     absl::StrAppend(&line, " | scans ", processor_->scans(), " people ", processor_->people());
+    if (const double mota = processor_->mota(); !std::isnan(mota)) {
+      absl::StrAppend(&line, absl::StrFormat(" MOTA %.1f%%", 100 * mota));
+    }
   }
   return line;
 }

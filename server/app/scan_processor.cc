@@ -72,6 +72,7 @@ void ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t index) {
   mot_switches_->Increment(static_cast<double>(s.switches - last_.switches));
   mot_distance_->Increment(s.distance_sum - last_.distance_sum);
   last_ = s;
+  if (s.ground_truth > 0 && !protocol_.ignore_false_positives) mota_ = s.mota();
 }
 
 }  // namespace legd

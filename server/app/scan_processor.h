@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <mutex>
 
@@ -28,6 +29,9 @@ class ScanProcessor {
 
   uint64_t scans() const { return scans_.load(); }
   uint64_t people() const { return people_.load(); }
+  // Running MOTA since start, NaN before any ground truth (or when the
+  // protocol ignores false positives).
+  double mota() const { return mota_.load(); }
 
  private:
   ScanProcessor() = default;
@@ -38,6 +42,7 @@ class ScanProcessor {
   evaluation::MotSummary last_;
   std::atomic<uint64_t> scans_{0};
   std::atomic<uint64_t> people_{0};
+  std::atomic<double> mota_{std::numeric_limits<double>::quiet_NaN()};
 
   metrics::Counter* scans_total_ = nullptr;
   metrics::Histogram* detect_latency_ = nullptr;
