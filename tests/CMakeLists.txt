@@ -179,3 +179,7 @@ legd_test(sim_test LABELS unit SOURCES
   sim/world_test.cc
   sim/scenario_loader_test.cc
   LIBS legd_sim legd_sim_scenarios legd_perception)
+legd_test(sim_export_test LABELS integration TIMEOUT 300 SOURCES
+  tools/sim/legd_sim_export_test.cc
+  LIBS legd_eval legd_bag nlohmann_json::nlohmann_json)
+add_dependencies(sim_export_test legd-sim legd-eval)

@@ -12,3 +12,4 @@ add_executable(legd-train train/legd_train_main.cc)
 target_link_libraries(legd-train PRIVATE legd_train legd_core legd_model_store legd_version
   absl::flags absl::flags_parse absl::flags_usage absl::str_format legd_warnings)
 add_subdirectory(eval)
+add_subdirectory(sim)
