@@ -4,6 +4,7 @@ set(LEGD_PROTOS
   legd/v1/perception.proto
   legd/v1/leg_model.proto
   legd/v1/tracking.proto
+  legd/v1/following.proto
   legd/v1/config.proto
   legd/v1/scenario.proto
   legd/v1/daemon.proto

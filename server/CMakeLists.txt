@@ -2,6 +2,7 @@ add_subdirectory(perception)
 add_subdirectory(tracking)
 add_subdirectory(evaluation)
 add_subdirectory(pipeline)
+add_subdirectory(following)
 
 # legd_core: configuration, logging, metrics interface and component state:
 # the pieces every part of the daemon and the tools share.

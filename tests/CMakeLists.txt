@@ -183,3 +183,6 @@ legd_test(sim_export_test LABELS integration TIMEOUT 300 SOURCES
   tools/sim/legd_sim_export_test.cc
   LIBS legd_eval legd_bag nlohmann_json::nlohmann_json)
 add_dependencies(sim_export_test legd-sim legd-eval)
+legd_test(following_test LABELS unit SOURCES
+  server/following/closed_loop_test.cc
+  LIBS legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)

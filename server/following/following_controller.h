@@ -1,0 +1,74 @@
+#pragma once
+
+#include <optional>
+
+#include "absl/time/time.h"
+#include "legd/v1/following.pb.h"
+#include "server/perception/laser_scan.h"
+
+namespace legd::following {
+
+// Why a setpoint is what it is (the strongest limit that applied).
+enum class LimitReason {
+  kNone,           // the model's command, within every limit
+  kNoTarget,       // no locked target: coming to a stop
+  kSpeedLimit,     // max_linear_mps / max_reverse_mps
+  kAccelLimit,     // max_linear_accel_mps2
+  kTurnLimit,      // max_angular_radps or max_angular_accel_radps2
+  kSlowDown,       // something in the stop zone ahead: slowing
+  kObstacle,       // something too close ahead: stopped
+  kDisabled,       // following switched off
+  kEmergencyStop,
+  kDriverFault,
+  kStaleScan,      // the latest setpoint is older than setpoint_timeout_s
+  kShutdown,
+};
+const char* LimitReasonName(LimitReason r);
+
+struct VelocitySetpoint {
+  absl::Time time;            // of the scan it was computed from
+  double linear_mps = 0;
+  double angular_radps = 0;   // counter-clockwise
+  double left_wheel_mps = 0;
+  double right_wheel_mps = 0;
+  LimitReason limit_reason = LimitReason::kNone;
+};
+
+// The locked target as the controller needs it, in the robot frame (the
+// LiDAR sits at the base origin).
+struct FollowTarget {
+  double x_m = 0, y_m = 0;
+  // The target's own velocity along the robot's heading (fixed frame): the
+  // damper acts on the robot's speed relative to it.
+  double forward_speed_mps = 0;
+};
+
+// The person-following controller (docs/following.md): the paper's dynamic
+// model (Eq. 9) as a spring-damper that holds the safe distance L_s and
+// turns towards the target, then the limits (speed, acceleration, turn
+// rate), then the stop zone from the scan. Run once per scan; pure, time
+// comes with each call.
+class FollowingController {
+ public:
+  explicit FollowingController(const v1::FollowingControllerConfig& config) : cfg_(config) {}
+
+  // `target` empty: decelerate to a stop within the acceleration limits.
+  VelocitySetpoint Update(absl::Time t, const std::optional<FollowTarget>& target,
+                          const perception::LaserScan& scan);
+  // An immediate zero (e-stop, fault, disabled, shutdown); the model's
+  // state resets so motion restarts from rest.
+  VelocitySetpoint Stop(absl::Time t, LimitReason reason);
+
+  // Free distance ahead in the stop-zone corridor, from the robot's front,
+  // ignoring points within 0.35 m of `target` (its legs). +inf if clear.
+  double FreeDistanceAhead(const perception::LaserScan& scan, const std::optional<FollowTarget>& target) const;
+
+ private:
+  VelocitySetpoint Make(absl::Time t, LimitReason reason) const;
+
+  const v1::FollowingControllerConfig cfg_;
+  double v_ = 0, w_ = 0;
+  std::optional<absl::Time> last_;
+};
+
+}  // namespace legd::following

@@ -1,0 +1,168 @@
+#include "server/following/target_lock.h"
+
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_format.h"
+
+namespace legd::following {
+namespace {
+
+bool Confirmed(const tracking::TrackedPerson& p) { return p.state == tracking::PersonState::kConfirmed; }
+constexpr absl::Duration kOthersMemory = absl::Seconds(10);
+
+}  // namespace
+
+const char* LockStateName(LockState s) {
+  switch (s) {
+    case LockState::kUnlocked: return "UNLOCKED";
+    case LockState::kLocked: return "LOCKED";
+    case LockState::kOccluded: return "OCCLUDED";
+    case LockState::kLost: return "LOST";
+  }
+  return "?";
+}
+
+const char* LockEventName(LockEvent::Kind k) {
+  switch (k) {
+    case LockEvent::Kind::kLocked: return "locked";
+    case LockEvent::Kind::kReacquired: return "reacquired";
+    case LockEvent::Kind::kOccluded: return "occluded";
+    case LockEvent::Kind::kLost: return "lost";
+    case LockEvent::Kind::kReleased: return "released";
+  }
+  return "?";
+}
+
+void TargetLock::Enter(LockState s, absl::Time t) {
+  if (status_.state != s) status_.since = t;
+  status_.state = s;
+}
+
+void TargetLock::Take(const tracking::TrackedPerson& p, absl::Time t) {
+  status_.track_id = p.id;
+  status_.x = p.x;
+  status_.y = p.y;
+  status_.vx = p.vx;
+  status_.vy = p.vy;
+  status_.sensor_x = p.sensor_x;
+  status_.sensor_y = p.sensor_y;
+  status_.range_m = std::hypot(p.sensor_x, p.sensor_y);
+  status_.bearing_rad = std::atan2(p.sensor_y, p.sensor_x);
+  last_seen_ = t;
+}
+
+absl::Status TargetLock::Lock(uint64_t track_id, const std::vector<tracking::TrackedPerson>& people,
+                              absl::Time t, std::vector<LockEvent>* events) {
+  for (const auto& p : people) {
+    if (p.id == track_id && Confirmed(p)) {
+      others_.clear();
+      Take(p, t);
+      status_.bearing_rate_radps = status_.displacement_m = 0;
+      Enter(LockState::kLocked, t);
+      events->push_back({LockEvent::Kind::kLocked, p.id, 0, "requested"});
+      return absl::OkStatus();
+    }
+  }
+  return absl::NotFoundError(absl::StrFormat("no confirmed person with track id %d", track_id));
+}
+
+absl::Status TargetLock::LockNearest(const std::vector<tracking::TrackedPerson>& people, absl::Time t,
+                                     std::vector<LockEvent>* events) {
+  const tracking::TrackedPerson* best = nullptr;
+  double best_range = cfg_.max_lock_range_m();
+  for (const auto& p : people) {
+    const double r = std::hypot(p.sensor_x, p.sensor_y);
+    if (Confirmed(p) && r <= best_range) {
+      best = &p;
+      best_range = r;
+    }
+  }
+  if (best == nullptr) {
+    return absl::NotFoundError(absl::StrFormat("no confirmed person within %.1f m", cfg_.max_lock_range_m()));
+  }
+  others_.clear();
+  Take(*best, t);
+  status_.bearing_rate_radps = status_.displacement_m = 0;
+  Enter(LockState::kLocked, t);
+  events->push_back({LockEvent::Kind::kLocked, best->id, 0, absl::StrFormat("nearest, %.2f m", best_range)});
+  return absl::OkStatus();
+}
+
+void TargetLock::Release(absl::Time t, std::vector<LockEvent>* events) {
+  if (status_.state == LockState::kUnlocked) return;
+  events->push_back({LockEvent::Kind::kReleased, status_.track_id, 0, "requested"});
+  others_.clear();
+  status_ = LockStatus();
+  status_.since = t;
+}
+
+void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
+                        std::vector<LockEvent>* events) {
+  if (status_.state == LockState::kUnlocked || status_.state == LockState::kLost) return;
+  const tracking::TrackedPerson* same = nullptr;
+  for (const auto& p : people) {
+    if (p.id == status_.track_id) same = &p;
+  }
+  if (status_.state == LockState::kLocked) {
+    if (same != nullptr) {
+      const double dt = std::max(absl::ToDoubleSeconds(t - last_seen_), 1e-3);
+      const double lp = std::hypot(same->x - status_.x, same->y - status_.y);
+      const double bearing = std::atan2(same->sensor_y, same->sensor_x);
+      const double rate = std::abs(std::remainder(bearing - status_.bearing_rad, 2 * M_PI)) / dt;
+      status_.displacement_m = lp;
+      status_.bearing_rate_radps = rate;
+      if (lp < cfg_.displacement_gate_m() && rate < cfg_.bearing_rate_gate_radps()) {
+        Take(*same, t);
+        for (const auto& p : people) {
+          if (p.id != same->id) others_[p.id] = t;
+        }
+        return;
+      }
+      // The track jumped: most likely it swapped onto someone else.
+      Enter(LockState::kOccluded, t);
+      events->push_back({LockEvent::Kind::kOccluded, status_.track_id, 0,
+                         lp >= cfg_.displacement_gate_m()
+                             ? absl::StrFormat("displacement %.2f m broke the %.2f m gate", lp, cfg_.displacement_gate_m())
+                             : absl::StrFormat("bearing rate %.2f rad/s broke the %.2f rad/s gate", rate,
+                                               cfg_.bearing_rate_gate_radps())});
+      return;
+    }
+    Enter(LockState::kOccluded, t);
+    events->push_back({LockEvent::Kind::kOccluded, status_.track_id, 0, "target not seen"});
+    return;
+  }
+  // OCCLUDED: look for the target where it should be by now.
+  const double since_seen = absl::ToDoubleSeconds(t - last_seen_);
+  const double px = status_.x + status_.vx * since_seen, py = status_.y + status_.vy * since_seen;
+  const tracking::TrackedPerson* best = nullptr;
+  const double occluded_for = absl::ToDoubleSeconds(t - status_.since);
+  double best_d = std::min(cfg_.reacquire_radius_m() + cfg_.reacquire_growth_mps() * occluded_for,
+                           std::max(cfg_.reacquire_max_radius_m(), cfg_.reacquire_radius_m()));
+  for (auto it = others_.begin(); it != others_.end();) {
+    it = t - it->second > kOthersMemory ? others_.erase(it) : std::next(it);
+  }
+  for (const auto& p : people) {
+    const double d = std::hypot(p.x - px, p.y - py);
+    if (Confirmed(p) && d <= best_d && others_.count(p.id) == 0) {
+      best = &p;
+      best_d = d;
+    }
+  }
+  if (best != nullptr) {
+    const uint64_t before = status_.track_id;
+    Take(*best, t);
+    status_.bearing_rate_radps = status_.displacement_m = 0;
+    Enter(LockState::kLocked, t);
+    events->push_back({LockEvent::Kind::kReacquired, best->id, before,
+                       absl::StrFormat("%.2f m from the predicted position", best_d)});
+    return;
+  }
+  if (absl::ToDoubleSeconds(t - status_.since) >= cfg_.occluded_timeout_s()) {
+    Enter(LockState::kLost, t);
+    events->push_back({LockEvent::Kind::kLost, status_.track_id, 0,
+                       absl::StrFormat("occluded for %.1f s", cfg_.occluded_timeout_s())});
+  }
+}
+
+}  // namespace legd::following
