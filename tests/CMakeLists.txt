@@ -185,4 +185,6 @@ legd_test(sim_export_test LABELS integration TIMEOUT 300 SOURCES
 add_dependencies(sim_export_test legd-sim legd-eval)
 legd_test(following_test LABELS unit SOURCES
   server/following/closed_loop_test.cc
+  server/following/following_controller_test.cc
+  server/following/target_lock_test.cc
   LIBS legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)

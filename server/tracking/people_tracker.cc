@@ -310,6 +310,9 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
   std::vector<TrackedPerson> out;
   for (const auto& p : people_) {
     if (p->updates < static_cast<int>(cfg_.confirm_updates())) continue;
+    // Kept for re-association, not reported: a person unseen for a while
+    // with nothing in front of it has most likely gone (or was never there).
+    if (!p->occluded && absl::ToDoubleSeconds(time - p->last_update) > cfg_.person_report_unseen_s()) continue;
     TrackedPerson t;
     t.id = p->id;
     t.state = p->occluded ? PersonState::kOccluded : PersonState::kConfirmed;

@@ -1,0 +1,176 @@
+// Each limit of the following controller, the stop zone, and the setpoint
+// guard's expiry.
+
+#include "server/following/following_controller.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+#include "server/config/config_validator.h"
+#include "server/following/setpoint_guard.h"
+
+namespace legd::following {
+namespace {
+
+v1::FollowingControllerConfig Defaults() {
+  v1::FollowingControllerConfig c;
+  MaterializeDefaults(&c);
+  return c;
+}
+
+perception::LaserScan EmptyScan() {
+  perception::LaserScan s;
+  s.angle_min_rad = -M_PI;
+  s.angle_increment_rad = 2 * M_PI / 360;
+  s.range_min_m = 0.05;
+  s.range_max_m = 30;
+  s.ranges_m.assign(360, std::nanf(""));
+  return s;
+}
+
+// A wall across the robot's path at x = distance.
+perception::LaserScan WallAhead(double distance) {
+  auto s = EmptyScan();
+  for (int i = 0; i < 360; ++i) {
+    const double a = s.angle_min_rad + i * s.angle_increment_rad;
+    if (std::cos(a) > 0.2) s.ranges_m[i] = static_cast<float>(distance / std::cos(a));
+  }
+  return s;
+}
+
+absl::Time T(double s) { return absl::UnixEpoch() + absl::Seconds(s); }
+
+TEST(FollowingControllerTest, HoldsStillAtTheSafeDistanceStraightAhead) {
+  FollowingController c(Defaults());
+  VelocitySetpoint s;
+  for (int i = 0; i < 100; ++i) s = c.Update(T(i * 0.05), FollowTarget{1.0, 0.0, 0.0}, EmptyScan());
+  EXPECT_NEAR(s.linear_mps, 0, 1e-9);
+  EXPECT_NEAR(s.angular_radps, 0, 1e-9);
+  EXPECT_EQ(s.limit_reason, LimitReason::kNone);
+}
+
+TEST(FollowingControllerTest, ApproachesAFarTargetWithinTheAccelerationAndSpeedLimits) {
+  const auto cfg = Defaults();
+  FollowingController c(cfg);
+  double v = 0;
+  bool saw_accel = false, saw_speed = false;
+  for (int i = 0; i < 100; ++i) {
+    const auto s = c.Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+    EXPECT_LE(s.linear_mps - v, cfg.max_linear_accel_mps2() * 0.05 + 1e-9) << i;
+    EXPECT_LE(s.linear_mps, cfg.max_linear_mps() + 1e-9);
+    saw_accel |= s.limit_reason == LimitReason::kAccelLimit;
+    saw_speed |= s.limit_reason == LimitReason::kSpeedLimit;
+    EXPECT_NEAR(s.left_wheel_mps, s.right_wheel_mps, 1e-9);  // straight ahead
+    v = s.linear_mps;
+  }
+  EXPECT_TRUE(saw_accel);
+  EXPECT_TRUE(saw_speed);
+  EXPECT_NEAR(v, cfg.max_linear_mps(), 1e-9);
+}
+
+TEST(FollowingControllerTest, BacksOffNoFasterThanTheReverseLimit) {
+  const auto cfg = Defaults();
+  FollowingController c(cfg);
+  VelocitySetpoint s;
+  for (int i = 0; i < 100; ++i) s = c.Update(T(i * 0.05), FollowTarget{0.4, 0.0, 0.0}, EmptyScan());
+  EXPECT_NEAR(s.linear_mps, -cfg.max_reverse_mps(), 1e-9);
+  EXPECT_EQ(s.limit_reason, LimitReason::kSpeedLimit);
+}
+
+TEST(FollowingControllerTest, TurnsTowardsTheTargetWithinTheTurnLimits) {
+  const auto cfg = Defaults();
+  FollowingController c(cfg);
+  double w = 0;
+  bool limited = false;
+  for (int i = 0; i < 40; ++i) {
+    const auto s = c.Update(T(i * 0.05), FollowTarget{0.0, 1.0, 0.0}, EmptyScan());  // 90° left
+    EXPECT_GT(s.angular_radps, -1e-9);
+    EXPECT_LE(std::abs(s.angular_radps), cfg.max_angular_radps() + 1e-9);
+    EXPECT_LE(std::abs(s.angular_radps - w), cfg.max_angular_accel_radps2() * 0.05 + 1e-9);
+    limited |= s.limit_reason == LimitReason::kTurnLimit;
+    // Wheel speeds: v ∓ ω·W/2.
+    EXPECT_NEAR(s.right_wheel_mps - s.left_wheel_mps, s.angular_radps * cfg.track_width_m(), 1e-9);
+    w = s.angular_radps;
+  }
+  EXPECT_TRUE(limited);
+  EXPECT_GT(w, 0.5);
+}
+
+TEST(FollowingControllerTest, SlowsForAndStopsAtAnObstacleButNotForTheTargetsLegs) {
+  const auto cfg = Defaults();
+  // Full speed first, towards a target 5 m ahead.
+  FollowingController c(cfg);
+  for (int i = 0; i < 60; ++i) c.Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+  // A wall 1.0 m ahead: inside slow-down range (front 0.3 + margin 0.15 + 0.8).
+  auto s = c.Update(T(3.0), FollowTarget{5.0, 0.0, 0.0}, WallAhead(1.0));
+  EXPECT_EQ(s.limit_reason, LimitReason::kSlowDown);
+  EXPECT_LT(s.linear_mps, cfg.max_linear_mps());
+  // 0.4 m ahead: inside the stop margin.
+  s = c.Update(T(3.05), FollowTarget{5.0, 0.0, 0.0}, WallAhead(0.4));
+  EXPECT_EQ(s.limit_reason, LimitReason::kObstacle);
+  EXPECT_EQ(s.linear_mps, 0);
+  // The target's own legs in the corridor do not stop the robot.
+  FollowingController d(cfg);
+  for (int i = 0; i < 60; ++i) s = d.Update(T(i * 0.05), FollowTarget{1.3, 0.0, 0.0}, WallAhead(1.3));
+  EXPECT_NE(s.limit_reason, LimitReason::kObstacle);
+  EXPECT_GT(s.linear_mps, 0);
+  EXPECT_TRUE(std::isinf(d.FreeDistanceAhead(WallAhead(5), FollowTarget{5.0, 0.0, 0.0})) ||
+              d.FreeDistanceAhead(WallAhead(5), FollowTarget{5.0, 0.0, 0.0}) > 4);
+}
+
+TEST(FollowingControllerTest, WithoutATargetItRampsDownAndStopIsImmediate) {
+  const auto cfg = Defaults();
+  FollowingController c(cfg);
+  for (int i = 0; i < 60; ++i) c.Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+  auto s = c.Update(T(3.0), std::nullopt, EmptyScan());
+  EXPECT_EQ(s.limit_reason, LimitReason::kNoTarget);
+  EXPECT_NEAR(s.linear_mps, cfg.max_linear_mps() - cfg.max_linear_accel_mps2() * 0.05, 1e-9);
+  for (int i = 1; i < 40; ++i) s = c.Update(T(3.0 + i * 0.05), std::nullopt, EmptyScan());
+  EXPECT_NEAR(s.linear_mps, 0, 1e-9);
+  for (int i = 0; i < 60; ++i) c.Update(T(10 + i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+  s = c.Stop(T(20), LimitReason::kEmergencyStop);
+  EXPECT_EQ(s.linear_mps, 0);
+  EXPECT_EQ(s.left_wheel_mps, 0);
+  EXPECT_EQ(s.limit_reason, LimitReason::kEmergencyStop);
+}
+
+TEST(SetpointGuardTest, AStaleScanZeroesTheWheelsWithinTwoScanPeriods) {
+  SetpointGuard g(1.5);
+  VelocitySetpoint s;
+  s.linear_mps = 0.8;
+  s.left_wheel_mps = s.right_wheel_mps = 0.8;
+  for (int i = 0; i <= 20; ++i) {  // 20 Hz scans
+    s.time = T(i * 0.05);
+    g.Offer(s);
+    EXPECT_EQ(g.Command(T(i * 0.05 + 0.01)).linear_mps, 0.8);
+  }
+  EXPECT_NEAR(absl::ToDoubleSeconds(g.timeout()), 0.075, 1e-9);
+  // The scans stop at t = 1.0: one period later the setpoint still holds,
+  // two periods later the wheels are at zero, saying why.
+  EXPECT_EQ(g.Command(T(1.0 + 0.05)).linear_mps, 0.8);
+  const auto stale = g.Command(T(1.0 + 0.1));
+  EXPECT_EQ(stale.left_wheel_mps, 0);
+  EXPECT_EQ(stale.right_wheel_mps, 0);
+  EXPECT_EQ(stale.limit_reason, LimitReason::kStaleScan);
+}
+
+TEST(SetpointGuardTest, EmergencyStopFaultAndShutdownWin) {
+  SetpointGuard g(1.5);
+  VelocitySetpoint s;
+  s.time = T(0);
+  s.linear_mps = 0.5;
+  g.Offer(s);
+  EXPECT_EQ(g.Command(T(0.01)).limit_reason, LimitReason::kNone);
+  g.SetDriverFault(true);
+  EXPECT_EQ(g.Command(T(0.01)).limit_reason, LimitReason::kDriverFault);
+  g.SetEmergencyStop(true);
+  EXPECT_EQ(g.Command(T(0.01)).limit_reason, LimitReason::kEmergencyStop);
+  g.Shutdown();
+  EXPECT_EQ(g.Command(T(0.01)).limit_reason, LimitReason::kShutdown);
+  EXPECT_EQ(g.Command(T(0.01)).linear_mps, 0);
+  SetpointGuard fresh(1.5);
+  EXPECT_EQ(fresh.Command(T(0)).linear_mps, 0);  // nothing offered yet
+}
+
+}  // namespace
+}  // namespace legd::following

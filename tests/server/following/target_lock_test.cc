@@ -1,0 +1,119 @@
+// The lock's states and events: gates, re-acquisition, never onto a known
+// other person, timeouts.
+
+#include "server/following/target_lock.h"
+
+#include "gtest/gtest.h"
+#include "server/config/config_validator.h"
+
+namespace legd::following {
+namespace {
+
+using tracking::PersonState;
+using tracking::TrackedPerson;
+
+TrackedPerson P(uint64_t id, double x, double y, PersonState st = PersonState::kConfirmed) {
+  TrackedPerson p;
+  p.id = id;
+  p.state = st;
+  p.x = p.sensor_x = x;
+  p.y = p.sensor_y = y;
+  return p;
+}
+absl::Time T(double s) { return absl::UnixEpoch() + absl::Seconds(s); }
+
+v1::TargetLockConfig Defaults() {
+  v1::TargetLockConfig c;
+  MaterializeDefaults(&c);
+  return c;
+}
+
+TEST(TargetLockTest, LocksByIdOrNearestAndFollowsSmoothMotion) {
+  TargetLock lock(Defaults());
+  std::vector<LockEvent> ev;
+  EXPECT_EQ(lock.Lock(9, {P(1, 2, 0)}, T(0), &ev).code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(lock.Lock(1, {P(1, 2, 0, PersonState::kTentative)}, T(0), &ev).code(), absl::StatusCode::kNotFound);
+  ASSERT_TRUE(lock.LockNearest({P(1, 3, 0), P(2, 1.5, 0.5), P(3, 9, 0)}, T(0), &ev).ok());
+  EXPECT_EQ(lock.status().track_id, 2u);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kLocked);
+  ev.clear();
+  for (int i = 1; i <= 20; ++i) lock.Update(T(i * 0.05), {P(1, 3, 0), P(2, 1.5 + 0.05 * i, 0.5)}, &ev);
+  EXPECT_TRUE(ev.empty());
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+  EXPECT_NEAR(lock.status().x, 2.5, 1e-9);
+  EXPECT_NEAR(lock.status().displacement_m, 0.05, 1e-9);
+}
+
+TEST(TargetLockTest, AJumpBreaksTheGateAndAKnownOtherNeverReacquires) {
+  TargetLock lock(Defaults());
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {P(1, 2, 0), P(2, 2, 1.0)}, T(0), &ev).ok());
+  lock.Update(T(0.05), {P(1, 2, 0), P(2, 2, 1.0)}, &ev);
+  ev.clear();
+  // Track 1 jumps 1 m (it swapped onto someone): not followed.
+  lock.Update(T(0.1), {P(1, 2, 1.0), P(2, 2, 1.0)}, &ev);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kOccluded);
+  EXPECT_NE(ev[0].reason.find("displacement"), std::string::npos);
+  ev.clear();
+  // Track 2 (seen beside the target) walks onto the predicted position: no.
+  lock.Update(T(0.15), {P(2, 2, 0.05)}, &ev);
+  EXPECT_TRUE(ev.empty());
+  EXPECT_EQ(lock.status().state, LockState::kOccluded);
+  // A new track there is the target again, announced as such.
+  lock.Update(T(0.2), {P(2, 2, 0.05), P(7, 2.1, -0.1)}, &ev);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kReacquired);
+  EXPECT_EQ(ev[0].track_id, 7u);
+  EXPECT_EQ(ev[0].previous_track_id, 1u);
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+}
+
+TEST(TargetLockTest, AFastBearingChangeBreaksTheGate) {
+  auto cfg = Defaults();
+  cfg.set_bearing_rate_gate_radps(2.0);
+  cfg.set_displacement_gate_m(5.0);
+  TargetLock lock(cfg);
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {P(1, 1, 0)}, T(0), &ev).ok());
+  ev.clear();
+  lock.Update(T(0.05), {P(1, 1, 0.2)}, &ev);  // 0.197 rad in 0.05 s = 3.9 rad/s
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_NE(ev[0].reason.find("bearing rate"), std::string::npos);
+}
+
+TEST(TargetLockTest, OccludedTooLongIsLostAndStaysLost) {
+  TargetLock lock(Defaults());
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {P(1, 2, 0)}, T(0), &ev).ok());
+  lock.Update(T(0.05), {}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kOccluded);
+  lock.Update(T(2.0), {}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kOccluded);
+  lock.Update(T(3.1), {}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kLost);
+  EXPECT_EQ(ev.back().kind, LockEvent::Kind::kLost);
+  ev.clear();
+  lock.Update(T(3.2), {P(1, 2, 0), P(5, 2, 0)}, &ev);  // even the same id does not re-lock
+  EXPECT_EQ(lock.status().state, LockState::kLost);
+  EXPECT_TRUE(ev.empty());
+  lock.Release(T(4), &ev);
+  EXPECT_EQ(lock.status().state, LockState::kUnlocked);
+  EXPECT_EQ(ev.back().kind, LockEvent::Kind::kReleased);
+}
+
+TEST(TargetLockTest, TheReacquireRadiusGrowsWhileOccluded) {
+  TargetLock lock(Defaults());  // 0.6 m + 0.5 m/s, at most 1.5 m
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {P(1, 2, 0)}, T(0), &ev).ok());
+  lock.Update(T(0.05), {}, &ev);
+  lock.Update(T(0.1), {P(4, 3.0, 0)}, &ev);  // 1 m away after 0.05 s: too far
+  EXPECT_EQ(lock.status().state, LockState::kOccluded);
+  lock.Update(T(1.05), {P(4, 3.0, 0)}, &ev);  // after 1 s: radius 1.1 m
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+  EXPECT_EQ(lock.status().track_id, 4u);
+}
+
+}  // namespace
+}  // namespace legd::following
