@@ -42,6 +42,7 @@ target_link_libraries(legd_rpc
 add_library(legd_app STATIC
   app/bag_replay_source.cc
   app/capture_replay_source.cc
+  app/following_runner.cc
   app/r2000_source.cc
   app/sim_source.cc
   app/replay_source.cc
@@ -50,7 +51,7 @@ add_library(legd_app STATIC
   app/scan_processor.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_sim_device legd_sim_scenarios legd_evaluation
+  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_sim_device legd_sim_scenarios legd_following legd_evaluation
          legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 

@@ -33,8 +33,12 @@ ABSL_FLAG(std::optional<std::string>, metrics_address, std::nullopt,
 ABSL_FLAG(std::optional<std::string>, log_level, std::nullopt,
           "trace|debug|info|warn|error|off (default info, or the config's logging.level)");
 ABSL_FLAG(std::optional<std::string>, lidar, std::nullopt,
-          "Scan source: bag://PATH[?topic=/scan&rate=1.0] (default: the config's "
-          "source.lidar_uri; empty = none)");
+          "Scan source: sim://SCENARIO[?seed=N], r2000://HOST[:PORT][?...], bag://PATH[?topic=&rate=], "
+          "capture://FILE[?loop=&rate=] or none (default: the config's source.lidar_uri, "
+          "sim://messy_indoor)");
+ABSL_FLAG(std::optional<std::string>, motors, std::nullopt,
+          "Wheel motors: auto (the simulated robot with a sim:// LiDAR, else none), sim or none "
+          "(default: the config's motors.uri)");
 ABSL_FLAG(bool, print_config, false,
           "Print the complete effective config as text proto and exit");
 ABSL_FLAG(std::string, ready_file, "",
@@ -76,6 +80,7 @@ int main(int argc, char** argv) {
   overrides.grpc_address = absl::GetFlag(FLAGS_grpc_address);
   overrides.metrics_address = absl::GetFlag(FLAGS_metrics_address);
   overrides.lidar_uri = absl::GetFlag(FLAGS_lidar);
+  overrides.motors_uri = absl::GetFlag(FLAGS_motors);
   if (const auto level = absl::GetFlag(FLAGS_log_level)) {
     legd::v1::LogLevel parsed;
     if (auto s = legd::ParseLogLevel(*level, &parsed); !s.ok()) {

@@ -15,6 +15,7 @@
 #include "server/app/capture_replay_source.h"
 #include "server/app/r2000_source.h"
 #include "server/app/sim_source.h"
+#include "sim/sim_motors.h"
 #include "server/common/logging.h"
 #include "server/config/source_uri.h"
 
@@ -80,7 +81,7 @@ absl::Status LegdApp::StartSource() {
     // Without a source the pipeline has nothing to run on; say so rather
     // than pretend.
     components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
-    return absl::OkStatus();
+    return StartFollowing(nullptr);
   }
   const auto config_error = [](const absl::Status& s) {
     return absl::Status(s.code() == absl::StatusCode::kNotFound ? s.code()
@@ -90,7 +91,8 @@ absl::Status LegdApp::StartSource() {
   auto parsed = ParseSourceUri(uri);
   if (!parsed.ok()) return config_error(parsed.status());
   ScanSourceInterface::FrameCallback on_frame = [this](const drivers::AnnotatedFrame& f, size_t k) {
-    processor_->Process(f, k);
+    const PipelineOutput out = processor_->Process(f, k);
+    if (following_ != nullptr) following_->OnScan(f, out);
   };
   ScanSourceInterface::StateCallback on_state = [this](v1::ComponentState state,
                                                        const std::string& detail) {
@@ -137,9 +139,30 @@ absl::Status LegdApp::StartSource() {
   auto processor = ScanProcessor::Create(config_, parsed->path, &metrics_);
   if (!processor.ok()) return processor.status();
   processor_ = std::move(*processor);
+  if (auto s = StartFollowing(source.get()); !s.ok()) return s;
   components_.Set("source", v1::COMPONENT_STATE_STARTING, absl::StrCat("opening ", uri));
   source_ = std::move(source);
   source_->Start();
+  return absl::OkStatus();
+}
+
+absl::Status LegdApp::StartFollowing(ScanSourceInterface* source) {
+  const std::string& uri = config_.motors().uri();
+  auto* sim = dynamic_cast<SimSource*>(source);
+  std::unique_ptr<motors::MotorInterface> m;
+  if (uri == "sim" || (uri == "auto" && sim != nullptr)) {
+    if (sim == nullptr) {
+      return absl::InvalidArgumentError("motors.uri: sim moves the simulated robot and needs a sim:// lidar");
+    }
+    m = std::make_unique<sim::SimMotors>(sim->scene());
+  } else if (uri == "none" || uri == "auto") {
+    m = std::make_unique<motors::NoMotors>();
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "motors.uri: '", uri, "' is not supported (want auto, sim or none; roboclaw:// is not implemented yet)"));
+  }
+  following_ = std::make_unique<FollowingRunner>(config_.following(), std::move(m), clock_, &metrics_, &components_);
+  following_->Start();
   return absl::OkStatus();
 }
 
@@ -166,6 +189,8 @@ void LegdApp::Stop() {
   // Health first, so load balancers and `legctl health` see NOT_SERVING while
   // the rest winds down.
   if (grpc_ != nullptr) grpc_->SetServing(false);
+  // The wheels get their zero first.
+  if (following_ != nullptr) following_->Stop();
   // Sources stop before the servers, so no scan is processed half-way
   // through the shutdown.
   if (source_ != nullptr) source_->Stop();
@@ -214,6 +239,9 @@ std::string LegdApp::HeartbeatLine() const {
     if (const double mota = processor_->mota(); !std::isnan(mota)) {
       absl::StrAppend(&line, absl::StrFormat(" MOTA %.1f%%", 100 * mota));
     }
+  }
+  if (following_ != nullptr) {
+    absl::StrAppend(&line, " | ", following_->Summary());
   }
   return line;
 }

@@ -6,6 +6,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "legd/v1/config.pb.h"
+#include "server/app/following_runner.h"
 #include "server/app/replay_source.h"
 #include "server/app/scan_processor.h"
 #include "server/common/clock.h"
@@ -46,6 +47,7 @@ class LegdApp final : public StatusProviderInterface {
   LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock);
   void RegisterBuildMetrics();
   absl::Status StartSource();
+  absl::Status StartFollowing(ScanSourceInterface* source);
 
   const v1::DaemonConfig config_;
   const std::string config_file_;
@@ -57,6 +59,7 @@ class LegdApp final : public StatusProviderInterface {
   std::unique_ptr<metrics::MetricsHttpServer> metrics_http_;
   std::unique_ptr<GrpcServer> grpc_;
   std::unique_ptr<ScanProcessor> processor_;
+  std::unique_ptr<FollowingRunner> following_;
   std::unique_ptr<ScanSourceInterface> source_;
   // Copied at start so status and heartbeat never touch a server being stopped.
   std::string grpc_listen_address_;

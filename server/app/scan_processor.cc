@@ -49,8 +49,8 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   return p;
 }
 
-void ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t index) {
-  const PipelineOutput out = pipeline_->Process(f.scan, f.sensor_pose);
+PipelineOutput ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t index) {
+  PipelineOutput out = pipeline_->Process(f.scan, f.sensor_pose);
   detect_latency_->Observe(out.times.detect_s);
   track_latency_->Observe(out.times.track_s);
   scans_total_->Increment();
@@ -73,6 +73,7 @@ void ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t index) {
   mot_distance_->Increment(s.distance_sum - last_.distance_sum);
   last_ = s;
   if (s.ground_truth > 0 && !protocol_.ignore_false_positives) mota_ = s.mota();
+  return out;
 }
 
 }  // namespace legd

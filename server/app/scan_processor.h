@@ -25,7 +25,8 @@ class ScanProcessor {
                                                                const std::string& dataset_path,
                                                                metrics::Registry* metrics);
 
-  void Process(const drivers::AnnotatedFrame& frame, size_t index);
+  // Returns the pipeline's output for whoever acts on it (following).
+  PipelineOutput Process(const drivers::AnnotatedFrame& frame, size_t index);
 
   uint64_t scans() const { return scans_.load(); }
   uint64_t people() const { return people_.load(); }

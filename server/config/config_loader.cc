@@ -82,6 +82,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   }
   if (overrides.log_level) config.mutable_logging()->set_level(*overrides.log_level);
   if (overrides.lidar_uri) config.mutable_source()->set_lidar_uri(*overrides.lidar_uri);
+  if (overrides.motors_uri) config.mutable_motors()->set_uri(*overrides.motors_uri);
   MaterializeDefaults(&config);
   if (auto s = ValidateConfig(config); !s.ok()) {
     return absl::InvalidArgumentError(

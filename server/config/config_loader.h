@@ -27,6 +27,7 @@ struct DaemonConfigOverrides {
   std::optional<std::string> metrics_address;
   std::optional<v1::LogLevel> log_level;
   std::optional<std::string> lidar_uri;
+  std::optional<std::string> motors_uri;
 };
 
 // The effective daemon config: the file (or nothing), then the overrides,

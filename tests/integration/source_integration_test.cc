@@ -263,5 +263,37 @@ TEST(SimSourceIntegrationTest, TheDefaultSourceIsTheSimulationThroughTheDriver) 
   std::filesystem::remove_all(dir);
 }
 
+TEST(FollowingIntegrationTest, TheDemoConfigFollowsTheTargetInTheSimulation) {
+  const std::string dir = testing::MakeTempDir();
+  auto daemon = testing::DaemonProcess::Start(
+      dir, {"--config=" + testing::SourceDir() + "/deploy/demo.textproto", "--lidar=sim://crossing?seed=2"});
+  ASSERT_TRUE(daemon.ok()) << daemon.status();
+  const std::string metrics = (*daemon)->metrics_address();
+  EXPECT_EQ(WaitForMetric(metrics, "legd_lock_state", 1), 1) << "LOCKED";
+  EXPECT_GE(WaitForMetric(metrics, "legd_setpoint_linear_mps", 0.2), 0.2) << "the robot drives";
+  EXPECT_GE(WaitForMetric(metrics, "legd_lock_events_total{kind=\"locked\"}", 1), 1);
+  const auto motors = [&] {
+    client::DaemonClient client((*daemon)->grpc_address(), absl::Seconds(5));
+    auto st = client.GetStatus();
+    for (const auto& c : st->components()) {
+      if (c.name() == "motors") return c;
+    }
+    return v1::ComponentStatus();
+  }();
+  EXPECT_EQ(motors.state(), v1::COMPONENT_STATE_RUNNING);
+  EXPECT_THAT(motors.detail(), HasSubstr("sim"));
+  (*daemon)->process().Signal(SIGTERM);
+  const auto code = (*daemon)->process().Wait(absl::Seconds(3));
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0);
+  // A LiDAR that is not simulated cannot drive the simulated robot.
+  auto r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
+                                "--metrics_address=127.0.0.1:0", "--lidar=none", "--motors=sim"},
+                               dir, absl::Seconds(20));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("motors.uri"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace legd

@@ -68,9 +68,9 @@ TEST(ConfigLoaderTest, UnknownFieldNamesTheFieldAndLine) {
 }
 
 TEST(ConfigLoaderTest, UnknownTopLevelSection) {
-  auto c = FromText("motors { }\n");
+  auto c = FromText("gearbox { }\n");
   ASSERT_FALSE(c.ok());
-  EXPECT_THAT(c.status().message(), HasSubstr("motors"));
+  EXPECT_THAT(c.status().message(), HasSubstr("gearbox"));
 }
 
 TEST(ConfigLoaderTest, BadEnumValue) {

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <string>
+
+#include "absl/status/status.h"
+
+namespace legd::motors {
+
+// A differential drive's two wheels, by linear rim speed. Backends: the
+// simulated robot (sim), none, and - behind this same interface - serial
+// motor controllers (RoboClaw packet serial; ODrive ASCII later). Called
+// from the motion loop only.
+class MotorInterface {
+ public:
+  virtual ~MotorInterface() = default;
+  // Commands both wheels at once. An error is a driver fault: the motion
+  // loop stops commanding motion and reports it.
+  virtual absl::Status SetWheelSpeeds(double left_mps, double right_mps) = 0;
+  // One line for status ("sim", "none", "roboclaw /dev/ttyACM0 ...").
+  virtual std::string Describe() const = 0;
+};
+
+// No motors: commands are accepted and go nowhere (perception-only robots,
+// bag replay).
+class NoMotors final : public MotorInterface {
+ public:
+  absl::Status SetWheelSpeeds(double, double) override { return absl::OkStatus(); }
+  std::string Describe() const override { return "none"; }
+};
+
+}  // namespace legd::motors
