@@ -24,6 +24,7 @@ struct LoopResult {
   int locked = 0;
   int locked_on_target = 0;
   double closest_to_anyone_m = 1e9;
+  int between = 0;  // scans with someone else between the robot and the target
   std::vector<LockEvent> events;
 };
 
@@ -83,6 +84,12 @@ LoopResult RunClosedLoop(const std::string& scenario, uint32_t seed, double dura
       }
       if (p.id() == sc->target_id()) target = p.position();
     }
+    for (const auto& p : session.world().people()) {
+      if (p.id() == sc->target_id()) continue;
+      const sim::Vec2 e = target - robot;
+      const double u = sim::Dot(p.position() - robot, e) / std::max(sim::Dot(e, e), 1e-9);
+      if (u > 0 && u < 1 && sim::PointSegmentDistance(p.position(), robot, target) < 0.3) ++r.between;
+    }
     const double d = sim::Norm(target - robot);
     const bool in = d >= ls - 0.3 && d <= ls + 0.7;
     // Start-up is over once the robot, locked, first reaches the band.
@@ -110,9 +117,11 @@ LoopResult RunClosedLoop(const std::string& scenario, uint32_t seed, double dura
       r.locked_on_target += who == sc->target_id();
     }
   }
-  std::printf("%s seed %u: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d), closest %.2f m, %zu events\n",
-              scenario.c_str(), seed, r.scans, r.in_band, r.judged, 100.0 * r.in_band / std::max(r.judged, 1),
-              r.locked, r.locked_on_target, r.closest_to_anyone_m, r.events.size());
+  std::printf(
+      "%s seed %u: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d), closest %.2f m, "
+      "someone between robot and target in %d scans, %zu events\n",
+      scenario.c_str(), seed, r.scans, r.in_band, r.judged, 100.0 * r.in_band / std::max(r.judged, 1), r.locked,
+      r.locked_on_target, r.closest_to_anyone_m, r.between, r.events.size());
   for (const auto& e : r.events) {
     std::printf("  %s track %llu (was %llu): %s\n", LockEventName(e.kind), static_cast<unsigned long long>(e.track_id),
                 static_cast<unsigned long long>(e.previous_track_id), e.reason.c_str());
@@ -120,15 +129,19 @@ LoopResult RunClosedLoop(const std::string& scenario, uint32_t seed, double dura
   return r;
 }
 
-void ExpectFollows(const std::string& scenario) {
+LoopResult ExpectFollows(const std::string& scenario) {
   const LoopResult r = RunClosedLoop(scenario, 7, 60);
   EXPECT_GE(r.in_band, r.judged * 9 / 10) << "distance to the target within [L_s - 0.3, L_s + 0.7] m";
   EXPECT_GT(r.locked, r.scans / 2);
   EXPECT_EQ(r.locked_on_target, r.locked) << "the lock never moved onto someone else";
   EXPECT_GE(r.closest_to_anyone_m, 0.5);
+  return r;
 }
 
-TEST(ClosedLoopTest, FollowsTheTargetThroughTheCrossing) { ExpectFollows("crossing"); }
+TEST(ClosedLoopTest, FollowsTheTargetThroughTheCrossing) {
+  const LoopResult r = ExpectFollows("crossing");
+  EXPECT_GE(r.between, 5) << "the interferer really came between robot and target";
+}
 // Not yet: measured 73.5 % in band, the lock on someone else for 312 of
 // 1039 locked scans. The tracker swaps identities when the target passes
 // close to another walker, smoothly enough to pass the lock's gates
