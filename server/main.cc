@@ -37,7 +37,8 @@ ABSL_FLAG(std::optional<std::string>, lidar, std::nullopt,
           "capture://FILE[?loop=&rate=] or none (default: the config's source.lidar_uri, "
           "sim://messy_indoor)");
 ABSL_FLAG(std::optional<std::string>, motors, std::nullopt,
-          "Wheel motors: auto (the simulated robot with a sim:// LiDAR, else none), sim or none "
+          "Wheel motors: auto (the simulated robot with a sim:// LiDAR, else none), sim, none or "
+          "roboclaw:///dev/ttyACM0?baud=115200&address=128 "
           "(default: the config's motors.uri)");
 ABSL_FLAG(bool, print_config, false,
           "Print the complete effective config as text proto and exit");

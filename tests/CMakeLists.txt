@@ -115,7 +115,7 @@ legd_test(eval_end_to_end_test LABELS data TIMEOUT 300 SOURCES
 add_dependencies(eval_end_to_end_test legd-eval)
 legd_test(source_integration_test LABELS integration TIMEOUT 300 SOURCES
   integration/source_integration_test.cc
-  LIBS legd_client nlohmann_json::nlohmann_json)
+  LIBS legd_client legd_roboclaw_emulator nlohmann_json::nlohmann_json)
 add_dependencies(source_integration_test legd legd-eval r2000-emulator)
 legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_packet_test.cc
@@ -188,3 +188,6 @@ legd_test(following_test LABELS unit SOURCES
   server/following/following_controller_test.cc
   server/following/target_lock_test.cc
   LIBS legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)
+legd_test(roboclaw_test LABELS integration SOURCES
+  drivers/roboclaw/roboclaw_test.cc
+  LIBS legd_roboclaw legd_roboclaw_emulator)

@@ -16,6 +16,8 @@
 #include "server/app/r2000_source.h"
 #include "server/app/sim_source.h"
 #include "sim/sim_motors.h"
+#include "drivers/roboclaw/roboclaw_motors.h"
+#include "absl/strings/match.h"
 #include "server/common/logging.h"
 #include "server/config/source_uri.h"
 
@@ -157,9 +159,17 @@ absl::Status LegdApp::StartFollowing(ScanSourceInterface* source) {
     m = std::make_unique<sim::SimMotors>(sim->scene());
   } else if (uri == "none" || uri == "auto") {
     m = std::make_unique<motors::NoMotors>();
+  } else if (absl::StartsWith(uri, "roboclaw://")) {
+    auto parsed = ParseSourceUri(uri);
+    if (!parsed.ok()) return absl::InvalidArgumentError(absl::StrCat("motors.uri: ", parsed.status().message()));
+    auto options = roboclaw::RoboClawOptionsFromUri(*parsed);
+    if (!options.ok()) return absl::InvalidArgumentError(absl::StrCat("motors.uri: ", options.status().message()));
+    auto rc = roboclaw::RoboClawMotors::Open(*options);
+    if (!rc.ok()) return absl::Status(rc.status().code(), absl::StrCat("motors.uri: ", rc.status().message()));
+    m = std::move(*rc);
   } else {
     return absl::InvalidArgumentError(absl::StrCat(
-        "motors.uri: '", uri, "' is not supported (want auto, sim or none; roboclaw:// is not implemented yet)"));
+        "motors.uri: '", uri, "' is not supported (want auto, sim, none or roboclaw://DEVICE?...)"));
   }
   following_ = std::make_unique<FollowingRunner>(config_.following(), std::move(m), clock_, &metrics_, &components_);
   following_->Start();

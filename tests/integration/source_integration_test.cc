@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "client/daemon_client.h"
+#include "drivers/roboclaw/roboclaw_emulator.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
@@ -292,6 +293,34 @@ TEST(FollowingIntegrationTest, TheDemoConfigFollowsTheTargetInTheSimulation) {
                                dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("motors.uri"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FollowingIntegrationTest, LegdDrivesARoboClawAndLeavesItStopped) {
+  auto emu = roboclaw::RoboClawEmulator::Start();
+  ASSERT_TRUE(emu.ok()) << emu.status();
+  const std::string dir = testing::MakeTempDir();
+  auto daemon = testing::DaemonProcess::Start(
+      dir, {"--config=" + testing::SourceDir() + "/deploy/demo.textproto", "--lidar=sim://crossing?seed=2",
+            "--motors=roboclaw://" + (*emu)->device() + "?serial_timeout_ms=300"});
+  ASSERT_TRUE(daemon.ok()) << daemon.status();
+  // Following the target: the wheels are commanded forward.
+  bool driven = false;
+  for (int i = 0; i < 200 && !driven; ++i) {
+    absl::SleepFor(absl::Milliseconds(50));
+    const auto w = (*emu)->wheels();
+    driven = w.target_qpps[0] > 1000 && w.target_qpps[1] > 1000;
+  }
+  EXPECT_TRUE(driven);
+  EXPECT_EQ((*emu)->wheels().serial_timeout_ms, 300);
+  (*daemon)->process().Signal(SIGTERM);
+  const auto code = (*daemon)->process().Wait(absl::Seconds(3));
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0);
+  // The last command legd sent was a stop (not left to the device's timeout).
+  const auto w = (*emu)->wheels();
+  EXPECT_EQ(w.last_commanded_qpps[0], 0);
+  EXPECT_EQ(w.last_commanded_qpps[1], 0);
   std::filesystem::remove_all(dir);
 }
 

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+
+namespace legd::roboclaw {
+
+// An emulated RoboClaw on a pseudo-terminal (device-protocols.md §B2, §B4):
+// packet serial with CRC-16, the 0xFF acknowledgement, the 10 ms
+// inter-byte timeout, commands 14, 24, 37, 40, 78 and 90, first-order wheel
+// dynamics (time constant 50 ms) integrating the encoders, and its own
+// serial timeout that stops both motors. Faults for tests: missing acks,
+// corrupt replies, the E-stop input, and the device going away.
+class RoboClawEmulator {
+ public:
+  struct Faults {
+    bool drop_acks = false;
+    bool corrupt_replies = false;
+  };
+  struct Wheels {
+    std::array<int32_t, 2> target_qpps{};
+    std::array<int32_t, 2> last_commanded_qpps{};  // by the host, whatever the timeout did since
+    std::array<double, 2> speed_qpps{};
+    std::array<int64_t, 2> encoder{};
+    bool serial_timed_out = false;
+    int serial_timeout_ms = 0;
+    uint64_t valid_packets = 0;
+    uint64_t bad_crc = 0;
+  };
+
+  static absl::StatusOr<std::unique_ptr<RoboClawEmulator>> Start(uint8_t address = 0x80);
+  ~RoboClawEmulator();
+
+  // The pty the driver opens (e.g. /dev/pts/5).
+  const std::string& device() const { return device_; }
+  Wheels wheels() const;
+  void SetFaults(const Faults& f);
+  void SetEStop(bool on);
+  // Closes the pty: the device is gone.
+  void Unplug();
+
+ private:
+  RoboClawEmulator(int master, std::string device, uint8_t address);
+  void Loop();
+  void Handle(const std::vector<uint8_t>& packet, std::vector<uint8_t>* reply, size_t* consumed)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  int master_;
+  const std::string device_;
+  const uint8_t address_;
+  mutable absl::Mutex mu_;
+  Wheels wheels_ ABSL_GUARDED_BY(mu_);
+  std::array<double, 2> encoder_exact_ ABSL_GUARDED_BY(mu_){};
+  Faults faults_ ABSL_GUARDED_BY(mu_);
+  uint32_t status_ ABSL_GUARDED_BY(mu_) = 0;
+  absl::Time last_valid_ ABSL_GUARDED_BY(mu_);
+  bool stop_ ABSL_GUARDED_BY(mu_) = false;
+  bool unplugged_ ABSL_GUARDED_BY(mu_) = false;
+  std::thread thread_;
+};
+
+}  // namespace legd::roboclaw

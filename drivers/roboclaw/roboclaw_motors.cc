@@ -1,0 +1,141 @@
+#include "drivers/roboclaw/roboclaw_motors.h"
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "drivers/roboclaw/packet.h"
+
+namespace legd::roboclaw {
+namespace {
+
+// After an error the device needs a 10 ms quiet gap to drop a partial packet.
+constexpr absl::Duration kQuietGap = absl::Milliseconds(12);
+
+absl::StatusOr<double> NumberParam(const SourceUri& uri, const std::string& key, double fallback, double lo,
+                                   double hi) {
+  const auto it = uri.params.find(key);
+  if (it == uri.params.end()) return fallback;
+  double v;
+  if (!absl::SimpleAtod(it->second, &v) || v < lo || v > hi) {
+    return absl::InvalidArgumentError(absl::StrCat(key, "=", it->second, " must be a number in ", lo, "..", hi));
+  }
+  return v;
+}
+
+}  // namespace
+
+absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri) {
+  if (auto s = CheckUriKeys(uri, {"baud", "address", "counts_per_rev", "gear_ratio", "wheel_radius_m",
+                                  "serial_timeout_ms"});
+      !s.ok()) {
+    return s;
+  }
+  RoboClawOptions o;
+  if (uri.path.empty()) return absl::InvalidArgumentError("roboclaw:// needs a device: roboclaw:///dev/ttyACM0");
+  o.device = uri.path[0] == '/' ? uri.path : "/" + uri.path;
+  auto baud = NumberParam(uri, "baud", o.baud, 2400, 460800);
+  auto address = NumberParam(uri, "address", o.address, 128, 135);
+  auto cpr = NumberParam(uri, "counts_per_rev", o.counts_per_rev, 1, 1e6);
+  auto gear = NumberParam(uri, "gear_ratio", o.gear_ratio, 0.01, 1e4);
+  auto radius = NumberParam(uri, "wheel_radius_m", o.wheel_radius_m, 0.005, 2);
+  auto timeout = NumberParam(uri, "serial_timeout_ms", o.serial_timeout_ms, 100, 25500);
+  for (const auto* s : {&baud, &address, &cpr, &gear, &radius, &timeout}) {
+    if (!s->ok()) return s->status();
+  }
+  o.baud = static_cast<int>(*baud);
+  o.address = static_cast<uint8_t>(*address);
+  o.counts_per_rev = *cpr;
+  o.gear_ratio = *gear;
+  o.wheel_radius_m = *radius;
+  o.serial_timeout_ms = static_cast<int>(*timeout);
+  return o;
+}
+
+absl::StatusOr<std::unique_ptr<RoboClawMotors>> RoboClawMotors::Open(const RoboClawOptions& options) {
+  auto port = SerialPort::Open(options.device, options.baud);
+  if (!port.ok()) return port.status();
+  std::unique_ptr<RoboClawMotors> m(new RoboClawMotors(options, std::move(*port)));
+  // The device's own watchdog: motors stop if we go quiet.
+  const int tenths = std::clamp((options.serial_timeout_ms + 99) / 100, 1, 255);
+  if (auto s = m->WriteWithAck(kSetSerialTimeout, {static_cast<uint8_t>(tenths)}); !s.ok()) {
+    return absl::UnavailableError(absl::StrCat("roboclaw on ", options.device, " does not answer: ", s.message()));
+  }
+  return m;
+}
+
+std::string RoboClawMotors::Describe() const {
+  return absl::StrFormat("roboclaw %s at %d baud, address %d, serial timeout %d ms", o_.device, o_.baud,
+                         o_.address, o_.serial_timeout_ms);
+}
+
+absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uint8_t>& data) {
+  const std::vector<uint8_t> packet = EncodeWrite(o_.address, command, data);
+  absl::Status last;
+  for (int attempt = 0; attempt <= o_.retries; ++attempt) {
+    if (attempt > 0) absl::SleepFor(kQuietGap);
+    port_.Flush();
+    if (auto s = port_.Write(packet); !s.ok()) return s;
+    auto ack = port_.Read(1, o_.reply_timeout);
+    if (!ack.ok()) return ack.status();  // the device is gone
+    if (ack->size() == 1 && (*ack)[0] == kAck) return absl::OkStatus();
+    last = absl::UnavailableError(ack->empty() ? absl::StrCat("no acknowledgement of command ", command)
+                                               : absl::StrFormat("command %d answered 0x%02X, not 0xFF", command, (*ack)[0]));
+  }
+  return absl::Status(last.code(), absl::StrCat(last.message(), " after ", o_.retries + 1, " tries"));
+}
+
+absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command, size_t data_bytes) {
+  absl::Status last;
+  for (int attempt = 0; attempt <= o_.retries; ++attempt) {
+    if (attempt > 0) absl::SleepFor(kQuietGap);
+    port_.Flush();
+    if (auto s = port_.Write({o_.address, command}); !s.ok()) return s;
+    auto reply = port_.Read(data_bytes + 2, o_.reply_timeout);
+    if (!reply.ok()) return reply.status();
+    auto data = DecodeReadReply(o_.address, command, *reply, data_bytes);
+    if (data.ok()) return data;
+    last = data.status();
+  }
+  return absl::Status(last.code(), absl::StrCat(last.message(), " after ", o_.retries + 1, " tries"));
+}
+
+absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
+  std::vector<uint8_t> data;
+  PutU32(&data, static_cast<uint32_t>(SpeedToQpps(left_mps, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio)));
+  PutU32(&data, static_cast<uint32_t>(SpeedToQpps(right_mps, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio)));
+  // M1 is the left wheel, M2 the right.
+  if (auto s = WriteWithAck(kSpeedM1M2, data); !s.ok()) return s;
+  if (++commands_ % o_.status_every == 0) {
+    auto status = ReadStatus();
+    if (!status.ok()) return status.status();
+    if (*status & kStopBits) {
+      (void)WriteWithAck(kSpeedM1M2, std::vector<uint8_t>(8, 0));
+      return absl::FailedPreconditionError(absl::StrFormat(
+          "roboclaw reports %s (status 0x%08X)", (*status & kEStop) ? "E-stop" : "an error", *status));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::pair<int32_t, int32_t>> RoboClawMotors::ReadEncoders() {
+  auto d = ReadCommand(kReadEncoders, 8);
+  if (!d.ok()) return d.status();
+  return std::make_pair(static_cast<int32_t>(GetU32(d->data())), static_cast<int32_t>(GetU32(d->data() + 4)));
+}
+
+absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {
+  // Current firmware sends 4 bytes; older ones 2. Try 4, then 2.
+  auto d = ReadCommand(kReadStatus, 4);
+  if (d.ok()) return GetU32(d->data());
+  auto d2 = ReadCommand(kReadStatus, 2);
+  if (d2.ok()) return static_cast<uint32_t>(GetU16(d2->data()));
+  return d.status();
+}
+
+absl::StatusOr<double> RoboClawMotors::ReadBatteryVolts() {
+  auto d = ReadCommand(kReadMainBattery, 2);
+  if (!d.ok()) return d.status();
+  return GetU16(d->data()) / 10.0;
+}
+
+}  // namespace legd::roboclaw

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "drivers/motors/motor_interface.h"
+#include "drivers/roboclaw/serial_port.h"
+#include "server/config/source_uri.h"
+
+namespace legd::roboclaw {
+
+struct RoboClawOptions {
+  std::string device;
+  int baud = 115200;
+  uint8_t address = 0x80;          // 0x80..0x87
+  double counts_per_rev = 2048;    // quadrature counts per motor revolution
+  double gear_ratio = 30;          // motor revolutions per wheel revolution
+  double wheel_radius_m = 0.08;
+  int serial_timeout_ms = 500;     // the device stops the motors after this without a valid packet
+  absl::Duration reply_timeout = absl::Milliseconds(20);
+  int retries = 2;                 // after the first try
+  int status_every = 10;           // check cmd 90 every this many speed commands
+};
+
+// roboclaw://DEVICE?baud=&address=&counts_per_rev=&gear_ratio=&wheel_radius_m=&serial_timeout_ms=
+absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri);
+
+// Both wheels through a RoboClaw in packet serial mode (device-protocols.md
+// §B2): the serial timeout set at start-up (cmd 14), both speeds in one
+// command (37) in QPPS, every write acknowledged (0xFF) or retried after
+// 10 ms, the status (cmd 90, 4 or 2 bytes) checked every few commands. No
+// ack after the retries, a CRC error, the E-stop bit or any error bit, or
+// the device gone is an error - the motion loop then stops commanding.
+class RoboClawMotors final : public motors::MotorInterface {
+ public:
+  static absl::StatusOr<std::unique_ptr<RoboClawMotors>> Open(const RoboClawOptions& options);
+
+  absl::Status SetWheelSpeeds(double left_mps, double right_mps) override;
+  std::string Describe() const override;
+
+  // Both encoders (cmd 78), wrapping int32 counts.
+  absl::StatusOr<std::pair<int32_t, int32_t>> ReadEncoders();
+  absl::StatusOr<uint32_t> ReadStatus();
+  absl::StatusOr<double> ReadBatteryVolts();
+
+ private:
+  RoboClawMotors(RoboClawOptions o, SerialPort port) : o_(std::move(o)), port_(std::move(port)) {}
+  absl::Status WriteWithAck(uint8_t command, const std::vector<uint8_t>& data);
+  absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes);
+
+  const RoboClawOptions o_;
+  SerialPort port_;
+  int commands_ = 0;
+};
+
+}  // namespace legd::roboclaw

@@ -1,0 +1,104 @@
+#include "drivers/roboclaw/serial_port.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "absl/strings/str_cat.h"
+
+namespace legd::roboclaw {
+namespace {
+
+absl::StatusOr<speed_t> Baud(int baud) {
+  switch (baud) {
+    case 2400: return B2400;
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat(
+          "baud ", baud, " is not a RoboClaw rate (2400, 9600, 19200, 38400, 57600, 115200, 230400, 460800)"));
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<SerialPort> SerialPort::Open(const std::string& device, int baud) {
+  auto speed = Baud(baud);
+  if (!speed.ok()) return speed.status();
+  net::UniqueFd fd(::open(device.c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC | O_NONBLOCK));
+  if (!fd.valid()) {
+    const std::string msg = absl::StrCat("cannot open ", device, ": ", std::strerror(errno));
+    return errno == ENOENT ? absl::NotFoundError(msg) : absl::UnavailableError(msg);
+  }
+  termios t{};
+  if (tcgetattr(fd.get(), &t) != 0) {
+    return absl::FailedPreconditionError(absl::StrCat(device, " is not a serial device: ", std::strerror(errno)));
+  }
+  cfmakeraw(&t);
+  t.c_cflag |= CLOCAL | CREAD;
+  t.c_cflag &= ~(CSTOPB | PARENB | CRTSCTS);
+  t.c_cc[VMIN] = 0;
+  t.c_cc[VTIME] = 0;
+  cfsetispeed(&t, *speed);
+  cfsetospeed(&t, *speed);
+  if (tcsetattr(fd.get(), TCSANOW, &t) != 0) {
+    return absl::FailedPreconditionError(absl::StrCat("cannot configure ", device, ": ", std::strerror(errno)));
+  }
+  return SerialPort(std::move(fd));
+}
+
+absl::Status SerialPort::Write(const std::vector<uint8_t>& bytes) {
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd_.get(), bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN) {
+        pollfd p{fd_.get(), POLLOUT, 0};
+        poll(&p, 1, 10);
+        continue;
+      }
+      return absl::UnavailableError(absl::StrCat("serial write: ", std::strerror(errno)));
+    }
+    done += static_cast<size_t>(n);
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<uint8_t>> SerialPort::Read(size_t n, absl::Duration timeout) {
+  std::vector<uint8_t> out;
+  const absl::Time end = absl::Now() + timeout;
+  while (out.size() < n) {
+    const absl::Duration left = end - absl::Now();
+    if (left <= absl::ZeroDuration()) break;
+    pollfd p{fd_.get(), POLLIN, 0};
+    const int rc = poll(&p, 1, static_cast<int>(absl::ToInt64Milliseconds(left)) + 1);
+    if (rc < 0 && errno != EINTR) return absl::UnavailableError(absl::StrCat("serial poll: ", std::strerror(errno)));
+    if (rc <= 0) continue;
+    if (p.revents & (POLLHUP | POLLERR)) {
+      if (!(p.revents & POLLIN)) return absl::UnavailableError("the serial device is gone (hang-up)");
+    }
+    uint8_t buf[64];
+    const ssize_t got = ::read(fd_.get(), buf, std::min(sizeof(buf), n - out.size()));
+    if (got < 0) {
+      if (errno == EAGAIN || errno == EINTR) continue;
+      return absl::UnavailableError(absl::StrCat("serial read: ", std::strerror(errno)));
+    }
+    if (got == 0) return absl::UnavailableError("the serial device is gone (end of file)");
+    out.insert(out.end(), buf, buf + got);
+  }
+  return out;
+}
+
+void SerialPort::Flush() { tcflush(fd_.get(), TCIFLUSH); }
+
+}  // namespace legd::roboclaw

@@ -1,0 +1,190 @@
+// RoboClaw packet serial: the reference's CRC vectors, the emulator's
+// conformance on raw bytes, and the driver's behaviour on a missing ack, a
+// corrupt reply, the E-stop bit and the device going away.
+
+#include <cmath>
+
+#include "drivers/roboclaw/packet.h"
+#include "drivers/roboclaw/roboclaw_emulator.h"
+#include "drivers/roboclaw/roboclaw_motors.h"
+#include "drivers/roboclaw/serial_port.h"
+#include "gtest/gtest.h"
+
+namespace legd::roboclaw {
+namespace {
+
+std::vector<uint8_t> Bytes(std::initializer_list<int> v) {
+  std::vector<uint8_t> out;
+  for (int b : v) out.push_back(static_cast<uint8_t>(b));
+  return out;
+}
+
+TEST(RoboClawPacketTest, TheReferenceVectors) {
+  const std::string check = "123456789";
+  EXPECT_EQ(Crc16(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(check.data()), check.size())), 0x31C3);
+  // Set a 1.0 s serial timeout.
+  EXPECT_EQ(EncodeWrite(0x80, kSetSerialTimeout, Bytes({0x0A})), Bytes({0x80, 0x0E, 0x0A, 0xB9, 0x1F}));
+  // Speed M1 = +1000, M2 = -1000.
+  std::vector<uint8_t> d;
+  PutU32(&d, 1000);
+  PutU32(&d, static_cast<uint32_t>(-1000));
+  EXPECT_EQ(EncodeWrite(0x80, kSpeedM1M2, d),
+            Bytes({0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}));
+  // Read both encoders: enc1 = 1234, enc2 = -5.
+  const auto reply = Bytes({0x00, 0x00, 0x04, 0xD2, 0xFF, 0xFF, 0xFF, 0xFB, 0x64, 0x11});
+  auto data = DecodeReadReply(0x80, kReadEncoders, reply, 8);
+  ASSERT_TRUE(data.ok()) << data.status();
+  EXPECT_EQ(static_cast<int32_t>(GetU32(data->data())), 1234);
+  EXPECT_EQ(static_cast<int32_t>(GetU32(data->data() + 4)), -5);
+  auto bad = reply;
+  bad[3] ^= 1;
+  EXPECT_EQ(DecodeReadReply(0x80, kReadEncoders, bad, 8).status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_EQ(DecodeReadReply(0x80, kReadEncoders, Bytes({0, 1}), 8).status().code(), absl::StatusCode::kDataLoss);
+}
+
+TEST(RoboClawPacketTest, UnitConversions) {
+  // 1 m/s on a 0.08 m wheel, 2048 counts, 30:1.
+  EXPECT_EQ(SpeedToQpps(1.0, 0.08, 2048, 30), 122231);  // 1.98944 rev/s x 61440
+  EXPECT_EQ(SpeedToQpps(-0.5, 0.08, 2048, 30), -61115);
+  EXPECT_NEAR(CountsToMetres(2048 * 30, 0.08, 2048, 30), 2 * M_PI * 0.08, 1e-12);
+}
+
+TEST(RoboClawEmulatorTest, AnswersRawPacketsLikeTheDevice) {
+  auto emu = RoboClawEmulator::Start();
+  ASSERT_TRUE(emu.ok()) << emu.status();
+  auto port = SerialPort::Open((*emu)->device(), 115200);
+  ASSERT_TRUE(port.ok()) << port.status();
+  // A valid write is acknowledged.
+  ASSERT_TRUE(port->Write(Bytes({0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90})).ok());
+  auto ack = port->Read(1, absl::Milliseconds(200));
+  ASSERT_TRUE(ack.ok());
+  EXPECT_EQ(*ack, Bytes({0xFF}));
+  EXPECT_EQ((*emu)->wheels().target_qpps[0], 1000);
+  EXPECT_EQ((*emu)->wheels().target_qpps[1], -1000);
+  // A bad CRC gets no reply at all.
+  ASSERT_TRUE(port->Write(Bytes({0x80, 0x25, 0, 0, 0, 1, 0, 0, 0, 1, 0x12, 0x34})).ok());
+  EXPECT_TRUE(port->Read(1, absl::Milliseconds(50))->empty());
+  EXPECT_EQ((*emu)->wheels().bad_crc, 1u);
+  // Another address is not answered either.
+  absl::SleepFor(absl::Milliseconds(15));
+  ASSERT_TRUE(port->Write(Bytes({0x81, 0x5A})).ok());
+  EXPECT_TRUE(port->Read(6, absl::Milliseconds(50))->empty());
+  // Encoders advance with the wheel speed (first-order dynamics).
+  absl::SleepFor(absl::Milliseconds(300));
+  ASSERT_TRUE(port->Write(Bytes({0x80, 0x4E})).ok());
+  auto enc = port->Read(10, absl::Milliseconds(200));
+  ASSERT_TRUE(enc.ok());
+  auto data = DecodeReadReply(0x80, kReadEncoders, *enc, 8);
+  ASSERT_TRUE(data.ok()) << data.status();
+  EXPECT_GT(static_cast<int32_t>(GetU32(data->data())), 100);
+  EXPECT_LT(static_cast<int32_t>(GetU32(data->data() + 4)), -100);
+}
+
+TEST(RoboClawEmulatorTest, ItsSerialTimeoutStopsTheMotors) {
+  auto emu = RoboClawEmulator::Start();
+  ASSERT_TRUE(emu.ok());
+  RoboClawOptions o;
+  o.device = (*emu)->device();
+  o.serial_timeout_ms = 200;
+  auto m = RoboClawMotors::Open(o);
+  ASSERT_TRUE(m.ok()) << m.status();
+  EXPECT_EQ((*emu)->wheels().serial_timeout_ms, 200);
+  ASSERT_TRUE((*m)->SetWheelSpeeds(0.5, 0.5).ok());
+  EXPECT_NE((*emu)->wheels().target_qpps[0], 0);
+  absl::SleepFor(absl::Milliseconds(400));  // the host goes quiet
+  EXPECT_TRUE((*emu)->wheels().serial_timed_out);
+  EXPECT_EQ((*emu)->wheels().target_qpps[0], 0);
+}
+
+class RoboClawDriverTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto e = RoboClawEmulator::Start();
+    ASSERT_TRUE(e.ok()) << e.status();
+    emu_ = std::move(*e);
+    RoboClawOptions o;
+    o.device = emu_->device();
+    o.status_every = 1;
+    auto m = RoboClawMotors::Open(o);
+    ASSERT_TRUE(m.ok()) << m.status();
+    motors_ = std::move(*m);
+  }
+  std::unique_ptr<RoboClawEmulator> emu_;
+  std::unique_ptr<RoboClawMotors> motors_;
+};
+
+TEST_F(RoboClawDriverTest, CommandsBothWheelsAndReadsOdometry) {
+  ASSERT_TRUE(motors_->SetWheelSpeeds(0.5, -0.25).ok());
+  EXPECT_EQ(emu_->wheels().target_qpps[0], SpeedToQpps(0.5, 0.08, 2048, 30));
+  EXPECT_EQ(emu_->wheels().target_qpps[1], SpeedToQpps(-0.25, 0.08, 2048, 30));
+  absl::SleepFor(absl::Milliseconds(300));
+  auto enc = motors_->ReadEncoders();
+  ASSERT_TRUE(enc.ok()) << enc.status();
+  EXPECT_GT(CountsToMetres(enc->first, 0.08, 2048, 30), 0.05);
+  EXPECT_LT(CountsToMetres(enc->second, 0.08, 2048, 30), -0.02);
+  auto v = motors_->ReadBatteryVolts();
+  ASSERT_TRUE(v.ok());
+  EXPECT_DOUBLE_EQ(*v, 12.1);
+  EXPECT_NE(motors_->Describe().find(emu_->device()), std::string::npos);
+}
+
+TEST_F(RoboClawDriverTest, AMissingAckIsAFaultAfterTheRetries) {
+  RoboClawEmulator::Faults f;
+  f.drop_acks = true;
+  emu_->SetFaults(f);
+  const auto s = motors_->SetWheelSpeeds(0.3, 0.3);
+  EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+  EXPECT_NE(s.message().find("no acknowledgement"), std::string::npos) << s;
+  EXPECT_NE(s.message().find("3 tries"), std::string::npos) << s;
+  EXPECT_GE(emu_->wheels().valid_packets, 4u);  // serial timeout + 3 tries
+}
+
+TEST_F(RoboClawDriverTest, ACorruptReplyIsAFault) {
+  RoboClawEmulator::Faults f;
+  f.corrupt_replies = true;
+  emu_->SetFaults(f);
+  const auto enc = motors_->ReadEncoders();
+  EXPECT_EQ(enc.status().code(), absl::StatusCode::kDataLoss) << enc.status();
+  EXPECT_NE(enc.status().message().find("CRC"), std::string::npos);
+  // With status checks on every command, a corrupt status reply fails the command.
+  EXPECT_FALSE(motors_->SetWheelSpeeds(0.1, 0.1).ok());
+}
+
+TEST_F(RoboClawDriverTest, TheEStopBitStopsAndIsReported) {
+  ASSERT_TRUE(motors_->SetWheelSpeeds(0.3, 0.3).ok());
+  emu_->SetEStop(true);
+  const auto s = motors_->SetWheelSpeeds(0.3, 0.3);
+  EXPECT_EQ(s.code(), absl::StatusCode::kFailedPrecondition) << s;
+  EXPECT_NE(s.message().find("E-stop"), std::string::npos) << s;
+  EXPECT_EQ(emu_->wheels().target_qpps[0], 0);
+}
+
+TEST_F(RoboClawDriverTest, TheDeviceGoingAwayIsAFault) {
+  emu_->Unplug();
+  const auto s = motors_->SetWheelSpeeds(0.3, 0.3);
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+}
+
+TEST(RoboClawOptionsTest, UriKeysAndErrors) {
+  auto u = ParseSourceUri("roboclaw:///dev/ttyACM0?baud=38400&address=129&wheel_radius_m=0.1");
+  ASSERT_TRUE(u.ok());
+  auto o = RoboClawOptionsFromUri(*u);
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(o->device, "/dev/ttyACM0");
+  EXPECT_EQ(o->baud, 38400);
+  EXPECT_EQ(o->address, 129);
+  EXPECT_DOUBLE_EQ(o->wheel_radius_m, 0.1);
+  EXPECT_FALSE(RoboClawOptionsFromUri(*ParseSourceUri("roboclaw:///dev/x?address=5")).ok());
+  EXPECT_FALSE(RoboClawOptionsFromUri(*ParseSourceUri("roboclaw:///dev/x?colour=red")).ok());
+  RoboClawOptions missing;
+  missing.device = "/dev/no-such-roboclaw";
+  EXPECT_EQ(RoboClawMotors::Open(missing).status().code(), absl::StatusCode::kNotFound);
+  RoboClawOptions bad_baud;
+  bad_baud.device = "/dev/null";
+  bad_baud.baud = 12345;
+  EXPECT_EQ(RoboClawMotors::Open(bad_baud).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace legd::roboclaw
