@@ -29,7 +29,7 @@ add_library(legd_metrics_prometheus STATIC
 )
 target_link_libraries(legd_metrics_prometheus
   PUBLIC legd_core prometheus-cpp::core
-  PRIVATE prometheus-cpp::pull legd_warnings)
+  PRIVATE prometheus-cpp::pull legd_net legd_warnings)
 
 add_library(legd_rpc STATIC
   rpc/daemon_service.cc

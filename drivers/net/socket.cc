@@ -8,10 +8,13 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <thread>
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 
 namespace legd::net {
 namespace {
@@ -148,6 +151,19 @@ absl::StatusOr<std::string> LocalAddressTowards(const std::string& host) {
   char buf[INET_ADDRSTRLEN] = {};
   inet_ntop(AF_INET, &local.sin_addr, buf, sizeof(buf));
   return std::string(buf);
+}
+
+void StopWakingListener(const std::string& host, uint16_t port, const std::function<void()>& stop) {
+  std::atomic<bool> stopped{false};
+  std::thread stopper([&] {
+    stop();
+    stopped = true;
+  });
+  while (!stopped) {
+    (void)ConnectTcp(host, port, absl::Milliseconds(50));
+    absl::SleepFor(absl::Milliseconds(5));
+  }
+  stopper.join();
 }
 
 absl::StatusOr<bool> WaitReadable(int fd, absl::Duration timeout) {

@@ -3,6 +3,7 @@
 #include <netinet/in.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -46,6 +47,11 @@ absl::StatusOr<uint16_t> LocalPort(int fd);
 // The local IPv4 address this host uses to reach `host`, for telling a
 // device where to send UDP (connect() on a UDP socket sends nothing).
 absl::StatusOr<std::string> LocalAddressTowards(const std::string& host);
+
+// Runs `stop` (which stops a civetweb server listening on host:port) while
+// connecting to that port now and then: civetweb's listener polls in 2 s
+// quanta and a connection wakes it, so the stop takes milliseconds.
+void StopWakingListener(const std::string& host, uint16_t port, const std::function<void()>& stop);
 
 // Waits until `fd` is readable: true, false on timeout, or an error.
 absl::StatusOr<bool> WaitReadable(int fd, absl::Duration timeout);

@@ -204,9 +204,8 @@ void LegdApp::Stop() {
   // Sources stop before the servers, so no scan is processed half-way
   // through the shutdown.
   if (source_ != nullptr) source_->Stop();
-  // civetweb polls its listening socket in 2 s quanta, so stopping the metrics
-  // server takes up to 2 s; it runs beside the gRPC shutdown so that the
-  // whole stop stays under 3 s.
+  // The metrics server stops beside the gRPC shutdown (its civetweb stop is
+  // woken by a connection, so it takes milliseconds, but it need not wait).
   std::thread metrics_stop([this] { metrics_http_.reset(); });
   if (grpc_ != nullptr) {
     components_.Set("grpc_server", v1::COMPONENT_STATE_STOPPED, "shutting down");

@@ -3,7 +3,6 @@
 #include <arpa/inet.h>
 #include <sys/socket.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -88,20 +87,7 @@ R2000Emulator::R2000Emulator(Options options)
       rng_(options_.seed) {}
 
 R2000Emulator::~R2000Emulator() {
-  if (http_ != nullptr) {
-    // civetweb's listener polls in 2 s quanta; a connection wakes it, so
-    // stopping takes milliseconds instead of up to 2 s.
-    std::atomic<bool> stopped{false};
-    std::thread stopper([&] {
-      mg_stop(http_);
-      stopped = true;
-    });
-    while (!stopped) {
-      (void)net::ConnectTcp(options_.host, http_port_, absl::Milliseconds(50));
-      absl::SleepFor(absl::Milliseconds(5));
-    }
-    stopper.join();
-  }
+  if (http_ != nullptr) net::StopWakingListener(options_.host, http_port_, [this] { mg_stop(http_); });
   {
     absl::MutexLock l(&mu_);
     stop_ = true;

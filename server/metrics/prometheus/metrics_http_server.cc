@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "prometheus/exposer.h"
 #include "server/config/host_port.h"
+#include "drivers/net/socket.h"
 
 namespace legd::metrics {
 
@@ -34,6 +35,13 @@ MetricsHttpServer::MetricsHttpServer(std::unique_ptr<prometheus::Exposer> expose
                                      std::string listen_address)
     : exposer_(std::move(exposer)), listen_address_(std::move(listen_address)) {}
 
-MetricsHttpServer::~MetricsHttpServer() = default;
+MetricsHttpServer::~MetricsHttpServer() {
+  auto hp = ParseHostPort(listen_address_);
+  if (!hp.ok()) return;
+  // A wildcard listener is reached on loopback.
+  const std::string host = hp->host == "0.0.0.0" || hp->host.empty() ? "127.0.0.1" : hp->host;
+  if (host.find(':') != std::string::npos) return;  // IPv6: let civetweb take its time
+  net::StopWakingListener(host, hp->port, [this] { exposer_.reset(); });
+}
 
 }  // namespace legd::metrics
