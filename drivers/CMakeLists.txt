@@ -1,4 +1,5 @@
 add_subdirectory(net)
 add_subdirectory(bag)
 add_subdirectory(r2000)
+add_subdirectory(motors)
 add_subdirectory(roboclaw)

@@ -51,7 +51,7 @@ add_library(legd_app STATIC
   app/scan_processor.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_sim_device legd_sim_scenarios legd_following legd_roboclaw legd_evaluation
+  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_sim_device legd_sim_scenarios legd_following legd_motors legd_roboclaw legd_evaluation
          legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 

@@ -190,4 +190,5 @@ legd_test(following_test LABELS unit SOURCES
   LIBS legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)
 legd_test(roboclaw_test LABELS integration SOURCES
   drivers/roboclaw/roboclaw_test.cc
-  LIBS legd_roboclaw legd_roboclaw_emulator)
+  drivers/motors/diff_drive_odometry_test.cc
+  LIBS legd_roboclaw legd_roboclaw_emulator legd_motors)

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 
 namespace legd::motors {
 
@@ -18,6 +19,14 @@ class MotorInterface {
   virtual absl::Status SetWheelSpeeds(double left_mps, double right_mps) = 0;
   // One line for status ("sim", "none", "roboclaw /dev/ttyACM0 ...").
   virtual std::string Describe() const = 0;
+  // Distance each wheel has rolled since start (encoders), metres;
+  // UNIMPLEMENTED where the backend has no encoders to read.
+  struct WheelTravel {
+    double left_m = 0, right_m = 0;
+  };
+  virtual absl::StatusOr<WheelTravel> ReadWheelTravel() {
+    return absl::UnimplementedError("no wheel encoders");
+  }
 };
 
 // No motors: commands are accepted and go nowhere (perception-only robots,

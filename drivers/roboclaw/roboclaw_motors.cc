@@ -123,6 +123,20 @@ absl::StatusOr<std::pair<int32_t, int32_t>> RoboClawMotors::ReadEncoders() {
   return std::make_pair(static_cast<int32_t>(GetU32(d->data())), static_cast<int32_t>(GetU32(d->data() + 4)));
 }
 
+absl::StatusOr<motors::MotorInterface::WheelTravel> RoboClawMotors::ReadWheelTravel() {
+  auto counts = ReadEncoders();
+  if (!counts.ok()) return counts.status();
+  if (have_counts_) {
+    // Differences in 32 bits survive the counters' wrap-around.
+    left_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts->first) - static_cast<uint32_t>(last_counts_.first));
+    right_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts->second) - static_cast<uint32_t>(last_counts_.second));
+  }
+  have_counts_ = true;
+  last_counts_ = *counts;
+  return WheelTravel{CountsToMetres(left_counts_, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio),
+                     CountsToMetres(right_counts_, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio)};
+}
+
 absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {
   // Current firmware sends 4 bytes; older ones 2. Try 4, then 2.
   auto d = ReadCommand(kReadStatus, 4);

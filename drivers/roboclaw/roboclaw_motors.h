@@ -41,6 +41,8 @@ class RoboClawMotors final : public motors::MotorInterface {
 
   absl::Status SetWheelSpeeds(double left_mps, double right_mps) override;
   std::string Describe() const override;
+  // From the encoders (cmd 78), unwrapping their int32 counts.
+  absl::StatusOr<WheelTravel> ReadWheelTravel() override;
 
   // Both encoders (cmd 78), wrapping int32 counts.
   absl::StatusOr<std::pair<int32_t, int32_t>> ReadEncoders();
@@ -55,6 +57,9 @@ class RoboClawMotors final : public motors::MotorInterface {
   const RoboClawOptions o_;
   SerialPort port_;
   int commands_ = 0;
+  bool have_counts_ = false;
+  std::pair<int32_t, int32_t> last_counts_{0, 0};
+  int64_t left_counts_ = 0, right_counts_ = 0;
 };
 
 }  // namespace legd::roboclaw

@@ -19,6 +19,7 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config,
       components_(components),
       follower_(config),
       guard_(config.controller().setpoint_timeout_scan_periods()),
+      odometry_(config.controller().track_width_m()),
       lock_state_(m->NewGaugeFamily("legd_lock_state",
                                     "Target lock: 0 UNLOCKED, 1 LOCKED, 2 OCCLUDED, 3 LOST")->Add({})),
       linear_(m->NewGaugeFamily("legd_setpoint_linear_mps", "Commanded linear speed, m/s")->Add({})),
@@ -47,7 +48,7 @@ void FollowingRunner::Stop() {
 }
 
 void FollowingRunner::Loop() {
-  for (;;) {
+  for (int tick = 0;; ++tick) {
     following::VelocitySetpoint cmd;
     bool stopping;
     {
@@ -72,6 +73,21 @@ void FollowingRunner::Loop() {
     right_->Set(cmd.right_wheel_mps);
     // The zero of shutdown has been sent: done.
     if (stopping) return;
+    // Wheel odometry at 20 Hz where there are encoders.
+    if (has_encoders_ && s.ok() && tick % 5 == 0) {
+      auto travel = motors_->ReadWheelTravel();
+      absl::MutexLock l(&mu_);
+      if (travel.ok()) {
+        odometry_.Update(travel->left_m, travel->right_m);
+        odometry_valid_ = true;
+      } else if (travel.status().code() == absl::StatusCode::kUnimplemented) {
+        has_encoders_ = false;
+      } else {
+        guard_.SetDriverFault(true);
+        motor_faults_->Increment();
+        components_->Set("motors", v1::COMPONENT_STATE_FAILED, std::string(travel.status().message()));
+      }
+    }
     absl::MutexLock l(&mu_);
     mu_.AwaitWithTimeout(absl::Condition(&stop_), kLoopPeriod);
   }
@@ -117,6 +133,12 @@ void FollowingRunner::RequestLockNearest() {
 void FollowingRunner::SetEmergencyStop(bool on) {
   absl::MutexLock l(&mu_);
   guard_.SetEmergencyStop(on);
+}
+
+std::optional<tracking::SensorPose> FollowingRunner::OdometryPose() const {
+  absl::MutexLock l(&mu_);
+  if (!odometry_valid_) return std::nullopt;
+  return tracking::SensorPose{odometry_.x(), odometry_.y(), odometry_.yaw()};
 }
 
 std::string FollowingRunner::Summary() const {

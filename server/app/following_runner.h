@@ -1,11 +1,13 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "absl/synchronization/mutex.h"
 #include "drivers/bag/annotated_bag.h"
+#include "drivers/motors/diff_drive_odometry.h"
 #include "drivers/motors/motor_interface.h"
 #include "legd/v1/config.pb.h"
 #include "server/common/clock.h"
@@ -42,6 +44,9 @@ class FollowingRunner {
 
   // One part of the heartbeat line.
   std::string Summary() const;
+  // The robot's pose from wheel odometry (motors with encoders), for
+  // sources that have no odometry of their own; nullopt otherwise.
+  std::optional<tracking::SensorPose> OdometryPose() const;
 
  private:
   void Loop();
@@ -54,6 +59,9 @@ class FollowingRunner {
   following::SetpointGuard guard_ ABSL_GUARDED_BY(mu_);
   following::LockStatus lock_ ABSL_GUARDED_BY(mu_);
   following::VelocitySetpoint sent_ ABSL_GUARDED_BY(mu_);
+  motors::DiffDriveOdometry odometry_ ABSL_GUARDED_BY(mu_);
+  bool odometry_valid_ ABSL_GUARDED_BY(mu_) = false;
+  bool has_encoders_ = true;  // motion loop thread only
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   std::thread thread_;
 

@@ -122,6 +122,12 @@ TEST_F(RoboClawDriverTest, CommandsBothWheelsAndReadsOdometry) {
   ASSERT_TRUE(enc.ok()) << enc.status();
   EXPECT_GT(CountsToMetres(enc->first, 0.08, 2048, 30), 0.05);
   EXPECT_LT(CountsToMetres(enc->second, 0.08, 2048, 30), -0.02);
+  ASSERT_TRUE(motors_->ReadWheelTravel().ok());  // the origin
+  absl::SleepFor(absl::Milliseconds(200));
+  auto travel = motors_->ReadWheelTravel();
+  ASSERT_TRUE(travel.ok()) << travel.status();
+  EXPECT_GT(travel->left_m, 0.05);   // ~0.5 m/s for 0.2 s, after the spin-up
+  EXPECT_LT(travel->right_m, -0.02);
   auto v = motors_->ReadBatteryVolts();
   ASSERT_TRUE(v.ok());
   EXPECT_DOUBLE_EQ(*v, 12.1);
