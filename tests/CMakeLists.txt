@@ -83,6 +83,7 @@ legd_test(perception_test LABELS unit SOURCES
   server/perception/scan_segmenter_test.cc
   server/perception/smo_solver_test.cc
   server/perception/model_codec_test.cc
+  server/perception/scan_decimation_test.cc
   LIBS legd_perception legd_core)
 legd_test(train_test LABELS unit SOURCES
   tools/train/svdd_trainer_test.cc
@@ -185,6 +186,7 @@ legd_test(sim_export_test LABELS integration TIMEOUT 300 SOURCES
 add_dependencies(sim_export_test legd-sim legd-eval)
 legd_test(following_test LABELS unit SOURCES
   server/following/closed_loop_test.cc
+  server/following/dense_scan_detection_test.cc
   server/following/following_controller_test.cc
   server/following/target_lock_test.cc
   LIBS legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)

@@ -7,6 +7,7 @@ add_library(legd_perception STATIC
   leg_classifier_factory.cc
   leg_detector.cc
   model_codec.cc
+  scan_decimation.cc
   scan_segmenter.cc
   svdd/density_weight.cc
   svdd/kernel.cc

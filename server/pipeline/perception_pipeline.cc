@@ -1,5 +1,9 @@
 #include "server/pipeline/perception_pipeline.h"
 
+#include <algorithm>
+
+#include "server/perception/scan_decimation.h"
+
 #include <chrono>
 
 namespace legd {
@@ -14,15 +18,32 @@ PipelineOutput PerceptionPipeline::Process(const perception::LaserScan& scan,
   using Clock = std::chrono::steady_clock;
   PipelineOutput out;
   const auto t0 = Clock::now();
-  out.clusters = perception::DetectLegClusters(scan, perception_.segmentation(), *classifier_,
-                                               perception_.classifier().max_candidate_width_m());
+  const int stride = perception::DetectionStride(scan, perception_.detection_angle_increment_rad());
+  if (stride > 1) {
+    out.clusters = perception::DetectLegClusters(perception::DecimateScan(scan, stride), perception_.segmentation(),
+                                                 *classifier_, perception_.classifier().max_candidate_width_m());
+    // Back to the full scan's beams.
+    for (auto& c : out.clusters) {
+      for (auto& p : c.cluster.points) p.beam *= stride;
+    }
+  } else {
+    out.clusters = perception::DetectLegClusters(scan, perception_.segmentation(), *classifier_,
+                                                 perception_.classifier().max_candidate_width_m());
+  }
   const auto t1 = Clock::now();
   std::vector<tracking::LegDetection> dets;
   dets.reserve(out.clusters.size());
+  const int last_beam = static_cast<int>(scan.ranges_m.size()) - 1;
   for (const auto& c : out.clusters) {
     tracking::LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}};
-    d.beams.reserve(c.cluster.points.size());
-    for (const auto& p : c.cluster.points) d.beams.push_back(p.beam);
+    if (stride > 1 && !c.cluster.points.empty()) {
+      // Every beam the cluster spans belongs to it, not only those detection saw.
+      const int from = c.cluster.points.front().beam, to = std::min(c.cluster.points.back().beam + stride - 1, last_beam);
+      for (int b = std::min(from, to); b <= std::max(from, to); ++b) d.beams.push_back(b);
+    } else {
+      d.beams.reserve(c.cluster.points.size());
+      for (const auto& p : c.cluster.points) d.beams.push_back(p.beam);
+    }
     dets.push_back(std::move(d));
   }
   out.people = tracker_.Update(scan.acquisition_time, scan, dets, pose);
