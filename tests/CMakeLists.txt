@@ -161,12 +161,14 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
     ${LEGD_FUZZ_DIR}/seeds)
   set_tests_properties(fuzz_seeds PROPERTIES FIXTURES_SETUP fuzz_seeds ENVIRONMENT "${LEGD_TEST_ENV}"
     LABELS fuzz)
-  # Each target for a bounded time; any crash, leak or timeout fails the
-  # test and leaves its reproducer in ${LEGD_FUZZ_DIR}/artifacts.
+  # Each target for a bounded time with a fixed seed (a smoke run must not
+  # flake; open-ended fuzzing wants longer runs of its own); any crash, leak or
+  # timeout fails the test and leaves its reproducer in
+  # ${LEGD_FUZZ_DIR}/artifacts.
   add_test(NAME fuzz_smoke_test COMMAND bash -c
     "set -eo pipefail; mkdir -p artifacts; for f in r2000_stream_fuzzer pfsdp_reply_fuzzer; do \
        rm -rf corpus/$f; mkdir -p corpus/$f; \
-       ./$f -max_total_time=10 -timeout=5 -rss_limit_mb=2048 -print_final_stats=0 \
+       ./$f -seed=1 -max_total_time=10 -timeout=5 -rss_limit_mb=2048 -print_final_stats=0 \
          -artifact_prefix=artifacts/$f- corpus/$f seeds/$f 2>&1 | tail -n 3; \
      done"
     WORKING_DIRECTORY ${LEGD_FUZZ_DIR})
