@@ -2,14 +2,12 @@
 
 namespace legd::sim {
 
-SimScene::SimScene(const v1::Scenario& scenario, uint32_t seed)
-    : world_(scenario, seed), lidar_(scenario.lidar(), seed ^ 0x9E3779B9u) {}
+SimScene::SimScene(const v1::Scenario& scenario, uint32_t seed) : session_(scenario, seed) {}
 
 void SimScene::Render(double time_s, uint16_t scan_number, int samples, std::vector<float>* ranges_m,
                       std::vector<float>* amplitudes) {
   absl::MutexLock l(&mu_);
-  world_.AdvanceTo(time_s);
-  SimScan scan = lidar_.Scan(world_, samples);
+  SimScan scan = session_.ScanAt(time_s, samples);
   *ranges_m = std::move(scan.ranges_m);
   *amplitudes = std::move(scan.intensities);
   Entry& e = recent_[scan_number % recent_.size()];
@@ -28,7 +26,7 @@ std::optional<SimScene::Truth> SimScene::TruthFor(uint16_t scan_number) const {
 
 void SimScene::SetWheelSpeeds(double left_mps, double right_mps) {
   absl::MutexLock l(&mu_);
-  world_.SetWheelSpeeds(left_mps, right_mps);
+  session_.world().SetWheelSpeeds(left_mps, right_mps);
 }
 
 }  // namespace legd::sim

@@ -39,8 +39,7 @@ class SimScene final : public r2000::ScanSceneInterface {
     Truth truth;
   };
   mutable absl::Mutex mu_;
-  World world_ ABSL_GUARDED_BY(mu_);
-  LidarSimulator lidar_ ABSL_GUARDED_BY(mu_);
+  SimSession session_ ABSL_GUARDED_BY(mu_);
   std::array<Entry, 256> recent_ ABSL_GUARDED_BY(mu_);
 };
 

@@ -13,4 +13,10 @@ SimScan SimSession::Next() {
   return lidar_.Scan(world_);
 }
 
+SimScan SimSession::ScanAt(double time_s, int samples) {
+  world_.AdvanceTo(time_s);
+  first_ = false;
+  return lidar_.Scan(world_, samples);
+}
+
 }  // namespace legd::sim

@@ -16,6 +16,10 @@ class SimSession {
   SimSession(const v1::Scenario& scenario, uint32_t seed);
 
   SimScan Next();
+  // Advances the world to `time_s` (never back) and scans it with `samples`
+  // beams (0: the scenario's): for a clock that is not the scan period's,
+  // such as the R2000 emulator's.
+  SimScan ScanAt(double time_s, int samples);
 
   World& world() { return world_; }
   const v1::Scenario& scenario() const { return world_.scenario(); }

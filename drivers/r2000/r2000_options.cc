@@ -1,27 +1,10 @@
 #include "drivers/r2000/r2000_options.h"
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "drivers/r2000/scan_settings.h"
 #include "server/config/host_port.h"
 
 namespace legd::r2000 {
-namespace {
-
-absl::StatusOr<int64_t> IntParam(const SourceUri& uri, const std::string& key, int64_t fallback,
-                                 int64_t lo, int64_t hi) {
-  const auto it = uri.params.find(key);
-  if (it == uri.params.end()) return fallback;
-  int64_t v;
-  if (!absl::SimpleAtoi(it->second, &v) || v < lo || v > hi) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(key, "=", it->second, " must be an integer in ", lo, "..", hi));
-  }
-  return v;
-}
-
-}  // namespace
-
 absl::StatusOr<R2000Options> R2000OptionsFromUri(const SourceUri& uri) {
   if (auto s = CheckUriKeys(uri, {"transport", "packet_type", "scan_frequency_hz", "samples_per_scan",
                                   "watchdog_timeout_ms", "data_timeout_ms", "publish_incomplete"});

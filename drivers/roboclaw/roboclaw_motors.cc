@@ -1,6 +1,5 @@
 #include "drivers/roboclaw/roboclaw_motors.h"
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "drivers/roboclaw/packet.h"
@@ -10,17 +9,6 @@ namespace {
 
 // After an error the device needs a 10 ms quiet gap to drop a partial packet.
 constexpr absl::Duration kQuietGap = absl::Milliseconds(12);
-
-absl::StatusOr<double> NumberParam(const SourceUri& uri, const std::string& key, double fallback, double lo,
-                                   double hi) {
-  const auto it = uri.params.find(key);
-  if (it == uri.params.end()) return fallback;
-  double v;
-  if (!absl::SimpleAtod(it->second, &v) || v < lo || v > hi) {
-    return absl::InvalidArgumentError(absl::StrCat(key, "=", it->second, " must be a number in ", lo, "..", hi));
-  }
-  return v;
-}
 
 }  // namespace
 

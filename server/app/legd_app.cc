@@ -93,17 +93,18 @@ absl::Status LegdApp::StartSource() {
   auto parsed = ParseSourceUri(uri);
   if (!parsed.ok()) return config_error(parsed.status());
   ScanSourceInterface::FrameCallback on_frame = [this](const drivers::AnnotatedFrame& f, size_t k) {
+    const drivers::AnnotatedFrame* frame = &f;
+    drivers::AnnotatedFrame with_pose;
     if (!f.sensor_pose && following_ != nullptr) {
       // No odometry from the source: the wheels' own, when they have encoders.
       if (auto pose = following_->OdometryPose()) {
-        drivers::AnnotatedFrame with_pose = f;
+        with_pose = f;
         with_pose.sensor_pose = pose;
-        following_->OnScan(with_pose, processor_->Process(with_pose, k));
-        return;
+        frame = &with_pose;
       }
     }
-    const PipelineOutput out = processor_->Process(f, k);
-    if (following_ != nullptr) following_->OnScan(f, out);
+    const PipelineOutput out = processor_->Process(*frame, k);
+    if (following_ != nullptr) following_->OnScan(*frame, out);
   };
   ScanSourceInterface::StateCallback on_state = [this](v1::ComponentState state,
                                                        const std::string& detail) {

@@ -60,6 +60,28 @@ absl::StatusOr<double> PositiveParam(const SourceUri& uri, const std::string& ke
   return v;
 }
 
+absl::StatusOr<int64_t> IntParam(const SourceUri& uri, const std::string& key, int64_t fallback, int64_t lo,
+                                 int64_t hi) {
+  const auto it = uri.params.find(key);
+  if (it == uri.params.end()) return fallback;
+  int64_t v;
+  if (!absl::SimpleAtoi(it->second, &v) || v < lo || v > hi) {
+    return absl::InvalidArgumentError(absl::StrCat(key, "=", it->second, " must be an integer in ", lo, "..", hi));
+  }
+  return v;
+}
+
+absl::StatusOr<double> NumberParam(const SourceUri& uri, const std::string& key, double fallback, double lo,
+                                   double hi) {
+  const auto it = uri.params.find(key);
+  if (it == uri.params.end()) return fallback;
+  double v;
+  if (!absl::SimpleAtod(it->second, &v) || v < lo || v > hi) {
+    return absl::InvalidArgumentError(absl::StrCat(key, "=", it->second, " must be a number in ", lo, "..", hi));
+  }
+  return v;
+}
+
 absl::StatusOr<bool> BoolParam(const SourceUri& uri, const std::string& key, bool fallback) {
   const auto it = uri.params.find(key);
   if (it == uri.params.end()) return fallback;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 
@@ -23,6 +24,12 @@ absl::Status CheckUriKeys(const SourceUri& uri, std::initializer_list<const char
 
 // Reads a positive number parameter, or `fallback` when absent.
 absl::StatusOr<double> PositiveParam(const SourceUri& uri, const std::string& key, double fallback);
+// Reads an integer / a number in lo..hi, or `fallback` when absent;
+// INVALID_ARGUMENT "key=value must be an integer in lo..hi" otherwise.
+absl::StatusOr<int64_t> IntParam(const SourceUri& uri, const std::string& key, int64_t fallback, int64_t lo,
+                                 int64_t hi);
+absl::StatusOr<double> NumberParam(const SourceUri& uri, const std::string& key, double fallback, double lo,
+                                   double hi);
 // Reads "true"/"false", or `fallback` when absent.
 absl::StatusOr<bool> BoolParam(const SourceUri& uri, const std::string& key, bool fallback);
 

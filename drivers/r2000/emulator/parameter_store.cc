@@ -7,6 +7,15 @@
 
 namespace legd::r2000 {
 
+PfsdpCheck ParseIntegerArgument(const std::string& name, const std::string& text, int64_t lo, int64_t hi,
+                                int64_t* out) {
+  int64_t v;
+  if (!absl::SimpleAtoi(text, &v)) return {kPfsdpInvalidValue, absl::StrCat("'", text, "' is not an integer for ", name)};
+  if (v < lo || v > hi) return {kPfsdpOutOfRange, absl::StrCat(name, "=", v, " is outside ", lo, "..", hi)};
+  *out = v;
+  return {};
+}
+
 ParameterStore::ParameterStore() {
   using K = Kind;
   Add("vendor", "Pepperl+Fuchs", false, K::kText);
@@ -66,15 +75,10 @@ ParameterStore::Result ParameterStore::Parse(const std::string& name, const Para
                                              const std::string& text, nlohmann::json* value) const {
   switch (p.kind) {
     case Kind::kInteger: {
-      int64_t v;
-      if (!absl::SimpleAtoi(text, &v)) {
-        return {kPfsdpInvalidValue, absl::StrCat("'", text, "' is not an integer for ", name)};
-      }
-      if (v < p.min || v > p.max) {
-        return {kPfsdpOutOfRange, absl::StrCat(name, "=", v, " is outside ", p.min, "..", p.max)};
-      }
-      *value = v;
-      return {};
+      int64_t v = 0;
+      Result r = ParseIntegerArgument(name, text, static_cast<int64_t>(p.min), static_cast<int64_t>(p.max), &v);
+      if (r.error_code == 0) *value = v;
+      return r;
     }
     case Kind::kNumber: {
       double v;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -9,6 +10,15 @@
 
 namespace legd::r2000 {
 
+// An integer argument as the device checks it: 200 when it does not parse,
+// 210 outside lo..hi. Shared by parameters and handle arguments.
+struct PfsdpCheck {
+  int error_code = 0;
+  std::string error_text = "success";
+};
+PfsdpCheck ParseIntegerArgument(const std::string& name, const std::string& text, int64_t lo, int64_t hi,
+                                int64_t* out);
+
 // The emulated sensor's global parameters (device-protocols.md §A6) with the
 // device's access and value rules: unknown names are error 110, writes to
 // read-only parameters 220, values that do not parse 200, values outside
@@ -16,10 +26,7 @@ namespace legd::r2000 {
 // set_parameter is all-or-nothing, as one request may carry several pairs.
 class ParameterStore {
  public:
-  struct Result {
-    int error_code = 0;
-    std::string error_text = "success";
-  };
+  using Result = PfsdpCheck;
 
   ParameterStore();
 

@@ -292,17 +292,9 @@ R2000Emulator::Reply R2000Emulator::ConfigureHandle(Handle* h,
   const auto integer = [&](const char* key, int64_t lo, int64_t hi, int64_t* out) -> bool {
     const auto it = args.find(key);
     if (it == args.end()) return true;
-    int64_t v;
-    if (!absl::SimpleAtoi(it->second, &v)) {
-      err = Error(kPfsdpInvalidValue, absl::StrCat("'", it->second, "' is not an integer for ", key));
-      return false;
-    }
-    if (v < lo || v > hi) {
-      err = Error(kPfsdpOutOfRange, absl::StrCat(key, "=", v, " is outside ", lo, "..", hi));
-      return false;
-    }
-    *out = v;
-    return true;
+    const PfsdpCheck c = ParseIntegerArgument(key, it->second, lo, hi, out);
+    if (c.error_code != 0) err = Error(c.error_code, c.error_text);
+    return c.error_code == 0;
   };
   if (const auto it = args.find("packet_type"); it != args.end()) {
     if (it->second == "A") next.packet_type = PacketType::kA;

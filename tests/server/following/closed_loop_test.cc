@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "gtest/gtest.h"
 #include "legd/v1/config.pb.h"
@@ -61,18 +60,6 @@ LoopResult RunClosedLoop(const std::string& scenario, uint32_t seed, double dura
     }
     const auto f = follower.Step(scan.acquisition_time, out.people, scan, s.robot.yaw);
     for (const auto& e : f.events) r.events.push_back(e);
-    if (std::getenv("LEGD_TRACE_PEOPLE")) {
-      std::printf("t %.2f robot (%.2f,%.2f) lock %s %llu (%.2f,%.2f) | gt", i * session.scan_period_s(), s.robot.x,
-                  s.robot.y, LockStateName(f.lock.state), static_cast<unsigned long long>(f.lock.track_id), f.lock.x,
-                  f.lock.y);
-      for (const auto& p : session.world().people()) std::printf(" %u(%.2f,%.2f)", p.id(), p.position().x, p.position().y);
-      std::printf(" | tracks");
-      for (const auto& p : out.people) {
-        std::printf(" %llu%s(%.2f,%.2f)", static_cast<unsigned long long>(p.id),
-                    p.state == tracking::PersonState::kConfirmed ? "" : "?", p.x, p.y);
-      }
-      std::printf("\n");
-    }
     session.world().SetWheelSpeeds(f.setpoint.left_wheel_mps, f.setpoint.right_wheel_mps);
     ++r.scans;
     sim::Vec2 target{}, robot{s.robot.x, s.robot.y};
@@ -97,10 +84,6 @@ LoopResult RunClosedLoop(const std::string& scenario, uint32_t seed, double dura
     if (started) {
       ++r.judged;
       r.in_band += in;
-      if (!in && std::getenv("LEGD_TRACE_LOOP")) {
-        std::printf("t %.2f d %.2f v %.2f w %.2f %s lock %s\n", i * session.scan_period_s(), d, f.setpoint.linear_mps,
-                    f.setpoint.angular_radps, LimitReasonName(f.setpoint.limit_reason), LockStateName(f.lock.state));
-      }
     }
     if (f.lock.state == LockState::kLocked) {
       ++r.locked;
