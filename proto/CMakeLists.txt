@@ -8,10 +8,15 @@ set(LEGD_PROTOS
   legd/v1/config.proto
   legd/v1/scenario.proto
   legd/v1/daemon.proto
+  legd/v1/streams.proto
+  legd/v1/perception_service.proto
+  legd/v1/following_service.proto
   grpc/health/v1/health.proto
 )
 set(LEGD_GRPC_PROTOS
   legd/v1/daemon.proto
+  legd/v1/perception_service.proto
+  legd/v1/following_service.proto
   grpc/health/v1/health.proto
 )
 

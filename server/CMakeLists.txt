@@ -31,12 +31,21 @@ target_link_libraries(legd_metrics_prometheus
   PUBLIC legd_core prometheus-cpp::core
   PRIVATE prometheus-cpp::pull legd_net legd_warnings)
 
+# The RPC edge: services, the publish hub, auth and request checks.
 add_library(legd_rpc STATIC
+  rpc/auth_policy.cc
+  rpc/call_guard.cc
   rpc/daemon_service.cc
+  rpc/following_service.cc
+  rpc/frame_transform.cc
   rpc/grpc_server.cc
+  rpc/live_publisher.cc
+  rpc/perception_service.cc
+  rpc/request_validation.cc
+  rpc/stream_limiter.cc
 )
 target_link_libraries(legd_rpc
-  PUBLIC legd_core gRPC::grpc++
+  PUBLIC legd_core legd_pipeline legd_following gRPC::grpc++
   PRIVATE gRPC::grpc++_reflection legd_warnings)
 
 add_library(legd_app STATIC

@@ -13,12 +13,14 @@ constexpr absl::Duration kLoopPeriod = absl::Milliseconds(10);
 
 FollowingRunner::FollowingRunner(const v1::FollowingConfig& config,
                                  std::unique_ptr<motors::MotorInterface> motors, const Clock* clock,
-                                 metrics::Registry* m, ComponentRegistry* components)
+                                 metrics::Registry* m, ComponentRegistry* components,
+                                 following::FollowingListener* listener)
     : clock_(clock),
       motors_(std::move(motors)),
       components_(components),
       follower_(config),
       guard_(config.controller().setpoint_timeout_scan_periods()),
+      listener_(listener),
       odometry_(config.controller().track_width_m()),
       lock_state_(m->NewGaugeFamily("legd_lock_state",
                                     "Target lock: 0 UNLOCKED, 1 LOCKED, 2 OCCLUDED, 3 LOST")->Add({})),
@@ -47,7 +49,20 @@ void FollowingRunner::Stop() {
   if (thread_.joinable()) thread_.join();
 }
 
+namespace {
+
+// Whether `a` and `b` are the same command for clients: the loop's zeros
+// carry the loop's time, which changes every tick.
+bool SameCommand(const following::VelocitySetpoint& a, const following::VelocitySetpoint& b) {
+  return a.scan_sequence == b.scan_sequence && a.limit_reason == b.limit_reason &&
+         a.linear_mps == b.linear_mps && a.angular_radps == b.angular_radps &&
+         a.left_wheel_mps == b.left_wheel_mps && a.right_wheel_mps == b.right_wheel_mps;
+}
+
+}  // namespace
+
 void FollowingRunner::Loop() {
+  std::optional<following::VelocitySetpoint> published;
   for (int tick = 0;; ++tick) {
     following::VelocitySetpoint cmd;
     bool stopping;
@@ -61,11 +76,11 @@ void FollowingRunner::Loop() {
     {
       absl::MutexLock l(&mu_);
       sent_ = cmd;
-      if (!s.ok()) {
-        guard_.SetDriverFault(true);
-        motor_faults_->Increment();
-        components_->Set("motors", v1::COMPONENT_STATE_FAILED, std::string(s.message()));
-      }
+      if (!s.ok()) SetDriverFaultLocked(s);
+    }
+    if (listener_ != nullptr && (!published || !SameCommand(*published, cmd))) {
+      listener_->OnSetpoint(cmd);
+      published = cmd;
     }
     linear_->Set(cmd.linear_mps);
     angular_->Set(cmd.angular_radps);
@@ -83,17 +98,35 @@ void FollowingRunner::Loop() {
       } else if (travel.status().code() == absl::StatusCode::kUnimplemented) {
         has_encoders_ = false;
       } else {
-        guard_.SetDriverFault(true);
-        motor_faults_->Increment();
-        components_->Set("motors", v1::COMPONENT_STATE_FAILED, std::string(travel.status().message()));
+        SetDriverFaultLocked(travel.status());
       }
     }
     absl::MutexLock l(&mu_);
-    mu_.AwaitWithTimeout(absl::Condition(&stop_), kLoopPeriod);
+    mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), kLoopPeriod);
+    loop_wake_ = false;
   }
 }
 
-void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOutput& out) {
+void FollowingRunner::SetDriverFaultLocked(const absl::Status& why) {
+  guard_.SetDriverFault(true);
+  driver_fault_ = true;
+  UpdateHoldLocked();
+  motor_faults_->Increment();
+  components_->Set("motors", v1::COMPONENT_STATE_FAILED, std::string(why.message()));
+}
+
+void FollowingRunner::UpdateHoldLocked() {
+  if (guard_.emergency_stop()) {
+    follower_.Hold(following::LimitReason::kEmergencyStop);
+  } else if (driver_fault_) {
+    follower_.Hold(following::LimitReason::kDriverFault);
+  } else {
+    follower_.Hold(std::nullopt);
+  }
+}
+
+void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOutput& out,
+                             uint64_t scan_sequence) {
   const double yaw = f.sensor_pose ? f.sensor_pose->yaw : 0.0;
   // Setpoints age from the scan's last beam: a scan is only complete, and
   // its setpoint known, a scan period after its first beam.
@@ -104,12 +137,22 @@ void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOut
   {
     absl::MutexLock l(&mu_);
     o = follower_.Step(done, out.people, f.scan, yaw);
+    o.setpoint.scan_sequence = scan_sequence;
     guard_.Offer(o.setpoint);
-    lock_ = o.lock;
+    snapshot_.scan_sequence = scan_sequence;
+    snapshot_.scan_acquisition_time = f.scan.acquisition_time;
+    snapshot_.sensor_pose = f.sensor_pose;
   }
   lock_state_->Set(static_cast<double>(o.lock.state));
+  Report(o.events);
+}
+
+void FollowingRunner::RecordEventsLocked(const std::vector<following::LockEvent>& events) {
+  snapshot_.lock = follower_.lock();
+  snapshot_.following_enabled = follower_.enabled();
+  snapshot_.emergency_stop = guard_.emergency_stop();
   auto log = GetLogger("following");
-  for (const auto& e : o.events) {
+  for (const auto& e : events) {
     events_->Add({{"kind", following::LockEventName(e.kind)}})->Increment();
     if (e.kind == following::LockEvent::Kind::kReacquired) {
       log->warn("target {} track {} (was track {}): {}", following::LockEventName(e.kind), e.track_id,
@@ -117,22 +160,91 @@ void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOut
     } else {
       log->info("target {} track {}: {}", following::LockEventName(e.kind), e.track_id, e.reason);
     }
+    snapshot_.last_event = e;
+    snapshot_.last_event_time = clock_->Now();
+    ++snapshot_.event_count;
   }
 }
 
+void FollowingRunner::Report(const std::vector<following::LockEvent>& events) {
+  following::LockSnapshot snap;
+  {
+    absl::MutexLock l(&mu_);
+    RecordEventsLocked(events);
+    snap = snapshot_;
+  }
+  if (listener_ != nullptr) listener_->OnTargetLock(snap);
+}
+
+absl::Status FollowingRunner::LockTrack(uint64_t track_id) {
+  std::vector<following::LockEvent> events;
+  absl::Status s;
+  {
+    absl::MutexLock l(&mu_);
+    s = follower_.Lock(track_id, &events);
+  }
+  if (s.ok()) Report(events);
+  return s;
+}
+
+absl::Status FollowingRunner::LockNearest() {
+  std::vector<following::LockEvent> events;
+  absl::Status s;
+  {
+    absl::MutexLock l(&mu_);
+    s = follower_.LockNearest(&events);
+  }
+  if (s.ok()) Report(events);
+  return s;
+}
+
+void FollowingRunner::Release() {
+  std::vector<following::LockEvent> events;
+  {
+    absl::MutexLock l(&mu_);
+    follower_.Release(&events);
+  }
+  Report(events);
+}
+
 void FollowingRunner::SetEnabled(bool on) {
-  absl::MutexLock l(&mu_);
-  follower_.SetEnabled(on);
+  {
+    absl::MutexLock l(&mu_);
+    follower_.SetEnabled(on);
+  }
+  GetLogger("following")->info("following {}", on ? "enabled" : "disabled");
+  Report({});
 }
 
-void FollowingRunner::RequestLockNearest() {
-  absl::MutexLock l(&mu_);
-  follower_.RequestLockNearest();
+void FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
+  {
+    absl::MutexLock l(&mu_);
+    guard_.SetEmergencyStop(on);
+    UpdateHoldLocked();
+    // Wake the motor loop so the zero goes out now, not at its next tick.
+    loop_wake_ = true;
+  }
+  auto log = GetLogger("following");
+  if (on) {
+    log->warn("EMERGENCY STOP: {}", reason.empty() ? "requested" : reason);
+  } else {
+    log->warn("emergency stop cleared");
+  }
+  Report({});
 }
 
-void FollowingRunner::SetEmergencyStop(bool on) {
+following::LockSnapshot FollowingRunner::Snapshot() const {
   absl::MutexLock l(&mu_);
-  guard_.SetEmergencyStop(on);
+  following::LockSnapshot s = snapshot_;
+  s.lock = follower_.lock();
+  s.following_enabled = follower_.enabled();
+  s.emergency_stop = guard_.emergency_stop();
+  return s;
+}
+
+following::VelocitySetpoint FollowingRunner::LastSent() const {
+  absl::MutexLock l(&mu_);
+  return sent_;
 }
 
 std::optional<tracking::SensorPose> FollowingRunner::OdometryPose() const {
@@ -143,9 +255,10 @@ std::optional<tracking::SensorPose> FollowingRunner::OdometryPose() const {
 
 std::string FollowingRunner::Summary() const {
   absl::MutexLock l(&mu_);
-  std::string s = absl::StrCat("lock ", following::LockStateName(lock_.state));
-  if (lock_.state == following::LockState::kLocked) {
-    absl::StrAppend(&s, absl::StrFormat(" #%d at %.2f m", lock_.track_id, lock_.range_m));
+  const following::LockStatus& lock = follower_.lock();
+  std::string s = absl::StrCat("lock ", following::LockStateName(lock.state));
+  if (lock.state == following::LockState::kLocked) {
+    absl::StrAppend(&s, absl::StrFormat(" #%d at %.2f m", lock.track_id, lock.range_m));
   }
   absl::StrAppend(&s, absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)", sent_.linear_mps, sent_.angular_radps,
                                       following::LimitReasonName(sent_.limit_reason)));

@@ -13,9 +13,11 @@
 #include "server/common/clock.h"
 #include "server/daemon/component_registry.h"
 #include "server/following/follower.h"
+#include "server/following/following_listener.h"
 #include "server/following/setpoint_guard.h"
 #include "server/metrics/metrics.h"
 #include "server/pipeline/perception_pipeline.h"
+#include "server/rpc/following_control_interface.h"
 
 namespace legd {
 
@@ -24,23 +26,34 @@ namespace legd {
 // loop sends the guarded setpoint to the motors at 100 Hz, so the wheels
 // stop on stale scans, a lost target, e-stop, a motor fault and shutdown
 // even when no scan comes. Lock events are logged and counted.
-class FollowingRunner {
+class FollowingRunner final : public rpc::FollowingControlInterface {
  public:
+  // `listener` (may be null, not owned) hears every lock update and every
+  // setpoint sent.
   FollowingRunner(const v1::FollowingConfig& config, std::unique_ptr<motors::MotorInterface> motors,
-                  const Clock* clock, metrics::Registry* metrics, ComponentRegistry* components);
-  ~FollowingRunner();  // Stop()
+                  const Clock* clock, metrics::Registry* metrics, ComponentRegistry* components,
+                  following::FollowingListener* listener = nullptr);
+  ~FollowingRunner() override;  // Stop()
 
   void Start();
   // Zero to the motors, then the loop ends. Idempotent.
   void Stop();
 
-  // From the scan thread, after the pipeline.
-  void OnScan(const drivers::AnnotatedFrame& frame, const PipelineOutput& out);
+  // From the scan thread, after the pipeline; `scan_sequence` numbers the
+  // scans the daemon processed (the API's scan_sequence).
+  void OnScan(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence);
 
-  // Control (any thread).
-  void SetEnabled(bool on);
-  void RequestLockNearest();
-  void SetEmergencyStop(bool on);
+  // Control (any thread). Locks act on the latest scan's people: NOT_FOUND
+  // when the track is not a confirmed person there.
+  absl::Status LockTrack(uint64_t track_id) override;
+  absl::Status LockNearest() override;
+  void Release() override;
+  void SetEnabled(bool on) override;
+  // Latched zero to the wheels; the controller restarts from rest after.
+  void SetEmergencyStop(bool on, const std::string& reason) override;
+
+  following::LockSnapshot Snapshot() const override;
+  following::VelocitySetpoint LastSent() const;
 
   // One part of the heartbeat line.
   std::string Summary() const;
@@ -50,6 +63,14 @@ class FollowingRunner {
 
  private:
   void Loop();
+  // Logs and counts `events`, records them in the snapshot; then tells the
+  // listener (outside the lock).
+  void Report(const std::vector<following::LockEvent>& events) ABSL_LOCKS_EXCLUDED(mu_);
+  void RecordEventsLocked(const std::vector<following::LockEvent>& events)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void UpdateHoldLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  bool LoopShouldWake() const ABSL_SHARED_LOCKS_REQUIRED(mu_) { return stop_ || loop_wake_; }
+  void SetDriverFaultLocked(const absl::Status& why) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   const Clock* clock_;
   const std::unique_ptr<motors::MotorInterface> motors_;
@@ -57,12 +78,15 @@ class FollowingRunner {
   mutable absl::Mutex mu_;
   following::Follower follower_ ABSL_GUARDED_BY(mu_);
   following::SetpointGuard guard_ ABSL_GUARDED_BY(mu_);
-  following::LockStatus lock_ ABSL_GUARDED_BY(mu_);
+  following::LockSnapshot snapshot_ ABSL_GUARDED_BY(mu_);
   following::VelocitySetpoint sent_ ABSL_GUARDED_BY(mu_);
+  bool driver_fault_ ABSL_GUARDED_BY(mu_) = false;
+  following::FollowingListener* const listener_;
   motors::DiffDriveOdometry odometry_ ABSL_GUARDED_BY(mu_);
   bool odometry_valid_ ABSL_GUARDED_BY(mu_) = false;
   bool has_encoders_ = true;  // motion loop thread only
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
+  bool loop_wake_ ABSL_GUARDED_BY(mu_) = false;
   std::thread thread_;
 
   metrics::Gauge* lock_state_;

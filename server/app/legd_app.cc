@@ -1,6 +1,7 @@
 #include "server/app/legd_app.h"
 
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <thread>
 
@@ -30,18 +31,24 @@ google::protobuf::Timestamp ToProto(absl::Time t) {
 
 }  // namespace
 
-LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock)
+LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock,
+                 rpc::AuthPolicy auth)
     : config_(config),
       config_file_(std::move(config_file)),
       clock_(clock),
       start_time_(clock->Now()),
       components_(clock, &metrics_),
-      daemon_service_(this) {}
+      auth_(std::move(auth)),
+      limiter_(config.server().max_streams_per_connection()),
+      publisher_(config.robot(), config.following().lock(), clock, &metrics_) {}
 
 absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
                                                         const std::string& config_file,
                                                         const Clock* clock) {
-  std::unique_ptr<LegdApp> app(new LegdApp(config, config_file, clock));
+  // The token file is checked before anything listens.
+  auto auth = rpc::AuthPolicy::FromConfig(config.server());
+  if (!auth.ok()) return auth.status();
+  std::unique_ptr<LegdApp> app(new LegdApp(config, config_file, clock, std::move(*auth)));
   app->RegisterBuildMetrics();
 
   app->components_.Set("metrics", v1::COMPONENT_STATE_STARTING);
@@ -60,8 +67,15 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   if (auto s = app->StartSource(); !s.ok()) return s;
 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
-  auto grpc = GrpcServer::Start(config.server(),
-                                {{v1::Daemon::service_full_name(), &app->daemon_service_}});
+  const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
+  app->daemon_service_ = std::make_unique<DaemonService>(app.get(), env);
+  app->perception_service_ = std::make_unique<rpc::PerceptionService>(&app->publisher_, env);
+  app->following_service_ =
+      std::make_unique<rpc::FollowingService>(&app->publisher_, app->following_.get(), env);
+  auto grpc = GrpcServer::Start(
+      config.server(), {{v1::Daemon::service_full_name(), app->daemon_service_.get()},
+                        {v1::Perception::service_full_name(), app->perception_service_.get()},
+                        {v1::Following::service_full_name(), app->following_service_.get()}});
   if (!grpc.ok()) {
     app->components_.Set("grpc_server", v1::COMPONENT_STATE_FAILED,
                          std::string(grpc.status().message()));
@@ -70,7 +84,11 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   app->grpc_ = std::move(*grpc);
   app->grpc_listen_address_ = app->grpc_->listen_address();
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_RUNNING,
-                       app->grpc_->listen_address());
+                       absl::StrCat(app->grpc_->listen_address(),
+                                    config.server().tls_cert_file().empty() ? " (plaintext)"
+                                    : config.server().tls_client_ca_file().empty() ? " (TLS)"
+                                                                                   : " (mutual TLS)",
+                                    app->auth_.has_token() ? ", token auth" : ", control from loopback only"));
   app->grpc_->SetServing(true);
   return app;
 }
@@ -104,7 +122,9 @@ absl::Status LegdApp::StartSource() {
       }
     }
     const PipelineOutput out = processor_->Process(*frame, k);
-    if (following_ != nullptr) following_->OnScan(*frame, out);
+    const uint64_t scan_sequence = processor_->scans();
+    publisher_.OnScan(frame->scan, scan_sequence, frame->scan.sequence, frame->sensor_pose, out);
+    if (following_ != nullptr) following_->OnScan(*frame, out, scan_sequence);
   };
   ScanSourceInterface::StateCallback on_state = [this](v1::ComponentState state,
                                                        const std::string& detail) {
@@ -181,7 +201,8 @@ absl::Status LegdApp::StartFollowing(ScanSourceInterface* source) {
     return absl::InvalidArgumentError(absl::StrCat(
         "motors.uri: '", uri, "' is not supported (want auto, sim, none or roboclaw://DEVICE?...)"));
   }
-  following_ = std::make_unique<FollowingRunner>(config_.following(), std::move(m), clock_, &metrics_, &components_);
+  following_ = std::make_unique<FollowingRunner>(config_.following(), std::move(m), clock_, &metrics_,
+                                                 &components_, &publisher_);
   following_->Start();
   return absl::OkStatus();
 }
@@ -214,6 +235,8 @@ void LegdApp::Stop() {
   // Sources stop before the servers, so no scan is processed half-way
   // through the shutdown.
   if (source_ != nullptr) source_->Stop();
+  // Streams end with a clear status rather than a cancellation.
+  publisher_.CloseAll(absl::UnavailableError("legd is shutting down"));
   // The metrics server stops beside the gRPC shutdown (its civetweb stop is
   // woken by a connection, so it takes milliseconds, but it need not wait).
   std::thread metrics_stop([this] { metrics_http_.reset(); });
@@ -245,6 +268,36 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
     s->set_state(e.state);
     s->set_detail(e.detail);
     *s->mutable_since() = ToProto(e.since);
+  }
+  auto* pipeline = r.mutable_pipeline();
+  pipeline->set_mota(std::numeric_limits<double>::quiet_NaN());
+  if (processor_ != nullptr) {
+    pipeline->set_scans_total(processor_->scans());
+    pipeline->set_scan_rate_hz(processor_->scan_rate_hz());
+    pipeline->set_people(static_cast<uint32_t>(processor_->people()));
+    pipeline->set_classifier(processor_->classifier());
+    pipeline->set_model(processor_->model());
+    pipeline->set_mota(processor_->mota());
+  }
+  for (const auto& t : publisher_.Stats()) {
+    auto* s = r.add_streams();
+    s->set_rpc(t.rpc);
+    s->set_subscribers(static_cast<uint32_t>(t.subscribers));
+    s->set_frames_published_total(t.published);
+    s->set_frames_sent_total(t.sent);
+    s->set_frames_dropped_total(t.dropped);
+  }
+  if (following_ != nullptr) {
+    const following::LockSnapshot lock = following_->Snapshot();
+    const following::VelocitySetpoint sent = following_->LastSent();
+    auto* f = r.mutable_following();
+    f->set_lock_state(following::LockStateName(lock.lock.state));
+    f->set_track_id(lock.lock.track_id);
+    f->set_following_enabled(lock.following_enabled);
+    f->set_emergency_stop(lock.emergency_stop);
+    f->set_linear_mps(sent.linear_mps);
+    f->set_angular_radps(sent.angular_radps);
+    f->set_limit_reason(following::LimitReasonName(sent.limit_reason));
   }
   return r;
 }

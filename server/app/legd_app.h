@@ -13,7 +13,12 @@
 #include "server/daemon/component_registry.h"
 #include "server/metrics/prometheus/metrics_http_server.h"
 #include "server/metrics/prometheus/prometheus_registry.h"
+#include "server/rpc/auth_policy.h"
 #include "server/rpc/daemon_service.h"
+#include "server/rpc/following_service.h"
+#include "server/rpc/live_publisher.h"
+#include "server/rpc/perception_service.h"
+#include "server/rpc/stream_limiter.h"
 #include "server/rpc/grpc_server.h"
 #include "server/rpc/status_provider_interface.h"
 
@@ -44,7 +49,8 @@ class LegdApp final : public StatusProviderInterface {
   const std::string& metrics_listen_address() const { return metrics_listen_address_; }
 
  private:
-  LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock);
+  LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock,
+          rpc::AuthPolicy auth);
   void RegisterBuildMetrics();
   absl::Status StartSource();
   absl::Status StartFollowing(ScanSourceInterface* source);
@@ -55,7 +61,13 @@ class LegdApp final : public StatusProviderInterface {
   const absl::Time start_time_;
   metrics::PrometheusRegistry metrics_;
   ComponentRegistry components_;
-  DaemonService daemon_service_;
+  const rpc::AuthPolicy auth_;
+  rpc::StreamLimiter limiter_;
+  rpc::LivePublisher publisher_;
+  // Declared before grpc_, so they outlive the server that calls them.
+  std::unique_ptr<DaemonService> daemon_service_;
+  std::unique_ptr<rpc::PerceptionService> perception_service_;
+  std::unique_ptr<rpc::FollowingService> following_service_;
   std::unique_ptr<metrics::MetricsHttpServer> metrics_http_;
   std::unique_ptr<GrpcServer> grpc_;
   std::unique_ptr<ScanProcessor> processor_;

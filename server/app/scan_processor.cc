@@ -1,18 +1,11 @@
 #include "server/app/scan_processor.h"
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
 #include "server/model_store/model_file.h"
 
 namespace legd {
-namespace {
-
-// Per-stage latency buckets: 10 us to 100 ms, the range between a fast
-// classifier on a small scan and a scan period.
-const std::vector<double> kLatencyBuckets = {1e-5, 2.5e-5, 5e-5, 1e-4, 2.5e-4, 5e-4,
-                                             1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2, 1e-1};
-
-}  // namespace
-
 absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
     const v1::DaemonConfig& config, const std::string& dataset_path, metrics::Registry* m) {
   std::unique_ptr<ScanProcessor> p(new ScanProcessor());
@@ -26,11 +19,17 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
         absl::StrCat("source.mot_protocol: ", protocol.status().message()));
   }
   p->protocol_ = *protocol;
+  const auto& cc = config.perception().classifier();
+  p->classifier_ = absl::AsciiStrToLower(
+      absl::StripPrefix(v1::ClassifierKind_Name(cc.kind()), "CLASSIFIER_KIND_"));
+  p->model_ = cc.kind() == v1::CLASSIFIER_KIND_GEOMETRIC ? "rules"
+              : cc.model_path().empty()                  ? "built-in"
+                                                         : cc.model_path();
   p->mot_ = std::make_unique<evaluation::ClearMotAccumulator>(p->protocol_.conventions);
 
   p->scans_total_ = m->NewCounterFamily("legd_scans_total", "Scans processed")->Add({});
   auto* lat = m->NewHistogramFamily("legd_stage_latency_seconds",
-                                    "Wall-clock time of each per-scan stage", kLatencyBuckets);
+                                    "Wall-clock time of each per-scan stage", metrics::kStageLatencyBuckets);
   p->detect_latency_ = lat->Add({{"stage", "detect"}});
   p->track_latency_ = lat->Add({{"stage", "track"}});
   p->people_gauge_ = m->NewGaugeFamily("legd_tracked_people", "People reported in the last scan")->Add({});
@@ -58,6 +57,11 @@ PipelineOutput ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t i
   clusters_gauge_->Set(static_cast<double>(out.clusters.size()));
   ++scans_;
   people_ = out.people.size();
+  {
+    std::lock_guard<std::mutex> l(rate_mu_);
+    recent_.push_back(f.scan.acquisition_time);
+    if (recent_.size() > 21) recent_.pop_front();
+  }
 
   std::vector<evaluation::MotObject> hyp;
   for (const auto& p : out.people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
@@ -74,6 +78,13 @@ PipelineOutput ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t i
   last_ = s;
   if (s.ground_truth > 0 && !protocol_.ignore_false_positives) mota_ = s.mota();
   return out;
+}
+
+double ScanProcessor::scan_rate_hz() const {
+  std::lock_guard<std::mutex> l(rate_mu_);
+  if (recent_.size() < 2) return 0;
+  const double span = absl::ToDoubleSeconds(recent_.back() - recent_.front());
+  return span > 0 ? static_cast<double>(recent_.size() - 1) / span : 0;
 }
 
 }  // namespace legd

@@ -3,9 +3,13 @@
 #include <atomic>
 #include <limits>
 #include <memory>
+#include <deque>
 #include <mutex>
+#include <string>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "absl/time/time.h"
 #include "drivers/bag/annotated_bag.h"
 #include "legd/v1/config.pb.h"
 #include "server/evaluation/benchmark_protocol.h"
@@ -29,6 +33,11 @@ class ScanProcessor {
   PipelineOutput Process(const drivers::AnnotatedFrame& frame, size_t index);
 
   uint64_t scans() const { return scans_.load(); }
+  // Scans per second over the last 20 scans (by their acquisition times).
+  double scan_rate_hz() const;
+  // The classifier kind ("default", ...) and its model ("built-in" or the file).
+  const std::string& classifier() const { return classifier_; }
+  const std::string& model() const { return model_; }
   uint64_t people() const { return people_.load(); }
   // Running MOTA since start, NaN before any ground truth (or when the
   // protocol ignores false positives).
@@ -38,6 +47,9 @@ class ScanProcessor {
   ScanProcessor() = default;
 
   std::unique_ptr<PerceptionPipeline> pipeline_;
+  std::string classifier_, model_;
+  mutable std::mutex rate_mu_;
+  std::deque<absl::Time> recent_ ABSL_GUARDED_BY(rate_mu_);
   evaluation::BenchmarkProtocol protocol_;
   std::unique_ptr<evaluation::ClearMotAccumulator> mot_;
   evaluation::MotSummary last_;

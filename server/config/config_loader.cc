@@ -39,6 +39,22 @@ class CollectingErrors final : public google::protobuf::io::ErrorCollector {
 
 }  // namespace
 
+absl::Status CheckServerSecurity(const v1::ServerConfig& server) {
+  if (server.tls_cert_file().empty() != server.tls_key_file().empty()) {
+    return absl::InvalidArgumentError(
+        "server.tls_cert_file and server.tls_key_file go together: set both or neither");
+  }
+  if (!server.tls_client_ca_file().empty() && server.tls_cert_file().empty()) {
+    return absl::InvalidArgumentError(
+        "server.tls_client_ca_file (mutual TLS) needs server.tls_cert_file and server.tls_key_file");
+  }
+  if (server.require_token_for_streams() && server.auth_token_file().empty()) {
+    return absl::InvalidArgumentError(
+        "server.require_token_for_streams needs server.auth_token_file");
+  }
+  return absl::OkStatus();
+}
+
 absl::Status ParseTextConfig(absl::string_view text, absl::string_view source,
                              google::protobuf::Message* message) {
   CollectingErrors errors(source);
@@ -83,8 +99,15 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   if (overrides.log_level) config.mutable_logging()->set_level(*overrides.log_level);
   if (overrides.lidar_uri) config.mutable_source()->set_lidar_uri(*overrides.lidar_uri);
   if (overrides.motors_uri) config.mutable_motors()->set_uri(*overrides.motors_uri);
+  auto* server = config.mutable_server();
+  if (overrides.tls_cert_file) server->set_tls_cert_file(*overrides.tls_cert_file);
+  if (overrides.tls_key_file) server->set_tls_key_file(*overrides.tls_key_file);
+  if (overrides.tls_client_ca_file) server->set_tls_client_ca_file(*overrides.tls_client_ca_file);
+  if (overrides.auth_token_file) server->set_auth_token_file(*overrides.auth_token_file);
   MaterializeDefaults(&config);
-  if (auto s = ValidateConfig(config); !s.ok()) {
+  absl::Status s = ValidateConfig(config);
+  if (s.ok()) s = CheckServerSecurity(config.server());
+  if (!s.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
   }

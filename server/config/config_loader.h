@@ -28,7 +28,15 @@ struct DaemonConfigOverrides {
   std::optional<v1::LogLevel> log_level;
   std::optional<std::string> lidar_uri;
   std::optional<std::string> motors_uri;
+  std::optional<std::string> tls_cert_file;
+  std::optional<std::string> tls_key_file;
+  std::optional<std::string> tls_client_ca_file;
+  std::optional<std::string> auth_token_file;
 };
+
+// Cross-field rules of the server's security settings (TLS pairs, mutual
+// TLS needs TLS, token-protected streams need a token).
+absl::Status CheckServerSecurity(const v1::ServerConfig& server);
 
 // The effective daemon config: the file (or nothing), then the overrides,
 // then every default made explicit, then validated against the schema rules.

@@ -14,34 +14,45 @@ Follower::Follower(const v1::FollowingConfig& config)
 Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
                                 const perception::LaserScan& scan, double sensor_yaw) {
   Output out;
-  if (request_) {
-    absl::Status s;
-    switch (request_->kind) {
-      case Request::kTrack: s = lock_.Lock(request_->track_id, people, t, &out.events); break;
-      case Request::kNearest: s = lock_.LockNearest(people, t, &out.events); break;
-      case Request::kRelease: lock_.Release(t, &out.events); break;
-    }
-    request_error_ = s.ok() ? "" : std::string(s.message());
-    request_.reset();
-  } else if (lock_on_start_pending_ && lock_.LockNearest(people, t, &out.events).ok()) {
+  last_people_ = people;
+  last_t_ = t;
+  if (lock_on_start_pending_ && lock_.LockNearest(people, t, &out.events).ok()) {
     lock_on_start_pending_ = false;
   }
   if (out.events.empty()) lock_.Update(t, people, &out.events);
   out.lock = lock_.status();
-  if (!enabled_) {
-    out.setpoint = controller_.Stop(t, LimitReason::kDisabled);
-    return out;
+  if (hold_ || !enabled_) {
+    out.setpoint = controller_.Stop(t, hold_.value_or(LimitReason::kDisabled));
+  } else {
+    out.setpoint = controller_.Update(t, Target(out.lock, sensor_yaw), scan);
   }
-  std::optional<FollowTarget> target;
-  if (out.lock.state == LockState::kLocked) {
-    FollowTarget ft;
-    ft.x_m = out.lock.sensor_x;
-    ft.y_m = out.lock.sensor_y;
-    ft.forward_speed_mps = out.lock.vx * std::cos(sensor_yaw) + out.lock.vy * std::sin(sensor_yaw);
-    target = ft;
-  }
-  out.setpoint = controller_.Update(t, target, scan);
+  out.setpoint.scan_sequence = scan.sequence;
+  out.setpoint.scan_acquisition_time = scan.acquisition_time;
   return out;
+}
+
+std::optional<FollowTarget> Follower::Target(const LockStatus& lock, double sensor_yaw) {
+  if (lock.state != LockState::kLocked) return std::nullopt;
+  FollowTarget ft;
+  ft.x_m = lock.sensor_x;
+  ft.y_m = lock.sensor_y;
+  ft.forward_speed_mps = lock.vx * std::cos(sensor_yaw) + lock.vy * std::sin(sensor_yaw);
+  return ft;
+}
+
+absl::Status Follower::Lock(uint64_t track_id, std::vector<LockEvent>* events) {
+  lock_on_start_pending_ = false;
+  return lock_.Lock(track_id, last_people_, last_t_, events);
+}
+
+absl::Status Follower::LockNearest(std::vector<LockEvent>* events) {
+  lock_on_start_pending_ = false;
+  return lock_.LockNearest(last_people_, last_t_, events);
+}
+
+void Follower::Release(std::vector<LockEvent>* events) {
+  lock_on_start_pending_ = false;
+  lock_.Release(last_t_, events);
 }
 
 }  // namespace legd::following

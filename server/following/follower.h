@@ -13,11 +13,12 @@
 
 namespace legd::following {
 
-// Target lock + following controller, once per scan: applies pending lock
-// requests, updates the lock with the scan's people, and turns the locked
-// target into a velocity setpoint (zero while following is off or nothing
-// is locked). Not thread-safe: the daemon calls it from the scan thread and
-// queues requests from RPC threads under its own lock.
+// Target lock + following controller, once per scan: updates the lock with
+// the scan's people and turns the locked target into a velocity setpoint
+// (zero while following is off, held, or nothing is locked). Lock requests
+// act at once on the people of the latest scan, so a client hears at once
+// whether its track id exists. Not thread-safe: the daemon calls it under
+// its own lock from the scan thread and the RPC threads.
 class Follower {
  public:
   explicit Follower(const v1::FollowingConfig& config);
@@ -32,27 +33,33 @@ class Follower {
   Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
               const perception::LaserScan& scan, double sensor_yaw);
 
-  // Requests, applied at the next Step.
-  void RequestLock(uint64_t track_id) { request_ = Request{Request::kTrack, track_id}; }
-  void RequestLockNearest() { request_ = Request{Request::kNearest, 0}; }
-  void RequestRelease() { request_ = Request{Request::kRelease, 0}; }
+  // On the latest Step's people, at its time. NOT_FOUND when the track is
+  // not a confirmed person there (or, for nearest, nobody is in range).
+  absl::Status Lock(uint64_t track_id, std::vector<LockEvent>* events);
+  absl::Status LockNearest(std::vector<LockEvent>* events);
+  void Release(std::vector<LockEvent>* events);
+
   void SetEnabled(bool on) { enabled_ = on; }
   bool enabled() const { return enabled_; }
-  // Why the last request failed ("" when it did not).
-  const std::string& last_request_error() const { return request_error_; }
+  // While held (e-stop, driver fault) the setpoint is an immediate zero with
+  // `reason` and the controller restarts from rest afterwards, so motion
+  // resumes within the acceleration limits.
+  void Hold(std::optional<LimitReason> reason) { hold_ = reason; }
+
+  const LockStatus& lock() const { return lock_.status(); }
 
  private:
-  struct Request {
-    enum Kind { kTrack, kNearest, kRelease } kind;
-    uint64_t track_id;
-  };
+  // The locked target as the controller sees it (LOCKED only).
+  static std::optional<FollowTarget> Target(const LockStatus& lock, double sensor_yaw);
+
   const v1::FollowingConfig cfg_;
   TargetLock lock_;
   FollowingController controller_;
   bool enabled_;
   bool lock_on_start_pending_;
-  std::optional<Request> request_;
-  std::string request_error_;
+  std::optional<LimitReason> hold_;
+  std::vector<tracking::TrackedPerson> last_people_;
+  absl::Time last_t_ = absl::InfinitePast();
 };
 
 }  // namespace legd::following

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 
 #include "absl/time/time.h"
@@ -26,7 +27,10 @@ enum class LimitReason {
 const char* LimitReasonName(LimitReason r);
 
 struct VelocitySetpoint {
-  absl::Time time;            // of the scan it was computed from
+  absl::Time time;            // of the scan it was computed from (its last beam)
+  // The scan it came from (the latest one, for the motor loop's zeros).
+  uint64_t scan_sequence = 0;
+  absl::Time scan_acquisition_time;
   double linear_mps = 0;
   double angular_radps = 0;   // counter-clockwise
   double left_wheel_mps = 0;

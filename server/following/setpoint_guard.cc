@@ -17,6 +17,10 @@ void SetpointGuard::Offer(const VelocitySetpoint& s) {
 VelocitySetpoint SetpointGuard::Command(absl::Time now) const {
   VelocitySetpoint zero;
   zero.time = now;
+  if (latest_) {
+    zero.scan_sequence = latest_->scan_sequence;
+    zero.scan_acquisition_time = latest_->scan_acquisition_time;
+  }
   if (shutdown_) {
     zero.limit_reason = LimitReason::kShutdown;
   } else if (estop_) {

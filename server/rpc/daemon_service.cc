@@ -5,10 +5,9 @@ namespace legd {
 grpc::ServerUnaryReactor* DaemonService::GetStatus(grpc::CallbackServerContext* context,
                                                    const v1::GetStatusRequest* /*request*/,
                                                    v1::GetStatusResponse* response) {
-  *response = status_->GetStatus();
-  auto* reactor = context->DefaultReactor();
-  reactor->Finish(grpc::Status::OK);
-  return reactor;
+  const absl::Status s = rpc::Admit(env_, rpc::Access::kRead, context, absl::OkStatus());
+  if (s.ok()) *response = status_->GetStatus();
+  return rpc::Reply(context, s);
 }
 
 }  // namespace legd

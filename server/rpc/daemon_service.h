@@ -1,6 +1,7 @@
 #pragma once
 
 #include "legd/v1/daemon.grpc.pb.h"
+#include "server/rpc/call_guard.h"
 #include "server/rpc/status_provider_interface.h"
 
 namespace legd {
@@ -8,7 +9,8 @@ namespace legd {
 // legd.v1.Daemon over the callback API.
 class DaemonService final : public v1::Daemon::CallbackService {
  public:
-  explicit DaemonService(const StatusProviderInterface* status) : status_(status) {}
+  DaemonService(const StatusProviderInterface* status, const rpc::CallEnv& env)
+      : status_(status), env_(env) {}
 
   grpc::ServerUnaryReactor* GetStatus(grpc::CallbackServerContext* context,
                                       const v1::GetStatusRequest* request,
@@ -16,6 +18,7 @@ class DaemonService final : public v1::Daemon::CallbackService {
 
  private:
   const StatusProviderInterface* status_;
+  const rpc::CallEnv env_;
 };
 
 }  // namespace legd

@@ -1,6 +1,10 @@
 #include "server/rpc/grpc_server.h"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
@@ -14,7 +18,42 @@ namespace {
 
 int Millis(double seconds) { return static_cast<int>(seconds * 1000.0); }
 
+// Frames are at most a scan of a few thousand beams; 16 MiB leaves room for
+// the densest R2000 setting (25200 beams) many times over.
+constexpr int kMaxSendBytes = 16 << 20;
+
+absl::StatusOr<std::string> ReadPem(const std::string& field, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return absl::NotFoundError(absl::StrCat(field, ": cannot read '", path, "': ", std::strerror(errno)));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().find("-----BEGIN ") == std::string::npos) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": '", path, "' is not a PEM file"));
+  }
+  return text.str();
+}
+
 }  // namespace
+
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFor(
+    const v1::ServerConfig& config) {
+  if (config.tls_cert_file().empty()) return grpc::InsecureServerCredentials();
+  auto cert = ReadPem("server.tls_cert_file", config.tls_cert_file());
+  if (!cert.ok()) return cert.status();
+  auto key = ReadPem("server.tls_key_file", config.tls_key_file());
+  if (!key.ok()) return key.status();
+  grpc::SslServerCredentialsOptions options(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
+  options.pem_key_cert_pairs.push_back({*key, *cert});
+  if (!config.tls_client_ca_file().empty()) {
+    auto ca = ReadPem("server.tls_client_ca_file", config.tls_client_ca_file());
+    if (!ca.ok()) return ca.status();
+    options.pem_root_certs = *ca;
+    options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  return grpc::SslServerCredentials(options);
+}
 
 absl::StatusOr<std::unique_ptr<GrpcServer>> GrpcServer::Start(
     const v1::ServerConfig& config, const std::vector<NamedService>& services) {
@@ -24,10 +63,15 @@ absl::StatusOr<std::unique_ptr<GrpcServer>> GrpcServer::Start(
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
+  auto credentials = ServerCredentialsFor(config);
+  if (!credentials.ok()) return credentials.status();
+
   std::unique_ptr<GrpcServer> self(new GrpcServer());
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(config.grpc_address(), grpc::InsecureServerCredentials(),
-                           &self->port_);
+  // With TLS configured this is the only port: control never goes in plaintext.
+  builder.AddListeningPort(config.grpc_address(), *credentials, &self->port_);
+  builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_request_bytes()));
+  builder.SetMaxSendMessageSize(kMaxSendBytes);
   // A second daemon on the same port must fail, not split the traffic.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   // Keepalive: detect dead Wi-Fi clients and keep NAT/AP mappings alive, and

@@ -6,6 +6,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server.h"
 #include "legd/v1/config.pb.h"
 
@@ -13,6 +14,12 @@ namespace legd {
 
 // The daemon's gRPC server: health checking (overall and per service),
 // reflection, keepalive for clients on flaky links, and an exclusive port.
+// Plaintext, or TLS from server.tls_cert_file/tls_key_file, with client
+// certificates required and verified against tls_client_ca_file when set.
+// NOT_FOUND / INVALID_ARGUMENT naming the field for unreadable or non-PEM files.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFor(
+    const v1::ServerConfig& config);
+
 class GrpcServer {
  public:
   // A service and its full proto name ("legd.v1.Daemon"), the name health

@@ -46,6 +46,7 @@ LoopResult RunClosedLoop(const std::string& scenario, uint32_t seed, double dura
     const sim::SimScan s = session.Next();
     const auto scan = sim::ToLaserScan(s, i, sc->lidar().max_range_m());
     const auto out = pipeline.Process(scan, tracking::SensorPose{s.robot.x, s.robot.y, s.robot.yaw});
+    const auto f = follower.Step(scan.acquisition_time, out.people, scan, s.robot.yaw);
     if (r.locked == 0 && i * session.scan_period_s() >= 1.0) {
       // As a user picking the target: the confirmed track nearest to it.
       sim::Vec2 t{};
@@ -54,11 +55,11 @@ LoopResult RunClosedLoop(const std::string& scenario, uint32_t seed, double dura
       }
       for (const auto& p : out.people) {
         if (p.state == tracking::PersonState::kConfirmed && std::hypot(p.x - t.x, p.y - t.y) < 0.5) {
-          follower.RequestLock(p.id);
+          std::vector<following::LockEvent> ev;
+          if (follower.Lock(p.id, &ev).ok()) r.events.insert(r.events.end(), ev.begin(), ev.end());
         }
       }
     }
-    const auto f = follower.Step(scan.acquisition_time, out.people, scan, s.robot.yaw);
     for (const auto& e : f.events) r.events.push_back(e);
     session.world().SetWheelSpeeds(f.setpoint.left_wheel_mps, f.setpoint.right_wheel_mps);
     ++r.scans;

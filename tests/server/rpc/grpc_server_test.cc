@@ -40,7 +40,10 @@ class GrpcServerTest : public ::testing::Test {
     server_ = std::move(*s);
   }
   FakeStatus status_;
-  DaemonService service_{&status_};
+  rpc::AuthPolicy auth_;
+  rpc::StreamLimiter limiter_{8};
+  RealClock clock_;
+  DaemonService service_{&status_, rpc::CallEnv{&auth_, &limiter_, &clock_}};
   std::unique_ptr<GrpcServer> server_;
 };
 
@@ -70,7 +73,7 @@ TEST_F(GrpcServerTest, HealthFollowsSetServingOverallAndPerService) {
 
 TEST_F(GrpcServerTest, SecondServerOnTheSamePortIsRefused) {
   FakeStatus other_status;
-  DaemonService other(&other_status);
+  DaemonService other(&other_status, rpc::CallEnv{&auth_, &limiter_, &clock_});
   auto s = GrpcServer::Start(LoopbackConfig(server_->listen_address()),
                              {{"legd.v1.Daemon", &other}});
   ASSERT_FALSE(s.ok());

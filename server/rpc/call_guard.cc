@@ -1,0 +1,28 @@
+#include "server/rpc/call_guard.h"
+
+namespace legd::rpc {
+
+std::optional<absl::string_view> AuthorizationOf(const grpc::CallbackServerContext* context) {
+  const auto& md = context->client_metadata();
+  auto it = md.find("authorization");
+  if (it == md.end()) return std::nullopt;
+  return absl::string_view(it->second.data(), it->second.size());
+}
+
+absl::Status Admit(const CallEnv& env, Access access, const grpc::CallbackServerContext* context,
+                   const absl::Status& validation) {
+  // Authorization first: an unauthorised caller learns nothing about the
+  // request's validity.
+  if (absl::Status s = env.auth->Check(access, context->peer(), AuthorizationOf(context)); !s.ok()) {
+    return s;
+  }
+  return validation;
+}
+
+grpc::ServerUnaryReactor* Reply(grpc::CallbackServerContext* context, const absl::Status& status) {
+  auto* reactor = context->DefaultReactor();
+  reactor->Finish(ToGrpcStatus(status));
+  return reactor;
+}
+
+}  // namespace legd::rpc

@@ -1,0 +1,71 @@
+#include "server/rpc/following_service.h"
+
+#include "server/rpc/request_validation.h"
+
+namespace legd::rpc {
+
+grpc::ServerUnaryReactor* FollowingService::LockTarget(grpc::CallbackServerContext* context,
+                                                       const v1::LockTargetRequest* request,
+                                                       v1::LockTargetResponse* response) {
+  absl::Status s = Admit(env_, Access::kControl, context, CheckLockTarget(*request));
+  if (s.ok()) {
+    s = request->has_track_id() ? control_->LockTrack(request->track_id()) : control_->LockNearest();
+  }
+  if (s.ok()) *response->mutable_lock() = hub_->TargetLockFrame(control_->Snapshot(), v1::FRAME_SENSOR);
+  return Reply(context, s);
+}
+
+grpc::ServerUnaryReactor* FollowingService::ReleaseTarget(grpc::CallbackServerContext* context,
+                                                          const v1::ReleaseTargetRequest* /*request*/,
+                                                          v1::ReleaseTargetResponse* response) {
+  const absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
+  if (s.ok()) {
+    control_->Release();
+    *response->mutable_lock() = hub_->TargetLockFrame(control_->Snapshot(), v1::FRAME_SENSOR);
+  }
+  return Reply(context, s);
+}
+
+grpc::ServerWriteReactor<v1::TargetLock>* FollowingService::StreamTargetLock(
+    grpc::CallbackServerContext* context, const v1::StreamTargetLockRequest* request) {
+  absl::Status valid = CheckMaxRate(request->max_rate_hz());
+  if (valid.ok()) valid = CheckFrame(request->frame());
+  return StartStream(env_, context, valid, &hub_->target_lock(),
+                     FrameTransform::Index(request->frame()), request->max_rate_hz());
+}
+
+grpc::ServerWriteReactor<v1::VelocitySetpoint>* FollowingService::StreamVelocitySetpoints(
+    grpc::CallbackServerContext* context, const v1::StreamVelocitySetpointsRequest* request) {
+  return StartStream(env_, context, CheckMaxRate(request->max_rate_hz()), &hub_->setpoints(), 0,
+                     request->max_rate_hz());
+}
+
+grpc::ServerUnaryReactor* FollowingService::SetFollowing(grpc::CallbackServerContext* context,
+                                                         const v1::SetFollowingRequest* request,
+                                                         v1::SetFollowingResponse* response) {
+  const absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
+  if (s.ok()) {
+    control_->SetEnabled(request->enabled());
+    response->set_enabled(control_->Snapshot().following_enabled);
+  }
+  return Reply(context, s);
+}
+
+grpc::ServerUnaryReactor* FollowingService::EmergencyStop(grpc::CallbackServerContext* context,
+                                                          const v1::EmergencyStopRequest* request,
+                                                          v1::EmergencyStopResponse* /*response*/) {
+  // Stopping is always allowed, and a reason that is too long must not keep
+  // the robot moving: stop first, then report the bad field.
+  control_->SetEmergencyStop(true, request->reason().substr(0, kMaxReasonBytes));
+  return Reply(context, CheckEmergencyStop(*request));
+}
+
+grpc::ServerUnaryReactor* FollowingService::ClearEmergencyStop(
+    grpc::CallbackServerContext* context, const v1::ClearEmergencyStopRequest* /*request*/,
+    v1::ClearEmergencyStopResponse* /*response*/) {
+  const absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
+  if (s.ok()) control_->SetEmergencyStop(false, "");
+  return Reply(context, s);
+}
+
+}  // namespace legd::rpc

@@ -1,0 +1,64 @@
+#include "server/rpc/frame_transform.h"
+
+#include <cmath>
+
+namespace legd::rpc {
+
+void Rigid2::Apply(double px, double py, double* ox, double* oy) const {
+  Rotate(px, py, ox, oy);
+  *ox += x;
+  *oy += y;
+}
+
+void Rigid2::Rotate(double vx, double vy, double* ox, double* oy) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  *ox = c * vx - s * vy;
+  *oy = s * vx + c * vy;
+}
+
+FrameTransform::FrameTransform(const v1::RobotConfig& robot) : robot_(robot) {}
+
+int FrameTransform::Index(v1::CoordinateFrame frame) {
+  switch (frame) {
+    case v1::FRAME_BASE: return 1;
+    case v1::FRAME_ODOM: return 2;
+    default: return 0;
+  }
+}
+
+v1::CoordinateFrame FrameTransform::FromIndex(int index) {
+  switch (index) {
+    case 1: return v1::FRAME_BASE;
+    case 2: return v1::FRAME_ODOM;
+    default: return v1::FRAME_SENSOR;
+  }
+}
+
+TargetFrame FrameTransform::For(v1::CoordinateFrame frame,
+                                const std::optional<tracking::SensorPose>& sensor) const {
+  // Sensor yaw in the fixed frame: velocities over ground come in the fixed
+  // frame and are turned into the sensor's axes first.
+  const double sensor_yaw = sensor ? sensor->yaw : 0.0;
+  TargetFrame t;
+  switch (Index(frame)) {
+    case 1:
+      t.from_sensor = Rigid2{robot_.sensor_x_m(), robot_.sensor_y_m(), robot_.sensor_yaw_rad()};
+      t.frame_id = robot_.base_frame_id();
+      break;
+    case 2:
+      if (sensor) {
+        t.from_sensor = Rigid2{sensor->x, sensor->y, sensor->yaw};
+        t.frame_id = robot_.odom_frame_id();
+      } else {
+        t.frame_id = robot_.sensor_frame_id();
+      }
+      break;
+    default:
+      t.frame_id = robot_.sensor_frame_id();
+      break;
+  }
+  t.fixed_to_frame_yaw = t.from_sensor.yaw - sensor_yaw;
+  return t;
+}
+
+}  // namespace legd::rpc

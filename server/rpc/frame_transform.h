@@ -1,0 +1,49 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "legd/v1/config.pb.h"
+#include "legd/v1/streams.pb.h"
+#include "server/tracking/people_tracker.h"
+
+namespace legd::rpc {
+
+// A 2D rigid transform: p' = R(yaw) p + (x, y).
+struct Rigid2 {
+  double x = 0, y = 0, yaw = 0;
+  void Apply(double px, double py, double* ox, double* oy) const;
+  void Rotate(double vx, double vy, double* ox, double* oy) const;
+};
+
+// Where a client wants positions: the transform from the scan's sensor
+// frame into the requested frame, and that frame's name.
+struct TargetFrame {
+  Rigid2 from_sensor;
+  // Rotation from the tracker's fixed frame into the requested frame, for
+  // velocities over ground.
+  double fixed_to_frame_yaw = 0;
+  std::string frame_id;
+};
+
+// The frames of the API (streams.proto CoordinateFrame) for one scan, from
+// the configured sensor mounting and the sensor's pose in the fixed frame
+// (none: the source has no odometry and the fixed frame is the sensor's).
+class FrameTransform {
+ public:
+  explicit FrameTransform(const v1::RobotConfig& robot);
+
+  TargetFrame For(v1::CoordinateFrame frame, const std::optional<tracking::SensorPose>& sensor) const;
+
+  const std::string& sensor_frame_id() const { return robot_.sensor_frame_id(); }
+  const std::string& base_frame_id() const { return robot_.base_frame_id(); }
+
+  // FRAME_UNSPECIFIED is FRAME_SENSOR; 0, 1, 2 for sensor, base, odom.
+  static int Index(v1::CoordinateFrame frame);
+  static v1::CoordinateFrame FromIndex(int index);
+
+ private:
+  const v1::RobotConfig robot_;
+};
+
+}  // namespace legd::rpc

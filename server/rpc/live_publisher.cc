@@ -1,0 +1,259 @@
+#include "server/rpc/live_publisher.h"
+
+#include <cmath>
+
+#include "google/protobuf/util/time_util.h"
+
+namespace legd::rpc {
+namespace {
+
+using google::protobuf::util::TimeUtil;
+
+google::protobuf::Timestamp ToProto(absl::Time t) {
+  if (t == absl::InfinitePast() || t == absl::InfiniteFuture()) return {};
+  return TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(t));
+}
+
+// The first fields every frame shares (streams.proto); the topic fills in
+// sequence and publish_time.
+template <typename Msg>
+void SetHeader(absl::Time acquisition, uint64_t scan_sequence, const std::string& frame_id, Msg* m) {
+  *m->mutable_acquisition_time() = ToProto(acquisition);
+  m->set_scan_sequence(scan_sequence);
+  m->set_frame_id(frame_id);
+}
+
+v1::LockState ToProto(following::LockState s) {
+  switch (s) {
+    case following::LockState::kUnlocked: return v1::LOCK_STATE_UNLOCKED;
+    case following::LockState::kLocked: return v1::LOCK_STATE_LOCKED;
+    case following::LockState::kOccluded: return v1::LOCK_STATE_OCCLUDED;
+    case following::LockState::kLost: return v1::LOCK_STATE_LOST;
+  }
+  return v1::LOCK_STATE_UNSPECIFIED;
+}
+
+v1::LockEventKind ToProto(following::LockEvent::Kind k) {
+  using K = following::LockEvent::Kind;
+  switch (k) {
+    case K::kLocked: return v1::LOCK_EVENT_KIND_LOCKED;
+    case K::kReacquired: return v1::LOCK_EVENT_KIND_REACQUIRED;
+    case K::kOccluded: return v1::LOCK_EVENT_KIND_OCCLUDED;
+    case K::kLost: return v1::LOCK_EVENT_KIND_LOST;
+    case K::kReleased: return v1::LOCK_EVENT_KIND_RELEASED;
+  }
+  return v1::LOCK_EVENT_KIND_UNSPECIFIED;
+}
+
+v1::LimitReason ToProto(following::LimitReason r) {
+  using R = following::LimitReason;
+  switch (r) {
+    case R::kNone: return v1::LIMIT_REASON_NONE;
+    case R::kNoTarget: return v1::LIMIT_REASON_NO_TARGET;
+    case R::kSpeedLimit: return v1::LIMIT_REASON_SPEED_LIMIT;
+    case R::kAccelLimit: return v1::LIMIT_REASON_ACCEL_LIMIT;
+    case R::kTurnLimit: return v1::LIMIT_REASON_TURN_LIMIT;
+    case R::kSlowDown: return v1::LIMIT_REASON_SLOW_DOWN;
+    case R::kObstacle: return v1::LIMIT_REASON_OBSTACLE;
+    case R::kDisabled: return v1::LIMIT_REASON_DISABLED;
+    case R::kEmergencyStop: return v1::LIMIT_REASON_EMERGENCY_STOP;
+    case R::kDriverFault: return v1::LIMIT_REASON_DRIVER_FAULT;
+    case R::kStaleScan: return v1::LIMIT_REASON_STALE_SCAN;
+    case R::kShutdown: return v1::LIMIT_REASON_SHUTDOWN;
+  }
+  return v1::LIMIT_REASON_UNSPECIFIED;
+}
+
+void BuildScan(const perception::LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
+               const std::string& frame_id, v1::Scan* m) {
+  SetHeader(scan.acquisition_time, scan_sequence, frame_id, m);
+  m->set_scan_number(scan_number);
+  m->set_angle_min_rad(scan.angle_min_rad);
+  m->set_angle_increment_rad(scan.angle_increment_rad);
+  m->set_range_min_m(scan.range_min_m);
+  m->set_range_max_m(scan.range_max_m);
+  m->mutable_ranges_m()->Reserve(static_cast<int>(scan.ranges_m.size()));
+  for (float r : scan.ranges_m) m->add_ranges_m(std::isfinite(r) ? r : std::nanf(""));
+  m->mutable_intensities()->Add(scan.intensities.begin(), scan.intensities.end());
+  m->set_scan_duration_s(scan.beam_time_offset_s.empty() ? 0.0 : scan.beam_time_offset_s.back());
+}
+
+void BuildClusters(const std::vector<perception::LegCandidate>& clusters, const TargetFrame& f,
+                   bool legs_only, v1::LegClusterFrame* m) {
+  for (size_t i = 0; i < clusters.size(); ++i) {
+    const auto& c = clusters[i];
+    if (legs_only && !c.score.is_leg) continue;
+    auto* p = m->add_clusters();
+    p->set_id(static_cast<uint32_t>(i));
+    double x, y;
+    f.from_sensor.Apply(c.cluster.mean_x, c.cluster.mean_y, &x, &y);
+    p->set_x_m(x);
+    p->set_y_m(y);
+    p->set_girth_m(c.features.girth_m);
+    p->set_width_m(c.features.width_m);
+    p->set_density_weight(c.score.density_weight);
+    p->set_score(c.score.score);
+    p->set_is_leg(c.score.is_leg);
+    p->set_first_index(static_cast<uint32_t>(std::max(c.cluster.first_beam(), 0)));
+    p->set_num_points(static_cast<uint32_t>(c.cluster.points.size()));
+  }
+}
+
+void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const TargetFrame& f,
+                 v1::TrackFrame* m) {
+  const Rigid2 vel_rot{0, 0, f.fixed_to_frame_yaw};
+  for (const auto& person : people) {
+    auto* t = m->add_tracks();
+    t->set_id(person.id);
+    double x, y, vx, vy;
+    f.from_sensor.Apply(person.sensor_x, person.sensor_y, &x, &y);
+    vel_rot.Rotate(person.vx, person.vy, &vx, &vy);
+    t->set_x_m(x);
+    t->set_y_m(y);
+    t->set_vx_mps(vx);
+    t->set_vy_mps(vy);
+    t->set_confidence(person.confidence);
+    t->set_state(person.state == tracking::PersonState::kOccluded ? v1::TRACK_STATE_OCCLUDED
+                                                                 : v1::TRACK_STATE_CONFIRMED);
+    t->set_legs(static_cast<uint32_t>(std::max(person.legs, 0)));
+    t->set_range_m(std::hypot(person.sensor_x, person.sensor_y));
+    t->set_bearing_rad(std::atan2(person.sensor_y, person.sensor_x));
+  }
+}
+
+}  // namespace
+
+LivePublisher::LivePublisher(const v1::RobotConfig& robot, const v1::TargetLockConfig& lock,
+                             const Clock* clock, metrics::Registry* m)
+    : transform_(robot),
+      bearing_rate_gate_radps_(lock.bearing_rate_gate_radps()),
+      displacement_gate_m_(lock.displacement_gate_m()),
+      clock_(clock),
+      scans_("StreamScans", m),
+      clusters_("StreamLegClusters", m),
+      tracks_("StreamTracks", m),
+      target_lock_("StreamTargetLock", m),
+      setpoints_("StreamVelocitySetpoints", m) {
+  auto* lat = m->NewHistogramFamily("legd_stage_latency_seconds",
+                                    "Wall-clock time of each per-scan stage",
+                                    metrics::kStageLatencyBuckets);
+  publish_latency_ = lat->Add({{"stage", "publish"}});
+  end_to_end_latency_ =
+      m->NewHistogramFamily("legd_end_to_end_latency_seconds",
+                            "From the scan's last beam to its frames handed to subscribers",
+                            metrics::kEndToEndLatencyBuckets)
+          ->Add({});
+}
+
+int LivePublisher::ClusterVariant(v1::CoordinateFrame frame, bool legs_only) {
+  return FrameTransform::Index(frame) + (legs_only ? 3 : 0);
+}
+
+void LivePublisher::OnScan(const perception::LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
+                           const std::optional<tracking::SensorPose>& pose, const PipelineOutput& out) {
+  const absl::Time start = clock_->Now();
+  scans_.Publish(
+      [&](int, v1::Scan* m) { BuildScan(scan, scan_sequence, scan_number, transform_.sensor_frame_id(), m); }, start);
+  clusters_.Publish(
+      [&](int variant, v1::LegClusterFrame* m) {
+        const TargetFrame f = transform_.For(FrameTransform::FromIndex(variant % 3), pose);
+        SetHeader(scan.acquisition_time, scan_sequence, f.frame_id, m);
+        BuildClusters(out.clusters, f, variant >= 3, m);
+      },
+      start);
+  tracks_.Publish(
+      [&](int variant, v1::TrackFrame* m) {
+        const TargetFrame f = transform_.For(FrameTransform::FromIndex(variant), pose);
+        SetHeader(scan.acquisition_time, scan_sequence, f.frame_id, m);
+        BuildTracks(out.people, f, m);
+      },
+      start);
+  const absl::Time end = clock_->Now();
+  publish_latency_->Observe(absl::ToDoubleSeconds(end - start));
+  const double duration = scan.beam_time_offset_s.empty() ? 0.0 : scan.beam_time_offset_s.back();
+  end_to_end_latency_->Observe(
+      std::max(0.0, absl::ToDoubleSeconds(end - scan.acquisition_time) - duration));
+}
+
+v1::TargetLock LivePublisher::TargetLockFrame(const following::LockSnapshot& s,
+                                              v1::CoordinateFrame frame) const {
+  v1::TargetLock m;
+  const TargetFrame f = transform_.For(frame, s.sensor_pose);
+  SetHeader(s.scan_acquisition_time, s.scan_sequence, f.frame_id, &m);
+  *m.mutable_publish_time() = ToProto(clock_->Now());
+  const auto& l = s.lock;
+  m.set_state(ToProto(l.state));
+  m.set_track_id(l.track_id);
+  if (l.state == following::LockState::kLocked || l.state == following::LockState::kOccluded) {
+    // The target in the sensor frame: measured while LOCKED, else the
+    // fixed-frame prediction seen from the latest sensor pose.
+    double sx = l.sensor_x, sy = l.sensor_y;
+    if (l.state != following::LockState::kLocked) {
+      const tracking::SensorPose p = s.sensor_pose.value_or(tracking::SensorPose{});
+      const Rigid2 fixed_to_sensor{0, 0, -p.yaw};
+      fixed_to_sensor.Rotate(l.x - p.x, l.y - p.y, &sx, &sy);
+    }
+    double x, y, vx, vy;
+    f.from_sensor.Apply(sx, sy, &x, &y);
+    Rigid2{0, 0, f.fixed_to_frame_yaw}.Rotate(l.vx, l.vy, &vx, &vy);
+    m.set_x_m(x);
+    m.set_y_m(y);
+    m.set_vx_mps(vx);
+    m.set_vy_mps(vy);
+    m.set_range_m(std::hypot(sx, sy));
+    m.set_bearing_rad(std::atan2(sy, sx));
+    m.set_bearing_rate_radps(l.bearing_rate_radps);
+    m.set_displacement_m(l.displacement_m);
+  }
+  m.set_bearing_rate_gate_radps(bearing_rate_gate_radps_);
+  m.set_displacement_gate_m(displacement_gate_m_);
+  *m.mutable_since() = ToProto(l.since);
+  if (s.last_event) {
+    auto* e = m.mutable_last_event();
+    e->set_number(s.event_count);
+    e->set_kind(ToProto(s.last_event->kind));
+    e->set_track_id(s.last_event->track_id);
+    e->set_previous_track_id(s.last_event->previous_track_id);
+    e->set_reason(s.last_event->reason);
+    *e->mutable_time() = ToProto(s.last_event_time);
+  }
+  m.set_following_enabled(s.following_enabled);
+  m.set_emergency_stop(s.emergency_stop);
+  return m;
+}
+
+void LivePublisher::OnTargetLock(const following::LockSnapshot& lock) {
+  target_lock_.Publish(
+      [&](int variant, v1::TargetLock* m) {
+        *m = TargetLockFrame(lock, FrameTransform::FromIndex(variant));
+      },
+      clock_->Now());
+}
+
+void LivePublisher::OnSetpoint(const following::VelocitySetpoint& sp) {
+  setpoints_.Publish(
+      [&](int, v1::VelocitySetpoint* m) {
+        SetHeader(sp.scan_acquisition_time, sp.scan_sequence, transform_.base_frame_id(), m);
+        *m->mutable_time() = ToProto(sp.time);
+        m->set_linear_mps(sp.linear_mps);
+        m->set_angular_radps(sp.angular_radps);
+        m->set_left_wheel_mps(sp.left_wheel_mps);
+        m->set_right_wheel_mps(sp.right_wheel_mps);
+        m->set_limit_reason(ToProto(sp.limit_reason));
+      },
+      clock_->Now());
+}
+
+void LivePublisher::CloseAll(const absl::Status& why) {
+  scans_.CloseAll(why);
+  clusters_.CloseAll(why);
+  tracks_.CloseAll(why);
+  target_lock_.CloseAll(why);
+  setpoints_.CloseAll(why);
+}
+
+std::vector<TopicStats> LivePublisher::Stats() const {
+  return {scans_.stats(), clusters_.stats(), tracks_.stats(), target_lock_.stats(), setpoints_.stats()};
+}
+
+}  // namespace legd::rpc

@@ -1,0 +1,69 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "legd/v1/config.pb.h"
+#include "legd/v1/following.pb.h"
+#include "legd/v1/following_service.pb.h"
+#include "legd/v1/perception_service.pb.h"
+#include "server/common/clock.h"
+#include "server/following/following_listener.h"
+#include "server/metrics/metrics.h"
+#include "server/pipeline/perception_pipeline.h"
+#include "server/rpc/frame_transform.h"
+#include "server/rpc/topic.h"
+
+namespace legd::rpc {
+
+// The publish hub of the API: one topic per streaming RPC, fed by the scan
+// thread (scans, clusters, tracks) and by following (lock, setpoints).
+// Frames are built here, once per coordinate frame some subscriber asked
+// for, and handed to the topics; nothing here waits on a client.
+class LivePublisher final : public following::FollowingListener {
+ public:
+  LivePublisher(const v1::RobotConfig& robot, const v1::TargetLockConfig& lock, const Clock* clock,
+                metrics::Registry* metrics);
+
+  // After the pipeline ran on `scan`, the `scan_sequence`-th scan the daemon
+  // processed (`scan_number`: the source's own counter; `pose`: the sensor
+  // in the fixed frame).
+  void OnScan(const perception::LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
+              const std::optional<tracking::SensorPose>& pose, const PipelineOutput& out);
+  void OnTargetLock(const following::LockSnapshot& lock) override;
+  void OnSetpoint(const following::VelocitySetpoint& sent) override;
+
+  // Finishes every stream with `why` (UNAVAILABLE at shutdown).
+  void CloseAll(const absl::Status& why);
+
+  // For unary responses: the lock as a frame (no sequence, publish time now).
+  v1::TargetLock TargetLockFrame(const following::LockSnapshot& lock, v1::CoordinateFrame frame) const;
+
+  Topic<v1::Scan>& scans() { return scans_; }
+  Topic<v1::LegClusterFrame>& clusters() { return clusters_; }
+  Topic<v1::TrackFrame>& tracks() { return tracks_; }
+  Topic<v1::TargetLock>& target_lock() { return target_lock_; }
+  Topic<v1::VelocitySetpoint>& setpoints() { return setpoints_; }
+
+  std::vector<TopicStats> Stats() const;
+
+  // Variants of the clusters topic: frame index + 3 * legs_only.
+  static int ClusterVariant(v1::CoordinateFrame frame, bool legs_only);
+
+ private:
+  const FrameTransform transform_;
+  const double bearing_rate_gate_radps_;
+  const double displacement_gate_m_;
+  const Clock* clock_;
+  Topic<v1::Scan> scans_;
+  Topic<v1::LegClusterFrame> clusters_;
+  Topic<v1::TrackFrame> tracks_;
+  Topic<v1::TargetLock> target_lock_;
+  Topic<v1::VelocitySetpoint> setpoints_;
+  metrics::Histogram* publish_latency_;
+  metrics::Histogram* end_to_end_latency_;
+};
+
+}  // namespace legd::rpc

@@ -1,0 +1,48 @@
+#include "server/rpc/request_validation.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace legd::rpc {
+
+absl::Status CheckMaxRate(double max_rate_hz) {
+  if (!std::isfinite(max_rate_hz) || max_rate_hz < 0 || max_rate_hz > kMaxRateHz) {
+    return absl::InvalidArgumentError(absl::StrCat("max_rate_hz must be in [0, ", kMaxRateHz,
+                                                   "] Hz (0 = every frame), got ", max_rate_hz));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckFrame(int frame) {
+  if (!v1::CoordinateFrame_IsValid(frame)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "frame: unknown value ", frame, " (want FRAME_SENSOR, FRAME_BASE or FRAME_ODOM)"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckLockTarget(const v1::LockTargetRequest& request) {
+  switch (request.target_case()) {
+    case v1::LockTargetRequest::kTrackId:
+      if (request.track_id() == 0) return absl::InvalidArgumentError("track_id must be non-zero");
+      return absl::OkStatus();
+    case v1::LockTargetRequest::kNearest:
+      if (!request.nearest()) {
+        return absl::InvalidArgumentError("nearest must be true when set (or give track_id)");
+      }
+      return absl::OkStatus();
+    default:
+      return absl::InvalidArgumentError("target: set track_id or nearest");
+  }
+}
+
+absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request) {
+  if (request.reason().size() > kMaxReasonBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("reason must be at most ", kMaxReasonBytes, " bytes, got ", request.reason().size()));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace legd::rpc

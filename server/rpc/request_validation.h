@@ -1,0 +1,25 @@
+#pragma once
+
+#include "absl/status/status.h"
+#include "legd/v1/following_service.pb.h"
+#include "legd/v1/streams.pb.h"
+
+namespace legd::rpc {
+
+// Checks of request fields; INVALID_ARGUMENT naming the field otherwise.
+// Pure, so the fuzzer and the unit tests reach them without a server.
+
+// [0, kMaxRateHz]; NaN and infinities are not rates.
+inline constexpr double kMaxRateHz = 1000;
+absl::Status CheckMaxRate(double max_rate_hz);
+
+// One of the CoordinateFrame values (proto3 enums accept unknown numbers).
+absl::Status CheckFrame(int frame);
+
+// track_id non-zero, or nearest true; one of them set.
+absl::Status CheckLockTarget(const v1::LockTargetRequest& request);
+
+inline constexpr size_t kMaxReasonBytes = 256;
+absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request);
+
+}  // namespace legd::rpc

@@ -1,0 +1,26 @@
+#include "server/rpc/stream_limiter.h"
+
+namespace legd::rpc {
+
+std::unique_ptr<StreamLimiter::Ticket> StreamLimiter::Acquire(const std::string& peer) {
+  absl::MutexLock l(&mu_);
+  size_t& n = open_[peer];
+  if (n >= max_) return nullptr;
+  ++n;
+  return std::make_unique<Ticket>(this, peer);
+}
+
+size_t StreamLimiter::open(const std::string& peer) const {
+  absl::MutexLock l(&mu_);
+  auto it = open_.find(peer);
+  return it == open_.end() ? 0 : it->second;
+}
+
+void StreamLimiter::Release(const std::string& peer) {
+  absl::MutexLock l(&mu_);
+  auto it = open_.find(peer);
+  if (it == open_.end()) return;
+  if (--it->second == 0) open_.erase(it);
+}
+
+}  // namespace legd::rpc
