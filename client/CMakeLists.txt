@@ -1,11 +1,13 @@
 add_library(legd_client STATIC
-  daemon_client.cc
+  connection_options.cc
+  frame_text.cc
+  legd_client.cc
   status_text.cc
 )
 target_include_directories(legd_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_client
   PUBLIC legd_proto gRPC::grpc++ absl::status absl::statusor absl::time
-  PRIVATE absl::strings absl::str_format legd_warnings)
+  PRIVATE absl::strings absl::str_format absl::synchronization legd_warnings)
 
 add_executable(legctl legctl_main.cc)
 target_link_libraries(legctl PRIVATE legd_client absl::flags absl::flags_parse

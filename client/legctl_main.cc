@@ -1,8 +1,7 @@
-// legctl: command-line client for legd.
-//   legctl [--address=H:P] health [--service=NAME]
-//   legctl [--address=H:P] status [--json]
-// Exit codes: 0 ok; 1 the daemon answered but is not healthy / the call
-// failed; 2 usage error; 3 the daemon is unreachable.
+// legctl: command-line client for legd (docs/api.md).
+// Exit codes: 0 ok; 1 the daemon refused or the call failed (e.g. unknown
+// track); 2 usage error; 3 the daemon is unreachable; 4 not authorised
+// (missing or wrong token, control from another host without a token).
 
 #include <iostream>
 #include <string>
@@ -11,16 +10,28 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
-#include "client/daemon_client.h"
+#include "client/frame_text.h"
+#include "client/legd_client.h"
 #include "client/status_text.h"
 
 ABSL_FLAG(std::string, address, "127.0.0.1:50051", "legd gRPC address host:port");
 ABSL_FLAG(double, timeout_seconds, 3.0, "Deadline for each call");
-ABSL_FLAG(bool, json, false, "status: print JSON instead of text");
+ABSL_FLAG(std::string, tls_ca_file, "", "CA certificate (PEM) that signed legd's; enables TLS");
+ABSL_FLAG(std::string, tls_cert_file, "", "Client certificate (PEM), for mutual TLS");
+ABSL_FLAG(std::string, tls_key_file, "", "Client private key (PEM), for mutual TLS");
+ABSL_FLAG(std::string, tls_server_name, "", "Name to verify the server certificate against");
+ABSL_FLAG(std::string, token_file, "", "File holding the bearer token for control RPCs");
+ABSL_FLAG(bool, json, false, "status, watch: print JSON (watch: one object per line)");
 ABSL_FLAG(std::string, service, "",
           "health: the service to check (e.g. legd.v1.Daemon); empty = the whole daemon");
+ABSL_FLAG(int, count, 0, "watch: stop after this many frames (0 = until interrupted)");
+ABSL_FLAG(double, duration_seconds, 0, "watch: stop after this long (0 = until interrupted)");
+ABSL_FLAG(double, max_rate_hz, 0, "watch: at most this many frames per second (0 = all)");
+ABSL_FLAG(std::string, frame, "sensor", "watch clusters|tracks|target: sensor, base or odom");
+ABSL_FLAG(bool, legs_only, false, "watch clusters: only clusters classified as legs");
 
 namespace {
 
@@ -28,16 +39,43 @@ constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitUnreachable = 3;
+constexpr int kExitUnauthorised = 4;
+
+constexpr char kUsage[] =
+    "legctl: command-line client for legd.\n"
+    "Usage: legctl [--address=H:P] [TLS and token flags] <command>\n"
+    "Commands:\n"
+    "  health [--service=NAME]     exit 0 when SERVING (container health checks)\n"
+    "  status [--json]             versions, uptime, components, pipeline, streams, following\n"
+    "  watch scans|clusters|tracks|target|setpoints [--json] [--count=N]\n"
+    "        [--duration_seconds=S] [--max_rate_hz=R] [--frame=sensor|base|odom] [--legs_only]\n"
+    "  lock <track-id>|nearest     lock onto a tracked person\n"
+    "  release                     drop the lock\n"
+    "  follow on|off               switch following on or off\n"
+    "  estop [REASON]              emergency stop (latched; always allowed)\n"
+    "  estop clear                 clear the emergency stop\n"
+    "Exit codes: 0 ok, 1 refused/failed, 2 usage, 3 unreachable, 4 not authorised.";
+
+int Usage(const std::string& why) {
+  std::cerr << "legctl: " << why << "; see legctl --help\n";
+  return kExitUsage;
+}
 
 int Fail(const absl::Status& s) {
   std::cerr << "legctl: " << s.message() << "\n";
-  return s.code() == absl::StatusCode::kUnavailable ||
-                 s.code() == absl::StatusCode::kDeadlineExceeded
-             ? kExitUnreachable
-             : kExitFailed;
+  switch (s.code()) {
+    case absl::StatusCode::kUnavailable:
+    case absl::StatusCode::kDeadlineExceeded: return kExitUnreachable;
+    case absl::StatusCode::kUnauthenticated:
+    case absl::StatusCode::kPermissionDenied: return kExitUnauthorised;
+    case absl::StatusCode::kInvalidArgument: return s.message().find("--") != std::string::npos
+                                                        ? kExitUsage
+                                                        : kExitFailed;
+    default: return kExitFailed;
+  }
 }
 
-int Health(legd::client::DaemonClient& client) {
+int Health(legd::client::LegdClient& client) {
   using Status = grpc::health::v1::HealthCheckResponse;
   auto st = client.CheckHealth(absl::GetFlag(FLAGS_service));
   if (!st.ok()) return Fail(st.status());
@@ -50,7 +88,7 @@ int Health(legd::client::DaemonClient& client) {
   return kExitOk;
 }
 
-int Status(legd::client::DaemonClient& client) {
+int Status(legd::client::LegdClient& client) {
   auto st = client.GetStatus();
   if (!st.ok()) return Fail(st.status());
   std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::FormatStatusJson(*st)
@@ -58,29 +96,135 @@ int Status(legd::client::DaemonClient& client) {
   return kExitOk;
 }
 
+int PrintLock(const absl::StatusOr<legd::v1::TargetLock>& lock) {
+  if (!lock.ok()) return Fail(lock.status());
+  std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::FrameJson(*lock)
+                                          : legd::client::FormatFrame(*lock))
+            << "\n";
+  return kExitOk;
+}
+
+// Prints each frame; stops after --count frames.
+template <typename Msg>
+legd::client::LegdClient::FrameCallback<Msg> Printer() {
+  const int count = absl::GetFlag(FLAGS_count);
+  const bool json = absl::GetFlag(FLAGS_json);
+  return [count, json, seen = 0](const Msg& m) mutable {
+    std::cout << (json ? legd::client::FrameJson(m) : legd::client::FormatFrame(m)) << std::endl;
+    return count <= 0 || ++seen < count;
+  };
+}
+
+int Watch(legd::client::LegdClient& client, const std::string& what) {
+  const double seconds = absl::GetFlag(FLAGS_duration_seconds);
+  if (seconds < 0) return Usage("--duration_seconds must be >= 0");
+  const absl::Duration duration = seconds > 0 ? absl::Seconds(seconds) : absl::InfiniteDuration();
+  const double rate = absl::GetFlag(FLAGS_max_rate_hz);
+  const std::string frame_name = absl::GetFlag(FLAGS_frame);
+  legd::v1::CoordinateFrame frame;
+  if (frame_name == "sensor") {
+    frame = legd::v1::FRAME_SENSOR;
+  } else if (frame_name == "base") {
+    frame = legd::v1::FRAME_BASE;
+  } else if (frame_name == "odom") {
+    frame = legd::v1::FRAME_ODOM;
+  } else {
+    return Usage(absl::StrCat("--frame must be sensor, base or odom, not '", frame_name, "'"));
+  }
+  absl::Status s;
+  if (what == "scans") {
+    legd::v1::StreamScansRequest r;
+    r.set_max_rate_hz(rate);
+    s = client.WatchScans(r, Printer<legd::v1::Scan>(), duration);
+  } else if (what == "clusters") {
+    legd::v1::StreamLegClustersRequest r;
+    r.set_max_rate_hz(rate);
+    r.set_frame(frame);
+    r.set_legs_only(absl::GetFlag(FLAGS_legs_only));
+    s = client.WatchLegClusters(r, Printer<legd::v1::LegClusterFrame>(), duration);
+  } else if (what == "tracks") {
+    legd::v1::StreamTracksRequest r;
+    r.set_max_rate_hz(rate);
+    r.set_frame(frame);
+    s = client.WatchTracks(r, Printer<legd::v1::TrackFrame>(), duration);
+  } else if (what == "target") {
+    legd::v1::StreamTargetLockRequest r;
+    r.set_max_rate_hz(rate);
+    r.set_frame(frame);
+    s = client.WatchTargetLock(r, Printer<legd::v1::TargetLock>(), duration);
+  } else if (what == "setpoints") {
+    legd::v1::StreamVelocitySetpointsRequest r;
+    r.set_max_rate_hz(rate);
+    s = client.WatchVelocitySetpoints(r, Printer<legd::v1::VelocitySetpoint>(), duration);
+  } else {
+    return Usage(absl::StrCat("watch what? '", what, "' (want scans, clusters, tracks, target or setpoints)"));
+  }
+  return s.ok() ? kExitOk : Fail(s);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
-      "legctl: command-line client for legd.\n"
-      "Usage: legctl [--address=H:P] [--timeout_seconds=S] <command>\n"
-      "Commands:\n"
-      "  health [--service=NAME]  exit 0 when SERVING (used by container health checks)\n"
-      "  status [--json]          versions, uptime, config and component states");
-  std::vector<char*> args = absl::ParseCommandLine(argc, argv);
-  if (args.size() != 2) {
-    std::cerr << "legctl: expected one command (health or status); see legctl --help\n";
-    return kExitUsage;
-  }
+  absl::SetProgramUsageMessage(kUsage);
+  std::vector<char*> raw = absl::ParseCommandLine(argc, argv);
+  std::vector<std::string> args(raw.begin() + 1, raw.end());
+  if (args.empty()) return Usage("expected a command");
   const double timeout = absl::GetFlag(FLAGS_timeout_seconds);
-  if (!(timeout > 0)) {
-    std::cerr << "legctl: --timeout_seconds must be > 0\n";
+  if (!(timeout > 0)) return Usage("--timeout_seconds must be > 0");
+  if (absl::GetFlag(FLAGS_address).empty()) return Usage("--address must be host:port");
+  legd::client::ConnectionOptions options;
+  options.address = absl::GetFlag(FLAGS_address);
+  options.timeout = absl::Seconds(timeout);
+  options.tls_ca_file = absl::GetFlag(FLAGS_tls_ca_file);
+  options.tls_cert_file = absl::GetFlag(FLAGS_tls_cert_file);
+  options.tls_key_file = absl::GetFlag(FLAGS_tls_key_file);
+  options.tls_server_name = absl::GetFlag(FLAGS_tls_server_name);
+  options.token_file = absl::GetFlag(FLAGS_token_file);
+  auto client_or = legd::client::LegdClient::Create(options);
+  if (!client_or.ok()) {
+    std::cerr << "legctl: " << client_or.status().message() << "\n";
     return kExitUsage;
   }
-  legd::client::DaemonClient client(absl::GetFlag(FLAGS_address), absl::Seconds(timeout));
-  const std::string command = args[1];
-  if (command == "health") return Health(client);
-  if (command == "status") return Status(client);
-  std::cerr << "legctl: unknown command '" << command << "' (want health or status)\n";
-  return kExitUsage;
+  legd::client::LegdClient& client = **client_or;
+
+  const std::string& command = args[0];
+  const size_t n = args.size();
+  if (command == "health" && n == 1) return Health(client);
+  if (command == "status" && n == 1) return Status(client);
+  if (command == "watch") {
+    if (n != 2) return Usage("watch takes one of scans, clusters, tracks, target, setpoints");
+    return Watch(client, args[1]);
+  }
+  if (command == "lock") {
+    if (n != 2) return Usage("lock takes a track id or 'nearest'");
+    if (args[1] == "nearest") return PrintLock(client.LockNearest());
+    uint64_t id = 0;
+    if (!absl::SimpleAtoi(args[1], &id) || id == 0) {
+      return Usage(absl::StrCat("lock: '", args[1], "' is not a track id (a positive integer) or 'nearest'"));
+    }
+    return PrintLock(client.LockTarget(id));
+  }
+  if (command == "release" && n == 1) return PrintLock(client.ReleaseTarget());
+  if (command == "follow") {
+    if (n != 2 || (args[1] != "on" && args[1] != "off")) return Usage("follow takes 'on' or 'off'");
+    auto on = client.SetFollowing(args[1] == "on");
+    if (!on.ok()) return Fail(on.status());
+    std::cout << "following " << (*on ? "on" : "off") << "\n";
+    return kExitOk;
+  }
+  if (command == "estop") {
+    if (n == 2 && args[1] == "clear") {
+      const absl::Status s = client.ClearEmergencyStop();
+      if (!s.ok()) return Fail(s);
+      std::cout << "emergency stop cleared\n";
+      return kExitOk;
+    }
+    std::string reason = "legctl";
+    for (size_t i = 1; i < n; ++i) absl::StrAppend(&reason, i == 1 ? ": " : " ", args[i]);
+    const absl::Status s = client.EmergencyStop(reason);
+    if (!s.ok()) return Fail(s);
+    std::cout << "EMERGENCY STOP set\n";
+    return kExitOk;
+  }
+  return Usage(absl::StrCat("unknown command or wrong arguments: '", command, "'"));
 }

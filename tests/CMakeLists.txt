@@ -46,7 +46,11 @@ legd_test(metrics_test LABELS unit SOURCES
   server/metrics/prometheus_registry_test.cc
   LIBS legd_metrics_prometheus)
 legd_test(rpc_test LABELS unit SOURCES
+  server/rpc/auth_policy_test.cc
+  server/rpc/frame_transform_test.cc
   server/rpc/grpc_server_test.cc
+  server/rpc/publish_hub_test.cc
+  server/rpc/request_validation_test.cc
   LIBS legd_rpc legd_client)
 legd_test(client_test LABELS unit SOURCES
   client/status_text_test.cc

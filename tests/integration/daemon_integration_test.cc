@@ -9,7 +9,7 @@
 #include <map>
 
 #include "absl/strings/match.h"
-#include "client/daemon_client.h"
+#include "client/legd_client.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "grpcpp/create_channel.h"
 #include "gmock/gmock.h"
@@ -59,7 +59,7 @@ TEST_F(DaemonIntegrationTest, LegctlHealthReportsServing) {
 }
 
 TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
-  client::DaemonClient client(daemon_->grpc_address(), absl::Seconds(5));
+  client::LegdClient client(daemon_->grpc_address(), absl::Seconds(5));
   auto st = client.GetStatus();
   ASSERT_TRUE(st.ok()) << st.status();
   EXPECT_FALSE(st->version().empty());
@@ -162,7 +162,7 @@ TEST_F(DaemonIntegrationTest, SecondInstanceOnSamePortFails) {
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_THAT(r.err, HasSubstr("address already in use"));
   // And the first is unharmed.
-  client::DaemonClient client(daemon_->grpc_address(), absl::Seconds(5));
+  client::LegdClient client(daemon_->grpc_address(), absl::Seconds(5));
   auto health = client.CheckHealth();
   ASSERT_TRUE(health.ok()) << health.status();
   EXPECT_EQ(*health, grpc::health::v1::HealthCheckResponse::SERVING);

@@ -11,7 +11,7 @@
 #include <map>
 #include <sstream>
 
-#include "client/daemon_client.h"
+#include "client/legd_client.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -52,7 +52,7 @@ TEST(BagSourceIntegrationTest, OnlineMotCountersEqualLegdEval) {
       dir, {"--config=" + cfg, "--lidar=bag://" + Bag() + "?rate=40"});
   ASSERT_TRUE(d.ok()) << d.status();
   // Wait (bounded) for the end of the bag.
-  client::DaemonClient client((*d)->grpc_address(), absl::Seconds(5));
+  client::LegdClient client((*d)->grpc_address(), absl::Seconds(5));
   bool finished = false;
   for (int i = 0; i < 600 && !finished; ++i) {
     auto st = client.GetStatus();
@@ -150,7 +150,7 @@ TEST(CaptureSourceIntegrationTest, LoopedR2000CaptureStreamsScans) {
     if (m.count("legd_scans_total")) scans = m.at("legd_scans_total");
   }
   EXPECT_GE(scans, 20) << "a looped capture keeps producing scans";
-  client::DaemonClient client((*daemon)->grpc_address(), absl::Seconds(5));
+  client::LegdClient client((*daemon)->grpc_address(), absl::Seconds(5));
   auto st = client.GetStatus();
   ASSERT_TRUE(st.ok());
   for (const auto& c : st->components()) {
@@ -191,7 +191,7 @@ double WaitForMetric(const std::string& metrics_address, const std::string& name
 }
 
 v1::ComponentStatus SourceComponent(const std::string& grpc_address) {
-  client::DaemonClient client(grpc_address, absl::Seconds(5));
+  client::LegdClient client(grpc_address, absl::Seconds(5));
   auto st = client.GetStatus();
   EXPECT_TRUE(st.ok()) << st.status();
   for (const auto& c : st->components()) {
@@ -274,7 +274,7 @@ TEST(FollowingIntegrationTest, TheDemoConfigFollowsTheTargetInTheSimulation) {
   EXPECT_GE(WaitForMetric(metrics, "legd_setpoint_linear_mps", 0.2), 0.2) << "the robot drives";
   EXPECT_GE(WaitForMetric(metrics, "legd_lock_events_total{kind=\"locked\"}", 1), 1);
   const auto motors = [&] {
-    client::DaemonClient client((*daemon)->grpc_address(), absl::Seconds(5));
+    client::LegdClient client((*daemon)->grpc_address(), absl::Seconds(5));
     auto st = client.GetStatus();
     for (const auto& c : st->components()) {
       if (c.name() == "motors") return c;

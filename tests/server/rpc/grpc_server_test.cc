@@ -1,6 +1,6 @@
 #include "server/rpc/grpc_server.h"
 
-#include "client/daemon_client.h"
+#include "client/legd_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/config/config_validator.h"
@@ -49,7 +49,7 @@ class GrpcServerTest : public ::testing::Test {
 
 TEST_F(GrpcServerTest, BindsAFreePortAndServesGetStatusThroughTheHandler) {
   EXPECT_GT(server_->port(), 0);
-  client::DaemonClient client(server_->listen_address(), absl::Seconds(5));
+  client::LegdClient client(server_->listen_address(), absl::Seconds(5));
   auto st = client.GetStatus();
   ASSERT_TRUE(st.ok()) << st.status();
   EXPECT_EQ(st->version(), "9.9.9");
@@ -59,7 +59,7 @@ TEST_F(GrpcServerTest, BindsAFreePortAndServesGetStatusThroughTheHandler) {
 }
 
 TEST_F(GrpcServerTest, HealthFollowsSetServingOverallAndPerService) {
-  client::DaemonClient client(server_->listen_address(), absl::Seconds(5));
+  client::LegdClient client(server_->listen_address(), absl::Seconds(5));
   EXPECT_EQ(*client.CheckHealth(), Serving::NOT_SERVING);
   server_->SetServing(true);
   EXPECT_EQ(*client.CheckHealth(), Serving::SERVING);
@@ -85,7 +85,7 @@ TEST_F(GrpcServerTest, ShutdownEndsServingAndIsIdempotent) {
   const std::string address = server_->listen_address();
   server_->Shutdown(absl::Milliseconds(500));
   server_->Shutdown(absl::Milliseconds(500));
-  client::DaemonClient client(address, absl::Seconds(1));
+  client::LegdClient client(address, absl::Seconds(1));
   EXPECT_FALSE(client.GetStatus().ok());
 }
 

@@ -1,0 +1,71 @@
+#include "client/connection_options.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "grpcpp/support/channel_arguments.h"
+
+namespace legd::client {
+namespace {
+
+absl::StatusOr<std::string> ReadFile(const std::string& option, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat("--", option, ": cannot read '", path, "'"));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+absl::StatusOr<Connection> Connect(const ConnectionOptions& o) {
+  Connection c;
+  if (!o.token_file.empty()) {
+    auto text = ReadFile("token_file", o.token_file);
+    if (!text.ok()) return text.status();
+    c.token = std::string(absl::StripAsciiWhitespace(text->substr(0, text->find('\n'))));
+    if (c.token.empty()) {
+      return absl::InvalidArgumentError(absl::StrCat("--token_file: '", o.token_file, "' holds no token"));
+    }
+  }
+  if (o.tls_cert_file.empty() != o.tls_key_file.empty()) {
+    return absl::InvalidArgumentError("--tls_cert_file and --tls_key_file go together");
+  }
+  if (!o.tls_cert_file.empty() && o.tls_ca_file.empty()) {
+    return absl::InvalidArgumentError("a client certificate needs --tls_ca_file (TLS) too");
+  }
+  grpc::ChannelArguments args;
+  // Each client its own connection: gRPC would otherwise share one TCP
+  // connection among all channels to the same address in the process, and
+  // the daemon limits streams per connection.
+  args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  // Streams of scans are large; the daemon caps them at 16 MiB.
+  args.SetMaxReceiveMessageSize(16 << 20);
+  std::shared_ptr<grpc::ChannelCredentials> creds;
+  if (o.tls_ca_file.empty()) {
+    creds = grpc::InsecureChannelCredentials();
+  } else {
+    grpc::SslCredentialsOptions ssl;
+    auto ca = ReadFile("tls_ca_file", o.tls_ca_file);
+    if (!ca.ok()) return ca.status();
+    ssl.pem_root_certs = *ca;
+    if (!o.tls_cert_file.empty()) {
+      auto cert = ReadFile("tls_cert_file", o.tls_cert_file);
+      if (!cert.ok()) return cert.status();
+      auto key = ReadFile("tls_key_file", o.tls_key_file);
+      if (!key.ok()) return key.status();
+      ssl.pem_cert_chain = *cert;
+      ssl.pem_private_key = *key;
+    }
+    creds = grpc::SslCredentials(ssl);
+    if (!o.tls_server_name.empty()) args.SetSslTargetNameOverride(o.tls_server_name);
+  }
+  c.channel = grpc::CreateCustomChannel(o.address, creds, args);
+  return c;
+}
+
+}  // namespace legd::client

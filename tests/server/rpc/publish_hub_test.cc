@@ -1,0 +1,290 @@
+// The publish hub end to end in one process: the real Perception and
+// Following services on a real gRPC server over loopback, fed by the test.
+
+#include <atomic>
+#include <thread>
+
+#include "client/legd_client.h"
+#include "gmock/gmock.h"
+#include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "gtest/gtest.h"
+#include "server/config/config_validator.h"
+#include "server/metrics/metrics.h"
+#include "server/rpc/following_service.h"
+#include "server/rpc/grpc_server.h"
+#include "server/rpc/live_publisher.h"
+#include "server/rpc/perception_service.h"
+
+namespace legd::rpc {
+namespace {
+
+using ::testing::HasSubstr;
+
+class FakeControl final : public FollowingControlInterface {
+ public:
+  absl::Status LockTrack(uint64_t id) override {
+    ++calls;
+    if (id != 7) return absl::NotFoundError("no confirmed person with track id");
+    snapshot.lock.state = following::LockState::kLocked;
+    snapshot.lock.track_id = id;
+    return absl::OkStatus();
+  }
+  absl::Status LockNearest() override { return LockTrack(7); }
+  void Release() override {
+    ++calls;
+    snapshot.lock = {};
+  }
+  void SetEnabled(bool on) override {
+    ++calls;
+    snapshot.following_enabled = on;
+  }
+  void SetEmergencyStop(bool on, const std::string&) override {
+    ++calls;
+    snapshot.emergency_stop = on;
+  }
+  following::LockSnapshot Snapshot() const override { return snapshot; }
+
+  following::LockSnapshot snapshot;
+  std::atomic<int> calls{0};
+};
+
+v1::DaemonConfig Defaults() {
+  v1::DaemonConfig c;
+  c.mutable_server()->set_grpc_address("127.0.0.1:0");
+  MaterializeDefaults(&c);
+  return c;
+}
+
+perception::LaserScan Scan(int beams) {
+  perception::LaserScan s;
+  s.acquisition_time = absl::Now();
+  s.angle_min_rad = -M_PI;
+  s.angle_increment_rad = 2 * M_PI / beams;
+  s.range_max_m = 30;
+  s.ranges_m.assign(beams, 3.0f);
+  return s;
+}
+
+class PublishHubTest : public ::testing::Test {
+ protected:
+  void StartServer(const AuthPolicy& auth, size_t max_streams = 64) {
+    auth_ = auth;
+    limiter_ = std::make_unique<StreamLimiter>(max_streams);
+    const v1::DaemonConfig c = Defaults();
+    hub_ = std::make_unique<LivePublisher>(c.robot(), c.following().lock(), &clock_, metrics_.get());
+    const CallEnv env{&auth_, limiter_.get(), &clock_};
+    perception_ = std::make_unique<PerceptionService>(hub_.get(), env);
+    following_ = std::make_unique<FollowingService>(hub_.get(), &control_, env);
+    auto s = GrpcServer::Start(c.server(), {{"legd.v1.Perception", perception_.get()},
+                                            {"legd.v1.Following", following_.get()}});
+    ASSERT_TRUE(s.ok()) << s.status();
+    server_ = std::move(*s);
+  }
+  void SetUp() override { StartServer(AuthPolicy()); }
+  void TearDown() override {
+    if (hub_) hub_->CloseAll(absl::UnavailableError("test over"));
+    if (server_) server_->Shutdown(absl::Seconds(2));
+  }
+
+  void PublishScan(uint64_t seq, int beams = 900) {
+    PipelineOutput out;
+    tracking::TrackedPerson p;
+    p.id = 7;
+    p.state = tracking::PersonState::kConfirmed;
+    p.sensor_x = p.x = 2;
+    p.sensor_y = p.y = 1;
+    out.people.push_back(p);
+    hub_->OnScan(Scan(beams), seq, seq, std::nullopt, out);
+  }
+
+  // Waits until `n` subscribers are registered on the scans topic.
+  void AwaitSubscribers(size_t n) {
+    const absl::Time until = absl::Now() + absl::Seconds(10);
+    while (hub_->scans().num_subscribers() < n && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+    ASSERT_EQ(hub_->scans().num_subscribers(), n);
+  }
+
+  RealClock clock_;
+  std::unique_ptr<metrics::Registry> metrics_ = metrics::CreateNullRegistry();
+  AuthPolicy auth_;
+  std::unique_ptr<StreamLimiter> limiter_;
+  FakeControl control_;
+  std::unique_ptr<LivePublisher> hub_;
+  std::unique_ptr<PerceptionService> perception_;
+  std::unique_ptr<FollowingService> following_;
+  std::unique_ptr<GrpcServer> server_;
+};
+
+TEST_F(PublishHubTest, AStalledSubscriberNeverHoldsBackTheOthers) {
+  // The stalled client opens a stream and never reads: its frames pile up
+  // in the transport until flow control stops the writes, then it drops.
+  auto stalled_channel = grpc::CreateChannel(server_->listen_address(), grpc::InsecureChannelCredentials());
+  auto stalled_stub = v1::Perception::NewStub(stalled_channel);
+  grpc::ClientContext stalled_ctx;
+  auto stalled = stalled_stub->StreamScans(&stalled_ctx, v1::StreamScansRequest());
+
+  client::LegdClient fast(server_->listen_address(), absl::Seconds(5));
+  std::atomic<int> received{0};
+  std::atomic<uint64_t> last_seq{0};
+  std::atomic<bool> in_order{true};
+  std::thread reader([&] {
+    // 25200 beams: the densest R2000 scan, ~100 kB per frame.
+    (void)fast.WatchScans(v1::StreamScansRequest(), [&](const v1::Scan& s) {
+      if (s.sequence() <= last_seq.load()) in_order = false;
+      last_seq = s.sequence();
+      return ++received < 1000000;
+    }, absl::Seconds(30));
+  });
+  AwaitSubscribers(2);
+  constexpr int kFrames = 400;
+  for (int i = 1; i <= kFrames; ++i) {
+    PublishScan(i, 25200);
+    absl::SleepFor(absl::Milliseconds(5));
+  }
+  // The fast client catches up with the last frame.
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  while (last_seq.load() < kFrames && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  EXPECT_EQ(last_seq.load(), static_cast<uint64_t>(kFrames));
+  EXPECT_TRUE(in_order);
+  const TopicStats st = hub_->scans().stats();
+  EXPECT_EQ(st.published, static_cast<uint64_t>(kFrames));
+  EXPECT_GT(st.dropped, 0u) << "the stalled subscriber must have dropped frames";
+  // Nearly every frame reached the fast client: the stalled one cost it nothing.
+  EXPECT_GT(received.load(), kFrames * 8 / 10) << "dropped " << st.dropped;
+  stalled_ctx.TryCancel();
+  hub_->CloseAll(absl::UnavailableError("test over"));
+  reader.join();
+}
+
+TEST_F(PublishHubTest, MaxRateHoldsFramesBackAndSequencesShowTheGaps) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  std::vector<uint64_t> seqs;
+  std::thread reader([&] {
+    v1::StreamScansRequest r;
+    r.set_max_rate_hz(10);
+    (void)c.WatchScans(r, [&](const v1::Scan& s) {
+      seqs.push_back(s.sequence());
+      return true;
+    }, absl::Seconds(20));
+  });
+  AwaitSubscribers(1);
+  // 100 frames over one second at 100 Hz.
+  for (int i = 1; i <= 100; ++i) {
+    PublishScan(i);
+    absl::SleepFor(absl::Milliseconds(10));
+  }
+  hub_->CloseAll(absl::UnavailableError("test over"));
+  reader.join();
+  // About 10 frames in the second (edges and scheduling allow a few more or less).
+  EXPECT_GE(seqs.size(), 7u);
+  EXPECT_LE(seqs.size(), 13u);
+  for (size_t i = 1; i < seqs.size(); ++i) EXPECT_GE(seqs[i] - seqs[i - 1], 5u) << i;
+}
+
+TEST_F(PublishHubTest, FramesAreBuiltPerRequestedCoordinateFrame) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  v1::TrackFrame odom, base;
+  std::thread a([&] {
+    v1::StreamTracksRequest r;
+    r.set_frame(v1::FRAME_ODOM);
+    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) { odom = f; return false; }, absl::Seconds(10));
+  });
+  std::thread b([&] {
+    v1::StreamTracksRequest r;
+    r.set_frame(v1::FRAME_BASE);
+    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) { base = f; return false; }, absl::Seconds(10));
+  });
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  while (hub_->tracks().num_subscribers() < 2 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  for (int i = 1; i <= 20 && (odom.tracks_size() == 0 || base.tracks_size() == 0); ++i) {
+    PublishScan(i);
+    absl::SleepFor(absl::Milliseconds(20));
+  }
+  a.join();
+  b.join();
+  // No odometry: the fixed frame is the sensor's and says so.
+  EXPECT_EQ(odom.frame_id(), "laser");
+  EXPECT_EQ(base.frame_id(), "base_link");
+  ASSERT_EQ(base.tracks_size(), 1);
+  EXPECT_EQ(base.tracks(0).id(), 7u);
+  EXPECT_DOUBLE_EQ(base.tracks(0).x_m(), 2);
+  EXPECT_NEAR(base.tracks(0).range_m(), std::hypot(2, 1), 1e-9);
+  EXPECT_EQ(base.scan_sequence(), base.sequence());
+}
+
+TEST_F(PublishHubTest, BadRequestsAreRefusedNamingTheField) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  v1::StreamScansRequest r;
+  r.set_max_rate_hz(-1);
+  const absl::Status s = c.WatchScans(r, [](const v1::Scan&) { return true; }, absl::Seconds(5));
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("max_rate_hz"));
+  v1::StreamTracksRequest t;
+  t.set_frame(static_cast<v1::CoordinateFrame>(42));
+  const absl::Status f = c.WatchTracks(t, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
+  EXPECT_EQ(f.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(f.message(), HasSubstr("frame"));
+  auto lock = c.LockTarget(99);
+  EXPECT_EQ(lock.status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST_F(PublishHubTest, AConnectionMayHoldOnlySoManyStreams) {
+  TearDown();
+  StartServer(AuthPolicy(), 2);
+  auto channel = grpc::CreateChannel(server_->listen_address(), grpc::InsecureChannelCredentials());
+  auto stub = v1::Perception::NewStub(channel);
+  grpc::ClientContext c1, c2, c3;
+  auto s1 = stub->StreamScans(&c1, v1::StreamScansRequest());
+  auto s2 = stub->StreamScans(&c2, v1::StreamScansRequest());
+  AwaitSubscribers(2);
+  auto s3 = stub->StreamScans(&c3, v1::StreamScansRequest());
+  v1::Scan frame;
+  EXPECT_FALSE(s3->Read(&frame));
+  const grpc::Status st = s3->Finish();
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(st.error_message(), HasSubstr("max_streams_per_connection"));
+  // Another connection has its own allowance.
+  client::LegdClient other(server_->listen_address(), absl::Seconds(5));
+  std::thread t([&] {
+    (void)other.WatchScans(v1::StreamScansRequest(), [](const v1::Scan&) { return false; }, absl::Seconds(10));
+  });
+  AwaitSubscribers(3);
+  PublishScan(1);
+  t.join();
+  c1.TryCancel();
+  c2.TryCancel();
+  s1->Finish();
+  s2->Finish();
+}
+
+TEST_F(PublishHubTest, ShutdownEndsStreamsWithUnavailable) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  absl::Status end;
+  std::thread t([&] {
+    end = c.WatchVelocitySetpoints(v1::StreamVelocitySetpointsRequest(),
+                                   [](const v1::VelocitySetpoint&) { return true; }, absl::Seconds(20));
+  });
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  while (hub_->setpoints().num_subscribers() < 1 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  hub_->CloseAll(absl::UnavailableError("legd is shutting down"));
+  t.join();
+  EXPECT_EQ(end.code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(end.message(), HasSubstr("shutting down"));
+}
+
+TEST_F(PublishHubTest, ControlWithATokenNeedsItAndChangesNothingWithout) {
+  TearDown();
+  StartServer(AuthPolicy("0123456789abcdef-token", false));
+  client::LegdClient anonymous(server_->listen_address(), absl::Seconds(5));
+  EXPECT_EQ(anonymous.SetFollowing(true).status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(anonymous.LockTarget(7).status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(anonymous.ClearEmergencyStop().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(control_.calls.load(), 0) << "a refused call must not reach the controls";
+  // Stopping needs no token.
+  EXPECT_TRUE(anonymous.EmergencyStop("test").ok());
+  EXPECT_TRUE(control_.snapshot.emergency_stop);
+}
+
+}  // namespace
+}  // namespace legd::rpc

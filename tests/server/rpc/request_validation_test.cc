@@ -1,0 +1,56 @@
+#include "server/rpc/request_validation.h"
+
+#include <cmath>
+#include <limits>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace legd::rpc {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(RequestValidationTest, MaxRateIsAFiniteNonNegativeBoundedNumber) {
+  EXPECT_TRUE(CheckMaxRate(0).ok());
+  EXPECT_TRUE(CheckMaxRate(20).ok());
+  EXPECT_TRUE(CheckMaxRate(kMaxRateHz).ok());
+  for (double bad : {-1.0, kMaxRateHz + 1, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    const absl::Status s = CheckMaxRate(bad);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_THAT(s.message(), HasSubstr("max_rate_hz"));
+  }
+}
+
+TEST(RequestValidationTest, FrameMustBeAKnownValue) {
+  EXPECT_TRUE(CheckFrame(v1::FRAME_UNSPECIFIED).ok());
+  EXPECT_TRUE(CheckFrame(v1::FRAME_ODOM).ok());
+  const absl::Status s = CheckFrame(17);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("frame"));
+}
+
+TEST(RequestValidationTest, LockTargetNeedsANonZeroIdOrNearest) {
+  v1::LockTargetRequest r;
+  EXPECT_THAT(CheckLockTarget(r).message(), HasSubstr("track_id or nearest"));
+  r.set_track_id(0);
+  EXPECT_THAT(CheckLockTarget(r).message(), HasSubstr("track_id"));
+  r.set_track_id(7);
+  EXPECT_TRUE(CheckLockTarget(r).ok());
+  r.set_nearest(false);
+  EXPECT_EQ(CheckLockTarget(r).code(), absl::StatusCode::kInvalidArgument);
+  r.set_nearest(true);
+  EXPECT_TRUE(CheckLockTarget(r).ok());
+}
+
+TEST(RequestValidationTest, EmergencyStopReasonIsBounded) {
+  v1::EmergencyStopRequest r;
+  EXPECT_TRUE(CheckEmergencyStop(r).ok());
+  r.set_reason(std::string(kMaxReasonBytes, 'x'));
+  EXPECT_TRUE(CheckEmergencyStop(r).ok());
+  r.set_reason(std::string(kMaxReasonBytes + 1, 'x'));
+  EXPECT_THAT(CheckEmergencyStop(r).message(), HasSubstr("reason"));
+}
+
+}  // namespace
+}  // namespace legd::rpc
