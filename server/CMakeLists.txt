@@ -41,6 +41,7 @@ add_library(legd_rpc STATIC
   rpc/grpc_server.cc
   rpc/live_publisher.cc
   rpc/perception_service.cc
+  rpc/proto_enums.cc
   rpc/request_validation.cc
   rpc/stream_limiter.cc
 )

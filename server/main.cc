@@ -40,6 +40,14 @@ ABSL_FLAG(std::optional<std::string>, motors, std::nullopt,
           "Wheel motors: auto (the simulated robot with a sim:// LiDAR, else none), sim, none or "
           "roboclaw:///dev/ttyACM0?baud=115200&address=128 "
           "(default: the config's motors.uri)");
+ABSL_FLAG(std::optional<std::string>, tls_cert_file, std::nullopt,
+          "PEM certificate chain for gRPC over TLS (with --tls_key_file); the port then speaks TLS only");
+ABSL_FLAG(std::optional<std::string>, tls_key_file, std::nullopt, "PEM private key for --tls_cert_file");
+ABSL_FLAG(std::optional<std::string>, tls_client_ca_file, std::nullopt,
+          "Mutual TLS: require client certificates signed by this PEM CA");
+ABSL_FLAG(std::optional<std::string>, auth_token_file, std::nullopt,
+          "File (mode 600) whose first line is the bearer token control RPCs need; without it, "
+          "control RPCs are accepted from loopback only");
 ABSL_FLAG(bool, print_config, false,
           "Print the complete effective config as text proto and exit");
 ABSL_FLAG(std::string, ready_file, "",
@@ -65,8 +73,9 @@ bool WriteReadyFile(const std::string& path, const legd::LegdApp& app) {
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "legd: LiDAR leg detection, people tracking and person following daemon.\n"
-      "Usage: legd [--config=FILE] [--grpc_address=H:P] [--metrics_address=H:P] "
-      "[--log_level=L] [--print_config]");
+      "Usage: legd [--config=FILE] [--lidar=URI] [--motors=URI] [--grpc_address=H:P] "
+      "[--metrics_address=H:P] [--tls_cert_file=F --tls_key_file=F [--tls_client_ca_file=F]] "
+      "[--auth_token_file=F] [--log_level=L] [--print_config]");
   absl::FlagsUsageConfig usage_config;
   usage_config.version_string = [] {
     return absl::StrCat("legd ", legd::kVersion, " (", legd::kGitCommit, ")\n");
@@ -82,6 +91,10 @@ int main(int argc, char** argv) {
   overrides.metrics_address = absl::GetFlag(FLAGS_metrics_address);
   overrides.lidar_uri = absl::GetFlag(FLAGS_lidar);
   overrides.motors_uri = absl::GetFlag(FLAGS_motors);
+  overrides.tls_cert_file = absl::GetFlag(FLAGS_tls_cert_file);
+  overrides.tls_key_file = absl::GetFlag(FLAGS_tls_key_file);
+  overrides.tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca_file);
+  overrides.auth_token_file = absl::GetFlag(FLAGS_auth_token_file);
   if (const auto level = absl::GetFlag(FLAGS_log_level)) {
     legd::v1::LogLevel parsed;
     if (auto s = legd::ParseLogLevel(*level, &parsed); !s.ok()) {

@@ -74,6 +74,10 @@ legd_test(daemon_integration_test LABELS integration TIMEOUT 300 SOURCES
   integration/daemon_integration_test.cc
   LIBS legd_client legd_test_reflection_proto)
 add_dependencies(daemon_integration_test legd legctl)
+legd_test(rpc_integration_test LABELS integration TIMEOUT 300 SOURCES
+  integration/rpc_integration_test.cc
+  LIBS legd_client absl::synchronization)
+add_dependencies(rpc_integration_test legd legctl)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME deploy_test

@@ -21,6 +21,7 @@
 #include "absl/strings/match.h"
 #include "server/common/logging.h"
 #include "server/config/source_uri.h"
+#include "server/rpc/proto_enums.h"
 
 namespace legd {
 namespace {
@@ -291,13 +292,13 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
     const following::LockSnapshot lock = following_->Snapshot();
     const following::VelocitySetpoint sent = following_->LastSent();
     auto* f = r.mutable_following();
-    f->set_lock_state(following::LockStateName(lock.lock.state));
+    f->set_lock_state(rpc::ShortName(lock.lock.state));
     f->set_track_id(lock.lock.track_id);
     f->set_following_enabled(lock.following_enabled);
     f->set_emergency_stop(lock.emergency_stop);
     f->set_linear_mps(sent.linear_mps);
     f->set_angular_radps(sent.angular_radps);
-    f->set_limit_reason(following::LimitReasonName(sent.limit_reason));
+    f->set_limit_reason(rpc::ShortName(sent.limit_reason));
   }
   return r;
 }

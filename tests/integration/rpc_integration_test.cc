@@ -1,0 +1,453 @@
+// The streaming API of the real legd binary on the simulated robot, driven
+// only through RPCs (the client library) and legctl: every RPC's happy path,
+// load, a stalled subscriber, disconnects, auth, TLS and the e-stop path.
+
+#include <sys/stat.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "client/legd_client.h"
+#include "gmock/gmock.h"
+#include "google/protobuf/util/time_util.h"
+#include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "gtest/gtest.h"
+#include "tests/testing/daemon_process.h"
+
+namespace legd {
+namespace {
+
+using ::testing::HasSubstr;
+using client::LegdClient;
+using google::protobuf::util::TimeUtil;
+using testing::DaemonProcess;
+using testing::RunCommand;
+
+constexpr char kToken[] = "integration-test-token-0123456789";
+
+absl::Time FromProto(const google::protobuf::Timestamp& t) {
+  return absl::FromUnixNanos(TimeUtil::TimestampToNanoseconds(t));
+}
+
+class RpcIntegrationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::MakeTempDir();
+    ASSERT_FALSE(dir_.empty());
+  }
+  void TearDown() override {
+    daemon_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+  // legd on the simulation with the heartbeat off and `args`.
+  void Start(std::vector<std::string> args = {}) {
+    const std::string config = absl::StrCat(dir_, "/quiet.textproto");
+    std::ofstream(config) << "heartbeat { period_seconds: 0 }\n";
+    args.insert(args.begin(), absl::StrCat("--config=", config));
+    auto d = DaemonProcess::Start(dir_, args);
+    ASSERT_TRUE(d.ok()) << d.status();
+    daemon_ = std::move(*d);
+  }
+  std::string WriteToken(mode_t mode = 0600) {
+    const std::string path = absl::StrCat(dir_, "/token");
+    std::ofstream(path) << kToken << "\n";
+    chmod(path.c_str(), mode);
+    return path;
+  }
+  std::unique_ptr<LegdClient> Client(client::ConnectionOptions o = {}) {
+    o.address = daemon_->grpc_address();
+    o.timeout = absl::Seconds(5);
+    auto c = LegdClient::Create(o);
+    EXPECT_TRUE(c.ok()) << c.status();
+    return c.ok() ? std::move(*c) : nullptr;
+  }
+  // The first confirmed track, waiting for the simulation to produce one.
+  uint64_t AnyTrack(LegdClient& c) {
+    uint64_t id = 0;
+    (void)c.WatchTracks(v1::StreamTracksRequest(), [&](const v1::TrackFrame& f) {
+      for (const auto& t : f.tracks()) {
+        if (t.state() == v1::TRACK_STATE_CONFIRMED) id = t.id();
+      }
+      return id == 0;
+    }, absl::Seconds(15));
+    return id;
+  }
+
+  std::string dir_;
+  std::unique_ptr<DaemonProcess> daemon_;
+};
+
+TEST_F(RpcIntegrationTest, EveryRpcWorksAgainstTheSimulatedRobot) {
+  Start();
+  auto c = Client();
+  // Streams: frames arrive in order, in the frame asked for, from one scan each.
+  int scans = 0;
+  uint64_t last = 0;
+  ASSERT_TRUE(c->WatchScans(v1::StreamScansRequest(), [&](const v1::Scan& s) {
+    EXPECT_GT(s.sequence(), last);
+    last = s.sequence();
+    EXPECT_EQ(s.frame_id(), "laser");
+    EXPECT_EQ(s.ranges_m_size(), 900);
+    EXPECT_GT(s.angle_increment_rad(), 0);
+    return ++scans < 5;
+  }, absl::Seconds(15)).ok());
+  EXPECT_EQ(scans, 5);
+  v1::StreamLegClustersRequest cr;
+  cr.set_frame(v1::FRAME_BASE);
+  cr.set_legs_only(true);
+  int leg_frames = 0;
+  ASSERT_TRUE(c->WatchLegClusters(cr, [&](const v1::LegClusterFrame& f) {
+    EXPECT_EQ(f.frame_id(), "base_link");
+    for (const auto& l : f.clusters()) {
+      EXPECT_TRUE(l.is_leg());
+      EXPECT_GE(l.num_points(), 3u);
+      EXPECT_GT(l.width_m(), 0);
+    }
+    return ++leg_frames < 5;
+  }, absl::Seconds(15)).ok());
+  EXPECT_EQ(leg_frames, 5);
+  const uint64_t track = AnyTrack(*c);
+  ASSERT_NE(track, 0u) << "the simulation produced no confirmed person";
+
+  // Lock by id; the stream shows it; unknown ids are NOT_FOUND.
+  auto locked = c->LockTarget(track);
+  ASSERT_TRUE(locked.ok()) << locked.status();
+  EXPECT_EQ(locked->state(), v1::LOCK_STATE_LOCKED);
+  EXPECT_EQ(locked->track_id(), track);
+  EXPECT_EQ(c->LockTarget(987654).status().code(), absl::StatusCode::kNotFound);
+  v1::TargetLock streamed;
+  v1::StreamTargetLockRequest lr;
+  lr.set_frame(v1::FRAME_ODOM);
+  ASSERT_TRUE(c->WatchTargetLock(lr, [&](const v1::TargetLock& l) {
+    streamed = l;
+    return false;
+  }, absl::Seconds(10)).ok());
+  EXPECT_EQ(streamed.frame_id(), "odom");
+  EXPECT_EQ(streamed.last_event().kind(), v1::LOCK_EVENT_KIND_LOCKED);
+  EXPECT_EQ(streamed.displacement_gate_m(), 0.5);
+
+  // Following on: the wheels get non-zero setpoints; off: zero, DISABLED.
+  ASSERT_TRUE(*c->SetFollowing(true));
+  bool moved = false;
+  ASSERT_TRUE(c->WatchVelocitySetpoints(v1::StreamVelocitySetpointsRequest(), [&](const v1::VelocitySetpoint& s) {
+    EXPECT_EQ(s.frame_id(), "base_link");
+    moved = std::abs(s.left_wheel_mps()) + std::abs(s.right_wheel_mps()) > 0.01;
+    return !moved;
+  }, absl::Seconds(10)).ok());
+  EXPECT_TRUE(moved) << "following a locked person never moved the wheels";
+  EXPECT_FALSE(*c->SetFollowing(false));
+  v1::VelocitySetpoint off;
+  ASSERT_TRUE(c->WatchVelocitySetpoints(v1::StreamVelocitySetpointsRequest(), [&](const v1::VelocitySetpoint& s) {
+    off = s;
+    return s.limit_reason() != v1::LIMIT_REASON_DISABLED;
+  }, absl::Seconds(5)).ok());
+  EXPECT_EQ(off.limit_reason(), v1::LIMIT_REASON_DISABLED);
+  EXPECT_EQ(off.linear_mps(), 0);
+
+  // Release, e-stop and clear.
+  auto released = c->ReleaseTarget();
+  ASSERT_TRUE(released.ok());
+  EXPECT_EQ(released->state(), v1::LOCK_STATE_UNLOCKED);
+  EXPECT_EQ(released->last_event().kind(), v1::LOCK_EVENT_KIND_RELEASED);
+  ASSERT_TRUE(c->EmergencyStop("integration test").ok());
+  auto status = c->GetStatus();
+  ASSERT_TRUE(status.ok());
+  EXPECT_TRUE(status->following().emergency_stop());
+  ASSERT_TRUE(c->ClearEmergencyStop().ok());
+  status = c->GetStatus();
+  ASSERT_TRUE(status.ok());
+  EXPECT_FALSE(status->following().emergency_stop());
+  EXPECT_GT(status->pipeline().scans_total(), 10u);
+  EXPECT_NEAR(status->pipeline().scan_rate_hz(), 20, 3);
+  EXPECT_EQ(status->pipeline().classifier(), "default");
+  EXPECT_EQ(status->streams_size(), 5);
+  for (const auto& s : status->streams()) EXPECT_GT(s.frames_published_total(), 0u) << s.rpc();
+}
+
+TEST_F(RpcIntegrationTest, ThirtyTwoSubscribersOnEveryStreamAreAllServed) {
+  Start();
+  constexpr int kClients = 32;
+  constexpr absl::Duration kRun = absl::Seconds(10);
+  struct Counts {
+    std::atomic<int> scans{0}, clusters{0}, tracks{0}, lock{0}, setpoints{0};
+    std::atomic<int> errors{0};
+  };
+  std::vector<Counts> counts(kClients);
+  std::vector<std::unique_ptr<LegdClient>> clients;
+  for (int i = 0; i < kClients; ++i) clients.push_back(Client());
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kClients; ++i) {
+    LegdClient* c = clients[i].get();
+    Counts* n = &counts[i];
+    const auto check = [n](const absl::Status& s) {
+      if (!s.ok()) ++n->errors;
+    };
+    threads.emplace_back([=] {
+      check(c->WatchScans({}, [n](const v1::Scan&) { return ++n->scans > 0; }, kRun));
+    });
+    threads.emplace_back([=] {
+      check(c->WatchLegClusters({}, [n](const v1::LegClusterFrame&) { return ++n->clusters > 0; }, kRun));
+    });
+    threads.emplace_back([=] {
+      check(c->WatchTracks({}, [n](const v1::TrackFrame&) { return ++n->tracks > 0; }, kRun));
+    });
+    threads.emplace_back([=] {
+      check(c->WatchTargetLock({}, [n](const v1::TargetLock&) { return ++n->lock > 0; }, kRun));
+    });
+    threads.emplace_back([=] {
+      check(c->WatchVelocitySetpoints({}, [n](const v1::VelocitySetpoint&) { return ++n->setpoints > 0; }, kRun));
+    });
+  }
+  for (auto& t : threads) t.join();
+  // 20 Hz for 10 s is 200 frames per stream; stream start-up and the end of
+  // the window cost a few.
+  for (int i = 0; i < kClients; ++i) {
+    EXPECT_EQ(counts[i].errors.load(), 0) << "client " << i;
+    EXPECT_GE(counts[i].scans.load(), 160) << "client " << i;
+    EXPECT_GE(counts[i].clusters.load(), 160) << "client " << i;
+    EXPECT_GE(counts[i].tracks.load(), 160) << "client " << i;
+    EXPECT_GE(counts[i].lock.load(), 160) << "client " << i;
+    // Setpoints are published when they change; while not following, each
+    // scan still brings a new one.
+    EXPECT_GE(counts[i].setpoints.load(), 160) << "client " << i;
+  }
+  auto status = clients[0]->GetStatus();
+  ASSERT_TRUE(status.ok());
+  for (const auto& s : status->streams()) EXPECT_EQ(s.subscribers(), 0u) << s.rpc();
+}
+
+TEST_F(RpcIntegrationTest, AStalledSubscriberDoesNotSlowTheOthers) {
+  Start();
+  // Never reads: its frames back up in its own slot only.
+  auto channel = grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials());
+  auto stub = v1::Perception::NewStub(channel);
+  grpc::ClientContext stalled_ctx;
+  auto stalled = stub->StreamScans(&stalled_ctx, v1::StreamScansRequest());
+  auto c = Client();
+  std::vector<uint64_t> seqs;
+  ASSERT_TRUE(c->WatchScans({}, [&](const v1::Scan& s) {
+    seqs.push_back(s.sequence());
+    return true;
+  }, absl::Seconds(5)).ok());
+  ASSERT_GE(seqs.size(), 90u) << "20 Hz for 5 s is 100 scans";
+  EXPECT_LE(seqs.back() - seqs.front() + 1 - seqs.size(), 3u) << "the reader missed frames";
+  auto st = c->GetStatus();
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->streams(0).rpc(), "StreamScans");
+  // The stalled stream is still open (the reader's own may not be closed yet).
+  EXPECT_GE(st->streams(0).subscribers(), 1u);
+  stalled_ctx.TryCancel();
+}
+
+TEST_F(RpcIntegrationTest, ClientsDisconnectingMidStreamLeaveNothingBehind) {
+  Start();
+  for (int round = 0; round < 3; ++round) {
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 8; ++i) {
+      threads.emplace_back([this, i] {
+        auto c = Client();
+        int n = 0;
+        // Cancel after a few frames, from the reading side.
+        (void)c->WatchTracks({}, [&](const v1::TrackFrame&) { return ++n < 2 + i; }, absl::Seconds(10));
+      });
+    }
+    // And one that drops its channel with a stream open.
+    {
+      auto channel = grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials());
+      auto stub = v1::Perception::NewStub(channel);
+      grpc::ClientContext ctx;
+      auto reader = stub->StreamScans(&ctx, v1::StreamScansRequest());
+      v1::Scan s;
+      ASSERT_TRUE(reader->Read(&s));
+      ctx.TryCancel();
+    }
+    for (auto& t : threads) t.join();
+  }
+  auto c = Client();
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  uint32_t open = 1;
+  while (open > 0 && absl::Now() < until) {
+    auto st = c->GetStatus();
+    ASSERT_TRUE(st.ok()) << st.status();
+    open = 0;
+    for (const auto& s : st->streams()) open += s.subscribers();
+    absl::SleepFor(absl::Milliseconds(50));
+  }
+  EXPECT_EQ(open, 0u);
+  EXPECT_EQ(*c->CheckHealth(), grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+TEST_F(RpcIntegrationTest, ControlNeedsTheTokenAndAFailedCallChangesNothing) {
+  Start({absl::StrCat("--auth_token_file=", WriteToken())});
+  auto anonymous = Client();
+  const uint64_t track = AnyTrack(*anonymous);
+  ASSERT_NE(track, 0u);
+  EXPECT_EQ(anonymous->SetFollowing(true).status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(anonymous->LockTarget(track).status().code(), absl::StatusCode::kUnauthenticated);
+  const std::string wrong_file = absl::StrCat(dir_, "/wrong");
+  std::ofstream(wrong_file) << "not-the-token-but-long-enough\n";
+  client::ConnectionOptions wrong_opts;
+  wrong_opts.token_file = wrong_file;
+  auto wrong = Client(wrong_opts);
+  const auto denied = wrong->SetFollowing(true);
+  EXPECT_EQ(denied.status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_THAT(denied.status().message(), ::testing::Not(HasSubstr(kToken)));
+  auto st = anonymous->GetStatus();
+  ASSERT_TRUE(st.ok());
+  EXPECT_FALSE(st->following().following_enabled()) << "a refused call changed the daemon";
+  EXPECT_EQ(st->following().lock_state(), "UNLOCKED");
+  // Stopping needs no token; clearing does.
+  EXPECT_TRUE(anonymous->EmergencyStop("anyone may stop").ok());
+  EXPECT_EQ(anonymous->ClearEmergencyStop().code(), absl::StatusCode::kUnauthenticated);
+  client::ConnectionOptions good_opts;
+  good_opts.token_file = absl::StrCat(dir_, "/token");
+  auto good = Client(good_opts);
+  EXPECT_TRUE(good->ClearEmergencyStop().ok());
+  EXPECT_TRUE(*good->SetFollowing(true));
+  auto locked = good->LockTarget(AnyTrack(*good));
+  EXPECT_TRUE(locked.ok()) << locked.status();
+  // legctl says so in its exit code: 4 for not authorised.
+  const auto r = RunCommand({testing::BinaryPath("legctl"), absl::StrCat("--address=", daemon_->grpc_address()),
+                             "follow", "off"}, dir_);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("token"));
+  const auto ok = RunCommand({testing::BinaryPath("legctl"), absl::StrCat("--address=", daemon_->grpc_address()),
+                              absl::StrCat("--token_file=", dir_, "/token"), "follow", "off"}, dir_);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  // The token never reaches the log.
+  daemon_->process().Signal(SIGTERM);
+  daemon_->process().Wait(absl::Seconds(5));
+  EXPECT_THAT(daemon_->process().Stderr() + daemon_->process().Stdout(), ::testing::Not(HasSubstr(kToken)));
+}
+
+TEST_F(RpcIntegrationTest, AWorldReadableTokenFileStopsStartUp) {
+  const std::string token = WriteToken(0644);
+  const std::string config = absl::StrCat(dir_, "/quiet.textproto");
+  std::ofstream(config) << "heartbeat { period_seconds: 0 }\n";
+  auto d = DaemonProcess::Start(dir_, {absl::StrCat("--config=", config), absl::StrCat("--auth_token_file=", token)});
+  ASSERT_FALSE(d.ok());
+  EXPECT_THAT(d.status().message(), HasSubstr("chmod 600"));
+}
+
+TEST_F(RpcIntegrationTest, AnEmergencyStopFromASecondClientZeroesTheWheelsWithinOneScanPeriod) {
+  Start({absl::StrCat("--config=", testing::SourceDir(), "/deploy/demo.textproto")});
+  auto watcher = Client();
+  auto stopper = Client();
+  std::atomic<bool> moving{false};
+  absl::Time requested = absl::InfiniteFuture();
+  absl::Mutex mu;
+  v1::VelocitySetpoint first_zero;
+  std::thread watch([&] {
+    (void)watcher->WatchVelocitySetpoints({}, [&](const v1::VelocitySetpoint& s) {
+      if (std::abs(s.linear_mps()) + std::abs(s.angular_radps()) > 0.01) moving = true;
+      absl::MutexLock l(&mu);
+      if (requested != absl::InfiniteFuture() && s.limit_reason() == v1::LIMIT_REASON_EMERGENCY_STOP) {
+        first_zero = s;
+        return false;
+      }
+      return true;
+    }, absl::Seconds(30));
+  });
+  const absl::Time until = absl::Now() + absl::Seconds(20);
+  while (!moving && absl::Now() < until) absl::SleepFor(absl::Milliseconds(10));
+  ASSERT_TRUE(moving) << "the demo robot never moved";
+  {
+    absl::MutexLock l(&mu);
+    requested = absl::Now();
+  }
+  ASSERT_TRUE(stopper->EmergencyStop("second client").ok());
+  watch.join();
+  EXPECT_EQ(first_zero.linear_mps(), 0);
+  EXPECT_EQ(first_zero.left_wheel_mps(), 0);
+  EXPECT_EQ(first_zero.right_wheel_mps(), 0);
+  // The daemon decided the zero within one scan period (50 ms at 20 Hz) of
+  // the request (same host, same clock).
+  const absl::Duration delay = FromProto(first_zero.time()) - requested;
+  EXPECT_LT(delay, absl::Milliseconds(50)) << absl::FormatDuration(delay);
+  auto lock = stopper->GetStatus();
+  ASSERT_TRUE(lock.ok());
+  EXPECT_EQ(lock->following().limit_reason(), "EMERGENCY_STOP");
+}
+
+// A CA, a server certificate for 127.0.0.1 and a client certificate, made
+// with the openssl command line in `dir`.
+std::string GrpcDetail(const v1::GetStatusResponse& st) {
+  for (const auto& c : st.components()) {
+    if (c.name() == "grpc_server") return c.detail();
+  }
+  return "";
+}
+
+void MakeCertificates(const std::string& dir) {
+  const auto run = [&](std::vector<std::string> argv) {
+    const auto r = RunCommand(argv, dir);
+    ASSERT_EQ(r.exit_code, 0) << argv[1] << ": " << r.err;
+  };
+  const auto f = [&](const std::string& name) { return absl::StrCat(dir, "/", name); };
+  const std::vector<std::string> ec = {"-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"};
+  auto req = [&](std::vector<std::string> head, const std::vector<std::string>& tail) {
+    head.insert(head.end(), ec.begin(), ec.end());
+    head.insert(head.end(), tail.begin(), tail.end());
+    return head;
+  };
+  run(req({"/usr/bin/openssl", "req", "-x509"},
+          {"-keyout", f("ca.key"), "-out", f("ca.pem"), "-days", "2", "-subj", "/CN=legd test CA"}));
+  std::ofstream(f("server.ext")) << "subjectAltName=IP:127.0.0.1,DNS:localhost\n";
+  for (const std::string who : {"server", "client"}) {
+    run(req({"/usr/bin/openssl", "req"},
+            {"-keyout", f(who + ".key"), "-out", f(who + ".csr"), "-subj", "/CN=legd " + who}));
+    std::vector<std::string> sign = {"/usr/bin/openssl", "x509", "-req", "-in", f(who + ".csr"), "-CA",
+                                     f("ca.pem"), "-CAkey", f("ca.key"), "-CAcreateserial",
+                                     "-out", f(who + ".pem"), "-days", "2"};
+    if (who == "server") {
+      sign.push_back("-extfile");
+      sign.push_back(f("server.ext"));
+    }
+    run(sign);
+  }
+}
+
+TEST_F(RpcIntegrationTest, TlsOnlyAndMutualTls) {
+  MakeCertificates(dir_);
+  const std::string d = dir_ + "/";
+  Start({"--tls_cert_file=" + d + "server.pem", "--tls_key_file=" + d + "server.key"});
+  // Plaintext is not served when TLS is configured.
+  LegdClient plain(daemon_->grpc_address(), absl::Seconds(2));
+  EXPECT_FALSE(plain.GetStatus().ok());
+  client::ConnectionOptions tls;
+  tls.tls_ca_file = d + "ca.pem";
+  auto c = Client(tls);
+  auto st = c->GetStatus();
+  ASSERT_TRUE(st.ok()) << st.status();
+  EXPECT_THAT(GrpcDetail(*st), HasSubstr("(TLS)"));
+  EXPECT_TRUE(c->SetFollowing(false).ok());
+  const auto legctl = RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
+                                  "--tls_ca_file=" + d + "ca.pem", "health"}, dir_);
+  EXPECT_EQ(legctl.exit_code, 0) << legctl.err;
+  daemon_.reset();
+
+  Start({"--tls_cert_file=" + d + "server.pem", "--tls_key_file=" + d + "server.key",
+         "--tls_client_ca_file=" + d + "ca.pem"});
+  auto no_cert = Client(tls);
+  EXPECT_FALSE(no_cert->GetStatus().ok()) << "mutual TLS let a client without a certificate in";
+  client::ConnectionOptions mtls = tls;
+  mtls.tls_cert_file = d + "client.pem";
+  mtls.tls_key_file = d + "client.key";
+  auto with_cert = Client(mtls);
+  auto st2 = with_cert->GetStatus();
+  ASSERT_TRUE(st2.ok()) << st2.status();
+  EXPECT_THAT(GrpcDetail(*st2), HasSubstr("mutual TLS"));
+}
+
+TEST_F(RpcIntegrationTest, HalfATlsConfigurationIsAConfigError) {
+  const auto r = RunCommand({testing::BinaryPath("legd"), "--tls_cert_file=/tmp/x.pem", "--print_config"}, dir_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("tls_key_file"));
+}
+
+}  // namespace
+}  // namespace legd
