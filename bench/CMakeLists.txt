@@ -7,3 +7,7 @@ target_link_libraries(legd_bench_scenes PUBLIC legd_perception PRIVATE legd_warn
 add_executable(legd-bench perception_bench.cc)
 target_link_libraries(legd-bench PRIVATE legd_bench_scenes legd_bag legd_model_store legd_core
   benchmark::benchmark legd_warnings)
+
+# Staleness of streamed frames for a slow client (docs/api.md).
+add_executable(legd-stream-staleness stream_staleness.cc)
+target_link_libraries(legd-stream-staleness PRIVATE legd_rpc absl::flags absl::flags_parse legd_warnings)

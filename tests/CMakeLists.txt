@@ -79,6 +79,16 @@ legd_test(rpc_integration_test LABELS integration TIMEOUT 300 SOURCES
   LIBS legd_client absl::synchronization)
 add_dependencies(rpc_integration_test legd legctl)
 
+# The same API from Python: Debian's grpcio under /usr/bin/python3 (not
+# whatever python3 comes first on PATH), stubs generated at test time.
+find_program(GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
+add_test(NAME rpc_python_test
+  COMMAND /usr/bin/python3 -m unittest -v rpc_python_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+set_tests_properties(rpc_python_test PROPERTIES
+  ENVIRONMENT "${LEGD_TEST_ENV};LEGD_PROTOC=$<TARGET_FILE:protobuf::protoc>;LEGD_GRPC_PYTHON_PLUGIN=${GRPC_PYTHON_PLUGIN};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 180 LABELS integration)
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME deploy_test
   COMMAND ${Python3_EXECUTABLE} -m unittest -v deploy_test

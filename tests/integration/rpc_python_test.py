@@ -1,0 +1,179 @@
+"""The streaming API from Python, as a robot developer's script would use it.
+
+Stubs are generated at test time from the project's .proto files with
+protoc and grpc_python_plugin (Debian's python3-grpcio runs them); the
+real legd binary runs the built-in simulation on free loopback ports.
+"""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+SOURCE = os.environ["LEGD_SOURCE_DIR"]
+BIN = os.environ["LEGD_BIN_DIR"]
+PROTOC = os.environ.get("LEGD_PROTOC", "/usr/bin/protoc")
+PLUGIN = os.environ.get("LEGD_GRPC_PYTHON_PLUGIN", "/usr/bin/grpc_python_plugin")
+
+WORK = tempfile.mkdtemp(prefix="legd_py_")
+
+
+def generate_stubs():
+    proto_root = os.path.join(SOURCE, "proto")
+    files = [os.path.join(proto_root, "legd", "v1", f)
+             for f in sorted(os.listdir(os.path.join(proto_root, "legd", "v1"))) if f.endswith(".proto")]
+    # The health protocol under another path: generated as grpc/health/v1 it
+    # would clash with the installed grpc package.
+    health_root = os.path.join(WORK, "health_proto")
+    os.makedirs(os.path.join(health_root, "health_check"))
+    shutil.copy(os.path.join(proto_root, "grpc", "health", "v1", "health.proto"),
+                os.path.join(health_root, "health_check", "health.proto"))
+    files.append(os.path.join(health_root, "health_check", "health.proto"))
+    out = os.path.join(WORK, "gen")
+    os.makedirs(out)
+    subprocess.run([PROTOC, "-I", proto_root, "-I", health_root, "--python_out", out, "--grpc_python_out", out,
+                    "--plugin=protoc-gen-grpc_python=" + PLUGIN] + files, check=True)
+    # protoc makes no __init__.py; Python 3 namespace packages need none.
+    sys.path.insert(0, out)
+
+
+generate_stubs()
+import grpc  # noqa: E402
+from health_check import health_pb2, health_pb2_grpc  # noqa: E402
+from legd.v1 import daemon_pb2, daemon_pb2_grpc  # noqa: E402
+from legd.v1 import following_service_pb2 as fpb, following_service_pb2_grpc as fgrpc  # noqa: E402
+from legd.v1 import perception_service_pb2 as ppb, perception_service_pb2_grpc as pgrpc  # noqa: E402
+from legd.v1 import streams_pb2  # noqa: E402
+
+
+def first(stream, n, timeout=15.0):
+    """The first n frames of a server stream, then cancel it."""
+    frames = []
+    deadline = time.monotonic() + timeout
+    for frame in stream:
+        frames.append(frame)
+        if len(frames) >= n or time.monotonic() > deadline:
+            break
+    stream.cancel()
+    return frames
+
+
+class LegdFromPython(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        config = os.path.join(WORK, "quiet.textproto")
+        with open(config, "w") as f:
+            f.write("heartbeat { period_seconds: 0 }\n")
+        ready = os.path.join(WORK, "ready.json")
+        cls.log = open(os.path.join(WORK, "legd.log"), "w")
+        cls.legd = subprocess.Popen(
+            [os.path.join(BIN, "legd"), "--config=" + config, "--grpc_address=127.0.0.1:0",
+             "--metrics_address=127.0.0.1:0", "--ready_file=" + ready],
+            stdout=cls.log, stderr=subprocess.STDOUT)
+        deadline = time.monotonic() + 20
+        while not os.path.exists(ready):
+            if cls.legd.poll() is not None or time.monotonic() > deadline:
+                raise RuntimeError("legd did not start; see " + cls.log.name)
+            time.sleep(0.05)
+        with open(ready) as f:
+            address = json.load(f)["grpc_address"]
+        cls.channel = grpc.insecure_channel(address)
+        cls.perception = pgrpc.PerceptionStub(cls.channel)
+        cls.following = fgrpc.FollowingStub(cls.channel)
+        cls.daemon = daemon_pb2_grpc.DaemonStub(cls.channel)
+        cls.health = health_pb2_grpc.HealthStub(cls.channel)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.channel.close()
+        cls.legd.terminate()
+        cls.legd.wait(timeout=10)
+        cls.log.close()
+        shutil.rmtree(WORK, ignore_errors=True)
+
+    def confirmed_track(self):
+        stream = self.perception.StreamTracks(ppb.StreamTracksRequest(), timeout=15)
+        try:
+            for frame in stream:
+                for t in frame.tracks:
+                    if t.state == ppb.TRACK_STATE_CONFIRMED:
+                        return t.id
+        finally:
+            stream.cancel()
+        self.fail("no confirmed person in the simulation")
+
+    def test_health_and_status(self):
+        r = self.health.Check(health_pb2.HealthCheckRequest(service="legd.v1.Perception"), timeout=5)
+        self.assertEqual(r.status, health_pb2.HealthCheckResponse.SERVING)
+        st = self.daemon.GetStatus(daemon_pb2.GetStatusRequest(), timeout=5)
+        self.assertTrue(st.version)
+        self.assertEqual({s.rpc for s in st.streams},
+                         {"StreamScans", "StreamLegClusters", "StreamTracks", "StreamTargetLock",
+                          "StreamVelocitySetpoints"})
+
+    def test_scans(self):
+        frames = first(self.perception.StreamScans(ppb.StreamScansRequest()), 5)
+        self.assertEqual(len(frames), 5)
+        seqs = [f.sequence for f in frames]
+        self.assertEqual(seqs, sorted(seqs))
+        s = frames[-1]
+        self.assertEqual(s.frame_id, "laser")
+        self.assertEqual(len(s.ranges_m), 900)
+        self.assertTrue(all(math.isnan(r) or r > 0 for r in s.ranges_m))
+
+    def test_leg_clusters_in_the_base_frame(self):
+        req = ppb.StreamLegClustersRequest(frame=streams_pb2.FRAME_BASE, legs_only=True)
+        frames = first(self.perception.StreamLegClusters(req), 10)
+        self.assertEqual(len(frames), 10)
+        self.assertTrue(all(f.frame_id == "base_link" for f in frames))
+        clusters = [c for f in frames for c in f.clusters]
+        self.assertTrue(clusters, "the simulation has people: some clusters are legs")
+        self.assertTrue(all(c.is_leg and 0 <= c.score <= 1 for c in clusters))
+
+    def test_tracks_and_rate_limit(self):
+        start = time.monotonic()
+        frames = first(self.perception.StreamTracks(ppb.StreamTracksRequest(max_rate_hz=5)), 4)
+        elapsed = time.monotonic() - start
+        self.assertEqual(len(frames), 4)
+        # 4 frames at 5 Hz span at least 0.6 s; the sequences skip the rest.
+        self.assertGreater(elapsed, 0.5)
+        gaps = [b.sequence - a.sequence for a, b in zip(frames, frames[1:])]
+        self.assertTrue(all(g >= 3 for g in gaps), gaps)
+
+    def test_invalid_arguments_name_the_field(self):
+        with self.assertRaises(grpc.RpcError) as e:
+            first(self.perception.StreamScans(ppb.StreamScansRequest(max_rate_hz=-3)), 1)
+        self.assertEqual(e.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("max_rate_hz", e.exception.details())
+        with self.assertRaises(grpc.RpcError) as e:
+            self.following.LockTarget(fpb.LockTargetRequest(), timeout=5)
+        self.assertEqual(e.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+        with self.assertRaises(grpc.RpcError) as e:
+            self.following.LockTarget(fpb.LockTargetRequest(track_id=99999999), timeout=5)
+        self.assertEqual(e.exception.code(), grpc.StatusCode.NOT_FOUND)
+
+    def test_lock_follow_stop_release(self):
+        track = self.confirmed_track()
+        lock = self.following.LockTarget(fpb.LockTargetRequest(track_id=track), timeout=5).lock
+        self.assertEqual(lock.state, fpb.LOCK_STATE_LOCKED)
+        self.assertEqual(lock.track_id, track)
+        frames = first(self.following.StreamTargetLock(fpb.StreamTargetLockRequest(frame=streams_pb2.FRAME_ODOM)), 2)
+        self.assertEqual(frames[-1].frame_id, "odom")
+        self.assertTrue(self.following.SetFollowing(fpb.SetFollowingRequest(enabled=True), timeout=5).enabled)
+        self.following.EmergencyStop(fpb.EmergencyStopRequest(reason="python test"), timeout=5)
+        setpoints = first(self.following.StreamVelocitySetpoints(fpb.StreamVelocitySetpointsRequest()), 3)
+        self.assertTrue(all(s.limit_reason == fpb.LIMIT_REASON_EMERGENCY_STOP and s.linear_mps == 0
+                            for s in setpoints), setpoints)
+        self.following.ClearEmergencyStop(fpb.ClearEmergencyStopRequest(), timeout=5)
+        self.assertFalse(self.following.SetFollowing(fpb.SetFollowingRequest(enabled=False), timeout=5).enabled)
+        released = self.following.ReleaseTarget(fpb.ReleaseTargetRequest(), timeout=5).lock
+        self.assertEqual(released.state, fpb.LOCK_STATE_UNLOCKED)
+
+
+if __name__ == "__main__":
+    unittest.main()
