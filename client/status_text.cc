@@ -1,5 +1,6 @@
 #include "client/status_text.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "absl/strings/str_cat.h"
@@ -37,6 +38,30 @@ std::string FormatStatus(const v1::GetStatusResponse& st) {
     const std::string state(
         absl::StripPrefix(v1::ComponentState_Name(c.state()), "COMPONENT_STATE_"));
     absl::StrAppend(&out, absl::StrFormat("  %-14s %-9s %s\n", c.name(), state, c.detail()));
+  }
+  if (st.has_pipeline()) {
+    const auto& p = st.pipeline();
+    absl::StrAppend(&out, absl::StrFormat("pipeline  %d scans at %.1f Hz, %d people, classifier %s (%s)",
+                                          p.scans_total(), p.scan_rate_hz(), p.people(), p.classifier(),
+                                          p.model()));
+    if (!std::isnan(p.mota())) absl::StrAppend(&out, absl::StrFormat(", MOTA %.1f%%", 100 * p.mota()));
+    absl::StrAppend(&out, "\n");
+  }
+  if (st.has_following()) {
+    const auto& f = st.following();
+    absl::StrAppend(&out, "following ", f.lock_state());
+    if (f.track_id() != 0) absl::StrAppend(&out, " track ", f.track_id());
+    absl::StrAppend(&out, f.following_enabled() ? ", on" : ", off", f.emergency_stop() ? ", E-STOP" : "",
+                    absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)\n", f.linear_mps(), f.angular_radps(),
+                                    f.limit_reason()));
+  }
+  if (st.streams_size() > 0) {
+    absl::StrAppend(&out, "streams:\n");
+    for (const auto& s : st.streams()) {
+      absl::StrAppend(&out, absl::StrFormat("  %-24s %3d subscribers, %d published, %d sent, %d dropped\n",
+                                            s.rpc(), s.subscribers(), s.frames_published_total(),
+                                            s.frames_sent_total(), s.frames_dropped_total()));
+    }
   }
   return out;
 }

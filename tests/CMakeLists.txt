@@ -53,6 +53,7 @@ legd_test(rpc_test LABELS unit SOURCES
   server/rpc/request_validation_test.cc
   LIBS legd_rpc legd_client)
 legd_test(client_test LABELS unit SOURCES
+  client/frame_text_test.cc
   client/status_text_test.cc
   LIBS legd_client)
 

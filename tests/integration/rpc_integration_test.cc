@@ -168,6 +168,44 @@ TEST_F(RpcIntegrationTest, EveryRpcWorksAgainstTheSimulatedRobot) {
   for (const auto& s : status->streams()) EXPECT_GT(s.frames_published_total(), 0u) << s.rpc();
 }
 
+TEST_F(RpcIntegrationTest, LegctlDrivesEveryCommandWithScriptFriendlyExitCodes) {
+  Start();
+  const auto legctl = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address()});
+    return RunCommand(args, dir_);
+  };
+  for (const std::string what : {"scans", "clusters", "tracks", "target", "setpoints"}) {
+    const auto r = legctl({"watch", what, "--json", "--count=3"});
+    ASSERT_EQ(r.exit_code, 0) << what << ": " << r.err;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << what << ":\n" << r.out;
+    EXPECT_THAT(r.out, HasSubstr("\"scan_sequence\":")) << what;
+  }
+  const auto text = legctl({"watch", "tracks", "--count=2", "--frame=odom"});
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("people"));
+  auto c = Client();
+  const uint64_t track = AnyTrack(*c);
+  ASSERT_NE(track, 0u);
+  const auto lock = legctl({"lock", std::to_string(track)});
+  EXPECT_EQ(lock.exit_code, 0) << lock.err;
+  EXPECT_THAT(lock.out, HasSubstr(absl::StrCat("LOCKED track ", track)));
+  EXPECT_EQ(legctl({"lock", "987654"}).exit_code, 1);
+  EXPECT_EQ(legctl({"lock", "abc"}).exit_code, 2);
+  EXPECT_EQ(legctl({"watch", "nothing"}).exit_code, 2);
+  EXPECT_EQ(legctl({"watch", "scans", "--max_rate_hz=-1", "--count=1"}).exit_code, 1);
+  EXPECT_EQ(legctl({"follow", "on"}).exit_code, 0);
+  EXPECT_EQ(legctl({"estop", "testing"}).exit_code, 0);
+  EXPECT_EQ(legctl({"estop", "clear"}).exit_code, 0);
+  EXPECT_EQ(legctl({"follow", "off"}).exit_code, 0);
+  const auto rel = legctl({"release"});
+  EXPECT_EQ(rel.exit_code, 0) << rel.err;
+  EXPECT_THAT(rel.out, HasSubstr("UNLOCKED"));
+  const auto st = legctl({"status"});
+  EXPECT_EQ(st.exit_code, 0);
+  EXPECT_THAT(st.out, HasSubstr("StreamTracks"));
+  EXPECT_THAT(st.out, HasSubstr("pipeline"));
+}
+
 TEST_F(RpcIntegrationTest, ThirtyTwoSubscribersOnEveryStreamAreAllServed) {
   Start();
   constexpr int kClients = 32;
