@@ -78,7 +78,7 @@ add_dependencies(daemon_integration_test legd legctl)
 legd_test(rpc_integration_test LABELS integration TIMEOUT 300 SOURCES
   integration/rpc_integration_test.cc
   LIBS legd_client absl::synchronization)
-add_dependencies(rpc_integration_test legd legctl)
+add_dependencies(rpc_integration_test legd legctl r2000-emulator)
 
 # The same API from Python: Debian's grpcio under /usr/bin/python3 (not
 # whatever python3 comes first on PATH), stubs generated at test time.

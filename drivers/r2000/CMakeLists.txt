@@ -23,7 +23,7 @@ target_link_libraries(legd_r2000_emulator
   PRIVATE civetweb::civetweb absl::strings legd_warnings)
 
 add_executable(r2000-emulator emulator/r2000_emulator_main.cc)
-target_link_libraries(r2000-emulator PRIVATE legd_r2000_emulator legd_core absl::flags
+target_link_libraries(r2000-emulator PRIVATE legd_r2000_emulator legd_sim_device legd_sim_scenarios legd_core absl::flags
   absl::flags_parse absl::flags_usage legd_warnings)
 
 # The live driver: PFSDP over libcurl, scan data over TCP or UDP.

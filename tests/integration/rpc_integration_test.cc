@@ -2,6 +2,7 @@
 // only through RPCs (the client library) and legctl: every RPC's happy path,
 // load, a stalled subscriber, disconnects, auth, TLS and the e-stop path.
 
+#include <signal.h>
 #include <sys/stat.h>
 
 #include <atomic>
@@ -17,6 +18,7 @@
 #include "grpcpp/create_channel.h"
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/subprocess.h"
 
 namespace legd {
 namespace {
@@ -409,6 +411,62 @@ TEST_F(RpcIntegrationTest, AnEmergencyStopFromASecondClientZeroesTheWheelsWithin
   auto lock = stopper->GetStatus();
   ASSERT_TRUE(lock.ok());
   EXPECT_EQ(lock->following().limit_reason(), "EMERGENCY_STOP");
+}
+
+TEST_F(RpcIntegrationTest, StaleScansZeroTheWheelsWithinTwoScanPeriods) {
+  // An emulated R2000 seeing the crossing scenario, in its own process so
+  // the test can freeze it: the scans stop mid-stream, as with a cable pull.
+  const std::string ready = absl::StrCat(dir_, "/emulator.json");
+  testing::Subprocess emulator({testing::BinaryPath("r2000-emulator"), "--scenario=crossing",
+                                absl::StrCat("--ready_file=", ready)},
+                               dir_);
+  std::string port;
+  for (int i = 0; i < 500 && port.empty(); ++i) {
+    const std::string json = testing::ReadFile(ready);
+    if (auto p = json.find(": "); p != std::string::npos) port = json.substr(p + 2, json.find('}') - p - 2);
+    absl::SleepFor(absl::Milliseconds(10));
+  }
+  ASSERT_FALSE(port.empty()) << emulator.Stderr();
+  const std::string config = absl::StrCat(dir_, "/follow.textproto");
+  std::ofstream(config) << "heartbeat { period_seconds: 0 }\n"
+                           "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n";
+  auto d = DaemonProcess::Start(dir_, {absl::StrCat("--config=", config), "--motors=none",
+                                       absl::StrCat("--lidar=r2000://127.0.0.1:", port,
+                                                    "?scan_frequency_hz=20&samples_per_scan=900")});
+  ASSERT_TRUE(d.ok()) << d.status();
+  daemon_ = std::move(*d);
+  auto c = Client();
+  v1::VelocitySetpoint last_fresh, zero;
+  bool frozen = false;
+  ASSERT_TRUE(c->WatchVelocitySetpoints({}, [&](const v1::VelocitySetpoint& s) {
+    const bool moving = std::abs(s.linear_mps()) + std::abs(s.angular_radps()) > 0.01;
+    if (!frozen) {
+      if (moving && s.limit_reason() != v1::LIMIT_REASON_STALE_SCAN) {
+        // Following: freeze the sensor right after this scan.
+        last_fresh = s;
+        emulator.Signal(SIGSTOP);
+        frozen = true;
+      }
+      return true;
+    }
+    if (s.limit_reason() == v1::LIMIT_REASON_STALE_SCAN) {
+      zero = s;
+      return false;
+    }
+    last_fresh = s;  // a scan already on its way when the sensor froze
+    return true;
+  }, absl::Seconds(30)).ok());
+  emulator.Signal(SIGCONT);
+  ASSERT_TRUE(frozen) << "the robot never started following";
+  ASSERT_EQ(zero.limit_reason(), v1::LIMIT_REASON_STALE_SCAN);
+  EXPECT_EQ(zero.left_wheel_mps(), 0);
+  EXPECT_EQ(zero.right_wheel_mps(), 0);
+  // From the last scan's setpoint (its scan's last beam) to the zero: at
+  // most two scan periods of 50 ms.
+  const absl::Duration gap = FromProto(zero.time()) - FromProto(last_fresh.time());
+  std::printf("stale scan: zero %.1f ms after the last scan's setpoint\n", absl::ToDoubleMilliseconds(gap));
+  EXPECT_LE(gap, absl::Milliseconds(100)) << absl::FormatDuration(gap);
+  EXPECT_GT(gap, absl::Milliseconds(50)) << "zeroed before a scan was even late";
 }
 
 // A CA, a server certificate for 127.0.0.1 and a client certificate, made

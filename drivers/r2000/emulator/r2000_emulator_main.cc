@@ -1,5 +1,8 @@
 // r2000-emulator: an emulated Pepperl+Fuchs R2000 on this machine, so that
-// `legd --lidar=r2000://127.0.0.1:PORT` can be tried without hardware.
+// `legd --lidar=r2000://127.0.0.1:PORT` can be tried without hardware. It
+// sees a static room, or with --scenario the people of a simulated scenario
+// walking around a robot that stands still (the binary links the simulator
+// for that; the emulator library itself knows only its scene interface).
 
 #include <csignal>
 #include <fstream>
@@ -11,6 +14,8 @@
 #include "absl/strings/str_cat.h"
 #include "drivers/r2000/emulator/emulator_faults_flag.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
+#include "sim/sim_scene.h"
+#include "sim/sim_uri.h"
 #include "server/common/termination_signals.h"
 
 ABSL_FLAG(std::string, host, "127.0.0.1", "Address the HTTP command interface and TCP data bind to");
@@ -19,6 +24,9 @@ ABSL_FLAG(std::string, faults, "",
           "Faults to inject: split_writes,garbage=P,udp_drop=P,udp_reorder=P,v100,stall,ignore_feeds");
 ABSL_FLAG(int, seed, 1, "Seed for fault injection");
 ABSL_FLAG(std::string, ready_file, "", "Once serving, write {\"http_port\": N} here");
+ABSL_FLAG(std::string, scenario, "",
+          "Serve a simulated scenario instead of the static room: a built-in name or "
+          "SCENARIO?seed=N (as in sim://)");
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage("Emulated Pepperl+Fuchs R2000 (PFSDP over HTTP, scan data over TCP/UDP)");
@@ -39,6 +47,14 @@ int main(int argc, char** argv) {
   o.http_port = static_cast<uint16_t>(port);
   o.faults = *faults;
   o.seed = static_cast<uint32_t>(absl::GetFlag(FLAGS_seed));
+  if (const std::string scenario = absl::GetFlag(FLAGS_scenario); !scenario.empty()) {
+    auto uri = legd::sim::LoadSimUri(absl::StrCat("sim://", scenario));
+    if (!uri.ok()) {
+      std::cerr << "r2000-emulator: --scenario: " << uri.status().message() << "\n";
+      return 2;
+    }
+    o.scene = std::make_shared<legd::sim::SimScene>(uri->scenario, uri->seed);
+  }
   auto emulator = legd::r2000::R2000Emulator::Start(o);
   if (!emulator.ok()) {
     std::cerr << "r2000-emulator: " << emulator.status().message() << "\n";

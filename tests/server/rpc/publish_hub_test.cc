@@ -229,6 +229,18 @@ TEST_F(PublishHubTest, BadRequestsAreRefusedNamingTheField) {
   EXPECT_EQ(lock.status().code(), absl::StatusCode::kNotFound);
 }
 
+TEST_F(PublishHubTest, OversizedRequestsAreRefusedByTheTransport) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  // server.max_request_bytes is 64 KiB.
+  const absl::Status s = c.EmergencyStop(std::string(100000, 'x'));
+  EXPECT_EQ(s.code(), absl::StatusCode::kResourceExhausted) << s;
+  // Under the transport limit but over the field's: the robot stops anyway.
+  const absl::Status t = c.EmergencyStop(std::string(1000, 'x'));
+  EXPECT_EQ(t.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(t.message(), HasSubstr("reason"));
+  EXPECT_TRUE(control_.snapshot.emergency_stop);
+}
+
 TEST_F(PublishHubTest, AConnectionMayHoldOnlySoManyStreams) {
   TearDown();
   StartServer(AuthPolicy(), 2);
