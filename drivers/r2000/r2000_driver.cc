@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <vector>
 
@@ -190,6 +191,7 @@ absl::Status R2000Driver::Session() {
   const State before = state();
   const uint64_t lost_before = before.lost_packets, incomplete_before = before.incomplete_scans,
                  resyncs_before = before.resyncs;
+  double decode_s = 0;  // of the scan being assembled
   while (!stopping()) {
     if (absl::Status s = feeder.first_error(); !s.ok()) {
       return absl::Status(s.code(), absl::StrCat("watchdog feed failed: ", s.message()));
@@ -204,6 +206,7 @@ absl::Status R2000Driver::Session() {
         if (errno == EINTR || errno == EAGAIN) continue;
         return absl::UnavailableError(absl::StrCat("reading scan data: ", std::strerror(errno)));
       }
+      auto decode_start = std::chrono::steady_clock::now();
       framer.Append(absl::MakeConstSpan(buf.data(), static_cast<size_t>(n)));
       while (framer.Next(&packet)) {
         std::optional<perception::LaserScan> scan;
@@ -235,8 +238,13 @@ absl::Status R2000Driver::Session() {
             clock.ToHost(absl::ToDoubleSeconds(scan->acquisition_time - absl::UnixEpoch()), now);
         last_scan = now;
         ++session_scans;
-        on_scan_(std::move(*scan));
+        const auto decoded = std::chrono::steady_clock::now();
+        decode_s += std::chrono::duration<double>(decoded - decode_start).count();
+        on_scan_(std::move(*scan), decode_s);
+        decode_s = 0;
+        decode_start = std::chrono::steady_clock::now();
       }
+      decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
     }
     if (now - last_scan > options_.data_timeout) {
       return absl::DeadlineExceededError(absl::StrCat("no complete scan for ",

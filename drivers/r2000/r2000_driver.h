@@ -40,7 +40,9 @@ class R2000Driver {
     uint64_t sessions = 0;         // sessions started (1 + reconnects)
     std::string last_error;
   };
-  using ScanCallback = std::function<void(perception::LaserScan scan)>;
+  // `decode_s`: wall time spent framing, parsing and assembling the
+  // packets of this scan (the pipeline's decode stage).
+  using ScanCallback = std::function<void(perception::LaserScan scan, double decode_s)>;
   // Called on every phase change and about once a second while streaming.
   using StateCallback = std::function<void(const State& state)>;
 

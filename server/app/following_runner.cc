@@ -1,5 +1,7 @@
 #include "server/app/following_runner.h"
 
+#include <chrono>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "server/common/logging.h"
@@ -29,7 +31,14 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config,
       left_(m->NewGaugeFamily("legd_setpoint_wheel_mps", "Commanded wheel speeds, m/s")->Add({{"wheel", "left"}})),
       right_(m->NewGaugeFamily("legd_setpoint_wheel_mps", "Commanded wheel speeds, m/s")->Add({{"wheel", "right"}})),
       events_(m->NewCounterFamily("legd_lock_events_total", "Target lock events by kind")),
-      motor_faults_(m->NewCounterFamily("legd_motor_faults_total", "Motor commands that failed")->Add({})) {
+      motor_faults_(m->NewCounterFamily("legd_motor_faults_total", "Motor commands that failed")->Add({})),
+      setpoint_age_(m->NewGaugeFamily("legd_setpoint_age_seconds",
+                                      "Age of the latest scan's setpoint when the motor loop last ran")
+                        ->Add({})),
+      follow_latency_(m->NewHistogramFamily("legd_stage_latency_seconds",
+                                            "Wall-clock time of each per-scan stage",
+                                            metrics::kStageLatencyBuckets)
+                          ->Add({{"stage", "follow"}})) {
   components_->Set("motors", v1::COMPONENT_STATE_STARTING, motors_->Describe());
 }
 
@@ -68,8 +77,10 @@ void FollowingRunner::Loop() {
     bool stopping;
     {
       absl::MutexLock l(&mu_);
-      cmd = guard_.Command(clock_->Now());
+      const absl::Time now = clock_->Now();
+      cmd = guard_.Command(now);
       stopping = stop_;
+      if (auto t = guard_.latest_time()) setpoint_age_->Set(absl::ToDoubleSeconds(now - *t));
     }
     // Outside the lock: a serial write may take a few milliseconds.
     const absl::Status s = motors_->SetWheelSpeeds(cmd.left_wheel_mps, cmd.right_wheel_mps);
@@ -134,6 +145,7 @@ void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOut
       f.scan.acquisition_time +
       absl::Seconds(f.scan.beam_time_offset_s.empty() ? 0.0 : f.scan.beam_time_offset_s.back());
   following::Follower::Output o;
+  const auto start = std::chrono::steady_clock::now();
   {
     absl::MutexLock l(&mu_);
     o = follower_.Step(done, out.people, f.scan, yaw);
@@ -143,6 +155,7 @@ void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOut
     snapshot_.scan_acquisition_time = f.scan.acquisition_time;
     snapshot_.sensor_pose = f.sensor_pose;
   }
+  follow_latency_->Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   lock_state_->Set(static_cast<double>(o.lock.state));
   Report(o.events);
 }

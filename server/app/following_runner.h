@@ -96,6 +96,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   metrics::Gauge* right_;
   metrics::Family<metrics::Counter>* events_;
   metrics::Counter* motor_faults_;
+  metrics::Gauge* setpoint_age_;
+  metrics::Histogram* follow_latency_;
 };
 
 }  // namespace legd

@@ -25,9 +25,14 @@ R2000Source::R2000Source(r2000::R2000Options options, metrics::Registry* metrics
                                          "Times the TCP stream was searched for the packet magic")->Add({})),
       reconnects_(metrics->NewCounterFamily("legd_lidar_reconnects_total",
                                             "Sessions with the LiDAR after the first")->Add({})),
+      decode_latency_(metrics->NewHistogramFamily("legd_stage_latency_seconds",
+                                                  "Wall-clock time of each per-scan stage",
+                                                  metrics::kStageLatencyBuckets)
+                          ->Add({{"stage", "decode"}})),
       driver_(
           std::move(options), std::make_unique<r2000::CurlHttpClient>(),
-          [this](perception::LaserScan scan) {
+          [this](perception::LaserScan scan, double decode_s) {
+            decode_latency_->Observe(decode_s);
             drivers::AnnotatedFrame f;
             f.bag_time = scan.acquisition_time;
             f.scan = std::move(scan);

@@ -40,6 +40,7 @@ class R2000Source final : public ScanSourceInterface {
   metrics::Counter* invalid_packets_;
   metrics::Counter* resyncs_;
   metrics::Counter* reconnects_;
+  metrics::Histogram* decode_latency_;
   r2000::R2000Driver::State reported_;  // counters already exported (driver thread only)
   size_t frames_ = 0;                   // driver thread only
   r2000::R2000Driver driver_;           // last: its thread uses the members above

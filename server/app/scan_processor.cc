@@ -30,7 +30,8 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   p->scans_total_ = m->NewCounterFamily("legd_scans_total", "Scans processed")->Add({});
   auto* lat = m->NewHistogramFamily("legd_stage_latency_seconds",
                                     "Wall-clock time of each per-scan stage", metrics::kStageLatencyBuckets);
-  p->detect_latency_ = lat->Add({{"stage", "detect"}});
+  p->segment_latency_ = lat->Add({{"stage", "segment"}});
+  p->classify_latency_ = lat->Add({{"stage", "classify"}});
   p->track_latency_ = lat->Add({{"stage", "track"}});
   p->people_gauge_ = m->NewGaugeFamily("legd_tracked_people", "People reported in the last scan")->Add({});
   p->clusters_gauge_ = m->NewGaugeFamily("legd_clusters", "Clusters in the last scan")->Add({});
@@ -50,7 +51,8 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
 
 PipelineOutput ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t index) {
   PipelineOutput out = pipeline_->Process(f.scan, f.sensor_pose);
-  detect_latency_->Observe(out.times.detect_s);
+  segment_latency_->Observe(out.times.segment_s);
+  classify_latency_->Observe(out.times.classify_s);
   track_latency_->Observe(out.times.track_s);
   scans_total_->Increment();
   people_gauge_->Set(static_cast<double>(out.people.size()));

@@ -58,7 +58,8 @@ class ScanProcessor {
   std::atomic<double> mota_{std::numeric_limits<double>::quiet_NaN()};
 
   metrics::Counter* scans_total_ = nullptr;
-  metrics::Histogram* detect_latency_ = nullptr;
+  metrics::Histogram* segment_latency_ = nullptr;
+  metrics::Histogram* classify_latency_ = nullptr;
   metrics::Histogram* track_latency_ = nullptr;
   metrics::Gauge* people_gauge_ = nullptr;
   metrics::Gauge* clusters_gauge_ = nullptr;

@@ -23,6 +23,10 @@ class SetpointGuard {
   void SetDriverFault(bool on) { fault_ = on; }
   void Shutdown() { shutdown_ = true; }
   bool emergency_stop() const { return estop_; }
+  // When the latest setpoint's scan completed (none yet: nullopt).
+  std::optional<absl::Time> latest_time() const {
+    return latest_ ? std::optional<absl::Time>(latest_->time) : std::nullopt;
+  }
 
   VelocitySetpoint Command(absl::Time now) const;
 

@@ -8,7 +8,12 @@ std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
                                             const v1::SegmentationConfig& segmentation,
                                             const LegClassifierInterface& classifier,
                                             double max_candidate_width_m) {
-  std::vector<PointCluster> clusters = SegmentScan(scan, segmentation);
+  return ClassifyClusters(SegmentScan(scan, segmentation), scan, classifier, max_candidate_width_m);
+}
+
+std::vector<LegCandidate> ClassifyClusters(std::vector<PointCluster> clusters, const LaserScan& scan,
+                                           const LegClassifierInterface& classifier,
+                                           double max_candidate_width_m) {
   std::vector<LegCandidate> out;
   out.reserve(clusters.size());
   for (auto& c : clusters) {

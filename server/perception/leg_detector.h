@@ -24,4 +24,10 @@ std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
                                             const LegClassifierInterface& classifier,
                                             double max_candidate_width_m);
 
+// The second half of DetectLegClusters: features and classification of
+// clusters already segmented from `scan`.
+std::vector<LegCandidate> ClassifyClusters(std::vector<PointCluster> clusters, const LaserScan& scan,
+                                           const LegClassifierInterface& classifier,
+                                           double max_candidate_width_m);
+
 }  // namespace legd::perception

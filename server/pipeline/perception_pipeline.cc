@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "server/perception/scan_decimation.h"
+#include "server/perception/scan_segmenter.h"
 
 #include <chrono>
 
@@ -19,16 +20,17 @@ PipelineOutput PerceptionPipeline::Process(const perception::LaserScan& scan,
   PipelineOutput out;
   const auto t0 = Clock::now();
   const int stride = perception::DetectionStride(scan, perception_.detection_angle_increment_rad());
+  const perception::LaserScan decimated = stride > 1 ? perception::DecimateScan(scan, stride) : perception::LaserScan();
+  const perception::LaserScan& detect_scan = stride > 1 ? decimated : scan;
+  auto segments = perception::SegmentScan(detect_scan, perception_.segmentation());
+  const auto ts = Clock::now();
+  out.clusters = perception::ClassifyClusters(std::move(segments), detect_scan, *classifier_,
+                                              perception_.classifier().max_candidate_width_m());
   if (stride > 1) {
-    out.clusters = perception::DetectLegClusters(perception::DecimateScan(scan, stride), perception_.segmentation(),
-                                                 *classifier_, perception_.classifier().max_candidate_width_m());
     // Back to the full scan's beams.
     for (auto& c : out.clusters) {
       for (auto& p : c.cluster.points) p.beam *= stride;
     }
-  } else {
-    out.clusters = perception::DetectLegClusters(scan, perception_.segmentation(), *classifier_,
-                                                 perception_.classifier().max_candidate_width_m());
   }
   const auto t1 = Clock::now();
   std::vector<tracking::LegDetection> dets;
@@ -48,7 +50,9 @@ PipelineOutput PerceptionPipeline::Process(const perception::LaserScan& scan,
   }
   out.people = tracker_.Update(scan.acquisition_time, scan, dets, pose);
   const auto t2 = Clock::now();
-  out.times.detect_s = std::chrono::duration<double>(t1 - t0).count();
+  out.times.segment_s = std::chrono::duration<double>(ts - t0).count();
+  out.times.classify_s = std::chrono::duration<double>(t1 - ts).count();
+  out.times.detect_s = out.times.segment_s + out.times.classify_s;
   out.times.track_s = std::chrono::duration<double>(t2 - t1).count();
   return out;
 }

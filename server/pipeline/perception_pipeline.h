@@ -14,7 +14,9 @@ namespace legd {
 
 // Wall-clock cost of each stage of one scan, for metrics and tools.
 struct StageTimes {
-  double detect_s = 0;  // segmentation + features + classification
+  double segment_s = 0;
+  double classify_s = 0;  // features + classification
+  double detect_s = 0;    // segment_s + classify_s
   double track_s = 0;
 };
 

@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "absl/strings/str_cat.h"
 #include "client/legd_client.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
 #include "gmock/gmock.h"
@@ -81,7 +82,12 @@ TEST(BagSourceIntegrationTest, OnlineMotCountersEqualLegdEval) {
   EXPECT_EQ(m.at("legd_mot_id_switches_total"), j["id_switches"].get<double>());
   EXPECT_NEAR(m.at("legd_mot_match_distance_meters_total") / m.at("legd_mot_matches_total"),
               j["motp_m"].get<double>(), 1e-9);
-  EXPECT_EQ(m.at("legd_stage_latency_seconds_count{stage=\"detect\"}"), j["frames"].get<double>());
+  for (const char* stage : {"segment", "classify", "track", "publish", "follow"}) {
+    EXPECT_EQ(m.at(absl::StrCat("legd_stage_latency_seconds_count{stage=\"", stage, "\"}")),
+              j["frames"].get<double>())
+        << stage;
+  }
+  EXPECT_EQ(m.at("legd_end_to_end_latency_seconds_count"), j["frames"].get<double>());
 
   const std::string path = dir + "/metrics.txt";
   std::ofstream(path) << *body;

@@ -43,7 +43,7 @@ class DriverHarness {
   void Start() {
     driver = std::make_unique<R2000Driver>(
         options, std::make_unique<CurlHttpClient>(),
-        [this](perception::LaserScan s) {
+        [this](perception::LaserScan s, double /*decode_s*/) {
           absl::MutexLock l(&mu);
           scans.push_back(std::move(s));
         },
