@@ -146,7 +146,7 @@ int Main() {
     PipelineOutput out;
     for (uint64_t seq = 1; !stop; ++seq) {
       scan.acquisition_time = absl::Now();
-      hub.OnScan(scan, seq, seq, std::nullopt, out);
+      hub.OnScan(scan, seq, seq, std::nullopt, out, absl::Now());
       absl::SleepFor(absl::Seconds(1.0 / publish_hz));
     }
   });

@@ -90,6 +90,14 @@ set_tests_properties(rpc_python_test PROPERTIES
   ENVIRONMENT "${LEGD_TEST_ENV};LEGD_PROTOC=$<TARGET_FILE:protobuf::protoc>;LEGD_GRPC_PYTHON_PLUGIN=${GRPC_PYTHON_PLUGIN};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 180 LABELS integration)
 
+# A real Prometheus (Debian's) scraping legd: MOTA/MOTP equal legd-eval, the
+# shipped rules and every Grafana dashboard expression evaluate.
+add_test(NAME prometheus_test
+  COMMAND /usr/bin/python3 -m unittest -v prometheus_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+set_tests_properties(prometheus_test PROPERTIES
+  ENVIRONMENT "${LEGD_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" TIMEOUT 300 LABELS integration)
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME deploy_test
   COMMAND ${Python3_EXECUTABLE} -m unittest -v deploy_test

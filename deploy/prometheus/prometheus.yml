@@ -3,6 +3,9 @@ global:
   scrape_interval: 5s
   evaluation_interval: 5s
 
+rule_files:
+  - rules.yml
+
 scrape_configs:
   - job_name: legd
     static_configs:

@@ -21,6 +21,10 @@ struct AnnotatedFrame {
   std::optional<tracking::SensorPose> sensor_pose;
   // Annotated people in this scan's laser frame.
   std::vector<evaluation::MotObject> ground_truth;
+  // When the scan's last beam was measured, on this host's clock (live
+  // sensors); InfinitePast for recordings, whose stamps are from another
+  // day - latency is then measured from when the frame was replayed.
+  absl::Time completed_time = absl::InfinitePast();
 };
 
 struct AnnotatedDataset {

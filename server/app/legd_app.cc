@@ -112,6 +112,7 @@ absl::Status LegdApp::StartSource() {
   auto parsed = ParseSourceUri(uri);
   if (!parsed.ok()) return config_error(parsed.status());
   ScanSourceInterface::FrameCallback on_frame = [this](const drivers::AnnotatedFrame& f, size_t k) {
+    const absl::Time completed = f.completed_time == absl::InfinitePast() ? clock_->Now() : f.completed_time;
     const drivers::AnnotatedFrame* frame = &f;
     drivers::AnnotatedFrame with_pose;
     if (!f.sensor_pose && following_ != nullptr) {
@@ -124,7 +125,7 @@ absl::Status LegdApp::StartSource() {
     }
     const PipelineOutput out = processor_->Process(*frame, k);
     const uint64_t scan_sequence = processor_->scans();
-    publisher_.OnScan(frame->scan, scan_sequence, frame->scan.sequence, frame->sensor_pose, out);
+    publisher_.OnScan(frame->scan, scan_sequence, frame->scan.sequence, frame->sensor_pose, out, completed);
     if (following_ != nullptr) following_->OnScan(*frame, out, scan_sequence);
   };
   ScanSourceInterface::StateCallback on_state = [this](v1::ComponentState state,

@@ -35,6 +35,8 @@ R2000Source::R2000Source(r2000::R2000Options options, metrics::Registry* metrics
             decode_latency_->Observe(decode_s);
             drivers::AnnotatedFrame f;
             f.bag_time = scan.acquisition_time;
+            f.completed_time = scan.acquisition_time +
+                               absl::Seconds(scan.beam_time_offset_s.empty() ? 0.0 : scan.beam_time_offset_s.back());
             f.scan = std::move(scan);
             if (annotate_) annotate_(&f);
             on_frame_(f, frames_++);

@@ -110,7 +110,8 @@ int LivePublisher::ClusterVariant(v1::CoordinateFrame frame, bool legs_only) {
 }
 
 void LivePublisher::OnScan(const perception::LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
-                           const std::optional<tracking::SensorPose>& pose, const PipelineOutput& out) {
+                           const std::optional<tracking::SensorPose>& pose, const PipelineOutput& out,
+                           absl::Time completed) {
   const absl::Time start = clock_->Now();
   scans_.Publish(
       [&](int, v1::Scan* m) { BuildScan(scan, scan_sequence, scan_number, transform_.sensor_frame_id(), m); }, start);
@@ -130,9 +131,7 @@ void LivePublisher::OnScan(const perception::LaserScan& scan, uint64_t scan_sequ
       start);
   const absl::Time end = clock_->Now();
   publish_latency_->Observe(absl::ToDoubleSeconds(end - start));
-  const double duration = scan.beam_time_offset_s.empty() ? 0.0 : scan.beam_time_offset_s.back();
-  end_to_end_latency_->Observe(
-      std::max(0.0, absl::ToDoubleSeconds(end - scan.acquisition_time) - duration));
+  end_to_end_latency_->Observe(std::max(0.0, absl::ToDoubleSeconds(end - completed)));
 }
 
 v1::TargetLock LivePublisher::TargetLockFrame(const following::LockSnapshot& s,

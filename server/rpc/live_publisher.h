@@ -29,9 +29,11 @@ class LivePublisher final : public following::FollowingListener {
 
   // After the pipeline ran on `scan`, the `scan_sequence`-th scan the daemon
   // processed (`scan_number`: the source's own counter; `pose`: the sensor
-  // in the fixed frame).
+  // in the fixed frame; `completed`: when the scan was complete, on this
+  // host's clock, for the end-to-end latency).
   void OnScan(const perception::LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
-              const std::optional<tracking::SensorPose>& pose, const PipelineOutput& out);
+              const std::optional<tracking::SensorPose>& pose, const PipelineOutput& out,
+              absl::Time completed);
   void OnTargetLock(const following::LockSnapshot& lock) override;
   void OnSetpoint(const following::VelocitySetpoint& sent) override;
 

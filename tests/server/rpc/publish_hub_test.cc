@@ -95,7 +95,7 @@ class PublishHubTest : public ::testing::Test {
     p.sensor_x = p.x = 2;
     p.sensor_y = p.y = 1;
     out.people.push_back(p);
-    hub_->OnScan(Scan(beams), seq, seq, std::nullopt, out);
+    hub_->OnScan(Scan(beams), seq, seq, std::nullopt, out, absl::Now());
   }
 
   // Waits until `n` subscribers are registered on the scans topic.
