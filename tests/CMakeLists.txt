@@ -98,9 +98,8 @@ add_test(NAME prometheus_test
 set_tests_properties(prometheus_test PROPERTIES
   ENVIRONMENT "${LEGD_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" TIMEOUT 300 LABELS integration)
 
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME deploy_test
-  COMMAND ${Python3_EXECUTABLE} -m unittest -v deploy_test
+  COMMAND /usr/bin/python3 -m unittest -v deploy_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/deploy)
 set_tests_properties(deploy_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 120
   LABELS deploy)

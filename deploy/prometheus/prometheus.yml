@@ -1,4 +1,5 @@
-# Prometheus scrape config for legd (used by deploy/docker-compose.yml).
+# Prometheus config for one robot (deploy/docker-compose.yml, host network):
+# scrapes legd on the same host and loads the shipped rules.
 global:
   scrape_interval: 5s
   evaluation_interval: 5s
@@ -9,4 +10,4 @@ rule_files:
 scrape_configs:
   - job_name: legd
     static_configs:
-      - targets: ["legd:9464"]
+      - targets: ["127.0.0.1:9464"]

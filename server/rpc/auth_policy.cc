@@ -51,9 +51,12 @@ absl::StatusOr<AuthPolicy> AuthPolicy::FromConfig(const v1::ServerConfig& server
     return absl::NotFoundError(
         absl::StrCat("server.auth_token_file '", path, "': ", std::strerror(errno)));
   }
-  if ((st.st_mode & 077) != 0) {
+  // Others must not read or write it, nor the group write it. A group may
+  // read it: container platforms hand secrets to a service through its
+  // group (Kubernetes fsGroup), as /etc/ssl/private does.
+  if ((st.st_mode & 0026) != 0) {
     return absl::PermissionDeniedError(absl::StrFormat(
-        "server.auth_token_file '%s' is readable by others (mode %04o); run chmod 600 on it",
+        "server.auth_token_file '%s' is open to others (mode %04o); run chmod 600 on it",
         path, st.st_mode & 07777));
   }
   std::ifstream in(path);

@@ -30,8 +30,8 @@ class AuthPolicy {
       : token_(std::move(token)), streams_need_token_(streams_need_token) {}
 
   // From server.auth_token_file: the first line, at least 16 characters, in
-  // a file nobody but its owner can read (PERMISSION_DENIED otherwise,
-  // naming the file and the fix).
+  // a file others can neither read nor write and its group cannot write
+  // (PERMISSION_DENIED otherwise, naming the file and the fix).
   static absl::StatusOr<AuthPolicy> FromConfig(const v1::ServerConfig& server);
 
   // `authorization`: the request's authorization metadata, if any.

@@ -7,11 +7,15 @@ every shared library the built binaries load, the shipped legd config parses,
 and the Prometheus config passes promtool.
 """
 
+import json
 import os
 import re
 import shlex
 import subprocess
+import tempfile
 import unittest
+
+import yaml
 
 SOURCE = os.environ.get("LEGD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 BIN = os.environ.get("LEGD_BIN_DIR", os.path.join(SOURCE, "build", "bin"))
@@ -151,13 +155,161 @@ class ShippedConfigTest(unittest.TestCase):
                            capture_output=True, text=True, timeout=60)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
 
-    def test_compose_runs_legd_and_prometheus_with_existing_files(self):
-        text = read("deploy/docker-compose.yml")
-        self.assertRegex(text, r"(?m)^  legd:")
-        self.assertRegex(text, r"(?m)^  prometheus:")
-        for src in re.findall(r"-\s+\./(\S+?):/", text):
-            self.assertTrue(os.path.exists(os.path.join(SOURCE, "deploy", src)), src)
-        self.assertIn("dockerfile: Dockerfile", text)
+    def test_compose_runs_legd_prometheus_and_grafana_pinned_with_existing_files(self):
+        compose = yaml.safe_load(read("deploy/docker-compose.yml"))
+        services = compose["services"]
+        self.assertEqual(set(services), {"legd", "prometheus", "grafana"})
+        for name, svc in services.items():
+            image = svc["image"]
+            tag = image.rpartition(":")[2]
+            self.assertTrue(":" in image and tag != "latest" and re.match(r"v?\d+\.\d+\.\d+$", tag),
+                            "%s: image %s is not pinned to a version" % (name, image))
+            for volume in svc.get("volumes", []):
+                src = volume.split(":")[0]
+                if src.startswith("./"):
+                    self.assertTrue(os.path.exists(os.path.join(SOURCE, "deploy", src)), src)
+        legd = services["legd"]
+        self.assertEqual(legd["build"]["dockerfile"], "Dockerfile")
+        # The LiDAR's network and the motor controller's serial port.
+        self.assertEqual(legd["network_mode"], "host")
+        self.assertTrue(any(d.endswith(":/dev/roboclaw") for d in legd["devices"]))
+        self.assertIn("dialout", legd["group_add"])
+        self.assertTrue(legd["read_only"])
+        self.assertEqual(legd["cap_drop"], ["ALL"])
+        # Prometheus loads the rules it is given.
+        prom_volumes = " ".join(services["prometheus"]["volumes"])
+        self.assertIn("rules.yml:/etc/prometheus/rules.yml", prom_volumes)
+
+    def test_prometheus_rules_pass_promtool_check_and_their_unit_tests(self):
+        rules = os.path.join(SOURCE, "deploy", "prometheus", "rules.yml")
+        r = subprocess.run(["promtool", "check", "rules", rules], capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        names = {rule.get("alert") for g in yaml.safe_load(read("deploy/prometheus/rules.yml"))["groups"]
+                 for rule in g["rules"]}
+        self.assertTrue({"LegdLidarDisconnected", "LegdStreamDrops", "LegdLatencyAboveScanPeriod",
+                         "LegdTargetLost"} <= names, names)
+        r = subprocess.run(["promtool", "test", "rules", "prometheus_rules_test.yml"],
+                           capture_output=True, text=True, timeout=60,
+                           cwd=os.path.join(SOURCE, "tests", "deploy"))
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
+    def test_grafana_dashboard_and_provisioning_fit_together(self):
+        with open(os.path.join(SOURCE, "deploy", "grafana", "dashboards", "legd.json")) as f:
+            dash = json.load(f)
+        ds = yaml.safe_load(read("deploy/grafana/provisioning/datasources/prometheus.yml"))["datasources"][0]
+        provider = yaml.safe_load(read("deploy/grafana/provisioning/dashboards/legd.yml"))["providers"][0]
+        compose = yaml.safe_load(read("deploy/docker-compose.yml"))
+        grafana_volumes = compose["services"]["grafana"]["volumes"]
+        self.assertIn("./grafana/dashboards:%s:ro" % provider["options"]["path"], grafana_volumes)
+        titles = [p["title"] for p in dash["panels"]]
+        for want in ("Scan rate", "Stage latency p50", "Stage latency p99", "MOTA", "MOTP",
+                     "Stream drops", "Target lock", "Velocity setpoint"):
+            self.assertTrue(any(t.startswith(want) for t in titles), want)
+        cells = set()
+        for p in dash["panels"]:
+            self.assertEqual(p["datasource"]["uid"], ds["uid"], p["title"])
+            self.assertTrue(p["targets"], p["title"])
+            g = p["gridPos"]
+            for x in range(g["x"], g["x"] + g["w"]):
+                for y in range(g["y"], g["y"] + g["h"]):
+                    self.assertNotIn((x, y), cells, "panels overlap at %s" % p["title"])
+                    cells.add((x, y))
+        # The expressions themselves are evaluated by a real Prometheus in
+        # tests/integration/prometheus_test.py.
+
+    def test_systemd_unit_verifies_and_is_hardened(self):
+        unit = read("deploy/systemd/legd.service")
+        for directive in ("NoNewPrivileges=yes", "ProtectSystem=strict", "DynamicUser=yes",
+                          "CapabilityBoundingSet=\n", "DevicePolicy=closed", "RestrictAddressFamilies=",
+                          "SystemCallFilter=@system-service", "Restart=on-failure", "RestartPreventExitStatus=2"):
+            self.assertIn(directive, unit + "\n")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "legd.service")
+            with open(path, "w") as f:
+                f.write(unit.replace("/usr/local/bin/legd", os.path.join(BIN, "legd")))
+            r = subprocess.run(["systemd-analyze", "verify", path], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertNotIn("legd.service", r.stderr)
+            # Exposure at most 2.0 of 10 ("OK" is below 4.0).
+            r = subprocess.run(["systemd-analyze", "security", "--offline=yes", "--threshold=20", path],
+                               capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stdout[-400:] + r.stderr)
+
+    def test_kubernetes_manifests_describe_a_hardened_daemonset_per_robot(self):
+        kdir = os.path.join(SOURCE, "deploy", "kubernetes")
+        kust = yaml.safe_load(read("deploy/kubernetes/kustomization.yaml"))
+        docs = {}
+        for res in kust["resources"]:
+            with open(os.path.join(kdir, res)) as f:
+                for doc in yaml.safe_load_all(f):
+                    docs[(doc["kind"], doc["metadata"]["name"])] = doc
+                    self.assertEqual(doc["metadata"].get("namespace", "legd"), "legd", res)
+        ds = docs[("DaemonSet", "legd")]
+        pod = ds["spec"]["template"]
+        self.assertEqual(ds["spec"]["selector"]["matchLabels"], {
+            k: v for k, v in pod["metadata"]["labels"].items() if k in ds["spec"]["selector"]["matchLabels"]})
+        spec = pod["spec"]
+        self.assertTrue(spec["hostNetwork"])
+        self.assertIn("legd.io/robot", spec["nodeSelector"])
+        self.assertTrue(spec["securityContext"]["runAsNonRoot"])
+        (c,) = spec["containers"]
+        self.assertNotIn(":latest", c["image"])
+        self.assertIn(":", c["image"])
+        sc = c["securityContext"]
+        self.assertFalse(sc["allowPrivilegeEscalation"])
+        self.assertTrue(sc["readOnlyRootFilesystem"])
+        self.assertFalse(sc.get("privileged", False))
+        self.assertEqual(sc["capabilities"]["drop"], ["ALL"])
+        self.assertIn("limits", c["resources"])
+        for probe in ("readinessProbe", "livenessProbe"):
+            self.assertIn("health", c[probe]["exec"]["command"])
+        ports = {p["name"]: p["containerPort"] for p in c["ports"]}
+        self.assertEqual(ports, {"grpc": 50051, "metrics": 9464})
+        volumes = {v["name"]: v for v in spec["volumes"]}
+        mounts = {m["name"]: m for m in c["volumeMounts"]}
+        self.assertEqual(set(volumes), set(mounts))
+        self.assertEqual(volumes["roboclaw"]["hostPath"]["type"], "CharDevice")
+        # The token: a secret legd can read and others cannot.
+        self.assertEqual(volumes["token"]["secret"]["defaultMode"] & 0o026, 0)
+        token_arg = [a for a in c["args"] if a.startswith("--auth_token_file=")]
+        self.assertEqual(len(token_arg), 1)
+        self.assertTrue(token_arg[0].split("=", 1)[1].startswith(mounts["token"]["mountPath"] + "/"))
+        # The config the pods get is a valid legd config.
+        config = docs[("ConfigMap", "legd-config")]["data"]["legd.textproto"]
+        config_arg = [a for a in c["args"] if a.startswith("--config=")][0].split("=", 1)[1]
+        self.assertEqual(os.path.dirname(config_arg), mounts["config"]["mountPath"])
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "legd.textproto")
+            with open(path, "w") as f:
+                f.write(config)
+            r = subprocess.run([os.path.join(BIN, "legd"), "--config=" + path, "--print_config"],
+                               capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn('metrics_address: "0.0.0.0:9464"', r.stdout)
+        # The Service selects the pods and names their ports.
+        svc = docs[("Service", "legd")]
+        for k, v in svc["spec"]["selector"].items():
+            self.assertEqual(pod["metadata"]["labels"][k], v)
+        for p in svc["spec"]["ports"]:
+            self.assertIn(p["targetPort"], ports)
+        # The fleet scrape config is a valid Prometheus config (with the
+        # shipped rules where the rules ConfigMap would be mounted).
+        prom = yaml.safe_load(docs[("ConfigMap", "legd-prometheus")]["data"]["prometheus.yml"])
+        keep = [r for r in prom["scrape_configs"][0]["relabel_configs"] if r.get("action") == "keep"]
+        self.assertTrue(any(r["regex"] == "metrics" for r in keep))
+        job = prom["scrape_configs"][0]
+        self.assertEqual(job["kubernetes_sd_configs"][0]["role"], "pod")
+        # Debian's Prometheus is built without Kubernetes discovery, so
+        # promtool checks the rest with the discovery swapped for a target.
+        del job["kubernetes_sd_configs"]
+        job["static_configs"] = [{"targets": ["127.0.0.1:9464"]}]
+        with tempfile.TemporaryDirectory() as d:
+            prom["rule_files"] = [os.path.join(SOURCE, "deploy", "prometheus", "rules.yml")]
+            path = os.path.join(d, "prometheus.yml")
+            with open(path, "w") as f:
+                yaml.safe_dump(prom, f)
+            r = subprocess.run(["promtool", "check", "config", path], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
 
 
 if __name__ == "__main__":

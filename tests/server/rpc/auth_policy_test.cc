@@ -116,6 +116,13 @@ TEST_F(TokenFileTest, RefusesAFileOthersCanRead) {
   EXPECT_THAT(p.status().message(), Not(HasSubstr(kToken)));
 }
 
+TEST_F(TokenFileTest, AcceptsAGroupReadableFileAsPlatformsMountSecrets) {
+  EXPECT_TRUE(AuthPolicy::FromConfig(Config(Write(kToken, 0440))).ok());
+  EXPECT_EQ(AuthPolicy::FromConfig(Config(Write(kToken, 0660))).status().code(),
+            absl::StatusCode::kPermissionDenied)
+      << "a group that can write the token can replace it";
+}
+
 TEST_F(TokenFileTest, RefusesShortTokensAndMissingFiles) {
   auto shortp = AuthPolicy::FromConfig(Config(Write("short\n", 0600)));
   EXPECT_EQ(shortp.status().code(), absl::StatusCode::kInvalidArgument);
