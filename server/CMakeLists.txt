@@ -49,6 +49,23 @@ target_link_libraries(legd_rpc
   PUBLIC legd_core legd_pipeline legd_following gRPC::grpc++
   PRIVATE gRPC::grpc++_reflection legd_warnings)
 
+# The live view: civetweb, the page and script compiled in.
+set(_web_srcs)
+foreach(a index.html app.js style.css)
+  string(REPLACE "." "_" _sym "web_${a}")
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/embedded_${_sym}.cc)
+  add_custom_command(OUTPUT ${_out}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/web/assets/${a} -DOUTPUT=${_out}
+      -DSYMBOL=${_sym} -P ${PROJECT_SOURCE_DIR}/cmake/legd_embed_file.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/assets/${a} ${PROJECT_SOURCE_DIR}/cmake/legd_embed_file.cmake
+    COMMENT "Embedding server/web/assets/${a}")
+  list(APPEND _web_srcs ${_out})
+endforeach()
+add_library(legd_web STATIC web/view_frame.cc web/web_server.cc ${_web_srcs})
+target_link_libraries(legd_web
+  PUBLIC legd_rpc legd_evaluation nlohmann_json::nlohmann_json
+  PRIVATE legd_net civetweb::civetweb legd_warnings)
+
 add_library(legd_app STATIC
   app/bag_replay_source.cc
   app/capture_replay_source.cc
@@ -61,7 +78,7 @@ add_library(legd_app STATIC
   app/scan_processor.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_sim_device legd_sim_scenarios legd_following legd_motors legd_roboclaw legd_evaluation
+  PUBLIC legd_core legd_rpc legd_web legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_sim_device legd_sim_scenarios legd_following legd_motors legd_roboclaw legd_evaluation
          legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 

@@ -48,6 +48,9 @@ ABSL_FLAG(std::optional<std::string>, tls_client_ca_file, std::nullopt,
 ABSL_FLAG(std::optional<std::string>, auth_token_file, std::nullopt,
           "File (mode 600) whose first line is the bearer token control RPCs need; without it, "
           "control RPCs are accepted from loopback only");
+ABSL_FLAG(std::optional<std::string>, web_address, std::nullopt,
+          "Live view in the browser, host:port (default 127.0.0.1:8080, or the config's "
+          "server.web_address); none turns it off");
 ABSL_FLAG(bool, print_config, false,
           "Print the complete effective config as text proto and exit");
 ABSL_FLAG(std::string, ready_file, "",
@@ -62,7 +65,8 @@ bool WriteReadyFile(const std::string& path, const legd::LegdApp& app) {
   {
     std::ofstream out(tmp, std::ios::trunc);
     out << "{\"grpc_address\": \"" << app.grpc_listen_address() << "\", \"metrics_address\": \""
-        << app.metrics_listen_address() << "\", \"pid\": " << getpid() << "}\n";
+        << app.metrics_listen_address() << "\", \"web_address\": \"" << app.web_listen_address()
+        << "\", \"pid\": " << getpid() << "}\n";
     if (!out) return false;
   }
   return std::rename(tmp.c_str(), path.c_str()) == 0;
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
   overrides.tls_key_file = absl::GetFlag(FLAGS_tls_key_file);
   overrides.tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca_file);
   overrides.auth_token_file = absl::GetFlag(FLAGS_auth_token_file);
+  overrides.web_address = absl::GetFlag(FLAGS_web_address);
   if (const auto level = absl::GetFlag(FLAGS_log_level)) {
     legd::v1::LogLevel parsed;
     if (auto s = legd::ParseLogLevel(*level, &parsed); !s.ok()) {
@@ -127,6 +132,9 @@ int main(int argc, char** argv) {
   }
   log->info("serving gRPC on {} and metrics on http://{}/metrics", (*app)->grpc_listen_address(),
             (*app)->metrics_listen_address());
+  if (!(*app)->web_listen_address().empty()) {
+    log->info("live view on http://{}/", (*app)->web_listen_address());
+  }
   if (const std::string ready = absl::GetFlag(FLAGS_ready_file); !ready.empty()) {
     if (!WriteReadyFile(ready, **app)) {
       log->critical("cannot write --ready_file {}", ready);

@@ -52,6 +52,9 @@ legd_test(rpc_test LABELS unit SOURCES
   server/rpc/publish_hub_test.cc
   server/rpc/request_validation_test.cc
   LIBS legd_rpc legd_client)
+legd_test(web_test LABELS unit SOURCES
+  server/web/view_frame_test.cc
+  LIBS legd_web)
 legd_test(client_test LABELS unit SOURCES
   client/frame_text_test.cc
   client/status_text_test.cc
@@ -89,6 +92,14 @@ add_test(NAME rpc_python_test
 set_tests_properties(rpc_python_test PROPERTIES
   ENVIRONMENT "${LEGD_TEST_ENV};LEGD_PROTOC=$<TARGET_FILE:protobuf::protoc>;LEGD_GRPC_PYTHON_PLUGIN=${GRPC_PYTHON_PLUGIN};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 180 LABELS integration)
+
+# The live view in headless Chromium (Debian's chromium and chromium-driver).
+add_test(NAME live_view_test
+  COMMAND /usr/bin/python3 -m unittest -v live_view_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+set_tests_properties(live_view_test PROPERTIES
+  ENVIRONMENT "${LEGD_TEST_ENV};LEGD_PROTOC=$<TARGET_FILE:protobuf::protoc>;LEGD_GRPC_PYTHON_PLUGIN=${GRPC_PYTHON_PLUGIN};LEGD_ARTIFACT_DIR=${CMAKE_BINARY_DIR}/test-artifacts;PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 240 LABELS integration)
 
 # A real Prometheus (Debian's) scraping legd: MOTA/MOTP equal legd-eval, the
 # shipped rules and every Grafana dashboard expression evaluate.

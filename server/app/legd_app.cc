@@ -1,5 +1,6 @@
 #include "server/app/legd_app.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <fstream>
@@ -22,6 +23,8 @@
 #include "server/common/logging.h"
 #include "server/config/source_uri.h"
 #include "server/rpc/proto_enums.h"
+#include "server/web/view_frame.h"
+#include "absl/strings/strip.h"
 
 namespace legd {
 namespace {
@@ -41,7 +44,8 @@ LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const 
       components_(clock, &metrics_),
       auth_(std::move(auth)),
       limiter_(config.server().max_streams_per_connection()),
-      publisher_(config.robot(), config.following().lock(), clock, &metrics_) {}
+      publisher_(config.robot(), config.following().lock(), clock, &metrics_),
+      view_frames_(config.robot()) {}
 
 absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
                                                         const std::string& config_file,
@@ -65,6 +69,8 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   app->components_.Set("metrics", v1::COMPONENT_STATE_RUNNING,
                        absl::StrCat("http://", app->metrics_http_->listen_address(), "/metrics"));
 
+  // The live view controls following, so it starts once following has
+  // (the source starts it), and before the source delivers the first scan.
   if (auto s = app->StartSource(); !s.ok()) return s;
 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
@@ -102,7 +108,8 @@ absl::Status LegdApp::StartSource() {
     // Without a source the pipeline has nothing to run on; say so rather
     // than pretend.
     components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
-    return StartFollowing(nullptr);
+    if (auto s = StartFollowing(nullptr); !s.ok()) return s;
+    return StartWeb();
   }
   const auto config_error = [](const absl::Status& s) {
     return absl::Status(s.code() == absl::StatusCode::kNotFound ? s.code()
@@ -112,7 +119,10 @@ absl::Status LegdApp::StartSource() {
   auto parsed = ParseSourceUri(uri);
   if (!parsed.ok()) return config_error(parsed.status());
   ScanSourceInterface::FrameCallback on_frame = [this](const drivers::AnnotatedFrame& f, size_t k) {
-    const absl::Time completed = f.completed_time == absl::InfinitePast() ? clock_->Now() : f.completed_time;
+    // A scan is complete by the time it arrives at the latest: a sensor clock
+    // mapped a few milliseconds ahead must not make latencies negative.
+    const absl::Time arrived = clock_->Now();
+    const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
     const drivers::AnnotatedFrame* frame = &f;
     drivers::AnnotatedFrame with_pose;
     if (!f.sensor_pose && following_ != nullptr) {
@@ -127,6 +137,7 @@ absl::Status LegdApp::StartSource() {
     const uint64_t scan_sequence = processor_->scans();
     publisher_.OnScan(frame->scan, scan_sequence, frame->scan.sequence, frame->sensor_pose, out, completed);
     if (following_ != nullptr) following_->OnScan(*frame, out, scan_sequence);
+    PublishView(*frame, out, scan_sequence, absl::ToDoubleSeconds(clock_->Now() - completed));
   };
   ScanSourceInterface::StateCallback on_state = [this](v1::ComponentState state,
                                                        const std::string& detail) {
@@ -174,6 +185,7 @@ absl::Status LegdApp::StartSource() {
   if (!processor.ok()) return processor.status();
   processor_ = std::move(*processor);
   if (auto s = StartFollowing(source.get()); !s.ok()) return s;
+  if (auto s = StartWeb(); !s.ok()) return s;
   components_.Set("source", v1::COMPONENT_STATE_STARTING, absl::StrCat("opening ", uri));
   source_ = std::move(source);
   source_->Start();
@@ -209,6 +221,49 @@ absl::Status LegdApp::StartFollowing(ScanSourceInterface* source) {
   return absl::OkStatus();
 }
 
+absl::Status LegdApp::StartWeb() {
+  const std::string& address = config_.server().web_address();
+  if (address.empty() || address == "none") {
+    components_.Set("web", v1::COMPONENT_STATE_DISABLED, "live view off (server.web_address)");
+    return absl::OkStatus();
+  }
+  web::WebServer::Options o;
+  o.address = address;
+  auto w = web::WebServer::Start(o, &auth_, following_.get(), clock_, &metrics_);
+  if (!w.ok()) {
+    components_.Set("web", v1::COMPONENT_STATE_FAILED, std::string(w.status().message()));
+    return w.status();
+  }
+  web_ = std::move(*w);
+  web_listen_address_ = web_->listen_address();
+  components_.Set("web", v1::COMPONENT_STATE_RUNNING, absl::StrCat("http://", web_listen_address_, "/"));
+  return absl::OkStatus();
+}
+
+void LegdApp::PublishView(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+                          double latency_s) {
+  view_latency_.Add(latency_s);
+  if (web_ == nullptr || following_ == nullptr || !web_->WantsFrame()) return;
+  web::ViewInputs in;
+  in.scan = &frame.scan;
+  in.scan_sequence = scan_sequence;
+  in.sensor_pose = frame.sensor_pose;
+  in.out = &out;
+  in.lock = following_->Snapshot();
+  in.setpoint = following_->LastSent();
+  in.scan_rate_hz = processor_->scan_rate_hz();
+  in.latency_p50_ms = 1000 * view_latency_.Quantile(0.5);
+  in.latency_p99_ms = 1000 * view_latency_.Quantile(0.99);
+  for (const auto& t : publisher_.Stats()) in.dropped_frames += t.dropped;
+  for (const auto& c : components_.Snapshot()) {
+    in.components.push_back({c.name, std::string(absl::StripPrefix(v1::ComponentState_Name(c.state), "COMPONENT_STATE_")),
+                             c.detail});
+  }
+  if (processor_->mot_running().ground_truth > 0) in.mot = processor_->mot_running();
+  in.token_required = auth_.has_token();
+  web_->Publish(web::BuildViewFrame(in, view_frames_, config_.following()).dump());
+}
+
 void LegdApp::RegisterBuildMetrics() {
   metrics_
       .NewGaugeFamily("legd_build_info", "Always 1; the labels say which legd build is running")
@@ -237,6 +292,8 @@ void LegdApp::Stop() {
   // Sources stop before the servers, so no scan is processed half-way
   // through the shutdown.
   if (source_ != nullptr) source_->Stop();
+  web_.reset();
+  if (!web_listen_address_.empty()) components_.Set("web", v1::COMPONENT_STATE_STOPPED);
   // Streams end with a clear status rather than a cancellation.
   publisher_.CloseAll(absl::UnavailableError("legd is shutting down"));
   // The metrics server stops beside the gRPC shutdown (its civetweb stop is
@@ -307,7 +364,9 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
 std::string LegdApp::HeartbeatLine() const {
   const int64_t up = absl::ToInt64Seconds(clock_->Now() - start_time_);
   std::string line = absl::StrCat("legd up ", up, "s | grpc ", grpc_listen_address_, " | metrics ",
-                                  metrics_listen_address_, " | ", components_.Summary());
+                                  metrics_listen_address_);
+  if (!web_listen_address_.empty()) absl::StrAppend(&line, " | view http://", web_listen_address_, "/");
+  absl::StrAppend(&line, " | ", components_.Summary());
   if (processor_ != nullptr) {
     absl::StrAppend(&line, " | scans ", processor_->scans(), " people ", processor_->people());
     if (const double mota = processor_->mota(); !std::isnan(mota)) {

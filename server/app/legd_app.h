@@ -19,6 +19,8 @@
 #include "server/rpc/live_publisher.h"
 #include "server/rpc/perception_service.h"
 #include "server/rpc/stream_limiter.h"
+#include "server/web/latency_window.h"
+#include "server/web/web_server.h"
 #include "server/rpc/grpc_server.h"
 #include "server/rpc/status_provider_interface.h"
 
@@ -47,6 +49,8 @@ class LegdApp final : public StatusProviderInterface {
 
   const std::string& grpc_listen_address() const { return grpc_listen_address_; }
   const std::string& metrics_listen_address() const { return metrics_listen_address_; }
+  // "" when the live view is off.
+  const std::string& web_listen_address() const { return web_listen_address_; }
 
  private:
   LegdApp(const v1::DaemonConfig& config, std::string config_file, const Clock* clock,
@@ -54,6 +58,10 @@ class LegdApp final : public StatusProviderInterface {
   void RegisterBuildMetrics();
   absl::Status StartSource();
   absl::Status StartFollowing(ScanSourceInterface* source);
+  absl::Status StartWeb();
+  // The live view's frame of this scan, when a browser wants one.
+  void PublishView(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+                   double latency_s);
 
   const v1::DaemonConfig config_;
   const std::string config_file_;
@@ -64,6 +72,7 @@ class LegdApp final : public StatusProviderInterface {
   const rpc::AuthPolicy auth_;
   rpc::StreamLimiter limiter_;
   rpc::LivePublisher publisher_;
+  const rpc::FrameTransform view_frames_;
   // Declared before grpc_, so they outlive the server that calls them.
   std::unique_ptr<DaemonService> daemon_service_;
   std::unique_ptr<rpc::PerceptionService> perception_service_;
@@ -72,10 +81,14 @@ class LegdApp final : public StatusProviderInterface {
   std::unique_ptr<GrpcServer> grpc_;
   std::unique_ptr<ScanProcessor> processor_;
   std::unique_ptr<FollowingRunner> following_;
+  // Before source_: the scan thread publishes to it.
+  std::unique_ptr<web::WebServer> web_;
+  web::LatencyWindow view_latency_;  // scan thread only
   std::unique_ptr<ScanSourceInterface> source_;
   // Copied at start so status and heartbeat never touch a server being stopped.
   std::string grpc_listen_address_;
   std::string metrics_listen_address_;
+  std::string web_listen_address_;
   bool stopped_ = false;
 };
 

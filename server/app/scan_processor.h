@@ -42,6 +42,8 @@ class ScanProcessor {
   // Running MOTA since start, NaN before any ground truth (or when the
   // protocol ignores false positives).
   double mota() const { return mota_.load(); }
+  // The running CLEAR MOT figures; the scan thread only (Process's caller).
+  const evaluation::MotSummary& mot_running() const { return last_; }
 
  private:
   ScanProcessor() = default;

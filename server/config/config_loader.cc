@@ -11,6 +11,7 @@
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
 #include "server/config/config_validator.h"
+#include "server/config/host_port.h"
 
 namespace legd {
 namespace {
@@ -47,6 +48,11 @@ absl::Status CheckServerSecurity(const v1::ServerConfig& server) {
   if (!server.tls_client_ca_file().empty() && server.tls_cert_file().empty()) {
     return absl::InvalidArgumentError(
         "server.tls_client_ca_file (mutual TLS) needs server.tls_cert_file and server.tls_key_file");
+  }
+  if (const std::string& w = server.web_address(); !w.empty() && w != "none") {
+    if (auto hp = ParseHostPort(w); !hp.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("server.web_address: ", hp.status().message()));
+    }
   }
   if (server.require_token_for_streams() && server.auth_token_file().empty()) {
     return absl::InvalidArgumentError(
@@ -104,6 +110,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   if (overrides.tls_key_file) server->set_tls_key_file(*overrides.tls_key_file);
   if (overrides.tls_client_ca_file) server->set_tls_client_ca_file(*overrides.tls_client_ca_file);
   if (overrides.auth_token_file) server->set_auth_token_file(*overrides.auth_token_file);
+  if (overrides.web_address) server->set_web_address(*overrides.web_address);
   MaterializeDefaults(&config);
   absl::Status s = ValidateConfig(config);
   if (s.ok()) s = CheckServerSecurity(config.server());

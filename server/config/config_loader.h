@@ -32,6 +32,7 @@ struct DaemonConfigOverrides {
   std::optional<std::string> tls_key_file;
   std::optional<std::string> tls_client_ca_file;
   std::optional<std::string> auth_token_file;
+  std::optional<std::string> web_address;
 };
 
 // Cross-field rules of the server's security settings (TLS pairs, mutual

@@ -157,7 +157,7 @@ TEST_F(DaemonIntegrationTest, SigintAlsoStops) {
 
 TEST_F(DaemonIntegrationTest, SecondInstanceOnSamePortFails) {
   const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=" + daemon_->grpc_address(),
-                             "--metrics_address=127.0.0.1:0"},
+                             "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0"},
                             dir_, absl::Seconds(10));
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_THAT(r.err, HasSubstr("address already in use"));
@@ -170,10 +170,26 @@ TEST_F(DaemonIntegrationTest, SecondInstanceOnSamePortFails) {
 
 TEST_F(DaemonIntegrationTest, SecondInstanceOnSameMetricsPortFails) {
   const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                             "--metrics_address=" + daemon_->metrics_address()},
+                             "--metrics_address=" + daemon_->metrics_address(), "--web_address=127.0.0.1:0"},
                             dir_, absl::Seconds(10));
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_THAT(r.err, HasSubstr("cannot serve metrics"));
+}
+
+TEST_F(DaemonIntegrationTest, SecondInstanceOnSameWebPortFails) {
+  auto st = client::LegdClient(daemon_->grpc_address(), absl::Seconds(5)).GetStatus();
+  ASSERT_TRUE(st.ok()) << st.status();
+  std::string web;
+  for (const auto& c : st->components()) {
+    if (c.name() == "web") web = c.detail();  // http://127.0.0.1:PORT/
+  }
+  ASSERT_FALSE(web.empty());
+  const std::string address = web.substr(7, web.size() - 8);
+  const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+                             "--web_address=" + address},
+                            dir_, absl::Seconds(10));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("live view"));
 }
 
 TEST(DaemonStartupTest, BadConfigExitsWithCodeTwoNamingTheField) {

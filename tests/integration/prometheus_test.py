@@ -12,7 +12,6 @@ import json
 import math
 import os
 import shutil
-import socket
 import subprocess
 import tempfile
 import time
@@ -20,25 +19,11 @@ import unittest
 import urllib.parse
 import urllib.request
 
+from legd_testing import free_port, wait_for
+
 SOURCE = os.environ["LEGD_SOURCE_DIR"]
 BIN = os.environ["LEGD_BIN_DIR"]
 SCAN_PERIOD_S = 0.05
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_for(predicate, timeout, what):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.2)
-    raise AssertionError("timed out waiting for " + what)
 
 
 class PrometheusScrapesLegd(unittest.TestCase):
@@ -57,7 +42,7 @@ class PrometheusScrapesLegd(unittest.TestCase):
         cls.legd_log = open(os.path.join(cls.dir, "legd.log"), "w")
         cls.legd = subprocess.Popen(
             [os.path.join(BIN, "legd"), "--config=" + config, "--grpc_address=127.0.0.1:0",
-             "--metrics_address=127.0.0.1:0", "--ready_file=" + ready, "--lidar=bag://" + cls.bag],
+             "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--ready_file=" + ready, "--lidar=bag://" + cls.bag],
             stdout=cls.legd_log, stderr=subprocess.STDOUT)
         cls.procs.append(cls.legd)
         wait_for(lambda: os.path.exists(ready), 20, "legd to serve")

@@ -15,34 +15,15 @@ import tempfile
 import time
 import unittest
 
+import legd_stubs
+
 SOURCE = os.environ["LEGD_SOURCE_DIR"]
 BIN = os.environ["LEGD_BIN_DIR"]
-PROTOC = os.environ.get("LEGD_PROTOC", "/usr/bin/protoc")
-PLUGIN = os.environ.get("LEGD_GRPC_PYTHON_PLUGIN", "/usr/bin/grpc_python_plugin")
 
 WORK = tempfile.mkdtemp(prefix="legd_py_")
 
 
-def generate_stubs():
-    proto_root = os.path.join(SOURCE, "proto")
-    files = [os.path.join(proto_root, "legd", "v1", f)
-             for f in sorted(os.listdir(os.path.join(proto_root, "legd", "v1"))) if f.endswith(".proto")]
-    # The health protocol under another path: generated as grpc/health/v1 it
-    # would clash with the installed grpc package.
-    health_root = os.path.join(WORK, "health_proto")
-    os.makedirs(os.path.join(health_root, "health_check"))
-    shutil.copy(os.path.join(proto_root, "grpc", "health", "v1", "health.proto"),
-                os.path.join(health_root, "health_check", "health.proto"))
-    files.append(os.path.join(health_root, "health_check", "health.proto"))
-    out = os.path.join(WORK, "gen")
-    os.makedirs(out)
-    subprocess.run([PROTOC, "-I", proto_root, "-I", health_root, "--python_out", out, "--grpc_python_out", out,
-                    "--plugin=protoc-gen-grpc_python=" + PLUGIN] + files, check=True)
-    # protoc makes no __init__.py; Python 3 namespace packages need none.
-    sys.path.insert(0, out)
-
-
-generate_stubs()
+legd_stubs.generate(WORK)
 import grpc  # noqa: E402
 from health_check import health_pb2, health_pb2_grpc  # noqa: E402
 from legd.v1 import daemon_pb2, daemon_pb2_grpc  # noqa: E402
@@ -73,7 +54,7 @@ class LegdFromPython(unittest.TestCase):
         cls.log = open(os.path.join(WORK, "legd.log"), "w")
         cls.legd = subprocess.Popen(
             [os.path.join(BIN, "legd"), "--config=" + config, "--grpc_address=127.0.0.1:0",
-             "--metrics_address=127.0.0.1:0", "--ready_file=" + ready],
+             "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--ready_file=" + ready],
             stdout=cls.log, stderr=subprocess.STDOUT)
         deadline = time.monotonic() + 20
         while not os.path.exists(ready):

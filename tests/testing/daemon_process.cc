@@ -29,7 +29,7 @@ absl::StatusOr<std::unique_ptr<DaemonProcess>> DaemonProcess::Start(
   static int counter = 0;
   const std::string ready = absl::StrCat(work_dir, "/ready", ++counter, ".json");
   std::vector<std::string> argv = {BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                                   "--metrics_address=127.0.0.1:0",
+                                   "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0",
                                    absl::StrCat("--ready_file=", ready)};
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   auto d = std::unique_ptr<DaemonProcess>(new DaemonProcess());

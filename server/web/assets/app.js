@@ -1,0 +1,298 @@
+// legd live view: draws the frames legd pushes over /ws, top-down in the
+// robot base frame (x ahead, y left), and sends the controls to /api/*.
+// window.legdView exposes the state for tests and for debugging in the
+// browser console.
+"use strict";
+
+(function () {
+  const canvas = document.getElementById("canvas");
+  const ctx = canvas.getContext("2d");
+  const TRAIL = 40;                    // positions kept per track
+  const CLUSTER_COLOURS = ["#4fc3f7", "#ffb74d", "#81c784", "#ba68c8", "#e57373", "#fff176", "#4db6ac", "#f06292"];
+
+  const view = {
+    frames: 0,            // frames received
+    latest: null,         // the latest frame
+    drawn: null,          // the frame on screen (differs while paused)
+    paused: false,
+    scale: 80,            // pixels per metre
+    panX: 0, panY: 0,     // pixels
+    trails: new Map(),    // track id -> [{x, y}] in the fixed frame
+    token: sessionStorage.getItem("legd-token") || "",
+    connected: false,
+  };
+  window.legdView = view;
+
+  // World (base frame, metres) <-> canvas pixels: x ahead is up.
+  function toScreen(x, y) {
+    return [canvas.width / 2 + view.panX - y * view.scale, canvas.height / 2 + view.panY - x * view.scale];
+  }
+  function toWorld(px, py) {
+    return [(canvas.height / 2 + view.panY - py) / view.scale, (canvas.width / 2 + view.panX - px) / view.scale];
+  }
+  // For tests: where a base-frame point is, in CSS pixels of the canvas.
+  view.screenOf = function (x, y) {
+    const [px, py] = toScreen(x, y);
+    const ratio = canvas.width / canvas.clientWidth;
+    return { x: px / ratio, y: py / ratio };
+  };
+
+  function resize() {
+    const ratio = window.devicePixelRatio || 1;
+    canvas.width = Math.round(canvas.clientWidth * ratio);
+    canvas.height = Math.round(canvas.clientHeight * ratio);
+    draw();
+  }
+  window.addEventListener("resize", resize);
+
+  // Fixed frame <-> base frame, through the robot's pose in the frame.
+  function baseToFixed(pose, x, y) {
+    const c = Math.cos(pose.yaw), s = Math.sin(pose.yaw);
+    return { x: pose.x + c * x - s * y, y: pose.y + s * x + c * y };
+  }
+  function fixedToBase(pose, p) {
+    const c = Math.cos(pose.yaw), s = Math.sin(pose.yaw), dx = p.x - pose.x, dy = p.y - pose.y;
+    return [c * dx + s * dy, -s * dx + c * dy];
+  }
+
+  function onFrame(f) {
+    view.frames += 1;
+    view.latest = f;
+    const alive = new Set();
+    for (const t of f.tracks) {
+      alive.add(t.id);
+      const trail = view.trails.get(t.id) || [];
+      trail.push(baseToFixed(f.pose, t.x, t.y));
+      if (trail.length > TRAIL) trail.shift();
+      view.trails.set(t.id, trail);
+    }
+    for (const id of [...view.trails.keys()]) if (!alive.has(id)) view.trails.delete(id);
+    if (!view.paused) {
+      view.drawn = f;
+      draw();
+      panel(f);
+    }
+  }
+
+  function line(x0, y0, x1, y1) {
+    const [a, b] = toScreen(x0, y0), [c, d] = toScreen(x1, y1);
+    ctx.beginPath(); ctx.moveTo(a, b); ctx.lineTo(c, d); ctx.stroke();
+  }
+  function circle(x, y, r, fill) {
+    const [px, py] = toScreen(x, y);
+    ctx.beginPath(); ctx.arc(px, py, r, 0, 2 * Math.PI);
+    if (fill) ctx.fill(); else ctx.stroke();
+  }
+
+  function drawGrid() {
+    const [x0, y0] = toWorld(canvas.width, canvas.height), [x1, y1] = toWorld(0, 0);
+    const step = view.scale > 40 ? 1 : 5;
+    ctx.lineWidth = 1;
+    for (let gx = Math.floor(x0 / step) * step; gx <= x1; gx += step) {
+      ctx.strokeStyle = gx === 0 ? "#555" : "#262626"; line(gx, y0, gx, y1);
+    }
+    for (let gy = Math.floor(y0 / step) * step; gy <= y1; gy += step) {
+      ctx.strokeStyle = gy === 0 ? "#555" : "#262626"; line(x0, gy, x1, gy);
+    }
+    ctx.fillStyle = "#666"; ctx.font = `${11 * (window.devicePixelRatio || 1)}px sans-serif`;
+    const [lx, ly] = toScreen(step, 0);
+    ctx.fillText(`${step} m`, lx + 4, ly - 4);
+  }
+
+  function drawRobot(f) {
+    const g = f.geometry;
+    // Safe distance L_s.
+    ctx.strokeStyle = "#3a6"; ctx.setLineDash([6, 6]); ctx.lineWidth = 1.5;
+    const [cx, cy] = toScreen(0, 0);
+    ctx.beginPath(); ctx.arc(cx, cy, g.safe_distance_m * view.scale, 0, 2 * Math.PI); ctx.stroke();
+    ctx.setLineDash([]);
+    // Stop zone: the footprint ahead, widened by the margin.
+    const w = g.footprint_half_width_m + g.stop_margin_m, front = g.footprint_front_m + g.stop_margin_m;
+    ctx.strokeStyle = f.setpoint.limit_reason === "OBSTACLE" || f.setpoint.limit_reason === "SLOW_DOWN" ? "#e53" : "#a83";
+    const [ax, ay] = toScreen(front, w), [bx, by] = toScreen(0, -w);
+    ctx.strokeRect(Math.min(ax, bx), Math.min(ay, by), Math.abs(bx - ax), Math.abs(by - ay));
+    // The robot: a triangle pointing ahead.
+    ctx.fillStyle = "#ddd";
+    const [p0x, p0y] = toScreen(0.25, 0), [p1x, p1y] = toScreen(-0.15, 0.15), [p2x, p2y] = toScreen(-0.15, -0.15);
+    ctx.beginPath(); ctx.moveTo(p0x, p0y); ctx.lineTo(p1x, p1y); ctx.lineTo(p2x, p2y); ctx.closePath(); ctx.fill();
+  }
+
+  function draw() {
+    ctx.fillStyle = "#111"; ctx.fillRect(0, 0, canvas.width, canvas.height);
+    drawGrid();
+    const f = view.drawn;
+    if (!f) return;
+    const dpr = window.devicePixelRatio || 1;
+    drawRobot(f);
+    // Scan points, coloured by cluster (grey: no cluster).
+    const pts = f.points;
+    for (let i = 0; i < pts.x.length; i++) {
+      const c = pts.cluster[i];
+      ctx.fillStyle = c < 0 ? "#777" : CLUSTER_COLOURS[c % CLUSTER_COLOURS.length];
+      const [px, py] = toScreen(pts.x[i], pts.y[i]);
+      ctx.fillRect(px - dpr, py - dpr, 2 * dpr, 2 * dpr);
+    }
+    // Leg clusters with their score.
+    ctx.font = `${10 * dpr}px sans-serif`;
+    for (const c of f.clusters) {
+      if (!c.is_leg && c.score < 0.2) continue;
+      ctx.strokeStyle = c.is_leg ? "#4fc3f7" : "#555"; ctx.lineWidth = dpr;
+      circle(c.x, c.y, 0.1 * view.scale, false);
+      ctx.fillStyle = c.is_leg ? "#4fc3f7" : "#777";
+      const [px, py] = toScreen(c.x, c.y);
+      ctx.fillText(c.score.toFixed(2), px + 0.11 * view.scale, py + 4 * dpr);
+    }
+    // Tracks: trail, velocity arrow, id.
+    for (const t of f.tracks) {
+      const trail = view.trails.get(t.id) || [];
+      ctx.strokeStyle = "#8a8"; ctx.lineWidth = dpr;
+      ctx.beginPath();
+      trail.forEach((p, k) => {
+        const [bx, by] = fixedToBase(f.pose, p), [px, py] = toScreen(bx, by);
+        if (k === 0) ctx.moveTo(px, py); else ctx.lineTo(px, py);
+      });
+      ctx.stroke();
+      const locked = f.lock.track_id === t.id && f.lock.state !== "UNLOCKED";
+      ctx.fillStyle = locked ? "#ff5252" : t.state === "OCCLUDED" ? "#777" : "#66bb6a";
+      circle(t.x, t.y, (locked ? 9 : 7) * dpr, true);
+      ctx.strokeStyle = ctx.fillStyle; ctx.lineWidth = 2 * dpr;
+      line(t.x, t.y, t.x + t.vx, t.y + t.vy);
+      ctx.fillStyle = "#fff"; ctx.font = `bold ${11 * dpr}px sans-serif`;
+      const [px, py] = toScreen(t.x, t.y);
+      ctx.fillText(`#${t.id}`, px + 10 * dpr, py - 8 * dpr);
+    }
+    // The target and its gates: L_p as a circle of allowed displacement.
+    const l = f.lock;
+    if (l.x !== undefined) {
+      ctx.strokeStyle = l.state === "LOCKED" ? "#ff5252" : "#ffa000"; ctx.lineWidth = 1.5 * dpr;
+      ctx.setLineDash([4, 4]);
+      circle(l.x, l.y, l.displacement_gate_m * view.scale, false);
+      ctx.setLineDash([]);
+      line(0, 0, l.x, l.y);
+    }
+  }
+
+  function rows(table, entries) {
+    table.innerHTML = "";
+    for (const [k, v] of entries) {
+      const tr = table.insertRow();
+      tr.insertCell().textContent = k;
+      tr.insertCell().textContent = v;
+    }
+  }
+  const fmt = (v, d = 2) => (typeof v === "number" && isFinite(v) ? v.toFixed(d) : "–");
+
+  function panel(f) {
+    const s = f.status;
+    rows(document.getElementById("status"), [
+      ["scan", `#${f.scan_sequence}`],
+      ["scan rate", `${fmt(s.scan_rate_hz, 1)} Hz`],
+      ["latency p50 / p99", `${fmt(s.latency_p50_ms)} / ${fmt(s.latency_p99_ms)} ms`],
+      ["dropped frames", s.dropped_frames],
+      ["people", f.tracks.length],
+    ]);
+    const l = f.lock;
+    rows(document.getElementById("lock"), [
+      ["state", l.state + (l.track_id ? ` #${l.track_id}` : "")],
+      ["range / bearing", l.range_m !== undefined ? `${fmt(l.range_m)} m / ${fmt(l.bearing_rad * 180 / Math.PI, 0)}°` : "–"],
+      ["Δθ/Δt (gate)", `${fmt(l.bearing_rate_radps)} (${fmt(l.bearing_rate_gate_radps, 1)}) rad/s`],
+      ["Lp (gate)", `${fmt(l.displacement_m)} (${fmt(l.displacement_gate_m)}) m`],
+      ["last event", l.last_event ? `${l.last_event.kind} #${l.last_event.track_id}` : "–"],
+    ]);
+    const sp = f.setpoint;
+    rows(document.getElementById("setpoint"), [
+      ["v / ω", `${fmt(sp.linear_mps)} m/s / ${fmt(sp.angular_radps)} rad/s`],
+      ["left / right", `${fmt(sp.left_wheel_mps)} / ${fmt(sp.right_wheel_mps)} m/s`],
+      ["limit", sp.limit_reason],
+      ["following", l.following_enabled ? "on" : "off"],
+      ["e-stop", l.emergency_stop ? "SET" : "clear"],
+    ]);
+    const m = s.mot;
+    rows(document.getElementById("mot"), m ? [
+      ["MOTA", `${fmt(100 * m.mota, 1)} %`], ["MOTP", `${fmt(m.motp_m, 3)} m`],
+      ["ground truth", m.ground_truth], ["matches", m.matches], ["misses", m.misses],
+      ["false positives", m.false_positives], ["ID switches", m.id_switches],
+    ] : [["", "no ground truth from this source"]]);
+    rows(document.getElementById("components"), s.components.map((c) => [c.name, `${c.state} ${c.detail}`]));
+    document.getElementById("follow").classList.toggle("on", l.following_enabled);
+    document.getElementById("estop").textContent = l.emergency_stop ? "E-STOP (set)" : "E-STOP";
+  }
+
+  function message(text) { document.getElementById("message").textContent = text; }
+
+  // Controls go through the same authorization as the RPCs.
+  async function control(path, body) {
+    const headers = { "Content-Type": "application/json", "X-Legd-Request": "1" };
+    if (view.token) headers.Authorization = `Bearer ${view.token}`;
+    const r = await fetch(path, { method: "POST", headers, body: JSON.stringify(body || {}) });
+    const reply = await r.json().catch(() => ({ ok: false, error: `HTTP ${r.status}` }));
+    if (r.status === 401) {
+      const t = window.prompt("This legd needs its access token for controls:");
+      if (t) { view.token = t; sessionStorage.setItem("legd-token", t); return control(path, body); }
+    }
+    message(reply.ok ? "" : reply.error);
+    view.lastControl = { path, status: r.status, reply };
+    return reply;
+  }
+  view.control = control;
+
+  document.getElementById("pause").onclick = (e) => {
+    view.paused = !view.paused;
+    e.target.textContent = view.paused ? "Resume" : "Pause";
+    if (!view.paused && view.latest) { view.drawn = view.latest; draw(); panel(view.latest); }
+  };
+  document.getElementById("reset").onclick = () => { view.panX = view.panY = 0; view.scale = 80; draw(); };
+  document.getElementById("follow").onclick = () =>
+    control("/api/follow", { enabled: !(view.latest && view.latest.lock.following_enabled) });
+  document.getElementById("release").onclick = () => control("/api/release");
+  document.getElementById("estop").onclick = () => control("/api/estop", { reason: "live view button" });
+  document.getElementById("estop-clear").onclick = () => control("/api/estop/clear");
+
+  // Pan by dragging, zoom with the wheel around the pointer, click to lock.
+  let drag = null;
+  canvas.addEventListener("mousedown", (e) => { drag = { x: e.clientX, y: e.clientY, moved: false }; });
+  window.addEventListener("mouseup", (e) => {
+    if (drag && !drag.moved) clickAt(e);
+    drag = null;
+  });
+  window.addEventListener("mousemove", (e) => {
+    if (!drag) return;
+    const ratio = canvas.width / canvas.clientWidth, dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+    if (Math.abs(dx) + Math.abs(dy) > 3) drag.moved = true;
+    if (drag.moved) { view.panX += dx * ratio; view.panY += dy * ratio; drag.x = e.clientX; drag.y = e.clientY; draw(); }
+  });
+  canvas.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    const factor = Math.exp(-e.deltaY * 0.0015);
+    view.scale = Math.min(800, Math.max(5, view.scale * factor));
+    draw();
+  }, { passive: false });
+
+  function clickAt(e) {
+    const f = view.drawn;
+    if (!f) return;
+    const rect = canvas.getBoundingClientRect(), ratio = canvas.width / canvas.clientWidth;
+    const px = (e.clientX - rect.left) * ratio, py = (e.clientY - rect.top) * ratio;
+    let best = null, bestD = 20 * ratio;
+    for (const t of f.tracks) {
+      const [tx, ty] = toScreen(t.x, t.y), d = Math.hypot(tx - px, ty - py);
+      if (d < bestD) { best = t; bestD = d; }
+    }
+    if (best) control("/api/lock", { track_id: best.id });
+  }
+
+  function connect() {
+    const q = view.token ? `?token=${encodeURIComponent(view.token)}` : "";
+    const ws = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws${q}`);
+    const state = document.getElementById("connection");
+    ws.onopen = () => { view.connected = true; state.textContent = "live"; state.className = "good"; };
+    ws.onmessage = (m) => onFrame(JSON.parse(m.data));
+    ws.onclose = () => {
+      view.connected = false; state.textContent = "disconnected — retrying"; state.className = "bad";
+      setTimeout(connect, 1000);
+    };
+  }
+
+  resize();
+  connect();
+})();

@@ -1,0 +1,79 @@
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "server/common/clock.h"
+#include "server/metrics/metrics.h"
+#include "server/rpc/auth_policy.h"
+#include "server/rpc/following_control_interface.h"
+
+struct mg_context;
+struct mg_connection;
+
+namespace legd::web {
+
+// The live view (docs/live-view.md), served by legd with civetweb: the page
+// and its script (compiled in), a WebSocket that pushes one JSON frame per
+// scan, and the controls (lock, release, follow, e-stop) through the same
+// authorization as the RPCs. Each browser has its own sender thread and a
+// latest-wins slot, like a gRPC stream: a slow browser misses frames
+// (counted) and never slows the pipeline or the other browsers.
+class WebServer {
+ public:
+  struct Options {
+    std::string address = "127.0.0.1:8080";  // host:port, port 0 picks one
+    size_t max_viewers = 8;
+    double max_rate_hz = 20;  // per browser; ?max_rate_hz= asks for less
+  };
+  static absl::StatusOr<std::unique_ptr<WebServer>> Start(const Options& options, const rpc::AuthPolicy* auth,
+                                                          rpc::FollowingControlInterface* control,
+                                                          const Clock* clock, metrics::Registry* metrics);
+  ~WebServer();  // closes every viewer, then stops civetweb
+
+  const std::string& listen_address() const { return listen_address_; }
+  // Whether a frame published now would reach anyone (build it only then).
+  bool WantsFrame() const;
+  // Hands one JSON frame to every viewer's slot.
+  void Publish(std::string json);
+  size_t viewers() const;
+
+ private:
+  struct Viewer;
+  WebServer(Options options, const rpc::AuthPolicy* auth, rpc::FollowingControlInterface* control,
+            const Clock* clock, metrics::Registry* metrics);
+
+  static int OnPage(mg_connection* conn, void* self);
+  static int OnApi(mg_connection* conn, void* self);
+  static int OnWsConnect(const mg_connection* conn, void* self);
+  static void OnWsReady(mg_connection* conn, void* self);
+  static int OnWsData(mg_connection* conn, int bits, char* data, size_t len, void* self);
+  static void OnWsClose(const mg_connection* conn, void* self);
+  void SendLoop(std::shared_ptr<Viewer> v);
+
+  const Options options_;
+  const rpc::AuthPolicy* auth_;
+  rpc::FollowingControlInterface* control_;
+  const Clock* clock_;
+  mg_context* ctx_ = nullptr;
+  std::string host_;
+  uint16_t port_ = 0;
+  std::string listen_address_;
+
+  mutable absl::Mutex mu_;
+  std::vector<std::shared_ptr<Viewer>> viewers_ ABSL_GUARDED_BY(mu_);
+  absl::Time last_frame_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
+  metrics::Gauge* viewers_gauge_;
+  metrics::Counter* sent_;
+  metrics::Counter* dropped_;
+};
+
+}  // namespace legd::web

@@ -1,0 +1,223 @@
+"""The live view in a real browser: headless Chromium driven over WebDriver.
+
+legd runs its built-in simulation; the test opens the page, waits for live
+data, checks through the page's own state that the tracks it draws are the
+ones StreamTracks delivers for the same scans and that they keep updating,
+clicks a drawn track and sees the lock in StreamTargetLock, and saves a
+screenshot as a test artifact (LEGD_ARTIFACT_DIR).
+"""
+
+import base64
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import threading
+import time
+import unittest
+import urllib.request
+
+import legd_stubs
+from legd_testing import free_port, wait_for
+
+BIN = os.environ["LEGD_BIN_DIR"]
+ARTIFACTS = os.environ.get("LEGD_ARTIFACT_DIR", tempfile.gettempdir())
+WORK = tempfile.mkdtemp(prefix="legd_web_")
+legd_stubs.generate(WORK)
+import grpc  # noqa: E402
+from legd.v1 import following_service_pb2 as fpb, following_service_pb2_grpc as fgrpc  # noqa: E402
+from legd.v1 import perception_service_pb2 as ppb, perception_service_pb2_grpc as pgrpc  # noqa: E402
+from legd.v1 import streams_pb2  # noqa: E402
+
+CHROME_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+               "--disable-background-networking", "--disable-component-update", "--disable-sync",
+               "--window-size=1280,800"]
+
+
+class WebDriver:
+    """The few W3C WebDriver commands the test needs, over plain HTTP."""
+
+    def __init__(self, port, user_data_dir):
+        self.base = "http://127.0.0.1:%d" % port
+        caps = {"capabilities": {"alwaysMatch": {
+            "browserName": "chrome",
+            "goog:chromeOptions": {"binary": "/usr/bin/chromium",
+                                   "args": CHROME_ARGS + ["--user-data-dir=" + user_data_dir]}}}}
+        self.session = self.call("POST", "/session", caps)["sessionId"]
+
+    def call(self, method, path, body=None):
+        data = json.dumps(body).encode() if body is not None else None
+        req = urllib.request.Request(self.base + path, data=data, method=method,
+                                     headers={"Content-Type": "application/json"})
+        with urllib.request.urlopen(req, timeout=60) as r:
+            reply = json.load(r)
+        return reply.get("value")
+
+    def s(self, method, path, body=None):
+        return self.call(method, "/session/%s%s" % (self.session, path), body)
+
+    def open(self, url):
+        self.s("POST", "/url", {"url": url})
+
+    def js(self, script, *args):
+        return self.s("POST", "/execute/sync", {"script": script, "args": list(args)})
+
+    def click_in(self, css, x, y):
+        """A real pointer click at (x, y) CSS pixels from the element's top-left."""
+        element = self.s("POST", "/element", {"using": "css selector", "value": css})
+        ref = list(element.values())[0]
+        rect = self.s("GET", "/element/%s/rect" % ref)
+        # W3C pointer offsets are from the element's centre.
+        dx, dy = int(round(x - rect["width"] / 2)), int(round(y - rect["height"] / 2))
+        origin = {"element-6066-11e4-a52e-4f735466cecf": ref}
+        self.s("POST", "/actions", {"actions": [{
+            "type": "pointer", "id": "mouse", "parameters": {"pointerType": "mouse"},
+            "actions": [{"type": "pointerMove", "duration": 0, "origin": origin, "x": dx, "y": dy},
+                        {"type": "pointerDown", "button": 0}, {"type": "pointerUp", "button": 0}]}]})
+
+    def screenshot(self, path):
+        with open(path, "wb") as f:
+            f.write(base64.b64decode(self.s("GET", "/screenshot")))
+
+    def quit(self):
+        try:
+            self.call("DELETE", "/session/" + self.session)
+        except OSError:
+            pass
+
+
+class LiveViewInChromium(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.procs = []
+        config = os.path.join(WORK, "quiet.textproto")
+        with open(config, "w") as f:
+            f.write("heartbeat { period_seconds: 0 }\n")
+        ready = os.path.join(WORK, "ready.json")
+        cls.log = open(os.path.join(WORK, "legd.log"), "w")
+        cls.procs.append(subprocess.Popen(
+            [os.path.join(BIN, "legd"), "--config=" + config, "--grpc_address=127.0.0.1:0",
+             "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--ready_file=" + ready],
+            stdout=cls.log, stderr=subprocess.STDOUT))
+        wait_for(lambda: os.path.exists(ready), 20, "legd to serve")
+        with open(ready) as f:
+            addresses = json.load(f)
+        cls.web = addresses["web_address"]
+        cls.channel = grpc.insecure_channel(addresses["grpc_address"])
+        cls.perception = pgrpc.PerceptionStub(cls.channel)
+        cls.following = fgrpc.FollowingStub(cls.channel)
+        port = free_port()
+        cls.driver_log = open(os.path.join(WORK, "chromedriver.log"), "w")
+        cls.procs.append(subprocess.Popen(["/usr/bin/chromedriver", "--port=%d" % port],
+                                          stdout=cls.driver_log, stderr=subprocess.STDOUT))
+
+        def driver_up():
+            try:
+                with urllib.request.urlopen("http://127.0.0.1:%d/status" % port, timeout=2) as r:
+                    return json.load(r)["value"]["ready"]
+            except OSError:
+                return False
+        wait_for(driver_up, 30, "chromedriver")
+        cls.browser = WebDriver(port, os.path.join(WORK, "chromium-profile"))
+        cls.browser.open("http://%s/" % cls.web)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.browser.quit()
+        cls.channel.close()
+        for p in cls.procs:
+            p.terminate()
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        cls.log.close()
+        cls.driver_log.close()
+        shutil.rmtree(WORK, ignore_errors=True)
+
+    def page_frame(self):
+        return self.browser.js(
+            "const v = window.legdView; if (!v || !v.latest) return null;"
+            "return {frames: v.frames, seq: v.latest.scan_sequence, connected: v.connected,"
+            " tracks: v.latest.tracks.map(t => ({id: t.id, x: t.x, y: t.y, state: t.state}))};")
+
+    def test_1_draws_the_tracks_stream_tracks_delivers_and_keeps_updating(self):
+        wait_for(lambda: (self.page_frame() or {}).get("frames", 0) >= 20, 30, "live data in the page")
+        # StreamTracks in the base frame, indexed by scan, while the page is sampled.
+        by_scan = {}
+        stop = threading.Event()
+        stream = self.perception.StreamTracks(ppb.StreamTracksRequest(frame=streams_pb2.FRAME_BASE))
+
+        def read():
+            for frame in stream:
+                by_scan[frame.scan_sequence] = frame
+                if stop.is_set():
+                    break
+        reader = threading.Thread(target=read)
+        reader.start()
+        time.sleep(0.5)
+        samples = []
+        for _ in range(6):
+            samples.append(self.page_frame())
+            time.sleep(0.4)
+        time.sleep(0.3)
+        stop.set()
+        stream.cancel()
+        reader.join(timeout=5)
+        seqs = [s["seq"] for s in samples]
+        self.assertEqual(seqs, sorted(seqs))
+        self.assertGreater(seqs[-1] - seqs[0], 20, "the page stopped updating: %s" % seqs)
+        compared = 0
+        for s in samples:
+            frame = by_scan.get(s["seq"])
+            if frame is None:
+                continue
+            compared += 1
+            drawn = {t["id"]: t for t in s["tracks"]}
+            streamed = {t.id: t for t in frame.tracks}
+            self.assertEqual(set(drawn), set(streamed), "scan %d" % s["seq"])
+            for tid, t in streamed.items():
+                self.assertAlmostEqual(drawn[tid]["x"], t.x_m, delta=0.0011)
+                self.assertAlmostEqual(drawn[tid]["y"], t.y_m, delta=0.0011)
+        self.assertGreaterEqual(compared, 4, "page scans %s not in the stream" % seqs)
+        self.assertTrue(any(s["tracks"] for s in samples), "the simulation has people")
+
+    def test_2_clicking_a_track_locks_it(self):
+        def confirmed():
+            f = self.page_frame()
+            tracks = [t for t in (f or {}).get("tracks", []) if t["state"] == "CONFIRMED"]
+            return tracks[0] if tracks else None
+        # Pause drawing so the track stays where the click lands.
+        self.browser.js("document.getElementById('pause').click();")
+        track = wait_for(confirmed, 20, "a confirmed track on the page")
+        track = self.browser.js(
+            "const t = window.legdView.drawn.tracks.find(t => t.state === 'CONFIRMED');"
+            "const p = window.legdView.screenOf(t.x, t.y); return {id: t.id, sx: p.x, sy: p.y};")
+        self.browser.click_in("#canvas", track["sx"], track["sy"])
+        control = wait_for(lambda: self.browser.js("return window.legdView.lastControl || null;"), 10,
+                           "the page's lock request")
+        self.assertEqual(control["path"], "/api/lock")
+        self.assertTrue(control["reply"]["ok"], control)
+        lock = next(iter(self.following.StreamTargetLock(fpb.StreamTargetLockRequest(), timeout=10)))
+        self.assertEqual(lock.state, fpb.LOCK_STATE_LOCKED)
+        self.assertEqual(lock.track_id, track["id"])
+        self.browser.js("document.getElementById('pause').click();")
+        # The lock shows on the page too.
+        wait_for(lambda: self.browser.js("return window.legdView.latest.lock.track_id;") == track["id"], 10,
+                 "the lock on the page")
+
+    def test_3_screenshot(self):
+        wait_for(lambda: self.browser.js("return window.legdView.latest.lock.state;") == "LOCKED", 10,
+                 "the lock to be drawn")
+        time.sleep(0.5)
+        os.makedirs(ARTIFACTS, exist_ok=True)
+        path = os.path.join(ARTIFACTS, "live_view.png")
+        self.browser.screenshot(path)
+        with open(path, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        self.assertGreater(os.path.getsize(path), 20000, "a blank page would be tiny")
+
+
+if __name__ == "__main__":
+    unittest.main()
