@@ -56,6 +56,9 @@ spec:
             - name: metrics
               containerPort: 9464
               protocol: TCP
+            - name: web
+              containerPort: 8080
+              protocol: TCP
           readinessProbe:
             exec:
               command: ["/usr/local/bin/legctl", "--address=127.0.0.1:50051", "--timeout_seconds=2", "health"]

@@ -19,3 +19,6 @@ spec:
     - name: metrics
       port: 9464
       targetPort: metrics
+    - name: web
+      port: 8080
+      targetPort: web

@@ -148,6 +148,7 @@ class ShippedConfigTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn('grpc_address: "0.0.0.0:50051"', r.stdout)
         self.assertIn('metrics_address: "0.0.0.0:9464"', r.stdout)
+        self.assertIn('web_address: "0.0.0.0:8080"', r.stdout)
 
     def test_prometheus_config_passes_promtool(self):
         r = subprocess.run(["promtool", "check", "config",
@@ -264,7 +265,7 @@ class ShippedConfigTest(unittest.TestCase):
         for probe in ("readinessProbe", "livenessProbe"):
             self.assertIn("health", c[probe]["exec"]["command"])
         ports = {p["name"]: p["containerPort"] for p in c["ports"]}
-        self.assertEqual(ports, {"grpc": 50051, "metrics": 9464})
+        self.assertEqual(ports, {"grpc": 50051, "metrics": 9464, "web": 8080})
         volumes = {v["name"]: v for v in spec["volumes"]}
         mounts = {m["name"]: m for m in c["volumeMounts"]}
         self.assertEqual(set(volumes), set(mounts))
