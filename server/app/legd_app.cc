@@ -292,19 +292,23 @@ void LegdApp::Stop() {
   // Sources stop before the servers, so no scan is processed half-way
   // through the shutdown.
   if (source_ != nullptr) source_->Stop();
-  web_.reset();
-  if (!web_listen_address_.empty()) components_.Set("web", v1::COMPONENT_STATE_STOPPED);
   // Streams end with a clear status rather than a cancellation.
   publisher_.CloseAll(absl::UnavailableError("legd is shutting down"));
   // The metrics server stops beside the gRPC shutdown (its civetweb stop is
   // woken by a connection, so it takes milliseconds, but it need not wait).
-  std::thread metrics_stop([this] { metrics_http_.reset(); });
+  // The live view too: a browser that stopped reading can hold its sender
+  // for the 2 s write timeout.
+  std::thread metrics_stop([this] {
+    metrics_http_.reset();
+    web_.reset();
+  });
   if (grpc_ != nullptr) {
     components_.Set("grpc_server", v1::COMPONENT_STATE_STOPPED, "shutting down");
     grpc_->Shutdown(absl::Seconds(config_.server().shutdown_deadline_seconds()));
   }
   metrics_stop.join();
   components_.Set("metrics", v1::COMPONENT_STATE_STOPPED);
+  if (!web_listen_address_.empty()) components_.Set("web", v1::COMPONENT_STATE_STOPPED);
   log->info("stopped");
 }
 

@@ -134,7 +134,7 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& optio
   const std::string ports = absl::StrCat(hp->host, ":", hp->port);
   const std::string threads = absl::StrCat(options.max_viewers + 4);
   const char* mg_options[] = {"listening_ports", ports.c_str(), "num_threads", threads.c_str(),
-                              "request_timeout_ms", "5000", "websocket_timeout_ms", "10000", "enable_websocket_ping_pong", "yes",
+                              "request_timeout_ms", "2000", "websocket_timeout_ms", "2000", "enable_websocket_ping_pong", "yes",
                               "enable_keep_alive", "no", nullptr};
   mg_callbacks callbacks{};
   w->ctx_ = mg_start(&callbacks, w.get(), mg_options);
