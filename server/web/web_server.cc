@@ -166,7 +166,10 @@ WebServer::~WebServer() {
 
 bool WebServer::WantsFrame() const {
   absl::MutexLock l(&mu_);
-  return !viewers_.empty() && clock_->Now() - last_frame_ >= absl::Seconds(1.0 / options_.max_rate_hz);
+  // A quarter of slack: scans come at the rate's period with jitter, and a
+  // scan 1 ms early must not be skipped (each browser's sender holds its
+  // own rate exactly).
+  return !viewers_.empty() && clock_->Now() - last_frame_ >= absl::Seconds(0.75 / options_.max_rate_hz);
 }
 
 size_t WebServer::viewers() const {

@@ -11,6 +11,7 @@ import base64
 import json
 import os
 import shutil
+import socket
 import subprocess
 import tempfile
 import threading
@@ -104,6 +105,7 @@ class LiveViewInChromium(unittest.TestCase):
         with open(ready) as f:
             addresses = json.load(f)
         cls.web = addresses["web_address"]
+        cls.metrics = addresses["metrics_address"]
         cls.channel = grpc.insecure_channel(addresses["grpc_address"])
         cls.perception = pgrpc.PerceptionStub(cls.channel)
         cls.following = fgrpc.FollowingStub(cls.channel)
@@ -218,6 +220,33 @@ class LiveViewInChromium(unittest.TestCase):
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
         self.assertGreater(os.path.getsize(path), 20000, "a blank page would be tiny")
 
+    def test_4_a_stalled_browser_does_not_slow_the_others(self):
+        # A WebSocket client that completes the handshake and never reads,
+        # with a tiny receive window so legd's writes to it soon block.
+        host, port = self.web.rsplit(":", 1)
+        stalled = socket.socket()
+        stalled.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 2048)
+        stalled.connect((host, int(port)))
+        stalled.sendall(("GET /ws HTTP/1.1\r\nHost: %s\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                         "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n"
+                         % self.web).encode())
+        self.assertIn(b"101", stalled.recv(12))
+
+        def dropped():
+            with urllib.request.urlopen("http://%s/metrics" % self.metrics, timeout=5) as r:
+                for line in r.read().decode().splitlines():
+                    if line.startswith("legd_web_frames_dropped_total"):
+                        return float(line.split()[1])
+            return 0.0
+        before = self.browser.js("return window.legdView.frames;")
+        time.sleep(6)
+        after = self.browser.js("return window.legdView.frames;")
+        # Its writes block once the socket buffers are full; frames for it
+        # are then replaced in its slot (dropped), and nobody else waits.
+        wait_for(lambda: dropped() > 0, 20, "frames for the stalled browser to be dropped")
+        stalled.close()
+        # The page kept its 20 Hz (allowing for scheduling on a loaded machine).
+        self.assertGreater(after - before, 6 * 20 * 0.7, "the page slowed down with a stalled browser beside it")
 
 if __name__ == "__main__":
     unittest.main()
