@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <utility>
 
@@ -57,7 +58,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
         return;
       }
       const absl::Time now = clock_->Now();
-      if (now < next_allowed_) {
+      if (!RateAllowsLocked(now)) {
         pending_ = frame;  // held back by the client's own max_rate_hz: not a drop
         return;
       }
@@ -89,7 +90,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
         }
       } else if (pending_ != nullptr) {
         const absl::Time now = clock_->Now();
-        if (now >= next_allowed_) to_write = BeginWriteLocked(std::move(pending_), now);
+        if (RateAllowsLocked(now)) to_write = BeginWriteLocked(std::move(pending_), now);
       }
     }
     if (to_write != nullptr) this->StartWrite(to_write);
@@ -118,8 +119,19 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
     current_ = std::move(frame);
     pending_.reset();
     in_flight_ = true;
-    next_allowed_ = now + min_interval_;
+    // The next slot on a grid of min_interval: a frame up to a quarter
+    // interval early is taken (scans jitter around the period, and holding
+    // one back would halve a rate equal to the scan rate), yet the grid
+    // moves a whole interval per frame, so the long-run rate never exceeds
+    // max_rate_hz.
+    next_allowed_ = next_allowed_ == absl::InfinitePast()
+                        ? now + min_interval_
+                        : std::max(next_allowed_ + min_interval_, now + min_interval_ * 0.75);
     return current_.get();
+  }
+
+  bool RateAllowsLocked(absl::Time now) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return now >= next_allowed_ - min_interval_ / 4;
   }
 
   void FinishOrDefer(const grpc::Status& status) {

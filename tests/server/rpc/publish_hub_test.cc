@@ -182,6 +182,28 @@ TEST_F(PublishHubTest, MaxRateHoldsFramesBackAndSequencesShowTheGaps) {
   for (size_t i = 1; i < seqs.size(); ++i) EXPECT_GE(seqs[i] - seqs[i - 1], 5u) << i;
 }
 
+TEST_F(PublishHubTest, AMaxRateEqualToTheScanRateKeepsEveryScanDespiteJitter) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  std::atomic<int> got{0};
+  std::thread reader([&] {
+    v1::StreamScansRequest r;
+    r.set_max_rate_hz(20);
+    (void)c.WatchScans(r, [&](const v1::Scan&) { return ++got > 0; }, absl::Seconds(20));
+  });
+  AwaitSubscribers(1);
+  // 40 scans at 20 Hz, each alternately 2 ms early and late.
+  for (int i = 1; i <= 40; ++i) {
+    PublishScan(i);
+    absl::SleepFor(absl::Milliseconds(i % 2 == 0 ? 48 : 52));
+  }
+  absl::SleepFor(absl::Milliseconds(100));
+  hub_->CloseAll(absl::UnavailableError("test over"));
+  reader.join();
+  // Holding back every early scan would halve the rate to about 20.
+  EXPECT_GE(got.load(), 32);
+  EXPECT_LE(got.load(), 40);
+}
+
 TEST_F(PublishHubTest, FramesAreBuiltPerRequestedCoordinateFrame) {
   client::LegdClient c(server_->listen_address(), absl::Seconds(5));
   v1::TrackFrame odom, base;
