@@ -105,6 +105,13 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
     if (p.id == status_.track_id) same = &p;
   }
   if (status_.state == LockState::kLocked) {
+    if (same != nullptr && !Confirmed(*same)) {
+      // The tracker only predicts it: following a prediction for long is
+      // following nobody.
+      Enter(LockState::kOccluded, t);
+      events->push_back({LockEvent::Kind::kOccluded, status_.track_id, 0, "target not seen (track coasting)"});
+      return;
+    }
     if (same != nullptr) {
       const double dt = std::max(absl::ToDoubleSeconds(t - last_seen_), 1e-3);
       const double lp = std::hypot(same->x - status_.x, same->y - status_.y);
@@ -154,8 +161,13 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
     Take(*best, t);
     status_.bearing_rate_radps = status_.displacement_m = 0;
     Enter(LockState::kLocked, t);
-    events->push_back({LockEvent::Kind::kReacquired, best->id, before,
-                       absl::StrFormat("%.2f m from the predicted position", best_d)});
+    if (best->id == before) {
+      events->push_back({LockEvent::Kind::kLocked, best->id, 0,
+                         absl::StrFormat("seen again %.2f m from the predicted position", best_d)});
+    } else {
+      events->push_back({LockEvent::Kind::kReacquired, best->id, before,
+                         absl::StrFormat("%.2f m from the predicted position", best_d)});
+    }
     return;
   }
   if (absl::ToDoubleSeconds(t - status_.since) >= cfg_.occluded_timeout_s()) {

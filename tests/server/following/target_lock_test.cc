@@ -117,3 +117,30 @@ TEST(TargetLockTest, TheReacquireRadiusGrowsWhileOccluded) {
 
 }  // namespace
 }  // namespace legd::following
+
+namespace legd::following {
+namespace {
+
+TEST(TargetLockCoastingTest, ACoastingTrackIsOccludedAndRelocksWithoutAnIdentityChange) {
+  TargetLock lock(Defaults());
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(4, {P(4, 2, 0)}, T(0), &ev).ok());
+  lock.Update(T(0.05), {P(4, 2.05, 0)}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+  // The tracker only predicts the track: the robot must not follow that.
+  ev.clear();
+  lock.Update(T(0.10), {P(4, 2.10, 0, PersonState::kOccluded)}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kOccluded);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kOccluded);
+  // Seen again near the prediction: LOCKED on the same id, not a reacquisition.
+  ev.clear();
+  lock.Update(T(0.15), {P(4, 2.15, 0)}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+  EXPECT_EQ(lock.status().track_id, 4u);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kLocked);
+}
+
+}  // namespace
+}  // namespace legd::following
