@@ -173,44 +173,72 @@ legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
 find_program(LEGD_CLANGXX NAMES clang++-14 clang++)
 find_package(PkgConfig)
 if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
-  pkg_check_modules(LEGD_FUZZ_ABSL REQUIRED absl_status absl_statusor absl_strings absl_span absl_time)
+  pkg_check_modules(LEGD_FUZZ_DEPS REQUIRED absl_status absl_statusor absl_strings absl_str_format
+    absl_span absl_time absl_synchronization protobuf zlib)
   set(LEGD_FUZZ_DIR ${CMAKE_BINARY_DIR}/fuzz)
+  set(LEGD_FUZZERS)
+  # legd_fuzzer(NAME [SOURCES file...] [PROTOS name...] [GENERATED file...])
+  # The target's own .cc plus project sources, generated protobuf code
+  # (legd/v1/NAME.pb.cc) and other generated files, all compiled by clang
+  # with the fuzzer and sanitizers (the project libraries are gcc-built).
   function(legd_fuzzer name)
+    cmake_parse_arguments(F "" "" "SOURCES;PROTOS;GENERATED" ${ARGN})
     set(out ${LEGD_FUZZ_DIR}/${name})
     set(srcs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${name}.cc)
-    foreach(s ${ARGN})
+    foreach(s ${F_SOURCES})
       list(APPEND srcs ${PROJECT_SOURCE_DIR}/${s})
     endforeach()
+    foreach(p ${F_PROTOS})
+      list(APPEND srcs ${CMAKE_BINARY_DIR}/proto/legd/v1/${p}.pb.cc)
+    endforeach()
+    list(APPEND srcs ${F_GENERATED})
     add_custom_command(OUTPUT ${out}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${LEGD_FUZZ_DIR}
       COMMAND ${LEGD_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
-        -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR} ${srcs} -o ${out}
-        ${LEGD_FUZZ_ABSL_LDFLAGS}
+        -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR} -I${CMAKE_BINARY_DIR}/proto
+        -isystem /usr/include/eigen3 ${srcs} -o ${out} ${LEGD_FUZZ_DEPS_LDFLAGS}
       DEPENDS ${srcs}
       COMMENT "libFuzzer target ${name} (clang)"
       VERBATIM)
     add_custom_target(${name} ALL DEPENDS ${out})
+    add_dependencies(${name} legd_proto legd_sim_scenarios)
+    set(LEGD_FUZZERS ${LEGD_FUZZERS} ${name} PARENT_SCOPE)
   endfunction()
-  legd_fuzzer(r2000_stream_fuzzer
+  set(_config_protos config field_rules following perception tracking)
+  legd_fuzzer(r2000_stream_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc)
-  legd_fuzzer(pfsdp_reply_fuzzer drivers/r2000/pfsdp_reply.cc)
+  legd_fuzzer(pfsdp_reply_fuzzer SOURCES drivers/r2000/pfsdp_reply.cc)
+  legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
+  legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)
+  legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc
+    PROTOS streams following_service perception_service)
+  legd_fuzzer(config_fuzzer
+    SOURCES server/config/config_loader.cc server/config/config_validator.cc server/config/host_port.cc
+    PROTOS ${_config_protos})
+  legd_fuzzer(scenario_fuzzer
+    SOURCES sim/scenario_loader.cc drivers/r2000/scan_settings.cc server/config/config_loader.cc
+      server/config/config_validator.cc server/config/host_port.cc
+    PROTOS ${_config_protos} scenario
+    GENERATED ${CMAKE_BINARY_DIR}/sim/embedded_scenarios.cc)
+  legd_fuzzer(model_file_fuzzer
+    SOURCES server/perception/model_codec.cc server/perception/leg_classifier_factory.cc
+      server/perception/geometric_classifier.cc server/perception/cluster_features.cc
+      server/perception/laser_scan.cc server/perception/svdd/density_weight.cc
+      server/perception/svdd/kernel.cc server/perception/svdd/smo_solver.cc
+      server/perception/svdd/svdd_classifier.cc
+    PROTOS leg_model perception field_rules)
+  string(REPLACE ";" " " _fuzzers "${LEGD_FUZZERS}")
   add_test(NAME fuzz_seeds COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/make_seeds.py
     ${LEGD_FUZZ_DIR}/seeds)
   set_tests_properties(fuzz_seeds PROPERTIES FIXTURES_SETUP fuzz_seeds ENVIRONMENT "${LEGD_TEST_ENV}"
     LABELS fuzz)
   # Each target for a bounded time with a fixed seed (a smoke run must not
-  # flake; open-ended fuzzing wants longer runs of its own); any crash, leak or
-  # timeout fails the test and leaves its reproducer in
-  # ${LEGD_FUZZ_DIR}/artifacts.
-  add_test(NAME fuzz_smoke_test COMMAND bash -c
-    "set -eo pipefail; mkdir -p artifacts; for f in r2000_stream_fuzzer pfsdp_reply_fuzzer; do \
-       rm -rf corpus/$f; mkdir -p corpus/$f; \
-       ./$f -seed=1 -max_total_time=10 -timeout=5 -rss_limit_mb=2048 -print_final_stats=0 \
-         -artifact_prefix=artifacts/$f- corpus/$f seeds/$f 2>&1 | tail -n 3; \
-     done"
+  # flake; scripts/fuzz runs them longer); any crash, leak or timeout fails
+  # the test and leaves its reproducer in ${LEGD_FUZZ_DIR}/artifacts.
+  add_test(NAME fuzz_smoke_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/run-fuzzers 5 ${LEGD_FUZZ_DIR} ${LEGD_FUZZERS}
     WORKING_DIRECTORY ${LEGD_FUZZ_DIR})
-  set_tests_properties(fuzz_smoke_test PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 120
-    LABELS fuzz)
+  set_tests_properties(fuzz_smoke_test PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 300
+    ENVIRONMENT "LEGD_FUZZ_SEED=1" LABELS fuzz)
 else()
   message(STATUS "clang++ not found: libFuzzer targets are not built")
 endif()

@@ -24,6 +24,10 @@ absl::StatusOr<std::vector<ScanPacket>> ReadCaptureFile(const std::string& path)
   if (!in) {
     return absl::NotFoundError(absl::StrCat("cannot read capture '", path, "': ", std::strerror(errno)));
   }
+  return ParseCapture(in, path);
+}
+
+absl::StatusOr<std::vector<ScanPacket>> ParseCapture(std::istream& in, const std::string& path) {
   std::vector<ScanPacket> packets;
   std::string line;
   int line_no = 0;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -13,5 +14,7 @@ namespace legd::r2000 {
 // lines ignored) and parses every packet. A missing file is NOT_FOUND; a bad
 // line is DATA_LOSS naming the file and line.
 absl::StatusOr<std::vector<ScanPacket>> ReadCaptureFile(const std::string& path);
+// The same from a stream; `path` names it in errors.
+absl::StatusOr<std::vector<ScanPacket>> ParseCapture(std::istream& in, const std::string& path);
 
 }  // namespace legd::r2000

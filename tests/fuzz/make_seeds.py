@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Writes the fuzzers' seed corpora into the build tree (never the repo):
-the real R2000 captures from LEGD_DATA_DIR as single packets and as whole
-streams, and device replies of every shape the driver parses."""
+the real R2000 captures from LEGD_DATA_DIR as single packets, whole streams
+and capture files, device replies of every shape the drivers parse, the
+shipped configs, scenarios and models, and API requests."""
+import glob
 import os
+import shutil
 import sys
 
 out = sys.argv[1]
@@ -26,4 +29,52 @@ replies = [
 ]
 for i, r in enumerate(replies):
     open(os.path.join(reply_dir, f"reply.{i}"), "w").write(r)
+source = os.environ.get("LEGD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def seed_dir(name):
+    d = os.path.join(out, name)
+    os.makedirs(d, exist_ok=True)
+    return d
+
+
+# Capture files: the first lines of the real captures.
+d = seed_dir("capture_file_fuzzer")
+for name in ("dump_r2000_C.txt", "dump_r2000_C_large.txt"):
+    with open(os.path.join(data, "r2000", name)) as f:
+        lines = [line for line in f if line.strip()][:3]
+    open(os.path.join(d, name), "w").write("".join(lines))
+
+
+def crc16(data, crc=0):
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
+    return crc
+
+
+# RoboClaw read replies (address, command, data, CRC over all three).
+d = seed_dir("roboclaw_reply_fuzzer")
+for i, (cmd, payload) in enumerate([(90, b"\x00\x00\x00\x01"), (78, bytes(8)), (24, b"\x00\xf0")]):
+    body = bytes([128, cmd]) + payload
+    c = crc16(body)
+    open(os.path.join(d, f"reply.{i}"), "wb").write(body + bytes([c >> 8, c & 0xFF]))
+
+# API requests in protobuf wire format.
+d = seed_dir("rpc_request_fuzzer")
+for i, wire in enumerate([b"\x08\x07", b"\x10\x01", b"\x09" + bytes(7) + b"\x40\x10\x02\x18\x01",
+                          b"\x0a\x05hello"]):
+    open(os.path.join(d, f"request.{i}"), "wb").write(wire)
+
+# Configs, scenarios and models as shipped.
+d = seed_dir("config_fuzzer")
+for f in glob.glob(os.path.join(source, "deploy", "*.textproto")):
+    shutil.copy(f, d)
+d = seed_dir("scenario_fuzzer")
+for f in glob.glob(os.path.join(source, "sim", "scenarios", "*.textproto")):
+    shutil.copy(f, d)
+d = seed_dir("model_file_fuzzer")
+for f in glob.glob(os.path.join(source, "models", "*.legmodel")):
+    shutil.copy(f, d)
 print(f"seeds in {out}")

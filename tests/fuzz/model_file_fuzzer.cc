@@ -1,0 +1,29 @@
+// libFuzzer target: a leg model file through the decoder and, when it
+// decodes, the classifier built from it classifying a few clusters.
+
+#include <cstdint>
+
+#include "legd/v1/leg_model.pb.h"
+#include "legd/v1/perception.pb.h"
+#include "server/perception/leg_classifier_factory.h"
+#include "server/perception/model_codec.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  auto model = legd::perception::DecodeLegModel(absl::MakeConstSpan(data, size));
+  if (!model.ok()) return 0;
+  for (auto kind : {legd::v1::CLASSIFIER_KIND_SVDD, legd::v1::CLASSIFIER_KIND_DWSVDD,
+                    legd::v1::CLASSIFIER_KIND_DEFAULT}) {
+    legd::v1::ClassifierConfig config;
+    config.set_kind(kind);
+    auto classifier = legd::perception::CreateLegClassifier(config, &*model);
+    if (!classifier.ok()) continue;
+    legd::perception::ClusterFeatures f;
+    for (double w : {0.0, 0.1, 0.3, 5.0}) {
+      f.width_m = w;
+      f.girth_m = 2 * w;
+      f.num_points = 10;
+      (void)(*classifier)->Classify(f);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,27 @@
+// libFuzzer target: wire bytes as each request message the API accepts,
+// then the request checks every handler runs before acting.
+
+#include <cstdint>
+
+#include "legd/v1/following_service.pb.h"
+#include "legd/v1/perception_service.pb.h"
+#include "server/rpc/request_validation.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const int n = static_cast<int>(size);
+  legd::v1::LockTargetRequest lock;
+  if (lock.ParseFromArray(data, n)) (void)legd::rpc::CheckLockTarget(lock);
+  legd::v1::EmergencyStopRequest stop;
+  if (stop.ParseFromArray(data, n)) (void)legd::rpc::CheckEmergencyStop(stop);
+  legd::v1::StreamLegClustersRequest clusters;
+  if (clusters.ParseFromArray(data, n)) {
+    (void)legd::rpc::CheckMaxRate(clusters.max_rate_hz());
+    (void)legd::rpc::CheckFrame(clusters.frame());
+  }
+  legd::v1::StreamTargetLockRequest target;
+  if (target.ParseFromArray(data, n)) {
+    (void)legd::rpc::CheckMaxRate(target.max_rate_hz());
+    (void)legd::rpc::CheckFrame(target.frame());
+  }
+  return 0;
+}
