@@ -77,4 +77,9 @@ for f in glob.glob(os.path.join(source, "sim", "scenarios", "*.textproto")):
 d = seed_dir("model_file_fuzzer")
 for f in glob.glob(os.path.join(source, "models", "*.legmodel")):
     shutil.copy(f, d)
+# Dictionaries live beside the targets' sources; run-fuzzers finds them here.
+dicts = os.path.join(os.path.dirname(os.path.abspath(out)), "dicts")
+os.makedirs(dicts, exist_ok=True)
+for f in glob.glob(os.path.join(source, "tests", "fuzz", "*.dict")):
+    shutil.copy(f, dicts)
 print(f"seeds in {out}")
