@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "drivers/motors/motor_interface.h"
@@ -8,10 +9,11 @@
 namespace legd::sim {
 
 // The simulated robot's wheels: commanded speeds move the robot in the
-// world the simulated LiDAR scans, closing the loop.
+// world the simulated LiDAR scans, closing the loop. Shares the scene, so
+// the motor loop may outlive the source that renders it.
 class SimMotors final : public motors::MotorInterface {
  public:
-  explicit SimMotors(SimScene* scene) : scene_(scene) {}
+  explicit SimMotors(std::shared_ptr<SimScene> scene) : scene_(std::move(scene)) {}
   absl::Status SetWheelSpeeds(double left_mps, double right_mps) override {
     scene_->SetWheelSpeeds(left_mps, right_mps);
     return absl::OkStatus();
@@ -19,7 +21,7 @@ class SimMotors final : public motors::MotorInterface {
   std::string Describe() const override { return "sim (the simulated robot)"; }
 
  private:
-  SimScene* scene_;
+  const std::shared_ptr<SimScene> scene_;
 };
 
 }  // namespace legd::sim

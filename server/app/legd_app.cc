@@ -184,10 +184,12 @@ absl::Status LegdApp::StartSource() {
   auto processor = ScanProcessor::Create(config_, parsed->path, &metrics_);
   if (!processor.ok()) return processor.status();
   processor_ = std::move(*processor);
-  if (auto s = StartFollowing(source.get()); !s.ok()) return s;
+  // Owned by the app from here, so a failure below stops following before
+  // the source goes (the motor loop is already running).
+  source_ = std::move(source);
+  if (auto s = StartFollowing(source_.get()); !s.ok()) return s;
   if (auto s = StartWeb(); !s.ok()) return s;
   components_.Set("source", v1::COMPONENT_STATE_STARTING, absl::StrCat("opening ", uri));
-  source_ = std::move(source);
   source_->Start();
   return absl::OkStatus();
 }

@@ -28,7 +28,7 @@ class SimSource final : public ScanSourceInterface {
   void Stop() override { source_->Stop(); }
 
   // For the simulated motors: the robot follows these wheel speeds.
-  sim::SimScene* scene() { return scene_.get(); }
+  const std::shared_ptr<sim::SimScene>& scene() { return scene_; }
   uint16_t emulator_port() const { return emulator_->http_port(); }
 
  private:

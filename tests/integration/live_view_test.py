@@ -186,16 +186,26 @@ class LiveViewInChromium(unittest.TestCase):
         self.assertTrue(any(s["tracks"] for s in samples), "the simulation has people")
 
     def test_2_clicking_a_track_locks_it(self):
-        def confirmed():
-            f = self.page_frame()
-            tracks = [t for t in (f or {}).get("tracks", []) if t["state"] == "CONFIRMED"]
-            return tracks[0] if tracks else None
-        # Pause drawing so the track stays where the click lands.
-        self.browser.js("document.getElementById('pause').click();")
-        track = wait_for(confirmed, 20, "a confirmed track on the page")
-        track = self.browser.js(
-            "const t = window.legdView.drawn.tracks.find(t => t.state === 'CONFIRMED');"
-            "const p = window.legdView.screenOf(t.x, t.y); return {id: t.id, sx: p.x, sy: p.y};")
+        # A confirmed track drawn inside the canvas, clear of the toolbar
+        # (people near the room's walls can be off screen at the default zoom).
+        visible_track = (
+            "const v = window.legdView, c = document.getElementById('canvas');"
+            "if (!v.drawn) return null;"
+            "for (const t of v.drawn.tracks) {"
+            "  if (t.state !== 'CONFIRMED') continue;"
+            "  const p = v.screenOf(t.x, t.y);"
+            "  if (p.x > 20 && p.x < c.clientWidth - 20 && p.y > 50 && p.y < c.clientHeight - 20)"
+            "    return {id: t.id, sx: p.x, sy: p.y};"
+            "}"
+            "return null;")
+
+        def paused_on_a_visible_track():
+            # Pause drawing so the track stays where the click lands.
+            self.browser.js("window.legdView.paused = false;")
+            time.sleep(0.1)
+            self.browser.js("window.legdView.paused = true;")
+            return self.browser.js(visible_track)
+        track = wait_for(paused_on_a_visible_track, 30, "a confirmed track on screen")
         self.browser.click_in("#canvas", track["sx"], track["sy"])
         control = wait_for(lambda: self.browser.js("return window.legdView.lastControl || null;"), 10,
                            "the page's lock request")
@@ -204,7 +214,7 @@ class LiveViewInChromium(unittest.TestCase):
         lock = next(iter(self.following.StreamTargetLock(fpb.StreamTargetLockRequest(), timeout=10)))
         self.assertEqual(lock.state, fpb.LOCK_STATE_LOCKED)
         self.assertEqual(lock.track_id, track["id"])
-        self.browser.js("document.getElementById('pause').click();")
+        self.browser.js("window.legdView.paused = false;")
         # The lock shows on the page too.
         wait_for(lambda: self.browser.js("return window.legdView.latest.lock.track_id;") == track["id"], 10,
                  "the lock on the page")
