@@ -3,19 +3,6 @@
 #include "server/rpc/request_validation.h"
 
 namespace legd::rpc {
-namespace {
-
-// A client's free text, fit for one log line: bounded, control characters
-// replaced (no forged log lines).
-std::string LogSafe(const std::string& text) {
-  std::string out = text.substr(0, kMaxReasonBytes);
-  for (char& ch : out) {
-    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
-  }
-  return out;
-}
-
-}  // namespace
 
 grpc::ServerUnaryReactor* FollowingService::LockTarget(grpc::CallbackServerContext* context,
                                                        const v1::LockTargetRequest* request,
@@ -69,7 +56,7 @@ grpc::ServerUnaryReactor* FollowingService::EmergencyStop(grpc::CallbackServerCo
                                                           v1::EmergencyStopResponse* /*response*/) {
   // Stopping is always allowed, and a reason that is too long must not keep
   // the robot moving: stop first, then report the bad field.
-  control_->SetEmergencyStop(true, LogSafe(request->reason()));
+  control_->SetEmergencyStop(true, LogSafeReason(request->reason()));
   return Reply(context, CheckEmergencyStop(*request));
 }
 

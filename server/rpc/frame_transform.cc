@@ -61,4 +61,15 @@ TargetFrame FrameTransform::For(v1::CoordinateFrame frame,
   return t;
 }
 
+void TargetInSensorFrame(const following::LockStatus& lock, const std::optional<tracking::SensorPose>& sensor,
+                         double* x, double* y) {
+  if (lock.state == following::LockState::kLocked) {
+    *x = lock.sensor_x;
+    *y = lock.sensor_y;
+    return;
+  }
+  const tracking::SensorPose p = sensor.value_or(tracking::SensorPose{});
+  Rigid2{0, 0, -p.yaw}.Rotate(lock.x - p.x, lock.y - p.y, x, y);
+}
+
 }  // namespace legd::rpc

@@ -5,6 +5,7 @@
 
 #include "legd/v1/config.pb.h"
 #include "legd/v1/streams.pb.h"
+#include "server/following/target_lock.h"
 #include "server/tracking/people_tracker.h"
 
 namespace legd::rpc {
@@ -45,5 +46,11 @@ class FrameTransform {
  private:
   const v1::RobotConfig robot_;
 };
+
+// The locked target in the scan's sensor frame: measured while LOCKED, else
+// the fixed-frame prediction seen from the sensor's pose (none: the fixed
+// frame is the sensor's). For LOCKED and OCCLUDED locks.
+void TargetInSensorFrame(const following::LockStatus& lock, const std::optional<tracking::SensorPose>& sensor,
+                         double* x, double* y);
 
 }  // namespace legd::rpc

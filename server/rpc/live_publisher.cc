@@ -144,14 +144,8 @@ v1::TargetLock LivePublisher::TargetLockFrame(const following::LockSnapshot& s,
   m.set_state(ToProto(l.state));
   m.set_track_id(l.track_id);
   if (l.state == following::LockState::kLocked || l.state == following::LockState::kOccluded) {
-    // The target in the sensor frame: measured while LOCKED, else the
-    // fixed-frame prediction seen from the latest sensor pose.
-    double sx = l.sensor_x, sy = l.sensor_y;
-    if (l.state != following::LockState::kLocked) {
-      const tracking::SensorPose p = s.sensor_pose.value_or(tracking::SensorPose{});
-      const Rigid2 fixed_to_sensor{0, 0, -p.yaw};
-      fixed_to_sensor.Rotate(l.x - p.x, l.y - p.y, &sx, &sy);
-    }
+    double sx, sy;
+    TargetInSensorFrame(l, s.sensor_pose, &sx, &sy);
     double x, y, vx, vy;
     f.from_sensor.Apply(sx, sy, &x, &y);
     Rigid2{0, 0, f.fixed_to_frame_yaw}.Rotate(l.vx, l.vy, &vx, &vy);

@@ -45,4 +45,12 @@ absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request) {
   return absl::OkStatus();
 }
 
+std::string LogSafeReason(const std::string& text) {
+  std::string out = text.substr(0, kMaxReasonBytes);
+  for (char& ch : out) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+  }
+  return out;
+}
+
 }  // namespace legd::rpc

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include "absl/status/status.h"
 #include "legd/v1/following_service.pb.h"
 #include "legd/v1/streams.pb.h"
@@ -21,5 +23,9 @@ absl::Status CheckLockTarget(const v1::LockTargetRequest& request);
 
 inline constexpr size_t kMaxReasonBytes = 256;
 absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request);
+
+// A client's free text fit for one log line: at most kMaxReasonBytes,
+// control characters replaced (no forged log lines).
+std::string LogSafeReason(const std::string& text);
 
 }  // namespace legd::rpc

@@ -85,14 +85,8 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
                {"bearing_rate_gate_radps", following.lock().bearing_rate_gate_radps()},
                {"displacement_gate_m", following.lock().displacement_gate_m()}};
   if (l.state == following::LockState::kLocked || l.state == following::LockState::kOccluded) {
-    // The target in the base frame: from the fixed frame through the pose.
-    const tracking::SensorPose sp = in.sensor_pose.value_or(tracking::SensorPose{});
     double sx, sy;
-    rpc::Rigid2{0, 0, -sp.yaw}.Rotate(l.x - sp.x, l.y - sp.y, &sx, &sy);
-    if (l.state == following::LockState::kLocked) {
-      sx = l.sensor_x;
-      sy = l.sensor_y;
-    }
+    rpc::TargetInSensorFrame(l, in.sensor_pose, &sx, &sy);
     double x, y;
     base.from_sensor.Apply(sx, sy, &x, &y);
     lock["x"] = Mm(x);

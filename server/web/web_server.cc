@@ -11,6 +11,7 @@
 #include "nlohmann/json.hpp"
 #include "server/common/logging.h"
 #include "server/config/host_port.h"
+#include "server/rpc/request_validation.h"
 
 namespace legd::embedded {
 extern const unsigned char web_index_html[], web_app_js[], web_style_css[];
@@ -241,7 +242,7 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
   if (path == "/api/lock") {
     if (req.contains("track_id") && req["track_id"].is_number_unsigned() && req["track_id"].get<uint64_t>() > 0) {
       s = self->control_->LockTrack(req["track_id"].get<uint64_t>());
-    } else if (req.value("nearest", false)) {
+    } else if (req.contains("nearest") && req["nearest"].is_boolean() && req["nearest"].get<bool>()) {
       s = self->control_->LockNearest();
     } else {
       s = absl::InvalidArgumentError("give track_id (a positive integer) or nearest: true");
@@ -255,12 +256,10 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
       self->control_->SetEnabled(req["enabled"].get<bool>());
     }
   } else if (path == "/api/estop") {
-    std::string reason = req.value("reason", std::string("live view"));
-    reason.resize(std::min<size_t>(reason.size(), 256));
-    for (char& ch : reason) {
-      if (static_cast<unsigned char>(ch) < 0x20) ch = '?';
-    }
-    self->control_->SetEmergencyStop(true, reason);
+    const auto reason = req.find("reason");
+    self->control_->SetEmergencyStop(
+        true, rpc::LogSafeReason(reason != req.end() && reason->is_string() ? reason->get<std::string>()
+                                                                            : std::string("live view")));
   } else if (path == "/api/estop/clear") {
     self->control_->SetEmergencyStop(false, "");
   } else {

@@ -17,6 +17,7 @@ import tempfile
 import threading
 import time
 import unittest
+import urllib.error
 import urllib.request
 
 import legd_stubs
@@ -257,6 +258,30 @@ class LiveViewInChromium(unittest.TestCase):
         stalled.close()
         # The page kept its 20 Hz (allowing for scheduling on a loaded machine).
         self.assertGreater(after - before, 6 * 20 * 0.7, "the page slowed down with a stalled browser beside it")
+    def test_5_controls_refuse_malformed_bodies_and_survive_them(self):
+        def post(path, body, headers=None):
+            req = urllib.request.Request("http://%s%s" % (self.web, path), data=body, method="POST",
+                                         headers=headers if headers is not None else {"X-Legd-Request": "1"})
+            try:
+                with urllib.request.urlopen(req, timeout=5) as r:
+                    return r.status, json.load(r)
+            except urllib.error.HTTPError as e:
+                return e.code, json.load(e)
+        self.assertEqual(post("/api/lock", b'{"nearest": "yes"}')[0], 400)
+        self.assertEqual(post("/api/lock", b'{"track_id": -3}')[0], 400)
+        self.assertEqual(post("/api/follow", b'{"enabled": 1}')[0], 400)
+        self.assertEqual(post("/api/lock", b"not json")[0], 400)
+        self.assertEqual(post("/api/nothing", b"{}")[0], 404)
+        # No X-Legd-Request header: a cross-site form could send this.
+        self.assertEqual(post("/api/release", b"{}", headers={})[0], 403)
+        # A reason of the wrong type still stops the robot.
+        status, reply = post("/api/estop", b'{"reason": 5}')
+        self.assertEqual(status, 200)
+        self.assertTrue(reply["emergency_stop"])
+        self.assertEqual(post("/api/estop/clear", b"{}")[0], 200)
+        with urllib.request.urlopen("http://%s/" % self.web, timeout=5) as r:
+            self.assertEqual(r.status, 200)
+
 
 if __name__ == "__main__":
     unittest.main()
