@@ -118,13 +118,19 @@ class LegdFromPython(unittest.TestCase):
 
     def test_tracks_and_rate_limit(self):
         start = time.monotonic()
-        frames = first(self.perception.StreamTracks(ppb.StreamTracksRequest(max_rate_hz=5)), 4)
+        frames = first(self.perception.StreamTracks(ppb.StreamTracksRequest(max_rate_hz=5)), 6)
         elapsed = time.monotonic() - start
-        self.assertEqual(len(frames), 4)
-        # 4 frames at 5 Hz span at least 0.6 s; the sequences skip the rest.
-        self.assertGreater(elapsed, 0.5)
-        gaps = [b.sequence - a.sequence for a, b in zip(frames, frames[1:])]
-        self.assertTrue(all(g >= 3 for g in gaps), gaps)
+        self.assertEqual(len(frames), 6)
+        # The writer's grid moves a whole 0.2 s interval per frame and takes a
+        # frame at most a quarter interval early, so 6 frames span at least
+        # 0.75 + 4 * 1 - 0.25 = 4.5 intervals (0.9 s) however late writes are.
+        self.assertGreater(elapsed, 0.85)
+        # At 20 scans/s the sequences skip about 3 of every 4 scans. Single
+        # gaps shrink when a write is delayed (a loaded CI machine), so bound
+        # the whole span: an unlimited stream would span 5.
+        seqs = [f.sequence for f in frames]
+        self.assertEqual(seqs, sorted(seqs))
+        self.assertGreaterEqual(seqs[-1] - seqs[0], 10, seqs)
 
     def test_invalid_arguments_name_the_field(self):
         with self.assertRaises(grpc.RpcError) as e:
