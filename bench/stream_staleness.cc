@@ -14,7 +14,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/strings/str_format.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
@@ -73,22 +73,22 @@ Result Run(const std::string& address, const Setting& s, double seconds, double 
     return absl::ToDoubleMilliseconds(absl::Now() - published);
   };
   if (s.drain_thread) {
-    absl::Mutex mu;
+    legd::Mutex mu;
     std::optional<v1::Scan> latest;
     bool ended = false;
     std::thread drain([&] {
       v1::Scan scan;
       while (reader->Read(&scan)) {
-        absl::MutexLock l(&mu);
+        legd::MutexLock l(&mu);
         latest = scan;
       }
-      absl::MutexLock l(&mu);
+      legd::MutexLock l(&mu);
       ended = true;
     });
     while (absl::Now() < end) {
       std::optional<v1::Scan> scan;
       {
-        absl::MutexLock l(&mu);
+        legd::MutexLock l(&mu);
         if (ended) break;
         scan.swap(latest);
       }

@@ -6,7 +6,7 @@ SimScene::SimScene(const v1::Scenario& scenario, uint32_t seed) : session_(scena
 
 void SimScene::Render(double time_s, uint16_t scan_number, int samples, std::vector<float>* ranges_m,
                       std::vector<float>* amplitudes) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   SimScan scan = session_.ScanAt(time_s, samples);
   *ranges_m = std::move(scan.ranges_m);
   *amplitudes = std::move(scan.intensities);
@@ -18,14 +18,14 @@ void SimScene::Render(double time_s, uint16_t scan_number, int samples, std::vec
 }
 
 std::optional<SimScene::Truth> SimScene::TruthFor(uint16_t scan_number) const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   const Entry& e = recent_[scan_number % recent_.size()];
   if (!e.valid || e.scan_number != scan_number) return std::nullopt;
   return e.truth;
 }
 
 void SimScene::SetWheelSpeeds(double left_mps, double right_mps) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   session_.world().SetWheelSpeeds(left_mps, right_mps);
 }
 

@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "drivers/r2000/emulator/scan_scene.h"
 #include "sim/sim_session.h"
 
@@ -38,7 +38,7 @@ class SimScene final : public r2000::ScanSceneInterface {
     uint16_t scan_number = 0;
     Truth truth;
   };
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   SimSession session_ ABSL_GUARDED_BY(mu_);
   std::array<Entry, 256> recent_ ABSL_GUARDED_BY(mu_);
 };

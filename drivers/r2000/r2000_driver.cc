@@ -54,19 +54,19 @@ void R2000Driver::Start() {
 
 void R2000Driver::Stop() {
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     stop_ = true;
   }
   if (thread_.joinable()) thread_.join();
 }
 
 bool R2000Driver::stopping() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return stop_;
 }
 
 R2000Driver::State R2000Driver::state() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return state_;
 }
 
@@ -76,7 +76,7 @@ void R2000Driver::Publish() {
 
 void R2000Driver::SetPhase(Phase phase, const std::string& error) {
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     state_.phase = phase;
     if (!error.empty()) state_.last_error = error;
     if (phase != Phase::kStreaming) {
@@ -92,7 +92,7 @@ void R2000Driver::Run() {
   while (!stopping()) {
     const uint64_t scans_before = state().scans;
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       ++state_.sessions;
     }
     const absl::Status s = Session();
@@ -100,7 +100,7 @@ void R2000Driver::Run() {
     // A session that streamed was a working device; start the back-off over.
     if (state().scans > scans_before) backoff = options_.backoff_initial;
     SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     mu_.AwaitWithTimeout(absl::Condition(&stop_), backoff);
     backoff = std::min(backoff * 2, options_.backoff_max);
   }
@@ -124,7 +124,7 @@ absl::Status R2000Driver::Session() {
   auto params = client.GetParameters({"vendor", "product", "serial", "revision_fw", "sampling_rate_max"});
   if (!params.ok()) return params.status();
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     state_.device = absl::StrCat((*params)["vendor"], " ", (*params)["product"], " serial ",
                                  (*params)["serial"], " fw ", (*params)["revision_fw"], ", pfsdp ",
                                  info->version_major, ".", info->version_minor);
@@ -211,7 +211,7 @@ absl::Status R2000Driver::Session() {
       while (framer.Next(&packet)) {
         std::optional<perception::LaserScan> scan;
         {
-          absl::MutexLock l(&mu_);
+          legd::MutexLock l(&mu_);
           ++state_.packets;
           auto p = ParseScanPacket(packet);
           if (!p.ok()) {

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "absl/status/status.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 #include "drivers/r2000/http_client.h"
 #include "drivers/r2000/r2000_options.h"
@@ -70,7 +70,7 @@ class R2000Driver {
   const ScanCallback on_scan_;
   const StateCallback on_state_;
 
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   State state_ ABSL_GUARDED_BY(mu_);
   std::deque<absl::Time> recent_scans_ ABSL_GUARDED_BY(mu_);

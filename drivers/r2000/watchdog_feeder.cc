@@ -7,19 +7,19 @@ WatchdogFeeder::WatchdogFeeder(absl::Duration period, std::function<absl::Status
 
 WatchdogFeeder::~WatchdogFeeder() {
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     stop_ = true;
   }
   thread_.join();
 }
 
 absl::Status WatchdogFeeder::first_error() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return error_;
 }
 
 int WatchdogFeeder::feeds() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return feeds_;
 }
 
@@ -27,13 +27,13 @@ void WatchdogFeeder::Run() {
   absl::Time next = absl::Now() + period_;
   for (;;) {
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       if (mu_.AwaitWithDeadline(absl::Condition(&stop_), next)) return;
     }
     next += period_;
     // Outside the lock: a feed may take up to the HTTP timeout.
     const absl::Status s = feed_();
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     ++feeds_;
     if (!s.ok() && error_.ok()) error_ = s;
   }

@@ -4,7 +4,7 @@
 #include <thread>
 
 #include "absl/status/status.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 
 namespace legd::r2000 {
@@ -28,7 +28,7 @@ class WatchdogFeeder {
   void Run();
   const absl::Duration period_;
   const std::function<absl::Status()> feed_;
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   absl::Status error_ ABSL_GUARDED_BY(mu_);
   int feeds_ ABSL_GUARDED_BY(mu_) = 0;

@@ -53,32 +53,32 @@ RoboClawEmulator::RoboClawEmulator(int master, std::string device, uint8_t addre
 
 RoboClawEmulator::~RoboClawEmulator() {
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     stop_ = true;
   }
   thread_.join();
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   if (!unplugged_) close(master_);
 }
 
 RoboClawEmulator::Wheels RoboClawEmulator::wheels() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return wheels_;
 }
 
 void RoboClawEmulator::SetFaults(const Faults& f) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   faults_ = f;
 }
 
 void RoboClawEmulator::SetEStop(bool on) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   status_ = on ? (status_ | kEStop) : (status_ & ~static_cast<uint32_t>(kEStop));
   if (on) wheels_.target_qpps = {0, 0};
 }
 
 void RoboClawEmulator::Unplug() {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   if (!unplugged_) close(master_);
   unplugged_ = true;
 }
@@ -148,13 +148,13 @@ void RoboClawEmulator::Loop() {
   absl::Time last_byte = absl::Now(), last_step = absl::Now();
   for (;;) {
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       if (stop_ || unplugged_) return;
     }
     pollfd pfd{master_, POLLIN, 0};
     poll(&pfd, 1, 2);
     const absl::Time now = absl::Now();
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     if (unplugged_) return;
     uint8_t buf[256];
     const ssize_t got = read(master_, buf, sizeof(buf));

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 
 namespace legd::roboclaw {
@@ -56,7 +56,7 @@ class RoboClawEmulator {
   int master_;
   const std::string device_;
   const uint8_t address_;
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   Wheels wheels_ ABSL_GUARDED_BY(mu_);
   std::array<double, 2> encoder_exact_ ABSL_GUARDED_BY(mu_){};
   Faults faults_ ABSL_GUARDED_BY(mu_);

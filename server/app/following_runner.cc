@@ -51,7 +51,7 @@ void FollowingRunner::Start() {
 
 void FollowingRunner::Stop() {
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     guard_.Shutdown();
     stop_ = true;
   }
@@ -76,7 +76,7 @@ void FollowingRunner::Loop() {
     following::VelocitySetpoint cmd;
     bool stopping;
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       const absl::Time now = clock_->Now();
       cmd = guard_.Command(now);
       stopping = stop_;
@@ -85,7 +85,7 @@ void FollowingRunner::Loop() {
     // Outside the lock: a serial write may take a few milliseconds.
     const absl::Status s = motors_->SetWheelSpeeds(cmd.left_wheel_mps, cmd.right_wheel_mps);
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       sent_ = cmd;
       if (!s.ok()) SetDriverFaultLocked(s);
     }
@@ -102,7 +102,7 @@ void FollowingRunner::Loop() {
     // Wheel odometry at 20 Hz where there are encoders.
     if (has_encoders_ && s.ok() && tick % 5 == 0) {
       auto travel = motors_->ReadWheelTravel();
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       if (travel.ok()) {
         odometry_.Update(travel->left_m, travel->right_m);
         odometry_valid_ = true;
@@ -112,7 +112,7 @@ void FollowingRunner::Loop() {
         SetDriverFaultLocked(travel.status());
       }
     }
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), kLoopPeriod);
     loop_wake_ = false;
   }
@@ -147,7 +147,7 @@ void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOut
   following::Follower::Output o;
   const auto start = std::chrono::steady_clock::now();
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     o = follower_.Step(done, out.people, f.scan, yaw);
     o.setpoint.scan_sequence = scan_sequence;
     guard_.Offer(o.setpoint);
@@ -182,7 +182,7 @@ void FollowingRunner::RecordEventsLocked(const std::vector<following::LockEvent>
 void FollowingRunner::Report(const std::vector<following::LockEvent>& events) {
   following::LockSnapshot snap;
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     RecordEventsLocked(events);
     snap = snapshot_;
   }
@@ -193,7 +193,7 @@ absl::Status FollowingRunner::LockTrack(uint64_t track_id) {
   std::vector<following::LockEvent> events;
   absl::Status s;
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     s = follower_.Lock(track_id, &events);
   }
   if (s.ok()) Report(events);
@@ -204,7 +204,7 @@ absl::Status FollowingRunner::LockNearest() {
   std::vector<following::LockEvent> events;
   absl::Status s;
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     s = follower_.LockNearest(&events);
   }
   if (s.ok()) Report(events);
@@ -214,7 +214,7 @@ absl::Status FollowingRunner::LockNearest() {
 void FollowingRunner::Release() {
   std::vector<following::LockEvent> events;
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     follower_.Release(&events);
   }
   Report(events);
@@ -222,7 +222,7 @@ void FollowingRunner::Release() {
 
 void FollowingRunner::SetEnabled(bool on) {
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     follower_.SetEnabled(on);
   }
   GetLogger("following")->info("following {}", on ? "enabled" : "disabled");
@@ -231,7 +231,7 @@ void FollowingRunner::SetEnabled(bool on) {
 
 void FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     guard_.SetEmergencyStop(on);
     UpdateHoldLocked();
     // Wake the motor loop so the zero goes out now, not at its next tick.
@@ -247,7 +247,7 @@ void FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
 }
 
 following::LockSnapshot FollowingRunner::Snapshot() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   following::LockSnapshot s = snapshot_;
   s.lock = follower_.lock();
   s.following_enabled = follower_.enabled();
@@ -256,18 +256,18 @@ following::LockSnapshot FollowingRunner::Snapshot() const {
 }
 
 following::VelocitySetpoint FollowingRunner::LastSent() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return sent_;
 }
 
 std::optional<tracking::SensorPose> FollowingRunner::OdometryPose() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   if (!odometry_valid_) return std::nullopt;
   return tracking::SensorPose{odometry_.x(), odometry_.y(), odometry_.yaw()};
 }
 
 std::string FollowingRunner::Summary() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   const following::LockStatus& lock = follower_.lock();
   std::string s = absl::StrCat("lock ", following::LockStateName(lock.state));
   if (lock.state == following::LockState::kLocked) {

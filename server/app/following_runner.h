@@ -5,7 +5,7 @@
 #include <string>
 #include <thread>
 
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "drivers/bag/annotated_bag.h"
 #include "drivers/motors/diff_drive_odometry.h"
 #include "drivers/motors/motor_interface.h"
@@ -75,7 +75,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   const Clock* clock_;
   const std::unique_ptr<motors::MotorInterface> motors_;
   ComponentRegistry* components_;
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   following::Follower follower_ ABSL_GUARDED_BY(mu_);
   following::SetpointGuard guard_ ABSL_GUARDED_BY(mu_);
   following::LockSnapshot snapshot_ ABSL_GUARDED_BY(mu_);

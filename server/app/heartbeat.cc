@@ -12,7 +12,7 @@ Heartbeat::~Heartbeat() { Stop(); }
 
 void Heartbeat::Stop() {
   {
-    absl::MutexLock lock(&mu_);
+    legd::MutexLock lock(&mu_);
     stop_ = true;
   }
   if (thread_.joinable()) thread_.join();
@@ -22,7 +22,7 @@ void Heartbeat::Run() {
   absl::Time next = absl::Now() + period_;
   while (true) {
     {
-      absl::MutexLock lock(&mu_);
+      legd::MutexLock lock(&mu_);
       // Await with a deadline wakes as soon as stop_ is set.
       if (mu_.AwaitWithDeadline(absl::Condition(&stop_), next)) return;
     }

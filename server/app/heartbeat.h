@@ -5,7 +5,7 @@
 #include <string>
 #include <thread>
 
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 
 namespace legd {
@@ -25,7 +25,7 @@ class Heartbeat {
   const absl::Duration period_;
   const std::function<std::string()> make_line_;
   std::ostream* const out_;
-  absl::Mutex mu_;
+  legd::Mutex mu_;
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   std::thread thread_;
 };

@@ -6,14 +6,14 @@ void ReplaySource::Start() { thread_ = std::thread([this] { Run(); }); }
 
 void ReplaySource::Stop() {
   {
-    absl::MutexLock lock(&mu_);
+    legd::MutexLock lock(&mu_);
     stop_ = true;
   }
   if (thread_.joinable()) thread_.join();
 }
 
 bool ReplaySource::SleepUntil(absl::Time t) {
-  absl::MutexLock lock(&mu_);
+  legd::MutexLock lock(&mu_);
   mu_.AwaitWithDeadline(absl::Condition(&stop_), t);
   return !stop_;
 }

@@ -4,7 +4,7 @@
 #include <string>
 #include <thread>
 
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 #include "drivers/bag/annotated_bag.h"
 #include "legd/v1/daemon.pb.h"
@@ -45,7 +45,7 @@ class ReplaySource : public ScanSourceInterface {
   const StateCallback on_state_;
 
  private:
-  absl::Mutex mu_;
+  legd::Mutex mu_;
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   std::thread thread_;
 };

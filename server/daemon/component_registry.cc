@@ -20,7 +20,7 @@ ComponentRegistry::ComponentRegistry(const Clock* clock, metrics::Registry* metr
 void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
                             const std::string& detail) {
   {
-    absl::MutexLock lock(&mu_);
+    legd::MutexLock lock(&mu_);
     Entry& e = entries_[name];
     if (e.name == name && e.state == state && e.detail == detail) return;
     const bool changed = e.name != name || e.state != state;
@@ -46,7 +46,7 @@ void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
 }
 
 std::vector<ComponentRegistry::Entry> ComponentRegistry::Snapshot() const {
-  absl::MutexLock lock(&mu_);
+  legd::MutexLock lock(&mu_);
   std::vector<Entry> out;
   out.reserve(entries_.size());
   for (const auto& [name, e] : entries_) out.push_back(e);

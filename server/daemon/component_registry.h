@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 #include "legd/v1/daemon.pb.h"
 #include "server/common/clock.h"
@@ -40,7 +40,7 @@ class ComponentRegistry {
  private:
   const Clock* clock_;
   metrics::Family<metrics::Gauge>* state_gauge_;
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   std::map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
 };
 

@@ -3,7 +3,7 @@
 namespace legd::rpc {
 
 std::unique_ptr<StreamLimiter::Ticket> StreamLimiter::Acquire(const std::string& peer) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   size_t& n = open_[peer];
   if (n >= max_) return nullptr;
   ++n;
@@ -11,13 +11,13 @@ std::unique_ptr<StreamLimiter::Ticket> StreamLimiter::Acquire(const std::string&
 }
 
 size_t StreamLimiter::open(const std::string& peer) const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   auto it = open_.find(peer);
   return it == open_.end() ? 0 : it->second;
 }
 
 void StreamLimiter::Release(const std::string& peer) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   auto it = open_.find(peer);
   if (it == open_.end()) return;
   if (--it->second == 0) open_.erase(it);

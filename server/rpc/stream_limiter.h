@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 
 namespace legd::rpc {
 
@@ -38,7 +38,7 @@ class StreamLimiter {
   void Release(const std::string& peer);
 
   const size_t max_;
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   std::map<std::string, size_t> open_ ABSL_GUARDED_BY(mu_);
 };
 

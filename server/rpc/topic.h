@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 #include "google/protobuf/util/time_util.h"
 #include "server/metrics/metrics.h"
@@ -61,7 +61,7 @@ class Topic {
 
   // FAILED_PRECONDITION once the topic is closed (the daemon is stopping).
   absl::Status Subscribe(std::shared_ptr<Subscriber> s) {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     if (closed_) return absl::FailedPreconditionError("legd is shutting down");
     subscribers_.push_back(std::move(s));
     subscribers_gauge_->Set(static_cast<double>(subscribers_.size()));
@@ -69,7 +69,7 @@ class Topic {
   }
 
   void Unsubscribe(const Subscriber* s) {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     for (auto it = subscribers_.begin(); it != subscribers_.end(); ++it) {
       if (it->get() == s) {
         subscribers_.erase(it);
@@ -80,7 +80,7 @@ class Topic {
   }
 
   size_t num_subscribers() const {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     return subscribers_.size();
   }
 
@@ -91,7 +91,7 @@ class Topic {
     std::vector<std::shared_ptr<Subscriber>> snapshot;
     uint64_t sequence;
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       sequence = ++published_;
       if (closed_) return;
       snapshot = subscribers_;
@@ -125,7 +125,7 @@ class Topic {
   void CloseAll(const absl::Status& why) {
     std::vector<std::shared_ptr<Subscriber>> snapshot;
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       closed_ = true;
       snapshot = subscribers_;
     }
@@ -145,7 +145,7 @@ class Topic {
     TopicStats t;
     t.rpc = rpc_;
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       t.subscribers = subscribers_.size();
       t.published = published_;
     }
@@ -156,7 +156,7 @@ class Topic {
 
  private:
   const std::string rpc_;
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   std::vector<std::shared_ptr<Subscriber>> subscribers_ ABSL_GUARDED_BY(mu_);
   uint64_t published_ ABSL_GUARDED_BY(mu_) = 0;
   bool closed_ ABSL_GUARDED_BY(mu_) = false;

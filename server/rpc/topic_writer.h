@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "absl/status/status.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 #include "grpcpp/support/server_callback.h"
 #include "server/common/clock.h"
@@ -50,7 +50,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
   void Offer(const std::shared_ptr<const Msg>& frame) override {
     const Msg* to_write = nullptr;
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       if (finishing_ || close_pending_) return;
       if (in_flight_) {
         if (pending_ != nullptr) topic_->CountDropped();
@@ -74,7 +74,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
     bool finish = false;
     grpc::Status status;
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       in_flight_ = false;
       current_.reset();
       if (ok) topic_->CountSent();
@@ -136,7 +136,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
 
   void FinishOrDefer(const grpc::Status& status) {
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       if (finishing_ || close_pending_) return;
       close_pending_ = true;
       close_status_ = status;
@@ -154,7 +154,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
   const Clock* clock_;
   std::shared_ptr<TopicWriter> self_;
 
-  absl::Mutex mu_;
+  legd::Mutex mu_;
   std::shared_ptr<const Msg> current_ ABSL_GUARDED_BY(mu_);  // being written
   std::shared_ptr<const Msg> pending_ ABSL_GUARDED_BY(mu_);  // the latest-wins slot
   bool in_flight_ ABSL_GUARDED_BY(mu_) = false;

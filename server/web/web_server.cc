@@ -166,7 +166,7 @@ WebServer::~WebServer() {
 }
 
 bool WebServer::WantsFrame() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   // A quarter of slack: scans come at the rate's period with jitter, and a
   // scan 1 ms early must not be skipped (each browser's sender holds its
   // own rate exactly).
@@ -174,13 +174,13 @@ bool WebServer::WantsFrame() const {
 }
 
 size_t WebServer::viewers() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return viewers_.size();
 }
 
 void WebServer::Publish(std::string json) {
   auto frame = std::make_shared<const std::string>(std::move(json));
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   last_frame_ = clock_->Now();
   for (const auto& v : viewers_) {
     std::lock_guard<std::mutex> vl(v->mu);
@@ -293,7 +293,7 @@ int WebServer::OnWsConnect(const mg_connection* conn, void* self_ptr) {
   auto v = std::make_shared<Viewer>();
   v->conn = conn;
   v->min_interval = absl::Seconds(1.0 / rate);
-  absl::MutexLock l(&self->mu_);
+  legd::MutexLock l(&self->mu_);
   if (self->viewers_.size() >= self->options_.max_viewers) return 1;
   self->viewers_.push_back(v);
   self->viewers_gauge_->Set(static_cast<double>(self->viewers_.size()));
@@ -302,7 +302,7 @@ int WebServer::OnWsConnect(const mg_connection* conn, void* self_ptr) {
 
 void WebServer::OnWsReady(mg_connection* conn, void* self_ptr) {
   auto* self = static_cast<WebServer*>(self_ptr);
-  absl::MutexLock l(&self->mu_);
+  legd::MutexLock l(&self->mu_);
   for (const auto& v : self->viewers_) {
     if (v->conn == conn && !v->ready) {
       v->ready = true;
@@ -320,7 +320,7 @@ void WebServer::OnWsClose(const mg_connection* conn, void* self_ptr) {
   auto* self = static_cast<WebServer*>(self_ptr);
   std::shared_ptr<Viewer> v;
   {
-    absl::MutexLock l(&self->mu_);
+    legd::MutexLock l(&self->mu_);
     for (auto it = self->viewers_.begin(); it != self->viewers_.end(); ++it) {
       if ((*it)->conn == conn) {
         v = *it;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 #include "server/common/clock.h"
 #include "server/metrics/metrics.h"
@@ -68,7 +68,7 @@ class WebServer {
   uint16_t port_ = 0;
   std::string listen_address_;
 
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   std::vector<std::shared_ptr<Viewer>> viewers_ ABSL_GUARDED_BY(mu_);
   absl::Time last_frame_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
   metrics::Gauge* viewers_gauge_;

@@ -17,6 +17,7 @@
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
 #include "gtest/gtest.h"
+#include "server/common/mutex.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/subprocess.h"
 
@@ -255,8 +256,18 @@ TEST_F(RpcIntegrationTest, ThirtyTwoSubscribersOnEveryStreamAreAllServed) {
     // scan still brings a new one.
     EXPECT_GE(counts[i].setpoints.load(), 160) << "client " << i;
   }
-  auto status = clients[0]->GetStatus();
-  ASSERT_TRUE(status.ok());
+  // The server learns of each cancellation asynchronously: every stream is
+  // gone within a bounded time, not at the instant the clients return.
+  const absl::Time give_up = absl::Now() + absl::Seconds(5);
+  absl::StatusOr<v1::GetStatusResponse> status;
+  while (true) {
+    status = clients[0]->GetStatus();
+    ASSERT_TRUE(status.ok()) << status.status();
+    uint32_t left = 0;
+    for (const auto& s : status->streams()) left += s.subscribers();
+    if (left == 0 || absl::Now() > give_up) break;
+    absl::SleepFor(absl::Milliseconds(20));
+  }
   for (const auto& s : status->streams()) EXPECT_EQ(s.subscribers(), 0u) << s.rpc();
 }
 
@@ -379,12 +390,12 @@ TEST_F(RpcIntegrationTest, AnEmergencyStopFromASecondClientZeroesTheWheelsWithin
   auto stopper = Client();
   std::atomic<bool> moving{false};
   absl::Time requested = absl::InfiniteFuture();
-  absl::Mutex mu;
+  legd::Mutex mu;
   v1::VelocitySetpoint first_zero;
   std::thread watch([&] {
     (void)watcher->WatchVelocitySetpoints({}, [&](const v1::VelocitySetpoint& s) {
       if (std::abs(s.linear_mps()) + std::abs(s.angular_radps()) > 0.01) moving = true;
-      absl::MutexLock l(&mu);
+      legd::MutexLock l(&mu);
       if (requested != absl::InfiniteFuture() && s.limit_reason() == v1::LIMIT_REASON_EMERGENCY_STOP) {
         first_zero = s;
         return false;
@@ -396,7 +407,7 @@ TEST_F(RpcIntegrationTest, AnEmergencyStopFromASecondClientZeroesTheWheelsWithin
   while (!moving && absl::Now() < until) absl::SleepFor(absl::Milliseconds(10));
   ASSERT_TRUE(moving) << "the demo robot never moved";
   {
-    absl::MutexLock l(&mu);
+    legd::MutexLock l(&mu);
     requested = absl::Now();
   }
   ASSERT_TRUE(stopper->EmergencyStop("second client").ok());

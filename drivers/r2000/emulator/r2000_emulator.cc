@@ -89,29 +89,29 @@ R2000Emulator::R2000Emulator(Options options)
 R2000Emulator::~R2000Emulator() {
   if (http_ != nullptr) net::StopWakingListener(options_.host, http_port_, [this] { mg_stop(http_); });
   {
-    absl::MutexLock l(&mu_);
+    legd::MutexLock l(&mu_);
     stop_ = true;
   }
   if (scan_thread_.joinable()) scan_thread_.join();
 }
 
 int R2000Emulator::open_handles() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return static_cast<int>(handles_.size());
 }
 
 R2000Emulator::Stats R2000Emulator::stats() const {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   return stats_;
 }
 
 void R2000Emulator::SetFaults(const EmulatorFaults& faults) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   faults_ = faults;
 }
 
 void R2000Emulator::Reboot(absl::Duration down) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   handles_.clear();  // closes every socket
   down_until_ = absl::Now() + down;
 }
@@ -125,7 +125,7 @@ int R2000Emulator::OnHttp(mg_connection* conn, void* self_ptr) {
   auto* self = static_cast<R2000Emulator*>(self_ptr);
   const mg_request_info* req = mg_get_request_info(conn);
   {
-    absl::MutexLock l(&self->mu_);
+    legd::MutexLock l(&self->mu_);
     ++self->stats_.http_requests;
     // Rebooting: the connection closes with no reply at all.
     if (absl::Now() < self->down_until_) return 1;
@@ -162,7 +162,7 @@ int R2000Emulator::OnHttp(mg_connection* conn, void* self_ptr) {
 
 R2000Emulator::Reply R2000Emulator::HandleCommand(
     const std::string& command, const std::vector<std::pair<std::string, std::string>>& arg_list) {
-  absl::MutexLock l(&mu_);
+  legd::MutexLock l(&mu_);
   std::map<std::string, std::string> args(arg_list.begin(), arg_list.end());
   Reply err;
   if (command == "get_protocol_info") {
@@ -480,7 +480,7 @@ void R2000Emulator::ScanLoop() {
   for (;;) {
     absl::Duration period;
     {
-      absl::MutexLock l(&mu_);
+      legd::MutexLock l(&mu_);
       if (stop_) return;
       const absl::Time now = absl::Now();
       ExpireWatchdogs(now);

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "absl/time/time.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/emulator/packet_generator.h"
@@ -121,7 +121,7 @@ class R2000Emulator {
   mg_context* http_ = nullptr;
   uint16_t http_port_ = 0;
 
-  mutable absl::Mutex mu_;
+  mutable legd::Mutex mu_;
   ParameterStore params_ ABSL_GUARDED_BY(mu_);
   EmulatorFaults faults_ ABSL_GUARDED_BY(mu_);
   std::map<std::string, std::unique_ptr<Handle>> handles_ ABSL_GUARDED_BY(mu_);

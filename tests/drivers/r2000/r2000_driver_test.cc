@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "absl/strings/match.h"
-#include "absl/synchronization/mutex.h"
+#include "server/common/mutex.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/r2000/pfsdp_client.h"
 #include "gtest/gtest.h"
@@ -44,14 +44,14 @@ class DriverHarness {
     driver = std::make_unique<R2000Driver>(
         options, std::make_unique<CurlHttpClient>(),
         [this](perception::LaserScan s, double /*decode_s*/) {
-          absl::MutexLock l(&mu);
+          legd::MutexLock l(&mu);
           scans.push_back(std::move(s));
         },
         nullptr);
     driver->Start();
   }
   bool WaitForScans(size_t n) {
-    absl::MutexLock l(&mu);
+    legd::MutexLock l(&mu);
     const auto enough = [&] { return scans.size() >= n; };
     return mu.AwaitWithTimeout(absl::Condition(&enough), kWait);
   }
@@ -63,12 +63,12 @@ class DriverHarness {
     return false;
   }
   size_t count() {
-    absl::MutexLock l(&mu);
+    legd::MutexLock l(&mu);
     return scans.size();
   }
   // The static scene: the wall straight ahead at 7 m, beam 2520 of 5040.
   void ExpectSceneInEveryScan() {
-    absl::MutexLock l(&mu);
+    legd::MutexLock l(&mu);
     for (const auto& s : scans) {
       ASSERT_EQ(s.ranges_m.size(), 5040u);
       EXPECT_NEAR(s.angle_min_rad, -M_PI, 1e-6);
@@ -79,7 +79,7 @@ class DriverHarness {
   std::unique_ptr<R2000Emulator> emu;
   R2000Options options;
   std::unique_ptr<R2000Driver> driver;
-  absl::Mutex mu;
+  legd::Mutex mu;
   std::vector<perception::LaserScan> scans ABSL_GUARDED_BY(mu);
 };
 
