@@ -38,6 +38,7 @@ legd_test(config_test LABELS unit SOURCES
   server/config/host_port_test.cc
   LIBS legd_core)
 legd_test(daemon_parts_test LABELS unit SOURCES
+  server/common/mutex_test.cc
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc
   server/app/logging_test.cc

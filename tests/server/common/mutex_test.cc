@@ -1,0 +1,83 @@
+#include "server/common/mutex.h"
+
+#include <atomic>
+#include <thread>
+
+#include "gtest/gtest.h"
+
+namespace legd {
+namespace {
+
+TEST(MutexTest, AwaitReturnsAtOnceWhenTheConditionHolds) {
+  Mutex mu;
+  bool ready = true;
+  MutexLock l(&mu);
+  EXPECT_TRUE(mu.AwaitWithTimeout(absl::Condition(&ready), absl::ZeroDuration()));
+}
+
+TEST(MutexTest, AwaitGivesUpAtTheDeadlineWithTheLockHeld) {
+  Mutex mu;
+  bool ready = false;
+  MutexLock l(&mu);
+  const absl::Time start = absl::Now();
+  EXPECT_FALSE(mu.AwaitWithTimeout(absl::Condition(&ready), absl::Milliseconds(50)));
+  EXPECT_GE(absl::Now() - start, absl::Milliseconds(50));
+  // Still held: a second thread cannot take it until this scope ends.
+  std::atomic<bool> taken{false};
+  std::thread other([&] {
+    MutexLock l2(&mu);
+    taken = true;
+  });
+  absl::SleepFor(absl::Milliseconds(20));
+  EXPECT_FALSE(taken);
+  mu.Unlock();
+  other.join();
+  mu.Lock();  // for l's destructor
+  EXPECT_TRUE(taken);
+}
+
+TEST(MutexTest, ReleasingTheLockWakesAWaiterWhoseConditionNowHolds) {
+  Mutex mu;
+  bool ready = false;
+  std::thread setter([&] {
+    absl::SleepFor(absl::Milliseconds(30));
+    MutexLock l(&mu);
+    ready = true;
+  });
+  {
+    MutexLock l(&mu);
+    // Far beyond the setter's 30 ms: woken by its unlock, not the timeout.
+    const absl::Time start = absl::Now();
+    EXPECT_TRUE(mu.AwaitWithTimeout(absl::Condition(&ready), absl::Seconds(30)));
+    EXPECT_LT(absl::Now() - start, absl::Seconds(10));
+  }
+  setter.join();
+}
+
+TEST(MutexTest, AnInfiniteDeadlineWaitsForTheCondition) {
+  Mutex mu;
+  int stage = 0;
+  std::thread setter([&] {
+    for (int i = 0; i < 3; ++i) {
+      absl::SleepFor(absl::Milliseconds(5));
+      MutexLock l(&mu);
+      ++stage;  // wakes the waiter twice for nothing, then with the condition
+    }
+  });
+  {
+    MutexLock l(&mu);
+    mu.Await(absl::Condition(+[](int* s) { return *s == 3; }, &stage));
+    EXPECT_EQ(stage, 3);
+  }
+  setter.join();
+}
+
+TEST(MutexTest, ADeadlineInThePastOnlyEvaluatesTheCondition) {
+  Mutex mu;
+  bool ready = false;
+  MutexLock l(&mu);
+  EXPECT_FALSE(mu.AwaitWithDeadline(absl::Condition(&ready), absl::Now() - absl::Hours(1)));
+}
+
+}  // namespace
+}  // namespace legd
