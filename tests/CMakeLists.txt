@@ -41,6 +41,7 @@ legd_test(daemon_parts_test LABELS unit SOURCES
   server/common/mutex_test.cc
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc
+  server/app/following_runner_test.cc
   server/app/logging_test.cc
   LIBS legd_app)
 legd_test(metrics_test LABELS unit SOURCES

@@ -31,7 +31,18 @@ int WriteDataBytes(uint8_t cmd) {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<RoboClawEmulator>> RoboClawEmulator::Start(uint8_t address) {
+absl::StatusOr<std::unique_ptr<RoboClawEmulator>> RoboClawEmulator::Start(uint8_t address,
+                                                                          std::string link_path) {
+  std::unique_ptr<RoboClawEmulator> e(new RoboClawEmulator(address, std::move(link_path)));
+  {
+    legd::MutexLock l(&e->mu_);
+    if (auto s = e->OpenPty(); !s.ok()) return s;
+  }
+  e->thread_ = std::thread([p = e.get()] { p->Loop(); });
+  return e;
+}
+
+absl::Status RoboClawEmulator::OpenPty() {
   const int m = posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
   if (m < 0 || grantpt(m) != 0 || unlockpt(m) != 0) {
     if (m >= 0) close(m);
@@ -43,22 +54,54 @@ absl::StatusOr<std::unique_ptr<RoboClawEmulator>> RoboClawEmulator::Start(uint8_
     return absl::UnavailableError("ptsname failed");
   }
   fcntl(m, F_SETFL, fcntl(m, F_GETFL) | O_NONBLOCK);
-  std::unique_ptr<RoboClawEmulator> e(new RoboClawEmulator(m, name, address));
-  e->thread_ = std::thread([p = e.get()] { p->Loop(); });
-  return e;
+  if (!link_path_.empty()) {
+    // Re-pointed atomically: a driver reopening the link never sees it
+    // missing.
+    const std::string tmp = link_path_ + ".new";
+    unlink(tmp.c_str());
+    if (symlink(name, tmp.c_str()) != 0 || rename(tmp.c_str(), link_path_.c_str()) != 0) {
+      close(m);
+      return absl::UnavailableError(absl::StrCat("cannot link ", link_path_, ": ", std::strerror(errno)));
+    }
+  }
+  master_ = m;
+  pty_ = name;
+  unplugged_ = false;
+  last_valid_ = absl::Now();
+  return absl::OkStatus();
 }
 
-RoboClawEmulator::RoboClawEmulator(int master, std::string device, uint8_t address)
-    : master_(master), device_(std::move(device)), address_(address), last_valid_(absl::Now()) {}
+RoboClawEmulator::RoboClawEmulator(uint8_t address, std::string link_path)
+    : address_(address), link_path_(std::move(link_path)) {}
 
 RoboClawEmulator::~RoboClawEmulator() {
   {
     legd::MutexLock l(&mu_);
     stop_ = true;
   }
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
   legd::MutexLock l(&mu_);
   if (!unplugged_) close(master_);
+  if (!link_path_.empty()) unlink(link_path_.c_str());
+}
+
+std::string RoboClawEmulator::device() const {
+  if (!link_path_.empty()) return link_path_;
+  legd::MutexLock l(&mu_);
+  return pty_;
+}
+
+absl::Status RoboClawEmulator::Replug() {
+  // The loop ends on its own once unplugged.
+  if (thread_.joinable()) thread_.join();
+  {
+    legd::MutexLock l(&mu_);
+    if (!unplugged_) return absl::FailedPreconditionError("replug: not unplugged");
+    wheels_.serial_timed_out = false;
+    if (auto s = OpenPty(); !s.ok()) return s;
+  }
+  thread_ = std::thread([this] { Loop(); });
+  return absl::OkStatus();
 }
 
 RoboClawEmulator::Wheels RoboClawEmulator::wheels() const {
@@ -81,6 +124,8 @@ void RoboClawEmulator::Unplug() {
   legd::MutexLock l(&mu_);
   if (!unplugged_) close(master_);
   unplugged_ = true;
+  // Unplugged motors coast to a stop.
+  wheels_.target_qpps = {0, 0};
 }
 
 void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t>* reply, size_t* consumed) {
@@ -147,11 +192,15 @@ void RoboClawEmulator::Loop() {
   std::vector<uint8_t> pending;
   absl::Time last_byte = absl::Now(), last_step = absl::Now();
   for (;;) {
+    int fd;
     {
       legd::MutexLock l(&mu_);
       if (stop_ || unplugged_) return;
+      fd = master_;
     }
-    pollfd pfd{master_, POLLIN, 0};
+    // Unplug may close fd meanwhile: poll then returns at once, and the
+    // check under the lock below ends the loop.
+    pollfd pfd{fd, POLLIN, 0};
     poll(&pfd, 1, 2);
     const absl::Time now = absl::Now();
     legd::MutexLock l(&mu_);

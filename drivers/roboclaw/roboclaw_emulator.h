@@ -36,27 +36,37 @@ class RoboClawEmulator {
     uint64_t bad_crc = 0;
   };
 
-  static absl::StatusOr<std::unique_ptr<RoboClawEmulator>> Start(uint8_t address = 0x80);
+  // With `link_path`, also a symlink there to the pty (as udev makes
+  // /dev/serial/by-id/...), which Replug re-points.
+  static absl::StatusOr<std::unique_ptr<RoboClawEmulator>> Start(uint8_t address = 0x80,
+                                                                  std::string link_path = "");
   ~RoboClawEmulator();
 
-  // The pty the driver opens (e.g. /dev/pts/5).
-  const std::string& device() const { return device_; }
+  // What the driver opens: the symlink when there is one, else the pty
+  // (e.g. /dev/pts/5).
+  std::string device() const;
   Wheels wheels() const;
   void SetFaults(const Faults& f);
   void SetEStop(bool on);
   // Closes the pty: the device is gone.
   void Unplug();
+  // After Unplug: the device is back, on a new pty (the symlink follows).
+  // Wheel state and faults carry over; the serial timeout starts afresh.
+  absl::Status Replug();
 
  private:
-  RoboClawEmulator(int master, std::string device, uint8_t address);
+  RoboClawEmulator(uint8_t address, std::string link_path);
+  // A new pty as the device (and the symlink pointed at it).
+  absl::Status OpenPty() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void Loop();
   void Handle(const std::vector<uint8_t>& packet, std::vector<uint8_t>* reply, size_t* consumed)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
-  int master_;
-  const std::string device_;
   const uint8_t address_;
+  const std::string link_path_;
   mutable legd::Mutex mu_;
+  int master_ ABSL_GUARDED_BY(mu_) = -1;
+  std::string pty_ ABSL_GUARDED_BY(mu_);
   Wheels wheels_ ABSL_GUARDED_BY(mu_);
   std::array<double, 2> encoder_exact_ ABSL_GUARDED_BY(mu_){};
   Faults faults_ ABSL_GUARDED_BY(mu_);

@@ -1,5 +1,7 @@
 #include "drivers/roboclaw/roboclaw_motors.h"
 
+#include <algorithm>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "drivers/roboclaw/packet.h"
@@ -9,6 +11,8 @@ namespace {
 
 // After an error the device needs a 10 ms quiet gap to drop a partial packet.
 constexpr absl::Duration kQuietGap = absl::Milliseconds(12);
+// How often a device that went away is looked for again.
+constexpr absl::Duration kReopenEvery = absl::Seconds(1);
 
 }  // namespace
 
@@ -39,16 +43,49 @@ absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri) {
   return o;
 }
 
-absl::StatusOr<std::unique_ptr<RoboClawMotors>> RoboClawMotors::Open(const RoboClawOptions& options) {
-  auto port = SerialPort::Open(options.device, options.baud);
+absl::StatusOr<SerialPort> RoboClawMotors::Connect(const RoboClawOptions& o) {
+  auto port = SerialPort::Open(o.device, o.baud);
   if (!port.ok()) return port.status();
-  std::unique_ptr<RoboClawMotors> m(new RoboClawMotors(options, std::move(*port)));
   // The device's own watchdog: motors stop if we go quiet.
-  const int tenths = std::clamp((options.serial_timeout_ms + 99) / 100, 1, 255);
-  if (auto s = m->WriteWithAck(kSetSerialTimeout, {static_cast<uint8_t>(tenths)}); !s.ok()) {
-    return absl::UnavailableError(absl::StrCat("roboclaw on ", options.device, " does not answer: ", s.message()));
+  const int tenths = std::clamp((o.serial_timeout_ms + 99) / 100, 1, 255);
+  RoboClawMotors probe(o, std::move(*port));
+  if (auto s = probe.WriteWithAck(kSetSerialTimeout, {static_cast<uint8_t>(tenths)}); !s.ok()) {
+    return absl::UnavailableError(absl::StrCat("roboclaw on ", o.device, " does not answer: ", s.message()));
   }
-  return m;
+  return std::move(*probe.port_);
+}
+
+absl::StatusOr<std::unique_ptr<RoboClawMotors>> RoboClawMotors::Open(const RoboClawOptions& options) {
+  auto port = Connect(options);
+  if (!port.ok()) return port.status();
+  return std::unique_ptr<RoboClawMotors>(new RoboClawMotors(options, std::move(*port)));
+}
+
+absl::Status RoboClawMotors::EnsurePort() {
+  if (port_) return absl::OkStatus();
+  const absl::Time now = absl::Now();
+  if (now < next_reopen_) return port_error_;
+  next_reopen_ = now + kReopenEvery;
+  auto port = Connect(o_);
+  if (!port.ok()) {
+    port_error_ = absl::UnavailableError(
+        absl::StrCat("roboclaw on ", o_.device, " is gone (retrying every second): ", port.status().message()));
+    return port_error_;
+  }
+  port_ = std::move(*port);
+  // A replugged controller may have restarted its encoder counts: the next
+  // read starts afresh instead of seeing a jump.
+  have_counts_ = false;
+  commands_ = 0;
+  return absl::OkStatus();
+}
+
+absl::Status RoboClawMotors::PortFailed(absl::Status why) {
+  port_.reset();
+  next_reopen_ = absl::Now() + kReopenEvery;
+  port_error_ = absl::UnavailableError(
+      absl::StrCat("roboclaw on ", o_.device, " is gone (retrying every second): ", why.message()));
+  return port_error_;
 }
 
 std::string RoboClawMotors::Describe() const {
@@ -57,14 +94,15 @@ std::string RoboClawMotors::Describe() const {
 }
 
 absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uint8_t>& data) {
+  if (auto s = EnsurePort(); !s.ok()) return s;
   const std::vector<uint8_t> packet = EncodeWrite(o_.address, command, data);
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
-    port_.Flush();
-    if (auto s = port_.Write(packet); !s.ok()) return s;
-    auto ack = port_.Read(1, o_.reply_timeout);
-    if (!ack.ok()) return ack.status();  // the device is gone
+    port_->Flush();
+    if (auto s = port_->Write(packet); !s.ok()) return PortFailed(s);
+    auto ack = port_->Read(1, o_.reply_timeout);
+    if (!ack.ok()) return PortFailed(ack.status());  // the device is gone
     if (ack->size() == 1 && (*ack)[0] == kAck) return absl::OkStatus();
     last = absl::UnavailableError(ack->empty() ? absl::StrCat("no acknowledgement of command ", command)
                                                : absl::StrFormat("command %d answered 0x%02X, not 0xFF", command, (*ack)[0]));
@@ -73,13 +111,14 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
 }
 
 absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command, size_t data_bytes) {
+  if (auto s = EnsurePort(); !s.ok()) return s;
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
-    port_.Flush();
-    if (auto s = port_.Write({o_.address, command}); !s.ok()) return s;
-    auto reply = port_.Read(data_bytes + 2, o_.reply_timeout);
-    if (!reply.ok()) return reply.status();
+    port_->Flush();
+    if (auto s = port_->Write({o_.address, command}); !s.ok()) return PortFailed(s);
+    auto reply = port_->Read(data_bytes + 2, o_.reply_timeout);
+    if (!reply.ok()) return PortFailed(reply.status());
     auto data = DecodeReadReply(o_.address, command, *reply, data_bytes);
     if (data.ok()) return data;
     last = data.status();

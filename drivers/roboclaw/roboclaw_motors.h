@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -35,6 +36,10 @@ absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri);
 // 10 ms, the status (cmd 90, 4 or 2 bytes) checked every few commands. No
 // ack after the retries, a CRC error, the E-stop bit or any error bit, or
 // the device gone is an error - the motion loop then stops commanding.
+// When the device goes away (unplugged: the port reports an I/O error) the
+// port is closed and reopened by path at most once a second, the serial
+// timeout set again; a udev by-id symlink makes a replugged controller
+// come back under the same name.
 class RoboClawMotors final : public motors::MotorInterface {
  public:
   static absl::StatusOr<std::unique_ptr<RoboClawMotors>> Open(const RoboClawOptions& options);
@@ -51,11 +56,20 @@ class RoboClawMotors final : public motors::MotorInterface {
 
  private:
   RoboClawMotors(RoboClawOptions o, SerialPort port) : o_(std::move(o)), port_(std::move(port)) {}
+  // Opens the device and sets its serial timeout (cmd 14).
+  static absl::StatusOr<SerialPort> Connect(const RoboClawOptions& o);
+  // A port to talk through: the open one, or a reopened one once a second
+  // after the device went away. UNAVAILABLE while it stays away.
+  absl::Status EnsurePort();
+  // Remembers that the port failed (an I/O error, not a protocol error).
+  absl::Status PortFailed(absl::Status why);
   absl::Status WriteWithAck(uint8_t command, const std::vector<uint8_t>& data);
   absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes);
 
   const RoboClawOptions o_;
-  SerialPort port_;
+  std::optional<SerialPort> port_;
+  absl::Time next_reopen_ = absl::InfinitePast();
+  absl::Status port_error_;
   int commands_ = 0;
   bool have_counts_ = false;
   std::pair<int32_t, int32_t> last_counts_{0, 0};

@@ -10,6 +10,10 @@ namespace legd {
 namespace {
 
 constexpr absl::Duration kLoopPeriod = absl::Milliseconds(10);
+// A motor fault clears once every command and read has succeeded for this
+// long: the device is back (E-stop released, cable replugged), not merely
+// answering one packet in between errors. Motion then restarts from rest.
+constexpr absl::Duration kFaultClearAfter = absl::Milliseconds(500);
 
 }  // namespace
 
@@ -32,6 +36,8 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config,
       right_(m->NewGaugeFamily("legd_setpoint_wheel_mps", "Commanded wheel speeds, m/s")->Add({{"wheel", "right"}})),
       events_(m->NewCounterFamily("legd_lock_events_total", "Target lock events by kind")),
       motor_faults_(m->NewCounterFamily("legd_motor_faults_total", "Motor commands that failed")->Add({})),
+      motor_fault_(m->NewGaugeFamily("legd_motor_fault",
+                                     "1 while a motor fault holds the wheels at zero, else 0")->Add({})),
       setpoint_age_(m->NewGaugeFamily("legd_setpoint_age_seconds",
                                       "Age of the latest scan's setpoint when the motor loop last ran")
                         ->Add({})),
@@ -87,7 +93,11 @@ void FollowingRunner::Loop() {
     {
       legd::MutexLock l(&mu_);
       sent_ = cmd;
-      if (!s.ok()) SetDriverFaultLocked(s);
+      if (!s.ok()) {
+        SetDriverFaultLocked(s);
+      } else {
+        NoteMotorsHealthyLocked();
+      }
     }
     if (listener_ != nullptr && (!published || !SameCommand(*published, cmd))) {
       listener_->OnSetpoint(cmd);
@@ -119,11 +129,29 @@ void FollowingRunner::Loop() {
 }
 
 void FollowingRunner::SetDriverFaultLocked(const absl::Status& why) {
+  healthy_since_.reset();
+  motor_faults_->Increment();
+  if (!driver_fault_) GetLogger("following")->error("motor fault, wheels stopped: {}", std::string(why.message()));
   guard_.SetDriverFault(true);
   driver_fault_ = true;
+  motor_fault_->Set(1);
   UpdateHoldLocked();
-  motor_faults_->Increment();
   components_->Set("motors", v1::COMPONENT_STATE_FAILED, std::string(why.message()));
+}
+
+void FollowingRunner::NoteMotorsHealthyLocked() {
+  if (!driver_fault_) return;
+  const absl::Time now = clock_->Now();
+  if (!healthy_since_) healthy_since_ = now;
+  if (now - *healthy_since_ < kFaultClearAfter) return;
+  healthy_since_.reset();
+  guard_.SetDriverFault(false);
+  driver_fault_ = false;
+  motor_fault_->Set(0);
+  UpdateHoldLocked();
+  components_->Set("motors", v1::COMPONENT_STATE_RUNNING, motors_->Describe());
+  GetLogger("following")->info("motors answer again for {}: fault cleared",
+                               absl::FormatDuration(kFaultClearAfter));
 }
 
 void FollowingRunner::UpdateHoldLocked() {

@@ -71,6 +71,9 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   void UpdateHoldLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   bool LoopShouldWake() const ABSL_SHARED_LOCKS_REQUIRED(mu_) { return stop_ || loop_wake_; }
   void SetDriverFaultLocked(const absl::Status& why) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // After a successful command: clears a fault once the motors have been
+  // healthy for a while.
+  void NoteMotorsHealthyLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   const Clock* clock_;
   const std::unique_ptr<motors::MotorInterface> motors_;
@@ -81,6 +84,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   following::LockSnapshot snapshot_ ABSL_GUARDED_BY(mu_);
   following::VelocitySetpoint sent_ ABSL_GUARDED_BY(mu_);
   bool driver_fault_ ABSL_GUARDED_BY(mu_) = false;
+  std::optional<absl::Time> healthy_since_ ABSL_GUARDED_BY(mu_);
   following::FollowingListener* const listener_;
   motors::DiffDriveOdometry odometry_ ABSL_GUARDED_BY(mu_);
   bool odometry_valid_ ABSL_GUARDED_BY(mu_) = false;
@@ -96,6 +100,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   metrics::Gauge* right_;
   metrics::Family<metrics::Counter>* events_;
   metrics::Counter* motor_faults_;
+  metrics::Gauge* motor_fault_;
   metrics::Gauge* setpoint_age_;
   metrics::Histogram* follow_latency_;
 };

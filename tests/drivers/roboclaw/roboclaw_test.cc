@@ -3,6 +3,8 @@
 // corrupt reply, the E-stop bit and the device going away.
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 #include "drivers/roboclaw/packet.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
@@ -170,6 +172,43 @@ TEST_F(RoboClawDriverTest, TheDeviceGoingAwayIsAFault) {
   const auto s = motors_->SetWheelSpeeds(0.3, 0.3);
   EXPECT_FALSE(s.ok());
   EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+}
+
+TEST(RoboClawReconnectTest, ARepluggedControllerIsReopenedThroughItsLink) {
+  char tmpl[] = "/tmp/legd-roboclaw-XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::string link = std::string(tmpl) + "/by-id";
+  auto emu = RoboClawEmulator::Start(0x80, link);
+  ASSERT_TRUE(emu.ok()) << emu.status();
+  RoboClawOptions o;
+  o.device = link;
+  o.serial_timeout_ms = 300;
+  auto motors = RoboClawMotors::Open(o);
+  ASSERT_TRUE(motors.ok()) << motors.status();
+  ASSERT_TRUE((*motors)->SetWheelSpeeds(0.2, 0.2).ok());
+
+  (*emu)->Unplug();
+  const auto gone = (*motors)->SetWheelSpeeds(0.2, 0.2);
+  EXPECT_EQ(gone.code(), absl::StatusCode::kUnavailable) << gone;
+  EXPECT_NE(gone.message().find("gone"), std::string::npos) << gone;
+  // Still away: the same error, without touching the device each call.
+  EXPECT_EQ((*motors)->SetWheelSpeeds(0, 0).code(), absl::StatusCode::kUnavailable);
+
+  ASSERT_TRUE((*emu)->Replug().ok());
+  // Reopened within the one-second retry period (bounded wait, not a speed
+  // claim), serial timeout set again on the new port.
+  absl::Status s;
+  for (int i = 0; i < 300; ++i) {
+    s = (*motors)->SetWheelSpeeds(0.2, 0.2);
+    if (s.ok()) break;
+    absl::SleepFor(absl::Milliseconds(10));
+  }
+  EXPECT_TRUE(s.ok()) << s;
+  EXPECT_EQ((*emu)->wheels().serial_timeout_ms, 300);
+  EXPECT_GT((*emu)->wheels().last_commanded_qpps[0], 0);
+  emu->reset();
+  EXPECT_FALSE(std::filesystem::exists(link)) << "the emulator removes its link";
+  std::filesystem::remove_all(tmpl);
 }
 
 TEST(RoboClawOptionsTest, UriKeysAndErrors) {
