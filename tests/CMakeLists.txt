@@ -4,6 +4,7 @@
 add_library(legd_testing STATIC
   testing/subprocess.cc
   testing/daemon_process.cc
+  testing/metrics_text.cc
 )
 target_include_directories(legd_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_testing PUBLIC absl::status absl::statusor absl::time absl::strings
@@ -157,6 +158,13 @@ legd_test(source_integration_test LABELS integration TIMEOUT 300 SOURCES
   integration/source_integration_test.cc
   LIBS legd_client legd_roboclaw_emulator nlohmann_json::nlohmann_json)
 add_dependencies(source_integration_test legd legd-eval r2000-emulator)
+# Every fault in turn and at random against the real daemon (about 90 s;
+# LEGD_SOAK_SECONDS lengthens its random phase). Not in the sanitizer passes:
+# its value is the daemon under load, which they slow several-fold.
+legd_test(fault_soak_test LABELS "integration;soak" TIMEOUT 600 SOURCES
+  integration/fault_soak_test.cc
+  LIBS legd_client legd_roboclaw_emulator legd_r2000_emulator legd_sim_device legd_sim_scenarios)
+add_dependencies(fault_soak_test legd)
 legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_packet_test.cc
   drivers/r2000/pfsdp_reply_test.cc

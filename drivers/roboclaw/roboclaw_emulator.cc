@@ -98,6 +98,7 @@ absl::Status RoboClawEmulator::Replug() {
     legd::MutexLock l(&mu_);
     if (!unplugged_) return absl::FailedPreconditionError("replug: not unplugged");
     wheels_.serial_timed_out = false;
+    wheels_.last_commanded_qpps = {0, 0};  // a fresh device has heard nothing yet
     if (auto s = OpenPty(); !s.ok()) return s;
   }
   thread_ = std::thread([this] { Loop(); });
@@ -180,10 +181,11 @@ void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t
   const uint8_t* d = p.data() + 2;
   if (cmd == kSetSerialTimeout) {
     wheels_.serial_timeout_ms = d[0] * 100;
-  } else if ((status_ & kEStop) == 0) {
+  } else {
     const size_t at = cmd == kSpeedAccelM1M2 ? 4 : 0;
-    wheels_.target_qpps = {static_cast<int32_t>(GetU32(d + at)), static_cast<int32_t>(GetU32(d + at + 4))};
-    wheels_.last_commanded_qpps = wheels_.target_qpps;
+    wheels_.last_commanded_qpps = {static_cast<int32_t>(GetU32(d + at)), static_cast<int32_t>(GetU32(d + at + 4))};
+    // The E-stop input holds the motors whatever the host asks.
+    if ((status_ & kEStop) == 0) wheels_.target_qpps = wheels_.last_commanded_qpps;
   }
   if (!faults_.drop_acks) *reply = {kAck};
 }

@@ -24,7 +24,7 @@ struct RoboClawOptions {
   int serial_timeout_ms = 500;     // the device stops the motors after this without a valid packet
   absl::Duration reply_timeout = absl::Milliseconds(20);
   int retries = 2;                 // after the first try
-  int status_every = 10;           // check cmd 90 every this many speed commands
+  int status_every = 5;            // check cmd 90 every this many speed commands (50 ms at 100 Hz)
 };
 
 // roboclaw://DEVICE?baud=&address=&counts_per_rev=&gear_ratio=&wheel_radius_m=&serial_timeout_ms=

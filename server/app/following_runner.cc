@@ -1,5 +1,6 @@
 #include "server/app/following_runner.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "absl/strings/str_cat.h"
@@ -123,7 +124,14 @@ void FollowingRunner::Loop() {
       }
     }
     legd::MutexLock l(&mu_);
-    mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), kLoopPeriod);
+    // The next tick, or sooner when the setpoint just sent goes stale: the
+    // zero then leaves at once, not up to a period later.
+    absl::Duration wait = kLoopPeriod;
+    const absl::Time now = clock_->Now();
+    if (auto stale = guard_.stale_at(); stale && *stale > now) {
+      wait = std::min(wait, *stale - now + absl::Microseconds(100));
+    }
+    mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), wait);
     loop_wake_ = false;
   }
 }

@@ -29,6 +29,11 @@ class SetpointGuard {
   }
 
   VelocitySetpoint Command(absl::Time now) const;
+  // When the latest setpoint goes stale (none yet: nullopt), so the motor
+  // loop can send the zero at that instant rather than up to a tick later.
+  std::optional<absl::Time> stale_at() const {
+    return latest_ ? std::optional<absl::Time>(latest_->time + timeout()) : std::nullopt;
+  }
 
  private:
   const double periods_;

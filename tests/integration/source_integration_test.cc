@@ -18,6 +18,7 @@
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/metrics_text.h"
 
 namespace legd {
 namespace {
@@ -30,17 +31,7 @@ std::string Bag() {
          "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
 }
 
-std::map<std::string, double> ParseMetrics(const std::string& text) {
-  std::map<std::string, double> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const size_t sp = line.rfind(' ');
-    out[line.substr(0, sp)] = std::stod(line.substr(sp + 1));
-  }
-  return out;
-}
+using testing::ParseMetrics;
 
 TEST(BagSourceIntegrationTest, OnlineMotCountersEqualLegdEval) {
   const std::string dir = testing::MakeTempDir();

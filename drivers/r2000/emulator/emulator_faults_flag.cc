@@ -26,12 +26,13 @@ absl::StatusOr<EmulatorFaults> ParseEmulatorFaults(const std::string& text) {
     else if (name == "v100") f.v100_header = true;
     else if (name == "stall") f.stall = true;
     else if (name == "ignore_feeds") f.ignore_watchdog_feeds = true;
+    else if (name == "unreachable") f.unreachable = true;
     else if (name == "garbage") s = probability(&f.garbage_probability);
     else if (name == "udp_drop") s = probability(&f.udp_drop_probability);
     else if (name == "udp_reorder") s = probability(&f.udp_reorder_probability);
     else {
       return absl::InvalidArgumentError(absl::StrCat(
-          "unknown fault '", name, "' (known: split_writes, garbage=P, udp_drop=P, udp_reorder=P, v100, stall, ignore_feeds)"));
+          "unknown fault '", name, "' (known: split_writes, garbage=P, udp_drop=P, udp_reorder=P, v100, stall, ignore_feeds, unreachable)"));
     }
     if (!s.ok()) return s;
   }

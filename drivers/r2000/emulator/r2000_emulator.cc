@@ -127,8 +127,8 @@ int R2000Emulator::OnHttp(mg_connection* conn, void* self_ptr) {
   {
     legd::MutexLock l(&self->mu_);
     ++self->stats_.http_requests;
-    // Rebooting: the connection closes with no reply at all.
-    if (absl::Now() < self->down_until_) return 1;
+    // Rebooting or unreachable: the connection closes with no reply at all.
+    if (absl::Now() < self->down_until_ || self->faults_.unreachable) return 1;
   }
   int status = 200;
   nlohmann::json body;
@@ -452,7 +452,7 @@ void R2000Emulator::ServeScan() {
     --settings_changed_scans_;
     flags |= kScanDataInfo | kNewSettings | kUnstableRotation;
   }
-  if (faults_.stall) return;
+  if (faults_.stall || faults_.unreachable) return;
   for (auto& [id, h] : handles_) {
     if (!h->running || number % (h->skip_scans + 1) != 0) continue;
     ScanOutputSettings s;

@@ -32,6 +32,10 @@ struct EmulatorFaults {
   bool v100_header = false;            // the 60-byte protocol 1.00 header
   bool stall = false;                  // keep connections open, send nothing
   bool ignore_watchdog_feeds = false;  // accept feed_watchdog but let the watchdog expire
+  // The cable pulled: nothing reaches the host (no scan data, HTTP requests
+  // closed unanswered) and nothing reaches the device (watchdog feeds lost,
+  // so its handles expire), yet no connection is reset by the device.
+  bool unreachable = false;
 };
 
 // An emulated R2000: the PFSDP HTTP command interface (GET only, one reply

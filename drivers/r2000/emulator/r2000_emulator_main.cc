@@ -21,7 +21,7 @@
 ABSL_FLAG(std::string, host, "127.0.0.1", "Address the HTTP command interface and TCP data bind to");
 ABSL_FLAG(int, http_port, 0, "HTTP command port (the device uses 80; 0 picks a free one)");
 ABSL_FLAG(std::string, faults, "",
-          "Faults to inject: split_writes,garbage=P,udp_drop=P,udp_reorder=P,v100,stall,ignore_feeds");
+          "Faults to inject: split_writes,garbage=P,udp_drop=P,udp_reorder=P,v100,stall,ignore_feeds,unreachable");
 ABSL_FLAG(int, seed, 1, "Seed for fault injection");
 ABSL_FLAG(std::string, ready_file, "", "Once serving, write {\"http_port\": N} here");
 ABSL_FLAG(std::string, scenario, "",

@@ -57,9 +57,9 @@ TEST(R2000OptionsTest, BadValuesNameTheKey) {
 }
 
 TEST(EmulatorFaultsFlagTest, ParsesAndRefuses) {
-  auto f = ParseEmulatorFaults("split_writes,garbage=0.2,udp_drop=0.1,udp_reorder=0.3,v100,stall,ignore_feeds");
+  auto f = ParseEmulatorFaults("split_writes,garbage=0.2,udp_drop=0.1,udp_reorder=0.3,v100,stall,ignore_feeds,unreachable");
   ASSERT_TRUE(f.ok()) << f.status();
-  EXPECT_TRUE(f->split_writes && f->v100_header && f->stall && f->ignore_watchdog_feeds);
+  EXPECT_TRUE(f->split_writes && f->v100_header && f->stall && f->ignore_watchdog_feeds && f->unreachable);
   EXPECT_DOUBLE_EQ(f->garbage_probability, 0.2);
   EXPECT_DOUBLE_EQ(f->udp_drop_probability, 0.1);
   EXPECT_DOUBLE_EQ(f->udp_reorder_probability, 0.3);

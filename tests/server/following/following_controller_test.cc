@@ -152,6 +152,12 @@ TEST(SetpointGuardTest, AStaleScanZeroesTheWheelsWithinTwoScanPeriods) {
   EXPECT_EQ(stale.left_wheel_mps, 0);
   EXPECT_EQ(stale.right_wheel_mps, 0);
   EXPECT_EQ(stale.limit_reason, LimitReason::kStaleScan);
+  // The instant it goes stale, for the motor loop to wake at.
+  ASSERT_TRUE(g.stale_at().has_value());
+  EXPECT_EQ(*g.stale_at(), T(1.0) + g.timeout());
+  EXPECT_EQ(g.Command(*g.stale_at()).linear_mps, 0.8);
+  EXPECT_EQ(g.Command(*g.stale_at() + absl::Microseconds(100)).limit_reason, LimitReason::kStaleScan);
+  EXPECT_FALSE(SetpointGuard(1.5).stale_at().has_value());
 }
 
 TEST(SetpointGuardTest, EmergencyStopFaultAndShutdownWin) {

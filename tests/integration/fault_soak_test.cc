@@ -1,0 +1,486 @@
+// Fault soak: legd driving a RoboClaw (pty emulator) from an R2000
+// (emulator over loopback, rendering a simulated person) while every fault
+// is injected in turn and then at random, 32 subscribers stream and clients
+// come and go. Short form in CI; LEGD_SOAK_SECONDS sets the random phase of
+// the long form (docs/reliability.md).
+//
+// What it holds legd to:
+//  - the daemon never exits and always answers;
+//  - the wheels never turn on stale data: a non-zero command reaches the
+//    motor controller only while the LiDAR has sent a scan within the last
+//    two scan periods (checked over the whole run, every 2 ms);
+//  - on a motor fault the controller is sent nothing but zero from two scan
+//    periods after it (plus one status read for faults only a status read
+//    shows, or the tries of the unanswered command) until the fault has
+//    been gone for the 0.5 s that clears it;
+//  - after each fault legd reconnects by itself and motion resumes (the
+//    test re-locks the person only if the lock was lost);
+//  - health and metrics show each fault while it lasts;
+//  - resident memory grows < 5 % after the warm-up, no descriptor leaks.
+
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <random>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "client/legd_client.h"
+#include "drivers/r2000/emulator/r2000_emulator.h"
+#include "drivers/roboclaw/roboclaw_emulator.h"
+#include "gtest/gtest.h"
+#include "server/common/mutex.h"
+#include "sim/scenario_loader.h"
+#include "sim/sim_scene.h"
+#include "tests/testing/daemon_process.h"
+#include "tests/testing/metrics_text.h"
+
+namespace legd {
+namespace {
+
+constexpr absl::Duration kScanPeriod = absl::Milliseconds(50);  // 20 Hz
+// The motor controller's status (E-stop and error bits, read-reply CRC) is
+// read every 5th command at 100 Hz, with up to 6 tries on a bad reply.
+constexpr absl::Duration kStatusReadBound = absl::Milliseconds(120);
+// A command the controller does not acknowledge fails after its three tries
+// (20 ms reply timeout + 12 ms quiet gap each); the zero goes out after it.
+constexpr absl::Duration kUnansweredCommand = absl::Milliseconds(96);
+// legd lifts a motor fault after this long without errors; errors the
+// status read shows are seen only every 50 ms, so the last one may come up
+// to that long before the fault is really gone.
+constexpr absl::Duration kMotorFaultClear = absl::Milliseconds(450);
+// Sampling slack of the 2 ms monitor.
+constexpr absl::Duration kSlack = absl::Milliseconds(6);
+
+// One person pacing across 2.5 m in front of the (static) robot, so that
+// following always commands motion.
+constexpr char kScenario[] = R"pb(
+  name: "soak"
+  description: "one person pacing across in front of the robot"
+  target_id: 1
+  robot { start { x_m: 0 y_m: 0 } heading_rad: 0 }
+  lidar { samples_per_scan: 900 scan_frequency_hz: 20 range_noise_m: 0.01 max_range_m: 30 }
+  walls { from { x_m: -4 y_m: -4 } to { x_m: 8 y_m: -4 } }
+  walls { from { x_m: 8 y_m: -4 } to { x_m: 8 y_m: 4 } }
+  walls { from { x_m: 8 y_m: 4 } to { x_m: -4 y_m: 4 } }
+  walls { from { x_m: -4 y_m: 4 } to { x_m: -4 y_m: -4 } }
+  people { id: 1 speed_mps: 0.6 path { waypoints { x_m: 2.5 y_m: -1.2 } waypoints { x_m: 2.5 y_m: 1.2 } loop: true } }
+)pb";
+
+struct WheelSample {
+  absl::Time t;
+  bool commanded_motion = false;  // the controller's last command was not zero
+  uint64_t packets_sent = 0;      // by the LiDAR emulator so far
+};
+
+struct SetpointSample {
+  absl::Time t;
+  bool motion = false;
+};
+
+enum class Side { kLidar, kMotors };
+
+struct Fault {
+  std::string name;
+  Side side;
+  std::function<void()> inject;
+  std::function<void()> clear;
+  absl::Duration detection_bound;  // motor side: setpoints zero this long after inject
+};
+
+struct FaultRecord {
+  std::string name;
+  Side side;
+  absl::Time injected, cleared;
+  absl::Duration detection_bound;
+  bool health_showed_it = false;
+  bool resumed = false;
+  double resyncs_before = 0, resyncs_after = 0;
+};
+
+size_t ResidentKb(int pid) {
+  std::ifstream in(absl::StrCat("/proc/", pid, "/status"));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoul(line.substr(6));
+  }
+  return 0;
+}
+
+size_t OpenFds(int pid) {
+  size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(absl::StrCat("/proc/", pid, "/fd"))) {
+    (void)e;
+    ++n;
+  }
+  return n;
+}
+
+class FaultSoakTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::MakeTempDir();
+    auto scenario = sim::ParseScenario(kScenario, "soak");
+    ASSERT_TRUE(scenario.ok()) << scenario.status();
+    r2000::R2000Emulator::Options lidar;
+    lidar.scene = std::make_shared<sim::SimScene>(*scenario, 1);
+    lidar.reboot_time = absl::Seconds(2);
+    auto emu = r2000::R2000Emulator::Start(lidar);
+    ASSERT_TRUE(emu.ok()) << emu.status();
+    lidar_ = std::move(*emu);
+    auto rc = roboclaw::RoboClawEmulator::Start(0x80, dir_ + "/roboclaw-by-id");
+    ASSERT_TRUE(rc.ok()) << rc.status();
+    motors_ = std::move(*rc);
+    const std::string cfg = dir_ + "/legd.textproto";
+    std::ofstream(cfg) << "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n";
+    auto d = testing::DaemonProcess::Start(
+        dir_, {"--config=" + cfg,
+               absl::StrCat("--lidar=r2000://127.0.0.1:", lidar_->http_port(),
+                            "?scan_frequency_hz=20&samples_per_scan=900&watchdog_timeout_ms=1000&data_timeout_ms=500"),
+               "--motors=roboclaw://" + motors_->device() + "?serial_timeout_ms=300"});
+    ASSERT_TRUE(d.ok()) << d.status();
+    daemon_ = std::move(*d);
+    client_ = std::make_unique<client::LegdClient>(daemon_->grpc_address(), absl::Seconds(5));
+  }
+
+  void TearDown() override {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+    if (daemon_ != nullptr) {
+      daemon_->process().Signal(SIGTERM);
+      daemon_->process().Wait(absl::Seconds(5));
+    }
+    daemon_.reset();
+    motors_.reset();
+    lidar_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  // Samples the controller's commands and the LiDAR's output every 2 ms.
+  void StartMonitor() {
+    threads_.emplace_back([this] {
+      while (!stop_) {
+        const auto w = motors_->wheels();
+        WheelSample s;
+        s.t = absl::Now();
+        s.commanded_motion = w.last_commanded_qpps[0] != 0 || w.last_commanded_qpps[1] != 0;
+        s.packets_sent = lidar_->stats().packets_sent;
+        {
+          legd::MutexLock l(&mu_);
+          wheels_.push_back(s);
+        }
+        absl::SleepFor(absl::Milliseconds(2));
+      }
+    });
+    // legd's own setpoints, as a client sees them.
+    threads_.emplace_back([this] {
+      client::LegdClient c(daemon_->grpc_address(), absl::Seconds(5));
+      while (!stop_) {
+        (void)c.WatchVelocitySetpoints(
+            {},
+            [this](const v1::VelocitySetpoint& sp) {
+              legd::MutexLock l(&mu_);
+              setpoints_.push_back({absl::Now(), sp.left_wheel_mps() != 0 || sp.right_wheel_mps() != 0});
+              return !stop_;
+            },
+            absl::Seconds(5));
+      }
+    });
+  }
+
+  // 32 subscribers over the five streams for the whole run, and a client
+  // connecting, streaming briefly and leaving, over and over.
+  void StartClients() {
+    for (int i = 0; i < 32; ++i) {
+      threads_.emplace_back([this, i] {
+        client::LegdClient c(daemon_->grpc_address(), absl::Seconds(5));
+        const auto frame = [this](const auto&) {
+          ++frames_;
+          return !stop_;
+        };
+        while (!stop_) {
+          absl::Status s;
+          switch (i % 5) {
+            case 0: s = c.WatchScans({}, frame, absl::Seconds(30)); break;
+            case 1: s = c.WatchLegClusters({}, frame, absl::Seconds(30)); break;
+            case 2: s = c.WatchTracks({}, frame, absl::Seconds(30)); break;
+            case 3: s = c.WatchTargetLock({}, frame, absl::Seconds(30)); break;
+            default: s = c.WatchVelocitySetpoints({}, frame, absl::Seconds(30)); break;
+          }
+          if (!s.ok() && !stop_) ++stream_errors_;
+        }
+      });
+    }
+    threads_.emplace_back([this] {
+      while (!stop_) {
+        if (churn_paused_) {
+          absl::SleepFor(absl::Milliseconds(20));
+          continue;
+        }
+        client::LegdClient c(daemon_->grpc_address(), absl::Seconds(5));
+        (void)c.GetStatus();
+        (void)c.WatchTracks({}, [](const v1::TrackFrame&) { return true; }, absl::Milliseconds(200));
+        ++churned_;
+      }
+    });
+  }
+
+  std::optional<absl::Time> LastPacketBefore(absl::Time t) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    std::optional<absl::Time> last;
+    for (size_t i = 1; i < wheels_.size() && wheels_[i].t <= t; ++i) {
+      if (wheels_[i].packets_sent != wheels_[i - 1].packets_sent) last = wheels_[i].t;
+    }
+    return last;
+  }
+
+  bool WheelsTurning() {
+    legd::MutexLock l(&mu_);
+    return !wheels_.empty() && wheels_.back().commanded_motion;
+  }
+
+  // Bounded wait until the controller is commanded motion again, re-locking
+  // the person if the lock was lost meanwhile (a user would).
+  bool WaitForMotion(absl::Duration bound) {
+    const absl::Time give_up = absl::Now() + bound;
+    while (absl::Now() < give_up) {
+      if (WheelsTurning()) return true;
+      auto st = client_->GetStatus();
+      if (st.ok() && (st->following().lock_state() == "LOST" || st->following().lock_state() == "UNLOCKED")) {
+        (void)client_->LockNearest();
+      }
+      absl::SleepFor(absl::Milliseconds(50));
+    }
+    return WheelsTurning();
+  }
+
+  // Whether health shows the fault now: the source not RUNNING, or the
+  // motors FAILED.
+  bool HealthShows(Side side) {
+    auto st = client_->GetStatus();
+    if (!st.ok()) return false;
+    for (const auto& c : st->components()) {
+      if (side == Side::kLidar && c.name() == "source" && c.state() != v1::COMPONENT_STATE_RUNNING) return true;
+      if (side == Side::kMotors && c.name() == "motors" && c.state() == v1::COMPONENT_STATE_FAILED) return true;
+    }
+    auto m = testing::ScrapeMetrics(daemon_->metrics_address());
+    if (!m.ok()) return false;
+    if (side == Side::kLidar) return m->count("legd_lidar_connected") && m->at("legd_lidar_connected") == 0;
+    return m->count("legd_motor_fault") && m->at("legd_motor_fault") == 1;
+  }
+
+  double Metric(const std::string& name) {
+    auto m = testing::ScrapeMetrics(daemon_->metrics_address());
+    return m.ok() && m->count(name) ? m->at(name) : -1;
+  }
+
+  std::vector<Fault> Faults() {
+    r2000::R2000Emulator* lidar = lidar_.get();
+    roboclaw::RoboClawEmulator* motors = motors_.get();
+    const auto lidar_faults = [lidar](auto set) {
+      return [lidar, set] {
+        r2000::EmulatorFaults f;
+        set(&f);
+        lidar->SetFaults(f);
+      };
+    };
+    const auto no_lidar_faults = [lidar] { lidar->SetFaults({}); };
+    const auto motor_faults = [motors](bool acks, bool crc) {
+      return [motors, acks, crc] { motors->SetFaults({acks, crc}); };
+    };
+    const absl::Duration now_bound = 2 * kScanPeriod;
+    const absl::Duration status_bound = 2 * kScanPeriod + kStatusReadBound;
+    const absl::Duration ack_bound = 2 * kScanPeriod + kUnansweredCommand;
+    return {
+        {"lidar_reboot", Side::kLidar, [lidar] { lidar->Reboot(absl::Seconds(2)); }, [] {}, now_bound},
+        {"cable_pull", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->unreachable = true; }),
+         no_lidar_faults, now_bound},
+        {"watchdog_expiry", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->ignore_watchdog_feeds = true; }), no_lidar_faults, now_bound},
+        {"stalled_stream", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->stall = true; }),
+         no_lidar_faults, now_bound},
+        {"garbage", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->garbage_probability = 0.3; }),
+         no_lidar_faults, now_bound},
+        {"motors_unplugged", Side::kMotors, [motors] { motors->Unplug(); },
+         [motors] { ASSERT_TRUE(motors->Replug().ok()); }, now_bound},
+        {"crc_errors", Side::kMotors, motor_faults(false, true), motor_faults(false, false), status_bound},
+        {"missing_acks", Side::kMotors, motor_faults(true, false), motor_faults(false, false), ack_bound},
+        {"estop_bit", Side::kMotors, [motors] { motors->SetEStop(true); }, [motors] { motors->SetEStop(false); },
+         status_bound},
+    };
+  }
+
+  // Injects `f`, holds it for `hold` while watching health, clears it and
+  // waits for motion.
+  FaultRecord Run(const Fault& f, absl::Duration hold) {
+    FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound};
+    r.resyncs_before = Metric("legd_lidar_resyncs_total");
+    r.injected = absl::Now();
+    f.inject();
+    const absl::Time until = r.injected + hold;
+    while (absl::Now() < until) {
+      if (!r.health_showed_it && HealthShows(f.side)) r.health_showed_it = true;
+      absl::SleepFor(absl::Milliseconds(100));
+    }
+    r.resyncs_after = Metric("legd_lidar_resyncs_total");
+    r.cleared = absl::Now();
+    f.clear();
+    r.resumed = WaitForMotion(absl::Seconds(20));
+    return r;
+  }
+
+  std::string dir_;
+  std::unique_ptr<r2000::R2000Emulator> lidar_;
+  std::unique_ptr<roboclaw::RoboClawEmulator> motors_;
+  std::unique_ptr<testing::DaemonProcess> daemon_;
+  std::unique_ptr<client::LegdClient> client_;
+  std::vector<std::thread> threads_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> churn_paused_{false};
+  std::atomic<uint64_t> frames_{0}, stream_errors_{0}, churned_{0};
+  legd::Mutex mu_;
+  std::vector<WheelSample> wheels_ ABSL_GUARDED_BY(mu_);
+  std::vector<SetpointSample> setpoints_ ABSL_GUARDED_BY(mu_);
+};
+
+TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
+  StartMonitor();
+  ASSERT_TRUE(WaitForMotion(absl::Seconds(20))) << "legd follows the person before any fault";
+  StartClients();
+  absl::SleepFor(absl::Seconds(2));
+
+  const std::vector<Fault> faults = Faults();
+  std::vector<FaultRecord> records;
+  for (const auto& f : faults) records.push_back(Run(f, absl::Milliseconds(2500)));
+
+  // Warm-up done (every fault and recovery path has run once): the baseline.
+  churn_paused_ = true;
+  absl::SleepFor(absl::Seconds(1));
+  const int pid = daemon_->process().pid();
+  const size_t rss_start = ResidentKb(pid);
+  const size_t fds_start = OpenFds(pid);
+  churn_paused_ = false;
+
+  const char* env = std::getenv("LEGD_SOAK_SECONDS");
+  const absl::Duration random_phase = absl::Seconds(env != nullptr ? std::atof(env) : 20);
+  std::mt19937 rng(7);
+  const absl::Time end = absl::Now() + random_phase;
+  while (absl::Now() < end) {
+    const Fault& f = faults[std::uniform_int_distribution<size_t>(0, faults.size() - 1)(rng)];
+    records.push_back(Run(f, absl::Milliseconds(std::uniform_int_distribution<int>(800, 2500)(rng))));
+  }
+
+  churn_paused_ = true;
+  absl::SleepFor(absl::Seconds(1));
+  const size_t rss_end = ResidentKb(pid);
+  const size_t fds_end = OpenFds(pid);
+
+  // Still alive and answering, still streaming to every subscriber.
+  ASSERT_TRUE(daemon_->process().Running()) << daemon_->process().Stderr();
+  ASSERT_TRUE(client_->GetStatus().ok());
+  const uint64_t frames_before = frames_;
+  absl::SleepFor(absl::Seconds(1));
+  EXPECT_GT(frames_ - frames_before, 32u * 10) << "every subscriber still gets frames";
+  EXPECT_EQ(stream_errors_.load(), 0u);
+  EXPECT_GT(churned_.load(), 10u);
+
+  stop_ = true;
+  for (auto& t : threads_) t.join();
+  threads_.clear();
+
+  legd::MutexLock l(&mu_);
+  absl::Duration worst_lidar_stop;
+  std::map<std::string, absl::Duration> worst_motor_stop;
+  // The wheels never turned on stale data.
+  int stale_motion = 0;
+  std::optional<absl::Time> last_packet;
+  for (size_t i = 1; i < wheels_.size(); ++i) {
+    if (wheels_[i].packets_sent != wheels_[i - 1].packets_sent) last_packet = wheels_[i].t;
+    if (wheels_[i].commanded_motion && last_packet && wheels_[i].t - *last_packet > 2 * kScanPeriod + kSlack) {
+      if (++stale_motion <= 5) {
+        ADD_FAILURE() << "motion commanded " << absl::FormatDuration(wheels_[i].t - *last_packet)
+                      << " after the last LiDAR data";
+      }
+    }
+  }
+  EXPECT_EQ(stale_motion, 0);
+
+  for (const auto& r : records) {
+    SCOPED_TRACE(r.name);
+    EXPECT_TRUE(r.resumed) << "motion resumes after the fault";
+    if (r.name == "garbage") {
+      EXPECT_GT(r.resyncs_after, r.resyncs_before) << "resynchronisations counted";
+    } else if (r.cleared - r.injected > absl::Milliseconds(1500)) {
+      // Shorter random faults may end before legd's own timeouts notice.
+      EXPECT_TRUE(r.health_showed_it) << "health or metrics show the fault while it lasts";
+    }
+    if (r.side == Side::kLidar) {
+      if (r.name == "garbage") continue;
+      // The fault really cut the data (a gap of three scan periods), so the
+      // stale-data rule above was exercised; and how soon the wheels got zero.
+      std::optional<absl::Time> last;
+      absl::Duration to_zero = absl::InfiniteDuration();  // none yet
+      bool cut = false;
+      for (size_t i = 1; i < wheels_.size() && wheels_[i].t <= r.cleared; ++i) {
+        const WheelSample& w = wheels_[i];
+        if (w.packets_sent != wheels_[i - 1].packets_sent) {
+          last = w.t;
+          to_zero = absl::InfiniteDuration();
+          continue;
+        }
+        if (w.t < r.injected || !last) continue;
+        if (to_zero == absl::InfiniteDuration() && !w.commanded_motion) to_zero = w.t - *last;
+        if (w.t - *last > 3 * kScanPeriod) {
+          cut = true;
+          break;
+        }
+      }
+      EXPECT_TRUE(cut) << "the fault cut the LiDAR data";
+      if (cut && to_zero != absl::InfiniteDuration()) worst_lidar_stop = std::max(worst_lidar_stop, to_zero);
+      continue;
+    }
+    // Motor faults: nothing but zero from the detection bound until the
+    // fault has been gone for the clearing time - as the controller received
+    // it, or, for an unplugged one that receives nothing, as legd sent it.
+    std::vector<std::pair<absl::Time, bool>> commands;  // time, motion
+    if (r.name == "motors_unplugged") {
+      for (const auto& s : setpoints_) commands.emplace_back(s.t, s.motion);
+    } else {
+      for (const auto& w : wheels_) commands.emplace_back(w.t, w.commanded_motion);
+    }
+    int moving = 0;
+    absl::Duration to_zero = absl::InfiniteDuration();  // none yet
+    for (const auto& [t, motion] : commands) {
+      if (t > r.injected && to_zero == absl::InfiniteDuration() && !motion) to_zero = t - r.injected;
+      if (t > r.injected + r.detection_bound + kSlack && t < r.cleared + kMotorFaultClear - kSlack && motion) {
+        ++moving;
+      }
+    }
+    EXPECT_EQ(moving, 0) << "motion commanded during the fault";
+    EXPECT_LE(to_zero, r.detection_bound + kSlack) << "zero within the bound";
+    if (to_zero != absl::InfiniteDuration()) {
+      worst_motor_stop[r.name] = std::max(worst_motor_stop[r.name], to_zero);
+    }
+  }
+
+  EXPECT_LT(rss_end, rss_start * 105 / 100) << "resident memory after the warm-up: " << rss_start << " kB -> "
+                                            << rss_end << " kB";
+  EXPECT_LE(fds_end, fds_start) << "descriptors: " << fds_start << " -> " << fds_end;
+  std::printf("soak: %zu faults, %llu frames streamed, %llu client sessions, RSS %zu -> %zu kB, fds %zu -> %zu\n",
+              records.size(), static_cast<unsigned long long>(frames_.load()),
+              static_cast<unsigned long long>(churned_.load()), rss_start, rss_end, fds_start, fds_end);
+  std::printf("soak: wheels zero at most %s after the last LiDAR data\n",
+              absl::FormatDuration(worst_lidar_stop).c_str());
+  for (const auto& [name, d] : worst_motor_stop) {
+    std::printf("soak: %s: zero at most %s after the fault\n", name.c_str(),
+                absl::FormatDuration(d).c_str());
+  }
+}
+
+}  // namespace
+}  // namespace legd
