@@ -61,7 +61,7 @@ foreach(a index.html app.js style.css)
     COMMENT "Embedding server/web/assets/${a}")
   list(APPEND _web_srcs ${_out})
 endforeach()
-add_library(legd_web STATIC web/view_frame.cc web/web_server.cc ${_web_srcs})
+add_library(legd_web STATIC web/plaintext_guard.cc web/view_frame.cc web/web_server.cc ${_web_srcs})
 target_link_libraries(legd_web
   PUBLIC legd_rpc legd_evaluation nlohmann_json::nlohmann_json
   PRIVATE legd_net civetweb::civetweb legd_warnings)

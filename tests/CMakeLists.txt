@@ -56,6 +56,7 @@ legd_test(rpc_test LABELS unit SOURCES
   server/rpc/request_validation_test.cc
   LIBS legd_rpc legd_client)
 legd_test(web_test LABELS unit SOURCES
+  server/web/plaintext_guard_test.cc
   server/web/view_frame_test.cc
   LIBS legd_web)
 legd_test(client_test LABELS unit SOURCES

@@ -231,6 +231,7 @@ absl::Status LegdApp::StartWeb() {
   }
   web::WebServer::Options o;
   o.address = address;
+  o.tls_configured = !config_.server().tls_cert_file().empty();
   auto w = web::WebServer::Start(o, &auth_, following_.get(), clock_, &metrics_);
   if (!w.ok()) {
     components_.Set("web", v1::COMPONENT_STATE_FAILED, std::string(w.status().message()));

@@ -12,6 +12,7 @@
 #include "server/common/logging.h"
 #include "server/config/host_port.h"
 #include "server/rpc/request_validation.h"
+#include "server/web/plaintext_guard.h"
 
 namespace legd::embedded {
 extern const unsigned char web_index_html[], web_app_js[], web_style_css[];
@@ -234,6 +235,12 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
     return 1;
   }
   const rpc::Access access = path == "/api/estop" ? rpc::Access::kStop : rpc::Access::kControl;
+  if (absl::Status s = CheckPlaintextExposure(self->options_.tls_configured, access, PeerOf(ri),
+                                              Authorization(conn).has_value());
+      !s.ok()) {
+    ReplyJson(conn, s);
+    return 1;
+  }
   if (absl::Status s = self->auth_->Check(access, PeerOf(ri), Authorization(conn)); !s.ok()) {
     ReplyJson(conn, s);
     return 1;
@@ -283,7 +290,10 @@ int WebServer::OnWsConnect(const mg_connection* conn, void* self_ptr) {
   const std::string bearer = absl::StrCat("Bearer ", token);
   const std::optional<absl::string_view> authz =
       token.empty() ? std::nullopt : std::optional<absl::string_view>(bearer);
-  if (!self->auth_->Check(rpc::Access::kRead, PeerOf(ri), authz).ok()) return 1;
+  if (!CheckPlaintextExposure(self->options_.tls_configured, rpc::Access::kRead, PeerOf(ri), authz.has_value()).ok() ||
+      !self->auth_->Check(rpc::Access::kRead, PeerOf(ri), authz).ok()) {
+    return 1;
+  }
   double rate = self->options_.max_rate_hz;
   if (const std::string r = QueryParam(ri, "max_rate_hz"); !r.empty()) {
     double asked;

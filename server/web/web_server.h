@@ -33,6 +33,9 @@ class WebServer {
     std::string address = "127.0.0.1:8080";  // host:port, port 0 picks one
     size_t max_viewers = 8;
     double max_rate_hz = 20;  // per browser; ?max_rate_hz= asks for less
+    // The API is served over TLS: controls and tokens from loopback only
+    // (plaintext_guard.h).
+    bool tls_configured = false;
   };
   static absl::StatusOr<std::unique_ptr<WebServer>> Start(const Options& options, const rpc::AuthPolicy* auth,
                                                           rpc::FollowingControlInterface* control,
