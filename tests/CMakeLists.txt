@@ -1,3 +1,9 @@
+# Labels: unit, integration, conformance, data, deploy, bench; "slow" (full
+# retraining), "soak" (the fault soak), "fuzz" (libFuzzer smoke runs) and
+# "grpc" (tests that run gRPC in-process or start legd, which serves it):
+# Debian's gRPC is not built for ThreadSanitizer, whose pass skips those
+# (tests/tsan.supp, docs/reliability.md).
+#
 # Tests mirror the source tree: tests/server/config/config_loader_test.cc
 # tests server/config/config_loader.cc, and so on.
 
@@ -48,13 +54,17 @@ legd_test(daemon_parts_test LABELS unit SOURCES
 legd_test(metrics_test LABELS unit SOURCES
   server/metrics/prometheus_registry_test.cc
   LIBS legd_metrics_prometheus)
-legd_test(rpc_test LABELS unit SOURCES
+legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/auth_policy_test.cc
   server/rpc/frame_transform_test.cc
   server/rpc/grpc_server_test.cc
   server/rpc/publish_hub_test.cc
   server/rpc/request_validation_test.cc
   LIBS legd_rpc legd_client)
+# The hub's fan-out without gRPC, so ThreadSanitizer can check it.
+legd_test(hub_test LABELS unit SOURCES
+  server/rpc/topic_test.cc
+  LIBS legd_core)
 legd_test(web_test LABELS unit SOURCES
   server/web/plaintext_guard_test.cc
   server/web/view_frame_test.cc
@@ -78,11 +88,11 @@ add_library(legd_test_reflection_proto STATIC ${_refl_out})
 target_include_directories(legd_test_reflection_proto PUBLIC ${_refl_dir})
 target_link_libraries(legd_test_reflection_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 
-legd_test(daemon_integration_test LABELS integration TIMEOUT 300 SOURCES
+legd_test(daemon_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
   integration/daemon_integration_test.cc
   LIBS legd_client legd_test_reflection_proto)
 add_dependencies(daemon_integration_test legd legctl)
-legd_test(rpc_integration_test LABELS integration TIMEOUT 300 SOURCES
+legd_test(rpc_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
   integration/rpc_integration_test.cc
   LIBS legd_client absl::synchronization)
 add_dependencies(rpc_integration_test legd legctl r2000-emulator)
@@ -95,7 +105,7 @@ add_test(NAME rpc_python_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 set_tests_properties(rpc_python_test PROPERTIES
   ENVIRONMENT "${LEGD_TEST_ENV};LEGD_PROTOC=$<TARGET_FILE:protobuf::protoc>;LEGD_GRPC_PYTHON_PLUGIN=${GRPC_PYTHON_PLUGIN};PYTHONDONTWRITEBYTECODE=1"
-  TIMEOUT 180 LABELS integration)
+  TIMEOUT 180 LABELS "integration;grpc")
 
 # The live view in headless Chromium (Debian's chromium and chromium-driver).
 add_test(NAME live_view_test
@@ -103,7 +113,7 @@ add_test(NAME live_view_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 set_tests_properties(live_view_test PROPERTIES
   ENVIRONMENT "${LEGD_TEST_ENV};LEGD_PROTOC=$<TARGET_FILE:protobuf::protoc>;LEGD_GRPC_PYTHON_PLUGIN=${GRPC_PYTHON_PLUGIN};LEGD_ARTIFACT_DIR=${CMAKE_BINARY_DIR}/test-artifacts;PYTHONDONTWRITEBYTECODE=1"
-  TIMEOUT 240 LABELS integration)
+  TIMEOUT 240 LABELS "integration;grpc")
 
 # A real Prometheus (Debian's) scraping legd: MOTA/MOTP equal legd-eval, the
 # shipped rules and every Grafana dashboard expression evaluate.
@@ -111,7 +121,7 @@ add_test(NAME prometheus_test
   COMMAND /usr/bin/python3 -m unittest -v prometheus_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 set_tests_properties(prometheus_test PROPERTIES
-  ENVIRONMENT "${LEGD_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" TIMEOUT 300 LABELS integration)
+  ENVIRONMENT "${LEGD_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" TIMEOUT 300 LABELS "integration;grpc")
 
 add_test(NAME deploy_test
   COMMAND /usr/bin/python3 -m unittest -v deploy_test
@@ -155,7 +165,7 @@ legd_test(eval_end_to_end_test LABELS data TIMEOUT 300 SOURCES
   tools/eval/legd_eval_end_to_end_test.cc
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(eval_end_to_end_test legd-eval)
-legd_test(source_integration_test LABELS integration TIMEOUT 300 SOURCES
+legd_test(source_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
   integration/source_integration_test.cc
   LIBS legd_client legd_roboclaw_emulator nlohmann_json::nlohmann_json)
 add_dependencies(source_integration_test legd legd-eval r2000-emulator)

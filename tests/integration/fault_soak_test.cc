@@ -21,6 +21,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
@@ -34,7 +35,10 @@
 #include "client/legd_client.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
+#include "grpcpp/create_channel.h"
 #include "gtest/gtest.h"
+#include "legd/v1/following_service.grpc.pb.h"
+#include "legd/v1/perception_service.grpc.pb.h"
 #include "server/common/mutex.h"
 #include "sim/scenario_loader.h"
 #include "sim/sim_scene.h"
@@ -480,6 +484,104 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
     std::printf("soak: %s: zero at most %s after the fault\n", name.c_str(),
                 absl::FormatDuration(d).c_str());
   }
+}
+
+
+// A flood against the real daemon: connections opening twice their stream
+// allowance, oversized and invalid requests by the thousand, while one
+// well-behaved subscriber keeps streaming. legd refuses what is over the
+// limits, keeps serving, and is back to one subscriber afterwards.
+TEST_F(FaultSoakTest, ARequestFloodIsRefusedAndHarmsNoOne) {
+  std::atomic<uint64_t> good_frames{0};
+  threads_.emplace_back([this, &good_frames] {
+    client::LegdClient c(daemon_->grpc_address(), absl::Seconds(5));
+    while (!stop_) {
+      (void)c.WatchScans({}, [&](const v1::Scan&) { return ++good_frames, !stop_; }, absl::Seconds(30));
+    }
+  });
+  for (int i = 0; i < 100 && good_frames == 0; ++i) absl::SleepFor(absl::Milliseconds(50));
+  ASSERT_GT(good_frames.load(), 0u);
+  const int pid = daemon_->process().pid();
+  const size_t rss_before = ResidentKb(pid);
+
+  constexpr int kConnections = 4, kPerConnection = 128;  // the allowance is 64
+  std::atomic<int> refused{0}, accepted{0}, oversized{0}, invalid{0};
+  std::vector<std::thread> flood;
+  for (int c = 0; c < kConnections; ++c) {
+    flood.emplace_back([&] {
+      // A channel of its own: one connection.
+      grpc::ChannelArguments args;
+      args.SetInt("grpc.use_local_subchannel_pool", 1);
+      auto channel = grpc::CreateCustomChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials(), args);
+      auto perception = v1::Perception::NewStub(channel);
+      auto following = v1::Following::NewStub(channel);
+      std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+      std::vector<std::unique_ptr<grpc::ClientReader<v1::Scan>>> readers;
+      for (int i = 0; i < kPerConnection; ++i) {
+        contexts.push_back(std::make_unique<grpc::ClientContext>());
+        readers.push_back(perception->StreamScans(contexts.back().get(), v1::StreamScansRequest()));
+      }
+      std::vector<bool> open(readers.size(), false);
+      for (size_t i = 0; i < readers.size(); ++i) {
+        v1::Scan frame;
+        if (readers[i]->Read(&frame)) {
+          ++accepted;
+          open[i] = true;
+        } else if (readers[i]->Finish().error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+          ++refused;
+        }
+      }
+      for (int i = 0; i < 250; ++i) {
+        grpc::ClientContext big;
+        v1::EmergencyStopRequest stop;
+        stop.set_reason(std::string(100000, 'x'));  // over server.max_request_bytes
+        v1::EmergencyStopResponse resp;
+        if (following->EmergencyStop(&big, stop, &resp).error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+          ++oversized;
+        }
+        grpc::ClientContext bad;
+        v1::StreamScansRequest nan;
+        nan.set_max_rate_hz(std::nan(""));
+        auto r = perception->StreamScans(&bad, nan);
+        v1::Scan frame;
+        if (!r->Read(&frame) && r->Finish().error_code() == grpc::StatusCode::INVALID_ARGUMENT) ++invalid;
+      }
+      for (size_t i = 0; i < readers.size(); ++i) {
+        if (!open[i]) continue;
+        contexts[i]->TryCancel();
+        (void)readers[i]->Finish();
+      }
+    });
+  }
+  for (auto& t : flood) t.join();
+  EXPECT_EQ(accepted.load(), kConnections * 64);
+  EXPECT_EQ(refused.load(), kConnections * (kPerConnection - 64));
+  EXPECT_EQ(oversized.load(), kConnections * 250);
+  EXPECT_EQ(invalid.load(), kConnections * 250);
+
+  // The well-behaved subscriber kept getting scans throughout and after.
+  const uint64_t before = good_frames;
+  absl::SleepFor(absl::Seconds(1));
+  EXPECT_GE(good_frames - before, 10u) << "20 Hz scans still reach the good subscriber";
+  // Everything the flood opened is gone again (bounded wait: cancellations
+  // reach the server asynchronously).
+  uint32_t subscribers = 0;
+  for (int i = 0; i < 100; ++i) {
+    auto st = client_->GetStatus();
+    ASSERT_TRUE(st.ok()) << st.status();
+    subscribers = 0;
+    for (const auto& s : st->streams()) subscribers += s.subscribers();
+    if (subscribers == 1) break;
+    absl::SleepFor(absl::Milliseconds(50));
+  }
+  EXPECT_EQ(subscribers, 1u);
+  // The emergency stops the flood sent (in vain: over the size limit) did
+  // not latch.
+  auto st = client_->GetStatus();
+  ASSERT_TRUE(st.ok());
+  EXPECT_FALSE(st->following().emergency_stop());
+  std::printf("flood: %d streams accepted, %d refused, %d oversized and %d invalid requests refused; RSS %zu -> %zu kB\n",
+              accepted.load(), refused.load(), oversized.load(), invalid.load(), rss_before, ResidentKb(pid));
 }
 
 }  // namespace
