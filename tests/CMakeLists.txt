@@ -2,7 +2,7 @@
 # retraining), "soak" (the fault soak), "fuzz" (libFuzzer smoke runs) and
 # "grpc" (tests that run gRPC in-process or start legd, which serves it):
 # Debian's gRPC is not built for ThreadSanitizer, whose pass skips those
-# (tests/tsan.supp, docs/reliability.md).
+# (docs/reliability.md).
 #
 # Tests mirror the source tree: tests/server/config/config_loader_test.cc
 # tests server/config/config_loader.cc, and so on.

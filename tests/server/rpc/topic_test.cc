@@ -3,7 +3,7 @@
 // draining its latest-wins slot on a thread of its own (as a stream's
 // writes complete on gRPC's threads), stats read meanwhile, then close. Run
 // under ThreadSanitizer by scripts/test --sanitize=thread, where the gRPC
-// tests cannot be (see tests/tsan.supp).
+// tests cannot be (docs/reliability.md).
 
 #include "server/rpc/topic.h"
 
