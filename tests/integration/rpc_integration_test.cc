@@ -25,6 +25,7 @@ namespace legd {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using client::LegdClient;
 using google::protobuf::util::TimeUtil;
 using testing::DaemonProcess;
@@ -535,6 +536,23 @@ TEST_F(RpcIntegrationTest, TlsOnlyAndMutualTls) {
   const auto legctl = RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
                                   "--tls_ca_file=" + d + "ca.pem", "health"}, dir_);
   EXPECT_EQ(legctl.exit_code, 0) << legctl.err;
+  // Protocol versions, with OpenSSL's own client: TLS 1.0 and 1.1 get no
+  // cipher, 1.2 and 1.3 do.
+  const auto handshake = [&](const std::string& version) {
+    const auto r = RunCommand({"/bin/sh", "-c",
+                               "echo | openssl s_client -connect " + daemon_->grpc_address() + " -" + version +
+                                   " -alpn h2 -CAfile " + d + "ca.pem 2>&1"},
+                              dir_, absl::Seconds(20));
+    return r.out;
+  };
+  for (const char* old_version : {"tls1", "tls1_1"}) {
+    EXPECT_THAT(handshake(old_version), HasSubstr("Cipher is (NONE)")) << old_version;
+  }
+  for (const char* version : {"tls1_2", "tls1_3"}) {
+    const std::string out = handshake(version);
+    EXPECT_THAT(out, Not(HasSubstr("Cipher is (NONE)"))) << version << "\n" << out;
+    EXPECT_THAT(out, HasSubstr("Verify return code: 0 (ok)")) << version;
+  }
   daemon_.reset();
 
   Start({"--tls_cert_file=" + d + "server.pem", "--tls_key_file=" + d + "server.key",
