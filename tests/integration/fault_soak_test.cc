@@ -128,6 +128,8 @@ size_t OpenFds(int pid) {
 
 class FaultSoakTest : public ::testing::Test {
  protected:
+  virtual std::string LidarTransport() const { return "tcp"; }
+
   void SetUp() override {
     dir_ = testing::MakeTempDir();
     auto scenario = sim::ParseScenario(kScenario, "soak");
@@ -146,7 +148,8 @@ class FaultSoakTest : public ::testing::Test {
     auto d = testing::DaemonProcess::Start(
         dir_, {"--config=" + cfg,
                absl::StrCat("--lidar=r2000://127.0.0.1:", lidar_->http_port(),
-                            "?scan_frequency_hz=20&samples_per_scan=900&watchdog_timeout_ms=1000&data_timeout_ms=500"),
+                            "?scan_frequency_hz=20&samples_per_scan=900&watchdog_timeout_ms=1000&data_timeout_ms=500",
+                            "&transport=", LidarTransport()),
                "--motors=roboclaw://" + motors_->device() + "?serial_timeout_ms=300"});
     ASSERT_TRUE(d.ok()) << d.status();
     daemon_ = std::move(*d);
@@ -233,6 +236,23 @@ class FaultSoakTest : public ::testing::Test {
         ++churned_;
       }
     });
+  }
+
+  // Samples where the controller was commanded motion more than two scan
+  // periods after the LiDAR last sent data (the first few reported).
+  int StaleMotionSamples() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    int stale_motion = 0;
+    std::optional<absl::Time> last_packet;
+    for (size_t i = 1; i < wheels_.size(); ++i) {
+      if (wheels_[i].packets_sent != wheels_[i - 1].packets_sent) last_packet = wheels_[i].t;
+      if (wheels_[i].commanded_motion && last_packet && wheels_[i].t - *last_packet > 2 * kScanPeriod + kSlack) {
+        if (++stale_motion <= 5) {
+          ADD_FAILURE() << "motion commanded " << absl::FormatDuration(wheels_[i].t - *last_packet)
+                        << " after the last LiDAR data";
+        }
+      }
+    }
+    return stale_motion;
   }
 
   std::optional<absl::Time> LastPacketBefore(absl::Time t) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
@@ -401,18 +421,7 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   absl::Duration worst_lidar_stop;
   std::map<std::string, absl::Duration> worst_motor_stop;
   // The wheels never turned on stale data.
-  int stale_motion = 0;
-  std::optional<absl::Time> last_packet;
-  for (size_t i = 1; i < wheels_.size(); ++i) {
-    if (wheels_[i].packets_sent != wheels_[i - 1].packets_sent) last_packet = wheels_[i].t;
-    if (wheels_[i].commanded_motion && last_packet && wheels_[i].t - *last_packet > 2 * kScanPeriod + kSlack) {
-      if (++stale_motion <= 5) {
-        ADD_FAILURE() << "motion commanded " << absl::FormatDuration(wheels_[i].t - *last_packet)
-                      << " after the last LiDAR data";
-      }
-    }
-  }
-  EXPECT_EQ(stale_motion, 0);
+  EXPECT_EQ(StaleMotionSamples(), 0);
 
   for (const auto& r : records) {
     SCOPED_TRACE(r.name);
@@ -486,6 +495,36 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   }
 }
 
+
+// UDP output losing and reordering datagrams: incomplete scans are dropped,
+// so the wheels stop whenever the gaps grow, and never move on stale data.
+class UdpFaultSoakTest : public FaultSoakTest {
+ protected:
+  std::string LidarTransport() const override { return "udp"; }
+};
+
+TEST_F(UdpFaultSoakTest, LostAndReorderedDatagrams) {
+  StartMonitor();
+  ASSERT_TRUE(WaitForMotion(absl::Seconds(20))) << "legd follows the person over UDP";
+  const double lost_before = Metric("legd_lidar_lost_packets_total");
+  r2000::EmulatorFaults f;
+  f.udp_drop_probability = 0.05;
+  f.udp_reorder_probability = 0.05;
+  lidar_->SetFaults(f);
+  absl::SleepFor(absl::Seconds(4));
+  f.udp_drop_probability = 0.5;  // most scans lose a datagram
+  lidar_->SetFaults(f);
+  absl::SleepFor(absl::Seconds(3));
+  EXPECT_GT(Metric("legd_lidar_lost_packets_total"), lost_before) << "losses counted";
+  lidar_->SetFaults({});
+  EXPECT_TRUE(WaitForMotion(absl::Seconds(20))) << "motion resumes once the datagrams arrive";
+  ASSERT_TRUE(daemon_->process().Running()) << daemon_->process().Stderr();
+  stop_ = true;
+  for (auto& t : threads_) t.join();
+  threads_.clear();
+  legd::MutexLock l(&mu_);
+  EXPECT_EQ(StaleMotionSamples(), 0);
+}
 
 // A flood against the real daemon: connections opening twice their stream
 // allowance, oversized and invalid requests by the thousand, while one
