@@ -77,6 +77,10 @@ for f in glob.glob(os.path.join(source, "sim", "scenarios", "*.textproto")):
 d = seed_dir("model_file_fuzzer")
 for f in glob.glob(os.path.join(source, "models", "*.legmodel")):
     shutil.copy(f, d)
+    # The payload alone, behind the odd first byte that selects it (past the
+    # 16-byte header: magic, version, length, CRC).
+    with open(f, "rb") as src, open(os.path.join(d, os.path.basename(f) + ".payload"), "wb") as dst:
+        dst.write(b"\x01" + src.read()[16:])
 # Dictionaries live beside the targets' sources; run-fuzzers finds them here.
 dicts = os.path.join(os.path.dirname(os.path.abspath(out)), "dicts")
 os.makedirs(dicts, exist_ok=True)
