@@ -25,7 +25,10 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   p->model_ = cc.kind() == v1::CLASSIFIER_KIND_GEOMETRIC ? "rules"
               : cc.model_path().empty()                  ? "built-in"
                                                          : cc.model_path();
-  p->mot_ = std::make_unique<evaluation::ClearMotAccumulator>(p->protocol_.conventions);
+  // Counts only: the daemon runs for days, and every event kept would grow
+  // it by ~100 per second on a busy scene.
+  p->mot_ = std::make_unique<evaluation::ClearMotAccumulator>(p->protocol_.conventions,
+                                                              evaluation::ClearMotAccumulator::Records::kCountsOnly);
 
   p->scans_total_ = m->NewCounterFamily("legd_scans_total", "Scans processed")->Add({});
   auto* lat = m->NewHistogramFamily("legd_stage_latency_seconds",

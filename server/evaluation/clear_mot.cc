@@ -61,7 +61,8 @@ double MotSummary::motp() const {
   return n > 0 ? distance_sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
 }
 
-ClearMotAccumulator::ClearMotAccumulator(const MotConventions& c) : conv_(c) {}
+ClearMotAccumulator::ClearMotAccumulator(const MotConventions& c, Records records)
+    : conv_(c), keep_records_(records == Records::kAll) {}
 
 bool ClearMotAccumulator::Pairable(double d) const {
   if (!std::isfinite(d)) return false;
@@ -110,7 +111,7 @@ void ClearMotAccumulator::UpdateDistances(int64_t frame, const std::vector<int64
   sum_.predictions += m;
   std::vector<bool> o_done(n, false), h_done(m, false);
   auto record = [&](MotEventType t, std::optional<int64_t> o, std::optional<int64_t> h, double d) {
-    events_.push_back({frame, t, o, h, d});
+    if (keep_records_) events_.push_back({frame, t, o, h, d});
   };
   auto correspond = [&](int i, int j) {
     const int64_t o = oids[i], h = hids[j];
@@ -179,7 +180,7 @@ void ClearMotAccumulator::UpdateDistances(int64_t frame, const std::vector<int64
       record(MotEventType::kMiss, oids[i], std::nullopt, nan);
       ++sum_.misses;
     }
-    tracked_history_[oids[i]].push_back(o_done[i]);
+    if (keep_records_) tracked_history_[oids[i]].push_back(o_done[i]);
   }
   for (int j = 0; j < m; ++j) {
     if (!h_done[j]) {

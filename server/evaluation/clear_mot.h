@@ -76,7 +76,12 @@ struct MotSummary {
 // (including empty frames). Pure; no I/O.
 class ClearMotAccumulator {
  public:
-  explicit ClearMotAccumulator(const MotConventions& conventions);
+  // What is kept besides the running counts.
+  enum class Records {
+    kAll,          // every event and each object's per-frame history: events(), fragmentations
+    kCountsOnly,   // constant memory per object and hypothesis id, for a daemon that runs for days
+  };
+  explicit ClearMotAccumulator(const MotConventions& conventions, Records records = Records::kAll);
 
   // Positions in one frame; distance is plain Euclidean, pairs beyond the
   // threshold are not pairable, and the bearing window is applied.
@@ -88,15 +93,18 @@ class ClearMotAccumulator {
   void UpdateDistances(int64_t frame, const std::vector<int64_t>& oids,
                        const std::vector<int64_t>& hids, const Eigen::MatrixXd& distances);
 
+  // With Records::kCountsOnly, fragmentations stay 0.
   MotSummary Summary() const;
   // The running counts without the fragmentation pass (cheap; per frame).
   const MotSummary& running() const { return sum_; }
+  // Empty with Records::kCountsOnly.
   const std::vector<MotEvent>& events() const { return events_; }
 
  private:
   bool Pairable(double d) const;
 
   MotConventions conv_;
+  const bool keep_records_;
   int64_t frames_ = 0;
   int64_t last_frame_ = 0;
   bool have_last_frame_ = false;

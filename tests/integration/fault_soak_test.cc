@@ -96,6 +96,9 @@ struct Fault {
   std::function<void()> inject;
   std::function<void()> clear;
   absl::Duration detection_bound;  // motor side: setpoints zero this long after inject
+  // How long the fault takes to bite: an ignored watchdog expires only
+  // after its timeout.
+  absl::Duration takes_effect_after = absl::ZeroDuration();
 };
 
 struct FaultRecord {
@@ -103,6 +106,7 @@ struct FaultRecord {
   Side side;
   absl::Time injected, cleared;
   absl::Duration detection_bound;
+  absl::Duration takes_effect_after;
   bool health_showed_it = false;
   bool resumed = false;
   double resyncs_before = 0, resyncs_after = 0;
@@ -325,7 +329,8 @@ class FaultSoakTest : public ::testing::Test {
         {"cable_pull", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->unreachable = true; }),
          no_lidar_faults, now_bound},
         {"watchdog_expiry", Side::kLidar,
-         lidar_faults([](r2000::EmulatorFaults* f) { f->ignore_watchdog_feeds = true; }), no_lidar_faults, now_bound},
+         lidar_faults([](r2000::EmulatorFaults* f) { f->ignore_watchdog_feeds = true; }), no_lidar_faults, now_bound,
+         absl::Milliseconds(1000)},
         {"stalled_stream", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->stall = true; }),
          no_lidar_faults, now_bound},
         {"garbage", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->garbage_probability = 0.3; }),
@@ -342,7 +347,7 @@ class FaultSoakTest : public ::testing::Test {
   // Injects `f`, holds it for `hold` while watching health, clears it and
   // waits for motion.
   FaultRecord Run(const Fault& f, absl::Duration hold) {
-    FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound};
+    FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound, f.takes_effect_after};
     r.resyncs_before = Metric("legd_lidar_resyncs_total");
     r.injected = absl::Now();
     f.inject();
@@ -394,9 +399,15 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   const absl::Duration random_phase = absl::Seconds(env != nullptr ? std::atof(env) : 20);
   std::mt19937 rng(7);
   const absl::Time end = absl::Now() + random_phase;
+  absl::Time next_trace = absl::Now() + absl::Seconds(60);
   while (absl::Now() < end) {
     const Fault& f = faults[std::uniform_int_distribution<size_t>(0, faults.size() - 1)(rng)];
     records.push_back(Run(f, absl::Milliseconds(std::uniform_int_distribution<int>(800, 2500)(rng))));
+    if (absl::Now() > next_trace) {
+      std::printf("soak: %zu faults, RSS %zu kB\n", records.size(), ResidentKb(pid));
+      std::fflush(stdout);
+      next_trace += absl::Seconds(60);
+    }
   }
 
   churn_paused_ = true;
@@ -426,10 +437,14 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   for (const auto& r : records) {
     SCOPED_TRACE(r.name);
     EXPECT_TRUE(r.resumed) << "motion resumes after the fault";
+    // Shorter random faults may end before legd's own timeouts notice them
+    // or its once-a-second LiDAR counters report them.
+    const bool long_enough = r.cleared - r.injected > r.takes_effect_after + absl::Milliseconds(1500);
     if (r.name == "garbage") {
-      EXPECT_GT(r.resyncs_after, r.resyncs_before) << "resynchronisations counted";
-    } else if (r.cleared - r.injected > absl::Milliseconds(1500)) {
-      // Shorter random faults may end before legd's own timeouts notice.
+      if (long_enough) {
+        EXPECT_GT(r.resyncs_after, r.resyncs_before) << "resynchronisations counted";
+      }
+    } else if (long_enough) {
       EXPECT_TRUE(r.health_showed_it) << "health or metrics show the fault while it lasts";
     }
     if (r.side == Side::kLidar) {
@@ -453,7 +468,9 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
           break;
         }
       }
-      EXPECT_TRUE(cut) << "the fault cut the LiDAR data";
+      if (r.cleared - r.injected > r.takes_effect_after + absl::Milliseconds(500)) {
+        EXPECT_TRUE(cut) << "the fault cut the LiDAR data";
+      }
       if (cut && to_zero != absl::InfiniteDuration()) worst_lidar_stop = std::max(worst_lidar_stop, to_zero);
       continue;
     }

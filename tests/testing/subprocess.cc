@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -37,9 +38,15 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, const std::string& 
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
-    // Child: own process group, so a test can signal it alone; no signals
+    // Child: killed if the test dies first (a crashed test must not leave a
+    // daemon behind holding ports and CPU); PDEATHSIG follows the forking
+    // thread, and every test starts its processes from its main thread.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);  // it died before prctl
+    // Own process group, so a test can signal it alone; no signals
     // blocked (gtest's or ours), output to files.
     setpgid(0, 0);
     sigset_t none;

@@ -101,6 +101,31 @@ TEST(ClearMotConformanceTest, PyMotMetricsUnitCases) {
   }
 }
 
+// The daemon's online counters keep no per-frame records: same counts on
+// every unit case, nothing retained.
+TEST(ClearMotConformanceTest, CountsOnlyGivesTheSameCountsAndKeepsNoRecords) {
+  const json doc = LoadJson("unit_cases.json");
+  int cases = 0;
+  for (const auto& c : doc["cases"]) {
+    ClearMotAccumulator all(MotConventions::PyMotMetrics(INFINITY));
+    ClearMotAccumulator counts(MotConventions::PyMotMetrics(INFINITY),
+                               ClearMotAccumulator::Records::kCountsOnly);
+    FeedUnitCase(c, &all);
+    FeedUnitCase(c, &counts);
+    const MotSummary a = all.running(), b = counts.running();
+    EXPECT_EQ(a.matches, b.matches) << c["name"].get<std::string>();
+    EXPECT_EQ(a.switches, b.switches);
+    EXPECT_EQ(a.misses, b.misses);
+    EXPECT_EQ(a.false_positives, b.false_positives);
+    EXPECT_EQ(a.ground_truth, b.ground_truth);
+    EXPECT_DOUBLE_EQ(a.distance_sum, b.distance_sum);
+    EXPECT_TRUE(counts.events().empty());
+    EXPECT_EQ(counts.Summary().fragmentations, 0);
+    ++cases;
+  }
+  EXPECT_GT(cases, 5);
+}
+
 TEST(ClearMotConformanceTest, PyMotMetricsEventSequences) {
   const json doc = LoadJson("unit_cases.json");
   for (const auto& c : doc["cases"]) {
