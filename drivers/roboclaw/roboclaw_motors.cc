@@ -65,13 +65,8 @@ absl::Status RoboClawMotors::EnsurePort() {
   if (port_) return absl::OkStatus();
   const absl::Time now = absl::Now();
   if (now < next_reopen_) return port_error_;
-  next_reopen_ = now + kReopenEvery;
   auto port = Connect(o_);
-  if (!port.ok()) {
-    port_error_ = absl::UnavailableError(
-        absl::StrCat("roboclaw on ", o_.device, " is gone (retrying every second): ", port.status().message()));
-    return port_error_;
-  }
+  if (!port.ok()) return PortFailed(port.status());
   port_ = std::move(*port);
   // A replugged controller may have restarted its encoder counts: the next
   // read starts afresh instead of seeing a jump.

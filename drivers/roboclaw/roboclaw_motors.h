@@ -61,7 +61,8 @@ class RoboClawMotors final : public motors::MotorInterface {
   // A port to talk through: the open one, or a reopened one once a second
   // after the device went away. UNAVAILABLE while it stays away.
   absl::Status EnsurePort();
-  // Remembers that the port failed (an I/O error, not a protocol error).
+  // Remembers that the port failed or would not reopen (an I/O error, not
+  // a protocol error): closed, retried a second later.
   absl::Status PortFailed(absl::Status why);
   absl::Status WriteWithAck(uint8_t command, const std::vector<uint8_t>& data);
   absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes);
