@@ -276,8 +276,9 @@ legd_test(following_test LABELS unit SOURCES
   server/following/closed_loop_test.cc
   server/following/dense_scan_detection_test.cc
   server/following/following_controller_test.cc
+  server/following/swept_path_test.cc
   server/following/target_lock_test.cc
-  LIBS legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)
+  LIBS legd_eval legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)
 legd_test(roboclaw_test LABELS integration SOURCES
   drivers/roboclaw/roboclaw_test.cc
   drivers/motors/diff_drive_odometry_test.cc

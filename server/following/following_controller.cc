@@ -9,6 +9,19 @@ namespace {
 
 constexpr double kTargetLegRadiusM = 0.35;
 constexpr double kMaxStepS = 0.2;  // a longer gap is not integrated in one step
+// Detours: arcs of these curvatures (1/m, radius down to 0.5 m) are tried,
+// each judged by where it takes the robot within the horizon.
+constexpr int kDetourArcs = 33;
+constexpr double kMaxDetourCurvaturePerM = 2.0;
+constexpr int kDetourHeadings = 24;  // turns in place, every 15°
+constexpr double kDetourHorizonS = 1.0;
+// Below this speed on the best arc, turning in place towards a way out is
+// better than creeping.
+constexpr double kMinDetourSpeedMps = 0.15;
+constexpr double kMinTurnGainM = 0.05;
+// A detour is taken only if it is this much faster than slowing down on
+// the model's own arc (else the robot would weave for nothing).
+constexpr double kDetourGainMps = 0.05;
 
 }  // namespace
 
@@ -21,6 +34,7 @@ const char* LimitReasonName(LimitReason r) {
     case LimitReason::kTurnLimit: return "turn_limit";
     case LimitReason::kSlowDown: return "slow_down";
     case LimitReason::kObstacle: return "obstacle";
+    case LimitReason::kDetour: return "detour";
     case LimitReason::kDisabled: return "disabled";
     case LimitReason::kEmergencyStop: return "emergency_stop";
     case LimitReason::kDriverFault: return "driver_fault";
@@ -47,20 +61,72 @@ VelocitySetpoint FollowingController::Stop(absl::Time t, LimitReason reason) {
   return Make(t, reason);
 }
 
+SweptPath FollowingController::Path(const perception::LaserScan& scan,
+                                    const std::optional<FollowTarget>& target) const {
+  std::optional<std::pair<double, double>> legs;
+  if (target) legs = std::make_pair(target->x_m, target->y_m);
+  return SweptPath(scan, cfg_.footprint_radius_m() + cfg_.stop_margin_m(),
+                   cfg_.slow_down_distance_m() + kDetourHorizonS * cfg_.max_linear_mps(), legs, kTargetLegRadiusM);
+}
+
 double FollowingController::FreeDistanceAhead(const perception::LaserScan& scan,
                                               const std::optional<FollowTarget>& target) const {
-  const double half = cfg_.footprint_half_width_m() + cfg_.stop_margin_m();
-  double free = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
-    const float r = scan.ranges_m[i];
-    if (!std::isfinite(r) || r < scan.range_min_m) continue;
-    const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
-    const double x = r * std::cos(a), y = r * std::sin(a);
-    if (x <= 0 || std::abs(y) > half) continue;
-    if (target && std::hypot(x - target->x_m, y - target->y_m) < kTargetLegRadiusM) continue;
-    free = std::min(free, x - cfg_.footprint_front_m());
+  return Path(scan, target).FreeLength(0, true);
+}
+
+double FollowingController::SpeedCap(double free_m, double max_mps) const {
+  if (free_m <= 0) return 0;
+  if (cfg_.slow_down_distance_m() <= 0) return max_mps;
+  return std::min(max_mps, max_mps * free_m / cfg_.slow_down_distance_m());
+}
+
+FollowingController::Detour FollowingController::ChooseDetour(const SweptPath& path, const FollowTarget& target,
+                                                              double v_mps, double model_curvature_per_m) const {
+  // Where the robot should be: on the line to the target, L_s short of it.
+  const double d = std::hypot(target.x_m, target.y_m);
+  const double k = d > 1e-9 ? std::max(0.0, d - cfg_.safe_distance_m()) / d : 0.0;
+  const double gx = target.x_m * k, gy = target.y_m * k;
+  Detour best{0, model_curvature_per_m, 0};
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kDetourArcs; ++i) {
+    const double c = -kMaxDetourCurvaturePerM + 2 * kMaxDetourCurvaturePerM * i / (kDetourArcs - 1);
+    const double free = path.FreeLength(c, true);
+    double speed = std::min(v_mps, SpeedCap(free, cfg_.max_linear_mps()));
+    if (speed <= 0) continue;
+    // Travel within the horizon, never past the free length.
+    const double s = std::min(speed * kDetourHorizonS, free);
+    double ex = s, ey = 0;
+    if (std::abs(c) > 1e-9) {
+      ex = std::sin(c * s) / c;
+      ey = (1 - std::cos(c * s)) / c;
+    }
+    // Closest to the goal; among equals, the gentlest change of the model's arc.
+    const double cost = std::hypot(gx - ex, gy - ey) + 0.02 * std::abs(c - model_curvature_per_m);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = {speed, c, 0};
+    }
   }
-  return free;
+  if (best.speed_mps >= std::min(kMinDetourSpeedMps, v_mps)) return best;
+  // Every arc forward is (nearly) blocked: turn in place towards the best
+  // way out first, then straight (a circle turns freely) — if that gets the
+  // robot at least kMinTurnGainM nearer its place than waiting would.
+  best_cost = std::min(best_cost, std::hypot(gx, gy) - kMinTurnGainM);
+  for (int i = 1; i < kDetourHeadings; ++i) {
+    const double heading = -M_PI + 2 * M_PI * i / kDetourHeadings;
+    if (std::abs(heading) < 1e-9) continue;
+    const double free = path.FreeLength(0, true, heading);
+    // Judged at the speed it would allow, not at the creep the robot is at.
+    const double speed = SpeedCap(free, cfg_.max_linear_mps());
+    const double turn_s = std::abs(heading) / std::max(cfg_.max_angular_radps(), 1e-3);
+    const double s = std::min(speed * std::max(0.0, kDetourHorizonS - turn_s), free);
+    const double cost = std::hypot(gx - s * std::cos(heading), gy - s * std::sin(heading)) + 0.02 * std::abs(heading);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = {0, 0, heading};
+    }
+  }
+  return best;
 }
 
 VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<FollowTarget>& target,
@@ -100,18 +166,60 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   const double w_lim = std::clamp(w, -cfg_.max_angular_radps(), cfg_.max_angular_radps());
   if (w_lim != w && reason != LimitReason::kNoTarget) reason = LimitReason::kTurnLimit;
   w = w_lim;
-  // Stop zone: forward motion only as far as the corridor ahead is free.
+  // Stop zone: motion only as far as the band the footprint sweeps is free.
   if (v > 0) {
-    const double free = FreeDistanceAhead(scan, target);
-    if (free <= cfg_.stop_margin_m()) {
+    const SweptPath path = Path(scan, target);
+    const double curvature = w / v;
+    const double cap = SpeedCap(path.FreeLength(curvature, true), cfg_.max_linear_mps());
+    if (cap < v && target && cfg_.detour()) {
+      // Something in the way: steer around it, on the free arc that brings
+      // the robot closest to its place behind the target within the horizon.
+      const Detour d = ChooseDetour(path, *target, v, curvature);
+      if (d.turn_rad != 0) {
+        // Turn towards the way out (proportionally, so it does not overshoot).
+        v = 0;
+        w = std::clamp(3.0 * d.turn_rad, -cfg_.max_angular_radps(), cfg_.max_angular_radps());
+        reason = LimitReason::kDetour;
+      } else if (d.speed_mps > cap + kDetourGainMps) {
+        v = d.speed_mps;
+        w = std::clamp(v * d.curvature_per_m, -cfg_.max_angular_radps(), cfg_.max_angular_radps());
+        // A turn-rate clamp tightens nothing: keep the arc, slow down on it.
+        v = std::abs(d.curvature_per_m) > 1e-9 ? std::min(v, std::abs(w / d.curvature_per_m)) : v;
+        reason = LimitReason::kDetour;
+      }
+    }
+    // The target's own legs do not slow the robot (it follows at L_s), but
+    // it never drives into them either.
+    const bool touches_target =
+        target && v > 0 &&
+        SweptPath(scan, cfg_.footprint_radius_m() + cfg_.stop_margin_m(), cfg_.slow_down_distance_m(),
+                            std::nullopt, 0)
+                          .FreeLength(w / v, true) <= 0;
+    if (touches_target) {
       v = 0;
       reason = LimitReason::kObstacle;
-    } else if (free < cfg_.stop_margin_m() + cfg_.slow_down_distance_m()) {
-      const double cap = cfg_.max_linear_mps() * (free - cfg_.stop_margin_m()) / cfg_.slow_down_distance_m();
-      if (v > cap) {
+    } else if (reason != LimitReason::kDetour) {
+      if (cap <= 0) {
+        v = 0;
+        reason = LimitReason::kObstacle;
+      } else if (v > cap) {
+        w *= cap / v;  // the same arc, slower
         v = cap;
         reason = LimitReason::kSlowDown;
       }
+    }
+  } else if (v < 0) {
+    // Backing off from a target that came too close: only into space the
+    // scan saw free behind.
+    const SweptPath path = Path(scan, target);
+    const double cap = path.sees_behind() ? SpeedCap(path.FreeLength(w / v, false), cfg_.max_reverse_mps()) : 0;
+    if (cap <= 0) {
+      v = 0;
+      reason = LimitReason::kObstacle;
+    } else if (-v > cap) {
+      w *= cap / -v;
+      v = -cap;
+      reason = LimitReason::kSlowDown;
     }
   }
   v_ = v;

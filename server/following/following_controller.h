@@ -5,6 +5,7 @@
 
 #include "absl/time/time.h"
 #include "legd/v1/following.pb.h"
+#include "server/following/swept_path.h"
 #include "server/perception/laser_scan.h"
 
 namespace legd::following {
@@ -17,7 +18,8 @@ enum class LimitReason {
   kAccelLimit,     // max_linear_accel_mps2
   kTurnLimit,      // max_angular_radps or max_angular_accel_radps2
   kSlowDown,       // something in the stop zone ahead: slowing
-  kObstacle,       // something too close ahead: stopped
+  kObstacle,       // something too close ahead (or behind, reversing): stopped
+  kDetour,         // something in the way: steering around it
   kDisabled,       // following switched off
   kEmergencyStop,
   kDriverFault,
@@ -63,12 +65,24 @@ class FollowingController {
   // state resets so motion restarts from rest.
   VelocitySetpoint Stop(absl::Time t, LimitReason reason);
 
-  // Free distance ahead in the stop-zone corridor, from the robot's front,
-  // ignoring points within 0.35 m of `target` (its legs). +inf if clear.
+  // Free travel straight ahead before the footprint, widened by the stop
+  // margin, touches a scan point, ignoring points within 0.35 m of `target`
+  // (its legs). +inf if clear.
   double FreeDistanceAhead(const perception::LaserScan& scan, const std::optional<FollowTarget>& target) const;
 
  private:
+  struct Detour {
+    double speed_mps;
+    double curvature_per_m;
+    double turn_rad;  // non-zero: turn in place by this much first
+  };
   VelocitySetpoint Make(absl::Time t, LimitReason reason) const;
+  SweptPath Path(const perception::LaserScan& scan, const std::optional<FollowTarget>& target) const;
+  // The speed allowed with `free_m` of free path (SweptPath::FreeLength):
+  // zero at none, rising linearly over the slow-down distance to `max_mps`.
+  double SpeedCap(double free_m, double max_mps) const;
+  Detour ChooseDetour(const SweptPath& path, const FollowTarget& target, double v_mps,
+                      double model_curvature_per_m) const;
 
   const v1::FollowingControllerConfig cfg_;
   double v_ = 0, w_ = 0;

@@ -36,6 +36,7 @@ v1::LimitReason ToProto(following::LimitReason r) {
     case R::kTurnLimit: return v1::LIMIT_REASON_TURN_LIMIT;
     case R::kSlowDown: return v1::LIMIT_REASON_SLOW_DOWN;
     case R::kObstacle: return v1::LIMIT_REASON_OBSTACLE;
+    case R::kDetour: return v1::LIMIT_REASON_DETOUR;
     case R::kDisabled: return v1::LIMIT_REASON_DISABLED;
     case R::kEmergencyStop: return v1::LIMIT_REASON_EMERGENCY_STOP;
     case R::kDriverFault: return v1::LIMIT_REASON_DRIVER_FAULT;

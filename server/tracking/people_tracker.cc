@@ -158,8 +158,17 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
       LegTrack* best = nullptr;
       // The search widens with the person's uncertainty while it coasts.
       double best_d = cfg_.person_leg_radius_m() + p->kf.PositionStd();
+      // A confirmed person may adopt a leg the classifier doubts (a close leg
+      // with many noisy points, a far one with few): its track is the
+      // evidence. Never one in a persistently occupied cell (a chair leg).
+      const bool confirmed = p->updates >= static_cast<int>(cfg_.confirm_updates());
       for (auto& l : legs_) {
-        if (l->owner != 0 || l->confidence < cfg_.min_leg_confidence() || !l->matched_now) continue;
+        if (l->owner != 0 || !l->matched_now) continue;
+        if (l->confidence < cfg_.min_leg_confidence() &&
+            (!confirmed || l->confidence < cfg_.min_leg_confidence_to_keep() ||
+             map_.MaxLogOdds(l->kf.x(), l->kf.y(), 0.5 * cfg_.map_resolution_m()) >= cfg_.map_occupied_log_odds())) {
+          continue;
+        }
         const double d = std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y());
         if (d <= best_d) {
           best_d = d;

@@ -127,8 +127,7 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
   j["status"] = status;
   const auto& c = following.controller();
   j["geometry"] = {{"safe_distance_m", c.safe_distance_m()},
-                   {"footprint_half_width_m", c.footprint_half_width_m()},
-                   {"footprint_front_m", c.footprint_front_m()},
+                   {"footprint_radius_m", c.footprint_radius_m()},
                    {"stop_margin_m", c.stop_margin_m()}};
   j["token_required"] = in.token_required;
   return j;

@@ -1,7 +1,8 @@
-add_library(legd_eval STATIC evaluation_run.cc sim_dataset.cc)
+add_library(legd_eval STATIC closed_loop_run.cc evaluation_run.cc sim_dataset.cc)
 target_include_directories(legd_eval PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_eval PUBLIC legd_bag legd_sim legd_sim_scenarios legd_evaluation legd_pipeline legd_tracking legd_perception
-  PRIVATE absl::strings legd_warnings)
+  legd_following legd_model_store
+  PRIVATE absl::strings absl::str_format legd_warnings)
 
 add_executable(legd-eval legd_eval_main.cc)
 target_link_libraries(legd-eval PRIVATE legd_eval legd_core legd_model_store absl::flags

@@ -1,14 +1,20 @@
-// legd-eval: CLEAR MOT of detector + tracker on an annotated bag.
+// legd-eval: CLEAR MOT of detector + tracker on an annotated bag or a
+// simulated scenario, or (--follow) the closed following loop in simulation.
 //   legd-eval --dataset=bag://PATH.bag --detector=default [--json]
+//   legd-eval --dataset=sim://messy_indoor --follow --seeds=1-20
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <vector>
 #include <string>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "legd/v1/config.pb.h"
@@ -18,6 +24,7 @@
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
 #include "drivers/bag/annotated_bag.h"
+#include "tools/eval/closed_loop_run.h"
 #include "tools/eval/evaluation_run.h"
 #include "tools/eval/sim_dataset.h"
 
@@ -32,6 +39,12 @@ ABSL_FLAG(std::string, protocol, "leigh2015", "leigh2015 | pymotmetrics");
 ABSL_FLAG(int, first_frame, 0, "First scan to run (0-based)");
 ABSL_FLAG(int, frames, 0, "Number of scans to run (0 = to the end)");
 ABSL_FLAG(bool, json, false, "Print one JSON object instead of text");
+ABSL_FLAG(bool, follow, false,
+          "sim:// only: run the closed loop (lock the scenario's target after 1 s, follow it with the "
+          "config's following section) and report the distance band, the lock and the clearance");
+ABSL_FLAG(bool, ground_truth_people, false,
+          "--follow: the lock sees the simulated people instead of the tracker's (the controller's ceiling)");
+ABSL_FLAG(std::string, seeds, "", "--follow: seeds to run, e.g. 1-20 or 1,4,7 (empty: the dataset's seed)");
 ABSL_FLAG(bool, trace, false, "Print ground truth and tracked people per frame on stderr");
 
 namespace {
@@ -39,6 +52,69 @@ namespace {
 int Fail(const absl::Status& s, int code = 1) {
   std::cerr << "legd-eval: " << s.message() << "\n";
   return code;
+}
+
+// "1-20", "1,4,7" or "3".
+absl::StatusOr<std::vector<uint32_t>> ParseSeeds(const std::string& text) {
+  std::vector<uint32_t> out;
+  for (absl::string_view part : absl::StrSplit(text, ',')) {
+    const std::vector<std::string> ends = absl::StrSplit(part, absl::MaxSplits('-', 1));
+    uint32_t lo = 0, hi = 0;
+    if (!absl::SimpleAtoi(ends[0], &lo) || !absl::SimpleAtoi(ends.size() > 1 ? ends[1] : ends[0], &hi) || hi < lo ||
+        hi - lo > 10000) {
+      return absl::InvalidArgumentError(absl::StrCat("--seeds: '", part, "' is not N or N-M (M >= N)"));
+    }
+    for (uint32_t s = lo; s <= hi; ++s) out.push_back(s);
+  }
+  return out;
+}
+
+// --follow: one closed-loop run per seed, then what the test demands of
+// each (docs/following.md) counted over the runs.
+int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, const std::vector<uint32_t>& seeds,
+           bool json) {
+  std::vector<double> bands;
+  int passed = 0, lock_kept = 0, never_lost = 0, clear = 0;
+  nlohmann::json runs = nlohmann::json::array();
+  for (uint32_t seed : seeds) {
+    auto r = legd::eval::RunClosedLoop(uri.scenario, seed, uri.duration_s, config, 1.0,
+                                       absl::GetFlag(FLAGS_ground_truth_people));
+    if (!r.ok()) return Fail(r.status());
+    const bool kept = r->locked_on_target == r->locked && r->locked > r->scans / 2;
+    const bool ok = r->in_band * 10 >= r->judged * 9 && kept && r->closest_to_anyone_m >= 0.5;
+    bands.push_back(r->in_band_fraction());
+    passed += ok;
+    lock_kept += kept;
+    never_lost += r->lost_at_scan < 0;
+    clear += r->closest_to_anyone_m >= 0.5;
+    if (json) {
+      runs.push_back({{"seed", seed}, {"scans", r->scans}, {"in_band", r->in_band_fraction()},
+                      {"locked", r->locked}, {"locked_on_target", r->locked_on_target},
+                      {"lost_at_scan", r->lost_at_scan}, {"closest_m", r->closest_to_anyone_m},
+                      {"between", r->between}, {"passed", ok}});
+    } else {
+      legd::eval::PrintClosedLoop(*r, absl::StrCat(uri.scenario_name, " seed ", seed, ok ? " PASS" : " FAIL"),
+                                  std::cout);
+    }
+  }
+  std::vector<double> sorted = bands;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted.empty() ? 0 : sorted[sorted.size() / 2];
+  const int n = static_cast<int>(seeds.size());
+  if (json) {
+    std::cout << nlohmann::json{{"dataset", uri.scenario_name}, {"runs", runs}, {"passed", passed},
+                                {"median_in_band", median}, {"lock_kept", lock_kept}, {"never_lost", never_lost},
+                                {"clear", clear}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cout << absl::StrFormat(
+        "%s, %d runs of %.0f s: passed %d | in band median %.1f %% (min %.1f, max %.1f) | lock kept on the "
+        "target %d | never lost %d | never closer than 0.5 m %d\n",
+        uri.scenario_name, n, uri.duration_s, passed, 100 * median, 100 * sorted.front(), 100 * sorted.back(),
+        lock_kept, never_lost, clear);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -74,6 +150,18 @@ int main(int argc, char** argv) {
                                                                          : models_dir + "/" + detector + ".legmodel");
   auto classifier = legd::LoadLegClassifier(perception.classifier());
   if (!classifier.ok()) return Fail(classifier.status());
+
+  if (absl::GetFlag(FLAGS_follow)) {
+    if (!simulated) return Fail(absl::InvalidArgumentError("--follow needs a sim:// dataset"), 2);
+    std::vector<uint32_t> seeds = {sim_uri->seed};
+    if (!absl::GetFlag(FLAGS_seeds).empty()) {
+      auto parsed = ParseSeeds(absl::GetFlag(FLAGS_seeds));
+      if (!parsed.ok()) return Fail(parsed.status(), 2);
+      seeds = *parsed;
+    }
+    *config->mutable_perception() = perception;
+    return Follow(*sim_uri, *config, seeds, absl::GetFlag(FLAGS_json));
+  }
 
   absl::StatusOr<legd::drivers::AnnotatedDataset> ds;
   if (simulated) {

@@ -106,11 +106,11 @@
     const [cx, cy] = toScreen(0, 0);
     ctx.beginPath(); ctx.arc(cx, cy, g.safe_distance_m * view.scale, 0, 2 * Math.PI); ctx.stroke();
     ctx.setLineDash([]);
-    // Stop zone: the footprint ahead, widened by the margin.
-    const w = g.footprint_half_width_m + g.stop_margin_m, front = g.footprint_front_m + g.stop_margin_m;
-    ctx.strokeStyle = f.setpoint.limit_reason === "OBSTACLE" || f.setpoint.limit_reason === "SLOW_DOWN" ? "#e53" : "#a83";
-    const [ax, ay] = toScreen(front, w), [bx, by] = toScreen(0, -w);
-    ctx.strokeRect(Math.min(ax, bx), Math.min(ay, by), Math.abs(bx - ax), Math.abs(by - ay));
+    // Stop zone: the circular footprint widened by the margin; red while
+    // something slows, stops or diverts the robot.
+    const reason = f.setpoint.limit_reason;
+    ctx.strokeStyle = reason === "OBSTACLE" || reason === "SLOW_DOWN" || reason === "DETOUR" ? "#e53" : "#a83";
+    ctx.beginPath(); ctx.arc(cx, cy, (g.footprint_radius_m + g.stop_margin_m) * view.scale, 0, 2 * Math.PI); ctx.stroke();
     // The robot: a triangle pointing ahead.
     ctx.fillStyle = "#ddd";
     const [p0x, p0y] = toScreen(0.25, 0), [p1x, p1y] = toScreen(-0.15, 0.15), [p2x, p2y] = toScreen(-0.15, -0.15);

@@ -4,6 +4,8 @@
 #include "server/following/following_controller.h"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "gtest/gtest.h"
 #include "server/config/config_validator.h"
@@ -116,6 +118,104 @@ TEST(FollowingControllerTest, SlowsForAndStopsAtAnObstacleButNotForTheTargetsLeg
   EXPECT_GT(s.linear_mps, 0);
   EXPECT_TRUE(std::isinf(d.FreeDistanceAhead(WallAhead(5), FollowTarget{5.0, 0.0, 0.0})) ||
               d.FreeDistanceAhead(WallAhead(5), FollowTarget{5.0, 0.0, 0.0}) > 4);
+}
+
+// Returns at world points, seen from a robot at (rx, ry, yaw) (1° beams,
+// the nearest return per beam).
+perception::LaserScan ScanFrom(double rx, double ry, double yaw, const std::vector<std::pair<double, double>>& world) {
+  auto s = EmptyScan();
+  for (auto [wx, wy] : world) {
+    const double dx = wx - rx, dy = wy - ry;
+    const double x = std::cos(yaw) * dx + std::sin(yaw) * dy, y = -std::sin(yaw) * dx + std::cos(yaw) * dy;
+    const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad)) % 360;
+    const float r = static_cast<float>(std::hypot(x, y));
+    if (!(s.ranges_m[beam] <= r)) s.ranges_m[beam] = r;
+  }
+  return s;
+}
+
+// A post (a 5 cm circle) at (x, y).
+std::vector<std::pair<double, double>> Post(double x, double y) {
+  std::vector<std::pair<double, double>> pts;
+  for (int i = 0; i < 24; ++i) pts.emplace_back(x + 0.025 * std::cos(i * M_PI / 12), y + 0.025 * std::sin(i * M_PI / 12));
+  return pts;
+}
+
+TEST(FollowingControllerTest, SteersAroundAPostInItsPathAndKeepsItsClearance) {
+  const auto cfg = Defaults();
+  const auto post = Post(2.0, 0.05);
+  for (const bool detour : {true, false}) {
+    auto c_cfg = cfg;
+    c_cfg.set_detour(detour);
+    FollowingController c(c_cfg);
+    // The robot drives towards a target that stands 5 m ahead, a post in between.
+    double x = 0, y = 0, yaw = 0, closest = 1e9;
+    bool saw_detour = false;
+    for (int i = 0; i < 200; ++i) {
+      const double tx = 5 - x, ty = 0 - y;
+      const FollowTarget target{std::cos(yaw) * tx + std::sin(yaw) * ty, -std::sin(yaw) * tx + std::cos(yaw) * ty,
+                                0.0};
+      const auto s = c.Update(T(i * 0.05), target, ScanFrom(x, y, yaw, post));
+      saw_detour |= s.limit_reason == LimitReason::kDetour;
+      x += s.linear_mps * std::cos(yaw) * 0.05;
+      y += s.linear_mps * std::sin(yaw) * 0.05;
+      yaw += s.angular_radps * 0.05;
+      closest = std::min(closest, std::hypot(x - 2.0, y - 0.05) - 0.025);
+    }
+    const double clearance = cfg.footprint_radius_m() + cfg.stop_margin_m();
+    EXPECT_GE(closest, clearance - 0.02) << "detour " << detour;
+    if (detour) {
+      EXPECT_TRUE(saw_detour);
+      EXPECT_NEAR(std::hypot(5 - x, y), cfg.safe_distance_m(), 0.25) << "got past the post to its place";
+    } else {
+      EXPECT_LT(x, 2.0 - clearance + 0.02) << "without detours it waits before the post";
+    }
+  }
+}
+
+TEST(FollowingControllerTest, TurnsInPlaceAwayFromAPostItCannotDriveFrom) {
+  const auto cfg = Defaults();
+  FollowingController c(cfg);
+  // A post front-right within the clearance, the target ahead, a little
+  // left: every way forward brings the post closer; turning left by 45°
+  // frees the way.
+  const auto scan = ScanFrom(0, 0, 0, Post(0.25, -0.3));
+  VelocitySetpoint s;
+  for (int i = 0; i < 10; ++i) s = c.Update(T(i * 0.05), FollowTarget{2.0, 0.5, 0.0}, scan);
+  EXPECT_EQ(s.limit_reason, LimitReason::kDetour);
+  EXPECT_EQ(s.linear_mps, 0);
+  EXPECT_GT(s.angular_radps, 0);
+}
+
+TEST(FollowingControllerTest, BacksOffOnlyIntoSpaceItSawFree) {
+  const auto cfg = Defaults();
+  // The target too close ahead, a wall 0.4 m behind: no reversing.
+  std::vector<std::pair<double, double>> wall;
+  for (int i = -20; i <= 20; ++i) wall.emplace_back(-0.4, i * 0.05);
+  FollowingController c(cfg);
+  VelocitySetpoint s;
+  for (int i = 0; i < 40; ++i) s = c.Update(T(i * 0.05), FollowTarget{0.4, 0.0, 0.0}, ScanFrom(0, 0, 0, wall));
+  EXPECT_EQ(s.linear_mps, 0);
+  EXPECT_EQ(s.limit_reason, LimitReason::kObstacle);
+  // A scanner that does not see behind the robot: no reversing either.
+  auto front = EmptyScan();
+  front.angle_min_rad = -M_PI / 2;
+  front.ranges_m.assign(181, std::nanf(""));
+  FollowingController d(cfg);
+  for (int i = 0; i < 40; ++i) s = d.Update(T(i * 0.05), FollowTarget{0.4, 0.0, 0.0}, front);
+  EXPECT_EQ(s.linear_mps, 0);
+  EXPECT_EQ(s.limit_reason, LimitReason::kObstacle);
+}
+
+TEST(FollowingControllerTest, NeverDrivesIntoTheTargetsOwnLegs) {
+  const auto cfg = Defaults();
+  FollowingController c(cfg);
+  for (int i = 0; i < 60; ++i) c.Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+  // The target stepped right in front of the robot at full speed.
+  const auto legs = ScanFrom(0, 0, 0, {{0.4, 0.08}, {0.4, -0.08}});
+  const auto s = c.Update(T(3.0), FollowTarget{0.4, 0.0, 0.0}, legs);
+  EXPECT_EQ(s.linear_mps, 0);
+  EXPECT_EQ(s.limit_reason, LimitReason::kObstacle);
 }
 
 TEST(FollowingControllerTest, WithoutATargetItRampsDownAndStopIsImmediate) {

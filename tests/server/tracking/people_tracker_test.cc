@@ -50,7 +50,8 @@ struct Frame {
 // Runs `seconds` at 10 Hz; `scene` draws each scan.
 std::vector<Frame> RunScene(double seconds, const std::function<void(LaserScan*, double)>& scene,
                        const v1::TrackerConfig& cfg = Defaults().tracker(),
-                       const std::function<bool(int)>& keep_scan = nullptr) {
+                       const std::function<bool(int)>& keep_scan = nullptr,
+                       const std::function<double(double)>& score_at = nullptr) {
   PeopleTracker tracker(cfg);
   const auto seg = Defaults().perception().segmentation();
   std::vector<Frame> out;
@@ -72,7 +73,7 @@ std::vector<Frame> RunScene(double seconds, const std::function<void(LaserScan*,
     std::vector<LegDetection> dets;
     for (const auto& c : perception::SegmentScan(s, seg)) {
       if (c.points.size() > 60) continue;  // the walls
-      LegDetection d{c.mean_x, c.mean_y, 0.9, {}};
+      LegDetection d{c.mean_x, c.mean_y, score_at ? score_at(t) : 0.9, {}};
       for (const auto& p : c.points) d.beams.push_back(p.beam);
       dets.push_back(d);
     }
@@ -127,6 +128,33 @@ TEST(PeopleTrackerTest, TargetHiddenForOneSecondKeepsItsId) {
   ASSERT_NE(id, 0u);
   const auto& after = frames.back();
   EXPECT_EQ(IdNear(after, target.centre(after.t).first, target.centre(after.t).second), id);
+}
+
+TEST(PeopleTrackerTest, AConfirmedPersonTakesBackLegsTheClassifierDoubts) {
+  // Confident legs for 1.5 s, then scores of 0.15 (a close leg with noisy
+  // points, a far one with few), and the walker hidden behind a post for
+  // about a second, long enough for its leg tracks to end. Coming out, its
+  // new leg tracks are doubted: the person takes them back (same id) down
+  // to min_leg_confidence_to_keep, and is lost without that hysteresis.
+  const Walker w{[](double t) { return std::make_pair(4.0, -2.0 + 0.7 * t); }, M_PI / 2};
+  const auto score = [](double t) { return t < 1.5 ? 0.9 : 0.15; };
+  for (const bool hysteresis : {true, false}) {
+    auto cfg = Defaults().tracker();
+    if (!hysteresis) cfg.set_min_leg_confidence_to_keep(cfg.min_leg_confidence());
+    const auto frames = RunScene(
+        6.0,
+        [&](LaserScan* s, double t) {
+          AddPerson(s, w, t);
+          perception::testing::AddCircle(s, 2.0, 0.0, 0.25);
+        },
+        cfg, nullptr, score);
+    const auto& before = frames[15];
+    const uint64_t id = IdNear(before, w.centre(before.t).first, w.centre(before.t).second);
+    ASSERT_NE(id, 0u);
+    const auto& after = frames.back();
+    EXPECT_EQ(IdNear(after, w.centre(after.t).first, w.centre(after.t).second) == id, hysteresis)
+        << (hysteresis ? "kept" : "the test must show the difference");
+  }
 }
 
 TEST(PeopleTrackerTest, ChairLegBesideAStandingPersonNeverBecomesAPerson) {

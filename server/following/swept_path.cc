@@ -1,0 +1,73 @@
+#include "server/following/swept_path.h"
+
+#include <cmath>
+#include <limits>
+
+namespace legd::following {
+namespace {
+
+constexpr double kStraight = 1e-4;  // below this curvature (1/m) an arc is a line
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Travel along a straight line (the x axis) until the circle of radius c
+// around the moving centre touches (x, y).
+double StraightContact(double x, double y, double c) {
+  if (std::abs(y) >= c) return kInf;
+  const double half_chord = std::sqrt(c * c - y * y);
+  if (x - half_chord >= 0) return x - half_chord;  // ahead
+  return x > 0 ? 0.0 : kInf;  // inside: blocked only while it gets closer
+}
+
+// The same along a circle of radius R = 1/curvature around (0, R).
+double ArcContact(double x, double y, double c, double curvature) {
+  const double radius = 1.0 / curvature, r = std::abs(radius);
+  const double dx = x, dy = y - radius;
+  const double rho = std::hypot(dx, dy);  // the point's distance from the turn centre
+  // Angle the centre must sweep, in the direction of travel, to line up
+  // with the point: in (-π, π], negative when the point is behind.
+  const double phi = curvature > 0 ? std::atan2(dx, -dy) : std::atan2(dx, dy);
+  // Half the angle over which the moving centre stays within c of the point
+  // (law of cosines): the centre circle and the point's clearance circle.
+  if (rho < 1e-12) return r <= c ? (phi > 0 ? 0.0 : kInf) : kInf;
+  const double cos_half = (r * r + rho * rho - c * c) / (2 * r * rho);
+  if (cos_half >= 1) return kInf;  // the path never comes within c
+  const double half = cos_half <= -1 ? M_PI : std::acos(cos_half);
+  if (phi - half >= 0) return (phi - half) * r;  // ahead
+  if (phi + half > 0) return phi > 0 ? 0.0 : kInf;  // inside now
+  return kInf;                                        // behind
+}
+
+}  // namespace
+
+SweptPath::SweptPath(const perception::LaserScan& scan, double clearance_m, double lookahead_m,
+                     std::optional<std::pair<double, double>> ignore, double ignore_radius_m)
+    : clearance_m_(clearance_m) {
+  const size_t n = scan.ranges_m.size();
+  for (size_t i = 0; i < n; ++i) {
+    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    // Any beam within 30° of straight back counts as seeing behind, with a
+    // return or without (no return: nothing there).
+    if (std::cos(a) < -0.866) sees_behind_ = true;
+    const float r = scan.ranges_m[i];
+    if (!std::isfinite(r) || r < scan.range_min_m || r > lookahead_m + clearance_m) continue;
+    const double x = r * std::cos(a), y = r * std::sin(a);
+    if (ignore && std::hypot(x - ignore->first, y - ignore->second) < ignore_radius_m) continue;
+    points_.emplace_back(x, y);
+  }
+}
+
+double SweptPath::FreeLength(double curvature_per_m, bool forward, double heading_rad) const {
+  double free = kInf;
+  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+  for (auto [px, py] : points_) {
+    double x = c * px + s * py, y = -s * px + c * py;
+    // Driving backwards is driving forwards in the mirrored frame with the
+    // same path curvature.
+    if (!forward) x = -x;
+    free = std::min(free, std::abs(curvature_per_m) < kStraight ? StraightContact(x, y, clearance_m_)
+                                                                 : ArcContact(x, y, clearance_m_, curvature_per_m));
+  }
+  return free;
+}
+
+}  // namespace legd::following

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "server/perception/laser_scan.h"
+
+namespace legd::following {
+
+// The stop zone of FollowingController: the scan points that could block
+// the robot, in the robot frame (the LiDAR at the base origin, x forward),
+// and how far the robot's circular footprint can travel along a circular
+// arc, forwards or backwards, before it touches one. A circle turns in place
+// without sweeping anything new, so only travel is checked. Pure.
+class SweptPath {
+ public:
+  // `clearance_m`: the footprint's radius plus the margin to keep. Points
+  // within `ignore_radius_m` of `ignore` (the target's legs) and beyond
+  // `lookahead_m` of the footprint are dropped.
+  SweptPath(const perception::LaserScan& scan, double clearance_m, double lookahead_m,
+            std::optional<std::pair<double, double>> ignore, double ignore_radius_m);
+
+  // Distance the footprint's centre can travel along the arc of signed
+  // curvature `curvature_per_m` (positive turns left) before the clearance
+  // circle touches a point: forwards (`forward`) or backwards. A point
+  // already inside the circle blocks only motion that brings it closer.
+  // +inf if nothing is in the way within the lookahead. Backwards, the
+  // curvature is that of the path driven in reverse, ω / v.
+  // `heading_rad`: as if the robot had first turned in place by this much.
+  double FreeLength(double curvature_per_m, bool forward, double heading_rad = 0) const;
+
+  // Whether the scan saw behind the robot at all (a LiDAR with less than a
+  // full circle may not): reversing blind is not allowed.
+  bool sees_behind() const { return sees_behind_; }
+
+ private:
+  double clearance_m_;
+  std::vector<std::pair<double, double>> points_;
+  bool sees_behind_ = false;
+};
+
+}  // namespace legd::following

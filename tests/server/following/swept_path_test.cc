@@ -1,0 +1,83 @@
+// The stop zone's geometry: how far a circular footprint travels along an
+// arc before it touches a scan point.
+
+#include "server/following/swept_path.h"
+
+#include <cmath>
+#include <vector>
+
+#include "gtest/gtest.h"
+
+namespace legd::following {
+namespace {
+
+// A full-circle scan (1° beams) with returns at the given points.
+perception::LaserScan ScanOf(const std::vector<std::pair<double, double>>& points) {
+  perception::LaserScan s;
+  s.angle_min_rad = -M_PI;
+  s.angle_increment_rad = 2 * M_PI / 360;
+  s.range_min_m = 0.05;
+  s.range_max_m = 30;
+  s.ranges_m.assign(360, std::nanf(""));
+  for (auto [x, y] : points) {
+    const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad)) % 360;
+    s.ranges_m[beam] = static_cast<float>(std::hypot(x, y));
+  }
+  return s;
+}
+
+constexpr double kClearance = 0.45;
+
+TEST(SweptPathTest, StraightAheadStopsAtTheClearanceCircle) {
+  const SweptPath p(ScanOf({{2.0, 0.0}}), kClearance, 5, std::nullopt, 0);
+  EXPECT_NEAR(p.FreeLength(0, true), 2.0 - kClearance, 0.01);
+  // Backwards the point is behind: nothing in the way.
+  EXPECT_TRUE(std::isinf(p.FreeLength(0, false)));
+  // Off to the side by more than the clearance: it is passed.
+  const SweptPath side(ScanOf({{2.0, 0.6}}), kClearance, 5, std::nullopt, 0);
+  EXPECT_TRUE(std::isinf(side.FreeLength(0, true)));
+  // Within the clearance sideways: touched where the circle meets it.
+  const SweptPath near(ScanOf({{2.0, 0.3}}), kClearance, 5, std::nullopt, 0);
+  EXPECT_NEAR(near.FreeLength(0, true), 2.0 - std::sqrt(kClearance * kClearance - 0.09), 0.03);
+}
+
+TEST(SweptPathTest, AnArcAvoidsAPostStraightAheadAndMeetsOneOnItsWay) {
+  const SweptPath post(ScanOf({{1.5, 0.0}}), kClearance, 5, std::nullopt, 0);
+  EXPECT_LT(post.FreeLength(0, true), 1.1);
+  // A left turn of radius 0.8 m never comes within 0.45 m of a post 1.5 m ahead.
+  EXPECT_TRUE(std::isinf(post.FreeLength(1.0 / 0.8, true)));
+  EXPECT_TRUE(std::isinf(post.FreeLength(-1.0 / 0.8, true)));
+  // A post on the left-turn circle of radius 1 m, a quarter turn on: the
+  // centre meets its clearance circle 2·asin(0.45 / 2) short of it.
+  const SweptPath on_arc(ScanOf({{1.0, 1.0}}), kClearance, 5, std::nullopt, 0);
+  const double expected = (M_PI / 2 - 2 * std::asin(kClearance / 2)) * 1.0;
+  EXPECT_NEAR(on_arc.FreeLength(1.0, true), expected, 0.03);
+  // The right turn goes away from it.
+  EXPECT_TRUE(std::isinf(on_arc.FreeLength(-1.0, true)));
+}
+
+TEST(SweptPathTest, APointAlreadyInsideBlocksOnlyMotionTowardsIt) {
+  const SweptPath p(ScanOf({{0.3, 0.1}}), kClearance, 5, std::nullopt, 0);
+  EXPECT_EQ(p.FreeLength(0, true), 0);
+  EXPECT_TRUE(std::isinf(p.FreeLength(0, false)));  // backing away
+  // Turned in place to face away, straight ahead is free.
+  EXPECT_TRUE(std::isinf(p.FreeLength(0, true, M_PI)));
+}
+
+TEST(SweptPathTest, ReversingAndTheTargetsLegs) {
+  const SweptPath wall_behind(ScanOf({{-1.0, 0.0}, {-1.0, 0.2}, {-1.0, -0.2}}), kClearance, 5, std::nullopt, 0);
+  EXPECT_TRUE(wall_behind.sees_behind());
+  EXPECT_NEAR(wall_behind.FreeLength(0, false), 1.0 - kClearance, 0.05);
+  // Points near the ignored position (the target's legs) are not obstacles.
+  const SweptPath legs(ScanOf({{1.0, 0.05}, {1.0, -0.05}}), kClearance, 5, std::make_pair(1.0, 0.0), 0.35);
+  EXPECT_TRUE(std::isinf(legs.FreeLength(0, true)));
+  // A scanner that covers only the front half never sees behind.
+  perception::LaserScan front = ScanOf({});
+  front.angle_min_rad = -M_PI / 2;
+  front.angle_increment_rad = M_PI / 180;
+  front.ranges_m.assign(181, std::nanf(""));
+  EXPECT_FALSE(SweptPath(front, kClearance, 5, std::nullopt, 0).sees_behind());
+}
+
+}  // namespace
+}  // namespace legd::following

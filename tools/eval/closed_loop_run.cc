@@ -1,0 +1,138 @@
+#include "tools/eval/closed_loop_run.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_format.h"
+#include "server/following/follower.h"
+#include "server/model_store/model_file.h"
+#include "server/pipeline/perception_pipeline.h"
+#include "sim/sim_session.h"
+
+namespace legd::eval {
+namespace {
+
+// Whom is a position nearest to? The simulated person's id.
+uint32_t NearestPerson(const sim::World& world, sim::Vec2 at) {
+  double best = 1e18;
+  uint32_t who = 0;
+  for (const auto& p : world.people()) {
+    const double d = sim::Norm(p.position() - at);
+    if (d < best) {
+      best = d;
+      who = p.id();
+    }
+  }
+  return who;
+}
+
+// Every simulated person as a confirmed track with its true position and
+// velocity (track id = person id).
+std::vector<tracking::TrackedPerson> TruePeople(const sim::World& world, const sim::Pose2& robot) {
+  std::vector<tracking::TrackedPerson> out;
+  const double c = std::cos(robot.yaw), s = std::sin(robot.yaw);
+  for (const auto& p : world.people()) {
+    tracking::TrackedPerson t;
+    t.id = p.id();
+    t.state = tracking::PersonState::kConfirmed;
+    t.x = p.position().x;
+    t.y = p.position().y;
+    t.vx = p.speed() * std::cos(p.heading());
+    t.vy = p.speed() * std::sin(p.heading());
+    t.sensor_x = c * (t.x - robot.x) + s * (t.y - robot.y);
+    t.sensor_y = -s * (t.x - robot.x) + c * (t.y - robot.y);
+    t.confidence = 1;
+    t.legs = 2;
+    out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed, double duration_s,
+                                               const v1::DaemonConfig& config, double lock_after_s,
+                                               bool ground_truth_people) {
+  auto classifier = LoadLegClassifier(config.perception().classifier());
+  if (!classifier.ok()) return classifier.status();
+  PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
+  v1::FollowingConfig following = config.following();
+  following.set_enabled_on_start(true);
+  following::Follower follower(following);
+  sim::SimSession session(scenario, seed);
+  const uint32_t target_id = scenario.target_id();
+  const double ls = following.controller().safe_distance_m();
+  ClosedLoopResult r;
+  bool started = false, lock_requested = false;
+  const int n = static_cast<int>(duration_s / session.scan_period_s());
+  for (int i = 0; i < n; ++i) {
+    const sim::SimScan s = session.Next();
+    const auto scan = sim::ToLaserScan(s, i, scenario.lidar().max_range_m());
+    auto out = pipeline.Process(scan, tracking::SensorPose{s.robot.x, s.robot.y, s.robot.yaw});
+    if (ground_truth_people) out.people = TruePeople(session.world(), s.robot);
+    const auto f = follower.Step(scan.acquisition_time, out.people, scan, s.robot.yaw);
+    for (const auto& e : f.events) r.events.push_back(e);
+    if (!lock_requested && i * session.scan_period_s() >= lock_after_s) {
+      sim::Vec2 t{};
+      for (const auto& p : session.world().people()) {
+        if (p.id() == target_id) t = p.position();
+      }
+      for (const auto& p : out.people) {
+        if (p.state == tracking::PersonState::kConfirmed && std::hypot(p.x - t.x, p.y - t.y) < 0.5) {
+          std::vector<following::LockEvent> ev;
+          if (follower.Lock(p.id, &ev).ok()) {
+            lock_requested = true;
+            r.events.insert(r.events.end(), ev.begin(), ev.end());
+            break;
+          }
+        }
+      }
+    }
+    session.world().SetWheelSpeeds(f.setpoint.left_wheel_mps, f.setpoint.right_wheel_mps);
+    ++r.scans;
+    const sim::Vec2 robot{s.robot.x, s.robot.y};
+    sim::Vec2 target{};
+    for (const auto& p : session.world().people()) {
+      // The robot must never drive closer than 0.5 m to anyone; a scripted
+      // walker may still walk into it while it stands.
+      if (std::abs(f.setpoint.linear_mps) > 0.05) {
+        r.closest_to_anyone_m = std::min(r.closest_to_anyone_m, sim::Norm(p.position() - robot));
+      }
+      if (p.id() == target_id) target = p.position();
+    }
+    const sim::Vec2 e = target - robot;
+    for (const auto& p : session.world().people()) {
+      if (p.id() == target_id) continue;
+      const double u = sim::Dot(p.position() - robot, e) / std::max(sim::Dot(e, e), 1e-9);
+      if (u > 0 && u < 1 && sim::PointSegmentDistance(p.position(), robot, target) < 0.3) ++r.between;
+    }
+    const double d = sim::Norm(e);
+    const bool in = d >= ls - 0.3 && d <= ls + 0.7;
+    started |= r.locked > 0 && in;
+    if (started) {
+      ++r.judged;
+      r.in_band += in;
+    }
+    if (f.lock.state == following::LockState::kLocked) {
+      ++r.locked;
+      r.locked_on_target += NearestPerson(session.world(), sim::Vec2{f.lock.x, f.lock.y}) == target_id;
+    }
+    if (f.lock.state == following::LockState::kLost && r.lost_at_scan < 0) r.lost_at_scan = i;
+  }
+  return r;
+}
+
+void PrintClosedLoop(const ClosedLoopResult& r, const std::string& label, std::ostream& out) {
+  out << absl::StrFormat(
+      "%s: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d), %s, closest %.2f m, "
+      "someone between robot and target in %d scans, %zu lock events\n",
+      label, r.scans, r.in_band, r.judged, 100.0 * r.in_band_fraction(), r.locked, r.locked_on_target,
+      r.lost_at_scan < 0 ? std::string("never lost") : absl::StrFormat("lost at scan %d", r.lost_at_scan),
+      r.closest_to_anyone_m, r.between, r.events.size());
+  for (const auto& e : r.events) {
+    out << absl::StrFormat("  %s track %d (was %d): %s\n", following::LockEventName(e.kind), e.track_id,
+                           e.previous_track_id, e.reason);
+  }
+}
+
+}  // namespace legd::eval

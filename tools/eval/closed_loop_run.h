@@ -1,0 +1,45 @@
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "legd/v1/config.pb.h"
+#include "legd/v1/scenario.pb.h"
+#include "server/following/target_lock.h"
+
+namespace legd::eval {
+
+// What one closed-loop run measures (the figures of docs/following.md).
+struct ClosedLoopResult {
+  int scans = 0;
+  int judged = 0;   // scans after start-up (the robot, locked, first in the band)
+  int in_band = 0;  // of those, distance to the target within [L_s - 0.3, L_s + 0.7] m
+  int locked = 0;   // scans in state LOCKED
+  int locked_on_target = 0;  // of those, the lock nearest to the scenario's target
+  int lost_at_scan = -1;     // the first scan in state LOST, -1 if never
+  double closest_to_anyone_m = 1e9;  // while the robot drives (|v| > 0.05 m/s)
+  int between = 0;  // scans with someone else between the robot and the target
+  std::vector<following::LockEvent> events;
+
+  double in_band_fraction() const { return judged > 0 ? static_cast<double>(in_band) / judged : 0.0; }
+};
+
+// The whole loop in simulated time: simulated scans → perception pipeline →
+// target lock → following controller → wheel speeds → the simulated robot.
+// After `lock_after_s` the confirmed track nearest to the scenario's target
+// (within 0.5 m) is locked, as a user picking it would. Uses the config's
+// perception (classifier and model), tracker and following sections;
+// following is enabled. Deterministic for a scenario, seed and config.
+// `ground_truth_people`: the lock sees the simulated people themselves
+// instead of the tracker's (the scan still drives the stop zone), which
+// measures the lock and controller apart from perception.
+absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed, double duration_s,
+                                               const v1::DaemonConfig& config, double lock_after_s = 1.0,
+                                               bool ground_truth_people = false);
+
+// One line per run plus its lock events, for logs and legd-eval --follow.
+void PrintClosedLoop(const ClosedLoopResult& r, const std::string& label, std::ostream& out);
+
+}  // namespace legd::eval
