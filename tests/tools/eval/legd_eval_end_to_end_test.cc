@@ -67,5 +67,32 @@ TEST(LegdEvalEndToEndTest, BadArgumentsAreUsageErrors) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(LegdEvalEndToEndTest, FollowRunsTheClosedLoopPerSeed) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string eval = testing::BinaryPath("legd-eval");
+  auto r = testing::RunCommand(
+      {eval, "--dataset=sim://crossing?duration_seconds=20", "--follow", "--seeds=1,3-4", "--json"}, dir,
+      absl::Minutes(2));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["runs"].size(), 3u);
+  EXPECT_EQ(j["runs"][1]["seed"].get<int>(), 3);
+  for (const auto& run : j["runs"]) {
+    EXPECT_EQ(run["scans"].get<int>(), 400);  // 20 s at 20 Hz
+    EXPECT_GT(run["locked"].get<int>(), 0) << run.dump();
+  }
+  // Bad seed lists and a bag with --follow are usage errors.
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--dataset=sim://crossing", "--follow", "--seeds=5-1"},
+        std::vector<std::string>{"--dataset=sim://crossing", "--follow", "--seeds=a"},
+        std::vector<std::string>{"--dataset=bag://" + Bag(), "--follow"}}) {
+    std::vector<std::string> argv = {eval, "--models_dir=" + testing::SourceDir() + "/models"};
+    argv.insert(argv.end(), bad.begin(), bad.end());
+    r = testing::RunCommand(argv, dir);
+    EXPECT_EQ(r.exit_code, 2) << bad.back() << ": " << r.err;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace legd::eval
