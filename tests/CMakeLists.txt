@@ -272,7 +272,8 @@ legd_test(sim_export_test LABELS integration TIMEOUT 300 SOURCES
   tools/sim/legd_sim_export_test.cc
   LIBS legd_eval legd_bag nlohmann_json::nlohmann_json)
 add_dependencies(sim_export_test legd-sim legd-eval)
-legd_test(following_test LABELS unit SOURCES
+# TIMEOUT: the closed-loop runs (nine 60 s simulations) are slow under TSan.
+legd_test(following_test LABELS unit TIMEOUT 600 SOURCES
   server/following/closed_loop_test.cc
   server/following/dense_scan_detection_test.cc
   server/following/following_controller_test.cc
