@@ -192,9 +192,7 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     // it never drives into them either.
     const bool touches_target =
         target && v > 0 &&
-        SweptPath(scan, cfg_.footprint_radius_m() + cfg_.stop_margin_m(), cfg_.slow_down_distance_m(),
-                            std::nullopt, 0)
-                          .FreeLength(w / v, true) <= 0;
+        Path(scan, std::nullopt).FreeLength(w / v, true) <= 0;
     if (touches_target) {
       v = 0;
       reason = LimitReason::kObstacle;

@@ -10,6 +10,7 @@
 #include "gtest/gtest.h"
 #include "server/config/config_validator.h"
 #include "server/following/setpoint_guard.h"
+#include "tests/server/perception/perception_test_util.h"
 
 namespace legd::following {
 namespace {
@@ -20,15 +21,7 @@ v1::FollowingControllerConfig Defaults() {
   return c;
 }
 
-perception::LaserScan EmptyScan() {
-  perception::LaserScan s;
-  s.angle_min_rad = -M_PI;
-  s.angle_increment_rad = 2 * M_PI / 360;
-  s.range_min_m = 0.05;
-  s.range_max_m = 30;
-  s.ranges_m.assign(360, std::nanf(""));
-  return s;
-}
+perception::LaserScan EmptyScan() { return perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360); }
 
 // A wall across the robot's path at x = distance.
 perception::LaserScan WallAhead(double distance) {

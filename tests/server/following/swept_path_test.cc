@@ -7,18 +7,14 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "tests/server/perception/perception_test_util.h"
 
 namespace legd::following {
 namespace {
 
 // A full-circle scan (1° beams) with returns at the given points.
 perception::LaserScan ScanOf(const std::vector<std::pair<double, double>>& points) {
-  perception::LaserScan s;
-  s.angle_min_rad = -M_PI;
-  s.angle_increment_rad = 2 * M_PI / 360;
-  s.range_min_m = 0.05;
-  s.range_max_m = 30;
-  s.ranges_m.assign(360, std::nanf(""));
+  perception::LaserScan s = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
   for (auto [x, y] : points) {
     const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad)) % 360;
     s.ranges_m[beam] = static_cast<float>(std::hypot(x, y));
