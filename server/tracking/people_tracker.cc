@@ -10,6 +10,7 @@ namespace legd::tracking {
 namespace {
 
 constexpr double kMaxLegStdM = 0.9;  // leg_tracker's max_std
+constexpr double kStaticRadiusM = 0.15;  // a leg that stays within this stands still
 
 struct Point2 {
   double x, y;
@@ -38,6 +39,13 @@ struct PeopleTracker::LegTrack {
   bool matched_now = true;
   int detection = -1;  // index of this scan's detection, or -1
   uint64_t owner = 0;  // person id, 0 = free
+  bool was_owned = false;
+  // The map at its birth place just before it was born: re-detected
+  // clutter is born where the map already holds it occupied.
+  double birth_log_odds = 0;
+  // Where it last moved kStaticRadiusM from, and when.
+  double anchor_x = 0, anchor_y = 0;
+  absl::Time anchor_time = absl::UnixEpoch();
 };
 
 struct PeopleTracker::Person {
@@ -47,6 +55,12 @@ struct PeopleTracker::Person {
   absl::Time last_update;
   int updates = 1;
   bool occluded = false;
+  // Started on appearance alone (standing pairs) and not yet seen to move:
+  // it expires, so furniture the classifier takes for legs is not a
+  // person for ever.
+  bool unproven = false;
+  double start_x = 0, start_y = 0;
+  absl::Time started = absl::UnixEpoch();
 };
 
 PeopleTracker::PeopleTracker(const v1::TrackerConfig& c)
@@ -107,6 +121,11 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
     const double a = cfg_.leg_confidence_rate();
     l.confidence = (1 - a) * l.confidence + a * dets[j].score;
     l.last_seen = time;
+    if (std::hypot(l.kf.x() - l.anchor_x, l.kf.y() - l.anchor_y) > kStaticRadiusM) {
+      l.anchor_x = l.kf.x();
+      l.anchor_y = l.kf.y();
+      l.anchor_time = time;
+    }
     ++l.hits;
     l.matched_now = true;
     l.detection = static_cast<int>(j);
@@ -120,6 +139,10 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
                                cfg_.leg_measurement_noise_m()),
         fixed[j].x, fixed[j].y, dets[j].score, time});
     l->detection = static_cast<int>(j);
+    l->birth_log_odds = map_.MaxLogOdds(fixed[j].x, fixed[j].y, 0.5 * cfg_.map_resolution_m());
+    l->anchor_x = fixed[j].x;
+    l->anchor_y = fixed[j].y;
+    l->anchor_time = time;
     legs_.push_back(std::move(l));
   }
 
@@ -140,10 +163,14 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
 
   // 3. People keep, release and adopt legs.
   const double pair_d = cfg_.max_leg_pairing_distance_m();
+  const auto static_doubted = [&](const LegTrack& l) {
+    return cfg_.release_static_doubted_leg_s() > 0 && l.confidence < cfg_.min_leg_confidence_to_keep() &&
+           absl::ToDoubleSeconds(time - l.anchor_time) >= cfg_.release_static_doubted_leg_s();
+  };
   for (auto& p : people_) {
     std::vector<LegTrack*> kept;
     for (LegTrack* l : p->legs) {
-      if (std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y()) <= pair_d) {
+      if (std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y()) <= pair_d && !static_doubted(*l)) {
         kept.push_back(l);
       } else {
         l->owner = 0;
@@ -160,10 +187,11 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
       double best_d = cfg_.person_leg_radius_m() + p->kf.PositionStd();
       // A confirmed person may adopt a leg the classifier doubts (a close leg
       // with many noisy points, a far one with few): its track is the
-      // evidence. Never one in a persistently occupied cell (a chair leg).
+      // evidence. Never one in a persistently occupied cell, nor one that
+      // stands still and scores near zero (a chair leg).
       const bool confirmed = p->updates >= static_cast<int>(cfg_.confirm_updates());
       for (auto& l : legs_) {
-        if (l->owner != 0 || !l->matched_now) continue;
+        if (l->owner != 0 || !l->matched_now || static_doubted(*l)) continue;
         if (l->confidence < cfg_.min_leg_confidence() &&
             (!confirmed || l->confidence < cfg_.min_leg_confidence_to_keep() ||
              map_.MaxLogOdds(l->kf.x(), l->kf.y(), 0.5 * cfg_.map_resolution_m()) >= cfg_.map_occupied_log_odds())) {
@@ -177,6 +205,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
       }
       if (best == nullptr) break;
       best->owner = p->id;
+      best->was_owned = true;
       p->legs.push_back(best);
     }
   }
@@ -207,6 +236,13 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
     const double unseen = absl::ToDoubleSeconds(time - p->last_update);
     const double limit = p->occluded ? cfg_.person_occluded_max_coast_s() : cfg_.person_max_coast_s();
     if (unseen > limit) p->updates = -1;
+    if (p->unproven) {
+      if (std::hypot(p->kf.x() - p->start_x, p->kf.y() - p->start_y) >= cfg_.min_travel_to_start_m()) {
+        p->unproven = false;
+      } else if (absl::ToDoubleSeconds(time - p->started) > cfg_.max_unproven_standing_s()) {
+        p->updates = -1;
+      }
+    }
   }
   for (size_t a = 0; a < people_.size(); ++a) {
     for (size_t b = a + 1; b < people_.size(); ++b) {
@@ -266,7 +302,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
   }
   std::sort(pairs.begin(), pairs.end(), [](const PairCand& x, const PairCand& y) { return x.d < y.d; });
   std::vector<bool> taken(cand.size(), false);
-  const auto start_person = [&](std::vector<LegTrack*> legs) {
+  const auto start_person = [&](std::vector<LegTrack*> legs, bool unproven) {
     double sx = 0, sy = 0;
     for (LegTrack* l : legs) {
       sx += l->kf.x();
@@ -278,21 +314,57 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
                                cfg_.person_acceleration_noise_mps2(), cfg_.person_measurement_noise_m(),
                                0.8),
         legs, time});
-    for (LegTrack* l : legs) l->owner = p->id;
+    for (LegTrack* l : legs) {
+      l->owner = p->id;
+      l->was_owned = true;
+    }
+    p->unproven = unproven;
+    p->start_x = p->kf.x();
+    p->start_y = p->kf.y();
+    p->started = time;
     people_.push_back(std::move(p));
   };
   for (const auto& pc : pairs) {
     if (taken[pc.a] || taken[pc.b]) continue;
     taken[pc.a] = taken[pc.b] = true;
-    start_person({cand[pc.a], cand[pc.b]});
+    start_person({cand[pc.a], cand[pc.b]}, false);
+  }
+  if (cfg_.start_standing_pairs()) {
+    // People who stand (the robot approaches, they wait): no motion, and
+    // their cells fill as the robot looks. Appearance alone, both legs
+    // confident, close together, and not born on known clutter.
+    std::vector<LegTrack*> standing;
+    for (auto& l : legs_) {
+      if (l->owner != 0 || l->was_owned || !l->matched_now || l->hits < static_cast<int>(cfg_.min_leg_age_scans()) ||
+          l->confidence < cfg_.min_standing_leg_confidence() ||
+          l->birth_log_odds >= cfg_.map_occupied_log_odds() || near_person(l->kf.x(), l->kf.y())) {
+        continue;
+      }
+      standing.push_back(l.get());
+    }
+    std::vector<PairCand> close;
+    for (size_t a = 0; a < standing.size(); ++a) {
+      for (size_t b = a + 1; b < standing.size(); ++b) {
+        const double d = std::hypot(standing[a]->kf.x() - standing[b]->kf.x(),
+                                    standing[a]->kf.y() - standing[b]->kf.y());
+        if (d <= cfg_.max_standing_leg_separation_m()) close.push_back({d, a, b});
+      }
+    }
+    std::sort(close.begin(), close.end(), [](const PairCand& x, const PairCand& y) { return x.d < y.d; });
+    for (const auto& pc : close) {
+      if (standing[pc.a]->owner != 0 || standing[pc.b]->owner != 0) continue;
+      start_person({standing[pc.a], standing[pc.b]}, true);
+    }
   }
   if (cfg_.allow_single_leg_start()) {
     for (size_t a = 0; a < cand.size(); ++a) {
       // One leg alone is weak evidence: a track hopping between two chair
       // legs "travels", and a flickering return can clear its own cell. So
       // it needs both: it moved, and into a place the map saw free.
-      if (taken[a] || !cand_strong[a] || near_person(cand[a]->kf.x(), cand[a]->kf.y())) continue;
-      start_person({cand[a]});
+      if (taken[a] || cand[a]->owner != 0 || !cand_strong[a] || near_person(cand[a]->kf.x(), cand[a]->kf.y())) {
+        continue;
+      }
+      start_person({cand[a]}, false);
     }
   }
 

@@ -51,7 +51,7 @@ struct Frame {
 std::vector<Frame> RunScene(double seconds, const std::function<void(LaserScan*, double)>& scene,
                        const v1::TrackerConfig& cfg = Defaults().tracker(),
                        const std::function<bool(int)>& keep_scan = nullptr,
-                       const std::function<double(double)>& score_at = nullptr) {
+                       const std::function<double(double t, double x, double y)>& score_at = nullptr) {
   PeopleTracker tracker(cfg);
   const auto seg = Defaults().perception().segmentation();
   std::vector<Frame> out;
@@ -73,7 +73,7 @@ std::vector<Frame> RunScene(double seconds, const std::function<void(LaserScan*,
     std::vector<LegDetection> dets;
     for (const auto& c : perception::SegmentScan(s, seg)) {
       if (c.points.size() > 60) continue;  // the walls
-      LegDetection d{c.mean_x, c.mean_y, score_at ? score_at(t) : 0.9, {}};
+      LegDetection d{c.mean_x, c.mean_y, score_at ? score_at(t, c.mean_x, c.mean_y) : 0.9, {}};
       for (const auto& p : c.points) d.beams.push_back(p.beam);
       dets.push_back(d);
     }
@@ -137,7 +137,7 @@ TEST(PeopleTrackerTest, AConfirmedPersonTakesBackLegsTheClassifierDoubts) {
   // new leg tracks are doubted: the person takes them back (same id) down
   // to min_leg_confidence_to_keep, and is lost without that hysteresis.
   const Walker w{[](double t) { return std::make_pair(4.0, -2.0 + 0.7 * t); }, M_PI / 2};
-  const auto score = [](double t) { return t < 1.5 ? 0.9 : 0.15; };
+  const auto score = [](double t, double, double) { return t < 1.5 ? 0.9 : 0.15; };
   for (const bool hysteresis : {true, false}) {
     auto cfg = Defaults().tracker();
     if (!hysteresis) cfg.set_min_leg_confidence_to_keep(cfg.min_leg_confidence());
@@ -157,6 +157,15 @@ TEST(PeopleTrackerTest, AConfirmedPersonTakesBackLegsTheClassifierDoubts) {
   }
 }
 
+// The motion and map rules alone (start_standing_pairs off): with every
+// cluster scored 0.9, two chair legs 0.4 m apart are a standing pair by
+// appearance, which is what the standing rule trades (tests below).
+v1::TrackerConfig MotionAndMapRulesOnly() {
+  auto cfg = Defaults().tracker();
+  cfg.set_start_standing_pairs(false);
+  return cfg;
+}
+
 TEST(PeopleTrackerTest, ChairLegBesideAStandingPersonNeverBecomesAPerson) {
   // The person walks in, then stands 0.4 m beside a chair leg for 3 s.
   const Walker p{[](double t) { return std::make_pair(2.5, std::min(0.0, -2.0 + 0.8 * t)); }, M_PI / 2};
@@ -164,7 +173,7 @@ TEST(PeopleTrackerTest, ChairLegBesideAStandingPersonNeverBecomesAPerson) {
     AddPerson(s, p, t);
     perception::testing::AddCircle(s, 2.5, 0.55, 0.025);  // chair leg
     perception::testing::AddCircle(s, 2.9, 0.55, 0.025);  // and its neighbour
-  });
+  }, MotionAndMapRulesOnly());
   int person_frames = 0;
   for (const auto& f : frames) {
     for (const auto& q : f.people) {
@@ -174,6 +183,99 @@ TEST(PeopleTrackerTest, ChairLegBesideAStandingPersonNeverBecomesAPerson) {
     person_frames += IdNear(f, p.centre(f.t).first, p.centre(f.t).second) != 0;
   }
   EXPECT_GT(person_frames, 40);  // tracked while walking and while standing
+}
+
+// Two legs 0.3 m apart (two clusters) swaying by 1 cm: a person who stands.
+void AddStandingPerson(LaserScan* s, double x, double y, double t) {
+  const double sway = 0.01 * std::sin(2 * M_PI * 0.3 * t);
+  perception::testing::AddCircle(s, x + sway, y - 0.15, 0.06);
+  perception::testing::AddCircle(s, x + sway, y + 0.15, 0.06);
+}
+
+TEST(PeopleTrackerTest, APersonStandingFromFirstSightIsStartedOnAppearance) {
+  // No motion and no free space seen at the person's place (the robot comes
+  // upon someone who waits): only the standing rule starts them.
+  for (const bool standing_rule : {true, false}) {
+    auto cfg = Defaults().tracker();
+    cfg.set_start_standing_pairs(standing_rule);
+    const auto frames = RunScene(3.0, [](LaserScan* s, double t) { AddStandingPerson(s, 3.0, 1.0, t); }, cfg);
+    int reported = 0;
+    for (const auto& f : frames) reported += IdNear(f, 3.0, 1.0, 0.2) != 0;
+    if (standing_rule) {
+      EXPECT_GE(reported, static_cast<int>(frames.size()) - 3) << "started by the third scan";
+    } else {
+      EXPECT_EQ(reported, 0) << "the test must show the difference";
+    }
+  }
+}
+
+TEST(PeopleTrackerTest, AStandingPersonWhoNeverMovesExpiresAndDoesNotReturn) {
+  // Furniture the classifier takes for two legs is a person by appearance:
+  // for max_unproven_standing_s (10 s), never again.
+  const auto cfg = Defaults().tracker();
+  const auto frames = RunScene(16.0, [](LaserScan* s, double t) { AddStandingPerson(s, 3.0, 1.0, t); }, cfg);
+  for (const auto& f : frames) {
+    const bool reported = IdNear(f, 3.0, 1.0, 0.2) != 0;
+    if (f.t > 0.5 && f.t < cfg.max_unproven_standing_s() - 0.5) {
+      EXPECT_TRUE(reported) << "t=" << f.t;
+    }
+    if (f.t > cfg.max_unproven_standing_s() + 0.5) {
+      EXPECT_FALSE(reported) << "t=" << f.t;
+    }
+  }
+}
+
+TEST(PeopleTrackerTest, AStandingPersonWhoWalksOffIsKept) {
+  // Stands 8 s, then walks off at 0.8 m/s: moving proves it before
+  // max_unproven_standing_s, so it keeps its id to the end (14 s).
+  const Walker walk{[](double t) { return std::make_pair(3.0, -3.0 + 0.8 * (t - 8.0)); }, M_PI / 2};
+  const auto frames = RunScene(14.0, [&](LaserScan* s, double t) {
+    if (t < 8.0) {
+      AddStandingPerson(s, 3.0, -3.0, t);
+    } else {
+      AddPerson(s, walk, t);
+    }
+  });
+  const uint64_t id = IdNear(frames[20], 3.0, -3.0, 0.2);
+  ASSERT_NE(id, 0u);
+  const auto& last = frames.back();
+  EXPECT_EQ(IdNear(last, walk.centre(last.t).first, walk.centre(last.t).second), id) << "t=" << last.t;
+}
+
+TEST(PeopleTrackerTest, LegLikeClutterRedetectedOnAKnownCellStartsNoStandingPerson) {
+  // Two leg-sized posts scored 0.1 for 2 s (the map learns them), not
+  // detected for 1 s (their leg tracks end; the map still sees them), then
+  // scored 0.9: new leg tracks born on cells the map holds occupied.
+  const auto frames = RunScene(
+      6.0, [](LaserScan* s, double) { AddStandingPerson(s, 3.0, 1.0, 0.0); }, Defaults().tracker(),
+      [](int k) { return k < 20 || k >= 30; }, [](double t, double, double) { return t < 2.0 ? 0.1 : 0.9; });
+  for (const auto& f : frames) EXPECT_TRUE(f.people.empty()) << "at t=" << f.t;
+}
+
+TEST(PeopleTrackerTest, APersonLetsGoOfStillLegsTheClassifierRejects) {
+  // A walker stops at (2.5, 0) after 2.5 s and at 3 s is replaced, leg for
+  // leg, by two thin posts the classifier rejects (0.02): the trap of a
+  // person whose leg tracks were taken over by a chair's legs. The map
+  // learns nothing from legs a person owns, so only letting go of still,
+  // rejected legs (after release_static_doubted_leg_s) ends that person.
+  const Walker w{[](double t) { return std::make_pair(2.5, std::min(0.0, -2.0 + 0.8 * t)); }, M_PI / 2};
+  for (const bool release : {true, false}) {
+    auto cfg = Defaults().tracker();
+    if (!release) cfg.set_release_static_doubted_leg_s(0);
+    const auto frames = RunScene(
+        10.0,
+        [&](LaserScan* s, double t) {
+          if (t < 3.0) {
+            AddPerson(s, w, t);
+          } else {
+            perception::testing::AddCircle(s, 2.4, 0.0, 0.03);
+            perception::testing::AddCircle(s, 2.6, 0.0, 0.03);
+          }
+        },
+        cfg, nullptr, [](double t, double, double) { return t < 3.0 ? 0.9 : 0.02; });
+    ASSERT_NE(IdNear(frames[25], 2.5, 0.0), 0u);
+    EXPECT_EQ(IdNear(frames.back(), 2.5, 0.0) == 0, release) << (release ? "let go" : "the test must show the difference");
+  }
 }
 
 TEST(PeopleTrackerTest, TwoPeopleSideBySideStayTwo) {
@@ -205,8 +307,9 @@ TEST(PeopleTrackerTest, FlickeringFalseClusterStartsNoPerson) {
 
 TEST(PeopleTrackerTest, EgoMotionKeepsAStaticSceneStatic) {
   // The sensor drives forward at 1 m/s past two static posts; with its pose
-  // given, the posts do not move in the fixed frame and start nobody.
-  PeopleTracker tracker(Defaults().tracker());
+  // given, the posts do not move in the fixed frame and start nobody (by
+  // motion: two leg-sized posts at first sight are a standing pair).
+  PeopleTracker tracker(MotionAndMapRulesOnly());
   const auto seg = Defaults().perception().segmentation();
   for (int k = 0; k < 40; ++k) {
     const double sx = 0.1 * k;
