@@ -176,6 +176,20 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
         l->owner = 0;
       }
     }
+    if (kept.size() == 2 &&
+        std::hypot(kept[0]->kf.x() - kept[1]->kf.x(), kept[0]->kf.y() - kept[1]->kf.y()) >
+            cfg_.max_leg_separation_m()) {
+      // Two legs farther apart than one person's can be: one is someone
+      // else's now (a coasting leg track that re-acquired a passer-by's
+      // leg). Let go of the faster: the stray moves with its new owner or
+      // still carries the jump, while a walker's own legs take turns to
+      // stand. Dropping a swinging leg by mistake costs little: it is within
+      // reach and adopted again.
+      const auto speed = [](const LegTrack* l) { return std::hypot(l->kf.vx(), l->kf.vy()); };
+      const int drop = speed(kept[0]) > speed(kept[1]) ? 0 : 1;
+      kept[drop]->owner = 0;
+      kept.erase(kept.begin() + drop);
+    }
     p->legs = kept;
   }
   std::sort(people_.begin(), people_.end(),

@@ -278,6 +278,37 @@ TEST(PeopleTrackerTest, APersonLetsGoOfStillLegsTheClassifierRejects) {
   }
 }
 
+TEST(PeopleTrackerTest, APersonDropsALegTakenBySomeoneElse) {
+  // A stands at (3, 0). Its leg at (3, 0.1) goes unseen for two scans while
+  // a passer-by steps out right beside it (3.4, 0.3) and walks off along +x
+  // at 1 m/s: A's coasting leg track is the only one in reach and takes the
+  // passer-by's leg. Two legs farther apart than one person's can be
+  // (max_leg_separation_m, 1.2 m) are not one person's: A lets the faster
+  // go, having slid at most about half that after it (0.57 m measured;
+  // without the rule A is dragged 1.0 m before the leg leaves its reach).
+  // Detections are given directly (no scan: the map stays unknown, A starts
+  // as a standing pair).
+  PeopleTracker tracker(Defaults().tracker());
+  const LaserScan empty = perception::testing::EmptyScan(1440, -M_PI, 2 * M_PI / 1440);
+  double worst = 0;
+  uint64_t id = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 0.1 * k;
+    std::vector<LegDetection> dets = {{3.0, -0.1, 0.9, {}}};
+    if (k < 20) dets.push_back({3.0, 0.1, 0.9, {}});
+    if (k >= 22) dets.push_back({3.0, 0.1, 0.9, {}});  // seen again: a new track
+    if (k >= 20) dets.push_back({3.4 + 1.0 * (t - 2.0), 0.3, 0.9, {}});
+    const auto people = tracker.Update(absl::FromUnixSeconds(1000) + absl::Milliseconds(100 * k), empty, dets,
+                                       std::nullopt);
+    for (const auto& p : people) {
+      if (id == 0 && std::hypot(p.x - 3.0, p.y) < 0.2) id = p.id;
+      if (p.id == id) worst = std::max(worst, std::hypot(p.x - 3.0, p.y));
+    }
+  }
+  ASSERT_NE(id, 0u);
+  EXPECT_LT(worst, 0.75) << "A slid after the stray leg";
+}
+
 TEST(PeopleTrackerTest, TwoPeopleSideBySideStayTwo) {
   const Walker a{[](double t) { return std::make_pair(-2.0 + 0.9 * t, 2.0); }, 0};
   const Walker b{[](double t) { return std::make_pair(-2.0 + 0.9 * t, 2.5); }, 0};
