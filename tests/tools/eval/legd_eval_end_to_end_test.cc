@@ -42,7 +42,7 @@ TEST(LegdEvalEndToEndTest, SliceOfMoving1WithinTheDocumentedBand) {
   EXPECT_EQ(j["matches"].get<int>() + j["misses"].get<int>(), 133);
   // Documented in docs/accuracy.md (whole bag); the slice holds every
   // ground-truth scan, so the figures are close to the whole-bag ones.
-  // Measured on this slice: MOTA 0.429 (72 matches, 61 misses, 15 false
+  // Measured on this slice: MOTA 0.429 (70 matches, 63 misses, 13 false
   // positives, 0 switches); the band allows small numeric drift only.
   EXPECT_GE(j["mota"].get<double>(), 0.35) << j.dump();
   EXPECT_LE(j["mota"].get<double>(), 0.50) << j.dump();
