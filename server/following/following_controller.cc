@@ -23,6 +23,19 @@ constexpr double kMinTurnGainM = 0.05;
 // the model's own arc (else the robot would weave for nothing).
 constexpr double kDetourGainMps = 0.05;
 
+// Holds the speed |v| to `cap` along the same arc (ω scaled with v), or
+// stops when nothing is free; forwards and backwards alike.
+void LimitToCap(double cap, double* v, double* w, LimitReason* reason) {
+  if (cap <= 0) {
+    *v = 0;
+    *reason = LimitReason::kObstacle;
+  } else if (std::abs(*v) > cap) {
+    *w *= cap / std::abs(*v);
+    *v = std::copysign(cap, *v);
+    *reason = LimitReason::kSlowDown;
+  }
+}
+
 }  // namespace
 
 const char* LimitReasonName(LimitReason r) {
@@ -197,28 +210,14 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
       v = 0;
       reason = LimitReason::kObstacle;
     } else if (reason != LimitReason::kDetour) {
-      if (cap <= 0) {
-        v = 0;
-        reason = LimitReason::kObstacle;
-      } else if (v > cap) {
-        w *= cap / v;  // the same arc, slower
-        v = cap;
-        reason = LimitReason::kSlowDown;
-      }
+      LimitToCap(cap, &v, &w, &reason);
     }
   } else if (v < 0) {
     // Backing off from a target that came too close: only into space the
     // scan saw free behind.
     const SweptPath path = Path(scan, target);
     const double cap = path.sees_behind() ? SpeedCap(path.FreeLength(w / v, false), cfg_.max_reverse_mps()) : 0;
-    if (cap <= 0) {
-      v = 0;
-      reason = LimitReason::kObstacle;
-    } else if (-v > cap) {
-      w *= cap / -v;
-      v = -cap;
-      reason = LimitReason::kSlowDown;
-    }
+    LimitToCap(cap, &v, &w, &reason);
   }
   v_ = v;
   w_ = w;

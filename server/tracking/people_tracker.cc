@@ -73,6 +73,10 @@ PeopleTracker::~PeopleTracker() = default;
 size_t PeopleTracker::num_leg_tracks() const { return legs_.size(); }
 size_t PeopleTracker::num_people() const { return people_.size(); }
 
+double PeopleTracker::MapLogOdds(double fx, double fy) const {
+  return map_.MaxLogOdds(fx, fy, 0.5 * cfg_.map_resolution_m());
+}
+
 bool PeopleTracker::Occluded(double fx, double fy, const perception::LaserScan& scan,
                              const SensorPose& pose) const {
   const Point2 s = ToSensor(pose, fx, fy);
@@ -139,7 +143,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
                                cfg_.leg_measurement_noise_m()),
         fixed[j].x, fixed[j].y, dets[j].score, time});
     l->detection = static_cast<int>(j);
-    l->birth_log_odds = map_.MaxLogOdds(fixed[j].x, fixed[j].y, 0.5 * cfg_.map_resolution_m());
+    l->birth_log_odds = MapLogOdds(fixed[j].x, fixed[j].y);
     l->anchor_x = fixed[j].x;
     l->anchor_y = fixed[j].y;
     l->anchor_time = time;
@@ -208,7 +212,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
         if (l->owner != 0 || !l->matched_now || static_doubted(*l)) continue;
         if (l->confidence < cfg_.min_leg_confidence() &&
             (!confirmed || l->confidence < cfg_.min_leg_confidence_to_keep() ||
-             map_.MaxLogOdds(l->kf.x(), l->kf.y(), 0.5 * cfg_.map_resolution_m()) >= cfg_.map_occupied_log_odds())) {
+             MapLogOdds(l->kf.x(), l->kf.y()) >= cfg_.map_occupied_log_odds())) {
           continue;
         }
         const double d = std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y());
@@ -282,7 +286,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
         l.hits < static_cast<int>(cfg_.min_leg_age_scans())) {
       return false;
     }
-    const double occ = map_.MaxLogOdds(l.kf.x(), l.kf.y(), 0.5 * cfg_.map_resolution_m());
+    const double occ = MapLogOdds(l.kf.x(), l.kf.y());
     if (occ >= cfg_.map_occupied_log_odds()) return false;  // static clutter lives here
     const bool seen_free = cfg_.start_in_free_space() && occ <= cfg_.map_free_threshold_log_odds();
     *seen_free_out = seen_free;
@@ -307,14 +311,19 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
     double d;
     size_t a, b;
   };
-  std::vector<PairCand> pairs;
-  for (size_t a = 0; a < cand.size(); ++a) {
-    for (size_t b = a + 1; b < cand.size(); ++b) {
-      const double d = std::hypot(cand[a]->kf.x() - cand[b]->kf.x(), cand[a]->kf.y() - cand[b]->kf.y());
-      if (d <= pair_d) pairs.push_back({d, a, b});
+  // Pairs of `legs` at most `max_d` apart, closest first.
+  const auto close_pairs = [](const std::vector<LegTrack*>& legs, double max_d) {
+    std::vector<PairCand> out;
+    for (size_t a = 0; a < legs.size(); ++a) {
+      for (size_t b = a + 1; b < legs.size(); ++b) {
+        const double d = std::hypot(legs[a]->kf.x() - legs[b]->kf.x(), legs[a]->kf.y() - legs[b]->kf.y());
+        if (d <= max_d) out.push_back({d, a, b});
+      }
     }
-  }
-  std::sort(pairs.begin(), pairs.end(), [](const PairCand& x, const PairCand& y) { return x.d < y.d; });
+    std::sort(out.begin(), out.end(), [](const PairCand& x, const PairCand& y) { return x.d < y.d; });
+    return out;
+  };
+  const std::vector<PairCand> pairs = close_pairs(cand, pair_d);
   std::vector<bool> taken(cand.size(), false);
   const auto start_person = [&](std::vector<LegTrack*> legs, bool unproven) {
     double sx = 0, sy = 0;
@@ -356,16 +365,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
       }
       standing.push_back(l.get());
     }
-    std::vector<PairCand> close;
-    for (size_t a = 0; a < standing.size(); ++a) {
-      for (size_t b = a + 1; b < standing.size(); ++b) {
-        const double d = std::hypot(standing[a]->kf.x() - standing[b]->kf.x(),
-                                    standing[a]->kf.y() - standing[b]->kf.y());
-        if (d <= cfg_.max_standing_leg_separation_m()) close.push_back({d, a, b});
-      }
-    }
-    std::sort(close.begin(), close.end(), [](const PairCand& x, const PairCand& y) { return x.d < y.d; });
-    for (const auto& pc : close) {
+    for (const auto& pc : close_pairs(standing, cfg_.max_standing_leg_separation_m())) {
       if (standing[pc.a]->owner != 0 || standing[pc.b]->owner != 0) continue;
       start_person({standing[pc.a], standing[pc.b]}, true);
     }

@@ -66,6 +66,9 @@ class PeopleTracker {
   struct Person;
   bool Occluded(double fx, double fy, const perception::LaserScan& scan,
                 const SensorPose& pose) const;
+  // The local map's log-odds around a fixed-frame point (its cell and the
+  // neighbours within half a cell).
+  double MapLogOdds(double fx, double fy) const;
 
   v1::TrackerConfig cfg_;
   std::optional<absl::Time> last_time_;

@@ -72,13 +72,13 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
     if (ground_truth_people) out.people = TruePeople(session.world(), s.robot);
     const auto f = follower.Step(scan.acquisition_time, out.people, scan, s.robot.yaw);
     for (const auto& e : f.events) r.events.push_back(e);
+    sim::Vec2 target{};
+    for (const auto& p : session.world().people()) {
+      if (p.id() == target_id) target = p.position();
+    }
     if (!lock_requested && i * session.scan_period_s() >= lock_after_s) {
-      sim::Vec2 t{};
-      for (const auto& p : session.world().people()) {
-        if (p.id() == target_id) t = p.position();
-      }
       for (const auto& p : out.people) {
-        if (p.state == tracking::PersonState::kConfirmed && std::hypot(p.x - t.x, p.y - t.y) < 0.5) {
+        if (p.state == tracking::PersonState::kConfirmed && std::hypot(p.x - target.x, p.y - target.y) < 0.5) {
           std::vector<following::LockEvent> ev;
           if (follower.Lock(p.id, &ev).ok()) {
             lock_requested = true;
@@ -91,14 +91,12 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
     session.world().SetWheelSpeeds(f.setpoint.left_wheel_mps, f.setpoint.right_wheel_mps);
     ++r.scans;
     const sim::Vec2 robot{s.robot.x, s.robot.y};
-    sim::Vec2 target{};
     for (const auto& p : session.world().people()) {
       // The robot must never drive closer than 0.5 m to anyone; a scripted
       // walker may still walk into it while it stands.
       if (std::abs(f.setpoint.linear_mps) > 0.05) {
         r.closest_to_anyone_m = std::min(r.closest_to_anyone_m, sim::Norm(p.position() - robot));
       }
-      if (p.id() == target_id) target = p.position();
     }
     const sim::Vec2 e = target - robot;
     for (const auto& p : session.world().people()) {

@@ -24,6 +24,11 @@ struct ClosedLoopResult {
   std::vector<following::LockEvent> events;
 
   double in_band_fraction() const { return judged > 0 ? static_cast<double>(in_band) / judged : 0.0; }
+  // The closed-loop test, criterion by criterion (docs/following.md).
+  bool in_band_enough() const { return in_band * 10 >= judged * 9; }  // >= 90 %
+  bool lock_kept() const { return locked_on_target == locked && locked > scans / 2; }
+  bool clear_of_everyone() const { return closest_to_anyone_m >= 0.5; }
+  bool passed() const { return in_band_enough() && lock_kept() && clear_of_everyone(); }
 };
 
 // The whole loop in simulated time: simulated scans → perception pipeline →

@@ -80,13 +80,12 @@ int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, c
     auto r = legd::eval::RunClosedLoop(uri.scenario, seed, uri.duration_s, config, 1.0,
                                        absl::GetFlag(FLAGS_ground_truth_people));
     if (!r.ok()) return Fail(r.status());
-    const bool kept = r->locked_on_target == r->locked && r->locked > r->scans / 2;
-    const bool ok = r->in_band * 10 >= r->judged * 9 && kept && r->closest_to_anyone_m >= 0.5;
+    const bool ok = r->passed();
     bands.push_back(r->in_band_fraction());
     passed += ok;
-    lock_kept += kept;
+    lock_kept += r->lock_kept();
     never_lost += r->lost_at_scan < 0;
-    clear += r->closest_to_anyone_m >= 0.5;
+    clear += r->clear_of_everyone();
     if (json) {
       runs.push_back({{"seed", seed}, {"scans", r->scans}, {"in_band", r->in_band_fraction()},
                       {"locked", r->locked}, {"locked_on_target", r->locked_on_target},

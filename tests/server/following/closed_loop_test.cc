@@ -27,10 +27,11 @@ ClosedLoopResult RunScenario(const std::string& scenario, uint32_t seed, bool gr
 
 ClosedLoopResult ExpectFollows(const std::string& scenario, uint32_t seed) {
   const ClosedLoopResult r = RunScenario(scenario, seed);
-  EXPECT_GE(r.in_band, r.judged * 9 / 10) << "distance to the target within [L_s - 0.3, L_s + 0.7] m";
+  EXPECT_TRUE(r.in_band_enough()) << "distance to the target within [L_s - 0.3, L_s + 0.7] m: " << r.in_band
+                                  << " of " << r.judged << " scans";
   EXPECT_GT(r.locked, r.scans / 2);
   EXPECT_EQ(r.locked_on_target, r.locked) << "the lock never moved onto someone else";
-  EXPECT_GE(r.closest_to_anyone_m, 0.5);
+  EXPECT_TRUE(r.clear_of_everyone()) << "closest " << r.closest_to_anyone_m << " m";
   return r;
 }
 

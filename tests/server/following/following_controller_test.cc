@@ -35,6 +35,12 @@ perception::LaserScan WallAhead(double distance) {
 
 absl::Time T(double s) { return absl::UnixEpoch() + absl::Seconds(s); }
 
+// 3 s (t = 0 ... 2.95) towards a target 5 m ahead on an empty scan: the
+// controller leaves it at full speed.
+void RunUpToFullSpeed(FollowingController* c) {
+  for (int i = 0; i < 60; ++i) c->Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+}
+
 TEST(FollowingControllerTest, HoldsStillAtTheSafeDistanceStraightAhead) {
   FollowingController c(Defaults());
   VelocitySetpoint s;
@@ -95,8 +101,8 @@ TEST(FollowingControllerTest, SlowsForAndStopsAtAnObstacleButNotForTheTargetsLeg
   const auto cfg = Defaults();
   // Full speed first, towards a target 5 m ahead.
   FollowingController c(cfg);
-  for (int i = 0; i < 60; ++i) c.Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
-  // A wall 1.0 m ahead: inside slow-down range (front 0.3 + margin 0.15 + 0.8).
+  RunUpToFullSpeed(&c);
+  // A wall 1.0 m ahead: inside slow-down range (radius 0.3 + margin 0.15 + 0.8).
   auto s = c.Update(T(3.0), FollowTarget{5.0, 0.0, 0.0}, WallAhead(1.0));
   EXPECT_EQ(s.limit_reason, LimitReason::kSlowDown);
   EXPECT_LT(s.linear_mps, cfg.max_linear_mps());
@@ -203,7 +209,7 @@ TEST(FollowingControllerTest, BacksOffOnlyIntoSpaceItSawFree) {
 TEST(FollowingControllerTest, NeverDrivesIntoTheTargetsOwnLegs) {
   const auto cfg = Defaults();
   FollowingController c(cfg);
-  for (int i = 0; i < 60; ++i) c.Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+  RunUpToFullSpeed(&c);
   // The target stepped right in front of the robot at full speed.
   const auto legs = ScanFrom(0, 0, 0, {{0.4, 0.08}, {0.4, -0.08}});
   const auto s = c.Update(T(3.0), FollowTarget{0.4, 0.0, 0.0}, legs);
@@ -214,7 +220,7 @@ TEST(FollowingControllerTest, NeverDrivesIntoTheTargetsOwnLegs) {
 TEST(FollowingControllerTest, WithoutATargetItRampsDownAndStopIsImmediate) {
   const auto cfg = Defaults();
   FollowingController c(cfg);
-  for (int i = 0; i < 60; ++i) c.Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+  RunUpToFullSpeed(&c);
   auto s = c.Update(T(3.0), std::nullopt, EmptyScan());
   EXPECT_EQ(s.limit_reason, LimitReason::kNoTarget);
   EXPECT_NEAR(s.linear_mps, cfg.max_linear_mps() - cfg.max_linear_accel_mps2() * 0.05, 1e-9);
