@@ -135,6 +135,7 @@ legd_test(perception_test LABELS unit SOURCES
   server/perception/smo_solver_test.cc
   server/perception/model_codec_test.cc
   server/perception/scan_decimation_test.cc
+  server/perception/shadow_filter_test.cc
   LIBS legd_perception legd_core)
 legd_test(train_test LABELS unit SOURCES
   tools/train/svdd_trainer_test.cc
@@ -276,6 +277,7 @@ add_dependencies(sim_export_test legd-sim legd-eval)
 legd_test(following_test LABELS unit TIMEOUT 600 SOURCES
   server/following/closed_loop_test.cc
   server/following/dense_scan_detection_test.cc
+  server/following/walled_room_detection_test.cc
   server/following/following_controller_test.cc
   server/following/swept_path_test.cc
   server/following/target_lock_test.cc

@@ -4,6 +4,7 @@
 
 #include "server/perception/scan_decimation.h"
 #include "server/perception/scan_segmenter.h"
+#include "server/perception/shadow_filter.h"
 
 #include <chrono>
 
@@ -20,8 +21,8 @@ PipelineOutput PerceptionPipeline::Process(const perception::LaserScan& scan,
   PipelineOutput out;
   const auto t0 = Clock::now();
   const int stride = perception::DetectionStride(scan, perception_.detection_angle_increment_rad());
-  const perception::LaserScan decimated = stride > 1 ? perception::DecimateScan(scan, stride) : perception::LaserScan();
-  const perception::LaserScan& detect_scan = stride > 1 ? decimated : scan;
+  perception::LaserScan detect_scan = stride > 1 ? perception::DecimateScan(scan, stride) : scan;
+  perception::RemoveShadowPoints(perception_.shadow_filter(), &detect_scan);
   auto segments = perception::SegmentScan(detect_scan, perception_.segmentation());
   const auto ts = Clock::now();
   out.clusters = perception::ClassifyClusters(std::move(segments), detect_scan, *classifier_,

@@ -34,7 +34,9 @@ ABSL_FLAG(std::string, dataset, "",
 ABSL_FLAG(std::string, detector, "default", "geometric | svdd | dwsvdd | default");
 ABSL_FLAG(std::string, models_dir, "",
           "Folder with svdd/dwsvdd/default.legmodel (empty: the models built into legd-eval)");
-ABSL_FLAG(std::string, config, "", "Optional legd config (its perception and tracker sections are used)");
+ABSL_FLAG(std::string, config, "",
+          "Optional legd config: its perception (the classifier and model from --detector and --models_dir) "
+          "and tracker sections are used");
 ABSL_FLAG(std::string, protocol, "leigh2015", "leigh2015 | pymotmetrics");
 ABSL_FLAG(int, first_frame, 0, "First scan to run (0-based)");
 ABSL_FLAG(int, frames, 0, "Number of scans to run (0 = to the end)");

@@ -6,11 +6,12 @@
 #include "absl/strings/str_cat.h"
 #include "drivers/bag/bag_reader.h"
 #include "server/perception/scan_segmenter.h"
+#include "server/perception/shadow_filter.h"
 
 namespace legd::train {
 
 absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
-    const std::string& path, int group, const v1::SegmentationConfig& segmentation,
+    const std::string& path, int group, const v1::PerceptionConfig& perception_config,
     double match_radius_m, PositiveBagStats* stats) {
   std::vector<LabelledCluster> out;
   std::vector<drivers::Position2d> labels;
@@ -26,7 +27,8 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
     if (!have_labels) return;  // a scan without its label array has no ground truth
     have_labels = false;
     stats->labels += static_cast<int>(labels.size());
-    auto clusters = perception::SegmentScan(scan, segmentation);
+    perception::RemoveShadowPoints(perception_config.shadow_filter(), &scan);
+    auto clusters = perception::SegmentScan(scan, perception_config.segmentation());
     std::vector<bool> used(clusters.size(), false);
     for (const auto& l : labels) {
       int best = -1;
@@ -58,7 +60,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
 
 absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
     const std::string& path, const std::vector<std::string>& topics, int base_group,
-    const v1::SegmentationConfig& segmentation, double max_range_m) {
+    const v1::PerceptionConfig& perception_config, double max_range_m) {
   std::vector<LabelledCluster> out;
   drivers::BagVisitor v;
   v.on_scan = [&](const std::string& topic, absl::Time, const std::string&,
@@ -67,7 +69,8 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
     for (size_t i = 0; i < topics.size(); ++i) {
       if (topics[i] == topic) index = static_cast<int>(i);
     }
-    for (const auto& c : perception::SegmentScan(scan, segmentation)) {
+    perception::RemoveShadowPoints(perception_config.shadow_filter(), &scan);
+    for (const auto& c : perception::SegmentScan(scan, perception_config.segmentation())) {
       const double r = std::hypot(c.mean_x, c.mean_y);
       if (r > max_range_m) continue;
       LabelledCluster lc;

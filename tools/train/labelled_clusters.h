@@ -25,18 +25,19 @@ struct PositiveBagStats {
 
 // Positives from a leg_tracker *_extracted bag: LaserScans on /training_scan,
 // each preceded by a PoseArray on /leg_cluster_positions holding the means of
-// its leg clusters. Segments every scan with `segmentation` and keeps each
+// its leg clusters. Filters every scan as detection does (the perception
+// config's shadow filter), segments it with its segmentation and keeps each
 // cluster whose mean lies within match_radius_m of a label (nearest label,
 // each label used once).
 absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
-    const std::string& path, int group, const v1::SegmentationConfig& segmentation,
+    const std::string& path, int group, const v1::PerceptionConfig& perception_config,
     double match_radius_m, PositiveBagStats* stats);
 
-// Negatives from a people-free bag: every cluster on each of `topics` whose
-// mean lies within max_range_m; the group is base_group + the topic's index,
+// Negatives from a people-free bag, filtered and segmented the same way:
+// every cluster on each of `topics` whose mean lies within max_range_m; the group is base_group + the topic's index,
 // so negatives are held out by laser.
 absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
     const std::string& path, const std::vector<std::string>& topics, int base_group,
-    const v1::SegmentationConfig& segmentation, double max_range_m);
+    const v1::PerceptionConfig& perception_config, double max_range_m);
 
 }  // namespace legd::train

@@ -112,10 +112,11 @@ int main(int argc, char** argv) {
   const uint64_t seed = absl::GetFlag(FLAGS_seed);
   const absl::Time start = absl::Now();
 
-  // The segmentation leg_tracker used to make the labels.
+  // The segmentation leg_tracker used to make the labels, and the shadow
+  // filter detection applies.
   legd::v1::DaemonConfig defaults;
   legd::MaterializeDefaults(&defaults);
-  const auto& seg = defaults.perception().segmentation();
+  const auto& seg = defaults.perception();
 
   std::vector<legd::train::LabelledCluster> positives, negatives;
   std::vector<std::string> files;

@@ -20,10 +20,10 @@ std::string DataDir() {
   return d != nullptr ? d : "../shared/data";
 }
 
-v1::SegmentationConfig Segmentation() {
+v1::PerceptionConfig Perception() {
   v1::DaemonConfig c;
   MaterializeDefaults(&c);
-  return c.perception().segmentation();
+  return c.perception();
 }
 
 TEST(RealDataTest, EveryLabelMatchesALegTrackerCluster) {
@@ -31,7 +31,7 @@ TEST(RealDataTest, EveryLabelMatchesALegTrackerCluster) {
   for (const char* bag : {"positive_1_extracted", "positive_2_extracted", "positive_3_extracted",
                           "positive_4_extracted", "positive_6_extracted", "positive_7_extracted"}) {
     PositiveBagStats st;
-    auto got = LoadPositiveBag(DataDir() + "/leg_tracker/" + bag + ".bag", group++, Segmentation(),
+    auto got = LoadPositiveBag(DataDir() + "/leg_tracker/" + bag + ".bag", group++, Perception(),
                                0.1, &st);
     ASSERT_TRUE(got.ok()) << got.status();
     labels += st.labels;
@@ -44,13 +44,13 @@ TEST(RealDataTest, EveryLabelMatchesALegTrackerCluster) {
 
 TEST(RealDataTest, MissingAndCorruptBagsAreErrors) {
   PositiveBagStats st;
-  EXPECT_FALSE(LoadPositiveBag("/nonexistent.bag", 0, Segmentation(), 0.1, &st).ok());
+  EXPECT_FALSE(LoadPositiveBag("/nonexistent.bag", 0, Perception(), 0.1, &st).ok());
   const std::string dir = testing::MakeTempDir();
   const std::string path = dir + "/junk.bag";
   {
     std::ofstream(path) << "#ROSBAG V2.0\ngarbage";
   }
-  EXPECT_FALSE(LoadPositiveBag(path, 0, Segmentation(), 0.1, &st).ok());
+  EXPECT_FALSE(LoadPositiveBag(path, 0, Perception(), 0.1, &st).ok());
   std::filesystem::remove_all(dir);
 }
 
