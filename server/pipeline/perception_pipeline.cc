@@ -21,8 +21,14 @@ PipelineOutput PerceptionPipeline::Process(const perception::LaserScan& scan,
   PipelineOutput out;
   const auto t0 = Clock::now();
   const int stride = perception::DetectionStride(scan, perception_.detection_angle_increment_rad());
-  perception::LaserScan detect_scan = stride > 1 ? perception::DecimateScan(scan, stride) : scan;
-  perception::RemoveShadowPoints(perception_.shadow_filter(), &detect_scan);
+  // A copy only when detection sees something other than the scan itself.
+  const bool own = stride > 1 || perception_.shadow_filter().enabled();
+  perception::LaserScan changed;
+  if (own) {
+    changed = stride > 1 ? perception::DecimateScan(scan, stride) : scan;
+    perception::RemoveShadowPoints(perception_.shadow_filter(), &changed);
+  }
+  const perception::LaserScan& detect_scan = own ? changed : scan;
   auto segments = perception::SegmentScan(detect_scan, perception_.segmentation());
   const auto ts = Clock::now();
   out.clusters = perception::ClassifyClusters(std::move(segments), detect_scan, *classifier_,
