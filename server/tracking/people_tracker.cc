@@ -107,8 +107,17 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
     l->detection = -1;
   }
   for (auto& p : people_) p->kf.Predict(dt);
+  AssociateLegs(time, dets, pose);
+  DropLostLegs(time, scan, pose);
+  AssignLegsToPeople(time);
+  UpdatePeople(time, scan, pose);
+  StartPeople(time);
+  LearnMap(scan, dets, pose);
+  return Report(time, pose);
+}
 
-  // 1. Clusters to leg tracks.
+void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetection>& dets,
+                                  const SensorPose& pose) {
   std::vector<Point2> fixed(dets.size());
   for (size_t j = 0; j < dets.size(); ++j) fixed[j] = ToFixed(pose, dets[j].x, dets[j].y);
   Eigen::MatrixXd cost(legs_.size(), dets.size());
@@ -149,8 +158,10 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
     l->anchor_time = time;
     legs_.push_back(std::move(l));
   }
+}
 
-  // 2. Leg deletion (coasting longer when hidden).
+void PeopleTracker::DropLostLegs(absl::Time time, const perception::LaserScan& scan,
+                                 const SensorPose& pose) {
   for (auto& l : legs_) {
     if (l->matched_now) continue;
     const double unseen = absl::ToDoubleSeconds(time - l->last_seen);
@@ -164,8 +175,9 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
   }
   legs_.erase(std::remove_if(legs_.begin(), legs_.end(), [](const auto& l) { return l->hits < 0; }),
               legs_.end());
+}
 
-  // 3. People keep, release and adopt legs.
+void PeopleTracker::AssignLegsToPeople(absl::Time time) {
   const double pair_d = cfg_.max_leg_pairing_distance_m();
   const auto static_doubted = [&](const LegTrack& l) {
     return cfg_.release_static_doubted_leg_s() > 0 && l.confidence < cfg_.min_leg_confidence_to_keep() &&
@@ -227,8 +239,10 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
       p->legs.push_back(best);
     }
   }
+}
 
-  // 4. Person updates from their legs.
+void PeopleTracker::UpdatePeople(absl::Time time, const perception::LaserScan& scan,
+                                 const SensorPose& pose) {
   for (auto& p : people_) {
     bool any = false;
     double sx = 0, sy = 0;
@@ -277,8 +291,55 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
   }
   people_.erase(std::remove_if(people_.begin(), people_.end(), [](const auto& p) { return p->updates < 0; }),
                 people_.end());
+}
 
-  // 5. New people from free leg tracks with evidence that they are people.
+bool PeopleTracker::NearPerson(double x, double y) const {
+  for (const auto& p : people_) {
+    if (std::hypot(p->kf.x() - x, p->kf.y() - y) < cfg_.person_leg_radius_m()) return true;
+  }
+  return false;
+}
+
+struct PeopleTracker::LegPair {
+  double d;
+  size_t a, b;
+};
+
+std::vector<PeopleTracker::LegPair> PeopleTracker::ClosePairs(const std::vector<LegTrack*>& legs, double max_d) {
+  std::vector<LegPair> out;
+  for (size_t a = 0; a < legs.size(); ++a) {
+    for (size_t b = a + 1; b < legs.size(); ++b) {
+      const double d = std::hypot(legs[a]->kf.x() - legs[b]->kf.x(), legs[a]->kf.y() - legs[b]->kf.y());
+      if (d <= max_d) out.push_back({d, a, b});
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const LegPair& x, const LegPair& y) { return x.d < y.d; });
+  return out;
+}
+
+void PeopleTracker::StartPerson(const std::vector<LegTrack*>& legs, bool unproven, absl::Time time) {
+  double sx = 0, sy = 0;
+  for (LegTrack* l : legs) {
+    sx += l->kf.x();
+    sy += l->kf.y();
+  }
+  auto p = std::make_unique<Person>(Person{
+      next_person_id_++,
+      ConstantVelocityKalman(sx / legs.size(), sy / legs.size(), cfg_.person_acceleration_noise_mps2(),
+                             cfg_.person_measurement_noise_m(), 0.8),
+      legs, time});
+  for (LegTrack* l : legs) {
+    l->owner = p->id;
+    l->was_owned = true;
+  }
+  p->unproven = unproven;
+  p->start_x = p->kf.x();
+  p->start_y = p->kf.y();
+  p->started = time;
+  people_.push_back(std::move(p));
+}
+
+void PeopleTracker::StartPeople(absl::Time time) {
   const auto eligible = [&](const LegTrack& l, bool* moved, bool* seen_free_out) {
     *moved = std::hypot(l.kf.x() - l.birth_x, l.kf.y() - l.birth_y) >= cfg_.min_travel_to_start_m();
     *seen_free_out = false;
@@ -292,97 +353,57 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
     *seen_free_out = seen_free;
     return *moved || seen_free;
   };
-  const auto near_person = [&](double x, double y) {
-    for (const auto& p : people_) {
-      if (std::hypot(p->kf.x() - x, p->kf.y() - y) < cfg_.person_leg_radius_m()) return true;
-    }
-    return false;
-  };
   std::vector<LegTrack*> cand;
   std::vector<bool> cand_strong;  // moved and seen free: enough for a single leg
   for (auto& l : legs_) {
     bool moved = false, free = false;
-    if (eligible(*l, &moved, &free) && !near_person(l->kf.x(), l->kf.y())) {
+    if (eligible(*l, &moved, &free) && !NearPerson(l->kf.x(), l->kf.y())) {
       cand.push_back(l.get());
       cand_strong.push_back(moved && free);
     }
   }
-  struct PairCand {
-    double d;
-    size_t a, b;
-  };
-  // Pairs of `legs` at most `max_d` apart, closest first.
-  const auto close_pairs = [](const std::vector<LegTrack*>& legs, double max_d) {
-    std::vector<PairCand> out;
-    for (size_t a = 0; a < legs.size(); ++a) {
-      for (size_t b = a + 1; b < legs.size(); ++b) {
-        const double d = std::hypot(legs[a]->kf.x() - legs[b]->kf.x(), legs[a]->kf.y() - legs[b]->kf.y());
-        if (d <= max_d) out.push_back({d, a, b});
-      }
-    }
-    std::sort(out.begin(), out.end(), [](const PairCand& x, const PairCand& y) { return x.d < y.d; });
-    return out;
-  };
-  const std::vector<PairCand> pairs = close_pairs(cand, pair_d);
+  // Pairs that moved or stand where the map saw free space, closest first.
   std::vector<bool> taken(cand.size(), false);
-  const auto start_person = [&](std::vector<LegTrack*> legs, bool unproven) {
-    double sx = 0, sy = 0;
-    for (LegTrack* l : legs) {
-      sx += l->kf.x();
-      sy += l->kf.y();
-    }
-    auto p = std::make_unique<Person>(Person{
-        next_person_id_++,
-        ConstantVelocityKalman(sx / legs.size(), sy / legs.size(),
-                               cfg_.person_acceleration_noise_mps2(), cfg_.person_measurement_noise_m(),
-                               0.8),
-        legs, time});
-    for (LegTrack* l : legs) {
-      l->owner = p->id;
-      l->was_owned = true;
-    }
-    p->unproven = unproven;
-    p->start_x = p->kf.x();
-    p->start_y = p->kf.y();
-    p->started = time;
-    people_.push_back(std::move(p));
-  };
-  for (const auto& pc : pairs) {
+  for (const auto& pc : ClosePairs(cand, cfg_.max_leg_pairing_distance_m())) {
     if (taken[pc.a] || taken[pc.b]) continue;
     taken[pc.a] = taken[pc.b] = true;
-    start_person({cand[pc.a], cand[pc.b]}, false);
+    StartPerson({cand[pc.a], cand[pc.b]}, false, time);
   }
-  if (cfg_.start_standing_pairs()) {
-    // People who stand (the robot approaches, they wait): no motion, and
-    // their cells fill as the robot looks. Appearance alone, both legs
-    // confident, close together, and not born on known clutter.
-    std::vector<LegTrack*> standing;
-    for (auto& l : legs_) {
-      if (l->owner != 0 || l->was_owned || !l->matched_now || l->hits < static_cast<int>(cfg_.min_leg_age_scans()) ||
-          l->confidence < cfg_.min_standing_leg_confidence() ||
-          l->birth_log_odds >= cfg_.map_occupied_log_odds() || near_person(l->kf.x(), l->kf.y())) {
-        continue;
-      }
-      standing.push_back(l.get());
-    }
-    for (const auto& pc : close_pairs(standing, cfg_.max_standing_leg_separation_m())) {
-      if (standing[pc.a]->owner != 0 || standing[pc.b]->owner != 0) continue;
-      start_person({standing[pc.a], standing[pc.b]}, true);
-    }
-  }
+  if (cfg_.start_standing_pairs()) StartStandingPairs(time);
   if (cfg_.allow_single_leg_start()) {
     for (size_t a = 0; a < cand.size(); ++a) {
       // One leg alone is weak evidence: a track hopping between two chair
       // legs "travels", and a flickering return can clear its own cell. So
       // it needs both: it moved, and into a place the map saw free.
-      if (taken[a] || cand[a]->owner != 0 || !cand_strong[a] || near_person(cand[a]->kf.x(), cand[a]->kf.y())) {
+      if (taken[a] || cand[a]->owner != 0 || !cand_strong[a] || NearPerson(cand[a]->kf.x(), cand[a]->kf.y())) {
         continue;
       }
-      start_person({cand[a]}, false);
+      StartPerson({cand[a]}, false, time);
     }
   }
+}
 
-  // 6. The map learns from this scan, except from points of people's legs.
+void PeopleTracker::StartStandingPairs(absl::Time time) {
+  // People who stand (the robot approaches, they wait): no motion, and
+  // their cells fill as the robot looks. Appearance alone, both legs
+  // confident, close together, and not born on known clutter.
+  std::vector<LegTrack*> standing;
+  for (auto& l : legs_) {
+    if (l->owner != 0 || l->was_owned || !l->matched_now || l->hits < static_cast<int>(cfg_.min_leg_age_scans()) ||
+        l->confidence < cfg_.min_standing_leg_confidence() || l->birth_log_odds >= cfg_.map_occupied_log_odds() ||
+        NearPerson(l->kf.x(), l->kf.y())) {
+      continue;
+    }
+    standing.push_back(l.get());
+  }
+  for (const auto& pc : ClosePairs(standing, cfg_.max_standing_leg_separation_m())) {
+    if (standing[pc.a]->owner != 0 || standing[pc.b]->owner != 0) continue;
+    StartPerson({standing[pc.a], standing[pc.b]}, true, time);
+  }
+}
+
+void PeopleTracker::LearnMap(const perception::LaserScan& scan, const std::vector<LegDetection>& dets,
+                             const SensorPose& pose) {
   std::vector<bool> person_beam(scan.ranges_m.size(), false);
   for (const auto& l : legs_) {
     if (l->owner == 0 || l->detection < 0) continue;
@@ -400,8 +421,9 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
   }
   map_.Recentre(pose.x, pose.y);
   map_.Integrate(pose.x, pose.y, xs, ys, hit, cfg_.map_max_ray_m());
+}
 
-  // 7. Report.
+std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const SensorPose& pose) const {
   std::vector<TrackedPerson> out;
   for (const auto& p : people_) {
     if (p->updates < static_cast<int>(cfg_.confirm_updates())) continue;

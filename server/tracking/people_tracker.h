@@ -70,6 +70,31 @@ class PeopleTracker {
   // neighbours within half a cell).
   double MapLogOdds(double fx, double fy) const;
 
+  // The steps of Update, in order (docs/tracking.md).
+  // 1. Clusters to leg tracks (new tracks for the rest).
+  void AssociateLegs(absl::Time time, const std::vector<LegDetection>& dets, const SensorPose& pose);
+  // 2. Leg tracks unseen too long go.
+  void DropLostLegs(absl::Time time, const perception::LaserScan& scan, const SensorPose& pose);
+  // 3. People keep, let go of and adopt legs.
+  void AssignLegsToPeople(absl::Time time);
+  // 4. People move with their legs; lost ones and duplicates go.
+  void UpdatePeople(absl::Time time, const perception::LaserScan& scan, const SensorPose& pose);
+  // 5. New people from free leg tracks with evidence that they are people:
+  // pairs that moved or stand in space seen free, standing pairs, single legs.
+  void StartPeople(absl::Time time);
+  void StartStandingPairs(absl::Time time);
+  void StartPerson(const std::vector<LegTrack*>& legs, bool unproven, absl::Time time);
+  // Someone's centre within person_leg_radius_m.
+  bool NearPerson(double x, double y) const;
+  struct LegPair;
+  // Pairs of `legs` at most `max_d` apart, closest first.
+  static std::vector<LegPair> ClosePairs(const std::vector<LegTrack*>& legs, double max_d);
+  // 6. The occupancy map learns from the scan, except from people's legs.
+  void LearnMap(const perception::LaserScan& scan, const std::vector<LegDetection>& dets,
+                const SensorPose& pose);
+  // 7. The people to report.
+  std::vector<TrackedPerson> Report(absl::Time time, const SensorPose& pose) const;
+
   v1::TrackerConfig cfg_;
   std::optional<absl::Time> last_time_;
   std::vector<std::unique_ptr<LegTrack>> legs_;
