@@ -39,6 +39,9 @@ ABSL_FLAG(int, max_negatives, 2000, "Outliers per training run (seeded subsample
 ABSL_FLAG(uint64_t, seed, 1, "Seed for every random choice");
 ABSL_FLAG(std::string, grid, "full", "full | quick (one setting per classifier, for tests)");
 ABSL_FLAG(std::string, report_file, "", "Also write the report as Markdown here");
+ABSL_FLAG(bool, shadow_filter, false,
+          "Train on scans with veiling returns removed (perception.shadow_filter, default settings): for a "
+          "daemon that runs with the filter on");
 
 namespace {
 
@@ -112,11 +115,12 @@ int main(int argc, char** argv) {
   const uint64_t seed = absl::GetFlag(FLAGS_seed);
   const absl::Time start = absl::Now();
 
-  // The segmentation leg_tracker used to make the labels, and the shadow
-  // filter detection applies.
+  // The segmentation leg_tracker used to make the labels; the shadow filter
+  // as the daemon that uses the models will run it.
   legd::v1::DaemonConfig defaults;
   legd::MaterializeDefaults(&defaults);
-  const auto& seg = defaults.perception();
+  legd::v1::PerceptionConfig perception = defaults.perception();
+  perception.mutable_shadow_filter()->set_enabled(absl::GetFlag(FLAGS_shadow_filter));
 
   std::vector<legd::train::LabelledCluster> positives, negatives;
   std::vector<std::string> files;
@@ -124,7 +128,7 @@ int main(int argc, char** argv) {
   for (const auto& name : absl::StrSplit(absl::GetFlag(FLAGS_positive_bags), ',', absl::SkipEmpty())) {
     const std::string path = absl::StrCat(data, "/leg_tracker/", name, ".bag");
     legd::train::PositiveBagStats st;
-    auto got = legd::train::LoadPositiveBag(path, group++, seg, 0.1, &st);
+    auto got = legd::train::LoadPositiveBag(path, group++, perception, 0.1, &st);
     if (!got.ok()) return Fail(got.status());
     std::cout << absl::StrFormat("positives: %s: %d scans, %d/%d labels matched\n", name, st.scans,
                                  st.matched, st.labels);
@@ -134,7 +138,7 @@ int main(int argc, char** argv) {
   const std::string neg_path =
       absl::StrCat(data, "/leg_tracker/", absl::GetFlag(FLAGS_negative_bag), ".bag");
   auto neg = legd::train::LoadNegativeBag(neg_path, {"/left_scan", "/right_scan", "/rear_scan"}, 0,
-                                          seg, absl::GetFlag(FLAGS_max_range_m));
+                                          perception, absl::GetFlag(FLAGS_max_range_m));
   if (!neg.ok()) return Fail(neg.status());
   negatives = std::move(*neg);
   files.push_back(absl::StrCat("leg_tracker/", absl::GetFlag(FLAGS_negative_bag), ".bag"));

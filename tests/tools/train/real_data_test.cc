@@ -1,5 +1,6 @@
 // On the real leg_tracker bags in ../shared/data (LEGD_DATA_DIR).
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +41,28 @@ TEST(RealDataTest, EveryLabelMatchesALegTrackerCluster) {
   }
   EXPECT_EQ(labels, 1852);
   EXPECT_EQ(matched, 1852);
+}
+
+// legd-train --shadow_filter: the training legs keep their labels and have
+// fewer returns beside them (positive_1: flags 0.89 -> 0.99; docs/algorithm.md §1).
+TEST(RealDataTest, TheShadowFilterKeepsTheTrainingLegs) {
+  const std::string bag = DataDir() + "/leg_tracker/positive_1_extracted.bag";
+  const auto mean_flag = [](const std::vector<LabelledCluster>& v) {
+    double sum = 0;
+    for (const auto& c : v) sum += c.features.occluded_left + c.features.occluded_right;
+    return sum / (2.0 * std::max<size_t>(v.size(), 1));
+  };
+  PositiveBagStats raw_stats, filtered_stats;
+  auto raw = LoadPositiveBag(bag, 0, Perception(), 0.1, &raw_stats);
+  auto filtered_config = Perception();
+  filtered_config.mutable_shadow_filter()->set_enabled(true);
+  auto filtered = LoadPositiveBag(bag, 0, filtered_config, 0.1, &filtered_stats);
+  ASSERT_TRUE(raw.ok()) << raw.status();
+  ASSERT_TRUE(filtered.ok()) << filtered.status();
+  EXPECT_EQ(raw_stats.matched, 324);
+  EXPECT_GE(filtered_stats.matched, 0.95 * raw_stats.matched);
+  EXPECT_GT(mean_flag(*filtered), mean_flag(*raw) + 0.05)
+      << mean_flag(*raw) << " without the filter, " << mean_flag(*filtered) << " with it";
 }
 
 TEST(RealDataTest, MissingAndCorruptBagsAreErrors) {
