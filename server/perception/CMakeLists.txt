@@ -8,8 +8,8 @@ add_library(legd_perception STATIC
   leg_detector.cc
   model_codec.cc
   scan_decimation.cc
-  shadow_filter.cc
   scan_segmenter.cc
+  shadow_filter.cc
   svdd/density_weight.cc
   svdd/kernel.cc
   svdd/smo_solver.cc

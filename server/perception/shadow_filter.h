@@ -10,12 +10,12 @@ namespace legd::perception {
 // almost along the beam, and the farther point is the background seen past an
 // edge (or a mixed pixel straddling it), not a surface facing the sensor.
 // ROS laser pipelines remove these before anything else (laser_filters'
-// ScanShadowsFilter), and leg_tracker's training scans went through such a
-// filter: 70-88 % of the labelled legs' end beams there have no return
-// beside them (docs/algorithm.md §1), so the classifiers learnt "no return
-// beside me" as part of a leg. A raw R2000 scan, or the simulation, keeps the
-// background beside the leg; filtering it the same way makes detection see
-// scans like those it was trained on.
+// ScanShadowsFilter). In leg_tracker's training scans 69-88 % of the
+// labelled legs' end beams have no return beside them (docs/algorithm.md
+// §1; why is not recorded), so the classifiers learnt "no return beside me"
+// as part of a leg. A raw R2000 scan, or the simulation, keeps the
+// background beside the leg; the filter makes such scans look more like the
+// training ones.
 //
 // Every consecutive pair of valid beams (i, i + 1) whose segment makes an
 // angle below min_angle_deg with the nearer point's beam marks the farther
