@@ -10,6 +10,9 @@
 namespace legd::r2000 {
 namespace {
 
+// Reads at an offset the caller has checked against the span's size. Through
+// data() rather than operator[], because a header-only packet's payload
+// starts one past the last byte (a valid pointer, not a valid index).
 template <typename T>
 T Read(const uint8_t* p) {
   T v;
@@ -31,36 +34,36 @@ absl::StatusOr<ScanPacket> ParseScanPacket(absl::Span<const uint8_t> b) {
     return absl::DataLossError(absl::StrCat("R2000 packet: ", why));
   };
   if (b.size() < kMinHeaderSize) return bad(absl::StrCat(b.size(), " bytes, shorter than a header"));
-  if (Read<uint16_t>(&b[0]) != kMagic) return bad("bad magic");
-  const uint16_t type = Read<uint16_t>(&b[2]);
+  if (Read<uint16_t>(b.data() + 0) != kMagic) return bad("bad magic");
+  const uint16_t type = Read<uint16_t>(b.data() + 2);
   if (type != 0x41 && type != 0x42 && type != 0x43) return bad(absl::StrCat("unknown type 0x", absl::Hex(type)));
   ScanPacket p;
   PacketHeader& h = p.header;
   h.type = static_cast<PacketType>(type);
-  h.packet_size = Read<uint32_t>(&b[4]);
-  h.header_size = Read<uint16_t>(&b[8]);
+  h.packet_size = Read<uint32_t>(b.data() + 4);
+  h.header_size = Read<uint16_t>(b.data() + 8);
   if (h.packet_size > kMaxPacketSize || h.packet_size > b.size()) {
     return bad(absl::StrCat("packet_size ", h.packet_size, " with ", b.size(), " bytes"));
   }
   if (h.header_size < kMinHeaderSize || h.header_size > h.packet_size) {
     return bad(absl::StrCat("header_size ", h.header_size, " outside [60, packet_size]"));
   }
-  h.scan_number = Read<uint16_t>(&b[10]);
-  h.packet_number = Read<uint16_t>(&b[12]);
-  h.timestamp_raw = Read<uint64_t>(&b[14]);
-  h.timestamp_sync = Read<uint64_t>(&b[22]);
-  h.status_flags = Read<uint32_t>(&b[30]);
-  h.scan_frequency_mhz = Read<uint32_t>(&b[34]);
-  h.num_points_scan = Read<uint16_t>(&b[38]);
-  h.num_points_packet = Read<uint16_t>(&b[40]);
-  h.first_index = Read<uint16_t>(&b[42]);
-  h.first_angle = Read<int32_t>(&b[44]);
-  h.angular_increment = Read<int32_t>(&b[48]);
-  h.iq_input = Read<uint32_t>(&b[52]);
-  h.iq_overload = Read<uint32_t>(&b[56]);
+  h.scan_number = Read<uint16_t>(b.data() + 10);
+  h.packet_number = Read<uint16_t>(b.data() + 12);
+  h.timestamp_raw = Read<uint64_t>(b.data() + 14);
+  h.timestamp_sync = Read<uint64_t>(b.data() + 22);
+  h.status_flags = Read<uint32_t>(b.data() + 30);
+  h.scan_frequency_mhz = Read<uint32_t>(b.data() + 34);
+  h.num_points_scan = Read<uint16_t>(b.data() + 38);
+  h.num_points_packet = Read<uint16_t>(b.data() + 40);
+  h.first_index = Read<uint16_t>(b.data() + 42);
+  h.first_angle = Read<int32_t>(b.data() + 44);
+  h.angular_increment = Read<int32_t>(b.data() + 48);
+  h.iq_input = Read<uint32_t>(b.data() + 52);
+  h.iq_overload = Read<uint32_t>(b.data() + 56);
   if (h.header_size >= 76) {
-    h.iq_timestamp_raw = Read<uint64_t>(&b[60]);
-    h.iq_timestamp_sync = Read<uint64_t>(&b[68]);
+    h.iq_timestamp_raw = Read<uint64_t>(b.data() + 60);
+    h.iq_timestamp_sync = Read<uint64_t>(b.data() + 68);
   }
   const size_t bpp = BytesPerPoint(h.type);
   const size_t n = h.num_points_packet;
@@ -74,7 +77,7 @@ absl::StatusOr<ScanPacket> ParseScanPacket(absl::Span<const uint8_t> b) {
   }
   p.distance_mm.resize(n);
   if (h.type != PacketType::kA) p.amplitude.resize(n);
-  const uint8_t* q = &b[h.header_size];
+  const uint8_t* q = b.data() + h.header_size;
   for (size_t i = 0; i < n; ++i, q += bpp) {
     if (h.type == PacketType::kC) {
       const uint32_t v = Read<uint32_t>(q);

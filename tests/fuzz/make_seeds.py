@@ -20,6 +20,11 @@ for name in ("dump_r2000_C.txt", "dump_r2000_C_large.txt"):
     for i, p in enumerate(packets[:4]):
         open(os.path.join(stream_dir, f"{name}.{i}"), "wb").write(p)
     open(os.path.join(stream_dir, f"{name}.stream"), "wb").write(b"".join(packets[:6]))
+    # The header alone (no points): its payload starts one past the end.
+    header = bytearray(packets[0][:76])
+    header[4:8] = (76).to_bytes(4, "little")
+    header[40:42] = (0).to_bytes(2, "little")
+    open(os.path.join(stream_dir, f"{name}.header_only"), "wb").write(bytes(header))
 replies = [
     '{"error_code":0,"error_text":"success","protocol_name":"pfsdp","version_major":1,'
     '"version_minor":3,"commands":["get_protocol_info","request_handle_tcp"]}',

@@ -140,6 +140,26 @@ TEST(R2000PacketTest, BadPacketsAreErrors) {
   EXPECT_FALSE(ParseScanPacket(bad).ok());
 }
 
+// A packet may carry no points (the header alone, packet_size ==
+// header_size): its payload starts one past the last byte. Found by the
+// stream fuzzer, which aborted on the span index there.
+TEST(R2000PacketTest, AHeaderOnlyPacketHasNoPoints) {
+  auto r = ReadCapture("dump_r2000_C_large.txt")[0];
+  r.resize(76);
+  r[4] = 76;  // packet_size 76
+  r[5] = r[6] = r[7] = 0;
+  r[40] = r[41] = 0;  // num_points_packet 0
+  auto p = ParseScanPacket(r);
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_TRUE(p->distance_mm.empty());
+  EXPECT_TRUE(p->amplitude.empty());
+  EXPECT_EQ(p->header.num_points_scan, 5040);
+  const std::string again = EncodeScanPacket(*p);
+  EXPECT_EQ(again.size(), 76u);
+  EXPECT_TRUE(std::equal(again.begin(), again.end(), r.begin(),
+                         [](char a, uint8_t b) { return static_cast<uint8_t>(a) == b; }));
+}
+
 std::vector<uint8_t> Stream(const std::vector<std::vector<uint8_t>>& packets, std::mt19937* rng,
                             bool garbage) {
   std::vector<uint8_t> s;
