@@ -148,7 +148,7 @@ add_dependencies(train_real_data_test legd-train)
 # The benchmark binary runs (briefly) so it cannot rot; its timings are read
 # from a real run, never asserted here.
 add_test(NAME bench_smoke_test
-  COMMAND legd-bench --benchmark_min_time=0.001 --benchmark_filter=LegTracker768|R2000_3600/3
+  COMMAND legd-bench --benchmark_min_time=0.001 --benchmark_filter=LegTracker768|R2000_3600/3|Controller
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_smoke_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 300
   LABELS bench)
@@ -279,6 +279,7 @@ legd_test(following_test LABELS unit TIMEOUT 600 SOURCES
   server/following/dense_scan_detection_test.cc
   server/following/walled_room_detection_test.cc
   server/following/following_controller_test.cc
+  server/following/navigation_field_test.cc
   server/following/swept_path_test.cc
   server/following/target_lock_test.cc
   LIBS legd_eval legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
+
+#include "server/following/navigation_field.h"
 
 namespace legd::following {
 namespace {
@@ -19,9 +23,14 @@ constexpr double kDetourHorizonS = 1.0;
 // better than creeping.
 constexpr double kMinDetourSpeedMps = 0.15;
 constexpr double kMinTurnGainM = 0.05;
+constexpr double kTurnDoneRad = 0.05;  // a turn in place this close to its heading is done
 // A detour is taken only if it is this much faster than slowing down on
-// the model's own arc (else the robot would weave for nothing).
+// the model's own arc, and brings the robot nearer its place.
 constexpr double kDetourGainMps = 0.05;
+// Ranks a move with no known free path to the target after every one
+// that has one.
+constexpr double kUnreachableM = 100;
+constexpr double kNavigationResolutionM = 0.1;
 
 // Holds the speed |v| to `cap` along the same arc (ω scaled with v), or
 // stops when nothing is free; forwards and backwards alike.
@@ -70,6 +79,7 @@ VelocitySetpoint FollowingController::Make(absl::Time t, LimitReason reason) con
 
 VelocitySetpoint FollowingController::Stop(absl::Time t, LimitReason reason) {
   v_ = w_ = 0;
+  turn_left_rad_ = 0;
   last_ = t;
   return Make(t, reason);
 }
@@ -93,19 +103,34 @@ double FollowingController::SpeedCap(double free_m, double max_mps) const {
   return std::min(max_mps, max_mps * free_m / cfg_.slow_down_distance_m());
 }
 
-FollowingController::Detour FollowingController::ChooseDetour(const SweptPath& path, const FollowTarget& target,
-                                                              double v_mps, double model_curvature_per_m) const {
+std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
+    const SweptPath& path, const perception::LaserScan& scan, const FollowTarget& target,
+    double model_curvature_per_m, double v_mps, double cap_mps) const {
   // Where the robot should be: on the line to the target, L_s short of it.
   const double d = std::hypot(target.x_m, target.y_m);
   const double k = d > 1e-9 ? std::max(0.0, d - cfg_.safe_distance_m()) / d : 0.0;
   const double gx = target.x_m * k, gy = target.y_m * k;
-  Detour best{0, model_curvature_per_m, 0};
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < kDetourArcs; ++i) {
-    const double c = -kMaxDetourCurvaturePerM + 2 * kMaxDetourCurvaturePerM * i / (kDetourArcs - 1);
+  std::vector<std::pair<double, double>> obstacles;
+  for (const auto& p : perception::ValidPoints(scan)) {
+    if (std::hypot(p.x - target.x_m, p.y - target.y_m) > kTargetLegRadiusM) obstacles.emplace_back(p.x, p.y);
+  }
+  NavigationField::Options nav;
+  nav.resolution_m = kNavigationResolutionM;
+  nav.clearance_m = cfg_.footprint_radius_m() + cfg_.stop_margin_m();
+  nav.goal_radius_m = cfg_.safe_distance_m();
+  const NavigationField field(obstacles, target.x_m, target.y_m, nav);
+  // Progress is the path distance round obstacles to within L_s of the
+  // target still to go after the horizon; where no free path is known, the
+  // straight distance to the place, ranked after every move that has one.
+  const auto remaining = [&](double x, double y) {
+    const double n = field.DistanceM(x, y);
+    return std::isfinite(n) ? n : kUnreachableM + std::hypot(gx - x, gy - y);
+  };
+  // An arc at the speed the robot has now, as far as it is free; the
+  // model's own arc is the one to beat.
+  const auto arc = [&](double c, Detour* out) {
     const double free = path.FreeLength(c, true);
-    double speed = std::min(v_mps, SpeedCap(free, cfg_.max_linear_mps()));
-    if (speed <= 0) continue;
+    const double speed = std::min(v_mps, SpeedCap(free, cfg_.max_linear_mps()));
     // Travel within the horizon, never past the free length.
     const double s = std::min(speed * kDetourHorizonS, free);
     double ex = s, ey = 0;
@@ -113,18 +138,33 @@ FollowingController::Detour FollowingController::ChooseDetour(const SweptPath& p
       ex = std::sin(c * s) / c;
       ey = (1 - std::cos(c * s)) / c;
     }
-    // Closest to the goal; among equals, the gentlest change of the model's arc.
-    const double cost = std::hypot(gx - ex, gy - ey) + 0.02 * std::abs(c - model_curvature_per_m);
-    if (cost < best_cost) {
+    *out = {speed, c, 0};
+    // Among equals, the gentlest change of the model's arc.
+    return remaining(ex, ey) + 0.02 * std::abs(c - model_curvature_per_m);
+  };
+  Detour keep;
+  const double keep_cost = arc(model_curvature_per_m, &keep);
+  Detour best = keep;
+  double best_cost = keep_cost;
+  for (int i = 0; i < kDetourArcs; ++i) {
+    Detour candidate;
+    const double cost = arc(-kMaxDetourCurvaturePerM + 2 * kMaxDetourCurvaturePerM * i / (kDetourArcs - 1), &candidate);
+    if (candidate.speed_mps > 0 && cost < best_cost) {
       best_cost = cost;
-      best = {speed, c, 0};
+      best = candidate;
     }
   }
-  if (best.speed_mps >= std::min(kMinDetourSpeedMps, v_mps)) return best;
+  // Only for a real gain: the robot would weave for nothing.
+  const auto worth_it = [&]() -> std::optional<Detour> {
+    if (best.speed_mps > cap_mps + kDetourGainMps) return best;
+    return std::nullopt;
+  };
+  if (best.speed_mps >= std::min(kMinDetourSpeedMps, v_mps)) return worth_it();
   // Every arc forward is (nearly) blocked: turn in place towards the best
   // way out first, then straight (a circle turns freely) — if that gets the
-  // robot at least kMinTurnGainM nearer its place than waiting would.
-  best_cost = std::min(best_cost, std::hypot(gx, gy) - kMinTurnGainM);
+  // robot at least kMinTurnGainM nearer its place than creeping or waiting.
+  best_cost = std::min(best_cost, remaining(0, 0)) - kMinTurnGainM;
+  std::optional<Detour> turn;
   for (int i = 1; i < kDetourHeadings; ++i) {
     const double heading = -M_PI + 2 * M_PI * i / kDetourHeadings;
     if (std::abs(heading) < 1e-9) continue;
@@ -133,19 +173,27 @@ FollowingController::Detour FollowingController::ChooseDetour(const SweptPath& p
     const double speed = SpeedCap(free, cfg_.max_linear_mps());
     const double turn_s = std::abs(heading) / std::max(cfg_.max_angular_radps(), 1e-3);
     const double s = std::min(speed * std::max(0.0, kDetourHorizonS - turn_s), free);
-    const double cost = std::hypot(gx - s * std::cos(heading), gy - s * std::sin(heading)) + 0.02 * std::abs(heading);
+    const double cost = remaining(s * std::cos(heading), s * std::sin(heading)) + 0.02 * std::abs(heading);
     if (cost < best_cost) {
       best_cost = cost;
-      best = {0, 0, heading};
+      turn = Detour{0, 0, heading};
     }
   }
-  return best;
+  return turn ? turn : worth_it();
 }
 
 VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<FollowTarget>& target,
                                              const perception::LaserScan& scan) {
   const double dt = last_ ? std::clamp(absl::ToDoubleSeconds(t - *last_), 0.0, kMaxStepS) : 0.0;
   last_ = t;
+  // A turn in place chosen as a detour is carried on while the way forward
+  // stays blocked: judged again after every few degrees, the robot would
+  // give the turn up for a crawl towards the post it is turning away from.
+  const double turned = w_ * dt;
+  if (turn_left_rad_ != 0) {
+    const double left = turn_left_rad_ - turned;
+    turn_left_rad_ = (!target || !cfg_.detour() || left * turn_left_rad_ <= 0 || std::abs(left) < kTurnDoneRad) ? 0 : left;
+  }
   LimitReason reason = LimitReason::kNone;
   double v_want, w_want;
   if (target) {
@@ -180,6 +228,7 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   if (w_lim != w && reason != LimitReason::kNoTarget) reason = LimitReason::kTurnLimit;
   w = w_lim;
   // Stop zone: motion only as far as the band the footprint sweeps is free.
+  bool turning = false;
   if (v > 0) {
     const SweptPath path = Path(scan, target);
     const double curvature = w / v;
@@ -187,17 +236,20 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     if (cap < v && target && cfg_.detour()) {
       // Something in the way: steer around it, on the free arc that brings
       // the robot closest to its place behind the target within the horizon.
-      const Detour d = ChooseDetour(path, *target, v, curvature);
-      if (d.turn_rad != 0) {
+      const std::optional<Detour> d = turn_left_rad_ != 0 ? Detour{0, 0, turn_left_rad_}
+                                                          : ChooseDetour(path, scan, *target, curvature, v, cap);
+      if (d && d->turn_rad != 0) {
         // Turn towards the way out (proportionally, so it does not overshoot).
         v = 0;
-        w = std::clamp(3.0 * d.turn_rad, -cfg_.max_angular_radps(), cfg_.max_angular_radps());
+        w = std::clamp(3.0 * d->turn_rad, -cfg_.max_angular_radps(), cfg_.max_angular_radps());
+        turn_left_rad_ = d->turn_rad;
+        turning = true;
         reason = LimitReason::kDetour;
-      } else if (d.speed_mps > cap + kDetourGainMps) {
-        v = d.speed_mps;
-        w = std::clamp(v * d.curvature_per_m, -cfg_.max_angular_radps(), cfg_.max_angular_radps());
+      } else if (d) {
+        v = std::min(v, d->speed_mps);  // the acceleration limit still holds
+        w = std::clamp(v * d->curvature_per_m, -cfg_.max_angular_radps(), cfg_.max_angular_radps());
         // A turn-rate clamp tightens nothing: keep the arc, slow down on it.
-        v = std::abs(d.curvature_per_m) > 1e-9 ? std::min(v, std::abs(w / d.curvature_per_m)) : v;
+        v = std::abs(d->curvature_per_m) > 1e-9 ? std::min(v, std::abs(w / d->curvature_per_m)) : v;
         reason = LimitReason::kDetour;
       }
     }
@@ -219,6 +271,8 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     const double cap = path.sees_behind() ? SpeedCap(path.FreeLength(w / v, false), cfg_.max_reverse_mps()) : 0;
     LimitToCap(cap, &v, &w, &reason);
   }
+  // A turn in place is carried on only while the way forward stays blocked.
+  if (!turning) turn_left_rad_ = 0;
   v_ = v;
   w_ = w;
   return Make(t, reason);

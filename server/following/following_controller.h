@@ -81,11 +81,15 @@ class FollowingController {
   // The speed allowed with `free_m` of free path (SweptPath::FreeLength):
   // zero at none, rising linearly over the slow-down distance to `max_mps`.
   double SpeedCap(double free_m, double max_mps) const;
-  Detour ChooseDetour(const SweptPath& path, const FollowTarget& target, double v_mps,
-                      double model_curvature_per_m) const;
+  // The way round what blocks the model's arc (at `v_mps`, capped to
+  // `cap_mps` on it), or nullopt to keep that arc and slow down on it.
+  std::optional<Detour> ChooseDetour(const SweptPath& path, const perception::LaserScan& scan,
+                                     const FollowTarget& target, double model_curvature_per_m, double v_mps,
+                                     double cap_mps) const;
 
   const v1::FollowingControllerConfig cfg_;
   double v_ = 0, w_ = 0;
+  double turn_left_rad_ = 0;  // of a turn in place chosen as a detour
   std::optional<absl::Time> last_;
 };
 

@@ -41,8 +41,9 @@ TEST(ClosedLoopTest, FollowsTheTargetThroughTheCrossing) {
 }
 // The lock and the controller apart from perception: given the true people,
 // the robot steers around the room's posts and people and keeps its band
-// (measured seeds 1-8: median 96.6 %, worst 59.3 %; without detours the
-// robot waited behind posts: median 84 %, worst 57.9 %).
+// (measured seeds 1-8: median 95.7 %, worst 92.3 %. With detours ranked by
+// the straight-line distance the worst was 59.3 %: seed 8 waited in front
+// of a post; without detours median 84 %, worst 57.9 %).
 TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
   std::vector<double> bands;
   for (uint32_t seed = 1; seed <= 8; ++seed) {
@@ -54,11 +55,12 @@ TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
   }
   std::sort(bands.begin(), bands.end());
   EXPECT_GE(bands[bands.size() / 2], 0.9) << "median in band";
-  EXPECT_GE(bands.front(), 0.5) << "worst in band";
+  EXPECT_GE(bands.front(), 0.85) << "worst in band";
 }
 
-// Not yet: see docs/following.md (the target's legs at 0.7-1.1 m score low
-// with the default detector, and identities swap in close encounters).
+// Not yet: with the tracker, identities swap in close encounters and the
+// lock follows someone else or loses the target (docs/following.md: 41 of
+// 180 seeds pass, 98 have the lock on someone else at some point).
 TEST(ClosedLoopTest, DISABLED_FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy_indoor", 7); }
 
 }  // namespace

@@ -140,36 +140,65 @@ std::vector<std::pair<double, double>> Post(double x, double y) {
   return pts;
 }
 
+struct Drive {
+  double x = 0, y = 0, yaw = 0;
+  double closest_m = 1e9;  // to the post's surface
+  bool saw_detour = false;
+};
+
+// `steps` scans of 50 ms towards a target standing at (tx, 0), a post at
+// (px, py) in the way, the robot's pose integrated from its setpoints.
+Drive DriveTowards(const v1::FollowingControllerConfig& cfg, double tx, double px, double py, int steps) {
+  FollowingController c(cfg);
+  const auto post = Post(px, py);
+  Drive d;
+  for (int i = 0; i < steps; ++i) {
+    const double dx = tx - d.x, dy = 0 - d.y;
+    const FollowTarget target{std::cos(d.yaw) * dx + std::sin(d.yaw) * dy,
+                              -std::sin(d.yaw) * dx + std::cos(d.yaw) * dy, 0.0};
+    const auto s = c.Update(T(i * 0.05), target, ScanFrom(d.x, d.y, d.yaw, post));
+    d.saw_detour |= s.limit_reason == LimitReason::kDetour;
+    d.x += s.linear_mps * std::cos(d.yaw) * 0.05;
+    d.y += s.linear_mps * std::sin(d.yaw) * 0.05;
+    d.yaw += s.angular_radps * 0.05;
+    d.closest_m = std::min(d.closest_m, std::hypot(d.x - px, d.y - py) - 0.025);
+  }
+  return d;
+}
+
 TEST(FollowingControllerTest, SteersAroundAPostInItsPathAndKeepsItsClearance) {
   const auto cfg = Defaults();
-  const auto post = Post(2.0, 0.05);
+  const double clearance = cfg.footprint_radius_m() + cfg.stop_margin_m();
   for (const bool detour : {true, false}) {
     auto c_cfg = cfg;
     c_cfg.set_detour(detour);
-    FollowingController c(c_cfg);
     // The robot drives towards a target that stands 5 m ahead, a post in between.
-    double x = 0, y = 0, yaw = 0, closest = 1e9;
-    bool saw_detour = false;
-    for (int i = 0; i < 200; ++i) {
-      const double tx = 5 - x, ty = 0 - y;
-      const FollowTarget target{std::cos(yaw) * tx + std::sin(yaw) * ty, -std::sin(yaw) * tx + std::cos(yaw) * ty,
-                                0.0};
-      const auto s = c.Update(T(i * 0.05), target, ScanFrom(x, y, yaw, post));
-      saw_detour |= s.limit_reason == LimitReason::kDetour;
-      x += s.linear_mps * std::cos(yaw) * 0.05;
-      y += s.linear_mps * std::sin(yaw) * 0.05;
-      yaw += s.angular_radps * 0.05;
-      closest = std::min(closest, std::hypot(x - 2.0, y - 0.05) - 0.025);
-    }
-    const double clearance = cfg.footprint_radius_m() + cfg.stop_margin_m();
-    EXPECT_GE(closest, clearance - 0.02) << "detour " << detour;
+    const Drive d = DriveTowards(c_cfg, 5.0, 2.0, 0.05, 200);
+    EXPECT_GE(d.closest_m, clearance - 0.02) << "detour " << detour;
     if (detour) {
-      EXPECT_TRUE(saw_detour);
-      EXPECT_NEAR(std::hypot(5 - x, y), cfg.safe_distance_m(), 0.25) << "got past the post to its place";
+      EXPECT_TRUE(d.saw_detour);
+      EXPECT_NEAR(std::hypot(5 - d.x, d.y), cfg.safe_distance_m(), 0.25) << "got past the post to its place";
     } else {
-      EXPECT_LT(x, 2.0 - clearance + 0.02) << "without detours it waits before the post";
+      EXPECT_LT(d.x, 2.0 - clearance + 0.02) << "without detours it waits before the post";
     }
   }
+}
+
+// Stopped just outside the clearance of a post dead ahead, the target far
+// beyond it: every arc forward is blocked at once, so only a large turn in
+// place frees a way. Judged by the straight-line distance over one second,
+// a 75° turn leaves almost no time to drive and loses to waiting — the
+// robot waited there until the target walked elsewhere. Judged by the path
+// distance round the post, turning is progress.
+TEST(FollowingControllerTest, GoesRoundAPostItStoppedRightInFrontOf) {
+  const auto cfg = Defaults();
+  const double clearance = cfg.footprint_radius_m() + cfg.stop_margin_m();
+  const double post_x = clearance + 0.025 + 0.02;
+  const Drive d = DriveTowards(cfg, post_x + 4.0, post_x, 0.0, 200);
+  EXPECT_TRUE(d.saw_detour);
+  EXPECT_GE(d.closest_m, clearance - 0.02);
+  EXPECT_GT(d.x, post_x + 1.0) << "got past the post";
+  EXPECT_NEAR(std::hypot(post_x + 4.0 - d.x, d.y), cfg.safe_distance_m(), 0.3) << "and to its place";
 }
 
 TEST(FollowingControllerTest, TurnsInPlaceAwayFromAPostItCannotDriveFrom) {
