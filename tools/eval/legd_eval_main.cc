@@ -31,12 +31,13 @@
 ABSL_FLAG(std::string, dataset, "",
           "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag, or "
           "sim://SCENARIO[?seed=N&duration_seconds=D] of a simulated scenario");
-ABSL_FLAG(std::string, detector, "default", "geometric | svdd | dwsvdd | default");
+ABSL_FLAG(std::string, detector, "",
+          "geometric | svdd | dwsvdd | default (empty: the classifier of --config as written, else default)");
 ABSL_FLAG(std::string, models_dir, "",
           "Folder with svdd/dwsvdd/default.legmodel (empty: the models built into legd-eval)");
 ABSL_FLAG(std::string, config, "",
-          "Optional legd config: its perception (the classifier and model from --detector and --models_dir) "
-          "and tracker sections are used");
+          "Optional legd config: its perception and tracker sections are used; --detector, if given, "
+          "replaces its classifier kind and model");
 ABSL_FLAG(std::string, protocol, "leigh2015", "leigh2015 | pymotmetrics");
 ABSL_FLAG(int, first_frame, 0, "First scan to run (0-based)");
 ABSL_FLAG(int, frames, 0, "Number of scans to run (0 = to the end)");
@@ -125,7 +126,12 @@ int main(int argc, char** argv) {
       "legd-eval: CLEAR MOT (MOTA, MOTP, misses, false positives, ID switches) of a leg\n"
       "detector with legd's tracker on an annotated bag.");
   absl::ParseCommandLine(argc, argv);
-  const std::string detector = absl::GetFlag(FLAGS_detector);
+  std::string detector = absl::GetFlag(FLAGS_detector);
+  const std::string cfg_path = absl::GetFlag(FLAGS_config);
+  // A config's classifier is honoured as written unless --detector says
+  // otherwise (it used to be replaced by the default silently).
+  const bool classifier_from_config = detector.empty() && !cfg_path.empty();
+  if (detector.empty()) detector = "default";
   auto kind = legd::perception::ClassifierKindFromName(detector);
   if (!kind.ok()) return Fail(absl::InvalidArgumentError(absl::StrCat("--detector: ", kind.status().message())), 2);
   const std::string dataset = absl::GetFlag(FLAGS_dataset);
@@ -140,16 +146,24 @@ int main(int argc, char** argv) {
     if (!uri.ok()) return Fail(uri.status(), 2);
   }
 
-  const std::string cfg_path = absl::GetFlag(FLAGS_config);
   auto config = legd::BuildDaemonConfig(cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
   if (!config.ok()) return Fail(config.status(), 2);
   auto perception = config->perception();
-  perception.mutable_classifier()->set_kind(*kind);
+  auto& classifier_config = *perception.mutable_classifier();
   const std::string models_dir = absl::GetFlag(FLAGS_models_dir);
-  perception.mutable_classifier()->set_model_path(
-      models_dir.empty() || *kind == legd::v1::CLASSIFIER_KIND_GEOMETRIC ? ""
-                                                                         : models_dir + "/" + detector + ".legmodel");
-  auto classifier = legd::LoadLegClassifier(perception.classifier());
+  if (classifier_from_config) {
+    *kind = classifier_config.kind();
+    detector = legd::perception::ClassifierName(*kind);
+  } else {
+    classifier_config.set_kind(*kind);
+    classifier_config.clear_model_path();
+  }
+  // --models_dir stands in for the models built in, never for a model the
+  // config names.
+  if (!models_dir.empty() && *kind != legd::v1::CLASSIFIER_KIND_GEOMETRIC && classifier_config.model_path().empty()) {
+    classifier_config.set_model_path(models_dir + "/" + detector + ".legmodel");
+  }
+  auto classifier = legd::LoadLegClassifier(classifier_config);
   if (!classifier.ok()) return Fail(classifier.status());
 
   if (absl::GetFlag(FLAGS_follow)) {

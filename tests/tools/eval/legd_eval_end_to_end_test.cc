@@ -5,6 +5,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -64,6 +67,38 @@ TEST(LegdEvalEndToEndTest, BadArgumentsAreUsageErrors) {
                           dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err, ::testing::HasSubstr("/no/such.bag"));
+  std::filesystem::remove_all(dir);
+}
+
+// A config's classifier is used as written unless --detector replaces it
+// (it used to be replaced by the default model without a word).
+TEST(LegdEvalEndToEndTest, TheConfigsClassifierIsHonoured) {
+  const std::string dir = testing::MakeTempDir();
+  const auto write_config = [&](const std::string& model_path) {
+    const std::string path = dir + "/eval.textproto";
+    std::ofstream(path) << "perception { classifier { kind: CLASSIFIER_KIND_DWSVDD model_path: \"" << model_path
+                        << "\" } }\n";
+    return path;
+  };
+  const std::vector<std::string> slice = {"--first_frame=120", "--frames=300"};
+  auto with = slice;
+  with.push_back("--config=" + write_config(testing::SourceDir() + "/models/dwsvdd.legmodel"));
+  const auto from_config = RunEval(with, dir);
+  EXPECT_EQ(from_config["detector"].get<std::string>(), "dwsvdd");
+  auto flag = slice;
+  flag.push_back("--detector=dwsvdd");
+  const auto from_flag = RunEval(flag, dir);
+  EXPECT_EQ(from_config["mota"].get<double>(), from_flag["mota"].get<double>());
+  EXPECT_EQ(from_config["false_positives"].get<int>(), from_flag["false_positives"].get<int>());
+  // --detector wins over the config.
+  with.push_back("--detector=default");
+  EXPECT_EQ(RunEval(with, dir)["detector"].get<std::string>(), "default");
+  // A model the config names that is not there is an error, not a fallback.
+  const auto r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=bag://" + Bag(),
+                                      "--config=" + write_config(dir + "/no-such.legmodel"), "--frames=10"},
+                                     dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("model_path"));
   std::filesystem::remove_all(dir);
 }
 
