@@ -1,6 +1,5 @@
 #pragma once
 
-#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -22,7 +21,7 @@ class NavigationField {
     double clearance_m = 0.45;    // footprint radius + margin
     double goal_radius_m = 1.0;   // the goal region: within this of the goal
     double border_m = 1.5;        // grid margin around the robot and the goal
-    double max_half_extent_m = 8;  // the grid never reaches farther from the robot
+    double max_half_extent_m = 8;  // a farther goal is clamped to this for the grid's extent
   };
 
   NavigationField(const std::vector<std::pair<double, double>>& obstacles, double goal_x_m, double goal_y_m,
