@@ -31,13 +31,11 @@ NavigationField::NavigationField(const std::vector<std::pair<double, double>>& o
   const double inflate = std::max(0.0, o.clearance_m - 0.71 * resolution_m_);
   const int reach = static_cast<int>(std::ceil(inflate / resolution_m_));
   for (const auto& [px, py] : obstacles) {
-    const int ci = static_cast<int>(std::floor((px - x0_m_) / resolution_m_));
-    const int cj = static_cast<int>(std::floor((py - y0_m_) / resolution_m_));
+    const int ci = Column(px), cj = Row(py);
     if (ci < -reach || cj < -reach || ci >= nx_ + reach || cj >= ny_ + reach) continue;
     for (int j = std::max(0, cj - reach); j <= std::min(ny_ - 1, cj + reach); ++j) {
       for (int i = std::max(0, ci - reach); i <= std::min(nx_ - 1, ci + reach); ++i) {
-        const double cx = x0_m_ + (i + 0.5) * resolution_m_, cy = y0_m_ + (j + 0.5) * resolution_m_;
-        if (std::hypot(cx - px, cy - py) <= inflate) blocked[static_cast<size_t>(j) * nx_ + i] = true;
+        if (std::hypot(CentreX(i) - px, CentreY(j) - py) <= inflate) blocked[static_cast<size_t>(j) * nx_ + i] = true;
       }
     }
   }
@@ -48,8 +46,7 @@ NavigationField::NavigationField(const std::vector<std::pair<double, double>>& o
   for (int j = 0; j < ny_; ++j) {
     for (int i = 0; i < nx_; ++i) {
       const int k = j * nx_ + i;
-      const double cx = x0_m_ + (i + 0.5) * resolution_m_, cy = y0_m_ + (j + 0.5) * resolution_m_;
-      if (!blocked[k] && std::hypot(cx - goal_x_m, cy - goal_y_m) <= o.goal_radius_m) {
+      if (!blocked[k] && std::hypot(CentreX(i) - goal_x_m, CentreY(j) - goal_y_m) <= o.goal_radius_m) {
         distance_m_[k] = 0;
         open.push({0.f, k});
       }
@@ -77,9 +74,13 @@ NavigationField::NavigationField(const std::vector<std::pair<double, double>>& o
   }
 }
 
+int NavigationField::Column(double x_m) const { return static_cast<int>(std::floor((x_m - x0_m_) / resolution_m_)); }
+int NavigationField::Row(double y_m) const { return static_cast<int>(std::floor((y_m - y0_m_) / resolution_m_)); }
+double NavigationField::CentreX(int i) const { return x0_m_ + (i + 0.5) * resolution_m_; }
+double NavigationField::CentreY(int j) const { return y0_m_ + (j + 0.5) * resolution_m_; }
+
 int NavigationField::Index(double x_m, double y_m) const {
-  const int i = static_cast<int>(std::floor((x_m - x0_m_) / resolution_m_));
-  const int j = static_cast<int>(std::floor((y_m - y0_m_) / resolution_m_));
+  const int i = Column(x_m), j = Row(y_m);
   if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return -1;
   return j * nx_ + i;
 }

@@ -35,6 +35,11 @@ class NavigationField {
   bool reachable() const;
 
  private:
+  // Cells: column and row of a point (possibly outside the grid), centre of a cell.
+  int Column(double x_m) const;
+  int Row(double y_m) const;
+  double CentreX(int i) const;
+  double CentreY(int j) const;
   int Index(double x_m, double y_m) const;  // -1 outside
 
   double resolution_m_;
