@@ -157,6 +157,7 @@ legd_test(evaluation_test LABELS conformance SOURCES
   server/evaluation/clear_mot_conformance_test.cc
   LIBS legd_evaluation nlohmann_json::nlohmann_json)
 legd_test(tracking_test LABELS unit SOURCES
+  server/tracking/hungarian_test.cc
   server/tracking/people_tracker_test.cc
   LIBS legd_tracking legd_core)
 legd_test(eval_data_test LABELS data TIMEOUT 300 SOURCES

@@ -96,4 +96,49 @@ std::vector<std::pair<int, int>> SolveAssignment(const Eigen::MatrixXd& cost) {
   return out;
 }
 
+std::vector<std::pair<int, int>> SolveAssignmentWithMisses(const Eigen::MatrixXd& cost, double row_miss,
+                                                           double col_miss) {
+  const int n = static_cast<int>(cost.rows()), m = static_cast<int>(cost.cols());
+  // Rows and columns joined by allowed pairs form independent problems
+  // (gating leaves a scan's tracks and clusters in small groups); solving
+  // each apart keeps the cubic method cheap in a cluttered room.
+  std::vector<int> parent(n + m);
+  for (int k = 0; k < n + m; ++k) parent[k] = k;
+  const auto find = [&](int k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) {
+      if (std::isfinite(cost(i, j))) parent[find(i)] = find(n + j);
+    }
+  }
+  std::vector<std::vector<int>> rows_of(n + m), cols_of(n + m);
+  for (int i = 0; i < n; ++i) rows_of[find(i)].push_back(i);
+  for (int j = 0; j < m; ++j) cols_of[find(n + j)].push_back(j);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<int, int>> out;
+  for (int root = 0; root < n + m; ++root) {
+    const std::vector<int>& rs = rows_of[root];
+    const std::vector<int>& cs = cols_of[root];
+    if (rs.empty() || cs.empty()) continue;
+    const int a = static_cast<int>(rs.size()), b = static_cast<int>(cs.size());
+    // Square of side a + b: each row's own "miss" column on the right, each
+    // column's own "miss" row below, and the dummies pair up freely at no
+    // cost, so every perfect matching is an assignment plus its misses.
+    Eigen::MatrixXd sq = Eigen::MatrixXd::Constant(a + b, a + b, nan);
+    for (int r = 0; r < a; ++r) {
+      for (int s = 0; s < b; ++s) sq(r, s) = cost(rs[r], cs[s]);
+      sq(r, b + r) = row_miss;
+    }
+    for (int s = 0; s < b; ++s) sq(a + s, s) = col_miss;
+    sq.bottomRightCorner(b, a).setZero();
+    for (const auto& [r, s] : SolveAssignment(sq)) {
+      if (r < a && s < b) out.emplace_back(rs[r], cs[s]);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace legd::tracking

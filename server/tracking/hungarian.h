@@ -18,4 +18,12 @@ namespace legd::tracking {
 // that landed on a forbidden entry are dropped.
 std::vector<std::pair<int, int>> SolveAssignment(const Eigen::MatrixXd& cost);
 
+// Minimum-cost assignment in which leaving a row unassigned costs
+// `row_miss` and a column `col_miss`: a pair is made only where it is
+// cheaper than leaving both alone, and a row never takes a poor column just
+// to raise the number of pairs (global nearest neighbour with a
+// non-assignment cost). NaN or infinite entries are forbidden.
+std::vector<std::pair<int, int>> SolveAssignmentWithMisses(const Eigen::MatrixXd& cost, double row_miss,
+                                                           double col_miss);
+
 }  // namespace legd::tracking

@@ -128,7 +128,13 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
     }
   }
   std::vector<bool> det_used(dets.size(), false);
-  for (const auto& [i, j] : SolveAssignment(cost)) {
+  // Leaving a track or a cluster unmatched costs half the gate, so any pair
+  // within the gate beats leaving both alone, but no track is forced onto a
+  // far cluster just to match one more pair: a hidden leg, coasting with a
+  // wide covariance, took a passer-by's leg from that leg's own track when
+  // the most pairs came first (docs/tracking.md).
+  const double miss = 0.5 * cfg_.leg_gate_mahalanobis();
+  for (const auto& [i, j] : SolveAssignmentWithMisses(cost, miss, miss)) {
     LegTrack& l = *legs_[i];
     l.kf.Update(fixed[j].x, fixed[j].y);
     const double a = cfg_.leg_confidence_rate();

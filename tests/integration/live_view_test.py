@@ -206,11 +206,20 @@ class LiveViewInChromium(unittest.TestCase):
             time.sleep(0.1)
             self.browser.js("window.legdView.paused = true;")
             return self.browser.js(visible_track)
-        track = wait_for(paused_on_a_visible_track, 30, "a confirmed track on screen")
-        self.browser.click_in("#canvas", track["sx"], track["sy"])
-        control = wait_for(lambda: self.browser.js("return window.legdView.lastControl || null;"), 10,
-                           "the page's lock request")
-        self.assertEqual(control["path"], "/api/lock")
+        # A track drawn a moment ago may have ended by the time the click
+        # reaches legd, which then rightly answers 404 (no such confirmed
+        # person): the user clicks again, and so does the test, on a track
+        # drawn now (seen under load, with short-lived early tracks).
+        deadline = time.monotonic() + 60
+        while True:
+            track = wait_for(paused_on_a_visible_track, 30, "a confirmed track on screen")
+            self.browser.js("window.legdView.lastControl = null;")
+            self.browser.click_in("#canvas", track["sx"], track["sy"])
+            control = wait_for(lambda: self.browser.js("return window.legdView.lastControl || null;"), 10,
+                               "the page's lock request")
+            self.assertEqual(control["path"], "/api/lock")
+            if control["status"] != 404 or time.monotonic() > deadline:
+                break
         self.assertTrue(control["reply"]["ok"], control)
         lock = next(iter(self.following.StreamTargetLock(fpb.StreamTargetLockRequest(), timeout=10)))
         self.assertEqual(lock.state, fpb.LOCK_STATE_LOCKED)
