@@ -59,8 +59,9 @@ TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
 }
 
 // Not yet: with the tracker, identities swap in close encounters and the
-// lock follows someone else or loses the target (docs/following.md: 41 of
-// 180 seeds pass, 98 have the lock on someone else at some point).
+// lock follows someone else or loses the target (docs/following.md: 51 of
+// 180 seeds pass, 87 have the lock on someone else at some point; seed 7
+// keeps the lock but stands 5 s behind a table leg, in band 81 %).
 TEST(ClosedLoopTest, DISABLED_FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy_indoor", 7); }
 
 }  // namespace
