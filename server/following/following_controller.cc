@@ -31,6 +31,12 @@ constexpr double kDetourGainMps = 0.05;
 // that has one.
 constexpr double kUnreachableM = 100;
 constexpr double kNavigationResolutionM = 0.1;
+// With the way to the target blocked, the model aims at the point this far
+// out that is nearest along the navigation field, out of these headings,
+// if that is this much nearer than straight on.
+constexpr double kCarrotM = 0.6;
+constexpr int kCarrotHeadings = 48;
+constexpr double kCarrotGainM = 0.05;
 
 // Holds the speed |v| to `cap` along the same arc (ω scaled with v), or
 // stops when nothing is free; forwards and backwards alike.
@@ -103,13 +109,7 @@ double FollowingController::SpeedCap(double free_m, double max_mps) const {
   return std::min(max_mps, max_mps * free_m / cfg_.slow_down_distance_m());
 }
 
-std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
-    const SweptPath& path, const perception::LaserScan& scan, const FollowTarget& target,
-    double model_curvature_per_m, double v_mps, double cap_mps) const {
-  // Where the robot should be: on the line to the target, L_s short of it.
-  const double d = std::hypot(target.x_m, target.y_m);
-  const double k = d > 1e-9 ? std::max(0.0, d - cfg_.safe_distance_m()) / d : 0.0;
-  const double gx = target.x_m * k, gy = target.y_m * k;
+NavigationField FollowingController::Field(const perception::LaserScan& scan, const FollowTarget& target) const {
   std::vector<std::pair<double, double>> obstacles;
   for (const auto& p : perception::ValidPoints(scan)) {
     if (std::hypot(p.x - target.x_m, p.y - target.y_m) > kTargetLegRadiusM) obstacles.emplace_back(p.x, p.y);
@@ -118,7 +118,41 @@ std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
   nav.resolution_m = kNavigationResolutionM;
   nav.clearance_m = cfg_.footprint_radius_m() + cfg_.stop_margin_m();
   nav.goal_radius_m = cfg_.safe_distance_m();
-  const NavigationField field(obstacles, target.x_m, target.y_m, nav);
+  return NavigationField(obstacles, target.x_m, target.y_m, nav);
+}
+
+double FollowingController::Bearing(const perception::LaserScan& scan, const FollowTarget& target) const {
+  const double d = std::hypot(target.x_m, target.y_m);
+  const double theta = std::atan2(target.y_m, target.x_m);
+  const double gap = d - cfg_.safe_distance_m();
+  if (!cfg_.detour() || gap <= kCarrotM) return theta;
+  if (Path(scan, target).FreeLength(0, true, theta) >= gap) return theta;
+  // Something stands between the robot and its place: aim along the
+  // shortest way round it instead, so that the model and the detours do
+  // not take turns (the model turning back towards the post a detour has
+  // just turned away from).
+  const NavigationField field = Field(scan, target);
+  double best = field.DistanceM(kCarrotM * std::cos(theta), kCarrotM * std::sin(theta)) - kCarrotGainM;
+  double heading = theta;
+  for (int i = 0; i < kCarrotHeadings; ++i) {
+    const double h = -M_PI + 2 * M_PI * i / kCarrotHeadings;
+    const double n = field.DistanceM(kCarrotM * std::cos(h), kCarrotM * std::sin(h));
+    if (n < best) {
+      best = n;
+      heading = h;
+    }
+  }
+  return heading;
+}
+
+std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
+    const SweptPath& path, const perception::LaserScan& scan, const FollowTarget& target,
+    double model_curvature_per_m, double v_mps, double cap_mps) const {
+  // Where the robot should be: on the line to the target, L_s short of it.
+  const double d = std::hypot(target.x_m, target.y_m);
+  const double k = d > 1e-9 ? std::max(0.0, d - cfg_.safe_distance_m()) / d : 0.0;
+  const double gx = target.x_m * k, gy = target.y_m * k;
+  const NavigationField field = Field(scan, target);
   // Progress is the path distance round obstacles to within L_s of the
   // target still to go after the horizon; where no free path is known, the
   // straight distance to the place, ranked after every move that has one.
@@ -201,7 +235,7 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     // damper acts on the speed relative to the target's, so the robot
     // settles at L_s behind a walking target instead of lagging.
     const double d = std::hypot(target->x_m, target->y_m);
-    const double theta = std::atan2(target->y_m, target->x_m);
+    const double theta = Bearing(scan, *target);
     const double force = cfg_.stiffness_npm() * (d - cfg_.safe_distance_m());
     const double a_v = (force * std::cos(theta) - cfg_.damping_nspm() * (v_ - target->forward_speed_mps)) /
                        cfg_.mass_kg();

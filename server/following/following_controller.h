@@ -5,6 +5,7 @@
 
 #include "absl/time/time.h"
 #include "legd/v1/following.pb.h"
+#include "server/following/navigation_field.h"
 #include "server/following/swept_path.h"
 #include "server/perception/laser_scan.h"
 
@@ -81,6 +82,11 @@ class FollowingController {
   // The speed allowed with `free_m` of free path (SweptPath::FreeLength):
   // zero at none, rising linearly over the slow-down distance to `max_mps`.
   double SpeedCap(double free_m, double max_mps) const;
+  // The navigation field round the scan's points other than the target's legs.
+  NavigationField Field(const perception::LaserScan& scan, const FollowTarget& target) const;
+  // Where the model steers: the target's bearing, or, when something stands
+  // between the robot and its place, the way round it.
+  double Bearing(const perception::LaserScan& scan, const FollowTarget& target) const;
   // The way round what blocks the model's arc (at `v_mps`, capped to
   // `cap_mps` on it), or nullopt to keep that arc and slow down on it.
   std::optional<Detour> ChooseDetour(const SweptPath& path, const perception::LaserScan& scan,

@@ -41,7 +41,8 @@ TEST(ClosedLoopTest, FollowsTheTargetThroughTheCrossing) {
 }
 // The lock and the controller apart from perception: given the true people,
 // the robot steers around the room's posts and people and keeps its band
-// (measured seeds 1-8: median 95.7 %, worst 92.3 %. With detours ranked by
+// (measured seeds 1-8: median 96.1 %, worst 88.3 % with the model aiming
+// round obstacles; 95.7 % and 92.3 % before that. With detours ranked by
 // the straight-line distance the worst was 59.3 %: seed 8 waited in front
 // of a post; without detours median 84 %, worst 57.9 %).
 TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
@@ -58,11 +59,14 @@ TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
   EXPECT_GE(bands.front(), 0.85) << "worst in band";
 }
 
-// Not yet: with the tracker, identities swap in close encounters and the
-// lock follows someone else or loses the target (docs/following.md: 51 of
-// 180 seeds pass, 87 have the lock on someone else at some point; seed 7
-// keeps the lock but stands 5 s behind a table leg, in band 81 %).
-TEST(ClosedLoopTest, DISABLED_FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy_indoor", 7); }
+// The whole loop with the tracker in the room, at the seed every closed-loop
+// test uses (fixed long before it passed). It passes since the model aims
+// round what stands between the robot and its place (93.0 % in band; 81 %
+// before, the robot standing 5 s behind a table leg with the lock right).
+// One seed guards the loop against regressions; it does not show that the
+// robot follows through every such room: over seeds 1-180, 53 pass
+// (docs/following.md), 83 have the lock on someone else at some point.
+TEST(ClosedLoopTest, FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy_indoor", 7); }
 
 }  // namespace
 }  // namespace legd::eval

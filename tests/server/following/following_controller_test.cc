@@ -144,6 +144,7 @@ struct Drive {
   double x = 0, y = 0, yaw = 0;
   double closest_m = 1e9;  // to the post's surface
   bool saw_detour = false;
+  double first_turn_x = -1;  // where it first turned (|w| > 0.05 rad/s)
 };
 
 // `steps` scans of 50 ms towards a target standing at (tx, 0), a post at
@@ -158,6 +159,7 @@ Drive DriveTowards(const v1::FollowingControllerConfig& cfg, double tx, double p
                               -std::sin(d.yaw) * dx + std::cos(d.yaw) * dy, 0.0};
     const auto s = c.Update(T(i * 0.05), target, ScanFrom(d.x, d.y, d.yaw, post));
     d.saw_detour |= s.limit_reason == LimitReason::kDetour;
+    if (d.first_turn_x < 0 && std::abs(s.angular_radps) > 0.05) d.first_turn_x = d.x;
     d.x += s.linear_mps * std::cos(d.yaw) * 0.05;
     d.y += s.linear_mps * std::sin(d.yaw) * 0.05;
     d.yaw += s.angular_radps * 0.05;
@@ -199,6 +201,21 @@ TEST(FollowingControllerTest, GoesRoundAPostItStoppedRightInFrontOf) {
   EXPECT_GE(d.closest_m, clearance - 0.02);
   EXPECT_GT(d.x, post_x + 1.0) << "got past the post";
   EXPECT_NEAR(std::hypot(post_x + 4.0 - d.x, d.y), cfg.safe_distance_m(), 0.3) << "and to its place";
+}
+
+// A post just off the straight line to the target's place, 1.2 m ahead:
+// the model aims along the shortest way round it from the start, instead
+// of driving at it until the stop zone turns the robot away (in the room
+// the model and the detours then took turns, seconds at a time, behind a
+// table leg). Without that the first turn came at x = 0.29 m.
+TEST(FollowingControllerTest, AimsRoundAPostOnTheWayFromTheStart) {
+  const auto cfg = Defaults();
+  const double clearance = cfg.footprint_radius_m() + cfg.stop_margin_m();
+  const Drive d = DriveTowards(cfg, 4.0, 1.2, 0.1, 200);
+  EXPECT_GE(d.first_turn_x, 0);
+  EXPECT_LT(d.first_turn_x, 0.1) << "turned while the post was still over 1 m ahead";
+  EXPECT_GE(d.closest_m, clearance - 0.02);
+  EXPECT_NEAR(std::hypot(4.0 - d.x, d.y), cfg.safe_distance_m(), 0.25) << "got to its place";
 }
 
 TEST(FollowingControllerTest, TurnsInPlaceAwayFromAPostItCannotDriveFrom) {
