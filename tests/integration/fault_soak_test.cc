@@ -224,7 +224,10 @@ class FaultSoakTest : public ::testing::Test {
             case 3: s = c.WatchTargetLock({}, frame, absl::Seconds(30)); break;
             default: s = c.WatchVelocitySetpoints({}, frame, absl::Seconds(30)); break;
           }
-          if (!s.ok() && !stop_) ++stream_errors_;
+          if (!s.ok() && !stop_ && stream_errors_++ == 0) {
+            legd::MutexLock l(&mu_);
+            first_stream_error_ = s.ToString();
+          }
         }
       });
     }
@@ -372,6 +375,7 @@ class FaultSoakTest : public ::testing::Test {
   std::atomic<bool> stop_{false};
   std::atomic<bool> churn_paused_{false};
   std::atomic<uint64_t> frames_{0}, stream_errors_{0}, churned_{0};
+  std::string first_stream_error_ ABSL_GUARDED_BY(mu_);  // to say what failed
   legd::Mutex mu_;
   std::vector<WheelSample> wheels_ ABSL_GUARDED_BY(mu_);
   std::vector<SetpointSample> setpoints_ ABSL_GUARDED_BY(mu_);
@@ -421,7 +425,10 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   const uint64_t frames_before = frames_;
   absl::SleepFor(absl::Seconds(1));
   EXPECT_GT(frames_ - frames_before, 32u * 10) << "every subscriber still gets frames";
-  EXPECT_EQ(stream_errors_.load(), 0u);
+  {
+    legd::MutexLock l(&mu_);
+    EXPECT_EQ(stream_errors_.load(), 0u) << "the first: " << first_stream_error_;
+  }
   EXPECT_GT(churned_.load(), 10u);
 
   stop_ = true;
