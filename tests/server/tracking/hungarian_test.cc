@@ -22,8 +22,8 @@ double CostWithMisses(const Eigen::MatrixXd& c, const Pairs& pairs, double row_m
   return total;
 }
 
-// Every partial matching, by recursion over the rows: the least cost with
-// misses, or (misses = false) the least cost among those with most pairs.
+// Visits every partial matching (each row unmatched or on a free allowed
+// column), by recursion over the rows.
 void Enumerate(const Eigen::MatrixXd& c, int row, std::vector<bool>* used, Pairs* cur,
                const std::function<void(const Pairs&)>& visit) {
   if (row == c.rows()) {
