@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -121,22 +122,23 @@ NavigationField FollowingController::Field(const perception::LaserScan& scan, co
   return NavigationField(obstacles, target.x_m, target.y_m, nav);
 }
 
-double FollowingController::Bearing(const perception::LaserScan& scan, const FollowTarget& target) const {
+double FollowingController::Bearing(const FollowTarget& target, const std::function<const SweptPath&()>& path,
+                                    const std::function<const NavigationField&()>& field) const {
   const double d = std::hypot(target.x_m, target.y_m);
   const double theta = std::atan2(target.y_m, target.x_m);
   const double gap = d - cfg_.safe_distance_m();
   if (!cfg_.detour() || gap <= kCarrotM) return theta;
-  if (Path(scan, target).FreeLength(0, true, theta) >= gap) return theta;
+  if (path().FreeLength(0, true, theta) >= gap) return theta;
   // Something stands between the robot and its place: aim along the
   // shortest way round it instead, so that the model and the detours do
   // not take turns (the model turning back towards the post a detour has
   // just turned away from).
-  const NavigationField field = Field(scan, target);
-  double best = field.DistanceM(kCarrotM * std::cos(theta), kCarrotM * std::sin(theta)) - kCarrotGainM;
+  const NavigationField& nav = field();
+  double best = nav.DistanceM(kCarrotM * std::cos(theta), kCarrotM * std::sin(theta)) - kCarrotGainM;
   double heading = theta;
   for (int i = 0; i < kCarrotHeadings; ++i) {
     const double h = -M_PI + 2 * M_PI * i / kCarrotHeadings;
-    const double n = field.DistanceM(kCarrotM * std::cos(h), kCarrotM * std::sin(h));
+    const double n = nav.DistanceM(kCarrotM * std::cos(h), kCarrotM * std::sin(h));
     if (n < best) {
       best = n;
       heading = h;
@@ -146,13 +148,12 @@ double FollowingController::Bearing(const perception::LaserScan& scan, const Fol
 }
 
 std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
-    const SweptPath& path, const perception::LaserScan& scan, const FollowTarget& target,
+    const SweptPath& path, const NavigationField& field, const FollowTarget& target,
     double model_curvature_per_m, double v_mps, double cap_mps) const {
   // Where the robot should be: on the line to the target, L_s short of it.
   const double d = std::hypot(target.x_m, target.y_m);
   const double k = d > 1e-9 ? std::max(0.0, d - cfg_.safe_distance_m()) / d : 0.0;
   const double gx = target.x_m * k, gy = target.y_m * k;
-  const NavigationField field = Field(scan, target);
   // Progress is the path distance round obstacles to within L_s of the
   // target still to go after the horizon; where no free path is known, the
   // straight distance to the place, ranked after every move that has one.
@@ -228,6 +229,17 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     const double left = turn_left_rad_ - turned;
     turn_left_rad_ = (!target || !cfg_.detour() || left * turn_left_rad_ <= 0 || std::abs(left) < kTurnDoneRad) ? 0 : left;
   }
+  // Built at most once per step, and only when needed.
+  std::optional<SweptPath> path_cache;
+  std::optional<NavigationField> field_cache;
+  const std::function<const SweptPath&()> path = [&]() -> const SweptPath& {
+    if (!path_cache) path_cache.emplace(Path(scan, target));
+    return *path_cache;
+  };
+  const std::function<const NavigationField&()> field = [&]() -> const NavigationField& {
+    if (!field_cache) field_cache.emplace(Field(scan, *target));
+    return *field_cache;
+  };
   LimitReason reason = LimitReason::kNone;
   double v_want, w_want;
   if (target) {
@@ -235,7 +247,7 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     // damper acts on the speed relative to the target's, so the robot
     // settles at L_s behind a walking target instead of lagging.
     const double d = std::hypot(target->x_m, target->y_m);
-    const double theta = Bearing(scan, *target);
+    const double theta = Bearing(*target, path, field);
     const double force = cfg_.stiffness_npm() * (d - cfg_.safe_distance_m());
     const double a_v = (force * std::cos(theta) - cfg_.damping_nspm() * (v_ - target->forward_speed_mps)) /
                        cfg_.mass_kg();
@@ -264,14 +276,13 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   // Stop zone: motion only as far as the band the footprint sweeps is free.
   bool turning = false;
   if (v > 0) {
-    const SweptPath path = Path(scan, target);
     const double curvature = w / v;
-    const double cap = SpeedCap(path.FreeLength(curvature, true), cfg_.max_linear_mps());
+    const double cap = SpeedCap(path().FreeLength(curvature, true), cfg_.max_linear_mps());
     if (cap < v && target && cfg_.detour()) {
       // Something in the way: steer around it, on the free arc that brings
       // the robot closest to its place behind the target within the horizon.
       const std::optional<Detour> d = turn_left_rad_ != 0 ? Detour{0, 0, turn_left_rad_}
-                                                          : ChooseDetour(path, scan, *target, curvature, v, cap);
+                                                          : ChooseDetour(path(), field(), *target, curvature, v, cap);
       if (d && d->turn_rad != 0) {
         // Turn towards the way out (proportionally, so it does not overshoot).
         v = 0;
@@ -301,8 +312,7 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   } else if (v < 0) {
     // Backing off from a target that came too close: only into space the
     // scan saw free behind.
-    const SweptPath path = Path(scan, target);
-    const double cap = path.sees_behind() ? SpeedCap(path.FreeLength(w / v, false), cfg_.max_reverse_mps()) : 0;
+    const double cap = path().sees_behind() ? SpeedCap(path().FreeLength(w / v, false), cfg_.max_reverse_mps()) : 0;
     LimitToCap(cap, &v, &w, &reason);
   }
   // A turn in place is carried on only while the way forward stays blocked.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "absl/time/time.h"
@@ -86,10 +87,13 @@ class FollowingController {
   NavigationField Field(const perception::LaserScan& scan, const FollowTarget& target) const;
   // Where the model steers: the target's bearing, or, when something stands
   // between the robot and its place, the way round it.
-  double Bearing(const perception::LaserScan& scan, const FollowTarget& target) const;
+  // `path` and `field` build the step's swept path and navigation field on
+  // first use (one build per step, shared with the detour search).
+  double Bearing(const FollowTarget& target, const std::function<const SweptPath&()>& path,
+                 const std::function<const NavigationField&()>& field) const;
   // The way round what blocks the model's arc (at `v_mps`, capped to
   // `cap_mps` on it), or nullopt to keep that arc and slow down on it.
-  std::optional<Detour> ChooseDetour(const SweptPath& path, const perception::LaserScan& scan,
+  std::optional<Detour> ChooseDetour(const SweptPath& path, const NavigationField& field,
                                      const FollowTarget& target, double model_curvature_per_m, double v_mps,
                                      double cap_mps) const;
 
