@@ -250,15 +250,20 @@ void PeopleTracker::AssignLegsToPeople(absl::Time time) {
 void PeopleTracker::UpdatePeople(absl::Time time, const perception::LaserScan& scan,
                                  const SensorPose& pose) {
   for (auto& p : people_) {
-    bool any = false;
+    // Measured by the legs seen in this scan only: a hidden leg's track
+    // coasts on with its own (swing) velocity, and averaging its estimate
+    // in dragged the person after it — and after whichever passer-by's leg
+    // that track took next (docs/tracking.md).
     double sx = 0, sy = 0;
+    int seen = 0;
     for (LegTrack* l : p->legs) {
-      any = any || l->matched_now;
+      if (!l->matched_now) continue;
       sx += l->kf.x();
       sy += l->kf.y();
+      ++seen;
     }
-    if (any) {
-      p->kf.Update(sx / p->legs.size(), sy / p->legs.size());
+    if (seen > 0) {
+      p->kf.Update(sx / seen, sy / seen);
       p->last_update = time;
       ++p->updates;
       p->occluded = false;

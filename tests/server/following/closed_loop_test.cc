@@ -61,11 +61,12 @@ TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
 
 // The whole loop with the tracker in the room, at the seed every closed-loop
 // test uses (fixed long before it passed). It passes since the model aims
-// round what stands between the robot and its place (93.0 % in band; 81 %
+// round what stands between the robot and its place (93.0 % in band, 98.1 %
+// since people are updated from their seen legs only; 81 %
 // before, the robot standing 5 s behind a table leg with the lock right).
 // One seed guards the loop against regressions; it does not show that the
-// robot follows through every such room: over seeds 1-180, 53 pass
-// (docs/following.md), 83 have the lock on someone else at some point.
+// robot follows through every such room: over seeds 1-180, 69 pass
+// (docs/following.md), 67 have the lock on someone else at some point.
 TEST(ClosedLoopTest, FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy_indoor", 7); }
 
 }  // namespace

@@ -309,6 +309,28 @@ TEST(PeopleTrackerTest, APersonDropsALegTakenBySomeoneElse) {
   EXPECT_LT(worst, 0.75) << "A slid after the stray leg";
 }
 
+// A walker stops dead just as one leg goes out of sight (behind the other,
+// or behind someone). That leg's track coasts on at walking speed; a
+// person updated with the mean of its legs' estimates, seen or not, ran
+// ahead after it (and, in the room, after whichever passer-by's leg the
+// coasting track then took). Updated from its seen legs only, it stays.
+TEST(PeopleTrackerTest, APersonFollowsItsSeenLegNotAHiddenOneCoastingOn) {
+  const auto centre = [](double t) { return std::min(t, 2.0) * 1.0 - 1.0; };  // x; stops at 1 m
+  const auto frames = RunScene(3.0, [&](LaserScan* s, double t) {
+    const double cx = centre(t), cy = 2.5;
+    const double swing = t < 2.0 ? 0.15 * std::sin(2 * M_PI * 0.9 * t) : 0.0;
+    perception::testing::AddCircle(s, cx + swing, cy - 0.1, 0.06);
+    if (t < 2.0) perception::testing::AddCircle(s, cx - swing, cy + 0.1, 0.06);
+  });
+  double worst = 0;
+  for (const auto& f : frames) {
+    if (f.t < 2.05 || f.t > 2.6) continue;
+    ASSERT_EQ(f.people.size(), 1u) << "t = " << f.t;
+    worst = std::max(worst, std::hypot(f.people[0].sensor_x - centre(f.t), f.people[0].sensor_y - 2.5));
+  }
+  EXPECT_LT(worst, 0.2) << "the person ran ahead of where it stopped";
+}
+
 TEST(PeopleTrackerTest, TwoPeopleSideBySideStayTwo) {
   const Walker a{[](double t) { return std::make_pair(-2.0 + 0.9 * t, 2.0); }, 0};
   const Walker b{[](double t) { return std::make_pair(-2.0 + 0.9 * t, 2.5); }, 0};
