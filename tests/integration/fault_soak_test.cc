@@ -224,10 +224,16 @@ class FaultSoakTest : public ::testing::Test {
             case 3: s = c.WatchTargetLock({}, frame, absl::Seconds(30)); break;
             default: s = c.WatchVelocitySetpoints({}, frame, absl::Seconds(30)); break;
           }
-          if (!s.ok() && !stop_ && stream_errors_++ == 0) {
+          if (s.ok() || stop_) continue;
+          if (stream_errors_++ == 0) {
             legd::MutexLock l(&mu_);
-            first_stream_error_ = s.ToString();
+            first_stream_error_ = absl::StrCat("subscriber ", i, " at ", absl::FormatDuration(absl::Now() - start_),
+                                               " during ", current_fault_.empty() ? "no fault" : current_fault_,
+                                               ": ", s.ToString());
           }
+          // A real subscriber backs off; without it one broken channel is
+          // thousands of errors in a tight loop.
+          absl::SleepFor(absl::Milliseconds(200));
         }
       });
     }
@@ -353,6 +359,10 @@ class FaultSoakTest : public ::testing::Test {
     FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound, f.takes_effect_after};
     r.resyncs_before = Metric("legd_lidar_resyncs_total");
     r.injected = absl::Now();
+    {
+      legd::MutexLock l(&mu_);
+      current_fault_ = f.name;
+    }
     f.inject();
     const absl::Time until = r.injected + hold;
     while (absl::Now() < until) {
@@ -363,6 +373,8 @@ class FaultSoakTest : public ::testing::Test {
     r.cleared = absl::Now();
     f.clear();
     r.resumed = WaitForMotion(absl::Seconds(20));
+    legd::MutexLock l(&mu_);
+    current_fault_.clear();
     return r;
   }
 
@@ -375,7 +387,9 @@ class FaultSoakTest : public ::testing::Test {
   std::atomic<bool> stop_{false};
   std::atomic<bool> churn_paused_{false};
   std::atomic<uint64_t> frames_{0}, stream_errors_{0}, churned_{0};
+  const absl::Time start_ = absl::Now();
   std::string first_stream_error_ ABSL_GUARDED_BY(mu_);  // to say what failed
+  std::string current_fault_ ABSL_GUARDED_BY(mu_);       // being injected now
   legd::Mutex mu_;
   std::vector<WheelSample> wheels_ ABSL_GUARDED_BY(mu_);
   std::vector<SetpointSample> setpoints_ ABSL_GUARDED_BY(mu_);
@@ -427,7 +441,9 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   EXPECT_GT(frames_ - frames_before, 32u * 10) << "every subscriber still gets frames";
   {
     legd::MutexLock l(&mu_);
-    EXPECT_EQ(stream_errors_.load(), 0u) << "the first: " << first_stream_error_;
+    const std::string log = daemon_->process().Stderr();
+    EXPECT_EQ(stream_errors_.load(), 0u) << "the first: " << first_stream_error_ << "\nlegd's log ends:\n"
+                                         << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
   }
   EXPECT_GT(churned_.load(), 10u);
 
