@@ -64,6 +64,7 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
   const double ls = following.controller().safe_distance_m();
   ClosedLoopResult r;
   bool started = false, lock_requested = false;
+  int off_target_run = 0;
   const int n = static_cast<int>(duration_s / session.scan_period_s());
   for (int i = 0; i < n; ++i) {
     const sim::SimScan s = session.Next();
@@ -113,7 +114,10 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
     }
     if (f.lock.state == following::LockState::kLocked) {
       ++r.locked;
-      r.locked_on_target += NearestPerson(session.world(), sim::Vec2{f.lock.x, f.lock.y}) == target_id;
+      const bool on_target = NearestPerson(session.world(), sim::Vec2{f.lock.x, f.lock.y}) == target_id;
+      r.locked_on_target += on_target;
+      off_target_run = on_target ? 0 : off_target_run + 1;
+      r.longest_off_target_scans = std::max(r.longest_off_target_scans, off_target_run);
     }
     if (f.lock.state == following::LockState::kLost && r.lost_at_scan < 0) r.lost_at_scan = i;
   }
@@ -122,9 +126,10 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
 
 void PrintClosedLoop(const ClosedLoopResult& r, const std::string& label, std::ostream& out) {
   out << absl::StrFormat(
-      "%s: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d), %s, closest %.2f m, "
-      "someone between robot and target in %d scans, %zu lock events\n",
+      "%s: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d, at most %d in a row elsewhere), %s, "
+      "closest %.2f m, someone between robot and target in %d scans, %zu lock events\n",
       label, r.scans, r.in_band, r.judged, 100.0 * r.in_band_fraction(), r.locked, r.locked_on_target,
+      r.longest_off_target_scans,
       r.lost_at_scan < 0 ? std::string("never lost") : absl::StrFormat("lost at scan %d", r.lost_at_scan),
       r.closest_to_anyone_m, r.between, r.events.size());
   for (const auto& e : r.events) {

@@ -18,6 +18,9 @@ struct ClosedLoopResult {
   int in_band = 0;  // of those, distance to the target within [L_s - 0.3, L_s + 0.7] m
   int locked = 0;   // scans in state LOCKED
   int locked_on_target = 0;  // of those, the lock nearest to the scenario's target
+  // The longest run of LOCKED scans with the lock nearest someone else: a
+  // scan or two in a close pass versus a lock that went over to another.
+  int longest_off_target_scans = 0;
   int lost_at_scan = -1;     // the first scan in state LOST, -1 if never
   double closest_to_anyone_m = 1e9;  // while the robot drives (|v| > 0.05 m/s)
   int between = 0;  // scans with someone else between the robot and the target

@@ -92,6 +92,7 @@ int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, c
     if (json) {
       runs.push_back({{"seed", seed}, {"scans", r->scans}, {"in_band", r->in_band_fraction()},
                       {"locked", r->locked}, {"locked_on_target", r->locked_on_target},
+                      {"longest_off_target_scans", r->longest_off_target_scans},
                       {"lost_at_scan", r->lost_at_scan}, {"closest_m", r->closest_to_anyone_m},
                       {"between", r->between}, {"passed", ok}});
     } else {
