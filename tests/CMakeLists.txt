@@ -180,11 +180,12 @@ legd_test(fault_soak_test LABELS "integration;soak" TIMEOUT 600 SOURCES
 add_dependencies(fault_soak_test legd)
 legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_packet_test.cc
+  drivers/r2000/r2000_noise_test.cc
   drivers/r2000/pfsdp_reply_test.cc
   drivers/r2000/r2000_options_test.cc
   drivers/r2000/emulator/packet_generator_test.cc
   drivers/r2000/emulator/parameter_store_test.cc
-  LIBS legd_r2000 legd_r2000_driver legd_r2000_emulator)
+  LIBS legd_r2000 legd_r2000_driver legd_r2000_emulator legd_proto)
 legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/r2000/r2000_driver_test.cc
   drivers/r2000/emulator/r2000_emulator_test.cc
@@ -279,6 +280,7 @@ legd_test(following_test LABELS unit TIMEOUT 600 SOURCES
   server/following/closed_loop_test.cc
   server/following/dense_scan_detection_test.cc
   server/following/walled_room_detection_test.cc
+  server/following/follower_test.cc
   server/following/following_controller_test.cc
   server/following/navigation_field_test.cc
   server/following/swept_path_test.cc

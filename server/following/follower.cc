@@ -36,7 +36,15 @@ std::optional<FollowTarget> Follower::Target(const LockStatus& lock, double sens
   FollowTarget ft;
   ft.x_m = lock.sensor_x;
   ft.y_m = lock.sensor_y;
-  ft.forward_speed_mps = lock.vx * std::cos(sensor_yaw) + lock.vy * std::sin(sensor_yaw);
+  // The target's speed away along the line of sight, as the robot's
+  // heading sees it (× cos θ). Its speed along the robot's heading instead
+  // made the robot back away from a target walking past its side.
+  const double d = std::hypot(lock.sensor_x, lock.sensor_y);
+  if (d > 1e-6) {
+    const double bearing = sensor_yaw + std::atan2(lock.sensor_y, lock.sensor_x);
+    const double away_mps = lock.vx * std::cos(bearing) + lock.vy * std::sin(bearing);
+    ft.forward_speed_mps = away_mps * lock.sensor_x / d;
+  }
   return ft;
 }
 

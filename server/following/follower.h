@@ -29,7 +29,7 @@ class Follower {
     LockStatus lock;
   };
   // `sensor_yaw` is the sensor's heading in the fixed frame (odometry), to
-  // project the target's velocity onto the robot's heading.
+  // take the target's velocity along the line of sight.
   Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
               const perception::LaserScan& scan, double sensor_yaw);
 

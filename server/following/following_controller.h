@@ -46,8 +46,9 @@ struct VelocitySetpoint {
 // LiDAR sits at the base origin).
 struct FollowTarget {
   double x_m = 0, y_m = 0;
-  // The target's own velocity along the robot's heading (fixed frame): the
-  // damper acts on the robot's speed relative to it.
+  // The target's own speed away along the line of sight (fixed frame),
+  // times cos θ: the damper acts on the robot's speed relative to it. A
+  // target walking past the robot's side neither comes nor goes.
   double forward_speed_mps = 0;
 };
 

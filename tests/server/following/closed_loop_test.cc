@@ -41,7 +41,9 @@ TEST(ClosedLoopTest, FollowsTheTargetThroughTheCrossing) {
 }
 // The lock and the controller apart from perception: given the true people,
 // the robot steers around the room's posts and people and keeps its band
-// (measured seeds 1-8: median 96.1 %, worst 88.3 % with the model aiming
+// (measured seeds 1-8: median 98.4 %, worst 93.9 % with the R2000's
+// measured 8 mm range noise and the damper on the target's speed along
+// the line of sight; 96.1 % and 88.3 % before those, with the model aiming
 // round obstacles; 95.7 % and 92.3 % before that. With detours ranked by
 // the straight-line distance the worst was 59.3 %: seed 8 waited in front
 // of a post; without detours median 84 %, worst 57.9 %).
@@ -62,11 +64,12 @@ TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
 // The whole loop with the tracker in the room, at the seed every closed-loop
 // test uses (fixed long before it passed). It passes since the model aims
 // round what stands between the robot and its place (93.0 % in band, 98.1 %
-// since people are updated from their seen legs only; 81 %
-// before, the robot standing 5 s behind a table leg with the lock right).
-// One seed guards the loop against regressions; it does not show that the
-// robot follows through every such room: over seeds 1-180, 69 pass
-// (docs/following.md), 67 have the lock on someone else at some point.
+// since people are updated from their seen legs only, 97.5 % with 8 mm
+// range noise and the line-of-sight damper; 81 % before, the robot
+// standing 5 s behind a table leg with the lock right). One seed guards
+// the loop against regressions; it does not show that the robot follows
+// through every such room: over seeds 1-180, 101 pass (docs/following.md),
+// 70 have the lock nearer someone else at some point.
 TEST(ClosedLoopTest, FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy_indoor", 7); }
 
 }  // namespace

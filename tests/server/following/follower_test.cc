@@ -1,0 +1,58 @@
+// The follower: the locked target as the controller sees it.
+
+#include "server/following/follower.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "server/config/config_validator.h"
+#include "tests/server/perception/perception_test_util.h"
+
+namespace legd::following {
+namespace {
+
+absl::Time T(double s) { return absl::UnixEpoch() + absl::Seconds(s); }
+
+// A confirmed person at range `d`, bearing `bearing`, walking at `speed`
+// across the line of sight (robot at the origin facing +x, fixed = sensor).
+tracking::TrackedPerson Crossing(double d, double bearing, double speed, double t) {
+  tracking::TrackedPerson p;
+  p.id = 1;
+  p.state = tracking::PersonState::kConfirmed;
+  p.vx = -speed * std::sin(bearing);
+  p.vy = speed * std::cos(bearing);
+  p.x = p.sensor_x = d * std::cos(bearing) + p.vx * t;
+  p.y = p.sensor_y = d * std::sin(bearing) + p.vy * t;
+  p.confidence = 1;
+  p.legs = 2;
+  return p;
+}
+
+// A target 1.3 m away at 60° walking past the robot's side neither comes
+// nor goes along the line of sight: the robot turns towards it and does
+// not back away. Projected onto the robot's heading instead, its speed
+// (-0.87 m/s) made the damper pull the robot backwards.
+TEST(FollowerTest, ATargetWalkingPastTheSideDoesNotMakeTheRobotBackAway) {
+  v1::FollowingConfig cfg;
+  MaterializeDefaults(&cfg);
+  cfg.set_enabled_on_start(true);
+  Follower f(cfg);
+  const auto scan = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
+  f.Step(T(0), {Crossing(1.3, M_PI / 3, 1.0, 0)}, scan, 0);
+  std::vector<LockEvent> events;
+  ASSERT_TRUE(f.Lock(1, &events).ok());
+  double min_v = 0;
+  for (int i = 1; i <= 4; ++i) {
+    const double t = 0.05 * i;
+    const auto out = f.Step(T(t), {Crossing(1.3, M_PI / 3, 1.0, t)}, scan, 0);
+    ASSERT_EQ(out.lock.state, LockState::kLocked);
+    min_v = std::min(min_v, out.setpoint.linear_mps);
+    EXPECT_GT(out.setpoint.angular_radps, 0) << "turns towards it";
+  }
+  EXPECT_GE(min_v, 0) << "never backs away";
+}
+
+}  // namespace
+}  // namespace legd::following
