@@ -3,31 +3,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "drivers/r2000/scan_packet.h"
 #include "gtest/gtest.h"
+#include "tests/drivers/r2000/r2000_capture.h"
 #include "legd/v1/scenario.pb.h"
 
 namespace legd::r2000 {
 namespace {
 
 std::vector<ScanPacket> ReadPackets(const std::string& name) {
-  const char* d = std::getenv("LEGD_DATA_DIR");
-  std::ifstream in(std::string(d != nullptr ? d : "../shared/data") + "/r2000/" + name);
-  EXPECT_TRUE(in.good()) << name;
   std::vector<ScanPacket> packets;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::vector<uint8_t> bytes;
-    for (size_t i = 0; i + 1 < line.size(); i += 2) {
-      bytes.push_back(static_cast<uint8_t>(std::stoi(line.substr(i, 2), nullptr, 16)));
-    }
+  for (const auto& bytes : testing::ReadCapture(name)) {
     auto p = ParseScanPacket(bytes);
     EXPECT_TRUE(p.ok()) << p.status();
     if (p.ok()) packets.push_back(*std::move(p));

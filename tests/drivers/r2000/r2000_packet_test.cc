@@ -11,26 +11,12 @@
 #include "drivers/r2000/scan_packet.h"
 #include "drivers/r2000/stream_framer.h"
 #include "gtest/gtest.h"
+#include "tests/drivers/r2000/r2000_capture.h"
 
 namespace legd::r2000 {
 namespace {
 
-std::vector<std::vector<uint8_t>> ReadCapture(const std::string& name) {
-  const char* d = std::getenv("LEGD_DATA_DIR");
-  std::ifstream in(std::string(d != nullptr ? d : "../shared/data") + "/r2000/" + name);
-  EXPECT_TRUE(in.good()) << name;
-  std::vector<std::vector<uint8_t>> packets;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::vector<uint8_t> p;
-    for (size_t i = 0; i + 1 < line.size(); i += 2) {
-      p.push_back(static_cast<uint8_t>(std::stoi(line.substr(i, 2), nullptr, 16)));
-    }
-    packets.push_back(std::move(p));
-  }
-  return packets;
-}
+using testing::ReadCapture;
 
 TEST(R2000PacketTest, DecodesEveryPacketOfTheLargeCapture) {
   const auto raw = ReadCapture("dump_r2000_C_large.txt");

@@ -1,0 +1,33 @@
+#pragma once
+
+// The real R2000 captures of ../shared/data/r2000 (LEGD_DATA_DIR), one
+// packet per line as hex, as byte vectors.
+
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+
+namespace legd::r2000::testing {
+
+inline std::vector<std::vector<uint8_t>> ReadCapture(const std::string& name) {
+  const char* d = std::getenv("LEGD_DATA_DIR");
+  std::ifstream in(std::string(d != nullptr ? d : "../shared/data") + "/r2000/" + name);
+  EXPECT_TRUE(in.good()) << name;
+  std::vector<std::vector<uint8_t>> packets;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<uint8_t> p;
+    for (size_t i = 0; i + 1 < line.size(); i += 2) {
+      p.push_back(static_cast<uint8_t>(std::stoi(line.substr(i, 2), nullptr, 16)));
+    }
+    packets.push_back(std::move(p));
+  }
+  return packets;
+}
+
+}  // namespace legd::r2000::testing
