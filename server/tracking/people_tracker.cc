@@ -274,7 +274,7 @@ void PeopleTracker::UpdatePeople(absl::Time time, const perception::LaserScan& s
       p->occluded = p->occluded || Occluded(p->kf.x(), p->kf.y(), scan, pose);
     }
   }
-  // Deletion, and duplicates (two people on the same spot): the younger goes.
+  // Deletion, and duplicates (one person tracked twice): the younger goes.
   for (auto& p : people_) {
     const double unseen = absl::ToDoubleSeconds(time - p->last_update);
     const double limit = p->occluded ? cfg_.person_occluded_max_coast_s() : cfg_.person_max_coast_s();
@@ -287,9 +287,15 @@ void PeopleTracker::UpdatePeople(absl::Time time, const perception::LaserScan& s
       }
     }
   }
+  // Two people on one spot are one person twice only if their legs could
+  // be one person's: two people passing close hold three or four leg tracks
+  // between them, and deleting the younger handed its legs to the other
+  // (`crossing`: the target's person took the interferer's leg and slid
+  // half-way onto the interferer).
   for (size_t a = 0; a < people_.size(); ++a) {
     for (size_t b = a + 1; b < people_.size(); ++b) {
       if (people_[a]->updates < 0 || people_[b]->updates < 0) continue;
+      if (people_[a]->legs.size() + people_[b]->legs.size() > 2) continue;
       if (std::hypot(people_[a]->kf.x() - people_[b]->kf.x(), people_[a]->kf.y() - people_[b]->kf.y()) <
           0.3) {
         people_[b]->updates = -1;  // sorted by updates: b is younger or equal

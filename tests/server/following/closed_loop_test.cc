@@ -68,8 +68,8 @@ TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
 // range noise and the line-of-sight damper; 81 % before, the robot
 // standing 5 s behind a table leg with the lock right). One seed guards
 // the loop against regressions; it does not show that the robot follows
-// through every such room: over seeds 1-180, 101 pass (docs/following.md),
-// 70 have the lock nearer someone else at some point.
+// through every such room: over seeds 1-180, 98 pass (docs/following.md),
+// 73 have the lock nearer someone else at some point.
 TEST(ClosedLoopTest, FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy_indoor", 7); }
 
 }  // namespace

@@ -97,22 +97,44 @@ uint64_t IdNear(const Frame& f, double x, double y, double r = 0.5) {
   return best;
 }
 
-TEST(PeopleTrackerTest, TwoPeopleCrossingKeepTheirIds) {
-  const Walker a{[](double t) { return std::make_pair(3.0, -2.0 + 0.8 * t); }, M_PI / 2};
-  const Walker b{[](double t) { return std::make_pair(3.6, 2.0 - 0.8 * t); }, -M_PI / 2};
-  const auto frames = RunScene(5.0, [&](LaserScan* s, double t) {
+// Walkers a and b for `seconds`: both tracked apart at `early_s`, and each
+// still under its own id at the end.
+void ExpectBothKeepTheirIds(const Walker& a, const Walker& b, double seconds, double early_s) {
+  const auto frames = RunScene(seconds, [&](LaserScan* s, double t) {
     AddPerson(s, a, t);
     AddPerson(s, b, t);
   });
-  const auto& early = frames[12];  // 1.2 s: both started
+  const auto& early = frames[static_cast<size_t>(std::lround(early_s / 0.1))];
   const auto& late = frames.back();
   const uint64_t ida = IdNear(early, a.centre(early.t).first, a.centre(early.t).second);
   const uint64_t idb = IdNear(early, b.centre(early.t).first, b.centre(early.t).second);
   ASSERT_NE(ida, 0u);
   ASSERT_NE(idb, 0u);
-  EXPECT_NE(ida, idb);
+  ASSERT_NE(ida, idb);
   EXPECT_EQ(IdNear(late, a.centre(late.t).first, a.centre(late.t).second), ida);
   EXPECT_EQ(IdNear(late, b.centre(late.t).first, b.centre(late.t).second), idb);
+}
+
+TEST(PeopleTrackerTest, TwoPeopleCrossingKeepTheirIds) {
+  const Walker a{[](double t) { return std::make_pair(3.0, -2.0 + 0.8 * t); }, M_PI / 2};
+  const Walker b{[](double t) { return std::make_pair(3.6, 2.0 - 0.8 * t); }, -M_PI / 2};
+  ExpectBothKeepTheirIds(a, b, 5.0, 1.2);
+}
+
+// Two people whose paths cross with their centres 0.09-0.21 m apart at the
+// closest (the simulation's walkers pass through each other; real tracks
+// get as close when the legs mingle): each holds two legs of its own, so
+// neither is a duplicate of the other. Taken for one, the younger was
+// deleted and the other adopted its legs (`crossing` seed 2: the lock slid
+// onto the interferer). (With B 0.15 m earlier, 0.30 m at the closest, the
+// ids swap under either rule: not this rule's case.)
+TEST(PeopleTrackerTest, TwoPeoplePassingCloseAreNotOnePersonTwice) {
+  for (double b_start_y : {0.55, 0.6, 0.65, 0.7}) {
+    SCOPED_TRACE(b_start_y);
+    const Walker a{[](double t) { return std::make_pair(1.0 + 0.7 * t, 2.0); }, 0};
+    const Walker b{[b_start_y](double t) { return std::make_pair(3.0, b_start_y + 0.42 * t); }, M_PI / 2};
+    ExpectBothKeepTheirIds(a, b, 6.0, 1.5);
+  }
 }
 
 TEST(PeopleTrackerTest, TargetHiddenForOneSecondKeepsItsId) {
