@@ -26,12 +26,12 @@ set(LEGD_TEST_ENV
 
 # legd_test(NAME SOURCES... LIBS ... [LABELS ...] [TIMEOUT s])
 function(legd_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS;ARGS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} legd_testing GTest::gmock GTest::gtest_main
     legd_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  add_test(NAME ${name} COMMAND ${name})
+  add_test(NAME ${name} COMMAND ${name} ${T_ARGS})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
@@ -275,8 +275,11 @@ legd_test(sim_export_test LABELS integration TIMEOUT 300 SOURCES
   tools/sim/legd_sim_export_test.cc
   LIBS legd_eval legd_bag nlohmann_json::nlohmann_json)
 add_dependencies(sim_export_test legd-sim legd-eval)
-# TIMEOUT: the closed-loop runs (nine 60 s simulations) are slow under TSan.
-legd_test(following_test LABELS unit TIMEOUT 600 SOURCES
+# TIMEOUT: the closed-loop runs (eleven 60 s simulations) are slow under TSan.
+# The ten-seed survey runs as its own test, labelled slow: the sanitizer
+# passes skip it (the other closed-loop tests run the same code).
+set(closed_loop_survey ClosedLoopTest.FollowsTheTargetThroughMostMessyRooms)
+legd_test(following_test LABELS unit TIMEOUT 600 ARGS --gtest_filter=-${closed_loop_survey} SOURCES
   server/following/closed_loop_test.cc
   server/following/dense_scan_detection_test.cc
   server/following/walled_room_detection_test.cc
@@ -286,6 +289,8 @@ legd_test(following_test LABELS unit TIMEOUT 600 SOURCES
   server/following/swept_path_test.cc
   server/following/target_lock_test.cc
   LIBS legd_eval legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)
+add_test(NAME closed_loop_survey_test COMMAND following_test --gtest_filter=${closed_loop_survey})
+set_tests_properties(closed_loop_survey_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 600 LABELS slow)
 legd_test(roboclaw_test LABELS integration SOURCES
   drivers/roboclaw/roboclaw_test.cc
   drivers/motors/diff_drive_odometry_test.cc

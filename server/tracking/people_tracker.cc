@@ -46,6 +46,8 @@ struct PeopleTracker::LegTrack {
   // Where it last moved kStaticRadiusM from, and when.
   double anchor_x = 0, anchor_y = 0;
   absl::Time anchor_time = absl::UnixEpoch();
+  // Its filtered position when last seen.
+  double seen_x = 0, seen_y = 0;
 };
 
 struct PeopleTracker::Person {
@@ -120,26 +122,58 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
                                   const SensorPose& pose) {
   std::vector<Point2> fixed(dets.size());
   for (size_t j = 0; j < dets.size(); ++j) fixed[j] = ToFixed(pose, dets[j].x, dets[j].y);
+  const double gate = cfg_.leg_gate_mahalanobis();
+  const bool person_term = cfg_.person_leg_spread_m() > 0;
+  // Each leg track's person, if it has one: its prediction is the second
+  // half of the cost.
+  std::vector<const Person*> person_of(legs_.size(), nullptr);
+  for (const auto& p : people_) {
+    for (const LegTrack* l : p->legs) {
+      for (size_t i = 0; i < legs_.size(); ++i) {
+        if (legs_[i].get() == l) person_of[i] = p.get();
+      }
+    }
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd cost(legs_.size(), dets.size());
   for (size_t i = 0; i < legs_.size(); ++i) {
     for (size_t j = 0; j < dets.size(); ++j) {
       const double m = legs_[i]->kf.Mahalanobis(fixed[j].x, fixed[j].y, cfg_.leg_association_spread_m());
-      cost(i, j) = m <= cfg_.leg_gate_mahalanobis() ? m : std::numeric_limits<double>::quiet_NaN();
+      if (m > gate) {
+        cost(i, j) = nan;
+        continue;
+      }
+      if (!person_term) {
+        cost(i, j) = m;
+        continue;
+      }
+      if (person_of[i] == nullptr) {
+        cost(i, j) = m + cfg_.free_leg_person_cost();
+        continue;
+      }
+      const Person& p = *person_of[i];
+      const double beyond_reach =
+          std::max(0.0, std::hypot(fixed[j].x - p.kf.x(), fixed[j].y - p.kf.y()) - cfg_.person_leg_reach_m());
+      const double mp = beyond_reach / (p.kf.PositionStd() + cfg_.person_leg_spread_m());
+      cost(i, j) = mp <= gate ? m + mp : nan;
     }
   }
   std::vector<bool> det_used(dets.size(), false);
-  // Leaving a track or a cluster unmatched costs half the gate, so any pair
-  // within the gate beats leaving both alone, but no track is forced onto a
-  // far cluster just to match one more pair: a hidden leg, coasting with a
-  // wide covariance, took a passer-by's leg from that leg's own track when
-  // the most pairs came first (docs/tracking.md).
-  const double miss = 0.5 * cfg_.leg_gate_mahalanobis();
+  // Leaving a track or a cluster unmatched costs half the gate (plus half a
+  // free leg's person cost), so any free pair within the gate beats leaving
+  // both alone, but no track is forced onto a far cluster just to match one
+  // more pair: a hidden leg, coasting with a wide covariance, took a
+  // passer-by's leg from that leg's own track when the most pairs came
+  // first (docs/tracking.md).
+  const double miss = 0.5 * (gate + (person_term ? cfg_.free_leg_person_cost() : 0.0));
   for (const auto& [i, j] : SolveAssignmentWithMisses(cost, miss, miss)) {
     LegTrack& l = *legs_[i];
     l.kf.Update(fixed[j].x, fixed[j].y);
     const double a = cfg_.leg_confidence_rate();
     l.confidence = (1 - a) * l.confidence + a * dets[j].score;
     l.last_seen = time;
+    l.seen_x = l.kf.x();
+    l.seen_y = l.kf.y();
     if (std::hypot(l.kf.x() - l.anchor_x, l.kf.y() - l.anchor_y) > kStaticRadiusM) {
       l.anchor_x = l.kf.x();
       l.anchor_y = l.kf.y();
@@ -162,6 +196,8 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
     l->anchor_x = fixed[j].x;
     l->anchor_y = fixed[j].y;
     l->anchor_time = time;
+    l->seen_x = fixed[j].x;
+    l->seen_y = fixed[j].y;
     legs_.push_back(std::move(l));
   }
 }
@@ -261,6 +297,20 @@ void PeopleTracker::UpdatePeople(absl::Time time, const perception::LaserScan& s
       sx += l->kf.x();
       sy += l->kf.y();
       ++seen;
+    }
+    // A leg hidden for a scan or two (merged with another's leg, behind
+    // the other leg) still counts where it was last seen: the seen leg
+    // alone is the centre give or take half a stride, and the person lagged
+    // behind on its standing leg until a passer-by's swinging leg, landing
+    // just ahead of the lagging estimate, looked more like the target's
+    // (`crossing`).
+    if (seen == 1 && p->legs.size() == 2) {
+      const LegTrack* hidden = p->legs[0]->matched_now ? p->legs[1] : p->legs[0];
+      if (absl::ToDoubleSeconds(time - hidden->last_seen) <= cfg_.hidden_leg_memory_s()) {
+        sx += hidden->seen_x;
+        sy += hidden->seen_y;
+        ++seen;
+      }
     }
     if (seen > 0) {
       p->kf.Update(sx / seen, sy / seen);

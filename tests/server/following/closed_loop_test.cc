@@ -66,11 +66,24 @@ TEST(ClosedLoopTest, SteersThroughTheMessyRoomGivenTheTruePeople) {
 // round what stands between the robot and its place (93.0 % in band, 98.1 %
 // since people are updated from their seen legs only, 97.5 % with 8 mm
 // range noise and the line-of-sight damper; 81 % before, the robot
-// standing 5 s behind a table leg with the lock right). One seed guards
-// the loop against regressions; it does not show that the robot follows
-// through every such room: over seeds 1-180, 98 pass (docs/following.md),
-// 73 have the lock nearer someone else at some point.
+// standing 5 s behind a table leg with the lock right).
 TEST(ClosedLoopTest, FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy_indoor", 7); }
+
+// Seed 37: a passer-by walks past the target the other way, 0.5-0.6 m
+// apart; with the leg filters alone the target's person took the
+// passer-by's legs and the lock went with it for 54 s. Each leg's cost now
+// takes in its person's prediction (docs/tracking.md).
+TEST(ClosedLoopTest, KeepsTheTargetWhenAPasserByWalksPastTheOtherWay) { ExpectFollows("messy_indoor", 37); }
+
+// One seed shows no more than that seed. Over the first ten seeds, as the
+// issue's test counts a run (band, lock, clearance), at least 8 pass
+// (measured: 9 of 10, seed 8 fails; 6 of 10 before each leg's cost took in
+// its person; over seeds 1-180: 160, docs/following.md).
+TEST(ClosedLoopTest, FollowsTheTargetThroughMostMessyRooms) {
+  int passed = 0;
+  for (uint32_t seed = 1; seed <= 10; ++seed) passed += RunScenario("messy_indoor", seed).passed();
+  EXPECT_GE(passed, 8);
+}
 
 }  // namespace
 }  // namespace legd::eval
