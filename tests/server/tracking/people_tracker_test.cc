@@ -100,7 +100,7 @@ uint64_t IdNear(const Frame& f, double x, double y, double r = 0.5) {
 // Walkers a and b for `seconds`: both tracked apart at `early_s`, and each
 // still under its own id at the end.
 bool BothKeepTheirIds(const Walker& a, const Walker& b, double seconds, double early_s,
-                            const v1::TrackerConfig& cfg = Defaults().tracker()) {
+                      const v1::TrackerConfig& cfg = Defaults().tracker()) {
   const auto frames = RunScene(
       seconds,
       [&](LaserScan* s, double t) {
