@@ -124,14 +124,12 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
   for (size_t j = 0; j < dets.size(); ++j) fixed[j] = ToFixed(pose, dets[j].x, dets[j].y);
   const double gate = cfg_.leg_gate_mahalanobis();
   const bool person_term = cfg_.person_leg_spread_m() > 0;
-  // Each leg track's person, if it has one: its prediction is the second
-  // half of the cost.
+  // Each leg track's person (its owner), if it has one: its prediction is
+  // the second half of the cost.
   std::vector<const Person*> person_of(legs_.size(), nullptr);
-  for (const auto& p : people_) {
-    for (const LegTrack* l : p->legs) {
-      for (size_t i = 0; i < legs_.size(); ++i) {
-        if (legs_[i].get() == l) person_of[i] = p.get();
-      }
+  for (size_t i = 0; i < legs_.size(); ++i) {
+    for (const auto& p : people_) {
+      if (p->id == legs_[i]->owner) person_of[i] = p.get();
     }
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
