@@ -20,6 +20,23 @@ absl::StatusOr<std::string> ReadFile(const std::string& option, const std::strin
   return text.str();
 }
 
+// Every legd RPC may be retried: the control calls set a state (locking,
+// following on/off, e-stop), so repeating one is harmless. Only UNAVAILABLE,
+// and a stream only until its first reply, as gRPC retries do.
+constexpr char kRetryUnavailable[] = R"json({
+  "methodConfig": [{
+    "name": [{"service": "legd.v1.Daemon"}, {"service": "legd.v1.Perception"},
+             {"service": "legd.v1.Following"}, {"service": "grpc.health.v1.Health"}],
+    "retryPolicy": {
+      "maxAttempts": 5,
+      "initialBackoff": "0.1s",
+      "maxBackoff": "1s",
+      "backoffMultiplier": 2,
+      "retryableStatusCodes": ["UNAVAILABLE"]
+    }
+  }]
+})json";
+
 }  // namespace
 
 absl::StatusOr<Connection> Connect(const ConnectionOptions& o) {
@@ -45,6 +62,16 @@ absl::StatusOr<Connection> Connect(const ConnectionOptions& o) {
   args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
   // Streams of scans are large; the daemon caps them at 16 MiB.
   args.SetMaxReceiveMessageSize(16 << 20);
+  // A call or stream that finds no connection is retried for ~1.5 s instead
+  // of failing at once: gRPC 1.51 can report a connect that is merely in
+  // progress as failed (it reads errno after calls that may change it;
+  // grpc/grpc#35064), and a subscriber that starts while legd restarts
+  // should get its stream. Reconnects stay 0.1-1 s apart: the daemon is
+  // on the robot or its LAN, so a retry is cheap and a late one is not.
+  args.SetInt(GRPC_ARG_ENABLE_RETRIES, 1);
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+  args.SetServiceConfigJSON(kRetryUnavailable);
   std::shared_ptr<grpc::ChannelCredentials> creds;
   if (o.tls_ca_file.empty()) {
     creds = grpc::InsecureChannelCredentials();

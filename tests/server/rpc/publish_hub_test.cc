@@ -68,10 +68,12 @@ perception::LaserScan Scan(int beams) {
 
 class PublishHubTest : public ::testing::Test {
  protected:
-  void StartServer(const AuthPolicy& auth, size_t max_streams = 64) {
+  void StartServer(const AuthPolicy& auth, size_t max_streams = 64,
+                   const std::string& address = "127.0.0.1:0") {
     auth_ = auth;
     limiter_ = std::make_unique<StreamLimiter>(max_streams);
-    const v1::DaemonConfig c = Defaults();
+    v1::DaemonConfig c = Defaults();
+    c.mutable_server()->set_grpc_address(address);
     hub_ = std::make_unique<LivePublisher>(c.robot(), c.following().lock(), &clock_, metrics_.get());
     const CallEnv env{&auth_, limiter_.get(), &clock_};
     perception_ = std::make_unique<PerceptionService>(hub_.get(), env);
@@ -305,6 +307,46 @@ TEST_F(PublishHubTest, ShutdownEndsStreamsWithUnavailable) {
   t.join();
   EXPECT_EQ(end.code(), absl::StatusCode::kUnavailable);
   EXPECT_THAT(end.message(), HasSubstr("shutting down"));
+}
+
+// A subscriber or a command started while legd is down (restarting, or a
+// connect gRPC 1.51 misreports as failed) reaches it once it listens,
+// within the client's retries, instead of failing at once.
+TEST_F(PublishHubTest, ClientsStartedWhileTheServerIsDownReachItWhenItComesUp) {
+  const std::string address = server_->listen_address();
+  server_->Shutdown(absl::Seconds(1));
+  server_.reset();
+
+  client::LegdClient c(address, absl::Seconds(5));
+  std::atomic<bool> watch_done{false};
+  absl::Status watch;
+  int frames = 0;
+  std::thread watcher([&] {
+    watch = c.WatchScans(
+        v1::StreamScansRequest(),
+        [&](const v1::Scan&) {
+          ++frames;
+          return false;
+        },
+        absl::Seconds(10));
+    watch_done = true;
+  });
+  absl::StatusOr<bool> following;
+  std::thread command([&] { following = c.SetFollowing(true); });
+  // Both have tried and found nothing listening by now.
+  absl::SleepFor(absl::Milliseconds(300));
+  StartServer(AuthPolicy(), 64, address);
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  for (uint64_t seq = 1; !watch_done && absl::Now() < until; ++seq) {
+    PublishScan(seq);
+    absl::SleepFor(absl::Milliseconds(20));
+  }
+  watcher.join();
+  command.join();
+  EXPECT_TRUE(watch.ok()) << watch;
+  EXPECT_EQ(frames, 1);
+  ASSERT_TRUE(following.ok()) << following.status();
+  EXPECT_TRUE(*following);
 }
 
 TEST_F(PublishHubTest, ControlWithATokenNeedsItAndChangesNothingWithout) {
