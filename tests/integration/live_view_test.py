@@ -222,7 +222,10 @@ class LiveViewInChromium(unittest.TestCase):
                 break
         self.assertTrue(control["reply"]["ok"], control)
         lock = next(iter(self.following.StreamTargetLock(fpb.StreamTargetLockRequest(), timeout=10)))
-        self.assertEqual(lock.state, fpb.LOCK_STATE_LOCKED)
+        # The lock holds the clicked track; by the first frame the person may
+        # already be hidden behind another for a scan or two (OCCLUDED keeps
+        # the lock and its track id; seen on a loaded machine).
+        self.assertIn(lock.state, (fpb.LOCK_STATE_LOCKED, fpb.LOCK_STATE_OCCLUDED), lock)
         self.assertEqual(lock.track_id, track["id"])
         self.browser.js("window.legdView.paused = false;")
         # The lock shows on the page too.
@@ -241,6 +244,11 @@ class LiveViewInChromium(unittest.TestCase):
         self.assertGreater(os.path.getsize(path), 20000, "a blank page would be tiny")
 
     def test_4_a_stalled_browser_does_not_slow_the_others(self):
+        # The page's own rate first, on this machine under its present load.
+        start = self.browser.js("return window.legdView.frames;")
+        time.sleep(3)
+        baseline_hz = (self.browser.js("return window.legdView.frames;") - start) / 3
+        self.assertGreater(baseline_hz, 20 * 0.3, "the page is drawing the 20 Hz stream")
         # A WebSocket client that completes the handshake and never reads,
         # with a tiny receive window so legd's writes to it soon block.
         host, port = self.web.rsplit(":", 1)
@@ -265,8 +273,11 @@ class LiveViewInChromium(unittest.TestCase):
         # are then replaced in its slot (dropped), and nobody else waits.
         wait_for(lambda: dropped() > 0, 20, "frames for the stalled browser to be dropped")
         stalled.close()
-        # The page kept its 20 Hz (allowing for scheduling on a loaded machine).
-        self.assertGreater(after - before, 6 * 20 * 0.7, "the page slowed down with a stalled browser beside it")
+        # The page kept its rate. A broadcast blocked on the stalled socket
+        # would stop it; the margin is for the load changing meanwhile (on a
+        # loaded machine the page drew 14 Hz where it draws 20).
+        self.assertGreater(after - before, 6 * baseline_hz * 0.6,
+                           "the page slowed down with a stalled browser beside it (%.1f Hz before)" % baseline_hz)
     def test_5_controls_refuse_malformed_bodies_and_survive_them(self):
         def post(path, body, headers=None):
             req = urllib.request.Request("http://%s%s" % (self.web, path), data=body, method="POST",
