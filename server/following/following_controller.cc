@@ -204,11 +204,21 @@ std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
     const double heading = -M_PI + 2 * M_PI * i / kDetourHeadings;
     if (std::abs(heading) < 1e-9) continue;
     const double free = path.FreeLength(0, true, heading);
-    // Judged at the speed it would allow, not at the creep the robot is at.
+    // Judged at the speed it would allow, not at the creep the robot is at,
+    // and by a whole horizon's drive after the turn: counting the turn's
+    // time against the horizon, no turn past 90° (over 1 s at 1.5 rad/s)
+    // could ever win, and a robot whose way round a post lay on the post's
+    // far side crept at it for seconds (docs/following.md, 2026-12-18).
     const double speed = SpeedCap(free, cfg_.max_linear_mps());
-    const double turn_s = std::abs(heading) / std::max(cfg_.max_angular_radps(), 1e-3);
-    const double s = std::min(speed * std::max(0.0, kDetourHorizonS - turn_s), free);
-    const double cost = remaining(s * std::cos(heading), s * std::sin(heading)) + 0.02 * std::abs(heading);
+    const double s = std::min(speed * kDetourHorizonS, free);
+    // The nearest the way along the heading comes to the target's place:
+    // the robot turns again on the way, so a long drive past the best
+    // point (say, sideways past the post) is no worse than stopping there.
+    double cost = remaining(s * std::cos(heading), s * std::sin(heading));
+    for (double r = kNavigationResolutionM; r < s; r += kNavigationResolutionM) {
+      cost = std::min(cost, remaining(r * std::cos(heading), r * std::sin(heading)));
+    }
+    cost += 0.02 * std::abs(heading);
     if (cost < best_cost) {
       best_cost = cost;
       turn = Detour{0, 0, heading};

@@ -142,30 +142,36 @@ std::vector<std::pair<double, double>> Post(double x, double y) {
 
 struct Drive {
   double x = 0, y = 0, yaw = 0;
-  double closest_m = 1e9;  // to the post's surface
+  double closest_m = 1e9;  // to the nearest obstacle point
   bool saw_detour = false;
   double first_turn_x = -1;  // where it first turned (|w| > 0.05 rad/s)
 };
 
-// `steps` scans of 50 ms towards a target standing at (tx, 0), a post at
-// (px, py) in the way, the robot's pose integrated from its setpoints.
-Drive DriveTowards(const v1::FollowingControllerConfig& cfg, double tx, double px, double py, int steps) {
+// `steps` scans of 50 ms towards a target standing at (tx, 0) among
+// `world` points, the robot's pose integrated from its setpoints.
+Drive DriveAmong(const v1::FollowingControllerConfig& cfg, double tx,
+                 const std::vector<std::pair<double, double>>& world, int steps, double yaw0 = 0) {
   FollowingController c(cfg);
-  const auto post = Post(px, py);
   Drive d;
+  d.yaw = yaw0;
   for (int i = 0; i < steps; ++i) {
     const double dx = tx - d.x, dy = 0 - d.y;
     const FollowTarget target{std::cos(d.yaw) * dx + std::sin(d.yaw) * dy,
                               -std::sin(d.yaw) * dx + std::cos(d.yaw) * dy, 0.0};
-    const auto s = c.Update(T(i * 0.05), target, ScanFrom(d.x, d.y, d.yaw, post));
+    const auto s = c.Update(T(i * 0.05), target, ScanFrom(d.x, d.y, d.yaw, world));
     d.saw_detour |= s.limit_reason == LimitReason::kDetour;
     if (d.first_turn_x < 0 && std::abs(s.angular_radps) > 0.05) d.first_turn_x = d.x;
     d.x += s.linear_mps * std::cos(d.yaw) * 0.05;
     d.y += s.linear_mps * std::sin(d.yaw) * 0.05;
     d.yaw += s.angular_radps * 0.05;
-    d.closest_m = std::min(d.closest_m, std::hypot(d.x - px, d.y - py) - 0.025);
+    for (auto [wx, wy] : world) d.closest_m = std::min(d.closest_m, std::hypot(d.x - wx, d.y - wy));
   }
   return d;
+}
+
+// The same with one post at (px, py) in the way.
+Drive DriveTowards(const v1::FollowingControllerConfig& cfg, double tx, double px, double py, int steps) {
+  return DriveAmong(cfg, tx, Post(px, py), steps);
 }
 
 TEST(FollowingControllerTest, SteersAroundAPostInItsPathAndKeepsItsClearance) {
@@ -216,6 +222,24 @@ TEST(FollowingControllerTest, AimsRoundAPostOnTheWayFromTheStart) {
   EXPECT_LT(d.first_turn_x, 0.1) << "turned while the post was still over 1 m ahead";
   EXPECT_GE(d.closest_m, clearance - 0.02);
   EXPECT_NEAR(std::hypot(4.0 - d.x, d.y), cfg.safe_distance_m(), 0.25) << "got to its place";
+}
+
+// Facing 59° right of a target 1.8 m away, a post 0.5 m ahead-left
+// between them (messy_indoor seed 22 at 35 s, with a table leg): the short
+// way round the post is on its far side, a turn of about 100°. With the
+// turn's time counted against the 1 s horizon no such turn could win; the
+// robot crept at the post at a few cm/s for 8 s while the target walked
+// 4 m away, and here it stays in front of the post (x < 0.1 m).
+TEST(FollowingControllerTest, TurnsFarEnoughToGoRoundAPostOnItsFarSide) {
+  const auto cfg = Defaults();
+  const double clearance = cfg.footprint_radius_m() + cfg.stop_margin_m();
+  const double yaw0 = -59 * M_PI / 180;
+  // (0.4, 0.35) in the robot's frame.
+  const double px = 0.4 * std::cos(yaw0) - 0.35 * std::sin(yaw0), py = 0.4 * std::sin(yaw0) + 0.35 * std::cos(yaw0);
+  const Drive d = DriveAmong(cfg, 1.8, Post(px, py), 100, yaw0);
+  EXPECT_TRUE(d.saw_detour);
+  EXPECT_GE(d.closest_m, clearance - 0.02);
+  EXPECT_LT(std::hypot(1.8 - d.x, d.y), cfg.safe_distance_m() + 0.3) << "got to its place within 5 s";
 }
 
 TEST(FollowingControllerTest, TurnsInPlaceAwayFromAPostItCannotDriveFrom) {
