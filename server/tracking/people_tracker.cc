@@ -223,10 +223,17 @@ void PeopleTracker::AssignLegsToPeople(absl::Time time) {
     return cfg_.release_static_doubted_leg_s() > 0 && l.confidence < cfg_.min_leg_confidence_to_keep() &&
            absl::ToDoubleSeconds(time - l.anchor_time) >= cfg_.release_static_doubted_leg_s();
   };
+  // Still on a cell the map learned occupied while no one owned it.
+  const auto on_clutter = [&](const LegTrack& l) {
+    return cfg_.release_leg_on_clutter_s() > 0 &&
+           absl::ToDoubleSeconds(time - l.anchor_time) >= cfg_.release_leg_on_clutter_s() &&
+           MapLogOdds(l.kf.x(), l.kf.y()) >= cfg_.map_occupied_log_odds();
+  };
   for (auto& p : people_) {
     std::vector<LegTrack*> kept;
     for (LegTrack* l : p->legs) {
-      if (std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y()) <= pair_d && !static_doubted(*l)) {
+      if (std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y()) <= pair_d && !static_doubted(*l) &&
+          !on_clutter(*l)) {
         kept.push_back(l);
       } else {
         l->owner = 0;
@@ -261,7 +268,7 @@ void PeopleTracker::AssignLegsToPeople(absl::Time time) {
       // stands still and scores near zero (a chair leg).
       const bool confirmed = p->updates >= static_cast<int>(cfg_.confirm_updates());
       for (auto& l : legs_) {
-        if (l->owner != 0 || !l->matched_now || static_doubted(*l)) continue;
+        if (l->owner != 0 || !l->matched_now || static_doubted(*l) || on_clutter(*l)) continue;
         if (l->confidence < cfg_.min_leg_confidence() &&
             (!confirmed || l->confidence < cfg_.min_leg_confidence_to_keep() ||
              MapLogOdds(l->kf.x(), l->kf.y()) >= cfg_.map_occupied_log_odds())) {

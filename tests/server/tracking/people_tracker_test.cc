@@ -306,6 +306,34 @@ TEST(PeopleTrackerTest, APersonLetsGoOfStillLegsTheClassifierRejects) {
   }
 }
 
+TEST(PeopleTrackerTest, APersonLetsGoOfALegLikePostItPickedUpInPassing) {
+  // A coat stand (a 10 cm post, which the classifier scores like a leg) at
+  // (3, 0): its track starts no one (no motion, no free space seen there)
+  // and the map learns its cell occupied. A walker passes behind it,
+  // 0.15-0.3 m away, and goes on; its person took the post as a leg and
+  // stayed on it (messy_indoor seeds 76, 81 and 178 left a person, and the
+  // lock, on the room's coat stand for the rest of the run).
+  for (const double offset : {0.15, 0.22, 0.3}) {
+    const Walker w{[=](double t) { return std::make_pair(3.0 + offset, std::min(4.0, -3.0 + 0.9 * t)); },
+                   M_PI / 2};
+    for (const bool release : {true, false}) {
+      auto cfg = Defaults().tracker();
+      if (!release) cfg.set_release_leg_on_clutter_s(0);
+      const auto frames = RunScene(
+          14.0,
+          [&](LaserScan* s, double t) {
+            perception::testing::AddCircle(s, 3.0, 0.0, 0.05);
+            AddPerson(s, w, t);
+          },
+          cfg);
+      ASSERT_NE(IdNear(frames[15], 3.0 + offset, -1.65), 0u) << "the walker is tracked";
+      EXPECT_EQ(IdNear(frames[10], 3.0, 0.0, 0.3), 0u) << "the post alone is no one";
+      EXPECT_EQ(IdNear(frames.back(), 3.0, 0.0, 0.3) == 0, release)
+          << "offset " << offset << ": " << (release ? "let go" : "the test must show the difference");
+    }
+  }
+}
+
 TEST(PeopleTrackerTest, APersonDropsALegTakenBySomeoneElse) {
   // A stands at (3, 0). Its leg at (3, 0.1) goes unseen for two scans while
   // a passer-by steps out right beside it (3.4, 0.3) and walks off along +x
