@@ -10,6 +10,12 @@ namespace {
 
 bool Confirmed(const tracking::TrackedPerson& p) { return p.state == tracking::PersonState::kConfirmed; }
 constexpr absl::Duration kOthersMemory = absl::Seconds(10);
+// A track first seen this close to the locked target may be the target's
+// own legs under a new id: the tracker can leave the target's person on
+// something it passed (a leg-like post) while its walking legs start a new
+// one. Such a track may re-acquire the lock (an explicit event); one first
+// seen farther away is someone else. messy_indoor's splits were 0.5-0.6 m.
+constexpr double kBesideTargetM = 0.6;
 
 }  // namespace
 
@@ -122,7 +128,9 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
       if (lp < cfg_.displacement_gate_m() && rate < cfg_.bearing_rate_gate_radps()) {
         Take(*same, t);
         for (const auto& p : people) {
-          if (p.id != same->id) others_[p.id] = t;
+          if (p.id == same->id) continue;
+          const bool beside = std::hypot(p.x - same->x, p.y - same->y) < kBesideTargetM;
+          others_.try_emplace(p.id, Other{t, beside}).first->second.last_seen = t;
         }
         return;
       }
@@ -147,11 +155,12 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
   double best_d = std::min(cfg_.reacquire_radius_m() + cfg_.reacquire_growth_mps() * occluded_for,
                            std::max(cfg_.reacquire_max_radius_m(), cfg_.reacquire_radius_m()));
   for (auto it = others_.begin(); it != others_.end();) {
-    it = t - it->second > kOthersMemory ? others_.erase(it) : std::next(it);
+    it = t - it->second.last_seen > kOthersMemory ? others_.erase(it) : std::next(it);
   }
   for (const auto& p : people) {
     const double d = std::hypot(p.x - px, p.y - py);
-    if (Confirmed(p) && d <= best_d && others_.count(p.id) == 0) {
+    const auto other = others_.find(p.id);
+    if (Confirmed(p) && d <= best_d && (other == others_.end() || other->second.first_seen_beside)) {
       best = &p;
       best_d = d;
     }

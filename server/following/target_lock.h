@@ -69,9 +69,13 @@ class TargetLock {
   const v1::TargetLockConfig cfg_;
   LockStatus status_;
   absl::Time last_seen_;
-  // Tracks seen at the same time as the target while it was LOCKED, and
-  // when: they are other people, so they never re-acquire it.
-  std::map<uint64_t, absl::Time> others_;
+  // Tracks seen at the same time as the target while it was LOCKED: other
+  // people, who never re-acquire it — unless first seen beside it.
+  struct Other {
+    absl::Time last_seen;
+    bool first_seen_beside = false;
+  };
+  std::map<uint64_t, Other> others_;
 };
 
 }  // namespace legd::following

@@ -103,6 +103,28 @@ TEST(TargetLockTest, OccludedTooLongIsLostAndStaysLost) {
   EXPECT_EQ(ev.back().kind, LockEvent::Kind::kReleased);
 }
 
+TEST(TargetLockTest, ATrackFirstSeenRightBesideTheTargetMayReacquireIt) {
+  // The tracker left the target's person (1) on a post the target passed
+  // while its walking legs started person 9, first seen 0.5 m from it;
+  // then person 1 goes. 9 is the target again, announced as such.
+  TargetLock lock(Defaults());
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {P(1, 2, 0)}, T(0), &ev).ok());
+  lock.Update(T(0.05), {P(1, 2, 0), P(9, 2, 0.5)}, &ev);
+  lock.Update(T(0.1), {P(1, 2, 0), P(9, 2, 0.55)}, &ev);
+  ev.clear();
+  lock.Update(T(0.15), {P(9, 2, 0.58)}, &ev);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kOccluded);
+  ev.clear();
+  lock.Update(T(0.2), {P(9, 2, 0.6)}, &ev);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kReacquired);
+  EXPECT_EQ(ev[0].track_id, 9u);
+  EXPECT_EQ(ev[0].previous_track_id, 1u);
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+}
+
 TEST(TargetLockTest, TheReacquireRadiusGrowsWhileOccluded) {
   TargetLock lock(Defaults());  // 0.6 m + 0.5 m/s, at most 1.5 m
   std::vector<LockEvent> ev;
