@@ -219,14 +219,16 @@ void PeopleTracker::DropLostLegs(absl::Time time, const perception::LaserScan& s
 
 void PeopleTracker::AssignLegsToPeople(absl::Time time) {
   const double pair_d = cfg_.max_leg_pairing_distance_m();
+  // Within kStaticRadiusM for at least `s` seconds (0: never, the rule off).
+  const auto still_for = [&](const LegTrack& l, double s) {
+    return s > 0 && absl::ToDoubleSeconds(time - l.anchor_time) >= s;
+  };
   const auto static_doubted = [&](const LegTrack& l) {
-    return cfg_.release_static_doubted_leg_s() > 0 && l.confidence < cfg_.min_leg_confidence_to_keep() &&
-           absl::ToDoubleSeconds(time - l.anchor_time) >= cfg_.release_static_doubted_leg_s();
+    return l.confidence < cfg_.min_leg_confidence_to_keep() && still_for(l, cfg_.release_static_doubted_leg_s());
   };
   // Still on a cell the map learned occupied while no one owned it.
   const auto on_clutter = [&](const LegTrack& l) {
-    return cfg_.release_leg_on_clutter_s() > 0 &&
-           absl::ToDoubleSeconds(time - l.anchor_time) >= cfg_.release_leg_on_clutter_s() &&
+    return still_for(l, cfg_.release_leg_on_clutter_s()) &&
            MapLogOdds(l.kf.x(), l.kf.y()) >= cfg_.map_occupied_log_odds();
   };
   for (auto& p : people_) {
