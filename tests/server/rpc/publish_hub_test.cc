@@ -15,6 +15,7 @@
 #include "server/rpc/grpc_server.h"
 #include "server/rpc/live_publisher.h"
 #include "server/rpc/perception_service.h"
+#include "server/testing/fake_clock.h"
 
 namespace legd::rpc {
 namespace {
@@ -74,8 +75,8 @@ class PublishHubTest : public ::testing::Test {
     limiter_ = std::make_unique<StreamLimiter>(max_streams);
     v1::DaemonConfig c = Defaults();
     c.mutable_server()->set_grpc_address(address);
-    hub_ = std::make_unique<LivePublisher>(c.robot(), c.following().lock(), &clock_, metrics_.get());
-    const CallEnv env{&auth_, limiter_.get(), &clock_};
+    hub_ = std::make_unique<LivePublisher>(c.robot(), c.following().lock(), clock_, metrics_.get());
+    const CallEnv env{&auth_, limiter_.get(), clock_};
     perception_ = std::make_unique<PerceptionService>(hub_.get(), env);
     following_ = std::make_unique<FollowingService>(hub_.get(), &control_, env);
     auto s = GrpcServer::Start(c.server(), {{"legd.v1.Perception", perception_.get()},
@@ -107,7 +108,11 @@ class PublishHubTest : public ::testing::Test {
     ASSERT_EQ(hub_->scans().num_subscribers(), n);
   }
 
-  RealClock clock_;
+  RealClock real_clock_;
+  legd::testing::FakeClock fake_clock_;
+  // What the hub and its writers read: real time, or the fake clock for a
+  // test that measures rate limits in the frames' own time.
+  const Clock* clock_ = &real_clock_;
   std::unique_ptr<metrics::Registry> metrics_ = metrics::CreateNullRegistry();
   AuthPolicy auth_;
   std::unique_ptr<StreamLimiter> limiter_;
@@ -159,7 +164,17 @@ TEST_F(PublishHubTest, AStalledSubscriberNeverHoldsBackTheOthers) {
   reader.join();
 }
 
-TEST_F(PublishHubTest, MaxRateHoldsFramesBackAndSequencesShowTheGaps) {
+// On the fake clock, moved 10 ms just before each frame is published: the
+// writer's clock then reads exactly the newest frame's time whenever it
+// decides, so its spacing shows in the sequences whatever the load (on
+// real time, a loaded machine stretched the 10 ms sleeps and two frames
+// 50 ms apart were 2 sequences apart: the test failed, not the writer).
+class PublishHubOnFrameTimeTest : public PublishHubTest {
+ protected:
+  PublishHubOnFrameTimeTest() { clock_ = &fake_clock_; }
+};
+
+TEST_F(PublishHubOnFrameTimeTest, MaxRateHoldsFramesBackAndSequencesShowTheGaps) {
   client::LegdClient c(server_->listen_address(), absl::Seconds(5));
   std::vector<uint64_t> seqs;
   std::thread reader([&] {
@@ -173,14 +188,18 @@ TEST_F(PublishHubTest, MaxRateHoldsFramesBackAndSequencesShowTheGaps) {
   AwaitSubscribers(1);
   // 100 frames over one second at 100 Hz.
   for (int i = 1; i <= 100; ++i) {
+    fake_clock_.Advance(absl::Milliseconds(10));
     PublishScan(i);
     absl::SleepFor(absl::Milliseconds(10));
   }
   hub_->CloseAll(absl::UnavailableError("test over"));
   reader.join();
-  // About 10 frames in the second (edges and scheduling allow a few more or less).
+  // About 10 frames in the second: at most one per 0.1 s grid slot (a
+  // quarter slot early allowed), fewer when a write was still in flight as
+  // a slot opened.
   EXPECT_GE(seqs.size(), 7u);
-  EXPECT_LE(seqs.size(), 13u);
+  EXPECT_LE(seqs.size(), 12u);
+  // Never two frames less than half an interval (5 frames) apart.
   for (size_t i = 1; i < seqs.size(); ++i) EXPECT_GE(seqs[i] - seqs[i - 1], 5u) << i;
 }
 
