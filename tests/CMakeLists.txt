@@ -50,7 +50,8 @@ legd_test(daemon_parts_test LABELS unit SOURCES
   server/app/heartbeat_test.cc
   server/app/following_runner_test.cc
   server/app/logging_test.cc
-  LIBS legd_app)
+  server/app/scan_processor_test.cc
+  LIBS legd_app legd_eval)
 legd_test(metrics_test LABELS unit SOURCES
   server/metrics/prometheus_registry_test.cc
   LIBS legd_metrics_prometheus)

@@ -120,6 +120,9 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
 
   // Ground truth to the last scan with bag time <= the record's bag time.
   ds.ground_truth_records = static_cast<int>(gt.size());
+  // A bag without a single record (a training bag, a plain recording) is
+  // not annotated: its tracks are not false positives.
+  for (auto& f : ds.frames) f.annotated = !gt.empty();
   for (const auto& [t, p] : gt) {
     auto it = std::upper_bound(ds.frames.begin(), ds.frames.end(), t,
                                [](absl::Time x, const AnnotatedFrame& f) { return x < f.bag_time; });

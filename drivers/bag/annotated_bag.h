@@ -21,6 +21,11 @@ struct AnnotatedFrame {
   std::optional<tracking::SensorPose> sensor_pose;
   // Annotated people in this scan's laser frame.
   std::vector<evaluation::MotObject> ground_truth;
+  // Whether the source annotates people at all (an annotated bag, the
+  // simulation): then an empty `ground_truth` means nobody is there and every
+  // track is a false positive. A live sensor has no ground truth, and its
+  // tracks are nobody's errors.
+  bool annotated = false;
   // When the scan's last beam was measured, on this host's clock (live
   // sensors); InfinitePast for recordings, whose stamps are from another
   // day - latency is then measured from when the frame was replayed.

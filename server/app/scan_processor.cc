@@ -68,6 +68,11 @@ PipelineOutput ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t i
     if (recent_.size() > 21) recent_.pop_front();
   }
 
+  if (f.annotated) CountMot(f, index, out);
+  return out;
+}
+
+void ScanProcessor::CountMot(const drivers::AnnotatedFrame& f, size_t index, const PipelineOutput& out) {
   std::vector<evaluation::MotObject> hyp;
   for (const auto& p : out.people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
   mot_->UpdatePositions(static_cast<int64_t>(index), f.ground_truth, hyp);
@@ -82,7 +87,6 @@ PipelineOutput ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t i
   mot_distance_->Increment(s.distance_sum - last_.distance_sum);
   last_ = s;
   if (s.ground_truth > 0 && !protocol_.ignore_false_positives) mota_ = s.mota();
-  return out;
 }
 
 double ScanProcessor::scan_rate_hz() const {

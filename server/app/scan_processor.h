@@ -21,8 +21,10 @@ namespace legd {
 
 // The daemon's per-scan work on the source thread: runs the pipeline,
 // records stage latencies, counts scans and people, and keeps the online
-// CLEAR MOT counters whenever a frame carries ground truth. The counters are
-// the same accumulator and protocol legd-eval uses, so they agree with it.
+// CLEAR MOT counters on frames from a source that annotates people (a bag
+// with ground truth, the simulation; a live sensor's counters stay at 0).
+// The counters are the same accumulator and protocol legd-eval uses, so they
+// agree with it.
 class ScanProcessor {
  public:
   static absl::StatusOr<std::unique_ptr<ScanProcessor>> Create(const v1::DaemonConfig& config,
@@ -47,6 +49,7 @@ class ScanProcessor {
 
  private:
   ScanProcessor() = default;
+  void CountMot(const drivers::AnnotatedFrame& f, size_t index, const PipelineOutput& out);
 
   std::unique_ptr<PerceptionPipeline> pipeline_;
   std::string classifier_, model_;

@@ -31,6 +31,7 @@ absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const sim::SimUri& 
         // The assembler numbers scans by the packets' scan_number.
         if (auto truth = scene->TruthFor(static_cast<uint16_t>(f->scan.sequence))) {
           f->ground_truth = std::move(truth->people);
+          f->annotated = true;
           f->sensor_pose = tracking::SensorPose{truth->robot.x, truth->robot.y, truth->robot.yaw};
         }
       },

@@ -22,6 +22,7 @@ drivers::AnnotatedDataset SimulateDataset(const sim::SimUri& uri) {
     f.bag_time = f.scan.acquisition_time;
     f.sensor_pose = tracking::SensorPose{s.robot.x, s.robot.y, s.robot.yaw};
     f.ground_truth = s.ground_truth;
+    f.annotated = true;
     ds.ground_truth_records += static_cast<int>(s.ground_truth.size());
     ds.frames.push_back(std::move(f));
   }
