@@ -77,8 +77,9 @@ TEST(ClosedLoopTest, KeepsTheTargetWhenAPasserByWalksPastTheOtherWay) { ExpectFo
 
 // One seed shows no more than that seed. Over the first ten seeds, as the
 // issue's test counts a run (band, lock, clearance), at least 8 pass
-// (measured: 9 of 10, seed 8 fails; 6 of 10 before each leg's cost took in
-// its person; over seeds 1-180: 160, docs/following.md).
+// (measured: 10 of 10 since people let go of leg-like clutter, 9 before,
+// 6 before each leg's cost took in its person; over seeds 1-180: 167,
+// docs/following.md).
 TEST(ClosedLoopTest, FollowsTheTargetThroughMostMessyRooms) {
   int passed = 0;
   for (uint32_t seed = 1; seed <= 10; ++seed) passed += RunScenario("messy_indoor", seed).passed();
