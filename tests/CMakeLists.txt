@@ -46,6 +46,7 @@ legd_test(config_test LABELS unit SOURCES
   LIBS legd_core)
 legd_test(daemon_parts_test LABELS unit SOURCES
   server/common/mutex_test.cc
+  server/common/rigid2_test.cc
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc
   server/app/following_runner_test.cc

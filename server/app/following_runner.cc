@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "server/common/logging.h"
+#include "server/rpc/frame_transform.h"
 
 namespace legd {
 namespace {
@@ -18,14 +19,15 @@ constexpr absl::Duration kFaultClearAfter = absl::Milliseconds(500);
 
 }  // namespace
 
-FollowingRunner::FollowingRunner(const v1::FollowingConfig& config,
+FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::RobotConfig& robot,
                                  std::unique_ptr<motors::MotorInterface> motors, const Clock* clock,
                                  metrics::Registry* m, ComponentRegistry* components,
                                  following::FollowingListener* listener)
     : clock_(clock),
+      sensor_on_base_(rpc::FrameTransform::SensorOnBase(robot)),
       motors_(std::move(motors)),
       components_(components),
-      follower_(config),
+      follower_(config, sensor_on_base_),
       guard_(config.controller().setpoint_timeout_scan_periods()),
       listener_(listener),
       odometry_(config.controller().track_width_m()),
@@ -299,7 +301,8 @@ following::VelocitySetpoint FollowingRunner::LastSent() const {
 std::optional<tracking::SensorPose> FollowingRunner::OdometryPose() const {
   legd::MutexLock l(&mu_);
   if (!odometry_valid_) return std::nullopt;
-  return tracking::SensorPose{odometry_.x(), odometry_.y(), odometry_.yaw()};
+  const Rigid2 sensor = Rigid2{odometry_.x(), odometry_.y(), odometry_.yaw()} * sensor_on_base_;
+  return tracking::SensorPose{sensor.x, sensor.y, sensor.yaw};
 }
 
 std::string FollowingRunner::Summary() const {

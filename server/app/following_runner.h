@@ -29,8 +29,9 @@ namespace legd {
 class FollowingRunner final : public rpc::FollowingControlInterface {
  public:
   // `listener` (may be null, not owned) hears every lock update and every
-  // setpoint sent.
-  FollowingRunner(const v1::FollowingConfig& config, std::unique_ptr<motors::MotorInterface> motors,
+  // setpoint sent. `robot` places the LiDAR on the base.
+  FollowingRunner(const v1::FollowingConfig& config, const v1::RobotConfig& robot,
+                  std::unique_ptr<motors::MotorInterface> motors,
                   const Clock* clock, metrics::Registry* metrics, ComponentRegistry* components,
                   following::FollowingListener* listener = nullptr);
   ~FollowingRunner() override;  // Stop()
@@ -57,8 +58,9 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
 
   // One part of the heartbeat line.
   std::string Summary() const;
-  // The robot's pose from wheel odometry (motors with encoders), for
-  // sources that have no odometry of their own; nullopt otherwise.
+  // The LiDAR's pose in the odometry frame from wheel odometry (motors with
+  // encoders: the base's pose, then the mounting pose), for sources that
+  // have no odometry of their own; nullopt otherwise.
   std::optional<tracking::SensorPose> OdometryPose() const;
 
  private:
@@ -76,6 +78,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   void NoteMotorsHealthyLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   const Clock* clock_;
+  const Rigid2 sensor_on_base_;
   const std::unique_ptr<motors::MotorInterface> motors_;
   ComponentRegistry* components_;
   mutable legd::Mutex mu_;

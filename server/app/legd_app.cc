@@ -22,6 +22,7 @@
 #include "absl/strings/match.h"
 #include "server/common/logging.h"
 #include "server/config/source_uri.h"
+#include "server/rpc/frame_transform.h"
 #include "server/rpc/proto_enums.h"
 #include "server/web/view_frame.h"
 #include "absl/strings/strip.h"
@@ -168,6 +169,13 @@ absl::Status LegdApp::StartSource() {
   } else if (parsed->scheme == "sim") {
     auto sim_uri = sim::LoadSimUri(uri);
     if (!sim_uri.ok()) return config_error(sim_uri.status());
+    // The simulated LiDAR sits at the base origin (scenario.proto RobotSpec):
+    // a configured mounting pose would misplace everything the robot sees.
+    if (const Rigid2 m = rpc::FrameTransform::SensorOnBase(config_.robot()); m.x != 0 || m.y != 0 || m.yaw != 0) {
+      return absl::InvalidArgumentError(
+          "robot.sensor_x_m, sensor_y_m, sensor_yaw_rad: the simulated LiDAR sits at the base origin; "
+          "leave them at 0 with a sim:// lidar");
+    }
     auto sim = SimSource::Create(*sim_uri, &metrics_, on_frame, on_state);
     if (!sim.ok()) return sim.status();
     source = std::move(*sim);
@@ -217,7 +225,7 @@ absl::Status LegdApp::StartFollowing(ScanSourceInterface* source) {
     return absl::InvalidArgumentError(absl::StrCat(
         "motors.uri: '", uri, "' is not supported (want auto, sim, none or roboclaw://DEVICE?...)"));
   }
-  following_ = std::make_unique<FollowingRunner>(config_.following(), std::move(m), clock_, &metrics_,
+  following_ = std::make_unique<FollowingRunner>(config_.following(), config_.robot(), std::move(m), clock_, &metrics_,
                                                  &components_, &publisher_);
   following_->Start();
   return absl::OkStatus();

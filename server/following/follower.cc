@@ -4,10 +4,11 @@
 
 namespace legd::following {
 
-Follower::Follower(const v1::FollowingConfig& config)
+Follower::Follower(const v1::FollowingConfig& config, const Rigid2& sensor_on_base)
     : cfg_(config),
+      sensor_on_base_(sensor_on_base),
       lock_(config.lock()),
-      controller_(config.controller()),
+      controller_(config.controller(), sensor_on_base),
       enabled_(config.enabled_on_start()),
       lock_on_start_pending_(config.lock().lock_on_start() == v1::LOCK_ON_START_NEAREST) {}
 
@@ -31,19 +32,19 @@ Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::Tracke
   return out;
 }
 
-std::optional<FollowTarget> Follower::Target(const LockStatus& lock, double sensor_yaw) {
+std::optional<FollowTarget> Follower::Target(const LockStatus& lock, double sensor_yaw) const {
   if (lock.state != LockState::kLocked) return std::nullopt;
   FollowTarget ft;
-  ft.x_m = lock.sensor_x;
-  ft.y_m = lock.sensor_y;
+  sensor_on_base_.Apply(lock.sensor_x, lock.sensor_y, &ft.x_m, &ft.y_m);
   // The target's speed away along the line of sight, as the robot's
   // heading sees it (× cos θ). Its speed along the robot's heading instead
   // made the robot back away from a target walking past its side.
-  const double d = std::hypot(lock.sensor_x, lock.sensor_y);
+  const double d = std::hypot(ft.x_m, ft.y_m);
   if (d > 1e-6) {
-    const double bearing = sensor_yaw + std::atan2(lock.sensor_y, lock.sensor_x);
+    const double base_yaw = sensor_yaw - sensor_on_base_.yaw;
+    const double bearing = base_yaw + std::atan2(ft.y_m, ft.x_m);
     const double away_mps = lock.vx * std::cos(bearing) + lock.vy * std::sin(bearing);
-    ft.forward_speed_mps = away_mps * lock.sensor_x / d;
+    ft.forward_speed_mps = away_mps * ft.x_m / d;
   }
   return ft;
 }

@@ -21,7 +21,9 @@ namespace legd::following {
 // its own lock from the scan thread and the RPC threads.
 class Follower {
  public:
-  explicit Follower(const v1::FollowingConfig& config);
+  // `sensor_on_base`: where the LiDAR sits on the robot (robot.sensor_*);
+  // people and scans come in its frame, the controller works in the base's.
+  Follower(const v1::FollowingConfig& config, const Rigid2& sensor_on_base);
 
   struct Output {
     VelocitySetpoint setpoint;
@@ -49,10 +51,11 @@ class Follower {
   const LockStatus& lock() const { return lock_.status(); }
 
  private:
-  // The locked target as the controller sees it (LOCKED only).
-  static std::optional<FollowTarget> Target(const LockStatus& lock, double sensor_yaw);
+  // The locked target as the controller sees it (LOCKED only), in the base frame.
+  std::optional<FollowTarget> Target(const LockStatus& lock, double sensor_yaw) const;
 
   const v1::FollowingConfig cfg_;
+  const Rigid2 sensor_on_base_;
   TargetLock lock_;
   FollowingController controller_;
   bool enabled_;

@@ -96,7 +96,8 @@ SweptPath FollowingController::Path(const perception::LaserScan& scan,
   std::optional<std::pair<double, double>> legs;
   if (target) legs = std::make_pair(target->x_m, target->y_m);
   return SweptPath(scan, cfg_.footprint_radius_m() + cfg_.stop_margin_m(),
-                   cfg_.slow_down_distance_m() + kDetourHorizonS * cfg_.max_linear_mps(), legs, kTargetLegRadiusM);
+                   cfg_.slow_down_distance_m() + kDetourHorizonS * cfg_.max_linear_mps(), legs, kTargetLegRadiusM,
+                   sensor_on_base_);
 }
 
 double FollowingController::FreeDistanceAhead(const perception::LaserScan& scan,
@@ -112,8 +113,13 @@ double FollowingController::SpeedCap(double free_m, double max_mps) const {
 
 NavigationField FollowingController::Field(const perception::LaserScan& scan, const FollowTarget& target) const {
   std::vector<std::pair<double, double>> obstacles;
+  // Onto the base (Rigid2::Apply with its sine and cosine taken once: this
+  // runs over every point of the scan).
+  const Rigid2& m = sensor_on_base_;
+  const double c = std::cos(m.yaw), s = std::sin(m.yaw);
   for (const auto& p : perception::ValidPoints(scan)) {
-    if (std::hypot(p.x - target.x_m, p.y - target.y_m) > kTargetLegRadiusM) obstacles.emplace_back(p.x, p.y);
+    const double x = m.x + c * p.x - s * p.y, y = m.y + s * p.x + c * p.y;
+    if (std::hypot(x - target.x_m, y - target.y_m) > kTargetLegRadiusM) obstacles.emplace_back(x, y);
   }
   NavigationField::Options nav;
   nav.resolution_m = kNavigationResolutionM;

@@ -6,6 +6,7 @@
 
 #include "absl/time/time.h"
 #include "legd/v1/following.pb.h"
+#include "server/common/rigid2.h"
 #include "server/following/navigation_field.h"
 #include "server/following/swept_path.h"
 #include "server/perception/laser_scan.h"
@@ -42,8 +43,9 @@ struct VelocitySetpoint {
   LimitReason limit_reason = LimitReason::kNone;
 };
 
-// The locked target as the controller needs it, in the robot frame (the
-// LiDAR sits at the base origin).
+// The locked target as the controller needs it, in the robot's base frame
+// (x forward from the base origin, the centre of the footprint and of turns
+// in place).
 struct FollowTarget {
   double x_m = 0, y_m = 0;
   // The target's own speed away along the line of sight (fixed frame),
@@ -56,10 +58,13 @@ struct FollowTarget {
 // model (Eq. 9) as a spring-damper that holds the safe distance L_s and
 // turns towards the target, then the limits (speed, acceleration, turn
 // rate), then the stop zone from the scan. Run once per scan; pure, time
-// comes with each call.
+// comes with each call. Scans are in the LiDAR's frame and the controller
+// works in the base's: `sensor_on_base` is where the LiDAR sits on the base
+// (robot.sensor_*; the default, at the base origin looking ahead).
 class FollowingController {
  public:
-  explicit FollowingController(const v1::FollowingControllerConfig& config) : cfg_(config) {}
+  explicit FollowingController(const v1::FollowingControllerConfig& config, const Rigid2& sensor_on_base = {})
+      : cfg_(config), sensor_on_base_(sensor_on_base) {}
 
   // `target` empty: decelerate to a stop within the acceleration limits.
   VelocitySetpoint Update(absl::Time t, const std::optional<FollowTarget>& target,
@@ -99,6 +104,7 @@ class FollowingController {
                                      double cap_mps) const;
 
   const v1::FollowingControllerConfig cfg_;
+  const Rigid2 sensor_on_base_;
   double v_ = 0, w_ = 0;
   double turn_left_rad_ = 0;  // of a turn in place chosen as a detour
   std::optional<absl::Time> last_;

@@ -40,17 +40,24 @@ double ArcContact(double x, double y, double c, double curvature) {
 }  // namespace
 
 SweptPath::SweptPath(const perception::LaserScan& scan, double clearance_m, double lookahead_m,
-                     std::optional<std::pair<double, double>> ignore, double ignore_radius_m)
+                     std::optional<std::pair<double, double>> ignore, double ignore_radius_m,
+                     const Rigid2& sensor_on_base)
     : clearance_m_(clearance_m) {
   const size_t n = scan.ranges_m.size();
+  const double reach_m = lookahead_m + clearance_m;
+  // No point beyond this range from the LiDAR comes within reach of the base.
+  const double max_range_m = reach_m + std::hypot(sensor_on_base.x, sensor_on_base.y);
   for (size_t i = 0; i < n; ++i) {
     const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
-    // Any beam within 30° of straight back counts as seeing behind, with a
-    // return or without (no return: nothing there).
-    if (std::cos(a) < -0.866) sees_behind_ = true;
+    // The beam's direction on the base. Any beam within 30° of the base's
+    // straight back counts as seeing behind, with a return or without (no
+    // return: nothing there).
+    const double base_a = a + sensor_on_base.yaw;
+    if (std::cos(base_a) < -0.866) sees_behind_ = true;
     const float r = scan.ranges_m[i];
-    if (!std::isfinite(r) || r < scan.range_min_m || r > lookahead_m + clearance_m) continue;
-    const double x = r * std::cos(a), y = r * std::sin(a);
+    if (!std::isfinite(r) || r < scan.range_min_m || r > max_range_m) continue;
+    const double x = sensor_on_base.x + r * std::cos(base_a), y = sensor_on_base.y + r * std::sin(base_a);
+    if (x * x + y * y > reach_m * reach_m) continue;
     if (ignore && std::hypot(x - ignore->first, y - ignore->second) < ignore_radius_m) continue;
     points_.emplace_back(x, y);
   }

@@ -4,22 +4,26 @@
 #include <utility>
 #include <vector>
 
+#include "server/common/rigid2.h"
 #include "server/perception/laser_scan.h"
 
 namespace legd::following {
 
 // The stop zone of FollowingController: the scan points that could block
-// the robot, in the robot frame (the LiDAR at the base origin, x forward),
+// the robot, in the robot's base frame (x forward from the base origin),
 // and how far the robot's circular footprint can travel along a circular
 // arc, forwards or backwards, before it touches one. A circle turns in place
 // without sweeping anything new, so only travel is checked. Pure.
 class SweptPath {
  public:
   // `clearance_m`: the footprint's radius plus the margin to keep. Points
-  // within `ignore_radius_m` of `ignore` (the target's legs) and beyond
-  // `lookahead_m` of the footprint are dropped.
+  // within `ignore_radius_m` of `ignore` (the target's legs, base frame) and
+  // beyond `lookahead_m` of the footprint are dropped. `sensor_on_base`: the
+  // LiDAR's mounting pose (robot.sensor_*), which takes scan points into the
+  // base frame.
   SweptPath(const perception::LaserScan& scan, double clearance_m, double lookahead_m,
-            std::optional<std::pair<double, double>> ignore, double ignore_radius_m);
+            std::optional<std::pair<double, double>> ignore, double ignore_radius_m,
+            const Rigid2& sensor_on_base = {});
 
   // Distance the footprint's centre can travel along the arc of signed
   // curvature `curvature_per_m` (positive turns left) before the clearance

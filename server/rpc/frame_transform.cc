@@ -4,19 +4,11 @@
 
 namespace legd::rpc {
 
-void Rigid2::Apply(double px, double py, double* ox, double* oy) const {
-  Rotate(px, py, ox, oy);
-  *ox += x;
-  *oy += y;
-}
-
-void Rigid2::Rotate(double vx, double vy, double* ox, double* oy) const {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  *ox = c * vx - s * vy;
-  *oy = s * vx + c * vy;
-}
-
 FrameTransform::FrameTransform(const v1::RobotConfig& robot) : robot_(robot) {}
+
+Rigid2 FrameTransform::SensorOnBase(const v1::RobotConfig& robot) {
+  return Rigid2{robot.sensor_x_m(), robot.sensor_y_m(), robot.sensor_yaw_rad()};
+}
 
 int FrameTransform::Index(v1::CoordinateFrame frame) {
   switch (frame) {
@@ -42,7 +34,7 @@ TargetFrame FrameTransform::For(v1::CoordinateFrame frame,
   TargetFrame t;
   switch (Index(frame)) {
     case 1:
-      t.from_sensor = Rigid2{robot_.sensor_x_m(), robot_.sensor_y_m(), robot_.sensor_yaw_rad()};
+      t.from_sensor = SensorOnBase(robot_);
       t.frame_id = robot_.base_frame_id();
       break;
     case 2:

@@ -5,17 +5,11 @@
 
 #include "legd/v1/config.pb.h"
 #include "legd/v1/streams.pb.h"
+#include "server/common/rigid2.h"
 #include "server/following/target_lock.h"
 #include "server/tracking/people_tracker.h"
 
 namespace legd::rpc {
-
-// A 2D rigid transform: p' = R(yaw) p + (x, y).
-struct Rigid2 {
-  double x = 0, y = 0, yaw = 0;
-  void Apply(double px, double py, double* ox, double* oy) const;
-  void Rotate(double vx, double vy, double* ox, double* oy) const;
-};
 
 // Where a client wants positions: the transform from the scan's sensor
 // frame into the requested frame, and that frame's name.
@@ -33,6 +27,8 @@ struct TargetFrame {
 class FrameTransform {
  public:
   explicit FrameTransform(const v1::RobotConfig& robot);
+  // The LiDAR's mounting pose on the base (robot.sensor_*).
+  static Rigid2 SensorOnBase(const v1::RobotConfig& robot);
 
   TargetFrame For(v1::CoordinateFrame frame, const std::optional<tracking::SensorPose>& sensor) const;
 

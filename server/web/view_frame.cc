@@ -17,7 +17,7 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
                               const v1::FollowingConfig& following) {
   using nlohmann::json;
   const rpc::TargetFrame base = frames.For(v1::FRAME_BASE, in.sensor_pose);
-  const rpc::Rigid2 vel{0, 0, base.fixed_to_frame_yaw};
+  const Rigid2 vel{0, 0, base.fixed_to_frame_yaw};
   json j;
   j["scan_sequence"] = in.scan_sequence;
   j["frame_id"] = base.frame_id;
@@ -25,12 +25,8 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
   {
     const rpc::TargetFrame odom = frames.For(v1::FRAME_ODOM, in.sensor_pose);
     // base -> fixed = (sensor -> fixed) * (base -> sensor) = odom.from_sensor * inverse(mount).
-    const rpc::Rigid2& m = base.from_sensor;
-    double ix, iy;
-    rpc::Rigid2{0, 0, -m.yaw}.Rotate(-m.x, -m.y, &ix, &iy);
-    double px, py;
-    odom.from_sensor.Apply(ix, iy, &px, &py);
-    j["pose"] = {{"x", Mm(px)}, {"y", Mm(py)}, {"yaw", odom.from_sensor.yaw - m.yaw}};
+    const Rigid2 p = odom.from_sensor * base.from_sensor.Inverse();
+    j["pose"] = {{"x", Mm(p.x)}, {"y", Mm(p.y)}, {"yaw", p.yaw}};
   }
 
   // Points, coloured by cluster: parallel arrays (x, y, cluster index or -1).

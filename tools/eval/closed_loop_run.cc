@@ -58,7 +58,8 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
   PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
   v1::FollowingConfig following = config.following();
   following.set_enabled_on_start(true);
-  following::Follower follower(following);
+  // The simulated LiDAR sits at the base origin (scenario.proto RobotSpec).
+  following::Follower follower(following, Rigid2{});
   sim::SimSession session(scenario, seed);
   const uint32_t target_id = scenario.target_id();
   const double ls = following.controller().safe_distance_m();

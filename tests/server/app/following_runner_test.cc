@@ -4,7 +4,9 @@
 #include "server/app/following_runner.h"
 
 #include <atomic>
+#include <cmath>
 
+#include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "server/config/config_validator.h"
 #include "server/testing/fake_clock.h"
@@ -34,7 +36,7 @@ class FollowingRunnerTest : public ::testing::Test {
   FollowingRunnerTest() : metrics_(metrics::CreateNullRegistry()), components_(&clock_, metrics_.get()) {
     v1::DaemonConfig config;
     MaterializeDefaults(&config);
-    runner_ = std::make_unique<FollowingRunner>(config.following(), std::make_unique<FlakyMotors>(&fail_every_),
+    runner_ = std::make_unique<FollowingRunner>(config.following(), config.robot(), std::make_unique<FlakyMotors>(&fail_every_),
                                                 &clock_, metrics_.get(), &components_);
     runner_->Start();
   }
@@ -96,6 +98,59 @@ TEST_F(FollowingRunnerTest, IntermittentErrorsKeepTheFault) {
   }
   EXPECT_EQ(Motors(), v1::COMPONENT_STATE_FAILED);
   EXPECT_TRUE(WaitForFaultReason(true));
+}
+
+// Wheels with encoders whose travel the test sets.
+class EncoderMotors final : public motors::MotorInterface {
+ public:
+  EncoderMotors(std::atomic<double>* left_m, std::atomic<double>* right_m) : left_m_(left_m), right_m_(right_m) {}
+  absl::Status SetWheelSpeeds(double, double) override { return absl::OkStatus(); }
+  std::string Describe() const override { return "encoders"; }
+  absl::StatusOr<WheelTravel> ReadWheelTravel() override { return WheelTravel{left_m_->load(), right_m_->load()}; }
+
+ private:
+  std::atomic<double>* left_m_;
+  std::atomic<double>* right_m_;
+};
+
+// Scans from a LiDAR without odometry of its own get the wheels' pose: the
+// base's pose from the encoders, then where the LiDAR sits on the base.
+TEST(FollowingRunnerOdometryTest, TheLidarsPoseIsTheBasesPoseThenTheMount) {
+  testing::FakeClock clock;
+  auto metrics = metrics::CreateNullRegistry();
+  ComponentRegistry components(&clock, metrics.get());
+  v1::DaemonConfig config;
+  MaterializeDefaults(&config);
+  config.mutable_robot()->set_sensor_x_m(0.2);
+  config.mutable_robot()->set_sensor_yaw_rad(M_PI / 2);  // looking left
+  std::atomic<double> left{0}, right{0};
+  FollowingRunner runner(config.following(), config.robot(), std::make_unique<EncoderMotors>(&left, &right), &clock,
+                         metrics.get(), &components);
+  runner.Start();
+  // Polls (the loop reads the encoders at 20 Hz) until the pose is near.
+  const auto pose_near = [&](double x, double y, double yaw) {
+    for (int i = 0; i < 300; ++i) {
+      const auto p = runner.OdometryPose();
+      if (p && std::hypot(p->x - x, p->y - y) < 1e-6 && std::abs(std::remainder(p->yaw - yaw, 2 * M_PI)) < 1e-6) {
+        return true;
+      }
+      absl::SleepFor(absl::Milliseconds(5));
+    }
+    const auto p = runner.OdometryPose();
+    ADD_FAILURE() << "pose " << (p ? absl::StrCat(p->x, ", ", p->y, ", ", p->yaw) : "none") << ", want " << x
+                  << ", " << y << ", " << yaw;
+    return false;
+  };
+  EXPECT_TRUE(pose_near(0.2, 0, M_PI / 2)) << "at the start: the mount itself";
+  left = 1.0;
+  right = 1.0;  // one metre straight on
+  EXPECT_TRUE(pose_near(1.2, 0, M_PI / 2));
+  // A quarter turn left on the spot: the LiDAR swings round the base.
+  const double half_track = config.following().controller().track_width_m() / 2;
+  left = 1.0 - half_track * M_PI / 2;
+  right = 1.0 + half_track * M_PI / 2;
+  EXPECT_TRUE(pose_near(1.0, 0.2, M_PI));
+  runner.Stop();
 }
 
 }  // namespace

@@ -75,5 +75,30 @@ TEST(SweptPathTest, ReversingAndTheTargetsLegs) {
   EXPECT_FALSE(SweptPath(front, kClearance, 5, std::nullopt, 0).sees_behind());
 }
 
+// The footprint is round the base origin, not the LiDAR: scan points are
+// taken onto the base by the mounting pose.
+TEST(SweptPathTest, TheMountingPoseTakesScanPointsOntoTheBase) {
+  // 0.3 m ahead of the base: a post 1 m ahead of the LiDAR is 1.3 m ahead
+  // of the footprint's centre.
+  const SweptPath ahead(ScanOf({{1.0, 0.0}}), kClearance, 5, std::nullopt, 0, Rigid2{0.3, 0, 0});
+  EXPECT_NEAR(ahead.FreeLength(0, true), 1.3 - kClearance, 0.01);
+  // Looking backwards from 0.2 m behind the base: 1 m ahead of the LiDAR
+  // is 1.2 m behind the robot.
+  const SweptPath back(ScanOf({{1.0, 0.0}}), kClearance, 5, std::nullopt, 0, Rigid2{-0.2, 0, M_PI});
+  EXPECT_TRUE(std::isinf(back.FreeLength(0, true)));
+  EXPECT_NEAR(back.FreeLength(0, false), 1.2 - kClearance, 0.01);
+  // A LiDAR that covers only its own front half sees behind the robot when
+  // it faces backwards, and not ahead of it.
+  perception::LaserScan half = ScanOf({});
+  half.angle_min_rad = -M_PI / 2;
+  half.angle_increment_rad = M_PI / 180;
+  half.ranges_m.assign(181, std::nanf(""));
+  EXPECT_TRUE(SweptPath(half, kClearance, 5, std::nullopt, 0, Rigid2{0, 0, M_PI}).sees_behind());
+  // The target's legs to ignore are given on the base too.
+  const SweptPath legs(ScanOf({{1.0, 0.05}, {1.0, -0.05}}), kClearance, 5, std::make_pair(1.3, 0.0), 0.35,
+                       Rigid2{0.3, 0, 0});
+  EXPECT_TRUE(std::isinf(legs.FreeLength(0, true)));
+}
+
 }  // namespace
 }  // namespace legd::following
