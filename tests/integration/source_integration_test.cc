@@ -8,8 +8,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "client/legd_client.h"
@@ -17,6 +19,8 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "server/common/mutex.h"
+#include "server/common/rigid2.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/metrics_text.h"
 
@@ -173,13 +177,14 @@ TEST(CaptureSourceIntegrationTest, LoopedR2000CaptureStreamsScans) {
 }
 
 // Starts r2000-emulator and reads back its HTTP port.
-std::unique_ptr<testing::Subprocess> StartEmulator(const std::string& dir, int port, int* bound) {
+std::unique_ptr<testing::Subprocess> StartEmulator(const std::string& dir, int port, int* bound,
+                                                   const std::string& scenario = "") {
   const std::string ready = dir + "/emulator.json";
   std::filesystem::remove(ready);
-  auto p = std::make_unique<testing::Subprocess>(
-      std::vector<std::string>{testing::BinaryPath("r2000-emulator"), "--http_port=" + std::to_string(port),
-                               "--ready_file=" + ready},
-      dir);
+  std::vector<std::string> args{testing::BinaryPath("r2000-emulator"), "--http_port=" + std::to_string(port),
+                                "--ready_file=" + ready};
+  if (!scenario.empty()) args.push_back("--scenario=" + scenario);
+  auto p = std::make_unique<testing::Subprocess>(args, dir);
   for (int i = 0; i < 200 && !std::filesystem::exists(ready); ++i) absl::SleepFor(absl::Milliseconds(20));
   *bound = nlohmann::json::parse(testing::ReadFile(ready))["http_port"].get<int>();
   return p;
@@ -328,6 +333,130 @@ TEST(FollowingIntegrationTest, LegdDrivesARoboClawAndLeavesItStopped) {
   const auto w = (*emu)->wheels();
   EXPECT_EQ(w.last_commanded_qpps[0], 0);
   EXPECT_EQ(w.last_commanded_qpps[1], 0);
+  std::filesystem::remove_all(dir);
+}
+
+// The LiDAR's pose in the odometry frame that a frame's clusters imply: the
+// rigid transform taking their sensor-frame positions (the same scan's
+// FRAME_SENSOR frame, clusters matched by id) onto their odom positions,
+// from the two clusters farthest apart.
+std::optional<Rigid2> ImpliedSensorPose(const v1::LegClusterFrame& sensor, const v1::LegClusterFrame& odom) {
+  std::map<uint32_t, std::pair<double, double>> in_sensor;
+  for (const auto& c : sensor.clusters()) in_sensor[c.id()] = {c.x_m(), c.y_m()};
+  double best = 0;
+  std::optional<Rigid2> pose;
+  for (const auto& a : odom.clusters()) {
+    for (const auto& b : odom.clusters()) {
+      if (!in_sensor.count(a.id()) || !in_sensor.count(b.id())) continue;
+      const auto [sax, say] = in_sensor[a.id()];
+      const auto [sbx, sby] = in_sensor[b.id()];
+      const double d = std::hypot(sbx - sax, sby - say);
+      if (d <= best) continue;
+      best = d;
+      const double yaw = std::atan2(b.y_m() - a.y_m(), b.x_m() - a.x_m()) - std::atan2(sby - say, sbx - sax);
+      Rigid2 r{0, 0, yaw};
+      double rx, ry;
+      r.Rotate(sax, say, &rx, &ry);
+      r.x = a.x_m() - rx;
+      r.y = a.y_m() - ry;
+      pose = r;
+    }
+  }
+  return pose;
+}
+
+// A live LiDAR brings no odometry: its scans are posed by the RoboClaw's
+// encoders and the mounting pose. legd follows a person pacing in front of
+// a LiDAR that never moves (the emulators are not coupled), so the wheels
+// turn while the scene stands still; the pose the clusters' FRAME_ODOM
+// positions imply must start at the mount and travel with the wheels.
+TEST(FollowingIntegrationTest, ALiveLidarsScansArePosedByTheWheelsAndTheMount) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string scenario = dir + "/pacing.textproto";
+  std::ofstream(scenario) << R"pb(
+    name: "pacing"
+    target_id: 1
+    lidar { samples_per_scan: 900 scan_frequency_hz: 20 range_noise_m: 0.01 max_range_m: 30 }
+    walls { from { x_m: -4 y_m: -4 } to { x_m: 8 y_m: -4 } }
+    walls { from { x_m: 8 y_m: -4 } to { x_m: 8 y_m: 4 } }
+    walls { from { x_m: 8 y_m: 4 } to { x_m: -4 y_m: 4 } }
+    walls { from { x_m: -4 y_m: 4 } to { x_m: -4 y_m: -4 } }
+    circles { center { x_m: 4 y_m: 2.5 } radius_m: 0.15 }
+    people { id: 1 speed_mps: 0.6 path { waypoints { x_m: 2.5 y_m: -1.2 } waypoints { x_m: 2.5 y_m: 1.2 } loop: true } }
+  )pb";
+  int port = 0;
+  auto emulator = StartEmulator(dir, 0, &port, scenario);
+  auto motors = roboclaw::RoboClawEmulator::Start();
+  ASSERT_TRUE(motors.ok()) << motors.status();
+  const std::string cfg = dir + "/legd.textproto";
+  // Following off until both streams run, so their first scans are at rest.
+  std::ofstream(cfg) << "following { enabled_on_start: false lock { lock_on_start: LOCK_ON_START_NEAREST } }\n"
+                        "robot { sensor_x_m: 0.2 }\n";
+  auto daemon = testing::DaemonProcess::Start(
+      dir, {"--config=" + cfg,
+            absl::StrCat("--lidar=r2000://127.0.0.1:", port, "?scan_frequency_hz=20&samples_per_scan=900"),
+            "--motors=roboclaw://" + (*motors)->device() + "?serial_timeout_ms=300"});
+  ASSERT_TRUE(daemon.ok()) << daemon.status();
+
+  // Both frames of every scan for 4 s.
+  std::map<uint64_t, v1::LegClusterFrame> in_sensor, in_odom;
+  legd::Mutex mu;
+  const auto watch = [&](v1::CoordinateFrame frame, std::map<uint64_t, v1::LegClusterFrame>* into) {
+    client::LegdClient c((*daemon)->grpc_address(), absl::Seconds(5));
+    v1::StreamLegClustersRequest r;
+    r.set_frame(frame);
+    (void)c.WatchLegClusters(
+        r,
+        [&](const v1::LegClusterFrame& f) {
+          legd::MutexLock l(&mu);
+          (*into)[f.scan_sequence()] = f;
+          return true;
+        },
+        absl::Seconds(4));
+  };
+  std::thread sensor_reader(watch, v1::FRAME_SENSOR, &in_sensor);
+  std::thread odom_reader(watch, v1::FRAME_ODOM, &in_odom);
+  const auto both_streaming = [&] {
+    legd::MutexLock l(&mu);
+    for (const auto& [seq, f] : in_odom) {
+      if (in_sensor.count(seq)) return true;
+    }
+    return false;
+  };
+  for (int i = 0; i < 200 && !both_streaming(); ++i) absl::SleepFor(absl::Milliseconds(10));
+  ASSERT_TRUE(both_streaming());
+  client::LegdClient control((*daemon)->grpc_address(), absl::Seconds(5));
+  ASSERT_TRUE(control.SetFollowing(true).ok());
+  sensor_reader.join();
+  odom_reader.join();
+  const auto w = (*motors)->wheels();
+  (*daemon)->process().Signal(SIGTERM);
+  ASSERT_TRUE((*daemon)->process().Wait(absl::Seconds(3)).has_value());
+
+  std::vector<std::pair<uint64_t, Rigid2>> poses;
+  for (const auto& [seq, f] : in_odom) {
+    EXPECT_EQ(f.frame_id(), "odom") << "scan " << seq << " has a pose from the wheels";
+    if (!in_sensor.count(seq)) continue;
+    if (auto p = ImpliedSensorPose(in_sensor.at(seq), f)) poses.emplace_back(seq, *p);
+  }
+  ASSERT_GE(poses.size(), 20u);
+  // The first scans: the robot still at the odometry origin, the LiDAR
+  // 0.2 m ahead of it.
+  const Rigid2& first = poses.front().second;
+  EXPECT_NEAR(first.x, 0.2, 0.03) << "scan " << poses.front().first;
+  EXPECT_NEAR(first.y, 0.0, 0.03);
+  EXPECT_NEAR(std::remainder(first.yaw, 2 * M_PI), 0.0, 0.03);
+  // Then it travelled with the wheels: at most as far as they rolled
+  // (2048 counts per motor turn, 30:1, 0.08 m wheels), and a good part of it.
+  const Rigid2& last = poses.back().second;
+  const double moved_m = std::hypot(last.x - first.x, last.y - first.y);
+  const double rolled_m = 0.5 * static_cast<double>(w.encoder[0] + w.encoder[1]) / (2048.0 * 30) * 2 * M_PI * 0.08;
+  std::cout << poses.size() << " scans posed; first (" << first.x << ", " << first.y << ", " << first.yaw
+            << "), last (" << last.x << ", " << last.y << ", " << last.yaw << "); moved " << moved_m
+            << " m, wheels rolled " << rolled_m << " m\n";
+  EXPECT_GT(rolled_m, 0.5) << "legd drove the wheels";
+  EXPECT_GT(moved_m, 0.4 * rolled_m) << "rolled " << rolled_m << " m";
+  EXPECT_LT(moved_m, rolled_m + 0.05) << "rolled " << rolled_m << " m";
   std::filesystem::remove_all(dir);
 }
 
