@@ -15,7 +15,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "client/legd_client.h"
+#include "drivers/roboclaw/packet.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
+#include "drivers/roboclaw/roboclaw_motors.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
@@ -446,11 +448,16 @@ TEST(FollowingIntegrationTest, ALiveLidarsScansArePosedByTheWheelsAndTheMount) {
   EXPECT_NEAR(first.x, 0.2, 0.03) << "scan " << poses.front().first;
   EXPECT_NEAR(first.y, 0.0, 0.03);
   EXPECT_NEAR(std::remainder(first.yaw, 2 * M_PI), 0.0, 0.03);
-  // Then it travelled with the wheels: at most as far as they rolled
-  // (2048 counts per motor turn, 30:1, 0.08 m wheels), and a good part of it.
+  // Then it travelled with the wheels: at most as far as they rolled (the
+  // driver's default counts per turn, gearing and wheel radius), and a good
+  // part of it.
   const Rigid2& last = poses.back().second;
   const double moved_m = std::hypot(last.x - first.x, last.y - first.y);
-  const double rolled_m = 0.5 * static_cast<double>(w.encoder[0] + w.encoder[1]) / (2048.0 * 30) * 2 * M_PI * 0.08;
+  const roboclaw::RoboClawOptions o;
+  const auto metres = [&](int64_t counts) {
+    return roboclaw::CountsToMetres(counts, o.wheel_radius_m, o.counts_per_rev, o.gear_ratio);
+  };
+  const double rolled_m = 0.5 * (metres(w.encoder[0]) + metres(w.encoder[1]));
   std::cout << poses.size() << " scans posed; first (" << first.x << ", " << first.y << ", " << first.yaw
             << "), last (" << last.x << ", " << last.y << ", " << last.yaw << "); moved " << moved_m
             << " m, wheels rolled " << rolled_m << " m\n";
