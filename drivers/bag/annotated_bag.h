@@ -6,6 +6,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "server/common/clock.h"
 #include "server/evaluation/clear_mot.h"
 #include "server/perception/laser_scan.h"
 #include "server/tracking/people_tracker.h"
@@ -30,6 +31,16 @@ struct AnnotatedFrame {
   // sensors); InfinitePast for recordings, whose stamps are from another
   // day - latency is then measured from when the frame was replayed.
   absl::Time completed_time = absl::InfinitePast();
+  // When the scan arrived, on this host's monotonic clock: stamped by the
+  // source when the read that completed it returned (live sensors) or when
+  // it was handed on (recordings, the simulation). Motion safety ages data
+  // from here and from nothing the sensor says. Unset (MonoTime()): the
+  // daemon stamps the frame when it receives it.
+  MonoTime arrival;
+  // The scan period the source configured its sensor for (R2000: 1 /
+  // scan_frequency_hz); zero when the source sets none (recordings), and
+  // the period is then measured from arrivals.
+  absl::Duration nominal_scan_period = absl::ZeroDuration();
 };
 
 struct AnnotatedDataset {

@@ -1,20 +1,62 @@
 #pragma once
 
+#include <chrono>
+
+#include "absl/time/clock.h"
 #include "absl/time/time.h"
 
 namespace legd {
 
+// A reading of the host's monotonic clock (std::chrono::steady_clock,
+// CLOCK_MONOTONIC on Linux): it never steps when NTP or an operator sets
+// the date, and it means nothing outside this process. Every timeout and
+// every freshness decision that can move the wheels is taken on it. Its
+// own type, not absl::Time, so that a wall-clock or sensor time cannot be
+// passed where it is wanted.
+class MonoTime {
+ public:
+  constexpr MonoTime() = default;  // the clock's epoch
+  static constexpr MonoTime FromEpoch(absl::Duration since_epoch) { return MonoTime(since_epoch); }
+  constexpr absl::Duration since_epoch() const { return d_; }
+
+  friend constexpr absl::Duration operator-(MonoTime a, MonoTime b) { return a.d_ - b.d_; }
+  friend constexpr MonoTime operator+(MonoTime t, absl::Duration d) { return MonoTime(t.d_ + d); }
+  friend constexpr MonoTime operator-(MonoTime t, absl::Duration d) { return MonoTime(t.d_ - d); }
+  MonoTime& operator+=(absl::Duration d) {
+    d_ += d;
+    return *this;
+  }
+  friend constexpr bool operator==(MonoTime a, MonoTime b) { return a.d_ == b.d_; }
+  friend constexpr bool operator!=(MonoTime a, MonoTime b) { return a.d_ != b.d_; }
+  friend constexpr bool operator<(MonoTime a, MonoTime b) { return a.d_ < b.d_; }
+  friend constexpr bool operator<=(MonoTime a, MonoTime b) { return a.d_ <= b.d_; }
+  friend constexpr bool operator>(MonoTime a, MonoTime b) { return a.d_ > b.d_; }
+  friend constexpr bool operator>=(MonoTime a, MonoTime b) { return a.d_ >= b.d_; }
+
+ private:
+  constexpr explicit MonoTime(absl::Duration d) : d_(d) {}
+  absl::Duration d_;
+};
+
 // Anything that needs "now" takes a Clock, so tests drive time by hand.
+// Two readings: the wall clock for stamps that people and clients read
+// (status, the API, logs), and the monotonic clock for deciding anything
+// by elapsed time.
 class Clock {
  public:
   virtual ~Clock() = default;
   virtual absl::Time Now() const = 0;
+  virtual MonoTime Monotonic() const = 0;
 };
 
-// Wall-clock time (absl::Now()).
+// The host's clocks: absl::Now() and std::chrono::steady_clock.
 class RealClock final : public Clock {
  public:
   absl::Time Now() const override { return absl::Now(); }
+  MonoTime Monotonic() const override { return SteadyNow(); }
+  static MonoTime SteadyNow() {
+    return MonoTime::FromEpoch(absl::FromChrono(std::chrono::steady_clock::now().time_since_epoch()));
+  }
 };
 
 }  // namespace legd
