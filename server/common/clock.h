@@ -19,9 +19,9 @@ class MonoTime {
   static constexpr MonoTime FromEpoch(absl::Duration since_epoch) { return MonoTime(since_epoch); }
   constexpr absl::Duration since_epoch() const { return d_; }
 
-  friend constexpr absl::Duration operator-(MonoTime a, MonoTime b) { return a.d_ - b.d_; }
-  friend constexpr MonoTime operator+(MonoTime t, absl::Duration d) { return MonoTime(t.d_ + d); }
-  friend constexpr MonoTime operator-(MonoTime t, absl::Duration d) { return MonoTime(t.d_ - d); }
+  friend absl::Duration operator-(MonoTime a, MonoTime b) { return a.d_ - b.d_; }
+  friend MonoTime operator+(MonoTime t, absl::Duration d) { return MonoTime(t.d_ + d); }
+  friend MonoTime operator-(MonoTime t, absl::Duration d) { return MonoTime(t.d_ - d); }
   MonoTime& operator+=(absl::Duration d) {
     d_ += d;
     return *this;
