@@ -286,6 +286,7 @@ legd_test(following_test LABELS unit TIMEOUT 600 ARGS --gtest_filter=-${closed_l
   server/following/dense_scan_detection_test.cc
   server/following/walled_room_detection_test.cc
   server/following/follower_test.cc
+  server/following/setpoint_guard_test.cc
   server/following/following_controller_test.cc
   server/following/navigation_field_test.cc
   server/following/swept_path_test.cc

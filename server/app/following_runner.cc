@@ -16,6 +16,23 @@ constexpr absl::Duration kLoopPeriod = absl::Milliseconds(10);
 // long: the device is back (E-stop released, cable replugged), not merely
 // answering one packet in between errors. Motion then restarts from rest.
 constexpr absl::Duration kFaultClearAfter = absl::Milliseconds(500);
+// How long an e-stop waits for the motion loop to write its zero: a
+// RoboClaw write with its retries and deadlines takes well under this; a
+// loop that takes longer is reported, not waited for.
+constexpr absl::Duration kStopAnswerTimeout = absl::Seconds(1);
+// Motion-loop periods and e-stop-to-zero times: 1 ms to 1 s.
+const std::vector<double> kMotionBuckets = {1e-3, 2.5e-3, 5e-3, 7.5e-3, 1e-2, 1.1e-2, 1.25e-2, 1.5e-2,
+                                            2e-2, 3e-2, 5e-2, 0.1, 0.25, 1};
+
+// Whether `a` and `b` are the same command for clients: the loop's zeros
+// carry the loop's time, which changes every tick.
+bool SameCommand(const following::VelocitySetpoint& a, const following::VelocitySetpoint& b) {
+  return a.scan_sequence == b.scan_sequence && a.limit_reason == b.limit_reason &&
+         a.linear_mps == b.linear_mps && a.angular_radps == b.angular_radps &&
+         a.left_wheel_mps == b.left_wheel_mps && a.right_wheel_mps == b.right_wheel_mps;
+}
+
+bool IsZero(const following::VelocitySetpoint& s) { return s.left_wheel_mps == 0 && s.right_wheel_mps == 0; }
 
 }  // namespace
 
@@ -24,12 +41,14 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
                                  metrics::Registry* m, ComponentRegistry* components,
                                  following::FollowingListener* listener)
     : clock_(clock),
+      wall_anchor_(clock->Now()),
+      mono_anchor_(clock->Monotonic()),
       sensor_on_base_(rpc::FrameTransform::SensorOnBase(robot)),
       motors_(std::move(motors)),
       components_(components),
+      listener_(listener),
       follower_(config, sensor_on_base_),
       guard_(config.controller().setpoint_timeout_scan_periods()),
-      listener_(listener),
       odometry_(config.controller().track_width_m()),
       lock_state_(m->NewGaugeFamily("legd_lock_state",
                                     "Target lock: 0 UNLOCKED, 1 LOCKED, 2 OCCLUDED, 3 LOST")->Add({})),
@@ -42,12 +61,23 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
       motor_fault_(m->NewGaugeFamily("legd_motor_fault",
                                      "1 while a motor fault holds the wheels at zero, else 0")->Add({})),
       setpoint_age_(m->NewGaugeFamily("legd_setpoint_age_seconds",
-                                      "Age of the latest scan's setpoint when the motor loop last ran")
+                                      "Time since the latest scan arrived when the motor loop last ran "
+                                      "(host monotonic clock)")
                         ->Add({})),
       follow_latency_(m->NewHistogramFamily("legd_stage_latency_seconds",
                                             "Wall-clock time of each per-scan stage",
                                             metrics::kStageLatencyBuckets)
-                          ->Add({{"stage", "follow"}})) {
+                          ->Add({{"stage", "follow"}})),
+      loop_period_(m->NewHistogramFamily("legd_motion_loop_period_seconds",
+                                         "Time between the starts of consecutive motion-loop ticks "
+                                         "(nominally 10 ms)",
+                                         kMotionBuckets)
+                       ->Add({})),
+      stop_latency_(m->NewHistogramFamily("legd_emergency_stop_seconds",
+                                          "From an e-stop request to its zero written to the motors",
+                                          kMotionBuckets)
+                        ->Add({})) {
+  if (listener_ != nullptr) relay_.emplace(listener_);
   components_->Set("motors", v1::COMPONENT_STATE_STARTING, motors_->Describe());
 }
 
@@ -60,81 +90,101 @@ void FollowingRunner::Start() {
 
 void FollowingRunner::Stop() {
   {
-    legd::MutexLock l(&mu_);
+    legd::MutexLock l(&motion_mu_);
     guard_.Shutdown();
     stop_ = true;
   }
   if (thread_.joinable()) thread_.join();
+  {
+    // A loop never started answers waiting e-stops too.
+    legd::MutexLock l(&motion_mu_);
+    loop_done_ = true;
+  }
+  // The shutdown's zero, the last setpoint, reaches the subscribers.
+  if (relay_) relay_->Stop();
 }
-
-namespace {
-
-// Whether `a` and `b` are the same command for clients: the loop's zeros
-// carry the loop's time, which changes every tick.
-bool SameCommand(const following::VelocitySetpoint& a, const following::VelocitySetpoint& b) {
-  return a.scan_sequence == b.scan_sequence && a.limit_reason == b.limit_reason &&
-         a.linear_mps == b.linear_mps && a.angular_radps == b.angular_radps &&
-         a.left_wheel_mps == b.left_wheel_mps && a.right_wheel_mps == b.right_wheel_mps;
-}
-
-}  // namespace
 
 void FollowingRunner::Loop() {
   std::optional<following::VelocitySetpoint> published;
+  std::optional<MonoTime> last_start;
   for (int tick = 0;; ++tick) {
-    following::VelocitySetpoint cmd;
-    bool stopping;
-    {
-      legd::MutexLock l(&mu_);
-      const absl::Time now = clock_->Now();
-      cmd = guard_.Command(now);
-      stopping = stop_;
-      if (auto t = guard_.latest_time()) setpoint_age_->Set(absl::ToDoubleSeconds(now - *t));
-    }
-    // Outside the lock: a serial write may take a few milliseconds.
-    const absl::Status s = motors_->SetWheelSpeeds(cmd.left_wheel_mps, cmd.right_wheel_mps);
-    {
-      legd::MutexLock l(&mu_);
-      sent_ = cmd;
-      if (!s.ok()) {
-        SetDriverFaultLocked(s);
-      } else {
-        NoteMotorsHealthyLocked();
-      }
-    }
-    if (listener_ != nullptr && (!published || !SameCommand(*published, cmd))) {
-      listener_->OnSetpoint(cmd);
-      published = cmd;
-    }
-    linear_->Set(cmd.linear_mps);
-    angular_->Set(cmd.angular_radps);
-    left_->Set(cmd.left_wheel_mps);
-    right_->Set(cmd.right_wheel_mps);
-    // The zero of shutdown has been sent: done.
-    if (stopping) return;
-    // Wheel odometry at 20 Hz where there are encoders.
-    if (has_encoders_ && s.ok() && tick % 5 == 0) {
-      auto travel = motors_->ReadWheelTravel();
-      legd::MutexLock l(&mu_);
-      if (travel.ok()) {
-        odometry_.Update(travel->left_m, travel->right_m);
-        odometry_valid_ = true;
-      } else if (travel.status().code() == absl::StatusCode::kUnimplemented) {
-        has_encoders_ = false;
-      } else {
-        SetDriverFaultLocked(travel.status());
-      }
-    }
-    legd::MutexLock l(&mu_);
+    const MonoTime start = clock_->Monotonic();
+    if (last_start) loop_period_->Observe(absl::ToDoubleSeconds(start - *last_start));
+    last_start = start;
+    if (!Tick(tick, &published)) break;
+    legd::MutexLock l(&motion_mu_);
     // The next tick, or sooner when the setpoint just sent goes stale: the
     // zero then leaves at once, not up to a period later.
     absl::Duration wait = kLoopPeriod;
-    const absl::Time now = clock_->Now();
+    const MonoTime now = clock_->Monotonic();
     if (auto stale = guard_.stale_at(); stale && *stale > now) {
       wait = std::min(wait, *stale - now + absl::Microseconds(100));
     }
-    mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), wait);
+    motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), wait);
     loop_wake_ = false;
+  }
+  legd::MutexLock l(&motion_mu_);
+  loop_done_ = true;
+}
+
+bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>* published) {
+  following::VelocitySetpoint cmd;
+  bool stopping;
+  uint64_t stops_before_command;
+  {
+    legd::MutexLock l(&motion_mu_);
+    const MonoTime now = clock_->Monotonic();
+    cmd = guard_.Command(now, clock_->Now());
+    // Every e-stop asked for by now is answered by this command's write.
+    stops_before_command = stop_requests_;
+    stopping = stop_;
+    if (auto t = guard_.latest_arrival()) setpoint_age_->Set(absl::ToDoubleSeconds(now - *t));
+  }
+  // Outside the lock: a serial write may take a few milliseconds.
+  const absl::Status s = motors_->SetWheelSpeeds(cmd.left_wheel_mps, cmd.right_wheel_mps);
+  {
+    legd::MutexLock l(&motion_mu_);
+    sent_ = cmd;
+    if (!s.ok()) {
+      SetDriverFaultLocked(s);
+    } else {
+      NoteMotorsHealthyLocked();
+    }
+    if (stops_before_command > stops_answered_ && (IsZero(cmd) || !s.ok())) {
+      stops_answered_ = stops_before_command;
+      stop_result_ = s;
+    }
+  }
+  if (relay_ && (!*published || !SameCommand(**published, cmd))) {
+    relay_->Push(cmd);
+    *published = cmd;
+  }
+  linear_->Set(cmd.linear_mps);
+  angular_->Set(cmd.angular_radps);
+  left_->Set(cmd.left_wheel_mps);
+  right_->Set(cmd.right_wheel_mps);
+  // The zero of shutdown has been sent: done.
+  if (stopping) return false;
+  // Wheel odometry at 20 Hz where there are encoders.
+  if (has_encoders_ && s.ok() && tick % 5 == 0) ReadOdometry();
+  return true;
+}
+
+void FollowingRunner::ReadOdometry() {
+  {
+    // A stop waiting for its zero goes first: the read is skipped.
+    legd::MutexLock l(&motion_mu_);
+    if (StopPendingLocked()) return;
+  }
+  auto travel = motors_->ReadWheelTravel();
+  legd::MutexLock l(&motion_mu_);
+  if (travel.ok()) {
+    odometry_.Update(travel->left_m, travel->right_m);
+    odometry_valid_ = true;
+  } else if (travel.status().code() == absl::StatusCode::kUnimplemented) {
+    has_encoders_ = false;
+  } else {
+    SetDriverFaultLocked(travel.status());
   }
 }
 
@@ -151,7 +201,7 @@ void FollowingRunner::SetDriverFaultLocked(const absl::Status& why) {
 
 void FollowingRunner::NoteMotorsHealthyLocked() {
   if (!driver_fault_) return;
-  const absl::Time now = clock_->Now();
+  const MonoTime now = clock_->Monotonic();
   if (!healthy_since_) healthy_since_ = now;
   if (now - *healthy_since_ < kFaultClearAfter) return;
   healthy_since_.reset();
@@ -166,32 +216,42 @@ void FollowingRunner::NoteMotorsHealthyLocked() {
 
 void FollowingRunner::UpdateHoldLocked() {
   if (guard_.emergency_stop()) {
-    follower_.Hold(following::LimitReason::kEmergencyStop);
+    hold_ = following::LimitReason::kEmergencyStop;
   } else if (driver_fault_) {
-    follower_.Hold(following::LimitReason::kDriverFault);
+    hold_ = following::LimitReason::kDriverFault;
   } else {
-    follower_.Hold(std::nullopt);
+    hold_.reset();
   }
 }
 
 void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOutput& out,
-                             uint64_t scan_sequence) {
+                             uint64_t scan_sequence, MonoTime arrived) {
   const double yaw = f.sensor_pose ? f.sensor_pose->yaw : 0.0;
-  // Setpoints age from the scan's last beam: a scan is only complete, and
-  // its setpoint known, a scan period after its first beam.
-  const absl::Time done =
-      f.scan.acquisition_time +
-      absl::Seconds(f.scan.beam_time_offset_s.empty() ? 0.0 : f.scan.beam_time_offset_s.back());
+  // Data ages from when it arrived on this host, and never from later.
+  const MonoTime arrival = std::min(arrived, clock_->Monotonic());
+  std::optional<following::LimitReason> hold;
+  uint64_t epoch;
+  {
+    legd::MutexLock l(&motion_mu_);
+    hold = hold_;
+    epoch = guard_.epoch();
+  }
   following::Follower::Output o;
   const auto start = std::chrono::steady_clock::now();
   {
-    legd::MutexLock l(&mu_);
-    o = follower_.Step(done, out.people, f.scan, yaw);
+    // The controller's step, outside the motion side's lock.
+    legd::MutexLock l(&follow_mu_);
+    follower_.Hold(hold);
+    o = follower_.Step(FollowTime(arrival), out.people, f.scan, yaw);
     o.setpoint.scan_sequence = scan_sequence;
-    guard_.Offer(o.setpoint);
     snapshot_.scan_sequence = scan_sequence;
     snapshot_.scan_acquisition_time = f.scan.acquisition_time;
     snapshot_.sensor_pose = f.sensor_pose;
+  }
+  {
+    legd::MutexLock l(&motion_mu_);
+    // Refused when an e-stop or a fault came or went during the step.
+    guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch);
   }
   follow_latency_->Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   lock_state_->Set(static_cast<double>(o.lock.state));
@@ -201,7 +261,6 @@ void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOut
 void FollowingRunner::RecordEventsLocked(const std::vector<following::LockEvent>& events) {
   snapshot_.lock = follower_.lock();
   snapshot_.following_enabled = follower_.enabled();
-  snapshot_.emergency_stop = guard_.emergency_stop();
   auto log = GetLogger("following");
   for (const auto& e : events) {
     events_->Add({{"kind", following::LockEventName(e.kind)}})->Increment();
@@ -220,9 +279,13 @@ void FollowingRunner::RecordEventsLocked(const std::vector<following::LockEvent>
 void FollowingRunner::Report(const std::vector<following::LockEvent>& events) {
   following::LockSnapshot snap;
   {
-    legd::MutexLock l(&mu_);
+    legd::MutexLock l(&follow_mu_);
     RecordEventsLocked(events);
     snap = snapshot_;
+  }
+  {
+    legd::MutexLock l(&motion_mu_);
+    snap.emergency_stop = guard_.emergency_stop();
   }
   if (listener_ != nullptr) listener_->OnTargetLock(snap);
 }
@@ -231,7 +294,7 @@ absl::Status FollowingRunner::LockTrack(uint64_t track_id) {
   std::vector<following::LockEvent> events;
   absl::Status s;
   {
-    legd::MutexLock l(&mu_);
+    legd::MutexLock l(&follow_mu_);
     s = follower_.Lock(track_id, &events);
   }
   if (s.ok()) Report(events);
@@ -242,7 +305,7 @@ absl::Status FollowingRunner::LockNearest() {
   std::vector<following::LockEvent> events;
   absl::Status s;
   {
-    legd::MutexLock l(&mu_);
+    legd::MutexLock l(&follow_mu_);
     s = follower_.LockNearest(&events);
   }
   if (s.ok()) Report(events);
@@ -252,7 +315,7 @@ absl::Status FollowingRunner::LockNearest() {
 void FollowingRunner::Release() {
   std::vector<following::LockEvent> events;
   {
-    legd::MutexLock l(&mu_);
+    legd::MutexLock l(&follow_mu_);
     follower_.Release(&events);
   }
   Report(events);
@@ -260,60 +323,93 @@ void FollowingRunner::Release() {
 
 void FollowingRunner::SetEnabled(bool on) {
   {
-    legd::MutexLock l(&mu_);
+    legd::MutexLock l(&follow_mu_);
     follower_.SetEnabled(on);
   }
   GetLogger("following")->info("following {}", on ? "enabled" : "disabled");
   Report({});
 }
 
-void FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
+bool FollowingRunner::StopAnswered(StopWait* w) {
+  return w->runner->stops_answered_ >= w->ticket || w->runner->loop_done_;
+}
+
+absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
+  auto log = GetLogger("following");
+  absl::Status result;
   {
-    legd::MutexLock l(&mu_);
+    legd::MutexLock l(&motion_mu_);
     guard_.SetEmergencyStop(on);
     UpdateHoldLocked();
     // Wake the motor loop so the zero goes out now, not at its next tick.
     loop_wake_ = true;
+    if (on) {
+      const MonoTime asked = clock_->Monotonic();
+      StopWait wait{this, ++stop_requests_};
+      if (!motion_mu_.AwaitWithTimeout(absl::Condition(&StopAnswered, &wait), kStopAnswerTimeout)) {
+        result = absl::DeadlineExceededError(absl::StrCat(
+            "emergency stop set, but the motion loop wrote no zero within ", absl::FormatDuration(kStopAnswerTimeout)));
+      } else if (stops_answered_ >= wait.ticket && !stop_result_.ok()) {
+        result = absl::UnavailableError(absl::StrCat(
+            "emergency stop set, but the motors did not take the zero: ", stop_result_.message()));
+      } else {
+        stop_latency_->Observe(absl::ToDoubleSeconds(clock_->Monotonic() - asked));
+      }
+    }
   }
-  auto log = GetLogger("following");
   if (on) {
-    log->warn("EMERGENCY STOP: {}", reason.empty() ? "requested" : reason);
+    log->warn("EMERGENCY STOP: {}{}", reason.empty() ? "requested" : reason,
+              result.ok() ? "" : absl::StrCat(" (", result.message(), ")"));
   } else {
     log->warn("emergency stop cleared");
   }
   Report({});
+  return result;
 }
 
 following::LockSnapshot FollowingRunner::Snapshot() const {
-  legd::MutexLock l(&mu_);
-  following::LockSnapshot s = snapshot_;
-  s.lock = follower_.lock();
-  s.following_enabled = follower_.enabled();
+  following::LockSnapshot s;
+  {
+    legd::MutexLock l(&follow_mu_);
+    s = snapshot_;
+    s.lock = follower_.lock();
+    s.following_enabled = follower_.enabled();
+  }
+  legd::MutexLock l(&motion_mu_);
   s.emergency_stop = guard_.emergency_stop();
   return s;
 }
 
 following::VelocitySetpoint FollowingRunner::LastSent() const {
-  legd::MutexLock l(&mu_);
+  legd::MutexLock l(&motion_mu_);
   return sent_;
 }
 
+following::VelocitySetpoint FollowingRunner::CommandNow() const {
+  legd::MutexLock l(&motion_mu_);
+  return guard_.Command(clock_->Monotonic(), clock_->Now());
+}
+
 std::optional<tracking::SensorPose> FollowingRunner::OdometryPose() const {
-  legd::MutexLock l(&mu_);
+  legd::MutexLock l(&motion_mu_);
   if (!odometry_valid_) return std::nullopt;
   const Rigid2 sensor = Rigid2{odometry_.x(), odometry_.y(), odometry_.yaw()} * sensor_on_base_;
   return tracking::SensorPose{sensor.x, sensor.y, sensor.yaw};
 }
 
 std::string FollowingRunner::Summary() const {
-  legd::MutexLock l(&mu_);
-  const following::LockStatus& lock = follower_.lock();
-  std::string s = absl::StrCat("lock ", following::LockStateName(lock.state));
-  if (lock.state == following::LockState::kLocked) {
-    absl::StrAppend(&s, absl::StrFormat(" #%d at %.2f m", lock.track_id, lock.range_m));
+  std::string s;
+  {
+    legd::MutexLock l(&follow_mu_);
+    const following::LockStatus& lock = follower_.lock();
+    s = absl::StrCat("lock ", following::LockStateName(lock.state));
+    if (lock.state == following::LockState::kLocked) {
+      absl::StrAppend(&s, absl::StrFormat(" #%d at %.2f m", lock.track_id, lock.range_m));
+    }
   }
-  absl::StrAppend(&s, absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)", sent_.linear_mps, sent_.angular_radps,
-                                      following::LimitReasonName(sent_.limit_reason)));
+  const following::VelocitySetpoint sent = LastSent();
+  absl::StrAppend(&s, absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)", sent.linear_mps, sent.angular_radps,
+                                      following::LimitReasonName(sent.limit_reason)));
   return s;
 }
 

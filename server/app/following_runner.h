@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 #include "drivers/motors/diff_drive_odometry.h"
 #include "drivers/motors/motor_interface.h"
 #include "legd/v1/config.pb.h"
+#include "server/app/setpoint_relay.h"
 #include "server/common/clock.h"
 #include "server/daemon/component_registry.h"
 #include "server/following/follower.h"
@@ -21,11 +23,19 @@
 
 namespace legd {
 
-// Following in the daemon: on the scan thread, the lock and the controller
+// Following in the daemon. On the scan thread, the lock and the controller
 // turn each scan's people into a setpoint; on its own thread, the motion
 // loop sends the guarded setpoint to the motors at 100 Hz, so the wheels
 // stop on stale scans, a lost target, e-stop, a motor fault and shutdown
 // even when no scan comes. Lock events are logged and counted.
+//
+// Two locks, never held together: the scan side's (the follower, held for
+// a whole controller step) and the motion side's (the guard, the fault and
+// e-stop state, held for microseconds). The motion loop and an e-stop take
+// only the second, so neither ever waits for a controller step; what the
+// loop sent reaches the API's subscribers through a relay thread, so it
+// never waits for them either. Every freshness and timeout decision is on
+// the clock's monotonic reading, from each scan's arrival on this host.
 class FollowingRunner final : public rpc::FollowingControlInterface {
  public:
   // `listener` (may be null, not owned) hears every lock update and every
@@ -41,8 +51,16 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   void Stop();
 
   // From the scan thread, after the pipeline; `scan_sequence` numbers the
-  // scans the daemon processed (the API's scan_sequence).
-  void OnScan(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence);
+  // scans the daemon processed (the API's scan_sequence); `arrival`: when
+  // the scan arrived on this host (ArrivalOf), the only time its setpoint
+  // ages from.
+  void OnScan(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+              MonoTime arrival);
+  // The frame's own arrival stamp, or `received` (when the daemon got it)
+  // for a source that stamped none; never later than `received`.
+  static MonoTime ArrivalOf(const drivers::AnnotatedFrame& frame, MonoTime received) {
+    return frame.arrival == MonoTime() ? received : std::min(frame.arrival, received);
+  }
 
   // Control (any thread). Locks act on the latest scan's people: NOT_FOUND
   // when the track is not a confirmed person there.
@@ -51,10 +69,16 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   void Release() override;
   void SetEnabled(bool on) override;
   // Latched zero to the wheels; the controller restarts from rest after.
-  void SetEmergencyStop(bool on, const std::string& reason) override;
+  // Setting it returns once a zero computed after the call has been
+  // written to the motors (and acknowledged, where they acknowledge):
+  // UNAVAILABLE when that write failed, DEADLINE_EXCEEDED when the motion
+  // loop did not answer within a second. It stays set whatever the result.
+  absl::Status SetEmergencyStop(bool on, const std::string& reason) override;
 
   following::LockSnapshot Snapshot() const override;
   following::VelocitySetpoint LastSent() const;
+  // What the motion loop would send now (for tests and status).
+  following::VelocitySetpoint CommandNow() const;
 
   // One part of the heartbeat line.
   std::string Summary() const;
@@ -64,36 +88,70 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   std::optional<tracking::SensorPose> OdometryPose() const;
 
  private:
+  struct StopWait {
+    const FollowingRunner* runner;
+    uint64_t ticket;
+  };
+  static bool StopAnswered(StopWait* w) ABSL_NO_THREAD_SAFETY_ANALYSIS;
+
   void Loop();
+  // One tick: command, write, bookkeeping. Returns whether the loop goes on.
+  bool Tick(int tick, std::optional<following::VelocitySetpoint>* published);
+  void ReadOdometry();
+  // The follower's time for a scan that arrived at `arrival`: the host's
+  // steady time, shown as a wall time. Neither a sensor stamp nor a step
+  // of the wall clock moves the lock's timeouts or the controller's
+  // integration.
+  absl::Time FollowTime(MonoTime arrival) const { return wall_anchor_ + (arrival - mono_anchor_); }
   // Logs and counts `events`, records them in the snapshot; then tells the
-  // listener (outside the lock).
-  void Report(const std::vector<following::LockEvent>& events) ABSL_LOCKS_EXCLUDED(mu_);
+  // listener (outside the locks).
+  void Report(const std::vector<following::LockEvent>& events) ABSL_LOCKS_EXCLUDED(follow_mu_, motion_mu_);
   void RecordEventsLocked(const std::vector<following::LockEvent>& events)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  void UpdateHoldLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  bool LoopShouldWake() const ABSL_SHARED_LOCKS_REQUIRED(mu_) { return stop_ || loop_wake_; }
-  void SetDriverFaultLocked(const absl::Status& why) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
+  void UpdateHoldLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);
+  bool LoopShouldWake() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) { return stop_ || loop_wake_; }
+  bool StopPendingLocked() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) {
+    return stops_answered_ < stop_requests_;
+  }
+  void SetDriverFaultLocked(const absl::Status& why) ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);
   // After a successful command: clears a fault once the motors have been
   // healthy for a while.
-  void NoteMotorsHealthyLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void NoteMotorsHealthyLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);
 
   const Clock* clock_;
+  const absl::Time wall_anchor_;
+  const MonoTime mono_anchor_;
   const Rigid2 sensor_on_base_;
   const std::unique_ptr<motors::MotorInterface> motors_;
   ComponentRegistry* components_;
-  mutable legd::Mutex mu_;
-  following::Follower follower_ ABSL_GUARDED_BY(mu_);
-  following::SetpointGuard guard_ ABSL_GUARDED_BY(mu_);
-  following::LockSnapshot snapshot_ ABSL_GUARDED_BY(mu_);
-  following::VelocitySetpoint sent_ ABSL_GUARDED_BY(mu_);
-  bool driver_fault_ ABSL_GUARDED_BY(mu_) = false;
-  std::optional<absl::Time> healthy_since_ ABSL_GUARDED_BY(mu_);
   following::FollowingListener* const listener_;
-  motors::DiffDriveOdometry odometry_ ABSL_GUARDED_BY(mu_);
-  bool odometry_valid_ ABSL_GUARDED_BY(mu_) = false;
+
+  // The scan side.
+  mutable legd::Mutex follow_mu_;
+  following::Follower follower_ ABSL_GUARDED_BY(follow_mu_);
+  following::LockSnapshot snapshot_ ABSL_GUARDED_BY(follow_mu_);
+
+  // The motion side.
+  mutable legd::Mutex motion_mu_;
+  following::SetpointGuard guard_ ABSL_GUARDED_BY(motion_mu_);
+  // What the follower holds the controller at (e-stop, fault), applied
+  // before its next step.
+  std::optional<following::LimitReason> hold_ ABSL_GUARDED_BY(motion_mu_);
+  following::VelocitySetpoint sent_ ABSL_GUARDED_BY(motion_mu_);
+  bool driver_fault_ ABSL_GUARDED_BY(motion_mu_) = false;
+  std::optional<MonoTime> healthy_since_ ABSL_GUARDED_BY(motion_mu_);
+  motors::DiffDriveOdometry odometry_ ABSL_GUARDED_BY(motion_mu_);
+  bool odometry_valid_ ABSL_GUARDED_BY(motion_mu_) = false;
+  bool stop_ ABSL_GUARDED_BY(motion_mu_) = false;
+  bool loop_wake_ ABSL_GUARDED_BY(motion_mu_) = false;
+  bool loop_done_ ABSL_GUARDED_BY(motion_mu_) = false;
+  // E-stops asked for, and the newest one a written zero answered, with
+  // that write's result.
+  uint64_t stop_requests_ ABSL_GUARDED_BY(motion_mu_) = 0;
+  uint64_t stops_answered_ ABSL_GUARDED_BY(motion_mu_) = 0;
+  absl::Status stop_result_ ABSL_GUARDED_BY(motion_mu_);
   bool has_encoders_ = true;  // motion loop thread only
-  bool stop_ ABSL_GUARDED_BY(mu_) = false;
-  bool loop_wake_ ABSL_GUARDED_BY(mu_) = false;
+  std::optional<SetpointRelay> relay_;
   std::thread thread_;
 
   metrics::Gauge* lock_state_;
@@ -106,6 +164,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   metrics::Gauge* motor_fault_;
   metrics::Gauge* setpoint_age_;
   metrics::Histogram* follow_latency_;
+  metrics::Histogram* loop_period_;
+  metrics::Histogram* stop_latency_;
 };
 
 }  // namespace legd

@@ -123,6 +123,7 @@ absl::Status LegdApp::StartSource() {
     // A scan is complete by the time it arrives at the latest: a sensor clock
     // mapped a few milliseconds ahead must not make latencies negative.
     const absl::Time arrived = clock_->Now();
+    const MonoTime arrival = FollowingRunner::ArrivalOf(f, clock_->Monotonic());
     const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
     const drivers::AnnotatedFrame* frame = &f;
     drivers::AnnotatedFrame with_pose;
@@ -137,7 +138,7 @@ absl::Status LegdApp::StartSource() {
     const PipelineOutput out = processor_->Process(*frame, k);
     const uint64_t scan_sequence = processor_->scans();
     publisher_.OnScan(frame->scan, scan_sequence, frame->scan.sequence, frame->sensor_pose, out, completed);
-    if (following_ != nullptr) following_->OnScan(*frame, out, scan_sequence);
+    if (following_ != nullptr) following_->OnScan(*frame, out, scan_sequence, arrival);
     PublishView(*frame, out, scan_sequence, absl::ToDoubleSeconds(clock_->Now() - completed));
   };
   ScanSourceInterface::StateCallback on_state = [this](v1::ComponentState state,

@@ -48,6 +48,9 @@ class ABSL_LOCKABLE Mutex {
                            : std::chrono::steady_clock::now() + absl::ToChronoNanoseconds(
                                                                     std::max(left, absl::ZeroDuration()));
     std::unique_lock<std::mutex> lock(mu_, std::adopt_lock);
+    // Releasing the lock to wait is a release like Unlock: whatever this
+    // thread changed while holding it may satisfy another waiter.
+    if (waiters_ > 0) changed_.notify_all();
     ++waiters_;
     bool holds = cond.Eval();
     while (!holds) {

@@ -69,6 +69,7 @@ const char* LimitReasonName(LimitReason r) {
     case LimitReason::kDriverFault: return "driver_fault";
     case LimitReason::kStaleScan: return "stale_scan";
     case LimitReason::kShutdown: return "shutdown";
+    case LimitReason::kInvalidSetpoint: return "invalid_setpoint";
   }
   return "?";
 }

@@ -26,8 +26,9 @@ enum class LimitReason {
   kDisabled,       // following switched off
   kEmergencyStop,
   kDriverFault,
-  kStaleScan,      // the latest setpoint is older than setpoint_timeout_s
+  kStaleScan,      // the latest scan arrived too long ago (setpoint_timeout_scan_periods)
   kShutdown,
+  kInvalidSetpoint,  // the controller produced a non-finite number: zero instead
 };
 const char* LimitReasonName(LimitReason r);
 

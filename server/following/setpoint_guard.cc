@@ -1,22 +1,77 @@
 #include "server/following/setpoint_guard.h"
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 namespace legd::following {
+namespace {
 
-void SetpointGuard::Offer(const VelocitySetpoint& s) {
-  if (latest_ && s.time > latest_->time) {
-    const absl::Duration gap = s.time - latest_->time;
-    // The smallest recent gap: a dropped scan must not stretch the timeout.
-    period_ = gaps_ == 0 ? gap : std::min(period_ * 1.02, gap);
-    ++gaps_;
-  }
-  latest_ = s;
+constexpr absl::Duration kUnknownPeriod = absl::Milliseconds(100);
+constexpr size_t kGaps = 9;  // odd: the median is one of them
+
+// Every number that goes to the wheels: a NaN would reach a motor driver's
+// integer conversion, where it is undefined.
+bool Finite(const VelocitySetpoint& s) {
+  return std::isfinite(s.linear_mps) && std::isfinite(s.angular_radps) && std::isfinite(s.left_wheel_mps) &&
+         std::isfinite(s.right_wheel_mps);
 }
 
-VelocitySetpoint SetpointGuard::Command(absl::Time now) const {
+}  // namespace
+
+bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period,
+                          uint64_t epoch) {
+  if (epoch != epoch_) return false;
+  nominal_ = nominal_period > absl::ZeroDuration() ? nominal_period : absl::ZeroDuration();
+  if (latest_arrival_) {
+    // An arrival before the previous one would be a bug upstream; it counts
+    // as no gap, which shortens the timeout (the safe side).
+    gaps_.push_back(std::max(arrival - *latest_arrival_, absl::ZeroDuration()));
+    if (gaps_.size() > kGaps) gaps_.pop_front();
+  }
+  // The newest arrival, never an older one: ages only ever start later.
+  latest_arrival_ = latest_arrival_ ? std::max(*latest_arrival_, arrival) : arrival;
+  latest_ = s;
+  return true;
+}
+
+absl::Duration SetpointGuard::period() const {
+  if (nominal_ > absl::ZeroDuration()) return nominal_;
+  if (gaps_.empty()) return kUnknownPeriod;
+  // The median gap: two scans completing in one read (a zero gap) or one
+  // dropped scan (a double gap) do not move it.
+  std::vector<absl::Duration> sorted(gaps_.begin(), gaps_.end());
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  return sorted[sorted.size() / 2];
+}
+
+void SetpointGuard::NewEpoch() {
+  ++epoch_;
+  // The held setpoint was computed before the change: after an e-stop or
+  // a fault clears, motion waits for a setpoint computed after it.
+  latest_.reset();
+}
+
+void SetpointGuard::SetEmergencyStop(bool on) {
+  if (on == estop_) return;
+  estop_ = on;
+  NewEpoch();
+}
+
+void SetpointGuard::SetDriverFault(bool on) {
+  if (on == fault_) return;
+  fault_ = on;
+  NewEpoch();
+}
+
+std::optional<MonoTime> SetpointGuard::stale_at() const {
+  if (!latest_ || !latest_arrival_) return std::nullopt;
+  return *latest_arrival_ + timeout();
+}
+
+VelocitySetpoint SetpointGuard::Command(MonoTime now, absl::Time wall_now) const {
   VelocitySetpoint zero;
-  zero.time = now;
+  zero.time = wall_now;
   if (latest_) {
     zero.scan_sequence = latest_->scan_sequence;
     zero.scan_acquisition_time = latest_->scan_acquisition_time;
@@ -27,8 +82,12 @@ VelocitySetpoint SetpointGuard::Command(absl::Time now) const {
     zero.limit_reason = LimitReason::kEmergencyStop;
   } else if (fault_) {
     zero.limit_reason = LimitReason::kDriverFault;
-  } else if (!latest_ || now - latest_->time > timeout()) {
-    zero.limit_reason = latest_ ? LimitReason::kStaleScan : LimitReason::kNoTarget;
+  } else if (!latest_) {
+    zero.limit_reason = latest_arrival_ ? LimitReason::kStaleScan : LimitReason::kNoTarget;
+  } else if (!(now < *stale_at())) {
+    zero.limit_reason = LimitReason::kStaleScan;
+  } else if (!Finite(*latest_)) {
+    zero.limit_reason = LimitReason::kInvalidSetpoint;
   } else {
     return *latest_;
   }

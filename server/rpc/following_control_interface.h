@@ -17,7 +17,9 @@ class FollowingControlInterface {
   virtual absl::Status LockNearest() = 0;
   virtual void Release() = 0;
   virtual void SetEnabled(bool on) = 0;
-  virtual void SetEmergencyStop(bool on, const std::string& reason) = 0;
+  // Setting returns once the zero is on its way to the wheels, or why not
+  // (docs/reliability.md); the stop is latched whatever the result.
+  virtual absl::Status SetEmergencyStop(bool on, const std::string& reason) = 0;
   virtual following::LockSnapshot Snapshot() const = 0;
 };
 

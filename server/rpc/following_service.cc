@@ -56,15 +56,16 @@ grpc::ServerUnaryReactor* FollowingService::EmergencyStop(grpc::CallbackServerCo
                                                           v1::EmergencyStopResponse* /*response*/) {
   // Stopping is always allowed, and a reason that is too long must not keep
   // the robot moving: stop first, then report the bad field.
-  control_->SetEmergencyStop(true, LogSafeReason(request->reason()));
-  return Reply(context, CheckEmergencyStop(*request));
+  const absl::Status stopped = control_->SetEmergencyStop(true, LogSafeReason(request->reason()));
+  const absl::Status request_ok = CheckEmergencyStop(*request);
+  return Reply(context, stopped.ok() ? request_ok : stopped);
 }
 
 grpc::ServerUnaryReactor* FollowingService::ClearEmergencyStop(
     grpc::CallbackServerContext* context, const v1::ClearEmergencyStopRequest* /*request*/,
     v1::ClearEmergencyStopResponse* /*response*/) {
   const absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
-  if (s.ok()) control_->SetEmergencyStop(false, "");
+  if (s.ok()) (void)control_->SetEmergencyStop(false, "");
   return Reply(context, s);
 }
 

@@ -42,6 +42,7 @@ v1::LimitReason ToProto(following::LimitReason r) {
     case R::kDriverFault: return v1::LIMIT_REASON_DRIVER_FAULT;
     case R::kStaleScan: return v1::LIMIT_REASON_STALE_SCAN;
     case R::kShutdown: return v1::LIMIT_REASON_SHUTDOWN;
+    case R::kInvalidSetpoint: return v1::LIMIT_REASON_INVALID_SETPOINT;
   }
   return v1::LIMIT_REASON_UNSPECIFIED;
 }

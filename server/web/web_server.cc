@@ -56,7 +56,9 @@ void ReplyJson(mg_connection* conn, const absl::Status& s, nlohmann::json body =
               {absl::StatusCode::kInvalidArgument, 400, "Bad Request"},
               {absl::StatusCode::kUnauthenticated, 401, "Unauthorized"},
               {absl::StatusCode::kPermissionDenied, 403, "Forbidden"},
-              {absl::StatusCode::kNotFound, 404, "Not Found"}};
+              {absl::StatusCode::kNotFound, 404, "Not Found"},
+              {absl::StatusCode::kUnavailable, 503, "Service Unavailable"},
+              {absl::StatusCode::kDeadlineExceeded, 504, "Gateway Timeout"}};
   int http = 500;
   const char* reason = "Internal Server Error";
   for (const auto& m : kMap) {
@@ -264,11 +266,11 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
     }
   } else if (path == "/api/estop") {
     const auto reason = req.find("reason");
-    self->control_->SetEmergencyStop(
+    s = self->control_->SetEmergencyStop(
         true, rpc::LogSafeReason(reason != req.end() && reason->is_string() ? reason->get<std::string>()
                                                                             : std::string("live view")));
   } else if (path == "/api/estop/clear") {
-    self->control_->SetEmergencyStop(false, "");
+    (void)self->control_->SetEmergencyStop(false, "");
   } else {
     s = absl::NotFoundError(absl::StrCat("no such control: ", path));
   }

@@ -4,6 +4,9 @@
 #include "server/app/following_runner.h"
 
 #include <atomic>
+#include <thread>
+#include <utility>
+#include <vector>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -151,6 +154,248 @@ TEST(FollowingRunnerOdometryTest, TheLidarsPoseIsTheBasesPoseThenTheMount) {
   right = 1.0 + half_track * M_PI / 2;
   EXPECT_TRUE(pose_near(1.0, 0.2, M_PI));
   runner.Stop();
+}
+
+// Motors that keep every command they were given, in order.
+class RecordingMotors final : public motors::MotorInterface {
+ public:
+  struct Log {
+    legd::Mutex mu;
+    std::vector<std::pair<double, double>> commands ABSL_GUARDED_BY(mu);
+    absl::Status fail ABSL_GUARDED_BY(mu);  // returned by every write while set
+    // While set, writes wait here until released (a port that stopped draining).
+    bool hold_writes ABSL_GUARDED_BY(mu) = false;
+    bool write_waiting ABSL_GUARDED_BY(mu) = false;
+    int reads ABSL_GUARDED_BY(mu) = 0;
+    std::vector<char> events ABSL_GUARDED_BY(mu);  // 'W' write, 'R' read, in order
+    bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return !hold_writes; }
+    bool WriteWaiting() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return write_waiting; }
+  };
+  explicit RecordingMotors(Log* log) : log_(log) {}
+  absl::Status SetWheelSpeeds(double left, double right) override {
+    legd::MutexLock l(&log_->mu);
+    log_->write_waiting = log_->hold_writes;
+    log_->mu.Await(absl::Condition(log_, &Log::WritesReleased));
+    log_->write_waiting = false;
+    log_->commands.emplace_back(left, right);
+    log_->events.push_back('W');
+    return log_->fail;
+  }
+  absl::StatusOr<WheelTravel> ReadWheelTravel() override {
+    legd::MutexLock l(&log_->mu);
+    ++log_->reads;
+    log_->events.push_back('R');
+    return WheelTravel{};
+  }
+  std::string Describe() const override { return "recording"; }
+
+ private:
+  Log* log_;
+};
+
+// A person standing 2 m ahead in an empty room, locked on start and
+// followed: the controller commands motion.
+class FreshnessTest : public ::testing::Test {
+ protected:
+  static constexpr absl::Duration kPeriod = absl::Milliseconds(50);  // a 20 Hz LiDAR
+
+  FreshnessTest() : metrics_(metrics::CreateNullRegistry()), components_(&clock_, metrics_.get()) {
+    v1::DaemonConfig config;
+    MaterializeDefaults(&config);
+    config.mutable_following()->set_enabled_on_start(true);
+    config.mutable_following()->mutable_lock()->set_lock_on_start(v1::LOCK_ON_START_NEAREST);
+    runner_ = std::make_unique<FollowingRunner>(config.following(), config.robot(),
+                                                std::make_unique<RecordingMotors>(&log_), &clock_, metrics_.get(),
+                                                &components_);
+    person_.id = 1;
+    person_.state = tracking::PersonState::kConfirmed;
+    person_.x = person_.sensor_x = 2.0;
+    person_.confidence = 1;
+    person_.legs = 2;
+    out_.people = {person_};
+    frame_.scan.angle_min_rad = -M_PI;
+    frame_.scan.angle_increment_rad = 2 * M_PI / 720;
+    frame_.scan.range_max_m = 30;
+    frame_.scan.ranges_m.assign(720, 8.0f);  // walls 8 m away all round
+    frame_.nominal_scan_period = kPeriod;
+  }
+
+  // One scan every period for `n` periods, stamped by the sensor with
+  // `sensor_stamp` (and the header's own scan length `beam_span_s`).
+  void Feed(int n, absl::Time sensor_stamp, double beam_span_s) {
+    for (int i = 0; i < n; ++i) {
+      frame_.scan.acquisition_time = sensor_stamp + kPeriod * i;
+      frame_.scan.beam_time_offset_s.assign(720, 0.0f);
+      frame_.scan.beam_time_offset_s.back() = static_cast<float>(beam_span_s);
+      frame_.completed_time = frame_.scan.acquisition_time + absl::Seconds(beam_span_s);
+      runner_->OnScan(frame_, out_, ++sequence_, clock_.Monotonic());
+      clock_.Advance(kPeriod);
+    }
+    clock_.Advance(-kPeriod);  // now = the last arrival
+  }
+
+  testing::FakeClock clock_;
+  std::unique_ptr<metrics::Registry> metrics_;
+  ComponentRegistry components_;
+  RecordingMotors::Log log_;
+  std::unique_ptr<FollowingRunner> runner_;
+  tracking::TrackedPerson person_;
+  PipelineOutput out_;
+  drivers::AnnotatedFrame frame_;
+  uint64_t sequence_ = 0;
+};
+
+struct FreshnessCase {
+  const char* name;
+  absl::Duration sensor_offset;  // of the sensor's stamps from the wall clock
+  double beam_span_s;            // the last beam's offset the header implies
+  absl::Duration wall_step;      // the wall clock stepped after the last scan
+};
+
+class FreshnessCases : public FreshnessTest, public ::testing::WithParamInterface<FreshnessCase> {};
+
+// Whatever the sensor's stamps or the wall clock do, the wheels stop
+// within two scan periods of the last arrival: the setpoint guard reads
+// the host's monotonic clock and nothing else.
+TEST_P(FreshnessCases, TheWheelsStopWithinTwoScanPeriodsOfTheLastArrival) {
+  const FreshnessCase& c = GetParam();
+  Feed(40, clock_.Now() + c.sensor_offset, c.beam_span_s);
+  clock_.StepWall(c.wall_step);
+  const following::VelocitySetpoint moving = runner_->CommandNow();
+  ASSERT_GT(moving.linear_mps, 0.05) << "the target is followed while scans come";
+  clock_.Advance(kPeriod);
+  EXPECT_GT(runner_->CommandNow().linear_mps, 0) << "one period after the last scan it is still fresh";
+  clock_.Advance(kPeriod * 0.5);  // 1.5 periods: the configured timeout
+  const following::VelocitySetpoint stopped = runner_->CommandNow();
+  EXPECT_EQ(stopped.left_wheel_mps, 0);
+  EXPECT_EQ(stopped.right_wheel_mps, 0);
+  EXPECT_EQ(stopped.limit_reason, following::LimitReason::kStaleScan);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SensorAndWallClocks, FreshnessCases,
+    ::testing::Values(FreshnessCase{"OnTime", absl::ZeroDuration(), 0.05, absl::ZeroDuration()},
+                      FreshnessCase{"StampsInTheFuture", absl::Seconds(30), 0.05, absl::ZeroDuration()},
+                      FreshnessCase{"StampsInThePast", -absl::Hours(2), 0.05, absl::ZeroDuration()},
+                      // A header with scan_frequency 1 mHz: the last beam 1000 s on.
+                      FreshnessCase{"AScanStamped1000sAhead", absl::ZeroDuration(), 1000, absl::ZeroDuration()},
+                      FreshnessCase{"WallClockStepsBackAnHour", absl::ZeroDuration(), 0.05, -absl::Hours(1)},
+                      FreshnessCase{"WallClockStepsForwardAnHour", absl::ZeroDuration(), 0.05, absl::Hours(1)}),
+    [](const ::testing::TestParamInfo<FreshnessCase>& i) { return std::string(i.param.name); });
+
+// A forward step of the wall clock does not stop a robot that has data.
+TEST_F(FreshnessTest, AWallClockStepDoesNotStopARobotThatHasData) {
+  Feed(40, clock_.Now(), 0.05);
+  clock_.StepWall(absl::Hours(1));
+  Feed(5, clock_.Now(), 0.05);
+  EXPECT_GT(runner_->CommandNow().linear_mps, 0.05);
+  clock_.StepWall(-absl::Hours(2));
+  Feed(5, clock_.Now(), 0.05);
+  EXPECT_GT(runner_->CommandNow().linear_mps, 0.05);
+}
+
+// The motion loop itself (real time, 100 Hz) sends the zero once the data
+// stops: the wheels' last command is zero within the timeout plus a tick.
+TEST_F(FreshnessTest, TheMotionLoopSendsTheZeroWhenTheDataStops) {
+  runner_->Start();
+  Feed(40, clock_.Now() + absl::Seconds(1000), 1000);
+  for (int i = 0; i < 200 && runner_->LastSent().linear_mps <= 0; ++i) absl::SleepFor(absl::Milliseconds(2));
+  ASSERT_GT(runner_->LastSent().linear_mps, 0);
+  clock_.Advance(kPeriod * 1.5);
+  for (int i = 0; i < 500 && runner_->LastSent().linear_mps != 0; ++i) absl::SleepFor(absl::Milliseconds(2));
+  EXPECT_EQ(runner_->LastSent().limit_reason, following::LimitReason::kStaleScan);
+  legd::MutexLock l(&log_.mu);
+  ASSERT_FALSE(log_.commands.empty());
+  EXPECT_EQ(log_.commands.back(), std::make_pair(0.0, 0.0));
+}
+
+// EmergencyStop returns once a zero computed after it is on the wire: no
+// command from before it may reach the motors after it returned.
+TEST_F(FreshnessTest, AnEmergencyStopReturnsOnlyOnceItsZeroIsWritten) {
+  runner_->Start();
+  for (int round = 0; round < 20; ++round) {
+    ASSERT_TRUE(runner_->SetEmergencyStop(false, "").ok());
+    Feed(3, clock_.Now(), 0.05);
+    // Moving again, then stopped from another thread at a random point of
+    // the loop's tick.
+    absl::SleepFor(absl::Microseconds(100 * round));
+    size_t written_at_stop;
+    ASSERT_TRUE(runner_->SetEmergencyStop(true, "test").ok());
+    {
+      legd::MutexLock l(&log_.mu);
+      written_at_stop = log_.commands.size();
+      ASSERT_FALSE(log_.commands.empty());
+      EXPECT_EQ(log_.commands.back(), std::make_pair(0.0, 0.0)) << "round " << round;
+    }
+    absl::SleepFor(absl::Milliseconds(15));
+    legd::MutexLock l(&log_.mu);
+    for (size_t i = written_at_stop; i < log_.commands.size(); ++i) {
+      EXPECT_EQ(log_.commands[i], std::make_pair(0.0, 0.0)) << "round " << round << ", command " << i;
+    }
+  }
+}
+
+TEST_F(FreshnessTest, AnEmergencyStopSaysSoWhenTheMotorsRefuseTheZero) {
+  runner_->Start();
+  {
+    legd::MutexLock l(&log_.mu);
+    log_.fail = absl::UnavailableError("roboclaw is gone");
+  }
+  const absl::Status s = runner_->SetEmergencyStop(true, "test");
+  EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+  EXPECT_TRUE(runner_->Snapshot().emergency_stop) << "latched all the same";
+}
+
+TEST_F(FreshnessTest, AnEmergencyStopThatNoWriteAnswersTimesOutAndStaysSet) {
+  runner_->Start();
+  for (int i = 0; i < 200; ++i) {
+    legd::MutexLock l(&log_.mu);
+    if (!log_.commands.empty()) break;
+  }
+  {
+    legd::MutexLock l(&log_.mu);
+    log_.hold_writes = true;  // the port stopped draining
+  }
+  const absl::Status s = runner_->SetEmergencyStop(true, "test");
+  EXPECT_EQ(s.code(), absl::StatusCode::kDeadlineExceeded) << s;
+  EXPECT_TRUE(runner_->Snapshot().emergency_stop);
+  legd::MutexLock l(&log_.mu);
+  log_.hold_writes = false;
+}
+
+// While a stop waits for its zero, the encoder read that falls due is
+// skipped: the zero goes first. Each round stops the robot while the loop
+// is stuck in a write; over ten rounds some of those writes fall on a tick
+// whose read is due (every fifth).
+TEST_F(FreshnessTest, ReadsAreSkippedWhileAStopIsPending) {
+  runner_->Start();
+  for (int round = 0; round < 10; ++round) {
+    size_t before;
+    {
+      legd::MutexLock l(&log_.mu);
+      log_.hold_writes = true;
+      before = log_.events.size();
+      // The loop is now blocked in (or about to enter) a write.
+      log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::WriteWaiting), absl::Seconds(2));
+    }
+    std::thread stopper([&] { EXPECT_TRUE(runner_->SetEmergencyStop(true, "test").ok()); });
+    absl::SleepFor(absl::Milliseconds(5));  // the stop is pending
+    {
+      legd::MutexLock l(&log_.mu);
+      log_.hold_writes = false;
+    }
+    stopper.join();
+    {
+      legd::MutexLock l(&log_.mu);
+      // The held write, then the stop's zero: no read between them.
+      ASSERT_GE(log_.events.size(), before + 2);
+      EXPECT_EQ(log_.events[before], 'W');
+      EXPECT_EQ(log_.events[before + 1], 'W') << "round " << round << ": a read went before the stop's zero";
+    }
+    ASSERT_TRUE(runner_->SetEmergencyStop(false, "").ok());
+  }
+  legd::MutexLock l(&log_.mu);
+  EXPECT_GT(log_.reads, 0) << "reads happen between stops";
 }
 
 }  // namespace

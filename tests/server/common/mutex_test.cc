@@ -72,6 +72,27 @@ TEST(MutexTest, AnInfiniteDeadlineWaitsForTheCondition) {
   setter.join();
 }
 
+// A thread that changes state and then waits (releasing the lock by
+// waiting, not by Unlock) wakes a waiter whose condition it satisfied, as
+// absl::Mutex does.
+TEST(MutexTest, StartingToWaitWakesAWaiterWhoseConditionNowHolds) {
+  Mutex mu;
+  bool first_waiting = false, second_done = false;
+  std::thread first([&] {
+    MutexLock l(&mu);
+    first_waiting = true;
+    mu.Await(absl::Condition(&second_done));
+  });
+  {
+    MutexLock l(&mu);
+    const absl::Time start = absl::Now();
+    EXPECT_TRUE(mu.AwaitWithTimeout(absl::Condition(&first_waiting), absl::Seconds(30)));
+    EXPECT_LT(absl::Now() - start, absl::Seconds(10));
+    second_done = true;
+  }
+  first.join();
+}
+
 TEST(MutexTest, ADeadlineInThePastOnlyEvaluatesTheCondition) {
   Mutex mu;
   bool ready = false;

@@ -9,7 +9,6 @@
 
 #include "gtest/gtest.h"
 #include "server/config/config_validator.h"
-#include "server/following/setpoint_guard.h"
 #include "tests/server/perception/perception_test_util.h"
 
 namespace legd::following {
@@ -301,50 +300,6 @@ TEST(FollowingControllerTest, WithoutATargetItRampsDownAndStopIsImmediate) {
   EXPECT_EQ(s.linear_mps, 0);
   EXPECT_EQ(s.left_wheel_mps, 0);
   EXPECT_EQ(s.limit_reason, LimitReason::kEmergencyStop);
-}
-
-TEST(SetpointGuardTest, AStaleScanZeroesTheWheelsWithinTwoScanPeriods) {
-  SetpointGuard g(1.5);
-  VelocitySetpoint s;
-  s.linear_mps = 0.8;
-  s.left_wheel_mps = s.right_wheel_mps = 0.8;
-  for (int i = 0; i <= 20; ++i) {  // 20 Hz scans
-    s.time = T(i * 0.05);
-    g.Offer(s);
-    EXPECT_EQ(g.Command(T(i * 0.05 + 0.01)).linear_mps, 0.8);
-  }
-  EXPECT_NEAR(absl::ToDoubleSeconds(g.timeout()), 0.075, 1e-9);
-  // The scans stop at t = 1.0: one period later the setpoint still holds,
-  // two periods later the wheels are at zero, saying why.
-  EXPECT_EQ(g.Command(T(1.0 + 0.05)).linear_mps, 0.8);
-  const auto stale = g.Command(T(1.0 + 0.1));
-  EXPECT_EQ(stale.left_wheel_mps, 0);
-  EXPECT_EQ(stale.right_wheel_mps, 0);
-  EXPECT_EQ(stale.limit_reason, LimitReason::kStaleScan);
-  // The instant it goes stale, for the motor loop to wake at.
-  ASSERT_TRUE(g.stale_at().has_value());
-  EXPECT_EQ(*g.stale_at(), T(1.0) + g.timeout());
-  EXPECT_EQ(g.Command(*g.stale_at()).linear_mps, 0.8);
-  EXPECT_EQ(g.Command(*g.stale_at() + absl::Microseconds(100)).limit_reason, LimitReason::kStaleScan);
-  EXPECT_FALSE(SetpointGuard(1.5).stale_at().has_value());
-}
-
-TEST(SetpointGuardTest, EmergencyStopFaultAndShutdownWin) {
-  SetpointGuard g(1.5);
-  VelocitySetpoint s;
-  s.time = T(0);
-  s.linear_mps = 0.5;
-  g.Offer(s);
-  EXPECT_EQ(g.Command(T(0.01)).limit_reason, LimitReason::kNone);
-  g.SetDriverFault(true);
-  EXPECT_EQ(g.Command(T(0.01)).limit_reason, LimitReason::kDriverFault);
-  g.SetEmergencyStop(true);
-  EXPECT_EQ(g.Command(T(0.01)).limit_reason, LimitReason::kEmergencyStop);
-  g.Shutdown();
-  EXPECT_EQ(g.Command(T(0.01)).limit_reason, LimitReason::kShutdown);
-  EXPECT_EQ(g.Command(T(0.01)).linear_mps, 0);
-  SetpointGuard fresh(1.5);
-  EXPECT_EQ(fresh.Command(T(0)).linear_mps, 0);  // nothing offered yet
 }
 
 }  // namespace

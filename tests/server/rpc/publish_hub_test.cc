@@ -40,9 +40,10 @@ class FakeControl final : public FollowingControlInterface {
     ++calls;
     snapshot.following_enabled = on;
   }
-  void SetEmergencyStop(bool on, const std::string&) override {
+  absl::Status SetEmergencyStop(bool on, const std::string&) override {
     ++calls;
     snapshot.emergency_stop = on;
+    return absl::OkStatus();
   }
   following::LockSnapshot Snapshot() const override { return snapshot; }
 
