@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace legd::sim {
@@ -24,7 +25,9 @@ SimScan LidarSimulator::Scan(const World& world, int samples) {
     double t = world.CastRay(origin, {std::cos(a), std::sin(a)}, &hit[i]);
     if (std::isfinite(t) && spec_.range_noise_m() > 0) t += noise(rng_);
     if (!std::isfinite(t) || t > max_range || t <= 0) {
-      out.ranges_m[i] = std::nanf("");
+      // Nothing within range: +inf (REP 117). Noise can only push a real
+      // echo below zero, which no LiDAR reports: unknown, NaN.
+      out.ranges_m[i] = std::isfinite(t) && t <= 0 ? std::nanf("") : std::numeric_limits<float>::infinity();
       out.intensities[i] = 0;
       hit[i] = 0;
       continue;

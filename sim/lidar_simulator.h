@@ -15,7 +15,7 @@ namespace legd::sim {
 struct SimScan {
   double time_s = 0;
   Pose2 robot;                     // the sensor in the world frame
-  std::vector<float> ranges_m;     // beam i at -π + i·2π/N, counter-clockwise; NaN: no echo
+  std::vector<float> ranges_m;     // beam i at -π + i·2π/N, counter-clockwise; +inf: no echo within range
   std::vector<float> intensities;  // R2000-like amplitudes, 32..4095
   // People hit by at least min_ground_truth_points beams, in the sensor frame.
   std::vector<evaluation::MotObject> ground_truth;

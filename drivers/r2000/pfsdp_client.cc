@@ -49,8 +49,8 @@ absl::StatusOr<PfsdpClient::ProtocolInfo> PfsdpClient::GetProtocolInfo() {
   if (!reply.ok()) return reply.status();
   ProtocolInfo info;
   auto name = ReplyString(*reply, "protocol_name");
-  auto major = ReplyNumber(*reply, "version_major");
-  auto minor = ReplyNumber(*reply, "version_minor");
+  auto major = ReplyInteger(*reply, "version_major", 0, 1000);
+  auto minor = ReplyInteger(*reply, "version_minor", 0, 1000);
   if (!name.ok()) return name.status();
   if (!major.ok()) return major.status();
   if (!minor.ok()) return minor.status();
@@ -94,12 +94,9 @@ absl::StatusOr<PfsdpClient::Handle> PfsdpClient::RequestHandleTcp(const HandleOp
   auto reply = Command("request_handle_tcp", HandleArgs(options));
   if (!reply.ok()) return reply.status();
   auto id = ReplyString(*reply, "handle");
-  auto port = ReplyNumber(*reply, "port");
+  auto port = ReplyInteger(*reply, "port", 1, 65535);
   if (!id.ok()) return id.status();
-  if (!port.ok()) return port.status();
-  if (*port <= 0 || *port > 65535) {
-    return absl::DataLossError(absl::StrCat("r2000 request_handle_tcp: bad data port ", *port));
-  }
+  if (!port.ok()) return absl::DataLossError(absl::StrCat("r2000 request_handle_tcp: bad data port: ", port.status().message()));
   return Handle{*id, static_cast<uint16_t>(*port)};
 }
 

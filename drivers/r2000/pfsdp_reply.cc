@@ -1,5 +1,7 @@
 #include "drivers/r2000/pfsdp_reply.h"
 
+#include <cmath>
+
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 
@@ -89,11 +91,28 @@ absl::StatusOr<std::string> ReplyString(const nlohmann::json& reply, const std::
 absl::StatusOr<double> ReplyNumber(const nlohmann::json& reply, const std::string& key) {
   const auto it = reply.find(key);
   if (it == reply.end()) return absl::NotFoundError(absl::StrCat("r2000 reply has no \"", key, "\""));
-  if (it->is_number()) return it->get<double>();
-  // Some firmware sends numbers as strings.
   double v;
-  if (it->is_string() && absl::SimpleAtod(it->get<std::string>(), &v)) return v;
-  return absl::DataLossError(absl::StrCat("r2000 reply \"", key, "\" is not a number: ", it->dump()));
+  if (it->is_number()) {
+    v = it->get<double>();
+  } else if (!(it->is_string() && absl::SimpleAtod(it->get<std::string>(), &v))) {
+    // Some firmware sends numbers as strings; anything else is no number.
+    return absl::DataLossError(absl::StrCat("r2000 reply \"", key, "\" is not a number: ", it->dump()));
+  }
+  // SimpleAtod reads "nan" and "inf": no device value is either.
+  if (!std::isfinite(v)) {
+    return absl::DataLossError(absl::StrCat("r2000 reply \"", key, "\" is not a finite number: ", it->dump()));
+  }
+  return v;
+}
+
+absl::StatusOr<int64_t> ReplyInteger(const nlohmann::json& reply, const std::string& key, int64_t lo, int64_t hi) {
+  auto v = ReplyNumber(reply, key);
+  if (!v.ok()) return v.status();
+  if (!(*v >= static_cast<double>(lo) && *v <= static_cast<double>(hi)) || *v != std::floor(*v)) {
+    return absl::DataLossError(
+        absl::StrCat("r2000 reply \"", key, "\" = ", reply.find(key)->dump(), " is not a whole number in ", lo, "..", hi));
+  }
+  return static_cast<int64_t>(*v);
 }
 
 }  // namespace legd::r2000

@@ -42,6 +42,10 @@ absl::StatusOr<nlohmann::json> ParsePfsdpReply(absl::string_view command, int ht
 // A reply value as text: strings as they are, numbers printed, arrays
 // joined with ','; nullopt-like "" with NOT_FOUND when the key is missing.
 absl::StatusOr<std::string> ReplyString(const nlohmann::json& reply, const std::string& key);
+// A finite number (a JSON number, or a string holding one): DATA_LOSS for
+// anything else, "nan" and "inf" included.
 absl::StatusOr<double> ReplyNumber(const nlohmann::json& reply, const std::string& key);
+// A whole number in [lo, hi]: DATA_LOSS otherwise (a port, a version).
+absl::StatusOr<int64_t> ReplyInteger(const nlohmann::json& reply, const std::string& key, int64_t lo, int64_t hi);
 
 }  // namespace legd::r2000

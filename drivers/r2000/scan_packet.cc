@@ -132,7 +132,9 @@ std::string EncodeScanPacket(const ScanPacket& p) {
 float PointRangeM(const ScanPacket& p, size_t i) {
   const uint32_t d = p.distance_mm[i];
   const bool no_echo = p.header.type == PacketType::kC ? d == 0xFFFFF : d == 0xFFFFFFFFu;
-  if (no_echo) return std::numeric_limits<float>::quiet_NaN();
+  // No echo: nothing within range (free space). An amplitude below 32
+  // marks an error or undefined point: unknown.
+  if (no_echo) return std::numeric_limits<float>::infinity();
   if (!p.amplitude.empty() && p.amplitude[i] < 32) return std::numeric_limits<float>::quiet_NaN();
   return static_cast<float>(d) * 0.001f;
 }

@@ -78,8 +78,9 @@ absl::StatusOr<ScanPacket> ParseScanPacket(absl::Span<const uint8_t> bytes);
 // from the vectors; the header's bytes past the known fields (padding) are 0.
 std::string EncodeScanPacket(const ScanPacket& packet);
 
-// Range of point i in metres, or NaN for "no echo" (0xFFFFFFFF for A/B,
-// 0xFFFFF for C) and for amplitudes below 32 (error or undefined point).
+// Range of point i in metres; +inf for "no echo" (0xFFFFFFFF for A/B,
+// 0xFFFFF for C: nothing within range) and NaN for amplitudes below 32
+// (error or undefined point: unknown).
 float PointRangeM(const ScanPacket& packet, size_t i);
 
 }  // namespace legd::r2000

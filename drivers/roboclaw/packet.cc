@@ -1,6 +1,7 @@
 #include "drivers/roboclaw/packet.h"
 
 #include <cmath>
+#include <limits>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -52,8 +53,14 @@ absl::StatusOr<std::vector<uint8_t>> DecodeReadReply(uint8_t address, uint8_t co
   return std::vector<uint8_t>(reply.begin(), reply.begin() + data_bytes);
 }
 
-int32_t SpeedToQpps(double mps, double wheel_radius_m, double counts_per_rev, double gear_ratio) {
-  return static_cast<int32_t>(std::lround(mps / (2 * M_PI * wheel_radius_m) * counts_per_rev * gear_ratio));
+absl::StatusOr<int32_t> SpeedToQpps(double mps, double wheel_radius_m, double counts_per_rev, double gear_ratio) {
+  const double qpps = std::round(mps / (2 * M_PI * wheel_radius_m) * counts_per_rev * gear_ratio);
+  constexpr double kLo = std::numeric_limits<int32_t>::min(), kHi = std::numeric_limits<int32_t>::max();
+  if (!(qpps >= kLo && qpps <= kHi)) {
+    return absl::InvalidArgumentError(absl::StrCat("wheel speed ", mps, " m/s is ", qpps,
+                                                   " QPPS, not a number the RoboClaw takes"));
+  }
+  return static_cast<int32_t>(qpps);
 }
 
 double CountsToMetres(int64_t counts, double wheel_radius_m, double counts_per_rev, double gear_ratio) {

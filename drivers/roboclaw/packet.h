@@ -54,7 +54,9 @@ absl::StatusOr<std::vector<uint8_t>> DecodeReadReply(uint8_t address, uint8_t co
 
 // Wheel rim speed (m/s) to quadrature pulses per second at the motor
 // encoder, and back: QPPS = v / (2π r) · counts_per_rev · gear_ratio.
-int32_t SpeedToQpps(double mps, double wheel_radius_m, double counts_per_rev, double gear_ratio);
+// INVALID_ARGUMENT for a speed that is not finite or whose QPPS does not
+// fit the command's signed 32 bits: the wire never gets a wrapped number.
+absl::StatusOr<int32_t> SpeedToQpps(double mps, double wheel_radius_m, double counts_per_rev, double gear_ratio);
 double CountsToMetres(int64_t counts, double wheel_radius_m, double counts_per_rev, double gear_ratio);
 
 }  // namespace legd::roboclaw

@@ -83,6 +83,12 @@ absl::Status RoboClawMotors::PortFailed(absl::Status why) {
   return port_error_;
 }
 
+absl::Duration RoboClawMotors::WriteTimeout(size_t bytes) const {
+  // Ten bits a byte on the wire (8N1), and the reply timeout again for the
+  // driver's buffering: a port that takes longer has stopped draining.
+  return absl::Seconds(10.0 * static_cast<double>(bytes) / o_.baud) + o_.reply_timeout;
+}
+
 std::string RoboClawMotors::Describe() const {
   return absl::StrFormat("roboclaw %s at %d baud, address %d, serial timeout %d ms", o_.device, o_.baud,
                          o_.address, o_.serial_timeout_ms);
@@ -95,7 +101,7 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
     port_->Flush();
-    if (auto s = port_->Write(packet); !s.ok()) return PortFailed(s);
+    if (auto s = port_->Write(packet, WriteTimeout(packet.size())); !s.ok()) return PortFailed(s);
     auto ack = port_->Read(1, o_.reply_timeout);
     if (!ack.ok()) return PortFailed(ack.status());  // the device is gone
     if (ack->size() == 1 && (*ack)[0] == kAck) return absl::OkStatus();
@@ -111,7 +117,7 @@ absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
     port_->Flush();
-    if (auto s = port_->Write({o_.address, command}); !s.ok()) return PortFailed(s);
+    if (auto s = port_->Write({o_.address, command}, WriteTimeout(2)); !s.ok()) return PortFailed(s);
     auto reply = port_->Read(data_bytes + 2, o_.reply_timeout);
     if (!reply.ok()) return PortFailed(reply.status());
     auto data = DecodeReadReply(o_.address, command, *reply, data_bytes);
@@ -122,9 +128,15 @@ absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command
 }
 
 absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
+  const auto left = SpeedToQpps(left_mps, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio);
+  const auto right = SpeedToQpps(right_mps, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio);
+  if (!left.ok() || !right.ok()) {
+    // Nothing is sent; the caller's fault path stops the wheels with a zero.
+    return !left.ok() ? left.status() : right.status();
+  }
   std::vector<uint8_t> data;
-  PutU32(&data, static_cast<uint32_t>(SpeedToQpps(left_mps, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio)));
-  PutU32(&data, static_cast<uint32_t>(SpeedToQpps(right_mps, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio)));
+  PutU32(&data, static_cast<uint32_t>(*left));
+  PutU32(&data, static_cast<uint32_t>(*right));
   // M1 is the left wheel, M2 the right.
   if (auto s = WriteWithAck(kSpeedM1M2, data); !s.ok()) return s;
   if (++commands_ % o_.status_every == 0) {

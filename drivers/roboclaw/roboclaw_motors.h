@@ -58,6 +58,8 @@ class RoboClawMotors final : public motors::MotorInterface {
   RoboClawMotors(RoboClawOptions o, SerialPort port) : o_(std::move(o)), port_(std::move(port)) {}
   // Opens the device and sets its serial timeout (cmd 14).
   static absl::StatusOr<SerialPort> Connect(const RoboClawOptions& o);
+  // How long writing `bytes` may take at the configured baud.
+  absl::Duration WriteTimeout(size_t bytes) const;
   // A port to talk through: the open one, or a reopened one once a second
   // after the device went away. UNAVAILABLE while it stays away.
   absl::Status EnsurePort();

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "server/common/clock.h"
 
 namespace legd::roboclaw {
 namespace {
@@ -56,18 +57,23 @@ absl::StatusOr<SerialPort> SerialPort::Open(const std::string& device, int baud)
   return SerialPort(std::move(fd));
 }
 
-absl::Status SerialPort::Write(const std::vector<uint8_t>& bytes) {
+absl::Status SerialPort::Write(const std::vector<uint8_t>& bytes, absl::Duration timeout) {
+  const MonoTime end = RealClock::SteadyNow() + timeout;
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd_.get(), bytes.data() + done, bytes.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      if (errno == EAGAIN) {
-        pollfd p{fd_.get(), POLLOUT, 0};
-        poll(&p, 1, 10);
-        continue;
+      if (errno != EAGAIN) return absl::UnavailableError(absl::StrCat("serial write: ", std::strerror(errno)));
+      const absl::Duration left = end - RealClock::SteadyNow();
+      if (left <= absl::ZeroDuration()) {
+        return absl::DeadlineExceededError(absl::StrCat("serial write: the port took ", done, " of ", bytes.size(),
+                                                        " bytes in ", absl::FormatDuration(timeout),
+                                                        " (it stopped draining)"));
       }
-      return absl::UnavailableError(absl::StrCat("serial write: ", std::strerror(errno)));
+      pollfd p{fd_.get(), POLLOUT, 0};
+      poll(&p, 1, static_cast<int>(absl::ToInt64Milliseconds(left)) + 1);
+      continue;
     }
     done += static_cast<size_t>(n);
   }
@@ -76,9 +82,10 @@ absl::Status SerialPort::Write(const std::vector<uint8_t>& bytes) {
 
 absl::StatusOr<std::vector<uint8_t>> SerialPort::Read(size_t n, absl::Duration timeout) {
   std::vector<uint8_t> out;
-  const absl::Time end = absl::Now() + timeout;
+  // On the steady clock: a wall-clock step neither cuts nor stretches it.
+  const MonoTime end = RealClock::SteadyNow() + timeout;
   while (out.size() < n) {
-    const absl::Duration left = end - absl::Now();
+    const absl::Duration left = end - RealClock::SteadyNow();
     if (left <= absl::ZeroDuration()) break;
     pollfd p{fd_.get(), POLLIN, 0};
     const int rc = poll(&p, 1, static_cast<int>(absl::ToInt64Milliseconds(left)) + 1);

@@ -17,7 +17,10 @@ class SerialPort {
   // NOT_FOUND for a missing device, INVALID_ARGUMENT for an unsupported baud.
   static absl::StatusOr<SerialPort> Open(const std::string& device, int baud);
 
-  absl::Status Write(const std::vector<uint8_t>& bytes);
+  // Writes all of `bytes` unless `timeout` passes first: DEADLINE_EXCEEDED
+  // then (a port that stopped draining is a fault, not a hang);
+  // UNAVAILABLE when the device is gone.
+  absl::Status Write(const std::vector<uint8_t>& bytes, absl::Duration timeout);
   // Reads exactly n bytes unless `timeout` passes first (then returns what
   // came); UNAVAILABLE when the device is gone.
   absl::StatusOr<std::vector<uint8_t>> Read(size_t n, absl::Duration timeout);

@@ -65,7 +65,7 @@ absl::StatusOr<int64_t> IntParam(const SourceUri& uri, const std::string& key, i
   const auto it = uri.params.find(key);
   if (it == uri.params.end()) return fallback;
   int64_t v;
-  if (!absl::SimpleAtoi(it->second, &v) || v < lo || v > hi) {
+  if (!absl::SimpleAtoi(it->second, &v) || !(v >= lo && v <= hi)) {
     return absl::InvalidArgumentError(absl::StrCat(key, "=", it->second, " must be an integer in ", lo, "..", hi));
   }
   return v;
@@ -76,7 +76,7 @@ absl::StatusOr<double> NumberParam(const SourceUri& uri, const std::string& key,
   const auto it = uri.params.find(key);
   if (it == uri.params.end()) return fallback;
   double v;
-  if (!absl::SimpleAtod(it->second, &v) || v < lo || v > hi) {
+  if (!absl::SimpleAtod(it->second, &v) || !(v >= lo && v <= hi)) {  // NaN fails too
     return absl::InvalidArgumentError(absl::StrCat(key, "=", it->second, " must be a number in ", lo, "..", hi));
   }
   return v;

@@ -37,6 +37,15 @@ double ArcContact(double x, double y, double c, double curvature) {
   return kInf;                                        // behind
 }
 
+// How far along the unit direction (ux, uy) from (sx, sy) the ray leaves
+// the circle of radius c round the base origin, plus a millimetre so the
+// point lies just outside it; 0 when the ray starts outside.
+double ExitDistance(double sx, double sy, double ux, double uy, double c) {
+  const double b = sx * ux + sy * uy, q = sx * sx + sy * sy - c * c;
+  if (q >= 0) return 0;
+  return -b + std::sqrt(b * b - q) + 1e-3;
+}
+
 }  // namespace
 
 SweptPath::SweptPath(const perception::LaserScan& scan, double clearance_m, double lookahead_m,
@@ -55,8 +64,14 @@ SweptPath::SweptPath(const perception::LaserScan& scan, double clearance_m, doub
     const double base_a = a + sensor_on_base.yaw;
     if (std::cos(base_a) < -0.866) sees_behind_ = true;
     const float r = scan.ranges_m[i];
-    if (!std::isfinite(r) || r < scan.range_min_m || r > max_range_m) continue;
-    const double x = sensor_on_base.x + r * std::cos(base_a), y = sensor_on_base.y + r * std::sin(base_a);
+    // +inf: no return within range, free. NaN (a lost packet, an error
+    // point) or below the minimum range (too close to tell): unknown, so
+    // something may stand right at the footprint's edge along that beam.
+    const bool unknown = std::isnan(r) || r < scan.range_min_m;
+    if (!unknown && (!std::isfinite(r) || r > max_range_m)) continue;
+    const double ux = std::cos(base_a), uy = std::sin(base_a);
+    const double d = unknown ? ExitDistance(sensor_on_base.x, sensor_on_base.y, ux, uy, clearance_m) : r;
+    const double x = sensor_on_base.x + d * ux, y = sensor_on_base.y + d * uy;
     if (x * x + y * y > reach_m * reach_m) continue;
     if (ignore && std::hypot(x - ignore->first, y - ignore->second) < ignore_radius_m) continue;
     points_.emplace_back(x, y);

@@ -13,7 +13,10 @@ namespace legd::following {
 // the robot, in the robot's base frame (x forward from the base origin),
 // and how far the robot's circular footprint can travel along a circular
 // arc, forwards or backwards, before it touches one. A circle turns in place
-// without sweeping anything new, so only travel is checked. Pure.
+// without sweeping anything new, so only travel is checked. A beam with no
+// usable return (NaN, or below the minimum range) is unknown, never free:
+// it counts as a point just outside the footprint along that beam, which
+// blocks motion towards it. +inf is "no return within range", free. Pure.
 class SweptPath {
  public:
   // `clearance_m`: the footprint's radius plus the margin to keep. Points

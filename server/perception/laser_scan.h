@@ -12,9 +12,11 @@ namespace legd::perception {
 // points at angle_min_rad + i * angle_increment_rad (counter-clockwise from
 // the x axis), x forward, y left.
 //
-// Invalid returns: NaN, ±inf, r <= range_min_m, r >= range_max_m. Drivers map
-// device "no echo" sentinels to NaN before a scan reaches the core, so
-// IsValidRange is the one rule everywhere.
+// Invalid returns: NaN, ±inf, r <= range_min_m, r >= range_max_m, and
+// IsValidRange is the one rule for perception. For motion they differ
+// (REP 117): drivers map a device's "no echo" (nothing within range) to
+// +inf, which is free space, and a missing point (a lost packet) or an
+// error point to NaN, which is unknown and never free (SweptPath).
 struct LaserScan {
   uint64_t sequence = 0;
   absl::Time acquisition_time;

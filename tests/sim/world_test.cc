@@ -54,8 +54,8 @@ TEST(LidarSimulatorTest, RangesToAWallAndACircleAndOcclusion) {
   const double far = RayCircle({0, 0}, {std::cos(M_PI / 2 + a), std::sin(M_PI / 2 + a)}, {0, 4}, 0.5);
   EXPECT_NEAR(s.ranges_m[276], far, 1e-4);
   EXPECT_GT(far, 3.4);
-  // Behind (-x) there is nothing within range.
-  EXPECT_TRUE(std::isnan(s.ranges_m[0]));
+  // Behind (-x) there is nothing within range: +inf, free space.
+  EXPECT_EQ(s.ranges_m[0], INFINITY);
 }
 
 TEST(LidarSimulatorTest, GroundTruthIsInTheSensorFrameAndNeedsVisiblePoints) {

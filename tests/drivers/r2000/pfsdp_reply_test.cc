@@ -17,6 +17,26 @@ TEST(PfsdpReplyTest, SuccessReturnsTheObject) {
   EXPECT_EQ(ReplyString(*r, "nope").status().code(), absl::StatusCode::kNotFound);
 }
 
+// Numbers from the device are checked as "!(v >= lo && v <= hi)", so NaN
+// and infinities, which pass any "v < lo || v > hi", are refused.
+TEST(PfsdpReplyTest, NonFiniteAndOutOfRangeNumbersAreRefused) {
+  for (const char* bad : {R"("nan")", R"("NaN")", R"("inf")", R"("-inf")", R"("1e999")", R"("x")", "null", "[1]"}) {
+    auto r = ParsePfsdpReply("request_handle_tcp", 200,
+                             std::string(R"({"port":)") + bad + R"(,"error_code":0,"error_text":"success"})");
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(ReplyNumber(*r, "port").status().code(), absl::StatusCode::kDataLoss) << bad;
+    EXPECT_EQ(ReplyInteger(*r, "port", 1, 65535).status().code(), absl::StatusCode::kDataLoss) << bad;
+  }
+  for (const char* bad : {"0", "65536", "-1", "80.5", R"("70000")"}) {
+    auto r = ParsePfsdpReply("request_handle_tcp", 200,
+                             std::string(R"({"port":)") + bad + R"(,"error_code":0,"error_text":"success"})");
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(ReplyInteger(*r, "port", 1, 65535).status().code(), absl::StatusCode::kDataLoss) << bad;
+  }
+  auto ok = ParsePfsdpReply("x", 200, R"({"port":"52712","error_code":0,"error_text":"success"})");
+  EXPECT_EQ(*ReplyInteger(*ok, "port", 1, 65535), 52712);
+}
+
 TEST(PfsdpReplyTest, DeviceErrorsMapToStatusCodesAndKeepTheDevicesWords) {
   const struct {
     int code;

@@ -48,7 +48,8 @@ TEST(R2000PacketTest, DecodesEveryPacketOfTheLargeCapture) {
       const uint32_t d = packets[k].distance_mm[i];
       if (d == 0xFFFFF) {
         EXPECT_EQ(packets[k].amplitude[i], 6);
-        EXPECT_TRUE(std::isnan(PointRangeM(packets[k], i)));
+        // No echo: nothing within range, +inf (free space), not unknown.
+        EXPECT_EQ(PointRangeM(packets[k], i), std::numeric_limits<float>::infinity());
       } else {
         // The reference notes 296-2182 mm; the capture's valid points span
         // 296-3178 mm (an independent decode agrees), all within the R2000's
@@ -100,7 +101,7 @@ TEST(R2000PacketTest, ParseEncodeParseRoundTrips) {
       EXPECT_EQ(back->header.header_size, hs);
       EXPECT_EQ(back->header.angular_increment, -3600);
       EXPECT_EQ(back->distance_mm, p.distance_mm);
-      EXPECT_TRUE(std::isnan(PointRangeM(*back, 1)));
+      EXPECT_EQ(PointRangeM(*back, 1), std::numeric_limits<float>::infinity());  // no echo
       if (type == PacketType::kB) {
         EXPECT_TRUE(std::isnan(PointRangeM(*back, 2)));  // amplitude < 32
       } else {

@@ -2,10 +2,14 @@
 // conformance on raw bytes, and the driver's behaviour on a missing ack, a
 // corrupt reply, the E-stop bit and the device going away.
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
+#include "absl/strings/str_cat.h"
 #include "drivers/roboclaw/packet.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
 #include "drivers/roboclaw/roboclaw_motors.h"
@@ -46,9 +50,33 @@ TEST(RoboClawPacketTest, TheReferenceVectors) {
 
 TEST(RoboClawPacketTest, UnitConversions) {
   // 1 m/s on a 0.08 m wheel, 2048 counts, 30:1.
-  EXPECT_EQ(SpeedToQpps(1.0, 0.08, 2048, 30), 122231);  // 1.98944 rev/s x 61440
-  EXPECT_EQ(SpeedToQpps(-0.5, 0.08, 2048, 30), -61115);
+  EXPECT_EQ(*SpeedToQpps(1.0, 0.08, 2048, 30), 122231);  // 1.98944 rev/s x 61440
+  EXPECT_EQ(*SpeedToQpps(-0.5, 0.08, 2048, 30), -61115);
+  // Nothing that is not a number, or does not fit 32 bits, is converted.
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, 1e5, -1e5}) {
+    EXPECT_EQ(SpeedToQpps(bad, 0.08, 2048, 30).status().code(), absl::StatusCode::kInvalidArgument) << bad;
+  }
   EXPECT_NEAR(CountsToMetres(2048 * 30, 0.08, 2048, 30), 2 * M_PI * 0.08, 1e-12);
+}
+
+constexpr absl::Duration kWriteTimeout = absl::Milliseconds(200);
+
+// A port whose other end stops reading fills its buffer: the write gives
+// up at its deadline with DEADLINE_EXCEEDED instead of hanging the loop.
+TEST(SerialPortTest, APortThatStopsDrainingFailsTheWriteAtItsDeadline) {
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(grantpt(master), 0);
+  ASSERT_EQ(unlockpt(master), 0);
+  auto port = SerialPort::Open(ptsname(master), 115200);
+  ASSERT_TRUE(port.ok()) << port.status();
+  // Nobody reads the master side: a megabyte cannot drain.
+  const std::vector<uint8_t> lots(1 << 20, 0x55);
+  const absl::Time start = absl::Now();
+  const absl::Status s = port->Write(lots, absl::Milliseconds(50));
+  EXPECT_EQ(s.code(), absl::StatusCode::kDeadlineExceeded) << s;
+  EXPECT_LT(absl::Now() - start, absl::Seconds(5)) << "bounded, not a hang";
+  close(master);
 }
 
 TEST(RoboClawEmulatorTest, AnswersRawPacketsLikeTheDevice) {
@@ -57,23 +85,23 @@ TEST(RoboClawEmulatorTest, AnswersRawPacketsLikeTheDevice) {
   auto port = SerialPort::Open((*emu)->device(), 115200);
   ASSERT_TRUE(port.ok()) << port.status();
   // A valid write is acknowledged.
-  ASSERT_TRUE(port->Write(Bytes({0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90})).ok());
+  ASSERT_TRUE(port->Write(Bytes({0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}), kWriteTimeout).ok());
   auto ack = port->Read(1, absl::Milliseconds(200));
   ASSERT_TRUE(ack.ok());
   EXPECT_EQ(*ack, Bytes({0xFF}));
   EXPECT_EQ((*emu)->wheels().target_qpps[0], 1000);
   EXPECT_EQ((*emu)->wheels().target_qpps[1], -1000);
   // A bad CRC gets no reply at all.
-  ASSERT_TRUE(port->Write(Bytes({0x80, 0x25, 0, 0, 0, 1, 0, 0, 0, 1, 0x12, 0x34})).ok());
+  ASSERT_TRUE(port->Write(Bytes({0x80, 0x25, 0, 0, 0, 1, 0, 0, 0, 1, 0x12, 0x34}), kWriteTimeout).ok());
   EXPECT_TRUE(port->Read(1, absl::Milliseconds(50))->empty());
   EXPECT_EQ((*emu)->wheels().bad_crc, 1u);
   // Another address is not answered either.
   absl::SleepFor(absl::Milliseconds(15));
-  ASSERT_TRUE(port->Write(Bytes({0x81, 0x5A})).ok());
+  ASSERT_TRUE(port->Write(Bytes({0x81, 0x5A}), kWriteTimeout).ok());
   EXPECT_TRUE(port->Read(6, absl::Milliseconds(50))->empty());
   // Encoders advance with the wheel speed (first-order dynamics).
   absl::SleepFor(absl::Milliseconds(300));
-  ASSERT_TRUE(port->Write(Bytes({0x80, 0x4E})).ok());
+  ASSERT_TRUE(port->Write(Bytes({0x80, 0x4E}), kWriteTimeout).ok());
   auto enc = port->Read(10, absl::Milliseconds(200));
   ASSERT_TRUE(enc.ok());
   auto data = DecodeReadReply(0x80, kReadEncoders, *enc, 8);
@@ -117,8 +145,8 @@ class RoboClawDriverTest : public ::testing::Test {
 
 TEST_F(RoboClawDriverTest, CommandsBothWheelsAndReadsOdometry) {
   ASSERT_TRUE(motors_->SetWheelSpeeds(0.5, -0.25).ok());
-  EXPECT_EQ(emu_->wheels().target_qpps[0], SpeedToQpps(0.5, 0.08, 2048, 30));
-  EXPECT_EQ(emu_->wheels().target_qpps[1], SpeedToQpps(-0.25, 0.08, 2048, 30));
+  EXPECT_EQ(emu_->wheels().target_qpps[0], *SpeedToQpps(0.5, 0.08, 2048, 30));
+  EXPECT_EQ(emu_->wheels().target_qpps[1], *SpeedToQpps(-0.25, 0.08, 2048, 30));
   absl::SleepFor(absl::Milliseconds(300));
   auto enc = motors_->ReadEncoders();
   ASSERT_TRUE(enc.ok()) << enc.status();
@@ -222,6 +250,14 @@ TEST(RoboClawOptionsTest, UriKeysAndErrors) {
   EXPECT_DOUBLE_EQ(o->wheel_radius_m, 0.1);
   EXPECT_FALSE(RoboClawOptionsFromUri(*ParseSourceUri("roboclaw:///dev/x?address=5")).ok());
   EXPECT_FALSE(RoboClawOptionsFromUri(*ParseSourceUri("roboclaw:///dev/x?colour=red")).ok());
+  // NaN and infinities pass "v < lo || v > hi"; every range check refuses them.
+  for (const char* bad : {"nan", "NaN", "inf", "-inf", "1e999"}) {
+    for (const char* key : {"wheel_radius_m", "gear_ratio", "counts_per_rev", "baud", "serial_timeout_ms"}) {
+      auto uri = ParseSourceUri(absl::StrCat("roboclaw:///dev/x?", key, "=", bad));
+      ASSERT_TRUE(uri.ok());
+      EXPECT_EQ(RoboClawOptionsFromUri(*uri).status().code(), absl::StatusCode::kInvalidArgument) << key << "=" << bad;
+    }
+  }
   RoboClawOptions missing;
   missing.device = "/dev/no-such-roboclaw";
   EXPECT_EQ(RoboClawMotors::Open(missing).status().code(), absl::StatusCode::kNotFound);

@@ -268,7 +268,7 @@ TEST(FollowingControllerTest, BacksOffOnlyIntoSpaceItSawFree) {
   // A scanner that does not see behind the robot: no reversing either.
   auto front = EmptyScan();
   front.angle_min_rad = -M_PI / 2;
-  front.ranges_m.assign(181, std::nanf(""));
+  front.ranges_m.assign(181, INFINITY);
   FollowingController d(cfg);
   for (int i = 0; i < 40; ++i) s = d.Update(T(i * 0.05), FollowTarget{0.4, 0.0, 0.0}, front);
   EXPECT_EQ(s.linear_mps, 0);

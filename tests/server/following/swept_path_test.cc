@@ -71,8 +71,31 @@ TEST(SweptPathTest, ReversingAndTheTargetsLegs) {
   perception::LaserScan front = ScanOf({});
   front.angle_min_rad = -M_PI / 2;
   front.angle_increment_rad = M_PI / 180;
-  front.ranges_m.assign(181, std::nanf(""));
+  front.ranges_m.assign(181, INFINITY);
   EXPECT_FALSE(SweptPath(front, kClearance, 5, std::nullopt, 0).sees_behind());
+}
+
+// A beam with no usable return is unknown, never free: it blocks motion
+// towards it at once, and nothing else. No return within range (+inf) is
+// free space.
+TEST(SweptPathTest, ABeamWithoutAUsableReturnBlocksMotionTowardsIt) {
+  for (const float unknown : {std::nanf(""), 0.01f /* below range_min */, -INFINITY}) {
+    perception::LaserScan s = ScanOf({});
+    s.ranges_m[180] = unknown;  // straight ahead
+    const SweptPath p(s, kClearance, 5, std::nullopt, 0);
+    EXPECT_LT(p.FreeLength(0, true), 0.01) << unknown;
+    EXPECT_TRUE(std::isinf(p.FreeLength(0, false))) << "backing away from it is free; " << unknown;
+    EXPECT_TRUE(std::isinf(p.FreeLength(0, true, M_PI / 2))) << "so is driving off sideways; " << unknown;
+  }
+  // A lost packet's worth of beams (33°) to the front left, from a LiDAR
+  // mounted ahead of the base: the robot may not drive into the gap.
+  perception::LaserScan gap = ScanOf({});
+  for (int b = 180; b < 213; ++b) gap.ranges_m[b] = std::nanf("");
+  const SweptPath p(gap, kClearance, 5, std::nullopt, 0, Rigid2{0.2, 0, 0});
+  EXPECT_LT(p.FreeLength(0, true), 0.01);
+  EXPECT_TRUE(std::isinf(p.FreeLength(0, false)));
+  EXPECT_TRUE(std::isinf(SweptPath(ScanOf({}), kClearance, 5, std::nullopt, 0).FreeLength(0, true)))
+      << "+inf everywhere: nothing within range";
 }
 
 // The footprint is round the base origin, not the LiDAR: scan points are
@@ -92,7 +115,7 @@ TEST(SweptPathTest, TheMountingPoseTakesScanPointsOntoTheBase) {
   perception::LaserScan half = ScanOf({});
   half.angle_min_rad = -M_PI / 2;
   half.angle_increment_rad = M_PI / 180;
-  half.ranges_m.assign(181, std::nanf(""));
+  half.ranges_m.assign(181, INFINITY);
   EXPECT_TRUE(SweptPath(half, kClearance, 5, std::nullopt, 0, Rigid2{0, 0, M_PI}).sees_behind());
   // The target's legs to ignore are given on the base too.
   const SweptPath legs(ScanOf({{1.0, 0.05}, {1.0, -0.05}}), kClearance, 5, std::make_pair(1.3, 0.0), 0.35,

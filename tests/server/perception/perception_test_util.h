@@ -20,8 +20,8 @@ inline PointCluster ClusterOf(const std::vector<std::pair<double, double>>& xy, 
 }
 
 // A scan of `n` beams over [angle_min, angle_min + n * inc) with every range
-// set to `fill` (NaN = no return).
-inline LaserScan EmptyScan(int n, double angle_min, double inc, float fill = NAN) {
+// set to `fill` (+inf: no return within range).
+inline LaserScan EmptyScan(int n, double angle_min, double inc, float fill = INFINITY) {
   LaserScan s;
   s.angle_min_rad = angle_min;
   s.angle_increment_rad = inc;

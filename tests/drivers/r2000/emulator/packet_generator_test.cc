@@ -28,7 +28,7 @@ TEST_P(PacketGeneratorTest, ScanSurvivesEncodeParseAssemble) {
   StaticScene scene;
   std::vector<float> ranges, amps;
   scene.Render(0, 0, 5040, &ranges, &amps);
-  ranges[100] = std::nanf("");  // a beam with no echo
+  ranges[100] = INFINITY;  // a beam with no echo
   ScanOutputSettings s;
   s.packet_type = GetParam();
   s.samples_per_scan = 5040;
@@ -46,7 +46,7 @@ TEST_P(PacketGeneratorTest, ScanSurvivesEncodeParseAssemble) {
   ASSERT_EQ(scan->ranges_m.size(), 5040u);
   EXPECT_NEAR(scan->angle_min_rad, -M_PI, 1e-9);
   EXPECT_NEAR(scan->angle_increment_rad, 2 * M_PI / 5040, 1e-9);
-  EXPECT_TRUE(std::isnan(scan->ranges_m[100]));
+  EXPECT_EQ(scan->ranges_m[100], INFINITY) << "no echo: nothing within range";
   for (size_t i = 0; i < ranges.size(); ++i) {
     if (i != 100) {
       EXPECT_NEAR(scan->ranges_m[i], ranges[i], 0.0006) << i;
