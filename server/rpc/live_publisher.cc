@@ -93,7 +93,8 @@ LivePublisher::LivePublisher(const v1::RobotConfig& robot, const v1::TargetLockC
       clusters_("StreamLegClusters", m),
       tracks_("StreamTracks", m),
       target_lock_("StreamTargetLock", m),
-      setpoints_("StreamVelocitySetpoints", m) {
+      setpoints_("StreamVelocitySetpoints", m),
+      flusher_([this] { FlushHeld(); }, absl::Milliseconds(1)) {
   auto* lat = m->NewHistogramFamily("legd_stage_latency_seconds",
                                     "Wall-clock time of each per-scan stage",
                                     metrics::kStageLatencyBuckets);
@@ -103,6 +104,14 @@ LivePublisher::LivePublisher(const v1::RobotConfig& robot, const v1::TargetLockC
                             "From the scan's last beam to its frames handed to subscribers",
                             metrics::kEndToEndLatencyBuckets)
           ->Add({});
+}
+
+void LivePublisher::FlushHeld() {
+  scans_.FlushHeld();
+  clusters_.FlushHeld();
+  tracks_.FlushHeld();
+  target_lock_.FlushHeld();
+  setpoints_.FlushHeld();
 }
 
 int LivePublisher::ClusterVariant(v1::CoordinateFrame frame, bool legs_only) {

@@ -14,6 +14,7 @@
 #include "server/metrics/metrics.h"
 #include "server/pipeline/perception_pipeline.h"
 #include "server/rpc/frame_transform.h"
+#include "server/rpc/held_frame_flusher.h"
 #include "server/rpc/topic.h"
 
 namespace legd::rpc {
@@ -21,7 +22,10 @@ namespace legd::rpc {
 // The publish hub of the API: one topic per streaming RPC, fed by the scan
 // thread (scans, clusters, tracks) and by following (lock, setpoints).
 // Frames are built here, once per coordinate frame some subscriber asked
-// for, and handed to the topics; nothing here waits on a client.
+// for, and handed to the topics; nothing here waits on a client. A frame a
+// client's max_rate_hz held back is sent at its slot by a timer thread, so
+// the last setpoint - the zero that stopped the robot - always arrives,
+// within one of the client's periods and a millisecond.
 class LivePublisher final : public following::FollowingListener {
  public:
   LivePublisher(const v1::RobotConfig& robot, const v1::TargetLockConfig& lock, const Clock* clock,
@@ -50,6 +54,9 @@ class LivePublisher final : public following::FollowingListener {
   Topic<v1::VelocitySetpoint>& setpoints() { return setpoints_; }
 
   std::vector<TopicStats> Stats() const;
+  // Sends what rate-limited streams hold once its slot has come (the
+  // flusher thread does, every millisecond; tests on a fake clock too).
+  void FlushHeld();
 
   // Variants of the clusters topic: frame index + 3 * legs_only.
   static int ClusterVariant(v1::CoordinateFrame frame, bool legs_only);
@@ -66,6 +73,8 @@ class LivePublisher final : public following::FollowingListener {
   Topic<v1::VelocitySetpoint> setpoints_;
   metrics::Histogram* publish_latency_;
   metrics::Histogram* end_to_end_latency_;
+  // Last: it flushes the topics above.
+  HeldFrameFlusher flusher_;
 };
 
 }  // namespace legd::rpc

@@ -44,6 +44,12 @@ class Topic {
     virtual void Offer(const std::shared_ptr<const Msg>& frame) = 0;
     // The daemon is stopping: finish the stream with `why`.
     virtual void Close(const absl::Status& why) = 0;
+    // Whether frames may be held back (a max_rate_hz), so FlushHeld matters.
+    virtual bool rate_limited() const { return false; }
+    // Sends a frame held back by the rate once its slot has come, so the
+    // last frame - the zero that stopped the robot - arrives even when no
+    // newer one follows. Must not block.
+    virtual void FlushHeld() {}
   };
 
   Topic(std::string rpc, metrics::Registry* m)
@@ -63,6 +69,7 @@ class Topic {
   absl::Status Subscribe(std::shared_ptr<Subscriber> s) {
     legd::MutexLock l(&mu_);
     if (closed_) return absl::FailedPreconditionError("legd is shutting down");
+    if (s->rate_limited()) rate_limited_.fetch_add(1, std::memory_order_relaxed);
     subscribers_.push_back(std::move(s));
     subscribers_gauge_->Set(static_cast<double>(subscribers_.size()));
     return absl::OkStatus();
@@ -72,6 +79,7 @@ class Topic {
     legd::MutexLock l(&mu_);
     for (auto it = subscribers_.begin(); it != subscribers_.end(); ++it) {
       if (it->get() == s) {
+        if (s->rate_limited()) rate_limited_.fetch_sub(1, std::memory_order_relaxed);
         subscribers_.erase(it);
         break;
       }
@@ -121,6 +129,21 @@ class Topic {
     }
   }
 
+  // Lets every rate-limited subscriber send the frame it holds, if its slot
+  // has come (LivePublisher calls it every millisecond). Nothing to do, and
+  // no lock taken, while no subscriber has a max_rate_hz.
+  void FlushHeld() {
+    if (rate_limited_.load(std::memory_order_relaxed) == 0) return;
+    std::vector<std::shared_ptr<Subscriber>> snapshot;
+    {
+      legd::MutexLock l(&mu_);
+      snapshot = subscribers_;
+    }
+    for (const auto& s : snapshot) {
+      if (s->rate_limited()) s->FlushHeld();
+    }
+  }
+
   // Finishes every stream with `why` and refuses new ones.
   void CloseAll(const absl::Status& why) {
     std::vector<std::shared_ptr<Subscriber>> snapshot;
@@ -160,6 +183,7 @@ class Topic {
   std::vector<std::shared_ptr<Subscriber>> subscribers_ ABSL_GUARDED_BY(mu_);
   uint64_t published_ ABSL_GUARDED_BY(mu_) = 0;
   bool closed_ ABSL_GUARDED_BY(mu_) = false;
+  std::atomic<int> rate_limited_{0};
   std::atomic<uint64_t> sent_total_{0};
   std::atomic<uint64_t> dropped_total_{0};
   metrics::Gauge* subscribers_gauge_;

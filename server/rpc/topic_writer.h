@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -20,7 +21,9 @@ namespace legd::rpc {
 // one is - a newer frame replaces it, counted as a drop - so a slow or
 // stalled client costs the pipeline nothing and only ever gets stale by one
 // frame. max_rate_hz holds frames back (the newest is kept) until the
-// interval has passed. StartWrite and Finish are called outside the lock
+// interval has passed; a held frame goes out with the next frame or, when
+// none comes, from FlushHeld at its slot. The rate runs on the clock's
+// monotonic reading: a wall-clock step neither stalls nor floods a stream. StartWrite and Finish are called outside the lock
 // (a reaction may run inline); Finish only when no write is in flight.
 //
 // Lifetime: owned by shared_ptrs (the topic's list and a self reference
@@ -57,12 +60,26 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
         pending_ = frame;
         return;
       }
-      const absl::Time now = clock_->Now();
+      const MonoTime now = clock_->Monotonic();
       if (!RateAllowsLocked(now)) {
         pending_ = frame;  // held back by the client's own max_rate_hz: not a drop
         return;
       }
       to_write = BeginWriteLocked(frame, now);
+    }
+    this->StartWrite(to_write);
+  }
+
+  bool rate_limited() const override { return min_interval_ > absl::ZeroDuration(); }
+
+  void FlushHeld() override {
+    const Msg* to_write = nullptr;
+    {
+      legd::MutexLock l(&mu_);
+      if (finishing_ || close_pending_ || in_flight_ || pending_ == nullptr) return;
+      const MonoTime now = clock_->Monotonic();
+      if (!RateAllowsLocked(now)) return;
+      to_write = BeginWriteLocked(std::move(pending_), now);
     }
     this->StartWrite(to_write);
   }
@@ -89,7 +106,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
           status = close_status_;
         }
       } else if (pending_ != nullptr) {
-        const absl::Time now = clock_->Now();
+        const MonoTime now = clock_->Monotonic();
         if (RateAllowsLocked(now)) to_write = BeginWriteLocked(std::move(pending_), now);
       }
     }
@@ -114,7 +131,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
         ticket_(std::move(ticket)),
         clock_(clock) {}
 
-  const Msg* BeginWriteLocked(std::shared_ptr<const Msg> frame, absl::Time now)
+  const Msg* BeginWriteLocked(std::shared_ptr<const Msg> frame, MonoTime now)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     current_ = std::move(frame);
     pending_.reset();
@@ -124,14 +141,13 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
     // one back would halve a rate equal to the scan rate), yet the grid
     // moves a whole interval per frame, so the long-run rate never exceeds
     // max_rate_hz.
-    next_allowed_ = next_allowed_ == absl::InfinitePast()
-                        ? now + min_interval_
-                        : std::max(next_allowed_ + min_interval_, now + min_interval_ * 0.75);
+    next_allowed_ = !next_allowed_ ? now + min_interval_
+                                   : std::max(*next_allowed_ + min_interval_, now + min_interval_ * 0.75);
     return current_.get();
   }
 
-  bool RateAllowsLocked(absl::Time now) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    return now >= next_allowed_ - min_interval_ / 4;
+  bool RateAllowsLocked(MonoTime now) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return !next_allowed_ || now >= *next_allowed_ - min_interval_ / 4;
   }
 
   void FinishOrDefer(const grpc::Status& status) {
@@ -161,7 +177,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
   bool close_pending_ ABSL_GUARDED_BY(mu_) = false;
   bool finishing_ ABSL_GUARDED_BY(mu_) = false;
   grpc::Status close_status_ ABSL_GUARDED_BY(mu_);
-  absl::Time next_allowed_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
+  std::optional<MonoTime> next_allowed_ ABSL_GUARDED_BY(mu_);  // none before the first write
 };
 
 }  // namespace legd::rpc

@@ -204,6 +204,76 @@ TEST_F(PublishHubOnFrameTimeTest, MaxRateHoldsFramesBackAndSequencesShowTheGaps)
   for (size_t i = 1; i < seqs.size(); ++i) EXPECT_GE(seqs[i] - seqs[i - 1], 5u) << i;
 }
 
+// The zero that stopped the robot is held back by a client's max_rate_hz
+// right after a moving setpoint went out; no newer setpoint follows. The
+// timer sends it at its slot: the client sees the robot stopped.
+TEST_F(PublishHubOnFrameTimeTest, AHeldFrameIsSentAtItsSlotWhenNoNewerFrameComes) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  legd::Mutex mu;
+  std::vector<double> speeds;
+  std::thread reader([&] {
+    v1::StreamVelocitySetpointsRequest r;
+    r.set_max_rate_hz(5);
+    (void)c.WatchVelocitySetpoints(r, [&](const v1::VelocitySetpoint& s) {
+      legd::MutexLock l(&mu);
+      speeds.push_back(s.linear_mps());
+      return true;
+    }, absl::Seconds(20));
+  });
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  while (hub_->setpoints().num_subscribers() < 1 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  ASSERT_EQ(hub_->setpoints().num_subscribers(), 1u);
+  following::VelocitySetpoint moving;
+  moving.linear_mps = 0.8;
+  hub_->OnSetpoint(moving);
+  const auto count = [&] {
+    legd::MutexLock l(&mu);
+    return speeds.size();
+  };
+  while (count() < 1 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(2));
+  ASSERT_EQ(count(), 1u);
+  fake_clock_.Advance(absl::Milliseconds(10));
+  hub_->OnSetpoint(following::VelocitySetpoint{});  // the stop: held, 190 ms early
+  absl::SleepFor(absl::Milliseconds(50));
+  EXPECT_EQ(count(), 1u) << "held back by the client's rate";
+  // Its slot comes (a quarter interval early is allowed): the timer sends it.
+  fake_clock_.Advance(absl::Milliseconds(150));
+  while (count() < 2 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(2));
+  hub_->CloseAll(absl::UnavailableError("test over"));
+  reader.join();
+  legd::MutexLock l(&mu);
+  ASSERT_EQ(speeds.size(), 2u);
+  EXPECT_EQ(speeds.back(), 0);
+}
+
+// A wall-clock step does not stall a rate-limited stream: its slots run on
+// the monotonic clock.
+TEST_F(PublishHubOnFrameTimeTest, AWallClockStepBackDoesNotStallARateLimitedStream) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  std::atomic<int> got{0};
+  std::thread reader([&] {
+    v1::StreamScansRequest r;
+    r.set_max_rate_hz(10);
+    (void)c.WatchScans(r, [&](const v1::Scan&) {
+      ++got;
+      return true;
+    }, absl::Seconds(20));
+  });
+  AwaitSubscribers(1);
+  PublishScan(1);
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  while (got < 1 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(2));
+  fake_clock_.StepWall(-absl::Hours(1));
+  for (int i = 2; i <= 5; ++i) {
+    fake_clock_.Advance(absl::Milliseconds(100));
+    PublishScan(i);
+    while (got < i && absl::Now() < until) absl::SleepFor(absl::Milliseconds(2));
+  }
+  hub_->CloseAll(absl::UnavailableError("test over"));
+  reader.join();
+  EXPECT_EQ(got.load(), 5);
+}
+
 TEST_F(PublishHubTest, AMaxRateEqualToTheScanRateKeepsEveryScanDespiteJitter) {
   client::LegdClient c(server_->listen_address(), absl::Seconds(5));
   std::atomic<int> got{0};
