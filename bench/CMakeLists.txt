@@ -11,3 +11,10 @@ target_link_libraries(legd-bench PRIVATE legd_bench_scenes legd_bag legd_model_s
 # Staleness of streamed frames for a slow client (docs/api.md).
 add_executable(legd-stream-staleness stream_staleness.cc)
 target_link_libraries(legd-stream-staleness PRIVATE legd_rpc absl::flags absl::flags_parse legd_warnings)
+
+# The motion loop's period and e-stop to zero on the wire with hundreds of
+# subscribers (docs/reliability.md): a real legd on the emulators.
+add_executable(legd-motion-load motion_under_load.cc)
+target_link_libraries(legd-motion-load PRIVATE legd_client legd_roboclaw_emulator legd_r2000_emulator
+  legd_sim_device legd_sim_scenarios legd_testing absl::flags absl::flags_parse legd_warnings)
+add_dependencies(legd-motion-load legd)

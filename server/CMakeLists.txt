@@ -71,6 +71,7 @@ add_library(legd_app STATIC
   app/capture_replay_source.cc
   app/following_runner.cc
   app/setpoint_relay.cc
+  app/realtime_priority.cc
   app/r2000_source.cc
   app/sim_source.cc
   app/replay_source.cc

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,12 @@ struct AnnotatedFrame {
   // the period is then measured from arrivals.
   absl::Duration nominal_scan_period = absl::ZeroDuration();
 };
+
+// When `frame` arrived: its own stamp, or `received` (when the daemon got
+// it) for a source that stamped none; never later than `received`.
+inline MonoTime ArrivalOf(const AnnotatedFrame& frame, MonoTime received) {
+  return frame.arrival == MonoTime() ? received : std::min(frame.arrival, received);
+}
 
 struct AnnotatedDataset {
   std::string path;

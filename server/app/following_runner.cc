@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "server/app/realtime_priority.h"
 #include "server/common/logging.h"
 #include "server/rpc/frame_transform.h"
 
@@ -12,6 +13,9 @@ namespace legd {
 namespace {
 
 constexpr absl::Duration kLoopPeriod = absl::Milliseconds(10);
+// SCHED_FIFO priority of the motion loop: above ordinary threads, below
+// the kernel's own interrupt threads (50) and watchdogs (99).
+constexpr int kMotionPriority = 40;
 // A motor fault clears once every command and read has succeeded for this
 // long: the device is back (E-stop released, cable replugged), not merely
 // answering one packet in between errors. Motion then restarts from rest.
@@ -21,8 +25,8 @@ constexpr absl::Duration kFaultClearAfter = absl::Milliseconds(500);
 // loop that takes longer is reported, not waited for.
 constexpr absl::Duration kStopAnswerTimeout = absl::Seconds(1);
 // Motion-loop periods and e-stop-to-zero times: 1 ms to 1 s.
-const std::vector<double> kMotionBuckets = {1e-3, 2.5e-3, 5e-3, 7.5e-3, 1e-2, 1.1e-2, 1.25e-2, 1.5e-2,
-                                            2e-2, 3e-2, 5e-2, 0.1, 0.25, 1};
+const std::vector<double> kMotionBuckets = {1e-3, 2.5e-3, 5e-3, 9e-3, 9.5e-3, 1e-2, 1.05e-2, 1.1e-2,
+                                            1.2e-2, 1.5e-2, 2e-2, 3e-2, 5e-2, 0.1, 0.25, 1};
 
 // Whether `a` and `b` are the same command for clients: the loop's zeros
 // carry the loop's time, which changes every tick.
@@ -105,18 +109,33 @@ void FollowingRunner::Stop() {
 }
 
 void FollowingRunner::Loop() {
+  // Ahead of ordinary threads where the daemon may (CAP_SYS_NICE): the
+  // wheels' commands must not queue behind stream clients.
+  if (const absl::Status s = RaiseThreadToRealtime(kMotionPriority); s.ok()) {
+    GetLogger("following")->info("motion loop at real-time priority (SCHED_FIFO {})", kMotionPriority);
+  } else {
+    GetLogger("following")->info("motion loop at normal priority: {}", std::string(s.message()));
+  }
   std::optional<following::VelocitySetpoint> published;
   std::optional<MonoTime> last_start;
+  MonoTime next_tick = clock_->Monotonic();
   for (int tick = 0;; ++tick) {
     const MonoTime start = clock_->Monotonic();
     if (last_start) loop_period_->Observe(absl::ToDoubleSeconds(start - *last_start));
     last_start = start;
     if (!Tick(tick, &published)) break;
     legd::MutexLock l(&motion_mu_);
-    // The next tick, or sooner when the setpoint just sent goes stale: the
-    // zero then leaves at once, not up to a period later.
-    absl::Duration wait = kLoopPeriod;
+    // The next tick on a fixed 100 Hz grid (the tick's own work does not
+    // stretch the period; after a tick late by a whole period the grid
+    // starts again from now), or sooner when the setpoint just sent goes
+    // stale or an e-stop wakes the loop: the zero then leaves at once, not
+    // up to a period later. Early ticks leave the grid where it is.
     const MonoTime now = clock_->Monotonic();
+    if (now >= next_tick) {
+      next_tick += kLoopPeriod;
+      if (next_tick <= now) next_tick = now + kLoopPeriod;
+    }
+    absl::Duration wait = next_tick - now;
     if (auto stale = guard_.stale_at(); stale && *stale > now) {
       wait = std::min(wait, *stale - now + absl::Microseconds(100));
     }

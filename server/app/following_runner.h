@@ -1,6 +1,5 @@
 #pragma once
 
-#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,15 +51,11 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
 
   // From the scan thread, after the pipeline; `scan_sequence` numbers the
   // scans the daemon processed (the API's scan_sequence); `arrival`: when
-  // the scan arrived on this host (ArrivalOf), the only time its setpoint
+  // the scan arrived on this host (drivers::ArrivalOf), the only time its setpoint
   // ages from.
   void OnScan(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
               MonoTime arrival);
-  // The frame's own arrival stamp, or `received` (when the daemon got it)
-  // for a source that stamped none; never later than `received`.
-  static MonoTime ArrivalOf(const drivers::AnnotatedFrame& frame, MonoTime received) {
-    return frame.arrival == MonoTime() ? received : std::min(frame.arrival, received);
-  }
+
 
   // Control (any thread). Locks act on the latest scan's people: NOT_FOUND
   // when the track is not a confirmed person there.

@@ -123,7 +123,7 @@ absl::Status LegdApp::StartSource() {
     // A scan is complete by the time it arrives at the latest: a sensor clock
     // mapped a few milliseconds ahead must not make latencies negative.
     const absl::Time arrived = clock_->Now();
-    const MonoTime arrival = FollowingRunner::ArrivalOf(f, clock_->Monotonic());
+    const MonoTime arrival = drivers::ArrivalOf(f, clock_->Monotonic());
     const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
     const drivers::AnnotatedFrame* frame = &f;
     drivers::AnnotatedFrame with_pose;

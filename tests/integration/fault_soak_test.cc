@@ -43,6 +43,7 @@
 #include "sim/scenario_loader.h"
 #include "sim/sim_scene.h"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/pacing_scenario.h"
 #include "tests/testing/metrics_text.h"
 
 namespace legd {
@@ -64,18 +65,6 @@ constexpr absl::Duration kSlack = absl::Milliseconds(6);
 
 // One person pacing across 2.5 m in front of the (static) robot, so that
 // following always commands motion.
-constexpr char kScenario[] = R"pb(
-  name: "soak"
-  description: "one person pacing across in front of the robot"
-  target_id: 1
-  robot { start { x_m: 0 y_m: 0 } heading_rad: 0 }
-  lidar { samples_per_scan: 900 scan_frequency_hz: 20 range_noise_m: 0.01 max_range_m: 30 }
-  walls { from { x_m: -4 y_m: -4 } to { x_m: 8 y_m: -4 } }
-  walls { from { x_m: 8 y_m: -4 } to { x_m: 8 y_m: 4 } }
-  walls { from { x_m: 8 y_m: 4 } to { x_m: -4 y_m: 4 } }
-  walls { from { x_m: -4 y_m: 4 } to { x_m: -4 y_m: -4 } }
-  people { id: 1 speed_mps: 0.6 path { waypoints { x_m: 2.5 y_m: -1.2 } waypoints { x_m: 2.5 y_m: 1.2 } loop: true } }
-)pb";
 
 struct WheelSample {
   absl::Time t;
@@ -136,7 +125,7 @@ class FaultSoakTest : public ::testing::Test {
 
   void SetUp() override {
     dir_ = testing::MakeTempDir();
-    auto scenario = sim::ParseScenario(kScenario, "soak");
+    auto scenario = sim::ParseScenario(testing::kPacingScenario, "soak");
     ASSERT_TRUE(scenario.ok()) << scenario.status();
     r2000::R2000Emulator::Options lidar;
     lidar.scene = std::make_shared<sim::SimScene>(*scenario, 1);
