@@ -53,7 +53,6 @@ ABSL_FLAG(bool, no_motors, false,
 namespace legd {
 namespace {
 
-
 // The q-quantile of a Prometheus histogram family `name` from two scrapes
 // (the run's counts only), linearly interpolated within the bucket.
 double HistogramQuantile(const std::map<std::string, double>& before, const std::map<std::string, double>& after,

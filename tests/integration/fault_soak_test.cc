@@ -16,6 +16,9 @@
 //  - after each fault legd reconnects by itself and motion resumes (the
 //    test re-locks the person only if the lock was lost);
 //  - health and metrics show each fault while it lasts;
+//  - packets whose headers lie about the configured scan (frequency, count)
+//    or that the sensor flags unusable are no data: the wheels stop on them
+//    as on silence; a sensor clock far ahead or behind changes nothing;
 //  - resident memory grows < 5 % after the warm-up, no descriptor leaks.
 
 #include <signal.h>
@@ -69,7 +72,9 @@ constexpr absl::Duration kSlack = absl::Milliseconds(6);
 struct WheelSample {
   absl::Time t;
   bool commanded_motion = false;  // the controller's last command was not zero
-  uint64_t packets_sent = 0;      // by the LiDAR emulator so far
+  // Usable packets the LiDAR emulator sent so far: not those a header lie
+  // or an error flag spoils, which legd must not move on.
+  uint64_t packets_sent = 0;
 };
 
 struct SetpointSample {
@@ -88,6 +93,8 @@ struct Fault {
   // How long the fault takes to bite: an ignored watchdog expires only
   // after its timeout.
   absl::Duration takes_effect_after = absl::ZeroDuration();
+  // The data stays usable (a sensor clock far off): legd must keep following.
+  bool keeps_data = false;
 };
 
 struct FaultRecord {
@@ -96,6 +103,7 @@ struct FaultRecord {
   absl::Time injected, cleared;
   absl::Duration detection_bound;
   absl::Duration takes_effect_after;
+  bool keeps_data = false;
   bool health_showed_it = false;
   bool resumed = false;
   double resyncs_before = 0, resyncs_after = 0;
@@ -170,7 +178,7 @@ class FaultSoakTest : public ::testing::Test {
         WheelSample s;
         s.t = absl::Now();
         s.commanded_motion = w.last_commanded_qpps[0] != 0 || w.last_commanded_qpps[1] != 0;
-        s.packets_sent = lidar_->stats().packets_sent;
+        s.packets_sent = lidar_->stats().usable_packets_sent;
         {
           legd::MutexLock l(&mu_);
           wheels_.push_back(s);
@@ -333,6 +341,25 @@ class FaultSoakTest : public ::testing::Test {
          no_lidar_faults, now_bound},
         {"garbage", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->garbage_probability = 0.3; }),
          no_lidar_faults, now_bound},
+        // Headers that lie about the scan legd configured, and scans the
+        // sensor marks unusable: dropped, so the wheels stop.
+        {"header_frequency_lie", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->header_frequency_mhz = 1; }), no_lidar_faults, now_bound},
+        {"header_count_lie", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->header_points_delta = 40; }), no_lidar_faults, now_bound},
+        {"error_flags", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) {
+           f->status_flags = r2000::kInvalidData | r2000::kDeviceError;
+         }),
+         no_lidar_faults, now_bound},
+        // The sensor's clock far ahead or behind: its stamps feed tracking
+        // only, so following goes on.
+        {"sensor_clock_ahead", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->timestamp_offset_s = 1000; }), no_lidar_faults, now_bound,
+         absl::ZeroDuration(), /*keeps_data=*/true},
+        {"sensor_clock_behind", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->timestamp_offset_s = -3600; }), no_lidar_faults, now_bound,
+         absl::ZeroDuration(), /*keeps_data=*/true},
         {"motors_unplugged", Side::kMotors, [motors] { motors->Unplug(); },
          [motors] { ASSERT_TRUE(motors->Replug().ok()); }, now_bound},
         {"crc_errors", Side::kMotors, motor_faults(false, true), motor_faults(false, false), status_bound},
@@ -345,7 +372,7 @@ class FaultSoakTest : public ::testing::Test {
   // Injects `f`, holds it for `hold` while watching health, clears it and
   // waits for motion.
   FaultRecord Run(const Fault& f, absl::Duration hold) {
-    FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound, f.takes_effect_after};
+    FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound, f.takes_effect_after, f.keeps_data};
     r.resyncs_before = Metric("legd_lidar_resyncs_total");
     r.injected = absl::Now();
     {
@@ -456,11 +483,18 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
       if (long_enough) {
         EXPECT_GT(r.resyncs_after, r.resyncs_before) << "resynchronisations counted";
       }
+    } else if (r.keeps_data) {
+      // Usable data all along: the wheels kept turning through the fault.
+      int moving = 0;
+      for (const auto& w : wheels_) moving += w.t > r.injected + absl::Milliseconds(500) && w.t < r.cleared && w.commanded_motion;
+      if (r.cleared - r.injected > absl::Seconds(1)) {
+        EXPECT_GT(moving, 0) << "following goes on";
+      }
     } else if (long_enough) {
       EXPECT_TRUE(r.health_showed_it) << "health or metrics show the fault while it lasts";
     }
     if (r.side == Side::kLidar) {
-      if (r.name == "garbage") continue;
+      if (r.name == "garbage" || r.keeps_data) continue;
       // The fault really cut the data (a gap of three scan periods), so the
       // stale-data rule above was exercised; and how soon the wheels got zero.
       std::optional<absl::Time> last;

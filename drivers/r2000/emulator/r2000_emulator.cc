@@ -399,7 +399,7 @@ void R2000Emulator::SendTcp(Handle* h, const std::string& bytes) {
       for (int i = 0; i < n; ++i) h->pending.push_back(static_cast<char>(rng_() & 0xFF));
     }
     h->pending += bytes;
-    ++stats_.packets_sent;
+    CountSent();
   }
   while (!h->pending.empty()) {
     size_t n = h->pending.size();
@@ -425,7 +425,7 @@ void R2000Emulator::SendUdp(Handle* h, const std::string& bytes) {
   const auto send_one = [&](const std::string& d) {
     sendto(h->udp_fd.get(), d.data(), d.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
            reinterpret_cast<const sockaddr*>(&h->udp_target), sizeof(h->udp_target));
-    ++stats_.packets_sent;
+    CountSent();
   };
   if (h->held_datagram.empty() && faults_.udp_reorder_probability > 0 &&
       u(rng_) < faults_.udp_reorder_probability) {
@@ -437,6 +437,19 @@ void R2000Emulator::SendUdp(Handle* h, const std::string& bytes) {
     send_one(h->held_datagram);
     h->held_datagram.clear();
   }
+}
+
+void R2000Emulator::CountSent() {
+  ++stats_.packets_sent;
+  if (!faults_.CorruptsData()) ++stats_.usable_packets_sent;
+}
+
+void R2000Emulator::Lie(ScanPacket* p) const {
+  if (faults_.header_frequency_mhz != 0) p->header.scan_frequency_mhz = faults_.header_frequency_mhz;
+  p->header.num_points_scan = static_cast<uint16_t>(p->header.num_points_scan + faults_.header_points_delta);
+  p->header.status_flags |= faults_.status_flags;
+  // NTP 32.32 wraps like the device's own counter would.
+  p->header.timestamp_raw += static_cast<uint64_t>(std::llround(faults_.timestamp_offset_s * 4294967296.0));
 }
 
 void R2000Emulator::ServeScan() {
@@ -464,7 +477,8 @@ void R2000Emulator::ServeScan() {
     s.start_angle = h->start_angle;
     s.max_num_points_scan = h->max_num_points_scan;
     s.status_flags = flags;
-    for (const ScanPacket& p : MakeScanPackets(s, number, stamp, ranges, amplitudes)) {
+    for (ScanPacket& p : MakeScanPackets(s, number, stamp, ranges, amplitudes)) {
+      Lie(&p);
       const std::string bytes = EncodeScanPacket(p);
       if (h->tcp) {
         SendTcp(h.get(), bytes);

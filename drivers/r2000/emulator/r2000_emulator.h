@@ -36,6 +36,16 @@ struct EmulatorFaults {
   // closed unanswered) and nothing reaches the device (watchdog feeds lost,
   // so its handles expire), yet no connection is reset by the device.
   bool unreachable = false;
+  // Headers that lie, and a sensor in trouble: the packets still flow, but
+  // legd must not take them as usable data (docs/reliability.md).
+  uint32_t header_frequency_mhz = 0;  // non-zero: every header claims this scan frequency
+  int header_points_delta = 0;        // added to every header's num_points_scan
+  uint32_t status_flags = 0;          // OR-ed into every packet's status_flags
+  // The sensor's clock this far ahead of the host's (negative: behind);
+  // the data stays usable.
+  double timestamp_offset_s = 0;
+  // Whether the faults above leave the packets usable for legd.
+  bool CorruptsData() const { return header_frequency_mhz != 0 || header_points_delta != 0 || status_flags != 0; }
 };
 
 // An emulated R2000: the PFSDP HTTP command interface (GET only, one reply
@@ -59,6 +69,9 @@ class R2000Emulator {
   struct Stats {
     uint64_t scans = 0;
     uint64_t packets_sent = 0;
+    // Of those, the ones sent while no fault made them unusable (a header
+    // lie, an error flag): what legd may move on.
+    uint64_t usable_packets_sent = 0;
     uint64_t packets_dropped = 0;  // by fault injection or a full socket
     uint64_t handles_opened = 0;
     uint64_t watchdog_expiries = 0;
@@ -108,6 +121,9 @@ class R2000Emulator {
   static int OnHttp(mg_connection* conn, void* self);
   void ScanLoop();
   void ServeScan() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Applies the header faults to a packet about to go out.
+  void Lie(ScanPacket* p) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void CountSent() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void SendTcp(Handle* h, const std::string& bytes) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void SendUdp(Handle* h, const std::string& bytes) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void ExpireWatchdogs(absl::Time now) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
