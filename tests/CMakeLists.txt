@@ -180,6 +180,9 @@ legd_test(fault_soak_test LABELS "integration;soak" TIMEOUT 600 SOURCES
   integration/fault_soak_test.cc
   LIBS legd_client legd_roboclaw_emulator legd_r2000_emulator legd_sim_device legd_sim_scenarios)
 add_dependencies(fault_soak_test legd)
+legd_test(net_test LABELS unit SOURCES
+  drivers/net/socket_test.cc
+  LIBS legd_net)
 legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_packet_test.cc
   drivers/r2000/r2000_noise_test.cc

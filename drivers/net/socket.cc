@@ -130,6 +130,15 @@ absl::StatusOr<UniqueFd> BindUdp(const std::string& host, uint16_t port) {
   return fd;
 }
 
+absl::StatusOr<sockaddr_in> ConnectUdp(int fd, const std::string& peer) {
+  auto addr = ResolveIpv4(peer, 0);
+  if (!addr.ok()) return addr.status();
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&*addr), sizeof(*addr)) != 0) {
+    return Errno(absl::StrCat("connect udp to ", peer));
+  }
+  return *addr;
+}
+
 absl::StatusOr<uint16_t> LocalPort(int fd) {
   sockaddr_in addr{};
   socklen_t len = sizeof(addr);

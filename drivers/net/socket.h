@@ -41,6 +41,12 @@ absl::StatusOr<UniqueFd> ListenTcp(const std::string& host, uint16_t port, int b
 absl::StatusOr<UniqueFd> ConnectTcp(const std::string& host, uint16_t port, absl::Duration timeout);
 // A UDP socket bound to host:port (0: any free port).
 absl::StatusOr<UniqueFd> BindUdp(const std::string& host, uint16_t port);
+// Connects a bound UDP socket to `peer`'s address with port 0, so that the
+// kernel delivers only datagrams from that address, from any source port
+// (a device need not say which port it sends from). Datagrams queued
+// before the call stay queued: a reader that must not take them compares
+// each sender too. Returns the peer's address.
+absl::StatusOr<sockaddr_in> ConnectUdp(int fd, const std::string& peer);
 
 // The local port of a bound socket.
 absl::StatusOr<uint16_t> LocalPort(int fd);

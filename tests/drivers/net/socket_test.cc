@@ -1,0 +1,67 @@
+// A connected UDP socket takes datagrams from its peer's address alone, on
+// loopback with two addresses (127.0.0.1 and 127.0.0.2 both answer on
+// Linux).
+
+#include "drivers/net/socket.h"
+
+#include <arpa/inet.h>
+#include <sys/socket.h>
+
+#include <string>
+
+#include "gtest/gtest.h"
+
+namespace legd::net {
+namespace {
+
+void SendFrom(const std::string& from_host, uint16_t to_port, const std::string& payload) {
+  auto fd = BindUdp(from_host, 0);
+  ASSERT_TRUE(fd.ok()) << fd.status();
+  auto to = ResolveIpv4("127.0.0.1", to_port);
+  ASSERT_TRUE(to.ok());
+  ASSERT_EQ(sendto(fd->get(), payload.data(), payload.size(), 0, reinterpret_cast<const sockaddr*>(&*to),
+                   sizeof(*to)),
+            static_cast<ssize_t>(payload.size()));
+}
+
+// The next datagram within 200 ms and its sender's address, or "".
+std::pair<std::string, std::string> Receive(int fd) {
+  if (!WaitReadable(fd, absl::Milliseconds(200)).value_or(false)) return {"", ""};
+  char buf[64];
+  sockaddr_in from{};
+  socklen_t len = sizeof(from);
+  const ssize_t n = recvfrom(fd, buf, sizeof(buf), 0, reinterpret_cast<sockaddr*>(&from), &len);
+  if (n < 0) return {"", ""};
+  char addr[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &from.sin_addr, addr, sizeof(addr));
+  return {std::string(buf, static_cast<size_t>(n)), addr};
+}
+
+TEST(ConnectUdpTest, OnlyThePeersAddressGetsThroughFromAnyPort) {
+  auto fd = BindUdp("127.0.0.1", 0);
+  ASSERT_TRUE(fd.ok()) << fd.status();
+  const uint16_t port = *LocalPort(fd->get());
+  auto peer = ConnectUdp(fd->get(), "127.0.0.1");
+  ASSERT_TRUE(peer.ok()) << peer.status();
+  EXPECT_EQ(FormatIpv4(*peer), "127.0.0.1:0");
+  SendFrom("127.0.0.2", port, "spoofed");
+  SendFrom("127.0.0.1", port, "one");
+  SendFrom("127.0.0.1", port, "two");  // from another source port
+  EXPECT_EQ(Receive(fd->get()), std::make_pair(std::string("one"), std::string("127.0.0.1")));
+  EXPECT_EQ(Receive(fd->get()), std::make_pair(std::string("two"), std::string("127.0.0.1")));
+  EXPECT_EQ(Receive(fd->get()).first, "") << "the kernel dropped 127.0.0.2's datagram";
+}
+
+// Why a reader still compares each sender: what was queued before the
+// connect stays queued.
+TEST(ConnectUdpTest, DatagramsQueuedBeforeTheConnectStillArrive) {
+  auto fd = BindUdp("127.0.0.1", 0);
+  ASSERT_TRUE(fd.ok()) << fd.status();
+  SendFrom("127.0.0.2", *LocalPort(fd->get()), "early");
+  ASSERT_TRUE(WaitReadable(fd->get(), absl::Milliseconds(200)).value_or(false));
+  ASSERT_TRUE(ConnectUdp(fd->get(), "127.0.0.1").ok());
+  EXPECT_EQ(Receive(fd->get()), std::make_pair(std::string("early"), std::string("127.0.0.2")));
+}
+
+}  // namespace
+}  // namespace legd::net
