@@ -186,8 +186,10 @@ legd_test(net_test LABELS unit SOURCES
 legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_packet_test.cc
   drivers/r2000/r2000_noise_test.cc
+  drivers/r2000/packet_check_test.cc
   drivers/r2000/pfsdp_reply_test.cc
   drivers/r2000/r2000_options_test.cc
+  drivers/r2000/scan_status_test.cc
   drivers/r2000/emulator/packet_generator_test.cc
   drivers/r2000/emulator/parameter_store_test.cc
   LIBS legd_r2000 legd_r2000_driver legd_r2000_emulator legd_proto)

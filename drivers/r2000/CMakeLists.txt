@@ -1,8 +1,9 @@
 # R2000 packet layer: pure parsing over byte spans.
-add_library(legd_r2000 STATIC capture_file.cc scan_assembler.cc scan_packet.cc stream_framer.cc)
+add_library(legd_r2000 STATIC capture_file.cc packet_check.cc scan_assembler.cc scan_packet.cc scan_status.cc
+  stream_framer.cc)
 target_include_directories(legd_r2000 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_r2000 PUBLIC legd_perception absl::statusor absl::span
-  PRIVATE absl::strings legd_warnings)
+  PRIVATE absl::strings absl::str_format legd_warnings)
 
 # PFSDP replies and the sensor's scan settings: pure, shared by driver and emulator.
 add_library(legd_r2000_protocol STATIC pfsdp_reply.cc scan_settings.cc)

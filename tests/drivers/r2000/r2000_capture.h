@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "drivers/r2000/packet_check.h"
+#include "drivers/r2000/scan_packet.h"
 #include "gtest/gtest.h"
 
 namespace legd::r2000::testing {
@@ -29,5 +31,20 @@ inline std::vector<std::vector<uint8_t>> ReadCapture(const std::string& name) {
   }
   return packets;
 }
+
+// The same capture parsed, packet by packet.
+inline std::vector<ScanPacket> ReadCapturePackets(const std::string& name) {
+  std::vector<ScanPacket> packets;
+  for (const auto& bytes : ReadCapture(name)) {
+    auto p = ParseScanPacket(bytes);
+    EXPECT_TRUE(p.ok()) << p.status();
+    if (p.ok()) packets.push_back(*std::move(p));
+  }
+  return packets;
+}
+
+// What the captures were scanned with (device-protocols.md §A10): 40 Hz,
+// 5040 samples.
+inline constexpr NegotiatedSettings kCaptureSettings{40, 5040};
 
 }  // namespace legd::r2000::testing

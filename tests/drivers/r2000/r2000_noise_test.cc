@@ -15,16 +15,6 @@
 namespace legd::r2000 {
 namespace {
 
-std::vector<ScanPacket> ReadPackets(const std::string& name) {
-  std::vector<ScanPacket> packets;
-  for (const auto& bytes : testing::ReadCapture(name)) {
-    auto p = ParseScanPacket(bytes);
-    EXPECT_TRUE(p.ok()) << p.status();
-    if (p.ok()) packets.push_back(*std::move(p));
-  }
-  return packets;
-}
-
 double Median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
@@ -33,7 +23,7 @@ double Median(std::vector<double> v) {
 TEST(R2000NoiseTest, TheSimulatedLidarHasTheRealR2000sRangeNoise) {
   // scan number → beam index → range (m), valid beams only.
   std::map<int, std::map<int, double>> scans;
-  for (const auto& p : ReadPackets("dump_r2000_C_large.txt")) {
+  for (const auto& p : testing::ReadCapturePackets("dump_r2000_C_large.txt")) {
     for (size_t i = 0; i < p.distance_mm.size(); ++i) {
       const float r = PointRangeM(p, i);
       if (std::isfinite(r)) scans[p.header.scan_number][p.header.first_index + static_cast<int>(i)] = r;
