@@ -62,8 +62,13 @@ perception::LaserScan ScanAssembler::Finish(Slot* slot) {
     // Measured across the scan from two packets' first_angle: exact to
     // 1e-4 degree, unlike the rounded per-packet angular_increment.
     // In 64 bits: a hostile packet's angles may be anything (found by fuzzing).
-    inc_tenk = static_cast<double>(int64_t{slot->hi_angle} - slot->lo_angle) /
-               (slot->hi_index - slot->lo_index);
+    int64_t span = int64_t{slot->hi_angle} - slot->lo_angle;
+    // first_angle wraps at ±180°, so a scan that crosses it (a clockwise
+    // one from the default start at -180°, or one from another start
+    // angle) jumps by a full circle between the two packets.
+    if (first.angular_increment > 0 && span < 0) span += 3600000;
+    if (first.angular_increment < 0 && span > 0) span -= 3600000;
+    inc_tenk = static_cast<double>(span) / (slot->hi_index - slot->lo_index);
   } else if (first.num_points_scan > 0 &&
              std::abs(int64_t{first.angular_increment}) * first.num_points_scan > 3590000) {
     inc_tenk = (first.angular_increment < 0 ? -3600000.0 : 3600000.0) / first.num_points_scan;
