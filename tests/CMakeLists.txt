@@ -238,7 +238,8 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   endfunction()
   set(_config_protos config field_rules following perception tracking)
   legd_fuzzer(r2000_stream_fuzzer SOURCES
-    drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc)
+    drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
+    drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc)
   legd_fuzzer(pfsdp_reply_fuzzer SOURCES drivers/r2000/pfsdp_reply.cc)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)

@@ -180,7 +180,7 @@ absl::Status R2000Driver::Session() {
                         [&client, id = handle->id] { return client.FeedWatchdog(id); });
 
   StreamFramer framer;
-  ScanAssembler assembler(options_.publish_incomplete);
+  ScanAssembler assembler({options_.scan_frequency_hz, options_.samples_per_scan}, options_.publish_incomplete);
   SensorClock clock;
   std::vector<uint8_t> buf(64 * 1024), packet;
   absl::Time last_scan = absl::Now();

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "drivers/r2000/scan_status.h"
+
 namespace legd::r2000 {
 namespace {
 
@@ -19,9 +21,17 @@ uint64_t ScanAssembler::PacketsFor(size_t points) const {
   return (points + per - 1) / per;
 }
 
+bool ScanAssembler::Matches(const PacketHeader& h) {
+  const PacketCheck check = CheckPacket(h, settings_);
+  if (check == PacketCheck::kMatches) return true;
+  ++mismatched_;
+  last_mismatch_ = DescribeMismatch(check, h, settings_);
+  return false;
+}
+
 void ScanAssembler::Begin(Slot* slot, const ScanPacket& p) {
   const PacketHeader& h = p.header;
-  slot->joined_late = !have_newest_;
+  slot->first_after_start = !have_newest_;
   if (have_newest_) {
     // Whole scans skipped between the newest one and this one.
     const int gap = Ahead(h.scan_number, newest_scan_number_);
@@ -30,24 +40,39 @@ void ScanAssembler::Begin(Slot* slot, const ScanPacket& p) {
   if (!have_newest_ || Ahead(h.scan_number, newest_scan_number_) > 0) newest_scan_number_ = h.scan_number;
   have_newest_ = true;
   slot->active = true;
+  slot->has_first_beam = false;
   slot->first = h;
   slot->seen.assign(1, false);
   slot->ranges.assign(h.num_points_scan, std::numeric_limits<float>::quiet_NaN());
   slot->intensities.assign(p.amplitude.empty() ? 0 : h.num_points_scan, 0.0f);
   slot->received = 0;
+  slot->status = 0;
   slot->lo_index = slot->hi_index = h.first_index;
   slot->lo_angle = slot->hi_angle = h.first_angle;
+  slot->lo_timestamp_s = h.timestamp_s();
 }
 
 std::optional<perception::LaserScan> ScanAssembler::GiveUp(Slot* slot) {
   ++incomplete_;
-  // A scan joined in the middle (the first after start-up) lost nothing.
-  if (!(slot->joined_late && !(slot->seen.size() > 1 && slot->seen[1]))) {
-    lost_ += PacketsFor(slot->first.num_points_scan - slot->received);
-  }
-  if (publish_incomplete_) return Finish(slot);
   slot->active = false;
-  return std::nullopt;
+  // Joined in the middle (the first scan after start-up, its start never
+  // seen): nothing was lost, and half a scan is no scan.
+  if (slot->first_after_start && !slot->has_first_beam) return std::nullopt;
+  lost_ += PacketsFor(slot->first.num_points_scan - slot->received);
+  if (!publish_incomplete_) return std::nullopt;
+  return Publish(slot);
+}
+
+std::optional<perception::LaserScan> ScanAssembler::Publish(Slot* slot) {
+  slot->active = false;
+  if (StatusMakesScanUnusable(slot->status)) {
+    ++flagged_;
+    last_flagged_status_ = slot->status;
+    return std::nullopt;
+  }
+  warnings_ = slot->status & kWarningStatus;
+  if (warnings_ != 0) ++warned_;
+  return Finish(slot);
 }
 
 perception::LaserScan ScanAssembler::Finish(Slot* slot) {
@@ -55,8 +80,10 @@ perception::LaserScan ScanAssembler::Finish(Slot* slot) {
   perception::LaserScan s;
   s.sequence = first.scan_number;
   // Sensor clock (NTP 32.32), not host time: mapping it needs an offset
-  // estimate, which the live source adds.
-  s.acquisition_time = absl::UnixEpoch() + absl::Seconds(first.timestamp_s());
+  // estimate, which the live source adds. The first beam's time, from the
+  // lowest-indexed packet whatever order the packets came in.
+  const double beam_s = settings_.beam_interval_s();
+  s.acquisition_time = absl::UnixEpoch() + absl::Seconds(slot->lo_timestamp_s - slot->lo_index * beam_s);
   double inc_tenk;
   if (slot->hi_index != slot->lo_index) {
     // Measured across the scan from two packets' first_angle: exact to
@@ -81,67 +108,78 @@ perception::LaserScan ScanAssembler::Finish(Slot* slot) {
   s.range_max_m = 100;  // beyond the R2000's 30 m; invalid returns are NaN already
   s.ranges_m = std::move(slot->ranges);
   s.intensities = std::move(slot->intensities);
-  if (first.scan_frequency_mhz > 0 && first.num_points_scan > 0) {
-    const double dt = 1000.0 / first.scan_frequency_mhz / first.num_points_scan;
+  if (beam_s > 0) {
     s.beam_time_offset_s.resize(s.ranges_m.size());
-    for (size_t i = 0; i < s.ranges_m.size(); ++i) s.beam_time_offset_s[i] = static_cast<float>(i * dt);
+    for (size_t i = 0; i < s.ranges_m.size(); ++i) s.beam_time_offset_s[i] = static_cast<float>(i * beam_s);
   }
-  slot->active = false;
   slot->received = 0;
   return s;
 }
 
-std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p) {
-  const PacketHeader& h = p.header;
-  if (static_cast<size_t>(h.first_index) + p.distance_mm.size() > h.num_points_scan) {
+void ScanAssembler::Keep(std::optional<perception::LaserScan> given_up, std::optional<perception::LaserScan>* out) {
+  if (!given_up) return;
+  // One packet can end two scans; only one can be returned.
+  if (*out) {
     ++rejected_;
-    return std::nullopt;
+    return;
   }
-  std::optional<perception::LaserScan> out;
-  Slot* slot = nullptr;
+  *out = std::move(given_up);
+}
+
+ScanAssembler::Slot* ScanAssembler::SlotFor(const ScanPacket& p, std::optional<perception::LaserScan>* out) {
+  const PacketHeader& h = p.header;
   for (Slot& s : slots_) {
-    if (s.active && s.first.scan_number == h.scan_number) slot = &s;
-  }
-  if (slot != nullptr && (h.num_points_scan != slot->first.num_points_scan ||
-                          (h.packet_number < slot->seen.size() && slot->seen[h.packet_number]))) {
-    // Same number, different scan: a restart, or a capture replayed in a loop.
-    out = GiveUp(slot);
-    Begin(slot, p);
-  } else if (slot == nullptr) {
-    const int behind = have_newest_ ? -Ahead(h.scan_number, newest_scan_number_) : 0;
-    if (behind > 2) {
-      // Far behind: the numbering restarted (a sensor reboot), not a late
-      // packet. Start over.
-      for (Slot& s : slots_) {
-        if (s.active && !out) out = GiveUp(&s);
-        s.active = false;
-      }
-      have_newest_ = false;
-    } else if (behind > 0) {
-      // Older than the scans in flight: that scan was given up already.
-      bool older_than_all = true;
-      for (const Slot& s : slots_) {
-        if (s.active && Ahead(h.scan_number, s.first.scan_number) > 0) older_than_all = false;
-      }
-      if (older_than_all) {
-        ++rejected_;
-        return std::nullopt;
-      }
+    if (!s.active || s.first.scan_number != h.scan_number) continue;
+    if (h.num_points_scan != s.first.num_points_scan ||
+        (h.packet_number < s.seen.size() && s.seen[h.packet_number])) {
+      // Same number, different scan: a restart, or a capture replayed in a loop.
+      Keep(GiveUp(&s), out);
+      Begin(&s, p);
     }
-    // A free slot, else the one holding the oldest scan.
-    slot = &slots_[0];
+    return &s;
+  }
+  const int behind = have_newest_ ? -Ahead(h.scan_number, newest_scan_number_) : 0;
+  if (behind > 2) {
+    // Far behind: the numbering restarted (a sensor reboot), not a late
+    // packet. Start over.
     for (Slot& s : slots_) {
-      if (!s.active) {
-        slot = &s;
-        break;
-      }
-      if (Ahead(s.first.scan_number, slot->first.scan_number) < 0) slot = &s;
+      if (s.active) Keep(GiveUp(&s), out);
     }
-    if (slot->active) out = GiveUp(slot);
-    Begin(slot, p);
+    have_newest_ = false;
+  } else if (behind > 0) {
+    // Older than the scans in flight: that scan was given up already.
+    bool older_than_all = true;
+    for (const Slot& s : slots_) {
+      if (s.active && Ahead(h.scan_number, s.first.scan_number) > 0) older_than_all = false;
+    }
+    if (older_than_all) return nullptr;
   }
+  // A scan two or more before this one is no longer among the two newest,
+  // so its missing packets are not coming: give it up now rather than
+  // whenever two later scans happen to be in flight at once.
+  for (Slot& s : slots_) {
+    if (s.active && Ahead(h.scan_number, s.first.scan_number) >= 2) Keep(GiveUp(&s), out);
+  }
+  // A free slot, else the one holding the oldest scan.
+  Slot* slot = &slots_[0];
+  for (Slot& s : slots_) {
+    if (!s.active) {
+      slot = &s;
+      break;
+    }
+    if (Ahead(s.first.scan_number, slot->first.scan_number) < 0) slot = &s;
+  }
+  if (slot->active) Keep(GiveUp(slot), out);
+  Begin(slot, p);
+  return slot;
+}
+
+void ScanAssembler::Place(Slot* slot, const ScanPacket& p) {
+  const PacketHeader& h = p.header;
   if (h.packet_number >= slot->seen.size()) slot->seen.resize(h.packet_number + 1u, false);
   slot->seen[h.packet_number] = true;
+  slot->status |= h.status_flags;
+  if (h.first_index == 0) slot->has_first_beam = true;
   points_per_packet_ = std::max(points_per_packet_, p.distance_mm.size());
   for (size_t i = 0; i < p.distance_mm.size(); ++i) {
     const size_t k = h.first_index + i;
@@ -152,17 +190,36 @@ std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p) {
   if (h.first_index < slot->lo_index) {
     slot->lo_index = h.first_index;
     slot->lo_angle = h.first_angle;
+    slot->lo_timestamp_s = h.timestamp_s();
   }
   if (h.first_index > slot->hi_index) {
     slot->hi_index = h.first_index;
     slot->hi_angle = h.first_angle;
   }
+}
+
+std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p) {
+  const PacketHeader& h = p.header;
+  if (!Matches(h)) return std::nullopt;
+  if (static_cast<size_t>(h.first_index) + p.distance_mm.size() > h.num_points_scan) {
+    ++rejected_;
+    return std::nullopt;
+  }
+  std::optional<perception::LaserScan> out;
+  Slot* slot = SlotFor(p, &out);
+  if (slot == nullptr) {
+    ++rejected_;
+    return std::nullopt;
+  }
+  Place(slot, p);
   if (slot->received >= slot->first.num_points_scan) {
     ++complete_;
     // A partial scan given up by this packet is dropped in favour of the
-    // complete one; both at once cannot be returned.
+    // complete one.
+    std::optional<perception::LaserScan> complete = Publish(slot);
+    if (!complete) return out;
     if (out) ++rejected_;
-    return Finish(slot);
+    return complete;
   }
   return out;
 }

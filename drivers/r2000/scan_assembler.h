@@ -3,8 +3,10 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include "drivers/r2000/packet_check.h"
 #include "drivers/r2000/scan_packet.h"
 #include "server/perception/laser_scan.h"
 
@@ -16,20 +18,50 @@ namespace legd::r2000 {
 // extrapolating the rounded angular_increment. Packets may arrive in any
 // order within the two newest scans (UDP reorders, also across a scan
 // boundary); a packet older than that is late and dropped. A scan that is
-// still incomplete when a third one begins is dropped (the default, as
-// P+F's own driver does) or published with NaN for the missing points.
+// still incomplete when the scan two after it begins is given up: dropped
+// (the default, as P+F's own driver does) or published with NaN for the
+// missing points.
 // scan_number wraps at 65535; a repeated packet_number restarts its scan,
 // and a jump back by more than two scans restarts everything (a reboot).
+//
+// Only what the sensor was configured for is believed: a packet scanned
+// with other settings (CheckPacket) is dropped before it reaches a scan,
+// and a scan any of whose packets carries an unusable status flag
+// (scan_status.h) is dropped whole, complete or not. The first scan after
+// the start, when legd joined it part-way (its first beam never came), is
+// never published, even with publish_incomplete: it is not a scan the
+// sensor lost, it is one legd only saw the end of.
+//
+// A scan's acquisition_time is the sensor time of its first beam (index 0),
+// on the sensor's clock,
+// whatever order its packets came in: the timestamp of the lowest-indexed
+// packet, less index x the negotiated beam interval when that packet is not
+// the first (a published partial scan). Beam offsets come from the
+// negotiated frequency, never from a packet's header.
 class ScanAssembler {
  public:
-  explicit ScanAssembler(bool publish_incomplete = false) : publish_incomplete_(publish_incomplete) {}
+  explicit ScanAssembler(NegotiatedSettings settings, bool publish_incomplete = false)
+      : settings_(settings), publish_incomplete_(publish_incomplete) {}
 
   // Adds a packet; returns a scan when one completes (or, with
   // publish_incomplete, when a partial one is given up).
   std::optional<perception::LaserScan> Add(const ScanPacket& packet);
 
   uint64_t complete_scans() const { return complete_; }
+  // Given up before all their points came (including the partial scan
+  // joined at the start).
   uint64_t incomplete_scans() const { return incomplete_; }
+  // Packets scanned with other settings than the negotiated ones, and what
+  // differed in the latest.
+  uint64_t mismatched_packets() const { return mismatched_; }
+  const std::string& last_mismatch() const { return last_mismatch_; }
+  // Scans dropped for an unusable status flag, and the flags of the latest.
+  uint64_t flagged_scans() const { return flagged_; }
+  uint32_t last_flagged_status() const { return last_flagged_status_; }
+  // Scans published with a warning flag; the warnings of the latest scan
+  // published (0 once one comes without).
+  uint64_t warned_scans() const { return warned_; }
+  uint32_t warnings() const { return warnings_; }
   // Packets never seen: gaps inside scans and whole scans skipped, estimated
   // from the largest packet seen.
   uint64_t lost_packets() const { return lost_; }
@@ -40,29 +72,44 @@ class ScanAssembler {
  private:
   struct Slot {
     bool active = false;
-    bool joined_late = false;  // the first scan seen, possibly joined mid-way
-    PacketHeader first;        // first packet seen of this scan
-    std::vector<bool> seen;    // by packet_number
+    bool first_after_start = false;  // the first scan seen, possibly joined mid-way
+    bool has_first_beam = false;     // a packet with first_index 0 came
+    PacketHeader first;              // first packet seen of this scan
+    std::vector<bool> seen;          // by packet_number
     std::vector<float> ranges;
     std::vector<float> intensities;
     size_t received = 0;
+    uint32_t status = 0;  // status_flags of all its packets, OR'd
     // (first_index, first_angle) of the lowest- and highest-indexed packets,
-    // so the increment is measured across the scan.
+    // so the increment is measured across the scan, and the lowest one's
+    // timestamp for the scan's time.
     uint16_t lo_index = 0, hi_index = 0;
     int32_t lo_angle = 0, hi_angle = 0;
+    double lo_timestamp_s = 0;
   };
 
+  bool Matches(const PacketHeader& h);
+  // The slot `p` belongs in, beginning a scan if need be; a scan given up
+  // on the way goes to `given_up`. Null for a late packet.
+  Slot* SlotFor(const ScanPacket& p, std::optional<perception::LaserScan>* given_up);
+  void Keep(std::optional<perception::LaserScan> given_up, std::optional<perception::LaserScan>* out);
   void Begin(Slot* slot, const ScanPacket& p);
+  void Place(Slot* slot, const ScanPacket& p);
   std::optional<perception::LaserScan> GiveUp(Slot* slot);
+  std::optional<perception::LaserScan> Publish(Slot* slot);
   perception::LaserScan Finish(Slot* slot);
   uint64_t PacketsFor(size_t points) const;
 
-  bool publish_incomplete_;
+  const NegotiatedSettings settings_;
+  const bool publish_incomplete_;
   std::array<Slot, 2> slots_;
   bool have_newest_ = false;
   uint16_t newest_scan_number_ = 0;
   size_t points_per_packet_ = 0;
   uint64_t complete_ = 0, incomplete_ = 0, lost_ = 0, rejected_ = 0;
+  uint64_t mismatched_ = 0, flagged_ = 0, warned_ = 0;
+  std::string last_mismatch_;
+  uint32_t last_flagged_status_ = 0, warnings_ = 0;
 };
 
 }  // namespace legd::r2000

@@ -17,7 +17,11 @@ void CaptureReplaySource::Run() {
                                                  static_cast<double>(packets_.size() - 1)
                                            : 0.01);
   const absl::Time wall0 = absl::Now();
-  r2000::ScanAssembler assembler;
+  // A recording has no session to negotiate: the settings it was scanned
+  // with are those of its first packet, and packets that differ from them
+  // are dropped as a live sensor's would be.
+  const r2000::PacketHeader& h0 = packets_.front().header;
+  r2000::ScanAssembler assembler({static_cast<int>(h0.scan_frequency_mhz / 1000), h0.num_points_scan});
   size_t scans = 0;
   // Each loop continues the scan numbering, as a sensor that kept running
   // would; jumping back would look like late packets.

@@ -34,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   // TCP: the input arrives in pieces whose sizes come from the input itself.
   legd::r2000::StreamFramer framer;
-  legd::r2000::ScanAssembler assembler(/*publish_incomplete=*/size % 2 == 1);
+  // The captures' settings, so that the seeds reach the assembler.
+  legd::r2000::ScanAssembler assembler({40, 5040}, /*publish_incomplete=*/size % 2 == 1);
   std::vector<uint8_t> packet;
   size_t at = 0;
   uint32_t state = static_cast<uint32_t>(size) * 2654435761u;

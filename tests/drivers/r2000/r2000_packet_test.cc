@@ -16,6 +16,7 @@
 namespace legd::r2000 {
 namespace {
 
+using testing::kCaptureSettings;
 using testing::ReadCapture;
 
 TEST(R2000PacketTest, DecodesEveryPacketOfTheLargeCapture) {
@@ -188,7 +189,7 @@ TEST(R2000FramerTest, ResynchronisesAfterGarbageAndTornWrites) {
 
 TEST(R2000AssemblerTest, BuildsTheFullScanFromSixteenPackets) {
   const auto raw = ReadCapture("dump_r2000_C_large.txt");
-  ScanAssembler a;
+  ScanAssembler a(kCaptureSettings);
   std::vector<perception::LaserScan> scans;
   for (const auto& r : raw) {
     if (auto s = a.Add(*ParseScanPacket(r))) scans.push_back(*s);
@@ -223,7 +224,7 @@ TEST(R2000AssemblerTest, LossDropsTheScanOrPublishesItWithNaN) {
   ++next.header.scan_number;
   lossy.push_back(next);
   for (bool publish : {false, true}) {
-    ScanAssembler a(publish);
+    ScanAssembler a(kCaptureSettings, publish);
     std::optional<perception::LaserScan> got;
     for (const auto& p : lossy) {
       if (auto s = a.Add(p)) got = s;
@@ -246,7 +247,7 @@ TEST(R2000AssemblerTest, PacketsOfOneScanInAnyOrder) {
   size_t start = 0;
   while (packets[start].header.packet_number != 1) ++start;
   std::vector<ScanPacket> scan(packets.begin() + start, packets.begin() + start + 16);
-  ScanAssembler in_order;
+  ScanAssembler in_order(kCaptureSettings);
   std::optional<perception::LaserScan> expected;
   for (const auto& p : scan) {
     if (auto s = in_order.Add(p)) expected = s;
@@ -254,7 +255,7 @@ TEST(R2000AssemblerTest, PacketsOfOneScanInAnyOrder) {
   ASSERT_TRUE(expected.has_value());
   std::mt19937 rng(5);
   std::shuffle(scan.begin(), scan.end(), rng);
-  ScanAssembler a;
+  ScanAssembler a(kCaptureSettings);
   std::optional<perception::LaserScan> got;
   for (const auto& p : scan) {
     if (auto s = a.Add(p)) got = s;
@@ -285,7 +286,7 @@ TEST(R2000AssemblerTest, APacketLateAcrossTheScanBoundaryStillCompletesItsScan) 
   order.push_back(b[0]);
   order.push_back(a.back());  // late
   order.insert(order.end(), b.begin() + 1, b.end());
-  ScanAssembler asm_;
+  ScanAssembler asm_(kCaptureSettings);
   int scans = 0;
   for (const auto& p : order) scans += asm_.Add(p).has_value();
   EXPECT_EQ(scans, 2);
@@ -300,9 +301,10 @@ TEST(R2000AssemblerTest, APacketLateAcrossTheScanBoundaryStillCompletesItsScan) 
 }
 
 TEST(R2000AssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) {
-  ScanAssembler a;
+  ScanAssembler a({10, 4});
   ScanPacket p;
   p.header.type = PacketType::kA;
+  p.header.scan_frequency_mhz = 10000;
   p.header.num_points_scan = 4;
   p.header.packet_number = 1;
   p.header.angular_increment = 900000;
@@ -321,15 +323,17 @@ TEST(R2000AssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) 
 }
 
 // Found by r2000_stream_fuzzer: first_angle extremes overflowed the
-// increment estimate, and |INT32_MIN| overflowed the full-circle check.
+// increment estimate, and |INT32_MIN| overflowed the full-circle check
+// (which CheckPacket now makes before the assembler: PacketCheckTest).
 TEST(R2000AssemblerTest, ExtremeAnglesDoNotOverflow) {
-  ScanAssembler a;
+  ScanAssembler a({10, 2});
   ScanPacket p;
   p.header.type = PacketType::kA;
+  p.header.scan_frequency_mhz = 10000;
   p.header.num_points_scan = 2;
   p.header.packet_number = 1;
   p.header.first_angle = std::numeric_limits<int32_t>::min();
-  p.header.angular_increment = std::numeric_limits<int32_t>::min();
+  p.header.angular_increment = 1800000;
   p.distance_mm = {1000};
   EXPECT_FALSE(a.Add(p).has_value());
   p.header.packet_number = 2;
@@ -338,20 +342,23 @@ TEST(R2000AssemblerTest, ExtremeAnglesDoNotOverflow) {
   const auto s = a.Add(p);
   ASSERT_TRUE(s.has_value());
   EXPECT_TRUE(std::isfinite(s->angle_increment_rad));
-  ScanAssembler b;
+  EXPECT_TRUE(std::isfinite(s->angle_min_rad));
+  ScanAssembler b({10, 1});
   p.header.num_points_scan = 1;
   p.header.first_index = 0;
+  p.header.angular_increment = -3600000;
   EXPECT_TRUE(b.Add(p).has_value());
 }
 
 TEST(R2000AssemblerTest, ScanNumberWrapAndClockwiseRotation) {
-  ScanAssembler a;
+  ScanAssembler a({10, 8});
   for (uint16_t scan : {uint16_t{65535}, uint16_t{0}}) {
     for (uint16_t k = 0; k < 2; ++k) {
       ScanPacket p;
       p.header.type = PacketType::kA;
       p.header.scan_number = scan;
       p.header.packet_number = static_cast<uint16_t>(k + 1);
+      p.header.scan_frequency_mhz = 10000;
       p.header.num_points_scan = 8;
       p.header.first_index = static_cast<uint16_t>(4 * k);
       p.header.angular_increment = -450000;  // clockwise, 45 degrees

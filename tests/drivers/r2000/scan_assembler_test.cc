@@ -1,15 +1,62 @@
-// The assembler's rules about what a scan is and when it was.
+// The assembler's rules about what a scan is and when it was, on the real
+// capture: a scan's time is its first beam's whatever order its packets
+// came in, a scan joined part-way is never published, and packets scanned
+// with other settings or scans the device flags unusable are dropped and
+// counted.
 
 #include "drivers/r2000/scan_assembler.h"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "drivers/r2000/emulator/packet_generator.h"
+#include "drivers/r2000/scan_status.h"
 #include "gtest/gtest.h"
+#include "tests/drivers/r2000/r2000_capture.h"
 
 namespace legd::r2000 {
 namespace {
+
+using testing::kCaptureSettings;
+
+constexpr int kCaptureFrequencyHz = kCaptureSettings.scan_frequency_hz;
+constexpr int kCaptureSamples = kCaptureSettings.samples_per_scan;
+
+// The capture's one whole scan (scan 0, packets 1..16).
+std::vector<ScanPacket> WholeScan() {
+  auto packets = testing::ReadCapturePackets("dump_r2000_C_large.txt");
+  packets.resize(16);
+  EXPECT_EQ(packets.front().header.first_index, 0);
+  EXPECT_EQ(packets.back().header.first_index + packets.back().header.num_points_packet, 5040);
+  return packets;
+}
+
+// `scan` renumbered by `plus`, its sensor times moved on by as many periods.
+std::vector<ScanPacket> Later(std::vector<ScanPacket> scan, int plus) {
+  for (ScanPacket& p : scan) {
+    p.header.scan_number = static_cast<uint16_t>(p.header.scan_number + plus);
+    p.header.timestamp_raw += static_cast<uint64_t>(plus * 4294967296.0 / kCaptureFrequencyHz);
+  }
+  return scan;
+}
+
+// `stream`, then `scan` renumbered as each of scans first..last.
+std::vector<ScanPacket> FollowedBy(std::vector<ScanPacket> stream, const std::vector<ScanPacket>& scan, int first,
+                                   int last) {
+  for (int k = first; k <= last; ++k) {
+    const auto next = Later(scan, k);
+    stream.insert(stream.end(), next.begin(), next.end());
+  }
+  return stream;
+}
+
+std::string FlagsName(const ::testing::TestParamInfo<uint32_t>& info) {
+  std::string name = DescribeStatus(info.param);
+  std::replace(name.begin(), name.end(), ',', '_');
+  return name;
+}
 
 std::vector<perception::LaserScan> Assemble(ScanAssembler* a, const std::vector<ScanPacket>& packets) {
   std::vector<perception::LaserScan> out;
@@ -17,6 +64,99 @@ std::vector<perception::LaserScan> Assemble(ScanAssembler* a, const std::vector<
     if (auto s = a->Add(p)) out.push_back(std::move(*s));
   }
   return out;
+}
+
+absl::Time SensorTime(const ScanPacket& p) { return absl::UnixEpoch() + absl::Seconds(p.header.timestamp_s()); }
+
+TEST(ScanAssemblerTest, AScanIsStampedWithItsFirstBeamWhateverOrderItsPacketsCameIn) {
+  const auto scan = WholeScan();
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<ScanPacket> order = Later(scan, 1);
+    std::shuffle(order.begin(), order.end(), rng);
+    // Never the first beam's packet first, so the first packet seen is not it.
+    if (order.front().header.first_index == 0) std::swap(order.front(), order.back());
+    std::vector<ScanPacket> all = scan;
+    all.insert(all.end(), order.begin(), order.end());
+    ScanAssembler a(kCaptureSettings);
+    const auto scans = Assemble(&a, all);
+    ASSERT_EQ(scans.size(), 2u);
+    EXPECT_EQ(scans[0].acquisition_time, SensorTime(scan[0]));
+    EXPECT_EQ(scans[1].sequence, 1u);
+    EXPECT_EQ(scans[1].acquisition_time, SensorTime(Later(scan, 1)[0])) << "trial " << trial;
+  }
+}
+
+TEST(ScanAssemblerTest, APartialScanIsStampedBackFromItsLowestPacketByTheNegotiatedInterval) {
+  const auto scan = WholeScan();
+  std::vector<ScanPacket> lossy = Later(scan, 1);
+  const absl::Time first_beam = SensorTime(lossy[0]);
+  lossy.erase(lossy.begin());  // packet 1, beams 0..331, lost
+  std::vector<ScanPacket> all = scan;
+  all.insert(all.end(), lossy.begin(), lossy.end());
+  ScanAssembler a(kCaptureSettings, /*publish_incomplete=*/true);
+  const auto scans = Assemble(&a, FollowedBy(all, scan, 2, 3));
+  const auto partial = std::find_if(scans.begin(), scans.end(), [](const auto& s) { return s.sequence == 1; });
+  ASSERT_NE(partial, scans.end());
+  EXPECT_TRUE(std::isnan(partial->ranges_m[0]));
+  // Packet 2's time less 332 beams of 1/(40 x 5040) s: packet 1's time to
+  // within the capture's packet-to-packet jitter (µs).
+  EXPECT_NEAR(absl::ToDoubleSeconds(partial->acquisition_time - first_beam), 0, 5e-6);
+}
+
+TEST(ScanAssemblerTest, BeamOffsetsAreTheNegotiatedInterval) {
+  ScanAssembler a(kCaptureSettings);
+  const auto scans = Assemble(&a, WholeScan());
+  ASSERT_EQ(scans.size(), 1u);
+  ASSERT_EQ(scans[0].beam_time_offset_s.size(), 5040u);
+  EXPECT_EQ(scans[0].beam_time_offset_s[0], 0.0f);
+  EXPECT_FLOAT_EQ(scans[0].beam_time_offset_s[5039], 5039.0f / 201600);
+}
+
+TEST(ScanAssemblerTest, TheFirstScanJoinedPartWayIsNeverPublished) {
+  const auto scan = WholeScan();
+  // Joined at packet 5 of scan 0, then scans 1..3 whole.
+  const auto stream = FollowedBy({scan.begin() + 4, scan.end()}, scan, 1, 3);
+  for (bool publish_incomplete : {false, true}) {
+    ScanAssembler a(kCaptureSettings, publish_incomplete);
+    const auto scans = Assemble(&a, stream);
+    ASSERT_EQ(scans.size(), 3u) << publish_incomplete;
+    EXPECT_EQ(scans[0].sequence, 1u) << publish_incomplete;
+    EXPECT_EQ(a.incomplete_scans(), 1u);
+    EXPECT_EQ(a.lost_packets(), 0u) << "joining late loses nothing";
+  }
+}
+
+TEST(ScanAssemblerTest, AFirstScanWhosePacketsCameOutOfOrderIsWhole) {
+  auto stream = WholeScan();
+  std::swap(stream[0], stream[2]);  // first seen: packet 3
+  ScanAssembler a(kCaptureSettings, /*publish_incomplete=*/true);
+  const auto scans = Assemble(&a, stream);
+  ASSERT_EQ(scans.size(), 1u);
+  EXPECT_EQ(scans[0].sequence, 0u);
+  EXPECT_EQ(scans[0].acquisition_time, SensorTime(WholeScan()[0]));
+  EXPECT_EQ(a.incomplete_scans(), 0u);
+}
+
+TEST(ScanAssemblerTest, PacketsScannedWithOtherSettingsAreDroppedAndCounted) {
+  const auto packets = testing::ReadCapturePackets("dump_r2000_C_large.txt");
+  ScanAssembler at_35_hz({35, kCaptureSamples});
+  EXPECT_TRUE(Assemble(&at_35_hz, packets).empty());
+  EXPECT_EQ(at_35_hz.mismatched_packets(), packets.size());
+  EXPECT_EQ(at_35_hz.last_mismatch(), "scan_frequency 40000 mHz, not 35000");
+  ScanAssembler at_3600({kCaptureFrequencyHz, 3600});
+  EXPECT_TRUE(Assemble(&at_3600, packets).empty());
+  EXPECT_EQ(at_3600.mismatched_packets(), packets.size());
+  EXPECT_EQ(at_3600.last_mismatch(), "num_points_scan 5040, not 3600");
+  // One packet of a scan with another increment: that packet goes, and the
+  // scan cannot complete.
+  auto scan = WholeScan();
+  scan[6].header.angular_increment = 1000;
+  ScanAssembler a(kCaptureSettings);
+  EXPECT_TRUE(Assemble(&a, scan).empty());
+  EXPECT_EQ(a.mismatched_packets(), 1u);
+  EXPECT_EQ(a.last_mismatch(), "angular_increment 1000, not ±714.29");
+  EXPECT_EQ(a.complete_scans(), 0u);
 }
 
 // first_angle wraps at ±180°: a clockwise scan from the default start
@@ -31,17 +171,78 @@ TEST(ScanAssemblerTest, AScanAcrossPlusMinus180DegreesHasItsIncrement) {
   };
   for (const Case& c : {Case{true, -1800000, -M_PI}, Case{false, 0, 0.0}, Case{true, 0, 0.0}}) {
     ScanOutputSettings so;
-    so.samples_per_scan = 5040;
-    so.scan_frequency_hz = 40;
+    so.samples_per_scan = kCaptureSamples;
+    so.scan_frequency_hz = kCaptureFrequencyHz;
     so.clockwise = c.clockwise;
     so.start_angle = c.start_angle;
-    ScanAssembler a;
+    ScanAssembler a(kCaptureSettings);
     const auto scans = Assemble(&a, MakeScanPackets(so, 0, 0, ranges, amplitudes));
     ASSERT_EQ(scans.size(), 1u);
     EXPECT_NEAR(scans[0].angle_increment_rad, (c.clockwise ? -2 : 2) * M_PI / 5040, 1e-9) << c.start_angle;
     EXPECT_NEAR(scans[0].angle_min_rad, c.angle_min_rad, 1e-6) << c.start_angle;
   }
 }
+
+class UnusableStatusTest : public ::testing::TestWithParam<uint32_t> {};
+
+TEST_P(UnusableStatusTest, OneFlaggedPacketDropsItsWholeScan) {
+  for (bool publish_incomplete : {false, true}) {
+    auto flagged = WholeScan();
+    flagged[9].header.status_flags = GetParam();
+    ScanAssembler a(kCaptureSettings, publish_incomplete);
+    const auto scans = Assemble(&a, FollowedBy(flagged, WholeScan(), 1, 1));
+    ASSERT_EQ(scans.size(), 1u) << DescribeStatus(GetParam());
+    EXPECT_EQ(scans[0].sequence, 1u) << "the next, clean scan";
+    EXPECT_EQ(a.flagged_scans(), 1u);
+    EXPECT_EQ(a.last_flagged_status(), GetParam());
+    EXPECT_EQ(a.complete_scans(), 2u);
+  }
+}
+
+TEST_P(UnusableStatusTest, AFlaggedPartialScanIsNotPublishedEither) {
+  const auto scan = WholeScan();
+  std::vector<ScanPacket> stream = scan;
+  auto flagged = Later(scan, 1);
+  flagged[3].header.status_flags = GetParam();
+  flagged.erase(flagged.begin() + 5);  // and a packet lost
+  stream.insert(stream.end(), flagged.begin(), flagged.end());
+  ScanAssembler a(kCaptureSettings, /*publish_incomplete=*/true);
+  for (const auto& s : Assemble(&a, FollowedBy(stream, scan, 2, 3))) EXPECT_NE(s.sequence, 1u);
+  EXPECT_EQ(a.flagged_scans(), 1u);
+  EXPECT_EQ(a.incomplete_scans(), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(EachUnusableFlag, UnusableStatusTest,
+                         ::testing::Values(kInvalidData, kUnstableRotation, kDeviceError, kLensContaminationError,
+                                           kLowTemperatureError, kHighTemperatureError, kDeviceOverloadError,
+                                           kDeviceDefect, kScanDataInfo | kNewSettings | kUnstableRotation),
+                         FlagsName);
+
+class HarmlessStatusTest : public ::testing::TestWithParam<uint32_t> {};
+
+TEST_P(HarmlessStatusTest, ScansWithWarningsAreKeptAndCounted) {
+  auto scan = WholeScan();
+  scan[2].header.status_flags = GetParam();
+  ScanAssembler a(kCaptureSettings);
+  const auto scans = Assemble(&a, scan);
+  ASSERT_EQ(scans.size(), 1u) << DescribeStatus(GetParam());
+  EXPECT_EQ(a.flagged_scans(), 0u);
+  const bool warning = (GetParam() & kWarningStatus) != 0;
+  EXPECT_EQ(a.warned_scans(), warning ? 1u : 0u);
+  EXPECT_EQ(a.warnings(), GetParam() & kWarningStatus);
+  // A clean scan after it clears the warnings; the count stays.
+  Assemble(&a, Later(WholeScan(), 1));
+  EXPECT_EQ(a.warnings(), 0u);
+  EXPECT_EQ(a.warned_scans(), warning ? 1u : 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(EachHarmlessFlag, HarmlessStatusTest,
+                         ::testing::Values(kScanDataInfo | kNewSettings, kScanDataInfo | kSkippedPackets,
+                                           kDeviceWarning | kLensContaminationWarning,
+                                           kDeviceWarning | kLowTemperatureWarning,
+                                           kDeviceWarning | kHighTemperatureWarning,
+                                           kDeviceWarning | kDeviceOverloadWarning),
+                         FlagsName);
 
 }  // namespace
 }  // namespace legd::r2000

@@ -9,8 +9,10 @@
 namespace legd::r2000 {
 namespace {
 
+// Assembled under the settings the packets were made with.
 std::optional<perception::LaserScan> Assemble(const std::vector<ScanPacket>& packets) {
-  ScanAssembler a;
+  const PacketHeader& h = packets.at(0).header;
+  ScanAssembler a({static_cast<int>(h.scan_frequency_mhz / 1000), h.num_points_scan});
   std::optional<perception::LaserScan> out;
   for (const auto& p : packets) {
     // Through the bytes, as on the wire.
@@ -79,6 +81,9 @@ TEST(PacketGeneratorTest, StartAngleMaxPointsClockwiseAndTheOldHeader) {
   packets = MakeScanPackets(s, 1, 0, ranges, amps);
   EXPECT_EQ(packets[0].header.angular_increment, -10000);
   EXPECT_EQ(packets[0].distance_mm[1], 2790u);  // beam 179: counting down
+  // The whole scan, as legd asks for it (the assembler takes no other).
+  s.max_num_points_scan = 0;
+  packets = MakeScanPackets(s, 1, 0, ranges, amps);
   const auto scan = Assemble(packets);
   ASSERT_TRUE(scan.has_value());
   EXPECT_NEAR(scan->angle_increment_rad, -M_PI / 180, 1e-12);
