@@ -190,6 +190,7 @@ legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/pfsdp_reply_test.cc
   drivers/r2000/r2000_options_test.cc
   drivers/r2000/scan_assembler_test.cc
+  drivers/r2000/scan_rate_meter_test.cc
   drivers/r2000/scan_status_test.cc
   drivers/r2000/emulator/packet_generator_test.cc
   drivers/r2000/emulator/parameter_store_test.cc

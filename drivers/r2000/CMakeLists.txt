@@ -33,6 +33,7 @@ add_library(legd_r2000_driver STATIC
   pfsdp_client.cc
   r2000_driver.cc
   r2000_options.cc
+  scan_rate_meter.cc
   sensor_clock.cc
   watchdog_feeder.cc
 )
