@@ -192,6 +192,7 @@ legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/scan_assembler_test.cc
   drivers/r2000/scan_rate_meter_test.cc
   drivers/r2000/scan_status_test.cc
+  drivers/r2000/scan_stream_test.cc
   drivers/r2000/emulator/packet_generator_test.cc
   drivers/r2000/emulator/parameter_store_test.cc
   LIBS legd_r2000 legd_r2000_driver legd_r2000_emulator legd_proto)
@@ -240,7 +241,8 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   set(_config_protos config field_rules following perception tracking)
   legd_fuzzer(r2000_stream_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
-    drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc)
+    drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc
+    drivers/r2000/sensor_clock.cc)
   legd_fuzzer(pfsdp_reply_fuzzer SOURCES drivers/r2000/pfsdp_reply.cc)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)

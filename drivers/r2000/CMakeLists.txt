@@ -34,6 +34,7 @@ add_library(legd_r2000_driver STATIC
   r2000_driver.cc
   r2000_options.cc
   scan_rate_meter.cc
+  scan_stream.cc
   sensor_clock.cc
   watchdog_feeder.cc
 )
