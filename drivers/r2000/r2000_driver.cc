@@ -8,17 +8,11 @@
 #include <cstring>
 #include <vector>
 
-#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/pfsdp_client.h"
-#include "drivers/r2000/scan_assembler.h"
 #include "drivers/r2000/scan_settings.h"
-#include "drivers/r2000/sensor_clock.h"
-#include "drivers/r2000/stream_framer.h"
-#include "drivers/r2000/watchdog_feeder.h"
 
 namespace legd::r2000 {
 namespace {
@@ -26,6 +20,46 @@ namespace {
 constexpr absl::Duration kPoll = absl::Milliseconds(100);
 constexpr absl::Duration kCleanupTimeout = absl::Milliseconds(500);
 constexpr absl::Duration kStatePeriod = absl::Seconds(1);
+
+struct UdpChannel {
+  net::UniqueFd fd;
+  std::string local_address;  // where the sensor is told to send
+  uint16_t port = 0;
+};
+
+// A UDP socket for the sensor's datagrams.
+absl::StatusOr<UdpChannel> OpenUdp(const std::string& host) {
+  UdpChannel c;
+  auto local = net::LocalAddressTowards(host);
+  if (!local.ok()) return local.status();
+  auto fd = net::BindUdp(*local, 0);
+  if (!fd.ok()) return fd.status();
+  auto port = net::LocalPort(fd->get());
+  if (!port.ok()) return port.status();
+  c.fd = std::move(*fd);
+  c.local_address = *local;
+  c.port = *port;
+  return c;
+}
+
+// One read of the data socket, stamped with the clock as it returned.
+struct Read {
+  ssize_t bytes = 0;
+  int error = 0;  // errno when bytes < 0
+  MonoTime arrival;
+  absl::Time wall;
+};
+
+Read ReadOnce(int fd, const Clock& clock, std::vector<uint8_t>* buf) {
+  Read r;
+  r.bytes = recv(fd, buf->data(), buf->size(), 0);
+  r.error = errno;
+  // The clock is read before anything is done with the bytes: a scan's age
+  // counts from here, and decoding must not make it look younger.
+  r.arrival = clock.Monotonic();
+  r.wall = clock.Now();
+  return r;
+}
 
 }  // namespace
 
@@ -39,9 +73,11 @@ const char* PhaseName(R2000Driver::Phase phase) {
   return "?";
 }
 
-R2000Driver::R2000Driver(R2000Options options, std::unique_ptr<HttpClientInterface> http,
+R2000Driver::R2000Driver(R2000Options options, const Clock* clock, std::unique_ptr<HttpClientInterface> http,
                          ScanCallback on_scan, StateCallback on_state)
     : options_(std::move(options)),
+      settings_{options_.scan_frequency_hz, options_.samples_per_scan},
+      clock_(clock),
       http_(std::move(http)),
       on_scan_(std::move(on_scan)),
       on_state_(std::move(on_state)) {}
@@ -81,7 +117,7 @@ void R2000Driver::SetPhase(Phase phase, const std::string& error) {
     if (!error.empty()) state_.last_error = error;
     if (phase != Phase::kStreaming) {
       state_.scan_rate_hz = 0;
-      recent_scans_.clear();
+      rate_.Clear();
     }
   }
   Publish();
@@ -107,12 +143,11 @@ void R2000Driver::Run() {
   SetPhase(Phase::kStopped);
 }
 
-absl::Status R2000Driver::Session() {
-  PfsdpClient client(http_.get(), options_.host, options_.http_port, options_.http_timeout);
-  auto info = client.GetProtocolInfo();
+absl::Status R2000Driver::Configure(PfsdpClient* client) {
+  auto info = client->GetProtocolInfo();
   if (!info.ok()) return info.status();
   if (info->protocol_name != "pfsdp" || info->version_major != 1) {
-    return absl::FailedPreconditionError(absl::StrCat("device at ", client.base_url(), " speaks ",
+    return absl::FailedPreconditionError(absl::StrCat("device at ", client->base_url(), " speaks ",
                                                       info->protocol_name, " ", info->version_major, ".",
                                                       info->version_minor, ", not pfsdp 1.x"));
   }
@@ -121,7 +156,7 @@ absl::Status R2000Driver::Session() {
   if (std::find(info->commands.begin(), info->commands.end(), request) == info->commands.end()) {
     return absl::FailedPreconditionError(absl::StrCat("device does not offer ", request));
   }
-  auto params = client.GetParameters({"vendor", "product", "serial", "revision_fw", "sampling_rate_max"});
+  auto params = client->GetParameters({"vendor", "product", "serial", "revision_fw", "sampling_rate_max"});
   if (!params.ok()) return params.status();
   {
     legd::MutexLock l(&mu_);
@@ -131,14 +166,16 @@ absl::Status R2000Driver::Session() {
   }
   int rate_max = 0;
   if (!absl::SimpleAtoi((*params)["sampling_rate_max"], &rate_max)) rate_max = 252000;
-  if (auto s = CheckScanSettings(options_.scan_frequency_hz, options_.samples_per_scan, rate_max); !s.ok()) {
+  if (auto s = CheckScanSettings(settings_.scan_frequency_hz, settings_.samples_per_scan, rate_max); !s.ok()) {
     return absl::FailedPreconditionError(absl::StrCat("this sensor cannot scan so: ", s.message()));
   }
-  if (auto s = client.SetParameters({{"scan_frequency", absl::StrCat(options_.scan_frequency_hz)},
-                                     {"samples_per_scan", absl::StrCat(options_.samples_per_scan)}});
-      !s.ok()) {
-    return s;
-  }
+  return client->SetParameters({{"scan_frequency", absl::StrCat(settings_.scan_frequency_hz)},
+                                {"samples_per_scan", absl::StrCat(settings_.samples_per_scan)}});
+}
+
+absl::Status R2000Driver::Session() {
+  PfsdpClient client(http_.get(), options_.host, options_.http_port, options_.http_timeout);
+  if (auto s = Configure(&client); !s.ok()) return s;
 
   PfsdpClient::HandleOptions ho;
   ho.packet_type = options_.packet_type;
@@ -148,14 +185,10 @@ absl::Status R2000Driver::Session() {
   if (options_.transport == Transport::kTcp) {
     handle = client.RequestHandleTcp(ho);
   } else {
-    auto local = net::LocalAddressTowards(options_.host);
-    if (!local.ok()) return local.status();
-    auto fd = net::BindUdp(*local, 0);
-    if (!fd.ok()) return fd.status();
-    auto port = net::LocalPort(fd->get());
-    if (!port.ok()) return port.status();
-    data = std::move(*fd);
-    handle = client.RequestHandleUdp(ho, *local, *port);
+    auto udp = OpenUdp(options_.host);
+    if (!udp.ok()) return udp.status();
+    data = std::move(udp->fd);
+    handle = client.RequestHandleUdp(ho, udp->local_address, udp->port);
   }
   if (!handle.ok()) return handle.status();
   // From here on the handle is released on every path, or the sensor's
@@ -178,73 +211,64 @@ absl::Status R2000Driver::Session() {
   if (auto s = client.StartScanOutput(handle->id); !s.ok()) return s;
   WatchdogFeeder feeder(std::max(absl::Milliseconds(options_.watchdog_timeout_ms) / 3, absl::Milliseconds(100)),
                         [&client, id = handle->id] { return client.FeedWatchdog(id); });
+  return Stream(data.get(), options_.transport == Transport::kUdp, feeder);
+}
 
-  StreamFramer framer;
-  ScanAssembler assembler({options_.scan_frequency_hz, options_.samples_per_scan}, options_.publish_incomplete);
-  SensorClock clock;
-  std::vector<uint8_t> buf(64 * 1024), packet;
-  absl::Time last_scan = absl::Now();
-  absl::Time last_state = absl::InfinitePast();
+void R2000Driver::Account(const State& before, const ScanStream& stream) {
+  legd::MutexLock l(&mu_);
+  state_.stream = before.stream + stream.counters();
+  if (!stream.last_mismatch().empty()) state_.last_mismatch = stream.last_mismatch();
+  if (const std::string flagged = stream.last_flagged(); !flagged.empty()) state_.last_flagged = flagged;
+  state_.warnings = stream.warnings();
+}
+
+void R2000Driver::CountScan(MonoTime arrival) {
+  legd::MutexLock l(&mu_);
+  ++state_.scans;
+  rate_.Add(arrival);
+  state_.scan_rate_hz = rate_.hz();
+}
+
+absl::Status R2000Driver::Stream(int fd, bool udp, const WatchdogFeeder& feeder) {
+  ScanStream stream(settings_, options_.publish_incomplete);
+  std::vector<uint8_t> buf(64 * 1024);
+  MonoTime last_scan = clock_->Monotonic();
+  MonoTime last_state = last_scan;
   bool streaming = false;
   uint64_t session_scans = 0;
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
-  const uint64_t lost_before = before.lost_packets, incomplete_before = before.incomplete_scans,
-                 resyncs_before = before.resyncs;
   double decode_s = 0;  // of the scan being assembled
   while (!stopping()) {
     if (absl::Status s = feeder.first_error(); !s.ok()) {
       return absl::Status(s.code(), absl::StrCat("watchdog feed failed: ", s.message()));
     }
-    auto readable = net::WaitReadable(data.get(), kPoll);
+    auto readable = net::WaitReadable(fd, kPoll);
     if (!readable.ok()) return readable.status();
-    const absl::Time now = absl::Now();
+    MonoTime now = clock_->Monotonic();
     if (*readable) {
-      const ssize_t n = recv(data.get(), buf.data(), buf.size(), 0);
-      if (n == 0) return absl::UnavailableError("the sensor closed the data connection");
-      if (n < 0) {
-        if (errno == EINTR || errno == EAGAIN) continue;
-        return absl::UnavailableError(absl::StrCat("reading scan data: ", std::strerror(errno)));
+      const Read r = ReadOnce(fd, *clock_, &buf);
+      now = r.arrival;
+      if (r.bytes == 0 && !udp) return absl::UnavailableError("the sensor closed the data connection");
+      if (r.bytes < 0) {
+        if (r.error == EINTR || r.error == EAGAIN) continue;
+        return absl::UnavailableError(absl::StrCat("reading scan data: ", std::strerror(r.error)));
       }
       auto decode_start = std::chrono::steady_clock::now();
-      framer.Append(absl::MakeConstSpan(buf.data(), static_cast<size_t>(n)));
-      while (framer.Next(&packet)) {
-        std::optional<perception::LaserScan> scan;
-        {
-          legd::MutexLock l(&mu_);
-          ++state_.packets;
-          auto p = ParseScanPacket(packet);
-          if (!p.ok()) {
-            ++state_.invalid_packets;
-            continue;
-          }
-          clock.Observe(p->header.timestamp_s(), now);
-          scan = assembler.Add(*p);
-          state_.lost_packets = lost_before + assembler.lost_packets();
-          state_.incomplete_scans = incomplete_before + assembler.incomplete_scans();
-          state_.resyncs = resyncs_before + framer.resyncs();
-          if (!scan) continue;
-          ++state_.scans;
-          recent_scans_.push_back(now);
-          while (recent_scans_.size() > 2 && now - recent_scans_.front() > absl::Seconds(2)) {
-            recent_scans_.pop_front();
-          }
-          if (recent_scans_.size() >= 2) {
-            state_.scan_rate_hz = (recent_scans_.size() - 1) /
-                                  absl::ToDoubleSeconds(recent_scans_.back() - recent_scans_.front());
-          }
-        }
-        scan->acquisition_time =
-            clock.ToHost(absl::ToDoubleSeconds(scan->acquisition_time - absl::UnixEpoch()), now);
-        last_scan = now;
-        ++session_scans;
-        const auto decoded = std::chrono::steady_clock::now();
-        decode_s += std::chrono::duration<double>(decoded - decode_start).count();
-        on_scan_(std::move(*scan), decode_s);
-        decode_s = 0;
-        decode_start = std::chrono::steady_clock::now();
-      }
+      stream.Add(absl::MakeConstSpan(buf.data(), static_cast<size_t>(r.bytes)), r.wall,
+                 [&](perception::LaserScan scan) {
+                   Account(before, stream);
+                   CountScan(r.arrival);
+                   last_scan = r.arrival;
+                   ++session_scans;
+                   const auto decoded = std::chrono::steady_clock::now();
+                   decode_s += std::chrono::duration<double>(decoded - decode_start).count();
+                   on_scan_(std::move(scan), r.arrival, decode_s);
+                   decode_s = 0;
+                   decode_start = std::chrono::steady_clock::now();
+                 });
       decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
+      Account(before, stream);
     }
     if (now - last_scan > options_.data_timeout) {
       return absl::DeadlineExceededError(absl::StrCat("no complete scan for ",

@@ -1,17 +1,22 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "absl/status/status.h"
-#include "server/common/mutex.h"
 #include "absl/time/time.h"
 #include "drivers/r2000/http_client.h"
+#include "drivers/r2000/packet_check.h"
+#include "drivers/r2000/pfsdp_client.h"
 #include "drivers/r2000/r2000_options.h"
+#include "drivers/r2000/scan_rate_meter.h"
+#include "drivers/r2000/scan_stream.h"
+#include "drivers/r2000/watchdog_feeder.h"
+#include "server/common/clock.h"
+#include "server/common/mutex.h"
 #include "server/perception/laser_scan.h"
 
 namespace legd::r2000 {
@@ -20,10 +25,19 @@ namespace legd::r2000 {
 // protocol, identify the device, set frequency and samples, request a TCP or
 // UDP handle (watchdog on), connect, start the output, feed the watchdog from
 // a timer, and turn the byte stream into scans (framer → parser → assembler,
-// sensor time mapped to host time). Any failure - the device rebooting, a
-// pulled cable, an expired watchdog, a stalled stream, a device error - ends
-// the session; the handle is stopped and released on every exit path, and a
-// new session starts after an exponential back-off.
+// sensor time mapped to host time, ScanStream). Only packets scanned with
+// the settings it set and scans without an unusable status flag become
+// scans (ScanAssembler). Any failure -
+// the device rebooting, a pulled cable, an expired watchdog, a stalled
+// stream, a device error - ends the session; the handle is stopped and
+// released on every exit path, and a new session starts after an
+// exponential back-off.
+//
+// Time: every timeout and the scan rate run on the injected clock's
+// monotonic reading, and each scan is handed on with the reading taken as
+// the read that completed it returned, so that whoever decides to move on
+// it can age it from its arrival. Sensor times are mapped onto the same
+// clock's wall reading, for tracking and the API only.
 class R2000Driver {
  public:
   enum class Phase { kStarting, kStreaming, kReconnecting, kStopped };
@@ -32,22 +46,23 @@ class R2000Driver {
     std::string device;  // vendor, product, serial and firmware, once known
     double scan_rate_hz = 0;
     uint64_t scans = 0;
-    uint64_t packets = 0;
-    uint64_t lost_packets = 0;
-    uint64_t incomplete_scans = 0;
-    uint64_t invalid_packets = 0;  // framed but not parseable
-    uint64_t resyncs = 0;          // framer searches after garbage or a torn packet
-    uint64_t sessions = 0;         // sessions started (1 + reconnects)
+    ScanStream::Counters stream;  // packets and scans, over all sessions
+    uint64_t sessions = 0;        // sessions started (1 + reconnects)
+    std::string last_mismatch;    // what differed in the latest mismatched packet
+    std::string last_flagged;     // status flags of the latest flagged scan
+    std::string warnings;         // device warnings of the latest scan (empty: none)
     std::string last_error;
   };
-  // `decode_s`: wall time spent framing, parsing and assembling the
-  // packets of this scan (the pipeline's decode stage).
-  using ScanCallback = std::function<void(perception::LaserScan scan, double decode_s)>;
+  // `arrival`: the monotonic reading taken when the read that completed
+  // the scan returned. `decode_s`: wall time spent framing, parsing and
+  // assembling the packets of this scan (the pipeline's decode stage).
+  using ScanCallback = std::function<void(perception::LaserScan scan, MonoTime arrival, double decode_s)>;
   // Called on every phase change and about once a second while streaming.
   using StateCallback = std::function<void(const State& state)>;
 
-  R2000Driver(R2000Options options, std::unique_ptr<HttpClientInterface> http, ScanCallback on_scan,
-              StateCallback on_state);
+  // `clock` must outlive the driver.
+  R2000Driver(R2000Options options, const Clock* clock, std::unique_ptr<HttpClientInterface> http,
+              ScanCallback on_scan, StateCallback on_state);
   ~R2000Driver();  // Stop()
   R2000Driver(const R2000Driver&) = delete;
   R2000Driver& operator=(const R2000Driver&) = delete;
@@ -61,11 +76,18 @@ class R2000Driver {
  private:
   void Run();
   absl::Status Session();
+  absl::Status Configure(PfsdpClient* client);
+  // Reads scans from the data socket until the session ends.
+  absl::Status Stream(int fd, bool udp, const WatchdogFeeder& feeder);
+  void Account(const State& before, const ScanStream& stream);
+  void CountScan(MonoTime arrival);
   bool stopping() const;
   void SetPhase(Phase phase, const std::string& error = "");
   void Publish();
 
   const R2000Options options_;
+  const NegotiatedSettings settings_;
+  const Clock* const clock_;
   const std::unique_ptr<HttpClientInterface> http_;
   const ScanCallback on_scan_;
   const StateCallback on_state_;
@@ -73,7 +95,7 @@ class R2000Driver {
   mutable legd::Mutex mu_;
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   State state_ ABSL_GUARDED_BY(mu_);
-  std::deque<absl::Time> recent_scans_ ABSL_GUARDED_BY(mu_);
+  ScanRateMeter rate_ ABSL_GUARDED_BY(mu_);
   std::thread thread_;
 };
 

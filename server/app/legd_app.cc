@@ -177,7 +177,7 @@ absl::Status LegdApp::StartSource() {
           "robot.sensor_x_m, sensor_y_m, sensor_yaw_rad: the simulated LiDAR sits at the base origin; "
           "leave them at 0 with a sim:// lidar");
     }
-    auto sim = SimSource::Create(*sim_uri, &metrics_, on_frame, on_state);
+    auto sim = SimSource::Create(*sim_uri, clock_, &metrics_, on_frame, on_state);
     if (!sim.ok()) return sim.status();
     source = std::move(*sim);
   } else if (parsed->scheme == "r2000") {
@@ -185,7 +185,7 @@ absl::Status LegdApp::StartSource() {
     if (!options.ok()) return config_error(options.status());
     // A device that is not there yet is not a start-up error: the source
     // keeps trying (DEGRADED) until it answers.
-    source = std::make_unique<R2000Source>(*options, &metrics_, on_frame, on_state);
+    source = std::make_unique<R2000Source>(*options, clock_, &metrics_, on_frame, on_state);
   } else {
     return config_error(absl::InvalidArgumentError(absl::StrCat(
         "unsupported scheme '", parsed->scheme, "://' (want sim://, r2000://, bag://, capture:// or none)")));

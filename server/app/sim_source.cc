@@ -4,7 +4,7 @@
 
 namespace legd {
 
-absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const sim::SimUri& uri,
+absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const sim::SimUri& uri, const Clock* clock,
                                                               metrics::Registry* metrics,
                                                               FrameCallback on_frame,
                                                               StateCallback on_state) {
@@ -26,7 +26,7 @@ absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const sim::SimUri& 
   ro.samples_per_scan = uri.scenario.lidar().samples_per_scan();
   sim::SimScene* scene = s->scene_.get();
   s->source_ = std::make_unique<R2000Source>(
-      ro, metrics, std::move(on_frame), std::move(on_state),
+      ro, clock, metrics, std::move(on_frame), std::move(on_state),
       [scene](drivers::AnnotatedFrame* f) {
         // The assembler numbers scans by the packets' scan_number.
         if (auto truth = scene->TruthFor(static_cast<uint16_t>(f->scan.sequence))) {

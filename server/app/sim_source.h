@@ -18,7 +18,8 @@ namespace legd {
 // robot pose for its scan number, so the online MOT counters fill.
 class SimSource final : public ScanSourceInterface {
  public:
-  static absl::StatusOr<std::unique_ptr<SimSource>> Create(const sim::SimUri& uri,
+  // `clock` must outlive the source.
+  static absl::StatusOr<std::unique_ptr<SimSource>> Create(const sim::SimUri& uri, const Clock* clock,
                                                            metrics::Registry* metrics,
                                                            FrameCallback on_frame,
                                                            StateCallback on_state);

@@ -1,16 +1,19 @@
 // The live driver against the emulator over loopback: TCP and UDP, every
 // fault mode, watchdog expiry, a reboot mid-stream, a full device, device
-// errors - and no handle left open afterwards.
+// errors, a sensor reconfigured behind the driver's back, time on the
+// injected clock - and no handle left open afterwards.
 
 #include "drivers/r2000/r2000_driver.h"
 
+#include <atomic>
 #include <cmath>
 
 #include "absl/strings/match.h"
-#include "server/common/mutex.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/r2000/pfsdp_client.h"
 #include "gtest/gtest.h"
+#include "server/common/mutex.h"
+#include "server/testing/fake_clock.h"
 
 namespace legd::r2000 {
 namespace {
@@ -42,10 +45,14 @@ class DriverHarness {
 
   void Start() {
     driver = std::make_unique<R2000Driver>(
-        options, std::make_unique<CurlHttpClient>(),
-        [this](perception::LaserScan s, double /*decode_s*/) {
+        options, clock, std::make_unique<CurlHttpClient>(),
+        [this](perception::LaserScan s, MonoTime arrival, double /*decode_s*/) {
+          const MonoTime called = clock->Monotonic();
+          if (on_scan) on_scan();
           legd::MutexLock l(&mu);
           scans.push_back(std::move(s));
+          arrivals.push_back(arrival);
+          called_at.push_back(called);
         },
         nullptr);
     driver->Start();
@@ -66,6 +73,12 @@ class DriverHarness {
     legd::MutexLock l(&mu);
     return scans.size();
   }
+  // The emulator keeps its connections open and sends nothing.
+  void Stall() {
+    EmulatorFaults stall;
+    stall.stall = true;
+    emu->SetFaults(stall);
+  }
   // The static scene: the wall straight ahead at 7 m, beam 2520 of 5040.
   void ExpectSceneInEveryScan() {
     legd::MutexLock l(&mu);
@@ -78,9 +91,14 @@ class DriverHarness {
 
   std::unique_ptr<R2000Emulator> emu;
   R2000Options options;
+  RealClock real_clock;
+  const Clock* clock = &real_clock;
+  std::function<void()> on_scan;  // runs in the driver's scan callback
   std::unique_ptr<R2000Driver> driver;
   legd::Mutex mu;
   std::vector<perception::LaserScan> scans ABSL_GUARDED_BY(mu);
+  std::vector<MonoTime> arrivals ABSL_GUARDED_BY(mu);   // as the driver stamped them
+  std::vector<MonoTime> called_at ABSL_GUARDED_BY(mu);  // the clock as each callback began
 };
 
 struct FaultCase {
@@ -105,11 +123,12 @@ TEST_P(R2000DriverFaultTest, StreamsWholeCorrectScans) {
   EXPECT_NE(s.device.find("Pepperl+Fuchs"), std::string::npos);
   const EmulatorFaults& f = GetParam().faults;
   if (f.garbage_probability > 0) {
-    EXPECT_GT(s.resyncs, 0u);
+    EXPECT_GT(s.stream.resyncs, 0u);
   }
   if (f.udp_drop_probability > 0) {
-    EXPECT_GT(s.lost_packets, 0u);
+    EXPECT_GT(s.stream.lost_packets, 0u);
   }
+  EXPECT_EQ(s.stream.mismatched_packets, 0u);
   if (f.garbage_probability == 0 && f.udp_drop_probability == 0) {
     EXPECT_EQ(s.sessions, 1u) << s.last_error;
   }
@@ -145,17 +164,15 @@ TEST(R2000DriverTest, UdpReorderLosesNoScan) {
   h.Start();
   ASSERT_TRUE(h.WaitForScans(30));
   h.driver->Stop();
-  EXPECT_EQ(h.driver->state().incomplete_scans, 0u);
-  EXPECT_EQ(h.driver->state().lost_packets, 0u);
+  EXPECT_EQ(h.driver->state().stream.incomplete_scans, 0u);
+  EXPECT_EQ(h.driver->state().stream.lost_packets, 0u);
 }
 
 TEST(R2000DriverTest, AStalledStreamIsRestarted) {
   DriverHarness h;
   h.Start();
   ASSERT_TRUE(h.WaitForScans(5));
-  EmulatorFaults stall;
-  stall.stall = true;
-  h.emu->SetFaults(stall);
+  h.Stall();
   ASSERT_TRUE(h.WaitForState([](const R2000Driver::State& s) { return s.sessions >= 2; }));
   EXPECT_NE(h.driver->state().last_error.find("no complete scan"), std::string::npos)
       << h.driver->state().last_error;
@@ -229,6 +246,115 @@ TEST(R2000DriverTest, AnAbsentDeviceIsReportedAndStopIsPrompt) {
       << h.driver->state().last_error;
   h.driver->Stop();
   EXPECT_EQ(h.driver->state().phase, R2000Driver::Phase::kStopped);
+}
+
+struct Reconfiguration {
+  const char* parameter;
+  const char* value;
+  const char* mismatch;
+};
+
+class R2000DriverReconfiguredTest : public ::testing::TestWithParam<Reconfiguration> {};
+
+// Another client changes the scan settings mid-stream: the packets say so,
+// none of them becomes a scan, the stalled session restarts and sets legd's
+// settings again.
+TEST_P(R2000DriverReconfiguredTest, PacketsOfOtherSettingsAreNotBelieved) {
+  DriverHarness h;
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(5));
+  ASSERT_EQ(h.emu->HandleCommand("set_parameter", {{GetParam().parameter, GetParam().value}}).body["error_code"], 0);
+  ASSERT_TRUE(h.WaitForState([](const R2000Driver::State& s) {
+    return s.stream.mismatched_packets > 0 && s.sessions >= 2;
+  })) << h.driver->state().last_error;
+  const auto s = h.driver->state();
+  EXPECT_EQ(s.last_mismatch, GetParam().mismatch);
+  EXPECT_NE(s.last_error.find("no complete scan"), std::string::npos) << s.last_error;
+  const size_t before = h.count();
+  ASSERT_TRUE(h.WaitForScans(before + 10)) << h.driver->state().last_error;
+  h.driver->Stop();
+  h.ExpectSceneInEveryScan();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FrequencyAndSamples, R2000DriverReconfiguredTest,
+    ::testing::Values(Reconfiguration{"scan_frequency", "50", "scan_frequency 50000 mHz, not 40000"},
+                      Reconfiguration{"samples_per_scan", "3600", "num_points_scan 3600, not 5040"}),
+    [](const ::testing::TestParamInfo<Reconfiguration>& i) { return std::string(i.param.parameter); });
+
+// The scan callback is slower than the sensor, so reads back up and one
+// read completes several scans: they all carry that read's arrival, not
+// the time each was decoded or handed on, and the rate stays finite.
+TEST(R2000DriverTest, ScansCompletedByOneReadShareItsArrival) {
+  DriverHarness h;
+  h.on_scan = [] { absl::SleepFor(absl::Milliseconds(30)); };  // scans come every 25 ms
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(30)) << h.driver->state().last_error;
+  const double rate = h.driver->state().scan_rate_hz;
+  h.driver->Stop();
+  EXPECT_TRUE(std::isfinite(rate));
+  EXPECT_GT(rate, 0);
+  legd::MutexLock l(&h.mu);
+  int shared = 0;
+  for (size_t i = 1; i < h.arrivals.size(); ++i) {
+    EXPECT_LE(h.arrivals[i - 1], h.arrivals[i]) << i;
+    EXPECT_LE(h.arrivals[i], h.called_at[i]) << i;
+    shared += h.arrivals[i] == h.arrivals[i - 1];
+  }
+  EXPECT_GT(shared, 0) << "no two scans came in one read";
+}
+
+// The driver's timeouts run on the clock it was given, and on its
+// monotonic reading. A fake clock that never moves never times out, so a
+// test that needs a timeout moves it.
+TEST(R2000DriverTest, TheDataTimeoutRunsOnTheInjectedMonotonicClock) {
+  legd::testing::FakeClock fake;
+  DriverHarness h;
+  h.clock = &fake;
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(5));
+  h.Stall();
+  absl::SleepFor(h.options.data_timeout * 2);
+  fake.StepWall(absl::Hours(1));  // the wall clock alone is no time passing
+  absl::SleepFor(absl::Milliseconds(300));
+  EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
+  fake.Advance(absl::Milliseconds(500));
+  ASSERT_TRUE(h.WaitForState([](const R2000Driver::State& s) { return s.sessions >= 2; }));
+  EXPECT_NE(h.driver->state().last_error.find("no complete scan for 500ms"), std::string::npos)
+      << h.driver->state().last_error;
+  legd::MutexLock l(&h.mu);
+  for (const MonoTime& a : h.arrivals) EXPECT_EQ(a, MonoTime::FromEpoch(absl::Hours(1000))) << "the fake's reading";
+}
+
+// Steps of the wall clock (NTP, `date -s`) while streaming: the session
+// goes on, and arrivals keep to the monotonic clock.
+TEST(R2000DriverTest, AWallClockStepDoesNotInterruptTheStream) {
+  legd::testing::FakeClock fake;
+  std::atomic<bool> stop{false};
+  std::thread ticker([&] {
+    while (!stop) {
+      absl::SleepFor(absl::Milliseconds(5));
+      fake.Advance(absl::Milliseconds(5));
+    }
+  });
+  DriverHarness h;
+  h.clock = &fake;
+  h.Start();
+  bool streamed = h.WaitForScans(5);
+  for (absl::Duration step : {absl::Hours(1), -absl::Hours(2)}) {
+    fake.StepWall(step);
+    streamed = streamed && h.WaitForScans(h.count() + 10);
+  }
+  stop = true;
+  ticker.join();
+  h.driver->Stop();
+  ASSERT_TRUE(streamed) << h.driver->state().last_error;
+  EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
+  legd::MutexLock l(&h.mu);
+  for (size_t i = 1; i < h.arrivals.size(); ++i) {
+    EXPECT_LE(h.arrivals[i - 1], h.arrivals[i]);
+    EXPECT_LT(h.arrivals[i] - h.arrivals[i - 1], absl::Seconds(1)) << "a step showed in the arrivals";
+  }
 }
 
 TEST(PfsdpClientTest, DeviceErrorsComeBackAsStatus) {
