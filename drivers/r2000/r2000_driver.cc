@@ -23,20 +23,26 @@ constexpr absl::Duration kStatePeriod = absl::Seconds(1);
 
 struct UdpChannel {
   net::UniqueFd fd;
+  sockaddr_in peer{};         // the sensor's address
   std::string local_address;  // where the sensor is told to send
   uint16_t port = 0;
 };
 
-// A UDP socket for the sensor's datagrams.
+// A UDP socket for the sensor's datagrams, connected to the sensor's
+// address before the sensor is told its port, so that from its first
+// datagram on the kernel takes no one else's.
 absl::StatusOr<UdpChannel> OpenUdp(const std::string& host) {
   UdpChannel c;
   auto local = net::LocalAddressTowards(host);
   if (!local.ok()) return local.status();
   auto fd = net::BindUdp(*local, 0);
   if (!fd.ok()) return fd.status();
+  auto peer = net::ConnectUdp(fd->get(), host);
+  if (!peer.ok()) return peer.status();
   auto port = net::LocalPort(fd->get());
   if (!port.ok()) return port.status();
   c.fd = std::move(*fd);
+  c.peer = *peer;
   c.local_address = *local;
   c.port = *port;
   return c;
@@ -45,19 +51,27 @@ absl::StatusOr<UdpChannel> OpenUdp(const std::string& host) {
 // One read of the data socket, stamped with the clock as it returned.
 struct Read {
   ssize_t bytes = 0;
-  int error = 0;  // errno when bytes < 0
+  int error = 0;         // errno when bytes < 0
+  bool foreign = false;  // a datagram from another address than the sensor's
   MonoTime arrival;
   absl::Time wall;
 };
 
-Read ReadOnce(int fd, const Clock& clock, std::vector<uint8_t>* buf) {
+Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& clock, std::vector<uint8_t>* buf) {
   Read r;
-  r.bytes = recv(fd, buf->data(), buf->size(), 0);
+  sockaddr_in from{};
+  socklen_t from_len = sizeof(from);
+  r.bytes = udp_peer ? recvfrom(fd, buf->data(), buf->size(), 0, reinterpret_cast<sockaddr*>(&from), &from_len)
+                     : recv(fd, buf->data(), buf->size(), 0);
   r.error = errno;
   // The clock is read before anything is done with the bytes: a scan's age
   // counts from here, and decoding must not make it look younger.
   r.arrival = clock.Monotonic();
   r.wall = clock.Now();
+  // Connected, the socket takes only the sensor's datagrams. One from
+  // elsewhere was queued before the connect, or the filter is not in
+  // place; either way it is counted, so that it shows.
+  r.foreign = udp_peer && r.bytes >= 0 && from.sin_addr.s_addr != udp_peer->sin_addr.s_addr;
   return r;
 }
 
@@ -181,6 +195,7 @@ absl::Status R2000Driver::Session() {
   ho.packet_type = options_.packet_type;
   ho.watchdog_timeout_ms = options_.watchdog_timeout_ms;
   net::UniqueFd data;
+  std::optional<sockaddr_in> udp_peer;
   absl::StatusOr<PfsdpClient::Handle> handle;
   if (options_.transport == Transport::kTcp) {
     handle = client.RequestHandleTcp(ho);
@@ -188,6 +203,7 @@ absl::Status R2000Driver::Session() {
     auto udp = OpenUdp(options_.host);
     if (!udp.ok()) return udp.status();
     data = std::move(udp->fd);
+    udp_peer = udp->peer;
     handle = client.RequestHandleUdp(ho, udp->local_address, udp->port);
   }
   if (!handle.ok()) return handle.status();
@@ -211,12 +227,13 @@ absl::Status R2000Driver::Session() {
   if (auto s = client.StartScanOutput(handle->id); !s.ok()) return s;
   WatchdogFeeder feeder(std::max(absl::Milliseconds(options_.watchdog_timeout_ms) / 3, absl::Milliseconds(100)),
                         [&client, id = handle->id] { return client.FeedWatchdog(id); });
-  return Stream(data.get(), options_.transport == Transport::kUdp, feeder);
+  return Stream(data.get(), udp_peer, feeder);
 }
 
-void R2000Driver::Account(const State& before, const ScanStream& stream) {
+void R2000Driver::Account(const State& before, const ScanStream& stream, uint64_t foreign) {
   legd::MutexLock l(&mu_);
   state_.stream = before.stream + stream.counters();
+  state_.foreign_datagrams = before.foreign_datagrams + foreign;
   if (!stream.last_mismatch().empty()) state_.last_mismatch = stream.last_mismatch();
   if (const std::string flagged = stream.last_flagged(); !flagged.empty()) state_.last_flagged = flagged;
   state_.warnings = stream.warnings();
@@ -229,13 +246,13 @@ void R2000Driver::CountScan(MonoTime arrival) {
   state_.scan_rate_hz = rate_.hz();
 }
 
-absl::Status R2000Driver::Stream(int fd, bool udp, const WatchdogFeeder& feeder) {
+absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_peer, const WatchdogFeeder& feeder) {
   ScanStream stream(settings_, options_.publish_incomplete);
   std::vector<uint8_t> buf(64 * 1024);
   MonoTime last_scan = clock_->Monotonic();
   MonoTime last_state = last_scan;
   bool streaming = false;
-  uint64_t session_scans = 0;
+  uint64_t session_scans = 0, foreign = 0;
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
   double decode_s = 0;  // of the scan being assembled
@@ -247,28 +264,32 @@ absl::Status R2000Driver::Stream(int fd, bool udp, const WatchdogFeeder& feeder)
     if (!readable.ok()) return readable.status();
     MonoTime now = clock_->Monotonic();
     if (*readable) {
-      const Read r = ReadOnce(fd, *clock_, &buf);
+      const Read r = ReadOnce(fd, udp_peer, *clock_, &buf);
       now = r.arrival;
-      if (r.bytes == 0 && !udp) return absl::UnavailableError("the sensor closed the data connection");
+      if (r.bytes == 0 && !udp_peer) return absl::UnavailableError("the sensor closed the data connection");
       if (r.bytes < 0) {
         if (r.error == EINTR || r.error == EAGAIN) continue;
         return absl::UnavailableError(absl::StrCat("reading scan data: ", std::strerror(r.error)));
       }
-      auto decode_start = std::chrono::steady_clock::now();
-      stream.Add(absl::MakeConstSpan(buf.data(), static_cast<size_t>(r.bytes)), r.wall,
-                 [&](perception::LaserScan scan) {
-                   Account(before, stream);
-                   CountScan(r.arrival);
-                   last_scan = r.arrival;
-                   ++session_scans;
-                   const auto decoded = std::chrono::steady_clock::now();
-                   decode_s += std::chrono::duration<double>(decoded - decode_start).count();
-                   on_scan_(std::move(scan), r.arrival, decode_s);
-                   decode_s = 0;
-                   decode_start = std::chrono::steady_clock::now();
-                 });
-      decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
-      Account(before, stream);
+      if (r.foreign) {
+        ++foreign;
+      } else {
+        auto decode_start = std::chrono::steady_clock::now();
+        stream.Add(absl::MakeConstSpan(buf.data(), static_cast<size_t>(r.bytes)), r.wall,
+                   [&](perception::LaserScan scan) {
+                     Account(before, stream, foreign);
+                     CountScan(r.arrival);
+                     last_scan = r.arrival;
+                     ++session_scans;
+                     const auto decoded = std::chrono::steady_clock::now();
+                     decode_s += std::chrono::duration<double>(decoded - decode_start).count();
+                     on_scan_(std::move(scan), r.arrival, decode_s);
+                     decode_s = 0;
+                     decode_start = std::chrono::steady_clock::now();
+                   });
+        decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
+      }
+      Account(before, stream, foreign);
     }
     if (now - last_scan > options_.data_timeout) {
       return absl::DeadlineExceededError(absl::StrCat("no complete scan for ",

@@ -1,8 +1,11 @@
 #pragma once
 
+#include <netinet/in.h>
+
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -27,7 +30,9 @@ namespace legd::r2000 {
 // a timer, and turn the byte stream into scans (framer → parser → assembler,
 // sensor time mapped to host time, ScanStream). Only packets scanned with
 // the settings it set and scans without an unusable status flag become
-// scans (ScanAssembler). Any failure -
+// scans (ScanAssembler). Over UDP the data socket is connected to the
+// sensor's address, so the kernel drops anyone else's datagrams, and any
+// that still arrive from elsewhere are counted and ignored. Any failure -
 // the device rebooting, a pulled cable, an expired watchdog, a stalled
 // stream, a device error - ends the session; the handle is stopped and
 // released on every exit path, and a new session starts after an
@@ -46,11 +51,12 @@ class R2000Driver {
     std::string device;  // vendor, product, serial and firmware, once known
     double scan_rate_hz = 0;
     uint64_t scans = 0;
-    ScanStream::Counters stream;  // packets and scans, over all sessions
-    uint64_t sessions = 0;        // sessions started (1 + reconnects)
-    std::string last_mismatch;    // what differed in the latest mismatched packet
-    std::string last_flagged;     // status flags of the latest flagged scan
-    std::string warnings;         // device warnings of the latest scan (empty: none)
+    ScanStream::Counters stream;     // packets and scans, over all sessions
+    uint64_t foreign_datagrams = 0;  // UDP from another address than the sensor's (ignored)
+    uint64_t sessions = 0;           // sessions started (1 + reconnects)
+    std::string last_mismatch;       // what differed in the latest mismatched packet
+    std::string last_flagged;        // status flags of the latest flagged scan
+    std::string warnings;            // device warnings of the latest scan (empty: none)
     std::string last_error;
   };
   // `arrival`: the monotonic reading taken when the read that completed
@@ -77,9 +83,10 @@ class R2000Driver {
   void Run();
   absl::Status Session();
   absl::Status Configure(PfsdpClient* client);
-  // Reads scans from the data socket until the session ends.
-  absl::Status Stream(int fd, bool udp, const WatchdogFeeder& feeder);
-  void Account(const State& before, const ScanStream& stream);
+  // Reads scans from the data socket until the session ends. `udp_peer`:
+  // the sensor's address, whose datagrams alone are taken (TCP: none).
+  absl::Status Stream(int fd, const std::optional<sockaddr_in>& udp_peer, const WatchdogFeeder& feeder);
+  void Account(const State& before, const ScanStream& stream, uint64_t foreign);
   void CountScan(MonoTime arrival);
   bool stopping() const;
   void SetPhase(Phase phase, const std::string& error = "");

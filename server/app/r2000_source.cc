@@ -29,6 +29,9 @@ const CounterSpec kCounters[] = {
      [](const State& s) { return s.stream.flagged_scans; }},
     {"legd_lidar_warned_scans_total", "Scans published while the device flagged a warning",
      [](const State& s) { return s.stream.warned_scans; }},
+    {"legd_lidar_foreign_datagrams_total",
+     "UDP datagrams from another address than the sensor's, ignored",
+     [](const State& s) { return s.foreign_datagrams; }},
     {"legd_lidar_resyncs_total", "Times the TCP stream was searched for the packet magic",
      [](const State& s) { return s.stream.resyncs; }},
 };
@@ -39,6 +42,7 @@ std::string ChecksDetail(const State& s) {
   if (!s.last_mismatch.empty()) absl::StrAppend(&d, " (latest: ", s.last_mismatch, ")");
   absl::StrAppend(&d, ", ", s.stream.flagged_scans, " flagged scans");
   if (!s.last_flagged.empty()) absl::StrAppend(&d, " (latest: ", s.last_flagged, ")");
+  absl::StrAppend(&d, ", ", s.foreign_datagrams, " foreign datagrams");
   if (!s.warnings.empty()) absl::StrAppend(&d, ", device warnings: ", s.warnings);
   return d;
 }

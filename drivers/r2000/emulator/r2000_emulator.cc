@@ -105,6 +105,15 @@ R2000Emulator::Stats R2000Emulator::stats() const {
   return stats_;
 }
 
+std::vector<sockaddr_in> R2000Emulator::udp_targets() const {
+  legd::MutexLock l(&mu_);
+  std::vector<sockaddr_in> out;
+  for (const auto& [id, h] : handles_) {
+    if (!h->tcp) out.push_back(h->udp_target);
+  }
+  return out;
+}
+
 void R2000Emulator::SetFaults(const EmulatorFaults& faults) {
   legd::MutexLock l(&mu_);
   faults_ = faults;

@@ -73,6 +73,8 @@ class R2000Emulator {
   uint16_t http_port() const { return http_port_; }
   int open_handles() const;
   Stats stats() const;
+  // Where the UDP handles send their datagrams.
+  std::vector<sockaddr_in> udp_targets() const;
   void SetFaults(const EmulatorFaults& faults);
   // Drops every handle and connection and ignores HTTP for `down`, as a
   // power cycle does.

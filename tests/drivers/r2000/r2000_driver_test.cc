@@ -1,14 +1,19 @@
 // The live driver against the emulator over loopback: TCP and UDP, every
 // fault mode, watchdog expiry, a reboot mid-stream, a full device, device
-// errors, a sensor reconfigured behind the driver's back, time on the
-// injected clock - and no handle left open afterwards.
+// errors, a sensor reconfigured behind the driver's back, datagrams from
+// another address, time on the injected clock - and no handle left open
+// afterwards.
 
 #include "drivers/r2000/r2000_driver.h"
+
+#include <sys/socket.h>
 
 #include <atomic>
 #include <cmath>
 
 #include "absl/strings/match.h"
+#include "drivers/net/socket.h"
+#include "drivers/r2000/emulator/packet_generator.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/r2000/pfsdp_client.h"
 #include "gtest/gtest.h"
@@ -129,6 +134,7 @@ TEST_P(R2000DriverFaultTest, StreamsWholeCorrectScans) {
     EXPECT_GT(s.stream.lost_packets, 0u);
   }
   EXPECT_EQ(s.stream.mismatched_packets, 0u);
+  EXPECT_EQ(s.foreign_datagrams, 0u);
   if (f.garbage_probability == 0 && f.udp_drop_probability == 0) {
     EXPECT_EQ(s.sessions, 1u) << s.last_error;
   }
@@ -281,6 +287,57 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Reconfiguration{"scan_frequency", "50", "scan_frequency 50000 mHz, not 40000"},
                       Reconfiguration{"samples_per_scan", "3600", "num_points_scan 3600, not 5040"}),
     [](const ::testing::TestParamInfo<Reconfiguration>& i) { return std::string(i.param.parameter); });
+
+// A host at 127.0.0.2 sends well-formed scans of a wall at 1 m to the
+// driver's UDP port, numbered as the sensor's next ones and faster than
+// it. The socket is connected to the sensor's address, so the kernel
+// drops them all: none is counted, none reaches a scan.
+TEST(R2000DriverTest, UdpDatagramsFromAnotherAddressNeverReachAScan) {
+  DriverHarness h;
+  h.options.transport = Transport::kUdp;
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(3));
+  const auto targets = h.emu->udp_targets();
+  ASSERT_EQ(targets.size(), 1u);
+  std::atomic<bool> stop{false};
+  std::atomic<uint64_t> sent{0};
+  std::thread spoofer([&] {
+    auto fd = net::BindUdp("127.0.0.2", 0);
+    ASSERT_TRUE(fd.ok()) << fd.status();
+    ScanOutputSettings so;
+    so.samples_per_scan = 5040;
+    so.scan_frequency_hz = 40;
+    const std::vector<float> ranges(5040, 1.0f), amplitudes(5040, 500.0f);
+    while (!stop) {
+      uint16_t next = 0;
+      {
+        legd::MutexLock l(&h.mu);
+        next = static_cast<uint16_t>(h.scans.back().sequence + 1);
+      }
+      for (const ScanPacket& p : MakeScanPackets(so, next, 0, ranges, amplitudes)) {
+        const std::string b = EncodeScanPacket(p);
+        if (sendto(fd->get(), b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&targets[0]),
+                   sizeof(targets[0])) > 0) {
+          ++sent;
+        }
+      }
+      absl::SleepFor(absl::Milliseconds(5));
+    }
+  });
+  const size_t before = h.count();
+  const bool streamed = h.WaitForScans(before + 20);
+  stop = true;
+  spoofer.join();
+  h.driver->Stop();
+  ASSERT_TRUE(streamed) << h.driver->state().last_error;
+  EXPECT_GT(sent.load(), 500u);
+  h.ExpectSceneInEveryScan();
+  const auto s = h.driver->state();
+  EXPECT_EQ(s.foreign_datagrams, 0u) << "none got past the kernel";
+  EXPECT_LE(s.stream.packets, h.emu->stats().packets_sent) << "a spoofed datagram counted as a packet";
+  EXPECT_EQ(s.stream.lost_packets, 0u);
+  EXPECT_EQ(s.sessions, 1u) << s.last_error;
+}
 
 // The scan callback is slower than the sensor, so reads back up and one
 // read completes several scans: they all carry that read's arrival, not
