@@ -180,11 +180,19 @@ legd_test(fault_soak_test LABELS "integration;soak" TIMEOUT 600 SOURCES
   integration/fault_soak_test.cc
   LIBS legd_client legd_roboclaw_emulator legd_r2000_emulator legd_sim_device legd_sim_scenarios)
 add_dependencies(fault_soak_test legd)
+legd_test(net_test LABELS unit SOURCES
+  drivers/net/socket_test.cc
+  LIBS legd_net)
 legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_packet_test.cc
   drivers/r2000/r2000_noise_test.cc
+  drivers/r2000/packet_check_test.cc
   drivers/r2000/pfsdp_reply_test.cc
   drivers/r2000/r2000_options_test.cc
+  drivers/r2000/scan_assembler_test.cc
+  drivers/r2000/scan_rate_meter_test.cc
+  drivers/r2000/scan_status_test.cc
+  drivers/r2000/scan_stream_test.cc
   drivers/r2000/emulator/packet_generator_test.cc
   drivers/r2000/emulator/parameter_store_test.cc
   LIBS legd_r2000 legd_r2000_driver legd_r2000_emulator legd_proto)
@@ -232,9 +240,12 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   endfunction()
   set(_config_protos config field_rules following perception tracking)
   legd_fuzzer(r2000_stream_fuzzer SOURCES
-    drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc)
+    drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
+    drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc
+    drivers/r2000/sensor_clock.cc)
   legd_fuzzer(motion_safety_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
+    drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc
     drivers/r2000/sensor_clock.cc server/following/setpoint_guard.cc)
   legd_fuzzer(pfsdp_reply_fuzzer SOURCES drivers/r2000/pfsdp_reply.cc)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
