@@ -26,13 +26,14 @@ for name in ("dump_r2000_C.txt", "dump_r2000_C_large.txt"):
     header[40:42] = (0).to_bytes(2, "little")
     open(os.path.join(stream_dir, f"{name}.header_only"), "wb").write(bytes(header))
 # The motion-safety fuzzer takes the same streams, with a tail of eight
-# bytes choosing the scan rate, the timeout and the arrival times.
+# bytes choosing the negotiated settings (the first matches the captures,
+# 40 Hz and 5040 points; the second does not), the timeout and the times.
 safety_dir = os.path.join(out, "motion_safety_fuzzer")
 os.makedirs(safety_dir, exist_ok=True)
 for name in ("dump_r2000_C.txt", "dump_r2000_C_large.txt"):
     with open(os.path.join(data, "r2000", name)) as f:
         packets = [bytes.fromhex(line.strip()) for line in f if line.strip()]
-    for i, tail in enumerate((bytes([30, 45, 0, 1, 2, 3, 4, 5]), bytes([10, 89, 1, 9, 8, 7, 6, 5]))):
+    for i, tail in enumerate((bytes([30, 45, 0, 0, 2, 3, 4, 5]), bytes([10, 89, 1, 0, 8, 7, 6, 5]))):
         open(os.path.join(safety_dir, f"{name}.{i}"), "wb").write(b"".join(packets[:40]) + tail)
 replies = [
     '{"error_code":0,"error_text":"success","protocol_name":"pfsdp","version_major":1,'

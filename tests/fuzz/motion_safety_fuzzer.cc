@@ -1,7 +1,7 @@
 // libFuzzer target, stateful: bytes from the network arrive in pieces at
-// times the input chooses, through the R2000 stream framer, the packet
-// parser, the scan assembler and the sensor clock, as the live driver runs
-// them; each scan becomes a frame whose arrival the daemon stamps
+// times the input chooses, through the R2000 ScanStream (framer, parser,
+// packet check against the negotiated settings, status flags, assembler,
+// sensor clock), as the live driver runs it; each scan becomes a frame whose arrival the daemon stamps
 // (drivers::ArrivalOf) and whose setpoint - moving, at speeds taken from
 // the input, NaN and infinities included - is offered to the setpoint
 // guard. Meanwhile the wall clock steps by up to a day either way, and
@@ -22,10 +22,7 @@
 #include <vector>
 
 #include "drivers/bag/annotated_bag.h"
-#include "drivers/r2000/scan_assembler.h"
-#include "drivers/r2000/scan_packet.h"
-#include "drivers/r2000/sensor_clock.h"
-#include "drivers/r2000/stream_framer.h"
+#include "drivers/r2000/scan_stream.h"
 #include "server/following/setpoint_guard.h"
 
 namespace {
@@ -77,19 +74,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   uint64_t seed;
   std::memcpy(&seed, tail, sizeof(seed));
   Choices choose{seed | 1};
-  // The scan period legd negotiated: 10..50 Hz, as the R2000 allows.
-  const absl::Duration period = absl::Seconds(1.0 / (10 + tail[0] % 41));
+  // The settings legd negotiated: 10..50 Hz, as the R2000 allows, and a
+  // point count (the real captures' 5040 at 40 Hz with tail[0] = 30).
+  constexpr int kSamples[] = {5040, 3600, 900, 1800, 7200, 8400};
+  const legd::r2000::NegotiatedSettings settings{10 + tail[0] % 41, kSamples[tail[3] % 6]};
+  const absl::Duration period = absl::Seconds(1.0 / settings.scan_frequency_hz);
   const double timeout_periods = 1.05 + (tail[1] % 90) / 100.0;  // the config's range: below 2
   SetpointGuard guard(timeout_periods);
-  legd::r2000::StreamFramer framer;
-  legd::r2000::ScanAssembler assembler(/*publish_incomplete=*/(tail[2] & 1) != 0);
-  legd::r2000::SensorClock sensor_clock;
+  legd::r2000::ScanStream stream(settings, /*publish_incomplete=*/(tail[2] & 1) != 0);
 
   MonoTime now = MonoTime::FromEpoch(absl::Hours(100));
   absl::Duration wall_offset = absl::Hours(24 * 365 * 50);
   std::optional<MonoTime> last_arrival;
   bool estop = false, fault = false;
-  std::vector<uint8_t> packet;
   size_t at = 0;
   while (at < stream_size) {
     // A piece of the stream arrives after a delay of 0..3 scan periods.
@@ -103,18 +100,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       default: break;
     }
     const absl::Time wall_now = absl::UnixEpoch() + wall_offset + now.since_epoch();
-    framer.Append(absl::MakeConstSpan(data + at, n));
-    at += n;
-    while (framer.Next(&packet)) {
-      auto p = legd::r2000::ParseScanPacket(packet);
-      if (!p.ok()) continue;
-      sensor_clock.Observe(p->header.timestamp_s(), wall_now);
-      auto scan = assembler.Add(*p);
-      if (!scan) continue;
+    stream.Add(absl::MakeConstSpan(data + at, n), wall_now, [&](legd::perception::LaserScan scan) {
       legd::drivers::AnnotatedFrame f;
-      f.scan = std::move(*scan);
-      f.scan.acquisition_time =
-          sensor_clock.ToHost(absl::ToDoubleSeconds(f.scan.acquisition_time - absl::UnixEpoch()), wall_now);
+      f.scan = std::move(scan);
       f.completed_time = f.scan.acquisition_time +
                          absl::Seconds(f.scan.beam_time_offset_s.empty() ? 0.0 : f.scan.beam_time_offset_s.back());
       // The driver stamps the read that completed the scan; sometimes a
@@ -135,7 +123,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         guard.SetEmergencyStop(estop);
       }
       if (guard.Offer(s, arrival, f.nominal_scan_period, epoch)) last_arrival = arrival;
-    }
+    });
+    at += n;
     // The motion loop asks at its own times: now, and later without data.
     for (int k = 0; k < 4; ++k) {
       Check(guard, now + period * (0.7 * k), last_arrival, period, estop, fault, false);
