@@ -115,6 +115,11 @@ absl::Status CheckElement(const Message& m, const FieldDescriptor& f, int index,
         return Invalid(path, std::string(parsed.status().message()));
       }
     }
+    if (rules.host()) {
+      if (auto parsed = ParseHostMaybePort(value); !parsed.ok()) {
+        return Invalid(path, std::string(parsed.status().message()));
+      }
+    }
   }
   if (f.cpp_type() == FieldDescriptor::CPPTYPE_ENUM && rules.specified()) {
     const int value = repeated ? r.GetRepeatedEnumValue(m, &f, index) : r.GetEnumValue(m, &f);

@@ -1,5 +1,8 @@
 #include "server/config/host_port.h"
 
+#include <algorithm>
+
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -28,6 +31,27 @@ absl::StatusOr<HostPort> ParseHostPort(absl::string_view text) {
     return bad("port must be 0..65535");
   }
   return HostPort{std::string(host), static_cast<uint16_t>(port)};
+}
+
+absl::StatusOr<HostMaybePort> ParseHostMaybePort(absl::string_view text) {
+  const bool bracketed = absl::StartsWith(text, "[");
+  const bool has_port = bracketed ? !absl::EndsWith(text, "]") : absl::StrContains(text, ':');
+  HostMaybePort out;
+  if (has_port) {
+    auto hp = ParseHostPort(text);
+    if (!hp.ok()) return hp.status();
+    out = {std::move(hp->host), hp->port};
+  } else {
+    out.host = std::string(bracketed ? text.substr(1, text.size() - 2) : text);
+  }
+  const auto valid = [bracketed](char c) {
+    return bracketed ? absl::ascii_isxdigit(c) || c == ':' || c == '.'
+                     : absl::ascii_isalnum(c) || c == '-' || c == '.' || c == '_';
+  };
+  if (out.host.empty() || !std::all_of(out.host.begin(), out.host.end(), valid)) {
+    return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a host name or address with an optional :port"));
+  }
+  return out;
 }
 
 std::string FormatHostPort(absl::string_view host, int port) {

@@ -35,6 +35,18 @@ TEST(ConfigValidatorTest, BoundsAreInclusive) {
   EXPECT_FALSE(ValidateConfig(c).ok());
 }
 
+TEST(ConfigValidatorTest, HostListEntriesAreHostsWithOptionalPorts) {
+  v1::DaemonConfig c;
+  c.mutable_server()->add_web_allowed_hosts("robot.local");
+  c.mutable_server()->add_web_allowed_hosts("10.0.0.5:8080");
+  c.mutable_server()->add_web_allowed_hosts("[fe80::1]");
+  EXPECT_TRUE(ValidateConfig(c).ok());
+  c.mutable_server()->add_web_allowed_hosts("http://robot.local/");
+  const auto s = ValidateConfig(c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("server.web_allowed_hosts[3]: 'http://robot.local/'"));
+}
+
 TEST(ConfigValidatorTest, MaterializeDefaultsKeepsExplicitValues) {
   v1::DaemonConfig c;
   c.mutable_server()->set_grpc_address("0.0.0.0:1");

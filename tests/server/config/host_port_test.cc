@@ -25,6 +25,30 @@ TEST(HostPortTest, Rejects) {
   }
 }
 
+TEST(HostPortTest, ReadsHostHeaders) {
+  const struct {
+    const char* text;
+    const char* host;
+    std::optional<uint16_t> port;
+  } kCases[] = {{"Robot-1.local", "Robot-1.local", std::nullopt},
+                {"127.0.0.1:8080", "127.0.0.1", 8080},
+                {"[::1]", "::1", std::nullopt},
+                {"[fe80::1]:80", "fe80::1", 80}};
+  for (const auto& c : kCases) {
+    auto parsed = ParseHostMaybePort(c.text);
+    ASSERT_TRUE(parsed.ok()) << c.text << ": " << parsed.status();
+    EXPECT_EQ(parsed->host, c.host);
+    EXPECT_EQ(parsed->port, c.port) << c.text;
+  }
+}
+
+TEST(HostPortTest, RejectsWhatIsNotAHostHeader) {
+  for (const char* bad : {"", "[]", "[", "::1", "[::1", "[::1]:", "x:", "x:99999", "a b", "a/b", "http://x",
+                          "user@x", "x:80/", "[::g]", "x\r\nY: 1"}) {
+    EXPECT_FALSE(ParseHostMaybePort(bad).ok()) << bad;
+  }
+}
+
 TEST(HostPortTest, FormatsBack) {
   EXPECT_EQ(FormatHostPort("::1", 5), "[::1]:5");
   EXPECT_EQ(FormatHostPort("0.0.0.0", 9464), "0.0.0.0:9464");
