@@ -8,6 +8,7 @@ add_subdirectory(following)
 # the pieces every part of the daemon and the tools share.
 add_library(legd_core STATIC
   common/logging.cc
+  common/secure_random.cc
   common/termination_signals.cc
   config/config_loader.cc
   config/config_validator.cc
@@ -61,7 +62,8 @@ foreach(a index.html app.js style.css)
     COMMENT "Embedding server/web/assets/${a}")
   list(APPEND _web_srcs ${_out})
 endforeach()
-add_library(legd_web STATIC web/plaintext_guard.cc web/view_frame.cc web/web_server.cc ${_web_srcs})
+add_library(legd_web STATIC web/host_allow_list.cc web/plaintext_guard.cc web/stream_tickets.cc web/view_frame.cc
+  web/web_server.cc ${_web_srcs})
 target_link_libraries(legd_web
   PUBLIC legd_rpc legd_evaluation nlohmann_json::nlohmann_json
   PRIVATE legd_net civetweb::civetweb legd_warnings)

@@ -47,6 +47,7 @@ legd_test(config_test LABELS unit SOURCES
 legd_test(daemon_parts_test LABELS unit SOURCES
   server/common/mutex_test.cc
   server/common/rigid2_test.cc
+  server/common/secure_random_test.cc
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc
   server/app/following_runner_test.cc
@@ -68,7 +69,9 @@ legd_test(hub_test LABELS unit SOURCES
   server/rpc/topic_test.cc
   LIBS legd_core)
 legd_test(web_test LABELS unit SOURCES
+  server/web/host_allow_list_test.cc
   server/web/plaintext_guard_test.cc
+  server/web/stream_tickets_test.cc
   server/web/view_frame_test.cc
   LIBS legd_web)
 legd_test(client_test LABELS unit SOURCES
