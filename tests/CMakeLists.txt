@@ -10,11 +10,13 @@
 add_library(legd_testing STATIC
   testing/subprocess.cc
   testing/daemon_process.cc
+  testing/http_request.cc
   testing/metrics_text.cc
+  testing/web_socket_client.cc
 )
 target_include_directories(legd_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_testing PUBLIC absl::status absl::statusor absl::time absl::strings
-  PRIVATE CURL::libcurl nlohmann_json::nlohmann_json legd_warnings)
+  PRIVATE CURL::libcurl civetweb::civetweb nlohmann_json::nlohmann_json legd_warnings)
 
 # Where tests find binaries, the source tree and the shared data (never
 # copied into the repository).

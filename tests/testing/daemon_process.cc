@@ -1,11 +1,9 @@
 #include "tests/testing/daemon_process.h"
 
-#include <curl/curl.h>
-
-
 #include "absl/strings/str_cat.h"
 #include "nlohmann/json.hpp"
 #include "absl/time/clock.h"
+#include "tests/testing/http_request.h"
 
 namespace legd::testing {
 namespace {
@@ -14,11 +12,6 @@ std::string JsonString(const std::string& json, const std::string& key) {
   const auto j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
   return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>()
                                                                 : std::string();
-}
-
-size_t Append(char* data, size_t size, size_t n, void* out) {
-  static_cast<std::string*>(out)->append(data, size * n);
-  return size * n;
 }
 
 }  // namespace
@@ -54,25 +47,10 @@ absl::StatusOr<std::unique_ptr<DaemonProcess>> DaemonProcess::Start(
 }
 
 absl::StatusOr<std::string> HttpGet(const std::string& url, absl::Duration timeout) {
-  CURL* curl = curl_easy_init();
-  if (curl == nullptr) return absl::InternalError("curl_easy_init failed");
-  std::string body;
-  curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
-  curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, Append);
-  curl_easy_setopt(curl, CURLOPT_WRITEDATA, &body);
-  curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(absl::ToInt64Milliseconds(timeout)));
-  curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
-  const CURLcode rc = curl_easy_perform(curl);
-  long http_code = 0;
-  curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &http_code);
-  curl_easy_cleanup(curl);
-  if (rc != CURLE_OK) {
-    return absl::UnavailableError(absl::StrCat("GET ", url, ": ", curl_easy_strerror(rc)));
-  }
-  if (http_code != 200) {
-    return absl::InternalError(absl::StrCat("GET ", url, ": HTTP ", http_code));
-  }
-  return body;
+  auto r = HttpRequest("GET", url, {}, "", timeout);
+  if (!r.ok()) return r.status();
+  if (r->status != 200) return absl::InternalError(absl::StrCat("GET ", url, ": HTTP ", r->status));
+  return r->body;
 }
 
 }  // namespace legd::testing
