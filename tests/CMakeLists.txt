@@ -76,6 +76,11 @@ legd_test(web_test LABELS unit SOURCES
   server/web/stream_tickets_test.cc
   server/web/view_frame_test.cc
   LIBS legd_web)
+# The live view's server on loopback, driven over real sockets. No gRPC
+# runs in it, so the ThreadSanitizer pass checks it too.
+legd_test(web_server_test LABELS unit SOURCES
+  server/web/web_server_test.cc
+  LIBS legd_web legd_net)
 legd_test(client_test LABELS unit SOURCES
   client/frame_text_test.cc
   client/status_text_test.cc

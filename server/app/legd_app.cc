@@ -240,6 +240,7 @@ absl::Status LegdApp::StartWeb() {
   }
   web::WebServer::Options o;
   o.address = address;
+  o.allowed_hosts.assign(config_.server().web_allowed_hosts().begin(), config_.server().web_allowed_hosts().end());
   o.tls_configured = !config_.server().tls_cert_file().empty();
   auto w = web::WebServer::Start(o, &auth_, following_.get(), clock_, &metrics_);
   if (!w.ok()) {

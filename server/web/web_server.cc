@@ -2,14 +2,17 @@
 
 #include <cstring>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
 #include "absl/strings/str_split.h"
 #include "civetweb.h"
 #include "drivers/net/socket.h"
 #include "nlohmann/json.hpp"
 #include "server/common/logging.h"
+#include "server/common/secure_random.h"
 #include "server/config/host_port.h"
 #include "server/rpc/request_validation.h"
 #include "server/web/plaintext_guard.h"
@@ -23,6 +26,25 @@ namespace legd::web {
 namespace {
 
 constexpr size_t kMaxBodyBytes = 4096;
+// The whole body must arrive within this, however it trickles in: each
+// mg_read may wait request_timeout_ms, so a client sending a byte at a time
+// would otherwise hold a worker for hours.
+constexpr absl::Duration kBodyDeadline = absl::Seconds(2);
+constexpr size_t kTicketCapacity = 16;
+constexpr absl::Duration kTicketLifetime = absl::Seconds(10);
+// Where Start puts the CSRF secret in index.html.
+constexpr char kCsrfPlaceholder[] = "@LEGD_CSRF_SECRET@";
+
+// On every reply: Reply() writes them, and civetweb adds them (its
+// additional_header) to the replies it writes itself - malformed requests,
+// a WebSocket handshake it refuses. No framing at all (X-Frame-Options for
+// old browsers, frame-ancestors for new ones), so no other site can overlay
+// the controls to steal a click; scripts, styles, fetches and the
+// WebSocket from legd itself only.
+constexpr char kSecurityHeaders[] =
+    "X-Content-Type-Options: nosniff\r\nX-Frame-Options: DENY\r\n"
+    "Content-Security-Policy: default-src 'self'; connect-src 'self'; frame-ancestors 'none'; base-uri 'none'; "
+    "form-action 'none'\r\n";
 
 struct Asset {
   const char* path;
@@ -31,19 +53,17 @@ struct Asset {
   const size_t* size;
 };
 
+// index.html is served from WebServer::page_, with the secret in it.
 const Asset kAssets[] = {
-    {"/", "text/html; charset=utf-8", embedded::web_index_html, &embedded::web_index_html_size},
-    {"/index.html", "text/html; charset=utf-8", embedded::web_index_html, &embedded::web_index_html_size},
     {"/app.js", "text/javascript; charset=utf-8", embedded::web_app_js, &embedded::web_app_js_size},
     {"/style.css", "text/css; charset=utf-8", embedded::web_style_css, &embedded::web_style_css_size},
 };
 
 void Reply(mg_connection* conn, int code, const char* reason, const std::string& type, const std::string& body) {
   mg_printf(conn,
-            "HTTP/1.1 %d %s\r\nContent-Type: %s\r\nContent-Length: %zu\r\nCache-Control: no-store\r\n"
-            "X-Content-Type-Options: nosniff\r\nX-Frame-Options: DENY\r\n"
-            "Content-Security-Policy: default-src 'self'; connect-src 'self'\r\nConnection: close\r\n\r\n",
-            code, reason, type.c_str(), body.size());
+            "HTTP/1.1 %d %s\r\nContent-Type: %s\r\nContent-Length: %zu\r\nCache-Control: no-store\r\n%s"
+            "Connection: close\r\n\r\n",
+            code, reason, type.c_str(), body.size(), kSecurityHeaders);
   mg_write(conn, body.data(), body.size());
 }
 
@@ -57,6 +77,7 @@ void ReplyJson(mg_connection* conn, const absl::Status& s, nlohmann::json body =
               {absl::StatusCode::kUnauthenticated, 401, "Unauthorized"},
               {absl::StatusCode::kPermissionDenied, 403, "Forbidden"},
               {absl::StatusCode::kNotFound, 404, "Not Found"},
+              {absl::StatusCode::kResourceExhausted, 429, "Too Many Requests"},
               {absl::StatusCode::kUnavailable, 503, "Service Unavailable"},
               {absl::StatusCode::kDeadlineExceeded, 504, "Gateway Timeout"}};
   int http = 500;
@@ -103,6 +124,48 @@ std::string QueryParam(const mg_request_info* ri, const char* name) {
   return n < 0 ? "" : std::string(buf, n);
 }
 
+// The request's JSON object body (none: {}), read within kBodyDeadline.
+absl::StatusOr<nlohmann::json> ReadJsonBody(mg_connection* conn, const Clock* clock) {
+  if (mg_get_request_info(conn)->content_length > static_cast<long long>(kMaxBodyBytes)) {
+    return absl::InvalidArgumentError("request body too large");
+  }
+  const MonoTime deadline = clock->Monotonic() + kBodyDeadline;
+  std::string body(kMaxBodyBytes, '\0');
+  int n = 0, r;
+  while (n < static_cast<int>(kMaxBodyBytes) && (r = mg_read(conn, &body[n], kMaxBodyBytes - n)) > 0) {
+    n += r;
+    if (clock->Monotonic() > deadline) return absl::InvalidArgumentError("request body too slow");
+  }
+  body.resize(n);
+  nlohmann::json req = body.empty() ? nlohmann::json::object() : nlohmann::json::parse(body, nullptr, false);
+  if (req.is_discarded() || !req.is_object()) return absl::InvalidArgumentError("body must be a JSON object");
+  return req;
+}
+
+// A WebSocket handshake civetweb would refuse: it answers those with a bare
+// body, without the status line and headers (its error reply is written
+// after it has taken the connection for a WebSocket), so they are refused
+// here first, with both.
+absl::Status CheckHandshake(const mg_connection* conn) {
+  const char* upgrade = mg_get_header(conn, "Upgrade");
+  if (upgrade == nullptr || !absl::StrContains(absl::AsciiStrToLower(upgrade), "websocket")) {
+    return absl::OkStatus();
+  }
+  const char* version = mg_get_header(conn, "Sec-WebSocket-Version");
+  if (mg_get_header(conn, "Sec-WebSocket-Key") == nullptr || version == nullptr || std::strcmp(version, "13") != 0) {
+    return absl::InvalidArgumentError("malformed WebSocket handshake (RFC 6455: a key and version 13)");
+  }
+  return absl::OkStatus();
+}
+
+// A WebSocket handshake refused before the upgrade, as a plain reply.
+int RefuseUpgrade(const mg_connection* conn, const absl::Status& why) {
+  // civetweb hands the connect handler a const connection, but nothing has
+  // been written to it yet and it closes once the handler refuses.
+  ReplyJson(const_cast<mg_connection*>(conn), why);
+  return 1;
+}
+
 }  // namespace
 
 struct WebServer::Viewer {
@@ -123,6 +186,7 @@ WebServer::WebServer(Options options, const rpc::AuthPolicy* auth, rpc::Followin
       auth_(auth),
       control_(control),
       clock_(clock),
+      tickets_(clock, kTicketCapacity, kTicketLifetime),
       viewers_gauge_(m->NewGaugeFamily("legd_web_viewers", "Browsers connected to the live view")->Add({})),
       sent_(m->NewCounterFamily("legd_web_frames_sent_total", "Live view frames sent to browsers")->Add({})),
       dropped_(m->NewCounterFamily("legd_web_frames_dropped_total",
@@ -135,12 +199,26 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& optio
   if (!hp.ok()) return hp.status();
   std::unique_ptr<WebServer> w(new WebServer(options, auth, control, clock, metrics));
   w->host_ = hp->host;
+  if (absl::Status s = w->PreparePage(*hp); !s.ok()) return s;
   const std::string ports = absl::StrCat(hp->host, ":", hp->port);
-  const std::string threads = absl::StrCat(options.max_viewers + 4);
+  // A WebSocket holds its civetweb worker for its whole life, and viewers
+  // are capped at max_viewers before the upgrade (OnWsConnect), so the
+  // kReserveWorkers beyond them are never taken by a WebSocket. They serve
+  // the page, the controls and /api/estop. A client that connects and sends
+  // nothing holds one for request_timeout_ms at most, one that trickles a
+  // body kBodyDeadline plus one more mg_read beyond that: while fewer than
+  // kReserveWorkers such clients are connected, the e-stop gets a worker
+  // at once (docs/live-view.md, Security).
+  // Rejected instead: a second listener for the stop (another origin for
+  // the page, and just as open to slow clients); a shorter
+  // request_timeout_ms (civetweb bounds WebSocket writes by it as well, so
+  // a browser on a slow link would lose its stream).
+  const std::string threads = absl::StrCat(options.max_viewers + kReserveWorkers);
   const char* mg_options[] = {"listening_ports", ports.c_str(), "num_threads", threads.c_str(),
                               "request_timeout_ms", "2000", "websocket_timeout_ms", "2000", "enable_websocket_ping_pong", "yes",
-                              "enable_keep_alive", "no", nullptr};
+                              "enable_keep_alive", "no", "additional_header", kSecurityHeaders, nullptr};
   mg_callbacks callbacks{};
+  callbacks.begin_request = &WebServer::OnBeginRequest;
   w->ctx_ = mg_start(&callbacks, w.get(), mg_options);
   if (w->ctx_ == nullptr) {
     return absl::UnavailableError(absl::StrCat("cannot serve the live view on ", options.address,
@@ -159,6 +237,32 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& optio
   w->port_ = static_cast<uint16_t>(port.port);
   w->listen_address_ = FormatHostPort(hp->host, w->port_);
   return w;
+}
+
+absl::Status WebServer::PreparePage(const HostPort& address) {
+  // The configured host on its port or, for port 0, on any port: that
+  // covers the bound address, known only once civetweb listens, without
+  // changing the list while requests may be read from it.
+  std::vector<std::string> hosts = options_.allowed_hosts;
+  const std::string host = absl::StrContains(address.host, ':') ? absl::StrCat("[", address.host, "]") : address.host;
+  hosts.push_back(address.port == 0 ? host : absl::StrCat(host, ":", address.port));
+  auto list = HostAllowList::Create(hosts);
+  if (!list.ok()) return list.status();
+  hosts_ = *std::move(list);
+  // One secret per run rather than per page load. It keeps out requests
+  // from pages that cannot read ours, and those cannot read a per-load
+  // secret either: other sites are kept from reading the page by the
+  // same-origin policy, and from posing as legd (DNS rebinding) by the Host
+  // check. A page that can read ours could load a fresh copy for a fresh
+  // secret, so per load would add nothing, and would cost a bounded set of
+  // secrets with expiry, with old tabs losing their e-stop button.
+  auto secret = SecureRandomHex(32);
+  if (!secret.ok()) return secret.status();
+  csrf_secret_ = *secret;
+  page_ = absl::StrReplaceAll(
+      absl::string_view(reinterpret_cast<const char*>(embedded::web_index_html), embedded::web_index_html_size),
+      {{kCsrfPlaceholder, csrf_secret_}});
+  return absl::OkStatus();
 }
 
 WebServer::~WebServer() {
@@ -193,10 +297,28 @@ void WebServer::Publish(std::string json) {
   }
 }
 
-int WebServer::OnPage(mg_connection* conn, void* /*self*/) {
+int WebServer::OnBeginRequest(mg_connection* conn) {
+  // Before any handler, the WebSocket upgrade included.
+  const auto* self = static_cast<const WebServer*>(mg_get_user_data(mg_get_context(conn)));
+  absl::Status s = CheckHandshake(conn);
+  if (!self->hosts_.Allows(mg_get_header(conn, "Host"))) {
+    s = absl::PermissionDeniedError(
+        "this server does not answer to that Host name (add it to server.web_allowed_hosts)");
+  }
+  if (s.ok()) return 0;
+  ReplyJson(conn, s);
+  return 1;
+}
+
+int WebServer::OnPage(mg_connection* conn, void* self_ptr) {
+  const auto* self = static_cast<const WebServer*>(self_ptr);
   const mg_request_info* ri = mg_get_request_info(conn);
   if (std::strcmp(ri->request_method, "GET") != 0 && std::strcmp(ri->request_method, "HEAD") != 0) {
     Reply(conn, 405, "Method Not Allowed", "text/plain", "GET only\n");
+    return 1;
+  }
+  if (std::strcmp(ri->local_uri, "/") == 0 || std::strcmp(ri->local_uri, "/index.html") == 0) {
+    Reply(conn, 200, "OK", "text/html; charset=utf-8", self->page_);
     return 1;
   }
   for (const auto& a : kAssets) {
@@ -217,33 +339,22 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
     Reply(conn, 405, "Method Not Allowed", "text/plain", "POST only\n");
     return 1;
   }
-  // A custom header a cross-site form or fetch cannot send without a CORS
-  // preflight (which legd never grants), and the same origin when given.
-  if (mg_get_header(conn, "X-Legd-Request") == nullptr || !SameOrigin(conn)) {
-    ReplyJson(conn, absl::PermissionDeniedError("cross-site request refused (X-Legd-Request header and same origin required)"));
-    return 1;
-  }
-  if (ri->content_length > static_cast<long long>(kMaxBodyBytes)) {
-    ReplyJson(conn, absl::InvalidArgumentError("request body too large"));
-    return 1;
-  }
-  std::string body(kMaxBodyBytes, '\0');
-  int n = 0, r;
-  while (n < static_cast<int>(kMaxBodyBytes) && (r = mg_read(conn, &body[n], kMaxBodyBytes - n)) > 0) n += r;
-  body.resize(n);
-  const nlohmann::json req = body.empty() ? nlohmann::json::object() : nlohmann::json::parse(body, nullptr, false);
-  if (req.is_discarded() || !req.is_object()) {
-    ReplyJson(conn, absl::InvalidArgumentError("body must be a JSON object"));
-    return 1;
-  }
-  const rpc::Access access = path == "/api/estop" ? rpc::Access::kStop : rpc::Access::kControl;
-  if (absl::Status s = CheckPlaintextExposure(self->options_.tls_configured, access, PeerOf(ri),
-                                              Authorization(conn).has_value());
-      !s.ok()) {
+  if (absl::Status s = self->CheckFromPage(conn); !s.ok()) {
     ReplyJson(conn, s);
     return 1;
   }
-  if (absl::Status s = self->auth_->Check(access, PeerOf(ri), Authorization(conn)); !s.ok()) {
+  const absl::StatusOr<nlohmann::json> body = ReadJsonBody(conn, self->clock_);
+  if (!body.ok()) {
+    ReplyJson(conn, body.status());
+    return 1;
+  }
+  const nlohmann::json& req = *body;
+  if (path == "/api/stream-ticket") {
+    self->IssueTicket(conn);
+    return 1;
+  }
+  const rpc::Access access = path == "/api/estop" ? rpc::Access::kStop : rpc::Access::kControl;
+  if (absl::Status s = self->Authorize(conn, access, Authorization(conn)); !s.ok()) {
     ReplyJson(conn, s);
     return 1;
   }
@@ -283,33 +394,78 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
   return 1;
 }
 
+absl::Status WebServer::CheckFromPage(const mg_connection* conn) const {
+  // X-Legd-Request: a custom header, which a cross-site form or fetch
+  // cannot send without a CORS preflight (never granted); the same origin
+  // when the browser names one; and the secret only the page carries.
+  const char* secret = mg_get_header(conn, "X-Legd-Csrf");
+  if (mg_get_header(conn, "X-Legd-Request") == nullptr || !SameOrigin(conn) || secret == nullptr ||
+      !rpc::ConstantTimeEquals(secret, csrf_secret_)) {
+    return absl::PermissionDeniedError(
+        "cross-site request refused (the page's X-Legd-Request and X-Legd-Csrf headers and its own origin "
+        "required; reload the page if legd restarted)");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status WebServer::Authorize(const mg_connection* conn, rpc::Access access,
+                                  const std::optional<absl::string_view>& authorization) const {
+  const std::string peer = PeerOf(mg_get_request_info(conn));
+  if (absl::Status s = CheckPlaintextExposure(options_.tls_configured, access, peer, authorization.has_value());
+      !s.ok()) {
+    return s;
+  }
+  return auth_->Check(access, peer, authorization);
+}
+
+void WebServer::IssueTicket(mg_connection* conn) {
+  // The read authorization a stream needs, with the token in a header
+  // where a WebSocket URL would otherwise have carried it.
+  if (absl::Status s = Authorize(conn, rpc::Access::kRead, Authorization(conn)); !s.ok()) {
+    ReplyJson(conn, s);
+    return;
+  }
+  auto ticket = tickets_.Issue();
+  if (!ticket.ok()) {
+    ReplyJson(conn, ticket.status());
+    return;
+  }
+  ReplyJson(conn, absl::OkStatus(), {{"ticket", *ticket}});
+}
+
 int WebServer::OnWsConnect(const mg_connection* conn, void* self_ptr) {
   auto* self = static_cast<WebServer*>(self_ptr);
   const mg_request_info* ri = mg_get_request_info(conn);
-  if (!SameOrigin(conn)) return 1;
-  // Browsers cannot set headers on a WebSocket: the token comes as ?token=.
-  const std::string token = QueryParam(ri, "token");
-  const std::string bearer = absl::StrCat("Bearer ", token);
-  const std::optional<absl::string_view> authz =
-      token.empty() ? std::nullopt : std::optional<absl::string_view>(bearer);
-  if (!CheckPlaintextExposure(self->options_.tls_configured, rpc::Access::kRead, PeerOf(ri), authz.has_value()).ok() ||
-      !self->auth_->Check(rpc::Access::kRead, PeerOf(ri), authz).ok()) {
-    return 1;
+  if (!SameOrigin(conn)) return RefuseUpgrade(conn, absl::PermissionDeniedError("cross-site WebSocket refused"));
+  // The stream's authorization ran when the ticket was issued.
+  if (!self->tickets_.Redeem(QueryParam(ri, "ticket"))) {
+    return RefuseUpgrade(conn, absl::PermissionDeniedError(
+                                   "the live stream needs a fresh ticket from POST /api/stream-ticket"));
   }
   double rate = self->options_.max_rate_hz;
   if (const std::string r = QueryParam(ri, "max_rate_hz"); !r.empty()) {
     double asked;
-    if (!absl::SimpleAtod(r, &asked) || !(asked > 0)) return 1;
+    if (!absl::SimpleAtod(r, &asked) || !(asked > 0)) {
+      return RefuseUpgrade(conn, absl::InvalidArgumentError("max_rate_hz must be a positive number"));
+    }
     rate = std::min(rate, asked);
   }
   auto v = std::make_shared<Viewer>();
   v->conn = conn;
   v->min_interval = absl::Seconds(1.0 / rate);
-  legd::MutexLock l(&self->mu_);
-  if (self->viewers_.size() >= self->options_.max_viewers) return 1;
-  self->viewers_.push_back(v);
-  self->viewers_gauge_->Set(static_cast<double>(self->viewers_.size()));
-  return 0;
+  {
+    legd::MutexLock l(&self->mu_);
+    if (self->viewers_.size() < self->options_.max_viewers) {
+      self->viewers_.push_back(v);
+      self->viewers_gauge_->Set(static_cast<double>(self->viewers_.size()));
+      return 0;
+    }
+  }
+  // Refused before the upgrade, so the workers beyond max_viewers stay free
+  // for plain requests (kReserveWorkers); written without mu_, which
+  // Publish needs, since a slow client can stall the write.
+  return RefuseUpgrade(conn, absl::ResourceExhaustedError(
+                                 absl::StrCat("all ", self->options_.max_viewers, " live view slots are taken")));
 }
 
 void WebServer::OnWsReady(mg_connection* conn, void* self_ptr) {

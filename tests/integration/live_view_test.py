@@ -10,6 +10,7 @@ screenshot as a test artifact (LEGD_ARTIFACT_DIR).
 import base64
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -87,6 +88,21 @@ class WebDriver:
             self.call("DELETE", "/session/" + self.session)
         except OSError:
             pass
+
+
+def page_secret(web):
+    """The CSRF secret legd put in the page, as the page's script reads it."""
+    with urllib.request.urlopen("http://%s/" % web, timeout=5) as r:
+        return re.search(r'<meta name="legd-csrf" content="([0-9a-f]+)">', r.read().decode()).group(1)
+
+
+def post(web, path, body, headers):
+    req = urllib.request.Request("http://%s%s" % (web, path), data=body, method="POST", headers=headers)
+    try:
+        with urllib.request.urlopen(req, timeout=5) as r:
+            return r.status, json.load(r)
+    except urllib.error.HTTPError as e:
+        return e.code, json.load(e)
 
 
 class LiveViewInChromium(unittest.TestCase):
@@ -251,13 +267,17 @@ class LiveViewInChromium(unittest.TestCase):
         self.assertGreater(baseline_hz, 20 * 0.3, "the page is drawing the 20 Hz stream")
         # A WebSocket client that completes the handshake and never reads,
         # with a tiny receive window so legd's writes to it soon block.
+        # It opens the stream as the page does, with a ticket.
+        status, reply = post(self.web, "/api/stream-ticket", b"{}",
+                             {"X-Legd-Request": "1", "X-Legd-Csrf": page_secret(self.web)})
+        self.assertEqual(status, 200, reply)
         host, port = self.web.rsplit(":", 1)
         stalled = socket.socket()
         stalled.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 2048)
         stalled.connect((host, int(port)))
-        stalled.sendall(("GET /ws HTTP/1.1\r\nHost: %s\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+        stalled.sendall(("GET /ws?ticket=%s HTTP/1.1\r\nHost: %s\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
                          "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n"
-                         % self.web).encode())
+                         % (reply["ticket"], self.web)).encode())
         self.assertIn(b"101", stalled.recv(12))
 
         def dropped():
@@ -279,26 +299,26 @@ class LiveViewInChromium(unittest.TestCase):
         self.assertGreater(after - before, 6 * baseline_hz * 0.6,
                            "the page slowed down with a stalled browser beside it (%.1f Hz before)" % baseline_hz)
     def test_5_controls_refuse_malformed_bodies_and_survive_them(self):
-        def post(path, body, headers=None):
-            req = urllib.request.Request("http://%s%s" % (self.web, path), data=body, method="POST",
-                                         headers=headers if headers is not None else {"X-Legd-Request": "1"})
-            try:
-                with urllib.request.urlopen(req, timeout=5) as r:
-                    return r.status, json.load(r)
-            except urllib.error.HTTPError as e:
-                return e.code, json.load(e)
-        self.assertEqual(post("/api/lock", b'{"nearest": "yes"}')[0], 400)
-        self.assertEqual(post("/api/lock", b'{"track_id": -3}')[0], 400)
-        self.assertEqual(post("/api/follow", b'{"enabled": 1}')[0], 400)
-        self.assertEqual(post("/api/lock", b"not json")[0], 400)
-        self.assertEqual(post("/api/nothing", b"{}")[0], 404)
+        page = {"X-Legd-Request": "1", "X-Legd-Csrf": page_secret(self.web)}
+
+        def control(path, body, headers=page):
+            return post(self.web, path, body, headers)
+        self.assertEqual(control("/api/lock", b'{"nearest": "yes"}')[0], 400)
+        self.assertEqual(control("/api/lock", b'{"track_id": -3}')[0], 400)
+        self.assertEqual(control("/api/follow", b'{"enabled": 1}')[0], 400)
+        self.assertEqual(control("/api/lock", b"not json")[0], 400)
+        self.assertEqual(control("/api/nothing", b"{}")[0], 404)
         # No X-Legd-Request header: a cross-site form could send this.
-        self.assertEqual(post("/api/release", b"{}", headers={})[0], 403)
+        self.assertEqual(control("/api/release", b"{}", {"X-Legd-Csrf": page["X-Legd-Csrf"]})[0], 403)
+        # No secret from the page: any other page could send this.
+        self.assertEqual(control("/api/release", b"{}", {"X-Legd-Request": "1"})[0], 403)
+        # A page under a name of its own that resolves to legd (DNS rebinding).
+        self.assertEqual(control("/api/release", b"{}", dict(page, Host="evil.example"))[0], 403)
         # A reason of the wrong type still stops the robot.
-        status, reply = post("/api/estop", b'{"reason": 5}')
+        status, reply = control("/api/estop", b'{"reason": 5}')
         self.assertEqual(status, 200)
         self.assertTrue(reply["emergency_stop"])
-        self.assertEqual(post("/api/estop/clear", b"{}")[0], 200)
+        self.assertEqual(control("/api/estop/clear", b"{}")[0], 200)
         with urllib.request.urlopen("http://%s/" % self.web, timeout=5) as r:
             self.assertEqual(r.status, 200)
 

@@ -8,6 +8,9 @@
   const canvas = document.getElementById("canvas");
   const ctx = canvas.getContext("2d");
   const TRAIL = 40;                    // positions kept per track
+  // The secret legd put in this page (index.html); it comes with every
+  // request to /api/, so that no other page can send one.
+  let csrf = document.querySelector('meta[name="legd-csrf"]').content;
   const CLUSTER_COLOURS = ["#4fc3f7", "#ffb74d", "#81c784", "#ba68c8", "#e57373", "#fff176", "#4db6ac", "#f06292"];
 
   const view = {
@@ -220,18 +223,38 @@
 
   function message(text) { document.getElementById("message").textContent = text; }
 
-  // Controls go through the same authorization as the RPCs.
-  async function control(path, body) {
-    const headers = { "Content-Type": "application/json", "X-Legd-Request": "1" };
+  // The secret in a fresh copy of the page: legd draws a new one when it
+  // restarts, and a tab left open across the restart keeps working.
+  async function freshSecret() {
+    const r = await fetch("/", { cache: "no-store" });
+    const page = new DOMParser().parseFromString(await r.text(), "text/html");
+    const meta = page.querySelector('meta[name="legd-csrf"]');
+    return meta ? meta.content : csrf;
+  }
+
+  // A POST to /api/, with the token when the page has one; asks for the
+  // token once when legd wants it.
+  async function post(path, body, retried) {
+    const headers = { "Content-Type": "application/json", "X-Legd-Request": "1", "X-Legd-Csrf": csrf };
     if (view.token) headers.Authorization = `Bearer ${view.token}`;
     const r = await fetch(path, { method: "POST", headers, body: JSON.stringify(body || {}) });
     const reply = await r.json().catch(() => ({ ok: false, error: `HTTP ${r.status}` }));
     if (r.status === 401) {
-      const t = window.prompt("This legd needs its access token for controls:");
-      if (t) { view.token = t; sessionStorage.setItem("legd-token", t); return control(path, body); }
+      const t = window.prompt("This legd needs its access token:");
+      if (t) { view.token = t; sessionStorage.setItem("legd-token", t); return post(path, body, retried); }
     }
+    if (r.status === 403 && !retried) {
+      const fresh = await freshSecret().catch(() => csrf);
+      if (fresh !== csrf) { csrf = fresh; return post(path, body, true); }
+    }
+    return { status: r.status, reply };
+  }
+
+  // Controls go through the same authorization as the RPCs.
+  async function control(path, body) {
+    const { status, reply } = await post(path, body);
     message(reply.ok ? "" : reply.error);
-    view.lastControl = { path, status: r.status, reply };
+    view.lastControl = { path, status, reply };
     return reply;
   }
   view.control = control;
@@ -281,16 +304,30 @@
     if (best) control("/api/lock", { track_id: best.id });
   }
 
-  function connect() {
-    const q = view.token ? `?token=${encodeURIComponent(view.token)}` : "";
-    const ws = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws${q}`);
+  // The stream opens with a single-use ticket, which the token (in a
+  // header) buys: a WebSocket URL cannot carry a header, and the token
+  // stays out of URLs, where logs and history would keep it.
+  async function connect() {
     const state = document.getElementById("connection");
-    ws.onopen = () => { view.connected = true; state.textContent = "live"; state.className = "good"; };
-    ws.onmessage = (m) => onFrame(JSON.parse(m.data));
-    ws.onclose = () => {
-      view.connected = false; state.textContent = "disconnected — retrying"; state.className = "bad";
+    const retry = (why) => {
+      view.connected = false; state.textContent = `${why} — retrying`; state.className = "bad";
       setTimeout(connect, 1000);
     };
+    let ticket;
+    try {
+      ticket = await post("/api/stream-ticket");
+    } catch (e) {
+      return retry("disconnected");
+    }
+    if (!ticket.reply.ok) {
+      if (ticket.status !== 401) return retry(ticket.reply.error);
+      state.textContent = "the live stream needs the access token: reload to enter it"; state.className = "bad";
+      return;
+    }
+    const ws = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws?ticket=${ticket.reply.ticket}`);
+    ws.onopen = () => { view.connected = true; state.textContent = "live"; state.className = "good"; };
+    ws.onmessage = (m) => onFrame(JSON.parse(m.data));
+    ws.onclose = () => retry("disconnected");
   }
 
   resize();
