@@ -2,7 +2,6 @@
 
 #include <cstring>
 
-#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -35,12 +34,11 @@ constexpr absl::Duration kTicketLifetime = absl::Seconds(10);
 // Where Start puts the CSRF secret in index.html.
 constexpr char kCsrfPlaceholder[] = "@LEGD_CSRF_SECRET@";
 
-// On every reply: Reply() writes them, and civetweb adds them (its
-// additional_header) to the replies it writes itself - malformed requests,
-// a WebSocket handshake it refuses. No framing at all (X-Frame-Options for
-// old browsers, frame-ancestors for new ones), so no other site can overlay
-// the controls to steal a click; scripts, styles, fetches and the
-// WebSocket from legd itself only.
+// On every reply, since Reply() writes them all, civetweb's own errors
+// included (OnHttpError). No framing at all (X-Frame-Options for old
+// browsers, frame-ancestors for new ones), so no other site can overlay the
+// controls to steal a click; scripts, styles, fetches and the WebSocket
+// from legd itself only.
 constexpr char kSecurityHeaders[] =
     "X-Content-Type-Options: nosniff\r\nX-Frame-Options: DENY\r\n"
     "Content-Security-Policy: default-src 'self'; connect-src 'self'; frame-ancestors 'none'; base-uri 'none'; "
@@ -142,22 +140,6 @@ absl::StatusOr<nlohmann::json> ReadJsonBody(mg_connection* conn, const Clock* cl
   return req;
 }
 
-// A WebSocket handshake civetweb would refuse: it answers those with a bare
-// body, without the status line and headers (its error reply is written
-// after it has taken the connection for a WebSocket), so they are refused
-// here first, with both.
-absl::Status CheckHandshake(const mg_connection* conn) {
-  const char* upgrade = mg_get_header(conn, "Upgrade");
-  if (upgrade == nullptr || !absl::StrContains(absl::AsciiStrToLower(upgrade), "websocket")) {
-    return absl::OkStatus();
-  }
-  const char* version = mg_get_header(conn, "Sec-WebSocket-Version");
-  if (mg_get_header(conn, "Sec-WebSocket-Key") == nullptr || version == nullptr || std::strcmp(version, "13") != 0) {
-    return absl::InvalidArgumentError("malformed WebSocket handshake (RFC 6455: a key and version 13)");
-  }
-  return absl::OkStatus();
-}
-
 // A WebSocket handshake refused before the upgrade, as a plain reply.
 int RefuseUpgrade(const mg_connection* conn, const absl::Status& why) {
   // civetweb hands the connect handler a const connection, but nothing has
@@ -216,9 +198,10 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& optio
   const std::string threads = absl::StrCat(options.max_viewers + kReserveWorkers);
   const char* mg_options[] = {"listening_ports", ports.c_str(), "num_threads", threads.c_str(),
                               "request_timeout_ms", "2000", "websocket_timeout_ms", "2000", "enable_websocket_ping_pong", "yes",
-                              "enable_keep_alive", "no", "additional_header", kSecurityHeaders, nullptr};
+                              "enable_keep_alive", "no", nullptr};
   mg_callbacks callbacks{};
   callbacks.begin_request = &WebServer::OnBeginRequest;
+  callbacks.http_error = &WebServer::OnHttpError;
   w->ctx_ = mg_start(&callbacks, w.get(), mg_options);
   if (w->ctx_ == nullptr) {
     return absl::UnavailableError(absl::StrCat("cannot serve the live view on ", options.address,
@@ -300,14 +283,21 @@ void WebServer::Publish(std::string json) {
 int WebServer::OnBeginRequest(mg_connection* conn) {
   // Before any handler, the WebSocket upgrade included.
   const auto* self = static_cast<const WebServer*>(mg_get_user_data(mg_get_context(conn)));
-  absl::Status s = CheckHandshake(conn);
-  if (!self->hosts_.Allows(mg_get_header(conn, "Host"))) {
-    s = absl::PermissionDeniedError(
-        "this server does not answer to that Host name (add it to server.web_allowed_hosts)");
-  }
-  if (s.ok()) return 0;
-  ReplyJson(conn, s);
+  if (self->hosts_.Allows(mg_get_header(conn, "Host"))) return 0;
+  ReplyJson(conn, absl::PermissionDeniedError(
+                      "this server does not answer to that Host name (add it to server.web_allowed_hosts)"));
   return 1;
+}
+
+int WebServer::OnHttpError(mg_connection* conn, int status, const char* message) {
+  // civetweb's own error replies (a malformed request, a WebSocket
+  // handshake it refuses), written as ours are. Its own would lack the
+  // security headers, and for a refused handshake any headers at all (it
+  // writes them only while the connection is still HTTP), and their Date
+  // header comes from gmtime(), which races when two workers answer at
+  // once (ThreadSanitizer caught it in web_server_test).
+  Reply(conn, status, mg_get_response_code_text(conn, status), "text/plain", absl::StrCat(message, "\n"));
+  return 0;
 }
 
 int WebServer::OnPage(mg_connection* conn, void* self_ptr) {

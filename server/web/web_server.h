@@ -73,6 +73,7 @@ class WebServer {
   // The Host allow-list, the CSRF secret and the page carrying it.
   absl::Status PreparePage(const HostPort& address);
   static int OnBeginRequest(mg_connection* conn);
+  static int OnHttpError(mg_connection* conn, int status, const char* message);
   static int OnPage(mg_connection* conn, void* self);
   static int OnApi(mg_connection* conn, void* self);
   static int OnWsConnect(const mg_connection* conn, void* self);

@@ -291,9 +291,9 @@ TEST_F(WebServerTest, EveryReplyCarriesTheSecurityHeaders) {
       {"control", Post("/api/release", PageHeaders()), 200},
       {"foreign Host", HttpRequest("GET", base_ + "/", RebindingHeaders()), 403},
       {"WebSocket without a ticket", Upgrade("/ws", {host}), 403},
-      // Written by civetweb itself, with its additional_header.
+      // Errors civetweb finds itself.
       {"malformed request", RawExchange(port_, "NONSENSE\r\n\r\n"), 400},
-      // One civetweb would answer without headers at all.
+      // One civetweb on its own answers without any headers at all.
       {"WebSocket handshake without a key",
        RawExchange(port_, absl::StrCat("GET /ws HTTP/1.1\r\n", host,
                                        "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
