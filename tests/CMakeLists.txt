@@ -10,11 +10,13 @@
 add_library(legd_testing STATIC
   testing/subprocess.cc
   testing/daemon_process.cc
+  testing/http_request.cc
   testing/metrics_text.cc
+  testing/web_socket_client.cc
 )
 target_include_directories(legd_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_testing PUBLIC absl::status absl::statusor absl::time absl::strings
-  PRIVATE CURL::libcurl nlohmann_json::nlohmann_json legd_warnings)
+  PRIVATE CURL::libcurl civetweb::civetweb nlohmann_json::nlohmann_json legd_warnings)
 
 # Where tests find binaries, the source tree and the shared data (never
 # copied into the repository).
@@ -47,6 +49,7 @@ legd_test(config_test LABELS unit SOURCES
 legd_test(daemon_parts_test LABELS unit SOURCES
   server/common/mutex_test.cc
   server/common/rigid2_test.cc
+  server/common/secure_random_test.cc
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc
   server/app/following_runner_test.cc
@@ -68,9 +71,16 @@ legd_test(hub_test LABELS unit SOURCES
   server/rpc/topic_test.cc
   LIBS legd_core)
 legd_test(web_test LABELS unit SOURCES
+  server/web/host_allow_list_test.cc
   server/web/plaintext_guard_test.cc
+  server/web/stream_tickets_test.cc
   server/web/view_frame_test.cc
   LIBS legd_web)
+# The live view's server on loopback, driven over real sockets. No gRPC
+# runs in it, so the ThreadSanitizer pass checks it too.
+legd_test(web_server_test LABELS unit SOURCES
+  server/web/web_server_test.cc
+  LIBS legd_web legd_net)
 legd_test(client_test LABELS unit SOURCES
   client/frame_text_test.cc
   client/status_text_test.cc
