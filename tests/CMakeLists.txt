@@ -201,6 +201,7 @@ legd_test(r2000_test LABELS unit SOURCES
   drivers/r2000/r2000_options_test.cc
   drivers/r2000/scan_assembler_test.cc
   drivers/r2000/scan_rate_meter_test.cc
+  drivers/r2000/sensor_clock_test.cc
   drivers/r2000/scan_status_test.cc
   drivers/r2000/scan_stream_test.cc
   drivers/r2000/emulator/packet_generator_test.cc

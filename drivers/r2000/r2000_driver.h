@@ -95,6 +95,12 @@ class R2000Driver {
   const R2000Options options_;
   const NegotiatedSettings settings_;
   const Clock* const clock_;
+  // The sensor's clock is mapped onto the host's steady time shown as a
+  // wall time (the wall clock at start plus monotonic time since), so a
+  // step of the host's wall clock neither breaks tracking nor moves the
+  // scans' stamps.
+  const absl::Time wall_anchor_;
+  const MonoTime mono_anchor_;
   const std::unique_ptr<HttpClientInterface> http_;
   const ScanCallback on_scan_;
   const StateCallback on_state_;

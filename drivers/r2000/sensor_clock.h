@@ -8,8 +8,10 @@ namespace legd::r2000 {
 // A packet arrives some delay after its first point was measured; the
 // smallest (arrival - sensor time) seen is the best estimate of the offset.
 // Minima are kept over two alternating windows so that clock drift is
-// followed within two windows. A sensor reboot restarts its clock: use a new
-// SensorClock per session.
+// followed within two windows. An offset more than a second above the
+// estimate is the sensor's clock stepped back, and the estimate starts
+// afresh from it (a step forward lowers the minimum at once). A sensor
+// reboot restarts its clock: use a new SensorClock per session.
 class SensorClock {
  public:
   explicit SensorClock(absl::Duration window = absl::Seconds(10)) : window_(window) {}
@@ -19,6 +21,7 @@ class SensorClock {
   absl::Time ToHost(double sensor_s, absl::Time fallback) const;
 
  private:
+  static constexpr absl::Duration kStep = absl::Seconds(1);
   absl::Duration window_;
   bool have_ = false;
   absl::Time window_start_;

@@ -80,6 +80,7 @@ struct WheelSample {
 struct SetpointSample {
   absl::Time t;
   bool motion = false;
+  v1::LimitReason reason = v1::LIMIT_REASON_UNSPECIFIED;
 };
 
 enum class Side { kLidar, kMotors };
@@ -104,6 +105,7 @@ struct FaultRecord {
   absl::Duration detection_bound;
   absl::Duration takes_effect_after;
   bool keeps_data = false;
+  size_t log_from = 0, log_to = 0;  // what legd logged while it lasted
   bool health_showed_it = false;
   bool resumed = false;
   double resyncs_before = 0, resyncs_after = 0;
@@ -194,7 +196,8 @@ class FaultSoakTest : public ::testing::Test {
             {},
             [this](const v1::VelocitySetpoint& sp) {
               legd::MutexLock l(&mu_);
-              setpoints_.push_back({absl::Now(), sp.left_wheel_mps() != 0 || sp.right_wheel_mps() != 0});
+              setpoints_.push_back({absl::Now(), sp.left_wheel_mps() != 0 || sp.right_wheel_mps() != 0,
+                                    sp.limit_reason()});
               return !stop_;
             },
             absl::Seconds(5));
@@ -250,7 +253,14 @@ class FaultSoakTest : public ::testing::Test {
 
   // Samples where the controller was commanded motion more than two scan
   // periods after the LiDAR last sent data (the first few reported).
-  int StaleMotionSamples() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+  int StaleMotionSamples(const std::vector<FaultRecord>& records = {}) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    const auto during = [&](absl::Time t) {
+      std::string name = "no fault";
+      for (const auto& r : records) {
+        if (t >= r.injected && t <= r.cleared + absl::Seconds(1)) name = r.name;
+      }
+      return name;
+    };
     int stale_motion = 0;
     std::optional<absl::Time> last_packet;
     for (size_t i = 1; i < wheels_.size(); ++i) {
@@ -258,7 +268,7 @@ class FaultSoakTest : public ::testing::Test {
       if (wheels_[i].commanded_motion && last_packet && wheels_[i].t - *last_packet > 2 * kScanPeriod + kSlack) {
         if (++stale_motion <= 5) {
           ADD_FAILURE() << "motion commanded " << absl::FormatDuration(wheels_[i].t - *last_packet)
-                        << " after the last LiDAR data";
+                        << " after the last LiDAR data, during " << during(wheels_[i].t);
         }
       }
     }
@@ -374,6 +384,7 @@ class FaultSoakTest : public ::testing::Test {
   FaultRecord Run(const Fault& f, absl::Duration hold) {
     FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound, f.takes_effect_after, f.keeps_data};
     r.resyncs_before = Metric("legd_lidar_resyncs_total");
+    r.log_from = daemon_->process().Stderr().size();
     r.injected = absl::Now();
     {
       legd::MutexLock l(&mu_);
@@ -387,6 +398,7 @@ class FaultSoakTest : public ::testing::Test {
     }
     r.resyncs_after = Metric("legd_lidar_resyncs_total");
     r.cleared = absl::Now();
+    r.log_to = daemon_->process().Stderr().size();
     f.clear();
     r.resumed = WaitForMotion(absl::Seconds(20));
     legd::MutexLock l(&mu_);
@@ -471,7 +483,7 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   absl::Duration worst_lidar_stop;
   std::map<std::string, absl::Duration> worst_motor_stop;
   // The wheels never turned on stale data.
-  EXPECT_EQ(StaleMotionSamples(), 0);
+  EXPECT_EQ(StaleMotionSamples(records), 0);
 
   for (const auto& r : records) {
     SCOPED_TRACE(r.name);
@@ -488,7 +500,14 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
       int moving = 0;
       for (const auto& w : wheels_) moving += w.t > r.injected + absl::Milliseconds(500) && w.t < r.cleared && w.commanded_motion;
       if (r.cleared - r.injected > absl::Seconds(1)) {
-        EXPECT_GT(moving, 0) << "following goes on";
+        std::map<std::string, int> reasons;  // of legd's setpoints meanwhile
+        for (const auto& sp : setpoints_) {
+          if (sp.t > r.injected && sp.t < r.cleared) ++reasons[v1::LimitReason_Name(sp.reason)];
+        }
+        std::string why;
+        for (const auto& [name, n] : reasons) absl::StrAppend(&why, " ", name, " x", n);
+        EXPECT_GT(moving, 0) << "following goes on; legd's setpoints meanwhile:" << why << "; legd logged:\n"
+                             << daemon_->process().Stderr().substr(r.log_from, r.log_to - r.log_from);
       }
     } else if (long_enough) {
       EXPECT_TRUE(r.health_showed_it) << "health or metrics show the fault while it lasts";

@@ -414,6 +414,31 @@ TEST(R2000DriverTest, AWallClockStepDoesNotInterruptTheStream) {
   }
 }
 
+// The sensor's clock set far ahead or behind mid-stream: scans keep coming,
+// and their stamps stay on the host's time (tracking sees no jump).
+TEST(R2000DriverTest, ASensorClockSteppedEitherWayKeepsTheStreamAndItsStamps) {
+  DriverHarness h;
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(5)) << h.driver->state().last_error;
+  for (double offset : {1000.0, -3600.0, 0.0}) {
+    EmulatorFaults f;
+    f.timestamp_offset_s = offset;
+    h.emu->SetFaults(f);
+    const size_t before = h.count();
+    ASSERT_TRUE(h.WaitForScans(before + 10)) << "offset " << offset << ": " << h.driver->state().last_error;
+    const absl::Time now = absl::Now();
+    legd::MutexLock l(&h.mu);
+    for (size_t i = before + 2; i < h.scans.size(); ++i) {
+      const absl::Duration step = h.scans[i].acquisition_time - h.scans[i - 1].acquisition_time;
+      EXPECT_GT(step, absl::ZeroDuration()) << "offset " << offset << ", scan " << i;
+      EXPECT_LT(step, absl::Seconds(1)) << "offset " << offset << ", scan " << i;
+    }
+    // On the host's time: the newest scan was measured just now.
+    EXPECT_LT(absl::AbsDuration(now - h.scans.back().acquisition_time), absl::Seconds(1)) << "offset " << offset;
+  }
+  EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
+}
+
 TEST(PfsdpClientTest, DeviceErrorsComeBackAsStatus) {
   DriverHarness h;
   CurlHttpClient http;
