@@ -16,5 +16,6 @@ target_link_libraries(legd-stream-staleness PRIVATE legd_rpc absl::flags absl::f
 # subscribers (docs/reliability.md): a real legd on the emulators.
 add_executable(legd-motion-load motion_under_load.cc)
 target_link_libraries(legd-motion-load PRIVATE legd_client legd_roboclaw_emulator legd_r2000_emulator
-  legd_sim_device legd_sim_scenarios legd_testing absl::flags absl::flags_parse legd_warnings)
+  legd_sim_device legd_sim_scenarios legd_testing nlohmann_json::nlohmann_json absl::flags absl::flags_parse
+  legd_warnings)
 add_dependencies(legd-motion-load legd)

@@ -1,7 +1,8 @@
 // The motion loop under load: a real legd drives the RoboClaw emulator (a
 // pty) from the R2000 emulator (loopback) rendering a person pacing in
-// front, while N clients stream StreamVelocitySetpoints (and a browser-like
-// client holds the live view's WebSocket open). Prints, for each N:
+// front, while N clients stream StreamVelocitySetpoints and a browser-like
+// client watches the live view (its page's secret, a stream ticket, the
+// WebSocket). Prints, for each N:
 //  - the motion loop's period, p50 and p99 (the daemon's
 //    legd_motion_loop_period_seconds histogram over the run, interpolated
 //    within its buckets as Prometheus' histogram_quantile does);
@@ -32,13 +33,17 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "client/legd_client.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
 #include "legd/v1/following_service.grpc.pb.h"
 #include "sim/scenario_loader.h"
 #include "sim/sim_scene.h"
+#include "nlohmann/json.hpp"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/http_request.h"
+#include "tests/testing/web_socket_client.h"
 #include "tests/testing/pacing_scenario.h"
 #include "tests/testing/metrics_text.h"
 #include "tests/testing/subprocess.h"
@@ -86,6 +91,41 @@ double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+}
+
+// The live view's address, from the daemon's status ("http://HOST:PORT/").
+std::string WebAddress(client::LegdClient* c) {
+  auto status = c->GetStatus();
+  if (!status.ok()) return "";
+  for (const auto& comp : status->components()) {
+    if (comp.name() == "web") return std::string(absl::StripSuffix(absl::StripPrefix(comp.detail(), "http://"), "/"));
+  }
+  return "";
+}
+
+// Opens the live view as its page does (the page's secret, a stream
+// ticket, the WebSocket) and reads frames on a thread until `stop`.
+std::thread OpenLiveView(const std::string& address, const std::atomic<bool>* stop, std::atomic<uint64_t>* frames) {
+  return std::thread([address, stop, frames] {
+    const std::string base = "http://" + address;
+    auto page = testing::HttpRequest("GET", base + "/");
+    const std::string marker = "<meta name=\"legd-csrf\" content=\"";
+    const size_t at = page.ok() ? page->body.find(marker) : std::string::npos;
+    if (at == std::string::npos) return (void)std::fprintf(stderr, "live view: no page\n");
+    const std::string secret = page->body.substr(at + marker.size(), 64);
+    auto ticket = testing::HttpRequest(
+        "POST", base + "/api/stream-ticket",
+        {"Host: " + address, "Origin: " + base, "X-Legd-Request: 1", "X-Legd-Csrf: " + secret}, "{}");
+    if (!ticket.ok() || ticket->status != 200) return (void)std::fprintf(stderr, "live view: no ticket\n");
+    const std::string port = address.substr(address.rfind(':') + 1);
+    auto ws = testing::WebSocketClient::Connect("127.0.0.1", static_cast<uint16_t>(std::stoi(port)),
+                                                "/ws?ticket=" + nlohmann::json::parse(ticket->body).value("ticket", ""),
+                                                "http://127.0.0.1");
+    if (!ws.ok()) return (void)std::fprintf(stderr, "live view: %s\n", std::string(ws.status().message()).c_str());
+    while (!*stop && !(*ws)->closed()) {
+      if ((*ws)->Next(absl::Milliseconds(200))) ++*frames;
+    }
+  });
 }
 
 bool Moving(const roboclaw::RoboClawEmulator& m) {
@@ -140,9 +180,11 @@ int RunOnce(int subscribers) {
       }
     });
   }
+  client::LegdClient control((*daemon)->grpc_address(), absl::Seconds(5));
+  std::atomic<uint64_t> view_frames{0};
+  clients.push_back(OpenLiveView(WebAddress(&control), &stop, &view_frames));
   absl::SleepFor(absl::Seconds(absl::GetFlag(FLAGS_settle_seconds)));
   auto before = testing::ScrapeMetrics((*daemon)->metrics_address());
-  client::LegdClient control((*daemon)->grpc_address(), absl::Seconds(5));
   std::vector<double> to_zero_ms, rpc_ms;
   int made = 0;
   const int stops = absl::GetFlag(FLAGS_no_motors) ? 0 : absl::GetFlag(FLAGS_stops);
@@ -187,9 +229,10 @@ int RunOnce(int subscribers) {
   std::filesystem::remove_all(dir);
   if (!before.ok() || !after.ok()) return std::fprintf(stderr, "metrics scrape failed\n"), 1;
   const std::string loop = "legd_motion_loop_period_seconds";
-  std::printf("%4d subscribers: %8llu frames | loop period p50 %.2f ms p99 %.2f ms | e-stop to zero on the wire "
+  std::printf("%4d subscribers: %8llu frames, live view %llu frames | loop period p50 %.2f ms p99 %.2f ms | e-stop to zero on the wire "
               "median %.2f ms p99 %.2f ms max %.2f ms (%d stops) | EmergencyStop RPC median %.2f ms max %.2f ms\n",
               subscribers, static_cast<unsigned long long>(frames.load()),
+              static_cast<unsigned long long>(view_frames.load()),
               1000 * HistogramQuantile(*before, *after, loop, 0.5), 1000 * HistogramQuantile(*before, *after, loop, 0.99),
               Quantile(to_zero_ms, 0.5), Quantile(to_zero_ms, 0.99), Quantile(to_zero_ms, 1.0), made,
               Quantile(rpc_ms, 0.5), Quantile(rpc_ms, 1.0));

@@ -8,6 +8,7 @@ add_subdirectory(following)
 # the pieces every part of the daemon and the tools share.
 add_library(legd_core STATIC
   common/logging.cc
+  common/realtime_priority.cc
   common/secure_random.cc
   common/termination_signals.cc
   config/config_loader.cc
@@ -73,7 +74,6 @@ add_library(legd_app STATIC
   app/capture_replay_source.cc
   app/following_runner.cc
   app/setpoint_relay.cc
-  app/realtime_priority.cc
   app/r2000_source.cc
   app/sim_source.cc
   app/replay_source.cc

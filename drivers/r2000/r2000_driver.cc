@@ -12,12 +12,14 @@
 #include "absl/strings/str_cat.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/pfsdp_client.h"
+#include "server/common/realtime_priority.h"
 #include "drivers/r2000/scan_settings.h"
 
 namespace legd::r2000 {
 namespace {
 
 constexpr absl::Duration kPoll = absl::Milliseconds(100);
+constexpr int kReaderPriority = 30;  // SCHED_FIFO, where the process may
 constexpr absl::Duration kCleanupTimeout = absl::Milliseconds(500);
 constexpr absl::Duration kStatePeriod = absl::Seconds(1);
 
@@ -141,6 +143,10 @@ void R2000Driver::SetPhase(Phase phase, const std::string& error) {
 }
 
 void R2000Driver::Run() {
+  // Scans age from their arrival: a reader that waits for a core behind
+  // ordinary threads makes them look younger than they are. Below the
+  // motion loop (40), above everything ordinary, where allowed.
+  (void)RaiseThreadToRealtime(kReaderPriority);
   absl::Duration backoff = options_.backoff_initial;
   while (!stopping()) {
     const uint64_t scans_before = state().scans;

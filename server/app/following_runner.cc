@@ -5,7 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "server/app/realtime_priority.h"
+#include "server/common/realtime_priority.h"
 #include "server/common/logging.h"
 #include "server/rpc/frame_transform.h"
 

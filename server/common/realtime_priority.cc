@@ -1,4 +1,4 @@
-#include "server/app/realtime_priority.h"
+#include "server/common/realtime_priority.h"
 
 #include <pthread.h>
 #include <sched.h>
