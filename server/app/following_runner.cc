@@ -164,6 +164,7 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
   {
     legd::MutexLock l(&motion_mu_);
     sent_ = cmd;
+    last_write_ = s;
     if (!s.ok()) {
       SetDriverFaultLocked(s);
     } else {
@@ -260,6 +261,10 @@ void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOut
   {
     // The controller's step, outside the motion side's lock.
     legd::MutexLock l(&follow_mu_);
+    // An e-stop or a fault set and cleared since the last step was never
+    // seen as a hold: the controller still starts from rest.
+    if (epoch != stepped_epoch_) follower_.RestartFromRest();
+    stepped_epoch_ = epoch;
     follower_.Hold(hold);
     o = follower_.Step(FollowTime(arrival), out.people, f.scan, yaw);
     o.setpoint.scan_sequence = scan_sequence;
@@ -353,6 +358,19 @@ bool FollowingRunner::StopAnswered(StopWait* w) {
   return w->runner->stops_answered_ >= w->ticket || w->runner->loop_done_;
 }
 
+absl::Status FollowingRunner::StopResultLocked(uint64_t ticket) const {
+  if (stops_answered_ >= ticket) {
+    if (stop_result_.ok()) return absl::OkStatus();
+    return absl::UnavailableError(
+        absl::StrCat("emergency stop set, but the motors did not take the zero: ", stop_result_.message()));
+  }
+  // The loop has ended: its last command was the shutdown's zero, if that
+  // write succeeded; no write answers this stop itself.
+  if (loop_done_ && IsZero(sent_) && last_write_.ok()) return absl::OkStatus();
+  return absl::UnavailableError(absl::StrCat("emergency stop set, but the motion loop has ended",
+                                             last_write_.ok() ? "" : absl::StrCat(": ", last_write_.message())));
+}
+
 absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
   auto log = GetLogger("following");
   absl::Status result;
@@ -368,11 +386,9 @@ absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reaso
       if (!motion_mu_.AwaitWithTimeout(absl::Condition(&StopAnswered, &wait), kStopAnswerTimeout)) {
         result = absl::DeadlineExceededError(absl::StrCat(
             "emergency stop set, but the motion loop wrote no zero within ", absl::FormatDuration(kStopAnswerTimeout)));
-      } else if (stops_answered_ >= wait.ticket && !stop_result_.ok()) {
-        result = absl::UnavailableError(absl::StrCat(
-            "emergency stop set, but the motors did not take the zero: ", stop_result_.message()));
       } else {
-        stop_latency_->Observe(absl::ToDoubleSeconds(clock_->Monotonic() - asked));
+        result = StopResultLocked(wait.ticket);
+        if (result.ok()) stop_latency_->Observe(absl::ToDoubleSeconds(clock_->Monotonic() - asked));
       }
     }
   }

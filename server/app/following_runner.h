@@ -88,6 +88,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
     uint64_t ticket;
   };
   static bool StopAnswered(StopWait* w) ABSL_NO_THREAD_SAFETY_ANALYSIS;
+  // What an e-stop with `ticket` answers once StopAnswered holds.
+  absl::Status StopResultLocked(uint64_t ticket) const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_);
 
   void Loop();
   // One tick: command, write, bookkeeping. Returns whether the loop goes on.
@@ -125,6 +127,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   mutable legd::Mutex follow_mu_;
   following::Follower follower_ ABSL_GUARDED_BY(follow_mu_);
   following::LockSnapshot snapshot_ ABSL_GUARDED_BY(follow_mu_);
+  uint64_t stepped_epoch_ ABSL_GUARDED_BY(follow_mu_) = 0;  // the guard's epoch at the last step
 
   // The motion side.
   mutable legd::Mutex motion_mu_;
@@ -133,6 +136,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // before its next step.
   std::optional<following::LimitReason> hold_ ABSL_GUARDED_BY(motion_mu_);
   following::VelocitySetpoint sent_ ABSL_GUARDED_BY(motion_mu_);
+  absl::Status last_write_ ABSL_GUARDED_BY(motion_mu_);  // of sent_
   bool driver_fault_ ABSL_GUARDED_BY(motion_mu_) = false;
   std::optional<MonoTime> healthy_since_ ABSL_GUARDED_BY(motion_mu_);
   motors::DiffDriveOdometry odometry_ ABSL_GUARDED_BY(motion_mu_);

@@ -47,6 +47,9 @@ class Follower {
   // `reason` and the controller restarts from rest afterwards, so motion
   // resumes within the acceleration limits.
   void Hold(std::optional<LimitReason> reason) { hold_ = reason; }
+  // The controller starts from rest at the next step, as after a hold: for
+  // an e-stop or a fault that came and went between two steps.
+  void RestartFromRest() { controller_.Stop(last_t_, LimitReason::kEmergencyStop); }
 
   const LockStatus& lock() const { return lock_.status(); }
 

@@ -22,27 +22,28 @@ bool Finite(const VelocitySetpoint& s) {
 bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period,
                           uint64_t epoch) {
   if (epoch != epoch_) return false;
+  // From a scan older than the newest one: a bug upstream. Refused, so
+  // older data can never stand in for newer.
+  if (latest_arrival_ && arrival < *latest_arrival_) return false;
   nominal_ = nominal_period > absl::ZeroDuration() ? nominal_period : absl::ZeroDuration();
   if (latest_arrival_) {
-    // An arrival before the previous one would be a bug upstream; it counts
-    // as no gap, which shortens the timeout (the safe side).
-    gaps_.push_back(std::max(arrival - *latest_arrival_, absl::ZeroDuration()));
+    gaps_.push_back(arrival - *latest_arrival_);
     if (gaps_.size() > kGaps) gaps_.pop_front();
+    // The median gap: two scans completing in one read (a zero gap) or one
+    // dropped scan (a double gap) do not move it. Taken here, not at each
+    // of the motion loop's 100 Hz questions.
+    std::vector<absl::Duration> sorted(gaps_.begin(), gaps_.end());
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    median_gap_ = sorted[sorted.size() / 2];
   }
-  // The newest arrival, never an older one: ages only ever start later.
-  latest_arrival_ = latest_arrival_ ? std::max(*latest_arrival_, arrival) : arrival;
+  latest_arrival_ = arrival;
   latest_ = s;
   return true;
 }
 
 absl::Duration SetpointGuard::period() const {
   if (nominal_ > absl::ZeroDuration()) return nominal_;
-  if (gaps_.empty()) return kUnknownPeriod;
-  // The median gap: two scans completing in one read (a zero gap) or one
-  // dropped scan (a double gap) do not move it.
-  std::vector<absl::Duration> sorted(gaps_.begin(), gaps_.end());
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  return sorted[sorted.size() / 2];
+  return median_gap_.value_or(kUnknownPeriod);
 }
 
 void SetpointGuard::NewEpoch() {

@@ -31,7 +31,8 @@ class SetpointGuard {
   uint64_t epoch() const { return epoch_; }
   // `s` computed from a scan that arrived at `arrival`, in `epoch`.
   // `nominal_period`: the source's configured scan period, zero if none.
-  // Returns false (and keeps nothing) when the epoch has passed.
+  // Returns false (and keeps nothing) when the epoch has passed or the
+  // scan arrived before the newest one offered.
   bool Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period, uint64_t epoch);
 
   absl::Duration period() const;
@@ -56,6 +57,7 @@ class SetpointGuard {
   const double periods_;
   absl::Duration nominal_ = absl::ZeroDuration();
   std::deque<absl::Duration> gaps_;  // between recent arrivals, newest last
+  std::optional<absl::Duration> median_gap_;
   std::optional<VelocitySetpoint> latest_;
   std::optional<MonoTime> latest_arrival_;
   uint64_t epoch_ = 0;

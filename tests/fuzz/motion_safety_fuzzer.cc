@@ -95,8 +95,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const size_t n = std::min<size_t>(stream_size - at, 1 + (r >> 12) % 1500);
     switch ((r >> 24) % 16) {
       case 0: wall_offset += absl::Seconds(static_cast<int>(choose.Next() % 172801) - 86400); break;
-      case 1: estop = !estop; guard.SetEmergencyStop(estop); break;
-      case 2: fault = !fault; guard.SetDriverFault(fault); break;
+      // A new epoch: nothing offered before it may move the wheels after it.
+      case 1: estop = !estop; guard.SetEmergencyStop(estop); last_arrival.reset(); break;
+      case 2: fault = !fault; guard.SetDriverFault(fault); last_arrival.reset(); break;
       default: break;
     }
     const absl::Time wall_now = absl::UnixEpoch() + wall_offset + now.since_epoch();
@@ -121,6 +122,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (choose.Next() % 16 == 0) {
         estop = !estop;
         guard.SetEmergencyStop(estop);
+        last_arrival.reset();
       }
       if (guard.Offer(s, arrival, f.nominal_scan_period, epoch)) last_arrival = arrival;
     });

@@ -224,14 +224,13 @@ class FreshnessTest : public ::testing::Test {
   // `sensor_stamp` (and the header's own scan length `beam_span_s`).
   void Feed(int n, absl::Time sensor_stamp, double beam_span_s) {
     for (int i = 0; i < n; ++i) {
+      if (i > 0) clock_.Advance(kPeriod);  // now = the last arrival at the end
       frame_.scan.acquisition_time = sensor_stamp + kPeriod * i;
       frame_.scan.beam_time_offset_s.assign(720, 0.0f);
       frame_.scan.beam_time_offset_s.back() = static_cast<float>(beam_span_s);
       frame_.completed_time = frame_.scan.acquisition_time + absl::Seconds(beam_span_s);
       runner_->OnScan(frame_, out_, ++sequence_, clock_.Monotonic());
-      clock_.Advance(kPeriod);
     }
-    clock_.Advance(-kPeriod);  // now = the last arrival
   }
 
   testing::FakeClock clock_;
@@ -349,8 +348,11 @@ TEST_F(FreshnessTest, AnEmergencyStopSaysSoWhenTheMotorsRefuseTheZero) {
 TEST_F(FreshnessTest, AnEmergencyStopThatNoWriteAnswersTimesOutAndStaysSet) {
   runner_->Start();
   for (int i = 0; i < 200; ++i) {
-    legd::MutexLock l(&log_.mu);
-    if (!log_.commands.empty()) break;
+    {
+      legd::MutexLock l(&log_.mu);
+      if (!log_.commands.empty()) break;
+    }
+    absl::SleepFor(absl::Milliseconds(5));
   }
   {
     legd::MutexLock l(&log_.mu);
@@ -361,6 +363,47 @@ TEST_F(FreshnessTest, AnEmergencyStopThatNoWriteAnswersTimesOutAndStaysSet) {
   EXPECT_TRUE(runner_->Snapshot().emergency_stop);
   legd::MutexLock l(&log_.mu);
   log_.hold_writes = false;
+}
+
+// An e-stop set and cleared between two scans: the next scan's setpoint
+// starts from rest, within the acceleration limit, not at the speed from
+// before the stop.
+TEST_F(FreshnessTest, AfterABriefEmergencyStopMotionRestartsFromRest) {
+  runner_->Start();
+  Feed(40, clock_.Now(), 0.05);
+  const double before = runner_->CommandNow().linear_mps;
+  ASSERT_GT(before, 0.3);
+  ASSERT_TRUE(runner_->SetEmergencyStop(true, "test").ok());
+  ASSERT_TRUE(runner_->SetEmergencyStop(false, "").ok());
+  clock_.Advance(kPeriod);
+  Feed(1, clock_.Now(), 0.05);
+  // 1.5 m/s^2 over one 50 ms step at the most.
+  EXPECT_LE(runner_->CommandNow().linear_mps, 1.5 * 0.05 + 1e-9) << "was " << before;
+}
+
+// An e-stop after the motion loop ended is answered by the shutdown's
+// zero, or says that nothing took it.
+TEST_F(FreshnessTest, AnEmergencyStopAfterShutdownSaysWhatTheLastWriteWas) {
+  runner_->Start();
+  runner_->Stop();
+  EXPECT_TRUE(runner_->SetEmergencyStop(true, "late").ok());
+  {
+    legd::MutexLock l(&log_.mu);
+    ASSERT_FALSE(log_.commands.empty());
+    EXPECT_EQ(log_.commands.back(), std::make_pair(0.0, 0.0));
+  }
+  v1::DaemonConfig config;
+  MaterializeDefaults(&config);
+  RecordingMotors::Log failing;
+  {
+    legd::MutexLock l(&failing.mu);
+    failing.fail = absl::UnavailableError("roboclaw is gone");
+  }
+  FollowingRunner never_stopped(config.following(), config.robot(), std::make_unique<RecordingMotors>(&failing),
+                                &clock_, metrics_.get(), &components_);
+  never_stopped.Start();
+  never_stopped.Stop();
+  EXPECT_EQ(never_stopped.SetEmergencyStop(true, "late").code(), absl::StatusCode::kUnavailable);
 }
 
 // While a stop waits for its zero, the encoder read that falls due is

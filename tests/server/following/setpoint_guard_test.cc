@@ -81,8 +81,8 @@ TEST(SetpointGuardTest, ArrivalsAtTheSameInstantAreFreshThenStale) {
 TEST(SetpointGuardTest, AnOlderArrivalNeverMakesTheSetpointLastLonger) {
   SetpointGuard g(1.5);
   Feed(&g, absl::Milliseconds(50));
-  // Offered late with an arrival from before the newest one.
-  ASSERT_TRUE(g.Offer(Moving(), M(0.5), absl::Milliseconds(50), g.epoch()));
+  // Offered late with an arrival from before the newest one: refused.
+  EXPECT_FALSE(g.Offer(Moving(), M(0.5), absl::Milliseconds(50), g.epoch()));
   EXPECT_EQ(*g.latest_arrival(), M(1.0));
   EXPECT_EQ(g.Command(M(1.075), kWall).limit_reason, LimitReason::kStaleScan);
 }
