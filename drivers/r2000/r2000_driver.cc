@@ -59,8 +59,8 @@ struct Read {
   absl::Time wall;
 };
 
-Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& clock, absl::Time wall_anchor,
-              MonoTime mono_anchor, std::vector<uint8_t>* buf) {
+Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& clock, const SteadyWallTime& wall,
+              std::vector<uint8_t>* buf) {
   Read r;
   sockaddr_in from{};
   socklen_t from_len = sizeof(from);
@@ -70,7 +70,7 @@ Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& c
   // The clock is read before anything is done with the bytes: a scan's age
   // counts from here, and decoding must not make it look younger.
   r.arrival = clock.Monotonic();
-  r.wall = wall_anchor + (r.arrival - mono_anchor);
+  r.wall = wall.At(r.arrival);
   // Connected, the socket takes only the sensor's datagrams. One from
   // elsewhere was queued before the connect, or the filter is not in
   // place; either way it is counted, so that it shows.
@@ -95,8 +95,7 @@ R2000Driver::R2000Driver(R2000Options options, const Clock* clock, std::unique_p
     : options_(std::move(options)),
       settings_{options_.scan_frequency_hz, options_.samples_per_scan},
       clock_(clock),
-      wall_anchor_(clock->Now()),
-      mono_anchor_(clock->Monotonic()),
+      wall_(*clock),
       http_(std::move(http)),
       on_scan_(std::move(on_scan)),
       on_state_(std::move(on_state)) {}
@@ -273,7 +272,7 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
     if (!readable.ok()) return readable.status();
     MonoTime now = clock_->Monotonic();
     if (*readable) {
-      const Read r = ReadOnce(fd, udp_peer, *clock_, wall_anchor_, mono_anchor_, &buf);
+      const Read r = ReadOnce(fd, udp_peer, *clock_, wall_, &buf);
       now = r.arrival;
       if (r.bytes == 0 && !udp_peer) return absl::UnavailableError("the sensor closed the data connection");
       if (r.bytes < 0) {

@@ -99,8 +99,7 @@ class R2000Driver {
   // wall time (the wall clock at start plus monotonic time since), so a
   // step of the host's wall clock neither breaks tracking nor moves the
   // scans' stamps.
-  const absl::Time wall_anchor_;
-  const MonoTime mono_anchor_;
+  const SteadyWallTime wall_;
   const std::unique_ptr<HttpClientInterface> http_;
   const ScanCallback on_scan_;
   const StateCallback on_state_;

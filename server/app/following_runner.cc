@@ -45,8 +45,7 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
                                  metrics::Registry* m, ComponentRegistry* components,
                                  following::FollowingListener* listener)
     : clock_(clock),
-      wall_anchor_(clock->Now()),
-      mono_anchor_(clock->Monotonic()),
+      follow_time_(*clock),
       sensor_on_base_(rpc::FrameTransform::SensorOnBase(robot)),
       motors_(std::move(motors)),
       components_(components),
@@ -266,7 +265,7 @@ void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOut
     if (epoch != stepped_epoch_) follower_.RestartFromRest();
     stepped_epoch_ = epoch;
     follower_.Hold(hold);
-    o = follower_.Step(FollowTime(arrival), out.people, f.scan, yaw);
+    o = follower_.Step(follow_time_.At(arrival), out.people, f.scan, yaw);
     o.setpoint.scan_sequence = scan_sequence;
     snapshot_.scan_sequence = scan_sequence;
     snapshot_.scan_acquisition_time = f.scan.acquisition_time;

@@ -95,11 +95,6 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // One tick: command, write, bookkeeping. Returns whether the loop goes on.
   bool Tick(int tick, std::optional<following::VelocitySetpoint>* published);
   void ReadOdometry();
-  // The follower's time for a scan that arrived at `arrival`: the host's
-  // steady time, shown as a wall time. Neither a sensor stamp nor a step
-  // of the wall clock moves the lock's timeouts or the controller's
-  // integration.
-  absl::Time FollowTime(MonoTime arrival) const { return wall_anchor_ + (arrival - mono_anchor_); }
   // Logs and counts `events`, records them in the snapshot; then tells the
   // listener (outside the locks).
   void Report(const std::vector<following::LockEvent>& events) ABSL_LOCKS_EXCLUDED(follow_mu_, motion_mu_);
@@ -116,8 +111,10 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   void NoteMotorsHealthyLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);
 
   const Clock* clock_;
-  const absl::Time wall_anchor_;
-  const MonoTime mono_anchor_;
+  // The follower's time for a scan: its arrival as steady wall time, so
+  // neither a sensor stamp nor a step of the wall clock moves the lock's
+  // timeouts or the controller's integration.
+  const SteadyWallTime follow_time_;
   const Rigid2 sensor_on_base_;
   const std::unique_ptr<motors::MotorInterface> motors_;
   ComponentRegistry* components_;

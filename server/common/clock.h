@@ -49,6 +49,20 @@ class Clock {
   virtual MonoTime Monotonic() const = 0;
 };
 
+// The host's steady time shown as a wall time: the wall clock when this was
+// made plus monotonic time since. For stamps that people and clients read
+// but that also feed decisions by elapsed time (tracking, the lock's
+// timeouts): a step of the wall clock (NTP, `date -s`) moves none of them.
+class SteadyWallTime {
+ public:
+  explicit SteadyWallTime(const Clock& clock) : wall_(clock.Now()), mono_(clock.Monotonic()) {}
+  absl::Time At(MonoTime t) const { return wall_ + (t - mono_); }
+
+ private:
+  absl::Time wall_;
+  MonoTime mono_;
+};
+
 // The host's clocks: absl::Now() and std::chrono::steady_clock.
 class RealClock final : public Clock {
  public:

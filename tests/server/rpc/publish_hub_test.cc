@@ -102,11 +102,14 @@ class PublishHubTest : public ::testing::Test {
     hub_->OnScan(Scan(beams), seq, seq, std::nullopt, out, absl::Now());
   }
 
-  // Waits until `n` subscribers are registered on the scans topic.
-  void AwaitSubscribers(size_t n) {
+  // Waits until `n` subscribers are registered on `t` (the scans topic
+  // when not given).
+  void AwaitSubscribers(size_t n) { AwaitSubscribers(n, hub_->scans()); }
+  template <typename Msg>
+  void AwaitSubscribers(size_t n, const Topic<Msg>& t) {
     const absl::Time until = absl::Now() + absl::Seconds(10);
-    while (hub_->scans().num_subscribers() < n && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
-    ASSERT_EQ(hub_->scans().num_subscribers(), n);
+    while (t.num_subscribers() < n && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+    ASSERT_EQ(t.num_subscribers(), n);
   }
 
   RealClock real_clock_;
@@ -220,9 +223,8 @@ TEST_F(PublishHubOnFrameTimeTest, AHeldFrameIsSentAtItsSlotWhenNoNewerFrameComes
       return true;
     }, absl::Seconds(20));
   });
+  AwaitSubscribers(1, hub_->setpoints());
   const absl::Time until = absl::Now() + absl::Seconds(10);
-  while (hub_->setpoints().num_subscribers() < 1 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
-  ASSERT_EQ(hub_->setpoints().num_subscribers(), 1u);
   following::VelocitySetpoint moving;
   moving.linear_mps = 0.8;
   hub_->OnSetpoint(moving);
