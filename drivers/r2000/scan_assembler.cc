@@ -29,7 +29,7 @@ bool ScanAssembler::Matches(const PacketHeader& h) {
   return false;
 }
 
-void ScanAssembler::Begin(Slot* slot, const ScanPacket& p) {
+void ScanAssembler::Begin(Slot* slot, const ScanPacket& p, absl::Time t) {
   const PacketHeader& h = p.header;
   slot->first_after_start = !have_newest_;
   if (have_newest_) {
@@ -49,7 +49,7 @@ void ScanAssembler::Begin(Slot* slot, const ScanPacket& p) {
   slot->status = 0;
   slot->lo_index = slot->hi_index = h.first_index;
   slot->lo_angle = slot->hi_angle = h.first_angle;
-  slot->lo_timestamp_s = h.timestamp_s();
+  slot->lo_time = t;
 }
 
 std::optional<perception::LaserScan> ScanAssembler::GiveUp(Slot* slot) {
@@ -79,11 +79,10 @@ perception::LaserScan ScanAssembler::Finish(Slot* slot) {
   const PacketHeader& first = slot->first;
   perception::LaserScan s;
   s.sequence = first.scan_number;
-  // Sensor clock (NTP 32.32), not host time: mapping it needs an offset
-  // estimate, which the live source adds. The first beam's time, from the
-  // lowest-indexed packet whatever order the packets came in.
+  // The first beam's time, from the lowest-indexed packet whatever order
+  // the packets came in.
   const double beam_s = settings_.beam_interval_s();
-  s.acquisition_time = absl::UnixEpoch() + absl::Seconds(slot->lo_timestamp_s - slot->lo_index * beam_s);
+  s.acquisition_time = slot->lo_time - absl::Seconds(slot->lo_index * beam_s);
   double inc_tenk;
   if (slot->hi_index != slot->lo_index) {
     // Measured across the scan from two packets' first_angle: exact to
@@ -126,7 +125,8 @@ void ScanAssembler::Keep(std::optional<perception::LaserScan> given_up, std::opt
   *out = std::move(given_up);
 }
 
-ScanAssembler::Slot* ScanAssembler::SlotFor(const ScanPacket& p, std::optional<perception::LaserScan>* out) {
+ScanAssembler::Slot* ScanAssembler::SlotFor(const ScanPacket& p, absl::Time t,
+                                            std::optional<perception::LaserScan>* out) {
   const PacketHeader& h = p.header;
   for (Slot& s : slots_) {
     if (!s.active || s.first.scan_number != h.scan_number) continue;
@@ -134,7 +134,7 @@ ScanAssembler::Slot* ScanAssembler::SlotFor(const ScanPacket& p, std::optional<p
         (h.packet_number < s.seen.size() && s.seen[h.packet_number])) {
       // Same number, different scan: a restart, or a capture replayed in a loop.
       Keep(GiveUp(&s), out);
-      Begin(&s, p);
+      Begin(&s, p, t);
     }
     return &s;
   }
@@ -170,11 +170,11 @@ ScanAssembler::Slot* ScanAssembler::SlotFor(const ScanPacket& p, std::optional<p
     if (Ahead(s.first.scan_number, slot->first.scan_number) < 0) slot = &s;
   }
   if (slot->active) Keep(GiveUp(slot), out);
-  Begin(slot, p);
+  Begin(slot, p, t);
   return slot;
 }
 
-void ScanAssembler::Place(Slot* slot, const ScanPacket& p) {
+void ScanAssembler::Place(Slot* slot, const ScanPacket& p, absl::Time t) {
   const PacketHeader& h = p.header;
   if (h.packet_number >= slot->seen.size()) slot->seen.resize(h.packet_number + 1u, false);
   slot->seen[h.packet_number] = true;
@@ -190,7 +190,7 @@ void ScanAssembler::Place(Slot* slot, const ScanPacket& p) {
   if (h.first_index < slot->lo_index) {
     slot->lo_index = h.first_index;
     slot->lo_angle = h.first_angle;
-    slot->lo_timestamp_s = h.timestamp_s();
+    slot->lo_time = t;
   }
   if (h.first_index > slot->hi_index) {
     slot->hi_index = h.first_index;
@@ -199,6 +199,11 @@ void ScanAssembler::Place(Slot* slot, const ScanPacket& p) {
 }
 
 std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p) {
+  // The sensor's clock (NTP 32.32) as it is.
+  return Add(p, absl::UnixEpoch() + absl::Seconds(p.header.timestamp_s()));
+}
+
+std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p, absl::Time t) {
   const PacketHeader& h = p.header;
   if (!Matches(h)) return std::nullopt;
   if (static_cast<size_t>(h.first_index) + p.distance_mm.size() > h.num_points_scan) {
@@ -206,12 +211,12 @@ std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p) {
     return std::nullopt;
   }
   std::optional<perception::LaserScan> out;
-  Slot* slot = SlotFor(p, &out);
+  Slot* slot = SlotFor(p, t, &out);
   if (slot == nullptr) {
     ++rejected_;
     return std::nullopt;
   }
-  Place(slot, p);
+  Place(slot, p, t);
   if (slot->received >= slot->first.num_points_scan) {
     ++complete_;
     // A partial scan given up by this packet is dropped in favour of the

@@ -32,12 +32,15 @@ namespace legd::r2000 {
 // never published, even with publish_incomplete: it is not a scan the
 // sensor lost, it is one legd only saw the end of.
 //
-// A scan's acquisition_time is the sensor time of its first beam (index 0),
-// on the sensor's clock,
-// whatever order its packets came in: the timestamp of the lowest-indexed
+// A scan's acquisition_time is the time of its first beam (index 0),
+// whatever order its packets came in: the time of the lowest-indexed
 // packet, less index x the negotiated beam interval when that packet is not
-// the first (a published partial scan). Beam offsets come from the
-// negotiated frequency, never from a packet's header.
+// the first (a published partial scan). A packet's time is the one the
+// caller gives with it (the live source maps each packet's sensor time to
+// the host as it arrives, so a scan across a step of the sensor's clock
+// keeps a host time consistent with its neighbours); without one, the
+// packet's own sensor time. Beam offsets come from the negotiated
+// frequency, never from a packet's header.
 class ScanAssembler {
  public:
   explicit ScanAssembler(NegotiatedSettings settings, bool publish_incomplete = false)
@@ -46,6 +49,8 @@ class ScanAssembler {
   // Adds a packet; returns a scan when one completes (or, with
   // publish_incomplete, when a partial one is given up).
   std::optional<perception::LaserScan> Add(const ScanPacket& packet);
+  // The same, `packet_time` being the time of the packet's first point.
+  std::optional<perception::LaserScan> Add(const ScanPacket& packet, absl::Time packet_time);
 
   uint64_t complete_scans() const { return complete_; }
   // Given up before all their points came (including the partial scan
@@ -82,19 +87,19 @@ class ScanAssembler {
     uint32_t status = 0;  // status_flags of all its packets, OR'd
     // (first_index, first_angle) of the lowest- and highest-indexed packets,
     // so the increment is measured across the scan, and the lowest one's
-    // timestamp for the scan's time.
+    // time for the scan's.
     uint16_t lo_index = 0, hi_index = 0;
     int32_t lo_angle = 0, hi_angle = 0;
-    double lo_timestamp_s = 0;
+    absl::Time lo_time;
   };
 
   bool Matches(const PacketHeader& h);
   // The slot `p` belongs in, beginning a scan if need be; a scan given up
   // on the way goes to `given_up`. Null for a late packet.
-  Slot* SlotFor(const ScanPacket& p, std::optional<perception::LaserScan>* given_up);
+  Slot* SlotFor(const ScanPacket& p, absl::Time t, std::optional<perception::LaserScan>* given_up);
   void Keep(std::optional<perception::LaserScan> given_up, std::optional<perception::LaserScan>* out);
-  void Begin(Slot* slot, const ScanPacket& p);
-  void Place(Slot* slot, const ScanPacket& p);
+  void Begin(Slot* slot, const ScanPacket& p, absl::Time t);
+  void Place(Slot* slot, const ScanPacket& p, absl::Time t);
   std::optional<perception::LaserScan> GiveUp(Slot* slot);
   std::optional<perception::LaserScan> Publish(Slot* slot);
   perception::LaserScan Finish(Slot* slot);

@@ -28,11 +28,14 @@ void ScanStream::Add(absl::Span<const uint8_t> bytes, absl::Time wall, const OnS
       ++invalid_;
       continue;
     }
-    clock_.Observe(p->header.timestamp_s(), wall);
-    std::optional<perception::LaserScan> scan = assembler_.Add(*p);
-    if (!scan) continue;
-    scan->acquisition_time = clock_.ToHost(absl::ToDoubleSeconds(scan->acquisition_time - absl::UnixEpoch()), wall);
-    on_scan(std::move(*scan));
+    // Each packet's time is mapped to the host as it arrives, so that a
+    // scan whose packets straddle a step of the sensor's clock is stamped
+    // by the mapping its first packet had, not by the one after the step
+    // (which would date it the size of the step away from its neighbours).
+    const double sensor_s = p->header.timestamp_s();
+    clock_.Observe(sensor_s, wall);
+    std::optional<perception::LaserScan> scan = assembler_.Add(*p, clock_.ToHost(sensor_s, wall));
+    if (scan) on_scan(std::move(*scan));
   }
 }
 

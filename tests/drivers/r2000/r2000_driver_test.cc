@@ -428,7 +428,9 @@ TEST(R2000DriverTest, ASensorClockSteppedEitherWayKeepsTheStreamAndItsStamps) {
     ASSERT_TRUE(h.WaitForScans(before + 10)) << "offset " << offset << ": " << h.driver->state().last_error;
     const absl::Time now = absl::Now();
     legd::MutexLock l(&h.mu);
-    for (size_t i = before + 2; i < h.scans.size(); ++i) {
+    // From the first scan after the one before the step: one whose packets
+    // straddle the step too.
+    for (size_t i = before; i < h.scans.size(); ++i) {
       const absl::Duration step = h.scans[i].acquisition_time - h.scans[i - 1].acquisition_time;
       EXPECT_GT(step, absl::ZeroDuration()) << "offset " << offset << ", scan " << i;
       EXPECT_LT(step, absl::Seconds(1)) << "offset " << offset << ", scan " << i;

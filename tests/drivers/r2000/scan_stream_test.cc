@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "drivers/r2000/emulator/packet_generator.h"
 #include "gtest/gtest.h"
 #include "tests/drivers/r2000/r2000_capture.h"
 
@@ -103,6 +104,49 @@ TEST(ScanStreamTest, FlagsAndWarningsReadByName) {
   EXPECT_EQ(scans, 1);
   EXPECT_EQ(stream.counters().warned_scans, 1u);
   EXPECT_EQ(stream.warnings(), "lens_contamination_warning");
+}
+
+// Scans at 20 Hz of 900 beams (three packets each), packets read 1 ms
+// after their first point, the sensor's clock stepping by `step_s` from
+// the second packet of scan 3 on: every scan keeps its host time, 50 ms
+// after the one before, whichever side of the step its packets fall.
+std::vector<absl::Time> ScanTimesAcrossASensorClockStep(double step_s) {
+  ScanOutputSettings out;
+  out.samples_per_scan = 900;
+  out.scan_frequency_hz = 20;
+  const std::vector<float> ranges(900, 2.0f), amplitudes(900, 100.0f);
+  ScanStream stream({20, 900}, /*publish_incomplete=*/false);
+  std::vector<absl::Time> times;
+  const uint64_t sensor_start = uint64_t{3'900'000'000} << 32;  // an NTP time
+  for (int scan = 0; scan < 6; ++scan) {
+    const double sensor_s = scan * 0.05;
+    auto packets = MakeScanPackets(out, static_cast<uint16_t>(scan),
+                                   sensor_start + static_cast<uint64_t>(sensor_s * 4294967296.0), ranges, amplitudes);
+    EXPECT_EQ(packets.size(), 3u);
+    for (size_t k = 0; k < packets.size(); ++k) {
+      const double beam_s = packets[k].header.first_index / (20.0 * 900);
+      const absl::Time read = kWall + absl::Seconds(sensor_s + beam_s) + absl::Milliseconds(1);
+      if (scan > 3 || (scan == 3 && k >= 1)) {
+        packets[k].header.timestamp_raw += static_cast<uint64_t>(static_cast<int64_t>(step_s * 4294967296.0));
+      }
+      const std::string bytes = EncodeScanPacket(packets[k]);
+      stream.Add(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()), read,
+                 [&](perception::LaserScan s) { times.push_back(s.acquisition_time); });
+    }
+  }
+  return times;
+}
+
+TEST(ScanStreamTest, AScanAcrossASensorClockStepKeepsItsHostTime) {
+  for (double step_s : {1000.0, -3600.0}) {
+    SCOPED_TRACE(step_s);
+    const std::vector<absl::Time> times = ScanTimesAcrossASensorClockStep(step_s);
+    ASSERT_EQ(times.size(), 6u);
+    for (size_t i = 0; i < times.size(); ++i) {
+      EXPECT_LT(absl::AbsDuration(times[i] - (kWall + absl::Milliseconds(50 * i + 1))), absl::Microseconds(10))
+          << "scan " << i;
+    }
+  }
 }
 
 TEST(ScanStreamTest, CountersAddUp) {
