@@ -27,6 +27,13 @@ class MotorInterface {
   virtual absl::StatusOr<WheelTravel> ReadWheelTravel() {
     return absl::UnimplementedError("no wheel encoders");
   }
+  // An emergency stop, from any thread: a command in progress that is not
+  // a stop is abandoned (no more tries; what it had not yet sent is
+  // discarded) and returns CANCELLED, as does every non-zero command after
+  // it, until a zero has been written. So nothing computed before the stop
+  // can reach the wire after the stop's zero, however long the port takes.
+  // Backends whose commands cannot be in progress need do nothing.
+  virtual void Preempt() {}
 };
 
 // No motors: commands are accepted and go nowhere (perception-only robots,

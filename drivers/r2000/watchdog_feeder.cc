@@ -24,13 +24,19 @@ int WatchdogFeeder::feeds() const {
 }
 
 void WatchdogFeeder::Run() {
-  absl::Time next = absl::Now() + period_;
+  // On the monotonic clock: with a wall-clock deadline, a step back of the
+  // wall clock would hold the feeds until the sensor's watchdog stops the
+  // data, and a step forward would send a burst of them.
+  MonoTime next = RealClock::SteadyNow() + period_;
   for (;;) {
     {
       legd::MutexLock l(&mu_);
-      if (mu_.AwaitWithDeadline(absl::Condition(&stop_), next)) return;
+      if (mu_.AwaitUntil(absl::Condition(&stop_), next)) return;
     }
     next += period_;
+    // A feed that took longer than a period (a slow HTTP reply) is not made
+    // up for with a burst.
+    if (const MonoTime now = RealClock::SteadyNow(); next < now) next = now;
     // Outside the lock: a feed may take up to the HTTP timeout.
     const absl::Status s = feed_();
     legd::MutexLock l(&mu_);

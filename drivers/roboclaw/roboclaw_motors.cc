@@ -63,7 +63,7 @@ absl::StatusOr<std::unique_ptr<RoboClawMotors>> RoboClawMotors::Open(const RoboC
 
 absl::Status RoboClawMotors::EnsurePort() {
   if (port_) return absl::OkStatus();
-  const absl::Time now = absl::Now();
+  const MonoTime now = RealClock::SteadyNow();
   if (now < next_reopen_) return port_error_;
   auto port = Connect(o_);
   if (!port.ok()) return PortFailed(port.status());
@@ -77,7 +77,7 @@ absl::Status RoboClawMotors::EnsurePort() {
 
 absl::Status RoboClawMotors::PortFailed(absl::Status why) {
   port_.reset();
-  next_reopen_ = absl::Now() + kReopenEvery;
+  next_reopen_ = RealClock::SteadyNow() + kReopenEvery;
   port_error_ = absl::UnavailableError(
       absl::StrCat("roboclaw on ", o_.device, " is gone (retrying every second): ", why.message()));
   return port_error_;
@@ -94,15 +94,23 @@ std::string RoboClawMotors::Describe() const {
                          o_.address, o_.serial_timeout_ms);
 }
 
-absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uint8_t>& data) {
+absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uint8_t>& data, bool motion) {
   if (auto s = EnsurePort(); !s.ok()) return s;
   const std::vector<uint8_t> packet = EncodeWrite(o_.address, command, data);
+  const auto abandoned = [&] {
+    port_->DiscardOutput();
+    return absl::CancelledError(absl::StrCat("command ", command, " abandoned for an emergency stop"));
+  };
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
+    if (motion && Preempted()) return abandoned();
     port_->Flush();
-    if (auto s = port_->Write(packet, WriteTimeout(packet.size())); !s.ok()) return PortFailed(s);
+    const absl::Status written = port_->Write(packet, WriteTimeout(packet.size()));
+    if (motion && Preempted()) return abandoned();
+    if (!written.ok()) return PortFailed(written);
     auto ack = port_->Read(1, o_.reply_timeout);
+    if (motion && Preempted()) return abandoned();
     if (!ack.ok()) return PortFailed(ack.status());  // the device is gone
     if (ack->size() == 1 && (*ack)[0] == kAck) return absl::OkStatus();
     last = absl::UnavailableError(ack->empty() ? absl::StrCat("no acknowledgement of command ", command)
@@ -134,11 +142,16 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
     // Nothing is sent; the caller's fault path stops the wheels with a zero.
     return !left.ok() ? left.status() : right.status();
   }
+  const bool stop = *left == 0 && *right == 0;
+  // After an emergency stop nothing moves the wheels until a zero is out.
+  if (!stop && Preempted()) return absl::CancelledError("no motion until the emergency stop's zero is written");
+  const uint64_t preempts = preempts_.load();
   std::vector<uint8_t> data;
   PutU32(&data, static_cast<uint32_t>(*left));
   PutU32(&data, static_cast<uint32_t>(*right));
   // M1 is the left wheel, M2 the right.
-  if (auto s = WriteWithAck(kSpeedM1M2, data); !s.ok()) return s;
+  if (auto s = WriteWithAck(kSpeedM1M2, data, /*motion=*/!stop); !s.ok()) return s;
+  if (stop) preempts_answered_ = preempts;
   if (++commands_ % o_.status_every == 0) {
     auto status = ReadStatus();
     if (!status.ok()) return status.status();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "absl/time/time.h"
 #include "drivers/motors/motor_interface.h"
 #include "drivers/roboclaw/serial_port.h"
+#include "server/common/clock.h"
 #include "server/config/source_uri.h"
 
 namespace legd::roboclaw {
@@ -48,6 +50,10 @@ class RoboClawMotors final : public motors::MotorInterface {
   std::string Describe() const override;
   // From the encoders (cmd 78), unwrapping their int32 counts.
   absl::StatusOr<WheelTravel> ReadWheelTravel() override;
+  // Checked before each try of a motion command and after each of its
+  // waits (a write to a port that stopped draining, a reply): abandoned
+  // within one reply timeout, its unsent bytes discarded.
+  void Preempt() override { ++preempts_; }
 
   // Both encoders (cmd 78), wrapping int32 counts.
   absl::StatusOr<std::pair<int32_t, int32_t>> ReadEncoders();
@@ -66,14 +72,22 @@ class RoboClawMotors final : public motors::MotorInterface {
   // Remembers that the port failed or would not reopen (an I/O error, not
   // a protocol error): closed, retried a second later.
   absl::Status PortFailed(absl::Status why);
-  absl::Status WriteWithAck(uint8_t command, const std::vector<uint8_t>& data);
+  // `motion`: a command an emergency stop abandons (CANCELLED).
+  absl::Status WriteWithAck(uint8_t command, const std::vector<uint8_t>& data, bool motion = false);
+  bool Preempted() const { return preempts_.load() != preempts_answered_; }
   absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes);
 
   const RoboClawOptions o_;
   std::optional<SerialPort> port_;
-  absl::Time next_reopen_ = absl::InfinitePast();
+  // On the monotonic clock: a wall-clock step back must not hold off
+  // reopening a replugged controller.
+  MonoTime next_reopen_;
   absl::Status port_error_;
   int commands_ = 0;
+  // Preempt() calls, and how many of them a zero written since answers: a
+  // call during the zero's own write is not answered by it.
+  std::atomic<uint64_t> preempts_{0};
+  uint64_t preempts_answered_ = 0;
   bool have_counts_ = false;
   std::pair<int32_t, int32_t> last_counts_{0, 0};
   int64_t left_counts_ = 0, right_counts_ = 0;

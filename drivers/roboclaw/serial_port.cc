@@ -108,4 +108,6 @@ absl::StatusOr<std::vector<uint8_t>> SerialPort::Read(size_t n, absl::Duration t
 
 void SerialPort::Flush() { tcflush(fd_.get(), TCIFLUSH); }
 
+void SerialPort::DiscardOutput() { tcflush(fd_.get(), TCOFLUSH); }
+
 }  // namespace legd::roboclaw

@@ -26,6 +26,8 @@ class SerialPort {
   absl::StatusOr<std::vector<uint8_t>> Read(size_t n, absl::Duration timeout);
   // Drops whatever is waiting (before a request, as the libraries do).
   void Flush();
+  // Drops what was written but not yet sent (a command abandoned).
+  void DiscardOutput();
 
  private:
   explicit SerialPort(net::UniqueFd fd) : fd_(std::move(fd)) {}

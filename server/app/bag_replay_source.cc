@@ -14,11 +14,11 @@ void BagReplaySource::Run() {
   on_state_(v1::COMPONENT_STATE_RUNNING,
             absl::StrCat("bag://", uri_.path, " (", ds->frames.size(), " scans at ", uri_.rate,
                          "x)"));
-  const absl::Time wall0 = absl::Now();
+  const MonoTime start = RealClock::SteadyNow();
   const absl::Time bag0 = ds->frames.empty() ? absl::Time() : ds->frames.front().bag_time;
   for (size_t k = 0; k < ds->frames.size(); ++k) {
     const auto& f = ds->frames[k];
-    if (!SleepUntil(wall0 + (f.bag_time - bag0) / uri_.rate)) return;
+    if (!SleepUntil(start + (f.bag_time - bag0) / uri_.rate)) return;
     on_frame_(f, k);
   }
   on_state_(v1::COMPONENT_STATE_STOPPED, absl::StrCat("bag://", uri_.path, ": end of bag after ",

@@ -16,7 +16,10 @@ void CaptureReplaySource::Run() {
                       (packets_.size() > 1 ? (packets_.back().header.timestamp_s() - t0) /
                                                  static_cast<double>(packets_.size() - 1)
                                            : 0.01);
-  const absl::Time wall0 = absl::Now();
+  // Paced on the monotonic clock, stamped with it shown as wall time.
+  const RealClock clock;
+  const SteadyWallTime wall(clock);
+  const MonoTime start = clock.Monotonic();
   // A recording has no session to negotiate: the settings it was scanned
   // with are those of its first packet, and packets that differ from them
   // are dropped as a live sensor's would be.
@@ -31,13 +34,13 @@ void CaptureReplaySource::Run() {
     for (r2000::ScanPacket p : packets_) {
       p.header.scan_number = static_cast<uint16_t>(p.header.scan_number + loop * numbers);
       const double when = loop * span + (p.header.timestamp_s() - t0);
-      const absl::Time due = wall0 + absl::Seconds(when / options_.rate);
+      const MonoTime due = start + absl::Seconds(when / options_.rate);
       if (!SleepUntil(due)) return;
       if (auto scan = assembler.Add(p)) {
         drivers::AnnotatedFrame f;
         f.scan = std::move(*scan);
-        f.scan.acquisition_time = due;
-        f.bag_time = due;
+        f.scan.acquisition_time = wall.At(due);
+        f.bag_time = f.scan.acquisition_time;
         on_frame_(f, scans++);
       }
     }

@@ -162,11 +162,15 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
   const absl::Status s = motors_->SetWheelSpeeds(cmd.left_wheel_mps, cmd.right_wheel_mps);
   {
     legd::MutexLock l(&motion_mu_);
-    sent_ = cmd;
     last_write_ = s;
-    if (!s.ok()) {
+    if (s.code() == absl::StatusCode::kCancelled) {
+      // Abandoned for an emergency stop (MotorInterface::Preempt): not a
+      // fault, and not sent; the stop's zero follows at once.
+    } else if (!s.ok()) {
+      sent_ = cmd;
       SetDriverFaultLocked(s);
     } else {
+      sent_ = cmd;
       NoteMotorsHealthyLocked();
     }
     if (stops_before_command > stops_answered_ && (IsZero(cmd) || !s.ok())) {
@@ -174,6 +178,8 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
       stop_result_ = s;
     }
   }
+  // An abandoned command was never the wheels' setpoint: nothing to show.
+  if (s.code() == absl::StatusCode::kCancelled) return true;
   if (relay_ && (!*published || !SameCommand(**published, cmd))) {
     relay_->Push(cmd);
     *published = cmd;
@@ -380,6 +386,10 @@ absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reaso
     // Wake the motor loop so the zero goes out now, not at its next tick.
     loop_wake_ = true;
     if (on) {
+      // A motion command the loop is writing now was computed before the
+      // stop: the driver abandons it, so that it cannot reach the wire
+      // after this returns, even when the port is slow to take it.
+      motors_->Preempt();
       const MonoTime asked = clock_->Monotonic();
       StopWait wait{this, ++stop_requests_};
       if (!motion_mu_.AwaitWithTimeout(absl::Condition(&StopAnswered, &wait), kStopAnswerTimeout)) {

@@ -19,17 +19,19 @@ void Heartbeat::Stop() {
 }
 
 void Heartbeat::Run() {
-  absl::Time next = absl::Now() + period_;
+  // On the monotonic clock: a step of the wall clock neither bunches the
+  // lines nor stops them.
+  MonoTime next = RealClock::SteadyNow() + period_;
   while (true) {
     {
       legd::MutexLock lock(&mu_);
       // Await with a deadline wakes as soon as stop_ is set.
-      if (mu_.AwaitWithDeadline(absl::Condition(&stop_), next)) return;
+      if (mu_.AwaitUntil(absl::Condition(&stop_), next)) return;
     }
     *out_ << make_line_() << std::endl;
     // Fixed-rate, not fixed-delay, so the lines do not drift.
     next += period_;
-    const absl::Time now = absl::Now();
+    const MonoTime now = RealClock::SteadyNow();
     if (next < now) next = now + period_;
   }
 }

@@ -42,6 +42,7 @@ LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const 
       config_file_(std::move(config_file)),
       clock_(clock),
       start_time_(clock->Now()),
+      start_mono_(clock->Monotonic()),
       components_(clock, &metrics_),
       auth_(std::move(auth)),
       limiter_(config.server().max_streams_per_connection()),
@@ -332,7 +333,7 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
   r.set_grpc_version(grpc::Version());
   r.set_protobuf_version(google::protobuf::internal::VersionString(GOOGLE_PROTOBUF_VERSION));
   *r.mutable_start_time() = ToProto(start_time_);
-  r.set_uptime_seconds(absl::ToDoubleSeconds(clock_->Now() - start_time_));
+  r.set_uptime_seconds(absl::ToDoubleSeconds(clock_->Monotonic() - start_mono_));
   auto* c = r.mutable_config();
   c->set_config_file(config_file_);
   *c->mutable_effective() = config_;
@@ -379,7 +380,7 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
 }
 
 std::string LegdApp::HeartbeatLine() const {
-  const int64_t up = absl::ToInt64Seconds(clock_->Now() - start_time_);
+  const int64_t up = absl::ToInt64Seconds(clock_->Monotonic() - start_mono_);
   std::string line = absl::StrCat("legd up ", up, "s | grpc ", grpc_listen_address_, " | metrics ",
                                   metrics_listen_address_);
   if (!web_listen_address_.empty()) absl::StrAppend(&line, " | view http://", web_listen_address_, "/");

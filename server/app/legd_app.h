@@ -67,6 +67,7 @@ class LegdApp final : public StatusProviderInterface {
   const std::string config_file_;
   const Clock* clock_;
   const absl::Time start_time_;
+  const MonoTime start_mono_;  // uptime: a wall-clock step does not change it
   metrics::PrometheusRegistry metrics_;
   ComponentRegistry components_;
   const rpc::AuthPolicy auth_;

@@ -12,9 +12,9 @@ void ReplaySource::Stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-bool ReplaySource::SleepUntil(absl::Time t) {
+bool ReplaySource::SleepUntil(MonoTime t) {
   legd::MutexLock lock(&mu_);
-  mu_.AwaitWithDeadline(absl::Condition(&stop_), t);
+  mu_.AwaitUntil(absl::Condition(&stop_), t);
   return !stop_;
 }
 

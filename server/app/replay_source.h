@@ -38,8 +38,10 @@ class ReplaySource : public ScanSourceInterface {
   ReplaySource(FrameCallback on_frame, StateCallback on_state)
       : on_frame_(std::move(on_frame)), on_state_(std::move(on_state)) {}
   virtual void Run() = 0;
-  // Sleeps until `t`; false when stopped meanwhile.
-  bool SleepUntil(absl::Time t);
+  // Sleeps until `t` on the host's monotonic clock (RealClock::SteadyNow);
+  // false when stopped meanwhile. Paced on it, a replay neither rushes nor
+  // stalls when the wall clock steps.
+  bool SleepUntil(MonoTime t);
 
   const FrameCallback on_frame_;
   const StateCallback on_state_;

@@ -7,6 +7,7 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
+#include "server/common/clock.h"
 
 namespace legd {
 
@@ -35,18 +36,35 @@ class ABSL_LOCKABLE Mutex {
   }
   void AssertHeld() const ABSL_ASSERT_EXCLUSIVE_LOCK() {}
 
-  // With the lock held: releases it until `cond` holds or `deadline` passes,
-  // then holds it again. Returns whether `cond` holds.
-  bool AwaitWithDeadline(const absl::Condition& cond, absl::Time deadline)
+  // With the lock held: releases it until `cond` holds or `deadline` passes
+  // on the host's monotonic clock (RealClock::SteadyNow), then holds it
+  // again. Returns whether `cond` holds. There is no wall-clock deadline:
+  // one computed before a step of the wall clock (NTP, `date -s`) would
+  // stretch or cut the wait by the step.
+  bool AwaitUntil(const absl::Condition& cond, MonoTime deadline) ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
+    return AwaitSteady(cond, Steady(deadline.since_epoch()));
+  }
+  bool AwaitWithTimeout(const absl::Condition& cond, absl::Duration timeout)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
-    // Waits on the steady clock, so a wall-clock step cannot stretch or cut
-    // the wait.
-    const absl::Duration left = deadline - absl::Now();
-    // Beyond a year is "forever" (and would overflow the chrono arithmetic).
-    const auto until = left > absl::Hours(24 * 365)
-                           ? std::chrono::steady_clock::time_point::max()
-                           : std::chrono::steady_clock::now() + absl::ToChronoNanoseconds(
-                                                                    std::max(left, absl::ZeroDuration()));
+    return AwaitSteady(cond, timeout >= absl::Hours(24 * 365)
+                                 ? std::chrono::steady_clock::time_point::max()
+                                 : std::chrono::steady_clock::now() +
+                                       absl::ToChronoNanoseconds(std::max(timeout, absl::ZeroDuration())));
+  }
+  void Await(const absl::Condition& cond) ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
+    AwaitSteady(cond, std::chrono::steady_clock::time_point::max());
+  }
+
+ private:
+  using SteadyPoint = std::chrono::steady_clock::time_point;
+  // Beyond a year from now is "forever" (and would overflow the chrono
+  // arithmetic).
+  static SteadyPoint Steady(absl::Duration since_epoch) {
+    const absl::Duration now = absl::FromChrono(std::chrono::steady_clock::now().time_since_epoch());
+    if (since_epoch - now > absl::Hours(24 * 365)) return SteadyPoint::max();
+    return SteadyPoint(std::chrono::duration_cast<SteadyPoint::duration>(absl::ToChronoNanoseconds(since_epoch)));
+  }
+  bool AwaitSteady(const absl::Condition& cond, SteadyPoint until) ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
     std::unique_lock<std::mutex> lock(mu_, std::adopt_lock);
     // Releasing the lock to wait is a release like Unlock: whatever this
     // thread changed while holding it may satisfy another waiter.
@@ -54,7 +72,7 @@ class ABSL_LOCKABLE Mutex {
     ++waiters_;
     bool holds = cond.Eval();
     while (!holds) {
-      if (until == std::chrono::steady_clock::time_point::max()) {
+      if (until == SteadyPoint::max()) {
         changed_.wait(lock);
       } else if (changed_.wait_until(lock, until) == std::cv_status::timeout) {
         holds = cond.Eval();
@@ -66,15 +84,7 @@ class ABSL_LOCKABLE Mutex {
     lock.release();  // still held: the caller's lock
     return holds;
   }
-  bool AwaitWithTimeout(const absl::Condition& cond, absl::Duration timeout)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
-    return AwaitWithDeadline(cond, absl::Now() + timeout);
-  }
-  void Await(const absl::Condition& cond) ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
-    AwaitWithDeadline(cond, absl::InfiniteFuture());
-  }
 
- private:
   std::mutex mu_;
   std::condition_variable changed_;
   int waiters_ = 0;  // guarded by mu_

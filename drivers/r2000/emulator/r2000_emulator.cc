@@ -353,7 +353,9 @@ R2000Emulator::Reply R2000Emulator::RequestHandle(bool tcp, const std::map<std::
     }
     auto target = net::ResolveIpv4(a->second, static_cast<uint16_t>(port));
     if (!target.ok()) return Error(kPfsdpInvalidValue, absl::StrCat("address '", a->second, "' is not IPv4"));
-    auto fd = net::BindUdp("0.0.0.0", 0);
+    // From the device's own address, as a real sensor sends: a host that
+    // filters by the sensor's address must see it.
+    auto fd = net::BindUdp(options_.host, 0);
     if (!fd.ok()) return Error(kPfsdpInternal, std::string(fd.status().message()));
     h->udp_fd = std::move(*fd);
     h->udp_target = *target;
@@ -499,7 +501,7 @@ void R2000Emulator::ServeScan() {
 }
 
 void R2000Emulator::ScanLoop() {
-  absl::Time next = absl::Now();
+  MonoTime next = RealClock::SteadyNow();
   for (;;) {
     absl::Duration period;
     {
@@ -511,8 +513,9 @@ void R2000Emulator::ScanLoop() {
       period = absl::Seconds(1.0 / params_.scan_frequency_hz());
       next += period;
       // Never try to catch up a backlog: a late scan is simply late.
-      if (next < now) next = now + period;
-      mu_.AwaitWithDeadline(absl::Condition(&stop_), next);
+      const MonoTime mono_now = RealClock::SteadyNow();
+      if (next < mono_now) next = mono_now + period;
+      mu_.AwaitUntil(absl::Condition(&stop_), next);
     }
   }
 }

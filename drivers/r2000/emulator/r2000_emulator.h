@@ -55,7 +55,7 @@ struct EmulatorFaults {
 class R2000Emulator {
  public:
   struct Options {
-    std::string host = "127.0.0.1";  // HTTP and TCP data sockets bind here
+    std::string host = "127.0.0.1";  // HTTP, TCP data and UDP sending sockets bind here
     uint16_t http_port = 0;          // 0: any free port
     EmulatorFaults faults;
     std::shared_ptr<ScanSceneInterface> scene;  // null: StaticScene

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "drivers/roboclaw/packet.h"
@@ -200,6 +201,41 @@ TEST_F(RoboClawDriverTest, TheDeviceGoingAwayIsAFault) {
   const auto s = motors_->SetWheelSpeeds(0.3, 0.3);
   EXPECT_FALSE(s.ok());
   EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+}
+
+// An emergency stop while a motion command is in its tries (no acks, 100
+// retries: seconds of them) abandons it at once, refuses motion until a
+// zero is written, and lets motion through again after.
+TEST(RoboClawPreemptTest, AStopAbandonsTheMotionCommandInProgressAndHoldsMotionUntilAZero) {
+  auto e = RoboClawEmulator::Start();
+  ASSERT_TRUE(e.ok()) << e.status();
+  RoboClawOptions o;
+  o.device = (*e)->device();
+  o.retries = 100;
+  auto m = RoboClawMotors::Open(o);
+  ASSERT_TRUE(m.ok()) << m.status();
+  RoboClawEmulator::Faults f;
+  f.drop_acks = true;
+  (*e)->SetFaults(f);
+  const uint64_t before = (*e)->wheels().valid_packets;
+  absl::Status in_progress;
+  std::thread command([&] { in_progress = (*m)->SetWheelSpeeds(0.3, 0.3); });
+  // Bounded wait for its first try to reach the controller.
+  for (int i = 0; i < 1000 && (*e)->wheels().valid_packets == before; ++i) absl::SleepFor(absl::Milliseconds(1));
+  (*m)->Preempt();
+  command.join();
+  EXPECT_EQ(in_progress.code(), absl::StatusCode::kCancelled) << in_progress;
+  const uint64_t tries = (*e)->wheels().valid_packets - before;
+  EXPECT_GE(tries, 1u);
+  EXPECT_LT(tries, 20u) << "abandoned, not tried 101 times";
+  // Motion is refused without a byte sent until a zero is out.
+  const absl::Status refused = (*m)->SetWheelSpeeds(0.3, 0.3);
+  EXPECT_EQ(refused.code(), absl::StatusCode::kCancelled) << refused;
+  EXPECT_EQ((*e)->wheels().valid_packets - before, tries);
+  (*e)->SetFaults({});
+  ASSERT_TRUE((*m)->SetWheelSpeeds(0, 0).ok());
+  ASSERT_TRUE((*m)->SetWheelSpeeds(0.3, 0.3).ok());
+  EXPECT_NE((*e)->wheels().target_qpps[0], 0);
 }
 
 TEST(RoboClawReconnectTest, ARepluggedControllerIsReopenedThroughItsLink) {

@@ -165,18 +165,33 @@ class RecordingMotors final : public motors::MotorInterface {
     absl::Status fail ABSL_GUARDED_BY(mu);  // returned by every write while set
     // While set, writes wait here until released (a port that stopped draining).
     bool hold_writes ABSL_GUARDED_BY(mu) = false;
+    // The next write waits until Preempt() (a port slow to take one command).
+    bool hold_next_write ABSL_GUARDED_BY(mu) = false;
+    bool holding_one ABSL_GUARDED_BY(mu) = false;
     bool write_waiting ABSL_GUARDED_BY(mu) = false;
+    bool waiting_motion ABSL_GUARDED_BY(mu) = false;  // the waiting write is not a zero
+    // Preempt() was called and no zero written since: motion is refused,
+    // as MotorInterface says.
+    bool preempted ABSL_GUARDED_BY(mu) = false;
     int reads ABSL_GUARDED_BY(mu) = 0;
     std::vector<char> events ABSL_GUARDED_BY(mu);  // 'W' write, 'R' read, in order
-    bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return !hold_writes; }
+    bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return !hold_writes && (!holding_one || preempted); }
     bool WriteWaiting() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return write_waiting; }
   };
   explicit RecordingMotors(Log* log) : log_(log) {}
   absl::Status SetWheelSpeeds(double left, double right) override {
     legd::MutexLock l(&log_->mu);
-    log_->write_waiting = log_->hold_writes;
+    const bool motion = left != 0 || right != 0;
+    if (motion && log_->preempted) return absl::CancelledError("preempted");
+    log_->holding_one = std::exchange(log_->hold_next_write, false);
+    log_->write_waiting = log_->hold_writes || log_->holding_one;
+    log_->waiting_motion = motion;
     log_->mu.Await(absl::Condition(log_, &Log::WritesReleased));
     log_->write_waiting = false;
+    const bool abandoned = log_->holding_one && motion && log_->preempted;
+    log_->holding_one = false;
+    if (abandoned) return absl::CancelledError("abandoned for an emergency stop");
+    if (!motion) log_->preempted = false;
     log_->commands.emplace_back(left, right);
     log_->events.push_back('W');
     return log_->fail;
@@ -186,6 +201,10 @@ class RecordingMotors final : public motors::MotorInterface {
     ++log_->reads;
     log_->events.push_back('R');
     return WheelTravel{};
+  }
+  void Preempt() override {
+    legd::MutexLock l(&log_->mu);
+    log_->preempted = true;
   }
   std::string Describe() const override { return "recording"; }
 
@@ -363,6 +382,53 @@ TEST_F(FreshnessTest, AnEmergencyStopThatNoWriteAnswersTimesOutAndStaysSet) {
   EXPECT_TRUE(runner_->Snapshot().emergency_stop);
   legd::MutexLock l(&log_.mu);
   log_.hold_writes = false;
+}
+
+// A motion command still in the driver when the stop comes (the port slow
+// to take it) is abandoned: it never reaches the wire, the stop's zero
+// follows at once, and that is no motor fault.
+TEST_F(FreshnessTest, AMotionCommandInProgressWhenTheStopComesNeverReachesTheWire) {
+  runner_->Start();
+  Feed(3, clock_.Now(), 0.05);
+  {
+    legd::MutexLock l(&log_.mu);
+    log_.hold_next_write = true;
+  }
+  // Bounded wait for a held write of motion (the loop writes every 10 ms).
+  bool held = false;
+  for (int i = 0; i < 400 && !held; ++i) {
+    {
+      legd::MutexLock l(&log_.mu);
+      if (log_.write_waiting && !log_.waiting_motion) {
+        // A zero: let it go, hold the next one.
+        log_.holding_one = false;
+        log_.hold_next_write = true;
+      }
+      held = log_.write_waiting && log_.waiting_motion;
+    }
+    if (!held) {
+      Feed(1, clock_.Now(), 0.05);
+      absl::SleepFor(absl::Milliseconds(1));
+    }
+  }
+  ASSERT_TRUE(held) << "a motion command waits in the driver";
+  size_t written_before;
+  {
+    legd::MutexLock l(&log_.mu);
+    written_before = log_.commands.size();
+  }
+  const absl::Status s = runner_->SetEmergencyStop(true, "test");
+  EXPECT_TRUE(s.ok()) << s;
+  legd::MutexLock l(&log_.mu);
+  ASSERT_GT(log_.commands.size(), written_before) << "the stop's zero was written";
+  for (size_t i = written_before; i < log_.commands.size(); ++i) {
+    EXPECT_EQ(log_.commands[i], std::make_pair(0.0, 0.0)) << "command " << i;
+  }
+  for (const auto& e : components_.Snapshot()) {
+    if (e.name == "motors") {
+      EXPECT_NE(e.state, v1::COMPONENT_STATE_FAILED) << e.detail;
+    }
+  }
 }
 
 // An e-stop set and cleared between two scans: the next scan's setpoint

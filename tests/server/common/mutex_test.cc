@@ -97,7 +97,25 @@ TEST(MutexTest, ADeadlineInThePastOnlyEvaluatesTheCondition) {
   Mutex mu;
   bool ready = false;
   MutexLock l(&mu);
-  EXPECT_FALSE(mu.AwaitWithDeadline(absl::Condition(&ready), absl::Now() - absl::Hours(1)));
+  EXPECT_FALSE(mu.AwaitUntil(absl::Condition(&ready), RealClock::SteadyNow() - absl::Hours(1)));
+  ready = true;
+  EXPECT_TRUE(mu.AwaitUntil(absl::Condition(&ready), RealClock::SteadyNow() - absl::Hours(1)));
+}
+
+TEST(MutexTest, AMonotonicDeadlineIsWaitedFor) {
+  Mutex mu;
+  bool ready = false;
+  MutexLock l(&mu);
+  const MonoTime start = RealClock::SteadyNow();
+  EXPECT_FALSE(mu.AwaitUntil(absl::Condition(&ready), start + absl::Milliseconds(20)));
+  EXPECT_GE(RealClock::SteadyNow() - start, absl::Milliseconds(20));
+  // Far ahead is forever, not an overflow: another thread's change ends it.
+  std::thread t([&] {
+    MutexLock l2(&mu);
+    ready = true;
+  });
+  EXPECT_TRUE(mu.AwaitUntil(absl::Condition(&ready), MonoTime::FromEpoch(absl::InfiniteDuration())));
+  t.join();
 }
 
 }  // namespace
