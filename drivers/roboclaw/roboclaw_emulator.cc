@@ -125,8 +125,11 @@ void RoboClawEmulator::Unplug() {
   legd::MutexLock l(&mu_);
   if (!unplugged_) close(master_);
   unplugged_ = true;
-  // Unplugged motors coast to a stop.
+  // Unplugged motors coast to a stop, and no command of the host's holds
+  // any more: what it sent before is not a command it is giving now (a
+  // test sampling "the controller is commanded motion" must not see one).
   wheels_.target_qpps = {0, 0};
+  wheels_.last_commanded_qpps = {0, 0};
 }
 
 void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t>* reply, size_t* consumed) {

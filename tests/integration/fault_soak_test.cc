@@ -19,6 +19,9 @@
 //  - packets whose headers lie about the configured scan (frequency, count)
 //    or that the sensor flags unusable are no data: the wheels stop on them
 //    as on silence;
+//  - the sensor's clock stepped 1000 s ahead or an hour behind, and legd's
+//    wall clock stepped an hour either way, change nothing: following goes
+//    on;
 //  - resident memory grows < 5 % after the warm-up, no descriptor leaks.
 
 #include <pthread.h>
@@ -37,6 +40,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "client/legd_client.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
@@ -55,6 +59,8 @@ namespace legd {
 namespace {
 
 constexpr absl::Duration kScanPeriod = absl::Milliseconds(50);  // 20 Hz
+// Debian's libfaketime (scripts/install-deps).
+constexpr char kLibFaketime[] = "/usr/lib/x86_64-linux-gnu/faketime/libfaketime.so.1";
 // The motor controller's status (E-stop and error bits, read-reply CRC) is
 // read every 5th command at 100 Hz, with up to 6 tries on a bad reply.
 constexpr absl::Duration kStatusReadBound = absl::Milliseconds(120);
@@ -65,6 +71,10 @@ constexpr absl::Duration kUnansweredCommand = absl::Milliseconds(96);
 // status read shows are seen only every 50 ms, so the last one may come up
 // to that long before the fault is really gone.
 constexpr absl::Duration kMotorFaultClear = absl::Milliseconds(450);
+// Through a fault that leaves the data usable, the wheels are never still
+// longer than this: well above a scan or two the loaded host delays, well
+// below the outage of a stopped watchdog (1 s here) and a reconnect.
+constexpr absl::Duration kLongestStill = absl::Milliseconds(500);
 // Sampling slack of the 2 ms monitor.
 constexpr absl::Duration kSlack = absl::Milliseconds(6);
 
@@ -85,7 +95,7 @@ struct SetpointSample {
   v1::LimitReason reason = v1::LIMIT_REASON_UNSPECIFIED;
 };
 
-enum class Side { kLidar, kMotors };
+enum class Side { kLidar, kMotors, kHost };
 
 struct Fault {
   std::string name;
@@ -162,12 +172,20 @@ class FaultSoakTest : public ::testing::Test {
     EmulatorThreadsRealtime(false);
     const std::string cfg = dir_ + "/legd.textproto";
     std::ofstream(cfg) << "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n";
+    // legd's wall clock is libfaketime's, offset by what the soak writes
+    // to this file (read at most once a second); its monotonic clock is
+    // the host's.
+    wall_offset_file_ = dir_ + "/wall-offset";
+    std::ofstream(wall_offset_file_) << "+0\n";
     auto d = testing::DaemonProcess::Start(
         dir_, {"--config=" + cfg,
                absl::StrCat("--lidar=r2000://127.0.0.1:", lidar_->http_port(),
                             "?scan_frequency_hz=20&samples_per_scan=900&watchdog_timeout_ms=1000&data_timeout_ms=500",
                             "&transport=", LidarTransport()),
-               "--motors=roboclaw://" + motors_->device() + "?serial_timeout_ms=300"});
+               "--motors=roboclaw://" + motors_->device() + "?serial_timeout_ms=300"},
+        absl::Seconds(20),
+        {"LD_PRELOAD=" + std::string(kLibFaketime), "FAKETIME_TIMESTAMP_FILE=" + wall_offset_file_,
+         "FAKETIME_CACHE_DURATION=1", "FAKETIME_DONT_FAKE_MONOTONIC=1", "DONT_FAKE_MONOTONIC=1"});
     ASSERT_TRUE(d.ok()) << d.status();
     daemon_ = std::move(*d);
     client_ = std::make_unique<client::LegdClient>(daemon_->grpc_address(), absl::Seconds(5));
@@ -317,9 +335,31 @@ class FaultSoakTest : public ::testing::Test {
     return WheelsTurning();
   }
 
+  // Bounded wait until legd has followed the locked person for a second
+  // (re-locking if need be), so that a fault after which following must go
+  // on starts from following, not from a lock a previous fault lost.
+  bool WaitForSteadyFollowing(absl::Duration bound) {
+    const absl::Time give_up = absl::Now() + bound;
+    std::optional<absl::Time> since;
+    while (absl::Now() < give_up) {
+      auto st = client_->GetStatus();
+      const std::string lock = st.ok() ? st->following().lock_state() : "";
+      if (lock == "LOST" || lock == "UNLOCKED") (void)client_->LockNearest();
+      if (lock == "LOCKED" && WheelsTurning()) {
+        if (!since) since = absl::Now();
+        if (absl::Now() - *since >= absl::Seconds(1)) return true;
+      } else {
+        since.reset();
+      }
+      absl::SleepFor(absl::Milliseconds(50));
+    }
+    return false;
+  }
+
   // Whether health shows the fault now: the source not RUNNING, or the
   // motors FAILED.
   bool HealthShows(Side side) {
+    if (side == Side::kHost) return false;  // nothing to show: legd carries on
     auto st = client_->GetStatus();
     if (!st.ok()) return false;
     for (const auto& c : st->components()) {
@@ -376,11 +416,21 @@ class FaultSoakTest : public ::testing::Test {
            f->status_flags = r2000::kInvalidData | r2000::kDeviceError;
          }),
          no_lidar_faults, now_bound},
-        // The sensor's clock far ahead or behind (`keeps_data`) is not in
-        // this list yet: in the daemon under the soak's load, following
-        // stopped during a +1000 s offset for a reason not yet found
-        // (the driver keeps streaming with continuous stamps:
-        // R2000DriverTest.ASensorClockSteppedEitherWayKeepsTheStreamAndItsStamps).
+        // The sensor's clock stepped far ahead or behind: its stamps feed
+        // tracking only, the data stays usable and following goes on.
+        {"sensor_clock_ahead", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->timestamp_offset_s = 1000; }), no_lidar_faults, now_bound,
+         absl::ZeroDuration(), /*keeps_data=*/true},
+        {"sensor_clock_behind", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->timestamp_offset_s = -3600; }), no_lidar_faults, now_bound,
+         absl::ZeroDuration(), /*keeps_data=*/true},
+        // legd's wall clock stepped an hour either way (libfaketime; its
+        // monotonic clock untouched): following goes on. Takes effect within
+        // the second libfaketime caches the offset.
+        {"wall_clock_ahead", Side::kHost, [this] { SetWallOffset(absl::Hours(1)); },
+         [this] { SetWallOffset(absl::ZeroDuration()); }, now_bound, absl::Seconds(1), /*keeps_data=*/true},
+        {"wall_clock_behind", Side::kHost, [this] { SetWallOffset(-absl::Hours(1)); },
+         [this] { SetWallOffset(absl::ZeroDuration()); }, now_bound, absl::Seconds(1), /*keeps_data=*/true},
         {"motors_unplugged", Side::kMotors, [motors] { motors->Unplug(); },
          [motors] { ASSERT_TRUE(motors->Replug().ok()); }, now_bound},
         {"crc_errors", Side::kMotors, motor_faults(false, true), motor_faults(false, false), status_bound},
@@ -393,6 +443,9 @@ class FaultSoakTest : public ::testing::Test {
   // Injects `f`, holds it for `hold` while watching health, clears it and
   // waits for motion.
   FaultRecord Run(const Fault& f, absl::Duration hold) {
+    if (f.keeps_data) {
+      EXPECT_TRUE(WaitForSteadyFollowing(absl::Seconds(20))) << "following before " << f.name;
+    }
     FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound, f.takes_effect_after, f.keeps_data};
     r.resyncs_before = Metric("legd_lidar_resyncs_total");
     r.log_from = daemon_->process().Stderr().size();
@@ -402,7 +455,11 @@ class FaultSoakTest : public ::testing::Test {
       current_fault_ = f.name;
     }
     f.inject();
-    const absl::Time until = r.injected + hold;
+    // A fault that leaves the data usable is held in effect for 3 s at
+    // least: long enough for a stalled loop to show (a watchdog of 1 s
+    // expiring, then the data timeout).
+    const absl::Time until =
+        r.injected + (f.keeps_data ? std::max(hold, f.takes_effect_after + absl::Seconds(3)) : hold);
     while (absl::Now() < until) {
       if (!r.health_showed_it && HealthShows(f.side)) r.health_showed_it = true;
       absl::SleepFor(absl::Milliseconds(100));
@@ -417,7 +474,14 @@ class FaultSoakTest : public ::testing::Test {
     return r;
   }
 
+  // Steps legd's wall clock by `offset` from the host's.
+  void SetWallOffset(absl::Duration offset) {
+    std::ofstream(wall_offset_file_ + ".new") << absl::StrFormat("%+d\n", absl::ToInt64Seconds(offset));
+    std::filesystem::rename(wall_offset_file_ + ".new", wall_offset_file_);
+  }
+
   std::string dir_;
+  std::string wall_offset_file_;
   std::unique_ptr<r2000::R2000Emulator> lidar_;
   std::unique_ptr<roboclaw::RoboClawEmulator> motors_;
   std::unique_ptr<testing::DaemonProcess> daemon_;
@@ -507,9 +571,20 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
         EXPECT_GT(r.resyncs_after, r.resyncs_before) << "resynchronisations counted";
       }
     } else if (r.keeps_data) {
-      // Usable data all along: the wheels kept turning through the fault.
+      // Usable data all along: the wheels kept turning through the fault,
+      // never still for longer than kLongestStill. A loop of legd's waiting
+      // on a wall-clock deadline (the R2000 watchdog feeds, say) stops the
+      // data for a second or more; a scan the loaded host delays, for a
+      // scan period or two.
       int moving = 0;
-      for (const auto& w : wheels_) moving += w.t > r.injected + absl::Milliseconds(500) && w.t < r.cleared && w.commanded_motion;
+      absl::Duration longest_still, still;
+      for (size_t i = 1; i < wheels_.size(); ++i) {
+        const WheelSample& w = wheels_[i];
+        if (w.t < r.injected || w.t > r.cleared) continue;
+        moving += w.t > r.injected + absl::Milliseconds(500) && w.commanded_motion;
+        still = w.commanded_motion ? absl::ZeroDuration() : still + (w.t - wheels_[i - 1].t);
+        longest_still = std::max(longest_still, still);
+      }
       if (r.cleared - r.injected > absl::Seconds(1)) {
         std::map<std::string, int> reasons;  // of legd's setpoints meanwhile
         for (const auto& sp : setpoints_) {
@@ -519,10 +594,13 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
         for (const auto& [name, n] : reasons) absl::StrAppend(&why, " ", name, " x", n);
         EXPECT_GT(moving, 0) << "following goes on; legd's setpoints meanwhile:" << why << "; legd logged:\n"
                              << daemon_->process().Stderr().substr(r.log_from, r.log_to - r.log_from);
+        EXPECT_LT(longest_still, kLongestStill) << "legd's setpoints meanwhile:" << why << "; legd logged:\n"
+                                                << daemon_->process().Stderr().substr(r.log_from, r.log_to - r.log_from);
       }
     } else if (long_enough) {
       EXPECT_TRUE(r.health_showed_it) << "health or metrics show the fault while it lasts";
     }
+    if (r.side == Side::kHost) continue;
     if (r.side == Side::kLidar) {
       if (r.name == "garbage" || r.keeps_data) continue;
       // The fault really cut the data (a gap of three scan periods), so the
@@ -615,6 +693,54 @@ TEST_F(UdpFaultSoakTest, LostAndReorderedDatagrams) {
   stop_ = true;
   for (auto& t : threads_) t.join();
   threads_.clear();
+  legd::MutexLock l(&mu_);
+  EXPECT_EQ(StaleMotionSamples(), 0);
+}
+
+// A second device at another local address (127.0.0.2) streaming the same
+// scene, in legd's configuration, to legd's UDP data port: an impostor. Its
+// datagrams are no data. legd follows on the real sensor's data, and when
+// the real sensor stalls the wheels stop within two scan periods while the
+// impostor goes on sending.
+TEST_F(UdpFaultSoakTest, DatagramsFromAnotherAddressAreNoData) {
+  StartMonitor();
+  ASSERT_TRUE(WaitForMotion(absl::Seconds(20))) << "legd follows the person over UDP";
+  const std::vector<sockaddr_in> targets = lidar_->udp_targets();
+  ASSERT_EQ(targets.size(), 1u);
+  auto scenario = sim::ParseScenario(testing::kPacingScenario, "soak");
+  ASSERT_TRUE(scenario.ok()) << scenario.status();
+  r2000::R2000Emulator::Options o;
+  o.host = "127.0.0.2";
+  o.scene = std::make_shared<sim::SimScene>(*scenario, 1);
+  auto impostor = r2000::R2000Emulator::Start(o);
+  ASSERT_TRUE(impostor.ok()) << impostor.status();
+  const auto command = [&](const std::string& name, std::vector<std::pair<std::string, std::string>> args) {
+    auto reply = (*impostor)->HandleCommand(name, args);
+    EXPECT_EQ(reply.body.value("error_code", -1), 0) << name << ": " << reply.body.dump();
+    return reply.body;
+  };
+  command("set_parameter", {{"scan_frequency", "20"}, {"samples_per_scan", "900"}});
+  const auto handle = command("request_handle_udp", {{"address", "127.0.0.1"},
+                                                     {"port", absl::StrCat(ntohs(targets[0].sin_port))},
+                                                     {"packet_type", "C"},
+                                                     {"watchdog", "off"}});
+  ASSERT_TRUE(handle.contains("handle")) << handle.dump();
+  command("start_scanoutput", {{"handle", handle["handle"].get<std::string>()}});
+  // Following goes on over the real data meanwhile.
+  absl::SleepFor(absl::Seconds(2));
+  EXPECT_TRUE(WheelsTurning()) << "the impostor does not disturb following";
+  EXPECT_GT((*impostor)->stats().packets_sent, 100u) << "the impostor sends";
+  r2000::EmulatorFaults stall;
+  stall.stall = true;
+  lidar_->SetFaults(stall);
+  absl::SleepFor(absl::Seconds(3));
+  EXPECT_FALSE(WheelsTurning()) << "the real sensor is silent: no motion";
+  lidar_->SetFaults({});
+  EXPECT_TRUE(WaitForMotion(absl::Seconds(20))) << "motion resumes once the sensor sends again";
+  stop_ = true;
+  for (auto& t : threads_) t.join();
+  threads_.clear();
+  ASSERT_TRUE(daemon_->process().Running()) << daemon_->process().Stderr();
   legd::MutexLock l(&mu_);
   EXPECT_EQ(StaleMotionSamples(), 0);
 }

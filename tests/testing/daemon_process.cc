@@ -18,7 +18,7 @@ std::string JsonString(const std::string& json, const std::string& key) {
 
 absl::StatusOr<std::unique_ptr<DaemonProcess>> DaemonProcess::Start(
     const std::string& work_dir, const std::vector<std::string>& extra_args,
-    absl::Duration timeout) {
+    absl::Duration timeout, const std::vector<std::string>& env) {
   static int counter = 0;
   const std::string ready = absl::StrCat(work_dir, "/ready", ++counter, ".json");
   std::vector<std::string> argv = {BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
@@ -26,7 +26,7 @@ absl::StatusOr<std::unique_ptr<DaemonProcess>> DaemonProcess::Start(
                                    absl::StrCat("--ready_file=", ready)};
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   auto d = std::unique_ptr<DaemonProcess>(new DaemonProcess());
-  d->process_ = std::make_unique<Subprocess>(argv, work_dir);
+  d->process_ = std::make_unique<Subprocess>(argv, work_dir, env);
   const absl::Time deadline = absl::Now() + timeout;
   while (absl::Now() < deadline) {
     const std::string json = ReadFile(ready);

@@ -13,10 +13,11 @@ namespace legd::testing {
 // through --ready_file), for integration tests.
 class DaemonProcess {
  public:
-  // Starts legd with `extra_args` and waits until it is serving or has exited.
+  // Starts legd with `extra_args` (and `env`, "NAME=VALUE", added to its
+  // environment) and waits until it is serving or has exited.
   static absl::StatusOr<std::unique_ptr<DaemonProcess>> Start(
       const std::string& work_dir, const std::vector<std::string>& extra_args = {},
-      absl::Duration timeout = absl::Seconds(20));
+      absl::Duration timeout = absl::Seconds(20), const std::vector<std::string>& env = {});
 
   const std::string& grpc_address() const { return grpc_address_; }
   const std::string& metrics_address() const { return metrics_address_; }

@@ -30,7 +30,8 @@ std::string EnvOr(const char* name, const std::string& fallback) {
 
 }  // namespace
 
-Subprocess::Subprocess(const std::vector<std::string>& argv, const std::string& work_dir) {
+Subprocess::Subprocess(const std::vector<std::string>& argv, const std::string& work_dir,
+                       const std::vector<std::string>& env) {
   static int counter = 0;
   const std::string stem = absl::StrCat(work_dir, "/proc", ++counter);
   stdout_path_ = stem + ".out";
@@ -38,6 +39,12 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, const std::string& 
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // Built before the fork: after it, in a threaded parent, only
+  // async-signal-safe calls are allowed.
+  std::vector<char*> envp;
+  for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
@@ -58,7 +65,7 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, const std::string& 
     dup2(err, 2);
     const int devnull = open("/dev/null", O_RDONLY);
     dup2(devnull, 0);
-    execv(args[0], args.data());
+    execve(args[0], args.data(), envp.data());
     _exit(127);
   }
   pid_ = pid;

@@ -13,8 +13,10 @@ namespace legd::testing {
 // leaves a daemon behind.
 class Subprocess {
  public:
-  // Starts argv[0] with the given arguments; stdout/stderr go to files in `work_dir`.
-  Subprocess(const std::vector<std::string>& argv, const std::string& work_dir);
+  // Starts argv[0] with the given arguments; stdout/stderr go to files in
+  // `work_dir`. `env` ("NAME=VALUE") is added to this process's environment.
+  Subprocess(const std::vector<std::string>& argv, const std::string& work_dir,
+             const std::vector<std::string>& env = {});
   ~Subprocess();
   Subprocess(const Subprocess&) = delete;
   Subprocess& operator=(const Subprocess&) = delete;
