@@ -73,7 +73,6 @@ add_library(legd_app STATIC
   app/bag_replay_source.cc
   app/capture_replay_source.cc
   app/following_runner.cc
-  app/setpoint_relay.cc
   app/r2000_source.cc
   app/sim_source.cc
   app/replay_source.cc

@@ -48,6 +48,7 @@ legd_test(config_test LABELS unit SOURCES
   LIBS legd_core)
 legd_test(daemon_parts_test LABELS unit SOURCES
   server/common/mutex_test.cc
+  server/common/hand_off_thread_test.cc
   server/common/rigid2_test.cc
   server/common/secure_random_test.cc
   server/daemon/component_registry_test.cc

@@ -80,7 +80,9 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
                                           "From an e-stop request to its zero written to the motors",
                                           kMotionBuckets)
                         ->Add({})) {
-  if (listener_ != nullptr) relay_.emplace(listener_);
+  if (listener_ != nullptr) {
+    relay_.emplace([listener = listener_](following::VelocitySetpoint& sent) { listener->OnSetpoint(sent); });
+  }
   components_->Set("motors", v1::COMPONENT_STATE_STARTING, motors_->Describe());
 }
 
@@ -103,18 +105,23 @@ void FollowingRunner::Stop() {
     legd::MutexLock l(&motion_mu_);
     loop_done_ = true;
   }
-  // The shutdown's zero, the last setpoint, reaches the subscribers.
+  // The shutdown's zero, the last setpoint, reaches the subscribers, and
+  // the last reports their readers.
   if (relay_) relay_->Stop();
+  reports_.Stop();
 }
 
 void FollowingRunner::Loop() {
   // Ahead of ordinary threads where the daemon may (CAP_SYS_NICE): the
   // wheels' commands must not queue behind stream clients.
-  if (const absl::Status s = RaiseThreadToRealtime(kMotionPriority); s.ok()) {
-    GetLogger("following")->info("motion loop at real-time priority (SCHED_FIFO {})", kMotionPriority);
-  } else {
-    GetLogger("following")->info("motion loop at normal priority: {}", std::string(s.message()));
-  }
+  const absl::Status realtime = RaiseThreadToRealtime(kMotionPriority);
+  reports_.Push([realtime] {
+    if (realtime.ok()) {
+      GetLogger("following")->info("motion loop at real-time priority (SCHED_FIFO {})", kMotionPriority);
+    } else {
+      GetLogger("following")->info("motion loop at normal priority: {}", std::string(realtime.message()));
+    }
+  });
   std::optional<following::VelocitySetpoint> published;
   std::optional<MonoTime> last_start;
   MonoTime next_tick = clock_->Monotonic();
@@ -216,12 +223,16 @@ void FollowingRunner::ReadOdometry() {
 void FollowingRunner::SetDriverFaultLocked(const absl::Status& why) {
   healthy_since_.reset();
   motor_faults_->Increment();
-  if (!driver_fault_) GetLogger("following")->error("motor fault, wheels stopped: {}", std::string(why.message()));
+  // Logged and shown off this thread (the motion loop's): a log write or
+  // the status registry's lock must not hold up the zero that follows.
+  reports_.Push([this, first = !driver_fault_, detail = std::string(why.message())] {
+    if (first) GetLogger("following")->error("motor fault, wheels stopped: {}", detail);
+    components_->Set("motors", v1::COMPONENT_STATE_FAILED, detail);
+  });
   guard_.SetDriverFault(true);
   driver_fault_ = true;
   motor_fault_->Set(1);
   UpdateHoldLocked();
-  components_->Set("motors", v1::COMPONENT_STATE_FAILED, std::string(why.message()));
 }
 
 void FollowingRunner::NoteMotorsHealthyLocked() {
@@ -234,9 +245,10 @@ void FollowingRunner::NoteMotorsHealthyLocked() {
   driver_fault_ = false;
   motor_fault_->Set(0);
   UpdateHoldLocked();
-  components_->Set("motors", v1::COMPONENT_STATE_RUNNING, motors_->Describe());
-  GetLogger("following")->info("motors answer again for {}: fault cleared",
-                               absl::FormatDuration(kFaultClearAfter));
+  reports_.Push([this, describe = motors_->Describe()] {
+    components_->Set("motors", v1::COMPONENT_STATE_RUNNING, describe);
+    GetLogger("following")->info("motors answer again for {}: fault cleared", absl::FormatDuration(kFaultClearAfter));
+  });
 }
 
 void FollowingRunner::UpdateHoldLocked() {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,7 +11,7 @@
 #include "drivers/motors/diff_drive_odometry.h"
 #include "drivers/motors/motor_interface.h"
 #include "legd/v1/config.pb.h"
-#include "server/app/setpoint_relay.h"
+#include "server/common/hand_off_thread.h"
 #include "server/common/clock.h"
 #include "server/daemon/component_registry.h"
 #include "server/following/follower.h"
@@ -147,7 +148,11 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   uint64_t stops_answered_ ABSL_GUARDED_BY(motion_mu_) = 0;
   absl::Status stop_result_ ABSL_GUARDED_BY(motion_mu_);
   bool has_encoders_ = true;  // motion loop thread only
-  std::optional<SetpointRelay> relay_;
+  // The setpoints the loop sent, to the listener (the API's publish hub);
+  // and what the loop reports (log lines, the motors' status), each off
+  // the loop's thread so that it never waits for their consumers.
+  std::optional<HandOffThread<following::VelocitySetpoint>> relay_;
+  HandOffThread<std::function<void()>> reports_{[](std::function<void()>& report) { report(); }};
   std::thread thread_;
 
   metrics::Gauge* lock_state_;
