@@ -3,6 +3,7 @@
 #include <sys/socket.h>
 
 #include <algorithm>
+#include <optional>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -264,16 +265,30 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
   double decode_s = 0;  // of the scan being assembled
+  // When the socket was last seen with nothing to read: whatever is read
+  // after it arrived after it.
+  std::optional<MonoTime> empty_at;
   while (!stopping()) {
     if (absl::Status s = feeder.first_error(); !s.ok()) {
       return absl::Status(s.code(), absl::StrCat("watchdog feed failed: ", s.message()));
     }
-    auto readable = net::WaitReadable(fd, kPoll);
+    auto waiting = net::WaitReadable(fd, absl::ZeroDuration());
+    if (!waiting.ok()) return waiting.status();
+    if (!*waiting) empty_at = clock_->Monotonic();
+    auto readable = *waiting ? waiting : net::WaitReadable(fd, kPoll);
     if (!readable.ok()) return readable.status();
     MonoTime now = clock_->Monotonic();
     if (*readable) {
-      const Read r = ReadOnce(fd, udp_peer, *clock_, wall_, &buf);
+      Read r = ReadOnce(fd, udp_peer, *clock_, wall_, &buf);
       now = r.arrival;
+      // Bytes that were already waiting arrived while this thread ran the
+      // pipeline on the last read's scans, some time after the socket was
+      // last seen empty: their scans are dated then, no later than they
+      // can have arrived, never by when this thread got round to them.
+      if (*waiting && empty_at) r.arrival = std::min(r.arrival, *empty_at);
+      if (auto more = net::WaitReadable(fd, absl::ZeroDuration()); more.ok() && !*more) {
+        empty_at = clock_->Monotonic();
+      }
       if (r.bytes == 0 && !udp_peer) return absl::UnavailableError("the sensor closed the data connection");
       if (r.bytes < 0) {
         if (r.error == EINTR || r.error == EAGAIN) continue;

@@ -40,8 +40,10 @@ namespace legd::r2000 {
 //
 // Time: every timeout and the scan rate run on the injected clock's
 // monotonic reading, and each scan is handed on with the reading taken as
-// the read that completed it returned, so that whoever decides to move on
-// it can age it from its arrival. Sensor times are mapped onto the same
+// the read that completed it returned - or, when its bytes were already
+// waiting while this thread ran the last scan's callback, the reading when
+// the socket was last seen empty - so that whoever decides to move on it
+// can age it from no later than its arrival. Sensor times are mapped onto the same
 // clock's wall reading, for tracking and the API only.
 class R2000Driver {
  public:
@@ -59,8 +61,7 @@ class R2000Driver {
     std::string warnings;            // device warnings of the latest scan (empty: none)
     std::string last_error;
   };
-  // `arrival`: the monotonic reading taken when the read that completed
-  // the scan returned. `decode_s`: wall time spent framing, parsing and
+  // `arrival`: no later than the scan's last bytes arrived (see above). `decode_s`: wall time spent framing, parsing and
   // assembling the packets of this scan (the pipeline's decode stage).
   using ScanCallback = std::function<void(perception::LaserScan scan, MonoTime arrival, double decode_s)>;
   // Called on every phase change and about once a second while streaming.

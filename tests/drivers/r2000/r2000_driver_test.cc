@@ -54,10 +54,12 @@ class DriverHarness {
         [this](perception::LaserScan s, MonoTime arrival, double /*decode_s*/) {
           const MonoTime called = clock->Monotonic();
           if (on_scan) on_scan();
+          const MonoTime returned = clock->Monotonic();
           legd::MutexLock l(&mu);
           scans.push_back(std::move(s));
           arrivals.push_back(arrival);
           called_at.push_back(called);
+          returned_at.push_back(returned);
         },
         nullptr);
     driver->Start();
@@ -104,6 +106,7 @@ class DriverHarness {
   std::vector<perception::LaserScan> scans ABSL_GUARDED_BY(mu);
   std::vector<MonoTime> arrivals ABSL_GUARDED_BY(mu);   // as the driver stamped them
   std::vector<MonoTime> called_at ABSL_GUARDED_BY(mu);  // the clock as each callback began
+  std::vector<MonoTime> returned_at ABSL_GUARDED_BY(mu);  // and as it returned
 };
 
 struct FaultCase {
@@ -359,6 +362,29 @@ TEST(R2000DriverTest, ScansCompletedByOneReadShareItsArrival) {
     shared += h.arrivals[i] == h.arrivals[i - 1];
   }
   EXPECT_GT(shared, 0) << "no two scans came in one read";
+}
+
+// Every tenth scan the callback (the pipeline, on the reader's thread)
+// takes 80 ms, three scan periods: the next scan's bytes wait in the socket
+// meanwhile. Its arrival is no later than the slow callback's start - it
+// came some time after the socket was last seen empty - not the moment
+// the reader got back to it, after the callback returned.
+TEST(R2000DriverTest, BytesThatWaitedForThePipelineAreDatedNoLaterThanTheyArrived) {
+  DriverHarness h;
+  int calls = 0;
+  h.on_scan = [&calls] {
+    if (++calls % 10 == 0) absl::SleepFor(absl::Milliseconds(80));  // scans come every 25 ms
+  };
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(45)) << h.driver->state().last_error;
+  h.driver->Stop();
+  legd::MutexLock l(&h.mu);
+  int checked = 0;
+  for (size_t k = 9; k + 1 < h.arrivals.size(); k += 10) {
+    EXPECT_LT(h.arrivals[k + 1], h.returned_at[k]) << "the scan after slow callback " << k;
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
 }
 
 // The driver's timeouts run on the clock it was given, and on its
