@@ -26,7 +26,7 @@ legd::v1::FollowingControllerConfig Defaults() {
 absl::Time T(double s) { return absl::UnixEpoch() + absl::Seconds(s); }
 
 // The room scan with the beams within 3° of straight ahead cut at 0.47 m.
-legd::perception::LaserScan PostAhead() {
+legd::LaserScan PostAhead() {
   auto scan = legd::bench::SyntheticR2000Scan(3600, 1);
   for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const double a = std::remainder(scan.angle_min_rad + i * scan.angle_increment_rad, 2 * M_PI);

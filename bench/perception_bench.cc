@@ -22,7 +22,7 @@
 
 namespace {
 
-using legd::perception::LaserScan;
+using legd::LaserScan;
 
 std::string Env(const char* name, const char* fallback) {
   const char* v = std::getenv(name);

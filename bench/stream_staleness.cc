@@ -14,7 +14,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/strings/str_format.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
@@ -137,7 +137,7 @@ int Main() {
   }
   std::atomic<bool> stop{false};
   std::thread publisher([&] {
-    perception::LaserScan scan;
+    LaserScan scan;
     scan.angle_min_rad = -M_PI;
     scan.angle_increment_rad = 2 * M_PI / beams;
     scan.range_max_m = 30;

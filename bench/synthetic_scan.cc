@@ -32,7 +32,7 @@ double HitRoom(double dx, double dy, double x0, double x1, double y0, double y1)
 
 }  // namespace
 
-perception::LaserScan SyntheticR2000Scan(int samples, uint64_t seed) {
+LaserScan SyntheticR2000Scan(int samples, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> noise(0, 0.01);
@@ -51,7 +51,7 @@ perception::LaserScan SyntheticR2000Scan(int samples, uint64_t seed) {
     const auto [x, y] = place(0.8, 6.0);
     objects.push_back({x, y, 0.015 + 0.185 * u(rng)});
   }
-  perception::LaserScan s;
+  LaserScan s;
   s.angle_min_rad = -M_PI;
   s.angle_increment_rad = 2 * M_PI / samples;
   s.range_min_m = 0.05;

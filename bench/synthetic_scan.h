@@ -2,7 +2,7 @@
 
 #include <cstdint>
 
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
 namespace legd::bench {
 
@@ -10,6 +10,6 @@ namespace legd::bench {
 // people (two 6 cm legs each) and 30 clutter objects (chair and table legs,
 // posts, boxes as circles of 1.5-20 cm) at 0.8-6 m, ray-cast exactly with
 // nearest-hit occlusion and 1 cm range noise.
-perception::LaserScan SyntheticR2000Scan(int samples_per_scan, uint64_t seed);
+LaserScan SyntheticR2000Scan(int samples_per_scan, uint64_t seed);
 
 }  // namespace legd::bench

@@ -8,19 +8,15 @@ add_subdirectory(following)
 # the pieces every part of the daemon and the tools share.
 add_library(legd_core STATIC
   common/logging.cc
-  common/realtime_priority.cc
   common/secure_random.cc
-  common/termination_signals.cc
   config/config_loader.cc
   config/config_validator.cc
-  config/host_port.cc
-  config/source_uri.cc
   daemon/component_registry.cc
   metrics/null_registry.cc
 )
 target_include_directories(legd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_core
-  PUBLIC legd_proto absl::status absl::statusor absl::strings absl::synchronization absl::time
+  PUBLIC legd_base legd_proto absl::status absl::statusor absl::strings absl::synchronization absl::time
          spdlog::spdlog
   PRIVATE legd_warnings)
 

@@ -18,7 +18,7 @@
 #include "server/app/exit_codes.h"
 #include "server/app/heartbeat.h"
 #include "server/app/legd_app.h"
-#include "server/common/termination_signals.h"
+#include "base/termination_signals.h"
 #include "server/common/logging.h"
 #include "server/config/config_loader.h"
 

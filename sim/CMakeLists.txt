@@ -10,7 +10,7 @@ add_custom_command(OUTPUT ${_embedded}
 
 add_library(legd_sim STATIC lidar_simulator.cc sim_session.cc walker.cc world.cc)
 target_include_directories(legd_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(legd_sim PUBLIC legd_proto legd_perception legd_evaluation PRIVATE legd_warnings)
+target_link_libraries(legd_sim PUBLIC legd_base legd_proto PRIVATE legd_warnings)
 
 add_library(legd_sim_scenarios STATIC scenario_loader.cc sim_uri.cc ${_embedded})
 target_link_libraries(legd_sim_scenarios PUBLIC legd_proto legd_core absl::statusor

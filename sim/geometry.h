@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "base/rigid2.h"
+
 namespace legd::sim {
 
 struct Vec2 {
@@ -15,10 +17,6 @@ inline Vec2 operator*(double k, Vec2 a) { return {k * a.x, k * a.y}; }
 inline double Dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 inline double Cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 inline double Norm(Vec2 a) { return std::hypot(a.x, a.y); }
-
-struct Pose2 {
-  double x = 0, y = 0, yaw = 0;
-};
 
 // Distance along the ray origin + t·dir (|dir| = 1) to the first hit, or
 // +inf. Hits behind the origin (t <= 0) do not count; a ray starting inside

@@ -62,8 +62,8 @@ SimScan LidarSimulator::Scan(const World& world, int samples) {
   return out;
 }
 
-perception::LaserScan ToLaserScan(const SimScan& scan, uint64_t sequence, double max_range_m) {
-  perception::LaserScan s;
+LaserScan ToLaserScan(const SimScan& scan, uint64_t sequence, double max_range_m) {
+  LaserScan s;
   s.sequence = sequence;
   s.acquisition_time = absl::UnixEpoch() + absl::Seconds(scan.time_s);
   const int n = static_cast<int>(scan.ranges_m.size());

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "legd/v1/scenario.pb.h"
-#include "server/evaluation/clear_mot.h"
-#include "server/perception/laser_scan.h"
+#include "base/scan_frame.h"
+#include "base/laser_scan.h"
 #include "sim/world.h"
 
 namespace legd::sim {
@@ -14,11 +14,11 @@ namespace legd::sim {
 // One simulated scan and what was really there.
 struct SimScan {
   double time_s = 0;
-  Pose2 robot;                     // the sensor in the world frame
+  Rigid2 robot;                     // the sensor in the world frame
   std::vector<float> ranges_m;     // beam i at -π + i·2π/N, counter-clockwise; +inf: no echo within range
   std::vector<float> intensities;  // R2000-like amplitudes, 32..4095
   // People hit by at least min_ground_truth_points beams, in the sensor frame.
-  std::vector<evaluation::MotObject> ground_truth;
+  std::vector<PersonPosition> ground_truth;
 };
 
 // A 2D LiDAR with the R2000's geometry (360°, samples and frequency from the
@@ -42,6 +42,6 @@ class LidarSimulator {
 };
 
 // The scan as the perception pipeline takes it.
-perception::LaserScan ToLaserScan(const SimScan& scan, uint64_t sequence, double max_range_m);
+LaserScan ToLaserScan(const SimScan& scan, uint64_t sequence, double max_range_m);
 
 }  // namespace legd::sim

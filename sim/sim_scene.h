@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "drivers/r2000/emulator/scan_scene.h"
 #include "sim/sim_session.h"
 
@@ -18,8 +18,8 @@ namespace legd::sim {
 class SimScene final : public r2000::ScanSceneInterface {
  public:
   struct Truth {
-    std::vector<evaluation::MotObject> people;  // sensor frame
-    Pose2 robot;                                // world frame
+    std::vector<PersonPosition> people;  // sensor frame
+    Rigid2 robot;                                // world frame
   };
 
   SimScene(const v1::Scenario& scenario, uint32_t seed);

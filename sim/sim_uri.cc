@@ -2,7 +2,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "server/config/source_uri.h"
+#include "base/source_uri.h"
 #include "sim/scenario_loader.h"
 
 namespace legd::sim {

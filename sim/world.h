@@ -25,7 +25,7 @@ class World {
 
   // Wheel speeds the motors command; the robot integrates them.
   void SetWheelSpeeds(double left_mps, double right_mps);
-  Pose2 robot() const { return robot_; }
+  Rigid2 robot() const { return robot_; }
   double track_width() const { return track_width_; }
 
   const std::vector<Walker>& people() const { return people_; }
@@ -53,7 +53,7 @@ class World {
   std::vector<Segment> segments_;
   std::vector<Circle> circles_;
   std::vector<Walker> people_;
-  Pose2 robot_;
+  Rigid2 robot_;
   double track_width_;
   double left_mps_ = 0, right_mps_ = 0;
   double time_ = 0;

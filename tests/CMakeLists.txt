@@ -44,12 +44,12 @@ endfunction()
 legd_test(config_test LABELS unit SOURCES
   server/config/config_loader_test.cc
   server/config/config_validator_test.cc
-  server/config/host_port_test.cc
+  base/host_port_test.cc
   LIBS legd_core)
 legd_test(daemon_parts_test LABELS unit SOURCES
-  server/common/mutex_test.cc
-  server/common/hand_off_thread_test.cc
-  server/common/rigid2_test.cc
+  base/mutex_test.cc
+  base/hand_off_thread_test.cc
+  base/rigid2_test.cc
   server/common/secure_random_test.cc
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc
@@ -265,17 +265,17 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc
     PROTOS streams following_service perception_service)
   legd_fuzzer(config_fuzzer
-    SOURCES server/config/config_loader.cc server/config/config_validator.cc server/config/host_port.cc
+    SOURCES server/config/config_loader.cc server/config/config_validator.cc base/host_port.cc
     PROTOS ${_config_protos})
   legd_fuzzer(scenario_fuzzer
     SOURCES sim/scenario_loader.cc drivers/r2000/scan_settings.cc server/config/config_loader.cc
-      server/config/config_validator.cc server/config/host_port.cc
+      server/config/config_validator.cc base/host_port.cc
     PROTOS ${_config_protos} scenario
     GENERATED ${CMAKE_BINARY_DIR}/sim/embedded_scenarios.cc)
   legd_fuzzer(model_file_fuzzer
     SOURCES server/perception/model_codec.cc server/perception/leg_classifier_factory.cc
       server/perception/geometric_classifier.cc server/perception/cluster_features.cc
-      server/perception/laser_scan.cc server/perception/svdd/density_weight.cc
+      base/laser_scan.cc server/perception/svdd/density_weight.cc
       server/perception/svdd/kernel.cc server/perception/svdd/smo_solver.cc
       server/perception/svdd/svdd_classifier.cc
     PROTOS leg_model perception field_rules)

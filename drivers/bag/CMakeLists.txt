@@ -1,4 +1,4 @@
 add_library(legd_bag STATIC annotated_bag.cc bag_reader.cc bag_writer.cc)
 target_include_directories(legd_bag PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(legd_bag PUBLIC legd_core legd_perception legd_evaluation legd_tracking absl::status absl::statusor absl::time
+target_link_libraries(legd_bag PUBLIC legd_base absl::status absl::statusor absl::time
   PRIVATE legd_rosbag absl::strings legd_warnings)

@@ -10,7 +10,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "drivers/bag/bag_reader.h"
-#include "server/config/source_uri.h"
+#include "base/source_uri.h"
 
 namespace legd::drivers {
 namespace {
@@ -36,7 +36,7 @@ std::optional<Pose2d> Interpolate(const std::vector<StampedPose>& odom, absl::Ti
                          a.pose.yaw + u * WrapAngle(b.pose.yaw - a.pose.yaw)};
 }
 
-tracking::SensorPose Compose(const Pose2d& a, const Pose2d& b) {
+Rigid2 Compose(const Pose2d& a, const Pose2d& b) {
   const double c = std::cos(a.yaw), s = std::sin(a.yaw);
   return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, WrapAngle(a.yaw + b.yaw)};
 }
@@ -63,15 +63,15 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
                                                   const std::string& scan_topic) {
   AnnotatedDataset ds;
   ds.path = path;
-  std::map<std::string, std::vector<AnnotatedFrame>> scans;
+  std::map<std::string, std::vector<ScanFrame>> scans;
   std::map<std::string, std::string> frame_of_topic;
   std::vector<StampedPose> odom;
   std::vector<Transform2d> tfs;
   std::vector<std::pair<absl::Time, PersonRecord>> gt;
   BagVisitor v;
   v.on_scan = [&](const std::string& topic, absl::Time t, const std::string& frame,
-                  perception::LaserScan s) {
-    AnnotatedFrame f;
+                  LaserScan s) {
+    ScanFrame f;
     f.scan = std::move(s);
     f.bag_time = t;
     scans[topic].push_back(std::move(f));
@@ -125,7 +125,7 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   for (auto& f : ds.frames) f.annotated = !gt.empty();
   for (const auto& [t, p] : gt) {
     auto it = std::upper_bound(ds.frames.begin(), ds.frames.end(), t,
-                               [](absl::Time x, const AnnotatedFrame& f) { return x < f.bag_time; });
+                               [](absl::Time x, const ScanFrame& f) { return x < f.bag_time; });
     if (it == ds.frames.begin()) continue;  // before the first scan: belongs to none
     (it - 1)->ground_truth.push_back({static_cast<int64_t>(p.id), p.x, p.y});
   }

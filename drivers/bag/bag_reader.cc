@@ -39,7 +39,7 @@ absl::Status ReadBag(const std::string& path, const std::vector<std::string>& to
       const absl::Time t = ToAbsl(m.getTime());
       if (auto scan = m.instantiate<sensor_msgs::LaserScan>(); scan != nullptr) {
         if (!visitor.on_scan) continue;
-        perception::LaserScan s;
+        LaserScan s;
         s.sequence = scan->header.seq;
         s.acquisition_time = ToAbsl(scan->header.stamp);
         s.angle_min_rad = scan->angle_min;

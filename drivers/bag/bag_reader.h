@@ -6,7 +6,7 @@
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
 namespace legd::drivers {
 
@@ -42,7 +42,7 @@ struct PersonRecord {
 // topic and the bag (record) time; unset callbacks skip their type.
 struct BagVisitor {
   std::function<void(const std::string& topic, absl::Time bag_time, const std::string& frame_id,
-                     perception::LaserScan scan)>
+                     LaserScan scan)>
       on_scan;
   std::function<void(const std::string& topic, absl::Time bag_time,
                      const std::vector<Position2d>& poses)>

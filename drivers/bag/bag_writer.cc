@@ -82,7 +82,7 @@ absl::StatusOr<std::unique_ptr<AnnotatedBagWriter>> AnnotatedBagWriter::Open(con
   return w;
 }
 
-absl::Status AnnotatedBagWriter::Write(const AnnotatedFrame& f) {
+absl::Status AnnotatedBagWriter::Write(const ScanFrame& f) {
   if (bag_ == nullptr) return absl::FailedPreconditionError(absl::StrCat(path_, " is closed"));
   try {
     if (!wrote_tf_) {

@@ -26,7 +26,7 @@ class AnnotatedBagWriter {
                                                                   double scan_period_s);
   ~AnnotatedBagWriter();
 
-  absl::Status Write(const AnnotatedFrame& frame);
+  absl::Status Write(const ScanFrame& frame);
   // Flushes and closes; also done by the destructor (errors lost there).
   absl::Status Close();
 

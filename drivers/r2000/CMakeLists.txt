@@ -2,7 +2,7 @@
 add_library(legd_r2000 STATIC capture_file.cc packet_check.cc scan_assembler.cc scan_packet.cc scan_status.cc
   stream_framer.cc)
 target_include_directories(legd_r2000 PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(legd_r2000 PUBLIC legd_perception absl::statusor absl::span
+target_link_libraries(legd_r2000 PUBLIC legd_base absl::statusor absl::span
   PRIVATE absl::strings absl::str_format legd_warnings)
 
 # PFSDP replies and the sensor's scan settings: pure, shared by driver and emulator.
@@ -24,7 +24,7 @@ target_link_libraries(legd_r2000_emulator
   PRIVATE civetweb::civetweb absl::strings legd_warnings)
 
 add_executable(r2000-emulator emulator/r2000_emulator_main.cc)
-target_link_libraries(r2000-emulator PRIVATE legd_r2000_emulator legd_sim_device legd_sim_scenarios legd_core absl::flags
+target_link_libraries(r2000-emulator PRIVATE legd_r2000_emulator legd_sim_device legd_sim_scenarios legd_base absl::flags
   absl::flags_parse absl::flags_usage legd_warnings)
 
 # The live driver: PFSDP over libcurl, scan data over TCP or UDP.
@@ -39,5 +39,5 @@ add_library(legd_r2000_driver STATIC
   watchdog_feeder.cc
 )
 target_link_libraries(legd_r2000_driver
-  PUBLIC legd_r2000 legd_r2000_protocol legd_net legd_core absl::synchronization absl::time
+  PUBLIC legd_r2000 legd_r2000_protocol legd_net legd_base absl::synchronization absl::time
   PRIVATE CURL::libcurl absl::strings legd_warnings)

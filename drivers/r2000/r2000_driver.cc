@@ -13,7 +13,7 @@
 #include "absl/strings/str_cat.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/pfsdp_client.h"
-#include "server/common/realtime_priority.h"
+#include "base/realtime_priority.h"
 #include "drivers/r2000/scan_settings.h"
 
 namespace legd::r2000 {
@@ -299,7 +299,7 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
       } else {
         auto decode_start = std::chrono::steady_clock::now();
         stream.Add(absl::MakeConstSpan(buf.data(), static_cast<size_t>(r.bytes)), r.wall,
-                   [&](perception::LaserScan scan) {
+                   [&](LaserScan scan) {
                      Account(before, stream, foreign);
                      CountScan(r.arrival);
                      last_scan = r.arrival;

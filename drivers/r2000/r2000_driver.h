@@ -18,9 +18,9 @@
 #include "drivers/r2000/scan_rate_meter.h"
 #include "drivers/r2000/scan_stream.h"
 #include "drivers/r2000/watchdog_feeder.h"
-#include "server/common/clock.h"
-#include "server/common/mutex.h"
-#include "server/perception/laser_scan.h"
+#include "base/clock.h"
+#include "base/mutex.h"
+#include "base/laser_scan.h"
 
 namespace legd::r2000 {
 
@@ -63,7 +63,7 @@ class R2000Driver {
   };
   // `arrival`: no later than the scan's last bytes arrived (see above). `decode_s`: wall time spent framing, parsing and
   // assembling the packets of this scan (the pipeline's decode stage).
-  using ScanCallback = std::function<void(perception::LaserScan scan, MonoTime arrival, double decode_s)>;
+  using ScanCallback = std::function<void(LaserScan scan, MonoTime arrival, double decode_s)>;
   // Called on every phase change and about once a second while streaming.
   using StateCallback = std::function<void(const State& state)>;
 

@@ -2,7 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "drivers/r2000/scan_settings.h"
-#include "server/config/host_port.h"
+#include "base/host_port.h"
 
 namespace legd::r2000 {
 absl::StatusOr<R2000Options> R2000OptionsFromUri(const SourceUri& uri) {

@@ -6,7 +6,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "drivers/r2000/scan_packet.h"
-#include "server/config/source_uri.h"
+#include "base/source_uri.h"
 
 namespace legd::r2000 {
 

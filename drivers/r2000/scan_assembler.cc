@@ -52,7 +52,7 @@ void ScanAssembler::Begin(Slot* slot, const ScanPacket& p, absl::Time t) {
   slot->lo_time = t;
 }
 
-std::optional<perception::LaserScan> ScanAssembler::GiveUp(Slot* slot) {
+std::optional<LaserScan> ScanAssembler::GiveUp(Slot* slot) {
   ++incomplete_;
   slot->active = false;
   // Joined in the middle (the first scan after start-up, its start never
@@ -63,7 +63,7 @@ std::optional<perception::LaserScan> ScanAssembler::GiveUp(Slot* slot) {
   return Publish(slot);
 }
 
-std::optional<perception::LaserScan> ScanAssembler::Publish(Slot* slot) {
+std::optional<LaserScan> ScanAssembler::Publish(Slot* slot) {
   slot->active = false;
   if (StatusMakesScanUnusable(slot->status)) {
     ++flagged_;
@@ -75,9 +75,9 @@ std::optional<perception::LaserScan> ScanAssembler::Publish(Slot* slot) {
   return Finish(slot);
 }
 
-perception::LaserScan ScanAssembler::Finish(Slot* slot) {
+LaserScan ScanAssembler::Finish(Slot* slot) {
   const PacketHeader& first = slot->first;
-  perception::LaserScan s;
+  LaserScan s;
   s.sequence = first.scan_number;
   // The first beam's time, from the lowest-indexed packet whatever order
   // the packets came in.
@@ -115,7 +115,7 @@ perception::LaserScan ScanAssembler::Finish(Slot* slot) {
   return s;
 }
 
-void ScanAssembler::Keep(std::optional<perception::LaserScan> given_up, std::optional<perception::LaserScan>* out) {
+void ScanAssembler::Keep(std::optional<LaserScan> given_up, std::optional<LaserScan>* out) {
   if (!given_up) return;
   // One packet can end two scans; only one can be returned.
   if (*out) {
@@ -126,7 +126,7 @@ void ScanAssembler::Keep(std::optional<perception::LaserScan> given_up, std::opt
 }
 
 ScanAssembler::Slot* ScanAssembler::SlotFor(const ScanPacket& p, absl::Time t,
-                                            std::optional<perception::LaserScan>* out) {
+                                            std::optional<LaserScan>* out) {
   const PacketHeader& h = p.header;
   for (Slot& s : slots_) {
     if (!s.active || s.first.scan_number != h.scan_number) continue;
@@ -198,19 +198,19 @@ void ScanAssembler::Place(Slot* slot, const ScanPacket& p, absl::Time t) {
   }
 }
 
-std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p) {
+std::optional<LaserScan> ScanAssembler::Add(const ScanPacket& p) {
   // The sensor's clock (NTP 32.32) as it is.
   return Add(p, absl::UnixEpoch() + absl::Seconds(p.header.timestamp_s()));
 }
 
-std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p, absl::Time t) {
+std::optional<LaserScan> ScanAssembler::Add(const ScanPacket& p, absl::Time t) {
   const PacketHeader& h = p.header;
   if (!Matches(h)) return std::nullopt;
   if (static_cast<size_t>(h.first_index) + p.distance_mm.size() > h.num_points_scan) {
     ++rejected_;
     return std::nullopt;
   }
-  std::optional<perception::LaserScan> out;
+  std::optional<LaserScan> out;
   Slot* slot = SlotFor(p, t, &out);
   if (slot == nullptr) {
     ++rejected_;
@@ -221,7 +221,7 @@ std::optional<perception::LaserScan> ScanAssembler::Add(const ScanPacket& p, abs
     ++complete_;
     // A partial scan given up by this packet is dropped in favour of the
     // complete one.
-    std::optional<perception::LaserScan> complete = Publish(slot);
+    std::optional<LaserScan> complete = Publish(slot);
     if (!complete) return out;
     if (out) ++rejected_;
     return complete;

@@ -8,7 +8,7 @@
 
 #include "drivers/r2000/packet_check.h"
 #include "drivers/r2000/scan_packet.h"
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
 namespace legd::r2000 {
 
@@ -48,9 +48,9 @@ class ScanAssembler {
 
   // Adds a packet; returns a scan when one completes (or, with
   // publish_incomplete, when a partial one is given up).
-  std::optional<perception::LaserScan> Add(const ScanPacket& packet);
+  std::optional<LaserScan> Add(const ScanPacket& packet);
   // The same, `packet_time` being the time of the packet's first point.
-  std::optional<perception::LaserScan> Add(const ScanPacket& packet, absl::Time packet_time);
+  std::optional<LaserScan> Add(const ScanPacket& packet, absl::Time packet_time);
 
   uint64_t complete_scans() const { return complete_; }
   // Given up before all their points came (including the partial scan
@@ -96,13 +96,13 @@ class ScanAssembler {
   bool Matches(const PacketHeader& h);
   // The slot `p` belongs in, beginning a scan if need be; a scan given up
   // on the way goes to `given_up`. Null for a late packet.
-  Slot* SlotFor(const ScanPacket& p, absl::Time t, std::optional<perception::LaserScan>* given_up);
-  void Keep(std::optional<perception::LaserScan> given_up, std::optional<perception::LaserScan>* out);
+  Slot* SlotFor(const ScanPacket& p, absl::Time t, std::optional<LaserScan>* given_up);
+  void Keep(std::optional<LaserScan> given_up, std::optional<LaserScan>* out);
   void Begin(Slot* slot, const ScanPacket& p, absl::Time t);
   void Place(Slot* slot, const ScanPacket& p, absl::Time t);
-  std::optional<perception::LaserScan> GiveUp(Slot* slot);
-  std::optional<perception::LaserScan> Publish(Slot* slot);
-  perception::LaserScan Finish(Slot* slot);
+  std::optional<LaserScan> GiveUp(Slot* slot);
+  std::optional<LaserScan> Publish(Slot* slot);
+  LaserScan Finish(Slot* slot);
   uint64_t PacketsFor(size_t points) const;
 
   const NegotiatedSettings settings_;

@@ -3,7 +3,7 @@
 #include <deque>
 
 #include "absl/time/time.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 
 namespace legd::r2000 {
 

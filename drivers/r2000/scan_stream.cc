@@ -34,7 +34,7 @@ void ScanStream::Add(absl::Span<const uint8_t> bytes, absl::Time wall, const OnS
     // (which would date it the size of the step away from its neighbours).
     const double sensor_s = p->header.timestamp_s();
     clock_.Observe(sensor_s, wall);
-    std::optional<perception::LaserScan> scan = assembler_.Add(*p, clock_.ToHost(sensor_s, wall));
+    std::optional<LaserScan> scan = assembler_.Add(*p, clock_.ToHost(sensor_s, wall));
     if (scan) on_scan(std::move(*scan));
   }
 }

@@ -11,7 +11,7 @@
 #include "drivers/r2000/scan_assembler.h"
 #include "drivers/r2000/sensor_clock.h"
 #include "drivers/r2000/stream_framer.h"
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
 namespace legd::r2000 {
 
@@ -35,7 +35,7 @@ class ScanStream {
 
     Counters operator+(const Counters& o) const;
   };
-  using OnScan = std::function<void(perception::LaserScan scan)>;
+  using OnScan = std::function<void(LaserScan scan)>;
 
   ScanStream(NegotiatedSettings settings, bool publish_incomplete)
       : assembler_(settings, publish_incomplete) {}

@@ -4,7 +4,7 @@
 #include <thread>
 
 #include "absl/status/status.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
 
 namespace legd::r2000 {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
 
 namespace legd::roboclaw {

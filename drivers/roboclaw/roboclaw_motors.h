@@ -11,8 +11,8 @@
 #include "absl/time/time.h"
 #include "drivers/motors/motor_interface.h"
 #include "drivers/roboclaw/serial_port.h"
-#include "server/common/clock.h"
-#include "server/config/source_uri.h"
+#include "base/clock.h"
+#include "base/source_uri.h"
 
 namespace legd::roboclaw {
 

@@ -9,7 +9,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 
 namespace legd::roboclaw {
 namespace {

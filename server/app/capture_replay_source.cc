@@ -37,7 +37,7 @@ void CaptureReplaySource::Run() {
       const MonoTime due = start + absl::Seconds(when / options_.rate);
       if (!SleepUntil(due)) return;
       if (auto scan = assembler.Add(p)) {
-        drivers::AnnotatedFrame f;
+        ScanFrame f;
         f.scan = std::move(*scan);
         f.scan.acquisition_time = wall.At(due);
         f.bag_time = f.scan.acquisition_time;

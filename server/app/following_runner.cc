@@ -5,7 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "server/common/realtime_priority.h"
+#include "base/realtime_priority.h"
 #include "server/common/logging.h"
 #include "server/rpc/frame_transform.h"
 
@@ -261,7 +261,7 @@ void FollowingRunner::UpdateHoldLocked() {
   }
 }
 
-void FollowingRunner::OnScan(const drivers::AnnotatedFrame& f, const PipelineOutput& out,
+void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
                              uint64_t scan_sequence, MonoTime arrived) {
   const double yaw = f.sensor_pose ? f.sensor_pose->yaw : 0.0;
   // Data ages from when it arrived on this host, and never from later.
@@ -446,11 +446,11 @@ following::VelocitySetpoint FollowingRunner::CommandNow() const {
   return guard_.Command(clock_->Monotonic(), clock_->Now());
 }
 
-std::optional<tracking::SensorPose> FollowingRunner::OdometryPose() const {
+std::optional<Rigid2> FollowingRunner::OdometryPose() const {
   legd::MutexLock l(&motion_mu_);
   if (!odometry_valid_) return std::nullopt;
   const Rigid2 sensor = Rigid2{odometry_.x(), odometry_.y(), odometry_.yaw()} * sensor_on_base_;
-  return tracking::SensorPose{sensor.x, sensor.y, sensor.yaw};
+  return Rigid2{sensor.x, sensor.y, sensor.yaw};
 }
 
 std::string FollowingRunner::Summary() const {

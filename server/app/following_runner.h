@@ -6,13 +6,13 @@
 #include <string>
 #include <thread>
 
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "drivers/bag/annotated_bag.h"
 #include "drivers/motors/diff_drive_odometry.h"
 #include "drivers/motors/motor_interface.h"
 #include "legd/v1/config.pb.h"
-#include "server/common/hand_off_thread.h"
-#include "server/common/clock.h"
+#include "base/hand_off_thread.h"
+#include "base/clock.h"
 #include "server/daemon/component_registry.h"
 #include "server/following/follower.h"
 #include "server/following/following_listener.h"
@@ -52,9 +52,9 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
 
   // From the scan thread, after the pipeline; `scan_sequence` numbers the
   // scans the daemon processed (the API's scan_sequence); `arrival`: when
-  // the scan arrived on this host (drivers::ArrivalOf), the only time its setpoint
+  // the scan arrived on this host (ArrivalOf), the only time its setpoint
   // ages from.
-  void OnScan(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+  void OnScan(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
               MonoTime arrival);
 
 
@@ -81,7 +81,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // The LiDAR's pose in the odometry frame from wheel odometry (motors with
   // encoders: the base's pose, then the mounting pose), for sources that
   // have no odometry of their own; nullopt otherwise.
-  std::optional<tracking::SensorPose> OdometryPose() const;
+  std::optional<Rigid2> OdometryPose() const;
 
  private:
   struct StopWait {

@@ -5,7 +5,7 @@
 #include <string>
 #include <thread>
 
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
 
 namespace legd {

@@ -21,7 +21,7 @@
 #include "drivers/roboclaw/roboclaw_motors.h"
 #include "absl/strings/match.h"
 #include "server/common/logging.h"
-#include "server/config/source_uri.h"
+#include "base/source_uri.h"
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/proto_enums.h"
 #include "server/web/view_frame.h"
@@ -120,14 +120,14 @@ absl::Status LegdApp::StartSource() {
   };
   auto parsed = ParseSourceUri(uri);
   if (!parsed.ok()) return config_error(parsed.status());
-  ScanSourceInterface::FrameCallback on_frame = [this](const drivers::AnnotatedFrame& f, size_t k) {
+  ScanSourceInterface::FrameCallback on_frame = [this](const ScanFrame& f, size_t k) {
     // A scan is complete by the time it arrives at the latest: a sensor clock
     // mapped a few milliseconds ahead must not make latencies negative.
     const absl::Time arrived = clock_->Now();
-    const MonoTime arrival = drivers::ArrivalOf(f, clock_->Monotonic());
+    const MonoTime arrival = ArrivalOf(f, clock_->Monotonic());
     const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
-    const drivers::AnnotatedFrame* frame = &f;
-    drivers::AnnotatedFrame with_pose;
+    const ScanFrame* frame = &f;
+    ScanFrame with_pose;
     if (!f.sensor_pose && following_ != nullptr) {
       // No odometry from the source: the wheels' own, when they have encoders.
       if (auto pose = following_->OdometryPose()) {
@@ -254,7 +254,7 @@ absl::Status LegdApp::StartWeb() {
   return absl::OkStatus();
 }
 
-void LegdApp::PublishView(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+void LegdApp::PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
                           double latency_s) {
   view_latency_.Add(latency_s);
   if (web_ == nullptr || following_ == nullptr || !web_->WantsFrame()) return;

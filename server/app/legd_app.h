@@ -9,7 +9,7 @@
 #include "server/app/following_runner.h"
 #include "server/app/replay_source.h"
 #include "server/app/scan_processor.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 #include "server/daemon/component_registry.h"
 #include "server/metrics/prometheus/metrics_http_server.h"
 #include "server/metrics/prometheus/prometheus_registry.h"
@@ -60,7 +60,7 @@ class LegdApp final : public StatusProviderInterface {
   absl::Status StartFollowing(ScanSourceInterface* source);
   absl::Status StartWeb();
   // The live view's frame of this scan, when a browser wants one.
-  void PublishView(const drivers::AnnotatedFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+  void PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
                    double latency_s);
 
   const v1::DaemonConfig config_;

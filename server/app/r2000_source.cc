@@ -69,7 +69,7 @@ R2000Source::R2000Source(r2000::R2000Options options, const Clock* clock, metric
                           ->Add({{"stage", "decode"}})),
       driver_(
           std::move(options), clock, std::make_unique<r2000::CurlHttpClient>(),
-          [this](perception::LaserScan scan, MonoTime arrival, double decode_s) {
+          [this](LaserScan scan, MonoTime arrival, double decode_s) {
             OnScan(std::move(scan), arrival, decode_s);
           },
           [this](const State& s) { OnState(s); }) {
@@ -78,9 +78,9 @@ R2000Source::R2000Source(r2000::R2000Options options, const Clock* clock, metric
   }
 }
 
-void R2000Source::OnScan(perception::LaserScan scan, MonoTime arrival, double decode_s) {
+void R2000Source::OnScan(LaserScan scan, MonoTime arrival, double decode_s) {
   decode_latency_->Observe(decode_s);
-  drivers::AnnotatedFrame f;
+  ScanFrame f;
   f.bag_time = scan.acquisition_time;
   f.completed_time = scan.acquisition_time +
                      absl::Seconds(scan.beam_time_offset_s.empty() ? 0.0 : scan.beam_time_offset_s.back());

@@ -6,7 +6,7 @@
 
 #include "drivers/r2000/r2000_driver.h"
 #include "server/app/replay_source.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 #include "server/metrics/metrics.h"
 
 namespace legd {
@@ -20,7 +20,7 @@ class R2000Source final : public ScanSourceInterface {
  public:
   // Fills in what the sensor cannot know (the simulation's ground truth and
   // pose) before a frame goes on; may be null.
-  using Annotator = std::function<void(drivers::AnnotatedFrame* frame)>;
+  using Annotator = std::function<void(ScanFrame* frame)>;
 
   // `label` names the source in its state detail (default r2000://HOST:PORT).
   // `clock` must outlive the source.
@@ -34,7 +34,7 @@ class R2000Source final : public ScanSourceInterface {
 
  private:
   using State = r2000::R2000Driver::State;
-  void OnScan(perception::LaserScan scan, MonoTime arrival, double decode_s);
+  void OnScan(LaserScan scan, MonoTime arrival, double decode_s);
   void OnState(const State& s);
   void ExportCounters(const State& s);
 

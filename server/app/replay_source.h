@@ -4,7 +4,7 @@
 #include <string>
 #include <thread>
 
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
 #include "drivers/bag/annotated_bag.h"
 #include "legd/v1/daemon.pb.h"
@@ -16,7 +16,7 @@ namespace legd {
 // bag, a capture or a live sensor apart.
 class ScanSourceInterface {
  public:
-  using FrameCallback = std::function<void(const drivers::AnnotatedFrame& frame, size_t index)>;
+  using FrameCallback = std::function<void(const ScanFrame& frame, size_t index)>;
   // The "source" component's state and a one-line detail.
   using StateCallback = std::function<void(v1::ComponentState state, const std::string& detail)>;
 

@@ -52,7 +52,7 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   return p;
 }
 
-PipelineOutput ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t index) {
+PipelineOutput ScanProcessor::Process(const ScanFrame& f, size_t index) {
   PipelineOutput out = pipeline_->Process(f.scan, f.sensor_pose);
   segment_latency_->Observe(out.times.segment_s);
   classify_latency_->Observe(out.times.classify_s);
@@ -72,7 +72,7 @@ PipelineOutput ScanProcessor::Process(const drivers::AnnotatedFrame& f, size_t i
   return out;
 }
 
-void ScanProcessor::CountMot(const drivers::AnnotatedFrame& f, size_t index, const PipelineOutput& out) {
+void ScanProcessor::CountMot(const ScanFrame& f, size_t index, const PipelineOutput& out) {
   std::vector<evaluation::MotObject> hyp;
   for (const auto& p : out.people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
   mot_->UpdatePositions(static_cast<int64_t>(index), f.ground_truth, hyp);

@@ -32,7 +32,7 @@ class ScanProcessor {
                                                                metrics::Registry* metrics);
 
   // Returns the pipeline's output for whoever acts on it (following).
-  PipelineOutput Process(const drivers::AnnotatedFrame& frame, size_t index);
+  PipelineOutput Process(const ScanFrame& frame, size_t index);
 
   uint64_t scans() const { return scans_.load(); }
   // Scans per second over the last 20 scans (by their acquisition times).
@@ -49,7 +49,7 @@ class ScanProcessor {
 
  private:
   ScanProcessor() = default;
-  void CountMot(const drivers::AnnotatedFrame& f, size_t index, const PipelineOutput& out);
+  void CountMot(const ScanFrame& f, size_t index, const PipelineOutput& out);
 
   std::unique_ptr<PerceptionPipeline> pipeline_;
   std::string classifier_, model_;

@@ -27,12 +27,12 @@ absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const sim::SimUri& 
   sim::SimScene* scene = s->scene_.get();
   s->source_ = std::make_unique<R2000Source>(
       ro, clock, metrics, std::move(on_frame), std::move(on_state),
-      [scene](drivers::AnnotatedFrame* f) {
+      [scene](ScanFrame* f) {
         // The assembler numbers scans by the packets' scan_number.
         if (auto truth = scene->TruthFor(static_cast<uint16_t>(f->scan.sequence))) {
           f->ground_truth = std::move(truth->people);
           f->annotated = true;
-          f->sensor_pose = tracking::SensorPose{truth->robot.x, truth->robot.y, truth->robot.yaw};
+          f->sensor_pose = Rigid2{truth->robot.x, truth->robot.y, truth->robot.yaw};
         }
       },
       absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed, " (R2000 emulator on 127.0.0.1:",

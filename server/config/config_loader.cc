@@ -11,7 +11,7 @@
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
 #include "server/config/config_validator.h"
-#include "server/config/host_port.h"
+#include "base/host_port.h"
 
 namespace legd {
 namespace {

@@ -6,7 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/descriptor.h"
 #include "legd/v1/field_rules.pb.h"
-#include "server/config/host_port.h"
+#include "base/host_port.h"
 
 namespace legd {
 namespace {

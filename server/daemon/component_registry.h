@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
 #include "legd/v1/daemon.pb.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 #include "server/metrics/metrics.h"
 
 namespace legd {

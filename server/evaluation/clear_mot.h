@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "base/scan_frame.h"
 
 namespace legd::evaluation {
 
@@ -34,11 +35,8 @@ struct MotConventions {
   static MotConventions Leigh2015();
 };
 
-struct MotObject {
-  int64_t id = 0;
-  double x = 0;
-  double y = 0;
-};
+// An object as CLEAR MOT scores it: a ground-truth person or a hypothesis.
+using MotObject = PersonPosition;
 
 enum class MotEventType { kMatch, kSwitch, kTransfer, kAscend, kMigrate, kMiss, kFalsePositive };
 

@@ -13,7 +13,7 @@ Follower::Follower(const v1::FollowingConfig& config, const Rigid2& sensor_on_ba
       lock_on_start_pending_(config.lock().lock_on_start() == v1::LOCK_ON_START_NEAREST) {}
 
 Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
-                                const perception::LaserScan& scan, double sensor_yaw) {
+                                const LaserScan& scan, double sensor_yaw) {
   Output out;
   last_people_ = people;
   last_t_ = t;

@@ -33,7 +33,7 @@ class Follower {
   // `sensor_yaw` is the sensor's heading in the fixed frame (odometry), to
   // take the target's velocity along the line of sight.
   Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
-              const perception::LaserScan& scan, double sensor_yaw);
+              const LaserScan& scan, double sensor_yaw);
 
   // On the latest Step's people, at its time. NOT_FOUND when the track is
   // not a confirmed person there (or, for nearest, nobody is in range).

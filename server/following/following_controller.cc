@@ -92,7 +92,7 @@ VelocitySetpoint FollowingController::Stop(absl::Time t, LimitReason reason) {
   return Make(t, reason);
 }
 
-SweptPath FollowingController::Path(const perception::LaserScan& scan,
+SweptPath FollowingController::Path(const LaserScan& scan,
                                     const std::optional<FollowTarget>& target) const {
   std::optional<std::pair<double, double>> legs;
   if (target) legs = std::make_pair(target->x_m, target->y_m);
@@ -101,7 +101,7 @@ SweptPath FollowingController::Path(const perception::LaserScan& scan,
                    sensor_on_base_);
 }
 
-double FollowingController::FreeDistanceAhead(const perception::LaserScan& scan,
+double FollowingController::FreeDistanceAhead(const LaserScan& scan,
                                               const std::optional<FollowTarget>& target) const {
   return Path(scan, target).FreeLength(0, true);
 }
@@ -112,13 +112,13 @@ double FollowingController::SpeedCap(double free_m, double max_mps) const {
   return std::min(max_mps, max_mps * free_m / cfg_.slow_down_distance_m());
 }
 
-NavigationField FollowingController::Field(const perception::LaserScan& scan, const FollowTarget& target) const {
+NavigationField FollowingController::Field(const LaserScan& scan, const FollowTarget& target) const {
   std::vector<std::pair<double, double>> obstacles;
   // Onto the base (Rigid2::Apply with its sine and cosine taken once: this
   // runs over every point of the scan).
   const Rigid2& m = sensor_on_base_;
   const double c = std::cos(m.yaw), s = std::sin(m.yaw);
-  for (const auto& p : perception::ValidPoints(scan)) {
+  for (const auto& p : ValidPoints(scan)) {
     const double x = m.x + c * p.x - s * p.y, y = m.y + s * p.x + c * p.y;
     if (std::hypot(x - target.x_m, y - target.y_m) > kTargetLegRadiusM) obstacles.emplace_back(x, y);
   }
@@ -235,7 +235,7 @@ std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
 }
 
 VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<FollowTarget>& target,
-                                             const perception::LaserScan& scan) {
+                                             const LaserScan& scan) {
   const double dt = last_ ? std::clamp(absl::ToDoubleSeconds(t - *last_), 0.0, kMaxStepS) : 0.0;
   last_ = t;
   // A turn in place chosen as a detour is carried on while the way forward

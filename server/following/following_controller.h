@@ -6,10 +6,10 @@
 
 #include "absl/time/time.h"
 #include "legd/v1/following.pb.h"
-#include "server/common/rigid2.h"
+#include "base/rigid2.h"
 #include "server/following/navigation_field.h"
 #include "server/following/swept_path.h"
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
 namespace legd::following {
 
@@ -69,7 +69,7 @@ class FollowingController {
 
   // `target` empty: decelerate to a stop within the acceleration limits.
   VelocitySetpoint Update(absl::Time t, const std::optional<FollowTarget>& target,
-                          const perception::LaserScan& scan);
+                          const LaserScan& scan);
   // An immediate zero (e-stop, fault, disabled, shutdown); the model's
   // state resets so motion restarts from rest.
   VelocitySetpoint Stop(absl::Time t, LimitReason reason);
@@ -77,7 +77,7 @@ class FollowingController {
   // Free travel straight ahead before the footprint, widened by the stop
   // margin, touches a scan point, ignoring points within 0.35 m of `target`
   // (its legs). +inf if clear.
-  double FreeDistanceAhead(const perception::LaserScan& scan, const std::optional<FollowTarget>& target) const;
+  double FreeDistanceAhead(const LaserScan& scan, const std::optional<FollowTarget>& target) const;
 
  private:
   struct Detour {
@@ -86,12 +86,12 @@ class FollowingController {
     double turn_rad;  // non-zero: turn in place by this much first
   };
   VelocitySetpoint Make(absl::Time t, LimitReason reason) const;
-  SweptPath Path(const perception::LaserScan& scan, const std::optional<FollowTarget>& target) const;
+  SweptPath Path(const LaserScan& scan, const std::optional<FollowTarget>& target) const;
   // The speed allowed with `free_m` of free path (SweptPath::FreeLength):
   // zero at none, rising linearly over the slow-down distance to `max_mps`.
   double SpeedCap(double free_m, double max_mps) const;
   // The navigation field round the scan's points other than the target's legs.
-  NavigationField Field(const perception::LaserScan& scan, const FollowTarget& target) const;
+  NavigationField Field(const LaserScan& scan, const FollowTarget& target) const;
   // Where the model steers: the target's bearing, or, when something stands
   // between the robot and its place, the way round it.
   // `path` and `field` build the step's swept path and navigation field on

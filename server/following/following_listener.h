@@ -23,7 +23,7 @@ struct LockSnapshot {
   uint64_t scan_sequence = 0;
   absl::Time scan_acquisition_time;
   // The sensor in the fixed frame at that scan (unset without odometry).
-  std::optional<tracking::SensorPose> sensor_pose;
+  std::optional<Rigid2> sensor_pose;
 };
 
 // Where following reports what it does (the API's publish hub). Called

@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "absl/time/time.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 #include "server/following/following_controller.h"
 
 namespace legd::following {

@@ -48,7 +48,7 @@ double ExitDistance(double sx, double sy, double ux, double uy, double c) {
 
 }  // namespace
 
-SweptPath::SweptPath(const perception::LaserScan& scan, double clearance_m, double lookahead_m,
+SweptPath::SweptPath(const LaserScan& scan, double clearance_m, double lookahead_m,
                      std::optional<std::pair<double, double>> ignore, double ignore_radius_m,
                      const Rigid2& sensor_on_base)
     : clearance_m_(clearance_m) {

@@ -4,8 +4,8 @@
 #include <utility>
 #include <vector>
 
-#include "server/common/rigid2.h"
-#include "server/perception/laser_scan.h"
+#include "base/rigid2.h"
+#include "base/laser_scan.h"
 
 namespace legd::following {
 
@@ -24,7 +24,7 @@ class SweptPath {
   // beyond `lookahead_m` of the footprint are dropped. `sensor_on_base`: the
   // LiDAR's mounting pose (robot.sensor_*), which takes scan points into the
   // base frame.
-  SweptPath(const perception::LaserScan& scan, double clearance_m, double lookahead_m,
+  SweptPath(const LaserScan& scan, double clearance_m, double lookahead_m,
             std::optional<std::pair<double, double>> ignore, double ignore_radius_m,
             const Rigid2& sensor_on_base = {});
 

@@ -3,7 +3,6 @@ find_package(ZLIB REQUIRED)
 add_library(legd_perception STATIC
   cluster_features.cc
   geometric_classifier.cc
-  laser_scan.cc
   leg_classifier_factory.cc
   leg_detector.cc
   model_codec.cc
@@ -17,5 +16,5 @@ add_library(legd_perception STATIC
 )
 target_include_directories(legd_perception PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_perception
-  PUBLIC legd_proto Eigen3::Eigen absl::status absl::statusor absl::span absl::time
+  PUBLIC legd_base legd_proto Eigen3::Eigen absl::status absl::statusor absl::span absl::time
   PRIVATE absl::strings ZLIB::ZLIB legd_warnings)

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 #include "server/perception/point_cluster.h"
 
 namespace legd::perception {

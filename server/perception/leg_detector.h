@@ -4,7 +4,7 @@
 
 #include "legd/v1/perception.pb.h"
 #include "server/perception/cluster_features.h"
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 #include "server/perception/leg_classifier_interface.h"
 #include "server/perception/point_cluster.h"
 

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
 namespace legd::perception {
 

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
 namespace legd::perception {
 

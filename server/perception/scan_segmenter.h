@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "legd/v1/perception.pb.h"
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 #include "server/perception/point_cluster.h"
 
 namespace legd::perception {

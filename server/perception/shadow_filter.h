@@ -1,7 +1,7 @@
 #pragma once
 
 #include "legd/v1/perception.pb.h"
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
 namespace legd::perception {
 

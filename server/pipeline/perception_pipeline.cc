@@ -15,20 +15,20 @@ PerceptionPipeline::PerceptionPipeline(const v1::PerceptionConfig& perception,
                                        std::unique_ptr<perception::LegClassifierInterface> classifier)
     : perception_(perception), classifier_(std::move(classifier)), tracker_(tracker) {}
 
-PipelineOutput PerceptionPipeline::Process(const perception::LaserScan& scan,
-                                           const std::optional<tracking::SensorPose>& pose) {
+PipelineOutput PerceptionPipeline::Process(const LaserScan& scan,
+                                           const std::optional<Rigid2>& pose) {
   using Clock = std::chrono::steady_clock;
   PipelineOutput out;
   const auto t0 = Clock::now();
   const int stride = perception::DetectionStride(scan, perception_.detection_angle_increment_rad());
   // A copy only when detection sees something other than the scan itself.
   const bool own = stride > 1 || perception_.shadow_filter().enabled();
-  perception::LaserScan changed;
+  LaserScan changed;
   if (own) {
     changed = stride > 1 ? perception::DecimateScan(scan, stride) : scan;
     perception::RemoveShadowPoints(perception_.shadow_filter(), &changed);
   }
-  const perception::LaserScan& detect_scan = own ? changed : scan;
+  const LaserScan& detect_scan = own ? changed : scan;
   auto segments = perception::SegmentScan(detect_scan, perception_.segmentation());
   const auto ts = Clock::now();
   out.clusters = perception::ClassifyClusters(std::move(segments), detect_scan, *classifier_,

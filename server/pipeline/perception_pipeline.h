@@ -34,8 +34,8 @@ class PerceptionPipeline {
   PerceptionPipeline(const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker,
                      std::unique_ptr<perception::LegClassifierInterface> classifier);
 
-  PipelineOutput Process(const perception::LaserScan& scan,
-                         const std::optional<tracking::SensorPose>& pose);
+  PipelineOutput Process(const LaserScan& scan,
+                         const std::optional<Rigid2>& pose);
 
   const perception::LegClassifierInterface& classifier() const { return *classifier_; }
 

@@ -6,7 +6,7 @@
 #include "absl/status/status.h"
 #include "grpcpp/server_context.h"
 #include "grpcpp/support/server_callback.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 #include "server/rpc/auth_policy.h"
 #include "server/rpc/grpc_status.h"
 #include "server/rpc/stream_limiter.h"

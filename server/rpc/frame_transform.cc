@@ -27,7 +27,7 @@ v1::CoordinateFrame FrameTransform::FromIndex(int index) {
 }
 
 TargetFrame FrameTransform::For(v1::CoordinateFrame frame,
-                                const std::optional<tracking::SensorPose>& sensor) const {
+                                const std::optional<Rigid2>& sensor) const {
   // Sensor yaw in the fixed frame: velocities over ground come in the fixed
   // frame and are turned into the sensor's axes first.
   const double sensor_yaw = sensor ? sensor->yaw : 0.0;
@@ -53,14 +53,14 @@ TargetFrame FrameTransform::For(v1::CoordinateFrame frame,
   return t;
 }
 
-void TargetInSensorFrame(const following::LockStatus& lock, const std::optional<tracking::SensorPose>& sensor,
+void TargetInSensorFrame(const following::LockStatus& lock, const std::optional<Rigid2>& sensor,
                          double* x, double* y) {
   if (lock.state == following::LockState::kLocked) {
     *x = lock.sensor_x;
     *y = lock.sensor_y;
     return;
   }
-  const tracking::SensorPose p = sensor.value_or(tracking::SensorPose{});
+  const Rigid2 p = sensor.value_or(Rigid2{});
   Rigid2{0, 0, -p.yaw}.Rotate(lock.x - p.x, lock.y - p.y, x, y);
 }
 

@@ -5,7 +5,7 @@
 
 #include "legd/v1/config.pb.h"
 #include "legd/v1/streams.pb.h"
-#include "server/common/rigid2.h"
+#include "base/rigid2.h"
 #include "server/following/target_lock.h"
 #include "server/tracking/people_tracker.h"
 
@@ -30,7 +30,7 @@ class FrameTransform {
   // The LiDAR's mounting pose on the base (robot.sensor_*).
   static Rigid2 SensorOnBase(const v1::RobotConfig& robot);
 
-  TargetFrame For(v1::CoordinateFrame frame, const std::optional<tracking::SensorPose>& sensor) const;
+  TargetFrame For(v1::CoordinateFrame frame, const std::optional<Rigid2>& sensor) const;
 
   const std::string& sensor_frame_id() const { return robot_.sensor_frame_id(); }
   const std::string& base_frame_id() const { return robot_.base_frame_id(); }
@@ -46,7 +46,7 @@ class FrameTransform {
 // The locked target in the scan's sensor frame: measured while LOCKED, else
 // the fixed-frame prediction seen from the sensor's pose (none: the fixed
 // frame is the sensor's). For LOCKED and OCCLUDED locks.
-void TargetInSensorFrame(const following::LockStatus& lock, const std::optional<tracking::SensorPose>& sensor,
+void TargetInSensorFrame(const following::LockStatus& lock, const std::optional<Rigid2>& sensor,
                          double* x, double* y);
 
 }  // namespace legd::rpc

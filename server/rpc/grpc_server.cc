@@ -11,7 +11,7 @@
 #include "grpcpp/health_check_service_interface.h"
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
-#include "server/config/host_port.h"
+#include "base/host_port.h"
 
 namespace legd {
 namespace {

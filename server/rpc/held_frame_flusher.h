@@ -4,7 +4,7 @@
 #include <thread>
 
 #include "absl/time/time.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 
 namespace legd::rpc {
 

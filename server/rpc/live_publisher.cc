@@ -24,7 +24,7 @@ void SetHeader(absl::Time acquisition, uint64_t scan_sequence, const std::string
   m->set_frame_id(frame_id);
 }
 
-void BuildScan(const perception::LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
+void BuildScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
                const std::string& frame_id, v1::Scan* m) {
   SetHeader(scan.acquisition_time, scan_sequence, frame_id, m);
   m->set_scan_number(scan_number);
@@ -118,8 +118,8 @@ int LivePublisher::ClusterVariant(v1::CoordinateFrame frame, bool legs_only) {
   return FrameTransform::Index(frame) + (legs_only ? 3 : 0);
 }
 
-void LivePublisher::OnScan(const perception::LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
-                           const std::optional<tracking::SensorPose>& pose, const PipelineOutput& out,
+void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
+                           const std::optional<Rigid2>& pose, const PipelineOutput& out,
                            absl::Time completed) {
   const absl::Time start = clock_->Now();
   scans_.Publish(

@@ -9,7 +9,7 @@
 #include "legd/v1/following.pb.h"
 #include "legd/v1/following_service.pb.h"
 #include "legd/v1/perception_service.pb.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 #include "server/following/following_listener.h"
 #include "server/metrics/metrics.h"
 #include "server/pipeline/perception_pipeline.h"
@@ -35,8 +35,8 @@ class LivePublisher final : public following::FollowingListener {
   // processed (`scan_number`: the source's own counter; `pose`: the sensor
   // in the fixed frame; `completed`: when the scan was complete, on this
   // host's clock, for the end-to-end latency).
-  void OnScan(const perception::LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
-              const std::optional<tracking::SensorPose>& pose, const PipelineOutput& out,
+  void OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
+              const std::optional<Rigid2>& pose, const PipelineOutput& out,
               absl::Time completed);
   void OnTargetLock(const following::LockSnapshot& lock) override;
   void OnSetpoint(const following::VelocitySetpoint& sent) override;

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 
 namespace legd::rpc {
 

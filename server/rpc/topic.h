@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
 #include "google/protobuf/util/time_util.h"
 #include "server/metrics/metrics.h"

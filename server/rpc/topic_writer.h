@@ -6,10 +6,10 @@
 #include <utility>
 
 #include "absl/status/status.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
 #include "grpcpp/support/server_callback.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 #include "server/rpc/grpc_status.h"
 #include "server/rpc/stream_limiter.h"
 #include "server/rpc/topic.h"

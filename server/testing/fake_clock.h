@@ -1,8 +1,8 @@
 #pragma once
 
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
-#include "server/common/clock.h"
+#include "base/clock.h"
 
 namespace legd::testing {
 

@@ -16,12 +16,12 @@ struct Point2 {
   double x, y;
 };
 
-Point2 ToFixed(const SensorPose& p, double x, double y) {
+Point2 ToFixed(const Rigid2& p, double x, double y) {
   const double c = std::cos(p.yaw), s = std::sin(p.yaw);
   return {p.x + c * x - s * y, p.y + s * x + c * y};
 }
 
-Point2 ToSensor(const SensorPose& p, double x, double y) {
+Point2 ToSensor(const Rigid2& p, double x, double y) {
   const double c = std::cos(p.yaw), s = std::sin(p.yaw);
   const double dx = x - p.x, dy = y - p.y;
   return {c * dx + s * dy, -s * dx + c * dy};
@@ -79,8 +79,8 @@ double PeopleTracker::MapLogOdds(double fx, double fy) const {
   return map_.MaxLogOdds(fx, fy, 0.5 * cfg_.map_resolution_m());
 }
 
-bool PeopleTracker::Occluded(double fx, double fy, const perception::LaserScan& scan,
-                             const SensorPose& pose) const {
+bool PeopleTracker::Occluded(double fx, double fy, const LaserScan& scan,
+                             const Rigid2& pose) const {
   const Point2 s = ToSensor(pose, fx, fy);
   const double r = std::hypot(s.x, s.y);
   if (r < 1e-6 || scan.ranges_m.empty() || scan.angle_increment_rad == 0) return false;
@@ -97,10 +97,10 @@ bool PeopleTracker::Occluded(double fx, double fy, const perception::LaserScan& 
   return false;
 }
 
-std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const perception::LaserScan& scan,
+std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const LaserScan& scan,
                                                  const std::vector<LegDetection>& dets,
-                                                 const std::optional<SensorPose>& pose_in) {
-  const SensorPose pose = pose_in.value_or(SensorPose{});
+                                                 const std::optional<Rigid2>& pose_in) {
+  const Rigid2 pose = pose_in.value_or(Rigid2{});
   const double dt = last_time_ ? absl::ToDoubleSeconds(time - *last_time_) : 0.0;
   last_time_ = time;
   for (auto& l : legs_) {
@@ -119,7 +119,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const percepti
 }
 
 void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetection>& dets,
-                                  const SensorPose& pose) {
+                                  const Rigid2& pose) {
   std::vector<Point2> fixed(dets.size());
   for (size_t j = 0; j < dets.size(); ++j) fixed[j] = ToFixed(pose, dets[j].x, dets[j].y);
   const double gate = cfg_.leg_gate_mahalanobis();
@@ -200,8 +200,8 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
   }
 }
 
-void PeopleTracker::DropLostLegs(absl::Time time, const perception::LaserScan& scan,
-                                 const SensorPose& pose) {
+void PeopleTracker::DropLostLegs(absl::Time time, const LaserScan& scan,
+                                 const Rigid2& pose) {
   for (auto& l : legs_) {
     if (l->matched_now) continue;
     const double unseen = absl::ToDoubleSeconds(time - l->last_seen);
@@ -290,8 +290,8 @@ void PeopleTracker::AssignLegsToPeople(absl::Time time) {
   }
 }
 
-void PeopleTracker::UpdatePeople(absl::Time time, const perception::LaserScan& scan,
-                                 const SensorPose& pose) {
+void PeopleTracker::UpdatePeople(absl::Time time, const LaserScan& scan,
+                                 const Rigid2& pose) {
   for (auto& p : people_) {
     // Measured by the legs seen in this scan only: a hidden leg's track
     // coasts on with its own (swing) velocity, and averaging its estimate
@@ -476,8 +476,8 @@ void PeopleTracker::StartStandingPairs(absl::Time time) {
   }
 }
 
-void PeopleTracker::LearnMap(const perception::LaserScan& scan, const std::vector<LegDetection>& dets,
-                             const SensorPose& pose) {
+void PeopleTracker::LearnMap(const LaserScan& scan, const std::vector<LegDetection>& dets,
+                             const Rigid2& pose) {
   std::vector<bool> person_beam(scan.ranges_m.size(), false);
   for (const auto& l : legs_) {
     if (l->owner == 0 || l->detection < 0) continue;
@@ -487,7 +487,7 @@ void PeopleTracker::LearnMap(const perception::LaserScan& scan, const std::vecto
   }
   std::vector<double> xs, ys;
   std::vector<bool> hit;
-  for (const auto& p : perception::ValidPoints(scan)) {
+  for (const auto& p : ValidPoints(scan)) {
     const Point2 f = ToFixed(pose, p.x, p.y);
     xs.push_back(f.x);
     ys.push_back(f.y);
@@ -497,7 +497,7 @@ void PeopleTracker::LearnMap(const perception::LaserScan& scan, const std::vecto
   map_.Integrate(pose.x, pose.y, xs, ys, hit, cfg_.map_max_ray_m());
 }
 
-std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const SensorPose& pose) const {
+std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const Rigid2& pose) const {
   std::vector<TrackedPerson> out;
   for (const auto& p : people_) {
     if (p->updates < static_cast<int>(cfg_.confirm_updates())) continue;

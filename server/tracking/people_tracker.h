@@ -7,18 +7,12 @@
 
 #include "absl/time/time.h"
 #include "legd/v1/tracking.pb.h"
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
+#include "base/rigid2.h"
 #include "server/tracking/constant_velocity_kalman.h"
 #include "server/tracking/occupancy_grid.h"
 
 namespace legd::tracking {
-
-// A planar pose of the sensor in the fixed (odometry) frame.
-struct SensorPose {
-  double x = 0;
-  double y = 0;
-  double yaw = 0;
-};
 
 // One classified cluster of this scan, in the sensor frame.
 struct LegDetection {
@@ -54,9 +48,9 @@ class PeopleTracker {
   // One scan. `pose` is the sensor in the fixed frame (from odometry); without
   // it the sensor frame is taken as fixed. Returns the people to report
   // (confirmed and occluded; tentative ones are kept internal).
-  std::vector<TrackedPerson> Update(absl::Time time, const perception::LaserScan& scan,
+  std::vector<TrackedPerson> Update(absl::Time time, const LaserScan& scan,
                                     const std::vector<LegDetection>& detections,
-                                    const std::optional<SensorPose>& pose);
+                                    const std::optional<Rigid2>& pose);
 
   size_t num_leg_tracks() const;
   size_t num_people() const;
@@ -64,21 +58,21 @@ class PeopleTracker {
  private:
   struct LegTrack;
   struct Person;
-  bool Occluded(double fx, double fy, const perception::LaserScan& scan,
-                const SensorPose& pose) const;
+  bool Occluded(double fx, double fy, const LaserScan& scan,
+                const Rigid2& pose) const;
   // The local map's log-odds around a fixed-frame point (its cell and the
   // neighbours within half a cell).
   double MapLogOdds(double fx, double fy) const;
 
   // The steps of Update, in order (docs/tracking.md).
   // 1. Clusters to leg tracks (new tracks for the rest).
-  void AssociateLegs(absl::Time time, const std::vector<LegDetection>& dets, const SensorPose& pose);
+  void AssociateLegs(absl::Time time, const std::vector<LegDetection>& dets, const Rigid2& pose);
   // 2. Leg tracks unseen too long go.
-  void DropLostLegs(absl::Time time, const perception::LaserScan& scan, const SensorPose& pose);
+  void DropLostLegs(absl::Time time, const LaserScan& scan, const Rigid2& pose);
   // 3. People keep, let go of and adopt legs.
   void AssignLegsToPeople(absl::Time time);
   // 4. People move with their legs; lost ones and duplicates go.
-  void UpdatePeople(absl::Time time, const perception::LaserScan& scan, const SensorPose& pose);
+  void UpdatePeople(absl::Time time, const LaserScan& scan, const Rigid2& pose);
   // 5. New people from free leg tracks with evidence that they are people:
   // pairs that moved or stand in space seen free, standing pairs, single legs.
   void StartPeople(absl::Time time);
@@ -90,10 +84,10 @@ class PeopleTracker {
   // Pairs of `legs` at most `max_d` apart, closest first.
   static std::vector<LegPair> ClosePairs(const std::vector<LegTrack*>& legs, double max_d);
   // 6. The occupancy map learns from the scan, except from people's legs.
-  void LearnMap(const perception::LaserScan& scan, const std::vector<LegDetection>& dets,
-                const SensorPose& pose);
+  void LearnMap(const LaserScan& scan, const std::vector<LegDetection>& dets,
+                const Rigid2& pose);
   // 7. The people to report.
-  std::vector<TrackedPerson> Report(absl::Time time, const SensorPose& pose) const;
+  std::vector<TrackedPerson> Report(absl::Time time, const Rigid2& pose) const;
 
   v1::TrackerConfig cfg_;
   std::optional<absl::Time> last_time_;

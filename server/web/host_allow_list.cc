@@ -4,7 +4,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
-#include "server/config/host_port.h"
+#include "base/host_port.h"
 
 namespace legd::web {
 namespace {

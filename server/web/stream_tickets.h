@@ -7,8 +7,8 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
-#include "server/common/clock.h"
-#include "server/common/mutex.h"
+#include "base/clock.h"
+#include "base/mutex.h"
 
 namespace legd::web {
 

@@ -16,9 +16,9 @@ namespace legd::web {
 
 // What the live view shows of one scan, gathered by the daemon.
 struct ViewInputs {
-  const perception::LaserScan* scan = nullptr;
+  const LaserScan* scan = nullptr;
   uint64_t scan_sequence = 0;
-  std::optional<tracking::SensorPose> sensor_pose;  // fixed frame
+  std::optional<Rigid2> sensor_pose;  // fixed frame
   const PipelineOutput* out = nullptr;
   following::LockSnapshot lock;
   following::VelocitySetpoint setpoint;

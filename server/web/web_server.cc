@@ -12,7 +12,7 @@
 #include "nlohmann/json.hpp"
 #include "server/common/logging.h"
 #include "server/common/secure_random.h"
-#include "server/config/host_port.h"
+#include "base/host_port.h"
 #include "server/rpc/request_validation.h"
 #include "server/web/plaintext_guard.h"
 

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
-#include "server/common/clock.h"
-#include "server/config/host_port.h"
+#include "base/clock.h"
+#include "base/host_port.h"
 #include "server/metrics/metrics.h"
 #include "server/rpc/auth_policy.h"
 #include "server/rpc/following_control_interface.h"

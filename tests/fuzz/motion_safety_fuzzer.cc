@@ -2,7 +2,7 @@
 // times the input chooses, through the R2000 ScanStream (framer, parser,
 // packet check against the negotiated settings, status flags, assembler,
 // sensor clock), as the live driver runs it; each scan becomes a frame whose arrival the daemon stamps
-// (drivers::ArrivalOf) and whose setpoint - moving, at speeds taken from
+// (ArrivalOf) and whose setpoint - moving, at speeds taken from
 // the input, NaN and infinities included - is offered to the setpoint
 // guard. Meanwhile the wall clock steps by up to a day either way, and
 // e-stops and driver faults come and go. After every piece the guard is
@@ -101,8 +101,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       default: break;
     }
     const absl::Time wall_now = absl::UnixEpoch() + wall_offset + now.since_epoch();
-    stream.Add(absl::MakeConstSpan(data + at, n), wall_now, [&](legd::perception::LaserScan scan) {
-      legd::drivers::AnnotatedFrame f;
+    stream.Add(absl::MakeConstSpan(data + at, n), wall_now, [&](legd::LaserScan scan) {
+      legd::ScanFrame f;
       f.scan = std::move(scan);
       f.completed_time = f.scan.acquisition_time +
                          absl::Seconds(f.scan.beam_time_offset_s.empty() ? 0.0 : f.scan.beam_time_offset_s.back());
@@ -110,7 +110,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       // source stamps nothing and the daemon stamps it on receipt.
       if (choose.Next() % 4 != 0) f.arrival = now;
       f.nominal_scan_period = period;
-      const MonoTime arrival = legd::drivers::ArrivalOf(f, now);
+      const MonoTime arrival = legd::ArrivalOf(f, now);
       VelocitySetpoint s;
       s.time = f.completed_time;
       s.linear_mps = SpeedFrom(choose.Next());

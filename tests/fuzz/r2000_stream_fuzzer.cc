@@ -63,7 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     state = state * 1103515245u + 12345u;
     const size_t n = std::min<size_t>(size - at, 1 + (state >> 16) % 1500);
     wall += absl::Microseconds(state % 30000);
-    stream.Add(absl::MakeConstSpan(data + at, n), wall, [&](legd::perception::LaserScan scan) {
+    stream.Add(absl::MakeConstSpan(data + at, n), wall, [&](legd::LaserScan scan) {
       if (scan.ranges_m.size() != static_cast<size_t>(settings.samples_per_scan)) std::abort();
     });
     at += n;

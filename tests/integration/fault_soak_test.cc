@@ -48,7 +48,7 @@
 #include "gtest/gtest.h"
 #include "legd/v1/following_service.grpc.pb.h"
 #include "legd/v1/perception_service.grpc.pb.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "sim/scenario_loader.h"
 #include "sim/sim_scene.h"
 #include "tests/testing/daemon_process.h"

@@ -18,7 +18,7 @@
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
 #include "gtest/gtest.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/subprocess.h"
 

@@ -21,8 +21,8 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "server/common/mutex.h"
-#include "server/common/rigid2.h"
+#include "base/mutex.h"
+#include "base/rigid2.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/metrics_text.h"
 

@@ -28,7 +28,7 @@ uint32_t NearestPerson(const sim::World& world, sim::Vec2 at) {
 
 // Every simulated person as a confirmed track with its true position and
 // velocity (track id = person id).
-std::vector<tracking::TrackedPerson> TruePeople(const sim::World& world, const sim::Pose2& robot) {
+std::vector<tracking::TrackedPerson> TruePeople(const sim::World& world, const Rigid2& robot) {
   std::vector<tracking::TrackedPerson> out;
   const double c = std::cos(robot.yaw), s = std::sin(robot.yaw);
   for (const auto& p : world.people()) {
@@ -70,7 +70,7 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
   for (int i = 0; i < n; ++i) {
     const sim::SimScan s = session.Next();
     const auto scan = sim::ToLaserScan(s, i, scenario.lidar().max_range_m());
-    auto out = pipeline.Process(scan, tracking::SensorPose{s.robot.x, s.robot.y, s.robot.yaw});
+    auto out = pipeline.Process(scan, Rigid2{s.robot.x, s.robot.y, s.robot.yaw});
     if (ground_truth_people) out.people = TruePeople(session.world(), s.robot);
     const auto f = follower.Step(scan.acquisition_time, out.people, scan, s.robot.yaw);
     for (const auto& e : f.events) r.events.push_back(e);

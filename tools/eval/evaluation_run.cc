@@ -24,7 +24,7 @@ absl::StatusOr<EvalResult> Evaluate(const drivers::AnnotatedDataset& ds,
   evaluation::ClearMotAccumulator acc(protocol.conventions);
   std::vector<double> ms;
   for (int k = first; k < last; ++k) {
-    const drivers::AnnotatedFrame& f = ds.frames[k];
+    const ScanFrame& f = ds.frames[k];
     const PipelineOutput o = pipeline.Process(f.scan, f.sensor_pose);
     const auto& cands = o.clusters;
     const auto& people = o.people;

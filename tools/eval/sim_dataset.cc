@@ -17,10 +17,10 @@ drivers::AnnotatedDataset SimulateDataset(const sim::SimUri& uri) {
   const int scans = static_cast<int>(std::floor(uri.duration_s / session.scan_period_s()));
   for (int i = 0; i < scans; ++i) {
     const sim::SimScan s = session.Next();
-    drivers::AnnotatedFrame f;
+    ScanFrame f;
     f.scan = sim::ToLaserScan(s, static_cast<uint64_t>(i), uri.scenario.lidar().max_range_m());
     f.bag_time = f.scan.acquisition_time;
-    f.sensor_pose = tracking::SensorPose{s.robot.x, s.robot.y, s.robot.yaw};
+    f.sensor_pose = Rigid2{s.robot.x, s.robot.y, s.robot.yaw};
     f.ground_truth = s.ground_truth;
     f.annotated = true;
     ds.ground_truth_records += static_cast<int>(s.ground_truth.size());

@@ -22,7 +22,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
     labels = p;
     have_labels = true;
   };
-  v.on_scan = [&](const std::string&, absl::Time, const std::string&, perception::LaserScan scan) {
+  v.on_scan = [&](const std::string&, absl::Time, const std::string&, LaserScan scan) {
     ++stats->scans;
     if (!have_labels) return;  // a scan without its label array has no ground truth
     have_labels = false;
@@ -64,7 +64,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
   std::vector<LabelledCluster> out;
   drivers::BagVisitor v;
   v.on_scan = [&](const std::string& topic, absl::Time, const std::string&,
-                  perception::LaserScan scan) {
+                  LaserScan scan) {
     int index = 0;
     for (size_t i = 0; i < topics.size(); ++i) {
       if (topics[i] == topic) index = static_cast<int>(i);

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "absl/time/time.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/emulator/packet_generator.h"

@@ -16,7 +16,7 @@
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "sim/sim_scene.h"
 #include "sim/sim_uri.h"
-#include "server/common/termination_signals.h"
+#include "base/termination_signals.h"
 
 ABSL_FLAG(std::string, host, "127.0.0.1", "Address the HTTP command interface and TCP data bind to");
 ABSL_FLAG(int, http_port, 0, "HTTP command port (the device uses 80; 0 picks a free one)");

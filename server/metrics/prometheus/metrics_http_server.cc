@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "prometheus/exposer.h"
-#include "server/config/host_port.h"
+#include "base/host_port.h"
 #include "drivers/net/socket.h"
 
 namespace legd::metrics {

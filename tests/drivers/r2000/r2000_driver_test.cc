@@ -17,7 +17,7 @@
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/r2000/pfsdp_client.h"
 #include "gtest/gtest.h"
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 #include "server/testing/fake_clock.h"
 
 namespace legd::r2000 {
@@ -51,7 +51,7 @@ class DriverHarness {
   void Start() {
     driver = std::make_unique<R2000Driver>(
         options, clock, std::make_unique<CurlHttpClient>(),
-        [this](perception::LaserScan s, MonoTime arrival, double /*decode_s*/) {
+        [this](LaserScan s, MonoTime arrival, double /*decode_s*/) {
           const MonoTime called = clock->Monotonic();
           if (on_scan) on_scan();
           const MonoTime returned = clock->Monotonic();
@@ -103,7 +103,7 @@ class DriverHarness {
   std::function<void()> on_scan;  // runs in the driver's scan callback
   std::unique_ptr<R2000Driver> driver;
   legd::Mutex mu;
-  std::vector<perception::LaserScan> scans ABSL_GUARDED_BY(mu);
+  std::vector<LaserScan> scans ABSL_GUARDED_BY(mu);
   std::vector<MonoTime> arrivals ABSL_GUARDED_BY(mu);   // as the driver stamped them
   std::vector<MonoTime> called_at ABSL_GUARDED_BY(mu);  // the clock as each callback began
   std::vector<MonoTime> returned_at ABSL_GUARDED_BY(mu);  // and as it returned

@@ -191,7 +191,7 @@ TEST(R2000FramerTest, ResynchronisesAfterGarbageAndTornWrites) {
 TEST(R2000AssemblerTest, BuildsTheFullScanFromSixteenPackets) {
   const auto raw = ReadCapture("dump_r2000_C_large.txt");
   ScanAssembler a(kCaptureSettings);
-  std::vector<perception::LaserScan> scans;
+  std::vector<LaserScan> scans;
   for (const auto& r : raw) {
     if (auto s = a.Add(*ParseScanPacket(r))) scans.push_back(*s);
   }
@@ -226,7 +226,7 @@ TEST(R2000AssemblerTest, LossDropsTheScanOrPublishesItWithNaN) {
   lossy.push_back(next);
   for (bool publish : {false, true}) {
     ScanAssembler a(kCaptureSettings, publish);
-    std::optional<perception::LaserScan> got;
+    std::optional<LaserScan> got;
     for (const auto& p : lossy) {
       if (auto s = a.Add(p)) got = s;
     }
@@ -249,7 +249,7 @@ TEST(R2000AssemblerTest, PacketsOfOneScanInAnyOrder) {
   while (packets[start].header.packet_number != 1) ++start;
   std::vector<ScanPacket> scan(packets.begin() + start, packets.begin() + start + 16);
   ScanAssembler in_order(kCaptureSettings);
-  std::optional<perception::LaserScan> expected;
+  std::optional<LaserScan> expected;
   for (const auto& p : scan) {
     if (auto s = in_order.Add(p)) expected = s;
   }
@@ -257,7 +257,7 @@ TEST(R2000AssemblerTest, PacketsOfOneScanInAnyOrder) {
   std::mt19937 rng(5);
   std::shuffle(scan.begin(), scan.end(), rng);
   ScanAssembler a(kCaptureSettings);
-  std::optional<perception::LaserScan> got;
+  std::optional<LaserScan> got;
   for (const auto& p : scan) {
     if (auto s = a.Add(p)) got = s;
   }

@@ -58,8 +58,8 @@ std::string FlagsName(const ::testing::TestParamInfo<uint32_t>& info) {
   return name;
 }
 
-std::vector<perception::LaserScan> Assemble(ScanAssembler* a, const std::vector<ScanPacket>& packets) {
-  std::vector<perception::LaserScan> out;
+std::vector<LaserScan> Assemble(ScanAssembler* a, const std::vector<ScanPacket>& packets) {
+  std::vector<LaserScan> out;
   for (const ScanPacket& p : packets) {
     if (auto s = a->Add(p)) out.push_back(std::move(*s));
   }

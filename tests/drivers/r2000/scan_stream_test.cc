@@ -29,12 +29,12 @@ TEST(ScanStreamTest, TheCaptureInAnyPiecesGivesItsWholeScan) {
   std::mt19937 rng(3);
   for (int trial = 0; trial < 5; ++trial) {
     ScanStream stream(kCaptureSettings, /*publish_incomplete=*/false);
-    std::vector<perception::LaserScan> scans;
+    std::vector<LaserScan> scans;
     std::uniform_int_distribution<size_t> piece(1, 5000);
     for (size_t at = 0; at < bytes.size();) {
       const size_t n = std::min(piece(rng), bytes.size() - at);
       stream.Add(absl::MakeConstSpan(bytes.data() + at, n), kWall,
-                 [&](perception::LaserScan s) { scans.push_back(std::move(s)); });
+                 [&](LaserScan s) { scans.push_back(std::move(s)); });
       at += n;
     }
     ASSERT_EQ(scans.size(), 1u) << "scan 0 whole; scan 1 has 4 of its 16 packets";
@@ -52,10 +52,10 @@ TEST(ScanStreamTest, ScanTimeIsTheFirstBeamOnTheHostsWallClock) {
   const auto packets = testing::ReadCapturePackets("dump_r2000_C_large.txt");
   const double t0 = packets[0].header.timestamp_s();
   ScanStream stream(kCaptureSettings, false);
-  std::vector<perception::LaserScan> scans;
+  std::vector<LaserScan> scans;
   for (size_t i = 0; i < raw.size(); ++i) {
     const absl::Time read = kWall + absl::Seconds(packets[i].header.timestamp_s() - t0) + absl::Milliseconds(2);
-    stream.Add(raw[i], read, [&](perception::LaserScan s) { scans.push_back(std::move(s)); });
+    stream.Add(raw[i], read, [&](LaserScan s) { scans.push_back(std::move(s)); });
   }
   ASSERT_EQ(scans.size(), 1u);
   EXPECT_LT(absl::AbsDuration(scans[0].acquisition_time - (kWall + absl::Milliseconds(2))), absl::Microseconds(1));
@@ -65,7 +65,7 @@ TEST(ScanStreamTest, PacketsOfOtherSettingsAndGarbageAreCounted) {
   const auto raw = ReadCapture("dump_r2000_C_large.txt");
   ScanStream at_50_hz({50, kCaptureSettings.samples_per_scan}, false);
   int scans = 0;
-  const auto count = [&](perception::LaserScan) { ++scans; };
+  const auto count = [&](LaserScan) { ++scans; };
   at_50_hz.Add(Concatenated(raw), kWall, count);
   EXPECT_EQ(scans, 0);
   EXPECT_EQ(at_50_hz.counters().mismatched_packets, raw.size());
@@ -89,7 +89,7 @@ TEST(ScanStreamTest, FlagsAndWarningsReadByName) {
   const auto add = [&](const ScanPacket& p) {
     const std::string b = EncodeScanPacket(p);
     stream.Add(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(b.data()), b.size()), kWall,
-               [&](perception::LaserScan) { ++scans; });
+               [&](LaserScan) { ++scans; });
   };
   for (const auto& p : packets) add(p);
   EXPECT_EQ(scans, 0);
@@ -131,7 +131,7 @@ std::vector<absl::Time> ScanTimesAcrossASensorClockStep(double step_s) {
       }
       const std::string bytes = EncodeScanPacket(packets[k]);
       stream.Add(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()), read,
-                 [&](perception::LaserScan s) { times.push_back(s.acquisition_time); });
+                 [&](LaserScan s) { times.push_back(s.acquisition_time); });
     }
   }
   return times;

@@ -259,7 +259,7 @@ class FreshnessTest : public ::testing::Test {
   std::unique_ptr<FollowingRunner> runner_;
   tracking::TrackedPerson person_;
   PipelineOutput out_;
-  drivers::AnnotatedFrame frame_;
+  ScanFrame frame_;
   uint64_t sequence_ = 0;
 };
 

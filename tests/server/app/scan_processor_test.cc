@@ -35,7 +35,7 @@ Processed Process(bool as_live_sensor) {
   Processed run;
   run.scans = ds.frames.size();
   for (size_t k = 0; k < ds.frames.size(); ++k) {
-    drivers::AnnotatedFrame f = ds.frames[k];
+    ScanFrame f = ds.frames[k];
     if (as_live_sensor) {
       f.ground_truth.clear();
       f.annotated = false;

@@ -31,7 +31,7 @@ double TrackedShare(double detection_increment_rad) {
   int with_gt = 0, tracked = 0;
   for (int i = 0; i < 200; ++i) {  // 10 s
     const sim::SimScan s = session.Next();
-    const auto out = pipeline.Process(sim::ToLaserScan(s, i, 30), tracking::SensorPose{});
+    const auto out = pipeline.Process(sim::ToLaserScan(s, i, 30), Rigid2{});
     if (s.ground_truth.empty() || i < 20) continue;
     ++with_gt;
     for (const auto& p : out.people) {

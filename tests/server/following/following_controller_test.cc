@@ -20,10 +20,10 @@ v1::FollowingControllerConfig Defaults() {
   return c;
 }
 
-perception::LaserScan EmptyScan() { return perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360); }
+LaserScan EmptyScan() { return perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360); }
 
 // A wall across the robot's path at x = distance.
-perception::LaserScan WallAhead(double distance) {
+LaserScan WallAhead(double distance) {
   auto s = EmptyScan();
   for (int i = 0; i < 360; ++i) {
     const double a = s.angle_min_rad + i * s.angle_increment_rad;
@@ -120,7 +120,7 @@ TEST(FollowingControllerTest, SlowsForAndStopsAtAnObstacleButNotForTheTargetsLeg
 
 // Returns at world points, seen from a robot at (rx, ry, yaw) (1° beams,
 // the nearest return per beam).
-perception::LaserScan ScanFrom(double rx, double ry, double yaw, const std::vector<std::pair<double, double>>& world) {
+LaserScan ScanFrom(double rx, double ry, double yaw, const std::vector<std::pair<double, double>>& world) {
   auto s = EmptyScan();
   for (auto [wx, wy] : world) {
     const double dx = wx - rx, dy = wy - ry;

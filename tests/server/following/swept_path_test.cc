@@ -13,8 +13,8 @@ namespace legd::following {
 namespace {
 
 // A full-circle scan (1° beams) with returns at the given points.
-perception::LaserScan ScanOf(const std::vector<std::pair<double, double>>& points) {
-  perception::LaserScan s = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
+LaserScan ScanOf(const std::vector<std::pair<double, double>>& points) {
+  LaserScan s = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
   for (auto [x, y] : points) {
     const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad)) % 360;
     s.ranges_m[beam] = static_cast<float>(std::hypot(x, y));
@@ -68,7 +68,7 @@ TEST(SweptPathTest, ReversingAndTheTargetsLegs) {
   const SweptPath legs(ScanOf({{1.0, 0.05}, {1.0, -0.05}}), kClearance, 5, std::make_pair(1.0, 0.0), 0.35);
   EXPECT_TRUE(std::isinf(legs.FreeLength(0, true)));
   // A scanner that covers only the front half never sees behind.
-  perception::LaserScan front = ScanOf({});
+  LaserScan front = ScanOf({});
   front.angle_min_rad = -M_PI / 2;
   front.angle_increment_rad = M_PI / 180;
   front.ranges_m.assign(181, INFINITY);
@@ -80,7 +80,7 @@ TEST(SweptPathTest, ReversingAndTheTargetsLegs) {
 // free space.
 TEST(SweptPathTest, ABeamWithoutAUsableReturnBlocksMotionTowardsIt) {
   for (const float unknown : {std::nanf(""), 0.01f /* below range_min */, -INFINITY}) {
-    perception::LaserScan s = ScanOf({});
+    LaserScan s = ScanOf({});
     s.ranges_m[180] = unknown;  // straight ahead
     const SweptPath p(s, kClearance, 5, std::nullopt, 0);
     EXPECT_LT(p.FreeLength(0, true), 0.01) << unknown;
@@ -89,7 +89,7 @@ TEST(SweptPathTest, ABeamWithoutAUsableReturnBlocksMotionTowardsIt) {
   }
   // A lost packet's worth of beams (33°) to the front left, from a LiDAR
   // mounted ahead of the base: the robot may not drive into the gap.
-  perception::LaserScan gap = ScanOf({});
+  LaserScan gap = ScanOf({});
   for (int b = 180; b < 213; ++b) gap.ranges_m[b] = std::nanf("");
   const SweptPath p(gap, kClearance, 5, std::nullopt, 0, Rigid2{0.2, 0, 0});
   EXPECT_LT(p.FreeLength(0, true), 0.01);
@@ -112,7 +112,7 @@ TEST(SweptPathTest, TheMountingPoseTakesScanPointsOntoTheBase) {
   EXPECT_NEAR(back.FreeLength(0, false), 1.2 - kClearance, 0.01);
   // A LiDAR that covers only its own front half sees behind the robot when
   // it faces backwards, and not ahead of it.
-  perception::LaserScan half = ScanOf({});
+  LaserScan half = ScanOf({});
   half.angle_min_rad = -M_PI / 2;
   half.angle_increment_rad = M_PI / 180;
   half.ranges_m.assign(181, INFINITY);

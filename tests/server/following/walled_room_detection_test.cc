@@ -36,7 +36,7 @@ double AcceptedLegShare(bool shadow_filter) {
   int legs = 0, accepted = 0;
   for (int i = 0; i < 100; ++i) {  // 5 s
     const sim::SimScan s = session.Next();
-    const auto out = pipeline.Process(sim::ToLaserScan(s, i, 30), tracking::SensorPose{});
+    const auto out = pipeline.Process(sim::ToLaserScan(s, i, 30), Rigid2{});
     sim::Vec2 left, right;
     session.world().people().front().Legs(&left, &right);
     for (const sim::Vec2& leg : {left, right}) {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 #include "server/perception/point_cluster.h"
 
 namespace legd::perception::testing {

@@ -20,7 +20,7 @@ v1::RobotConfig Robot() {
 
 TEST(FrameTransformTest, SensorFrameIsTheIdentity) {
   FrameTransform t(Robot());
-  const TargetFrame f = t.For(v1::FRAME_UNSPECIFIED, tracking::SensorPose{5, 5, 1});
+  const TargetFrame f = t.For(v1::FRAME_UNSPECIFIED, Rigid2{5, 5, 1});
   EXPECT_EQ(f.frame_id, "laser");
   double x, y;
   f.from_sensor.Apply(1, 2, &x, &y);
@@ -41,7 +41,7 @@ TEST(FrameTransformTest, BaseFrameAppliesTheMounting) {
 
 TEST(FrameTransformTest, OdomFrameUsesTheSensorPoseAndVelocitiesStayOverGround) {
   FrameTransform t(Robot());
-  const tracking::SensorPose pose{10, -2, M_PI / 2};
+  const Rigid2 pose{10, -2, M_PI / 2};
   const TargetFrame f = t.For(v1::FRAME_ODOM, pose);
   EXPECT_EQ(f.frame_id, "odom");
   double x, y;

@@ -58,8 +58,8 @@ v1::DaemonConfig Defaults() {
   return c;
 }
 
-perception::LaserScan Scan(int beams) {
-  perception::LaserScan s;
+LaserScan Scan(int beams) {
+  LaserScan s;
   s.acquisition_time = absl::Now();
   s.angle_min_rad = -M_PI;
   s.angle_increment_rad = 2 * M_PI / beams;

@@ -17,7 +17,6 @@
 namespace legd::tracking {
 namespace {
 
-using perception::LaserScan;
 
 struct Walker {
   std::function<std::pair<double, double>(double)> centre;  // position at time t
@@ -460,7 +459,7 @@ TEST(PeopleTrackerTest, EgoMotionKeepsAStaticSceneStatic) {
     s.acquisition_time = absl::FromUnixSeconds(1000) + absl::Milliseconds(100 * k);
     std::vector<LegDetection> dets;
     for (const auto& c : perception::SegmentScan(s, seg)) dets.push_back({c.mean_x, c.mean_y, 0.95, {}});
-    const auto people = tracker.Update(s.acquisition_time, s, dets, SensorPose{sx, 0, 0});
+    const auto people = tracker.Update(s.acquisition_time, s, dets, Rigid2{sx, 0, 0});
     EXPECT_TRUE(people.empty()) << "scan " << k;
   }
 }

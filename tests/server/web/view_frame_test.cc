@@ -36,14 +36,14 @@ class ViewFrameTest : public ::testing::Test {
     in_.scan_sequence = 42;
   }
   v1::DaemonConfig config_;
-  perception::LaserScan scan_;
+  LaserScan scan_;
   PipelineOutput out_;
   ViewInputs in_;
 };
 
 TEST_F(ViewFrameTest, PointsClustersAndTracksAreInTheBaseFrame) {
   // The sensor turned left by 90 degrees in the fixed frame.
-  in_.sensor_pose = tracking::SensorPose{3, 4, M_PI / 2};
+  in_.sensor_pose = Rigid2{3, 4, M_PI / 2};
   const auto j = BuildViewFrame(in_, rpc::FrameTransform(config_.robot()), config_.following());
   EXPECT_EQ(j["scan_sequence"], 42);
   EXPECT_EQ(j["frame_id"], "base_link");

@@ -10,10 +10,10 @@ namespace legd::r2000 {
 namespace {
 
 // Assembled under the settings the packets were made with.
-std::optional<perception::LaserScan> Assemble(const std::vector<ScanPacket>& packets) {
+std::optional<LaserScan> Assemble(const std::vector<ScanPacket>& packets) {
   const PacketHeader& h = packets.at(0).header;
   ScanAssembler a({static_cast<int>(h.scan_frequency_mhz / 1000), h.num_points_scan});
-  std::optional<perception::LaserScan> out;
+  std::optional<LaserScan> out;
   for (const auto& p : packets) {
     // Through the bytes, as on the wire.
     auto parsed = ParseScanPacket(absl::MakeConstSpan(

@@ -6,7 +6,7 @@
 
 #include "absl/time/time.h"
 
-namespace legd::perception {
+namespace legd {
 
 // One 2D LiDAR revolution (or field of view) in the sensor frame: beam i
 // points at angle_min_rad + i * angle_increment_rad (counter-clockwise from
@@ -47,4 +47,4 @@ struct ScanPoint {
 // Every valid return of `scan` in beam order.
 std::vector<ScanPoint> ValidPoints(const LaserScan& scan);
 
-}  // namespace legd::perception
+}  // namespace legd

@@ -7,7 +7,7 @@
 #include <thread>
 #include <utility>
 
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 
 namespace legd {
 

@@ -1,4 +1,4 @@
-#include "server/config/host_port.h"
+#include "base/host_port.h"
 
 #include "gtest/gtest.h"
 

@@ -1,6 +1,6 @@
-#include "server/perception/laser_scan.h"
+#include "base/laser_scan.h"
 
-namespace legd::perception {
+namespace legd {
 
 std::vector<ScanPoint> ValidPoints(const LaserScan& scan) {
   std::vector<ScanPoint> points;
@@ -29,4 +29,4 @@ std::vector<ScanPoint> ValidPoints(const LaserScan& scan) {
   return points;
 }
 
-}  // namespace legd::perception
+}  // namespace legd

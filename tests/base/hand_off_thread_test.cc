@@ -1,4 +1,4 @@
-#include "server/common/hand_off_thread.h"
+#include "base/hand_off_thread.h"
 
 #include <vector>
 

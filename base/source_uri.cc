@@ -1,4 +1,4 @@
-#include "server/config/source_uri.h"
+#include "base/source_uri.h"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "server/common/realtime_priority.h"
+#include "base/realtime_priority.h"
 
 #include <pthread.h>
 #include <sched.h>

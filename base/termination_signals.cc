@@ -1,4 +1,4 @@
-#include "server/common/termination_signals.h"
+#include "base/termination_signals.h"
 
 #include <pthread.h>
 #include <signal.h>

@@ -1,4 +1,4 @@
-#include "server/common/mutex.h"
+#include "base/mutex.h"
 
 #include <atomic>
 #include <thread>

@@ -1,4 +1,4 @@
-#include "server/common/rigid2.h"
+#include "base/rigid2.h"
 
 #include <cmath>
 
