@@ -1,5 +1,6 @@
 add_subdirectory(net)
 add_subdirectory(bag)
 add_subdirectory(r2000)
+add_subdirectory(sick)
 add_subdirectory(motors)
 add_subdirectory(roboclaw)

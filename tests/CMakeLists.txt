@@ -211,6 +211,10 @@ legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/r2000/r2000_driver_test.cc
   drivers/r2000/emulator/r2000_emulator_test.cc
   LIBS legd_r2000_driver legd_r2000_emulator)
+legd_test(sick_test LABELS unit SOURCES
+  drivers/sick/cola_framing_test.cc
+  drivers/sick/lmd_scandata_test.cc
+  LIBS legd_sick nlohmann_json::nlohmann_json)
 
 # libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
 # beside the main build when clang is installed, and run briefly by
