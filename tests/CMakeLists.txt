@@ -214,6 +214,7 @@ legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
 legd_test(sick_test LABELS unit SOURCES
   drivers/sick/cola_framing_test.cc
   drivers/sick/lmd_scandata_test.cc
+  drivers/sick/sopas_commands_test.cc
   LIBS legd_sick nlohmann_json::nlohmann_json)
 
 # libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
