@@ -215,7 +215,15 @@ legd_test(sick_test LABELS unit SOURCES
   drivers/sick/cola_framing_test.cc
   drivers/sick/lmd_scandata_test.cc
   drivers/sick/sopas_commands_test.cc
-  LIBS legd_sick nlohmann_json::nlohmann_json)
+  drivers/sick/device_clock_test.cc
+  drivers/sick/sick_options_test.cc
+  drivers/sick/sick_scan_stream_test.cc
+  drivers/sick/emulator/sick_emulator_test.cc
+  LIBS legd_sick legd_sick_driver legd_sick_emulator nlohmann_json::nlohmann_json)
+# The SICK driver against its emulator over loopback.
+legd_test(sick_driver_test LABELS integration TIMEOUT 300 SOURCES
+  drivers/sick/sick_driver_test.cc
+  LIBS legd_sick_driver legd_sick_emulator)
 
 # libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
 # beside the main build when clang is installed, and run briefly by

@@ -1,5 +1,6 @@
 #include "drivers/sick/sopas_commands.h"
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "drivers/sick/cola_reader.h"
 #include "drivers/sick/cola_writer.h"
@@ -39,6 +40,11 @@ std::string MethodRequest(Dialect dialect, absl::string_view method) {
 
 std::string EventRequest(Dialect dialect, absl::string_view event, bool on) {
   return ColaWriter(dialect, "sEN", event).U8(on ? 1 : 0).payload();
+}
+
+std::string ErrorAnswer(Dialect dialect, uint16_t code) {
+  if (dialect == Dialect::kColaA) return absl::StrCat("sFA ", absl::AsciiStrToUpper(absl::StrCat(absl::Hex(code))));
+  return absl::StrCat("sFA", std::string(1, static_cast<char>(code >> 8)), std::string(1, static_cast<char>(code & 0xFF)));
 }
 
 absl::Status CheckAnswer(const Telegram& t, absl::string_view request_type, absl::string_view name) {

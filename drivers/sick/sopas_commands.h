@@ -29,6 +29,9 @@ std::string ReadRequest(Dialect dialect, absl::string_view variable);  // sRN
 std::string MethodRequest(Dialect dialect, absl::string_view method);  // sMN without arguments
 std::string EventRequest(Dialect dialect, absl::string_view event, bool on);  // sEN <event> 1|0
 
+// An sFA error answer: "sFA A" in CoLa-A, "sFA" + u16 in CoLa-B (§D3).
+std::string ErrorAnswer(Dialect dialect, uint16_t code);
+
 // The answer `t` must be to a request of `request_type` for `name`:
 // the matching answer type (sMA too for a method: accepted, result later)
 // and name. An sFA is the failure of the pending request

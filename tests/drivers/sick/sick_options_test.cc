@@ -1,0 +1,57 @@
+// Driver options: ports per dialect, password hashes per level, and range
+// checks that NaN fails.
+
+#include "drivers/sick/sick_options.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+
+namespace legd::sick {
+namespace {
+
+SickOptions Valid() {
+  SickOptions o;
+  o.host = "192.168.0.1";
+  return o;
+}
+
+TEST(SickOptionsTest, DefaultsAreValidAndPortsFollowTheDialect) {
+  SickOptions o = Valid();
+  EXPECT_TRUE(ValidateSickOptions(o).ok());
+  EXPECT_EQ(EffectivePort(o), 2112);
+  o.dialect = Dialect::kColaA;
+  EXPECT_EQ(EffectivePort(o), 2111);
+  o.port = 2112;  // a TiM answers CoLa-A on 2112 too
+  EXPECT_EQ(EffectivePort(o), 2112);
+  EXPECT_EQ(EffectivePasswordHash(o), 0xF4724744u);
+}
+
+TEST(SickOptionsTest, OutOfRangeAndNanFail) {
+  const auto fails = [](void (*set)(SickOptions*), const char* field) {
+    SickOptions o = Valid();
+    set(&o);
+    const absl::Status s = ValidateSickOptions(o);
+    EXPECT_TRUE(absl::IsInvalidArgument(s)) << field;
+    EXPECT_NE(s.message().find(field), std::string::npos) << s;
+  };
+  fails([](SickOptions* o) { o->range_min_m = std::nan(""); }, "range_min_m");
+  fails([](SickOptions* o) { o->range_max_m = std::nan(""); }, "range_max_m");
+  fails([](SickOptions* o) { o->range_max_m = 0.01; }, "range_max_m");
+  fails([](SickOptions* o) { o->data_timeout = absl::InfiniteDuration(); }, "data_timeout");
+  fails([](SickOptions* o) { o->data_timeout = absl::Milliseconds(1); }, "data_timeout");
+  fails([](SickOptions* o) { o->answer_timeout = absl::ZeroDuration(); }, "answer_timeout");
+  fails([](SickOptions* o) { o->backoff_max = absl::Milliseconds(1); }, "backoff_max");
+  fails([](SickOptions* o) { o->login_level = 7; }, "login_level");
+  fails([](SickOptions* o) { o->login_level = 2; }, "password_hash");
+  fails([](SickOptions* o) { o->host.clear(); }, "host");
+  SickOptions o = Valid();
+  o.login_level = 2;
+  o.password_hash = 0x12345678;
+  EXPECT_TRUE(ValidateSickOptions(o).ok());
+  o.login_level = 0;
+  EXPECT_TRUE(ValidateSickOptions(o).ok());
+}
+
+}  // namespace
+}  // namespace legd::sick
