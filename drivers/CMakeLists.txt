@@ -1,4 +1,5 @@
 add_subdirectory(net)
+add_subdirectory(session)
 add_subdirectory(bag)
 add_subdirectory(r2000)
 add_subdirectory(sick)

@@ -211,6 +211,9 @@ legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/r2000/r2000_driver_test.cc
   drivers/r2000/emulator/r2000_emulator_test.cc
   LIBS legd_r2000_driver legd_r2000_emulator)
+legd_test(driver_session_test LABELS unit SOURCES
+  drivers/session/session_loop_test.cc
+  LIBS legd_driver_session)
 legd_test(sick_test LABELS unit SOURCES
   drivers/sick/cola_framing_test.cc
   drivers/sick/lmd_scandata_test.cc

@@ -98,7 +98,8 @@ R2000Driver::R2000Driver(R2000Options options, const Clock* clock, std::unique_p
       wall_(*clock),
       http_(std::move(http)),
       on_scan_(std::move(on_scan)),
-      on_state_(std::move(on_state)) {}
+      on_state_(std::move(on_state)),
+      loop_(options_.backoff_initial, options_.backoff_max) {}
 
 R2000Driver::~R2000Driver() { Stop(); }
 
@@ -107,21 +108,20 @@ void R2000Driver::Start() {
 }
 
 void R2000Driver::Stop() {
-  {
-    legd::MutexLock l(&mu_);
-    stop_ = true;
-  }
+  loop_.RequestStop();
   if (thread_.joinable()) thread_.join();
 }
 
-bool R2000Driver::stopping() const {
-  legd::MutexLock l(&mu_);
-  return stop_;
-}
+bool R2000Driver::stopping() const { return loop_.stopping(); }
 
 R2000Driver::State R2000Driver::state() const {
-  legd::MutexLock l(&mu_);
-  return state_;
+  State s;
+  {
+    legd::MutexLock l(&mu_);
+    s = state_;
+  }
+  s.sessions = loop_.sessions();
+  return s;
 }
 
 void R2000Driver::Publish() {
@@ -146,22 +146,10 @@ void R2000Driver::Run() {
   // ordinary threads makes them look younger than they are. Below the
   // motion loop (40), above everything ordinary, where allowed.
   (void)RaiseThreadToRealtime(kReaderPriority);
-  absl::Duration backoff = options_.backoff_initial;
-  while (!stopping()) {
-    const uint64_t scans_before = state().scans;
-    {
-      legd::MutexLock l(&mu_);
-      ++state_.sessions;
-    }
-    const absl::Status s = Session();
-    if (stopping()) break;
-    // A session that streamed was a working device; start the back-off over.
-    if (state().scans > scans_before) backoff = options_.backoff_initial;
-    SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
-    legd::MutexLock l(&mu_);
-    mu_.AwaitWithTimeout(absl::Condition(&stop_), backoff);
-    backoff = std::min(backoff * 2, options_.backoff_max);
-  }
+  loop_.Run([this] { return Session(); }, [this] { return state().scans; },
+      [this](const absl::Status& s) {
+        SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
+      });
   SetPhase(Phase::kStopped);
 }
 

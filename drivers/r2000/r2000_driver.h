@@ -18,6 +18,7 @@
 #include "drivers/r2000/scan_rate_meter.h"
 #include "drivers/r2000/scan_stream.h"
 #include "drivers/r2000/watchdog_feeder.h"
+#include "drivers/session/session_loop.h"
 #include "server/common/clock.h"
 #include "server/common/mutex.h"
 #include "server/perception/laser_scan.h"
@@ -104,8 +105,8 @@ class R2000Driver {
   const ScanCallback on_scan_;
   const StateCallback on_state_;
 
+  drivers::SessionLoop loop_;
   mutable legd::Mutex mu_;
-  bool stop_ ABSL_GUARDED_BY(mu_) = false;
   State state_ ABSL_GUARDED_BY(mu_);
   ScanRateMeter rate_ ABSL_GUARDED_BY(mu_);
   std::thread thread_;

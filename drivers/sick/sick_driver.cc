@@ -61,7 +61,8 @@ SickDriver::SickDriver(SickOptions options, const Clock* clock, ScanCallback on_
       clock_(clock),
       wall_(*clock),
       on_scan_(std::move(on_scan)),
-      on_state_(std::move(on_state)) {}
+      on_state_(std::move(on_state)),
+      loop_(options_.backoff_initial, options_.backoff_max) {}
 
 SickDriver::~SickDriver() { Stop(); }
 
@@ -72,21 +73,20 @@ absl::Status SickDriver::Start() {
 }
 
 void SickDriver::Stop() {
-  {
-    legd::MutexLock l(&mu_);
-    stop_ = true;
-  }
+  loop_.RequestStop();
   if (thread_.joinable()) thread_.join();
 }
 
-bool SickDriver::stopping() const {
-  legd::MutexLock l(&mu_);
-  return stop_;
-}
+bool SickDriver::stopping() const { return loop_.stopping(); }
 
 SickDriver::State SickDriver::state() const {
-  legd::MutexLock l(&mu_);
-  return state_;
+  State s;
+  {
+    legd::MutexLock l(&mu_);
+    s = state_;
+  }
+  s.sessions = loop_.sessions();
+  return s;
 }
 
 void SickDriver::Publish() {
@@ -109,22 +109,10 @@ void SickDriver::SetPhase(Phase phase, const std::string& error) {
 void SickDriver::Run() {
   // Scans age from their arrival; see R2000Driver::Run.
   (void)RaiseThreadToRealtime(kReaderPriority);
-  absl::Duration backoff = options_.backoff_initial;
-  while (!stopping()) {
-    const uint64_t scans_before = state().scans;
-    {
-      legd::MutexLock l(&mu_);
-      ++state_.sessions;
-    }
-    const absl::Status s = RunSession();
-    if (stopping()) break;
-    // A session that streamed was a working device; start the back-off over.
-    if (state().scans > scans_before) backoff = options_.backoff_initial;
-    SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
-    legd::MutexLock l(&mu_);
-    mu_.AwaitWithTimeout(absl::Condition(&stop_), backoff);
-    backoff = std::min(backoff * 2, options_.backoff_max);
-  }
+  loop_.Run([this] { return RunSession(); }, [this] { return state().scans; },
+      [this](const absl::Status& s) {
+        SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
+      });
   SetPhase(Phase::kStopped);
 }
 

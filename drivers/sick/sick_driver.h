@@ -12,6 +12,7 @@
 #include "drivers/sick/cola_telegram.h"
 #include "drivers/sick/sick_options.h"
 #include "drivers/sick/sick_scan_stream.h"
+#include "drivers/session/session_loop.h"
 #include "server/common/clock.h"
 #include "server/common/mutex.h"
 #include "server/perception/laser_scan.h"
@@ -90,8 +91,8 @@ class SickDriver {
   const ScanCallback on_scan_;
   const StateCallback on_state_;
 
+  drivers::SessionLoop loop_;
   mutable legd::Mutex mu_;
-  bool stop_ ABSL_GUARDED_BY(mu_) = false;
   State state_ ABSL_GUARDED_BY(mu_);
   r2000::ScanRateMeter rate_ ABSL_GUARDED_BY(mu_);
   std::thread thread_;

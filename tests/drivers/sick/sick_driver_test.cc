@@ -64,6 +64,10 @@ class DriverHarness {
     }
     return false;
   }
+  // Until the latest session error says `text`.
+  bool WaitForError(const std::string& text) {
+    return WaitForState([&](const SickDriver::State& s) { return s.last_error.find(text) != std::string::npos; });
+  }
   size_t count() {
     legd::MutexLock l(&mu);
     return scans.size();
@@ -170,9 +174,7 @@ TEST(SickDriverTest, AStalledStreamIsRestarted) {
   ASSERT_TRUE(h.WaitForState([](const SickDriver::State& s) { return s.sessions >= 2; }));
   EXPECT_NE(h.driver->state().last_error.find("no scan for"), std::string::npos) << h.driver->state().last_error;
   // Stalled, the next session gets no answer either.
-  ASSERT_TRUE(h.WaitForState([](const SickDriver::State& s) {
-    return s.last_error.find("no answer to") != std::string::npos;
-  }));
+  ASSERT_TRUE(h.WaitForError("no answer to"));
   h.emu->SetFaults({});
   const size_t before = h.count();
   ASSERT_TRUE(h.WaitForScans(before + 10));
@@ -188,9 +190,7 @@ TEST(SickDriverTest, AnErrorStatusDropsScans) {
   h.emu->SetFaults(error);
   // The streaming session drops the scans, times out, and the next one
   // finds SCdevicestate 2.
-  ASSERT_TRUE(h.WaitForState([](const SickDriver::State& s) {
-    return s.last_error.find("error state") != std::string::npos;
-  })) << h.driver->state().last_error;
+  ASSERT_TRUE(h.WaitForError("error state")) << h.driver->state().last_error;
   const SickDriver::State s = h.driver->state();
   EXPECT_GT(s.stream.error_scans, 0u);
   EXPECT_EQ(s.device_status, "00 01");
@@ -206,9 +206,7 @@ TEST(SickDriverTest, ARefusedLoginIsReportedAndNoLoginStreams) {
   refuse.refuse_login = true;
   DriverHarness h(Dialect::kColaB, Lms111Model(), refuse);
   h.Start();
-  ASSERT_TRUE(h.WaitForState([](const SickDriver::State& s) {
-    return s.last_error.find("SetAccessMode level 3 refused") != std::string::npos;
-  })) << h.driver->state().last_error;
+  ASSERT_TRUE(h.WaitForError("SetAccessMode level 3 refused")) << h.driver->state().last_error;
   EXPECT_EQ(h.count(), 0u);
   h.driver->Stop();
   // A TiM streams without a login (uos/sick_tim does so).
@@ -222,9 +220,7 @@ TEST(SickDriverTest, TheWrongDialectTimesOut) {
   DriverHarness h(Dialect::kColaB, Lms111Model());
   h.options.dialect = Dialect::kColaA;
   h.Start();
-  ASSERT_TRUE(h.WaitForState([](const SickDriver::State& s) {
-    return s.last_error.find("wrong dialect?") != std::string::npos;
-  })) << h.driver->state().last_error;
+  ASSERT_TRUE(h.WaitForError("wrong dialect?")) << h.driver->state().last_error;
   EXPECT_EQ(h.count(), 0u);
 }
 
