@@ -274,6 +274,10 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
     drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc
     drivers/r2000/sensor_clock.cc server/following/setpoint_guard.cc)
+  legd_fuzzer(sick_stream_fuzzer SOURCES
+    drivers/sick/cola_framing.cc drivers/sick/cola_reader.cc drivers/sick/cola_telegram.cc
+    drivers/sick/cola_writer.cc drivers/sick/lmd_scandata.cc drivers/sick/sopas_commands.cc
+    drivers/sick/sick_scan_stream.cc drivers/sick/device_clock.cc drivers/r2000/sensor_clock.cc)
   legd_fuzzer(pfsdp_reply_fuzzer SOURCES drivers/r2000/pfsdp_reply.cc)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)

@@ -4,6 +4,7 @@ the real R2000 captures from LEGD_DATA_DIR as single packets, whole streams
 and capture files, device replies of every shape the drivers parse, the
 shipped configs, scenarios and models, and API requests."""
 import glob
+import json
 import os
 import shutil
 import sys
@@ -96,6 +97,23 @@ for f in glob.glob(os.path.join(source, "models", "*.legmodel")):
     # 16-byte header: magic, version, length, CRC).
     with open(f, "rb") as src, open(os.path.join(d, os.path.basename(f) + ".payload"), "wb") as dst:
         dst.write(b"\x01" + src.read()[16:])
+# SICK CoLa: the real LMS511 CoLa-B telegram, alone and twice behind junk,
+# every recorded LMS5xx answer in one stream, its payload alone (the
+# fuzzer also decodes the whole input as one payload), and a CoLa-A TiM
+# telegram (device-protocols.md §D6 composite example) framed and bare.
+d = seed_dir("sick_stream_fuzzer")
+with open(os.path.join(data, "sick", "lms511_lmdscandata_cola_b.hex")) as f:
+    frame = bytes.fromhex(f.read().strip())
+open(os.path.join(d, "lms511.frame"), "wb").write(frame)
+open(os.path.join(d, "lms511.stream"), "wb").write(b"junk" + frame + b"\x02\x02" + frame)
+open(os.path.join(d, "lms511.payload"), "wb").write(frame[8:-1])
+with open(os.path.join(data, "sick", "lms5xx_cola_b_answers.json")) as f:
+    answers = json.load(f)
+open(os.path.join(d, "lms5xx.answers"), "wb").write(b"".join(bytes.fromhex(v) for v in answers.values()))
+tim = (b"sSN LMDscandata 1 1 1078AAA 0 0 BFD BFF CFACE0D CFAE156 0 0 1 0 0 5DC A2 0 1 DIST1 3F800000 "
+       b"00000000 FFF92230 D05 3 24B 0 2 1 RSSI1 3F800000 00000000 FFF92230 D05 3 9A 9D 9E 0 1 B not defined 0 0 0")
+open(os.path.join(d, "tim.cola_a"), "wb").write(b"\x02" + tim + b"\x03\x02sAN Run 1\x03\x02sFA A\x03")
+open(os.path.join(d, "tim.payload"), "wb").write(tim)
 # Dictionaries live beside the targets' sources; run-fuzzers finds them here.
 dicts = os.path.join(os.path.dirname(os.path.abspath(out)), "dicts")
 os.makedirs(dicts, exist_ok=True)
