@@ -25,7 +25,9 @@ struct LmdChannel {
 
 struct LmdEncoder {
   uint32_t position = 0;  // ticks
-  uint16_t speed = 0;     // mm/s
+  // mm/s. u16 in device-protocols.md §D6; sick_scan_xd reads it as int16
+  // (◐): kept raw here, nothing uses it.
+  uint16_t speed = 0;
 };
 
 // The decoded `sSN LMDscandata` (or polled `sRA LMDscandata`) telegram, in

@@ -63,7 +63,8 @@ class SickDriver {
   // INVALID_ARGUMENT (and no thread) for options that fail
   // ValidateSickOptions.
   absl::Status Start();
-  // Returns within about 0.1 s.
+  // Returns within about 0.1 s (the poll period), or connect_timeout while
+  // a connection is being made.
   void Stop();
   State state() const;
 

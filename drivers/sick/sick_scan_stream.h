@@ -41,8 +41,12 @@ class SickScanStream {
 
   // The bytes one read returned at `wall` (the host's steady time as a
   // wall time). Scans get acquisition_time from the device's time since
-  // start-up mapped onto `wall`'s clock (◐: that instant is the scan's
-  // first point on the LMS and possibly its end on the TiM, §D6).
+  // start-up mapped onto `wall`'s clock, taken as the scan's first point.
+  // Unconfirmed (✘): SICK's sick_scan_xd comments the field as "the time
+  // at the zero index before the measurement itself starts"
+  // (sick_lmd_scandata_parser.cpp), SICK's TiM5xx document as the end of
+  // the scan (§D6); the captures fit "start" on the LMS.
+
   void Add(absl::Span<const uint8_t> bytes, absl::Time wall, const OnScan& on_scan,
            const OnTelegram& on_other);
 
