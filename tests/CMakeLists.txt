@@ -212,6 +212,22 @@ legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/r2000/r2000_driver_test.cc
   drivers/r2000/emulator/r2000_emulator_test.cc
   LIBS legd_r2000_driver legd_r2000_emulator)
+legd_test(driver_session_test LABELS unit SOURCES
+  drivers/session/session_loop_test.cc
+  LIBS legd_driver_session)
+legd_test(sick_test LABELS unit SOURCES
+  drivers/sick/cola_framing_test.cc
+  drivers/sick/lmd_scandata_test.cc
+  drivers/sick/sopas_commands_test.cc
+  drivers/sick/device_clock_test.cc
+  drivers/sick/sick_options_test.cc
+  drivers/sick/sick_scan_stream_test.cc
+  drivers/sick/emulator/sick_emulator_test.cc
+  LIBS legd_sick legd_sick_driver legd_sick_emulator nlohmann_json::nlohmann_json)
+# The SICK driver against its emulator over loopback.
+legd_test(sick_driver_test LABELS integration TIMEOUT 300 SOURCES
+  drivers/sick/sick_driver_test.cc
+  LIBS legd_sick_driver legd_sick_emulator)
 
 # libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
 # beside the main build when clang is installed, and run briefly by
@@ -259,6 +275,10 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
     drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc
     drivers/r2000/sensor_clock.cc server/following/setpoint_guard.cc)
+  legd_fuzzer(sick_stream_fuzzer SOURCES
+    drivers/sick/cola_framing.cc drivers/sick/cola_reader.cc drivers/sick/cola_telegram.cc
+    drivers/sick/cola_writer.cc drivers/sick/lmd_scandata.cc drivers/sick/sopas_commands.cc
+    drivers/sick/sick_scan_stream.cc drivers/sick/device_clock.cc drivers/r2000/sensor_clock.cc)
   legd_fuzzer(pfsdp_reply_fuzzer SOURCES drivers/r2000/pfsdp_reply.cc)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)

@@ -21,6 +21,7 @@
 #include "base/clock.h"
 #include "base/mutex.h"
 #include "base/laser_scan.h"
+#include "drivers/session/session_loop.h"
 
 namespace legd::r2000 {
 
@@ -105,8 +106,8 @@ class R2000Driver {
   const ScanCallback on_scan_;
   const StateCallback on_state_;
 
+  drivers::SessionLoop loop_;
   mutable legd::Mutex mu_;
-  bool stop_ ABSL_GUARDED_BY(mu_) = false;
   State state_ ABSL_GUARDED_BY(mu_);
   ScanRateMeter rate_ ABSL_GUARDED_BY(mu_);
   std::thread thread_;

@@ -73,7 +73,7 @@ PipelineOutput ScanProcessor::Process(const ScanFrame& f, size_t index) {
 }
 
 void ScanProcessor::CountMot(const ScanFrame& f, size_t index, const PipelineOutput& out) {
-  std::vector<evaluation::MotObject> hyp;
+  std::vector<PersonPosition> hyp;
   for (const auto& p : out.people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
   mot_->UpdatePositions(static_cast<int64_t>(index), f.ground_truth, hyp);
   const evaluation::MotSummary& s = mot_->running();

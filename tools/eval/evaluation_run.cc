@@ -29,7 +29,7 @@ absl::StatusOr<EvalResult> Evaluate(const drivers::AnnotatedDataset& ds,
     const auto& cands = o.clusters;
     const auto& people = o.people;
     ms.push_back(1000.0 * (o.times.detect_s + o.times.track_s));
-    std::vector<evaluation::MotObject> hyp;
+    std::vector<PersonPosition> hyp;
     for (const auto& p : people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
     acc.UpdatePositions(k, f.ground_truth, hyp);
     if (trace != nullptr && (!f.ground_truth.empty() || !hyp.empty())) {
