@@ -211,6 +211,11 @@ legd_test(r2000_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/r2000/r2000_driver_test.cc
   drivers/r2000/emulator/r2000_emulator_test.cc
   LIBS legd_r2000_driver legd_r2000_emulator)
+legd_test(hokuyo_test LABELS unit SOURCES
+  drivers/hokuyo/scip_codec_test.cc
+  drivers/hokuyo/scip_framer_test.cc
+  drivers/hokuyo/scip_reply_test.cc
+  LIBS legd_hokuyo)
 
 # libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
 # beside the main build when clang is installed, and run briefly by
