@@ -215,7 +215,10 @@ legd_test(hokuyo_test LABELS unit SOURCES
   drivers/hokuyo/scip_codec_test.cc
   drivers/hokuyo/scip_framer_test.cc
   drivers/hokuyo/scip_reply_test.cc
-  LIBS legd_hokuyo)
+  drivers/hokuyo/timestamp_unwrapper_test.cc
+  drivers/hokuyo/hokuyo_options_test.cc
+  drivers/hokuyo/hokuyo_stream_test.cc
+  LIBS legd_hokuyo legd_hokuyo_driver legd_hokuyo_emulator)
 
 # libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
 # beside the main build when clang is installed, and run briefly by

@@ -20,6 +20,13 @@ void ScipFramer::Append(absl::Span<const uint8_t> bytes) {
   if (buffered() > kMaxBlock && buf_.find("\n\n", start_) == std::string::npos) Drop(buffered() - 1);
 }
 
+std::string ScipFramer::TakeBuffered() {
+  std::string rest = buf_.substr(start_);
+  buf_.clear();
+  start_ = 0;
+  return rest;
+}
+
 void ScipFramer::Drop(size_t n) {
   ++resyncs_;
   skipped_ += n;

@@ -31,6 +31,8 @@ class ScipFramer {
   uint64_t resyncs() const { return resyncs_; }
   uint64_t skipped_bytes() const { return skipped_; }
   size_t buffered() const { return buf_.size() - start_; }
+  // Everything not yet returned as a block, for whoever reads on.
+  std::string TakeBuffered();
 
  private:
   void Drop(size_t n);

@@ -1,0 +1,258 @@
+#include "drivers/hokuyo/hokuyo_driver.h"
+
+#include <algorithm>
+
+#include "absl/strings/str_cat.h"
+#include "drivers/hokuyo/scip_link.h"
+#include "drivers/net/socket.h"
+#include "server/common/realtime_priority.h"
+
+namespace legd::hokuyo {
+namespace {
+
+constexpr absl::Duration kPoll = absl::Milliseconds(100);
+constexpr int kReaderPriority = 30;  // SCHED_FIFO where allowed, as the R2000 reader
+constexpr absl::Duration kStatePeriod = absl::Seconds(1);
+
+absl::Span<const uint8_t> Bytes(const std::string& s) {
+  return absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(s.data()), s.size());
+}
+
+// A reply that must be "00": anything else is the command's failure,
+// reported with the command (§C2's rule: compare as a string).
+absl::Status ExpectOk(const absl::StatusOr<ScipReply>& reply, absl::string_view command) {
+  if (!reply.ok()) return reply.status();
+  if (reply->status != "00") {
+    return absl::FailedPreconditionError(absl::StrCat(command, " refused with status ", reply->status));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+const char* PhaseName(HokuyoDriver::Phase phase) {
+  switch (phase) {
+    case HokuyoDriver::Phase::kStarting: return "starting";
+    case HokuyoDriver::Phase::kStreaming: return "streaming";
+    case HokuyoDriver::Phase::kReconnecting: return "reconnecting";
+    case HokuyoDriver::Phase::kStopped: return "stopped";
+  }
+  return "?";
+}
+
+absl::StatusOr<std::unique_ptr<HokuyoDriver>> HokuyoDriver::Create(HokuyoOptions options, const Clock* clock,
+                                                                   ScanCallback on_scan, StateCallback on_state) {
+  if (auto s = ValidateHokuyoOptions(options); !s.ok()) return s;
+  return std::unique_ptr<HokuyoDriver>(
+      new HokuyoDriver(std::move(options), clock, std::move(on_scan), std::move(on_state)));
+}
+
+HokuyoDriver::HokuyoDriver(HokuyoOptions options, const Clock* clock, ScanCallback on_scan, StateCallback on_state)
+    : options_(std::move(options)),
+      clock_(clock),
+      wall_(*clock),
+      on_scan_(std::move(on_scan)),
+      on_state_(std::move(on_state)) {}
+
+HokuyoDriver::~HokuyoDriver() { Stop(); }
+
+void HokuyoDriver::Start() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { Run(); });
+}
+
+void HokuyoDriver::Stop() {
+  {
+    legd::MutexLock l(&mu_);
+    stop_ = true;
+  }
+  if (thread_.joinable()) thread_.join();
+}
+
+bool HokuyoDriver::stopping() const {
+  legd::MutexLock l(&mu_);
+  return stop_;
+}
+
+HokuyoDriver::State HokuyoDriver::state() const {
+  legd::MutexLock l(&mu_);
+  return state_;
+}
+
+void HokuyoDriver::Publish() {
+  if (on_state_) on_state_(state());
+}
+
+void HokuyoDriver::SetPhase(Phase phase, const std::string& error) {
+  {
+    legd::MutexLock l(&mu_);
+    state_.phase = phase;
+    if (!error.empty()) state_.last_error = error;
+    if (phase != Phase::kStreaming) {
+      state_.scan_rate_hz = 0;
+      rate_.Clear();
+    }
+  }
+  Publish();
+}
+
+void HokuyoDriver::Run() {
+  (void)RaiseThreadToRealtime(kReaderPriority);
+  absl::Duration backoff = options_.backoff_initial;
+  while (!stopping()) {
+    const uint64_t scans_before = state().scans;
+    {
+      legd::MutexLock l(&mu_);
+      ++state_.sessions;
+    }
+    const absl::Status s = Session();
+    if (stopping()) break;
+    // A session that streamed was a working sensor; start the back-off over.
+    if (state().scans > scans_before) backoff = options_.backoff_initial;
+    SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
+    legd::MutexLock l(&mu_);
+    mu_.AwaitWithTimeout(absl::Condition(&stop_), backoff);
+    backoff = std::min(backoff * 2, options_.backoff_max);
+  }
+  SetPhase(Phase::kStopped);
+}
+
+absl::Status HokuyoDriver::Session() {
+  auto fd = net::ConnectTcp(options_.host, options_.port, options_.connect_timeout);
+  if (!fd.ok()) return fd.status();
+  ScipLink link(std::move(*fd), clock_, [this] { return stopping(); });
+  SensorParameters params;
+  absl::Status s = Handshake(&link, &params);
+  if (s.ok()) {
+    auto command = MakeCommand(params);
+    s = command.ok() ? ExpectOk(link.Exchange(command->Text(), options_.command_timeout), command->Text())
+                     : command.status();
+    if (s.ok()) s = Stream(&link, params, *command);
+  }
+  {
+    legd::MutexLock l(&mu_);
+    state_.stale_replies += link.stale_replies();
+  }
+  // Whether the sensor stops streaming by itself when its client goes is
+  // not known (§C10 ✘): tell it, for the next session's sake.
+  (void)link.Send("QT");
+  return s;
+}
+
+absl::Status HokuyoDriver::Handshake(ScipLink* link, SensorParameters* params) {
+  // A previous client may have left MD running: QT, and skip the scan
+  // replies still in flight until QT's own (§C10 step 1). In time-adjust
+  // mode QT is refused with 0E: leave it with TM2 first.
+  auto qt = link->Exchange("QT", options_.command_timeout);
+  if (!qt.ok()) return qt.status();
+  if (qt->status == "0E") {
+    (void)link->Exchange("TM2", options_.command_timeout);
+    if (auto s = ExpectOk(link->Exchange("QT", options_.command_timeout), "QT after TM2"); !s.ok()) return s;
+  }
+  if (options_.reset_on_connect) {
+    if (auto s = ExpectOk(link->Exchange("RS", options_.command_timeout), "RS"); !s.ok()) return s;
+  }
+  auto vv = link->Exchange("VV", options_.command_timeout);
+  if (!vv.ok()) return vv.status();
+  auto version = ParseVersionInfo(*vv);
+  if (!version.ok()) return version.status();
+  auto pp = link->Exchange("PP", options_.command_timeout);
+  if (!pp.ok()) return pp.status();
+  auto parsed = ParseSensorParameters(*pp);
+  if (!parsed.ok()) return parsed.status();
+  *params = *parsed;
+  // II's STAT texts differ by model and are not documented for the UST
+  // (§C3 ✘): it is shown, never judged.
+  std::string stat;
+  if (auto ii = link->Exchange("II", options_.command_timeout); ii.ok()) {
+    auto kv = ParseKeyValues(*ii);
+    stat = kv.ok() && kv->count("STAT") ? kv->at("STAT") : absl::StrCat("II status ", ii->status);
+  } else if (ii.status().code() == absl::StatusCode::kCancelled) {
+    return ii.status();
+  } else {
+    stat = absl::StrCat("II: ", ii.status().message());
+  }
+  legd::MutexLock l(&mu_);
+  state_.device = version->Describe();
+  state_.parameters = *params;
+  state_.sensor_status = stat;
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ScanCommand> HokuyoDriver::MakeCommand(const SensorParameters& params) const {
+  ScanCommand c;
+  c.intensities = options_.intensities;
+  c.start_step = options_.start_step < 0 ? params.amin : options_.start_step;
+  c.end_step = options_.end_step < 0 ? params.amax : options_.end_step;
+  c.cluster = options_.cluster;
+  if (!(c.start_step >= params.amin && c.end_step <= params.amax && c.start_step <= c.end_step)) {
+    return absl::FailedPreconditionError(absl::StrCat("steps ", c.start_step, "..", c.end_step,
+                                                      " are outside this sensor's ", params.amin, "..",
+                                                      params.amax));
+  }
+  return c;
+}
+
+void HokuyoDriver::Account(const State& before, const HokuyoStream& stream) {
+  legd::MutexLock l(&mu_);
+  state_.stream = before.stream + stream.counters();
+  if (!stream.last_error().empty()) state_.last_reply_error = stream.last_error();
+}
+
+void HokuyoDriver::CountScan(MonoTime arrival) {
+  legd::MutexLock l(&mu_);
+  ++state_.scans;
+  rate_.Add(arrival);
+  state_.scan_rate_hz = rate_.hz();
+}
+
+absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params, const ScanCommand& command) {
+  HokuyoStream stream(params, command);
+  // Counters are cumulative over sessions; this session's parts add on.
+  const State before = state();
+  MonoTime now = clock_->Monotonic();
+  MonoTime last_scan = now, last_state = now, window_start = now;
+  uint64_t window_base = 0;
+  bool streaming = false;
+  // Bytes that came with the ack belong to the stream already.
+  std::string bytes = link->TakeBuffered();
+  while (!stopping()) {
+    const MonoTime arrival = now;
+    stream.Add(Bytes(bytes), wall_.At(arrival), [&](perception::LaserScan scan) {
+      scan.sequence += before.scans;  // the stream numbers this session's scans from 0
+      CountScan(arrival);
+      last_scan = arrival;
+      on_scan_(std::move(scan), arrival);
+    });
+    Account(before, stream);
+    if (now - last_scan > options_.data_timeout) {
+      return absl::DeadlineExceededError(absl::StrCat("no complete scan for ", absl::FormatDuration(now - last_scan),
+                                                      " (stream stalled or cable pulled)"));
+    }
+    // The error budget: more than error_limit refusals within one window.
+    const uint64_t errors = stream.counters().errors();
+    if (now - window_start > options_.error_window) {
+      window_start = now;
+      window_base = errors;
+    }
+    if (errors - window_base > static_cast<uint64_t>(options_.error_limit)) {
+      return absl::DataLossError(absl::StrCat(errors - window_base, " scan replies refused within ",
+                                              absl::FormatDuration(options_.error_window),
+                                              ", reconnecting (last: ", stream.last_error(), ")"));
+    }
+    if (!streaming && stream.counters().scans > 0) {
+      streaming = true;
+      SetPhase(Phase::kStreaming);
+      last_state = now;
+    } else if (now - last_state > kStatePeriod) {
+      last_state = now;
+      Publish();
+    }
+    bytes.clear();
+    auto read = link->ReadSome(kPoll, &bytes);
+    if (!read.ok()) return read.status();
+    now = read->has_value() ? **read : clock_->Monotonic();
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace legd::hokuyo

@@ -1,0 +1,47 @@
+#include "drivers/hokuyo/hokuyo_options.h"
+
+#include "absl/strings/str_cat.h"
+
+namespace legd::hokuyo {
+namespace {
+
+// `!(v >= lo && v <= hi)`: a NaN compares false both ways, so it fails.
+absl::Status InRange(const char* name, double v, double lo, double hi, const char* unit) {
+  if (!(v >= lo && v <= hi)) {
+    return absl::InvalidArgumentError(absl::StrCat("hokuyo ", name, " ", v, unit, " is outside ", lo, "..", hi, unit));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status SecondsInRange(const char* name, absl::Duration d, double lo, double hi) {
+  return InRange(name, absl::ToDoubleSeconds(d), lo, hi, " s");
+}
+
+}  // namespace
+
+absl::Status ValidateHokuyoOptions(const HokuyoOptions& o) {
+  if (o.host.empty()) return absl::InvalidArgumentError("hokuyo needs a host");
+  const absl::Status checks[] = {
+      InRange("port", o.port, 1, 65535, ""),
+      InRange("start_step", o.start_step, -1, 9999, ""),
+      InRange("end_step", o.end_step, -1, 9999, ""),
+      InRange("cluster", o.cluster, 1, 99, ""),
+      SecondsInRange("connect_timeout", o.connect_timeout, 0.05, 30),
+      SecondsInRange("command_timeout", o.command_timeout, 0.05, 30),
+      SecondsInRange("data_timeout", o.data_timeout, 0.05, 60),
+      InRange("error_limit", o.error_limit, 0, 10000, ""),
+      SecondsInRange("error_window", o.error_window, 0.1, 3600),
+      SecondsInRange("backoff_initial", o.backoff_initial, 0.001, 60),
+      SecondsInRange("backoff_max", o.backoff_max, absl::ToDoubleSeconds(o.backoff_initial), 600),
+  };
+  for (const absl::Status& s : checks) {
+    if (!s.ok()) return s;
+  }
+  if (o.start_step >= 0 && o.end_step >= 0 && o.end_step < o.start_step) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("hokuyo end_step ", o.end_step, " is below start_step ", o.start_step));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace legd::hokuyo

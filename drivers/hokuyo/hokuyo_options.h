@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/time/time.h"
+
+namespace legd::hokuyo {
+
+// Everything the live driver needs, with the units in the names. The
+// defaults follow Hokuyo's and ROS's drivers (device-protocols.md §C10).
+struct HokuyoOptions {
+  std::string host;
+  uint16_t port = 10940;       // the sensor's SCIP port (§C1); 1..65535
+  bool intensities = false;    // ME (distance + intensity) instead of MD
+  // Steps to request; -1 takes AMIN/AMAX from PP. Checked against PP at
+  // connect time, since only the sensor knows its range.
+  int start_step = -1;
+  int end_step = -1;
+  int cluster = 1;             // 1..99 neighbouring steps per value (§C3)
+  // RS after QT on connect: zeroes the sensor's clock and settings left by
+  // another client (hokuyo_node's habit; urg_library only sends QT).
+  bool reset_on_connect = true;
+  absl::Duration connect_timeout = absl::Seconds(1);   // 0.05..30 s
+  absl::Duration command_timeout = absl::Seconds(1);   // each handshake reply; 0.05..30 s
+  // No complete scan for this long ends the session (stall, pulled cable):
+  // about 16 scan periods, urg_library's choice (§C10 step 6 ◐). 0.05..60 s
+  absl::Duration data_timeout = absl::Milliseconds(400);
+  // More than `error_limit` refused scan replies within `error_window`
+  // close the connection and reconnect (§C10 step 5: 4, and urg_node2
+  // forgets them after 5 s). 0..10000 and 0.1..3600 s.
+  int error_limit = 4;
+  absl::Duration error_window = absl::Seconds(5);
+  absl::Duration backoff_initial = absl::Milliseconds(250);  // 0.001..60 s
+  absl::Duration backoff_max = absl::Seconds(5);             // backoff_initial..600 s
+};
+
+// INVALID_ARGUMENT naming the first field out of its range. Written so
+// that a NaN or an unset value fails too.
+absl::Status ValidateHokuyoOptions(const HokuyoOptions& options);
+
+}  // namespace legd::hokuyo

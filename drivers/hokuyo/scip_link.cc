@@ -1,0 +1,81 @@
+#include "drivers/hokuyo/scip_link.h"
+
+#include <sys/socket.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+#include "absl/strings/str_cat.h"
+
+namespace legd::hokuyo {
+namespace {
+
+constexpr absl::Duration kPoll = absl::Milliseconds(100);
+
+}  // namespace
+
+ScipLink::ScipLink(net::UniqueFd fd, const Clock* clock, std::function<bool()> stopping)
+    : fd_(std::move(fd)), clock_(clock), stopping_(std::move(stopping)) {}
+
+absl::Status ScipLink::Send(absl::string_view command) {
+  const std::string line = absl::StrCat(command, "\n");
+  size_t sent = 0;
+  while (sent < line.size()) {
+    const ssize_t n = send(fd_.get(), line.data() + sent, line.size() - sent, MSG_NOSIGNAL);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return absl::UnavailableError(absl::StrCat("sending ", command, ": ", std::strerror(errno)));
+    }
+    sent += static_cast<size_t>(n);
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::optional<MonoTime>> ScipLink::ReadSome(absl::Duration poll, std::string* bytes) {
+  auto readable = net::WaitReadable(fd_.get(), poll);
+  if (!readable.ok()) return readable.status();
+  if (!*readable) return std::optional<MonoTime>();
+  char buf[16 * 1024];
+  const ssize_t n = recv(fd_.get(), buf, sizeof(buf), 0);
+  const int error = errno;
+  // Read before anything is done with the bytes: a scan's age counts from
+  // here, and decoding must not make it look younger.
+  const MonoTime arrival = clock_->Monotonic();
+  if (n == 0) return absl::UnavailableError("the sensor closed the connection");
+  if (n < 0) {
+    if (error == EINTR || error == EAGAIN) return std::optional<MonoTime>();
+    return absl::UnavailableError(absl::StrCat("reading from the sensor: ", std::strerror(error)));
+  }
+  bytes->append(buf, static_cast<size_t>(n));
+  return std::optional<MonoTime>(arrival);
+}
+
+absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::Duration timeout) {
+  const MonoTime deadline = clock_->Monotonic() + timeout;
+  std::string bytes;
+  for (;;) {
+    while (framer_.Next(&block_)) {
+      auto reply = ParseScipReply(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(block_.data()), block_.size()));
+      if (reply.ok() && absl::string_view(reply->echo).substr(0, echo_prefix.size()) == echo_prefix) return reply;
+      ++stale_;
+    }
+    if (stopping_()) return absl::CancelledError("stopping");
+    const absl::Duration left = deadline - clock_->Monotonic();
+    if (left <= absl::ZeroDuration()) {
+      return absl::DeadlineExceededError(
+          absl::StrCat("no reply to ", echo_prefix, " within ", absl::FormatDuration(timeout)));
+    }
+    bytes.clear();
+    auto read = ReadSome(std::min(left, kPoll), &bytes);
+    if (!read.ok()) return read.status();
+    framer_.Append(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+  }
+}
+
+absl::StatusOr<ScipReply> ScipLink::Exchange(absl::string_view command, absl::Duration timeout) {
+  if (auto s = Send(command); !s.ok()) return s;
+  return Await(command, timeout);
+}
+
+}  // namespace legd::hokuyo
