@@ -219,6 +219,10 @@ legd_test(hokuyo_test LABELS unit SOURCES
   drivers/hokuyo/hokuyo_options_test.cc
   drivers/hokuyo/hokuyo_stream_test.cc
   LIBS legd_hokuyo legd_hokuyo_driver legd_hokuyo_emulator)
+legd_test(hokuyo_driver_test LABELS integration TIMEOUT 300 SOURCES
+  drivers/hokuyo/hokuyo_driver_test.cc
+  drivers/hokuyo/emulator/hokuyo_emulator_test.cc
+  LIBS legd_hokuyo_driver legd_hokuyo_emulator)
 
 # libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
 # beside the main build when clang is installed, and run briefly by

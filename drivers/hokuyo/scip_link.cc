@@ -57,7 +57,13 @@ absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::D
   for (;;) {
     while (framer_.Next(&block_)) {
       auto reply = ParseScipReply(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(block_.data()), block_.size()));
-      if (reply.ok() && absl::string_view(reply->echo).substr(0, echo_prefix.size()) == echo_prefix) return reply;
+      // Printable garbage may be glued to the echo (ScipFramer cannot tell
+      // it from one): the awaited echo is found anywhere in the line.
+      const size_t at = reply.ok() ? reply->echo.find(echo_prefix.data(), 0, echo_prefix.size()) : std::string::npos;
+      if (at != std::string::npos) {
+        reply->echo.erase(0, at);
+        return reply;
+      }
       ++stale_;
     }
     if (stopping_()) return absl::CancelledError("stopping");
