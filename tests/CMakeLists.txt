@@ -266,6 +266,10 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
     drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc
     drivers/r2000/sensor_clock.cc)
+  legd_fuzzer(hokuyo_stream_fuzzer SOURCES
+    drivers/hokuyo/scip_codec.cc drivers/hokuyo/scip_framer.cc drivers/hokuyo/scip_reply.cc
+    drivers/hokuyo/scan_command.cc drivers/hokuyo/timestamp_unwrapper.cc drivers/hokuyo/hokuyo_stream.cc
+    drivers/r2000/sensor_clock.cc)
   legd_fuzzer(motion_safety_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
     drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc

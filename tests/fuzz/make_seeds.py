@@ -96,6 +96,46 @@ for f in glob.glob(os.path.join(source, "models", "*.legmodel")):
     # 16-byte header: magic, version, length, CRC).
     with open(f, "rb") as src, open(os.path.join(d, os.path.basename(f) + ".payload"), "wb") as dst:
         dst.write(b"\x01" + src.read()[16:])
+# Hokuyo SCIP 2.0 replies (device-protocols.md Part C), written as a
+# sensor sends them: each seed's first byte chooses the command the
+# fuzzer checks against ('0': MD, cluster 1; '1': ME, cluster 1).
+def scip_sum(text):
+    return chr((sum(text.encode()) & 0x3F) + 0x30)
+
+
+def scip_value(v, width):
+    return "".join(chr(0x30 + ((v >> (6 * (width - 1 - i))) & 0x3F)) for i in range(width))
+
+
+def scip_reply(echo, status, lines=(), key_value=False):
+    out = f"{echo}\n{status}{scip_sum(status)}\n"
+    for line in lines:
+        summed = line[:-1] if key_value and line.endswith(";") else line
+        out += f"{line}{scip_sum(summed)}\n"
+    return out + "\n"
+
+
+def scip_scan(me, ts, n=1081):
+    payload = "".join(scip_value(1000 + (i * 7) % 3000, 3) + (scip_value(1000 + i % 500, 3) if me else "")
+                      for i in range(n))
+    blocks = [payload[i:i + 64] for i in range(0, len(payload), 64)]
+    return scip_reply(("ME" if me else "MD") + "0000108001000", "99", [scip_value(ts, 4)] + blocks)
+
+
+d = seed_dir("hokuyo_stream_fuzzer")
+pp = ["MODL:UST-10LX;", "DMIN:20;", "DMAX:30000;", "ARES:1440;", "AMIN:0;", "AMAX:1080;", "AFRT:540;", "SCAN:2400;"]
+vv = ["VEND:Hokuyo Automatic Co., Ltd.;", "PROD:UST-10LX;", "FIRM:4.0.2-A;", "PROT:SCIP 2.2;", "SERI:H0000001;"]
+handshake = scip_reply("QT", "00") + scip_reply("VV", "00", vv, True) + scip_reply("PP", "00", pp, True)
+for me in (False, True):
+    code = "ME" if me else "MD"
+    stream = scip_reply(code + "0000108001000", "00")
+    for i in range(3):
+        stream += scip_scan(me, (0xFFFFFF - 30 + 25 * i) & 0xFFFFFF)  # across the wrap
+    open(os.path.join(d, f"{code}.stream"), "w").write(("1" if me else "0") + handshake + stream)
+    open(os.path.join(d, f"{code}.scan"), "w").write(("1" if me else "0") + scip_scan(me, 25))
+open(os.path.join(d, "garbage"), "w").write("0JUNK\n\nxyz" + scip_scan(False, 50) + scip_reply("MD0000108001000", "50"))
+open(os.path.join(d, "pp"), "w").write(scip_reply("PP", "00", pp, True))
+
 # Dictionaries live beside the targets' sources; run-fuzzers finds them here.
 dicts = os.path.join(os.path.dirname(os.path.abspath(out)), "dicts")
 os.makedirs(dicts, exist_ok=True)
