@@ -210,8 +210,8 @@ absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
   MonoTime now = clock_->Monotonic();
-  MonoTime last_scan = now, last_state = now, window_start = now;
-  uint64_t window_base = 0;
+  MonoTime last_scan = now, last_state = now, last_refusal = now;
+  uint64_t last_errors = 0, budget_base = 0;
   bool streaming = false;
   // Bytes that came with the ack belong to the stream already.
   std::string bytes = link->TakeBuffered();
@@ -228,16 +228,20 @@ absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params
       return absl::DeadlineExceededError(absl::StrCat("no complete scan for ", absl::FormatDuration(now - last_scan),
                                                       " (stream stalled or cable pulled)"));
     }
-    // The error budget: more than error_limit refusals within one window.
+    // The error budget, as urg_node2 keeps it: the count is forgotten once
+    // error_window passes without a refusal, and more than error_limit
+    // ends the session.
     const uint64_t errors = stream.counters().errors();
-    if (now - window_start > options_.error_window) {
-      window_start = now;
-      window_base = errors;
+    if (errors != last_errors) {
+      last_errors = errors;
+      last_refusal = now;
+    } else if (now - last_refusal >= options_.error_window) {
+      budget_base = errors;
     }
-    if (errors - window_base > static_cast<uint64_t>(options_.error_limit)) {
-      return absl::DataLossError(absl::StrCat(errors - window_base, " scan replies refused within ",
+    if (errors - budget_base > static_cast<uint64_t>(options_.error_limit)) {
+      return absl::DataLossError(absl::StrCat(errors - budget_base, " scan replies refused, none ",
                                               absl::FormatDuration(options_.error_window),
-                                              ", reconnecting (last: ", stream.last_error(), ")"));
+                                              " apart, reconnecting (last: ", stream.last_error(), ")"));
     }
     if (!streaming && stream.counters().scans > 0) {
       streaming = true;

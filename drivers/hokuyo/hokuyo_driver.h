@@ -27,8 +27,9 @@ class ScipLink;
 // (HokuyoStream). A session ends - the connection is closed, and a new one
 // starts after an exponential back-off - when the sensor closes or
 // reboots, when no complete scan comes for `data_timeout`, or when more
-// than `error_limit` scan replies within `error_window` are refused (bad
-// sums, error statuses), as Hokuyo's and ROS's drivers do.
+// than `error_limit` scan replies are refused (bad sums, error statuses)
+// with less than `error_window` between them, as Hokuyo's and ROS's
+// drivers do.
 //
 // Time: every timeout runs on the injected clock's monotonic reading, and
 // each scan is handed on with the reading taken as the read that completed

@@ -27,9 +27,10 @@ struct HokuyoOptions {
   // No complete scan for this long ends the session (stall, pulled cable):
   // about 16 scan periods, urg_library's choice (§C10 step 6 ◐). 0.05..60 s
   absl::Duration data_timeout = absl::Milliseconds(400);
-  // More than `error_limit` refused scan replies within `error_window`
-  // close the connection and reconnect (§C10 step 5: 4, and urg_node2
-  // forgets them after 5 s). 0..10000 and 0.1..3600 s.
+  // More than `error_limit` refused scan replies close the connection and
+  // reconnect; the count is forgotten after `error_window` without one
+  // (§C10 step 5; urg_node2's error_limit 4 and error_reset_period 5 s,
+  // read in its source). 0..10000 and 0.1..3600 s.
   int error_limit = 4;
   absl::Duration error_window = absl::Seconds(5);
   absl::Duration backoff_initial = absl::Milliseconds(250);  // 0.001..60 s

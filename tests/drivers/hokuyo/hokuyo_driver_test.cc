@@ -247,6 +247,17 @@ TEST(HokuyoDriverTest, WithinTheBudgetRefusalsAreOnlyCounted) {
   EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
 }
 
+// Refusals far apart are forgotten: the count starts over once
+// error_window passes without one, so a sensor with an occasional bad
+// reply keeps its session.
+TEST(HokuyoDriverTest, RefusalsFarApartAreForgotten) {
+  DriverHarness h(Faults([](HokuyoFaults* f) { f->bad_checksum_probability = 0.05; }));
+  h.options.error_window = absl::Milliseconds(100);  // four scan periods
+  h.Start();
+  ASSERT_TRUE(h.WaitForState([](const HokuyoDriver::State& s) { return s.stream.bad_replies >= 6; }));
+  EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
+}
+
 // The sensor's clock starts half a second before its 24-bit wrap: the
 // stamps go on rising by about a scan period, no reset is seen.
 TEST(HokuyoDriverTest, TheSensorClockWrapsWithoutAJump) {
