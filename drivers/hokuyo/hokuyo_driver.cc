@@ -206,7 +206,7 @@ void HokuyoDriver::CountScan(MonoTime arrival) {
 }
 
 absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params, const ScanCommand& command) {
-  HokuyoStream stream(params, command);
+  HokuyoStream stream(params, command, options_.above_dmax_is_free);
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
   MonoTime now = clock_->Monotonic();

@@ -19,6 +19,12 @@ struct HokuyoOptions {
   int start_step = -1;
   int end_step = -1;
   int cluster = 1;             // 1..99 neighbouring steps per value (§C3)
+  // Whether a distance above PP's DMAX (a UST's ≈65533, "nothing
+  // detected" by one source only, §C8 ◐) is free space (+inf) rather than
+  // unknown (NaN). Off: unknown blocks the stop zone towards it, which is
+  // safe but stops a robot facing open space beyond DMAX. Turn on only
+  // once a real unit has shown what it sends there.
+  bool above_dmax_is_free = false;
   // RS after QT on connect: zeroes the sensor's clock and settings left by
   // another client (hokuyo_node's habit; urg_library only sends QT).
   bool reset_on_connect = true;

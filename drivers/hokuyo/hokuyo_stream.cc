@@ -27,8 +27,11 @@ HokuyoStream::Counters HokuyoStream::Counters::operator+(const Counters& o) cons
   return c;
 }
 
-HokuyoStream::HokuyoStream(SensorParameters params, ScanCommand command)
-    : params_(std::move(params)), command_(command), prefix_(command_.EchoPrefix()) {}
+HokuyoStream::HokuyoStream(SensorParameters params, ScanCommand command, bool above_dmax_is_free)
+    : params_(std::move(params)),
+      command_(command),
+      prefix_(command_.EchoPrefix()),
+      above_dmax_is_free_(above_dmax_is_free) {}
 
 void HokuyoStream::Add(absl::Span<const uint8_t> bytes, absl::Time wall, const OnScan& on_scan) {
   framer_.Append(bytes);
@@ -112,7 +115,7 @@ void HokuyoStream::OnScanReply(const ScipReply& reply, absl::Time wall, const On
   last_ts_ = raw->timestamp_ms;
   const double sensor_s = static_cast<double>(ms) / 1000.0;
   clock_.Observe(sensor_s, wall);
-  perception::LaserScan scan = ToLaserScan(*raw, params_, command_, clock_.ToHost(sensor_s, wall));
+  perception::LaserScan scan = ToLaserScan(*raw, params_, command_, clock_.ToHost(sensor_s, wall), above_dmax_is_free_);
   scan.sequence = counters_.scans++;
   on_scan(std::move(scan));
 }

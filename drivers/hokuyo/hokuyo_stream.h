@@ -43,7 +43,8 @@ class HokuyoStream {
   };
   using OnScan = std::function<void(perception::LaserScan scan)>;
 
-  HokuyoStream(SensorParameters params, ScanCommand command);
+  // `above_dmax_is_free`: as in ToLaserScan.
+  HokuyoStream(SensorParameters params, ScanCommand command, bool above_dmax_is_free = false);
 
   // The bytes one read returned at `wall` (the host's wall clock). Calls
   // `on_scan` for each scan they complete, in order, with acquisition_time
@@ -65,6 +66,7 @@ class HokuyoStream {
   const SensorParameters params_;
   const ScanCommand command_;
   const std::string prefix_;
+  const bool above_dmax_is_free_;
   ScipFramer framer_;
   TimestampUnwrapper unwrapper_;
   r2000::SensorClock clock_;

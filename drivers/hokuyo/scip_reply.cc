@@ -133,7 +133,7 @@ absl::StatusOr<RawScan> DecodeScanReply(const ScipReply& reply, const ScanComman
 }
 
 perception::LaserScan ToLaserScan(const RawScan& raw, const SensorParameters& params, const ScanCommand& command,
-                                  absl::Time step0) {
+                                  absl::Time step0, bool above_dmax_is_free) {
   perception::LaserScan s;
   const int cluster = command.cluster_or_one();
   const double step_s = params.step_time_s();
@@ -148,9 +148,11 @@ perception::LaserScan ToLaserScan(const RawScan& raw, const SensorParameters& pa
   s.ranges_m.resize(n);
   s.beam_time_offset_s.resize(n);
   const uint32_t lo = static_cast<uint32_t>(params.dmin_mm), hi = static_cast<uint32_t>(params.dmax_mm);
+  const float above = above_dmax_is_free ? std::numeric_limits<float>::infinity()
+                                         : std::numeric_limits<float>::quiet_NaN();
   for (size_t j = 0; j < n; ++j) {
     const uint32_t d = raw.distance_mm[j];
-    s.ranges_m[j] = d >= lo && d <= hi ? static_cast<float>(d / 1000.0) : std::numeric_limits<float>::quiet_NaN();
+    s.ranges_m[j] = d < lo ? std::numeric_limits<float>::quiet_NaN() : d > hi ? above : static_cast<float>(d / 1000.0);
     s.beam_time_offset_s[j] = static_cast<float>(static_cast<double>(j) * cluster * step_s);
   }
   s.intensities.assign(raw.intensity.begin(), raw.intensity.end());

@@ -63,11 +63,14 @@ absl::StatusOr<RawScan> DecodeScanReply(const ScipReply& reply, const ScanComman
 
 // The scan in the sensor frame. `step0`: the host time of the scan's
 // timestamp, which the sensor takes at step 0 (§C6); acquisition_time is
-// the first requested step's, later by start_step step times. A distance is valid only within DMIN..DMAX; anything else -
-// an error code below DMIN, or a "no return" value above DMAX such as the
-// UST's ≈65533 (◐) - is NaN, unknown rather than free, because no source
-// confirms which codes mean "nothing there" on these models (§C8 ✘).
-perception::LaserScan ToLaserScan(const RawScan& raw, const SensorParameters& params,
-                                  const ScanCommand& command, absl::Time step0);
+// the first requested step's, later by start_step step times. A distance
+// is valid only within DMIN..DMAX. Below DMIN is an error code: NaN,
+// unknown. Above DMAX (the UST's ≈65533 where nothing is detected, one
+// source only, §C8 ◐) is NaN too unless `above_dmax_is_free`, then +inf,
+// which perception and the stop zone take as free space (LaserScan). No
+// source confirms that these models send such values only when nothing is
+// there (§C8 ✘), so free space is the caller's decision.
+perception::LaserScan ToLaserScan(const RawScan& raw, const SensorParameters& params, const ScanCommand& command,
+                                  absl::Time step0, bool above_dmax_is_free = false);
 
 }  // namespace legd::hokuyo

@@ -3,8 +3,8 @@
 // MD/ME decoders and HokuyoStream (echo check, clock unwrap and mapping).
 // Invariants beyond "no crash": every reply that parses re-encodes to bytes
 // that parse to the same reply, every value codes round trip, and every
-// scan published has the command's number of beams with each range NaN or
-// within DMIN..DMAX.
+// scan published has the command's number of beams with each range NaN,
+// within DMIN..DMAX, or +inf when above-DMAX values are taken as free.
 
 #include <cmath>
 #include <cstdint>
@@ -43,7 +43,7 @@ void Decode(const ScipReply& r, const legd::hokuyo::ScanCommand& command) {
 
 // The command the stream is checked against, from the input's first byte
 // (a printable one, so that the seeds still frame): MD or ME, and the
-// cluster count.
+// cluster count; bit 3 takes values above DMAX as free space.
 legd::hokuyo::ScanCommand CommandFor(const uint8_t* data, size_t size) {
   legd::hokuyo::ScanCommand c;
   if (size == 0) return c;
@@ -75,7 +75,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   // The stream in pieces whose sizes and arrival times come from the input.
   const legd::hokuyo::SensorParameters params;  // a UST-10LX's
-  legd::hokuyo::HokuyoStream stream(params, command);
+  const bool above_dmax_is_free = size > 0 && (data[0] & 8) != 0;
+  legd::hokuyo::HokuyoStream stream(params, command, above_dmax_is_free);
   size_t at = 0;
   uint32_t state = static_cast<uint32_t>(size) * 2654435761u;
   absl::Time wall = absl::FromUnixSeconds(1'700'000'000);
@@ -86,7 +87,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     stream.Add(absl::MakeConstSpan(data + at, n), wall, [&](legd::perception::LaserScan scan) {
       if (scan.ranges_m.size() != command.values()) std::abort();
       for (float r : scan.ranges_m) {
-        if (!std::isnan(r) && !(r >= params.dmin_mm / 1000.0f - 1e-6f && r <= params.dmax_mm / 1000.0f + 1e-3f)) {
+        if (std::isnan(r) || (above_dmax_is_free && std::isinf(r) && r > 0)) continue;
+        if (!(r >= params.dmin_mm / 1000.0f - 1e-6f && r <= params.dmax_mm / 1000.0f + 1e-3f)) {
           std::abort();
         }
       }

@@ -5,6 +5,7 @@
 #include "drivers/hokuyo/scip_reply.h"
 
 #include <cmath>
+#include <limits>
 
 #include "gtest/gtest.h"
 
@@ -98,6 +99,10 @@ TEST(ScipReplyTest, AFullMdScanStraddlesBlocksAndMapsToMetres) {
   EXPECT_FLOAT_EQ(s.ranges_m[540], 1.540f);
   EXPECT_TRUE(std::isnan(s.ranges_m[10]));
   EXPECT_TRUE(std::isnan(s.ranges_m[20]));
+  const perception::LaserScan free = ToLaserScan(*raw, p, c, t0, /*above_dmax_is_free=*/true);
+  EXPECT_TRUE(std::isnan(free.ranges_m[10])) << "an error code stays unknown";
+  EXPECT_EQ(free.ranges_m[20], std::numeric_limits<float>::infinity());
+  EXPECT_FALSE(free.IsValidRange(free.ranges_m[20]));
   EXPECT_FLOAT_EQ(s.ranges_m[30], 0.023f);
   EXPECT_DOUBLE_EQ(s.range_min_m, 0.023);
   EXPECT_DOUBLE_EQ(s.range_max_m, 60.0);
