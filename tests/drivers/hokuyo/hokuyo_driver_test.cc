@@ -207,6 +207,34 @@ TEST(HokuyoDriverTest, ADroppedConnectionIsReopenedAndTheOldStreamDrained) {
   h.ExpectSceneInEveryScan();
 }
 
+// A previous client left the sensor in time-adjust mode: QT is refused
+// with 0E, and the driver leaves it with TM2 first (§C2, §C10 step 1).
+TEST(HokuyoDriverTest, ASensorLeftInTimeAdjustModeIsTakenOutOfIt) {
+  DriverHarness h;
+  ASSERT_NE(h.emu->HandleCommand("TM0").find("\n00P\n"), std::string::npos);
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(5)) << h.driver->state().last_error;
+  EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
+}
+
+// A previous client left another stream running: its scans arrive before
+// QT's reply and are skipped, never taken for the driver's (§C11.4).
+TEST(HokuyoDriverTest, AStreamLeftRunningIsStoppedAndItsScansSkipped) {
+  DriverHarness h;
+  ASSERT_NE(h.emu->HandleCommand("ME0100090003000").find("\n00P\n"), std::string::npos);
+  auto other = net::ConnectTcp("127.0.0.1", h.emu->port(), absl::Seconds(2));  // where its scans go
+  ASSERT_TRUE(other.ok());
+  for (absl::Time end = absl::Now() + kWait; h.emu->stats().scans_sent < 3 && absl::Now() < end;) {
+    absl::SleepFor(absl::Milliseconds(5));  // until it streams to that client
+  }
+  ASSERT_GE(h.emu->stats().scans_sent, 3u);
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(10)) << h.driver->state().last_error;
+  h.driver->Stop();
+  h.ExpectSceneInEveryScan();
+  EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
+}
+
 struct BudgetCase {
   const char* name;
   HokuyoFaults faults;
