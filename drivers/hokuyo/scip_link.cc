@@ -22,7 +22,10 @@ absl::Status ScipLink::Send(absl::string_view command) {
   const std::string line = absl::StrCat(command, "\n");
   size_t sent = 0;
   while (sent < line.size()) {
-    const ssize_t n = send(fd_.get(), line.data() + sent, line.size() - sent, MSG_NOSIGNAL);
+    // Never blocks: a command is a few bytes, so a send buffer too full
+    // for one means a peer that stopped reading long ago, and a blocking
+    // send would hold Stop() until TCP gives up, minutes later.
+    const ssize_t n = send(fd_.get(), line.data() + sent, line.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EINTR) continue;
       return absl::UnavailableError(absl::StrCat("sending ", command, ": ", std::strerror(errno)));
