@@ -209,12 +209,13 @@ absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params
   HokuyoStream stream(params, command, options_.above_dmax_is_free);
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
-  MonoTime now = clock_->Monotonic();
+  // Bytes that came with the ack belong to the stream already, and arrived
+  // with it.
+  std::string bytes = link->TakeBuffered();
+  MonoTime now = link->last_arrival().value_or(clock_->Monotonic());
   MonoTime last_scan = now, last_state = now, last_refusal = now;
   uint64_t last_errors = 0, budget_base = 0;
   bool streaming = false;
-  // Bytes that came with the ack belong to the stream already.
-  std::string bytes = link->TakeBuffered();
   while (!stopping()) {
     const MonoTime arrival = now;
     stream.Add(Bytes(bytes), wall_.At(arrival), [&](perception::LaserScan scan) {

@@ -32,8 +32,8 @@ class ScipLink;
 // drivers do.
 //
 // Time: every timeout runs on the injected clock's monotonic reading, and
-// each scan is handed on with the reading taken as the read that completed
-// it returned. The sensor's millisecond clock is unwrapped and mapped onto
+// each scan is handed on with its arrival on it (see ScanCallback), so
+// that whoever decides to move on it can age it from no later than that. The sensor's millisecond clock is unwrapped and mapped onto
 // the same clock's steady wall time (acquisition_time), for tracking and
 // the API only.
 class HokuyoDriver {
@@ -52,8 +52,10 @@ class HokuyoDriver {
     std::string last_reply_error;   // why the latest refused reply was refused
     std::string last_error;         // why the latest session ended
   };
-  // `arrival`: the monotonic reading taken when the read that completed
-  // the scan returned.
+  // `arrival`: no later than the scan's last bytes arrived: the monotonic
+  // reading as the read that completed it returned, or, for bytes that
+  // waited while the last callback ran, as the socket was last seen empty
+  // (ScipLink::ReadSome).
   using ScanCallback = std::function<void(perception::LaserScan scan, MonoTime arrival)>;
   // Called on every phase change and about once a second while streaming.
   using StateCallback = std::function<void(const State& state)>;

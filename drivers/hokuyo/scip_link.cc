@@ -36,7 +36,10 @@ absl::Status ScipLink::Send(absl::string_view command) {
 }
 
 absl::StatusOr<std::optional<MonoTime>> ScipLink::ReadSome(absl::Duration poll, std::string* bytes) {
-  auto readable = net::WaitReadable(fd_.get(), poll);
+  auto waiting = net::WaitReadable(fd_.get(), absl::ZeroDuration());
+  if (!waiting.ok()) return waiting.status();
+  if (!*waiting) empty_at_ = clock_->Monotonic();
+  auto readable = *waiting ? waiting : net::WaitReadable(fd_.get(), poll);
   if (!readable.ok()) return readable.status();
   if (!*readable) return std::optional<MonoTime>();
   char buf[16 * 1024];
@@ -44,13 +47,20 @@ absl::StatusOr<std::optional<MonoTime>> ScipLink::ReadSome(absl::Duration poll, 
   const int error = errno;
   // Read before anything is done with the bytes: a scan's age counts from
   // here, and decoding must not make it look younger.
-  const MonoTime arrival = clock_->Monotonic();
+  MonoTime arrival = clock_->Monotonic();
+  // Bytes that were already waiting came some time after the socket was
+  // last seen empty, not when this thread got round to them.
+  if (*waiting && empty_at_) arrival = std::min(arrival, *empty_at_);
+  if (auto more = net::WaitReadable(fd_.get(), absl::ZeroDuration()); more.ok() && !*more) {
+    empty_at_ = clock_->Monotonic();
+  }
   if (n == 0) return absl::UnavailableError("the sensor closed the connection");
   if (n < 0) {
     if (error == EINTR || error == EAGAIN) return std::optional<MonoTime>();
     return absl::UnavailableError(absl::StrCat("reading from the sensor: ", std::strerror(error)));
   }
   bytes->append(buf, static_cast<size_t>(n));
+  last_arrival_ = arrival;
   return std::optional<MonoTime>(arrival);
 }
 

@@ -6,6 +6,7 @@
 #include "drivers/hokuyo/hokuyo_driver.h"
 
 #include <cmath>
+#include <functional>
 
 #include "drivers/hokuyo/emulator/hokuyo_emulator.h"
 #include "drivers/net/socket.h"
@@ -40,9 +41,12 @@ class DriverHarness {
     auto d = HokuyoDriver::Create(
         options, clock,
         [this](perception::LaserScan s, MonoTime arrival) {
+          if (on_scan) on_scan();
+          const MonoTime returned = clock->Monotonic();
           legd::MutexLock l(&mu);
           scans.push_back(std::move(s));
           arrivals.push_back(arrival);
+          returned_at.push_back(returned);
         },
         nullptr);
     ASSERT_TRUE(d.ok()) << d.status();
@@ -84,10 +88,12 @@ class DriverHarness {
   HokuyoOptions options;
   RealClock real_clock;
   const Clock* clock = &real_clock;
+  std::function<void()> on_scan;  // runs in the driver's scan callback
   std::unique_ptr<HokuyoDriver> driver;
   legd::Mutex mu;
   std::vector<perception::LaserScan> scans ABSL_GUARDED_BY(mu);
-  std::vector<MonoTime> arrivals ABSL_GUARDED_BY(mu);
+  std::vector<MonoTime> arrivals ABSL_GUARDED_BY(mu);     // as the driver stamped them
+  std::vector<MonoTime> returned_at ABSL_GUARDED_BY(mu);  // the clock as each callback returned
 };
 
 struct FaultCase {
@@ -284,6 +290,29 @@ TEST(HokuyoDriverTest, RefusalsFarApartAreForgotten) {
   h.Start();
   ASSERT_TRUE(h.WaitForState([](const HokuyoDriver::State& s) { return s.stream.bad_replies >= 6; }));
   EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
+}
+
+// Every tenth scan the callback (the pipeline, on the reader's thread)
+// takes 80 ms, three scan periods, while the next scan's bytes wait in the
+// socket. That scan is dated no later than the slow callback's end: it
+// arrived after the socket was last seen empty, not when the reader got
+// back to it.
+TEST(HokuyoDriverTest, BytesThatWaitedForTheCallbackAreDatedNoLaterThanTheyArrived) {
+  DriverHarness h;
+  int calls = 0;
+  h.on_scan = [&calls] {
+    if (++calls % 10 == 0) absl::SleepFor(absl::Milliseconds(80));  // scans come every 25 ms
+  };
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(45)) << h.driver->state().last_error;
+  h.driver->Stop();
+  legd::MutexLock l(&h.mu);
+  int checked = 0;
+  for (size_t k = 9; k + 1 < h.arrivals.size(); k += 10) {
+    EXPECT_LT(h.arrivals[k + 1], h.returned_at[k]) << "the scan after slow callback " << k;
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
 }
 
 // The sensor's clock starts half a second before its 24-bit wrap: the
