@@ -212,13 +212,16 @@ absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params
   // Bytes that came with the ack belong to the stream already, and arrived
   // with it.
   std::string bytes = link->TakeBuffered();
-  MonoTime now = link->last_arrival().value_or(clock_->Monotonic());
-  MonoTime last_scan = now, last_state = now, last_refusal = now;
+  MonoTime now = clock_->Monotonic();
+  ScipLink::ReadTimes read_times = link->last_read().value_or(ScipLink::ReadTimes{now, now});
+  MonoTime last_scan = read_times.arrival, last_state = now, last_refusal = now;
   uint64_t last_errors = 0, budget_base = 0;
   bool streaming = false;
   while (!stopping()) {
-    const MonoTime arrival = now;
-    stream.Add(Bytes(bytes), wall_.At(arrival), [&](perception::LaserScan scan) {
+    // The sensor's clock is mapped by the read's return, never early; the
+    // scan is aged from no later than its arrival.
+    const MonoTime arrival = read_times.arrival;
+    stream.Add(Bytes(bytes), wall_.At(read_times.returned), [&](perception::LaserScan scan) {
       scan.sequence += before.scans;  // the stream numbers this session's scans from 0
       CountScan(arrival);
       last_scan = arrival;
@@ -255,7 +258,11 @@ absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params
     bytes.clear();
     auto read = link->ReadSome(kPoll, &bytes);
     if (!read.ok()) return read.status();
-    now = read->has_value() ? **read : clock_->Monotonic();
+    now = clock_->Monotonic();
+    if (read->has_value()) {
+      read_times = **read;
+      now = read_times.returned;
+    }
   }
   return absl::OkStatus();
 }

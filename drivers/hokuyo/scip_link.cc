@@ -35,33 +35,34 @@ absl::Status ScipLink::Send(absl::string_view command) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::optional<MonoTime>> ScipLink::ReadSome(absl::Duration poll, std::string* bytes) {
+absl::StatusOr<std::optional<ScipLink::ReadTimes>> ScipLink::ReadSome(absl::Duration poll, std::string* bytes) {
   auto waiting = net::WaitReadable(fd_.get(), absl::ZeroDuration());
   if (!waiting.ok()) return waiting.status();
   if (!*waiting) empty_at_ = clock_->Monotonic();
   auto readable = *waiting ? waiting : net::WaitReadable(fd_.get(), poll);
   if (!readable.ok()) return readable.status();
-  if (!*readable) return std::optional<MonoTime>();
+  if (!*readable) return std::optional<ReadTimes>();
   char buf[16 * 1024];
   const ssize_t n = recv(fd_.get(), buf, sizeof(buf), 0);
   const int error = errno;
   // Read before anything is done with the bytes: a scan's age counts from
   // here, and decoding must not make it look younger.
-  MonoTime arrival = clock_->Monotonic();
+  ReadTimes t;
+  t.returned = t.arrival = clock_->Monotonic();
   // Bytes that were already waiting came some time after the socket was
   // last seen empty, not when this thread got round to them.
-  if (*waiting && empty_at_) arrival = std::min(arrival, *empty_at_);
+  if (*waiting && empty_at_) t.arrival = std::min(t.arrival, *empty_at_);
   if (auto more = net::WaitReadable(fd_.get(), absl::ZeroDuration()); more.ok() && !*more) {
     empty_at_ = clock_->Monotonic();
   }
   if (n == 0) return absl::UnavailableError("the sensor closed the connection");
   if (n < 0) {
-    if (error == EINTR || error == EAGAIN) return std::optional<MonoTime>();
+    if (error == EINTR || error == EAGAIN) return std::optional<ReadTimes>();
     return absl::UnavailableError(absl::StrCat("reading from the sensor: ", std::strerror(error)));
   }
   bytes->append(buf, static_cast<size_t>(n));
-  last_arrival_ = arrival;
-  return std::optional<MonoTime>(arrival);
+  last_read_ = t;
+  return std::optional<ReadTimes>(t);
 }
 
 absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::Duration timeout) {

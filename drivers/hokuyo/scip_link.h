@@ -32,18 +32,25 @@ class ScipLink {
   // Send, then Await the reply echoing `command`.
   absl::StatusOr<ScipReply> Exchange(absl::string_view command, absl::Duration timeout);
 
-  // One read of up to `poll`: the arrival with the bytes appended to
+  // When a read's bytes came, bounded both ways.
+  struct ReadTimes {
+    // The clock as recv returned: never before the bytes arrived, so it is
+    // what the minimum-delay sensor clock mapping wants (SensorClock).
+    MonoTime returned;
+    // No later than the bytes arrived, for ageing what they complete: the
+    // same reading - or, when the bytes were already waiting (the caller
+    // ran the last scan's callback meanwhile), when the socket was last
+    // seen empty, as the R2000 driver dates its reads.
+    MonoTime arrival;
+  };
+  // One read of up to `poll`: its times with the bytes appended to
   // `bytes`, nullopt when nothing came, or an error when the sensor closed
-  // the connection or the socket failed. The arrival is the clock read as
-  // recv returned - or, when the bytes were already waiting (the caller
-  // ran the last scan's callback meanwhile), when the socket was last seen
-  // empty: no later than they can have arrived, as the R2000 driver dates
-  // its reads.
-  absl::StatusOr<std::optional<MonoTime>> ReadSome(absl::Duration poll, std::string* bytes);
+  // the connection or the socket failed.
+  absl::StatusOr<std::optional<ReadTimes>> ReadSome(absl::Duration poll, std::string* bytes);
   // Bytes read but not yet taken as replies, for the scan stream, and the
-  // arrival of the read that brought the last of them.
+  // times of the read that brought the last of them.
   std::string TakeBuffered() { return framer_.TakeBuffered(); }
-  std::optional<MonoTime> last_arrival() const { return last_arrival_; }
+  std::optional<ReadTimes> last_read() const { return last_read_; }
 
   uint64_t stale_replies() const { return stale_; }
 
@@ -54,8 +61,8 @@ class ScipLink {
   ScipFramer framer_;
   std::string block_;
   uint64_t stale_ = 0;
-  std::optional<MonoTime> empty_at_;
-  std::optional<MonoTime> last_arrival_;  // when the socket was last seen with nothing to read
+  std::optional<MonoTime> empty_at_;  // when the socket was last seen with nothing to read
+  std::optional<ReadTimes> last_read_;
 };
 
 }  // namespace legd::hokuyo
