@@ -215,9 +215,11 @@ legd_test(hokuyo_test LABELS unit SOURCES
   drivers/hokuyo/scip_codec_test.cc
   drivers/hokuyo/scip_framer_test.cc
   drivers/hokuyo/scip_reply_test.cc
+  drivers/hokuyo/scan_command_test.cc
   drivers/hokuyo/timestamp_unwrapper_test.cc
   drivers/hokuyo/hokuyo_options_test.cc
   drivers/hokuyo/hokuyo_stream_test.cc
+  drivers/hokuyo/emulator/scan_reply_renderer_test.cc
   LIBS legd_hokuyo legd_hokuyo_driver legd_hokuyo_emulator)
 legd_test(hokuyo_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/hokuyo/hokuyo_driver_test.cc

@@ -154,27 +154,5 @@ TEST(ScipReplyTest, ScanRepliesThatDoNotFitTheCommandAreRefused) {
   EXPECT_FALSE(DecodeScanReply(ScanReply(c, 0, d), me).ok()) << "an MD reply is not an ME one";
 }
 
-TEST(ScanCommandTest, TextAndParse) {
-  ScanCommand c;
-  EXPECT_EQ(c.Text(), "MD0000108001000");
-  EXPECT_EQ(c.EchoPrefix(), "MD00001080010");
-  std::string status;
-  auto p = ParseScanCommand("ME0044072502300;tag", &status);
-  ASSERT_TRUE(p.ok()) << p.status();
-  EXPECT_TRUE(p->command.intensities);
-  EXPECT_EQ(p->command.start_step, 44);
-  EXPECT_EQ(p->command.end_step, 725);
-  EXPECT_EQ(p->command.cluster, 2);
-  EXPECT_EQ(p->command.interval, 3);
-  EXPECT_EQ(p->command.scans, 0);
-  EXPECT_EQ(p->tag, "tag");
-  EXPECT_FALSE(ParseScanCommand("MD00x0108001000", &status).ok());
-  EXPECT_EQ(status, "01");
-  EXPECT_FALSE(ParseScanCommand("MD1080000001000", &status).ok());
-  EXPECT_EQ(status, "05");
-  EXPECT_FALSE(ParseScanCommand("MD00001080", &status).ok());
-  EXPECT_EQ(status, "0C");
-}
-
 }  // namespace
 }  // namespace legd::hokuyo
