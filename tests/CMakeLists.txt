@@ -228,6 +228,20 @@ legd_test(sick_test LABELS unit SOURCES
 legd_test(sick_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/sick/sick_driver_test.cc
   LIBS legd_sick_driver legd_sick_emulator)
+legd_test(hokuyo_test LABELS unit SOURCES
+  drivers/hokuyo/scip_codec_test.cc
+  drivers/hokuyo/scip_framer_test.cc
+  drivers/hokuyo/scip_reply_test.cc
+  drivers/hokuyo/scan_command_test.cc
+  drivers/hokuyo/timestamp_unwrapper_test.cc
+  drivers/hokuyo/hokuyo_options_test.cc
+  drivers/hokuyo/hokuyo_stream_test.cc
+  drivers/hokuyo/emulator/scan_reply_renderer_test.cc
+  LIBS legd_hokuyo legd_hokuyo_driver legd_hokuyo_emulator)
+legd_test(hokuyo_driver_test LABELS integration TIMEOUT 300 SOURCES
+  drivers/hokuyo/hokuyo_driver_test.cc
+  drivers/hokuyo/emulator/hokuyo_emulator_test.cc
+  LIBS legd_hokuyo_driver legd_hokuyo_emulator)
 
 # libFuzzer targets, built with clang (-fsanitize=fuzzer,address,undefined)
 # beside the main build when clang is installed, and run briefly by
@@ -270,6 +284,10 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(r2000_stream_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
     drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc
+    drivers/r2000/sensor_clock.cc)
+  legd_fuzzer(hokuyo_stream_fuzzer SOURCES
+    drivers/hokuyo/scip_codec.cc drivers/hokuyo/scip_framer.cc drivers/hokuyo/scip_reply.cc
+    drivers/hokuyo/scan_command.cc drivers/hokuyo/timestamp_unwrapper.cc drivers/hokuyo/hokuyo_stream.cc
     drivers/r2000/sensor_clock.cc)
   legd_fuzzer(motion_safety_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
