@@ -52,7 +52,8 @@ HokuyoDriver::HokuyoDriver(HokuyoOptions options, const Clock* clock, ScanCallba
       clock_(clock),
       wall_(*clock),
       on_scan_(std::move(on_scan)),
-      on_state_(std::move(on_state)) {}
+      on_state_(std::move(on_state)),
+      loop_(options_.backoff_initial, options_.backoff_max) {}
 
 HokuyoDriver::~HokuyoDriver() { Stop(); }
 
@@ -61,21 +62,20 @@ void HokuyoDriver::Start() {
 }
 
 void HokuyoDriver::Stop() {
-  {
-    legd::MutexLock l(&mu_);
-    stop_ = true;
-  }
+  loop_.RequestStop();
   if (thread_.joinable()) thread_.join();
 }
 
-bool HokuyoDriver::stopping() const {
-  legd::MutexLock l(&mu_);
-  return stop_;
-}
+bool HokuyoDriver::stopping() const { return loop_.stopping(); }
 
 HokuyoDriver::State HokuyoDriver::state() const {
-  legd::MutexLock l(&mu_);
-  return state_;
+  State s;
+  {
+    legd::MutexLock l(&mu_);
+    s = state_;
+  }
+  s.sessions = loop_.sessions();
+  return s;
 }
 
 void HokuyoDriver::Publish() {
@@ -97,22 +97,10 @@ void HokuyoDriver::SetPhase(Phase phase, const std::string& error) {
 
 void HokuyoDriver::Run() {
   (void)RaiseThreadToRealtime(kReaderPriority);
-  absl::Duration backoff = options_.backoff_initial;
-  while (!stopping()) {
-    const uint64_t scans_before = state().scans;
-    {
-      legd::MutexLock l(&mu_);
-      ++state_.sessions;
-    }
-    const absl::Status s = Session();
-    if (stopping()) break;
-    // A session that streamed was a working sensor; start the back-off over.
-    if (state().scans > scans_before) backoff = options_.backoff_initial;
-    SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
-    legd::MutexLock l(&mu_);
-    mu_.AwaitWithTimeout(absl::Condition(&stop_), backoff);
-    backoff = std::min(backoff * 2, options_.backoff_max);
-  }
+  loop_.Run([this] { return Session(); }, [this] { return state().scans; },
+            [this](const absl::Status& s) {
+              SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
+            });
   SetPhase(Phase::kStopped);
 }
 

@@ -14,6 +14,7 @@
 #include "base/clock.h"
 #include "base/mutex.h"
 #include "base/laser_scan.h"
+#include "drivers/session/session_loop.h"
 
 namespace legd::hokuyo {
 
@@ -96,9 +97,9 @@ class HokuyoDriver {
   const StateCallback on_state_;
 
   mutable legd::Mutex mu_;
-  bool stop_ ABSL_GUARDED_BY(mu_) = false;
-  State state_ ABSL_GUARDED_BY(mu_);
+  State state_ ABSL_GUARDED_BY(mu_);  // but sessions, which loop_ counts
   r2000::ScanRateMeter rate_ ABSL_GUARDED_BY(mu_);
+  drivers::SessionLoop loop_;
   std::thread thread_;
 };
 

@@ -9,7 +9,7 @@
 
 namespace legd::drivers {
 
-// The reconnect loop of a live device driver (R2000, SICK): one session
+// The reconnect loop of a live device driver (R2000, SICK, Hokuyo): one session
 // after another until stopped, with an exponential back-off between them
 // that starts over after a session that delivered anything (a working
 // device that went away is retried at once, a dead one ever more slowly).
