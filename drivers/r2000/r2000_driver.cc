@@ -221,10 +221,13 @@ absl::Status R2000Driver::Session() {
     if (!fd.ok()) return fd.status();
     data = std::move(*fd);
   }
+  // No scan data comes before the sensor is told to send it: what waits
+  // in the socket when the stream starts arrived after this.
+  const MonoTime requested = clock_->Monotonic();
   if (auto s = client.StartScanOutput(handle->id); !s.ok()) return s;
   WatchdogFeeder feeder(std::max(absl::Milliseconds(options_.watchdog_timeout_ms) / 3, absl::Milliseconds(100)),
                         [&client, id = handle->id] { return client.FeedWatchdog(id); });
-  return Stream(data.get(), udp_peer, feeder);
+  return Stream(data.get(), udp_peer, feeder, requested);
 }
 
 void R2000Driver::Account(const State& before, const ScanStream& stream, uint64_t foreign) {
@@ -243,7 +246,8 @@ void R2000Driver::CountScan(MonoTime arrival) {
   state_.scan_rate_hz = rate_.hz();
 }
 
-absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_peer, const WatchdogFeeder& feeder) {
+absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_peer, const WatchdogFeeder& feeder,
+                                 MonoTime requested) {
   ScanStream stream(settings_, options_.publish_incomplete);
   std::vector<uint8_t> buf(64 * 1024);
   MonoTime last_scan = clock_->Monotonic();
@@ -255,7 +259,7 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
   double decode_s = 0;  // of the scan being assembled
   // When the socket was last seen with nothing to read: whatever is read
   // after it arrived after it.
-  std::optional<MonoTime> empty_at;
+  std::optional<MonoTime> empty_at = requested;
   while (!stopping()) {
     if (absl::Status s = feeder.first_error(); !s.ok()) {
       return absl::Status(s.code(), absl::StrCat("watchdog feed failed: ", s.message()));

@@ -87,7 +87,9 @@ class R2000Driver {
   absl::Status Configure(PfsdpClient* client);
   // Reads scans from the data socket until the session ends. `udp_peer`:
   // the sensor's address, whose datagrams alone are taken (TCP: none).
-  absl::Status Stream(int fd, const std::optional<sockaddr_in>& udp_peer, const WatchdogFeeder& feeder);
+  // `requested`: when the sensor was told to start sending.
+  absl::Status Stream(int fd, const std::optional<sockaddr_in>& udp_peer, const WatchdogFeeder& feeder,
+                      MonoTime requested);
   void Account(const State& before, const ScanStream& stream, uint64_t foreign);
   void CountScan(MonoTime arrival);
   bool stopping() const;

@@ -104,13 +104,16 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
+    // Abandoned only where none of it may have gone out: before a try, or
+    // when the port would not take it (its unsent bytes discarded). A
+    // command the port took is waited for: its acknowledgement must not be
+    // read as the stop's, and the stop's zero follows it within one reply
+    // timeout.
     if (motion && Preempted()) return abandoned();
     port_->Flush();
     const absl::Status written = port_->Write(packet, WriteTimeout(packet.size()));
-    if (motion && Preempted()) return abandoned();
-    if (!written.ok()) return PortFailed(written);
+    if (!written.ok()) return motion && Preempted() ? abandoned() : PortFailed(written);
     auto ack = port_->Read(1, o_.reply_timeout);
-    if (motion && Preempted()) return abandoned();
     if (!ack.ok()) return PortFailed(ack.status());  // the device is gone
     if (ack->size() == 1 && (*ack)[0] == kAck) return absl::OkStatus();
     last = absl::UnavailableError(ack->empty() ? absl::StrCat("no acknowledgement of command ", command)

@@ -160,6 +160,12 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
     legd::MutexLock l(&motion_mu_);
     const MonoTime now = clock_->Monotonic();
     cmd = guard_.Command(now, clock_->Now());
+    // After a command the driver abandoned, a zero first: the driver takes
+    // no motion until one is written, even if the stop was cleared since.
+    if (zero_next_) {
+      cmd.linear_mps = cmd.angular_radps = cmd.left_wheel_mps = cmd.right_wheel_mps = 0;
+      if (cmd.limit_reason == following::LimitReason::kNone) cmd.limit_reason = following::LimitReason::kEmergencyStop;
+    }
     // Every e-stop asked for by now is answered by this command's write.
     stops_before_command = stop_requests_;
     stopping = stop_;
@@ -170,23 +176,32 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
   {
     legd::MutexLock l(&motion_mu_);
     last_write_ = s;
-    if (s.code() == absl::StatusCode::kCancelled) {
+    const bool abandoned = s.code() == absl::StatusCode::kCancelled;
+    if (abandoned) {
       // Abandoned for an emergency stop (MotorInterface::Preempt): not a
-      // fault, and not sent; the stop's zero follows at once.
+      // fault, and not sent; a zero follows at once.
+      zero_next_ = true;
     } else if (!s.ok()) {
       sent_ = cmd;
       SetDriverFaultLocked(s);
     } else {
       sent_ = cmd;
+      if (IsZero(cmd)) zero_next_ = false;
       NoteMotorsHealthyLocked();
     }
-    if (stops_before_command > stops_answered_ && (IsZero(cmd) || !s.ok())) {
+    // An abandoned command answers no stop: the zero after it does.
+    if (stops_before_command > stops_answered_ && !abandoned && (IsZero(cmd) || !s.ok())) {
       stops_answered_ = stops_before_command;
       stop_result_ = s;
     }
   }
-  // An abandoned command was never the wheels' setpoint: nothing to show.
-  if (s.code() == absl::StatusCode::kCancelled) return true;
+  // An abandoned command was never the wheels' setpoint: nothing to show,
+  // and the zero goes out now, not at the next tick.
+  if (s.code() == absl::StatusCode::kCancelled) {
+    legd::MutexLock l(&motion_mu_);
+    loop_wake_ = true;
+    return true;
+  }
   if (relay_ && (!*published || !SameCommand(**published, cmd))) {
     relay_->Push(cmd);
     *published = cmd;

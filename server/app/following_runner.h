@@ -141,6 +141,9 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   bool odometry_valid_ ABSL_GUARDED_BY(motion_mu_) = false;
   bool stop_ ABSL_GUARDED_BY(motion_mu_) = false;
   bool loop_wake_ ABSL_GUARDED_BY(motion_mu_) = false;
+  // The driver abandoned a command (Preempt): the next one written is a
+  // zero, whatever the guard says.
+  bool zero_next_ ABSL_GUARDED_BY(motion_mu_) = false;
   bool loop_done_ ABSL_GUARDED_BY(motion_mu_) = false;
   // E-stops asked for, and the newest one a written zero answered, with
   // that write's result.

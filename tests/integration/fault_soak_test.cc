@@ -176,6 +176,15 @@ class FaultSoakTest : public ::testing::Test {
     // to this file (read at most once a second); its monotonic clock is
     // the host's.
     wall_offset_file_ = dir_ + "/wall-offset";
+    ASSERT_TRUE(std::filesystem::exists(kLibFaketime)) << kLibFaketime << " (scripts/install-deps installs libfaketime)";
+    // The mechanism works here: a process under it an hour ahead sees so.
+    std::ofstream(wall_offset_file_) << "+3600\n";
+    const testing::CommandResult date = testing::RunCommand(
+        {"/usr/bin/env", "LD_PRELOAD=" + std::string(kLibFaketime), "FAKETIME_TIMESTAMP_FILE=" + wall_offset_file_,
+         "DONT_FAKE_MONOTONIC=1", "FAKETIME_DONT_FAKE_MONOTONIC=1", "/bin/date", "+%s"},
+        dir_);
+    ASSERT_EQ(date.exit_code, 0) << date.err;
+    EXPECT_NEAR(std::atof(date.out.c_str()) - absl::ToUnixSeconds(absl::Now()), 3600, 60) << date.out << date.err;
     std::ofstream(wall_offset_file_) << "+0\n";
     auto d = testing::DaemonProcess::Start(
         dir_, {"--config=" + cfg,
@@ -313,6 +322,19 @@ class FaultSoakTest : public ::testing::Test {
       if (wheels_[i].packets_sent != wheels_[i - 1].packets_sent) last = wheels_[i].t;
     }
     return last;
+  }
+
+  // The longest the controller was commanded nothing but zero between
+  // `from` and `to`.
+  absl::Duration LongestStill(absl::Time from, absl::Time to) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    absl::Duration longest, still;
+    for (size_t i = 1; i < wheels_.size(); ++i) {
+      const WheelSample& w = wheels_[i];
+      if (w.t < from || w.t > to) continue;
+      still = w.commanded_motion ? absl::ZeroDuration() : still + (w.t - wheels_[i - 1].t);
+      longest = std::max(longest, still);
+    }
+    return longest;
   }
 
   bool WheelsTurning() {
@@ -577,14 +599,8 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
       // data for a second or more; a scan the loaded host delays, for a
       // scan period or two.
       int moving = 0;
-      absl::Duration longest_still, still;
-      for (size_t i = 1; i < wheels_.size(); ++i) {
-        const WheelSample& w = wheels_[i];
-        if (w.t < r.injected || w.t > r.cleared) continue;
-        moving += w.t > r.injected + absl::Milliseconds(500) && w.commanded_motion;
-        still = w.commanded_motion ? absl::ZeroDuration() : still + (w.t - wheels_[i - 1].t);
-        longest_still = std::max(longest_still, still);
-      }
+      for (const auto& w : wheels_) moving += w.t > r.injected + absl::Milliseconds(500) && w.t < r.cleared && w.commanded_motion;
+      const absl::Duration longest_still = LongestStill(r.injected, r.cleared);
       if (r.cleared - r.injected > absl::Seconds(1)) {
         std::map<std::string, int> reasons;  // of legd's setpoints meanwhile
         for (const auto& sp : setpoints_) {
@@ -727,8 +743,12 @@ TEST_F(UdpFaultSoakTest, DatagramsFromAnotherAddressAreNoData) {
   ASSERT_TRUE(handle.contains("handle")) << handle.dump();
   command("start_scanoutput", {{"handle", handle["handle"].get<std::string>()}});
   // Following goes on over the real data meanwhile.
+  const absl::Time sending = absl::Now();
   absl::SleepFor(absl::Seconds(2));
-  EXPECT_TRUE(WheelsTurning()) << "the impostor does not disturb following";
+  {
+    legd::MutexLock l(&mu_);
+    EXPECT_LT(LongestStill(sending, absl::Now()), kLongestStill) << "the impostor does not disturb following";
+  }
   EXPECT_GT((*impostor)->stats().packets_sent, 100u) << "the impostor sends";
   r2000::EmulatorFaults stall;
   stall.stall = true;

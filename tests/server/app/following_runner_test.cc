@@ -424,11 +424,62 @@ TEST_F(FreshnessTest, AMotionCommandInProgressWhenTheStopComesNeverReachesTheWir
   for (size_t i = written_before; i < log_.commands.size(); ++i) {
     EXPECT_EQ(log_.commands[i], std::make_pair(0.0, 0.0)) << "command " << i;
   }
-  for (const auto& e : components_.Snapshot()) {
-    if (e.name == "motors") {
-      EXPECT_NE(e.state, v1::COMPONENT_STATE_FAILED) << e.detail;
+  // Set under the motion lock (the status registry is updated off the
+  // loop's thread, later).
+  EXPECT_NE(runner_->LastSent().limit_reason, following::LimitReason::kDriverFault) << "no motor fault";
+}
+
+// A driver that abandoned a command (preempted) takes no motion until a
+// zero is written: the loop writes that zero next, even when no stop holds
+// the guard at zero any more, and then motion resumes.
+TEST_F(FreshnessTest, AfterAnAbandonedCommandAZeroGoesOutAndMotionResumes) {
+  runner_->Start();
+  size_t written_before = 0;
+  Feed(3, clock_.Now(), 0.05);
+  {
+    legd::MutexLock l(&log_.mu);
+    log_.hold_next_write = true;
+  }
+  bool held = false;
+  for (int i = 0; i < 400 && !held; ++i) {
+    {
+      legd::MutexLock l(&log_.mu);
+      if (log_.write_waiting && !log_.waiting_motion) {
+        log_.holding_one = false;
+        log_.hold_next_write = true;
+      }
+      held = log_.write_waiting && log_.waiting_motion;
+      // A preemption of the driver's own, with no e-stop in the runner;
+      // what comes after is counted from here.
+      if (held) {
+        log_.preempted = true;
+        written_before = log_.commands.size();
+      }
+    }
+    if (!held) {
+      Feed(1, clock_.Now(), 0.05);
+      absl::SleepFor(absl::Milliseconds(1));
     }
   }
+  ASSERT_TRUE(held) << "a motion command waits in the driver";
+  // Bounded wait for motion written again (the loop runs every 10 ms).
+  const auto moving_again = [&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(log_.mu) {
+    for (size_t k = written_before; k < log_.commands.size(); ++k) {
+      if (log_.commands[k] != std::make_pair(0.0, 0.0)) return true;
+    }
+    return false;
+  };
+  bool resumed = false;
+  for (int i = 0; i < 400 && !resumed; ++i) {
+    Feed(1, clock_.Now(), 0.05);
+    absl::SleepFor(absl::Milliseconds(2));
+    legd::MutexLock l(&log_.mu);
+    resumed = moving_again();
+  }
+  EXPECT_TRUE(resumed) << "motion resumed";
+  legd::MutexLock l(&log_.mu);
+  ASSERT_GT(log_.commands.size(), written_before);
+  EXPECT_EQ(log_.commands[written_before], std::make_pair(0.0, 0.0)) << "a zero first, after the abandoned command";
 }
 
 // An e-stop set and cleared between two scans: the next scan's setpoint
