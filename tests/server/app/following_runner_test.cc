@@ -4,6 +4,7 @@
 #include "server/app/following_runner.h"
 
 #include <atomic>
+#include <functional>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -177,6 +178,7 @@ class RecordingMotors final : public motors::MotorInterface {
     std::vector<char> events ABSL_GUARDED_BY(mu);  // 'W' write, 'R' read, in order
     bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return !hold_writes && (!holding_one || preempted); }
     bool WriteWaiting() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return write_waiting; }
+    bool SomeRead() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return reads > 0; }
   };
   explicit RecordingMotors(Log* log) : log_(log) {}
   absl::Status SetWheelSpeeds(double left, double right) override {
@@ -250,6 +252,33 @@ class FreshnessTest : public ::testing::Test {
       frame_.completed_time = frame_.scan.acquisition_time + absl::Seconds(beam_span_s);
       runner_->OnScan(frame_, out_, ++sequence_, clock_.Monotonic());
     }
+  }
+
+  // Feeds scans until a write of motion is held in the driver (zeros are
+  // let through), then calls `on_held` with the log still locked. Bounded:
+  // false if none came (the loop writes every 10 ms).
+  bool HoldAMotionWrite(const std::function<void(RecordingMotors::Log*)>& on_held) {
+    Feed(3, clock_.Now(), 0.05);
+    {
+      legd::MutexLock l(&log_.mu);
+      log_.hold_next_write = true;
+    }
+    for (int i = 0; i < 400; ++i) {
+      {
+        legd::MutexLock l(&log_.mu);
+        if (log_.write_waiting && !log_.waiting_motion) {
+          log_.holding_one = false;  // a zero: let it go, hold the next one
+          log_.hold_next_write = true;
+        }
+        if (log_.write_waiting && log_.waiting_motion) {
+          on_held(&log_);
+          return true;
+        }
+      }
+      Feed(1, clock_.Now(), 0.05);
+      absl::SleepFor(absl::Milliseconds(1));
+    }
+    return false;
   }
 
   testing::FakeClock clock_;
@@ -389,29 +418,7 @@ TEST_F(FreshnessTest, AnEmergencyStopThatNoWriteAnswersTimesOutAndStaysSet) {
 // follows at once, and that is no motor fault.
 TEST_F(FreshnessTest, AMotionCommandInProgressWhenTheStopComesNeverReachesTheWire) {
   runner_->Start();
-  Feed(3, clock_.Now(), 0.05);
-  {
-    legd::MutexLock l(&log_.mu);
-    log_.hold_next_write = true;
-  }
-  // Bounded wait for a held write of motion (the loop writes every 10 ms).
-  bool held = false;
-  for (int i = 0; i < 400 && !held; ++i) {
-    {
-      legd::MutexLock l(&log_.mu);
-      if (log_.write_waiting && !log_.waiting_motion) {
-        // A zero: let it go, hold the next one.
-        log_.holding_one = false;
-        log_.hold_next_write = true;
-      }
-      held = log_.write_waiting && log_.waiting_motion;
-    }
-    if (!held) {
-      Feed(1, clock_.Now(), 0.05);
-      absl::SleepFor(absl::Milliseconds(1));
-    }
-  }
-  ASSERT_TRUE(held) << "a motion command waits in the driver";
+  ASSERT_TRUE(HoldAMotionWrite([](RecordingMotors::Log*) {})) << "a motion command waits in the driver";
   size_t written_before;
   {
     legd::MutexLock l(&log_.mu);
@@ -435,33 +442,12 @@ TEST_F(FreshnessTest, AMotionCommandInProgressWhenTheStopComesNeverReachesTheWir
 TEST_F(FreshnessTest, AfterAnAbandonedCommandAZeroGoesOutAndMotionResumes) {
   runner_->Start();
   size_t written_before = 0;
-  Feed(3, clock_.Now(), 0.05);
-  {
-    legd::MutexLock l(&log_.mu);
-    log_.hold_next_write = true;
-  }
-  bool held = false;
-  for (int i = 0; i < 400 && !held; ++i) {
-    {
-      legd::MutexLock l(&log_.mu);
-      if (log_.write_waiting && !log_.waiting_motion) {
-        log_.holding_one = false;
-        log_.hold_next_write = true;
-      }
-      held = log_.write_waiting && log_.waiting_motion;
-      // A preemption of the driver's own, with no e-stop in the runner;
-      // what comes after is counted from here.
-      if (held) {
-        log_.preempted = true;
-        written_before = log_.commands.size();
-      }
-    }
-    if (!held) {
-      Feed(1, clock_.Now(), 0.05);
-      absl::SleepFor(absl::Milliseconds(1));
-    }
-  }
-  ASSERT_TRUE(held) << "a motion command waits in the driver";
+  // A preemption of the driver's own, with no e-stop in the runner; what
+  // comes after is counted from there.
+  ASSERT_TRUE(HoldAMotionWrite([&](RecordingMotors::Log* log) ABSL_EXCLUSIVE_LOCKS_REQUIRED(log->mu) {
+    log->preempted = true;
+    written_before = log->commands.size();
+  })) << "a motion command waits in the driver";
   // Bounded wait for motion written again (the loop runs every 10 ms).
   const auto moving_again = [&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(log_.mu) {
     for (size_t k = written_before; k < log_.commands.size(); ++k) {
@@ -534,9 +520,11 @@ TEST_F(FreshnessTest, ReadsAreSkippedWhileAStopIsPending) {
     {
       legd::MutexLock l(&log_.mu);
       log_.hold_writes = true;
+      // The loop is now blocked in (or about to enter) a write; counted
+      // from there, after any read the tick before it made.
+      ASSERT_TRUE(log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::WriteWaiting),
+                                           absl::Seconds(2)));
       before = log_.events.size();
-      // The loop is now blocked in (or about to enter) a write.
-      log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::WriteWaiting), absl::Seconds(2));
     }
     std::thread stopper([&] { EXPECT_TRUE(runner_->SetEmergencyStop(true, "test").ok()); });
     absl::SleepFor(absl::Milliseconds(5));  // the stop is pending
@@ -554,8 +542,11 @@ TEST_F(FreshnessTest, ReadsAreSkippedWhileAStopIsPending) {
     }
     ASSERT_TRUE(runner_->SetEmergencyStop(false, "").ok());
   }
+  // Reads go on once no stop is pending (one every fifth tick; bounded
+  // wait: the rounds above may leave no tick between stops for one).
   legd::MutexLock l(&log_.mu);
-  EXPECT_GT(log_.reads, 0) << "reads happen between stops";
+  log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::SomeRead), absl::Seconds(2));
+  EXPECT_GT(log_.reads, 0) << "reads happen when no stop is pending";
 }
 
 }  // namespace
