@@ -406,26 +406,30 @@ absl::Status FollowingRunner::StopResultLocked(uint64_t ticket) const {
 absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
   auto log = GetLogger("following");
   absl::Status result;
+  const MonoTime asked = clock_->Monotonic();
+  StopWait wait{this, 0};
   {
     legd::MutexLock l(&motion_mu_);
     guard_.SetEmergencyStop(on);
     UpdateHoldLocked();
     // Wake the motor loop so the zero goes out now, not at its next tick.
     loop_wake_ = true;
-    if (on) {
-      // A motion command the loop is writing now was computed before the
-      // stop: the driver abandons it, so that it cannot reach the wire
-      // after this returns, even when the port is slow to take it.
-      motors_->Preempt();
-      const MonoTime asked = clock_->Monotonic();
-      StopWait wait{this, ++stop_requests_};
-      if (!motion_mu_.AwaitWithTimeout(absl::Condition(&StopAnswered, &wait), kStopAnswerTimeout)) {
-        result = absl::DeadlineExceededError(absl::StrCat(
-            "emergency stop set, but the motion loop wrote no zero within ", absl::FormatDuration(kStopAnswerTimeout)));
-      } else {
-        result = StopResultLocked(wait.ticket);
-        if (result.ok()) stop_latency_->Observe(absl::ToDoubleSeconds(clock_->Monotonic() - asked));
-      }
+    if (on) wait.ticket = ++stop_requests_;
+  }
+  if (on) {
+    // A motion command the loop is writing now was computed before the
+    // stop: the driver abandons it, so that it cannot reach the wire after
+    // this returns, even when the port is slow to take it. Outside the
+    // lock: the driver may take locks of its own, and the loop holds those
+    // while it writes and then takes this one.
+    motors_->Preempt();
+    legd::MutexLock l(&motion_mu_);
+    if (!motion_mu_.AwaitWithTimeout(absl::Condition(&StopAnswered, &wait), kStopAnswerTimeout)) {
+      result = absl::DeadlineExceededError(absl::StrCat(
+          "emergency stop set, but the motion loop wrote no zero within ", absl::FormatDuration(kStopAnswerTimeout)));
+    } else {
+      result = StopResultLocked(wait.ticket);
+      if (result.ok()) stop_latency_->Observe(absl::ToDoubleSeconds(clock_->Monotonic() - asked));
     }
   }
   if (on) {

@@ -92,6 +92,13 @@ uint32_t SickEmulator::DeviceMicros() const {
 }
 
 LmdScanData SickEmulator::RenderScan(uint16_t telegram_counter, uint32_t now_us) {
+  // The emulator's thread renders under the same lock (the counters and
+  // the faults are its).
+  legd::MutexLock l(&mu_);
+  return RenderScanLocked(telegram_counter, now_us);
+}
+
+LmdScanData SickEmulator::RenderScanLocked(uint16_t telegram_counter, uint32_t now_us) {
   const SickModel& m = options_.model;
   LmdScanData d;
   d.version = 1;
@@ -244,7 +251,7 @@ std::string SickEmulator::Answer(Client* c, const std::string& request) {
       return w.U32(m.scan_frequency).U16(1).U32(m.angular_step).I32(m.start_angle).I32(stop).payload();
     }
     if (t->name == "LMDscandata") {
-      LmdScanData scan = RenderScan(c->telegram_counter++, DeviceMicros());
+      LmdScanData scan = RenderScanLocked(c->telegram_counter++, DeviceMicros());
       scan.polled = true;
       return EncodeLmdScanData(d, scan);
     }
@@ -278,7 +285,7 @@ void SickEmulator::ServeScan() {
       ++stats_.dropped_scans;
       continue;
     }
-    std::string framed = FrameTelegram(options_.dialect, EncodeLmdScanData(options_.dialect, RenderScan(counter, now_us)));
+    std::string framed = FrameTelegram(options_.dialect, EncodeLmdScanData(options_.dialect, RenderScanLocked(counter, now_us)));
     if (options_.dialect == Dialect::kColaB && Chance(faults_.bad_checksum_probability)) {
       framed.back() = static_cast<char>(framed.back() ^ 0x5A);
       ++stats_.bad_checksums;

@@ -85,9 +85,10 @@ class SickEmulator {
   // The scan the device would send now to a connection whose telegram
   // counter is `telegram_counter` (exposed so tests can check the encoder
   // without sockets).
-  LmdScanData RenderScan(uint16_t telegram_counter, uint32_t now_us);
+  LmdScanData RenderScan(uint16_t telegram_counter, uint32_t now_us) ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
+  LmdScanData RenderScanLocked(uint16_t telegram_counter, uint32_t now_us) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   struct Client {
     net::UniqueFd fd;
     std::unique_ptr<ColaFramer> framer;

@@ -426,14 +426,15 @@ TEST_F(FreshnessTest, AMotionCommandInProgressWhenTheStopComesNeverReachesTheWir
   }
   const absl::Status s = runner_->SetEmergencyStop(true, "test");
   EXPECT_TRUE(s.ok()) << s;
+  // Set under the motion lock (the status registry is updated off the
+  // loop's thread, later); read before the log's lock, which the loop
+  // holds while it writes and then takes the motion lock.
+  EXPECT_NE(runner_->LastSent().limit_reason, following::LimitReason::kDriverFault) << "no motor fault";
   legd::MutexLock l(&log_.mu);
   ASSERT_GT(log_.commands.size(), written_before) << "the stop's zero was written";
   for (size_t i = written_before; i < log_.commands.size(); ++i) {
     EXPECT_EQ(log_.commands[i], std::make_pair(0.0, 0.0)) << "command " << i;
   }
-  // Set under the motion lock (the status registry is updated off the
-  // loop's thread, later).
-  EXPECT_NE(runner_->LastSent().limit_reason, following::LimitReason::kDriverFault) << "no motor fault";
 }
 
 // A driver that abandoned a command (preempted) takes no motion until a
