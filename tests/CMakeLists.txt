@@ -191,6 +191,9 @@ legd_test(fault_soak_test LABELS "integration;soak" TIMEOUT 600 SOURCES
   integration/fault_soak_test.cc
   LIBS legd_client legd_roboclaw_emulator legd_r2000_emulator legd_sim_device legd_sim_scenarios)
 add_dependencies(fault_soak_test legd)
+# Its bounds (wheels still at most 0.5 s while data keeps coming) are for a
+# host running legd, not one whose both cores the fuzzers saturate.
+set_tests_properties(fault_soak_test PROPERTIES RESOURCE_LOCK cpu_saturating)
 legd_test(net_test LABELS unit SOURCES
   drivers/net/socket_test.cc
   LIBS legd_net)
@@ -232,6 +235,7 @@ legd_test(hokuyo_test LABELS unit SOURCES
   drivers/hokuyo/scip_codec_test.cc
   drivers/hokuyo/scip_framer_test.cc
   drivers/hokuyo/scip_reply_test.cc
+  drivers/hokuyo/scip_link_test.cc
   drivers/hokuyo/scan_command_test.cc
   drivers/hokuyo/timestamp_unwrapper_test.cc
   drivers/hokuyo/hokuyo_options_test.cc
@@ -328,7 +332,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   add_test(NAME fuzz_smoke_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/run-fuzzers 5 ${LEGD_FUZZ_DIR} ${LEGD_FUZZERS}
     WORKING_DIRECTORY ${LEGD_FUZZ_DIR})
   set_tests_properties(fuzz_smoke_test PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 300
-    ENVIRONMENT "LEGD_FUZZ_SEED=1" LABELS fuzz)
+    ENVIRONMENT "LEGD_FUZZ_SEED=1" LABELS fuzz RESOURCE_LOCK cpu_saturating)
 else()
   message(STATUS "clang++ not found: libFuzzer targets are not built")
 endif()

@@ -68,6 +68,7 @@ absl::StatusOr<std::optional<ScipLink::ReadTimes>> ScipLink::ReadSome(absl::Dura
 absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::Duration timeout) {
   const MonoTime deadline = clock_->Monotonic() + timeout;
   std::string bytes;
+  bool last_look = false;
   for (;;) {
     while (framer_.Next(&block_)) {
       auto reply = ParseScipReply(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(block_.data()), block_.size()));
@@ -81,11 +82,14 @@ absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::D
       ++stale_;
     }
     if (stopping_()) return absl::CancelledError("stopping");
-    const absl::Duration left = deadline - clock_->Monotonic();
-    if (left <= absl::ZeroDuration()) {
+    if (last_look) {
       return absl::DeadlineExceededError(
           absl::StrCat("no reply to ", echo_prefix, " within ", absl::FormatDuration(timeout)));
     }
+    // Past the deadline the socket is still read once, without waiting: a
+    // thread the host woke late takes a reply that came in time.
+    const absl::Duration left = std::max(deadline - clock_->Monotonic(), absl::ZeroDuration());
+    last_look = left == absl::ZeroDuration();
     bytes.clear();
     auto read = ReadSome(std::min(left, kPoll), &bytes);
     if (!read.ok()) return read.status();

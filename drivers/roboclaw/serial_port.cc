@@ -5,6 +5,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -85,11 +86,14 @@ absl::StatusOr<std::vector<uint8_t>> SerialPort::Read(size_t n, absl::Duration t
   // On the steady clock: a wall-clock step neither cuts nor stretches it.
   const MonoTime end = RealClock::SteadyNow() + timeout;
   while (out.size() < n) {
-    const absl::Duration left = end - RealClock::SteadyNow();
-    if (left <= absl::ZeroDuration()) break;
+    // Past the deadline the port is still looked at once, without waiting:
+    // a reader the host woke late takes an answer that came in time.
+    const absl::Duration left = std::max(end - RealClock::SteadyNow(), absl::ZeroDuration());
     pollfd p{fd_.get(), POLLIN, 0};
-    const int rc = poll(&p, 1, static_cast<int>(absl::ToInt64Milliseconds(left)) + 1);
+    const int wait_ms = left > absl::ZeroDuration() ? static_cast<int>(absl::ToInt64Milliseconds(left)) + 1 : 0;
+    const int rc = poll(&p, 1, wait_ms);
     if (rc < 0 && errno != EINTR) return absl::UnavailableError(absl::StrCat("serial poll: ", std::strerror(errno)));
+    if (rc == 0 && left == absl::ZeroDuration()) break;
     if (rc <= 0) continue;
     if (p.revents & (POLLHUP | POLLERR)) {
       if (!(p.revents & POLLIN)) return absl::UnavailableError("the serial device is gone (hang-up)");

@@ -80,6 +80,35 @@ TEST(SerialPortTest, APortThatStopsDrainingFailsTheWriteAtItsDeadline) {
   close(master);
 }
 
+// A reader the loaded host wakes after its deadline still takes the answer
+// that came in time (a RoboClaw ack sitting in the buffer is not "missing").
+// A zero timeout is the extreme case: the deadline has passed at the call.
+TEST(SerialPortTest, AnAnswerThatCameInTimeIsReadEvenWhenTheReaderIsLate) {
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(grantpt(master), 0);
+  ASSERT_EQ(unlockpt(master), 0);
+  auto port = SerialPort::Open(ptsname(master), 115200);
+  ASSERT_TRUE(port.ok()) << port.status();
+  const uint8_t answer[] = {0xFF, 0x12, 0x34};
+  ASSERT_EQ(write(master, answer, sizeof(answer)), static_cast<ssize_t>(sizeof(answer)));
+  // The pty hands the bytes over asynchronously: late reads are retried
+  // (bounded) until all came. The old reader returned nothing every time.
+  std::vector<uint8_t> got;
+  for (int i = 0; i < 2000 && got.size() < 3; ++i) {
+    auto some = port->Read(3 - got.size(), absl::ZeroDuration());
+    ASSERT_TRUE(some.ok()) << some.status();
+    got.insert(got.end(), some->begin(), some->end());
+    if (got.size() < 3) absl::SleepFor(absl::Milliseconds(1));
+  }
+  EXPECT_EQ(got, Bytes({0xFF, 0x12, 0x34}));
+  // Nothing waiting and the deadline passed: an empty answer, at once.
+  auto none = port->Read(1, absl::ZeroDuration());
+  ASSERT_TRUE(none.ok()) << none.status();
+  EXPECT_TRUE(none->empty());
+  close(master);
+}
+
 TEST(RoboClawEmulatorTest, AnswersRawPacketsLikeTheDevice) {
   auto emu = RoboClawEmulator::Start();
   ASSERT_TRUE(emu.ok()) << emu.status();
