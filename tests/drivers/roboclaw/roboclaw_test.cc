@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -62,15 +63,23 @@ TEST(RoboClawPacketTest, UnitConversions) {
 
 constexpr absl::Duration kWriteTimeout = absl::Milliseconds(200);
 
+// A pseudo-terminal: `master` is the device's end, `port` legd's.
+void OpenPty(int* master, std::optional<SerialPort>* port) {
+  *master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(*master, 0);
+  ASSERT_EQ(grantpt(*master), 0);
+  ASSERT_EQ(unlockpt(*master), 0);
+  auto opened = SerialPort::Open(ptsname(*master), 115200);
+  ASSERT_TRUE(opened.ok()) << opened.status();
+  port->emplace(std::move(*opened));
+}
+
 // A port whose other end stops reading fills its buffer: the write gives
 // up at its deadline with DEADLINE_EXCEEDED instead of hanging the loop.
 TEST(SerialPortTest, APortThatStopsDrainingFailsTheWriteAtItsDeadline) {
-  const int master = posix_openpt(O_RDWR | O_NOCTTY);
-  ASSERT_GE(master, 0);
-  ASSERT_EQ(grantpt(master), 0);
-  ASSERT_EQ(unlockpt(master), 0);
-  auto port = SerialPort::Open(ptsname(master), 115200);
-  ASSERT_TRUE(port.ok()) << port.status();
+  int master = -1;
+  std::optional<SerialPort> port;
+  ASSERT_NO_FATAL_FAILURE(OpenPty(&master, &port));
   // Nobody reads the master side: a megabyte cannot drain.
   const std::vector<uint8_t> lots(1 << 20, 0x55);
   const absl::Time start = absl::Now();
@@ -84,12 +93,9 @@ TEST(SerialPortTest, APortThatStopsDrainingFailsTheWriteAtItsDeadline) {
 // that came in time (a RoboClaw ack sitting in the buffer is not "missing").
 // A zero timeout is the extreme case: the deadline has passed at the call.
 TEST(SerialPortTest, AnAnswerThatCameInTimeIsReadEvenWhenTheReaderIsLate) {
-  const int master = posix_openpt(O_RDWR | O_NOCTTY);
-  ASSERT_GE(master, 0);
-  ASSERT_EQ(grantpt(master), 0);
-  ASSERT_EQ(unlockpt(master), 0);
-  auto port = SerialPort::Open(ptsname(master), 115200);
-  ASSERT_TRUE(port.ok()) << port.status();
+  int master = -1;
+  std::optional<SerialPort> port;
+  ASSERT_NO_FATAL_FAILURE(OpenPty(&master, &port));
   const uint8_t answer[] = {0xFF, 0x12, 0x34};
   ASSERT_EQ(write(master, answer, sizeof(answer)), static_cast<ssize_t>(sizeof(answer)));
   // The pty hands the bytes over asynchronously: late reads are retried
