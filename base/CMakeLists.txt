@@ -1,11 +1,12 @@
 # legd_base: the foundation every other part builds on - the scan, the 2-D
-# transform, the clock, the mutex, the hand-off thread, URIs and host:port
+# transform, the clock, the mutex, the hand-off thread, the metrics interface, URIs and host:port
 # addresses, real-time priority and termination signals. It depends on
 # nothing of legd's (no protobuf, no config, no daemon), so drivers/, sim/
 # and server/ all depend on it and never on each other upwards.
 add_library(legd_base STATIC
   host_port.cc
   laser_scan.cc
+  null_registry.cc
   realtime_priority.cc
   source_uri.cc
   termination_signals.cc

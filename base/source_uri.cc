@@ -1,5 +1,6 @@
 #include "base/source_uri.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "absl/strings/numbers.h"
@@ -89,6 +90,29 @@ absl::StatusOr<bool> BoolParam(const SourceUri& uri, const std::string& key, boo
   if (it->second == "false") return false;
   return absl::InvalidArgumentError(
       absl::StrCat(uri.scheme, "://: ", key, " must be true or false, got '", it->second, "'"));
+}
+
+absl::StatusOr<HostPort> DeviceAddress(const SourceUri& uri, uint16_t default_port) {
+  const std::string form = absl::StrCat(uri.scheme, "://");
+  if (uri.path.empty()) return absl::InvalidArgumentError(absl::StrCat(form, " needs a host: ", form, "HOST[:PORT]"));
+  const std::string& path = uri.path;
+  const size_t colons = static_cast<size_t>(std::count(path.begin(), path.end(), ':'));
+  if (path.front() == '[' && path.back() == ']') return HostPort{path.substr(1, path.size() - 2), default_port};
+  if (path.front() != '[' && colons == 0) return HostPort{path, default_port};
+  if (path.front() != '[' && colons > 1) {
+    return absl::InvalidArgumentError(absl::StrCat(form, path, ": IPv6 hosts need brackets, e.g. [fe80::1]"));
+  }
+  auto hp = ParseHostPort(uri.path);
+  if (!hp.ok()) return absl::InvalidArgumentError(absl::StrCat(form, uri.path, ": ", hp.status().message()));
+  if (hp->port == 0) return absl::InvalidArgumentError(absl::StrCat(form, uri.path, ": port 0 is not a device port"));
+  return hp;
+}
+
+absl::StatusOr<absl::Duration> MillisecondsParam(const SourceUri& uri, const std::string& key, absl::Duration fallback,
+                                                 int64_t lo_ms, int64_t hi_ms) {
+  auto ms = IntParam(uri, key, absl::ToInt64Milliseconds(fallback), lo_ms, hi_ms);
+  if (!ms.ok()) return ms.status();
+  return absl::Milliseconds(*ms);
 }
 
 }  // namespace legd

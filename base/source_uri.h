@@ -5,6 +5,8 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "base/host_port.h"
 
 namespace legd {
 
@@ -30,6 +32,13 @@ absl::StatusOr<int64_t> IntParam(const SourceUri& uri, const std::string& key, i
                                  int64_t hi);
 absl::StatusOr<double> NumberParam(const SourceUri& uri, const std::string& key, double fallback, double lo,
                                    double hi);
+// The device address of a network sensor's URI, "HOST[:PORT]" in its
+// path: `default_port` when none is given (0: none given, the caller
+// chooses). INVALID_ARGUMENT for an empty host, port 0 or a malformed path.
+absl::StatusOr<HostPort> DeviceAddress(const SourceUri& uri, uint16_t default_port);
+// A duration parameter given in milliseconds ("data_timeout_ms=400"), in lo..hi ms.
+absl::StatusOr<absl::Duration> MillisecondsParam(const SourceUri& uri, const std::string& key, absl::Duration fallback,
+                                                 int64_t lo_ms, int64_t hi_ms);
 // Reads "true"/"false", or `fallback` when absent.
 absl::StatusOr<bool> BoolParam(const SourceUri& uri, const std::string& key, bool fallback);
 

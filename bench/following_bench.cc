@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "bench/synthetic_scan.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/following/following_controller.h"
 
 namespace {

@@ -14,7 +14,7 @@
 #include "bench/synthetic_scan.h"
 #include "drivers/bag/bag_reader.h"
 #include "legd/v1/config.pb.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
 #include "server/perception/leg_detector.h"

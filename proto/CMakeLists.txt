@@ -46,3 +46,11 @@ endforeach()
 add_library(legd_proto STATIC ${_srcs})
 target_include_directories(legd_proto PUBLIC ${_gen})
 target_link_libraries(legd_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+# The schema's companions: strict text-format loading and the checker of the
+# (rules) options, for every config and scenario message (the daemon's,
+# the simulation's). Nothing of the daemon's.
+add_library(legd_proto_config STATIC config_rules.cc text_config.cc)
+target_include_directories(legd_proto_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_proto_config PUBLIC legd_proto absl::status absl::strings
+  PRIVATE legd_base legd_warnings)

@@ -10,17 +10,15 @@ add_library(legd_core STATIC
   common/logging.cc
   common/secure_random.cc
   config/config_loader.cc
-  config/config_validator.cc
   daemon/component_registry.cc
-  metrics/null_registry.cc
 )
 target_include_directories(legd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_core
-  PUBLIC legd_base legd_proto absl::status absl::statusor absl::strings absl::synchronization absl::time
+  PUBLIC legd_base legd_proto legd_proto_config absl::status absl::statusor absl::strings absl::synchronization absl::time
          spdlog::spdlog
   PRIVATE legd_warnings)
 
-# Prometheus-cpp is used in this one library only, behind metrics/metrics.h.
+# Prometheus-cpp is used in this one library only, behind base/metrics.h.
 add_library(legd_metrics_prometheus STATIC
   metrics/prometheus/metrics_http_server.cc
   metrics/prometheus/prometheus_registry.cc
@@ -66,18 +64,14 @@ target_link_libraries(legd_web
   PRIVATE legd_net civetweb::civetweb legd_warnings)
 
 add_library(legd_app STATIC
-  app/bag_replay_source.cc
-  app/capture_replay_source.cc
   app/following_runner.cc
-  app/r2000_source.cc
-  app/sim_source.cc
-  app/replay_source.cc
   app/heartbeat.cc
   app/legd_app.cc
+  app/scan_loop.cc
   app/scan_processor.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_web legd_metrics_prometheus legd_pipeline legd_bag legd_r2000 legd_r2000_driver legd_sim_device legd_sim_scenarios legd_following legd_motors legd_roboclaw legd_evaluation
+  PUBLIC legd_core legd_rpc legd_web legd_metrics_prometheus legd_pipeline legd_builtin_drivers legd_following legd_motors legd_evaluation
          legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 

@@ -4,8 +4,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "drivers/r2000/scan_settings.h"
-#include "server/config/config_loader.h"
-#include "server/config/config_validator.h"
+#include "proto/text_config.h"
+#include "proto/config_rules.h"
 #include "sim/geometry.h"
 
 namespace legd::sim {

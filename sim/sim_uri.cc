@@ -13,6 +13,11 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
   if (uri->scheme != "sim") {
     return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a sim:// URI"));
   }
+  return LoadSimUri(*uri);
+}
+
+absl::StatusOr<SimUri> LoadSimUri(const SourceUri& parsed) {
+  const SourceUri* uri = &parsed;
   if (auto s = CheckUriKeys(*uri, {"seed", "duration_seconds"}); !s.ok()) return s;
   SimUri out;
   out.scenario_name = uri->path;

@@ -43,7 +43,7 @@ endfunction()
 
 legd_test(config_test LABELS unit SOURCES
   server/config/config_loader_test.cc
-  server/config/config_validator_test.cc
+  proto/config_rules_test.cc
   base/host_port_test.cc
   LIBS legd_core)
 legd_test(daemon_parts_test LABELS unit SOURCES
@@ -183,7 +183,7 @@ add_dependencies(eval_end_to_end_test legd-eval)
 legd_test(source_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
   integration/source_integration_test.cc
   LIBS legd_client legd_roboclaw_emulator nlohmann_json::nlohmann_json)
-add_dependencies(source_integration_test legd legd-eval r2000-emulator)
+add_dependencies(source_integration_test legd legd-eval r2000-emulator sick-emulator hokuyo-emulator)
 # Every fault in turn and at random against the real daemon (about 90 s;
 # LEGD_SOAK_SECONDS lengthens its random phase). Not in the sanitizer passes:
 # its value is the daemon under load, which they slow several-fold.
@@ -307,11 +307,11 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc
     PROTOS streams following_service perception_service)
   legd_fuzzer(config_fuzzer
-    SOURCES server/config/config_loader.cc server/config/config_validator.cc base/host_port.cc
+    SOURCES server/config/config_loader.cc proto/config_rules.cc proto/text_config.cc base/host_port.cc
     PROTOS ${_config_protos})
   legd_fuzzer(scenario_fuzzer
-    SOURCES sim/scenario_loader.cc drivers/r2000/scan_settings.cc server/config/config_loader.cc
-      server/config/config_validator.cc base/host_port.cc
+    SOURCES sim/scenario_loader.cc drivers/r2000/scan_settings.cc proto/text_config.cc
+      proto/config_rules.cc base/host_port.cc
     PROTOS ${_config_protos} scenario
     GENERATED ${CMAKE_BINARY_DIR}/sim/embedded_scenarios.cc)
   legd_fuzzer(model_file_fuzzer
@@ -366,3 +366,12 @@ legd_test(roboclaw_test LABELS integration SOURCES
   drivers/roboclaw/roboclaw_test.cc
   drivers/motors/diff_drive_odometry_test.cc
   LIBS legd_roboclaw legd_roboclaw_emulator legd_motors)
+# The source layer: the interface's registry, the shared LiDAR reporting, the
+# motor registry and the list of shipped kinds.
+legd_test(source_layer_test LABELS unit SOURCES
+  base/source_uri_test.cc
+  drivers/source/source_registry_test.cc
+  drivers/source/lidar_reporter_test.cc
+  drivers/motors/motor_registry_test.cc
+  drivers/builtin/builtin_drivers_test.cc
+  LIBS legd_builtin_drivers legd_source legd_motors)

@@ -49,11 +49,15 @@ absl::StatusOr<BagUri> ParseBagUri(const std::string& uri) {
   if (u->scheme != "bag") {
     return absl::InvalidArgumentError(absl::StrCat("'", uri, "': only bag:// datasets"));
   }
-  if (auto s = CheckUriKeys(*u, {"topic", "rate"}); !s.ok()) return s;
+  return BagUriFrom(*u);
+}
+
+absl::StatusOr<BagUri> BagUriFrom(const SourceUri& u) {
+  if (auto s = CheckUriKeys(u, {"topic", "rate"}); !s.ok()) return s;
   BagUri out;
-  out.path = u->path;
-  if (auto it = u->params.find("topic"); it != u->params.end()) out.topic = it->second;
-  auto rate = PositiveParam(*u, "rate", 1.0);
+  out.path = u.path;
+  if (auto it = u.params.find("topic"); it != u.params.end()) out.topic = it->second;
+  auto rate = PositiveParam(u, "rate", 1.0);
   if (!rate.ok()) return rate.status();
   out.rate = *rate;
   return out;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "base/source_uri.h"
 #include "absl/time/time.h"
 #include "base/scan_frame.h"
 
@@ -34,5 +35,7 @@ struct BagUri {
   double rate = 1.0;
 };
 absl::StatusOr<BagUri> ParseBagUri(const std::string& uri);
+// The same from a parsed bag:// URI.
+absl::StatusOr<BagUri> BagUriFrom(const SourceUri& uri);
 
 }  // namespace legd::drivers

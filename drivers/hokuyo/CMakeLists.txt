@@ -23,3 +23,7 @@ target_link_libraries(legd_hokuyo_emulator
 add_executable(hokuyo-emulator emulator/hokuyo_emulator_main.cc)
 target_link_libraries(hokuyo-emulator PRIVATE legd_hokuyo_emulator legd_sim_device legd_sim_scenarios legd_base
   absl::flags absl::flags_parse absl::flags_usage legd_warnings)
+
+# The Hokuyo as a scan source (hokuyo://).
+add_library(legd_hokuyo_source STATIC hokuyo_source.cc)
+target_link_libraries(legd_hokuyo_source PUBLIC legd_hokuyo_driver legd_source PRIVATE absl::strings legd_warnings)

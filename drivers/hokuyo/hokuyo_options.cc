@@ -1,5 +1,8 @@
 #include "drivers/hokuyo/hokuyo_options.h"
 
+#include <tuple>
+#include <utility>
+
 #include "absl/strings/str_cat.h"
 
 namespace legd::hokuyo {
@@ -42,6 +45,44 @@ absl::Status ValidateHokuyoOptions(const HokuyoOptions& o) {
         absl::StrCat("hokuyo end_step ", o.end_step, " is below start_step ", o.start_step));
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<HokuyoOptions> HokuyoOptionsFromUri(const SourceUri& uri) {
+  if (auto s = CheckUriKeys(uri, {"intensities", "start_step", "end_step", "cluster", "above_dmax_is_free",
+                                  "reset_on_connect", "connect_timeout_ms", "command_timeout_ms", "data_timeout_ms",
+                                  "error_limit"});
+      !s.ok()) {
+    return s;
+  }
+  HokuyoOptions o;
+  auto address = DeviceAddress(uri, o.port);
+  if (!address.ok()) return address.status();
+  o.host = address->host;
+  o.port = address->port;
+  for (auto [key, field] : {std::pair{"intensities", &o.intensities}, std::pair{"above_dmax_is_free", &o.above_dmax_is_free},
+                            std::pair{"reset_on_connect", &o.reset_on_connect}}) {
+    auto b = BoolParam(uri, key, *field);
+    if (!b.ok()) return b.status();
+    *field = *b;
+  }
+  // Steps are checked against the sensor's own range (PP) at connect time.
+  for (auto [key, field, lo, hi] : {std::tuple{"start_step", &o.start_step, -1, 65535},
+                                    std::tuple{"end_step", &o.end_step, -1, 65535},
+                                    std::tuple{"cluster", &o.cluster, 1, 99},
+                                    std::tuple{"error_limit", &o.error_limit, 0, 10000}}) {
+    auto n = IntParam(uri, key, *field, lo, hi);
+    if (!n.ok()) return n.status();
+    *field = static_cast<int>(*n);
+  }
+  for (auto [key, field] : {std::pair{"connect_timeout_ms", &o.connect_timeout},
+                            std::pair{"command_timeout_ms", &o.command_timeout},
+                            std::pair{"data_timeout_ms", &o.data_timeout}}) {
+    auto d = MillisecondsParam(uri, key, *field, 50, 60000);
+    if (!d.ok()) return d.status();
+    *field = *d;
+  }
+  if (auto s = ValidateHokuyoOptions(o); !s.ok()) return s;
+  return o;
 }
 
 }  // namespace legd::hokuyo

@@ -4,7 +4,9 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/source_uri.h"
 
 namespace legd::hokuyo {
 
@@ -46,5 +48,12 @@ struct HokuyoOptions {
 // INVALID_ARGUMENT naming the first field out of its range. Written so
 // that a NaN or an unset value fails too.
 absl::Status ValidateHokuyoOptions(const HokuyoOptions& options);
+
+// hokuyo://HOST[:PORT][?intensities=BOOL&start_step=N&end_step=N&cluster=N&
+//   above_dmax_is_free=BOOL&reset_on_connect=BOOL&connect_timeout_ms=N&
+//   command_timeout_ms=N&data_timeout_ms=N&error_limit=N]: port 10940
+// unless given. Unknown keys and values out of range (ValidateHokuyoOptions)
+// are INVALID_ARGUMENT naming the key.
+absl::StatusOr<HokuyoOptions> HokuyoOptionsFromUri(const SourceUri& uri);
 
 }  // namespace legd::hokuyo

@@ -41,3 +41,8 @@ add_library(legd_r2000_driver STATIC
 target_link_libraries(legd_r2000_driver
   PUBLIC legd_r2000 legd_r2000_protocol legd_net legd_base legd_driver_session absl::synchronization absl::time
   PRIVATE CURL::libcurl absl::strings legd_warnings)
+
+# The R2000 and its captures as scan sources (r2000://, capture://).
+add_library(legd_r2000_source STATIC capture_replay_source.cc r2000_source.cc)
+target_link_libraries(legd_r2000_source PUBLIC legd_r2000_driver legd_source PRIVATE absl::strings absl::str_format
+  legd_warnings)

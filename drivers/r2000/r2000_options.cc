@@ -12,17 +12,10 @@ absl::StatusOr<R2000Options> R2000OptionsFromUri(const SourceUri& uri) {
     return s;
   }
   R2000Options o;
-  if (uri.path.empty()) return absl::InvalidArgumentError("r2000:// needs a host: r2000://HOST[:PORT]");
-  auto hp = ParseHostPort(uri.path);
-  if (hp.ok()) {
-    if (hp->port == 0) return absl::InvalidArgumentError("r2000:// HTTP port 0 is not a device port");
-    o.host = hp->host;
-    o.http_port = hp->port;
-  } else if (uri.path.find(':') == std::string::npos) {
-    o.host = uri.path;  // the device's default port 80
-  } else {
-    return absl::InvalidArgumentError(absl::StrCat("r2000://", uri.path, ": ", hp.status().message()));
-  }
+  auto address = DeviceAddress(uri, o.http_port);  // the device's default HTTP port 80
+  if (!address.ok()) return address.status();
+  o.host = address->host;
+  o.http_port = address->port;
   if (const auto t = uri.params.find("transport"); t != uri.params.end()) {
     if (t->second == "tcp") o.transport = Transport::kTcp;
     else if (t->second == "udp") o.transport = Transport::kUdp;

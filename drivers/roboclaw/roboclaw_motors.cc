@@ -202,4 +202,18 @@ absl::StatusOr<double> RoboClawMotors::ReadBatteryVolts() {
   return GetU16(d->data()) / 10.0;
 }
 
+absl::Status RegisterRoboClawMotors(motors::MotorRegistry* registry) {
+  return registry->Register(
+      "roboclaw", "roboclaw://DEVICE?...",
+      [](const std::string& uri, motors::MotorContext) -> absl::StatusOr<std::unique_ptr<motors::MotorInterface>> {
+        auto parsed = ParseSourceUri(uri);
+        if (!parsed.ok()) return parsed.status();
+        auto options = RoboClawOptionsFromUri(*parsed);
+        if (!options.ok()) return options.status();
+        auto motors = RoboClawMotors::Open(*options);
+        if (!motors.ok()) return motors.status();
+        return std::unique_ptr<motors::MotorInterface>(std::move(*motors));
+      });
+}
+
 }  // namespace legd::roboclaw

@@ -10,6 +10,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "drivers/motors/motor_interface.h"
+#include "drivers/motors/motor_registry.h"
 #include "drivers/roboclaw/serial_port.h"
 #include "base/clock.h"
 #include "base/source_uri.h"
@@ -92,5 +93,8 @@ class RoboClawMotors final : public motors::MotorInterface {
   std::pair<int32_t, int32_t> last_counts_{0, 0};
   int64_t left_counts_ = 0, right_counts_ = 0;
 };
+
+// roboclaw://DEVICE?baud=&address=&... (RoboClawOptionsFromUri).
+absl::Status RegisterRoboClawMotors(motors::MotorRegistry* registry);
 
 }  // namespace legd::roboclaw

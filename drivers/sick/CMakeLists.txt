@@ -27,3 +27,7 @@ target_link_libraries(legd_sick_emulator
 add_executable(sick-emulator emulator/sick_emulator_main.cc)
 target_link_libraries(sick-emulator PRIVATE legd_sick_emulator legd_sim_device legd_sim_scenarios legd_base
   absl::flags absl::flags_parse absl::flags_usage legd_warnings)
+
+# The SICK as a scan source (sick://).
+add_library(legd_sick_source STATIC sick_source.cc)
+target_link_libraries(legd_sick_source PUBLIC legd_sick_driver legd_source PRIVATE absl::strings legd_warnings)

@@ -1,5 +1,7 @@
 #include "drivers/sick/sick_options.h"
 
+#include <utility>
+
 #include "absl/strings/str_cat.h"
 #include "drivers/sick/sopas_commands.h"
 
@@ -49,6 +51,45 @@ absl::Status ValidateSickOptions(const SickOptions& o) {
         absl::StrCat("sick: login_level ", o.login_level, " has no documented password hash; set password_hash"));
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<SickOptions> SickOptionsFromUri(const SourceUri& uri) {
+  if (auto s = CheckUriKeys(uri, {"dialect", "login_level", "start_measurement", "connect_timeout_ms",
+                                  "answer_timeout_ms", "data_timeout_ms", "range_min_m", "range_max_m"});
+      !s.ok()) {
+    return s;
+  }
+  SickOptions o;
+  if (const auto d = uri.params.find("dialect"); d != uri.params.end()) {
+    if (d->second == "a") o.dialect = Dialect::kColaA;
+    else if (d->second == "b") o.dialect = Dialect::kColaB;
+    else return absl::InvalidArgumentError(absl::StrCat("dialect=", d->second, " must be a (CoLa-A) or b (CoLa-B)"));
+  }
+  auto address = DeviceAddress(uri, 0);  // 0: the dialect's default port
+  if (!address.ok()) return address.status();
+  o.host = address->host;
+  o.port = address->port;
+  auto login = IntParam(uri, "login_level", o.login_level, 0, 4);
+  if (!login.ok()) return login.status();
+  o.login_level = static_cast<int>(*login);
+  auto start = BoolParam(uri, "start_measurement", o.start_measurement);
+  if (!start.ok()) return start.status();
+  o.start_measurement = *start;
+  for (auto [key, field] : {std::pair{"connect_timeout_ms", &o.connect_timeout},
+                            std::pair{"answer_timeout_ms", &o.answer_timeout},
+                            std::pair{"data_timeout_ms", &o.data_timeout}}) {
+    auto d = MillisecondsParam(uri, key, *field, 10, 60000);
+    if (!d.ok()) return d.status();
+    *field = *d;
+  }
+  auto range_min = NumberParam(uri, "range_min_m", o.range_min_m, 0, 10);
+  if (!range_min.ok()) return range_min.status();
+  auto range_max = NumberParam(uri, "range_max_m", o.range_max_m, 0, 1000);
+  if (!range_max.ok()) return range_max.status();
+  o.range_min_m = *range_min;
+  o.range_max_m = *range_max;
+  if (auto s = ValidateSickOptions(o); !s.ok()) return s;
+  return o;
 }
 
 }  // namespace legd::sick

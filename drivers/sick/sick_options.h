@@ -4,6 +4,8 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "base/source_uri.h"
 #include "absl/time/time.h"
 #include "drivers/sick/cola_framing.h"
 
@@ -15,8 +17,8 @@ namespace legd::sick {
 inline constexpr uint16_t kDefaultColaAPort = 2111;
 inline constexpr uint16_t kDefaultColaBPort = 2112;
 
-// Everything SickDriver needs, with the units in the names. The sick://
-// source URI is parsed elsewhere (the daemon's source registry) into this.
+// Everything SickDriver needs, with the units in the names; the sick://
+// source URI parses into it (SickOptionsFromUri).
 struct SickOptions {
   std::string host;
   uint16_t port = 0;  // 0: the dialect's default port
@@ -53,5 +55,12 @@ uint32_t EffectivePasswordHash(const SickOptions& options);
 // known hash and no hash given, and any value outside its range (NaN and
 // infinities included).
 absl::Status ValidateSickOptions(const SickOptions& options);
+
+// sick://HOST[:PORT][?dialect=b|a&login_level=0|3|4&start_measurement=BOOL&
+//   connect_timeout_ms=N&answer_timeout_ms=N&data_timeout_ms=N&
+//   range_min_m=X&range_max_m=X]: CoLa-B on 2112 unless told otherwise
+// (CoLa-A's default port is 2111). Unknown keys and values out of range
+// (ValidateSickOptions) are INVALID_ARGUMENT naming the key.
+absl::StatusOr<SickOptions> SickOptionsFromUri(const SourceUri& uri);
 
 }  // namespace legd::sick

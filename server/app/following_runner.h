@@ -17,7 +17,7 @@
 #include "server/following/follower.h"
 #include "server/following/following_listener.h"
 #include "server/following/setpoint_guard.h"
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 #include "server/pipeline/perception_pipeline.h"
 #include "server/rpc/following_control_interface.h"
 

@@ -1,9 +1,7 @@
 #include "server/app/legd_app.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <fstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -12,20 +10,11 @@
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/grpcpp.h"
 #include "legd/version.h"
-#include "drivers/r2000/capture_file.h"
-#include "server/app/bag_replay_source.h"
-#include "server/app/capture_replay_source.h"
-#include "server/app/r2000_source.h"
-#include "server/app/sim_source.h"
-#include "sim/sim_motors.h"
-#include "drivers/roboclaw/roboclaw_motors.h"
-#include "absl/strings/match.h"
+#include "drivers/builtin/builtin_drivers.h"
 #include "server/common/logging.h"
 #include "base/source_uri.h"
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/proto_enums.h"
-#include "server/web/view_frame.h"
-#include "absl/strings/strip.h"
 
 namespace legd {
 namespace {
@@ -113,121 +102,61 @@ absl::Status LegdApp::StartSource() {
     if (auto s = StartFollowing(nullptr); !s.ok()) return s;
     return StartWeb();
   }
+  // What a source kind refuses is a config error (a capture that does not
+  // parse, say), except a missing file and a socket that cannot be bound.
   const auto config_error = [](const absl::Status& s) {
-    return absl::Status(s.code() == absl::StatusCode::kNotFound ? s.code()
-                                                               : absl::StatusCode::kInvalidArgument,
+    const bool keep = s.code() == absl::StatusCode::kNotFound || s.code() == absl::StatusCode::kUnavailable;
+    return absl::Status(keep ? s.code() : absl::StatusCode::kInvalidArgument,
                         absl::StrCat("source.lidar_uri: ", s.message()));
   };
   auto parsed = ParseSourceUri(uri);
   if (!parsed.ok()) return config_error(parsed.status());
-  ScanSourceInterface::FrameCallback on_frame = [this](const ScanFrame& f, size_t k) {
-    // A scan is complete by the time it arrives at the latest: a sensor clock
-    // mapped a few milliseconds ahead must not make latencies negative.
-    const absl::Time arrived = clock_->Now();
-    const MonoTime arrival = ArrivalOf(f, clock_->Monotonic());
-    const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
-    const ScanFrame* frame = &f;
-    ScanFrame with_pose;
-    if (!f.sensor_pose && following_ != nullptr) {
-      // No odometry from the source: the wheels' own, when they have encoders.
-      if (auto pose = following_->OdometryPose()) {
-        with_pose = f;
-        with_pose.sensor_pose = pose;
-        frame = &with_pose;
-      }
-    }
-    const PipelineOutput out = processor_->Process(*frame, k);
-    const uint64_t scan_sequence = processor_->scans();
-    publisher_.OnScan(frame->scan, scan_sequence, frame->scan.sequence, frame->sensor_pose, out, completed);
-    if (following_ != nullptr) following_->OnScan(*frame, out, scan_sequence, arrival);
-    PublishView(*frame, out, scan_sequence, absl::ToDoubleSeconds(clock_->Now() - completed));
-  };
-  ScanSourceInterface::StateCallback on_state = [this](v1::ComponentState state,
-                                                       const std::string& detail) {
+  SourceRegistry sources;
+  if (auto s = RegisterBuiltinSources(&sources); !s.ok()) return s;
+  SourceContext context;
+  context.clock = clock_;
+  context.metrics = &metrics_;
+  context.sensor_on_base = rpc::FrameTransform::SensorOnBase(config_.robot());
+  // The loop is built once following and the live view have started, before
+  // the source delivers its first frame.
+  context.on_frame = [this](const ScanFrame& f, size_t k) { scan_loop_->OnFrame(f, k); };
+  context.on_state = [this](v1::ComponentState state, const std::string& detail) {
     components_.Set("source", state, detail);
   };
-  std::unique_ptr<ScanSourceInterface> source;
-  if (parsed->scheme == "bag") {
-    auto bag = drivers::ParseBagUri(uri);
-    if (!bag.ok()) return config_error(bag.status());
-    if (!std::ifstream(bag->path).good()) {
-      return config_error(absl::NotFoundError(absl::StrCat("cannot read bag '", bag->path, "'")));
-    }
-    source = std::make_unique<BagReplaySource>(*bag, on_frame, on_state);
-  } else if (parsed->scheme == "capture") {
-    if (auto s = CheckUriKeys(*parsed, {"loop", "rate"}); !s.ok()) return config_error(s);
-    CaptureReplaySource::Options o;
-    o.path = parsed->path;
-    auto loop = BoolParam(*parsed, "loop", false);
-    if (!loop.ok()) return config_error(loop.status());
-    auto rate = PositiveParam(*parsed, "rate", 1.0);
-    if (!rate.ok()) return config_error(rate.status());
-    o.loop = *loop;
-    o.rate = *rate;
-    // Small files: read and check them now, so a bad capture stops start-up.
-    auto packets = r2000::ReadCaptureFile(o.path);
-    if (!packets.ok()) return config_error(packets.status());
-    source = std::make_unique<CaptureReplaySource>(o, std::move(*packets), on_frame, on_state);
-  } else if (parsed->scheme == "sim") {
-    auto sim_uri = sim::LoadSimUri(uri);
-    if (!sim_uri.ok()) return config_error(sim_uri.status());
-    // The simulated LiDAR sits at the base origin (scenario.proto RobotSpec):
-    // a configured mounting pose would misplace everything the robot sees.
-    if (const Rigid2 m = rpc::FrameTransform::SensorOnBase(config_.robot()); m.x != 0 || m.y != 0 || m.yaw != 0) {
-      return absl::InvalidArgumentError(
-          "robot.sensor_x_m, sensor_y_m, sensor_yaw_rad: the simulated LiDAR sits at the base origin; "
-          "leave them at 0 with a sim:// lidar");
-    }
-    auto sim = SimSource::Create(*sim_uri, clock_, &metrics_, on_frame, on_state);
-    if (!sim.ok()) return sim.status();
-    source = std::move(*sim);
-  } else if (parsed->scheme == "r2000") {
-    auto options = r2000::R2000OptionsFromUri(*parsed);
-    if (!options.ok()) return config_error(options.status());
-    // A device that is not there yet is not a start-up error: the source
-    // keeps trying (DEGRADED) until it answers.
-    source = std::make_unique<R2000Source>(*options, clock_, &metrics_, on_frame, on_state);
-  } else {
-    return config_error(absl::InvalidArgumentError(absl::StrCat(
-        "unsupported scheme '", parsed->scheme, "://' (want sim://, r2000://, bag://, capture:// or none)")));
-  }
+  auto source = sources.Create(*parsed, std::move(context));
+  if (!source.ok()) return config_error(source.status());
   auto processor = ScanProcessor::Create(config_, parsed->path, &metrics_);
   if (!processor.ok()) return processor.status();
   processor_ = std::move(*processor);
   // Owned by the app from here, so a failure below stops following before
   // the source goes (the motor loop is already running).
-  source_ = std::move(source);
+  source_ = std::move(*source);
   if (auto s = StartFollowing(source_.get()); !s.ok()) return s;
   if (auto s = StartWeb(); !s.ok()) return s;
+  ScanLoop::Parts parts;
+  parts.clock = clock_;
+  parts.processor = processor_.get();
+  parts.publisher = &publisher_;
+  parts.following = following_.get();
+  parts.web = web_.get();
+  parts.components = &components_;
+  parts.view_frames = &view_frames_;
+  parts.following_config = &config_.following();
+  parts.token_required = auth_.has_token();
+  scan_loop_ = std::make_unique<ScanLoop>(parts);
   components_.Set("source", v1::COMPONENT_STATE_STARTING, absl::StrCat("opening ", uri));
   source_->Start();
   return absl::OkStatus();
 }
 
 absl::Status LegdApp::StartFollowing(ScanSourceInterface* source) {
-  const std::string& uri = config_.motors().uri();
-  auto* sim = dynamic_cast<SimSource*>(source);
-  std::unique_ptr<motors::MotorInterface> m;
-  if (uri == "sim" || (uri == "auto" && sim != nullptr)) {
-    if (sim == nullptr) {
-      return absl::InvalidArgumentError("motors.uri: sim moves the simulated robot and needs a sim:// lidar");
-    }
-    m = std::make_unique<sim::SimMotors>(sim->scene());
-  } else if (uri == "none" || uri == "auto") {
-    m = std::make_unique<motors::NoMotors>();
-  } else if (absl::StartsWith(uri, "roboclaw://")) {
-    auto parsed = ParseSourceUri(uri);
-    if (!parsed.ok()) return absl::InvalidArgumentError(absl::StrCat("motors.uri: ", parsed.status().message()));
-    auto options = roboclaw::RoboClawOptionsFromUri(*parsed);
-    if (!options.ok()) return absl::InvalidArgumentError(absl::StrCat("motors.uri: ", options.status().message()));
-    auto rc = roboclaw::RoboClawMotors::Open(*options);
-    if (!rc.ok()) return absl::Status(rc.status().code(), absl::StrCat("motors.uri: ", rc.status().message()));
-    m = std::move(*rc);
-  } else {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "motors.uri: '", uri, "' is not supported (want auto, sim, none or roboclaw://DEVICE?...)"));
-  }
-  following_ = std::make_unique<FollowingRunner>(config_.following(), config_.robot(), std::move(m), clock_, &metrics_,
+  motors::MotorRegistry kinds;
+  if (auto s = RegisterBuiltinMotors(&kinds); !s.ok()) return s;
+  motors::MotorContext context;
+  if (source != nullptr) context.simulated = source->SimulatedMotors();
+  auto m = kinds.Create(config_.motors().uri(), std::move(context));
+  if (!m.ok()) return absl::Status(m.status().code(), absl::StrCat("motors.uri: ", m.status().message()));
+  following_ = std::make_unique<FollowingRunner>(config_.following(), config_.robot(), *std::move(m), clock_, &metrics_,
                                                  &components_, &publisher_);
   following_->Start();
   return absl::OkStatus();
@@ -252,30 +181,6 @@ absl::Status LegdApp::StartWeb() {
   web_listen_address_ = web_->listen_address();
   components_.Set("web", v1::COMPONENT_STATE_RUNNING, absl::StrCat("http://", web_listen_address_, "/"));
   return absl::OkStatus();
-}
-
-void LegdApp::PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
-                          double latency_s) {
-  view_latency_.Add(latency_s);
-  if (web_ == nullptr || following_ == nullptr || !web_->WantsFrame()) return;
-  web::ViewInputs in;
-  in.scan = &frame.scan;
-  in.scan_sequence = scan_sequence;
-  in.sensor_pose = frame.sensor_pose;
-  in.out = &out;
-  in.lock = following_->Snapshot();
-  in.setpoint = following_->LastSent();
-  in.scan_rate_hz = processor_->scan_rate_hz();
-  in.latency_p50_ms = 1000 * view_latency_.Quantile(0.5);
-  in.latency_p99_ms = 1000 * view_latency_.Quantile(0.99);
-  for (const auto& t : publisher_.Stats()) in.dropped_frames += t.dropped;
-  for (const auto& c : components_.Snapshot()) {
-    in.components.push_back({c.name, std::string(absl::StripPrefix(v1::ComponentState_Name(c.state), "COMPONENT_STATE_")),
-                             c.detail});
-  }
-  if (processor_->mot_running().ground_truth > 0) in.mot = processor_->mot_running();
-  in.token_required = auth_.has_token();
-  web_->Publish(web::BuildViewFrame(in, view_frames_, config_.following()).dump());
 }
 
 void LegdApp::RegisterBuildMetrics() {

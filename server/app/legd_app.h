@@ -7,7 +7,8 @@
 #include "absl/time/time.h"
 #include "legd/v1/config.pb.h"
 #include "server/app/following_runner.h"
-#include "server/app/replay_source.h"
+#include "drivers/source/scan_source.h"
+#include "server/app/scan_loop.h"
 #include "server/app/scan_processor.h"
 #include "base/clock.h"
 #include "server/daemon/component_registry.h"
@@ -59,9 +60,6 @@ class LegdApp final : public StatusProviderInterface {
   absl::Status StartSource();
   absl::Status StartFollowing(ScanSourceInterface* source);
   absl::Status StartWeb();
-  // The live view's frame of this scan, when a browser wants one.
-  void PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
-                   double latency_s);
 
   const v1::DaemonConfig config_;
   const std::string config_file_;
@@ -84,7 +82,7 @@ class LegdApp final : public StatusProviderInterface {
   std::unique_ptr<FollowingRunner> following_;
   // Before source_: the scan thread publishes to it.
   std::unique_ptr<web::WebServer> web_;
-  web::LatencyWindow view_latency_;  // scan thread only
+  std::unique_ptr<ScanLoop> scan_loop_;  // before source_: the scan thread runs it
   std::unique_ptr<ScanSourceInterface> source_;
   // Copied at start so status and heartbeat never touch a server being stopped.
   std::string grpc_listen_address_;

@@ -14,7 +14,7 @@
 #include "legd/v1/config.pb.h"
 #include "server/evaluation/benchmark_protocol.h"
 #include "server/evaluation/clear_mot.h"
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 #include "server/pipeline/perception_pipeline.h"
 
 namespace legd {

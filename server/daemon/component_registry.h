@@ -9,7 +9,7 @@
 #include "absl/time/time.h"
 #include "legd/v1/daemon.pb.h"
 #include "base/clock.h"
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 
 namespace legd {
 

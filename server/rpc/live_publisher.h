@@ -11,7 +11,7 @@
 #include "legd/v1/perception_service.pb.h"
 #include "base/clock.h"
 #include "server/following/following_listener.h"
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 #include "server/pipeline/perception_pipeline.h"
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/held_frame_flusher.h"

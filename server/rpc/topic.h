@@ -11,7 +11,7 @@
 #include "base/mutex.h"
 #include "absl/time/time.h"
 #include "google/protobuf/util/time_util.h"
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 
 namespace legd::rpc {
 

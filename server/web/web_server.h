@@ -14,7 +14,7 @@
 #include "absl/time/time.h"
 #include "base/clock.h"
 #include "base/host_port.h"
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 #include "server/rpc/auth_policy.h"
 #include "server/rpc/following_control_interface.h"
 #include "server/web/host_allow_list.h"

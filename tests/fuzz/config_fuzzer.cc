@@ -6,7 +6,7 @@
 
 #include "legd/v1/config.pb.h"
 #include "server/config/config_loader.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   legd::v1::DaemonConfig config;

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -214,6 +215,33 @@ v1::ComponentStatus SourceComponent(const std::string& grpc_address) {
   return {};
 }
 
+// The device vanishes: legd stays up, degraded, and says why; it comes
+// back on the same port (`restart`) and legd reconnects by itself; then
+// legd stops on SIGTERM within 3 s with a live source.
+void RideOutARestartAndStop(testing::DaemonProcess* daemon, std::unique_ptr<testing::Subprocess>* emulator, int port,
+                            const std::function<std::unique_ptr<testing::Subprocess>(int* bound)>& restart) {
+  (*emulator)->Signal(SIGKILL);
+  (*emulator)->Wait(absl::Seconds(5));
+  v1::ComponentStatus source = SourceComponent(daemon->grpc_address());
+  for (int i = 0; i < 100 && source.state() != v1::COMPONENT_STATE_DEGRADED; ++i) {
+    absl::SleepFor(absl::Milliseconds(50));
+    source = SourceComponent(daemon->grpc_address());
+  }
+  EXPECT_EQ(source.state(), v1::COMPONENT_STATE_DEGRADED) << source.detail();
+  EXPECT_THAT(source.detail(), HasSubstr("reconnecting"));
+
+  int again = 0;
+  *emulator = restart(&again);
+  ASSERT_EQ(again, port);
+  EXPECT_GE(WaitForMetric(daemon->metrics_address(), "legd_lidar_reconnects_total", 1), 1);
+  EXPECT_EQ(WaitForMetric(daemon->metrics_address(), "legd_lidar_connected", 1), 1);
+
+  daemon->process().Signal(SIGTERM);
+  const auto code = daemon->process().Wait(absl::Seconds(3));
+  ASSERT_TRUE(code.has_value()) << "stop with a live source within 3 s";
+  EXPECT_EQ(*code, 0);
+}
+
 TEST(R2000SourceIntegrationTest, LegdStreamsFromTheEmulatorAndRidesOutItsRestart) {
   const std::string dir = testing::MakeTempDir();
   int port = 0;
@@ -231,33 +259,77 @@ TEST(R2000SourceIntegrationTest, LegdStreamsFromTheEmulatorAndRidesOutItsRestart
   EXPECT_EQ(source.state(), v1::COMPONENT_STATE_RUNNING) << source.detail();
   EXPECT_THAT(source.detail(), HasSubstr("Pepperl+Fuchs"));
 
-  // The device vanishes: legd stays up, degraded, and says why.
-  emulator->Signal(SIGKILL);
-  emulator->Wait(absl::Seconds(5));
-  for (int i = 0; i < 100 && source.state() != v1::COMPONENT_STATE_DEGRADED; ++i) {
-    absl::SleepFor(absl::Milliseconds(50));
-    source = SourceComponent((*daemon)->grpc_address());
-  }
-  EXPECT_EQ(source.state(), v1::COMPONENT_STATE_DEGRADED) << source.detail();
-  EXPECT_THAT(source.detail(), HasSubstr("reconnecting"));
-
-  // It comes back on the same port: legd reconnects by itself.
-  int again = 0;
-  emulator = StartEmulator(dir, port, &again);
-  ASSERT_EQ(again, port);
-  EXPECT_GE(WaitForMetric(metrics, "legd_lidar_reconnects_total", 1), 1);
-  EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected", 1), 1);
-
-  (*daemon)->process().Signal(SIGTERM);
-  const auto code = (*daemon)->process().Wait(absl::Seconds(3));
-  ASSERT_TRUE(code.has_value()) << "stop with a live source within 3 s";
-  EXPECT_EQ(*code, 0);
+  ASSERT_NO_FATAL_FAILURE(RideOutARestartAndStop(daemon->get(), &emulator, port, [&](int* bound) {
+    return StartEmulator(dir, port, bound);
+  }));
   // legd released its handle on the way out.
   emulator->Signal(SIGTERM);
   ASSERT_TRUE(emulator->Wait(absl::Seconds(5)).has_value());
   EXPECT_THAT(emulator->Stdout(), HasSubstr(" 0 handles open"));
   std::filesystem::remove_all(dir);
 }
+
+// The SICK and Hokuyo daemon sources, each against its emulator serving the
+// crossing scenario: legd detects the walkers, rides out the device's
+// restart, and stops promptly.
+struct LiveLaser {
+  const char* name;  // the test's
+  const char* emulator;
+  std::vector<std::string> emulator_args;
+  std::string uri_scheme;   // "sick://127.0.0.1:PORT..."
+  std::string uri_params;   // after the port
+  const char* device_text;  // in the source's RUNNING detail
+};
+
+class LiveLaserSourceTest : public ::testing::TestWithParam<LiveLaser> {};
+
+std::unique_ptr<testing::Subprocess> StartLaserEmulator(const std::string& dir, const LiveLaser& laser, int port,
+                                                        int* bound) {
+  const std::string ready = dir + "/laser.json";
+  std::filesystem::remove(ready);
+  std::vector<std::string> args{testing::BinaryPath(laser.emulator), "--port=" + std::to_string(port),
+                                "--ready_file=" + ready, "--scenario=crossing"};
+  args.insert(args.end(), laser.emulator_args.begin(), laser.emulator_args.end());
+  auto p = std::make_unique<testing::Subprocess>(args, dir);
+  for (int i = 0; i < 250 && !std::filesystem::exists(ready); ++i) absl::SleepFor(absl::Milliseconds(20));
+  *bound = std::filesystem::exists(ready) ? nlohmann::json::parse(testing::ReadFile(ready))["port"].get<int>() : 0;
+  return p;
+}
+
+TEST_P(LiveLaserSourceTest, LegdDetectsFromTheEmulatorAndRidesOutItsRestart) {
+  const LiveLaser& laser = GetParam();
+  const std::string dir = testing::MakeTempDir();
+  int port = 0;
+  auto emulator = StartLaserEmulator(dir, laser, 0, &port);
+  ASSERT_GT(port, 0) << emulator->Stderr();
+  auto daemon = testing::DaemonProcess::Start(
+      dir, {"--config=/dev/null", "--lidar=" + laser.uri_scheme + "://127.0.0.1:" + std::to_string(port) + laser.uri_params});
+  ASSERT_TRUE(daemon.ok()) << daemon.status();
+  const std::string metrics = (*daemon)->metrics_address();
+  EXPECT_GE(WaitForMetric(metrics, "legd_scans_total", 20), 20) << (*daemon)->process().Stderr();
+  EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected", 1), 1);
+  // The scans' geometry is right: the crossing's walkers are tracked.
+  EXPECT_GE(WaitForMetric(metrics, "legd_tracked_people", 1), 1);
+  auto source = SourceComponent((*daemon)->grpc_address());
+  EXPECT_EQ(source.state(), v1::COMPONENT_STATE_RUNNING) << source.detail();
+  EXPECT_THAT(source.detail(), HasSubstr(laser.device_text));
+  EXPECT_THAT(source.detail(), HasSubstr(laser.uri_scheme + "://127.0.0.1:" + std::to_string(port)));
+
+  ASSERT_NO_FATAL_FAILURE(RideOutARestartAndStop(daemon->get(), &emulator, port, [&](int* bound) {
+    return StartLaserEmulator(dir, laser, port, bound);
+  }));
+  emulator->Signal(SIGTERM);
+  emulator->Wait(absl::Seconds(5));
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Lasers, LiveLaserSourceTest,
+    ::testing::Values(LiveLaser{"TiM571ColaB", "sick-emulator", {"--model=tim571", "--dialect=b"}, "sick", "", "TiM"},
+                      LiveLaser{"Lms511ColaA", "sick-emulator", {"--model=lms511", "--dialect=a", "--require_login"}, "sick",
+                                "?dialect=a", "LMS"},
+                      LiveLaser{"Ust10lx", "hokuyo-emulator", {"--model=UST-10LX"}, "hokuyo", "", "UST-10LX"}),
+    [](const ::testing::TestParamInfo<LiveLaser>& laser_info) { return std::string(laser_info.param.name); });
 
 TEST(SimSourceIntegrationTest, TheDefaultSourceIsTheSimulationThroughTheDriver) {
   const std::string dir = testing::MakeTempDir();

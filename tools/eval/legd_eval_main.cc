@@ -20,7 +20,7 @@
 #include "legd/v1/config.pb.h"
 #include "nlohmann/json.hpp"
 #include "server/config/config_loader.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
 #include "drivers/bag/annotated_bag.h"

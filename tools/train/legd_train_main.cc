@@ -18,7 +18,7 @@
 #include "absl/time/clock.h"
 #include "legd/version.h"
 #include "legd/v1/config.pb.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/model_store/model_file.h"
 #include "server/perception/geometric_classifier.h"
 #include "server/perception/svdd/svdd_classifier.h"

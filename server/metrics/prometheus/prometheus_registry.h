@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "prometheus/registry.h"
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 
 namespace legd::metrics {
 

@@ -3,6 +3,10 @@
 #include <cmath>
 #include <limits>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "gtest/gtest.h"
 
 namespace legd::hokuyo {
@@ -42,6 +46,48 @@ TEST(HokuyoOptionsTest, EachFieldOutOfRangeIsNamed) {
     const absl::Status s = ValidateHokuyoOptions(o);
     EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << c.field;
     EXPECT_NE(s.message().find(c.field), std::string::npos) << s;
+  }
+}
+
+SourceUri Uri(const std::string& text) {
+  auto u = ParseSourceUri(text);
+  EXPECT_TRUE(u.ok()) << u.status();
+  return *u;
+}
+
+TEST(HokuyoOptionsTest, TheUriParsesIntoOptions) {
+  auto o = HokuyoOptionsFromUri(Uri("hokuyo://192.168.0.10"));
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(o->host, "192.168.0.10");
+  EXPECT_EQ(o->port, 10940);
+  EXPECT_FALSE(o->intensities);
+  o = HokuyoOptionsFromUri(Uri("hokuyo://urg.local:10941?intensities=true&start_step=100&end_step=980&"
+                               "cluster=3&above_dmax_is_free=true&data_timeout_ms=800&error_limit=0"));
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(o->host, "urg.local");
+  EXPECT_EQ(o->port, 10941);
+  EXPECT_TRUE(o->intensities);
+  EXPECT_EQ(o->start_step, 100);
+  EXPECT_EQ(o->end_step, 980);
+  EXPECT_EQ(o->cluster, 3);
+  EXPECT_TRUE(o->above_dmax_is_free);
+  EXPECT_EQ(o->data_timeout, absl::Milliseconds(800));
+  EXPECT_EQ(o->error_limit, 0);
+}
+
+TEST(HokuyoOptionsTest, BadUrisNameTheirKey) {
+  for (const auto& [uri, key] : std::vector<std::pair<std::string, std::string>>{
+           {"hokuyo://fe80::1", "brackets"},
+           {"hokuyo://10.0.0.1:0", "port 0"},
+           {"hokuyo://10.0.0.1?cluster=100", "cluster"},
+           {"hokuyo://10.0.0.1?intensities=maybe", "intensities"},
+           {"hokuyo://10.0.0.1?start_step=500&end_step=400", "end_step"},
+           {"hokuyo://10.0.0.1?command_timeout_ms=10", "command_timeout_ms"},
+           {"hokuyo://10.0.0.1?speed=fast", "speed"},
+       }) {
+    auto o = HokuyoOptionsFromUri(Uri(uri));
+    EXPECT_EQ(o.status().code(), absl::StatusCode::kInvalidArgument) << uri;
+    EXPECT_NE(o.status().message().find(key), std::string::npos) << uri << ": " << o.status();
   }
 }
 

@@ -5,6 +5,10 @@
 
 #include <cmath>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "gtest/gtest.h"
 
 namespace legd::sick {
@@ -51,6 +55,46 @@ TEST(SickOptionsTest, OutOfRangeAndNanFail) {
   EXPECT_TRUE(ValidateSickOptions(o).ok());
   o.login_level = 0;
   EXPECT_TRUE(ValidateSickOptions(o).ok());
+}
+
+SourceUri Uri(const std::string& text) {
+  auto u = ParseSourceUri(text);
+  EXPECT_TRUE(u.ok()) << u.status();
+  return *u;
+}
+
+TEST(SickOptionsTest, TheUriParsesIntoOptions) {
+  auto o = SickOptionsFromUri(Uri("sick://192.168.0.1"));
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(o->host, "192.168.0.1");
+  EXPECT_EQ(EffectivePort(*o), 2112);
+  EXPECT_EQ(o->dialect, Dialect::kColaB);
+  o = SickOptionsFromUri(Uri("sick://[fe80::1]:2111?dialect=a&login_level=0&start_measurement=false&"
+                             "data_timeout_ms=500&range_max_m=8"));
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(o->host, "fe80::1");
+  EXPECT_EQ(o->port, 2111);
+  EXPECT_EQ(o->dialect, Dialect::kColaA);
+  EXPECT_EQ(o->login_level, 0);
+  EXPECT_FALSE(o->start_measurement);
+  EXPECT_EQ(o->data_timeout, absl::Milliseconds(500));
+  EXPECT_EQ(o->range_max_m, 8);
+}
+
+TEST(SickOptionsTest, BadUrisNameTheirKey) {
+  for (const auto& [uri, key] : std::vector<std::pair<std::string, std::string>>{
+           {"sick://10.0.0.1:0", "port 0"},
+           {"sick://10.0.0.1:99999", "port"},
+           {"sick://10.0.0.1?dialect=c", "dialect"},
+           {"sick://10.0.0.1?login_level=9", "login_level"},
+           {"sick://10.0.0.1?data_timeout_ms=1", "data_timeout_ms"},
+           {"sick://10.0.0.1?range_min_m=5&range_max_m=2", "range_max_m"},
+           {"sick://10.0.0.1?colour=red", "colour"},
+       }) {
+    auto o = SickOptionsFromUri(Uri(uri));
+    EXPECT_EQ(o.status().code(), absl::StatusCode::kInvalidArgument) << uri;
+    EXPECT_NE(o.status().message().find(key), std::string::npos) << uri << ": " << o.status();
+  }
 }
 
 }  // namespace

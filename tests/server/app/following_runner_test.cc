@@ -12,7 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/testing/fake_clock.h"
 
 namespace legd {

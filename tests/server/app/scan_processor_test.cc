@@ -5,7 +5,7 @@
 
 #include "gtest/gtest.h"
 #include "prometheus/text_serializer.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/metrics/prometheus/prometheus_registry.h"
 #include "sim/sim_uri.h"
 #include "tests/testing/metrics_text.h"

@@ -7,7 +7,7 @@
 
 #include "gtest/gtest.h"
 #include "legd/v1/config.pb.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "sim/scenario_loader.h"
 #include "tools/eval/closed_loop_run.h"
 

@@ -6,7 +6,7 @@
 
 #include "gtest/gtest.h"
 #include "legd/v1/config.pb.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/model_store/model_file.h"
 #include "server/pipeline/perception_pipeline.h"
 #include "sim/scenario_loader.h"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "tests/server/perception/perception_test_util.h"
 
 namespace legd::following {

@@ -4,7 +4,7 @@
 #include "server/following/target_lock.h"
 
 #include "gtest/gtest.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 
 namespace legd::following {
 namespace {

@@ -1,7 +1,7 @@
 #include "server/perception/scan_segmenter.h"
 
 #include "gtest/gtest.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "tests/server/perception/perception_test_util.h"
 
 namespace legd::perception {

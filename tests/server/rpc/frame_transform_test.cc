@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "gtest/gtest.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 
 namespace legd::rpc {
 namespace {

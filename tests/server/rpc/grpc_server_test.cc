@@ -3,7 +3,7 @@
 #include "client/legd_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/rpc/daemon_service.h"
 
 namespace legd {

@@ -10,7 +10,7 @@
 
 #include "gtest/gtest.h"
 #include "legd/v1/config.pb.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/perception/scan_segmenter.h"
 #include "tests/server/perception/perception_test_util.h"
 

@@ -10,7 +10,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 #include "tests/testing/http_request.h"
 #include "tests/testing/web_socket_client.h"
 

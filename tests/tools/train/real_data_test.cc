@@ -7,7 +7,7 @@
 
 #include "gtest/gtest.h"
 #include "legd/v1/config.pb.h"
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
 #include "tests/testing/subprocess.h"

@@ -1,4 +1,4 @@
-#include "server/metrics/metrics.h"
+#include "base/metrics.h"
 
 namespace legd::metrics {
 namespace {

@@ -4,11 +4,12 @@
 
 #include "absl/status/statusor.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
-#include "server/app/r2000_source.h"
+#include "drivers/r2000/r2000_source.h"
+#include "drivers/source/source_registry.h"
 #include "sim/sim_scene.h"
 #include "sim/sim_uri.h"
 
-namespace legd {
+namespace legd::sim {
 
 // The built-in simulation (sim://SCENARIO?seed=N), the default source: the
 // scenario's world is the scene of an in-process R2000 emulator on
@@ -18,25 +19,27 @@ namespace legd {
 // robot pose for its scan number, so the online MOT counters fill.
 class SimSource final : public ScanSourceInterface {
  public:
-  // `clock` must outlive the source.
-  static absl::StatusOr<std::unique_ptr<SimSource>> Create(const sim::SimUri& uri, const Clock* clock,
-                                                           metrics::Registry* metrics,
-                                                           FrameCallback on_frame,
-                                                           StateCallback on_state);
+  // UNAVAILABLE when the emulator cannot listen on loopback.
+  static absl::StatusOr<std::unique_ptr<SimSource>> Create(const SimUri& uri, SourceContext context);
   ~SimSource() override { Stop(); }
 
   void Start() override { source_->Start(); }
   void Stop() override { source_->Stop(); }
+  // Wheels that move the simulated robot.
+  std::unique_ptr<motors::MotorInterface> SimulatedMotors() override;
 
-  // For the simulated motors: the robot follows these wheel speeds.
-  const std::shared_ptr<sim::SimScene>& scene() { return scene_; }
   uint16_t emulator_port() const { return emulator_->http_port(); }
 
  private:
   SimSource() = default;
-  std::shared_ptr<sim::SimScene> scene_;
+  std::shared_ptr<SimScene> scene_;
   std::unique_ptr<r2000::R2000Emulator> emulator_;
-  std::unique_ptr<R2000Source> source_;  // last: stops before the emulator goes
+  std::unique_ptr<r2000::R2000Source> source_;  // last: stops before the emulator goes
 };
 
-}  // namespace legd
+// sim://SCENARIO[?seed=N]. The simulated LiDAR sits at the base origin
+// (scenario.proto RobotSpec): a configured mounting pose other than zero is
+// INVALID_ARGUMENT.
+absl::Status RegisterSimSource(SourceRegistry* registry);
+
+}  // namespace legd::sim

@@ -1,4 +1,4 @@
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 
 #include <cmath>
 #include <string>

@@ -1,10 +1,28 @@
-#include "server/app/capture_replay_source.h"
+#include "drivers/r2000/capture_replay_source.h"
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "drivers/r2000/capture_file.h"
 #include "drivers/r2000/scan_assembler.h"
 
-namespace legd {
+namespace legd::r2000 {
+
+absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CaptureReplaySource::Create(const SourceUri& uri,
+                                                                                 SourceContext context) {
+  if (auto s = CheckUriKeys(uri, {"loop", "rate"}); !s.ok()) return s;
+  Options o;
+  o.path = uri.path;
+  auto loop = BoolParam(uri, "loop", false);
+  if (!loop.ok()) return loop.status();
+  auto rate = PositiveParam(uri, "rate", 1.0);
+  if (!rate.ok()) return rate.status();
+  o.loop = *loop;
+  o.rate = *rate;
+  auto packets = ReadCaptureFile(o.path);
+  if (!packets.ok()) return packets.status();
+  return std::make_unique<CaptureReplaySource>(std::move(o), *std::move(packets), std::move(context.on_frame),
+                                               std::move(context.on_state));
+}
 
 void CaptureReplaySource::Run() {
   on_state_(v1::COMPONENT_STATE_RUNNING,
@@ -23,15 +41,15 @@ void CaptureReplaySource::Run() {
   // A recording has no session to negotiate: the settings it was scanned
   // with are those of its first packet, and packets that differ from them
   // are dropped as a live sensor's would be.
-  const r2000::PacketHeader& h0 = packets_.front().header;
-  r2000::ScanAssembler assembler({static_cast<int>(h0.scan_frequency_mhz / 1000), h0.num_points_scan});
+  const PacketHeader& h0 = packets_.front().header;
+  ScanAssembler assembler({static_cast<int>(h0.scan_frequency_mhz / 1000), h0.num_points_scan});
   size_t scans = 0;
   // Each loop continues the scan numbering, as a sensor that kept running
   // would; jumping back would look like late packets.
   const uint16_t numbers = static_cast<uint16_t>(packets_.back().header.scan_number -
                                                  packets_.front().header.scan_number + 1);
   for (int loop = 0;; ++loop) {
-    for (r2000::ScanPacket p : packets_) {
+    for (ScanPacket p : packets_) {
       p.header.scan_number = static_cast<uint16_t>(p.header.scan_number + loop * numbers);
       const double when = loop * span + (p.header.timestamp_s() - t0);
       const MonoTime due = start + absl::Seconds(when / options_.rate);
@@ -50,4 +68,4 @@ void CaptureReplaySource::Run() {
             absl::StrCat("capture://", options_.path, ": end after ", scans, " scans"));
 }
 
-}  // namespace legd
+}  // namespace legd::r2000

@@ -1,21 +1,27 @@
 #pragma once
 
-#include "server/app/replay_source.h"
+#include "absl/status/status.h"
+#include "drivers/bag/annotated_bag.h"
+#include "drivers/source/replay_source.h"
+#include "drivers/source/source_registry.h"
 
-namespace legd {
+namespace legd::drivers {
 
 // Replays a recorded ROS 1 bag (bag://PATH?topic=&rate=): scans at their
 // recorded spacing divided by `rate`, each with its odometry pose and ground
 // truth. Loading happens on the source thread, so Start returns at once.
 class BagReplaySource final : public ReplaySource {
  public:
-  BagReplaySource(drivers::BagUri uri, FrameCallback on_frame, StateCallback on_state)
+  BagReplaySource(BagUri uri, FrameCallback on_frame, StateCallback on_state)
       : ReplaySource(std::move(on_frame), std::move(on_state)), uri_(std::move(uri)) {}
   ~BagReplaySource() override { Stop(); }
 
  private:
   void Run() override;
-  const drivers::BagUri uri_;
+  const BagUri uri_;
 };
 
-}  // namespace legd
+// bag://PATH[?topic=/scan&rate=1.0].
+absl::Status RegisterBagSource(SourceRegistry* registry);
+
+}  // namespace legd::drivers

@@ -2,10 +2,13 @@
 
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "base/source_uri.h"
 #include "drivers/r2000/scan_packet.h"
-#include "server/app/replay_source.h"
+#include "drivers/source/replay_source.h"
+#include "drivers/source/source_registry.h"
 
-namespace legd {
+namespace legd::r2000 {
 
 // Replays an R2000 capture (capture://FILE?loop=true&rate=1.0) through the
 // real scan assembler, packet by packet at the recorded pace (the sensor's
@@ -19,7 +22,11 @@ class CaptureReplaySource final : public ReplaySource {
     bool loop = false;
     double rate = 1.0;
   };
-  CaptureReplaySource(Options options, std::vector<r2000::ScanPacket> packets,
+  // Reads and checks the whole capture now (captures are small), so a bad
+  // one stops start-up: NOT_FOUND, or INVALID_ARGUMENT naming the problem.
+  static absl::StatusOr<std::unique_ptr<ScanSourceInterface>> Create(const SourceUri& uri, SourceContext context);
+
+  CaptureReplaySource(Options options, std::vector<ScanPacket> packets,
                       FrameCallback on_frame, StateCallback on_state)
       : ReplaySource(std::move(on_frame), std::move(on_state)),
         options_(std::move(options)),
@@ -29,7 +36,7 @@ class CaptureReplaySource final : public ReplaySource {
  private:
   void Run() override;
   const Options options_;
-  const std::vector<r2000::ScanPacket> packets_;
+  const std::vector<ScanPacket> packets_;
 };
 
-}  // namespace legd
+}  // namespace legd::r2000

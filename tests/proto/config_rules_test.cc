@@ -1,4 +1,4 @@
-#include "server/config/config_validator.h"
+#include "proto/config_rules.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"

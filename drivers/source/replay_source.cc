@@ -1,4 +1,4 @@
-#include "server/app/replay_source.h"
+#include "drivers/source/replay_source.h"
 
 namespace legd {
 

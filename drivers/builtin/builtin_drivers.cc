@@ -1,0 +1,43 @@
+#include "drivers/builtin/builtin_drivers.h"
+
+#include <functional>
+#include <initializer_list>
+
+#include "drivers/bag/bag_replay_source.h"
+#include "drivers/hokuyo/hokuyo_source.h"
+#include "drivers/r2000/r2000_source.h"
+#include "drivers/roboclaw/roboclaw_motors.h"
+#include "drivers/sick/sick_source.h"
+#include "sim/sim_source.h"
+
+namespace legd {
+namespace {
+
+template <typename Registry>
+absl::Status RegisterAll(Registry* registry, std::initializer_list<absl::Status (*)(Registry*)> kinds) {
+  for (auto register_kind : kinds) {
+    if (absl::Status s = register_kind(registry); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status RegisterBuiltinSources(SourceRegistry* registry) {
+  return RegisterAll<SourceRegistry>(registry, {
+                                                   sim::RegisterSimSource,            // sim://
+                                                   r2000::RegisterR2000Sources,       // r2000://, capture://
+                                                   sick::RegisterSickSource,          // sick://
+                                                   hokuyo::RegisterHokuyoSource,      // hokuyo://
+                                                   drivers::RegisterBagSource,        // bag://
+                                               });
+}
+
+absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry) {
+  return RegisterAll<motors::MotorRegistry>(registry, {
+                                                          motors::RegisterGenericMotors,    // auto, sim, none
+                                                          roboclaw::RegisterRoboClawMotors,  // roboclaw://
+                                                      });
+}
+
+}  // namespace legd

@@ -1,0 +1,15 @@
+#pragma once
+
+#include "absl/status/status.h"
+#include "drivers/motors/motor_registry.h"
+#include "drivers/source/source_registry.h"
+
+namespace legd {
+
+// Every scan-source kind legd ships, one registration line each: a new
+// kind is a folder with its source and one line here.
+absl::Status RegisterBuiltinSources(SourceRegistry* registry);
+// Every motor kind legd ships, likewise.
+absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry);
+
+}  // namespace legd

@@ -1,0 +1,80 @@
+#include "drivers/hokuyo/hokuyo_source.h"
+
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "drivers/source/live_frame.h"
+
+namespace legd::hokuyo {
+namespace {
+
+using State = HokuyoDriver::State;
+
+const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
+    {"legd_lidar_replies_total", "SCIP reply blocks framed from the LiDAR",
+     [](const State& s) { return s.stream.replies; }},
+    {"legd_lidar_bad_replies_total", "Scan replies refused: a bad checksum, a cut block or a wrong length",
+     [](const State& s) { return s.stream.bad_replies; }},
+    {"legd_lidar_flagged_scans_total", "Scan replies with an error status from the device",
+     [](const State& s) { return s.stream.error_status; }},
+    {"legd_lidar_unstable_scans_total", "Scan replies skipped while the device reported unstable rotation (0M)",
+     [](const State& s) { return s.stream.unstable; }},
+    {"legd_lidar_lost_scans_total", "Scans missing by the sensor's timestamps",
+     [](const State& s) { return s.stream.timestamp_gaps; }},
+    {"legd_lidar_clock_resets_total", "Times the sensor's clock went back (a reset or reboot)",
+     [](const State& s) { return s.stream.clock_resets; }},
+    {"legd_lidar_resyncs_total", "Times garbage was cut out of the stream",
+     [](const State& s) { return s.stream.resyncs; }},
+};
+
+std::string ChecksDetail(const State& s) {
+  std::string d = absl::StrCat(s.stream.timestamp_gaps, " lost scans, ", s.stream.bad_replies, " bad replies, ",
+                               s.stream.error_status, " error replies, ", s.stream.unstable, " unstable");
+  if (!s.last_reply_error.empty()) absl::StrAppend(&d, " (latest: ", s.last_reply_error, ")");
+  if (!s.sensor_status.empty()) absl::StrAppend(&d, ", sensor: ", s.sensor_status);
+  return d;
+}
+
+}  // namespace
+
+HokuyoSource::HokuyoSource(std::string uri, SourceContext context)
+    : on_frame_(std::move(context.on_frame)),
+      reporter_(context.metrics, std::move(uri), kCounters, std::move(context.on_state)) {}
+
+absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions options, SourceContext context) {
+  const Clock* clock = context.clock;
+  std::unique_ptr<HokuyoSource> s(
+      new HokuyoSource(absl::StrCat("hokuyo://", options.host, ":", options.port), std::move(context)));
+  HokuyoSource* self = s.get();
+  auto driver = HokuyoDriver::Create(
+      std::move(options), clock,
+      [self](LaserScan scan, MonoTime arrival) {
+        const absl::Duration period = absl::Nanoseconds(self->scan_period_ns_.load());
+        self->on_frame_(LiveFrame(std::move(scan), arrival, period), self->frames_++);
+      },
+      [self](const State& state) { self->OnState(state); });
+  if (!driver.ok()) return driver.status();
+  s->driver_ = std::move(*driver);
+  return s;
+}
+
+void HokuyoSource::OnState(const State& s) {
+  if (!s.parameters.model.empty() && s.parameters.scan_rpm > 0) {  // PP read
+    scan_period_ns_.store(absl::ToInt64Nanoseconds(absl::Seconds(s.parameters.scan_period_s())));
+  }
+  reporter_.Report(s, ChecksDetail(s));
+}
+
+absl::Status RegisterHokuyoSource(SourceRegistry* registry) {
+  return registry->Register(
+      "hokuyo", "hokuyo://HOST[:PORT][?...]",
+      [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+        auto options = HokuyoOptionsFromUri(uri);
+        if (!options.ok()) return options.status();
+        auto source = HokuyoSource::Create(*std::move(options), std::move(context));
+        if (!source.ok()) return source.status();
+        return std::unique_ptr<ScanSourceInterface>(std::move(*source));
+      });
+}
+
+}  // namespace legd::hokuyo

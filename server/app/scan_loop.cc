@@ -1,0 +1,57 @@
+#include "server/app/scan_loop.h"
+
+#include <algorithm>
+
+#include "absl/strings/strip.h"
+#include "server/web/view_frame.h"
+
+namespace legd {
+
+void ScanLoop::OnFrame(const ScanFrame& f, size_t index) {
+  // A scan is complete by the time it arrives at the latest: a sensor clock
+  // mapped a few milliseconds ahead must not make latencies negative.
+  const absl::Time arrived = p_.clock->Now();
+  const MonoTime arrival = ArrivalOf(f, p_.clock->Monotonic());
+  const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
+  const ScanFrame* frame = &f;
+  ScanFrame with_pose;
+  if (!f.sensor_pose && p_.following != nullptr) {
+    // No odometry from the source: the wheels' own, when they have encoders.
+    if (auto pose = p_.following->OdometryPose()) {
+      with_pose = f;
+      with_pose.sensor_pose = pose;
+      frame = &with_pose;
+    }
+  }
+  const PipelineOutput out = p_.processor->Process(*frame, index);
+  const uint64_t scan_sequence = p_.processor->scans();
+  p_.publisher->OnScan(frame->scan, scan_sequence, frame->scan.sequence, frame->sensor_pose, out, completed);
+  if (p_.following != nullptr) p_.following->OnScan(*frame, out, scan_sequence, arrival);
+  PublishView(*frame, out, scan_sequence, absl::ToDoubleSeconds(p_.clock->Now() - completed));
+}
+
+void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+                           double latency_s) {
+  view_latency_.Add(latency_s);
+  if (p_.web == nullptr || p_.following == nullptr || !p_.web->WantsFrame()) return;
+  web::ViewInputs in;
+  in.scan = &frame.scan;
+  in.scan_sequence = scan_sequence;
+  in.sensor_pose = frame.sensor_pose;
+  in.out = &out;
+  in.lock = p_.following->Snapshot();
+  in.setpoint = p_.following->LastSent();
+  in.scan_rate_hz = p_.processor->scan_rate_hz();
+  in.latency_p50_ms = 1000 * view_latency_.Quantile(0.5);
+  in.latency_p99_ms = 1000 * view_latency_.Quantile(0.99);
+  for (const auto& t : p_.publisher->Stats()) in.dropped_frames += t.dropped;
+  for (const auto& c : p_.components->Snapshot()) {
+    in.components.push_back(
+        {c.name, std::string(absl::StripPrefix(v1::ComponentState_Name(c.state), "COMPONENT_STATE_")), c.detail});
+  }
+  if (p_.processor->mot_running().ground_truth > 0) in.mot = p_.processor->mot_running();
+  in.token_required = p_.token_required;
+  p_.web->Publish(web::BuildViewFrame(in, *p_.view_frames, *p_.following_config).dump());
+}
+
+}  // namespace legd

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "base/clock.h"
+#include "base/scan_frame.h"
+#include "legd/v1/following.pb.h"
+#include "server/app/following_runner.h"
+#include "server/app/scan_processor.h"
+#include "server/daemon/component_registry.h"
+#include "server/rpc/frame_transform.h"
+#include "server/rpc/live_publisher.h"
+#include "server/web/latency_window.h"
+#include "server/web/web_server.h"
+
+namespace legd {
+
+// The daemon's per-scan work, on the source's thread: each frame runs
+// through the pipeline, goes to the stream subscribers, to following (which
+// ages it from its arrival for the motion rule) and, when a browser is
+// watching, to the live view. Every part it feeds outlives it.
+class ScanLoop {
+ public:
+  struct Parts {
+    const Clock* clock = nullptr;
+    ScanProcessor* processor = nullptr;
+    rpc::LivePublisher* publisher = nullptr;
+    FollowingRunner* following = nullptr;  // null: no following
+    web::WebServer* web = nullptr;         // null: live view off
+    const ComponentRegistry* components = nullptr;
+    const rpc::FrameTransform* view_frames = nullptr;
+    const v1::FollowingConfig* following_config = nullptr;
+    bool token_required = false;  // for the live view's controls
+  };
+  explicit ScanLoop(Parts parts) : p_(parts) {}
+
+  // The source's frame callback.
+  void OnFrame(const ScanFrame& frame, size_t index);
+
+ private:
+  // The live view's frame of this scan, when a browser wants one.
+  void PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence, double latency_s);
+
+  const Parts p_;
+  web::LatencyWindow view_latency_;  // source thread only
+};
+
+}  // namespace legd

@@ -1,0 +1,58 @@
+#include "sim/sim_source.h"
+
+#include "absl/strings/str_cat.h"
+#include "sim/sim_motors.h"
+
+namespace legd::sim {
+
+absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri, SourceContext context) {
+  std::unique_ptr<SimSource> s(new SimSource());
+  s->scene_ = std::make_shared<SimScene>(uri.scenario, uri.seed);
+  r2000::R2000Emulator::Options eo;
+  eo.host = "127.0.0.1";
+  eo.http_port = 0;
+  eo.scene = s->scene_;
+  eo.seed = uri.seed;
+  auto emulator = r2000::R2000Emulator::Start(eo);
+  if (!emulator.ok()) return emulator.status();
+  s->emulator_ = std::move(*emulator);
+
+  r2000::R2000Options ro;
+  ro.host = "127.0.0.1";
+  ro.http_port = s->emulator_->http_port();
+  ro.scan_frequency_hz = uri.scenario.lidar().scan_frequency_hz();
+  ro.samples_per_scan = uri.scenario.lidar().samples_per_scan();
+  SimScene* scene = s->scene_.get();
+  s->source_ = std::make_unique<r2000::R2000Source>(
+      ro, std::move(context),
+      [scene](ScanFrame* f) {
+        // The assembler numbers scans by the packets' scan_number.
+        if (auto truth = scene->TruthFor(static_cast<uint16_t>(f->scan.sequence))) {
+          f->ground_truth = std::move(truth->people);
+          f->annotated = true;
+          f->sensor_pose = Rigid2{truth->robot.x, truth->robot.y, truth->robot.yaw};
+        }
+      },
+      absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed, " (R2000 emulator on 127.0.0.1:",
+                   s->emulator_->http_port(), ")"));
+  return s;
+}
+
+std::unique_ptr<motors::MotorInterface> SimSource::SimulatedMotors() { return std::make_unique<SimMotors>(scene_); }
+
+absl::Status RegisterSimSource(SourceRegistry* registry) {
+  return registry->Register(
+      "sim", "sim://SCENARIO[?seed=N]",
+      [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+        auto sim_uri = LoadSimUri(uri);
+        if (!sim_uri.ok()) return sim_uri.status();
+        if (const Rigid2& m = context.sensor_on_base; m.x != 0 || m.y != 0 || m.yaw != 0) {
+          return absl::InvalidArgumentError(
+              "robot.sensor_x_m, sensor_y_m, sensor_yaw_rad: the simulated LiDAR sits at the base origin; "
+              "leave them at 0 with a sim:// lidar");
+        }
+        return SimSource::Create(*sim_uri, std::move(context));
+      });
+}
+
+}  // namespace legd::sim
