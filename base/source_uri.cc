@@ -25,7 +25,7 @@ absl::StatusOr<SourceUri> ParseSourceUri(const std::string& uri, const std::stri
   }
   const std::vector<absl::string_view> parts = absl::StrSplit(rest, absl::MaxSplits('?', 1));
   out.path = std::string(parts[0]);
-  if (out.path.empty()) return absl::InvalidArgumentError(absl::StrCat("'", uri, "': no path"));
+  // An empty path ("ingest://") is the kind's to judge: most refuse it.
   if (parts.size() == 2) {
     for (absl::string_view kv : absl::StrSplit(parts[1], '&', absl::SkipEmpty())) {
       const std::vector<absl::string_view> p = absl::StrSplit(kv, absl::MaxSplits('=', 1));

@@ -17,7 +17,7 @@ struct SourceUri {
   std::map<std::string, std::string> params;
 };
 
-// Parses the form only; each source checks its own keys and values.
+// Parses the form only; each source checks its own path, keys and values.
 // `default_scheme` applies to a bare path without "://".
 absl::StatusOr<SourceUri> ParseSourceUri(const std::string& uri, const std::string& default_scheme = "");
 

@@ -1,5 +1,6 @@
 add_subdirectory(net)
 add_subdirectory(source)
+add_subdirectory(ingest)
 add_subdirectory(session)
 add_subdirectory(bag)
 add_subdirectory(r2000)

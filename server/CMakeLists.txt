@@ -35,14 +35,16 @@ add_library(legd_rpc STATIC
   rpc/following_service.cc
   rpc/frame_transform.cc
   rpc/grpc_server.cc
+  rpc/ingest_scan.cc
   rpc/live_publisher.cc
   rpc/perception_service.cc
   rpc/proto_enums.cc
+  rpc/publish_scans_reactor.cc
   rpc/request_validation.cc
   rpc/stream_limiter.cc
 )
 target_link_libraries(legd_rpc
-  PUBLIC legd_core legd_pipeline legd_following gRPC::grpc++
+  PUBLIC legd_core legd_pipeline legd_following legd_source gRPC::grpc++
   PRIVATE gRPC::grpc++_reflection legd_warnings)
 
 # The live view: civetweb, the page and script compiled in.

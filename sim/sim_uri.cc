@@ -18,6 +18,7 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
 
 absl::StatusOr<SimUri> LoadSimUri(const SourceUri& parsed) {
   const SourceUri* uri = &parsed;
+  if (uri->path.empty()) return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
   if (auto s = CheckUriKeys(*uri, {"seed", "duration_seconds"}); !s.ok()) return s;
   SimUri out;
   out.scenario_name = uri->path;

@@ -66,6 +66,7 @@ legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/grpc_server_test.cc
   server/rpc/publish_hub_test.cc
   server/rpc/request_validation_test.cc
+  server/rpc/ingest_scan_test.cc
   LIBS legd_rpc legd_client)
 # The hub's fan-out without gRPC, so ThreadSanitizer can check it.
 legd_test(hub_test LABELS unit SOURCES
@@ -119,6 +120,15 @@ add_test(NAME rpc_python_test
 set_tests_properties(rpc_python_test PROPERTIES
   ENVIRONMENT "${LEGD_TEST_ENV};LEGD_PROTOC=$<TARGET_FILE:protobuf::protoc>;LEGD_GRPC_PYTHON_PLUGIN=${GRPC_PYTHON_PLUGIN};PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 180 LABELS "integration;grpc")
+
+# A bag replayed into legd over Perception.PublishScans from Python (Debian's
+# python3-grpcio and python3-rosbag): the tracks must equal legd-eval's.
+add_test(NAME ingest_python_test
+  COMMAND /usr/bin/python3 -m unittest -v ingest_python_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+set_tests_properties(ingest_python_test PROPERTIES
+  ENVIRONMENT "${LEGD_TEST_ENV};LEGD_PROTOC=$<TARGET_FILE:protobuf::protoc>;LEGD_GRPC_PYTHON_PLUGIN=${GRPC_PYTHON_PLUGIN};PYTHONDONTWRITEBYTECODE=1"
+  TIMEOUT 300 LABELS "integration;grpc;data")
 
 # The live view in headless Chromium (Debian's chromium and chromium-driver).
 add_test(NAME live_view_test
@@ -240,8 +250,9 @@ legd_test(hokuyo_test LABELS unit SOURCES
   drivers/hokuyo/timestamp_unwrapper_test.cc
   drivers/hokuyo/hokuyo_options_test.cc
   drivers/hokuyo/hokuyo_stream_test.cc
+  drivers/hokuyo/hokuyo_source_test.cc
   drivers/hokuyo/emulator/scan_reply_renderer_test.cc
-  LIBS legd_hokuyo legd_hokuyo_driver legd_hokuyo_emulator)
+  LIBS legd_hokuyo legd_hokuyo_driver legd_hokuyo_source legd_hokuyo_emulator)
 legd_test(hokuyo_driver_test LABELS integration TIMEOUT 300 SOURCES
   drivers/hokuyo/hokuyo_driver_test.cc
   drivers/hokuyo/emulator/hokuyo_emulator_test.cc
@@ -304,7 +315,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(pfsdp_reply_fuzzer SOURCES drivers/r2000/pfsdp_reply.cc)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)
-  legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc
+  legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc server/rpc/ingest_scan.cc
     PROTOS streams following_service perception_service)
   legd_fuzzer(config_fuzzer
     SOURCES server/config/config_loader.cc proto/config_rules.cc proto/text_config.cc base/host_port.cc
@@ -374,4 +385,5 @@ legd_test(source_layer_test LABELS unit SOURCES
   drivers/source/lidar_reporter_test.cc
   drivers/motors/motor_registry_test.cc
   drivers/builtin/builtin_drivers_test.cc
-  LIBS legd_builtin_drivers legd_source legd_motors)
+  drivers/ingest/ingest_source_test.cc
+  LIBS legd_builtin_drivers legd_ingest_source legd_source legd_motors)

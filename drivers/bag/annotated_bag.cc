@@ -53,6 +53,7 @@ absl::StatusOr<BagUri> ParseBagUri(const std::string& uri) {
 }
 
 absl::StatusOr<BagUri> BagUriFrom(const SourceUri& u) {
+  if (u.path.empty()) return absl::InvalidArgumentError("bag:// needs a file: bag://PATH");
   if (auto s = CheckUriKeys(u, {"topic", "rate"}); !s.ok()) return s;
   BagUri out;
   out.path = u.path;

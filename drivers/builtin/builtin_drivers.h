@@ -7,7 +7,8 @@
 namespace legd {
 
 // Every scan-source kind legd ships, one registration line each: a new
-// kind is a folder with its source and one line here.
+// kind is a folder with its source, one line here and its library in
+// drivers/builtin/CMakeLists.txt.
 absl::Status RegisterBuiltinSources(SourceRegistry* registry);
 // Every motor kind legd ships, likewise.
 absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry);

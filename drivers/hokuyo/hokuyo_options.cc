@@ -65,19 +65,21 @@ absl::StatusOr<HokuyoOptions> HokuyoOptionsFromUri(const SourceUri& uri) {
     if (!b.ok()) return b.status();
     *field = *b;
   }
-  // Steps are checked against the sensor's own range (PP) at connect time.
-  for (auto [key, field, lo, hi] : {std::tuple{"start_step", &o.start_step, -1, 65535},
-                                    std::tuple{"end_step", &o.end_step, -1, 65535},
+  // Steps are checked against the sensor's own range (PP) at connect time
+  // too; these are ValidateHokuyoOptions's bounds.
+  for (auto [key, field, lo, hi] : {std::tuple{"start_step", &o.start_step, -1, 9999},
+                                    std::tuple{"end_step", &o.end_step, -1, 9999},
                                     std::tuple{"cluster", &o.cluster, 1, 99},
                                     std::tuple{"error_limit", &o.error_limit, 0, 10000}}) {
     auto n = IntParam(uri, key, *field, lo, hi);
     if (!n.ok()) return n.status();
     *field = static_cast<int>(*n);
   }
-  for (auto [key, field] : {std::pair{"connect_timeout_ms", &o.connect_timeout},
-                            std::pair{"command_timeout_ms", &o.command_timeout},
-                            std::pair{"data_timeout_ms", &o.data_timeout}}) {
-    auto d = MillisecondsParam(uri, key, *field, 50, 60000);
+  // The ranges ValidateHokuyoOptions holds the fields to, here in the URI's keys.
+  for (auto [key, field, hi_ms] : {std::tuple{"connect_timeout_ms", &o.connect_timeout, 30000},
+                                   std::tuple{"command_timeout_ms", &o.command_timeout, 30000},
+                                   std::tuple{"data_timeout_ms", &o.data_timeout, 60000}}) {
+    auto d = MillisecondsParam(uri, key, *field, 50, hi_ms);
     if (!d.ok()) return d.status();
     *field = *d;
   }

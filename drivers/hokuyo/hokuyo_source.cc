@@ -10,6 +10,10 @@ namespace {
 
 using State = HokuyoDriver::State;
 
+// 5 to 100 Hz: wider than any SCIP sensor's rate.
+constexpr absl::Duration kShortestScanPeriod = absl::Milliseconds(10);
+constexpr absl::Duration kLongestScanPeriod = absl::Milliseconds(200);
+
 const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
     {"legd_lidar_replies_total", "SCIP reply blocks framed from the LiDAR",
      [](const State& s) { return s.stream.replies; }},
@@ -59,10 +63,15 @@ absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions
 }
 
 void HokuyoSource::OnState(const State& s) {
-  if (!s.parameters.model.empty() && s.parameters.scan_rpm > 0) {  // PP read
-    scan_period_ns_.store(absl::ToInt64Nanoseconds(absl::Seconds(s.parameters.scan_period_s())));
-  }
+  // Until PP is read the period is measured from arrivals.
+  if (!s.parameters.model.empty()) scan_period_ns_.store(absl::ToInt64Nanoseconds(ScanPeriodForMotion(s.parameters)));
   reporter_.Report(s, ChecksDetail(s));
+}
+
+absl::Duration ScanPeriodForMotion(const SensorParameters& pp) {
+  if (pp.scan_rpm <= 0) return absl::ZeroDuration();
+  const absl::Duration period = absl::Seconds(pp.scan_period_s());
+  return period >= kShortestScanPeriod && period <= kLongestScanPeriod ? period : absl::ZeroDuration();
 }
 
 absl::Status RegisterHokuyoSource(SourceRegistry* registry) {

@@ -40,6 +40,12 @@ class HokuyoSource final : public ScanSourceInterface {
   std::unique_ptr<HokuyoDriver> driver_;  // last: its thread uses the members above
 };
 
+// The scan period the frames carry for the motion rule's age limit: the one
+// the sensor reports (PP SCAN) when plausible (5 to 100 Hz; SCIP sensors
+// run at 10 to 40 Hz), else zero - measured from arrivals - so a sensor's
+// word cannot stretch how long stale data may drive the wheels.
+absl::Duration ScanPeriodForMotion(const SensorParameters& pp);
+
 // hokuyo://HOST[:PORT][?...] (HokuyoOptionsFromUri).
 absl::Status RegisterHokuyoSource(SourceRegistry* registry);
 

@@ -9,6 +9,7 @@ namespace legd::r2000 {
 
 absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CaptureReplaySource::Create(const SourceUri& uri,
                                                                                  SourceContext context) {
+  if (uri.path.empty()) return absl::InvalidArgumentError("capture:// needs a file: capture://FILE");
   if (auto s = CheckUriKeys(uri, {"loop", "rate"}); !s.ok()) return s;
   Options o;
   o.path = uri.path;

@@ -1,5 +1,6 @@
 #include "drivers/sick/sick_options.h"
 
+#include <tuple>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -71,14 +72,20 @@ absl::StatusOr<SickOptions> SickOptionsFromUri(const SourceUri& uri) {
   o.port = address->port;
   auto login = IntParam(uri, "login_level", o.login_level, 0, 4);
   if (!login.ok()) return login.status();
+  // Levels 1 and 2 have no documented password hash, and a URI carries none.
+  if (*login == 1 || *login == 2) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("login_level=", *login, " must be 0 (none), 3 (authorized client) or 4 (service)"));
+  }
   o.login_level = static_cast<int>(*login);
   auto start = BoolParam(uri, "start_measurement", o.start_measurement);
   if (!start.ok()) return start.status();
   o.start_measurement = *start;
-  for (auto [key, field] : {std::pair{"connect_timeout_ms", &o.connect_timeout},
-                            std::pair{"answer_timeout_ms", &o.answer_timeout},
-                            std::pair{"data_timeout_ms", &o.data_timeout}}) {
-    auto d = MillisecondsParam(uri, key, *field, 10, 60000);
+  // The ranges ValidateSickOptions holds the fields to, here in the URI's keys.
+  for (auto [key, field, lo_ms] : {std::tuple{"connect_timeout_ms", &o.connect_timeout, 10},
+                                   std::tuple{"answer_timeout_ms", &o.answer_timeout, 10},
+                                   std::tuple{"data_timeout_ms", &o.data_timeout, 50}}) {
+    auto d = MillisecondsParam(uri, key, *field, lo_ms, 60000);
     if (!d.ok()) return d.status();
     *field = *d;
   }

@@ -67,7 +67,9 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
   const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
   app->daemon_service_ = std::make_unique<DaemonService>(app.get(), env);
-  app->perception_service_ = std::make_unique<rpc::PerceptionService>(&app->publisher_, env);
+  app->perception_service_ = std::make_unique<rpc::PerceptionService>(
+      &app->publisher_, env, app->source_ != nullptr ? app->source_->Ingest() : nullptr,
+      config.robot().sensor_frame_id());
   app->following_service_ =
       std::make_unique<rpc::FollowingService>(&app->publisher_, app->following_.get(), env);
   auto grpc = GrpcServer::Start(

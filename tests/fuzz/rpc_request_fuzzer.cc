@@ -1,10 +1,12 @@
 // libFuzzer target: wire bytes as each request message the API accepts,
 // then the request checks every handler runs before acting.
 
+#include <cmath>
 #include <cstdint>
 
 #include "legd/v1/following_service.pb.h"
 #include "legd/v1/perception_service.pb.h"
+#include "server/rpc/ingest_scan.h"
 #include "server/rpc/request_validation.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -22,6 +24,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (target.ParseFromArray(data, n)) {
     (void)legd::rpc::CheckMaxRate(target.max_rate_hz());
     (void)legd::rpc::CheckFrame(target.frame());
+  }
+  legd::v1::PublishScansRequest scan;
+  if (scan.ParseFromArray(data, n)) {
+    // A scan that passes the checks must be one the pipeline can take.
+    auto frame = legd::rpc::IngestScanFrame(scan, "laser", absl::UnixEpoch(), legd::MonoTime());
+    if (frame.ok() && (frame->scan.ranges_m.empty() || !std::isfinite(frame->scan.angle_increment_rad) ||
+                       (!frame->scan.intensities.empty() && frame->scan.intensities.size() != frame->scan.ranges_m.size()))) {
+      __builtin_trap();
+    }
   }
   return 0;
 }

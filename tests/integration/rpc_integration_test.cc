@@ -354,6 +354,15 @@ TEST_F(RpcIntegrationTest, ControlNeedsTheTokenAndAFailedCallChangesNothing) {
   ASSERT_NE(track, 0u);
   EXPECT_EQ(anonymous->SetFollowing(true).status().code(), absl::StatusCode::kUnauthenticated);
   EXPECT_EQ(anonymous->LockTarget(track).status().code(), absl::StatusCode::kUnauthenticated);
+  {
+    // Feeding scans is control too: refused before anything else is looked at.
+    auto stub = v1::Perception::NewStub(grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
+    grpc::ClientContext ctx;
+    v1::PublishScansResponse reply;
+    auto writer = stub->PublishScans(&ctx, &reply);
+    writer->WritesDone();
+    EXPECT_EQ(writer->Finish().error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  }
   const std::string wrong_file = absl::StrCat(dir_, "/wrong");
   std::ofstream(wrong_file) << "not-the-token-but-long-enough\n";
   client::ConnectionOptions wrong_opts;

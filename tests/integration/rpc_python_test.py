@@ -144,6 +144,13 @@ class LegdFromPython(unittest.TestCase):
             self.following.LockTarget(fpb.LockTargetRequest(track_id=99999999), timeout=5)
         self.assertEqual(e.exception.code(), grpc.StatusCode.NOT_FOUND)
 
+    def test_scans_are_fed_only_to_an_ingest_source(self):
+        # This legd runs the simulation: its source takes no client scans.
+        with self.assertRaises(grpc.RpcError) as e:
+            self.perception.PublishScans(iter([ppb.PublishScansRequest()]), timeout=5)
+        self.assertEqual(e.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
+        self.assertIn("--lidar=ingest://", e.exception.details())
+
     def test_lock_follow_stop_release(self):
         track = self.confirmed_track()
         lock = self.following.LockTarget(fpb.LockTargetRequest(track_id=track), timeout=5).lock

@@ -83,6 +83,8 @@ TEST(HokuyoOptionsTest, BadUrisNameTheirKey) {
            {"hokuyo://10.0.0.1?intensities=maybe", "intensities"},
            {"hokuyo://10.0.0.1?start_step=500&end_step=400", "end_step"},
            {"hokuyo://10.0.0.1?command_timeout_ms=10", "command_timeout_ms"},
+           {"hokuyo://10.0.0.1?connect_timeout_ms=40000", "connect_timeout_ms"},
+           {"hokuyo://10.0.0.1?start_step=10000", "start_step"},
            {"hokuyo://10.0.0.1?speed=fast", "speed"},
        }) {
     auto o = HokuyoOptionsFromUri(Uri(uri));

@@ -37,7 +37,7 @@ TEST(R2000OptionsTest, BadValuesNameTheKey) {
     const char* uri;
     const char* says;
   } cases[] = {
-      {"r2000://", "no path"},
+      {"r2000://", "needs a host"},
       {"r2000://h:0", "port 0"},
       {"r2000://h:99999", "r2000://h:99999"},
       {"r2000://h?transport=serial", "transport"},

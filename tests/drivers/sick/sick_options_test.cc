@@ -87,7 +87,8 @@ TEST(SickOptionsTest, BadUrisNameTheirKey) {
            {"sick://10.0.0.1:99999", "port"},
            {"sick://10.0.0.1?dialect=c", "dialect"},
            {"sick://10.0.0.1?login_level=9", "login_level"},
-           {"sick://10.0.0.1?data_timeout_ms=1", "data_timeout_ms"},
+           {"sick://10.0.0.1?data_timeout_ms=20", "data_timeout_ms"},
+           {"sick://10.0.0.1?login_level=2", "login_level"},
            {"sick://10.0.0.1?range_min_m=5&range_max_m=2", "range_max_m"},
            {"sick://10.0.0.1?colour=red", "colour"},
        }) {

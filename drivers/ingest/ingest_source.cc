@@ -1,0 +1,77 @@
+#include "drivers/ingest/ingest_source.h"
+
+#include "absl/strings/str_cat.h"
+
+namespace legd::ingest {
+
+class IngestSource::OpenFeed final : public ScanIngestInterface::Feed {
+ public:
+  explicit OpenFeed(IngestSource* source) : source_(source) {}
+  ~OpenFeed() override { source_->Close(scans_); }
+  absl::Status Publish(const ScanFrame& frame) override {
+    absl::Status s = source_->Publish(frame);
+    if (s.ok()) ++scans_;
+    return s;
+  }
+
+ private:
+  IngestSource* const source_;
+  uint64_t scans_ = 0;
+};
+
+IngestSource::IngestSource(std::string name, SourceContext context)
+    : uri_(absl::StrCat("ingest://", name)),
+      on_frame_(std::move(context.on_frame)),
+      on_state_(std::move(context.on_state)) {}
+
+void IngestSource::Start() {
+  on_state_(v1::COMPONENT_STATE_STARTING, absl::StrCat(uri_, ": waiting for a client on Perception.PublishScans"));
+}
+
+void IngestSource::Stop() {
+  legd::MutexLock l(&mu_);  // waits for a scan in the pipeline
+  if (stopped_) return;
+  stopped_ = true;
+  on_state_(v1::COMPONENT_STATE_STOPPED, absl::StrCat(uri_, ": stopped"));
+}
+
+absl::StatusOr<std::unique_ptr<ScanIngestInterface::Feed>> IngestSource::Open(const std::string& feeder) {
+  legd::MutexLock l(&mu_);
+  if (stopped_) return absl::UnavailableError("legd is shutting down");
+  if (!feeder_.empty()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(uri_, " is fed by ", feeder_, " already; one client at a time"));
+  }
+  feeder_ = feeder.empty() ? "a client" : feeder;
+  on_state_(v1::COMPONENT_STATE_RUNNING, absl::StrCat(uri_, ": fed by ", feeder_));
+  return std::unique_ptr<Feed>(new OpenFeed(this));
+}
+
+absl::Status IngestSource::Publish(const ScanFrame& frame) {
+  // Held through the pipeline: Stop waits for this scan, and frames never
+  // overlap when one feed follows another.
+  legd::MutexLock l(&mu_);
+  if (stopped_) return absl::UnavailableError("legd is shutting down");
+  on_frame_(frame, frames_++);
+  return absl::OkStatus();
+}
+
+void IngestSource::Close(uint64_t scans) {
+  legd::MutexLock l(&mu_);
+  if (!stopped_) {
+    on_state_(v1::COMPONENT_STATE_DEGRADED, absl::StrCat(uri_, ": ", feeder_, " stopped feeding after ", scans,
+                                                         " scans; waiting for a client on Perception.PublishScans"));
+  }
+  feeder_.clear();
+}
+
+absl::Status RegisterIngestSource(SourceRegistry* registry) {
+  return registry->Register(
+      "ingest", "ingest://[NAME]",
+      [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+        if (auto s = CheckUriKeys(uri, {}); !s.ok()) return s;
+        return std::make_unique<IngestSource>(uri.path.empty() ? "ingest" : uri.path, std::move(context));
+      });
+}
+
+}  // namespace legd::ingest

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+#include "base/clock.h"
+#include "base/scan_frame.h"
+#include "legd/v1/perception_service.pb.h"
+
+namespace legd::rpc {
+
+// Limits of a fed scan (Perception.PublishScans).
+inline constexpr size_t kMaxIngestBeams = 100000;
+inline constexpr double kMaxIngestRangeM = 1000;
+inline constexpr double kMaxIngestScanDurationS = 1;
+
+// The frame legd runs for one PublishScans request, received at
+// `received_wall` / `received` (its arrival, what the motion rule ages it
+// by). INVALID_ARGUMENT naming the field for a scan legd cannot use: no
+// beams or too many, non-finite or zero angles, a fan wider than a turn,
+// bad range bounds, intensities not one per beam, another sensor's
+// frame_id, a non-finite pose. Pure, so the fuzzer reaches it.
+absl::StatusOr<ScanFrame> IngestScanFrame(const v1::PublishScansRequest& request, absl::string_view sensor_frame_id,
+                                          absl::Time received_wall, MonoTime received);
+
+}  // namespace legd::rpc
