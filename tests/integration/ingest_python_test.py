@@ -10,7 +10,6 @@ here, not asserted: speed belongs in benchmarks).
 """
 
 import bisect
-import json
 import math
 import os
 import re
@@ -21,6 +20,7 @@ import threading
 import time
 import unittest
 
+import legd_daemon
 import legd_stubs
 
 SOURCE = os.environ["LEGD_SOURCE_DIR"]
@@ -127,30 +127,14 @@ def legd_eval_people(count):
 class IngestFromPython(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        config = os.path.join(WORK, "quiet.textproto")
-        with open(config, "w") as f:
-            f.write("heartbeat { period_seconds: 0 }\n")
-        ready = os.path.join(WORK, "ready.json")
-        cls.log = open(os.path.join(WORK, "legd.log"), "w")
-        cls.legd = subprocess.Popen(
-            [os.path.join(BIN, "legd"), "--config=" + config, "--grpc_address=127.0.0.1:0",
-             "--metrics_address=127.0.0.1:0", "--web_address=none", "--lidar=ingest://bag_replay",
-             "--ready_file=" + ready], stdout=cls.log, stderr=subprocess.STDOUT)
-        deadline = time.monotonic() + 20
-        while not os.path.exists(ready):
-            if cls.legd.poll() is not None or time.monotonic() > deadline:
-                raise RuntimeError("legd did not start; see " + cls.log.name)
-            time.sleep(0.05)
-        with open(ready) as f:
-            cls.channel = grpc.insecure_channel(json.load(f)["grpc_address"])
+        cls.legd = legd_daemon.Legd(WORK, BIN, ["--web_address=none", "--lidar=ingest://bag_replay"])
+        cls.channel = grpc.insecure_channel(cls.legd.address)
         cls.perception = pgrpc.PerceptionStub(cls.channel)
 
     @classmethod
     def tearDownClass(cls):
         cls.channel.close()
-        cls.legd.terminate()
-        cls.legd.wait(timeout=10)
-        cls.log.close()
+        cls.legd.stop()
         shutil.rmtree(WORK, ignore_errors=True)
 
     def test_1_a_replayed_bag_tracks_as_legd_eval_does(self):

@@ -5,16 +5,15 @@ protoc and grpc_python_plugin (Debian's python3-grpcio runs them); the
 real legd binary runs the built-in simulation on free loopback ports.
 """
 
-import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
 import unittest
 
+import legd_daemon
 import legd_stubs
 
 SOURCE = os.environ["LEGD_SOURCE_DIR"]
@@ -47,23 +46,8 @@ def first(stream, n, timeout=15.0):
 class LegdFromPython(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        config = os.path.join(WORK, "quiet.textproto")
-        with open(config, "w") as f:
-            f.write("heartbeat { period_seconds: 0 }\n")
-        ready = os.path.join(WORK, "ready.json")
-        cls.log = open(os.path.join(WORK, "legd.log"), "w")
-        cls.legd = subprocess.Popen(
-            [os.path.join(BIN, "legd"), "--config=" + config, "--grpc_address=127.0.0.1:0",
-             "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--ready_file=" + ready],
-            stdout=cls.log, stderr=subprocess.STDOUT)
-        deadline = time.monotonic() + 20
-        while not os.path.exists(ready):
-            if cls.legd.poll() is not None or time.monotonic() > deadline:
-                raise RuntimeError("legd did not start; see " + cls.log.name)
-            time.sleep(0.05)
-        with open(ready) as f:
-            address = json.load(f)["grpc_address"]
-        cls.channel = grpc.insecure_channel(address)
+        cls.legd = legd_daemon.Legd(WORK, BIN, ["--web_address=127.0.0.1:0"])
+        cls.channel = grpc.insecure_channel(cls.legd.address)
         cls.perception = pgrpc.PerceptionStub(cls.channel)
         cls.following = fgrpc.FollowingStub(cls.channel)
         cls.daemon = daemon_pb2_grpc.DaemonStub(cls.channel)
@@ -72,9 +56,7 @@ class LegdFromPython(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.channel.close()
-        cls.legd.terminate()
-        cls.legd.wait(timeout=10)
-        cls.log.close()
+        cls.legd.stop()
         shutil.rmtree(WORK, ignore_errors=True)
 
     def confirmed_track(self):
