@@ -5,6 +5,7 @@ set(LEGD_PROTOS
   legd/v1/leg_model.proto
   legd/v1/tracking.proto
   legd/v1/following.proto
+  legd/v1/sources.proto
   legd/v1/config.proto
   legd/v1/scenario.proto
   legd/v1/daemon.proto
@@ -50,7 +51,7 @@ target_link_libraries(legd_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 # The schema's companions: strict text-format loading and the checker of the
 # (rules) options, for every config and scenario message (the daemon's,
 # the simulation's). Nothing of the daemon's.
-add_library(legd_proto_config STATIC config_rules.cc text_config.cc)
+add_library(legd_proto_config STATIC config_rules.cc text_config.cc uri_fields.cc)
 target_include_directories(legd_proto_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_proto_config PUBLIC legd_proto absl::status absl::strings
   PRIVATE legd_base legd_warnings)

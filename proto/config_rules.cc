@@ -90,6 +90,8 @@ absl::Status ValidateMessage(const Message& m, const std::string& prefix) {
       }
       continue;
     }
+    // Of a oneof only the member that is set counts.
+    if (f.real_containing_oneof() != nullptr && !r.HasField(m, &f)) continue;
     // Unset sub-messages are all-defaults; they are validated too, through
     // GetMessage's default instance.
     if (auto s = CheckElement(m, f, -1, path); !s.ok()) return s;
@@ -137,7 +139,9 @@ void MaterializeDefaults(Message* message) {
   const Reflection& r = *message->GetReflection();
   for (int i = 0; i < d->field_count(); ++i) {
     const FieldDescriptor* f = d->field(i);
-    if (f->is_repeated() || f->real_containing_oneof() != nullptr) continue;
+    if (f->is_repeated()) continue;
+    // Of a oneof only the member that is set is filled in; the others stay unset.
+    if (f->real_containing_oneof() != nullptr && !r.HasField(*message, f)) continue;
     if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
       MaterializeDefaults(r.MutableMessage(message, f));
       continue;

@@ -8,7 +8,7 @@ namespace legd {
 // Checks every field of `message`, recursively, against the legd.v1.rules
 // options in its schema (ranges, addresses, non-empty strings, specified
 // enums). Unset optional fields are checked at their schema default, so a bad
-// default cannot slip through. The error names the full field path, e.g.
+// default cannot slip through; of a oneof, only the member that is set. The error names the full field path, e.g.
 // "server.keepalive_time_seconds: 0 is below the minimum 1".
 absl::Status ValidateConfig(const google::protobuf::Message& message);
 

@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/text_format.h"
 #include "legd/version.h"
+#include "drivers/builtin/builtin_drivers.h"
 #include "server/app/exit_codes.h"
 #include "server/app/heartbeat.h"
 #include "server/app/legd_app.h"
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
     overrides.log_level = parsed;
   }
   const auto config_path = absl::GetFlag(FLAGS_config);
-  auto config = legd::BuildDaemonConfig(config_path, overrides);
+  auto config = legd::BuildDaemonConfig(config_path, overrides, legd::ParseBuiltinSourceUri);
   if (!config.ok()) {
     std::cerr << "legd: " << config.status().message() << "\n";
     return legd::ExitCodeFor(config.status());

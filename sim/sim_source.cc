@@ -1,6 +1,8 @@
 #include "sim/sim_source.h"
 
 #include "absl/strings/str_cat.h"
+#include "proto/uri_fields.h"
+#include "sim/scenario_loader.h"
 #include "sim/sim_motors.h"
 
 namespace legd::sim {
@@ -41,18 +43,31 @@ absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri, 
 std::unique_ptr<motors::MotorInterface> SimSource::SimulatedMotors() { return std::make_unique<SimMotors>(scene_); }
 
 absl::Status RegisterSimSource(SourceRegistry* registry) {
-  return registry->Register(
-      "sim", "sim://SCENARIO[?seed=N]",
-      [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
-        auto sim_uri = LoadSimUri(uri);
-        if (!sim_uri.ok()) return sim_uri.status();
+  return registry->Register(TypedSourceKind<v1::SimSourceConfig>(
+      "sim", "sim://SCENARIO[?seed=N]", v1::SourceConfig::kSim, &v1::SourceConfig::mutable_sim, &v1::SourceConfig::sim,
+      [](const SourceUri& uri) -> absl::StatusOr<v1::SimSourceConfig> {
+        if (uri.path.empty()) return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
+        v1::SimSourceConfig c;
+        c.set_scenario(uri.path);
+        if (auto s = SetFieldsFromUriParams("sim", uri.params, {"scenario"}, &c); !s.ok()) return s;
+        return c;
+      },
+      [](const v1::SimSourceConfig& c, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         if (const Rigid2& m = context.sensor_on_base; m.x != 0 || m.y != 0 || m.yaw != 0) {
           return absl::InvalidArgumentError(
               "robot.sensor_x_m, sensor_y_m, sensor_yaw_rad: the simulated LiDAR sits at the base origin; "
               "leave them at 0 with a sim:// lidar");
         }
-        return SimSource::Create(*sim_uri, std::move(context));
-      });
+        SimUri uri;
+        uri.scenario_name = c.scenario();
+        auto scenario = LoadScenario(c.scenario());
+        if (!scenario.ok()) return scenario.status();
+        uri.scenario = *std::move(scenario);
+        uri.seed = c.seed();
+        auto source = SimSource::Create(uri, std::move(context));
+        if (!source.ok()) return source.status();
+        return std::unique_ptr<ScanSourceInterface>(std::move(*source));
+      }));
 }
 
 }  // namespace legd::sim

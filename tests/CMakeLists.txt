@@ -44,6 +44,7 @@ endfunction()
 legd_test(config_test LABELS unit SOURCES
   server/config/config_loader_test.cc
   proto/config_rules_test.cc
+  proto/uri_fields_test.cc
   base/host_port_test.cc
   LIBS legd_core)
 legd_test(daemon_parts_test LABELS unit SOURCES
@@ -295,7 +296,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
     add_dependencies(${name} legd_proto legd_sim_scenarios)
     set(LEGD_FUZZERS ${LEGD_FUZZERS} ${name} PARENT_SCOPE)
   endfunction()
-  set(_config_protos config field_rules following perception tracking)
+  set(_config_protos config field_rules following perception tracking sources)
   legd_fuzzer(r2000_stream_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
     drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "proto/uri_fields.h"
 
 namespace legd::drivers {
 
@@ -28,19 +29,25 @@ void BagReplaySource::Run() {
 }
 
 absl::Status RegisterBagSource(SourceRegistry* registry) {
-  return registry->Register(
-      "bag", "bag://PATH[?topic=/scan&rate=1.0]",
-      [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
-        auto bag = BagUriFrom(uri);
-        if (!bag.ok()) return bag.status();
+  return registry->Register(TypedSourceKind<v1::BagSourceConfig>(
+      "bag", "bag://PATH[?topic=/scan&rate=1.0]", v1::SourceConfig::kBag, &v1::SourceConfig::mutable_bag,
+      &v1::SourceConfig::bag,
+      [](const SourceUri& uri) -> absl::StatusOr<v1::BagSourceConfig> {
+        if (uri.path.empty()) return absl::InvalidArgumentError("bag:// needs a file: bag://PATH");
+        v1::BagSourceConfig c;
+        c.set_path(uri.path);
+        if (auto s = SetFieldsFromUriParams("bag", uri.params, {"path"}, &c); !s.ok()) return s;
+        return c;
+      },
+      [](const v1::BagSourceConfig& c, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         // Checked now so a wrong path stops start-up; the bag itself loads
         // on the source thread, so Start returns at once.
-        if (!std::ifstream(bag->path).good()) {
-          return absl::NotFoundError(absl::StrCat("cannot read bag '", bag->path, "'"));
+        if (!std::ifstream(c.path()).good()) {
+          return absl::NotFoundError(absl::StrCat("cannot read bag '", c.path(), "'"));
         }
-        return std::make_unique<BagReplaySource>(*std::move(bag), std::move(context.on_frame),
+        return std::make_unique<BagReplaySource>(BagUri{c.path(), c.topic(), c.rate()}, std::move(context.on_frame),
                                                  std::move(context.on_state));
-      });
+      }));
 }
 
 }  // namespace legd::drivers

@@ -35,6 +35,12 @@ absl::Status RegisterBuiltinSources(SourceRegistry* registry) {
                                                });
 }
 
+absl::Status ParseBuiltinSourceUri(const std::string& uri, v1::SourceConfig* source) {
+  SourceRegistry kinds;
+  if (absl::Status s = RegisterBuiltinSources(&kinds); !s.ok()) return s;
+  return kinds.ParseUri(uri, source);
+}
+
 absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry) {
   return RegisterAll<motors::MotorRegistry>(registry, {
                                                           motors::RegisterGenericMotors,    // auto, sim, none

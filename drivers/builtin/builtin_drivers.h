@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include "absl/status/status.h"
 #include "drivers/motors/motor_registry.h"
 #include "drivers/source/source_registry.h"
@@ -10,6 +12,9 @@ namespace legd {
 // kind is a folder with its source, one line here and its library in
 // drivers/builtin/CMakeLists.txt.
 absl::Status RegisterBuiltinSources(SourceRegistry* registry);
+// `uri` into `source`'s typed options with the shipped kinds
+// (SourceRegistry::ParseUri): what the daemon's config loader is given.
+absl::Status ParseBuiltinSourceUri(const std::string& uri, v1::SourceConfig* source);
 // Every motor kind legd ships, likewise.
 absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry);
 

@@ -10,7 +10,7 @@ target_link_libraries(legd_hokuyo PUBLIC legd_base absl::status absl::statusor a
 # It maps the sensor's clock with the R2000 driver's SensorClock (legd_r2000_driver).
 add_library(legd_hokuyo_driver STATIC hokuyo_driver.cc hokuyo_options.cc hokuyo_stream.cc scip_link.cc)
 target_link_libraries(legd_hokuyo_driver
-  PUBLIC legd_hokuyo legd_r2000_driver legd_net legd_base legd_driver_session absl::synchronization absl::time
+  PUBLIC legd_hokuyo legd_r2000_driver legd_net legd_base legd_driver_session legd_proto_config absl::synchronization absl::time
   PRIVATE absl::strings legd_warnings)
 
 # The emulated sensor: SCIP over a TCP socket, scans from an R2000 scene.

@@ -1,9 +1,9 @@
 #include "drivers/hokuyo/hokuyo_options.h"
 
-#include <tuple>
-#include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "proto/config_rules.h"
+#include "proto/uri_fields.h"
 
 namespace legd::hokuyo {
 namespace {
@@ -47,44 +47,39 @@ absl::Status ValidateHokuyoOptions(const HokuyoOptions& o) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<HokuyoOptions> HokuyoOptionsFromUri(const SourceUri& uri) {
-  if (auto s = CheckUriKeys(uri, {"intensities", "start_step", "end_step", "cluster", "above_dmax_is_free",
-                                  "reset_on_connect", "connect_timeout_ms", "command_timeout_ms", "data_timeout_ms",
-                                  "error_limit"});
-      !s.ok()) {
-    return s;
-  }
-  HokuyoOptions o;
-  auto address = DeviceAddress(uri, o.port);
+absl::StatusOr<v1::HokuyoSourceConfig> HokuyoConfigFromUri(const SourceUri& uri) {
+  v1::HokuyoSourceConfig c;
+  auto address = DeviceAddress(uri, static_cast<uint16_t>(c.port()));  // the schema's default, 10940
   if (!address.ok()) return address.status();
-  o.host = address->host;
-  o.port = address->port;
-  for (auto [key, field] : {std::pair{"intensities", &o.intensities}, std::pair{"above_dmax_is_free", &o.above_dmax_is_free},
-                            std::pair{"reset_on_connect", &o.reset_on_connect}}) {
-    auto b = BoolParam(uri, key, *field);
-    if (!b.ok()) return b.status();
-    *field = *b;
-  }
-  // Steps are checked against the sensor's own range (PP) at connect time
-  // too; these are ValidateHokuyoOptions's bounds.
-  for (auto [key, field, lo, hi] : {std::tuple{"start_step", &o.start_step, -1, 9999},
-                                    std::tuple{"end_step", &o.end_step, -1, 9999},
-                                    std::tuple{"cluster", &o.cluster, 1, 99},
-                                    std::tuple{"error_limit", &o.error_limit, 0, 10000}}) {
-    auto n = IntParam(uri, key, *field, lo, hi);
-    if (!n.ok()) return n.status();
-    *field = static_cast<int>(*n);
-  }
-  // The ranges ValidateHokuyoOptions holds the fields to, here in the URI's keys.
-  for (auto [key, field, hi_ms] : {std::tuple{"connect_timeout_ms", &o.connect_timeout, 30000},
-                                   std::tuple{"command_timeout_ms", &o.command_timeout, 30000},
-                                   std::tuple{"data_timeout_ms", &o.data_timeout, 60000}}) {
-    auto d = MillisecondsParam(uri, key, *field, 50, hi_ms);
-    if (!d.ok()) return d.status();
-    *field = *d;
-  }
+  c.set_host(address->host);
+  c.set_port(address->port);
+  if (auto s = SetFieldsFromUriParams("hokuyo", uri.params, {"host", "port"}, &c); !s.ok()) return s;
+  return c;
+}
+
+absl::StatusOr<HokuyoOptions> HokuyoOptionsFrom(const v1::HokuyoSourceConfig& c) {
+  HokuyoOptions o;
+  o.host = c.host();
+  o.port = static_cast<uint16_t>(c.port());
+  o.intensities = c.intensities();
+  o.start_step = c.start_step();
+  o.end_step = c.end_step();
+  o.cluster = static_cast<int>(c.cluster());
+  o.above_dmax_is_free = c.above_dmax_is_free();
+  o.reset_on_connect = c.reset_on_connect();
+  o.connect_timeout = absl::Milliseconds(c.connect_timeout_ms());
+  o.command_timeout = absl::Milliseconds(c.command_timeout_ms());
+  o.data_timeout = absl::Milliseconds(c.data_timeout_ms());
+  o.error_limit = static_cast<int>(c.error_limit());
   if (auto s = ValidateHokuyoOptions(o); !s.ok()) return s;
   return o;
+}
+
+absl::StatusOr<HokuyoOptions> HokuyoOptionsFromUri(const SourceUri& uri) {
+  auto c = HokuyoConfigFromUri(uri);
+  if (!c.ok()) return c.status();
+  if (auto s = ValidateConfig(*c); !s.ok()) return s;
+  return HokuyoOptionsFrom(*c);
 }
 
 }  // namespace legd::hokuyo

@@ -7,6 +7,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "base/source_uri.h"
+#include "legd/v1/sources.pb.h"
 
 namespace legd::hokuyo {
 
@@ -51,9 +52,14 @@ absl::Status ValidateHokuyoOptions(const HokuyoOptions& options);
 
 // hokuyo://HOST[:PORT][?intensities=BOOL&start_step=N&end_step=N&cluster=N&
 //   above_dmax_is_free=BOOL&reset_on_connect=BOOL&connect_timeout_ms=N&
-//   command_timeout_ms=N&data_timeout_ms=N&error_limit=N]: port 10940
-// unless given. Unknown keys and values out of range (ValidateHokuyoOptions)
-// are INVALID_ARGUMENT naming the key.
+//   command_timeout_ms=N&data_timeout_ms=N&error_limit=N] into the typed
+// options: port 10940 unless given. The host, port and the keys' types;
+// INVALID_ARGUMENT naming the key.
+absl::StatusOr<v1::HokuyoSourceConfig> HokuyoConfigFromUri(const SourceUri& uri);
+// The driver's options from the typed ones (which passed the schema's
+// rules), checked by ValidateHokuyoOptions.
+absl::StatusOr<HokuyoOptions> HokuyoOptionsFrom(const v1::HokuyoSourceConfig& config);
+// Both, with the schema's rules between: what a URI alone gives.
 absl::StatusOr<HokuyoOptions> HokuyoOptionsFromUri(const SourceUri& uri);
 
 }  // namespace legd::hokuyo

@@ -75,15 +75,17 @@ absl::Duration ScanPeriodForMotion(const SensorParameters& pp) {
 }
 
 absl::Status RegisterHokuyoSource(SourceRegistry* registry) {
-  return registry->Register(
-      "hokuyo", "hokuyo://HOST[:PORT][?...]",
-      [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
-        auto options = HokuyoOptionsFromUri(uri);
+  return registry->Register(TypedSourceKind<v1::HokuyoSourceConfig>(
+      "hokuyo", "hokuyo://HOST[:PORT][?...]", v1::SourceConfig::kHokuyo, &v1::SourceConfig::mutable_hokuyo,
+      &v1::SourceConfig::hokuyo, HokuyoConfigFromUri,
+      [](const v1::HokuyoSourceConfig& config,
+         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+        auto options = HokuyoOptionsFrom(config);
         if (!options.ok()) return options.status();
         auto source = HokuyoSource::Create(*std::move(options), std::move(context));
         if (!source.ok()) return source.status();
         return std::unique_ptr<ScanSourceInterface>(std::move(*source));
-      });
+      }));
 }
 
 }  // namespace legd::hokuyo

@@ -1,6 +1,7 @@
 #include "drivers/ingest/ingest_source.h"
 
 #include "absl/strings/str_cat.h"
+#include "proto/uri_fields.h"
 
 namespace legd::ingest {
 
@@ -66,12 +67,18 @@ void IngestSource::Close(uint64_t scans) {
 }
 
 absl::Status RegisterIngestSource(SourceRegistry* registry) {
-  return registry->Register(
-      "ingest", "ingest://[NAME]",
-      [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
-        if (auto s = CheckUriKeys(uri, {}); !s.ok()) return s;
-        return std::make_unique<IngestSource>(uri.path.empty() ? "ingest" : uri.path, std::move(context));
-      });
+  return registry->Register(TypedSourceKind<v1::IngestSourceConfig>(
+      "ingest", "ingest://[NAME]", v1::SourceConfig::kIngest, &v1::SourceConfig::mutable_ingest,
+      &v1::SourceConfig::ingest,
+      [](const SourceUri& uri) -> absl::StatusOr<v1::IngestSourceConfig> {
+        v1::IngestSourceConfig c;
+        if (!uri.path.empty()) c.set_name(uri.path);
+        if (auto s = SetFieldsFromUriParams("ingest", uri.params, {"name"}, &c); !s.ok()) return s;
+        return c;
+      },
+      [](const v1::IngestSourceConfig& c, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+        return std::make_unique<IngestSource>(c.name(), std::move(context));
+      }));
 }
 
 }  // namespace legd::ingest

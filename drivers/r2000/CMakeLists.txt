@@ -39,7 +39,7 @@ add_library(legd_r2000_driver STATIC
   watchdog_feeder.cc
 )
 target_link_libraries(legd_r2000_driver
-  PUBLIC legd_r2000 legd_r2000_protocol legd_net legd_base legd_driver_session absl::synchronization absl::time
+  PUBLIC legd_r2000 legd_r2000_protocol legd_net legd_base legd_driver_session legd_proto_config absl::synchronization absl::time
   PRIVATE CURL::libcurl absl::strings legd_warnings)
 
 # The R2000 and its captures as scan sources (r2000://, capture://).

@@ -3,22 +3,25 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "drivers/r2000/capture_file.h"
+#include "proto/uri_fields.h"
 #include "drivers/r2000/scan_assembler.h"
 
 namespace legd::r2000 {
 
-absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CaptureReplaySource::Create(const SourceUri& uri,
-                                                                                 SourceContext context) {
+absl::StatusOr<v1::CaptureSourceConfig> CaptureReplaySource::ConfigFromUri(const SourceUri& uri) {
   if (uri.path.empty()) return absl::InvalidArgumentError("capture:// needs a file: capture://FILE");
-  if (auto s = CheckUriKeys(uri, {"loop", "rate"}); !s.ok()) return s;
+  v1::CaptureSourceConfig c;
+  c.set_path(uri.path);
+  if (auto s = SetFieldsFromUriParams("capture", uri.params, {"path"}, &c); !s.ok()) return s;
+  return c;
+}
+
+absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CaptureReplaySource::Create(const v1::CaptureSourceConfig& config,
+                                                                                 SourceContext context) {
   Options o;
-  o.path = uri.path;
-  auto loop = BoolParam(uri, "loop", false);
-  if (!loop.ok()) return loop.status();
-  auto rate = PositiveParam(uri, "rate", 1.0);
-  if (!rate.ok()) return rate.status();
-  o.loop = *loop;
-  o.rate = *rate;
+  o.path = config.path();
+  o.loop = config.loop();
+  o.rate = config.rate();
   auto packets = ReadCaptureFile(o.path);
   if (!packets.ok()) return packets.status();
   return std::make_unique<CaptureReplaySource>(std::move(o), *std::move(packets), std::move(context.on_frame),

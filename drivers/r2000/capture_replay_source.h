@@ -22,9 +22,12 @@ class CaptureReplaySource final : public ReplaySource {
     bool loop = false;
     double rate = 1.0;
   };
+  // capture://FILE[?loop=BOOL&rate=X] into the typed options.
+  static absl::StatusOr<v1::CaptureSourceConfig> ConfigFromUri(const SourceUri& uri);
   // Reads and checks the whole capture now (captures are small), so a bad
   // one stops start-up: NOT_FOUND, or INVALID_ARGUMENT naming the problem.
-  static absl::StatusOr<std::unique_ptr<ScanSourceInterface>> Create(const SourceUri& uri, SourceContext context);
+  static absl::StatusOr<std::unique_ptr<ScanSourceInterface>> Create(const v1::CaptureSourceConfig& config,
+                                                                     SourceContext context);
 
   CaptureReplaySource(Options options, std::vector<ScanPacket> packets,
                       FrameCallback on_frame, StateCallback on_state)

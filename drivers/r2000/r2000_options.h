@@ -7,6 +7,7 @@
 #include "absl/time/time.h"
 #include "drivers/r2000/scan_packet.h"
 #include "base/source_uri.h"
+#include "legd/v1/sources.pb.h"
 
 namespace legd::r2000 {
 
@@ -32,9 +33,14 @@ struct R2000Options {
 
 // r2000://HOST[:HTTP_PORT][?transport=tcp|udp&packet_type=A|B|C&
 //   scan_frequency_hz=N&samples_per_scan=N&watchdog_timeout_ms=N&
-//   data_timeout_ms=N&publish_incomplete=BOOL]
-// Unknown keys, values outside the device's ranges and combinations above
-// 252 kHz are INVALID_ARGUMENT naming the key.
+//   data_timeout_ms=N&publish_incomplete=BOOL] into the typed options:
+// the host and port and the keys' types; INVALID_ARGUMENT naming the key.
+absl::StatusOr<v1::R2000SourceConfig> R2000ConfigFromUri(const SourceUri& uri);
+// The driver's options from the typed ones, which passed the schema's
+// rules; INVALID_ARGUMENT for a frequency and sample count above the
+// device's 252 kHz.
+absl::StatusOr<R2000Options> R2000OptionsFrom(const v1::R2000SourceConfig& config);
+// Both, with the schema's rules between: what a URI alone gives.
 absl::StatusOr<R2000Options> R2000OptionsFromUri(const SourceUri& uri);
 
 }  // namespace legd::r2000

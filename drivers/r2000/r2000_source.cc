@@ -70,19 +70,23 @@ void R2000Source::OnScan(LaserScan scan, MonoTime arrival, double decode_s) {
 }
 
 absl::Status RegisterR2000Sources(SourceRegistry* registry) {
-  if (auto s = registry->Register(
-          "r2000", "r2000://HOST[:PORT][?...]",
-          [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
-            auto options = R2000OptionsFromUri(uri);
+  if (auto s = registry->Register(TypedSourceKind<v1::R2000SourceConfig>(
+          "r2000", "r2000://HOST[:PORT][?...]", v1::SourceConfig::kR2000, &v1::SourceConfig::mutable_r2000,
+          &v1::SourceConfig::r2000, R2000ConfigFromUri,
+          [](const v1::R2000SourceConfig& config,
+             SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+            auto options = R2000OptionsFrom(config);
             if (!options.ok()) return options.status();
             // A device that is not there yet is not a start-up error: the
             // source keeps trying (DEGRADED) until it answers.
             return std::make_unique<R2000Source>(*std::move(options), std::move(context));
-          });
+          }));
       !s.ok()) {
     return s;
   }
-  return registry->Register("capture", "capture://FILE[?loop=true&rate=1.0]", CaptureReplaySource::Create);
+  return registry->Register(TypedSourceKind<v1::CaptureSourceConfig>(
+      "capture", "capture://FILE[?loop=true&rate=1.0]", v1::SourceConfig::kCapture, &v1::SourceConfig::mutable_capture,
+      &v1::SourceConfig::capture, CaptureReplaySource::ConfigFromUri, CaptureReplaySource::Create));
 }
 
 }  // namespace legd::r2000

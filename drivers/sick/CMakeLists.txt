@@ -10,7 +10,7 @@ target_link_libraries(legd_sick PUBLIC legd_base absl::statusor absl::span absl:
 # R2000 driver's smallest-delay sensor clock and scan-rate meter.
 add_library(legd_sick_driver STATIC device_clock.cc sick_driver.cc sick_options.cc sick_scan_stream.cc)
 target_link_libraries(legd_sick_driver
-  PUBLIC legd_sick legd_net legd_base legd_driver_session legd_r2000_driver absl::synchronization absl::time
+  PUBLIC legd_sick legd_net legd_base legd_driver_session legd_r2000_driver legd_proto_config absl::synchronization absl::time
   PRIVATE absl::strings legd_warnings)
 
 # The emulated device: one TCP port in one dialect, scans from an R2000

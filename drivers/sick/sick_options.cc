@@ -1,10 +1,11 @@
 #include "drivers/sick/sick_options.h"
 
-#include <tuple>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "drivers/sick/sopas_commands.h"
+#include "proto/config_rules.h"
+#include "proto/uri_fields.h"
 
 namespace legd::sick {
 namespace {
@@ -54,49 +55,42 @@ absl::Status ValidateSickOptions(const SickOptions& o) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<SickOptions> SickOptionsFromUri(const SourceUri& uri) {
-  if (auto s = CheckUriKeys(uri, {"dialect", "login_level", "start_measurement", "connect_timeout_ms",
-                                  "answer_timeout_ms", "data_timeout_ms", "range_min_m", "range_max_m"});
-      !s.ok()) {
-    return s;
-  }
-  SickOptions o;
-  if (const auto d = uri.params.find("dialect"); d != uri.params.end()) {
-    if (d->second == "a") o.dialect = Dialect::kColaA;
-    else if (d->second == "b") o.dialect = Dialect::kColaB;
-    else return absl::InvalidArgumentError(absl::StrCat("dialect=", d->second, " must be a (CoLa-A) or b (CoLa-B)"));
-  }
+absl::StatusOr<v1::SickSourceConfig> SickConfigFromUri(const SourceUri& uri) {
+  v1::SickSourceConfig c;
   auto address = DeviceAddress(uri, 0);  // 0: the dialect's default port
   if (!address.ok()) return address.status();
-  o.host = address->host;
-  o.port = address->port;
-  auto login = IntParam(uri, "login_level", o.login_level, 0, 4);
-  if (!login.ok()) return login.status();
-  // Levels 1 and 2 have no documented password hash, and a URI carries none.
-  if (*login == 1 || *login == 2) {
+  c.set_host(address->host);
+  c.set_port(address->port);
+  if (auto s = SetFieldsFromUriParams("sick", uri.params, {"host", "port"}, &c); !s.ok()) return s;
+  return c;
+}
+
+absl::StatusOr<SickOptions> SickOptionsFrom(const v1::SickSourceConfig& c) {
+  // Levels 1 and 2 have no documented password hash, and the config carries none.
+  if (c.login_level() == 1 || c.login_level() == 2) {
     return absl::InvalidArgumentError(
-        absl::StrCat("login_level=", *login, " must be 0 (none), 3 (authorized client) or 4 (service)"));
+        absl::StrCat("login_level ", c.login_level(), " must be 0 (none), 3 (authorized client) or 4 (service)"));
   }
-  o.login_level = static_cast<int>(*login);
-  auto start = BoolParam(uri, "start_measurement", o.start_measurement);
-  if (!start.ok()) return start.status();
-  o.start_measurement = *start;
-  // The ranges ValidateSickOptions holds the fields to, here in the URI's keys.
-  for (auto [key, field, lo_ms] : {std::tuple{"connect_timeout_ms", &o.connect_timeout, 10},
-                                   std::tuple{"answer_timeout_ms", &o.answer_timeout, 10},
-                                   std::tuple{"data_timeout_ms", &o.data_timeout, 50}}) {
-    auto d = MillisecondsParam(uri, key, *field, lo_ms, 60000);
-    if (!d.ok()) return d.status();
-    *field = *d;
-  }
-  auto range_min = NumberParam(uri, "range_min_m", o.range_min_m, 0, 10);
-  if (!range_min.ok()) return range_min.status();
-  auto range_max = NumberParam(uri, "range_max_m", o.range_max_m, 0, 1000);
-  if (!range_max.ok()) return range_max.status();
-  o.range_min_m = *range_min;
-  o.range_max_m = *range_max;
+  SickOptions o;
+  o.host = c.host();
+  o.port = static_cast<uint16_t>(c.port());
+  o.dialect = c.dialect() == v1::SICK_DIALECT_COLA_A ? Dialect::kColaA : Dialect::kColaB;
+  o.login_level = static_cast<int>(c.login_level());
+  o.start_measurement = c.start_measurement();
+  o.connect_timeout = absl::Milliseconds(c.connect_timeout_ms());
+  o.answer_timeout = absl::Milliseconds(c.answer_timeout_ms());
+  o.data_timeout = absl::Milliseconds(c.data_timeout_ms());
+  o.range_min_m = c.range_min_m();
+  o.range_max_m = c.range_max_m();
   if (auto s = ValidateSickOptions(o); !s.ok()) return s;
   return o;
+}
+
+absl::StatusOr<SickOptions> SickOptionsFromUri(const SourceUri& uri) {
+  auto c = SickConfigFromUri(uri);
+  if (!c.ok()) return c.status();
+  if (auto s = ValidateConfig(*c); !s.ok()) return s;
+  return SickOptionsFrom(*c);
 }
 
 }  // namespace legd::sick

@@ -6,6 +6,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "base/source_uri.h"
+#include "legd/v1/sources.pb.h"
 #include "absl/time/time.h"
 #include "drivers/sick/cola_framing.h"
 
@@ -58,9 +59,14 @@ absl::Status ValidateSickOptions(const SickOptions& options);
 
 // sick://HOST[:PORT][?dialect=b|a&login_level=0|3|4&start_measurement=BOOL&
 //   connect_timeout_ms=N&answer_timeout_ms=N&data_timeout_ms=N&
-//   range_min_m=X&range_max_m=X]: CoLa-B on 2112 unless told otherwise
-// (CoLa-A's default port is 2111). Unknown keys and values out of range
-// (ValidateSickOptions) are INVALID_ARGUMENT naming the key.
+//   range_min_m=X&range_max_m=X] into the typed options: CoLa-B on 2112
+// unless told otherwise (CoLa-A's default port is 2111). The host, port
+// and the keys' types; INVALID_ARGUMENT naming the key.
+absl::StatusOr<v1::SickSourceConfig> SickConfigFromUri(const SourceUri& uri);
+// The driver's options from the typed ones (which passed the schema's
+// rules), checked by ValidateSickOptions.
+absl::StatusOr<SickOptions> SickOptionsFrom(const v1::SickSourceConfig& config);
+// Both, with the schema's rules between: what a URI alone gives.
 absl::StatusOr<SickOptions> SickOptionsFromUri(const SourceUri& uri);
 
 }  // namespace legd::sick

@@ -56,13 +56,15 @@ void SickSource::Start() {
 }
 
 absl::Status RegisterSickSource(SourceRegistry* registry) {
-  return registry->Register(
-      "sick", "sick://HOST[:PORT][?...]",
-      [](const SourceUri& uri, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
-        auto options = SickOptionsFromUri(uri);
+  return registry->Register(TypedSourceKind<v1::SickSourceConfig>(
+      "sick", "sick://HOST[:PORT][?...]", v1::SourceConfig::kSick, &v1::SourceConfig::mutable_sick,
+      &v1::SourceConfig::sick, SickConfigFromUri,
+      [](const v1::SickSourceConfig& config,
+         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+        auto options = SickOptionsFrom(config);
         if (!options.ok()) return options.status();
         return std::make_unique<SickSource>(*std::move(options), std::move(context));
-      });
+      }));
 }
 
 }  // namespace legd::sick

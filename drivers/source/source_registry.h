@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,12 +13,13 @@
 #include "base/rigid2.h"
 #include "base/source_uri.h"
 #include "drivers/source/scan_source.h"
+#include "legd/v1/config.pb.h"
 
 namespace legd {
 
 // What a source kind gets from the daemon to build one source.
 struct SourceContext {
-  const Clock* clock = nullptr;        // outlives the source
+  const Clock* clock = nullptr;          // outlives the source
   metrics::Registry* metrics = nullptr;  // outlives the source
   ScanSourceInterface::FrameCallback on_frame;
   ScanSourceInterface::StateCallback on_state;
@@ -25,32 +27,76 @@ struct SourceContext {
   Rigid2 sensor_on_base;
 };
 
-// The scan-source kinds, each under its URI scheme ("r2000", "sick", ...).
-// A kind parses and checks its URI and builds its source; the daemon looks
-// the scheme up and never knows the kinds (drivers/builtin registers them).
+// One scan-source kind: its URI scheme, the oneof case of its typed options
+// in SourceConfig (source.sick, ...), how its URI's short form becomes those
+// options, and how they become a source.
+struct SourceKind {
+  std::string scheme;  // "sick"
+  std::string form;    // "sick://HOST[:PORT][?...]", for messages
+  v1::SourceConfig::LidarCase config_case = v1::SourceConfig::LIDAR_NOT_SET;
+  // Fills this kind's options in `config` from `uri`: the path and the
+  // parameters' types (SetFieldsFromUriParams); ranges are the schema's
+  // rules, checked with the whole config. INVALID_ARGUMENT naming the key.
+  std::function<absl::Status(const SourceUri& uri, v1::SourceConfig* config)> parse;
+  // A source from the options (validated). INVALID_ARGUMENT for options
+  // that pass the rules but not the kind's cross-field checks, NOT_FOUND for
+  // a file that is not there. A device that does not answer yet is no
+  // error: its source keeps trying once started.
+  std::function<absl::StatusOr<std::unique_ptr<ScanSourceInterface>>(const v1::SourceConfig& config,
+                                                                     SourceContext context)>
+      create;
+};
+
+// A kind whose options are the message `Config` at one field of the
+// SourceConfig oneof (`mutable_field`, `field`): `from_uri` gives them from
+// a URI, `create` a source from them.
+template <typename Config>
+SourceKind TypedSourceKind(
+    std::string scheme, std::string form, v1::SourceConfig::LidarCase config_case,
+    Config* (v1::SourceConfig::*mutable_field)(), const Config& (v1::SourceConfig::*field)() const,
+    std::function<absl::StatusOr<Config>(const SourceUri& uri)> from_uri,
+    std::function<absl::StatusOr<std::unique_ptr<ScanSourceInterface>>(const Config& config, SourceContext context)>
+        create) {
+  SourceKind k;
+  k.scheme = std::move(scheme);
+  k.form = std::move(form);
+  k.config_case = config_case;
+  k.parse = [from_uri, mutable_field](const SourceUri& uri, v1::SourceConfig* config) -> absl::Status {
+    auto c = from_uri(uri);
+    if (!c.ok()) return c.status();
+    *(config->*mutable_field)() = *std::move(c);
+    return absl::OkStatus();
+  };
+  k.create = [create, field](const v1::SourceConfig& config, SourceContext context) {
+    return create((config.*field)(), std::move(context));
+  };
+  return k;
+}
+
+// The scan-source kinds. The daemon turns --lidar's URI into typed options
+// with ParseUri and builds the source with Create; it never knows the kinds
+// (drivers/builtin registers them).
 class SourceRegistry {
  public:
-  // INVALID_ARGUMENT for a URI the kind cannot take, NOT_FOUND for a file
-  // it names that is not there. A device that does not answer yet is no
-  // error: its source keeps trying once started.
-  using Factory =
-      std::function<absl::StatusOr<std::unique_ptr<ScanSourceInterface>>(const SourceUri& uri, SourceContext context)>;
+  // ALREADY_EXISTS for a scheme or config case registered twice (a
+  // programming error).
+  absl::Status Register(SourceKind kind);
 
-  // `form` is the URI's shape for messages and --help, e.g.
-  // "r2000://HOST[:PORT][?...]". A scheme registered twice is a programming
-  // error (ALREADY_EXISTS).
-  absl::Status Register(const std::string& scheme, std::string form, Factory factory) {
-    return kinds_.Register(scheme, std::move(form), std::move(factory));
-  }
+  // Sets `config`'s `lidar` from `uri` ("" and "none": no source, `lidar`
+  // cleared). INVALID_ARGUMENT naming every registered form for an unknown
+  // scheme.
+  absl::Status ParseUri(const std::string& uri, v1::SourceConfig* config) const;
 
-  // INVALID_ARGUMENT naming every registered form for an unknown scheme.
-  absl::StatusOr<std::unique_ptr<ScanSourceInterface>> Create(const SourceUri& uri, SourceContext context) const;
+  // The source `config.lidar` names; null for none.
+  absl::StatusOr<std::unique_ptr<ScanSourceInterface>> Create(const v1::SourceConfig& config,
+                                                              SourceContext context) const;
 
   // The registered forms, by scheme.
   std::vector<std::string> Forms() const { return kinds_.Forms(); }
 
  private:
-  KindRegistry<Factory> kinds_;
+  KindRegistry<SourceKind> kinds_;                            // by scheme
+  std::map<v1::SourceConfig::LidarCase, std::string> scheme_of_;  // by config case
 };
 
 }  // namespace legd

@@ -96,8 +96,8 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
 LegdApp::~LegdApp() { Stop(); }
 
 absl::Status LegdApp::StartSource() {
-  const std::string& uri = config_.source().lidar_uri();
-  if (uri.empty() || uri == "none") {
+  const v1::SourceConfig& source_config = config_.source();
+  if (source_config.lidar_case() == v1::SourceConfig::LIDAR_NOT_SET) {
     // Without a source the pipeline has nothing to run on; say so rather
     // than pretend.
     components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
@@ -106,13 +106,13 @@ absl::Status LegdApp::StartSource() {
   }
   // What a source kind refuses is a config error (a capture that does not
   // parse, say), except a missing file and a socket that cannot be bound.
-  const auto config_error = [](const absl::Status& s) {
+  const std::string kind =
+      source_config.GetDescriptor()->FindFieldByNumber(static_cast<int>(source_config.lidar_case()))->name();
+  const auto config_error = [&kind](const absl::Status& s) {
     const bool keep = s.code() == absl::StatusCode::kNotFound || s.code() == absl::StatusCode::kUnavailable;
     return absl::Status(keep ? s.code() : absl::StatusCode::kInvalidArgument,
-                        absl::StrCat("source.lidar_uri: ", s.message()));
+                        absl::StrCat("source.", kind, ": ", s.message()));
   };
-  auto parsed = ParseSourceUri(uri);
-  if (!parsed.ok()) return config_error(parsed.status());
   SourceRegistry sources;
   if (auto s = RegisterBuiltinSources(&sources); !s.ok()) return s;
   SourceContext context;
@@ -125,9 +125,11 @@ absl::Status LegdApp::StartSource() {
   context.on_state = [this](v1::ComponentState state, const std::string& detail) {
     components_.Set("source", state, detail);
   };
-  auto source = sources.Create(*parsed, std::move(context));
+  auto source = sources.Create(source_config, std::move(context));
   if (!source.ok()) return config_error(source.status());
-  auto processor = ScanProcessor::Create(config_, parsed->path, &metrics_);
+  // The MOT protocol's per-bag conventions go by the bag's name.
+  const std::string dataset = source_config.has_bag() ? source_config.bag().path() : "";
+  auto processor = ScanProcessor::Create(config_, dataset, &metrics_);
   if (!processor.ok()) return processor.status();
   processor_ = std::move(*processor);
   // Owned by the app from here, so a failure below stops following before
@@ -146,7 +148,7 @@ absl::Status LegdApp::StartSource() {
   parts.following_config = &config_.following();
   parts.token_required = auth_.has_token();
   scan_loop_ = std::make_unique<ScanLoop>(parts);
-  components_.Set("source", v1::COMPONENT_STATE_STARTING, absl::StrCat("opening ", uri));
+  components_.Set("source", v1::COMPONENT_STATE_STARTING, "opening");
   source_->Start();
   return absl::OkStatus();
 }

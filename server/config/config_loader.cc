@@ -28,8 +28,29 @@ absl::Status CheckServerSecurity(const v1::ServerConfig& server) {
   return absl::OkStatus();
 }
 
+namespace {
+
+absl::Status ResolveSource(const SourceUriParser& parse, v1::SourceConfig* source) {
+  if (source->lidar_case() != v1::SourceConfig::LIDAR_NOT_SET) {
+    if (source->has_lidar_uri()) {
+      return absl::InvalidArgumentError(
+          "source: give lidar_uri or one typed source (sim, r2000, sick, hokuyo, bag, capture, ingest), not both");
+    }
+    source->set_lidar_uri("");
+    return absl::OkStatus();
+  }
+  if (absl::Status s = parse(source->lidar_uri(), source); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("source.lidar_uri: ", s.message()));
+  }
+  source->set_lidar_uri("");
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::string>& path,
-                                                   const DaemonConfigOverrides& overrides) {
+                                                   const DaemonConfigOverrides& overrides,
+                                                   const SourceUriParser& parse_source) {
   v1::DaemonConfig config;
   if (path.has_value()) {
     if (auto s = LoadTextConfigFile(*path, &config); !s.ok()) return s;
@@ -39,7 +60,10 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
     config.mutable_server()->set_metrics_address(*overrides.metrics_address);
   }
   if (overrides.log_level) config.mutable_logging()->set_level(*overrides.log_level);
-  if (overrides.lidar_uri) config.mutable_source()->set_lidar_uri(*overrides.lidar_uri);
+  if (overrides.lidar_uri) {  // the flag wins over the file's source of either form
+    config.mutable_source()->clear_lidar();
+    config.mutable_source()->set_lidar_uri(*overrides.lidar_uri);
+  }
   if (overrides.motors_uri) config.mutable_motors()->set_uri(*overrides.motors_uri);
   auto* server = config.mutable_server();
   if (overrides.tls_cert_file) server->set_tls_cert_file(*overrides.tls_cert_file);
@@ -47,6 +71,11 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   if (overrides.tls_client_ca_file) server->set_tls_client_ca_file(*overrides.tls_client_ca_file);
   if (overrides.auth_token_file) server->set_auth_token_file(*overrides.auth_token_file);
   if (overrides.web_address) server->set_web_address(*overrides.web_address);
+  if (parse_source) {
+    if (absl::Status s = ResolveSource(parse_source, config.mutable_source()); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
+    }
+  }
   MaterializeDefaults(&config);
   absl::Status s = ValidateConfig(config);
   if (s.ok()) s = CheckServerSecurity(config.server());

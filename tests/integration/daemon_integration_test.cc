@@ -230,6 +230,41 @@ TEST(DaemonStartupTest, PrintConfigShowsEveryDefaultAndFlagOverrides) {
   EXPECT_THAT(r.out, HasSubstr("metrics_address: \"127.0.0.1:9464\""));
   EXPECT_THAT(r.out, HasSubstr("period_seconds: 1"));
   EXPECT_THAT(r.out, HasSubstr("level: LOG_LEVEL_INFO"));
+  // The default source, typed: every option of the kind with its default.
+  EXPECT_THAT(r.out, HasSubstr("sim {\n    scenario: \"messy_indoor\"\n    seed: 1\n  }"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DaemonStartupTest, ALidarUriBecomesTypedOptionsHeldToTheirRules) {
+  const std::string dir = testing::MakeTempDir();
+  auto r = RunCommand({BinaryPath("legd"), "--print_config", "--lidar=sick://10.0.0.3?dialect=a&data_timeout_ms=500"},
+                      dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("lidar_uri: \"\""));
+  EXPECT_THAT(r.out, HasSubstr("host: \"10.0.0.3\""));
+  EXPECT_THAT(r.out, HasSubstr("dialect: SICK_DIALECT_COLA_A"));
+  EXPECT_THAT(r.out, HasSubstr("data_timeout_ms: 500"));
+  EXPECT_THAT(r.out, HasSubstr("login_level: 3"));
+  // A value out of its rule's range names the typed field.
+  r = RunCommand({BinaryPath("legd"), "--print_config", "--lidar=hokuyo://10.0.0.4?cluster=100"}, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_THAT(r.err, HasSubstr("source.hokuyo.cluster"));
+  // The typed form in a file, and both forms at once.
+  const std::string typed = dir + "/typed.textproto";
+  std::ofstream(typed) << "source { r2000 { host: \"10.0.0.9\" scan_frequency_hz: 20 } }\n";
+  r = RunCommand({BinaryPath("legd"), "--print_config", "--config=" + typed}, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("scan_frequency_hz: 20"));
+  EXPECT_THAT(r.out, HasSubstr("transport: R2000_TRANSPORT_TCP"));
+  const std::string both = dir + "/both.textproto";
+  std::ofstream(both) << "source { lidar_uri: \"sim://crossing\" r2000 { host: \"10.0.0.9\" } }\n";
+  r = RunCommand({BinaryPath("legd"), "--print_config", "--config=" + both}, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_THAT(r.err, HasSubstr("not both"));
+  // --lidar wins over the file's typed source.
+  r = RunCommand({BinaryPath("legd"), "--print_config", "--config=" + typed, "--lidar=none"}, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("r2000 {")));
   std::filesystem::remove_all(dir);
 }
 

@@ -101,7 +101,7 @@ TEST(BagSourceIntegrationTest, BadSourcesAreConfigErrors) {
                                 "--lidar=r2000://127.0.0.1?samples_per_scan=1000"},
                                dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("source.lidar_uri"));
+  EXPECT_THAT(r.err, HasSubstr("source.r2000"));
   EXPECT_THAT(r.err, HasSubstr("samples_per_scan"));
   r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
                            "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--lidar=capture:///no/such/capture.txt"},

@@ -35,6 +35,63 @@ TEST(ConfigLoaderTest, DefaultsWithoutAFile) {
   EXPECT_TRUE(c->heartbeat().has_period_seconds());
 }
 
+// A stand-in for the source registry's parser: "sim://NAME" only.
+absl::Status ParseSimOnly(const std::string& uri, v1::SourceConfig* source) {
+  source->clear_lidar();
+  if (uri == "none") return absl::OkStatus();
+  if (uri.rfind("sim://", 0) != 0) return absl::InvalidArgumentError("want sim://");
+  source->mutable_sim()->set_scenario(uri.substr(6));
+  return absl::OkStatus();
+}
+
+absl::StatusOr<v1::DaemonConfig> WithSource(const std::string& text, const DaemonConfigOverrides& o = {}) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string path = dir + "/c.textproto";
+  std::ofstream(path) << text;
+  auto c = BuildDaemonConfig(path, o, ParseSimOnly);
+  std::filesystem::remove_all(dir);
+  return c;
+}
+
+TEST(ConfigLoaderTest, TheLidarUriBecomesTypedOptions) {
+  auto c = WithSource("");  // the default URI
+  ASSERT_TRUE(c.ok()) << c.status();
+  ASSERT_TRUE(c->source().has_sim());
+  EXPECT_EQ(c->source().sim().scenario(), "messy_indoor");
+  EXPECT_EQ(c->source().sim().seed(), 1u) << "the typed options' defaults are made explicit";
+  EXPECT_TRUE(c->source().sim().has_seed());
+  EXPECT_EQ(c->source().lidar_uri(), "") << "the short form is spent";
+  c = WithSource("source { lidar_uri: \"sim://crossing\" }");
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->source().sim().scenario(), "crossing");
+  c = WithSource("source { lidar_uri: \"bag://x\" }");
+  EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(c.status().message(), HasSubstr("source.lidar_uri: want sim://"));
+}
+
+TEST(ConfigLoaderTest, ATypedSourceIsHeldToItsRulesAndTheFlagWins) {
+  auto c = WithSource("source { sick { host: \"10.0.0.3\" } }");
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->source().sick().data_timeout_ms(), 1000u);
+  EXPECT_TRUE(c->source().sick().has_data_timeout_ms());
+  EXPECT_FALSE(c->source().has_r2000()) << "only the member set is filled in";
+  c = WithSource("source { sick { host: \"10.0.0.3\" data_timeout_ms: 20 } }");
+  EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(c.status().message(), HasSubstr("source.sick.data_timeout_ms"));
+  c = WithSource("source { lidar_uri: \"sim://crossing\" sick { host: \"10.0.0.3\" } }");
+  EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(c.status().message(), HasSubstr("not both"));
+  DaemonConfigOverrides o;
+  o.lidar_uri = "sim://atrium";
+  c = WithSource("source { sick { host: \"10.0.0.3\" } }", o);
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->source().sim().scenario(), "atrium");
+  o.lidar_uri = "none";
+  c = WithSource("source { sick { host: \"10.0.0.3\" } }", o);
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->source().lidar_case(), v1::SourceConfig::LIDAR_NOT_SET);
+}
+
 TEST(ConfigLoaderTest, FileValuesAndFlagOverrides) {
   const std::string dir = testing::MakeTempDir();
   const std::string path = dir + "/c.textproto";
