@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
     overrides.log_level = parsed;
   }
   const auto config_path = absl::GetFlag(FLAGS_config);
-  auto config = legd::BuildDaemonConfig(config_path, overrides, legd::ParseBuiltinSourceUri);
+  auto config =
+      legd::BuildDaemonConfig(config_path, overrides, {legd::ParseBuiltinSourceUri, legd::ParseBuiltinMotorUri});
   if (!config.ok()) {
     std::cerr << "legd: " << config.status().message() << "\n";
     return legd::ExitCodeFor(config.status());

@@ -296,7 +296,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
     add_dependencies(${name} legd_proto legd_sim_scenarios)
     set(LEGD_FUZZERS ${LEGD_FUZZERS} ${name} PARENT_SCOPE)
   endfunction()
-  set(_config_protos config field_rules following perception tracking sources)
+  set(_config_protos config field_rules following perception tracking sources motors)
   legd_fuzzer(r2000_stream_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
     drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc

@@ -48,4 +48,10 @@ absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry) {
                                                       });
 }
 
+absl::Status ParseBuiltinMotorUri(const std::string& uri, v1::MotorsConfig* motors) {
+  motors::MotorRegistry kinds;
+  if (absl::Status s = RegisterBuiltinMotors(&kinds); !s.ok()) return s;
+  return kinds.ParseUri(uri, motors);
+}
+
 }  // namespace legd

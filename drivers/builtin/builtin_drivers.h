@@ -17,5 +17,7 @@ absl::Status RegisterBuiltinSources(SourceRegistry* registry);
 absl::Status ParseBuiltinSourceUri(const std::string& uri, v1::SourceConfig* source);
 // Every motor kind legd ships, likewise.
 absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry);
+// `uri` into `motors`' typed options with the shipped kinds.
+absl::Status ParseBuiltinMotorUri(const std::string& uri, v1::MotorsConfig* motors);
 
 }  // namespace legd

@@ -12,39 +12,81 @@ std::string KindOf(const std::string& uri) {
   return sep == std::string::npos ? uri : uri.substr(0, sep);
 }
 
+using Made = absl::StatusOr<std::unique_ptr<MotorInterface>>;
+
+// A bare word with no options: `set` marks its (empty) options message.
+MotorKind Word(const char* word, v1::MotorsConfig::DriverCase config_case, void (*set)(v1::MotorsConfig*),
+               std::function<Made(MotorContext)> create) {
+  MotorKind k;
+  k.name = word;
+  k.form = word;
+  k.config_case = config_case;
+  k.parse = [word, set](const std::string& uri, v1::MotorsConfig* config) -> absl::Status {
+    if (uri != word) return absl::InvalidArgumentError(absl::StrCat("'", uri, "': ", word, " takes nothing after it"));
+    set(config);
+    return absl::OkStatus();
+  };
+  k.create = [create](const v1::MotorsConfig&, MotorContext context) { return create(std::move(context)); };
+  return k;
+}
+
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<MotorInterface>> MotorRegistry::Create(const std::string& uri,
-                                                                      MotorContext context) const {
-  const Factory* factory = kinds_.Find(KindOf(uri));
-  if (factory == nullptr) {
+absl::Status MotorRegistry::Register(MotorKind kind) {
+  const v1::MotorsConfig::DriverCase config_case = kind.config_case;
+  const std::string name = kind.name;
+  if (config_case == v1::MotorsConfig::DRIVER_NOT_SET || !name_of_.emplace(config_case, name).second) {
+    return absl::AlreadyExistsError(absl::StrCat("motor kind '", name, "': its config case is taken"));
+  }
+  std::string form = kind.form;
+  if (absl::Status s = kinds_.Register(name, std::move(form), std::move(kind)); !s.ok()) {
+    name_of_.erase(config_case);
+    return absl::AlreadyExistsError(absl::StrCat("motor kind '", name, "' registered twice"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status MotorRegistry::ParseUri(const std::string& uri, v1::MotorsConfig* config) const {
+  config->clear_driver();
+  const MotorKind* kind = kinds_.Find(KindOf(uri));
+  if (kind == nullptr) {
     return absl::InvalidArgumentError(
         absl::StrCat("'", uri, "' is not supported (want ", absl::StrJoin(Forms(), ", "), ")"));
   }
-  return (*factory)(uri, std::move(context));
+  return kind->parse(uri, config);
+}
+
+absl::StatusOr<std::unique_ptr<MotorInterface>> MotorRegistry::Create(const v1::MotorsConfig& config,
+                                                                      MotorContext context) const {
+  const auto name = name_of_.find(config.driver_case());
+  if (name == name_of_.end()) {
+    return absl::InvalidArgumentError(absl::StrCat("no motor kind for config case ", config.driver_case()));
+  }
+  return kinds_.Find(name->second)->create(config, std::move(context));
 }
 
 absl::Status RegisterGenericMotors(MotorRegistry* registry) {
-  using Made = absl::StatusOr<std::unique_ptr<MotorInterface>>;
-  if (auto s = registry->Register("none", "none", [](const std::string&, MotorContext) -> Made {
-        return std::make_unique<NoMotors>();
-      });
+  if (auto s = registry->Register(Word("none", v1::MotorsConfig::kNone, [](v1::MotorsConfig* c) { c->mutable_none(); },
+                                       [](MotorContext) -> Made { return std::make_unique<NoMotors>(); }));
       !s.ok()) {
     return s;
   }
-  if (auto s = registry->Register("sim", "sim", [](const std::string&, MotorContext c) -> Made {
-    if (c.simulated == nullptr) {
-      return absl::InvalidArgumentError("sim moves the simulated robot and needs a sim:// lidar");
-    }
-    return std::move(c.simulated);
-  });
+  if (auto s = registry->Register(Word("sim", v1::MotorsConfig::kSim, [](v1::MotorsConfig* c) { c->mutable_sim(); },
+                                       [](MotorContext c) -> Made {
+                                         if (c.simulated == nullptr) {
+                                           return absl::InvalidArgumentError(
+                                               "sim moves the simulated robot and needs a sim:// lidar");
+                                         }
+                                         return std::move(c.simulated);
+                                       }));
       !s.ok()) {
     return s;
   }
-  return registry->Register("auto", "auto", [](const std::string&, MotorContext c) -> Made {
-    if (c.simulated != nullptr) return std::move(c.simulated);
-    return std::make_unique<NoMotors>();
-  });
+  return registry->Register(Word("auto", v1::MotorsConfig::kAutomatic,
+                                 [](v1::MotorsConfig* c) { c->mutable_automatic(); }, [](MotorContext c) -> Made {
+                                   if (c.simulated != nullptr) return std::move(c.simulated);
+                                   return std::make_unique<NoMotors>();
+                                 }));
 }
 
 }  // namespace legd::motors

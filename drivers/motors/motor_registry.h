@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "base/kind_registry.h"
 #include "drivers/motors/motor_interface.h"
+#include "legd/v1/config.pb.h"
 
 namespace legd::motors {
 
@@ -18,28 +20,38 @@ struct MotorContext {
   std::unique_ptr<MotorInterface> simulated;
 };
 
-// The motor-driver kinds, each under a name: a URI scheme ("roboclaw" for
-// roboclaw://DEVICE?...) or a bare word ("none", "sim", "auto"). The daemon
-// looks the name up and never knows the kinds (drivers/builtin registers
-// them).
+// One motor kind: its name (a URI scheme, "roboclaw" for
+// roboclaw://DEVICE?..., or a bare word: "none", "sim", "auto"), the case
+// of its typed options in MotorsConfig's `driver`, how its URI becomes
+// them (types only; ranges are the schema's rules) and how they become a
+// driver.
+struct MotorKind {
+  std::string name;
+  std::string form;  // for messages
+  v1::MotorsConfig::DriverCase config_case = v1::MotorsConfig::DRIVER_NOT_SET;
+  std::function<absl::Status(const std::string& uri, v1::MotorsConfig* config)> parse;
+  // INVALID_ARGUMENT for options the kind cannot take; a device that
+  // cannot be opened fails with its own code.
+  std::function<absl::StatusOr<std::unique_ptr<MotorInterface>>(const v1::MotorsConfig& config, MotorContext context)>
+      create;
+};
+
+// The motor kinds. The daemon turns --motors into typed options with
+// ParseUri and builds the driver with Create; it never knows the kinds
+// (drivers/builtin registers them).
 class MotorRegistry {
  public:
-  // INVALID_ARGUMENT for a URI the kind cannot take; a device that cannot
-  // be opened fails with its own code.
-  using Factory =
-      std::function<absl::StatusOr<std::unique_ptr<MotorInterface>>(const std::string& uri, MotorContext context)>;
-
-  // `form` is the URI's shape for messages. ALREADY_EXISTS for a name
-  // registered twice (a programming error).
-  absl::Status Register(const std::string& name, std::string form, Factory factory) {
-    return kinds_.Register(name, std::move(form), std::move(factory));
-  }
-  // INVALID_ARGUMENT naming every registered form for an unknown name.
-  absl::StatusOr<std::unique_ptr<MotorInterface>> Create(const std::string& uri, MotorContext context) const;
+  // ALREADY_EXISTS for a name or config case registered twice.
+  absl::Status Register(MotorKind kind);
+  // INVALID_ARGUMENT naming every registered form for an unknown kind.
+  absl::Status ParseUri(const std::string& uri, v1::MotorsConfig* config) const;
+  // INVALID_ARGUMENT for options that name no registered kind.
+  absl::StatusOr<std::unique_ptr<MotorInterface>> Create(const v1::MotorsConfig& config, MotorContext context) const;
   std::vector<std::string> Forms() const { return kinds_.Forms(); }
 
  private:
-  KindRegistry<Factory> kinds_;
+  KindRegistry<MotorKind> kinds_;                              // by name
+  std::map<v1::MotorsConfig::DriverCase, std::string> name_of_;  // by config case
 };
 
 // "none" (commands go nowhere), "sim" (the simulated robot; needs a source

@@ -2,7 +2,7 @@
 # the pty emulator.
 add_library(legd_roboclaw STATIC packet.cc roboclaw_motors.cc serial_port.cc)
 target_include_directories(legd_roboclaw PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(legd_roboclaw PUBLIC legd_motors legd_net legd_base absl::statusor absl::span absl::time
+target_link_libraries(legd_roboclaw PUBLIC legd_motors legd_net legd_base legd_proto_config absl::statusor absl::span absl::time
   PRIVATE absl::strings absl::str_format legd_warnings)
 
 add_library(legd_roboclaw_emulator STATIC roboclaw_emulator.cc)

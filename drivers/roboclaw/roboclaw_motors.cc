@@ -5,6 +5,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "drivers/roboclaw/packet.h"
+#include "proto/config_rules.h"
+#include "proto/uri_fields.h"
 
 namespace legd::roboclaw {
 namespace {
@@ -16,31 +18,31 @@ constexpr absl::Duration kReopenEvery = absl::Seconds(1);
 
 }  // namespace
 
-absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri) {
-  if (auto s = CheckUriKeys(uri, {"baud", "address", "counts_per_rev", "gear_ratio", "wheel_radius_m",
-                                  "serial_timeout_ms"});
-      !s.ok()) {
-    return s;
-  }
-  RoboClawOptions o;
+absl::StatusOr<v1::RoboClawMotorsConfig> RoboClawConfigFromUri(const SourceUri& uri) {
   if (uri.path.empty()) return absl::InvalidArgumentError("roboclaw:// needs a device: roboclaw:///dev/ttyACM0");
-  o.device = uri.path[0] == '/' ? uri.path : "/" + uri.path;
-  auto baud = NumberParam(uri, "baud", o.baud, 2400, 460800);
-  auto address = NumberParam(uri, "address", o.address, 128, 135);
-  auto cpr = NumberParam(uri, "counts_per_rev", o.counts_per_rev, 1, 1e6);
-  auto gear = NumberParam(uri, "gear_ratio", o.gear_ratio, 0.01, 1e4);
-  auto radius = NumberParam(uri, "wheel_radius_m", o.wheel_radius_m, 0.005, 2);
-  auto timeout = NumberParam(uri, "serial_timeout_ms", o.serial_timeout_ms, 100, 25500);
-  for (const auto* s : {&baud, &address, &cpr, &gear, &radius, &timeout}) {
-    if (!s->ok()) return s->status();
-  }
-  o.baud = static_cast<int>(*baud);
-  o.address = static_cast<uint8_t>(*address);
-  o.counts_per_rev = *cpr;
-  o.gear_ratio = *gear;
-  o.wheel_radius_m = *radius;
-  o.serial_timeout_ms = static_cast<int>(*timeout);
+  v1::RoboClawMotorsConfig c;
+  c.set_device(uri.path[0] == '/' ? uri.path : "/" + uri.path);
+  if (auto s = SetFieldsFromUriParams("roboclaw", uri.params, {"device"}, &c); !s.ok()) return s;
+  return c;
+}
+
+RoboClawOptions RoboClawOptionsFrom(const v1::RoboClawMotorsConfig& c) {
+  RoboClawOptions o;
+  o.device = c.device();
+  o.baud = static_cast<int>(c.baud());
+  o.address = static_cast<uint8_t>(c.address());
+  o.counts_per_rev = c.counts_per_rev();
+  o.gear_ratio = c.gear_ratio();
+  o.wheel_radius_m = c.wheel_radius_m();
+  o.serial_timeout_ms = static_cast<int>(c.serial_timeout_ms());
   return o;
+}
+
+absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri) {
+  auto c = RoboClawConfigFromUri(uri);
+  if (!c.ok()) return c.status();
+  if (auto s = ValidateConfig(*c); !s.ok()) return s;
+  return RoboClawOptionsFrom(*c);
 }
 
 absl::StatusOr<SerialPort> RoboClawMotors::Connect(const RoboClawOptions& o) {
@@ -203,17 +205,25 @@ absl::StatusOr<double> RoboClawMotors::ReadBatteryVolts() {
 }
 
 absl::Status RegisterRoboClawMotors(motors::MotorRegistry* registry) {
-  return registry->Register(
-      "roboclaw", "roboclaw://DEVICE?...",
-      [](const std::string& uri, motors::MotorContext) -> absl::StatusOr<std::unique_ptr<motors::MotorInterface>> {
-        auto parsed = ParseSourceUri(uri);
-        if (!parsed.ok()) return parsed.status();
-        auto options = RoboClawOptionsFromUri(*parsed);
-        if (!options.ok()) return options.status();
-        auto motors = RoboClawMotors::Open(*options);
-        if (!motors.ok()) return motors.status();
-        return std::unique_ptr<motors::MotorInterface>(std::move(*motors));
-      });
+  motors::MotorKind k;
+  k.name = "roboclaw";
+  k.form = "roboclaw://DEVICE?...";
+  k.config_case = v1::MotorsConfig::kRoboclaw;
+  k.parse = [](const std::string& uri, v1::MotorsConfig* config) -> absl::Status {
+    auto parsed = ParseSourceUri(uri);
+    if (!parsed.ok()) return parsed.status();
+    auto c = RoboClawConfigFromUri(*parsed);
+    if (!c.ok()) return c.status();
+    *config->mutable_roboclaw() = *std::move(c);
+    return absl::OkStatus();
+  };
+  k.create = [](const v1::MotorsConfig& config,
+                motors::MotorContext) -> absl::StatusOr<std::unique_ptr<motors::MotorInterface>> {
+    auto motors = RoboClawMotors::Open(RoboClawOptionsFrom(config.roboclaw()));
+    if (!motors.ok()) return motors.status();
+    return std::unique_ptr<motors::MotorInterface>(std::move(*motors));
+  };
+  return registry->Register(std::move(k));
 }
 
 }  // namespace legd::roboclaw

@@ -11,6 +11,7 @@
 #include "absl/time/time.h"
 #include "drivers/motors/motor_interface.h"
 #include "drivers/motors/motor_registry.h"
+#include "legd/v1/motors.pb.h"
 #include "drivers/roboclaw/serial_port.h"
 #include "base/clock.h"
 #include "base/source_uri.h"
@@ -31,6 +32,11 @@ struct RoboClawOptions {
 };
 
 // roboclaw://DEVICE?baud=&address=&counts_per_rev=&gear_ratio=&wheel_radius_m=&serial_timeout_ms=
+// into the typed options: the device and the keys' types.
+absl::StatusOr<v1::RoboClawMotorsConfig> RoboClawConfigFromUri(const SourceUri& uri);
+// The driver's options from the typed ones (which passed the schema's rules).
+RoboClawOptions RoboClawOptionsFrom(const v1::RoboClawMotorsConfig& config);
+// Both, with the schema's rules between: what a URI alone gives.
 absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri);
 
 // Both wheels through a RoboClaw in packet serial mode (device-protocols.md

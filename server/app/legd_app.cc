@@ -158,8 +158,8 @@ absl::Status LegdApp::StartFollowing(ScanSourceInterface* source) {
   if (auto s = RegisterBuiltinMotors(&kinds); !s.ok()) return s;
   motors::MotorContext context;
   if (source != nullptr) context.simulated = source->SimulatedMotors();
-  auto m = kinds.Create(config_.motors().uri(), std::move(context));
-  if (!m.ok()) return absl::Status(m.status().code(), absl::StrCat("motors.uri: ", m.status().message()));
+  auto m = kinds.Create(config_.motors(), std::move(context));
+  if (!m.ok()) return absl::Status(m.status().code(), absl::StrCat("motors: ", m.status().message()));
   following_ = std::make_unique<FollowingRunner>(config_.following(), config_.robot(), *std::move(m), clock_, &metrics_,
                                                  &components_, &publisher_);
   following_->Start();

@@ -30,19 +30,43 @@ absl::Status CheckServerSecurity(const v1::ServerConfig& server) {
 
 namespace {
 
-absl::Status ResolveSource(const SourceUriParser& parse, v1::SourceConfig* source) {
-  if (source->lidar_case() != v1::SourceConfig::LIDAR_NOT_SET) {
-    if (source->has_lidar_uri()) {
-      return absl::InvalidArgumentError(
-          "source: give lidar_uri or one typed source (sim, r2000, sick, hokuyo, bag, capture, ingest), not both");
+// `uri` (the short form) or the typed member of a oneof, into the typed
+// member: `field` names the URI's field in messages, `kinds` the oneof's.
+template <typename Config>
+absl::Status Resolve(const std::function<absl::Status(const std::string&, Config*)>& parse, const char* field,
+                     const char* kinds, bool typed, Config* config, std::string* uri, bool has_uri) {
+  if (typed) {
+    if (has_uri) return absl::InvalidArgumentError(absl::StrCat("give ", field, " or one typed ", kinds, ", not both"));
+  } else if (absl::Status s = parse(*uri, config); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
+  }
+  uri->clear();
+  return absl::OkStatus();
+}
+
+absl::Status ResolveDevices(const DeviceUriParsers& parsers, v1::DaemonConfig* config) {
+  if (parsers.source) {
+    v1::SourceConfig* s = config->mutable_source();
+    std::string uri = s->lidar_uri();
+    const bool has_uri = s->has_lidar_uri();
+    if (auto st = Resolve(parsers.source, "source.lidar_uri", "source (sim, r2000, sick, hokuyo, bag, capture, ingest)",
+                          s->lidar_case() != v1::SourceConfig::LIDAR_NOT_SET, s, &uri, has_uri);
+        !st.ok()) {
+      return st;
     }
-    source->set_lidar_uri("");
-    return absl::OkStatus();
+    s->set_lidar_uri(uri);
   }
-  if (absl::Status s = parse(source->lidar_uri(), source); !s.ok()) {
-    return absl::Status(s.code(), absl::StrCat("source.lidar_uri: ", s.message()));
+  if (parsers.motors) {
+    v1::MotorsConfig* m = config->mutable_motors();
+    std::string uri = m->uri();
+    const bool has_uri = m->has_uri();
+    if (auto st = Resolve(parsers.motors, "motors.uri", "driver (automatic, sim, none, roboclaw)",
+                          m->driver_case() != v1::MotorsConfig::DRIVER_NOT_SET, m, &uri, has_uri);
+        !st.ok()) {
+      return st;
+    }
+    m->set_uri(uri);
   }
-  source->set_lidar_uri("");
   return absl::OkStatus();
 }
 
@@ -50,7 +74,7 @@ absl::Status ResolveSource(const SourceUriParser& parse, v1::SourceConfig* sourc
 
 absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::string>& path,
                                                    const DaemonConfigOverrides& overrides,
-                                                   const SourceUriParser& parse_source) {
+                                                   const DeviceUriParsers& parsers) {
   v1::DaemonConfig config;
   if (path.has_value()) {
     if (auto s = LoadTextConfigFile(*path, &config); !s.ok()) return s;
@@ -64,17 +88,18 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
     config.mutable_source()->clear_lidar();
     config.mutable_source()->set_lidar_uri(*overrides.lidar_uri);
   }
-  if (overrides.motors_uri) config.mutable_motors()->set_uri(*overrides.motors_uri);
+  if (overrides.motors_uri) {  // the flag wins over the file's driver of either form
+    config.mutable_motors()->clear_driver();
+    config.mutable_motors()->set_uri(*overrides.motors_uri);
+  }
   auto* server = config.mutable_server();
   if (overrides.tls_cert_file) server->set_tls_cert_file(*overrides.tls_cert_file);
   if (overrides.tls_key_file) server->set_tls_key_file(*overrides.tls_key_file);
   if (overrides.tls_client_ca_file) server->set_tls_client_ca_file(*overrides.tls_client_ca_file);
   if (overrides.auth_token_file) server->set_auth_token_file(*overrides.auth_token_file);
   if (overrides.web_address) server->set_web_address(*overrides.web_address);
-  if (parse_source) {
-    if (absl::Status s = ResolveSource(parse_source, config.mutable_source()); !s.ok()) {
-      return absl::Status(s.code(), absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
-    }
+  if (absl::Status s = ResolveDevices(parsers, &config); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
   }
   MaterializeDefaults(&config);
   absl::Status s = ValidateConfig(config);

@@ -30,18 +30,23 @@ struct DaemonConfigOverrides {
 // TLS needs TLS, token-protected streams need a token).
 absl::Status CheckServerSecurity(const v1::ServerConfig& server);
 
-// Turns a --lidar URI into the typed options of `source.lidar` (the
-// daemon passes the source registry's ParseUri).
-using SourceUriParser = std::function<absl::Status(const std::string& uri, v1::SourceConfig* source)>;
+// Turn a --lidar URI into the typed options of `source.lidar` and a
+// --motors URI or word into those of `motors.driver` (the daemon passes the
+// registries' ParseUri).
+struct DeviceUriParsers {
+  std::function<absl::Status(const std::string& uri, v1::SourceConfig* source)> source;
+  std::function<absl::Status(const std::string& uri, v1::MotorsConfig* motors)> motors;
+};
 
 // The effective daemon config: the file (or nothing), then the overrides,
-// then, with `parse_source`, source.lidar_uri turned into source.lidar
-// (--lidar wins over a typed source in the file; the file may give one of
-// them, not both; the URI is cleared once parsed), then every default made
+// then, with `parsers`, source.lidar_uri turned into source.lidar and
+// motors.uri into motors.driver (a flag wins over the typed form in the
+// file; the file may give one of them, not both; the URI is cleared once
+// parsed), then every default made
 // explicit, then validated against the schema rules. Every error is
 // INVALID_ARGUMENT or NOT_FOUND and names the field or file.
 absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::string>& path,
                                                    const DaemonConfigOverrides& overrides,
-                                                   const SourceUriParser& parse_source = nullptr);
+                                                   const DeviceUriParsers& parsers = {});
 
 }  // namespace legd

@@ -378,7 +378,7 @@ TEST(FollowingIntegrationTest, TheDemoConfigFollowsTheTargetInTheSimulation) {
                                 "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--lidar=none", "--motors=sim"},
                                dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("motors.uri"));
+  EXPECT_THAT(r.err, HasSubstr("motors: sim moves the simulated robot"));
   std::filesystem::remove_all(dir);
 }
 

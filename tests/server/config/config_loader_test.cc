@@ -48,7 +48,16 @@ absl::StatusOr<v1::DaemonConfig> WithSource(const std::string& text, const Daemo
   const std::string dir = testing::MakeTempDir();
   const std::string path = dir + "/c.textproto";
   std::ofstream(path) << text;
-  auto c = BuildDaemonConfig(path, o, ParseSimOnly);
+  DeviceUriParsers parsers;
+  parsers.source = ParseSimOnly;
+  parsers.motors = [](const std::string& uri, v1::MotorsConfig* m) {
+    m->clear_driver();
+    if (uri == "none") m->mutable_none();
+    else if (uri == "auto") m->mutable_automatic();
+    else return absl::InvalidArgumentError("want none or auto");
+    return absl::OkStatus();
+  };
+  auto c = BuildDaemonConfig(path, o, parsers);
   std::filesystem::remove_all(dir);
   return c;
 }
@@ -67,6 +76,15 @@ TEST(ConfigLoaderTest, TheLidarUriBecomesTypedOptions) {
   c = WithSource("source { lidar_uri: \"bag://x\" }");
   EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(c.status().message(), HasSubstr("source.lidar_uri: want sim://"));
+  // The motors likewise.
+  c = WithSource("");
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_TRUE(c->motors().has_automatic());
+  EXPECT_EQ(c->motors().uri(), "");
+  c = WithSource("motors { uri: \"none\" roboclaw { device: \"/dev/x\" } }");
+  EXPECT_THAT(c.status().message(), HasSubstr("give motors.uri or one typed driver"));
+  c = WithSource("motors { roboclaw { device: \"/dev/x\" address: 7 } }");
+  EXPECT_THAT(c.status().message(), HasSubstr("motors.roboclaw.address"));
 }
 
 TEST(ConfigLoaderTest, ATypedSourceIsHeldToItsRulesAndTheFlagWins) {
