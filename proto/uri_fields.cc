@@ -18,12 +18,13 @@ using google::protobuf::EnumDescriptor;
 using google::protobuf::EnumValueDescriptor;
 using google::protobuf::FieldDescriptor;
 
-// R2000_TRANSPORT_TCP of enum R2000Transport: "tcp"; SICK_DIALECT_COLA_A:
-// "cola_a" and its last word "a".
+// R2000_TRANSPORT_TCP of enum R2000Transport: "tcp" (and the full name);
+// SICK_DIALECT_COLA_A: "cola_a" and its last word "a".
 bool EnumNameMatches(const EnumValueDescriptor& v, const std::string& wanted) {
   const std::string name = absl::AsciiStrToLower(v.name());
   const std::string want = absl::AsciiStrToLower(wanted);
   if (want.empty()) return false;
+  if (name == want) return true;
   if (name.size() > want.size() && name.compare(name.size() - want.size(), want.size(), want) == 0 &&
       name[name.size() - want.size() - 1] == '_') {
     return true;

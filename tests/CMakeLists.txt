@@ -68,6 +68,7 @@ legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/publish_hub_test.cc
   server/rpc/request_validation_test.cc
   server/rpc/ingest_scan_test.cc
+  server/rpc/feed_lag_test.cc
   LIBS legd_rpc legd_client)
 # The hub's fan-out without gRPC, so ThreadSanitizer can check it.
 legd_test(hub_test LABELS unit SOURCES

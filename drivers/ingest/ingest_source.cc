@@ -53,6 +53,13 @@ absl::Status IngestSource::Publish(const ScanFrame& frame) {
   // overlap when one feed follows another.
   legd::MutexLock l(&mu_);
   if (stopped_) return absl::UnavailableError("legd is shutting down");
+  // The tracker predicts over the time between scans: it must not run
+  // back, also when another feed follows this one.
+  if (frame.scan.acquisition_time <= last_acquisition_) {
+    return absl::InvalidArgumentError(absl::StrCat("scan.acquisition_time: ", absl::FormatTime(frame.scan.acquisition_time),
+                                                   " is not after the last scan's ", absl::FormatTime(last_acquisition_)));
+  }
+  last_acquisition_ = frame.scan.acquisition_time;
   on_frame_(frame, frames_++);
   return absl::OkStatus();
 }

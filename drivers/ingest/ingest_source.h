@@ -6,6 +6,7 @@
 
 #include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
+#include "absl/time/time.h"
 #include "base/mutex.h"
 #include "drivers/source/source_registry.h"
 
@@ -43,6 +44,7 @@ class IngestSource final : public ScanSourceInterface, public ScanIngestInterfac
   bool stopped_ ABSL_GUARDED_BY(mu_) = false;
   std::string feeder_ ABSL_GUARDED_BY(mu_);  // empty: no feed open
   size_t frames_ ABSL_GUARDED_BY(mu_) = 0;
+  absl::Time last_acquisition_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
 };
 
 // ingest://[NAME] (no keys).

@@ -36,7 +36,10 @@ template <typename Config>
 absl::Status Resolve(const std::function<absl::Status(const std::string&, Config*)>& parse, const char* field,
                      const char* kinds, bool typed, Config* config, std::string* uri, bool has_uri) {
   if (typed) {
-    if (has_uri) return absl::InvalidArgumentError(absl::StrCat("give ", field, " or one typed ", kinds, ", not both"));
+    // An empty URI beside the typed form is what --print_config writes.
+    if (has_uri && !uri->empty()) {
+      return absl::InvalidArgumentError(absl::StrCat("give ", field, " or one typed ", kinds, ", not both"));
+    }
   } else if (absl::Status s = parse(*uri, config); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
   }

@@ -8,6 +8,11 @@ namespace legd::following {
 namespace {
 
 constexpr absl::Duration kUnknownPeriod = absl::Milliseconds(100);
+// The longest period the age limit is ever made of: 5 Hz, slower than any
+// LiDAR legd drives from. A source whose scans come further apart (a 1 Hz
+// feeder, a stalling bridge, a slow replay) moves the wheels in bursts at
+// worst, never on data older than timeout_scan_periods x 0.2 s.
+constexpr absl::Duration kLongestPeriod = absl::Milliseconds(200);
 constexpr size_t kGaps = 9;  // odd: the median is one of them
 
 // Every number that goes to the wheels: a NaN would reach a motor driver's
@@ -42,8 +47,8 @@ bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Dur
 }
 
 absl::Duration SetpointGuard::period() const {
-  if (nominal_ > absl::ZeroDuration()) return nominal_;
-  return median_gap_.value_or(kUnknownPeriod);
+  const absl::Duration p = nominal_ > absl::ZeroDuration() ? nominal_ : median_gap_.value_or(kUnknownPeriod);
+  return std::min(p, kLongestPeriod);
 }
 
 void SetpointGuard::NewEpoch() {

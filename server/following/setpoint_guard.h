@@ -17,8 +17,8 @@ namespace legd::following {
 // fault, after shutdown and for a setpoint with a non-finite number in it. Nothing the sensor says enters the decision:
 // the age runs from the scan's arrival on this host, and the period is the
 // one the source configured its sensor for, or, where it configured none
-// (recordings), the median gap between recent arrivals (0.1 s until two
-// scans have come).
+// (recordings, fed scans), the median gap between recent arrivals (0.1 s
+// until two scans have come); never longer than 0.2 s, whatever either says.
 //
 // A setpoint computed before an e-stop or a fault was set or cleared is
 // never sent after it: each change starts a new epoch, and an offer

@@ -20,9 +20,15 @@ absl::Status CheckGeometry(const v1::Scan& s) {
   if (!std::isfinite(s.angle_min_rad()) || std::abs(s.angle_min_rad()) > 2 * M_PI) {
     return Invalid("angle_min_rad", absl::StrCat(s.angle_min_rad(), " is not an angle in [-2 pi, 2 pi]"));
   }
+  // Beams counter-clockwise (as the Scan stream has them), no finer than
+  // 1e-5 rad: a vanishing or negative increment would make segmentation
+  // quadratic in the beams.
   const double inc = s.angle_increment_rad();
-  if (!std::isfinite(inc) || inc == 0) return Invalid("angle_increment_rad", absl::StrCat(inc, " must be finite and non-zero"));
-  if (std::abs(inc) * static_cast<double>(n - 1) > 2 * M_PI + 1e-6) {
+  if (!(inc >= kMinIngestIncrementRad && inc <= 2 * M_PI)) {
+    return Invalid("angle_increment_rad",
+                   absl::StrCat(inc, " rad; want [", kMinIngestIncrementRad, ", 2 pi] (beams counter-clockwise)"));
+  }
+  if (inc * static_cast<double>(n - 1) > 2 * M_PI + 1e-6) {
     return Invalid("angle_increment_rad", absl::StrCat(n, " beams of ", inc, " rad span more than a turn"));
   }
   if (!(s.range_min_m() >= 0 && s.range_min_m() < kMaxIngestRangeM)) {
@@ -66,8 +72,11 @@ absl::StatusOr<ScanFrame> IngestScanFrame(const v1::PublishScansRequest& request
   }
   if (request.has_odometry_pose()) {
     const v1::SensorPose& p = request.odometry_pose();
-    if (!std::isfinite(p.x_m()) || !std::isfinite(p.y_m()) || !std::isfinite(p.yaw_rad())) {
-      return absl::InvalidArgumentError("odometry_pose: x_m, y_m and yaw_rad must be finite");
+    // Bounded, so positions in the odometry frame keep their precision.
+    if (!(std::abs(p.x_m()) <= kMaxIngestPoseM && std::abs(p.y_m()) <= kMaxIngestPoseM &&
+          std::abs(p.yaw_rad()) <= kMaxIngestYawRad)) {
+      return absl::InvalidArgumentError(absl::StrCat("odometry_pose: x_m and y_m must be within ", kMaxIngestPoseM,
+                                                     " m and yaw_rad within ", kMaxIngestYawRad, " rad"));
     }
     f.sensor_pose = Rigid2{p.x_m(), p.y_m(), p.yaw_rad()};
   }

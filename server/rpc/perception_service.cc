@@ -56,7 +56,7 @@ grpc::ServerReadReactor<v1::PublishScansRequest>* PerceptionService::PublishScan
   }
   auto feed = ingest_->Open(context->peer());
   if (!feed.ok()) return new RefusedReader(feed.status());
-  return new PublishScansReactor(*std::move(feed), std::move(ticket), sensor_frame_id_, env_.clock, response);
+  return new PublishScansReactor(*std::move(feed), std::move(ticket), sensor_frame_id_, env_.clock, &wall_, response);
 }
 
 }  // namespace legd::rpc

@@ -17,7 +17,7 @@ class PerceptionService final : public v1::Perception::CallbackService {
   // no client scans); `sensor_frame_id` the frame fed scans must be in.
   PerceptionService(LivePublisher* hub, const CallEnv& env, ScanIngestInterface* ingest = nullptr,
                     std::string sensor_frame_id = "laser")
-      : hub_(hub), env_(env), ingest_(ingest), sensor_frame_id_(std::move(sensor_frame_id)) {}
+      : hub_(hub), env_(env), ingest_(ingest), sensor_frame_id_(std::move(sensor_frame_id)), wall_(*env.clock) {}
 
   grpc::ServerWriteReactor<v1::Scan>* StreamScans(grpc::CallbackServerContext* context,
                                                   const v1::StreamScansRequest* request) override;
@@ -33,6 +33,7 @@ class PerceptionService final : public v1::Perception::CallbackService {
   const CallEnv env_;
   ScanIngestInterface* const ingest_;
   const std::string sensor_frame_id_;
+  const SteadyWallTime wall_;  // dates undated fed scans
 };
 
 }  // namespace legd::rpc

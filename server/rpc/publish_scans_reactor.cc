@@ -8,12 +8,13 @@ namespace legd::rpc {
 
 PublishScansReactor::PublishScansReactor(std::unique_ptr<ScanIngestInterface::Feed> feed,
                                          std::unique_ptr<StreamLimiter::Ticket> ticket, std::string sensor_frame_id,
-                                         const Clock* clock, v1::PublishScansResponse* response)
+                                         const Clock* clock, const SteadyWallTime* wall,
+                                         v1::PublishScansResponse* response)
     : feed_(std::move(feed)),
       ticket_(std::move(ticket)),
       sensor_frame_id_(std::move(sensor_frame_id)),
       clock_(clock),
-      wall_(*clock),
+      wall_(wall),
       response_(response) {
   StartRead(&request_);
 }
@@ -28,22 +29,19 @@ void PublishScansReactor::OnReadDone(bool ok) {
   const MonoTime arrival = clock_->Monotonic();
   // An undated scan is dated on the monotonic clock shown as wall time, so
   // a wall-clock step cannot make consecutive scans run back.
-  const absl::Time arrival_wall = wall_.At(arrival);
+  const absl::Time arrival_wall = wall_->At(arrival);
   const auto refuse = [this](const absl::Status& why) {
     Finish(ToGrpcStatus(absl::Status(
-        why.code(), absl::StrCat("scan ", accepted_, " of this call (", accepted_, " before it processed): ",
-                                 why.message()))));
+        why.code(), absl::StrCat("scan #", accepted_, " of this call (the ", accepted_,
+                                 " before it were processed): ", why.message()))));
   };
   auto frame = IngestScanFrame(request_, sensor_frame_id_, arrival_wall, arrival);
   if (!frame.ok()) return refuse(frame.status());
-  // The tracker predicts over the time between scans: it must not run back.
-  if (frame->scan.acquisition_time <= last_acquisition_) {
-    return refuse(absl::InvalidArgumentError(absl::StrCat(
-        "scan.acquisition_time: ", absl::FormatTime(frame->scan.acquisition_time), " is not after the previous scan's ",
-        absl::FormatTime(last_acquisition_))));
+  // A dated scan that waited in gRPC's buffers is as old as it waited.
+  if (request_.scan().has_acquisition_time()) {
+    frame->arrival = frame->arrival - lag_.Excess(frame->scan.acquisition_time, arrival_wall);
   }
   if (absl::Status s = feed_->Publish(*frame); !s.ok()) return refuse(s);
-  last_acquisition_ = frame->scan.acquisition_time;
   ++accepted_;
   StartRead(&request_);
 }

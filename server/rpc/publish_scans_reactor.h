@@ -8,6 +8,7 @@
 #include "drivers/source/scan_source.h"
 #include "grpcpp/support/server_callback.h"
 #include "legd/v1/perception_service.pb.h"
+#include "server/rpc/feed_lag.h"
 #include "server/rpc/stream_limiter.h"
 
 namespace legd::rpc {
@@ -20,8 +21,11 @@ namespace legd::rpc {
 // its stream ends the call with OK and the count.
 class PublishScansReactor final : public grpc::ServerReadReactor<v1::PublishScansRequest> {
  public:
+  // `wall` dates undated scans: one for the service's life, so scans of
+  // consecutive calls never run back across a wall-clock step.
   PublishScansReactor(std::unique_ptr<ScanIngestInterface::Feed> feed, std::unique_ptr<StreamLimiter::Ticket> ticket,
-                      std::string sensor_frame_id, const Clock* clock, v1::PublishScansResponse* response);
+                      std::string sensor_frame_id, const Clock* clock, const SteadyWallTime* wall,
+                      v1::PublishScansResponse* response);
 
   void OnReadDone(bool ok) override;
   void OnDone() override { delete this; }
@@ -31,11 +35,11 @@ class PublishScansReactor final : public grpc::ServerReadReactor<v1::PublishScan
   const std::unique_ptr<StreamLimiter::Ticket> ticket_;  // held for the call's life
   const std::string sensor_frame_id_;
   const Clock* const clock_;
-  const SteadyWallTime wall_;
+  const SteadyWallTime* const wall_;
   v1::PublishScansResponse* const response_;
   v1::PublishScansRequest request_;
   uint64_t accepted_ = 0;
-  absl::Time last_acquisition_ = absl::InfinitePast();
+  FeedLag lag_;
 };
 
 }  // namespace legd::rpc

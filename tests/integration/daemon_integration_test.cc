@@ -256,11 +256,18 @@ TEST(DaemonStartupTest, ALidarUriBecomesTypedOptionsHeldToTheirRules) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("scan_frequency_hz: 20"));
   EXPECT_THAT(r.out, HasSubstr("transport: R2000_TRANSPORT_TCP"));
+  const std::string typed_printed = r.out;
   const std::string both = dir + "/both.textproto";
   std::ofstream(both) << "source { lidar_uri: \"sim://crossing\" r2000 { host: \"10.0.0.9\" } }\n";
   r = RunCommand({BinaryPath("legd"), "--print_config", "--config=" + both}, dir);
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_THAT(r.err, HasSubstr("not both"));
+  // What --print_config writes loads again, and prints the same.
+  const std::string printed = dir + "/printed.textproto";
+  std::ofstream(printed) << typed_printed;
+  const auto again = RunCommand({BinaryPath("legd"), "--print_config", "--config=" + printed}, dir);
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, typed_printed);
   // --lidar wins over the file's typed source.
   r = RunCommand({BinaryPath("legd"), "--print_config", "--config=" + typed, "--lidar=none"}, dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -206,24 +206,25 @@ class IngestFromPython(unittest.TestCase):
                  latencies[int(0.9 * (len(latencies) - 1))], latencies[-1]), flush=True)
 
     def test_2_one_feeder_at_a_time_and_bad_scans_are_named(self):
-        rec = Recording(BAG, 3)
+        # The bag's scans after those test 1 fed: acquisition times only go on.
+        rec = Recording(BAG, SCANS + 3)
         release = threading.Event()
 
         def slow():
-            yield rec.request(0)
+            yield rec.request(SCANS)
             release.wait(10)
 
         first = self.perception.PublishScans.future(slow(), timeout=20)
         time.sleep(0.5)  # the first call holds the feed
         with self.assertRaises(grpc.RpcError) as second:
-            self.perception.PublishScans(iter([rec.request(1)]), timeout=10)
+            self.perception.PublishScans(iter([rec.request(SCANS + 1)]), timeout=10)
         self.assertEqual(second.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
         self.assertIn("one client at a time", second.exception.details())
         release.set()
         self.assertEqual(first.result(timeout=10).scans_accepted, 1)
 
         # The feed is free again; a bad scan ends the call naming its field.
-        bad = rec.request(2)
+        bad = rec.request(SCANS + 2)
         bad.scan.angle_increment_rad = 0
         with self.assertRaises(grpc.RpcError) as refused:
             self.perception.PublishScans(iter([bad]), timeout=10)

@@ -26,6 +26,8 @@ TEST(UriFieldsTest, EveryTypeAndEnumsByTheirShortNames) {
   EXPECT_EQ(s.range_max_m(), 8.5);
   ASSERT_TRUE(SetFieldsFromUriParams("sick", {{"dialect", "COLA_B"}}, {}, &s).ok());
   EXPECT_EQ(s.dialect(), v1::SICK_DIALECT_COLA_B);
+  ASSERT_TRUE(SetFieldsFromUriParams("sick", {{"dialect", "SICK_DIALECT_COLA_A"}}, {}, &s).ok());
+  EXPECT_EQ(s.dialect(), v1::SICK_DIALECT_COLA_A);
   v1::R2000SourceConfig r;
   ASSERT_TRUE(SetFieldsFromUriParams("r2000", {{"transport", "udp"}, {"packet_type", "B"}}, {}, &r).ok());
   EXPECT_EQ(r.transport(), v1::R2000_TRANSPORT_UDP);

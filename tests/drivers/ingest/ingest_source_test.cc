@@ -13,6 +13,12 @@ namespace {
 
 using ::testing::HasSubstr;
 
+ScanFrame At(int seconds) {
+  ScanFrame f;
+  f.scan.acquisition_time = absl::FromUnixSeconds(1'700'000'000 + seconds);
+  return f;
+}
+
 struct Recorder {
   std::vector<size_t> indices;
   v1::ComponentState state = v1::COMPONENT_STATE_UNSPECIFIED;
@@ -42,8 +48,8 @@ TEST(IngestSourceTest, OneFeedAtATime) {
   EXPECT_EQ(second.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(second.status().message(), HasSubstr("fed by ipv4:127.0.0.1:5000 already"));
 
-  ASSERT_TRUE((*first)->Publish(ScanFrame()).ok());
-  ASSERT_TRUE((*first)->Publish(ScanFrame()).ok());
+  ASSERT_TRUE((*first)->Publish(At(1)).ok());
+  ASSERT_TRUE((*first)->Publish(At(2)).ok());
   first->reset();  // the client went away
   EXPECT_EQ(r.state, v1::COMPONENT_STATE_DEGRADED);
   EXPECT_THAT(r.detail, HasSubstr("stopped feeding after 2 scans"));
@@ -51,7 +57,11 @@ TEST(IngestSourceTest, OneFeedAtATime) {
   // The next client continues the numbering.
   auto third = source.Open("ipv4:127.0.0.1:6000");
   ASSERT_TRUE(third.ok()) << third.status();
-  ASSERT_TRUE((*third)->Publish(ScanFrame()).ok());
+  // Its scans may not run back behind the last one processed.
+  const absl::Status back = (*third)->Publish(At(2));
+  EXPECT_EQ(back.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(back.message(), HasSubstr("scan.acquisition_time"));
+  ASSERT_TRUE((*third)->Publish(At(3)).ok());
   EXPECT_THAT(r.indices, ::testing::ElementsAre(0, 1, 2));
 }
 
@@ -63,7 +73,7 @@ TEST(IngestSourceTest, NothingAfterStop) {
   ASSERT_TRUE(feed.ok());
   source.Stop();
   EXPECT_EQ(r.state, v1::COMPONENT_STATE_STOPPED);
-  EXPECT_EQ((*feed)->Publish(ScanFrame()).code(), absl::StatusCode::kUnavailable);
+  EXPECT_EQ((*feed)->Publish(At(1)).code(), absl::StatusCode::kUnavailable);
   EXPECT_TRUE(r.indices.empty());
   feed->reset();
   EXPECT_EQ(r.state, v1::COMPONENT_STATE_STOPPED) << "a feed closing after Stop changes nothing";

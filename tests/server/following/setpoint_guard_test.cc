@@ -59,6 +59,18 @@ TEST(SetpointGuardTest, TheSourcesConfiguredPeriodWinsOverArrivals) {
   EXPECT_EQ(g.Command(M(4.5 + 0.075), kWall).limit_reason, LimitReason::kStaleScan);
 }
 
+TEST(SetpointGuardTest, SlowArrivalsNeverStretchTheAgeLimitPastFiveHertz) {
+  // A feeder at 1 Hz: the measured period would let 1.5 s old data drive.
+  SetpointGuard g(1.5);
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(g.Offer(Moving(), M(i), kNoNominal, g.epoch()));
+  EXPECT_EQ(g.period(), absl::Milliseconds(200));
+  EXPECT_EQ(g.Command(M(9 + 0.299), kWall).linear_mps, 0.8);
+  EXPECT_EQ(g.Command(M(9 + 0.3), kWall).limit_reason, LimitReason::kStaleScan);
+  // Nor does a configured period claim more.
+  ASSERT_TRUE(g.Offer(Moving(), M(10), absl::Seconds(2), g.epoch()));
+  EXPECT_EQ(g.period(), absl::Milliseconds(200));
+}
+
 TEST(SetpointGuardTest, TwoScansInOneReadOrOneDroppedScanDoNotMoveThePeriod) {
   SetpointGuard g(1.5);
   Feed(&g);

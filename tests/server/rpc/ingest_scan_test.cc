@@ -72,6 +72,8 @@ TEST(IngestScanTest, BadScansNameTheirField) {
       {"angle_min_rad", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_min_rad(NAN); }},
       {"angle_increment_rad", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(0); }},
       {"angle_increment_rad", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(INFINITY); }},
+      {"angle_increment_rad", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(1e-300); }},
+      {"counter-clockwise", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(-0.01); }},
       {"more than a turn", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(0.1); }},
       {"range_min_m", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_range_min_m(-1); }},
       {"range_max_m", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_range_max_m(0.01); }},
@@ -81,6 +83,8 @@ TEST(IngestScanTest, BadScansNameTheirField) {
       {"frame_id", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_frame_id("rear_laser"); }},
       {"acquisition_time", [](v1::PublishScansRequest* r) { r->mutable_scan()->mutable_acquisition_time()->set_nanos(-1); }},
       {"odometry_pose", [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_y_m(NAN); }},
+      {"odometry_pose", [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_x_m(1e300); }},
+      {"odometry_pose", [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_yaw_rad(1e9); }},
   };
   for (const auto& c : cases) {
     v1::PublishScansRequest r = Good();
