@@ -13,11 +13,6 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
   if (uri->scheme != "sim") {
     return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a sim:// URI"));
   }
-  return LoadSimUri(*uri);
-}
-
-absl::StatusOr<SimUri> LoadSimUri(const SourceUri& parsed) {
-  const SourceUri* uri = &parsed;
   if (uri->path.empty()) return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
   if (auto s = CheckUriKeys(*uri, {"seed", "duration_seconds"}); !s.ok()) return s;
   SimUri out;

@@ -5,7 +5,6 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "base/source_uri.h"
 #include "legd/v1/scenario.pb.h"
 
 namespace legd::sim {
@@ -22,7 +21,5 @@ struct SimUri {
 
 // Parses and loads; unknown keys and bad values are INVALID_ARGUMENT.
 absl::StatusOr<SimUri> LoadSimUri(const std::string& uri);
-// The same from a parsed sim:// URI.
-absl::StatusOr<SimUri> LoadSimUri(const SourceUri& uri);
 
 }  // namespace legd::sim

@@ -46,7 +46,7 @@ class HokuyoSource final : public ScanSourceInterface {
 // word cannot stretch how long stale data may drive the wheels.
 absl::Duration ScanPeriodForMotion(const SensorParameters& pp);
 
-// hokuyo://HOST[:PORT][?...] (HokuyoOptionsFromUri).
+// hokuyo://HOST[:PORT][?...] (HokuyoConfigFromUri, HokuyoOptionsFrom).
 absl::Status RegisterHokuyoSource(SourceRegistry* registry);
 
 }  // namespace legd::hokuyo

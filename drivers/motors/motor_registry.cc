@@ -33,17 +33,10 @@ MotorKind Word(const char* word, v1::MotorsConfig::DriverCase config_case, void 
 }  // namespace
 
 absl::Status MotorRegistry::Register(MotorKind kind) {
-  const v1::MotorsConfig::DriverCase config_case = kind.config_case;
   const std::string name = kind.name;
-  if (config_case == v1::MotorsConfig::DRIVER_NOT_SET || !name_of_.emplace(config_case, name).second) {
-    return absl::AlreadyExistsError(absl::StrCat("motor kind '", name, "': its config case is taken"));
-  }
+  const v1::MotorsConfig::DriverCase config_case = kind.config_case;
   std::string form = kind.form;
-  if (absl::Status s = kinds_.Register(name, std::move(form), std::move(kind)); !s.ok()) {
-    name_of_.erase(config_case);
-    return absl::AlreadyExistsError(absl::StrCat("motor kind '", name, "' registered twice"));
-  }
-  return absl::OkStatus();
+  return kinds_.Register(name, config_case, v1::MotorsConfig::DRIVER_NOT_SET, std::move(form), std::move(kind));
 }
 
 absl::Status MotorRegistry::ParseUri(const std::string& uri, v1::MotorsConfig* config) const {
@@ -58,11 +51,11 @@ absl::Status MotorRegistry::ParseUri(const std::string& uri, v1::MotorsConfig* c
 
 absl::StatusOr<std::unique_ptr<MotorInterface>> MotorRegistry::Create(const v1::MotorsConfig& config,
                                                                       MotorContext context) const {
-  const auto name = name_of_.find(config.driver_case());
-  if (name == name_of_.end()) {
+  const MotorKind* kind = kinds_.FindCase(config.driver_case());
+  if (kind == nullptr) {
     return absl::InvalidArgumentError(absl::StrCat("no motor kind for config case ", config.driver_case()));
   }
-  return kinds_.Find(name->second)->create(config, std::move(context));
+  return kind->create(config, std::move(context));
 }
 
 absl::Status RegisterGenericMotors(MotorRegistry* registry) {

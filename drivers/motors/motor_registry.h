@@ -1,7 +1,6 @@
 #pragma once
 
 #include <functional>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,8 +49,7 @@ class MotorRegistry {
   std::vector<std::string> Forms() const { return kinds_.Forms(); }
 
  private:
-  KindRegistry<MotorKind> kinds_;                              // by name
-  std::map<v1::MotorsConfig::DriverCase, std::string> name_of_;  // by config case
+  KindRegistry<MotorKind, v1::MotorsConfig::DriverCase> kinds_;
 };
 
 // "none" (commands go nowhere), "sim" (the simulated robot; needs a source

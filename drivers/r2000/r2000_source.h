@@ -42,7 +42,7 @@ class R2000Source final : public ScanSourceInterface {
   R2000Driver driver_;  // last: its thread uses the members above
 };
 
-// r2000://HOST[:PORT][?...] (R2000OptionsFromUri) and
+// r2000://HOST[:PORT][?...] (R2000ConfigFromUri, R2000OptionsFrom) and
 // capture://FILE[?loop=true&rate=1.0] (CaptureReplaySource).
 absl::Status RegisterR2000Sources(SourceRegistry* registry);
 

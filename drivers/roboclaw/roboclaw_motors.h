@@ -100,7 +100,7 @@ class RoboClawMotors final : public motors::MotorInterface {
   int64_t left_counts_ = 0, right_counts_ = 0;
 };
 
-// roboclaw://DEVICE?baud=&address=&... (RoboClawOptionsFromUri).
+// roboclaw://DEVICE?baud=&address=&... (RoboClawConfigFromUri, RoboClawOptionsFrom).
 absl::Status RegisterRoboClawMotors(motors::MotorRegistry* registry);
 
 }  // namespace legd::roboclaw

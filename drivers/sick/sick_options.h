@@ -19,7 +19,7 @@ inline constexpr uint16_t kDefaultColaAPort = 2111;
 inline constexpr uint16_t kDefaultColaBPort = 2112;
 
 // Everything SickDriver needs, with the units in the names; the sick://
-// source URI parses into it (SickOptionsFromUri).
+// source URI parses into it (SickConfigFromUri, then SickOptionsFrom).
 struct SickOptions {
   std::string host;
   uint16_t port = 0;  // 0: the dialect's default port

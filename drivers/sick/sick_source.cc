@@ -51,7 +51,7 @@ SickSource::SickSource(SickOptions options, SourceContext context)
           [this](const State& s) { reporter_.Report(s, ChecksDetail(s)); }) {}
 
 void SickSource::Start() {
-  // Options from SickOptionsFromUri passed the driver's check already.
+  // Options from SickOptionsFrom passed the driver's check already.
   if (absl::Status s = driver_.Start(); !s.ok()) on_state_(v1::COMPONENT_STATE_FAILED, std::string(s.message()));
 }
 

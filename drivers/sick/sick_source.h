@@ -15,7 +15,7 @@ namespace legd::sick {
 // legd_lidar_* metrics. The scan period is measured from arrivals.
 class SickSource final : public ScanSourceInterface {
  public:
-  // `options` must pass ValidateSickOptions (SickOptionsFromUri checks).
+  // `options` must pass ValidateSickOptions (SickOptionsFrom checks).
   SickSource(SickOptions options, SourceContext context);
   ~SickSource() override { Stop(); }
 
@@ -32,7 +32,7 @@ class SickSource final : public ScanSourceInterface {
   SickDriver driver_;  // last: its thread uses the members above
 };
 
-// sick://HOST[:PORT][?...] (SickOptionsFromUri).
+// sick://HOST[:PORT][?...] (SickConfigFromUri, SickOptionsFrom).
 absl::Status RegisterSickSource(SourceRegistry* registry);
 
 }  // namespace legd::sick

@@ -6,17 +6,10 @@
 namespace legd {
 
 absl::Status SourceRegistry::Register(SourceKind kind) {
-  const v1::SourceConfig::LidarCase config_case = kind.config_case;
   const std::string scheme = kind.scheme;
-  if (config_case == v1::SourceConfig::LIDAR_NOT_SET || !scheme_of_.emplace(config_case, scheme).second) {
-    return absl::AlreadyExistsError(absl::StrCat("source scheme '", scheme, "://': its config case is taken"));
-  }
+  const v1::SourceConfig::LidarCase config_case = kind.config_case;
   std::string form = kind.form;
-  if (absl::Status s = kinds_.Register(scheme, std::move(form), std::move(kind)); !s.ok()) {
-    scheme_of_.erase(config_case);
-    return absl::AlreadyExistsError(absl::StrCat("source scheme '", scheme, "://' registered twice"));
-  }
-  return absl::OkStatus();
+  return kinds_.Register(scheme, config_case, v1::SourceConfig::LIDAR_NOT_SET, std::move(form), std::move(kind));
 }
 
 absl::Status SourceRegistry::ParseUri(const std::string& uri, v1::SourceConfig* config) const {
@@ -35,11 +28,11 @@ absl::Status SourceRegistry::ParseUri(const std::string& uri, v1::SourceConfig* 
 absl::StatusOr<std::unique_ptr<ScanSourceInterface>> SourceRegistry::Create(const v1::SourceConfig& config,
                                                                             SourceContext context) const {
   if (config.lidar_case() == v1::SourceConfig::LIDAR_NOT_SET) return std::unique_ptr<ScanSourceInterface>();
-  const auto scheme = scheme_of_.find(config.lidar_case());
-  if (scheme == scheme_of_.end()) {
+  const SourceKind* kind = kinds_.FindCase(config.lidar_case());
+  if (kind == nullptr) {
     return absl::InvalidArgumentError(absl::StrCat("source: no source kind for config case ", config.lidar_case()));
   }
-  return kinds_.Find(scheme->second)->create(config, std::move(context));
+  return kind->create(config, std::move(context));
 }
 
 }  // namespace legd

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <functional>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -95,8 +94,7 @@ class SourceRegistry {
   std::vector<std::string> Forms() const { return kinds_.Forms(); }
 
  private:
-  KindRegistry<SourceKind> kinds_;                            // by scheme
-  std::map<v1::SourceConfig::LidarCase, std::string> scheme_of_;  // by config case
+  KindRegistry<SourceKind, v1::SourceConfig::LidarCase> kinds_;
 };
 
 }  // namespace legd
