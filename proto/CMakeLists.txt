@@ -52,7 +52,7 @@ target_link_libraries(legd_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 # The schema's companions: strict text-format loading and the checker of the
 # (rules) options, for every config and scenario message (the daemon's,
 # the simulation's). Nothing of the daemon's.
-add_library(legd_proto_config STATIC config_rules.cc text_config.cc uri_fields.cc)
+add_library(legd_proto_config STATIC config_rules.cc oneof_copy.cc text_config.cc uri_fields.cc)
 target_include_directories(legd_proto_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_proto_config PUBLIC legd_proto absl::status absl::strings
   PRIVATE legd_base legd_warnings)

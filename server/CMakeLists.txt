@@ -10,6 +10,7 @@ add_library(legd_core STATIC
   common/logging.cc
   common/secure_random.cc
   config/config_loader.cc
+  config/sensor_config.cc
   daemon/component_registry.cc
 )
 target_include_directories(legd_core PUBLIC ${PROJECT_SOURCE_DIR})

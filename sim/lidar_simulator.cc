@@ -3,17 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 
 namespace legd::sim {
 
 LidarSimulator::LidarSimulator(const v1::LidarSpec& spec, uint32_t seed) : spec_(spec), rng_(seed) {}
 
-SimScan LidarSimulator::Scan(const World& world, int samples) {
+SimScan LidarSimulator::Scan(const World& world, int samples, const Rigid2& mount) {
   const int n = samples > 0 ? samples : spec_.samples_per_scan();
   SimScan out;
   out.time_s = world.time();
-  out.robot = world.robot();
+  out.robot = world.robot() * mount;
   out.ranges_m.resize(n);
   out.intensities.resize(n);
   std::vector<uint32_t> hit(n);
@@ -48,7 +47,7 @@ SimScan LidarSimulator::Scan(const World& world, int samples) {
       }
     }
   }
-  std::map<uint32_t, int> points;
+  std::map<uint32_t, int>& points = out.hits;
   for (uint32_t id : hit) {
     if (id != 0) ++points[id];
   }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct SimScan {
   std::vector<float> intensities;  // R2000-like amplitudes, 32..4095
   // People hit by at least min_ground_truth_points beams, in the sensor frame.
   std::vector<PersonPosition> ground_truth;
+  // Beams that hit each person, by id (those hit by any).
+  std::map<uint32_t, int> hits;
 };
 
 // A 2D LiDAR with the R2000's geometry (360°, samples and frequency from the
@@ -30,8 +33,9 @@ class LidarSimulator {
  public:
   LidarSimulator(const v1::LidarSpec& spec, uint32_t seed);
 
-  // `samples` 0: the spec's samples_per_scan.
-  SimScan Scan(const World& world, int samples = 0);
+  // `samples` 0: the spec's samples_per_scan. `mount`: the LiDAR's pose on
+  // the robot's base.
+  SimScan Scan(const World& world, int samples = 0, const Rigid2& mount = {});
 
   int samples_per_scan() const { return spec_.samples_per_scan(); }
   double scan_period_s() const { return 1.0 / spec_.scan_frequency_hz(); }

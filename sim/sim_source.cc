@@ -9,7 +9,13 @@ namespace legd::sim {
 
 absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri, SourceContext context) {
   std::unique_ptr<SimSource> s(new SimSource());
-  s->scene_ = std::make_shared<SimScene>(uri.scenario, uri.seed);
+  // The simulated LiDARs of one robot scan one world.
+  const auto make_world = [&uri] { return std::make_shared<SharedWorld>(uri.scenario, uri.seed); };
+  std::shared_ptr<SharedWorld> world =
+      context.sharing != nullptr
+          ? context.sharing->Get<SharedWorld>(absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed), make_world)
+          : make_world();
+  s->scene_ = std::make_shared<SimScene>(std::move(world), uri.scenario.lidar(), context.sensor_on_base);
   r2000::R2000Emulator::Options eo;
   eo.host = "127.0.0.1";
   eo.http_port = 0;
@@ -32,7 +38,7 @@ absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri, 
         if (auto truth = scene->TruthFor(static_cast<uint16_t>(f->scan.sequence))) {
           f->ground_truth = std::move(truth->people);
           f->annotated = true;
-          f->sensor_pose = Rigid2{truth->robot.x, truth->robot.y, truth->robot.yaw};
+          f->sensor_pose = truth->sensor;
         }
       },
       absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed, " (R2000 emulator on 127.0.0.1:",
@@ -53,11 +59,6 @@ absl::Status RegisterSimSource(SourceRegistry* registry) {
         return c;
       },
       [](const v1::SimSourceConfig& c, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
-        if (const Rigid2& m = context.sensor_on_base; m.x != 0 || m.y != 0 || m.yaw != 0) {
-          return absl::InvalidArgumentError(
-              "robot.sensor_x_m, sensor_y_m, sensor_yaw_rad: the simulated LiDAR sits at the base origin; "
-              "leave them at 0 with a sim:// lidar");
-        }
         SimUri uri;
         uri.scenario_name = c.scenario();
         auto scenario = LoadScenario(c.scenario());

@@ -12,7 +12,7 @@
 namespace legd::sim {
 
 // The built-in simulation (sim://SCENARIO?seed=N), the default source: the
-// scenario's world is the scene of an in-process R2000 emulator on
+// scenario's world, seen from the sensor's mounting pose, is the scene of an in-process R2000 emulator on
 // loopback, and the real R2000 driver streams from it, so the simulated
 // scans take the same path as a sensor's (HTTP commands, TCP packets,
 // framing, assembly). Each frame gets the simulation's ground truth and
@@ -37,9 +37,8 @@ class SimSource final : public ScanSourceInterface {
   std::unique_ptr<r2000::R2000Source> source_;  // last: stops before the emulator goes
 };
 
-// sim://SCENARIO[?seed=N]. The simulated LiDAR sits at the base origin
-// (scenario.proto RobotSpec): a configured mounting pose other than zero is
-// INVALID_ARGUMENT.
+// sim://SCENARIO[?seed=N], its LiDAR at the configured mounting pose. The
+// simulated LiDARs of a robot with several (source.sensors) scan one world.
 absl::Status RegisterSimSource(SourceRegistry* registry);
 
 }  // namespace legd::sim

@@ -43,6 +43,7 @@ endfunction()
 
 legd_test(config_test LABELS unit SOURCES
   server/config/config_loader_test.cc
+  server/config/sensor_config_test.cc
   proto/config_rules_test.cc
   proto/uri_fields_test.cc
   base/host_port_test.cc
@@ -184,7 +185,8 @@ legd_test(evaluation_test LABELS conformance SOURCES
 legd_test(tracking_test LABELS unit SOURCES
   server/tracking/hungarian_test.cc
   server/tracking/people_tracker_test.cc
-  LIBS legd_tracking legd_core)
+  server/pipeline/sensor_rig_test.cc
+  LIBS legd_tracking legd_pipeline legd_model_store legd_sim_device legd_sim_scenarios legd_core)
 legd_test(eval_data_test LABELS data TIMEOUT 300 SOURCES
   drivers/bag/annotated_bag_test.cc
   LIBS legd_bag)
@@ -196,6 +198,10 @@ legd_test(source_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
   integration/source_integration_test.cc
   LIBS legd_client legd_roboclaw_emulator nlohmann_json::nlohmann_json)
 add_dependencies(source_integration_test legd legd-eval r2000-emulator sick-emulator hokuyo-emulator)
+legd_test(two_lidar_test LABELS "integration;grpc" TIMEOUT 120 SOURCES
+  integration/two_lidar_test.cc
+  LIBS legd_client legd_sick_emulator legd_hokuyo_emulator legd_sim_device legd_sim_scenarios)
+add_dependencies(two_lidar_test legd)
 # Every fault in turn and at random against the real daemon (about 90 s;
 # LEGD_SOAK_SECONDS lengthens its random phase). Not in the sanitizer passes:
 # its value is the daemon under load, which they slow several-fold.
@@ -320,7 +326,8 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc server/rpc/ingest_scan.cc
     PROTOS streams following_service perception_service)
   legd_fuzzer(config_fuzzer
-    SOURCES server/config/config_loader.cc proto/config_rules.cc proto/text_config.cc base/host_port.cc
+    SOURCES server/config/config_loader.cc server/config/sensor_config.cc proto/config_rules.cc
+      proto/oneof_copy.cc proto/text_config.cc base/host_port.cc
     PROTOS ${_config_protos})
   legd_fuzzer(scenario_fuzzer
     SOURCES sim/scenario_loader.cc drivers/r2000/scan_settings.cc proto/text_config.cc
@@ -353,7 +360,8 @@ endif()
 legd_test(sim_test LABELS unit SOURCES
   sim/world_test.cc
   sim/scenario_loader_test.cc
-  LIBS legd_sim legd_sim_scenarios legd_perception)
+  sim/sim_scene_test.cc
+  LIBS legd_sim legd_sim_scenarios legd_sim_device legd_perception)
 legd_test(sim_export_test LABELS integration TIMEOUT 300 SOURCES
   tools/sim/legd_sim_export_test.cc
   LIBS legd_eval legd_bag nlohmann_json::nlohmann_json)

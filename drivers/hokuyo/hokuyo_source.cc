@@ -43,7 +43,7 @@ std::string ChecksDetail(const State& s) {
 
 HokuyoSource::HokuyoSource(std::string uri, SourceContext context)
     : on_frame_(std::move(context.on_frame)),
-      reporter_(context.metrics, std::move(uri), kCounters, std::move(context.on_state)) {}
+      reporter_(context.metrics, std::move(uri), kCounters, std::move(context.on_state), SensorLabels(context)) {}
 
 absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions options, SourceContext context) {
   const Clock* clock = context.clock;

@@ -52,7 +52,7 @@ R2000Source::R2000Source(R2000Options options, SourceContext context, Annotator 
       annotate_(std::move(annotate)),
       reporter_(context.metrics,
                 label.empty() ? absl::StrCat("r2000://", options.host, ":", options.http_port) : std::move(label),
-                kCounters, std::move(context.on_state)),
+                kCounters, std::move(context.on_state), SensorLabels(context)),
       decode_latency_(context.metrics
                           ->NewHistogramFamily("legd_stage_latency_seconds", "Wall-clock time of each per-scan stage",
                                                metrics::kStageLatencyBuckets)

@@ -42,7 +42,7 @@ SickSource::SickSource(SickOptions options, SourceContext context)
     : on_frame_(std::move(context.on_frame)),
       on_state_(context.on_state),
       reporter_(context.metrics, absl::StrCat("sick://", options.host, ":", EffectivePort(options)), kCounters,
-                std::move(context.on_state)),
+                std::move(context.on_state), SensorLabels(context)),
       driver_(
           std::move(options), context.clock,
           [this](LaserScan scan, MonoTime arrival) {

@@ -29,19 +29,20 @@ class LidarReporter {
     uint64_t (*value)(const State&);
   };
 
-  // `uri` names the source in its state detail.
+  // `uri` names the source in its state detail; `labels` its metrics (the
+  // sensor's name on a robot with several).
   LidarReporter(metrics::Registry* metrics, std::string uri, const std::vector<CounterSpec>& counters,
-                ScanSourceInterface::StateCallback on_state)
+                ScanSourceInterface::StateCallback on_state, const metrics::Labels& labels = {})
       : uri_(std::move(uri)),
         on_state_(std::move(on_state)),
         connected_(metrics->NewGaugeFamily("legd_lidar_connected", "1 while the LiDAR streams scans, 0 otherwise")
-                       ->Add({})),
-        scan_rate_(
-            metrics->NewGaugeFamily("legd_lidar_scan_rate_hertz", "Complete scans per second from the LiDAR")->Add({})),
-        reconnects_(
-            metrics->NewCounterFamily("legd_lidar_reconnects_total", "Sessions with the LiDAR after the first")->Add({})) {
+                       ->Add(labels)),
+        scan_rate_(metrics->NewGaugeFamily("legd_lidar_scan_rate_hertz", "Complete scans per second from the LiDAR")
+                       ->Add(labels)),
+        reconnects_(metrics->NewCounterFamily("legd_lidar_reconnects_total", "Sessions with the LiDAR after the first")
+                        ->Add(labels)) {
     for (const CounterSpec& c : counters) {
-      counters_.emplace_back(metrics->NewCounterFamily(c.name, c.help)->Add({}), c.value);
+      counters_.emplace_back(metrics->NewCounterFamily(c.name, c.help)->Add(labels), c.value);
     }
   }
 

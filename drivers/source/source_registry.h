@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +17,23 @@
 
 namespace legd {
 
+// What the sources of one daemon share, by key: the simulated world that
+// several simulated LiDARs scan. Used while the sources are created, on one
+// thread.
+class SourceSharing {
+ public:
+  // The object under `key`, made by `make` the first time.
+  template <typename T>
+  std::shared_ptr<T> Get(const std::string& key, const std::function<std::shared_ptr<T>()>& make) {
+    auto& slot = objects_[key];
+    if (slot == nullptr) slot = make();
+    return std::static_pointer_cast<T>(slot);
+  }
+
+ private:
+  std::map<std::string, std::shared_ptr<void>> objects_;
+};
+
 // What a source kind gets from the daemon to build one source.
 struct SourceContext {
   const Clock* clock = nullptr;          // outlives the source
@@ -24,7 +42,19 @@ struct SourceContext {
   ScanSourceInterface::StateCallback on_state;
   // Where the configuration mounts the sensor on the robot's base.
   Rigid2 sensor_on_base;
+  // The sensor's name on a robot with several (source.sensors), "" with one:
+  // the `sensor` label of its legd_lidar_* metrics.
+  std::string sensor;
+  // Null: the source shares nothing.
+  SourceSharing* sharing = nullptr;
 };
+
+// The labels of a source's own metrics: {sensor: NAME} on a robot with
+// several LiDARs, none with one.
+inline metrics::Labels SensorLabels(const SourceContext& context) {
+  if (context.sensor.empty()) return {};
+  return {{"sensor", context.sensor}};
+}
 
 // One scan-source kind: its URI scheme, the oneof case of its typed options
 // in SourceConfig (source.sick, ...), how its URI's short form becomes those

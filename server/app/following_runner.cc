@@ -12,6 +12,12 @@
 namespace legd {
 namespace {
 
+std::vector<bool> WatchesStopZone(const std::vector<FollowingRunner::Lidar>& lidars) {
+  std::vector<bool> w;
+  for (const auto& l : lidars) w.push_back(l.watches_stop_zone);
+  return w;
+}
+
 constexpr absl::Duration kLoopPeriod = absl::Milliseconds(10);
 // SCHED_FIFO priority of the motion loop: above ordinary threads, below
 // the kernel's own interrupt threads (50) and watchdogs (99).
@@ -43,7 +49,7 @@ bool IsZero(const following::VelocitySetpoint& s) { return s.left_wheel_mps == 0
 FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::RobotConfig& robot,
                                  std::unique_ptr<motors::MotorInterface> motors, const Clock* clock,
                                  metrics::Registry* m, ComponentRegistry* components,
-                                 following::FollowingListener* listener)
+                                 following::FollowingListener* listener, std::vector<Lidar> lidars)
     : clock_(clock),
       follow_time_(*clock),
       sensor_on_base_(rpc::FrameTransform::SensorOnBase(robot)),
@@ -51,7 +57,9 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
       components_(components),
       listener_(listener),
       follower_(config, sensor_on_base_),
-      guard_(config.controller().setpoint_timeout_scan_periods()),
+      lidars_(lidars.empty() ? std::vector<Lidar>{Lidar{sensor_on_base_, true}} : std::move(lidars)),
+      latest_scans_(lidars_.size()),
+      guard_(config.controller().setpoint_timeout_scan_periods(), WatchesStopZone(lidars_)),
       odometry_(config.controller().track_width_m()),
       lock_state_(m->NewGaugeFamily("legd_lock_state",
                                     "Target lock: 0 UNLOCKED, 1 LOCKED, 2 OCCLUDED, 3 LOST")->Add({})),
@@ -277,7 +285,8 @@ void FollowingRunner::UpdateHoldLocked() {
 }
 
 void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
-                             uint64_t scan_sequence, MonoTime arrived) {
+                             uint64_t scan_sequence, MonoTime arrived, size_t lidar) {
+  if (lidar >= lidars_.size()) return;
   const double yaw = f.sensor_pose ? f.sensor_pose->yaw : 0.0;
   // Data ages from when it arrived on this host, and never from later.
   const MonoTime arrival = std::min(arrived, clock_->Monotonic());
@@ -298,7 +307,7 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
     if (epoch != stepped_epoch_) follower_.RestartFromRest();
     stepped_epoch_ = epoch;
     follower_.Hold(hold);
-    o = follower_.Step(follow_time_.At(arrival), out.people, f.scan, yaw);
+    o = follower_.Step(follow_time_.At(arrival), out.people, f.scan, StopZoneLocked(f.scan, lidar), yaw);
     o.setpoint.scan_sequence = scan_sequence;
     snapshot_.scan_sequence = scan_sequence;
     snapshot_.scan_acquisition_time = f.scan.acquisition_time;
@@ -307,11 +316,21 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
   {
     legd::MutexLock l(&motion_mu_);
     // Refused when an e-stop or a fault came or went during the step.
-    guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch);
+    guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch, lidar);
   }
   follow_latency_->Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   lock_state_->Set(static_cast<double>(o.lock.state));
   Report(o.events);
+}
+
+std::vector<following::MountedScan> FollowingRunner::StopZoneLocked(const LaserScan& scan, size_t lidar) {
+  if (lidars_.size() == 1) return {following::MountedScan{&scan, lidars_[0].on_base}};
+  latest_scans_[lidar] = scan;
+  std::vector<following::MountedScan> zone;
+  for (size_t k = 0; k < lidars_.size(); ++k) {
+    if (lidars_[k].watches_stop_zone && latest_scans_[k]) zone.push_back({&*latest_scans_[k], lidars_[k].on_base});
+  }
+  return zone;
 }
 
 void FollowingRunner::RecordEventsLocked(const std::vector<following::LockEvent>& events) {
@@ -465,11 +484,10 @@ following::VelocitySetpoint FollowingRunner::CommandNow() const {
   return guard_.Command(clock_->Monotonic(), clock_->Now());
 }
 
-std::optional<Rigid2> FollowingRunner::OdometryPose() const {
+std::optional<Rigid2> FollowingRunner::OdometryPose(const Rigid2& on_base) const {
   legd::MutexLock l(&motion_mu_);
   if (!odometry_valid_) return std::nullopt;
-  const Rigid2 sensor = Rigid2{odometry_.x(), odometry_.y(), odometry_.yaw()} * sensor_on_base_;
-  return Rigid2{sensor.x, sensor.y, sensor.yaw};
+  return Rigid2{odometry_.x(), odometry_.y(), odometry_.yaw()} * on_base;
 }
 
 std::string FollowingRunner::Summary() const {

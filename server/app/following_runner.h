@@ -38,12 +38,21 @@ namespace legd {
 // the clock's monotonic reading, from each scan's arrival on this host.
 class FollowingRunner final : public rpc::FollowingControlInterface {
  public:
+  // One LiDAR as following sees it: where it sits on the base and whether
+  // it watches the stop zone (the motion rule then holds for its data).
+  struct Lidar {
+    Rigid2 on_base;
+    bool watches_stop_zone = true;
+  };
   // `listener` (may be null, not owned) hears every lock update and every
-  // setpoint sent. `robot` places the LiDAR on the base.
+  // setpoint sent. `robot` places the frame people come in on the base (the
+  // LiDAR's with one; with several, robot.sensor_* is zero: the base).
+  // `lidars`: the robot's LiDARs, by the index OnScan gets (empty: one, at
+  // robot.sensor_*).
   FollowingRunner(const v1::FollowingConfig& config, const v1::RobotConfig& robot,
                   std::unique_ptr<motors::MotorInterface> motors,
                   const Clock* clock, metrics::Registry* metrics, ComponentRegistry* components,
-                  following::FollowingListener* listener = nullptr);
+                  following::FollowingListener* listener = nullptr, std::vector<Lidar> lidars = {});
   ~FollowingRunner() override;  // Stop()
 
   void Start();
@@ -53,9 +62,10 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // From the scan thread, after the pipeline; `scan_sequence` numbers the
   // scans the daemon processed (the API's scan_sequence); `arrival`: when
   // the scan arrived on this host (ArrivalOf), the only time its setpoint
-  // ages from.
+  // ages from. `lidar`: which LiDAR the scan is from; `frame.sensor_pose`
+  // and the people are in the frame `robot` placed.
   void OnScan(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
-              MonoTime arrival);
+              MonoTime arrival, size_t lidar = 0);
 
 
   // Control (any thread). Locks act on the latest scan's people: NOT_FOUND
@@ -78,10 +88,12 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
 
   // One part of the heartbeat line.
   std::string Summary() const;
-  // The LiDAR's pose in the odometry frame from wheel odometry (motors with
-  // encoders: the base's pose, then the mounting pose), for sources that
-  // have no odometry of their own; nullopt otherwise.
-  std::optional<Rigid2> OdometryPose() const;
+  // The pose in the odometry frame of a LiDAR at `on_base` from wheel
+  // odometry (motors with encoders: the base's pose, then the mounting
+  // pose), for sources that have no odometry of their own; nullopt
+  // otherwise. Without `on_base`: of the frame `robot` placed.
+  std::optional<Rigid2> OdometryPose(const Rigid2& on_base) const;
+  std::optional<Rigid2> OdometryPose() const { return OdometryPose(sensor_on_base_); }
 
  private:
   struct StopWait {
@@ -102,6 +114,10 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   void RecordEventsLocked(const std::vector<following::LockEvent>& events)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
   void UpdateHoldLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);
+  // The scans the controller's stop zone is made of, with `scan` (LiDAR
+  // `lidar`'s) the newest of its LiDAR.
+  std::vector<following::MountedScan> StopZoneLocked(const LaserScan& scan, size_t lidar)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
   bool LoopShouldWake() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) { return stop_ || loop_wake_; }
   bool StopPendingLocked() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) {
     return stops_answered_ < stop_requests_;
@@ -125,6 +141,10 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   mutable legd::Mutex follow_mu_;
   following::Follower follower_ ABSL_GUARDED_BY(follow_mu_);
   following::LockSnapshot snapshot_ ABSL_GUARDED_BY(follow_mu_);
+  const std::vector<Lidar> lidars_;
+  // With several LiDARs, each one's latest scan (the stop zone is made of
+  // those that watch it); with one, the scan at hand is the stop zone.
+  std::vector<std::optional<LaserScan>> latest_scans_ ABSL_GUARDED_BY(follow_mu_);
   uint64_t stepped_epoch_ ABSL_GUARDED_BY(follow_mu_) = 0;  // the guard's epoch at the last step
 
   // The motion side.

@@ -15,12 +15,39 @@
 #include "base/source_uri.h"
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/proto_enums.h"
+#include "proto/oneof_copy.h"
+#include "server/config/sensor_config.h"
 
 namespace legd {
 namespace {
 
 google::protobuf::Timestamp ToProto(absl::Time t) {
   return google::protobuf::util::TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(t));
+}
+
+// The robot as the parts downstream of the pipeline see it: the frame
+// people come in (the rig's reference) as its sensor.
+v1::RobotConfig ReferenceRobot(const v1::DaemonConfig& config) {
+  v1::RobotConfig robot = config.robot();
+  const std::vector<v1::SensorConfig> sensors = SensorsOf(config);
+  if (config.source().sensors_size() == 0 || sensors.empty()) return robot;
+  if (sensors.size() == 1) {
+    robot.set_sensor_x_m(sensors[0].x_m());
+    robot.set_sensor_y_m(sensors[0].y_m());
+    robot.set_sensor_yaw_rad(sensors[0].yaw_rad());
+    robot.set_sensor_frame_id(sensors[0].frame_id());
+  } else {
+    robot.set_sensor_x_m(0);
+    robot.set_sensor_y_m(0);
+    robot.set_sensor_yaw_rad(0);
+    robot.set_sensor_frame_id(robot.base_frame_id());
+  }
+  return robot;
+}
+
+// The "source" component with one LiDAR, "source.NAME" for each of several.
+std::string SourceComponent(const v1::SensorConfig& sensor) {
+  return sensor.name().empty() ? "source" : absl::StrCat("source.", sensor.name());
 }
 
 }  // namespace
@@ -35,8 +62,8 @@ LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const 
       components_(clock, &metrics_),
       auth_(std::move(auth)),
       limiter_(config.server().max_streams_per_connection()),
-      publisher_(config.robot(), config.following().lock(), clock, &metrics_),
-      view_frames_(config.robot()) {}
+      publisher_(ReferenceRobot(config), config.following().lock(), clock, &metrics_),
+      view_frames_(ReferenceRobot(config)) {}
 
 absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
                                                         const std::string& config_file,
@@ -68,8 +95,7 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
   app->daemon_service_ = std::make_unique<DaemonService>(app.get(), env);
   app->perception_service_ = std::make_unique<rpc::PerceptionService>(
-      &app->publisher_, env, app->source_ != nullptr ? app->source_->Ingest() : nullptr,
-      config.robot().sensor_frame_id());
+      &app->publisher_, env, app->IngestDoor(), app->IngestFrameId());
   app->following_service_ =
       std::make_unique<rpc::FollowingService>(&app->publisher_, app->following_.get(), env);
   auto grpc = GrpcServer::Start(
@@ -96,46 +122,35 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
 LegdApp::~LegdApp() { Stop(); }
 
 absl::Status LegdApp::StartSource() {
-  const v1::SourceConfig& source_config = config_.source();
-  if (source_config.lidar_case() == v1::SourceConfig::LIDAR_NOT_SET) {
+  const std::vector<v1::SensorConfig> sensors = SensorsOf(config_);
+  if (sensors.empty()) {
     // Without a source the pipeline has nothing to run on; say so rather
     // than pretend.
     components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
-    if (auto s = StartFollowing(nullptr); !s.ok()) return s;
+    if (auto s = StartFollowing(); !s.ok()) return s;
     return StartWeb();
   }
-  // What a source kind refuses is a config error (a capture that does not
-  // parse, say), except a missing file and a socket that cannot be bound.
-  const std::string kind =
-      source_config.GetDescriptor()->FindFieldByNumber(static_cast<int>(source_config.lidar_case()))->name();
-  const auto config_error = [&kind](const absl::Status& s) {
-    const bool keep = s.code() == absl::StatusCode::kNotFound || s.code() == absl::StatusCode::kUnavailable;
-    return absl::Status(keep ? s.code() : absl::StatusCode::kInvalidArgument,
-                        absl::StrCat("source.", kind, ": ", s.message()));
-  };
-  SourceRegistry sources;
-  if (auto s = RegisterBuiltinSources(&sources); !s.ok()) return s;
-  SourceContext context;
-  context.clock = clock_;
-  context.metrics = &metrics_;
-  context.sensor_on_base = rpc::FrameTransform::SensorOnBase(config_.robot());
-  // The loop is built once following and the live view have started, before
-  // the source delivers its first frame.
-  context.on_frame = [this](const ScanFrame& f, size_t k) { scan_loop_->OnFrame(f, k); };
-  context.on_state = [this](v1::ComponentState state, const std::string& detail) {
-    components_.Set("source", state, detail);
-  };
-  auto source = sources.Create(source_config, std::move(context));
-  if (!source.ok()) return config_error(source.status());
+  std::vector<RigSensor> rig;
+  for (const auto& s : sensors) {
+    rig.push_back({s.name(), s.frame_id(), Rigid2{s.x_m(), s.y_m(), s.yaw_rad()}, s.covers_stop_zone()});
+  }
+  rig_ = std::make_unique<SensorRig>(std::move(rig), config_.robot().base_frame_id());
+  SourceRegistry kinds;
+  if (auto s = RegisterBuiltinSources(&kinds); !s.ok()) return s;
+  SourceSharing sharing;
+  for (size_t k = 0; k < sensors.size(); ++k) {
+    auto source = CreateSource(kinds, sensors[k], k, &sharing);
+    if (!source.ok()) return source.status();
+    // Owned by the app from here, so a failure below stops following before
+    // the sources go (the motor loop is already running).
+    sources_.push_back(std::move(*source));
+  }
   // The MOT protocol's per-bag conventions go by the bag's name.
-  const std::string dataset = source_config.has_bag() ? source_config.bag().path() : "";
+  const std::string dataset = sensors[0].has_bag() ? sensors[0].bag().path() : "";
   auto processor = ScanProcessor::Create(config_, dataset, &metrics_);
   if (!processor.ok()) return processor.status();
   processor_ = std::move(*processor);
-  // Owned by the app from here, so a failure below stops following before
-  // the source goes (the motor loop is already running).
-  source_ = std::move(*source);
-  if (auto s = StartFollowing(source_.get()); !s.ok()) return s;
+  if (auto s = StartFollowing(); !s.ok()) return s;
   if (auto s = StartWeb(); !s.ok()) return s;
   ScanLoop::Parts parts;
   parts.clock = clock_;
@@ -144,24 +159,80 @@ absl::Status LegdApp::StartSource() {
   parts.following = following_.get();
   parts.web = web_.get();
   parts.components = &components_;
+  parts.rig = rig_.get();
   parts.view_frames = &view_frames_;
   parts.following_config = &config_.following();
   parts.token_required = auth_.has_token();
   scan_loop_ = std::make_unique<ScanLoop>(parts);
-  components_.Set("source", v1::COMPONENT_STATE_STARTING, "opening");
-  source_->Start();
+  for (size_t k = 0; k < sources_.size(); ++k) {
+    components_.Set(SourceComponent(sensors[k]), v1::COMPONENT_STATE_STARTING, "opening");
+    sources_[k]->Start();
+  }
   return absl::OkStatus();
 }
 
-absl::Status LegdApp::StartFollowing(ScanSourceInterface* source) {
+absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(const SourceRegistry& kinds,
+                                                                          const v1::SensorConfig& sensor, size_t k,
+                                                                          SourceSharing* sharing) {
+  v1::SourceConfig one;
+  if (auto s = CopyOneof(sensor, "lidar", &one); !s.ok()) return s;
+  // What a source kind refuses is a config error (a capture that does not
+  // parse, say), except a missing file and a socket that cannot be bound.
+  const std::string where = config_.source().sensors_size() > 0
+                                ? absl::StrCat("source.sensors[", k, "] (", sensor.name(), ").")
+                                : std::string("source.");
+  const std::string kind = one.GetDescriptor()->FindFieldByNumber(static_cast<int>(one.lidar_case()))->name();
+  SourceContext context;
+  context.clock = clock_;
+  context.metrics = &metrics_;
+  context.sensor_on_base = Rigid2{sensor.x_m(), sensor.y_m(), sensor.yaw_rad()};
+  context.sensor = sensor.name();
+  context.sharing = sharing;
+  // The loop is built once following and the live view have started, before
+  // a source delivers its first frame.
+  context.on_frame = [this, k](const ScanFrame& f, size_t index) { scan_loop_->OnFrame(f, index, k); };
+  context.on_state = [this, name = SourceComponent(sensor)](v1::ComponentState state, const std::string& detail) {
+    components_.Set(name, state, detail);
+  };
+  auto source = kinds.Create(one, std::move(context));
+  if (!source.ok()) {
+    const absl::Status& s = source.status();
+    const bool keep = s.code() == absl::StatusCode::kNotFound || s.code() == absl::StatusCode::kUnavailable;
+    return absl::Status(keep ? s.code() : absl::StatusCode::kInvalidArgument, absl::StrCat(where, kind, ": ", s.message()));
+  }
+  return source;
+}
+
+ScanIngestInterface* LegdApp::IngestDoor() const {
+  for (const auto& s : sources_) {
+    if (ScanIngestInterface* door = s->Ingest()) return door;
+  }
+  return nullptr;
+}
+
+std::string LegdApp::IngestFrameId() const {
+  for (size_t k = 0; k < sources_.size(); ++k) {
+    if (sources_[k]->Ingest() != nullptr) return rig_->sensor(k).frame_id;
+  }
+  return config_.robot().sensor_frame_id();
+}
+
+absl::Status LegdApp::StartFollowing() {
   motors::MotorRegistry kinds;
   if (auto s = RegisterBuiltinMotors(&kinds); !s.ok()) return s;
   motors::MotorContext context;
-  if (source != nullptr) context.simulated = source->SimulatedMotors();
+  // The simulated robot's wheels, from the simulated LiDAR(s) that see its world.
+  for (const auto& source : sources_) {
+    if (!context.simulated) context.simulated = source->SimulatedMotors();
+  }
   auto m = kinds.Create(config_.motors(), std::move(context));
   if (!m.ok()) return absl::Status(m.status().code(), absl::StrCat("motors: ", m.status().message()));
-  following_ = std::make_unique<FollowingRunner>(config_.following(), config_.robot(), *std::move(m), clock_, &metrics_,
-                                                 &components_, &publisher_);
+  std::vector<FollowingRunner::Lidar> lidars;
+  for (size_t k = 0; rig_ != nullptr && k < rig_->size(); ++k) {
+    lidars.push_back({rig_->sensor(k).on_base, rig_->sensor(k).watches_stop_zone});
+  }
+  following_ = std::make_unique<FollowingRunner>(config_.following(), ReferenceRobot(config_), *std::move(m), clock_,
+                                                 &metrics_, &components_, &publisher_, std::move(lidars));
   following_->Start();
   return absl::OkStatus();
 }
@@ -214,7 +285,7 @@ void LegdApp::Stop() {
   if (following_ != nullptr) following_->Stop();
   // Sources stop before the servers, so no scan is processed half-way
   // through the shutdown.
-  if (source_ != nullptr) source_->Stop();
+  for (auto& source : sources_) source->Stop();
   // Streams end with a clear status rather than a cancellation.
   publisher_.CloseAll(absl::UnavailableError("legd is shutting down"));
   // The metrics server stops beside the gRPC shutdown (its civetweb stop is

@@ -8,6 +8,8 @@
 #include "legd/v1/config.pb.h"
 #include "server/app/following_runner.h"
 #include "drivers/source/scan_source.h"
+#include "drivers/source/source_registry.h"
+#include "server/pipeline/sensor_rig.h"
 #include "server/app/scan_loop.h"
 #include "server/app/scan_processor.h"
 #include "base/clock.h"
@@ -58,8 +60,16 @@ class LegdApp final : public StatusProviderInterface {
           rpc::AuthPolicy auth);
   void RegisterBuildMetrics();
   absl::Status StartSource();
-  absl::Status StartFollowing(ScanSourceInterface* source);
+  absl::Status StartFollowing();
   absl::Status StartWeb();
+  // LiDAR k's source.
+  absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CreateSource(const SourceRegistry& kinds,
+                                                                    const v1::SensorConfig& sensor, size_t k,
+                                                                    SourceSharing* sharing);
+  // The door of the LiDAR fed by clients (ingest://), and its frame; null
+  // and robot.sensor_frame_id when none is.
+  ScanIngestInterface* IngestDoor() const;
+  std::string IngestFrameId() const;
 
   const v1::DaemonConfig config_;
   const std::string config_file_;
@@ -82,8 +92,10 @@ class LegdApp final : public StatusProviderInterface {
   std::unique_ptr<FollowingRunner> following_;
   // Before source_: the scan thread publishes to it.
   std::unique_ptr<web::WebServer> web_;
-  std::unique_ptr<ScanLoop> scan_loop_;  // before source_: the scan thread runs it
-  std::unique_ptr<ScanSourceInterface> source_;
+  std::unique_ptr<ScanLoop> scan_loop_;  // before sources_: their threads run it
+  std::unique_ptr<SensorRig> rig_;
+  // One per LiDAR, by the rig's index.
+  std::vector<std::unique_ptr<ScanSourceInterface>> sources_;
   // Copied at start so status and heartbeat never touch a server being stopped.
   std::string grpc_listen_address_;
   std::string metrics_listen_address_;

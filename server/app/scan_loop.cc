@@ -7,38 +7,56 @@
 
 namespace legd {
 
-void ScanLoop::OnFrame(const ScanFrame& f, size_t index) {
+void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
+  legd::MutexLock lock(&mu_);
   // A scan is complete by the time it arrives at the latest: a sensor clock
   // mapped a few milliseconds ahead must not make latencies negative.
   const absl::Time arrived = p_.clock->Now();
   const MonoTime arrival = ArrivalOf(f, p_.clock->Monotonic());
   const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
-  const ScanFrame* frame = &f;
-  ScanFrame with_pose;
-  if (!f.sensor_pose && p_.following != nullptr) {
+  const RigSensor& lidar = p_.rig->sensor(sensor);
+  // The frame in the tracker's fixed frame.
+  ScanFrame frame = f;
+  if (!frame.sensor_pose && p_.following != nullptr) {
     // No odometry from the source: the wheels' own, when they have encoders.
-    if (auto pose = p_.following->OdometryPose()) {
-      with_pose = f;
-      with_pose.sensor_pose = pose;
-      frame = &with_pose;
-    }
+    frame.sensor_pose = p_.following->OdometryPose(lidar.on_base);
   }
-  const PipelineOutput out = p_.processor->Process(*frame, index);
+  frame.sensor_pose = p_.rig->FixedPose(sensor, frame.sensor_pose);
+  PipelineOutput out = p_.processor->Process(frame, index);
   const uint64_t scan_sequence = p_.processor->scans();
-  p_.publisher->OnScan(frame->scan, scan_sequence, frame->scan.sequence, frame->sensor_pose, out, completed);
-  if (p_.following != nullptr) p_.following->OnScan(*frame, out, scan_sequence, arrival);
-  PublishView(*frame, out, scan_sequence, absl::ToDoubleSeconds(p_.clock->Now() - completed));
+  // From here on the people, and the pose with them, are the reference's.
+  const std::optional<Rigid2> fixed_pose = frame.sensor_pose;
+  frame.sensor_pose = p_.rig->ToReference(sensor, fixed_pose, &out.people);
+  if (p_.rig->size() == 1) {
+    p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out, completed);
+  } else {
+    const rpc::LivePublisher::ScanOrigin origin{lidar.name, lidar.frame_id, lidar.on_base, fixed_pose};
+    p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out, completed, &origin);
+  }
+  if (p_.following != nullptr) p_.following->OnScan(frame, out, scan_sequence, arrival, sensor);
+  PublishView(frame, out, scan_sequence, absl::ToDoubleSeconds(p_.clock->Now() - completed), sensor);
 }
 
 void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
-                           double latency_s) {
+                           double latency_s, size_t sensor) {
   view_latency_.Add(latency_s);
+  if (p_.rig->size() > 1) {
+    latest_.resize(p_.rig->size());
+    latest_[sensor] = frame.scan;
+  }
   if (p_.web == nullptr || p_.following == nullptr || !p_.web->WantsFrame()) return;
   web::ViewInputs in;
   in.scan = &frame.scan;
   in.scan_sequence = scan_sequence;
   in.sensor_pose = frame.sensor_pose;
   in.out = &out;
+  if (p_.rig->size() > 1) {
+    // The reference is the base: every LiDAR's points at its own mount.
+    in.scan_on_base = p_.rig->sensor(sensor).on_base;
+    for (size_t k = 0; k < latest_.size(); ++k) {
+      if (k != sensor && latest_[k]) in.other_scans.push_back({&*latest_[k], p_.rig->sensor(k).on_base});
+    }
+  }
   in.lock = p_.following->Snapshot();
   in.setpoint = p_.following->LastSent();
   in.scan_rate_hz = p_.processor->scan_rate_hz();

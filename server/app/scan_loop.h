@@ -8,6 +8,8 @@
 #include "legd/v1/following.pb.h"
 #include "server/app/following_runner.h"
 #include "server/app/scan_processor.h"
+#include "base/mutex.h"
+#include "server/pipeline/sensor_rig.h"
 #include "server/daemon/component_registry.h"
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/live_publisher.h"
@@ -19,7 +21,10 @@ namespace legd {
 // The daemon's per-scan work, on the source's thread: each frame runs
 // through the pipeline, goes to the stream subscribers, to following (which
 // ages it from its arrival for the motion rule) and, when a browser is
-// watching, to the live view. Every part it feeds outlives it.
+// watching, to the live view. With several LiDARs, their frames take turns
+// (one pipeline, one tracker): each is detected in its LiDAR's frame and
+// its people handed on in the rig's reference frame. Every part it feeds
+// outlives it.
 class ScanLoop {
  public:
   struct Parts {
@@ -29,21 +34,26 @@ class ScanLoop {
     FollowingRunner* following = nullptr;  // null: no following
     web::WebServer* web = nullptr;         // null: live view off
     const ComponentRegistry* components = nullptr;
+    const SensorRig* rig = nullptr;
     const rpc::FrameTransform* view_frames = nullptr;
     const v1::FollowingConfig* following_config = nullptr;
     bool token_required = false;  // for the live view's controls
   };
   explicit ScanLoop(Parts parts) : p_(parts) {}
 
-  // The source's frame callback.
-  void OnFrame(const ScanFrame& frame, size_t index);
+  // LiDAR `sensor`'s source's frame callback (any source's thread).
+  void OnFrame(const ScanFrame& frame, size_t index, size_t sensor = 0);
 
  private:
   // The live view's frame of this scan, when a browser wants one.
-  void PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence, double latency_s);
+  void PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence, double latency_s,
+                   size_t sensor) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   const Parts p_;
-  web::LatencyWindow view_latency_;  // source thread only
+  legd::Mutex mu_;  // one frame at a time
+  web::LatencyWindow view_latency_ ABSL_GUARDED_BY(mu_);
+  // The other LiDARs' latest scans, for the live view.
+  std::vector<std::optional<LaserScan>> latest_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace legd

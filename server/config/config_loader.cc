@@ -3,6 +3,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "proto/config_rules.h"
+#include "server/config/sensor_config.h"
 #include "base/host_port.h"
 
 namespace legd {
@@ -49,6 +50,7 @@ absl::Status Resolve(const std::function<absl::Status(const std::string&, Config
 
 absl::Status ResolveDevices(const DeviceUriParsers& parsers, v1::DaemonConfig* config) {
   if (parsers.source) {
+    if (auto st = ResolveSensors(parsers.source, config); !st.ok()) return st;
     v1::SourceConfig* s = config->mutable_source();
     std::string uri = s->lidar_uri();
     const bool has_uri = s->has_lidar_uri();
@@ -89,6 +91,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   if (overrides.log_level) config.mutable_logging()->set_level(*overrides.log_level);
   if (overrides.lidar_uri) {  // the flag wins over the file's source of either form
     config.mutable_source()->clear_lidar();
+    config.mutable_source()->clear_sensors();
     config.mutable_source()->set_lidar_uri(*overrides.lidar_uri);
   }
   if (overrides.motors_uri) {  // the flag wins over the file's driver of either form
@@ -105,8 +108,11 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
     return absl::Status(s.code(), absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
   }
   MaterializeDefaults(&config);
+  // Each listed sensor is shown whole too (MaterializeDefaults leaves lists alone).
+  for (v1::SensorConfig& sensor : *config.mutable_source()->mutable_sensors()) MaterializeDefaults(&sensor);
   absl::Status s = ValidateConfig(config);
   if (s.ok()) s = CheckServerSecurity(config.server());
+  if (s.ok()) s = CheckSensors(config);
   if (!s.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));

@@ -14,6 +14,11 @@ Follower::Follower(const v1::FollowingConfig& config, const Rigid2& sensor_on_ba
 
 Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
                                 const LaserScan& scan, double sensor_yaw) {
+  return Step(t, people, scan, {MountedScan{&scan, sensor_on_base_}}, sensor_yaw);
+}
+
+Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
+                                const LaserScan& scan, const std::vector<MountedScan>& stop_zone, double sensor_yaw) {
   Output out;
   last_people_ = people;
   last_t_ = t;
@@ -25,7 +30,7 @@ Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::Tracke
   if (hold_ || !enabled_) {
     out.setpoint = controller_.Stop(t, hold_.value_or(LimitReason::kDisabled));
   } else {
-    out.setpoint = controller_.Update(t, Target(out.lock, sensor_yaw), scan);
+    out.setpoint = controller_.Update(t, Target(out.lock, sensor_yaw), stop_zone);
   }
   out.setpoint.scan_sequence = scan.sequence;
   out.setpoint.scan_acquisition_time = scan.acquisition_time;

@@ -34,6 +34,11 @@ class Follower {
   // take the target's velocity along the line of sight.
   Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
               const LaserScan& scan, double sensor_yaw);
+  // On a robot with several LiDARs: `people` in the frame at sensor_on_base
+  // (the base), `scan` the one this step comes from, and `stop_zone` the
+  // latest scans of the LiDARs that watch the stop zone.
+  Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people, const LaserScan& scan,
+              const std::vector<MountedScan>& stop_zone, double sensor_yaw);
 
   // On the latest Step's people, at its time. NOT_FOUND when the track is
   // not a confirmed person there (or, for nearest, nobody is in range).

@@ -92,18 +92,17 @@ VelocitySetpoint FollowingController::Stop(absl::Time t, LimitReason reason) {
   return Make(t, reason);
 }
 
-SweptPath FollowingController::Path(const LaserScan& scan,
+SweptPath FollowingController::Path(const std::vector<MountedScan>& scans,
                                     const std::optional<FollowTarget>& target) const {
   std::optional<std::pair<double, double>> legs;
   if (target) legs = std::make_pair(target->x_m, target->y_m);
-  return SweptPath(scan, cfg_.footprint_radius_m() + cfg_.stop_margin_m(),
-                   cfg_.slow_down_distance_m() + kDetourHorizonS * cfg_.max_linear_mps(), legs, kTargetLegRadiusM,
-                   sensor_on_base_);
+  return SweptPath(scans, cfg_.footprint_radius_m() + cfg_.stop_margin_m(),
+                   cfg_.slow_down_distance_m() + kDetourHorizonS * cfg_.max_linear_mps(), legs, kTargetLegRadiusM);
 }
 
 double FollowingController::FreeDistanceAhead(const LaserScan& scan,
                                               const std::optional<FollowTarget>& target) const {
-  return Path(scan, target).FreeLength(0, true);
+  return Path({MountedScan{&scan, sensor_on_base_}}, target).FreeLength(0, true);
 }
 
 double FollowingController::SpeedCap(double free_m, double max_mps) const {
@@ -112,15 +111,17 @@ double FollowingController::SpeedCap(double free_m, double max_mps) const {
   return std::min(max_mps, max_mps * free_m / cfg_.slow_down_distance_m());
 }
 
-NavigationField FollowingController::Field(const LaserScan& scan, const FollowTarget& target) const {
+NavigationField FollowingController::Field(const std::vector<MountedScan>& scans, const FollowTarget& target) const {
   std::vector<std::pair<double, double>> obstacles;
-  // Onto the base (Rigid2::Apply with its sine and cosine taken once: this
-  // runs over every point of the scan).
-  const Rigid2& m = sensor_on_base_;
-  const double c = std::cos(m.yaw), s = std::sin(m.yaw);
-  for (const auto& p : ValidPoints(scan)) {
-    const double x = m.x + c * p.x - s * p.y, y = m.y + s * p.x + c * p.y;
-    if (std::hypot(x - target.x_m, y - target.y_m) > kTargetLegRadiusM) obstacles.emplace_back(x, y);
+  for (const MountedScan& mounted : scans) {
+    // Onto the base (Rigid2::Apply with its sine and cosine taken once: this
+    // runs over every point of the scan).
+    const Rigid2& m = mounted.on_base;
+    const double c = std::cos(m.yaw), s = std::sin(m.yaw);
+    for (const auto& p : ValidPoints(*mounted.scan)) {
+      const double x = m.x + c * p.x - s * p.y, y = m.y + s * p.x + c * p.y;
+      if (std::hypot(x - target.x_m, y - target.y_m) > kTargetLegRadiusM) obstacles.emplace_back(x, y);
+    }
   }
   NavigationField::Options nav;
   nav.resolution_m = kNavigationResolutionM;
@@ -235,7 +236,7 @@ std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
 }
 
 VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<FollowTarget>& target,
-                                             const LaserScan& scan) {
+                                             const std::vector<MountedScan>& scans) {
   const double dt = last_ ? std::clamp(absl::ToDoubleSeconds(t - *last_), 0.0, kMaxStepS) : 0.0;
   last_ = t;
   // A turn in place chosen as a detour is carried on while the way forward
@@ -250,11 +251,11 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   std::optional<SweptPath> path_cache;
   std::optional<NavigationField> field_cache;
   const std::function<const SweptPath&()> path = [&]() -> const SweptPath& {
-    if (!path_cache) path_cache.emplace(Path(scan, target));
+    if (!path_cache) path_cache.emplace(Path(scans, target));
     return *path_cache;
   };
   const std::function<const NavigationField&()> field = [&]() -> const NavigationField& {
-    if (!field_cache) field_cache.emplace(Field(scan, *target));
+    if (!field_cache) field_cache.emplace(Field(scans, *target));
     return *field_cache;
   };
   LimitReason reason = LimitReason::kNone;
@@ -319,7 +320,7 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     // it never drives into them either.
     const bool touches_target =
         target && v > 0 &&
-        Path(scan, std::nullopt).FreeLength(w / v, true) <= 0;
+        Path(scans, std::nullopt).FreeLength(w / v, true) <= 0;
     if (touches_target) {
       v = 0;
       reason = LimitReason::kObstacle;

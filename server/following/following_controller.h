@@ -69,7 +69,13 @@ class FollowingController {
 
   // `target` empty: decelerate to a stop within the acceleration limits.
   VelocitySetpoint Update(absl::Time t, const std::optional<FollowTarget>& target,
-                          const LaserScan& scan);
+                          const LaserScan& scan) {
+    return Update(t, target, {MountedScan{&scan, sensor_on_base_}});
+  }
+  // With the latest scans of every LiDAR that watches the stop zone, each
+  // at its own mounting pose.
+  VelocitySetpoint Update(absl::Time t, const std::optional<FollowTarget>& target,
+                          const std::vector<MountedScan>& scans);
   // An immediate zero (e-stop, fault, disabled, shutdown); the model's
   // state resets so motion restarts from rest.
   VelocitySetpoint Stop(absl::Time t, LimitReason reason);
@@ -86,12 +92,12 @@ class FollowingController {
     double turn_rad;  // non-zero: turn in place by this much first
   };
   VelocitySetpoint Make(absl::Time t, LimitReason reason) const;
-  SweptPath Path(const LaserScan& scan, const std::optional<FollowTarget>& target) const;
+  SweptPath Path(const std::vector<MountedScan>& scans, const std::optional<FollowTarget>& target) const;
   // The speed allowed with `free_m` of free path (SweptPath::FreeLength):
   // zero at none, rising linearly over the slow-down distance to `max_mps`.
   double SpeedCap(double free_m, double max_mps) const;
   // The navigation field round the scan's points other than the target's legs.
-  NavigationField Field(const LaserScan& scan, const FollowTarget& target) const;
+  NavigationField Field(const std::vector<MountedScan>& scans, const FollowTarget& target) const;
   // Where the model steers: the target's bearing, or, when something stands
   // between the robot and its place, the way round it.
   // `path` and `field` build the step's swept path and navigation field on

@@ -24,30 +24,66 @@ bool Finite(const VelocitySetpoint& s) {
 
 }  // namespace
 
+SetpointGuard::SetpointGuard(double timeout_scan_periods, std::vector<bool> watches_stop_zone)
+    : periods_(timeout_scan_periods) {
+  for (bool w : watches_stop_zone) {
+    Feed f;
+    f.watches_stop_zone = w;
+    feeds_.push_back(f);
+  }
+  if (feeds_.empty()) feeds_.push_back(Feed{});
+}
+
 bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period,
-                          uint64_t epoch) {
-  if (epoch != epoch_) return false;
-  // From a scan older than the newest one: a bug upstream. Refused, so
+                          uint64_t epoch, size_t sensor) {
+  if (epoch != epoch_ || sensor >= feeds_.size()) return false;
+  Feed& f = feeds_[sensor];
+  // From a scan older than that LiDAR's newest: a bug upstream. Refused, so
   // older data can never stand in for newer.
-  if (latest_arrival_ && arrival < *latest_arrival_) return false;
-  nominal_ = nominal_period > absl::ZeroDuration() ? nominal_period : absl::ZeroDuration();
-  if (latest_arrival_) {
-    gaps_.push_back(arrival - *latest_arrival_);
-    if (gaps_.size() > kGaps) gaps_.pop_front();
+  if (f.latest_arrival && arrival < *f.latest_arrival) return false;
+  f.nominal = nominal_period > absl::ZeroDuration() ? nominal_period : absl::ZeroDuration();
+  if (f.latest_arrival) {
+    f.gaps.push_back(arrival - *f.latest_arrival);
+    if (f.gaps.size() > kGaps) f.gaps.pop_front();
     // The median gap: two scans completing in one read (a zero gap) or one
     // dropped scan (a double gap) do not move it. Taken here, not at each
     // of the motion loop's 100 Hz questions.
-    std::vector<absl::Duration> sorted(gaps_.begin(), gaps_.end());
+    std::vector<absl::Duration> sorted(f.gaps.begin(), f.gaps.end());
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    median_gap_ = sorted[sorted.size() / 2];
+    f.median_gap = sorted[sorted.size() / 2];
   }
-  latest_arrival_ = arrival;
+  f.latest_arrival = arrival;
+  any_arrival_ = true;
   latest_ = s;
+  latest_stale_at_ = StaleAtOfWatched();
   return true;
 }
 
-absl::Duration SetpointGuard::period() const {
-  const absl::Duration p = nominal_ > absl::ZeroDuration() ? nominal_ : median_gap_.value_or(kUnknownPeriod);
+std::optional<MonoTime> SetpointGuard::StaleAtOfWatched() const {
+  std::optional<MonoTime> at;
+  for (size_t k = 0; k < feeds_.size(); ++k) {
+    const Feed& f = feeds_[k];
+    if (!f.watches_stop_zone) continue;
+    // A LiDAR of the stop zone that never delivered: nothing is known there.
+    if (!f.latest_arrival) return std::nullopt;
+    const MonoTime stale = *f.latest_arrival + timeout(k);
+    if (!at || stale < *at) at = stale;
+  }
+  return at;
+}
+
+std::optional<MonoTime> SetpointGuard::latest_arrival() const {
+  std::optional<MonoTime> oldest;
+  for (const Feed& f : feeds_) {
+    if (!f.watches_stop_zone || !f.latest_arrival) continue;
+    if (!oldest || *f.latest_arrival < *oldest) oldest = f.latest_arrival;
+  }
+  return oldest;
+}
+
+absl::Duration SetpointGuard::period(size_t sensor) const {
+  const Feed& f = feeds_[std::min(sensor, feeds_.size() - 1)];
+  const absl::Duration p = f.nominal > absl::ZeroDuration() ? f.nominal : f.median_gap.value_or(kUnknownPeriod);
   return std::min(p, kLongestPeriod);
 }
 
@@ -71,8 +107,8 @@ void SetpointGuard::SetDriverFault(bool on) {
 }
 
 std::optional<MonoTime> SetpointGuard::stale_at() const {
-  if (!latest_ || !latest_arrival_) return std::nullopt;
-  return *latest_arrival_ + timeout();
+  if (!latest_ || !latest_stale_at_) return std::nullopt;
+  return latest_stale_at_;
 }
 
 VelocitySetpoint SetpointGuard::Command(MonoTime now, absl::Time wall_now) const {
@@ -89,8 +125,8 @@ VelocitySetpoint SetpointGuard::Command(MonoTime now, absl::Time wall_now) const
   } else if (fault_) {
     zero.limit_reason = LimitReason::kDriverFault;
   } else if (!latest_) {
-    zero.limit_reason = latest_arrival_ ? LimitReason::kStaleScan : LimitReason::kNoTarget;
-  } else if (!(now < *stale_at())) {
+    zero.limit_reason = any_arrival_ ? LimitReason::kStaleScan : LimitReason::kNoTarget;
+  } else if (!latest_stale_at_ || !(now < *latest_stale_at_)) {
     zero.limit_reason = LimitReason::kStaleScan;
   } else if (!Finite(*latest_)) {
     zero.limit_reason = LimitReason::kInvalidSetpoint;

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <vector>
 
 #include "absl/time/time.h"
 #include "base/clock.h"
@@ -20,30 +21,42 @@ namespace legd::following {
 // (recordings, fed scans), the median gap between recent arrivals (0.1 s
 // until two scans have come); never longer than 0.2 s, whatever either says.
 //
+// On a robot with several LiDARs the rule holds per LiDAR that watches the
+// stop zone: a setpoint goes stale when the oldest of their latest scans
+// does (each aged by its own period), and no setpoint moves the wheels
+// before every one of them has delivered. The other LiDARs only feed
+// tracking.
+//
 // A setpoint computed before an e-stop or a fault was set or cleared is
 // never sent after it: each change starts a new epoch, and an offer
 // computed in an older epoch is refused. Pure: the loop passes the time.
 class SetpointGuard {
  public:
-  explicit SetpointGuard(double timeout_scan_periods) : periods_(timeout_scan_periods) {}
+  // `watches_stop_zone[k]`: whether LiDAR k does (one entry per LiDAR; at
+  // least one true).
+  explicit SetpointGuard(double timeout_scan_periods, std::vector<bool> watches_stop_zone = {true});
 
   // The epoch to pass back with a setpoint that is about to be computed.
   uint64_t epoch() const { return epoch_; }
-  // `s` computed from a scan that arrived at `arrival`, in `epoch`.
-  // `nominal_period`: the source's configured scan period, zero if none.
-  // Returns false (and keeps nothing) when the epoch has passed or the
-  // scan arrived before the newest one offered.
-  bool Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period, uint64_t epoch);
+  // `s` computed from a scan of LiDAR `sensor` that arrived at `arrival`
+  // (and the latest scans of the others), in `epoch`. `nominal_period`: the
+  // source's configured scan period, zero if none. Returns false (and keeps
+  // nothing) when the epoch has passed or the scan arrived before that
+  // LiDAR's newest one offered.
+  bool Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period, uint64_t epoch,
+             size_t sensor = 0);
 
-  absl::Duration period() const;
-  absl::Duration timeout() const { return period() * periods_; }
+  // LiDAR `sensor`'s scan period, and the age at which its data is stale.
+  absl::Duration period(size_t sensor = 0) const;
+  absl::Duration timeout(size_t sensor = 0) const { return period(sensor) * periods_; }
   void SetEmergencyStop(bool on);
   void SetDriverFault(bool on);
   void Shutdown() { shutdown_ = true; }
   bool emergency_stop() const { return estop_; }
   bool driver_fault() const { return fault_; }
-  // When the latest scan arrived (none yet: nullopt).
-  std::optional<MonoTime> latest_arrival() const { return latest_arrival_; }
+  // When the latest scan arrived: of the LiDAR watching the stop zone whose
+  // latest scan is oldest (none yet: nullopt).
+  std::optional<MonoTime> latest_arrival() const;
 
   // `wall_now` only stamps a zero for the API.
   VelocitySetpoint Command(MonoTime now, absl::Time wall_now) const;
@@ -54,12 +67,23 @@ class SetpointGuard {
  private:
   void NewEpoch();
 
+  // One LiDAR's arrivals.
+  struct Feed {
+    bool watches_stop_zone = true;
+    absl::Duration nominal = absl::ZeroDuration();
+    std::deque<absl::Duration> gaps;  // between recent arrivals, newest last
+    std::optional<absl::Duration> median_gap;
+    std::optional<MonoTime> latest_arrival;
+  };
+  // When a setpoint offered now goes stale: the earliest of the watching
+  // LiDARs' latest arrivals plus their timeouts (nullopt: one has none yet).
+  std::optional<MonoTime> StaleAtOfWatched() const;
+
   const double periods_;
-  absl::Duration nominal_ = absl::ZeroDuration();
-  std::deque<absl::Duration> gaps_;  // between recent arrivals, newest last
-  std::optional<absl::Duration> median_gap_;
+  std::vector<Feed> feeds_;
   std::optional<VelocitySetpoint> latest_;
-  std::optional<MonoTime> latest_arrival_;
+  std::optional<MonoTime> latest_stale_at_;  // of latest_; nullopt: stale from the start
+  bool any_arrival_ = false;
   uint64_t epoch_ = 0;
   bool estop_ = false, fault_ = false, shutdown_ = false;
 };

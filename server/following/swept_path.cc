@@ -48,10 +48,15 @@ double ExitDistance(double sx, double sy, double ux, double uy, double c) {
 
 }  // namespace
 
-SweptPath::SweptPath(const LaserScan& scan, double clearance_m, double lookahead_m,
-                     std::optional<std::pair<double, double>> ignore, double ignore_radius_m,
-                     const Rigid2& sensor_on_base)
+SweptPath::SweptPath(const std::vector<MountedScan>& scans, double clearance_m, double lookahead_m,
+                     std::optional<std::pair<double, double>> ignore, double ignore_radius_m)
     : clearance_m_(clearance_m) {
+  for (const MountedScan& m : scans) AddScan(*m.scan, m.on_base, lookahead_m, ignore, ignore_radius_m);
+}
+
+void SweptPath::AddScan(const LaserScan& scan, const Rigid2& sensor_on_base, double lookahead_m,
+                        const std::optional<std::pair<double, double>>& ignore, double ignore_radius_m) {
+  const double clearance_m = clearance_m_;
   const size_t n = scan.ranges_m.size();
   const double reach_m = lookahead_m + clearance_m;
   // No point beyond this range from the LiDAR comes within reach of the base.

@@ -9,6 +9,13 @@
 
 namespace legd::following {
 
+// One LiDAR's latest scan and where that LiDAR sits on the base: the stop
+// zone is built from those of every LiDAR that watches it.
+struct MountedScan {
+  const LaserScan* scan = nullptr;
+  Rigid2 on_base;
+};
+
 // The stop zone of FollowingController: the scan points that could block
 // the robot, in the robot's base frame (x forward from the base origin),
 // and how far the robot's circular footprint can travel along a circular
@@ -26,7 +33,11 @@ class SweptPath {
   // base frame.
   SweptPath(const LaserScan& scan, double clearance_m, double lookahead_m,
             std::optional<std::pair<double, double>> ignore, double ignore_radius_m,
-            const Rigid2& sensor_on_base = {});
+            const Rigid2& sensor_on_base = {})
+      : SweptPath({MountedScan{&scan, sensor_on_base}}, clearance_m, lookahead_m, ignore, ignore_radius_m) {}
+  // The points of several LiDARs' scans, each at its mounting pose.
+  SweptPath(const std::vector<MountedScan>& scans, double clearance_m, double lookahead_m,
+            std::optional<std::pair<double, double>> ignore, double ignore_radius_m);
 
   // Distance the footprint's centre can travel along the arc of signed
   // curvature `curvature_per_m` (positive turns left) before the clearance
@@ -37,11 +48,14 @@ class SweptPath {
   // `heading_rad`: as if the robot had first turned in place by this much.
   double FreeLength(double curvature_per_m, bool forward, double heading_rad = 0) const;
 
-  // Whether the scan saw behind the robot at all (a LiDAR with less than a
+  // Whether a scan saw behind the robot at all (a LiDAR with less than a
   // full circle may not): reversing blind is not allowed.
   bool sees_behind() const { return sees_behind_; }
 
  private:
+  void AddScan(const LaserScan& scan, const Rigid2& sensor_on_base, double lookahead_m,
+               const std::optional<std::pair<double, double>>& ignore, double ignore_radius_m);
+
   double clearance_m_;
   std::vector<std::pair<double, double>> points_;
   bool sees_behind_ = false;

@@ -26,15 +26,15 @@ v1::CoordinateFrame FrameTransform::FromIndex(int index) {
   }
 }
 
-TargetFrame FrameTransform::For(v1::CoordinateFrame frame,
-                                const std::optional<Rigid2>& sensor) const {
+TargetFrame FrameTransform::For(v1::CoordinateFrame frame, const std::optional<Rigid2>& sensor,
+                                const Rigid2& on_base, const std::string& sensor_frame_id) const {
   // Sensor yaw in the fixed frame: velocities over ground come in the fixed
   // frame and are turned into the sensor's axes first.
   const double sensor_yaw = sensor ? sensor->yaw : 0.0;
   TargetFrame t;
   switch (Index(frame)) {
     case 1:
-      t.from_sensor = SensorOnBase(robot_);
+      t.from_sensor = on_base;
       t.frame_id = robot_.base_frame_id();
       break;
     case 2:
@@ -42,11 +42,11 @@ TargetFrame FrameTransform::For(v1::CoordinateFrame frame,
         t.from_sensor = Rigid2{sensor->x, sensor->y, sensor->yaw};
         t.frame_id = robot_.odom_frame_id();
       } else {
-        t.frame_id = robot_.sensor_frame_id();
+        t.frame_id = sensor_frame_id;
       }
       break;
     default:
-      t.frame_id = robot_.sensor_frame_id();
+      t.frame_id = sensor_frame_id;
       break;
   }
   t.fixed_to_frame_yaw = t.from_sensor.yaw - sensor_yaw;

@@ -30,7 +30,13 @@ class FrameTransform {
   // The LiDAR's mounting pose on the base (robot.sensor_*).
   static Rigid2 SensorOnBase(const v1::RobotConfig& robot);
 
-  TargetFrame For(v1::CoordinateFrame frame, const std::optional<Rigid2>& sensor) const;
+  TargetFrame For(v1::CoordinateFrame frame, const std::optional<Rigid2>& sensor) const {
+    return For(frame, sensor, SensorOnBase(robot_), robot_.sensor_frame_id());
+  }
+  // For a LiDAR other than the configured one (a robot with several): at
+  // `on_base`, its frame called `sensor_frame_id`.
+  TargetFrame For(v1::CoordinateFrame frame, const std::optional<Rigid2>& sensor, const Rigid2& on_base,
+                  const std::string& sensor_frame_id) const;
 
   const std::string& sensor_frame_id() const { return robot_.sensor_frame_id(); }
   const std::string& base_frame_id() const { return robot_.base_frame_id(); }

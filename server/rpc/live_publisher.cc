@@ -24,6 +24,8 @@ void SetHeader(absl::Time acquisition, uint64_t scan_sequence, const std::string
   m->set_frame_id(frame_id);
 }
 
+const std::string kNoSensorName;
+
 void BuildScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
                const std::string& frame_id, v1::Scan* m) {
   SetHeader(scan.acquisition_time, scan_sequence, frame_id, m);
@@ -120,15 +122,27 @@ int LivePublisher::ClusterVariant(v1::CoordinateFrame frame, bool legs_only) {
 
 void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
                            const std::optional<Rigid2>& pose, const PipelineOutput& out,
-                           absl::Time completed) {
+                           absl::Time completed, const ScanOrigin* origin) {
   const absl::Time start = clock_->Now();
+  // The scan and its clusters are in its LiDAR's frame.
+  const std::string& sensor = origin != nullptr ? origin->sensor : kNoSensorName;
+  const std::string& scan_frame = origin != nullptr ? origin->frame_id : transform_.sensor_frame_id();
+  const auto clusters_in = [&](v1::CoordinateFrame frame) {
+    return origin != nullptr ? transform_.For(frame, origin->pose, origin->on_base, origin->frame_id)
+                             : transform_.For(frame, pose);
+  };
   scans_.Publish(
-      [&](int, v1::Scan* m) { BuildScan(scan, scan_sequence, scan_number, transform_.sensor_frame_id(), m); }, start);
+      [&](int, v1::Scan* m) {
+        BuildScan(scan, scan_sequence, scan_number, scan_frame, m);
+        m->set_sensor(sensor);
+      },
+      start);
   clusters_.Publish(
       [&](int variant, v1::LegClusterFrame* m) {
-        const TargetFrame f = transform_.For(FrameTransform::FromIndex(variant % 3), pose);
+        const TargetFrame f = clusters_in(FrameTransform::FromIndex(variant % 3));
         SetHeader(scan.acquisition_time, scan_sequence, f.frame_id, m);
         BuildClusters(out.clusters, f, variant >= 3, m);
+        m->set_sensor(sensor);
       },
       start);
   tracks_.Publish(
@@ -136,6 +150,7 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
         const TargetFrame f = transform_.For(FrameTransform::FromIndex(variant), pose);
         SetHeader(scan.acquisition_time, scan_sequence, f.frame_id, m);
         BuildTracks(out.people, f, m);
+        m->set_sensor(sensor);
       },
       start);
   const absl::Time end = clock_->Now();

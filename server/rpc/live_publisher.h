@@ -28,16 +28,26 @@ namespace legd::rpc {
 // within one of the client's periods and a millisecond.
 class LivePublisher final : public following::FollowingListener {
  public:
+  // The LiDAR a scan came from, on a robot with several: its name, frame,
+  // mounting pose and pose in the fixed frame (its scans and clusters are
+  // in its frame; tracks in the robot's, at `robot`'s sensor pose).
+  struct ScanOrigin {
+    std::string sensor;
+    std::string frame_id;
+    Rigid2 on_base;
+    std::optional<Rigid2> pose;
+  };
   LivePublisher(const v1::RobotConfig& robot, const v1::TargetLockConfig& lock, const Clock* clock,
                 metrics::Registry* metrics);
 
   // After the pipeline ran on `scan`, the `scan_sequence`-th scan the daemon
   // processed (`scan_number`: the source's own counter; `pose`: the sensor
   // in the fixed frame; `completed`: when the scan was complete, on this
-  // host's clock, for the end-to-end latency).
+  // host's clock, for the end-to-end latency). `origin` null: the LiDAR
+  // is the one `robot` places.
   void OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
               const std::optional<Rigid2>& pose, const PipelineOutput& out,
-              absl::Time completed);
+              absl::Time completed, const ScanOrigin* origin = nullptr);
   void OnTargetLock(const following::LockSnapshot& lock) override;
   void OnSetpoint(const following::VelocitySetpoint& sent) override;
 

@@ -101,6 +101,10 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const LaserSca
                                                  const std::vector<LegDetection>& dets,
                                                  const std::optional<Rigid2>& pose_in) {
   const Rigid2 pose = pose_in.value_or(Rigid2{});
+  // Scans of several LiDARs can arrive out of their stamps' order by a
+  // few milliseconds: one stamped before the last is taken at the last
+  // one's time, so no track is ever predicted backwards.
+  if (last_time_ && time < *last_time_) time = *last_time_;
   const double dt = last_time_ ? absl::ToDoubleSeconds(time - *last_time_) : 0.0;
   last_time_ = time;
   for (auto& l : legs_) {

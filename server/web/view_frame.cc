@@ -38,23 +38,28 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
     }
   }
   json px = json::array(), py = json::array(), pc = json::array();
-  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
-    const float r = scan.ranges_m[i];
-    if (!scan.IsValidRange(r)) continue;
-    const double a = scan.BeamAngle(i);
-    double x, y;
-    base.from_sensor.Apply(r * std::cos(a), r * std::sin(a), &x, &y);
-    px.push_back(Mm(x));
-    py.push_back(Mm(y));
-    pc.push_back(cluster_of[i]);
-  }
+  const auto add_points = [&](const LaserScan& points, const Rigid2& on_base, const std::vector<int>* clusters) {
+    for (size_t i = 0; i < points.ranges_m.size(); ++i) {
+      const float r = points.ranges_m[i];
+      if (!points.IsValidRange(r)) continue;
+      const double a = points.BeamAngle(i);
+      double x, y;
+      on_base.Apply(r * std::cos(a), r * std::sin(a), &x, &y);
+      px.push_back(Mm(x));
+      py.push_back(Mm(y));
+      pc.push_back(clusters != nullptr ? (*clusters)[i] : -1);
+    }
+  };
+  const Rigid2 scan_on_base = in.scan_on_base.value_or(base.from_sensor);
+  add_points(scan, scan_on_base, &cluster_of);
+  for (const auto& [other, on_base] : in.other_scans) add_points(*other, on_base, nullptr);
   j["points"] = {{"x", px}, {"y", py}, {"cluster", pc}};
 
   json clusters = json::array();
   for (size_t c = 0; c < in.out->clusters.size(); ++c) {
     const auto& cl = in.out->clusters[c];
     double x, y;
-    base.from_sensor.Apply(cl.cluster.mean_x, cl.cluster.mean_y, &x, &y);
+    scan_on_base.Apply(cl.cluster.mean_x, cl.cluster.mean_y, &x, &y);
     clusters.push_back({{"id", c}, {"x", Mm(x)}, {"y", Mm(y)}, {"score", Mm(cl.score.score)},
                         {"is_leg", cl.score.is_leg}});
   }

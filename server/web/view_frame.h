@@ -17,6 +17,11 @@ namespace legd::web {
 // What the live view shows of one scan, gathered by the daemon.
 struct ViewInputs {
   const LaserScan* scan = nullptr;
+  // Where the scan's LiDAR sits on the base, when it is not the frame
+  // `sensor_pose` and the people are in (a robot with several LiDARs).
+  std::optional<Rigid2> scan_on_base;
+  // The other LiDARs' latest scans, drawn with this one.
+  std::vector<std::pair<const LaserScan*, Rigid2>> other_scans;
   uint64_t scan_sequence = 0;
   std::optional<Rigid2> sensor_pose;  // fixed frame
   const PipelineOutput* out = nullptr;

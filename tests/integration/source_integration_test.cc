@@ -128,16 +128,6 @@ TEST(BagSourceIntegrationTest, BadSourcesAreConfigErrors) {
                           dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("no built-in scenario 'atlantis'"));
-  // The simulated LiDAR sits at the base origin: a mounting pose would
-  // misplace what the simulated robot sees.
-  const std::string mounted = dir + "/mounted.textproto";
-  std::ofstream(mounted) << "robot { sensor_x_m: 0.2 }\n";
-  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                           "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--lidar=sim://crossing",
-                           "--config=" + mounted},
-                          dir, absl::Seconds(20));
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("robot.sensor_x_m"));
   r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
                            "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--lidar=sim://messy_indoor?speed=9"},
                           dir, absl::Seconds(20));

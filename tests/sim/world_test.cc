@@ -10,16 +10,13 @@
 #include "server/perception/scan_segmenter.h"
 #include "sim/lidar_simulator.h"
 #include "sim/scenario_loader.h"
+#include "tests/sim/scenario_text.h"
 #include "sim/sim_session.h"
 
 namespace legd::sim {
 namespace {
 
-v1::Scenario Parse(const std::string& text) {
-  auto s = ParseScenario("name: \"t\" " + text, "<test>");
-  EXPECT_TRUE(s.ok()) << s.status();
-  return s.ok() ? *s : v1::Scenario();
-}
+using testing::ScenarioFromText;
 
 TEST(GeometryTest, RayAgainstCircleAndSegment) {
   EXPECT_DOUBLE_EQ(RayCircle({0, 0}, {1, 0}, {3, 0}, 0.5), 2.5);
@@ -35,7 +32,7 @@ TEST(GeometryTest, RayAgainstCircleAndSegment) {
 
 TEST(LidarSimulatorTest, RangesToAWallAndACircleAndOcclusion) {
   // A wall at x = 5 and two circles on the +y axis, the nearer hiding the other.
-  const auto sc = Parse(
+  const auto sc = ScenarioFromText(
       "walls { from { x_m: 5 y_m: -10 } to { x_m: 5 y_m: 10 } } "
       "circles { center { x_m: 0 y_m: 2 } radius_m: 0.2 } "
       "circles { center { x_m: 0 y_m: 4 } radius_m: 0.5 } "
@@ -60,7 +57,7 @@ TEST(LidarSimulatorTest, RangesToAWallAndACircleAndOcclusion) {
 
 TEST(LidarSimulatorTest, GroundTruthIsInTheSensorFrameAndNeedsVisiblePoints) {
   // The robot at (1, 1) facing +y; a person at (1, 4) is 3 m straight ahead.
-  const auto sc = Parse(
+  const auto sc = ScenarioFromText(
       "robot { start { x_m: 1 y_m: 1 } heading_rad: 1.5707963267948966 } "
       "people { id: 7 speed_mps: 0 skirt_radius_m: 0.4 path { waypoints { x_m: 1 y_m: 4 } waypoints { x_m: 2 y_m: 4 } } } "
       "people { id: 8 speed_mps: 0 path { waypoints { x_m: 1 y_m: 7 } waypoints { x_m: 2 y_m: 7 } } } "
@@ -75,7 +72,7 @@ TEST(LidarSimulatorTest, GroundTruthIsInTheSensorFrameAndNeedsVisiblePoints) {
 }
 
 TEST(WalkerTest, TheStanceFootStaysOnTheGroundAndLegsAlternate) {
-  const auto sc = Parse(
+  const auto sc = ScenarioFromText(
       "people { id: 1 speed_mps: 1.0 gait { step_length_m: 0.6 hip_width_m: 0.2 } "
       "path { waypoints { x_m: 0 y_m: 5 } waypoints { x_m: 100 y_m: 5 } loop: false } }");
   World w(sc, 1);
@@ -105,7 +102,7 @@ TEST(WalkerTest, TheStanceFootStaysOnTheGroundAndLegsAlternate) {
 TEST(WalkerTest, AWalkerGivesTwoSeparableLegClustersAtTypicalRanges) {
   v1::SegmentationConfig proto;
   for (double range : {2.0, 3.5, 5.0}) {
-    const auto sc = Parse(absl::StrCat(
+    const auto sc = ScenarioFromText(absl::StrCat(
         "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: ", range,
         " y_m: -3 } waypoints { x_m: ", range, " y_m: 3 } } } lidar { samples_per_scan: 1440 }"));
     SimSession session(sc, 3);
@@ -129,7 +126,7 @@ TEST(WalkerTest, AWalkerGivesTwoSeparableLegClustersAtTypicalRanges) {
 }
 
 TEST(WorldTest, TheRobotFollowsItsWheels) {
-  const auto sc = Parse("robot { track_width_m: 0.5 }");
+  const auto sc = ScenarioFromText("robot { track_width_m: 0.5 }");
   World w(sc, 1);
   w.SetWheelSpeeds(0.5, 0.5);
   w.Advance(2.0);

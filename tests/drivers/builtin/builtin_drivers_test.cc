@@ -100,17 +100,5 @@ TEST(BuiltinDriversTest, EveryKindsUriFillsItsTypedOptions) {
   }
 }
 
-TEST(BuiltinDriversTest, TheSimulationRefusesAMountedSensor) {
-  SourceRegistry r;
-  ASSERT_TRUE(RegisterBuiltinSources(&r).ok());
-  auto metrics = metrics::CreateNullRegistry();
-  RealClock clock;
-  SourceContext context = Context(&clock, metrics.get());
-  context.sensor_on_base = Rigid2{0.2, 0, 0};
-  const absl::Status s = Through(r, "sim://crossing", context);
-  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(s.message(), HasSubstr("base origin"));
-}
-
 }  // namespace
 }  // namespace legd

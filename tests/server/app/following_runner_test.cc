@@ -341,6 +341,77 @@ TEST_F(FreshnessTest, AWallClockStepDoesNotStopARobotThatHasData) {
   EXPECT_GT(runner_->CommandNow().linear_mps, 0.05);
 }
 
+// A robot with a front and a back LiDAR, both watching the stop zone, at
+// 20 Hz each: people come on the base, each scan in its LiDAR's frame.
+class TwoLidarsTest : public FreshnessTest {
+ protected:
+  TwoLidarsTest() {
+    v1::DaemonConfig config;
+    MaterializeDefaults(&config);
+    config.mutable_following()->set_enabled_on_start(true);
+    config.mutable_following()->mutable_lock()->set_lock_on_start(v1::LOCK_ON_START_NEAREST);
+    runner_ = std::make_unique<FollowingRunner>(
+        config.following(), config.robot(), std::make_unique<RecordingMotors>(&log_), &clock_, metrics_.get(),
+        &components_, nullptr,
+        std::vector<FollowingRunner::Lidar>{{Rigid2{0.3, 0, 0}, true}, {Rigid2{-0.3, 0, M_PI}, true}});
+  }
+  // One scan of LiDAR `lidar`, arrived now.
+  void Scan(size_t lidar) {
+    frame_.scan.acquisition_time = clock_.Now();
+    runner_->OnScan(frame_, out_, ++sequence_, clock_.Monotonic(), lidar);
+  }
+  // Both, `n` times a period, the back one half a period after the front one.
+  void FeedBoth(int n) {
+    for (int i = 0; i < n; ++i) {
+      Scan(0);
+      clock_.Advance(kPeriod / 2);
+      Scan(1);
+      clock_.Advance(kPeriod / 2);
+    }
+  }
+};
+
+TEST_F(TwoLidarsTest, TheWheelsWaitForEveryLidarOfTheStopZone) {
+  for (int i = 0; i < 20; ++i) {
+    Scan(0);
+    clock_.Advance(kPeriod);
+  }
+  EXPECT_EQ(runner_->CommandNow().linear_mps, 0) << "nothing is known yet behind the robot";
+  FeedBoth(10);
+  EXPECT_GT(runner_->CommandNow().linear_mps, 0.05);
+}
+
+TEST_F(TwoLidarsTest, ASilentBackLidarStopsTheWheelsThoughTheFrontOneStreams) {
+  FeedBoth(20);
+  ASSERT_GT(runner_->CommandNow().linear_mps, 0.05);
+  // From here the front one alone: its scans keep coming every period.
+  for (int i = 0; i < 4; ++i) {
+    clock_.Advance(kPeriod / 2);
+    Scan(0);
+    clock_.Advance(kPeriod / 2);
+  }
+  const following::VelocitySetpoint stopped = runner_->CommandNow();
+  EXPECT_EQ(stopped.linear_mps, 0);
+  EXPECT_EQ(stopped.limit_reason, following::LimitReason::kStaleScan);
+}
+
+TEST_F(TwoLidarsTest, AnObstacleOneLidarSawStopsTheRobotAtTheOthersScan) {
+  FeedBoth(20);
+  ASSERT_GT(runner_->CommandNow().linear_mps, 0.05);
+  // A box 0.4 m ahead of the base, 0.1 m ahead of the front LiDAR.
+  ScanFrame clear = frame_;
+  const int ahead = 360;  // beam at 0 rad
+  for (int b = ahead - 40; b <= ahead + 40; ++b) frame_.scan.ranges_m[b] = 0.1f;
+  Scan(0);
+  clock_.Advance(kPeriod / 2);
+  // The back LiDAR's scan cannot see it; its step still does.
+  frame_ = clear;
+  Scan(1);
+  // No way on (it turns in place to look for one round the box).
+  EXPECT_EQ(runner_->CommandNow().linear_mps, 0);
+  EXPECT_NE(runner_->CommandNow().limit_reason, following::LimitReason::kNone);
+}
+
 // The motion loop itself (real time, 100 Hz) sends the zero once the data
 // stops: the wheels' last command is zero within the timeout plus a tick.
 TEST_F(FreshnessTest, TheMotionLoopSendsTheZeroWhenTheDataStops) {

@@ -163,5 +163,60 @@ TEST(SetpointGuardTest, ANonFiniteSetpointNeverReachesTheWheels) {
   }
 }
 
+// A robot with a front (0) and a back (1) LiDAR that both watch the stop
+// zone, at 10 Hz and 20 Hz, each configured so.
+constexpr absl::Duration kFrontPeriod = absl::Milliseconds(100);
+constexpr absl::Duration kBackPeriod = absl::Milliseconds(50);
+
+TEST(SetpointGuardSeveralLidarsTest, NoMotionBeforeEveryLidarOfTheStopZoneDelivered) {
+  SetpointGuard g(1.5, {true, true});
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(g.Offer(Moving(), M(i * 0.1), kFrontPeriod, g.epoch(), 0));
+  const auto c = g.Command(M(0.91), kWall);
+  EXPECT_EQ(c.linear_mps, 0) << "nothing is known yet of what is behind";
+  EXPECT_EQ(c.limit_reason, LimitReason::kStaleScan);
+  ASSERT_TRUE(g.Offer(Moving(), M(0.92), kBackPeriod, g.epoch(), 1));
+  EXPECT_EQ(g.Command(M(0.93), kWall).linear_mps, 0.8);
+}
+
+TEST(SetpointGuardSeveralLidarsTest, OneSilentLidarOfTheStopZoneStopsTheWheelsWithinTwoOfItsPeriods) {
+  SetpointGuard g(1.5, {true, true});
+  // Both stream until t = 1; then the back one falls silent at its last
+  // scan, t = 1.0, while the front one goes on to t = 2.
+  for (int i = 0; i <= 20; ++i) ASSERT_TRUE(g.Offer(Moving(), M(i * 0.05), kBackPeriod, g.epoch(), 1));
+  for (int i = 0; i <= 20; ++i) {
+    ASSERT_TRUE(g.Offer(Moving(), M(i * 0.1 + 0.01), kFrontPeriod, g.epoch(), 0));
+    const MonoTime now = M(i * 0.1 + 0.011);
+    const bool back_fresh = now < M(1.0) + 1.5 * kBackPeriod;
+    EXPECT_EQ(g.Command(now, kWall).linear_mps, back_fresh ? 0.8 : 0) << "at " << i * 0.1 + 0.011 << " s";
+  }
+  EXPECT_EQ(g.Command(M(2.02), kWall).limit_reason, LimitReason::kStaleScan);
+  // The age limit of the oldest watcher, for the motor loop to wake at.
+  EXPECT_EQ(*g.stale_at(), M(1.0) + 1.5 * kBackPeriod);
+  EXPECT_EQ(*g.latest_arrival(), M(1.0));
+  EXPECT_EQ(g.timeout(0), 1.5 * kFrontPeriod);
+  EXPECT_EQ(g.timeout(1), 1.5 * kBackPeriod);
+}
+
+TEST(SetpointGuardSeveralLidarsTest, ALidarThatDoesNotWatchTheStopZoneOnlyFeedsTracking) {
+  SetpointGuard g(1.5, {true, false});
+  ASSERT_TRUE(g.Offer(Moving(), M(0.0), kFrontPeriod, g.epoch(), 0));
+  // The side LiDAR never delivered; then it delivers once and stops.
+  EXPECT_EQ(g.Command(M(0.05), kWall).linear_mps, 0.8);
+  ASSERT_TRUE(g.Offer(Moving(0.5), M(0.06), kBackPeriod, g.epoch(), 1));
+  EXPECT_EQ(g.Command(M(0.07), kWall).linear_mps, 0.5);
+  // Its setpoint still ages with the front LiDAR's latest scan.
+  EXPECT_EQ(g.Command(M(0.15), kWall).linear_mps, 0);
+}
+
+TEST(SetpointGuardSeveralLidarsTest, EachLidarsArrivalsOnlyGoForwards) {
+  SetpointGuard g(1.5, {true, true});
+  ASSERT_TRUE(g.Offer(Moving(), M(1.00), kFrontPeriod, g.epoch(), 0));
+  // The back LiDAR's scan arrived a little before the front's, processed after: fine.
+  EXPECT_TRUE(g.Offer(Moving(), M(0.99), kBackPeriod, g.epoch(), 1));
+  // But never older than that LiDAR's own newest.
+  EXPECT_FALSE(g.Offer(Moving(), M(0.98), kBackPeriod, g.epoch(), 1));
+  EXPECT_FALSE(g.Offer(Moving(), M(1.2), kBackPeriod, g.epoch(), 2)) << "no such LiDAR";
+}
+
 }  // namespace
 }  // namespace legd::following

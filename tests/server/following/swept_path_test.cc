@@ -123,5 +123,33 @@ TEST(SweptPathTest, TheMountingPoseTakesScanPointsOntoTheBase) {
   EXPECT_TRUE(std::isinf(legs.FreeLength(0, true)));
 }
 
+// A front-facing and a back-facing LiDAR with 180° each (a robot with two):
+// the stop zone is both their points, each taken onto the base at its mount.
+LaserScan HalfScanOf(const std::vector<std::pair<double, double>>& points) {
+  LaserScan s = perception::testing::EmptyScan(181, -M_PI / 2, M_PI / 180);
+  for (auto [x, y] : points) {
+    const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad));
+    s.ranges_m[beam] = static_cast<float>(std::hypot(x, y));
+  }
+  return s;
+}
+
+TEST(SweptPathTest, SeveralLidarsEachAtItsMountMakeOneStopZone) {
+  const Rigid2 front_mount{0.3, 0, 0}, back_mount{-0.3, 0, M_PI};
+  // A post 2 m ahead of the base, seen by the front LiDAR 1.7 m ahead of it;
+  // a wall 1.5 m behind the base, seen by the back LiDAR 1.2 m ahead of it.
+  const LaserScan front = HalfScanOf({{1.7, 0}});
+  const LaserScan back = HalfScanOf({{1.2, 0}});
+  const SweptPath both({MountedScan{&front, front_mount}, MountedScan{&back, back_mount}}, kClearance, 5,
+                       std::nullopt, 0);
+  EXPECT_NEAR(both.FreeLength(0, true), 2.0 - kClearance, 0.01);
+  EXPECT_NEAR(both.FreeLength(0, false), 1.5 - kClearance, 0.01);
+  EXPECT_TRUE(both.sees_behind());
+  // The front LiDAR alone cannot see behind: reversing is not allowed.
+  const SweptPath front_only({MountedScan{&front, front_mount}}, kClearance, 5, std::nullopt, 0);
+  EXPECT_FALSE(front_only.sees_behind());
+  EXPECT_NEAR(front_only.FreeLength(0, true), 2.0 - kClearance, 0.01);
+}
+
 }  // namespace
 }  // namespace legd::following
