@@ -49,8 +49,8 @@ absl::Status Resolve(const std::function<absl::Status(const std::string&, Config
 }
 
 absl::Status ResolveDevices(const DeviceUriParsers& parsers, v1::DaemonConfig* config) {
+  if (auto st = ResolveSensors(parsers.source, config); !st.ok()) return st;
   if (parsers.source) {
-    if (auto st = ResolveSensors(parsers.source, config); !st.ok()) return st;
     v1::SourceConfig* s = config->mutable_source();
     std::string uri = s->lidar_uri();
     const bool has_uri = s->has_lidar_uri();

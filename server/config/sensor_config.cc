@@ -30,6 +30,7 @@ absl::Status ResolveSensors(const SourceUriParser& parse, v1::DaemonConfig* conf
     if (s->lidar_uri().empty() || s->lidar_uri() == "none") {
       return Invalid(Field(i, "lidar_uri"), "a sensor needs a source (a --lidar URI other than none, or a typed kind)");
     }
+    if (!parse) continue;  // the URI stays as it is (a config read without the registries)
     v1::SourceConfig parsed;
     if (auto st = parse(s->lidar_uri(), &parsed); !st.ok()) return Invalid(Field(i, "lidar_uri"), std::string(st.message()));
     if (auto st = CopyOneof(parsed, "lidar", s); !st.ok()) return st;
@@ -63,7 +64,9 @@ absl::Status CheckSensors(const v1::DaemonConfig& config) {
     if (s.frame_id() == robot.base_frame_id() || s.frame_id() == robot.odom_frame_id()) {
       return Invalid(Field(i, "frame_id"), absl::StrCat("'", s.frame_id(), "' is the robot's base or odometry frame"));
     }
-    if (s.lidar_case() == v1::SensorConfig::LIDAR_NOT_SET) return Invalid(Field(i, "lidar_uri"), "no source");
+    if (s.lidar_case() == v1::SensorConfig::LIDAR_NOT_SET && s.lidar_uri().empty()) {
+      return Invalid(Field(i, "lidar_uri"), "no source");
+    }
     covering += s.covers_stop_zone() ? 1 : 0;
     fed += s.has_ingest() ? 1 : 0;
     if (s.has_sim()) {

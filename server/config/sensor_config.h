@@ -14,7 +14,7 @@ namespace legd {
 using SourceUriParser = std::function<absl::Status(const std::string& uri, v1::SourceConfig* source)>;
 
 // Turns each sensor's lidar_uri into its typed kind with `parse` (the
-// registry's, on a SourceConfig), fills an empty frame_id with
+// registry's, on a SourceConfig; empty: the URIs stay), fills an empty frame_id with
 // "laser_NAME", and leaves source.lidar_uri empty when the sensors are
 // listed and it was not given. INVALID_ARGUMENT naming
 // source.sensors[i].FIELD.

@@ -41,6 +41,29 @@ class ViewFrameTest : public ::testing::Test {
   ViewInputs in_;
 };
 
+// A robot with a front and a back LiDAR: the frame's people are on the
+// base (robot.sensor_* zero), its scan and clusters at their LiDAR's mount,
+// and the other LiDAR's latest points drawn too.
+TEST_F(ViewFrameTest, EveryLidarsPointsAreDrawnAtItsMount) {
+  v1::DaemonConfig config;
+  MaterializeDefaults(&config);  // the reference is the base
+  in_.scan_on_base = Rigid2{-0.3, 0, M_PI};  // this scan: the back LiDAR's
+  LaserScan front;
+  front.angle_min_rad = 0;
+  front.angle_increment_rad = 1;
+  front.range_max_m = 30;
+  front.ranges_m = {1.0f};
+  in_.other_scans.push_back({&front, Rigid2{0.3, 0, 0}});
+  const auto j = BuildViewFrame(in_, rpc::FrameTransform(config.robot()), config.following());
+  const auto& px = j["points"]["x"];
+  ASSERT_EQ(px.size(), 4u);
+  EXPECT_NEAR(px[0].get<double>(), -2.3, 1e-9) << "2 m ahead of the back LiDAR";
+  EXPECT_NEAR(px[3].get<double>(), 1.3, 1e-9) << "the front LiDAR's point";
+  EXPECT_EQ(j["points"]["cluster"][3], -1);
+  EXPECT_NEAR(j["clusters"][0]["x"].get<double>(), 0.7, 1e-9) << "1 m behind the back LiDAR";
+  EXPECT_NEAR(j["tracks"][0]["x"].get<double>(), 1.0, 1e-9) << "people are on the base already";
+}
+
 TEST_F(ViewFrameTest, PointsClustersAndTracksAreInTheBaseFrame) {
   // The sensor turned left by 90 degrees in the fixed frame.
   in_.sensor_pose = Rigid2{3, 4, M_PI / 2};
