@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -177,7 +178,12 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
     // Every e-stop asked for by now is answered by this command's write.
     stops_before_command = stop_requests_;
     stopping = stop_;
-    if (auto t = guard_.latest_arrival()) setpoint_age_->Set(absl::ToDoubleSeconds(now - *t));
+    if (auto t = guard_.latest_arrival()) {
+      setpoint_age_->Set(absl::ToDoubleSeconds(now - *t));
+    } else if (guard_.any_arrival()) {
+      // A LiDAR of the stop zone has delivered nothing yet: no data there at all.
+      setpoint_age_->Set(std::numeric_limits<double>::infinity());
+    }
   }
   // Outside the lock: a serial write may take a few milliseconds.
   const absl::Status s = motors_->SetWheelSpeeds(cmd.left_wheel_mps, cmd.right_wheel_mps);
@@ -307,7 +313,11 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
     if (epoch != stepped_epoch_) follower_.RestartFromRest();
     stepped_epoch_ = epoch;
     follower_.Hold(hold);
-    o = follower_.Step(follow_time_.At(arrival), out.people, f.scan, StopZoneLocked(f.scan, lidar), yaw);
+    // Frames of several LiDARs may be stepped out of their arrivals' order
+    // by a little: the lock and the controller never see time go back.
+    const absl::Time t = std::max(follow_time_.At(arrival), last_step_time_);
+    last_step_time_ = t;
+    o = follower_.Step(t, out.people, f.scan, StopZoneLocked(f.scan, lidar), yaw);
     o.setpoint.scan_sequence = scan_sequence;
     snapshot_.scan_sequence = scan_sequence;
     snapshot_.scan_acquisition_time = f.scan.acquisition_time;

@@ -145,6 +145,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // With several LiDARs, each one's latest scan (the stop zone is made of
   // those that watch it); with one, the scan at hand is the stop zone.
   std::vector<std::optional<LaserScan>> latest_scans_ ABSL_GUARDED_BY(follow_mu_);
+  absl::Time last_step_time_ ABSL_GUARDED_BY(follow_mu_) = absl::InfinitePast();
   uint64_t stepped_epoch_ ABSL_GUARDED_BY(follow_mu_) = 0;  // the guard's epoch at the last step
 
   // The motion side.

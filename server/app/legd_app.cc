@@ -1,5 +1,6 @@
 #include "server/app/legd_app.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -134,7 +135,10 @@ absl::Status LegdApp::StartSource() {
   for (const auto& s : sensors) {
     rig.push_back({s.name(), s.frame_id(), Rigid2{s.x_m(), s.y_m(), s.yaw_rad()}, s.covers_stop_zone()});
   }
-  rig_ = std::make_unique<SensorRig>(std::move(rig), config_.robot().base_frame_id());
+  // Simulated LiDARs' poses are one world's; other sources' are their own.
+  const bool simulated =
+      std::all_of(sensors.begin(), sensors.end(), [](const v1::SensorConfig& s) { return s.has_sim(); });
+  rig_ = std::make_unique<SensorRig>(std::move(rig), config_.robot().base_frame_id(), simulated);
   SourceRegistry kinds;
   if (auto s = RegisterBuiltinSources(&kinds); !s.ok()) return s;
   SourceSharing sharing;

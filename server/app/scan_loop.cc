@@ -8,29 +8,38 @@
 namespace legd {
 
 void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
-  legd::MutexLock lock(&mu_);
+  // Stamped before the wait for another LiDAR's frame, so the wait ages it.
   // A scan is complete by the time it arrives at the latest: a sensor clock
   // mapped a few milliseconds ahead must not make latencies negative.
   const absl::Time arrived = p_.clock->Now();
   const MonoTime arrival = ArrivalOf(f, p_.clock->Monotonic());
+  legd::MutexLock lock(&mu_);
   const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
   const RigSensor& lidar = p_.rig->sensor(sensor);
-  // The frame in the tracker's fixed frame.
   ScanFrame frame = f;
+  // Several LiDARs share one fixed frame: a pose one source brings (a fed
+  // scan's odometry) would put its scans in a frame of its own.
+  if (!p_.rig->source_poses()) frame.sensor_pose.reset();
   if (!frame.sensor_pose && p_.following != nullptr) {
     // No odometry from the source: the wheels' own, when they have encoders.
     frame.sensor_pose = p_.following->OdometryPose(lidar.on_base);
   }
+  const bool odometry = frame.sensor_pose.has_value();
+  // The frame in the tracker's fixed frame.
   frame.sensor_pose = p_.rig->FixedPose(sensor, frame.sensor_pose);
-  PipelineOutput out = p_.processor->Process(frame, index);
+  // CLEAR MOT numbers frames: the daemon's count once several sources number their own.
+  PipelineOutput out = p_.processor->Process(frame, p_.rig->size() > 1 ? p_.processor->scans() : index);
   const uint64_t scan_sequence = p_.processor->scans();
-  // From here on the people, and the pose with them, are the reference's.
-  const std::optional<Rigid2> fixed_pose = frame.sensor_pose;
-  frame.sensor_pose = p_.rig->ToReference(sensor, fixed_pose, &out.people);
-  if (p_.rig->size() == 1) {
+  // From here on the people, and the pose with them, are the reference's;
+  // without odometry there is no odometry frame to give (FRAME_ODOM is then
+  // each frame's own, as with one LiDAR).
+  const std::optional<Rigid2> lidar_pose = odometry ? frame.sensor_pose : std::nullopt;
+  const std::optional<Rigid2> reference_pose = p_.rig->ToReference(sensor, frame.sensor_pose, &out.people);
+  frame.sensor_pose = odometry ? reference_pose : std::nullopt;
+  if (lidar.name.empty()) {
     p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out, completed);
   } else {
-    const rpc::LivePublisher::ScanOrigin origin{lidar.name, lidar.frame_id, lidar.on_base, fixed_pose};
+    const rpc::LivePublisher::ScanOrigin origin{lidar.name, lidar.frame_id, lidar.on_base, lidar_pose};
     p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out, completed, &origin);
   }
   if (p_.following != nullptr) p_.following->OnScan(frame, out, scan_sequence, arrival, sensor);

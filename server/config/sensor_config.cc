@@ -1,7 +1,9 @@
 #include "server/config/sensor_config.h"
 
+#include <algorithm>
 #include <set>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "proto/oneof_copy.h"
 
@@ -10,6 +12,11 @@ namespace legd {
 namespace {
 
 std::string Field(int i, const char* field) { return absl::StrCat("source.sensors[", i, "].", field); }
+
+bool ValidName(const std::string& name) {
+  return std::all_of(name.begin(), name.end(),
+                     [](char c) { return absl::ascii_isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
+}
 
 absl::Status Invalid(const std::string& field, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat(field, ": ", what));
@@ -52,11 +59,15 @@ absl::Status CheckSensors(const v1::DaemonConfig& config) {
     return Invalid("robot.sensor_x_m, sensor_y_m, sensor_yaw_rad",
                    "with source.sensors each sensor has its own mounting pose (x_m, y_m, yaw_rad); leave these at 0");
   }
-  std::set<std::string> names, frames;
+  std::set<std::string> names, frames, devices;
   int covering = 0, fed = 0, simulated = 0;
   const v1::SimSourceConfig* world = nullptr;
   for (int i = 0; i < source.sensors_size(); ++i) {
     const v1::SensorConfig& s = source.sensors(i);
+    if (!ValidName(s.name())) {
+      return Invalid(Field(i, "name"),
+                     absl::StrCat("'", s.name(), "': letters, digits, '_' and '-' only (it names a component and a label)"));
+    }
     if (!names.insert(s.name()).second) return Invalid(Field(i, "name"), absl::StrCat("'", s.name(), "' is taken"));
     if (!frames.insert(s.frame_id()).second) {
       return Invalid(Field(i, "frame_id"), absl::StrCat("'", s.frame_id(), "' is another sensor's"));
@@ -66,6 +77,17 @@ absl::Status CheckSensors(const v1::DaemonConfig& config) {
     }
     if (s.lidar_case() == v1::SensorConfig::LIDAR_NOT_SET && s.lidar_uri().empty()) {
       return Invalid(Field(i, "lidar_uri"), "no source");
+    }
+    if (s.has_bag() || s.has_capture()) {
+      return Invalid(Field(i, "lidar_uri"), "a recording carries one LiDAR: replay it with source.lidar_uri alone");
+    }
+    // The same device twice (simulated LiDARs share their options by design).
+    if (!s.has_sim() && s.lidar_case() != v1::SensorConfig::LIDAR_NOT_SET) {
+      v1::SourceConfig device;
+      (void)CopyOneof(s, "lidar", &device);
+      if (!devices.insert(device.SerializeAsString()).second) {
+        return Invalid(Field(i, "lidar_uri"), "the same device as another sensor");
+      }
     }
     covering += s.covers_stop_zone() ? 1 : 0;
     fed += s.has_ingest() ? 1 : 0;

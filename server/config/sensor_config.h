@@ -22,10 +22,13 @@ absl::Status ResolveSensors(const SourceUriParser& parse, v1::DaemonConfig* conf
 
 // The rules across sensors (after ResolveSensors and the schema's rules):
 // not beside source.lidar_uri or `lidar`, nor beside a robot.sensor_*
-// mounting; names and frame ids unique; each with a source that is not
-// none; at least one covering the stop zone; at most one fed by clients
-// (ingest); simulated sensors all in one world (the same scenario and seed)
-// and never beside real ones.
+// mounting; names (letters, digits, '_', '-') and frame ids unique; each
+// with a source that is not none, a recording (bag, capture) or another
+// sensor's device; at least one covering the stop zone; at most one fed by
+// clients (ingest); simulated sensors all in one world (the same scenario
+// and seed) and never beside real ones. Of sensors whose URIs were not
+// parsed (no registry given) only the names, frames and stop zone are
+// checked.
 absl::Status CheckSensors(const v1::DaemonConfig& config);
 
 // The sensors legd runs: source.sensors, or the one LiDAR of `lidar` as a

@@ -75,7 +75,8 @@ std::optional<MonoTime> SetpointGuard::StaleAtOfWatched() const {
 std::optional<MonoTime> SetpointGuard::latest_arrival() const {
   std::optional<MonoTime> oldest;
   for (const Feed& f : feeds_) {
-    if (!f.watches_stop_zone || !f.latest_arrival) continue;
+    if (!f.watches_stop_zone) continue;
+    if (!f.latest_arrival) return std::nullopt;
     if (!oldest || *f.latest_arrival < *oldest) oldest = f.latest_arrival;
   }
   return oldest;

@@ -55,8 +55,10 @@ class SetpointGuard {
   bool emergency_stop() const { return estop_; }
   bool driver_fault() const { return fault_; }
   // When the latest scan arrived: of the LiDAR watching the stop zone whose
-  // latest scan is oldest (none yet: nullopt).
+  // latest scan is oldest (nullopt while one of them has delivered none).
   std::optional<MonoTime> latest_arrival() const;
+  // Whether any LiDAR has delivered a scan.
+  bool any_arrival() const { return any_arrival_; }
 
   // `wall_now` only stamps a zero for the API.
   VelocitySetpoint Command(MonoTime now, absl::Time wall_now) const;

@@ -6,7 +6,15 @@
 #include "absl/strings/str_format.h"
 
 namespace legd::following {
+
 namespace {
+
+// The shortest time the bearing rate (Eq. 7) is taken over. Scans of one
+// LiDAR are at least 20 ms apart (50 Hz), so it changes nothing for one;
+// two unsynchronised LiDARs deliver frames a millisecond apart, whose
+// viewpoints move the fused track by a few millimetres - over 1 ms that
+// would read as a swap onto someone else.
+constexpr double kMinRateSpanS = 0.01;
 
 bool Confirmed(const tracking::TrackedPerson& p) { return p.state == tracking::PersonState::kConfirmed; }
 constexpr absl::Duration kOthersMemory = absl::Seconds(10);
@@ -119,7 +127,7 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
       return;
     }
     if (same != nullptr) {
-      const double dt = std::max(absl::ToDoubleSeconds(t - last_seen_), 1e-3);
+      const double dt = std::max(absl::ToDoubleSeconds(t - last_seen_), kMinRateSpanS);
       const double lp = std::hypot(same->x - status_.x, same->y - status_.y);
       const double bearing = std::atan2(same->sensor_y, same->sensor_x);
       const double rate = std::abs(std::remainder(bearing - status_.bearing_rad, 2 * M_PI)) / dt;

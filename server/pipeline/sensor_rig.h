@@ -27,11 +27,15 @@ struct RigSensor {
 class SensorRig {
  public:
   // `sensors` not empty; `base_frame_id` names the reference with several.
-  SensorRig(std::vector<RigSensor> sensors, const std::string& base_frame_id);
+  // `source_poses`: whether the poses the sources bring with their scans
+  // are in one frame (one LiDAR; simulated LiDARs of one world), else only
+  // the wheels' odometry is (or none).
+  SensorRig(std::vector<RigSensor> sensors, const std::string& base_frame_id, bool source_poses = true);
 
   size_t size() const { return sensors_.size(); }
   const RigSensor& sensor(size_t k) const { return sensors_[k]; }
   const RigSensor& reference() const { return reference_; }
+  bool source_poses() const { return source_poses_; }
 
   // LiDAR k's pose in the tracker's fixed frame, from its pose in the
   // odometry frame (`pose`). Without odometry: with one LiDAR none (its own
@@ -49,6 +53,7 @@ class SensorRig {
  private:
   std::vector<RigSensor> sensors_;
   RigSensor reference_;
+  bool source_poses_;
 };
 
 }  // namespace legd

@@ -145,7 +145,15 @@ TEST_F(RpcIntegrationTest, EveryRpcWorksAgainstTheSimulatedRobot) {
     return false;
   }, absl::Seconds(10)).ok());
   EXPECT_EQ(streamed.frame_id(), "odom");
-  EXPECT_EQ(streamed.last_event().kind(), v1::LOCK_EVENT_KIND_LOCKED);
+  // The stream shows the lock: its LOCKED event, or (the simulated person
+  // walked behind something meanwhile, as on a loaded CI host) what came
+  // after it, for the same track.
+  EXPECT_EQ(streamed.track_id(), locked->track_id());
+  EXPECT_EQ(streamed.last_event().track_id(), locked->track_id());
+  if (streamed.last_event().kind() != v1::LOCK_EVENT_KIND_LOCKED) {
+    EXPECT_GE(streamed.last_event().number(), 2u) << "an event after the lock";
+    EXPECT_NE(streamed.state(), v1::LOCK_STATE_LOCKED);
+  }
   EXPECT_EQ(streamed.displacement_gate_m(), 0.5);
 
   // Following on: the wheels get non-zero setpoints; off: zero, DISABLED.

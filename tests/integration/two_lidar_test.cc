@@ -28,14 +28,14 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// The robot stands in a hall; one person paces past its left side, 5 m
-// ahead to 5 m behind and back.
+// The robot stands in a hall; one person paces past its left side, 4.5 m
+// ahead to 4.5 m behind and back: once round in 15 s.
 const char* kPacing =
     "name: \"pacing\" robot { start { x_m: 0 y_m: 0 } heading_rad: 0 } "
     "lidar { samples_per_scan: 1440 scan_frequency_hz: 20 range_noise_m: 0.008 max_range_m: 30 } "
     "walls { from { x_m: -8 y_m: -4 } to { x_m: 8 y_m: -4 } } "
     "walls { from { x_m: 8 y_m: 4 } to { x_m: -8 y_m: 4 } } "
-    "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 5 y_m: 1.3 } waypoints { x_m: -5 y_m: 1.3 } loop: true } }";
+    "people { id: 1 speed_mps: 1.2 path { waypoints { x_m: 4.5 y_m: 1.3 } waypoints { x_m: -4.5 y_m: 1.3 } loop: true } }";
 
 const Rigid2 kFront{0.25, 0, 0};
 const Rigid2 kBack{-0.25, 0, M_PI};
@@ -120,7 +120,8 @@ TEST(TwoLidarTest, FrontAndBackEmulatorsKeepAPersonOnOneTrackAllRoundTheRobot) {
   EXPECT_EQ(components.count("source"), 0u);
   ASSERT_NO_FATAL_FAILURE(ExpectScansOfBoth((*daemon)->grpc_address(), "laser_front", "rear_laser"));
 
-  // 13 s on the base: she passes the robot at least once end to end.
+  // 16 s on the base, more than her round: whenever it starts, she is at
+  // both ends in it.
   client::LegdClient client((*daemon)->grpc_address(), absl::Seconds(5));
   v1::StreamTracksRequest request;
   request.set_frame(v1::FRAME_BASE);
@@ -147,7 +148,7 @@ TEST(TwoLidarTest, FrontAndBackEmulatorsKeepAPersonOnOneTrackAllRoundTheRobot) {
                         }
                         return true;
                       },
-                      absl::Seconds(13))
+                      absl::Seconds(16))
                   .ok());
   EXPECT_EQ(sensors, (std::set<std::string>{"front", "back"}));
   ASSERT_FALSE(on_her_line.empty()) << "she was never tracked in " << frames << " track frames";
@@ -158,6 +159,20 @@ TEST(TwoLidarTest, FrontAndBackEmulatorsKeepAPersonOnOneTrackAllRoundTheRobot) {
   EXPECT_GT(longest->second.max_x, 3.0);
   EXPECT_LT(longest->second.min_x, -3.0);
   EXPECT_GT(longest->second.frames, frames * 3 / 4) << on_her_line.size() << " tracks on her line";
+  // No odometry (no motors): there is no odometry frame, and tracks asked
+  // for in it say they are on the base.
+  std::string odom_frame;
+  request.set_frame(v1::FRAME_ODOM);
+  ASSERT_TRUE(client
+                  .WatchTracks(
+                      request,
+                      [&](const v1::TrackFrame& f) {
+                        odom_frame = f.frame_id();
+                        return false;
+                      },
+                      absl::Seconds(5))
+                  .ok());
+  EXPECT_EQ(odom_frame, "base_link");
   std::filesystem::remove_all(dir);
 }
 

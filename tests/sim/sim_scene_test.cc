@@ -60,8 +60,12 @@ TEST(SimSceneTest, LidarsOfOneWorldAgreeOnWhereEveryoneIsAndWhoIsThere) {
   const auto f = front.TruthFor(1);
   const auto b = back.TruthFor(1);
   ASSERT_TRUE(f && b);
-  // The back LiDAR's rays to her are blocked, yet she is in its truth:
-  // the tracker both feed should report her.
+  // The back LiDAR's rays to her are blocked (alone in a world it sees
+  // nobody), yet she is in its truth: the tracker both feed should report her.
+  SimScene alone(std::make_shared<SharedWorld>(sc, 1), sc.lidar(), Rigid2{-0.9, 0, M_PI});
+  alone.Render(0.1, 1, 0, &ranges, &amplitudes);
+  ASSERT_TRUE(alone.TruthFor(1).has_value());
+  EXPECT_TRUE(alone.TruthFor(1)->people.empty());
   ASSERT_EQ(f->people.size(), 1u);
   ASSERT_EQ(b->people.size(), 1u);
   double fx, fy, bx, by;

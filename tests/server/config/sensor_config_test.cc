@@ -115,6 +115,11 @@ TEST(SensorConfigTest, TheRulesAcrossSensors) {
        "do not mix them"},
       {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"b\" lidar_uri: \"sim://y\" } }",
        "share one world"},
+      {"source { sensors { name: \"a b\" lidar_uri: \"sim://x\" } }", "letters, digits"},
+      {"source { sensors { name: \"a\" bag { path: \"/x.bag\" } } }", "a recording carries one LiDAR"},
+      {"source { sensors { name: \"a\" hokuyo { host: \"10.0.0.2\" } } "
+       "sensors { name: \"b\" hokuyo { host: \"10.0.0.2\" } } }",
+       "source.sensors[1].lidar_uri: the same device"},
   };
   for (const auto& c : cases) {
     auto r = Build(c.text);

@@ -83,6 +83,22 @@ TEST(TargetLockTest, AFastBearingChangeBreaksTheGate) {
   EXPECT_NE(ev[0].reason.find("bearing rate"), std::string::npos);
 }
 
+// Two LiDARs' frames a millisecond apart see the target from two
+// viewpoints: the few millimetres its track moves between them are no jump.
+TEST(TargetLockTest, FramesAMillisecondApartDoNotBreakTheBearingGate) {
+  TargetLock lock(Defaults());  // 6 rad/s
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {P(1, 1.5, 0)}, T(0), &ev).ok());
+  ev.clear();
+  for (int i = 2; i <= 40; ++i) {
+    // The front LiDAR's frame every 25 ms, the back one's 1 ms after it,
+    // 12 mm across the line of sight (8 mrad: 8 rad/s over 1 ms).
+    lock.Update(T((i / 2) * 0.025 + (i % 2) * 0.001), {P(1, 1.5, (i % 2) * 0.012)}, &ev);
+  }
+  EXPECT_TRUE(ev.empty()) << ev[0].reason;
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+}
+
 TEST(TargetLockTest, OccludedTooLongIsLostAndStaysLost) {
   TargetLock lock(Defaults());
   std::vector<LockEvent> ev;
