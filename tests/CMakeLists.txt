@@ -187,6 +187,10 @@ legd_test(tracking_test LABELS unit SOURCES
   server/tracking/people_tracker_test.cc
   server/pipeline/sensor_rig_test.cc
   LIBS legd_tracking legd_pipeline legd_model_store legd_sim_device legd_sim_scenarios legd_core)
+# The pipeline's outputs against the figures recorded before a change.
+legd_test(pipeline_golden_test LABELS data TIMEOUT 300 SOURCES
+  server/pipeline/pipeline_golden_test.cc
+  LIBS legd_pipeline legd_model_store legd_bag legd_bench_scenes legd_core)
 legd_test(eval_data_test LABELS data TIMEOUT 300 SOURCES
   drivers/bag/annotated_bag_test.cc
   LIBS legd_bag)

@@ -22,6 +22,7 @@ PublishScansReactor::PublishScansReactor(std::unique_ptr<ScanIngestInterface::Fe
 void PublishScansReactor::OnReadDone(bool ok) {
   if (!ok) {  // the client closed its side (or the call was cancelled)
     response_->set_scans_accepted(accepted_);
+    feed_.reset();
     Finish(grpc::Status::OK);
     return;
   }
@@ -31,6 +32,7 @@ void PublishScansReactor::OnReadDone(bool ok) {
   // a wall-clock step cannot make consecutive scans run back.
   const absl::Time arrival_wall = wall_->At(arrival);
   const auto refuse = [this](const absl::Status& why) {
+    feed_.reset();
     Finish(ToGrpcStatus(absl::Status(
         why.code(), absl::StrCat("scan #", accepted_, " of this call (the ", accepted_,
                                  " before it were processed): ", why.message()))));

@@ -31,7 +31,9 @@ class PublishScansReactor final : public grpc::ServerReadReactor<v1::PublishScan
   void OnDone() override { delete this; }
 
  private:
-  const std::unique_ptr<ScanIngestInterface::Feed> feed_;
+  // Closed before the call finishes, so a client that hears the end may
+  // feed again at once.
+  std::unique_ptr<ScanIngestInterface::Feed> feed_;
   const std::unique_ptr<StreamLimiter::Ticket> ticket_;  // held for the call's life
   const std::string sensor_frame_id_;
   const Clock* const clock_;

@@ -606,4 +606,33 @@ TEST_F(RpcIntegrationTest, HalfATlsConfigurationIsAConfigError) {
 }
 
 }  // namespace
+// A feeder that heard its call end may feed again at once: the feed is
+// free before the call's status goes out (before, a client that reconnected
+// at once could be refused as "another client").
+TEST_F(RpcIntegrationTest, AFeederThatHeardTheEndMayFeedAgainAtOnce) {
+  Start({"--lidar=ingest://bench", "--motors=none"});
+  auto stub = v1::Perception::NewStub(grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
+  const absl::Time t0 = absl::Now();
+  for (int i = 0; i < 30; ++i) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    v1::PublishScansResponse reply;
+    auto writer = stub->PublishScans(&ctx, &reply);
+    v1::PublishScansRequest r;
+    auto* scan = r.mutable_scan();
+    const int64_t ns = absl::ToUnixNanos(t0 + absl::Milliseconds(50 * i));
+    scan->mutable_acquisition_time()->set_seconds(ns / 1000000000);
+    scan->mutable_acquisition_time()->set_nanos(static_cast<int32_t>(ns % 1000000000));
+    scan->set_angle_min_rad(-1.5);
+    scan->set_angle_increment_rad(0.01);
+    scan->set_range_max_m(20);
+    for (int b = 0; b < 300; ++b) scan->add_ranges_m(3.0f);
+    ASSERT_TRUE(writer->Write(r));
+    writer->WritesDone();
+    const grpc::Status st = writer->Finish();
+    ASSERT_TRUE(st.ok()) << "call " << i << ": " << st.error_message();
+    EXPECT_EQ(reply.scans_accepted(), 1u);
+  }
+}
+
 }  // namespace legd
