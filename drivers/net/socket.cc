@@ -90,6 +90,16 @@ absl::StatusOr<UniqueFd> ListenTcp(const std::string& host, uint16_t port, int b
   return fd;
 }
 
+void NoDelay(int fd) {
+  const int one = 1;
+  setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+}
+
+void QuickAck(int fd) {
+  const int one = 1;
+  setsockopt(fd, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof(one));
+}
+
 absl::StatusOr<UniqueFd> ConnectTcp(const std::string& host, uint16_t port, absl::Duration timeout) {
   auto addr = ResolveIpv4(host, port);
   if (!addr.ok()) return addr.status();

@@ -39,6 +39,14 @@ std::string FormatIpv4(const sockaddr_in& addr);  // "1.2.3.4:port"
 absl::StatusOr<UniqueFd> ListenTcp(const std::string& host, uint16_t port, int backlog = 4);
 // A connected TCP socket within `timeout`, blocking afterwards, TCP_NODELAY.
 absl::StatusOr<UniqueFd> ConnectTcp(const std::string& host, uint16_t port, absl::Duration timeout);
+// Sends small writes at once (TCP_NODELAY): a sensor's packets must not wait
+// for the ACK of the ones before.
+void NoDelay(int fd);
+// Acknowledges what this socket receives at once, until its next read
+// (TCP_QUICKACK, which Linux clears as it goes: set it after every read).
+// A sender that holds small segments back for an ACK (Nagle) would
+// otherwise wait out the receiver's delayed ACK - up to 40 ms a scan.
+void QuickAck(int fd);
 // A UDP socket bound to host:port (0: any free port).
 absl::StatusOr<UniqueFd> BindUdp(const std::string& host, uint16_t port);
 // Connects a bound UDP socket to `peer`'s address with port 0, so that the

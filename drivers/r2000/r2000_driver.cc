@@ -76,6 +76,9 @@ Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& c
   // elsewhere was queued before the connect, or the filter is not in
   // place; either way it is counted, so that it shows.
   r.foreign = udp_peer && r.bytes >= 0 && from.sin_addr.s_addr != udp_peer->sin_addr.s_addr;
+  // The sensor may hold a scan's last segment back until this side ACKs
+  // (Nagle against delayed ACKs: scans 25-50 ms late on loopback).
+  if (!udp_peer && r.bytes > 0) net::QuickAck(fd);
   return r;
 }
 

@@ -131,6 +131,7 @@ void HokuyoEmulator::Loop() {
 void HokuyoEmulator::Accept() {
   const int fd = accept4(listen_fd_.get(), nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
   if (fd < 0) return;
+  net::NoDelay(fd);  // a reply goes out whole, never held for an ACK
   if (clock_.Monotonic() < down_until_) {
     net::UniqueFd refused(fd);  // rebooting: the connection closes at once
     ++stats_.refused_connections;

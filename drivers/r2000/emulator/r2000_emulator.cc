@@ -400,6 +400,8 @@ void R2000Emulator::SendTcp(Handle* h, const std::string& bytes) {
       return;
     }
     h->client_fd.reset(fd);
+    // A sensor streams each packet as it is measured, never held back.
+    net::NoDelay(fd);
   }
   if (h->pending.size() > kMaxPendingBytes) {
     ++stats_.packets_dropped;

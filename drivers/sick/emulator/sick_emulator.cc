@@ -178,6 +178,7 @@ void SickEmulator::AcceptAll() {
     if (fd < 0) return;
     net::UniqueFd owned(fd);
     if (absl::Now() < down_until_) continue;  // rebooting: closed at once
+    net::NoDelay(fd);  // a telegram goes out whole, never held for an ACK
     auto c = std::make_unique<Client>();
     c->fd = std::move(owned);
     c->framer = std::make_unique<ColaFramer>(options_.dialect);

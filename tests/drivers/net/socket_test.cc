@@ -5,6 +5,8 @@
 #include "drivers/net/socket.h"
 
 #include <arpa/inet.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <sys/socket.h>
 
 #include <string>
@@ -61,6 +63,31 @@ TEST(ConnectUdpTest, DatagramsQueuedBeforeTheConnectStillArrive) {
   ASSERT_TRUE(WaitReadable(fd->get(), absl::Milliseconds(200)).value_or(false));
   ASSERT_TRUE(ConnectUdp(fd->get(), "127.0.0.1").ok());
   EXPECT_EQ(Receive(fd->get()), std::make_pair(std::string("early"), std::string("127.0.0.2")));
+}
+
+// The emulators' accepted sockets send each packet at once: Nagle held a
+// scan's last segment for the receiver's delayed ACK (scans 25-50 ms late).
+TEST(NoDelayTest, AnAcceptedSocketSendsSmallWritesAtOnce) {
+  auto listen = ListenTcp("127.0.0.1", 0);
+  ASSERT_TRUE(listen.ok()) << listen.status();
+  auto port = LocalPort(listen->get());
+  ASSERT_TRUE(port.ok());
+  auto client = ConnectTcp("127.0.0.1", *port, absl::Seconds(1));
+  ASSERT_TRUE(client.ok()) << client.status();
+  ASSERT_TRUE(WaitReadable(listen->get(), absl::Seconds(1)).value_or(false));
+  UniqueFd accepted(accept(listen->get(), nullptr, nullptr));
+  ASSERT_TRUE(accepted.valid());
+  const auto option = [](int fd, int name) {
+    int v = 0;
+    socklen_t len = sizeof(v);
+    EXPECT_EQ(getsockopt(fd, IPPROTO_TCP, name, &v, &len), 0);
+    return v;
+  };
+  EXPECT_EQ(option(accepted.get(), TCP_NODELAY), 0) << "Linux's default: Nagle on";
+  NoDelay(accepted.get());
+  EXPECT_NE(option(accepted.get(), TCP_NODELAY), 0);
+  QuickAck(client->get());
+  EXPECT_NE(option(client->get(), TCP_QUICKACK), 0);
 }
 
 }  // namespace
