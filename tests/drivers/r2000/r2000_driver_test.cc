@@ -350,10 +350,11 @@ TEST(R2000DriverTest, ScansCompletedByOneReadShareItsArrival) {
   h.on_scan = [] { absl::SleepFor(absl::Milliseconds(30)); };  // scans come every 25 ms
   h.Start();
   ASSERT_TRUE(h.WaitForScans(30)) << h.driver->state().last_error;
-  const double rate = h.driver->state().scan_rate_hz;
+  EXPECT_TRUE(std::isfinite(h.driver->state().scan_rate_hz)) << "arrivals repeat: no division by zero";
+  // The rate is positive once two reads have brought scans (the emulator
+  // sends at once, so the first read may bring a backlog of them).
+  EXPECT_TRUE(h.WaitForState([](const auto& s) { return s.scan_rate_hz > 0 && std::isfinite(s.scan_rate_hz); }));
   h.driver->Stop();
-  EXPECT_TRUE(std::isfinite(rate));
-  EXPECT_GT(rate, 0);
   legd::MutexLock l(&h.mu);
   int shared = 0;
   for (size_t i = 1; i < h.arrivals.size(); ++i) {
