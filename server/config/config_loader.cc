@@ -31,17 +31,18 @@ absl::Status CheckServerSecurity(const v1::ServerConfig& server) {
 
 namespace {
 
-// `uri` (the short form) or the typed member of a oneof, into the typed
-// member: `field` names the URI's field in messages, `kinds` the oneof's.
+// `*uri` (the short form, `has_uri`: whether it was given) or the typed
+// member of a oneof, into the typed member; the URI is cleared once spent.
+// `field` names the URI's field in messages, `kinds` the oneof's.
 template <typename Config>
 absl::Status Resolve(const std::function<absl::Status(const std::string&, Config*)>& parse, const char* field,
-                     const char* kinds, bool typed, Config* config, std::string* uri, bool has_uri) {
+                     const char* kinds, bool typed, bool has_uri, std::string* uri, Config* config) {
   if (typed) {
     // An empty URI beside the typed form is what --print_config writes.
     if (has_uri && !uri->empty()) {
       return absl::InvalidArgumentError(absl::StrCat("give ", field, " or one typed ", kinds, ", not both"));
     }
-  } else if (absl::Status s = parse(*uri, config); !s.ok()) {
+  } else if (absl::Status s = parse(std::string(*uri), config); !s.ok()) {  // a copy: `uri` is in `config`
     return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
   }
   uri->clear();
@@ -52,25 +53,21 @@ absl::Status ResolveDevices(const DeviceUriParsers& parsers, v1::DaemonConfig* c
   if (auto st = ResolveSensors(parsers.source, config); !st.ok()) return st;
   if (parsers.source) {
     v1::SourceConfig* s = config->mutable_source();
-    std::string uri = s->lidar_uri();
     const bool has_uri = s->has_lidar_uri();
     if (auto st = Resolve(parsers.source, "source.lidar_uri", "source (sim, r2000, sick, hokuyo, bag, capture, ingest)",
-                          s->lidar_case() != v1::SourceConfig::LIDAR_NOT_SET, s, &uri, has_uri);
+                          s->lidar_case() != v1::SourceConfig::LIDAR_NOT_SET, has_uri, s->mutable_lidar_uri(), s);
         !st.ok()) {
       return st;
     }
-    s->set_lidar_uri(uri);
   }
   if (parsers.motors) {
     v1::MotorsConfig* m = config->mutable_motors();
-    std::string uri = m->uri();
     const bool has_uri = m->has_uri();
     if (auto st = Resolve(parsers.motors, "motors.uri", "driver (automatic, sim, none, roboclaw)",
-                          m->driver_case() != v1::MotorsConfig::DRIVER_NOT_SET, m, &uri, has_uri);
+                          m->driver_case() != v1::MotorsConfig::DRIVER_NOT_SET, has_uri, m->mutable_uri(), m);
         !st.ok()) {
       return st;
     }
-    m->set_uri(uri);
   }
   return absl::OkStatus();
 }
