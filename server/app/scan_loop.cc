@@ -16,26 +16,35 @@ void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
   legd::MutexLock lock(&mu_);
   const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
   const RigSensor& lidar = p_.rig->sensor(sensor);
-  ScanFrame frame = f;
   // Several LiDARs share one fixed frame: a pose one source brings (a fed
   // scan's odometry) would put its scans in a frame of its own.
-  if (!p_.rig->source_poses()) frame.sensor_pose.reset();
-  if (!frame.sensor_pose && p_.following != nullptr) {
+  std::optional<Rigid2> pose = p_.rig->source_poses() ? f.sensor_pose : std::nullopt;
+  if (!pose && p_.following != nullptr) {
     // No odometry from the source: the wheels' own, when they have encoders.
-    frame.sensor_pose = p_.following->OdometryPose(lidar.on_base);
+    pose = p_.following->OdometryPose(lidar.on_base);
   }
-  const bool odometry = frame.sensor_pose.has_value();
-  // The frame in the tracker's fixed frame.
-  frame.sensor_pose = p_.rig->FixedPose(sensor, frame.sensor_pose);
+  const bool odometry = pose.has_value();
+  // The scan's LiDAR in the tracker's fixed frame.
+  const std::optional<Rigid2> fixed = p_.rig->FixedPose(sensor, pose);
   // CLEAR MOT numbers frames: the daemon's count once several sources number their own.
-  PipelineOutput out = p_.processor->Process(frame, p_.rig->size() > 1 ? p_.processor->scans() : index);
+  PipelineOutput out = p_.processor->Process(f, fixed, p_.rig->size() > 1 ? p_.processor->scans() : index);
   const uint64_t scan_sequence = p_.processor->scans();
   // From here on the people, and the pose with them, are the reference's;
   // without odometry there is no odometry frame to give (FRAME_ODOM is then
   // each frame's own, as with one LiDAR).
-  const std::optional<Rigid2> lidar_pose = odometry ? frame.sensor_pose : std::nullopt;
-  const std::optional<Rigid2> reference_pose = p_.rig->ToReference(sensor, frame.sensor_pose, &out.people);
-  frame.sensor_pose = odometry ? reference_pose : std::nullopt;
+  const std::optional<Rigid2> lidar_pose = odometry ? fixed : std::nullopt;
+  const std::optional<Rigid2> reference_pose = p_.rig->ToReference(sensor, fixed, &out.people);
+  // The frame handed on carries the reference's pose: `f` itself when that
+  // is the pose it came with (one LiDAR, no wheel odometry added), else a
+  // copy, so the scan is not copied on every frame.
+  const ScanFrame* handed = &f;
+  ScanFrame with_pose;
+  if (p_.rig->size() > 1 || f.sensor_pose.has_value() != odometry) {
+    with_pose = f;
+    with_pose.sensor_pose = odometry ? reference_pose : std::nullopt;
+    handed = &with_pose;
+  }
+  const ScanFrame& frame = *handed;
   if (lidar.name.empty()) {
     p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out, completed);
   } else {

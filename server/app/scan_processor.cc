@@ -52,8 +52,8 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   return p;
 }
 
-PipelineOutput ScanProcessor::Process(const ScanFrame& f, size_t index) {
-  PipelineOutput out = pipeline_->Process(f.scan, f.sensor_pose);
+PipelineOutput ScanProcessor::Process(const ScanFrame& f, const std::optional<Rigid2>& pose, size_t index) {
+  PipelineOutput out = pipeline_->Process(f.scan, pose);
   segment_latency_->Observe(out.times.segment_s);
   classify_latency_->Observe(out.times.classify_s);
   track_latency_->Observe(out.times.track_s);

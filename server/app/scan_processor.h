@@ -32,7 +32,10 @@ class ScanProcessor {
                                                                metrics::Registry* metrics);
 
   // Returns the pipeline's output for whoever acts on it (following).
-  PipelineOutput Process(const ScanFrame& frame, size_t index);
+  PipelineOutput Process(const ScanFrame& frame, size_t index) { return Process(frame, frame.sensor_pose, index); }
+  // With the scan's LiDAR at `pose` in the tracker's fixed frame, in place of
+  // the frame's own.
+  PipelineOutput Process(const ScanFrame& frame, const std::optional<Rigid2>& pose, size_t index);
 
   uint64_t scans() const { return scans_.load(); }
   // Scans per second over the last 20 scans (by their acquisition times).
