@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "Eigen/Dense"
+#include "absl/container/inlined_vector.h"
 
 namespace legd::perception {
 namespace {
@@ -12,14 +13,19 @@ constexpr double kTwoPi = 6.283185307179586;
 
 double Norm(double x, double y) { return std::sqrt(x * x + y * y); }
 
-double Median(std::vector<double>* v) {
-  const size_t n = v->size();
-  auto mid = v->begin() + n / 2;
-  std::nth_element(v->begin(), mid, v->end());
+// Scratch for one cluster's coordinates; legs have tens of points, so the
+// buffer lives on the stack and no cluster allocates.
+using Scratch = absl::InlinedVector<double, 128>;
+
+template <typename It>
+double Median(It begin, It end) {
+  const size_t n = static_cast<size_t>(end - begin);
+  It mid = begin + n / 2;
+  std::nth_element(begin, mid, end);
   if (n % 2 == 1) return *mid;
   // Even count: the mean of the two middle values; the lower one is the
   // largest element left of mid after nth_element.
-  return 0.5 * (*mid + *std::max_element(v->begin(), mid));
+  return 0.5 * (*mid + *std::max_element(begin, mid));
 }
 
 // sqrt of a quantity that is >= 0 in exact arithmetic but may round below it.
@@ -31,7 +37,7 @@ double Finite(double v) { return std::isfinite(v) ? v : 0.0; }
 
 }  // namespace
 
-ClusterFeatures ComputeBasicFeatures(const PointCluster& c, const LaserScan& scan) {
+ClusterFeatures ComputeOutlineFeatures(const PointCluster& c) {
   ClusterFeatures f;
   if (c.points.empty()) return f;
   const auto& p = c.points;
@@ -41,13 +47,22 @@ ClusterFeatures ComputeBasicFeatures(const PointCluster& c, const LaserScan& sca
   for (size_t i = 0; i + 1 < n; ++i) sum_l += Norm(p[i + 1].x - p[i].x, p[i + 1].y - p[i].y);
   f.girth_m = f.boundary_length_m = sum_l;
   f.width_m = Norm(p.back().x - p.front().x, p.back().y - p.front().y);
-  std::vector<double> xs(n), ys(n);
+  return f;
+}
+
+ClusterFeatures ComputeBasicFeatures(const PointCluster& c, const LaserScan& scan) {
+  ClusterFeatures f = ComputeOutlineFeatures(c);
+  if (c.points.empty()) return f;
+  const auto& p = c.points;
+  const size_t n = p.size();
+  const double sum_l = f.girth_m;
+  Scratch xy(2 * n);  // x then y
   for (size_t i = 0; i < n; ++i) {
-    xs[i] = p[i].x;
-    ys[i] = p[i].y;
+    xy[i] = p[i].x;
+    xy[n + i] = p[i].y;
   }
-  f.median_x_m = Median(&xs);
-  f.median_y_m = Median(&ys);
+  f.median_x_m = Median(xy.begin(), xy.begin() + n);
+  f.median_y_m = Median(xy.begin() + n, xy.end());
   f.distance_m = Norm(f.median_x_m, f.median_y_m);
   f.distance_per_point_m = f.distance_m / n;
   f.mean_spacing_m = n > 1 ? sum_l / (n - 1) : 0.0;
@@ -140,14 +155,16 @@ void CompleteFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatu
     }
   }
 
+  // The n - 1 consecutive distances, once (the norm of a difference and of
+  // its negation are the same number).
+  Scratch step(n > 1 ? n - 1 : 0);
+  for (size_t i = 0; i + 1 < n; ++i) step[i] = Norm(p[i + 1].x - p[i].x, p[i + 1].y - p[i].y);
+
   // Boundary regularity over the n - 1 segments, with leg_tracker's
   // normalisation by the number of points.
   const double sum_l = f.girth_m;
   double sum_l2 = 0;
-  for (size_t i = 0; i + 1 < n; ++i) {
-    const double l = Norm(p[i + 1].x - p[i].x, p[i + 1].y - p[i].y);
-    sum_l2 += l * l;
-  }
+  for (size_t i = 0; i + 1 < n; ++i) sum_l2 += step[i] * step[i];
   f.boundary_regularity_m = n > 1 ? SafeSqrt((sum_l2 - sum_l * sum_l / n) / (n - 1)) : 0.0;
 
   // Curvature and angular difference over consecutive triples.
@@ -155,7 +172,7 @@ void CompleteFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatu
   for (size_t i = 1; i + 1 < n; ++i) {
     const double ax = p[i - 1].x - p[i].x, ay = p[i - 1].y - p[i].y;
     const double bx = p[i + 1].x - p[i].x, by = p[i + 1].y - p[i].y;
-    const double l1 = Norm(ax, ay), l2 = Norm(bx, by);
+    const double l1 = step[i - 1], l2 = step[i];
     const double l3 = Norm(p[i + 1].x - p[i - 1].x, p[i + 1].y - p[i - 1].y);
     const double area = 0.5 * std::abs(ax * by - ay * bx);
     if (l1 > 0 && l2 > 0 && l3 > 0) curv += 4 * area / (l1 * l2 * l3);

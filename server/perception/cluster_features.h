@@ -48,6 +48,10 @@ struct ClusterFeatures {
 // occlusion flags and the beam spacing).
 ClusterFeatures ComputeFeatures(const PointCluster& cluster, const LaserScan& scan);
 
+// The outline only: number of points, girth (= boundary length) and width;
+// the rest stay 0. What a cluster too wide to be a leg is reported with.
+ClusterFeatures ComputeOutlineFeatures(const PointCluster& cluster);
+
 // Only the cheap ones: girth, width, number of points, boundary length,
 // median, distance (|median|), distance per point and mean spacing; the rest
 // stay 0.

@@ -18,7 +18,7 @@ struct LegCandidate {
 
 // One scan in, classified clusters out: segment -> features -> classify.
 // Clusters wider than max_candidate_width_m (0 = no limit) get only the
-// basic features and score 0. Pure; the classifier is borrowed.
+// outline features (points, girth, width) and score 0. Pure; the classifier is borrowed.
 std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
                                             const v1::SegmentationConfig& segmentation,
                                             const LegClassifierInterface& classifier,

@@ -96,6 +96,28 @@ Eigen::ArrayXf SquaredDistances(const Eigen::MatrixXf& ref, const double* z) {
   return d2;
 }
 
+// The k-th smallest value (1-based). For the few neighbours density weights
+// use, one pass keeping the k smallest so far in order: most values are
+// refused by one comparison, where selection would move them all.
+float KthSmallest(const Eigen::ArrayXf& v, int k) {
+  constexpr int kSmallK = 16;
+  if (k > kSmallK) {
+    Eigen::ArrayXf copy = v;
+    std::nth_element(copy.data(), copy.data() + (k - 1), copy.data() + copy.size());
+    return copy(k - 1);
+  }
+  float best[kSmallK];
+  int have = 0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const float x = v(i);
+    if (have == k && !(x < best[k - 1])) continue;
+    int j = have < k ? have++ : k - 1;
+    for (; j > 0 && best[j - 1] > x; --j) best[j] = best[j - 1];
+    best[j] = x;
+  }
+  return best[k - 1];
+}
+
 }  // namespace
 
 double SvddClassifier::Distance2(const double* z) const {
@@ -116,10 +138,9 @@ double SvddClassifier::DensityWeight(const double* z) const {
   const int n = static_cast<int>(density_ref_.rows());
   const double dmax = model_.density_max_knn_distance();
   if (n == 0 || !(dmax > 0)) return 1.0;
-  Eigen::ArrayXf d2 = SquaredDistances(density_ref_, z);
+  const Eigen::ArrayXf d2 = SquaredDistances(density_ref_, z);
   const int k = std::clamp(static_cast<int>(model_.density_k()), 1, n);
-  std::nth_element(d2.data(), d2.data() + (k - 1), d2.data() + n);
-  const double dk = std::sqrt(static_cast<double>(d2(k - 1)));
+  const double dk = std::sqrt(static_cast<double>(KthSmallest(d2, k)));
   return std::clamp(1.0 - dk / dmax, 0.0, 1.0);
 }
 
