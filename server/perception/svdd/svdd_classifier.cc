@@ -129,7 +129,10 @@ double SvddClassifier::Distance2(const double* z) const {
     acc = coef_.matrix().cast<double>().dot(sv_.cast<double>() * zv);
   } else {
     const float g = static_cast<float>(model_.gamma());
-    acc = (coef_ * (-g * SquaredDistances(sv_, z)).exp()).cast<double>().sum();
+    // Evaluated in float first: a cast inside the expression would make
+    // Eigen fall back to one scalar expf per support vector.
+    const Eigen::ArrayXf terms = coef_ * (-g * SquaredDistances(sv_, z)).exp();
+    acc = terms.cast<double>().sum();
   }
   return KernelValue(kernel_, model_.gamma(), z, z, dims_) - 2.0 * acc + model_.self_term();
 }
