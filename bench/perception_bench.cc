@@ -5,18 +5,14 @@
 
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
 #include <iostream>
-#include <memory>
 #include <string>
 #include <vector>
 
+#include "bench/bench_models.h"
 #include "bench/synthetic_scan.h"
 #include "drivers/bag/bag_reader.h"
 #include "legd/v1/config.pb.h"
-#include "proto/config_rules.h"
-#include "server/model_store/model_file.h"
-#include "server/perception/leg_classifier_factory.h"
 #include "server/perception/leg_detector.h"
 #include "server/perception/scan_segmenter.h"
 
@@ -24,46 +20,20 @@ namespace {
 
 using legd::LaserScan;
 
-std::string Env(const char* name, const char* fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? v : fallback;
-}
+using legd::bench::EnvOr;
 
-legd::v1::PerceptionConfig Defaults() {
-  legd::v1::DaemonConfig c;
-  legd::MaterializeDefaults(&c);
-  return c.perception();
-}
+legd::v1::PerceptionConfig Defaults() { return legd::bench::DefaultPerception(); }
 
-struct Classifiers {
-  std::vector<std::pair<std::string, std::unique_ptr<legd::perception::LegClassifierInterface>>> all;
-};
-
-Classifiers& LoadClassifiers() {
-  static Classifiers* c = [] {
-    auto* out = new Classifiers();
-    const std::string dir = Env("LEGD_MODELS_DIR", "models");
-    for (const char* name : {"geometric", "svdd", "dwsvdd", "default"}) {
-      auto cfg = Defaults().classifier();
-      cfg.set_kind(*legd::perception::ClassifierKindFromName(name));
-      cfg.set_model_path(dir + "/" + name + ".legmodel");
-      auto clf = legd::LoadLegClassifier(cfg);
-      if (!clf.ok()) {
-        std::cerr << "legd-bench: " << clf.status().message() << "\n";
-        std::exit(1);
-      }
-      out->all.emplace_back(name, std::move(*clf));
-    }
-    return out;
-  }();
-  return *c;
+const legd::perception::LegClassifierInterface& Classifier(int index) {
+  return *legd::bench::ShippedClassifiers().at(index).second;
 }
+const std::string& ClassifierName(int index) { return legd::bench::ShippedClassifiers().at(index).first; }
 
 const std::vector<LaserScan>& LegTrackerScans() {
   static std::vector<LaserScan>* scans = [] {
     auto* out = new std::vector<LaserScan>();
     const std::string path =
-        Env("LEGD_DATA_DIR", "../shared/data") + "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
+        EnvOr("LEGD_DATA_DIR", "../shared/data") + "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
     legd::drivers::BagVisitor v;
     v.on_scan = [&](const std::string&, absl::Time, const std::string&, LaserScan s) {
       out->push_back(std::move(s));
@@ -78,7 +48,7 @@ const std::vector<LaserScan>& LegTrackerScans() {
 }
 
 void RunPerception(benchmark::State& state, const std::vector<LaserScan>& scans) {
-  const auto& clf = *LoadClassifiers().all.at(state.range(0)).second;
+  const auto& clf = Classifier(state.range(0));
   const auto seg = Defaults().segmentation();
   const double gate = Defaults().classifier().max_candidate_width_m();
   size_t i = 0, clusters = 0;
@@ -88,7 +58,7 @@ void RunPerception(benchmark::State& state, const std::vector<LaserScan>& scans)
     benchmark::DoNotOptimize(out.data());
     i = (i + 1) % scans.size();
   }
-  state.SetLabel(LoadClassifiers().all.at(state.range(0)).first);
+  state.SetLabel(ClassifierName(state.range(0)));
   state.counters["clusters_per_scan"] =
       benchmark::Counter(static_cast<double>(clusters) / state.iterations());
   state.counters["beams"] = static_cast<double>(scans[0].ranges_m.size());
@@ -139,7 +109,7 @@ void BM_Stage_Features_R2000_3600(benchmark::State& state) {
 }
 // One Classify call on a typical leg's features.
 void BM_Stage_ClassifyOne(benchmark::State& state) {
-  const auto& clf = *LoadClassifiers().all.at(state.range(0)).second;
+  const auto& clf = Classifier(state.range(0));
   legd::perception::ClusterFeatures f;
   f.num_points = 8;
   f.girth_m = 0.18;
@@ -151,7 +121,7 @@ void BM_Stage_ClassifyOne(benchmark::State& state) {
     auto s = clf.Classify(f);
     benchmark::DoNotOptimize(s);
   }
-  state.SetLabel(LoadClassifiers().all.at(state.range(0)).first);
+  state.SetLabel(ClassifierName(state.range(0)));
 }
 BENCHMARK(BM_Stage_ClassifyOne)->DenseRange(0, 3);
 BENCHMARK(BM_Stage_Segment_R2000_3600)->Unit(benchmark::kMicrosecond);

@@ -67,21 +67,24 @@ void OccupancyGrid::Integrate(double sx, double sy, const std::vector<double>& x
     hit_now[c] = true;
     if (mark_hit[k]) hit_cells.push_back(c);
   }
+  // Samples are walked in cell units from the sensor's cell position, so a
+  // step costs two multiply-adds and no division.
+  const double fx0 = (sx - origin_x_) / res_, fy0 = (sy - origin_y_) / res_;
   for (size_t k = 0; k < xs.size(); ++k) {
     const double dx = xs[k] - sx, dy = ys[k] - sy;
     const double len = std::hypot(dx, dy);
     // Free space up to one cell before the return, sampled at half a cell.
     const double reach = std::min(len - res_, max_ray_m);
     const int steps = static_cast<int>(reach / (0.5 * res_));
+    const double step_x = 0.5 * dx / len, step_y = 0.5 * dy / len;  // cells per sample
     size_t last = cells_.size();
     for (int s = 1; s <= steps; ++s) {
-      const double t = s * 0.5 * res_ / len;
-      int ix, iy;
-      if (!Cell(sx + t * dx, sy + t * dy, &ix, &iy)) break;
-      const size_t c = static_cast<size_t>(iy) * n_ + ix;
+      const double fx = fx0 + s * step_x, fy = fy0 + s * step_y;
+      if (!(fx >= 0 && fy >= 0 && fx < n_ && fy < n_)) break;
+      const size_t c = static_cast<size_t>(static_cast<int>(fy)) * n_ + static_cast<int>(fx);
       if (c == last) continue;
       last = c;
-      if (!hit_now[c]) Add(ix, iy, free_);
+      if (!hit_now[c]) Add(static_cast<int>(fx), static_cast<int>(fy), free_);
     }
   }
   std::sort(hit_cells.begin(), hit_cells.end());

@@ -1,0 +1,73 @@
+// Per-scan cost of the people tracker on a walking crowd: 10 people and 30
+// clutter objects in a room seen by a 3 600-beam 360-degree LiDAR at 20 Hz
+// (bench/synthetic_scan.h), detected by the shipped default classifier as the
+// daemon does. Only PeopleTracker::Update is timed; the sequence (20 s) is
+// detected once up front and replayed, with a fresh tracker each time round.
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "bench/bench_models.h"
+#include "bench/synthetic_scan.h"
+#include "proto/config_rules.h"
+#include "server/perception/leg_detector.h"
+#include "server/tracking/people_tracker.h"
+
+namespace {
+
+using legd::LaserScan;
+using legd::tracking::LegDetection;
+
+struct Frame {
+  LaserScan scan;
+  std::vector<LegDetection> detections;
+};
+
+// The detections of every scan, as PerceptionPipeline hands them on.
+std::vector<Frame> Detect(std::vector<LaserScan> scans) {
+  const auto perception = legd::bench::DefaultPerception();
+  const auto& classifier = *legd::bench::ShippedClassifiers().back().second;  // default
+  std::vector<Frame> frames;
+  for (auto& scan : scans) {
+    Frame f;
+    for (const auto& c : legd::perception::DetectLegClusters(scan, perception.segmentation(), classifier,
+                                                             perception.classifier().max_candidate_width_m())) {
+      LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}};
+      for (const auto& p : c.cluster.points) d.beams.push_back(p.beam);
+      f.detections.push_back(std::move(d));
+    }
+    f.scan = std::move(scan);
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+void BM_Tracker_Crowd(benchmark::State& state) {
+  const int people = static_cast<int>(state.range(0));
+  const auto frames = Detect(legd::bench::SyntheticCrowdSequence(3600, people, 30, 400, 7));
+  legd::v1::TrackerConfig tracker_config;
+  legd::MaterializeDefaults(&tracker_config);
+  auto tracker = std::make_unique<legd::tracking::PeopleTracker>(tracker_config);
+  size_t i = 0, reported = 0;
+  for (auto _ : state) {
+    if (i == frames.size()) {
+      state.PauseTiming();
+      tracker = std::make_unique<legd::tracking::PeopleTracker>(tracker_config);
+      i = 0;
+      state.ResumeTiming();
+    }
+    auto out = tracker->Update(frames[i].scan.acquisition_time, frames[i].scan, frames[i].detections, std::nullopt);
+    reported += out.size();
+    benchmark::DoNotOptimize(out.data());
+    ++i;
+  }
+  state.counters["people_reported"] = benchmark::Counter(static_cast<double>(reported) / state.iterations());
+  state.counters["detections"] = static_cast<double>(frames[frames.size() / 2].detections.size());
+}
+
+// Arg = people walking (with 30 clutter objects).
+BENCHMARK(BM_Tracker_Crowd)->Arg(0)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
