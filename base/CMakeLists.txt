@@ -7,6 +7,7 @@ add_library(legd_base STATIC
   host_port.cc
   laser_scan.cc
   null_registry.cc
+  heap_tuning.cc
   realtime_priority.cc
   source_uri.cc
   termination_signals.cc

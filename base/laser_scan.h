@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -46,5 +47,41 @@ struct ScanPoint {
 
 // Every valid return of `scan` in beam order.
 std::vector<ScanPoint> ValidPoints(const LaserScan& scan);
+
+// Calls visit(i, cos, sin) for every beam i of `scan` in order, with the
+// beam's direction. Each block of 64 beams starts from its exact angle and
+// turns by the increment beam after beam, which bounds the rounding drift far
+// below a micrometre at 30 m. The turning is a chain of dependent
+// multiplications, so four blocks turn side by side into a small buffer (the
+// same arithmetic in the same order for every beam, so the same values as
+// one block after another, in a fraction of the time).
+template <typename Visit>
+void ForEachBeamDirection(const LaserScan& scan, Visit visit) {
+  constexpr size_t kBlock = 64, kLanes = 4, kGroup = kBlock * kLanes;
+  const size_t n = scan.ranges_m.size();
+  const double cd = std::cos(scan.angle_increment_rad), sd = std::sin(scan.angle_increment_rad);
+  double dc[kGroup], ds[kGroup];
+  for (size_t group = 0; group < n; group += kGroup) {
+    const size_t lanes = std::min(kLanes, (n - group + kBlock - 1) / kBlock);
+    double c[kLanes] = {}, s[kLanes] = {};
+    for (size_t l = 0; l < lanes; ++l) {
+      const double a = scan.BeamAngle(group + l * kBlock);
+      c[l] = std::cos(a);
+      s[l] = std::sin(a);
+    }
+    // Unused lanes turn zeros, harmlessly.
+    for (size_t j = 0; j < kBlock; ++j) {
+      for (size_t l = 0; l < kLanes; ++l) {
+        dc[l * kBlock + j] = c[l];
+        ds[l * kBlock + j] = s[l];
+        const double nc = c[l] * cd - s[l] * sd;
+        s[l] = s[l] * cd + c[l] * sd;
+        c[l] = nc;
+      }
+    }
+    const size_t end = std::min(n, group + kGroup);
+    for (size_t i = group; i < end; ++i) visit(i, dc[i - group], ds[i - group]);
+  }
+}
 
 }  // namespace legd

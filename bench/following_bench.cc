@@ -50,10 +50,12 @@ void BM_Controller_FreePath(benchmark::State& state) {
 void BM_Controller_DetourSearch(benchmark::State& state) {
   const auto scan = PostAhead();
   for (auto _ : state) {
-    // From rest (a fresh controller), the second scan wants to move and
-    // finds the way blocked.
+    // From rest (a fresh controller, its first step untimed), the second
+    // scan wants to move and finds the way blocked: that step is timed.
+    state.PauseTiming();
     FollowingController c(Defaults());
     c.Update(T(0), FollowTarget{4.5, 0.0, 0.0}, scan);
+    state.ResumeTiming();
     auto s = c.Update(T(0.05), FollowTarget{4.5, 0.0, 0.0}, scan);
     // Capped by the stop zone with a target: the detour search ran, whether
     // it then steered round (kDetour) or kept the arc (kSlowDown).

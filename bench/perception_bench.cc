@@ -134,4 +134,3 @@ BENCHMARK(BM_Perception_R2000_8400)->DenseRange(0, 3)->Unit(benchmark::kMicrosec
 
 }  // namespace
 
-BENCHMARK_MAIN();

@@ -19,6 +19,7 @@
 #include "server/app/exit_codes.h"
 #include "server/app/heartbeat.h"
 #include "server/app/legd_app.h"
+#include "base/heap_tuning.h"
 #include "base/termination_signals.h"
 #include "server/common/logging.h"
 #include "server/config/config_loader.h"
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
   absl::SetFlagsUsageConfig(usage_config);
   // Before any thread exists, so every thread inherits the blocked mask.
   legd::BlockTerminationSignals();
+  legd::KeepFreedHeapMemory();
   absl::ParseCommandLine(argc, argv);
   auto log = legd::GetLogger("legd");
 

@@ -113,6 +113,7 @@ double FollowingController::SpeedCap(double free_m, double max_mps) const {
 
 NavigationField FollowingController::Field(const std::vector<MountedScan>& scans, const FollowTarget& target) const {
   std::vector<std::pair<double, double>> obstacles;
+  const double leg2 = kTargetLegRadiusM * kTargetLegRadiusM;
   for (const MountedScan& mounted : scans) {
     // Onto the base (Rigid2::Apply with its sine and cosine taken once: this
     // runs over every point of the scan).
@@ -120,7 +121,8 @@ NavigationField FollowingController::Field(const std::vector<MountedScan>& scans
     const double c = std::cos(m.yaw), s = std::sin(m.yaw);
     for (const auto& p : ValidPoints(*mounted.scan)) {
       const double x = m.x + c * p.x - s * p.y, y = m.y + s * p.x + c * p.y;
-      if (std::hypot(x - target.x_m, y - target.y_m) > kTargetLegRadiusM) obstacles.emplace_back(x, y);
+      const double dx = x - target.x_m, dy = y - target.y_m;
+      if (dx * dx + dy * dy > leg2) obstacles.emplace_back(x, y);
     }
   }
   NavigationField::Options nav;

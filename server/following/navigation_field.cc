@@ -1,6 +1,7 @@
 #include "server/following/navigation_field.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -25,17 +26,23 @@ NavigationField::NavigationField(const std::vector<std::pair<double, double>>& o
   nx_ = static_cast<int>(std::ceil((std::max(0.0, gx) + o.border_m - x0_m_) / resolution_m_));
   ny_ = static_cast<int>(std::ceil((std::max(0.0, gy) + o.border_m - y0_m_) / resolution_m_));
   const size_t cells = static_cast<size_t>(nx_) * ny_;
-  std::vector<bool> blocked(cells, false);
+  std::vector<uint8_t> blocked(cells, 0);  // bytes: faster to test than packed bits
   // Inflate by the clearance less half a cell's diagonal: a corridor the
   // footprint fits through must not be closed by the discretisation.
   const double inflate = std::max(0.0, o.clearance_m - 0.71 * resolution_m_);
   const int reach = static_cast<int>(std::ceil(inflate / resolution_m_));
+  // Squared distances throughout: this runs over every obstacle's
+  // neighbourhood and every cell, where hypot's care for overflow buys nothing.
+  const double inflate2 = inflate * inflate, goal2 = o.goal_radius_m * o.goal_radius_m;
   for (const auto& [px, py] : obstacles) {
     const int ci = Column(px), cj = Row(py);
     if (ci < -reach || cj < -reach || ci >= nx_ + reach || cj >= ny_ + reach) continue;
     for (int j = std::max(0, cj - reach); j <= std::min(ny_ - 1, cj + reach); ++j) {
       for (int i = std::max(0, ci - reach); i <= std::min(nx_ - 1, ci + reach); ++i) {
-        if (std::hypot(CentreX(i) - px, CentreY(j) - py) <= inflate) blocked[static_cast<size_t>(j) * nx_ + i] = true;
+        const size_t k = static_cast<size_t>(j) * nx_ + i;
+        // A wall's points block the same cells many times over; test each once.
+        const double dx = CentreX(i) - px, dy = CentreY(j) - py;
+        if (!blocked[k] && dx * dx + dy * dy <= inflate2) blocked[k] = 1;
       }
     }
   }
@@ -46,7 +53,8 @@ NavigationField::NavigationField(const std::vector<std::pair<double, double>>& o
   for (int j = 0; j < ny_; ++j) {
     for (int i = 0; i < nx_; ++i) {
       const int k = j * nx_ + i;
-      if (!blocked[k] && std::hypot(CentreX(i) - goal_x_m, CentreY(j) - goal_y_m) <= o.goal_radius_m) {
+      const double dx = CentreX(i) - goal_x_m, dy = CentreY(j) - goal_y_m;
+      if (!blocked[k] && dx * dx + dy * dy <= goal2) {
         distance_m_[k] = 0;
         open.push({0.f, k});
       }

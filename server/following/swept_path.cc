@@ -1,5 +1,6 @@
 #include "server/following/swept_path.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -52,42 +53,47 @@ SweptPath::SweptPath(const std::vector<MountedScan>& scans, double clearance_m, 
                      std::optional<std::pair<double, double>> ignore, double ignore_radius_m)
     : clearance_m_(clearance_m) {
   for (const MountedScan& m : scans) AddScan(*m.scan, m.on_base, lookahead_m, ignore, ignore_radius_m);
+  std::sort(points_.begin(), points_.end(), [](const Point& a, const Point& b) { return a.norm < b.norm; });
 }
 
 void SweptPath::AddScan(const LaserScan& scan, const Rigid2& sensor_on_base, double lookahead_m,
                         const std::optional<std::pair<double, double>>& ignore, double ignore_radius_m) {
   const double clearance_m = clearance_m_;
-  const size_t n = scan.ranges_m.size();
   const double reach_m = lookahead_m + clearance_m;
   // No point beyond this range from the LiDAR comes within reach of the base.
   const double max_range_m = reach_m + std::hypot(sensor_on_base.x, sensor_on_base.y);
-  for (size_t i = 0; i < n; ++i) {
-    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
-    // The beam's direction on the base. Any beam within 30° of the base's
-    // straight back counts as seeing behind, with a return or without (no
-    // return: nothing there).
-    const double base_a = a + sensor_on_base.yaw;
-    if (std::cos(base_a) < -0.866) sees_behind_ = true;
+  // The beam's direction on the base: its direction in the scan turned by
+  // the mounting yaw.
+  const double cy = std::cos(sensor_on_base.yaw), sy = std::sin(sensor_on_base.yaw);
+  ForEachBeamDirection(scan, [&](size_t i, double sc, double ss) {
+    const double ux = cy * sc - sy * ss, uy = sy * sc + cy * ss;
+    // Any beam within 30° of the base's straight back counts as seeing
+    // behind, with a return or without (no return: nothing there).
+    if (ux < -0.866) sees_behind_ = true;
     const float r = scan.ranges_m[i];
     // +inf: no return within range, free. NaN (a lost packet, an error
     // point) or below the minimum range (too close to tell): unknown, so
     // something may stand right at the footprint's edge along that beam.
     const bool unknown = std::isnan(r) || r < scan.range_min_m;
-    if (!unknown && (!std::isfinite(r) || r > max_range_m)) continue;
-    const double ux = std::cos(base_a), uy = std::sin(base_a);
+    if (!unknown && (!std::isfinite(r) || r > max_range_m)) return;
     const double d = unknown ? ExitDistance(sensor_on_base.x, sensor_on_base.y, ux, uy, clearance_m) : r;
     const double x = sensor_on_base.x + d * ux, y = sensor_on_base.y + d * uy;
-    if (x * x + y * y > reach_m * reach_m) continue;
-    if (ignore && std::hypot(x - ignore->first, y - ignore->second) < ignore_radius_m) continue;
-    points_.emplace_back(x, y);
-  }
+    if (x * x + y * y > reach_m * reach_m) return;
+    if (ignore && std::hypot(x - ignore->first, y - ignore->second) < ignore_radius_m) return;
+    points_.push_back({x, y, std::sqrt(x * x + y * y)});
+  });
 }
 
 double SweptPath::FreeLength(double curvature_per_m, bool forward, double heading_rad) const {
   double free = kInf;
   const double c = std::cos(heading_rad), s = std::sin(heading_rad);
-  for (auto [px, py] : points_) {
-    double x = c * px + s * py, y = -s * px + c * py;
+  for (const Point& p : points_) {
+    // The centre travels at least as far as it gets from the origin, and
+    // touches p only within the clearance of it: no point farther than
+    // free + clearance can shorten the free length, nor can any after it
+    // (nearest first). The slack keeps rounding on the safe side.
+    if (p.norm - clearance_m_ > free + 1e-9) break;
+    double x = c * p.x + s * p.y, y = -s * p.x + c * p.y;
     // Driving backwards is driving forwards in the mirrored frame with the
     // same path curvature.
     if (!forward) x = -x;

@@ -56,8 +56,12 @@ class SweptPath {
   void AddScan(const LaserScan& scan, const Rigid2& sensor_on_base, double lookahead_m,
                const std::optional<std::pair<double, double>>& ignore, double ignore_radius_m);
 
+  struct Point {
+    double x, y;
+    double norm;  // distance from the base origin
+  };
   double clearance_m_;
-  std::vector<std::pair<double, double>> points_;
+  std::vector<Point> points_;  // nearest first
   bool sees_behind_ = false;
 };
 
