@@ -16,11 +16,15 @@ namespace legd::metrics {
 using Labels = std::map<std::string, std::string>;
 
 // Buckets of legd_stage_latency_seconds: 10 us to 100 ms, the range between a
-// fast stage on a small scan and a scan period.
-inline const std::vector<double> kStageLatencyBuckets = {1e-5, 2.5e-5, 5e-5, 1e-4, 2.5e-4, 5e-4,
-                                                         1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2, 1e-1};
-// Buckets of end-to-end latencies (scan to subscribers): 100 us to 1 s.
-inline const std::vector<double> kEndToEndLatencyBuckets = {1e-4, 2.5e-4, 5e-4, 1e-3, 2.5e-3, 5e-3,
+// fast stage on a small scan and a scan period, finest where the stages of a
+// 3 600-beam scan lie (tens to hundreds of microseconds).
+inline const std::vector<double> kStageLatencyBuckets = {1e-5, 2.5e-5, 5e-5, 7.5e-5, 1e-4, 1.5e-4, 2e-4,
+                                                         3e-4, 5e-4, 7.5e-4, 1e-3, 2.5e-3, 5e-3, 1e-2,
+                                                         2.5e-2, 1e-1};
+// Buckets of end-to-end latencies (scan to subscribers): 100 us to 1 s,
+// finest below 5 ms, where a daemon keeping up with its LiDAR is.
+inline const std::vector<double> kEndToEndLatencyBuckets = {1e-4, 2e-4, 3e-4, 5e-4, 7.5e-4, 1e-3, 1.25e-3,
+                                                            1.5e-3, 2e-3, 2.5e-3, 3e-3, 4e-3, 5e-3, 7.5e-3,
                                                             1e-2, 2.5e-2, 5e-2, 0.1, 0.25, 0.5, 1};
 
 class Counter {

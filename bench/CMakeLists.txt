@@ -14,8 +14,20 @@ target_link_libraries(legd-stream-staleness PRIVATE legd_rpc absl::flags absl::f
 
 # The motion loop's period and e-stop to zero on the wire with hundreds of
 # subscribers (docs/reliability.md): a real legd on the emulators.
+add_library(legd_daemon_probe STATIC daemon_probe.cc)
+target_include_directories(legd_daemon_probe PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_daemon_probe PUBLIC legd_client legd_testing PRIVATE nlohmann_json::nlohmann_json
+  legd_warnings)
+
 add_executable(legd-motion-load motion_under_load.cc)
-target_link_libraries(legd-motion-load PRIVATE legd_client legd_roboclaw_emulator legd_r2000_emulator
+target_link_libraries(legd-motion-load PRIVATE legd_daemon_probe legd_client legd_roboclaw_emulator legd_r2000_emulator
   legd_sim_device legd_sim_scenarios legd_testing nlohmann_json::nlohmann_json absl::flags absl::flags_parse
   legd_warnings)
 add_dependencies(legd-motion-load legd)
+
+# The daemon end to end under subscriber load (docs/performance.md): a real
+# legd on the R2000 emulator, N subscribers on every stream and the live view.
+add_executable(legd-load daemon_load.cc)
+target_link_libraries(legd-load PRIVATE legd_daemon_probe legd_client legd_r2000_emulator legd_sim_device
+  legd_sim_scenarios legd_testing absl::flags absl::flags_parse legd_warnings)
+add_dependencies(legd-load legd)

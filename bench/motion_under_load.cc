@@ -34,6 +34,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "bench/daemon_probe.h"
 #include "client/legd_client.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
@@ -58,75 +59,10 @@ ABSL_FLAG(bool, no_motors, false,
 namespace legd {
 namespace {
 
-// The q-quantile of a Prometheus histogram family `name` from two scrapes
-// (the run's counts only), linearly interpolated within the bucket.
-double HistogramQuantile(const std::map<std::string, double>& before, const std::map<std::string, double>& after,
-                         const std::string& name, double q) {
-  std::vector<std::pair<double, double>> buckets;  // (upper bound, cumulative count)
-  for (const auto& [key, v] : after) {
-    const std::string prefix = name + "_bucket{le=\"";
-    if (key.rfind(prefix, 0) != 0) continue;
-    const std::string le = key.substr(prefix.size(), key.size() - prefix.size() - 2);
-    double bound = std::numeric_limits<double>::infinity();
-    if (le != "+Inf" && !absl::SimpleAtod(le, &bound)) continue;
-    const auto b = before.find(key);
-    buckets.emplace_back(bound, v - (b == before.end() ? 0 : b->second));
-  }
-  std::sort(buckets.begin(), buckets.end());
-  if (buckets.empty() || buckets.back().second <= 0) return NAN;
-  const double rank = q * buckets.back().second;
-  double lo = 0, below = 0;
-  for (const auto& [bound, count] : buckets) {
-    if (count >= rank) {
-      if (std::isinf(bound)) return lo;
-      return lo + (bound - lo) * (count > below ? (rank - below) / (count - below) : 0);
-    }
-    lo = bound;
-    below = count;
-  }
-  return lo;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
-}
-
-// The live view's address, from the daemon's status ("http://HOST:PORT/").
-std::string WebAddress(client::LegdClient* c) {
-  auto status = c->GetStatus();
-  if (!status.ok()) return "";
-  for (const auto& comp : status->components()) {
-    if (comp.name() == "web") return std::string(absl::StripSuffix(absl::StripPrefix(comp.detail(), "http://"), "/"));
-  }
-  return "";
-}
-
-// Opens the live view as its page does (the page's secret, a stream
-// ticket, the WebSocket) and reads frames on a thread until `stop`.
-std::thread OpenLiveView(const std::string& address, const std::atomic<bool>* stop, std::atomic<uint64_t>* frames) {
-  return std::thread([address, stop, frames] {
-    const std::string base = "http://" + address;
-    auto page = testing::HttpRequest("GET", base + "/");
-    const std::string marker = "<meta name=\"legd-csrf\" content=\"";
-    const size_t at = page.ok() ? page->body.find(marker) : std::string::npos;
-    if (at == std::string::npos) return (void)std::fprintf(stderr, "live view: no page\n");
-    const std::string secret = page->body.substr(at + marker.size(), 64);
-    auto ticket = testing::HttpRequest(
-        "POST", base + "/api/stream-ticket",
-        {"Host: " + address, "Origin: " + base, "X-Legd-Request: 1", "X-Legd-Csrf: " + secret}, "{}");
-    if (!ticket.ok() || ticket->status != 200) return (void)std::fprintf(stderr, "live view: no ticket\n");
-    const std::string port = address.substr(address.rfind(':') + 1);
-    auto ws = testing::WebSocketClient::Connect("127.0.0.1", static_cast<uint16_t>(std::stoi(port)),
-                                                "/ws?ticket=" + nlohmann::json::parse(ticket->body).value("ticket", ""),
-                                                "http://127.0.0.1");
-    if (!ws.ok()) return (void)std::fprintf(stderr, "live view: %s\n", std::string(ws.status().message()).c_str());
-    while (!*stop && !(*ws)->closed()) {
-      if ((*ws)->Next(absl::Milliseconds(200))) ++*frames;
-    }
-  });
-}
+using bench::HistogramQuantile;
+using bench::OpenLiveView;
+using bench::Quantile;
+using bench::WebAddress;
 
 bool Moving(const roboclaw::RoboClawEmulator& m) {
   const auto w = m.wheels();
@@ -222,11 +158,7 @@ int RunOnce(int subscribers) {
     ++made;
   }
   auto after = testing::ScrapeMetrics((*daemon)->metrics_address());
-  stop = true;
-  for (auto& t : clients) t.join();
-  (*daemon)->process().Signal(SIGTERM);
-  (*daemon)->process().Wait(absl::Seconds(5));
-  std::filesystem::remove_all(dir);
+  bench::EndRun(&stop, &clients, daemon->get(), dir);
   if (!before.ok() || !after.ok()) return std::fprintf(stderr, "metrics scrape failed\n"), 1;
   const std::string loop = "legd_motion_loop_period_seconds";
   std::printf("%4d subscribers: %8llu frames, live view %llu frames | loop period p50 %.2f ms p99 %.2f ms | e-stop to zero on the wire "
@@ -245,14 +177,5 @@ int RunOnce(int subscribers) {
 
 int main(int argc, char** argv) {
   absl::ParseCommandLine(argc, argv);
-  int rc = 0;
-  for (const std::string& n : absl::GetFlag(FLAGS_subscribers)) {
-    int subscribers;
-    if (!absl::SimpleAtoi(n, &subscribers) || subscribers < 0) {
-      std::fprintf(stderr, "--subscribers: '%s' is not a count\n", n.c_str());
-      return 2;
-    }
-    rc |= legd::RunOnce(subscribers);
-  }
-  return rc;
+  return legd::bench::RunForEachCount(absl::GetFlag(FLAGS_subscribers), legd::RunOnce);
 }

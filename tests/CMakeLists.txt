@@ -41,6 +41,9 @@ function(legd_test name)
     LABELS "${T_LABELS}")
 endfunction()
 
+legd_test(daemon_probe_test LABELS unit SOURCES
+  bench/daemon_probe_test.cc
+  LIBS legd_daemon_probe)
 legd_test(config_test LABELS unit SOURCES
   server/config/config_loader_test.cc
   server/config/sensor_config_test.cc

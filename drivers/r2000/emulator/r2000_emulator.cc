@@ -500,6 +500,7 @@ void R2000Emulator::ServeScan() {
       }
     }
   }
+  if (options_.on_scan_sent) options_.on_scan_sent(number, absl::Now());
 }
 
 void R2000Emulator::ScanLoop() {

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <map>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -61,6 +62,10 @@ class R2000Emulator {
     std::shared_ptr<ScanSceneInterface> scene;  // null: StaticScene
     uint32_t seed = 1;
     absl::Duration reboot_time = absl::Seconds(2);  // reboot_device takes this long
+    // Called with each scan's number once its last packet is sent (on the
+    // emulator's thread, under its lock: keep it short). For load tools
+    // that time a scan from the moment the sensor finished sending it.
+    std::function<void(uint16_t scan_number, absl::Time sent)> on_scan_sent;
   };
   struct Reply {
     int http_status = 200;
