@@ -80,6 +80,25 @@ void BM_Perception_R2000_8400(benchmark::State& state) {
   RunPerception(state, scans);
 }
 
+// Growth with the beam count: the default detector on the synthetic room at
+// Arg beams (docs/performance-growth.png).
+void BM_Perception_Beams(benchmark::State& state) {
+  std::vector<LaserScan> scans;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    scans.push_back(legd::bench::SyntheticR2000Scan(static_cast<int>(state.range(0)), seed));
+  }
+  const auto& clf = Classifier(3);
+  const auto seg = Defaults().segmentation();
+  const double gate = Defaults().classifier().max_candidate_width_m();
+  size_t i = 0;
+  for (auto _ : state) {
+    auto out = legd::perception::DetectLegClusters(scans[i], seg, clf, gate);
+    benchmark::DoNotOptimize(out.data());
+    i = (i + 1) % scans.size();
+  }
+  state.counters["beams"] = static_cast<double>(state.range(0));
+}
+
 // Stage by stage on the synthetic 3600-beam scans: where the time goes.
 void BM_Stage_Segment_R2000_3600(benchmark::State& state) {
   static const auto scans = Synthetic(3600);
@@ -131,6 +150,8 @@ BENCHMARK(BM_Stage_Features_R2000_3600)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Perception_LegTracker768)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Perception_R2000_3600)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Perception_R2000_8400)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Perception_Beams)->Arg(768)->Arg(1440)->Arg(3600)->Arg(8400)->Arg(16800)->Arg(25200)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -25,19 +25,25 @@ struct Frame {
   std::vector<LegDetection> detections;
 };
 
-// The detections of every scan, as PerceptionPipeline hands them on.
-std::vector<Frame> Detect(std::vector<LaserScan> scans) {
-  const auto perception = legd::bench::DefaultPerception();
+// A scan's detections, as PerceptionPipeline hands them on.
+std::vector<LegDetection> DetectionsOf(const LaserScan& scan) {
+  static const auto perception = legd::bench::DefaultPerception();
   const auto& classifier = *legd::bench::ShippedClassifiers().back().second;  // default
+  std::vector<LegDetection> out;
+  for (const auto& c : legd::perception::DetectLegClusters(scan, perception.segmentation(), classifier,
+                                                           perception.classifier().max_candidate_width_m())) {
+    LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}};
+    for (const auto& p : c.cluster.points) d.beams.push_back(p.beam);
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+std::vector<Frame> Detect(std::vector<LaserScan> scans) {
   std::vector<Frame> frames;
   for (auto& scan : scans) {
     Frame f;
-    for (const auto& c : legd::perception::DetectLegClusters(scan, perception.segmentation(), classifier,
-                                                             perception.classifier().max_candidate_width_m())) {
-      LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}};
-      for (const auto& p : c.cluster.points) d.beams.push_back(p.beam);
-      f.detections.push_back(std::move(d));
-    }
+    f.detections = DetectionsOf(scan);
     f.scan = std::move(scan);
     frames.push_back(std::move(f));
   }
@@ -67,7 +73,30 @@ void BM_Tracker_Crowd(benchmark::State& state) {
   state.counters["detections"] = static_cast<double>(frames[frames.size() / 2].detections.size());
 }
 
+// Growth with the people in view: detection and tracking of each scan of
+// the crowd at Arg people (docs/performance-growth.png).
+void BM_Pipeline_People(benchmark::State& state) {
+  const auto scans = legd::bench::SyntheticCrowdSequence(3600, static_cast<int>(state.range(0)), 30, 200, 7);
+  legd::v1::TrackerConfig tracker_config;
+  legd::MaterializeDefaults(&tracker_config);
+  auto tracker = std::make_unique<legd::tracking::PeopleTracker>(tracker_config);
+  size_t i = 0;
+  for (auto _ : state) {
+    if (i == scans.size()) {
+      state.PauseTiming();
+      tracker = std::make_unique<legd::tracking::PeopleTracker>(tracker_config);
+      i = 0;
+      state.ResumeTiming();
+    }
+    auto out = tracker->Update(scans[i].acquisition_time, scans[i], DetectionsOf(scans[i]), std::nullopt);
+    benchmark::DoNotOptimize(out.data());
+    ++i;
+  }
+  state.counters["people"] = static_cast<double>(state.range(0));
+}
+
 // Arg = people walking (with 30 clutter objects).
 BENCHMARK(BM_Tracker_Crowd)->Arg(0)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Pipeline_People)->Arg(0)->Arg(5)->Arg(10)->Arg(20)->Arg(30)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
