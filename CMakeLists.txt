@@ -25,6 +25,16 @@ if(LEGD_SANITIZE)
   add_link_options(-fsanitize=${LEGD_SANITIZE})
 endif()
 
+# An instruction set beyond the portable x86-64 baseline, for a robot whose
+# CPU has it, e.g. x86-64-v3 (AVX2 and FMA). Empty (the default, and the
+# container image): portable. Such a build fuses multiplies and adds, so its
+# scores differ from the portable build's in the last digits and
+# pipeline_golden_test, which holds the portable build's, is not for it.
+set(LEGD_MARCH "" CACHE STRING "Target instruction set (-march=), e.g. x86-64-v3; empty: portable")
+if(LEGD_MARCH)
+  add_compile_options(-march=${LEGD_MARCH})
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
