@@ -13,7 +13,8 @@
 //  - the daemon's CPU use (per cent of one core, /proc/PID/stat over the
 //    window) and resident memory at the end;
 //  - drops: frames a subscriber missed (gaps in each stream's sequence);
-//  - the CPU the subscribers themselves used (they share the machine).
+//  - the CPU this process used (the subscribers and the emulator share the
+//    machine with the daemon).
 //
 //   legd-load [--subscribers=1,8,32,128] [--seconds=10] [--settle_seconds=3]
 //             [--scan_frequency_hz=50] [--samples_per_scan=3600] [--transport=tcp|udp]
@@ -61,6 +62,9 @@ namespace {
 
 // What every subscriber records while the window is open.
 constexpr int kStreams = 5;
+// Each stream is opened once for the whole run (it ends at the first frame
+// after the run stops).
+constexpr absl::Duration kStreamFor = absl::Minutes(10);
 constexpr const char* kStreamNames[kStreams] = {"scans", "clusters", "tracks", "lock", "setpoints"};
 
 struct Arrival {
@@ -137,9 +141,10 @@ std::thread Subscribe(int stream, const std::string& address, Recorder* rec, con
   return std::thread([stream, address, rec, stop, watch] {
     client::LegdClient c(address, absl::Seconds(5));
     Tally t;
-    uint64_t last = 0;
     while (!*stop) {
-      (void)watch(&c, [&](const Msg& m) {
+      uint64_t last = 0;  // a new stream: the frames between two are not this one's drops
+      const absl::Time opened = absl::Now();
+      const absl::Status s = watch(&c, [&](const Msg& m) {
         const absl::Time now = absl::Now();
         if constexpr (std::is_same_v<Msg, v1::Scan>) rec->ScanNumbered(m.scan_sequence(), m.scan_number());
         if (rec->measuring()) {
@@ -150,6 +155,9 @@ std::thread Subscribe(int stream, const std::string& address, Recorder* rec, con
         last = m.sequence();
         return !*stop;
       });
+      // A stream refused or broken at once (the daemon gone, a limit): do
+      // not spin.
+      if (!s.ok() && absl::Now() - opened < absl::Milliseconds(100)) absl::SleepFor(absl::Milliseconds(100));
     }
     rec->Merge(std::move(t));
   });
@@ -178,19 +186,19 @@ int RunOnce(int subscribers) {
   std::vector<std::thread> clients;
   for (int i = 0; i < subscribers; ++i) {
     clients.push_back(Subscribe<v1::Scan>(0, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchScans({}, on, absl::Seconds(2));
+      return c->WatchScans({}, on, kStreamFor);
     }));
     clients.push_back(Subscribe<v1::LegClusterFrame>(1, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchLegClusters({}, on, absl::Seconds(2));
+      return c->WatchLegClusters({}, on, kStreamFor);
     }));
     clients.push_back(Subscribe<v1::TrackFrame>(2, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchTracks({}, on, absl::Seconds(2));
+      return c->WatchTracks({}, on, kStreamFor);
     }));
     clients.push_back(Subscribe<v1::TargetLock>(3, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchTargetLock({}, on, absl::Seconds(2));
+      return c->WatchTargetLock({}, on, kStreamFor);
     }));
     clients.push_back(Subscribe<v1::VelocitySetpoint>(4, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchVelocitySetpoints({}, on, absl::Seconds(2));
+      return c->WatchVelocitySetpoints({}, on, kStreamFor);
     }));
   }
   client::LegdClient control(address, absl::Seconds(5));
@@ -225,7 +233,7 @@ int RunOnce(int subscribers) {
   std::printf(
       "%4d subscribers/stream: %7llu frames, %llu dropped | scan sent -> subscriber p50 %.2f ms p99 %.2f ms max %.2f ms "
       "(%zu frames not timed) | daemon end-to-end p50 %.2f ms p99 %.2f ms | CPU %.1f %% of a core, RSS %.0f MB "
-      "| live view %.0f frames/s | the subscribers (this process) %.0f %% of a core\n"
+      "| live view %.0f frames/s | this process (subscribers and emulator) %.0f %% of a core\n"
       "      p50/p99 ms by stream:%s\n",
       subscribers, static_cast<unsigned long long>(rec.frames()), static_cast<unsigned long long>(rec.dropped()),
       bench::Quantile(latency, 0.5), bench::Quantile(latency, 0.99), bench::Quantile(latency, 1.0), unknown,

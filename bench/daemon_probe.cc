@@ -49,7 +49,9 @@ double HistogramQuantile(const std::map<std::string, double>& before, const std:
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+  // Nearest rank: the smallest value with at least q of the samples at or below it.
+  const double rank = std::ceil(q * static_cast<double>(v.size()));
+  return v[static_cast<size_t>(std::clamp(rank - 1, 0.0, static_cast<double>(v.size() - 1)))];
 }
 
 std::string WebAddress(client::LegdClient* c) {
@@ -73,10 +75,13 @@ std::thread OpenLiveView(const std::string& address, const std::atomic<bool>* st
         "POST", base + "/api/stream-ticket",
         {"Host: " + address, "Origin: " + base, "X-Legd-Request: 1", "X-Legd-Csrf: " + secret}, "{}");
     if (!ticket.ok() || ticket->status != 200) return (void)std::fprintf(stderr, "live view: no ticket\n");
-    const std::string port = address.substr(address.rfind(':') + 1);
-    auto ws = testing::WebSocketClient::Connect("127.0.0.1", static_cast<uint16_t>(std::stoi(port)),
-                                                "/ws?ticket=" + nlohmann::json::parse(ticket->body).value("ticket", ""),
-                                                "http://127.0.0.1");
+    int port = 0;
+    const auto answer = nlohmann::json::parse(ticket->body, nullptr, /*allow_exceptions=*/false);
+    if (!absl::SimpleAtoi(address.substr(address.rfind(':') + 1), &port) || !answer.is_object()) {
+      return (void)std::fprintf(stderr, "live view: bad address or ticket\n");
+    }
+    auto ws = testing::WebSocketClient::Connect("127.0.0.1", static_cast<uint16_t>(port),
+                                                "/ws?ticket=" + answer.value("ticket", ""), "http://127.0.0.1");
     if (!ws.ok()) return (void)std::fprintf(stderr, "live view: %s\n", std::string(ws.status().message()).c_str());
     while (!*stop && !(*ws)->closed()) {
       if ((*ws)->Next(absl::Milliseconds(200))) ++*frames;

@@ -25,7 +25,8 @@ std::string WebAddress(client::LegdClient* c);
 // the WebSocket) and counts the frames it reads on a thread until `stop`.
 std::thread OpenLiveView(const std::string& address, const std::atomic<bool>* stop, std::atomic<uint64_t>* frames);
 
-// The q-quantile of samples (nearest rank); NaN when empty.
+// The q-quantile of samples (nearest rank: the smallest value with at
+// least q of them at or below it); NaN when empty.
 double Quantile(std::vector<double> v, double q);
 
 // The q-quantile of a Prometheus histogram family `name` over what it

@@ -91,8 +91,9 @@ double SweptPath::FreeLength(double curvature_per_m, bool forward, double headin
     // The centre travels at least as far as it gets from the origin, and
     // touches p only within the clearance of it: no point farther than
     // free + clearance can shorten the free length, nor can any after it
-    // (nearest first). The slack keeps rounding on the safe side.
-    if (p.norm - clearance_m_ > free + 1e-9) break;
+    // (nearest first). The slack (1 um) covers the rounding of the contact
+    // distance, which on a nearly straight arc is ~1e-7 m.
+    if (p.norm - clearance_m_ > free + 1e-6) break;
     double x = c * p.x + s * p.y, y = -s * p.x + c * p.y;
     // Driving backwards is driving forwards in the mirrored frame with the
     // same path curvature.

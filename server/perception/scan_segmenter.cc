@@ -93,10 +93,11 @@ class Clustering {
         increment_(std::abs(angle_increment_rad)),
         open_ended_(!(angle_increment_rad > 0)),
         turn_beams_(increment_ > 0 ? kTwoPi / increment_ : 0),
-        // More than a turn: beams a turn apart need not be at the scan's two
-        // ends; compare everything (no real LiDAR sends such a scan).
+        // More than a turn (a scan with both ends of the turn is one): beams
+        // a turn apart need not be at the scan's two ends; compare
+        // everything (no real LiDAR sends such a scan).
         multi_turn_(!points.empty() && turn_beams_ > 0 &&
-                    points.back().beam - points.front().beam + 1 > turn_beams_ + 0.5) {
+                    points.back().beam - points.front().beam > turn_beams_ + 0.5) {
     // W(a) >= 2, so a reaches the next beam, for any range below this.
     if (increment_ > 0 && 2 * increment_ < kTwoPi / 4) {
       next_beam_range_ = distance_m / std::sin(2 * increment_) * (1 - 1e-9);
@@ -153,11 +154,6 @@ class Clustering {
     }
   }
 
-  bool RangesApart(const Segment& s, const Segment& t) const {
-    const double reach = d_ + 1e-9;  // 1 nm: |p| against the range, rounded
-    return t.min_range - s.max_range >= reach || s.min_range - t.max_range >= reach;
-  }
-
   // Compares the points of segment si (earlier) and ti (later); `wrapped`
   // when ti's beams lie one turn before si's (the scan's seam). Only points
   // within reach of the other segment's beams and ranges are tried.
@@ -209,9 +205,10 @@ class Clustering {
         Compare(si, ti, false, components);
       }
       // The seam: segments at the end of a turn that lie within reach of this
-      // one's first beams, when the scan spans that far.
+      // one's first beams, when the scan spans that far - also those just
+      // compared forward, whose far end may reach round the turn.
       if (reach < 0 || last_beam - first_beam < turn_beams_ - reach) continue;
-      for (int wi = count - 1; wi >= ti; --wi) {
+      for (int wi = count - 1; wi > si; --wi) {
         if (points_[segments_[wi].end - 1].beam < s_first + turn_beams_ - reach) break;
         Compare(si, wi, true, components);
       }
@@ -220,6 +217,9 @@ class Clustering {
 
   Labels Assign(Components* components) {
     const int count = static_cast<int>(segments_.size());
+    // The one-way pairs between components, by the reaching one's root.
+    std::vector<std::vector<int>> reaches(count);
+    for (const OneWay& e : one_ways_) reaches[components->Find(e.from)].push_back(components->Find(e.to));
     std::vector<int> cluster_of_root(count, -1);
     Labels labels;
     std::vector<int> stack;
@@ -232,9 +232,7 @@ class Clustering {
         while (!stack.empty()) {
           const int from = stack.back();
           stack.pop_back();
-          for (const OneWay& e : one_ways_) {
-            if (components->Find(e.from) != from) continue;
-            const int to = components->Find(e.to);
+          for (const int to : reaches[from]) {
             if (cluster_of_root[to] >= 0) continue;
             cluster_of_root[to] = labels.count;
             stack.push_back(to);

@@ -14,6 +14,8 @@ namespace legd::perception {
 std::vector<PointCluster> SegmentScan(const LaserScan& scan, const v1::SegmentationConfig& config);
 
 // The two methods on already-extracted points (beam order), without filtering.
+// The points must be ValidPoints of a scan with that increment (Euclidean
+// prunes by each point's range and beam angle).
 std::vector<PointCluster> EuclideanClusters(const std::vector<ScanPoint>& points,
                                             double angle_increment_rad, double distance_m);
 std::vector<PointCluster> JumpDistanceClusters(const std::vector<ScanPoint>& points,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "gtest/gtest.h"
 
@@ -16,6 +17,10 @@ TEST(DaemonProbeTest, QuantileIsTheNearestRank) {
   EXPECT_EQ(Quantile({5, 1, 4, 2, 3}, 0.5), 3);
   EXPECT_EQ(Quantile({5, 1, 4, 2, 3}, 0.0), 1);
   EXPECT_EQ(Quantile({5, 1, 4, 2, 3}, 1.0), 5);
+  std::vector<double> hundred;
+  for (int i = 100; i >= 1; --i) hundred.push_back(i);
+  EXPECT_EQ(Quantile(hundred, 0.99), 99);  // not the maximum
+  EXPECT_EQ(Quantile(hundred, 0.5), 50);
 }
 
 TEST(DaemonProbeTest, HistogramQuantileCountsOnlyTheWindowAndInterpolates) {

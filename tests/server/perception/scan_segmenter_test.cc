@@ -212,6 +212,40 @@ TEST(ScanSegmenterTest, APointReachedOnlyOneWayJoinsTheClusterThatReachesIt) {
   EXPECT_EQ(clusters[0].points.size(), 41u);
 }
 
+TEST(ScanSegmenterTest, ALongSegmentThatStartsNearAnotherAndEndsAtTheSeamReachesItAcrossTheSeam) {
+  // Counter-clockwise, 1 degree a beam: a (beams 0-2, 1 m), s (3-5, 1.5 m),
+  // a gap, and t (7-359) a ramp from 1 m back to 1.5 m. t starts within
+  // reach of s but matches it only at its far end, across the seam: beam
+  // 359 reaches beam 3 (4 degrees at 1.5 m, 0.105 m). One cluster in
+  // leg_tracker; a shortcut that compared s and t only near their nearer
+  // ends made two.
+  LaserScan ccw = EmptyScan(360, -M_PI, 2 * M_PI / 360);
+  for (int i = 0; i <= 2; ++i) ccw.ranges_m[i] = 1.0f;
+  for (int i = 3; i <= 5; ++i) ccw.ranges_m[i] = 1.5f;
+  for (int i = 7; i < 360; ++i) ccw.ranges_m[i] = static_cast<float>(1.0 + 0.5 * (i - 7) / 352.0);
+  // Clockwise (no beam limit): beams 0-2 at 1.5 m, then a ramp 1 -> 1.5 m
+  // from beam 4 to the seam, whose last beam is 1 degree from beam 0.
+  LaserScan cw = EmptyScan(360, M_PI - 1e-9, -2 * M_PI / 360);
+  for (int i = 0; i <= 2; ++i) cw.ranges_m[i] = 1.5f;
+  for (int i = 4; i < 360; ++i) cw.ranges_m[i] = static_cast<float>(1.0 + 0.5 * (i - 4) / 355.0);
+  for (const LaserScan* s : {&ccw, &cw}) {
+    const auto points = ValidPoints(*s);
+    const auto clusters = EuclideanClusters(points, s->angle_increment_rad, 0.13);
+    EXPECT_EQ(Beams(clusters), Beams(ReferenceClusters(points, s->angle_increment_rad, 0.13), points));
+    EXPECT_EQ(clusters.size(), 1u);
+  }
+}
+
+TEST(ScanSegmenterTest, AScanWithBothEndsOfTheTurnIsSegmentedAsLegTrackerDoes) {
+  // 361 beams at 1 degree: the last beam points where the first does.
+  LaserScan s = EmptyScan(361, -M_PI, 2 * M_PI / 360);
+  AddCircle(&s, -1.5, 0.0, 0.08);  // on the seam: the first and the last beams
+  AddCircle(&s, 1.0, 0.5, 0.06);
+  const auto points = ValidPoints(s);
+  EXPECT_EQ(Beams(EuclideanClusters(points, s.angle_increment_rad, 0.13)),
+            Beams(ReferenceClusters(points, s.angle_increment_rad, 0.13), points));
+}
+
 TEST(ScanSegmenterTest, AnObjectOnTheSeamOfAFullTurnIsSplitAsLegTrackerSplitsIt) {
   // An object crossing angle pi: its points are the scan's first and last
   // beams. The first beams start a cluster whose walks end a window after
