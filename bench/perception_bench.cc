@@ -47,8 +47,10 @@ const std::vector<LaserScan>& LegTrackerScans() {
   return *scans;
 }
 
-void RunPerception(benchmark::State& state, const std::vector<LaserScan>& scans) {
-  const auto& clf = Classifier(state.range(0));
+// Detection of `scans` in turn with classifier `index` (geometric, svdd,
+// dwsvdd, default).
+void RunPerception(benchmark::State& state, const std::vector<LaserScan>& scans, int index) {
+  const auto& clf = Classifier(index);
   const auto seg = Defaults().segmentation();
   const double gate = Defaults().classifier().max_candidate_width_m();
   size_t i = 0, clusters = 0;
@@ -58,7 +60,7 @@ void RunPerception(benchmark::State& state, const std::vector<LaserScan>& scans)
     benchmark::DoNotOptimize(out.data());
     i = (i + 1) % scans.size();
   }
-  state.SetLabel(ClassifierName(state.range(0)));
+  state.SetLabel(ClassifierName(index));
   state.counters["clusters_per_scan"] =
       benchmark::Counter(static_cast<double>(clusters) / state.iterations());
   state.counters["beams"] = static_cast<double>(scans[0].ranges_m.size());
@@ -70,14 +72,14 @@ std::vector<LaserScan> Synthetic(int samples) {
   return out;
 }
 
-void BM_Perception_LegTracker768(benchmark::State& state) { RunPerception(state, LegTrackerScans()); }
+void BM_Perception_LegTracker768(benchmark::State& state) { RunPerception(state, LegTrackerScans(), state.range(0)); }
 void BM_Perception_R2000_3600(benchmark::State& state) {
   static const auto scans = Synthetic(3600);
-  RunPerception(state, scans);
+  RunPerception(state, scans, state.range(0));
 }
 void BM_Perception_R2000_8400(benchmark::State& state) {
   static const auto scans = Synthetic(8400);
-  RunPerception(state, scans);
+  RunPerception(state, scans, state.range(0));
 }
 
 // Growth with the beam count: the default detector on the synthetic room at
@@ -87,16 +89,7 @@ void BM_Perception_Beams(benchmark::State& state) {
   for (uint64_t seed = 1; seed <= 8; ++seed) {
     scans.push_back(legd::bench::SyntheticR2000Scan(static_cast<int>(state.range(0)), seed));
   }
-  const auto& clf = Classifier(3);
-  const auto seg = Defaults().segmentation();
-  const double gate = Defaults().classifier().max_candidate_width_m();
-  size_t i = 0;
-  for (auto _ : state) {
-    auto out = legd::perception::DetectLegClusters(scans[i], seg, clf, gate);
-    benchmark::DoNotOptimize(out.data());
-    i = (i + 1) % scans.size();
-  }
-  state.counters["beams"] = static_cast<double>(state.range(0));
+  RunPerception(state, scans, 3);
 }
 
 // Stage by stage on the synthetic 3600-beam scans: where the time goes.

@@ -1,10 +1,10 @@
 #include "bench/synthetic_scan.h"
 
 #include <cmath>
-
-#include "absl/time/time.h"
 #include <random>
 #include <vector>
+
+#include "absl/time/time.h"
 
 namespace legd::bench {
 namespace {

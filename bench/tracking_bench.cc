@@ -50,24 +50,42 @@ std::vector<Frame> Detect(std::vector<LaserScan> scans) {
   return frames;
 }
 
+// A tracker fed a recorded sequence over and over: back at the start, a
+// fresh tracker takes over, outside the timing.
+class ReplayedTracker {
+ public:
+  explicit ReplayedTracker(size_t frames) : frames_(frames) {
+    legd::MaterializeDefaults(&config_);
+    tracker_ = std::make_unique<legd::tracking::PeopleTracker>(config_);
+  }
+  // The index of the frame to feed next.
+  size_t Next(benchmark::State& state) {
+    if (next_ == frames_) {
+      state.PauseTiming();
+      tracker_ = std::make_unique<legd::tracking::PeopleTracker>(config_);
+      next_ = 0;
+      state.ResumeTiming();
+    }
+    return next_++;
+  }
+  legd::tracking::PeopleTracker& tracker() { return *tracker_; }
+
+ private:
+  size_t frames_, next_ = 0;
+  legd::v1::TrackerConfig config_;
+  std::unique_ptr<legd::tracking::PeopleTracker> tracker_;
+};
+
 void BM_Tracker_Crowd(benchmark::State& state) {
   const int people = static_cast<int>(state.range(0));
   const auto frames = Detect(legd::bench::SyntheticCrowdSequence(3600, people, 30, 400, 7));
-  legd::v1::TrackerConfig tracker_config;
-  legd::MaterializeDefaults(&tracker_config);
-  auto tracker = std::make_unique<legd::tracking::PeopleTracker>(tracker_config);
-  size_t i = 0, reported = 0;
+  ReplayedTracker replay(frames.size());
+  size_t reported = 0;
   for (auto _ : state) {
-    if (i == frames.size()) {
-      state.PauseTiming();
-      tracker = std::make_unique<legd::tracking::PeopleTracker>(tracker_config);
-      i = 0;
-      state.ResumeTiming();
-    }
-    auto out = tracker->Update(frames[i].scan.acquisition_time, frames[i].scan, frames[i].detections, std::nullopt);
+    const Frame& f = frames[replay.Next(state)];
+    auto out = replay.tracker().Update(f.scan.acquisition_time, f.scan, f.detections, std::nullopt);
     reported += out.size();
     benchmark::DoNotOptimize(out.data());
-    ++i;
   }
   state.counters["people_reported"] = benchmark::Counter(static_cast<double>(reported) / state.iterations());
   state.counters["detections"] = static_cast<double>(frames[frames.size() / 2].detections.size());
@@ -77,20 +95,11 @@ void BM_Tracker_Crowd(benchmark::State& state) {
 // the crowd at Arg people (docs/performance-growth.png).
 void BM_Pipeline_People(benchmark::State& state) {
   const auto scans = legd::bench::SyntheticCrowdSequence(3600, static_cast<int>(state.range(0)), 30, 200, 7);
-  legd::v1::TrackerConfig tracker_config;
-  legd::MaterializeDefaults(&tracker_config);
-  auto tracker = std::make_unique<legd::tracking::PeopleTracker>(tracker_config);
-  size_t i = 0;
+  ReplayedTracker replay(scans.size());
   for (auto _ : state) {
-    if (i == scans.size()) {
-      state.PauseTiming();
-      tracker = std::make_unique<legd::tracking::PeopleTracker>(tracker_config);
-      i = 0;
-      state.ResumeTiming();
-    }
-    auto out = tracker->Update(scans[i].acquisition_time, scans[i], DetectionsOf(scans[i]), std::nullopt);
+    const LaserScan& scan = scans[replay.Next(state)];
+    auto out = replay.tracker().Update(scan.acquisition_time, scan, DetectionsOf(scan), std::nullopt);
     benchmark::DoNotOptimize(out.data());
-    ++i;
   }
   state.counters["people"] = static_cast<double>(state.range(0));
 }

@@ -52,7 +52,13 @@ ClusterFeatures ComputeOutlineFeatures(const PointCluster& c) {
 
 ClusterFeatures ComputeBasicFeatures(const PointCluster& c, const LaserScan& scan) {
   ClusterFeatures f = ComputeOutlineFeatures(c);
-  if (c.points.empty()) return f;
+  AddBasicFeatures(c, scan, &f);
+  return f;
+}
+
+void AddBasicFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatures* out) {
+  ClusterFeatures& f = *out;
+  if (c.points.empty()) return;
   const auto& p = c.points;
   const size_t n = p.size();
   const double sum_l = f.girth_m;
@@ -68,7 +74,6 @@ ClusterFeatures ComputeBasicFeatures(const PointCluster& c, const LaserScan& sca
   f.mean_spacing_m = n > 1 ? sum_l / (n - 1) : 0.0;
   const double expected = f.distance_m * std::abs(scan.angle_increment_rad);
   f.spacing_ratio = expected > 0 ? f.mean_spacing_m / expected : 0.0;
-  return f;
 }
 
 ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {

@@ -57,6 +57,10 @@ ClusterFeatures ComputeOutlineFeatures(const PointCluster& cluster);
 // stay 0.
 ClusterFeatures ComputeBasicFeatures(const PointCluster& cluster, const LaserScan& scan);
 
+// Adds the basic ones to `features`, which must be ComputeOutlineFeatures of
+// the same cluster (so a gate on the outline computes it once).
+void AddBasicFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
+
 // Adds the rest to `features`, which must be ComputeBasicFeatures of the same
 // cluster and scan (so a gated pipeline computes the cheap part once).
 void CompleteFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);

@@ -1,21 +1,8 @@
 #include "server/perception/leg_detector.h"
 
-#include <cmath>
-
 #include "server/perception/scan_segmenter.h"
 
 namespace legd::perception {
-namespace {
-
-// The width feature alone (first to last point, the same arithmetic as
-// ComputeOutlineFeatures), to gate on before computing any other.
-double Width(const PointCluster& c) {
-  if (c.points.empty()) return 0;
-  const double dx = c.points.back().x - c.points.front().x, dy = c.points.back().y - c.points.front().y;
-  return std::sqrt(dx * dx + dy * dy);
-}
-
-}  // namespace
 
 std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
                                             const v1::SegmentationConfig& segmentation,
@@ -31,12 +18,12 @@ std::vector<LegCandidate> ClassifyClusters(std::vector<PointCluster> clusters, c
   out.reserve(clusters.size());
   for (auto& c : clusters) {
     LegCandidate cand;
-    if (max_candidate_width_m <= 0 || Width(c) <= max_candidate_width_m) {
-      cand.features = ComputeBasicFeatures(c, scan);
+    cand.features = ComputeOutlineFeatures(c);
+    if (max_candidate_width_m <= 0 || cand.features.width_m <= max_candidate_width_m) {
+      AddBasicFeatures(c, scan, &cand.features);
       CompleteFeatures(c, scan, &cand.features);
       cand.score = classifier.Classify(cand.features);
     } else {
-      cand.features = ComputeOutlineFeatures(c);
       cand.score.decision_value = -cand.features.width_m;  // ranks below every candidate
     }
     cand.cluster = std::move(c);

@@ -154,15 +154,22 @@ class Clustering {
     }
   }
 
+  // Whether no point with a range in [lo, hi] can lie within the distance of
+  // any point of t: |p - q| >= ||p| - |q||, with 1 nm for |p| against the
+  // range, rounded.
+  bool RangesApart(double lo, double hi, const Segment& t) const {
+    constexpr double kRangeSlack = 1e-9;
+    return t.min_range - hi >= d_ + kRangeSlack || lo - t.max_range >= d_ + kRangeSlack;
+  }
+
   // Compares the points of segment si (earlier) and ti (later); `wrapped`
-  // when ti's beams lie one turn before si's (the scan's seam). Only points
+  // when ti's beams lie one turn before si's (the scan's seam). `reach` is
+  // Reach of si's nearest range, a bound for all its points. Only points
   // within reach of the other segment's beams and ranges are tried.
-  void Compare(int si, int ti, bool wrapped, Components* components) {
+  void Compare(int si, int ti, double reach, bool wrapped, Components* components) {
     if (components->Find(si) == components->Find(ti)) return;
     const Segment &s = segments_[si], &t = segments_[ti];
-    constexpr double kRangeSlack = 1e-9;  // 1 nm: |p| against the range, rounded
-    if (t.min_range - s.max_range >= d_ + kRangeSlack || s.min_range - t.max_range >= d_ + kRangeSlack) return;
-    const double reach = Reach(s.min_range);  // a bound for every point of s
+    if (RangesApart(s.min_range, s.max_range, t)) return;
     const bool bounded = reach >= 0;
     const int t_first = points_[t.begin].beam, t_last = points_[t.end - 1].beam;
     bool one_way = false;
@@ -176,7 +183,7 @@ class Clustering {
     for (; pi < s.end; ++pi) {
       const ScanPoint& p = points_[pi];
       if (bounded && wrapped && p.beam + turn_beams_ - t_last > reach) break;
-      if (t.min_range - p.range >= d_ + kRangeSlack || p.range - t.max_range >= d_ + kRangeSlack) continue;
+      if (RangesApart(p.range, p.range, t)) continue;
       for (int k = 0; k < t.end - t.begin; ++k) {
         // Outward from the beam nearest p: forward on t, or backward across the seam.
         const ScanPoint& q = points_[wrapped ? t.end - 1 - k : t.begin + k];
@@ -202,7 +209,7 @@ class Clustering {
       int ti = si + 1;
       for (; ti < count; ++ti) {
         if (reach >= 0 && points_[segments_[ti].begin].beam > s_last + reach) break;
-        Compare(si, ti, false, components);
+        Compare(si, ti, reach, false, components);
       }
       // The seam: segments at the end of a turn that lie within reach of this
       // one's first beams, when the scan spans that far - also those just
@@ -210,7 +217,7 @@ class Clustering {
       if (reach < 0 || last_beam - first_beam < turn_beams_ - reach) continue;
       for (int wi = count - 1; wi > si; --wi) {
         if (points_[segments_[wi].end - 1].beam < s_first + turn_beams_ - reach) break;
-        Compare(si, wi, true, components);
+        Compare(si, wi, reach, true, components);
       }
     }
   }

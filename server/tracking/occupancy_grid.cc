@@ -81,10 +81,11 @@ void OccupancyGrid::Integrate(double sx, double sy, const std::vector<double>& x
     for (int s = 1; s <= steps; ++s) {
       const double fx = fx0 + s * step_x, fy = fy0 + s * step_y;
       if (!(fx >= 0 && fy >= 0 && fx < n_ && fy < n_)) break;
-      const size_t c = static_cast<size_t>(static_cast<int>(fy)) * n_ + static_cast<int>(fx);
+      const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+      const size_t c = static_cast<size_t>(iy) * n_ + ix;
       if (c == last) continue;
       last = c;
-      if (!hit_now[c]) Add(static_cast<int>(fx), static_cast<int>(fy), free_);
+      if (!hit_now[c]) Add(ix, iy, free_);
     }
   }
   std::sort(hit_cells.begin(), hit_cells.end());
