@@ -241,7 +241,9 @@ int RunOnce(int subscribers) {
       100 * (cpu1 - cpu0) / wall, rss / (1 << 20), static_cast<double>(view1 - view0) / wall,
       100 * (own1 - own0) / wall, by_stream.c_str());
   std::fflush(stdout);
-  return latency.empty() ? 1 : 0;
+  // With subscribers, no timed frame means the run measured nothing; with none
+  // (the daemon and the live view alone) there is nothing to time.
+  return latency.empty() && subscribers > 0 ? 1 : 0;
 }
 
 }  // namespace
