@@ -187,7 +187,9 @@ legd_test(evaluation_test LABELS conformance SOURCES
   LIBS legd_evaluation nlohmann_json::nlohmann_json)
 legd_test(tracking_test LABELS unit SOURCES
   server/tracking/hungarian_test.cc
+  server/tracking/occupancy_grid_test.cc
   server/tracking/people_tracker_test.cc
+  server/tracking/wedge_fan_raster_test.cc
   server/pipeline/sensor_rig_test.cc
   LIBS legd_tracking legd_pipeline legd_model_store legd_sim_device legd_sim_scenarios legd_core)
 # The pipeline's outputs against the figures recorded before a change.

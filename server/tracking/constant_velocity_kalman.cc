@@ -48,6 +48,11 @@ double ConstantVelocityKalman::Mahalanobis(double mx, double my, double extra) c
   return std::sqrt(std::max(0.0, v.dot(S.inverse() * v)));
 }
 
+double ConstantVelocityKalman::InnovationTrace(double extra) const {
+  const double rr = std::sqrt(r_) + extra;
+  return P_(0, 0) + P_(1, 1) + 2 * rr * rr;
+}
+
 double ConstantVelocityKalman::PositionStd() const {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(P_.topLeftCorner<2, 2>());
   return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));

@@ -17,6 +17,8 @@ class ConstantVelocityKalman {
   // Innovation covariance of a measurement with extra spread `extra_m`
   // (for gating), and the Mahalanobis distance of (mx, my) under it.
   double Mahalanobis(double mx, double my, double extra_m) const;
+  // The trace of that innovation covariance (bounds its largest eigenvalue).
+  double InnovationTrace(double extra_m) const;
 
   double x() const { return s_(0); }
   double y() const { return s_(1); }

@@ -52,45 +52,75 @@ void OccupancyGrid::Recentre(double sx, double sy) {
   origin_y_ += dy * res_;
 }
 
-void OccupancyGrid::Integrate(double sx, double sy, const std::vector<double>& xs,
-                              const std::vector<double>& ys, const std::vector<bool>& mark_hit,
-                              double max_ray_m) {
+void OccupancyGrid::Integrate(double sx, double sy, const std::vector<Return>& returns,
+                              double beam_increment_rad, double max_ray_m) {
   // Cells holding a return of this scan are not cleared by it: at a few
   // metres neighbouring rays pass within centimetres of a thin chair leg and
   // would otherwise mark its cell free every scan.
-  std::vector<size_t> hit_cells;
-  std::vector<bool> hit_now(cells_.size(), false);
-  for (size_t k = 0; k < xs.size(); ++k) {
-    int ix, iy;
-    if (!Cell(xs[k], ys[k], &ix, &iy)) continue;
-    const size_t c = static_cast<size_t>(iy) * n_ + ix;
-    hit_now[c] = true;
-    if (mark_hit[k]) hit_cells.push_back(c);
+  // Stamps mark this scan's cells without clearing a grid-sized array per
+  // scan: 2k+1 holds a return of scan k, 2k+2 also a marked one.
+  if (return_stamp_.size() != cells_.size() || scans_ >= UINT32_MAX / 2 - 1) {
+    return_stamp_.assign(cells_.size(), 0);
+    scans_ = 0;
   }
-  // Samples are walked in cell units from the sensor's cell position, so a
-  // step costs two multiply-adds and no division.
-  const double fx0 = (sx - origin_x_) / res_, fy0 = (sy - origin_y_) / res_;
-  for (size_t k = 0; k < xs.size(); ++k) {
-    const double dx = xs[k] - sx, dy = ys[k] - sy;
-    const double len = std::hypot(dx, dy);
-    // Free space up to one cell before the return, sampled at half a cell.
-    const double reach = std::min(len - res_, max_ray_m);
-    const int steps = static_cast<int>(reach / (0.5 * res_));
-    const double step_x = 0.5 * dx / len, step_y = 0.5 * dy / len;  // cells per sample
-    size_t last = cells_.size();
-    for (int s = 1; s <= steps; ++s) {
-      const double fx = fx0 + s * step_x, fy = fy0 + s * step_y;
-      if (!(fx >= 0 && fy >= 0 && fx < n_ && fy < n_)) break;
-      const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-      const size_t c = static_cast<size_t>(iy) * n_ + ix;
-      if (c == last) continue;
-      last = c;
-      if (!hit_now[c]) Add(ix, iy, free_);
+  ++scans_;
+  const uint32_t seen = 2 * scans_ - 1, marked = 2 * scans_;
+  // In cell units: the sensor, each return, and its reach point a cell short
+  // of the return (rays cleared the cells they passed up to there), within
+  // max_ray.
+  const double to_cells = 1 / res_;
+  const double fx0 = (sx - origin_x_) * to_cells, fy0 = (sy - origin_y_) * to_cells;
+  const double max_reach = max_ray_m * to_cells;
+  hit_cells_.clear();
+  fan_.resize(returns.size());
+  for (size_t k = 0; k < returns.size(); ++k) {
+    const Return& r = returns[k];
+    const double dx = (r.x - sx) * to_cells, dy = (r.y - sy) * to_cells;
+    const double fx = fx0 + dx, fy = fy0 + dy;
+    if (fx >= 0 && fy >= 0 && fx < n_ && fy < n_) {
+      const size_t c = static_cast<size_t>(fy) * n_ + static_cast<size_t>(fx);
+      if (return_stamp_[c] != marked) {
+        return_stamp_[c] = r.mark_hit ? marked : seen;
+        if (r.mark_hit) hit_cells_.push_back(c);
+      }
     }
+    const double len = std::sqrt(dx * dx + dy * dy);
+    const double scale = len > 0 ? std::clamp(len - 1, 0.0, max_reach) / len : 0.0;
+    fan_[k] = {fx0 + dx * scale, fy0 + dy * scale, r.joined};
   }
-  std::sort(hit_cells.begin(), hit_cells.end());
-  hit_cells.erase(std::unique(hit_cells.begin(), hit_cells.end()), hit_cells.end());
-  for (size_t c : hit_cells) Add(static_cast<int>(c % n_), static_cast<int>(c / n_), hit_);
+  const std::vector<float>& lowering = FreeByDistance(beam_increment_rad, max_reach);
+  const float low = static_cast<float>(-clamp_), high = static_cast<float>(clamp_);
+  raster_.Fill(fx0, fy0, fan_, n_, [&](int row, int begin, int end) {
+    const size_t base = static_cast<size_t>(row) * n_;
+    const double dy = row + 0.5 - fy0;
+    for (int ix = begin; ix < end; ++ix) {
+      if (return_stamp_[base + ix] >= seen) continue;
+      const double dx = ix + 0.5 - fx0;
+      const size_t d2 = std::min(static_cast<size_t>(dx * dx + dy * dy), lowering.size() - 1);
+      float& c = cells_[base + ix];
+      c = std::clamp(c + lowering[d2], low, high);
+    }
+  });
+  for (size_t c : hit_cells_) Add(static_cast<int>(c % n_), static_cast<int>(c / n_), hit_);
+}
+
+// Each beam crossing a cell is a look at it: at r cells from the sensor a
+// cell spans about 1 / r radians, so 1 / (r · increment) beams cross it —
+// dozens next to the sensor, one or less far away. Tabled by squared
+// distance in cells, so the fill takes no root per cell.
+const std::vector<float>& OccupancyGrid::FreeByDistance(double increment_rad, double max_reach) {
+  const double inc = std::abs(increment_rad);
+  const size_t size = static_cast<size_t>((max_reach + 2) * (max_reach + 2)) + 1;
+  if (inc == free_table_increment_ && free_table_.size() == size) return free_table_;
+  free_table_increment_ = inc;
+  free_table_.resize(size);
+  const double all_beams = inc > 0 ? 2 * M_PI / inc : 1.0;
+  for (size_t d2 = 0; d2 < size; ++d2) {
+    const double r = std::sqrt(static_cast<double>(d2) + 0.5);  // the middle of [d2, d2 + 1)
+    const double beams = inc > 0 ? std::clamp(4 / M_PI / (r * inc), 1.0, all_beams) : 1.0;
+    free_table_[d2] = static_cast<float>(free_ * beams);
+  }
+  return free_table_;
 }
 
 double OccupancyGrid::LogOdds(double x, double y) const {

@@ -16,10 +16,17 @@ struct Point2 {
   double x, y;
 };
 
-Point2 ToFixed(const Rigid2& p, double x, double y) {
-  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
-  return {p.x + c * x - s * y, p.y + s * x + c * y};
-}
+// The sensor frame → fixed frame transform of a pose, its rotation computed
+// once for all the points of a scan.
+class ToFixed {
+ public:
+  explicit ToFixed(const Rigid2& p) : p_(p), c_(std::cos(p.yaw)), s_(std::sin(p.yaw)) {}
+  Point2 operator()(double x, double y) const { return {p_.x + c_ * x - s_ * y, p_.y + s_ * x + c_ * y}; }
+
+ private:
+  Rigid2 p_;
+  double c_, s_;
+};
 
 Point2 ToSensor(const Rigid2& p, double x, double y) {
   const double c = std::cos(p.yaw), s = std::sin(p.yaw);
@@ -125,7 +132,8 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const LaserSca
 void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetection>& dets,
                                   const Rigid2& pose) {
   std::vector<Point2> fixed(dets.size());
-  for (size_t j = 0; j < dets.size(); ++j) fixed[j] = ToFixed(pose, dets[j].x, dets[j].y);
+  const ToFixed to_fixed(pose);
+  for (size_t j = 0; j < dets.size(); ++j) fixed[j] = to_fixed(dets[j].x, dets[j].y);
   const double gate = cfg_.leg_gate_mahalanobis();
   const bool person_term = cfg_.person_leg_spread_m() > 0;
   // Each leg track's person (its owner), if it has one: its prediction is
@@ -138,9 +146,21 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd cost(legs_.size(), dets.size());
+  const double spread = cfg_.leg_association_spread_m();
   for (size_t i = 0; i < legs_.size(); ++i) {
+    const ConstantVelocityKalman& kf = legs_[i]->kf;
+    // Beyond gate · sqrt(trace S) a cluster is outside the gate, whatever
+    // the direction (the largest eigenvalue is below the trace), so most
+    // pairs are rejected without the full distance; the margin covers
+    // rounding, so the gate's decisions are the full distance's.
+    const double reject_d2 = gate * gate * kf.InnovationTrace(spread) * (1 + 1e-9);
     for (size_t j = 0; j < dets.size(); ++j) {
-      const double m = legs_[i]->kf.Mahalanobis(fixed[j].x, fixed[j].y, cfg_.leg_association_spread_m());
+      const double dx = fixed[j].x - kf.x(), dy = fixed[j].y - kf.y();
+      if (dx * dx + dy * dy > reject_d2) {
+        cost(i, j) = nan;
+        continue;
+      }
+      const double m = kf.Mahalanobis(fixed[j].x, fixed[j].y, spread);
       if (m > gate) {
         cost(i, j) = nan;
         continue;
@@ -489,16 +509,27 @@ void PeopleTracker::LearnMap(const LaserScan& scan, const std::vector<LegDetecti
       if (b >= 0 && b < static_cast<int>(person_beam.size())) person_beam[b] = true;
     }
   }
-  std::vector<double> xs, ys;
-  std::vector<bool> hit;
+  // Beams past one full turn look where the first ones did; the map takes
+  // one turn, which closes onto its first beam.
+  const double inc = std::abs(scan.angle_increment_rad);
+  const int turn = inc > 0 ? static_cast<int>(std::lround(2 * M_PI / inc)) : 0;
+  const bool full_turn = turn > 0 && static_cast<int>(scan.ranges_m.size()) >= turn;
+  std::vector<OccupancyGrid::Return> returns;
+  returns.reserve(scan.ranges_m.size());
+  const ToFixed to_fixed(pose);
+  int first_beam = -1, previous_beam = -2;
   for (const auto& p : ValidPoints(scan)) {
-    const Point2 f = ToFixed(pose, p.x, p.y);
-    xs.push_back(f.x);
-    ys.push_back(f.y);
-    hit.push_back(!person_beam[p.beam]);
+    if (full_turn && p.beam >= turn) break;
+    if (first_beam < 0) first_beam = p.beam;
+    const Point2 f = to_fixed(p.x, p.y);
+    returns.push_back({f.x, f.y, !person_beam[p.beam], p.beam == previous_beam + 1});
+    previous_beam = p.beam;
+  }
+  if (full_turn && !returns.empty() && previous_beam == turn - 1 && first_beam == 0) {
+    returns.front().joined = true;
   }
   map_.Recentre(pose.x, pose.y);
-  map_.Integrate(pose.x, pose.y, xs, ys, hit, cfg_.map_max_ray_m());
+  map_.Integrate(pose.x, pose.y, returns, scan.angle_increment_rad, cfg_.map_max_ray_m());
 }
 
 std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const Rigid2& pose) const {
