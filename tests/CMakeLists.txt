@@ -186,6 +186,7 @@ legd_test(evaluation_test LABELS conformance SOURCES
   server/evaluation/clear_mot_conformance_test.cc
   LIBS legd_evaluation nlohmann_json::nlohmann_json)
 legd_test(tracking_test LABELS unit SOURCES
+  server/tracking/constant_velocity_kalman_test.cc
   server/tracking/hungarian_test.cc
   server/tracking/occupancy_grid_test.cc
   server/tracking/people_tracker_test.cc

@@ -56,71 +56,94 @@ void OccupancyGrid::Integrate(double sx, double sy, const std::vector<Return>& r
                               double beam_increment_rad, double max_ray_m) {
   // Cells holding a return of this scan are not cleared by it: at a few
   // metres neighbouring rays pass within centimetres of a thin chair leg and
-  // would otherwise mark its cell free every scan.
-  // Stamps mark this scan's cells without clearing a grid-sized array per
-  // scan: 2k+1 holds a return of scan k, 2k+2 also a marked one.
-  if (return_stamp_.size() != cells_.size() || scans_ >= UINT32_MAX / 2 - 1) {
-    return_stamp_.assign(cells_.size(), 0);
+  // would otherwise mark its cell free every scan. Stamps mark this scan's
+  // cells without clearing a grid-sized array per scan: for scan k, 4k+1 a
+  // cell the fan lowered, 4k+2 one holding a return, 4k+3 a marked one.
+  if (stamp_.size() != cells_.size() || scans_ >= UINT32_MAX / 4 - 1) {
+    stamp_.assign(cells_.size(), 0);
     scans_ = 0;
   }
   ++scans_;
-  const uint32_t seen = 2 * scans_ - 1, marked = 2 * scans_;
+  const uint32_t lowered = 4 * scans_ + 1, seen = 4 * scans_ + 2, marked = 4 * scans_ + 3;
   // In cell units: the sensor, each return, and its reach point a cell short
   // of the return (rays cleared the cells they passed up to there), within
-  // max_ray.
+  // max_ray. A return that is not finite breaks the fan there.
   const double to_cells = 1 / res_;
   const double fx0 = (sx - origin_x_) * to_cells, fy0 = (sy - origin_y_) * to_cells;
-  const double max_reach = max_ray_m * to_cells;
+  const double max_reach = std::max(0.0, max_ray_m * to_cells);
   hit_cells_.clear();
-  fan_.resize(returns.size());
-  for (size_t k = 0; k < returns.size(); ++k) {
-    const Return& r = returns[k];
+  fan_.clear();
+  bool broken = false;
+  for (const Return& r : returns) {
     const double dx = (r.x - sx) * to_cells, dy = (r.y - sy) * to_cells;
+    if (!std::isfinite(dx) || !std::isfinite(dy)) {
+      broken = true;
+      continue;
+    }
     const double fx = fx0 + dx, fy = fy0 + dy;
     if (fx >= 0 && fy >= 0 && fx < n_ && fy < n_) {
       const size_t c = static_cast<size_t>(fy) * n_ + static_cast<size_t>(fx);
-      if (return_stamp_[c] != marked) {
-        return_stamp_[c] = r.mark_hit ? marked : seen;
+      if (stamp_[c] != marked) {
+        stamp_[c] = r.mark_hit ? marked : seen;
         if (r.mark_hit) hit_cells_.push_back(c);
       }
     }
     const double len = std::sqrt(dx * dx + dy * dy);
     const double scale = len > 0 ? std::clamp(len - 1, 0.0, max_reach) / len : 0.0;
-    fan_[k] = {fx0 + dx * scale, fy0 + dy * scale, r.joined};
+    fan_.push_back({fx0 + dx * scale, fy0 + dy * scale, r.joined && !broken});
+    broken = false;
   }
-  const std::vector<float>& lowering = FreeByDistance(beam_increment_rad, max_reach);
+  if (broken && !fan_.empty()) fan_.front().joined = false;  // the turn's seam was not finite
+  const std::vector<float>& crossing = BeamsCrossingTable(max_reach);
+  const double inc = std::abs(beam_increment_rad);
+  const double per_radian = inc > 0 ? 1 / inc : 0.0, all_beams = std::max(1.0, 2 * M_PI * per_radian);
   const float low = static_cast<float>(-clamp_), high = static_cast<float>(clamp_);
-  raster_.Fill(fx0, fy0, fan_, n_, [&](int row, int begin, int end) {
-    const size_t base = static_cast<size_t>(row) * n_;
-    const double dy = row + 0.5 - fy0;
-    for (int ix = begin; ix < end; ++ix) {
-      if (return_stamp_[base + ix] >= seen) continue;
-      const double dx = ix + 0.5 - fx0;
-      const size_t d2 = std::min(static_cast<size_t>(dx * dx + dy * dy), lowering.size() - 1);
-      float& c = cells_[base + ix];
-      c = std::clamp(c + lowering[d2], low, high);
-    }
-  });
+  auto lower = [&](float* c, double beams) {
+    *c = std::clamp(*c + static_cast<float>(free_ * beams), low, high);
+  };
+  raster_.Fill(
+      fx0, fy0, fan_, n_,
+      [&](int row, int begin, int end) {
+        const size_t base = static_cast<size_t>(row) * n_;
+        const double dy = row + 0.5 - fy0;
+        for (int ix = begin; ix < end; ++ix) {
+          if (stamp_[base + ix] >= seen) continue;
+          const double dx = ix + 0.5 - fx0;
+          const double d2 = dx * dx + dy * dy;
+          const double per_inc = d2 < crossing.size() ? crossing[static_cast<size_t>(d2)]
+                                                      : kMeanWidth / std::sqrt(d2);
+          lower(&cells_[base + ix], std::clamp(per_inc * per_radian, 1.0, all_beams));
+          stamp_[base + ix] = lowered;
+        }
+      },
+      [&](int row, int begin, int end) {
+        // A lone return's ray is one beam: once for each cell it touches
+        // outside the fan (where the fan's estimate counted it already).
+        const size_t base = static_cast<size_t>(row) * n_;
+        for (int ix = begin; ix < end; ++ix) {
+          if (stamp_[base + ix] < lowered) lower(&cells_[base + ix], 1.0);
+        }
+      });
   for (size_t c : hit_cells_) Add(static_cast<int>(c % n_), static_cast<int>(c / n_), hit_);
 }
 
-// Each beam crossing a cell is a look at it: at r cells from the sensor a
-// cell spans about 1 / r radians, so 1 / (r · increment) beams cross it —
-// dozens next to the sensor, one or less far away. Tabled by squared
-// distance in cells, so the fill takes no root per cell.
-const std::vector<float>& OccupancyGrid::FreeByDistance(double increment_rad, double max_reach) {
-  const double inc = std::abs(increment_rad);
-  const size_t size = static_cast<size_t>((max_reach + 2) * (max_reach + 2)) + 1;
-  if (inc == free_table_increment_ && free_table_.size() == size) return free_table_;
-  free_table_increment_ = inc;
-  free_table_.resize(size);
-  const double all_beams = inc > 0 ? 2 * M_PI / inc : 1.0;
+// Each beam crossing a cell is a look at it. At r cells from the sensor a
+// cell spans 4/pi / r radians on average over the directions it is seen
+// from (between 1/r face-on and sqrt 2 / r across its diagonal), so about
+// 4/pi / (r · increment) beams cross it — hundreds next to an R2000, one or
+// less far away; never fewer than one nor more than a whole turn's beams.
+// The radians are tabled by squared distance in cells, so the fill takes no
+// root per cell; the table covers the rays' reach and at most 1 024 cells.
+const std::vector<float>& OccupancyGrid::BeamsCrossingTable(double max_reach) {
+  const double reach = std::min({max_reach + 2, 1.5 * n_ + 2, 1024.0});
+  const size_t size = static_cast<size_t>(reach * reach) + 1;
+  if (crossing_table_.size() == size) return crossing_table_;
+  crossing_table_.resize(size);
   for (size_t d2 = 0; d2 < size; ++d2) {
-    const double r = std::sqrt(static_cast<double>(d2) + 0.5);  // the middle of [d2, d2 + 1)
-    const double beams = inc > 0 ? std::clamp(4 / M_PI / (r * inc), 1.0, all_beams) : 1.0;
-    free_table_[d2] = static_cast<float>(free_ * beams);
+    // The middle of the bin [d2, d2 + 1).
+    crossing_table_[d2] = static_cast<float>(kMeanWidth / std::sqrt(static_cast<double>(d2) + 0.5));
   }
-  return free_table_;
+  return crossing_table_;
 }
 
 double OccupancyGrid::LogOdds(double x, double y) const {

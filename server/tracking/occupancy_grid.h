@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -27,11 +28,13 @@ class OccupancyGrid {
     bool mark_hit = true;
     bool joined = false;
   };
-  // Integrates one scan: the cells of the space seen between the sensor and
-  // the returns (up to max_ray_m, stopping a cell short of each return) lose
-  // free log-odds once for each beam that crosses them (estimated from the
-  // beam increment, at least once), then the cells of marked returns gain
-  // hit log-odds. A cell holding any return of this scan is not cleared by it.
+  // Integrates one scan: the cells the space seen between the sensor and
+  // the returns touches (up to max_ray_m and a cell short of each return)
+  // lose free log-odds once for each beam estimated to cross them — from
+  // the cell's angular width over the beam increment, at least one, and one
+  // along the ray of a lone return — then the cells of marked returns gain
+  // hit log-odds. A cell holding any return of this scan is not cleared by
+  // it. Returns that are not finite are skipped.
   void Integrate(double sensor_x, double sensor_y, const std::vector<Return>& returns,
                  double beam_increment_rad, double max_ray_m);
   // Log-odds at a point; 0 outside the grid.
@@ -41,7 +44,9 @@ class OccupancyGrid {
 
  private:
   bool Cell(double x, double y, int* ix, int* iy) const;
-  const std::vector<float>& FreeByDistance(double increment_rad, double max_reach_cells);
+  const std::vector<float>& BeamsCrossingTable(double max_reach_cells);
+  // A unit cell's mean angular width at unit distance, over directions.
+  static constexpr double kMeanWidth = 4 / M_PI;
   void Add(int ix, int iy, double v);
 
   double res_;
@@ -50,12 +55,11 @@ class OccupancyGrid {
   double origin_x_ = 0, origin_y_ = 0;  // world position of cell (0, 0)'s corner
   bool centred_ = false;
   std::vector<float> cells_;
-  // Scratch of Integrate: the scan that last put a return in each cell.
-  std::vector<uint32_t> return_stamp_;
+  // Scratch of Integrate: what the latest scan did to each cell.
+  std::vector<uint32_t> stamp_;
   uint32_t scans_ = 0;
   std::vector<size_t> hit_cells_;
-  std::vector<float> free_table_;  // free log-odds by squared distance in cells
-  double free_table_increment_ = -1;
+  std::vector<float> crossing_table_;  // radians a cell spans, by squared distance in cells
   std::vector<WedgeFanRaster::Vertex> fan_;
   WedgeFanRaster raster_;
 };

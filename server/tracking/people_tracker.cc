@@ -512,8 +512,9 @@ void PeopleTracker::LearnMap(const LaserScan& scan, const std::vector<LegDetecti
   // Beams past one full turn look where the first ones did; the map takes
   // one turn, which closes onto its first beam.
   const double inc = std::abs(scan.angle_increment_rad);
-  const int turn = inc > 0 ? static_cast<int>(std::lround(2 * M_PI / inc)) : 0;
-  const bool full_turn = turn > 0 && static_cast<int>(scan.ranges_m.size()) >= turn;
+  const int turn = inc > 1e-6 ? static_cast<int>(std::lround(2 * M_PI / inc)) : 0;
+  // (A "turn" of fewer than three beams has no wedges to close.)
+  const bool full_turn = turn >= 3 && static_cast<int>(scan.ranges_m.size()) >= turn;
   std::vector<OccupancyGrid::Return> returns;
   returns.reserve(scan.ranges_m.size());
   const ToFixed to_fixed(pose);

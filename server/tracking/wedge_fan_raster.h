@@ -9,8 +9,9 @@ namespace legd::tracking {
 
 // Rasterises the free space a range scan saw: the union of the wedges between
 // the sensor and the reach points of neighbouring beams, as runs of the grid
-// cells the wedges touch (a ray crossing a corner of a cell looked at it). A
-// cell is produced once however many beams cross it, so the cost is the area
+// cells the wedges touch (a ray crossing a corner of a cell looked at it),
+// and the rays of lone returns (neither neighbour there) apart. A cell of the
+// fan is produced once however many beams cross it, so the cost is the area
 // seen plus its outline, where tracing every ray costs beams × range (576 000
 // samples for an R2000 scan on a 0.1 m map).
 class WedgeFanRaster {
@@ -18,17 +19,20 @@ class WedgeFanRaster {
   // A reach point in grid-cell units (cell (i, j) spans [i, i+1) × [j, j+1)).
   // `joined` says its beam neighbours the previous vertex's, so the wedge
   // between them is free; for the first vertex it means the scan closes a
-  // full turn onto the last. Vertices are in beam order and span at most one
-  // turn, so the wedges do not overlap.
+  // full turn onto the last. Vertices are finite, in beam order and span at
+  // most one turn, so the wedges do not overlap.
   struct Vertex {
     double x = 0, y = 0;
     bool joined = false;
   };
 
-  // Calls span(row, begin, end) for the cells [begin, end) of `row` that the
-  // fan touches, clipped to an n × n grid; each cell at most once.
+  using SpanFn = absl::FunctionRef<void(int row, int begin, int end)>;
+
+  // Calls wedge_span(row, begin, end) for the cells [begin, end) of `row`
+  // that the wedges touch, each cell once, then ray_span for the cells each
+  // lone return's ray touches, once per ray; clipped to an n × n grid.
   void Fill(double sensor_x, double sensor_y, const std::vector<Vertex>& fan, int n,
-            absl::FunctionRef<void(int row, int begin, int end)> span);
+            SpanFn wedge_span, SpanFn ray_span);
 
  private:
   void AddEdge(double ax, double ay, double bx, double by, int n);

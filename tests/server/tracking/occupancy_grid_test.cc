@@ -1,6 +1,7 @@
 #include "server/tracking/occupancy_grid.h"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -92,6 +93,29 @@ TEST(OccupancyGridTest, MissingReturnsLeaveTheWedgeBetweenTheRaysUnknown) {
   EXPECT_EQ(grid.LogOdds(3.05, 0.05), 0.0);
   EXPECT_LT(grid.LogOdds(3.05, 2.05), 0.0) << "beside the gap";
   EXPECT_LT(grid.LogOdds(0.05, 0.05), 0.0) << "the sensor's cell, which the rays cross";
+}
+
+TEST(OccupancyGridTest, ALoneReturnsRayLowersItsCellsOnce) {
+  // A return with neither neighbour: one beam's look along its ray.
+  OccupancyGrid grid = Grid();
+  grid.Recentre(0, 0);
+  const std::vector<OccupancyGrid::Return> lone = {{5.0, 0.0, true, false}};
+  grid.Integrate(0, 0, lone, Increment(768), kMaxRay);
+  EXPECT_FLOAT_EQ(grid.LogOdds(2.05, 0.05), kFree) << "not the hundred beams of a fan there";
+  EXPECT_FLOAT_EQ(grid.LogOdds(4.85, 0.05), kFree);
+  EXPECT_EQ(grid.LogOdds(2.05, 0.25), 0.0) << "beside the ray";
+}
+
+TEST(OccupancyGridTest, AReturnThatIsNotFiniteBreaksTheFan) {
+  OccupancyGrid grid = Grid();
+  grid.Recentre(0, 0);
+  auto scan = WallScan(768, 5);
+  scan[384].x = std::numeric_limits<double>::quiet_NaN();  // straight ahead
+  for (int b = 370; b < 400; ++b) scan[b].x = b == 384 ? scan[b].x : std::numeric_limits<double>::infinity();
+  grid.Integrate(0, 0, scan, Increment(768), kMaxRay);
+  EXPECT_EQ(grid.LogOdds(3.05, 0.05), 0.0);
+  EXPECT_LT(grid.LogOdds(3.05, 2.05), 0.0);
+  EXPECT_FLOAT_EQ(grid.LogOdds(5.0, 2.0), kHit);
 }
 
 TEST(OccupancyGridTest, RecentringKeepsWhatIsWhere) {

@@ -41,16 +41,21 @@ bool TouchesCell(double ax, double ay, double bx, double by, double cx, double c
   return true;
 }
 
-// The definition: a cell is free when a wedge between the sensor and two
-// joined neighbours, or the ray to any vertex, touches it.
-Cells BruteForce(double sx, double sy, const std::vector<Vertex>& fan, int n) {
+bool Lone(const std::vector<Vertex>& fan, size_t i) {
+  return !fan[i].joined && !fan[(i + 1) % fan.size()].joined;
+}
+
+// The definition: a cell of the fan is one a wedge between the sensor and
+// two joined neighbours touches; a lone return's ray (neither neighbour
+// joined) touches its own cells.
+Cells BruteForceWedges(double sx, double sy, const std::vector<Vertex>& fan, int n) {
   Cells out;
   for (int row = 0; row < n; ++row) {
     for (int col = 0; col < n; ++col) {
       for (size_t i = 0; i < fan.size(); ++i) {
+        if (!fan[i].joined) continue;
         const Vertex& prev = fan[i == 0 ? fan.size() - 1 : i - 1];
-        const Vertex& corner = fan[i].joined ? prev : fan[i];
-        if (TouchesCell(sx, sy, corner.x, corner.y, fan[i].x, fan[i].y, col, row)) {
+        if (TouchesCell(sx, sy, prev.x, prev.y, fan[i].x, fan[i].y, col, row)) {
           out.insert({row, col});
           break;
         }
@@ -60,18 +65,46 @@ Cells BruteForce(double sx, double sy, const std::vector<Vertex>& fan, int n) {
   return out;
 }
 
-Cells Raster(WedgeFanRaster* raster, double sx, double sy, const std::vector<Vertex>& fan,
-             int n) {
-  Cells out;
-  raster->Fill(sx, sy, fan, n, [&](int row, int begin, int end) {
-    ASSERT_GE(row, 0);
-    ASSERT_LT(row, n);
-    ASSERT_GE(begin, 0);
-    ASSERT_LE(end, n);
-    for (int col = begin; col < end; ++col) {
-      EXPECT_TRUE(out.insert({row, col}).second) << "cell produced twice: " << row << "," << col;
+std::multiset<std::pair<int, int>> BruteForceRays(double sx, double sy, const std::vector<Vertex>& fan,
+                                                  int n) {
+  std::multiset<std::pair<int, int>> out;
+  for (size_t i = 0; i < fan.size(); ++i) {
+    if (!Lone(fan, i)) continue;
+    for (int row = 0; row < n; ++row) {
+      for (int col = 0; col < n; ++col) {
+        if (TouchesCell(sx, sy, fan[i].x, fan[i].y, fan[i].x, fan[i].y, col, row)) out.insert({row, col});
+      }
     }
-  });
+  }
+  return out;
+}
+
+struct Rasterised {
+  Cells wedges;
+  std::multiset<std::pair<int, int>> rays;
+};
+
+Rasterised Raster(WedgeFanRaster* raster, double sx, double sy, const std::vector<Vertex>& fan,
+                  int n) {
+  Rasterised out;
+  auto check = [n](int row, int begin, int end) {
+    EXPECT_GE(row, 0);
+    EXPECT_LT(row, n);
+    EXPECT_GE(begin, 0);
+    EXPECT_LE(end, n);
+  };
+  raster->Fill(
+      sx, sy, fan, n,
+      [&](int row, int begin, int end) {
+        check(row, begin, end);
+        for (int col = begin; col < end; ++col) {
+          EXPECT_TRUE(out.wedges.insert({row, col}).second) << "cell produced twice: " << row << "," << col;
+        }
+      },
+      [&](int row, int begin, int end) {
+        check(row, begin, end);
+        for (int col = begin; col < end; ++col) out.rays.insert({row, col});
+      });
   return out;
 }
 
@@ -100,8 +133,9 @@ TEST(WedgeFanRasterTest, TakesTheCellsTheWedgesTouchOnRandomScans) {
     const bool closes = trial % 3 == 0;
     const double span = closes ? 2 * M_PI : (0.5 + 5.5 * (trial % 7) / 6.0);
     const auto fan = RandomFan(&rng, sx, sy, 30 + trial * 7, span, closes);
-    const Cells want = BruteForce(sx, sy, fan, 60);
-    EXPECT_EQ(Raster(&raster, sx, sy, fan, 60), want) << "trial " << trial;
+    const Rasterised got = Raster(&raster, sx, sy, fan, 60);
+    EXPECT_EQ(got.wedges, BruteForceWedges(sx, sy, fan, 60)) << "trial " << trial;
+    EXPECT_EQ(got.rays, BruteForceRays(sx, sy, fan, 60)) << "trial " << trial;
   }
 }
 
@@ -113,7 +147,7 @@ TEST(WedgeFanRasterTest, AClosedTurnFillsTheDiscAroundTheSensor) {
     fan.push_back({50.2 + 20 * std::cos(a), 50.3 + 20 * std::sin(a), true});
   }
   WedgeFanRaster raster;
-  const Cells cells = Raster(&raster, 50.2, 50.3, fan, 100);
+  const Cells cells = Raster(&raster, 50.2, 50.3, fan, 100).wedges;
   // The disc and the cells its rim passes through: about pi (r + 0.5)^2.
   EXPECT_NEAR(static_cast<double>(cells.size()), M_PI * 20.5 * 20.5, 60);
   EXPECT_TRUE(cells.count({50, 50}));  // the sensor's own cell
@@ -131,7 +165,7 @@ TEST(WedgeFanRasterTest, UnjoinedNeighboursLeaveTheirWedgeButNotTheirRays) {
     }
   }
   WedgeFanRaster raster;
-  const Cells cells = Raster(&raster, 10, 10, fan, 60);
+  const Cells cells = Raster(&raster, 10, 10, fan, 60).wedges;
   auto at = [&](double deg, double r) {
     const double a = deg * M_PI / 180;
     return cells.count({static_cast<int>(10 + r * std::sin(a)), static_cast<int>(10 + r * std::cos(a))}) > 0;
@@ -142,11 +176,35 @@ TEST(WedgeFanRasterTest, UnjoinedNeighboursLeaveTheirWedgeButNotTheirRays) {
   EXPECT_FALSE(at(200, 5));
 }
 
-TEST(WedgeFanRasterTest, ALoneRayTakesTheCellsItCrosses) {
+TEST(WedgeFanRasterTest, ALoneRayTakesTheCellsItCrossesAndNoWedge) {
   WedgeFanRaster raster;
-  EXPECT_TRUE(Raster(&raster, 5, 5, {}, 10).empty());
-  const Cells ray = Raster(&raster, 5.5, 5.5, {{8.5, 5.5, false}}, 10);
-  EXPECT_EQ(ray, (Cells{{5, 5}, {5, 6}, {5, 7}, {5, 8}}));
+  const Rasterised none = Raster(&raster, 5, 5, {}, 10);
+  EXPECT_TRUE(none.wedges.empty());
+  EXPECT_TRUE(none.rays.empty());
+  const Rasterised ray = Raster(&raster, 5.5, 5.5, {{8.5, 5.7, false}}, 10);
+  EXPECT_TRUE(ray.wedges.empty());
+  EXPECT_EQ(ray.rays, (std::multiset<std::pair<int, int>>{{5, 5}, {5, 6}, {5, 7}, {5, 8}}));
+  // Two lone rays through the sensor's cell: it comes once for each.
+  const Rasterised two = Raster(&raster, 5.5, 5.5, {{8.5, 5.7, false}, {5.7, 8.5, false}}, 10);
+  EXPECT_EQ(two.rays.count({5, 5}), 2u);
+}
+
+TEST(WedgeFanRasterTest, FarAndHugeVerticesAreClipped) {
+  WedgeFanRaster raster;
+  const std::vector<Vertex> fan = {{-1e12, 3, false}, {1e12, 1e12, true}, {4, 1e15, true}};
+  const Rasterised got = Raster(&raster, 3.5, 3.5, fan, 8);
+  EXPECT_FALSE(got.wedges.empty());
+  EXPECT_TRUE(got.wedges.count({3, 3}));
+}
+
+TEST(WedgeFanRasterTest, OneRasterServesGridsOfAnySize) {
+  WedgeFanRaster raster;
+  std::mt19937 rng(5);
+  for (int n : {60, 17, 60, 3}) {
+    const auto fan = RandomFan(&rng, n / 2.0, n / 2.0, 90, 5.0, false);
+    const Rasterised got = Raster(&raster, n / 2.0, n / 2.0, fan, n);
+    EXPECT_EQ(got.wedges, BruteForceWedges(n / 2.0, n / 2.0, fan, n)) << n;
+  }
 }
 
 }  // namespace
