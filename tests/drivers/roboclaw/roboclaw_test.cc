@@ -183,17 +183,36 @@ TEST_F(RoboClawDriverTest, CommandsBothWheelsAndReadsOdometry) {
   ASSERT_TRUE(motors_->SetWheelSpeeds(0.5, -0.25).ok());
   EXPECT_EQ(emu_->wheels().target_qpps[0], *SpeedToQpps(0.5, 0.08, 2048, 30));
   EXPECT_EQ(emu_->wheels().target_qpps[1], *SpeedToQpps(-0.25, 0.08, 2048, 30));
+  // The emulator turns its wheels on the wall clock, so how far they went
+  // depends on how the machine schedules it; what the driver must get right
+  // is reading the counts the device holds at the moment of the read.
   absl::SleepFor(absl::Milliseconds(300));
+  const auto before = emu_->wheels().encoder;
   auto enc = motors_->ReadEncoders();
+  const auto after = emu_->wheels().encoder;
   ASSERT_TRUE(enc.ok()) << enc.status();
-  EXPECT_GT(CountsToMetres(enc->first, 0.08, 2048, 30), 0.05);
-  EXPECT_LT(CountsToMetres(enc->second, 0.08, 2048, 30), -0.02);
+  EXPECT_GT(after[0], 0) << "the left wheel turns forwards";
+  EXPECT_LT(after[1], 0) << "the right wheel backwards";
+  EXPECT_GE(enc->first, before[0]);
+  EXPECT_LE(enc->first, after[0]);
+  EXPECT_LE(enc->second, before[1]);
+  EXPECT_GE(enc->second, after[1]);
+  const auto origin_before = emu_->wheels().encoder;
   ASSERT_TRUE(motors_->ReadWheelTravel().ok());  // the origin
+  const auto origin_after = emu_->wheels().encoder;
   absl::SleepFor(absl::Milliseconds(200));
+  const auto end_before = emu_->wheels().encoder;
   auto travel = motors_->ReadWheelTravel();
+  const auto end_after = emu_->wheels().encoder;
   ASSERT_TRUE(travel.ok()) << travel.status();
-  EXPECT_GT(travel->left_m, 0.05);   // ~0.5 m/s for 0.2 s, after the spin-up
-  EXPECT_LT(travel->right_m, -0.02);
+  // What the device counted between the two reads, in metres.
+  auto metres = [](int64_t counts) { return CountsToMetres(counts, 0.08, 2048, 30); };
+  EXPECT_GE(travel->left_m, metres(end_before[0] - origin_after[0]) - 1e-9);
+  EXPECT_LE(travel->left_m, metres(end_after[0] - origin_before[0]) + 1e-9);
+  EXPECT_LE(travel->right_m, metres(end_before[1] - origin_after[1]) + 1e-9);
+  EXPECT_GE(travel->right_m, metres(end_after[1] - origin_before[1]) - 1e-9);
+  EXPECT_GT(travel->left_m, 0.0);
+  EXPECT_LT(travel->right_m, 0.0);
   auto v = motors_->ReadBatteryVolts();
   ASSERT_TRUE(v.ok());
   EXPECT_DOUBLE_EQ(*v, 12.1);
