@@ -26,18 +26,17 @@ grpc::ServerUnaryReactor* FollowingService::ReleaseTarget(grpc::CallbackServerCo
   return Reply(context, s);
 }
 
-grpc::ServerWriteReactor<v1::TargetLock>* FollowingService::StreamTargetLock(
-    grpc::CallbackServerContext* context, const v1::StreamTargetLockRequest* request) {
-  absl::Status valid = CheckMaxRate(request->max_rate_hz());
-  if (valid.ok()) valid = CheckFrame(request->frame());
-  return StartStream(env_, context, valid, &hub_->target_lock(),
-                     FrameTransform::Index(request->frame()), request->max_rate_hz());
+grpc::ServerWriteReactor<grpc::ByteBuffer>* FollowingService::StreamTargetLock(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
+  return StartStream<v1::StreamTargetLockRequest>(
+      env_, context, request, &hub_->target_lock(),
+      [](const v1::StreamTargetLockRequest& r) { return FramedChoice(r, FrameTransform::Index(r.frame())); });
 }
 
-grpc::ServerWriteReactor<v1::VelocitySetpoint>* FollowingService::StreamVelocitySetpoints(
-    grpc::CallbackServerContext* context, const v1::StreamVelocitySetpointsRequest* request) {
-  return StartStream(env_, context, CheckMaxRate(request->max_rate_hz()), &hub_->setpoints(), 0,
-                     request->max_rate_hz());
+grpc::ServerWriteReactor<grpc::ByteBuffer>* FollowingService::StreamVelocitySetpoints(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
+  return StartStream<v1::StreamVelocitySetpointsRequest>(env_, context, request, &hub_->setpoints(),
+                                                         RateChoice<v1::StreamVelocitySetpointsRequest>);
 }
 
 grpc::ServerUnaryReactor* FollowingService::SetFollowing(grpc::CallbackServerContext* context,

@@ -7,9 +7,14 @@
 
 namespace legd::rpc {
 
+// The callback service with its streams as raw methods: they write frames
+// their topic serialised once (call_guard.h StartStream).
+using FollowingBase = v1::Following::WithRawCallbackMethod_StreamTargetLock<
+    v1::Following::WithRawCallbackMethod_StreamVelocitySetpoints<v1::Following::CallbackService>>;
+
 // legd.v1.Following over the callback API. Control RPCs act at once and
 // answer with the resulting lock; streams are publish-hub subscribers.
-class FollowingService final : public v1::Following::CallbackService {
+class FollowingService final : public FollowingBase {
  public:
   FollowingService(LivePublisher* hub, FollowingControlInterface* control, const CallEnv& env)
       : hub_(hub), control_(control), env_(env) {}
@@ -20,10 +25,11 @@ class FollowingService final : public v1::Following::CallbackService {
   grpc::ServerUnaryReactor* ReleaseTarget(grpc::CallbackServerContext* context,
                                           const v1::ReleaseTargetRequest* request,
                                           v1::ReleaseTargetResponse* response) override;
-  grpc::ServerWriteReactor<v1::TargetLock>* StreamTargetLock(
-      grpc::CallbackServerContext* context, const v1::StreamTargetLockRequest* request) override;
-  grpc::ServerWriteReactor<v1::VelocitySetpoint>* StreamVelocitySetpoints(
-      grpc::CallbackServerContext* context, const v1::StreamVelocitySetpointsRequest* request) override;
+  // Requests: StreamTargetLockRequest, StreamVelocitySetpointsRequest.
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamTargetLock(
+      grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) override;
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamVelocitySetpoints(
+      grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) override;
   grpc::ServerUnaryReactor* SetFollowing(grpc::CallbackServerContext* context,
                                          const v1::SetFollowingRequest* request,
                                          v1::SetFollowingResponse* response) override;

@@ -5,27 +5,25 @@
 
 namespace legd::rpc {
 
-grpc::ServerWriteReactor<v1::Scan>* PerceptionService::StreamScans(
-    grpc::CallbackServerContext* context, const v1::StreamScansRequest* request) {
-  return StartStream(env_, context, CheckMaxRate(request->max_rate_hz()), &hub_->scans(), 0,
-                     request->max_rate_hz());
+grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamScans(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
+  return StartStream<v1::StreamScansRequest>(env_, context, request, &hub_->scans(),
+                                             RateChoice<v1::StreamScansRequest>);
 }
 
-grpc::ServerWriteReactor<v1::LegClusterFrame>* PerceptionService::StreamLegClusters(
-    grpc::CallbackServerContext* context, const v1::StreamLegClustersRequest* request) {
-  absl::Status valid = CheckMaxRate(request->max_rate_hz());
-  if (valid.ok()) valid = CheckFrame(request->frame());
-  return StartStream(env_, context, valid, &hub_->clusters(),
-                     LivePublisher::ClusterVariant(request->frame(), request->legs_only()),
-                     request->max_rate_hz());
+grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamLegClusters(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
+  return StartStream<v1::StreamLegClustersRequest>(
+      env_, context, request, &hub_->clusters(), [](const v1::StreamLegClustersRequest& r) {
+        return FramedChoice(r, LivePublisher::ClusterVariant(r.frame(), r.legs_only()));
+      });
 }
 
-grpc::ServerWriteReactor<v1::TrackFrame>* PerceptionService::StreamTracks(
-    grpc::CallbackServerContext* context, const v1::StreamTracksRequest* request) {
-  absl::Status valid = CheckMaxRate(request->max_rate_hz());
-  if (valid.ok()) valid = CheckFrame(request->frame());
-  return StartStream(env_, context, valid, &hub_->tracks(), FrameTransform::Index(request->frame()),
-                     request->max_rate_hz());
+grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamTracks(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
+  return StartStream<v1::StreamTracksRequest>(
+      env_, context, request, &hub_->tracks(),
+      [](const v1::StreamTracksRequest& r) { return FramedChoice(r, FrameTransform::Index(r.frame())); });
 }
 
 namespace {

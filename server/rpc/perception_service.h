@@ -9,9 +9,15 @@
 
 namespace legd::rpc {
 
+// The callback service with its streams as raw methods: they write frames
+// their topic serialised once (call_guard.h StartStream).
+using PerceptionBase = v1::Perception::WithRawCallbackMethod_StreamScans<
+    v1::Perception::WithRawCallbackMethod_StreamLegClusters<
+        v1::Perception::WithRawCallbackMethod_StreamTracks<v1::Perception::CallbackService>>>;
+
 // legd.v1.Perception over the callback API: each stream a latest-wins
 // subscriber of the publish hub.
-class PerceptionService final : public v1::Perception::CallbackService {
+class PerceptionService final : public PerceptionBase {
  public:
   // `ingest` is the source's door for PublishScans (null: the source takes
   // no client scans); `sensor_frame_id` the frame fed scans must be in.
@@ -19,12 +25,13 @@ class PerceptionService final : public v1::Perception::CallbackService {
                     std::string sensor_frame_id = "laser")
       : hub_(hub), env_(env), ingest_(ingest), sensor_frame_id_(std::move(sensor_frame_id)), wall_(*env.clock) {}
 
-  grpc::ServerWriteReactor<v1::Scan>* StreamScans(grpc::CallbackServerContext* context,
-                                                  const v1::StreamScansRequest* request) override;
-  grpc::ServerWriteReactor<v1::LegClusterFrame>* StreamLegClusters(
-      grpc::CallbackServerContext* context, const v1::StreamLegClustersRequest* request) override;
-  grpc::ServerWriteReactor<v1::TrackFrame>* StreamTracks(grpc::CallbackServerContext* context,
-                                                         const v1::StreamTracksRequest* request) override;
+  // Requests: StreamScansRequest, StreamLegClustersRequest, StreamTracksRequest.
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamScans(grpc::CallbackServerContext* context,
+                                                          const grpc::ByteBuffer* request) override;
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamLegClusters(grpc::CallbackServerContext* context,
+                                                                const grpc::ByteBuffer* request) override;
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamTracks(grpc::CallbackServerContext* context,
+                                                           const grpc::ByteBuffer* request) override;
   grpc::ServerReadReactor<v1::PublishScansRequest>* PublishScans(grpc::CallbackServerContext* context,
                                                                  v1::PublishScansResponse* response) override;
 

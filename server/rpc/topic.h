@@ -11,6 +11,8 @@
 #include "base/mutex.h"
 #include "absl/time/time.h"
 #include "google/protobuf/util/time_util.h"
+#include "grpcpp/impl/codegen/proto_utils.h"
+#include "grpcpp/support/byte_buffer.h"
 #include "base/metrics.h"
 
 namespace legd::rpc {
@@ -22,6 +24,15 @@ struct TopicStats {
   uint64_t published = 0;
   uint64_t sent = 0;
   uint64_t dropped = 0;
+};
+
+// A published frame: the message and its wire form, serialised once on
+// publishing for every subscriber of its variant (each stream writing the
+// message itself would serialise it once per subscriber).
+template <typename Msg>
+struct TopicFrame {
+  Msg msg;
+  grpc::ByteBuffer wire;
 };
 
 // One stream kind (e.g. StreamTracks) of the publish hub: the pipeline
@@ -41,7 +52,7 @@ class Topic {
     virtual ~Subscriber() = default;
     virtual int variant() const = 0;
     // Must not block: it hands the frame over or keeps it for later.
-    virtual void Offer(const std::shared_ptr<const Msg>& frame) = 0;
+    virtual void Offer(const std::shared_ptr<const TopicFrame<Msg>>& frame) = 0;
     // The daemon is stopping: finish the stream with `why`.
     virtual void Close(const absl::Status& why) = 0;
     // Whether frames may be held back (a max_rate_hz), so FlushHeld matters.
@@ -107,22 +118,24 @@ class Topic {
     // Offers run outside the topic's lock: a write may complete inline and
     // end its stream, which unsubscribes. The snapshot keeps each
     // subscriber alive until its offer returns.
-    std::vector<std::pair<int, std::shared_ptr<const Msg>>> built;
+    std::vector<std::pair<int, std::shared_ptr<const TopicFrame<Msg>>>> built;
     for (const auto& s : snapshot) {
       const int v = s->variant();
-      std::shared_ptr<const Msg> frame;
-      for (const auto& [variant, m] : built) {
-        if (variant == v) frame = m;
+      std::shared_ptr<const TopicFrame<Msg>> frame;
+      for (const auto& [variant, f] : built) {
+        if (variant == v) frame = f;
       }
       if (frame == nullptr) {
-        auto m = std::make_shared<Msg>();
-        build(v, m.get());
-        m->set_sequence(sequence);
-        *m->mutable_publish_time() =
+        auto f = std::make_shared<TopicFrame<Msg>>();
+        build(v, &f->msg);
+        f->msg.set_sequence(sequence);
+        *f->msg.mutable_publish_time() =
             google::protobuf::util::TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(now));
-        // Cache the size now: concurrent writers then only read the message.
-        m->ByteSizeLong();
-        frame = m;
+        bool own_buffer;
+        if (!grpc::SerializationTraits<Msg>::Serialize(f->msg, &f->wire, &own_buffer).ok()) {
+          continue;  // not a message this build can encode: nobody gets it
+        }
+        frame = f;
         built.emplace_back(v, frame);
       }
       s->Offer(frame);

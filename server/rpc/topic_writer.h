@@ -26,17 +26,21 @@ namespace legd::rpc {
 // monotonic reading: a wall-clock step neither stalls nor floods a stream. StartWrite and Finish are called outside the lock
 // (a reaction may run inline); Finish only when no write is in flight.
 //
+// It writes each frame's wire form, serialised once by the topic (the
+// handlers are the services' raw methods, so gRPC sends the bytes as they
+// are); copying a grpc::ByteBuffer takes references to its slices.
+//
 // Lifetime: owned by shared_ptrs (the topic's list and a self reference
 // dropped in OnDone), so a publisher that still holds it after the stream
 // ended never touches freed memory.
 template <typename Msg>
-class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
+class TopicWriter final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
                           public Topic<Msg>::Subscriber,
                           public std::enable_shared_from_this<TopicWriter<Msg>> {
  public:
   // Subscribes a new writer and returns the reactor for the handler. If the
   // topic is closed the stream finishes with UNAVAILABLE at once.
-  static grpc::ServerWriteReactor<Msg>* Start(Topic<Msg>* topic, int variant, double max_rate_hz,
+  static grpc::ServerWriteReactor<grpc::ByteBuffer>* Start(Topic<Msg>* topic, int variant, double max_rate_hz,
                                               std::unique_ptr<StreamLimiter::Ticket> ticket,
                                               const Clock* clock) {
     std::shared_ptr<TopicWriter> w(
@@ -50,8 +54,8 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
 
   int variant() const override { return variant_; }
 
-  void Offer(const std::shared_ptr<const Msg>& frame) override {
-    const Msg* to_write = nullptr;
+  void Offer(const std::shared_ptr<const TopicFrame<Msg>>& frame) override {
+    const grpc::ByteBuffer* to_write = nullptr;
     {
       legd::MutexLock l(&mu_);
       if (finishing_ || close_pending_) return;
@@ -73,7 +77,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
   bool rate_limited() const override { return min_interval_ > absl::ZeroDuration(); }
 
   void FlushHeld() override {
-    const Msg* to_write = nullptr;
+    const grpc::ByteBuffer* to_write = nullptr;
     {
       legd::MutexLock l(&mu_);
       if (finishing_ || close_pending_ || in_flight_ || pending_ == nullptr) return;
@@ -87,13 +91,14 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
   void Close(const absl::Status& why) override { FinishOrDefer(ToGrpcStatus(why)); }
 
   void OnWriteDone(bool ok) override {
-    const Msg* to_write = nullptr;
+    const grpc::ByteBuffer* to_write = nullptr;
     bool finish = false;
     grpc::Status status;
     {
       legd::MutexLock l(&mu_);
       in_flight_ = false;
       current_.reset();
+      current_wire_.Clear();
       if (ok) topic_->CountSent();
       if (!ok && !close_pending_) {
         // The client is gone; OnCancel usually says so too.
@@ -131,9 +136,10 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
         ticket_(std::move(ticket)),
         clock_(clock) {}
 
-  const Msg* BeginWriteLocked(std::shared_ptr<const Msg> frame, MonoTime now)
+  const grpc::ByteBuffer* BeginWriteLocked(std::shared_ptr<const TopicFrame<Msg>> frame, MonoTime now)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     current_ = std::move(frame);
+    current_wire_ = current_->wire;
     pending_.reset();
     in_flight_ = true;
     // The next slot on a grid of min_interval: a frame up to a quarter
@@ -143,7 +149,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
     // max_rate_hz.
     next_allowed_ = !next_allowed_ ? now + min_interval_
                                    : std::max(*next_allowed_ + min_interval_, now + min_interval_ * 0.75);
-    return current_.get();
+    return &current_wire_;
   }
 
   bool RateAllowsLocked(MonoTime now) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
@@ -171,8 +177,9 @@ class TopicWriter final : public grpc::ServerWriteReactor<Msg>,
   std::shared_ptr<TopicWriter> self_;
 
   legd::Mutex mu_;
-  std::shared_ptr<const Msg> current_ ABSL_GUARDED_BY(mu_);  // being written
-  std::shared_ptr<const Msg> pending_ ABSL_GUARDED_BY(mu_);  // the latest-wins slot
+  std::shared_ptr<const TopicFrame<Msg>> current_ ABSL_GUARDED_BY(mu_);  // being written
+  grpc::ByteBuffer current_wire_ ABSL_GUARDED_BY(mu_);  // this stream's reference to its bytes
+  std::shared_ptr<const TopicFrame<Msg>> pending_ ABSL_GUARDED_BY(mu_);  // the latest-wins slot
   bool in_flight_ ABSL_GUARDED_BY(mu_) = false;
   bool close_pending_ ABSL_GUARDED_BY(mu_) = false;
   bool finishing_ ABSL_GUARDED_BY(mu_) = false;

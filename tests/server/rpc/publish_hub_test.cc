@@ -8,6 +8,7 @@
 #include "gmock/gmock.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
+#include "grpcpp/support/sync_stream.h"
 #include "gtest/gtest.h"
 #include "proto/config_rules.h"
 #include "base/metrics.h"
@@ -343,6 +344,27 @@ TEST_F(PublishHubTest, BadRequestsAreRefusedNamingTheField) {
   EXPECT_THAT(f.message(), HasSubstr("frame"));
   auto lock = c.LockTarget(99);
   EXPECT_EQ(lock.status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST_F(PublishHubTest, AStreamRequestThatIsNotOneIsRefused) {
+  // The streams are raw methods that parse their own requests: bytes that
+  // are no StreamScansRequest (a field tag of wire type 7) get INVALID_ARGUMENT.
+  auto channel = grpc::CreateChannel(server_->listen_address(), grpc::InsecureChannelCredentials());
+  const grpc::internal::RpcMethod method("/legd.v1.Perception/StreamScans",
+                                         grpc::internal::RpcMethod::SERVER_STREAMING);
+  const char garbage[] = {0x0f, 0x01};
+  grpc::Slice slice(garbage, sizeof(garbage));
+  const grpc::ByteBuffer request(&slice, 1);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  std::unique_ptr<grpc::ClientReader<grpc::ByteBuffer>> reader(
+      grpc::internal::ClientReaderFactory<grpc::ByteBuffer>::Create(channel.get(), method, &context,
+                                                                    request));
+  grpc::ByteBuffer frame;
+  EXPECT_FALSE(reader->Read(&frame));
+  const grpc::Status s = reader->Finish();
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("legd.v1.StreamScansRequest"));
 }
 
 TEST_F(PublishHubTest, OversizedRequestsAreRefusedByTheTransport) {

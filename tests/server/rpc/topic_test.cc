@@ -31,7 +31,7 @@ class DrainingSubscriber final : public Topic<v1::Scan>::Subscriber {
     thread_.join();
   }
   int variant() const override { return variant_; }
-  void Offer(const std::shared_ptr<const v1::Scan>& frame) override {
+  void Offer(const std::shared_ptr<const TopicFrame<v1::Scan>>& frame) override {
     legd::MutexLock l(&mu_);
     if (pending_ != nullptr) ++replaced_;
     pending_ = frame;
@@ -42,12 +42,12 @@ class DrainingSubscriber final : public Topic<v1::Scan>::Subscriber {
   }
 
   struct Seen {
-    uint64_t frames = 0, replaced = 0, out_of_order = 0, wrong_variant = 0;
+    uint64_t frames = 0, replaced = 0, out_of_order = 0, wrong_variant = 0, wire_differs = 0;
     bool closed = false;
   };
   Seen seen() const {
     legd::MutexLock l(&mu_);
-    return {frames_, replaced_, out_of_order_, wrong_variant_, closed_};
+    return {frames_, replaced_, out_of_order_, wrong_variant_, wire_differs_, closed_};
   }
 
  private:
@@ -57,12 +57,19 @@ class DrainingSubscriber final : public Topic<v1::Scan>::Subscriber {
     while (true) {
       mu_.Await(absl::Condition(this, &DrainingSubscriber::Ready));
       if (stop_) return;
-      const std::shared_ptr<const v1::Scan> f = std::move(pending_);
+      const std::shared_ptr<const TopicFrame<v1::Scan>> frame = std::move(pending_);
       pending_ = nullptr;
-      // "Writing" it: reading the shared frame while the pipeline may be
-      // building the next one.
+      // "Writing" it: reading the shared frame, and copying its wire form as
+      // a stream does, while the pipeline may be building the next one.
+      const v1::Scan* f = &frame->msg;
       if (f->sequence() <= last_sequence_) ++out_of_order_;
       if (f->frame_id() != absl::StrCat("variant-", variant_)) ++wrong_variant_;
+      grpc::ByteBuffer wire(frame->wire);
+      v1::Scan sent;
+      if (!grpc::SerializationTraits<v1::Scan>::Deserialize(&wire, &sent).ok() ||
+          sent.SerializeAsString() != f->SerializeAsString()) {
+        ++wire_differs_;
+      }
       last_sequence_ = f->sequence();
       ++frames_;
     }
@@ -70,10 +77,11 @@ class DrainingSubscriber final : public Topic<v1::Scan>::Subscriber {
 
   const int variant_;
   mutable legd::Mutex mu_;
-  std::shared_ptr<const v1::Scan> pending_ ABSL_GUARDED_BY(mu_);
+  std::shared_ptr<const TopicFrame<v1::Scan>> pending_ ABSL_GUARDED_BY(mu_);
   uint64_t last_sequence_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t frames_ ABSL_GUARDED_BY(mu_) = 0, replaced_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t out_of_order_ ABSL_GUARDED_BY(mu_) = 0, wrong_variant_ ABSL_GUARDED_BY(mu_) = 0;
+  uint64_t wire_differs_ ABSL_GUARDED_BY(mu_) = 0;
   bool closed_ ABSL_GUARDED_BY(mu_) = false;
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   std::thread thread_;
@@ -135,6 +143,7 @@ TEST(TopicTest, FansOutConcurrentlyWhileSubscribersComeAndGo) {
     EXPECT_EQ(seen.frames + seen.replaced, 3000u) << "every frame delivered or replaced by a newer one";
     EXPECT_EQ(seen.out_of_order, 0u);
     EXPECT_EQ(seen.wrong_variant, 0u);
+    EXPECT_EQ(seen.wire_differs, 0u) << "the bytes written are the frame's own";
     EXPECT_TRUE(seen.closed);
   }
   EXPECT_EQ(topic.stats().published, 3000u);
