@@ -155,7 +155,11 @@ void FollowingRunner::Loop() {
       wait = std::min(wait, *stale - now + absl::Microseconds(100));
     }
     motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), wait);
-    loop_wake_ = false;
+    // A new scan's setpoint goes to the wheels and its subscribers now, not
+    // up to a period later, and the grid restarts from that tick: the motors
+    // still get at most one write a period from the grid.
+    if (setpoint_wake_) next_tick = clock_->Monotonic() + kLoopPeriod;
+    loop_wake_ = setpoint_wake_ = false;
   }
   legd::MutexLock l(&motion_mu_);
   loop_done_ = true;
@@ -327,6 +331,7 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
     legd::MutexLock l(&motion_mu_);
     // Refused when an e-stop or a fault came or went during the step.
     guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch, lidar);
+    setpoint_wake_ = true;
   }
   follow_latency_->Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   lock_state_->Set(static_cast<double>(o.lock.state));

@@ -118,7 +118,9 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // `lidar`'s) the newest of its LiDAR.
   std::vector<following::MountedScan> StopZoneLocked(const LaserScan& scan, size_t lidar)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
-  bool LoopShouldWake() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) { return stop_ || loop_wake_; }
+  bool LoopShouldWake() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) {
+    return stop_ || loop_wake_ || setpoint_wake_;
+  }
   bool StopPendingLocked() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) {
     return stops_answered_ < stop_requests_;
   }
@@ -162,6 +164,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   bool odometry_valid_ ABSL_GUARDED_BY(motion_mu_) = false;
   bool stop_ ABSL_GUARDED_BY(motion_mu_) = false;
   bool loop_wake_ ABSL_GUARDED_BY(motion_mu_) = false;
+  // A scan's new setpoint: the loop sends it at once and restarts its grid.
+  bool setpoint_wake_ ABSL_GUARDED_BY(motion_mu_) = false;
   // The driver abandoned a command (Preempt): the next one written is a
   // zero, whatever the guard says.
   bool zero_next_ ABSL_GUARDED_BY(motion_mu_) = false;
