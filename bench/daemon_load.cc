@@ -5,9 +5,10 @@
 // prints for each N:
 //  - scan complete -> subscriber: from the moment the emulator sent the
 //    scan's last packet to a frame computed from it arriving at a
-//    subscriber, p50 / p99 / max over every frame of every stream (frames
-//    name their scan by scan_sequence; the Scan stream pairs it with the
-//    sensor's scan number, which the emulator reports as it sends);
+//    subscriber, p50 / p99 / max over the first frame from each scan of
+//    every stream (frames name their scan by scan_sequence; the Scan stream
+//    pairs it with the sensor's scan number, which the emulator reports as
+//    it sends);
 //  - the daemon's own legd_end_to_end_latency_seconds (last beam -> frames
 //    handed to the streams), p50 / p99 from its histogram over the window;
 //  - the daemon's CPU use (per cent of one core, /proc/PID/stat over the
@@ -143,16 +144,21 @@ std::thread Subscribe(int stream, const std::string& address, Recorder* rec, con
     Tally t;
     while (!*stop) {
       uint64_t last = 0;  // a new stream: the frames between two are not this one's drops
+      uint64_t last_scan = 0;
       const absl::Time opened = absl::Now();
       const absl::Status s = watch(&c, [&](const Msg& m) {
         const absl::Time now = absl::Now();
         if constexpr (std::is_same_v<Msg, v1::Scan>) rec->ScanNumbered(m.scan_sequence(), m.scan_number());
         if (rec->measuring()) {
-          t.arrivals.push_back({stream, m.scan_sequence(), now});
+          // The first frame from a scan is its latency; the motion loop
+          // publishes a setpoint again when its command changes (a stop, a
+          // ramp) and that is not the scan arriving late.
+          if (m.scan_sequence() != last_scan) t.arrivals.push_back({stream, m.scan_sequence(), now});
           ++t.frames;
           if (last != 0 && m.sequence() > last + 1) t.dropped += m.sequence() - last - 1;
         }
         last = m.sequence();
+        last_scan = m.scan_sequence();
         return !*stop;
       });
       // A stream refused or broken at once (the daemon gone, a limit): do
