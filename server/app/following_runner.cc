@@ -20,6 +20,11 @@ std::vector<bool> WatchesStopZone(const std::vector<FollowingRunner::Lidar>& lid
 }
 
 constexpr absl::Duration kLoopPeriod = absl::Milliseconds(10);
+// A scan's new setpoint is written at once, but no sooner than this after
+// the previous write began: however fast scans come (several LiDARs, a
+// client feeding PublishScans), the motors get at most one write per gap
+// from them besides the grid's.
+constexpr absl::Duration kMinSetpointGap = absl::Milliseconds(2);
 // SCHED_FIFO priority of the motion loop: above ordinary threads, below
 // the kernel's own interrupt threads (50) and watchdogs (99).
 constexpr int kMotionPriority = 40;
@@ -82,7 +87,7 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
                           ->Add({{"stage", "follow"}})),
       loop_period_(m->NewHistogramFamily("legd_motion_loop_period_seconds",
                                          "Time between the starts of consecutive motion-loop ticks "
-                                         "(nominally 10 ms)",
+                                         "(10 ms on the grid, less when a scan brings a setpoint)",
                                          kMotionBuckets)
                        ->Add({})),
       stop_latency_(m->NewHistogramFamily("legd_emergency_stop_seconds",
@@ -138,34 +143,45 @@ void FollowingRunner::Loop() {
     const MonoTime start = clock_->Monotonic();
     if (last_start) loop_period_->Observe(absl::ToDoubleSeconds(start - *last_start));
     last_start = start;
-    if (!Tick(tick, &published)) break;
+    bool took_setpoint = false;
+    if (!Tick(tick, &published, &took_setpoint)) break;
     legd::MutexLock l(&motion_mu_);
     // The next tick on a fixed 100 Hz grid (the tick's own work does not
     // stretch the period; after a tick late by a whole period the grid
     // starts again from now), or sooner when the setpoint just sent goes
-    // stale or an e-stop wakes the loop: the zero then leaves at once, not
-    // up to a period later. Early ticks leave the grid where it is.
+    // stale, an e-stop wakes the loop (the zero then leaves at once, not up
+    // to a period later) or a scan brings a new setpoint. A tick that took a
+    // new setpoint restarts the grid from its start; other early ticks leave
+    // it where it is.
     const MonoTime now = clock_->Monotonic();
-    if (now >= next_tick) {
+    if (took_setpoint) {
+      next_tick = start + kLoopPeriod;
+    } else if (now >= next_tick) {
       next_tick += kLoopPeriod;
-      if (next_tick <= now) next_tick = now + kLoopPeriod;
     }
-    absl::Duration wait = next_tick - now;
+    if (next_tick <= now) next_tick = now + kLoopPeriod;
+    MonoTime deadline = next_tick;
     if (auto stale = guard_.stale_at(); stale && *stale > now) {
-      wait = std::min(wait, *stale - now + absl::Microseconds(100));
+      deadline = std::min(deadline, *stale + absl::Microseconds(100));
     }
-    motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), wait);
-    // A new scan's setpoint goes to the wheels and its subscribers now, not
-    // up to a period later, and the grid restarts from that tick: the motors
-    // still get at most one write a period from the grid.
-    if (setpoint_wake_) next_tick = clock_->Monotonic() + kLoopPeriod;
-    loop_wake_ = setpoint_wake_ = false;
+    // Within the gap after this tick only a stop or an e-stop wakes it.
+    if (const MonoTime gap_end = std::min(start + kMinSetpointGap, deadline); now < gap_end) {
+      motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::StopWakes), gap_end - now);
+    }
+    if (!StopWakes()) {
+      const MonoTime later = clock_->Monotonic();
+      if (later < deadline) {
+        motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), deadline - later);
+      }
+    }
+    loop_wake_ = false;
   }
   legd::MutexLock l(&motion_mu_);
   loop_done_ = true;
 }
 
-bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>* published) {
+bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>* published,
+                           bool* took_setpoint) {
   following::VelocitySetpoint cmd;
   bool stopping;
   uint64_t stops_before_command;
@@ -173,6 +189,9 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
     legd::MutexLock l(&motion_mu_);
     const MonoTime now = clock_->Monotonic();
     cmd = guard_.Command(now, clock_->Now());
+    // This command holds every setpoint offered so far.
+    *took_setpoint = setpoint_wake_;
+    setpoint_wake_ = false;
     // After a command the driver abandoned, a zero first: the driver takes
     // no motion until one is written, even if the stop was cleared since.
     if (zero_next_) {
@@ -330,8 +349,8 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
   {
     legd::MutexLock l(&motion_mu_);
     // Refused when an e-stop or a fault came or went during the step.
-    guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch, lidar);
-    setpoint_wake_ = true;
+    // A setpoint taken wakes the motion loop to send it now.
+    if (guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch, lidar)) setpoint_wake_ = true;
   }
   follow_latency_->Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   lock_state_->Set(static_cast<double>(o.lock.state));

@@ -25,9 +25,10 @@ namespace legd {
 
 // Following in the daemon. On the scan thread, the lock and the controller
 // turn each scan's people into a setpoint; on its own thread, the motion
-// loop sends the guarded setpoint to the motors at 100 Hz, so the wheels
-// stop on stale scans, a lost target, e-stop, a motor fault and shutdown
-// even when no scan comes. Lock events are logged and counted.
+// loop sends the guarded setpoint to the motors at 100 Hz and at once when a
+// scan brings a new one (no sooner than 2 ms after the last write), so the
+// wheels stop on stale scans, a lost target, e-stop, a motor fault and
+// shutdown even when no scan comes. Lock events are logged and counted.
 //
 // Two locks, never held together: the scan side's (the follower, held for
 // a whole controller step) and the motion side's (the guard, the fault and
@@ -106,7 +107,9 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
 
   void Loop();
   // One tick: command, write, bookkeeping. Returns whether the loop goes on.
-  bool Tick(int tick, std::optional<following::VelocitySetpoint>* published);
+  // One write of the guarded command; `took_setpoint`: it holds a scan's
+  // setpoint that had woken the loop.
+  bool Tick(int tick, std::optional<following::VelocitySetpoint>* published, bool* took_setpoint);
   void ReadOdometry();
   // Logs and counts `events`, records them in the snapshot; then tells the
   // listener (outside the locks).
@@ -119,8 +122,10 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   std::vector<following::MountedScan> StopZoneLocked(const LaserScan& scan, size_t lidar)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
   bool LoopShouldWake() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) {
-    return stop_ || loop_wake_ || setpoint_wake_;
+    return StopWakes() || setpoint_wake_;
   }
+  // What wakes the loop at once, even right after a write: shutdown, e-stop.
+  bool StopWakes() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) { return stop_ || loop_wake_; }
   bool StopPendingLocked() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) {
     return stops_answered_ < stop_requests_;
   }
