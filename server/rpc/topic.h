@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -121,24 +122,28 @@ class Topic {
     std::vector<std::pair<int, std::shared_ptr<const TopicFrame<Msg>>>> built;
     for (const auto& s : snapshot) {
       const int v = s->variant();
+      const auto made = std::find_if(built.begin(), built.end(), [v](const auto& b) { return b.first == v; });
       std::shared_ptr<const TopicFrame<Msg>> frame;
-      for (const auto& [variant, f] : built) {
-        if (variant == v) frame = f;
-      }
-      if (frame == nullptr) {
+      if (made != built.end()) {
+        frame = made->second;
+      } else {
         auto f = std::make_shared<TopicFrame<Msg>>();
         build(v, &f->msg);
         f->msg.set_sequence(sequence);
         *f->msg.mutable_publish_time() =
             google::protobuf::util::TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(now));
         bool own_buffer;
-        if (!grpc::SerializationTraits<Msg>::Serialize(f->msg, &f->wire, &own_buffer).ok()) {
-          continue;  // not a message this build can encode: nobody gets it
+        // A frame that cannot be encoded (none today: every field is set
+        // by the pipeline) reaches no subscriber of its variant, and is
+        // counted as dropped once.
+        if (grpc::SerializationTraits<Msg>::Serialize(f->msg, &f->wire, &own_buffer).ok()) {
+          frame = f;
+        } else {
+          CountDropped();
         }
-        frame = f;
         built.emplace_back(v, frame);
       }
-      s->Offer(frame);
+      if (frame != nullptr) s->Offer(frame);
     }
   }
 

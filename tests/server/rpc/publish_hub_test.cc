@@ -346,25 +346,49 @@ TEST_F(PublishHubTest, BadRequestsAreRefusedNamingTheField) {
   EXPECT_EQ(lock.status().code(), absl::StatusCode::kNotFound);
 }
 
-TEST_F(PublishHubTest, AStreamRequestThatIsNotOneIsRefused) {
-  // The streams are raw methods that parse their own requests: bytes that
-  // are no StreamScansRequest (a field tag of wire type 7) get INVALID_ARGUMENT.
-  auto channel = grpc::CreateChannel(server_->listen_address(), grpc::InsecureChannelCredentials());
-  const grpc::internal::RpcMethod method("/legd.v1.Perception/StreamScans",
-                                         grpc::internal::RpcMethod::SERVER_STREAMING);
-  const char garbage[] = {0x0f, 0x01};
-  grpc::Slice slice(garbage, sizeof(garbage));
+// A server-streaming call with raw request bytes, as any client could send;
+// its final status.
+grpc::Status RawStreamCall(const std::string& address, const std::string& method_name,
+                           const std::string& bytes, const std::string& token = "") {
+  auto channel = grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
+  const grpc::internal::RpcMethod method(method_name.c_str(), grpc::internal::RpcMethod::SERVER_STREAMING);
+  grpc::Slice slice(bytes.data(), bytes.size());
   const grpc::ByteBuffer request(&slice, 1);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
   std::unique_ptr<grpc::ClientReader<grpc::ByteBuffer>> reader(
-      grpc::internal::ClientReaderFactory<grpc::ByteBuffer>::Create(channel.get(), method, &context,
-                                                                    request));
+      grpc::internal::ClientReaderFactory<grpc::ByteBuffer>::Create(channel.get(), method, &context, request));
   grpc::ByteBuffer frame;
-  EXPECT_FALSE(reader->Read(&frame));
-  const grpc::Status s = reader->Finish();
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("legd.v1.StreamScansRequest"));
+  while (reader->Read(&frame)) context.TryCancel();  // a stream that started: end it
+  return reader->Finish();
+}
+
+const std::string kNotARequest("\x0f\x01", 2);  // a field tag of wire type 7
+
+TEST_F(PublishHubTest, AStreamRequestThatIsNotOneIsRefused) {
+  // The streams are raw methods that parse their own requests.
+  for (const std::string method :
+       {"/legd.v1.Perception/StreamScans", "/legd.v1.Perception/StreamLegClusters",
+        "/legd.v1.Perception/StreamTracks", "/legd.v1.Following/StreamTargetLock",
+        "/legd.v1.Following/StreamVelocitySetpoints"}) {
+    const grpc::Status s = RawStreamCall(server_->listen_address(), method, kNotARequest);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << method;
+    EXPECT_THAT(s.error_message(), HasSubstr("Request")) << method;
+  }
+}
+
+TEST_F(PublishHubTest, StreamsNeedingATokenCheckItBeforeTheRequest) {
+  TearDown();
+  const std::string token = "0123456789abcdef-token";
+  StartServer(AuthPolicy(token, true));
+  const std::string scans = "/legd.v1.Perception/StreamScans";
+  EXPECT_EQ(RawStreamCall(server_->listen_address(), scans, "").error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(RawStreamCall(server_->listen_address(), scans, kNotARequest).error_code(),
+            grpc::StatusCode::UNAUTHENTICATED)
+      << "who may call is decided before what they sent is read";
+  EXPECT_EQ(RawStreamCall(server_->listen_address(), scans, kNotARequest, token).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
 }
 
 TEST_F(PublishHubTest, OversizedRequestsAreRefusedByTheTransport) {
