@@ -8,7 +8,8 @@
 //    subscriber, p50 / p99 / max over the first frame from each scan of
 //    every stream (frames name their scan by scan_sequence; the Scan stream
 //    pairs it with the sensor's scan number, which the emulator reports as
-//    it sends);
+//    it sends); later frames from a scan (the motion loop's own zeros) are
+//    counted by their limit reason;
 //  - the daemon's own legd_end_to_end_latency_seconds (last beam -> frames
 //    handed to the streams), p50 / p99 from its histogram over the window;
 //  - the daemon's CPU use (per cent of one core, /proc/PID/stat over the
@@ -76,6 +77,9 @@ struct Arrival {
 struct Tally {
   std::vector<Arrival> arrivals;
   uint64_t frames = 0, dropped = 0;
+  // Frames from a scan a stream had already sent one from (the motion loop's
+  // own zeros: stale, e-stop, fault), by the setpoint's limit reason.
+  std::map<std::string, uint64_t> again;
 };
 
 class Recorder {
@@ -98,6 +102,13 @@ class Recorder {
     all_.arrivals.insert(all_.arrivals.end(), t.arrivals.begin(), t.arrivals.end());
     all_.frames += t.frames;
     all_.dropped += t.dropped;
+    for (const auto& [reason, n] : t.again) all_.again[reason] += n;
+  }
+  std::string Again() {
+    MutexLock l(&mu_);
+    std::string out;
+    for (const auto& [reason, n] : all_.again) absl::StrAppend(&out, out.empty() ? "" : ", ", reason, " ", n);
+    return out.empty() ? "none" : out;
   }
   // Once every subscriber has merged: scan sent -> frame arrived, ms, for
   // every frame whose scan is known (of stream `stream`, or of all when
@@ -150,10 +161,16 @@ std::thread Subscribe(int stream, const std::string& address, Recorder* rec, con
         const absl::Time now = absl::Now();
         if constexpr (std::is_same_v<Msg, v1::Scan>) rec->ScanNumbered(m.scan_sequence(), m.scan_number());
         if (rec->measuring()) {
-          // The first frame from a scan is its latency; the motion loop
-          // publishes a setpoint again when its command changes (a stop, a
-          // ramp) and that is not the scan arriving late.
-          if (m.scan_sequence() != last_scan) t.arrivals.push_back({stream, m.scan_sequence(), now});
+          // The first frame from a scan is its latency; the motion loop's
+          // own zeros (stale data, e-stop, a fault) carry the last scan's
+          // sequence and are counted apart, not as that scan arriving late.
+          if (m.scan_sequence() != last_scan) {
+            t.arrivals.push_back({stream, m.scan_sequence(), now});
+          } else if constexpr (std::is_same_v<Msg, v1::VelocitySetpoint>) {
+            ++t.again[v1::LimitReason_Name(m.limit_reason())];
+          } else {
+            ++t.again[kStreamNames[stream]];
+          }
           ++t.frames;
           if (last != 0 && m.sequence() > last + 1) t.dropped += m.sequence() - last - 1;
         }
@@ -240,12 +257,12 @@ int RunOnce(int subscribers) {
       "%4d subscribers/stream: %7llu frames, %llu dropped | scan sent -> subscriber p50 %.2f ms p99 %.2f ms max %.2f ms "
       "(%zu frames not timed) | daemon end-to-end p50 %.2f ms p99 %.2f ms | CPU %.1f %% of a core, RSS %.0f MB "
       "| live view %.0f frames/s | this process (subscribers and emulator) %.0f %% of a core\n"
-      "      p50/p99 ms by stream:%s\n",
+      "      p50/p99 ms by stream:%s | again from a scan already sent: %s\n",
       subscribers, static_cast<unsigned long long>(rec.frames()), static_cast<unsigned long long>(rec.dropped()),
       bench::Quantile(latency, 0.5), bench::Quantile(latency, 0.99), bench::Quantile(latency, 1.0), unknown,
       1000 * bench::HistogramQuantile(*before, *after, e2e, 0.5), 1000 * bench::HistogramQuantile(*before, *after, e2e, 0.99),
       100 * (cpu1 - cpu0) / wall, rss / (1 << 20), static_cast<double>(view1 - view0) / wall,
-      100 * (own1 - own0) / wall, by_stream.c_str());
+      100 * (own1 - own0) / wall, by_stream.c_str(), rec.Again().c_str());
   std::fflush(stdout);
   // With subscribers, no timed frame means the run measured nothing; with none
   // (the daemon and the live view alone) there is nothing to time.
