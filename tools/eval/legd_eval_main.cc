@@ -1,7 +1,9 @@
 // legd-eval: CLEAR MOT of detector + tracker on an annotated bag or a
-// simulated scenario, or (--follow) the closed following loop in simulation.
+// simulated scenario, (--follow) the closed following loop in simulation, or
+// (--clusters) the classifier alone on labelled cluster data.
 //   legd-eval --dataset=bag://PATH.bag --detector=default [--json]
 //   legd-eval --dataset=sim://messy_indoor --follow --seeds=1-20
+//   legd-eval --clusters=POS.bag,... [--negatives=NEG.bag,...] [--negative_topics=/neg_scan]
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +27,7 @@
 #include "server/perception/leg_classifier_factory.h"
 #include "drivers/bag/annotated_bag.h"
 #include "tools/eval/closed_loop_run.h"
+#include "tools/eval/cluster_evaluation.h"
 #include "tools/eval/evaluation_run.h"
 #include "tools/eval/sim_dataset.h"
 
@@ -49,6 +52,17 @@ ABSL_FLAG(bool, ground_truth_people, false,
           "--follow: the lock sees the simulated people instead of the tracker's (the controller's ceiling)");
 ABSL_FLAG(std::string, seeds, "", "--follow: seeds to run, e.g. 1-20 or 1,4,7 (empty: the dataset's seed)");
 ABSL_FLAG(bool, trace, false, "Print ground truth and tracked people per frame on stderr");
+ABSL_FLAG(std::vector<std::string>, clusters, {},
+          "Score the classifier alone on labelled clusters: leg_tracker-style extracted bags (LaserScans on "
+          "/training_scan, leg cluster means as a PoseArray on /leg_cluster_positions); prints ROC AUC, TPR at "
+          "1 % and 5 % FPR and TPR / FPR at the detector's decision");
+ABSL_FLAG(std::vector<std::string>, negatives, {},
+          "--clusters: people-free bags whose every cluster is clutter (empty: the --clusters bags)");
+ABSL_FLAG(std::vector<std::string>, negative_topics, std::vector<std::string>({"/neg_scan"}),
+          "--clusters: the LaserScan topics of the negative bags");
+ABSL_FLAG(double, max_range_m, 5.0, "--clusters: negatives farther than this are dropped");
+ABSL_FLAG(double, match_radius_m, 0.1,
+          "--clusters: a cluster is a labelled leg when its mean lies this near a label");
 
 namespace {
 
@@ -122,6 +136,45 @@ int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, c
 
 }  // namespace
 
+// --clusters: the classifier alone on labelled cluster data.
+int ScoreClusters(const legd::perception::LegClassifierInterface& classifier, const std::string& detector,
+                  const legd::v1::PerceptionConfig& perception, bool json) {
+  legd::eval::ClusterData data;
+  data.positive_bags = absl::GetFlag(FLAGS_clusters);
+  data.negative_bags = absl::GetFlag(FLAGS_negatives);
+  data.negative_topics = absl::GetFlag(FLAGS_negative_topics);
+  data.max_range_m = absl::GetFlag(FLAGS_max_range_m);
+  data.match_radius_m = absl::GetFlag(FLAGS_match_radius_m);
+  if (data.negative_topics.empty()) return Fail(absl::InvalidArgumentError("--negative_topics: none given"), 2);
+  if (!(data.max_range_m > 0) || !(data.match_radius_m > 0)) {
+    return Fail(absl::InvalidArgumentError("--max_range_m and --match_radius_m must be positive"), 2);
+  }
+  auto r = legd::eval::EvaluateOnClusters(data, classifier, perception,
+                                          [](const std::string& line) { std::cerr << "legd-eval: " << line << "\n"; });
+  if (!r.ok()) return Fail(r.status());
+  const auto& e = r->scores;
+  if (json) {
+    nlohmann::json j = {{"detector", detector},
+                        {"auc", e.roc_auc},
+                        {"tpr_at_fpr_0.01", e.tpr_at_1pct},
+                        {"tpr_at_fpr_0.05", e.tpr_at_5pct},
+                        {"tpr", e.decision_tpr},
+                        {"fpr", e.decision_fpr},
+                        {"positives", r->positives},
+                        {"negatives", r->negatives}};
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << absl::StrFormat("clusters  %d legs (of %d labels in %d scans), %d clutter clusters\n",
+                               r->positives, r->labels, r->scans, r->negatives)
+            << absl::StrFormat("detector  %s\n", detector)
+            << absl::StrFormat("ROC AUC %.3f | TPR at 1 %% FPR %.1f %% | at 5 %% FPR %.1f %% | at its decision "
+                               "TPR %.1f %%, FPR %.1f %%\n",
+                               e.roc_auc, 100 * e.tpr_at_1pct, 100 * e.tpr_at_5pct, 100 * e.decision_tpr,
+                               100 * e.decision_fpr);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "legd-eval: CLEAR MOT (MOTA, MOTP, misses, false positives, ID switches) of a leg\n"
@@ -136,10 +189,16 @@ int main(int argc, char** argv) {
   auto kind = legd::perception::ClassifierKindFromName(detector);
   if (!kind.ok()) return Fail(absl::InvalidArgumentError(absl::StrCat("--detector: ", kind.status().message())), 2);
   const std::string dataset = absl::GetFlag(FLAGS_dataset);
+  const bool clusters = !absl::GetFlag(FLAGS_clusters).empty();
+  if (clusters && (!dataset.empty() || absl::GetFlag(FLAGS_follow))) {
+    return Fail(absl::InvalidArgumentError("--clusters scores the classifier alone: no --dataset or --follow"), 2);
+  }
   const bool simulated = absl::StartsWith(dataset, "sim://");
   absl::StatusOr<legd::drivers::BagUri> uri;
   absl::StatusOr<legd::sim::SimUri> sim_uri;
-  if (simulated) {
+  if (clusters) {
+    // No dataset to parse.
+  } else if (simulated) {
     sim_uri = legd::sim::LoadSimUri(dataset);
     if (!sim_uri.ok()) return Fail(sim_uri.status(), 2);
   } else {
@@ -166,6 +225,7 @@ int main(int argc, char** argv) {
   }
   auto classifier = legd::LoadLegClassifier(classifier_config);
   if (!classifier.ok()) return Fail(classifier.status());
+  if (clusters) return ScoreClusters(**classifier, detector, perception, absl::GetFlag(FLAGS_json));
 
   if (absl::GetFlag(FLAGS_follow)) {
     if (!simulated) return Fail(absl::InvalidArgumentError("--follow needs a sim:// dataset"), 2);

@@ -27,6 +27,30 @@ std::vector<Fold> MakeFolds(const std::vector<LabelledCluster>& positives,
   return folds;
 }
 
+Evaluation Score(const perception::LegClassifierInterface& classifier,
+                 const std::vector<perception::ClusterFeatures>& positives,
+                 const std::vector<perception::ClusterFeatures>& negatives) {
+  std::vector<double> sp, sn;
+  int tp = 0, fp = 0;
+  for (const auto& x : positives) {
+    const auto s = classifier.Classify(x);
+    sp.push_back(s.decision_value);
+    tp += s.is_leg;
+  }
+  for (const auto& x : negatives) {
+    const auto s = classifier.Classify(x);
+    sn.push_back(s.decision_value);
+    fp += s.is_leg;
+  }
+  Evaluation e;
+  e.roc_auc = RocAuc(sp, sn);
+  e.tpr_at_1pct = TprAtFpr(sp, sn, 0.01);
+  e.tpr_at_5pct = TprAtFpr(sp, sn, 0.05);
+  e.decision_tpr = sp.empty() ? 0 : static_cast<double>(tp) / sp.size();
+  e.decision_fpr = sn.empty() ? 0 : static_cast<double>(fp) / sn.size();
+  return e;
+}
+
 absl::StatusOr<Evaluation> CrossValidate(const std::vector<Fold>& folds,
                                          const ClassifierMaker& make) {
   Evaluation e;
@@ -34,23 +58,12 @@ absl::StatusOr<Evaluation> CrossValidate(const std::vector<Fold>& folds,
   for (const auto& f : folds) {
     auto clf = make(f.train_pos, f.train_neg);
     if (!clf.ok()) return clf.status();
-    std::vector<double> sp, sn;
-    int tp = 0, fp = 0;
-    for (const auto& x : f.test_pos) {
-      const auto s = (*clf)->Classify(x);
-      sp.push_back(s.decision_value);
-      tp += s.is_leg;
-    }
-    for (const auto& x : f.test_neg) {
-      const auto s = (*clf)->Classify(x);
-      sn.push_back(s.decision_value);
-      fp += s.is_leg;
-    }
-    e.roc_auc += RocAuc(sp, sn);
-    e.tpr_at_1pct += TprAtFpr(sp, sn, 0.01);
-    e.tpr_at_5pct += TprAtFpr(sp, sn, 0.05);
-    e.decision_tpr += sp.empty() ? 0 : static_cast<double>(tp) / sp.size();
-    e.decision_fpr += sn.empty() ? 0 : static_cast<double>(fp) / sn.size();
+    const Evaluation fold = Score(**clf, f.test_pos, f.test_neg);
+    e.roc_auc += fold.roc_auc;
+    e.tpr_at_1pct += fold.tpr_at_1pct;
+    e.tpr_at_5pct += fold.tpr_at_5pct;
+    e.decision_tpr += fold.decision_tpr;
+    e.decision_fpr += fold.decision_fpr;
   }
   const double k = static_cast<double>(folds.size());
   e.roc_auc /= k;

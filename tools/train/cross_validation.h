@@ -20,12 +20,18 @@ std::vector<Fold> MakeFolds(const std::vector<LabelledCluster>& positives,
                             const std::vector<LabelledCluster>& negatives);
 
 struct Evaluation {
-  double roc_auc = 0;      // mean over folds
-  double tpr_at_1pct = 0;  // mean over folds
+  double roc_auc = 0;      // of CrossValidate: means over folds
+  double tpr_at_1pct = 0;
   double tpr_at_5pct = 0;
   double decision_tpr = 0;  // at the classifier's own decision (is_leg)
   double decision_fpr = 0;
 };
+
+// Scores one classifier on labelled clusters by decision value: ROC AUC, TPR
+// at 1 % and 5 % FPR, and TPR / FPR at its own decision (is_leg).
+Evaluation Score(const perception::LegClassifierInterface& classifier,
+                 const std::vector<perception::ClusterFeatures>& positives,
+                 const std::vector<perception::ClusterFeatures>& negatives);
 
 // Builds a classifier from a fold's training data.
 using ClassifierMaker = std::function<absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>>(

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,73 @@ TEST(LegdEvalEndToEndTest, SliceOfMoving1WithinTheDocumentedBand) {
   EXPECT_GE(j["matches"].get<int>(), 60) << j.dump();
   EXPECT_LE(j["false_positives"].get<int>(), 30) << j.dump();
   EXPECT_LT(j["motp_m"].get<double>(), 0.3);
+  std::filesystem::remove_all(dir);
+}
+
+std::string TrainingBag(const std::string& name) {
+  const char* d = std::getenv("LEGD_DATA_DIR");
+  return std::string(d != nullptr ? d : "../shared/data") + "/leg_tracker/" + name + ".bag";
+}
+
+testing::CommandResult RunClusters(const std::vector<std::string>& extra, const std::string& dir) {
+  std::vector<std::string> argv = {testing::BinaryPath("legd-eval"),
+                                   "--models_dir=" + testing::SourceDir() + "/models"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return testing::RunCommand(argv, dir, absl::Minutes(5));
+}
+
+// The classifier alone on leg_tracker's labelled clusters (positive_2: 83
+// scans, 116 labelled legs) against the clutter of a people-free bag.
+TEST(LegdEvalEndToEndTest, ScoresAClassifierOnLabelledClusters) {
+  const std::string dir = testing::MakeTempDir();
+  std::map<std::string, nlohmann::json> by_detector;
+  for (const std::string detector : {"geometric", "default"}) {
+    const auto r = RunClusters({"--clusters=" + TrainingBag("positive_2_extracted"),
+                                "--negatives=" + TrainingBag("negative_2"), "--negative_topics=/left_scan",
+                                "--detector=" + detector, "--json"},
+                               dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.err, ::testing::HasSubstr("positive_2_extracted.bag: 83 scans")) << "progress per bag";
+    const auto j = nlohmann::json::parse(r.out);
+    for (const char* key : {"auc", "tpr_at_fpr_0.01", "tpr_at_fpr_0.05", "tpr", "fpr", "positives", "negatives"}) {
+      EXPECT_TRUE(j.contains(key)) << key;
+    }
+    EXPECT_GT(j["positives"].get<int>(), 90) << "most of the 116 labels match a cluster";
+    EXPECT_LE(j["positives"].get<int>(), 116);
+    EXPECT_GT(j["negatives"].get<int>(), 1000);
+    for (const char* rate : {"auc", "tpr_at_fpr_0.01", "tpr_at_fpr_0.05", "tpr", "fpr"}) {
+      EXPECT_GE(j[rate].get<double>(), 0.0) << rate;
+      EXPECT_LE(j[rate].get<double>(), 1.0) << rate;
+    }
+    EXPECT_LE(j["tpr_at_fpr_0.01"].get<double>(), j["tpr_at_fpr_0.05"].get<double>());
+    by_detector[detector] = j;
+  }
+  // Measured: default AUC 0.894, TPR / FPR at its decision 65.5 / 12.2 %;
+  // geometric 0.781, 96.6 / 50.6 % (docs/accuracy.md, near legd-train's
+  // leave-one-bag-out figures); the band allows small numeric drift only.
+  const auto& d = by_detector["default"];
+  EXPECT_GT(d["auc"].get<double>(), 0.85) << d.dump();
+  EXPECT_LT(d["auc"].get<double>(), 0.94) << d.dump();
+  EXPECT_GT(d["auc"].get<double>(), by_detector["geometric"]["auc"].get<double>());
+  EXPECT_LT(d["fpr"].get<double>(), by_detector["geometric"]["fpr"].get<double>());
+  EXPECT_EQ(d["positives"].get<int>(), 116);
+  EXPECT_EQ(d["negatives"].get<int>(), by_detector["geometric"]["negatives"].get<int>())
+      << "the same clusters for every detector";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(LegdEvalEndToEndTest, ClusterDataWithoutLabelsOrNegativesIsRefused) {
+  const std::string dir = testing::MakeTempDir();
+  // A people-free bag has no labels.
+  auto r = RunClusters({"--clusters=" + TrainingBag("negative_2")}, dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("/training_scan"));
+  // The positive bag has no /neg_scan: say which topics were looked at.
+  r = RunClusters({"--clusters=" + TrainingBag("positive_2_extracted")}, dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("/neg_scan"));
+  r = RunClusters({"--clusters=" + TrainingBag("positive_2_extracted"), "--dataset=bag://" + Bag()}, dir);
+  EXPECT_EQ(r.exit_code, 2);
   std::filesystem::remove_all(dir);
 }
 
