@@ -274,6 +274,12 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
     if (!readable.ok()) return readable.status();
     MonoTime now = clock_->Monotonic();
     if (*readable) {
+      // After a wait, bytes came in as it ended, and what this read leaves
+      // waiting came with them or after: dated from the wake as this read
+      // is, not from before the wait (a scan that comes in one burst over
+      // several reads would otherwise age by the whole idle wait, and its
+      // setpoint go stale a period early).
+      if (!*waiting) empty_at = now;
       Read r = ReadOnce(fd, udp_peer, *clock_, wall_, &buf);
       now = r.arrival;
       // Bytes that were already waiting arrived while this thread ran the

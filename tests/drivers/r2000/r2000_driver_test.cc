@@ -8,8 +8,10 @@
 
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <vector>
 
 #include "absl/strings/match.h"
 #include "drivers/net/socket.h"
@@ -387,6 +389,32 @@ TEST(R2000DriverTest, BytesThatWaitedForThePipelineAreDatedNoLaterThanTheyArrive
   }
   EXPECT_GE(checked, 4);
 }
+
+// A scan the sensor sends in one burst arrives over several reads after the
+// reader waited idle: it is dated from the burst, not from before the wait
+// (it was dated a whole period early, so its setpoint went stale before the
+// next scan came). The callback is quick, so nothing waits for it.
+class BurstArrival : public ::testing::TestWithParam<Transport> {};
+
+TEST_P(BurstArrival, AScanIsDatedFromItsBurstNotFromBeforeTheIdleWait) {
+  DriverHarness h;
+  h.options.transport = GetParam();
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(40)) << h.driver->state().last_error;
+  h.driver->Stop();
+  legd::MutexLock l(&h.mu);
+  std::vector<double> lead_ms;  // how long before its callback a scan is dated
+  for (size_t i = 5; i < h.arrivals.size(); ++i) {
+    EXPECT_LE(h.arrivals[i], h.called_at[i]) << i;
+    lead_ms.push_back(absl::ToDoubleMilliseconds(h.called_at[i] - h.arrivals[i]));
+  }
+  std::nth_element(lead_ms.begin(), lead_ms.begin() + lead_ms.size() / 2, lead_ms.end());
+  // Scans come every 25 ms; dated before the wait, the median was about that.
+  EXPECT_LT(lead_ms[lead_ms.size() / 2], 10.0) << "median ms from arrival to the callback";
+}
+
+INSTANTIATE_TEST_SUITE_P(Transports, BurstArrival, ::testing::Values(Transport::kTcp, Transport::kUdp),
+                         [](const ::testing::TestParamInfo<Transport>& p) { return p.param == Transport::kTcp ? "tcp" : "udp"; });
 
 // The driver's timeouts run on the clock it was given, and on its
 // monotonic reading. A fake clock that never moves never times out, so a
