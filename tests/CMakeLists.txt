@@ -223,6 +223,7 @@ add_dependencies(fault_soak_test legd)
 # host running legd, not one whose both cores the fuzzers saturate.
 set_tests_properties(fault_soak_test PROPERTIES RESOURCE_LOCK cpu_saturating)
 legd_test(net_test LABELS unit SOURCES
+  drivers/net/read_dating_test.cc
   drivers/net/socket_test.cc
   LIBS legd_net)
 legd_test(r2000_test LABELS unit SOURCES

@@ -16,7 +16,7 @@ constexpr absl::Duration kPoll = absl::Milliseconds(100);
 }  // namespace
 
 ScipLink::ScipLink(net::UniqueFd fd, const Clock* clock, std::function<bool()> stopping)
-    : fd_(std::move(fd)), clock_(clock), stopping_(std::move(stopping)) {}
+    : fd_(std::move(fd)), clock_(clock), stopping_(std::move(stopping)), dating_(*clock) {}
 
 absl::Status ScipLink::Send(absl::string_view command) {
   const std::string line = absl::StrCat(command, "\n");
@@ -36,10 +36,7 @@ absl::Status ScipLink::Send(absl::string_view command) {
 }
 
 absl::StatusOr<std::optional<ScipLink::ReadTimes>> ScipLink::ReadSome(absl::Duration poll, std::string* bytes) {
-  auto waiting = net::WaitReadable(fd_.get(), absl::ZeroDuration());
-  if (!waiting.ok()) return waiting.status();
-  if (!*waiting) empty_at_ = clock_->Monotonic();
-  auto readable = *waiting ? waiting : net::WaitReadable(fd_.get(), poll);
+  auto readable = dating_.AwaitReadable(fd_.get(), poll);
   if (!readable.ok()) return readable.status();
   if (!*readable) return std::optional<ReadTimes>();
   char buf[16 * 1024];
@@ -48,13 +45,8 @@ absl::StatusOr<std::optional<ScipLink::ReadTimes>> ScipLink::ReadSome(absl::Dura
   // Read before anything is done with the bytes: a scan's age counts from
   // here, and decoding must not make it look younger.
   ReadTimes t;
-  t.returned = t.arrival = clock_->Monotonic();
-  // Bytes that were already waiting came some time after the socket was
-  // last seen empty, not when this thread got round to them.
-  if (*waiting && empty_at_) t.arrival = std::min(t.arrival, *empty_at_);
-  if (auto more = net::WaitReadable(fd_.get(), absl::ZeroDuration()); more.ok() && !*more) {
-    empty_at_ = clock_->Monotonic();
-  }
+  t.returned = clock_->Monotonic();
+  t.arrival = dating_.Dated(fd_.get(), t.returned);
   if (n == 0) return absl::UnavailableError("the sensor closed the connection");
   if (n < 0) {
     if (error == EINTR || error == EAGAIN) return std::optional<ReadTimes>();

@@ -10,6 +10,7 @@
 #include "absl/time/time.h"
 #include "drivers/hokuyo/scip_codec.h"
 #include "drivers/hokuyo/scip_framer.h"
+#include "drivers/net/read_dating.h"
 #include "drivers/net/socket.h"
 #include "base/clock.h"
 
@@ -38,9 +39,8 @@ class ScipLink {
     // what the minimum-delay sensor clock mapping wants (SensorClock).
     MonoTime returned;
     // No later than the bytes arrived, for ageing what they complete: the
-    // same reading - or, when the bytes were already waiting (the caller
-    // ran the last scan's callback meanwhile), when the socket was last
-    // seen empty, as the R2000 driver dates its reads.
+    // same reading, or earlier when the bytes were already waiting
+    // (net::ReadDating).
     MonoTime arrival;
   };
   // One read of up to `poll`: its times with the bytes appended to
@@ -61,7 +61,7 @@ class ScipLink {
   ScipFramer framer_;
   std::string block_;
   uint64_t stale_ = 0;
-  std::optional<MonoTime> empty_at_;  // when the socket was last seen with nothing to read
+  net::ReadDating dating_;
   std::optional<ReadTimes> last_read_;
 };
 

@@ -11,6 +11,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "drivers/net/read_dating.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/pfsdp_client.h"
 #include "base/realtime_priority.h"
@@ -260,36 +261,20 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
   double decode_s = 0;  // of the scan being assembled
-  // When the socket was last seen with nothing to read: whatever is read
-  // after it arrived after it.
-  std::optional<MonoTime> empty_at = requested;
+  net::ReadDating dating(*clock_, requested);
   while (!stopping()) {
     if (absl::Status s = feeder.first_error(); !s.ok()) {
       return absl::Status(s.code(), absl::StrCat("watchdog feed failed: ", s.message()));
     }
-    auto waiting = net::WaitReadable(fd, absl::ZeroDuration());
-    if (!waiting.ok()) return waiting.status();
-    if (!*waiting) empty_at = clock_->Monotonic();
-    auto readable = *waiting ? waiting : net::WaitReadable(fd, kPoll);
+    auto readable = dating.AwaitReadable(fd, kPoll);
     if (!readable.ok()) return readable.status();
     MonoTime now = clock_->Monotonic();
     if (*readable) {
-      // After a wait, bytes came in as it ended, and what this read leaves
-      // waiting came with them or after: dated from the wake as this read
-      // is, not from before the wait (a scan that comes in one burst over
-      // several reads would otherwise age by the whole idle wait, and its
-      // setpoint go stale a period early).
-      if (!*waiting) empty_at = now;
       Read r = ReadOnce(fd, udp_peer, *clock_, wall_, &buf);
       now = r.arrival;
-      // Bytes that were already waiting arrived while this thread ran the
-      // pipeline on the last read's scans, some time after the socket was
-      // last seen empty: their scans are dated then, no later than they
-      // can have arrived, never by when this thread got round to them.
-      if (*waiting && empty_at) r.arrival = std::min(r.arrival, *empty_at);
-      if (auto more = net::WaitReadable(fd, absl::ZeroDuration()); more.ok() && !*more) {
-        empty_at = clock_->Monotonic();
-      }
+      // Dated no later than its bytes can have arrived, never by when this
+      // thread got round to them after running the pipeline.
+      r.arrival = dating.Dated(fd, r.arrival);
       if (r.bytes == 0 && !udp_peer) return absl::UnavailableError("the sensor closed the data connection");
       if (r.bytes < 0) {
         if (r.error == EINTR || r.error == EAGAIN) continue;

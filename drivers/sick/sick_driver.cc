@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "drivers/net/read_dating.h"
 #include "drivers/net/socket.h"
 #include "drivers/sick/sopas_commands.h"
 #include "base/realtime_priority.h"
@@ -41,6 +42,7 @@ struct SickDriver::Session {
   SickScanStream stream;
   State before;  // the counters of earlier sessions
   MonoTime last_scan;
+  net::ReadDating dating;  // when what is read arrived
   uint64_t scans = 0;
   uint64_t other = 0;
   std::vector<uint8_t> buf = std::vector<uint8_t>(kReadBuffer);
@@ -120,7 +122,7 @@ absl::Status SickDriver::RunSession() {
   auto fd = net::ConnectTcp(options_.host, EffectivePort(options_), options_.connect_timeout);
   if (!fd.ok()) return fd.status();
   Session s{std::move(*fd), SickScanStream(options_.dialect, {options_.range_min_m, options_.range_max_m}),
-            state(), clock_->Monotonic()};
+            state(), clock_->Monotonic(), net::ReadDating(*clock_)};
   absl::Status status = Handshake(&s);
   if (status.ok()) status = Stream(&s);
   Account(s);
@@ -206,14 +208,16 @@ absl::StatusOr<Telegram> SickDriver::Exchange(Session* s, const std::string& pay
 }
 
 absl::Status SickDriver::Pump(Session* s, const SickScanStream::OnTelegram& on_other) {
-  auto readable = net::WaitReadable(s->fd.get(), kPoll);
+  auto readable = s->dating.AwaitReadable(s->fd.get(), kPoll);
   if (!readable.ok()) return readable.status();
   if (!*readable) return absl::OkStatus();
   const ssize_t n = recv(s->fd.get(), s->buf.data(), s->buf.size(), 0);
   const int error = errno;
   // The clock is read before anything is done with the bytes: a scan's age
-  // counts from here, and decoding must not make it look younger.
-  const MonoTime arrival = clock_->Monotonic();
+  // counts from here, and decoding must not make it look younger. Bytes
+  // that waited while this thread ran the last scan's pipeline are dated
+  // no later than they came, not when it got round to them.
+  const MonoTime arrival = s->dating.Dated(s->fd.get(), clock_->Monotonic());
   if (n == 0) return absl::UnavailableError("the device closed the connection");
   if (n < 0) {
     if (error == EINTR || error == EAGAIN) return absl::OkStatus();

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <functional>
+#include <utility>
+
 #include "base/mutex.h"
 #include "absl/time/time.h"
 #include "base/clock.h"
@@ -17,8 +20,22 @@ class FakeClock final : public Clock {
     return now_;
   }
   MonoTime Monotonic() const override {
+    std::function<void()> hook;
+    MonoTime t;
+    {
+      legd::MutexLock lock(&mu_);
+      t = mono_;
+      hook = std::exchange(on_next_monotonic_, nullptr);
+    }
+    if (hook) hook();
+    return t;
+  }
+  // Runs `hook` once, just after the next monotonic reading: what happens
+  // while the code under test waits (bytes arriving, time passing), with
+  // no second thread and no sleep. The reading itself is from before it.
+  void OnNextMonotonicReading(std::function<void()> hook) {
     legd::MutexLock lock(&mu_);
-    return mono_;
+    on_next_monotonic_ = std::move(hook);
   }
   void Advance(absl::Duration d) {
     legd::MutexLock lock(&mu_);
@@ -35,6 +52,7 @@ class FakeClock final : public Clock {
   absl::Time now_ ABSL_GUARDED_BY(mu_);
   // Far from the epoch, so a MonoTime() left unset is never mistaken for now.
   MonoTime mono_ ABSL_GUARDED_BY(mu_) = MonoTime::FromEpoch(absl::Hours(1000));
+  mutable std::function<void()> on_next_monotonic_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace legd::testing

@@ -11,6 +11,7 @@
 #include "drivers/hokuyo/emulator/hokuyo_emulator.h"
 #include "drivers/net/socket.h"
 #include "gtest/gtest.h"
+#include "tests/testing/slow_callback.h"
 #include "base/mutex.h"
 #include "server/testing/fake_clock.h"
 
@@ -299,20 +300,12 @@ TEST(HokuyoDriverTest, RefusalsFarApartAreForgotten) {
 // back to it.
 TEST(HokuyoDriverTest, BytesThatWaitedForTheCallbackAreDatedNoLaterThanTheyArrived) {
   DriverHarness h;
-  int calls = 0;
-  h.on_scan = [&calls] {
-    if (++calls % 10 == 0) absl::SleepFor(absl::Milliseconds(80));  // scans come every 25 ms
-  };
+  h.on_scan = testing::SlowEvery(10, absl::Milliseconds(80));  // scans come every 25 ms
   h.Start();
   ASSERT_TRUE(h.WaitForScans(45)) << h.driver->state().last_error;
   h.driver->Stop();
   legd::MutexLock l(&h.mu);
-  int checked = 0;
-  for (size_t k = 9; k + 1 < h.arrivals.size(); k += 10) {
-    EXPECT_LT(h.arrivals[k + 1], h.returned_at[k]) << "the scan after slow callback " << k;
-    ++checked;
-  }
-  EXPECT_GE(checked, 4);
+  testing::ExpectDatedBeforeTheSlowCallsReturned(h.arrivals, h.returned_at, 10);
 }
 
 // The sensor's clock starts half a second before its 24-bit wrap: the

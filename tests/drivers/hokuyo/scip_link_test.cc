@@ -1,27 +1,32 @@
 // ScipLink's waits: a reply that came before the deadline is taken even
-// when the waiting thread runs late; none is a DEADLINE_EXCEEDED.
+// when the waiting thread runs late; none is a DEADLINE_EXCEEDED. Its reads
+// are dated no later than their bytes arrived.
 
 #include "drivers/hokuyo/scip_link.h"
 
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <string>
+#include <vector>
+
 #include "gtest/gtest.h"
+#include "server/testing/fake_clock.h"
 
 namespace legd::hokuyo {
 namespace {
 
 struct LinkPair {
-  LinkPair() {
+  explicit LinkPair(const Clock* clock = &real) {
     int fds[2];
     EXPECT_EQ(socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds), 0);
-    link.emplace(net::UniqueFd(fds[0]), &clock, [] { return false; });
+    link.emplace(net::UniqueFd(fds[0]), clock, [] { return false; });
     peer = net::UniqueFd(fds[1]);
   }
   void PeerSends(const std::string& bytes) {
     ASSERT_EQ(write(peer.get(), bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
   }
-  RealClock clock;
+  static inline RealClock real;
   std::optional<ScipLink> link;
   net::UniqueFd peer;
 };
@@ -42,6 +47,29 @@ TEST(ScipLinkTest, NoReplyIsADeadlineAndOtherRepliesAreSkipped) {
   auto reply = p.link->Await("VV", absl::Milliseconds(20));
   EXPECT_EQ(reply.status().code(), absl::StatusCode::kDeadlineExceeded) << reply.status();
   EXPECT_EQ(p.link->stale_replies(), 1u);
+}
+
+// A scan of more than one read's worth that wakes an idle reader: every
+// read of it is dated from the wake, not from before the wait (which would
+// age it by the wait, and its setpoint go stale early).
+TEST(ScipLinkTest, ABurstThatEndsAnIdleWaitIsDatedFromTheWakeOverAllItsReads) {
+  testing::FakeClock clock;
+  LinkPair p(&clock);
+  const MonoTime wake = clock.Monotonic() + absl::Milliseconds(40);
+  clock.OnNextMonotonicReading([&] {  // the link sees the socket empty...
+    p.PeerSends(std::string(40'000, 'x'));
+    clock.Advance(absl::Milliseconds(40));  // ...and 40 kB wake it 40 ms later
+  });
+  std::string bytes;
+  std::vector<MonoTime> arrivals;
+  while (bytes.size() < 40'000) {
+    auto read = p.link->ReadSome(absl::Seconds(5), &bytes);
+    ASSERT_TRUE(read.ok() && *read) << read.status();
+    arrivals.push_back((*read)->arrival);
+    clock.Advance(absl::Milliseconds(3));  // decoding, the callback
+  }
+  ASSERT_GE(arrivals.size(), 2u) << "one read took it all";
+  for (const MonoTime& a : arrivals) EXPECT_EQ(a, wake);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/r2000/pfsdp_client.h"
 #include "gtest/gtest.h"
+#include "tests/testing/slow_callback.h"
 #include "base/mutex.h"
 #include "server/testing/fake_clock.h"
 
@@ -374,20 +375,12 @@ TEST(R2000DriverTest, ScansCompletedByOneReadShareItsArrival) {
 // the reader got back to it, after the callback returned.
 TEST(R2000DriverTest, BytesThatWaitedForThePipelineAreDatedNoLaterThanTheyArrived) {
   DriverHarness h;
-  int calls = 0;
-  h.on_scan = [&calls] {
-    if (++calls % 10 == 0) absl::SleepFor(absl::Milliseconds(80));  // scans come every 25 ms
-  };
+  h.on_scan = testing::SlowEvery(10, absl::Milliseconds(80));  // scans come every 25 ms
   h.Start();
   ASSERT_TRUE(h.WaitForScans(45)) << h.driver->state().last_error;
   h.driver->Stop();
   legd::MutexLock l(&h.mu);
-  int checked = 0;
-  for (size_t k = 9; k + 1 < h.arrivals.size(); k += 10) {
-    EXPECT_LT(h.arrivals[k + 1], h.returned_at[k]) << "the scan after slow callback " << k;
-    ++checked;
-  }
-  EXPECT_GE(checked, 4);
+  testing::ExpectDatedBeforeTheSlowCallsReturned(h.arrivals, h.returned_at, 10);
 }
 
 // A scan the sensor sends in one burst arrives over several reads after the

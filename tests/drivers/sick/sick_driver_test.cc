@@ -6,9 +6,11 @@
 #include "drivers/sick/sick_driver.h"
 
 #include <cmath>
+#include <functional>
 
 #include "drivers/sick/emulator/sick_emulator.h"
 #include "gtest/gtest.h"
+#include "tests/testing/slow_callback.h"
 #include "base/mutex.h"
 #include "server/testing/fake_clock.h"
 
@@ -45,9 +47,14 @@ class DriverHarness {
     driver = std::make_unique<SickDriver>(
         options, clock,
         [this](LaserScan s, MonoTime arrival) {
+          {
+            legd::MutexLock l(&mu);
+            scans.push_back(std::move(s));
+            arrivals.push_back(arrival);
+          }
+          if (on_scan) on_scan();
           legd::MutexLock l(&mu);
-          scans.push_back(std::move(s));
-          arrivals.push_back(arrival);
+          returned_at.push_back(RealClock::SteadyNow());
         },
         nullptr);
     ASSERT_TRUE(driver->Start().ok());
@@ -95,6 +102,8 @@ class DriverHarness {
   legd::Mutex mu;
   std::vector<LaserScan> scans ABSL_GUARDED_BY(mu);
   std::vector<MonoTime> arrivals ABSL_GUARDED_BY(mu);
+  std::function<void()> on_scan;  // run in the callback, on the driver's thread
+  std::vector<MonoTime> returned_at ABSL_GUARDED_BY(mu);  // as each callback returned
 };
 
 struct Case {
@@ -250,6 +259,19 @@ TEST(SickDriverTest, ADeviceClockAcrossItsWrapKeepsScansInOrder) {
     EXPECT_LT(step, absl::Seconds(1)) << i;
   }
   EXPECT_GT(h.scans.back().acquisition_time - h.scans.front().acquisition_time, absl::Milliseconds(500));
+}
+
+// The pipeline (here a callback that sleeps) takes longer than a scan
+// period now and then: the scan that came meanwhile is dated no later than
+// it arrived, not when the reader got round to it.
+TEST(SickDriverTest, BytesThatWaitedForTheCallbackAreDatedNoLaterThanTheyArrived) {
+  DriverHarness h;
+  h.on_scan = testing::SlowEvery(10, absl::Milliseconds(150));  // a TiM571 scans every 66.7 ms
+  h.Start();
+  ASSERT_TRUE(h.WaitForScans(45)) << h.driver->state().last_error;
+  h.driver->Stop();
+  legd::MutexLock l(&h.mu);
+  testing::ExpectDatedBeforeTheSlowCallsReturned(h.arrivals, h.returned_at, 10);
 }
 
 TEST(SickDriverTest, TimeoutsAndArrivalsRunOnTheInjectedClock) {
