@@ -106,8 +106,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   absl::Status StopResultLocked(uint64_t ticket) const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_);
 
   void Loop();
-  // One tick: command, write, bookkeeping. Returns whether the loop goes on.
-  // One write of the guarded command; `took_setpoint`: it holds a scan's
+  // One tick: the guarded command written, then bookkeeping. Returns
+  // whether the loop goes on; `took_setpoint`: the command holds a scan's
   // setpoint that had woken the loop.
   bool Tick(int tick, std::optional<following::VelocitySetpoint>* published, bool* took_setpoint);
   void ReadOdometry();

@@ -13,7 +13,12 @@ constexpr double kRes = 0.1, kHit = 0.6, kFree = -0.4, kClamp = 4, kMaxRay = 8;
 // 0.05 rad between beams: one beam crosses a 0.1 m cell from 2 m out.
 constexpr double kCoarse = 0.05;
 
-OccupancyGrid Grid() { return OccupancyGrid(kRes, 30, kHit, kFree, kClamp); }
+// A grid centred on the sensor at the origin.
+OccupancyGrid Grid() {
+  OccupancyGrid grid(kRes, 30, kHit, kFree, kClamp);
+  grid.Recentre(0, 0);
+  return grid;
+}
 
 double Increment(int beams_over_120_deg) { return (2 * M_PI / 3) / (beams_over_120_deg - 1); }
 
@@ -34,7 +39,6 @@ TEST(OccupancyGridTest, EachBeamCrossingACellLowersIt) {
   for (int beams : {43, 768, 3600}) {
     const double inc = Increment(beams);
     OccupancyGrid grid = Grid();
-    grid.Recentre(0, 0);
     grid.Integrate(0, 0, WallScan(beams, 5), inc, kMaxRay);
     for (double x : {0.5, 2.0, 4.5}) {
       // A cell spans 4/pi / r radians on average over directions; the
@@ -52,7 +56,6 @@ TEST(OccupancyGridTest, EachBeamCrossingACellLowersIt) {
 
 TEST(OccupancyGridTest, RaysStopShortOfTheReturnAndAtMaxRay) {
   OccupancyGrid grid = Grid();
-  grid.Recentre(0, 0);
   grid.Integrate(0, 0, WallScan(768, 12), kCoarse, kMaxRay);
   EXPECT_FLOAT_EQ(grid.LogOdds(7.5, 0.02), kFree);
   EXPECT_EQ(grid.LogOdds(9.0, 0.02), 0.0);
@@ -61,7 +64,6 @@ TEST(OccupancyGridTest, RaysStopShortOfTheReturnAndAtMaxRay) {
 
 TEST(OccupancyGridTest, AMovedPostIsForgottenAndAStandingOneIsKept) {
   OccupancyGrid grid = Grid();
-  grid.Recentre(0, 0);
   for (int i = 0; i < 10; ++i) grid.Integrate(0, 0, WallScan(768, 5, 3.0), kCoarse, kMaxRay);
   EXPECT_FLOAT_EQ(grid.LogOdds(3.0, 0.0), kClamp) << "hits clamp";
   // Neighbouring rays pass the post's cell; its own return keeps it.
@@ -74,7 +76,6 @@ TEST(OccupancyGridTest, AMovedPostIsForgottenAndAStandingOneIsKept) {
 
 TEST(OccupancyGridTest, UnmarkedReturnsClearNothingAndAddNothing) {
   OccupancyGrid grid = Grid();
-  grid.Recentre(0, 0);
   auto scan = WallScan(768, 5, 2.0);
   for (auto& r : scan) r.mark_hit = std::abs(r.x - 2.0) > 0.01;  // the post is a person
   grid.Integrate(0, 0, scan, kCoarse, kMaxRay);
@@ -85,7 +86,6 @@ TEST(OccupancyGridTest, UnmarkedReturnsClearNothingAndAddNothing) {
 TEST(OccupancyGridTest, MissingReturnsLeaveTheWedgeBetweenTheRaysUnknown) {
   // Beams 340–429 missing: the rays either side are 0.25 rad apart.
   OccupancyGrid grid = Grid();
-  grid.Recentre(0, 0);
   auto scan = WallScan(768, 5);
   scan.erase(scan.begin() + 340, scan.begin() + 430);
   scan[340].joined = false;
@@ -98,7 +98,6 @@ TEST(OccupancyGridTest, MissingReturnsLeaveTheWedgeBetweenTheRaysUnknown) {
 TEST(OccupancyGridTest, ALoneReturnsRayLowersItsCellsOnce) {
   // A return with neither neighbour: one beam's look along its ray.
   OccupancyGrid grid = Grid();
-  grid.Recentre(0, 0);
   const std::vector<OccupancyGrid::Return> lone = {{5.0, 0.0, true, false}};
   grid.Integrate(0, 0, lone, Increment(768), kMaxRay);
   EXPECT_FLOAT_EQ(grid.LogOdds(2.05, 0.05), kFree) << "not the hundred beams of a fan there";
@@ -108,10 +107,10 @@ TEST(OccupancyGridTest, ALoneReturnsRayLowersItsCellsOnce) {
 
 TEST(OccupancyGridTest, AReturnThatIsNotFiniteBreaksTheFan) {
   OccupancyGrid grid = Grid();
-  grid.Recentre(0, 0);
   auto scan = WallScan(768, 5);
-  scan[384].x = std::numeric_limits<double>::quiet_NaN();  // straight ahead
-  for (int b = 370; b < 400; ++b) scan[b].x = b == 384 ? scan[b].x : std::numeric_limits<double>::infinity();
+  // Straight ahead: no return (NaN) amid beams whose returns are infinitely far.
+  for (int b = 370; b < 400; ++b) scan[b].x = std::numeric_limits<double>::infinity();
+  scan[384].x = std::numeric_limits<double>::quiet_NaN();
   grid.Integrate(0, 0, scan, Increment(768), kMaxRay);
   EXPECT_EQ(grid.LogOdds(3.05, 0.05), 0.0);
   EXPECT_LT(grid.LogOdds(3.05, 2.05), 0.0);
@@ -120,7 +119,6 @@ TEST(OccupancyGridTest, AReturnThatIsNotFiniteBreaksTheFan) {
 
 TEST(OccupancyGridTest, RecentringKeepsWhatIsWhere) {
   OccupancyGrid grid = Grid();
-  grid.Recentre(0, 0);
   for (int i = 0; i < 5; ++i) grid.Integrate(0, 0, WallScan(768, 5, 2.0), kCoarse, kMaxRay);
   const double post = grid.LogOdds(2.0, 0.0), seen = grid.LogOdds(1.0, 0.0);
   grid.Recentre(5.0, 0.0);  // beyond the inner half: the contents shift
@@ -132,7 +130,6 @@ TEST(OccupancyGridTest, RecentringKeepsWhatIsWhere) {
 
 TEST(OccupancyGridTest, MaxLogOddsLooksOverTheFootprint) {
   OccupancyGrid grid = Grid();
-  grid.Recentre(0, 0);
   for (int i = 0; i < 5; ++i) grid.Integrate(0, 0, WallScan(768, 5, 2.0), kCoarse, kMaxRay);
   EXPECT_LT(grid.LogOdds(2.0, 0.25), 0.0);
   EXPECT_FLOAT_EQ(grid.MaxLogOdds(2.0, 0.25, 0.3), 5 * kHit);
