@@ -8,6 +8,7 @@
 # tests server/config/config_loader.cc, and so on.
 
 add_library(legd_testing STATIC
+  testing/arrive_while_blocked.cc
   testing/subprocess.cc
   testing/daemon_process.cc
   testing/http_request.cc
@@ -219,9 +220,12 @@ legd_test(fault_soak_test LABELS "integration;soak" TIMEOUT 600 SOURCES
   integration/fault_soak_test.cc
   LIBS legd_client legd_roboclaw_emulator legd_r2000_emulator legd_sim_device legd_sim_scenarios)
 add_dependencies(fault_soak_test legd)
-# Its bounds (wheels still at most 0.5 s while data keeps coming) are for a
-# host running legd, not one whose both cores the fuzzers saturate.
-set_tests_properties(fault_soak_test PROPERTIES RESOURCE_LOCK cpu_saturating)
+# Its bounds (wheels still at most 0.5 s while data keeps coming; zero
+# within two scan periods of the last data, measured at the motor
+# emulator) are for a host running legd, not one whose cores the fuzzers
+# or other tests' real-time emulators and driver threads share: it runs
+# alone (a CI run had one 108.7 ms stop beside them, against 76-91 ms alone).
+set_tests_properties(fault_soak_test PROPERTIES RESOURCE_LOCK cpu_saturating RUN_SERIAL TRUE)
 legd_test(net_test LABELS unit SOURCES
   drivers/net/read_dating_test.cc
   drivers/net/socket_test.cc

@@ -6,23 +6,27 @@
 
 namespace legd::net {
 
-absl::StatusOr<bool> ReadDating::AwaitReadable(int fd, absl::Duration poll) {
+absl::StatusOr<bool> ReadDating::Look(int fd) {
+  const MonoTime before = clock_.Monotonic();
   auto waiting = WaitReadable(fd, absl::ZeroDuration());
-  if (!waiting.ok()) return waiting.status();
-  was_waiting_ = *waiting;
-  if (was_waiting_) return true;
-  empty_at_ = clock_.Monotonic();
+  if (waiting.ok() && !*waiting) empty_at_ = before;
+  return waiting;
+}
+
+absl::StatusOr<bool> ReadDating::AwaitReadable(int fd, absl::Duration poll) {
+  auto waiting = Look(fd);
+  if (!waiting.ok() || *waiting) return waiting;
   auto readable = WaitReadable(fd, poll);
   if (!readable.ok()) return readable.status();
-  // Woken by bytes: whatever the first read leaves came with them or later.
+  // Woken by bytes: they came as the wait ended, and whatever the first
+  // read leaves came with them or later.
   if (*readable) empty_at_ = clock_.Monotonic();
   return readable;
 }
 
 MonoTime ReadDating::Dated(int fd, MonoTime returned) {
-  MonoTime arrival = returned;
-  if (was_waiting_ && empty_at_) arrival = std::min(arrival, *empty_at_);
-  if (auto more = WaitReadable(fd, absl::ZeroDuration()); more.ok() && !*more) empty_at_ = clock_.Monotonic();
+  const MonoTime arrival = empty_at_ ? std::min(returned, *empty_at_) : returned;
+  (void)Look(fd);  // a failed socket is the next read's to report
   return arrival;
 }
 

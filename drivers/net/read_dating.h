@@ -13,10 +13,16 @@ namespace legd::net {
 // arrival). A read's own return is late when its bytes were already
 // waiting: the thread was running the pipeline on the last scan. Those
 // bytes came after the socket was last seen empty, so they are dated then.
-// After an idle wait the bytes came as the wait ended: the socket is taken
-// as empty at the wake, so a burst read over several reads is dated from
-// the wake, not from before the wait (which would age it by the whole
-// wait, and its setpoint go stale a period early).
+// After an idle wait the bytes came as the wait ended: they are dated from
+// the wake, and so is a burst that takes several reads (dated from before
+// the wait, it would age by the whole wait and its setpoint go stale a
+// period early).
+//
+// Each "seen empty" is dated by a clock reading taken before the look, so
+// bytes that land between the two are dated before they came, never after.
+// The one lateness left is the wake's: a thread woken by bytes reads the
+// clock a scheduling latency after they came (microseconds for the
+// drivers' real-time readers), as a read's return always was.
 //
 // One per reader: AwaitReadable before each read, Dated after it.
 class ReadDating {
@@ -35,9 +41,12 @@ class ReadDating {
   MonoTime Dated(int fd, MonoTime returned);
 
  private:
+  // Looks at `fd` without waiting: true when bytes wait. When none do, the
+  // socket was empty at the clock reading taken just before the look.
+  absl::StatusOr<bool> Look(int fd);
+
   const Clock& clock_;
   std::optional<MonoTime> empty_at_;  // when the socket was last seen with nothing to read
-  bool was_waiting_ = false;          // the bytes were there before AwaitReadable looked
 };
 
 }  // namespace legd::net

@@ -213,17 +213,20 @@ absl::Status SickDriver::Pump(Session* s, const SickScanStream::OnTelegram& on_o
   if (!*readable) return absl::OkStatus();
   const ssize_t n = recv(s->fd.get(), s->buf.data(), s->buf.size(), 0);
   const int error = errno;
-  // The clock is read before anything is done with the bytes: a scan's age
-  // counts from here, and decoding must not make it look younger. Bytes
-  // that waited while this thread ran the last scan's pipeline are dated
-  // no later than they came, not when it got round to them.
-  const MonoTime arrival = s->dating.Dated(s->fd.get(), clock_->Monotonic());
+  // The clock is read before anything is done with the bytes: decoding
+  // must not make a scan look younger. `returned` is never before the bytes
+  // came, which the device-clock mapping needs (it takes the least delay
+  // seen); `arrival` never after, which ageing needs: bytes that waited
+  // while this thread ran the last scan's pipeline are dated when the
+  // socket was last seen empty.
+  const MonoTime returned = clock_->Monotonic();
+  const MonoTime arrival = s->dating.Dated(s->fd.get(), returned);
   if (n == 0) return absl::UnavailableError("the device closed the connection");
   if (n < 0) {
     if (error == EINTR || error == EAGAIN) return absl::OkStatus();
     return absl::UnavailableError(absl::StrCat("reading from the device: ", std::strerror(error)));
   }
-  s->stream.Add(absl::MakeConstSpan(s->buf.data(), static_cast<size_t>(n)), wall_.At(arrival),
+  s->stream.Add(absl::MakeConstSpan(s->buf.data(), static_cast<size_t>(n)), wall_.At(returned),
                 [&](LaserScan scan) {
                   s->last_scan = arrival;
                   ++s->scans;

@@ -1,8 +1,5 @@
 #pragma once
 
-#include <functional>
-#include <utility>
-
 #include "base/mutex.h"
 #include "absl/time/time.h"
 #include "base/clock.h"
@@ -20,22 +17,8 @@ class FakeClock final : public Clock {
     return now_;
   }
   MonoTime Monotonic() const override {
-    std::function<void()> hook;
-    MonoTime t;
-    {
-      legd::MutexLock lock(&mu_);
-      t = mono_;
-      hook = std::exchange(on_next_monotonic_, nullptr);
-    }
-    if (hook) hook();
-    return t;
-  }
-  // Runs `hook` once, just after the next monotonic reading: what happens
-  // while the code under test waits (bytes arriving, time passing), with
-  // no second thread and no sleep. The reading itself is from before it.
-  void OnNextMonotonicReading(std::function<void()> hook) {
     legd::MutexLock lock(&mu_);
-    on_next_monotonic_ = std::move(hook);
+    return mono_;
   }
   void Advance(absl::Duration d) {
     legd::MutexLock lock(&mu_);
@@ -52,7 +35,6 @@ class FakeClock final : public Clock {
   absl::Time now_ ABSL_GUARDED_BY(mu_);
   // Far from the epoch, so a MonoTime() left unset is never mistaken for now.
   MonoTime mono_ ABSL_GUARDED_BY(mu_) = MonoTime::FromEpoch(absl::Hours(1000));
-  mutable std::function<void()> on_next_monotonic_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace legd::testing

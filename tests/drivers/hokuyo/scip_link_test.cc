@@ -12,6 +12,7 @@
 
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/arrive_while_blocked.h"
 
 namespace legd::hokuyo {
 namespace {
@@ -56,17 +57,24 @@ TEST(ScipLinkTest, ABurstThatEndsAnIdleWaitIsDatedFromTheWakeOverAllItsReads) {
   testing::FakeClock clock;
   LinkPair p(&clock);
   const MonoTime wake = clock.Monotonic() + absl::Milliseconds(40);
-  clock.OnNextMonotonicReading([&] {  // the link sees the socket empty...
-    p.PeerSends(std::string(40'000, 'x'));
-    clock.Advance(absl::Milliseconds(40));  // ...and 40 kB wake it 40 ms later
-  });
+  constexpr size_t kBurst = 20'000;  // two reads of up to 16 kB
   std::string bytes;
   std::vector<MonoTime> arrivals;
-  while (bytes.size() < 40'000) {
+  {
+    testing::ArriveWhileBlocked arrive([&] {  // 40 ms into the link's wait
+      clock.Advance(absl::Milliseconds(40));
+      p.PeerSends(std::string(kBurst, 'x'));
+    });
+    auto read = p.link->ReadSome(absl::Seconds(5), &bytes);
+    ASSERT_TRUE(read.ok() && *read) << read.status();
+    ASSERT_TRUE(arrive.arrived()) << "the link never waited";
+    arrivals.push_back((*read)->arrival);
+  }
+  while (bytes.size() < kBurst) {
+    clock.Advance(absl::Milliseconds(3));  // decoding, the callback
     auto read = p.link->ReadSome(absl::Seconds(5), &bytes);
     ASSERT_TRUE(read.ok() && *read) << read.status();
     arrivals.push_back((*read)->arrival);
-    clock.Advance(absl::Milliseconds(3));  // decoding, the callback
   }
   ASSERT_GE(arrivals.size(), 2u) << "one read took it all";
   for (const MonoTime& a : arrivals) EXPECT_EQ(a, wake);

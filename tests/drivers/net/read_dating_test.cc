@@ -1,6 +1,6 @@
-// ReadDating over a real socket pair, on a fake clock whose reading makes
-// the bytes arrive (FakeClock::OnNextMonotonicReading): "the bytes came
-// during the wait" needs no second thread and no sleep.
+// ReadDating over a real socket pair on a fake clock. Bytes that come
+// while the reader waits are sent by ArriveWhileBlocked once the reader is
+// asleep in poll, so each case takes the same path every run.
 
 #include "drivers/net/read_dating.h"
 
@@ -13,6 +13,7 @@
 #include "drivers/net/socket.h"
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/arrive_while_blocked.h"
 
 namespace legd::net {
 namespace {
@@ -42,6 +43,16 @@ class ReadDatingTest : public ::testing::Test {
     SetTime(returned_ms);
     return dating.Dated(reader_.get(), At(returned_ms));
   }
+  // Reads once after an idle wait that `bytes` end at `wake_ms`.
+  MonoTime ReadAfterIdleWait(ReadDating& dating, size_t bytes, int wake_ms, size_t max, int returned_ms) {
+    testing::ArriveWhileBlocked arrive([&] {
+      SetTime(wake_ms);
+      Send(bytes);
+    });
+    const MonoTime date = ReadOnce(dating, max, returned_ms);
+    EXPECT_TRUE(arrive.arrived()) << "the reader never waited";
+    return date;
+  }
 
   testing::FakeClock clock_;
   MonoTime start_;
@@ -50,12 +61,8 @@ class ReadDatingTest : public ::testing::Test {
 
 TEST_F(ReadDatingTest, ABurstThatEndsAnIdleWaitIsDatedFromTheWakeOverAllItsReads) {
   ReadDating dating(clock_, At(0));
-  SetTime(100);  // the socket is seen empty at 100 ms...
-  clock_.OnNextMonotonicReading([&] {
-    Send(300);
-    SetTime(140);  // ...and 300 bytes wake the reader at 140 ms
-  });
-  EXPECT_EQ(ReadOnce(dating, 100, 141), At(141));
+  SetTime(100);  // the reader looks at 100 ms and waits; 300 bytes wake it at 140
+  EXPECT_EQ(ReadAfterIdleWait(dating, 300, 140, 100, 141), At(140));
   // The reads that take the rest of the burst: its bytes came at the wake,
   // not at 100 ms when the wait began.
   EXPECT_EQ(ReadOnce(dating, 100, 150), At(140));
@@ -64,12 +71,13 @@ TEST_F(ReadDatingTest, ABurstThatEndsAnIdleWaitIsDatedFromTheWakeOverAllItsReads
 
 TEST_F(ReadDatingTest, BytesThatWaitedWhileTheReaderWasBusyAreDatedWhenTheSocketWasLastSeenEmpty) {
   ReadDating dating(clock_, At(0));
-  SetTime(10);
-  clock_.OnNextMonotonicReading([&] { Send(50); });
-  EXPECT_EQ(ReadOnce(dating, 100, 10), At(10));  // left the socket empty, seen so at 10 ms
-  // The reader runs the pipeline until 60 ms; the next scan came meanwhile.
+  SetTime(5);
+  // Woken at 10 ms, the read returns at 20 and leaves the socket empty.
+  EXPECT_EQ(ReadAfterIdleWait(dating, 50, 10, 100, 20), At(10));
+  // The reader runs the pipeline until 60 ms; the next scan came meanwhile,
+  // after the socket was seen empty at 20.
   Send(50);
-  EXPECT_EQ(ReadOnce(dating, 100, 60), At(10));
+  EXPECT_EQ(ReadOnce(dating, 100, 60), At(20));
 }
 
 TEST_F(ReadDatingTest, BytesWaitingBeforeTheFirstLookAreDatedFromTheRequest) {
@@ -84,11 +92,14 @@ TEST_F(ReadDatingTest, WithNothingKnownEmptyAReadIsDatedByItsReturn) {
   EXPECT_EQ(ReadOnce(dating, 100, 30), At(30));
 }
 
-TEST_F(ReadDatingTest, NothingToReadWithinThePollSaysSo) {
+TEST_F(ReadDatingTest, AnIdleLookDatesTheEmptySocketFromBeforeItLooked) {
   ReadDating dating(clock_);
+  SetTime(7);
   auto readable = dating.AwaitReadable(reader_.get(), absl::ZeroDuration());
   ASSERT_TRUE(readable.ok());
   EXPECT_FALSE(*readable);
+  Send(50);  // after the look: dated from it, never later
+  EXPECT_EQ(ReadOnce(dating, 100, 30), At(7));
 }
 
 }  // namespace

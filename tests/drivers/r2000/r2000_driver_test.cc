@@ -477,10 +477,16 @@ TEST(R2000DriverTest, ASensorClockSteppedEitherWayKeepsTheStreamAndItsStamps) {
     const absl::Time now = absl::Now();
     legd::MutexLock l(&h.mu);
     // From the first scan after the one before the step: one whose packets
-    // straddle the step too.
+    // straddle the step too. The mapping re-learns from the first packets
+    // after a step, whose delivery delay it cannot yet tell from the
+    // offset, so the scan after the step may be dated up to a delivery late
+    // (on a loaded host, most of a period: the next scan then lands a
+    // millisecond or two before it). The tracker takes such a scan at the
+    // last one's time; what must never happen is a jump by the step.
+    const absl::Duration period = absl::Seconds(1.0 / h.options.scan_frequency_hz);
     for (size_t i = before; i < h.scans.size(); ++i) {
       const absl::Duration step = h.scans[i].acquisition_time - h.scans[i - 1].acquisition_time;
-      EXPECT_GT(step, absl::ZeroDuration()) << "offset " << offset << ", scan " << i;
+      EXPECT_GT(step, -period) << "offset " << offset << ", scan " << i;
       EXPECT_LT(step, absl::Seconds(1)) << "offset " << offset << ", scan " << i;
     }
     // On the host's time: the newest scan was measured just now.

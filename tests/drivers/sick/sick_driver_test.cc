@@ -266,7 +266,9 @@ TEST(SickDriverTest, ADeviceClockAcrossItsWrapKeepsScansInOrder) {
 // it arrived, not when the reader got round to it.
 TEST(SickDriverTest, BytesThatWaitedForTheCallbackAreDatedNoLaterThanTheyArrived) {
   DriverHarness h;
-  h.on_scan = testing::SlowEvery(10, absl::Milliseconds(150));  // a TiM571 scans every 66.7 ms
+  // A TiM571 scans every 66.7 ms; the pause leaves room for a late
+  // emulator on a loaded machine and stays within the 400 ms data timeout.
+  h.on_scan = testing::SlowEvery(10, absl::Milliseconds(250));
   h.Start();
   ASSERT_TRUE(h.WaitForScans(45)) << h.driver->state().last_error;
   h.driver->Stop();
