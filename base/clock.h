@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
@@ -47,6 +48,13 @@ class Clock {
   virtual ~Clock() = default;
   virtual absl::Time Now() const = 0;
   virtual MonoTime Monotonic() const = 0;
+  // Where on this monotonic clock a stamp of the host's CLOCK_REALTIME
+  // falls (the kernel stamps received packets on it), if this clock can
+  // tell: a clock that does not follow the host's (a test's) cannot.
+  virtual std::optional<MonoTime> MonotonicOfRealtime(absl::Time stamp) const {
+    (void)stamp;
+    return std::nullopt;
+  }
 };
 
 // The host's steady time shown as a wall time: the wall clock when this was
@@ -68,6 +76,17 @@ class RealClock final : public Clock {
  public:
   absl::Time Now() const override { return absl::Now(); }
   MonoTime Monotonic() const override { return SteadyNow(); }
+  // The stamp's age on the wall clock, taken back from now on the steady
+  // one. Nothing for a stamp from the future or more than a second old:
+  // the wall clock stepped since (NTP, `date -s`), and the age means
+  // nothing. A step smaller than that between the stamp and now moves the
+  // result by the step; callers take it only where it is the earlier time.
+  std::optional<MonoTime> MonotonicOfRealtime(absl::Time stamp) const override {
+    const MonoTime mono = SteadyNow();
+    const absl::Duration age = absl::Now() - stamp;
+    if (age < absl::ZeroDuration() || age > absl::Seconds(1)) return std::nullopt;
+    return mono - age;
+  }
   static MonoTime SteadyNow() {
     return MonoTime::FromEpoch(absl::FromChrono(std::chrono::steady_clock::now().time_since_epoch()));
   }

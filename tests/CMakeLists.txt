@@ -53,6 +53,7 @@ legd_test(config_test LABELS unit SOURCES
   base/host_port_test.cc
   LIBS legd_core)
 legd_test(daemon_parts_test LABELS unit SOURCES
+  base/clock_test.cc
   base/mutex_test.cc
   base/hand_off_thread_test.cc
   base/rigid2_test.cc

@@ -16,7 +16,9 @@ constexpr absl::Duration kPoll = absl::Milliseconds(100);
 }  // namespace
 
 ScipLink::ScipLink(net::UniqueFd fd, const Clock* clock, std::function<bool()> stopping)
-    : fd_(std::move(fd)), clock_(clock), stopping_(std::move(stopping)), dating_(*clock) {}
+    : fd_(std::move(fd)), clock_(clock), stopping_(std::move(stopping)), dating_(*clock) {
+  net::StampReceives(fd_.get());
+}
 
 absl::Status ScipLink::Send(absl::string_view command) {
   const std::string line = absl::StrCat(command, "\n");
@@ -40,13 +42,14 @@ absl::StatusOr<std::optional<ScipLink::ReadTimes>> ScipLink::ReadSome(absl::Dura
   if (!readable.ok()) return readable.status();
   if (!*readable) return std::optional<ReadTimes>();
   char buf[16 * 1024];
-  const ssize_t n = recv(fd_.get(), buf, sizeof(buf), 0);
-  const int error = errno;
+  const net::Received got = net::ReceiveStamped(fd_.get(), buf, sizeof(buf));
+  const ssize_t n = got.bytes;
+  const int error = got.error;
   // Read before anything is done with the bytes: a scan's age counts from
   // here, and decoding must not make it look younger.
   ReadTimes t;
   t.returned = clock_->Monotonic();
-  t.arrival = dating_.Dated(fd_.get(), t.returned);
+  t.arrival = dating_.Dated(fd_.get(), t.returned, got.kernel_stamp);
   if (n == 0) return absl::UnavailableError("the sensor closed the connection");
   if (n < 0) {
     if (error == EINTR || error == EAGAIN) return std::optional<ReadTimes>();

@@ -24,8 +24,15 @@ absl::StatusOr<bool> ReadDating::AwaitReadable(int fd, absl::Duration poll) {
   return readable;
 }
 
-MonoTime ReadDating::Dated(int fd, MonoTime returned) {
-  const MonoTime arrival = empty_at_ ? std::min(returned, *empty_at_) : returned;
+MonoTime ReadDating::Dated(int fd, MonoTime returned, std::optional<absl::Time> kernel_stamp) {
+  MonoTime arrival = empty_at_ ? std::min(returned, *empty_at_) : returned;
+  // The kernel's stamp is taken only where it is the earlier: mapped across
+  // a step of the wall clock it may be off by the step.
+  if (kernel_stamp) {
+    if (const std::optional<MonoTime> stamped = clock_.MonotonicOfRealtime(*kernel_stamp)) {
+      arrival = std::min(arrival, *stamped);
+    }
+  }
   (void)Look(fd);  // a failed socket is the next read's to report
   return arrival;
 }

@@ -10,19 +10,20 @@ namespace legd::net {
 
 // Dates what a reader thread reads from a socket no later than the bytes
 // arrived, for ageing what they complete (the motion rule counts from
-// arrival). A read's own return is late when its bytes were already
-// waiting: the thread was running the pipeline on the last scan. Those
-// bytes came after the socket was last seen empty, so they are dated then.
-// After an idle wait the bytes came as the wait ended: they are dated from
-// the wake, and so is a burst that takes several reads (dated from before
-// the wait, it would age by the whole wait and its setpoint go stale a
-// period early).
+// arrival). Where the kernel stamped the bytes (StampReceives on TCP and
+// UDP), its stamp of the newest bytes read is their arrival, whenever the
+// reader got round to them. Without it, and as a bound beside it: a read's
+// own return is late when its bytes were already waiting (the thread was
+// running the pipeline on the last scan); those bytes came after the
+// socket was last seen empty, so they are dated then. After an idle wait
+// the bytes came as the wait ended: they are dated from the wake, and so
+// is a burst that takes several reads (dated from before the wait, it
+// would age by the whole wait and its setpoint go stale a period early).
 //
 // Each "seen empty" is dated by a clock reading taken before the look, so
 // bytes that land between the two are dated before they came, never after.
-// The one lateness left is the wake's: a thread woken by bytes reads the
-// clock a scheduling latency after they came (microseconds for the
-// drivers' real-time readers), as a read's return always was.
+// Without a kernel stamp, the one lateness left is the wake's: a thread
+// woken by bytes reads the clock a scheduling latency after they came.
 //
 // One per reader: AwaitReadable before each read, Dated after it.
 class ReadDating {
@@ -36,9 +37,10 @@ class ReadDating {
   absl::StatusOr<bool> AwaitReadable(int fd, absl::Duration poll);
 
   // The arrival bound of a read from `fd` that returned at `returned`,
-  // after AwaitReadable said true. Then looks whether the read left the
-  // socket empty.
-  MonoTime Dated(int fd, MonoTime returned);
+  // after AwaitReadable said true, with the kernel's stamp of its newest
+  // bytes if it has one (ReceiveStamped). Then looks whether the read left
+  // the socket empty.
+  MonoTime Dated(int fd, MonoTime returned, std::optional<absl::Time> kernel_stamp = std::nullopt);
 
  private:
   // Looks at `fd` without waiting: true when bytes wait. When none do, the

@@ -195,4 +195,33 @@ absl::StatusOr<bool> WaitReadable(int fd, absl::Duration timeout) {
   return rc > 0;
 }
 
+void StampReceives(int fd) {
+  const int one = 1;
+  setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof(one));
+}
+
+Received ReceiveStamped(int fd, void* buf, size_t len, sockaddr_in* from) {
+  iovec iov{buf, len};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+  msghdr msg{};
+  msg.msg_name = from;
+  msg.msg_namelen = from ? sizeof(*from) : 0;
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof(control);
+  Received r;
+  r.bytes = recvmsg(fd, &msg, 0);
+  r.error = errno;
+  if (r.bytes <= 0 || (msg.msg_flags & MSG_CTRUNC)) return r;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
+      timespec ts;
+      std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
+      r.kernel_stamp = absl::TimeFromTimespec(ts);
+    }
+  }
+  return r;
+}
+
 }  // namespace legd::net

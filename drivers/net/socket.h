@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -66,6 +67,22 @@ absl::StatusOr<std::string> LocalAddressTowards(const std::string& host);
 // connecting to that port now and then: civetweb's listener polls in 2 s
 // quanta and a connection wakes it, so the stop takes milliseconds.
 void StopWakingListener(const std::string& host, uint16_t port, const std::function<void()>& stop);
+
+// Asks the kernel to stamp what `fd` receives (SO_TIMESTAMPNS), for
+// ReceiveStamped: TCP and UDP sockets; others may ignore it.
+void StampReceives(int fd);
+
+// One read with the kernel's stamp of it.
+struct Received {
+  ssize_t bytes = 0;
+  int error = 0;  // errno when bytes < 0
+  // When the host received the newest bytes read (CLOCK_REALTIME), where
+  // the kernel stamped them (StampReceives).
+  std::optional<absl::Time> kernel_stamp;
+};
+// One recvmsg of up to `len` bytes into `buf`; the sender's address into
+// `*from` when given (UDP).
+Received ReceiveStamped(int fd, void* buf, size_t len, sockaddr_in* from = nullptr);
 
 // Waits until `fd` is readable: true, false on timeout, or an error.
 absl::StatusOr<bool> WaitReadable(int fd, absl::Duration timeout);

@@ -59,16 +59,17 @@ struct Read {
   bool foreign = false;  // a datagram from another address than the sensor's
   MonoTime arrival;
   absl::Time wall;
+  std::optional<absl::Time> kernel_stamp;  // when the host received the newest bytes
 };
 
 Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& clock, const SteadyWallTime& wall,
               std::vector<uint8_t>* buf) {
   Read r;
   sockaddr_in from{};
-  socklen_t from_len = sizeof(from);
-  r.bytes = udp_peer ? recvfrom(fd, buf->data(), buf->size(), 0, reinterpret_cast<sockaddr*>(&from), &from_len)
-                     : recv(fd, buf->data(), buf->size(), 0);
-  r.error = errno;
+  const net::Received got = net::ReceiveStamped(fd, buf->data(), buf->size(), udp_peer ? &from : nullptr);
+  r.bytes = got.bytes;
+  r.error = got.error;
+  r.kernel_stamp = got.kernel_stamp;
   // The clock is read before anything is done with the bytes: a scan's age
   // counts from here, and decoding must not make it look younger.
   r.arrival = clock.Monotonic();
@@ -261,6 +262,7 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
   double decode_s = 0;  // of the scan being assembled
+  net::StampReceives(fd);
   net::ReadDating dating(*clock_, requested);
   while (!stopping()) {
     if (absl::Status s = feeder.first_error(); !s.ok()) {
@@ -272,9 +274,9 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
     if (*readable) {
       Read r = ReadOnce(fd, udp_peer, *clock_, wall_, &buf);
       now = r.arrival;
-      // Dated no later than its bytes can have arrived, never by when this
-      // thread got round to them after running the pipeline.
-      r.arrival = dating.Dated(fd, r.arrival);
+      // Dated no later than its bytes arrived, never by when this thread
+      // got round to them after running the pipeline.
+      r.arrival = dating.Dated(fd, r.arrival, r.kernel_stamp);
       if (r.bytes == 0 && !udp_peer) return absl::UnavailableError("the sensor closed the data connection");
       if (r.bytes < 0) {
         if (r.error == EINTR || r.error == EAGAIN) continue;

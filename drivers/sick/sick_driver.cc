@@ -121,6 +121,7 @@ void SickDriver::Run() {
 absl::Status SickDriver::RunSession() {
   auto fd = net::ConnectTcp(options_.host, EffectivePort(options_), options_.connect_timeout);
   if (!fd.ok()) return fd.status();
+  net::StampReceives(fd->get());
   Session s{std::move(*fd), SickScanStream(options_.dialect, {options_.range_min_m, options_.range_max_m}),
             state(), clock_->Monotonic(), net::ReadDating(*clock_)};
   absl::Status status = Handshake(&s);
@@ -211,8 +212,9 @@ absl::Status SickDriver::Pump(Session* s, const SickScanStream::OnTelegram& on_o
   auto readable = s->dating.AwaitReadable(s->fd.get(), kPoll);
   if (!readable.ok()) return readable.status();
   if (!*readable) return absl::OkStatus();
-  const ssize_t n = recv(s->fd.get(), s->buf.data(), s->buf.size(), 0);
-  const int error = errno;
+  const net::Received got = net::ReceiveStamped(s->fd.get(), s->buf.data(), s->buf.size());
+  const ssize_t n = got.bytes;
+  const int error = got.error;
   // The clock is read before anything is done with the bytes: decoding
   // must not make a scan look younger. `returned` is never before the bytes
   // came, which the device-clock mapping needs (it takes the least delay
@@ -220,7 +222,7 @@ absl::Status SickDriver::Pump(Session* s, const SickScanStream::OnTelegram& on_o
   // while this thread ran the last scan's pipeline are dated when the
   // socket was last seen empty.
   const MonoTime returned = clock_->Monotonic();
-  const MonoTime arrival = s->dating.Dated(s->fd.get(), returned);
+  const MonoTime arrival = s->dating.Dated(s->fd.get(), returned, got.kernel_stamp);
   if (n == 0) return absl::UnavailableError("the device closed the connection");
   if (n < 0) {
     if (error == EINTR || error == EAGAIN) return absl::OkStatus();

@@ -39,6 +39,13 @@ ArriveWhileBlocked::ArriveWhileBlocked(std::function<void()> arrive)
         }
       }) {}
 
-ArriveWhileBlocked::~ArriveWhileBlocked() { thread_.join(); }
+ArriveWhileBlocked::~ArriveWhileBlocked() {
+  if (thread_.joinable()) thread_.join();
+}
+
+bool ArriveWhileBlocked::Arrived() {
+  if (thread_.joinable()) thread_.join();
+  return arrived_;
+}
 
 }  // namespace legd::testing

@@ -11,16 +11,18 @@ namespace legd::testing {
 // Runs `arrive` on a thread of its own once the thread that made this is
 // asleep in poll(2): bytes that come while a reader waits, with no guess
 // at how long it takes the reader to get there. Made just before the
-// reader's call; joined when it goes out of scope. `arrive` runs only if
-// the reader blocks within 10 s (it is a test's failure if not).
+// reader's call. `arrive` runs only if the reader blocks within 10 s:
+// Arrived() says whether it did.
 class ArriveWhileBlocked {
  public:
   explicit ArriveWhileBlocked(std::function<void()> arrive);
-  ~ArriveWhileBlocked();
+  ~ArriveWhileBlocked();  // joins the thread
+
+  // Whether `arrive` ran, once it has returned (joins the thread: the
+  // reader wakes as soon as `arrive` sends, before it is done).
+  bool Arrived();
   ArriveWhileBlocked(const ArriveWhileBlocked&) = delete;
   ArriveWhileBlocked& operator=(const ArriveWhileBlocked&) = delete;
-
-  bool arrived() const { return arrived_.load(); }
 
  private:
   const pid_t reader_;

@@ -87,41 +87,12 @@ std::string SvddClassifier::name() const {
 
 namespace {
 
-// |ref_j - z|^2 over rows [begin, begin + kRows) of a column-major matrix
-// with `rows` rows and `cols` columns, into out[begin...]: each row's sum
-// stays in registers over every column (column after column, the sums went
-// to memory and back once per column, which was most of the kernel's
-// time). Every row is summed in column order, first term squared and each
-// next one added, so the sums are those of one column at a time.
-template <int kRows>
-void SquaredDistanceRows(const float* m, Eigen::Index rows, Eigen::Index cols, const float* z, Eigen::Index begin,
-                         float* out) {
-  float acc[kRows];
-  for (int j = 0; j < kRows; ++j) {
-    const float d = m[begin + j] - z[0];
-    acc[j] = d * d;
-  }
-  for (Eigen::Index c = 1; c < cols; ++c) {
-    const float* col = m + c * rows + begin;
-    for (int j = 0; j < kRows; ++j) {
-      const float d = col[j] - z[c];
-      acc[j] += d * d;
-    }
-  }
-  for (int j = 0; j < kRows; ++j) out[begin + j] = acc[j];
-}
-
 // |ref_j - z|^2 for every row j of a column-major reference matrix.
 Eigen::ArrayXf SquaredDistances(const Eigen::MatrixXf& ref, const double* z) {
-  constexpr int kBlock = 16;  // four SSE registers of sums
-  const Eigen::Index rows = ref.rows(), cols = ref.cols();
-  Eigen::ArrayXf d2(rows);
-  if (rows == 0 || cols == 0) return d2.setZero();
-  float zf[kMaxDims];
-  for (Eigen::Index c = 0; c < cols; ++c) zf[c] = static_cast<float>(z[c]);
-  Eigen::Index r = 0;
-  for (; r + kBlock <= rows; r += kBlock) SquaredDistanceRows<kBlock>(ref.data(), rows, cols, zf, r, d2.data());
-  for (; r < rows; ++r) SquaredDistanceRows<1>(ref.data(), rows, cols, zf, r, d2.data());
+  Eigen::ArrayXf d2 = (ref.col(0).array() - static_cast<float>(z[0])).square();
+  for (Eigen::Index c = 1; c < ref.cols(); ++c) {
+    d2 += (ref.col(c).array() - static_cast<float>(z[c])).square();
+  }
   return d2;
 }
 

@@ -67,7 +67,7 @@ TEST(ScipLinkTest, ABurstThatEndsAnIdleWaitIsDatedFromTheWakeOverAllItsReads) {
     });
     auto read = p.link->ReadSome(absl::Seconds(5), &bytes);
     ASSERT_TRUE(read.ok() && *read) << read.status();
-    ASSERT_TRUE(arrive.arrived()) << "the link never waited";
+    ASSERT_TRUE(arrive.Arrived()) << "the link never waited";
     arrivals.push_back((*read)->arrival);
   }
   while (bytes.size() < kBurst) {

@@ -1,6 +1,7 @@
 // ReadDating over a real socket pair on a fake clock. Bytes that come
 // while the reader waits are sent by ArriveWhileBlocked once the reader is
-// asleep in poll, so each case takes the same path every run.
+// asleep in poll, so each case takes the same path every run. Then the
+// kernel's stamps, on the host's clock over TCP.
 
 #include "drivers/net/read_dating.h"
 
@@ -10,10 +11,12 @@
 #include <algorithm>
 #include <string>
 
+#include "absl/time/clock.h"
 #include "drivers/net/socket.h"
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
 #include "tests/testing/arrive_while_blocked.h"
+#include "tests/testing/kernel_stamps.h"
 
 namespace legd::net {
 namespace {
@@ -50,7 +53,7 @@ class ReadDatingTest : public ::testing::Test {
       Send(bytes);
     });
     const MonoTime date = ReadOnce(dating, max, returned_ms);
-    EXPECT_TRUE(arrive.arrived()) << "the reader never waited";
+    EXPECT_TRUE(arrive.Arrived()) << "the reader never waited";
     return date;
   }
 
@@ -100,6 +103,49 @@ TEST_F(ReadDatingTest, AnIdleLookDatesTheEmptySocketFromBeforeItLooked) {
   EXPECT_FALSE(*readable);
   Send(50);  // after the look: dated from it, never later
   EXPECT_EQ(ReadOnce(dating, 100, 30), At(7));
+}
+
+// On the host's clock, over TCP with kernel stamps: bytes the reader takes
+// 30 ms late, with nothing known of when the socket was empty, are dated
+// when they came.
+TEST(ReadDatingKernelTest, BytesReadLateAreDatedByTheKernelsStamp) {
+  auto listen = ListenTcp("127.0.0.1", 0);
+  ASSERT_TRUE(listen.ok()) << listen.status();
+  auto client = ConnectTcp("127.0.0.1", *LocalPort(listen->get()), absl::Seconds(1));
+  ASSERT_TRUE(client.ok()) << client.status();
+  ASSERT_TRUE(WaitReadable(listen->get(), absl::Seconds(1)).value_or(false));
+  UniqueFd server(accept(listen->get(), nullptr, nullptr));
+  StampReceives(client->get());
+  ASSERT_TRUE(testing::AwaitKernelStamps(client->get(), server.get()));
+  RealClock clock;
+  ReadDating dating(clock);
+  ASSERT_EQ(write(server.get(), "scan", 4), 4);
+  const MonoTime sent = RealClock::SteadyNow();
+  ASSERT_TRUE(WaitReadable(client->get(), absl::Seconds(1)).value_or(false));
+  absl::SleepFor(absl::Milliseconds(30));  // the reader runs the last scan's pipeline
+  auto readable = dating.AwaitReadable(client->get(), absl::Seconds(1));
+  ASSERT_TRUE(readable.ok() && *readable);
+  char buf[16];
+  const Received r = ReceiveStamped(client->get(), buf, sizeof(buf));
+  const MonoTime returned = RealClock::SteadyNow();
+  ASSERT_EQ(r.bytes, 4);
+  const MonoTime arrival = dating.Dated(client->get(), returned, r.kernel_stamp);
+  EXPECT_LE(arrival, sent + absl::Milliseconds(5)) << "dated " << absl::FormatDuration(returned - arrival)
+                                                   << " before the read";
+}
+
+TEST(ReadDatingKernelTest, AClockThatDoesNotFollowTheHostsIgnoresKernelStamps) {
+  testing::FakeClock clock;
+  ReadDating dating(clock);
+  int fds[2];
+  ASSERT_EQ(socketpair(AF_UNIX, SOCK_STREAM, 0, fds), 0);
+  UniqueFd reader(fds[0]), writer(fds[1]);
+  ASSERT_EQ(write(writer.get(), "x", 1), 1);
+  ASSERT_TRUE(dating.AwaitReadable(reader.get(), absl::Seconds(1)).value_or(false));
+  char c;
+  ASSERT_EQ(read(reader.get(), &c, 1), 1);
+  const MonoTime now = clock.Monotonic();
+  EXPECT_EQ(dating.Dated(reader.get(), now, absl::Now() - absl::Milliseconds(500)), now);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // A connected UDP socket takes datagrams from its peer's address alone, on
 // loopback with two addresses (127.0.0.1 and 127.0.0.2 both answer on
-// Linux).
+// Linux); accepted sockets send at once; reads carry the kernel's stamp.
 
 #include "drivers/net/socket.h"
 
@@ -8,10 +8,14 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <string>
+#include <utility>
 
+#include "absl/time/clock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/kernel_stamps.h"
 
 namespace legd::net {
 namespace {
@@ -88,6 +92,69 @@ TEST(NoDelayTest, AnAcceptedSocketSendsSmallWritesAtOnce) {
   EXPECT_NE(option(accepted.get(), TCP_NODELAY), 0);
   QuickAck(client->get());
   EXPECT_NE(option(client->get(), TCP_QUICKACK), 0);
+}
+
+// A connected TCP pair on loopback: the client end, and the end accepted.
+std::pair<UniqueFd, UniqueFd> TcpPair() {
+  auto listen = ListenTcp("127.0.0.1", 0);
+  EXPECT_TRUE(listen.ok()) << listen.status();
+  auto client = ConnectTcp("127.0.0.1", *LocalPort(listen->get()), absl::Seconds(1));
+  EXPECT_TRUE(client.ok()) << client.status();
+  EXPECT_TRUE(WaitReadable(listen->get(), absl::Seconds(1)).value_or(false));
+  return {std::move(*client), UniqueFd(accept(listen->get(), nullptr, nullptr))};
+}
+
+// The kernel's stamp says when bytes reached the host, however late the
+// reader takes them (here 20 ms).
+TEST(ReceiveStampedTest, TcpBytesCarryWhenTheyCameNotWhenTheyWereRead) {
+  auto [client, server] = TcpPair();
+  StampReceives(client.get());
+  ASSERT_TRUE(testing::AwaitKernelStamps(client.get(), server.get()));
+  const absl::Time before = absl::Now();
+  ASSERT_EQ(write(server.get(), "scan", 4), 4);
+  const absl::Time sent = absl::Now();
+  ASSERT_TRUE(WaitReadable(client.get(), absl::Seconds(1)).value_or(false));
+  absl::SleepFor(absl::Milliseconds(20));
+  char buf[16];
+  const Received r = ReceiveStamped(client.get(), buf, sizeof(buf));
+  const absl::Time read = absl::Now();
+  ASSERT_EQ(r.bytes, 4);
+  ASSERT_TRUE(r.kernel_stamp.has_value()) << "no SO_TIMESTAMPNS stamp on a TCP read";
+  EXPECT_GE(*r.kernel_stamp, before);
+  EXPECT_LE(*r.kernel_stamp, sent);
+  EXPECT_GE(read - *r.kernel_stamp, absl::Milliseconds(20));
+}
+
+TEST(ReceiveStampedTest, UdpGivesTheSenderAndTheStamp) {
+  auto fd = BindUdp("127.0.0.1", 0);
+  ASSERT_TRUE(fd.ok()) << fd.status();
+  StampReceives(fd->get());
+  // Until stamping is on for the host (testing::AwaitKernelStamps says why).
+  std::optional<absl::Time> stamp;
+  for (const absl::Time end = absl::Now() + absl::Seconds(1); !stamp && absl::Now() < end;
+       absl::SleepFor(absl::Milliseconds(1))) {
+    SendFrom("127.0.0.2", *LocalPort(fd->get()), "datagram");
+    ASSERT_TRUE(WaitReadable(fd->get(), absl::Seconds(1)).value_or(false));
+    char buf[16];
+    sockaddr_in from{};
+    const Received r = ReceiveStamped(fd->get(), buf, sizeof(buf), &from);
+    ASSERT_EQ(r.bytes, 8);
+    char addr[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &from.sin_addr, addr, sizeof(addr));
+    EXPECT_STREQ(addr, "127.0.0.2");
+    stamp = r.kernel_stamp;
+  }
+  EXPECT_TRUE(stamp.has_value());
+}
+
+TEST(ReceiveStampedTest, ASocketNotAskedForStampsHasNone) {
+  auto [client, server] = TcpPair();
+  ASSERT_EQ(write(server.get(), "scan", 4), 4);
+  ASSERT_TRUE(WaitReadable(client.get(), absl::Seconds(1)).value_or(false));
+  char buf[16];
+  const Received r = ReceiveStamped(client.get(), buf, sizeof(buf));
+  EXPECT_EQ(r.bytes, 4);
+  EXPECT_FALSE(r.kernel_stamp.has_value());
 }
 
 }  // namespace
