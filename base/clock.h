@@ -1,5 +1,7 @@
 #pragma once
 
+#include <time.h>
+
 #include <chrono>
 #include <optional>
 
@@ -76,14 +78,19 @@ class RealClock final : public Clock {
  public:
   absl::Time Now() const override { return absl::Now(); }
   MonoTime Monotonic() const override { return SteadyNow(); }
-  // The stamp's age on the wall clock, taken back from now on the steady
-  // one. Nothing for a stamp from the future or more than a second old:
-  // the wall clock stepped since (NTP, `date -s`), and the age means
-  // nothing. A step smaller than that between the stamp and now moves the
-  // result by the step; callers take it only where it is the earlier time.
+  // The stamp's age on CLOCK_REALTIME, read from the kernel as the stamp
+  // was (absl::Now() is extrapolated from the TSC between kernel reads, and
+  // can run ahead of the kernel by a step it has not yet seen), taken back
+  // from now on the steady clock. Nothing for a stamp from the future or
+  // more than a second old: the wall clock stepped since (NTP, `date -s`),
+  // and the age means nothing. A step smaller than that between the stamp
+  // and now moves the result by the step; callers take it only where it is
+  // the earlier time, so a step can make data look older, never younger.
   std::optional<MonoTime> MonotonicOfRealtime(absl::Time stamp) const override {
     const MonoTime mono = SteadyNow();
-    const absl::Duration age = absl::Now() - stamp;
+    timespec ts{};
+    clock_gettime(CLOCK_REALTIME, &ts);
+    const absl::Duration age = absl::TimeFromTimespec(ts) - stamp;
     if (age < absl::ZeroDuration() || age > absl::Seconds(1)) return std::nullopt;
     return mono - age;
   }

@@ -11,8 +11,9 @@ namespace legd::net {
 // Dates what a reader thread reads from a socket no later than the bytes
 // arrived, for ageing what they complete (the motion rule counts from
 // arrival). Where the kernel stamped the bytes (StampReceives on TCP and
-// UDP), its stamp of the newest bytes read is their arrival, whenever the
-// reader got round to them. Without it, and as a bound beside it: a read's
+// UDP), its stamp of the newest bytes in the read bounds them, whenever the
+// reader got round to them; it is taken where it is the earlier bound.
+// Without it, and beside it: a read's
 // own return is late when its bytes were already waiting (the thread was
 // running the pipeline on the last scan); those bytes came after the
 // socket was last seen empty, so they are dated then. After an idle wait
@@ -24,6 +25,11 @@ namespace legd::net {
 // bytes that land between the two are dated before they came, never after.
 // Without a kernel stamp, the one lateness left is the wake's: a thread
 // woken by bytes reads the clock a scheduling latency after they came.
+//
+// Dates never run back: bytes come in order, so a read is no older than
+// the one before it (a wall-clock step under the kernel stamp's mapping
+// could otherwise date one before its predecessor, which the setpoint
+// guard refuses).
 //
 // One per reader: AwaitReadable before each read, Dated after it.
 class ReadDating {
@@ -49,6 +55,7 @@ class ReadDating {
 
   const Clock& clock_;
   std::optional<MonoTime> empty_at_;  // when the socket was last seen with nothing to read
+  std::optional<MonoTime> last_;      // the last read's date
 };
 
 }  // namespace legd::net

@@ -195,9 +195,9 @@ absl::StatusOr<bool> WaitReadable(int fd, absl::Duration timeout) {
   return rc > 0;
 }
 
-void StampReceives(int fd) {
+bool StampReceives(int fd) {
   const int one = 1;
-  setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof(one));
+  return setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof(one)) == 0;
 }
 
 Received ReceiveStamped(int fd, void* buf, size_t len, sockaddr_in* from) {

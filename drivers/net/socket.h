@@ -69,8 +69,9 @@ absl::StatusOr<std::string> LocalAddressTowards(const std::string& host);
 void StopWakingListener(const std::string& host, uint16_t port, const std::function<void()>& stop);
 
 // Asks the kernel to stamp what `fd` receives (SO_TIMESTAMPNS), for
-// ReceiveStamped: TCP and UDP sockets; others may ignore it.
-void StampReceives(int fd);
+// ReceiveStamped: TCP and UDP sockets; others may ignore it. False when the
+// kernel refuses; readers then date reads by their own bounds.
+bool StampReceives(int fd);
 
 // One read with the kernel's stamp of it.
 struct Received {

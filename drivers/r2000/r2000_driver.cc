@@ -41,6 +41,9 @@ absl::StatusOr<UdpChannel> OpenUdp(const std::string& host) {
   if (!local.ok()) return local.status();
   auto fd = net::BindUdp(*local, 0);
   if (!fd.ok()) return fd.status();
+  // Before the sensor is told to send: the host turns stamping on a moment
+  // after the first socket asks.
+  net::StampReceives(fd->get());
   auto peer = net::ConnectUdp(fd->get(), host);
   if (!peer.ok()) return peer.status();
   auto port = net::LocalPort(fd->get());
@@ -224,6 +227,7 @@ absl::Status R2000Driver::Session() {
   if (options_.transport == Transport::kTcp) {
     auto fd = net::ConnectTcp(options_.host, handle->port, options_.http_timeout);
     if (!fd.ok()) return fd.status();
+    net::StampReceives(fd->get());  // before the sensor is told to send, as for UDP
     data = std::move(*fd);
   }
   // No scan data comes before the sensor is told to send it: what waits
@@ -262,7 +266,6 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
   double decode_s = 0;  // of the scan being assembled
-  net::StampReceives(fd);
   net::ReadDating dating(*clock_, requested);
   while (!stopping()) {
     if (absl::Status s = feeder.first_error(); !s.ok()) {

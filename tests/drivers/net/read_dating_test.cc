@@ -95,6 +95,19 @@ TEST_F(ReadDatingTest, WithNothingKnownEmptyAReadIsDatedByItsReturn) {
   EXPECT_EQ(ReadOnce(dating, 100, 30), At(30));
 }
 
+// A later read is never dated before an earlier one: bytes come in order.
+TEST_F(ReadDatingTest, DatesNeverRunBack) {
+  ReadDating dating(clock_);
+  Send(50);
+  EXPECT_EQ(ReadOnce(dating, 100, 30), At(30));
+  Send(50);
+  auto readable = dating.AwaitReadable(reader_.get(), absl::Seconds(1));
+  ASSERT_TRUE(readable.ok() && *readable);
+  char buf[64];
+  ASSERT_GT(read(reader_.get(), buf, sizeof(buf)), 0);
+  EXPECT_EQ(dating.Dated(reader_.get(), At(20)), At(30)) << "a return before the last date";
+}
+
 TEST_F(ReadDatingTest, AnIdleLookDatesTheEmptySocketFromBeforeItLooked) {
   ReadDating dating(clock_);
   SetTime(7);
@@ -107,7 +120,7 @@ TEST_F(ReadDatingTest, AnIdleLookDatesTheEmptySocketFromBeforeItLooked) {
 
 // On the host's clock, over TCP with kernel stamps: bytes the reader takes
 // 30 ms late, with nothing known of when the socket was empty, are dated
-// when they came.
+// within 5 ms of when they were sent.
 TEST(ReadDatingKernelTest, BytesReadLateAreDatedByTheKernelsStamp) {
   auto listen = ListenTcp("127.0.0.1", 0);
   ASSERT_TRUE(listen.ok()) << listen.status();
@@ -115,10 +128,11 @@ TEST(ReadDatingKernelTest, BytesReadLateAreDatedByTheKernelsStamp) {
   ASSERT_TRUE(client.ok()) << client.status();
   ASSERT_TRUE(WaitReadable(listen->get(), absl::Seconds(1)).value_or(false));
   UniqueFd server(accept(listen->get(), nullptr, nullptr));
-  StampReceives(client->get());
+  if (!StampReceives(client->get())) GTEST_SKIP() << "this kernel does not stamp receives";
   ASSERT_TRUE(testing::AwaitKernelStamps(client->get(), server.get()));
   RealClock clock;
   ReadDating dating(clock);
+  const MonoTime before = RealClock::SteadyNow();
   ASSERT_EQ(write(server.get(), "scan", 4), 4);
   const MonoTime sent = RealClock::SteadyNow();
   ASSERT_TRUE(WaitReadable(client->get(), absl::Seconds(1)).value_or(false));
@@ -132,6 +146,7 @@ TEST(ReadDatingKernelTest, BytesReadLateAreDatedByTheKernelsStamp) {
   const MonoTime arrival = dating.Dated(client->get(), returned, r.kernel_stamp);
   EXPECT_LE(arrival, sent + absl::Milliseconds(5)) << "dated " << absl::FormatDuration(returned - arrival)
                                                    << " before the read";
+  EXPECT_GE(arrival, before - absl::Milliseconds(5)) << "dated before the bytes were sent";
 }
 
 TEST(ReadDatingKernelTest, AClockThatDoesNotFollowTheHostsIgnoresKernelStamps) {

@@ -8,6 +8,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <string>
@@ -104,47 +105,50 @@ std::pair<UniqueFd, UniqueFd> TcpPair() {
   return {std::move(*client), UniqueFd(accept(listen->get(), nullptr, nullptr))};
 }
 
+// CLOCK_REALTIME as the kernel reads it (absl::Now() extrapolates).
+absl::Time KernelNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return absl::TimeFromTimespec(ts);
+}
+
 // The kernel's stamp says when bytes reached the host, however late the
 // reader takes them (here 20 ms).
 TEST(ReceiveStampedTest, TcpBytesCarryWhenTheyCameNotWhenTheyWereRead) {
   auto [client, server] = TcpPair();
-  StampReceives(client.get());
+  if (!StampReceives(client.get())) GTEST_SKIP() << "this kernel does not stamp receives";
   ASSERT_TRUE(testing::AwaitKernelStamps(client.get(), server.get()));
-  const absl::Time before = absl::Now();
+  const absl::Time before = KernelNow();
   ASSERT_EQ(write(server.get(), "scan", 4), 4);
-  const absl::Time sent = absl::Now();
   ASSERT_TRUE(WaitReadable(client.get(), absl::Seconds(1)).value_or(false));
+  const absl::Time came = KernelNow();
   absl::SleepFor(absl::Milliseconds(20));
   char buf[16];
   const Received r = ReceiveStamped(client.get(), buf, sizeof(buf));
-  const absl::Time read = absl::Now();
+  const absl::Time read = KernelNow();
   ASSERT_EQ(r.bytes, 4);
   ASSERT_TRUE(r.kernel_stamp.has_value()) << "no SO_TIMESTAMPNS stamp on a TCP read";
   EXPECT_GE(*r.kernel_stamp, before);
-  EXPECT_LE(*r.kernel_stamp, sent);
+  EXPECT_LE(*r.kernel_stamp, came) << "stamped after the socket was readable";
   EXPECT_GE(read - *r.kernel_stamp, absl::Milliseconds(20));
 }
 
-TEST(ReceiveStampedTest, UdpGivesTheSenderAndTheStamp) {
+// UDP reads give the sender as recvfrom did. (A UDP read always carries a
+// stamp: the kernel stamps an unstamped datagram as it is read.)
+TEST(ReceiveStampedTest, UdpGivesTheSender) {
   auto fd = BindUdp("127.0.0.1", 0);
   ASSERT_TRUE(fd.ok()) << fd.status();
   StampReceives(fd->get());
-  // Until stamping is on for the host (testing::AwaitKernelStamps says why).
-  std::optional<absl::Time> stamp;
-  for (const absl::Time end = absl::Now() + absl::Seconds(1); !stamp && absl::Now() < end;
-       absl::SleepFor(absl::Milliseconds(1))) {
-    SendFrom("127.0.0.2", *LocalPort(fd->get()), "datagram");
-    ASSERT_TRUE(WaitReadable(fd->get(), absl::Seconds(1)).value_or(false));
-    char buf[16];
-    sockaddr_in from{};
-    const Received r = ReceiveStamped(fd->get(), buf, sizeof(buf), &from);
-    ASSERT_EQ(r.bytes, 8);
-    char addr[INET_ADDRSTRLEN] = {};
-    inet_ntop(AF_INET, &from.sin_addr, addr, sizeof(addr));
-    EXPECT_STREQ(addr, "127.0.0.2");
-    stamp = r.kernel_stamp;
-  }
-  EXPECT_TRUE(stamp.has_value());
+  SendFrom("127.0.0.2", *LocalPort(fd->get()), "datagram");
+  ASSERT_TRUE(WaitReadable(fd->get(), absl::Seconds(1)).value_or(false));
+  char buf[16];
+  sockaddr_in from{};
+  const Received r = ReceiveStamped(fd->get(), buf, sizeof(buf), &from);
+  ASSERT_EQ(r.bytes, 8);
+  EXPECT_TRUE(r.kernel_stamp.has_value());
+  char addr[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &from.sin_addr, addr, sizeof(addr));
+  EXPECT_STREQ(addr, "127.0.0.2");
 }
 
 TEST(ReceiveStampedTest, ASocketNotAskedForStampsHasNone) {

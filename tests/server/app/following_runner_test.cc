@@ -179,6 +179,7 @@ class RecordingMotors final : public motors::MotorInterface {
     bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return !hold_writes && (!holding_one || preempted); }
     bool WriteWaiting() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return write_waiting; }
     bool SomeRead() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return reads > 0; }
+    bool Preempted() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return preempted; }
   };
   explicit RecordingMotors(Log* log) : log_(log) {}
   absl::Status SetWheelSpeeds(double left, double right) override {
@@ -599,9 +600,12 @@ TEST_F(FreshnessTest, ReadsAreSkippedWhileAStopIsPending) {
       before = log_.events.size();
     }
     std::thread stopper([&] { EXPECT_TRUE(runner_->SetEmergencyStop(true, "test").ok()); });
-    absl::SleepFor(absl::Milliseconds(5));  // the stop is pending
     {
       legd::MutexLock l(&log_.mu);
+      // The stop is pending once it has preempted the driver, which it does
+      // after counting itself (a fixed sleep here was too short under ASan).
+      EXPECT_TRUE(log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::Preempted),
+                                           absl::Seconds(2)));
       log_.hold_writes = false;
     }
     stopper.join();
