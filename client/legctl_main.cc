@@ -3,28 +3,37 @@
 // track); 2 usage error; 3 the daemon is unreachable; 4 not authorised
 // (missing or wrong token, control from another host without a token).
 
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
+#include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
+#include "absl/flags/usage_config.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
+#include "client/bash_completion.h"
 #include "client/frame_text.h"
 #include "client/legd_client.h"
+#include "client/result_json.h"
 #include "client/status_text.h"
+#include "legd/version.h"
 
-ABSL_FLAG(std::string, address, "127.0.0.1:50051", "legd gRPC address host:port");
+ABSL_FLAG(std::string, address, "127.0.0.1:50051", "legd gRPC address host:port (default: $LEGD_ADDRESS if set)");
 ABSL_FLAG(double, timeout_seconds, 3.0, "Deadline for each call");
 ABSL_FLAG(std::string, tls_ca_file, "", "CA certificate (PEM) that signed legd's; enables TLS");
 ABSL_FLAG(std::string, tls_cert_file, "", "Client certificate (PEM), for mutual TLS");
 ABSL_FLAG(std::string, tls_key_file, "", "Client private key (PEM), for mutual TLS");
 ABSL_FLAG(std::string, tls_server_name, "", "Name to verify the server certificate against");
-ABSL_FLAG(std::string, token_file, "", "File holding the bearer token for control RPCs");
-ABSL_FLAG(bool, json, false, "status, watch: print JSON (watch: one object per line)");
+ABSL_FLAG(std::string, token_file, "",
+          "File holding the bearer token for control RPCs (default: $LEGD_TOKEN_FILE if set)");
+ABSL_FLAG(bool, json, false,
+          "Print JSON: one object per line (watch: per frame), and on failure {\"error\": {\"code\", \"message\"}}");
 ABSL_FLAG(std::string, service, "",
           "health: the service to check (e.g. legd.v1.Daemon); empty = the whole daemon");
 ABSL_FLAG(int, count, 0, "watch: stop after this many frames (0 = until interrupted)");
@@ -54,15 +63,59 @@ constexpr char kUsage[] =
     "  follow on|off               switch following on or off\n"
     "  estop [REASON]              emergency stop (latched; always allowed)\n"
     "  estop clear                 clear the emergency stop\n"
+    "  completion bash             print a bash completion script\n"
+    "Every command takes --json. $LEGD_ADDRESS and $LEGD_TOKEN_FILE stand for\n"
+    "--address and --token_file when those are not given.\n"
     "Exit codes: 0 ok, 1 refused/failed, 2 usage, 3 unreachable, 4 not authorised.";
+
+// The commands and the words that may follow each, for completion.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& Commands() {
+  static const auto* commands = new std::vector<std::pair<std::string, std::vector<std::string>>>{
+      {"health", {}},
+      {"status", {}},
+      {"watch", {"scans", "clusters", "tracks", "target", "setpoints"}},
+      {"lock", {"nearest"}},
+      {"release", {}},
+      {"follow", {"on", "off"}},
+      {"estop", {"clear"}},
+      {"completion", {"bash"}},
+  };
+  return *commands;
+}
+
+// legctl's own flags from the flag registry, so completion never misses one.
+legd::client::CompletionSpec Completions() {
+  legd::client::CompletionSpec spec;
+  spec.commands = Commands();
+  for (const auto& [name, flag] : absl::GetAllFlags()) {
+    if (!absl::StrContains(flag->Filename(), "legctl_main")) continue;
+    spec.flags.emplace_back(std::string(name), !flag->IsOfType<bool>());
+  }
+  spec.flags.emplace_back("help", false);
+  spec.flags.emplace_back("version", false);
+  spec.flag_values = {{"frame", {"sensor", "base", "odom"}}};
+  return spec;
+}
+
+void PrintErrorJson(const absl::Status& s) {
+  if (absl::GetFlag(FLAGS_json)) std::cout << legd::client::ErrorJson(s) << "\n";
+}
 
 int Usage(const std::string& why) {
   std::cerr << "legctl: " << why << "; see legctl --help\n";
+  PrintErrorJson(absl::InvalidArgumentError(why));
   return kExitUsage;
+}
+
+// Prints `fields` as JSON with --json, else `text`.
+int Done(const nlohmann::ordered_json& fields, const std::string& text) {
+  std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::ResultJson(fields) : text) << "\n";
+  return kExitOk;
 }
 
 int Fail(const absl::Status& s) {
   std::cerr << "legctl: " << s.message() << "\n";
+  PrintErrorJson(s);
   switch (s.code()) {
     case absl::StatusCode::kUnavailable:
     case absl::StatusCode::kDeadlineExceeded: return kExitUnreachable;
@@ -80,7 +133,7 @@ int Health(legd::client::LegdClient& client) {
   auto st = client.CheckHealth(absl::GetFlag(FLAGS_service));
   if (!st.ok()) return Fail(st.status());
   const std::string name = Status::ServingStatus_Name(*st);
-  std::cout << name << "\n";
+  Done({{"status", name}}, name);
   if (*st != Status::SERVING) {
     std::cerr << "legctl: " << client.address() << " is " << name << "\n";
     return kExitFailed;
@@ -164,11 +217,27 @@ int Watch(legd::client::LegdClient& client, const std::string& what) {
 
 }  // namespace
 
+// $LEGD_ADDRESS and $LEGD_TOKEN_FILE as the flags' defaults: set before
+// the command line is parsed, so a flag given there wins.
+void DefaultsFromEnvironment() {
+  if (const char* a = std::getenv("LEGD_ADDRESS"); a != nullptr && *a != '\0') absl::SetFlag(&FLAGS_address, a);
+  if (const char* t = std::getenv("LEGD_TOKEN_FILE"); t != nullptr && *t != '\0') absl::SetFlag(&FLAGS_token_file, t);
+}
+
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(kUsage);
+  absl::FlagsUsageConfig usage_config;
+  usage_config.version_string = [] { return absl::StrCat("legctl ", legd::kVersion, " (", legd::kGitCommit, ")\n"); };
+  absl::SetFlagsUsageConfig(usage_config);
+  DefaultsFromEnvironment();
   std::vector<char*> raw = absl::ParseCommandLine(argc, argv);
   std::vector<std::string> args(raw.begin() + 1, raw.end());
   if (args.empty()) return Usage("expected a command");
+  if (args[0] == "completion") {
+    if (args.size() != 2 || args[1] != "bash") return Usage("completion takes 'bash'");
+    std::cout << legd::client::BashCompletionScript("legctl", Completions());
+    return kExitOk;
+  }
   const double timeout = absl::GetFlag(FLAGS_timeout_seconds);
   if (!(timeout > 0)) return Usage("--timeout_seconds must be > 0");
   if (absl::GetFlag(FLAGS_address).empty()) return Usage("--address must be host:port");
@@ -209,22 +278,19 @@ int main(int argc, char** argv) {
     if (n != 2 || (args[1] != "on" && args[1] != "off")) return Usage("follow takes 'on' or 'off'");
     auto on = client.SetFollowing(args[1] == "on");
     if (!on.ok()) return Fail(on.status());
-    std::cout << "following " << (*on ? "on" : "off") << "\n";
-    return kExitOk;
+    return Done({{"following", *on}}, absl::StrCat("following ", *on ? "on" : "off"));
   }
   if (command == "estop") {
     if (n == 2 && args[1] == "clear") {
       const absl::Status s = client.ClearEmergencyStop();
       if (!s.ok()) return Fail(s);
-      std::cout << "emergency stop cleared\n";
-      return kExitOk;
+      return Done({{"emergency_stop", false}}, "emergency stop cleared");
     }
     std::string reason = "legctl";
     for (size_t i = 1; i < n; ++i) absl::StrAppend(&reason, i == 1 ? ": " : " ", args[i]);
     const absl::Status s = client.EmergencyStop(reason);
     if (!s.ok()) return Fail(s);
-    std::cout << "EMERGENCY STOP set\n";
-    return kExitOk;
+    return Done({{"emergency_stop", true}, {"reason", reason}}, "EMERGENCY STOP set");
   }
   return Usage(absl::StrCat("unknown command or wrong arguments: '", command, "'"));
 }

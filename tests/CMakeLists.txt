@@ -92,7 +92,9 @@ legd_test(web_server_test LABELS unit SOURCES
   server/web/web_server_test.cc
   LIBS legd_web legd_net)
 legd_test(client_test LABELS unit SOURCES
+  client/bash_completion_test.cc
   client/frame_text_test.cc
+  client/result_json_test.cc
   client/status_text_test.cc
   LIBS legd_client)
 

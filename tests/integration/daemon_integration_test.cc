@@ -81,6 +81,14 @@ TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
       {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "status", "--json"}, dir_);
   EXPECT_EQ(json.exit_code, 0) << json.err;
   EXPECT_THAT(json.out, HasSubstr("\"uptime_seconds\""));
+  // $LEGD_ADDRESS stands for --address; a flag given still wins.
+  const auto env = RunCommand({BinaryPath("legctl"), "health", "--json"}, dir_, absl::Seconds(30),
+                              {"LEGD_ADDRESS=" + daemon_->grpc_address()});
+  EXPECT_EQ(env.exit_code, 0) << env.err;
+  EXPECT_EQ(env.out, "{\"status\":\"SERVING\"}\n");
+  const auto flag_wins = RunCommand({BinaryPath("legctl"), "--address=127.0.0.1:1", "--timeout_seconds=1", "health"},
+                                    dir_, absl::Seconds(30), {"LEGD_ADDRESS=" + daemon_->grpc_address()});
+  EXPECT_EQ(flag_wins.exit_code, 3) << flag_wins.out;
 }
 
 TEST_F(DaemonIntegrationTest, ReflectionListsTheServices) {
@@ -285,6 +293,31 @@ TEST(LegctlTest, UnreachableDaemonGivesOneLineAndNonZero) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   const auto usage = RunCommand({BinaryPath("legctl"), "frobnicate"}, dir);
   EXPECT_EQ(usage.exit_code, 2);
+  // With --json the failure is also an object on stdout, its code gRPC's.
+  const auto json = RunCommand(
+      {BinaryPath("legctl"), "--json", "--address=127.0.0.1:1", "--timeout_seconds=1", "status"}, dir);
+  EXPECT_EQ(json.exit_code, 3);
+  // Which of the two depends on when gRPC gives up connecting.
+  EXPECT_THAT(json.out, ::testing::AnyOf(HasSubstr("{\"error\":{\"code\":\"UNAVAILABLE\""),
+                                         HasSubstr("{\"error\":{\"code\":\"DEADLINE_EXCEEDED\"")));
+  const auto json_usage = RunCommand({BinaryPath("legctl"), "--json", "frobnicate"}, dir);
+  EXPECT_EQ(json_usage.exit_code, 2);
+  EXPECT_THAT(json_usage.out, HasSubstr("\"code\":\"INVALID_ARGUMENT\""));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(LegctlTest, SaysItsVersionAndPrintsACompletionScriptWithEveryFlag) {
+  const std::string dir = testing::MakeTempDir();
+  const auto version = RunCommand({BinaryPath("legctl"), "--version"}, dir);
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_THAT(version.out, ::testing::StartsWith("legctl "));
+  const auto script = RunCommand({BinaryPath("legctl"), "completion", "bash"}, dir);
+  EXPECT_EQ(script.exit_code, 0) << script.err;
+  for (const char* word : {"complete -F _legctl_complete legctl", "--address=", "--token_file=", "--max_rate_hz=",
+                           "--json", "--legs_only", "--version", "scans clusters tracks target setpoints"}) {
+    EXPECT_THAT(script.out, HasSubstr(word));
+  }
+  EXPECT_THAT(script.out, ::testing::Not(HasSubstr("--flagfile"))) << "absl's own flags are not legctl's";
   std::filesystem::remove_all(dir);
 }
 

@@ -219,8 +219,16 @@ TEST_F(RpcIntegrationTest, LegctlDrivesEveryCommandWithScriptFriendlyExitCodes) 
   EXPECT_EQ(legctl({"lock", "abc"}).exit_code, 2);
   EXPECT_EQ(legctl({"watch", "nothing"}).exit_code, 2);
   EXPECT_EQ(legctl({"watch", "scans", "--max_rate_hz=-1", "--count=1"}).exit_code, 1);
-  EXPECT_EQ(legctl({"follow", "on"}).exit_code, 0);
-  EXPECT_EQ(legctl({"estop", "testing"}).exit_code, 0);
+  const auto missing = legctl({"--json", "lock", "987654"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.out, HasSubstr("{\"error\":{\"code\":\"NOT_FOUND\""));
+  const auto follow = legctl({"--json", "follow", "on"});
+  EXPECT_EQ(follow.exit_code, 0) << follow.err;
+  EXPECT_EQ(follow.out, "{\"following\":true}\n");
+  const auto estop = legctl({"--json", "estop", "testing"});
+  EXPECT_EQ(estop.exit_code, 0) << estop.err;
+  EXPECT_THAT(estop.out, HasSubstr("\"emergency_stop\":true"));
+  EXPECT_THAT(estop.out, HasSubstr("\"reason\":\"legctl: testing\""));
   EXPECT_EQ(legctl({"estop", "clear"}).exit_code, 0);
   EXPECT_EQ(legctl({"follow", "off"}).exit_code, 0);
   const auto rel = legctl({"release"});

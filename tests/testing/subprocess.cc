@@ -106,8 +106,8 @@ std::string Subprocess::Stdout() const { return ReadFile(stdout_path_); }
 std::string Subprocess::Stderr() const { return ReadFile(stderr_path_); }
 
 CommandResult RunCommand(const std::vector<std::string>& argv, const std::string& work_dir,
-                         absl::Duration timeout) {
-  Subprocess p(argv, work_dir);
+                         absl::Duration timeout, const std::vector<std::string>& env) {
+  Subprocess p(argv, work_dir, env);
   CommandResult r;
   if (auto code = p.Wait(timeout)) r.exit_code = *code;
   r.out = p.Stdout();
