@@ -3,8 +3,10 @@
 // track); 2 usage error; 3 the daemon is unreachable; 4 not authorised
 // (missing or wrong token, control from another host without a token).
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,16 +85,19 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Commands() 
   return *commands;
 }
 
-// legctl's own flags from the flag registry, so completion never misses one.
+// legctl's own flags from the flag registry, so completion never misses
+// one: those defined in this file, by name.
 legd::client::CompletionSpec Completions() {
   legd::client::CompletionSpec spec;
   spec.commands = Commands();
+  const std::string here(absl::GetFlagReflectionHandle(FLAGS_address).Filename());
   for (const auto& [name, flag] : absl::GetAllFlags()) {
-    if (!absl::StrContains(flag->Filename(), "legctl_main")) continue;
+    if (flag->Filename() != here) continue;
     spec.flags.emplace_back(std::string(name), !flag->IsOfType<bool>());
   }
   spec.flags.emplace_back("help", false);
   spec.flags.emplace_back("version", false);
+  std::sort(spec.flags.begin(), spec.flags.end());
   spec.flag_values = {{"frame", {"sensor", "base", "odom"}}};
   return spec;
 }
@@ -113,9 +118,12 @@ int Done(const nlohmann::ordered_json& fields, const std::string& text) {
   return kExitOk;
 }
 
-int Fail(const absl::Status& s) {
+// Says why on stderr (and as JSON on stdout with --json); the exit code
+// from the status, or `exit_code` when given.
+int Fail(const absl::Status& s, std::optional<int> exit_code = std::nullopt) {
   std::cerr << "legctl: " << s.message() << "\n";
   PrintErrorJson(s);
+  if (exit_code) return *exit_code;
   switch (s.code()) {
     case absl::StatusCode::kUnavailable:
     case absl::StatusCode::kDeadlineExceeded: return kExitUnreachable;
@@ -133,18 +141,17 @@ int Health(legd::client::LegdClient& client) {
   auto st = client.CheckHealth(absl::GetFlag(FLAGS_service));
   if (!st.ok()) return Fail(st.status());
   const std::string name = Status::ServingStatus_Name(*st);
-  Done({{"status", name}}, name);
   if (*st != Status::SERVING) {
-    std::cerr << "legctl: " << client.address() << " is " << name << "\n";
-    return kExitFailed;
+    if (!absl::GetFlag(FLAGS_json)) std::cout << name << "\n";
+    return Fail(absl::UnavailableError(absl::StrCat(client.address(), " is ", name)), kExitFailed);
   }
-  return kExitOk;
+  return Done({{"status", name}}, name);
 }
 
 int Status(legd::client::LegdClient& client) {
   auto st = client.GetStatus();
   if (!st.ok()) return Fail(st.status());
-  std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::FormatStatusJson(*st)
+  std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::FormatStatusJson(*st) + "\n"
                                           : legd::client::FormatStatus(*st));
   return kExitOk;
 }
@@ -250,10 +257,7 @@ int main(int argc, char** argv) {
   options.tls_server_name = absl::GetFlag(FLAGS_tls_server_name);
   options.token_file = absl::GetFlag(FLAGS_token_file);
   auto client_or = legd::client::LegdClient::Create(options);
-  if (!client_or.ok()) {
-    std::cerr << "legctl: " << client_or.status().message() << "\n";
-    return kExitUsage;
-  }
+  if (!client_or.ok()) return Fail(client_or.status(), kExitUsage);
   legd::client::LegdClient& client = **client_or;
 
   const std::string& command = args[0];

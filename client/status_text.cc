@@ -67,8 +67,8 @@ std::string FormatStatus(const v1::GetStatusResponse& st) {
 }
 
 std::string FormatStatusJson(const v1::GetStatusResponse& st) {
+  // One line, as every `legctl --json` answer is.
   google::protobuf::util::JsonPrintOptions options;
-  options.add_whitespace = true;
   options.preserve_proto_field_names = true;
   options.always_print_primitive_fields = true;
   std::string json;

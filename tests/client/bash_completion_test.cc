@@ -63,13 +63,30 @@ TEST_F(BashCompletionTest, FlagsAndTheirValues) {
   EXPECT_THAT(Complete({"legctl", "--fr"}), ElementsAre("--frame="));
   EXPECT_THAT(Complete({"legctl", "--frame", "=", "o"}), ElementsAre("odom"));
   EXPECT_THAT(Complete({"legctl", "--frame", "="}), UnorderedElementsAre("sensor", "base", "odom"));
-  // After a flag's value, the command is still the first plain word.
-  EXPECT_THAT(Complete({"legctl", "--address", "=", "h:1", "wat"}), ElementsAre("watch"));
 }
 
-TEST_F(BashCompletionTest, FileFlagsCompleteFileNames) {
-  std::ofstream(dir_ + "/token.txt") << "x";
-  EXPECT_THAT(Complete({"legctl", "--token_file", "=", dir_ + "/tok"}), ElementsAre(dir_ + "/token.txt"));
+// As bash splits at its default COMP_WORDBREAKS ('=' and ':' among them):
+// "--address=h:1" is five words. The command is still the first plain word.
+TEST_F(BashCompletionTest, TheCommandIsFoundPastFlagValuesHoweverBashSplitsThem) {
+  EXPECT_THAT(Complete({"legctl", "--address", "=", "h", ":", "1", "wat"}), ElementsAre("watch"));
+  EXPECT_THAT(Complete({"legctl", "--address", "h", ":", "1", "watch", "t"}), UnorderedElementsAre("tracks", "target"));
+  EXPECT_THAT(Complete({"legctl", "watch", "--json", "t"}), UnorderedElementsAre("tracks", "target"))
+      << "a flag after the command";
+  EXPECT_THAT(Complete({"legctl", "--frame", ""}), UnorderedElementsAre("sensor", "base", "odom"))
+      << "a value in the next word";
+  EXPECT_THAT(Complete({"legctl", "--address", ""}), ElementsAre()) << "an address is not a command";
+}
+
+// Where COMP_WORDBREAKS lacks '=', "--frame=o" is one word: the values come
+// back with the flag before them, as bash replaces the whole word.
+TEST_F(BashCompletionTest, AFlagAndItsValueInOneWord) {
+  EXPECT_THAT(Complete({"legctl", "--frame=o"}), ElementsAre("--frame=odom"));
+}
+
+TEST_F(BashCompletionTest, FileFlagsCompleteFileNamesSpacesAndAll) {
+  std::ofstream(dir_ + "/token file.txt") << "x";
+  EXPECT_THAT(Complete({"legctl", "--token_file", "=", dir_ + "/tok"}), ElementsAre(dir_ + "/token file.txt"));
+  EXPECT_THAT(Complete({"legctl", "--token_file", dir_ + "/tok"}), ElementsAre(dir_ + "/token file.txt"));
 }
 
 }  // namespace

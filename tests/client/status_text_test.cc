@@ -33,11 +33,12 @@ TEST(StatusTextTest, HumanReadable) {
   EXPECT_THAT(text, HasSubstr("connection refused"));
 }
 
-TEST(StatusTextTest, JsonUsesProtoFieldNames) {
+TEST(StatusTextTest, JsonUsesProtoFieldNamesOnOneLine) {
   const std::string json = FormatStatusJson(Sample());
-  EXPECT_THAT(json, HasSubstr("\"uptime_seconds\": 3725"));
+  EXPECT_THAT(json, HasSubstr("\"uptime_seconds\":3725"));
   EXPECT_THAT(json, HasSubstr("\"COMPONENT_STATE_FAILED\""));
-  EXPECT_THAT(json, HasSubstr("\"grpc_listen_address\": \"127.0.0.1:50051\""));
+  EXPECT_THAT(json, HasSubstr("\"grpc_listen_address\":\"127.0.0.1:50051\""));
+  EXPECT_EQ(json.find('\n'), std::string::npos);
 }
 
 }  // namespace

@@ -81,6 +81,7 @@ TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
       {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "status", "--json"}, dir_);
   EXPECT_EQ(json.exit_code, 0) << json.err;
   EXPECT_THAT(json.out, HasSubstr("\"uptime_seconds\""));
+  EXPECT_EQ(std::count(json.out.begin(), json.out.end(), '\n'), 1) << "one line";
   // $LEGD_ADDRESS stands for --address; a flag given still wins.
   const auto env = RunCommand({BinaryPath("legctl"), "health", "--json"}, dir_, absl::Seconds(30),
                               {"LEGD_ADDRESS=" + daemon_->grpc_address()});
@@ -318,6 +319,7 @@ TEST(LegctlTest, SaysItsVersionAndPrintsACompletionScriptWithEveryFlag) {
     EXPECT_THAT(script.out, HasSubstr(word));
   }
   EXPECT_THAT(script.out, ::testing::Not(HasSubstr("--flagfile"))) << "absl's own flags are not legctl's";
+  EXPECT_EQ(RunCommand({BinaryPath("legctl"), "completion", "bash"}, dir).out, script.out) << "the same every run";
   std::filesystem::remove_all(dir);
 }
 

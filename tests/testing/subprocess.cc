@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 
@@ -41,8 +42,20 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, const std::string& 
   args.push_back(nullptr);
   // Built before the fork: after it, in a threaded parent, only
   // async-signal-safe calls are allowed.
+  // `env` replaces what this process has under the same names (getenv
+  // takes the first of two).
+  const auto overridden = [&env](const char* entry) {
+    const absl::string_view e(entry);
+    for (const auto& x : env) {
+      const size_t eq = x.find('=');
+      if (eq != std::string::npos && absl::StartsWith(e, absl::string_view(x).substr(0, eq + 1))) return true;
+    }
+    return false;
+  };
   std::vector<char*> envp;
-  for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (!overridden(*e)) envp.push_back(*e);
+  }
   for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
   envp.push_back(nullptr);
   const pid_t parent = getpid();
