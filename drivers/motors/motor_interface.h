@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "absl/status/status.h"
@@ -34,6 +35,16 @@ class MotorInterface {
   // can reach the wire after the stop's zero, however long the port takes.
   // Backends whose commands cannot be in progress need do nothing.
   virtual void Preempt() {}
+  // The motion loop's answer to "may the wheels still move on the data
+  // behind the command just given?" (the data is fresh, no stop waits). A
+  // backend that retries a command, or reads while the wheels run on one,
+  // asks before each try: a motion command past it is abandoned (CANCELLED,
+  // the zero then goes out at once), never re-sent on data gone stale, and
+  // a read gives way (CANCELLED) to the zero. Set once, before the first
+  // command; asked from the motion loop's thread only. Backends whose
+  // commands cannot be in progress need do nothing.
+  using MotionGate = std::function<bool()>;
+  virtual void SetMotionGate(MotionGate) {}
 };
 
 // No motors: commands are accepted and go nowhere (perception-only robots,

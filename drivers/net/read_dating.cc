@@ -33,8 +33,6 @@ MonoTime ReadDating::Dated(int fd, MonoTime returned, std::optional<absl::Time> 
       arrival = std::min(arrival, *stamped);
     }
   }
-  if (last_) arrival = std::max(arrival, *last_);
-  last_ = arrival;
   (void)Look(fd);  // a failed socket is the next read's to report
   return arrival;
 }

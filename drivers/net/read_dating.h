@@ -26,10 +26,11 @@ namespace legd::net {
 // Without a kernel stamp, the one lateness left is the wake's: a thread
 // woken by bytes reads the clock a scheduling latency after they came.
 //
-// Dates never run back: bytes come in order, so a read is no older than
-// the one before it (a wall-clock step under the kernel stamp's mapping
-// could otherwise date one before its predecessor, which the setpoint
-// guard refuses).
+// Every bound is taken at its earliest and none is raised: not even to the
+// last read's date, which may itself be a wake's latency late. So a date
+// can run back a little behind the one before (a kernel stamp after a
+// wake-dated read); the setpoint guard refuses the scan it completes,
+// which keeps the wheels on the older, earlier-ageing setpoint.
 //
 // One per reader: AwaitReadable before each read, Dated after it.
 class ReadDating {
@@ -55,7 +56,6 @@ class ReadDating {
 
   const Clock& clock_;
   std::optional<MonoTime> empty_at_;  // when the socket was last seen with nothing to read
-  std::optional<MonoTime> last_;      // the last read's date
 };
 
 }  // namespace legd::net

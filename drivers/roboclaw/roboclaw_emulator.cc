@@ -68,6 +68,7 @@ absl::Status RoboClawEmulator::OpenPty() {
   pty_ = name;
   unplugged_ = false;
   last_valid_ = absl::Now();
+  wheels_.line_read_at = last_valid_;
   return absl::OkStatus();
 }
 
@@ -130,6 +131,7 @@ void RoboClawEmulator::Unplug() {
   // test sampling "the controller is commanded motion" must not see one).
   wheels_.target_qpps = {0, 0};
   wheels_.last_commanded_qpps = {0, 0};
+  wheels_.line_read_at = absl::Now();
 }
 
 void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t>* reply, size_t* consumed) {
@@ -212,6 +214,7 @@ void RoboClawEmulator::Loop() {
     if (unplugged_) return;
     uint8_t buf[256];
     const ssize_t got = read(master_, buf, sizeof(buf));
+    if (got < static_cast<ssize_t>(sizeof(buf))) wheels_.line_read_at = now;  // drained
     if (got > 0) {
       if (now - last_byte > kInterByteTimeout) pending.clear();  // a stale partial packet is discarded
       pending.insert(pending.end(), buf, buf + got);

@@ -34,6 +34,10 @@ class RoboClawEmulator {
     int serial_timeout_ms = 0;
     uint64_t valid_packets = 0;
     uint64_t bad_crc = 0;
+    // When the line was last drained: the state holds every command the
+    // host wrote before then (a reader of it that ran late still knows
+    // what the host had commanded by when).
+    absl::Time line_read_at;
   };
 
   // With `link_path`, also a symlink there to the pty (as udev makes

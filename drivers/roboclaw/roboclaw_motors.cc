@@ -74,6 +74,7 @@ absl::Status RoboClawMotors::EnsurePort() {
   // read starts afresh instead of seeing a jump.
   have_counts_ = false;
   commands_ = 0;
+  moving_ = false;  // its serial timeout has stopped it
   return absl::OkStatus();
 }
 
@@ -101,7 +102,8 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
   const std::vector<uint8_t> packet = EncodeWrite(o_.address, command, data);
   const auto abandoned = [&] {
     port_->DiscardOutput();
-    return absl::CancelledError(absl::StrCat("command ", command, " abandoned for an emergency stop"));
+    return absl::CancelledError(absl::StrCat("command ", command, " abandoned ",
+                                             Preempted() ? "for an emergency stop" : "as the data behind it went stale"));
   };
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
@@ -111,7 +113,9 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
     // command the port took is waited for: its acknowledgement must not be
     // read as the stop's, and the stop's zero follows it within one reply
     // timeout.
-    if (motion && Preempted()) return abandoned();
+    // Each try again on data still fresh: a retry is sent later than the
+    // command was decided, by up to the tries before it.
+    if (motion && (Preempted() || !MayMove())) return abandoned();
     port_->Flush();
     const absl::Status written = port_->Write(packet, WriteTimeout(packet.size()));
     if (!written.ok()) return motion && Preempted() ? abandoned() : PortFailed(written);
@@ -129,6 +133,11 @@ absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
+    // The wheels run on the last command while this reads: once its data
+    // is stale the zero goes first.
+    if (moving_ && !MayMove()) {
+      return absl::CancelledError(absl::StrCat("read ", command, " gave way to a stop: the wheels' command went stale"));
+    }
     port_->Flush();
     if (auto s = port_->Write({o_.address, command}, WriteTimeout(2)); !s.ok()) return PortFailed(s);
     auto reply = port_->Read(data_bytes + 2, o_.reply_timeout);
@@ -156,12 +165,16 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
   PutU32(&data, static_cast<uint32_t>(*right));
   // M1 is the left wheel, M2 the right.
   if (auto s = WriteWithAck(kSpeedM1M2, data, /*motion=*/!stop); !s.ok()) return s;
+  moving_ = !stop;
   if (stop) preempts_answered_ = preempts;
-  if (++commands_ % o_.status_every == 0) {
+  if (++commands_ % o_.status_every == 0 || status_due_) {
     auto status = ReadStatus();
+    // Given way to the zero the motion loop sends next, which reads it.
+    status_due_ = status.status().code() == absl::StatusCode::kCancelled;
+    if (status_due_) return absl::OkStatus();
     if (!status.ok()) return status.status();
     if (*status & kStopBits) {
-      (void)WriteWithAck(kSpeedM1M2, std::vector<uint8_t>(8, 0));
+      if (WriteWithAck(kSpeedM1M2, std::vector<uint8_t>(8, 0)).ok()) moving_ = false;
       return absl::FailedPreconditionError(absl::StrFormat(
           "roboclaw reports %s (status 0x%08X)", (*status & kEStop) ? "E-stop" : "an error", *status));
     }

@@ -61,6 +61,9 @@ class RoboClawMotors final : public motors::MotorInterface {
   // waits (a write to a port that stopped draining, a reply): abandoned
   // within one reply timeout, its unsent bytes discarded.
   void Preempt() override { ++preempts_; }
+  // Asked before each try of a motion command, and before each try of a
+  // read while the wheels run on one.
+  void SetMotionGate(MotionGate gate) override { may_move_ = std::move(gate); }
 
   // Both encoders (cmd 78), wrapping int32 counts.
   absl::StatusOr<std::pair<int32_t, int32_t>> ReadEncoders();
@@ -82,6 +85,7 @@ class RoboClawMotors final : public motors::MotorInterface {
   // `motion`: a command an emergency stop abandons (CANCELLED).
   absl::Status WriteWithAck(uint8_t command, const std::vector<uint8_t>& data, bool motion = false);
   bool Preempted() const { return preempts_.load() != preempts_answered_; }
+  bool MayMove() const { return !may_move_ || may_move_(); }
   absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes);
 
   const RoboClawOptions o_;
@@ -91,6 +95,11 @@ class RoboClawMotors final : public motors::MotorInterface {
   MonoTime next_reopen_;
   absl::Status port_error_;
   int commands_ = 0;
+  // The status read after the last command gave way to a zero: due with
+  // the next command.
+  bool status_due_ = false;
+  MotionGate may_move_;
+  bool moving_ = false;  // the last command acknowledged was not a stop
   // Preempt() calls, and how many of them a zero written since answers: a
   // call during the zero's own write is not answered by it.
   std::atomic<uint64_t> preempts_{0};

@@ -104,6 +104,9 @@ FollowingRunner::~FollowingRunner() { Stop(); }
 
 void FollowingRunner::Start() {
   components_->Set("motors", v1::COMPONENT_STATE_RUNNING, motors_->Describe());
+  // A command decided fresh goes stale while a driver retries it or reads
+  // after it: the driver asks again before each try.
+  motors_->SetMotionGate([this] { return MotionStillValid(); });
   thread_ = std::thread([this] { Loop(); });
 }
 
@@ -254,6 +257,11 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
   return true;
 }
 
+bool FollowingRunner::MotionStillValid() {
+  legd::MutexLock l(&motion_mu_);
+  return !stop_ && !StopPendingLocked() && !IsZero(guard_.Command(clock_->Monotonic(), clock_->Now()));
+}
+
 void FollowingRunner::ReadOdometry() {
   {
     // A stop waiting for its zero goes first: the read is skipped.
@@ -267,6 +275,8 @@ void FollowingRunner::ReadOdometry() {
     odometry_valid_ = true;
   } else if (travel.status().code() == absl::StatusCode::kUnimplemented) {
     has_encoders_ = false;
+  } else if (travel.status().code() == absl::StatusCode::kCancelled) {
+    // Gave way to the zero of data gone stale: read again later.
   } else {
     SetDriverFaultLocked(travel.status());
   }

@@ -129,6 +129,9 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   bool StopPendingLocked() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) {
     return stops_answered_ < stop_requests_;
   }
+  // The motors' gate (MotorInterface::SetMotionGate): the wheels may
+  // still move on the command being written, now.
+  bool MotionStillValid() ABSL_LOCKS_EXCLUDED(motion_mu_);
   void SetDriverFaultLocked(const absl::Status& why) ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);
   // After a successful command: clears a fault once the motors have been
   // healthy for a while.

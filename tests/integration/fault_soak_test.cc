@@ -77,12 +77,17 @@ constexpr absl::Duration kMotorFaultClear = absl::Milliseconds(450);
 constexpr absl::Duration kLongestStill = absl::Milliseconds(500);
 // Sampling slack of the 2 ms monitor.
 constexpr absl::Duration kSlack = absl::Milliseconds(6);
+// The monitor samples every 2 ms; a sample this much later means the test
+// process stood still (reported, for reading a failure).
+constexpr absl::Duration kMonitorPause = absl::Milliseconds(20);
 
 // One person pacing across 2.5 m in front of the (static) robot, so that
 // following always commands motion.
 
 struct WheelSample {
-  absl::Time t;
+  absl::Time t;      // before the emulators were read
+  absl::Time after;  // once both were read
+  absl::Time line_read_at;  // the motor emulator's: the motion state holds legd's commands until then
   bool commanded_motion = false;  // the controller's last command was not zero
   // Usable packets the LiDAR emulator sent so far: not those a header lie
   // or an error flag spoils, which legd must not move on.
@@ -217,11 +222,13 @@ class FaultSoakTest : public ::testing::Test {
   void StartMonitor() {
     threads_.emplace_back([this] {
       while (!stop_) {
-        const auto w = motors_->wheels();
         WheelSample s;
         s.t = absl::Now();
-        s.commanded_motion = w.last_commanded_qpps[0] != 0 || w.last_commanded_qpps[1] != 0;
         s.packets_sent = lidar_->stats().usable_packets_sent;
+        const auto w = motors_->wheels();
+        s.commanded_motion = w.last_commanded_qpps[0] != 0 || w.last_commanded_qpps[1] != 0;
+        s.line_read_at = w.line_read_at;
+        s.after = absl::Now();
         {
           legd::MutexLock l(&mu_);
           wheels_.push_back(s);
@@ -294,6 +301,12 @@ class FaultSoakTest : public ::testing::Test {
 
   // Samples where the controller was commanded motion more than two scan
   // periods after the LiDAR last sent data (the first few reported).
+  //
+  // Both sides are bounded the safe way for legd: the motion as of when the
+  // motor emulator last drained its line (legd had written nothing but it
+  // by then; a host or scheduler that holds up this process must not make
+  // a zero still unread look like motion), the last data from after the
+  // packet count was read.
   int StaleMotionSamples(const std::vector<FaultRecord>& records = {}) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     const auto during = [&](absl::Time t) {
       std::string name = "no fault";
@@ -303,16 +316,28 @@ class FaultSoakTest : public ::testing::Test {
       return name;
     };
     int stale_motion = 0;
+    size_t pauses = 0;
+    absl::Duration longest_pause, longest_lag;
     std::optional<absl::Time> last_packet;
     for (size_t i = 1; i < wheels_.size(); ++i) {
-      if (wheels_[i].packets_sent != wheels_[i - 1].packets_sent) last_packet = wheels_[i].t;
-      if (wheels_[i].commanded_motion && last_packet && wheels_[i].t - *last_packet > 2 * kScanPeriod + kSlack) {
+      const WheelSample& w = wheels_[i];
+      if (w.t - wheels_[i - 1].after > kMonitorPause) ++pauses;
+      longest_pause = std::max(longest_pause, w.t - wheels_[i - 1].after);
+      if (w.commanded_motion) longest_lag = std::max(longest_lag, w.t - w.line_read_at);
+      if (w.packets_sent != wheels_[i - 1].packets_sent) last_packet = w.after;
+      if (w.commanded_motion && last_packet && w.line_read_at - *last_packet > 2 * kScanPeriod + kSlack) {
         if (++stale_motion <= 5) {
-          ADD_FAILURE() << "motion commanded " << absl::FormatDuration(wheels_[i].t - *last_packet)
-                        << " after the last LiDAR data, during " << during(wheels_[i].t);
+          ADD_FAILURE() << "motion commanded " << absl::FormatDuration(w.line_read_at - *last_packet)
+                        << " after the last LiDAR data, during " << during(w.t) << " (the motor emulator's line read "
+                        << absl::FormatDuration(w.t - w.line_read_at) << " before the sample, "
+                        << absl::FormatDuration(w.t - wheels_[i - 1].t) << " after the sample before)";
         }
       }
     }
+    std::printf("monitor: %zu samples; %zu pauses over %s (longest %s); motor line read at most %s before a sample of "
+                "motion\n",
+                wheels_.size(), pauses, absl::FormatDuration(kMonitorPause).c_str(),
+                absl::FormatDuration(longest_pause).c_str(), absl::FormatDuration(longest_lag).c_str());
     return stale_motion;
   }
 
@@ -627,12 +652,12 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
       for (size_t i = 1; i < wheels_.size() && wheels_[i].t <= r.cleared; ++i) {
         const WheelSample& w = wheels_[i];
         if (w.packets_sent != wheels_[i - 1].packets_sent) {
-          last = w.t;
+          last = w.after;
           to_zero = absl::InfiniteDuration();
           continue;
         }
         if (w.t < r.injected || !last) continue;
-        if (to_zero == absl::InfiniteDuration() && !w.commanded_motion) to_zero = w.t - *last;
+        if (to_zero == absl::InfiniteDuration() && !w.commanded_motion) to_zero = w.line_read_at - *last;
         if (w.t - *last > 3 * kScanPeriod) {
           cut = true;
           break;
@@ -651,7 +676,7 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
     if (r.name == "motors_unplugged") {
       for (const auto& s : setpoints_) commands.emplace_back(s.t, s.motion);
     } else {
-      for (const auto& w : wheels_) commands.emplace_back(w.t, w.commanded_motion);
+      for (const auto& w : wheels_) commands.emplace_back(w.line_read_at, w.commanded_motion);
     }
     int moving = 0;
     absl::Duration to_zero = absl::InfiniteDuration();  // none yet

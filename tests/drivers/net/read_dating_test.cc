@@ -96,7 +96,9 @@ TEST_F(ReadDatingTest, WithNothingKnownEmptyAReadIsDatedByItsReturn) {
 }
 
 // A later read is never dated before an earlier one: bytes come in order.
-TEST_F(ReadDatingTest, DatesNeverRunBack) {
+// A read is dated by its own bounds only: never raised to the date of the
+// read before it, which may be late (a wake's latency) where this one is not.
+TEST_F(ReadDatingTest, ADateIsNeverRaisedToTheOneBefore) {
   ReadDating dating(clock_);
   Send(50);
   EXPECT_EQ(ReadOnce(dating, 100, 30), At(30));
@@ -105,7 +107,7 @@ TEST_F(ReadDatingTest, DatesNeverRunBack) {
   ASSERT_TRUE(readable.ok() && *readable);
   char buf[64];
   ASSERT_GT(read(reader_.get(), buf, sizeof(buf)), 0);
-  EXPECT_EQ(dating.Dated(reader_.get(), At(20)), At(30)) << "a return before the last date";
+  EXPECT_EQ(dating.Dated(reader_.get(), At(20)), At(20)) << "a bound before the last date";
 }
 
 TEST_F(ReadDatingTest, AnIdleLookDatesTheEmptySocketFromBeforeItLooked) {

@@ -292,6 +292,47 @@ TEST(RoboClawPreemptTest, AStopAbandonsTheMotionCommandInProgressAndHoldsMotionU
   EXPECT_NE((*e)->wheels().target_qpps[0], 0);
 }
 
+// A motion command whose acknowledgement does not come is tried again
+// only while the motion loop's gate says its data is still fresh: once it
+// shuts, the command is abandoned (CANCELLED, no fault) rather than re-sent
+// on data gone stale; a zero still goes through.
+TEST_F(RoboClawDriverTest, ARetryOfMotionAsksTheGateFirst) {
+  RoboClawEmulator::Faults f;
+  f.drop_acks = true;
+  emu_->SetFaults(f);
+  int asked = 0;
+  motors_->SetMotionGate([&asked] { return ++asked == 1; });  // fresh for the first try only
+  const uint64_t before = emu_->wheels().valid_packets;
+  const absl::Status s = motors_->SetWheelSpeeds(0.3, 0.3);
+  EXPECT_EQ(s.code(), absl::StatusCode::kCancelled) << s;
+  EXPECT_NE(s.message().find("went stale"), std::string::npos) << s;
+  EXPECT_EQ(asked, 2) << "asked before each try";
+  EXPECT_EQ(emu_->wheels().valid_packets - before, 1u) << "sent once, not retried";
+  const absl::Status zero = motors_->SetWheelSpeeds(0, 0);
+  EXPECT_EQ(zero.code(), absl::StatusCode::kUnavailable) << "a zero is tried whatever the gate: " << zero;
+  EXPECT_EQ(emu_->wheels().valid_packets - before, 4u) << "the zero's three tries";
+}
+
+// While the wheels run on a command, the status read after it (and an
+// encoder read) gives way once the gate shuts: the zero goes out next,
+// and the status is read with it.
+TEST_F(RoboClawDriverTest, AReadWhileMovingGivesWayToTheZero) {
+  bool fresh = true;
+  motors_->SetMotionGate([&fresh] { return fresh; });
+  ASSERT_TRUE(motors_->SetWheelSpeeds(0.3, 0.3).ok());
+  fresh = false;
+  const auto travel = motors_->ReadWheelTravel();
+  EXPECT_EQ(travel.status().code(), absl::StatusCode::kCancelled) << travel.status();
+  // status_every = 1: the status read after this motion command gives way
+  // at once; the command itself went out on fresh data.
+  fresh = true;
+  ASSERT_TRUE(motors_->SetWheelSpeeds(0.2, 0.2).ok());
+  fresh = false;
+  ASSERT_TRUE(motors_->SetWheelSpeeds(0, 0).ok()) << "the zero, and the status read it carries";
+  EXPECT_EQ(emu_->wheels().target_qpps[0], 0);
+  EXPECT_TRUE(motors_->ReadWheelTravel().ok()) << "stopped: reads go on whatever the gate";
+}
+
 TEST(RoboClawReconnectTest, ARepluggedControllerIsReopenedThroughItsLink) {
   char tmpl[] = "/tmp/legd-roboclaw-XXXXXX";
   ASSERT_NE(mkdtemp(tmpl), nullptr);

@@ -175,6 +175,7 @@ class RecordingMotors final : public motors::MotorInterface {
     // as MotorInterface says.
     bool preempted ABSL_GUARDED_BY(mu) = false;
     int reads ABSL_GUARDED_BY(mu) = 0;
+    MotionGate gate ABSL_GUARDED_BY(mu);  // as the runner set it
     std::vector<char> events ABSL_GUARDED_BY(mu);  // 'W' write, 'R' read, in order
     bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return !hold_writes && (!holding_one || preempted); }
     bool WriteWaiting() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return write_waiting; }
@@ -208,6 +209,10 @@ class RecordingMotors final : public motors::MotorInterface {
   void Preempt() override {
     legd::MutexLock l(&log_->mu);
     log_->preempted = true;
+  }
+  void SetMotionGate(MotionGate gate) override {
+    legd::MutexLock l(&log_->mu);
+    log_->gate = std::move(gate);
   }
   std::string Describe() const override { return "recording"; }
 
@@ -330,6 +335,33 @@ INSTANTIATE_TEST_SUITE_P(
                       FreshnessCase{"WallClockStepsBackAnHour", absl::ZeroDuration(), 0.05, -absl::Hours(1)},
                       FreshnessCase{"WallClockStepsForwardAnHour", absl::ZeroDuration(), 0.05, absl::Hours(1)}),
     [](const ::testing::TestParamInfo<FreshnessCase>& i) { return std::string(i.param.name); });
+
+// The gate a driver asks before each try of a motion command (a retry
+// after a missing acknowledgement goes out later than the command was
+// decided): open while the data is fresh, shut from the timeout after the
+// last arrival and by an emergency stop.
+TEST_F(FreshnessTest, TheMotorsGateShutsWhenTheDataGoesStale) {
+  runner_->Start();
+  motors::MotorInterface::MotionGate gate;
+  {
+    legd::MutexLock l(&log_.mu);
+    gate = log_.gate;
+  }
+  ASSERT_TRUE(gate) << "the runner gives the motors its gate";
+  EXPECT_FALSE(gate()) << "no data yet";
+  Feed(40, clock_.Now(), 0.05);
+  ASSERT_GT(runner_->CommandNow().linear_mps, 0.05);
+  EXPECT_TRUE(gate());
+  clock_.Advance(kPeriod * 1.5 - absl::Milliseconds(1));
+  EXPECT_TRUE(gate()) << "fresh until the timeout (1.5 periods)";
+  clock_.Advance(absl::Milliseconds(2));
+  EXPECT_FALSE(gate()) << "stale: a retry of the motion command must not go out";
+  Feed(5, clock_.Now(), 0.05);
+  EXPECT_TRUE(gate());
+  ASSERT_TRUE(runner_->SetEmergencyStop(true, "test").ok());
+  EXPECT_FALSE(gate()) << "an e-stop shuts it";
+  runner_->Stop();
+}
 
 // A forward step of the wall clock does not stop a robot that has data.
 TEST_F(FreshnessTest, AWallClockStepDoesNotStopARobotThatHasData) {
