@@ -1,6 +1,8 @@
 #pragma once
 
+#include <sys/syscall.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <optional>
@@ -86,10 +88,16 @@ class RealClock final : public Clock {
   // and the age means nothing. A step smaller than that between the stamp
   // and now moves the result by the step; callers take it only where it is
   // the earlier time, so a step can make data look older, never younger.
+  //
+  // Read by the system call itself, past any shim in the process: the
+  // stamps are on the kernel's clock whatever an LD_PRELOADed libfaketime
+  // (the soak's wall-clock faults) shows the process, and against a faked
+  // clock every stamp would look an hour off and be ignored, leaving data
+  // dated by a reader's late wake.
   std::optional<MonoTime> MonotonicOfRealtime(absl::Time stamp) const override {
     const MonoTime mono = SteadyNow();
     timespec ts{};
-    clock_gettime(CLOCK_REALTIME, &ts);
+    syscall(SYS_clock_gettime, CLOCK_REALTIME, &ts);
     const absl::Duration age = absl::TimeFromTimespec(ts) - stamp;
     if (age < absl::ZeroDuration() || age > absl::Seconds(1)) return std::nullopt;
     return mono - age;

@@ -5,6 +5,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/time/time.h"
 
 namespace legd::motors {
 
@@ -35,15 +36,17 @@ class MotorInterface {
   // can reach the wire after the stop's zero, however long the port takes.
   // Backends whose commands cannot be in progress need do nothing.
   virtual void Preempt() {}
-  // The motion loop's answer to "may the wheels still move on the data
-  // behind the command just given?" (the data is fresh, no stop waits). A
-  // backend that retries a command, or reads while the wheels run on one,
-  // asks before each try: a motion command past it is abandoned (CANCELLED,
-  // the zero then goes out at once), never re-sent on data gone stale, and
-  // a read gives way (CANCELLED) to the zero. Set once, before the first
-  // command; asked from the motion loop's thread only. Backends whose
-  // commands cannot be in progress need do nothing.
-  using MotionGate = std::function<bool()>;
+  // The motion loop's answer to "may the wheels still move on the command
+  // just given, for `horizon` from now?" (its data fresh that long, no
+  // stop waiting). A backend that retries a command, or reads while the
+  // wheels run on one, asks before each try, with the horizon the try takes
+  // to reach the device: a motion command past it is given up, never
+  // re-sent on data gone stale, and a read gives way; both return ABORTED
+  // (not a fault; a try may have gone out), and the loop then sends its
+  // next command at once. Set once, before the first command; asked from
+  // the motion loop's thread only. Backends whose commands cannot be in
+  // progress need do nothing.
+  using MotionGate = std::function<bool(absl::Duration horizon)>;
   virtual void SetMotionGate(MotionGate) {}
 };
 

@@ -29,8 +29,8 @@ namespace legd::net {
 // Every bound is taken at its earliest and none is raised: not even to the
 // last read's date, which may itself be a wake's latency late. So a date
 // can run back a little behind the one before (a kernel stamp after a
-// wake-dated read); the setpoint guard refuses the scan it completes,
-// which keeps the wheels on the older, earlier-ageing setpoint.
+// wake-dated read); the setpoint guard takes the newer scan's setpoint and
+// ages it from that earlier date.
 //
 // One per reader: AwaitReadable before each read, Dated after it.
 class ReadDating {

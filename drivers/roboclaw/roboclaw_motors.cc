@@ -74,11 +74,12 @@ absl::Status RoboClawMotors::EnsurePort() {
   // read starts afresh instead of seeing a jump.
   have_counts_ = false;
   commands_ = 0;
-  moving_ = false;  // its serial timeout has stopped it
   return absl::OkStatus();
 }
 
 absl::Status RoboClawMotors::PortFailed(absl::Status why) {
+  // What it had not sent must not go out later, ahead of the zero.
+  if (port_) port_->DiscardOutput();
   port_.reset();
   next_reopen_ = RealClock::SteadyNow() + kReopenEvery;
   port_error_ = absl::UnavailableError(
@@ -86,10 +87,14 @@ absl::Status RoboClawMotors::PortFailed(absl::Status why) {
   return port_error_;
 }
 
+absl::Duration RoboClawMotors::WireTime(size_t bytes) const {
+  return absl::Seconds(10.0 * static_cast<double>(bytes) / o_.baud);
+}
+
 absl::Duration RoboClawMotors::WriteTimeout(size_t bytes) const {
-  // Ten bits a byte on the wire (8N1), and the reply timeout again for the
-  // driver's buffering: a port that takes longer has stopped draining.
-  return absl::Seconds(10.0 * static_cast<double>(bytes) / o_.baud) + o_.reply_timeout;
+  // The reply timeout again for the driver's buffering: a port that takes
+  // longer has stopped draining.
+  return WireTime(bytes) + o_.reply_timeout;
 }
 
 std::string RoboClawMotors::Describe() const {
@@ -102,9 +107,13 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
   const std::vector<uint8_t> packet = EncodeWrite(o_.address, command, data);
   const auto abandoned = [&] {
     port_->DiscardOutput();
-    return absl::CancelledError(absl::StrCat("command ", command, " abandoned ",
-                                             Preempted() ? "for an emergency stop" : "as the data behind it went stale"));
+    return absl::CancelledError(absl::StrCat("command ", command, " abandoned for an emergency stop"));
   };
+  const auto gave_up = [&] {
+    port_->DiscardOutput();
+    return absl::AbortedError(absl::StrCat("command ", command, " given up: the data behind it went stale"));
+  };
+  if (motion) moving_ = true;  // from its first try on, the device may run it
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
@@ -113,9 +122,11 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
     // command the port took is waited for: its acknowledgement must not be
     // read as the stop's, and the stop's zero follows it within one reply
     // timeout.
-    // Each try again on data still fresh: a retry is sent later than the
-    // command was decided, by up to the tries before it.
-    if (motion && (Preempted() || !MayMove())) return abandoned();
+    if (motion && Preempted()) return abandoned();
+    // Each try on data still fresh when its last byte reaches the device: a
+    // retry goes out later than the command was decided, by the tries
+    // before it.
+    if (motion && !MayMove(WireTime(packet.size()))) return gave_up();
     port_->Flush();
     const absl::Status written = port_->Write(packet, WriteTimeout(packet.size()));
     if (!written.ok()) return motion && Preempted() ? abandoned() : PortFailed(written);
@@ -135,8 +146,8 @@ absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command
     if (attempt > 0) absl::SleepFor(kQuietGap);
     // The wheels run on the last command while this reads: once its data
     // is stale the zero goes first.
-    if (moving_ && !MayMove()) {
-      return absl::CancelledError(absl::StrCat("read ", command, " gave way to a stop: the wheels' command went stale"));
+    if (moving_ && !MayMove(absl::ZeroDuration())) {
+      return absl::AbortedError(absl::StrCat("read ", command, " gave way: the wheels' command went stale"));
     }
     port_->Flush();
     if (auto s = port_->Write({o_.address, command}, WriteTimeout(2)); !s.ok()) return PortFailed(s);
@@ -165,13 +176,15 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
   PutU32(&data, static_cast<uint32_t>(*right));
   // M1 is the left wheel, M2 the right.
   if (auto s = WriteWithAck(kSpeedM1M2, data, /*motion=*/!stop); !s.ok()) return s;
-  moving_ = !stop;
-  if (stop) preempts_answered_ = preempts;
+  if (stop) {
+    moving_ = false;
+    preempts_answered_ = preempts;
+  }
   if (++commands_ % o_.status_every == 0 || status_due_) {
     auto status = ReadStatus();
-    // Given way to the zero the motion loop sends next, which reads it.
-    status_due_ = status.status().code() == absl::StatusCode::kCancelled;
-    if (status_due_) return absl::OkStatus();
+    // Given way to the motion loop's next command, which reads it.
+    status_due_ = status.status().code() == absl::StatusCode::kAborted;
+    if (status_due_) return status.status();
     if (!status.ok()) return status.status();
     if (*status & kStopBits) {
       if (WriteWithAck(kSpeedM1M2, std::vector<uint8_t>(8, 0)).ok()) moving_ = false;
@@ -206,6 +219,7 @@ absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {
   // Current firmware sends 4 bytes; older ones 2. Try 4, then 2.
   auto d = ReadCommand(kReadStatus, 4);
   if (d.ok()) return GetU32(d->data());
+  if (d.status().code() == absl::StatusCode::kAborted) return d.status();  // gave way: no second form now
   auto d2 = ReadCommand(kReadStatus, 2);
   if (d2.ok()) return static_cast<uint32_t>(GetU16(d2->data()));
   return d.status();

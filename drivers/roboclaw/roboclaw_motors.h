@@ -85,7 +85,9 @@ class RoboClawMotors final : public motors::MotorInterface {
   // `motion`: a command an emergency stop abandons (CANCELLED).
   absl::Status WriteWithAck(uint8_t command, const std::vector<uint8_t>& data, bool motion = false);
   bool Preempted() const { return preempts_.load() != preempts_answered_; }
-  bool MayMove() const { return !may_move_ || may_move_(); }
+  bool MayMove(absl::Duration horizon) const { return !may_move_ || may_move_(horizon); }
+  // How long `bytes` take on the wire at the baud (10 bits a byte, 8N1).
+  absl::Duration WireTime(size_t bytes) const;
   absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes);
 
   const RoboClawOptions o_;
@@ -99,7 +101,9 @@ class RoboClawMotors final : public motors::MotorInterface {
   // the next command.
   bool status_due_ = false;
   MotionGate may_move_;
-  bool moving_ = false;  // the last command acknowledged was not a stop
+  // A motion command may be running on the device: set before a motion
+  // command's first try, cleared only by an acknowledged zero.
+  bool moving_ = false;
   // Preempt() calls, and how many of them a zero written since answers: a
   // call during the zero's own write is not answered by it.
   std::atomic<uint64_t> preempts_{0};

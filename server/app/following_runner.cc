@@ -106,7 +106,7 @@ void FollowingRunner::Start() {
   components_->Set("motors", v1::COMPONENT_STATE_RUNNING, motors_->Describe());
   // A command decided fresh goes stale while a driver retries it or reads
   // after it: the driver asks again before each try.
-  motors_->SetMotionGate([this] { return MotionStillValid(); });
+  motors_->SetMotionGate([this](absl::Duration horizon) { return MotionStillValid(horizon); });
   thread_ = std::thread([this] { Loop(); });
 }
 
@@ -164,8 +164,10 @@ void FollowingRunner::Loop() {
     }
     if (next_tick <= now) next_tick = now + kLoopPeriod;
     MonoTime deadline = next_tick;
-    if (auto stale = guard_.stale_at(); stale && *stale > now) {
-      deadline = std::min(deadline, *stale + absl::Microseconds(100));
+    // Motion sent on a setpoint that went stale during the tick (its write
+    // or the read after it took that long): the zero goes now.
+    if (auto stale = guard_.stale_at(); stale && (*stale > now || !IsZero(sent_))) {
+      deadline = std::min(deadline, std::max(now, *stale + absl::Microseconds(100)));
     }
     // Within the gap after this tick only a stop or an e-stop wakes it.
     if (const MonoTime gap_end = std::min(start + kMinSetpointGap, deadline); now < gap_end) {
@@ -217,10 +219,17 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
     legd::MutexLock l(&motion_mu_);
     last_write_ = s;
     const bool abandoned = s.code() == absl::StatusCode::kCancelled;
+    // Given up at the gate as its data went stale (a try may have gone
+    // out), or its status read gave way: not a fault; the next command
+    // goes out at once.
+    const bool gave_way = s.code() == absl::StatusCode::kAborted;
     if (abandoned) {
       // Abandoned for an emergency stop (MotorInterface::Preempt): not a
       // fault, and not sent; a zero follows at once.
       zero_next_ = true;
+    } else if (gave_way) {
+      sent_ = cmd;
+      loop_wake_ = true;
     } else if (!s.ok()) {
       sent_ = cmd;
       SetDriverFaultLocked(s);
@@ -230,7 +239,7 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
       NoteMotorsHealthyLocked();
     }
     // An abandoned command answers no stop: the zero after it does.
-    if (stops_before_command > stops_answered_ && !abandoned && (IsZero(cmd) || !s.ok())) {
+    if (stops_before_command > stops_answered_ && !abandoned && !gave_way && (IsZero(cmd) || !s.ok())) {
       stops_answered_ = stops_before_command;
       stop_result_ = s;
     }
@@ -257,9 +266,9 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
   return true;
 }
 
-bool FollowingRunner::MotionStillValid() {
+bool FollowingRunner::MotionStillValid(absl::Duration horizon) {
   legd::MutexLock l(&motion_mu_);
-  return !stop_ && !StopPendingLocked() && !IsZero(guard_.Command(clock_->Monotonic(), clock_->Now()));
+  return !stop_ && !StopPendingLocked() && !IsZero(guard_.Command(clock_->Monotonic() + horizon, clock_->Now()));
 }
 
 void FollowingRunner::ReadOdometry() {
@@ -275,8 +284,10 @@ void FollowingRunner::ReadOdometry() {
     odometry_valid_ = true;
   } else if (travel.status().code() == absl::StatusCode::kUnimplemented) {
     has_encoders_ = false;
-  } else if (travel.status().code() == absl::StatusCode::kCancelled) {
-    // Gave way to the zero of data gone stale: read again later.
+  } else if (travel.status().code() == absl::StatusCode::kAborted) {
+    // Gave way to the zero of data gone stale, which goes out now; read
+    // again later.
+    loop_wake_ = true;
   } else {
     SetDriverFaultLocked(travel.status());
   }

@@ -130,8 +130,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
     return stops_answered_ < stop_requests_;
   }
   // The motors' gate (MotorInterface::SetMotionGate): the wheels may
-  // still move on the command being written, now.
-  bool MotionStillValid() ABSL_LOCKS_EXCLUDED(motion_mu_);
+  // still move on the command being written, for `horizon` from now.
+  bool MotionStillValid(absl::Duration horizon) ABSL_LOCKS_EXCLUDED(motion_mu_);
   void SetDriverFaultLocked(const absl::Status& why) ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);
   // After a successful command: clears a fault once the motors have been
   // healthy for a while.

@@ -38,11 +38,12 @@ bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Dur
                           uint64_t epoch, size_t sensor) {
   if (epoch != epoch_ || sensor >= feeds_.size()) return false;
   Feed& f = feeds_[sensor];
+  const bool runs_back = f.latest_arrival && arrival < *f.latest_arrival;
   // From a scan older than that LiDAR's newest: a bug upstream. Refused, so
   // older data can never stand in for newer.
-  if (f.latest_arrival && arrival < *f.latest_arrival) return false;
+  if (runs_back && s.scan_sequence <= f.latest_sequence) return false;
   f.nominal = nominal_period > absl::ZeroDuration() ? nominal_period : absl::ZeroDuration();
-  if (f.latest_arrival) {
+  if (f.latest_arrival && !runs_back) {
     f.gaps.push_back(arrival - *f.latest_arrival);
     if (f.gaps.size() > kGaps) f.gaps.pop_front();
     // The median gap: two scans completing in one read (a zero gap) or one
@@ -53,6 +54,7 @@ bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Dur
     f.median_gap = sorted[sorted.size() / 2];
   }
   f.latest_arrival = arrival;
+  f.latest_sequence = s.scan_sequence;
   any_arrival_ = true;
   latest_ = s;
   latest_stale_at_ = StaleAtOfWatched();

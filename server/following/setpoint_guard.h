@@ -41,8 +41,11 @@ class SetpointGuard {
   // `s` computed from a scan of LiDAR `sensor` that arrived at `arrival`
   // (and the latest scans of the others), in `epoch`. `nominal_period`: the
   // source's configured scan period, zero if none. Returns false (and keeps
-  // nothing) when the epoch has passed or the scan arrived before that
-  // LiDAR's newest one offered.
+  // nothing) when the epoch has passed or when a scan no newer than that
+  // LiDAR's newest one offered (by `s.scan_sequence`) arrived before it. A
+  // newer scan dated before it (each read's date is a bound of its own, and
+  // one may be a wake's latency late where the next is exact) is taken,
+  // aged from its own, earlier date.
   bool Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period, uint64_t epoch,
              size_t sensor = 0);
 
@@ -76,6 +79,7 @@ class SetpointGuard {
     std::deque<absl::Duration> gaps;  // between recent arrivals, newest last
     std::optional<absl::Duration> median_gap;
     std::optional<MonoTime> latest_arrival;
+    uint64_t latest_sequence = 0;
   };
   // When a setpoint offered now goes stale: the earliest of the watching
   // LiDARs' latest arrivals plus their timeouts (nullopt: one has none yet).

@@ -86,7 +86,8 @@ constexpr absl::Duration kMonitorPause = absl::Milliseconds(20);
 
 struct WheelSample {
   absl::Time t;      // before the emulators were read
-  absl::Time after;  // once both were read
+  absl::Time packets_read_at;  // once the packet count was read
+  absl::Time after;            // once both were read
   absl::Time line_read_at;  // the motor emulator's: the motion state holds legd's commands until then
   bool commanded_motion = false;  // the controller's last command was not zero
   // Usable packets the LiDAR emulator sent so far: not those a header lie
@@ -225,6 +226,7 @@ class FaultSoakTest : public ::testing::Test {
         WheelSample s;
         s.t = absl::Now();
         s.packets_sent = lidar_->stats().usable_packets_sent;
+        s.packets_read_at = absl::Now();
         const auto w = motors_->wheels();
         s.commanded_motion = w.last_commanded_qpps[0] != 0 || w.last_commanded_qpps[1] != 0;
         s.line_read_at = w.line_read_at;
@@ -305,8 +307,10 @@ class FaultSoakTest : public ::testing::Test {
   // Both sides are bounded the safe way for legd: the motion as of when the
   // motor emulator last drained its line (legd had written nothing but it
   // by then; a host or scheduler that holds up this process must not make
-  // a zero still unread look like motion), the last data from after the
-  // packet count was read.
+  // a zero still unread look like motion), the last data from just after
+  // the packet count was read. (A pty hands the master what the slave
+  // wrote through a kernel worker, so bytes written a moment before a
+  // drain may miss it: a false alarm at worst, never a hidden one.)
   int StaleMotionSamples(const std::vector<FaultRecord>& records = {}) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     const auto during = [&](absl::Time t) {
       std::string name = "no fault";
@@ -324,7 +328,7 @@ class FaultSoakTest : public ::testing::Test {
       if (w.t - wheels_[i - 1].after > kMonitorPause) ++pauses;
       longest_pause = std::max(longest_pause, w.t - wheels_[i - 1].after);
       if (w.commanded_motion) longest_lag = std::max(longest_lag, w.t - w.line_read_at);
-      if (w.packets_sent != wheels_[i - 1].packets_sent) last_packet = w.after;
+      if (w.packets_sent != wheels_[i - 1].packets_sent) last_packet = w.packets_read_at;
       if (w.commanded_motion && last_packet && w.line_read_at - *last_packet > 2 * kScanPeriod + kSlack) {
         if (++stale_motion <= 5) {
           ADD_FAILURE() << "motion commanded " << absl::FormatDuration(w.line_read_at - *last_packet)
@@ -652,7 +656,7 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
       for (size_t i = 1; i < wheels_.size() && wheels_[i].t <= r.cleared; ++i) {
         const WheelSample& w = wheels_[i];
         if (w.packets_sent != wheels_[i - 1].packets_sent) {
-          last = w.after;
+          last = w.packets_read_at;
           to_zero = absl::InfiniteDuration();
           continue;
         }

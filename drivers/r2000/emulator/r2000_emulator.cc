@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -412,21 +413,27 @@ void R2000Emulator::SendTcp(Handle* h, const std::string& bytes) {
       for (int i = 0; i < n; ++i) h->pending.push_back(static_cast<char>(rng_() & 0xFF));
     }
     h->pending += bytes;
-    CountSent();
+    ++stats_.packets_sent;
+    if (!faults_.CorruptsData()) ++h->pending_usable;
   }
   while (!h->pending.empty()) {
     size_t n = h->pending.size();
     if (faults_.split_writes) n = std::min<size_t>(n, std::uniform_int_distribution<size_t>(1, 700)(rng_));
     const ssize_t sent = send(h->client_fd.get(), h->pending.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL);
     if (sent < 0) {
+      // A socket that is full keeps the rest for the next scan: those
+      // packets are not sent yet (a test ageing data from the count must
+      // not see them before the host can).
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return;
       // The client went away; a new connect may come on the same handle.
       h->client_fd.reset();
       h->pending.clear();
+      h->pending_usable = 0;
       return;
     }
     h->pending.erase(0, static_cast<size_t>(sent));
   }
+  stats_.usable_packets_sent += std::exchange(h->pending_usable, 0);
 }
 
 void R2000Emulator::SendUdp(Handle* h, const std::string& bytes) {
@@ -436,9 +443,13 @@ void R2000Emulator::SendUdp(Handle* h, const std::string& bytes) {
     return;
   }
   const auto send_one = [&](const std::string& d) {
-    sendto(h->udp_fd.get(), d.data(), d.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
-           reinterpret_cast<const sockaddr*>(&h->udp_target), sizeof(h->udp_target));
-    CountSent();
+    const ssize_t sent = sendto(h->udp_fd.get(), d.data(), d.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
+                                reinterpret_cast<const sockaddr*>(&h->udp_target), sizeof(h->udp_target));
+    if (sent == static_cast<ssize_t>(d.size())) {
+      CountSent();
+    } else {
+      ++stats_.packets_dropped;  // the host's socket would not take it
+    }
   };
   if (h->held_datagram.empty() && faults_.udp_reorder_probability > 0 &&
       u(rng_) < faults_.udp_reorder_probability) {

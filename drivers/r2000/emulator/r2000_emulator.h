@@ -75,7 +75,9 @@ class R2000Emulator {
     uint64_t scans = 0;
     uint64_t packets_sent = 0;
     // Of those, the ones sent while no fault made them unusable (a header
-    // lie, an error flag): what legd may move on.
+    // lie, an error flag): what legd may move on. Counted once the host's
+    // socket has taken all of them (over TCP, bytes a full socket would not
+    // take wait for the next scan), so never before the host could read them.
     uint64_t usable_packets_sent = 0;
     uint64_t packets_dropped = 0;  // by fault injection or a full socket
     uint64_t handles_opened = 0;
@@ -121,6 +123,7 @@ class R2000Emulator {
     std::string udp_address;
     uint16_t udp_port = 0;
     std::string pending;                 // TCP bytes not yet accepted by the socket
+    uint64_t pending_usable = 0;         // usable packets in `pending`: counted once it has gone
     std::string held_datagram;           // UDP reorder
   };
 

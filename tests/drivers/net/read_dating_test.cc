@@ -95,7 +95,6 @@ TEST_F(ReadDatingTest, WithNothingKnownEmptyAReadIsDatedByItsReturn) {
   EXPECT_EQ(ReadOnce(dating, 100, 30), At(30));
 }
 
-// A later read is never dated before an earlier one: bytes come in order.
 // A read is dated by its own bounds only: never raised to the date of the
 // read before it, which may be late (a wake's latency) where this one is not.
 TEST_F(ReadDatingTest, ADateIsNeverRaisedToTheOneBefore) {

@@ -292,44 +292,63 @@ TEST(RoboClawPreemptTest, AStopAbandonsTheMotionCommandInProgressAndHoldsMotionU
   EXPECT_NE((*e)->wheels().target_qpps[0], 0);
 }
 
+// Packets the emulator has taken since `before`, once at least `n` have
+// come (bounded: its thread may run late on a loaded host).
+uint64_t PacketsSince(const RoboClawEmulator& emu, uint64_t before, uint64_t n) {
+  for (int i = 0; i < 2000 && emu.wheels().valid_packets - before < n; ++i) absl::SleepFor(absl::Milliseconds(1));
+  return emu.wheels().valid_packets - before;
+}
+
 // A motion command whose acknowledgement does not come is tried again
-// only while the motion loop's gate says its data is still fresh: once it
-// shuts, the command is abandoned (CANCELLED, no fault) rather than re-sent
-// on data gone stale; a zero still goes through.
+// only while the motion loop's gate says its data is still fresh when the
+// try reaches the device: once it shuts, the command is given up (ABORTED,
+// no fault) rather than re-sent on data gone stale; a zero still goes
+// through its tries.
 TEST_F(RoboClawDriverTest, ARetryOfMotionAsksTheGateFirst) {
   RoboClawEmulator::Faults f;
   f.drop_acks = true;
   emu_->SetFaults(f);
   int asked = 0;
-  motors_->SetMotionGate([&asked] { return ++asked == 1; });  // fresh for the first try only
+  absl::Duration horizon;
+  motors_->SetMotionGate([&](absl::Duration h) {
+    horizon = h;
+    return ++asked == 1;  // fresh for the first try only
+  });
   const uint64_t before = emu_->wheels().valid_packets;
   const absl::Status s = motors_->SetWheelSpeeds(0.3, 0.3);
-  EXPECT_EQ(s.code(), absl::StatusCode::kCancelled) << s;
+  EXPECT_EQ(s.code(), absl::StatusCode::kAborted) << s;
   EXPECT_NE(s.message().find("went stale"), std::string::npos) << s;
   EXPECT_EQ(asked, 2) << "asked before each try";
-  EXPECT_EQ(emu_->wheels().valid_packets - before, 1u) << "sent once, not retried";
+  // 12 bytes at the default 115200 baud, 10 bits each: the try's time on the wire.
+  EXPECT_EQ(horizon, absl::Seconds(120.0 / 115200)) << "asked for as long as the try takes to reach the device";
+  EXPECT_EQ(PacketsSince(*emu_, before, 1), 1u) << "sent once, not retried";
   const absl::Status zero = motors_->SetWheelSpeeds(0, 0);
   EXPECT_EQ(zero.code(), absl::StatusCode::kUnavailable) << "a zero is tried whatever the gate: " << zero;
-  EXPECT_EQ(emu_->wheels().valid_packets - before, 4u) << "the zero's three tries";
+  EXPECT_EQ(PacketsSince(*emu_, before, 4), 4u) << "the zero's three tries";
 }
 
-// While the wheels run on a command, the status read after it (and an
-// encoder read) gives way once the gate shuts: the zero goes out next,
-// and the status is read with it.
+// While the wheels may run on a motion command, the status read after it
+// gives way once the gate shuts (ABORTED: the command itself went out) and
+// is made with the next command; an encoder read gives way the same way.
+// Corrupt replies show which reads were made: a status read that is made
+// fails the command.
 TEST_F(RoboClawDriverTest, AReadWhileMovingGivesWayToTheZero) {
-  bool fresh = true;
-  motors_->SetMotionGate([&fresh] { return fresh; });
-  ASSERT_TRUE(motors_->SetWheelSpeeds(0.3, 0.3).ok());
-  fresh = false;
+  int open_for = 0;  // the gate's answers that are yes, from now on
+  motors_->SetMotionGate([&open_for](absl::Duration) { return open_for-- > 0; });
+  RoboClawEmulator::Faults f;
+  f.corrupt_replies = true;
+  emu_->SetFaults(f);
+  open_for = 1;  // the write's check; shut for the status read (status_every = 1)
+  const absl::Status moving = motors_->SetWheelSpeeds(0.3, 0.3);
+  EXPECT_EQ(moving.code(), absl::StatusCode::kAborted) << "the read gave way, unmade: " << moving;
+  EXPECT_NE(emu_->wheels().target_qpps[0], 0) << "the command itself went out";
   const auto travel = motors_->ReadWheelTravel();
-  EXPECT_EQ(travel.status().code(), absl::StatusCode::kCancelled) << travel.status();
-  // status_every = 1: the status read after this motion command gives way
-  // at once; the command itself went out on fresh data.
-  fresh = true;
-  ASSERT_TRUE(motors_->SetWheelSpeeds(0.2, 0.2).ok());
-  fresh = false;
-  ASSERT_TRUE(motors_->SetWheelSpeeds(0, 0).ok()) << "the zero, and the status read it carries";
+  EXPECT_EQ(travel.status().code(), absl::StatusCode::kAborted) << travel.status();
+  const absl::Status zero = motors_->SetWheelSpeeds(0, 0);
+  EXPECT_EQ(zero.code(), absl::StatusCode::kDataLoss) << "the status read made with the zero: " << zero;
   EXPECT_EQ(emu_->wheels().target_qpps[0], 0);
+  emu_->SetFaults({});
+  ASSERT_TRUE(motors_->SetWheelSpeeds(0, 0).ok());
   EXPECT_TRUE(motors_->ReadWheelTravel().ok()) << "stopped: reads go on whatever the gate";
 }
 

@@ -175,6 +175,8 @@ class RecordingMotors final : public motors::MotorInterface {
     // as MotorInterface says.
     bool preempted ABSL_GUARDED_BY(mu) = false;
     int reads ABSL_GUARDED_BY(mu) = 0;
+    absl::Status read_fail ABSL_GUARDED_BY(mu);  // returned by every read while set
+    int Writes() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return static_cast<int>(commands.size()); }
     MotionGate gate ABSL_GUARDED_BY(mu);  // as the runner set it
     std::vector<char> events ABSL_GUARDED_BY(mu);  // 'W' write, 'R' read, in order
     bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return !hold_writes && (!holding_one || preempted); }
@@ -204,6 +206,7 @@ class RecordingMotors final : public motors::MotorInterface {
     legd::MutexLock l(&log_->mu);
     ++log_->reads;
     log_->events.push_back('R');
+    if (!log_->read_fail.ok()) return log_->read_fail;
     return WheelTravel{};
   }
   void Preempt() override {
@@ -348,18 +351,59 @@ TEST_F(FreshnessTest, TheMotorsGateShutsWhenTheDataGoesStale) {
     gate = log_.gate;
   }
   ASSERT_TRUE(gate) << "the runner gives the motors its gate";
-  EXPECT_FALSE(gate()) << "no data yet";
+  const absl::Duration now = absl::ZeroDuration();
+  EXPECT_FALSE(gate(now)) << "no data yet";
   Feed(40, clock_.Now(), 0.05);
   ASSERT_GT(runner_->CommandNow().linear_mps, 0.05);
-  EXPECT_TRUE(gate());
-  clock_.Advance(kPeriod * 1.5 - absl::Milliseconds(1));
-  EXPECT_TRUE(gate()) << "fresh until the timeout (1.5 periods)";
-  clock_.Advance(absl::Milliseconds(2));
-  EXPECT_FALSE(gate()) << "stale: a retry of the motion command must not go out";
+  EXPECT_TRUE(gate(now));
+  clock_.Advance(kPeriod * 1.5 - absl::Milliseconds(3));
+  EXPECT_TRUE(gate(now)) << "fresh until the timeout (1.5 periods)";
+  EXPECT_FALSE(gate(absl::Milliseconds(4))) << "a try that reaches the device after the timeout";
+  clock_.Advance(absl::Milliseconds(4));
+  EXPECT_FALSE(gate(now)) << "stale: a retry of the motion command must not go out";
   Feed(5, clock_.Now(), 0.05);
-  EXPECT_TRUE(gate());
+  EXPECT_TRUE(gate(now));
+  // Through the guard's e-stop (the call returns once its zero is out).
   ASSERT_TRUE(runner_->SetEmergencyStop(true, "test").ok());
-  EXPECT_FALSE(gate()) << "an e-stop shuts it";
+  EXPECT_FALSE(gate(now)) << "an e-stop shuts it";
+  runner_->Stop();
+}
+
+// A command the driver gave up at the gate, or whose status read gave way
+// (ABORTED), and an encoder read that gave way: no driver fault, and the
+// robot goes on following on fresh data.
+TEST_F(FreshnessTest, CommandsAndReadsThatGaveWayAreNoFault) {
+  // Feeds scans (the loop writes every 10 ms, reads every 5th write) until
+  // `done` holds; bounded.
+  const auto feed_until = [this](const std::function<bool()>& done) {
+    for (int i = 0; i < 2000; ++i) {
+      clock_.Advance(kPeriod);  // a scan a period, as a 20 Hz LiDAR sends them
+      Feed(1, clock_.Now(), 0.05);
+      {
+        legd::MutexLock l(&log_.mu);
+        if (done()) return true;
+      }
+      absl::SleepFor(absl::Milliseconds(1));
+    }
+    return false;
+  };
+  {
+    legd::MutexLock l(&log_.mu);
+    log_.read_fail = absl::AbortedError("gave way: the wheels' command went stale");
+  }
+  runner_->Start();
+  ASSERT_TRUE(feed_until([this]() ABSL_NO_THREAD_SAFETY_ANALYSIS { return log_.reads >= 2; }));
+  EXPECT_NE(runner_->CommandNow().limit_reason, following::LimitReason::kDriverFault);
+  int writes = 0;
+  {
+    legd::MutexLock l(&log_.mu);
+    log_.fail = absl::AbortedError("given up: the data behind it went stale");
+    writes = log_.Writes();
+  }
+  ASSERT_TRUE(feed_until([&]() ABSL_NO_THREAD_SAFETY_ANALYSIS { return log_.Writes() >= writes + 20; }));
+  const following::VelocitySetpoint now = runner_->CommandNow();
+  EXPECT_NE(now.limit_reason, following::LimitReason::kDriverFault);
+  EXPECT_GT(now.linear_mps, 0.05) << "still following";
   runner_->Stop();
 }
 

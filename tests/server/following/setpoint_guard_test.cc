@@ -99,6 +99,27 @@ TEST(SetpointGuardTest, AnOlderArrivalNeverMakesTheSetpointLastLonger) {
   EXPECT_EQ(g.Command(M(1.075), kWall).limit_reason, LimitReason::kStaleScan);
 }
 
+// A newer scan (by sequence) whose arrival date runs back behind the last
+// one's (that one's date a wake's latency late, this one's exact): its
+// setpoint is the newest decision and is taken, aged from its own earlier
+// date, so it goes stale sooner, not later. Its gap is not a period.
+TEST(SetpointGuardTest, ANewerScanDatedBeforeTheLastIsTakenAndAgesFromItsOwnDate) {
+  SetpointGuard g(1.5);
+  VelocitySetpoint s = Moving();
+  s.scan_sequence = 7;
+  ASSERT_TRUE(g.Offer(s, M(1.0), kNoNominal, g.epoch()));
+  VelocitySetpoint stop;
+  stop.scan_sequence = 8;
+  stop.limit_reason = LimitReason::kObstacle;  // the newer scan saw an obstacle
+  ASSERT_TRUE(g.Offer(stop, M(0.999), kNoNominal, g.epoch()));
+  EXPECT_EQ(g.Command(M(1.0005), kWall).limit_reason, LimitReason::kObstacle) << "the newer decision holds";
+  EXPECT_EQ(*g.latest_arrival(), M(0.999));
+  // No negative gap came into the median: the period is still unknown (100 ms).
+  EXPECT_EQ(g.period(), absl::Milliseconds(100));
+  s.scan_sequence = 6;  // an older scan, offered late: refused
+  EXPECT_FALSE(g.Offer(s, M(0.998), kNoNominal, g.epoch()));
+}
+
 TEST(SetpointGuardTest, EmergencyStopFaultAndShutdownWin) {
   SetpointGuard g(1.5);
   ASSERT_TRUE(g.Offer(Moving(0.5), M(0), kNoNominal, g.epoch()));
