@@ -187,6 +187,7 @@ set_tests_properties(bench_smoke_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" 
   LABELS bench)
 
 legd_test(evaluation_test LABELS conformance SOURCES
+  server/evaluation/benchmark_protocol_test.cc
   server/evaluation/clear_mot_conformance_test.cc
   LIBS legd_evaluation nlohmann_json::nlohmann_json)
 legd_test(tracking_test LABELS unit SOURCES

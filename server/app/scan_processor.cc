@@ -13,7 +13,8 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   if (!classifier.ok()) return classifier.status();
   p->pipeline_ = std::make_unique<PerceptionPipeline>(config.perception(), config.tracker(),
                                                       std::move(*classifier));
-  auto protocol = evaluation::ProtocolFor(dataset_path, config.source().mot_protocol());
+  auto protocol = evaluation::ResolveProtocol(dataset_path, config.source().mot_protocol(), {},
+                                               /*refuse_unknown=*/false);
   if (!protocol.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat("source.mot_protocol: ", protocol.status().message()));
@@ -80,13 +81,13 @@ void ScanProcessor::CountMot(const ScanFrame& f, size_t index, const PipelineOut
   mot_gt_->Increment(static_cast<double>(s.ground_truth - last_.ground_truth));
   mot_matches_->Increment(static_cast<double>(s.detections() - last_.detections()));
   mot_misses_->Increment(static_cast<double>(s.misses - last_.misses));
-  if (!protocol_.ignore_false_positives) {
+  if (!protocol_.ignore_false_positives()) {
     mot_fp_->Increment(static_cast<double>(s.false_positives - last_.false_positives));
   }
   mot_switches_->Increment(static_cast<double>(s.switches - last_.switches));
   mot_distance_->Increment(s.distance_sum - last_.distance_sum);
   last_ = s;
-  if (s.ground_truth > 0 && !protocol_.ignore_false_positives) mota_ = s.mota();
+  if (s.ground_truth > 0 && !protocol_.ignore_false_positives()) mota_ = s.mota();
 }
 
 double ScanProcessor::scan_rate_hz() const {

@@ -111,7 +111,8 @@ class PrometheusScrapesLegd(unittest.TestCase):
         return float(r[0]["value"][1])
 
     def legd_eval(self):
-        r = subprocess.run([os.path.join(BIN, "legd-eval"), "--dataset=bag://" + self.bag, "--json"],
+        r = subprocess.run([os.path.join(BIN, "legd-eval"), "--dataset=bag://" + self.bag, "--json",
+                            "--annotated=all"],
                            check=True, capture_output=True, text=True, timeout=300)
         return json.loads(r.stdout)
 

@@ -51,7 +51,7 @@ absl::StatusOr<EvalResult> Evaluate(const drivers::AnnotatedDataset& ds,
   }
   EvalResult r;
   r.mot = acc.Summary();
-  if (protocol.ignore_false_positives) r.mot.false_positives = 0;
+  if (protocol.ignore_false_positives()) r.mot.false_positives = 0;
   r.frames = last - first;
   if (!ms.empty()) {
     double sum = 0;

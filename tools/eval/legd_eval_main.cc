@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <vector>
 #include <string>
@@ -42,6 +43,13 @@ ABSL_FLAG(std::string, config, "",
           "Optional legd config: its perception and tracker sections are used; --detector, if given, "
           "replaces its classifier kind and model");
 ABSL_FLAG(std::string, protocol, "leigh2015", "leigh2015 | pymotmetrics");
+ABSL_FLAG(std::string, annotated, "",
+          "Who the dataset annotates: all (every visible person; unannotated tracks are false positives) or "
+          "target (only the followed person). Empty: known from the dataset (the leg_tracker_benchmarks bags, "
+          "sim://), else refused");
+ABSL_FLAG(std::string, bearing_window_deg, "",
+          "LO,HI: score only people at bearings in [LO, HI] degrees (the sector the annotators covered). "
+          "Empty: the dataset's known window, else the whole scan");
 ABSL_FLAG(int, first_frame, 0, "First scan to run (0-based)");
 ABSL_FLAG(int, frames, 0, "Number of scans to run (0 = to the end)");
 ABSL_FLAG(bool, json, false, "Print one JSON object instead of text");
@@ -134,6 +142,28 @@ int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, c
   return 0;
 }
 
+absl::StatusOr<legd::evaluation::ScoringChoice> ScoringChoiceFromFlags() {
+  legd::evaluation::ScoringChoice c;
+  if (const std::string a = absl::GetFlag(FLAGS_annotated); !a.empty()) {
+    auto parsed = legd::evaluation::ParseAnnotated(a);
+    if (!parsed.ok()) return parsed.status();
+    c.annotated = *parsed;
+  }
+  if (const std::string w = absl::GetFlag(FLAGS_bearing_window_deg); !w.empty()) {
+    auto parsed = legd::evaluation::ParseBearingWindowDeg(w);
+    if (!parsed.ok()) return parsed.status();
+    c.bearing_window_deg = *parsed;
+  }
+  return c;
+}
+
+// "all visible people, bearing [-80, 12] deg" for the report.
+std::string DescribeScoring(const legd::evaluation::BenchmarkProtocol& p) {
+  std::string s = p.ignore_false_positives() ? "the target only" : "everyone";
+  if (const auto& w = p.bearing_window_deg) absl::StrAppendFormat(&s, ", bearing [%g, %g] deg", w->first, w->second);
+  return s;
+}
+
 }  // namespace
 
 // --clusters: the classifier alone on labelled cluster data.
@@ -206,6 +236,19 @@ int main(int argc, char** argv) {
     if (!uri.ok()) return Fail(uri.status(), 2);
   }
 
+  // How the dataset is scored, settled before a long bag is read.
+  absl::StatusOr<legd::evaluation::BenchmarkProtocol> protocol;
+  if (!clusters && !absl::GetFlag(FLAGS_follow)) {
+    if (!simulated && !std::filesystem::exists(uri->path)) {
+      return Fail(absl::NotFoundError(absl::StrCat("no bag at ", uri->path)));
+    }
+    auto choice = ScoringChoiceFromFlags();
+    if (!choice.ok()) return Fail(choice.status(), 2);
+    protocol = legd::evaluation::ResolveProtocol(simulated ? dataset : uri->path, absl::GetFlag(FLAGS_protocol),
+                                                 *choice, /*refuse_unknown=*/true);
+    if (!protocol.ok()) return Fail(protocol.status(), 2);
+  }
+
   auto config = legd::BuildDaemonConfig(cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
   if (!config.ok()) return Fail(config.status(), 2);
   auto perception = config->perception();
@@ -251,8 +294,6 @@ int main(int argc, char** argv) {
     ds = legd::drivers::LoadAnnotatedBag(uri->path, uri->topic);
   }
   if (!ds.ok()) return Fail(ds.status());
-  auto protocol = legd::evaluation::ProtocolFor(ds->path, absl::GetFlag(FLAGS_protocol));
-  if (!protocol.ok()) return Fail(protocol.status(), 2);
   auto r = legd::eval::Evaluate(*ds, std::move(*classifier), perception, config->tracker(), *protocol,
                                 absl::GetFlag(FLAGS_first_frame), absl::GetFlag(FLAGS_frames),
                                 absl::GetFlag(FLAGS_trace) ? &std::cerr : nullptr);
@@ -260,18 +301,25 @@ int main(int argc, char** argv) {
 
   const auto& m = r->mot;
   const double T = protocol->conventions.threshold;
-  const double mota = protocol->ignore_false_positives ? NAN : m.mota();
+  const double mota = protocol->ignore_false_positives() ? NAN : m.mota();
   if (absl::GetFlag(FLAGS_json)) {
     nlohmann::json j;
     j["dataset"] = ds->path;
     j["detector"] = detector;
     j["protocol"] = protocol->name;
+    j["annotated"] = protocol->ignore_false_positives() ? "target" : "all";
+    if (const auto& w = protocol->bearing_window_deg) {
+      j["bearing_window_deg"] = {w->first, w->second};
+    } else {
+      j["bearing_window_deg"] = nullptr;
+    }
+    j["scoring_from"] = protocol->chosen_by;
     j["threshold_m"] = T;
     j["frames"] = r->frames;
     j["gt"] = m.ground_truth;
     j["matches"] = m.detections();
     j["misses"] = m.misses;
-    j["false_positives"] = protocol->ignore_false_positives ? nlohmann::json() : nlohmann::json(m.false_positives);
+    j["false_positives"] = protocol->ignore_false_positives() ? nlohmann::json() : nlohmann::json(m.false_positives);
     j["id_switches"] = m.switches;
     j["fragmentations"] = m.fragmentations;
     j["mota"] = std::isfinite(mota) ? nlohmann::json(mota) : nlohmann::json();
@@ -284,14 +332,15 @@ int main(int argc, char** argv) {
   }
   std::cout << absl::StrFormat(
       "dataset   %s (%d scans, %d annotated people, odometry %s)\n"
-      "detector  %s, protocol %s, T = %.2f m%s\n"
+      "detector  %s, protocol %s, T = %.2f m\n"
+      "scored    %s (%s)\n"
       "ID switches %d | misses %d | false positives %s | matches %d of %d\n"
       "MOTA %s | MOTP %.3f m (%.1f %% of T) | fragmentations %d\n"
       "per scan  median %.3f ms, mean %.3f ms (detection + tracking)\n",
       ds->path, r->frames, m.ground_truth, ds->has_odometry ? "yes" : "no", detector,
-      protocol->name, T, protocol->conventions.bearing_window_rad ? ", bearing [-80, 12] deg" : "",
+      protocol->name, T, DescribeScoring(*protocol), protocol->chosen_by,
       m.switches, m.misses,
-      protocol->ignore_false_positives ? std::string("n/a (only the target is annotated)")
+      protocol->ignore_false_positives() ? std::string("n/a (only the target is annotated)")
                                        : std::to_string(m.false_positives),
       m.detections(), m.ground_truth,
       std::isfinite(mota) ? absl::StrFormat("%.1f %%", 100 * mota) : std::string("n/a"), m.motp(),

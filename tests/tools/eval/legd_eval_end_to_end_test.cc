@@ -56,6 +56,50 @@ TEST(LegdEvalEndToEndTest, SliceOfMoving1WithinTheDocumentedBand) {
   std::filesystem::remove_all(dir);
 }
 
+// The scoring is said or known, never guessed: the same bag under another
+// name is refused until --annotated says who is annotated, and scored
+// exactly as the known bag with the benchmark's flags spelled out.
+TEST(LegdEvalEndToEndTest, AnUnknownBagNeedsItsScoringSaid) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string renamed = dir + "/hallway_following.bag";
+  std::filesystem::create_symlink(Bag(), renamed);
+  const auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> argv = {testing::BinaryPath("legd-eval"), "--dataset=bag://" + renamed,
+                                     "--models_dir=" + testing::SourceDir() + "/models", "--json",
+                                     "--detector=default", "--first_frame=120", "--frames=300"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return testing::RunCommand(argv, dir, absl::Minutes(5));
+  };
+  auto r = run({});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, ::testing::HasSubstr("--annotated=all"));
+  EXPECT_THAT(r.err, ::testing::HasSubstr(renamed));
+  r = run({"--annotated=all", "--bearing_window_deg=-80,12"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto said = nlohmann::json::parse(r.out);
+  const auto known = RunEval({"--detector=default", "--first_frame=120", "--frames=300"}, dir);
+  for (const char* key : {"gt", "matches", "misses", "false_positives", "id_switches", "mota"}) {
+    EXPECT_EQ(said[key], known[key]) << key;
+  }
+  EXPECT_EQ(said["annotated"], "all");
+  EXPECT_EQ(said["bearing_window_deg"], nlohmann::json({-80.0, 12.0}));
+  EXPECT_EQ(said["scoring_from"], "--annotated, --bearing_window_deg");
+  EXPECT_THAT(known["scoring_from"].get<std::string>(), ::testing::HasSubstr("general_tracking_moving_1"));
+  // Without the window every annotated person in the scan counts; as the
+  // target-only protocol, false positives are not counted at all.
+  r = run({"--annotated=target"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto target = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(target["false_positives"].is_null()) << target.dump();
+  EXPECT_TRUE(target["bearing_window_deg"].is_null()) << target.dump();
+  EXPECT_GE(target["gt"].get<int>(), said["gt"].get<int>());
+  for (const char* bad : {"--annotated=some", "--bearing_window_deg=12,-80"}) {
+    r = run({"--annotated=all", bad});
+    EXPECT_EQ(r.exit_code, 2) << bad;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 std::string TrainingBag(const std::string& name) {
   const char* d = std::getenv("LEGD_DATA_DIR");
   return std::string(d != nullptr ? d : "../shared/data") + "/leg_tracker/" + name + ".bag";

@@ -54,8 +54,10 @@ TEST(LegdSimExportTest, TheBagHoldsTheRunExactly) {
   }
 
   const auto eval = [&](const std::string& dataset) {
-    auto e = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=" + dataset, "--json"}, dir,
-                                 absl::Seconds(60));
+    // The exported bag annotates every simulated person, as sim:// does.
+    auto e = testing::RunCommand(
+        {testing::BinaryPath("legd-eval"), "--dataset=" + dataset, "--json", "--annotated=all"}, dir,
+        absl::Seconds(60));
     EXPECT_EQ(e.exit_code, 0) << e.err;
     return nlohmann::json::parse(e.out, nullptr, false);
   };
