@@ -36,17 +36,18 @@ class MotorInterface {
   // can reach the wire after the stop's zero, however long the port takes.
   // Backends whose commands cannot be in progress need do nothing.
   virtual void Preempt() {}
-  // The motion loop's answer to "may the wheels still move on the command
-  // just given, for `horizon` from now?" (its data fresh that long, no
-  // stop waiting). A backend that retries a command, or reads while the
-  // wheels run on one, asks before each try, with the horizon the try takes
-  // to reach the device: a motion command past it is given up, never
-  // re-sent on data gone stale, and a read gives way; both return ABORTED
-  // (not a fault; a try may have gone out), and the loop then sends its
-  // next command at once. Set once, before the first command; asked from
-  // the motion loop's thread only. Backends whose commands cannot be in
-  // progress need do nothing.
-  using MotionGate = std::function<bool(absl::Duration horizon)>;
+  // The motion loop's answer to "how much longer may the wheels move on
+  // the command just given?" (its data's freshness left on the monotonic
+  // clock; zero or less once stale or with a stop waiting). A backend that
+  // retries a command, or reads while the wheels may run on one, asks
+  // before each try and starts it only if the data stays fresh until the
+  // try has reached the device (and, for a retry or a read, until its
+  // answer is due): a motion command past it is given up, never re-sent on
+  // data gone stale, and a read gives way; both return ABORTED (not a
+  // fault; an earlier try may have gone out). Set once, before the first
+  // command; asked from the motion loop's thread only. Backends whose
+  // commands cannot be in progress need do nothing.
+  using MotionGate = std::function<absl::Duration()>;
   virtual void SetMotionGate(MotionGate) {}
 };
 

@@ -123,13 +123,20 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
     // read as the stop's, and the stop's zero follows it within one reply
     // timeout.
     if (motion && Preempted()) return abandoned();
-    // Each try on data still fresh when its last byte reaches the device: a
-    // retry goes out later than the command was decided, by the tries
-    // before it.
-    if (motion && !MayMove(WireTime(packet.size()))) return gave_up();
+    // Each try only on data fresh until its last byte reaches the device,
+    // and a retry (sent later than the command was decided, by the tries
+    // before it) until its acknowledgement is due too.
+    const absl::Duration left = motion ? MotionLeft() : absl::InfiniteDuration();
+    const absl::Duration needed = WireTime(packet.size()) + (attempt > 0 ? o_.reply_timeout : absl::ZeroDuration());
+    if (left <= needed) return gave_up();
     port_->Flush();
-    const absl::Status written = port_->Write(packet, WriteTimeout(packet.size()));
-    if (!written.ok()) return motion && Preempted() ? abandoned() : PortFailed(written);
+    // A port slow to take it must not put it on the wire once stale.
+    const absl::Status written = port_->Write(packet, std::min(WriteTimeout(packet.size()), left));
+    if (!written.ok()) {
+      if (motion && Preempted()) return abandoned();
+      if (motion && MotionLeft() <= absl::ZeroDuration()) return gave_up();
+      return PortFailed(written);
+    }
     auto ack = port_->Read(1, o_.reply_timeout);
     if (!ack.ok()) return PortFailed(ack.status());  // the device is gone
     if (ack->size() == 1 && (*ack)[0] == kAck) return absl::OkStatus();
@@ -139,15 +146,17 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
   return absl::Status(last.code(), absl::StrCat(last.message(), " after ", o_.retries + 1, " tries"));
 }
 
-absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command, size_t data_bytes) {
+absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command, size_t data_bytes,
+                                                                  bool gives_way) {
   if (auto s = EnsurePort(); !s.ok()) return s;
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
-    // The wheels run on the last command while this reads: once its data
-    // is stale the zero goes first.
-    if (moving_ && !MayMove(absl::ZeroDuration())) {
-      return absl::AbortedError(absl::StrCat("read ", command, " gave way: the wheels' command went stale"));
+    // The wheels may run on the last command while this reads: a read that
+    // could still be waiting for its answer when that command's data goes
+    // stale gives way to the zero.
+    if (gives_way && moving_ && MotionLeft() <= WriteTimeout(2) + o_.reply_timeout) {
+      return absl::AbortedError(absl::StrCat("read ", command, " gave way: the wheels' command is about to go stale"));
     }
     port_->Flush();
     if (auto s = port_->Write({o_.address, command}, WriteTimeout(2)); !s.ok()) return PortFailed(s);
@@ -180,11 +189,11 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
     moving_ = false;
     preempts_answered_ = preempts;
   }
-  if (++commands_ % o_.status_every == 0 || status_due_) {
+  if (++commands_ % o_.status_every == 0) {
+    // Never gives way: it is how a fault the controller reports (E-stop,
+    // errors, a line that corrupts every reply) stops the wheels. Bounded by
+    // its tries; a reply comes within a millisecond or two.
     auto status = ReadStatus();
-    // Given way to the motion loop's next command, which reads it.
-    status_due_ = status.status().code() == absl::StatusCode::kAborted;
-    if (status_due_) return status.status();
     if (!status.ok()) return status.status();
     if (*status & kStopBits) {
       if (WriteWithAck(kSpeedM1M2, std::vector<uint8_t>(8, 0)).ok()) moving_ = false;
@@ -196,7 +205,7 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
 }
 
 absl::StatusOr<std::pair<int32_t, int32_t>> RoboClawMotors::ReadEncoders() {
-  auto d = ReadCommand(kReadEncoders, 8);
+  auto d = ReadCommand(kReadEncoders, 8, /*gives_way=*/true);
   if (!d.ok()) return d.status();
   return std::make_pair(static_cast<int32_t>(GetU32(d->data())), static_cast<int32_t>(GetU32(d->data() + 4)));
 }
@@ -219,7 +228,6 @@ absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {
   // Current firmware sends 4 bytes; older ones 2. Try 4, then 2.
   auto d = ReadCommand(kReadStatus, 4);
   if (d.ok()) return GetU32(d->data());
-  if (d.status().code() == absl::StatusCode::kAborted) return d.status();  // gave way: no second form now
   auto d2 = ReadCommand(kReadStatus, 2);
   if (d2.ok()) return static_cast<uint32_t>(GetU16(d2->data()));
   return d.status();

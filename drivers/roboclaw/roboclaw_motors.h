@@ -61,8 +61,12 @@ class RoboClawMotors final : public motors::MotorInterface {
   // waits (a write to a port that stopped draining, a reply): abandoned
   // within one reply timeout, its unsent bytes discarded.
   void Preempt() override { ++preempts_; }
-  // Asked before each try of a motion command, and before each try of a
-  // read while the wheels run on one.
+  // Asked before each try of a motion command (the first needs its time on
+  // the wire left, a retry that and a reply timeout), and before each try of
+  // an encoder read while the wheels may run on one (the read's wire time
+  // and a reply timeout). A missing acknowledgement of a first try holds
+  // the zero up to one reply timeout, as for an emergency stop; the status
+  // read never gives way (it is how a fault stops the wheels).
   void SetMotionGate(MotionGate gate) override { may_move_ = std::move(gate); }
 
   // Both encoders (cmd 78), wrapping int32 counts.
@@ -85,10 +89,13 @@ class RoboClawMotors final : public motors::MotorInterface {
   // `motion`: a command an emergency stop abandons (CANCELLED).
   absl::Status WriteWithAck(uint8_t command, const std::vector<uint8_t>& data, bool motion = false);
   bool Preempted() const { return preempts_.load() != preempts_answered_; }
-  bool MayMove(absl::Duration horizon) const { return !may_move_ || may_move_(horizon); }
+  // The gate's answer (forever without one).
+  absl::Duration MotionLeft() const { return may_move_ ? may_move_() : absl::InfiniteDuration(); }
   // How long `bytes` take on the wire at the baud (10 bits a byte, 8N1).
   absl::Duration WireTime(size_t bytes) const;
-  absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes);
+  // `gives_way`: the read (of the encoders) is given up (ABORTED) rather
+  // than hold the zero once the wheels' command is about to go stale.
+  absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes, bool gives_way = false);
 
   const RoboClawOptions o_;
   std::optional<SerialPort> port_;
@@ -97,9 +104,6 @@ class RoboClawMotors final : public motors::MotorInterface {
   MonoTime next_reopen_;
   absl::Status port_error_;
   int commands_ = 0;
-  // The status read after the last command gave way to a zero: due with
-  // the next command.
-  bool status_due_ = false;
   MotionGate may_move_;
   // A motion command may be running on the device: set before a motion
   // command's first try, cleared only by an acknowledged zero.

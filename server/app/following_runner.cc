@@ -106,7 +106,7 @@ void FollowingRunner::Start() {
   components_->Set("motors", v1::COMPONENT_STATE_RUNNING, motors_->Describe());
   // A command decided fresh goes stale while a driver retries it or reads
   // after it: the driver asks again before each try.
-  motors_->SetMotionGate([this](absl::Duration horizon) { return MotionStillValid(horizon); });
+  motors_->SetMotionGate([this] { return MotionLeft(); });
   thread_ = std::thread([this] { Loop(); });
 }
 
@@ -228,11 +228,16 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
       // fault, and not sent; a zero follows at once.
       zero_next_ = true;
     } else if (gave_way) {
+      // Shown as sent: an earlier try may be on the wire. Being motion, the
+      // loop wakes for the zero at the stale time (or at once, past it).
       sent_ = cmd;
-      loop_wake_ = true;
     } else if (!s.ok()) {
       sent_ = cmd;
       SetDriverFaultLocked(s);
+      // The fault clears the setpoint, and with it the stale time the loop
+      // would wake at: a motion command that may be on the wire gets its
+      // zero now.
+      if (!IsZero(cmd)) loop_wake_ = true;
     } else {
       sent_ = cmd;
       if (IsZero(cmd)) zero_next_ = false;
@@ -266,9 +271,12 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
   return true;
 }
 
-bool FollowingRunner::MotionStillValid(absl::Duration horizon) {
+absl::Duration FollowingRunner::MotionLeft() {
   legd::MutexLock l(&motion_mu_);
-  return !stop_ && !StopPendingLocked() && !IsZero(guard_.Command(clock_->Monotonic() + horizon, clock_->Now()));
+  const MonoTime now = clock_->Monotonic();
+  if (stop_ || StopPendingLocked() || IsZero(guard_.Command(now, clock_->Now()))) return absl::ZeroDuration();
+  const std::optional<MonoTime> stale = guard_.stale_at();
+  return stale ? *stale - now : absl::ZeroDuration();
 }
 
 void FollowingRunner::ReadOdometry() {
@@ -285,11 +293,10 @@ void FollowingRunner::ReadOdometry() {
   } else if (travel.status().code() == absl::StatusCode::kUnimplemented) {
     has_encoders_ = false;
   } else if (travel.status().code() == absl::StatusCode::kAborted) {
-    // Gave way to the zero of data gone stale, which goes out now; read
-    // again later.
-    loop_wake_ = true;
+    // Gave way to the zero of data about to go stale; read again later.
   } else {
     SetDriverFaultLocked(travel.status());
+    if (!IsZero(sent_)) loop_wake_ = true;  // as after a failed write: the zero now
   }
 }
 

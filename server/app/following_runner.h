@@ -129,9 +129,9 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   bool StopPendingLocked() const ABSL_SHARED_LOCKS_REQUIRED(motion_mu_) {
     return stops_answered_ < stop_requests_;
   }
-  // The motors' gate (MotorInterface::SetMotionGate): the wheels may
-  // still move on the command being written, for `horizon` from now.
-  bool MotionStillValid(absl::Duration horizon) ABSL_LOCKS_EXCLUDED(motion_mu_);
+  // The motors' gate (MotorInterface::SetMotionGate): how much longer the
+  // wheels may move on the command being written.
+  absl::Duration MotionLeft() ABSL_LOCKS_EXCLUDED(motion_mu_);
   void SetDriverFaultLocked(const absl::Status& why) ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);
   // After a successful command: clears a fault once the motors have been
   // healthy for a while.

@@ -116,8 +116,27 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
                                     : config.server().tls_client_ca_file().empty() ? " (TLS)"
                                                                                    : " (mutual TLS)",
                                     app->auth_.has_token() ? ", token auth" : ", control from loopback only"));
+  {
+    legd::MutexLock l(&app->health_mu_);
+    app->health_ = app->grpc_.get();
+    app->grpc_->SetServiceUp(v1::Perception::service_full_name(), app->PerceptionUpLocked());
+  }
   app->grpc_->SetServing(true);
   return app;
+}
+
+bool LegdApp::PerceptionUpLocked() const {
+  if (source_states_.empty()) return false;  // no LiDAR: no data will come
+  for (const auto& [name, state] : source_states_) {
+    if (state != v1::COMPONENT_STATE_RUNNING) return false;
+  }
+  return true;
+}
+
+void LegdApp::NoteSourceState(const std::string& component, v1::ComponentState state) {
+  legd::MutexLock l(&health_mu_);
+  source_states_[component] = state;
+  if (health_ != nullptr) health_->SetServiceUp(v1::Perception::service_full_name(), PerceptionUpLocked());
 }
 
 LegdApp::~LegdApp() { Stop(); }
@@ -170,6 +189,7 @@ absl::Status LegdApp::StartSource() {
   scan_loop_ = std::make_unique<ScanLoop>(parts);
   for (size_t k = 0; k < sources_.size(); ++k) {
     components_.Set(SourceComponent(sensors[k]), v1::COMPONENT_STATE_STARTING, "opening");
+    NoteSourceState(SourceComponent(sensors[k]), v1::COMPONENT_STATE_STARTING);
     sources_[k]->Start();
   }
   return absl::OkStatus();
@@ -197,6 +217,7 @@ absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(const
   context.on_frame = [this, k](const ScanFrame& f, size_t index) { scan_loop_->OnFrame(f, index, k); };
   context.on_state = [this, name = SourceComponent(sensor)](v1::ComponentState state, const std::string& detail) {
     components_.Set(name, state, detail);
+    NoteSourceState(name, state);
   };
   auto source = kinds.Create(one, std::move(context));
   if (!source.ok()) {
@@ -285,6 +306,10 @@ void LegdApp::Stop() {
   // Health first, so load balancers and `legctl health` see NOT_SERVING while
   // the rest winds down.
   if (grpc_ != nullptr) grpc_->SetServing(false);
+  {
+    legd::MutexLock l(&health_mu_);
+    health_ = nullptr;
+  }
   // The wheels get their zero first.
   if (following_ != nullptr) following_->Stop();
   // Sources stop before the servers, so no scan is processed half-way

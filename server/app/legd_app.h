@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "server/app/scan_loop.h"
 #include "server/app/scan_processor.h"
 #include "base/clock.h"
+#include "base/mutex.h"
 #include "server/daemon/component_registry.h"
 #include "server/metrics/prometheus/metrics_http_server.h"
 #include "server/metrics/prometheus/prometheus_registry.h"
@@ -87,6 +89,12 @@ class LegdApp final : public StatusProviderInterface {
   std::unique_ptr<rpc::PerceptionService> perception_service_;
   std::unique_ptr<rpc::FollowingService> following_service_;
   std::unique_ptr<metrics::MetricsHttpServer> metrics_http_;
+  // The Perception service's health follows the LiDARs: SERVING only while
+  // every source is RUNNING (delivering). Set from the sources' threads;
+  // `health_` is the server once it serves, until it stops.
+  legd::Mutex health_mu_;
+  std::map<std::string, v1::ComponentState> source_states_ ABSL_GUARDED_BY(health_mu_);
+  GrpcServer* health_ ABSL_GUARDED_BY(health_mu_) = nullptr;
   std::unique_ptr<GrpcServer> grpc_;
   std::unique_ptr<ScanProcessor> processor_;
   std::unique_ptr<FollowingRunner> following_;
@@ -101,6 +109,9 @@ class LegdApp final : public StatusProviderInterface {
   std::string metrics_listen_address_;
   std::string web_listen_address_;
   bool stopped_ = false;
+
+  void NoteSourceState(const std::string& component, v1::ComponentState state) ABSL_LOCKS_EXCLUDED(health_mu_);
+  bool PerceptionUpLocked() const ABSL_SHARED_LOCKS_REQUIRED(health_mu_);
 };
 
 }  // namespace legd

@@ -28,12 +28,12 @@ const KnownDataset kKnown[] = {
     {"person_following_outdoor_1", Annotated::kTarget, std::nullopt},
 };
 
-// The file name without folders, query or the .bag/.zip suffixes.
-std::string Stem(const std::string& path) {
-  std::string name = std::filesystem::path(std::string(absl::StripSuffix(
-                                               path.substr(0, path.find('?')), "/")))
-                         .filename()
-                         .string();
+// The file name without folders or the .bag/.zip suffixes (and, for a
+// URI, without its query).
+std::string Stem(std::string path) {
+  if (absl::StrContains(path, "://")) path = path.substr(0, path.find('?'));
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
+  std::string name = std::filesystem::path(path).filename().string();
   for (const char* suffix : {".zip", ".bag"}) name = std::string(absl::StripSuffix(name, suffix));
   return name;
 }
@@ -88,7 +88,7 @@ absl::StatusOr<BenchmarkProtocol> ResolveProtocol(const std::string& path, const
     window = choice.bearing_window_deg;
     from.push_back("--bearing_window_deg");
   }
-  if (known != nullptr && (!annotated || !window)) {
+  if (known != nullptr && (!annotated || !choice.bearing_window_deg)) {
     if (!annotated) annotated = known->annotated;
     if (!choice.bearing_window_deg) window = known->bearing_window_deg;
     from.push_back(absl::StrCat("leg_tracker_benchmarks defaults for ", known->stem));

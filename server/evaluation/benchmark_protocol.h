@@ -24,8 +24,9 @@ struct BenchmarkProtocol {
   // As given or known, in degrees (conventions.bearing_window_rad is it
   // in radians).
   std::optional<std::pair<double, double>> bearing_window_deg;
-  // Where the annotation and window came from, for the report: "flags",
-  // "leg_tracker_benchmarks: general_tracking_moving_1", "simulation".
+  // Where the annotation and window came from, for the report:
+  // "--annotated, --bearing_window_deg", "leg_tracker_benchmarks defaults
+  // for general_tracking_moving_1", "simulation: everyone annotated".
   std::string chosen_by;
   bool ignore_false_positives() const { return annotated == Annotated::kTarget; }
 };

@@ -54,7 +54,7 @@ bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Dur
     f.median_gap = sorted[sorted.size() / 2];
   }
   f.latest_arrival = arrival;
-  f.latest_sequence = s.scan_sequence;
+  f.latest_sequence = std::max(f.latest_sequence, s.scan_sequence);
   any_arrival_ = true;
   latest_ = s;
   latest_stale_at_ = StaleAtOfWatched();

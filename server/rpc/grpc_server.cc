@@ -102,10 +102,25 @@ absl::StatusOr<std::unique_ptr<GrpcServer>> GrpcServer::Start(
 GrpcServer::~GrpcServer() { Shutdown(absl::ZeroDuration()); }
 
 void GrpcServer::SetServing(bool serving) {
+  legd::MutexLock l(&health_mu_);
+  serving_ = serving;
+  ApplyHealthLocked();
+}
+
+void GrpcServer::SetServiceUp(const std::string& name, bool up) {
+  legd::MutexLock l(&health_mu_);
+  service_up_[name] = up;
+  ApplyHealthLocked();
+}
+
+void GrpcServer::ApplyHealthLocked() {
   auto* health = server_->GetHealthCheckService();
   if (health == nullptr) return;
-  health->SetServingStatus(serving);
-  for (const auto& name : service_names_) health->SetServingStatus(name, serving);
+  health->SetServingStatus(serving_);
+  for (const auto& name : service_names_) {
+    const auto it = service_up_.find(name);
+    health->SetServingStatus(name, serving_ && (it == service_up_.end() || it->second));
+  }
 }
 
 void GrpcServer::Shutdown(absl::Duration deadline) {

@@ -1,11 +1,13 @@
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/mutex.h"
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server.h"
 #include "legd/v1/config.pb.h"
@@ -41,8 +43,13 @@ class GrpcServer {
   const std::string& listen_address() const { return listen_address_; }
   int port() const { return port_; }
 
-  // Sets health for "" (the whole server) and for every service it serves.
+  // Sets health for "" (the whole server) and for every service it serves
+  // that is not held down (SetServiceUp).
   void SetServing(bool serving);
+  // Holds one service ("legd.v1.Perception") NOT_SERVING while `up` is
+  // false, whatever the server's own health; SERVING again with the server.
+  // Services start up.
+  void SetServiceUp(const std::string& name, bool up);
 
   // Stops accepting calls and waits up to `deadline` for open ones; streams
   // still open then are cancelled (clients see UNAVAILABLE/CANCELLED).
@@ -50,8 +57,13 @@ class GrpcServer {
 
  private:
   GrpcServer() = default;
+  void ApplyHealthLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(health_mu_);
+
   std::unique_ptr<grpc::Server> server_;
   std::vector<std::string> service_names_;
+  legd::Mutex health_mu_;
+  bool serving_ ABSL_GUARDED_BY(health_mu_) = false;
+  std::map<std::string, bool> service_up_ ABSL_GUARDED_BY(health_mu_);
   std::string listen_address_;
   int port_ = 0;
   bool shut_down_ = false;

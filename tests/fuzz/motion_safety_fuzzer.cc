@@ -86,6 +86,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   MonoTime now = MonoTime::FromEpoch(absl::Hours(100));
   absl::Duration wall_offset = absl::Hours(24 * 365 * 50);
   std::optional<MonoTime> last_arrival;
+  uint64_t sequence = 0;
   bool estop = false, fault = false;
   size_t at = 0;
   while (at < stream_size) {
@@ -113,6 +114,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const MonoTime arrival = legd::ArrivalOf(f, now);
       VelocitySetpoint s;
       s.time = f.completed_time;
+      // Scans numbered as the daemon numbers them, now and then one late
+      // (older than the last offered).
+      s.scan_sequence = choose.Next() % 8 == 0 && sequence > 1 ? sequence - 1 : ++sequence;
       s.linear_mps = SpeedFrom(choose.Next());
       s.angular_radps = SpeedFrom(choose.Next());
       s.left_wheel_mps = SpeedFrom(choose.Next());

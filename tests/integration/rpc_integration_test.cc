@@ -613,6 +613,20 @@ TEST_F(RpcIntegrationTest, HalfATlsConfigurationIsAConfigError) {
   EXPECT_THAT(r.err, HasSubstr("tls_key_file"));
 }
 
+// A scan of a wall 3 m away all round, acquired at `t`, to feed an ingest source.
+v1::PublishScansRequest WallScan(absl::Time t) {
+  v1::PublishScansRequest r;
+  auto* scan = r.mutable_scan();
+  const int64_t ns = absl::ToUnixNanos(t);
+  scan->mutable_acquisition_time()->set_seconds(ns / 1000000000);
+  scan->mutable_acquisition_time()->set_nanos(static_cast<int32_t>(ns % 1000000000));
+  scan->set_angle_min_rad(-1.5);
+  scan->set_angle_increment_rad(0.01);
+  scan->set_range_max_m(20);
+  for (int b = 0; b < 300; ++b) scan->add_ranges_m(3.0f);
+  return r;
+}
+
 }  // namespace
 // A feeder that heard its call end may feed again at once: the feed is
 // free before the call's status goes out (before, a client that reconnected
@@ -626,21 +640,41 @@ TEST_F(RpcIntegrationTest, AFeederThatHeardTheEndMayFeedAgainAtOnce) {
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
     v1::PublishScansResponse reply;
     auto writer = stub->PublishScans(&ctx, &reply);
-    v1::PublishScansRequest r;
-    auto* scan = r.mutable_scan();
-    const int64_t ns = absl::ToUnixNanos(t0 + absl::Milliseconds(50 * i));
-    scan->mutable_acquisition_time()->set_seconds(ns / 1000000000);
-    scan->mutable_acquisition_time()->set_nanos(static_cast<int32_t>(ns % 1000000000));
-    scan->set_angle_min_rad(-1.5);
-    scan->set_angle_increment_rad(0.01);
-    scan->set_range_max_m(20);
-    for (int b = 0; b < 300; ++b) scan->add_ranges_m(3.0f);
-    ASSERT_TRUE(writer->Write(r));
+    ASSERT_TRUE(writer->Write(WallScan(t0 + absl::Milliseconds(50 * i))));
     writer->WritesDone();
     const grpc::Status st = writer->Finish();
     ASSERT_TRUE(st.ok()) << "call " << i << ": " << st.error_message();
     EXPECT_EQ(reply.scans_accepted(), 1u);
   }
+}
+
+// The Perception service's health follows its source: NOT_SERVING while
+// no LiDAR delivers (an ingest source with no feeder), SERVING while one
+// does, NOT_SERVING again once the feed ends; the daemon serves throughout.
+TEST_F(RpcIntegrationTest, PerceptionHealthFollowsTheSource) {
+  using Health = grpc::health::v1::HealthCheckResponse;
+  Start({"--lidar=ingest://bench", "--motors=none"});
+  client::LegdClient c(daemon_->grpc_address(), absl::Seconds(5));
+  const auto perception = [&] { return c.CheckHealth(v1::Perception::service_full_name()).value_or(Health::UNKNOWN); };
+  // Bounded: the source's state reaches health from its own thread.
+  const auto await_perception = [&](Health::ServingStatus want) {
+    for (int i = 0; i < 500 && perception() != want; ++i) absl::SleepFor(absl::Milliseconds(10));
+    return perception() == want;
+  };
+  EXPECT_EQ(*c.CheckHealth(), Health::SERVING);
+  EXPECT_EQ(*c.CheckHealth(v1::Daemon::service_full_name()), Health::SERVING);
+  EXPECT_EQ(perception(), Health::NOT_SERVING) << "no feeder yet: no LiDAR data";
+  auto stub = v1::Perception::NewStub(grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  v1::PublishScansResponse reply;
+  auto writer = stub->PublishScans(&ctx, &reply);
+  ASSERT_TRUE(writer->Write(WallScan(absl::Now())));
+  EXPECT_TRUE(await_perception(Health::SERVING)) << "fed";
+  writer->WritesDone();
+  ASSERT_TRUE(writer->Finish().ok());
+  EXPECT_TRUE(await_perception(Health::NOT_SERVING)) << "the feed ended";
+  EXPECT_EQ(*c.CheckHealth(v1::Daemon::service_full_name()), Health::SERVING);
 }
 
 }  // namespace legd

@@ -71,7 +71,15 @@ class LegdFromPython(unittest.TestCase):
         self.fail("no confirmed person in the simulation")
 
     def test_health_and_status(self):
-        r = self.health.Check(health_pb2.HealthCheckRequest(service="legd.v1.Perception"), timeout=5)
+        self.assertEqual(self.health.Check(health_pb2.HealthCheckRequest(service="legd.v1.Daemon"), timeout=5).status,
+                         health_pb2.HealthCheckResponse.SERVING)
+        # Perception serves once the simulated LiDAR streams (bounded wait).
+        deadline = time.monotonic() + 20
+        while True:
+            r = self.health.Check(health_pb2.HealthCheckRequest(service="legd.v1.Perception"), timeout=5)
+            if r.status == health_pb2.HealthCheckResponse.SERVING or time.monotonic() > deadline:
+                break
+            time.sleep(0.05)
         self.assertEqual(r.status, health_pb2.HealthCheckResponse.SERVING)
         st = self.daemon.GetStatus(daemon_pb2.GetStatusRequest(), timeout=5)
         self.assertTrue(st.version)

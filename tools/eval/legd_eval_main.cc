@@ -239,7 +239,8 @@ int main(int argc, char** argv) {
   // How the dataset is scored, settled before a long bag is read.
   absl::StatusOr<legd::evaluation::BenchmarkProtocol> protocol;
   if (!clusters && !absl::GetFlag(FLAGS_follow)) {
-    if (!simulated && !std::filesystem::exists(uri->path)) {
+    std::error_code no_access;
+    if (!simulated && !std::filesystem::exists(uri->path, no_access)) {
       return Fail(absl::NotFoundError(absl::StrCat("no bag at ", uri->path)));
     }
     auto choice = ScoringChoiceFromFlags();

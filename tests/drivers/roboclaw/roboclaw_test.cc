@@ -300,55 +300,57 @@ uint64_t PacketsSince(const RoboClawEmulator& emu, uint64_t before, uint64_t n) 
 }
 
 // A motion command whose acknowledgement does not come is tried again
-// only while the motion loop's gate says its data is still fresh when the
-// try reaches the device: once it shuts, the command is given up (ABORTED,
-// no fault) rather than re-sent on data gone stale; a zero still goes
-// through its tries.
+// only while the motion loop's gate leaves time for the retry to reach the
+// device and be answered: past that the command is given up (ABORTED, no
+// fault) rather than re-sent on data gone stale; a zero still goes through
+// its tries.
 TEST_F(RoboClawDriverTest, ARetryOfMotionAsksTheGateFirst) {
   RoboClawEmulator::Faults f;
   f.drop_acks = true;
   emu_->SetFaults(f);
   int asked = 0;
-  absl::Duration horizon;
-  motors_->SetMotionGate([&](absl::Duration h) {
-    horizon = h;
-    return ++asked == 1;  // fresh for the first try only
+  // 12 bytes at the default 115200 baud, 10 bits each: a try's time on the wire.
+  const absl::Duration wire = absl::Seconds(120.0 / 115200);
+  // Enough left for a first try, never for a retry with its reply timeout.
+  motors_->SetMotionGate([&] {
+    ++asked;
+    return wire + absl::Milliseconds(5);
   });
   const uint64_t before = emu_->wheels().valid_packets;
   const absl::Status s = motors_->SetWheelSpeeds(0.3, 0.3);
   EXPECT_EQ(s.code(), absl::StatusCode::kAborted) << s;
   EXPECT_NE(s.message().find("went stale"), std::string::npos) << s;
   EXPECT_EQ(asked, 2) << "asked before each try";
-  // 12 bytes at the default 115200 baud, 10 bits each: the try's time on the wire.
-  EXPECT_EQ(horizon, absl::Seconds(120.0 / 115200)) << "asked for as long as the try takes to reach the device";
   EXPECT_EQ(PacketsSince(*emu_, before, 1), 1u) << "sent once, not retried";
+  // Less left than the first try takes on the wire: nothing is sent.
+  motors_->SetMotionGate([&] { return wire / 2; });
+  EXPECT_EQ(motors_->SetWheelSpeeds(0.3, 0.3).code(), absl::StatusCode::kAborted);
   const absl::Status zero = motors_->SetWheelSpeeds(0, 0);
   EXPECT_EQ(zero.code(), absl::StatusCode::kUnavailable) << "a zero is tried whatever the gate: " << zero;
-  EXPECT_EQ(PacketsSince(*emu_, before, 4), 4u) << "the zero's three tries";
+  EXPECT_EQ(PacketsSince(*emu_, before, 4), 4u) << "the zero's three tries, after the one motion try";
 }
 
-// While the wheels may run on a motion command, the status read after it
-// gives way once the gate shuts (ABORTED: the command itself went out) and
-// is made with the next command; an encoder read gives way the same way.
-// Corrupt replies show which reads were made: a status read that is made
-// fails the command.
-TEST_F(RoboClawDriverTest, AReadWhileMovingGivesWayToTheZero) {
-  int open_for = 0;  // the gate's answers that are yes, from now on
-  motors_->SetMotionGate([&open_for](absl::Duration) { return open_for-- > 0; });
+// While the wheels may run on a motion command, an encoder read gives way
+// (ABORTED) once the gate leaves no time for its answer: the zero goes
+// first. The status read never does: a controller whose every reply is
+// corrupt must still fail the command (the fault stops the wheels).
+TEST_F(RoboClawDriverTest, AnEncoderReadWhileMovingGivesWayToTheZero) {
+  int open_for = 0;  // the gate's answers that leave a second, from now on
+  motors_->SetMotionGate([&open_for] { return open_for-- > 0 ? absl::Seconds(1) : absl::ZeroDuration(); });
+  open_for = 1;  // the write's check; shut for the status read (status_every = 1)
+  ASSERT_TRUE(motors_->SetWheelSpeeds(0.3, 0.3).ok()) << "the status read was made";
+  EXPECT_NE(emu_->wheels().target_qpps[0], 0);
+  const auto travel = motors_->ReadWheelTravel();
+  EXPECT_EQ(travel.status().code(), absl::StatusCode::kAborted) << travel.status();
   RoboClawEmulator::Faults f;
   f.corrupt_replies = true;
   emu_->SetFaults(f);
-  open_for = 1;  // the write's check; shut for the status read (status_every = 1)
-  const absl::Status moving = motors_->SetWheelSpeeds(0.3, 0.3);
-  EXPECT_EQ(moving.code(), absl::StatusCode::kAborted) << "the read gave way, unmade: " << moving;
-  EXPECT_NE(emu_->wheels().target_qpps[0], 0) << "the command itself went out";
-  const auto travel = motors_->ReadWheelTravel();
-  EXPECT_EQ(travel.status().code(), absl::StatusCode::kAborted) << travel.status();
-  const absl::Status zero = motors_->SetWheelSpeeds(0, 0);
-  EXPECT_EQ(zero.code(), absl::StatusCode::kDataLoss) << "the status read made with the zero: " << zero;
-  EXPECT_EQ(emu_->wheels().target_qpps[0], 0);
+  open_for = 1;
+  EXPECT_EQ(motors_->SetWheelSpeeds(0.3, 0.3).code(), absl::StatusCode::kDataLoss)
+      << "a corrupt status fails the command, gate shut or not";
   emu_->SetFaults({});
   ASSERT_TRUE(motors_->SetWheelSpeeds(0, 0).ok());
+  EXPECT_EQ(emu_->wheels().target_qpps[0], 0);
   EXPECT_TRUE(motors_->ReadWheelTravel().ok()) << "stopped: reads go on whatever the gate";
 }
 

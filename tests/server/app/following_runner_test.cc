@@ -351,21 +351,19 @@ TEST_F(FreshnessTest, TheMotorsGateShutsWhenTheDataGoesStale) {
     gate = log_.gate;
   }
   ASSERT_TRUE(gate) << "the runner gives the motors its gate";
-  const absl::Duration now = absl::ZeroDuration();
-  EXPECT_FALSE(gate(now)) << "no data yet";
+  EXPECT_LE(gate(), absl::ZeroDuration()) << "no data yet";
   Feed(40, clock_.Now(), 0.05);
   ASSERT_GT(runner_->CommandNow().linear_mps, 0.05);
-  EXPECT_TRUE(gate(now));
+  EXPECT_EQ(gate(), kPeriod * 1.5) << "the timeout (1.5 periods) from the last arrival, which is now";
   clock_.Advance(kPeriod * 1.5 - absl::Milliseconds(3));
-  EXPECT_TRUE(gate(now)) << "fresh until the timeout (1.5 periods)";
-  EXPECT_FALSE(gate(absl::Milliseconds(4))) << "a try that reaches the device after the timeout";
+  EXPECT_EQ(gate(), absl::Milliseconds(3));
   clock_.Advance(absl::Milliseconds(4));
-  EXPECT_FALSE(gate(now)) << "stale: a retry of the motion command must not go out";
+  EXPECT_LE(gate(), absl::ZeroDuration()) << "stale: a retry of the motion command must not go out";
   Feed(5, clock_.Now(), 0.05);
-  EXPECT_TRUE(gate(now));
+  EXPECT_GT(gate(), absl::ZeroDuration());
   // Through the guard's e-stop (the call returns once its zero is out).
   ASSERT_TRUE(runner_->SetEmergencyStop(true, "test").ok());
-  EXPECT_FALSE(gate(now)) << "an e-stop shuts it";
+  EXPECT_LE(gate(), absl::ZeroDuration()) << "an e-stop shuts it";
   runner_->Stop();
 }
 
@@ -374,11 +372,14 @@ TEST_F(FreshnessTest, TheMotorsGateShutsWhenTheDataGoesStale) {
 // robot goes on following on fresh data.
 TEST_F(FreshnessTest, CommandsAndReadsThatGaveWayAreNoFault) {
   // Feeds scans (the loop writes every 10 ms, reads every 5th write) until
-  // `done` holds; bounded.
-  const auto feed_until = [this](const std::function<bool()>& done) {
+  // `done` holds; bounded. A fault would show for 500 ms of this fake time
+  // (ten scans): it is looked for after every one.
+  bool faulted = false;
+  const auto feed_until = [this, &faulted](const std::function<bool()>& done) {
     for (int i = 0; i < 2000; ++i) {
       clock_.Advance(kPeriod);  // a scan a period, as a 20 Hz LiDAR sends them
       Feed(1, clock_.Now(), 0.05);
+      faulted = faulted || runner_->CommandNow().limit_reason == following::LimitReason::kDriverFault;
       {
         legd::MutexLock l(&log_.mu);
         if (done()) return true;
@@ -392,8 +393,8 @@ TEST_F(FreshnessTest, CommandsAndReadsThatGaveWayAreNoFault) {
     log_.read_fail = absl::AbortedError("gave way: the wheels' command went stale");
   }
   runner_->Start();
-  ASSERT_TRUE(feed_until([this]() ABSL_NO_THREAD_SAFETY_ANALYSIS { return log_.reads >= 2; }));
-  EXPECT_NE(runner_->CommandNow().limit_reason, following::LimitReason::kDriverFault);
+  ASSERT_TRUE(feed_until([this]() ABSL_NO_THREAD_SAFETY_ANALYSIS { return log_.reads >= 5; }));
+  EXPECT_FALSE(faulted) << "reads that gave way";
   int writes = 0;
   {
     legd::MutexLock l(&log_.mu);
@@ -401,9 +402,8 @@ TEST_F(FreshnessTest, CommandsAndReadsThatGaveWayAreNoFault) {
     writes = log_.Writes();
   }
   ASSERT_TRUE(feed_until([&]() ABSL_NO_THREAD_SAFETY_ANALYSIS { return log_.Writes() >= writes + 20; }));
-  const following::VelocitySetpoint now = runner_->CommandNow();
-  EXPECT_NE(now.limit_reason, following::LimitReason::kDriverFault);
-  EXPECT_GT(now.linear_mps, 0.05) << "still following";
+  EXPECT_FALSE(faulted) << "commands given up";
+  EXPECT_GT(runner_->CommandNow().linear_mps, 0.05) << "still following";
   runner_->Stop();
 }
 

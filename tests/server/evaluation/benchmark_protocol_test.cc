@@ -19,7 +19,8 @@ BenchmarkProtocol Resolve(const std::string& path, const ScoringChoice& choice =
 // folder, zipped or not, with the scoring their authors' launch files use.
 TEST(BenchmarkProtocolTest, TheBenchmarkBagsAreKnownByName) {
   for (const char* path : {"/data/leg_tracker_benchmarks/general_tracking_moving_1.bag",
-                           "general_tracking_moving_1.bag.zip", "/x/general_tracking_moving_1.bag?topic=/scan"}) {
+                           "general_tracking_moving_1.bag.zip", "bag:///x/general_tracking_moving_1.bag?topic=/scan",
+                           "/x/general_tracking_moving_1/"}) {
     const BenchmarkProtocol p = Resolve(path);
     EXPECT_EQ(p.annotated, Annotated::kAll) << path;
     ASSERT_TRUE(p.conventions.bearing_window_rad.has_value()) << path;

@@ -105,19 +105,28 @@ TEST(SetpointGuardTest, AnOlderArrivalNeverMakesTheSetpointLastLonger) {
 // date, so it goes stale sooner, not later. Its gap is not a period.
 TEST(SetpointGuardTest, ANewerScanDatedBeforeTheLastIsTakenAndAgesFromItsOwnDate) {
   SetpointGuard g(1.5);
-  VelocitySetpoint s = Moving();
+  VelocitySetpoint s = Moving(0.8);
   s.scan_sequence = 7;
   ASSERT_TRUE(g.Offer(s, M(1.0), kNoNominal, g.epoch()));
-  VelocitySetpoint stop;
-  stop.scan_sequence = 8;
-  stop.limit_reason = LimitReason::kObstacle;  // the newer scan saw an obstacle
-  ASSERT_TRUE(g.Offer(stop, M(0.999), kNoNominal, g.epoch()));
-  EXPECT_EQ(g.Command(M(1.0005), kWall).limit_reason, LimitReason::kObstacle) << "the newer decision holds";
+  VelocitySetpoint newer = Moving(0.5);
+  newer.scan_sequence = 8;
+  ASSERT_TRUE(g.Offer(newer, M(0.999), kNoNominal, g.epoch()));
+  EXPECT_EQ(g.Command(M(1.0005), kWall).linear_mps, 0.5) << "the newer decision holds";
   EXPECT_EQ(*g.latest_arrival(), M(0.999));
-  // No negative gap came into the median: the period is still unknown (100 ms).
+  // No negative gap came into the median: the period is still unknown
+  // (100 ms), the timeout 150 ms, from the earlier date.
   EXPECT_EQ(g.period(), absl::Milliseconds(100));
+  EXPECT_EQ(g.Command(M(1.1485), kWall).linear_mps, 0.5);
+  EXPECT_EQ(g.Command(M(1.1495), kWall).limit_reason, LimitReason::kStaleScan) << "stale from 0.999, not 1.0";
+  // A newer scan's stop wins the same way.
+  VelocitySetpoint stop;
+  stop.scan_sequence = 9;
+  stop.limit_reason = LimitReason::kObstacle;
+  ASSERT_TRUE(g.Offer(stop, M(0.998), kNoNominal, g.epoch()));
+  EXPECT_EQ(g.Command(M(1.0), kWall).limit_reason, LimitReason::kObstacle);
   s.scan_sequence = 6;  // an older scan, offered late: refused
-  EXPECT_FALSE(g.Offer(s, M(0.998), kNoNominal, g.epoch()));
+  EXPECT_FALSE(g.Offer(s, M(0.997), kNoNominal, g.epoch()));
+  EXPECT_EQ(g.Command(M(1.0), kWall).limit_reason, LimitReason::kObstacle);
 }
 
 TEST(SetpointGuardTest, EmergencyStopFaultAndShutdownWin) {

@@ -71,6 +71,31 @@ TEST_F(GrpcServerTest, HealthFollowsSetServingOverallAndPerService) {
   EXPECT_EQ(*client.CheckHealth("legd.v1.Daemon"), Serving::NOT_SERVING);
 }
 
+// A service held down (the Perception service while no LiDAR data comes)
+// is NOT_SERVING on its own; the server and its other services serve on,
+// and it serves again once up, or goes down with the server.
+TEST(GrpcServerHealthTest, AServiceHeldDownIsNotServingAlone) {
+  FakeStatus status;
+  rpc::AuthPolicy auth;
+  rpc::StreamLimiter limiter{8};
+  RealClock clock;
+  DaemonService daemon{&status, rpc::CallEnv{&auth, &limiter, &clock}};
+  grpc::Service other;  // no methods: health checks go by the name it is given
+  auto s = GrpcServer::Start(LoopbackConfig(), {{"legd.v1.Daemon", &daemon}, {"legd.v1.Perception", &other}});
+  ASSERT_TRUE(s.ok()) << s.status();
+  client::LegdClient client((*s)->listen_address(), absl::Seconds(5));
+  (*s)->SetServiceUp("legd.v1.Perception", false);
+  EXPECT_EQ(*client.CheckHealth("legd.v1.Perception"), Serving::NOT_SERVING) << "the server is not serving yet";
+  (*s)->SetServing(true);
+  EXPECT_EQ(*client.CheckHealth(), Serving::SERVING);
+  EXPECT_EQ(*client.CheckHealth("legd.v1.Daemon"), Serving::SERVING);
+  EXPECT_EQ(*client.CheckHealth("legd.v1.Perception"), Serving::NOT_SERVING) << "held down";
+  (*s)->SetServiceUp("legd.v1.Perception", true);
+  EXPECT_EQ(*client.CheckHealth("legd.v1.Perception"), Serving::SERVING);
+  (*s)->SetServing(false);
+  EXPECT_EQ(*client.CheckHealth("legd.v1.Perception"), Serving::NOT_SERVING);
+}
+
 TEST_F(GrpcServerTest, SecondServerOnTheSamePortIsRefused) {
   FakeStatus other_status;
   DaemonService other(&other_status, rpc::CallEnv{&auth_, &limiter_, &clock_});
