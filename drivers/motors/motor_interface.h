@@ -39,12 +39,12 @@ class MotorInterface {
   // The motion loop's answer to "how much longer may the wheels move on
   // the command just given?" (its data's freshness left on the monotonic
   // clock; zero or less once stale or with a stop waiting). A backend that
-  // retries a command, or reads while the wheels may run on one, asks
-  // before each try and starts it only if the data stays fresh until the
-  // try has reached the device (and, for a retry or a read, until its
-  // answer is due): a motion command past it is given up, never re-sent on
-  // data gone stale, and a read gives way; both return ABORTED (not a
-  // fault; an earlier try may have gone out). Set once, before the first
+  // retries a command asks before each try and starts it only if the data
+  // stays fresh until the try has reached the device (for a retry, until
+  // its answer is due too): a motion command past it is given up, never
+  // re-sent on data gone stale (ABORTED: not a fault; an earlier try may
+  // have gone out). Reads that can wait may ask too and give way (ABORTED);
+  // a backend documents which do. Set once, before the first
   // command; asked from the motion loop's thread only. Backends whose
   // commands cannot be in progress need do nothing.
   using MotionGate = std::function<absl::Duration()>;

@@ -130,11 +130,14 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
     const absl::Duration needed = WireTime(packet.size()) + (attempt > 0 ? o_.reply_timeout : absl::ZeroDuration());
     if (left <= needed) return gave_up();
     port_->Flush();
-    // A port slow to take it must not put it on the wire once stale.
-    const absl::Status written = port_->Write(packet, std::min(WriteTimeout(packet.size()), left));
+    // A port slow to take it must not put it on the wire once stale: it
+    // gets what is left less the packet's own time on the wire.
+    const absl::Duration write_for = std::min(WriteTimeout(packet.size()), left - WireTime(packet.size()));
+    const absl::Status written = port_->Write(packet, write_for);
     if (!written.ok()) {
       if (motion && Preempted()) return abandoned();
-      if (motion && MotionLeft() <= absl::ZeroDuration()) return gave_up();
+      const bool cut_short = write_for < WriteTimeout(packet.size());
+      if (cut_short && written.code() == absl::StatusCode::kDeadlineExceeded) return gave_up();
       return PortFailed(written);
     }
     auto ack = port_->Read(1, o_.reply_timeout);
@@ -152,15 +155,26 @@ absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
-    // The wheels may run on the last command while this reads: a read that
-    // could still be waiting for its answer when that command's data goes
-    // stale gives way to the zero.
-    if (gives_way && moving_ && MotionLeft() <= WriteTimeout(2) + o_.reply_timeout) {
-      return absl::AbortedError(absl::StrCat("read ", command, " gave way: the wheels' command is about to go stale"));
+    // The wheels may run on the last command while this reads: an
+    // emergency stop's zero goes first, and a read that gives way waits no
+    // longer than that command's data stays fresh.
+    if (moving_ && Preempted()) return absl::CancelledError(absl::StrCat("read ", command, " gave way to a stop"));
+    const absl::Duration left = gives_way && moving_ ? MotionLeft() : absl::InfiniteDuration();
+    const absl::Duration wire = WireTime(2) + WireTime(data_bytes + 2);
+    if (left <= wire) {
+      return absl::AbortedError(absl::StrCat("read ", command, " gave way: the wheels' command went stale"));
     }
     port_->Flush();
-    if (auto s = port_->Write({o_.address, command}, WriteTimeout(2)); !s.ok()) return PortFailed(s);
-    auto reply = port_->Read(data_bytes + 2, o_.reply_timeout);
+    const absl::Duration write_for = std::min(WriteTimeout(2), left - wire);
+    if (auto s = port_->Write({o_.address, command}, write_for); !s.ok()) {
+      if (write_for < WriteTimeout(2) && s.code() == absl::StatusCode::kDeadlineExceeded) {
+        return absl::AbortedError(absl::StrCat("read ", command, " gave way: the port was slow"));
+      }
+      return PortFailed(s);
+    }
+    // Cut short, a reply that does not come in time fails this try; the
+    // next one gives way.
+    auto reply = port_->Read(data_bytes + 2, std::min(o_.reply_timeout, left - WireTime(2)));
     if (!reply.ok()) return PortFailed(reply.status());
     auto data = DecodeReadReply(o_.address, command, *reply, data_bytes);
     if (data.ok()) return data;
@@ -225,12 +239,24 @@ absl::StatusOr<motors::MotorInterface::WheelTravel> RoboClawMotors::ReadWheelTra
 }
 
 absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {
-  // Current firmware sends 4 bytes; older ones 2. Try 4, then 2.
-  auto d = ReadCommand(kReadStatus, 4);
-  if (d.ok()) return GetU32(d->data());
+  // Current firmware sends 4 bytes; older ones 2. Try 4, then 2, and keep
+  // to the form that answered: every failed try of the other form holds
+  // the wheels a reply timeout.
+  if (status_bytes_ != 2) {
+    auto d = ReadCommand(kReadStatus, 4);
+    if (d.ok()) {
+      status_bytes_ = 4;
+      return GetU32(d->data());
+    }
+    if (status_bytes_ == 4 || d.status().code() == absl::StatusCode::kCancelled) return d.status();
+    auto d2 = ReadCommand(kReadStatus, 2);
+    if (!d2.ok()) return d.status();
+    status_bytes_ = 2;
+    return static_cast<uint32_t>(GetU16(d2->data()));
+  }
   auto d2 = ReadCommand(kReadStatus, 2);
-  if (d2.ok()) return static_cast<uint32_t>(GetU16(d2->data()));
-  return d.status();
+  if (!d2.ok()) return d2.status();
+  return static_cast<uint32_t>(GetU16(d2->data()));
 }
 
 absl::StatusOr<double> RoboClawMotors::ReadBatteryVolts() {

@@ -62,11 +62,13 @@ class RoboClawMotors final : public motors::MotorInterface {
   // within one reply timeout, its unsent bytes discarded.
   void Preempt() override { ++preempts_; }
   // Asked before each try of a motion command (the first needs its time on
-  // the wire left, a retry that and a reply timeout), and before each try of
-  // an encoder read while the wheels may run on one (the read's wire time
-  // and a reply timeout). A missing acknowledgement of a first try holds
-  // the zero up to one reply timeout, as for an emergency stop; the status
-  // read never gives way (it is how a fault stops the wheels).
+  // the wire left, a retry that and a reply timeout; a slow port gets no
+  // longer than what is left), and before each try of an encoder read
+  // while the wheels may run on one (its waits cut to what is left). A
+  // missing acknowledgement of a first try holds the zero up to one reply
+  // timeout, as for an emergency stop; the status read does not ask (it is
+  // how a fault stops the wheels), so a failing one holds the zero for its
+  // tries. Reads while the wheels may run give way to an emergency stop.
   void SetMotionGate(MotionGate gate) override { may_move_ = std::move(gate); }
 
   // Both encoders (cmd 78), wrapping int32 counts.
@@ -105,6 +107,7 @@ class RoboClawMotors final : public motors::MotorInterface {
   absl::Status port_error_;
   int commands_ = 0;
   MotionGate may_move_;
+  int status_bytes_ = 0;  // the status form the firmware answered (4 or 2), 0 until one did
   // A motion command may be running on the device: set before a motion
   // command's first try, cleared only by an acknowledged zero.
   bool moving_ = false;

@@ -58,7 +58,11 @@ absl::StatusOr<SerialPort> SerialPort::Open(const std::string& device, int baud)
   return SerialPort(std::move(fd));
 }
 
+// Beyond this a wait's milliseconds would overflow poll()'s int.
+constexpr absl::Duration kLongestWait = absl::Hours(1);
+
 absl::Status SerialPort::Write(const std::vector<uint8_t>& bytes, absl::Duration timeout) {
+  timeout = std::min(timeout, kLongestWait);
   const MonoTime end = RealClock::SteadyNow() + timeout;
   size_t done = 0;
   while (done < bytes.size()) {
@@ -83,6 +87,7 @@ absl::Status SerialPort::Write(const std::vector<uint8_t>& bytes, absl::Duration
 
 absl::StatusOr<std::vector<uint8_t>> SerialPort::Read(size_t n, absl::Duration timeout) {
   std::vector<uint8_t> out;
+  timeout = std::min(timeout, kLongestWait);
   // On the steady clock: a wall-clock step neither cuts nor stretches it.
   const MonoTime end = RealClock::SteadyNow() + timeout;
   while (out.size() < n) {

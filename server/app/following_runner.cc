@@ -220,8 +220,7 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
     last_write_ = s;
     const bool abandoned = s.code() == absl::StatusCode::kCancelled;
     // Given up at the gate as its data went stale (a try may have gone
-    // out), or its status read gave way: not a fault; the next command
-    // goes out at once.
+    // out): not a fault.
     const bool gave_way = s.code() == absl::StatusCode::kAborted;
     if (abandoned) {
       // Abandoned for an emergency stop (MotorInterface::Preempt): not a
@@ -292,8 +291,9 @@ void FollowingRunner::ReadOdometry() {
     odometry_valid_ = true;
   } else if (travel.status().code() == absl::StatusCode::kUnimplemented) {
     has_encoders_ = false;
-  } else if (travel.status().code() == absl::StatusCode::kAborted) {
-    // Gave way to the zero of data about to go stale; read again later.
+  } else if (travel.status().code() == absl::StatusCode::kAborted ||
+             travel.status().code() == absl::StatusCode::kCancelled) {
+    // Gave way to the zero of data going stale, or of a stop; read again later.
   } else {
     SetDriverFaultLocked(travel.status());
     if (!IsZero(sent_)) loop_wake_ = true;  // as after a failed write: the zero now

@@ -119,7 +119,8 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   {
     legd::MutexLock l(&app->health_mu_);
     app->health_ = app->grpc_.get();
-    app->grpc_->SetServiceUp(v1::Perception::service_full_name(), app->PerceptionUpLocked());
+    app->perception_up_ = app->PerceptionUpLocked();
+    app->grpc_->SetServiceUp(v1::Perception::service_full_name(), app->perception_up_);
   }
   app->grpc_->SetServing(true);
   return app;
@@ -136,7 +137,12 @@ bool LegdApp::PerceptionUpLocked() const {
 void LegdApp::NoteSourceState(const std::string& component, v1::ComponentState state) {
   legd::MutexLock l(&health_mu_);
   source_states_[component] = state;
-  if (health_ != nullptr) health_->SetServiceUp(v1::Perception::service_full_name(), PerceptionUpLocked());
+  // Only on a change: drivers repeat RUNNING every second, and each set
+  // goes to every health watcher.
+  const bool up = PerceptionUpLocked();
+  if (health_ == nullptr || up == perception_up_) return;
+  perception_up_ = up;
+  health_->SetServiceUp(v1::Perception::service_full_name(), up);
 }
 
 LegdApp::~LegdApp() { Stop(); }

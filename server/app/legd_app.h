@@ -95,6 +95,7 @@ class LegdApp final : public StatusProviderInterface {
   legd::Mutex health_mu_;
   std::map<std::string, v1::ComponentState> source_states_ ABSL_GUARDED_BY(health_mu_);
   GrpcServer* health_ ABSL_GUARDED_BY(health_mu_) = nullptr;
+  bool perception_up_ ABSL_GUARDED_BY(health_mu_) = false;  // as last set
   std::unique_ptr<GrpcServer> grpc_;
   std::unique_ptr<ScanProcessor> processor_;
   std::unique_ptr<FollowingRunner> following_;

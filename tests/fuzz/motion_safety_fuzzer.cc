@@ -111,7 +111,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       // source stamps nothing and the daemon stamps it on receipt.
       if (choose.Next() % 4 != 0) f.arrival = now;
       f.nominal_scan_period = period;
-      const MonoTime arrival = legd::ArrivalOf(f, now);
+      MonoTime arrival = legd::ArrivalOf(f, now);
+      // Now and then a date a little before the last one (a read dated by
+      // the kernel's stamp after one dated by a late wake).
+      if (choose.Next() % 8 == 0 && last_arrival) arrival = *last_arrival - absl::Microseconds(choose.Next() % 2000);
       VelocitySetpoint s;
       s.time = f.completed_time;
       // Scans numbered as the daemon numbers them, now and then one late

@@ -342,6 +342,12 @@ TEST_F(RoboClawDriverTest, AnEncoderReadWhileMovingGivesWayToTheZero) {
   EXPECT_NE(emu_->wheels().target_qpps[0], 0);
   const auto travel = motors_->ReadWheelTravel();
   EXPECT_EQ(travel.status().code(), absl::StatusCode::kAborted) << travel.status();
+  // With 30 ms left, room for the read's ~1 ms on the wire: it is made.
+  motors_->SetMotionGate([] { return absl::Milliseconds(30); });
+  EXPECT_TRUE(motors_->ReadWheelTravel().ok());
+  motors_->SetMotionGate([] { return absl::Microseconds(500); });
+  EXPECT_EQ(motors_->ReadWheelTravel().status().code(), absl::StatusCode::kAborted) << "less than its wire time";
+  motors_->SetMotionGate([&open_for] { return open_for-- > 0 ? absl::Seconds(1) : absl::ZeroDuration(); });
   RoboClawEmulator::Faults f;
   f.corrupt_replies = true;
   emu_->SetFaults(f);

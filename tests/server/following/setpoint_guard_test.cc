@@ -127,6 +127,12 @@ TEST(SetpointGuardTest, ANewerScanDatedBeforeTheLastIsTakenAndAgesFromItsOwnDate
   s.scan_sequence = 6;  // an older scan, offered late: refused
   EXPECT_FALSE(g.Offer(s, M(0.997), kNoNominal, g.epoch()));
   EXPECT_EQ(g.Command(M(1.0), kWall).limit_reason, LimitReason::kObstacle);
+  // The newest sequence seen is kept: a lower one arriving later (another
+  // numbering) does not let an old scan in after it.
+  s.scan_sequence = 5;
+  ASSERT_TRUE(g.Offer(s, M(1.01), kNoNominal, g.epoch()));
+  s.scan_sequence = 8;  // below 9, dated before 1.01
+  EXPECT_FALSE(g.Offer(s, M(1.005), kNoNominal, g.epoch()));
 }
 
 TEST(SetpointGuardTest, EmergencyStopFaultAndShutdownWin) {
