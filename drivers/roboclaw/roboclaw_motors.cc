@@ -242,6 +242,7 @@ absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {
   // Current firmware sends 4 bytes; older ones 2. Try 4, then 2, and keep
   // to the form that answered: every failed try of the other form holds
   // the wheels a reply timeout.
+  absl::Status four_byte_error;  // said when neither form has answered yet
   if (status_bytes_ != 2) {
     auto d = ReadCommand(kReadStatus, 4);
     if (d.ok()) {
@@ -249,13 +250,11 @@ absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {
       return GetU32(d->data());
     }
     if (status_bytes_ == 4 || d.status().code() == absl::StatusCode::kCancelled) return d.status();
-    auto d2 = ReadCommand(kReadStatus, 2);
-    if (!d2.ok()) return d.status();
-    status_bytes_ = 2;
-    return static_cast<uint32_t>(GetU16(d2->data()));
+    four_byte_error = d.status();
   }
   auto d2 = ReadCommand(kReadStatus, 2);
-  if (!d2.ok()) return d2.status();
+  if (!d2.ok()) return four_byte_error.ok() ? d2.status() : four_byte_error;
+  status_bytes_ = 2;
   return static_cast<uint32_t>(GetU16(d2->data()));
 }
 

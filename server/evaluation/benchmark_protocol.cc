@@ -76,8 +76,9 @@ absl::StatusOr<BenchmarkProtocol> ResolveProtocol(const std::string& path, const
   std::optional<std::pair<double, double>> window;
   std::vector<std::string> from;
   const KnownDataset* known = nullptr;
+  const std::string stem = Stem(path);
   for (const KnownDataset& k : kKnown) {
-    if (Stem(path) == k.stem) known = &k;
+    if (stem == k.stem) known = &k;
   }
   const bool simulated = absl::StartsWith(path, "sim://");
   if (choice.annotated) {

@@ -413,8 +413,7 @@ void R2000Emulator::SendTcp(Handle* h, const std::string& bytes) {
       for (int i = 0; i < n; ++i) h->pending.push_back(static_cast<char>(rng_() & 0xFF));
     }
     h->pending += bytes;
-    ++stats_.packets_sent;
-    if (!faults_.CorruptsData()) ++h->pending_usable;
+    CountSent(&h->pending_usable);
   }
   while (!h->pending.empty()) {
     size_t n = h->pending.size();
@@ -446,7 +445,7 @@ void R2000Emulator::SendUdp(Handle* h, const std::string& bytes) {
     const ssize_t sent = sendto(h->udp_fd.get(), d.data(), d.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
                                 reinterpret_cast<const sockaddr*>(&h->udp_target), sizeof(h->udp_target));
     if (sent == static_cast<ssize_t>(d.size())) {
-      CountSent();
+      CountSent(&stats_.usable_packets_sent);
     } else {
       ++stats_.packets_dropped;  // the host's socket would not take it
     }
@@ -463,9 +462,9 @@ void R2000Emulator::SendUdp(Handle* h, const std::string& bytes) {
   }
 }
 
-void R2000Emulator::CountSent() {
+void R2000Emulator::CountSent(uint64_t* usable) {
   ++stats_.packets_sent;
-  if (!faults_.CorruptsData()) ++stats_.usable_packets_sent;
+  if (!faults_.CorruptsData()) ++*usable;
 }
 
 void R2000Emulator::Lie(ScanPacket* p) const {

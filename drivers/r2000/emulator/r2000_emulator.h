@@ -133,7 +133,9 @@ class R2000Emulator {
   void ServeScan() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // Applies the header faults to a packet about to go out.
   void Lie(ScanPacket* p) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  void CountSent() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // One packet sent; if no fault spoils it, one more in `usable` (the
+  // usable count, or a TCP handle's count waiting for its socket to take them).
+  void CountSent(uint64_t* usable) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void SendTcp(Handle* h, const std::string& bytes) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void SendUdp(Handle* h, const std::string& bytes) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void ExpireWatchdogs(absl::Time now) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
