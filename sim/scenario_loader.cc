@@ -82,7 +82,9 @@ absl::Status CheckGeometry(const v1::Scenario& s, const std::string& src) {
   if (s.target_id() != 0 && ids.count(s.target_id()) == 0) {
     return Invalid(src, "target_id", absl::StrCat("no person has id ", s.target_id()));
   }
-  if (auto st = r2000::CheckScanSettings(s.lidar().scan_frequency_hz(), s.lidar().samples_per_scan());
+  if (auto st = s.lidar().model() == v1::SIM_LIDAR_MODEL_R2000
+                    ? r2000::CheckScanSettings(s.lidar().scan_frequency_hz(), s.lidar().samples_per_scan())
+                    : absl::OkStatus();
       !st.ok()) {
     return Invalid(src, "lidar", std::string(st.message()));
   }

@@ -8,6 +8,12 @@
 namespace legd::sim {
 
 absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri, SourceContext context) {
+  if (uri.scenario.lidar().model() != v1::SIM_LIDAR_MODEL_R2000) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "sim://", uri.scenario_name, ": lidar.model ", v1::SimLidarModel_Name(uri.scenario.lidar().model()),
+        " is for legd-eval only; the daemon's simulation streams through its R2000 emulator and needs "
+        "SIM_LIDAR_MODEL_R2000"));
+  }
   std::unique_ptr<SimSource> s(new SimSource());
   // The simulated LiDARs of one robot scan one world.
   const auto make_world = [&uri] { return std::make_shared<SharedWorld>(uri.scenario, uri.seed); };

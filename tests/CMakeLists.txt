@@ -380,7 +380,8 @@ legd_test(sim_test LABELS unit SOURCES
   sim/world_test.cc
   sim/scenario_loader_test.cc
   sim/sim_scene_test.cc
-  LIBS legd_sim legd_sim_scenarios legd_sim_device legd_perception)
+  sim/sim_source_test.cc
+  LIBS legd_sim legd_sim_scenarios legd_sim_device legd_sim_source legd_perception)
 legd_test(sim_export_test LABELS integration TIMEOUT 300 SOURCES
   tools/sim/legd_sim_export_test.cc
   LIBS legd_eval legd_bag nlohmann_json::nlohmann_json)

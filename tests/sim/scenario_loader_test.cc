@@ -83,6 +83,9 @@ TEST(ScenarioLoaderTest, EveryValidationError) {
       {"name: \"x\" lidar { samples_per_scan: 1000 }", "lidar: samples_per_scan 1000"},
       {"name: \"x\" lidar { samples_per_scan: 25200 scan_frequency_hz: 50 }", "sampling_rate_max"},
       {"name: \"x\" lidar { range_noise_m: -1 }", "range_noise_m"},
+      {"name: \"x\" lidar { scan_frequency_hz: 5 }", "scan_frequency_hz 5 is outside 10..50"},
+      {"name: \"x\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 50 }", "samples_per_scan"},
+      {"name: \"x\" lidar { model: SIM_LIDAR_MODEL_UNSPECIFIED }", "model"},
       {"name: \"x\" duration_seconds: 0", "duration_seconds"},
   };
   for (const auto& c : cases) {
@@ -93,6 +96,16 @@ TEST(ScenarioLoaderTest, EveryValidationError) {
   }
   const auto dup = ParseScenario("name: \"x\" " + person + person, "<test>");
   EXPECT_THAT(std::string(dup.status().message()), HasSubstr("people[1].id: id 1 is used twice"));
+}
+
+TEST(ScenarioLoaderTest, AGenericLaserTakesAnyCountAndRate) {
+  // 0.35° at 5 Hz: a Hokuyo's resolution at a slow laser's rate, neither of
+  // which the R2000 has.
+  const auto s = ParseScenario(
+      "name: \"x\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 1029 scan_frequency_hz: 5 }",
+      "<test>");
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->lidar().samples_per_scan(), 1029);
 }
 
 TEST(SimUriTest, KeysAndValues) {
