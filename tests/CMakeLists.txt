@@ -169,8 +169,12 @@ legd_test(perception_test LABELS unit SOURCES
   server/perception/model_codec_test.cc
   server/perception/scan_decimation_test.cc
   server/perception/shadow_filter_test.cc
+  server/perception/shape_features_test.cc
   LIBS legd_perception legd_core)
 legd_test(train_test LABELS unit SOURCES
+  tools/train/augmentation_test.cc
+  tools/train/cluster_resampler_test.cc
+  tools/train/cross_validation_test.cc
   tools/train/svdd_trainer_test.cc
   LIBS legd_train)
 legd_test(train_real_data_test LABELS "data;slow" TIMEOUT 600 SOURCES
@@ -355,7 +359,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
     GENERATED ${CMAKE_BINARY_DIR}/sim/embedded_scenarios.cc)
   legd_fuzzer(model_file_fuzzer
     SOURCES server/perception/model_codec.cc server/perception/leg_classifier_factory.cc
-      server/perception/geometric_classifier.cc server/perception/cluster_features.cc
+      server/perception/geometric_classifier.cc server/perception/cluster_features.cc server/perception/shape_features.cc
       base/laser_scan.cc server/perception/svdd/density_weight.cc
       server/perception/svdd/kernel.cc server/perception/svdd/smo_solver.cc
       server/perception/svdd/svdd_classifier.cc

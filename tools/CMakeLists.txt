@@ -1,4 +1,6 @@
 add_library(legd_train STATIC
+  train/augmentation.cc
+  train/cluster_resampler.cc
   train/cross_validation.cc
   train/labelled_clusters.cc
   train/roc.cc

@@ -9,6 +9,7 @@ add_library(legd_perception STATIC
   scan_decimation.cc
   scan_segmenter.cc
   shadow_filter.cc
+  shape_features.cc
   svdd/density_weight.cc
   svdd/kernel.cc
   svdd/smo_solver.cc

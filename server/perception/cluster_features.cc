@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "Eigen/Dense"
 #include "absl/container/inlined_vector.h"
+#include "server/perception/circle_fit.h"
+#include "server/perception/shape_features.h"
 
 namespace legd::perception {
 namespace {
@@ -82,7 +83,31 @@ ClusterFeatures ComputeFeatures(const PointCluster& c, const LaserScan& scan) {
   return f;
 }
 
+void AddOcclusionFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatures* out) {
+  ClusterFeatures& f = *out;
+  const auto& p = c.points;
+  if (p.empty()) return;
+  // The neighbouring beam valid and nearer means something in front hides
+  // part of the object.
+  const int first = p.front().beam, last = p.back().beam;
+  const int nb = static_cast<int>(scan.ranges_m.size());
+  if (first > 0 && scan.IsValidRange(scan.ranges_m[first - 1]) &&
+      scan.ranges_m[first - 1] > p.front().range) {
+    f.occluded_right = 0;
+  }
+  if (last + 1 < nb && scan.IsValidRange(scan.ranges_m[last + 1]) &&
+      scan.ranges_m[last + 1] > p.back().range) {
+    f.occluded_left = 0;
+  }
+}
+
 void CompleteFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatures* out) {
+  AddRichFeatures(c, scan, out);
+  AddShapeFeatures(c, scan, out);
+}
+
+void AddRichFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatures* out) {
+  AddOcclusionFeatures(c, scan, out);
   ClusterFeatures& f = *out;
   const auto& p = c.points;
   const size_t n = p.size();
@@ -105,19 +130,6 @@ void CompleteFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatu
   f.std_m = n > 1 ? SafeSqrt(sum_sq / (n - 1)) : 0.0;
   f.avg_median_dev_m = sum_med / n;
 
-  // Occlusion: the neighbouring beam is valid and nearer means something in
-  // front hides part of the object.
-  const int first = p.front().beam, last = p.back().beam;
-  const int nb = static_cast<int>(scan.ranges_m.size());
-  if (first > 0 && scan.IsValidRange(scan.ranges_m[first - 1]) &&
-      scan.ranges_m[first - 1] > p.front().range) {
-    f.occluded_right = 0;
-  }
-  if (last + 1 < nb && scan.IsValidRange(scan.ranges_m[last + 1]) &&
-      scan.ranges_m[last + 1] > p.back().range) {
-    f.occluded_left = 0;
-  }
-
   // Linearity: the smallest eigenvalue of the scatter matrix is the sum of
   // squared distances to the best-fit line through the mean.
   double sxx = 0, syy = 0, sxy = 0;
@@ -129,35 +141,12 @@ void CompleteFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatu
   const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
   f.linearity_m2 = std::max(0.0, 0.5 * tr - SafeSqrt(0.25 * tr * tr - det));
 
-  // Circle by linear least squares: [-2x -2y 1] (xc, yc, c)^T = -(x^2 + y^2).
   // Fewer than 3 points or collinear points have no circle: radius and
   // circularity stay 0.
-  if (n >= 3) {
-    // Normal equations A^T A s = A^T b, accumulated in O(n) with no
-    // allocation; centring on the mean keeps them well conditioned (the
-    // radius is translation-invariant).
-    Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
-    for (size_t i = 0; i < n; ++i) {
-      const double x = p[i].x - mx, y = p[i].y - my;
-      const Eigen::Vector3d row(-2 * x, -2 * y, 1);
-      AtA.noalias() += row * row.transpose();
-      Atb += row * (-(x * x + y * y));
-    }
-    Eigen::FullPivLU<Eigen::Matrix3d> lu(AtA);
-    // Collinear points make A^T A singular (relative to its scale).
-    lu.setThreshold(1e-10);
-    if (lu.rank() == 3) {
-      const Eigen::Vector3d s = lu.solve(Atb);
-      const double r = SafeSqrt(s(0) * s(0) + s(1) * s(1) - s(2));
-      double circ = 0;
-      for (size_t i = 0; i < n; ++i) {
-        const double d = r - Norm(p[i].x - mx - s(0), p[i].y - my - s(1));
-        circ += d * d;
-      }
-      f.radius_m = Finite(r);
-      f.circularity_m2 = Finite(circ);
-    }
+  if (const auto circle = FitCircle(
+          n, mx, my, [&p](size_t i) { return p[i].x; }, [&p](size_t i) { return p[i].y; })) {
+    f.radius_m = Finite(circle->radius_m);
+    f.circularity_m2 = Finite(circle->sum_squared_residuals_m2);
   }
 
   // The n - 1 consecutive distances, once (the norm of a difference and of
@@ -207,6 +196,13 @@ void CompleteFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatu
 
 std::vector<double> FeatureVector(const ClusterFeatures& f, FeatureSet set) {
   if (set == FeatureSet::kPaper) return {f.girth_m, f.width_m};
+  if (set == FeatureSet::kShape) {
+    return {f.width_m,           f.occluded_right,      f.occluded_left,
+            f.shape_points,      f.shape_girth_m,       f.shape_std_m,
+            f.shape_linearity_m, f.shape_circularity_m, f.shape_radius_m,
+            f.shape_iav_rad,     f.shape_iav_std_rad,   f.shape_bulge,
+            f.shape_spacing_ratio};
+  }
   return {f.num_points,      f.std_m,          f.avg_median_dev_m,
           f.occluded_right,  f.occluded_left,  f.width_m,
           f.linearity_m2,    f.circularity_m2, f.radius_m,
@@ -217,6 +213,13 @@ std::vector<double> FeatureVector(const ClusterFeatures& f, FeatureSet set) {
 
 std::vector<std::string> FeatureNames(FeatureSet set) {
   if (set == FeatureSet::kPaper) return {"girth_m", "width_m"};
+  if (set == FeatureSet::kShape) {
+    return {"width_m",           "occluded_right",      "occluded_left",
+            "shape_points",      "shape_girth_m",       "shape_std_m",
+            "shape_linearity_m", "shape_circularity_m", "shape_radius_m",
+            "shape_iav_rad",     "shape_iav_std_rad",   "shape_bulge",
+            "shape_spacing_ratio"};
+  }
   return {"num_points",     "std_m",          "avg_median_dev_m",
           "occluded_right", "occluded_left",  "width_m",
           "linearity_m2",   "circularity_m2", "radius_m",

@@ -42,6 +42,19 @@ struct ClusterFeatures {
   // Resolution- and range-independent; legs (round, small) and flat clutter differ.
   double mean_spacing_m = 0;
   double spacing_ratio = 0;
+
+  // Shape as a laser of any resolution sees it (shape_features.h): on the
+  // cluster averaged down to about 2 cm between points.
+  double shape_points = 0;         // how many averaged points
+  double shape_girth_m = 0;        // their polyline's length
+  double shape_std_m = 0;          // RMS distance to their mean
+  double shape_linearity_m = 0;    // RMS distance to their best line
+  double shape_circularity_m = 0;  // RMS distance to their LS circle (0 below 3 points)
+  double shape_radius_m = 1;       // that circle's radius, at most 1 m (1: none, or a straight run)
+  double shape_iav_rad = 3.141592653589793;  // mean inscribed angle (pi: a straight run)
+  double shape_iav_std_rad = 0;
+  double shape_bulge = 0;          // largest distance from the chord over the chord's length
+  double shape_spacing_ratio = 0;  // mean spacing over the scanner's at that range, per averaged point
 };
 
 // Computes the features of `cluster`, taken from `scan` (needed for the
@@ -62,13 +75,22 @@ ClusterFeatures ComputeBasicFeatures(const PointCluster& cluster, const LaserSca
 void AddBasicFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
 
 // Adds the rest to `features`, which must be ComputeBasicFeatures of the same
-// cluster and scan (so a gated pipeline computes the cheap part once).
+// cluster and scan (so a gated pipeline computes the cheap part once): the
+// rich ones and the shape ones (shape_features.h).
 void CompleteFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
+
+// The two parts of CompleteFeatures, for a classifier that reads only one:
+// the occlusion flags and the Arras / leg_tracker set (FeatureSet::kRich),
+// and the occlusion flags alone (FeatureSet::kShape adds them to the shape
+// features).
+void AddRichFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
+void AddOcclusionFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
 
 // Named feature vectors, the inputs of the kernel classifiers.
 enum class FeatureSet {
   kPaper,  // (G, W)
   kRich,   // 17 Arras/leg_tracker features minus the two range ones, plus girth and spacing
+  kShape,  // 13 that do not depend on the laser's resolution or the range (shape_features.h)
 };
 
 std::vector<double> FeatureVector(const ClusterFeatures& f, FeatureSet set);

@@ -14,6 +14,8 @@ class GeometricClassifier final : public LegClassifierInterface {
   explicit GeometricClassifier(const v1::GeometricRules& rules) : rules_(rules) {}
   LegScore Classify(const ClusterFeatures& f) const override;
   std::string name() const override { return "geometric"; }
+  // Width, girth, points and distance: the basic features.
+  FeatureNeeds feature_needs() const override { return {false, false}; }
 
  private:
   v1::GeometricRules rules_;

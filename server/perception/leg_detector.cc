@@ -1,6 +1,7 @@
 #include "server/perception/leg_detector.h"
 
 #include "server/perception/scan_segmenter.h"
+#include "server/perception/shape_features.h"
 
 namespace legd::perception {
 
@@ -16,12 +17,14 @@ std::vector<LegCandidate> ClassifyClusters(std::vector<PointCluster> clusters, c
                                            double max_candidate_width_m) {
   std::vector<LegCandidate> out;
   out.reserve(clusters.size());
+  const LegClassifierInterface::FeatureNeeds needs = classifier.feature_needs();
   for (auto& c : clusters) {
     LegCandidate cand;
     cand.features = ComputeOutlineFeatures(c);
     if (max_candidate_width_m <= 0 || cand.features.width_m <= max_candidate_width_m) {
       AddBasicFeatures(c, scan, &cand.features);
-      CompleteFeatures(c, scan, &cand.features);
+      if (needs.rich) AddRichFeatures(c, scan, &cand.features);
+      if (needs.shape) AddShapeFeatures(c, scan, &cand.features);
       cand.score = classifier.Classify(cand.features);
     } else {
       cand.score.decision_value = -cand.features.width_m;  // ranks below every candidate

@@ -20,7 +20,10 @@ PipelineOutput PerceptionPipeline::Process(const LaserScan& scan,
   using Clock = std::chrono::steady_clock;
   PipelineOutput out;
   const auto t0 = Clock::now();
-  const int stride = perception::DetectionStride(scan, perception_.detection_angle_increment_rad());
+  const double increment = perception_.detection_angle_increment_rad() > 0
+                               ? perception_.detection_angle_increment_rad()
+                               : classifier_->detection_angle_increment_rad();
+  const int stride = perception::DetectionStride(scan, increment);
   // A copy only when detection sees something other than the scan itself.
   const bool own = stride > 1 || perception_.shadow_filter().enabled();
   LaserScan changed;

@@ -8,7 +8,9 @@
 namespace legd::train {
 
 std::vector<Fold> MakeFolds(const std::vector<LabelledCluster>& positives,
-                            const std::vector<LabelledCluster>& negatives) {
+                            const std::vector<LabelledCluster>& negatives,
+                            const std::vector<LabelledCluster>& train_only_positives,
+                            const std::vector<LabelledCluster>& train_only_negatives) {
   std::set<int> pos_groups, neg_groups;
   for (const auto& p : positives) pos_groups.insert(p.group);
   for (const auto& n : negatives) neg_groups.insert(n.group);
@@ -22,6 +24,12 @@ std::vector<Fold> MakeFolds(const std::vector<LabelledCluster>& positives,
     }
     for (const auto& n : negatives) {
       (n.group == held_neg ? folds[f].test_neg : folds[f].train_neg).push_back(n.features);
+    }
+    for (const auto& p : train_only_positives) {
+      if (p.group != pg[f]) folds[f].train_pos.push_back(p.features);
+    }
+    for (const auto& n : train_only_negatives) {
+      if (n.group != held_neg) folds[f].train_neg.push_back(n.features);
     }
   }
   return folds;

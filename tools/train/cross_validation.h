@@ -16,8 +16,14 @@ namespace legd::train {
 struct Fold {
   std::vector<perception::ClusterFeatures> train_pos, train_neg, test_pos, test_neg;
 };
+//
+// train_only_positives / train_only_negatives (augmented copies) join the
+// training side of every fold that does not hold out their group, and are
+// never scored: the held-out figures stay those of real recordings.
 std::vector<Fold> MakeFolds(const std::vector<LabelledCluster>& positives,
-                            const std::vector<LabelledCluster>& negatives);
+                            const std::vector<LabelledCluster>& negatives,
+                            const std::vector<LabelledCluster>& train_only_positives = {},
+                            const std::vector<LabelledCluster>& train_only_negatives = {});
 
 struct Evaluation {
   double roc_auc = 0;      // of CrossValidate: means over folds

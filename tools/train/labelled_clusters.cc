@@ -48,7 +48,9 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
       c.is_leg = true;
       c.group = group;
       c.range_m = std::hypot(clusters[best].mean_x, clusters[best].mean_y);
-      out.push_back(c);
+      c.cluster = clusters[best];
+      c.angle_increment_rad = scan.angle_increment_rad;
+      out.push_back(std::move(c));
     }
   };
   if (auto s = drivers::ReadBag(path, {"/training_scan", "/leg_cluster_positions"}, v); !s.ok()) {
@@ -78,7 +80,9 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
       lc.is_leg = false;
       lc.group = base_group + index;
       lc.range_m = r;
-      out.push_back(lc);
+      lc.cluster = c;
+      lc.angle_increment_rad = scan.angle_increment_rad;
+      out.push_back(std::move(lc));
     }
   };
   if (auto s = drivers::ReadBag(path, topics, v); !s.ok()) return s;

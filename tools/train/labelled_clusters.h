@@ -6,12 +6,17 @@
 #include "absl/status/statusor.h"
 #include "legd/v1/perception.pb.h"
 #include "server/perception/cluster_features.h"
+#include "server/perception/point_cluster.h"
 
 namespace legd::train {
 
 // One cluster with its features and where it came from.
 struct LabelledCluster {
   perception::ClusterFeatures features;
+  // The points, and the beam spacing of the scan they came from: what
+  // augmentation re-samples as another laser would see the object.
+  perception::PointCluster cluster;
+  double angle_increment_rad = 0;
   bool is_leg = false;
   int group = 0;  // cross-validation group: the positive bag, or the negative laser
   double range_m = 0;

@@ -22,6 +22,7 @@
 #include "server/model_store/model_file.h"
 #include "server/perception/geometric_classifier.h"
 #include "server/perception/svdd/svdd_classifier.h"
+#include "tools/train/augmentation.h"
 #include "tools/train/cross_validation.h"
 #include "tools/train/labelled_clusters.h"
 #include "tools/train/svdd_trainer.h"
@@ -39,6 +40,16 @@ ABSL_FLAG(int, max_negatives, 2000, "Outliers per training run (seeded subsample
 ABSL_FLAG(uint64_t, seed, 1, "Seed for every random choice");
 ABSL_FLAG(std::string, grid, "full", "full | quick (one setting per classifier, for tests)");
 ABSL_FLAG(std::string, report_file, "", "Also write the report as Markdown here");
+ABSL_FLAG(std::string, default_features, "shape",
+          "Feature set of the default model: shape (independent of the laser's resolution and the range) "
+          "or rich (the Arras / leg_tracker set, as the models before it)");
+ABSL_FLAG(int, augment_copies, 0,
+          "The default model also learns from this many copies of every labelled cluster re-sampled as "
+          "sparser lasers at other ranges see it (0.5-9 m, 0.08-0.6 degree beams, 5-20 mm noise; "
+          "held-out scores stay on the real clusters). 0 (the shipped model): none; docs/accuracy.md "
+          "has what it gains and costs");
+ABSL_FLAG(bool, augment_negatives, true,
+          "--augment_copies also re-samples the clutter clusters (else only the legs)");
 ABSL_FLAG(bool, shadow_filter, false,
           "Train on scans with veiling returns removed (perception.shadow_filter, default settings): for a "
           "daemon that runs with the filter on");
@@ -54,8 +65,9 @@ struct Candidate {
   std::string label;
 };
 
-std::vector<Candidate> Grid(legd::v1::ModelKind kind, bool quick, uint64_t seed, int max_neg) {
-  const auto set = kind == legd::v1::MODEL_KIND_DEFAULT ? p::FeatureSet::kRich : p::FeatureSet::kPaper;
+std::vector<Candidate> Grid(legd::v1::ModelKind kind, p::FeatureSet default_set, bool quick, uint64_t seed,
+                            int max_neg) {
+  const auto set = kind == legd::v1::MODEL_KIND_DEFAULT ? default_set : p::FeatureSet::kPaper;
   const double dims = static_cast<double>(p::FeatureNames(set).size());
   std::vector<double> nus = {0.05, 0.1, 0.2}, gs = {0.3, 1.0, 3.0};
   std::vector<int> ks = {5, 15};
@@ -108,6 +120,16 @@ int main(int argc, char** argv) {
   std::string data = absl::GetFlag(FLAGS_data_dir);
   if (data.empty()) data = std::getenv("LEGD_DATA_DIR") ? std::getenv("LEGD_DATA_DIR") : "../shared/data";
   const bool quick = absl::GetFlag(FLAGS_grid) == "quick";
+  const std::string feature_flag = absl::GetFlag(FLAGS_default_features);
+  if (feature_flag != "shape" && feature_flag != "rich") {
+    std::cerr << "legd-train: --default_features must be shape or rich\n";
+    return 2;
+  }
+  const p::FeatureSet default_set = feature_flag == "shape" ? p::FeatureSet::kShape : p::FeatureSet::kRich;
+  if (absl::GetFlag(FLAGS_augment_copies) < 0 || absl::GetFlag(FLAGS_augment_copies) > 20) {
+    std::cerr << "legd-train: --augment_copies must be 0..20\n";
+    return 2;
+  }
   if (!quick && absl::GetFlag(FLAGS_grid) != "full") {
     std::cerr << "legd-train: --grid must be full or quick\n";
     return 2;
@@ -147,6 +169,22 @@ int main(int argc, char** argv) {
   if (positives.empty()) return Fail(absl::InvalidArgumentError("no positives"));
 
   const auto folds = legd::train::MakeFolds(positives, negatives);
+  // The default model's training data: the real clusters and their
+  // re-sampled copies (the paper's models stay as the paper trains them).
+  legd::train::AugmentOptions augment;
+  augment.copies = absl::GetFlag(FLAGS_augment_copies);
+  augment.seed = seed;
+  legd::train::AugmentStats pos_stats, neg_stats;
+  const auto augmented_pos = legd::train::Augment(positives, augment, perception.segmentation(), &pos_stats);
+  legd::train::AugmentOptions augment_neg = augment;
+  if (!absl::GetFlag(FLAGS_augment_negatives)) augment_neg.copies = 0;
+  const auto augmented_neg = legd::train::Augment(negatives, augment_neg, perception.segmentation(), &neg_stats);
+  if (augment.copies > 0) {
+    std::cout << absl::StrFormat(
+        "augmented (default model): %d of %d re-sampled legs and %d of %d clutter clusters kept\n",
+        pos_stats.kept, pos_stats.drawn, neg_stats.kept, neg_stats.drawn);
+  }
+  const auto default_folds = legd::train::MakeFolds(positives, negatives, augmented_pos, augmented_neg);
   std::cout << "cross-validation: " << folds.size() << " folds, each holding out one positive bag "
             << "and one laser of negatives\n";
 
@@ -168,14 +206,15 @@ int main(int argc, char** argv) {
     const std::string kname = kind == legd::v1::MODEL_KIND_SVDD     ? "svdd"
                               : kind == legd::v1::MODEL_KIND_DWSVDD ? "dwsvdd"
                                                                     : "default";
-    const auto grid = Grid(kind, quick, seed, absl::GetFlag(FLAGS_max_negatives));
+    const auto grid = Grid(kind, default_set, quick, seed, absl::GetFlag(FLAGS_max_negatives));
+    const bool is_default = kind == legd::v1::MODEL_KIND_DEFAULT;
     int best = -1;
     Evaluation best_e;
     for (size_t gi = 0; gi < grid.size(); ++gi) {
       const auto& cand = grid[gi];
       const absl::Time t0 = absl::Now();
       auto e = legd::train::CrossValidate(
-          folds, [&](const auto& tp, const auto& tn)
+          is_default ? default_folds : folds, [&](const auto& tp, const auto& tn)
                      -> absl::StatusOr<std::unique_ptr<p::LegClassifierInterface>> {
             auto m = legd::train::TrainSvdd(tp, tn, cand.options);
             if (!m.ok()) return m.status();
@@ -202,6 +241,10 @@ int main(int argc, char** argv) {
     std::vector<p::ClusterFeatures> all_pos, all_neg;
     for (const auto& x : positives) all_pos.push_back(x.features);
     for (const auto& x : negatives) all_neg.push_back(x.features);
+    if (is_default) {
+      for (const auto& x : augmented_pos) all_pos.push_back(x.features);
+      for (const auto& x : augmented_neg) all_neg.push_back(x.features);
+    }
     auto model = legd::train::TrainSvdd(all_pos, all_neg, grid[best].options);
     if (!model.ok()) return Fail(model.status());
     auto* s = model->mutable_summary();

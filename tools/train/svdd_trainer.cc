@@ -153,8 +153,9 @@ absl::StatusOr<v1::LegModel> TrainSvddImpl(
 
   v1::LegModel m;
   m.set_kind(o.kind);
-  m.set_feature_set(set == perception::FeatureSet::kPaper ? v1::FEATURE_SET_PAPER
-                                                          : v1::FEATURE_SET_RICH);
+  m.set_feature_set(set == perception::FeatureSet::kPaper   ? v1::FEATURE_SET_PAPER
+                    : set == perception::FeatureSet::kShape ? v1::FEATURE_SET_SHAPE
+                                                            : v1::FEATURE_SET_RICH);
   for (const auto& nm : names) m.add_feature_names(nm);
   for (int c = 0; c < d; ++c) {
     m.add_feature_mean(mean[c]);

@@ -28,6 +28,7 @@ absl::StatusOr<std::unique_ptr<SvddClassifier>> SvddClassifier::Create(
   switch (model.feature_set()) {
     case v1::FEATURE_SET_PAPER: c->set_ = FeatureSet::kPaper; break;
     case v1::FEATURE_SET_RICH: c->set_ = FeatureSet::kRich; break;
+    case v1::FEATURE_SET_SHAPE: c->set_ = FeatureSet::kShape; break;
     default: return bad("unknown feature set");
   }
   switch (model.kernel()) {

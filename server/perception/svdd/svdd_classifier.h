@@ -21,6 +21,14 @@ class SvddClassifier final : public LegClassifierInterface {
 
   LegScore Classify(const ClusterFeatures& f) const override;
   std::string name() const override;
+  // Every beam for a model on the shape features, which do not depend on
+  // the laser; leg_tracker's spacing for the others.
+  FeatureNeeds feature_needs() const override {
+    return {set_ == FeatureSet::kRich, set_ == FeatureSet::kShape};
+  }
+  double detection_angle_increment_rad() const override {
+    return set_ == FeatureSet::kShape ? 0.0 : kLegTrackerAngleIncrementRad;
+  }
 
   // The kernel distance to the centre for already-normalised features.
   double Distance2(const double* z) const;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "base/laser_scan.h"
+#include "legd/v1/perception.pb.h"
 #include "server/perception/point_cluster.h"
 
 namespace legd::perception::testing {
@@ -44,6 +45,17 @@ inline void AddCircle(LaserScan* s, double cx, double cy, double r) {
       s->ranges_m[i] = static_cast<float>(t);
     }
   }
+}
+
+// leg_tracker's segmentation (0.13 m), clusters of at least `min_points`,
+// any size and range otherwise.
+inline v1::SegmentationConfig LegSegmentation(uint32_t min_points = 3) {
+  v1::SegmentationConfig s;
+  s.set_cluster_distance_m(0.13);
+  s.set_min_points(min_points);
+  s.set_max_points(100000);
+  s.set_max_detection_distance_m(30);
+  return s;
 }
 
 }  // namespace legd::perception::testing

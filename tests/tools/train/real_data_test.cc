@@ -91,6 +91,9 @@ TEST(RealDataTest, ShippedModelsLoadAsTheirKind) {
     cfg.set_score_threshold(0.5);
     EXPECT_TRUE(perception::CreateLegClassifier(cfg, &*m).ok()) << file;
     EXPECT_EQ(m->summary().num_positives(), 1852u) << file;
+    // The default model learns the leg's shape, not the laser's sampling.
+    EXPECT_EQ(m->feature_set(), kind == v1::CLASSIFIER_KIND_DEFAULT ? v1::FEATURE_SET_SHAPE : v1::FEATURE_SET_PAPER)
+        << file;
   }
 }
 
