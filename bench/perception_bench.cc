@@ -129,6 +129,17 @@ void BM_Stage_ClassifyOne(benchmark::State& state) {
   f.distance_m = 1.5;
   f.mean_spacing_m = 0.02;
   f.spacing_ratio = 2;
+  // The shape features of the same leg (the default model reads these).
+  f.shape_points = 6;
+  f.shape_girth_m = 0.15;
+  f.shape_std_m = 0.04;
+  f.shape_linearity_m = 0.02;
+  f.shape_circularity_m = 0.002;
+  f.shape_radius_m = 0.06;
+  f.shape_iav_rad = 2.2;
+  f.shape_iav_std_rad = 0.2;
+  f.shape_bulge = 0.4;
+  f.shape_spacing_ratio = 1.3;
   for (auto _ : state) {
     auto s = clf.Classify(f);
     benchmark::DoNotOptimize(s);

@@ -170,7 +170,8 @@ legd_test(perception_test LABELS unit SOURCES
   server/perception/scan_decimation_test.cc
   server/perception/shadow_filter_test.cc
   server/perception/shape_features_test.cc
-  LIBS legd_perception legd_core)
+  server/perception/leg_detector_test.cc
+  LIBS legd_perception legd_model_store legd_core)
 legd_test(train_test LABELS unit SOURCES
   tools/train/augmentation_test.cc
   tools/train/cluster_resampler_test.cc

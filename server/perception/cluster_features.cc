@@ -91,7 +91,7 @@ void AddOcclusionFeatures(const PointCluster& c, const LaserScan& scan, ClusterF
   // part of the object.
   const int first = p.front().beam, last = p.back().beam;
   const int nb = static_cast<int>(scan.ranges_m.size());
-  if (first > 0 && scan.IsValidRange(scan.ranges_m[first - 1]) &&
+  if (first > 0 && first - 1 < nb && scan.IsValidRange(scan.ranges_m[first - 1]) &&
       scan.ranges_m[first - 1] > p.front().range) {
     f.occluded_right = 0;
   }

@@ -38,7 +38,9 @@ std::optional<ResampledCluster> ResampleCluster(const perception::PointCluster& 
                                                 const v1::SegmentationConfig& segmentation,
                                                 std::mt19937_64* rng) {
   const auto& p = cluster.points;
-  if (p.size() < 2 || !(view.angle_increment_rad > 0) || !(view.range_m > 0)) return std::nullopt;
+  if (p.size() < 2 || !(view.angle_increment_rad > 0) || !(view.range_m > 0) || !(view.range_noise_m >= 0)) {
+    return std::nullopt;
+  }
   double mx = 0, my = 0;
   for (const auto& q : p) {
     mx += q.x;
@@ -73,13 +75,15 @@ std::optional<ResampledCluster> ResampleCluster(const perception::PointCluster& 
   scan.range_min_m = 0.01;
   scan.range_max_m = 100;
   scan.ranges_m.assign(static_cast<size_t>(last - first + 3), std::numeric_limits<float>::quiet_NaN());
-  std::normal_distribution<double> noise(0.0, view.range_noise_m);
+  // A normal distribution needs a spread above 0; none means exact ranges.
+  std::optional<std::normal_distribution<double>> noise;
+  if (view.range_noise_m > 0) noise.emplace(0.0, view.range_noise_m);
   int hit_first = -1, hit_last = -1;
   for (size_t i = 1; i + 1 < scan.ranges_m.size(); ++i) {
     const double a = scan.angle_min_rad + static_cast<double>(i) * inc;
     const auto at = NearestCrossing(line, Xy{std::cos(a), std::sin(a)});
     if (!at) continue;
-    const double r = view.range_noise_m > 0 ? *at + noise(*rng) : *at;
+    const double r = noise ? *at + (*noise)(*rng) : *at;
     if (!scan.IsValidRange(static_cast<float>(r))) continue;
     scan.ranges_m[i] = static_cast<float>(r);
     if (hit_first < 0) hit_first = static_cast<int>(i);

@@ -35,7 +35,8 @@ struct ResampledCluster {
 // occlusion features keep their value). The result is segmented with
 // `segmentation` as the pipeline does; nothing when that gives other than
 // one cluster (fewer than min_points hit, or a gap the segmentation splits
-// at), or when the cluster has fewer than two points to make an outline.
+// at), when the cluster has fewer than two points to make an outline, or
+// for a view without a positive range and increment or with negative noise.
 std::optional<ResampledCluster> ResampleCluster(const perception::PointCluster& cluster,
                                                 bool free_before, bool free_after, const Viewpoint& view,
                                                 const v1::SegmentationConfig& segmentation,

@@ -83,6 +83,12 @@ void SickEmulator::Reboot(absl::Duration down) {
   measuring_ = true;
 }
 
+uint32_t SickEmulator::ScanMicros(const SickModel& m) {
+  // From the first point to the last: the points at the measurement
+  // frequency (in 1/100 Hz).
+  return static_cast<uint32_t>(m.points * 1e4 / m.measurement_frequency);
+}
+
 bool SickEmulator::Chance(double p) { return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
 
 uint32_t SickEmulator::DeviceMicros() const {
@@ -108,7 +114,7 @@ LmdScanData SickEmulator::RenderScanLocked(uint16_t telegram_counter, uint32_t n
   d.telegram_counter = telegram_counter;
   d.scan_counter = scan_counter_;
   // Stamped at the scan's first point (the LMS reading of §D6), sent now.
-  const uint32_t scan_us = static_cast<uint32_t>(m.points * 1e4 / m.measurement_frequency);
+  const uint32_t scan_us = ScanMicros(m);
   d.time_since_startup_us = now_us - scan_us;
   d.time_of_transmission_us = now_us;
   d.output_status[0] = 1;
@@ -145,7 +151,11 @@ void SickEmulator::Loop() {
       const MonoTime now = RealClock::SteadyNow();
       if (now >= next_scan) {
         const absl::Duration period = absl::Seconds(100.0 / options_.model.scan_frequency);
-        if (absl::Now() >= down_until_) ServeScan();
+        // Up, and its first scan measured: a scan is stamped at its first
+        // point, so one sent sooner after power-on would be stamped before
+        // it (the device counter wrapping to just under 2^32).
+        const absl::Duration scan_time = absl::Microseconds(ScanMicros(options_.model));
+        if (absl::Now() >= down_until_ && absl::Now() >= boot_time_ + scan_time) ServeScan();
         next_scan += period;
         // Never catch up a backlog: a late scan is simply late.
         if (next_scan < now) next_scan = now + period;

@@ -109,6 +109,7 @@ class SickEmulator {
   // Queues one framed telegram, with the garbage fault, and writes.
   void Send(Client* c, std::string framed) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void Flush(Client* c) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  static uint32_t ScanMicros(const SickModel& m);
   uint32_t DeviceMicros() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   bool Chance(double p) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 

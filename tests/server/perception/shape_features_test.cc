@@ -80,7 +80,11 @@ TEST(ShapeFeaturesTest, FallbacksForTinyAndDegenerateClusters) {
     EXPECT_EQ(f.shape_radius_m, 1.0);
     EXPECT_EQ(f.shape_circularity_m, 0.0);
   }
-  const ClusterFeatures two = ComputeFeatures(testing::ClusterOf({{1, 0}, {1, 0.01}}), scan);
+  // 5 cm apart with 0.05 rad beams at 1 m: coarser than 2 cm, kept as two.
+  const ClusterFeatures two =
+      ComputeFeatures(testing::ClusterOf({{1, 0}, {1, 0.05}}), testing::EmptyScan(100, -1.0, 0.05));
+  EXPECT_EQ(two.shape_points, 2);
+  EXPECT_NEAR(two.shape_girth_m, 0.05, 1e-12);
   EXPECT_EQ(two.shape_iav_rad, M_PI);
   EXPECT_EQ(two.shape_bulge, 0.0);
   EXPECT_EQ(FeatureNames(FeatureSet::kShape).size(), FeatureVector(two, FeatureSet::kShape).size());

@@ -46,9 +46,10 @@ TEST(LegdEvalEndToEndTest, SliceOfMoving1WithinTheDocumentedBand) {
   EXPECT_EQ(j["matches"].get<int>() + j["misses"].get<int>(), 133);
   // Documented in docs/accuracy.md (whole bag); the slice holds every
   // ground-truth scan, so the figures are close to the whole-bag ones.
-  // Measured on this slice: MOTA 0.429 (70 matches, 63 misses, 13 false
-  // positives, 0 switches); the band allows small numeric drift only.
-  EXPECT_GE(j["mota"].get<double>(), 0.35) << j.dump();
+  // Measured on this slice with the shape-feature model: MOTA 0.459 (70
+  // matches, 63 misses, 9 false positives, 0 switches); the band allows
+  // small numeric drift only.
+  EXPECT_GE(j["mota"].get<double>(), 0.40) << j.dump();
   EXPECT_LE(j["mota"].get<double>(), 0.50) << j.dump();
   EXPECT_GE(j["matches"].get<int>(), 60) << j.dump();
   EXPECT_LE(j["false_positives"].get<int>(), 30) << j.dump();

@@ -16,10 +16,14 @@ namespace {
 constexpr double kDeg = M_PI / 180;
 
 // A leg of radius 6 cm at 2 m, bearing 30°, seen with 0.35° beams.
-perception::PointCluster Leg() {
+LaserScan LegScan() {
   LaserScan scan = perception::testing::EmptyScan(1029, -M_PI, 0.35 * kDeg);
   perception::testing::AddCircle(&scan, 2 * std::cos(30 * kDeg), 2 * std::sin(30 * kDeg), 0.06);
-  auto clusters = perception::SegmentScan(scan, perception::testing::LegSegmentation());
+  return scan;
+}
+
+perception::PointCluster Leg() {
+  auto clusters = perception::SegmentScan(LegScan(), perception::testing::LegSegmentation());
   EXPECT_EQ(clusters.size(), 1u);
   return clusters.at(0);
 }
@@ -31,7 +35,7 @@ TEST(ClusterResamplerTest, TheSameLaserAtTheSameRangeSeesTheSameObject) {
   const auto r = ResampleCluster(leg, true, true, view, perception::testing::LegSegmentation(), &rng);
   ASSERT_TRUE(r.has_value());
   EXPECT_NEAR(static_cast<double>(r->cluster.points.size()), static_cast<double>(leg.points.size()), 1);
-  const auto a = perception::ComputeFeatures(leg, perception::testing::EmptyScan(1, 0, 0.35 * kDeg));
+  const auto a = perception::ComputeFeatures(leg, LegScan());
   const auto b = perception::ComputeFeatures(r->cluster, r->scan);
   EXPECT_NEAR(a.width_m, b.width_m, 0.015);
   EXPECT_NEAR(std::hypot(r->cluster.mean_x, r->cluster.mean_y), 2.0, 0.02);
@@ -86,6 +90,7 @@ TEST(ClusterResamplerTest, NoiseBlursTheRangesAndBadInputGivesNothing) {
   EXPECT_FALSE(ResampleCluster(one, true, true, {2.0, 0.2 * kDeg, 0.0, 0.0}, perception::testing::LegSegmentation(), &a));
   EXPECT_FALSE(ResampleCluster(leg, true, true, {2.0, 0.0, 0.0, 0.0}, perception::testing::LegSegmentation(), &a));
   EXPECT_FALSE(ResampleCluster(leg, true, true, {0.0, 0.2 * kDeg, 0.0, 0.0}, perception::testing::LegSegmentation(), &a));
+  EXPECT_FALSE(ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, -0.01, 0.0}, perception::testing::LegSegmentation(), &a));
 }
 
 }  // namespace
