@@ -41,13 +41,7 @@ std::optional<ResampledCluster> ResampleCluster(const perception::PointCluster& 
   if (p.size() < 2 || !(view.angle_increment_rad > 0) || !(view.range_m > 0) || !(view.range_noise_m >= 0)) {
     return std::nullopt;
   }
-  double mx = 0, my = 0;
-  for (const auto& q : p) {
-    mx += q.x;
-    my += q.y;
-  }
-  mx /= p.size();
-  my /= p.size();
+  const double mx = cluster.mean_x, my = cluster.mean_y;
   const double r0 = std::hypot(mx, my);
   if (!(r0 > 0)) return std::nullopt;
   // Turn the mean onto the x axis and move it to the new range.

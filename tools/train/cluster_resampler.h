@@ -26,7 +26,8 @@ struct ResampledCluster {
 
 // Re-samples a labelled cluster as the laser at `view` would see it. The
 // cluster's points, in beam order, are the object's outline as a polyline;
-// it is turned so that its mean lies on the x axis (the features do not
+// it is turned so that its mean (cluster.mean_x/y, as UpdateMean leaves
+// it) lies on the x axis (the features do not
 // depend on the bearing), moved along that axis to view.range_m, and cut by
 // the beams at (i + phase) * increment: each beam's nearest crossing, its
 // range blurred with the noise. The beam before the first hit and after

@@ -184,7 +184,12 @@ int main(int argc, char** argv) {
         "augmented (default model): %d of %d re-sampled legs and %d of %d clutter clusters kept\n",
         pos_stats.kept, pos_stats.drawn, neg_stats.kept, neg_stats.drawn);
   }
-  const auto default_folds = legd::train::MakeFolds(positives, negatives, augmented_pos, augmented_neg);
+  // Without copies the default model's folds are the others'.
+  std::vector<legd::train::Fold> augmented_folds;
+  if (!augmented_pos.empty() || !augmented_neg.empty()) {
+    augmented_folds = legd::train::MakeFolds(positives, negatives, augmented_pos, augmented_neg);
+  }
+  const auto& default_folds = augmented_folds.empty() ? folds : augmented_folds;
   std::cout << "cross-validation: " << folds.size() << " folds, each holding out one positive bag "
             << "and one laser of negatives\n";
 

@@ -151,11 +151,12 @@ void SickEmulator::Loop() {
       const MonoTime now = RealClock::SteadyNow();
       if (now >= next_scan) {
         const absl::Duration period = absl::Seconds(100.0 / options_.model.scan_frequency);
-        // Up, and its first scan measured: a scan is stamped at its first
-        // point, so one sent sooner after power-on would be stamped before
-        // it (the device counter wrapping to just under 2^32).
+        // Its first scan measured since power-on (a reboot boots when it is
+        // up again, so this also waits out the reboot): a scan is stamped
+        // at its first point, so one sent sooner would be stamped before
+        // power-on (the device counter wrapping to just under 2^32).
         const absl::Duration scan_time = absl::Microseconds(ScanMicros(options_.model));
-        if (absl::Now() >= down_until_ && absl::Now() >= boot_time_ + scan_time) ServeScan();
+        if (absl::Now() >= boot_time_ + scan_time) ServeScan();
         next_scan += period;
         // Never catch up a backlog: a late scan is simply late.
         if (next_scan < now) next_scan = now + period;
