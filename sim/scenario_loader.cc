@@ -93,6 +93,13 @@ absl::Status CheckGeometry(const v1::Scenario& s, const std::string& src) {
 
 }  // namespace
 
+absl::Status CheckScenario(const v1::Scenario& s, const std::string& source) {
+  if (auto st = ValidateConfig(s); !st.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(source, ": ", st.message()));
+  }
+  return CheckGeometry(s, source);
+}
+
 std::vector<std::string> BuiltInScenarioNames() {
   std::vector<std::string> out;
   for (int i = 0; i < kEmbeddedScenarioCount; ++i) out.emplace_back(kEmbeddedScenarios[i].name);
@@ -103,10 +110,7 @@ absl::StatusOr<v1::Scenario> ParseScenario(const std::string& text, const std::s
   v1::Scenario s;
   if (auto st = ParseTextConfig(text, source, &s); !st.ok()) return st;
   MaterializeDefaults(&s);
-  if (auto st = ValidateConfig(s); !st.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(source, ": ", st.message()));
-  }
-  if (auto st = CheckGeometry(s, source); !st.ok()) return st;
+  if (auto st = CheckScenario(s, source); !st.ok()) return st;
   return s;
 }
 
@@ -125,10 +129,7 @@ absl::StatusOr<v1::Scenario> LoadScenario(const std::string& name_or_path) {
   v1::Scenario s;
   if (auto st = LoadTextConfigFile(name_or_path, &s); !st.ok()) return st;
   MaterializeDefaults(&s);
-  if (auto st = ValidateConfig(s); !st.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(name_or_path, ": ", st.message()));
-  }
-  if (auto st = CheckGeometry(s, name_or_path); !st.ok()) return st;
+  if (auto st = CheckScenario(s, name_or_path); !st.ok()) return st;
   return s;
 }
 

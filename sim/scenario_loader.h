@@ -22,6 +22,10 @@ std::vector<std::string> BuiltInScenarioNames();
 // (NOT_FOUND for a missing file or unknown name) naming the field path.
 absl::StatusOr<v1::Scenario> LoadScenario(const std::string& name_or_path);
 
+// The checks of LoadScenario on a scenario with its defaults made explicit
+// (for one changed after loading); `source` names it in messages.
+absl::Status CheckScenario(const v1::Scenario& scenario, const std::string& source);
+
 // The same from text; `source` names it in messages.
 absl::StatusOr<v1::Scenario> ParseScenario(const std::string& text, const std::string& source);
 

@@ -14,7 +14,9 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
     return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a sim:// URI"));
   }
   if (uri->path.empty()) return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
-  if (auto s = CheckUriKeys(*uri, {"seed", "duration_seconds"}); !s.ok()) return s;
+  if (auto s = CheckUriKeys(*uri, {"seed", "duration_seconds", "samples_per_scan", "scan_frequency_hz"}); !s.ok()) {
+    return s;
+  }
   SimUri out;
   out.scenario_name = uri->path;
   auto scenario = LoadScenario(uri->path);
@@ -24,6 +26,17 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
     if (!absl::SimpleAtoi(it->second, &out.seed)) {
       return absl::InvalidArgumentError(absl::StrCat("seed=", it->second, " must be a 32-bit unsigned integer"));
     }
+  }
+  // Another laser for the same scene, checked as the scenario's own would be.
+  auto* lidar = out.scenario.mutable_lidar();
+  auto samples = IntParam(*uri, "samples_per_scan", lidar->samples_per_scan(), 1, 1000000);
+  if (!samples.ok()) return samples.status();
+  auto rate = IntParam(*uri, "scan_frequency_hz", lidar->scan_frequency_hz(), 1, 1000);
+  if (!rate.ok()) return rate.status();
+  if (*samples != lidar->samples_per_scan() || *rate != lidar->scan_frequency_hz()) {
+    lidar->set_samples_per_scan(static_cast<int32_t>(*samples));
+    lidar->set_scan_frequency_hz(static_cast<int32_t>(*rate));
+    if (auto s = CheckScenario(out.scenario, text); !s.ok()) return s;
   }
   auto duration = PositiveParam(*uri, "duration_seconds", out.scenario.duration_seconds());
   if (!duration.ok()) return duration.status();

@@ -9,9 +9,12 @@
 
 namespace legd::sim {
 
-// sim://SCENARIO[?seed=N&duration_seconds=D]: a built-in scenario's name or
-// a scenario file's path, the seed (default 1) and, for legd-eval, how long
-// to run (default: the scenario's duration_seconds).
+// sim://SCENARIO[?seed=N&duration_seconds=D&samples_per_scan=S&scan_frequency_hz=F]:
+// a built-in scenario's name or a scenario file's path, the seed (default
+// 1), for legd-eval how long to run (default: the scenario's
+// duration_seconds), and the simulated laser's beams per turn and turns per
+// second in place of the scenario's (checked by the same rules: an R2000
+// model takes only the R2000's settings).
 struct SimUri {
   std::string scenario_name;
   v1::Scenario scenario;  // loaded and validated

@@ -176,8 +176,12 @@ legd_test(train_test LABELS unit SOURCES
   tools/train/augmentation_test.cc
   tools/train/cluster_resampler_test.cc
   tools/train/cross_validation_test.cc
+  tools/train/model_adaptation_test.cc
+  tools/train/recording_map_test.cc
+  tools/train/scan_odometry_test.cc
+  tools/train/self_labeller_test.cc
   tools/train/svdd_trainer_test.cc
-  LIBS legd_train)
+  LIBS legd_train legd_sim legd_sim_scenarios legd_model_store)
 legd_test(train_real_data_test LABELS "data;slow" TIMEOUT 600 SOURCES
   tools/train/real_data_test.cc
   LIBS legd_train legd_core legd_model_store)
@@ -384,6 +388,7 @@ endif()
 legd_test(sim_test LABELS unit SOURCES
   sim/world_test.cc
   sim/scenario_loader_test.cc
+  sim/sim_uri_test.cc
   sim/sim_scene_test.cc
   sim/sim_source_test.cc
   LIBS legd_sim legd_sim_scenarios legd_sim_device legd_sim_source legd_perception)

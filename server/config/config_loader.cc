@@ -101,6 +101,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   if (overrides.tls_client_ca_file) server->set_tls_client_ca_file(*overrides.tls_client_ca_file);
   if (overrides.auth_token_file) server->set_auth_token_file(*overrides.auth_token_file);
   if (overrides.web_address) server->set_web_address(*overrides.web_address);
+  if (overrides.model_path) config.mutable_perception()->mutable_classifier()->set_model_path(*overrides.model_path);
   if (absl::Status s = ResolveDevices(parsers, &config); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
   }

@@ -8,7 +8,6 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "sim/sim_uri.h"
 
 namespace legd::sim {
 namespace {
@@ -106,19 +105,6 @@ TEST(ScenarioLoaderTest, AGenericLaserTakesAnyCountAndRate) {
       "<test>");
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_EQ(s->lidar().samples_per_scan(), 1029);
-}
-
-TEST(SimUriTest, KeysAndValues) {
-  auto u = LoadSimUri("sim://crossing?seed=42&duration_seconds=12.5");
-  ASSERT_TRUE(u.ok()) << u.status();
-  EXPECT_EQ(u->scenario_name, "crossing");
-  EXPECT_EQ(u->seed, 42u);
-  EXPECT_EQ(u->duration_s, 12.5);
-  EXPECT_EQ(LoadSimUri("sim://crossing")->duration_s, 60);
-  EXPECT_FALSE(LoadSimUri("sim://crossing?seed=-1").ok());
-  EXPECT_FALSE(LoadSimUri("sim://crossing?duration_seconds=0").ok());
-  EXPECT_FALSE(LoadSimUri("sim://crossing?colour=red").ok());
-  EXPECT_FALSE(LoadSimUri("bag://crossing").ok());
 }
 
 }  // namespace

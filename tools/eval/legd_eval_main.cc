@@ -29,8 +29,9 @@
 #include "drivers/bag/annotated_bag.h"
 #include "tools/eval/closed_loop_run.h"
 #include "tools/eval/cluster_evaluation.h"
+#include "tools/eval/dataset_loader.h"
 #include "tools/eval/evaluation_run.h"
-#include "tools/eval/sim_dataset.h"
+#include "sim/sim_uri.h"
 
 ABSL_FLAG(std::string, dataset, "",
           "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag, or "
@@ -283,17 +284,12 @@ int main(int argc, char** argv) {
     return Follow(*sim_uri, *config, seeds, absl::GetFlag(FLAGS_json));
   }
 
-  absl::StatusOr<legd::drivers::AnnotatedDataset> ds;
-  if (simulated) {
-    if (!absl::GetFlag(FLAGS_json)) {
-      std::cerr << "legd-eval: simulating " << sim_uri->scenario_name << " (seed " << sim_uri->seed << ", "
-                << sim_uri->duration_s << " s)\n";
-    }
-    ds = legd::eval::SimulateDataset(*sim_uri);
-  } else {
-    if (!absl::GetFlag(FLAGS_json)) std::cerr << "legd-eval: reading " << uri->path << "\n";
-    ds = legd::drivers::LoadAnnotatedBag(uri->path, uri->topic);
+  if (!absl::GetFlag(FLAGS_json)) {
+    std::cerr << (simulated ? absl::StrCat("legd-eval: simulating ", sim_uri->scenario_name, " (seed ", sim_uri->seed,
+                                           ", ", sim_uri->duration_s, " s)\n")
+                            : absl::StrCat("legd-eval: reading ", uri->path, "\n"));
   }
+  auto ds = legd::eval::LoadDataset(dataset);
   if (!ds.ok()) return Fail(ds.status());
   auto r = legd::eval::Evaluate(*ds, std::move(*classifier), perception, config->tracker(), *protocol,
                                 absl::GetFlag(FLAGS_first_frame), absl::GetFlag(FLAGS_frames),

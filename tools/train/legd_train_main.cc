@@ -2,6 +2,8 @@
 // picks hyper-parameters by leave-one-bag-out cross-validation, writes the
 // models and prints a side-by-side report of geometric, svdd, dwsvdd and default.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -22,9 +24,14 @@
 #include "server/model_store/model_file.h"
 #include "server/perception/geometric_classifier.h"
 #include "server/perception/svdd/svdd_classifier.h"
+#include "server/perception/leg_classifier_factory.h"
+#include "tools/eval/dataset_loader.h"
 #include "tools/train/augmentation.h"
 #include "tools/train/cross_validation.h"
 #include "tools/train/labelled_clusters.h"
+#include "tools/train/model_adaptation.h"
+#include "tools/train/scan_odometry.h"
+#include "tools/train/self_labeller.h"
 #include "tools/train/svdd_trainer.h"
 
 ABSL_FLAG(std::string, data_dir, "", "Shared data folder (default: $LEGD_DATA_DIR or ../shared/data)");
@@ -53,6 +60,21 @@ ABSL_FLAG(bool, augment_negatives, true,
 ABSL_FLAG(bool, shadow_filter, false,
           "Train on scans with veiling returns removed (perception.shadow_filter, default settings): for a "
           "daemon that runs with the filter on");
+
+ABSL_FLAG(std::vector<std::string>, adapt, {},
+          "Learn a new laser: recordings (bag://PATH[?topic=], a bare bag path, sim://SCENARIO[?...]), comma "
+          "separated, that label themselves (legs of tracked walkers, clusters on what stays occupied); the "
+          "default model is retrained on the shipped set plus those and written to --adapt_output. Only that "
+          "model is trained");
+ABSL_FLAG(std::string, adapt_base_model, "",
+          "--adapt: the model that labels the recordings and whose settings the retraining keeps (empty: the "
+          "built-in default)");
+ABSL_FLAG(std::string, adapt_output, "adapted.legmodel", "--adapt: where the adapted model is written");
+ABSL_FLAG(double, adapt_share, 1.0,
+          "--adapt: use the first share (0-1] of each recording's scans (e.g. 0.5: the first half, to score on "
+          "the second)");
+ABSL_FLAG(double, adapt_holdout, 0.3,
+          "--adapt: the last share [0, 1) of the scans used is held out of training and scores the models");
 
 namespace {
 
@@ -110,6 +132,112 @@ int Fail(const absl::Status& s) {
   return 1;
 }
 
+void Append(std::vector<legd::train::LabelledCluster>* to, std::vector<legd::train::LabelledCluster>* from) {
+  to->insert(to->end(), std::make_move_iterator(from->begin()), std::make_move_iterator(from->end()));
+}
+
+// A recording without odometry: the laser's motion from its scans, unless
+// they match too rarely to trust (a sparse scene), when the labels do
+// without a fixed frame.
+void PlaceScans(const std::string& source, std::vector<legd::ScanFrame>* frames,
+                legd::train::SelfLabelOptions* options) {
+  legd::train::ScanOdometry odometry;
+  std::vector<legd::Rigid2> poses;
+  for (const auto& f : *frames) poses.push_back(odometry.Add(f.scan));
+  constexpr double kMaxFailedShare = 0.05;
+  const bool placed = odometry.failed_matches() <= kMaxFailedShare * odometry.scans();
+  std::cout << absl::StrFormat("adapt: %s has no odometry: %d of %d scans failed to match the one before%s\n", source,
+                               odometry.failed_matches(), odometry.scans(),
+                               placed ? "; the laser's motion is estimated from its scans"
+                                      : absl::StrFormat(" (over %.0f %%: too few returns to place them); labelling "
+                                                        "without a fixed frame, from the tracker alone (weaker labels)",
+                                                        100 * kMaxFailedShare));
+  options->fixed_frame = placed;
+  if (!placed) return;
+  for (size_t i = 0; i < frames->size(); ++i) (*frames)[i].sensor_pose = poses[i];
+}
+
+// --adapt: label the recordings with the base model, retrain, compare, write.
+int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
+          const std::vector<legd::train::LabelledCluster>& negatives, const std::vector<std::string>& files,
+          const legd::v1::DaemonConfig& defaults, const legd::v1::PerceptionConfig& perception) {
+  const std::string base_path = absl::GetFlag(FLAGS_adapt_base_model);
+  auto base = base_path.empty() ? legd::BuiltInLegModel(legd::v1::CLASSIFIER_KIND_DEFAULT)
+                                : legd::ReadLegModelFile(base_path);
+  if (!base.ok()) return Fail(base.status());
+  legd::v1::ClassifierConfig classifier_config = perception.classifier();
+  classifier_config.set_kind(legd::v1::CLASSIFIER_KIND_DEFAULT);
+  const double share = absl::GetFlag(FLAGS_adapt_share);
+  legd::train::SelfLabels labels;
+  int index = 0;
+  for (const std::string& source : absl::GetFlag(FLAGS_adapt)) {
+    std::cout << "adapt: reading " << source << "\n" << std::flush;
+    auto ds = legd::eval::LoadDataset(source);
+    if (!ds.ok()) return Fail(ds.status());
+    const size_t used = static_cast<size_t>(std::ceil(share * ds->frames.size()));
+    ds->frames.resize(std::min(used, ds->frames.size()));
+    legd::train::SelfLabelOptions options;
+    options.holdout_share = absl::GetFlag(FLAGS_adapt_holdout);
+    options.group = 1000 + index++;
+    if (!ds->has_odometry) PlaceScans(source, &ds->frames, &options);
+    auto classifier = legd::perception::CreateLegClassifier(classifier_config, &*base);
+    if (!classifier.ok()) return Fail(classifier.status());
+    auto got = legd::train::SelfLabel(ds->frames, perception, defaults.tracker(), std::move(*classifier), options);
+    if (!got.ok()) return Fail(absl::Status(got.status().code(), absl::StrCat(source, ": ", got.status().message())));
+    const auto& st = got->stats;
+    std::cout << absl::StrFormat("adapt: %s: %d scans, %d tracked people, %d walkers: %d legs, %d clutter clusters "
+                                 "(%d and %d of them held out)\n",
+                                 source, st.scans, st.people, st.walkers, st.positives, st.negatives, got->held_out_positives.size(),
+                                 got->held_out_negatives.size());
+    if (st.annotated) {
+      std::cout << absl::StrFormat(
+          "adapt: %s: against its annotations (never read by the labelling): %d of %d legs within %.2f m of an "
+          "annotated person, %d of %d clutter clusters within %.2f m of one\n",
+          source, st.positives_near_truth, st.positives, options.leg_radius_m, st.negatives_near_truth,
+          st.negatives, options.person_clearance_m);
+    }
+    Append(&labels.positives, &got->positives);
+    Append(&labels.negatives, &got->negatives);
+    Append(&labels.held_out_positives, &got->held_out_positives);
+    Append(&labels.held_out_negatives, &got->held_out_negatives);
+  }
+  std::cout << "adapt: retraining on the shipped set plus " << labels.positives.size() << " legs and "
+            << labels.negatives.size() << " clutter clusters, then leave-one-bag-out twice\n"
+            << std::flush;
+  auto r = legd::train::AdaptModel(*base, positives, negatives, labels);
+  if (!r.ok()) return Fail(r.status());
+  auto* s = r->model.mutable_summary();
+  s->set_tool_version(absl::StrCat("legd-train ", legd::kVersion));
+  s->set_cv_roc_auc(r->shipped_after.roc_auc);
+  for (const auto& f : files) s->add_training_files(f);
+  for (const auto& f : absl::GetFlag(FLAGS_adapt)) s->add_training_files(absl::StrCat("adapt: ", f));
+  const std::string header =
+      "| model | scored on | ROC AUC | TPR @ 1 % FPR | TPR @ 5 % FPR | TPR / FPR at own decision |\n"
+      "|---|---|---|---|---|---|";
+  const auto row = [](const std::string& model, const std::string& on, const Evaluation& e) {
+    return absl::StrFormat("| %s | %s | %.3f | %5.1f %% | %5.1f %% | %5.1f %% / %5.1f %% |", model, on, e.roc_auc,
+                           100 * e.tpr_at_1pct, 100 * e.tpr_at_5pct, 100 * e.decision_tpr, 100 * e.decision_fpr);
+  };
+  std::vector<std::string> rows;
+  const std::string held = absl::StrFormat("recordings' last %.0f %% (%d legs, %d clutter)",
+                                           100 * absl::GetFlag(FLAGS_adapt_holdout), labels.held_out_positives.size(),
+                                           labels.held_out_negatives.size());
+  if (!labels.held_out_positives.empty() && !labels.held_out_negatives.empty()) {
+    rows.push_back(row("base", held, r->held_out_before));
+    rows.push_back(row("adapted", held, r->held_out_after));
+  }
+  rows.push_back(row("base", "shipped set, leave-one-bag-out", r->shipped_before));
+  rows.push_back(row("adapted", "shipped set, leave-one-bag-out", r->shipped_after));
+  const std::string table = absl::StrCat(header, "\n", absl::StrJoin(rows, "\n"), "\n");
+  std::cout << "\n" << table;
+  const std::string out = absl::GetFlag(FLAGS_adapt_output);
+  if (auto w = legd::WriteLegModelFile(out, r->model); !w.ok()) return Fail(w);
+  std::cout << absl::StrFormat("wrote %s (%d support vectors); run it with legd --model_path=%s\n", out,
+                               r->model.support_vectors_size(), out);
+  if (const std::string rf = absl::GetFlag(FLAGS_report_file); !rf.empty()) std::ofstream(rf) << table;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,6 +260,11 @@ int main(int argc, char** argv) {
   }
   if (!quick && absl::GetFlag(FLAGS_grid) != "full") {
     std::cerr << "legd-train: --grid must be full or quick\n";
+    return 2;
+  }
+  const double share = absl::GetFlag(FLAGS_adapt_share), holdout = absl::GetFlag(FLAGS_adapt_holdout);
+  if (!(share > 0 && share <= 1) || !(holdout >= 0 && holdout < 1)) {
+    std::cerr << "legd-train: --adapt_share must be in (0, 1] and --adapt_holdout in [0, 1)\n";
     return 2;
   }
   const uint64_t seed = absl::GetFlag(FLAGS_seed);
@@ -167,6 +300,8 @@ int main(int argc, char** argv) {
   std::cout << absl::StrFormat("negatives: %d clusters within %.1f m on 3 lasers\n",
                                negatives.size(), absl::GetFlag(FLAGS_max_range_m));
   if (positives.empty()) return Fail(absl::InvalidArgumentError("no positives"));
+
+  if (!absl::GetFlag(FLAGS_adapt).empty()) return Adapt(positives, negatives, files, defaults, perception);
 
   const auto folds = legd::train::MakeFolds(positives, negatives);
   // The default model's training data: the real clusters and their

@@ -116,21 +116,25 @@ TEST(ConfigLoaderTest, FileValuesAndFlagOverrides) {
   {
     std::ofstream out(path);
     out << "# comment\nserver { grpc_address: \"0.0.0.0:7000\" metrics_address: \"0.0.0.0:7001\" }\n"
-           "logging { level: LOG_LEVEL_DEBUG }\n";
+           "logging { level: LOG_LEVEL_DEBUG }\n"
+           "perception { classifier { model_path: \"/models/site.legmodel\" } }\n";
   }
   auto c = BuildDaemonConfig(path, {});
   ASSERT_TRUE(c.ok()) << c.status();
   EXPECT_EQ(c->server().grpc_address(), "0.0.0.0:7000");
   EXPECT_EQ(c->logging().level(), v1::LOG_LEVEL_DEBUG);
+  EXPECT_EQ(c->perception().classifier().model_path(), "/models/site.legmodel");
 
   DaemonConfigOverrides o;
   o.grpc_address = "127.0.0.1:0";
   o.log_level = v1::LOG_LEVEL_WARN;
+  o.model_path = "/models/adapted.legmodel";  // legd --model_path
   c = BuildDaemonConfig(path, o);
   ASSERT_TRUE(c.ok()) << c.status();
   EXPECT_EQ(c->server().grpc_address(), "127.0.0.1:0");
   EXPECT_EQ(c->server().metrics_address(), "0.0.0.0:7001");
   EXPECT_EQ(c->logging().level(), v1::LOG_LEVEL_WARN);
+  EXPECT_EQ(c->perception().classifier().model_path(), "/models/adapted.legmodel");
   std::filesystem::remove_all(dir);
 }
 

@@ -119,6 +119,54 @@ TEST(RealDataTest, LegdTrainIsReproducible) {
   std::filesystem::remove_all(dir);
 }
 
+// legd-train --adapt on a simulated 0.1° laser: the recording labels
+// itself, the retrained model is written, loads as a default model, learnt
+// from the recording too, and scores its held-out scans better than the
+// shipped one (measured 0.90 -> 0.97 AUC on the full set; docs/accuracy.md).
+TEST(RealDataTest, LegdTrainAdaptsToANewLaser) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string model = dir + "/adapted.legmodel";
+  const auto r = testing::RunCommand(
+      {testing::BinaryPath("legd-train"), "--data_dir=" + DataDir(),
+       "--positive_bags=positive_2_extracted,positive_3_extracted",
+       "--adapt=sim://messy_indoor?samples_per_scan=3600&duration_seconds=20", "--adapt_output=" + model},
+      dir, absl::Minutes(5));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("legs within 0.40 m of an annotated person"), std::string::npos) << r.out;
+  // The held-out rows: "| base | recordings' ... | AUC |" then the adapted one.
+  const auto auc_of = [&](const std::string& row_start) {
+    const size_t at = r.out.find(row_start);
+    if (at == std::string::npos) return -1.0;
+    const size_t bar = r.out.find("| ", r.out.find(") |", at) + 1);
+    return std::stod(r.out.substr(bar + 2, 5));
+  };
+  const double before = auc_of("| base | recordings'"), after = auc_of("| adapted | recordings'");
+  ASSERT_GT(before, 0) << r.out;
+  EXPECT_GT(after, before) << r.out;
+  auto m = ReadLegModelFile(model);
+  ASSERT_TRUE(m.ok()) << m.status();
+  v1::ClassifierConfig cfg;
+  cfg.set_kind(v1::CLASSIFIER_KIND_DEFAULT);
+  EXPECT_TRUE(perception::CreateLegClassifier(cfg, &*m).ok());
+  EXPECT_GT(m->summary().num_positives(), 425u);  // the two bags' legs and the recording's
+  EXPECT_EQ(m->summary().training_files().size(), 4);  // two bags, the negatives, the recording
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RealDataTest, LegdTrainAdaptRefusesWhatItCannotRead) {
+  const std::string dir = testing::MakeTempDir();
+  const auto missing = testing::RunCommand({testing::BinaryPath("legd-train"), "--data_dir=" + DataDir(),
+                                            "--positive_bags=positive_2_extracted", "--adapt=bag://" + dir + "/no.bag"},
+                                           dir, absl::Minutes(2));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("no.bag"), std::string::npos) << missing.err;
+  const auto share = testing::RunCommand(
+      {testing::BinaryPath("legd-train"), "--adapt=sim://messy_indoor", "--adapt_share=0"}, dir, absl::Minutes(1));
+  EXPECT_EQ(share.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/adapted.legmodel"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace legd::train
 

@@ -1,0 +1,16 @@
+#pragma once
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "drivers/bag/annotated_bag.h"
+
+namespace legd::eval {
+
+// The scans of a dataset URI as one annotated dataset: sim://SCENARIO[?...]
+// simulated for its duration (sim_dataset.h), or bag://PATH[?topic=] (a bare
+// path too) read whole (any ROS 1 bag with a LaserScan topic; the
+// leg_tracker_benchmarks' annotations when it has them).
+absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri);
+
+}  // namespace legd::eval
