@@ -205,8 +205,9 @@ legd_test(tracking_test LABELS unit SOURCES
   server/tracking/occupancy_grid_test.cc
   server/tracking/people_tracker_test.cc
   server/tracking/wedge_fan_raster_test.cc
+  server/pipeline/perception_pipeline_test.cc
   server/pipeline/sensor_rig_test.cc
-  LIBS legd_tracking legd_pipeline legd_model_store legd_sim_device legd_sim_scenarios legd_core)
+  LIBS legd_tracking legd_pipeline legd_model_store legd_sim legd_sim_device legd_sim_scenarios legd_core)
 # The pipeline's outputs against the figures recorded before a change.
 legd_test(pipeline_golden_test LABELS data TIMEOUT 300 SOURCES
   server/pipeline/pipeline_golden_test.cc

@@ -42,6 +42,7 @@ struct PeopleTracker::LegTrack {
   double birth_x, birth_y;
   double confidence;
   absl::Time last_seen;
+  absl::Time born;  // first seen
   int hits = 1;
   bool matched_now = true;
   int detection = -1;  // index of this scan's detection, or -1
@@ -78,6 +79,14 @@ PeopleTracker::PeopleTracker(const v1::TrackerConfig& c)
            c.map_clamp_log_odds()) {}
 
 PeopleTracker::~PeopleTracker() = default;
+
+bool PeopleTracker::OldEnough(const LegTrack& l, absl::Time time) const {
+  return l.hits >= 2 && absl::ToDoubleSeconds(time - l.born) >= cfg_.min_leg_age_s();
+}
+
+bool PeopleTracker::Confirmed(const Person& p, absl::Time time) const {
+  return absl::ToDoubleSeconds(time - p.started) >= cfg_.confirm_s();
+}
 
 size_t PeopleTracker::num_leg_tracks() const { return legs_.size(); }
 size_t PeopleTracker::num_people() const { return people_.size(); }
@@ -212,7 +221,7 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
         next_leg_id_++,
         ConstantVelocityKalman(fixed[j].x, fixed[j].y, cfg_.leg_acceleration_noise_mps2(),
                                cfg_.leg_measurement_noise_m()),
-        fixed[j].x, fixed[j].y, dets[j].score, time});
+        fixed[j].x, fixed[j].y, dets[j].score, time, time});
     l->detection = static_cast<int>(j);
     l->birth_log_odds = MapLogOdds(fixed[j].x, fixed[j].y);
     l->anchor_x = fixed[j].x;
@@ -292,7 +301,7 @@ void PeopleTracker::AssignLegsToPeople(absl::Time time) {
       // with many noisy points, a far one with few): its track is the
       // evidence. Never one in a persistently occupied cell, nor one that
       // stands still and scores near zero (a chair leg).
-      const bool confirmed = p->updates >= static_cast<int>(cfg_.confirm_updates());
+      const bool confirmed = Confirmed(*p, time);
       for (auto& l : legs_) {
         if (l->owner != 0 || !l->matched_now || static_doubted(*l) || on_clutter(*l)) continue;
         if (l->confidence < cfg_.min_leg_confidence() &&
@@ -442,7 +451,7 @@ void PeopleTracker::StartPeople(absl::Time time) {
     *moved = std::hypot(l.kf.x() - l.birth_x, l.kf.y() - l.birth_y) >= cfg_.min_travel_to_start_m();
     *seen_free_out = false;
     if (l.owner != 0 || !l.matched_now || l.confidence < cfg_.min_leg_confidence() ||
-        l.hits < static_cast<int>(cfg_.min_leg_age_scans())) {
+        !OldEnough(l, time)) {
       return false;
     }
     const double occ = MapLogOdds(l.kf.x(), l.kf.y());
@@ -487,7 +496,7 @@ void PeopleTracker::StartStandingPairs(absl::Time time) {
   // confident, close together, and not born on known clutter.
   std::vector<LegTrack*> standing;
   for (auto& l : legs_) {
-    if (l->owner != 0 || l->was_owned || !l->matched_now || l->hits < static_cast<int>(cfg_.min_leg_age_scans()) ||
+    if (l->owner != 0 || l->was_owned || !l->matched_now || !OldEnough(*l, time) ||
         l->confidence < cfg_.min_standing_leg_confidence() || l->birth_log_odds >= cfg_.map_occupied_log_odds() ||
         NearPerson(l->kf.x(), l->kf.y())) {
       continue;
@@ -536,7 +545,7 @@ void PeopleTracker::LearnMap(const LaserScan& scan, const std::vector<LegDetecti
 std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const Rigid2& pose) const {
   std::vector<TrackedPerson> out;
   for (const auto& p : people_) {
-    if (p->updates < static_cast<int>(cfg_.confirm_updates())) continue;
+    if (!Confirmed(*p, time)) continue;
     // Kept for re-association, not reported: a person unseen for a while
     // with nothing in front of it has most likely gone (or was never there).
     if (!p->occluded && absl::ToDoubleSeconds(time - p->last_update) > cfg_.person_report_unseen_s()) continue;

@@ -58,6 +58,10 @@ class PeopleTracker {
  private:
   struct LegTrack;
   struct Person;
+  // A leg track seen in two scans and min_leg_age_s old may start a person.
+  bool OldEnough(const LegTrack& l, absl::Time time) const;
+  // A person tracked confirm_s long is reported.
+  bool Confirmed(const Person& p, absl::Time time) const;
   bool Occluded(double fx, double fy, const LaserScan& scan,
                 const Rigid2& pose) const;
   // The local map's log-odds around a fixed-frame point (its cell and the

@@ -138,6 +138,20 @@ TEST(ConfigLoaderTest, FileValuesAndFlagOverrides) {
   std::filesystem::remove_all(dir);
 }
 
+// Settings that counted scans were replaced by seconds; a config that still
+// sets one is refused, not silently run with the new default.
+TEST(ConfigLoaderTest, TheRemovedScanCountsAreRefusedByName) {
+  for (const char* old : {"min_leg_age_scans", "confirm_updates"}) {
+    auto c = FromText(std::string("tracker { ") + old + ": 2 }\n");
+    ASSERT_FALSE(c.ok()) << old;
+    EXPECT_THAT(c.status().message(), HasSubstr(old));
+  }
+  auto c = FromText("tracker { min_leg_age_s: 0.1 confirm_s: 0.2 }\n");
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->tracker().min_leg_age_s(), 0.1);
+  EXPECT_EQ(c->tracker().confirm_s(), 0.2);
+}
+
 TEST(ConfigLoaderTest, UnknownFieldNamesTheFieldAndLine) {
   auto c = FromText("server {\n  grpc_adress: \"x:1\"\n}\n");
   ASSERT_FALSE(c.ok());

@@ -116,6 +116,30 @@ bool BothKeepTheirIds(const Walker& a, const Walker& b, double seconds, double e
   return ida != 0 && idb != 0 && ida != idb && late_a == ida && late_b == idb;
 }
 
+// When a walker at 2 m is first reported with `cfg`.
+double FirstReported(const v1::TrackerConfig& cfg) {
+  const Walker w{[](double t) { return std::make_pair(2.0, -1.0 + 0.8 * t); }, M_PI / 2};
+  for (const auto& f : RunScene(4, [&](LaserScan* s, double t) { AddPerson(s, w, t); }, cfg)) {
+    if (!f.people.empty()) return f.t;
+  }
+  return 1e9;
+}
+
+// The waits before a person starts and is reported are in seconds, so they
+// mean the same at every scan rate (PerceptionPipelineTest runs 5-40 Hz).
+TEST(PeopleTrackerTest, TheWaitsToStartAndReportAPersonAreSeconds) {
+  const double by_default = FirstReported(Defaults().tracker());
+  ASSERT_LT(by_default, 1.0);
+  auto older = Defaults().tracker();
+  older.set_min_leg_age_s(0.8);
+  EXPECT_GE(FirstReported(older), 0.8);
+  EXPECT_LE(FirstReported(older), by_default + 0.8 + 0.1);
+  auto later = Defaults().tracker();
+  later.set_confirm_s(1.0);
+  EXPECT_GE(FirstReported(later), by_default + 1.0 - 1e-9);
+  EXPECT_LE(FirstReported(later), by_default + 1.0 + 0.1);
+}
+
 TEST(PeopleTrackerTest, TwoPeopleCrossingKeepTheirIds) {
   const Walker a{[](double t) { return std::make_pair(3.0, -2.0 + 0.8 * t); }, M_PI / 2};
   const Walker b{[](double t) { return std::make_pair(3.6, 2.0 - 0.8 * t); }, -M_PI / 2};
