@@ -41,8 +41,10 @@ ABSL_FLAG(std::string, service, "",
 ABSL_FLAG(int, count, 0, "watch: stop after this many frames (0 = until interrupted)");
 ABSL_FLAG(double, duration_seconds, 0, "watch: stop after this long (0 = until interrupted)");
 ABSL_FLAG(double, max_rate_hz, 0, "watch: at most this many frames per second (0 = all)");
-ABSL_FLAG(std::string, frame, "sensor", "watch clusters|tracks|target: sensor, base or odom");
+ABSL_FLAG(std::string, frame, "sensor", "watch clusters|tracks|target, tracks, target: sensor, base or odom");
 ABSL_FLAG(bool, legs_only, false, "watch clusters: only clusters classified as legs");
+ABSL_FLAG(bool, confirmed_only, false, "tracks, watch tracks: only people seen in the latest scan (not occluded)");
+ABSL_FLAG(double, max_range_m, 0, "tracks: only people at most this far from the sensor, metres (0 = all)");
 
 namespace {
 
@@ -60,11 +62,16 @@ constexpr char kUsage[] =
     "  status [--json]             versions, uptime, components, pipeline, streams, following\n"
     "  watch scans|clusters|tracks|target|setpoints [--json] [--count=N]\n"
     "        [--duration_seconds=S] [--max_rate_hz=R] [--frame=sensor|base|odom] [--legs_only]\n"
+    "  tracks [--frame=F] [--confirmed_only] [--max_range_m=R]\n"
+    "                              the people after the latest scan, once\n"
+    "  target [--frame=F]          the target lock now, once\n"
     "  lock <track-id>|nearest     lock onto a tracked person\n"
     "  release                     drop the lock\n"
     "  follow on|off               switch following on or off\n"
     "  estop [REASON]              emergency stop (latched; always allowed)\n"
     "  estop clear                 clear the emergency stop\n"
+    "  model reload [PATH]         swap the classifier's model between scans (no PATH:\n"
+    "                              its file again), e.g. one legd-train --adapt wrote\n"
     "  completion bash             print a bash completion script\n"
     "Every command takes --json. $LEGD_ADDRESS and $LEGD_TOKEN_FILE stand for\n"
     "--address and --token_file when those are not given.\n"
@@ -80,6 +87,9 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Commands() 
       {"release", {}},
       {"follow", {"on", "off"}},
       {"estop", {"clear"}},
+      {"tracks", {}},
+      {"target", {}},
+      {"model", {"reload"}},
       {"completion", {"bash"}},
   };
   return *commands;
@@ -175,22 +185,45 @@ legd::client::LegdClient::FrameCallback<Msg> Printer() {
   };
 }
 
+// --frame as a CoordinateFrame; nullopt (after the usage message) when it is none.
+std::optional<legd::v1::CoordinateFrame> FrameFlag() {
+  const std::string name = absl::GetFlag(FLAGS_frame);
+  if (name == "sensor") return legd::v1::FRAME_SENSOR;
+  if (name == "base") return legd::v1::FRAME_BASE;
+  if (name == "odom") return legd::v1::FRAME_ODOM;
+  Usage(absl::StrCat("--frame must be sensor, base or odom, not '", name, "'"));
+  return std::nullopt;
+}
+
+int Tracks(legd::client::LegdClient& client) {
+  const auto frame = FrameFlag();
+  if (!frame) return kExitUsage;
+  legd::v1::GetTracksRequest r;
+  r.set_frame(*frame);
+  r.set_confirmed_only(absl::GetFlag(FLAGS_confirmed_only));
+  r.set_max_range_m(absl::GetFlag(FLAGS_max_range_m));
+  auto tracks = client.GetTracks(r);
+  if (!tracks.ok()) return Fail(tracks.status());
+  std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::FrameJson(*tracks) : legd::client::FormatFrame(*tracks))
+            << "\n";
+  return kExitOk;
+}
+
+int ReloadModel(legd::client::LegdClient& client, const std::string& path) {
+  auto r = client.ReloadModel(path);
+  if (!r.ok()) return Fail(r.status());
+  return Done({{"classifier", r->classifier()}, {"model", r->model()}},
+              absl::StrCat("classifier ", r->classifier(), " now runs model ", r->model()));
+}
+
 int Watch(legd::client::LegdClient& client, const std::string& what) {
   const double seconds = absl::GetFlag(FLAGS_duration_seconds);
   if (seconds < 0) return Usage("--duration_seconds must be >= 0");
   const absl::Duration duration = seconds > 0 ? absl::Seconds(seconds) : absl::InfiniteDuration();
   const double rate = absl::GetFlag(FLAGS_max_rate_hz);
-  const std::string frame_name = absl::GetFlag(FLAGS_frame);
-  legd::v1::CoordinateFrame frame;
-  if (frame_name == "sensor") {
-    frame = legd::v1::FRAME_SENSOR;
-  } else if (frame_name == "base") {
-    frame = legd::v1::FRAME_BASE;
-  } else if (frame_name == "odom") {
-    frame = legd::v1::FRAME_ODOM;
-  } else {
-    return Usage(absl::StrCat("--frame must be sensor, base or odom, not '", frame_name, "'"));
-  }
+  const auto parsed_frame = FrameFlag();
+  if (!parsed_frame) return kExitUsage;
+  const legd::v1::CoordinateFrame frame = *parsed_frame;
   absl::Status s;
   if (what == "scans") {
     legd::v1::StreamScansRequest r;
@@ -206,6 +239,7 @@ int Watch(legd::client::LegdClient& client, const std::string& what) {
     legd::v1::StreamTracksRequest r;
     r.set_max_rate_hz(rate);
     r.set_frame(frame);
+    r.set_confirmed_only(absl::GetFlag(FLAGS_confirmed_only));
     s = client.WatchTracks(r, Printer<legd::v1::TrackFrame>(), duration);
   } else if (what == "target") {
     legd::v1::StreamTargetLockRequest r;
@@ -267,6 +301,15 @@ int main(int argc, char** argv) {
   if (command == "watch") {
     if (n != 2) return Usage("watch takes one of scans, clusters, tracks, target, setpoints");
     return Watch(client, args[1]);
+  }
+  if (command == "tracks" && n == 1) return Tracks(client);
+  if (command == "target" && n == 1) {
+    const auto frame = FrameFlag();
+    return frame ? PrintLock(client.GetTargetLock(*frame)) : kExitUsage;
+  }
+  if (command == "model") {
+    if ((n != 2 && n != 3) || args[1] != "reload") return Usage("model takes 'reload [PATH]'");
+    return ReloadModel(client, n == 3 ? args[2] : "");
   }
   if (command == "lock") {
     if (n != 2) return Usage("lock takes a track id or 'nearest'");

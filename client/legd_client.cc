@@ -85,6 +85,22 @@ absl::StatusOr<v1::GetStatusResponse> LegdClient::GetStatus() {
   return Call<v1::GetStatusResponse>("GetStatus", LEGD_STUB(daemon_, GetStatus), v1::GetStatusRequest());
 }
 
+absl::StatusOr<v1::TrackFrame> LegdClient::GetTracks(const v1::GetTracksRequest& request) {
+  return Call<v1::TrackFrame>("GetTracks", LEGD_STUB(perception_, GetTracks), request);
+}
+
+absl::StatusOr<v1::TargetLock> LegdClient::GetTargetLock(v1::CoordinateFrame frame) {
+  v1::GetTargetLockRequest req;
+  req.set_frame(frame);
+  return Call<v1::TargetLock>("GetTargetLock", LEGD_STUB(following_, GetTargetLock), req);
+}
+
+absl::StatusOr<v1::ReloadModelResponse> LegdClient::ReloadModel(const std::string& model_path) {
+  v1::ReloadModelRequest req;
+  req.set_model_path(model_path);
+  return Call<v1::ReloadModelResponse>("ReloadModel", LEGD_STUB(daemon_, ReloadModel), req);
+}
+
 absl::StatusOr<v1::TargetLock> LegdClient::LockTarget(uint64_t track_id) {
   v1::LockTargetRequest req;
   req.set_track_id(track_id);

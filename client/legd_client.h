@@ -30,8 +30,13 @@ class LegdClient {
   absl::StatusOr<grpc::health::v1::HealthCheckResponse::ServingStatus> CheckHealth(
       const std::string& service = "");
   absl::StatusOr<v1::GetStatusResponse> GetStatus();
+  // Snapshots: the people after the latest scan, the lock now.
+  absl::StatusOr<v1::TrackFrame> GetTracks(const v1::GetTracksRequest& request);
+  absl::StatusOr<v1::TargetLock> GetTargetLock(v1::CoordinateFrame frame);
 
   // Control.
+  // The classifier's model swapped between scans (empty: its file again).
+  absl::StatusOr<v1::ReloadModelResponse> ReloadModel(const std::string& model_path);
   absl::StatusOr<v1::TargetLock> LockTarget(uint64_t track_id);
   absl::StatusOr<v1::TargetLock> LockNearest();
   absl::StatusOr<v1::TargetLock> ReleaseTarget();

@@ -118,7 +118,7 @@ legd_test(daemon_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
 add_dependencies(daemon_integration_test legd legctl)
 legd_test(rpc_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
   integration/rpc_integration_test.cc
-  LIBS legd_client absl::synchronization)
+  LIBS legd_client legd_model_store absl::synchronization)
 add_dependencies(rpc_integration_test legd legctl r2000-emulator)
 
 # The same API from Python: Debian's grpcio under /usr/bin/python3 (not

@@ -94,7 +94,7 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
   const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
-  app->daemon_service_ = std::make_unique<DaemonService>(app.get(), env);
+  app->daemon_service_ = std::make_unique<DaemonService>(app.get(), app.get(), env);
   app->perception_service_ = std::make_unique<rpc::PerceptionService>(
       &app->publisher_, env, app->IngestDoor(), app->IngestFrameId());
   app->following_service_ =
@@ -339,6 +339,23 @@ void LegdApp::Stop() {
   components_.Set("metrics", v1::COMPONENT_STATE_STOPPED);
   if (!web_listen_address_.empty()) components_.Set("web", v1::COMPONENT_STATE_STOPPED);
   log->info("stopped");
+}
+
+absl::StatusOr<v1::ReloadModelResponse> LegdApp::ReloadModel(const std::string& path) {
+  auto log = GetLogger("daemon");
+  if (processor_ == nullptr) {
+    return absl::FailedPreconditionError("no scan source is configured: no classifier runs");
+  }
+  const std::string before = processor_->model();
+  if (absl::Status s = processor_->ReloadModel(path); !s.ok()) {
+    log->warn("model reload refused, {} keeps running: {}", before, std::string(s.message()));
+    return s;
+  }
+  v1::ReloadModelResponse r;
+  r.set_classifier(processor_->classifier());
+  r.set_model(processor_->model());
+  log->info("classifier {} model reloaded: {} (was {})", r.classifier(), r.model(), before);
+  return r;
 }
 
 v1::GetStatusResponse LegdApp::GetStatus() const {

@@ -27,6 +27,7 @@
 #include "server/web/latency_window.h"
 #include "server/web/web_server.h"
 #include "server/rpc/grpc_server.h"
+#include "server/rpc/model_control_interface.h"
 #include "server/rpc/status_provider_interface.h"
 
 namespace legd {
@@ -34,7 +35,7 @@ namespace legd {
 // The running daemon: builds its parts from the config, starts them in order
 // and stops them in reverse. main() only parses flags, calls Start, waits for
 // a signal and calls Stop.
-class LegdApp final : public StatusProviderInterface {
+class LegdApp final : public StatusProviderInterface, public ModelControlInterface {
  public:
   // Starts metrics, then gRPC, then marks the daemon SERVING. A port that
   // cannot be bound is UNAVAILABLE naming it.
@@ -48,6 +49,8 @@ class LegdApp final : public StatusProviderInterface {
   void Stop();
 
   v1::GetStatusResponse GetStatus() const override;
+  // Daemon.ReloadModel: the scan processor's swap, logged.
+  absl::StatusOr<v1::ReloadModelResponse> ReloadModel(const std::string& path) override;
 
   // One line for the heartbeat.
   std::string HeartbeatLine() const;

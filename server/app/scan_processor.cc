@@ -6,6 +6,16 @@
 #include "server/model_store/model_file.h"
 
 namespace legd {
+namespace {
+
+std::string ModelName(const v1::ClassifierConfig& cc) {
+  return cc.kind() == v1::CLASSIFIER_KIND_GEOMETRIC ? "rules"
+         : cc.model_path().empty()                  ? "built-in"
+                                                    : cc.model_path();
+}
+
+}  // namespace
+
 absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
     const v1::DaemonConfig& config, const std::string& dataset_path, metrics::Registry* m) {
   std::unique_ptr<ScanProcessor> p(new ScanProcessor());
@@ -21,11 +31,10 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   }
   p->protocol_ = *protocol;
   const auto& cc = config.perception().classifier();
+  p->classifier_config_ = cc;
   p->classifier_ = absl::AsciiStrToLower(
       absl::StripPrefix(v1::ClassifierKind_Name(cc.kind()), "CLASSIFIER_KIND_"));
-  p->model_ = cc.kind() == v1::CLASSIFIER_KIND_GEOMETRIC ? "rules"
-              : cc.model_path().empty()                  ? "built-in"
-                                                         : cc.model_path();
+  p->model_ = ModelName(cc);
   // Counts only: the daemon runs for days, and every event kept would grow
   // it by ~100 per second on a busy scene.
   p->mot_ = std::make_unique<evaluation::ClearMotAccumulator>(p->protocol_.conventions,
@@ -50,11 +59,49 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   p->mot_switches_ = counter("legd_mot_id_switches_total", "Identity switches");
   p->mot_distance_ = counter("legd_mot_match_distance_meters_total",
                              "Sum of correspondence distances, metres (MOTP = this / matches)");
+  auto* reloads = m->NewCounterFamily("legd_model_reloads_total", "Daemon.ReloadModel calls, by result");
+  p->reloads_ok_ = reloads->Add({{"result", "ok"}});
+  p->reloads_refused_ = reloads->Add({{"result", "refused"}});
   return p;
 }
 
+std::string ScanProcessor::model() const {
+  std::lock_guard<std::mutex> l(model_mu_);
+  return model_;
+}
+
+absl::Status ScanProcessor::ReloadModel(const std::string& path) {
+  v1::ClassifierConfig next = classifier_config_;
+  {
+    std::lock_guard<std::mutex> l(model_mu_);
+    if (next.kind() == v1::CLASSIFIER_KIND_GEOMETRIC) {
+      reloads_refused_->Increment();
+      return absl::FailedPreconditionError("the geometric classifier has no model to reload");
+    }
+    next.set_model_path(path.empty() ? (model_ == "built-in" ? "" : model_) : path);
+  }
+  // Read and checked off the scan thread: a slow disk delays no scan.
+  auto classifier = LoadLegClassifier(next);
+  if (!classifier.ok()) {
+    reloads_refused_->Increment();
+    return classifier.status();
+  }
+  {
+    std::lock_guard<std::mutex> l(pipeline_mu_);
+    pipeline_->set_classifier(std::move(*classifier));
+  }
+  std::lock_guard<std::mutex> l(model_mu_);
+  model_ = ModelName(next);
+  reloads_ok_->Increment();
+  return absl::OkStatus();
+}
+
 PipelineOutput ScanProcessor::Process(const ScanFrame& f, const std::optional<Rigid2>& pose, size_t index) {
-  PipelineOutput out = pipeline_->Process(f.scan, pose);
+  PipelineOutput out;
+  {
+    std::lock_guard<std::mutex> l(pipeline_mu_);
+    out = pipeline_->Process(f.scan, pose);
+  }
   segment_latency_->Observe(out.times.segment_s);
   classify_latency_->Observe(out.times.classify_s);
   track_latency_->Observe(out.times.track_s);

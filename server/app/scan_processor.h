@@ -41,8 +41,16 @@ class ScanProcessor {
   // Scans per second over the last 20 scans (by their acquisition times).
   double scan_rate_hz() const;
   // The classifier kind ("default", ...) and its model ("built-in" or the file).
-  const std::string& classifier() const { return classifier_; }
-  const std::string& model() const { return model_; }
+  std::string classifier() const { return classifier_; }
+  std::string model() const;
+  // Swaps the classifier's model between two scans (any thread): `path`
+  // (empty: the running model's own file again, or the built-in one) is
+  // read and checked for the running kind first; a file that does not load
+  // or holds another kind is refused with its reading's error code and
+  // reason, and the running model stays. FAILED_PRECONDITION for the
+  // geometric classifier, which has no model. Counted in
+  // legd_model_reloads_total{result}.
+  absl::Status ReloadModel(const std::string& path);
   uint64_t people() const { return people_.load(); }
   // Running MOTA since start, NaN before any ground truth (or when the
   // protocol ignores false positives).
@@ -54,8 +62,13 @@ class ScanProcessor {
   ScanProcessor() = default;
   void CountMot(const ScanFrame& f, size_t index, const PipelineOutput& out);
 
-  std::unique_ptr<PerceptionPipeline> pipeline_;
-  std::string classifier_, model_;
+  // Held while a scan runs, so a model swap falls between two scans.
+  std::mutex pipeline_mu_;
+  std::unique_ptr<PerceptionPipeline> pipeline_ ABSL_GUARDED_BY(pipeline_mu_);
+  v1::ClassifierConfig classifier_config_;  // as the daemon started; model_path follows reloads
+  std::string classifier_;
+  mutable std::mutex model_mu_;
+  std::string model_ ABSL_GUARDED_BY(model_mu_);
   mutable std::mutex rate_mu_;
   std::deque<absl::Time> recent_ ABSL_GUARDED_BY(rate_mu_);
   evaluation::BenchmarkProtocol protocol_;
@@ -77,6 +90,8 @@ class ScanProcessor {
   metrics::Counter* mot_fp_ = nullptr;
   metrics::Counter* mot_switches_ = nullptr;
   metrics::Counter* mot_distance_ = nullptr;
+  metrics::Counter* reloads_ok_ = nullptr;
+  metrics::Counter* reloads_refused_ = nullptr;
 };
 
 }  // namespace legd

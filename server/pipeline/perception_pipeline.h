@@ -38,6 +38,10 @@ class PerceptionPipeline {
                          const std::optional<Rigid2>& pose);
 
   const perception::LegClassifierInterface& classifier() const { return *classifier_; }
+  // Another classifier from the next scan on; the tracks stay.
+  void set_classifier(std::unique_ptr<perception::LegClassifierInterface> classifier) {
+    classifier_ = std::move(classifier);
+  }
 
  private:
   v1::PerceptionConfig perception_;

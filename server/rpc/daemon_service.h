@@ -2,6 +2,7 @@
 
 #include "legd/v1/daemon.grpc.pb.h"
 #include "server/rpc/call_guard.h"
+#include "server/rpc/model_control_interface.h"
 #include "server/rpc/status_provider_interface.h"
 
 namespace legd {
@@ -9,15 +10,18 @@ namespace legd {
 // legd.v1.Daemon over the callback API.
 class DaemonService final : public v1::Daemon::CallbackService {
  public:
-  DaemonService(const StatusProviderInterface* status, const rpc::CallEnv& env)
-      : status_(status), env_(env) {}
+  DaemonService(const StatusProviderInterface* status, ModelControlInterface* models, const rpc::CallEnv& env)
+      : status_(status), models_(models), env_(env) {}
 
   grpc::ServerUnaryReactor* GetStatus(grpc::CallbackServerContext* context,
                                       const v1::GetStatusRequest* request,
                                       v1::GetStatusResponse* response) override;
+  grpc::ServerUnaryReactor* ReloadModel(grpc::CallbackServerContext* context, const v1::ReloadModelRequest* request,
+                                        v1::ReloadModelResponse* response) override;
 
  private:
   const StatusProviderInterface* status_;
+  ModelControlInterface* models_;
   const rpc::CallEnv env_;
 };
 

@@ -26,6 +26,14 @@ grpc::ServerUnaryReactor* FollowingService::ReleaseTarget(grpc::CallbackServerCo
   return Reply(context, s);
 }
 
+grpc::ServerUnaryReactor* FollowingService::GetTargetLock(grpc::CallbackServerContext* context,
+                                                          const v1::GetTargetLockRequest* request,
+                                                          v1::TargetLock* response) {
+  const absl::Status s = Admit(env_, Access::kRead, context, CheckFrame(request->frame()));
+  if (s.ok()) *response = hub_->TargetLockFrame(control_->Snapshot(), request->frame());
+  return Reply(context, s);
+}
+
 grpc::ServerWriteReactor<grpc::ByteBuffer>* FollowingService::StreamTargetLock(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
   return StartStream<v1::StreamTargetLockRequest>(

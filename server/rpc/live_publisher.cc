@@ -61,10 +61,19 @@ void BuildClusters(const std::vector<perception::LegCandidate>& clusters, const 
   }
 }
 
-void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const TargetFrame& f,
+// Which of the people a tracks frame holds.
+struct TrackFilter {
+  bool confirmed_only = false;
+  double max_range_m = 0;  // 0: any range
+};
+
+void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const TargetFrame& f, const TrackFilter& only,
                  v1::TrackFrame* m) {
   const Rigid2 vel_rot{0, 0, f.fixed_to_frame_yaw};
   for (const auto& person : people) {
+    const bool occluded = person.state == tracking::PersonState::kOccluded;
+    const double range = std::hypot(person.sensor_x, person.sensor_y);
+    if ((only.confirmed_only && occluded) || (only.max_range_m > 0 && range > only.max_range_m)) continue;
     auto* t = m->add_tracks();
     t->set_id(person.id);
     double x, y, vx, vy;
@@ -75,10 +84,9 @@ void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const Targe
     t->set_vx_mps(vx);
     t->set_vy_mps(vy);
     t->set_confidence(person.confidence);
-    t->set_state(person.state == tracking::PersonState::kOccluded ? v1::TRACK_STATE_OCCLUDED
-                                                                 : v1::TRACK_STATE_CONFIRMED);
+    t->set_state(occluded ? v1::TRACK_STATE_OCCLUDED : v1::TRACK_STATE_CONFIRMED);
     t->set_legs(static_cast<uint32_t>(std::max(person.legs, 0)));
-    t->set_range_m(std::hypot(person.sensor_x, person.sensor_y));
+    t->set_range_m(range);
     t->set_bearing_rad(std::atan2(person.sensor_y, person.sensor_x));
   }
 }
@@ -120,6 +128,26 @@ int LivePublisher::ClusterVariant(v1::CoordinateFrame frame, bool legs_only) {
   return FrameTransform::Index(frame) + (legs_only ? 3 : 0);
 }
 
+int LivePublisher::TrackVariant(v1::CoordinateFrame frame, bool confirmed_only) {
+  return FrameTransform::Index(frame) + (confirmed_only ? 3 : 0);
+}
+
+absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(const v1::GetTracksRequest& request) const {
+  std::optional<LatestTracks> latest;
+  {
+    legd::MutexLock l(&latest_mu_);
+    latest = latest_tracks_;
+  }
+  if (!latest) return absl::UnavailableError("no scan has been processed yet");
+  v1::TrackFrame m;
+  const TargetFrame f = transform_.For(request.frame(), latest->pose);
+  SetHeader(latest->acquisition_time, latest->scan_sequence, f.frame_id, &m);
+  BuildTracks(latest->people, f, {request.confirmed_only(), request.max_range_m()}, &m);
+  m.set_sensor(latest->sensor);
+  *m.mutable_publish_time() = ToProto(clock_->Now());
+  return m;
+}
+
 void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
                            const std::optional<Rigid2>& pose, const PipelineOutput& out,
                            absl::Time completed, const ScanOrigin* origin) {
@@ -147,12 +175,16 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
       start);
   tracks_.Publish(
       [&](int variant, v1::TrackFrame* m) {
-        const TargetFrame f = transform_.For(FrameTransform::FromIndex(variant), pose);
+        const TargetFrame f = transform_.For(FrameTransform::FromIndex(variant % 3), pose);
         SetHeader(scan.acquisition_time, scan_sequence, f.frame_id, m);
-        BuildTracks(out.people, f, m);
+        BuildTracks(out.people, f, {/*confirmed_only=*/variant >= 3}, m);
         m->set_sensor(sensor);
       },
       start);
+  {
+    legd::MutexLock l(&latest_mu_);
+    latest_tracks_ = LatestTracks{out.people, pose, scan.acquisition_time, scan_sequence, sensor};
+  }
   const absl::Time end = clock_->Now();
   publish_latency_->Observe(absl::ToDoubleSeconds(end - start));
   end_to_end_latency_->Observe(std::max(0.0, absl::ToDoubleSeconds(end - completed)));

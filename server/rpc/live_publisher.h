@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "base/mutex.h"
 #include "legd/v1/config.pb.h"
 #include "legd/v1/following.pb.h"
 #include "legd/v1/following_service.pb.h"
@@ -70,6 +72,13 @@ class LivePublisher final : public following::FollowingListener {
 
   // Variants of the clusters topic: frame index + 3 * legs_only.
   static int ClusterVariant(v1::CoordinateFrame frame, bool legs_only);
+  // Variants of the tracks topic: frame index + 3 * confirmed_only.
+  static int TrackVariant(v1::CoordinateFrame frame, bool confirmed_only);
+
+  // For Perception.GetTracks: the people after the latest scan as a frame
+  // (no sequence, publish time now), filtered as asked; UNAVAILABLE before
+  // the first scan.
+  absl::StatusOr<v1::TrackFrame> TracksFrame(const v1::GetTracksRequest& request) const;
 
  private:
   const FrameTransform transform_;
@@ -83,6 +92,16 @@ class LivePublisher final : public following::FollowingListener {
   Topic<v1::VelocitySetpoint> setpoints_;
   metrics::Histogram* publish_latency_;
   metrics::Histogram* end_to_end_latency_;
+  // The latest scan's people, for GetTracks (a few dozen values a scan).
+  struct LatestTracks {
+    std::vector<tracking::TrackedPerson> people;
+    std::optional<Rigid2> pose;
+    absl::Time acquisition_time;
+    uint64_t scan_sequence = 0;
+    std::string sensor;
+  };
+  mutable legd::Mutex latest_mu_;
+  std::optional<LatestTracks> latest_tracks_ ABSL_GUARDED_BY(latest_mu_);
   // Last: it flushes the topics above.
   HeldFrameFlusher flusher_;
 };

@@ -23,7 +23,21 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamTracks(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
   return StartStream<v1::StreamTracksRequest>(
       env_, context, request, &hub_->tracks(),
-      [](const v1::StreamTracksRequest& r) { return FramedChoice(r, FrameTransform::Index(r.frame())); });
+      [](const v1::StreamTracksRequest& r) {
+        return FramedChoice(r, LivePublisher::TrackVariant(r.frame(), r.confirmed_only()));
+      });
+}
+
+grpc::ServerUnaryReactor* PerceptionService::GetTracks(grpc::CallbackServerContext* context,
+                                                       const v1::GetTracksRequest* request,
+                                                       v1::TrackFrame* response) {
+  absl::Status s = Admit(env_, Access::kRead, context, CheckGetTracks(*request));
+  if (s.ok()) {
+    auto frame = hub_->TracksFrame(*request);
+    s = frame.status();
+    if (frame.ok()) *response = std::move(*frame);
+  }
+  return Reply(context, s);
 }
 
 namespace {

@@ -32,6 +32,8 @@ class PerceptionService final : public PerceptionBase {
                                                                 const grpc::ByteBuffer* request) override;
   grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamTracks(grpc::CallbackServerContext* context,
                                                            const grpc::ByteBuffer* request) override;
+  grpc::ServerUnaryReactor* GetTracks(grpc::CallbackServerContext* context, const v1::GetTracksRequest* request,
+                                      v1::TrackFrame* response) override;
   grpc::ServerReadReactor<v1::PublishScansRequest>* PublishScans(grpc::CallbackServerContext* context,
                                                                  v1::PublishScansResponse* response) override;
 

@@ -45,6 +45,28 @@ absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request) {
   return absl::OkStatus();
 }
 
+absl::Status CheckModelPath(const std::string& path) {
+  if (path.size() > kMaxPathBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("model_path must be at most ", kMaxPathBytes, " bytes, got ", path.size()));
+  }
+  for (char ch : path) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      return absl::InvalidArgumentError("model_path holds a control character");
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckGetTracks(const v1::GetTracksRequest& request) {
+  if (absl::Status s = CheckFrame(request.frame()); !s.ok()) return s;
+  if (!(request.max_range_m() >= 0 && request.max_range_m() <= kMaxTrackRangeM)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_range_m must be in [0, ", kMaxTrackRangeM, "], got ", request.max_range_m()));
+  }
+  return absl::OkStatus();
+}
+
 std::string LogSafeReason(const std::string& text) {
   std::string out = text.substr(0, kMaxReasonBytes);
   for (char& ch : out) {

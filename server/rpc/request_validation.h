@@ -4,6 +4,7 @@
 
 #include "absl/status/status.h"
 #include "legd/v1/following_service.pb.h"
+#include "legd/v1/perception_service.pb.h"
 #include "legd/v1/streams.pb.h"
 
 namespace legd::rpc {
@@ -23,6 +24,15 @@ absl::Status CheckLockTarget(const v1::LockTargetRequest& request);
 
 inline constexpr size_t kMaxReasonBytes = 256;
 absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request);
+
+// ReloadModelRequest.model_path: at most kMaxPathBytes, no control
+// characters (NUL among them).
+inline constexpr size_t kMaxPathBytes = 4096;
+absl::Status CheckModelPath(const std::string& path);
+
+// frame a CoordinateFrame, max_range_m in [0, kMaxTrackRangeM].
+inline constexpr double kMaxTrackRangeM = 1000;
+absl::Status CheckGetTracks(const v1::GetTracksRequest& request);
 
 // A client's free text fit for one log line: at most kMaxReasonBytes,
 // control characters replaced (no forged log lines).

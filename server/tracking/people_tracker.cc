@@ -552,6 +552,7 @@ std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const Rigid2& 
     TrackedPerson t;
     t.id = p->id;
     t.state = p->occluded ? PersonState::kOccluded : PersonState::kConfirmed;
+    t.updated = p->last_update == time;
     t.x = p->kf.x();
     t.y = p->kf.y();
     t.vx = p->kf.vx();

@@ -32,6 +32,7 @@ struct TrackedPerson {
   double sensor_x = 0, sensor_y = 0;  // in this scan's sensor frame
   double confidence = 0;  // [0, 1]
   int legs = 0;           // leg tracks feeding it now (0-2)
+  bool updated = false;   // its legs were seen in this scan (not coasting)
 };
 
 // The multi-person tracker (docs/tracking.md): every cluster feeds a

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "legd/v1/following_service.pb.h"
 #include "legd/v1/perception_service.pb.h"
@@ -25,6 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)legd::rpc::CheckMaxRate(target.max_rate_hz());
     (void)legd::rpc::CheckFrame(target.frame());
   }
+  legd::v1::GetTracksRequest tracks;
+  if (tracks.ParseFromArray(data, n)) (void)legd::rpc::CheckGetTracks(tracks);
+  (void)legd::rpc::CheckModelPath(std::string(reinterpret_cast<const char*>(data), size));
   legd::v1::PublishScansRequest scan;
   if (scan.ParseFromArray(data, n)) {
     // A scan that passes the checks must be one the pipeline can take.

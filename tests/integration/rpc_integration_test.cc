@@ -19,6 +19,7 @@
 #include "grpcpp/create_channel.h"
 #include "gtest/gtest.h"
 #include "base/mutex.h"
+#include "server/model_store/model_file.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/subprocess.h"
 
@@ -155,6 +156,32 @@ TEST_F(RpcIntegrationTest, EveryRpcWorksAgainstTheSimulatedRobot) {
     EXPECT_NE(streamed.state(), v1::LOCK_STATE_LOCKED);
   }
   EXPECT_EQ(streamed.displacement_gate_m(), 0.5);
+  // The same as snapshots.
+  auto now = c->GetTargetLock(v1::FRAME_ODOM);
+  ASSERT_TRUE(now.ok()) << now.status();
+  EXPECT_EQ(now->frame_id(), "odom");
+  EXPECT_EQ(now->track_id(), locked->track_id());
+  v1::GetTracksRequest tr;
+  tr.set_frame(v1::FRAME_BASE);
+  tr.set_confirmed_only(true);
+  auto tracks = c->GetTracks(tr);
+  ASSERT_TRUE(tracks.ok()) << tracks.status();
+  EXPECT_EQ(tracks->frame_id(), "base_link");
+  EXPECT_GT(tracks->scan_sequence(), 0u);
+  for (const auto& t : tracks->tracks()) EXPECT_EQ(t.state(), v1::TRACK_STATE_CONFIRMED);
+  tr.set_max_range_m(1.5);
+  tracks = c->GetTracks(tr);
+  ASSERT_TRUE(tracks.ok()) << tracks.status();
+  for (const auto& t : tracks->tracks()) EXPECT_LE(t.range_m(), 1.5);
+  tr.set_max_range_m(-1);
+  EXPECT_EQ(c->GetTracks(tr).status().code(), absl::StatusCode::kInvalidArgument);
+  v1::StreamTracksRequest confirmed;
+  confirmed.set_confirmed_only(true);
+  int track_frames = 0;
+  ASSERT_TRUE(c->WatchTracks(confirmed, [&](const v1::TrackFrame& f) {
+    for (const auto& t : f.tracks()) EXPECT_EQ(t.state(), v1::TRACK_STATE_CONFIRMED);
+    return ++track_frames < 10;
+  }, absl::Seconds(10)).ok());
 
   // Following on: the wheels get non-zero setpoints; off: zero, DISABLED.
   ASSERT_TRUE(*c->SetFollowing(true));
@@ -234,10 +261,61 @@ TEST_F(RpcIntegrationTest, LegctlDrivesEveryCommandWithScriptFriendlyExitCodes) 
   const auto rel = legctl({"release"});
   EXPECT_EQ(rel.exit_code, 0) << rel.err;
   EXPECT_THAT(rel.out, HasSubstr("UNLOCKED"));
+  const auto snapshot = legctl({"--json", "tracks", "--confirmed_only", "--frame=base"});
+  EXPECT_EQ(snapshot.exit_code, 0) << snapshot.err;
+  EXPECT_THAT(snapshot.out, HasSubstr("\"frame_id\":\"base_link\""));
+  const auto target = legctl({"target"});
+  EXPECT_EQ(target.exit_code, 0) << target.err;
+  EXPECT_THAT(target.out, HasSubstr("UNLOCKED"));
+  EXPECT_EQ(legctl({"tracks", "--max_range_m=-2"}).exit_code, 1);
+  EXPECT_EQ(legctl({"model", "swap"}).exit_code, 2);
+  EXPECT_EQ(legctl({"model", "reload", dir_ + "/none.legmodel"}).exit_code, 1);
   const auto st = legctl({"status"});
   EXPECT_EQ(st.exit_code, 0);
   EXPECT_THAT(st.out, HasSubstr("StreamTracks"));
   EXPECT_THAT(st.out, HasSubstr("pipeline"));
+}
+
+// Legs classified in the next `frames` cluster frames.
+int LegsInNextFrames(LegdClient& c, int frames) {
+  int legs = 0, seen = 0;
+  v1::StreamLegClustersRequest r;
+  r.set_legs_only(true);
+  (void)c.WatchLegClusters(r, [&](const v1::LegClusterFrame& f) {
+    legs += f.clusters_size();
+    return ++seen < frames;
+  }, absl::Seconds(15));
+  return legs;
+}
+
+// A model swapped while legd runs: GetStatus names it, the clusters show
+// it, and what does not load is refused with the running model kept.
+TEST_F(RpcIntegrationTest, ReloadModelSwapsTheRunningModel) {
+  Start();
+  auto c = Client();
+  ASSERT_GT(LegsInNextFrames(*c, 20), 0);
+  auto blind = BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
+  ASSERT_TRUE(blind.ok());
+  blind->set_r_squared(-1e6);  // takes nothing for a leg
+  const std::string path = dir_ + "/site.legmodel";
+  ASSERT_TRUE(WriteLegModelFile(path, *blind).ok());
+  auto r = c->ReloadModel(path);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->classifier(), "default");
+  EXPECT_EQ(r->model(), path);
+  EXPECT_EQ(c->GetStatus()->pipeline().model(), path);
+  EXPECT_EQ(LegsInNextFrames(*c, 20), 0);
+
+  EXPECT_EQ(c->ReloadModel(dir_ + "/none.legmodel").status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(c->GetStatus()->pipeline().model(), path);
+  // legctl: the same file again, now holding the shipped model.
+  ASSERT_TRUE(WriteLegModelFile(path, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
+  const auto reload = RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json",
+                                  "model", "reload"},
+                                 dir_);
+  EXPECT_EQ(reload.exit_code, 0) << reload.err;
+  EXPECT_EQ(reload.out, absl::StrCat("{\"classifier\":\"default\",\"model\":\"", path, "\"}\n"));
+  EXPECT_GT(LegsInNextFrames(*c, 20), 0);
 }
 
 TEST_F(RpcIntegrationTest, ThirtyTwoSubscribersOnEveryStreamAreAllServed) {

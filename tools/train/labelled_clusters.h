@@ -14,7 +14,8 @@ namespace legd::train {
 struct LabelledCluster {
   perception::ClusterFeatures features;
   // The points, and the beam spacing of the scan they came from: what
-  // augmentation re-samples as another laser would see the object.
+  // augmentation re-samples as another laser would see the object. Empty
+  // for self-labelled clusters (self_labeller.h), which are not re-sampled.
   perception::PointCluster cluster;
   double angle_increment_rad = 0;
   bool is_leg = false;

@@ -73,6 +73,12 @@ ABSL_FLAG(std::string, adapt_output, "adapted.legmodel", "--adapt: where the ada
 ABSL_FLAG(double, adapt_share, 1.0,
           "--adapt: use the first share (0-1] of each recording's scans (e.g. 0.5: the first half, to score on "
           "the second)");
+ABSL_FLAG(int, adapt_max_legs, 8000,
+          "--adapt: at most this many of the recordings' legs join the training set (a seeded draw; memory grows "
+          "with the square of the legs, about 1.1 GB at 8000 with the shipped 1852, and fewer legs measured worse)");
+ABSL_FLAG(int, adapt_max_clutter, 40000,
+          "--adapt: at most this many of the recordings' clutter clusters join the pool the training draws its "
+          "2000 outliers from");
 ABSL_FLAG(double, adapt_holdout, 0.3,
           "--adapt: the last share [0, 1) of the scans used is held out of training and scores the models");
 
@@ -146,7 +152,7 @@ void PlaceScans(const std::string& source, std::vector<legd::ScanFrame>* frames,
   for (const auto& f : *frames) poses.push_back(odometry.Add(f.scan));
   constexpr double kMaxFailedShare = 0.05;
   const bool placed = odometry.failed_matches() <= kMaxFailedShare * odometry.scans();
-  std::cout << absl::StrFormat("adapt: %s has no odometry: %d of %d scans failed to match the one before%s\n", source,
+  std::cout << absl::StrFormat("adapt: %s has no odometry: %d of %d scans failed to match their keyframe%s\n", source,
                                odometry.failed_matches(), odometry.scans(),
                                placed ? "; the laser's motion is estimated from its scans"
                                       : absl::StrFormat(" (over %.0f %%: too few returns to place them); labelling "
@@ -201,8 +207,12 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
     Append(&labels.held_out_positives, &got->held_out_positives);
     Append(&labels.held_out_negatives, &got->held_out_negatives);
   }
-  std::cout << "adapt: retraining on the shipped set plus " << labels.positives.size() << " legs and "
-            << labels.negatives.size() << " clutter clusters, then leave-one-bag-out twice\n"
+  const size_t legs = labels.positives.size(), clutter = labels.negatives.size();
+  legd::train::ThinLabels(&labels, static_cast<size_t>(absl::GetFlag(FLAGS_adapt_max_legs)),
+                          static_cast<size_t>(absl::GetFlag(FLAGS_adapt_max_clutter)), absl::GetFlag(FLAGS_seed));
+  std::cout << absl::StrFormat("adapt: retraining on the shipped set plus %d of %d legs and %d of %d clutter clusters, "
+                               "then leave-one-bag-out twice\n",
+                               labels.positives.size(), legs, labels.negatives.size(), clutter)
             << std::flush;
   auto r = legd::train::AdaptModel(*base, positives, negatives, labels);
   if (!r.ok()) return Fail(r.status());
@@ -232,8 +242,10 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
   std::cout << "\n" << table;
   const std::string out = absl::GetFlag(FLAGS_adapt_output);
   if (auto w = legd::WriteLegModelFile(out, r->model); !w.ok()) return Fail(w);
-  std::cout << absl::StrFormat("wrote %s (%d support vectors); run it with legd --model_path=%s\n", out,
-                               r->model.support_vectors_size(), out);
+  std::cout << absl::StrFormat("wrote %s (%d support vectors, %d in the base model%s); run it with legd "
+                               "--model_path=%s\n",
+                               out, r->model.support_vectors_size(), base->support_vectors_size(),
+                               s->smo_converged() ? "" : "; the solver did NOT converge", out);
   if (const std::string rf = absl::GetFlag(FLAGS_report_file); !rf.empty()) std::ofstream(rf) << table;
   return 0;
 }
@@ -263,8 +275,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double share = absl::GetFlag(FLAGS_adapt_share), holdout = absl::GetFlag(FLAGS_adapt_holdout);
-  if (!(share > 0 && share <= 1) || !(holdout >= 0 && holdout < 1)) {
-    std::cerr << "legd-train: --adapt_share must be in (0, 1] and --adapt_holdout in [0, 1)\n";
+  if (!(share > 0 && share <= 1) || !(holdout >= 0 && holdout < 1) || absl::GetFlag(FLAGS_adapt_max_legs) < 1 ||
+      absl::GetFlag(FLAGS_adapt_max_clutter) < 1) {
+    std::cerr << "legd-train: --adapt_share must be in (0, 1], --adapt_holdout in [0, 1), --adapt_max_legs and "
+                 "--adapt_max_clutter at least 1\n";
     return 2;
   }
   const uint64_t seed = absl::GetFlag(FLAGS_seed);

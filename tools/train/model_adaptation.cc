@@ -1,5 +1,9 @@
 #include "tools/train/model_adaptation.h"
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+
 #include "absl/strings/str_cat.h"
 #include "server/perception/svdd/svdd_classifier.h"
 
@@ -22,7 +26,26 @@ absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> Classifier(c
   return std::unique_ptr<perception::LegClassifierInterface>(std::move(*c));
 }
 
+void KeepAtMost(std::vector<LabelledCluster>* v, size_t n, std::mt19937_64* rng) {
+  if (v->size() <= n) return;
+  std::vector<size_t> idx(v->size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::shuffle(idx.begin(), idx.end(), *rng);
+  idx.resize(n);
+  std::sort(idx.begin(), idx.end());
+  std::vector<LabelledCluster> kept;
+  kept.reserve(n);
+  for (size_t i : idx) kept.push_back(std::move((*v)[i]));
+  *v = std::move(kept);
+}
+
 }  // namespace
+
+void ThinLabels(SelfLabels* labels, size_t max_positives, size_t max_negatives, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  KeepAtMost(&labels->positives, max_positives, &rng);
+  KeepAtMost(&labels->negatives, max_negatives, &rng);
+}
 
 absl::StatusOr<SvddTrainOptions> TrainOptionsOf(const v1::LegModel& model) {
   const auto& s = model.summary();

@@ -16,6 +16,13 @@ namespace legd::train {
 // outliers' bound ratio): a retrained model differs from it only by data.
 absl::StatusOr<SvddTrainOptions> TrainOptionsOf(const v1::LegModel& model);
 
+// Keeps at most `max_positives` of the recordings' training legs and
+// `max_negatives` of their clutter clusters, a seeded draw in recording
+// order (the held-out sets stay whole): a minute of 20 Hz scans gives
+// thousands of near-copies, and training costs grow with the square of
+// the legs.
+void ThinLabels(SelfLabels* labels, size_t max_positives, size_t max_negatives, uint64_t seed);
+
 struct AdaptationResult {
   v1::LegModel model;  // the adapted model
   // The base and the adapted model on the recordings' held-out scans

@@ -1,5 +1,6 @@
 #include "tools/train/recording_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -72,13 +73,15 @@ void RecordingMap::Add(const LaserScan& scan, const Rigid2& pose) {
   returns.reserve(scan.ranges_m.size());
   // The hits first, so that a cell holding a return is never also passed.
   std::vector<std::pair<double, double>> free_ends;
+  // No echo is free only as far as the laser could have seen.
+  const double reach = std::min(max_ray_m_, scan.range_max_m > 0 ? scan.range_max_m : max_ray_m_);
   ForEachBeamDirection(scan, [&](size_t i, double c, double s) {
     const float r = scan.ranges_m[i];
     double x = 0, y = 0;
     // No echo (+inf, REP 117) and returns beyond the reach are free space
     // as far as the reach; NaN (a lost point) is nothing.
     if ((r == std::numeric_limits<float>::infinity() || (scan.IsValidRange(r) && r > max_ray_m_))) {
-      pose.Apply(max_ray_m_ * c, max_ray_m_ * s, &x, &y);
+      pose.Apply(reach * c, reach * s, &x, &y);
       free_ends.emplace_back(x, y);
       return;
     }

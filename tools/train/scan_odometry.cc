@@ -114,7 +114,10 @@ Rigid2 ScanOdometry::Add(const LaserScan& scan) {
   const auto points = Points(scan);
   ++scans_;
   if (!key_) {
-    // The first scan (or every scan until one has enough structure) is the origin.
+    // The first scan (or every scan until one has enough structure) is the
+    // origin; after the first, a scan with nothing to match is a failed
+    // match, so a recording never placed does not pass for a placed one.
+    failed_ += scans_ > 1;
     TakeKeyframe(points, last_);
     before_last_ = last_;
     return last_;

@@ -38,6 +38,8 @@ class ScanOdometry {
   Rigid2 Add(const LaserScan& scan);
 
   int scans() const { return scans_; }
+  // Scans after the first that could not be matched (too few points paired,
+  // or no keyframe yet to match against): their pose is the guess.
   int failed_matches() const { return failed_; }
 
  private:

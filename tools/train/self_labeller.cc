@@ -18,7 +18,7 @@ Rigid2 PoseOf(const ScanFrame& f) { return f.sensor_pose.value_or(Rigid2{}); }
 // The reported people of one scan, in the fixed frame and the sensor's.
 struct SeenPerson {
   uint64_t id = 0;
-  bool seen = false;  // confirmed, not coasting behind an occluder
+  bool seen = false;  // its legs seen in this scan: not coasting, not behind an occluder
   double x = 0, y = 0, sensor_x = 0, sensor_y = 0;
 };
 
@@ -54,7 +54,8 @@ class Labeller {
       if (o_.fixed_frame) map_.Add(f.scan, PoseOf(f));
       const double t = absl::ToDoubleSeconds(f.scan.acquisition_time - frames_.front().scan.acquisition_time);
       for (const auto& p : out.people) {
-        people_[k].push_back({p.id, p.state == tracking::PersonState::kConfirmed, p.x, p.y, p.sensor_x, p.sensor_y});
+        people_[k].push_back({p.id, p.state == tracking::PersonState::kConfirmed && p.updated, p.x, p.y, p.sensor_x,
+                              p.sensor_y});
         auto [it, fresh] = walks_.try_emplace(p.id);
         Walk& w = it->second;
         if (fresh) {
@@ -125,15 +126,16 @@ class Labeller {
         c.is_leg = label[i] == 1;
         c.group = o_.group;
         c.range_m = std::hypot(clusters[i].mean_x, clusters[i].mean_y);
-        c.cluster = clusters[i];
+        // Not the points: --adapt reads only the features, and a long
+        // recording's walls would hold hundreds of points each, every scan.
         c.angle_increment_rad = scan.angle_increment_rad;
+        const double mx = clusters[i].mean_x, my = clusters[i].mean_y;
         if (c.is_leg) {
           ++st.positives;
-          st.positives_near_truth += f.annotated && NearTruth(f, c.cluster.mean_x, c.cluster.mean_y, o_.leg_radius_m);
+          st.positives_near_truth += f.annotated && NearTruth(f, mx, my, o_.leg_radius_m);
         } else {
           ++st.negatives;
-          st.negatives_near_truth +=
-              f.annotated && NearTruth(f, c.cluster.mean_x, c.cluster.mean_y, o_.person_clearance_m);
+          st.negatives_near_truth += f.annotated && NearTruth(f, mx, my, o_.person_clearance_m);
         }
         auto& to = c.is_leg ? (held ? out->held_out_positives : out->positives)
                             : (held ? out->held_out_negatives : out->negatives);

@@ -1,6 +1,8 @@
 #include "server/app/scan_processor.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "gtest/gtest.h"
@@ -9,6 +11,8 @@
 #include "server/metrics/prometheus/prometheus_registry.h"
 #include "sim/sim_uri.h"
 #include "tests/testing/metrics_text.h"
+#include "server/model_store/model_file.h"
+#include "tests/testing/subprocess.h"
 #include "tools/eval/sim_dataset.h"
 
 namespace legd {
@@ -69,6 +73,77 @@ TEST(ScanProcessorTest, CountsNothingWithoutGroundTruth) {
   }
   EXPECT_TRUE(std::isnan(r.mota));
   EXPECT_EQ(r.metrics.at("legd_scans_total"), static_cast<double>(r.scans)) << "every scan still processed";
+}
+
+// Classified legs in two seconds of the messy room from `first`.
+int LegsIn(ScanProcessor* p, const drivers::AnnotatedDataset& ds, size_t first) {
+  int legs = 0;
+  for (size_t k = first; k < first + 40 && k < ds.frames.size(); ++k) {
+    for (const auto& c : p->Process(ds.frames[k], k).clusters) legs += c.score.is_leg;
+  }
+  return legs;
+}
+
+// Daemon.ReloadModel's work: the model swapped between scans, the tracks
+// kept; what does not load refused with its reading's code and the running
+// model kept.
+TEST(ScanProcessorTest, ReloadModelSwapsBetweenScansAndRefusesWhatDoesNotLoad) {
+  auto uri = sim::LoadSimUri("sim://messy_indoor?seed=3&duration_seconds=8");
+  ASSERT_TRUE(uri.ok()) << uri.status();
+  const drivers::AnnotatedDataset ds = eval::SimulateDataset(*uri);
+  v1::DaemonConfig config;
+  MaterializeDefaults(&config);
+  metrics::PrometheusRegistry registry;
+  auto p = ScanProcessor::Create(config, "", &registry);
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_EQ((*p)->model(), "built-in");
+  ASSERT_GT(LegsIn(p->get(), ds, 0), 20);
+
+  // A default model that takes nothing for a leg (its sphere shrunk away).
+  const std::string dir = testing::MakeTempDir();
+  auto blind = BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
+  ASSERT_TRUE(blind.ok());
+  blind->set_r_squared(-1e6);
+  ASSERT_TRUE(WriteLegModelFile(dir + "/site.legmodel", *blind).ok());
+  ASSERT_TRUE((*p)->ReloadModel(dir + "/site.legmodel").ok());
+  EXPECT_EQ((*p)->model(), dir + "/site.legmodel");
+  EXPECT_EQ(LegsIn(p->get(), ds, 40), 0);
+
+  // Refused: the running model stays.
+  EXPECT_EQ((*p)->ReloadModel(dir + "/none.legmodel").code(), absl::StatusCode::kNotFound);
+  std::ofstream(dir + "/junk.legmodel") << "not a model";
+  EXPECT_FALSE((*p)->ReloadModel(dir + "/junk.legmodel").ok());
+  auto dwsvdd = BuiltInLegModel(v1::CLASSIFIER_KIND_DWSVDD);
+  ASSERT_TRUE(dwsvdd.ok());
+  ASSERT_TRUE(WriteLegModelFile(dir + "/dwsvdd.legmodel", *dwsvdd).ok());
+  const absl::Status other_kind = (*p)->ReloadModel(dir + "/dwsvdd.legmodel");
+  EXPECT_EQ(other_kind.code(), absl::StatusCode::kInvalidArgument) << other_kind;
+  EXPECT_EQ((*p)->model(), dir + "/site.legmodel");
+  EXPECT_EQ(LegsIn(p->get(), ds, 80), 0);
+
+  // An empty path reads the running model's file again.
+  auto good = BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
+  ASSERT_TRUE(WriteLegModelFile(dir + "/site.legmodel", *good).ok());
+  ASSERT_TRUE((*p)->ReloadModel("").ok());
+  EXPECT_GT(LegsIn(p->get(), ds, 120), 20);
+
+  std::ostringstream text;
+  prometheus::TextSerializer().Serialize(text, registry.collectable()->Collect());
+  const auto m = testing::ParseMetrics(text.str());
+  EXPECT_EQ(m.at("legd_model_reloads_total{result=\"ok\"}"), 2);
+  EXPECT_EQ(m.at("legd_model_reloads_total{result=\"refused\"}"), 3);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ScanProcessorTest, TheGeometricClassifierHasNoModelToReload) {
+  v1::DaemonConfig config;
+  config.mutable_perception()->mutable_classifier()->set_kind(v1::CLASSIFIER_KIND_GEOMETRIC);
+  MaterializeDefaults(&config);
+  metrics::PrometheusRegistry registry;
+  auto p = ScanProcessor::Create(config, "", &registry);
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_EQ((*p)->ReloadModel("/models/default.legmodel").code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ((*p)->model(), "rules");
 }
 
 }  // namespace

@@ -25,6 +25,21 @@ class FakeStatus final : public StatusProviderInterface {
   }
 };
 
+// Answers ReloadModel with `result`, keeping the path it was given.
+class FakeModels final : public ModelControlInterface {
+ public:
+  absl::StatusOr<v1::ReloadModelResponse> ReloadModel(const std::string& path) override {
+    asked = path;
+    if (!refuse.ok()) return refuse;
+    v1::ReloadModelResponse r;
+    r.set_classifier("default");
+    r.set_model(path.empty() ? "built-in" : path);
+    return r;
+  }
+  std::string asked = "(none)";
+  absl::Status refuse;
+};
+
 v1::ServerConfig LoopbackConfig(const std::string& address = "127.0.0.1:0") {
   v1::DaemonConfig c;
   c.mutable_server()->set_grpc_address(address);
@@ -40,10 +55,11 @@ class GrpcServerTest : public ::testing::Test {
     server_ = std::move(*s);
   }
   FakeStatus status_;
+  FakeModels models_;
   rpc::AuthPolicy auth_;
   rpc::StreamLimiter limiter_{8};
   RealClock clock_;
-  DaemonService service_{&status_, rpc::CallEnv{&auth_, &limiter_, &clock_}};
+  DaemonService service_{&status_, &models_, rpc::CallEnv{&auth_, &limiter_, &clock_}};
   std::unique_ptr<GrpcServer> server_;
 };
 
@@ -56,6 +72,24 @@ TEST_F(GrpcServerTest, BindsAFreePortAndServesGetStatusThroughTheHandler) {
   EXPECT_EQ(st->uptime_seconds(), 42);
   ASSERT_EQ(st->components_size(), 1);
   EXPECT_EQ(st->components(0).state(), v1::COMPONENT_STATE_DEGRADED);
+}
+
+// The handler checks the request, hands the path on and returns what the
+// daemon did, or its refusal with the code unchanged.
+TEST_F(GrpcServerTest, ReloadModelHandsThePathOnAndKeepsARefusalsCode) {
+  client::LegdClient client(server_->listen_address(), absl::Seconds(5));
+  auto r = client.ReloadModel("/models/site.legmodel");
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(models_.asked, "/models/site.legmodel");
+  EXPECT_EQ(r->model(), "/models/site.legmodel");
+  models_.refuse = absl::DataLossError("site.legmodel: truncated");
+  auto refused = client.ReloadModel("/models/site.legmodel");
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_THAT(refused.status().message(), HasSubstr("truncated"));
+  models_.asked = "(none)";
+  auto bad = client.ReloadModel(std::string("a\nb"));
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(models_.asked, "(none)") << "a refused request reaches nothing";
 }
 
 TEST_F(GrpcServerTest, HealthFollowsSetServingOverallAndPerService) {
@@ -79,7 +113,8 @@ TEST(GrpcServerHealthTest, AServiceHeldDownIsNotServingAlone) {
   rpc::AuthPolicy auth;
   rpc::StreamLimiter limiter{8};
   RealClock clock;
-  DaemonService daemon{&status, rpc::CallEnv{&auth, &limiter, &clock}};
+  FakeModels models;
+  DaemonService daemon{&status, &models, rpc::CallEnv{&auth, &limiter, &clock}};
   grpc::Service other;  // no methods: health checks go by the name it is given
   auto s = GrpcServer::Start(LoopbackConfig(), {{"legd.v1.Daemon", &daemon}, {"legd.v1.Perception", &other}});
   ASSERT_TRUE(s.ok()) << s.status();
@@ -98,7 +133,7 @@ TEST(GrpcServerHealthTest, AServiceHeldDownIsNotServingAlone) {
 
 TEST_F(GrpcServerTest, SecondServerOnTheSamePortIsRefused) {
   FakeStatus other_status;
-  DaemonService other(&other_status, rpc::CallEnv{&auth_, &limiter_, &clock_});
+  DaemonService other(&other_status, &models_, rpc::CallEnv{&auth_, &limiter_, &clock_});
   auto s = GrpcServer::Start(LoopbackConfig(server_->listen_address()),
                              {{"legd.v1.Daemon", &other}});
   ASSERT_FALSE(s.ok());

@@ -84,6 +84,28 @@ TEST(ModelAdaptationTest, LearnsTheNewLasersLegsAndMeasuresWhatItCosts) {
   EXPECT_EQ(r->model.summary().num_positives(), pos.size() + rec.positives.size());
 }
 
+TEST(ModelAdaptationTest, ThinningKeepsASeededDrawInOrderAndTheHeldOutWhole) {
+  std::mt19937 rng(4);
+  SelfLabels rec;
+  rec.positives = Clusters(&rng, 50, 0.3, 0.2, true, 1000);
+  for (size_t i = 0; i < rec.positives.size(); ++i) rec.positives[i].range_m = static_cast<double>(i);
+  rec.negatives = Clusters(&rng, 10, 0.5, 0.3, false, 1000);
+  rec.held_out_positives = Clusters(&rng, 30, 0.3, 0.2, true, 1000);
+  SelfLabels again = rec;
+  ThinLabels(&rec, 20, 100, 7);
+  ThinLabels(&again, 20, 100, 7);
+  ASSERT_EQ(rec.positives.size(), 20u);
+  EXPECT_EQ(rec.negatives.size(), 10u) << "fewer than the cap: all kept";
+  EXPECT_EQ(rec.held_out_positives.size(), 30u);
+  for (size_t i = 0; i < 20; ++i) {
+    EXPECT_EQ(rec.positives[i].range_m, again.positives[i].range_m) << "seeded";
+    if (i > 0) {
+      EXPECT_LT(rec.positives[i - 1].range_m, rec.positives[i].range_m) << "in recording order";
+    }
+  }
+  EXPECT_GT(rec.positives.back().range_m - rec.positives.front().range_m, 30) << "drawn from the whole recording";
+}
+
 TEST(ModelAdaptationTest, RefusesRecordingsWithoutBothLabels) {
   std::mt19937 rng(3);
   const auto pos = Clusters(&rng, 40, 0.2, 0.12, true, 0), neg = Clusters(&rng, 40, 0.5, 0.3, false, 10);

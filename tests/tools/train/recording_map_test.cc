@@ -57,7 +57,17 @@ TEST(RecordingMapTest, ThePoseTakesTheScanIntoTheFixedFrame) {
   map.Add(Ring(720, 2.02), Rigid2{10, 0, M_PI / 2});
   EXPECT_EQ(map.At(10.01, 2.01).hits, 1u);
   EXPECT_EQ(map.At(10.01, 1.0).passes, 1u);
-  EXPECT_EQ(map.At(-10.0, 2.0).hits, 0u);  // negative cells are cells like any other
+}
+
+TEST(RecordingMapTest, NegativeCoordinatesAndTileEdgesAreCellsLikeAnyOther) {
+  RecordingMap map(0.05, 8);
+  // At (-5, -5) looking along -x: the returns land near (-7.02, -5), and the
+  // beams cross x = -6.4, a tile edge (32 cells of 5 cm), on the way.
+  map.Add(Ring(720, 2.02), Rigid2{-5, -5, M_PI});
+  EXPECT_EQ(map.At(-7.01, -4.99).hits, 1u);
+  EXPECT_EQ(map.At(-7.01, -4.99).passes, 0u);
+  for (double x : {-5.5, -6.35, -6.45, -6.9}) EXPECT_EQ(map.At(x, -4.99).passes, 1u) << x;
+  EXPECT_EQ(map.At(-7.5, -4.99).hits + map.At(-7.5, -4.99).passes, 0u) << "behind the returns";
 }
 
 TEST(RecordingMapTest, NoEchoIsFreeToTheReachAndLostPointsAreNothing) {
@@ -72,6 +82,16 @@ TEST(RecordingMapTest, NoEchoIsFreeToTheReachAndLostPointsAreNothing) {
   EXPECT_EQ(along(5.0), 0u);  // beyond it
   EXPECT_EQ(map.At(2.0, 0.05).passes + map.At(2.0, -0.05).passes, 0u);  // along the lost beam: unknown
   EXPECT_EQ(map.At(0.05, 3.0).hits + map.At(-0.05, 3.0).hits, 0u);
+  // A laser that sees 2 m at most says nothing of what lies beyond.
+  RecordingMap short_sighted(0.1, 4);
+  LaserScan near = Ring(36, std::numeric_limits<float>::infinity());
+  near.range_max_m = 2;
+  short_sighted.Add(near, Rigid2{});
+  const auto seen = [&](double y) {
+    return short_sighted.At(0.05, y).passes + short_sighted.At(-0.05, y).passes;
+  };
+  EXPECT_EQ(seen(1.5), 1u);
+  EXPECT_EQ(seen(3.0), 0u);
 }
 
 }  // namespace

@@ -77,6 +77,8 @@ TEST(ScanOdometryTest, AScanWithNothingToMatchKeepsTheGuess) {
     EXPECT_EQ(p.y, 0);
     EXPECT_EQ(p.yaw, 0);
   }
+  // Never placed: the scans after the first count as failed matches.
+  EXPECT_EQ(odometry.failed_matches(), 2);
 }
 
 }  // namespace
