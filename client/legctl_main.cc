@@ -43,7 +43,7 @@ ABSL_FLAG(double, duration_seconds, 0, "watch: stop after this long (0 = until i
 ABSL_FLAG(double, max_rate_hz, 0, "watch: at most this many frames per second (0 = all)");
 ABSL_FLAG(std::string, frame, "sensor", "watch clusters|tracks|target, tracks, target: sensor, base or odom");
 ABSL_FLAG(bool, legs_only, false, "watch clusters: only clusters classified as legs");
-ABSL_FLAG(bool, confirmed_only, false, "tracks, watch tracks: only people seen in the latest scan (not occluded)");
+ABSL_FLAG(bool, confirmed_only, false, "tracks, watch tracks: only people in state CONFIRMED (not OCCLUDED)");
 ABSL_FLAG(double, max_range_m, 0, "tracks: only people at most this far from the sensor, metres (0 = all)");
 
 namespace {
@@ -62,6 +62,7 @@ constexpr char kUsage[] =
     "  status [--json]             versions, uptime, components, pipeline, streams, following\n"
     "  watch scans|clusters|tracks|target|setpoints [--json] [--count=N]\n"
     "        [--duration_seconds=S] [--max_rate_hz=R] [--frame=sensor|base|odom] [--legs_only]\n"
+    "        [--confirmed_only]\n"
     "  tracks [--frame=F] [--confirmed_only] [--max_range_m=R]\n"
     "                              the people after the latest scan, once\n"
     "  target [--frame=F]          the target lock now, once\n"

@@ -167,6 +167,7 @@ legd_test(perception_test LABELS unit SOURCES
   server/perception/scan_segmenter_test.cc
   server/perception/smo_solver_test.cc
   server/perception/model_codec_test.cc
+  server/model_store/model_file_test.cc
   server/perception/scan_decimation_test.cc
   server/perception/shadow_filter_test.cc
   server/perception/shape_features_test.cc

@@ -346,9 +346,9 @@ absl::StatusOr<v1::ReloadModelResponse> LegdApp::ReloadModel(const std::string& 
   if (processor_ == nullptr) {
     return absl::FailedPreconditionError("no scan source is configured: no classifier runs");
   }
-  const std::string before = processor_->model();
-  if (absl::Status s = processor_->ReloadModel(path); !s.ok()) {
-    log->warn("model reload refused, {} keeps running: {}", before, std::string(s.message()));
+  std::string before;
+  if (absl::Status s = processor_->ReloadModel(path, &before); !s.ok()) {
+    log->warn("model reload refused, {} keeps running: {}", processor_->model(), std::string(s.message()));
     return s;
   }
   v1::ReloadModelResponse r;

@@ -34,6 +34,7 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   p->classifier_config_ = cc;
   p->classifier_ = absl::AsciiStrToLower(
       absl::StripPrefix(v1::ClassifierKind_Name(cc.kind()), "CLASSIFIER_KIND_"));
+  p->model_path_ = cc.model_path();
   p->model_ = ModelName(cc);
   // Counts only: the daemon runs for days, and every event kept would grow
   // it by ~100 per second on a busy scene.
@@ -70,27 +71,31 @@ std::string ScanProcessor::model() const {
   return model_;
 }
 
-absl::Status ScanProcessor::ReloadModel(const std::string& path) {
+absl::Status ScanProcessor::ReloadModel(const std::string& path, std::string* previous) {
+  std::lock_guard<std::mutex> one_at_a_time(reload_mu_);
   v1::ClassifierConfig next = classifier_config_;
+  if (next.kind() == v1::CLASSIFIER_KIND_GEOMETRIC) {
+    reloads_refused_->Increment();
+    return absl::FailedPreconditionError("the geometric classifier has no model to reload");
+  }
   {
     std::lock_guard<std::mutex> l(model_mu_);
-    if (next.kind() == v1::CLASSIFIER_KIND_GEOMETRIC) {
-      reloads_refused_->Increment();
-      return absl::FailedPreconditionError("the geometric classifier has no model to reload");
-    }
-    next.set_model_path(path.empty() ? (model_ == "built-in" ? "" : model_) : path);
+    next.set_model_path(path.empty() ? model_path_ : path);
   }
   // Read and checked off the scan thread: a slow disk delays no scan.
   auto classifier = LoadLegClassifier(next);
   if (!classifier.ok()) {
     reloads_refused_->Increment();
-    return classifier.status();
+    return absl::Status(classifier.status().code(),
+                        absl::StrCat("model ", ModelName(next), ": ", classifier.status().message()));
   }
   {
     std::lock_guard<std::mutex> l(pipeline_mu_);
     pipeline_->set_classifier(std::move(*classifier));
   }
   std::lock_guard<std::mutex> l(model_mu_);
+  if (previous != nullptr) *previous = model_;
+  model_path_ = next.model_path();
   model_ = ModelName(next);
   reloads_ok_->Increment();
   return absl::OkStatus();

@@ -50,7 +50,9 @@ class ScanProcessor {
   // reason, and the running model stays. FAILED_PRECONDITION for the
   // geometric classifier, which has no model. Counted in
   // legd_model_reloads_total{result}.
-  absl::Status ReloadModel(const std::string& path);
+  // Reloads run one at a time. Not saved: a restart runs the config's model.
+  // `previous`, when given, gets the model that ran before.
+  absl::Status ReloadModel(const std::string& path, std::string* previous = nullptr);
   uint64_t people() const { return people_.load(); }
   // Running MOTA since start, NaN before any ground truth (or when the
   // protocol ignores false positives).
@@ -65,9 +67,11 @@ class ScanProcessor {
   // Held while a scan runs, so a model swap falls between two scans.
   std::mutex pipeline_mu_;
   std::unique_ptr<PerceptionPipeline> pipeline_ ABSL_GUARDED_BY(pipeline_mu_);
-  v1::ClassifierConfig classifier_config_;  // as the daemon started; model_path follows reloads
+  v1::ClassifierConfig classifier_config_;  // as the daemon started
   std::string classifier_;
+  std::mutex reload_mu_;  // one reload at a time, so the name is the running model's
   mutable std::mutex model_mu_;
+  std::string model_path_ ABSL_GUARDED_BY(model_mu_);  // the running model's file; empty: built in
   std::string model_ ABSL_GUARDED_BY(model_mu_);
   mutable std::mutex rate_mu_;
   std::deque<absl::Time> recent_ ABSL_GUARDED_BY(rate_mu_);

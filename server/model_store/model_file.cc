@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -37,6 +38,22 @@ absl::StatusOr<v1::LegModel> BuiltInLegModel(v1::ClassifierKind kind) {
 }
 
 absl::StatusOr<v1::LegModel> ReadLegModelFile(const std::string& path) {
+  // A regular file of bounded size only: the path may come from a client
+  // (Daemon.ReloadModel), and /dev/zero or a FIFO would never end.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    return absl::NotFoundError(absl::StrCat("cannot read leg model '", path, "': ",
+                                            ec ? ec.message() : std::string("No such file or directory")));
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    return absl::InvalidArgumentError(absl::StrCat("leg model '", path, "' is not a regular file"));
+  }
+  constexpr uintmax_t kMaxModelBytes = 64 << 20;
+  if (const uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxModelBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("leg model '", path, "' is ", size, " bytes, more than a model's ", kMaxModelBytes));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     return absl::NotFoundError(

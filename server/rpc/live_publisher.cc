@@ -138,7 +138,9 @@ absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(const v1::GetTracksReq
     legd::MutexLock l(&latest_mu_);
     latest = latest_tracks_;
   }
-  if (!latest) return absl::UnavailableError("no scan has been processed yet");
+  // Not UNAVAILABLE: the daemon answered (clients retry that, and legctl
+  // would call it unreachable).
+  if (!latest) return absl::FailedPreconditionError("no scan has been processed yet");
   v1::TrackFrame m;
   const TargetFrame f = transform_.For(request.frame(), latest->pose);
   SetHeader(latest->acquisition_time, latest->scan_sequence, f.frame_id, &m);

@@ -76,8 +76,8 @@ class LivePublisher final : public following::FollowingListener {
   static int TrackVariant(v1::CoordinateFrame frame, bool confirmed_only);
 
   // For Perception.GetTracks: the people after the latest scan as a frame
-  // (no sequence, publish time now), filtered as asked; UNAVAILABLE before
-  // the first scan.
+  // (no sequence, publish time now), filtered as asked; FAILED_PRECONDITION
+  // before the first scan.
   absl::StatusOr<v1::TrackFrame> TracksFrame(const v1::GetTracksRequest& request) const;
 
  private:

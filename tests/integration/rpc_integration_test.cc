@@ -276,16 +276,18 @@ TEST_F(RpcIntegrationTest, LegctlDrivesEveryCommandWithScriptFriendlyExitCodes) 
   EXPECT_THAT(st.out, HasSubstr("pipeline"));
 }
 
-// Legs classified in the next `frames` cluster frames.
-int LegsInNextFrames(LegdClient& c, int frames) {
+// Legs classified in the next `frames` cluster frames of scans after
+// `after_scan` (-1: if the stream fails or ends short).
+int LegsInNextFrames(LegdClient& c, int frames, uint64_t after_scan = 0) {
   int legs = 0, seen = 0;
   v1::StreamLegClustersRequest r;
   r.set_legs_only(true);
-  (void)c.WatchLegClusters(r, [&](const v1::LegClusterFrame& f) {
+  const absl::Status s = c.WatchLegClusters(r, [&](const v1::LegClusterFrame& f) {
+    if (f.scan_sequence() <= after_scan) return true;  // processed before the swap
     legs += f.clusters_size();
     return ++seen < frames;
   }, absl::Seconds(15));
-  return legs;
+  return s.ok() && seen == frames ? legs : -1;
 }
 
 // A model swapped while legd runs: GetStatus names it, the clusters show
@@ -303,11 +305,15 @@ TEST_F(RpcIntegrationTest, ReloadModelSwapsTheRunningModel) {
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_EQ(r->classifier(), "default");
   EXPECT_EQ(r->model(), path);
-  EXPECT_EQ(c->GetStatus()->pipeline().model(), path);
-  EXPECT_EQ(LegsInNextFrames(*c, 20), 0);
+  auto st = c->GetStatus();
+  ASSERT_TRUE(st.ok()) << st.status();
+  EXPECT_EQ(st->pipeline().model(), path);
+  EXPECT_EQ(LegsInNextFrames(*c, 20, st->pipeline().scans_total()), 0);
 
   EXPECT_EQ(c->ReloadModel(dir_ + "/none.legmodel").status().code(), absl::StatusCode::kNotFound);
-  EXPECT_EQ(c->GetStatus()->pipeline().model(), path);
+  st = c->GetStatus();
+  ASSERT_TRUE(st.ok()) << st.status();
+  EXPECT_EQ(st->pipeline().model(), path);
   // legctl: the same file again, now holding the shipped model.
   ASSERT_TRUE(WriteLegModelFile(path, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
   const auto reload = RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json",
@@ -448,6 +454,8 @@ TEST_F(RpcIntegrationTest, ControlNeedsTheTokenAndAFailedCallChangesNothing) {
   ASSERT_NE(track, 0u);
   EXPECT_EQ(anonymous->SetFollowing(true).status().code(), absl::StatusCode::kUnauthenticated);
   EXPECT_EQ(anonymous->LockTarget(track).status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(anonymous->ReloadModel("").status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_TRUE(anonymous->GetTracks(v1::GetTracksRequest()).ok()) << "snapshots are read, open by default";
   {
     // Feeding scans is control too: refused before anything else is looked at.
     auto stub = v1::Perception::NewStub(grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
@@ -476,6 +484,7 @@ TEST_F(RpcIntegrationTest, ControlNeedsTheTokenAndAFailedCallChangesNothing) {
   good_opts.token_file = absl::StrCat(dir_, "/token");
   auto good = Client(good_opts);
   EXPECT_TRUE(good->ClearEmergencyStop().ok());
+  EXPECT_EQ(good->ReloadModel("")->model(), "built-in");
   EXPECT_TRUE(*good->SetFollowing(true));
   auto locked = LockAnyTrack(*good);
   EXPECT_TRUE(locked.ok()) << locked.status();

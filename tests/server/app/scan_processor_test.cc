@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "gtest/gtest.h"
 #include "prometheus/text_serializer.h"
@@ -132,6 +133,33 @@ TEST(ScanProcessorTest, ReloadModelSwapsBetweenScansAndRefusesWhatDoesNotLoad) {
   const auto m = testing::ParseMetrics(text.str());
   EXPECT_EQ(m.at("legd_model_reloads_total{result=\"ok\"}"), 2);
   EXPECT_EQ(m.at("legd_model_reloads_total{result=\"refused\"}"), 3);
+  std::filesystem::remove_all(dir);
+}
+
+// Reloads from another thread while scans run (the TSan pass checks the
+// locking): every scan runs one whole model, and the last reload's name is
+// the one reported.
+TEST(ScanProcessorTest, ReloadsFromAnotherThreadWhileScansRun) {
+  auto uri = sim::LoadSimUri("sim://messy_indoor?seed=3&duration_seconds=4");
+  ASSERT_TRUE(uri.ok()) << uri.status();
+  const drivers::AnnotatedDataset ds = eval::SimulateDataset(*uri);
+  v1::DaemonConfig config;
+  MaterializeDefaults(&config);
+  metrics::PrometheusRegistry registry;
+  auto p = ScanProcessor::Create(config, "", &registry);
+  ASSERT_TRUE(p.ok()) << p.status();
+  const std::string dir = testing::MakeTempDir();
+  const std::string a = dir + "/a.legmodel", b = dir + "/b.legmodel";
+  ASSERT_TRUE(WriteLegModelFile(a, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
+  ASSERT_TRUE(WriteLegModelFile(b, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
+  std::thread reloader([&] {
+    for (int i = 0; i < 20; ++i) EXPECT_TRUE((*p)->ReloadModel(i % 2 == 0 ? a : b).ok());
+  });
+  size_t people = 0;
+  for (size_t k = 0; k < ds.frames.size(); ++k) people += (*p)->Process(ds.frames[k], k).people.size();
+  reloader.join();
+  EXPECT_GT(people, 0u);
+  EXPECT_EQ((*p)->model(), b);
   std::filesystem::remove_all(dir);
 }
 

@@ -140,6 +140,22 @@ TEST(PeopleTrackerTest, TheWaitsToStartAndReportAPersonAreSeconds) {
   EXPECT_LE(FirstReported(later), by_default + 1.0 + 0.1);
 }
 
+// `updated` tells a person whose legs this scan saw from one reported on its
+// prediction (legs missed for a few scans, not hidden by anything).
+TEST(PeopleTrackerTest, UpdatedSaysWhetherThisScanSawThePerson) {
+  const Walker w{[](double t) { return std::make_pair(2.0, -1.0 + 0.8 * t); }, M_PI / 2};
+  // Detections of scans 20-22 dropped (a classifier that missed the legs).
+  const auto frames = RunScene(3, [&](LaserScan* s, double t) { AddPerson(s, w, t); }, Defaults().tracker(),
+                               [](int k) { return k < 20 || k > 22; });
+  ASSERT_EQ(frames[19].people.size(), 1u);
+  EXPECT_TRUE(frames[19].people[0].updated);
+  ASSERT_EQ(frames[21].people.size(), 1u) << "reported on its prediction";
+  EXPECT_FALSE(frames[21].people[0].updated);
+  EXPECT_EQ(frames[21].people[0].state, PersonState::kConfirmed);
+  ASSERT_EQ(frames[25].people.size(), 1u);
+  EXPECT_TRUE(frames[25].people[0].updated);
+}
+
 TEST(PeopleTrackerTest, TwoPeopleCrossingKeepTheirIds) {
   const Walker a{[](double t) { return std::make_pair(3.0, -2.0 + 0.8 * t); }, M_PI / 2};
   const Walker b{[](double t) { return std::make_pair(3.6, 2.0 - 0.8 * t); }, -M_PI / 2};
