@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "prometheus/text_serializer.h"
 #include "proto/config_rules.h"
@@ -85,20 +86,33 @@ int LegsIn(ScanProcessor* p, const drivers::AnnotatedDataset& ds, size_t first) 
   return legs;
 }
 
+// `seconds` of the messy room and a processor with the default config.
+struct Room {
+  explicit Room(double seconds) {
+    auto uri = sim::LoadSimUri(absl::StrCat("sim://messy_indoor?seed=3&duration_seconds=", seconds));
+    EXPECT_TRUE(uri.ok()) << uri.status();
+    ds = eval::SimulateDataset(*uri);
+    v1::DaemonConfig config;
+    MaterializeDefaults(&config);
+    auto created = ScanProcessor::Create(config, "", &registry);
+    EXPECT_TRUE(created.ok()) << created.status();
+    processor = std::move(*created);
+  }
+  drivers::AnnotatedDataset ds;
+  metrics::PrometheusRegistry registry;
+  std::unique_ptr<ScanProcessor> processor;
+};
+
 // Daemon.ReloadModel's work: the model swapped between scans, the tracks
 // kept; what does not load refused with its reading's code and the running
 // model kept.
 TEST(ScanProcessorTest, ReloadModelSwapsBetweenScansAndRefusesWhatDoesNotLoad) {
-  auto uri = sim::LoadSimUri("sim://messy_indoor?seed=3&duration_seconds=8");
-  ASSERT_TRUE(uri.ok()) << uri.status();
-  const drivers::AnnotatedDataset ds = eval::SimulateDataset(*uri);
-  v1::DaemonConfig config;
-  MaterializeDefaults(&config);
-  metrics::PrometheusRegistry registry;
-  auto p = ScanProcessor::Create(config, "", &registry);
-  ASSERT_TRUE(p.ok()) << p.status();
-  EXPECT_EQ((*p)->model(), "built-in");
-  ASSERT_GT(LegsIn(p->get(), ds, 0), 20);
+  Room room(8);
+  const auto& ds = room.ds;
+  auto& registry = room.registry;
+  ScanProcessor* const p = room.processor.get();
+  EXPECT_EQ(p->model(), "built-in");
+  ASSERT_GT(LegsIn(p, ds, 0), 20);
 
   // A default model that takes nothing for a leg (its sphere shrunk away).
   const std::string dir = testing::MakeTempDir();
@@ -106,27 +120,27 @@ TEST(ScanProcessorTest, ReloadModelSwapsBetweenScansAndRefusesWhatDoesNotLoad) {
   ASSERT_TRUE(blind.ok());
   blind->set_r_squared(-1e6);
   ASSERT_TRUE(WriteLegModelFile(dir + "/site.legmodel", *blind).ok());
-  ASSERT_TRUE((*p)->ReloadModel(dir + "/site.legmodel").ok());
-  EXPECT_EQ((*p)->model(), dir + "/site.legmodel");
-  EXPECT_EQ(LegsIn(p->get(), ds, 40), 0);
+  ASSERT_TRUE(p->ReloadModel(dir + "/site.legmodel").ok());
+  EXPECT_EQ(p->model(), dir + "/site.legmodel");
+  EXPECT_EQ(LegsIn(p, ds, 40), 0);
 
   // Refused: the running model stays.
-  EXPECT_EQ((*p)->ReloadModel(dir + "/none.legmodel").code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(p->ReloadModel(dir + "/none.legmodel").code(), absl::StatusCode::kNotFound);
   std::ofstream(dir + "/junk.legmodel") << "not a model";
-  EXPECT_FALSE((*p)->ReloadModel(dir + "/junk.legmodel").ok());
+  EXPECT_FALSE(p->ReloadModel(dir + "/junk.legmodel").ok());
   auto dwsvdd = BuiltInLegModel(v1::CLASSIFIER_KIND_DWSVDD);
   ASSERT_TRUE(dwsvdd.ok());
   ASSERT_TRUE(WriteLegModelFile(dir + "/dwsvdd.legmodel", *dwsvdd).ok());
-  const absl::Status other_kind = (*p)->ReloadModel(dir + "/dwsvdd.legmodel");
+  const absl::Status other_kind = p->ReloadModel(dir + "/dwsvdd.legmodel");
   EXPECT_EQ(other_kind.code(), absl::StatusCode::kInvalidArgument) << other_kind;
-  EXPECT_EQ((*p)->model(), dir + "/site.legmodel");
-  EXPECT_EQ(LegsIn(p->get(), ds, 80), 0);
+  EXPECT_EQ(p->model(), dir + "/site.legmodel");
+  EXPECT_EQ(LegsIn(p, ds, 80), 0);
 
   // An empty path reads the running model's file again.
   auto good = BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
   ASSERT_TRUE(WriteLegModelFile(dir + "/site.legmodel", *good).ok());
-  ASSERT_TRUE((*p)->ReloadModel("").ok());
-  EXPECT_GT(LegsIn(p->get(), ds, 120), 20);
+  ASSERT_TRUE(p->ReloadModel("").ok());
+  EXPECT_GT(LegsIn(p, ds, 120), 20);
 
   std::ostringstream text;
   prometheus::TextSerializer().Serialize(text, registry.collectable()->Collect());
@@ -140,26 +154,21 @@ TEST(ScanProcessorTest, ReloadModelSwapsBetweenScansAndRefusesWhatDoesNotLoad) {
 // locking): every scan runs one whole model, and the last reload's name is
 // the one reported.
 TEST(ScanProcessorTest, ReloadsFromAnotherThreadWhileScansRun) {
-  auto uri = sim::LoadSimUri("sim://messy_indoor?seed=3&duration_seconds=4");
-  ASSERT_TRUE(uri.ok()) << uri.status();
-  const drivers::AnnotatedDataset ds = eval::SimulateDataset(*uri);
-  v1::DaemonConfig config;
-  MaterializeDefaults(&config);
-  metrics::PrometheusRegistry registry;
-  auto p = ScanProcessor::Create(config, "", &registry);
-  ASSERT_TRUE(p.ok()) << p.status();
+  Room room(4);
+  const auto& ds = room.ds;
+  ScanProcessor* const p = room.processor.get();
   const std::string dir = testing::MakeTempDir();
   const std::string a = dir + "/a.legmodel", b = dir + "/b.legmodel";
   ASSERT_TRUE(WriteLegModelFile(a, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
   ASSERT_TRUE(WriteLegModelFile(b, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
   std::thread reloader([&] {
-    for (int i = 0; i < 20; ++i) EXPECT_TRUE((*p)->ReloadModel(i % 2 == 0 ? a : b).ok());
+    for (int i = 0; i < 20; ++i) EXPECT_TRUE(p->ReloadModel(i % 2 == 0 ? a : b).ok());
   });
   size_t people = 0;
-  for (size_t k = 0; k < ds.frames.size(); ++k) people += (*p)->Process(ds.frames[k], k).people.size();
+  for (size_t k = 0; k < ds.frames.size(); ++k) people += p->Process(ds.frames[k], k).people.size();
   reloader.join();
   EXPECT_GT(people, 0u);
-  EXPECT_EQ((*p)->model(), b);
+  EXPECT_EQ(p->model(), b);
   std::filesystem::remove_all(dir);
 }
 
