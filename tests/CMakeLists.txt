@@ -21,7 +21,14 @@ target_link_libraries(legd_testing PUBLIC absl::status absl::statusor absl::time
 
 # Where tests find binaries, the source tree and the shared data (never
 # copied into the repository).
-set(LEGD_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test data")
+# $LEGD_DATA_DIR at configure time names the data elsewhere (a clone that
+# does not sit beside ../shared/data).
+if(DEFINED ENV{LEGD_DATA_DIR})
+  set(LEGD_DATA_DIR_DEFAULT "$ENV{LEGD_DATA_DIR}")
+else()
+  set(LEGD_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/data")
+endif()
+set(LEGD_DATA_DIR "${LEGD_DATA_DIR_DEFAULT}" CACHE PATH "Shared test data")
 set(LEGD_TEST_ENV
   "LEGD_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"

@@ -31,11 +31,9 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   }
   p->protocol_ = *protocol;
   const auto& cc = config.perception().classifier();
-  p->classifier_config_ = cc;
   p->classifier_ = absl::AsciiStrToLower(
       absl::StripPrefix(v1::ClassifierKind_Name(cc.kind()), "CLASSIFIER_KIND_"));
-  p->model_path_ = cc.model_path();
-  p->model_ = ModelName(cc);
+  p->running_ = cc;
   // Counts only: the daemon runs for days, and every event kept would grow
   // it by ~100 per second on a busy scene.
   p->mot_ = std::make_unique<evaluation::ClearMotAccumulator>(p->protocol_.conventions,
@@ -68,20 +66,21 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
 
 std::string ScanProcessor::model() const {
   std::lock_guard<std::mutex> l(model_mu_);
-  return model_;
+  return ModelName(running_);
 }
 
 absl::Status ScanProcessor::ReloadModel(const std::string& path, std::string* previous) {
   std::lock_guard<std::mutex> one_at_a_time(reload_mu_);
-  v1::ClassifierConfig next = classifier_config_;
+  v1::ClassifierConfig next;
+  {
+    std::lock_guard<std::mutex> l(model_mu_);
+    next = running_;
+  }
   if (next.kind() == v1::CLASSIFIER_KIND_GEOMETRIC) {
     reloads_refused_->Increment();
     return absl::FailedPreconditionError("the geometric classifier has no model to reload");
   }
-  {
-    std::lock_guard<std::mutex> l(model_mu_);
-    next.set_model_path(path.empty() ? model_path_ : path);
-  }
+  if (!path.empty()) next.set_model_path(path);
   // Read and checked off the scan thread: a slow disk delays no scan.
   auto classifier = LoadLegClassifier(next);
   if (!classifier.ok()) {
@@ -94,9 +93,8 @@ absl::Status ScanProcessor::ReloadModel(const std::string& path, std::string* pr
     pipeline_->set_classifier(std::move(*classifier));
   }
   std::lock_guard<std::mutex> l(model_mu_);
-  if (previous != nullptr) *previous = model_;
-  model_path_ = next.model_path();
-  model_ = ModelName(next);
+  if (previous != nullptr) *previous = ModelName(running_);
+  running_ = next;
   reloads_ok_->Increment();
   return absl::OkStatus();
 }

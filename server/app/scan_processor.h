@@ -67,12 +67,11 @@ class ScanProcessor {
   // Held while a scan runs, so a model swap falls between two scans.
   std::mutex pipeline_mu_;
   std::unique_ptr<PerceptionPipeline> pipeline_ ABSL_GUARDED_BY(pipeline_mu_);
-  v1::ClassifierConfig classifier_config_;  // as the daemon started
   std::string classifier_;
   std::mutex reload_mu_;  // one reload at a time, so the name is the running model's
   mutable std::mutex model_mu_;
-  std::string model_path_ ABSL_GUARDED_BY(model_mu_);  // the running model's file; empty: built in
-  std::string model_ ABSL_GUARDED_BY(model_mu_);
+  // The running classifier's config: its model_path follows reloads.
+  v1::ClassifierConfig running_ ABSL_GUARDED_BY(model_mu_);
   mutable std::mutex rate_mu_;
   std::deque<absl::Time> recent_ ABSL_GUARDED_BY(rate_mu_);
   evaluation::BenchmarkProtocol protocol_;

@@ -91,6 +91,15 @@ void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const Targe
   }
 }
 
+// The frame StreamTracks and GetTracks send for `after` in `frame`.
+void BuildTrackFrame(const FrameTransform& transform, const PeopleAfterScan& after, v1::CoordinateFrame frame,
+                     const TrackFilter& only, v1::TrackFrame* m) {
+  const TargetFrame f = transform.For(frame, after.pose);
+  SetHeader(after.acquisition_time, after.scan_sequence, f.frame_id, m);
+  BuildTracks(after.people, f, only, m);
+  m->set_sensor(after.sensor);
+}
+
 }  // namespace
 
 LivePublisher::LivePublisher(const v1::RobotConfig& robot, const v1::TargetLockConfig& lock,
@@ -133,7 +142,7 @@ int LivePublisher::TrackVariant(v1::CoordinateFrame frame, bool confirmed_only) 
 }
 
 absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(const v1::GetTracksRequest& request) const {
-  std::optional<LatestTracks> latest;
+  std::optional<PeopleAfterScan> latest;
   {
     legd::MutexLock l(&latest_mu_);
     latest = latest_tracks_;
@@ -142,10 +151,7 @@ absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(const v1::GetTracksReq
   // would call it unreachable).
   if (!latest) return absl::FailedPreconditionError("no scan has been processed yet");
   v1::TrackFrame m;
-  const TargetFrame f = transform_.For(request.frame(), latest->pose);
-  SetHeader(latest->acquisition_time, latest->scan_sequence, f.frame_id, &m);
-  BuildTracks(latest->people, f, {request.confirmed_only(), request.max_range_m()}, &m);
-  m.set_sensor(latest->sensor);
+  BuildTrackFrame(transform_, *latest, request.frame(), {request.confirmed_only(), request.max_range_m()}, &m);
   *m.mutable_publish_time() = ToProto(clock_->Now());
   return m;
 }
@@ -175,17 +181,15 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
         m->set_sensor(sensor);
       },
       start);
+  PeopleAfterScan after{out.people, pose, scan.acquisition_time, scan_sequence, sensor};
   tracks_.Publish(
       [&](int variant, v1::TrackFrame* m) {
-        const TargetFrame f = transform_.For(FrameTransform::FromIndex(variant % 3), pose);
-        SetHeader(scan.acquisition_time, scan_sequence, f.frame_id, m);
-        BuildTracks(out.people, f, {/*confirmed_only=*/variant >= 3}, m);
-        m->set_sensor(sensor);
+        BuildTrackFrame(transform_, after, FrameTransform::FromIndex(variant % 3), {/*confirmed_only=*/variant >= 3}, m);
       },
       start);
   {
     legd::MutexLock l(&latest_mu_);
-    latest_tracks_ = LatestTracks{out.people, pose, scan.acquisition_time, scan_sequence, sensor};
+    latest_tracks_ = std::move(after);
   }
   const absl::Time end = clock_->Now();
   publish_latency_->Observe(absl::ToDoubleSeconds(end - start));

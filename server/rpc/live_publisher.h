@@ -21,6 +21,16 @@
 
 namespace legd::rpc {
 
+// The people one scan left, with what places them: what a TrackFrame is
+// built from.
+struct PeopleAfterScan {
+  std::vector<tracking::TrackedPerson> people;
+  std::optional<Rigid2> pose;  // the sensor in the fixed frame
+  absl::Time acquisition_time;
+  uint64_t scan_sequence = 0;
+  std::string sensor;
+};
+
 // The publish hub of the API: one topic per streaming RPC, fed by the scan
 // thread (scans, clusters, tracks) and by following (lock, setpoints).
 // Frames are built here, once per coordinate frame some subscriber asked
@@ -93,15 +103,8 @@ class LivePublisher final : public following::FollowingListener {
   metrics::Histogram* publish_latency_;
   metrics::Histogram* end_to_end_latency_;
   // The latest scan's people, for GetTracks (a few dozen values a scan).
-  struct LatestTracks {
-    std::vector<tracking::TrackedPerson> people;
-    std::optional<Rigid2> pose;
-    absl::Time acquisition_time;
-    uint64_t scan_sequence = 0;
-    std::string sensor;
-  };
   mutable legd::Mutex latest_mu_;
-  std::optional<LatestTracks> latest_tracks_ ABSL_GUARDED_BY(latest_mu_);
+  std::optional<PeopleAfterScan> latest_tracks_ ABSL_GUARDED_BY(latest_mu_);
   // Last: it flushes the topics above.
   HeldFrameFlusher flusher_;
 };

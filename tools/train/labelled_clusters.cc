@@ -10,6 +10,18 @@
 
 namespace legd::train {
 
+LabelledCluster DescribeCluster(const perception::PointCluster& cluster, const LaserScan& scan, bool is_leg,
+                                int group, bool with_points) {
+  LabelledCluster c;
+  c.features = perception::ComputeFeatures(cluster, scan);
+  c.is_leg = is_leg;
+  c.group = group;
+  c.range_m = std::hypot(cluster.mean_x, cluster.mean_y);
+  if (with_points) c.cluster = cluster;
+  c.angle_increment_rad = scan.angle_increment_rad;
+  return c;
+}
+
 absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
     const std::string& path, int group, const v1::PerceptionConfig& perception_config,
     double match_radius_m, PositiveBagStats* stats) {
@@ -43,14 +55,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
       if (best < 0) continue;
       used[best] = true;
       ++stats->matched;
-      LabelledCluster c;
-      c.features = perception::ComputeFeatures(clusters[best], scan);
-      c.is_leg = true;
-      c.group = group;
-      c.range_m = std::hypot(clusters[best].mean_x, clusters[best].mean_y);
-      c.cluster = clusters[best];
-      c.angle_increment_rad = scan.angle_increment_rad;
-      out.push_back(std::move(c));
+      out.push_back(DescribeCluster(clusters[best], scan, /*is_leg=*/true, group));
     }
   };
   if (auto s = drivers::ReadBag(path, {"/training_scan", "/leg_cluster_positions"}, v); !s.ok()) {
@@ -73,16 +78,8 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
     }
     perception::RemoveShadowPoints(perception_config.shadow_filter(), &scan);
     for (const auto& c : perception::SegmentScan(scan, perception_config.segmentation())) {
-      const double r = std::hypot(c.mean_x, c.mean_y);
-      if (r > max_range_m) continue;
-      LabelledCluster lc;
-      lc.features = perception::ComputeFeatures(c, scan);
-      lc.is_leg = false;
-      lc.group = base_group + index;
-      lc.range_m = r;
-      lc.cluster = c;
-      lc.angle_increment_rad = scan.angle_increment_rad;
-      out.push_back(std::move(lc));
+      if (std::hypot(c.mean_x, c.mean_y) > max_range_m) continue;
+      out.push_back(DescribeCluster(c, scan, /*is_leg=*/false, base_group + index));
     }
   };
   if (auto s = drivers::ReadBag(path, topics, v); !s.ok()) return s;

@@ -23,6 +23,11 @@ struct LabelledCluster {
   double range_m = 0;
 };
 
+// `cluster` of `scan` (filtered and segmented as detection does) with its
+// label and features; `with_points`: it keeps its points, for re-sampling.
+LabelledCluster DescribeCluster(const perception::PointCluster& cluster, const LaserScan& scan, bool is_leg,
+                                int group, bool with_points = true);
+
 struct PositiveBagStats {
   int scans = 0;
   int labels = 0;

@@ -127,10 +127,14 @@ std::vector<Candidate> Grid(legd::v1::ModelKind kind, p::FeatureSet default_set,
   return out;
 }
 
+// "AUC | TPR @ 1 % | TPR @ 5 % | TPR / FPR at its decision", the report's figures.
+std::string Figures(const Evaluation& e) {
+  return absl::StrFormat("%.3f | %5.1f %% | %5.1f %% | %5.1f %% / %5.1f %%", e.roc_auc, 100 * e.tpr_at_1pct,
+                         100 * e.tpr_at_5pct, 100 * e.decision_tpr, 100 * e.decision_fpr);
+}
+
 std::string Row(const std::string& name, const Evaluation& e, const std::string& params) {
-  return absl::StrFormat("| %-9s | %.3f | %5.1f %% | %5.1f %% | %5.1f %% / %5.1f %% | %s |", name,
-                         e.roc_auc, 100 * e.tpr_at_1pct, 100 * e.tpr_at_5pct,
-                         100 * e.decision_tpr, 100 * e.decision_fpr, params);
+  return absl::StrFormat("| %-9s | %s | %s |", name, Figures(e), params);
 }
 
 int Fail(const absl::Status& s) {
@@ -225,8 +229,7 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
       "| model | scored on | ROC AUC | TPR @ 1 % FPR | TPR @ 5 % FPR | TPR / FPR at own decision |\n"
       "|---|---|---|---|---|---|";
   const auto row = [](const std::string& model, const std::string& on, const Evaluation& e) {
-    return absl::StrFormat("| %s | %s | %.3f | %5.1f %% | %5.1f %% | %5.1f %% / %5.1f %% |", model, on, e.roc_auc,
-                           100 * e.tpr_at_1pct, 100 * e.tpr_at_5pct, 100 * e.decision_tpr, 100 * e.decision_fpr);
+    return absl::StrFormat("| %s | %s | %s |", model, on, Figures(e));
   };
   std::vector<std::string> rows;
   const std::string held = absl::StrFormat("recordings' last %.0f %% (%d legs, %d clutter)",

@@ -16,33 +16,36 @@ int64_t FloorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) 
 
 }  // namespace
 
+RecordingMap::Place RecordingMap::Locate(int64_t ix, int64_t iy) {
+  const int64_t tx = FloorDiv(ix, kTile), ty = FloorDiv(iy, kTile);
+  return {TileKey(tx, ty), static_cast<size_t>((iy - ty * kTile) * kTile + (ix - tx * kTile))};
+}
+
 RecordingMap::RecordingMap(double resolution_m, double max_ray_m) : res_(resolution_m), max_ray_m_(max_ray_m) {}
 
 RecordingMap::Cell* RecordingMap::Touch(int64_t ix, int64_t iy) {
-  const int64_t tx = FloorDiv(ix, kTile), ty = FloorDiv(iy, kTile);
+  const Place at = Locate(ix, iy);
   // A ray stays in one tile for many cells: look the map up on leaving it.
-  const uint64_t key = TileKey(tx, ty);
-  if (last_tile_ == nullptr || key != last_key_) {
-    auto& tile = tiles_[key];
+  if (last_tile_ == nullptr || at.key != last_key_) {
+    auto& tile = tiles_[at.key];
     if (!tile) tile = std::make_unique<Tile>();
-    last_key_ = key;
+    last_key_ = at.key;
     last_tile_ = tile.get();
   }
-  return &(*last_tile_)[(iy - ty * kTile) * kTile + (ix - tx * kTile)];
+  return &(*last_tile_)[at.offset];
 }
 
 RecordingMap::Counts RecordingMap::At(double x, double y) const {
-  const auto ix = static_cast<int64_t>(std::floor(x / res_)), iy = static_cast<int64_t>(std::floor(y / res_));
-  const int64_t tx = FloorDiv(ix, kTile), ty = FloorDiv(iy, kTile);
-  const auto it = tiles_.find(TileKey(tx, ty));
+  const Place at = Locate(Index(x), Index(y));
+  const auto it = tiles_.find(at.key);
   if (it == tiles_.end()) return {};
-  return (*it->second)[(iy - ty * kTile) * kTile + (ix - tx * kTile)].counts;
+  return (*it->second)[at.offset].counts;
 }
 
 void RecordingMap::Pass(double x0, double y0, double x1, double y1) {
   // Amanatides & Woo's traversal: every cell the segment crosses, in order.
-  auto ix = static_cast<int64_t>(std::floor(x0 / res_)), iy = static_cast<int64_t>(std::floor(y0 / res_));
-  const auto ex = static_cast<int64_t>(std::floor(x1 / res_)), ey = static_cast<int64_t>(std::floor(y1 / res_));
+  int64_t ix = Index(x0), iy = Index(y0);
+  const int64_t ex = Index(x1), ey = Index(y1);
   const double dx = x1 - x0, dy = y1 - y0;
   const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -88,7 +91,7 @@ void RecordingMap::Add(const LaserScan& scan, const Rigid2& pose) {
     if (!scan.IsValidRange(r)) return;
     pose.Apply(r * c, r * s, &x, &y);
     returns.emplace_back(x, y);
-    Cell* cell = Touch(static_cast<int64_t>(std::floor(x / res_)), static_cast<int64_t>(std::floor(y / res_)));
+    Cell* cell = Touch(Index(x), Index(y));
     if (cell->stamp == scans_) return;
     cell->stamp = scans_;
     ++cell->counts.hits;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 
@@ -46,6 +47,14 @@ class RecordingMap {
     uint32_t stamp = 0;  // the last scan (1-based) that counted this cell
   };
   using Tile = std::array<Cell, kTile * kTile>;
+  // A cell's tile and its place in it.
+  struct Place {
+    uint64_t key;
+    size_t offset;
+  };
+  static Place Locate(int64_t ix, int64_t iy);
+  // The cell index along one axis of a coordinate.
+  int64_t Index(double v) const { return static_cast<int64_t>(std::floor(v / res_)); }
   Cell* Touch(int64_t ix, int64_t iy);
   // Every cell the segment from (x0, y0) to (x1, y1) crosses, the last one
   // excluded, counted as passed unless this scan already hit it.

@@ -121,14 +121,9 @@ class Labeller {
       const bool held = k >= first_held;
       for (size_t i = 0; i < clusters.size(); ++i) {
         if (label[i] < 0) continue;
-        LabelledCluster c;
-        c.features = perception::ComputeFeatures(clusters[i], scan);
-        c.is_leg = label[i] == 1;
-        c.group = o_.group;
-        c.range_m = std::hypot(clusters[i].mean_x, clusters[i].mean_y);
         // Not the points: --adapt reads only the features, and a long
         // recording's walls would hold hundreds of points each, every scan.
-        c.angle_increment_rad = scan.angle_increment_rad;
+        LabelledCluster c = DescribeCluster(clusters[i], scan, label[i] == 1, o_.group, /*with_points=*/false);
         const double mx = clusters[i].mean_x, my = clusters[i].mean_y;
         if (c.is_leg) {
           ++st.positives;
