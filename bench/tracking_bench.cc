@@ -32,7 +32,7 @@ std::vector<LegDetection> DetectionsOf(const LaserScan& scan) {
   std::vector<LegDetection> out;
   for (const auto& c : legd::perception::DetectLegClusters(scan, perception.segmentation(), classifier,
                                                            perception.classifier().max_candidate_width_m())) {
-    LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}};
+    LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}, c.features.width_m};
     for (const auto& p : c.cluster.points) d.beams.push_back(p.beam);
     out.push_back(std::move(d));
   }

@@ -25,6 +25,9 @@ Walker::Walker(const v1::PersonSpec& spec, uint32_t seed)
     position_ = waypoints_.front();
     const Vec2 d = waypoints_[1] - waypoints_[0];
     heading_ = std::atan2(d.y, d.x);
+    if (const double max = spec.path().start_offset_max_m(); max > 0) {
+      WalkPath(std::uniform_real_distribution<double>(0, max)(rng_));
+    }
   } else {
     random_ = true;
     const auto& r = spec.random_walk();
@@ -45,8 +48,10 @@ void Walker::Advance(double dt_s, const World& world) {
   }
 }
 
-void Walker::AdvancePath(double dt_s) {
-  double left = speed_ * dt_s;
+void Walker::AdvancePath(double dt_s) { WalkPath(speed_ * dt_s); }
+
+void Walker::WalkPath(double distance_m) {
+  double left = distance_m;
   while (left > 0 && moving_) {
     const Vec2 target = waypoints_[next_];
     const Vec2 d = target - position_;

@@ -32,6 +32,8 @@ class Walker {
 
  private:
   void AdvancePath(double dt_s);
+  // Along the scripted path by this distance (the gait's phase with it).
+  void WalkPath(double distance_m);
   void AdvanceRandom(double dt_s, const World& world);
 
   uint32_t id_;

@@ -47,7 +47,7 @@ PipelineOutput PerceptionPipeline::Process(const LaserScan& scan,
   dets.reserve(out.clusters.size());
   const int last_beam = static_cast<int>(scan.ranges_m.size()) - 1;
   for (const auto& c : out.clusters) {
-    tracking::LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}};
+    tracking::LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}, c.features.width_m};
     if (stride > 1 && !c.cluster.points.empty()) {
       // Every beam the cluster spans belongs to it, not only those detection saw.
       const int from = c.cluster.points.front().beam, to = std::min(c.cluster.points.back().beam + stride - 1, last_beam);

@@ -135,7 +135,7 @@ std::vector<TrackedPerson> PeopleTracker::Update(absl::Time time, const LaserSca
   UpdatePeople(time, scan, pose);
   StartPeople(time);
   LearnMap(scan, dets, pose);
-  return Report(time, pose);
+  return Report(time, pose, dets);
 }
 
 void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetection>& dets,
@@ -542,7 +542,21 @@ void PeopleTracker::LearnMap(const LaserScan& scan, const std::vector<LegDetecti
   map_.Integrate(pose.x, pose.y, returns, scan.angle_increment_rad, cfg_.map_max_ray_m());
 }
 
-std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const Rigid2& pose) const {
+void PeopleTracker::DescribeLegs(const Person& p, const std::vector<LegDetection>& dets, TrackedPerson* t) {
+  const LegDetection* seen[2] = {nullptr, nullptr};
+  for (const LegTrack* l : p.legs) {
+    if (l->detection >= 0 && t->legs_seen < 2) seen[t->legs_seen++] = &dets[l->detection];
+  }
+  if (t->legs_seen == 0) return;
+  t->leg_width_m = t->legs_seen == 2 ? (seen[0]->width_m + seen[1]->width_m) / 2 : seen[0]->width_m;
+  // Both legs in one cluster (they touch, or a coat): no spacing to tell.
+  if (t->legs_seen == 2 && seen[0] != seen[1]) {
+    t->leg_spacing_m = std::hypot(seen[0]->x - seen[1]->x, seen[0]->y - seen[1]->y);
+  }
+}
+
+std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const Rigid2& pose,
+                                                 const std::vector<LegDetection>& dets) const {
   std::vector<TrackedPerson> out;
   for (const auto& p : people_) {
     if (!Confirmed(*p, time)) continue;
@@ -564,6 +578,7 @@ std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const Rigid2& 
     for (LegTrack* l : p->legs) conf += l->confidence;
     t.legs = static_cast<int>(p->legs.size());
     t.confidence = p->legs.empty() ? 0.0 : std::min(1.0, conf / p->legs.size());
+    DescribeLegs(*p, dets, &t);
     out.push_back(t);
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });

@@ -20,6 +20,7 @@ struct LegDetection {
   double y = 0;
   double score = 0;        // calibrated leg score in [0, 1]
   std::vector<int> beams;  // the scan beams of its points (for the map)
+  double width_m = 0;      // first point to last (what the target's signature learns)
 };
 
 enum class PersonState { kTentative, kConfirmed, kOccluded };
@@ -33,6 +34,12 @@ struct TrackedPerson {
   double confidence = 0;  // [0, 1]
   int legs = 0;           // leg tracks feeding it now (0-2)
   bool updated = false;   // its legs were seen in this scan (not coasting)
+  // What its legs looked like in this scan (docs/following.md, who the
+  // target is): how many of its legs got a cluster, their mean width, and
+  // the distance between the two clusters when both did (0 otherwise).
+  int legs_seen = 0;
+  double leg_width_m = 0;
+  double leg_spacing_m = 0;
 };
 
 // The multi-person tracker (docs/tracking.md): every cluster feeds a
@@ -92,7 +99,10 @@ class PeopleTracker {
   void LearnMap(const LaserScan& scan, const std::vector<LegDetection>& dets,
                 const Rigid2& pose);
   // 7. The people to report.
-  std::vector<TrackedPerson> Report(absl::Time time, const Rigid2& pose) const;
+  // What the person's legs looked like in this scan (TrackedPerson::legs_seen on).
+  static void DescribeLegs(const Person& p, const std::vector<LegDetection>& dets, TrackedPerson* t);
+  std::vector<TrackedPerson> Report(absl::Time time, const Rigid2& pose,
+                                    const std::vector<LegDetection>& dets) const;
 
   v1::TrackerConfig cfg_;
   std::optional<absl::Time> last_time_;

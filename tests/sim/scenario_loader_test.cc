@@ -16,8 +16,8 @@ using ::testing::HasSubstr;
 
 TEST(ScenarioLoaderTest, EveryShippedScenarioLoads) {
   const auto names = BuiltInScenarioNames();
-  EXPECT_THAT(names, ::testing::UnorderedElementsAre("crossing", "long_skirt", "messy_indoor", "open_field",
-                                                     "side_by_side"));
+  EXPECT_THAT(names, ::testing::UnorderedElementsAre("crossing", "crowd", "long_skirt", "messy_indoor", "occlusion",
+                                                     "open_field", "side_by_side"));
   for (const auto& n : names) {
     auto s = LoadScenario(n);
     ASSERT_TRUE(s.ok()) << n << ": " << s.status();
@@ -31,6 +31,10 @@ TEST(ScenarioLoaderTest, EveryShippedScenarioLoads) {
   EXPECT_GE(messy.walls_size(), 4);
   EXPECT_EQ(LoadScenario("open_field")->people_size(), 5);
   EXPECT_GT(LoadScenario("long_skirt")->people(0).skirt_radius_m(), 0.2);
+  // The crowd: 8-12 walkers round the target.
+  const auto crowd = *LoadScenario("crowd");
+  EXPECT_GE(crowd.people_size() - 1, 8);
+  EXPECT_LE(crowd.people_size() - 1, 12);
 }
 
 TEST(ScenarioLoaderTest, FilesLoadAndMissingOnesAreNotFound) {

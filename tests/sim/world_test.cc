@@ -4,6 +4,8 @@
 #include "sim/world.h"
 
 #include <cmath>
+#include <set>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
@@ -97,6 +99,30 @@ TEST(WalkerTest, TheStanceFootStaysOnTheGroundAndLegsAlternate) {
   EXPECT_GT(left_still, 40);
   EXPECT_GT(right_still, 40);
   EXPECT_NEAR(w.people()[0].position().x, 1.2, 1e-6);
+}
+
+TEST(WalkerTest, AStartOffsetPlacesTheWalkerAlongItsPathBySeed) {
+  // A 4 m x 2 m loop; offsets up to its 12 m length, drawn per seed.
+  const auto sc = ScenarioFromText(
+      "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 0 y_m: 0 } waypoints { x_m: 4 y_m: 0 } "
+      "waypoints { x_m: 4 y_m: 2 } waypoints { x_m: 0 y_m: 2 } start_offset_max_m: 12 } }");
+  std::set<std::pair<double, double>> starts;
+  for (uint32_t seed = 1; seed <= 8; ++seed) {
+    const World w(sc, seed);
+    const Vec2 p = w.people()[0].position();
+    // On the loop's outline, wherever it starts.
+    const bool on_x_edge = (std::abs(p.y) < 1e-9 || std::abs(p.y - 2) < 1e-9) && p.x >= -1e-9 && p.x <= 4 + 1e-9;
+    const bool on_y_edge = (std::abs(p.x) < 1e-9 || std::abs(p.x - 4) < 1e-9) && p.y >= -1e-9 && p.y <= 2 + 1e-9;
+    EXPECT_TRUE(on_x_edge || on_y_edge) << p.x << ", " << p.y;
+    starts.insert({p.x, p.y});
+    const World again(sc, seed);
+    EXPECT_EQ(again.people()[0].position().x, p.x) << "deterministic by seed";
+  }
+  EXPECT_GE(starts.size(), 7u) << "each seed starts elsewhere";
+  // Without an offset every seed starts at the first waypoint.
+  const auto plain = ScenarioFromText(
+      "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 0 y_m: 0 } waypoints { x_m: 4 y_m: 0 } } }");
+  EXPECT_EQ(World(plain, 5).people()[0].position().x, 0.0);
 }
 
 TEST(WalkerTest, AWalkerGivesTwoSeparableLegClustersAtTypicalRanges) {

@@ -48,6 +48,10 @@ std::vector<tracking::TrackedPerson> TruePeople(const sim::World& world, const R
   return out;
 }
 
+// Fewer beams on the target than this and it is hidden: too few for a leg
+// cluster (the segmenter's minimum is 3 points).
+constexpr int kSeenBeams = 3;
+
 }  // namespace
 
 absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed, double duration_s,
@@ -66,6 +70,13 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
   ClosedLoopResult r;
   bool started = false, lock_requested = false;
   int off_target_run = 0;
+  int hidden_run = 0;
+  const auto end_hidden_run = [&] {
+    const double s = hidden_run * session.scan_period_s();
+    r.longest_hidden_s = std::max(r.longest_hidden_s, s);
+    r.hidden_over_1s += s >= 1.0;
+    hidden_run = 0;
+  };
   const int n = static_cast<int>(duration_s / session.scan_period_s());
   for (int i = 0; i < n; ++i) {
     const sim::SimScan s = session.Next();
@@ -106,6 +117,12 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
       const double u = sim::Dot(p.position() - robot, e) / std::max(sim::Dot(e, e), 1e-9);
       if (u > 0 && u < 1 && sim::PointSegmentDistance(p.position(), robot, target) < 0.3) ++r.between;
     }
+    const auto hits = s.hits.find(target_id);
+    if (hits == s.hits.end() || hits->second < kSeenBeams) {
+      ++hidden_run;
+    } else {
+      end_hidden_run();
+    }
     const double d = sim::Norm(e);
     const bool in = d >= ls - 0.3 && d <= ls + 0.7;
     started |= r.locked > 0 && in;
@@ -115,24 +132,34 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
     }
     if (f.lock.state == following::LockState::kLocked) {
       ++r.locked;
-      const bool on_target = NearestPerson(session.world(), sim::Vec2{f.lock.x, f.lock.y}) == target_id;
+      const uint32_t nearest = NearestPerson(session.world(), sim::Vec2{f.lock.x, f.lock.y});
+      const bool on_target = nearest == target_id;
+      if (!on_target && r.first_off_target_scan < 0) {
+        r.first_off_target_scan = i;
+        r.first_off_target_person = nearest;
+      }
       r.locked_on_target += on_target;
       off_target_run = on_target ? 0 : off_target_run + 1;
       r.longest_off_target_scans = std::max(r.longest_off_target_scans, off_target_run);
     }
     if (f.lock.state == following::LockState::kLost && r.lost_at_scan < 0) r.lost_at_scan = i;
   }
+  end_hidden_run();
   return r;
 }
 
 void PrintClosedLoop(const ClosedLoopResult& r, const std::string& label, std::ostream& out) {
   out << absl::StrFormat(
-      "%s: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d, at most %d in a row elsewhere), %s, "
-      "closest %.2f m, someone between robot and target in %d scans, %zu lock events\n",
+      "%s: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d, at most %d in a row elsewhere%s), %s, "
+      "closest %.2f m, someone between robot and target in %d scans, target hidden at most %.1f s "
+      "(%d times 1 s or more), %zu lock events\n",
       label, r.scans, r.in_band, r.judged, 100.0 * r.in_band_fraction(), r.locked, r.locked_on_target,
       r.longest_off_target_scans,
+      r.first_off_target_scan < 0
+          ? std::string()
+          : absl::StrFormat(", first at scan %d on person %d", r.first_off_target_scan, r.first_off_target_person),
       r.lost_at_scan < 0 ? std::string("never lost") : absl::StrFormat("lost at scan %d", r.lost_at_scan),
-      r.closest_to_anyone_m, r.between, r.events.size());
+      r.closest_to_anyone_m, r.between, r.longest_hidden_s, r.hidden_over_1s, r.events.size());
   for (const auto& e : r.events) {
     out << absl::StrFormat("  %s track %d (was %d): %s\n", following::LockEventName(e.kind), e.track_id,
                            e.previous_track_id, e.reason);

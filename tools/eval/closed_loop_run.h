@@ -21,9 +21,18 @@ struct ClosedLoopResult {
   // The longest run of LOCKED scans with the lock nearest someone else: a
   // scan or two in a close pass versus a lock that went over to another.
   int longest_off_target_scans = 0;
+  // The first LOCKED scan with the lock nearest someone else, and whom (the
+  // simulated person's id); -1 and 0 if never.
+  int first_off_target_scan = -1;
+  uint32_t first_off_target_person = 0;
   int lost_at_scan = -1;     // the first scan in state LOST, -1 if never
   double closest_to_anyone_m = 1e9;  // while the robot drives (|v| > 0.05 m/s)
   int between = 0;  // scans with someone else between the robot and the target
+  // Stretches of scans in which fewer than kSeenBeams beams hit the target
+  // (it stands behind someone or something, or out of range): the longest,
+  // and how many lasted 1 s or more.
+  double longest_hidden_s = 0;
+  int hidden_over_1s = 0;
   std::vector<following::LockEvent> events;
 
   double in_band_fraction() const { return judged > 0 ? static_cast<double>(in_band) / judged : 0.0; }

@@ -116,8 +116,11 @@ int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, c
       runs.push_back({{"seed", seed}, {"scans", r->scans}, {"in_band", r->in_band_fraction()},
                       {"locked", r->locked}, {"locked_on_target", r->locked_on_target},
                       {"longest_off_target_scans", r->longest_off_target_scans},
+                      {"first_off_target_scan", r->first_off_target_scan},
+                      {"first_off_target_person", r->first_off_target_person},
                       {"lost_at_scan", r->lost_at_scan}, {"closest_m", r->closest_to_anyone_m},
-                      {"between", r->between}, {"passed", ok}});
+                      {"between", r->between}, {"longest_hidden_s", r->longest_hidden_s},
+                      {"hidden_over_1s", r->hidden_over_1s}, {"passed", ok}});
     } else {
       legd::eval::PrintClosedLoop(*r, absl::StrCat(uri.scenario_name, " seed ", seed, ok ? " PASS" : " FAIL"),
                                   std::cout);

@@ -72,7 +72,8 @@ std::vector<Frame> RunScene(double seconds, const std::function<void(LaserScan*,
     std::vector<LegDetection> dets;
     for (const auto& c : perception::SegmentScan(s, seg)) {
       if (c.points.size() > 60) continue;  // the walls
-      LegDetection d{c.mean_x, c.mean_y, score_at ? score_at(t, c.mean_x, c.mean_y) : 0.9, {}};
+      const double width = std::hypot(c.points.back().x - c.points.front().x, c.points.back().y - c.points.front().y);
+      LegDetection d{c.mean_x, c.mean_y, score_at ? score_at(t, c.mean_x, c.mean_y) : 0.9, {}, width};
       for (const auto& p : c.points) d.beams.push_back(p.beam);
       dets.push_back(d);
     }
@@ -154,6 +155,35 @@ TEST(PeopleTrackerTest, UpdatedSaysWhetherThisScanSawThePerson) {
   EXPECT_EQ(frames[21].people[0].state, PersonState::kConfirmed);
   ASSERT_EQ(frames[25].people.size(), 1u);
   EXPECT_TRUE(frames[25].people[0].updated);
+}
+
+// What a person's legs looked like: the target lock learns who its target
+// is from these. The scene's legs are 6 cm circles whose centres are 0.2 m
+// across and up to 0.3 m along the walk apart.
+TEST(PeopleTrackerTest, APersonReportsTheWidthAndSpacingOfTheLegsThisScanSaw) {
+  const Walker w{[](double t) { return std::make_pair(2.0, -1.0 + 0.8 * t); }, M_PI / 2};
+  const auto frames = RunScene(3, [&](LaserScan* s, double t) { AddPerson(s, w, t); }, Defaults().tracker(),
+                               [](int k) { return k < 20 || k > 22; });
+  int both = 0;
+  for (size_t k = 10; k < frames.size(); ++k) {
+    ASSERT_EQ(frames[k].people.size(), 1u) << k;
+    const auto& p = frames[k].people[0];
+    if (k >= 20 && k <= 22) {
+      EXPECT_EQ(p.legs_seen, 0) << "no detections in scan " << k;
+      EXPECT_EQ(p.leg_width_m, 0.0);
+      continue;
+    }
+    ASSERT_GE(p.legs_seen, 1) << k;
+    // The visible arc of a 6 cm leg at 2-3 m: most of its 12 cm diameter.
+    EXPECT_GT(p.leg_width_m, 0.05) << k;
+    EXPECT_LT(p.leg_width_m, 0.13) << k;
+    if (p.legs_seen == 2 && p.leg_spacing_m > 0) {
+      ++both;
+      EXPECT_GT(p.leg_spacing_m, 0.15) << k;
+      EXPECT_LT(p.leg_spacing_m, 0.40) << k;
+    }
+  }
+  EXPECT_GT(both, 5);
 }
 
 TEST(PeopleTrackerTest, TwoPeopleCrossingKeepTheirIds) {
