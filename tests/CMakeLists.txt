@@ -419,6 +419,7 @@ legd_test(following_test LABELS unit TIMEOUT 600 ARGS --gtest_filter=-${closed_l
   server/following/navigation_field_test.cc
   server/following/swept_path_test.cc
   server/following/target_lock_test.cc
+  server/following/target_signature_test.cc
   LIBS legd_eval legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)
 add_test(NAME closed_loop_survey_test COMMAND following_test --gtest_filter=${closed_loop_survey})
 set_tests_properties(closed_loop_survey_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 600 LABELS slow)

@@ -1,5 +1,6 @@
 #include "server/following/target_lock.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -24,6 +25,15 @@ constexpr absl::Duration kOthersMemory = absl::Seconds(10);
 // one. Such a track may re-acquire the lock (an explicit event); one first
 // seen farther away is someone else. messy_indoor's splits were 0.5-0.6 m.
 constexpr double kBesideTargetM = 0.6;
+// The signature learns only while nobody else is this close to the target:
+// a leg of a passer-by would teach it someone else's look.
+constexpr double kSureAloneM = 1.0;
+// A track's look: its leg width over the last fraction of a second, judged
+// once this much of it is seen (a few scans, so one merged pair of legs
+// does not decide, a coat taken over does); its gait over two strides.
+constexpr double kLookWidthTauS = 0.25;
+constexpr double kLookGaitTauS = 1.5;
+constexpr double kLookMinS = 0.15;
 
 }  // namespace
 
@@ -64,6 +74,7 @@ void TargetLock::Take(const tracking::TrackedPerson& p, absl::Time t) {
   status_.range_m = std::hypot(p.sensor_x, p.sensor_y);
   status_.bearing_rad = std::atan2(p.sensor_y, p.sensor_x);
   last_seen_ = t;
+  if (!mismatch_since_) fitted_ = {p.x, p.y, p.vx, p.vy, t};
 }
 
 absl::Status TargetLock::Lock(uint64_t track_id, const std::vector<tracking::TrackedPerson>& people,
@@ -71,6 +82,8 @@ absl::Status TargetLock::Lock(uint64_t track_id, const std::vector<tracking::Tra
   for (const auto& p : people) {
     if (p.id == track_id && Confirmed(p)) {
       others_.clear();
+      signature_.Reset();
+      mismatch_since_.reset();
       Take(p, t);
       status_.bearing_rate_radps = status_.displacement_m = 0;
       Enter(LockState::kLocked, t);
@@ -96,6 +109,8 @@ absl::Status TargetLock::LockNearest(const std::vector<tracking::TrackedPerson>&
     return absl::NotFoundError(absl::StrFormat("no confirmed person within %.1f m", cfg_.max_lock_range_m()));
   }
   others_.clear();
+  signature_.Reset();
+  mismatch_since_.reset();
   Take(*best, t);
   status_.bearing_rate_radps = status_.displacement_m = 0;
   Enter(LockState::kLocked, t);
@@ -107,12 +122,60 @@ void TargetLock::Release(absl::Time t, std::vector<LockEvent>* events) {
   if (status_.state == LockState::kUnlocked) return;
   events->push_back({LockEvent::Kind::kReleased, status_.track_id, 0, "requested"});
   others_.clear();
+  signature_.Reset();
+  mismatch_since_.reset();
   status_ = LockStatus();
   status_.since = t;
 }
 
+void TargetLock::WatchLooks(absl::Time t, const std::vector<tracking::TrackedPerson>& people) {
+  const double dt = last_update_ == absl::InfinitePast() ? 0.0 : absl::ToDoubleSeconds(t - last_update_);
+  last_update_ = t;
+  const double wide_above =
+      SignatureReady() ? signature_.WideAbove() : std::numeric_limits<double>::infinity();
+  for (const auto& p : people) {
+    looks_.try_emplace(p.id, kLookWidthTauS, kLookGaitTauS).first->second.Add(p, dt, wide_above);
+  }
+  for (auto it = looks_.begin(); it != looks_.end();) {
+    bool present = false;
+    for (const auto& p : people) present |= p.id == it->first;
+    it = present ? std::next(it) : looks_.erase(it);
+  }
+}
+
+bool TargetLock::SignatureReady() const {
+  return cfg_.use_signature() && signature_.Ready(cfg_.signature_learn_s());
+}
+
+bool TargetLock::LooksLikeTarget(const tracking::TrackedPerson& p, bool width_only, SignatureFit* fit) const {
+  if (!SignatureReady()) return true;
+  const auto look = looks_.find(p.id);
+  // Too little seen of it yet to tell: not the target until it shows itself.
+  if (look == looks_.end() || look->second.width_weight() < kLookMinS) return false;
+  *fit = signature_.Compare(look->second, kLookMinS, width_only);
+  return fit->distance <= cfg_.signature_tolerance();
+}
+
+bool TargetLock::LookMismatch(absl::Time t, const tracking::TrackedPerson& same,
+                              const std::vector<tracking::TrackedPerson>& people, SignatureFit* fit) {
+  if (!cfg_.use_signature()) return false;
+  const double dt = std::clamp(absl::ToDoubleSeconds(t - last_seen_), 0.0, 1.0);
+  if (SignatureReady() && !LooksLikeTarget(same, /*width_only=*/true, fit) && !fit->cue.empty()) {
+    if (!mismatch_since_) mismatch_since_ = t;
+    return absl::ToDoubleSeconds(t - *mismatch_since_) >= cfg_.signature_mismatch_s();
+  }
+  mismatch_since_.reset();
+  bool alone = same.updated;
+  for (const auto& p : people) {
+    if (p.id != same.id && Confirmed(p) && std::hypot(p.x - same.x, p.y - same.y) < kSureAloneM) alone = false;
+  }
+  if (alone) signature_.Learn(same, dt);
+  return false;
+}
+
 void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
                         std::vector<LockEvent>* events) {
+  WatchLooks(t, people);
   if (status_.state == LockState::kUnlocked || status_.state == LockState::kLost) return;
   const tracking::TrackedPerson* same = nullptr;
   for (const auto& p : people) {
@@ -133,6 +196,25 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
       const double rate = std::abs(std::remainder(bearing - status_.bearing_rad, 2 * M_PI)) / dt;
       status_.displacement_m = lp;
       status_.bearing_rate_radps = rate;
+      SignatureFit fit;
+      if (lp < cfg_.displacement_gate_m() && rate < cfg_.bearing_rate_gate_radps() &&
+          LookMismatch(t, *same, people, &fit)) {
+        // The track kept moving smoothly but is not the target any more: it
+        // took someone else's legs, a coat, a post. The target is predicted
+        // from where it was while it still looked itself.
+        mismatch_since_.reset();
+        status_.x = fitted_.x;
+        status_.y = fitted_.y;
+        status_.vx = fitted_.vx;
+        status_.vy = fitted_.vy;
+        last_seen_ = fitted_.seen;
+        Enter(LockState::kOccluded, t);
+        LockEvent e{LockEvent::Kind::kOccluded, status_.track_id, 0,
+                    absl::StrFormat("track no longer looks like the target (%s)", fit.Describe())};
+        e.signature_distance = fit.distance;
+        events->push_back(e);
+        return;
+      }
       if (lp < cfg_.displacement_gate_m() && rate < cfg_.bearing_rate_gate_radps()) {
         Take(*same, t);
         for (const auto& p : people) {
@@ -159,6 +241,7 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
   const double since_seen = absl::ToDoubleSeconds(t - last_seen_);
   const double px = status_.x + status_.vx * since_seen, py = status_.y + status_.vy * since_seen;
   const tracking::TrackedPerson* best = nullptr;
+  SignatureFit best_fit;
   const double occluded_for = absl::ToDoubleSeconds(t - status_.since);
   double best_d = std::min(cfg_.reacquire_radius_m() + cfg_.reacquire_growth_mps() * occluded_for,
                            std::max(cfg_.reacquire_max_radius_m(), cfg_.reacquire_radius_m()));
@@ -168,9 +251,12 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
   for (const auto& p : people) {
     const double d = std::hypot(p.x - px, p.y - py);
     const auto other = others_.find(p.id);
-    if (Confirmed(p) && d <= best_d && (other == others_.end() || other->second.first_seen_beside)) {
+    SignatureFit fit;
+    if (Confirmed(p) && d <= best_d && (other == others_.end() || other->second.first_seen_beside) &&
+        LooksLikeTarget(p, /*width_only=*/false, &fit)) {
       best = &p;
       best_d = d;
+      best_fit = fit;
     }
   }
   if (best != nullptr) {
@@ -178,13 +264,17 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
     Take(*best, t);
     status_.bearing_rate_radps = status_.displacement_m = 0;
     Enter(LockState::kLocked, t);
-    if (best->id == before) {
-      events->push_back({LockEvent::Kind::kLocked, best->id, 0,
-                         absl::StrFormat("seen again %.2f m from the predicted position", best_d)});
-    } else {
-      events->push_back({LockEvent::Kind::kReacquired, best->id, before,
-                         absl::StrFormat("%.2f m from the predicted position", best_d)});
-    }
+    const std::string look = best_fit.cue.empty() ? std::string()
+                                                  : absl::StrFormat(", look %.2f of the tolerance (%s)",
+                                                                    best_fit.distance, best_fit.cue);
+    LockEvent e = best->id == before
+                      ? LockEvent{LockEvent::Kind::kLocked, best->id, 0,
+                                  absl::StrFormat("seen again %.2f m from the predicted position%s", best_d, look)}
+                      : LockEvent{LockEvent::Kind::kReacquired, best->id, before,
+                                  absl::StrFormat("%.2f m from the predicted position%s", best_d, look)};
+    e.prediction_distance_m = best_d;
+    if (!best_fit.cue.empty()) e.signature_distance = best_fit.distance;
+    events->push_back(e);
     return;
   }
   if (absl::ToDoubleSeconds(t - status_.since) >= cfg_.occluded_timeout_s()) {

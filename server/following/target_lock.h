@@ -2,12 +2,14 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
 #include "legd/v1/following.pb.h"
+#include "server/following/target_signature.h"
 #include "server/tracking/people_tracker.h"
 
 namespace legd::following {
@@ -23,6 +25,12 @@ struct LockEvent {
   uint64_t track_id = 0;           // the (new) target track
   uint64_t previous_track_id = 0;  // kReacquired: the track it was before
   std::string reason;
+  // The evidence for an identity decision (kLocked on a track seen again,
+  // kReacquired, kOccluded on a signature mismatch); negative when it was
+  // not judged: the track's distance from the predicted position, and how
+  // far its look was from the target's signature (1 = at the tolerance).
+  double prediction_distance_m = -1;
+  double signature_distance = -1;
 };
 const char* LockEventName(LockEvent::Kind k);
 
@@ -61,10 +69,22 @@ class TargetLock {
   void Update(absl::Time t, const std::vector<tracking::TrackedPerson>& people, std::vector<LockEvent>* events);
 
   const LockStatus& status() const { return status_; }
+  const TargetSignature& signature() const { return signature_; }
 
  private:
   void Take(const tracking::TrackedPerson& p, absl::Time t);
   void Enter(LockState s, absl::Time t);
+  // Every reported track's recent look (PersonLook), for the signature.
+  void WatchLooks(absl::Time t, const std::vector<tracking::TrackedPerson>& people);
+  // LOCKED on `same` this scan, gates passed: learns the signature while
+  // sure; true when its look has been off the signature signature_mismatch_s
+  // long (then `fit` says how).
+  bool LookMismatch(absl::Time t, const tracking::TrackedPerson& same, const std::vector<tracking::TrackedPerson>& people,
+                    SignatureFit* fit);
+  // May `p` be the target by its look (`width_only`: by its leg width)?
+  // Fills `fit` when judged.
+  bool LooksLikeTarget(const tracking::TrackedPerson& p, bool width_only, SignatureFit* fit) const;
+  bool SignatureReady() const;
 
   const v1::TargetLockConfig cfg_;
   LockStatus status_;
@@ -76,6 +96,17 @@ class TargetLock {
     bool first_seen_beside = false;
   };
   std::map<uint64_t, Other> others_;
+  TargetSignature signature_;
+  std::map<uint64_t, PersonLook> looks_;
+  absl::Time last_update_ = absl::InfinitePast();
+  std::optional<absl::Time> mismatch_since_;
+  // The target as last taken while its look fitted: where a track that
+  // slid onto something else left it, to predict from.
+  struct Fitted {
+    double x = 0, y = 0, vx = 0, vy = 0;
+    absl::Time seen;
+  };
+  Fitted fitted_;
 };
 
 }  // namespace legd::following

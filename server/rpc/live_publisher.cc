@@ -231,6 +231,8 @@ v1::TargetLock LivePublisher::TargetLockFrame(const following::LockSnapshot& s,
     e->set_previous_track_id(s.last_event->previous_track_id);
     e->set_reason(s.last_event->reason);
     *e->mutable_time() = ToProto(s.last_event_time);
+    if (s.last_event->prediction_distance_m >= 0) e->set_prediction_distance_m(s.last_event->prediction_distance_m);
+    if (s.last_event->signature_distance >= 0) e->set_signature_distance(s.last_event->signature_distance);
   }
   m.set_following_enabled(s.following_enabled);
   m.set_emergency_stop(s.emergency_stop);

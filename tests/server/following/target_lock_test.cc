@@ -105,13 +105,13 @@ TEST(TargetLockTest, OccludedTooLongIsLostAndStaysLost) {
   ASSERT_TRUE(lock.Lock(1, {P(1, 2, 0)}, T(0), &ev).ok());
   lock.Update(T(0.05), {}, &ev);
   EXPECT_EQ(lock.status().state, LockState::kOccluded);
-  lock.Update(T(2.0), {}, &ev);
-  EXPECT_EQ(lock.status().state, LockState::kOccluded);
-  lock.Update(T(3.1), {}, &ev);
+  lock.Update(T(4.9), {}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kOccluded) << "occlusions of 5 s are waited out";
+  lock.Update(T(5.1), {}, &ev);
   EXPECT_EQ(lock.status().state, LockState::kLost);
   EXPECT_EQ(ev.back().kind, LockEvent::Kind::kLost);
   ev.clear();
-  lock.Update(T(3.2), {P(1, 2, 0), P(5, 2, 0)}, &ev);  // even the same id does not re-lock
+  lock.Update(T(5.2), {P(1, 2, 0), P(5, 2, 0)}, &ev);  // even the same id does not re-lock
   EXPECT_EQ(lock.status().state, LockState::kLost);
   EXPECT_TRUE(ev.empty());
   lock.Release(T(4), &ev);
@@ -178,6 +178,89 @@ TEST(TargetLockCoastingTest, ACoastingTrackIsOccludedAndRelocksWithoutAnIdentity
   EXPECT_EQ(lock.status().track_id, 4u);
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].kind, LockEvent::Kind::kLocked);
+}
+
+}  // namespace
+}  // namespace legd::following
+
+// Who the target is: a track that slides onto a coat is let go of, and only
+// a track that looks like the target gets the lock back.
+namespace legd::following {
+namespace {
+
+// Person `id` at (x, y) walking along x at 0.8 m/s, its legs this scan
+// `width` wide (0.11: a leg; 0.55: a long coat).
+TrackedPerson Walking(uint64_t id, double x, double y, double width) {
+  TrackedPerson p = P(id, x, y);
+  p.vx = 0.8;
+  p.updated = true;
+  p.legs_seen = 2;
+  p.leg_width_m = width;
+  p.leg_spacing_m = 0.35;
+  return p;
+}
+
+TEST(TargetLockSignatureTest, ATrackThatTakesOverACoatLetsGoAndOnlyTheTargetsLookReacquires) {
+  TargetLock lock(Defaults());
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {Walking(1, 1, 0, 0.11)}, T(0), &ev).ok());
+  int i = 1;
+  for (; i <= 60; ++i) lock.Update(T(0.05 * i), {Walking(1, 1 + 0.04 * i, 0, 0.11)}, &ev);
+  ASSERT_TRUE(lock.signature().Ready(Defaults().signature_learn_s()));
+  ev.clear();
+  // The track takes a coat's one wide cluster, moving on smoothly (every
+  // gate passes): within half a second the lock lets go, naming the cue.
+  int occluded_at = -1;
+  for (int k = 0; k < 20 && occluded_at < 0; ++k, ++i) {
+    lock.Update(T(0.05 * i), {Walking(1, 1 + 0.04 * i, 0, 0.55)}, &ev);
+    if (lock.status().state == LockState::kOccluded) occluded_at = k;
+  }
+  ASSERT_GE(occluded_at, 0);
+  EXPECT_LE(occluded_at, 10);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kOccluded);
+  EXPECT_NE(ev[0].reason.find("width"), std::string::npos) << ev[0].reason;
+  EXPECT_GT(ev[0].signature_distance, 1.0);
+  ev.clear();
+  // The coat's track, right on the prediction, does not get it back; a new
+  // track with the target's legs beside it does, with its evidence.
+  for (int k = 0; k < 10; ++k, ++i) {
+    lock.Update(T(0.05 * i), {Walking(1, 1 + 0.04 * i, 0, 0.55), Walking(7, 1.3 + 0.04 * i, 0.3, 0.11)}, &ev);
+  }
+  EXPECT_EQ(lock.status().track_id, 7u);
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, LockEvent::Kind::kReacquired);
+  EXPECT_EQ(ev[0].previous_track_id, 1u);
+  EXPECT_GE(ev[0].prediction_distance_m, 0.0);
+  EXPECT_GE(ev[0].signature_distance, 0.0);
+  EXPECT_LE(ev[0].signature_distance, 1.0);
+}
+
+TEST(TargetLockSignatureTest, WithoutTheSignatureTheSlidingTrackKeepsTheLock) {
+  auto cfg = Defaults();
+  cfg.set_use_signature(false);
+  TargetLock lock(cfg);
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {Walking(1, 1, 0, 0.11)}, T(0), &ev).ok());
+  for (int i = 1; i <= 100; ++i) {
+    lock.Update(T(0.05 * i), {Walking(1, 1 + 0.04 * i, 0, i > 60 ? 0.55 : 0.11)}, &ev);
+  }
+  EXPECT_EQ(lock.status().state, LockState::kLocked);
+  EXPECT_EQ(ev.size(), 1u) << "only the lock itself";
+}
+
+TEST(TargetLockSignatureTest, ItLearnsOnlyWhileNobodyElseIsNear) {
+  TargetLock lock(Defaults());
+  std::vector<LockEvent> ev;
+  ASSERT_TRUE(lock.Lock(1, {Walking(1, 1, 0, 0.11)}, T(0), &ev).ok());
+  // Someone walks 0.5 m beside the target the whole time: nothing learnt,
+  // so nothing judged.
+  for (int i = 1; i <= 100; ++i) {
+    lock.Update(T(0.05 * i), {Walking(1, 1 + 0.04 * i, 0, 0.11), Walking(2, 1 + 0.04 * i, 0.5, 0.11)}, &ev);
+  }
+  EXPECT_FALSE(lock.signature().Ready(Defaults().signature_learn_s()));
+  EXPECT_EQ(lock.signature().learned().width_weight(), 0.0);
 }
 
 }  // namespace
