@@ -61,7 +61,8 @@ std::string FormatFrame(const v1::TrackFrame& f) {
 
 std::string FormatFrame(const v1::TargetLock& l) {
   std::string line = absl::StrCat(Head(l), " ", absl::StripPrefix(v1::LockState_Name(l.state()), "LOCK_STATE_"));
-  if (l.state() == v1::LOCK_STATE_LOCKED || l.state() == v1::LOCK_STATE_OCCLUDED) {
+  if (l.state() == v1::LOCK_STATE_LOCKED || l.state() == v1::LOCK_STATE_OCCLUDED ||
+      l.state() == v1::LOCK_STATE_SEARCHING) {
     absl::StrAppend(&line, absl::StrFormat(" track %d at %.2f m %.1f deg (rate %.2f/%.1f rad/s, Lp %.2f/%.2f m)",
                                            l.track_id(), l.range_m(), l.bearing_rad() * 180 / M_PI,
                                            l.bearing_rate_radps(), l.bearing_rate_gate_radps(),

@@ -68,7 +68,7 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
       guard_(config.controller().setpoint_timeout_scan_periods(), WatchesStopZone(lidars_)),
       odometry_(config.controller().track_width_m()),
       lock_state_(m->NewGaugeFamily("legd_lock_state",
-                                    "Target lock: 0 UNLOCKED, 1 LOCKED, 2 OCCLUDED, 3 LOST")->Add({})),
+                                    "Target lock: 0 UNLOCKED, 1 LOCKED, 2 OCCLUDED, 3 LOST, 4 SEARCHING")->Add({})),
       linear_(m->NewGaugeFamily("legd_setpoint_linear_mps", "Commanded linear speed, m/s")->Add({})),
       angular_(m->NewGaugeFamily("legd_setpoint_angular_radps", "Commanded turn rate, rad/s")->Add({})),
       left_(m->NewGaugeFamily("legd_setpoint_wheel_mps", "Commanded wheel speeds, m/s")->Add({{"wheel", "left"}})),
@@ -344,7 +344,6 @@ void FollowingRunner::UpdateHoldLocked() {
 void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
                              uint64_t scan_sequence, MonoTime arrived, size_t lidar) {
   if (lidar >= lidars_.size()) return;
-  const double yaw = f.sensor_pose ? f.sensor_pose->yaw : 0.0;
   // Data ages from when it arrived on this host, and never from later.
   const MonoTime arrival = std::min(arrived, clock_->Monotonic());
   std::optional<following::LimitReason> hold;
@@ -368,7 +367,7 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
     // by a little: the lock and the controller never see time go back.
     const absl::Time t = std::max(follow_time_.At(arrival), last_step_time_);
     last_step_time_ = t;
-    o = follower_.Step(t, out.people, f.scan, StopZoneLocked(f.scan, lidar), yaw);
+    o = follower_.Step(t, out.people, f.scan, StopZoneLocked(f.scan, lidar), f.sensor_pose);
     o.setpoint.scan_sequence = scan_sequence;
     snapshot_.scan_sequence = scan_sequence;
     snapshot_.scan_acquisition_time = f.scan.acquisition_time;

@@ -1,5 +1,6 @@
 #include "server/following/follower.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace legd::following {
@@ -13,12 +14,13 @@ Follower::Follower(const v1::FollowingConfig& config, const Rigid2& sensor_on_ba
       lock_on_start_pending_(config.lock().lock_on_start() == v1::LOCK_ON_START_NEAREST) {}
 
 Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
-                                const LaserScan& scan, double sensor_yaw) {
-  return Step(t, people, scan, {MountedScan{&scan, sensor_on_base_}}, sensor_yaw);
+                                const LaserScan& scan, const std::optional<Rigid2>& sensor_pose) {
+  return Step(t, people, scan, {MountedScan{&scan, sensor_on_base_}}, sensor_pose);
 }
 
 Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
-                                const LaserScan& scan, const std::vector<MountedScan>& stop_zone, double sensor_yaw) {
+                                const LaserScan& scan, const std::vector<MountedScan>& stop_zone,
+                                const std::optional<Rigid2>& sensor_pose) {
   Output out;
   last_people_ = people;
   last_t_ = t;
@@ -30,23 +32,41 @@ Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::Tracke
   if (hold_ || !enabled_) {
     out.setpoint = controller_.Stop(t, hold_.value_or(LimitReason::kDisabled));
   } else {
-    out.setpoint = controller_.Update(t, Target(out.lock, sensor_yaw), stop_zone);
+    out.setpoint = controller_.Update(t, Target(out.lock, sensor_pose), stop_zone);
   }
   out.setpoint.scan_sequence = scan.sequence;
   out.setpoint.scan_acquisition_time = scan.acquisition_time;
   return out;
 }
 
-std::optional<FollowTarget> Follower::Target(const LockStatus& lock, double sensor_yaw) const {
-  if (lock.state != LockState::kLocked) return std::nullopt;
+std::optional<FollowTarget> Follower::Target(const LockStatus& lock,
+                                             const std::optional<Rigid2>& sensor_pose) const {
   FollowTarget ft;
-  sensor_on_base_.Apply(lock.sensor_x, lock.sensor_y, &ft.x_m, &ft.y_m);
+  if (lock.state == LockState::kLocked) {
+    sensor_on_base_.Apply(lock.sensor_x, lock.sensor_y, &ft.x_m, &ft.y_m);
+  } else if ((lock.state == LockState::kOccluded || lock.state == LockState::kSearching) &&
+             cfg_.follow_prediction() && sensor_pose) {
+    // Where the target should be by now (OCCLUDED: slower as that guess
+    // ages, to a stop when the lock gives up), or where it was last
+    // expected (SEARCHING: turning towards it only).
+    double sx, sy;
+    sensor_pose->Inverse().Apply(lock.predicted_x, lock.predicted_y, &sx, &sy);
+    sensor_on_base_.Apply(sx, sy, &ft.x_m, &ft.y_m);
+    ft.seen = false;
+    const double occluded_s = absl::ToDoubleSeconds(last_t_ - lock.since);
+    ft.max_linear_mps = lock.state == LockState::kSearching
+                            ? 0.0
+                            : cfg_.controller().max_linear_mps() *
+                                  std::clamp(1.0 - occluded_s / cfg_.lock().occluded_timeout_s(), 0.0, 1.0);
+  } else {
+    return std::nullopt;
+  }
   // The target's speed away along the line of sight, as the robot's
   // heading sees it (× cos θ). Its speed along the robot's heading instead
   // made the robot back away from a target walking past its side.
   const double d = std::hypot(ft.x_m, ft.y_m);
   if (d > 1e-6) {
-    const double base_yaw = sensor_yaw - sensor_on_base_.yaw;
+    const double base_yaw = (sensor_pose ? sensor_pose->yaw : 0.0) - sensor_on_base_.yaw;
     const double bearing = base_yaw + std::atan2(ft.y_m, ft.x_m);
     const double away_mps = lock.vx * std::cos(bearing) + lock.vy * std::sin(bearing);
     ft.forward_speed_mps = away_mps * ft.x_m / d;

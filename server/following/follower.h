@@ -30,15 +30,17 @@ class Follower {
     std::vector<LockEvent> events;
     LockStatus lock;
   };
-  // `sensor_yaw` is the sensor's heading in the fixed frame (odometry), to
-  // take the target's velocity along the line of sight.
+  // `sensor_pose` is the sensor in the fixed frame (odometry; nullopt
+  // without): its heading takes the target's velocity along the line of
+  // sight, and the robot drives towards an occluded target's prediction only
+  // with it (FollowingConfig.follow_prediction).
   Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
-              const LaserScan& scan, double sensor_yaw);
+              const LaserScan& scan, const std::optional<Rigid2>& sensor_pose);
   // On a robot with several LiDARs: `people` in the frame at sensor_on_base
   // (the base), `scan` the one this step comes from, and `stop_zone` the
   // latest scans of the LiDARs that watch the stop zone.
   Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people, const LaserScan& scan,
-              const std::vector<MountedScan>& stop_zone, double sensor_yaw);
+              const std::vector<MountedScan>& stop_zone, const std::optional<Rigid2>& sensor_pose);
 
   // On the latest Step's people, at its time. NOT_FOUND when the track is
   // not a confirmed person there (or, for nearest, nobody is in range).
@@ -59,8 +61,9 @@ class Follower {
   const LockStatus& lock() const { return lock_.status(); }
 
  private:
-  // The locked target as the controller sees it (LOCKED only), in the base frame.
-  std::optional<FollowTarget> Target(const LockStatus& lock, double sensor_yaw) const;
+  // The target as the controller sees it, in the base frame: the locked
+  // one, or while OCCLUDED its prediction (follow_prediction, with a pose).
+  std::optional<FollowTarget> Target(const LockStatus& lock, const std::optional<Rigid2>& sensor_pose) const;
 
   const v1::FollowingConfig cfg_;
   const Rigid2 sensor_on_base_;

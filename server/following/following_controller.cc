@@ -95,7 +95,7 @@ VelocitySetpoint FollowingController::Stop(absl::Time t, LimitReason reason) {
 SweptPath FollowingController::Path(const std::vector<MountedScan>& scans,
                                     const std::optional<FollowTarget>& target) const {
   std::optional<std::pair<double, double>> legs;
-  if (target) legs = std::make_pair(target->x_m, target->y_m);
+  if (target && target->seen) legs = std::make_pair(target->x_m, target->y_m);
   return SweptPath(scans, cfg_.footprint_radius_m() + cfg_.stop_margin_m(),
                    cfg_.slow_down_distance_m() + kDetourHorizonS * cfg_.max_linear_mps(), legs, kTargetLegRadiusM);
 }
@@ -122,7 +122,7 @@ NavigationField FollowingController::Field(const std::vector<MountedScan>& scans
     for (const auto& p : ValidPoints(*mounted.scan)) {
       const double x = m.x + c * p.x - s * p.y, y = m.y + s * p.x + c * p.y;
       const double dx = x - target.x_m, dy = y - target.y_m;
-      if (dx * dx + dy * dy > leg2) obstacles.emplace_back(x, y);
+      if (!target.seen || dx * dx + dy * dy > leg2) obstacles.emplace_back(x, y);
     }
   }
   NavigationField::Options nav;
@@ -287,7 +287,10 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   if (reason == LimitReason::kNone && v != v_want) reason = LimitReason::kAccelLimit;
   if (reason == LimitReason::kNone && w != w_want) reason = LimitReason::kTurnLimit;
   // Speed and turn-rate limits.
-  const double v_lim = std::clamp(v, -cfg_.max_reverse_mps(), cfg_.max_linear_mps());
+  // A target's own cap (an unseen one's) holds both ways.
+  const double cap_mps = target ? std::max(target->max_linear_mps, 0.0) : cfg_.max_linear_mps();
+  const double v_lim =
+      std::clamp(v, -std::min(cfg_.max_reverse_mps(), cap_mps), std::min(cfg_.max_linear_mps(), cap_mps));
   if (v_lim != v && reason != LimitReason::kNoTarget) reason = LimitReason::kSpeedLimit;
   v = v_lim;
   const double w_lim = std::clamp(w, -cfg_.max_angular_radps(), cfg_.max_angular_radps());

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 
 #include "absl/time/time.h"
@@ -53,6 +54,11 @@ struct FollowTarget {
   // times cos θ: the damper acts on the robot's speed relative to it. A
   // target walking past the robot's side neither comes nor goes.
   double forward_speed_mps = 0;
+  // false: the target is predicted, not seen (the lock is OCCLUDED or
+  // SEARCHING): no scan point is taken for its legs. The robot drives no
+  // faster than max_linear_mps either way (0: it only turns).
+  bool seen = true;
+  double max_linear_mps = std::numeric_limits<double>::infinity();
 };
 
 // The person-following controller (docs/following.md): the paper's dynamic

@@ -34,6 +34,10 @@ constexpr double kSureAloneM = 1.0;
 constexpr double kLookWidthTauS = 0.25;
 constexpr double kLookGaitTauS = 1.5;
 constexpr double kLookMinS = 0.15;
+constexpr double kLookGaitMinS = 1.0;
+// A track let go of for its look must come this far inside the tolerance to
+// be the target again.
+constexpr double kLetGoFit = 0.5;
 
 }  // namespace
 
@@ -43,6 +47,7 @@ const char* LockStateName(LockState s) {
     case LockState::kLocked: return "LOCKED";
     case LockState::kOccluded: return "OCCLUDED";
     case LockState::kLost: return "LOST";
+    case LockState::kSearching: return "SEARCHING";
   }
   return "?";
 }
@@ -53,6 +58,7 @@ const char* LockEventName(LockEvent::Kind k) {
     case LockEvent::Kind::kReacquired: return "reacquired";
     case LockEvent::Kind::kOccluded: return "occluded";
     case LockEvent::Kind::kLost: return "lost";
+    case LockEvent::Kind::kSearching: return "searching";
     case LockEvent::Kind::kReleased: return "released";
   }
   return "?";
@@ -60,13 +66,15 @@ const char* LockEventName(LockEvent::Kind k) {
 
 void TargetLock::Enter(LockState s, absl::Time t) {
   if (status_.state != s) status_.since = t;
+  // A mismatch is judged on one locked track, from its start.
+  if (s != LockState::kLocked) mismatch_since_.reset();
   status_.state = s;
 }
 
 void TargetLock::Take(const tracking::TrackedPerson& p, absl::Time t) {
   status_.track_id = p.id;
-  status_.x = p.x;
-  status_.y = p.y;
+  status_.x = status_.predicted_x = p.x;
+  status_.y = status_.predicted_y = p.y;
   status_.vx = p.vx;
   status_.vy = p.vy;
   status_.sensor_x = p.sensor_x;
@@ -84,6 +92,7 @@ absl::Status TargetLock::Lock(uint64_t track_id, const std::vector<tracking::Tra
       others_.clear();
       signature_.Reset();
       mismatch_since_.reset();
+      let_go_.clear();
       Take(p, t);
       status_.bearing_rate_radps = status_.displacement_m = 0;
       Enter(LockState::kLocked, t);
@@ -111,6 +120,7 @@ absl::Status TargetLock::LockNearest(const std::vector<tracking::TrackedPerson>&
   others_.clear();
   signature_.Reset();
   mismatch_since_.reset();
+  let_go_.clear();
   Take(*best, t);
   status_.bearing_rate_radps = status_.displacement_m = 0;
   Enter(LockState::kLocked, t);
@@ -124,6 +134,7 @@ void TargetLock::Release(absl::Time t, std::vector<LockEvent>* events) {
   others_.clear();
   signature_.Reset();
   mismatch_since_.reset();
+  let_go_.clear();
   status_ = LockStatus();
   status_.since = t;
 }
@@ -152,7 +163,7 @@ bool TargetLock::LooksLikeTarget(const tracking::TrackedPerson& p, bool width_on
   const auto look = looks_.find(p.id);
   // Too little seen of it yet to tell: not the target until it shows itself.
   if (look == looks_.end() || look->second.width_weight() < kLookMinS) return false;
-  *fit = signature_.Compare(look->second, kLookMinS, width_only);
+  *fit = signature_.Compare(look->second, kLookMinS, kLookGaitMinS, width_only);
   return fit->distance <= cfg_.signature_tolerance();
 }
 
@@ -203,8 +214,9 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
         // took someone else's legs, a coat, a post. The target is predicted
         // from where it was while it still looked itself.
         mismatch_since_.reset();
-        status_.x = fitted_.x;
-        status_.y = fitted_.y;
+        let_go_[same->id] = t;
+        status_.x = status_.predicted_x = fitted_.x;
+        status_.y = status_.predicted_y = fitted_.y;
         status_.vx = fitted_.vx;
         status_.vy = fitted_.vy;
         last_seen_ = fitted_.seen;
@@ -217,6 +229,9 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
       }
       if (lp < cfg_.displacement_gate_m() && rate < cfg_.bearing_rate_gate_radps()) {
         Take(*same, t);
+        // While the track may be sliding onto someone else, the target's own
+        // legs may start a new track beside it: not someone else yet.
+        if (mismatch_since_) return;
         for (const auto& p : people) {
           if (p.id == same->id) continue;
           const bool beside = std::hypot(p.x - same->x, p.y - same->y) < kBesideTargetM;
@@ -237,51 +252,81 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
     events->push_back({LockEvent::Kind::kOccluded, status_.track_id, 0, "target not seen"});
     return;
   }
+  if (status_.state == LockState::kSearching) {
+    // Turned towards where it was last expected, the lock takes only a
+    // track that looks like the target, anywhere within the search radius.
+    if (SignatureReady() && Reacquire(t, people, cfg_.search_radius_m(), events)) return;
+    if (absl::ToDoubleSeconds(t - status_.since) >= cfg_.search_timeout_s()) {
+      Enter(LockState::kLost, t);
+      events->push_back({LockEvent::Kind::kLost, status_.track_id, 0,
+                         absl::StrFormat("not found in a %.1f s search", cfg_.search_timeout_s())});
+    }
+    return;
+  }
   // OCCLUDED: look for the target where it should be by now.
   const double since_seen = absl::ToDoubleSeconds(t - last_seen_);
-  const double px = status_.x + status_.vx * since_seen, py = status_.y + status_.vy * since_seen;
-  const tracking::TrackedPerson* best = nullptr;
-  SignatureFit best_fit;
+  status_.predicted_x = status_.x + status_.vx * since_seen;
+  status_.predicted_y = status_.y + status_.vy * since_seen;
   const double occluded_for = absl::ToDoubleSeconds(t - status_.since);
-  double best_d = std::min(cfg_.reacquire_radius_m() + cfg_.reacquire_growth_mps() * occluded_for,
-                           std::max(cfg_.reacquire_max_radius_m(), cfg_.reacquire_radius_m()));
+  const double radius = std::min(cfg_.reacquire_radius_m() + cfg_.reacquire_growth_mps() * occluded_for,
+                                 std::max(cfg_.reacquire_max_radius_m(), cfg_.reacquire_radius_m()));
+  if (Reacquire(t, people, radius, events)) return;
+  if (occluded_for >= cfg_.occluded_timeout_s()) {
+    const std::string why = absl::StrFormat("occluded for %.1f s", cfg_.occluded_timeout_s());
+    if (cfg_.search_timeout_s() > 0) {
+      // The prediction stops here: the search looks where it pointed.
+      Enter(LockState::kSearching, t);
+      events->push_back({LockEvent::Kind::kSearching, status_.track_id, 0,
+                         absl::StrFormat("%s; searching for %.1f s", why, cfg_.search_timeout_s())});
+    } else {
+      Enter(LockState::kLost, t);
+      events->push_back({LockEvent::Kind::kLost, status_.track_id, 0, why});
+    }
+  }
+}
+
+bool TargetLock::Reacquire(absl::Time t, const std::vector<tracking::TrackedPerson>& people, double radius_m,
+                           std::vector<LockEvent>* events) {
   for (auto it = others_.begin(); it != others_.end();) {
     it = t - it->second.last_seen > kOthersMemory ? others_.erase(it) : std::next(it);
   }
+  for (auto it = let_go_.begin(); it != let_go_.end();) {
+    it = t - it->second > kOthersMemory ? let_go_.erase(it) : std::next(it);
+  }
+  const tracking::TrackedPerson* best = nullptr;
+  SignatureFit best_fit;
+  double best_d = radius_m;
   for (const auto& p : people) {
-    const double d = std::hypot(p.x - px, p.y - py);
+    const double d = std::hypot(p.x - status_.predicted_x, p.y - status_.predicted_y);
     const auto other = others_.find(p.id);
     SignatureFit fit;
+    const bool let_go = let_go_.count(p.id) > 0;
     if (Confirmed(p) && d <= best_d && (other == others_.end() || other->second.first_seen_beside) &&
-        LooksLikeTarget(p, /*width_only=*/false, &fit)) {
+        LooksLikeTarget(p, /*width_only=*/false, &fit) &&
+        (!let_go || fit.distance <= kLetGoFit * cfg_.signature_tolerance())) {
       best = &p;
       best_d = d;
       best_fit = fit;
     }
   }
-  if (best != nullptr) {
-    const uint64_t before = status_.track_id;
-    Take(*best, t);
-    status_.bearing_rate_radps = status_.displacement_m = 0;
-    Enter(LockState::kLocked, t);
-    const std::string look = best_fit.cue.empty() ? std::string()
-                                                  : absl::StrFormat(", look %.2f of the tolerance (%s)",
-                                                                    best_fit.distance, best_fit.cue);
-    LockEvent e = best->id == before
-                      ? LockEvent{LockEvent::Kind::kLocked, best->id, 0,
-                                  absl::StrFormat("seen again %.2f m from the predicted position%s", best_d, look)}
-                      : LockEvent{LockEvent::Kind::kReacquired, best->id, before,
-                                  absl::StrFormat("%.2f m from the predicted position%s", best_d, look)};
-    e.prediction_distance_m = best_d;
-    if (!best_fit.cue.empty()) e.signature_distance = best_fit.distance;
-    events->push_back(e);
-    return;
-  }
-  if (absl::ToDoubleSeconds(t - status_.since) >= cfg_.occluded_timeout_s()) {
-    Enter(LockState::kLost, t);
-    events->push_back({LockEvent::Kind::kLost, status_.track_id, 0,
-                       absl::StrFormat("occluded for %.1f s", cfg_.occluded_timeout_s())});
-  }
+  if (best == nullptr) return false;
+  const uint64_t before = status_.track_id;
+  const char* where = status_.state == LockState::kSearching ? "searching, " : "";
+  Take(*best, t);
+  status_.bearing_rate_radps = status_.displacement_m = 0;
+  Enter(LockState::kLocked, t);
+  const std::string look = best_fit.cue.empty()
+                               ? std::string()
+                               : absl::StrFormat(", look %.2f of the tolerance (%s)", best_fit.distance, best_fit.cue);
+  LockEvent e = best->id == before
+                    ? LockEvent{LockEvent::Kind::kLocked, best->id, 0,
+                                absl::StrFormat("%sseen again %.2f m from the predicted position%s", where, best_d, look)}
+                    : LockEvent{LockEvent::Kind::kReacquired, best->id, before,
+                                absl::StrFormat("%s%.2f m from the predicted position%s", where, best_d, look)};
+  e.prediction_distance_m = best_d;
+  if (!best_fit.cue.empty()) e.signature_distance = best_fit.distance;
+  events->push_back(e);
+  return true;
 }
 
 }  // namespace legd::following

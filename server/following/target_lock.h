@@ -14,13 +14,14 @@
 
 namespace legd::following {
 
-enum class LockState { kUnlocked, kLocked, kOccluded, kLost };
+// In this order for legd_lock_state's values (SEARCHING came last).
+enum class LockState { kUnlocked, kLocked, kOccluded, kLost, kSearching };
 const char* LockStateName(LockState s);
 
 // Something the lock did that a client must hear about: the target never
 // changes silently.
 struct LockEvent {
-  enum class Kind { kLocked, kReacquired, kOccluded, kLost, kReleased };
+  enum class Kind { kLocked, kReacquired, kOccluded, kLost, kReleased, kSearching };
   Kind kind;
   uint64_t track_id = 0;           // the (new) target track
   uint64_t previous_track_id = 0;  // kReacquired: the track it was before
@@ -37,8 +38,12 @@ const char* LockEventName(LockEvent::Kind k);
 struct LockStatus {
   LockState state = LockState::kUnlocked;
   uint64_t track_id = 0;
-  // Last known (LOCKED) or predicted (OCCLUDED) target, fixed frame.
+  // Last seen target (its position and velocity when last LOCKED on it),
+  // fixed frame.
   double x = 0, y = 0, vx = 0, vy = 0;
+  // OCCLUDED: where it should be by now, at constant velocity from there
+  // (fixed frame); what the robot drives towards while it cannot see it.
+  double predicted_x = 0, predicted_y = 0;
   // In the latest scan's sensor frame; valid while LOCKED.
   double range_m = 0, bearing_rad = 0, sensor_x = 0, sensor_y = 0;
   // Gate values of the latest update (the paper's Δθ/Δt and L_p).
@@ -51,8 +56,10 @@ struct LockStatus {
 // A vanished target or a broken gate makes the lock OCCLUDED; it is
 // re-acquired by a confirmed track near the predicted position - never by a
 // track that was seen beside the target in the last 10 s, which is someone
-// else - reported as an explicit event, and becomes LOST after a timeout. Pure: time comes with
-// each update.
+// else, nor by one that does not look like the target (TargetSignature) -
+// reported as an explicit event. After occluded_timeout_s it SEARCHes for
+// search_timeout_s, taking back only a track that looks like the target,
+// then is LOST. Pure: time comes with each update.
 class TargetLock {
  public:
   explicit TargetLock(const v1::TargetLockConfig& config) : cfg_(config) {}
@@ -85,6 +92,11 @@ class TargetLock {
   // Fills `fit` when judged.
   bool LooksLikeTarget(const tracking::TrackedPerson& p, bool width_only, SignatureFit* fit) const;
   bool SignatureReady() const;
+  // The confirmed track nearest the prediction within `radius_m` that may be
+  // the target (not someone else seen beside it, its look fits): LOCKED on
+  // it with an event carrying the evidence. False if there is none.
+  bool Reacquire(absl::Time t, const std::vector<tracking::TrackedPerson>& people, double radius_m,
+                 std::vector<LockEvent>* events);
 
   const v1::TargetLockConfig cfg_;
   LockStatus status_;
@@ -100,6 +112,9 @@ class TargetLock {
   std::map<uint64_t, PersonLook> looks_;
   absl::Time last_update_ = absl::InfinitePast();
   std::optional<absl::Time> mismatch_since_;
+  // Tracks let go of for their look, when: taken back only on a clear fit
+  // (a coat's look hovers about the edge).
+  std::map<uint64_t, absl::Time> let_go_;
   // The target as last taken while its look fitted: where a track that
   // slid onto something else left it, to predict from.
   struct Fitted {

@@ -15,6 +15,7 @@ namespace {
 // kWideMarginM, and this share is the tolerance.
 constexpr double kWideMarginM = 0.15;
 constexpr double kWideShareTolerance = 0.75;
+constexpr double kStandingExtraM = 0.15;
 // Below these a gait cue's spread is noise, not the person: a stride's
 // average moves by a few cm, speed by the walker's changes of pace.
 constexpr double kSpacingFloorM = 0.08;
@@ -27,10 +28,13 @@ constexpr double kWalkingMps = 0.3;
 
 }  // namespace
 
-void PersonLook::Average::Add(double x, double dt_s, double tau_s) {
-  // Time-weighted: the first observation sets the mean; later ones move it
-  // by the share of tau their interval makes up.
-  const double a = weight <= 0 ? 1.0 : 1.0 - std::exp(-dt_s / tau_s);
+void PersonLook::Average::Add(double x, double dt_s, double tau_s, bool mean_first) {
+  // Time-weighted, an exponential average over tau from the first value.
+  // `mean_first`: until tau is seen, the plain mean of what was seen - for
+  // the signature's long memory, which from its first value would stay
+  // near that value (one phase of a stride) for many seconds.
+  const double ewma = weight <= 0 ? 1.0 : 1.0 - std::exp(-dt_s / tau_s);
+  const double a = mean_first && weight + dt_s > 0 ? std::max(ewma, dt_s / (weight + dt_s)) : ewma;
   const double dev = std::abs(x - mean);
   mean += a * (x - mean);
   spread = weight <= 0 ? 0.0 : spread + a * (dev - spread);
@@ -40,12 +44,15 @@ void PersonLook::Average::Add(double x, double dt_s, double tau_s) {
 void PersonLook::Add(const tracking::TrackedPerson& p, double dt_s, double wide_above_m) {
   dt_s = std::clamp(dt_s, 0.0, 1.0);
   if (!p.updated || p.legs_seen == 0) return;
-  width_.Add(p.leg_width_m, dt_s, width_tau_s_);
-  wide_.Add(p.leg_width_m > wide_above_m ? 1.0 : 0.0, dt_s, width_tau_s_);
+  width_.Add(p.leg_width_m, dt_s, width_tau_s_, mean_first_);
   const double speed = std::hypot(p.vx, p.vy);
+  // Standing with its feet together a person is one cluster of both legs,
+  // 0.2 m wider than one: wide, then, is wider still.
+  const double mark = speed >= kWalkingMps ? wide_above_m : wide_above_m + kStandingExtraM;
+  wide_.Add(p.leg_width_m > mark ? 1.0 : 0.0, dt_s, width_tau_s_, mean_first_);
   if (speed >= kWalkingMps) {
-    speed_.Add(speed, dt_s, gait_tau_s_);
-    if (p.leg_spacing_m > 0) spacing_.Add(p.leg_spacing_m, dt_s, gait_tau_s_);
+    speed_.Add(speed, dt_s, gait_tau_s_, mean_first_);
+    if (p.leg_spacing_m > 0) spacing_.Add(p.leg_spacing_m, dt_s, gait_tau_s_, mean_first_);
   }
 }
 
@@ -56,11 +63,12 @@ std::string SignatureFit::Describe() const {
 
 double TargetSignature::WideAbove() const { return learned_.width_m() + kWideMarginM; }
 
-SignatureFit TargetSignature::Compare(const PersonLook& look, double min_weight_s, bool width_only) const {
+SignatureFit TargetSignature::Compare(const PersonLook& look, double min_weight_s, double min_gait_s,
+                                      bool width_only) const {
   SignatureFit fit;
   const auto cue = [&](const char* name, double learned_w, double learned, double spread, double floor, double w,
                        double x) {
-    if (learned_w < min_weight_s || w < min_weight_s) return;
+    if (learned_w < min_gait_s || w < min_gait_s) return;
     const double tol = std::max(kSpreads * spread, floor);
     const double off = std::abs(x - learned);
     if (fit.cue.empty() || off / tol > fit.distance) {

@@ -14,7 +14,9 @@ namespace legd::following {
 // speed. Each cue has its own weight, as a scan may see no legs or one.
 class PersonLook {
  public:
-  PersonLook(double width_tau_s, double gait_tau_s) : width_tau_s_(width_tau_s), gait_tau_s_(gait_tau_s) {}
+  // `mean_first`: the plain mean until tau is seen (Average::Add).
+  PersonLook(double width_tau_s, double gait_tau_s, bool mean_first = false)
+      : width_tau_s_(width_tau_s), gait_tau_s_(gait_tau_s), mean_first_(mean_first) {}
 
   // One scan's look at `p`, `dt_s` after the previous one; a leg width over
   // `wide_above_m` counts as wide (wide_share).
@@ -25,7 +27,8 @@ class PersonLook {
   double width_weight() const { return width_.weight; }
   double width_m() const { return width_.mean; }
   double width_spread_m() const { return width_.spread; }
-  // The share of the recent scans (width_tau_s) whose legs looked wide.
+  // The share of the recent scans (width_tau_s) whose legs looked wide
+  // (standing: 0.15 m wider than that, as two legs in one cluster are).
   double wide_share() const { return wide_.mean; }
   double spacing_weight() const { return spacing_.weight; }
   double spacing_m() const { return spacing_.mean; }
@@ -38,9 +41,10 @@ class PersonLook {
   // An exponentially forgetting mean and mean absolute deviation.
   struct Average {
     double mean = 0, spread = 0, weight = 0;
-    void Add(double x, double dt_s, double tau_s);
+    void Add(double x, double dt_s, double tau_s, bool mean_first);
   };
   double width_tau_s_, gait_tau_s_;
+  bool mean_first_;
   Average width_, wide_, spacing_, speed_;
 };
 
@@ -59,7 +63,7 @@ struct SignatureFit {
 // is not the target. Pure.
 class TargetSignature {
  public:
-  TargetSignature() : learned_(kLearnTauS, kLearnTauS) {}
+  TargetSignature() : learned_(kLearnTauS, kLearnTauS, /*mean_first=*/true) {}
 
   void Reset() { *this = TargetSignature(); }
   // One scan of the sure target.
@@ -69,10 +73,12 @@ class TargetSignature {
   double WideAbove() const;
   // Enough of the target seen (signature_learn_s of leg widths) to judge by.
   bool Ready(double learn_s) const { return learned_.width_weight() >= learn_s; }
-  // Cues with under `min_weight_s` of observation in `look` are not
-  // compared; `width_only`: the width alone (it changes at once when a track
-  // takes over something else, the gait cues only over a stride).
-  SignatureFit Compare(const PersonLook& look, double min_weight_s, bool width_only = false) const;
+  // The width is compared once `min_weight_s` of it is seen on both sides,
+  // the gait cues (spacing, speed) once `min_gait_s` is (a stride or more:
+  // a shorter average is one phase of the stride). `width_only`: the width
+  // alone (it changes at once when a track takes over something else).
+  SignatureFit Compare(const PersonLook& look, double min_weight_s, double min_gait_s,
+                       bool width_only = false) const;
 
   const PersonLook& learned() const { return learned_; }
 

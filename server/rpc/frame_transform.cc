@@ -60,8 +60,10 @@ void TargetInSensorFrame(const following::LockStatus& lock, const std::optional<
     *y = lock.sensor_y;
     return;
   }
+  // OCCLUDED: where it should be by now; SEARCHING: where it was last
+  // expected.
   const Rigid2 p = sensor.value_or(Rigid2{});
-  Rigid2{0, 0, -p.yaw}.Rotate(lock.x - p.x, lock.y - p.y, x, y);
+  Rigid2{0, 0, -p.yaw}.Rotate(lock.predicted_x - p.x, lock.predicted_y - p.y, x, y);
 }
 
 }  // namespace legd::rpc

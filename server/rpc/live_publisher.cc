@@ -205,7 +205,8 @@ v1::TargetLock LivePublisher::TargetLockFrame(const following::LockSnapshot& s,
   const auto& l = s.lock;
   m.set_state(ToProto(l.state));
   m.set_track_id(l.track_id);
-  if (l.state == following::LockState::kLocked || l.state == following::LockState::kOccluded) {
+  if (l.state == following::LockState::kLocked || l.state == following::LockState::kOccluded ||
+      l.state == following::LockState::kSearching) {
     double sx, sy;
     TargetInSensorFrame(l, s.sensor_pose, &sx, &sy);
     double x, y, vx, vy;

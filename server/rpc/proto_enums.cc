@@ -10,6 +10,7 @@ v1::LockState ToProto(following::LockState s) {
     case following::LockState::kLocked: return v1::LOCK_STATE_LOCKED;
     case following::LockState::kOccluded: return v1::LOCK_STATE_OCCLUDED;
     case following::LockState::kLost: return v1::LOCK_STATE_LOST;
+    case following::LockState::kSearching: return v1::LOCK_STATE_SEARCHING;
   }
   return v1::LOCK_STATE_UNSPECIFIED;
 }
@@ -21,6 +22,7 @@ v1::LockEventKind ToProto(following::LockEvent::Kind k) {
     case K::kReacquired: return v1::LOCK_EVENT_KIND_REACQUIRED;
     case K::kOccluded: return v1::LOCK_EVENT_KIND_OCCLUDED;
     case K::kLost: return v1::LOCK_EVENT_KIND_LOST;
+    case K::kSearching: return v1::LOCK_EVENT_KIND_SEARCHING;
     case K::kReleased: return v1::LOCK_EVENT_KIND_RELEASED;
   }
   return v1::LOCK_EVENT_KIND_UNSPECIFIED;

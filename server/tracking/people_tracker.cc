@@ -549,8 +549,9 @@ void PeopleTracker::DescribeLegs(const Person& p, const std::vector<LegDetection
   }
   if (t->legs_seen == 0) return;
   t->leg_width_m = t->legs_seen == 2 ? (seen[0]->width_m + seen[1]->width_m) / 2 : seen[0]->width_m;
-  // Both legs in one cluster (they touch, or a coat): no spacing to tell.
-  if (t->legs_seen == 2 && seen[0] != seen[1]) {
+  // Each cluster feeds one leg track at most: two touching legs (or a coat)
+  // are one cluster on one leg, legs_seen 1 with their joint width.
+  if (t->legs_seen == 2) {
     t->leg_spacing_m = std::hypot(seen[0]->x - seen[1]->x, seen[0]->y - seen[1]->y);
   }
 }

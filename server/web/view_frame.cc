@@ -85,7 +85,8 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
                {"displacement_m", Mm(l.displacement_m)},
                {"bearing_rate_gate_radps", following.lock().bearing_rate_gate_radps()},
                {"displacement_gate_m", following.lock().displacement_gate_m()}};
-  if (l.state == following::LockState::kLocked || l.state == following::LockState::kOccluded) {
+  if (l.state == following::LockState::kLocked || l.state == following::LockState::kOccluded ||
+      l.state == following::LockState::kSearching) {
     double sx, sy;
     rpc::TargetInSensorFrame(l, in.sensor_pose, &sx, &sy);
     double x, y;

@@ -83,22 +83,28 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
     const auto scan = sim::ToLaserScan(s, i, scenario.lidar().max_range_m());
     auto out = pipeline.Process(scan, Rigid2{s.robot.x, s.robot.y, s.robot.yaw});
     if (ground_truth_people) out.people = TruePeople(session.world(), s.robot);
-    const auto f = follower.Step(scan.acquisition_time, out.people, scan, s.robot.yaw);
+    const auto f = follower.Step(scan.acquisition_time, out.people, scan, s.robot);
     for (const auto& e : f.events) r.events.push_back(e);
     sim::Vec2 target{};
     for (const auto& p : session.world().people()) {
       if (p.id() == target_id) target = p.position();
     }
     if (!lock_requested && i * session.scan_period_s() >= lock_after_s) {
+      // The confirmed track nearest the target, within 0.5 m, as a user
+      // would pick it (in a crowd someone else may be within 0.5 m too).
+      const tracking::TrackedPerson* pick = nullptr;
+      double pick_d = 0.5;
       for (const auto& p : out.people) {
-        if (p.state == tracking::PersonState::kConfirmed && std::hypot(p.x - target.x, p.y - target.y) < 0.5) {
-          std::vector<following::LockEvent> ev;
-          if (follower.Lock(p.id, &ev).ok()) {
-            lock_requested = true;
-            r.events.insert(r.events.end(), ev.begin(), ev.end());
-            break;
-          }
+        const double d = std::hypot(p.x - target.x, p.y - target.y);
+        if (p.state == tracking::PersonState::kConfirmed && d < pick_d) {
+          pick = &p;
+          pick_d = d;
         }
+      }
+      std::vector<following::LockEvent> ev;
+      if (pick != nullptr && follower.Lock(pick->id, &ev).ok()) {
+        lock_requested = true;
+        r.events.insert(r.events.end(), ev.begin(), ev.end());
       }
     }
     session.world().SetWheelSpeeds(f.setpoint.left_wheel_mps, f.setpoint.right_wheel_mps);

@@ -40,6 +40,34 @@ void RunUpToFullSpeed(FollowingController* c) {
   for (int i = 0; i < 60; ++i) c->Update(T(i * 0.05), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
 }
 
+// A target the lock only predicts (OCCLUDED) has no legs to leave out of
+// the stop zone: a post where it is predicted brakes the robot, where the
+// legs of a seen target would not. And its speed cap holds.
+TEST(FollowingControllerTest, AnUnseenTargetsPlaceCountsInTheStopZoneAndItsCapHolds) {
+  auto post = EmptyScan();
+  perception::testing::AddCircle(&post, 1.0, 0.0, 0.1);
+  FollowTarget seen{1.0, 0.0, 0.0};
+  FollowTarget unseen = seen;
+  unseen.seen = false;
+  FollowingController a(Defaults()), b(Defaults());
+  RunUpToFullSpeed(&a);
+  RunUpToFullSpeed(&b);
+  const auto s_seen = a.Update(T(3.0), seen, post);
+  const auto s_unseen = b.Update(T(3.0), unseen, post);
+  EXPECT_GT(s_seen.linear_mps, 1.3) << "its own legs: braking at the acceleration limit only";
+  // 0.9 m to the post's face, 0.45 m of footprint and margin: 0.45 m free.
+  EXPECT_LT(s_unseen.linear_mps, 0.9);
+  EXPECT_EQ(s_unseen.limit_reason, LimitReason::kSlowDown);
+  FollowingController c(Defaults());
+  FollowTarget far{5.0, 0.0, 0.0};
+  far.seen = false;
+  far.max_linear_mps = 0.4;
+  VelocitySetpoint s;
+  for (int i = 0; i < 60; ++i) s = c.Update(T(i * 0.05), far, EmptyScan());
+  EXPECT_DOUBLE_EQ(s.linear_mps, 0.4);
+  EXPECT_EQ(s.limit_reason, LimitReason::kSpeedLimit);
+}
+
 TEST(FollowingControllerTest, HoldsStillAtTheSafeDistanceStraightAhead) {
   FollowingController c(Defaults());
   VelocitySetpoint s;

@@ -27,9 +27,11 @@ TrackedPerson Seen(double width, double spacing, double speed) {
 // The stride's spacing swings between 0.2 and 0.6 m over 0.8 s.
 double Stride(int scan) { return 0.4 + 0.2 * std::sin(scan * 0.05 * 2 * M_PI / 0.8); }
 
+// Learnt from a stride's phase where the spacing is widest (0.6 m): the
+// average must still be the stride's, not that first scan's.
 TargetSignature Learnt(double seconds) {
   TargetSignature s;
-  for (int i = 0; i * 0.05 < seconds; ++i) s.Learn(Seen(0.11, Stride(i), 0.8), 0.05);
+  for (int i = 0; i * 0.05 < seconds; ++i) s.Learn(Seen(0.11, Stride(i + 4), 0.8), 0.05);
   return s;
 }
 
@@ -60,6 +62,34 @@ TEST(PersonLookTest, TheWideShareCountsScansWiderThanTheMark) {
   EXPECT_GT(look.wide_share(), 0.85) << "half a second of a coat";
 }
 
+TEST(TargetSignatureTest, TheLearntSpacingIsTheStridesAverageWhateverItsFirstPhase) {
+  const TargetSignature sig = Learnt(2.0);
+  EXPECT_NEAR(sig.learned().spacing_m(), 0.4, 0.04);
+  EXPECT_GT(sig.learned().spacing_spread_m(), 0.08) << "the stride's swing, not a near-zero start";
+}
+
+TEST(TargetSignatureTest, GaitCuesWaitForAStrideOfTheLook) {
+  const TargetSignature sig = Learnt(5);
+  PersonLook brisk(0.25, 1.5);
+  for (int i = 0; i < 10; ++i) brisk.Add(Seen(0.11, Stride(i), 1.4), 0.05, sig.WideAbove());
+  EXPECT_NE(sig.Compare(brisk, 0.15, 1.0).cue, "speed") << "0.5 s of it: one phase of a stride";
+  for (int i = 10; i < 30; ++i) brisk.Add(Seen(0.11, Stride(i), 1.4), 0.05, sig.WideAbove());
+  EXPECT_EQ(sig.Compare(brisk, 0.15, 1.0).cue, "speed");
+}
+
+TEST(TargetSignatureTest, StandingWithItsFeetTogetherIsNotWide) {
+  const TargetSignature sig = Learnt(5);
+  PersonLook standing(0.25, 1.5);
+  PersonLook coat(0.25, 1.5);
+  for (int i = 0; i < 40; ++i) {
+    standing.Add(Seen(0.3, 0, 0.0), 0.05, sig.WideAbove());
+    coat.Add(Seen(0.55, 0, 0.0), 0.05, sig.WideAbove());
+  }
+  EXPECT_EQ(standing.wide_share(), 0.0);
+  EXPECT_LT(sig.Compare(standing, 0.15, 1.0).distance, 1.0);
+  EXPECT_GT(sig.Compare(coat, 0.15, 1.0).distance, 1.0) << "a coat standing still is still a coat";
+}
+
 TEST(TargetSignatureTest, IsReadyAfterTheLearningTime) {
   EXPECT_FALSE(Learnt(1.0).Ready(2.0));
   EXPECT_TRUE(Learnt(2.5).Ready(2.0));
@@ -78,19 +108,19 @@ TEST(TargetSignatureTest, TheTargetFitsAndACoatOrAnotherPaceDoNot) {
     // Its two legs in one cluster one scan in five, as when they pass.
     merged.Add(Seen(i % 5 == 0 ? 0.32 : 0.11, Stride(i), 0.8), 0.05, wide);
   }
-  const SignatureFit fits = sig.Compare(same, 0.15);
+  const SignatureFit fits = sig.Compare(same, 0.15, 1.0);
   EXPECT_LT(fits.distance, 1.0) << fits.Describe();
-  EXPECT_LT(sig.Compare(merged, 0.15).distance, 1.0);
-  EXPECT_LT(sig.Compare(narrow, 0.15).distance, 1.0) << "a leg seen edge-on looks narrower, not someone else";
-  const SignatureFit c = sig.Compare(coat, 0.15, /*width_only=*/true);
+  EXPECT_LT(sig.Compare(merged, 0.15, 1.0).distance, 1.0);
+  EXPECT_LT(sig.Compare(narrow, 0.15, 1.0).distance, 1.0) << "a leg seen edge-on looks narrower, not someone else";
+  const SignatureFit c = sig.Compare(coat, 0.15, 1.0, /*width_only=*/true);
   EXPECT_EQ(c.cue, "width");
   EXPECT_GT(c.distance, 1.0);
-  const SignatureFit b = sig.Compare(brisk, 0.15);
+  const SignatureFit b = sig.Compare(brisk, 0.15, 1.0);
   EXPECT_EQ(b.cue, "speed");
   EXPECT_GT(b.distance, 1.0) << b.Describe();
-  EXPECT_LT(sig.Compare(brisk, 0.15, /*width_only=*/true).distance, 1.0);
+  EXPECT_LT(sig.Compare(brisk, 0.15, 1.0, /*width_only=*/true).distance, 1.0);
   // Nothing seen of a look: nothing to compare.
-  EXPECT_TRUE(sig.Compare(PersonLook(0.25, 1.5), 0.15).cue.empty());
+  EXPECT_TRUE(sig.Compare(PersonLook(0.25, 1.5), 0.15, 1.0).cue.empty());
 }
 
 }  // namespace
