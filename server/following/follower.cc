@@ -29,6 +29,8 @@ Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::Tracke
   }
   if (out.events.empty()) lock_.Update(t, people, &out.events);
   out.lock = lock_.status();
+  if (out.lock.state == LockState::kLocked && !hold_ && enabled_) saw_target_ = true;
+  if (out.lock.state == LockState::kUnlocked || out.lock.state == LockState::kLost) saw_target_ = false;
   if (hold_ || !enabled_) {
     out.setpoint = controller_.Stop(t, hold_.value_or(LimitReason::kDisabled));
   } else {
@@ -44,8 +46,9 @@ std::optional<FollowTarget> Follower::Target(const LockStatus& lock,
   FollowTarget ft;
   if (lock.state == LockState::kLocked) {
     sensor_on_base_.Apply(lock.sensor_x, lock.sensor_y, &ft.x_m, &ft.y_m);
-  } else if ((lock.state == LockState::kOccluded || lock.state == LockState::kSearching) &&
-             cfg_.follow_prediction() && sensor_pose) {
+  } else if (((lock.state == LockState::kOccluded && cfg_.follow_prediction()) ||
+              lock.state == LockState::kSearching) &&
+             sensor_pose && saw_target_) {
     // Where the target should be by now (OCCLUDED: slower as that guess
     // ages, to a stop when the lock gives up), or where it was last
     // expected (SEARCHING: turning towards it only).
@@ -54,10 +57,10 @@ std::optional<FollowTarget> Follower::Target(const LockStatus& lock,
     sensor_on_base_.Apply(sx, sy, &ft.x_m, &ft.y_m);
     ft.seen = false;
     const double occluded_s = absl::ToDoubleSeconds(last_t_ - lock.since);
-    ft.max_linear_mps = lock.state == LockState::kSearching
+    const double timeout_s = cfg_.lock().occluded_timeout_s();
+    ft.max_linear_mps = lock.state == LockState::kSearching || !(timeout_s > 0)
                             ? 0.0
-                            : cfg_.controller().max_linear_mps() *
-                                  std::clamp(1.0 - occluded_s / cfg_.lock().occluded_timeout_s(), 0.0, 1.0);
+                            : cfg_.controller().max_linear_mps() * std::clamp(1.0 - occluded_s / timeout_s, 0.0, 1.0);
   } else {
     return std::nullopt;
   }

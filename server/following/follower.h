@@ -48,15 +48,24 @@ class Follower {
   absl::Status LockNearest(std::vector<LockEvent>* events);
   void Release(std::vector<LockEvent>* events);
 
-  void SetEnabled(bool on) { enabled_ = on; }
+  void SetEnabled(bool on) {
+    if (on != enabled_) saw_target_ = false;
+    enabled_ = on;
+  }
   bool enabled() const { return enabled_; }
   // While held (e-stop, driver fault) the setpoint is an immediate zero with
   // `reason` and the controller restarts from rest afterwards, so motion
   // resumes within the acceleration limits.
-  void Hold(std::optional<LimitReason> reason) { hold_ = reason; }
+  void Hold(std::optional<LimitReason> reason) {
+    if (reason) saw_target_ = false;
+    hold_ = reason;
+  }
   // The controller starts from rest at the next step, as after a hold: for
   // an e-stop or a fault that came and went between two steps.
-  void RestartFromRest() { controller_.Stop(last_t_, LimitReason::kEmergencyStop); }
+  void RestartFromRest() {
+    saw_target_ = false;
+    controller_.Stop(last_t_, LimitReason::kEmergencyStop);
+  }
 
   const LockStatus& lock() const { return lock_.status(); }
 
@@ -72,6 +81,10 @@ class Follower {
   bool enabled_;
   bool lock_on_start_pending_;
   std::optional<LimitReason> hold_;
+  // The target was seen (LOCKED) since following was last held or switched
+  // on: only then does the robot move for a target it cannot see, so it
+  // never sets off after an e-stop towards someone nobody sees.
+  bool saw_target_ = false;
   std::vector<tracking::TrackedPerson> last_people_;
   absl::Time last_t_ = absl::InfinitePast();
 };

@@ -288,7 +288,8 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   if (reason == LimitReason::kNone && w != w_want) reason = LimitReason::kTurnLimit;
   // Speed and turn-rate limits.
   // A target's own cap (an unseen one's) holds both ways.
-  const double cap_mps = target ? std::max(target->max_linear_mps, 0.0) : cfg_.max_linear_mps();
+  // NaN fails closed.
+  const double cap_mps = !target ? cfg_.max_linear_mps() : target->max_linear_mps >= 0 ? target->max_linear_mps : 0.0;
   const double v_lim =
       std::clamp(v, -std::min(cfg_.max_reverse_mps(), cap_mps), std::min(cfg_.max_linear_mps(), cap_mps));
   if (v_lim != v && reason != LimitReason::kNoTarget) reason = LimitReason::kSpeedLimit;

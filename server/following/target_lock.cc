@@ -35,6 +35,9 @@ constexpr double kLookWidthTauS = 0.25;
 constexpr double kLookGaitTauS = 1.5;
 constexpr double kLookMinS = 0.15;
 constexpr double kLookGaitMinS = 1.0;
+// The prediction extrapolates at most this long and this fast (a brisk walk).
+constexpr double kMaxPredictionS = 3.0;
+constexpr double kMaxPredictedMps = 2.0;
 // A track let go of for its look must come this far inside the tolerance to
 // be the target again.
 constexpr double kLetGoFit = 0.5;
@@ -167,6 +170,11 @@ bool TargetLock::LooksLikeTarget(const tracking::TrackedPerson& p, bool width_on
   return fit->distance <= cfg_.signature_tolerance();
 }
 
+bool TargetLock::GaitSeen(const tracking::TrackedPerson& p) const {
+  const auto look = looks_.find(p.id);
+  return look != looks_.end() && look->second.speed_weight() >= kLookGaitMinS;
+}
+
 bool TargetLock::LookMismatch(absl::Time t, const tracking::TrackedPerson& same,
                               const std::vector<tracking::TrackedPerson>& people, SignatureFit* fit) {
   if (!cfg_.use_signature()) return false;
@@ -254,8 +262,9 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
   }
   if (status_.state == LockState::kSearching) {
     // Turned towards where it was last expected, the lock takes only a
-    // track that looks like the target, anywhere within the search radius.
-    if (SignatureReady() && Reacquire(t, people, cfg_.search_radius_m(), events)) return;
+    // track that looks like the target, anywhere within the search radius,
+    // and judged on its gait too.
+    if (Reacquire(t, people, cfg_.search_radius_m(), events)) return;
     if (absl::ToDoubleSeconds(t - status_.since) >= cfg_.search_timeout_s()) {
       Enter(LockState::kLost, t);
       events->push_back({LockEvent::Kind::kLost, status_.track_id, 0,
@@ -264,16 +273,20 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
     return;
   }
   // OCCLUDED: look for the target where it should be by now.
-  const double since_seen = absl::ToDoubleSeconds(t - last_seen_);
-  status_.predicted_x = status_.x + status_.vx * since_seen;
-  status_.predicted_y = status_.y + status_.vy * since_seen;
+  // At constant velocity, bounded: a tracker's velocity spike or a long
+  // occlusion must not put the goal metres from anyone.
+  const double since_seen = std::clamp(absl::ToDoubleSeconds(t - last_seen_), 0.0, kMaxPredictionS);
+  const double speed = std::hypot(status_.vx, status_.vy);
+  const double k = speed > kMaxPredictedMps ? kMaxPredictedMps / speed : 1.0;
+  status_.predicted_x = status_.x + k * status_.vx * since_seen;
+  status_.predicted_y = status_.y + k * status_.vy * since_seen;
   const double occluded_for = absl::ToDoubleSeconds(t - status_.since);
   const double radius = std::min(cfg_.reacquire_radius_m() + cfg_.reacquire_growth_mps() * occluded_for,
                                  std::max(cfg_.reacquire_max_radius_m(), cfg_.reacquire_radius_m()));
   if (Reacquire(t, people, radius, events)) return;
   if (occluded_for >= cfg_.occluded_timeout_s()) {
     const std::string why = absl::StrFormat("occluded for %.1f s", cfg_.occluded_timeout_s());
-    if (cfg_.search_timeout_s() > 0) {
+    if (cfg_.search_timeout_s() > 0 && SignatureReady()) {
       // The prediction stops here: the search looks where it pointed.
       Enter(LockState::kSearching, t);
       events->push_back({LockEvent::Kind::kSearching, status_.track_id, 0,
@@ -288,7 +301,9 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
 bool TargetLock::Reacquire(absl::Time t, const std::vector<tracking::TrackedPerson>& people, double radius_m,
                            std::vector<LockEvent>* events) {
   for (auto it = others_.begin(); it != others_.end();) {
-    it = t - it->second.last_seen > kOthersMemory ? others_.erase(it) : std::next(it);
+    // Counted from the target's last sighting: while it is unseen nobody is
+    // seen beside it, and a search 5-15 s later must still know them.
+    it = last_seen_ - it->second.last_seen > kOthersMemory ? others_.erase(it) : std::next(it);
   }
   for (auto it = let_go_.begin(); it != let_go_.end();) {
     it = t - it->second > kOthersMemory ? let_go_.erase(it) : std::next(it);
@@ -303,6 +318,7 @@ bool TargetLock::Reacquire(absl::Time t, const std::vector<tracking::TrackedPers
     const bool let_go = let_go_.count(p.id) > 0;
     if (Confirmed(p) && d <= best_d && (other == others_.end() || other->second.first_seen_beside) &&
         LooksLikeTarget(p, /*width_only=*/false, &fit) &&
+        (status_.state != LockState::kSearching || GaitSeen(p)) &&
         (!let_go || fit.distance <= kLetGoFit * cfg_.signature_tolerance())) {
       best = &p;
       best_d = d;

@@ -42,7 +42,9 @@ struct LockStatus {
   // fixed frame.
   double x = 0, y = 0, vx = 0, vy = 0;
   // OCCLUDED: where it should be by now, at constant velocity from there
-  // (fixed frame); what the robot drives towards while it cannot see it.
+  // (at most 3 s and 2 m/s of it; fixed frame); SEARCHING: that place,
+  // frozen when the search began. What the robot drives or turns towards
+  // while it cannot see the target.
   double predicted_x = 0, predicted_y = 0;
   // In the latest scan's sensor frame; valid while LOCKED.
   double range_m = 0, bearing_rad = 0, sensor_x = 0, sensor_y = 0;
@@ -92,6 +94,8 @@ class TargetLock {
   // Fills `fit` when judged.
   bool LooksLikeTarget(const tracking::TrackedPerson& p, bool width_only, SignatureFit* fit) const;
   bool SignatureReady() const;
+  // A second or more of `p` walking seen (its gait cues can be compared).
+  bool GaitSeen(const tracking::TrackedPerson& p) const;
   // The confirmed track nearest the prediction within `radius_m` that may be
   // the target (not someone else seen beside it, its look fits): LOCKED on
   // it with an event carrying the evidence. False if there is none.

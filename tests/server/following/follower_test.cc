@@ -110,6 +110,9 @@ tracking::TrackedPerson WalkingAway(double t) {
   p.x = p.sensor_x = 2.0 + 0.8 * t;
   p.confidence = 1;
   p.legs = 2;
+  p.legs_seen = 2;
+  p.leg_width_m = 0.11;
+  p.leg_spacing_m = 0.35;
   return p;
 }
 
@@ -120,8 +123,9 @@ struct HiddenRun {
   LockState last_state = LockState::kUnlocked;
 };
 
-// Locked for 1 s, then the target vanishes for 17 s; the robot stays put in
-// the world (its pose is the origin throughout, or unknown).
+// Locked for 3 s (its signature learnt), then the target vanishes for 17 s;
+// the robot stays put in the world (its pose is the origin throughout, or
+// unknown).
 HiddenRun HideTheTarget(v1::FollowingConfig cfg, const std::optional<Rigid2>& pose, const LaserScan& scan) {
   cfg.set_enabled_on_start(true);
   Follower f(cfg, Rigid2{});
@@ -129,8 +133,8 @@ HiddenRun HideTheTarget(v1::FollowingConfig cfg, const std::optional<Rigid2>& po
   f.Step(T(0), {WalkingAway(0)}, scan, pose);
   std::vector<LockEvent> events;
   EXPECT_TRUE(f.Lock(1, &events).ok());
-  for (int i = 1; i <= 20; ++i) f.Step(T(0.05 * i), {WalkingAway(0.05 * i)}, scan, pose);
-  for (int i = 21; i <= 360; ++i) {
+  for (int i = 1; i <= 60; ++i) f.Step(T(0.05 * i), {WalkingAway(0.05 * i)}, scan, pose);
+  for (int i = 61; i <= 400; ++i) {
     const auto out = f.Step(T(0.05 * i), {}, scan, pose);
     if (out.lock.state == LockState::kOccluded) run.speeds.push_back(out.setpoint.linear_mps);
     if (out.lock.state == LockState::kSearching) {
@@ -150,7 +154,8 @@ v1::FollowingConfig FollowingDefaults() {
 }
 
 TEST(FollowerPredictionTest, AnOccludedTargetIsFollowedTowardsItsPredictionEverSlower) {
-  const auto cfg = FollowingDefaults();
+  auto cfg = FollowingDefaults();
+  cfg.set_follow_prediction(true);
   const auto scan = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
   const HiddenRun run = HideTheTarget(cfg, Rigid2{}, scan);
   const size_t n = run.speeds.size();
@@ -190,18 +195,22 @@ TEST(FollowerPredictionTest, TheSearchTurnsTowardsWhereTheTargetWasLastExpected)
   f.Step(T(0), {left(0)}, scan, Rigid2{});
   std::vector<LockEvent> events;
   ASSERT_TRUE(f.Lock(1, &events).ok());
-  for (int i = 1; i <= 20; ++i) f.Step(T(0.05 * i), {left(0.05 * i)}, scan, Rigid2{});
-  // Unseen from 1 s: OCCLUDED (driving at most as the prediction allows:
+  for (int i = 1; i <= 60; ++i) f.Step(T(0.05 * i), {left(0.05 * i)}, scan, Rigid2{});
+  // Unseen from 3 s: OCCLUDED (driving at most as the prediction allows:
   // the robot's place is not moved here), then SEARCHING.
-  double turned_left = 0;
+  double turned_left = 1e9;
   int searching = 0;
-  for (int i = 21; i <= 200; ++i) {
+  for (int i = 61; i <= 240; ++i) {
     const auto out = f.Step(T(0.05 * i), {}, scan, Rigid2{});
     for (const auto& e : out.events) events.push_back(e);
     if (out.lock.state != LockState::kSearching) continue;
     ++searching;
     EXPECT_EQ(out.setpoint.linear_mps, 0.0);
-    turned_left = std::max(turned_left, out.setpoint.angular_radps);
+    EXPECT_NE(out.setpoint.limit_reason, LimitReason::kNoTarget);
+    // After a second of the search (a stop would have ramped the turn out
+    // by then), still turning left: the place stays to its left, as the
+    // robot here does not move.
+    if (searching > 20) turned_left = std::min(turned_left, out.setpoint.angular_radps);
   }
   EXPECT_GT(searching, 50);
   EXPECT_GT(turned_left, 0.3) << "turns left, towards the target's last expected place";
@@ -210,11 +219,37 @@ TEST(FollowerPredictionTest, TheSearchTurnsTowardsWhereTheTargetWasLastExpected)
   EXPECT_TRUE(announced);
 }
 
+TEST(FollowerPredictionTest, AfterAnEStopTheRobotWaitsToSeeTheTargetBeforeDrivingForIt) {
+  auto cfg = FollowingDefaults();
+  cfg.set_follow_prediction(true);
+  cfg.set_enabled_on_start(true);
+  Follower f(cfg, Rigid2{});
+  const auto scan = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
+  f.Step(T(0), {WalkingAway(0)}, scan, Rigid2{});
+  std::vector<LockEvent> events;
+  ASSERT_TRUE(f.Lock(1, &events).ok());
+  for (int i = 1; i <= 20; ++i) f.Step(T(0.05 * i), {WalkingAway(0.05 * i)}, scan, Rigid2{});
+  // Hidden, and an e-stop comes and goes: the robot stays put for the
+  // unseen target, and drives again once it is seen.
+  f.Hold(LimitReason::kEmergencyStop);
+  f.Step(T(1.05), {}, scan, Rigid2{});
+  f.Hold(std::nullopt);
+  f.RestartFromRest();
+  for (int i = 22; i <= 40; ++i) {
+    const auto out = f.Step(T(0.05 * i), {}, scan, Rigid2{});
+    ASSERT_EQ(out.lock.state, LockState::kOccluded);
+    EXPECT_EQ(out.setpoint.linear_mps, 0.0) << i;
+  }
+  double v = 0;
+  for (int i = 41; i <= 60; ++i) v = f.Step(T(0.05 * i), {WalkingAway(0.05 * i)}, scan, Rigid2{}).setpoint.linear_mps;
+  EXPECT_GT(v, 0.1);
+}
+
 TEST(FollowerPredictionTest, WithoutOdometryOrWhenOffTheRobotStopsWhileTheTargetIsUnseen) {
   const auto scan = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
   for (const bool with_pose : {false, true}) {
     auto cfg = FollowingDefaults();
-    if (with_pose) cfg.set_follow_prediction(false);
+    cfg.set_follow_prediction(!with_pose);  // on without a pose; off (the default) with one
     const HiddenRun run = HideTheTarget(cfg, with_pose ? std::optional<Rigid2>(Rigid2{}) : std::nullopt, scan);
     ASSERT_GT(run.speeds.size(), 50u);
     // Decelerating from the locked speed within the limits, then zero.

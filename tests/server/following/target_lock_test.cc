@@ -289,18 +289,22 @@ TEST(TargetLockSearchTest, AfterTheOcclusionItSearchesThenIsLost) {
   ASSERT_EQ(lock.status().state, LockState::kSearching);
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].kind, LockEvent::Kind::kSearching);
-  // Predicted at 3.4 m + 0.8 m/s x 5 s = 7.4 m on y = 0. Wearing a coat
-  // near there, or beyond the search radius (3 m): not the target.
+  // Predicted at 3.4 m + 0.8 m/s x 3 s (the longest it extrapolates) =
+  // 5.8 m on y = 0. Wearing a coat near there, or beyond the search radius
+  // (3 m): not the target.
   lock.Update(T(8.2), {Walking(5, 6.5, 1.0, 0.55)}, &ev);
   for (int i = 0; i < 10; ++i) lock.Update(T(8.25 + 0.05 * i), {Walking(5, 6.5, 1.0, 0.55), Walking(6, 11.0, 0, 0.11)}, &ev);
   EXPECT_EQ(lock.status().state, LockState::kSearching);
-  // The target's look 2 m from where it was expected: taken back.
+  // The target's look 2 m from where it was expected: taken back once a
+  // second of its gait is seen (not before).
   for (int i = 0; i < 10; ++i) lock.Update(T(8.8 + 0.05 * i), {Walking(7, 5.5, 0.5, 0.11)}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kSearching) << "half a second of a look: width only";
+  for (int i = 10; i < 30; ++i) lock.Update(T(8.8 + 0.05 * i), {Walking(7, 5.5, 0.5, 0.11)}, &ev);
   EXPECT_EQ(lock.status().state, LockState::kLocked);
   EXPECT_EQ(lock.status().track_id, 7u);
   EXPECT_EQ(ev.back().kind, LockEvent::Kind::kReacquired);
   EXPECT_NE(ev.back().reason.find("searching"), std::string::npos) << ev.back().reason;
-  EXPECT_GT(ev.back().prediction_distance_m, 1.5);
+  EXPECT_NEAR(ev.back().prediction_distance_m, std::hypot(5.5 - 5.8, 0.5), 1e-6);
 }
 
 TEST(TargetLockSearchTest, NobodyFoundInTheSearchIsLost) {
@@ -317,15 +321,28 @@ TEST(TargetLockSearchTest, NobodyFoundInTheSearchIsLost) {
   EXPECT_NE(ev.back().reason.find("search"), std::string::npos);
 }
 
-TEST(TargetLockSearchTest, WithoutALearntSignatureTheSearchTakesNobody) {
+TEST(TargetLockSearchTest, WithoutALearntSignatureThereIsNoSearch) {
+  // Who the target is cannot be told: a search could take nobody back.
   TargetLock lock(Defaults());
   std::vector<LockEvent> ev;
   ASSERT_TRUE(lock.Lock(1, {Walking(1, 1, 0, 0.11)}, T(0), &ev).ok());
   lock.Update(T(0.05), {}, &ev);
   lock.Update(T(5.1), {}, &ev);
+  EXPECT_EQ(lock.status().state, LockState::kLost);
+}
+
+TEST(TargetLockSearchTest, ThePredictionIsBoundedAndFrozenForTheSearch) {
+  TargetLock lock(Defaults());
+  std::vector<LockEvent> ev;
+  LockLearnAndLose(&lock, &ev);
+  // Seen last at 3.4 m walking at 0.8 m/s: at most 3 s of it, 5.8 m.
+  lock.Update(T(7.0), {}, &ev);
+  EXPECT_NEAR(lock.status().predicted_x, 3.4 + 0.8 * 3.0, 1e-6);
+  lock.Update(T(8.1), {}, &ev);
   ASSERT_EQ(lock.status().state, LockState::kSearching);
-  for (int i = 0; i < 20; ++i) lock.Update(T(5.2 + 0.05 * i), {Walking(7, 1.5, 0.3, 0.11)}, &ev);
-  EXPECT_EQ(lock.status().state, LockState::kSearching) << "who it is cannot be told";
+  const double frozen = lock.status().predicted_x;
+  lock.Update(T(12.0), {}, &ev);
+  EXPECT_EQ(lock.status().predicted_x, frozen);
 }
 
 }  // namespace
