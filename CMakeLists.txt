@@ -51,6 +51,7 @@ include(cmake/legd_warnings.cmake)
 include(cmake/legd_version.cmake)
 include(cmake/legd_rosbag.cmake)
 
+add_subdirectory(third_party)
 add_subdirectory(base)
 add_subdirectory(proto)
 add_subdirectory(server)

@@ -7,6 +7,7 @@ set(LEGD_PROTOS
   legd/v1/following.proto
   legd/v1/sources.proto
   legd/v1/motors.proto
+  legd/v1/recording.proto
   legd/v1/config.proto
   legd/v1/scenario.proto
   legd/v1/daemon.proto

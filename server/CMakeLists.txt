@@ -48,6 +48,19 @@ target_link_libraries(legd_rpc
   PUBLIC legd_core legd_pipeline legd_following legd_source gRPC::grpc++
   PRIVATE gRPC::grpc++_reflection legd_warnings)
 
+# Recording: what the daemon publishes, written as MCAP off the scan thread.
+add_library(legd_recording STATIC
+  recording/foxglove_frames.cc
+  recording/frame_recorder.cc
+  recording/mcap_file_sink.cc
+  recording/mcap_recorder.cc
+  recording/protobuf_schema.cc
+  recording/split_mcap_writer.cc
+)
+target_link_libraries(legd_recording
+  PUBLIC legd_core legd_rpc mcap foxglove_schemas_proto
+  PRIVATE legd_warnings)
+
 # The live view: civetweb, the page and script compiled in.
 set(_web_srcs)
 foreach(a index.html app.js style.css)
@@ -74,7 +87,7 @@ add_library(legd_app STATIC
   app/scan_processor.cc
 )
 target_link_libraries(legd_app
-  PUBLIC legd_core legd_rpc legd_web legd_metrics_prometheus legd_pipeline legd_builtin_drivers legd_following legd_motors legd_evaluation
+  PUBLIC legd_core legd_rpc legd_web legd_recording legd_metrics_prometheus legd_pipeline legd_builtin_drivers legd_following legd_motors legd_evaluation
          legd_model_store legd_version Threads::Threads
   PRIVATE legd_warnings)
 

@@ -56,6 +56,9 @@ ABSL_FLAG(std::optional<std::string>, web_address, std::nullopt,
 ABSL_FLAG(std::optional<std::string>, model_path, std::nullopt,
           "Leg model file for the config's classifier (default: the config's perception.classifier.model_path, "
           "else the model built in), e.g. one written by legd-train --adapt");
+ABSL_FLAG(std::optional<std::string>, record, std::nullopt,
+          "Record what legd computes to PATH.mcap (split files PATH_0.mcap, ...; the config's recording.*), "
+          "from start-up until it stops");
 ABSL_FLAG(bool, print_config, false,
           "Print the complete effective config as text proto and exit");
 ABSL_FLAG(std::string, ready_file, "",
@@ -84,7 +87,7 @@ int main(int argc, char** argv) {
       "legd: LiDAR leg detection, people tracking and person following daemon.\n"
       "Usage: legd [--config=FILE] [--lidar=URI] [--motors=URI] [--grpc_address=H:P] "
       "[--metrics_address=H:P] [--tls_cert_file=F --tls_key_file=F [--tls_client_ca_file=F]] "
-      "[--auth_token_file=F] [--model_path=F] [--log_level=L] [--print_config]");
+      "[--auth_token_file=F] [--model_path=F] [--record=PATH.mcap] [--log_level=L] [--print_config]");
   absl::FlagsUsageConfig usage_config;
   usage_config.version_string = [] {
     return absl::StrCat("legd ", legd::kVersion, " (", legd::kGitCommit, ")\n");
@@ -107,6 +110,7 @@ int main(int argc, char** argv) {
   overrides.auth_token_file = absl::GetFlag(FLAGS_auth_token_file);
   overrides.web_address = absl::GetFlag(FLAGS_web_address);
   overrides.model_path = absl::GetFlag(FLAGS_model_path);
+  overrides.record_path = absl::GetFlag(FLAGS_record);
   if (const auto level = absl::GetFlag(FLAGS_log_level)) {
     legd::v1::LogLevel parsed;
     if (auto s = legd::ParseLogLevel(*level, &parsed); !s.ok()) {

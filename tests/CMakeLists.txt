@@ -12,12 +12,13 @@ add_library(legd_testing STATIC
   testing/subprocess.cc
   testing/daemon_process.cc
   testing/http_request.cc
+  testing/mcap_read.cc
   testing/metrics_text.cc
   testing/web_socket_client.cc
 )
 target_include_directories(legd_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_testing PUBLIC absl::status absl::statusor absl::time absl::strings
-  PRIVATE CURL::libcurl civetweb::civetweb nlohmann_json::nlohmann_json legd_warnings)
+  PRIVATE mcap CURL::libcurl civetweb::civetweb nlohmann_json::nlohmann_json legd_warnings)
 
 # Where tests find binaries, the source tree and the shared data (never
 # copied into the repository).
@@ -29,7 +30,11 @@ else()
   set(LEGD_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/data")
 endif()
 set(LEGD_DATA_DIR "${LEGD_DATA_DIR_DEFAULT}" CACHE PATH "Shared test data")
+# Node runs the independent readers of tests/js (scripts/install-deps
+# installs their packages).
+find_program(LEGD_NODE node REQUIRED)
 set(LEGD_TEST_ENV
+  "LEGD_NODE=${LEGD_NODE}"
   "LEGD_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "LEGD_DATA_DIR=${LEGD_DATA_DIR}")
@@ -84,6 +89,12 @@ legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/feed_lag_test.cc
   LIBS legd_rpc legd_client)
 # The hub's fan-out without gRPC, so ThreadSanitizer can check it.
+legd_test(recording_test LABELS unit SOURCES
+  server/recording/foxglove_frames_test.cc
+  server/recording/frame_recorder_test.cc
+  server/recording/mcap_recorder_test.cc
+  server/recording/split_mcap_writer_test.cc
+  LIBS legd_recording legd_proto_config mcap)
 legd_test(hub_test LABELS unit SOURCES
   server/rpc/topic_test.cc
   LIBS legd_core)
@@ -227,6 +238,10 @@ legd_test(eval_end_to_end_test LABELS data TIMEOUT 300 SOURCES
   tools/eval/legd_eval_end_to_end_test.cc
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(eval_end_to_end_test legd-eval)
+legd_test(recording_integration_test LABELS "integration;grpc" TIMEOUT 240 SOURCES
+  integration/recording_integration_test.cc
+  LIBS legd_proto foxglove_schemas_proto mcap nlohmann_json::nlohmann_json)
+add_dependencies(recording_integration_test legd)
 legd_test(source_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
   integration/source_integration_test.cc
   LIBS legd_client legd_roboclaw_emulator nlohmann_json::nlohmann_json)
@@ -340,7 +355,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
     add_dependencies(${name} legd_proto legd_sim_scenarios)
     set(LEGD_FUZZERS ${LEGD_FUZZERS} ${name} PARENT_SCOPE)
   endfunction()
-  set(_config_protos config field_rules following perception tracking sources motors)
+  set(_config_protos config field_rules following perception tracking sources motors recording)
   legd_fuzzer(r2000_stream_fuzzer SOURCES
     drivers/r2000/scan_packet.cc drivers/r2000/stream_framer.cc drivers/r2000/scan_assembler.cc
     drivers/r2000/packet_check.cc drivers/r2000/scan_status.cc drivers/r2000/scan_stream.cc

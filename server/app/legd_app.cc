@@ -64,7 +64,9 @@ LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const 
       auth_(std::move(auth)),
       limiter_(config.server().max_streams_per_connection()),
       publisher_(ReferenceRobot(config), config.following().lock(), clock, &metrics_),
-      view_frames_(ReferenceRobot(config)) {}
+      view_frames_(ReferenceRobot(config)),
+      recorder_(clock, &metrics_),
+      frame_recorder_(config, &publisher_, &components_, &recorder_) {}
 
 absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
                                                         const std::string& config_file,
@@ -88,6 +90,10 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   app->components_.Set("metrics", v1::COMPONENT_STATE_RUNNING,
                        absl::StrCat("http://", app->metrics_http_->listen_address(), "/metrics"));
 
+  // Recording starts before the first scan, so it holds them all.
+  if (!config.recording().path().empty()) {
+    if (auto s = app->frame_recorder_.Start(config.recording()); !s.ok()) return s;
+  }
   // The live view controls following, so it starts once following has
   // (the source starts it), and before the source delivers the first scan.
   if (auto s = app->StartSource(); !s.ok()) return s;
@@ -321,6 +327,11 @@ void LegdApp::Stop() {
   // Sources stop before the servers, so no scan is processed half-way
   // through the shutdown.
   for (auto& source : sources_) source->Stop();
+  // The recording holds everything up to here (the last zero setpoint
+  // included) and ends with a complete file.
+  if (absl::Status s = frame_recorder_.Stop(); !s.ok()) {
+    log->error("recording ended with an error: {}", std::string(s.message()));
+  }
   // Streams end with a clear status rather than a cancellation.
   publisher_.CloseAll(absl::UnavailableError("legd is shutting down"));
   // The metrics server stops beside the gRPC shutdown (its civetweb stop is

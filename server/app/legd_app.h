@@ -21,6 +21,8 @@
 #include "server/rpc/auth_policy.h"
 #include "server/rpc/daemon_service.h"
 #include "server/rpc/following_service.h"
+#include "server/recording/frame_recorder.h"
+#include "server/recording/mcap_recorder.h"
 #include "server/rpc/live_publisher.h"
 #include "server/rpc/perception_service.h"
 #include "server/rpc/stream_limiter.h"
@@ -87,6 +89,8 @@ class LegdApp final : public StatusProviderInterface, public ModelControlInterfa
   rpc::StreamLimiter limiter_;
   rpc::LivePublisher publisher_;
   const rpc::FrameTransform view_frames_;
+  recording::McapRecorder recorder_;
+  recording::FrameRecorder frame_recorder_;
   // Declared before grpc_, so they outlive the server that calls them.
   std::unique_ptr<DaemonService> daemon_service_;
   std::unique_ptr<rpc::PerceptionService> perception_service_;

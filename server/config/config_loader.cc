@@ -1,12 +1,26 @@
 #include "server/config/config_loader.h"
 
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "proto/config_rules.h"
 #include "server/config/sensor_config.h"
 #include "base/host_port.h"
 
 namespace legd {
+
+absl::Status CheckRecording(const v1::RecordingConfig& recording) {
+  if (!recording.path().empty() && !absl::EndsWith(recording.path(), ".mcap")) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("recording.path \"", recording.path(), "\" must end in .mcap"));
+  }
+  if (recording.split_size_bytes() >= recording.max_total_bytes()) {
+    return absl::InvalidArgumentError(absl::StrCat("recording.split_size_bytes (", recording.split_size_bytes(),
+                                                   ") must be below recording.max_total_bytes (",
+                                                   recording.max_total_bytes(), ")"));
+  }
+  return absl::OkStatus();
+}
 
 absl::Status CheckServerSecurity(const v1::ServerConfig& server) {
   if (server.tls_cert_file().empty() != server.tls_key_file().empty()) {
@@ -102,6 +116,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   if (overrides.auth_token_file) server->set_auth_token_file(*overrides.auth_token_file);
   if (overrides.web_address) server->set_web_address(*overrides.web_address);
   if (overrides.model_path) config.mutable_perception()->mutable_classifier()->set_model_path(*overrides.model_path);
+  if (overrides.record_path) config.mutable_recording()->set_path(*overrides.record_path);
   if (absl::Status s = ResolveDevices(parsers, &config); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
   }
@@ -111,6 +126,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   absl::Status s = ValidateConfig(config);
   if (s.ok()) s = CheckServerSecurity(config.server());
   if (s.ok()) s = CheckSensors(config);
+  if (s.ok()) s = CheckRecording(config.recording());
   if (!s.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));

@@ -26,7 +26,13 @@ struct DaemonConfigOverrides {
   std::optional<std::string> web_address;
   // perception.classifier.model_path (a model of the config's classifier kind)
   std::optional<std::string> model_path;
+  // recording.path (--record)
+  std::optional<std::string> record_path;
 };
+
+// Cross-field rules of a recording: a path ending in .mcap (or none), and
+// splits smaller than the disk budget (so deleting the oldest can keep it).
+absl::Status CheckRecording(const v1::RecordingConfig& recording);
 
 // Cross-field rules of the server's security settings (TLS pairs, mutual
 // TLS needs TLS, token-protected streams need a token).

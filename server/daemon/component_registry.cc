@@ -17,8 +17,14 @@ ComponentRegistry::ComponentRegistry(const Clock* clock, metrics::Registry* metr
           "legd_component_state",
           "Component state as the legd.v1.ComponentState number (2 = RUNNING, 4 = FAILED)")) {}
 
+void ComponentRegistry::SetChangeListener(ChangeListener listener) {
+  legd::MutexLock lock(&listener_mu_);
+  listener_ = std::move(listener);
+}
+
 void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
                             const std::string& detail) {
+  Entry now;
   {
     legd::MutexLock lock(&mu_);
     Entry& e = entries_[name];
@@ -31,6 +37,11 @@ void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
     // A running part refreshes its detail (rates, counts) often; only a
     // change of state, or news while not running, is worth a log line.
     if (!changed && state == v1::COMPONENT_STATE_RUNNING) return;
+    now = e;
+  }
+  {
+    legd::MutexLock lock(&listener_mu_);
+    if (listener_) listener_(now);
   }
   state_gauge_->Add({{"component", name}})->Set(static_cast<double>(state));
   auto log = GetLogger("daemon");

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -31,6 +32,12 @@ class ComponentRegistry {
   // detail while not RUNNING (a running part's detail refreshes its rates).
   void Set(const std::string& name, v1::ComponentState state, const std::string& detail = "");
 
+  // Called after every logged change (the ones Set logs), outside the
+  // registry's lock, with the entry as it now is; must not block. One
+  // listener (the recorder); null removes it.
+  using ChangeListener = std::function<void(const Entry& entry)>;
+  void SetChangeListener(ChangeListener listener);
+
   // All components in name order.
   std::vector<Entry> Snapshot() const;
 
@@ -42,6 +49,8 @@ class ComponentRegistry {
   metrics::Family<metrics::Gauge>* state_gauge_;
   mutable legd::Mutex mu_;
   std::map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
+  legd::Mutex listener_mu_;
+  ChangeListener listener_ ABSL_GUARDED_BY(listener_mu_);
 };
 
 // "RUNNING" for COMPONENT_STATE_RUNNING, etc.

@@ -35,7 +35,9 @@ void BuildScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_numb
   m->set_range_min_m(scan.range_min_m);
   m->set_range_max_m(scan.range_max_m);
   m->mutable_ranges_m()->Reserve(static_cast<int>(scan.ranges_m.size()));
-  for (float r : scan.ranges_m) m->add_ranges_m(std::isfinite(r) ? r : std::nanf(""));
+  // +inf (no echo: free space) and NaN (missing: unknown) stay apart, as the
+  // stop zone needs them; -inf is no valid reading and becomes NaN.
+  for (float r : scan.ranges_m) m->add_ranges_m(std::isfinite(r) || r > 0 ? r : std::nanf(""));
   m->mutable_intensities()->Add(scan.intensities.begin(), scan.intensities.end());
   m->set_scan_duration_s(scan.beam_time_offset_s.empty() ? 0.0 : scan.beam_time_offset_s.back());
 }
@@ -171,6 +173,12 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
       [&](int, v1::Scan* m) {
         BuildScan(scan, scan_sequence, scan_number, scan_frame, m);
         m->set_sensor(sensor);
+        const std::optional<Rigid2>& odometry = origin != nullptr ? origin->pose : pose;
+        if (odometry) {
+          m->mutable_odometry_pose()->set_x_m(odometry->x);
+          m->mutable_odometry_pose()->set_y_m(odometry->y);
+          m->mutable_odometry_pose()->set_yaw_rad(odometry->yaw);
+        }
       },
       start);
   clusters_.Publish(

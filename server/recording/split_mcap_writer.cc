@@ -1,0 +1,204 @@
+#include "server/recording/split_mcap_writer.h"
+
+#include <errno.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <utility>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "server/config/config_loader.h"
+
+namespace legd::recording {
+namespace {
+
+mcap::Compression ToMcap(v1::RecordingCompression c) {
+  switch (c) {
+    case v1::RECORDING_COMPRESSION_LZ4:
+      return mcap::Compression::Lz4;
+    case v1::RECORDING_COMPRESSION_NONE:
+      return mcap::Compression::None;
+    default:
+      return mcap::Compression::Zstd;
+  }
+}
+
+absl::Status FromMcap(const mcap::Status& s, const std::string& path) {
+  if (s.ok()) return absl::OkStatus();
+  return absl::InternalError(absl::StrCat("writing ", path, ": ", s.message));
+}
+
+uint64_t Seconds(double s) { return static_cast<uint64_t>(s * 1e9); }
+
+}  // namespace
+
+std::string SplitPath(const std::string& path, uint64_t index) {
+  const std::string stem = absl::EndsWith(path, ".mcap") ? path.substr(0, path.size() - 5) : path;
+  return absl::StrCat(stem, "_", index, ".mcap");
+}
+
+SplitMcapWriter::SplitMcapWriter(v1::RecordingConfig config, std::vector<ChannelSpec> channels)
+    : config_(std::move(config)), specs_(std::move(channels)) {
+  // Schemas and channels stay registered across the splits: each file
+  // repeats them all in its summary.
+  for (const ChannelSpec& spec : specs_) {
+    mcap::Schema schema(spec.schema_name, "protobuf", spec.schema_data);
+    writer_.addSchema(schema);
+    mcap::Channel channel(spec.topic, "protobuf", schema.id);
+    writer_.addChannel(channel);
+    channel_ids_.push_back(channel.id);
+  }
+}
+
+SplitMcapWriter::~SplitMcapWriter() { Close().IgnoreError(); }
+
+absl::Status SplitMcapWriter::Open() {
+  if (config_.path().empty()) return absl::InvalidArgumentError("recording.path is empty");
+  if (absl::Status s = CheckRecording(config_); !s.ok()) return s;
+  return StartSplit(0);
+}
+
+absl::Status SplitMcapWriter::StartSplit(uint64_t first_log_time_ns) {
+  const std::string path = SplitPath(config_.path(), next_index_++);
+  if (absl::Status s = sink_.Open(path); !s.ok()) {
+    failed_ = true;
+    return s;
+  }
+  mcap::McapWriterOptions options("");
+  options.compression = ToMcap(config_.compression());
+  options.chunkSize = config_.chunk_size_bytes();
+  writer_.open(sink_, options);
+  open_ = true;
+  split_start_ns_ = first_log_time_ns;
+  split_has_messages_ = false;
+  chunk_open_ = false;
+  ++stats_.files_started;
+  stats_.current_path = path;
+  return CheckSink();
+}
+
+absl::Status SplitMcapWriter::CheckSink() {
+  if (sink_.status().ok()) return absl::OkStatus();
+  // Nothing more can be written to this file; what is on disk stays
+  // readable up to its last complete chunk.
+  failed_ = true;
+  open_ = false;
+  writer_.terminate();
+  sink_.end();
+  CountBytes();
+  return sink_.status();
+}
+
+absl::Status SplitMcapWriter::Write(size_t channel, uint64_t log_time_ns, uint64_t publish_time_ns,
+                                    std::string_view data) {
+  if (failed_ || !open_) return absl::FailedPreconditionError("the recording is not open");
+  if (channel >= channel_ids_.size()) return absl::InvalidArgumentError("no such recording channel");
+  if (!split_has_messages_) {
+    split_has_messages_ = true;
+    split_start_ns_ = log_time_ns;
+  }
+  if (!chunk_open_) {
+    chunk_open_ = true;
+    chunk_start_ns_ = log_time_ns;
+    size_at_chunk_start_ = sink_.size();
+  }
+  mcap::Message m;
+  m.channelId = channel_ids_[channel];
+  m.sequence = static_cast<uint32_t>(stats_.messages);
+  m.logTime = log_time_ns;
+  m.publishTime = publish_time_ns;
+  m.data = reinterpret_cast<const std::byte*>(data.data());
+  m.dataSize = data.size();
+  if (absl::Status s = FromMcap(writer_.write(m), stats_.current_path); !s.ok()) return s;
+  if (absl::Status s = CheckSink(); !s.ok()) return s;
+  ++stats_.messages;
+  return AfterWrite(log_time_ns);
+}
+
+absl::Status SplitMcapWriter::AfterWrite(uint64_t log_time_ns) {
+  bool chunk_written = false;
+  if (sink_.size() != size_at_chunk_start_) {
+    // The writer closed the chunk before this message (it would have
+    // overflowed): the message opened the next one.
+    chunk_written = true;
+    chunk_start_ns_ = log_time_ns;
+    size_at_chunk_start_ = sink_.size();
+  }
+  if (log_time_ns - chunk_start_ns_ >= Seconds(config_.chunk_interval_s())) {
+    writer_.closeLastChunk();
+    chunk_open_ = false;
+    chunk_written = true;
+    if (absl::Status s = CheckSink(); !s.ok()) return s;
+  }
+  if (!chunk_written) return absl::OkStatus();
+  CountBytes();
+  if (absl::Status s = KeepWithinBudget(); !s.ok()) return s;
+  const bool too_big = sink_.size() >= config_.split_size_bytes();
+  const bool too_long = config_.split_duration_s() > 0 &&
+                        log_time_ns - split_start_ns_ >= Seconds(config_.split_duration_s());
+  if (!too_big && !too_long) return absl::OkStatus();
+  if (absl::Status s = FinishSplit(); !s.ok()) return s;
+  if (absl::Status s = StartSplit(log_time_ns); !s.ok()) return s;
+  CountBytes();
+  return KeepWithinBudget();
+}
+
+absl::Status SplitMcapWriter::Tick(uint64_t now_ns) {
+  if (!open_ || !chunk_open_ || now_ns < chunk_start_ns_ ||
+      now_ns - chunk_start_ns_ < Seconds(config_.chunk_interval_s())) {
+    return absl::OkStatus();
+  }
+  writer_.closeLastChunk();
+  chunk_open_ = false;
+  if (absl::Status s = CheckSink(); !s.ok()) return s;
+  CountBytes();
+  return KeepWithinBudget();
+}
+
+absl::Status SplitMcapWriter::FinishSplit() {
+  if (!open_) return absl::OkStatus();
+  writer_.close();  // closes the chunk, writes the summary and footer, ends the sink
+  open_ = false;
+  if (absl::Status s = CheckSink(); !s.ok()) return s;
+  finished_.emplace_back(stats_.current_path, sink_.size());
+  CountBytes();
+  return absl::OkStatus();
+}
+
+void SplitMcapWriter::CountBytes() {
+  uint64_t total = open_ ? sink_.size() : 0;
+  for (const auto& f : finished_) total += f.second;
+  stats_.bytes_on_disk = total;
+}
+
+absl::Status SplitMcapWriter::KeepWithinBudget() {
+  const uint64_t budget = config_.max_total_bytes();
+  if (config_.when_full() == v1::RECORDING_WHEN_FULL_DELETE_OLDEST) {
+    while (stats_.bytes_on_disk > budget && !finished_.empty()) {
+      const auto [path, size] = finished_.front();
+      if (::unlink(path.c_str()) != 0 && errno != ENOENT) {
+        failed_ = true;
+        return absl::InternalError(absl::StrCat("deleting ", path, " to stay within max_total_bytes: ",
+                                                std::strerror(errno)));
+      }
+      finished_.pop_front();
+      ++stats_.files_deleted;
+      CountBytes();
+    }
+  }
+  if (stats_.bytes_on_disk <= budget) return absl::OkStatus();
+  // Leave a complete file behind, then refuse more.
+  absl::Status finished = FinishSplit();
+  failed_ = true;
+  if (!finished.ok()) return finished;
+  return absl::ResourceExhaustedError(absl::StrCat("the recording reached max_total_bytes (", budget,
+                                                   " bytes); its files are kept"));
+}
+
+absl::Status SplitMcapWriter::Close() {
+  if (!open_) return absl::OkStatus();
+  return FinishSplit();
+}
+
+}  // namespace legd::recording

@@ -1,0 +1,164 @@
+// legd --record end to end: the real daemon on the simulation, its file
+// read by the vendored library and by an independent reader (@mcap/core in
+// Node, tests/js), after a clean stop and after SIGKILL.
+
+#include <signal.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "absl/strings/str_cat.h"
+#include "foxglove/LaserScan.pb.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "legd/v1/following_service.pb.h"
+#include "legd/v1/perception_service.pb.h"
+#include "nlohmann/json.hpp"
+#include "tests/testing/daemon_process.h"
+#include "tests/testing/mcap_read.h"
+#include "tests/testing/subprocess.h"
+
+namespace legd {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+class RecordingIntegrationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::MakeTempDir();
+    std::ofstream(dir_ + "/legd.conf") << "recording { chunk_interval_s: 0.2 }\n"
+                                       << "server { web_address: \"\" }\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::unique_ptr<testing::DaemonProcess> StartRecording() {
+    auto d = testing::DaemonProcess::Start(
+        dir_, {"--config=" + dir_ + "/legd.conf", "--record=" + dir_ + "/run.mcap", "--lidar=sim://messy_indoor"});
+    EXPECT_TRUE(d.ok()) << d.status();
+    return d.ok() ? std::move(*d) : nullptr;
+  }
+
+  // Waits until the file being written holds `scans` scans in complete
+  // chunks (read from a copy, as a reader after a crash would).
+  size_t AwaitScans(size_t scans) {
+    const absl::Time until = absl::Now() + absl::Seconds(60);
+    size_t seen = 0;
+    while (seen < scans && absl::Now() < until) {
+      absl::SleepFor(absl::Milliseconds(100));
+      std::error_code ec;
+      fs::copy_file(dir_ + "/run_0.mcap", dir_ + "/copy.mcap", fs::copy_options::overwrite_existing, ec);
+      if (!ec) seen = testing::ReadMcap(dir_ + "/copy.mcap").Count("/legd/scans");
+    }
+    return seen;
+  }
+
+  // The file as @mcap/core reads it, decoding every protobuf message.
+  json NodeSummary(const std::string& path) {
+    const std::string js = testing::SourceDir() + "/tests/js";
+    if (!fs::exists(js + "/node_modules/@mcap/core")) {
+      ADD_FAILURE() << js << "/node_modules is missing: run scripts/install-deps";
+      return json();
+    }
+    const char* node = std::getenv("LEGD_NODE");
+    const auto r = testing::RunCommand({node != nullptr ? node : "/usr/bin/node", js + "/mcap_summary.mjs", path, "--decode"}, dir_,
+                                       absl::Seconds(60));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return json::parse(r.out, nullptr, /*allow_exceptions=*/false);
+  }
+
+  static const json* Channel(const json& summary, const std::string& topic) {
+    for (const json& c : summary["channels"]) {
+      if (c["topic"] == topic) return &c;
+    }
+    return nullptr;
+  }
+
+  std::string dir_;
+};
+
+TEST_F(RecordingIntegrationTest, AStoppedDaemonLeavesACompleteFileThatFoxglovesReaderDecodes) {
+  auto d = StartRecording();
+  ASSERT_NE(d, nullptr);
+  ASSERT_GE(AwaitScans(20), 20u);
+  d->process().Signal(SIGTERM);
+  ASSERT_EQ(d->process().Wait(absl::Seconds(30)), 0) << d->process().Stderr();
+
+  const auto ours = testing::ReadMcap(dir_ + "/run_0.mcap");
+  ASSERT_TRUE(ours.has_summary) << ::testing::PrintToString(ours.problems);
+  // The last setpoint is the zero of the shutdown.
+  const auto setpoints = ours.On("/legd/setpoints");
+  ASSERT_FALSE(setpoints.empty());
+  v1::VelocitySetpoint last;
+  ASSERT_TRUE(last.ParseFromString(setpoints.back()->data));
+  EXPECT_EQ(last.linear_mps(), 0);
+  EXPECT_EQ(last.angular_radps(), 0);
+
+  const json node = NodeSummary(dir_ + "/run_0.mcap");
+  ASSERT_TRUE(node.is_object());
+  EXPECT_TRUE(node["indexed"].get<bool>());
+  EXPECT_EQ(node["messageCount"].get<size_t>(), ours.messages.size());
+  EXPECT_THAT(node["chunkCompression"].dump(), HasSubstr("zstd"));
+  for (const char* topic : {"/legd/scans", "/legd/tracks", "/legd/setpoints", "/legd/status", "/scan", "/tf",
+                            "/people", "/stop_zone"}) {
+    const json* c = Channel(node, topic);
+    ASSERT_NE(c, nullptr) << topic;
+    EXPECT_EQ((*c)["count"].get<size_t>(), ours.Count(topic)) << topic;
+    EXPECT_GT((*c)["decoded"].get<size_t>(), 0u) << topic;
+    EXPECT_EQ((*c)["decodeErrors"].get<size_t>(), 0u) << topic;
+  }
+  EXPECT_EQ((*Channel(node, "/scan"))["schemaName"], "foxglove.LaserScan");
+  EXPECT_EQ((*Channel(node, "/people"))["schemaName"], "foxglove.SceneUpdate");
+  EXPECT_EQ((*Channel(node, "/tf"))["schemaName"], "foxglove.FrameTransform");
+  EXPECT_EQ((*Channel(node, "/legd/scans"))["schemaName"], "legd.v1.Scan");
+}
+
+TEST_F(RecordingIntegrationTest, ADaemonKilledWithSigkillLeavesAFileReadToItsLastChunk) {
+  auto d = StartRecording();
+  ASSERT_NE(d, nullptr);
+  ASSERT_GE(AwaitScans(20), 20u);
+  d->process().Signal(SIGKILL);
+  d->process().Wait(absl::Seconds(10));
+
+  const auto ours = testing::ReadMcap(dir_ + "/run_0.mcap");
+  ASSERT_TRUE(ours.opened);
+  EXPECT_FALSE(ours.has_summary);
+  ASSERT_GE(ours.Count("/legd/scans"), 20u);
+  for (const auto* m : ours.On("/legd/scans")) {
+    v1::Scan s;
+    ASSERT_TRUE(s.ParseFromString(m->data));
+    EXPECT_GT(s.ranges_m_size(), 0);
+  }
+  for (const auto* m : ours.On("/scan")) {
+    foxglove::LaserScan s;
+    ASSERT_TRUE(s.ParseFromString(m->data));
+  }
+
+  const json node = NodeSummary(dir_ + "/run_0.mcap");
+  ASSERT_TRUE(node.is_object());
+  EXPECT_FALSE(node["indexed"].get<bool>());
+  EXPECT_EQ(node["messageCount"].get<size_t>(), ours.messages.size());
+  const json* scans = Channel(node, "/legd/scans");
+  ASSERT_NE(scans, nullptr);
+  EXPECT_EQ((*scans)["decodeErrors"].get<size_t>(), 0u);
+}
+
+TEST_F(RecordingIntegrationTest, ARecordingPathThatCannotBeWrittenStopsStartUpWithTheReason) {
+  const auto r = testing::RunCommand(
+      {testing::BinaryPath("legd"), "--record=" + dir_ + "/missing/run.mcap", "--lidar=none",
+       "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0", "--web_address="},
+      dir_, absl::Seconds(30));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err + r.out, HasSubstr("missing/run_0.mcap"));
+  const auto bad = testing::RunCommand({testing::BinaryPath("legd"), "--record=" + dir_ + "/run.bag",
+                                        "--print_config"},
+                                       dir_, absl::Seconds(30));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.err, HasSubstr("must end in .mcap"));
+}
+
+}  // namespace
+}  // namespace legd
