@@ -36,7 +36,6 @@ add_library(legd_rpc STATIC
   rpc/following_service.cc
   rpc/frame_transform.cc
   rpc/grpc_server.cc
-  rpc/ingest_scan.cc
   rpc/live_publisher.cc
   rpc/perception_service.cc
   rpc/proto_enums.cc
@@ -58,7 +57,7 @@ add_library(legd_recording STATIC
   recording/split_mcap_writer.cc
 )
 target_link_libraries(legd_recording
-  PUBLIC legd_core legd_rpc mcap foxglove_schemas_proto
+  PUBLIC legd_core legd_rpc legd_mcap mcap foxglove_schemas_proto
   PRIVATE legd_warnings)
 
 # The live view: civetweb, the page and script compiled in.

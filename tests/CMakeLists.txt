@@ -85,7 +85,6 @@ legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/grpc_server_test.cc
   server/rpc/publish_hub_test.cc
   server/rpc/request_validation_test.cc
-  server/rpc/ingest_scan_test.cc
   server/rpc/feed_lag_test.cc
   LIBS legd_rpc legd_client)
 # The hub's fan-out without gRPC, so ThreadSanitizer can check it.
@@ -95,6 +94,9 @@ legd_test(recording_test LABELS unit SOURCES
   server/recording/mcap_recorder_test.cc
   server/recording/split_mcap_writer_test.cc
   LIBS legd_recording legd_proto_config mcap)
+legd_test(mcap_replay_test LABELS unit SOURCES
+  drivers/mcap/recorded_scans_test.cc
+  LIBS legd_mcap legd_recording legd_eval legd_model_store legd_proto_config mcap)
 legd_test(hub_test LABELS unit SOURCES
   server/rpc/topic_test.cc
   LIBS legd_core)
@@ -375,7 +377,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(pfsdp_reply_fuzzer SOURCES drivers/r2000/pfsdp_reply.cc)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)
-  legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc server/rpc/ingest_scan.cc
+  legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc drivers/source/scan_message.cc
     PROTOS streams following_service perception_service)
   legd_fuzzer(config_fuzzer
     SOURCES server/config/config_loader.cc server/config/sensor_config.cc proto/config_rules.cc
@@ -448,6 +450,7 @@ legd_test(source_layer_test LABELS unit SOURCES
   base/source_uri_test.cc
   drivers/source/source_registry_test.cc
   drivers/source/lidar_reporter_test.cc
+  drivers/source/scan_message_test.cc
   drivers/motors/motor_registry_test.cc
   drivers/builtin/builtin_drivers_test.cc
   drivers/ingest/ingest_source_test.cc

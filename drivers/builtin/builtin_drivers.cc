@@ -6,6 +6,7 @@
 #include "drivers/bag/bag_replay_source.h"
 #include "drivers/hokuyo/hokuyo_source.h"
 #include "drivers/ingest/ingest_source.h"
+#include "drivers/mcap/mcap_replay_source.h"
 #include "drivers/r2000/r2000_source.h"
 #include "drivers/roboclaw/roboclaw_motors.h"
 #include "drivers/sick/sick_source.h"
@@ -31,6 +32,7 @@ absl::Status RegisterBuiltinSources(SourceRegistry* registry) {
                                                    sick::RegisterSickSource,          // sick://
                                                    hokuyo::RegisterHokuyoSource,      // hokuyo://
                                                    drivers::RegisterBagSource,        // bag://
+                                                   drivers::RegisterMcapSource,       // mcap://
                                                    ingest::RegisterIngestSource,      // ingest://
                                                });
 }

@@ -66,7 +66,7 @@ LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const 
       publisher_(ReferenceRobot(config), config.following().lock(), clock, &metrics_),
       view_frames_(ReferenceRobot(config)),
       recorder_(clock, &metrics_),
-      frame_recorder_(config, &publisher_, &components_, &recorder_) {}
+      frame_recorder_(config, clock, &publisher_, &components_, &recorder_) {}
 
 absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
                                                         const std::string& config_file,

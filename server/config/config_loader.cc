@@ -14,10 +14,15 @@ absl::Status CheckRecording(const v1::RecordingConfig& recording) {
     return absl::InvalidArgumentError(
         absl::StrCat("recording.path \"", recording.path(), "\" must end in .mcap"));
   }
-  if (recording.split_size_bytes() >= recording.max_total_bytes()) {
-    return absl::InvalidArgumentError(absl::StrCat("recording.split_size_bytes (", recording.split_size_bytes(),
-                                                   ") must be below recording.max_total_bytes (",
-                                                   recording.max_total_bytes(), ")"));
+  // A split ends after the chunk that crosses its size, and its summary
+  // follows: it can hold a chunk and a little more beyond split_size_bytes.
+  constexpr uint64_t kSummaryMarginBytes = 64 << 10;
+  const uint64_t largest_split =
+      recording.split_size_bytes() + recording.chunk_size_bytes() + kSummaryMarginBytes;
+  if (largest_split > recording.max_total_bytes()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "recording.max_total_bytes (", recording.max_total_bytes(), ") must hold one whole split: ",
+        "split_size_bytes + chunk_size_bytes + 64 KiB = ", largest_split));
   }
   return absl::OkStatus();
 }

@@ -31,7 +31,8 @@ struct DaemonConfigOverrides {
 };
 
 // Cross-field rules of a recording: a path ending in .mcap (or none), and
-// splits smaller than the disk budget (so deleting the oldest can keep it).
+// a disk budget that holds a whole split (split_size_bytes, the chunk that
+// crosses it, its summary), so deleting the older ones always keeps it.
 absl::Status CheckRecording(const v1::RecordingConfig& recording);
 
 // Cross-field rules of the server's security settings (TLS pairs, mutual

@@ -1,5 +1,6 @@
 #include "server/recording/frame_recorder.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -99,9 +100,10 @@ class TopicFeed final : public rpc::Topic<Msg>::Subscriber {
   const std::shared_ptr<const Convert> convert_;
 };
 
-FrameRecorder::FrameRecorder(const v1::DaemonConfig& config, rpc::LivePublisher* hub,
+FrameRecorder::FrameRecorder(const v1::DaemonConfig& config, const Clock* clock, rpc::LivePublisher* hub,
                              ComponentRegistry* components, McapRecorder* recorder)
-    : hub_(hub),
+    : clock_(clock),
+      hub_(hub),
       components_(components),
       recorder_(recorder),
       base_frame_id_(config.robot().base_frame_id()),
@@ -117,11 +119,14 @@ FrameRecorder::FrameRecorder(const v1::DaemonConfig& config, rpc::LivePublisher*
 FrameRecorder::~FrameRecorder() { Stop().IgnoreError(); }
 
 absl::Status FrameRecorder::Start(const v1::RecordingConfig& config) {
-  foxglove_ = config.foxglove_channels();
+  // What a recording that ended by itself may have left subscribed.
+  Unsubscribe();
+  const bool fox = config.foxglove_channels();
   auto ended = [this](const absl::Status& why) {
+    Unsubscribe();
     components_->Set(kComponent, v1::COMPONENT_STATE_FAILED, std::string(why.message()));
   };
-  if (absl::Status s = recorder_->Start(config, RecordingChannels(foxglove_), ended); !s.ok()) {
+  if (absl::Status s = recorder_->Start(config, RecordingChannels(fox), ended); !s.ok()) {
     // A second start leaves the running recording as it is.
     if (!recorder_->recording()) components_->Set(kComponent, v1::COMPONENT_STATE_FAILED, std::string(s.message()));
     return s;
@@ -130,7 +135,6 @@ absl::Status FrameRecorder::Start(const v1::RecordingConfig& config) {
   for (const ComponentRegistry::Entry& e : components_->Snapshot()) RecordComponent(e);
   components_->SetChangeListener([this](const ComponentRegistry::Entry& e) { RecordComponent(e); });
 
-  const bool fox = foxglove_;
   auto scans = std::make_shared<TopicFeed<v1::Scan>>(
       0, recorder_, [this, fox](const rpc::TopicFrame<v1::Scan>& f, MessageSink& out) {
         WriteLegd(kScans, f, out);
@@ -201,7 +205,8 @@ void FrameRecorder::RecordComponent(const ComponentRegistry::Entry& e) {
   m.set_state(e.state);
   m.set_detail(e.detail);
   *m.mutable_since() = TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(e.since));
-  const uint64_t at = Nanos(m.since());
+  // Logged when seen: a component's state may have begun long before.
+  const uint64_t at = static_cast<uint64_t>(std::max<int64_t>(0, absl::ToUnixNanos(clock_->Now())));
   recorder_->Enqueue(m.ByteSizeLong() + 64, [m = std::move(m), at](MessageSink& out) {
     out.Write(kStatus, at, at, m.SerializeAsString());
   });

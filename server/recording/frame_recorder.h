@@ -46,8 +46,9 @@ class FrameRecorder {
  public:
   // `hub`, `components`, `recorder` outlive this. `config`: the robot (its
   // frames and LiDAR mountings) and the stop zone's size.
-  FrameRecorder(const v1::DaemonConfig& config, rpc::LivePublisher* hub, ComponentRegistry* components,
-                McapRecorder* recorder);
+  // `clock`: when component changes are logged.
+  FrameRecorder(const v1::DaemonConfig& config, const Clock* clock, rpc::LivePublisher* hub,
+                ComponentRegistry* components, McapRecorder* recorder);
   ~FrameRecorder();
 
   // Starts recording as `config` says (validated), beginning with every
@@ -62,6 +63,7 @@ class FrameRecorder {
   void Unsubscribe();
   void RecordComponent(const ComponentRegistry::Entry& entry);
 
+  const Clock* clock_;
   rpc::LivePublisher* hub_;
   ComponentRegistry* components_;
   McapRecorder* recorder_;
@@ -70,8 +72,7 @@ class FrameRecorder {
   const double stop_radius_m_;
   // Where each LiDAR sits on the base, by its scans' frame id.
   std::map<std::string, Rigid2> sensors_on_base_;
-  bool foxglove_ = true;
-  legd::Mutex mu_;
+  legd::Mutex mu_;  // the feeds (Start, Stop and a recording's end)
   std::vector<std::shared_ptr<void>> feeds_ ABSL_GUARDED_BY(mu_);
   std::function<void()> unsubscribe_ ABSL_GUARDED_BY(mu_);
 };

@@ -121,9 +121,8 @@ void McapRecorder::Publish(const absl::Status& error) {
   const SplitMcapWriter::Stats& w = writer_->stats();
   legd::MutexLock l(&mu_);
   messages_total_->Increment(static_cast<double>(w.messages - status_.messages));
-  if (w.bytes_on_disk > status_.bytes_on_disk) {
-    bytes_total_->Increment(static_cast<double>(w.bytes_on_disk - status_.bytes_on_disk));
-  }
+  bytes_total_->Increment(static_cast<double>(w.bytes_written - status_.bytes_written));
+  status_.bytes_written = w.bytes_written;
   status_.messages = w.messages;
   status_.bytes_on_disk = w.bytes_on_disk;
   status_.files = w.files_started;

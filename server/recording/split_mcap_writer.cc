@@ -8,6 +8,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "drivers/mcap/mcap_files.h"
 #include "server/config/config_loader.h"
 
 namespace legd::recording {
@@ -31,12 +32,12 @@ absl::Status FromMcap(const mcap::Status& s, const std::string& path) {
 
 uint64_t Seconds(double s) { return static_cast<uint64_t>(s * 1e9); }
 
-}  // namespace
+// Whether `later` is at least `span` after `start`. Messages come from
+// several threads and may be logged a little before the chunk or split they
+// land in began: such a one is not old, whatever unsigned arithmetic says.
+bool AtLeast(uint64_t start, uint64_t later, uint64_t span) { return later >= start && later - start >= span; }
 
-std::string SplitPath(const std::string& path, uint64_t index) {
-  const std::string stem = absl::EndsWith(path, ".mcap") ? path.substr(0, path.size() - 5) : path;
-  return absl::StrCat(stem, "_", index, ".mcap");
-}
+}  // namespace
 
 SplitMcapWriter::SplitMcapWriter(v1::RecordingConfig config, std::vector<ChannelSpec> channels)
     : config_(std::move(config)), specs_(std::move(channels)) {
@@ -60,7 +61,7 @@ absl::Status SplitMcapWriter::Open() {
 }
 
 absl::Status SplitMcapWriter::StartSplit(uint64_t first_log_time_ns) {
-  const std::string path = SplitPath(config_.path(), next_index_++);
+  const std::string path = drivers::McapSplitPath(config_.path(), next_index_++);
   if (absl::Status s = sink_.Open(path); !s.ok()) {
     failed_ = true;
     return s;
@@ -83,6 +84,10 @@ absl::Status SplitMcapWriter::CheckSink() {
   // Nothing more can be written to this file; what is on disk stays
   // readable up to its last complete chunk.
   failed_ = true;
+  if (open_) {
+    finished_.emplace_back(stats_.current_path, sink_.size());
+    written_before_ += sink_.size();
+  }
   open_ = false;
   writer_.terminate();
   sink_.end();
@@ -125,7 +130,7 @@ absl::Status SplitMcapWriter::AfterWrite(uint64_t log_time_ns) {
     chunk_start_ns_ = log_time_ns;
     size_at_chunk_start_ = sink_.size();
   }
-  if (log_time_ns - chunk_start_ns_ >= Seconds(config_.chunk_interval_s())) {
+  if (AtLeast(chunk_start_ns_, log_time_ns, Seconds(config_.chunk_interval_s()))) {
     writer_.closeLastChunk();
     chunk_open_ = false;
     chunk_written = true;
@@ -136,7 +141,7 @@ absl::Status SplitMcapWriter::AfterWrite(uint64_t log_time_ns) {
   if (absl::Status s = KeepWithinBudget(); !s.ok()) return s;
   const bool too_big = sink_.size() >= config_.split_size_bytes();
   const bool too_long = config_.split_duration_s() > 0 &&
-                        log_time_ns - split_start_ns_ >= Seconds(config_.split_duration_s());
+                        AtLeast(split_start_ns_, log_time_ns, Seconds(config_.split_duration_s()));
   if (!too_big && !too_long) return absl::OkStatus();
   if (absl::Status s = FinishSplit(); !s.ok()) return s;
   if (absl::Status s = StartSplit(log_time_ns); !s.ok()) return s;
@@ -145,8 +150,7 @@ absl::Status SplitMcapWriter::AfterWrite(uint64_t log_time_ns) {
 }
 
 absl::Status SplitMcapWriter::Tick(uint64_t now_ns) {
-  if (!open_ || !chunk_open_ || now_ns < chunk_start_ns_ ||
-      now_ns - chunk_start_ns_ < Seconds(config_.chunk_interval_s())) {
+  if (!open_ || !chunk_open_ || !AtLeast(chunk_start_ns_, now_ns, Seconds(config_.chunk_interval_s()))) {
     return absl::OkStatus();
   }
   writer_.closeLastChunk();
@@ -162,6 +166,7 @@ absl::Status SplitMcapWriter::FinishSplit() {
   open_ = false;
   if (absl::Status s = CheckSink(); !s.ok()) return s;
   finished_.emplace_back(stats_.current_path, sink_.size());
+  written_before_ += sink_.size();
   CountBytes();
   return absl::OkStatus();
 }
@@ -170,6 +175,7 @@ void SplitMcapWriter::CountBytes() {
   uint64_t total = open_ ? sink_.size() : 0;
   for (const auto& f : finished_) total += f.second;
   stats_.bytes_on_disk = total;
+  stats_.bytes_written = written_before_ + (open_ ? sink_.size() : 0);
 }
 
 absl::Status SplitMcapWriter::KeepWithinBudget() {

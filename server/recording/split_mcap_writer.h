@@ -20,10 +20,7 @@ struct ChannelSpec {
   std::string schema_data;  // FileDescriptorSetOf(the type)
 };
 
-// The files of a recording at PATH.mcap: PATH_0.mcap, PATH_1.mcap, ...
-std::string SplitPath(const std::string& path, uint64_t index);
-
-// Writes a recording as split MCAP files, each complete in itself (every
+// Writes a recording as split MCAP files (drivers::McapSplitPath), each complete in itself (every
 // schema and channel in its summary): chunked and compressed, a chunk
 // closed once it is chunk_interval_s old so a killed process loses at most
 // that much, a new split at split_size_bytes or split_duration_s, and the
@@ -40,6 +37,7 @@ class SplitMcapWriter {
   struct Stats {
     uint64_t messages = 0;
     uint64_t bytes_on_disk = 0;  // this recording's files, as they stand
+    uint64_t bytes_written = 0;  // into all its files, deleted ones too
     uint64_t files_started = 0;
     uint64_t files_deleted = 0;
     std::string current_path;
@@ -88,6 +86,7 @@ class SplitMcapWriter {
   uint64_t size_at_chunk_start_ = 0;
   // Finished splits still on disk, oldest first: path and size.
   std::deque<std::pair<std::string, uint64_t>> finished_;
+  uint64_t written_before_ = 0;  // into the splits finished
   Stats stats_;
 };
 

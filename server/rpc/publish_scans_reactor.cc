@@ -2,7 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "server/rpc/grpc_status.h"
-#include "server/rpc/ingest_scan.h"
+#include "drivers/source/scan_message.h"
 
 namespace legd::rpc {
 
@@ -37,7 +37,7 @@ void PublishScansReactor::OnReadDone(bool ok) {
         why.code(), absl::StrCat("scan #", accepted_, " of this call (the ", accepted_,
                                  " before it were processed): ", why.message()))));
   };
-  auto frame = IngestScanFrame(request_, sensor_frame_id_, arrival_wall, arrival);
+  auto frame = ScanFrameFromMessage(request_, sensor_frame_id_, arrival_wall, arrival);
   if (!frame.ok()) return refuse(frame.status());
   // A dated scan that waited in gRPC's buffers is as old as it waited.
   if (request_.scan().has_acquisition_time()) {

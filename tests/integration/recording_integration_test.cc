@@ -94,6 +94,7 @@ TEST_F(RecordingIntegrationTest, AStoppedDaemonLeavesACompleteFileThatFoxglovesR
   ASSERT_FALSE(setpoints.empty());
   v1::VelocitySetpoint last;
   ASSERT_TRUE(last.ParseFromString(setpoints.back()->data));
+  EXPECT_EQ(last.limit_reason(), v1::LIMIT_REASON_SHUTDOWN);
   EXPECT_EQ(last.linear_mps(), 0);
   EXPECT_EQ(last.angular_radps(), 0);
 
@@ -114,6 +115,50 @@ TEST_F(RecordingIntegrationTest, AStoppedDaemonLeavesACompleteFileThatFoxglovesR
   EXPECT_EQ((*Channel(node, "/people"))["schemaName"], "foxglove.SceneUpdate");
   EXPECT_EQ((*Channel(node, "/tf"))["schemaName"], "foxglove.FrameTransform");
   EXPECT_EQ((*Channel(node, "/legd/scans"))["schemaName"], "legd.v1.Scan");
+}
+
+// Record the simulation, replay the file through a second daemon
+// (mcap://, four times as fast), and get the same tracks scan for scan.
+TEST_F(RecordingIntegrationTest, AReplayedRecordingGivesTheSameTracks) {
+  auto d = StartRecording();
+  ASSERT_NE(d, nullptr);
+  ASSERT_GE(AwaitScans(40), 40u);
+  d->process().Signal(SIGTERM);
+  ASSERT_EQ(d->process().Wait(absl::Seconds(30)), 0) << d->process().Stderr();
+
+  auto replay = testing::DaemonProcess::Start(
+      dir_, {"--config=" + dir_ + "/legd.conf", "--record=" + dir_ + "/replay.mcap",
+             "--lidar=mcap://" + dir_ + "/run.mcap?rate=4"});
+  ASSERT_TRUE(replay.ok()) << replay.status();
+  const absl::Time until = absl::Now() + absl::Seconds(60);
+  while ((*replay)->process().Stderr().find("end of recording after") == std::string::npos && absl::Now() < until) {
+    absl::SleepFor(absl::Milliseconds(100));
+  }
+  ASSERT_THAT((*replay)->process().Stderr(), HasSubstr("end of recording after"));
+  (*replay)->process().Signal(SIGTERM);
+  ASSERT_EQ((*replay)->process().Wait(absl::Seconds(30)), 0);
+
+  const auto original_file = testing::ReadMcap(dir_ + "/run_0.mcap");
+  const auto replayed_file = testing::ReadMcap(dir_ + "/replay_0.mcap");
+  const auto original = original_file.On("/legd/tracks");
+  const auto replayed = replayed_file.On("/legd/tracks");
+  ASSERT_EQ(replayed.size(), original.size());
+  size_t tracks = 0;
+  for (size_t k = 0; k < original.size(); ++k) {
+    v1::TrackFrame a, b;
+    ASSERT_TRUE(a.ParseFromString(original[k]->data));
+    ASSERT_TRUE(b.ParseFromString(replayed[k]->data));
+    EXPECT_EQ(a.acquisition_time().seconds(), b.acquisition_time().seconds());
+    EXPECT_EQ(a.acquisition_time().nanos(), b.acquisition_time().nanos());
+    ASSERT_EQ(a.tracks_size(), b.tracks_size()) << "scan " << k;
+    for (int t = 0; t < a.tracks_size(); ++t) {
+      EXPECT_EQ(a.tracks(t).id(), b.tracks(t).id());
+      EXPECT_NEAR(a.tracks(t).x_m(), b.tracks(t).x_m(), 1e-9);
+      EXPECT_NEAR(a.tracks(t).y_m(), b.tracks(t).y_m(), 1e-9);
+    }
+    tracks += static_cast<size_t>(a.tracks_size());
+  }
+  EXPECT_GT(tracks, 0u) << "the scenario has people in view";
 }
 
 TEST_F(RecordingIntegrationTest, ADaemonKilledWithSigkillLeavesAFileReadToItsLastChunk) {

@@ -6,7 +6,7 @@ namespace legd::testing {
 
 size_t McapContents::Count(const std::string& topic) const { return On(topic).size(); }
 
-std::vector<const McapContents::Message*> McapContents::On(const std::string& topic) const {
+std::vector<const McapContents::Message*> McapContents::On(const std::string& topic) const& {
   std::vector<const Message*> out;
   for (const Message& m : messages) {
     if (m.topic == topic) out.push_back(&m);

@@ -25,7 +25,9 @@ struct McapContents {
   std::map<std::string, std::string> channels;
 
   size_t Count(const std::string& topic) const;
-  std::vector<const Message*> On(const std::string& topic) const;
+  // Pointers into `messages`: not of a temporary.
+  std::vector<const Message*> On(const std::string& topic) const&;
+  std::vector<const Message*> On(const std::string& topic) && = delete;
 };
 
 McapContents ReadMcap(const std::string& path);

@@ -2,9 +2,36 @@
 
 #include "absl/strings/match.h"
 #include "sim/sim_uri.h"
+#include "drivers/mcap/mcap_replay_source.h"
+#include "drivers/mcap/recorded_scans.h"
 #include "tools/eval/sim_dataset.h"
 
 namespace legd::eval {
+
+namespace {
+
+// A legd recording's scans (mcap://PATH[?sensor=NAME]): no annotations.
+absl::StatusOr<drivers::AnnotatedDataset> LoadRecording(const std::string& uri) {
+  v1::SourceConfig source;
+  SourceRegistry kinds;
+  if (absl::Status s = drivers::RegisterMcapSource(&kinds); !s.ok()) return s;
+  if (absl::Status s = kinds.ParseUri(uri, &source); !s.ok()) return s;
+  auto scans = drivers::RecordedScans::Open(source.mcap().path(), source.mcap().sensor());
+  if (!scans.ok()) return scans.status();
+  drivers::AnnotatedDataset d;
+  d.path = source.mcap().path();
+  d.scan_topic = "/legd/scans";
+  for (;;) {
+    auto next = (*scans)->Next();
+    if (!next.ok()) return next.status();
+    if (!next->has_value()) break;
+    d.has_odometry |= (*next)->sensor_pose.has_value();
+    d.frames.push_back(std::move(**next));
+  }
+  return d;
+}
+
+}  // namespace
 
 absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri) {
   if (absl::StartsWith(uri, "sim://")) {
@@ -12,6 +39,7 @@ absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri) {
     if (!sim.ok()) return sim.status();
     return SimulateDataset(*sim);
   }
+  if (absl::StartsWith(uri, "mcap://")) return LoadRecording(uri);
   auto bag = drivers::ParseBagUri(uri);
   if (!bag.ok()) return bag.status();
   return drivers::LoadAnnotatedBag(bag->path, bag->topic);

@@ -10,7 +10,9 @@ namespace legd::eval {
 // The scans of a dataset URI as one annotated dataset: sim://SCENARIO[?...]
 // simulated for its duration (sim_dataset.h), or bag://PATH[?topic=] (a bare
 // path too) read whole (any ROS 1 bag with a LaserScan topic; the
-// leg_tracker_benchmarks' annotations when it has them).
+// leg_tracker_benchmarks' annotations when it has them), or
+// mcap://PATH.mcap[?sensor=] (a legd recording's scans and odometry, not
+// annotated).
 absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri);
 
 }  // namespace legd::eval

@@ -35,7 +35,8 @@
 
 ABSL_FLAG(std::string, dataset, "",
           "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag, or "
-          "sim://SCENARIO[?seed=N&duration_seconds=D] of a simulated scenario");
+          "sim://SCENARIO[?seed=N&duration_seconds=D] of a simulated scenario, or "
+          "mcap://PATH.mcap[?sensor=NAME] of a legd recording (--record; no annotations)");
 ABSL_FLAG(std::string, detector, "",
           "geometric | svdd | dwsvdd | default (empty: the classifier of --config as written, else default)");
 ABSL_FLAG(std::string, models_dir, "",

@@ -18,7 +18,8 @@ TEST(BuiltinDriversTest, EverySourceKindIsRegistered) {
   SourceRegistry r;
   ASSERT_TRUE(RegisterBuiltinSources(&r).ok());
   EXPECT_THAT(r.Forms(), UnorderedElementsAre("bag://PATH[?topic=/scan&rate=1.0]", "capture://FILE[?loop=true&rate=1.0]",
-                                              "hokuyo://HOST[:PORT][?...]", "ingest://[NAME]", "r2000://HOST[:PORT][?...]",
+                                              "hokuyo://HOST[:PORT][?...]", "ingest://[NAME]",
+                                              "mcap://PATH.mcap[?rate=1.0&sensor=NAME]", "r2000://HOST[:PORT][?...]",
                                               "sick://HOST[:PORT][?...]", "sim://SCENARIO[?seed=N]"));
   // Registering twice would be a programming error, and says so.
   EXPECT_EQ(RegisterBuiltinSources(&r).code(), absl::StatusCode::kAlreadyExists);

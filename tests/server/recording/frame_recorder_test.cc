@@ -84,7 +84,7 @@ class FrameRecorderTest : public ::testing::Test {
   ComponentRegistry components_{&clock_, metrics_.get()};
   rpc::LivePublisher hub_{config_.robot(), config_.following().lock(), &clock_, metrics_.get()};
   McapRecorder recorder_{&clock_, metrics_.get()};
-  FrameRecorder frames_{config_, &hub_, &components_, &recorder_};
+  FrameRecorder frames_{config_, &clock_, &hub_, &components_, &recorder_};
   const Rigid2 pose_{1.0, 2.0, 0.5};  // the sensor in odom
 };
 
@@ -180,6 +180,33 @@ TEST_F(FrameRecorderTest, AFileThatCannotBeCreatedIsAnErrorAndAFailedComponent) 
   EXPECT_EQ(components_.Snapshot()[0].state, v1::COMPONENT_STATE_FAILED);
   EXPECT_EQ(hub_.scans().num_subscribers(), 0u);
   PublishOneOfEach();  // nothing listens, nothing breaks
+}
+
+// A recording that ends by itself (here: its budget reached with
+// when_full STOP) is a FAILED component and stops costing the scan thread.
+TEST_F(FrameRecorderTest, ARecordingThatEndsByItselfFailsAndUnsubscribes) {
+  recording_.set_compression(v1::RECORDING_COMPRESSION_NONE);
+  recording_.set_chunk_size_bytes(16 << 10);
+  recording_.set_split_size_bytes(64 << 10);
+  recording_.set_max_total_bytes(200 << 10);
+  recording_.set_when_full(v1::RECORDING_WHEN_FULL_STOP);
+  ASSERT_TRUE(frames_.Start(recording_).ok());
+  const absl::Time until = absl::Now() + absl::Seconds(30);
+  while (components_.Snapshot()[0].state == v1::COMPONENT_STATE_RUNNING && absl::Now() < until) {
+    PublishOneOfEach();
+    clock_.Advance(absl::Milliseconds(20));
+  }
+  EXPECT_EQ(components_.Snapshot()[0].state, v1::COMPONENT_STATE_FAILED);
+  EXPECT_THAT(components_.Snapshot()[0].detail, ::testing::HasSubstr("max_total_bytes"));
+  EXPECT_EQ(hub_.scans().num_subscribers(), 0u);
+  EXPECT_EQ(hub_.setpoints().num_subscribers(), 0u);
+  EXPECT_EQ(frames_.Stop().code(), absl::StatusCode::kResourceExhausted);
+  // And the next recording starts clean: one subscriber per topic.
+  recording_.set_path(dir_ + "/next.mcap");
+  recording_.set_when_full(v1::RECORDING_WHEN_FULL_DELETE_OLDEST);
+  ASSERT_TRUE(frames_.Start(recording_).ok());
+  EXPECT_EQ(hub_.scans().num_subscribers(), 1u);
+  ASSERT_TRUE(frames_.Stop().ok());
 }
 
 TEST_F(FrameRecorderTest, StartingTwiceIsRefusedAndARecordingCanFollowAnother) {

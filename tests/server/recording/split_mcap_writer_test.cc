@@ -11,6 +11,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "legd/v1/perception_service.pb.h"
+#include "drivers/mcap/mcap_files.h"
 #include "server/recording/protobuf_schema.h"
 #include "tests/testing/mcap_read.h"
 #include "tests/testing/subprocess.h"
@@ -111,6 +112,38 @@ TEST_F(SplitMcapWriterTest, WritesEveryMessageWithItsChannelSchemaAndTimes) {
   }
 }
 
+// Frames from several threads arrive a little out of order: one logged
+// before its chunk or split began neither closes the chunk nor starts a
+// split.
+TEST_F(SplitMcapWriterTest, AMessageLoggedEarlierThanItsChunkIsNotOld) {
+  v1::RecordingConfig c = Config(Path());
+  c.set_split_duration_s(10);
+  SplitMcapWriter w(c, TwoChannels());
+  ASSERT_TRUE(w.Open().ok());
+  for (uint64_t i = 0; i < 100; ++i) {
+    const uint64_t t = kT0 + i * 10 * kMs;
+    ASSERT_TRUE(w.Write(0, t, t, "a").ok());
+    ASSERT_TRUE(w.Write(1, t - 3 * kMs, t, "b").ok());
+  }
+  ASSERT_TRUE(w.Close().ok());
+  EXPECT_EQ(w.stats().files_started, 1u);
+  const auto got = testing::ReadMcap(dir_ + "/run_0.mcap");
+  EXPECT_EQ(got.messages.size(), 200u);
+}
+
+TEST_F(SplitMcapWriterTest, RefusesABudgetThatCannotHoldAWholeSplit) {
+  v1::RecordingConfig c = SmallSplits(Path());
+  c.set_max_total_bytes(144 << 10);  // 64 kB split + 16 kB chunk + 64 kB summary margin, exactly
+  SplitMcapWriter fits(c, TwoChannels());
+  EXPECT_TRUE(fits.Open().ok());
+  ASSERT_TRUE(fits.Close().ok());
+  c.set_chunk_size_bytes(1 << 20);
+  SplitMcapWriter over(c, TwoChannels());
+  const absl::Status s = over.Open();
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("must hold one whole split"));
+}
+
 TEST_F(SplitMcapWriterTest, RefusesAPathThatIsNotMcapOrCannotBeCreated) {
   SplitMcapWriter not_mcap(Config(dir_ + "/run.bag"), TwoChannels());
   EXPECT_EQ(not_mcap.Open().code(), absl::StatusCode::kInvalidArgument);
@@ -158,7 +191,7 @@ TEST_F(SplitMcapWriterTest, SplitsBySizeAndByDurationEachFileComplete) {
   ASSERT_GE(files.size(), 3u);  // 200 kB in 64 kB splits
   size_t total = 0;
   for (size_t k = 0; k < files.size(); ++k) {
-    const auto got = testing::ReadMcap(dir_ + "/" + SplitPath("run.mcap", k));
+    const auto got = testing::ReadMcap(dir_ + "/" + drivers::McapSplitPath("run.mcap", k));
     ASSERT_TRUE(got.has_summary) << k;
     // Every split lists every channel, also one it has no message of.
     EXPECT_EQ(got.channels.size(), 2u);
@@ -196,8 +229,8 @@ TEST_F(SplitMcapWriterTest, DeletesTheOldestSplitsToStayWithinTheBudget) {
   const auto files = Files();
   EXPECT_FALSE(fs::exists(dir_ + "/run_0.mcap"));
   const uint64_t last = w.stats().files_started - 1;
-  EXPECT_TRUE(fs::exists(dir_ + "/" + SplitPath("run.mcap", last)));
-  EXPECT_TRUE(testing::ReadMcap(dir_ + "/" + SplitPath("run.mcap", last - 1)).has_summary);
+  EXPECT_TRUE(fs::exists(dir_ + "/" + drivers::McapSplitPath("run.mcap", last)));
+  EXPECT_TRUE(testing::ReadMcap(dir_ + "/" + drivers::McapSplitPath("run.mcap", last - 1)).has_summary);
 }
 
 TEST_F(SplitMcapWriterTest, StopsAtTheBudgetWhenToldToKeepingCompleteFiles) {

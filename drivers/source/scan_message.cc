@@ -1,11 +1,11 @@
-#include "server/rpc/ingest_scan.h"
+#include "drivers/source/scan_message.h"
 
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/util/time_util.h"
 
-namespace legd::rpc {
+namespace legd {
 namespace {
 
 absl::Status Invalid(absl::string_view field, absl::string_view why) {
@@ -48,7 +48,7 @@ absl::Status CheckGeometry(const v1::Scan& s) {
 
 }  // namespace
 
-absl::StatusOr<ScanFrame> IngestScanFrame(const v1::PublishScansRequest& request, absl::string_view sensor_frame_id,
+absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& request, absl::string_view sensor_frame_id,
                                           absl::Time received_wall, MonoTime received) {
   const v1::Scan& s = request.scan();
   if (absl::Status g = CheckGeometry(s); !g.ok()) return g;
@@ -103,4 +103,4 @@ absl::StatusOr<ScanFrame> IngestScanFrame(const v1::PublishScansRequest& request
   return f;
 }
 
-}  // namespace legd::rpc
+}  // namespace legd

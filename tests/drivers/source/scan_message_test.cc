@@ -1,6 +1,6 @@
 // A fed scan becomes the frame legd runs, or is refused naming its field.
 
-#include "server/rpc/ingest_scan.h"
+#include "drivers/source/scan_message.h"
 
 #include <cmath>
 #include <limits>
@@ -8,7 +8,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace legd::rpc {
+namespace legd {
 namespace {
 
 using ::testing::HasSubstr;
@@ -35,7 +35,7 @@ TEST(IngestScanTest, AGoodScanKeepsItsFieldsAndIsAgedFromItsArrival) {
   v1::PublishScansRequest r = Good();
   r.mutable_odometry_pose()->set_x_m(1.5);
   r.mutable_odometry_pose()->set_yaw_rad(0.25);
-  auto f = IngestScanFrame(r, "laser", kWall, kArrival);
+  auto f = ScanFrameFromMessage(r, "laser", kWall, kArrival);
   ASSERT_TRUE(f.ok()) << f.status();
   EXPECT_EQ(f->scan.sequence, 7u);
   EXPECT_EQ(f->scan.ranges_m.size(), 181u);
@@ -55,7 +55,7 @@ TEST(IngestScanTest, AGoodScanKeepsItsFieldsAndIsAgedFromItsArrival) {
 TEST(IngestScanTest, AnUndatedScanIsDatedOnArrivalAndWithoutPoseHasNone) {
   v1::PublishScansRequest r = Good();
   r.mutable_scan()->clear_acquisition_time();
-  auto f = IngestScanFrame(r, "laser", kWall, kArrival);
+  auto f = ScanFrameFromMessage(r, "laser", kWall, kArrival);
   ASSERT_TRUE(f.ok()) << f.status();
   EXPECT_EQ(f->scan.acquisition_time, kWall);
   EXPECT_EQ(f->completed_time, absl::InfinitePast());
@@ -89,7 +89,7 @@ TEST(IngestScanTest, BadScansNameTheirField) {
   for (const auto& c : cases) {
     v1::PublishScansRequest r = Good();
     c.spoil(&r);
-    auto f = IngestScanFrame(r, "laser", kWall, kArrival);
+    auto f = ScanFrameFromMessage(r, "laser", kWall, kArrival);
     EXPECT_EQ(f.status().code(), absl::StatusCode::kInvalidArgument) << c.says;
     EXPECT_THAT(f.status().message(), HasSubstr(c.says));
   }
@@ -98,8 +98,8 @@ TEST(IngestScanTest, BadScansNameTheirField) {
 TEST(IngestScanTest, ItsOwnFrameIdIsAccepted) {
   v1::PublishScansRequest r = Good();
   r.mutable_scan()->set_frame_id("laser");
-  EXPECT_TRUE(IngestScanFrame(r, "laser", kWall, kArrival).ok());
+  EXPECT_TRUE(ScanFrameFromMessage(r, "laser", kWall, kArrival).ok());
 }
 
 }  // namespace
-}  // namespace legd::rpc
+}  // namespace legd
