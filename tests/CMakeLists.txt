@@ -327,7 +327,7 @@ find_program(LEGD_CLANGXX NAMES clang++-14 clang++)
 find_package(PkgConfig)
 if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   pkg_check_modules(LEGD_FUZZ_DEPS REQUIRED absl_status absl_statusor absl_strings absl_str_format
-    absl_span absl_time absl_synchronization protobuf zlib)
+    absl_span absl_time absl_synchronization protobuf zlib libzstd liblz4)
   set(LEGD_FUZZ_DIR ${CMAKE_BINARY_DIR}/fuzz)
   set(LEGD_FUZZERS)
   # legd_fuzzer(NAME [SOURCES file...] [PROTOS name...] [GENERATED file...])
@@ -349,7 +349,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
       COMMAND ${CMAKE_COMMAND} -E make_directory ${LEGD_FUZZ_DIR}
       COMMAND ${LEGD_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
         -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR} -I${CMAKE_BINARY_DIR}/proto
-        -isystem /usr/include/eigen3 ${srcs} -o ${out} ${LEGD_FUZZ_DEPS_LDFLAGS}
+        -isystem /usr/include/eigen3 -isystem ${PROJECT_SOURCE_DIR}/third_party/mcap/include ${srcs} -o ${out} ${LEGD_FUZZ_DEPS_LDFLAGS}
       DEPENDS ${srcs}
       COMMENT "libFuzzer target ${name} (clang)"
       VERBATIM)
@@ -379,6 +379,10 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)
   legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc drivers/source/scan_message.cc
     PROTOS streams following_service perception_service)
+  legd_fuzzer(recording_fuzzer
+    SOURCES drivers/mcap/recorded_scans.cc drivers/mcap/mcap_files.cc drivers/source/scan_message.cc
+      third_party/mcap_implementation.cc
+    PROTOS streams perception_service)
   legd_fuzzer(config_fuzzer
     SOURCES server/config/config_loader.cc server/config/sensor_config.cc proto/config_rules.cc
       proto/oneof_copy.cc proto/text_config.cc base/host_port.cc

@@ -6,6 +6,7 @@ shipped configs, scenarios and models, and API requests."""
 import glob
 import json
 import os
+import struct
 import shutil
 import sys
 
@@ -154,6 +155,52 @@ for me in (False, True):
     open(os.path.join(d, f"{code}.scan"), "w").write(("1" if me else "0") + scip_scan(me, 25))
 open(os.path.join(d, "garbage"), "w").write("0JUNK\n\nxyz" + scip_scan(False, 50) + scip_reply("MD0000108001000", "50"))
 open(os.path.join(d, "pp"), "w").write(scip_reply("PP", "00", pp, True))
+
+# Recordings: a small unchunked MCAP file (MCAP spec, records as listed
+# there) holding two legd.v1.Scan messages on /legd/scans, one of them
+# with an odometry pose, and a copy cut short as a killed writer leaves it.
+def mcap_record(op, body):
+    return struct.pack("<BQ", op, len(body)) + body
+
+
+def mcap_str(s):
+    return struct.pack("<I", len(s)) + s.encode()
+
+
+def scan_message(seconds, beams, pose):
+    ranges = struct.pack(f"<{beams}f", *[1.5 + 0.01 * i for i in range(beams)])
+    stamp = b"\x08" + varint(seconds)
+    m = b"\x12" + varint(len(stamp)) + stamp  # acquisition_time
+    m += b"\x41" + struct.pack("<d", 0.01) + b"\x51" + struct.pack("<d", 30.0)  # increment, range_max
+    m += b"\x5a" + varint(len(ranges)) + ranges  # ranges_m, packed
+    if pose:
+        p = b"\x09" + struct.pack("<d", 1.0) + b"\x19" + struct.pack("<d", 0.5)
+        m += b"\x7a" + varint(len(p)) + p  # odometry_pose
+    return m
+
+
+def varint(v):
+    out = b""
+    while True:
+        b = v & 0x7F
+        v >>= 7
+        out += bytes([b | (0x80 if v else 0)])
+        if not v:
+            return out
+
+
+magic = b"\x89MCAP0\r\n"
+mcap = magic + mcap_record(0x01, mcap_str("") + mcap_str("make_seeds"))
+mcap += mcap_record(0x03, struct.pack("<H", 1) + mcap_str("legd.v1.Scan") + mcap_str("protobuf") + struct.pack("<I", 0))
+mcap += mcap_record(0x04, struct.pack("<HH", 1, 1) + mcap_str("/legd/scans") + mcap_str("protobuf") + struct.pack("<I", 0))
+for i in range(2):
+    t = 1700000000 + i
+    mcap += mcap_record(0x05, struct.pack("<HIQQ", 1, i, t * 10**9, t * 10**9) + scan_message(t, 40, i == 1))
+mcap += mcap_record(0x0F, struct.pack("<I", 0))
+d = seed_dir("recording_fuzzer")
+open(os.path.join(d, "cut.mcap"), "wb").write(mcap)
+mcap += mcap_record(0x02, struct.pack("<QQI", 0, 0, 0)) + magic
+open(os.path.join(d, "whole.mcap"), "wb").write(mcap)
 
 # Dictionaries live beside the targets' sources; run-fuzzers finds them here.
 dicts = os.path.join(os.path.dirname(os.path.abspath(out)), "dicts")
