@@ -18,6 +18,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
 #include "absl/time/time.h"
 #include "client/bash_completion.h"
 #include "client/frame_text.h"
@@ -73,6 +74,8 @@ constexpr char kUsage[] =
     "  estop clear                 clear the emergency stop\n"
     "  model reload [PATH]         swap the classifier's model between scans (no PATH:\n"
     "                              its file again), e.g. one legd-train --adapt wrote\n"
+    "  record start PATH.mcap      record to an MCAP file on the robot (absolute path)\n"
+    "  record stop|status          finish the recording / show how it stands\n"
     "  completion bash             print a bash completion script\n"
     "Every command takes --json. $LEGD_ADDRESS and $LEGD_TOKEN_FILE stand for\n"
     "--address and --token_file when those are not given.\n"
@@ -91,6 +94,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Commands() 
       {"tracks", {}},
       {"target", {}},
       {"model", {"reload"}},
+      {"record", {"start", "stop", "status"}},
       {"completion", {"bash"}},
   };
   return *commands;
@@ -217,6 +221,41 @@ int ReloadModel(legd::client::LegdClient& client, const std::string& path) {
               absl::StrCat("classifier ", r->classifier(), " now runs model ", r->model()));
 }
 
+int PrintRecording(const absl::StatusOr<legd::v1::RecordingStatus>& r) {
+  if (!r.ok()) return Fail(r.status());
+  std::string state(absl::StripPrefix(legd::v1::RecordingState_Name(r->state()), "RECORDING_STATE_"));
+  std::string text = absl::StrCat("recording ", state);
+  if (!r->path().empty()) {
+    absl::StrAppend(&text, " ", r->path(), " (now ", r->current_file(), "): ", r->messages_total(), " messages, ",
+                    r->bytes_on_disk(), " bytes on disk in ", r->files_total() - r->files_deleted_total(),
+                    " file(s), ", r->frames_dropped_total(), " frames dropped");
+  }
+  if (!r->error().empty()) absl::StrAppend(&text, "; error: ", r->error());
+  return Done({{"state", state},
+               {"path", r->path()},
+               {"current_file", r->current_file()},
+               {"messages_total", r->messages_total()},
+               {"bytes_on_disk", r->bytes_on_disk()},
+               {"bytes_written_total", r->bytes_written_total()},
+               {"files_total", r->files_total()},
+               {"files_deleted_total", r->files_deleted_total()},
+               {"frames_dropped_total", r->frames_dropped_total()},
+               {"error", r->error()}},
+              text);
+}
+
+int Record(legd::client::LegdClient& client, const std::vector<std::string>& args) {
+  const size_t n = args.size();
+  if (n == 3 && args[1] == "start") return PrintRecording(client.StartRecording(args[2]));
+  if (n == 2 && args[1] == "stop") return PrintRecording(client.StopRecording());
+  if (n == 2 && args[1] == "status") {
+    auto status = client.GetStatus();
+    if (!status.ok()) return Fail(status.status());
+    return PrintRecording(status->recording());
+  }
+  return Usage("record takes 'start PATH.mcap', 'stop' or 'status'");
+}
+
 int Watch(legd::client::LegdClient& client, const std::string& what) {
   const double seconds = absl::GetFlag(FLAGS_duration_seconds);
   if (seconds < 0) return Usage("--duration_seconds must be >= 0");
@@ -312,6 +351,7 @@ int main(int argc, char** argv) {
     if ((n != 2 && n != 3) || args[1] != "reload") return Usage("model takes 'reload [PATH]'");
     return ReloadModel(client, n == 3 ? args[2] : "");
   }
+  if (command == "record") return Record(client, args);
   if (command == "lock") {
     if (n != 2) return Usage("lock takes a track id or 'nearest'");
     if (args[1] == "nearest") return PrintLock(client.LockNearest());

@@ -95,6 +95,21 @@ absl::StatusOr<v1::TargetLock> LegdClient::GetTargetLock(v1::CoordinateFrame fra
   return Call<v1::TargetLock>("GetTargetLock", LEGD_STUB(following_, GetTargetLock), req);
 }
 
+absl::StatusOr<v1::RecordingStatus> LegdClient::StartRecording(const std::string& path) {
+  v1::StartRecordingRequest req;
+  req.set_path(path);
+  auto r = Call<v1::StartRecordingResponse>("StartRecording", LEGD_STUB(daemon_, StartRecording), req);
+  if (!r.ok()) return r.status();
+  return r->recording();
+}
+
+absl::StatusOr<v1::RecordingStatus> LegdClient::StopRecording() {
+  auto r = Call<v1::StopRecordingResponse>("StopRecording", LEGD_STUB(daemon_, StopRecording),
+                                           v1::StopRecordingRequest());
+  if (!r.ok()) return r.status();
+  return r->recording();
+}
+
 absl::StatusOr<v1::ReloadModelResponse> LegdClient::ReloadModel(const std::string& model_path) {
   v1::ReloadModelRequest req;
   req.set_model_path(model_path);

@@ -37,6 +37,9 @@ class LegdClient {
   // Control.
   // The classifier's model swapped between scans (empty: its file again).
   absl::StatusOr<v1::ReloadModelResponse> ReloadModel(const std::string& model_path);
+  // Recording to PATH.mcap (absolute), and its end.
+  absl::StatusOr<v1::RecordingStatus> StartRecording(const std::string& path);
+  absl::StatusOr<v1::RecordingStatus> StopRecording();
   absl::StatusOr<v1::TargetLock> LockTarget(uint64_t track_id);
   absl::StatusOr<v1::TargetLock> LockNearest();
   absl::StatusOr<v1::TargetLock> ReleaseTarget();

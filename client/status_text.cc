@@ -55,6 +55,13 @@ std::string FormatStatus(const v1::GetStatusResponse& st) {
                     absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)\n", f.linear_mps(), f.angular_radps(),
                                     f.limit_reason()));
   }
+  if (st.has_recording() && st.recording().state() != v1::RECORDING_STATE_IDLE) {
+    const auto& r = st.recording();
+    absl::StrAppend(&out, absl::StrFormat("recording %s %s: %d messages, %d bytes on disk, %d dropped%s\n",
+                                          absl::StripPrefix(v1::RecordingState_Name(r.state()), "RECORDING_STATE_"),
+                                          r.current_file(), r.messages_total(), r.bytes_on_disk(),
+                                          r.frames_dropped_total(), r.error().empty() ? "" : " (" + r.error() + ")"));
+  }
   if (st.streams_size() > 0) {
     absl::StrAppend(&out, "streams:\n");
     for (const auto& s : st.streams()) {

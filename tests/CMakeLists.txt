@@ -243,7 +243,7 @@ add_dependencies(eval_end_to_end_test legd-eval)
 legd_test(recording_integration_test LABELS "integration;grpc" TIMEOUT 240 SOURCES
   integration/recording_integration_test.cc
   LIBS legd_proto foxglove_schemas_proto mcap nlohmann_json::nlohmann_json)
-add_dependencies(recording_integration_test legd)
+add_dependencies(recording_integration_test legd legctl)
 legd_test(source_integration_test LABELS "integration;grpc" TIMEOUT 300 SOURCES
   integration/source_integration_test.cc
   LIBS legd_client legd_roboclaw_emulator nlohmann_json::nlohmann_json)
@@ -378,7 +378,7 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)
   legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc drivers/source/scan_message.cc
-    PROTOS streams following_service perception_service)
+    PROTOS streams following_service perception_service daemon ${_config_protos})
   legd_fuzzer(recording_fuzzer
     SOURCES drivers/mcap/recorded_scans.cc drivers/mcap/mcap_files.cc drivers/source/scan_message.cc
       third_party/mcap_implementation.cc

@@ -100,7 +100,7 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
   const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
-  app->daemon_service_ = std::make_unique<DaemonService>(app.get(), app.get(), env);
+  app->daemon_service_ = std::make_unique<DaemonService>(app.get(), app.get(), env, app.get());
   app->perception_service_ = std::make_unique<rpc::PerceptionService>(
       &app->publisher_, env, app->IngestDoor(), app->IngestFrameId());
   app->following_service_ =
@@ -369,6 +369,21 @@ absl::StatusOr<v1::ReloadModelResponse> LegdApp::ReloadModel(const std::string& 
   return r;
 }
 
+absl::StatusOr<v1::RecordingStatus> LegdApp::StartRecording(const std::string& path) {
+  v1::RecordingConfig config = config_.recording();
+  config.set_path(path);
+  if (absl::Status s = frame_recorder_.Start(config); !s.ok()) return s;
+  GetLogger("daemon")->info("recording to {} (Daemon.StartRecording)", path);
+  return recording::StatusProto(frame_recorder_.status());
+}
+
+v1::RecordingStatus LegdApp::StopRecording() {
+  if (absl::Status s = frame_recorder_.Stop(); !s.ok()) {
+    GetLogger("daemon")->error("recording ended with an error: {}", std::string(s.message()));
+  }
+  return recording::StatusProto(frame_recorder_.status());
+}
+
 v1::GetStatusResponse LegdApp::GetStatus() const {
   v1::GetStatusResponse r;
   r.set_version(kVersion);
@@ -377,6 +392,7 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
   r.set_protobuf_version(google::protobuf::internal::VersionString(GOOGLE_PROTOBUF_VERSION));
   *r.mutable_start_time() = ToProto(start_time_);
   r.set_uptime_seconds(absl::ToDoubleSeconds(clock_->Monotonic() - start_mono_));
+  *r.mutable_recording() = recording::StatusProto(frame_recorder_.status());
   auto* c = r.mutable_config();
   c->set_config_file(config_file_);
   *c->mutable_effective() = config_;

@@ -30,6 +30,7 @@
 #include "server/web/web_server.h"
 #include "server/rpc/grpc_server.h"
 #include "server/rpc/model_control_interface.h"
+#include "server/rpc/recording_control_interface.h"
 #include "server/rpc/status_provider_interface.h"
 
 namespace legd {
@@ -37,7 +38,7 @@ namespace legd {
 // The running daemon: builds its parts from the config, starts them in order
 // and stops them in reverse. main() only parses flags, calls Start, waits for
 // a signal and calls Stop.
-class LegdApp final : public StatusProviderInterface, public ModelControlInterface {
+class LegdApp final : public StatusProviderInterface, public ModelControlInterface, public RecordingControlInterface {
  public:
   // Starts metrics, then gRPC, then marks the daemon SERVING. A port that
   // cannot be bound is UNAVAILABLE naming it.
@@ -53,6 +54,10 @@ class LegdApp final : public StatusProviderInterface, public ModelControlInterfa
   v1::GetStatusResponse GetStatus() const override;
   // Daemon.ReloadModel: the scan processor's swap, logged.
   absl::StatusOr<v1::ReloadModelResponse> ReloadModel(const std::string& path) override;
+  // Daemon.StartRecording / StopRecording: the frame recorder with the
+  // config's recording settings at another path.
+  absl::StatusOr<v1::RecordingStatus> StartRecording(const std::string& path) override;
+  v1::RecordingStatus StopRecording() override;
 
   // One line for the heartbeat.
   std::string HeartbeatLine() const;

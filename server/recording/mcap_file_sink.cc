@@ -26,9 +26,15 @@ absl::Status McapFileSink::Open(const std::string& path) {
   path_ = path;
   size_ = 0;
   status_ = absl::OkStatus();
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // Never over another file: a recording is not lost to a repeated path.
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     const int err = errno;
+    if (err == EEXIST) {
+      status_ = absl::AlreadyExistsError(
+          absl::StrCat(path, " exists: legd does not overwrite a recording (choose another path)"));
+      return status_;
+    }
     status_ = absl::Status(err == ENOENT || err == ENOTDIR ? absl::StatusCode::kNotFound
                            : err == EACCES || err == EPERM ? absl::StatusCode::kPermissionDenied
                                                            : absl::StatusCode::kInternal,

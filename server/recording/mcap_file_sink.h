@@ -20,7 +20,8 @@ class McapFileSink final : public mcap::IWritable {
   McapFileSink(const McapFileSink&) = delete;
   McapFileSink& operator=(const McapFileSink&) = delete;
 
-  // Creates (truncates) `path`. Errors name the path and the reason.
+  // Creates `path`; ALREADY_EXISTS when it is there (nothing is
+  // overwritten). Errors name the path and the reason.
   absl::Status Open(const std::string& path);
   // The first write error, with the path: RESOURCE_EXHAUSTED for a full
   // disk or quota, INTERNAL otherwise; OK while every write succeeded.

@@ -165,4 +165,32 @@ McapRecorder::Status McapRecorder::status() const {
   return s;
 }
 
+v1::RecordingStatus StatusProto(const McapRecorder::Status& s) {
+  v1::RecordingStatus m;
+  switch (s.state) {
+    case McapRecorder::State::kIdle:
+      m.set_state(v1::RECORDING_STATE_IDLE);
+      break;
+    case McapRecorder::State::kRecording:
+      m.set_state(v1::RECORDING_STATE_RECORDING);
+      break;
+    case McapRecorder::State::kStopped:
+      m.set_state(v1::RECORDING_STATE_STOPPED);
+      break;
+    case McapRecorder::State::kFailed:
+      m.set_state(v1::RECORDING_STATE_FAILED);
+      break;
+  }
+  m.set_path(s.path);
+  m.set_current_file(s.current_file);
+  m.set_messages_total(s.messages);
+  m.set_bytes_on_disk(s.bytes_on_disk);
+  m.set_bytes_written_total(s.bytes_written);
+  m.set_files_total(s.files);
+  m.set_files_deleted_total(s.files_deleted);
+  m.set_frames_dropped_total(s.frames_dropped);
+  if (!s.error.ok()) m.set_error(std::string(s.error.message()));
+  return m;
+}
+
 }  // namespace legd::recording

@@ -13,6 +13,7 @@
 #include "base/clock.h"
 #include "base/metrics.h"
 #include "base/mutex.h"
+#include "legd/v1/daemon.pb.h"
 #include "legd/v1/recording.pb.h"
 #include "server/recording/split_mcap_writer.h"
 
@@ -107,5 +108,8 @@ class McapRecorder {
   Status status_ ABSL_GUARDED_BY(mu_);
   std::thread thread_;
 };
+
+// The status as GetStatus and the recording RPCs report it.
+v1::RecordingStatus StatusProto(const McapRecorder::Status& status);
 
 }  // namespace legd::recording

@@ -57,6 +57,11 @@ SplitMcapWriter::~SplitMcapWriter() { Close().IgnoreError(); }
 absl::Status SplitMcapWriter::Open() {
   if (config_.path().empty()) return absl::InvalidArgumentError("recording.path is empty");
   if (absl::Status s = CheckRecording(config_); !s.ok()) return s;
+  if (const auto there = drivers::McapRecordingFiles(config_.path());
+      !there.empty() && there.front() != config_.path()) {
+    return absl::AlreadyExistsError(absl::StrCat("a recording is already at ", config_.path(), " (", there.front(),
+                                                 "): legd does not overwrite one (choose another path)"));
+  }
   return StartSplit(0);
 }
 

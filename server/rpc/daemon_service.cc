@@ -24,4 +24,26 @@ grpc::ServerUnaryReactor* DaemonService::ReloadModel(grpc::CallbackServerContext
   return rpc::Reply(context, s);
 }
 
+grpc::ServerUnaryReactor* DaemonService::StartRecording(grpc::CallbackServerContext* context,
+                                                        const v1::StartRecordingRequest* request,
+                                                        v1::StartRecordingResponse* response) {
+  absl::Status s = rpc::Admit(env_, rpc::Access::kControl, context, rpc::CheckStartRecording(*request));
+  if (s.ok() && recordings_ == nullptr) s = absl::UnimplementedError("this legd does not record");
+  if (s.ok()) {
+    auto started = recordings_->StartRecording(request->path());
+    s = started.status();
+    if (started.ok()) *response->mutable_recording() = std::move(*started);
+  }
+  return rpc::Reply(context, s);
+}
+
+grpc::ServerUnaryReactor* DaemonService::StopRecording(grpc::CallbackServerContext* context,
+                                                       const v1::StopRecordingRequest* /*request*/,
+                                                       v1::StopRecordingResponse* response) {
+  absl::Status s = rpc::Admit(env_, rpc::Access::kControl, context, absl::OkStatus());
+  if (s.ok() && recordings_ == nullptr) s = absl::UnimplementedError("this legd does not record");
+  if (s.ok()) *response->mutable_recording() = recordings_->StopRecording();
+  return rpc::Reply(context, s);
+}
+
 }  // namespace legd

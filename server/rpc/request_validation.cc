@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 
 namespace legd::rpc {
@@ -45,16 +46,31 @@ absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request) {
   return absl::OkStatus();
 }
 
-absl::Status CheckModelPath(const std::string& path) {
+namespace {
+
+absl::Status CheckPath(const char* field, const std::string& path) {
   if (path.size() > kMaxPathBytes) {
     return absl::InvalidArgumentError(
-        absl::StrCat("model_path must be at most ", kMaxPathBytes, " bytes, got ", path.size()));
+        absl::StrCat(field, " must be at most ", kMaxPathBytes, " bytes, got ", path.size()));
   }
   for (char ch : path) {
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
-      return absl::InvalidArgumentError("model_path holds a control character");
+      return absl::InvalidArgumentError(absl::StrCat(field, " holds a control character"));
     }
   }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status CheckModelPath(const std::string& path) { return CheckPath("model_path", path); }
+
+absl::Status CheckStartRecording(const v1::StartRecordingRequest& request) {
+  const std::string& path = request.path();
+  if (absl::Status s = CheckPath("path", path); !s.ok()) return s;
+  // The daemon's working directory is no client's business.
+  if (path.empty() || path.front() != '/') return absl::InvalidArgumentError("path must be absolute");
+  if (!absl::EndsWith(path, ".mcap")) return absl::InvalidArgumentError("path must end in .mcap");
   return absl::OkStatus();
 }
 

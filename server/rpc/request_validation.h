@@ -3,6 +3,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "legd/v1/daemon.pb.h"
 #include "legd/v1/following_service.pb.h"
 #include "legd/v1/perception_service.pb.h"
 #include "legd/v1/streams.pb.h"
@@ -29,6 +30,9 @@ absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request);
 // characters (NUL among them).
 inline constexpr size_t kMaxPathBytes = 4096;
 absl::Status CheckModelPath(const std::string& path);
+
+// StartRecordingRequest.path: as a model path, absolute and ending in .mcap.
+absl::Status CheckStartRecording(const v1::StartRecordingRequest& request);
 
 // frame a CoordinateFrame, max_range_m in [0, kMaxTrackRangeM].
 inline constexpr double kMaxTrackRangeM = 1000;

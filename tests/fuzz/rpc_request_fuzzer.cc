@@ -29,6 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   legd::v1::GetTracksRequest tracks;
   if (tracks.ParseFromArray(data, n)) (void)legd::rpc::CheckGetTracks(tracks);
   (void)legd::rpc::CheckModelPath(std::string(reinterpret_cast<const char*>(data), size));
+  legd::v1::StartRecordingRequest record;
+  if (record.ParseFromArray(data, n)) (void)legd::rpc::CheckStartRecording(record);
   legd::v1::PublishScansRequest scan;
   if (scan.ParseFromArray(data, n)) {
     // A scan that passes the checks must be one the pipeline can take.

@@ -44,13 +44,13 @@ class RecordingIntegrationTest : public ::testing::Test {
 
   // Waits until the file being written holds `scans` scans in complete
   // chunks (read from a copy, as a reader after a crash would).
-  size_t AwaitScans(size_t scans) {
+  size_t AwaitScans(size_t scans, const std::string& file = "run_0.mcap") {
     const absl::Time until = absl::Now() + absl::Seconds(60);
     size_t seen = 0;
     while (seen < scans && absl::Now() < until) {
       absl::SleepFor(absl::Milliseconds(100));
       std::error_code ec;
-      fs::copy_file(dir_ + "/run_0.mcap", dir_ + "/copy.mcap", fs::copy_options::overwrite_existing, ec);
+      fs::copy_file(dir_ + "/" + file, dir_ + "/copy.mcap", fs::copy_options::overwrite_existing, ec);
       if (!ec) seen = testing::ReadMcap(dir_ + "/copy.mcap").Count("/legd/scans");
     }
     return seen;
@@ -189,6 +189,43 @@ TEST_F(RecordingIntegrationTest, ADaemonKilledWithSigkillLeavesAFileReadToItsLas
   const json* scans = Channel(node, "/legd/scans");
   ASSERT_NE(scans, nullptr);
   EXPECT_EQ((*scans)["decodeErrors"].get<size_t>(), 0u);
+}
+
+// legctl record start|status|stop over Daemon.StartRecording and
+// StopRecording, with what they refuse.
+TEST_F(RecordingIntegrationTest, LegctlStartsAndStopsARecordingAndNothingIsOverwritten) {
+  auto d = testing::DaemonProcess::Start(dir_, {"--config=" + dir_ + "/legd.conf", "--lidar=sim://messy_indoor"});
+  ASSERT_TRUE(d.ok()) << d.status();
+  const auto legctl = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {testing::BinaryPath("legctl"), "--address=" + (*d)->grpc_address()});
+    return testing::RunCommand(args, dir_);
+  };
+  EXPECT_THAT(legctl({"record", "status"}).out, HasSubstr("recording IDLE"));
+  const std::string path = dir_ + "/live.mcap";
+  const auto started = legctl({"record", "start", path});
+  ASSERT_EQ(started.exit_code, 0) << started.err;
+  EXPECT_THAT(started.out, HasSubstr("recording RECORDING " + path));
+  ASSERT_GE(AwaitScans(10, "live_0.mcap"), 10u);
+  const auto twice = legctl({"record", "start", dir_ + "/other.mcap"});
+  EXPECT_EQ(twice.exit_code, 1);
+  EXPECT_THAT(twice.err, HasSubstr("already recording"));
+  const auto status = legctl({"record", "status", "--json"});
+  const json st = json::parse(status.out, nullptr, false);
+  ASSERT_TRUE(st.is_object()) << status.out;
+  EXPECT_EQ(st["state"], "RECORDING");
+  EXPECT_GT(st["messages_total"].get<uint64_t>(), 10u);
+
+  const auto stopped = legctl({"record", "stop"});
+  ASSERT_EQ(stopped.exit_code, 0) << stopped.err;
+  EXPECT_THAT(stopped.out, HasSubstr("recording STOPPED"));
+  EXPECT_TRUE(testing::ReadMcap(dir_ + "/live_0.mcap").has_summary);
+  const auto again = legctl({"record", "start", path});
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_THAT(again.err, HasSubstr("does not overwrite"));
+  const auto relative = legctl({"record", "start", "live2.mcap"});
+  EXPECT_EQ(relative.exit_code, 1);
+  EXPECT_THAT(relative.err, HasSubstr("absolute"));
+  EXPECT_TRUE(testing::ReadMcap(dir_ + "/live_0.mcap").has_summary) << "the first recording is intact";
 }
 
 TEST_F(RecordingIntegrationTest, ARecordingPathThatCannotBeWrittenStopsStartUpWithTheReason) {
