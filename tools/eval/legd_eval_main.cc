@@ -27,6 +27,7 @@
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
 #include "drivers/bag/annotated_bag.h"
+#include "drivers/mcap/mcap_files.h"
 #include "tools/eval/closed_loop_run.h"
 #include "tools/eval/cluster_evaluation.h"
 #include "tools/eval/dataset_loader.h"
@@ -236,6 +237,12 @@ int main(int argc, char** argv) {
   } else if (simulated) {
     sim_uri = legd::sim::LoadSimUri(dataset);
     if (!sim_uri.ok()) return Fail(sim_uri.status(), 2);
+  } else if (absl::StartsWith(dataset, "mcap://")) {
+    // A legd recording: its path, for the checks below (LoadDataset reads it).
+    uri = legd::drivers::BagUri{dataset.substr(sizeof("mcap://") - 1, dataset.find('?') - (sizeof("mcap://") - 1)), "", 1.0};
+    if (legd::drivers::McapRecordingFiles(uri->path).empty()) {
+      return Fail(absl::NotFoundError(absl::StrCat("no recording at ", uri->path)));
+    }
   } else {
     uri = legd::drivers::ParseBagUri(dataset);
     if (!uri.ok()) return Fail(uri.status(), 2);
@@ -245,7 +252,7 @@ int main(int argc, char** argv) {
   absl::StatusOr<legd::evaluation::BenchmarkProtocol> protocol;
   if (!clusters && !absl::GetFlag(FLAGS_follow)) {
     std::error_code no_access;
-    if (!simulated && !std::filesystem::exists(uri->path, no_access)) {
+    if (!simulated && !absl::StartsWith(dataset, "mcap://") && !std::filesystem::exists(uri->path, no_access)) {
       return Fail(absl::NotFoundError(absl::StrCat("no bag at ", uri->path)));
     }
     auto choice = ScoringChoiceFromFlags();
