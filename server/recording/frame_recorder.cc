@@ -196,6 +196,9 @@ absl::Status FrameRecorder::Start(const v1::RecordingConfig& config) {
     Stop().IgnoreError();
     return absl::UnavailableError(subscribed.message());
   }
+  // A recording that failed at once may have ended before the feeds were
+  // there to be taken off.
+  if (!recorder_->recording()) Unsubscribe();
   return absl::OkStatus();
 }
 
