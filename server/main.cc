@@ -58,7 +58,7 @@ ABSL_FLAG(std::optional<std::string>, model_path, std::nullopt,
           "else the model built in), e.g. one written by legd-train --adapt");
 ABSL_FLAG(std::optional<std::string>, record, std::nullopt,
           "Record what legd computes to PATH.mcap (split files PATH_0.mcap, ...; the config's recording.*), "
-          "from start-up until it stops");
+          "from start-up until it stops; {time} in PATH stands for the start in UTC");
 ABSL_FLAG(bool, print_config, false,
           "Print the complete effective config as text proto and exit");
 ABSL_FLAG(std::string, ready_file, "",

@@ -4,6 +4,8 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
+#include "absl/time/time.h"
 
 #include "foxglove/FrameTransform.pb.h"
 #include "foxglove/LaserScan.pb.h"
@@ -118,7 +120,13 @@ FrameRecorder::FrameRecorder(const v1::DaemonConfig& config, const Clock* clock,
 
 FrameRecorder::~FrameRecorder() { Stop().IgnoreError(); }
 
-absl::Status FrameRecorder::Start(const v1::RecordingConfig& config) {
+std::string ExpandRecordingPath(const std::string& path, absl::Time start) {
+  return absl::StrReplaceAll(path, {{"{time}", absl::FormatTime("%Y%m%dT%H%M%SZ", start, absl::UTCTimeZone())}});
+}
+
+absl::Status FrameRecorder::Start(const v1::RecordingConfig& requested) {
+  v1::RecordingConfig config = requested;
+  config.set_path(ExpandRecordingPath(requested.path(), clock_->Now()));
   // What a recording that ended by itself may have left subscribed.
   Unsubscribe();
   const bool fox = config.foxglove_channels();

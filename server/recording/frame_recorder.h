@@ -34,6 +34,11 @@ enum Channel : size_t {
   kChannelCount,
 };
 
+// `path` with "{time}" replaced by `start` in UTC (20261224T231500Z), so a
+// daemon restarted with the same --record starts a new recording rather
+// than meeting its last one (legd never overwrites).
+std::string ExpandRecordingPath(const std::string& path, absl::Time start);
+
 // The channel specs above (the Foxglove ones only when `foxglove`).
 std::vector<ChannelSpec> RecordingChannels(bool foxglove);
 
@@ -51,8 +56,8 @@ class FrameRecorder {
                 ComponentRegistry* components, McapRecorder* recorder);
   ~FrameRecorder();
 
-  // Starts recording as `config` says (validated), beginning with every
-  // component's state. FAILED_PRECONDITION while recording; the file's
+  // Starts recording as `config` says (validated; "{time}" in its path
+  // expanded), beginning with every component's state. FAILED_PRECONDITION while recording; the file's
   // errors name it.
   absl::Status Start(const v1::RecordingConfig& config);
   // Stops and finishes the file; the recording's final status.

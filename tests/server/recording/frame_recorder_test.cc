@@ -209,6 +209,22 @@ TEST_F(FrameRecorderTest, ARecordingThatEndsByItselfFailsAndUnsubscribes) {
   ASSERT_TRUE(frames_.Stop().ok());
 }
 
+TEST_F(FrameRecorderTest, ATimeInThePathNamesEachRecordingByItsStart) {
+  EXPECT_EQ(ExpandRecordingPath("/r/run-{time}.mcap", absl::FromUnixSeconds(1'700'000'000)),
+            "/r/run-20231114T221320Z.mcap");
+  EXPECT_EQ(ExpandRecordingPath("/r/run.mcap", absl::FromUnixSeconds(1'700'000'000)), "/r/run.mcap");
+  recording_.set_path(dir_ + "/run-{time}.mcap");
+  ASSERT_TRUE(frames_.Start(recording_).ok());
+  ASSERT_TRUE(frames_.Stop().ok());
+  // The same configured path a second later is a new recording, not a refusal.
+  clock_.Advance(absl::Seconds(1));
+  ASSERT_TRUE(frames_.Start(recording_).ok());
+  EXPECT_EQ(frames_.status().path, dir_ + "/run-20231114T221321Z.mcap");
+  ASSERT_TRUE(frames_.Stop().ok());
+  EXPECT_TRUE(fs::exists(dir_ + "/run-20231114T221320Z_0.mcap"));
+  EXPECT_TRUE(fs::exists(dir_ + "/run-20231114T221321Z_0.mcap"));
+}
+
 TEST_F(FrameRecorderTest, StartingTwiceIsRefusedAndARecordingCanFollowAnother) {
   ASSERT_TRUE(frames_.Start(recording_).ok());
   EXPECT_EQ(frames_.Start(recording_).code(), absl::StatusCode::kFailedPrecondition);
