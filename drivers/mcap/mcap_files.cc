@@ -50,4 +50,13 @@ std::vector<std::string> McapRecordingFiles(const std::string& path) {
   return files;
 }
 
+absl::StatusOr<std::vector<std::string>> FindMcapRecording(const std::string& path) {
+  std::vector<std::string> files = McapRecordingFiles(path);
+  if (files.empty()) {
+    return absl::NotFoundError(
+        absl::StrCat("no recording at ", path, " (nor its splits ", McapSplitPath(path, 0), ", ...)"));
+  }
+  return files;
+}
+
 }  // namespace legd::drivers

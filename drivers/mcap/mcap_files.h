@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/statusor.h"
+
 namespace legd::drivers {
 
 // A legd recording at PATH.mcap is written as split files PATH_0.mcap,
@@ -15,5 +17,8 @@ std::string McapSplitPath(const std::string& path, uint64_t index);
 // DELETE_OLDEST removes the first ones) while they are numbered on.
 // Empty when there is neither.
 std::vector<std::string> McapRecordingFiles(const std::string& path);
+
+// The recording's files, or NOT_FOUND naming the path and its first split.
+absl::StatusOr<std::vector<std::string>> FindMcapRecording(const std::string& path);
 
 }  // namespace legd::drivers

@@ -51,10 +51,7 @@ absl::Status RegisterMcapSource(SourceRegistry* registry) {
       },
       [](const v1::McapSourceConfig& c, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         // Checked now so a wrong path stops start-up.
-        if (McapRecordingFiles(c.path()).empty()) {
-          return absl::NotFoundError(absl::StrCat("no recording at '", c.path(), "' (nor its splits ",
-                                                  McapSplitPath(c.path(), 0), ", ...)"));
-        }
+        if (auto files = FindMcapRecording(c.path()); !files.ok()) return files.status();
         return std::make_unique<McapReplaySource>(c, std::move(context.on_frame), std::move(context.on_state));
       }));
 }

@@ -28,12 +28,9 @@ RecordedScans::RecordedScans(std::vector<std::string> files, std::string sensor)
 RecordedScans::~RecordedScans() = default;
 
 absl::StatusOr<std::unique_ptr<RecordedScans>> RecordedScans::Open(const std::string& path, std::string sensor) {
-  std::vector<std::string> files = McapRecordingFiles(path);
-  if (files.empty()) {
-    return absl::NotFoundError(absl::StrCat("no recording at ", path, " (nor its splits ", McapSplitPath(path, 0),
-                                            ", ...)"));
-  }
-  std::unique_ptr<RecordedScans> r(new RecordedScans(std::move(files), std::move(sensor)));
+  auto files = FindMcapRecording(path);
+  if (!files.ok()) return files.status();
+  std::unique_ptr<RecordedScans> r(new RecordedScans(std::move(*files), std::move(sensor)));
   if (absl::Status s = r->OpenFile(0); !s.ok()) return s;
   return r;
 }

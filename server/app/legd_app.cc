@@ -329,9 +329,7 @@ void LegdApp::Stop() {
   for (auto& source : sources_) source->Stop();
   // The recording holds everything up to here (the last zero setpoint
   // included) and ends with a complete file.
-  if (absl::Status s = frame_recorder_.Stop(); !s.ok()) {
-    log->error("recording ended with an error: {}", std::string(s.message()));
-  }
+  StopRecording();
   // Streams end with a clear status rather than a cancellation.
   publisher_.CloseAll(absl::UnavailableError("legd is shutting down"));
   // The metrics server stops beside the gRPC shutdown (its civetweb stop is

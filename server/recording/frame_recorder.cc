@@ -1,6 +1,5 @@
 #include "server/recording/frame_recorder.h"
 
-#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -217,7 +216,7 @@ void FrameRecorder::RecordComponent(const ComponentRegistry::Entry& e) {
   m.set_detail(e.detail);
   *m.mutable_since() = TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(e.since));
   // Logged when seen: a component's state may have begun long before.
-  const uint64_t at = static_cast<uint64_t>(std::max<int64_t>(0, absl::ToUnixNanos(clock_->Now())));
+  const uint64_t at = LogTimeNs(clock_->Now());
   recorder_->Enqueue(m.ByteSizeLong() + 64, [m = std::move(m), at](MessageSink& out) {
     out.Write(kStatus, at, at, m.SerializeAsString());
   });

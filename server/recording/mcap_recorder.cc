@@ -23,8 +23,6 @@ class WriterSink final : public MessageSink {
   absl::Status error_;
 };
 
-uint64_t UnixNanos(absl::Time t) { return static_cast<uint64_t>(std::max<int64_t>(0, absl::ToUnixNanos(t))); }
-
 }  // namespace
 
 McapRecorder::McapRecorder(const Clock* clock, metrics::Registry* metrics)
@@ -96,7 +94,7 @@ void McapRecorder::Run() {
       stopping = stopping_;
     }
     absl::Status error = Write(&batch);
-    if (error.ok()) error = writer_->Tick(UnixNanos(clock_->Now()));
+    if (error.ok()) error = writer_->Tick(LogTimeNs(clock_->Now()));
     if (error.ok() && stopping) error = writer_->Close();
     Publish(error);
     if (!error.ok() && on_end_) on_end_(error);
@@ -164,6 +162,8 @@ McapRecorder::Status McapRecorder::status() const {
   s.queued_bytes = queued_bytes_;
   return s;
 }
+
+uint64_t LogTimeNs(absl::Time t) { return static_cast<uint64_t>(std::max<int64_t>(0, absl::ToUnixNanos(t))); }
 
 v1::RecordingStatus StatusProto(const McapRecorder::Status& s) {
   v1::RecordingStatus m;

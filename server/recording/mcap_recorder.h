@@ -109,6 +109,9 @@ class McapRecorder {
   std::thread thread_;
 };
 
+// A time as an MCAP log time: nanoseconds since the Unix epoch, 0 before.
+uint64_t LogTimeNs(absl::Time t);
+
 // The status as GetStatus and the recording RPCs report it.
 v1::RecordingStatus StatusProto(const McapRecorder::Status& status);
 

@@ -89,10 +89,7 @@ absl::Status SplitMcapWriter::CheckSink() {
   // Nothing more can be written to this file; what is on disk stays
   // readable up to its last complete chunk.
   failed_ = true;
-  if (open_) {
-    finished_.emplace_back(stats_.current_path, sink_.size());
-    written_before_ += sink_.size();
-  }
+  if (open_) KeepFinished();
   open_ = false;
   writer_.terminate();
   sink_.end();
@@ -170,10 +167,14 @@ absl::Status SplitMcapWriter::FinishSplit() {
   writer_.close();  // closes the chunk, writes the summary and footer, ends the sink
   open_ = false;
   if (absl::Status s = CheckSink(); !s.ok()) return s;
-  finished_.emplace_back(stats_.current_path, sink_.size());
-  written_before_ += sink_.size();
+  KeepFinished();
   CountBytes();
   return absl::OkStatus();
+}
+
+void SplitMcapWriter::KeepFinished() {
+  finished_.emplace_back(stats_.current_path, sink_.size());
+  written_before_ += sink_.size();
 }
 
 void SplitMcapWriter::CountBytes() {

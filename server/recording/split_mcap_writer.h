@@ -67,6 +67,9 @@ class SplitMcapWriter {
   absl::Status CheckSink();
   absl::Status KeepWithinBudget();
   absl::Status AfterWrite(uint64_t log_time_ns);
+  // The current split is done (finished or failed): it counts on disk
+  // until deleted, and in the bytes written for good.
+  void KeepFinished();
   void CountBytes();
 
   const v1::RecordingConfig config_;

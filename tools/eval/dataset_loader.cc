@@ -2,6 +2,7 @@
 
 #include "absl/strings/match.h"
 #include "sim/sim_uri.h"
+#include "drivers/mcap/mcap_files.h"
 #include "drivers/mcap/mcap_replay_source.h"
 #include "drivers/mcap/recorded_scans.h"
 #include "tools/eval/sim_dataset.h"
@@ -12,14 +13,12 @@ namespace {
 
 // A legd recording's scans (mcap://PATH[?sensor=NAME]): no annotations.
 absl::StatusOr<drivers::AnnotatedDataset> LoadRecording(const std::string& uri) {
-  v1::SourceConfig source;
-  SourceRegistry kinds;
-  if (absl::Status s = drivers::RegisterMcapSource(&kinds); !s.ok()) return s;
-  if (absl::Status s = kinds.ParseUri(uri, &source); !s.ok()) return s;
-  auto scans = drivers::RecordedScans::Open(source.mcap().path(), source.mcap().sensor());
+  auto recording = ParseRecordingUri(uri);
+  if (!recording.ok()) return recording.status();
+  auto scans = drivers::RecordedScans::Open(recording->path(), recording->sensor());
   if (!scans.ok()) return scans.status();
   drivers::AnnotatedDataset d;
-  d.path = source.mcap().path();
+  d.path = recording->path();
   d.scan_topic = "/legd/scans";
   for (;;) {
     auto next = (*scans)->Next();
@@ -32,6 +31,15 @@ absl::StatusOr<drivers::AnnotatedDataset> LoadRecording(const std::string& uri) 
 }
 
 }  // namespace
+
+absl::StatusOr<v1::McapSourceConfig> ParseRecordingUri(const std::string& uri) {
+  v1::SourceConfig source;
+  SourceRegistry kinds;
+  if (absl::Status s = drivers::RegisterMcapSource(&kinds); !s.ok()) return s;
+  if (absl::Status s = kinds.ParseUri(uri, &source); !s.ok()) return s;
+  if (auto files = drivers::FindMcapRecording(source.mcap().path()); !files.ok()) return files.status();
+  return source.mcap();
+}
 
 absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri) {
   if (absl::StartsWith(uri, "sim://")) {

@@ -4,6 +4,7 @@
 
 #include "absl/status/statusor.h"
 #include "drivers/bag/annotated_bag.h"
+#include "legd/v1/sources.pb.h"
 
 namespace legd::eval {
 
@@ -14,5 +15,9 @@ namespace legd::eval {
 // mcap://PATH.mcap[?sensor=] (a legd recording's scans and odometry, not
 // annotated).
 absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri);
+
+// An mcap:// dataset URI as the mcap source's options (its path, sensor),
+// parsed as legd --lidar parses it; NOT_FOUND when no recording is there.
+absl::StatusOr<v1::McapSourceConfig> ParseRecordingUri(const std::string& uri);
 
 }  // namespace legd::eval

@@ -27,7 +27,6 @@
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
 #include "drivers/bag/annotated_bag.h"
-#include "drivers/mcap/mcap_files.h"
 #include "tools/eval/closed_loop_run.h"
 #include "tools/eval/cluster_evaluation.h"
 #include "tools/eval/dataset_loader.h"
@@ -239,10 +238,9 @@ int main(int argc, char** argv) {
     if (!sim_uri.ok()) return Fail(sim_uri.status(), 2);
   } else if (absl::StartsWith(dataset, "mcap://")) {
     // A legd recording: its path, for the checks below (LoadDataset reads it).
-    uri = legd::drivers::BagUri{dataset.substr(sizeof("mcap://") - 1, dataset.find('?') - (sizeof("mcap://") - 1)), "", 1.0};
-    if (legd::drivers::McapRecordingFiles(uri->path).empty()) {
-      return Fail(absl::NotFoundError(absl::StrCat("no recording at ", uri->path)));
-    }
+    auto recording = legd::eval::ParseRecordingUri(dataset);
+    if (!recording.ok()) return Fail(recording.status(), recording.status().code() == absl::StatusCode::kNotFound ? 1 : 2);
+    uri = legd::drivers::BagUri{recording->path(), "", 1.0};
   } else {
     uri = legd::drivers::ParseBagUri(dataset);
     if (!uri.ok()) return Fail(uri.status(), 2);
