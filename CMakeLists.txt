@@ -47,6 +47,8 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(civetweb CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_program(GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)
 
 include(cmake/legd_warnings.cmake)

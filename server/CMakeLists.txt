@@ -89,13 +89,15 @@ add_library(legd_app STATIC
   app/following_runner.cc
   app/heartbeat.cc
   app/legd_app.cc
+  app/motion_watchdog.cc
   app/scan_loop.cc
   app/scan_processor.cc
+  app/systemd_notifier.cc
 )
 target_link_libraries(legd_app
   PUBLIC legd_core legd_rpc legd_web legd_foxglove legd_recording legd_metrics_prometheus legd_pipeline legd_builtin_drivers legd_following legd_motors legd_evaluation
          legd_model_store legd_version Threads::Threads
-  PRIVATE legd_warnings)
+  PRIVATE PkgConfig::SYSTEMD legd_warnings)
 
 add_executable(legd main.cc)
 target_link_libraries(legd PRIVATE legd_app absl::flags absl::flags_parse absl::flags_usage

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -19,6 +20,8 @@
 #include "server/app/exit_codes.h"
 #include "server/app/heartbeat.h"
 #include "server/app/legd_app.h"
+#include "server/app/motion_watchdog.h"
+#include "server/app/systemd_notifier.h"
 #include "base/heap_tuning.h"
 #include "base/termination_signals.h"
 #include "server/common/logging.h"
@@ -141,7 +144,24 @@ int main(int argc, char** argv) {
             config_path.value_or("<built-in defaults>"));
 
   legd::RealClock clock;
-  auto app = legd::LegdApp::Start(*config, config_path.value_or(""), &clock);
+  // Under systemd (Type=notify, WatchdogSec=): readiness, status and the
+  // watchdog fed from the motion loop. Elsewhere it does nothing.
+  auto notifier = legd::SystemdNotifier::FromEnvironment();
+  if (!notifier.ok()) {
+    std::cerr << "legd: " << notifier.status().message() << "\n";
+    return legd::kExitConfigError;
+  }
+  // Outlives the app, whose motion loop feeds it.
+  std::optional<legd::MotionWatchdog> watchdog;
+  std::function<void(legd::MonoTime)> motion_alive;
+  if (const auto timeout = notifier->watchdog_timeout()) {
+    watchdog.emplace(*timeout, [&notifier, log] {
+      if (auto s = notifier->Watchdog(); !s.ok()) log->warn("{}", std::string(s.message()));
+    }, &clock);
+    motion_alive = [&watchdog](legd::MonoTime now) { watchdog->Alive(now); };
+    log->info("systemd watchdog: {} s, fed while the motion loop turns", absl::ToDoubleSeconds(*timeout));
+  }
+  auto app = legd::LegdApp::Start(*config, config_path.value_or(""), &clock, motion_alive);
   if (!app.ok()) {
     log->critical("cannot start: {}", std::string(app.status().message()));
     return legd::ExitCodeFor(app.status());
@@ -158,15 +178,26 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (auto s = notifier->Ready(absl::StrCat("serving gRPC on ", (*app)->grpc_listen_address())); !s.ok()) {
+    log->warn("{}", std::string(s.message()));
+  }
+
   std::optional<legd::Heartbeat> heartbeat;
   if (const double period = config->heartbeat().period_seconds(); period > 0) {
-    heartbeat.emplace(absl::Seconds(period), [&app] { return (*app)->HeartbeatLine(); },
-                      &std::cout);
+    // The same line in `systemctl status legd`.
+    heartbeat.emplace(absl::Seconds(period), [&app, &notifier] {
+      std::string line = (*app)->HeartbeatLine();
+      (void)notifier->Status(line);
+      return line;
+    }, &std::cout);
   }
 
   const int sig = legd::WaitForTerminationSignal();
   log->info("received {}, shutting down", sig == SIGINT ? "SIGINT" : "SIGTERM");
+  (void)notifier->Stopping();
+  if (watchdog) watchdog->ShuttingDown();
   heartbeat.reset();
   (*app)->Stop();
+  if (watchdog) watchdog->Stop();
   return legd::kExitOk;
 }

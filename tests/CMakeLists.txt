@@ -74,6 +74,8 @@ legd_test(daemon_parts_test LABELS unit SOURCES
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc
   server/app/following_runner_test.cc
+  server/app/motion_watchdog_test.cc
+  server/app/systemd_notifier_test.cc
   server/common/logging_test.cc
   server/app/scan_processor_test.cc
   LIBS legd_app legd_eval)

@@ -102,7 +102,8 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
 
 FollowingRunner::~FollowingRunner() { Stop(); }
 
-void FollowingRunner::Start() {
+void FollowingRunner::Start(std::function<void(MonoTime)> alive) {
+  alive_ = std::move(alive);
   components_->Set("motors", v1::COMPONENT_STATE_RUNNING, motors_->Describe());
   // A command decided fresh goes stale while a driver retries it or reads
   // after it: the driver asks again before each try.
@@ -148,6 +149,7 @@ void FollowingRunner::Loop() {
     last_start = start;
     bool took_setpoint = false;
     if (!Tick(tick, &published, &took_setpoint)) break;
+    if (alive_) alive_(clock_->Monotonic());
     legd::MutexLock l(&motion_mu_);
     // The next tick on a fixed 100 Hz grid (the tick's own work does not
     // stretch the period; after a tick late by a whole period the grid

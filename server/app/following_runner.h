@@ -56,7 +56,10 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
                   following::FollowingListener* listener = nullptr, std::vector<Lidar> lidars = {});
   ~FollowingRunner() override;  // Stop()
 
-  void Start();
+  // `alive`, if set, is called by the motion loop after each turn whose
+  // motor write returned, with the monotonic time (MotionWatchdog::Alive):
+  // nothing that can block.
+  void Start(std::function<void(MonoTime)> alive = nullptr);
   // Zero to the motors, then the loop ends. Idempotent.
   void Stop();
 
@@ -189,6 +192,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // the loop's thread so that it never waits for their consumers.
   std::optional<HandOffThread<following::VelocitySetpoint>> relay_;
   HandOffThread<std::function<void()>> reports_{[](std::function<void()>& report) { report(); }};
+  std::function<void(MonoTime)> alive_;  // set before the loop starts
   std::thread thread_;
 
   metrics::Gauge* lock_state_;

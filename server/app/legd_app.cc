@@ -71,12 +71,14 @@ LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const 
 
 absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
                                                         const std::string& config_file,
-                                                        const Clock* clock) {
+                                                        const Clock* clock,
+                                                        std::function<void(MonoTime)> motion_alive) {
   // The token file is checked before anything listens.
   auto auth = rpc::AuthPolicy::FromConfig(config.server());
   if (!auth.ok()) return auth.status();
   std::unique_ptr<LegdApp> app(new LegdApp(config, config_file, clock, std::move(*auth)));
   app->RegisterBuildMetrics();
+  app->motion_alive_ = std::move(motion_alive);
 
   app->components_.Set("metrics", v1::COMPONENT_STATE_STARTING);
   auto metrics_http = metrics::MetricsHttpServer::Start(config.server().metrics_address(),
@@ -271,7 +273,7 @@ absl::Status LegdApp::StartFollowing() {
   }
   following_ = std::make_unique<FollowingRunner>(config_.following(), ReferenceRobot(config_), *std::move(m), clock_,
                                                  &metrics_, &components_, &publisher_, std::move(lidars));
-  following_->Start();
+  following_->Start(motion_alive_);
   return absl::OkStatus();
 }
 

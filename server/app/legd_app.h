@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -42,10 +43,12 @@ namespace legd {
 class LegdApp final : public StatusProviderInterface, public ModelControlInterface, public RecordingControlInterface {
  public:
   // Starts metrics, then gRPC, then marks the daemon SERVING. A port that
-  // cannot be bound is UNAVAILABLE naming it.
+  // cannot be bound is UNAVAILABLE naming it. `motion_alive`, if set, hears
+  // each turn of the motion loop (FollowingRunner::Start).
   static absl::StatusOr<std::unique_ptr<LegdApp>> Start(const v1::DaemonConfig& config,
                                                         const std::string& config_file,
-                                                        const Clock* clock);
+                                                        const Clock* clock,
+                                                        std::function<void(MonoTime)> motion_alive = nullptr);
   ~LegdApp() override;
 
   // Health to NOT_SERVING, then (later: motors to zero, sources stopped), then
@@ -117,6 +120,7 @@ class LegdApp final : public StatusProviderInterface, public ModelControlInterfa
   std::unique_ptr<GrpcServer> grpc_;
   std::unique_ptr<ScanProcessor> processor_;
   std::unique_ptr<FollowingRunner> following_;
+  std::function<void(MonoTime)> motion_alive_;  // for following_
   // Before source_: the scan thread publishes to it.
   std::unique_ptr<web::WebServer> web_;
   std::unique_ptr<foxglove_ws::FoxgloveServer> foxglove_;

@@ -16,6 +16,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/notify_socket.h"
 
 namespace legd {
 namespace {
@@ -233,6 +234,40 @@ TEST_F(DaemonIntegrationTest, SecondInstanceOnSameFoxglovePortRunsWithoutIt) {
     failed = true;
   }
   EXPECT_TRUE(failed);
+}
+
+// Under systemd (Type=notify, WatchdogSec=), with a stand-in for its
+// notification socket: ready once serving, keep-alives from the running
+// motion loop, STOPPING=1 on SIGTERM.
+TEST(DaemonStartupTest, UnderSystemdItSaysReadyFeedsTheWatchdogAndSaysStopping) {
+  const std::string dir = testing::MakeTempDir();
+  testing::NotifySocket notify;
+  ASSERT_TRUE(notify.bound());
+  auto d = DaemonProcess::Start(dir, {}, absl::Seconds(20),
+                                {"NOTIFY_SOCKET=" + notify.path(), "WATCHDOG_USEC=400000"});
+  ASSERT_TRUE(d.ok()) << d.status();
+  EXPECT_THAT(notify.Receive(), HasSubstr("READY=1\nSTATUS=serving gRPC on " + (*d)->grpc_address()));
+  int keep_alives = 0;
+  for (int i = 0; i < 50 && keep_alives < 3; ++i) {
+    if (notify.Receive() == "WATCHDOG=1") ++keep_alives;
+  }
+  EXPECT_EQ(keep_alives, 3) << "the watchdog is not fed (every 0.1 s here)";
+  (*d)->process().Signal(SIGTERM);
+  bool stopping = false;
+  for (int i = 0; i < 100 && !stopping; ++i) stopping = absl::StartsWith(notify.Receive(), "STOPPING=1");
+  EXPECT_TRUE(stopping);
+  EXPECT_EQ((*d)->process().Wait(absl::Seconds(20)), 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DaemonStartupTest, AWatchdogTimeoutItCannotReadStopsItWithCodeTwo) {
+  const std::string dir = testing::MakeTempDir();
+  const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+                             "--web_address=none", "--foxglove_address=none", "--lidar=none"},
+                            dir, absl::Seconds(20), {"WATCHDOG_USEC=soon"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("WATCHDOG_USEC=soon"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(DaemonStartupTest, BadConfigExitsWithCodeTwoNamingTheField) {

@@ -658,6 +658,40 @@ TEST_F(FreshnessTest, AnEmergencyStopAfterShutdownSaysWhatTheLastWriteWas) {
   EXPECT_EQ(never_stopped.SetEmergencyStop(true, "late").code(), absl::StatusCode::kUnavailable);
 }
 
+// The motion loop reports each turn it completes (what feeds systemd's
+// watchdog), and none while it is stuck in a motor write.
+TEST_F(FreshnessTest, TheLoopReportsItsTurnsAndNoneWhileAWriteHangs) {
+  std::atomic<int> turns{0};
+  std::atomic<int64_t> last_ns{0};
+  runner_->Start([&](MonoTime now) {
+    last_ns = absl::ToInt64Nanoseconds(now.since_epoch());
+    ++turns;
+  });
+  const absl::Time deadline = absl::Now() + absl::Seconds(20);
+  while (turns.load() < 3 && absl::Now() < deadline) absl::SleepFor(absl::Milliseconds(1));
+  ASSERT_GE(turns.load(), 3);
+  EXPECT_EQ(last_ns.load(), absl::ToInt64Nanoseconds(clock_.Monotonic().since_epoch()))
+      << "reported on the runner's clock";
+  int held_at;
+  {
+    legd::MutexLock l(&log_.mu);
+    log_.hold_writes = true;
+    ASSERT_TRUE(log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::WriteWaiting),
+                                         absl::Seconds(2)));
+    held_at = turns.load();
+  }
+  // Ten of the loop's periods in a write that does not return: no turn.
+  absl::SleepFor(absl::Milliseconds(100));
+  EXPECT_EQ(turns.load(), held_at) << "a turn reported while the write hung";
+  {
+    legd::MutexLock l(&log_.mu);
+    log_.hold_writes = false;
+  }
+  while (turns.load() < held_at + 2 && absl::Now() < deadline) absl::SleepFor(absl::Milliseconds(1));
+  EXPECT_GE(turns.load(), held_at + 2) << "turns resume once the write returns";
+  runner_->Stop();
+}
+
 // While a stop waits for its zero, the encoder read that falls due is
 // skipped: the zero goes first. Each round stops the robot while the loop
 // is stuck in a write; over ten rounds some of those writes fall on a tick
