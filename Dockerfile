@@ -1,16 +1,31 @@
-# legd container: build stage runs the same install and build as CI; the
+# legd container: the build stage runs the same install and build as CI; the
 # runtime stage carries only runtime libraries and runs as a fixed non-root UID.
-#   docker build -t legd .
-#   docker run --rm -p 50051:50051 -p 9464:9464 legd
+#   docker build --build-arg GIT_COMMIT=$(git rev-parse --short=12 HEAD) -t legd:0.1.0 .
+#   docker run --rm -p 50051:50051 -p 9464:9464 legd:0.1.0
 
-FROM debian:bookworm AS build
+# Both stages on one base, pinned by digest so a rebuild gets the same OS:
+# debian:bookworm-slim as published in August 2026. To move it on, take the
+# digest `docker buildx imagetools inspect debian:bookworm-slim` prints.
+ARG DEBIAN_BASE=debian:bookworm-slim@sha256:abd67ffcfa541b485a3dff59865ab629aa048a6c613e639d36e7456b0b229241
+
+FROM ${DEBIAN_BASE} AS build
+# The source comes without .git (.dockerignore): the commit legd reports.
+ARG GIT_COMMIT=unknown
 WORKDIR /src
 COPY scripts/ scripts/
 RUN scripts/install-deps
 COPY . .
-RUN LEGD_BUILD_DIR=build scripts/build -DLEGD_BUILD_TESTS=OFF
+RUN LEGD_BUILD_DIR=build scripts/build -DLEGD_BUILD_TESTS=OFF -DLEGD_GIT_COMMIT_OVERRIDE=${GIT_COMMIT}
 
-FROM debian:bookworm AS runtime
+FROM ${DEBIAN_BASE} AS runtime
+ARG GIT_COMMIT=unknown
+LABEL org.opencontainers.image.title="legd" \
+      org.opencontainers.image.description="LiDAR leg detection, people tracking and person following daemon" \
+      org.opencontainers.image.version="0.1.0" \
+      org.opencontainers.image.revision="${GIT_COMMIT}" \
+      org.opencontainers.image.licenses="Apache-2.0" \
+      org.opencontainers.image.documentation="docs/operations.md" \
+      org.opencontainers.image.base.name="${DEBIAN_BASE}"
 COPY deploy/runtime-packages.txt /tmp/runtime-packages.txt
 RUN apt-get update \
  && grep -v '^#' /tmp/runtime-packages.txt | xargs apt-get install -y --no-install-recommends \

@@ -6,7 +6,7 @@
 # Host networking: the R2000 sends UDP scan data to the host's address and
 # is reached on the robot's own LAN, which a bridge network would hide; it
 # also keeps the scan path free of NAT. On a robot set, e.g.:
-#   LEGD_MOTOR_DEVICE=/dev/ttyACM0 docker compose -f deploy/docker-compose.yml up
+#   LEGD_MOTOR_DEVICE=/dev/serial/by-id/usb-03eb_USB_Roboclaw_2x30A-if00 docker compose -f deploy/docker-compose.yml up
 # and in legd.textproto: lidar_uri "r2000://10.0.10.9?..." and
 # motors { uri: "roboclaw:///dev/roboclaw?baud=115200&address=128" }.
 services:

@@ -43,7 +43,7 @@ ABSL_FLAG(std::optional<std::string>, lidar, std::nullopt,
           "sim://messy_indoor)");
 ABSL_FLAG(std::optional<std::string>, motors, std::nullopt,
           "Wheel motors: auto (the simulated robot with a sim:// LiDAR, else none), sim, none or "
-          "roboclaw:///dev/ttyACM0?baud=115200&address=128 "
+          "roboclaw:///dev/serial/by-id/usb-03eb_USB_Roboclaw_2x30A-if00?baud=115200&address=128 "
           "(default: the config's motors.uri)");
 ABSL_FLAG(std::optional<std::string>, tls_cert_file, std::nullopt,
           "PEM certificate chain for gRPC over TLS (with --tls_key_file); the port then speaks TLS only");

@@ -18,4 +18,6 @@ data:
     }
     heartbeat { period_seconds: 10 }
     source { lidar_uri: "r2000://10.0.10.9?transport=tcp&scan_frequency_hz=20&samples_per_scan=3600" }
-    motors { uri: "roboclaw:///dev/roboclaw?baud=115200&address=128" }
+    # The device plugin's node (smarter-devices/ttyACM0, the kernel's name:
+    # udev's /dev/serial/by-id links are not in the container).
+    motors { uri: "roboclaw:///dev/ttyACM0?baud=115200&address=128" }

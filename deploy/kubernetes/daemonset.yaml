@@ -1,11 +1,13 @@
 # One legd per robot node (nodes labelled legd.io/robot=true), on the host
-# network (the R2000 streams UDP to the host and lives on the robot's LAN),
-# with the RoboClaw's serial port mounted from the host. Non-root, read-only
-# root file system, no capabilities. Access to a host device without
-# privileged mode needs the device in the container's cgroup: clusters
-# without a device plugin must allow it for this pod (e.g. with a device
-# plugin such as smarter-device-manager and a resource limit instead of the
-# hostPath below).
+# network (the R2000 streams UDP to the host and lives on the robot's LAN).
+# Non-root, read-only root file system, no capabilities, not privileged: the
+# RoboClaw's serial port is handed in by a device plugin
+# (smarter-device-manager, resource smarter-devices/ttyACM0), which puts the
+# device node in the container and allows it in its cgroup; a hostPath
+# device alone would be refused on open without privileged mode.
+# No CPU limit: CFS throttling would stall the 100 Hz motion loop for the
+# rest of a 100 ms quota period; the request and the priority class give it
+# its share instead.
 apiVersion: apps/v1
 kind: DaemonSet
 metadata:
@@ -34,6 +36,7 @@ spec:
       hostNetwork: true
       dnsPolicy: ClusterFirstWithHostNet
       terminationGracePeriodSeconds: 10
+      priorityClassName: legd-robot-critical
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
@@ -76,11 +79,12 @@ spec:
             failureThreshold: 3
           resources:
             requests:
-              cpu: 250m
+              cpu: 500m
               memory: 128Mi
+              smarter-devices/ttyACM0: 1
             limits:
-              cpu: "1"
               memory: 512Mi
+              smarter-devices/ttyACM0: 1
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true
@@ -94,8 +98,6 @@ spec:
             - name: token
               mountPath: /var/run/legd
               readOnly: true
-            - name: roboclaw
-              mountPath: /dev/roboclaw
             - name: tmp
               mountPath: /tmp
       volumes:
@@ -106,10 +108,6 @@ spec:
           secret:
             secretName: legd-token
             defaultMode: 0440  # legd refuses a token others can read
-        - name: roboclaw
-          hostPath:
-            path: /dev/ttyACM0
-            type: CharDevice
         - name: tmp
           emptyDir:
             medium: Memory

@@ -11,3 +11,7 @@ scrape_configs:
   - job_name: legd
     static_configs:
       - targets: ["127.0.0.1:9464"]
+        # The robot's name, as the fleet's pods get their node's (the
+        # dashboard and alerts group by it): set it to this robot's.
+        labels:
+          robot: robot-1

@@ -19,7 +19,7 @@ constexpr absl::Duration kReopenEvery = absl::Seconds(1);
 }  // namespace
 
 absl::StatusOr<v1::RoboClawMotorsConfig> RoboClawConfigFromUri(const SourceUri& uri) {
-  if (uri.path.empty()) return absl::InvalidArgumentError("roboclaw:// needs a device: roboclaw:///dev/ttyACM0");
+  if (uri.path.empty()) return absl::InvalidArgumentError("roboclaw:// needs a device: roboclaw:///dev/serial/by-id/usb-03eb_USB_Roboclaw_2x30A-if00");
   v1::RoboClawMotorsConfig c;
   c.set_device(uri.path[0] == '/' ? uri.path : "/" + uri.path);
   if (auto s = SetFieldsFromUriParams("roboclaw", uri.params, {"device"}, &c); !s.ok()) return s;

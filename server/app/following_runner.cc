@@ -4,6 +4,7 @@
 #include <chrono>
 #include <limits>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "base/realtime_priority.h"
@@ -68,11 +69,18 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
       guard_(config.controller().setpoint_timeout_scan_periods(), WatchesStopZone(lidars_)),
       odometry_(config.controller().track_width_m()),
       lock_state_(m->NewGaugeFamily("legd_lock_state",
-                                    "Target lock: 0 UNLOCKED, 1 LOCKED, 2 OCCLUDED, 3 LOST, 4 SEARCHING")->Add({})),
-      linear_(m->NewGaugeFamily("legd_setpoint_linear_mps", "Commanded linear speed, m/s")->Add({})),
-      angular_(m->NewGaugeFamily("legd_setpoint_angular_radps", "Commanded turn rate, rad/s")->Add({})),
-      left_(m->NewGaugeFamily("legd_setpoint_wheel_mps", "Commanded wheel speeds, m/s")->Add({{"wheel", "left"}})),
-      right_(m->NewGaugeFamily("legd_setpoint_wheel_mps", "Commanded wheel speeds, m/s")->Add({{"wheel", "right"}})),
+                                    "1 for the target lock's current state (unlocked, locked, occluded, lost, "
+                                    "searching), 0 for the others")),
+      emergency_stop_(m->NewGaugeFamily("legd_emergency_stop", "1 while an emergency stop is latched, else 0")->Add({})),
+      following_enabled_(m->NewGaugeFamily("legd_following_enabled",
+                                           "1 while following may drive the wheels (Following.SetFollowing), else 0")
+                             ->Add({})),
+      linear_(m->NewGaugeFamily("legd_setpoint_linear_meters_per_second", "Commanded linear speed")->Add({})),
+      angular_(m->NewGaugeFamily("legd_setpoint_angular_radians_per_second", "Commanded turn rate")->Add({})),
+      left_(m->NewGaugeFamily("legd_setpoint_wheel_meters_per_second", "Commanded wheel surface speeds")
+                ->Add({{"wheel", "left"}})),
+      right_(m->NewGaugeFamily("legd_setpoint_wheel_meters_per_second", "Commanded wheel surface speeds")
+                 ->Add({{"wheel", "right"}})),
       events_(m->NewCounterFamily("legd_lock_events_total", "Target lock events by kind")),
       motor_faults_(m->NewCounterFamily("legd_motor_faults_total", "Motor commands that failed")->Add({})),
       motor_fault_(m->NewGaugeFamily("legd_motor_fault",
@@ -94,6 +102,12 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
                                           "From an e-stop request to its zero written to the motors",
                                           kMotionBuckets)
                         ->Add({})) {
+  {
+    legd::MutexLock l(&follow_mu_);
+    SetLockStateLocked(follower_.lock().state);
+    following_enabled_->Set(follower_.enabled() ? 1 : 0);
+  }
+  emergency_stop_->Set(0);
   if (listener_ != nullptr) {
     relay_.emplace([listener = listener_](following::VelocitySetpoint& sent) { listener->OnSetpoint(sent); });
   }
@@ -374,6 +388,7 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
     snapshot_.scan_sequence = scan_sequence;
     snapshot_.scan_acquisition_time = f.scan.acquisition_time;
     snapshot_.sensor_pose = f.sensor_pose;
+    SetLockStateLocked(o.lock.state);
   }
   {
     legd::MutexLock l(&motion_mu_);
@@ -382,7 +397,6 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
     if (guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch, lidar)) setpoint_wake_ = true;
   }
   follow_latency_->Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  lock_state_->Set(static_cast<double>(o.lock.state));
   Report(o.events);
 }
 
@@ -459,10 +473,23 @@ void FollowingRunner::Release() {
   Report(events);
 }
 
+void FollowingRunner::SetLockStateLocked(following::LockState state) {
+  static const std::vector<std::string> kStates = [] {
+    std::vector<std::string> names;
+    for (auto st : {following::LockState::kUnlocked, following::LockState::kLocked, following::LockState::kOccluded,
+                    following::LockState::kLost, following::LockState::kSearching}) {
+      names.push_back(absl::AsciiStrToLower(following::LockStateName(st)));
+    }
+    return names;
+  }();
+  metrics::SetStateSet(lock_state_, {}, kStates, absl::AsciiStrToLower(following::LockStateName(state)));
+}
+
 void FollowingRunner::SetEnabled(bool on) {
   {
     legd::MutexLock l(&follow_mu_);
     follower_.SetEnabled(on);
+    following_enabled_->Set(on ? 1 : 0);
   }
   GetLogger("following")->info("following {}", on ? "enabled" : "disabled");
   Report({});
@@ -493,6 +520,7 @@ absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reaso
   {
     legd::MutexLock l(&motion_mu_);
     guard_.SetEmergencyStop(on);
+    emergency_stop_->Set(on ? 1 : 0);
     UpdateHoldLocked();
     // Wake the motor loop so the zero goes out now, not at its next tick.
     loop_wake_ = true;

@@ -195,7 +195,11 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   std::function<void(MonoTime)> alive_;  // set before the loop starts
   std::thread thread_;
 
-  metrics::Gauge* lock_state_;
+  // legd_lock_state, one series per state; set under follow_mu_.
+  void SetLockStateLocked(following::LockState state) ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
+  metrics::Family<metrics::Gauge>* lock_state_;
+  metrics::Gauge* emergency_stop_;
+  metrics::Gauge* following_enabled_;
   metrics::Gauge* linear_;
   metrics::Gauge* angular_;
   metrics::Gauge* left_;

@@ -1,5 +1,6 @@
 #include "server/daemon/component_registry.h"
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
@@ -11,11 +12,29 @@ std::string ComponentStateName(v1::ComponentState state) {
   return std::string(absl::StripPrefix(v1::ComponentState_Name(state), "COMPONENT_STATE_"));
 }
 
+namespace {
+
+// legd_component_state's `state` label: the enum's name in lower case.
+std::string StateLabel(v1::ComponentState state) { return absl::AsciiStrToLower(ComponentStateName(state)); }
+
+std::vector<std::string> StateLabels() {
+  std::vector<std::string> out;
+  for (int s = v1::ComponentState_MIN; s <= v1::ComponentState_MAX; ++s) {
+    if (v1::ComponentState_IsValid(s) && s != v1::COMPONENT_STATE_UNSPECIFIED) {
+      out.push_back(StateLabel(static_cast<v1::ComponentState>(s)));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 ComponentRegistry::ComponentRegistry(const Clock* clock, metrics::Registry* metrics)
     : clock_(clock),
       state_gauge_(metrics->NewGaugeFamily(
           "legd_component_state",
-          "Component state as the legd.v1.ComponentState number (2 = RUNNING, 4 = FAILED)")) {}
+          "1 for each component's current state (starting, running, degraded, failed, stopped), 0 for the others")),
+      state_labels_(StateLabels()) {}
 
 int ComponentRegistry::AddChangeListener(ChangeListener listener) {
   legd::MutexLock lock(&listener_mu_);
@@ -41,6 +60,8 @@ void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
     e.state = state;
     e.detail = detail;
     if (changed) e.since = clock_->Now();
+    // Under the lock: two threads setting one component leave one state at 1.
+    if (changed) metrics::SetStateSet(state_gauge_, {{"component", name}}, state_labels_, StateLabel(state));
     // A running part refreshes its detail (rates, counts) often; only a
     // change of state, or news while not running, is worth a log line.
     if (!changed && state == v1::COMPONENT_STATE_RUNNING) return;
@@ -50,7 +71,6 @@ void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
     legd::MutexLock lock(&listener_mu_);
     for (const auto& [id, listener] : listeners_) listener(now);
   }
-  state_gauge_->Add({{"component", name}})->Set(static_cast<double>(state));
   auto log = GetLogger("daemon");
   const std::string line =
       absl::StrCat(name, " is ", ComponentStateName(state), detail.empty() ? "" : ": ", detail);

@@ -15,7 +15,7 @@
 namespace legd {
 
 // The state of each part of the daemon, for GetStatus, the heartbeat and the
-// legd_component_state gauge. Every change is logged once: one line per
+// legd_component_state gauges (one series per state). Every change is logged once: one line per
 // state change, never per scan. Thread-safe.
 class ComponentRegistry {
  public:
@@ -49,6 +49,7 @@ class ComponentRegistry {
  private:
   const Clock* clock_;
   metrics::Family<metrics::Gauge>* state_gauge_;
+  const std::vector<std::string> state_labels_;  // legd_component_state's `state` values
   mutable legd::Mutex mu_;
   std::map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
   legd::Mutex listener_mu_;

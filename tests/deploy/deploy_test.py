@@ -7,10 +7,13 @@ every shared library the built binaries load, the shipped legd config parses,
 and the Prometheus config passes promtool.
 """
 
+import base64
+import fnmatch
 import json
 import os
 import re
 import shlex
+import shutil
 import subprocess
 import tempfile
 import unittest
@@ -75,11 +78,43 @@ def packages_of(paths):
 
 
 class DockerfileTest(unittest.TestCase):
-    def test_two_stages_on_bookworm(self):
+    def test_two_stages_on_bookworm_pinned_by_digest(self):
         s = stages()
         self.assertEqual(len(s), 2)
+        args = dict(a.split("=", 1) for i, a in dockerfile_instructions() if i == "ARG" and "=" in a)
+        base = args["DEBIAN_BASE"]
+        self.assertRegex(base, r"^debian:bookworm-slim@sha256:[0-9a-f]{64}$")
         for stage in s:
-            self.assertTrue(stage["from"].startswith("debian:bookworm"), stage["from"])
+            self.assertTrue(stage["from"].startswith("${DEBIAN_BASE} AS "), stage["from"])
+
+    def test_commit_passed_in_and_oci_labels(self):
+        build, runtime = stages()
+        self.assertIn(("ARG", "GIT_COMMIT=unknown"), build["body"])
+        self.assertIn(("ARG", "GIT_COMMIT=unknown"), runtime["body"])
+        runs = " ".join(a for i, a in build["body"] if i == "RUN")
+        self.assertIn("-DLEGD_GIT_COMMIT_OVERRIDE=${GIT_COMMIT}", runs)
+        self.assertIn("LEGD_GIT_COMMIT_OVERRIDE", read("cmake/legd_version.cmake"))
+        labels = dict(re.findall(r'(org\.opencontainers\.image\.[a-z.]+)="([^"]*)"',
+                                 " ".join(a for i, a in runtime["body"] if i == "LABEL")))
+        version = re.search(r"project\(legd VERSION ([0-9.]+)", read("CMakeLists.txt")).group(1)
+        self.assertEqual(labels["org.opencontainers.image.version"], version)
+        self.assertEqual(labels["org.opencontainers.image.revision"], "${GIT_COMMIT}")
+        self.assertEqual(labels["org.opencontainers.image.licenses"], "Apache-2.0")
+        self.assertTrue(os.path.exists(os.path.join(SOURCE, "LICENSE")))
+        for key in ("title", "description"):
+            self.assertTrue(labels["org.opencontainers.image." + key])
+
+    def test_dockerignore_keeps_build_trees_data_and_secrets_out(self):
+        patterns = [l.strip() for l in read(".dockerignore").splitlines() if l.strip() and not l.startswith("#")]
+        for needed in ("build*/", ".git/", "**/node_modules/", "*.mcap", "*.bag", "deploy/kubernetes/token"):
+            self.assertIn(needed, patterns)
+        # Nothing the build copies is ignored.
+        for path in ("scripts/build", "models/default.legmodel", "proto/legd/v1/config.proto",
+                     "third_party/mcap/README.md", "deploy/legd.textproto", "CMakeLists.txt"):
+            parts = path.split("/")
+            prefixes = ["/".join(parts[:n]) for n in range(1, len(parts) + 1)]
+            self.assertFalse(any(fnmatch.fnmatch(prefix, p.rstrip("/")) for p in patterns for prefix in prefixes),
+                             path)
 
     def test_copied_sources_exist(self):
         for ins, arg in dockerfile_instructions():
@@ -189,7 +224,7 @@ class ShippedConfigTest(unittest.TestCase):
         names = {rule.get("alert") for g in yaml.safe_load(read("deploy/prometheus/rules.yml"))["groups"]
                  for rule in g["rules"]}
         self.assertTrue({"LegdLidarDisconnected", "LegdStreamDrops", "LegdLatencyAboveScanPeriod",
-                         "LegdTargetLost"} <= names, names)
+                         "LegdTargetLost", "LegdDown", "LegdMotorFault", "LegdComponentFailed"} <= names, names)
         r = subprocess.run(["promtool", "test", "rules", "prometheus_rules_test.yml"],
                            capture_output=True, text=True, timeout=60,
                            cwd=os.path.join(SOURCE, "tests", "deploy"))
@@ -198,18 +233,36 @@ class ShippedConfigTest(unittest.TestCase):
     def test_grafana_dashboard_and_provisioning_fit_together(self):
         with open(os.path.join(SOURCE, "deploy", "grafana", "dashboards", "legd.json")) as f:
             dash = json.load(f)
+        # Any Prometheus datasource, chosen on the dashboard, and the robot
+        # (the scrape configs' `robot` label) to show.
+        variables = {v["name"]: v for v in dash["templating"]["list"]}
+        self.assertEqual(variables["datasource"]["type"], "datasource")
+        self.assertEqual(variables["datasource"]["query"], "prometheus")
+        self.assertIn("label_values(legd_build_info, robot)", json.dumps(variables["robot"]["query"]))
+        for panel in dash["panels"]:
+            self.assertEqual(panel["datasource"]["uid"], "${datasource}", panel["title"])
+            for target in panel["targets"]:
+                self.assertEqual(target["datasource"]["uid"], "${datasource}", panel["title"])
+                self.assertIn('robot=~"$robot"', target["expr"], panel["title"])
+                self.assertNotIn("$instance", target["expr"], panel["title"])
+        for config in (yaml.safe_load(read("deploy/prometheus/prometheus.yml")),
+                       yaml.safe_load(yaml.safe_load(read("deploy/kubernetes/prometheus-config.yaml"))["data"]["prometheus.yml"])):
+            job = config["scrape_configs"][0]
+            labelled = any(c.get("labels", {}).get("robot") for c in job.get("static_configs", [])) or \
+                any(r.get("target_label") == "robot" for r in job.get("relabel_configs", []))
+            self.assertTrue(labelled, job)
         ds = yaml.safe_load(read("deploy/grafana/provisioning/datasources/prometheus.yml"))["datasources"][0]
         provider = yaml.safe_load(read("deploy/grafana/provisioning/dashboards/legd.yml"))["providers"][0]
         compose = yaml.safe_load(read("deploy/docker-compose.yml"))
         grafana_volumes = compose["services"]["grafana"]["volumes"]
         self.assertIn("./grafana/dashboards:%s:ro" % provider["options"]["path"], grafana_volumes)
+        self.assertEqual(ds["type"], "prometheus")  # one the datasource variable offers
         titles = [p["title"] for p in dash["panels"]]
         for want in ("Scan rate", "Stage latency p50", "Stage latency p99", "MOTA", "MOTP",
                      "Stream drops", "Target lock", "Velocity setpoint"):
             self.assertTrue(any(t.startswith(want) for t in titles), want)
         cells = set()
         for p in dash["panels"]:
-            self.assertEqual(p["datasource"]["uid"], ds["uid"], p["title"])
             self.assertTrue(p["targets"], p["title"])
             g = p["gridPos"]
             for x in range(g["x"], g["x"] + g["w"]):
@@ -245,7 +298,15 @@ class ShippedConfigTest(unittest.TestCase):
             with open(os.path.join(kdir, res)) as f:
                 for doc in yaml.safe_load_all(f):
                     docs[(doc["kind"], doc["metadata"]["name"])] = doc
-                    self.assertEqual(doc["metadata"].get("namespace", "legd"), "legd", res)
+                    if doc["kind"] != "PriorityClass":  # cluster-scoped
+                        self.assertEqual(doc["metadata"].get("namespace", "legd"), "legd", res)
+        # No token in the repository: the secret is generated from a local,
+        # git-ignored file.
+        self.assertFalse(any(kind == "Secret" for kind, _ in docs), "a Secret with a token in the repository")
+        (gen,) = kust["secretGenerator"]
+        self.assertEqual(gen["name"], "legd-token")
+        self.assertEqual(gen["files"], ["token"])
+        self.assertIn("/deploy/kubernetes/token", read(".gitignore").splitlines())
         ds = docs[("DaemonSet", "legd")]
         pod = ds["spec"]["template"]
         self.assertEqual(ds["spec"]["selector"]["matchLabels"], {
@@ -262,7 +323,21 @@ class ShippedConfigTest(unittest.TestCase):
         self.assertTrue(sc["readOnlyRootFilesystem"])
         self.assertFalse(sc.get("privileged", False))
         self.assertEqual(sc["capabilities"]["drop"], ["ALL"])
-        self.assertIn("limits", c["resources"])
+        # A memory limit, a CPU request and no CPU limit (CFS throttling
+        # would stall the 100 Hz motion loop), and the robot's priority.
+        res = c["resources"]
+        self.assertIn("memory", res["limits"])
+        self.assertNotIn("cpu", res["limits"])
+        self.assertIn("cpu", res["requests"])
+        priority = docs[("PriorityClass", spec["priorityClassName"])]
+        self.assertGreaterEqual(priority["value"], 1000000)
+        self.assertFalse(priority["globalDefault"])
+        # The serial port from the device plugin, not privileged mode or a
+        # host device mount.
+        devices = {k: v for k, v in res["limits"].items() if k.startswith("smarter-devices/")}
+        self.assertEqual(len(devices), 1, res)
+        self.assertEqual(res["requests"][next(iter(devices))], 1)
+        self.assertFalse(any(v.get("hostPath", {}).get("type") == "CharDevice" for v in spec["volumes"]))
         for probe in ("readinessProbe", "livenessProbe"):
             self.assertIn("health", c[probe]["exec"]["command"])
         ports = {p["name"]: p["containerPort"] for p in c["ports"]}
@@ -270,7 +345,6 @@ class ShippedConfigTest(unittest.TestCase):
         volumes = {v["name"]: v for v in spec["volumes"]}
         mounts = {m["name"]: m for m in c["volumeMounts"]}
         self.assertEqual(set(volumes), set(mounts))
-        self.assertEqual(volumes["roboclaw"]["hostPath"]["type"], "CharDevice")
         # The token: a secret legd can read and others cannot.
         self.assertEqual(volumes["token"]["secret"]["defaultMode"] & 0o026, 0)
         token_arg = [a for a in c["args"] if a.startswith("--auth_token_file=")]
@@ -312,6 +386,36 @@ class ShippedConfigTest(unittest.TestCase):
                 yaml.safe_dump(prom, f)
             r = subprocess.run(["promtool", "check", "config", path], capture_output=True, text=True, timeout=60)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
+    @unittest.skipUnless(shutil.which("kubectl"), "kubectl (with its kustomize) is not installed")
+    def test_kustomize_output_generates_the_secret_from_the_local_token_file(self):
+        with tempfile.TemporaryDirectory() as d:
+            kdir = os.path.join(d, "kubernetes")
+            shutil.copytree(os.path.join(SOURCE, "deploy", "kubernetes"), kdir,
+                            ignore=shutil.ignore_patterns("token"))
+            # Without the token file, nothing is built: no placeholder can
+            # be deployed.
+            r = subprocess.run(["kubectl", "kustomize", kdir], capture_output=True, text=True, timeout=60)
+            self.assertNotEqual(r.returncode, 0, r.stdout)
+            self.assertIn("token", r.stderr)
+            token = "0123456789abcdef" * 4
+            with open(os.path.join(kdir, "token"), "w") as f:
+                f.write(token + "\n")
+            r = subprocess.run(["kubectl", "kustomize", kdir], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+        out = {(doc["kind"], doc["metadata"]["name"]): doc for doc in yaml.safe_load_all(r.stdout) if doc}
+        (secret_name,) = [name for kind, name in out if kind == "Secret"]
+        self.assertTrue(secret_name.startswith("legd-token-"), secret_name)  # the content hash rolls the pods
+        secret = out[("Secret", secret_name)]
+        self.assertEqual(base64.b64decode(secret["data"]["token"]).decode(), token + "\n")
+        self.assertEqual(secret["metadata"]["namespace"], "legd")
+        ds = out[("DaemonSet", "legd")]
+        volumes = {v["name"]: v for v in ds["spec"]["template"]["spec"]["volumes"]}
+        self.assertEqual(volumes["token"]["secret"]["secretName"], secret_name)
+        self.assertNotIn("namespace", out[("PriorityClass", "legd-robot-critical")]["metadata"])
+        for (kind, name), doc in out.items():
+            if kind not in ("PriorityClass", "Namespace"):
+                self.assertEqual(doc["metadata"].get("namespace"), "legd", (kind, name))
 
 
 if __name__ == "__main__":

@@ -129,7 +129,13 @@ TEST_F(DaemonIntegrationTest, MetricsEndpointPassesPromtool) {
   ASSERT_TRUE(body.ok()) << body.status();
   EXPECT_THAT(*body, HasSubstr("legd_build_info{"));
   EXPECT_THAT(*body, HasSubstr("process_start_time_seconds "));
-  EXPECT_THAT(*body, HasSubstr("legd_component_state{component=\"grpc_server\"} 2"));
+  // One series per state: the current one 1, the others 0.
+  EXPECT_THAT(*body, HasSubstr("legd_component_state{component=\"grpc_server\",state=\"running\"} 1"));
+  EXPECT_THAT(*body, HasSubstr("legd_component_state{component=\"grpc_server\",state=\"failed\"} 0"));
+  EXPECT_THAT(*body, HasSubstr("legd_lock_state{state=\"unlocked\"} 1"));
+  EXPECT_THAT(*body, HasSubstr("legd_lock_state{state=\"lost\"} 0"));
+  EXPECT_THAT(*body, HasSubstr("legd_emergency_stop 0"));
+  EXPECT_THAT(*body, HasSubstr("legd_following_enabled "));
   const std::string path = dir_ + "/metrics.txt";
   {
     std::ofstream out(path);

@@ -54,7 +54,7 @@ class PrometheusScrapesLegd(unittest.TestCase):
             f.write("global:\n  scrape_interval: 1s\n  evaluation_interval: 1s\n"
                     "rule_files:\n  - %s\n"
                     "scrape_configs:\n  - job_name: legd\n    static_configs:\n"
-                    "      - targets: ['%s']\n" % (os.path.join(SOURCE, "deploy", "prometheus", "rules.yml"),
+                    "      - targets: ['%s']\n        labels: {robot: test-robot}\n" % (os.path.join(SOURCE, "deploy", "prometheus", "rules.yml"),
                                                    metrics_address))
         cls.prom_log = open(os.path.join(cls.dir, "prometheus.log"), "w")
         cls.prom = subprocess.Popen(
@@ -71,10 +71,10 @@ class PrometheusScrapesLegd(unittest.TestCase):
         start = time.time()
 
         def finished():
-            r = cls.try_query('legd_component_state{component="source"}')
+            r = cls.try_query('legd_component_state{component="source",state="stopped"}')
             if cls.mid_time is None and time.time() - start > 12:
                 cls.mid_time = time.time()
-            return r and float(r[0]["value"][1]) == 5  # COMPONENT_STATE_STOPPED
+            return r and float(r[0]["value"][1]) == 1
         wait_for(finished, 90, "the bag replay to end")
         time.sleep(3)
 
@@ -155,7 +155,7 @@ class PrometheusScrapesLegd(unittest.TestCase):
         self.assertGreaterEqual(len(exprs), 8)
         for expr in exprs:
             # Grafana's $__rate_interval is at least four scrape intervals.
-            q = expr.replace("$__rate_interval", "10s").replace("$instance", ".*")
+            q = expr.replace("$__rate_interval", "10s").replace("$robot", ".*")
             result = self.try_query(q, self.mid_time)
             self.assertIsNotNone(result, expr)
             # A misspelt metric is an empty result, not an error: every panel

@@ -343,8 +343,8 @@ TEST(FollowingIntegrationTest, TheDemoConfigFollowsTheTargetInTheSimulation) {
       dir, {"--config=" + testing::SourceDir() + "/deploy/demo.textproto", "--lidar=sim://crossing?seed=2"});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
   const std::string metrics = (*daemon)->metrics_address();
-  EXPECT_EQ(WaitForMetric(metrics, "legd_lock_state", 1), 1) << "LOCKED";
-  EXPECT_GE(WaitForMetric(metrics, "legd_setpoint_linear_mps", 0.2), 0.2) << "the robot drives";
+  EXPECT_EQ(WaitForMetric(metrics, "legd_lock_state{state=\"locked\"}", 1), 1) << "LOCKED";
+  EXPECT_GE(WaitForMetric(metrics, "legd_setpoint_linear_meters_per_second", 0.2), 0.2) << "the robot drives";
   EXPECT_GE(WaitForMetric(metrics, "legd_lock_events_total{kind=\"locked\"}", 1), 1);
   const auto motors = [&] {
     client::LegdClient client((*daemon)->grpc_address(), absl::Seconds(5));
