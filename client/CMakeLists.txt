@@ -3,6 +3,7 @@ add_library(legd_client STATIC
   connection_options.cc
   frame_text.cc
   legd_client.cc
+  mount_check.cc
   result_json.cc
   status_text.cc
 )

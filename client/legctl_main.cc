@@ -23,6 +23,7 @@
 #include "client/bash_completion.h"
 #include "client/frame_text.h"
 #include "client/legd_client.h"
+#include "client/mount_check.h"
 #include "client/result_json.h"
 #include "client/status_text.h"
 #include "legd/version.h"
@@ -45,6 +46,7 @@ ABSL_FLAG(double, max_rate_hz, 0, "watch: at most this many frames per second (0
 ABSL_FLAG(std::string, frame, "sensor", "watch clusters|tracks|target, tracks, target: sensor, base or odom");
 ABSL_FLAG(bool, legs_only, false, "watch clusters: only clusters classified as legs");
 ABSL_FLAG(bool, confirmed_only, false, "tracks, watch tracks: only people in state CONFIRMED (not OCCLUDED)");
+ABSL_FLAG(double, radius_m, 0.5, "mount-check: how far from the expected place a cluster may be, metres");
 ABSL_FLAG(double, max_range_m, 0, "tracks: only people at most this far from the sensor, metres (0 = all)");
 
 namespace {
@@ -76,6 +78,10 @@ constexpr char kUsage[] =
     "                              its file again), e.g. one legd-train --adapt wrote\n"
     "  record start PATH.mcap      record to an MCAP file on the robot (absolute path)\n"
     "  record stop|status          finish the recording / show how it stands\n"
+    "  mount-check X,Y [--count=N] [--radius_m=R]\n"
+    "                              where legd sees a post stood X m ahead and Y m left of\n"
+    "                              the base's origin: the mounting pose's error\n"
+    "                              (docs/robot-setup.md); N scans, default 20\n"
     "  completion bash             print a bash completion script\n"
     "Every command takes --json. $LEGD_ADDRESS and $LEGD_TOKEN_FILE stand for\n"
     "--address and --token_file when those are not given.\n"
@@ -95,6 +101,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Commands() 
       {"target", {}},
       {"model", {"reload"}},
       {"record", {"start", "stop", "status"}},
+      {"mount-check", {}},
       {"completion", {"bash"}},
   };
   return *commands;
@@ -296,6 +303,29 @@ int Watch(legd::client::LegdClient& client, const std::string& what) {
   return s.ok() ? kExitOk : Fail(s);
 }
 
+int MountCheck(legd::client::LegdClient& client, const std::string& place) {
+  auto at = legd::client::ParsePlace(place);
+  if (!at.ok()) return Usage(std::string(at.status().message()));
+  auto check = legd::client::MountCheck::Create(at->first, at->second, absl::GetFlag(FLAGS_radius_m));
+  if (!check.ok()) return Usage(std::string(check.status().message()));
+  const int count = absl::GetFlag(FLAGS_count) > 0 ? absl::GetFlag(FLAGS_count) : 20;
+  legd::v1::StreamLegClustersRequest r;
+  r.set_frame(legd::v1::FRAME_BASE);
+  int frames = 0;
+  const absl::Status s = client.WatchLegClusters(
+      r,
+      [&](const legd::v1::LegClusterFrame& f) {
+        check->Add(f);
+        return ++frames < count;
+      },
+      absl::InfiniteDuration());
+  if (!s.ok()) return Fail(s);
+  auto result = check->Finish();
+  if (!result.ok()) return Fail(result.status());
+  return Done(legd::client::MountCheck::Json(*result, at->first, at->second),
+              legd::client::MountCheck::Describe(*result, at->first, at->second));
+}
+
 }  // namespace
 
 // $LEGD_ADDRESS and $LEGD_TOKEN_FILE as the flags' defaults: set before
@@ -352,6 +382,10 @@ int main(int argc, char** argv) {
     return ReloadModel(client, n == 3 ? args[2] : "");
   }
   if (command == "record") return Record(client, args);
+  if (command == "mount-check") {
+    if (n != 2) return Usage("mount-check takes the post's place X,Y in metres, e.g. 'mount-check 2.0,0'");
+    return MountCheck(client, args[1]);
+  }
   if (command == "lock") {
     if (n != 2) return Usage("lock takes a track id or 'nearest'");
     if (args[1] == "nearest") return PrintLock(client.LockNearest());

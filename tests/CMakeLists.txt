@@ -121,6 +121,7 @@ legd_test(web_server_test LABELS unit SOURCES
 legd_test(client_test LABELS unit SOURCES
   client/bash_completion_test.cc
   client/frame_text_test.cc
+  client/mount_check_test.cc
   client/result_json_test.cc
   client/status_text_test.cc
   LIBS legd_client)
