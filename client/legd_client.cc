@@ -7,6 +7,8 @@
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
+#include "proto/grpc_status.h"
+#include "proto/status_details.h"
 
 namespace legd::client {
 
@@ -17,8 +19,11 @@ absl::Status FromGrpcStatus(const grpc::Status& status, const std::string& what)
       status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
     message = absl::StrCat("daemon unreachable (", message, ")");
   }
-  return absl::Status(static_cast<absl::StatusCode>(status.error_code()),
-                      absl::StrCat(what, ": ", message));
+  absl::Status out(static_cast<absl::StatusCode>(status.error_code()), absl::StrCat(what, ": ", message));
+  // The error details (reason, field violations) as the server sent them.
+  legd::FromGrpcStatus(status).ForEachPayload(
+      [&out](absl::string_view url, const absl::Cord& bytes) { out.SetPayload(url, bytes); });
+  return out;
 }
 
 namespace {

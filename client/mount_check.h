@@ -25,8 +25,9 @@ class MountCheck {
     double seen_y_m = 0;
     // Seen minus expected: along x (ahead), along y (left), metres; as
     // seen from the base's origin, range (metres) and bearing (radians,
-    // counter-clockwise: a yaw error of the mount shows as this bearing
-    // error at any distance).
+    // counter-clockwise). A yaw error of the mount turns the scan about
+    // the LiDAR: from the origin it shows as this bearing error, exactly
+    // when the LiDAR sits at the origin, nearly so for a post far from it.
     double error_x_m = 0;
     double error_y_m = 0;
     double range_error_m = 0;

@@ -25,7 +25,7 @@ std::string FormatStatus(const v1::GetStatusResponse& st) {
   std::string out;
   absl::StrAppend(&out, "legd ", st.version(), " (", st.git_commit(), "), gRPC ",
                   st.grpc_version(), ", protobuf ", st.protobuf_version(), "\n");
-  absl::StrAppend(&out, "up ", Duration(st.uptime_seconds()), " since ",
+  absl::StrAppend(&out, "up ", Duration(st.uptime_s()), " since ",
                   google::protobuf::util::TimeUtil::ToString(st.start_time()), "\n");
   absl::StrAppend(&out, "config    ",
                   st.config().config_file().empty() ? "<built-in defaults>"
@@ -49,11 +49,11 @@ std::string FormatStatus(const v1::GetStatusResponse& st) {
   }
   if (st.has_following()) {
     const auto& f = st.following();
-    absl::StrAppend(&out, "following ", f.lock_state());
+    absl::StrAppend(&out, "following ", absl::StripPrefix(v1::LockState_Name(f.lock_state()), "LOCK_STATE_"));
     if (f.track_id() != 0) absl::StrAppend(&out, " track ", f.track_id());
     absl::StrAppend(&out, f.following_enabled() ? ", on" : ", off", f.emergency_stop() ? ", E-STOP" : "",
                     absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)\n", f.linear_mps(), f.angular_radps(),
-                                    f.limit_reason()));
+                                    absl::StripPrefix(v1::LimitReason_Name(f.limit_reason()), "LIMIT_REASON_")));
   }
   if (st.has_recording() && st.recording().state() != v1::RECORDING_STATE_IDLE) {
     const auto& r = st.recording();

@@ -46,6 +46,25 @@ foreach(p ${LEGD_PROTOS})
   list(APPEND _srcs ${_out})
 endforeach()
 
+# google.rpc.Status and its error details (ErrorInfo, BadRequest), which
+# legd's errors carry: the .proto files of Debian's googleapis package
+# (golang-github-gogo-googleapis-dev ships them; only their go_package
+# differs from upstream, and C++ does not read it).
+find_path(LEGD_GOOGLEAPIS_DIR google/rpc/error_details.proto
+  PATHS /usr/share/gocode/src/github.com/gogo/googleapis NO_DEFAULT_PATH REQUIRED)
+foreach(p google/rpc/status.proto google/rpc/error_details.proto)
+  get_filename_component(_dir ${p} DIRECTORY)
+  get_filename_component(_name ${p} NAME_WE)
+  set(_out ${_gen}/${_dir}/${_name}.pb.cc ${_gen}/${_dir}/${_name}.pb.h)
+  add_custom_command(
+    OUTPUT ${_out}
+    COMMAND protobuf::protoc --cpp_out=${_gen} -I ${LEGD_GOOGLEAPIS_DIR} ${LEGD_GOOGLEAPIS_DIR}/${p}
+    DEPENDS ${LEGD_GOOGLEAPIS_DIR}/${p} protobuf::protoc
+    COMMENT "protoc ${p}")
+  list(FILTER _out INCLUDE REGEX "\\.cc$")
+  list(APPEND _srcs ${_out})
+endforeach()
+
 add_library(legd_proto STATIC ${_srcs})
 target_include_directories(legd_proto PUBLIC ${_gen})
 target_link_libraries(legd_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
@@ -57,3 +76,9 @@ add_library(legd_proto_config STATIC config_rules.cc oneof_copy.cc text_config.c
 target_include_directories(legd_proto_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_proto_config PUBLIC legd_proto absl::status absl::strings
   PRIVATE legd_base legd_warnings)
+
+# The API's error details (google.rpc.ErrorInfo, BadRequest) on absl::Status
+# and in gRPC's status trailer: attached by the server, read by clients.
+add_library(legd_status_details STATIC grpc_status.cc status_details.cc)
+target_include_directories(legd_status_details PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(legd_status_details PUBLIC legd_proto absl::status gRPC::grpc++ PRIVATE absl::strings legd_warnings)

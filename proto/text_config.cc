@@ -5,8 +5,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "google/protobuf/io/tokenizer.h"
@@ -14,6 +16,26 @@
 
 namespace legd {
 namespace {
+
+// Fields renamed to the API's one time suffix (`_s`), named in the error a
+// config that still sets the old name gets.
+constexpr std::pair<const char*, const char*> kRenamed[] = {
+    {"keepalive_time_seconds", "keepalive_time_s"},
+    {"keepalive_timeout_seconds", "keepalive_timeout_s"},
+    {"keepalive_min_client_interval_seconds", "keepalive_min_client_interval_s"},
+    {"shutdown_deadline_seconds", "shutdown_deadline_s"},
+    {"period_seconds", "period_s"},
+    {"duration_seconds", "duration_s"},
+};
+
+std::string WithRenameHint(const std::string& message) {
+  for (const auto& [old_name, new_name] : kRenamed) {
+    if (absl::StrContains(message, absl::StrCat("no field named \"", old_name, "\""))) {
+      return absl::StrCat(message, " (it is now ", new_name, ")");
+    }
+  }
+  return message;
+}
 
 // Collects every parser complaint with its position, so the user sees the
 // field that is wrong and where, not just "parse failed".
@@ -23,7 +45,7 @@ class CollectingErrors final : public google::protobuf::io::ErrorCollector {
   void AddError(int line, google::protobuf::io::ColumnNumber column,
                 const std::string& message) override {
     // The parser counts from zero; editors count from one.
-    errors_.push_back(absl::StrCat(source_, ":", line + 1, ":", column + 1, ": ", message));
+    errors_.push_back(absl::StrCat(source_, ":", line + 1, ":", column + 1, ": ", WithRenameHint(message)));
   }
   void AddWarning(int line, google::protobuf::io::ColumnNumber column,
                   const std::string& message) override {

@@ -44,7 +44,7 @@ add_library(legd_rpc STATIC
   rpc/stream_limiter.cc
 )
 target_link_libraries(legd_rpc
-  PUBLIC legd_core legd_pipeline legd_following legd_source gRPC::grpc++
+  PUBLIC legd_core legd_pipeline legd_following legd_source legd_status_details gRPC::grpc++
   PRIVATE gRPC::grpc++_reflection legd_warnings)
 
 # Recording: what the daemon publishes, written as MCAP off the scan thread.

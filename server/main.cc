@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
   }
 
   std::optional<legd::Heartbeat> heartbeat;
-  if (const double period = config->heartbeat().period_seconds(); period > 0) {
+  if (const double period = config->heartbeat().period_s(); period > 0) {
     // The same line in `systemctl status legd`.
     heartbeat.emplace(absl::Seconds(period), [&app, &notifier] {
       std::string line = (*app)->HeartbeatLine();

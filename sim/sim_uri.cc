@@ -14,7 +14,7 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
     return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a sim:// URI"));
   }
   if (uri->path.empty()) return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
-  if (auto s = CheckUriKeys(*uri, {"seed", "duration_seconds", "samples_per_scan", "scan_frequency_hz"}); !s.ok()) {
+  if (auto s = CheckUriKeys(*uri, {"seed", "duration_s", "samples_per_scan", "scan_frequency_hz"}); !s.ok()) {
     return s;
   }
   SimUri out;
@@ -38,7 +38,7 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
     lidar->set_scan_frequency_hz(static_cast<int32_t>(*rate));
     if (auto s = CheckScenario(out.scenario, text); !s.ok()) return s;
   }
-  auto duration = PositiveParam(*uri, "duration_seconds", out.scenario.duration_seconds());
+  auto duration = PositiveParam(*uri, "duration_s", out.scenario.duration_s());
   if (!duration.ok()) return duration.status();
   out.duration_s = *duration;
   return out;

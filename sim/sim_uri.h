@@ -9,10 +9,10 @@
 
 namespace legd::sim {
 
-// sim://SCENARIO[?seed=N&duration_seconds=D&samples_per_scan=S&scan_frequency_hz=F]:
+// sim://SCENARIO[?seed=N&duration_s=D&samples_per_scan=S&scan_frequency_hz=F]:
 // a built-in scenario's name or a scenario file's path, the seed (default
 // 1), for legd-eval how long to run (default: the scenario's
-// duration_seconds), and the simulated laser's beams per turn and turns per
+// duration_s), and the simulated laser's beams per turn and turns per
 // second in place of the scenario's (checked by the same rules: an R2000
 // model takes only the R2000's settings).
 struct SimUri {

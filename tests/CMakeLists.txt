@@ -89,6 +89,7 @@ legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/live_publisher_test.cc
   server/rpc/request_validation_test.cc
   server/rpc/feed_lag_test.cc
+  proto/status_details_test.cc
   LIBS legd_rpc legd_client)
 # The hub's fan-out without gRPC, so ThreadSanitizer can check it.
 legd_test(recording_test LABELS unit SOURCES
@@ -183,6 +184,17 @@ add_test(NAME prometheus_test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 set_tests_properties(prometheus_test PROPERTIES
   ENVIRONMENT "${LEGD_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" TIMEOUT 300 LABELS "integration;grpc")
+
+# The API against its last release (buf breaking, pinned in tests/js).
+add_test(NAME proto_breaking_test
+  COMMAND /usr/bin/python3 -m unittest -v proto_breaking_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/proto)
+set_tests_properties(proto_breaking_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 300 LABELS unit)
+# docs/api-reference.md regenerated from the protos equals the committed one.
+add_test(NAME api_reference_test
+  COMMAND /usr/bin/python3 -m unittest -v api_reference_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/proto)
+set_tests_properties(api_reference_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 120 LABELS unit)
 
 add_test(NAME deploy_test
   COMMAND /usr/bin/python3 -m unittest -v deploy_test
@@ -411,7 +423,9 @@ if(LEGD_CLANGXX AND PkgConfig_FOUND AND NOT LEGD_SANITIZE)
   legd_fuzzer(capture_file_fuzzer SOURCES drivers/r2000/capture_file.cc drivers/r2000/scan_packet.cc)
   legd_fuzzer(roboclaw_reply_fuzzer SOURCES drivers/roboclaw/packet.cc)
   legd_fuzzer(rpc_request_fuzzer SOURCES server/rpc/request_validation.cc drivers/source/scan_message.cc
-    PROTOS streams following_service perception_service daemon ${_config_protos})
+      proto/status_details.cc
+    PROTOS streams following_service perception_service daemon ${_config_protos}
+    GENERATED ${CMAKE_BINARY_DIR}/proto/google/rpc/error_details.pb.cc)
   legd_fuzzer(recording_fuzzer
     SOURCES drivers/mcap/recorded_scans.cc drivers/mcap/mcap_files.cc drivers/source/scan_message.cc
       third_party/mcap_implementation.cc

@@ -16,7 +16,7 @@ data:
       web_address: "0.0.0.0:8080"
       foxglove_address: "0.0.0.0:8765"
     }
-    heartbeat { period_seconds: 10 }
+    heartbeat { period_s: 10 }
     source { lidar_uri: "r2000://10.0.10.9?transport=tcp&scan_frequency_hz=20&samples_per_scan=3600" }
     # The device plugin's node (smarter-devices/ttyACM0, the kernel's name:
     # udev's /dev/serial/by-id links are not in the container).

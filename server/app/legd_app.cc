@@ -374,7 +374,7 @@ void LegdApp::Stop() {
   });
   if (grpc_ != nullptr) {
     components_.Set("grpc_server", v1::COMPONENT_STATE_STOPPED, "shutting down");
-    grpc_->Shutdown(absl::Seconds(config_.server().shutdown_deadline_seconds()));
+    grpc_->Shutdown(absl::Seconds(config_.server().shutdown_deadline_s()));
   }
   metrics_stop.join();
   components_.Set("metrics", v1::COMPONENT_STATE_STOPPED);
@@ -422,7 +422,7 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
   r.set_grpc_version(grpc::Version());
   r.set_protobuf_version(google::protobuf::internal::VersionString(GOOGLE_PROTOBUF_VERSION));
   *r.mutable_start_time() = ToProto(start_time_);
-  r.set_uptime_seconds(absl::ToDoubleSeconds(clock_->Monotonic() - start_mono_));
+  r.set_uptime_s(absl::ToDoubleSeconds(clock_->Monotonic() - start_mono_));
   *r.mutable_recording() = recording::StatusProto(frame_recorder_.status());
   auto* c = r.mutable_config();
   c->set_config_file(config_file_);
@@ -458,13 +458,13 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
     const following::LockSnapshot lock = following_->Snapshot();
     const following::VelocitySetpoint sent = following_->LastSent();
     auto* f = r.mutable_following();
-    f->set_lock_state(rpc::ShortName(lock.lock.state));
+    f->set_lock_state(rpc::ToProto(lock.lock.state));
     f->set_track_id(lock.lock.track_id);
     f->set_following_enabled(lock.following_enabled);
     f->set_emergency_stop(lock.emergency_stop);
     f->set_linear_mps(sent.linear_mps);
     f->set_angular_radps(sent.angular_radps);
-    f->set_limit_reason(rpc::ShortName(sent.limit_reason));
+    f->set_limit_reason(rpc::ToProto(sent.limit_reason));
   }
   return r;
 }

@@ -1,5 +1,7 @@
 #include "server/rpc/auth_policy.h"
 
+#include "proto/status_details.h"
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -80,20 +82,25 @@ absl::Status AuthPolicy::Check(Access access, absl::string_view peer,
   const bool needs_token = access == Access::kControl || streams_need_token_;
   if (!token_) {
     if (access == Access::kControl && !IsLoopbackPeer(peer)) {
-      return absl::PermissionDeniedError(
-          "control RPCs from other hosts need a token: start legd with --auth_token_file");
+      return WithReason(absl::PermissionDeniedError(
+                            "control RPCs from other hosts need a token: start legd with --auth_token_file"),
+                        kReasonLoopbackOnly);
     }
     return absl::OkStatus();
   }
   if (!needs_token) return absl::OkStatus();
   if (!authorization) {
-    return absl::UnauthenticatedError("missing 'authorization: Bearer <token>' metadata");
+    return WithReason(absl::UnauthenticatedError("missing 'authorization: Bearer <token>' metadata"),
+                      kReasonTokenMissing);
   }
   absl::string_view value = *authorization;
   if (!absl::ConsumePrefix(&value, "Bearer ")) {
-    return absl::UnauthenticatedError("authorization metadata must be 'Bearer <token>'");
+    return WithReason(absl::UnauthenticatedError("authorization metadata must be 'Bearer <token>'"),
+                      kReasonTokenInvalid);
   }
-  if (!ConstantTimeEquals(value, *token_)) return absl::UnauthenticatedError("invalid token");
+  if (!ConstantTimeEquals(value, *token_)) {
+    return WithReason(absl::UnauthenticatedError("invalid token"), kReasonTokenInvalid);
+  }
   return absl::OkStatus();
 }
 

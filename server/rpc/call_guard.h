@@ -9,7 +9,7 @@
 #include "grpcpp/support/server_callback.h"
 #include "base/clock.h"
 #include "server/rpc/auth_policy.h"
-#include "server/rpc/grpc_status.h"
+#include "proto/grpc_status.h"
 #include "server/rpc/request_validation.h"
 #include "server/rpc/stream_limiter.h"
 #include "server/rpc/topic.h"
@@ -93,9 +93,7 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* StartStream(const CallEnv& env,
   }
   auto ticket = env.limiter->Acquire(context->peer());
   if (ticket == nullptr) {
-    return new RefusedStream(absl::ResourceExhaustedError(
-        absl::StrCat("too many streams on this connection (server.max_streams_per_connection = ",
-                     env.limiter->max_per_connection(), ")")));
+    return new RefusedStream(env.limiter->TooManyStreams());
   }
   return TopicWriter<Msg>::Start(topic, c.variant, c.max_rate_hz, std::move(ticket), env.clock);
 }

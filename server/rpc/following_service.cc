@@ -1,5 +1,7 @@
 #include "server/rpc/following_service.h"
 
+#include "absl/strings/str_cat.h"
+#include "proto/status_details.h"
 #include "server/rpc/request_validation.h"
 
 namespace legd::rpc {
@@ -10,6 +12,11 @@ grpc::ServerUnaryReactor* FollowingService::LockTarget(grpc::CallbackServerConte
   absl::Status s = Admit(env_, Access::kControl, context, CheckLockTarget(*request));
   if (s.ok()) {
     s = request->has_track_id() ? control_->LockTrack(request->track_id()) : control_->LockNearest();
+    if (s.code() == absl::StatusCode::kNotFound) {
+      s = request->has_track_id()
+              ? WithReason(s, kReasonTrackNotFound, {{"track_id", absl::StrCat(request->track_id())}})
+              : WithReason(s, kReasonNoPersonNearby);
+    }
   }
   if (s.ok()) *response->mutable_lock() = hub_->TargetLockFrame(control_->Snapshot(), v1::FRAME_SENSOR);
   return Reply(context, s);

@@ -1,5 +1,6 @@
 #include "server/rpc/perception_service.h"
 
+#include "proto/status_details.h"
 #include "server/rpc/publish_scans_reactor.h"
 #include "server/rpc/request_validation.h"
 
@@ -57,17 +58,20 @@ grpc::ServerReadReactor<v1::PublishScansRequest>* PerceptionService::PublishScan
     return new RefusedReader(s);
   }
   if (ingest_ == nullptr) {
-    return new RefusedReader(absl::FailedPreconditionError(
-        "legd's source takes no scans from clients; start it with --lidar=ingest:// to feed it"));
+    return new RefusedReader(WithReason(
+        absl::FailedPreconditionError("legd's source takes no scans from clients; start it with --lidar=ingest:// to feed it"),
+        kReasonNotIngestSource));
   }
   auto ticket = env_.limiter->Acquire(context->peer());
   if (ticket == nullptr) {
-    return new RefusedReader(absl::ResourceExhaustedError(
-        absl::StrCat("too many streams on this connection (server.max_streams_per_connection = ",
-                     env_.limiter->max_per_connection(), ")")));
+    return new RefusedReader(env_.limiter->TooManyStreams());
   }
   auto feed = ingest_->Open(context->peer());
-  if (!feed.ok()) return new RefusedReader(feed.status());
+  if (!feed.ok()) {
+    // Another client feeds the source (one at a time).
+    const bool busy = feed.status().code() == absl::StatusCode::kFailedPrecondition;
+    return new RefusedReader(busy ? WithReason(feed.status(), kReasonFeederBusy) : feed.status());
+  }
   return new PublishScansReactor(*std::move(feed), std::move(ticket), sensor_frame_id_, env_.clock, &wall_, response);
 }
 

@@ -1,7 +1,7 @@
 #include "server/rpc/publish_scans_reactor.h"
 
 #include "absl/strings/str_cat.h"
-#include "server/rpc/grpc_status.h"
+#include "proto/grpc_status.h"
 #include "drivers/source/scan_message.h"
 
 namespace legd::rpc {

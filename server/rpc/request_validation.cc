@@ -4,21 +4,22 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "proto/status_details.h"
 
 namespace legd::rpc {
 
 absl::Status CheckMaxRate(double max_rate_hz) {
   if (!std::isfinite(max_rate_hz) || max_rate_hz < 0 || max_rate_hz > kMaxRateHz) {
-    return absl::InvalidArgumentError(absl::StrCat("max_rate_hz must be in [0, ", kMaxRateHz,
-                                                   "] Hz (0 = every frame), got ", max_rate_hz));
+    return FieldError("max_rate_hz", absl::StrCat("max_rate_hz must be in [0, ", kMaxRateHz,
+                                                  "] Hz (0 = every frame), got ", max_rate_hz));
   }
   return absl::OkStatus();
 }
 
 absl::Status CheckFrame(int frame) {
   if (!v1::CoordinateFrame_IsValid(frame)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "frame: unknown value ", frame, " (want FRAME_SENSOR, FRAME_BASE or FRAME_ODOM)"));
+    return FieldError("frame", absl::StrCat("frame: unknown value ", frame,
+                                            " (want FRAME_SENSOR, FRAME_BASE or FRAME_ODOM)"));
   }
   return absl::OkStatus();
 }
@@ -26,22 +27,22 @@ absl::Status CheckFrame(int frame) {
 absl::Status CheckLockTarget(const v1::LockTargetRequest& request) {
   switch (request.target_case()) {
     case v1::LockTargetRequest::kTrackId:
-      if (request.track_id() == 0) return absl::InvalidArgumentError("track_id must be non-zero");
+      if (request.track_id() == 0) return FieldError("track_id", "track_id must be non-zero");
       return absl::OkStatus();
     case v1::LockTargetRequest::kNearest:
       if (!request.nearest()) {
-        return absl::InvalidArgumentError("nearest must be true when set (or give track_id)");
+        return FieldError("nearest", "nearest must be true when set (or give track_id)");
       }
       return absl::OkStatus();
     default:
-      return absl::InvalidArgumentError("target: set track_id or nearest");
+      return FieldError("target", "target: set track_id or nearest");
   }
 }
 
 absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request) {
   if (request.reason().size() > kMaxReasonBytes) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("reason must be at most ", kMaxReasonBytes, " bytes, got ", request.reason().size()));
+    return FieldError("reason", absl::StrCat("reason must be at most ", kMaxReasonBytes, " bytes, got ",
+                                             request.reason().size()));
   }
   return absl::OkStatus();
 }
@@ -50,12 +51,11 @@ namespace {
 
 absl::Status CheckPath(const char* field, const std::string& path) {
   if (path.size() > kMaxPathBytes) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, " must be at most ", kMaxPathBytes, " bytes, got ", path.size()));
+    return FieldError(field, absl::StrCat(field, " must be at most ", kMaxPathBytes, " bytes, got ", path.size()));
   }
   for (char ch : path) {
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
-      return absl::InvalidArgumentError(absl::StrCat(field, " holds a control character"));
+      return FieldError(field, absl::StrCat(field, " holds a control character"));
     }
   }
   return absl::OkStatus();
@@ -69,16 +69,16 @@ absl::Status CheckStartRecording(const v1::StartRecordingRequest& request) {
   const std::string& path = request.path();
   if (absl::Status s = CheckPath("path", path); !s.ok()) return s;
   // The daemon's working directory is no client's business.
-  if (path.empty() || path.front() != '/') return absl::InvalidArgumentError("path must be absolute");
-  if (!absl::EndsWith(path, ".mcap")) return absl::InvalidArgumentError("path must end in .mcap");
+  if (path.empty() || path.front() != '/') return FieldError("path", "path must be absolute");
+  if (!absl::EndsWith(path, ".mcap")) return FieldError("path", "path must end in .mcap");
   return absl::OkStatus();
 }
 
 absl::Status CheckGetTracks(const v1::GetTracksRequest& request) {
   if (absl::Status s = CheckFrame(request.frame()); !s.ok()) return s;
   if (!(request.max_range_m() >= 0 && request.max_range_m() <= kMaxTrackRangeM)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_range_m must be in [0, ", kMaxTrackRangeM, "], got ", request.max_range_m()));
+    return FieldError("max_range_m", absl::StrCat("max_range_m must be in [0, ", kMaxTrackRangeM, "], got ",
+                                                  request.max_range_m()));
   }
   return absl::OkStatus();
 }

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "absl/status/status.h"
 #include "base/mutex.h"
 
 namespace legd::rpc {
@@ -32,6 +33,9 @@ class StreamLimiter {
   std::unique_ptr<Ticket> Acquire(const std::string& peer);
 
   size_t max_per_connection() const { return max_; }
+  // What a stream refused for the limit gets: RESOURCE_EXHAUSTED, reason
+  // TOO_MANY_STREAMS.
+  absl::Status TooManyStreams() const;
   size_t open(const std::string& peer) const;
 
  private:

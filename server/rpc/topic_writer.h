@@ -10,7 +10,7 @@
 #include "absl/time/time.h"
 #include "grpcpp/support/server_callback.h"
 #include "base/clock.h"
-#include "server/rpc/grpc_status.h"
+#include "proto/grpc_status.h"
 #include "server/rpc/stream_limiter.h"
 #include "server/rpc/topic.h"
 

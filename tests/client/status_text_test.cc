@@ -12,7 +12,7 @@ v1::GetStatusResponse Sample() {
   v1::GetStatusResponse s;
   s.set_version("0.1.0");
   s.set_git_commit("abc");
-  s.set_uptime_seconds(3725);
+  s.set_uptime_s(3725);
   s.mutable_config()->set_grpc_listen_address("127.0.0.1:50051");
   s.mutable_config()->set_metrics_listen_address("127.0.0.1:9464");
   auto* c = s.add_components();
@@ -35,7 +35,7 @@ TEST(StatusTextTest, HumanReadable) {
 
 TEST(StatusTextTest, JsonUsesProtoFieldNamesOnOneLine) {
   const std::string json = FormatStatusJson(Sample());
-  EXPECT_THAT(json, HasSubstr("\"uptime_seconds\":3725"));
+  EXPECT_THAT(json, HasSubstr("\"uptime_s\":3725"));
   EXPECT_THAT(json, HasSubstr("\"COMPONENT_STATE_FAILED\""));
   EXPECT_THAT(json, HasSubstr("\"grpc_listen_address\":\"127.0.0.1:50051\""));
   EXPECT_EQ(json.find('\n'), std::string::npos);

@@ -69,14 +69,14 @@ TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
   EXPECT_FALSE(st->version().empty());
   EXPECT_EQ(st->grpc_version(), "1.51.1");
   // Counted from the daemon's start: after this test started it, and on.
-  EXPECT_GT(st->uptime_seconds(), 0.0);
-  EXPECT_LE(st->uptime_seconds(), absl::ToDoubleSeconds(absl::Now() - started_before_));
+  EXPECT_GT(st->uptime_s(), 0.0);
+  EXPECT_LE(st->uptime_s(), absl::ToDoubleSeconds(absl::Now() - started_before_));
   auto again = client.GetStatus();
   ASSERT_TRUE(again.ok()) << again.status();
-  EXPECT_GE(again->uptime_seconds(), st->uptime_seconds());
+  EXPECT_GE(again->uptime_s(), st->uptime_s());
   EXPECT_EQ(st->config().grpc_listen_address(), daemon_->grpc_address());
   EXPECT_EQ(st->config().metrics_listen_address(), daemon_->metrics_address());
-  EXPECT_EQ(st->config().effective().heartbeat().period_seconds(), 1.0);
+  EXPECT_EQ(st->config().effective().heartbeat().period_s(), 1.0);
   std::map<std::string, v1::ComponentState> states;
   for (const auto& c : st->components()) states[c.name()] = c.state();
   EXPECT_EQ(states["grpc_server"], v1::COMPONENT_STATE_RUNNING);
@@ -89,7 +89,7 @@ TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
   const auto json = RunCommand(
       {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "status", "--json"}, dir_);
   EXPECT_EQ(json.exit_code, 0) << json.err;
-  EXPECT_THAT(json.out, HasSubstr("\"uptime_seconds\""));
+  EXPECT_THAT(json.out, HasSubstr("\"uptime_s\""));
   EXPECT_EQ(std::count(json.out.begin(), json.out.end(), '\n'), 1) << "one line";
   // $LEGD_ADDRESS stands for --address; a flag given still wins.
   const auto env = RunCommand({BinaryPath("legctl"), "health", "--json"}, dir_, absl::Seconds(30),
@@ -99,6 +99,22 @@ TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
   const auto flag_wins = RunCommand({BinaryPath("legctl"), "--address=127.0.0.1:1", "--timeout_seconds=1", "health"},
                                     dir_, absl::Seconds(30), {"LEGD_ADDRESS=" + daemon_->grpc_address()});
   EXPECT_EQ(flag_wins.exit_code, 3) << flag_wins.out;
+}
+
+// legctl --json passes the server's error details on: scripts branch on
+// the reason and the field, not on the words of the message.
+TEST_F(DaemonIntegrationTest, LegctlJsonErrorsCarryTheReasonAndTheField) {
+  const auto missing = RunCommand(
+      {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json", "lock", "99999999"}, dir_);
+  EXPECT_EQ(missing.exit_code, 1) << missing.err;
+  EXPECT_THAT(missing.out, HasSubstr("\"code\":\"NOT_FOUND\""));
+  EXPECT_THAT(missing.out, HasSubstr("\"reason\":\"TRACK_NOT_FOUND\""));
+  const auto bad = RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json", "record",
+                               "start", "relative.mcap"},
+                              dir_);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.out, HasSubstr("\"reason\":\"INVALID_FIELD\""));
+  EXPECT_THAT(bad.out, HasSubstr("\"field_violations\":[{\"field\":\"path\""));
 }
 
 TEST_F(DaemonIntegrationTest, ReflectionListsTheServices) {
@@ -288,11 +304,11 @@ TEST(DaemonStartupTest, BadConfigExitsWithCodeTwoNamingTheField) {
   EXPECT_THAT(r.err, HasSubstr("grpc_adress"));
   {
     std::ofstream out(path);
-    out << "heartbeat { period_seconds: -1 }\n";
+    out << "heartbeat { period_s: -1 }\n";
   }
   r = RunCommand({BinaryPath("legd"), "--config=" + path}, dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("heartbeat.period_seconds"));
+  EXPECT_THAT(r.err, HasSubstr("heartbeat.period_s"));
   r = RunCommand({BinaryPath("legd"), "--config=" + dir + "/missing.textproto"}, dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("missing.textproto"));
@@ -312,7 +328,7 @@ TEST(DaemonStartupTest, PrintConfigShowsEveryDefaultAndFlagOverrides) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("grpc_address: \"0.0.0.0:6000\""));
   EXPECT_THAT(r.out, HasSubstr("metrics_address: \"127.0.0.1:9464\""));
-  EXPECT_THAT(r.out, HasSubstr("period_seconds: 1"));
+  EXPECT_THAT(r.out, HasSubstr("period_s: 1"));
   EXPECT_THAT(r.out, HasSubstr("level: LOG_LEVEL_INFO"));
   // The default source, typed: every option of the kind with its default.
   EXPECT_THAT(r.out, HasSubstr("sim {\n    scenario: \"messy_indoor\"\n    seed: 1\n  }"));

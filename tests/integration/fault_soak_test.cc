@@ -378,7 +378,7 @@ class FaultSoakTest : public ::testing::Test {
     while (absl::Now() < give_up) {
       if (WheelsTurning()) return true;
       auto st = client_->GetStatus();
-      if (st.ok() && (st->following().lock_state() == "LOST" || st->following().lock_state() == "UNLOCKED")) {
+      if (st.ok() && (st->following().lock_state() == v1::LOCK_STATE_LOST || st->following().lock_state() == v1::LOCK_STATE_UNLOCKED)) {
         (void)client_->LockNearest();
       }
       absl::SleepFor(absl::Milliseconds(50));
@@ -394,9 +394,9 @@ class FaultSoakTest : public ::testing::Test {
     std::optional<absl::Time> since;
     while (absl::Now() < give_up) {
       auto st = client_->GetStatus();
-      const std::string lock = st.ok() ? st->following().lock_state() : "";
-      if (lock == "LOST" || lock == "UNLOCKED") (void)client_->LockNearest();
-      if (lock == "LOCKED" && WheelsTurning()) {
+      const v1::LockState lock = st.ok() ? st->following().lock_state() : v1::LOCK_STATE_UNSPECIFIED;
+      if (lock == v1::LOCK_STATE_LOST || lock == v1::LOCK_STATE_UNLOCKED) (void)client_->LockNearest();
+      if (lock == v1::LOCK_STATE_LOCKED && WheelsTurning()) {
         if (!since) since = absl::Now();
         if (absl::Now() - *since >= absl::Seconds(1)) return true;
       } else {

@@ -220,6 +220,7 @@ class IngestFromPython(unittest.TestCase):
             self.perception.PublishScans(iter([rec.request(SCANS + 1)]), timeout=10)
         self.assertEqual(second.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
         self.assertIn("one client at a time", second.exception.details())
+        self.assertEqual(legd_stubs.rich_status(second.exception)[1].reason, "FEEDER_BUSY")
         release.set()
         self.assertEqual(first.result(timeout=10).scans_accepted, 1)
 

@@ -12,7 +12,7 @@ class Legd:
     def __init__(self, work, bin_dir, args):
         config = os.path.join(work, "quiet.textproto")
         with open(config, "w") as f:
-            f.write("heartbeat { period_seconds: 0 }\n")
+            f.write("heartbeat { period_s: 0 }\n")
         ready = os.path.join(work, "ready.json")
         self.log = open(os.path.join(work, "legd.log"), "w")
         self.process = subprocess.Popen(

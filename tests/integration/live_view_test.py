@@ -111,7 +111,7 @@ class LiveViewInChromium(unittest.TestCase):
         cls.procs = []
         config = os.path.join(WORK, "quiet.textproto")
         with open(config, "w") as f:
-            f.write("heartbeat { period_seconds: 0 }\n")
+            f.write("heartbeat { period_s: 0 }\n")
         ready = os.path.join(WORK, "ready.json")
         cls.log = open(os.path.join(WORK, "legd.log"), "w")
         cls.procs.append(subprocess.Popen(

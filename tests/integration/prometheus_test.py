@@ -37,7 +37,7 @@ class PrometheusScrapesLegd(unittest.TestCase):
                        check=True, capture_output=True, timeout=120)
         config = os.path.join(cls.dir, "quiet.textproto")
         with open(config, "w") as f:
-            f.write("heartbeat { period_seconds: 0 }\n")
+            f.write("heartbeat { period_s: 0 }\n")
         ready = os.path.join(cls.dir, "ready.json")
         cls.legd_log = open(os.path.join(cls.dir, "legd.log"), "w")
         cls.legd = subprocess.Popen(

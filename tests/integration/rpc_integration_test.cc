@@ -52,7 +52,7 @@ class RpcIntegrationTest : public ::testing::Test {
   // legd on the simulation with the heartbeat off and `args`.
   void Start(std::vector<std::string> args = {}) {
     const std::string config = absl::StrCat(dir_, "/quiet.textproto");
-    std::ofstream(config) << "heartbeat { period_seconds: 0 }\n";
+    std::ofstream(config) << "heartbeat { period_s: 0 }\n";
     args.insert(args.begin(), absl::StrCat("--config=", config));
     auto d = DaemonProcess::Start(dir_, args);
     ASSERT_TRUE(d.ok()) << d.status();
@@ -476,7 +476,7 @@ TEST_F(RpcIntegrationTest, ControlNeedsTheTokenAndAFailedCallChangesNothing) {
   auto st = anonymous->GetStatus();
   ASSERT_TRUE(st.ok());
   EXPECT_FALSE(st->following().following_enabled()) << "a refused call changed the daemon";
-  EXPECT_EQ(st->following().lock_state(), "UNLOCKED");
+  EXPECT_EQ(st->following().lock_state(), v1::LOCK_STATE_UNLOCKED);
   // Stopping needs no token; clearing does.
   EXPECT_TRUE(anonymous->EmergencyStop("anyone may stop").ok());
   EXPECT_EQ(anonymous->ClearEmergencyStop().code(), absl::StatusCode::kUnauthenticated);
@@ -505,7 +505,7 @@ TEST_F(RpcIntegrationTest, ControlNeedsTheTokenAndAFailedCallChangesNothing) {
 TEST_F(RpcIntegrationTest, AWorldReadableTokenFileStopsStartUp) {
   const std::string token = WriteToken(0644);
   const std::string config = absl::StrCat(dir_, "/quiet.textproto");
-  std::ofstream(config) << "heartbeat { period_seconds: 0 }\n";
+  std::ofstream(config) << "heartbeat { period_s: 0 }\n";
   auto d = DaemonProcess::Start(dir_, {absl::StrCat("--config=", config), absl::StrCat("--auth_token_file=", token)});
   ASSERT_FALSE(d.ok());
   EXPECT_THAT(d.status().message(), HasSubstr("chmod 600"));
@@ -548,7 +548,7 @@ TEST_F(RpcIntegrationTest, AnEmergencyStopFromASecondClientZeroesTheWheelsWithin
   EXPECT_LT(delay, absl::Milliseconds(50)) << absl::FormatDuration(delay);
   auto lock = stopper->GetStatus();
   ASSERT_TRUE(lock.ok());
-  EXPECT_EQ(lock->following().limit_reason(), "EMERGENCY_STOP");
+  EXPECT_EQ(lock->following().limit_reason(), v1::LIMIT_REASON_EMERGENCY_STOP);
 }
 
 TEST_F(RpcIntegrationTest, StaleScansZeroTheWheelsWithinTwoScanPeriods) {
@@ -566,7 +566,7 @@ TEST_F(RpcIntegrationTest, StaleScansZeroTheWheelsWithinTwoScanPeriods) {
   }
   ASSERT_FALSE(port.empty()) << emulator.Stderr();
   const std::string config = absl::StrCat(dir_, "/follow.textproto");
-  std::ofstream(config) << "heartbeat { period_seconds: 0 }\n"
+  std::ofstream(config) << "heartbeat { period_s: 0 }\n"
                            "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n";
   auto d = DaemonProcess::Start(dir_, {absl::StrCat("--config=", config), "--motors=none",
                                        absl::StrCat("--lidar=r2000://127.0.0.1:", port,

@@ -30,6 +30,8 @@ from legd.v1 import following_service_pb2 as fpb, following_service_pb2_grpc as 
 from legd.v1 import perception_service_pb2 as ppb, perception_service_pb2_grpc as pgrpc  # noqa: E402
 from legd.v1 import streams_pb2  # noqa: E402
 
+rich_status = legd_stubs.rich_status
+
 
 def first(stream, n, timeout=15.0):
     """The first n frames of a server stream, then cancel it."""
@@ -127,12 +129,22 @@ class LegdFromPython(unittest.TestCase):
             first(self.perception.StreamScans(ppb.StreamScansRequest(max_rate_hz=-3)), 1)
         self.assertEqual(e.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
         self.assertIn("max_rate_hz", e.exception.details())
+        # The field, machine-readable: google.rpc.BadRequest in the trailer.
+        status, info, bad = rich_status(e.exception)
+        self.assertIsNotNone(status, "no grpc-status-details-bin trailer")
+        self.assertEqual(status.code, grpc.StatusCode.INVALID_ARGUMENT.value[0])
+        self.assertEqual([v.field for v in bad.field_violations], ["max_rate_hz"])
+        self.assertEqual((info.reason, info.domain), ("INVALID_FIELD", "legd.io"))
         with self.assertRaises(grpc.RpcError) as e:
             self.following.LockTarget(fpb.LockTargetRequest(), timeout=5)
         self.assertEqual(e.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertEqual([v.field for v in rich_status(e.exception)[2].field_violations], ["target"])
         with self.assertRaises(grpc.RpcError) as e:
             self.following.LockTarget(fpb.LockTargetRequest(track_id=99999999), timeout=5)
         self.assertEqual(e.exception.code(), grpc.StatusCode.NOT_FOUND)
+        _, info, _ = rich_status(e.exception)
+        self.assertEqual(info.reason, "TRACK_NOT_FOUND")
+        self.assertEqual(info.metadata["track_id"], "99999999")
 
     def test_scans_are_fed_only_to_an_ingest_source(self):
         # This legd runs the simulation: its source takes no client scans.
@@ -140,6 +152,7 @@ class LegdFromPython(unittest.TestCase):
             self.perception.PublishScans(iter([ppb.PublishScansRequest()]), timeout=5)
         self.assertEqual(e.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
         self.assertIn("--lidar=ingest://", e.exception.details())
+        self.assertEqual(rich_status(e.exception)[1].reason, "NOT_INGEST_SOURCE")
 
     def test_lock_follow_stop_release(self):
         track = self.confirmed_track()

@@ -19,19 +19,19 @@ TEST(ConfigValidatorTest, DefaultConfigIsValid) {
 TEST(ConfigValidatorTest, UnsetSubMessagesAreCheckedAtTheirDefaults) {
   // An empty message still validates its defaults; a bad explicit value fails.
   v1::DaemonConfig c;
-  c.mutable_server()->set_keepalive_time_seconds(0);
+  c.mutable_server()->set_keepalive_time_s(0);
   const auto s = ValidateConfig(c);
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.message(), HasSubstr("server.keepalive_time_seconds: 0 is below the minimum 1"));
+  EXPECT_THAT(s.message(), HasSubstr("server.keepalive_time_s: 0 is below the minimum 1"));
 }
 
 TEST(ConfigValidatorTest, BoundsAreInclusive) {
   v1::DaemonConfig c;
-  c.mutable_heartbeat()->set_period_seconds(0);
+  c.mutable_heartbeat()->set_period_s(0);
   EXPECT_TRUE(ValidateConfig(c).ok());
-  c.mutable_heartbeat()->set_period_seconds(3600);
+  c.mutable_heartbeat()->set_period_s(3600);
   EXPECT_TRUE(ValidateConfig(c).ok());
-  c.mutable_heartbeat()->set_period_seconds(3600.001);
+  c.mutable_heartbeat()->set_period_s(3600.001);
   EXPECT_FALSE(ValidateConfig(c).ok());
 }
 

@@ -89,7 +89,7 @@ TEST(ScenarioLoaderTest, EveryValidationError) {
       {"name: \"x\" lidar { scan_frequency_hz: 5 }", "scan_frequency_hz 5 is outside 10..50"},
       {"name: \"x\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 50 }", "samples_per_scan"},
       {"name: \"x\" lidar { model: SIM_LIDAR_MODEL_UNSPECIFIED }", "model"},
-      {"name: \"x\" duration_seconds: 0", "duration_seconds"},
+      {"name: \"x\" duration_s: 0", "duration_s"},
   };
   for (const auto& c : cases) {
     const auto s = ParseScenario(c.text, "<test>");

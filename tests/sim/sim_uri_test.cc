@@ -12,14 +12,14 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(SimUriTest, KeysAndValues) {
-  auto u = LoadSimUri("sim://crossing?seed=42&duration_seconds=12.5");
+  auto u = LoadSimUri("sim://crossing?seed=42&duration_s=12.5");
   ASSERT_TRUE(u.ok()) << u.status();
   EXPECT_EQ(u->scenario_name, "crossing");
   EXPECT_EQ(u->seed, 42u);
   EXPECT_EQ(u->duration_s, 12.5);
   EXPECT_EQ(LoadSimUri("sim://crossing")->duration_s, 60);
   EXPECT_FALSE(LoadSimUri("sim://crossing?seed=-1").ok());
-  EXPECT_FALSE(LoadSimUri("sim://crossing?duration_seconds=0").ok());
+  EXPECT_FALSE(LoadSimUri("sim://crossing?duration_s=0").ok());
   EXPECT_FALSE(LoadSimUri("sim://crossing?colour=red").ok());
   EXPECT_FALSE(LoadSimUri("bag://crossing").ok());
 }

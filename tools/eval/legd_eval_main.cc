@@ -35,7 +35,7 @@
 
 ABSL_FLAG(std::string, dataset, "",
           "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag, or "
-          "sim://SCENARIO[?seed=N&duration_seconds=D] of a simulated scenario, or "
+          "sim://SCENARIO[?seed=N&duration_s=D] of a simulated scenario, or "
           "mcap://PATH.mcap[?sensor=NAME] of a legd recording (--record; no annotations)");
 ABSL_FLAG(std::string, detector, "",
           "geometric | svdd | dwsvdd | default (empty: the classifier of --config as written, else default)");

@@ -16,7 +16,7 @@
 
 ABSL_FLAG(std::string, scenario, "messy_indoor", "A built-in scenario's name or a scenario file");
 ABSL_FLAG(uint32_t, seed, 1, "Seed: the same seed gives the same run");
-ABSL_FLAG(double, duration_seconds, 0, "Simulated seconds (0: the scenario's duration_seconds)");
+ABSL_FLAG(double, duration_seconds, 0, "Simulated seconds (0: the scenario's duration_s)");
 ABSL_FLAG(std::string, bag, "", "Write the run here as a ROS 1 bag");
 ABSL_FLAG(bool, list, false, "List the built-in scenarios and exit");
 
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   }
   std::string uri = absl::StrCat("sim://", absl::GetFlag(FLAGS_scenario), "?seed=", absl::GetFlag(FLAGS_seed));
   if (absl::GetFlag(FLAGS_duration_seconds) != 0) {
-    absl::StrAppend(&uri, "&duration_seconds=", absl::GetFlag(FLAGS_duration_seconds));
+    absl::StrAppend(&uri, "&duration_s=", absl::GetFlag(FLAGS_duration_seconds));
   }
   auto sim = legd::sim::LoadSimUri(uri);
   if (!sim.ok()) {

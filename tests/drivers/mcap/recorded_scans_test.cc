@@ -54,7 +54,7 @@ class RecordedScansTest : public ::testing::Test {
 // Record the simulation as the daemon does (pipeline -> publish hub ->
 // recorder), replay the file, and get the same scans, poses and tracks.
 TEST_F(RecordedScansTest, ARecordedSimulationReplaysToTheSameTracks) {
-  auto sim = eval::LoadDataset("sim://messy_indoor?seed=3&duration_seconds=8");
+  auto sim = eval::LoadDataset("sim://messy_indoor?seed=3&duration_s=8");
   ASSERT_TRUE(sim.ok()) << sim.status();
   ASSERT_GT(sim->frames.size(), 100u);
 

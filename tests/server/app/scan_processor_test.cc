@@ -30,7 +30,7 @@ struct Processed {
 // Eight seconds of the messy room through a ScanProcessor, with the frames
 // as the simulation annotates them or stripped to what a live sensor gives.
 Processed Process(bool as_live_sensor) {
-  auto uri = sim::LoadSimUri("sim://messy_indoor?seed=3&duration_seconds=8");
+  auto uri = sim::LoadSimUri("sim://messy_indoor?seed=3&duration_s=8");
   EXPECT_TRUE(uri.ok()) << uri.status();
   drivers::AnnotatedDataset ds = eval::SimulateDataset(*uri);
   v1::DaemonConfig config;
@@ -89,7 +89,7 @@ int LegsIn(ScanProcessor* p, const drivers::AnnotatedDataset& ds, size_t first) 
 // `seconds` of the messy room and a processor with the default config.
 struct Room {
   explicit Room(double seconds) {
-    auto uri = sim::LoadSimUri(absl::StrCat("sim://messy_indoor?seed=3&duration_seconds=", seconds));
+    auto uri = sim::LoadSimUri(absl::StrCat("sim://messy_indoor?seed=3&duration_s=", seconds));
     EXPECT_TRUE(uri.ok()) << uri.status();
     ds = eval::SimulateDataset(*uri);
     v1::DaemonConfig config;

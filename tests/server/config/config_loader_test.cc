@@ -31,8 +31,8 @@ TEST(ConfigLoaderTest, DefaultsWithoutAFile) {
   EXPECT_EQ(c->server().metrics_address(), "127.0.0.1:9464");
   EXPECT_EQ(c->logging().level(), v1::LOG_LEVEL_INFO);
   // Defaults are made explicit, so printing shows them.
-  EXPECT_TRUE(c->server().has_keepalive_time_seconds());
-  EXPECT_TRUE(c->heartbeat().has_period_seconds());
+  EXPECT_TRUE(c->server().has_keepalive_time_s());
+  EXPECT_TRUE(c->heartbeat().has_period_s());
 }
 
 // A stand-in for the source registry's parser: "sim://NAME" only.
@@ -152,6 +152,22 @@ TEST(ConfigLoaderTest, TheRemovedScanCountsAreRefusedByName) {
   EXPECT_EQ(c->tracker().confirm_s(), 0.2);
 }
 
+// The time fields took the API's one suffix, _s; the old names are refused
+// with the new one.
+TEST(ConfigLoaderTest, TheRenamedTimeFieldsAreRefusedNamingTheirNewNames) {
+  for (const auto& [text, now] : std::vector<std::pair<std::string, std::string>>{
+           {"heartbeat { period_seconds: 5 }", "period_s"},
+           {"server { shutdown_deadline_seconds: 2 }", "shutdown_deadline_s"},
+           {"server { keepalive_time_seconds: 20 }", "keepalive_time_s"}}) {
+    auto c = FromText(text);
+    ASSERT_FALSE(c.ok()) << text;
+    EXPECT_THAT(c.status().message(), HasSubstr("(it is now " + now + ")")) << c.status();
+  }
+  auto c = FromText("heartbeat { period_s: 5 }");
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->heartbeat().period_s(), 5);
+}
+
 TEST(ConfigLoaderTest, UnknownFieldNamesTheFieldAndLine) {
   auto c = FromText("server {\n  grpc_adress: \"x:1\"\n}\n");
   ASSERT_FALSE(c.ok());
@@ -179,9 +195,9 @@ TEST(ConfigLoaderTest, UnspecifiedEnumRejected) {
 }
 
 TEST(ConfigLoaderTest, WrongTypeAndSyntaxErrors) {
-  EXPECT_FALSE(FromText("heartbeat { period_seconds: \"one\" }\n").ok());
-  EXPECT_FALSE(FromText("heartbeat { period_seconds: 1 \n").ok());
-  EXPECT_FALSE(FromText("server { keepalive_time_seconds: 1e400 }\n").ok());
+  EXPECT_FALSE(FromText("heartbeat { period_s: \"one\" }\n").ok());
+  EXPECT_FALSE(FromText("heartbeat { period_s: 1 \n").ok());
+  EXPECT_FALSE(FromText("server { keepalive_time_s: 1e400 }\n").ok());
 }
 
 TEST(ConfigLoaderTest, OutOfRangeValuesNameFieldAndBound) {
@@ -189,13 +205,13 @@ TEST(ConfigLoaderTest, OutOfRangeValuesNameFieldAndBound) {
     std::string text, field, bound;
   };
   const Case cases[] = {
-      {"heartbeat { period_seconds: -1 }", "heartbeat.period_seconds", "minimum 0"},
-      {"heartbeat { period_seconds: 4000 }", "heartbeat.period_seconds", "maximum 3600"},
-      {"server { keepalive_time_seconds: 0.5 }", "server.keepalive_time_seconds", "minimum 1"},
-      {"server { shutdown_deadline_seconds: 5 }", "server.shutdown_deadline_seconds",
+      {"heartbeat { period_s: -1 }", "heartbeat.period_s", "minimum 0"},
+      {"heartbeat { period_s: 4000 }", "heartbeat.period_s", "maximum 3600"},
+      {"server { keepalive_time_s: 0.5 }", "server.keepalive_time_s", "minimum 1"},
+      {"server { shutdown_deadline_s: 5 }", "server.shutdown_deadline_s",
        "maximum 2.5"},
-      {"server { keepalive_timeout_seconds: nan }", "server.keepalive_timeout_seconds", "NaN"},
-      {"server { keepalive_timeout_seconds: inf }", "server.keepalive_timeout_seconds",
+      {"server { keepalive_timeout_s: nan }", "server.keepalive_timeout_s", "NaN"},
+      {"server { keepalive_timeout_s: inf }", "server.keepalive_timeout_s",
        "maximum"},
   };
   for (const auto& c : cases) {

@@ -7,6 +7,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "proto/status_details.h"
 
 namespace legd::rpc {
 namespace {
@@ -47,6 +48,7 @@ TEST(AuthPolicyTest, WithoutTokenControlIsLoopbackOnlyAndStopAlwaysAllowed) {
   const absl::Status remote = p.Check(Access::kControl, "ipv4:192.168.0.9:1", kNone);
   EXPECT_EQ(remote.code(), absl::StatusCode::kPermissionDenied);
   EXPECT_THAT(remote.message(), HasSubstr("--auth_token_file"));
+  EXPECT_EQ(ReasonOf(remote), "LOOPBACK_ONLY");
   EXPECT_TRUE(p.Check(Access::kRead, "ipv4:192.168.0.9:1", kNone).ok());
   EXPECT_TRUE(p.Check(Access::kStop, "ipv4:192.168.0.9:1", kNone).ok());
 }
@@ -60,6 +62,8 @@ TEST(AuthPolicyTest, WithTokenEveryControlCallNeedsItLoopbackIncluded) {
   const absl::Status wrong =
       p.Check(Access::kControl, "ipv4:127.0.0.1:1", absl::string_view("Bearer nope"));
   EXPECT_EQ(wrong.code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(ReasonOf(wrong), "TOKEN_INVALID");
+  EXPECT_EQ(ReasonOf(p.Check(Access::kControl, "ipv4:127.0.0.1:1", kNone)), "TOKEN_MISSING");
   EXPECT_THAT(wrong.message(), Not(HasSubstr(kToken)));
   EXPECT_EQ(p.Check(Access::kControl, "ipv4:127.0.0.1:1", absl::string_view(kToken)).code(),
             absl::StatusCode::kUnauthenticated)

@@ -17,7 +17,7 @@ class FakeStatus final : public StatusProviderInterface {
   v1::GetStatusResponse GetStatus() const override {
     v1::GetStatusResponse r;
     r.set_version("9.9.9");
-    r.set_uptime_seconds(42);
+    r.set_uptime_s(42);
     auto* c = r.add_components();
     c->set_name("source");
     c->set_state(v1::COMPONENT_STATE_DEGRADED);
@@ -69,7 +69,7 @@ TEST_F(GrpcServerTest, BindsAFreePortAndServesGetStatusThroughTheHandler) {
   auto st = client.GetStatus();
   ASSERT_TRUE(st.ok()) << st.status();
   EXPECT_EQ(st->version(), "9.9.9");
-  EXPECT_EQ(st->uptime_seconds(), 42);
+  EXPECT_EQ(st->uptime_s(), 42);
   ASSERT_EQ(st->components_size(), 1);
   EXPECT_EQ(st->components(0).state(), v1::COMPONENT_STATE_DEGRADED);
 }

@@ -5,6 +5,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "proto/status_details.h"
 
 namespace legd::rpc {
 namespace {
@@ -19,6 +20,10 @@ TEST(RequestValidationTest, MaxRateIsAFiniteNonNegativeBoundedNumber) {
     const absl::Status s = CheckMaxRate(bad);
     EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << bad;
     EXPECT_THAT(s.message(), HasSubstr("max_rate_hz"));
+    // Clients read the field from the BadRequest, not the message.
+    ASSERT_EQ(FieldViolationsOf(s).size(), 1u);
+    EXPECT_EQ(FieldViolationsOf(s)[0].first, "max_rate_hz");
+    EXPECT_EQ(ReasonOf(s), "INVALID_FIELD");
   }
 }
 
@@ -28,6 +33,8 @@ TEST(RequestValidationTest, FrameMustBeAKnownValue) {
   const absl::Status s = CheckFrame(17);
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(s.message(), HasSubstr("frame"));
+  ASSERT_EQ(FieldViolationsOf(s).size(), 1u);
+  EXPECT_EQ(FieldViolationsOf(s)[0].first, "frame");
 }
 
 TEST(RequestValidationTest, LockTargetNeedsANonZeroIdOrNearest) {

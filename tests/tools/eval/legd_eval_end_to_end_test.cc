@@ -216,7 +216,7 @@ TEST(LegdEvalEndToEndTest, FollowRunsTheClosedLoopPerSeed) {
   const std::string dir = testing::MakeTempDir();
   const std::string eval = testing::BinaryPath("legd-eval");
   auto r = testing::RunCommand(
-      {eval, "--dataset=sim://crossing?duration_seconds=20", "--follow", "--seeds=1,3-4", "--json"}, dir,
+      {eval, "--dataset=sim://crossing?duration_s=20", "--follow", "--seeds=1,3-4", "--json"}, dir,
       absl::Minutes(2));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);

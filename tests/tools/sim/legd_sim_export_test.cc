@@ -25,7 +25,7 @@ TEST(LegdSimExportTest, TheBagHoldsTheRunExactly) {
 
   auto read = drivers::LoadAnnotatedBag(bag);
   ASSERT_TRUE(read.ok()) << read.status();
-  auto uri = sim::LoadSimUri("sim://side_by_side?seed=3&duration_seconds=5");
+  auto uri = sim::LoadSimUri("sim://side_by_side?seed=3&duration_s=5");
   ASSERT_TRUE(uri.ok());
   const auto expected = eval::SimulateDataset(*uri);
   ASSERT_EQ(read->frames.size(), expected.frames.size());
@@ -62,7 +62,7 @@ TEST(LegdSimExportTest, TheBagHoldsTheRunExactly) {
     return nlohmann::json::parse(e.out, nullptr, false);
   };
   const auto from_bag = eval("bag://" + bag);
-  const auto from_sim = eval("sim://side_by_side?seed=3&duration_seconds=5");
+  const auto from_sim = eval("sim://side_by_side?seed=3&duration_s=5");
   ASSERT_FALSE(from_bag.is_discarded());
   ASSERT_FALSE(from_sim.is_discarded());
   for (const char* k : {"gt", "matches", "misses", "false_positives", "id_switches", "mota"}) {

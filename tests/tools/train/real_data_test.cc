@@ -126,7 +126,7 @@ TEST(RealDataTest, LegdTrainAdaptsToANewLaser) {
   const auto r = testing::RunCommand(
       {testing::BinaryPath("legd-train"), "--data_dir=" + DataDir(),
        "--positive_bags=positive_2_extracted,positive_3_extracted",
-       "--adapt=sim://messy_indoor?samples_per_scan=3600&duration_seconds=20", "--adapt_output=" + model},
+       "--adapt=sim://messy_indoor?samples_per_scan=3600&duration_s=20", "--adapt_output=" + model},
       dir, absl::Minutes(5));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("legs within 0.40 m of an annotated person"), std::string::npos) << r.out;
