@@ -1,5 +1,6 @@
 add_library(legd_client STATIC
   bash_completion.cc
+  config_patch.cc
   connection_options.cc
   frame_text.cc
   legd_client.cc

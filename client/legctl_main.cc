@@ -21,6 +21,7 @@
 #include "absl/strings/strip.h"
 #include "absl/time/time.h"
 #include "client/bash_completion.h"
+#include "client/config_patch.h"
 #include "client/frame_text.h"
 #include "client/legd_client.h"
 #include "client/mount_check.h"
@@ -46,6 +47,7 @@ ABSL_FLAG(double, max_rate_hz, 0, "watch: at most this many frames per second (0
 ABSL_FLAG(std::string, frame, "sensor", "watch clusters|tracks|target, tracks, target: sensor, base or odom");
 ABSL_FLAG(bool, legs_only, false, "watch clusters: only clusters classified as legs");
 ABSL_FLAG(bool, confirmed_only, false, "tracks, watch tracks: only people in state CONFIRMED (not OCCLUDED)");
+ABSL_FLAG(bool, dry_run, false, "config set: check the update and show the result; change nothing");
 ABSL_FLAG(double, radius_m, 0.5, "mount-check: how far from the expected place a cluster may be, metres");
 ABSL_FLAG(double, max_range_m, 0, "tracks: only people at most this far from the sensor, metres (0 = all)");
 
@@ -78,6 +80,11 @@ constexpr char kUsage[] =
     "                              its file again), e.g. one legd-train --adapt wrote\n"
     "  record start PATH.mcap      record to an MCAP file on the robot (absolute path)\n"
     "  record stop|status          finish the recording / show how it stands\n"
+    "  config get [PATH]           the effective config, or the part at PATH\n"
+    "                              (e.g. following.controller)\n"
+    "  config set PATH=VALUE ...  [--dry_run]\n"
+    "                              change settings while legd runs (following,\n"
+    "                              tracker, detection: docs/operations.md)\n"
     "  mount-check X,Y [--count=N] [--radius_m=R]\n"
     "                              where legd sees a post stood X m ahead and Y m left of\n"
     "                              the base's origin: the mounting pose's error\n"
@@ -102,6 +109,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Commands() 
       {"target", {}},
       {"model", {"reload"}},
       {"record", {"start", "stop", "status"}},
+      {"config", {"get", "set"}},
       {"mount-check", {}},
       {"completion", {"bash"}},
   };
@@ -304,6 +312,39 @@ int Watch(legd::client::LegdClient& client, const std::string& what) {
   return s.ok() ? kExitOk : Fail(s);
 }
 
+int Config(legd::client::LegdClient& client, const std::vector<std::string>& args) {
+  const size_t n = args.size();
+  if (n >= 2 && n <= 3 && args[1] == "get") {
+    auto st = client.GetStatus();
+    if (!st.ok()) return Fail(st.status());
+    const std::string path = n == 3 ? args[2] : "";
+    auto text = legd::client::ConfigText(st->config().effective(), path);
+    if (!text.ok()) return Usage(std::string(text.status().message()));
+    if (absl::GetFlag(FLAGS_json)) {
+      return Done({{"path", path}, {"config", *text}, {"updates_total", st->config().updates_total()}}, "");
+    }
+    std::cout << *text;
+    return kExitOk;
+  }
+  if (n >= 3 && args[1] == "set") {
+    auto request = legd::client::ParseConfigAssignments({args.begin() + 2, args.end()});
+    if (!request.ok()) return Usage(std::string(request.status().message()));
+    request->set_validate_only(absl::GetFlag(FLAGS_dry_run));
+    auto done = client.UpdateConfig(*request);
+    if (!done.ok()) return Fail(done.status());
+    std::string text = request->validate_only() ? "would set (nothing changed):\n" : "";
+    std::vector<std::string> paths(request->update_mask().paths().begin(), request->update_mask().paths().end());
+    for (const std::string& p : paths) {
+      auto now = legd::client::ConfigText(done->effective(), p);
+      if (now.ok()) absl::StrAppend(&text, *now);
+    }
+    if (!request->validate_only()) absl::StrAppend(&text, "config update ", done->updates_total(), " applied");
+    return Done({{"paths", paths}, {"validate_only", request->validate_only()}, {"updates_total", done->updates_total()}},
+                std::string(absl::StripSuffix(text, "\n")));
+  }
+  return Usage("config takes 'get [PATH]' or 'set PATH=VALUE ...'");
+}
+
 int MountCheck(legd::client::LegdClient& client, const std::string& place) {
   auto at = legd::client::ParsePlace(place);
   if (!at.ok()) return Usage(std::string(at.status().message()));
@@ -383,6 +424,7 @@ int main(int argc, char** argv) {
     return ReloadModel(client, n == 3 ? args[2] : "");
   }
   if (command == "record") return Record(client, args);
+  if (command == "config") return Config(client, args);
   if (command == "mount-check") {
     if (n != 2) return Usage("mount-check takes the post's place X,Y in metres, e.g. 'mount-check 2.0,0'");
     return MountCheck(client, args[1]);

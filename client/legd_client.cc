@@ -115,6 +115,10 @@ absl::StatusOr<v1::RecordingStatus> LegdClient::StopRecording() {
   return r->recording();
 }
 
+absl::StatusOr<v1::UpdateConfigResponse> LegdClient::UpdateConfig(const v1::UpdateConfigRequest& request) {
+  return Call<v1::UpdateConfigResponse>("UpdateConfig", LEGD_STUB(daemon_, UpdateConfig), request);
+}
+
 absl::StatusOr<v1::ReloadModelResponse> LegdClient::ReloadModel(const std::string& model_path) {
   v1::ReloadModelRequest req;
   req.set_model_path(model_path);

@@ -37,6 +37,7 @@ class LegdClient {
   // Control.
   // The classifier's model swapped between scans (empty: its file again).
   absl::StatusOr<v1::ReloadModelResponse> ReloadModel(const std::string& model_path);
+  absl::StatusOr<v1::UpdateConfigResponse> UpdateConfig(const v1::UpdateConfigRequest& request);
   // Recording to PATH.mcap (absolute), and its end.
   absl::StatusOr<v1::RecordingStatus> StartRecording(const std::string& path);
   absl::StatusOr<v1::RecordingStatus> StopRecording();

@@ -10,13 +10,14 @@ add_library(legd_core STATIC
   common/logging.cc
   common/secure_random.cc
   config/config_loader.cc
+  config/config_update.cc
   config/sensor_config.cc
   daemon/component_registry.cc
 )
 target_include_directories(legd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_core
-  PUBLIC legd_base legd_proto legd_proto_config absl::status absl::statusor absl::strings absl::synchronization absl::time
-         spdlog::spdlog
+  PUBLIC legd_base legd_proto legd_proto_config legd_status_details absl::status absl::statusor absl::strings
+         absl::synchronization absl::time spdlog::spdlog
   PRIVATE legd_warnings)
 
 # Prometheus-cpp is used in this one library only, behind base/metrics.h.

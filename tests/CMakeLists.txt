@@ -59,6 +59,7 @@ legd_test(daemon_probe_test LABELS unit SOURCES
   LIBS legd_daemon_probe)
 legd_test(config_test LABELS unit SOURCES
   server/config/config_loader_test.cc
+  server/config/config_update_test.cc
   server/config/sensor_config_test.cc
   proto/config_rules_test.cc
   proto/uri_fields_test.cc
@@ -121,6 +122,7 @@ legd_test(web_server_test LABELS unit SOURCES
   LIBS legd_web legd_net)
 legd_test(client_test LABELS unit SOURCES
   client/bash_completion_test.cc
+  client/config_patch_test.cc
   client/frame_text_test.cc
   client/mount_check_test.cc
   client/result_json_test.cc

@@ -552,6 +552,11 @@ absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reaso
   return result;
 }
 
+void FollowingRunner::UpdateConfig(const v1::FollowingConfig& config) {
+  legd::MutexLock l(&follow_mu_);
+  follower_.set_config(config);
+}
+
 following::LockSnapshot FollowingRunner::Snapshot() const {
   following::LockSnapshot s;
   {

@@ -86,6 +86,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   absl::Status SetEmergencyStop(bool on, const std::string& reason) override;
 
   following::LockSnapshot Snapshot() const override;
+  // Daemon.UpdateConfig's following part, between two controller steps.
+  void UpdateConfig(const v1::FollowingConfig& config) ABSL_LOCKS_EXCLUDED(follow_mu_);
   following::VelocitySetpoint LastSent() const;
   // What the motion loop would send now (for tests and status).
   following::VelocitySetpoint CommandNow() const;

@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "google/protobuf/stubs/common.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/grpcpp.h"
@@ -17,6 +18,7 @@
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/proto_enums.h"
 #include "proto/oneof_copy.h"
+#include "server/config/config_update.h"
 #include "server/config/sensor_config.h"
 
 namespace legd {
@@ -67,7 +69,8 @@ LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const 
       view_frames_(ReferenceRobot(config)),
       recorder_(clock, &metrics_),
       frame_recorder_(config, clock, &publisher_, &components_, &recorder_),
-      foxglove_feeds_(config, clock, &publisher_, &components_) {}
+      foxglove_feeds_(config, clock, &publisher_, &components_),
+      effective_(config) {}
 
 absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
                                                         const std::string& config_file,
@@ -103,7 +106,7 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
   const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
-  app->daemon_service_ = std::make_unique<DaemonService>(app.get(), app.get(), env, app.get());
+  app->daemon_service_ = std::make_unique<DaemonService>(app.get(), app.get(), env, app.get(), app.get());
   app->perception_service_ = std::make_unique<rpc::PerceptionService>(
       &app->publisher_, env, app->IngestDoor(), app->IngestFrameId());
   app->following_service_ =
@@ -199,7 +202,7 @@ absl::Status LegdApp::StartSource() {
   parts.components = &components_;
   parts.rig = rig_.get();
   parts.view_frames = &view_frames_;
-  parts.following_config = &config_.following();
+  parts.following_config = config_.following();
   parts.token_required = auth_.has_token();
   scan_loop_ = std::make_unique<ScanLoop>(parts);
   for (size_t k = 0; k < sources_.size(); ++k) {
@@ -400,6 +403,36 @@ absl::StatusOr<v1::ReloadModelResponse> LegdApp::ReloadModel(const std::string& 
   return r;
 }
 
+absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(const v1::UpdateConfigRequest& request) {
+  legd::MutexLock l(&config_mu_);  // one update at a time, each on the one before
+  auto update = MergeConfigUpdate(effective_, request.config(), request.update_mask());
+  if (!update.ok()) {
+    GetLogger("daemon")->warn("config update refused: {}", std::string(update.status().message()));
+    return update.status();
+  }
+  v1::UpdateConfigResponse response;
+  *response.mutable_effective() = update->config;
+  if (request.validate_only()) {
+    response.set_updates_total(config_updates_);
+    return response;
+  }
+  if (scan_loop_ != nullptr) {
+    scan_loop_->Reconfigure(update->config);
+  } else if (following_ != nullptr) {
+    following_->UpdateConfig(update->config.following());
+  }
+  effective_ = update->config;
+  ++config_updates_;
+  last_update_time_ = clock_->Now();
+  last_update_paths_ = update->paths;
+  response.set_updates_total(config_updates_);
+  // Each changed path with its new value, so the log says what runs now.
+  std::vector<std::string> shown;
+  for (const std::string& path : update->paths) shown.push_back(absl::StrCat(path, " = ", ValueText(effective_, path)));
+  GetLogger("daemon")->info("config updated ({}): {}", config_updates_, absl::StrJoin(shown, "; "));
+  return response;
+}
+
 absl::StatusOr<v1::RecordingStatus> LegdApp::StartRecording(const std::string& path) {
   v1::RecordingConfig config = config_.recording();
   config.set_path(path);
@@ -426,7 +459,13 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
   *r.mutable_recording() = recording::StatusProto(frame_recorder_.status());
   auto* c = r.mutable_config();
   c->set_config_file(config_file_);
-  *c->mutable_effective() = config_;
+  {
+    legd::MutexLock l(&config_mu_);
+    *c->mutable_effective() = effective_;
+    c->set_updates_total(config_updates_);
+    if (config_updates_ > 0) *c->mutable_last_update_time() = ToProto(last_update_time_);
+    for (const std::string& p : last_update_paths_) c->add_last_update_paths(p);
+  }
   c->set_grpc_listen_address(grpc_listen_address_);
   c->set_metrics_listen_address(metrics_listen_address_);
   for (const auto& e : components_.Snapshot()) {

@@ -31,6 +31,7 @@
 #include "server/foxglove/foxglove_server.h"
 #include "server/web/web_server.h"
 #include "server/rpc/grpc_server.h"
+#include "server/rpc/config_control_interface.h"
 #include "server/rpc/model_control_interface.h"
 #include "server/rpc/recording_control_interface.h"
 #include "server/rpc/status_provider_interface.h"
@@ -40,7 +41,10 @@ namespace legd {
 // The running daemon: builds its parts from the config, starts them in order
 // and stops them in reverse. main() only parses flags, calls Start, waits for
 // a signal and calls Stop.
-class LegdApp final : public StatusProviderInterface, public ModelControlInterface, public RecordingControlInterface {
+class LegdApp final : public StatusProviderInterface,
+                      public ModelControlInterface,
+                      public RecordingControlInterface,
+                      public ConfigControlInterface {
  public:
   // Starts metrics, then gRPC, then marks the daemon SERVING. A port that
   // cannot be bound is UNAVAILABLE naming it. `motion_alive`, if set, hears
@@ -62,6 +66,10 @@ class LegdApp final : public StatusProviderInterface, public ModelControlInterfa
   // config's recording settings at another path.
   absl::StatusOr<v1::RecordingStatus> StartRecording(const std::string& path) override;
   v1::RecordingStatus StopRecording() override;
+  // Daemon.UpdateConfig: merged and checked (MergeConfigUpdate), then the
+  // pipeline's and following's parts applied between two scans at once,
+  // logged and shown in GetStatus. Updates run one at a time.
+  absl::StatusOr<v1::UpdateConfigResponse> UpdateConfig(const v1::UpdateConfigRequest& request) override;
 
   // One line for the heartbeat.
   std::string HeartbeatLine() const;
@@ -134,6 +142,12 @@ class LegdApp final : public StatusProviderInterface, public ModelControlInterfa
   std::string web_listen_address_;
   std::string foxglove_listen_address_;
   bool stopped_ = false;
+  // The effective config as UpdateConfig left it (config_ is the start's).
+  mutable legd::Mutex config_mu_;
+  v1::DaemonConfig effective_ ABSL_GUARDED_BY(config_mu_);
+  uint64_t config_updates_ ABSL_GUARDED_BY(config_mu_) = 0;
+  absl::Time last_update_time_ ABSL_GUARDED_BY(config_mu_) = absl::InfinitePast();
+  std::vector<std::string> last_update_paths_ ABSL_GUARDED_BY(config_mu_);
 
   void NoteSourceState(const std::string& component, v1::ComponentState state) ABSL_LOCKS_EXCLUDED(health_mu_);
   bool PerceptionUpLocked() const ABSL_SHARED_LOCKS_REQUIRED(health_mu_);

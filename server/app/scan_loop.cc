@@ -87,7 +87,14 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out, ui
   }
   if (p_.processor->mot_running().ground_truth > 0) in.mot = p_.processor->mot_running();
   in.token_required = p_.token_required;
-  p_.web->Publish(web::BuildViewFrame(in, *p_.view_frames, *p_.following_config).dump());
+  p_.web->Publish(web::BuildViewFrame(in, *p_.view_frames, following_config_).dump());
+}
+
+void ScanLoop::Reconfigure(const v1::DaemonConfig& config) {
+  legd::MutexLock lock(&mu_);
+  p_.processor->UpdateConfig(config.perception(), config.tracker());
+  if (p_.following != nullptr) p_.following->UpdateConfig(config.following());
+  following_config_ = config.following();
 }
 
 }  // namespace legd

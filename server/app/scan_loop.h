@@ -5,6 +5,7 @@
 
 #include "base/clock.h"
 #include "base/scan_frame.h"
+#include "legd/v1/config.pb.h"
 #include "legd/v1/following.pb.h"
 #include "server/app/following_runner.h"
 #include "server/app/scan_processor.h"
@@ -36,13 +37,16 @@ class ScanLoop {
     const ComponentRegistry* components = nullptr;
     const SensorRig* rig = nullptr;
     const rpc::FrameTransform* view_frames = nullptr;
-    const v1::FollowingConfig* following_config = nullptr;
+    v1::FollowingConfig following_config;  // for the live view; Reconfigure changes it
     bool token_required = false;  // for the live view's controls
   };
-  explicit ScanLoop(Parts parts) : p_(parts) {}
+  explicit ScanLoop(Parts parts) : p_(parts), following_config_(p_.following_config) {}
 
   // LiDAR `sensor`'s source's frame callback (any source's thread).
   void OnFrame(const ScanFrame& frame, size_t index, size_t sensor = 0);
+  // Daemon.UpdateConfig: `config`'s runtime parts to the pipeline and to
+  // following at once, between two frames (no frame sees half of it).
+  void Reconfigure(const v1::DaemonConfig& config);
 
  private:
   // The live view's frame of this scan, when a browser wants one.
@@ -52,6 +56,7 @@ class ScanLoop {
   const Parts p_;
   legd::Mutex mu_;  // one frame at a time
   web::LatencyWindow view_latency_ ABSL_GUARDED_BY(mu_);
+  v1::FollowingConfig following_config_ ABSL_GUARDED_BY(mu_);
   // The other LiDARs' latest scans, for the live view.
   std::vector<std::optional<LaserScan>> latest_ ABSL_GUARDED_BY(mu_);
 };

@@ -148,4 +148,9 @@ double ScanProcessor::scan_rate_hz() const {
   return span > 0 ? static_cast<double>(recent_.size() - 1) / span : 0;
 }
 
+void ScanProcessor::UpdateConfig(const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker) {
+  std::lock_guard<std::mutex> l(pipeline_mu_);
+  pipeline_->set_config(perception, tracker);
+}
+
 }  // namespace legd

@@ -53,6 +53,8 @@ class ScanProcessor {
   // Reloads run one at a time. Not saved: a restart runs the config's model.
   // `previous`, when given, gets the model that ran before.
   absl::Status ReloadModel(const std::string& path, std::string* previous = nullptr);
+  // Daemon.UpdateConfig's detection and tracker part, between two scans.
+  void UpdateConfig(const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker);
   uint64_t people() const { return people_.load(); }
   // Running MOTA since start, NaN before any ground truth (or when the
   // protocol ignores false positives).

@@ -103,6 +103,14 @@ absl::Status ResolveDevices(const DeviceUriParsers& parsers, v1::DaemonConfig* c
 
 }  // namespace
 
+absl::Status CheckDaemonConfig(const v1::DaemonConfig& config) {
+  absl::Status s = ValidateConfig(config);
+  if (s.ok()) s = CheckServerSecurity(config.server());
+  if (s.ok()) s = CheckSensors(config);
+  if (s.ok()) s = CheckRecording(config.recording());
+  return s;
+}
+
 absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::string>& path,
                                                    const DaemonConfigOverrides& overrides,
                                                    const DeviceUriParsers& parsers) {
@@ -139,11 +147,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   MaterializeDefaults(&config);
   // Each listed sensor is shown whole too (MaterializeDefaults leaves lists alone).
   for (v1::SensorConfig& sensor : *config.mutable_source()->mutable_sensors()) MaterializeDefaults(&sensor);
-  absl::Status s = ValidateConfig(config);
-  if (s.ok()) s = CheckServerSecurity(config.server());
-  if (s.ok()) s = CheckSensors(config);
-  if (s.ok()) s = CheckRecording(config.recording());
-  if (!s.ok()) {
+  if (absl::Status s = CheckDaemonConfig(config); !s.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
   }

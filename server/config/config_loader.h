@@ -48,6 +48,11 @@ struct DeviceUriParsers {
   std::function<absl::Status(const std::string& uri, v1::MotorsConfig* motors)> motors;
 };
 
+// Every rule a complete (defaults materialised) config must keep: the
+// schema's (rules), the server's security, the sensors', the recording's.
+// The start-up check and Daemon.UpdateConfig's; the error names the field.
+absl::Status CheckDaemonConfig(const v1::DaemonConfig& config);
+
 // The effective daemon config: the file (or nothing), then the overrides,
 // then, with `parsers`, source.lidar_uri turned into source.lidar and
 // motors.uri into motors.driver (a flag wins over the typed form in the

@@ -69,12 +69,20 @@ class Follower {
 
   const LockStatus& lock() const { return lock_.status(); }
 
+  // Daemon.UpdateConfig: new settings from the next step on; the lock, the
+  // controller's state and whether following is on stay.
+  void set_config(const v1::FollowingConfig& config) {
+    cfg_ = config;
+    lock_.set_config(config.lock());
+    controller_.set_config(config.controller());
+  }
+
  private:
   // The target as the controller sees it, in the base frame: the locked
   // one, or while OCCLUDED its prediction (follow_prediction, with a pose).
   std::optional<FollowTarget> Target(const LockStatus& lock, const std::optional<Rigid2>& sensor_pose) const;
 
-  const v1::FollowingConfig cfg_;
+  v1::FollowingConfig cfg_;
   const Rigid2 sensor_on_base_;
   TargetLock lock_;
   FollowingController controller_;

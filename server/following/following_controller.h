@@ -72,6 +72,9 @@ class FollowingController {
  public:
   explicit FollowingController(const v1::FollowingControllerConfig& config, const Rigid2& sensor_on_base = {})
       : cfg_(config), sensor_on_base_(sensor_on_base) {}
+  // New limits and stop zone from the next step on; the robot's current
+  // velocity stays, so the acceleration limits hold across the change.
+  void set_config(const v1::FollowingControllerConfig& config) { cfg_ = config; }
 
   // `target` empty: decelerate to a stop within the acceleration limits.
   VelocitySetpoint Update(absl::Time t, const std::optional<FollowTarget>& target,
@@ -116,7 +119,7 @@ class FollowingController {
                                      const FollowTarget& target, double model_curvature_per_m, double v_mps,
                                      double cap_mps) const;
 
-  const v1::FollowingControllerConfig cfg_;
+  v1::FollowingControllerConfig cfg_;
   const Rigid2 sensor_on_base_;
   double v_ = 0, w_ = 0;
   double turn_left_rad_ = 0;  // of a turn in place chosen as a detour

@@ -65,6 +65,9 @@ struct LockStatus {
 class TargetLock {
  public:
   explicit TargetLock(const v1::TargetLockConfig& config) : cfg_(config) {}
+  // New gates and timeouts from the next update on; the lock, its target
+  // and the signature learnt so far stay.
+  void set_config(const v1::TargetLockConfig& config) { cfg_ = config; }
 
   // NOT_FOUND when the track is not a confirmed person of `people`.
   absl::Status Lock(uint64_t track_id, const std::vector<tracking::TrackedPerson>& people, absl::Time t,
@@ -102,7 +105,7 @@ class TargetLock {
   bool Reacquire(absl::Time t, const std::vector<tracking::TrackedPerson>& people, double radius_m,
                  std::vector<LockEvent>* events);
 
-  const v1::TargetLockConfig cfg_;
+  v1::TargetLockConfig cfg_;
   LockStatus status_;
   absl::Time last_seen_;
   // Tracks seen at the same time as the target while it was LOCKED: other

@@ -38,6 +38,12 @@ class PerceptionPipeline {
                          const std::optional<Rigid2>& pose);
 
   const perception::LegClassifierInterface& classifier() const { return *classifier_; }
+  // Daemon.UpdateConfig: new detection and tracker settings from the next
+  // scan on (the classifier and the tracks stay).
+  void set_config(const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker) {
+    perception_ = perception;
+    tracker_.set_config(tracker);
+  }
   // Another classifier from the next scan on; the tracks stay.
   void set_classifier(std::unique_ptr<perception::LegClassifierInterface> classifier) {
     classifier_ = std::move(classifier);

@@ -46,4 +46,17 @@ grpc::ServerUnaryReactor* DaemonService::StopRecording(grpc::CallbackServerConte
   return rpc::Reply(context, s);
 }
 
+grpc::ServerUnaryReactor* DaemonService::UpdateConfig(grpc::CallbackServerContext* context,
+                                                      const v1::UpdateConfigRequest* request,
+                                                      v1::UpdateConfigResponse* response) {
+  absl::Status s = rpc::Admit(env_, rpc::Access::kControl, context, absl::OkStatus());
+  if (s.ok() && configs_ == nullptr) s = absl::UnimplementedError("this legd takes no config updates");
+  if (s.ok()) {
+    auto done = configs_->UpdateConfig(*request);
+    s = done.status();
+    if (done.ok()) *response = std::move(*done);
+  }
+  return rpc::Reply(context, s);
+}
+
 }  // namespace legd

@@ -51,6 +51,9 @@ struct TrackedPerson {
 class PeopleTracker {
  public:
   explicit PeopleTracker(const v1::TrackerConfig& config);
+  // Daemon.UpdateConfig: new settings from the next scan on; the tracks
+  // stay. The local map's own settings (map_*) are fixed at start.
+  void set_config(const v1::TrackerConfig& config) { cfg_ = config; }
   ~PeopleTracker();
 
   // One scan. `pose` is the sensor in the fixed frame (from odometry); without

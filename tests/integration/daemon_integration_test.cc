@@ -117,6 +117,52 @@ TEST_F(DaemonIntegrationTest, LegctlJsonErrorsCarryTheReasonAndTheField) {
   EXPECT_THAT(bad.out, HasSubstr("\"field_violations\":[{\"field\":\"path\""));
 }
 
+// Daemon.UpdateConfig through legctl: a limit changes while legd runs and
+// GetStatus shows it; a dry run and a refused update change nothing.
+TEST_F(DaemonIntegrationTest, LegctlConfigSetChangesALimitWhileLegdRuns) {
+  const std::string address = "--address=" + daemon_->grpc_address();
+  const auto dry = RunCommand({BinaryPath("legctl"), address, "config", "set", "--dry_run",
+                               "following.controller.max_linear_mps=0.6"},
+                              dir_);
+  EXPECT_EQ(dry.exit_code, 0) << dry.err;
+  EXPECT_THAT(dry.out, HasSubstr("would set"));
+  auto st = client::LegdClient(daemon_->grpc_address(), absl::Seconds(5)).GetStatus();
+  ASSERT_TRUE(st.ok()) << st.status();
+  EXPECT_EQ(st->config().updates_total(), 0u);
+  EXPECT_EQ(st->config().effective().following().controller().max_linear_mps(), 1.5);
+
+  const auto set = RunCommand({BinaryPath("legctl"), address, "config", "set", "following.controller.max_linear_mps=0.6",
+                               "following.lock.occluded_timeout_s=4"},
+                              dir_);
+  EXPECT_EQ(set.exit_code, 0) << set.err;
+  EXPECT_THAT(set.out, HasSubstr("max_linear_mps: 0.6"));
+  EXPECT_THAT(set.out, HasSubstr("config update 1 applied"));
+  st = client::LegdClient(daemon_->grpc_address(), absl::Seconds(5)).GetStatus();
+  ASSERT_TRUE(st.ok()) << st.status();
+  EXPECT_EQ(st->config().updates_total(), 1u);
+  EXPECT_EQ(st->config().effective().following().controller().max_linear_mps(), 0.6);
+  EXPECT_EQ(st->config().effective().following().lock().occluded_timeout_s(), 4);
+  EXPECT_THAT(std::vector<std::string>(st->config().last_update_paths().begin(), st->config().last_update_paths().end()),
+              ::testing::ElementsAre("following.controller.max_linear_mps", "following.lock.occluded_timeout_s"));
+  const auto get = RunCommand({BinaryPath("legctl"), address, "config", "get", "following.controller"}, dir_);
+  EXPECT_EQ(get.exit_code, 0) << get.err;
+  EXPECT_THAT(get.out, HasSubstr("max_linear_mps: 0.6"));
+
+  const auto refused = RunCommand({BinaryPath("legctl"), address, "--json", "config", "set", "server.grpc_address=0.0.0.0:1"}, dir_);
+  EXPECT_EQ(refused.exit_code, 1) << refused.err;
+  EXPECT_THAT(refused.out, HasSubstr("\"reason\":\"INVALID_FIELD\""));
+  EXPECT_THAT(refused.out, HasSubstr("\"field\":\"update_mask\""));
+  const auto bad_value = RunCommand({BinaryPath("legctl"), address, "--json", "config", "set",
+                                     "following.controller.max_linear_mps=99"},
+                                    dir_);
+  EXPECT_EQ(bad_value.exit_code, 1) << bad_value.err;
+  EXPECT_THAT(bad_value.out, HasSubstr("\"field\":\"config.following.controller.max_linear_mps\""));
+  st = client::LegdClient(daemon_->grpc_address(), absl::Seconds(5)).GetStatus();
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->config().updates_total(), 1u) << "a refused update changes nothing";
+  EXPECT_EQ(st->config().effective().following().controller().max_linear_mps(), 0.6);
+}
+
 TEST_F(DaemonIntegrationTest, ReflectionListsTheServices) {
   namespace refl = grpc::reflection::v1alpha;
   auto channel = grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials());

@@ -62,6 +62,32 @@ tracking::TrackedPerson StandingAt(double x, double y) {
   return p;
 }
 
+// Daemon.UpdateConfig: new limits take hold at the next step while the lock
+// and its target stay.
+TEST(FollowerTest, NewLimitsTakeHoldAtTheNextStepAndTheLockStays) {
+  v1::FollowingConfig cfg;
+  MaterializeDefaults(&cfg);
+  cfg.set_enabled_on_start(true);
+  Follower f(cfg, Rigid2{});
+  const auto scan = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
+  const tracking::TrackedPerson far = StandingAt(4.0, 0.0);  // well beyond the safe distance
+  f.Step(T(0), {far}, scan, Rigid2{});
+  std::vector<LockEvent> events;
+  ASSERT_TRUE(f.Lock(far.id, &events).ok());
+  double v = 0;
+  for (int i = 1; i <= 60; ++i) v = f.Step(T(0.05 * i), {far}, scan, Rigid2{}).setpoint.linear_mps;
+  ASSERT_GT(v, 0.35) << "drives towards the target";
+  v1::FollowingConfig slower = cfg;
+  slower.mutable_controller()->set_max_linear_mps(0.3);
+  f.set_config(slower);
+  const auto out = f.Step(T(3.05), {far}, scan, Rigid2{});
+  EXPECT_EQ(out.lock.state, LockState::kLocked);
+  EXPECT_EQ(out.lock.track_id, far.id);
+  EXPECT_TRUE(out.events.empty()) << "the update itself is no lock event";
+  EXPECT_LE(out.setpoint.linear_mps, 0.3 + 1e-9);
+  EXPECT_GT(out.setpoint.linear_mps, 0) << "keeps going, within the new limit";
+}
+
 // The controller works on the base, wherever the LiDAR sits on it: a
 // person 1.6 m ahead of the base is followed forwards whether the LiDAR
 // sees them 0.8 m ahead of itself (mounted 0.8 m forward) or 1.6 m behind
