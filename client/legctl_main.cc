@@ -49,7 +49,7 @@ ABSL_FLAG(bool, legs_only, false, "watch clusters: only clusters classified as l
 ABSL_FLAG(bool, confirmed_only, false, "tracks, watch tracks: only people in state CONFIRMED (not OCCLUDED)");
 ABSL_FLAG(bool, dry_run, false, "config set: check the update and show the result; change nothing");
 ABSL_FLAG(double, radius_m, 0.5, "mount-check: how far from the expected place a cluster may be, metres");
-ABSL_FLAG(double, max_range_m, 0, "tracks: only people at most this far from the sensor, metres (0 = all)");
+ABSL_FLAG(double, max_range_m, 0, "tracks, watch tracks: only people at most this far from the sensor, metres (0 = all)");
 
 namespace {
 
@@ -67,7 +67,7 @@ constexpr char kUsage[] =
     "  status [--json]             versions, uptime, components, pipeline, streams, following\n"
     "  watch scans|clusters|tracks|target|setpoints [--json] [--count=N]\n"
     "        [--duration_seconds=S] [--max_rate_hz=R] [--frame=sensor|base|odom] [--legs_only]\n"
-    "        [--confirmed_only]\n"
+    "        [--confirmed_only] [--max_range_m=R]\n"
     "  tracks [--frame=F] [--confirmed_only] [--max_range_m=R]\n"
     "                              the people after the latest scan, once\n"
     "  target [--frame=F]          the target lock now, once\n"
@@ -296,6 +296,7 @@ int Watch(legd::client::LegdClient& client, const std::string& what) {
     r.set_max_rate_hz(rate);
     r.set_frame(frame);
     r.set_confirmed_only(absl::GetFlag(FLAGS_confirmed_only));
+    r.set_max_range_m(absl::GetFlag(FLAGS_max_range_m));
     s = client.WatchTracks(r, Printer<legd::v1::TrackFrame>(), duration);
   } else if (what == "target") {
     legd::v1::StreamTargetLockRequest r;

@@ -139,8 +139,11 @@ int LivePublisher::ClusterVariant(v1::CoordinateFrame frame, bool legs_only) {
   return FrameTransform::Index(frame) + (legs_only ? 3 : 0);
 }
 
-int LivePublisher::TrackVariant(v1::CoordinateFrame frame, bool confirmed_only) {
-  return FrameTransform::Index(frame) + (confirmed_only ? 3 : 0);
+int LivePublisher::TrackVariant(v1::CoordinateFrame frame, bool confirmed_only, double max_range_m) {
+  const int range_cm = std::isfinite(max_range_m) && max_range_m > 0
+                           ? static_cast<int>(std::lround(std::min(max_range_m, 1000.0) * 100))
+                           : 0;
+  return FrameTransform::Index(frame) + (confirmed_only ? 3 : 0) + 6 * range_cm;
 }
 
 absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(const v1::GetTracksRequest& request) const {
@@ -192,7 +195,9 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
   PeopleAfterScan after{out.people, pose, scan.acquisition_time, scan_sequence, sensor};
   tracks_.Publish(
       [&](int variant, v1::TrackFrame* m) {
-        BuildTrackFrame(transform_, after, FrameTransform::FromIndex(variant % 3), {/*confirmed_only=*/variant >= 3}, m);
+        const double max_range_m = (variant / 6) / 100.0;
+        BuildTrackFrame(transform_, after, FrameTransform::FromIndex(variant % 3),
+                        {/*confirmed_only=*/(variant / 3) % 2 == 1, max_range_m}, m);
       },
       start);
   {

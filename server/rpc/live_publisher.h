@@ -82,8 +82,10 @@ class LivePublisher final : public following::FollowingListener {
 
   // Variants of the clusters topic: frame index + 3 * legs_only.
   static int ClusterVariant(v1::CoordinateFrame frame, bool legs_only);
-  // Variants of the tracks topic: frame index + 3 * confirmed_only.
-  static int TrackVariant(v1::CoordinateFrame frame, bool confirmed_only);
+  // Variants of the tracks topic: frame index + 3 * confirmed_only + 6 *
+  // the range filter in centimetres (0 = none; a frame is built only for
+  // the variants that have subscribers). `max_range_m` in [0, 1000].
+  static int TrackVariant(v1::CoordinateFrame frame, bool confirmed_only, double max_range_m = 0);
 
   // For Perception.GetTracks: the people after the latest scan as a frame
   // (no sequence, publish time now), filtered as asked; FAILED_PRECONDITION

@@ -25,7 +25,9 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamTracks(
   return StartStream<v1::StreamTracksRequest>(
       env_, context, request, &hub_->tracks(),
       [](const v1::StreamTracksRequest& r) {
-        return FramedChoice(r, LivePublisher::TrackVariant(r.frame(), r.confirmed_only()));
+        StreamChoice c = FramedChoice(r, LivePublisher::TrackVariant(r.frame(), r.confirmed_only(), r.max_range_m()));
+        if (c.validation.ok()) c.validation = CheckTrackRange(r.max_range_m());
+        return c;
       });
 }
 

@@ -74,13 +74,17 @@ absl::Status CheckStartRecording(const v1::StartRecordingRequest& request) {
   return absl::OkStatus();
 }
 
-absl::Status CheckGetTracks(const v1::GetTracksRequest& request) {
-  if (absl::Status s = CheckFrame(request.frame()); !s.ok()) return s;
-  if (!(request.max_range_m() >= 0 && request.max_range_m() <= kMaxTrackRangeM)) {
-    return FieldError("max_range_m", absl::StrCat("max_range_m must be in [0, ", kMaxTrackRangeM, "], got ",
-                                                  request.max_range_m()));
+absl::Status CheckTrackRange(double max_range_m) {
+  if (!(max_range_m >= 0 && max_range_m <= kMaxTrackRangeM)) {
+    return FieldError("max_range_m",
+                      absl::StrCat("max_range_m must be in [0, ", kMaxTrackRangeM, "], got ", max_range_m));
   }
   return absl::OkStatus();
+}
+
+absl::Status CheckGetTracks(const v1::GetTracksRequest& request) {
+  if (absl::Status s = CheckFrame(request.frame()); !s.ok()) return s;
+  return CheckTrackRange(request.max_range_m());
 }
 
 std::string LogSafeReason(const std::string& text) {

@@ -37,6 +37,8 @@ absl::Status CheckStartRecording(const v1::StartRecordingRequest& request);
 // frame a CoordinateFrame, max_range_m in [0, kMaxTrackRangeM].
 inline constexpr double kMaxTrackRangeM = 1000;
 absl::Status CheckGetTracks(const v1::GetTracksRequest& request);
+// A tracks range filter (GetTracks, StreamTracks): [0, kMaxTrackRangeM].
+absl::Status CheckTrackRange(double max_range_m);
 
 // A client's free text fit for one log line: at most kMaxReasonBytes,
 // control characters replaced (no forged log lines).

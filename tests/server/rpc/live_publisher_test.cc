@@ -10,6 +10,7 @@
 #include "grpcpp/create_channel.h"
 #include "grpcpp/support/sync_stream.h"
 #include "gtest/gtest.h"
+#include "proto/status_details.h"
 #include "proto/config_rules.h"
 #include "base/metrics.h"
 #include "server/rpc/following_service.h"
@@ -328,6 +329,48 @@ TEST_F(PublishHubTest, FramesAreBuiltPerRequestedCoordinateFrame) {
   EXPECT_DOUBLE_EQ(base.tracks(0).x_m(), 2);
   EXPECT_NEAR(base.tracks(0).range_m(), std::hypot(2, 1), 1e-9);
   EXPECT_EQ(base.scan_sequence(), base.sequence());
+}
+
+// StreamTracks' range filter: each subscriber gets the people within its
+// own range (each distinct filter is a variant built once per frame).
+TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleWithinItsRange) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  std::atomic<int> near_frames{0};
+  std::atomic<int> near_tracks{0};
+  std::atomic<int> far_tracks{0};
+  std::thread a([&] {
+    v1::StreamTracksRequest r;
+    r.set_max_range_m(2.0);  // the person stands sqrt(5) m away
+    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) {
+      near_tracks += f.tracks_size();
+      return ++near_frames < 3;
+    }, absl::Seconds(10));
+  });
+  std::thread b([&] {
+    v1::StreamTracksRequest r;
+    r.set_max_range_m(2.5);
+    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) {
+      far_tracks += f.tracks_size();
+      return far_tracks.load() == 0;
+    }, absl::Seconds(10));
+  });
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  while (hub_->tracks().num_subscribers() < 2 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  for (int i = 1; i <= 40 && (near_frames.load() < 3 || far_tracks.load() == 0); ++i) {
+    PublishScan(i);
+    absl::SleepFor(absl::Milliseconds(20));
+  }
+  a.join();
+  b.join();
+  EXPECT_GE(near_frames.load(), 3);
+  EXPECT_EQ(near_tracks.load(), 0) << "a person beyond the range was sent";
+  EXPECT_GT(far_tracks.load(), 0) << "a person within the range was not sent";
+  v1::StreamTracksRequest bad;
+  bad.set_max_range_m(2000);
+  const absl::Status s = c.WatchTracks(bad, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  ASSERT_EQ(FieldViolationsOf(s).size(), 1u);
+  EXPECT_EQ(FieldViolationsOf(s)[0].first, "max_range_m");
 }
 
 TEST_F(PublishHubTest, BadRequestsAreRefusedNamingTheField) {
