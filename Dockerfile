@@ -18,6 +18,8 @@ COPY . .
 RUN LEGD_BUILD_DIR=build scripts/build -DLEGD_BUILD_TESTS=OFF -DLEGD_GIT_COMMIT_OVERRIDE=${GIT_COMMIT}
 
 FROM ${DEBIAN_BASE} AS runtime
+# (An ARG before the first FROM is seen inside a stage only when declared there.)
+ARG DEBIAN_BASE
 ARG GIT_COMMIT=unknown
 LABEL org.opencontainers.image.title="legd" \
       org.opencontainers.image.description="LiDAR leg detection, people tracking and person following daemon" \

@@ -88,7 +88,8 @@ constexpr char kUsage[] =
     "  mount-check X,Y [--count=N] [--radius_m=R]\n"
     "                              where legd sees a post stood X m ahead and Y m left of\n"
     "                              the base's origin: the mounting pose's error\n"
-    "                              (docs/robot-setup.md); N scans, default 20; a\n"
+    "                              (docs/robot-setup.md); N scans, default 20, within\n"
+    "                              --duration_seconds (default 10); a\n"
     "                              place behind the base after --: mount-check -- -2,0\n"
     "  completion bash             print a bash completion script\n"
     "Every command takes --json. $LEGD_ADDRESS and $LEGD_TOKEN_FILE stand for\n"
@@ -361,7 +362,9 @@ int MountCheck(legd::client::LegdClient& client, const std::string& place) {
         check->Add(f);
         return ++frames < count;
       },
-      absl::InfiniteDuration());
+      // Bounded: a daemon whose LiDAR sends nothing gets a clear answer.
+      absl::GetFlag(FLAGS_duration_seconds) > 0 ? absl::Seconds(absl::GetFlag(FLAGS_duration_seconds))
+                                                : absl::Seconds(10));
   if (!s.ok()) return Fail(s);
   auto result = check->Finish();
   if (!result.ok()) return Fail(result.status());

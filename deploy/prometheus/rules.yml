@@ -43,6 +43,16 @@ groups:
         annotations:
           summary: "legd on {{ $labels.robot }} ({{ $labels.instance }}) is down"
           description: "Prometheus has not scraped legd for 30 s: the daemon is stopped, hung or unreachable."
+      - alert: LegdTargetsMissing
+        # No legd is scraped at all: every pod gone (Kubernetes discovery then
+        # drops the `up` series LegdDown watches) or the scrape config broken.
+        expr: absent(up{job="legd"})
+        for: 1m
+        labels:
+          severity: critical
+        annotations:
+          summary: "Prometheus scrapes no legd"
+          description: "No up{job=\"legd\"} series for 1 minute: no legd pod exists or none is discovered."
       - alert: LegdMotorFault
         # Motor commands or reads fail: the wheels are held at zero.
         expr: legd_motor_fault == 1

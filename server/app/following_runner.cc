@@ -448,6 +448,7 @@ absl::Status FollowingRunner::LockTrack(uint64_t track_id) {
   {
     legd::MutexLock l(&follow_mu_);
     s = follower_.Lock(track_id, &events);
+    SetLockStateLocked(follower_.lock().state);
   }
   if (s.ok()) Report(events);
   return s;
@@ -459,6 +460,7 @@ absl::Status FollowingRunner::LockNearest() {
   {
     legd::MutexLock l(&follow_mu_);
     s = follower_.LockNearest(&events);
+    SetLockStateLocked(follower_.lock().state);
   }
   if (s.ok()) Report(events);
   return s;
@@ -469,6 +471,7 @@ void FollowingRunner::Release() {
   {
     legd::MutexLock l(&follow_mu_);
     follower_.Release(&events);
+    SetLockStateLocked(follower_.lock().state);
   }
   Report(events);
 }

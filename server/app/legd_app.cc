@@ -421,6 +421,10 @@ absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(const v1::UpdateC
   } else if (following_ != nullptr) {
     following_->UpdateConfig(update->config.following());
   }
+  // What the streams, the recording and Foxglove show of following.
+  publisher_.SetLockGates(update->config.following().lock());
+  frame_recorder_.SetFollowing(update->config.following());
+  foxglove_feeds_.SetFollowing(update->config.following());
   effective_ = update->config;
   ++config_updates_;
   last_update_time_ = clock_->Now();

@@ -38,6 +38,15 @@ absl::StatusOr<SystemdNotifier> SystemdNotifier::FromEnvironment() {
   }
   std::optional<absl::Duration> timeout;
   if (enabled > 0) timeout = absl::Microseconds(static_cast<int64_t>(usec));
+  // Keep-alives go out while the motion loop (10 ms a turn, plus a motor
+  // write) turned within half the timeout: below this, a healthy daemon
+  // would be killed again and again.
+  if (timeout && *timeout < kMinWatchdogTimeout) {
+    return absl::InvalidArgumentError(absl::StrCat("systemd watchdog: WATCHDOG_USEC=", usec, " (WatchdogSec=",
+                                                   absl::FormatDuration(*timeout), ") is below ",
+                                                   absl::FormatDuration(kMinWatchdogTimeout),
+                                                   ": set WatchdogSec= to 1s or more"));
+  }
   return SystemdNotifier(active, timeout);
 }
 

@@ -16,10 +16,14 @@ namespace legd {
 // same binary runs under any supervisor. Calls may come from any thread.
 class SystemdNotifier {
  public:
+  // The shortest watchdog timeout legd takes (FromEnvironment refuses less).
+  static constexpr absl::Duration kMinWatchdogTimeout = absl::Milliseconds(200);
+
   // Reads the environment systemd set: the watchdog's timeout from
   // $WATCHDOG_USEC when $WATCHDOG_PID (if set) is this process. A value
   // systemd would never set is INVALID_ARGUMENT naming it: a watchdog the
-  // daemon cannot feed would kill it.
+  // daemon cannot feed would kill it, as would one below
+  // kMinWatchdogTimeout.
   static absl::StatusOr<SystemdNotifier> FromEnvironment();
 
   // Whether a service manager listens ($NOTIFY_SOCKET is set).

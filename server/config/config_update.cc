@@ -32,6 +32,12 @@ struct Fixed {
 constexpr Fixed kFixed[] = {
     {"following.controller.setpoint_timeout_scan_periods", "the motion guard takes it when the motion loop starts"},
     {"following.controller.track_width_m", "the wheel odometry takes it when the motion loop starts"},
+    {"following.enabled_on_start", "it is read at start only (SetFollowing switches following)"},
+    {"following.lock.lock_on_start", "it is read at start only (LockTarget locks)"},
+    {"tracker.leg_acceleration_noise_mps2", "each track's filter takes it when the track starts"},
+    {"tracker.leg_measurement_noise_m", "each track's filter takes it when the track starts"},
+    {"tracker.person_acceleration_noise_mps2", "each track's filter takes it when the track starts"},
+    {"tracker.person_measurement_noise_m", "each track's filter takes it when the track starts"},
     {"tracker.map_resolution_m", "the local map is made at start"},
     {"tracker.map_size_m", "the local map is made at start"},
     {"tracker.map_hit_log_odds", "the local map is made at start"},

@@ -15,9 +15,10 @@ namespace legd {
 //
 // What may change is what the daemon's parts read afresh at every scan or
 // step: following (but the motion guard's setpoint timeout and the
-// odometry's track width, fixed when the motion loop starts), tracker (but
-// the local map, sized at start), and perception's segmentation, shadow
-// filter and detection resolution (the classifier and its model are
+// odometry's track width, fixed when the motion loop starts, and the
+// start-only switches), tracker (but the local map's size and log-odds and
+// the Kalman noises new tracks take), and perception's segmentation,
+// shadow filter and detection resolution (the classifier and its model are
 // ReloadModel's).
 struct ConfigUpdate {
   v1::DaemonConfig config;          // the running config with the update merged in

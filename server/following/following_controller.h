@@ -73,7 +73,10 @@ class FollowingController {
   explicit FollowingController(const v1::FollowingControllerConfig& config, const Rigid2& sensor_on_base = {})
       : cfg_(config), sensor_on_base_(sensor_on_base) {}
   // New limits and stop zone from the next step on; the robot's current
-  // velocity stays, so the acceleration limits hold across the change.
+  // velocity stays, so a change of the acceleration limits or a higher
+  // speed limit ramps as usual, while a speed limit below the current
+  // speed holds at the next step (the speed clamp comes after the
+  // acceleration limit: the safe side).
   void set_config(const v1::FollowingControllerConfig& config) { cfg_ = config; }
 
   // `target` empty: decelerate to a stop within the acceleration limits.

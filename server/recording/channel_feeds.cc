@@ -121,8 +121,8 @@ ChannelFeeds::ChannelFeeds(const v1::DaemonConfig& config, const Clock* clock, r
       components_(components),
       base_frame_id_(config.robot().base_frame_id()),
       odom_frame_id_(config.robot().odom_frame_id()),
-      stop_radius_m_(config.following().controller().footprint_radius_m() +
-                     config.following().controller().stop_margin_m()) {
+      stop_radius_m_(std::make_shared<std::atomic<double>>(config.following().controller().footprint_radius_m() +
+                                                           config.following().controller().stop_margin_m())) {
   sensors_on_base_[config.robot().sensor_frame_id()] = rpc::FrameTransform::SensorOnBase(config.robot());
   for (const v1::SensorConfig& s : config.source().sensors()) {
     sensors_on_base_[s.frame_id().empty() ? s.name() : s.frame_id()] = Rigid2{s.x_m(), s.y_m(), s.yaw_rad()};
@@ -171,11 +171,11 @@ absl::Status ChannelFeeds::Subscribe(bool fox, Enqueue enqueue) {
         WriteLegd(kTargetLock, f, out);
         if (fox) WriteFoxglove(kTargetScene, f.msg, FoxgloveTarget(f.msg), out);
       });
-  const double stop_radius = stop_radius_m_;
   auto setpoints = std::make_shared<TopicFeed<v1::VelocitySetpoint>>(
-      0, gate, enqueue, [fox, stop_radius](const rpc::TopicFrame<v1::VelocitySetpoint>& f, MessageSink& out) {
+      0, gate, enqueue,
+      [fox, stop_radius = stop_radius_m_](const rpc::TopicFrame<v1::VelocitySetpoint>& f, MessageSink& out) {
         WriteLegd(kSetpoints, f, out);
-        if (fox) WriteFoxglove(kStopZone, f.msg, FoxgloveStopZone(f.msg, stop_radius), out);
+        if (fox) WriteFoxglove(kStopZone, f.msg, FoxgloveStopZone(f.msg, stop_radius->load()), out);
       });
 
   absl::Status subscribed = hub_->scans().Subscribe(scans);
@@ -227,6 +227,10 @@ void ChannelFeeds::UnsubscribeLocked() {
   }
   gate_ = nullptr;
   feeds_.clear();
+}
+
+void ChannelFeeds::SetFollowing(const v1::FollowingConfig& following) {
+  stop_radius_m_->store(following.controller().footprint_radius_m() + following.controller().stop_margin_m());
 }
 
 }  // namespace legd::recording

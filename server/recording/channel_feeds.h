@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <map>
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,6 +68,10 @@ class ChannelFeeds {
 
   struct Gate;
 
+  // Daemon.UpdateConfig: the stop zone's radius (footprint + stop margin)
+  // from `following` for the frames after this.
+  void SetFollowing(const v1::FollowingConfig& following);
+
  private:
   void UnsubscribeLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void PostComponent(const ComponentRegistry::Entry& entry, const Enqueue& enqueue) const;
@@ -76,7 +81,9 @@ class ChannelFeeds {
   ComponentRegistry* components_;
   const std::string base_frame_id_;
   const std::string odom_frame_id_;
-  const double stop_radius_m_;
+  // The stop zone drawn on /stop_zone: shared with the feeds' writers, so
+  // an UpdateConfig reaches the ones already subscribed.
+  const std::shared_ptr<std::atomic<double>> stop_radius_m_;
   // Where each LiDAR sits on the base, by its scans' frame id.
   std::map<std::string, Rigid2> sensors_on_base_;
   legd::Mutex mu_;  // Subscribe and Unsubscribe, each whole

@@ -40,6 +40,8 @@ class FrameRecorder {
   // Stops and finishes the file; the recording's final status.
   absl::Status Stop();
   McapRecorder::Status status() const { return recorder_->status(); }
+  // Daemon.UpdateConfig: the stop zone recorded from now on.
+  void SetFollowing(const v1::FollowingConfig& following) { feeds_.SetFollowing(following); }
 
  private:
   const Clock* clock_;

@@ -139,9 +139,14 @@ int LivePublisher::ClusterVariant(v1::CoordinateFrame frame, bool legs_only) {
   return FrameTransform::Index(frame) + (legs_only ? 3 : 0);
 }
 
+void LivePublisher::SetLockGates(const v1::TargetLockConfig& lock) {
+  bearing_rate_gate_radps_.store(lock.bearing_rate_gate_radps());
+  displacement_gate_m_.store(lock.displacement_gate_m());
+}
+
 int LivePublisher::TrackVariant(v1::CoordinateFrame frame, bool confirmed_only, double max_range_m) {
   const int range_cm = std::isfinite(max_range_m) && max_range_m > 0
-                           ? static_cast<int>(std::lround(std::min(max_range_m, 1000.0) * 100))
+                           ? std::max(1, static_cast<int>(std::lround(std::min(max_range_m, 1000.0) * 100)))
                            : 0;
   return FrameTransform::Index(frame) + (confirmed_only ? 3 : 0) + 6 * range_cm;
 }
@@ -234,8 +239,8 @@ v1::TargetLock LivePublisher::TargetLockFrame(const following::LockSnapshot& s,
     m.set_bearing_rate_radps(l.bearing_rate_radps);
     m.set_displacement_m(l.displacement_m);
   }
-  m.set_bearing_rate_gate_radps(bearing_rate_gate_radps_);
-  m.set_displacement_gate_m(displacement_gate_m_);
+  m.set_bearing_rate_gate_radps(bearing_rate_gate_radps_.load());
+  m.set_displacement_gate_m(displacement_gate_m_.load());
   *m.mutable_since() = ToProto(l.since);
   if (s.last_event) {
     auto* e = m.mutable_last_event();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -68,6 +69,8 @@ class LivePublisher final : public following::FollowingListener {
 
   // For unary responses: the lock as a frame (no sequence, publish time now).
   v1::TargetLock TargetLockFrame(const following::LockSnapshot& lock, v1::CoordinateFrame frame) const;
+  // Daemon.UpdateConfig: the gates TargetLock frames show from now on.
+  void SetLockGates(const v1::TargetLockConfig& lock);
 
   Topic<v1::Scan>& scans() { return scans_; }
   Topic<v1::LegClusterFrame>& clusters() { return clusters_; }
@@ -94,8 +97,9 @@ class LivePublisher final : public following::FollowingListener {
 
  private:
   const FrameTransform transform_;
-  const double bearing_rate_gate_radps_;
-  const double displacement_gate_m_;
+  // The lock's gates shown with each TargetLock (SetLockGates changes them).
+  std::atomic<double> bearing_rate_gate_radps_;
+  std::atomic<double> displacement_gate_m_;
   const Clock* clock_;
   Topic<v1::Scan> scans_;
   Topic<v1::LegClusterFrame> clusters_;

@@ -91,6 +91,8 @@ class DockerfileTest(unittest.TestCase):
         build, runtime = stages()
         self.assertIn(("ARG", "GIT_COMMIT=unknown"), build["body"])
         self.assertIn(("ARG", "GIT_COMMIT=unknown"), runtime["body"])
+        # The label reads the base's ARG, which a stage sees only when it declares it.
+        self.assertIn(("ARG", "DEBIAN_BASE"), runtime["body"])
         runs = " ".join(a for i, a in build["body"] if i == "RUN")
         self.assertIn("-DLEGD_GIT_COMMIT_OVERRIDE=${GIT_COMMIT}", runs)
         self.assertIn("LEGD_GIT_COMMIT_OVERRIDE", read("cmake/legd_version.cmake"))

@@ -115,6 +115,28 @@ tests:
           - labels: 'legd:mota:since_start{instance="10.0.0.1:9464",robot="robot1"}'
             value: 0.84
 
+  - interval: 5s
+    input_series:
+      # Nothing named legd is scraped.
+      - series: 'up{job="other",instance="x:1"}'
+        values: '1x30'
+    alert_rule_test:
+      - eval_time: 30s
+        alertname: LegdTargetsMissing
+        exp_alerts: []
+      - eval_time: 90s
+        alertname: LegdTargetsMissing
+        exp_alerts:
+          - exp_labels:
+              severity: critical
+              job: legd
+            exp_annotations:
+              summary: "Prometheus scrapes no legd"
+              description: "No up{job=\"legd\"} series for 1 minute: no legd pod exists or none is discovered."
+      - eval_time: 90s
+        alertname: LegdDown
+        exp_alerts: []
+
   - interval: 1s
     input_series:
       # 20 scans per second, every scan 0.2 s end to end: above the 50 ms period.

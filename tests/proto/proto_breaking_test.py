@@ -7,6 +7,7 @@ caught too.
 """
 
 import glob
+import hashlib
 import os
 import re
 import shutil
@@ -16,6 +17,11 @@ import unittest
 
 SOURCE = os.environ.get("LEGD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 BUF = os.path.join(SOURCE, "tests", "js", "node_modules", ".bin", "buf")
+# A released image never changes (a new release adds its own): the check
+# would otherwise follow the protos and guard nothing.
+RELEASED = {
+    "legd-0.1.0.binpb": "9ea4f3cef40313fdf65f16e1e6a108d685c62c1fb069ae0fba780119b579f9df",
+}
 
 
 def newest_release():
@@ -36,6 +42,14 @@ class ProtoBreakingTest(unittest.TestCase):
         self.assertTrue(os.access(BUF, os.X_OK), "buf is not installed: run scripts/install-deps")
         self.release = newest_release()
         self.assertIsNotNone(self.release, "no released API image in proto/released/")
+
+    def test_released_images_are_frozen(self):
+        images = sorted(os.path.basename(p) for p in glob.glob(os.path.join(SOURCE, "proto", "released", "*.binpb")))
+        self.assertEqual(images, sorted(RELEASED), "a released image added or removed: list it in RELEASED")
+        for name, digest in RELEASED.items():
+            with open(os.path.join(SOURCE, "proto", "released", name), "rb") as f:
+                self.assertEqual(hashlib.sha256(f.read()).hexdigest(), digest,
+                                 "%s changed: a released API image is never rewritten" % name)
 
     def test_the_api_keeps_every_released_field_and_name(self):
         r = breaking(os.path.join(SOURCE, "proto"), self.release)

@@ -343,6 +343,24 @@ INSTANTIATE_TEST_SUITE_P(
 // after a missing acknowledgement goes out later than the command was
 // decided): open while the data is fresh, shut from the timeout after the
 // last arrival and by an emergency stop.
+// Daemon.UpdateConfig reaches the running controller: the next scan's
+// setpoint keeps to the lower speed limit, and the lock stays.
+TEST_F(FreshnessTest, AnUpdatedSpeedLimitHoldsFromTheNextScan) {
+  Feed(40, clock_.Now(), 0.05);
+  ASSERT_GT(runner_->CommandNow().linear_mps, 0.15) << "the target is followed";
+  v1::DaemonConfig config;
+  MaterializeDefaults(&config);
+  config.mutable_following()->set_enabled_on_start(true);
+  config.mutable_following()->mutable_controller()->set_max_linear_mps(0.1);
+  runner_->UpdateConfig(config.following());
+  clock_.Advance(kPeriod);
+  Feed(5, clock_.Now(), 0.05);
+  const following::VelocitySetpoint slower = runner_->CommandNow();
+  EXPECT_LE(slower.linear_mps, 0.1 + 1e-9);
+  EXPECT_GT(slower.linear_mps, 0) << "still following, within the new limit";
+  EXPECT_EQ(runner_->Snapshot().lock.state, following::LockState::kLocked);
+}
+
 TEST_F(FreshnessTest, TheMotorsGateShutsWhenTheDataGoesStale) {
   runner_->Start();
   motors::MotorInterface::MotionGate gate;

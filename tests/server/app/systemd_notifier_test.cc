@@ -103,6 +103,17 @@ TEST(SystemdNotifierTest, TheWatchdogTimeoutComesFromTheEnvironmentForThisProces
   }
 }
 
+TEST(SystemdNotifierTest, ATimeoutTooShortForTheMotionLoopIsRefused) {
+  ScopedEnv pid("WATCHDOG_PID", nullptr);
+  ScopedEnv usec("WATCHDOG_USEC", "50000");  // WatchdogSec=50ms
+  auto n = SystemdNotifier::FromEnvironment();
+  ASSERT_FALSE(n.ok());
+  EXPECT_EQ(n.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(n.status().message().find("WATCHDOG_USEC=50000"), std::string::npos) << n.status();
+  ScopedEnv enough("WATCHDOG_USEC", "200000");
+  EXPECT_TRUE(SystemdNotifier::FromEnvironment().ok());
+}
+
 TEST(SystemdNotifierTest, ATimeoutSystemdWouldNeverSetIsRefusedNamingIt) {
   ScopedEnv pid("WATCHDOG_PID", nullptr);
   ScopedEnv usec("WATCHDOG_USEC", "two seconds");
