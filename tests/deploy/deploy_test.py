@@ -389,21 +389,23 @@ class ShippedConfigTest(unittest.TestCase):
             r = subprocess.run(["promtool", "check", "config", path], capture_output=True, text=True, timeout=60)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
 
-    @unittest.skipUnless(shutil.which("kubectl"), "kubectl (with its kustomize) is not installed")
     def test_kustomize_output_generates_the_secret_from_the_local_token_file(self):
+        # kustomize itself, pinned in tests/js (npm), as kubectl apply -k runs it.
+        kustomize = os.path.join(SOURCE, "tests", "js", "node_modules", ".bin", "kustomize")
+        self.assertTrue(os.access(kustomize, os.X_OK), "kustomize is not installed: run scripts/install-deps")
         with tempfile.TemporaryDirectory() as d:
             kdir = os.path.join(d, "kubernetes")
             shutil.copytree(os.path.join(SOURCE, "deploy", "kubernetes"), kdir,
                             ignore=shutil.ignore_patterns("token"))
             # Without the token file, nothing is built: no placeholder can
             # be deployed.
-            r = subprocess.run(["kubectl", "kustomize", kdir], capture_output=True, text=True, timeout=60)
+            r = subprocess.run([kustomize, "build", kdir], capture_output=True, text=True, timeout=60)
             self.assertNotEqual(r.returncode, 0, r.stdout)
             self.assertIn("token", r.stderr)
             token = "0123456789abcdef" * 4
             with open(os.path.join(kdir, "token"), "w") as f:
                 f.write(token + "\n")
-            r = subprocess.run(["kubectl", "kustomize", kdir], capture_output=True, text=True, timeout=60)
+            r = subprocess.run([kustomize, "build", kdir], capture_output=True, text=True, timeout=60)
             self.assertEqual(r.returncode, 0, r.stderr)
         out = {(doc["kind"], doc["metadata"]["name"]): doc for doc in yaml.safe_load_all(r.stdout) if doc}
         (secret_name,) = [name for kind, name in out if kind == "Secret"]
