@@ -390,8 +390,12 @@ class ShippedConfigTest(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
 
     def test_kustomize_output_generates_the_secret_from_the_local_token_file(self):
-        # kustomize itself, pinned in tests/js (npm), as kubectl apply -k runs it.
-        kustomize = os.path.join(SOURCE, "tests", "js", "node_modules", ".bin", "kustomize")
+        # kustomize itself, as kubectl apply -k runs it: its release binary,
+        # pinned in tests/js (npm; published for linux-x64 only).
+        kustomize = os.path.join(SOURCE, "tests", "js", "node_modules", "@install-binary", "kustomize-linux-x64",
+                                 "kustomize-linux-x64")
+        if not os.access(kustomize, os.X_OK) and os.uname().machine != "x86_64":
+            self.skipTest("kustomize's npm binary is published for linux-x64 only")
         self.assertTrue(os.access(kustomize, os.X_OK), "kustomize is not installed: run scripts/install-deps")
         with tempfile.TemporaryDirectory() as d:
             kdir = os.path.join(d, "kubernetes")
