@@ -19,8 +19,10 @@ set(LEGD_SANITIZE "" CACHE STRING "Comma-separated sanitizers for the whole buil
 if(LEGD_SANITIZE)
   # Everything, tests included, so a bug in any layer is caught; failures abort.
   # GCC 12 reports false maybe-uninitialized warnings in instrumented
-  # standard-library code; they would stop the -Werror build.
-  add_compile_options(-fsanitize=${LEGD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g
+  # standard-library code; they would stop the -Werror build. -g1 (line
+  # tables) is all a sanitizer report needs for file:line frames; full -g made
+  # the ASan tree 5.6 GB, and a CI machine ran out of disk linking it.
+  add_compile_options(-fsanitize=${LEGD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g1
     -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=${LEGD_SANITIZE})
 endif()

@@ -7,6 +7,7 @@ add_library(legd_client STATIC
   mount_check.cc
   result_json.cc
   status_text.cc
+  track_region.cc
 )
 target_include_directories(legd_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_client

@@ -27,6 +27,7 @@
 #include "client/mount_check.h"
 #include "client/result_json.h"
 #include "client/status_text.h"
+#include "client/track_region.h"
 #include "legd/version.h"
 
 ABSL_FLAG(std::string, address, "127.0.0.1:50051", "legd gRPC address host:port (default: $LEGD_ADDRESS if set)");
@@ -50,6 +51,8 @@ ABSL_FLAG(bool, confirmed_only, false, "tracks, watch tracks: only people in sta
 ABSL_FLAG(bool, dry_run, false, "config set: check the update and show the result; change nothing");
 ABSL_FLAG(double, radius_m, 0.5, "mount-check: how far from the expected place a cluster may be, metres");
 ABSL_FLAG(double, max_range_m, 0, "tracks, watch tracks: only people at most this far from the sensor, metres (0 = all)");
+ABSL_FLAG(std::string, region, "",
+          "tracks, watch tracks: only people inside XMIN,XMAX,YMIN,YMAX (metres in --frame); empty = everywhere");
 
 namespace {
 
@@ -67,8 +70,8 @@ constexpr char kUsage[] =
     "  status [--json]             versions, uptime, components, pipeline, streams, following\n"
     "  watch scans|clusters|tracks|target|setpoints [--json] [--count=N]\n"
     "        [--duration_seconds=S] [--max_rate_hz=R] [--frame=sensor|base|odom] [--legs_only]\n"
-    "        [--confirmed_only] [--max_range_m=R]\n"
-    "  tracks [--frame=F] [--confirmed_only] [--max_range_m=R]\n"
+    "        [--confirmed_only] [--max_range_m=R] [--region=XMIN,XMAX,YMIN,YMAX]\n"
+    "  tracks [--frame=F] [--confirmed_only] [--max_range_m=R] [--region=...]\n"
     "                              the people after the latest scan, once\n"
     "  target [--frame=F]          the target lock now, once\n"
     "  lock <track-id>|nearest     lock onto a tracked person\n"
@@ -217,13 +220,29 @@ std::optional<legd::v1::CoordinateFrame> FrameFlag() {
   return std::nullopt;
 }
 
+// The tracks filters of the flags into `r` (GetTracks or StreamTracks);
+// false after a usage error on --region.
+template <typename Request>
+bool SetTrackFilter(Request* r) {
+  r->set_confirmed_only(absl::GetFlag(FLAGS_confirmed_only));
+  r->set_max_range_m(absl::GetFlag(FLAGS_max_range_m));
+  const std::string region = absl::GetFlag(FLAGS_region);
+  if (region.empty()) return true;
+  auto parsed = legd::client::ParseTrackRegion(region);
+  if (!parsed.ok()) {
+    Usage(std::string(parsed.status().message()));
+    return false;
+  }
+  *r->mutable_region() = *parsed;
+  return true;
+}
+
 int Tracks(legd::client::LegdClient& client) {
   const auto frame = FrameFlag();
   if (!frame) return kExitUsage;
   legd::v1::GetTracksRequest r;
   r.set_frame(*frame);
-  r.set_confirmed_only(absl::GetFlag(FLAGS_confirmed_only));
-  r.set_max_range_m(absl::GetFlag(FLAGS_max_range_m));
+  if (!SetTrackFilter(&r)) return kExitUsage;
   auto tracks = client.GetTracks(r);
   if (!tracks.ok()) return Fail(tracks.status());
   std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::FrameJson(*tracks) : legd::client::FormatFrame(*tracks))
@@ -296,8 +315,7 @@ int Watch(legd::client::LegdClient& client, const std::string& what) {
     legd::v1::StreamTracksRequest r;
     r.set_max_rate_hz(rate);
     r.set_frame(frame);
-    r.set_confirmed_only(absl::GetFlag(FLAGS_confirmed_only));
-    r.set_max_range_m(absl::GetFlag(FLAGS_max_range_m));
+    if (!SetTrackFilter(&r)) return kExitUsage;
     s = client.WatchTracks(r, Printer<legd::v1::TrackFrame>(), duration);
   } else if (what == "target") {
     legd::v1::StreamTargetLockRequest r;

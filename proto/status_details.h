@@ -31,6 +31,7 @@ inline constexpr char kReasonNoPersonNearby[] = "NO_PERSON_NEARBY";   // LockTar
 inline constexpr char kReasonFeederBusy[] = "FEEDER_BUSY";            // PublishScans: another client feeds the source
 inline constexpr char kReasonNotIngestSource[] = "NOT_INGEST_SOURCE"; // PublishScans without --lidar=ingest://
 inline constexpr char kReasonTooManyStreams[] = "TOO_MANY_STREAMS";   // server.max_streams_per_connection reached
+inline constexpr char kReasonTooManyFilters[] = "TOO_MANY_FILTERS";   // StreamTracks: 64 distinct range/region filters in use
 inline constexpr char kReasonInvalidField[] = "INVALID_FIELD";        // with a BadRequest naming the field
 
 // `s` with an ErrorInfo of `reason` (replacing any earlier one). OK stays OK.

@@ -43,6 +43,8 @@ add_library(legd_rpc STATIC
   rpc/publish_scans_reactor.cc
   rpc/request_validation.cc
   rpc/stream_limiter.cc
+  rpc/track_filter.cc
+  rpc/track_filter_set.cc
 )
 target_link_libraries(legd_rpc
   PUBLIC legd_core legd_pipeline legd_following legd_source legd_status_details gRPC::grpc++

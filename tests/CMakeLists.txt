@@ -90,6 +90,8 @@ legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/live_publisher_test.cc
   server/rpc/request_validation_test.cc
   server/rpc/feed_lag_test.cc
+  server/rpc/track_filter_test.cc
+  server/rpc/track_filter_set_test.cc
   proto/status_details_test.cc
   LIBS legd_rpc legd_client)
 # The hub's fan-out without gRPC, so ThreadSanitizer can check it.
@@ -127,6 +129,7 @@ legd_test(client_test LABELS unit SOURCES
   client/mount_check_test.cc
   client/result_json_test.cc
   client/status_text_test.cc
+  client/track_region_test.cc
   LIBS legd_client)
 
 # Server reflection's protocol, generated for the test client only.

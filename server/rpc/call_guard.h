@@ -47,6 +47,7 @@ struct StreamChoice {
   absl::Status validation;  // the request's field checks
   int variant = 0;           // Topic variant
   double max_rate_hz = 0;
+  std::shared_ptr<const void> variant_hold = nullptr;  // keeps a leased variant for the stream's life
 };
 
 // A stream that takes only a rate.
@@ -95,7 +96,7 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* StartStream(const CallEnv& env,
   if (ticket == nullptr) {
     return new RefusedStream(env.limiter->TooManyStreams());
   }
-  return TopicWriter<Msg>::Start(topic, c.variant, c.max_rate_hz, std::move(ticket), env.clock);
+  return TopicWriter<Msg>::Start(topic, c.variant, c.max_rate_hz, std::move(ticket), env.clock, c.variant_hold);
 }
 
 }  // namespace legd::rpc

@@ -63,23 +63,18 @@ void BuildClusters(const std::vector<perception::LegCandidate>& clusters, const 
   }
 }
 
-// Which of the people a tracks frame holds.
-struct TrackFilter {
-  bool confirmed_only = false;
-  double max_range_m = 0;  // 0: any range
-};
-
 void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const TargetFrame& f, const TrackFilter& only,
                  v1::TrackFrame* m) {
   const Rigid2 vel_rot{0, 0, f.fixed_to_frame_yaw};
   for (const auto& person : people) {
     const bool occluded = person.state == tracking::PersonState::kOccluded;
     const double range = std::hypot(person.sensor_x, person.sensor_y);
-    if ((only.confirmed_only && occluded) || (only.max_range_m > 0 && range > only.max_range_m)) continue;
+    double x, y;
+    f.from_sensor.Apply(person.sensor_x, person.sensor_y, &x, &y);
+    if (!only.Keeps(occluded, range, x, y)) continue;
     auto* t = m->add_tracks();
     t->set_id(person.id);
-    double x, y, vx, vy;
-    f.from_sensor.Apply(person.sensor_x, person.sensor_y, &x, &y);
+    double vx, vy;
     vel_rot.Rotate(person.vx, person.vy, &vx, &vy);
     t->set_x_m(x);
     t->set_y_m(y);
@@ -93,10 +88,11 @@ void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const Targe
   }
 }
 
-// The frame StreamTracks and GetTracks send for `after` in `frame`.
-void BuildTrackFrame(const FrameTransform& transform, const PeopleAfterScan& after, v1::CoordinateFrame frame,
-                     const TrackFilter& only, v1::TrackFrame* m) {
-  const TargetFrame f = transform.For(frame, after.pose);
+// The frame StreamTracks and GetTracks send for `after`, filtered by `only`
+// in its frame.
+void BuildTrackFrame(const FrameTransform& transform, const PeopleAfterScan& after, const TrackFilter& only,
+                     v1::TrackFrame* m) {
+  const TargetFrame f = transform.For(only.frame, after.pose);
   SetHeader(after.acquisition_time, after.scan_sequence, f.frame_id, m);
   BuildTracks(after.people, f, only, m);
   m->set_sensor(after.sensor);
@@ -144,11 +140,21 @@ void LivePublisher::SetLockGates(const v1::TargetLockConfig& lock) {
   displacement_gate_m_.store(lock.displacement_gate_m());
 }
 
-int LivePublisher::TrackVariant(v1::CoordinateFrame frame, bool confirmed_only, double max_range_m) {
-  const int range_cm = std::isfinite(max_range_m) && max_range_m > 0
-                           ? std::max(1, static_cast<int>(std::lround(std::min(max_range_m, 1000.0) * 100)))
-                           : 0;
-  return FrameTransform::Index(frame) + (confirmed_only ? 3 : 0) + 6 * range_cm;
+int LivePublisher::TrackVariant(v1::CoordinateFrame frame, bool confirmed_only) {
+  return FrameTransform::Index(frame) + (confirmed_only ? 3 : 0);
+}
+
+absl::StatusOr<TrackFilterSet::Lease> LivePublisher::TrackLease(const TrackFilter& filter) {
+  if (!filter.by_place()) return TrackFilterSet::Lease{TrackVariant(filter.frame, filter.confirmed_only), nullptr};
+  return track_filters_.Acquire(filter);
+}
+
+std::optional<TrackFilter> LivePublisher::TrackFilterOf(int variant) const {
+  if (variant >= TrackFilterSet::kFirstVariant) return track_filters_.Find(variant);
+  TrackFilter f;
+  f.frame = FrameTransform::FromIndex(variant % 3);
+  f.confirmed_only = variant >= 3;
+  return f;
 }
 
 absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(const v1::GetTracksRequest& request) const {
@@ -161,7 +167,7 @@ absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(const v1::GetTracksReq
   // would call it unreachable).
   if (!latest) return absl::FailedPreconditionError("no scan has been processed yet");
   v1::TrackFrame m;
-  BuildTrackFrame(transform_, *latest, request.frame(), {request.confirmed_only(), request.max_range_m()}, &m);
+  BuildTrackFrame(transform_, *latest, TrackFilter::Of(request), &m);
   *m.mutable_publish_time() = ToProto(clock_->Now());
   return m;
 }
@@ -200,9 +206,8 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
   PeopleAfterScan after{out.people, pose, scan.acquisition_time, scan_sequence, sensor};
   tracks_.Publish(
       [&](int variant, v1::TrackFrame* m) {
-        const double max_range_m = (variant / 6) / 100.0;
-        BuildTrackFrame(transform_, after, FrameTransform::FromIndex(variant % 3),
-                        {/*confirmed_only=*/(variant / 3) % 2 == 1, max_range_m}, m);
+        // None: the variant's last stream ended meanwhile, and nobody reads it.
+        if (const std::optional<TrackFilter> only = TrackFilterOf(variant)) BuildTrackFrame(transform_, after, *only, m);
       },
       start);
   {

@@ -19,6 +19,8 @@
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/held_frame_flusher.h"
 #include "server/rpc/topic.h"
+#include "server/rpc/track_filter.h"
+#include "server/rpc/track_filter_set.h"
 
 namespace legd::rpc {
 
@@ -85,10 +87,16 @@ class LivePublisher final : public following::FollowingListener {
 
   // Variants of the clusters topic: frame index + 3 * legs_only.
   static int ClusterVariant(v1::CoordinateFrame frame, bool legs_only);
-  // Variants of the tracks topic: frame index + 3 * confirmed_only + 6 *
-  // the range filter in centimetres (0 = none; a frame is built only for
-  // the variants that have subscribers). `max_range_m` in [0, 1000].
-  static int TrackVariant(v1::CoordinateFrame frame, bool confirmed_only, double max_range_m = 0);
+  // Variants of the tracks topic without a filter by place: frame index + 3
+  // * confirmed_only (a frame is built only for the variants that have
+  // subscribers).
+  static int TrackVariant(v1::CoordinateFrame frame, bool confirmed_only);
+  // The variant of any tracks filter, held by the lease: TrackVariant, or
+  // one of the numbered filters by place (RESOURCE_EXHAUSTED when
+  // TrackFilterSet::kDefaultCapacity are in use).
+  absl::StatusOr<TrackFilterSet::Lease> TrackLease(const TrackFilter& filter);
+  // Distinct filters by place streams hold now.
+  size_t track_filters_in_use() const { return track_filters_.size(); }
 
   // For Perception.GetTracks: the people after the latest scan as a frame
   // (no sequence, publish time now), filtered as asked; FAILED_PRECONDITION
@@ -96,6 +104,9 @@ class LivePublisher final : public following::FollowingListener {
   absl::StatusOr<v1::TrackFrame> TracksFrame(const v1::GetTracksRequest& request) const;
 
  private:
+  // The filter a tracks variant stands for; none for a freed one.
+  std::optional<TrackFilter> TrackFilterOf(int variant) const;
+
   const FrameTransform transform_;
   // The lock's gates shown with each TargetLock (SetLockGates changes them).
   std::atomic<double> bearing_rate_gate_radps_;
@@ -106,6 +117,7 @@ class LivePublisher final : public following::FollowingListener {
   Topic<v1::TrackFrame> tracks_;
   Topic<v1::TargetLock> target_lock_;
   Topic<v1::VelocitySetpoint> setpoints_;
+  TrackFilterSet track_filters_;
   metrics::Histogram* publish_latency_;
   metrics::Histogram* end_to_end_latency_;
   // The latest scan's people, for GetTracks (a few dozen values a scan).

@@ -24,9 +24,19 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamTracks(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
   return StartStream<v1::StreamTracksRequest>(
       env_, context, request, &hub_->tracks(),
-      [](const v1::StreamTracksRequest& r) {
-        StreamChoice c = FramedChoice(r, LivePublisher::TrackVariant(r.frame(), r.confirmed_only(), r.max_range_m()));
-        if (c.validation.ok()) c.validation = CheckTrackRange(r.max_range_m());
+      [this](const v1::StreamTracksRequest& r) {
+        StreamChoice c = FramedChoice(r, 0);
+        if (c.validation.ok()) {
+          c.validation = CheckTrackFilter(r.max_range_m(), r.has_region() ? &r.region() : nullptr);
+        }
+        if (!c.validation.ok()) return c;
+        absl::StatusOr<TrackFilterSet::Lease> lease = hub_->TrackLease(TrackFilter::Of(r));
+        if (!lease.ok()) {
+          c.validation = lease.status();
+          return c;
+        }
+        c.variant = lease->variant;
+        c.variant_hold = std::move(lease->hold);
         return c;
       });
 }

@@ -74,17 +74,36 @@ absl::Status CheckStartRecording(const v1::StartRecordingRequest& request) {
   return absl::OkStatus();
 }
 
-absl::Status CheckTrackRange(double max_range_m) {
+absl::Status CheckTrackFilter(double max_range_m, const v1::TrackRegion* region) {
   if (!(max_range_m >= 0 && max_range_m <= kMaxTrackRangeM)) {
     return FieldError("max_range_m",
                       absl::StrCat("max_range_m must be in [0, ", kMaxTrackRangeM, "], got ", max_range_m));
   }
-  return absl::OkStatus();
+  if (region == nullptr) return absl::OkStatus();
+  const auto bound = [](absl::string_view name, double v) {
+    if (v >= -kMaxTrackRangeM && v <= kMaxTrackRangeM) return absl::OkStatus();
+    return FieldError(absl::StrCat("region.", name),
+                      absl::StrCat("region.", name, " must be in [-", kMaxTrackRangeM, ", ", kMaxTrackRangeM,
+                                   "], got ", v));
+  };
+  const auto ordered = [](absl::string_view axis, double lo, double hi) {
+    if (lo < hi) return absl::OkStatus();
+    return FieldError(absl::StrCat("region.", axis, "_max_m"),
+                      absl::StrCat("region.", axis, "_min_m (", lo, ") must be below region.", axis, "_max_m (",
+                                   hi, ")"));
+  };
+  absl::Status s = bound("x_min_m", region->x_min_m());
+  if (s.ok()) s = bound("x_max_m", region->x_max_m());
+  if (s.ok()) s = bound("y_min_m", region->y_min_m());
+  if (s.ok()) s = bound("y_max_m", region->y_max_m());
+  if (s.ok()) s = ordered("x", region->x_min_m(), region->x_max_m());
+  if (s.ok()) s = ordered("y", region->y_min_m(), region->y_max_m());
+  return s;
 }
 
 absl::Status CheckGetTracks(const v1::GetTracksRequest& request) {
   if (absl::Status s = CheckFrame(request.frame()); !s.ok()) return s;
-  return CheckTrackRange(request.max_range_m());
+  return CheckTrackFilter(request.max_range_m(), request.has_region() ? &request.region() : nullptr);
 }
 
 std::string LogSafeReason(const std::string& text) {

@@ -34,11 +34,13 @@ absl::Status CheckModelPath(const std::string& path);
 // StartRecordingRequest.path: as a model path, absolute and ending in .mcap.
 absl::Status CheckStartRecording(const v1::StartRecordingRequest& request);
 
-// frame a CoordinateFrame, max_range_m in [0, kMaxTrackRangeM].
+// frame a CoordinateFrame, then CheckTrackFilter.
 inline constexpr double kMaxTrackRangeM = 1000;
 absl::Status CheckGetTracks(const v1::GetTracksRequest& request);
-// A tracks range filter (GetTracks, StreamTracks): [0, kMaxTrackRangeM].
-absl::Status CheckTrackRange(double max_range_m);
+// A tracks filter (GetTracks, StreamTracks): max_range_m in [0,
+// kMaxTrackRangeM]; `region` (null: unset) with each bound finite within
+// +-kMaxTrackRangeM and each minimum below its maximum.
+absl::Status CheckTrackFilter(double max_range_m, const v1::TrackRegion* region);
 
 // A client's free text fit for one log line: at most kMaxReasonBytes,
 // control characters replaced (no forged log lines).

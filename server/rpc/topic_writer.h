@@ -40,11 +40,15 @@ class TopicWriter final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
  public:
   // Subscribes a new writer and returns the reactor for the handler. If the
   // topic is closed the stream finishes with UNAVAILABLE at once.
+  // `variant_hold` keeps a leased variant (TrackFilterSet) until the writer
+  // is gone.
   static grpc::ServerWriteReactor<grpc::ByteBuffer>* Start(Topic<Msg>* topic, int variant, double max_rate_hz,
                                               std::unique_ptr<StreamLimiter::Ticket> ticket,
-                                              const Clock* clock) {
+                                              const Clock* clock,
+                                              std::shared_ptr<const void> variant_hold = nullptr) {
     std::shared_ptr<TopicWriter> w(
         new TopicWriter(topic, variant, max_rate_hz, std::move(ticket), clock));
+    w->variant_hold_ = std::move(variant_hold);
     w->self_ = w;
     if (absl::Status s = topic->Subscribe(w); !s.ok()) {
       w->FinishOrDefer(ToGrpcStatus(absl::UnavailableError(s.message())));
@@ -175,6 +179,7 @@ class TopicWriter final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   std::unique_ptr<StreamLimiter::Ticket> ticket_;
   const Clock* clock_;
   std::shared_ptr<TopicWriter> self_;
+  std::shared_ptr<const void> variant_hold_;
 
   legd::Mutex mu_;
   std::shared_ptr<const TopicFrame<Msg>> current_ ABSL_GUARDED_BY(mu_);  // being written

@@ -268,6 +268,13 @@ TEST_F(RpcIntegrationTest, LegctlDrivesEveryCommandWithScriptFriendlyExitCodes) 
   EXPECT_EQ(target.exit_code, 0) << target.err;
   EXPECT_THAT(target.out, HasSubstr("UNLOCKED"));
   EXPECT_EQ(legctl({"tracks", "--max_range_m=-2"}).exit_code, 1);
+  const auto in_front = legctl({"--json", "tracks", "--frame=base", "--region=0,30,-15,15"});
+  EXPECT_EQ(in_front.exit_code, 0) << in_front.err;
+  EXPECT_THAT(in_front.out, HasSubstr("\"frame_id\":\"base_link\""));
+  EXPECT_EQ(legctl({"tracks", "--region=0,3"}).exit_code, 2) << "not four numbers: a usage error";
+  const auto empty_box = legctl({"--json", "tracks", "--region=3,0,-1,1"});
+  EXPECT_EQ(empty_box.exit_code, 1) << "the daemon refuses an empty box";
+  EXPECT_THAT(empty_box.out, HasSubstr("region.x_max_m"));
   EXPECT_EQ(legctl({"model", "swap"}).exit_code, 2);
   EXPECT_EQ(legctl({"model", "reload", dir_ + "/none.legmodel"}).exit_code, 1);
   const auto st = legctl({"status"});

@@ -373,6 +373,75 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleWithinItsRange) {
   EXPECT_EQ(FieldViolationsOf(s)[0].first, "max_range_m");
 }
 
+v1::TrackRegion Box(double x_min, double x_max, double y_min, double y_max) {
+  v1::TrackRegion r;
+  r.set_x_min_m(x_min);
+  r.set_x_max_m(x_max);
+  r.set_y_min_m(y_min);
+  r.set_y_max_m(y_max);
+  return r;
+}
+
+// StreamTracks' region filter: a box of the request's frame; each distinct
+// box holds a numbered variant while a stream asks for it.
+TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleInsideItsRegion) {
+  client::LegdClient c(server_->listen_address(), absl::Seconds(5));
+  std::atomic<int> around_tracks{0};
+  std::atomic<int> elsewhere_frames{0};
+  std::atomic<int> elsewhere_tracks{0};
+  std::thread a([&] {
+    v1::StreamTracksRequest r;
+    r.set_frame(v1::FRAME_BASE);
+    *r.mutable_region() = Box(1.5, 2.5, 0.5, 1.5);  // around the person at (2, 1)
+    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) {
+      around_tracks += f.tracks_size();
+      return around_tracks.load() == 0;
+    }, absl::Seconds(10));
+  });
+  std::thread b([&] {
+    v1::StreamTracksRequest r;
+    r.set_frame(v1::FRAME_BASE);
+    *r.mutable_region() = Box(-1, 1.9, -1, 1.9);  // the person is 10 cm outside
+    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) {
+      elsewhere_tracks += f.tracks_size();
+      return ++elsewhere_frames < 3;
+    }, absl::Seconds(10));
+  });
+  AwaitSubscribers(2, hub_->tracks());
+  EXPECT_EQ(hub_->track_filters_in_use(), 2u);
+  for (int i = 1; i <= 40 && (elsewhere_frames.load() < 3 || around_tracks.load() == 0); ++i) {
+    PublishScan(i);
+    absl::SleepFor(absl::Milliseconds(20));
+  }
+  a.join();
+  b.join();
+  EXPECT_GT(around_tracks.load(), 0) << "a person inside the region was not sent";
+  EXPECT_GE(elsewhere_frames.load(), 3);
+  EXPECT_EQ(elsewhere_tracks.load(), 0) << "a person outside the region was sent";
+  // The streams are over: their variants are free again.
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  while (hub_->track_filters_in_use() > 0 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  EXPECT_EQ(hub_->track_filters_in_use(), 0u);
+
+  v1::GetTracksRequest g;
+  g.set_frame(v1::FRAME_BASE);
+  *g.mutable_region() = Box(1.5, 2.5, 0.5, 1.5);
+  auto inside = c.GetTracks(g);
+  ASSERT_TRUE(inside.ok()) << inside.status();
+  EXPECT_EQ(inside->tracks_size(), 1);
+  *g.mutable_region() = Box(-1, 1.9, -1, 1.9);
+  auto outside = c.GetTracks(g);
+  ASSERT_TRUE(outside.ok()) << outside.status();
+  EXPECT_EQ(outside->tracks_size(), 0);
+
+  v1::StreamTracksRequest bad;
+  *bad.mutable_region() = Box(1, 1, 0, 1);
+  const absl::Status s = c.WatchTracks(bad, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  ASSERT_EQ(FieldViolationsOf(s).size(), 1u);
+  EXPECT_EQ(FieldViolationsOf(s)[0].first, "region.x_max_m");
+}
+
 TEST_F(PublishHubTest, BadRequestsAreRefusedNamingTheField) {
   client::LegdClient c(server_->listen_address(), absl::Seconds(5));
   v1::StreamScansRequest r;

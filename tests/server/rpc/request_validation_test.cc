@@ -76,6 +76,38 @@ TEST(RequestValidationTest, GetTracksRangeIsAFiniteBoundedNumber) {
   EXPECT_FALSE(CheckGetTracks(r).ok());
 }
 
+TEST(RequestValidationTest, ATracksRegionIsAnOrderedBoundedBox) {
+  v1::GetTracksRequest r;
+  auto* box = r.mutable_region();
+  box->set_x_min_m(0);
+  box->set_x_max_m(3);
+  box->set_y_min_m(-1);
+  box->set_y_max_m(1);
+  EXPECT_TRUE(CheckGetTracks(r).ok());
+  const auto violation = [&] {
+    const auto v = FieldViolationsOf(CheckGetTracks(r));
+    return v.size() == 1 ? v[0].first : std::string("(none)");
+  };
+  box->set_x_max_m(0);
+  EXPECT_EQ(violation(), "region.x_max_m") << "an empty box asks for nobody";
+  box->set_x_max_m(3);
+  box->set_y_min_m(2);
+  EXPECT_EQ(violation(), "region.y_max_m");
+  box->set_y_min_m(-1);
+  box->set_x_min_m(std::nan(""));
+  EXPECT_EQ(violation(), "region.x_min_m");
+  box->set_x_min_m(0);
+  box->set_y_max_m(kMaxTrackRangeM + 1);
+  EXPECT_EQ(violation(), "region.y_max_m");
+  box->set_y_max_m(-std::numeric_limits<double>::infinity());
+  EXPECT_EQ(violation(), "region.y_max_m");
+  // Present but left at zero is an empty box, not "everywhere".
+  r.mutable_region()->Clear();
+  EXPECT_EQ(CheckGetTracks(r).code(), absl::StatusCode::kInvalidArgument);
+  r.clear_region();
+  EXPECT_TRUE(CheckGetTracks(r).ok());
+}
+
 TEST(RequestValidationTest, EmergencyStopReasonIsBounded) {
   v1::EmergencyStopRequest r;
   EXPECT_TRUE(CheckEmergencyStop(r).ok());

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "base/mutex.h"
+#include "server/rpc/track_filter.h"
+
+namespace legd::rpc {
+
+// The tracks topic's variants for filters by place (a range or a region):
+// unlike a frame or confirmed_only, these take any of millions of values,
+// so they cannot be numbered in advance. Each distinct filter in use holds
+// one numbered slot, starting at kFirstVariant; the slot is shared by all
+// streams that asked for the same filter and freed when the last lease on
+// it is dropped. At most `capacity` filters are served at once, so a client
+// cannot make the scan thread build unboundedly many frames. Thread-safe;
+// a lease may outlive the set.
+class TrackFilterSet {
+ public:
+  // Variants below are a frame and confirmed_only alone
+  // (LivePublisher::TrackVariant).
+  static constexpr int kFirstVariant = 6;
+  static constexpr size_t kDefaultCapacity = 64;
+
+  explicit TrackFilterSet(size_t capacity = kDefaultCapacity);
+
+  // A topic variant for the filter, held while `hold` lives.
+  struct Lease {
+    int variant = 0;
+    std::shared_ptr<const void> hold;
+  };
+  // RESOURCE_EXHAUSTED, reason TOO_MANY_FILTERS, when `capacity` other
+  // filters are in use.
+  absl::StatusOr<Lease> Acquire(const TrackFilter& filter);
+
+  // The filter of a leased variant; none when it is free (its last stream
+  // ended while a frame was being built).
+  std::optional<TrackFilter> Find(int variant) const;
+
+  // Filters in use.
+  size_t size() const;
+
+ private:
+  struct Slot {
+    TrackFilter filter;
+    size_t holders = 0;  // 0: free
+  };
+  struct State {
+    mutable legd::Mutex mu;
+    std::vector<Slot> slots ABSL_GUARDED_BY(mu);
+  };
+  static void Release(State* state, size_t slot);
+
+  const size_t capacity_;
+  const std::shared_ptr<State> state_;
+};
+
+}  // namespace legd::rpc
