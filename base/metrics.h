@@ -67,19 +67,6 @@ class Registry {
                                                 const std::vector<double>& bucket_bounds) = 0;
 };
 
-// A state exported one series per state (OpenMetrics' StateSet): the
-// series with `state` = `current` is 1, the others 0, so PromQL picks a
-// state by its name (`{state="failed"} == 1`) and needs no table of
-// numbers. `labels` are the other labels of this set's series. Callers that
-// set one set from several threads serialise their calls.
-inline void SetStateSet(Family<Gauge>* family, Labels labels, const std::vector<std::string>& states,
-                        const std::string& current) {
-  for (const std::string& state : states) {
-    labels["state"] = state;
-    family->Add(labels)->Set(state == current ? 1.0 : 0.0);
-  }
-}
-
 // A registry whose metrics record nothing.
 std::unique_ptr<Registry> CreateNullRegistry();
 

@@ -71,6 +71,7 @@ legd_test(daemon_parts_test LABELS unit SOURCES
   base/mutex_test.cc
   base/hand_off_thread_test.cc
   base/rigid2_test.cc
+  base/state_set_test.cc
   server/common/secure_random_test.cc
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc

@@ -14,6 +14,16 @@
 namespace legd {
 namespace {
 
+// legd_lock_state's `state` values: the LockState names in lower case.
+std::vector<std::string> LockStateLabels() {
+  std::vector<std::string> names;
+  for (auto st : {following::LockState::kUnlocked, following::LockState::kLocked, following::LockState::kOccluded,
+                  following::LockState::kLost, following::LockState::kSearching}) {
+    names.push_back(absl::AsciiStrToLower(following::LockStateName(st)));
+  }
+  return names;
+}
+
 std::vector<bool> WatchesStopZone(const std::vector<FollowingRunner::Lidar>& lidars) {
   std::vector<bool> w;
   for (const auto& l : lidars) w.push_back(l.watches_stop_zone);
@@ -70,7 +80,8 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
       odometry_(config.controller().track_width_m()),
       lock_state_(m->NewGaugeFamily("legd_lock_state",
                                     "1 for the target lock's current state (unlocked, locked, occluded, lost, "
-                                    "searching), 0 for the others")),
+                                    "searching), 0 for the others"),
+                  {}, LockStateLabels()),
       emergency_stop_(m->NewGaugeFamily("legd_emergency_stop", "1 while an emergency stop is latched, else 0")->Add({})),
       following_enabled_(m->NewGaugeFamily("legd_following_enabled",
                                            "1 while following may drive the wheels (Following.SetFollowing), else 0")
@@ -477,15 +488,7 @@ void FollowingRunner::Release() {
 }
 
 void FollowingRunner::SetLockStateLocked(following::LockState state) {
-  static const std::vector<std::string> kStates = [] {
-    std::vector<std::string> names;
-    for (auto st : {following::LockState::kUnlocked, following::LockState::kLocked, following::LockState::kOccluded,
-                    following::LockState::kLost, following::LockState::kSearching}) {
-      names.push_back(absl::AsciiStrToLower(following::LockStateName(st)));
-    }
-    return names;
-  }();
-  metrics::SetStateSet(lock_state_, {}, kStates, absl::AsciiStrToLower(following::LockStateName(state)));
+  lock_state_.Set(absl::AsciiStrToLower(following::LockStateName(state)));
 }
 
 void FollowingRunner::SetEnabled(bool on) {

@@ -18,6 +18,7 @@
 #include "server/following/following_listener.h"
 #include "server/following/setpoint_guard.h"
 #include "base/metrics.h"
+#include "base/state_set.h"
 #include "server/pipeline/perception_pipeline.h"
 #include "server/rpc/following_control_interface.h"
 
@@ -199,7 +200,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
 
   // legd_lock_state, one series per state; set under follow_mu_.
   void SetLockStateLocked(following::LockState state) ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
-  metrics::Family<metrics::Gauge>* lock_state_;
+  metrics::StateSet lock_state_;
   metrics::Gauge* emergency_stop_;
   metrics::Gauge* following_enabled_;
   metrics::Gauge* linear_;

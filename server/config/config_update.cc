@@ -124,15 +124,14 @@ std::string ValueText(const v1::DaemonConfig& config, const std::string& path) {
     }
     m = &m->GetReflection()->GetMessage(*m, fields[i]);
   }
-  std::string text;
   google::protobuf::TextFormat::Printer printer;
   printer.SetSingleLineMode(true);
-  printer.PrintFieldValueToString(*m, fields.back(), -1, &text);
+  std::string text;
   if (fields.back()->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE && !fields.back()->is_repeated()) {
-    std::string inner;
-    printer.PrintToString(m->GetReflection()->GetMessage(*m, fields.back()), &inner);
-    return absl::StrCat("{ ", inner, "}");
+    printer.PrintToString(m->GetReflection()->GetMessage(*m, fields.back()), &text);
+    return absl::StrCat("{ ", text, "}");
   }
+  printer.PrintFieldValueToString(*m, fields.back(), -1, &text);
   return text;
 }
 

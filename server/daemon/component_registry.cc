@@ -61,7 +61,13 @@ void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
     e.detail = detail;
     if (changed) e.since = clock_->Now();
     // Under the lock: two threads setting one component leave one state at 1.
-    if (changed) metrics::SetStateSet(state_gauge_, {{"component", name}}, state_labels_, StateLabel(state));
+    if (changed) {
+      auto set = state_sets_.find(name);
+      if (set == state_sets_.end()) {
+        set = state_sets_.try_emplace(name, state_gauge_, metrics::Labels{{"component", name}}, state_labels_).first;
+      }
+      set->second.Set(StateLabel(state));
+    }
     // A running part refreshes its detail (rates, counts) often; only a
     // change of state, or news while not running, is worth a log line.
     if (!changed && state == v1::COMPONENT_STATE_RUNNING) return;

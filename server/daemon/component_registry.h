@@ -11,6 +11,7 @@
 #include "legd/v1/daemon.pb.h"
 #include "base/clock.h"
 #include "base/metrics.h"
+#include "base/state_set.h"
 
 namespace legd {
 
@@ -52,6 +53,7 @@ class ComponentRegistry {
   const std::vector<std::string> state_labels_;  // legd_component_state's `state` values
   mutable legd::Mutex mu_;
   std::map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
+  std::map<std::string, metrics::StateSet> state_sets_ ABSL_GUARDED_BY(mu_);  // by component
   legd::Mutex listener_mu_;
   std::map<int, ChangeListener> listeners_ ABSL_GUARDED_BY(listener_mu_);
   int next_listener_ ABSL_GUARDED_BY(listener_mu_) = 1;
