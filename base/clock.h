@@ -103,7 +103,8 @@ class RealClock final : public Clock {
     return mono - age;
   }
   static MonoTime SteadyNow() {
-    return MonoTime::FromEpoch(absl::FromChrono(std::chrono::steady_clock::now().time_since_epoch()));
+    return MonoTime::FromEpoch(
+        absl::FromChrono(std::chrono::steady_clock::now().time_since_epoch()));
   }
 };
 

@@ -22,7 +22,9 @@ template <typename T>
 class HandOffThread {
  public:
   explicit HandOffThread(std::function<void(T&)> consume, size_t capacity = 64)
-      : consume_(std::move(consume)), capacity_(capacity < 1 ? 1 : capacity), thread_([this] { Run(); }) {}
+      : consume_(std::move(consume)),
+        capacity_(capacity < 1 ? 1 : capacity),
+        thread_([this] { Run(); }) {}
   ~HandOffThread() { Stop(); }
   HandOffThread(const HandOffThread&) = delete;
   HandOffThread& operator=(const HandOffThread&) = delete;

@@ -11,8 +11,7 @@ namespace legd {
 
 absl::StatusOr<HostPort> ParseHostPort(absl::string_view text) {
   const auto bad = [&](absl::string_view why) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("'", text, "' is not host:port (", why, ")"));
+    return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not host:port (", why, ")"));
   };
   const size_t colon = text.rfind(':');
   if (colon == absl::string_view::npos) return bad("no ':port'");
@@ -49,7 +48,8 @@ absl::StatusOr<HostMaybePort> ParseHostMaybePort(absl::string_view text) {
                      : absl::ascii_isalnum(c) || c == '-' || c == '.' || c == '_';
   };
   if (out.host.empty() || !std::all_of(out.host.begin(), out.host.end(), valid)) {
-    return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a host name or address with an optional :port"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("'", text, "' is not a host name or address with an optional :port"));
   }
   return out;
 }

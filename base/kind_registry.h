@@ -19,9 +19,11 @@ class KindRegistry {
  public:
   // ALREADY_EXISTS for a name or case registered twice, or the oneof's
   // "not set" case `unset` (a programming error); nothing is kept then.
-  absl::Status Register(const std::string& name, Case config_case, Case unset, std::string form, Kind kind) {
+  absl::Status Register(const std::string& name, Case config_case, Case unset, std::string form,
+                        Kind kind) {
     if (config_case == unset || by_case_.count(config_case) > 0 || kinds_.count(name) > 0) {
-      return absl::AlreadyExistsError(absl::StrCat("kind '", name, "' or its config case is registered already"));
+      return absl::AlreadyExistsError(
+          absl::StrCat("kind '", name, "' or its config case is registered already"));
     }
     by_case_.emplace(config_case, name);
     kinds_.emplace(name, Entry{std::move(form), std::move(kind)});

@@ -26,7 +26,7 @@ struct LaserScan {
   double range_min_m = 0;
   double range_max_m = 0;
   std::vector<float> ranges_m;
-  std::vector<float> intensities;        // empty or one per beam
+  std::vector<float> intensities;         // empty or one per beam
   std::vector<float> beam_time_offset_s;  // empty or one per beam, from acquisition_time
 
   double BeamAngle(size_t i) const {

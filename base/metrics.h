@@ -19,17 +19,18 @@ using Labels = std::map<std::string, std::string>;
 // fast stage on a small scan and a scan period, finest where the stages of a
 // 3 600-beam scan lie (tens to hundreds of microseconds), with a bound at
 // the periods of 40, 20 and 10 Hz scans.
-inline const std::vector<double> kStageLatencyBuckets = {1e-5, 2.5e-5, 5e-5, 7.5e-5, 1e-4, 1.5e-4, 2e-4,
-                                                         3e-4, 5e-4, 7.5e-4, 1e-3, 2.5e-3, 5e-3, 1e-2,
-                                                         2.5e-2, 5e-2, 1e-1};
+inline const std::vector<double> kStageLatencyBuckets = {1e-5, 2.5e-5, 5e-5,   7.5e-5, 1e-4, 1.5e-4,
+                                                         2e-4, 3e-4,   5e-4,   7.5e-4, 1e-3, 2.5e-3,
+                                                         5e-3, 1e-2,   2.5e-2, 5e-2,   1e-1};
 // Buckets of end-to-end latencies (scan to subscribers): 100 us to 1 s,
 // finest below 5 ms, where a daemon keeping up with its LiDAR is, and with
 // a bound at one and one and a half scan periods of the usual rates (50,
 // 40, 25, 20, 10 Hz: 20, 25, 40, 50, 100 ms; 30, 75, 150 ms), so that
 // "p99 above a scan period" is read off a bucket, not interpolated.
 inline const std::vector<double> kEndToEndLatencyBuckets = {
-    1e-4, 2e-4, 3e-4, 5e-4, 7.5e-4, 1e-3, 1.25e-3, 1.5e-3, 2e-3, 2.5e-3, 3e-3, 4e-3, 5e-3, 7.5e-3,
-    1e-2, 1.5e-2, 2e-2, 2.5e-2, 3e-2, 4e-2, 5e-2, 7.5e-2, 0.1, 0.15, 0.2, 0.25, 0.5, 1};
+    1e-4, 2e-4,   3e-4, 5e-4,   7.5e-4, 1e-3,   1.25e-3, 1.5e-3, 2e-3, 2.5e-3,
+    3e-3, 4e-3,   5e-3, 7.5e-3, 1e-2,   1.5e-2, 2e-2,    2.5e-2, 3e-2, 4e-2,
+    5e-2, 7.5e-2, 0.1,  0.15,   0.2,    0.25,   0.5,     1};
 
 class Counter {
  public:

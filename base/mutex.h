@@ -41,15 +41,17 @@ class ABSL_LOCKABLE Mutex {
   // again. Returns whether `cond` holds. There is no wall-clock deadline:
   // one computed before a step of the wall clock (NTP, `date -s`) would
   // stretch or cut the wait by the step.
-  bool AwaitUntil(const absl::Condition& cond, MonoTime deadline) ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
+  bool AwaitUntil(const absl::Condition& cond, MonoTime deadline)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
     return AwaitSteady(cond, Steady(deadline.since_epoch()));
   }
   bool AwaitWithTimeout(const absl::Condition& cond, absl::Duration timeout)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
-    return AwaitSteady(cond, timeout >= absl::Hours(24 * 365)
-                                 ? std::chrono::steady_clock::time_point::max()
-                                 : std::chrono::steady_clock::now() +
-                                       absl::ToChronoNanoseconds(std::max(timeout, absl::ZeroDuration())));
+    return AwaitSteady(
+        cond, timeout >= absl::Hours(24 * 365)
+                  ? std::chrono::steady_clock::time_point::max()
+                  : std::chrono::steady_clock::now() +
+                        absl::ToChronoNanoseconds(std::max(timeout, absl::ZeroDuration())));
   }
   void Await(const absl::Condition& cond) ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
     AwaitSteady(cond, std::chrono::steady_clock::time_point::max());
@@ -60,11 +62,14 @@ class ABSL_LOCKABLE Mutex {
   // Beyond a year from now is "forever" (and would overflow the chrono
   // arithmetic).
   static SteadyPoint Steady(absl::Duration since_epoch) {
-    const absl::Duration now = absl::FromChrono(std::chrono::steady_clock::now().time_since_epoch());
+    const absl::Duration now =
+        absl::FromChrono(std::chrono::steady_clock::now().time_since_epoch());
     if (since_epoch - now > absl::Hours(24 * 365)) return SteadyPoint::max();
-    return SteadyPoint(std::chrono::duration_cast<SteadyPoint::duration>(absl::ToChronoNanoseconds(since_epoch)));
+    return SteadyPoint(
+        std::chrono::duration_cast<SteadyPoint::duration>(absl::ToChronoNanoseconds(since_epoch)));
   }
-  bool AwaitSteady(const absl::Condition& cond, SteadyPoint until) ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
+  bool AwaitSteady(const absl::Condition& cond, SteadyPoint until)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
     std::unique_lock<std::mutex> lock(mu_, std::adopt_lock);
     // Releasing the lock to wait is a release like Unlock: whatever this
     // thread changed while holding it may satisfy another waiter.

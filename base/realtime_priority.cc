@@ -12,7 +12,8 @@ namespace legd {
 
 absl::Status RaiseThreadToRealtime(int priority) {
   if (!(priority >= 1 && priority <= 99)) {
-    return absl::InvalidArgumentError(absl::StrCat("real-time priority ", priority, " is outside 1..99"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("real-time priority ", priority, " is outside 1..99"));
   }
   sched_param p{};
   p.sched_priority = priority;

@@ -10,7 +10,8 @@
 
 namespace legd {
 
-absl::StatusOr<SourceUri> ParseSourceUri(const std::string& uri, const std::string& default_scheme) {
+absl::StatusOr<SourceUri> ParseSourceUri(const std::string& uri,
+                                         const std::string& default_scheme) {
   SourceUri out;
   absl::string_view rest = uri;
   const size_t sep = rest.find("://");
@@ -44,41 +45,45 @@ absl::Status CheckUriKeys(const SourceUri& uri, std::initializer_list<const char
     for (const char* a : allowed) ok = ok || k == a;
     if (!ok) {
       return absl::InvalidArgumentError(absl::StrCat(uri.scheme, "://: unknown parameter '", k,
-                                                     "' (want ", absl::StrJoin(allowed, ", "), ")"));
+                                                     "' (want ", absl::StrJoin(allowed, ", "),
+                                                     ")"));
     }
   }
   return absl::OkStatus();
 }
 
-absl::StatusOr<double> PositiveParam(const SourceUri& uri, const std::string& key, double fallback) {
+absl::StatusOr<double> PositiveParam(const SourceUri& uri, const std::string& key,
+                                     double fallback) {
   const auto it = uri.params.find(key);
   if (it == uri.params.end()) return fallback;
   double v = 0;
   if (!absl::SimpleAtod(it->second, &v) || !(v > 0)) {
-    return absl::InvalidArgumentError(absl::StrCat(uri.scheme, "://: ", key, " must be > 0, got '",
-                                                   it->second, "'"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(uri.scheme, "://: ", key, " must be > 0, got '", it->second, "'"));
   }
   return v;
 }
 
-absl::StatusOr<int64_t> IntParam(const SourceUri& uri, const std::string& key, int64_t fallback, int64_t lo,
-                                 int64_t hi) {
+absl::StatusOr<int64_t> IntParam(const SourceUri& uri, const std::string& key, int64_t fallback,
+                                 int64_t lo, int64_t hi) {
   const auto it = uri.params.find(key);
   if (it == uri.params.end()) return fallback;
   int64_t v;
   if (!absl::SimpleAtoi(it->second, &v) || !(v >= lo && v <= hi)) {
-    return absl::InvalidArgumentError(absl::StrCat(key, "=", it->second, " must be an integer in ", lo, "..", hi));
+    return absl::InvalidArgumentError(
+        absl::StrCat(key, "=", it->second, " must be an integer in ", lo, "..", hi));
   }
   return v;
 }
 
-absl::StatusOr<double> NumberParam(const SourceUri& uri, const std::string& key, double fallback, double lo,
-                                   double hi) {
+absl::StatusOr<double> NumberParam(const SourceUri& uri, const std::string& key, double fallback,
+                                   double lo, double hi) {
   const auto it = uri.params.find(key);
   if (it == uri.params.end()) return fallback;
   double v;
   if (!absl::SimpleAtod(it->second, &v) || !(v >= lo && v <= hi)) {  // NaN fails too
-    return absl::InvalidArgumentError(absl::StrCat(key, "=", it->second, " must be a number in ", lo, "..", hi));
+    return absl::InvalidArgumentError(
+        absl::StrCat(key, "=", it->second, " must be a number in ", lo, "..", hi));
   }
   return v;
 }
@@ -94,22 +99,29 @@ absl::StatusOr<bool> BoolParam(const SourceUri& uri, const std::string& key, boo
 
 absl::StatusOr<HostPort> DeviceAddress(const SourceUri& uri, uint16_t default_port) {
   const std::string form = absl::StrCat(uri.scheme, "://");
-  if (uri.path.empty()) return absl::InvalidArgumentError(absl::StrCat(form, " needs a host: ", form, "HOST[:PORT]"));
+  if (uri.path.empty())
+    return absl::InvalidArgumentError(absl::StrCat(form, " needs a host: ", form, "HOST[:PORT]"));
   const std::string& path = uri.path;
   const size_t colons = static_cast<size_t>(std::count(path.begin(), path.end(), ':'));
-  if (path.front() == '[' && path.back() == ']') return HostPort{path.substr(1, path.size() - 2), default_port};
+  if (path.front() == '[' && path.back() == ']')
+    return HostPort{path.substr(1, path.size() - 2), default_port};
   if (path.front() != '[' && colons == 0) return HostPort{path, default_port};
   if (path.front() != '[' && colons > 1) {
-    return absl::InvalidArgumentError(absl::StrCat(form, path, ": IPv6 hosts need brackets, e.g. [fe80::1]"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(form, path, ": IPv6 hosts need brackets, e.g. [fe80::1]"));
   }
   auto hp = ParseHostPort(uri.path);
-  if (!hp.ok()) return absl::InvalidArgumentError(absl::StrCat(form, uri.path, ": ", hp.status().message()));
-  if (hp->port == 0) return absl::InvalidArgumentError(absl::StrCat(form, uri.path, ": port 0 is not a device port"));
+  if (!hp.ok())
+    return absl::InvalidArgumentError(absl::StrCat(form, uri.path, ": ", hp.status().message()));
+  if (hp->port == 0)
+    return absl::InvalidArgumentError(
+        absl::StrCat(form, uri.path, ": port 0 is not a device port"));
   return hp;
 }
 
-absl::StatusOr<absl::Duration> MillisecondsParam(const SourceUri& uri, const std::string& key, absl::Duration fallback,
-                                                 int64_t lo_ms, int64_t hi_ms) {
+absl::StatusOr<absl::Duration> MillisecondsParam(const SourceUri& uri, const std::string& key,
+                                                 absl::Duration fallback, int64_t lo_ms,
+                                                 int64_t hi_ms) {
   auto ms = IntParam(uri, key, absl::ToInt64Milliseconds(fallback), lo_ms, hi_ms);
   if (!ms.ok()) return ms.status();
   return absl::Milliseconds(*ms);

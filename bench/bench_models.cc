@@ -21,9 +21,11 @@ v1::PerceptionConfig DefaultPerception() {
   return c.perception();
 }
 
-const std::vector<std::pair<std::string, const perception::LegClassifierInterface*>>& ShippedClassifiers() {
+const std::vector<std::pair<std::string, const perception::LegClassifierInterface*>>&
+ShippedClassifiers() {
   static const auto* all = [] {
-    auto* out = new std::vector<std::pair<std::string, const perception::LegClassifierInterface*>>();
+    auto* out =
+        new std::vector<std::pair<std::string, const perception::LegClassifierInterface*>>();
     const std::string dir = EnvOr("LEGD_MODELS_DIR", "models");
     for (const char* name : {"geometric", "svdd", "dwsvdd", "default"}) {
       auto cfg = DefaultPerception().classifier();

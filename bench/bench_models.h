@@ -15,7 +15,8 @@ v1::PerceptionConfig DefaultPerception();
 // The shipped classifiers, loaded once from LEGD_MODELS_DIR (default
 // "models"), in the order geometric, svdd, dwsvdd, default; exits with a
 // message when one does not load.
-const std::vector<std::pair<std::string, const perception::LegClassifierInterface*>>& ShippedClassifiers();
+const std::vector<std::pair<std::string, const perception::LegClassifierInterface*>>&
+ShippedClassifiers();
 
 // An environment variable, or `fallback` when unset or empty.
 std::string EnvOr(const char* name, const char* fallback);

@@ -107,7 +107,8 @@ class Recorder {
   std::string Again() {
     MutexLock l(&mu_);
     std::string out;
-    for (const auto& [reason, n] : all_.again) absl::StrAppend(&out, out.empty() ? "" : ", ", reason, " ", n);
+    for (const auto& [reason, n] : all_.again)
+      absl::StrAppend(&out, out.empty() ? "" : ", ", reason, " ", n);
     return out.empty() ? "none" : out;
   }
   // Once every subscriber has merged: scan sent -> frame arrived, ms, for
@@ -148,8 +149,8 @@ class Recorder {
 
 // One subscriber of one stream on its own channel, until `stop`.
 template <typename Msg, typename WatchFn>
-std::thread Subscribe(int stream, const std::string& address, Recorder* rec, const std::atomic<bool>* stop,
-                      WatchFn watch) {
+std::thread Subscribe(int stream, const std::string& address, Recorder* rec,
+                      const std::atomic<bool>* stop, WatchFn watch) {
   return std::thread([stream, address, rec, stop, watch] {
     client::LegdClient c(address, absl::Seconds(5));
     Tally t;
@@ -159,7 +160,8 @@ std::thread Subscribe(int stream, const std::string& address, Recorder* rec, con
       const absl::Time opened = absl::Now();
       const absl::Status s = watch(&c, [&](const Msg& m) {
         const absl::Time now = absl::Now();
-        if constexpr (std::is_same_v<Msg, v1::Scan>) rec->ScanNumbered(m.scan_sequence(), m.scan_number());
+        if constexpr (std::is_same_v<Msg, v1::Scan>)
+          rec->ScanNumbered(m.scan_sequence(), m.scan_number());
         if (rec->measuring()) {
           // The first frame from a scan is its latency; the motion loop's
           // own zeros (stale data, e-stop, a fault) carry the last scan's
@@ -180,7 +182,8 @@ std::thread Subscribe(int stream, const std::string& address, Recorder* rec, con
       });
       // A stream refused or broken at once (the daemon gone, a limit): do
       // not spin.
-      if (!s.ok() && absl::Now() - opened < absl::Milliseconds(100)) absl::SleepFor(absl::Milliseconds(100));
+      if (!s.ok() && absl::Now() - opened < absl::Milliseconds(100))
+        absl::SleepFor(absl::Milliseconds(100));
     }
     rec->Merge(std::move(t));
   });
@@ -189,40 +192,49 @@ std::thread Subscribe(int stream, const std::string& address, Recorder* rec, con
 int RunOnce(int subscribers) {
   const std::string dir = testing::MakeTempDir();
   auto scenario = sim::LoadScenario(absl::GetFlag(FLAGS_scenario));
-  if (!scenario.ok()) return std::fprintf(stderr, "%s\n", std::string(scenario.status().message()).c_str()), 1;
+  if (!scenario.ok())
+    return std::fprintf(stderr, "%s\n", std::string(scenario.status().message()).c_str()), 1;
   Recorder rec;
   r2000::R2000Emulator::Options lo;
   lo.scene = std::make_shared<sim::SimScene>(*scenario, 1);
   lo.on_scan_sent = [&rec](uint16_t number, absl::Time sent) { rec.ScanSent(number, sent); };
   auto lidar = r2000::R2000Emulator::Start(lo);
-  if (!lidar.ok()) return std::fprintf(stderr, "emulator: %s\n", std::string(lidar.status().message()).c_str()), 1;
+  if (!lidar.ok())
+    return std::fprintf(stderr, "emulator: %s\n", std::string(lidar.status().message()).c_str()), 1;
   const std::string cfg = dir + "/legd.textproto";
-  std::ofstream(cfg) << "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n"
-                        "server { max_streams_per_connection: 1024 web_address: \"127.0.0.1:0\" foxglove_address: \"127.0.0.1:0\" }\n";
+  std::ofstream(cfg)
+      << "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n"
+         "server { max_streams_per_connection: 1024 web_address: \"127.0.0.1:0\" foxglove_address: "
+         "\"127.0.0.1:0\" }\n";
   const std::string uri =
-      absl::StrCat("r2000://127.0.0.1:", (*lidar)->http_port(), "?scan_frequency_hz=", absl::GetFlag(FLAGS_scan_frequency_hz),
-                   "&samples_per_scan=", absl::GetFlag(FLAGS_samples_per_scan), "&transport=", absl::GetFlag(FLAGS_transport));
-  auto daemon = testing::DaemonProcess::Start(dir, {"--config=" + cfg, "--lidar=" + uri, "--motors=none"});
-  if (!daemon.ok()) return std::fprintf(stderr, "legd: %s\n", std::string(daemon.status().message()).c_str()), 1;
+      absl::StrCat("r2000://127.0.0.1:", (*lidar)->http_port(),
+                   "?scan_frequency_hz=", absl::GetFlag(FLAGS_scan_frequency_hz),
+                   "&samples_per_scan=", absl::GetFlag(FLAGS_samples_per_scan),
+                   "&transport=", absl::GetFlag(FLAGS_transport));
+  auto daemon =
+      testing::DaemonProcess::Start(dir, {"--config=" + cfg, "--lidar=" + uri, "--motors=none"});
+  if (!daemon.ok())
+    return std::fprintf(stderr, "legd: %s\n", std::string(daemon.status().message()).c_str()), 1;
   const std::string address = (*daemon)->grpc_address();
   std::atomic<bool> stop{false};
   std::vector<std::thread> clients;
   for (int i = 0; i < subscribers; ++i) {
-    clients.push_back(Subscribe<v1::Scan>(0, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchScans({}, on, kStreamFor);
-    }));
-    clients.push_back(Subscribe<v1::LegClusterFrame>(1, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchLegClusters({}, on, kStreamFor);
-    }));
-    clients.push_back(Subscribe<v1::TrackFrame>(2, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchTracks({}, on, kStreamFor);
-    }));
-    clients.push_back(Subscribe<v1::TargetLock>(3, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchTargetLock({}, on, kStreamFor);
-    }));
-    clients.push_back(Subscribe<v1::VelocitySetpoint>(4, address, &rec, &stop, [](client::LegdClient* c, auto on) {
-      return c->WatchVelocitySetpoints({}, on, kStreamFor);
-    }));
+    clients.push_back(Subscribe<v1::Scan>(
+        0, address, &rec, &stop,
+        [](client::LegdClient* c, auto on) { return c->WatchScans({}, on, kStreamFor); }));
+    clients.push_back(Subscribe<v1::LegClusterFrame>(
+        1, address, &rec, &stop,
+        [](client::LegdClient* c, auto on) { return c->WatchLegClusters({}, on, kStreamFor); }));
+    clients.push_back(Subscribe<v1::TrackFrame>(
+        2, address, &rec, &stop,
+        [](client::LegdClient* c, auto on) { return c->WatchTracks({}, on, kStreamFor); }));
+    clients.push_back(Subscribe<v1::TargetLock>(
+        3, address, &rec, &stop,
+        [](client::LegdClient* c, auto on) { return c->WatchTargetLock({}, on, kStreamFor); }));
+    clients.push_back(Subscribe<v1::VelocitySetpoint>(
+        4, address, &rec, &stop, [](client::LegdClient* c, auto on) {
+          return c->WatchVelocitySetpoints({}, on, kStreamFor);
+        }));
   }
   client::LegdClient control(address, absl::Seconds(5));
   std::atomic<uint64_t> view_frames{0};
@@ -243,26 +255,33 @@ int RunOnce(int subscribers) {
   const double rss = bench::ProcessResidentBytes(pid);
   auto after = testing::ScrapeMetrics((*daemon)->metrics_address());
   bench::EndRun(&stop, &clients, daemon->get(), dir);
-  if (!before.ok() || !after.ok() || cpu0 < 0 || cpu1 < 0) return std::fprintf(stderr, "daemon figures unreadable\n"), 1;
+  if (!before.ok() || !after.ok() || cpu0 < 0 || cpu1 < 0)
+    return std::fprintf(stderr, "daemon figures unreadable\n"), 1;
   size_t unknown = 0;
   const std::vector<double> latency = rec.LatenciesMs(-1, &unknown);
   std::string by_stream;
   for (int k = 0; k < kStreams; ++k) {
     size_t u;
     const auto l = rec.LatenciesMs(k, &u);
-    absl::StrAppend(&by_stream, " ", kStreamNames[k], " ", absl::StrFormat("%.2f/%.2f", bench::Quantile(l, 0.5), bench::Quantile(l, 0.99)));
+    absl::StrAppend(
+        &by_stream, " ", kStreamNames[k], " ",
+        absl::StrFormat("%.2f/%.2f", bench::Quantile(l, 0.5), bench::Quantile(l, 0.99)));
   }
   const std::string e2e = "legd_end_to_end_latency_seconds";
   std::printf(
-      "%4d subscribers/stream: %7llu frames, %llu dropped | scan sent -> subscriber p50 %.2f ms p99 %.2f ms max %.2f ms "
-      "(%zu frames not timed) | daemon end-to-end p50 %.2f ms p99 %.2f ms | CPU %.1f %% of a core, RSS %.0f MB "
+      "%4d subscribers/stream: %7llu frames, %llu dropped | scan sent -> subscriber p50 %.2f ms "
+      "p99 %.2f ms max %.2f ms "
+      "(%zu frames not timed) | daemon end-to-end p50 %.2f ms p99 %.2f ms | CPU %.1f %% of a core, "
+      "RSS %.0f MB "
       "| live view %.0f frames/s | this process (subscribers and emulator) %.0f %% of a core\n"
       "      p50/p99 ms by stream:%s | again from a scan already sent: %s\n",
-      subscribers, static_cast<unsigned long long>(rec.frames()), static_cast<unsigned long long>(rec.dropped()),
-      bench::Quantile(latency, 0.5), bench::Quantile(latency, 0.99), bench::Quantile(latency, 1.0), unknown,
-      1000 * bench::HistogramQuantile(*before, *after, e2e, 0.5), 1000 * bench::HistogramQuantile(*before, *after, e2e, 0.99),
-      100 * (cpu1 - cpu0) / wall, rss / (1 << 20), static_cast<double>(view1 - view0) / wall,
-      100 * (own1 - own0) / wall, by_stream.c_str(), rec.Again().c_str());
+      subscribers, static_cast<unsigned long long>(rec.frames()),
+      static_cast<unsigned long long>(rec.dropped()), bench::Quantile(latency, 0.5),
+      bench::Quantile(latency, 0.99), bench::Quantile(latency, 1.0), unknown,
+      1000 * bench::HistogramQuantile(*before, *after, e2e, 0.5),
+      1000 * bench::HistogramQuantile(*before, *after, e2e, 0.99), 100 * (cpu1 - cpu0) / wall,
+      rss / (1 << 20), static_cast<double>(view1 - view0) / wall, 100 * (own1 - own0) / wall,
+      by_stream.c_str(), rec.Again().c_str());
   std::fflush(stdout);
   // With subscribers, no timed frame means the run measured nothing; with none
   // (the daemon and the live view alone) there is nothing to time.

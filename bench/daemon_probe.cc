@@ -19,8 +19,9 @@
 
 namespace legd::bench {
 
-double HistogramQuantile(const std::map<std::string, double>& before, const std::map<std::string, double>& after,
-                         const std::string& name, double q) {
+double HistogramQuantile(const std::map<std::string, double>& before,
+                         const std::map<std::string, double>& after, const std::string& name,
+                         double q) {
   std::vector<std::pair<double, double>> buckets;  // (upper bound, cumulative count)
   for (const auto& [key, v] : after) {
     const std::string prefix = name + "_bucket{le=\"";
@@ -58,12 +59,14 @@ std::string WebAddress(client::LegdClient* c) {
   auto status = c->GetStatus();
   if (!status.ok()) return "";
   for (const auto& comp : status->components()) {
-    if (comp.name() == "web") return std::string(absl::StripSuffix(absl::StripPrefix(comp.detail(), "http://"), "/"));
+    if (comp.name() == "web")
+      return std::string(absl::StripSuffix(absl::StripPrefix(comp.detail(), "http://"), "/"));
   }
   return "";
 }
 
-std::thread OpenLiveView(const std::string& address, const std::atomic<bool>* stop, std::atomic<uint64_t>* frames) {
+std::thread OpenLiveView(const std::string& address, const std::atomic<bool>* stop,
+                         std::atomic<uint64_t>* frames) {
   return std::thread([address, stop, frames] {
     const std::string base = "http://" + address;
     auto page = testing::HttpRequest("GET", base + "/");
@@ -73,16 +76,21 @@ std::thread OpenLiveView(const std::string& address, const std::atomic<bool>* st
     const std::string secret = page->body.substr(at + marker.size(), 64);
     auto ticket = testing::HttpRequest(
         "POST", base + "/api/stream-ticket",
-        {"Host: " + address, "Origin: " + base, "X-Legd-Request: 1", "X-Legd-Csrf: " + secret}, "{}");
-    if (!ticket.ok() || ticket->status != 200) return (void)std::fprintf(stderr, "live view: no ticket\n");
+        {"Host: " + address, "Origin: " + base, "X-Legd-Request: 1", "X-Legd-Csrf: " + secret},
+        "{}");
+    if (!ticket.ok() || ticket->status != 200)
+      return (void)std::fprintf(stderr, "live view: no ticket\n");
     int port = 0;
     const auto answer = nlohmann::json::parse(ticket->body, nullptr, /*allow_exceptions=*/false);
     if (!absl::SimpleAtoi(address.substr(address.rfind(':') + 1), &port) || !answer.is_object()) {
       return (void)std::fprintf(stderr, "live view: bad address or ticket\n");
     }
     auto ws = testing::WebSocketClient::Connect("127.0.0.1", static_cast<uint16_t>(port),
-                                                "/ws?ticket=" + answer.value("ticket", ""), "http://127.0.0.1");
-    if (!ws.ok()) return (void)std::fprintf(stderr, "live view: %s\n", std::string(ws.status().message()).c_str());
+                                                "/ws?ticket=" + answer.value("ticket", ""),
+                                                "http://127.0.0.1");
+    if (!ws.ok())
+      return (void)std::fprintf(stderr, "live view: %s\n",
+                                std::string(ws.status().message()).c_str());
     while (!*stop && !(*ws)->closed()) {
       if ((*ws)->Next(absl::Milliseconds(200))) ++*frames;
     }
@@ -113,13 +121,14 @@ double ProcessResidentBytes(int pid) {
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("VmRSS:", 0) != 0) continue;
     double kb;
-    if (absl::SimpleAtod(absl::StripSuffix(absl::StripAsciiWhitespace(line.substr(6)), " kB"), &kb)) return kb * 1024;
+    if (absl::SimpleAtod(absl::StripSuffix(absl::StripAsciiWhitespace(line.substr(6)), " kB"), &kb))
+      return kb * 1024;
   }
   return -1;
 }
 
-void EndRun(std::atomic<bool>* stop, std::vector<std::thread>* clients, testing::DaemonProcess* daemon,
-            const std::string& dir) {
+void EndRun(std::atomic<bool>* stop, std::vector<std::thread>* clients,
+            testing::DaemonProcess* daemon, const std::string& dir) {
   *stop = true;
   for (auto& t : *clients) t.join();
   daemon->process().Signal(SIGTERM);

@@ -39,22 +39,23 @@
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
 #include "legd/v1/following_service.grpc.pb.h"
+#include "nlohmann/json.hpp"
 #include "sim/scenario_loader.h"
 #include "sim/sim_scene.h"
-#include "nlohmann/json.hpp"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/http_request.h"
-#include "tests/testing/web_socket_client.h"
-#include "tests/testing/pacing_scenario.h"
 #include "tests/testing/metrics_text.h"
+#include "tests/testing/pacing_scenario.h"
 #include "tests/testing/subprocess.h"
+#include "tests/testing/web_socket_client.h"
 
 ABSL_FLAG(std::vector<std::string>, subscribers, std::vector<std::string>({"0", "256"}),
           "Numbers of StreamVelocitySetpoints clients, one run each");
 ABSL_FLAG(int, stops, 40, "E-stops per run, each made while the wheels turn");
 ABSL_FLAG(double, settle_seconds, 3, "Streaming before the first stop");
 ABSL_FLAG(bool, no_motors, false,
-          "Run legd with --motors=none (the loop's period without serial round trips; no e-stop figures)");
+          "Run legd with --motors=none (the loop's period without serial round trips; no e-stop "
+          "figures)");
 
 namespace legd {
 namespace {
@@ -86,7 +87,8 @@ int RunOnce(int subscribers) {
   const std::string dir = testing::MakeTempDir();
   EmulatorsRealtime(true);
   auto scenario = sim::ParseScenario(testing::kPacingScenario, "load");
-  if (!scenario.ok()) return std::fprintf(stderr, "%s\n", std::string(scenario.status().message()).c_str()), 1;
+  if (!scenario.ok())
+    return std::fprintf(stderr, "%s\n", std::string(scenario.status().message()).c_str()), 1;
   r2000::R2000Emulator::Options lo;
   lo.scene = std::make_shared<sim::SimScene>(*scenario, 1);
   auto lidar = r2000::R2000Emulator::Start(lo);
@@ -94,13 +96,18 @@ int RunOnce(int subscribers) {
   EmulatorsRealtime(false);
   if (!lidar.ok() || !motors.ok()) return std::fprintf(stderr, "emulators did not start\n"), 1;
   const std::string cfg = dir + "/legd.textproto";
-  std::ofstream(cfg) << "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n"
-                        "server { max_streams_per_connection: 1024 web_address: \"127.0.0.1:0\" foxglove_address: \"127.0.0.1:0\" }\n";
+  std::ofstream(cfg)
+      << "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n"
+         "server { max_streams_per_connection: 1024 web_address: \"127.0.0.1:0\" foxglove_address: "
+         "\"127.0.0.1:0\" }\n";
   auto daemon = testing::DaemonProcess::Start(
       dir, {"--config=" + cfg,
-            absl::StrCat("--lidar=r2000://127.0.0.1:", (*lidar)->http_port(), "?scan_frequency_hz=20&samples_per_scan=900"),
-            absl::GetFlag(FLAGS_no_motors) ? std::string("--motors=none") : "--motors=roboclaw://" + (*motors)->device()});
-  if (!daemon.ok()) return std::fprintf(stderr, "legd: %s\n", std::string(daemon.status().message()).c_str()), 1;
+            absl::StrCat("--lidar=r2000://127.0.0.1:", (*lidar)->http_port(),
+                         "?scan_frequency_hz=20&samples_per_scan=900"),
+            absl::GetFlag(FLAGS_no_motors) ? std::string("--motors=none")
+                                           : "--motors=roboclaw://" + (*motors)->device()});
+  if (!daemon.ok())
+    return std::fprintf(stderr, "legd: %s\n", std::string(daemon.status().message()).c_str()), 1;
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> frames{0};
   std::vector<std::thread> clients;
@@ -109,10 +116,13 @@ int RunOnce(int subscribers) {
     clients.emplace_back([&] {
       client::LegdClient c((*daemon)->grpc_address(), absl::Seconds(5));
       while (!stop) {
-        (void)c.WatchVelocitySetpoints({}, [&](const v1::VelocitySetpoint&) {
-          ++frames;
-          return !stop;
-        }, absl::Seconds(2));
+        (void)c.WatchVelocitySetpoints(
+            {},
+            [&](const v1::VelocitySetpoint&) {
+              ++frames;
+              return !stop;
+            },
+            absl::Seconds(2));
       }
     });
   }
@@ -161,13 +171,17 @@ int RunOnce(int subscribers) {
   bench::EndRun(&stop, &clients, daemon->get(), dir);
   if (!before.ok() || !after.ok()) return std::fprintf(stderr, "metrics scrape failed\n"), 1;
   const std::string loop = "legd_motion_loop_period_seconds";
-  std::printf("%4d subscribers: %8llu frames, live view %llu frames | loop period p50 %.2f ms p99 %.2f ms | e-stop to zero on the wire "
-              "median %.2f ms p99 %.2f ms max %.2f ms (%d stops) | EmergencyStop RPC median %.2f ms max %.2f ms\n",
-              subscribers, static_cast<unsigned long long>(frames.load()),
-              static_cast<unsigned long long>(view_frames.load()),
-              1000 * HistogramQuantile(*before, *after, loop, 0.5), 1000 * HistogramQuantile(*before, *after, loop, 0.99),
-              Quantile(to_zero_ms, 0.5), Quantile(to_zero_ms, 0.99), Quantile(to_zero_ms, 1.0), made,
-              Quantile(rpc_ms, 0.5), Quantile(rpc_ms, 1.0));
+  std::printf(
+      "%4d subscribers: %8llu frames, live view %llu frames | loop period p50 %.2f ms p99 %.2f ms "
+      "| e-stop to zero on the wire "
+      "median %.2f ms p99 %.2f ms max %.2f ms (%d stops) | EmergencyStop RPC median %.2f ms max "
+      "%.2f ms\n",
+      subscribers, static_cast<unsigned long long>(frames.load()),
+      static_cast<unsigned long long>(view_frames.load()),
+      1000 * HistogramQuantile(*before, *after, loop, 0.5),
+      1000 * HistogramQuantile(*before, *after, loop, 0.99), Quantile(to_zero_ms, 0.5),
+      Quantile(to_zero_ms, 0.99), Quantile(to_zero_ms, 1.0), made, Quantile(rpc_ms, 0.5),
+      Quantile(rpc_ms, 1.0));
   std::fflush(stdout);
   return made > 0 || stops == 0 ? 0 : 1;
 }

@@ -27,13 +27,15 @@ legd::v1::PerceptionConfig Defaults() { return legd::bench::DefaultPerception();
 const legd::perception::LegClassifierInterface& Classifier(int index) {
   return *legd::bench::ShippedClassifiers().at(index).second;
 }
-const std::string& ClassifierName(int index) { return legd::bench::ShippedClassifiers().at(index).first; }
+const std::string& ClassifierName(int index) {
+  return legd::bench::ShippedClassifiers().at(index).first;
+}
 
 const std::vector<LaserScan>& LegTrackerScans() {
   static std::vector<LaserScan>* scans = [] {
     auto* out = new std::vector<LaserScan>();
-    const std::string path =
-        EnvOr("LEGD_DATA_DIR", "../shared/data") + "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
+    const std::string path = EnvOr("LEGD_DATA_DIR", "../shared/data") +
+                             "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
     legd::drivers::BagVisitor v;
     v.on_scan = [&](const std::string&, absl::Time, const std::string&, LaserScan s) {
       out->push_back(std::move(s));
@@ -68,11 +70,14 @@ void RunPerception(benchmark::State& state, const std::vector<LaserScan>& scans,
 
 std::vector<LaserScan> Synthetic(int samples) {
   std::vector<LaserScan> out;
-  for (uint64_t seed = 1; seed <= 32; ++seed) out.push_back(legd::bench::SyntheticR2000Scan(samples, seed));
+  for (uint64_t seed = 1; seed <= 32; ++seed)
+    out.push_back(legd::bench::SyntheticR2000Scan(samples, seed));
   return out;
 }
 
-void BM_Perception_LegTracker768(benchmark::State& state) { RunPerception(state, LegTrackerScans(), state.range(0)); }
+void BM_Perception_LegTracker768(benchmark::State& state) {
+  RunPerception(state, LegTrackerScans(), state.range(0));
+}
 void BM_Perception_R2000_3600(benchmark::State& state) {
   static const auto scans = Synthetic(3600);
   RunPerception(state, scans, state.range(0));
@@ -107,7 +112,8 @@ void BM_Stage_Features_R2000_3600(benchmark::State& state) {
   static const auto scans = Synthetic(3600);
   static const auto clusters = [] {
     std::vector<std::vector<legd::perception::PointCluster>> out;
-    for (const auto& s : scans) out.push_back(legd::perception::SegmentScan(s, Defaults().segmentation()));
+    for (const auto& s : scans)
+      out.push_back(legd::perception::SegmentScan(s, Defaults().segmentation()));
     return out;
   }();
   size_t i = 0;
@@ -154,8 +160,13 @@ BENCHMARK(BM_Stage_Features_R2000_3600)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Perception_LegTracker768)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Perception_R2000_3600)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Perception_R2000_8400)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Perception_Beams)->Arg(768)->Arg(1440)->Arg(3600)->Arg(8400)->Arg(16800)->Arg(25200)
+BENCHMARK(BM_Perception_Beams)
+    ->Arg(768)
+    ->Arg(1440)
+    ->Arg(3600)
+    ->Arg(8400)
+    ->Arg(16800)
+    ->Arg(25200)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
-

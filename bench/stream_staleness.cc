@@ -14,6 +14,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/strings/str_format.h"
+#include "base/metrics.h"
 #include "base/mutex.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/client_context.h"
@@ -22,13 +23,13 @@
 #include "grpcpp/support/channel_arguments.h"
 #include "legd/v1/perception_service.grpc.pb.h"
 #include "proto/config_rules.h"
-#include "base/metrics.h"
 #include "server/rpc/grpc_server.h"
 #include "server/rpc/live_publisher.h"
 #include "server/rpc/perception_service.h"
 
 ABSL_FLAG(double, seconds, 10, "Length of each run");
-ABSL_FLAG(int, beams, 900, "Beams per scan (900: the simulation; 25200: the densest R2000 setting)");
+ABSL_FLAG(int, beams, 900,
+          "Beams per scan (900: the simulation; 25200: the densest R2000 setting)");
 ABSL_FLAG(double, publish_hz, 20, "Scan rate");
 ABSL_FLAG(double, client_hz, 5, "How many frames per second the slow client can handle");
 
@@ -132,7 +133,8 @@ int Main() {
   rpc::PerceptionService service(&hub, rpc::CallEnv{&auth, &limiter, &clock});
   auto server = GrpcServer::Start(config.server(), {{"legd.v1.Perception", &service}});
   if (!server.ok()) {
-    std::fprintf(stderr, "legd-stream-staleness: %s\n", std::string(server.status().message()).c_str());
+    std::fprintf(stderr, "legd-stream-staleness: %s\n",
+                 std::string(server.status().message()).c_str());
     return 1;
   }
   std::atomic<bool> stop{false};
@@ -158,12 +160,16 @@ int Main() {
       {"default channel, max_rate_hz = client rate", true, 0, client_hz},
       {"default channel, reader thread keeps latest", true, 0, 0, true},
   };
-  std::printf("legd-stream-staleness: %d-beam scans at %.0f Hz, client handles %.1f frames/s, %.0f s per run\n",
-              beams, publish_hz, client_hz, seconds);
-  std::printf("%-44s %7s %10s %10s %10s\n", "client setting", "frames", "median ms", "p95 ms", "max ms");
+  std::printf(
+      "legd-stream-staleness: %d-beam scans at %.0f Hz, client handles %.1f frames/s, %.0f s per "
+      "run\n",
+      beams, publish_hz, client_hz, seconds);
+  std::printf("%-44s %7s %10s %10s %10s\n", "client setting", "frames", "median ms", "p95 ms",
+              "max ms");
   for (const Setting& s : settings) {
     const Result r = Run((*server)->listen_address(), s, seconds, client_hz);
-    std::printf("%-44s %7d %10.1f %10.1f %10.1f\n", s.name, r.frames, r.median_ms, r.p95_ms, r.max_ms);
+    std::printf("%-44s %7d %10.1f %10.1f %10.1f\n", s.name, r.frames, r.median_ms, r.p95_ms,
+                r.max_ms);
   }
   stop = true;
   publisher.join();

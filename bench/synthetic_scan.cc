@@ -72,7 +72,8 @@ std::vector<LaserScan> SyntheticCrowdSequence(int samples, int people, int clutt
   for (int p = 0; p < people; ++p) {
     const auto [x, y] = Place(&rng, 0.8, 5.0);
     const double heading = 2 * M_PI * u(rng), speed = 0.5 + u(rng);
-    walkers.push_back({x, y, speed * std::cos(heading), speed * std::sin(heading), 2 * M_PI * u(rng)});
+    walkers.push_back(
+        {x, y, speed * std::cos(heading), speed * std::sin(heading), 2 * M_PI * u(rng)});
   }
   std::vector<Circle> fixed;
   for (int c = 0; c < clutter; ++c) {
@@ -88,7 +89,8 @@ std::vector<LaserScan> SyntheticCrowdSequence(int samples, int people, int clutt
       const double swing = 0.15 * std::sin(w.phase + 2 * M_PI * kStepHz * k * kDt);
       for (double side : {-1.0, 1.0}) {
         // Legs 10 cm either side of the path, swinging in opposition along it.
-        objects.push_back({w.x - side * 0.1 * hy + side * swing * hx, w.y + side * 0.1 * hx + side * swing * hy, 0.06});
+        objects.push_back({w.x - side * 0.1 * hy + side * swing * hx,
+                           w.y + side * 0.1 * hx + side * swing * hy, 0.06});
       }
       w.x += w.vx * kDt;
       w.y += w.vy * kDt;

@@ -30,8 +30,9 @@ std::vector<LegDetection> DetectionsOf(const LaserScan& scan) {
   static const auto perception = legd::bench::DefaultPerception();
   const auto& classifier = *legd::bench::ShippedClassifiers().back().second;  // default
   std::vector<LegDetection> out;
-  for (const auto& c : legd::perception::DetectLegClusters(scan, perception.segmentation(), classifier,
-                                                           perception.classifier().max_candidate_width_m())) {
+  for (const auto& c :
+       legd::perception::DetectLegClusters(scan, perception.segmentation(), classifier,
+                                           perception.classifier().max_candidate_width_m())) {
     LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}, c.features.width_m};
     for (const auto& p : c.cluster.points) d.beams.push_back(p.beam);
     out.push_back(std::move(d));
@@ -87,18 +88,21 @@ void BM_Tracker_Crowd(benchmark::State& state) {
     reported += out.size();
     benchmark::DoNotOptimize(out.data());
   }
-  state.counters["people_reported"] = benchmark::Counter(static_cast<double>(reported) / state.iterations());
+  state.counters["people_reported"] =
+      benchmark::Counter(static_cast<double>(reported) / state.iterations());
   state.counters["detections"] = static_cast<double>(frames[frames.size() / 2].detections.size());
 }
 
 // Growth with the people in view: detection and tracking of each scan of
 // the crowd at Arg people (docs/performance-growth.png).
 void BM_Pipeline_People(benchmark::State& state) {
-  const auto scans = legd::bench::SyntheticCrowdSequence(3600, static_cast<int>(state.range(0)), 30, 200, 7);
+  const auto scans =
+      legd::bench::SyntheticCrowdSequence(3600, static_cast<int>(state.range(0)), 30, 200, 7);
   ReplayedTracker replay(scans.size());
   for (auto _ : state) {
     const LaserScan& scan = scans[replay.Next(state)];
-    auto out = replay.tracker().Update(scan.acquisition_time, scan, DetectionsOf(scan), std::nullopt);
+    auto out =
+        replay.tracker().Update(scan.acquisition_time, scan, DetectionsOf(scan), std::nullopt);
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["people"] = static_cast<double>(state.range(0));
@@ -106,6 +110,12 @@ void BM_Pipeline_People(benchmark::State& state) {
 
 // Arg = people walking (with 30 clutter objects).
 BENCHMARK(BM_Tracker_Crowd)->Arg(0)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Pipeline_People)->Arg(0)->Arg(5)->Arg(10)->Arg(20)->Arg(30)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Pipeline_People)
+    ->Arg(0)
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(30)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

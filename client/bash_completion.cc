@@ -32,55 +32,58 @@ std::string BashCompletionScript(const std::string& program, const CompletionSpe
   // ':': "--address=h:1" arrives as "--address" "=" "h" ":" "1". Words are
   // judged with those pieces skipped, and a flag's value may also be the
   // next word ("--frame odom").
-  absl::StrAppend(&s,
-                  "_legctl_complete() {\n"
-                  "  local cur=\"${COMP_WORDS[COMP_CWORD]}\" prev=\"${COMP_WORDS[COMP_CWORD-1]}\"\n"
-                  "  COMPREPLY=()\n"
-                  "  if [[ \"$cur\" == \"=\" ]]; then _legctl_values \"$prev\" \"\" \"\"; return 0; fi\n"
-                  "  if [[ \"$prev\" == \"=\" && $COMP_CWORD -ge 2 ]]; then\n"
-                  "    _legctl_values \"${COMP_WORDS[COMP_CWORD-2]}\" \"$cur\" \"\"; return 0\n"
-                  "  fi\n"
-                  "  if [[ \"$cur\" == --*=* ]]; then  # '=' is not a word break here\n"
-                  "    _legctl_values \"${cur%%=*}\" \"${cur#*=}\" \"${cur%%=*}=\"; return 0\n"
-                  "  fi\n"
-                  "  case \"$prev\" in\n"
-                  "    ",
-                  value_flags.empty() ? "--" : absl::StrJoin(value_flags, "|"),
-                  ") _legctl_values \"$prev\" \"$cur\" \"\"; return 0 ;;\n"
-                  "  esac\n"
-                  "  if [[ \"$cur\" == -* ]]; then\n"
-                  "    mapfile -t COMPREPLY < <(compgen -W \"",
-                  absl::StrJoin(flag_words, " "),
-                  "\" -- \"$cur\")\n"
-                  "    [[ ${#COMPREPLY[@]} -eq 1 && \"${COMPREPLY[0]}\" == *= ]] && compopt -o nospace 2>/dev/null\n"
-                  "    return 0\n"
-                  "  fi\n"
-                  // The plain words before the cursor: the command, then its words.
-                  "  local i w skip=0 plain=()\n"
-                  "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
-                  "    w=\"${COMP_WORDS[i]}\"\n"
-                  "    if ((skip)); then skip=0; continue; fi\n"
-                  "    case \"$w\" in\n"
-                  "      =|:) skip=1 ;;\n"
-                  "      ",
-                  value_flags.empty() ? "--" : absl::StrJoin(value_flags, "|"),
-                  ") [[ \"${COMP_WORDS[i+1]}\" == \"=\" ]] || skip=1 ;;\n"
-                  "      -*) ;;\n"
-                  "      *) plain+=(\"$w\") ;;\n"
-                  "    esac\n"
-                  "  done\n"
-                  "  if ((${#plain[@]} == 0)); then\n"
-                  "    mapfile -t COMPREPLY < <(compgen -W \"",
-                  absl::StrJoin(command_names, " "),
-                  "\" -- \"$cur\")\n"
-                  "  elif ((${#plain[@]} == 1)); then\n"
-                  "    case \"${plain[0]}\" in\n");
+  absl::StrAppend(
+      &s,
+      "_legctl_complete() {\n"
+      "  local cur=\"${COMP_WORDS[COMP_CWORD]}\" prev=\"${COMP_WORDS[COMP_CWORD-1]}\"\n"
+      "  COMPREPLY=()\n"
+      "  if [[ \"$cur\" == \"=\" ]]; then _legctl_values \"$prev\" \"\" \"\"; return 0; fi\n"
+      "  if [[ \"$prev\" == \"=\" && $COMP_CWORD -ge 2 ]]; then\n"
+      "    _legctl_values \"${COMP_WORDS[COMP_CWORD-2]}\" \"$cur\" \"\"; return 0\n"
+      "  fi\n"
+      "  if [[ \"$cur\" == --*=* ]]; then  # '=' is not a word break here\n"
+      "    _legctl_values \"${cur%%=*}\" \"${cur#*=}\" \"${cur%%=*}=\"; return 0\n"
+      "  fi\n"
+      "  case \"$prev\" in\n"
+      "    ",
+      value_flags.empty() ? "--" : absl::StrJoin(value_flags, "|"),
+      ") _legctl_values \"$prev\" \"$cur\" \"\"; return 0 ;;\n"
+      "  esac\n"
+      "  if [[ \"$cur\" == -* ]]; then\n"
+      "    mapfile -t COMPREPLY < <(compgen -W \"",
+      absl::StrJoin(flag_words, " "),
+      "\" -- \"$cur\")\n"
+      "    [[ ${#COMPREPLY[@]} -eq 1 && \"${COMPREPLY[0]}\" == *= ]] && compopt -o nospace "
+      "2>/dev/null\n"
+      "    return 0\n"
+      "  fi\n"
+      // The plain words before the cursor: the command, then its words.
+      "  local i w skip=0 plain=()\n"
+      "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
+      "    w=\"${COMP_WORDS[i]}\"\n"
+      "    if ((skip)); then skip=0; continue; fi\n"
+      "    case \"$w\" in\n"
+      "      =|:) skip=1 ;;\n"
+      "      ",
+      value_flags.empty() ? "--" : absl::StrJoin(value_flags, "|"),
+      ") [[ \"${COMP_WORDS[i+1]}\" == \"=\" ]] || skip=1 ;;\n"
+      "      -*) ;;\n"
+      "      *) plain+=(\"$w\") ;;\n"
+      "    esac\n"
+      "  done\n"
+      "  if ((${#plain[@]} == 0)); then\n"
+      "    mapfile -t COMPREPLY < <(compgen -W \"",
+      absl::StrJoin(command_names, " "),
+      "\" -- \"$cur\")\n"
+      "  elif ((${#plain[@]} == 1)); then\n"
+      "    case \"${plain[0]}\" in\n");
   for (const auto& [name, words] : spec.commands) {
     if (words.empty()) continue;
-    absl::StrAppend(&s, "      ", name, ") mapfile -t COMPREPLY < <(compgen -W \"", absl::StrJoin(words, " "),
-                    "\" -- \"$cur\") ;;\n");
+    absl::StrAppend(&s, "      ", name, ") mapfile -t COMPREPLY < <(compgen -W \"",
+                    absl::StrJoin(words, " "), "\" -- \"$cur\") ;;\n");
   }
-  absl::StrAppend(&s, "    esac\n  fi\n  return 0\n}\ncomplete -F _legctl_complete ", program, "\n");
+  absl::StrAppend(&s, "    esac\n  fi\n  return 0\n}\ncomplete -F _legctl_complete ", program,
+                  "\n");
   return s;
 }
 

@@ -12,7 +12,8 @@ namespace {
 using google::protobuf::util::FieldMaskUtil;
 
 bool IsFieldPath(const std::string& path) {
-  return !path.empty() && FieldMaskUtil::GetFieldDescriptors(v1::DaemonConfig::descriptor(), path, nullptr);
+  return !path.empty() &&
+         FieldMaskUtil::GetFieldDescriptors(v1::DaemonConfig::descriptor(), path, nullptr);
 }
 
 // "a.b.c" and "v" as the text "a { b { c: v } }".
@@ -42,8 +43,11 @@ std::string Quoted(const std::string& value) {
 
 }  // namespace
 
-absl::StatusOr<v1::UpdateConfigRequest> ParseConfigAssignments(const std::vector<std::string>& assignments) {
-  if (assignments.empty()) return absl::InvalidArgumentError("config set: give PATH=VALUE (e.g. following.controller.max_linear_mps=0.8)");
+absl::StatusOr<v1::UpdateConfigRequest> ParseConfigAssignments(
+    const std::vector<std::string>& assignments) {
+  if (assignments.empty())
+    return absl::InvalidArgumentError(
+        "config set: give PATH=VALUE (e.g. following.controller.max_linear_mps=0.8)");
   v1::UpdateConfigRequest request;
   for (const std::string& a : assignments) {
     const size_t eq = a.find('=');
@@ -53,14 +57,16 @@ absl::StatusOr<v1::UpdateConfigRequest> ParseConfigAssignments(const std::vector
     const std::string path = a.substr(0, eq);
     const std::string value = a.substr(eq + 1);
     if (!IsFieldPath(path)) {
-      return absl::InvalidArgumentError(absl::StrCat("config set: '", path, "' is not a field of legd.v1.DaemonConfig"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("config set: '", path, "' is not a field of legd.v1.DaemonConfig"));
     }
     const std::vector<std::string> parts = absl::StrSplit(path, '.');
     // As given (numbers, booleans, enum names, quoted strings), else as a
     // string: a plain word for a string field needs no quotes.
     if (!ParseInto(Nested(parts, value), request.mutable_config()) &&
         !ParseInto(Nested(parts, Quoted(value)), request.mutable_config())) {
-      return absl::InvalidArgumentError(absl::StrCat("config set: '", value, "' is not a value for ", path));
+      return absl::InvalidArgumentError(
+          absl::StrCat("config set: '", value, "' is not a value for ", path));
     }
     request.mutable_update_mask()->add_paths(path);
   }
@@ -71,7 +77,8 @@ absl::StatusOr<std::string> ConfigText(const v1::DaemonConfig& config, const std
   v1::DaemonConfig shown = config;
   if (!path.empty()) {
     if (!IsFieldPath(path)) {
-      return absl::InvalidArgumentError(absl::StrCat("config get: '", path, "' is not a field of legd.v1.DaemonConfig"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("config get: '", path, "' is not a field of legd.v1.DaemonConfig"));
     }
     google::protobuf::FieldMask one;
     one.add_paths(path);

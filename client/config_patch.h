@@ -13,7 +13,8 @@ namespace legd::client {
 // each VALUE in text format (a number, true/false, an enum name; a string
 // with or without quotes). INVALID_ARGUMENT naming the assignment that does
 // not parse.
-absl::StatusOr<v1::UpdateConfigRequest> ParseConfigAssignments(const std::vector<std::string>& assignments);
+absl::StatusOr<v1::UpdateConfigRequest> ParseConfigAssignments(
+    const std::vector<std::string>& assignments);
 
 // `legctl config get [PATH]`: the config, or only what lies at PATH, in
 // text format. INVALID_ARGUMENT for a path that is not a field.

@@ -46,7 +46,8 @@ absl::StatusOr<Connection> Connect(const ConnectionOptions& o) {
     if (!text.ok()) return text.status();
     c.token = std::string(absl::StripAsciiWhitespace(text->substr(0, text->find('\n'))));
     if (c.token.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat("--token_file: '", o.token_file, "' holds no token"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("--token_file: '", o.token_file, "' holds no token"));
     }
   }
   if (o.tls_cert_file.empty() != o.tls_key_file.empty()) {

@@ -30,7 +30,8 @@
 #include "client/track_region.h"
 #include "legd/version.h"
 
-ABSL_FLAG(std::string, address, "127.0.0.1:50051", "legd gRPC address host:port (default: $LEGD_ADDRESS if set)");
+ABSL_FLAG(std::string, address, "127.0.0.1:50051",
+          "legd gRPC address host:port (default: $LEGD_ADDRESS if set)");
 ABSL_FLAG(double, timeout_seconds, 3.0, "Deadline for each call");
 ABSL_FLAG(std::string, tls_ca_file, "", "CA certificate (PEM) that signed legd's; enables TLS");
 ABSL_FLAG(std::string, tls_cert_file, "", "Client certificate (PEM), for mutual TLS");
@@ -39,20 +40,26 @@ ABSL_FLAG(std::string, tls_server_name, "", "Name to verify the server certifica
 ABSL_FLAG(std::string, token_file, "",
           "File holding the bearer token for control RPCs (default: $LEGD_TOKEN_FILE if set)");
 ABSL_FLAG(bool, json, false,
-          "Print JSON: one object per line (watch: per frame), and on failure {\"error\": {\"code\", \"message\"}}");
+          "Print JSON: one object per line (watch: per frame), and on failure {\"error\": "
+          "{\"code\", \"message\"}}");
 ABSL_FLAG(std::string, service, "",
           "health: the service to check (e.g. legd.v1.Daemon); empty = the whole daemon");
 ABSL_FLAG(int, count, 0, "watch: stop after this many frames (0 = until interrupted)");
 ABSL_FLAG(double, duration_seconds, 0, "watch: stop after this long (0 = until interrupted)");
 ABSL_FLAG(double, max_rate_hz, 0, "watch: at most this many frames per second (0 = all)");
-ABSL_FLAG(std::string, frame, "sensor", "watch clusters|tracks|target, tracks, target: sensor, base or odom");
+ABSL_FLAG(std::string, frame, "sensor",
+          "watch clusters|tracks|target, tracks, target: sensor, base or odom");
 ABSL_FLAG(bool, legs_only, false, "watch clusters: only clusters classified as legs");
-ABSL_FLAG(bool, confirmed_only, false, "tracks, watch tracks: only people in state CONFIRMED (not OCCLUDED)");
+ABSL_FLAG(bool, confirmed_only, false,
+          "tracks, watch tracks: only people in state CONFIRMED (not OCCLUDED)");
 ABSL_FLAG(bool, dry_run, false, "config set: check the update and show the result; change nothing");
-ABSL_FLAG(double, radius_m, 0.5, "mount-check: how far from the expected place a cluster may be, metres");
-ABSL_FLAG(double, max_range_m, 0, "tracks, watch tracks: only people at most this far from the sensor, metres (0 = all)");
+ABSL_FLAG(double, radius_m, 0.5,
+          "mount-check: how far from the expected place a cluster may be, metres");
+ABSL_FLAG(double, max_range_m, 0,
+          "tracks, watch tracks: only people at most this far from the sensor, metres (0 = all)");
 ABSL_FLAG(std::string, region, "",
-          "tracks, watch tracks: only people inside XMIN,XMAX,YMIN,YMAX (metres in --frame); empty = everywhere");
+          "tracks, watch tracks: only people inside XMIN,XMAX,YMIN,YMAX (metres in --frame); empty "
+          "= everywhere");
 
 namespace {
 
@@ -161,13 +168,15 @@ int Fail(const absl::Status& s, std::optional<int> exit_code = std::nullopt) {
   if (exit_code) return *exit_code;
   switch (s.code()) {
     case absl::StatusCode::kUnavailable:
-    case absl::StatusCode::kDeadlineExceeded: return kExitUnreachable;
+    case absl::StatusCode::kDeadlineExceeded:
+      return kExitUnreachable;
     case absl::StatusCode::kUnauthenticated:
-    case absl::StatusCode::kPermissionDenied: return kExitUnauthorised;
-    case absl::StatusCode::kInvalidArgument: return s.message().find("--") != std::string::npos
-                                                        ? kExitUsage
-                                                        : kExitFailed;
-    default: return kExitFailed;
+    case absl::StatusCode::kPermissionDenied:
+      return kExitUnauthorised;
+    case absl::StatusCode::kInvalidArgument:
+      return s.message().find("--") != std::string::npos ? kExitUsage : kExitFailed;
+    default:
+      return kExitFailed;
   }
 }
 
@@ -245,7 +254,8 @@ int Tracks(legd::client::LegdClient& client) {
   if (!SetTrackFilter(&r)) return kExitUsage;
   auto tracks = client.GetTracks(r);
   if (!tracks.ok()) return Fail(tracks.status());
-  std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::FrameJson(*tracks) : legd::client::FormatFrame(*tracks))
+  std::cout << (absl::GetFlag(FLAGS_json) ? legd::client::FrameJson(*tracks)
+                                          : legd::client::FormatFrame(*tracks))
             << "\n";
   return kExitOk;
 }
@@ -259,12 +269,14 @@ int ReloadModel(legd::client::LegdClient& client, const std::string& path) {
 
 int PrintRecording(const absl::StatusOr<legd::v1::RecordingStatus>& r) {
   if (!r.ok()) return Fail(r.status());
-  std::string state(absl::StripPrefix(legd::v1::RecordingState_Name(r->state()), "RECORDING_STATE_"));
+  std::string state(
+      absl::StripPrefix(legd::v1::RecordingState_Name(r->state()), "RECORDING_STATE_"));
   std::string text = absl::StrCat("recording ", state);
   if (!r->path().empty()) {
-    absl::StrAppend(&text, " ", r->path(), " (now ", r->current_file(), "): ", r->messages_total(), " messages, ",
-                    r->bytes_on_disk(), " bytes on disk in ", r->files_total() - r->files_deleted_total(),
-                    " file(s), ", r->frames_dropped_total(), " frames dropped");
+    absl::StrAppend(&text, " ", r->path(), " (now ", r->current_file(), "): ", r->messages_total(),
+                    " messages, ", r->bytes_on_disk(), " bytes on disk in ",
+                    r->files_total() - r->files_deleted_total(), " file(s), ",
+                    r->frames_dropped_total(), " frames dropped");
   }
   if (!r->error().empty()) absl::StrAppend(&text, "; error: ", r->error());
   return Done({{"state", state},
@@ -327,7 +339,8 @@ int Watch(legd::client::LegdClient& client, const std::string& what) {
     r.set_max_rate_hz(rate);
     s = client.WatchVelocitySetpoints(r, Printer<legd::v1::VelocitySetpoint>(), duration);
   } else {
-    return Usage(absl::StrCat("watch what? '", what, "' (want scans, clusters, tracks, target or setpoints)"));
+    return Usage(absl::StrCat("watch what? '", what,
+                              "' (want scans, clusters, tracks, target or setpoints)"));
   }
   return s.ok() ? kExitOk : Fail(s);
 }
@@ -341,7 +354,8 @@ int Config(legd::client::LegdClient& client, const std::vector<std::string>& arg
     auto text = legd::client::ConfigText(st->config().effective(), path);
     if (!text.ok()) return Usage(std::string(text.status().message()));
     if (absl::GetFlag(FLAGS_json)) {
-      return Done({{"path", path}, {"config", *text}, {"updates_total", st->config().updates_total()}}, "");
+      return Done(
+          {{"path", path}, {"config", *text}, {"updates_total", st->config().updates_total()}}, "");
     }
     std::cout << *text;
     return kExitOk;
@@ -353,13 +367,17 @@ int Config(legd::client::LegdClient& client, const std::vector<std::string>& arg
     auto done = client.UpdateConfig(*request);
     if (!done.ok()) return Fail(done.status());
     std::string text = request->validate_only() ? "would set (nothing changed):\n" : "";
-    std::vector<std::string> paths(request->update_mask().paths().begin(), request->update_mask().paths().end());
+    std::vector<std::string> paths(request->update_mask().paths().begin(),
+                                   request->update_mask().paths().end());
     for (const std::string& p : paths) {
       auto now = legd::client::ConfigText(done->effective(), p);
       if (now.ok()) absl::StrAppend(&text, *now);
     }
-    if (!request->validate_only()) absl::StrAppend(&text, "config update ", done->updates_total(), " applied");
-    return Done({{"paths", paths}, {"validate_only", request->validate_only()}, {"updates_total", done->updates_total()}},
+    if (!request->validate_only())
+      absl::StrAppend(&text, "config update ", done->updates_total(), " applied");
+    return Done({{"paths", paths},
+                 {"validate_only", request->validate_only()},
+                 {"updates_total", done->updates_total()}},
                 std::string(absl::StripSuffix(text, "\n")));
   }
   return Usage("config takes 'get [PATH]' or 'set PATH=VALUE ...'");
@@ -368,7 +386,8 @@ int Config(legd::client::LegdClient& client, const std::vector<std::string>& arg
 int MountCheck(legd::client::LegdClient& client, const std::string& place) {
   auto at = legd::client::ParsePlace(place);
   if (!at.ok()) return Usage(std::string(at.status().message()));
-  auto check = legd::client::MountCheck::Create(at->first, at->second, absl::GetFlag(FLAGS_radius_m));
+  auto check =
+      legd::client::MountCheck::Create(at->first, at->second, absl::GetFlag(FLAGS_radius_m));
   if (!check.ok()) return Usage(std::string(check.status().message()));
   const int count = absl::GetFlag(FLAGS_count) > 0 ? absl::GetFlag(FLAGS_count) : 20;
   legd::v1::StreamLegClustersRequest r;
@@ -381,8 +400,9 @@ int MountCheck(legd::client::LegdClient& client, const std::string& place) {
         return ++frames < count;
       },
       // Bounded: a daemon whose LiDAR sends nothing gets a clear answer.
-      absl::GetFlag(FLAGS_duration_seconds) > 0 ? absl::Seconds(absl::GetFlag(FLAGS_duration_seconds))
-                                                : absl::Seconds(10));
+      absl::GetFlag(FLAGS_duration_seconds) > 0
+          ? absl::Seconds(absl::GetFlag(FLAGS_duration_seconds))
+          : absl::Seconds(10));
   if (!s.ok()) return Fail(s);
   auto result = check->Finish();
   if (!result.ok()) return Fail(result.status());
@@ -395,14 +415,18 @@ int MountCheck(legd::client::LegdClient& client, const std::string& place) {
 // $LEGD_ADDRESS and $LEGD_TOKEN_FILE as the flags' defaults: set before
 // the command line is parsed, so a flag given there wins.
 void DefaultsFromEnvironment() {
-  if (const char* a = std::getenv("LEGD_ADDRESS"); a != nullptr && *a != '\0') absl::SetFlag(&FLAGS_address, a);
-  if (const char* t = std::getenv("LEGD_TOKEN_FILE"); t != nullptr && *t != '\0') absl::SetFlag(&FLAGS_token_file, t);
+  if (const char* a = std::getenv("LEGD_ADDRESS"); a != nullptr && *a != '\0')
+    absl::SetFlag(&FLAGS_address, a);
+  if (const char* t = std::getenv("LEGD_TOKEN_FILE"); t != nullptr && *t != '\0')
+    absl::SetFlag(&FLAGS_token_file, t);
 }
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(kUsage);
   absl::FlagsUsageConfig usage_config;
-  usage_config.version_string = [] { return absl::StrCat("legctl ", legd::kVersion, " (", legd::kGitCommit, ")\n"); };
+  usage_config.version_string = [] {
+    return absl::StrCat("legctl ", legd::kVersion, " (", legd::kGitCommit, ")\n");
+  };
   absl::SetFlagsUsageConfig(usage_config);
   DefaultsFromEnvironment();
   std::vector<char*> raw = absl::ParseCommandLine(argc, argv);
@@ -448,7 +472,8 @@ int main(int argc, char** argv) {
   if (command == "record") return Record(client, args);
   if (command == "config") return Config(client, args);
   if (command == "mount-check") {
-    if (n != 2) return Usage("mount-check takes the post's place X,Y in metres, e.g. 'mount-check 2.0,0'");
+    if (n != 2)
+      return Usage("mount-check takes the post's place X,Y in metres, e.g. 'mount-check 2.0,0'");
     return MountCheck(client, args[1]);
   }
   if (command == "lock") {
@@ -456,7 +481,8 @@ int main(int argc, char** argv) {
     if (args[1] == "nearest") return PrintLock(client.LockNearest());
     uint64_t id = 0;
     if (!absl::SimpleAtoi(args[1], &id) || id == 0) {
-      return Usage(absl::StrCat("lock: '", args[1], "' is not a track id (a positive integer) or 'nearest'"));
+      return Usage(absl::StrCat("lock: '", args[1],
+                                "' is not a track id (a positive integer) or 'nearest'"));
     }
     return PrintLock(client.LockTarget(id));
   }

@@ -19,7 +19,8 @@ absl::Status FromGrpcStatus(const grpc::Status& status, const std::string& what)
       status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
     message = absl::StrCat("daemon unreachable (", message, ")");
   }
-  absl::Status out(static_cast<absl::StatusCode>(status.error_code()), absl::StrCat(what, ": ", message));
+  absl::Status out(static_cast<absl::StatusCode>(status.error_code()),
+                   absl::StrCat(what, ": ", message));
   // The error details (reason, field violations) as the server sent them.
   legd::FromGrpcStatus(status).ForEachPayload(
       [&out](absl::string_view url, const absl::Cord& bytes) { out.SetPayload(url, bytes); });
@@ -51,7 +52,8 @@ LegdClient::LegdClient(std::string address, absl::Duration timeout, Connection c
 absl::StatusOr<std::unique_ptr<LegdClient>> LegdClient::Create(const ConnectionOptions& options) {
   auto c = Connect(options);
   if (!c.ok()) return c.status();
-  return std::unique_ptr<LegdClient>(new LegdClient(options.address, options.timeout, std::move(*c)));
+  return std::unique_ptr<LegdClient>(
+      new LegdClient(options.address, options.timeout, std::move(*c)));
 }
 
 std::unique_ptr<grpc::ClientContext> LegdClient::Context(bool unary) const {
@@ -87,7 +89,8 @@ absl::StatusOr<Resp> LegdClient::Call(const char* rpc, Method method, const Req&
   [this](grpc::ClientContext* c, const auto& rq, auto* rs) { return stub->name(c, rq, rs); }
 
 absl::StatusOr<v1::GetStatusResponse> LegdClient::GetStatus() {
-  return Call<v1::GetStatusResponse>("GetStatus", LEGD_STUB(daemon_, GetStatus), v1::GetStatusRequest());
+  return Call<v1::GetStatusResponse>("GetStatus", LEGD_STUB(daemon_, GetStatus),
+                                     v1::GetStatusRequest());
 }
 
 absl::StatusOr<v1::TrackFrame> LegdClient::GetTracks(const v1::GetTracksRequest& request) {
@@ -103,7 +106,8 @@ absl::StatusOr<v1::TargetLock> LegdClient::GetTargetLock(v1::CoordinateFrame fra
 absl::StatusOr<v1::RecordingStatus> LegdClient::StartRecording(const std::string& path) {
   v1::StartRecordingRequest req;
   req.set_path(path);
-  auto r = Call<v1::StartRecordingResponse>("StartRecording", LEGD_STUB(daemon_, StartRecording), req);
+  auto r =
+      Call<v1::StartRecordingResponse>("StartRecording", LEGD_STUB(daemon_, StartRecording), req);
   if (!r.ok()) return r.status();
   return r->recording();
 }
@@ -115,7 +119,8 @@ absl::StatusOr<v1::RecordingStatus> LegdClient::StopRecording() {
   return r->recording();
 }
 
-absl::StatusOr<v1::UpdateConfigResponse> LegdClient::UpdateConfig(const v1::UpdateConfigRequest& request) {
+absl::StatusOr<v1::UpdateConfigResponse> LegdClient::UpdateConfig(
+    const v1::UpdateConfigRequest& request) {
   return Call<v1::UpdateConfigResponse>("UpdateConfig", LEGD_STUB(daemon_, UpdateConfig), request);
 }
 
@@ -173,8 +178,8 @@ absl::Status LegdClient::ClearEmergencyStop() {
 #undef LEGD_STUB
 
 template <typename Msg, typename Open>
-absl::Status LegdClient::Watch(const std::string& rpc, Open open, const FrameCallback<Msg>& on_frame,
-                               absl::Duration max_duration) {
+absl::Status LegdClient::Watch(const std::string& rpc, Open open,
+                               const FrameCallback<Msg>& on_frame, absl::Duration max_duration) {
   auto ctx = Context(false);
   std::unique_ptr<grpc::ClientReader<Msg>> reader = open(ctx.get());
   // The deadline of a watch ends it normally (OK), unlike a call deadline.
@@ -207,34 +212,37 @@ absl::Status LegdClient::Watch(const std::string& rpc, Open open, const FrameCal
 }
 
 absl::Status LegdClient::WatchScans(const v1::StreamScansRequest& request,
-                                    const FrameCallback<v1::Scan>& on_frame, absl::Duration max_duration) {
+                                    const FrameCallback<v1::Scan>& on_frame,
+                                    absl::Duration max_duration) {
   return Watch<v1::Scan>(
-      "StreamScans", [&](grpc::ClientContext* c) { return perception_->StreamScans(c, request); }, on_frame,
-      max_duration);
+      "StreamScans", [&](grpc::ClientContext* c) { return perception_->StreamScans(c, request); },
+      on_frame, max_duration);
 }
 
 absl::Status LegdClient::WatchLegClusters(const v1::StreamLegClustersRequest& request,
                                           const FrameCallback<v1::LegClusterFrame>& on_frame,
                                           absl::Duration max_duration) {
   return Watch<v1::LegClusterFrame>(
-      "StreamLegClusters", [&](grpc::ClientContext* c) { return perception_->StreamLegClusters(c, request); },
-      on_frame, max_duration);
+      "StreamLegClusters",
+      [&](grpc::ClientContext* c) { return perception_->StreamLegClusters(c, request); }, on_frame,
+      max_duration);
 }
 
 absl::Status LegdClient::WatchTracks(const v1::StreamTracksRequest& request,
                                      const FrameCallback<v1::TrackFrame>& on_frame,
                                      absl::Duration max_duration) {
   return Watch<v1::TrackFrame>(
-      "StreamTracks", [&](grpc::ClientContext* c) { return perception_->StreamTracks(c, request); }, on_frame,
-      max_duration);
+      "StreamTracks", [&](grpc::ClientContext* c) { return perception_->StreamTracks(c, request); },
+      on_frame, max_duration);
 }
 
 absl::Status LegdClient::WatchTargetLock(const v1::StreamTargetLockRequest& request,
                                          const FrameCallback<v1::TargetLock>& on_frame,
                                          absl::Duration max_duration) {
   return Watch<v1::TargetLock>(
-      "StreamTargetLock", [&](grpc::ClientContext* c) { return following_->StreamTargetLock(c, request); },
-      on_frame, max_duration);
+      "StreamTargetLock",
+      [&](grpc::ClientContext* c) { return following_->StreamTargetLock(c, request); }, on_frame,
+      max_duration);
 }
 
 absl::Status LegdClient::WatchVelocitySetpoints(const v1::StreamVelocitySetpointsRequest& request,
@@ -242,8 +250,8 @@ absl::Status LegdClient::WatchVelocitySetpoints(const v1::StreamVelocitySetpoint
                                                 absl::Duration max_duration) {
   return Watch<v1::VelocitySetpoint>(
       "StreamVelocitySetpoints",
-      [&](grpc::ClientContext* c) { return following_->StreamVelocitySetpoints(c, request); }, on_frame,
-      max_duration);
+      [&](grpc::ClientContext* c) { return following_->StreamVelocitySetpoints(c, request); },
+      on_frame, max_duration);
 }
 
 }  // namespace legd::client

@@ -53,7 +53,8 @@ class LegdClient {
   // `max_duration` passes (OK). The status is the stream's end otherwise.
   template <typename Msg>
   using FrameCallback = std::function<bool(const Msg&)>;
-  absl::Status WatchScans(const v1::StreamScansRequest& request, const FrameCallback<v1::Scan>& on_frame,
+  absl::Status WatchScans(const v1::StreamScansRequest& request,
+                          const FrameCallback<v1::Scan>& on_frame,
                           absl::Duration max_duration = absl::InfiniteDuration());
   absl::Status WatchLegClusters(const v1::StreamLegClustersRequest& request,
                                 const FrameCallback<v1::LegClusterFrame>& on_frame,

@@ -23,9 +23,12 @@ double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
 }  // namespace
 
-absl::StatusOr<MountCheck> MountCheck::Create(double expected_x_m, double expected_y_m, double radius_m) {
-  if (!std::isfinite(expected_x_m) || !std::isfinite(expected_y_m) || std::hypot(expected_x_m, expected_y_m) < 0.5) {
-    return absl::InvalidArgumentError("mount-check: the post must stand at least 0.5 m from the base's origin");
+absl::StatusOr<MountCheck> MountCheck::Create(double expected_x_m, double expected_y_m,
+                                              double radius_m) {
+  if (!std::isfinite(expected_x_m) || !std::isfinite(expected_y_m) ||
+      std::hypot(expected_x_m, expected_y_m) < 0.5) {
+    return absl::InvalidArgumentError(
+        "mount-check: the post must stand at least 0.5 m from the base's origin");
   }
   if (!(radius_m > 0) || !std::isfinite(radius_m)) {
     return absl::InvalidArgumentError("mount-check: --radius_m must be > 0");
@@ -51,10 +54,11 @@ void MountCheck::Add(const v1::LegClusterFrame& frame) {
 
 absl::StatusOr<MountCheck::Result> MountCheck::Finish() const {
   if (xs_.empty()) {
-    return absl::NotFoundError(absl::StrFormat(
-        "mount-check: in %d scan(s) nothing within %.2f m of (%.2f, %.2f) in the base frame: is the post there, "
-        "and is the mount more than that far off?",
-        scans_, radius_, x_, y_));
+    return absl::NotFoundError(
+        absl::StrFormat("mount-check: in %d scan(s) nothing within %.2f m of (%.2f, %.2f) in the "
+                        "base frame: is the post there, "
+                        "and is the mount more than that far off?",
+                        scans_, radius_, x_, y_));
   }
   Result r;
   r.scans = scans_;
@@ -70,27 +74,35 @@ absl::StatusOr<MountCheck::Result> MountCheck::Finish() const {
 
 std::string MountCheck::Describe(const Result& r, double expected_x_m, double expected_y_m) {
   return absl::StrFormat(
-      "post expected at (%.3f, %.3f) m, seen at (%.3f, %.3f) m in the base frame (median of %d of %d scans)\n"
-      "error: %+.3f m ahead, %+.3f m left; from the base's origin %+.3f m in range, %+.2f deg in bearing",
+      "post expected at (%.3f, %.3f) m, seen at (%.3f, %.3f) m in the base frame (median of %d of "
+      "%d scans)\n"
+      "error: %+.3f m ahead, %+.3f m left; from the base's origin %+.3f m in range, %+.2f deg in "
+      "bearing",
       expected_x_m, expected_y_m, r.seen_x_m, r.seen_y_m, r.seen, r.scans, r.error_x_m, r.error_y_m,
       r.range_error_m, r.bearing_error_rad * 180 / M_PI);
 }
 
 nlohmann::ordered_json MountCheck::Json(const Result& r, double expected_x_m, double expected_y_m) {
-  return {{"expected_x_m", expected_x_m},       {"expected_y_m", expected_y_m},   {"seen_x_m", r.seen_x_m},
-          {"seen_y_m", r.seen_y_m},             {"error_x_m", r.error_x_m},       {"error_y_m", r.error_y_m},
-          {"range_error_m", r.range_error_m},   {"bearing_error_deg", r.bearing_error_rad * 180 / M_PI},
-          {"scans", r.scans},                   {"seen", r.seen}};
+  return {{"expected_x_m", expected_x_m},
+          {"expected_y_m", expected_y_m},
+          {"seen_x_m", r.seen_x_m},
+          {"seen_y_m", r.seen_y_m},
+          {"error_x_m", r.error_x_m},
+          {"error_y_m", r.error_y_m},
+          {"range_error_m", r.range_error_m},
+          {"bearing_error_deg", r.bearing_error_rad * 180 / M_PI},
+          {"scans", r.scans},
+          {"seen", r.seen}};
 }
 
 absl::StatusOr<std::pair<double, double>> ParsePlace(const std::string& text) {
   const std::vector<std::string> parts = absl::StrSplit(text, ',');
   double x = 0;
   double y = 0;
-  if (parts.size() != 2 || !absl::SimpleAtod(parts[0], &x) || !absl::SimpleAtod(parts[1], &y) || !std::isfinite(x) ||
-      !std::isfinite(y)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("mount-check: '%s' is not X,Y in metres (e.g. 2.0,0 for a post 2 m straight ahead)", text));
+  if (parts.size() != 2 || !absl::SimpleAtod(parts[0], &x) || !absl::SimpleAtod(parts[1], &y) ||
+      !std::isfinite(x) || !std::isfinite(y)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "mount-check: '%s' is not X,Y in metres (e.g. 2.0,0 for a post 2 m straight ahead)", text));
   }
   return std::make_pair(x, y);
 }

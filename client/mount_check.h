@@ -36,7 +36,8 @@ class MountCheck {
 
   // INVALID_ARGUMENT naming the flag when `expected` is at the origin
   // (no bearing) or `radius_m` is not > 0.
-  static absl::StatusOr<MountCheck> Create(double expected_x_m, double expected_y_m, double radius_m);
+  static absl::StatusOr<MountCheck> Create(double expected_x_m, double expected_y_m,
+                                           double radius_m);
 
   void Add(const v1::LegClusterFrame& frame);
   // NOT_FOUND when no scan had a cluster within the radius.

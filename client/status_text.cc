@@ -23,14 +23,13 @@ std::string Duration(double seconds) {
 
 std::string FormatStatus(const v1::GetStatusResponse& st) {
   std::string out;
-  absl::StrAppend(&out, "legd ", st.version(), " (", st.git_commit(), "), gRPC ",
-                  st.grpc_version(), ", protobuf ", st.protobuf_version(), "\n");
+  absl::StrAppend(&out, "legd ", st.version(), " (", st.git_commit(), "), gRPC ", st.grpc_version(),
+                  ", protobuf ", st.protobuf_version(), "\n");
   absl::StrAppend(&out, "up ", Duration(st.uptime_s()), " since ",
                   google::protobuf::util::TimeUtil::ToString(st.start_time()), "\n");
-  absl::StrAppend(&out, "config    ",
-                  st.config().config_file().empty() ? "<built-in defaults>"
-                                                    : st.config().config_file(),
-                  "\n");
+  absl::StrAppend(
+      &out, "config    ",
+      st.config().config_file().empty() ? "<built-in defaults>" : st.config().config_file(), "\n");
   absl::StrAppend(&out, "gRPC      ", st.config().grpc_listen_address(), "\n");
   absl::StrAppend(&out, "metrics   http://", st.config().metrics_listen_address(), "/metrics\n");
   absl::StrAppend(&out, "components:\n");
@@ -41,33 +40,41 @@ std::string FormatStatus(const v1::GetStatusResponse& st) {
   }
   if (st.has_pipeline()) {
     const auto& p = st.pipeline();
-    absl::StrAppend(&out, absl::StrFormat("pipeline  %d scans at %.1f Hz, %d people, classifier %s (%s)",
-                                          p.scans_total(), p.scan_rate_hz(), p.people(), p.classifier(),
-                                          p.model()));
-    if (!std::isnan(p.mota())) absl::StrAppend(&out, absl::StrFormat(", MOTA %.1f%%", 100 * p.mota()));
+    absl::StrAppend(
+        &out,
+        absl::StrFormat("pipeline  %d scans at %.1f Hz, %d people, classifier %s (%s)",
+                        p.scans_total(), p.scan_rate_hz(), p.people(), p.classifier(), p.model()));
+    if (!std::isnan(p.mota()))
+      absl::StrAppend(&out, absl::StrFormat(", MOTA %.1f%%", 100 * p.mota()));
     absl::StrAppend(&out, "\n");
   }
   if (st.has_following()) {
     const auto& f = st.following();
-    absl::StrAppend(&out, "following ", absl::StripPrefix(v1::LockState_Name(f.lock_state()), "LOCK_STATE_"));
+    absl::StrAppend(&out, "following ",
+                    absl::StripPrefix(v1::LockState_Name(f.lock_state()), "LOCK_STATE_"));
     if (f.track_id() != 0) absl::StrAppend(&out, " track ", f.track_id());
-    absl::StrAppend(&out, f.following_enabled() ? ", on" : ", off", f.emergency_stop() ? ", E-STOP" : "",
-                    absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)\n", f.linear_mps(), f.angular_radps(),
-                                    absl::StripPrefix(v1::LimitReason_Name(f.limit_reason()), "LIMIT_REASON_")));
+    absl::StrAppend(
+        &out, f.following_enabled() ? ", on" : ", off", f.emergency_stop() ? ", E-STOP" : "",
+        absl::StrFormat(
+            " | v %.2f m/s w %.2f rad/s (%s)\n", f.linear_mps(), f.angular_radps(),
+            absl::StripPrefix(v1::LimitReason_Name(f.limit_reason()), "LIMIT_REASON_")));
   }
   if (st.has_recording() && st.recording().state() != v1::RECORDING_STATE_IDLE) {
     const auto& r = st.recording();
-    absl::StrAppend(&out, absl::StrFormat("recording %s %s: %d messages, %d bytes on disk, %d dropped%s\n",
-                                          absl::StripPrefix(v1::RecordingState_Name(r.state()), "RECORDING_STATE_"),
-                                          r.current_file(), r.messages_total(), r.bytes_on_disk(),
-                                          r.frames_dropped_total(), r.error().empty() ? "" : " (" + r.error() + ")"));
+    absl::StrAppend(
+        &out,
+        absl::StrFormat("recording %s %s: %d messages, %d bytes on disk, %d dropped%s\n",
+                        absl::StripPrefix(v1::RecordingState_Name(r.state()), "RECORDING_STATE_"),
+                        r.current_file(), r.messages_total(), r.bytes_on_disk(),
+                        r.frames_dropped_total(), r.error().empty() ? "" : " (" + r.error() + ")"));
   }
   if (st.streams_size() > 0) {
     absl::StrAppend(&out, "streams:\n");
     for (const auto& s : st.streams()) {
-      absl::StrAppend(&out, absl::StrFormat("  %-24s %3d subscribers, %d published, %d sent, %d dropped\n",
-                                            s.rpc(), s.subscribers(), s.frames_published_total(),
-                                            s.frames_sent_total(), s.frames_dropped_total()));
+      absl::StrAppend(
+          &out, absl::StrFormat("  %-24s %3d subscribers, %d published, %d sent, %d dropped\n",
+                                s.rpc(), s.subscribers(), s.frames_published_total(),
+                                s.frames_sent_total(), s.frames_dropped_total()));
     }
   }
   return out;

@@ -13,8 +13,8 @@ namespace legd::client {
 absl::StatusOr<v1::TrackRegion> ParseTrackRegion(absl::string_view text) {
   const std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
   const auto wrong = [&](absl::string_view why) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--region must be XMIN,XMAX,YMIN,YMAX in metres, e.g. 0,3,-1,1; '", text, "' ", why));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--region must be XMIN,XMAX,YMIN,YMAX in metres, e.g. 0,3,-1,1; '", text, "' ", why));
   };
   if (parts.size() != 4) return wrong(absl::StrCat("has ", parts.size(), " values"));
   double v[4];

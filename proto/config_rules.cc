@@ -4,9 +4,9 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "base/host_port.h"
 #include "google/protobuf/descriptor.h"
 #include "legd/v1/field_rules.pb.h"
-#include "base/host_port.h"
 
 namespace legd {
 namespace {
@@ -49,8 +49,7 @@ double NumberValue(const Message& m, const Reflection& r, const FieldDescriptor&
     case FieldDescriptor::CPPTYPE_UINT32:
       return repeated ? r.GetRepeatedUInt32(m, &f, index) : r.GetUInt32(m, &f);
     case FieldDescriptor::CPPTYPE_UINT64:
-      return static_cast<double>(repeated ? r.GetRepeatedUInt64(m, &f, index)
-                                          : r.GetUInt64(m, &f));
+      return static_cast<double>(repeated ? r.GetRepeatedUInt64(m, &f, index) : r.GetUInt64(m, &f));
     case FieldDescriptor::CPPTYPE_FLOAT:
       return repeated ? r.GetRepeatedFloat(m, &f, index) : r.GetFloat(m, &f);
     case FieldDescriptor::CPPTYPE_DOUBLE:
@@ -148,16 +147,35 @@ void MaterializeDefaults(Message* message) {
     }
     if (!f->has_presence() || r.HasField(*message, f)) continue;
     switch (f->cpp_type()) {
-      case FieldDescriptor::CPPTYPE_INT32: r.SetInt32(message, f, f->default_value_int32()); break;
-      case FieldDescriptor::CPPTYPE_INT64: r.SetInt64(message, f, f->default_value_int64()); break;
-      case FieldDescriptor::CPPTYPE_UINT32: r.SetUInt32(message, f, f->default_value_uint32()); break;
-      case FieldDescriptor::CPPTYPE_UINT64: r.SetUInt64(message, f, f->default_value_uint64()); break;
-      case FieldDescriptor::CPPTYPE_FLOAT: r.SetFloat(message, f, f->default_value_float()); break;
-      case FieldDescriptor::CPPTYPE_DOUBLE: r.SetDouble(message, f, f->default_value_double()); break;
-      case FieldDescriptor::CPPTYPE_BOOL: r.SetBool(message, f, f->default_value_bool()); break;
-      case FieldDescriptor::CPPTYPE_ENUM: r.SetEnum(message, f, f->default_value_enum()); break;
-      case FieldDescriptor::CPPTYPE_STRING: r.SetString(message, f, f->default_value_string()); break;
-      case FieldDescriptor::CPPTYPE_MESSAGE: break;
+      case FieldDescriptor::CPPTYPE_INT32:
+        r.SetInt32(message, f, f->default_value_int32());
+        break;
+      case FieldDescriptor::CPPTYPE_INT64:
+        r.SetInt64(message, f, f->default_value_int64());
+        break;
+      case FieldDescriptor::CPPTYPE_UINT32:
+        r.SetUInt32(message, f, f->default_value_uint32());
+        break;
+      case FieldDescriptor::CPPTYPE_UINT64:
+        r.SetUInt64(message, f, f->default_value_uint64());
+        break;
+      case FieldDescriptor::CPPTYPE_FLOAT:
+        r.SetFloat(message, f, f->default_value_float());
+        break;
+      case FieldDescriptor::CPPTYPE_DOUBLE:
+        r.SetDouble(message, f, f->default_value_double());
+        break;
+      case FieldDescriptor::CPPTYPE_BOOL:
+        r.SetBool(message, f, f->default_value_bool());
+        break;
+      case FieldDescriptor::CPPTYPE_ENUM:
+        r.SetEnum(message, f, f->default_value_enum());
+        break;
+      case FieldDescriptor::CPPTYPE_STRING:
+        r.SetString(message, f, f->default_value_string());
+        break;
+      case FieldDescriptor::CPPTYPE_MESSAGE:
+        break;
     }
   }
 }

@@ -10,7 +10,9 @@ using google::protobuf::OneofDescriptor;
 
 namespace {
 
-const OneofDescriptor* Oneof(const Descriptor& d, const std::string& name) { return d.FindOneofByName(name); }
+const OneofDescriptor* Oneof(const Descriptor& d, const std::string& name) {
+  return d.FindOneofByName(name);
+}
 
 }  // namespace
 
@@ -19,7 +21,8 @@ absl::Status CopyOneof(const google::protobuf::Message& from, const std::string&
   const OneofDescriptor* src = Oneof(*from.GetDescriptor(), oneof);
   const OneofDescriptor* dst = Oneof(*to->GetDescriptor(), oneof);
   if (src == nullptr || dst == nullptr) {
-    return absl::InternalError(absl::StrCat("no oneof '", oneof, "' in ", from.GetDescriptor()->full_name(), " or ",
+    return absl::InternalError(absl::StrCat("no oneof '", oneof, "' in ",
+                                            from.GetDescriptor()->full_name(), " or ",
                                             to->GetDescriptor()->full_name()));
   }
   to->GetReflection()->ClearOneof(to, dst);
@@ -27,8 +30,8 @@ absl::Status CopyOneof(const google::protobuf::Message& from, const std::string&
   if (f == nullptr) return absl::OkStatus();
   const FieldDescriptor* t = to->GetDescriptor()->FindFieldByNumber(f->number());
   if (t == nullptr || t->containing_oneof() != dst || t->message_type() != f->message_type()) {
-    return absl::InternalError(absl::StrCat(to->GetDescriptor()->full_name(), ".", oneof, " has no member ",
-                                            f->name(), " = ", f->number()));
+    return absl::InternalError(absl::StrCat(to->GetDescriptor()->full_name(), ".", oneof,
+                                            " has no member ", f->name(), " = ", f->number()));
   }
   to->GetReflection()->MutableMessage(to, t)->CopyFrom(from.GetReflection()->GetMessage(from, f));
   return absl::OkStatus();
@@ -37,16 +40,20 @@ absl::Status CopyOneof(const google::protobuf::Message& from, const std::string&
 absl::Status SameOneof(const Descriptor& a, const Descriptor& b, const std::string& oneof) {
   const OneofDescriptor* x = Oneof(a, oneof);
   const OneofDescriptor* y = Oneof(b, oneof);
-  if (x == nullptr || y == nullptr) return absl::InternalError(absl::StrCat("no oneof '", oneof, "'"));
+  if (x == nullptr || y == nullptr)
+    return absl::InternalError(absl::StrCat("no oneof '", oneof, "'"));
   if (x->field_count() != y->field_count()) {
-    return absl::InternalError(absl::StrCat(a.full_name(), ".", oneof, " has ", x->field_count(), " members, ",
-                                            b.full_name(), ".", oneof, " ", y->field_count()));
+    return absl::InternalError(absl::StrCat(a.full_name(), ".", oneof, " has ", x->field_count(),
+                                            " members, ", b.full_name(), ".", oneof, " ",
+                                            y->field_count()));
   }
   for (int i = 0; i < x->field_count(); ++i) {
     const FieldDescriptor* f = x->field(i);
     const FieldDescriptor* g = b.FindFieldByNumber(f->number());
-    if (g == nullptr || g->containing_oneof() != y || g->name() != f->name() || g->message_type() != f->message_type()) {
-      return absl::InternalError(absl::StrCat(b.full_name(), ".", oneof, " lacks ", f->name(), " = ", f->number()));
+    if (g == nullptr || g->containing_oneof() != y || g->name() != f->name() ||
+        g->message_type() != f->message_type()) {
+      return absl::InternalError(
+          absl::StrCat(b.full_name(), ".", oneof, " lacks ", f->name(), " = ", f->number()));
     }
   }
   return absl::OkStatus();

@@ -1,9 +1,9 @@
 #include "proto/status_details.h"
 
-#include "absl/types/optional.h"
 #include <utility>
 
 #include "absl/strings/cord.h"
+#include "absl/types/optional.h"
 #include "google/rpc/error_details.pb.h"
 
 namespace legd {
@@ -32,7 +32,8 @@ void SetPayload(absl::Status* s, const Msg& m) {
 
 }  // namespace
 
-absl::Status WithReason(absl::Status s, absl::string_view reason, const std::map<std::string, std::string>& metadata) {
+absl::Status WithReason(absl::Status s, absl::string_view reason,
+                        const std::map<std::string, std::string>& metadata) {
   if (s.ok()) return s;
   google::rpc::ErrorInfo info;
   info.set_reason(std::string(reason));

@@ -2,11 +2,11 @@
 
 #include <map>
 #include <string>
-#include "absl/strings/string_view.h"
 #include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 
 namespace legd {
 
@@ -23,16 +23,25 @@ inline constexpr char kErrorDomain[] = "legd.io";
 
 // The reasons (google.rpc.ErrorInfo.reason): stable, UPPER_SNAKE_CASE; a new
 // one is an API addition, a renamed one a breaking change (docs/api.md).
-inline constexpr char kReasonLoopbackOnly[] = "LOOPBACK_ONLY";        // control from another host without a token
-inline constexpr char kReasonTokenMissing[] = "TOKEN_MISSING";        // no `authorization: Bearer` metadata
-inline constexpr char kReasonTokenInvalid[] = "TOKEN_INVALID";        // malformed or wrong token
-inline constexpr char kReasonTrackNotFound[] = "TRACK_NOT_FOUND";     // LockTarget: no confirmed person with that id
-inline constexpr char kReasonNoPersonNearby[] = "NO_PERSON_NEARBY";   // LockTarget nearest: nobody in range
-inline constexpr char kReasonFeederBusy[] = "FEEDER_BUSY";            // PublishScans: another client feeds the source
-inline constexpr char kReasonNotIngestSource[] = "NOT_INGEST_SOURCE"; // PublishScans without --lidar=ingest://
-inline constexpr char kReasonTooManyStreams[] = "TOO_MANY_STREAMS";   // server.max_streams_per_connection reached
-inline constexpr char kReasonTooManyFilters[] = "TOO_MANY_FILTERS";   // StreamTracks: 64 distinct range/region filters in use
-inline constexpr char kReasonInvalidField[] = "INVALID_FIELD";        // with a BadRequest naming the field
+inline constexpr char kReasonLoopbackOnly[] =
+    "LOOPBACK_ONLY";  // control from another host without a token
+inline constexpr char kReasonTokenMissing[] =
+    "TOKEN_MISSING";  // no `authorization: Bearer` metadata
+inline constexpr char kReasonTokenInvalid[] = "TOKEN_INVALID";  // malformed or wrong token
+inline constexpr char kReasonTrackNotFound[] =
+    "TRACK_NOT_FOUND";  // LockTarget: no confirmed person with that id
+inline constexpr char kReasonNoPersonNearby[] =
+    "NO_PERSON_NEARBY";  // LockTarget nearest: nobody in range
+inline constexpr char kReasonFeederBusy[] =
+    "FEEDER_BUSY";  // PublishScans: another client feeds the source
+inline constexpr char kReasonNotIngestSource[] =
+    "NOT_INGEST_SOURCE";  // PublishScans without --lidar=ingest://
+inline constexpr char kReasonTooManyStreams[] =
+    "TOO_MANY_STREAMS";  // server.max_streams_per_connection reached
+inline constexpr char kReasonTooManyFilters[] =
+    "TOO_MANY_FILTERS";  // StreamTracks: 64 distinct range/region filters in use
+inline constexpr char kReasonInvalidField[] =
+    "INVALID_FIELD";  // with a BadRequest naming the field
 
 // `s` with an ErrorInfo of `reason` (replacing any earlier one). OK stays OK.
 absl::Status WithReason(absl::Status s, absl::string_view reason,

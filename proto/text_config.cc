@@ -45,7 +45,8 @@ class CollectingErrors final : public google::protobuf::io::ErrorCollector {
   void AddError(int line, google::protobuf::io::ColumnNumber column,
                 const std::string& message) override {
     // The parser counts from zero; editors count from one.
-    errors_.push_back(absl::StrCat(source_, ":", line + 1, ":", column + 1, ": ", WithRenameHint(message)));
+    errors_.push_back(
+        absl::StrCat(source_, ":", line + 1, ":", column + 1, ": ", WithRenameHint(message)));
   }
   void AddWarning(int line, google::protobuf::io::ColumnNumber column,
                   const std::string& message) override {
@@ -71,8 +72,8 @@ absl::Status ParseTextConfig(absl::string_view text, absl::string_view source,
   parser.AllowUnknownField(false);
   parser.AllowUnknownExtension(false);
   if (!parser.ParseFromString(std::string(text), message)) {
-    return absl::InvalidArgumentError(
-        errors.empty() ? absl::StrCat(source, ": cannot parse config") : errors.Joined());
+    return absl::InvalidArgumentError(errors.empty() ? absl::StrCat(source, ": cannot parse config")
+                                                     : errors.Joined());
   }
   // Warnings (e.g. deprecated fields) are treated as errors in a config file.
   if (!errors.empty()) return absl::InvalidArgumentError(errors.Joined());
@@ -83,7 +84,8 @@ absl::Status LoadTextConfigFile(const std::string& path, google::protobuf::Messa
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
-    const std::string why = absl::StrCat("cannot read config file '", path, "': ", std::strerror(err));
+    const std::string why =
+        absl::StrCat("cannot read config file '", path, "': ", std::strerror(err));
     if (err == EACCES) return absl::PermissionDeniedError(why);
     return absl::NotFoundError(why);
   }

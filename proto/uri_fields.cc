@@ -25,7 +25,8 @@ bool EnumNameMatches(const EnumValueDescriptor& v, const std::string& wanted) {
   const std::string want = absl::AsciiStrToLower(wanted);
   if (want.empty()) return false;
   if (name == want) return true;
-  if (name.size() > want.size() && name.compare(name.size() - want.size(), want.size(), want) == 0 &&
+  if (name.size() > want.size() &&
+      name.compare(name.size() - want.size(), want.size(), want) == 0 &&
       name[name.size() - want.size() - 1] == '_') {
     return true;
   }
@@ -61,9 +62,12 @@ absl::Status SetOne(const FieldDescriptor& f, const std::string& key, const std:
   };
   switch (f.cpp_type()) {
     case FieldDescriptor::CPPTYPE_BOOL:
-      if (value == "true") r->SetBool(m, &f, true);
-      else if (value == "false") r->SetBool(m, &f, false);
-      else return bad("true or false");
+      if (value == "true")
+        r->SetBool(m, &f, true);
+      else if (value == "false")
+        r->SetBool(m, &f, false);
+      else
+        return bad("true or false");
       return absl::OkStatus();
     case FieldDescriptor::CPPTYPE_INT32: {
       int32_t v;
@@ -79,13 +83,15 @@ absl::Status SetOne(const FieldDescriptor& f, const std::string& key, const std:
     }
     case FieldDescriptor::CPPTYPE_UINT32: {
       uint32_t v;
-      if (value.find('-') != std::string::npos || !absl::SimpleAtoi(value, &v)) return bad("an integer >= 0");
+      if (value.find('-') != std::string::npos || !absl::SimpleAtoi(value, &v))
+        return bad("an integer >= 0");
       r->SetUInt32(m, &f, v);
       return absl::OkStatus();
     }
     case FieldDescriptor::CPPTYPE_UINT64: {
       uint64_t v;
-      if (value.find('-') != std::string::npos || !absl::SimpleAtoi(value, &v)) return bad("an integer >= 0");
+      if (value.find('-') != std::string::npos || !absl::SimpleAtoi(value, &v))
+        return bad("an integer >= 0");
       r->SetUInt64(m, &f, v);
       return absl::OkStatus();
     }
@@ -93,8 +99,10 @@ absl::Status SetOne(const FieldDescriptor& f, const std::string& key, const std:
     case FieldDescriptor::CPPTYPE_FLOAT: {
       double v;
       if (!absl::SimpleAtod(value, &v) || !std::isfinite(v)) return bad("a finite number");
-      if (f.cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE) r->SetDouble(m, &f, v);
-      else r->SetFloat(m, &f, static_cast<float>(v));
+      if (f.cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE)
+        r->SetDouble(m, &f, v);
+      else
+        r->SetFloat(m, &f, static_cast<float>(v));
       return absl::OkStatus();
     }
     case FieldDescriptor::CPPTYPE_STRING:
@@ -114,8 +122,10 @@ absl::Status SetOne(const FieldDescriptor& f, const std::string& key, const std:
 
 }  // namespace
 
-absl::Status SetFieldsFromUriParams(const std::string& scheme, const std::map<std::string, std::string>& params,
-                                    const std::set<std::string>& not_keys, google::protobuf::Message* message) {
+absl::Status SetFieldsFromUriParams(const std::string& scheme,
+                                    const std::map<std::string, std::string>& params,
+                                    const std::set<std::string>& not_keys,
+                                    google::protobuf::Message* message) {
   const auto* d = message->GetDescriptor();
   for (const auto& [key, value] : params) {
     const FieldDescriptor* f = d->FindFieldByName(key);
@@ -124,12 +134,14 @@ absl::Status SetFieldsFromUriParams(const std::string& scheme, const std::map<st
       std::vector<std::string> known;
       for (int i = 0; i < d->field_count(); ++i) {
         const FieldDescriptor* k = d->field(i);
-        if (not_keys.count(k->name()) == 0 && !k->is_repeated() && k->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE) {
+        if (not_keys.count(k->name()) == 0 && !k->is_repeated() &&
+            k->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE) {
           known.push_back(k->name());
         }
       }
-      return absl::InvalidArgumentError(absl::StrCat(scheme, "://: unknown parameter '", key, "' (want ",
-                                                     known.empty() ? "none" : absl::StrJoin(known, ", "), ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(scheme, "://: unknown parameter '", key, "' (want ",
+                       known.empty() ? "none" : absl::StrJoin(known, ", "), ")"));
     }
     if (absl::Status s = SetOne(*f, key, value, message); !s.ok()) return s;
   }

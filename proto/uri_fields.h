@@ -18,7 +18,9 @@ namespace legd {
 // unknown key (listing the known ones), a key in `not_keys` (fields the
 // URI's path sets), a value of the wrong type, or a repeated or message
 // field.
-absl::Status SetFieldsFromUriParams(const std::string& scheme, const std::map<std::string, std::string>& params,
-                                    const std::set<std::string>& not_keys, google::protobuf::Message* message);
+absl::Status SetFieldsFromUriParams(const std::string& scheme,
+                                    const std::map<std::string, std::string>& params,
+                                    const std::set<std::string>& not_keys,
+                                    google::protobuf::Message* message);
 
 }  // namespace legd

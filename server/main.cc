@@ -14,16 +14,16 @@
 #include "absl/flags/usage.h"
 #include "absl/flags/usage_config.h"
 #include "absl/strings/str_cat.h"
+#include "base/heap_tuning.h"
+#include "base/termination_signals.h"
+#include "drivers/builtin/builtin_drivers.h"
 #include "google/protobuf/text_format.h"
 #include "legd/version.h"
-#include "drivers/builtin/builtin_drivers.h"
 #include "server/app/exit_codes.h"
 #include "server/app/heartbeat.h"
 #include "server/app/legd_app.h"
 #include "server/app/motion_watchdog.h"
 #include "server/app/systemd_notifier.h"
-#include "base/heap_tuning.h"
-#include "base/termination_signals.h"
 #include "server/common/logging.h"
 #include "server/config/config_loader.h"
 
@@ -37,17 +37,20 @@ ABSL_FLAG(std::optional<std::string>, metrics_address, std::nullopt,
           "config's server.metrics_address)");
 ABSL_FLAG(std::optional<std::string>, log_level, std::nullopt,
           "trace|debug|info|warn|error|off (default info, or the config's logging.level)");
-ABSL_FLAG(std::optional<std::string>, lidar, std::nullopt,
-          "Scan source: sim://SCENARIO[?seed=N], r2000://HOST[:PORT][?...], bag://PATH[?topic=&rate=], "
-          "capture://FILE[?loop=&rate=] or none (default: the config's source.lidar_uri, "
-          "sim://messy_indoor)");
+ABSL_FLAG(
+    std::optional<std::string>, lidar, std::nullopt,
+    "Scan source: sim://SCENARIO[?seed=N], r2000://HOST[:PORT][?...], bag://PATH[?topic=&rate=], "
+    "capture://FILE[?loop=&rate=] or none (default: the config's source.lidar_uri, "
+    "sim://messy_indoor)");
 ABSL_FLAG(std::optional<std::string>, motors, std::nullopt,
           "Wheel motors: auto (the simulated robot with a sim:// LiDAR, else none), sim, none or "
           "roboclaw:///dev/serial/by-id/usb-03eb_USB_Roboclaw_2x30A-if00?baud=115200&address=128 "
           "(default: the config's motors.uri)");
-ABSL_FLAG(std::optional<std::string>, tls_cert_file, std::nullopt,
-          "PEM certificate chain for gRPC over TLS (with --tls_key_file); the port then speaks TLS only");
-ABSL_FLAG(std::optional<std::string>, tls_key_file, std::nullopt, "PEM private key for --tls_cert_file");
+ABSL_FLAG(
+    std::optional<std::string>, tls_cert_file, std::nullopt,
+    "PEM certificate chain for gRPC over TLS (with --tls_key_file); the port then speaks TLS only");
+ABSL_FLAG(std::optional<std::string>, tls_key_file, std::nullopt,
+          "PEM private key for --tls_cert_file");
 ABSL_FLAG(std::optional<std::string>, tls_client_ca_file, std::nullopt,
           "Mutual TLS: require client certificates signed by this PEM CA");
 ABSL_FLAG(std::optional<std::string>, auth_token_file, std::nullopt,
@@ -57,16 +60,18 @@ ABSL_FLAG(std::optional<std::string>, web_address, std::nullopt,
           "Live view in the browser, host:port (default 127.0.0.1:8080, or the config's "
           "server.web_address); none turns it off");
 ABSL_FLAG(std::optional<std::string>, foxglove_address, std::nullopt,
-          "Foxglove WebSocket live connection (foxglove.websocket.v1), host:port (default 127.0.0.1:8765, or the "
+          "Foxglove WebSocket live connection (foxglove.websocket.v1), host:port (default "
+          "127.0.0.1:8765, or the "
           "config's server.foxglove_address); none or empty turns it off");
 ABSL_FLAG(std::optional<std::string>, model_path, std::nullopt,
-          "Leg model file for the config's classifier (default: the config's perception.classifier.model_path, "
+          "Leg model file for the config's classifier (default: the config's "
+          "perception.classifier.model_path, "
           "else the model built in), e.g. one written by legd-train --adapt");
 ABSL_FLAG(std::optional<std::string>, record, std::nullopt,
-          "Record what legd computes to PATH.mcap (split files PATH_0.mcap, ...; the config's recording.*), "
+          "Record what legd computes to PATH.mcap (split files PATH_0.mcap, ...; the config's "
+          "recording.*), "
           "from start-up until it stops; {time} in PATH stands for the start in UTC");
-ABSL_FLAG(bool, print_config, false,
-          "Print the complete effective config as text proto and exit");
+ABSL_FLAG(bool, print_config, false, "Print the complete effective config as text proto and exit");
 ABSL_FLAG(std::string, ready_file, "",
           "Once serving, write the bound addresses here as JSON (for supervisors and tests "
           "that start legd on port 0)");
@@ -80,7 +85,8 @@ bool WriteReadyFile(const std::string& path, const legd::LegdApp& app) {
     std::ofstream out(tmp, std::ios::trunc);
     out << "{\"grpc_address\": \"" << app.grpc_listen_address() << "\", \"metrics_address\": \""
         << app.metrics_listen_address() << "\", \"web_address\": \"" << app.web_listen_address()
-        << "\", \"foxglove_address\": \"" << app.foxglove_listen_address() << "\", \"pid\": " << getpid() << "}\n";
+        << "\", \"foxglove_address\": \"" << app.foxglove_listen_address()
+        << "\", \"pid\": " << getpid() << "}\n";
     if (!out) return false;
   }
   return std::rename(tmp.c_str(), path.c_str()) == 0;
@@ -93,7 +99,8 @@ int main(int argc, char** argv) {
       "legd: LiDAR leg detection, people tracking and person following daemon.\n"
       "Usage: legd [--config=FILE] [--lidar=URI] [--motors=URI] [--grpc_address=H:P] "
       "[--metrics_address=H:P] [--tls_cert_file=F --tls_key_file=F [--tls_client_ca_file=F]] "
-      "[--auth_token_file=F] [--web_address=H:P] [--foxglove_address=H:P] [--model_path=F] [--record=PATH.mcap] [--log_level=L] [--print_config]");
+      "[--auth_token_file=F] [--web_address=H:P] [--foxglove_address=H:P] [--model_path=F] "
+      "[--record=PATH.mcap] [--log_level=L] [--print_config]");
   absl::FlagsUsageConfig usage_config;
   usage_config.version_string = [] {
     return absl::StrCat("legd ", legd::kVersion, " (", legd::kGitCommit, ")\n");
@@ -127,8 +134,8 @@ int main(int argc, char** argv) {
     overrides.log_level = parsed;
   }
   const auto config_path = absl::GetFlag(FLAGS_config);
-  auto config =
-      legd::BuildDaemonConfig(config_path, overrides, {legd::ParseBuiltinSourceUri, legd::ParseBuiltinMotorUri});
+  auto config = legd::BuildDaemonConfig(config_path, overrides,
+                                        {legd::ParseBuiltinSourceUri, legd::ParseBuiltinMotorUri});
   if (!config.ok()) {
     std::cerr << "legd: " << config.status().message() << "\n";
     return legd::ExitCodeFor(config.status());
@@ -155,11 +162,15 @@ int main(int argc, char** argv) {
   std::optional<legd::MotionWatchdog> watchdog;
   std::function<void(legd::MonoTime)> motion_alive;
   if (const auto timeout = notifier->watchdog_timeout()) {
-    watchdog.emplace(*timeout, [&notifier, log] {
-      if (auto s = notifier->Watchdog(); !s.ok()) log->warn("{}", std::string(s.message()));
-    }, &clock);
+    watchdog.emplace(
+        *timeout,
+        [&notifier, log] {
+          if (auto s = notifier->Watchdog(); !s.ok()) log->warn("{}", std::string(s.message()));
+        },
+        &clock);
     motion_alive = [&watchdog](legd::MonoTime now) { watchdog->Alive(now); };
-    log->info("systemd watchdog: {} s, fed while the motion loop turns", absl::ToDoubleSeconds(*timeout));
+    log->info("systemd watchdog: {} s, fed while the motion loop turns",
+              absl::ToDoubleSeconds(*timeout));
   }
   auto app = legd::LegdApp::Start(*config, config_path.value_or(""), &clock, motion_alive);
   if (!app.ok()) {
@@ -178,18 +189,22 @@ int main(int argc, char** argv) {
     }
   }
 
-  if (auto s = notifier->Ready(absl::StrCat("serving gRPC on ", (*app)->grpc_listen_address())); !s.ok()) {
+  if (auto s = notifier->Ready(absl::StrCat("serving gRPC on ", (*app)->grpc_listen_address()));
+      !s.ok()) {
     log->warn("{}", std::string(s.message()));
   }
 
   std::optional<legd::Heartbeat> heartbeat;
   if (const double period = config->heartbeat().period_s(); period > 0) {
     // The same line in `systemctl status legd`.
-    heartbeat.emplace(absl::Seconds(period), [&app, &notifier] {
-      std::string line = (*app)->HeartbeatLine();
-      (void)notifier->Status(line);
-      return line;
-    }, &std::cout);
+    heartbeat.emplace(
+        absl::Seconds(period),
+        [&app, &notifier] {
+          std::string line = (*app)->HeartbeatLine();
+          (void)notifier->Status(line);
+          return line;
+        },
+        &std::cout);
   }
 
   const int sig = legd::WaitForTerminationSignal();

@@ -6,7 +6,8 @@
 
 namespace legd::sim {
 
-LidarSimulator::LidarSimulator(const v1::LidarSpec& spec, uint32_t seed) : spec_(spec), rng_(seed) {}
+LidarSimulator::LidarSimulator(const v1::LidarSpec& spec, uint32_t seed)
+    : spec_(spec), rng_(seed) {}
 
 SimScan LidarSimulator::Scan(const World& world, int samples, const Rigid2& mount) {
   const int n = samples > 0 ? samples : spec_.samples_per_scan();
@@ -26,7 +27,8 @@ SimScan LidarSimulator::Scan(const World& world, int samples, const Rigid2& moun
     if (!std::isfinite(t) || t > max_range || t <= 0) {
       // Nothing within range: +inf (REP 117). Noise can only push a real
       // echo below zero, which no LiDAR reports: unknown, NaN.
-      out.ranges_m[i] = std::isfinite(t) && t <= 0 ? std::nanf("") : std::numeric_limits<float>::infinity();
+      out.ranges_m[i] =
+          std::isfinite(t) && t <= 0 ? std::nanf("") : std::numeric_limits<float>::infinity();
       out.intensities[i] = 0;
       hit[i] = 0;
       continue;
@@ -56,7 +58,8 @@ SimScan LidarSimulator::Scan(const World& world, int samples, const Rigid2& moun
     const auto it = points.find(w.id());
     if (it == points.end() || it->second < spec_.min_ground_truth_points()) continue;
     const Vec2 d = w.position() - origin;
-    out.ground_truth.push_back({static_cast<int64_t>(w.id()), c * d.x - s * d.y, s * d.x + c * d.y});
+    out.ground_truth.push_back(
+        {static_cast<int64_t>(w.id()), c * d.x - s * d.y, s * d.x + c * d.y});
   }
   return out;
 }

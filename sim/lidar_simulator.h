@@ -5,9 +5,9 @@
 #include <random>
 #include <vector>
 
-#include "legd/v1/scenario.pb.h"
-#include "base/scan_frame.h"
 #include "base/laser_scan.h"
+#include "base/scan_frame.h"
+#include "legd/v1/scenario.pb.h"
 #include "sim/world.h"
 
 namespace legd::sim {
@@ -15,8 +15,9 @@ namespace legd::sim {
 // One simulated scan and what was really there.
 struct SimScan {
   double time_s = 0;
-  Rigid2 robot;                     // the sensor in the world frame
-  std::vector<float> ranges_m;     // beam i at -π + i·2π/N, counter-clockwise; +inf: no echo within range
+  Rigid2 robot;  // the sensor in the world frame
+  std::vector<float>
+      ranges_m;  // beam i at -π + i·2π/N, counter-clockwise; +inf: no echo within range
   std::vector<float> intensities;  // R2000-like amplitudes, 32..4095
   // People hit by at least min_ground_truth_points beams, in the sensor frame.
   std::vector<PersonPosition> ground_truth;

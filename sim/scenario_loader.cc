@@ -4,8 +4,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "drivers/r2000/scan_settings.h"
-#include "proto/text_config.h"
 #include "proto/config_rules.h"
+#include "proto/text_config.h"
 #include "sim/geometry.h"
 
 namespace legd::sim {
@@ -53,13 +53,15 @@ absl::Status CheckGeometry(const v1::Scenario& s, const std::string& src) {
     const auto& p = s.people(i);
     const std::string f = absl::StrCat("people[", i, "]");
     if (!p.has_id()) return Invalid(src, f, "needs an id");
-    if (!ids.insert(p.id()).second) return Invalid(src, absl::StrCat(f, ".id"), absl::StrCat("id ", p.id(), " is used twice"));
+    if (!ids.insert(p.id()).second)
+      return Invalid(src, absl::StrCat(f, ".id"), absl::StrCat("id ", p.id(), " is used twice"));
     if (p.has_path()) {
       const auto& w = p.path().waypoints();
       if (w.size() < 2) return Invalid(src, absl::StrCat(f, ".path"), "needs at least 2 waypoints");
       for (int k = 0; k + 1 < w.size(); ++k) {
         if (Norm(V(w[k]) - V(w[k + 1])) < 1e-6) {
-          return Invalid(src, absl::StrCat(f, ".path.waypoints[", k + 1, "]"), "repeats the waypoint before it");
+          return Invalid(src, absl::StrCat(f, ".path.waypoints[", k + 1, "]"),
+                         "repeats the waypoint before it");
         }
       }
     } else if (p.has_random_walk()) {
@@ -83,7 +85,8 @@ absl::Status CheckGeometry(const v1::Scenario& s, const std::string& src) {
     return Invalid(src, "target_id", absl::StrCat("no person has id ", s.target_id()));
   }
   if (auto st = s.lidar().model() == v1::SIM_LIDAR_MODEL_R2000
-                    ? r2000::CheckScanSettings(s.lidar().scan_frequency_hz(), s.lidar().samples_per_scan())
+                    ? r2000::CheckScanSettings(s.lidar().scan_frequency_hz(),
+                                               s.lidar().samples_per_scan())
                     : absl::OkStatus();
       !st.ok()) {
     return Invalid(src, "lidar", std::string(st.message()));
@@ -117,14 +120,16 @@ absl::StatusOr<v1::Scenario> ParseScenario(const std::string& text, const std::s
 absl::StatusOr<v1::Scenario> LoadScenario(const std::string& name_or_path) {
   for (int i = 0; i < kEmbeddedScenarioCount; ++i) {
     if (name_or_path == kEmbeddedScenarios[i].name) {
-      return ParseScenario(kEmbeddedScenarios[i].text, absl::StrCat("<built-in ", name_or_path, ">"));
+      return ParseScenario(kEmbeddedScenarios[i].text,
+                           absl::StrCat("<built-in ", name_or_path, ">"));
     }
   }
   if (name_or_path.find('/') == std::string::npos && name_or_path.find('.') == std::string::npos) {
     std::string names;
-    for (const auto& n : BuiltInScenarioNames()) absl::StrAppend(&names, names.empty() ? "" : ", ", n);
-    return absl::NotFoundError(
-        absl::StrCat("no built-in scenario '", name_or_path, "' (built in: ", names, "; or give a path)"));
+    for (const auto& n : BuiltInScenarioNames())
+      absl::StrAppend(&names, names.empty() ? "" : ", ", n);
+    return absl::NotFoundError(absl::StrCat("no built-in scenario '", name_or_path,
+                                            "' (built in: ", names, "; or give a path)"));
   }
   v1::Scenario s;
   if (auto st = LoadTextConfigFile(name_or_path, &s); !st.ok()) return st;

@@ -17,15 +17,16 @@ uint32_t NoiseSeed(uint32_t world_seed, int view) {
 SimScene::SimScene(const v1::Scenario& scenario, uint32_t seed)
     : SimScene(std::make_shared<SharedWorld>(scenario, seed), scenario.lidar(), Rigid2{}) {}
 
-SimScene::SimScene(std::shared_ptr<SharedWorld> world, const v1::LidarSpec& lidar, const Rigid2& mount)
+SimScene::SimScene(std::shared_ptr<SharedWorld> world, const v1::LidarSpec& lidar,
+                   const Rigid2& mount)
     : world_(std::move(world)),
       view_(world_->AddView()),
       mount_(mount),
       min_truth_points_(lidar.min_ground_truth_points()),
       lidar_(lidar, NoiseSeed(world_->seed(), view_)) {}
 
-void SimScene::Render(double time_s, uint16_t scan_number, int samples, std::vector<float>* ranges_m,
-                      std::vector<float>* amplitudes) {
+void SimScene::Render(double time_s, uint16_t scan_number, int samples,
+                      std::vector<float>* ranges_m, std::vector<float>* amplitudes) {
   legd::MutexLock w(&world_->mu());
   World& world = world_->world();
   world.AdvanceTo(time_s);

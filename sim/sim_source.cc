@@ -7,21 +7,26 @@
 
 namespace legd::sim {
 
-absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri, SourceContext context) {
+absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri,
+                                                             SourceContext context) {
   if (uri.scenario.lidar().model() != v1::SIM_LIDAR_MODEL_R2000) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "sim://", uri.scenario_name, ": lidar.model ", v1::SimLidarModel_Name(uri.scenario.lidar().model()),
-        " is for legd-eval only; the daemon's simulation streams through its R2000 emulator and needs "
-        "SIM_LIDAR_MODEL_R2000"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("sim://", uri.scenario_name, ": lidar.model ",
+                     v1::SimLidarModel_Name(uri.scenario.lidar().model()),
+                     " is for legd-eval only; the daemon's simulation streams through its R2000 "
+                     "emulator and needs "
+                     "SIM_LIDAR_MODEL_R2000"));
   }
   std::unique_ptr<SimSource> s(new SimSource());
   // The simulated LiDARs of one robot scan one world.
   const auto make_world = [&uri] { return std::make_shared<SharedWorld>(uri.scenario, uri.seed); };
   std::shared_ptr<SharedWorld> world =
       context.sharing != nullptr
-          ? context.sharing->Get<SharedWorld>(absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed), make_world)
+          ? context.sharing->Get<SharedWorld>(
+                absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed), make_world)
           : make_world();
-  s->scene_ = std::make_shared<SimScene>(std::move(world), uri.scenario.lidar(), context.sensor_on_base);
+  s->scene_ =
+      std::make_shared<SimScene>(std::move(world), uri.scenario.lidar(), context.sensor_on_base);
   r2000::R2000Emulator::Options eo;
   eo.host = "127.0.0.1";
   eo.http_port = 0;
@@ -47,24 +52,29 @@ absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri, 
           f->sensor_pose = truth->sensor;
         }
       },
-      absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed, " (R2000 emulator on 127.0.0.1:",
-                   s->emulator_->http_port(), ")"));
+      absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed,
+                   " (R2000 emulator on 127.0.0.1:", s->emulator_->http_port(), ")"));
   return s;
 }
 
-std::unique_ptr<motors::MotorInterface> SimSource::SimulatedMotors() { return std::make_unique<SimMotors>(scene_); }
+std::unique_ptr<motors::MotorInterface> SimSource::SimulatedMotors() {
+  return std::make_unique<SimMotors>(scene_);
+}
 
 absl::Status RegisterSimSource(SourceRegistry* registry) {
   return registry->Register(TypedSourceKind<v1::SimSourceConfig>(
-      "sim", "sim://SCENARIO[?seed=N]", v1::SourceConfig::kSim, &v1::SourceConfig::mutable_sim, &v1::SourceConfig::sim,
+      "sim", "sim://SCENARIO[?seed=N]", v1::SourceConfig::kSim, &v1::SourceConfig::mutable_sim,
+      &v1::SourceConfig::sim,
       [](const SourceUri& uri) -> absl::StatusOr<v1::SimSourceConfig> {
-        if (uri.path.empty()) return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
+        if (uri.path.empty())
+          return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
         v1::SimSourceConfig c;
         c.set_scenario(uri.path);
         if (auto s = SetFieldsFromUriParams("sim", uri.params, {"scenario"}, &c); !s.ok()) return s;
         return c;
       },
-      [](const v1::SimSourceConfig& c, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::SimSourceConfig& c,
+         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         SimUri uri;
         uri.scenario_name = c.scenario();
         auto scenario = LoadScenario(c.scenario());

@@ -12,15 +12,15 @@
 namespace legd::sim {
 
 // The built-in simulation (sim://SCENARIO?seed=N), the default source: the
-// scenario's world, seen from the sensor's mounting pose, is the scene of an in-process R2000 emulator on
-// loopback, and the real R2000 driver streams from it, so the simulated
-// scans take the same path as a sensor's (HTTP commands, TCP packets,
-// framing, assembly). Each frame gets the simulation's ground truth and
-// robot pose for its scan number, so the online MOT counters fill.
+// scenario's world, seen from the sensor's mounting pose, is the scene of an in-process R2000
+// emulator on loopback, and the real R2000 driver streams from it, so the simulated scans take the
+// same path as a sensor's (HTTP commands, TCP packets, framing, assembly). Each frame gets the
+// simulation's ground truth and robot pose for its scan number, so the online MOT counters fill.
 class SimSource final : public ScanSourceInterface {
  public:
   // UNAVAILABLE when the emulator cannot listen on loopback.
-  static absl::StatusOr<std::unique_ptr<SimSource>> Create(const SimUri& uri, SourceContext context);
+  static absl::StatusOr<std::unique_ptr<SimSource>> Create(const SimUri& uri,
+                                                           SourceContext context);
   ~SimSource() override { Stop(); }
 
   void Start() override { source_->Start(); }

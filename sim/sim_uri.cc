@@ -13,8 +13,10 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
   if (uri->scheme != "sim") {
     return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a sim:// URI"));
   }
-  if (uri->path.empty()) return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
-  if (auto s = CheckUriKeys(*uri, {"seed", "duration_s", "samples_per_scan", "scan_frequency_hz"}); !s.ok()) {
+  if (uri->path.empty())
+    return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
+  if (auto s = CheckUriKeys(*uri, {"seed", "duration_s", "samples_per_scan", "scan_frequency_hz"});
+      !s.ok()) {
     return s;
   }
   SimUri out;
@@ -24,7 +26,8 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
   out.scenario = std::move(*scenario);
   if (const auto it = uri->params.find("seed"); it != uri->params.end()) {
     if (!absl::SimpleAtoi(it->second, &out.seed)) {
-      return absl::InvalidArgumentError(absl::StrCat("seed=", it->second, " must be a 32-bit unsigned integer"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("seed=", it->second, " must be a 32-bit unsigned integer"));
     }
   }
   // Another laser for the same scene, checked as the scenario's own would be.

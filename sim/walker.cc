@@ -78,16 +78,19 @@ void Walker::WalkPath(double distance_m) {
 
 void Walker::AdvanceRandom(double dt_s, const World& world) {
   std::uniform_real_distribution<double> u(0, 1);
-  if (u(rng_) < turn_rate_hz_ * dt_s) heading_ += std::uniform_real_distribution<double>(-2.0, 2.0)(rng_);
+  if (u(rng_) < turn_rate_hz_ * dt_s)
+    heading_ += std::uniform_real_distribution<double>(-2.0, 2.0)(rng_);
   const double step = speed_ * dt_s;
   // Try the current heading, then random ones; stand still this step if
   // every direction is blocked.
   for (int attempt = 0; attempt < 12; ++attempt) {
     const Vec2 next = position_ + step * Vec2{std::cos(heading_), std::sin(heading_)};
-    const Vec2 ahead = position_ + (clearance_ + step) * Vec2{std::cos(heading_), std::sin(heading_)};
+    const Vec2 ahead =
+        position_ + (clearance_ + step) * Vec2{std::cos(heading_), std::sin(heading_)};
     const bool inside = next.x >= area_min_.x && next.x <= area_max_.x && next.y >= area_min_.y &&
                         next.y <= area_max_.y;
-    if (inside && !world.Blocked(ahead, clearance_ * 0.5, id_) && !world.Blocked(next, clearance_, id_)) {
+    if (inside && !world.Blocked(ahead, clearance_ * 0.5, id_) &&
+        !world.Blocked(next, clearance_, id_)) {
       position_ = next;
       travelled_ += step;
       return;

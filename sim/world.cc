@@ -14,21 +14,25 @@ constexpr double kRobotRadiusM = 0.3;
 
 World::World(const v1::Scenario& scenario, uint32_t seed)
     : scenario_(scenario), track_width_(scenario.robot().track_width_m()) {
-  for (const auto& w : scenario_.walls()) segments_.push_back({FromProto(w.from()), FromProto(w.to())});
+  for (const auto& w : scenario_.walls())
+    segments_.push_back({FromProto(w.from()), FromProto(w.to())});
   for (const auto& p : scenario_.polygons()) {
     const int n = p.vertices_size();
     for (int i = 0; i < n; ++i) {
       segments_.push_back({FromProto(p.vertices(i)), FromProto(p.vertices((i + 1) % n))});
     }
   }
-  for (const auto& c : scenario_.circles()) circles_.push_back({FromProto(c.center()), c.radius_m()});
+  for (const auto& c : scenario_.circles())
+    circles_.push_back({FromProto(c.center()), c.radius_m()});
   // Each person draws from its own stream, so adding a person does not
   // change how the others walk.
   std::seed_seq seq{seed};
   std::vector<uint32_t> seeds(scenario_.people_size());
   seq.generate(seeds.begin(), seeds.end());
-  for (int i = 0; i < scenario_.people_size(); ++i) people_.emplace_back(scenario_.people(i), seeds[i]);
-  robot_ = {scenario_.robot().start().x_m(), scenario_.robot().start().y_m(), scenario_.robot().heading_rad()};
+  for (int i = 0; i < scenario_.people_size(); ++i)
+    people_.emplace_back(scenario_.people(i), seeds[i]);
+  robot_ = {scenario_.robot().start().x_m(), scenario_.robot().start().y_m(),
+            scenario_.robot().heading_rad()};
 }
 
 void World::SetWheelSpeeds(double left_mps, double right_mps) {
@@ -72,7 +76,8 @@ double World::CastRay(Vec2 origin, Vec2 dir, uint32_t* person_id) const {
     } else {
       Vec2 l, r;
       w.Legs(&l, &r);
-      t = std::min(RayCircle(origin, dir, l, w.leg_radius()), RayCircle(origin, dir, r, w.leg_radius()));
+      t = std::min(RayCircle(origin, dir, l, w.leg_radius()),
+                   RayCircle(origin, dir, r, w.leg_radius()));
     }
     if (t < best) {
       best = t;

@@ -72,6 +72,7 @@ legd_test(daemon_parts_test LABELS unit SOURCES
   base/hand_off_thread_test.cc
   base/rigid2_test.cc
   base/state_set_test.cc
+  base/status_macros_test.cc
   server/common/secure_random_test.cc
   server/daemon/component_registry_test.cc
   server/app/heartbeat_test.cc
@@ -82,7 +83,8 @@ legd_test(daemon_parts_test LABELS unit SOURCES
   server/app/scan_processor_test.cc
   LIBS legd_app legd_eval)
 legd_test(metrics_test LABELS unit SOURCES
-  server/metrics/prometheus_registry_test.cc
+  server/metrics/prometheus/metrics_http_server_test.cc
+  server/metrics/prometheus/prometheus_registry_test.cc
   LIBS legd_metrics_prometheus)
 legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/auth_policy_test.cc

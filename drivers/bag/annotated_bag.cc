@@ -9,8 +9,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "drivers/bag/bag_reader.h"
 #include "base/source_uri.h"
+#include "drivers/bag/bag_reader.h"
 
 namespace legd::drivers {
 namespace {
@@ -33,7 +33,7 @@ std::optional<Pose2d> Interpolate(const std::vector<StampedPose>& odom, absl::Ti
   const double span = absl::ToDoubleSeconds(b.stamp - a.stamp);
   const double u = span > 0 ? absl::ToDoubleSeconds(t - a.stamp) / span : 0.0;
   return Pose2d{a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
-                         a.pose.yaw + u * WrapAngle(b.pose.yaw - a.pose.yaw)};
+                a.pose.yaw + u * WrapAngle(b.pose.yaw - a.pose.yaw)};
 }
 
 Rigid2 Compose(const Pose2d& a, const Pose2d& b) {
@@ -74,8 +74,7 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   std::vector<Transform2d> tfs;
   std::vector<std::pair<absl::Time, PersonRecord>> gt;
   BagVisitor v;
-  v.on_scan = [&](const std::string& topic, absl::Time t, const std::string& frame,
-                  LaserScan s) {
+  v.on_scan = [&](const std::string& topic, absl::Time t, const std::string& frame, LaserScan s) {
     ScanFrame f;
     f.scan = std::move(s);
     f.bag_time = t;
@@ -100,12 +99,14 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   }
   if (auto s = ReadBag(path, topics, v); !s.ok()) return s;
   if (scans.empty()) {
-    return absl::NotFoundError(absl::StrCat(path, ": no LaserScan topic found",
-                                            scan_topic.empty() ? " (looked for /scan and /scan_base2; name it with ?topic=)"
-                                                               : absl::StrCat(" on ", scan_topic)));
+    return absl::NotFoundError(absl::StrCat(
+        path, ": no LaserScan topic found",
+        scan_topic.empty() ? " (looked for /scan and /scan_base2; name it with ?topic=)"
+                           : absl::StrCat(" on ", scan_topic)));
   }
   if (scans.size() > 1) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": several scan topics; pick one with ?topic="));
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": several scan topics; pick one with ?topic="));
   }
   ds.scan_topic = scans.begin()->first;
   ds.frame_id = frame_of_topic[ds.scan_topic];

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "base/source_uri.h"
 #include "absl/time/time.h"
 #include "base/scan_frame.h"
+#include "base/source_uri.h"
 
 namespace legd::drivers {
 

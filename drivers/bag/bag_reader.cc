@@ -9,10 +9,10 @@
 #include "drivers/bag/ros2_bag_reader.h"
 #include "geometry_msgs/PoseArray.h"
 #include "nav_msgs/Odometry.h"
-#include "tf2_msgs/TFMessage.h"
 #include "rosbag/bag.h"
 #include "rosbag/view.h"
 #include "sensor_msgs/LaserScan.h"
+#include "tf2_msgs/TFMessage.h"
 
 namespace legd::drivers {
 namespace {
@@ -56,16 +56,18 @@ absl::Status ReadBag(const std::string& path, const std::vector<std::string>& to
       } else if (auto odom = m.instantiate<nav_msgs::Odometry>(); odom != nullptr) {
         if (!visitor.on_odometry) continue;
         const auto& p = odom->pose.pose;
-        visitor.on_odometry(m.getTopic(), t, ToAbsl(odom->header.stamp),
-                            {p.position.x, p.position.y,
-                             QuaternionYaw(p.orientation.x, p.orientation.y, p.orientation.z,
-                                 p.orientation.w)});
+        visitor.on_odometry(
+            m.getTopic(), t, ToAbsl(odom->header.stamp),
+            {p.position.x, p.position.y,
+             QuaternionYaw(p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w)});
       } else if (auto tf = m.instantiate<tf2_msgs::TFMessage>(); tf != nullptr) {
         if (!visitor.on_transforms) continue;
         std::vector<Transform2d> out;
         for (const auto& ts : tf->transforms) {
           const auto& q = ts.transform.rotation;
-          out.push_back({ts.header.frame_id, ts.child_frame_id, ToAbsl(ts.header.stamp),
+          out.push_back({ts.header.frame_id,
+                         ts.child_frame_id,
+                         ToAbsl(ts.header.stamp),
                          {ts.transform.translation.x, ts.transform.translation.y,
                           QuaternionYaw(q.x, q.y, q.z, q.w)}});
         }
@@ -87,8 +89,8 @@ absl::Status ReadBag(const std::string& path, const std::vector<std::string>& to
         rec.y = pose[1];
         visitor.on_person(m.getTopic(), t, rec);
       } else {
-        return absl::InvalidArgumentError(absl::StrCat(
-            path, ": topic ", m.getTopic(), " has unsupported type ", m.getDataType()));
+        return absl::InvalidArgumentError(absl::StrCat(path, ": topic ", m.getTopic(),
+                                                       " has unsupported type ", m.getDataType()));
       }
     }
     bag.close();

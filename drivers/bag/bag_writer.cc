@@ -34,10 +34,12 @@ struct DataType<legd::drivers::PersonMsg> {
 template <>
 struct Definition<legd::drivers::PersonMsg> {
   static const char* value() {
-    static const std::string def = std::string(
-        "# Pose of a person\ngeometry_msgs/Pose pose\nuint32 id\n\n\n"
-        "================================================================================\n"
-        "MSG: geometry_msgs/Pose\n") + Definition<geometry_msgs::Pose>::value();
+    static const std::string def =
+        std::string(
+            "# Pose of a person\ngeometry_msgs/Pose pose\nuint32 id\n\n\n"
+            "================================================================================\n"
+            "MSG: geometry_msgs/Pose\n") +
+        Definition<geometry_msgs::Pose>::value();
     return def.c_str();
   }
   static const char* value(const legd::drivers::PersonMsg&) { return value(); }
@@ -70,8 +72,8 @@ AnnotatedBagWriter::AnnotatedBagWriter(std::string path, double scan_period_s)
 
 AnnotatedBagWriter::~AnnotatedBagWriter() { (void)Close(); }
 
-absl::StatusOr<std::unique_ptr<AnnotatedBagWriter>> AnnotatedBagWriter::Open(const std::string& path,
-                                                                           double scan_period_s) {
+absl::StatusOr<std::unique_ptr<AnnotatedBagWriter>> AnnotatedBagWriter::Open(
+    const std::string& path, double scan_period_s) {
   std::unique_ptr<AnnotatedBagWriter> w(new AnnotatedBagWriter(path, scan_period_s));
   try {
     w->bag_ = std::make_unique<rosbag::Bag>();
@@ -121,7 +123,8 @@ absl::Status AnnotatedBagWriter::Write(const ScanFrame& f) {
     const size_t n = f.scan.ranges_m.size();
     s.angle_min = static_cast<float>(f.scan.angle_min_rad);
     s.angle_increment = static_cast<float>(f.scan.angle_increment_rad);
-    s.angle_max = static_cast<float>(f.scan.angle_min_rad + (n > 0 ? n - 1 : 0) * f.scan.angle_increment_rad);
+    s.angle_max =
+        static_cast<float>(f.scan.angle_min_rad + (n > 0 ? n - 1 : 0) * f.scan.angle_increment_rad);
     s.scan_time = static_cast<float>(scan_period_s_);
     s.time_increment = n > 0 ? static_cast<float>(scan_period_s_ / n) : 0.0f;
     s.range_min = static_cast<float>(f.scan.range_min_m);

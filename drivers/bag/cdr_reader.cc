@@ -29,8 +29,9 @@ constexpr Encapsulation kEncapsulations[] = {
 
 CdrReader::CdrReader(absl::Span<const uint8_t> message) {
   if (message.size() < kHeaderBytes) {
-    status_ = absl::DataLossError(absl::StrCat("CDR message of ", message.size(),
-                                               " bytes is shorter than its 4-byte encapsulation header"));
+    status_ =
+        absl::DataLossError(absl::StrCat("CDR message of ", message.size(),
+                                         " bytes is shorter than its 4-byte encapsulation header"));
     return;
   }
   const Encapsulation* found = nullptr;
@@ -40,9 +41,10 @@ CdrReader::CdrReader(absl::Span<const uint8_t> message) {
     }
   }
   if (found == nullptr) {
-    status_ = absl::DataLossError(absl::StrCat("CDR encapsulation 0x", absl::Hex(message[0], absl::kZeroPad2),
-                                               absl::Hex(message[1], absl::kZeroPad2),
-                                               " is not plain CDR (0x0000, 0x0001, 0x0006 or 0x0007)"));
+    status_ = absl::DataLossError(
+        absl::StrCat("CDR encapsulation 0x", absl::Hex(message[0], absl::kZeroPad2),
+                     absl::Hex(message[1], absl::kZeroPad2),
+                     " is not plain CDR (0x0000, 0x0001, 0x0006 or 0x0007)"));
     return;
   }
   little_endian_ = found->little_endian;
@@ -123,7 +125,8 @@ uint32_t CdrReader::SequenceLength(const char* what, size_t element_size) {
 void CdrReader::F32Array(const char* what, size_t count, float* out) {
   if (count == 0) return;
   if (!Align(what, 4) || count > (body_.size() - at_) / 4) {
-    Fail(what, absl::StrCat(count, " float32 values at byte ", at_ + kHeaderBytes, " run past the end"));
+    Fail(what,
+         absl::StrCat(count, " float32 values at byte ", at_ + kHeaderBytes, " run past the end"));
     return;
   }
   const bool swap = little_endian_ != kHostLittleEndian;
@@ -139,7 +142,8 @@ void CdrReader::F32Array(const char* what, size_t count, float* out) {
 void CdrReader::SkipF64(const char* what, size_t count) {
   if (count == 0) return;
   if (!Align(what, 8) || count > (body_.size() - at_) / 8) {
-    Fail(what, absl::StrCat(count, " float64 values at byte ", at_ + kHeaderBytes, " run past the end"));
+    Fail(what,
+         absl::StrCat(count, " float64 values at byte ", at_ + kHeaderBytes, " run past the end"));
     return;
   }
   at_ += 8 * count;

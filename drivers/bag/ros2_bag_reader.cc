@@ -25,12 +25,14 @@ class Ros2Decoder {
  public:
   explicit Ros2Decoder(const BagVisitor& visitor) : visitor_(visitor) {}
 
-  absl::Status Record(const std::string& file, const Ros2Record& r, absl::Span<const uint8_t> data) {
+  absl::Status Record(const std::string& file, const Ros2Record& r,
+                      absl::Span<const uint8_t> data) {
     absl::Status st = Dispatch(r, data);
     if (st.ok()) return st;
-    return absl::Status(st.code(), absl::StrCat(file, ": message ", r.number, " (", *r.topic, ", ", *r.type, ", at ",
-                                                absl::FormatTime(BagTime(r.time_ns), absl::UTCTimeZone()),
-                                                "): ", st.message()));
+    return absl::Status(
+        st.code(), absl::StrCat(file, ": message ", r.number, " (", *r.topic, ", ", *r.type,
+                                ", at ", absl::FormatTime(BagTime(r.time_ns), absl::UTCTimeZone()),
+                                "): ", st.message()));
   }
 
  private:
@@ -59,7 +61,8 @@ class Ros2Decoder {
       if (!m.ok()) return m.status();
       if (visitor_.on_person) visitor_.on_person(*r.topic, t, *m);
     } else {
-      return absl::InvalidArgumentError(absl::StrCat("topic ", *r.topic, " has unsupported type ", type));
+      return absl::InvalidArgumentError(
+          absl::StrCat("topic ", *r.topic, " has unsupported type ", type));
     }
     return absl::OkStatus();
   }
@@ -71,13 +74,15 @@ class Ros2Decoder {
 // One zstd frame (rosbag2's per-message compression) into `out`.
 absl::Status Decompress(absl::Span<const uint8_t> frame, std::vector<uint8_t>* out) {
   const unsigned long long size = ZSTD_getFrameContentSize(frame.data(), frame.size());
-  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN || size > kMaxMessageBytes) {
+  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN ||
+      size > kMaxMessageBytes) {
     return absl::DataLossError("not a zstd frame with its size (compression_mode MESSAGE)");
   }
   out->resize(size);
   const size_t got = ZSTD_decompress(out->data(), out->size(), frame.data(), frame.size());
   if (ZSTD_isError(got) || got != size) {
-    return absl::DataLossError(absl::StrCat("zstd: ", ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short frame"));
+    return absl::DataLossError(
+        absl::StrCat("zstd: ", ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short frame"));
   }
   return absl::OkStatus();
 }
@@ -95,7 +100,8 @@ absl::Status ReadRos2Bag(const std::string& path, const std::vector<std::string>
     auto on_record = [&](const Ros2Record& r) -> absl::Status {
       if (!bag->zstd_messages) return decoder.Record(file.path, r, r.data);
       if (absl::Status st = Decompress(r.data, &plain); !st.ok()) {
-        return absl::DataLossError(absl::StrCat(file.path, ": message ", r.number, " (", *r.topic, "): ", st.message()));
+        return absl::DataLossError(
+            absl::StrCat(file.path, ": message ", r.number, " (", *r.topic, "): ", st.message()));
       }
       return decoder.Record(file.path, r, plain);
     };

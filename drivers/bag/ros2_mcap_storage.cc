@@ -19,23 +19,26 @@ absl::Status ReadMcapStorage(const std::string& path, const std::set<std::string
   };
   mcap::ReadMessageOptions options;
   options.readOrder = mcap::ReadMessageOptions::ReadOrder::LogTimeOrder;
-  options.topicFilter = [&](std::string_view topic) { return topics.count(std::string(topic)) > 0; };
+  options.topicFilter = [&](std::string_view topic) {
+    return topics.count(std::string(topic)) > 0;
+  };
   uint64_t number = 0;
   auto view = reader.readMessages(noted, options);
   for (auto it = view.begin(); it != view.end() && problem.ok(); ++it) {
     const mcap::MessageView& m = *it;
     ++number;
     if (m.channel->messageEncoding != "cdr" || m.schema == nullptr) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ": topic ", m.channel->topic, " is encoded as '", m.channel->messageEncoding,
-                       "', not CDR: not a ROS 2 bag (legd's own recordings replay with mcap://)"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          path, ": topic ", m.channel->topic, " is encoded as '", m.channel->messageEncoding,
+          "', not CDR: not a ROS 2 bag (legd's own recordings replay with mcap://)"));
     }
     Ros2Record record;
     record.topic = &m.channel->topic;
     record.type = &m.schema->name;
     record.time_ns = static_cast<int64_t>(m.message.logTime);
     record.number = number;
-    record.data = absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(m.message.data), m.message.dataSize);
+    record.data =
+        absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(m.message.data), m.message.dataSize);
     if (absl::Status st = on_record(record); !st.ok()) return st;
   }
   reader.close();

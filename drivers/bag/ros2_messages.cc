@@ -70,7 +70,9 @@ absl::StatusOr<Ros2LaserScan> DecodeLaserScan(absl::Span<const uint8_t> cdr) {
   }
   if (!std::isfinite(s.angle_min_rad) || !std::isfinite(s.angle_increment_rad) ||
       !std::isfinite(time_increment) || std::isnan(s.range_min_m) || std::isnan(s.range_max_m)) {
-    return Bad(kType, "angle_min, angle_increment, time_increment, range_min and range_max must be numbers");
+    return Bad(
+        kType,
+        "angle_min, angle_increment, time_increment, range_min and range_max must be numbers");
   }
   SetBeamTimes(time_increment, &s);
   return out;

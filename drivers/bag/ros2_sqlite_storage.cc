@@ -26,8 +26,9 @@ struct Topic {
 };
 
 absl::Status SqliteError(const std::string& path, sqlite3* db, const std::string& doing) {
-  return absl::DataLossError(absl::StrCat(path, ": not a readable rosbag2 SQLite file (", doing, ": ",
-                                          db != nullptr ? sqlite3_errmsg(db) : "out of memory", ")"));
+  return absl::DataLossError(
+      absl::StrCat(path, ": not a readable rosbag2 SQLite file (", doing, ": ",
+                   db != nullptr ? sqlite3_errmsg(db) : "out of memory", ")"));
 }
 
 absl::StatusOr<Statement> Prepare(const std::string& path, sqlite3* db, const char* sql) {
@@ -46,7 +47,7 @@ std::string Text(sqlite3_stmt* s, int column) {
 
 // The chosen topics by their id, each checked to be CDR.
 absl::StatusOr<std::map<int64_t, Topic>> ReadTopics(const std::string& path, sqlite3* db,
-                                                     const std::set<std::string>& wanted) {
+                                                    const std::set<std::string>& wanted) {
   auto statement = Prepare(path, db, "SELECT id, name, type, serialization_format FROM topics");
   if (!statement.ok()) return statement.status();
   std::map<int64_t, Topic> topics;
@@ -56,8 +57,8 @@ absl::StatusOr<std::map<int64_t, Topic>> ReadTopics(const std::string& path, sql
     if (wanted.count(t.name) == 0) continue;
     const std::string format = Text(statement->get(), 3);
     if (format != "cdr") {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": topic ", t.name, " is stored as '", format,
-                                                     "', not CDR"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ": topic ", t.name, " is stored as '", format, "', not CDR"));
     }
     topics.emplace(sqlite3_column_int64(statement->get(), 0), std::move(t));
   }
@@ -80,8 +81,8 @@ absl::Status ReadSqliteStorage(const std::string& path, const std::set<std::stri
   if (chosen->empty()) return absl::OkStatus();
   // rosbag2's own reader orders by timestamp; the id keeps messages
   // received in the same nanosecond in the order they were written.
-  auto statement = Prepare(path, db.get(),
-                           "SELECT id, topic_id, timestamp, data FROM messages ORDER BY timestamp, id");
+  auto statement = Prepare(
+      path, db.get(), "SELECT id, topic_id, timestamp, data FROM messages ORDER BY timestamp, id");
   if (!statement.ok()) return statement.status();
   sqlite3_stmt* s = statement->get();
   int rc;
@@ -95,7 +96,8 @@ absl::Status ReadSqliteStorage(const std::string& path, const std::set<std::stri
     record.type = &topic->second.type;
     record.time_ns = sqlite3_column_int64(s, 2);
     record.number = static_cast<uint64_t>(sqlite3_column_int64(s, 0));
-    record.data = absl::MakeConstSpan(static_cast<const uint8_t*>(blob), blob == nullptr ? 0 : bytes);
+    record.data =
+        absl::MakeConstSpan(static_cast<const uint8_t*>(blob), blob == nullptr ? 0 : bytes);
     if (absl::Status st = on_record(record); !st.ok()) return st;
   }
   if (rc != SQLITE_DONE) return SqliteError(path, db.get(), "reading the messages");

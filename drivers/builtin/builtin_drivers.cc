@@ -16,7 +16,8 @@ namespace legd {
 namespace {
 
 template <typename Registry>
-absl::Status RegisterAll(Registry* registry, std::initializer_list<absl::Status (*)(Registry*)> kinds) {
+absl::Status RegisterAll(Registry* registry,
+                         std::initializer_list<absl::Status (*)(Registry*)> kinds) {
   for (auto register_kind : kinds) {
     if (absl::Status s = register_kind(registry); !s.ok()) return s;
   }
@@ -26,15 +27,16 @@ absl::Status RegisterAll(Registry* registry, std::initializer_list<absl::Status 
 }  // namespace
 
 absl::Status RegisterBuiltinSources(SourceRegistry* registry) {
-  return RegisterAll<SourceRegistry>(registry, {
-                                                   sim::RegisterSimSource,            // sim://
-                                                   r2000::RegisterR2000Sources,       // r2000://, capture://
-                                                   sick::RegisterSickSource,          // sick://
-                                                   hokuyo::RegisterHokuyoSource,      // hokuyo://
-                                                   drivers::RegisterBagSource,        // bag://
-                                                   drivers::RegisterMcapSource,       // mcap://
-                                                   ingest::RegisterIngestSource,      // ingest://
-                                               });
+  return RegisterAll<SourceRegistry>(registry,
+                                     {
+                                         sim::RegisterSimSource,        // sim://
+                                         r2000::RegisterR2000Sources,   // r2000://, capture://
+                                         sick::RegisterSickSource,      // sick://
+                                         hokuyo::RegisterHokuyoSource,  // hokuyo://
+                                         drivers::RegisterBagSource,    // bag://
+                                         drivers::RegisterMcapSource,   // mcap://
+                                         ingest::RegisterIngestSource,  // ingest://
+                                     });
 }
 
 absl::Status ParseBuiltinSourceUri(const std::string& uri, v1::SourceConfig* source) {
@@ -44,10 +46,11 @@ absl::Status ParseBuiltinSourceUri(const std::string& uri, v1::SourceConfig* sou
 }
 
 absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry) {
-  return RegisterAll<motors::MotorRegistry>(registry, {
-                                                          motors::RegisterGenericMotors,    // auto, sim, none
-                                                          roboclaw::RegisterRoboClawMotors,  // roboclaw://
-                                                      });
+  return RegisterAll<motors::MotorRegistry>(registry,
+                                            {
+                                                motors::RegisterGenericMotors,  // auto, sim, none
+                                                roboclaw::RegisterRoboClawMotors,  // roboclaw://
+                                            });
 }
 
 absl::Status ParseBuiltinMotorUri(const std::string& uri, v1::MotorsConfig* motors) {

@@ -3,9 +3,9 @@
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
+#include "base/realtime_priority.h"
 #include "drivers/hokuyo/scip_link.h"
 #include "drivers/net/socket.h"
-#include "base/realtime_priority.h"
 
 namespace legd::hokuyo {
 namespace {
@@ -23,7 +23,8 @@ absl::Span<const uint8_t> Bytes(const std::string& s) {
 absl::Status ExpectOk(const absl::StatusOr<ScipReply>& reply, absl::string_view command) {
   if (!reply.ok()) return reply.status();
   if (reply->status != "00") {
-    return absl::FailedPreconditionError(absl::StrCat(command, " refused with status ", reply->status));
+    return absl::FailedPreconditionError(
+        absl::StrCat(command, " refused with status ", reply->status));
   }
   return absl::OkStatus();
 }
@@ -32,22 +33,29 @@ absl::Status ExpectOk(const absl::StatusOr<ScipReply>& reply, absl::string_view 
 
 const char* PhaseName(HokuyoDriver::Phase phase) {
   switch (phase) {
-    case HokuyoDriver::Phase::kStarting: return "starting";
-    case HokuyoDriver::Phase::kStreaming: return "streaming";
-    case HokuyoDriver::Phase::kReconnecting: return "reconnecting";
-    case HokuyoDriver::Phase::kStopped: return "stopped";
+    case HokuyoDriver::Phase::kStarting:
+      return "starting";
+    case HokuyoDriver::Phase::kStreaming:
+      return "streaming";
+    case HokuyoDriver::Phase::kReconnecting:
+      return "reconnecting";
+    case HokuyoDriver::Phase::kStopped:
+      return "stopped";
   }
   return "?";
 }
 
-absl::StatusOr<std::unique_ptr<HokuyoDriver>> HokuyoDriver::Create(HokuyoOptions options, const Clock* clock,
-                                                                   ScanCallback on_scan, StateCallback on_state) {
+absl::StatusOr<std::unique_ptr<HokuyoDriver>> HokuyoDriver::Create(HokuyoOptions options,
+                                                                   const Clock* clock,
+                                                                   ScanCallback on_scan,
+                                                                   StateCallback on_state) {
   if (auto s = ValidateHokuyoOptions(options); !s.ok()) return s;
   return std::unique_ptr<HokuyoDriver>(
       new HokuyoDriver(std::move(options), clock, std::move(on_scan), std::move(on_state)));
 }
 
-HokuyoDriver::HokuyoDriver(HokuyoOptions options, const Clock* clock, ScanCallback on_scan, StateCallback on_state)
+HokuyoDriver::HokuyoDriver(HokuyoOptions options, const Clock* clock, ScanCallback on_scan,
+                           StateCallback on_state)
     : options_(std::move(options)),
       clock_(clock),
       wall_(*clock),
@@ -112,8 +120,9 @@ absl::Status HokuyoDriver::Session() {
   absl::Status s = Handshake(&link, &params);
   if (s.ok()) {
     auto command = MakeCommand(params);
-    s = command.ok() ? ExpectOk(link.Exchange(command->Text(), options_.command_timeout), command->Text())
-                     : command.status();
+    s = command.ok()
+            ? ExpectOk(link.Exchange(command->Text(), options_.command_timeout), command->Text())
+            : command.status();
     if (s.ok()) s = Stream(&link, params, *command);
   }
   {
@@ -134,7 +143,8 @@ absl::Status HokuyoDriver::Handshake(ScipLink* link, SensorParameters* params) {
   if (!qt.ok()) return qt.status();
   if (qt->status == "0E") {
     (void)link->Exchange("TM2", options_.command_timeout);
-    if (auto s = ExpectOk(link->Exchange("QT", options_.command_timeout), "QT after TM2"); !s.ok()) return s;
+    if (auto s = ExpectOk(link->Exchange("QT", options_.command_timeout), "QT after TM2"); !s.ok())
+      return s;
   }
   if (options_.reset_on_connect) {
     if (auto s = ExpectOk(link->Exchange("RS", options_.command_timeout), "RS"); !s.ok()) return s;
@@ -174,8 +184,8 @@ absl::StatusOr<ScanCommand> HokuyoDriver::MakeCommand(const SensorParameters& pa
   c.cluster = options_.cluster;
   if (!(c.start_step >= params.amin && c.end_step <= params.amax && c.start_step <= c.end_step)) {
     return absl::FailedPreconditionError(absl::StrCat("steps ", c.start_step, "..", c.end_step,
-                                                      " are outside this sensor's ", params.amin, "..",
-                                                      params.amax));
+                                                      " are outside this sensor's ", params.amin,
+                                                      "..", params.amax));
   }
   return c;
 }
@@ -193,7 +203,8 @@ void HokuyoDriver::CountScan(MonoTime arrival) {
   state_.scan_rate_hz = rate_.hz();
 }
 
-absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params, const ScanCommand& command) {
+absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params,
+                                  const ScanCommand& command) {
   HokuyoStream stream(params, command, options_.above_dmax_is_free);
   // Counters are cumulative over sessions; this session's parts add on.
   const State before = state();
@@ -217,7 +228,8 @@ absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params
     });
     Account(before, stream);
     if (now - last_scan > options_.data_timeout) {
-      return absl::DeadlineExceededError(absl::StrCat("no complete scan for ", absl::FormatDuration(now - last_scan),
+      return absl::DeadlineExceededError(absl::StrCat("no complete scan for ",
+                                                      absl::FormatDuration(now - last_scan),
                                                       " (stream stalled or cable pulled)"));
     }
     // The error budget, as urg_node2 keeps it: the count is forgotten once
@@ -233,7 +245,8 @@ absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params
     if (errors - budget_base > static_cast<uint64_t>(options_.error_limit)) {
       return absl::DataLossError(absl::StrCat(errors - budget_base, " scan replies refused, none ",
                                               absl::FormatDuration(options_.error_window),
-                                              " apart, reconnecting (last: ", stream.last_error(), ")"));
+                                              " apart, reconnecting (last: ", stream.last_error(),
+                                              ")"));
     }
     if (!streaming && stream.counters().scans > 0) {
       streaming = true;

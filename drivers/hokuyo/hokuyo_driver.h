@@ -7,13 +7,13 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "base/clock.h"
+#include "base/laser_scan.h"
+#include "base/mutex.h"
 #include "drivers/hokuyo/hokuyo_options.h"
 #include "drivers/hokuyo/hokuyo_stream.h"
 #include "drivers/hokuyo/scip_reply.h"
 #include "drivers/r2000/scan_rate_meter.h"
-#include "base/clock.h"
-#include "base/mutex.h"
-#include "base/laser_scan.h"
 #include "drivers/session/session_loop.h"
 
 namespace legd::hokuyo {
@@ -34,16 +34,16 @@ class ScipLink;
 //
 // Time: every timeout runs on the injected clock's monotonic reading, and
 // each scan is handed on with its arrival on it (see ScanCallback), so
-// that whoever decides to move on it can age it from no later than that. The sensor's millisecond clock is unwrapped and mapped onto
-// the same clock's steady wall time (acquisition_time), for tracking and
-// the API only.
+// that whoever decides to move on it can age it from no later than that. The sensor's millisecond
+// clock is unwrapped and mapped onto the same clock's steady wall time (acquisition_time), for
+// tracking and the API only.
 class HokuyoDriver {
  public:
   enum class Phase { kStarting, kStreaming, kReconnecting, kStopped };
   struct State {
     Phase phase = Phase::kStarting;
-    std::string device;         // VV, once known
-    std::string sensor_status;  // II STAT (texts differ by model ✘; shown, not judged)
+    std::string device;           // VV, once known
+    std::string sensor_status;    // II STAT (texts differ by model ✘; shown, not judged)
     SensorParameters parameters;  // PP, once known
     double scan_rate_hz = 0;
     uint64_t scans = 0;
@@ -63,8 +63,10 @@ class HokuyoDriver {
 
   // INVALID_ARGUMENT for options out of range (ValidateHokuyoOptions).
   // `clock` must outlive the driver.
-  static absl::StatusOr<std::unique_ptr<HokuyoDriver>> Create(HokuyoOptions options, const Clock* clock,
-                                                              ScanCallback on_scan, StateCallback on_state);
+  static absl::StatusOr<std::unique_ptr<HokuyoDriver>> Create(HokuyoOptions options,
+                                                              const Clock* clock,
+                                                              ScanCallback on_scan,
+                                                              StateCallback on_state);
   ~HokuyoDriver();  // Stop()
   HokuyoDriver(const HokuyoDriver&) = delete;
   HokuyoDriver& operator=(const HokuyoDriver&) = delete;
@@ -75,7 +77,8 @@ class HokuyoDriver {
   State state() const;
 
  private:
-  HokuyoDriver(HokuyoOptions options, const Clock* clock, ScanCallback on_scan, StateCallback on_state);
+  HokuyoDriver(HokuyoOptions options, const Clock* clock, ScanCallback on_scan,
+               StateCallback on_state);
   void Run();
   absl::Status Session();
   // QT (and TM2), RS, VV, PP, II: the sensor idle and known.

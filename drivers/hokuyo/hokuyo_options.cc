@@ -1,6 +1,5 @@
 #include "drivers/hokuyo/hokuyo_options.h"
 
-
 #include "absl/strings/str_cat.h"
 #include "proto/config_rules.h"
 #include "proto/uri_fields.h"
@@ -11,7 +10,8 @@ namespace {
 // `!(v >= lo && v <= hi)`: a NaN compares false both ways, so it fails.
 absl::Status InRange(const char* name, double v, double lo, double hi, const char* unit) {
   if (!(v >= lo && v <= hi)) {
-    return absl::InvalidArgumentError(absl::StrCat("hokuyo ", name, " ", v, unit, " is outside ", lo, "..", hi, unit));
+    return absl::InvalidArgumentError(
+        absl::StrCat("hokuyo ", name, " ", v, unit, " is outside ", lo, "..", hi, unit));
   }
   return absl::OkStatus();
 }
@@ -49,11 +49,13 @@ absl::Status ValidateHokuyoOptions(const HokuyoOptions& o) {
 
 absl::StatusOr<v1::HokuyoSourceConfig> HokuyoConfigFromUri(const SourceUri& uri) {
   v1::HokuyoSourceConfig c;
-  auto address = DeviceAddress(uri, static_cast<uint16_t>(c.port()));  // the schema's default, 10940
+  auto address =
+      DeviceAddress(uri, static_cast<uint16_t>(c.port()));  // the schema's default, 10940
   if (!address.ok()) return address.status();
   c.set_host(address->host);
   c.set_port(address->port);
-  if (auto s = SetFieldsFromUriParams("hokuyo", uri.params, {"host", "port"}, &c); !s.ok()) return s;
+  if (auto s = SetFieldsFromUriParams("hokuyo", uri.params, {"host", "port"}, &c); !s.ok())
+    return s;
   return c;
 }
 

@@ -15,13 +15,13 @@ namespace legd::hokuyo {
 // defaults follow Hokuyo's and ROS's drivers (device-protocols.md §C10).
 struct HokuyoOptions {
   std::string host;
-  uint16_t port = 10940;       // the sensor's SCIP port (§C1); 1..65535
-  bool intensities = false;    // ME (distance + intensity) instead of MD
+  uint16_t port = 10940;     // the sensor's SCIP port (§C1); 1..65535
+  bool intensities = false;  // ME (distance + intensity) instead of MD
   // Steps to request; -1 takes AMIN/AMAX from PP. Checked against PP at
   // connect time, since only the sensor knows its range.
   int start_step = -1;
   int end_step = -1;
-  int cluster = 1;             // 1..99 neighbouring steps per value (§C3)
+  int cluster = 1;  // 1..99 neighbouring steps per value (§C3)
   // Whether a distance above PP's DMAX (a UST's ≈65533, "nothing
   // detected" by one source only, §C8 ◐) is free space (+inf) rather than
   // unknown (NaN). Off: unknown blocks the stop zone towards it, which is
@@ -31,8 +31,8 @@ struct HokuyoOptions {
   // RS after QT on connect: zeroes the sensor's clock and settings left by
   // another client (hokuyo_node's habit; urg_library only sends QT).
   bool reset_on_connect = true;
-  absl::Duration connect_timeout = absl::Seconds(1);   // 0.05..30 s
-  absl::Duration command_timeout = absl::Seconds(1);   // each handshake reply; 0.05..30 s
+  absl::Duration connect_timeout = absl::Seconds(1);  // 0.05..30 s
+  absl::Duration command_timeout = absl::Seconds(1);  // each handshake reply; 0.05..30 s
   // No complete scan for this long ends the session (stall, pulled cable):
   // about 16 scan periods, urg_library's choice (§C10 step 6 ◐). 0.05..60 s
   absl::Duration data_timeout = absl::Milliseconds(400);

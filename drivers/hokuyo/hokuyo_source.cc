@@ -17,11 +17,13 @@ constexpr absl::Duration kLongestScanPeriod = absl::Milliseconds(200);
 const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
     {"legd_lidar_replies_total", "SCIP reply blocks framed from the LiDAR",
      [](const State& s) { return s.stream.replies; }},
-    {"legd_lidar_bad_replies_total", "Scan replies refused: a bad checksum, a cut block or a wrong length",
+    {"legd_lidar_bad_replies_total",
+     "Scan replies refused: a bad checksum, a cut block or a wrong length",
      [](const State& s) { return s.stream.bad_replies; }},
     {"legd_lidar_flagged_scans_total", "Scan replies with an error status from the device",
      [](const State& s) { return s.stream.error_status; }},
-    {"legd_lidar_unstable_scans_total", "Scan replies skipped while the device reported unstable rotation (0M)",
+    {"legd_lidar_unstable_scans_total",
+     "Scan replies skipped while the device reported unstable rotation (0M)",
      [](const State& s) { return s.stream.unstable; }},
     {"legd_lidar_lost_scans_total", "Scans missing by the sensor's timestamps",
      [](const State& s) { return s.stream.timestamp_gaps; }},
@@ -32,8 +34,9 @@ const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
 };
 
 std::string ChecksDetail(const State& s) {
-  std::string d = absl::StrCat(s.stream.timestamp_gaps, " lost scans, ", s.stream.bad_replies, " bad replies, ",
-                               s.stream.error_status, " error replies, ", s.stream.unstable, " unstable");
+  std::string d =
+      absl::StrCat(s.stream.timestamp_gaps, " lost scans, ", s.stream.bad_replies, " bad replies, ",
+                   s.stream.error_status, " error replies, ", s.stream.unstable, " unstable");
   if (!s.last_reply_error.empty()) absl::StrAppend(&d, " (latest: ", s.last_reply_error, ")");
   if (!s.sensor_status.empty()) absl::StrAppend(&d, ", sensor: ", s.sensor_status);
   return d;
@@ -43,12 +46,14 @@ std::string ChecksDetail(const State& s) {
 
 HokuyoSource::HokuyoSource(std::string uri, SourceContext context)
     : on_frame_(std::move(context.on_frame)),
-      reporter_(context.metrics, std::move(uri), kCounters, std::move(context.on_state), SensorLabels(context)) {}
+      reporter_(context.metrics, std::move(uri), kCounters, std::move(context.on_state),
+                SensorLabels(context)) {}
 
-absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions options, SourceContext context) {
+absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions options,
+                                                                   SourceContext context) {
   const Clock* clock = context.clock;
-  std::unique_ptr<HokuyoSource> s(
-      new HokuyoSource(absl::StrCat("hokuyo://", options.host, ":", options.port), std::move(context)));
+  std::unique_ptr<HokuyoSource> s(new HokuyoSource(
+      absl::StrCat("hokuyo://", options.host, ":", options.port), std::move(context)));
   HokuyoSource* self = s.get();
   auto driver = HokuyoDriver::Create(
       std::move(options), clock,
@@ -64,20 +69,22 @@ absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions
 
 void HokuyoSource::OnState(const State& s) {
   // Until PP is read the period is measured from arrivals.
-  if (!s.parameters.model.empty()) scan_period_ns_.store(absl::ToInt64Nanoseconds(ScanPeriodForMotion(s.parameters)));
+  if (!s.parameters.model.empty())
+    scan_period_ns_.store(absl::ToInt64Nanoseconds(ScanPeriodForMotion(s.parameters)));
   reporter_.Report(s, ChecksDetail(s));
 }
 
 absl::Duration ScanPeriodForMotion(const SensorParameters& pp) {
   if (pp.scan_rpm <= 0) return absl::ZeroDuration();
   const absl::Duration period = absl::Seconds(pp.scan_period_s());
-  return period >= kShortestScanPeriod && period <= kLongestScanPeriod ? period : absl::ZeroDuration();
+  return period >= kShortestScanPeriod && period <= kLongestScanPeriod ? period
+                                                                       : absl::ZeroDuration();
 }
 
 absl::Status RegisterHokuyoSource(SourceRegistry* registry) {
   return registry->Register(TypedSourceKind<v1::HokuyoSourceConfig>(
-      "hokuyo", "hokuyo://HOST[:PORT][?...]", v1::SourceConfig::kHokuyo, &v1::SourceConfig::mutable_hokuyo,
-      &v1::SourceConfig::hokuyo, HokuyoConfigFromUri,
+      "hokuyo", "hokuyo://HOST[:PORT][?...]", v1::SourceConfig::kHokuyo,
+      &v1::SourceConfig::mutable_hokuyo, &v1::SourceConfig::hokuyo, HokuyoConfigFromUri,
       [](const v1::HokuyoSourceConfig& config,
          SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         auto options = HokuyoOptionsFrom(config);

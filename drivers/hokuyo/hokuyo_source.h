@@ -19,7 +19,8 @@ namespace legd::hokuyo {
 class HokuyoSource final : public ScanSourceInterface {
  public:
   // INVALID_ARGUMENT for options out of range.
-  static absl::StatusOr<std::unique_ptr<HokuyoSource>> Create(HokuyoOptions options, SourceContext context);
+  static absl::StatusOr<std::unique_ptr<HokuyoSource>> Create(HokuyoOptions options,
+                                                              SourceContext context);
   ~HokuyoSource() override { Stop(); }
 
   void Start() override { driver_->Start(); }

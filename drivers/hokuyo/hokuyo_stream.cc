@@ -64,7 +64,8 @@ bool HokuyoStream::LooksOurs(const std::string& block) const {
 
 void HokuyoStream::OnBlock(const std::string& block, absl::Time wall, const OnScan& on_scan) {
   ++counters_.replies;
-  auto reply = ParseScipReply(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(block.data()), block.size()));
+  auto reply = ParseScipReply(
+      absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(block.data()), block.size()));
   if (!reply.ok()) {
     // A scan reply with a bad sum counts against the error budget; a junk
     // block in the stream is only skipped.
@@ -115,7 +116,8 @@ void HokuyoStream::OnScanReply(const ScipReply& reply, absl::Time wall, const On
   last_ts_ = raw->timestamp_ms;
   const double sensor_s = static_cast<double>(ms) / 1000.0;
   clock_.Observe(sensor_s, wall);
-  LaserScan scan = ToLaserScan(*raw, params_, command_, clock_.ToHost(sensor_s, wall), above_dmax_is_free_);
+  LaserScan scan =
+      ToLaserScan(*raw, params_, command_, clock_.ToHost(sensor_s, wall), above_dmax_is_free_);
   scan.sequence = counters_.scans++;
   on_scan(std::move(scan));
 }

@@ -7,12 +7,12 @@
 
 #include "absl/time/time.h"
 #include "absl/types/span.h"
+#include "base/laser_scan.h"
 #include "drivers/hokuyo/scan_command.h"
 #include "drivers/hokuyo/scip_framer.h"
 #include "drivers/hokuyo/scip_reply.h"
 #include "drivers/hokuyo/timestamp_unwrapper.h"
 #include "drivers/r2000/sensor_clock.h"
-#include "base/laser_scan.h"
 
 namespace legd::hokuyo {
 
@@ -25,14 +25,14 @@ class HokuyoStream {
  public:
   // Monotonic over the session; the driver adds them to earlier sessions'.
   struct Counters {
-    uint64_t replies = 0;         // blocks framed
-    uint64_t scans = 0;           // published
-    uint64_t bad_replies = 0;     // ours but unusable: a bad sum, a cut block, a wrong length
-    uint64_t junk_blocks = 0;     // unparseable and not ours (garbage that ends in an empty line)
-    uint64_t error_status = 0;    // our echo with a status other than 99 (and 0M)
-    uint64_t unstable = 0;        // status 0M: skipped, as hokuyolx does (◐)
-    uint64_t other_replies = 0;   // not ours: acks, late replies to earlier commands
-    uint64_t resyncs = 0;         // garbage cut out of the stream
+    uint64_t replies = 0;        // blocks framed
+    uint64_t scans = 0;          // published
+    uint64_t bad_replies = 0;    // ours but unusable: a bad sum, a cut block, a wrong length
+    uint64_t junk_blocks = 0;    // unparseable and not ours (garbage that ends in an empty line)
+    uint64_t error_status = 0;   // our echo with a status other than 99 (and 0M)
+    uint64_t unstable = 0;       // status 0M: skipped, as hokuyolx does (◐)
+    uint64_t other_replies = 0;  // not ours: acks, late replies to earlier commands
+    uint64_t resyncs = 0;        // garbage cut out of the stream
     uint64_t skipped_bytes = 0;
     uint64_t timestamp_gaps = 0;  // a scan missing by the sensor's clock
     uint64_t clock_resets = 0;    // the sensor's clock went back (RS, reboot)

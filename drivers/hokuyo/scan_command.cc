@@ -13,7 +13,8 @@ namespace {
 // A field of all digits, or -1.
 int Digits(absl::string_view s) {
   int v = 0;
-  if (s.empty() || !std::all_of(s.begin(), s.end(), [](char c) { return absl::ascii_isdigit(c); }) ||
+  if (s.empty() ||
+      !std::all_of(s.begin(), s.end(), [](char c) { return absl::ascii_isdigit(c); }) ||
       !absl::SimpleAtoi(s, &v)) {
     return -1;
   }
@@ -28,8 +29,8 @@ absl::Status Refuse(std::string* status, const char* code, absl::string_view why
 }  // namespace
 
 std::string ScanCommand::Text() const {
-  return absl::StrFormat("%s%04d%04d%02d%01d%02d", intensities ? "ME" : "MD", start_step, end_step, cluster,
-                         interval, scans);
+  return absl::StrFormat("%s%04d%04d%02d%01d%02d", intensities ? "ME" : "MD", start_step, end_step,
+                         cluster, interval, scans);
 }
 
 size_t ScanCommand::values() const {
@@ -49,7 +50,8 @@ absl::StatusOr<ParsedScanCommand> ParseScanCommand(absl::string_view line, std::
     return absl::InvalidArgumentError(absl::StrCat("'", line, "' is not MD or ME"));
   }
   // Which status a wrong length earns is not in any source read (✘ 0C).
-  if (line.size() != 15) return Refuse(status, "0C", absl::StrCat("'", line, "' is not 15 characters"));
+  if (line.size() != 15)
+    return Refuse(status, "0C", absl::StrCat("'", line, "' is not 15 characters"));
   ScanCommand& c = p.command;
   c.intensities = line[1] == 'E';
   c.start_step = Digits(line.substr(2, 4));

@@ -15,9 +15,9 @@ struct ScanCommand {
   bool intensities = false;  // ME instead of MD
   int start_step = 0;        // 0..9999, four digits
   int end_step = 1080;
-  int cluster = 1;           // 0..99; 0 is the same as 1
-  int interval = 0;          // 0..9: every (interval+1)-th scan is sent
-  int scans = 0;             // 0..99; 0 = until QT
+  int cluster = 1;   // 0..99; 0 is the same as 1
+  int interval = 0;  // 0..9: every (interval+1)-th scan is sent
+  int scans = 0;     // 0..99; 0 = until QT
 
   std::string Text() const;  // without the line feed
   // Values per scan: ⌈(end − start + 1) / cluster⌉ (§C3, ◐).

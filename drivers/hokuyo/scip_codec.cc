@@ -26,7 +26,8 @@ absl::Status LineError(size_t line, absl::string_view why) {
 // Checks the sum of data line `n` (1-based in the reply) and returns its
 // payload, the ';' of a key-value line kept.
 absl::StatusOr<std::string> CheckDataLine(absl::string_view line, size_t n, SumRule rule) {
-  if (line.size() < 2) return LineError(n, absl::StrCat("'", line, "' has no payload before its sum"));
+  if (line.size() < 2)
+    return LineError(n, absl::StrCat("'", line, "' has no payload before its sum"));
   const absl::string_view body = line.substr(0, line.size() - 1);
   const char sum = line.back();
   // A key-value line's sum leaves out the ';' before it (§C11.1). Lines
@@ -35,7 +36,8 @@ absl::StatusOr<std::string> CheckDataLine(absl::string_view line, size_t n, SumR
       rule == SumRule::kKeyValue && body.back() == ';' ? body.substr(0, body.size() - 1) : body;
   const char want = ScipChecksum(summed);
   if (sum != want) {
-    return LineError(n, absl::StrCat("bad checksum '", Show(sum), "', the line's bytes sum to '", Show(want), "'"));
+    return LineError(n, absl::StrCat("bad checksum '", Show(sum), "', the line's bytes sum to '",
+                                     Show(want), "'"));
   }
   return std::string(body);
 }
@@ -44,12 +46,14 @@ absl::StatusOr<std::string> CheckDataLine(absl::string_view line, size_t n, SumR
 
 absl::StatusOr<uint32_t> DecodeScipValue(absl::string_view chars) {
   if (chars.empty() || chars.size() > 4) {
-    return absl::InvalidArgumentError(absl::StrCat("a SCIP value has 1 to 4 characters, not ", chars.size()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("a SCIP value has 1 to 4 characters, not ", chars.size()));
   }
   uint32_t v = 0;
   for (char c : chars) {
     if (c < kMinScipChar || c > kMaxScipChar) {
-      return absl::DataLossError(absl::StrCat("'", Show(c), "' is not a SCIP value character (0x30..0x6F)"));
+      return absl::DataLossError(
+          absl::StrCat("'", Show(c), "' is not a SCIP value character (0x30..0x6F)"));
     }
     v = v << 6 | static_cast<uint32_t>(c - kMinScipChar);
   }
@@ -76,7 +80,8 @@ char ScipChecksum(absl::string_view line) {
 
 std::string ScipReply::Command() const {
   // Codes are 2 letters, or 3 for TM0..TM2 and the %-commands (§C1).
-  const size_t n = echo.size() >= 3 && (echo[0] == '%' || (echo[0] == 'T' && echo[1] == 'M')) ? 3 : 2;
+  const size_t n =
+      echo.size() >= 3 && (echo[0] == '%' || (echo[0] == 'T' && echo[1] == 'M')) ? 3 : 2;
   return echo.substr(0, std::min(n, echo.size()));
 }
 
@@ -95,17 +100,20 @@ absl::StatusOr<ScipReply> ParseScipReply(absl::Span<const uint8_t> block) {
   ScipReply r;
   for (size_t i = 0; i < lines.size(); ++i) {
     for (char c : lines[i]) {
-      if (!Printable(c)) return LineError(i + 1, absl::StrCat("byte ", Show(c), " is not printable ASCII"));
+      if (!Printable(c))
+        return LineError(i + 1, absl::StrCat("byte ", Show(c), " is not printable ASCII"));
     }
   }
   if (lines[0].empty()) return LineError(1, "the echo is empty");
   r.echo = std::string(lines[0]);
   if (lines.size() < 2) return LineError(2, "no status line");
   const absl::string_view status = lines[1];
-  if (status.size() != 3) return LineError(2, absl::StrCat("status '", status, "' is not 2 characters and a sum"));
+  if (status.size() != 3)
+    return LineError(2, absl::StrCat("status '", status, "' is not 2 characters and a sum"));
   if (ScipChecksum(status.substr(0, 2)) != status[2]) {
-    return LineError(2, absl::StrCat("bad checksum '", Show(status[2]), "' on status '", status.substr(0, 2),
-                                     "' (want '", Show(ScipChecksum(status.substr(0, 2))), "')"));
+    return LineError(
+        2, absl::StrCat("bad checksum '", Show(status[2]), "' on status '", status.substr(0, 2),
+                        "' (want '", Show(ScipChecksum(status.substr(0, 2))), "')"));
   }
   r.status = std::string(status.substr(0, 2));
   const SumRule rule = SumRuleFor(r.echo);
@@ -118,12 +126,15 @@ absl::StatusOr<ScipReply> ParseScipReply(absl::Span<const uint8_t> block) {
 }
 
 std::string EncodeScipReply(const ScipReply& reply) {
-  std::string out = absl::StrCat(reply.echo, "\n", reply.status, std::string(1, ScipChecksum(reply.status)), "\n");
+  std::string out = absl::StrCat(reply.echo, "\n", reply.status,
+                                 std::string(1, ScipChecksum(reply.status)), "\n");
   const SumRule rule = SumRuleFor(reply.echo);
   for (const std::string& line : reply.lines) {
     const absl::string_view body(line);
     const bool kv = rule == SumRule::kKeyValue && !body.empty() && body.back() == ';';
-    absl::StrAppend(&out, line, std::string(1, ScipChecksum(kv ? body.substr(0, body.size() - 1) : body)), "\n");
+    absl::StrAppend(&out, line,
+                    std::string(1, ScipChecksum(kv ? body.substr(0, body.size() - 1) : body)),
+                    "\n");
   }
   out += "\n";
   return out;
@@ -131,7 +142,8 @@ std::string EncodeScipReply(const ScipReply& reply) {
 
 std::vector<std::string> SplitScipPayload(absl::string_view payload) {
   std::vector<std::string> blocks;
-  for (size_t at = 0; at < payload.size(); at += kBlock) blocks.emplace_back(payload.substr(at, kBlock));
+  for (size_t at = 0; at < payload.size(); at += kBlock)
+    blocks.emplace_back(payload.substr(at, kBlock));
   return blocks;
 }
 

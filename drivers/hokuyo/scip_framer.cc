@@ -17,7 +17,8 @@ void ScipFramer::Append(absl::Span<const uint8_t> bytes) {
   buf_.append(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   // No empty line within any reply's size: the stream is garbage, or a
   // reply lost its end. Keep the last byte, which may start the next "\n\n".
-  if (buffered() > kMaxBlock && buf_.find("\n\n", start_) == std::string::npos) Drop(buffered() - 1);
+  if (buffered() > kMaxBlock && buf_.find("\n\n", start_) == std::string::npos)
+    Drop(buffered() - 1);
 }
 
 std::string ScipFramer::TakeBuffered() {

@@ -27,7 +27,8 @@ absl::Status ScipLink::Send(absl::string_view command) {
     // Never blocks: a command is a few bytes, so a send buffer too full
     // for one means a peer that stopped reading long ago, and a blocking
     // send would hold Stop() until TCP gives up, minutes later.
-    const ssize_t n = send(fd_.get(), line.data() + sent, line.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+    const ssize_t n =
+        send(fd_.get(), line.data() + sent, line.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EINTR) continue;
       return absl::UnavailableError(absl::StrCat("sending ", command, ": ", std::strerror(errno)));
@@ -37,7 +38,8 @@ absl::Status ScipLink::Send(absl::string_view command) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::optional<ScipLink::ReadTimes>> ScipLink::ReadSome(absl::Duration poll, std::string* bytes) {
+absl::StatusOr<std::optional<ScipLink::ReadTimes>> ScipLink::ReadSome(absl::Duration poll,
+                                                                      std::string* bytes) {
   auto readable = dating_.AwaitReadable(fd_.get(), poll);
   if (!readable.ok()) return readable.status();
   if (!*readable) return std::optional<ReadTimes>();
@@ -66,10 +68,12 @@ absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::D
   bool last_look = false;
   for (;;) {
     while (framer_.Next(&block_)) {
-      auto reply = ParseScipReply(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(block_.data()), block_.size()));
+      auto reply = ParseScipReply(
+          absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(block_.data()), block_.size()));
       // Printable garbage may be glued to the echo (ScipFramer cannot tell
       // it from one): the awaited echo is found anywhere in the line.
-      const size_t at = reply.ok() ? reply->echo.find(echo_prefix.data(), 0, echo_prefix.size()) : std::string::npos;
+      const size_t at = reply.ok() ? reply->echo.find(echo_prefix.data(), 0, echo_prefix.size())
+                                   : std::string::npos;
       if (at != std::string::npos) {
         reply->echo.erase(0, at);
         return reply;
@@ -88,7 +92,8 @@ absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::D
     bytes.clear();
     auto read = ReadSome(std::min(left, kPoll), &bytes);
     if (!read.ok()) return read.status();
-    framer_.Append(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+    framer_.Append(
+        absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
   }
 }
 

@@ -8,11 +8,11 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
+#include "base/clock.h"
 #include "drivers/hokuyo/scip_codec.h"
 #include "drivers/hokuyo/scip_framer.h"
 #include "drivers/net/read_dating.h"
 #include "drivers/net/socket.h"
-#include "base/clock.h"
 
 namespace legd::hokuyo {
 

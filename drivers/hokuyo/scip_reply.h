@@ -7,9 +7,9 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/laser_scan.h"
 #include "drivers/hokuyo/scan_command.h"
 #include "drivers/hokuyo/scip_codec.h"
-#include "base/laser_scan.h"
 
 namespace legd::hokuyo {
 
@@ -22,14 +22,14 @@ absl::StatusOr<std::map<std::string, std::string>> ParseKeyValues(const ScipRepl
 
 // PP: the sensor's geometry, read at start-up rather than assumed (§C9).
 struct SensorParameters {
-  std::string model;     // MODL
-  int dmin_mm = 20;      // DMIN: smallest distance reported as valid
-  int dmax_mm = 30000;   // DMAX: largest
-  int ares = 1440;       // ARES: steps per revolution
-  int amin = 0;          // AMIN: first measurable step
-  int amax = 1080;       // AMAX: last
-  int afrt = 540;        // AFRT: straight ahead
-  int scan_rpm = 2400;   // SCAN: motor speed
+  std::string model;    // MODL
+  int dmin_mm = 20;     // DMIN: smallest distance reported as valid
+  int dmax_mm = 30000;  // DMAX: largest
+  int ares = 1440;      // ARES: steps per revolution
+  int amin = 0;         // AMIN: first measurable step
+  int amax = 1080;      // AMAX: last
+  int afrt = 540;       // AFRT: straight ahead
+  int scan_rpm = 2400;  // SCAN: motor speed
 
   // θ = (step − AFRT)·2π/ARES, counter-clockwise from straight ahead (§C7).
   double StepAngleRad(double step) const;
@@ -70,7 +70,8 @@ absl::StatusOr<RawScan> DecodeScanReply(const ScipReply& reply, const ScanComman
 // which perception and the stop zone take as free space (LaserScan). No
 // source confirms that these models send such values only when nothing is
 // there (§C8 ✘), so free space is the caller's decision.
-LaserScan ToLaserScan(const RawScan& raw, const SensorParameters& params, const ScanCommand& command,
-                                  absl::Time step0, bool above_dmax_is_free = false);
+LaserScan ToLaserScan(const RawScan& raw, const SensorParameters& params,
+                      const ScanCommand& command, absl::Time step0,
+                      bool above_dmax_is_free = false);
 
 }  // namespace legd::hokuyo

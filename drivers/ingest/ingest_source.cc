@@ -26,7 +26,8 @@ IngestSource::IngestSource(std::string name, SourceContext context)
       on_state_(std::move(context.on_state)) {}
 
 void IngestSource::Start() {
-  on_state_(v1::COMPONENT_STATE_STARTING, absl::StrCat(uri_, ": waiting for a client on Perception.PublishScans"));
+  on_state_(v1::COMPONENT_STATE_STARTING,
+            absl::StrCat(uri_, ": waiting for a client on Perception.PublishScans"));
 }
 
 void IngestSource::Stop() {
@@ -36,7 +37,8 @@ void IngestSource::Stop() {
   on_state_(v1::COMPONENT_STATE_STOPPED, absl::StrCat(uri_, ": stopped"));
 }
 
-absl::StatusOr<std::unique_ptr<ScanIngestInterface::Feed>> IngestSource::Open(const std::string& feeder) {
+absl::StatusOr<std::unique_ptr<ScanIngestInterface::Feed>> IngestSource::Open(
+    const std::string& feeder) {
   legd::MutexLock l(&mu_);
   if (stopped_) return absl::UnavailableError("legd is shutting down");
   if (!feeder_.empty()) {
@@ -56,8 +58,9 @@ absl::Status IngestSource::Publish(const ScanFrame& frame) {
   // The tracker predicts over the time between scans: it must not run
   // back, also when another feed follows this one.
   if (frame.scan.acquisition_time <= last_acquisition_) {
-    return absl::InvalidArgumentError(absl::StrCat("scan.acquisition_time: ", absl::FormatTime(frame.scan.acquisition_time),
-                                                   " is not after the last scan's ", absl::FormatTime(last_acquisition_)));
+    return absl::InvalidArgumentError(
+        absl::StrCat("scan.acquisition_time: ", absl::FormatTime(frame.scan.acquisition_time),
+                     " is not after the last scan's ", absl::FormatTime(last_acquisition_)));
   }
   last_acquisition_ = frame.scan.acquisition_time;
   on_frame_(frame, frames_++);
@@ -67,8 +70,9 @@ absl::Status IngestSource::Publish(const ScanFrame& frame) {
 void IngestSource::Close(uint64_t scans) {
   legd::MutexLock l(&mu_);
   if (!stopped_) {
-    on_state_(v1::COMPONENT_STATE_DEGRADED, absl::StrCat(uri_, ": ", feeder_, " stopped feeding after ", scans,
-                                                         " scans; waiting for a client on Perception.PublishScans"));
+    on_state_(v1::COMPONENT_STATE_DEGRADED,
+              absl::StrCat(uri_, ": ", feeder_, " stopped feeding after ", scans,
+                           " scans; waiting for a client on Perception.PublishScans"));
   }
   feeder_.clear();
 }
@@ -83,7 +87,8 @@ absl::Status RegisterIngestSource(SourceRegistry* registry) {
         if (auto s = SetFieldsFromUriParams("ingest", uri.params, {"name"}, &c); !s.ok()) return s;
         return c;
       },
-      [](const v1::IngestSourceConfig& c, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::IngestSourceConfig& c,
+         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         return std::make_unique<IngestSource>(c.name(), std::move(context));
       }));
 }

@@ -35,8 +35,9 @@ std::vector<std::string> McapRecordingFiles(const std::string& path) {
     const std::string file_name = entry.path().filename().string();
     absl::string_view name = file_name;
     uint64_t index;
-    if (entry.is_regular_file(ec) && absl::ConsumePrefix(&name, prefix) && absl::ConsumeSuffix(&name, ".mcap") &&
-        absl::SimpleAtoi(name, &index) && absl::StrCat(index) == name) {
+    if (entry.is_regular_file(ec) && absl::ConsumePrefix(&name, prefix) &&
+        absl::ConsumeSuffix(&name, ".mcap") && absl::SimpleAtoi(name, &index) &&
+        absl::StrCat(index) == name) {
       splits.emplace_back(index, entry.path().string());
     }
   }
@@ -53,8 +54,8 @@ std::vector<std::string> McapRecordingFiles(const std::string& path) {
 absl::StatusOr<std::vector<std::string>> FindMcapRecording(const std::string& path) {
   std::vector<std::string> files = McapRecordingFiles(path);
   if (files.empty()) {
-    return absl::NotFoundError(
-        absl::StrCat("no recording at ", path, " (nor its splits ", McapSplitPath(path, 0), ", ...)"));
+    return absl::NotFoundError(absl::StrCat("no recording at ", path, " (nor its splits ",
+                                            McapSplitPath(path, 0), ", ...)"));
   }
   return files;
 }

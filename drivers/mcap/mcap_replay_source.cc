@@ -15,15 +15,16 @@ void McapReplaySource::Run() {
     on_state_(v1::COMPONENT_STATE_FAILED, std::string(scans.status().message()));
     return;
   }
-  on_state_(v1::COMPONENT_STATE_RUNNING,
-            absl::StrCat(name, " (", (*scans)->files().size(), " file(s) at ", config_.rate(), "x)"));
+  on_state_(v1::COMPONENT_STATE_RUNNING, absl::StrCat(name, " (", (*scans)->files().size(),
+                                                      " file(s) at ", config_.rate(), "x)"));
   const MonoTime start = RealClock::SteadyNow();
   absl::Time first;
   size_t k = 0;
   for (;; ++k) {
     auto next = (*scans)->Next();
     if (!next.ok()) {
-      on_state_(v1::COMPONENT_STATE_FAILED, absl::StrCat(next.status().message(), " (after ", k, " scans)"));
+      on_state_(v1::COMPONENT_STATE_FAILED,
+                absl::StrCat(next.status().message(), " (after ", k, " scans)"));
       return;
     }
     if (!next->has_value()) break;
@@ -33,26 +34,30 @@ void McapReplaySource::Run() {
     on_frame_(f, k);
   }
   const auto& problems = (*scans)->problems();
-  on_state_(v1::COMPONENT_STATE_STOPPED,
-            absl::StrCat(name, ": end of recording after ", k, " scans",
-                         problems.empty() ? "" : absl::StrCat(" (", absl::StrJoin(problems, "; "), ")")));
+  on_state_(
+      v1::COMPONENT_STATE_STOPPED,
+      absl::StrCat(name, ": end of recording after ", k, " scans",
+                   problems.empty() ? "" : absl::StrCat(" (", absl::StrJoin(problems, "; "), ")")));
 }
 
 absl::Status RegisterMcapSource(SourceRegistry* registry) {
   return registry->Register(TypedSourceKind<v1::McapSourceConfig>(
-      "mcap", "mcap://PATH.mcap[?rate=1.0&sensor=NAME]", v1::SourceConfig::kMcap, &v1::SourceConfig::mutable_mcap,
-      &v1::SourceConfig::mcap,
+      "mcap", "mcap://PATH.mcap[?rate=1.0&sensor=NAME]", v1::SourceConfig::kMcap,
+      &v1::SourceConfig::mutable_mcap, &v1::SourceConfig::mcap,
       [](const SourceUri& uri) -> absl::StatusOr<v1::McapSourceConfig> {
-        if (uri.path.empty()) return absl::InvalidArgumentError("mcap:// needs a file: mcap://PATH.mcap");
+        if (uri.path.empty())
+          return absl::InvalidArgumentError("mcap:// needs a file: mcap://PATH.mcap");
         v1::McapSourceConfig c;
         c.set_path(uri.path);
         if (auto s = SetFieldsFromUriParams("mcap", uri.params, {"path"}, &c); !s.ok()) return s;
         return c;
       },
-      [](const v1::McapSourceConfig& c, SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::McapSourceConfig& c,
+         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         // Checked now so a wrong path stops start-up.
         if (auto files = FindMcapRecording(c.path()); !files.ok()) return files.status();
-        return std::make_unique<McapReplaySource>(c, std::move(context.on_frame), std::move(context.on_state));
+        return std::make_unique<McapReplaySource>(c, std::move(context.on_frame),
+                                                  std::move(context.on_state));
       }));
 }
 

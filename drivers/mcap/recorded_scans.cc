@@ -27,7 +27,8 @@ RecordedScans::RecordedScans(std::vector<std::string> files, std::string sensor)
 
 RecordedScans::~RecordedScans() = default;
 
-absl::StatusOr<std::unique_ptr<RecordedScans>> RecordedScans::Open(const std::string& path, std::string sensor) {
+absl::StatusOr<std::unique_ptr<RecordedScans>> RecordedScans::Open(const std::string& path,
+                                                                   std::string sensor) {
   auto files = FindMcapRecording(path);
   if (!files.ok()) return files.status();
   std::unique_ptr<RecordedScans> r(new RecordedScans(std::move(*files), std::move(sensor)));
@@ -64,11 +65,13 @@ absl::StatusOr<std::optional<ScanFrame>> RecordedScans::Next() {
       ++*cursor_->at;
       continue;
     }
-    const std::string where =
-        absl::StrCat(files_[file_], ": message ", message_, " (", kScanTopic, ", log time ", m.message.logTime, " ns)");
+    const std::string where = absl::StrCat(files_[file_], ": message ", message_, " (", kScanTopic,
+                                           ", log time ", m.message.logTime, " ns)");
     v1::PublishScansRequest request;
-    const bool parsed = m.schema != nullptr && m.schema->name == v1::Scan::descriptor()->full_name() &&
-                        request.mutable_scan()->ParseFromArray(m.message.data, static_cast<int>(m.message.dataSize));
+    const bool parsed = m.schema != nullptr &&
+                        m.schema->name == v1::Scan::descriptor()->full_name() &&
+                        request.mutable_scan()->ParseFromArray(
+                            m.message.data, static_cast<int>(m.message.dataSize));
     // Past this message before judging it: a caller may go on after an error.
     ++*cursor_->at;
     if (!parsed) return absl::DataLossError(absl::StrCat(where, " is not a legd.v1.Scan"));
@@ -78,7 +81,8 @@ absl::StatusOr<std::optional<ScanFrame>> RecordedScans::Next() {
       sensor_chosen_ = true;
     }
     if (scan.sensor() != sensor_) continue;
-    if (!scan.has_acquisition_time()) return absl::DataLossError(absl::StrCat(where, " has no acquisition_time"));
+    if (!scan.has_acquisition_time())
+      return absl::DataLossError(absl::StrCat(where, " has no acquisition_time"));
     if (scan.has_odometry_pose()) *request.mutable_odometry_pose() = scan.odometry_pose();
     auto made = ScanFrameFromMessage(request, scan.frame_id(), absl::UnixEpoch(), MonoTime());
     if (!made.ok()) return absl::DataLossError(absl::StrCat(where, ": ", made.status().message()));

@@ -26,7 +26,8 @@ class RecordedScans {
   // `path`: PATH.mcap, a file or the recording's splits (McapRecordingFiles).
   // `sensor`: on a robot with several LiDARs, whose scans (empty: the first
   // scan's). NOT_FOUND when the path names no file.
-  static absl::StatusOr<std::unique_ptr<RecordedScans>> Open(const std::string& path, std::string sensor = "");
+  static absl::StatusOr<std::unique_ptr<RecordedScans>> Open(const std::string& path,
+                                                             std::string sensor = "");
   ~RecordedScans();
 
   // The next scan as a frame (a recording's: no arrival or completion time

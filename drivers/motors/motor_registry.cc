@@ -15,18 +15,22 @@ std::string KindOf(const std::string& uri) {
 using Made = absl::StatusOr<std::unique_ptr<MotorInterface>>;
 
 // A bare word with no options: `set` marks its (empty) options message.
-MotorKind Word(const char* word, v1::MotorsConfig::DriverCase config_case, void (*set)(v1::MotorsConfig*),
-               std::function<Made(MotorContext)> create) {
+MotorKind Word(const char* word, v1::MotorsConfig::DriverCase config_case,
+               void (*set)(v1::MotorsConfig*), std::function<Made(MotorContext)> create) {
   MotorKind k;
   k.name = word;
   k.form = word;
   k.config_case = config_case;
   k.parse = [word, set](const std::string& uri, v1::MotorsConfig* config) -> absl::Status {
-    if (uri != word) return absl::InvalidArgumentError(absl::StrCat("'", uri, "': ", word, " takes nothing after it"));
+    if (uri != word)
+      return absl::InvalidArgumentError(
+          absl::StrCat("'", uri, "': ", word, " takes nothing after it"));
     set(config);
     return absl::OkStatus();
   };
-  k.create = [create](const v1::MotorsConfig&, MotorContext context) { return create(std::move(context)); };
+  k.create = [create](const v1::MotorsConfig&, MotorContext context) {
+    return create(std::move(context));
+  };
   return k;
 }
 
@@ -36,7 +40,8 @@ absl::Status MotorRegistry::Register(MotorKind kind) {
   const std::string name = kind.name;
   const v1::MotorsConfig::DriverCase config_case = kind.config_case;
   std::string form = kind.form;
-  return kinds_.Register(name, config_case, v1::MotorsConfig::DRIVER_NOT_SET, std::move(form), std::move(kind));
+  return kinds_.Register(name, config_case, v1::MotorsConfig::DRIVER_NOT_SET, std::move(form),
+                         std::move(kind));
 }
 
 absl::Status MotorRegistry::ParseUri(const std::string& uri, v1::MotorsConfig* config) const {
@@ -49,37 +54,41 @@ absl::Status MotorRegistry::ParseUri(const std::string& uri, v1::MotorsConfig* c
   return kind->parse(uri, config);
 }
 
-absl::StatusOr<std::unique_ptr<MotorInterface>> MotorRegistry::Create(const v1::MotorsConfig& config,
-                                                                      MotorContext context) const {
+absl::StatusOr<std::unique_ptr<MotorInterface>> MotorRegistry::Create(
+    const v1::MotorsConfig& config, MotorContext context) const {
   const MotorKind* kind = kinds_.FindCase(config.driver_case());
   if (kind == nullptr) {
-    return absl::InvalidArgumentError(absl::StrCat("no motor kind for config case ", config.driver_case()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("no motor kind for config case ", config.driver_case()));
   }
   return kind->create(config, std::move(context));
 }
 
 absl::Status RegisterGenericMotors(MotorRegistry* registry) {
-  if (auto s = registry->Register(Word("none", v1::MotorsConfig::kNone, [](v1::MotorsConfig* c) { c->mutable_none(); },
-                                       [](MotorContext) -> Made { return std::make_unique<NoMotors>(); }));
+  if (auto s = registry->Register(Word(
+          "none", v1::MotorsConfig::kNone, [](v1::MotorsConfig* c) { c->mutable_none(); },
+          [](MotorContext) -> Made { return std::make_unique<NoMotors>(); }));
       !s.ok()) {
     return s;
   }
-  if (auto s = registry->Register(Word("sim", v1::MotorsConfig::kSim, [](v1::MotorsConfig* c) { c->mutable_sim(); },
-                                       [](MotorContext c) -> Made {
-                                         if (c.simulated == nullptr) {
-                                           return absl::InvalidArgumentError(
-                                               "sim moves the simulated robot and needs a sim:// lidar");
-                                         }
-                                         return std::move(c.simulated);
-                                       }));
+  if (auto s = registry->Register(Word(
+          "sim", v1::MotorsConfig::kSim, [](v1::MotorsConfig* c) { c->mutable_sim(); },
+          [](MotorContext c) -> Made {
+            if (c.simulated == nullptr) {
+              return absl::InvalidArgumentError(
+                  "sim moves the simulated robot and needs a sim:// lidar");
+            }
+            return std::move(c.simulated);
+          }));
       !s.ok()) {
     return s;
   }
-  return registry->Register(Word("auto", v1::MotorsConfig::kAutomatic,
-                                 [](v1::MotorsConfig* c) { c->mutable_automatic(); }, [](MotorContext c) -> Made {
-                                   if (c.simulated != nullptr) return std::move(c.simulated);
-                                   return std::make_unique<NoMotors>();
-                                 }));
+  return registry->Register(Word(
+      "auto", v1::MotorsConfig::kAutomatic, [](v1::MotorsConfig* c) { c->mutable_automatic(); },
+      [](MotorContext c) -> Made {
+        if (c.simulated != nullptr) return std::move(c.simulated);
+        return std::make_unique<NoMotors>();
+      }));
 }
 
 }  // namespace legd::motors

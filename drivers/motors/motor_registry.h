@@ -31,7 +31,8 @@ struct MotorKind {
   std::function<absl::Status(const std::string& uri, v1::MotorsConfig* config)> parse;
   // INVALID_ARGUMENT for options the kind cannot take; a device that
   // cannot be opened fails with its own code.
-  std::function<absl::StatusOr<std::unique_ptr<MotorInterface>>(const v1::MotorsConfig& config, MotorContext context)>
+  std::function<absl::StatusOr<std::unique_ptr<MotorInterface>>(const v1::MotorsConfig& config,
+                                                                MotorContext context)>
       create;
 };
 
@@ -45,7 +46,8 @@ class MotorRegistry {
   // INVALID_ARGUMENT naming every registered form for an unknown kind.
   absl::Status ParseUri(const std::string& uri, v1::MotorsConfig* config) const;
   // INVALID_ARGUMENT for options that name no registered kind.
-  absl::StatusOr<std::unique_ptr<MotorInterface>> Create(const v1::MotorsConfig& config, MotorContext context) const;
+  absl::StatusOr<std::unique_ptr<MotorInterface>> Create(const v1::MotorsConfig& config,
+                                                         MotorContext context) const;
   std::vector<std::string> Forms() const { return kinds_.Forms(); }
 
  private:

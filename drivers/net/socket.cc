@@ -10,8 +10,8 @@
 
 #include <atomic>
 #include <cerrno>
-#include <thread>
 #include <cstring>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -62,7 +62,8 @@ absl::StatusOr<sockaddr_in> ResolveIpv4(const std::string& host, uint16_t port) 
   hints.ai_family = AF_INET;
   addrinfo* res = nullptr;
   if (const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &res); rc != 0 || res == nullptr) {
-    return absl::NotFoundError(absl::StrCat("cannot resolve host '", host, "': ", gai_strerror(rc)));
+    return absl::NotFoundError(
+        absl::StrCat("cannot resolve host '", host, "': ", gai_strerror(rc)));
   }
   addr.sin_addr = reinterpret_cast<sockaddr_in*>(res->ai_addr)->sin_addr;
   freeaddrinfo(res);
@@ -100,7 +101,8 @@ void QuickAck(int fd) {
   setsockopt(fd, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof(one));
 }
 
-absl::StatusOr<UniqueFd> ConnectTcp(const std::string& host, uint16_t port, absl::Duration timeout) {
+absl::StatusOr<UniqueFd> ConnectTcp(const std::string& host, uint16_t port,
+                                    absl::Duration timeout) {
   auto addr = ResolveIpv4(host, port);
   if (!addr.ok()) return addr.status();
   UniqueFd fd(socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
@@ -166,7 +168,8 @@ absl::StatusOr<std::string> LocalAddressTowards(const std::string& host) {
   }
   sockaddr_in local{};
   socklen_t len = sizeof(local);
-  if (getsockname(fd.get(), reinterpret_cast<sockaddr*>(&local), &len) != 0) return Errno("getsockname");
+  if (getsockname(fd.get(), reinterpret_cast<sockaddr*>(&local), &len) != 0)
+    return Errno("getsockname");
   char buf[INET_ADDRSTRLEN] = {};
   inet_ntop(AF_INET, &local.sin_addr, buf, sizeof(buf));
   return std::string(buf);
@@ -215,7 +218,8 @@ Received ReceiveStamped(int fd, void* buf, size_t len, sockaddr_in* from) {
   r.error = errno;
   if (r.bytes <= 0 || (msg.msg_flags & MSG_CTRUNC)) return r;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS &&
+        c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
       timespec ts;
       std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
       r.kernel_stamp = absl::TimeFromTimespec(ts);

@@ -22,7 +22,8 @@ int HexValue(char c) {
 absl::StatusOr<std::vector<ScanPacket>> ReadCaptureFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
-    return absl::NotFoundError(absl::StrCat("cannot read capture '", path, "': ", std::strerror(errno)));
+    return absl::NotFoundError(
+        absl::StrCat("cannot read capture '", path, "': ", std::strerror(errno)));
   }
   return ParseCapture(in, path);
 }

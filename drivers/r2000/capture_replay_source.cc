@@ -3,29 +3,30 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "drivers/r2000/capture_file.h"
-#include "proto/uri_fields.h"
 #include "drivers/r2000/scan_assembler.h"
+#include "proto/uri_fields.h"
 
 namespace legd::r2000 {
 
 absl::StatusOr<v1::CaptureSourceConfig> CaptureReplaySource::ConfigFromUri(const SourceUri& uri) {
-  if (uri.path.empty()) return absl::InvalidArgumentError("capture:// needs a file: capture://FILE");
+  if (uri.path.empty())
+    return absl::InvalidArgumentError("capture:// needs a file: capture://FILE");
   v1::CaptureSourceConfig c;
   c.set_path(uri.path);
   if (auto s = SetFieldsFromUriParams("capture", uri.params, {"path"}, &c); !s.ok()) return s;
   return c;
 }
 
-absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CaptureReplaySource::Create(const v1::CaptureSourceConfig& config,
-                                                                                 SourceContext context) {
+absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CaptureReplaySource::Create(
+    const v1::CaptureSourceConfig& config, SourceContext context) {
   Options o;
   o.path = config.path();
   o.loop = config.loop();
   o.rate = config.rate();
   auto packets = ReadCaptureFile(o.path);
   if (!packets.ok()) return packets.status();
-  return std::make_unique<CaptureReplaySource>(std::move(o), *std::move(packets), std::move(context.on_frame),
-                                               std::move(context.on_state));
+  return std::make_unique<CaptureReplaySource>(
+      std::move(o), *std::move(packets), std::move(context.on_frame), std::move(context.on_state));
 }
 
 void CaptureReplaySource::Run() {

@@ -26,11 +26,11 @@ class CaptureReplaySource final : public ReplaySource {
   static absl::StatusOr<v1::CaptureSourceConfig> ConfigFromUri(const SourceUri& uri);
   // Reads and checks the whole capture now (captures are small), so a bad
   // one stops start-up: NOT_FOUND, or INVALID_ARGUMENT naming the problem.
-  static absl::StatusOr<std::unique_ptr<ScanSourceInterface>> Create(const v1::CaptureSourceConfig& config,
-                                                                     SourceContext context);
+  static absl::StatusOr<std::unique_ptr<ScanSourceInterface>> Create(
+      const v1::CaptureSourceConfig& config, SourceContext context);
 
-  CaptureReplaySource(Options options, std::vector<ScanPacket> packets,
-                      FrameCallback on_frame, StateCallback on_state)
+  CaptureReplaySource(Options options, std::vector<ScanPacket> packets, FrameCallback on_frame,
+                      StateCallback on_state)
       : ReplaySource(std::move(on_frame), std::move(on_state)),
         options_(std::move(options)),
         packets_(std::move(packets)) {}

@@ -35,15 +35,18 @@ absl::StatusOr<HttpResponse> CurlHttpClient::Get(const std::string& url, absl::D
   curl_easy_setopt(curl.get(), CURLOPT_URL, url.c_str());
   curl_easy_setopt(curl.get(), CURLOPT_WRITEFUNCTION, &Append);
   curl_easy_setopt(curl.get(), CURLOPT_WRITEDATA, &r.body);
-  curl_easy_setopt(curl.get(), CURLOPT_TIMEOUT_MS, static_cast<long>(absl::ToInt64Milliseconds(timeout)));
+  curl_easy_setopt(curl.get(), CURLOPT_TIMEOUT_MS,
+                   static_cast<long>(absl::ToInt64Milliseconds(timeout)));
   curl_easy_setopt(curl.get(), CURLOPT_NOSIGNAL, 1L);  // no SIGALRM in a threaded daemon
   curl_easy_setopt(curl.get(), CURLOPT_ERRORBUFFER, error);
-  curl_easy_setopt(curl.get(), CURLOPT_PROXY, "");     // never route a device through a proxy
+  curl_easy_setopt(curl.get(), CURLOPT_PROXY, "");  // never route a device through a proxy
   const CURLcode rc = curl_easy_perform(curl.get());
   if (rc != CURLE_OK) {
-    const std::string msg = absl::StrCat("GET ", url, ": ", error[0] != '\0' ? error : curl_easy_strerror(rc));
+    const std::string msg =
+        absl::StrCat("GET ", url, ": ", error[0] != '\0' ? error : curl_easy_strerror(rc));
     if (rc == CURLE_OPERATION_TIMEDOUT) return absl::DeadlineExceededError(msg);
-    if (rc == CURLE_WRITE_ERROR) return absl::DataLossError(absl::StrCat(msg, " (reply over 1 MiB)"));
+    if (rc == CURLE_WRITE_ERROR)
+      return absl::DataLossError(absl::StrCat(msg, " (reply over 1 MiB)"));
     return absl::UnavailableError(msg);
   }
   long status = 0;

@@ -19,7 +19,8 @@ double NegotiatedSettings::beam_interval_s() const {
 }
 
 PacketCheck CheckPacket(const PacketHeader& h, const NegotiatedSettings& s) {
-  if (int64_t{h.scan_frequency_mhz} != int64_t{s.scan_frequency_hz} * 1000) return PacketCheck::kScanFrequency;
+  if (int64_t{h.scan_frequency_mhz} != int64_t{s.scan_frequency_hz} * 1000)
+    return PacketCheck::kScanFrequency;
   if (int64_t{h.num_points_scan} != s.samples_per_scan) return PacketCheck::kPointsPerScan;
   // |increment| x samples within one increment unit of a full circle, so
   // that any rounding of 360° / samples to an integer passes (floor or
@@ -32,18 +33,22 @@ PacketCheck CheckPacket(const PacketHeader& h, const NegotiatedSettings& s) {
   return PacketCheck::kMatches;
 }
 
-std::string DescribeMismatch(PacketCheck check, const PacketHeader& h, const NegotiatedSettings& s) {
+std::string DescribeMismatch(PacketCheck check, const PacketHeader& h,
+                             const NegotiatedSettings& s) {
   switch (check) {
-    case PacketCheck::kMatches: return "";
+    case PacketCheck::kMatches:
+      return "";
     case PacketCheck::kScanFrequency:
-      return absl::StrCat("scan_frequency ", h.scan_frequency_mhz, " mHz, not ", int64_t{s.scan_frequency_hz} * 1000);
+      return absl::StrCat("scan_frequency ", h.scan_frequency_mhz, " mHz, not ",
+                          int64_t{s.scan_frequency_hz} * 1000);
     case PacketCheck::kPointsPerScan:
       return absl::StrCat("num_points_scan ", h.num_points_scan, ", not ", s.samples_per_scan);
     case PacketCheck::kAngularIncrement:
-      return absl::StrFormat("angular_increment %d, not ±%.2f", h.angular_increment,
-                             s.samples_per_scan > 0
-                                 ? static_cast<double>(kFullCircleTenThousandthDeg) / s.samples_per_scan
-                                 : 0.0);
+      return absl::StrFormat(
+          "angular_increment %d, not ±%.2f", h.angular_increment,
+          s.samples_per_scan > 0
+              ? static_cast<double>(kFullCircleTenThousandthDeg) / s.samples_per_scan
+              : 0.0);
   }
   return "";
 }

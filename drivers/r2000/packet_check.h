@@ -33,6 +33,7 @@ PacketCheck CheckPacket(const PacketHeader& header, const NegotiatedSettings& se
 // What differs, for the status detail: "scan_frequency 50000 mHz, not
 // 40000", "num_points_scan 3600, not 5040", "angular_increment 1000, not
 // ±714.29". Empty for kMatches.
-std::string DescribeMismatch(PacketCheck check, const PacketHeader& header, const NegotiatedSettings& settings);
+std::string DescribeMismatch(PacketCheck check, const PacketHeader& header,
+                             const NegotiatedSettings& settings);
 
 }  // namespace legd::r2000

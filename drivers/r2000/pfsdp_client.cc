@@ -27,14 +27,16 @@ std::string PercentEncode(const std::string& s) {
 PfsdpClient::PfsdpClient(HttpClientInterface* http, std::string host, uint16_t http_port,
                          absl::Duration timeout)
     : http_(http),
-      base_url_(absl::StrCat("http://", host.find(':') != std::string::npos ? absl::StrCat("[", host, "]") : host,
-                             ":", http_port, "/cmd/")),
+      base_url_(absl::StrCat(
+          "http://", host.find(':') != std::string::npos ? absl::StrCat("[", host, "]") : host, ":",
+          http_port, "/cmd/")),
       timeout_(timeout) {}
 
 absl::StatusOr<nlohmann::json> PfsdpClient::Command(const std::string& command, const Args& args) {
   std::string url = base_url_ + command;
   for (size_t i = 0; i < args.size(); ++i) {
-    absl::StrAppend(&url, i == 0 ? "?" : "&", PercentEncode(args[i].first), "=", PercentEncode(args[i].second));
+    absl::StrAppend(&url, i == 0 ? "?" : "&", PercentEncode(args[i].first), "=",
+                    PercentEncode(args[i].second));
   }
   auto response = http_->Get(url, timeout_);
   if (!response.ok()) {
@@ -96,7 +98,9 @@ absl::StatusOr<PfsdpClient::Handle> PfsdpClient::RequestHandleTcp(const HandleOp
   auto id = ReplyString(*reply, "handle");
   auto port = ReplyInteger(*reply, "port", 1, 65535);
   if (!id.ok()) return id.status();
-  if (!port.ok()) return absl::DataLossError(absl::StrCat("r2000 request_handle_tcp: bad data port: ", port.status().message()));
+  if (!port.ok())
+    return absl::DataLossError(
+        absl::StrCat("r2000 request_handle_tcp: bad data port: ", port.status().message()));
   return Handle{*id, static_cast<uint16_t>(*port)};
 }
 

@@ -46,7 +46,8 @@ class PfsdpClient {
 
   absl::StatusOr<ProtocolInfo> GetProtocolInfo();
   // Values as text (numbers printed, arrays joined with ',').
-  absl::StatusOr<std::map<std::string, std::string>> GetParameters(const std::vector<std::string>& names);
+  absl::StatusOr<std::map<std::string, std::string>> GetParameters(
+      const std::vector<std::string>& names);
   absl::Status SetParameters(const Args& name_values);
   absl::StatusOr<Handle> RequestHandleTcp(const HandleOptions& options);
   absl::StatusOr<Handle> RequestHandleUdp(const HandleOptions& options, const std::string& address,

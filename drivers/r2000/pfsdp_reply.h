@@ -1,10 +1,10 @@
 #pragma once
 
 #include <string>
-#include "absl/strings/string_view.h"
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "nlohmann/json.hpp"
 
 namespace legd::r2000 {
@@ -37,7 +37,7 @@ absl::Status PfsdpErrorStatus(absl::string_view command, int code, absl::string_
 // Checks one command reply: HTTP status 200, a JSON object body, and
 // error_code 0 with error_text "success". Returns the object.
 absl::StatusOr<nlohmann::json> ParsePfsdpReply(absl::string_view command, int http_status,
-                                              absl::string_view body);
+                                               absl::string_view body);
 
 // A reply value as text: strings as they are, numbers printed, arrays
 // joined with ','; nullopt-like "" with NOT_FOUND when the key is missing.
@@ -46,6 +46,7 @@ absl::StatusOr<std::string> ReplyString(const nlohmann::json& reply, const std::
 // anything else, "nan" and "inf" included.
 absl::StatusOr<double> ReplyNumber(const nlohmann::json& reply, const std::string& key);
 // A whole number in [lo, hi]: DATA_LOSS otherwise (a port, a version).
-absl::StatusOr<int64_t> ReplyInteger(const nlohmann::json& reply, const std::string& key, int64_t lo, int64_t hi);
+absl::StatusOr<int64_t> ReplyInteger(const nlohmann::json& reply, const std::string& key,
+                                     int64_t lo, int64_t hi);
 
 }  // namespace legd::r2000

@@ -3,18 +3,18 @@
 #include <sys/socket.h>
 
 #include <algorithm>
-#include <optional>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "base/realtime_priority.h"
 #include "drivers/net/read_dating.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/pfsdp_client.h"
-#include "base/realtime_priority.h"
 #include "drivers/r2000/scan_settings.h"
 
 namespace legd::r2000 {
@@ -65,11 +65,12 @@ struct Read {
   std::optional<absl::Time> kernel_stamp;  // when the host received the newest bytes
 };
 
-Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& clock, const SteadyWallTime& wall,
-              std::vector<uint8_t>* buf) {
+Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& clock,
+              const SteadyWallTime& wall, std::vector<uint8_t>* buf) {
   Read r;
   sockaddr_in from{};
-  const net::Received got = net::ReceiveStamped(fd, buf->data(), buf->size(), udp_peer ? &from : nullptr);
+  const net::Received got =
+      net::ReceiveStamped(fd, buf->data(), buf->size(), udp_peer ? &from : nullptr);
   r.bytes = got.bytes;
   r.error = got.error;
   r.kernel_stamp = got.kernel_stamp;
@@ -91,16 +92,21 @@ Read ReadOnce(int fd, const std::optional<sockaddr_in>& udp_peer, const Clock& c
 
 const char* PhaseName(R2000Driver::Phase phase) {
   switch (phase) {
-    case R2000Driver::Phase::kStarting: return "starting";
-    case R2000Driver::Phase::kStreaming: return "streaming";
-    case R2000Driver::Phase::kReconnecting: return "reconnecting";
-    case R2000Driver::Phase::kStopped: return "stopped";
+    case R2000Driver::Phase::kStarting:
+      return "starting";
+    case R2000Driver::Phase::kStreaming:
+      return "streaming";
+    case R2000Driver::Phase::kReconnecting:
+      return "reconnecting";
+    case R2000Driver::Phase::kStopped:
+      return "stopped";
   }
   return "?";
 }
 
-R2000Driver::R2000Driver(R2000Options options, const Clock* clock, std::unique_ptr<HttpClientInterface> http,
-                         ScanCallback on_scan, StateCallback on_state)
+R2000Driver::R2000Driver(R2000Options options, const Clock* clock,
+                         std::unique_ptr<HttpClientInterface> http, ScanCallback on_scan,
+                         StateCallback on_state)
     : options_(std::move(options)),
       settings_{options_.scan_frequency_hz, options_.samples_per_scan},
       clock_(clock),
@@ -156,9 +162,9 @@ void R2000Driver::Run() {
   // motion loop (40), above everything ordinary, where allowed.
   (void)RaiseThreadToRealtime(kReaderPriority);
   loop_.Run([this] { return Session(); }, [this] { return state().scans; },
-      [this](const absl::Status& s) {
-        SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
-      });
+            [this](const absl::Status& s) {
+              SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
+            });
   SetPhase(Phase::kStopped);
 }
 
@@ -167,15 +173,16 @@ absl::Status R2000Driver::Configure(PfsdpClient* client) {
   if (!info.ok()) return info.status();
   if (info->protocol_name != "pfsdp" || info->version_major != 1) {
     return absl::FailedPreconditionError(absl::StrCat("device at ", client->base_url(), " speaks ",
-                                                      info->protocol_name, " ", info->version_major, ".",
-                                                      info->version_minor, ", not pfsdp 1.x"));
+                                                      info->protocol_name, " ", info->version_major,
+                                                      ".", info->version_minor, ", not pfsdp 1.x"));
   }
   const char* request =
       options_.transport == Transport::kTcp ? "request_handle_tcp" : "request_handle_udp";
   if (std::find(info->commands.begin(), info->commands.end(), request) == info->commands.end()) {
     return absl::FailedPreconditionError(absl::StrCat("device does not offer ", request));
   }
-  auto params = client->GetParameters({"vendor", "product", "serial", "revision_fw", "sampling_rate_max"});
+  auto params =
+      client->GetParameters({"vendor", "product", "serial", "revision_fw", "sampling_rate_max"});
   if (!params.ok()) return params.status();
   {
     legd::MutexLock l(&mu_);
@@ -185,7 +192,8 @@ absl::Status R2000Driver::Configure(PfsdpClient* client) {
   }
   int rate_max = 0;
   if (!absl::SimpleAtoi((*params)["sampling_rate_max"], &rate_max)) rate_max = 252000;
-  if (auto s = CheckScanSettings(settings_.scan_frequency_hz, settings_.samples_per_scan, rate_max); !s.ok()) {
+  if (auto s = CheckScanSettings(settings_.scan_frequency_hz, settings_.samples_per_scan, rate_max);
+      !s.ok()) {
     return absl::FailedPreconditionError(absl::StrCat("this sensor cannot scan so: ", s.message()));
   }
   return client->SetParameters({{"scan_frequency", absl::StrCat(settings_.scan_frequency_hz)},
@@ -234,8 +242,9 @@ absl::Status R2000Driver::Session() {
   // in the socket when the stream starts arrived after this.
   const MonoTime requested = clock_->Monotonic();
   if (auto s = client.StartScanOutput(handle->id); !s.ok()) return s;
-  WatchdogFeeder feeder(std::max(absl::Milliseconds(options_.watchdog_timeout_ms) / 3, absl::Milliseconds(100)),
-                        [&client, id = handle->id] { return client.FeedWatchdog(id); });
+  WatchdogFeeder feeder(
+      std::max(absl::Milliseconds(options_.watchdog_timeout_ms) / 3, absl::Milliseconds(100)),
+      [&client, id = handle->id] { return client.FeedWatchdog(id); });
   return Stream(data.get(), udp_peer, feeder, requested);
 }
 
@@ -244,7 +253,8 @@ void R2000Driver::Account(const State& before, const ScanStream& stream, uint64_
   state_.stream = before.stream + stream.counters();
   state_.foreign_datagrams = before.foreign_datagrams + foreign;
   if (!stream.last_mismatch().empty()) state_.last_mismatch = stream.last_mismatch();
-  if (const std::string flagged = stream.last_flagged(); !flagged.empty()) state_.last_flagged = flagged;
+  if (const std::string flagged = stream.last_flagged(); !flagged.empty())
+    state_.last_flagged = flagged;
   state_.warnings = stream.warnings();
 }
 
@@ -255,8 +265,8 @@ void R2000Driver::CountScan(MonoTime arrival) {
   state_.scan_rate_hz = rate_.hz();
 }
 
-absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_peer, const WatchdogFeeder& feeder,
-                                 MonoTime requested) {
+absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_peer,
+                                 const WatchdogFeeder& feeder, MonoTime requested) {
   ScanStream stream(settings_, options_.publish_incomplete);
   std::vector<uint8_t> buf(64 * 1024);
   MonoTime last_scan = clock_->Monotonic();
@@ -280,7 +290,8 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
       // Dated no later than its bytes arrived, never by when this thread
       // got round to them after running the pipeline.
       r.arrival = dating.Dated(fd, r.arrival, r.kernel_stamp);
-      if (r.bytes == 0 && !udp_peer) return absl::UnavailableError("the sensor closed the data connection");
+      if (r.bytes == 0 && !udp_peer)
+        return absl::UnavailableError("the sensor closed the data connection");
       if (r.bytes < 0) {
         if (r.error == EINTR || r.error == EAGAIN) continue;
         return absl::UnavailableError(absl::StrCat("reading scan data: ", std::strerror(r.error)));
@@ -301,7 +312,8 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
                      decode_s = 0;
                      decode_start = std::chrono::steady_clock::now();
                    });
-        decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
+        decode_s +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
       }
       Account(before, stream, foreign);
     }

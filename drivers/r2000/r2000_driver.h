@@ -11,6 +11,9 @@
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
+#include "base/clock.h"
+#include "base/laser_scan.h"
+#include "base/mutex.h"
 #include "drivers/r2000/http_client.h"
 #include "drivers/r2000/packet_check.h"
 #include "drivers/r2000/pfsdp_client.h"
@@ -18,9 +21,6 @@
 #include "drivers/r2000/scan_rate_meter.h"
 #include "drivers/r2000/scan_stream.h"
 #include "drivers/r2000/watchdog_feeder.h"
-#include "base/clock.h"
-#include "base/mutex.h"
-#include "base/laser_scan.h"
 #include "drivers/session/session_loop.h"
 
 namespace legd::r2000 {
@@ -62,8 +62,8 @@ class R2000Driver {
     std::string warnings;            // device warnings of the latest scan (empty: none)
     std::string last_error;
   };
-  // `arrival`: no later than the scan's last bytes arrived (see above). `decode_s`: wall time spent framing, parsing and
-  // assembling the packets of this scan (the pipeline's decode stage).
+  // `arrival`: no later than the scan's last bytes arrived (see above). `decode_s`: wall time spent
+  // framing, parsing and assembling the packets of this scan (the pipeline's decode stage).
   using ScanCallback = std::function<void(LaserScan scan, MonoTime arrival, double decode_s)>;
   // Called on every phase change and about once a second while streaming.
   using StateCallback = std::function<void(const State& state)>;
@@ -88,8 +88,8 @@ class R2000Driver {
   // Reads scans from the data socket until the session ends. `udp_peer`:
   // the sensor's address, whose datagrams alone are taken (TCP: none).
   // `requested`: when the sensor was told to start sending.
-  absl::Status Stream(int fd, const std::optional<sockaddr_in>& udp_peer, const WatchdogFeeder& feeder,
-                      MonoTime requested);
+  absl::Status Stream(int fd, const std::optional<sockaddr_in>& udp_peer,
+                      const WatchdogFeeder& feeder, MonoTime requested);
   void Account(const State& before, const ScanStream& stream, uint64_t foreign);
   void CountScan(MonoTime arrival);
   bool stopping() const;

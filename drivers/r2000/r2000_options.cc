@@ -1,8 +1,8 @@
 #include "drivers/r2000/r2000_options.h"
 
 #include "absl/strings/str_cat.h"
-#include "drivers/r2000/scan_settings.h"
 #include "base/host_port.h"
+#include "drivers/r2000/scan_settings.h"
 #include "proto/config_rules.h"
 #include "proto/uri_fields.h"
 
@@ -13,7 +13,8 @@ absl::StatusOr<v1::R2000SourceConfig> R2000ConfigFromUri(const SourceUri& uri) {
   if (!address.ok()) return address.status();
   c.set_host(address->host);
   c.set_http_port(address->port);
-  if (auto s = SetFieldsFromUriParams("r2000", uri.params, {"host", "http_port"}, &c); !s.ok()) return s;
+  if (auto s = SetFieldsFromUriParams("r2000", uri.params, {"host", "http_port"}, &c); !s.ok())
+    return s;
   return c;
 }
 

@@ -5,8 +5,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
-#include "drivers/r2000/scan_packet.h"
 #include "base/source_uri.h"
+#include "drivers/r2000/scan_packet.h"
 #include "legd/v1/sources.pb.h"
 
 namespace legd::r2000 {

@@ -19,7 +19,8 @@ const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
     {"legd_lidar_invalid_packets_total", "Framed packets that failed to parse",
      [](const State& s) { return s.stream.invalid_packets; }},
     {"legd_lidar_mismatched_packets_total",
-     "Packets dropped for a scan frequency, points per scan or angular increment other than legd set",
+     "Packets dropped for a scan frequency, points per scan or angular increment other than legd "
+     "set",
      [](const State& s) { return s.stream.mismatched_packets; }},
     {"legd_lidar_flagged_scans_total",
      "Scans dropped because a packet's status flags marked the data unusable",
@@ -35,7 +36,8 @@ const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
 
 // The checks' counts, and why the latest packet or scan was dropped.
 std::string ChecksDetail(const State& s) {
-  std::string d = absl::StrCat(s.stream.lost_packets, " lost packets, ", s.stream.mismatched_packets, " mismatched packets");
+  std::string d = absl::StrCat(s.stream.lost_packets, " lost packets, ",
+                               s.stream.mismatched_packets, " mismatched packets");
   if (!s.last_mismatch.empty()) absl::StrAppend(&d, " (latest: ", s.last_mismatch, ")");
   absl::StrAppend(&d, ", ", s.stream.flagged_scans, " flagged scans");
   if (!s.last_flagged.empty()) absl::StrAppend(&d, " (latest: ", s.last_flagged, ")");
@@ -46,20 +48,25 @@ std::string ChecksDetail(const State& s) {
 
 }  // namespace
 
-R2000Source::R2000Source(R2000Options options, SourceContext context, Annotator annotate, std::string label)
+R2000Source::R2000Source(R2000Options options, SourceContext context, Annotator annotate,
+                         std::string label)
     : scan_period_(absl::Seconds(1.0 / options.scan_frequency_hz)),
       on_frame_(std::move(context.on_frame)),
       annotate_(std::move(annotate)),
       reporter_(context.metrics,
-                label.empty() ? absl::StrCat("r2000://", options.host, ":", options.http_port) : std::move(label),
+                label.empty() ? absl::StrCat("r2000://", options.host, ":", options.http_port)
+                              : std::move(label),
                 kCounters, std::move(context.on_state), SensorLabels(context)),
       decode_latency_(context.metrics
-                          ->NewHistogramFamily("legd_stage_latency_seconds", "Wall-clock time of each per-scan stage",
+                          ->NewHistogramFamily("legd_stage_latency_seconds",
+                                               "Wall-clock time of each per-scan stage",
                                                metrics::kStageLatencyBuckets)
                           ->Add({{"stage", "decode"}})),
       driver_(
           std::move(options), context.clock, std::make_unique<CurlHttpClient>(),
-          [this](LaserScan scan, MonoTime arrival, double decode_s) { OnScan(std::move(scan), arrival, decode_s); },
+          [this](LaserScan scan, MonoTime arrival, double decode_s) {
+            OnScan(std::move(scan), arrival, decode_s);
+          },
           [this](const State& s) { reporter_.Report(s, ChecksDetail(s)); }) {}
 
 void R2000Source::OnScan(LaserScan scan, MonoTime arrival, double decode_s) {
@@ -71,8 +78,8 @@ void R2000Source::OnScan(LaserScan scan, MonoTime arrival, double decode_s) {
 
 absl::Status RegisterR2000Sources(SourceRegistry* registry) {
   if (auto s = registry->Register(TypedSourceKind<v1::R2000SourceConfig>(
-          "r2000", "r2000://HOST[:PORT][?...]", v1::SourceConfig::kR2000, &v1::SourceConfig::mutable_r2000,
-          &v1::SourceConfig::r2000, R2000ConfigFromUri,
+          "r2000", "r2000://HOST[:PORT][?...]", v1::SourceConfig::kR2000,
+          &v1::SourceConfig::mutable_r2000, &v1::SourceConfig::r2000, R2000ConfigFromUri,
           [](const v1::R2000SourceConfig& config,
              SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
             auto options = R2000OptionsFrom(config);
@@ -85,8 +92,9 @@ absl::Status RegisterR2000Sources(SourceRegistry* registry) {
     return s;
   }
   return registry->Register(TypedSourceKind<v1::CaptureSourceConfig>(
-      "capture", "capture://FILE[?loop=true&rate=1.0]", v1::SourceConfig::kCapture, &v1::SourceConfig::mutable_capture,
-      &v1::SourceConfig::capture, CaptureReplaySource::ConfigFromUri, CaptureReplaySource::Create));
+      "capture", "capture://FILE[?loop=true&rate=1.0]", v1::SourceConfig::kCapture,
+      &v1::SourceConfig::mutable_capture, &v1::SourceConfig::capture,
+      CaptureReplaySource::ConfigFromUri, CaptureReplaySource::Create));
 }
 
 }  // namespace legd::r2000

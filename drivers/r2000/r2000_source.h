@@ -23,7 +23,8 @@ class R2000Source final : public ScanSourceInterface {
   using Annotator = std::function<void(ScanFrame* frame)>;
 
   // `label` names the source in its state detail (default r2000://HOST:PORT).
-  R2000Source(R2000Options options, SourceContext context, Annotator annotate = nullptr, std::string label = "");
+  R2000Source(R2000Options options, SourceContext context, Annotator annotate = nullptr,
+              std::string label = "");
   ~R2000Source() override { Stop(); }
 
   void Start() override { driver_.Start(); }
@@ -38,7 +39,7 @@ class R2000Source final : public ScanSourceInterface {
   const Annotator annotate_;
   LidarReporter<State> reporter_;
   metrics::Histogram* decode_latency_;
-  size_t frames_ = 0;    // driver thread only
+  size_t frames_ = 0;   // driver thread only
   R2000Driver driver_;  // last: its thread uses the members above
 };
 

@@ -37,7 +37,8 @@ void ScanAssembler::Begin(Slot* slot, const ScanPacket& p, absl::Time t) {
     const int gap = Ahead(h.scan_number, newest_scan_number_);
     if (gap > 1) lost_ += (gap - 1) * PacketsFor(h.num_points_scan);
   }
-  if (!have_newest_ || Ahead(h.scan_number, newest_scan_number_) > 0) newest_scan_number_ = h.scan_number;
+  if (!have_newest_ || Ahead(h.scan_number, newest_scan_number_) > 0)
+    newest_scan_number_ = h.scan_number;
   have_newest_ = true;
   slot->active = true;
   slot->has_first_beam = false;
@@ -109,7 +110,8 @@ LaserScan ScanAssembler::Finish(Slot* slot) {
   s.intensities = std::move(slot->intensities);
   if (beam_s > 0) {
     s.beam_time_offset_s.resize(s.ranges_m.size());
-    for (size_t i = 0; i < s.ranges_m.size(); ++i) s.beam_time_offset_s[i] = static_cast<float>(i * beam_s);
+    for (size_t i = 0; i < s.ranges_m.size(); ++i)
+      s.beam_time_offset_s[i] = static_cast<float>(i * beam_s);
   }
   slot->received = 0;
   return s;

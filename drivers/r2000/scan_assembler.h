@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "base/laser_scan.h"
 #include "drivers/r2000/packet_check.h"
 #include "drivers/r2000/scan_packet.h"
-#include "base/laser_scan.h"
 
 namespace legd::r2000 {
 

@@ -33,10 +33,12 @@ absl::StatusOr<ScanPacket> ParseScanPacket(absl::Span<const uint8_t> b) {
   const auto bad = [](const std::string& why) {
     return absl::DataLossError(absl::StrCat("R2000 packet: ", why));
   };
-  if (b.size() < kMinHeaderSize) return bad(absl::StrCat(b.size(), " bytes, shorter than a header"));
+  if (b.size() < kMinHeaderSize)
+    return bad(absl::StrCat(b.size(), " bytes, shorter than a header"));
   if (Read<uint16_t>(b.data() + 0) != kMagic) return bad("bad magic");
   const uint16_t type = Read<uint16_t>(b.data() + 2);
-  if (type != 0x41 && type != 0x42 && type != 0x43) return bad(absl::StrCat("unknown type 0x", absl::Hex(type)));
+  if (type != 0x41 && type != 0x42 && type != 0x43)
+    return bad(absl::StrCat("unknown type 0x", absl::Hex(type)));
   ScanPacket p;
   PacketHeader& h = p.header;
   h.type = static_cast<PacketType>(type);
@@ -68,12 +70,12 @@ absl::StatusOr<ScanPacket> ParseScanPacket(absl::Span<const uint8_t> b) {
   const size_t bpp = BytesPerPoint(h.type);
   const size_t n = h.num_points_packet;
   if (h.header_size + n * bpp > h.packet_size) {
-    return bad(absl::StrCat(n, " points of ", bpp, " bytes do not fit in ", h.packet_size - h.header_size,
-                            " payload bytes"));
+    return bad(absl::StrCat(n, " points of ", bpp, " bytes do not fit in ",
+                            h.packet_size - h.header_size, " payload bytes"));
   }
   if (static_cast<size_t>(h.first_index) + n > h.num_points_scan) {
-    return bad(absl::StrCat("points ", h.first_index, "..", h.first_index + n, " beyond the scan's ",
-                            h.num_points_scan));
+    return bad(absl::StrCat("points ", h.first_index, "..", h.first_index + n,
+                            " beyond the scan's ", h.num_points_scan));
   }
   p.distance_mm.resize(n);
   if (h.type != PacketType::kA) p.amplitude.resize(n);
@@ -120,7 +122,8 @@ std::string EncodeScanPacket(const ScanPacket& p) {
   for (size_t i = 0; i < p.distance_mm.size(); ++i) {
     const size_t off = h.header_size + i * bpp;
     if (h.type == PacketType::kC) {
-      Write<uint32_t>(&out, off, (p.distance_mm[i] & 0xFFFFF) | (static_cast<uint32_t>(p.amplitude[i]) << 20));
+      Write<uint32_t>(&out, off,
+                      (p.distance_mm[i] & 0xFFFFF) | (static_cast<uint32_t>(p.amplitude[i]) << 20));
     } else {
       Write<uint32_t>(&out, off, p.distance_mm[i]);
       if (h.type == PacketType::kB) Write<uint16_t>(&out, off + 4, p.amplitude[i]);

@@ -45,7 +45,7 @@ struct PacketHeader {
   uint16_t header_size = 76;
   uint16_t scan_number = 0;
   uint16_t packet_number = 0;
-  uint64_t timestamp_raw = 0;   // NTP 32.32, time of this packet's first point
+  uint64_t timestamp_raw = 0;  // NTP 32.32, time of this packet's first point
   uint64_t timestamp_sync = 0;
   uint32_t status_flags = 0;
   uint32_t scan_frequency_mhz = 0;  // milli-hertz

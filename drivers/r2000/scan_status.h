@@ -27,9 +27,9 @@ namespace legd::r2000 {
 // Not grounds: new_settings (1; a change that matters shows as a settings
 // mismatch or as unstable_rotation), skipped_packets (4; losses are counted
 // from the packets themselves) and the warnings.
-inline constexpr uint32_t kUnusableStatus = kInvalidData | kUnstableRotation | kDeviceError |
-                                            kLensContaminationError | kLowTemperatureError |
-                                            kHighTemperatureError | kDeviceOverloadError | kDeviceDefect;
+inline constexpr uint32_t kUnusableStatus =
+    kInvalidData | kUnstableRotation | kDeviceError | kLensContaminationError |
+    kLowTemperatureError | kHighTemperatureError | kDeviceOverloadError | kDeviceDefect;
 // Warnings (8-12): the data is fine for now; surfaced, not dropped.
 inline constexpr uint32_t kWarningStatus = kDeviceWarning | kLensContaminationWarning |
                                            kLowTemperatureWarning | kHighTemperatureWarning |

@@ -52,7 +52,9 @@ ScanStream::Counters ScanStream::counters() const {
   return c;
 }
 
-std::string ScanStream::last_flagged() const { return DescribeStatus(assembler_.last_flagged_status()); }
+std::string ScanStream::last_flagged() const {
+  return DescribeStatus(assembler_.last_flagged_status());
+}
 
 std::string ScanStream::warnings() const { return DescribeStatus(assembler_.warnings()); }
 

@@ -7,11 +7,11 @@
 
 #include "absl/time/time.h"
 #include "absl/types/span.h"
+#include "base/laser_scan.h"
 #include "drivers/r2000/packet_check.h"
 #include "drivers/r2000/scan_assembler.h"
 #include "drivers/r2000/sensor_clock.h"
 #include "drivers/r2000/stream_framer.h"
-#include "base/laser_scan.h"
 
 namespace legd::r2000 {
 
@@ -29,9 +29,9 @@ class ScanStream {
     uint64_t mismatched_packets = 0;  // scanned with other settings (dropped)
     uint64_t lost_packets = 0;        // never seen (estimated)
     uint64_t incomplete_scans = 0;
-    uint64_t flagged_scans = 0;       // dropped for an unusable status flag
-    uint64_t warned_scans = 0;        // published with a device warning
-    uint64_t resyncs = 0;             // stream searches after garbage or a torn packet
+    uint64_t flagged_scans = 0;  // dropped for an unusable status flag
+    uint64_t warned_scans = 0;   // published with a device warning
+    uint64_t resyncs = 0;        // stream searches after garbage or a torn packet
 
     Counters operator+(const Counters& o) const;
   };

@@ -19,8 +19,8 @@ class StreamFramer {
   // The next whole packet, or false when more bytes are needed.
   bool Next(std::vector<uint8_t>* packet);
 
-  uint64_t resyncs() const { return resyncs_; }          // times the stream was re-searched
-  uint64_t skipped_bytes() const { return skipped_; }    // bytes thrown away
+  uint64_t resyncs() const { return resyncs_; }        // times the stream was re-searched
+  uint64_t skipped_bytes() const { return skipped_; }  // bytes thrown away
   size_t buffered() const { return buf_.size(); }
 
  private:

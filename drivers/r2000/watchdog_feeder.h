@@ -4,8 +4,8 @@
 #include <thread>
 
 #include "absl/status/status.h"
-#include "base/mutex.h"
 #include "absl/time/time.h"
+#include "base/mutex.h"
 
 namespace legd::r2000 {
 

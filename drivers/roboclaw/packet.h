@@ -50,13 +50,16 @@ std::vector<uint8_t> EncodeWrite(uint8_t address, uint8_t command, absl::Span<co
 // Checks a read reply of `data_bytes` data bytes plus the CRC; returns the
 // data. DATA_LOSS on a short reply or a CRC mismatch.
 absl::StatusOr<std::vector<uint8_t>> DecodeReadReply(uint8_t address, uint8_t command,
-                                                     absl::Span<const uint8_t> reply, size_t data_bytes);
+                                                     absl::Span<const uint8_t> reply,
+                                                     size_t data_bytes);
 
 // Wheel rim speed (m/s) to quadrature pulses per second at the motor
 // encoder, and back: QPPS = v / (2π r) · counts_per_rev · gear_ratio.
 // INVALID_ARGUMENT for a speed that is not finite or whose QPPS does not
 // fit the command's signed 32 bits: the wire never gets a wrapped number.
-absl::StatusOr<int32_t> SpeedToQpps(double mps, double wheel_radius_m, double counts_per_rev, double gear_ratio);
-double CountsToMetres(int64_t counts, double wheel_radius_m, double counts_per_rev, double gear_ratio);
+absl::StatusOr<int32_t> SpeedToQpps(double mps, double wheel_radius_m, double counts_per_rev,
+                                    double gear_ratio);
+double CountsToMetres(int64_t counts, double wheel_radius_m, double counts_per_rev,
+                      double gear_ratio);
 
 }  // namespace legd::roboclaw

@@ -22,10 +22,14 @@ constexpr double kWheelTimeConstantS = 0.05;
 // Data bytes after addr+cmd for the write commands the emulator knows.
 int WriteDataBytes(uint8_t cmd) {
   switch (cmd) {
-    case kSetSerialTimeout: return 1;
-    case kSpeedM1M2: return 8;
-    case kSpeedAccelM1M2: return 12;
-    default: return -1;
+    case kSetSerialTimeout:
+      return 1;
+    case kSpeedM1M2:
+      return 8;
+    case kSpeedAccelM1M2:
+      return 12;
+    default:
+      return -1;
   }
 }
 
@@ -61,7 +65,8 @@ absl::Status RoboClawEmulator::OpenPty() {
     unlink(tmp.c_str());
     if (symlink(name, tmp.c_str()) != 0 || rename(tmp.c_str(), link_path_.c_str()) != 0) {
       close(m);
-      return absl::UnavailableError(absl::StrCat("cannot link ", link_path_, ": ", std::strerror(errno)));
+      return absl::UnavailableError(
+          absl::StrCat("cannot link ", link_path_, ": ", std::strerror(errno)));
     }
   }
   master_ = m;
@@ -134,7 +139,8 @@ void RoboClawEmulator::Unplug() {
   wheels_.line_read_at = absl::Now();
 }
 
-void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t>* reply, size_t* consumed) {
+void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t>* reply,
+                              size_t* consumed) {
   *consumed = 0;
   if (p.size() < 2) return;
   if (p[0] != address_) {
@@ -166,7 +172,8 @@ void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t
       PutU32(&d, status_);
       return read_reply(d);
     }
-    default: break;
+    default:
+      break;
   }
   const int n = WriteDataBytes(cmd);
   if (n < 0) {
@@ -188,7 +195,8 @@ void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t
     wheels_.serial_timeout_ms = d[0] * 100;
   } else {
     const size_t at = cmd == kSpeedAccelM1M2 ? 4 : 0;
-    wheels_.last_commanded_qpps = {static_cast<int32_t>(GetU32(d + at)), static_cast<int32_t>(GetU32(d + at + 4))};
+    wheels_.last_commanded_qpps = {static_cast<int32_t>(GetU32(d + at)),
+                                   static_cast<int32_t>(GetU32(d + at + 4))};
     // The E-stop input holds the motors whatever the host asks.
     if ((status_ & kEStop) == 0) wheels_.target_qpps = wheels_.last_commanded_qpps;
   }
@@ -216,7 +224,8 @@ void RoboClawEmulator::Loop() {
     const ssize_t got = read(master_, buf, sizeof(buf));
     if (got < static_cast<ssize_t>(sizeof(buf))) wheels_.line_read_at = now;  // drained
     if (got > 0) {
-      if (now - last_byte > kInterByteTimeout) pending.clear();  // a stale partial packet is discarded
+      if (now - last_byte > kInterByteTimeout)
+        pending.clear();  // a stale partial packet is discarded
       pending.insert(pending.end(), buf, buf + got);
       last_byte = now;
     }
@@ -229,14 +238,16 @@ void RoboClawEmulator::Loop() {
       pending.erase(pending.begin(), pending.begin() + static_cast<long>(consumed));
     }
     // The device's own safety: no valid packet within the serial timeout stops both motors.
-    if (wheels_.serial_timeout_ms > 0 && now - last_valid_ > absl::Milliseconds(wheels_.serial_timeout_ms)) {
+    if (wheels_.serial_timeout_ms > 0 &&
+        now - last_valid_ > absl::Milliseconds(wheels_.serial_timeout_ms)) {
       wheels_.target_qpps = {0, 0};
       wheels_.serial_timed_out = true;
     }
     const double dt = absl::ToDoubleSeconds(now - last_step);
     last_step = now;
     for (int i = 0; i < 2; ++i) {
-      wheels_.speed_qpps[i] += (wheels_.target_qpps[i] - wheels_.speed_qpps[i]) * std::min(1.0, dt / kWheelTimeConstantS);
+      wheels_.speed_qpps[i] += (wheels_.target_qpps[i] - wheels_.speed_qpps[i]) *
+                               std::min(1.0, dt / kWheelTimeConstantS);
       encoder_exact_[i] += wheels_.speed_qpps[i] * dt;
       wheels_.encoder[i] = static_cast<int64_t>(std::llround(encoder_exact_[i]));
     }

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "base/mutex.h"
 #include "absl/time/time.h"
+#include "base/mutex.h"
 
 namespace legd::roboclaw {
 
@@ -43,7 +43,7 @@ class RoboClawEmulator {
   // With `link_path`, also a symlink there to the pty (as udev makes
   // /dev/serial/by-id/...), which Replug re-points.
   static absl::StatusOr<std::unique_ptr<RoboClawEmulator>> Start(uint8_t address = 0x80,
-                                                                  std::string link_path = "");
+                                                                 std::string link_path = "");
   ~RoboClawEmulator();
 
   // What the driver opens: the symlink when there is one, else the pty

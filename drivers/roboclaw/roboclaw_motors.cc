@@ -19,7 +19,10 @@ constexpr absl::Duration kReopenEvery = absl::Seconds(1);
 }  // namespace
 
 absl::StatusOr<v1::RoboClawMotorsConfig> RoboClawConfigFromUri(const SourceUri& uri) {
-  if (uri.path.empty()) return absl::InvalidArgumentError("roboclaw:// needs a device: roboclaw:///dev/serial/by-id/usb-03eb_USB_Roboclaw_2x30A-if00");
+  if (uri.path.empty())
+    return absl::InvalidArgumentError(
+        "roboclaw:// needs a device: "
+        "roboclaw:///dev/serial/by-id/usb-03eb_USB_Roboclaw_2x30A-if00");
   v1::RoboClawMotorsConfig c;
   c.set_device(uri.path[0] == '/' ? uri.path : "/" + uri.path);
   if (auto s = SetFieldsFromUriParams("roboclaw", uri.params, {"device"}, &c); !s.ok()) return s;
@@ -52,12 +55,14 @@ absl::StatusOr<SerialPort> RoboClawMotors::Connect(const RoboClawOptions& o) {
   const int tenths = std::clamp((o.serial_timeout_ms + 99) / 100, 1, 255);
   RoboClawMotors probe(o, std::move(*port));
   if (auto s = probe.WriteWithAck(kSetSerialTimeout, {static_cast<uint8_t>(tenths)}); !s.ok()) {
-    return absl::UnavailableError(absl::StrCat("roboclaw on ", o.device, " does not answer: ", s.message()));
+    return absl::UnavailableError(
+        absl::StrCat("roboclaw on ", o.device, " does not answer: ", s.message()));
   }
   return std::move(*probe.port_);
 }
 
-absl::StatusOr<std::unique_ptr<RoboClawMotors>> RoboClawMotors::Open(const RoboClawOptions& options) {
+absl::StatusOr<std::unique_ptr<RoboClawMotors>> RoboClawMotors::Open(
+    const RoboClawOptions& options) {
   auto port = Connect(options);
   if (!port.ok()) return port.status();
   return std::unique_ptr<RoboClawMotors>(new RoboClawMotors(options, std::move(*port)));
@@ -98,20 +103,23 @@ absl::Duration RoboClawMotors::WriteTimeout(size_t bytes) const {
 }
 
 std::string RoboClawMotors::Describe() const {
-  return absl::StrFormat("roboclaw %s at %d baud, address %d, serial timeout %d ms", o_.device, o_.baud,
-                         o_.address, o_.serial_timeout_ms);
+  return absl::StrFormat("roboclaw %s at %d baud, address %d, serial timeout %d ms", o_.device,
+                         o_.baud, o_.address, o_.serial_timeout_ms);
 }
 
-absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uint8_t>& data, bool motion) {
+absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uint8_t>& data,
+                                          bool motion) {
   if (auto s = EnsurePort(); !s.ok()) return s;
   const std::vector<uint8_t> packet = EncodeWrite(o_.address, command, data);
   const auto abandoned = [&] {
     port_->DiscardOutput();
-    return absl::CancelledError(absl::StrCat("command ", command, " abandoned for an emergency stop"));
+    return absl::CancelledError(
+        absl::StrCat("command ", command, " abandoned for an emergency stop"));
   };
   const auto gave_up = [&] {
     port_->DiscardOutput();
-    return absl::AbortedError(absl::StrCat("command ", command, " given up: the data behind it went stale"));
+    return absl::AbortedError(
+        absl::StrCat("command ", command, " given up: the data behind it went stale"));
   };
   if (motion) moving_ = true;  // from its first try on, the device may run it
   absl::Status last;
@@ -127,12 +135,14 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
     // and a retry (sent later than the command was decided, by the tries
     // before it) until its acknowledgement is due too.
     const absl::Duration left = motion ? MotionLeft() : absl::InfiniteDuration();
-    const absl::Duration needed = WireTime(packet.size()) + (attempt > 0 ? o_.reply_timeout : absl::ZeroDuration());
+    const absl::Duration needed =
+        WireTime(packet.size()) + (attempt > 0 ? o_.reply_timeout : absl::ZeroDuration());
     if (left <= needed) return gave_up();
     port_->Flush();
     // A port slow to take it must not put it on the wire once stale: it
     // gets what is left less the packet's own time on the wire.
-    const absl::Duration write_for = std::min(WriteTimeout(packet.size()), left - WireTime(packet.size()));
+    const absl::Duration write_for =
+        std::min(WriteTimeout(packet.size()), left - WireTime(packet.size()));
     const absl::Status written = port_->Write(packet, write_for);
     if (!written.ok()) {
       if (motion && Preempted()) return abandoned();
@@ -143,14 +153,16 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
     auto ack = port_->Read(1, o_.reply_timeout);
     if (!ack.ok()) return PortFailed(ack.status());  // the device is gone
     if (ack->size() == 1 && (*ack)[0] == kAck) return absl::OkStatus();
-    last = absl::UnavailableError(ack->empty() ? absl::StrCat("no acknowledgement of command ", command)
-                                               : absl::StrFormat("command %d answered 0x%02X, not 0xFF", command, (*ack)[0]));
+    last = absl::UnavailableError(
+        ack->empty() ? absl::StrCat("no acknowledgement of command ", command)
+                     : absl::StrFormat("command %d answered 0x%02X, not 0xFF", command, (*ack)[0]));
   }
-  return absl::Status(last.code(), absl::StrCat(last.message(), " after ", o_.retries + 1, " tries"));
+  return absl::Status(last.code(),
+                      absl::StrCat(last.message(), " after ", o_.retries + 1, " tries"));
 }
 
 absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command, size_t data_bytes,
-                                                                  bool gives_way) {
+                                                                 bool gives_way) {
   if (auto s = EnsurePort(); !s.ok()) return s;
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
@@ -158,11 +170,13 @@ absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command
     // The wheels may run on the last command while this reads: an
     // emergency stop's zero goes first, and a read that gives way waits no
     // longer than that command's data stays fresh.
-    if (moving_ && Preempted()) return absl::CancelledError(absl::StrCat("read ", command, " gave way to a stop"));
+    if (moving_ && Preempted())
+      return absl::CancelledError(absl::StrCat("read ", command, " gave way to a stop"));
     const absl::Duration left = gives_way && moving_ ? MotionLeft() : absl::InfiniteDuration();
     const absl::Duration wire = WireTime(2) + WireTime(data_bytes + 2);
     if (left <= wire) {
-      return absl::AbortedError(absl::StrCat("read ", command, " gave way: the wheels' command went stale"));
+      return absl::AbortedError(
+          absl::StrCat("read ", command, " gave way: the wheels' command went stale"));
     }
     port_->Flush();
     const absl::Duration write_for = std::min(WriteTimeout(2), left - wire);
@@ -180,7 +194,8 @@ absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command
     if (data.ok()) return data;
     last = data.status();
   }
-  return absl::Status(last.code(), absl::StrCat(last.message(), " after ", o_.retries + 1, " tries"));
+  return absl::Status(last.code(),
+                      absl::StrCat(last.message(), " after ", o_.retries + 1, " tries"));
 }
 
 absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
@@ -192,7 +207,8 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
   }
   const bool stop = *left == 0 && *right == 0;
   // After an emergency stop nothing moves the wheels until a zero is out.
-  if (!stop && Preempted()) return absl::CancelledError("no motion until the emergency stop's zero is written");
+  if (!stop && Preempted())
+    return absl::CancelledError("no motion until the emergency stop's zero is written");
   const uint64_t preempts = preempts_.load();
   std::vector<uint8_t> data;
   PutU32(&data, static_cast<uint32_t>(*left));
@@ -211,8 +227,9 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
     if (!status.ok()) return status.status();
     if (*status & kStopBits) {
       if (WriteWithAck(kSpeedM1M2, std::vector<uint8_t>(8, 0)).ok()) moving_ = false;
-      return absl::FailedPreconditionError(absl::StrFormat(
-          "roboclaw reports %s (status 0x%08X)", (*status & kEStop) ? "E-stop" : "an error", *status));
+      return absl::FailedPreconditionError(
+          absl::StrFormat("roboclaw reports %s (status 0x%08X)",
+                          (*status & kEStop) ? "E-stop" : "an error", *status));
     }
   }
   return absl::OkStatus();
@@ -221,7 +238,8 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
 absl::StatusOr<std::pair<int32_t, int32_t>> RoboClawMotors::ReadEncoders() {
   auto d = ReadCommand(kReadEncoders, 8, /*gives_way=*/true);
   if (!d.ok()) return d.status();
-  return std::make_pair(static_cast<int32_t>(GetU32(d->data())), static_cast<int32_t>(GetU32(d->data() + 4)));
+  return std::make_pair(static_cast<int32_t>(GetU32(d->data())),
+                        static_cast<int32_t>(GetU32(d->data() + 4)));
 }
 
 absl::StatusOr<motors::MotorInterface::WheelTravel> RoboClawMotors::ReadWheelTravel() {
@@ -229,13 +247,16 @@ absl::StatusOr<motors::MotorInterface::WheelTravel> RoboClawMotors::ReadWheelTra
   if (!counts.ok()) return counts.status();
   if (have_counts_) {
     // Differences in 32 bits survive the counters' wrap-around.
-    left_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts->first) - static_cast<uint32_t>(last_counts_.first));
-    right_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts->second) - static_cast<uint32_t>(last_counts_.second));
+    left_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts->first) -
+                                         static_cast<uint32_t>(last_counts_.first));
+    right_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts->second) -
+                                          static_cast<uint32_t>(last_counts_.second));
   }
   have_counts_ = true;
   last_counts_ = *counts;
-  return WheelTravel{CountsToMetres(left_counts_, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio),
-                     CountsToMetres(right_counts_, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio)};
+  return WheelTravel{
+      CountsToMetres(left_counts_, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio),
+      CountsToMetres(right_counts_, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio)};
 }
 
 absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {

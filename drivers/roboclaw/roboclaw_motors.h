@@ -9,26 +9,26 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
-#include "drivers/motors/motor_interface.h"
-#include "drivers/motors/motor_registry.h"
-#include "legd/v1/motors.pb.h"
-#include "drivers/roboclaw/serial_port.h"
 #include "base/clock.h"
 #include "base/source_uri.h"
+#include "drivers/motors/motor_interface.h"
+#include "drivers/motors/motor_registry.h"
+#include "drivers/roboclaw/serial_port.h"
+#include "legd/v1/motors.pb.h"
 
 namespace legd::roboclaw {
 
 struct RoboClawOptions {
   std::string device;
   int baud = 115200;
-  uint8_t address = 0x80;          // 0x80..0x87
-  double counts_per_rev = 2048;    // quadrature counts per motor revolution
-  double gear_ratio = 30;          // motor revolutions per wheel revolution
+  uint8_t address = 0x80;        // 0x80..0x87
+  double counts_per_rev = 2048;  // quadrature counts per motor revolution
+  double gear_ratio = 30;        // motor revolutions per wheel revolution
   double wheel_radius_m = 0.08;
-  int serial_timeout_ms = 500;     // the device stops the motors after this without a valid packet
+  int serial_timeout_ms = 500;  // the device stops the motors after this without a valid packet
   absl::Duration reply_timeout = absl::Milliseconds(20);
-  int retries = 2;                 // after the first try
-  int status_every = 5;            // check cmd 90 every this many speed commands (50 ms at 100 Hz)
+  int retries = 2;       // after the first try
+  int status_every = 5;  // check cmd 90 every this many speed commands (50 ms at 100 Hz)
 };
 
 // roboclaw://DEVICE?baud=&address=&counts_per_rev=&gear_ratio=&wheel_radius_m=&serial_timeout_ms=
@@ -97,7 +97,8 @@ class RoboClawMotors final : public motors::MotorInterface {
   absl::Duration WireTime(size_t bytes) const;
   // `gives_way`: the read (of the encoders) is given up (ABORTED) rather
   // than hold the zero once the wheels' command is about to go stale.
-  absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes, bool gives_way = false);
+  absl::StatusOr<std::vector<uint8_t>> ReadCommand(uint8_t command, size_t data_bytes,
+                                                   bool gives_way = false);
 
   const RoboClawOptions o_;
   std::optional<SerialPort> port_;

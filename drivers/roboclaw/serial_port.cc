@@ -17,17 +17,26 @@ namespace {
 
 absl::StatusOr<speed_t> Baud(int baud) {
   switch (baud) {
-    case 2400: return B2400;
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
+    case 2400:
+      return B2400;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
     default:
       return absl::InvalidArgumentError(absl::StrCat(
-          "baud ", baud, " is not a RoboClaw rate (2400, 9600, 19200, 38400, 57600, 115200, 230400, 460800)"));
+          "baud ", baud,
+          " is not a RoboClaw rate (2400, 9600, 19200, 38400, 57600, 115200, 230400, 460800)"));
   }
 }
 
@@ -43,7 +52,8 @@ absl::StatusOr<SerialPort> SerialPort::Open(const std::string& device, int baud)
   }
   termios t{};
   if (tcgetattr(fd.get(), &t) != 0) {
-    return absl::FailedPreconditionError(absl::StrCat(device, " is not a serial device: ", std::strerror(errno)));
+    return absl::FailedPreconditionError(
+        absl::StrCat(device, " is not a serial device: ", std::strerror(errno)));
   }
   cfmakeraw(&t);
   t.c_cflag |= CLOCAL | CREAD;
@@ -53,7 +63,8 @@ absl::StatusOr<SerialPort> SerialPort::Open(const std::string& device, int baud)
   cfsetispeed(&t, *speed);
   cfsetospeed(&t, *speed);
   if (tcsetattr(fd.get(), TCSANOW, &t) != 0) {
-    return absl::FailedPreconditionError(absl::StrCat("cannot configure ", device, ": ", std::strerror(errno)));
+    return absl::FailedPreconditionError(
+        absl::StrCat("cannot configure ", device, ": ", std::strerror(errno)));
   }
   return SerialPort(std::move(fd));
 }
@@ -69,12 +80,13 @@ absl::Status SerialPort::Write(const std::vector<uint8_t>& bytes, absl::Duration
     const ssize_t n = ::write(fd_.get(), bytes.data() + done, bytes.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      if (errno != EAGAIN) return absl::UnavailableError(absl::StrCat("serial write: ", std::strerror(errno)));
+      if (errno != EAGAIN)
+        return absl::UnavailableError(absl::StrCat("serial write: ", std::strerror(errno)));
       const absl::Duration left = end - RealClock::SteadyNow();
       if (left <= absl::ZeroDuration()) {
-        return absl::DeadlineExceededError(absl::StrCat("serial write: the port took ", done, " of ", bytes.size(),
-                                                        " bytes in ", absl::FormatDuration(timeout),
-                                                        " (it stopped draining)"));
+        return absl::DeadlineExceededError(
+            absl::StrCat("serial write: the port took ", done, " of ", bytes.size(), " bytes in ",
+                         absl::FormatDuration(timeout), " (it stopped draining)"));
       }
       pollfd p{fd_.get(), POLLOUT, 0};
       poll(&p, 1, static_cast<int>(absl::ToInt64Milliseconds(left)) + 1);
@@ -95,13 +107,16 @@ absl::StatusOr<std::vector<uint8_t>> SerialPort::Read(size_t n, absl::Duration t
     // a reader the host woke late takes an answer that came in time.
     const absl::Duration left = std::max(end - RealClock::SteadyNow(), absl::ZeroDuration());
     pollfd p{fd_.get(), POLLIN, 0};
-    const int wait_ms = left > absl::ZeroDuration() ? static_cast<int>(absl::ToInt64Milliseconds(left)) + 1 : 0;
+    const int wait_ms =
+        left > absl::ZeroDuration() ? static_cast<int>(absl::ToInt64Milliseconds(left)) + 1 : 0;
     const int rc = poll(&p, 1, wait_ms);
-    if (rc < 0 && errno != EINTR) return absl::UnavailableError(absl::StrCat("serial poll: ", std::strerror(errno)));
+    if (rc < 0 && errno != EINTR)
+      return absl::UnavailableError(absl::StrCat("serial poll: ", std::strerror(errno)));
     if (rc == 0 && left == absl::ZeroDuration()) break;
     if (rc <= 0) continue;
     if (p.revents & (POLLHUP | POLLERR)) {
-      if (!(p.revents & POLLIN)) return absl::UnavailableError("the serial device is gone (hang-up)");
+      if (!(p.revents & POLLIN))
+        return absl::UnavailableError("the serial device is gone (hang-up)");
     }
     uint8_t buf[64];
     const ssize_t got = ::read(fd_.get(), buf, std::min(sizeof(buf), n - out.size()));

@@ -4,7 +4,8 @@
 
 namespace legd::drivers {
 
-void SessionLoop::Run(const std::function<absl::Status()>& session, const std::function<uint64_t()>& delivered,
+void SessionLoop::Run(const std::function<absl::Status()>& session,
+                      const std::function<uint64_t()>& delivered,
                       const std::function<void(const absl::Status&)>& ended) {
   absl::Duration backoff = initial_;
   while (!stopping()) {

@@ -21,7 +21,9 @@ uint32_t BigEndian32(const std::deque<uint8_t>& b, size_t o) {
 
 }  // namespace
 
-const char* DialectName(Dialect dialect) { return dialect == Dialect::kColaA ? "CoLa-A" : "CoLa-B"; }
+const char* DialectName(Dialect dialect) {
+  return dialect == Dialect::kColaA ? "CoLa-A" : "CoLa-B";
+}
 
 uint8_t ColaBChecksum(absl::Span<const uint8_t> payload) {
   uint8_t x = 0;
@@ -41,15 +43,17 @@ std::string FrameTelegram(Dialect dialect, absl::Span<const uint8_t> payload) {
   const uint32_t n = static_cast<uint32_t>(payload.size());
   out.reserve(payload.size() + kColaBHeader + 1);
   out.append(4, static_cast<char>(kStx));
-  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<char>((n >> shift) & 0xFF));
+  for (int shift = 24; shift >= 0; shift -= 8)
+    out.push_back(static_cast<char>((n >> shift) & 0xFF));
   out.append(payload.begin(), payload.end());
   out.push_back(static_cast<char>(ColaBChecksum(payload)));
   return out;
 }
 
 std::string FrameTelegram(Dialect dialect, const std::string& payload) {
-  return FrameTelegram(dialect,
-                       absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(payload.data()), payload.size()));
+  return FrameTelegram(
+      dialect,
+      absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(payload.data()), payload.size()));
 }
 
 void ColaFramer::Append(absl::Span<const uint8_t> bytes) {
@@ -142,8 +146,8 @@ bool ColaFramer::NextB(std::string* payload) {
     for (auto it = begin; it != end; ++it) x ^= *it;
     if (x != *end) {
       ++bad_checksums_;
-      Reject(1, absl::StrCat("CoLa-B checksum 0x", absl::Hex(*end, absl::kZeroPad2), ", XOR of the payload is 0x",
-                           absl::Hex(x, absl::kZeroPad2)));
+      Reject(1, absl::StrCat("CoLa-B checksum 0x", absl::Hex(*end, absl::kZeroPad2),
+                             ", XOR of the payload is 0x", absl::Hex(x, absl::kZeroPad2)));
       continue;
     }
     payload->assign(begin, end);

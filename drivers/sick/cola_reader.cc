@@ -9,7 +9,9 @@
 namespace legd::sick {
 namespace {
 
-uint64_t MaxOf(size_t width) { return width >= 8 ? ~uint64_t{0} : (uint64_t{1} << (8 * width)) - 1; }
+uint64_t MaxOf(size_t width) {
+  return width >= 8 ? ~uint64_t{0} : (uint64_t{1} << (8 * width)) - 1;
+}
 
 // Hex digits only, 1..16 of them, upper or lower case.
 bool ParseHex(absl::string_view t, uint64_t* out) {
@@ -17,10 +19,14 @@ bool ParseHex(absl::string_view t, uint64_t* out) {
   uint64_t v = 0;
   for (char c : t) {
     int d;
-    if (c >= '0' && c <= '9') d = c - '0';
-    else if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
-    else if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
-    else return false;
+    if (c >= '0' && c <= '9')
+      d = c - '0';
+    else if (c >= 'A' && c <= 'F')
+      d = c - 'A' + 10;
+    else if (c >= 'a' && c <= 'f')
+      d = c - 'a' + 10;
+    else
+      return false;
     v = v << 4 | static_cast<uint64_t>(d);
   }
   *out = v;
@@ -33,7 +39,8 @@ bool IsDecimal(absl::string_view t) { return !t.empty() && (t[0] == '+' || t[0] 
 
 void ColaReader::Fail(const char* what, const std::string& why) {
   if (status_.ok()) {
-    status_ = absl::DataLossError(absl::StrCat(DialectName(dialect_), " ", what, " at byte ", at_, ": ", why));
+    status_ = absl::DataLossError(
+        absl::StrCat(DialectName(dialect_), " ", what, " at byte ", at_, ": ", why));
   }
 }
 
@@ -115,8 +122,9 @@ int64_t ColaReader::Signed(const char* what, size_t width) {
     return d;
   }
   const uint64_t u = Unsigned(what, width);
-  return u > static_cast<uint64_t>(hi) ? static_cast<int64_t>(u) - static_cast<int64_t>(MaxOf(width)) - 1
-                                       : static_cast<int64_t>(u);
+  return u > static_cast<uint64_t>(hi)
+             ? static_cast<int64_t>(u) - static_cast<int64_t>(MaxOf(width)) - 1
+             : static_cast<int64_t>(u);
 }
 
 float ColaReader::Float(const char* what) {
@@ -153,7 +161,8 @@ std::string ColaReader::Fixed(const char* what, size_t size) {
   absl::string_view s;
   if (dialect_ == Dialect::kColaA) {
     s = Token(what);
-    if (ok() && s.size() != size) Fail(what, absl::StrCat("'", s, "' is not ", size, " characters"));
+    if (ok() && s.size() != size)
+      Fail(what, absl::StrCat("'", s, "' is not ", size, " characters"));
   } else {
     Take(what, size, &s);
   }

@@ -8,8 +8,8 @@ namespace legd::sick {
 namespace {
 
 bool KnownType(absl::string_view t) {
-  static constexpr const char* kTypes[] = {"sRN", "sWN", "sMN", "sEN", "sRA", "sWA", "sAN",
-                                           "sEA", "sMA", "sSN", "sFA", "sRI"};
+  static constexpr const char* kTypes[] = {"sRN", "sWN", "sMN", "sEN", "sRA", "sWA",
+                                           "sAN", "sEA", "sMA", "sSN", "sFA", "sRI"};
   for (const char* k : kTypes) {
     if (t == k) return true;
   }
@@ -22,10 +22,12 @@ absl::StatusOr<Telegram> ParseTelegram(Dialect dialect, absl::string_view payloa
   const auto bad = [&](const std::string& why) {
     return absl::DataLossError(absl::StrCat(DialectName(dialect), " telegram: ", why));
   };
-  if (payload.size() < 3) return bad(absl::StrCat(payload.size(), " bytes, shorter than a command type"));
+  if (payload.size() < 3)
+    return bad(absl::StrCat(payload.size(), " bytes, shorter than a command type"));
   Telegram t;
   t.type = std::string(payload.substr(0, 3));
-  if (!KnownType(t.type)) return bad(absl::StrCat("unknown command type '", absl::CHexEscape(t.type), "'"));
+  if (!KnownType(t.type))
+    return bad(absl::StrCat("unknown command type '", absl::CHexEscape(t.type), "'"));
   if (t.is_error()) {
     // CoLa-A: "sFA A" (hex text); CoLa-B: "sFA" + u16, no space.
     ColaReader r(dialect, dialect == Dialect::kColaA ? payload.substr(3) : payload.substr(3, 2));
@@ -33,9 +35,11 @@ absl::StatusOr<Telegram> ParseTelegram(Dialect dialect, absl::string_view payloa
     if (!r.ok()) return r.status();
     return t;
   }
-  if (payload.size() < 5 || payload[3] != ' ') return bad(absl::StrCat("no name after '", t.type, "'"));
+  if (payload.size() < 5 || payload[3] != ' ')
+    return bad(absl::StrCat("no name after '", t.type, "'"));
   const size_t end = payload.find(' ', 4);
-  t.name = std::string(payload.substr(4, end == absl::string_view::npos ? absl::string_view::npos : end - 4));
+  t.name = std::string(
+      payload.substr(4, end == absl::string_view::npos ? absl::string_view::npos : end - 4));
   if (t.name.empty()) return bad(absl::StrCat("empty name after '", t.type, "'"));
   if (end != absl::string_view::npos) t.params = std::string(payload.substr(end + 1));
   return t;

@@ -15,9 +15,9 @@ namespace legd::sick {
 // result later), events sSN; sFA is an error and carries a code instead of
 // a name: "sFA A" in CoLa-A (hex text), "sFA" + u16 big-endian in CoLa-B.
 struct Telegram {
-  std::string type;    // "sRA"
-  std::string name;    // "DeviceIdent"; empty for sFA
-  std::string params;  // what follows the name and its space, raw
+  std::string type;         // "sRA"
+  std::string name;         // "DeviceIdent"; empty for sFA
+  std::string params;       // what follows the name and its space, raw
   uint16_t error_code = 0;  // sFA only
 
   bool is_error() const { return type == "sFA"; }

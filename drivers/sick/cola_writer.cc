@@ -23,7 +23,8 @@ ColaWriter& ColaWriter::TrailingSpace() {
 ColaWriter& ColaWriter::Unsigned(uint64_t v, int width) {
   Separate();
   if (dialect_ == Dialect::kColaB) {
-    for (int shift = 8 * (width - 1); shift >= 0; shift -= 8) out_.push_back(static_cast<char>((v >> shift) & 0xFF));
+    for (int shift = 8 * (width - 1); shift >= 0; shift -= 8)
+      out_.push_back(static_cast<char>((v >> shift) & 0xFF));
   } else if (decimal_) {
     absl::StrAppend(&out_, "+", v);
   } else {
@@ -47,7 +48,8 @@ ColaWriter& ColaWriter::Float(float v) {
   std::memcpy(&bits, &v, sizeof(bits));
   Separate();
   if (dialect_ == Dialect::kColaB) {
-    for (int shift = 24; shift >= 0; shift -= 8) out_.push_back(static_cast<char>((bits >> shift) & 0xFF));
+    for (int shift = 24; shift >= 0; shift -= 8)
+      out_.push_back(static_cast<char>((bits >> shift) & 0xFF));
   } else {
     // Eight digits always: the devices send 3F800000 and 00000000.
     absl::StrAppend(&out_, absl::AsciiStrToUpper(absl::StrCat(absl::Hex(bits, absl::kZeroPad8))));

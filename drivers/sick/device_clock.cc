@@ -13,8 +13,9 @@ double DeviceClock::Unwrap(uint32_t device_us) const {
 
 void DeviceClock::Observe(uint32_t transmission_us, absl::Time arrival) {
   const double s = Unwrap(transmission_us);
-  last_unwrapped_us_ = have_ ? last_unwrapped_us_ + static_cast<int32_t>(transmission_us - last_raw_)
-                             : static_cast<int64_t>(transmission_us);
+  last_unwrapped_us_ = have_
+                           ? last_unwrapped_us_ + static_cast<int32_t>(transmission_us - last_raw_)
+                           : static_cast<int64_t>(transmission_us);
   last_raw_ = transmission_us;
   have_ = true;
   clock_.Observe(s, arrival);

@@ -36,7 +36,11 @@ void ReadChannels(ColaReader* r, size_t width, std::vector<LmdChannel>* out) {
 void WriteChannels(ColaWriter* w, size_t width, const std::vector<LmdChannel>& channels) {
   w->U16(static_cast<uint16_t>(channels.size()));
   for (const LmdChannel& ch : channels) {
-    w->Fixed(ch.content).Float(ch.scale_factor).Float(ch.scale_offset).I32(ch.start_angle).U16(ch.angular_step);
+    w->Fixed(ch.content)
+        .Float(ch.scale_factor)
+        .Float(ch.scale_offset)
+        .I32(ch.start_angle)
+        .U16(ch.angular_step);
     w->U16(static_cast<uint16_t>(ch.data.size()));
     for (uint16_t v : ch.data) {
       if (width == 2) {
@@ -92,9 +96,12 @@ DeviceStatus ClassifyDeviceStatus(const LmdScanData& scan) {
   // contamination error, and any code no source names, are errors: a
   // status the driver cannot read is not one to move the robot on.
   switch (scan.device_status[1]) {
-    case 0: return DeviceStatus::kOk;
-    case 2: return DeviceStatus::kWarning;
-    default: return DeviceStatus::kError;
+    case 0:
+      return DeviceStatus::kOk;
+    case 2:
+      return DeviceStatus::kWarning;
+    default:
+      return DeviceStatus::kError;
   }
 }
 
@@ -102,7 +109,8 @@ absl::StatusOr<LmdScanData> DecodeLmdScanData(Dialect dialect, absl::string_view
   auto t = ParseTelegram(dialect, payload);
   if (!t.ok()) return t.status();
   if ((t->type != "sSN" && t->type != "sRA") || t->name != "LMDscandata") {
-    return absl::InvalidArgumentError(absl::StrCat("not an LMDscandata telegram: ", t->type, " ", t->name));
+    return absl::InvalidArgumentError(
+        absl::StrCat("not an LMDscandata telegram: ", t->type, " ", t->name));
   }
   LmdScanData d;
   d.polled = t->type == "sRA";
@@ -144,7 +152,10 @@ std::string EncodeLmdScanData(Dialect dialect, const LmdScanData& d, bool decima
   w.set_decimal(decimal);
   w.U16(d.version).U16(d.device_number).U32(d.serial_number);
   w.U8(d.device_status[0]).U8(d.device_status[1]);
-  w.U16(d.telegram_counter).U16(d.scan_counter).U32(d.time_since_startup_us).U32(d.time_of_transmission_us);
+  w.U16(d.telegram_counter)
+      .U16(d.scan_counter)
+      .U32(d.time_since_startup_us)
+      .U32(d.time_of_transmission_us);
   w.U8(d.input_status[0]).U8(d.input_status[1]).U8(d.output_status[0]).U8(d.output_status[1]);
   w.U16(d.reserved).U32(d.scan_frequency).U32(d.measurement_frequency);
   w.U16(static_cast<uint16_t>(d.encoders.size()));
@@ -166,7 +177,8 @@ std::string EncodeLmdScanData(Dialect dialect, const LmdScanData& d, bool decima
     w.U8(d.time->second).U32(d.time->microsecond);
   }
   w.U16(d.event ? 1 : 0);
-  if (d.event) w.Fixed(d.event->type).U32(d.event->encoder_position).U32(d.event->time_us).I32(d.event->angle);
+  if (d.event)
+    w.Fixed(d.event->type).U32(d.event->encoder_position).U32(d.event->time_us).I32(d.event->angle);
   return w.payload();
 }
 
@@ -199,19 +211,21 @@ absl::StatusOr<LaserScan> ToLaserScan(const LmdScanData& d, const ScanConversion
     const uint16_t raw = dist->data[i];
     // mm, scaled: LMS5xx may send a scale factor of 2.
     const double m = (raw * static_cast<double>(dist->scale_factor) + dist->scale_offset) * 0.001;
-    s.ranges_m[i] = raw == 0 || !std::isfinite(m) || m < c.range_min_m ? nan : static_cast<float>(m);
+    s.ranges_m[i] =
+        raw == 0 || !std::isfinite(m) || m < c.range_min_m ? nan : static_cast<float>(m);
   }
   if (const LmdChannel* rssi = FindChannel(d, "RSSI1"); rssi != nullptr && rssi->data.size() == n) {
     s.intensities.resize(n);
     for (size_t i = 0; i < n; ++i) {
-      s.intensities[i] = static_cast<float>(rssi->data[i] * static_cast<double>(rssi->scale_factor) +
-                                            rssi->scale_offset);
+      s.intensities[i] = static_cast<float>(
+          rssi->data[i] * static_cast<double>(rssi->scale_factor) + rssi->scale_offset);
     }
   }
   const double hz = MeasurementFrequencyHz(d);
   if (hz > 0) {
     s.beam_time_offset_s.resize(n);
-    for (size_t i = 0; i < n; ++i) s.beam_time_offset_s[i] = static_cast<float>(static_cast<double>(i) / hz);
+    for (size_t i = 0; i < n; ++i)
+      s.beam_time_offset_s[i] = static_cast<float>(static_cast<double>(i) / hz);
   }
   return s;
 }

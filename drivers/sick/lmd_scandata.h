@@ -7,8 +7,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "drivers/sick/cola_framing.h"
 #include "base/laser_scan.h"
+#include "drivers/sick/cola_framing.h"
 
 namespace legd::sick {
 
@@ -18,8 +18,8 @@ struct LmdChannel {
   std::string content;        // "DIST1", "RSSI1", ...
   float scale_factor = 1.0f;  // value = raw * scale_factor + scale_offset
   float scale_offset = 0.0f;
-  int32_t start_angle = 0;    // 1/10000 degree, SICK frame (90° = straight ahead)
-  uint16_t angular_step = 0;  // 1/10000 degree
+  int32_t start_angle = 0;     // 1/10000 degree, SICK frame (90° = straight ahead)
+  uint16_t angular_step = 0;   // 1/10000 degree
   std::vector<uint16_t> data;  // 8-bit channels widened
 };
 
@@ -48,9 +48,9 @@ struct LmdScanData {
   uint32_t time_since_startup_us = 0;  // device clock, wraps every 71.6 min
   uint32_t time_of_transmission_us = 0;
   uint8_t input_status[2] = {0, 0};
-  uint8_t output_status[2] = {0, 0};  // byte order of the two unconfirmed ✘
-  uint16_t reserved = 0;              // layer angle on MRS; 0 on TiM/LMS
-  uint32_t scan_frequency = 0;        // 1/100 Hz
+  uint8_t output_status[2] = {0, 0};   // byte order of the two unconfirmed ✘
+  uint16_t reserved = 0;               // layer angle on MRS; 0 on TiM/LMS
+  uint32_t scan_frequency = 0;         // 1/100 Hz
   uint32_t measurement_frequency = 0;  // 100 Hz (see MeasurementFrequencyHz)
   std::vector<LmdEncoder> encoders;
   std::vector<LmdChannel> channels16;

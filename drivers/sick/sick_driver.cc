@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/realtime_priority.h"
 #include "drivers/net/read_dating.h"
 #include "drivers/net/socket.h"
 #include "drivers/sick/sopas_commands.h"
-#include "base/realtime_priority.h"
 
 namespace legd::sick {
 namespace {
@@ -50,15 +50,20 @@ struct SickDriver::Session {
 
 const char* PhaseName(SickDriver::Phase phase) {
   switch (phase) {
-    case SickDriver::Phase::kStarting: return "starting";
-    case SickDriver::Phase::kStreaming: return "streaming";
-    case SickDriver::Phase::kReconnecting: return "reconnecting";
-    case SickDriver::Phase::kStopped: return "stopped";
+    case SickDriver::Phase::kStarting:
+      return "starting";
+    case SickDriver::Phase::kStreaming:
+      return "streaming";
+    case SickDriver::Phase::kReconnecting:
+      return "reconnecting";
+    case SickDriver::Phase::kStopped:
+      return "stopped";
   }
   return "?";
 }
 
-SickDriver::SickDriver(SickOptions options, const Clock* clock, ScanCallback on_scan, StateCallback on_state)
+SickDriver::SickDriver(SickOptions options, const Clock* clock, ScanCallback on_scan,
+                       StateCallback on_state)
     : options_(std::move(options)),
       clock_(clock),
       wall_(*clock),
@@ -112,9 +117,9 @@ void SickDriver::Run() {
   // Scans age from their arrival; see R2000Driver::Run.
   (void)RaiseThreadToRealtime(kReaderPriority);
   loop_.Run([this] { return RunSession(); }, [this] { return state().scans; },
-      [this](const absl::Status& s) {
-        SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
-      });
+            [this](const absl::Status& s) {
+              SetPhase(Phase::kReconnecting, s.ok() ? "session ended" : std::string(s.message()));
+            });
   SetPhase(Phase::kStopped);
 }
 
@@ -122,14 +127,16 @@ absl::Status SickDriver::RunSession() {
   auto fd = net::ConnectTcp(options_.host, EffectivePort(options_), options_.connect_timeout);
   if (!fd.ok()) return fd.status();
   net::StampReceives(fd->get());
-  Session s{std::move(*fd), SickScanStream(options_.dialect, {options_.range_min_m, options_.range_max_m}),
-            state(), clock_->Monotonic(), net::ReadDating(*clock_)};
+  Session s{std::move(*fd),
+            SickScanStream(options_.dialect, {options_.range_min_m, options_.range_max_m}), state(),
+            clock_->Monotonic(), net::ReadDating(*clock_)};
   absl::Status status = Handshake(&s);
   if (status.ok()) status = Stream(&s);
   Account(s);
   // Best effort, unanswered: the registration ends with the connection
   // anyway, but a device that keeps it a while stops sending sooner.
-  const std::string bye = FrameTelegram(options_.dialect, EventRequest(options_.dialect, "LMDscandata", false));
+  const std::string bye =
+      FrameTelegram(options_.dialect, EventRequest(options_.dialect, "LMDscandata", false));
   (void)send(s.fd.get(), bye.data(), bye.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
   return status;
 }
@@ -138,12 +145,13 @@ absl::Status SickDriver::Handshake(Session* s) {
   const Dialect d = options_.dialect;
   if (options_.login_level > 0) {
     const uint8_t level = static_cast<uint8_t>(options_.login_level);
-    auto granted = ExchangeByte(s, SetAccessModeRequest(d, level, EffectivePasswordHash(options_)), "sMN",
-                                "SetAccessMode");
+    auto granted = ExchangeByte(s, SetAccessModeRequest(d, level, EffectivePasswordHash(options_)),
+                                "sMN", "SetAccessMode");
     if (!granted.ok()) return granted.status();
     if (*granted != 1) {
       return absl::PermissionDeniedError(
-          absl::StrCat("SetAccessMode level ", options_.login_level, " refused (password changed on the device?)"));
+          absl::StrCat("SetAccessMode level ", options_.login_level,
+                       " refused (password changed on the device?)"));
     }
   }
   auto ident = Exchange(s, ReadRequest(d, "DeviceIdent"), "sRN", "DeviceIdent");
@@ -152,8 +160,8 @@ absl::Status SickDriver::Handshake(Session* s) {
   if (!id.ok()) return id.status();
   {
     legd::MutexLock l(&mu_);
-    state_.device = absl::StrCat("SICK ", id->type, " ", id->version, " (", DialectName(d), " on ", options_.host,
-                                 ":", EffectivePort(options_), ")");
+    state_.device = absl::StrCat("SICK ", id->type, " ", id->version, " (", DialectName(d), " on ",
+                                 options_.host, ":", EffectivePort(options_), ")");
   }
   // 0 busy, 1 ready, 2 error. A recorded LMS5xx answers 0 while it
   // streams, so only 2 stops the session.
@@ -165,7 +173,8 @@ absl::Status SickDriver::Handshake(Session* s) {
   if (options_.login_level > 0 && options_.start_measurement) {
     auto started = ExchangeByte(s, MethodRequest(d, "LMCstartmeas"), "sMN", "LMCstartmeas");
     if (!started.ok()) return started.status();
-    if (*started != 0) return absl::FailedPreconditionError(absl::StrCat("LMCstartmeas answered ", *started));
+    if (*started != 0)
+      return absl::FailedPreconditionError(absl::StrCat("LMCstartmeas answered ", *started));
     auto run = ExchangeByte(s, MethodRequest(d, "Run"), "sMN", "Run");
     if (!run.ok()) return run.status();
     if (*run != 1) return absl::FailedPreconditionError(absl::StrCat("Run answered ", *run));
@@ -176,16 +185,17 @@ absl::Status SickDriver::Handshake(Session* s) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<uint8_t> SickDriver::ExchangeByte(Session* s, const std::string& payload, absl::string_view type,
-                                                 absl::string_view name) {
+absl::StatusOr<uint8_t> SickDriver::ExchangeByte(Session* s, const std::string& payload,
+                                                 absl::string_view type, absl::string_view name) {
   auto answer = Exchange(s, payload, type, name);
   if (!answer.ok()) return answer.status();
   return DecodeByteResult(options_.dialect, *answer);
 }
 
-absl::StatusOr<Telegram> SickDriver::Exchange(Session* s, const std::string& payload, absl::string_view type,
-                                              absl::string_view name) {
-  if (absl::Status st = SendAll(s->fd.get(), FrameTelegram(options_.dialect, payload)); !st.ok()) return st;
+absl::StatusOr<Telegram> SickDriver::Exchange(Session* s, const std::string& payload,
+                                              absl::string_view type, absl::string_view name) {
+  if (absl::Status st = SendAll(s->fd.get(), FrameTelegram(options_.dialect, payload)); !st.ok())
+    return st;
   std::optional<absl::StatusOr<Telegram>> answer;
   const auto take = [&](const Telegram& t) {
     const absl::Status c = CheckAnswer(t, type, name);
@@ -200,9 +210,10 @@ absl::StatusOr<Telegram> SickDriver::Exchange(Session* s, const std::string& pay
     if (stopping()) return absl::CancelledError("stopping");
     if (absl::Status st = Pump(s, take); !st.ok()) return st;
     if (!answer && clock_->Monotonic() > deadline) {
-      return absl::DeadlineExceededError(absl::StrCat("no answer to ", type, " ", name, " within ",
-                                                      absl::FormatDuration(options_.answer_timeout),
-                                                      " (wrong dialect? the device is silent on the other one)"));
+      return absl::DeadlineExceededError(
+          absl::StrCat("no answer to ", type, " ", name, " within ",
+                       absl::FormatDuration(options_.answer_timeout),
+                       " (wrong dialect? the device is silent on the other one)"));
     }
   }
   return *answer;
@@ -228,20 +239,21 @@ absl::Status SickDriver::Pump(Session* s, const SickScanStream::OnTelegram& on_o
     if (error == EINTR || error == EAGAIN) return absl::OkStatus();
     return absl::UnavailableError(absl::StrCat("reading from the device: ", std::strerror(error)));
   }
-  s->stream.Add(absl::MakeConstSpan(s->buf.data(), static_cast<size_t>(n)), wall_.At(returned),
-                [&](LaserScan scan) {
-                  s->last_scan = arrival;
-                  ++s->scans;
-                  Account(*s);
-                  {
-                    legd::MutexLock l(&mu_);
-                    ++state_.scans;
-                    rate_.Add(arrival);
-                    state_.scan_rate_hz = rate_.hz();
-                  }
-                  on_scan_(std::move(scan), arrival);
-                },
-                on_other);
+  s->stream.Add(
+      absl::MakeConstSpan(s->buf.data(), static_cast<size_t>(n)), wall_.At(returned),
+      [&](LaserScan scan) {
+        s->last_scan = arrival;
+        ++s->scans;
+        Account(*s);
+        {
+          legd::MutexLock l(&mu_);
+          ++state_.scans;
+          rate_.Add(arrival);
+          state_.scan_rate_hz = rate_.hz();
+        }
+        on_scan_(std::move(scan), arrival);
+      },
+      on_other);
   Account(*s);
   return absl::OkStatus();
 }
@@ -265,8 +277,9 @@ absl::Status SickDriver::Stream(Session* s) {
     if (now - s->last_scan > options_.data_timeout) {
       const SickScanStream::Counters c = s->stream.counters();
       return absl::DeadlineExceededError(absl::StrCat(
-          "no scan for ", absl::FormatDuration(now - s->last_scan), " (stream stalled or cable pulled; ",
-          c.error_scans, " scans dropped for a device error status, ", c.invalid_telegrams, " undecodable)"));
+          "no scan for ", absl::FormatDuration(now - s->last_scan),
+          " (stream stalled or cable pulled; ", c.error_scans,
+          " scans dropped for a device error status, ", c.invalid_telegrams, " undecodable)"));
     }
     if (!streaming && s->scans > 0) {
       streaming = true;

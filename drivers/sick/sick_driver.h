@@ -8,14 +8,14 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/clock.h"
+#include "base/laser_scan.h"
+#include "base/mutex.h"
 #include "drivers/r2000/scan_rate_meter.h"
+#include "drivers/session/session_loop.h"
 #include "drivers/sick/cola_telegram.h"
 #include "drivers/sick/sick_options.h"
 #include "drivers/sick/sick_scan_stream.h"
-#include "drivers/session/session_loop.h"
-#include "base/clock.h"
-#include "base/mutex.h"
-#include "base/laser_scan.h"
 
 namespace legd::sick {
 
@@ -76,8 +76,8 @@ class SickDriver {
   // Sends one request and reads until its answer, publishing scans.
   absl::StatusOr<Telegram> Exchange(Session* s, const std::string& payload, absl::string_view type,
                                     absl::string_view name);
-  absl::StatusOr<uint8_t> ExchangeByte(Session* s, const std::string& payload, absl::string_view type,
-                                       absl::string_view name);
+  absl::StatusOr<uint8_t> ExchangeByte(Session* s, const std::string& payload,
+                                       absl::string_view type, absl::string_view name);
   absl::Status Stream(Session* s);
   // One wait of at most the poll period and at most one read.
   absl::Status Pump(Session* s, const SickScanStream::OnTelegram& on_other);

@@ -13,7 +13,8 @@ namespace {
 // Written so that NaN fails: every comparison with NaN is false.
 absl::Status InRange(const char* name, double v, double lo, double hi) {
   if (!(v >= lo && v <= hi)) {
-    return absl::InvalidArgumentError(absl::StrCat("sick: ", name, " = ", v, " outside [", lo, ", ", hi, "]"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("sick: ", name, " = ", v, " outside [", lo, ", ", hi, "]"));
   }
   return absl::OkStatus();
 }
@@ -24,10 +25,13 @@ uint16_t DefaultPort(Dialect dialect) {
   return dialect == Dialect::kColaA ? kDefaultColaAPort : kDefaultColaBPort;
 }
 
-uint16_t EffectivePort(const SickOptions& o) { return o.port != 0 ? o.port : DefaultPort(o.dialect); }
+uint16_t EffectivePort(const SickOptions& o) {
+  return o.port != 0 ? o.port : DefaultPort(o.dialect);
+}
 
 uint32_t EffectivePasswordHash(const SickOptions& o) {
-  return o.password_hash != 0 ? o.password_hash : PasswordHashFor(static_cast<uint8_t>(o.login_level));
+  return o.password_hash != 0 ? o.password_hash
+                              : PasswordHashFor(static_cast<uint8_t>(o.login_level));
 }
 
 absl::Status ValidateSickOptions(const SickOptions& o) {
@@ -41,7 +45,8 @@ absl::Status ValidateSickOptions(const SickOptions& o) {
       {"answer_timeout_s", absl::ToDoubleSeconds(o.answer_timeout), 0.01, 60},
       {"data_timeout_s", absl::ToDoubleSeconds(o.data_timeout), 0.05, 60},
       {"backoff_initial_s", absl::ToDoubleSeconds(o.backoff_initial), 0.001, 60},
-      {"backoff_max_s", absl::ToDoubleSeconds(o.backoff_max), absl::ToDoubleSeconds(o.backoff_initial), 600},
+      {"backoff_max_s", absl::ToDoubleSeconds(o.backoff_max),
+       absl::ToDoubleSeconds(o.backoff_initial), 600},
       {"range_min_m", o.range_min_m, 0, 10},
       {"range_max_m", o.range_max_m, o.range_min_m, 1000},
   };
@@ -50,7 +55,8 @@ absl::Status ValidateSickOptions(const SickOptions& o) {
   }
   if (o.login_level > 0 && EffectivePasswordHash(o) == 0) {
     return absl::InvalidArgumentError(
-        absl::StrCat("sick: login_level ", o.login_level, " has no documented password hash; set password_hash"));
+        absl::StrCat("sick: login_level ", o.login_level,
+                     " has no documented password hash; set password_hash"));
   }
   return absl::OkStatus();
 }
@@ -69,7 +75,8 @@ absl::StatusOr<SickOptions> SickOptionsFrom(const v1::SickSourceConfig& c) {
   // Levels 1 and 2 have no documented password hash, and the config carries none.
   if (c.login_level() == 1 || c.login_level() == 2) {
     return absl::InvalidArgumentError(
-        absl::StrCat("login_level ", c.login_level(), " must be 0 (none), 3 (authorized client) or 4 (service)"));
+        absl::StrCat("login_level ", c.login_level(),
+                     " must be 0 (none), 3 (authorized client) or 4 (service)"));
   }
   SickOptions o;
   o.host = c.host();

@@ -5,10 +5,10 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "base/source_uri.h"
-#include "legd/v1/sources.pb.h"
 #include "absl/time/time.h"
+#include "base/source_uri.h"
 #include "drivers/sick/cola_framing.h"
+#include "legd/v1/sources.pb.h"
 
 namespace legd::sick {
 

@@ -6,11 +6,11 @@
 
 #include "absl/time/time.h"
 #include "absl/types/span.h"
+#include "base/laser_scan.h"
 #include "drivers/sick/cola_framing.h"
 #include "drivers/sick/cola_telegram.h"
 #include "drivers/sick/device_clock.h"
 #include "drivers/sick/lmd_scandata.h"
-#include "base/laser_scan.h"
 
 namespace legd::sick {
 
@@ -23,21 +23,22 @@ class SickScanStream {
  public:
   // Monotonic over the session; the driver adds them to earlier sessions'.
   struct Counters {
-    uint64_t telegrams = 0;        // framed
+    uint64_t telegrams = 0;          // framed
     uint64_t invalid_telegrams = 0;  // framed but not decodable
-    uint64_t scans = 0;            // published
-    uint64_t error_scans = 0;      // dropped: the device reported an error
-    uint64_t warning_scans = 0;    // published with a device warning
-    uint64_t lost_scans = 0;       // gaps in the telegram counter
-    uint64_t resyncs = 0;          // framer searches after garbage or a bad telegram
-    uint64_t bad_checksums = 0;    // CoLa-B
+    uint64_t scans = 0;              // published
+    uint64_t error_scans = 0;        // dropped: the device reported an error
+    uint64_t warning_scans = 0;      // published with a device warning
+    uint64_t lost_scans = 0;         // gaps in the telegram counter
+    uint64_t resyncs = 0;            // framer searches after garbage or a bad telegram
+    uint64_t bad_checksums = 0;      // CoLa-B
 
     Counters operator+(const Counters& o) const;
   };
   using OnScan = std::function<void(LaserScan scan)>;
   using OnTelegram = std::function<void(const Telegram& telegram)>;
 
-  SickScanStream(Dialect dialect, ScanConversion conversion) : framer_(dialect), conversion_(conversion) {}
+  SickScanStream(Dialect dialect, ScanConversion conversion)
+      : framer_(dialect), conversion_(conversion) {}
 
   // The bytes one read returned at `wall` (the host's steady time as a
   // wall time). Scans get acquisition_time from the device's time since

@@ -29,9 +29,9 @@ const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
 };
 
 std::string ChecksDetail(const State& s) {
-  std::string d = absl::StrCat(s.stream.lost_scans, " lost scans, ", s.stream.error_scans, " error scans, ",
-                               s.stream.invalid_telegrams, " invalid telegrams, ", s.stream.bad_checksums,
-                               " bad checksums");
+  std::string d = absl::StrCat(s.stream.lost_scans, " lost scans, ", s.stream.error_scans,
+                               " error scans, ", s.stream.invalid_telegrams, " invalid telegrams, ",
+                               s.stream.bad_checksums, " bad checksums");
   if (!s.device_status.empty()) absl::StrAppend(&d, ", device status ", s.device_status);
   return d;
 }
@@ -41,8 +41,8 @@ std::string ChecksDetail(const State& s) {
 SickSource::SickSource(SickOptions options, SourceContext context)
     : on_frame_(std::move(context.on_frame)),
       on_state_(context.on_state),
-      reporter_(context.metrics, absl::StrCat("sick://", options.host, ":", EffectivePort(options)), kCounters,
-                std::move(context.on_state), SensorLabels(context)),
+      reporter_(context.metrics, absl::StrCat("sick://", options.host, ":", EffectivePort(options)),
+                kCounters, std::move(context.on_state), SensorLabels(context)),
       driver_(
           std::move(options), context.clock,
           [this](LaserScan scan, MonoTime arrival) {
@@ -52,7 +52,8 @@ SickSource::SickSource(SickOptions options, SourceContext context)
 
 void SickSource::Start() {
   // Options from SickOptionsFrom passed the driver's check already.
-  if (absl::Status s = driver_.Start(); !s.ok()) on_state_(v1::COMPONENT_STATE_FAILED, std::string(s.message()));
+  if (absl::Status s = driver_.Start(); !s.ok())
+    on_state_(v1::COMPONENT_STATE_FAILED, std::string(s.message()));
 }
 
 absl::Status RegisterSickSource(SourceRegistry* registry) {

@@ -11,9 +11,11 @@ namespace {
 // Every value read and nothing left: a longer answer is not the one meant.
 template <typename T>
 absl::StatusOr<T> Finish(const ColaReader& r, const Telegram& t, T value) {
-  if (!r.ok()) return absl::DataLossError(absl::StrCat(t.type, " ", t.name, ": ", r.status().message()));
+  if (!r.ok())
+    return absl::DataLossError(absl::StrCat(t.type, " ", t.name, ": ", r.status().message()));
   if (!r.AtEnd()) {
-    return absl::DataLossError(absl::StrCat(t.type, " ", t.name, ": unexpected bytes after byte ", r.position()));
+    return absl::DataLossError(
+        absl::StrCat(t.type, " ", t.name, ": unexpected bytes after byte ", r.position()));
   }
   return value;
 }
@@ -43,11 +45,14 @@ std::string EventRequest(Dialect dialect, absl::string_view event, bool on) {
 }
 
 std::string ErrorAnswer(Dialect dialect, uint16_t code) {
-  if (dialect == Dialect::kColaA) return absl::StrCat("sFA ", absl::AsciiStrToUpper(absl::StrCat(absl::Hex(code))));
-  return absl::StrCat("sFA", std::string(1, static_cast<char>(code >> 8)), std::string(1, static_cast<char>(code & 0xFF)));
+  if (dialect == Dialect::kColaA)
+    return absl::StrCat("sFA ", absl::AsciiStrToUpper(absl::StrCat(absl::Hex(code))));
+  return absl::StrCat("sFA", std::string(1, static_cast<char>(code >> 8)),
+                      std::string(1, static_cast<char>(code & 0xFF)));
 }
 
-absl::Status CheckAnswer(const Telegram& t, absl::string_view request_type, absl::string_view name) {
+absl::Status CheckAnswer(const Telegram& t, absl::string_view request_type,
+                         absl::string_view name) {
   if (t.is_error()) {
     return absl::FailedPreconditionError(
         absl::StrCat(request_type, " ", name, " refused: ", DescribeSopasError(t.error_code)));
@@ -55,7 +60,8 @@ absl::Status CheckAnswer(const Telegram& t, absl::string_view request_type, absl
   const std::string want = AnswerType(request_type);
   const bool type_ok = t.type == want || (request_type == "sMN" && t.type == "sMA");
   if (!type_ok || t.name != name) {
-    return absl::NotFoundError(absl::StrCat(t.type, " ", t.name, " is not the answer to ", request_type, " ", name));
+    return absl::NotFoundError(
+        absl::StrCat(t.type, " ", t.name, " is not the answer to ", request_type, " ", name));
   }
   return absl::OkStatus();
 }
@@ -80,7 +86,8 @@ absl::StatusOr<std::string> DecodeStringResult(Dialect dialect, const Telegram& 
   return Finish(r, answer, std::move(s));
 }
 
-absl::StatusOr<std::vector<OutputRange>> DecodeOutputRange(Dialect dialect, const Telegram& answer) {
+absl::StatusOr<std::vector<OutputRange>> DecodeOutputRange(Dialect dialect,
+                                                           const Telegram& answer) {
   ColaReader r(dialect, answer.params);
   const uint16_t sectors = r.U16("number of sectors");
   std::vector<OutputRange> out;

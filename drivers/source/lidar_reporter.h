@@ -31,15 +31,22 @@ class LidarReporter {
 
   // `uri` names the source in its state detail; `labels` its metrics (the
   // sensor's name on a robot with several).
-  LidarReporter(metrics::Registry* metrics, std::string uri, const std::vector<CounterSpec>& counters,
+  LidarReporter(metrics::Registry* metrics, std::string uri,
+                const std::vector<CounterSpec>& counters,
                 ScanSourceInterface::StateCallback on_state, const metrics::Labels& labels = {})
       : uri_(std::move(uri)),
         on_state_(std::move(on_state)),
-        connected_(metrics->NewGaugeFamily("legd_lidar_connected", "1 while the LiDAR streams scans, 0 otherwise")
+        connected_(metrics
+                       ->NewGaugeFamily("legd_lidar_connected",
+                                        "1 while the LiDAR streams scans, 0 otherwise")
                        ->Add(labels)),
-        scan_rate_(metrics->NewGaugeFamily("legd_lidar_scan_rate_hertz", "Complete scans per second from the LiDAR")
+        scan_rate_(metrics
+                       ->NewGaugeFamily("legd_lidar_scan_rate_hertz",
+                                        "Complete scans per second from the LiDAR")
                        ->Add(labels)),
-        reconnects_(metrics->NewCounterFamily("legd_lidar_reconnects_total", "Sessions with the LiDAR after the first")
+        reconnects_(metrics
+                        ->NewCounterFamily("legd_lidar_reconnects_total",
+                                           "Sessions with the LiDAR after the first")
                         ->Add(labels)) {
     for (const CounterSpec& c : counters) {
       counters_.emplace_back(metrics->NewCounterFamily(c.name, c.help)->Add(labels), c.value);
@@ -60,12 +67,14 @@ class LidarReporter {
         on_state_(v1::COMPONENT_STATE_STARTING, absl::StrCat("connecting to ", uri_));
         break;
       case Phase::kStreaming:
-        on_state_(v1::COMPONENT_STATE_RUNNING,
-                  absl::StrFormat("%s: %s at %.1f Hz, %d scans, %d reconnects, %s", uri_, s.device, s.scan_rate_hz,
-                                  s.scans, s.sessions > 0 ? s.sessions - 1 : 0, checks));
+        on_state_(
+            v1::COMPONENT_STATE_RUNNING,
+            absl::StrFormat("%s: %s at %.1f Hz, %d scans, %d reconnects, %s", uri_, s.device,
+                            s.scan_rate_hz, s.scans, s.sessions > 0 ? s.sessions - 1 : 0, checks));
         break;
       case Phase::kReconnecting:
-        on_state_(v1::COMPONENT_STATE_DEGRADED, absl::StrCat(uri_, ": reconnecting after: ", s.last_error, "; ", checks));
+        on_state_(v1::COMPONENT_STATE_DEGRADED,
+                  absl::StrCat(uri_, ": reconnecting after: ", s.last_error, "; ", checks));
         break;
       case Phase::kStopped:
         on_state_(v1::COMPONENT_STATE_STOPPED, absl::StrCat(uri_, ": stopped"));
@@ -79,7 +88,8 @@ class LidarReporter {
       counter->Increment(static_cast<double>(value(s) - value(reported_)));
     }
     if (s.sessions > 1 && s.sessions > reported_.sessions) {
-      reconnects_->Increment(static_cast<double>(s.sessions - std::max<uint64_t>(reported_.sessions, 1)));
+      reconnects_->Increment(
+          static_cast<double>(s.sessions - std::max<uint64_t>(reported_.sessions, 1)));
     }
     reported_ = s;
   }

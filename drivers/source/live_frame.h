@@ -15,8 +15,9 @@ namespace legd {
 inline ScanFrame LiveFrame(LaserScan scan, MonoTime arrival, absl::Duration scan_period) {
   ScanFrame f;
   f.bag_time = scan.acquisition_time;
-  f.completed_time = scan.acquisition_time +
-                     absl::Seconds(scan.beam_time_offset_s.empty() ? 0.0 : scan.beam_time_offset_s.back());
+  f.completed_time =
+      scan.acquisition_time +
+      absl::Seconds(scan.beam_time_offset_s.empty() ? 0.0 : scan.beam_time_offset_s.back());
   f.arrival = arrival;
   f.nominal_scan_period = scan_period;
   f.scan = std::move(scan);

@@ -2,7 +2,9 @@
 
 namespace legd {
 
-void ReplaySource::Start() { thread_ = std::thread([this] { Run(); }); }
+void ReplaySource::Start() {
+  thread_ = std::thread([this] { Run(); });
+}
 
 void ReplaySource::Stop() {
   {

@@ -2,8 +2,8 @@
 
 #include <thread>
 
-#include "base/mutex.h"
 #include "absl/time/time.h"
+#include "base/mutex.h"
 #include "drivers/source/scan_source.h"
 
 namespace legd {

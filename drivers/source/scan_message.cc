@@ -18,52 +18,60 @@ absl::Status CheckGeometry(const v1::Scan& s) {
     return Invalid("ranges_m", absl::StrCat(n, " beams; want 1..", kMaxIngestBeams));
   }
   if (!std::isfinite(s.angle_min_rad()) || std::abs(s.angle_min_rad()) > 2 * M_PI) {
-    return Invalid("angle_min_rad", absl::StrCat(s.angle_min_rad(), " is not an angle in [-2 pi, 2 pi]"));
+    return Invalid("angle_min_rad",
+                   absl::StrCat(s.angle_min_rad(), " is not an angle in [-2 pi, 2 pi]"));
   }
   // Beams counter-clockwise (as the Scan stream has them), no finer than
   // 1e-5 rad: a vanishing or negative increment would make segmentation
   // quadratic in the beams.
   const double inc = s.angle_increment_rad();
   if (!(inc >= kMinIngestIncrementRad && inc <= 2 * M_PI)) {
-    return Invalid("angle_increment_rad",
-                   absl::StrCat(inc, " rad; want [", kMinIngestIncrementRad, ", 2 pi] (beams counter-clockwise)"));
+    return Invalid("angle_increment_rad", absl::StrCat(inc, " rad; want [", kMinIngestIncrementRad,
+                                                       ", 2 pi] (beams counter-clockwise)"));
   }
   if (inc * static_cast<double>(n - 1) > 2 * M_PI + 1e-6) {
-    return Invalid("angle_increment_rad", absl::StrCat(n, " beams of ", inc, " rad span more than a turn"));
+    return Invalid("angle_increment_rad",
+                   absl::StrCat(n, " beams of ", inc, " rad span more than a turn"));
   }
   if (!(s.range_min_m() >= 0 && s.range_min_m() < kMaxIngestRangeM)) {
-    return Invalid("range_min_m", absl::StrCat(s.range_min_m(), " m; want [0, ", kMaxIngestRangeM, ")"));
+    return Invalid("range_min_m",
+                   absl::StrCat(s.range_min_m(), " m; want [0, ", kMaxIngestRangeM, ")"));
   }
   if (!(s.range_max_m() > s.range_min_m() && s.range_max_m() <= kMaxIngestRangeM)) {
-    return Invalid("range_max_m", absl::StrCat(s.range_max_m(), " m; want (range_min_m, ", kMaxIngestRangeM, "]"));
+    return Invalid("range_max_m",
+                   absl::StrCat(s.range_max_m(), " m; want (range_min_m, ", kMaxIngestRangeM, "]"));
   }
   if (s.intensities_size() != 0 && static_cast<size_t>(s.intensities_size()) != n) {
-    return Invalid("intensities", absl::StrCat(s.intensities_size(), " values for ", n, " beams; want none or one per beam"));
+    return Invalid("intensities", absl::StrCat(s.intensities_size(), " values for ", n,
+                                               " beams; want none or one per beam"));
   }
   if (!(s.scan_duration_s() >= 0 && s.scan_duration_s() <= kMaxIngestScanDurationS)) {
-    return Invalid("scan_duration_s", absl::StrCat(s.scan_duration_s(), " s; want [0, ", kMaxIngestScanDurationS, "]"));
+    return Invalid("scan_duration_s", absl::StrCat(s.scan_duration_s(), " s; want [0, ",
+                                                   kMaxIngestScanDurationS, "]"));
   }
   return absl::OkStatus();
 }
 
 }  // namespace
 
-absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& request, absl::string_view sensor_frame_id,
-                                          absl::Time received_wall, MonoTime received) {
+absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& request,
+                                               absl::string_view sensor_frame_id,
+                                               absl::Time received_wall, MonoTime received) {
   const v1::Scan& s = request.scan();
   if (absl::Status g = CheckGeometry(s); !g.ok()) return g;
   if (!s.frame_id().empty() && s.frame_id() != sensor_frame_id) {
-    return Invalid("frame_id", absl::StrCat("'", s.frame_id(), "' is not this robot's sensor ('", sensor_frame_id,
-                                            "', robot.sensor_frame_id)"));
+    return Invalid("frame_id", absl::StrCat("'", s.frame_id(), "' is not this robot's sensor ('",
+                                            sensor_frame_id, "', robot.sensor_frame_id)"));
   }
   ScanFrame f;
   LaserScan& scan = f.scan;
   if (s.has_acquisition_time()) {
     using google::protobuf::util::TimeUtil;
     const auto& t = s.acquisition_time();
-    if (t.seconds() < TimeUtil::kTimestampMinSeconds || t.seconds() > TimeUtil::kTimestampMaxSeconds ||
-        t.nanos() < 0 || t.nanos() > 999999999) {
-      return Invalid("acquisition_time", "not a valid timestamp (years 1..9999, nanos 0..999999999)");
+    if (t.seconds() < TimeUtil::kTimestampMinSeconds ||
+        t.seconds() > TimeUtil::kTimestampMaxSeconds || t.nanos() < 0 || t.nanos() > 999999999) {
+      return Invalid("acquisition_time",
+                     "not a valid timestamp (years 1..9999, nanos 0..999999999)");
     }
     scan.acquisition_time = absl::FromUnixSeconds(s.acquisition_time().seconds()) +
                             absl::Nanoseconds(s.acquisition_time().nanos());
@@ -75,8 +83,9 @@ absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& re
     // Bounded, so positions in the odometry frame keep their precision.
     if (!(std::abs(p.x_m()) <= kMaxIngestPoseM && std::abs(p.y_m()) <= kMaxIngestPoseM &&
           std::abs(p.yaw_rad()) <= kMaxIngestYawRad)) {
-      return absl::InvalidArgumentError(absl::StrCat("odometry_pose: x_m and y_m must be within ", kMaxIngestPoseM,
-                                                     " m and yaw_rad within ", kMaxIngestYawRad, " rad"));
+      return absl::InvalidArgumentError(absl::StrCat("odometry_pose: x_m and y_m must be within ",
+                                                     kMaxIngestPoseM, " m and yaw_rad within ",
+                                                     kMaxIngestYawRad, " rad"));
     }
     f.sensor_pose = Rigid2{p.x_m(), p.y_m(), p.yaw_rad()};
   }
@@ -91,14 +100,15 @@ absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& re
   if (s.scan_duration_s() > 0 && n > 1) {
     scan.beam_time_offset_s.resize(n);
     for (size_t i = 0; i < n; ++i) {
-      scan.beam_time_offset_s[i] =
-          static_cast<float>(s.scan_duration_s() * static_cast<double>(i) / static_cast<double>(n - 1));
+      scan.beam_time_offset_s[i] = static_cast<float>(s.scan_duration_s() * static_cast<double>(i) /
+                                                      static_cast<double>(n - 1));
     }
   }
   f.bag_time = scan.acquisition_time;
   // Latency counts from the last beam when the feeder dated the scan;
   // otherwise from its arrival (InfinitePast, as for recordings).
-  if (s.has_acquisition_time()) f.completed_time = scan.acquisition_time + absl::Seconds(s.scan_duration_s());
+  if (s.has_acquisition_time())
+    f.completed_time = scan.acquisition_time + absl::Seconds(s.scan_duration_s());
   f.arrival = received;
   return f;
 }

@@ -29,7 +29,8 @@ inline constexpr double kMaxIngestYawRad = 100;
 // bad range bounds, intensities not one per beam, another sensor's
 // frame_id, a pose beyond 100 km or 100 rad (or NaN). Pure, so the fuzzer
 // reaches it.
-absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& request, absl::string_view sensor_frame_id,
-                                          absl::Time received_wall, MonoTime received);
+absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& request,
+                                               absl::string_view sensor_frame_id,
+                                               absl::Time received_wall, MonoTime received);
 
 }  // namespace legd

@@ -84,13 +84,15 @@ SourceKind TypedSourceKind(
     std::string scheme, std::string form, v1::SourceConfig::LidarCase config_case,
     Config* (v1::SourceConfig::*mutable_field)(), const Config& (v1::SourceConfig::*field)() const,
     std::function<absl::StatusOr<Config>(const SourceUri& uri)> from_uri,
-    std::function<absl::StatusOr<std::unique_ptr<ScanSourceInterface>>(const Config& config, SourceContext context)>
+    std::function<absl::StatusOr<std::unique_ptr<ScanSourceInterface>>(const Config& config,
+                                                                       SourceContext context)>
         create) {
   SourceKind k;
   k.scheme = std::move(scheme);
   k.form = std::move(form);
   k.config_case = config_case;
-  k.parse = [from_uri, mutable_field](const SourceUri& uri, v1::SourceConfig* config) -> absl::Status {
+  k.parse = [from_uri, mutable_field](const SourceUri& uri,
+                                      v1::SourceConfig* config) -> absl::Status {
     auto c = from_uri(uri);
     if (!c.ok()) return c.status();
     *(config->*mutable_field)() = *std::move(c);

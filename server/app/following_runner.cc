@@ -17,8 +17,9 @@ namespace {
 // legd_lock_state's `state` values: the LockState names in lower case.
 std::vector<std::string> LockStateLabels() {
   std::vector<std::string> names;
-  for (auto st : {following::LockState::kUnlocked, following::LockState::kLocked, following::LockState::kOccluded,
-                  following::LockState::kLost, following::LockState::kSearching}) {
+  for (auto st : {following::LockState::kUnlocked, following::LockState::kLocked,
+                  following::LockState::kOccluded, following::LockState::kLost,
+                  following::LockState::kSearching}) {
     names.push_back(absl::AsciiStrToLower(following::LockStateName(st)));
   }
   return names;
@@ -48,8 +49,9 @@ constexpr absl::Duration kFaultClearAfter = absl::Milliseconds(500);
 // loop that takes longer is reported, not waited for.
 constexpr absl::Duration kStopAnswerTimeout = absl::Seconds(1);
 // Motion-loop periods and e-stop-to-zero times: 1 ms to 1 s.
-const std::vector<double> kMotionBuckets = {1e-3, 2.5e-3, 5e-3, 9e-3, 9.5e-3, 1e-2, 1.05e-2, 1.1e-2,
-                                            1.2e-2, 1.5e-2, 2e-2, 3e-2, 5e-2, 0.1, 0.25, 1};
+const std::vector<double> kMotionBuckets = {1e-3,    2.5e-3, 5e-3,   9e-3,   9.5e-3, 1e-2,
+                                            1.05e-2, 1.1e-2, 1.2e-2, 1.5e-2, 2e-2,   3e-2,
+                                            5e-2,    0.1,    0.25,   1};
 
 // Whether `a` and `b` are the same command for clients: the loop's zeros
 // carry the loop's time, which changes every tick.
@@ -59,7 +61,9 @@ bool SameCommand(const following::VelocitySetpoint& a, const following::Velocity
          a.left_wheel_mps == b.left_wheel_mps && a.right_wheel_mps == b.right_wheel_mps;
 }
 
-bool IsZero(const following::VelocitySetpoint& s) { return s.left_wheel_mps == 0 && s.right_wheel_mps == 0; }
+bool IsZero(const following::VelocitySetpoint& s) {
+  return s.left_wheel_mps == 0 && s.right_wheel_mps == 0;
+}
 
 }  // namespace
 
@@ -74,32 +78,45 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
       components_(components),
       listener_(listener),
       follower_(config, sensor_on_base_),
-      lidars_(lidars.empty() ? std::vector<Lidar>{Lidar{sensor_on_base_, true}} : std::move(lidars)),
+      lidars_(lidars.empty() ? std::vector<Lidar>{Lidar{sensor_on_base_, true}}
+                             : std::move(lidars)),
       latest_scans_(lidars_.size()),
       guard_(config.controller().setpoint_timeout_scan_periods(), WatchesStopZone(lidars_)),
       odometry_(config.controller().track_width_m()),
-      lock_state_(m->NewGaugeFamily("legd_lock_state",
-                                    "1 for the target lock's current state (unlocked, locked, occluded, lost, "
-                                    "searching), 0 for the others"),
+      lock_state_(m->NewGaugeFamily(
+                      "legd_lock_state",
+                      "1 for the target lock's current state (unlocked, locked, occluded, lost, "
+                      "searching), 0 for the others"),
                   {}, LockStateLabels()),
-      emergency_stop_(m->NewGaugeFamily("legd_emergency_stop", "1 while an emergency stop is latched, else 0")->Add({})),
-      following_enabled_(m->NewGaugeFamily("legd_following_enabled",
-                                           "1 while following may drive the wheels (Following.SetFollowing), else 0")
-                             ->Add({})),
-      linear_(m->NewGaugeFamily("legd_setpoint_linear_meters_per_second", "Commanded linear speed")->Add({})),
-      angular_(m->NewGaugeFamily("legd_setpoint_angular_radians_per_second", "Commanded turn rate")->Add({})),
-      left_(m->NewGaugeFamily("legd_setpoint_wheel_meters_per_second", "Commanded wheel surface speeds")
+      emergency_stop_(
+          m->NewGaugeFamily("legd_emergency_stop", "1 while an emergency stop is latched, else 0")
+              ->Add({})),
+      following_enabled_(
+          m->NewGaugeFamily(
+               "legd_following_enabled",
+               "1 while following may drive the wheels (Following.SetFollowing), else 0")
+              ->Add({})),
+      linear_(m->NewGaugeFamily("legd_setpoint_linear_meters_per_second", "Commanded linear speed")
+                  ->Add({})),
+      angular_(m->NewGaugeFamily("legd_setpoint_angular_radians_per_second", "Commanded turn rate")
+                   ->Add({})),
+      left_(m->NewGaugeFamily("legd_setpoint_wheel_meters_per_second",
+                              "Commanded wheel surface speeds")
                 ->Add({{"wheel", "left"}})),
-      right_(m->NewGaugeFamily("legd_setpoint_wheel_meters_per_second", "Commanded wheel surface speeds")
+      right_(m->NewGaugeFamily("legd_setpoint_wheel_meters_per_second",
+                               "Commanded wheel surface speeds")
                  ->Add({{"wheel", "right"}})),
       events_(m->NewCounterFamily("legd_lock_events_total", "Target lock events by kind")),
-      motor_faults_(m->NewCounterFamily("legd_motor_faults_total", "Motor commands that failed")->Add({})),
+      motor_faults_(
+          m->NewCounterFamily("legd_motor_faults_total", "Motor commands that failed")->Add({})),
       motor_fault_(m->NewGaugeFamily("legd_motor_fault",
-                                     "1 while a motor fault holds the wheels at zero, else 0")->Add({})),
-      setpoint_age_(m->NewGaugeFamily("legd_setpoint_age_seconds",
-                                      "Time since the latest scan arrived when the motor loop last ran "
-                                      "(host monotonic clock)")
-                        ->Add({})),
+                                     "1 while a motor fault holds the wheels at zero, else 0")
+                       ->Add({})),
+      setpoint_age_(
+          m->NewGaugeFamily("legd_setpoint_age_seconds",
+                            "Time since the latest scan arrived when the motor loop last ran "
+                            "(host monotonic clock)")
+              ->Add({})),
       follow_latency_(m->NewHistogramFamily("legd_stage_latency_seconds",
                                             "Wall-clock time of each per-scan stage",
                                             metrics::kStageLatencyBuckets)
@@ -109,9 +126,9 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
                                          "(10 ms on the grid, less when a scan brings a setpoint)",
                                          kMotionBuckets)
                        ->Add({})),
-      stop_latency_(m->NewHistogramFamily("legd_emergency_stop_seconds",
-                                          "From an e-stop request to its zero written to the motors",
-                                          kMotionBuckets)
+      stop_latency_(m->NewHistogramFamily(
+                         "legd_emergency_stop_seconds",
+                         "From an e-stop request to its zero written to the motors", kMotionBuckets)
                         ->Add({})) {
   {
     legd::MutexLock l(&follow_mu_);
@@ -120,7 +137,8 @@ FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::Ro
   }
   emergency_stop_->Set(0);
   if (listener_ != nullptr) {
-    relay_.emplace([listener = listener_](following::VelocitySetpoint& sent) { listener->OnSetpoint(sent); });
+    relay_.emplace(
+        [listener = listener_](following::VelocitySetpoint& sent) { listener->OnSetpoint(sent); });
   }
   components_->Set("motors", v1::COMPONENT_STATE_STARTING, motors_->Describe());
 }
@@ -160,9 +178,11 @@ void FollowingRunner::Loop() {
   const absl::Status realtime = RaiseThreadToRealtime(kMotionPriority);
   reports_.Push([realtime] {
     if (realtime.ok()) {
-      GetLogger("following")->info("motion loop at real-time priority (SCHED_FIFO {})", kMotionPriority);
+      GetLogger("following")
+          ->info("motion loop at real-time priority (SCHED_FIFO {})", kMotionPriority);
     } else {
-      GetLogger("following")->info("motion loop at normal priority: {}", std::string(realtime.message()));
+      GetLogger("following")
+          ->info("motion loop at normal priority: {}", std::string(realtime.message()));
     }
   });
   std::optional<following::VelocitySetpoint> published;
@@ -198,12 +218,14 @@ void FollowingRunner::Loop() {
     }
     // Within the gap after this tick only a stop or an e-stop wakes it.
     if (const MonoTime gap_end = std::min(start + kMinSetpointGap, deadline); now < gap_end) {
-      motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::StopWakes), gap_end - now);
+      motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::StopWakes),
+                                  gap_end - now);
     }
     if (!StopWakes()) {
       const MonoTime later = clock_->Monotonic();
       if (later < deadline) {
-        motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake), deadline - later);
+        motion_mu_.AwaitWithTimeout(absl::Condition(this, &FollowingRunner::LoopShouldWake),
+                                    deadline - later);
       }
     }
     loop_wake_ = false;
@@ -228,7 +250,8 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
     // no motion until one is written, even if the stop was cleared since.
     if (zero_next_) {
       cmd.linear_mps = cmd.angular_radps = cmd.left_wheel_mps = cmd.right_wheel_mps = 0;
-      if (cmd.limit_reason == following::LimitReason::kNone) cmd.limit_reason = following::LimitReason::kEmergencyStop;
+      if (cmd.limit_reason == following::LimitReason::kNone)
+        cmd.limit_reason = following::LimitReason::kEmergencyStop;
     }
     // Every e-stop asked for by now is answered by this command's write.
     stops_before_command = stop_requests_;
@@ -270,7 +293,8 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
       NoteMotorsHealthyLocked();
     }
     // An abandoned command answers no stop: the zero after it does.
-    if (stops_before_command > stops_answered_ && !abandoned && !gave_way && (IsZero(cmd) || !s.ok())) {
+    if (stops_before_command > stops_answered_ && !abandoned && !gave_way &&
+        (IsZero(cmd) || !s.ok())) {
       stops_answered_ = stops_before_command;
       stop_result_ = s;
     }
@@ -300,7 +324,8 @@ bool FollowingRunner::Tick(int tick, std::optional<following::VelocitySetpoint>*
 absl::Duration FollowingRunner::MotionLeft() {
   legd::MutexLock l(&motion_mu_);
   const MonoTime now = clock_->Monotonic();
-  if (stop_ || StopPendingLocked() || IsZero(guard_.Command(now, clock_->Now()))) return absl::ZeroDuration();
+  if (stop_ || StopPendingLocked() || IsZero(guard_.Command(now, clock_->Now())))
+    return absl::ZeroDuration();
   const std::optional<MonoTime> stale = guard_.stale_at();
   return stale ? *stale - now : absl::ZeroDuration();
 }
@@ -354,7 +379,8 @@ void FollowingRunner::NoteMotorsHealthyLocked() {
   UpdateHoldLocked();
   reports_.Push([this, describe = motors_->Describe()] {
     components_->Set("motors", v1::COMPONENT_STATE_RUNNING, describe);
-    GetLogger("following")->info("motors answer again for {}: fault cleared", absl::FormatDuration(kFaultClearAfter));
+    GetLogger("following")
+        ->info("motors answer again for {}: fault cleared", absl::FormatDuration(kFaultClearAfter));
   });
 }
 
@@ -368,8 +394,8 @@ void FollowingRunner::UpdateHoldLocked() {
   }
 }
 
-void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
-                             uint64_t scan_sequence, MonoTime arrived, size_t lidar) {
+void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out, uint64_t scan_sequence,
+                             MonoTime arrived, size_t lidar) {
   if (lidar >= lidars_.size()) return;
   // Data ages from when it arrived on this host, and never from later.
   const MonoTime arrival = std::min(arrived, clock_->Monotonic());
@@ -405,18 +431,22 @@ void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out,
     legd::MutexLock l(&motion_mu_);
     // Refused when an e-stop or a fault came or went during the step.
     // A setpoint taken wakes the motion loop to send it now.
-    if (guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch, lidar)) setpoint_wake_ = true;
+    if (guard_.Offer(o.setpoint, arrival, f.nominal_scan_period, epoch, lidar))
+      setpoint_wake_ = true;
   }
-  follow_latency_->Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  follow_latency_->Observe(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   Report(o.events);
 }
 
-std::vector<following::MountedScan> FollowingRunner::StopZoneLocked(const LaserScan& scan, size_t lidar) {
+std::vector<following::MountedScan> FollowingRunner::StopZoneLocked(const LaserScan& scan,
+                                                                    size_t lidar) {
   if (lidars_.size() == 1) return {following::MountedScan{&scan, lidars_[0].on_base}};
   latest_scans_[lidar] = scan;
   std::vector<following::MountedScan> zone;
   for (size_t k = 0; k < lidars_.size(); ++k) {
-    if (lidars_[k].watches_stop_zone && latest_scans_[k]) zone.push_back({&*latest_scans_[k], lidars_[k].on_base});
+    if (lidars_[k].watches_stop_zone && latest_scans_[k])
+      zone.push_back({&*latest_scans_[k], lidars_[k].on_base});
   }
   return zone;
 }
@@ -428,8 +458,8 @@ void FollowingRunner::RecordEventsLocked(const std::vector<following::LockEvent>
   for (const auto& e : events) {
     events_->Add({{"kind", following::LockEventName(e.kind)}})->Increment();
     if (e.kind == following::LockEvent::Kind::kReacquired) {
-      log->warn("target {} track {} (was track {}): {}", following::LockEventName(e.kind), e.track_id,
-                e.previous_track_id, e.reason);
+      log->warn("target {} track {} (was track {}): {}", following::LockEventName(e.kind),
+                e.track_id, e.previous_track_id, e.reason);
     } else {
       log->info("target {} track {}: {}", following::LockEventName(e.kind), e.track_id, e.reason);
     }
@@ -508,14 +538,15 @@ bool FollowingRunner::StopAnswered(StopWait* w) {
 absl::Status FollowingRunner::StopResultLocked(uint64_t ticket) const {
   if (stops_answered_ >= ticket) {
     if (stop_result_.ok()) return absl::OkStatus();
-    return absl::UnavailableError(
-        absl::StrCat("emergency stop set, but the motors did not take the zero: ", stop_result_.message()));
+    return absl::UnavailableError(absl::StrCat(
+        "emergency stop set, but the motors did not take the zero: ", stop_result_.message()));
   }
   // The loop has ended: its last command was the shutdown's zero, if that
   // write succeeded; no write answers this stop itself.
   if (loop_done_ && IsZero(sent_) && last_write_.ok()) return absl::OkStatus();
-  return absl::UnavailableError(absl::StrCat("emergency stop set, but the motion loop has ended",
-                                             last_write_.ok() ? "" : absl::StrCat(": ", last_write_.message())));
+  return absl::UnavailableError(
+      absl::StrCat("emergency stop set, but the motion loop has ended",
+                   last_write_.ok() ? "" : absl::StrCat(": ", last_write_.message())));
 }
 
 absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
@@ -541,8 +572,9 @@ absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reaso
     motors_->Preempt();
     legd::MutexLock l(&motion_mu_);
     if (!motion_mu_.AwaitWithTimeout(absl::Condition(&StopAnswered, &wait), kStopAnswerTimeout)) {
-      result = absl::DeadlineExceededError(absl::StrCat(
-          "emergency stop set, but the motion loop wrote no zero within ", absl::FormatDuration(kStopAnswerTimeout)));
+      result = absl::DeadlineExceededError(
+          absl::StrCat("emergency stop set, but the motion loop wrote no zero within ",
+                       absl::FormatDuration(kStopAnswerTimeout)));
     } else {
       result = StopResultLocked(wait.ticket);
       if (result.ok()) stop_latency_->Observe(absl::ToDoubleSeconds(clock_->Monotonic() - asked));
@@ -603,8 +635,9 @@ std::string FollowingRunner::Summary() const {
     }
   }
   const following::VelocitySetpoint sent = LastSent();
-  absl::StrAppend(&s, absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)", sent.linear_mps, sent.angular_radps,
-                                      following::LimitReasonName(sent.limit_reason)));
+  absl::StrAppend(
+      &s, absl::StrFormat(" | v %.2f m/s w %.2f rad/s (%s)", sent.linear_mps, sent.angular_radps,
+                          following::LimitReasonName(sent.limit_reason)));
   return s;
 }
 

@@ -6,19 +6,19 @@
 #include <string>
 #include <thread>
 
+#include "base/clock.h"
+#include "base/hand_off_thread.h"
+#include "base/metrics.h"
 #include "base/mutex.h"
+#include "base/state_set.h"
 #include "drivers/bag/annotated_bag.h"
 #include "drivers/motors/diff_drive_odometry.h"
 #include "drivers/motors/motor_interface.h"
 #include "legd/v1/config.pb.h"
-#include "base/hand_off_thread.h"
-#include "base/clock.h"
 #include "server/daemon/component_registry.h"
 #include "server/following/follower.h"
 #include "server/following/following_listener.h"
 #include "server/following/setpoint_guard.h"
-#include "base/metrics.h"
-#include "base/state_set.h"
 #include "server/pipeline/perception_pipeline.h"
 #include "server/rpc/following_control_interface.h"
 
@@ -52,8 +52,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // `lidars`: the robot's LiDARs, by the index OnScan gets (empty: one, at
   // robot.sensor_*).
   FollowingRunner(const v1::FollowingConfig& config, const v1::RobotConfig& robot,
-                  std::unique_ptr<motors::MotorInterface> motors,
-                  const Clock* clock, metrics::Registry* metrics, ComponentRegistry* components,
+                  std::unique_ptr<motors::MotorInterface> motors, const Clock* clock,
+                  metrics::Registry* metrics, ComponentRegistry* components,
                   following::FollowingListener* listener = nullptr, std::vector<Lidar> lidars = {});
   ~FollowingRunner() override;  // Stop()
 
@@ -71,7 +71,6 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // and the people are in the frame `robot` placed.
   void OnScan(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
               MonoTime arrival, size_t lidar = 0);
-
 
   // Control (any thread). Locks act on the latest scan's people: NOT_FOUND
   // when the track is not a confirmed person there.
@@ -119,7 +118,8 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   void ReadOdometry();
   // Logs and counts `events`, records them in the snapshot; then tells the
   // listener (outside the locks).
-  void Report(const std::vector<following::LockEvent>& events) ABSL_LOCKS_EXCLUDED(follow_mu_, motion_mu_);
+  void Report(const std::vector<following::LockEvent>& events)
+      ABSL_LOCKS_EXCLUDED(follow_mu_, motion_mu_);
   void RecordEventsLocked(const std::vector<following::LockEvent>& events)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
   void UpdateHoldLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(motion_mu_);

@@ -5,8 +5,8 @@
 #include <string>
 #include <thread>
 
-#include "base/mutex.h"
 #include "absl/time/time.h"
+#include "base/mutex.h"
 
 namespace legd {
 

@@ -8,18 +8,18 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "base/source_uri.h"
+#include "drivers/builtin/builtin_drivers.h"
 #include "google/protobuf/stubs/common.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/grpcpp.h"
 #include "legd/version.h"
-#include "drivers/builtin/builtin_drivers.h"
-#include "server/common/logging.h"
-#include "base/source_uri.h"
-#include "server/rpc/frame_transform.h"
-#include "server/rpc/proto_enums.h"
 #include "proto/oneof_copy.h"
+#include "server/common/logging.h"
 #include "server/config/config_update.h"
 #include "server/config/sensor_config.h"
+#include "server/rpc/frame_transform.h"
+#include "server/rpc/proto_enums.h"
 
 namespace legd {
 namespace {
@@ -72,10 +72,9 @@ LegdApp::LegdApp(const v1::DaemonConfig& config, std::string config_file, const 
       foxglove_feeds_(config, clock, &publisher_, &components_),
       effective_(config) {}
 
-absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& config,
-                                                        const std::string& config_file,
-                                                        const Clock* clock,
-                                                        std::function<void(MonoTime)> motion_alive) {
+absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(
+    const v1::DaemonConfig& config, const std::string& config_file, const Clock* clock,
+    std::function<void(MonoTime)> motion_alive) {
   // The token file is checked before anything listens.
   auto auth = rpc::AuthPolicy::FromConfig(config.server());
   if (!auth.ok()) return auth.status();
@@ -84,8 +83,8 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   app->motion_alive_ = std::move(motion_alive);
 
   app->components_.Set("metrics", v1::COMPONENT_STATE_STARTING);
-  auto metrics_http = metrics::MetricsHttpServer::Start(config.server().metrics_address(),
-                                                        app->metrics_);
+  auto metrics_http =
+      metrics::MetricsHttpServer::Start(config.server().metrics_address(), app->metrics_);
   if (!metrics_http.ok()) {
     app->components_.Set("metrics", v1::COMPONENT_STATE_FAILED,
                          std::string(metrics_http.status().message()));
@@ -106,7 +105,8 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
   const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
-  app->daemon_service_ = std::make_unique<DaemonService>(app.get(), app.get(), env, app.get(), app.get());
+  app->daemon_service_ =
+      std::make_unique<DaemonService>(app.get(), app.get(), env, app.get(), app.get());
   app->perception_service_ = std::make_unique<rpc::PerceptionService>(
       &app->publisher_, env, app->IngestDoor(), app->IngestFrameId());
   app->following_service_ =
@@ -122,12 +122,13 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(const v1::DaemonConfig& 
   }
   app->grpc_ = std::move(*grpc);
   app->grpc_listen_address_ = app->grpc_->listen_address();
-  app->components_.Set("grpc_server", v1::COMPONENT_STATE_RUNNING,
-                       absl::StrCat(app->grpc_->listen_address(),
-                                    config.server().tls_cert_file().empty() ? " (plaintext)"
-                                    : config.server().tls_client_ca_file().empty() ? " (TLS)"
-                                                                                   : " (mutual TLS)",
-                                    app->auth_.has_token() ? ", token auth" : ", control from loopback only"));
+  app->components_.Set(
+      "grpc_server", v1::COMPONENT_STATE_RUNNING,
+      absl::StrCat(app->grpc_->listen_address(),
+                   config.server().tls_cert_file().empty()        ? " (plaintext)"
+                   : config.server().tls_client_ca_file().empty() ? " (TLS)"
+                                                                  : " (mutual TLS)",
+                   app->auth_.has_token() ? ", token auth" : ", control from loopback only"));
   {
     legd::MutexLock l(&app->health_mu_);
     app->health_ = app->grpc_.get();
@@ -170,11 +171,12 @@ absl::Status LegdApp::StartSource() {
   }
   std::vector<RigSensor> rig;
   for (const auto& s : sensors) {
-    rig.push_back({s.name(), s.frame_id(), Rigid2{s.x_m(), s.y_m(), s.yaw_rad()}, s.covers_stop_zone()});
+    rig.push_back(
+        {s.name(), s.frame_id(), Rigid2{s.x_m(), s.y_m(), s.yaw_rad()}, s.covers_stop_zone()});
   }
   // Simulated LiDARs' poses are one world's; other sources' are their own.
-  const bool simulated =
-      std::all_of(sensors.begin(), sensors.end(), [](const v1::SensorConfig& s) { return s.has_sim(); });
+  const bool simulated = std::all_of(sensors.begin(), sensors.end(),
+                                     [](const v1::SensorConfig& s) { return s.has_sim(); });
   rig_ = std::make_unique<SensorRig>(std::move(rig), config_.robot().base_frame_id(), simulated);
   SourceRegistry kinds;
   if (auto s = RegisterBuiltinSources(&kinds); !s.ok()) return s;
@@ -213,9 +215,8 @@ absl::Status LegdApp::StartSource() {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(const SourceRegistry& kinds,
-                                                                          const v1::SensorConfig& sensor, size_t k,
-                                                                          SourceSharing* sharing) {
+absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(
+    const SourceRegistry& kinds, const v1::SensorConfig& sensor, size_t k, SourceSharing* sharing) {
   v1::SourceConfig one;
   if (auto s = CopyOneof(sensor, "lidar", &one); !s.ok()) return s;
   // What a source kind refuses is a config error (a capture that does not
@@ -223,7 +224,8 @@ absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(const
   const std::string where = config_.source().sensors_size() > 0
                                 ? absl::StrCat("source.sensors[", k, "] (", sensor.name(), ").")
                                 : std::string("source.");
-  const std::string kind = one.GetDescriptor()->FindFieldByNumber(static_cast<int>(one.lidar_case()))->name();
+  const std::string kind =
+      one.GetDescriptor()->FindFieldByNumber(static_cast<int>(one.lidar_case()))->name();
   SourceContext context;
   context.clock = clock_;
   context.metrics = &metrics_;
@@ -232,16 +234,21 @@ absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(const
   context.sharing = sharing;
   // The loop is built once following and the live view have started, before
   // a source delivers its first frame.
-  context.on_frame = [this, k](const ScanFrame& f, size_t index) { scan_loop_->OnFrame(f, index, k); };
-  context.on_state = [this, name = SourceComponent(sensor)](v1::ComponentState state, const std::string& detail) {
+  context.on_frame = [this, k](const ScanFrame& f, size_t index) {
+    scan_loop_->OnFrame(f, index, k);
+  };
+  context.on_state = [this, name = SourceComponent(sensor)](v1::ComponentState state,
+                                                            const std::string& detail) {
     components_.Set(name, state, detail);
     NoteSourceState(name, state);
   };
   auto source = kinds.Create(one, std::move(context));
   if (!source.ok()) {
     const absl::Status& s = source.status();
-    const bool keep = s.code() == absl::StatusCode::kNotFound || s.code() == absl::StatusCode::kUnavailable;
-    return absl::Status(keep ? s.code() : absl::StatusCode::kInvalidArgument, absl::StrCat(where, kind, ": ", s.message()));
+    const bool keep =
+        s.code() == absl::StatusCode::kNotFound || s.code() == absl::StatusCode::kUnavailable;
+    return absl::Status(keep ? s.code() : absl::StatusCode::kInvalidArgument,
+                        absl::StrCat(where, kind, ": ", s.message()));
   }
   return source;
 }
@@ -269,13 +276,15 @@ absl::Status LegdApp::StartFollowing() {
     if (!context.simulated) context.simulated = source->SimulatedMotors();
   }
   auto m = kinds.Create(config_.motors(), std::move(context));
-  if (!m.ok()) return absl::Status(m.status().code(), absl::StrCat("motors: ", m.status().message()));
+  if (!m.ok())
+    return absl::Status(m.status().code(), absl::StrCat("motors: ", m.status().message()));
   std::vector<FollowingRunner::Lidar> lidars;
   for (size_t k = 0; rig_ != nullptr && k < rig_->size(); ++k) {
     lidars.push_back({rig_->sensor(k).on_base, rig_->sensor(k).watches_stop_zone});
   }
-  following_ = std::make_unique<FollowingRunner>(config_.following(), ReferenceRobot(config_), *std::move(m), clock_,
-                                                 &metrics_, &components_, &publisher_, std::move(lidars));
+  following_ = std::make_unique<FollowingRunner>(config_.following(), ReferenceRobot(config_),
+                                                 *std::move(m), clock_, &metrics_, &components_,
+                                                 &publisher_, std::move(lidars));
   following_->Start(motion_alive_);
   return absl::OkStatus();
 }
@@ -288,7 +297,8 @@ absl::Status LegdApp::StartWeb() {
   }
   web::WebServer::Options o;
   o.address = address;
-  o.allowed_hosts.assign(config_.server().web_allowed_hosts().begin(), config_.server().web_allowed_hosts().end());
+  o.allowed_hosts.assign(config_.server().web_allowed_hosts().begin(),
+                         config_.server().web_allowed_hosts().end());
   o.tls_configured = !config_.server().tls_cert_file().empty();
   auto w = web::WebServer::Start(o, &auth_, following_.get(), clock_, &metrics_);
   if (!w.ok()) {
@@ -297,20 +307,23 @@ absl::Status LegdApp::StartWeb() {
   }
   web_ = std::move(*w);
   web_listen_address_ = web_->listen_address();
-  components_.Set("web", v1::COMPONENT_STATE_RUNNING, absl::StrCat("http://", web_listen_address_, "/"));
+  components_.Set("web", v1::COMPONENT_STATE_RUNNING,
+                  absl::StrCat("http://", web_listen_address_, "/"));
   return StartFoxglove();
 }
 
 absl::Status LegdApp::StartFoxglove() {
   const v1::ServerConfig& server = config_.server();
   if (server.foxglove_address().empty() || server.foxglove_address() == "none") {
-    components_.Set("foxglove", v1::COMPONENT_STATE_DISABLED, "Foxglove connection off (server.foxglove_address)");
+    components_.Set("foxglove", v1::COMPONENT_STATE_DISABLED,
+                    "Foxglove connection off (server.foxglove_address)");
     return absl::OkStatus();
   }
   foxglove_ws::FoxgloveServer::Options o;
   o.address = server.foxglove_address();
   o.allowed_hosts.assign(server.web_allowed_hosts().begin(), server.web_allowed_hosts().end());
-  o.allowed_origins.assign(server.foxglove_allowed_origins().begin(), server.foxglove_allowed_origins().end());
+  o.allowed_origins.assign(server.foxglove_allowed_origins().begin(),
+                           server.foxglove_allowed_origins().end());
   o.max_clients = server.foxglove_max_clients();
   o.lidars = std::max<size_t>(1, SensorsOf(config_).size());
   o.tls_configured = !server.tls_cert_file().empty();
@@ -332,9 +345,7 @@ absl::Status LegdApp::StartFoxglove() {
 void LegdApp::RegisterBuildMetrics() {
   metrics_
       .NewGaugeFamily("legd_build_info", "Always 1; the labels say which legd build is running")
-      ->Add({{"version", kVersion},
-             {"git_commit", kGitCommit},
-             {"grpc_version", grpc::Version()}})
+      ->Add({{"version", kVersion}, {"git_commit", kGitCommit}, {"grpc_version", grpc::Version()}})
       ->Set(1);
   // The standard process metric, so dashboards compute uptime and spot restarts.
   metrics_
@@ -393,7 +404,8 @@ absl::StatusOr<v1::ReloadModelResponse> LegdApp::ReloadModel(const std::string& 
   }
   std::string before;
   if (absl::Status s = processor_->ReloadModel(path, &before); !s.ok()) {
-    log->warn("model reload refused, {} keeps running: {}", processor_->model(), std::string(s.message()));
+    log->warn("model reload refused, {} keeps running: {}", processor_->model(),
+              std::string(s.message()));
     return s;
   }
   v1::ReloadModelResponse r;
@@ -403,7 +415,8 @@ absl::StatusOr<v1::ReloadModelResponse> LegdApp::ReloadModel(const std::string& 
   return r;
 }
 
-absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(const v1::UpdateConfigRequest& request) {
+absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(
+    const v1::UpdateConfigRequest& request) {
   legd::MutexLock l(&config_mu_);  // one update at a time, each on the one before
   auto update = MergeConfigUpdate(effective_, request.config(), request.update_mask());
   if (!update.ok()) {
@@ -432,7 +445,8 @@ absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(const v1::UpdateC
   response.set_updates_total(config_updates_);
   // Each changed path with its new value, so the log says what runs now.
   std::vector<std::string> shown;
-  for (const std::string& path : update->paths) shown.push_back(absl::StrCat(path, " = ", ValueText(effective_, path)));
+  for (const std::string& path : update->paths)
+    shown.push_back(absl::StrCat(path, " = ", ValueText(effective_, path)));
   GetLogger("daemon")->info("config updated ({}): {}", config_updates_, absl::StrJoin(shown, "; "));
   return response;
 }
@@ -516,8 +530,10 @@ std::string LegdApp::HeartbeatLine() const {
   const int64_t up = absl::ToInt64Seconds(clock_->Monotonic() - start_mono_);
   std::string line = absl::StrCat("legd up ", up, "s | grpc ", grpc_listen_address_, " | metrics ",
                                   metrics_listen_address_);
-  if (!web_listen_address_.empty()) absl::StrAppend(&line, " | view http://", web_listen_address_, "/");
-  if (!foxglove_listen_address_.empty()) absl::StrAppend(&line, " | foxglove ws://", foxglove_listen_address_);
+  if (!web_listen_address_.empty())
+    absl::StrAppend(&line, " | view http://", web_listen_address_, "/");
+  if (!foxglove_listen_address_.empty())
+    absl::StrAppend(&line, " | foxglove ws://", foxglove_listen_address_);
   absl::StrAppend(&line, " | ", components_.Summary());
   if (processor_ != nullptr) {
     absl::StrAppend(&line, " | scans ", processor_->scans(), " people ", processor_->people());

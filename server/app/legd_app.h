@@ -7,34 +7,34 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
-#include "legd/v1/config.pb.h"
-#include "server/app/following_runner.h"
-#include "drivers/source/scan_source.h"
-#include "drivers/source/source_registry.h"
-#include "server/pipeline/sensor_rig.h"
-#include "server/app/scan_loop.h"
-#include "server/app/scan_processor.h"
 #include "base/clock.h"
 #include "base/mutex.h"
+#include "drivers/source/scan_source.h"
+#include "drivers/source/source_registry.h"
+#include "legd/v1/config.pb.h"
+#include "server/app/following_runner.h"
+#include "server/app/scan_loop.h"
+#include "server/app/scan_processor.h"
 #include "server/daemon/component_registry.h"
+#include "server/foxglove/foxglove_server.h"
 #include "server/metrics/prometheus/metrics_http_server.h"
 #include "server/metrics/prometheus/prometheus_registry.h"
-#include "server/rpc/auth_policy.h"
-#include "server/rpc/daemon_service.h"
-#include "server/rpc/following_service.h"
+#include "server/pipeline/sensor_rig.h"
 #include "server/recording/frame_recorder.h"
 #include "server/recording/mcap_recorder.h"
-#include "server/rpc/live_publisher.h"
-#include "server/rpc/perception_service.h"
-#include "server/rpc/stream_limiter.h"
-#include "server/web/latency_window.h"
-#include "server/foxglove/foxglove_server.h"
-#include "server/web/web_server.h"
-#include "server/rpc/grpc_server.h"
+#include "server/rpc/auth_policy.h"
 #include "server/rpc/config_control_interface.h"
+#include "server/rpc/daemon_service.h"
+#include "server/rpc/following_service.h"
+#include "server/rpc/grpc_server.h"
+#include "server/rpc/live_publisher.h"
 #include "server/rpc/model_control_interface.h"
+#include "server/rpc/perception_service.h"
 #include "server/rpc/recording_control_interface.h"
 #include "server/rpc/status_provider_interface.h"
+#include "server/rpc/stream_limiter.h"
+#include "server/web/latency_window.h"
+#include "server/web/web_server.h"
 
 namespace legd {
 
@@ -49,10 +49,9 @@ class LegdApp final : public StatusProviderInterface,
   // Starts metrics, then gRPC, then marks the daemon SERVING. A port that
   // cannot be bound is UNAVAILABLE naming it. `motion_alive`, if set, hears
   // each turn of the motion loop (FollowingRunner::Start).
-  static absl::StatusOr<std::unique_ptr<LegdApp>> Start(const v1::DaemonConfig& config,
-                                                        const std::string& config_file,
-                                                        const Clock* clock,
-                                                        std::function<void(MonoTime)> motion_alive = nullptr);
+  static absl::StatusOr<std::unique_ptr<LegdApp>> Start(
+      const v1::DaemonConfig& config, const std::string& config_file, const Clock* clock,
+      std::function<void(MonoTime)> motion_alive = nullptr);
   ~LegdApp() override;
 
   // Health to NOT_SERVING, then (later: motors to zero, sources stopped), then
@@ -69,7 +68,8 @@ class LegdApp final : public StatusProviderInterface,
   // Daemon.UpdateConfig: merged and checked (MergeConfigUpdate), then the
   // pipeline's and following's parts applied between two scans at once,
   // logged and shown in GetStatus. Updates run one at a time.
-  absl::StatusOr<v1::UpdateConfigResponse> UpdateConfig(const v1::UpdateConfigRequest& request) override;
+  absl::StatusOr<v1::UpdateConfigResponse> UpdateConfig(
+      const v1::UpdateConfigRequest& request) override;
 
   // One line for the heartbeat.
   std::string HeartbeatLine() const;
@@ -91,7 +91,8 @@ class LegdApp final : public StatusProviderInterface,
   absl::Status StartFoxglove();
   // LiDAR k's source.
   absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CreateSource(const SourceRegistry& kinds,
-                                                                    const v1::SensorConfig& sensor, size_t k,
+                                                                    const v1::SensorConfig& sensor,
+                                                                    size_t k,
                                                                     SourceSharing* sharing);
   // The door of the LiDAR fed by clients (ingest://), and its frame; null
   // and robot.sensor_frame_id when none is.
@@ -149,7 +150,8 @@ class LegdApp final : public StatusProviderInterface,
   absl::Time last_update_time_ ABSL_GUARDED_BY(config_mu_) = absl::InfinitePast();
   std::vector<std::string> last_update_paths_ ABSL_GUARDED_BY(config_mu_);
 
-  void NoteSourceState(const std::string& component, v1::ComponentState state) ABSL_LOCKS_EXCLUDED(health_mu_);
+  void NoteSourceState(const std::string& component, v1::ComponentState state)
+      ABSL_LOCKS_EXCLUDED(health_mu_);
   bool PerceptionUpLocked() const ABSL_SHARED_LOCKS_REQUIRED(health_mu_);
 };
 

@@ -4,7 +4,8 @@
 
 namespace legd {
 
-MotionWatchdog::MotionWatchdog(absl::Duration timeout, std::function<void()> ping, const Clock* clock)
+MotionWatchdog::MotionWatchdog(absl::Duration timeout, std::function<void()> ping,
+                               const Clock* clock)
     : timeout_(timeout), ping_(std::move(ping)), clock_(clock), thread_([this] { Run(); }) {}
 
 MotionWatchdog::~MotionWatchdog() { Stop(); }

@@ -14,7 +14,8 @@ void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
   const absl::Time arrived = p_.clock->Now();
   const MonoTime arrival = ArrivalOf(f, p_.clock->Monotonic());
   legd::MutexLock lock(&mu_);
-  const absl::Time completed = std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
+  const absl::Time completed =
+      std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
   const RigSensor& lidar = p_.rig->sensor(sensor);
   // Several LiDARs share one fixed frame: a pose one source brings (a fed
   // scan's odometry) would put its scans in a frame of its own.
@@ -27,7 +28,8 @@ void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
   // The scan's LiDAR in the tracker's fixed frame.
   const std::optional<Rigid2> fixed = p_.rig->FixedPose(sensor, pose);
   // CLEAR MOT numbers frames: the daemon's count once several sources number their own.
-  PipelineOutput out = p_.processor->Process(f, fixed, p_.rig->size() > 1 ? p_.processor->scans() : index);
+  PipelineOutput out =
+      p_.processor->Process(f, fixed, p_.rig->size() > 1 ? p_.processor->scans() : index);
   const uint64_t scan_sequence = p_.processor->scans();
   // From here on the people, and the pose with them, are the reference's;
   // without odometry there is no odometry frame to give (FRAME_ODOM is then
@@ -46,17 +48,21 @@ void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
   }
   const ScanFrame& frame = *handed;
   if (lidar.name.empty()) {
-    p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out, completed);
+    p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out,
+                         completed);
   } else {
-    const rpc::LivePublisher::ScanOrigin origin{lidar.name, lidar.frame_id, lidar.on_base, lidar_pose};
-    p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out, completed, &origin);
+    const rpc::LivePublisher::ScanOrigin origin{lidar.name, lidar.frame_id, lidar.on_base,
+                                                lidar_pose};
+    p_.publisher->OnScan(frame.scan, scan_sequence, frame.scan.sequence, frame.sensor_pose, out,
+                         completed, &origin);
   }
   if (p_.following != nullptr) p_.following->OnScan(frame, out, scan_sequence, arrival, sensor);
-  PublishView(frame, out, scan_sequence, absl::ToDoubleSeconds(p_.clock->Now() - completed), sensor);
+  PublishView(frame, out, scan_sequence, absl::ToDoubleSeconds(p_.clock->Now() - completed),
+              sensor);
 }
 
-void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
-                           double latency_s, size_t sensor) {
+void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out,
+                           uint64_t scan_sequence, double latency_s, size_t sensor) {
   view_latency_.Add(latency_s);
   if (p_.rig->size() > 1) {
     latest_.resize(p_.rig->size());
@@ -72,7 +78,8 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out, ui
     // The reference is the base: every LiDAR's points at its own mount.
     in.scan_on_base = p_.rig->sensor(sensor).on_base;
     for (size_t k = 0; k < latest_.size(); ++k) {
-      if (k != sensor && latest_[k]) in.other_scans.push_back({&*latest_[k], p_.rig->sensor(k).on_base});
+      if (k != sensor && latest_[k])
+        in.other_scans.push_back({&*latest_[k], p_.rig->sensor(k).on_base});
     }
   }
   in.lock = p_.following->Snapshot();
@@ -83,7 +90,9 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out, ui
   for (const auto& t : p_.publisher->Stats()) in.dropped_frames += t.dropped;
   for (const auto& c : p_.components->Snapshot()) {
     in.components.push_back(
-        {c.name, std::string(absl::StripPrefix(v1::ComponentState_Name(c.state), "COMPONENT_STATE_")), c.detail});
+        {c.name,
+         std::string(absl::StripPrefix(v1::ComponentState_Name(c.state), "COMPONENT_STATE_")),
+         c.detail});
   }
   if (p_.processor->mot_running().ground_truth > 0) in.mot = p_.processor->mot_running();
   in.token_required = p_.token_required;

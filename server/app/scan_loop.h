@@ -4,14 +4,14 @@
 #include <cstdint>
 
 #include "base/clock.h"
+#include "base/mutex.h"
 #include "base/scan_frame.h"
 #include "legd/v1/config.pb.h"
 #include "legd/v1/following.pb.h"
 #include "server/app/following_runner.h"
 #include "server/app/scan_processor.h"
-#include "base/mutex.h"
-#include "server/pipeline/sensor_rig.h"
 #include "server/daemon/component_registry.h"
+#include "server/pipeline/sensor_rig.h"
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/live_publisher.h"
 #include "server/web/latency_window.h"
@@ -38,7 +38,7 @@ class ScanLoop {
     const SensorRig* rig = nullptr;
     const rpc::FrameTransform* view_frames = nullptr;
     v1::FollowingConfig following_config;  // for the live view; Reconfigure changes it
-    bool token_required = false;  // for the live view's controls
+    bool token_required = false;           // for the live view's controls
   };
   explicit ScanLoop(Parts parts) : p_(parts), following_config_(p_.following_config) {}
 
@@ -50,8 +50,8 @@ class ScanLoop {
 
  private:
   // The live view's frame of this scan, when a browser wants one.
-  void PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence, double latency_s,
-                   size_t sensor) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+                   double latency_s, size_t sensor) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   const Parts p_;
   legd::Mutex mu_;  // one frame at a time

@@ -11,8 +11,8 @@ namespace {
 
 std::string ModelName(const v1::ClassifierConfig& cc) {
   return !perception::ClassifierNeedsModel(cc.kind()) ? "rules"
-         : cc.model_path().empty()                  ? "built-in"
-                                                    : cc.model_path();
+         : cc.model_path().empty()                    ? "built-in"
+                                                      : cc.model_path();
 }
 
 }  // namespace
@@ -25,7 +25,7 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   p->pipeline_ = std::make_unique<PerceptionPipeline>(config.perception(), config.tracker(),
                                                       std::move(*classifier));
   auto protocol = evaluation::ResolveProtocol(dataset_path, config.source().mot_protocol(), {},
-                                               /*refuse_unknown=*/false);
+                                              /*refuse_unknown=*/false);
   if (!protocol.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat("source.mot_protocol: ", protocol.status().message()));
@@ -37,29 +37,33 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   p->running_ = cc;
   // Counts only: the daemon runs for days, and every event kept would grow
   // it by ~100 per second on a busy scene.
-  p->mot_ = std::make_unique<evaluation::ClearMotAccumulator>(p->protocol_.conventions,
-                                                              evaluation::ClearMotAccumulator::Records::kCountsOnly);
+  p->mot_ = std::make_unique<evaluation::ClearMotAccumulator>(
+      p->protocol_.conventions, evaluation::ClearMotAccumulator::Records::kCountsOnly);
 
   p->scans_total_ = m->NewCounterFamily("legd_scans_total", "Scans processed")->Add({});
-  auto* lat = m->NewHistogramFamily("legd_stage_latency_seconds",
-                                    "Wall-clock time of each per-scan stage", metrics::kStageLatencyBuckets);
+  auto* lat =
+      m->NewHistogramFamily("legd_stage_latency_seconds", "Wall-clock time of each per-scan stage",
+                            metrics::kStageLatencyBuckets);
   p->segment_latency_ = lat->Add({{"stage", "segment"}});
   p->classify_latency_ = lat->Add({{"stage", "classify"}});
   p->track_latency_ = lat->Add({{"stage", "track"}});
-  p->people_gauge_ = m->NewGaugeFamily("legd_tracked_people", "People reported in the last scan")->Add({});
+  p->people_gauge_ =
+      m->NewGaugeFamily("legd_tracked_people", "People reported in the last scan")->Add({});
   p->clusters_gauge_ = m->NewGaugeFamily("legd_clusters", "Clusters in the last scan")->Add({});
   const auto counter = [m](const char* name, const char* help) {
     return m->NewCounterFamily(name, help)->Add({});
   };
   p->mot_gt_ = counter("legd_mot_ground_truth_total", "Annotated objects seen (CLEAR MOT g)");
-  p->mot_matches_ = counter("legd_mot_matches_total", "Correspondences, switches included (CLEAR MOT c)");
+  p->mot_matches_ =
+      counter("legd_mot_matches_total", "Correspondences, switches included (CLEAR MOT c)");
   p->mot_misses_ = counter("legd_mot_misses_total", "Annotated objects without a track");
   p->mot_fp_ = counter("legd_mot_false_positives_total",
                        "Tracks without an annotated object (0 when only the target is annotated)");
   p->mot_switches_ = counter("legd_mot_id_switches_total", "Identity switches");
   p->mot_distance_ = counter("legd_mot_match_distance_meters_total",
                              "Sum of correspondence distances, metres (MOTP = this / matches)");
-  auto* reloads = m->NewCounterFamily("legd_model_reloads_total", "Daemon.ReloadModel calls, by result");
+  auto* reloads =
+      m->NewCounterFamily("legd_model_reloads_total", "Daemon.ReloadModel calls, by result");
   p->reloads_ok_ = reloads->Add({{"result", "ok"}});
   p->reloads_refused_ = reloads->Add({{"result", "refused"}});
   return p;
@@ -86,8 +90,8 @@ absl::Status ScanProcessor::ReloadModel(const std::string& path, std::string* pr
   auto classifier = LoadLegClassifier(next);
   if (!classifier.ok()) {
     reloads_refused_->Increment();
-    return absl::Status(classifier.status().code(),
-                        absl::StrCat("model ", ModelName(next), ": ", classifier.status().message()));
+    return absl::Status(classifier.status().code(), absl::StrCat("model ", ModelName(next), ": ",
+                                                                 classifier.status().message()));
   }
   {
     std::lock_guard<std::mutex> l(pipeline_mu_);
@@ -100,7 +104,8 @@ absl::Status ScanProcessor::ReloadModel(const std::string& path, std::string* pr
   return absl::OkStatus();
 }
 
-PipelineOutput ScanProcessor::Process(const ScanFrame& f, const std::optional<Rigid2>& pose, size_t index) {
+PipelineOutput ScanProcessor::Process(const ScanFrame& f, const std::optional<Rigid2>& pose,
+                                      size_t index) {
   PipelineOutput out;
   {
     std::lock_guard<std::mutex> l(pipeline_mu_);
@@ -126,7 +131,8 @@ PipelineOutput ScanProcessor::Process(const ScanFrame& f, const std::optional<Ri
 
 void ScanProcessor::CountMot(const ScanFrame& f, size_t index, const PipelineOutput& out) {
   std::vector<PersonPosition> hyp;
-  for (const auto& p : out.people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
+  for (const auto& p : out.people)
+    hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
   mot_->UpdatePositions(static_cast<int64_t>(index), f.ground_truth, hyp);
   const evaluation::MotSummary& s = mot_->running();
   mot_gt_->Increment(static_cast<double>(s.ground_truth - last_.ground_truth));
@@ -148,7 +154,8 @@ double ScanProcessor::scan_rate_hz() const {
   return span > 0 ? static_cast<double>(recent_.size() - 1) / span : 0;
 }
 
-void ScanProcessor::UpdateConfig(const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker) {
+void ScanProcessor::UpdateConfig(const v1::PerceptionConfig& perception,
+                                 const v1::TrackerConfig& tracker) {
   std::lock_guard<std::mutex> l(pipeline_mu_);
   pipeline_->set_config(perception, tracker);
 }

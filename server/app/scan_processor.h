@@ -1,20 +1,20 @@
 #pragma once
 
 #include <atomic>
+#include <deque>
 #include <limits>
 #include <memory>
-#include <deque>
 #include <mutex>
 #include <string>
 
 #include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/metrics.h"
 #include "drivers/bag/annotated_bag.h"
 #include "legd/v1/config.pb.h"
 #include "server/evaluation/benchmark_protocol.h"
 #include "server/evaluation/clear_mot.h"
-#include "base/metrics.h"
 #include "server/pipeline/perception_pipeline.h"
 
 namespace legd {
@@ -32,7 +32,9 @@ class ScanProcessor {
                                                                metrics::Registry* metrics);
 
   // Returns the pipeline's output for whoever acts on it (following).
-  PipelineOutput Process(const ScanFrame& frame, size_t index) { return Process(frame, frame.sensor_pose, index); }
+  PipelineOutput Process(const ScanFrame& frame, size_t index) {
+    return Process(frame, frame.sensor_pose, index);
+  }
   // With the scan's LiDAR at `pose` in the tracker's fixed frame, in place of
   // the frame's own.
   PipelineOutput Process(const ScanFrame& frame, const std::optional<Rigid2>& pose, size_t index);

@@ -32,9 +32,9 @@ absl::StatusOr<SystemdNotifier> SystemdNotifier::FromEnvironment() {
   if (enabled < 0) {
     const char* value = std::getenv("WATCHDOG_USEC");
     const char* pid = std::getenv("WATCHDOG_PID");
-    return absl::InvalidArgumentError(absl::StrCat("systemd watchdog: WATCHDOG_USEC=", value ? value : "",
-                                                   " WATCHDOG_PID=", pid ? pid : "",
-                                                   " is not a timeout for this process: ", std::strerror(-enabled)));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "systemd watchdog: WATCHDOG_USEC=", value ? value : "", " WATCHDOG_PID=", pid ? pid : "",
+        " is not a timeout for this process: ", std::strerror(-enabled)));
   }
   std::optional<absl::Duration> timeout;
   if (enabled > 0) timeout = absl::Microseconds(static_cast<int64_t>(usec));
@@ -42,10 +42,10 @@ absl::StatusOr<SystemdNotifier> SystemdNotifier::FromEnvironment() {
   // write) turned within half the timeout: below this, a healthy daemon
   // would be killed again and again.
   if (timeout && *timeout < kMinWatchdogTimeout) {
-    return absl::InvalidArgumentError(absl::StrCat("systemd watchdog: WATCHDOG_USEC=", usec, " (WatchdogSec=",
-                                                   absl::FormatDuration(*timeout), ") is below ",
-                                                   absl::FormatDuration(kMinWatchdogTimeout),
-                                                   ": set WatchdogSec= to 1s or more"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "systemd watchdog: WATCHDOG_USEC=", usec, " (WatchdogSec=", absl::FormatDuration(*timeout),
+        ") is below ", absl::FormatDuration(kMinWatchdogTimeout),
+        ": set WatchdogSec= to 1s or more"));
   }
   return SystemdNotifier(active, timeout);
 }

@@ -12,13 +12,19 @@ namespace {
 
 spdlog::level::level_enum ToSpdlog(v1::LogLevel level) {
   switch (level) {
-    case v1::LOG_LEVEL_TRACE: return spdlog::level::trace;
-    case v1::LOG_LEVEL_DEBUG: return spdlog::level::debug;
-    case v1::LOG_LEVEL_WARN: return spdlog::level::warn;
-    case v1::LOG_LEVEL_ERROR: return spdlog::level::err;
-    case v1::LOG_LEVEL_OFF: return spdlog::level::off;
+    case v1::LOG_LEVEL_TRACE:
+      return spdlog::level::trace;
+    case v1::LOG_LEVEL_DEBUG:
+      return spdlog::level::debug;
+    case v1::LOG_LEVEL_WARN:
+      return spdlog::level::warn;
+    case v1::LOG_LEVEL_ERROR:
+      return spdlog::level::err;
+    case v1::LOG_LEVEL_OFF:
+      return spdlog::level::off;
     case v1::LOG_LEVEL_INFO:
-    case v1::LOG_LEVEL_UNSPECIFIED: return spdlog::level::info;
+    case v1::LOG_LEVEL_UNSPECIFIED:
+      return spdlog::level::info;
   }
   return spdlog::level::info;
 }

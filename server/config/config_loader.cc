@@ -1,11 +1,10 @@
 #include "server/config/config_loader.h"
 
-
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "base/host_port.h"
 #include "proto/config_rules.h"
 #include "server/config/sensor_config.h"
-#include "base/host_port.h"
 
 namespace legd {
 
@@ -34,21 +33,25 @@ absl::Status CheckServerSecurity(const v1::ServerConfig& server) {
   }
   if (!server.tls_client_ca_file().empty() && server.tls_cert_file().empty()) {
     return absl::InvalidArgumentError(
-        "server.tls_client_ca_file (mutual TLS) needs server.tls_cert_file and server.tls_key_file");
+        "server.tls_client_ca_file (mutual TLS) needs server.tls_cert_file and "
+        "server.tls_key_file");
   }
-  for (const auto& [field, value] : {std::pair<const char*, const std::string&>{"web_address", server.web_address()},
-                                     {"foxglove_address", server.foxglove_address()}}) {
+  for (const auto& [field, value] :
+       {std::pair<const char*, const std::string&>{"web_address", server.web_address()},
+        {"foxglove_address", server.foxglove_address()}}) {
     if (value.empty() || value == "none") continue;
     if (auto hp = ParseHostPort(value); !hp.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat("server.", field, ": ", hp.status().message()));
+      return absl::InvalidArgumentError(
+          absl::StrCat("server.", field, ": ", hp.status().message()));
     }
   }
   for (const std::string& origin : server.foxglove_allowed_origins()) {
     // Not "null" (what file:// pages and any site's sandboxed frames send).
     if (!absl::StartsWith(origin, "http://") && !absl::StartsWith(origin, "https://")) {
-      return absl::InvalidArgumentError(absl::StrCat("server.foxglove_allowed_origins: '", origin,
-                                                     "' is not a web origin (http[s]://host[:port], as a browser "
-                                                     "sends it)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("server.foxglove_allowed_origins: '", origin,
+                       "' is not a web origin (http[s]://host[:port], as a browser "
+                       "sends it)"));
     }
   }
   if (server.require_token_for_streams() && server.auth_token_file().empty()) {
@@ -64,14 +67,17 @@ namespace {
 // member of a oneof, into the typed member; the URI is cleared once spent.
 // `field` names the URI's field in messages, `kinds` the oneof's.
 template <typename Config>
-absl::Status Resolve(const std::function<absl::Status(const std::string&, Config*)>& parse, const char* field,
-                     const char* kinds, bool typed, bool has_uri, std::string* uri, Config* config) {
+absl::Status Resolve(const std::function<absl::Status(const std::string&, Config*)>& parse,
+                     const char* field, const char* kinds, bool typed, bool has_uri,
+                     std::string* uri, Config* config) {
   if (typed) {
     // An empty URI beside the typed form is what --print_config writes.
     if (has_uri && !uri->empty()) {
-      return absl::InvalidArgumentError(absl::StrCat("give ", field, " or one typed ", kinds, ", not both"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("give ", field, " or one typed ", kinds, ", not both"));
     }
-  } else if (absl::Status s = parse(std::string(*uri), config); !s.ok()) {  // a copy: `uri` is in `config`
+  } else if (absl::Status s = parse(std::string(*uri), config);
+             !s.ok()) {  // a copy: `uri` is in `config`
     return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
   }
   uri->clear();
@@ -83,8 +89,10 @@ absl::Status ResolveDevices(const DeviceUriParsers& parsers, v1::DaemonConfig* c
   if (parsers.source) {
     v1::SourceConfig* s = config->mutable_source();
     const bool has_uri = s->has_lidar_uri();
-    if (auto st = Resolve(parsers.source, "source.lidar_uri", "source (sim, r2000, sick, hokuyo, bag, capture, ingest)",
-                          s->lidar_case() != v1::SourceConfig::LIDAR_NOT_SET, has_uri, s->mutable_lidar_uri(), s);
+    if (auto st = Resolve(parsers.source, "source.lidar_uri",
+                          "source (sim, r2000, sick, hokuyo, bag, capture, ingest)",
+                          s->lidar_case() != v1::SourceConfig::LIDAR_NOT_SET, has_uri,
+                          s->mutable_lidar_uri(), s);
         !st.ok()) {
       return st;
     }
@@ -93,7 +101,8 @@ absl::Status ResolveDevices(const DeviceUriParsers& parsers, v1::DaemonConfig* c
     v1::MotorsConfig* m = config->mutable_motors();
     const bool has_uri = m->has_uri();
     if (auto st = Resolve(parsers.motors, "motors.uri", "driver (automatic, sim, none, roboclaw)",
-                          m->driver_case() != v1::MotorsConfig::DRIVER_NOT_SET, has_uri, m->mutable_uri(), m);
+                          m->driver_case() != v1::MotorsConfig::DRIVER_NOT_SET, has_uri,
+                          m->mutable_uri(), m);
         !st.ok()) {
       return st;
     }
@@ -139,14 +148,17 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   if (overrides.auth_token_file) server->set_auth_token_file(*overrides.auth_token_file);
   if (overrides.web_address) server->set_web_address(*overrides.web_address);
   if (overrides.foxglove_address) server->set_foxglove_address(*overrides.foxglove_address);
-  if (overrides.model_path) config.mutable_perception()->mutable_classifier()->set_model_path(*overrides.model_path);
+  if (overrides.model_path)
+    config.mutable_perception()->mutable_classifier()->set_model_path(*overrides.model_path);
   if (overrides.record_path) config.mutable_recording()->set_path(*overrides.record_path);
   if (absl::Status s = ResolveDevices(parsers, &config); !s.ok()) {
-    return absl::Status(s.code(), absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
+    return absl::Status(
+        s.code(), absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));
   }
   MaterializeDefaults(&config);
   // Each listed sensor is shown whole too (MaterializeDefaults leaves lists alone).
-  for (v1::SensorConfig& sensor : *config.mutable_source()->mutable_sensors()) MaterializeDefaults(&sensor);
+  for (v1::SensorConfig& sensor : *config.mutable_source()->mutable_sensors())
+    MaterializeDefaults(&sensor);
   if (absl::Status s = CheckDaemonConfig(config); !s.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat(path.value_or("<defaults>"), ": invalid config: ", s.message()));

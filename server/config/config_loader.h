@@ -7,8 +7,8 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "proto/text_config.h"  // callers of the daemon config load text too
 #include "legd/v1/config.pb.h"
+#include "proto/text_config.h"  // callers of the daemon config load text too
 
 namespace legd {
 

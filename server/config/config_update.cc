@@ -30,13 +30,16 @@ struct Fixed {
   const char* why;
 };
 constexpr Fixed kFixed[] = {
-    {"following.controller.setpoint_timeout_scan_periods", "the motion guard takes it when the motion loop starts"},
-    {"following.controller.track_width_m", "the wheel odometry takes it when the motion loop starts"},
+    {"following.controller.setpoint_timeout_scan_periods",
+     "the motion guard takes it when the motion loop starts"},
+    {"following.controller.track_width_m",
+     "the wheel odometry takes it when the motion loop starts"},
     {"following.enabled_on_start", "it is read at start only (SetFollowing switches following)"},
     {"following.lock.lock_on_start", "it is read at start only (LockTarget locks)"},
     {"tracker.leg_acceleration_noise_mps2", "each track's filter takes it when the track starts"},
     {"tracker.leg_measurement_noise_m", "each track's filter takes it when the track starts"},
-    {"tracker.person_acceleration_noise_mps2", "each track's filter takes it when the track starts"},
+    {"tracker.person_acceleration_noise_mps2",
+     "each track's filter takes it when the track starts"},
     {"tracker.person_measurement_noise_m", "each track's filter takes it when the track starts"},
     {"tracker.map_resolution_m", "the local map is made at start"},
     {"tracker.map_size_m", "the local map is made at start"},
@@ -52,14 +55,16 @@ bool Within(const std::string& path, const std::string& tree) {
 absl::Status CheckPath(const std::string& path) {
   if (path.empty()) return FieldError("update_mask", "update_mask: an empty path");
   if (!FieldMaskUtil::GetFieldDescriptors(v1::DaemonConfig::descriptor(), path, nullptr)) {
-    return FieldError("update_mask", absl::StrCat("update_mask: '", path, "' is not a field of legd.v1.DaemonConfig"));
+    return FieldError("update_mask", absl::StrCat("update_mask: '", path,
+                                                  "' is not a field of legd.v1.DaemonConfig"));
   }
   for (const char* tree : kRuntime) {
     if (Within(path, tree)) return absl::OkStatus();
   }
-  return FieldError("update_mask",
-                    absl::StrCat("update_mask: ", path, " cannot change while legd runs (what can: ",
-                                 absl::StrJoin(kRuntime, ", "), "); restart legd with it"));
+  return FieldError(
+      "update_mask",
+      absl::StrCat("update_mask: ", path, " cannot change while legd runs (what can: ",
+                   absl::StrJoin(kRuntime, ", "), "); restart legd with it"));
 }
 
 // Whether `a` and `b` agree at `path` (everything else trimmed away).
@@ -76,16 +81,19 @@ bool SameAt(const v1::DaemonConfig& a, const v1::DaemonConfig& b, const std::str
 // "config.<path>" from a start-up check's message "path: why".
 std::string FieldOfRuleError(absl::string_view message) {
   const size_t colon = message.find(':');
-  const absl::string_view field = colon == absl::string_view::npos ? message : message.substr(0, colon);
+  const absl::string_view field =
+      colon == absl::string_view::npos ? message : message.substr(0, colon);
   if (field.empty() || field.find(' ') != absl::string_view::npos) return "config";
   return absl::StrCat("config.", field);
 }
 
 }  // namespace
 
-absl::StatusOr<ConfigUpdate> MergeConfigUpdate(const v1::DaemonConfig& running, const v1::DaemonConfig& patch,
+absl::StatusOr<ConfigUpdate> MergeConfigUpdate(const v1::DaemonConfig& running,
+                                               const v1::DaemonConfig& patch,
                                                const google::protobuf::FieldMask& mask) {
-  if (mask.paths().empty()) return FieldError("update_mask", "update_mask: name at least one field to change");
+  if (mask.paths().empty())
+    return FieldError("update_mask", "update_mask: name at least one field to change");
   ConfigUpdate update;
   for (const std::string& path : mask.paths()) {
     if (absl::Status s = CheckPath(path); !s.ok()) return s;
@@ -116,10 +124,13 @@ absl::StatusOr<ConfigUpdate> MergeConfigUpdate(const v1::DaemonConfig& running, 
 
 std::string ValueText(const v1::DaemonConfig& config, const std::string& path) {
   std::vector<const google::protobuf::FieldDescriptor*> fields;
-  if (!FieldMaskUtil::GetFieldDescriptors(v1::DaemonConfig::descriptor(), path, &fields) || fields.empty()) return "?";
+  if (!FieldMaskUtil::GetFieldDescriptors(v1::DaemonConfig::descriptor(), path, &fields) ||
+      fields.empty())
+    return "?";
   const google::protobuf::Message* m = &config;
   for (size_t i = 0; i + 1 < fields.size(); ++i) {
-    if (fields[i]->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE || fields[i]->is_repeated()) {
+    if (fields[i]->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE ||
+        fields[i]->is_repeated()) {
       return "?";
     }
     m = &m->GetReflection()->GetMessage(*m, fields[i]);
@@ -127,7 +138,8 @@ std::string ValueText(const v1::DaemonConfig& config, const std::string& path) {
   google::protobuf::TextFormat::Printer printer;
   printer.SetSingleLineMode(true);
   std::string text;
-  if (fields.back()->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE && !fields.back()->is_repeated()) {
+  if (fields.back()->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE &&
+      !fields.back()->is_repeated()) {
     printer.PrintToString(m->GetReflection()->GetMessage(*m, fields.back()), &text);
     return absl::StrCat("{ ", text, "}");
   }

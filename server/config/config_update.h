@@ -21,8 +21,8 @@ namespace legd {
 // shadow filter and detection resolution (the classifier and its model are
 // ReloadModel's).
 struct ConfigUpdate {
-  v1::DaemonConfig config;          // the running config with the update merged in
-  std::vector<std::string> paths;   // the update's paths, canonical
+  v1::DaemonConfig config;         // the running config with the update merged in
+  std::vector<std::string> paths;  // the update's paths, canonical
 };
 
 // `patch`'s fields at `mask`'s paths merged into `running` (a named field
@@ -31,7 +31,8 @@ struct ConfigUpdate {
 // INVALID_ARGUMENT with a BadRequest (proto/status_details.h): the field
 // "update_mask" for a path that is empty, unknown or may not change while
 // legd runs, "config.<path>" for a value the start-up check refuses.
-absl::StatusOr<ConfigUpdate> MergeConfigUpdate(const v1::DaemonConfig& running, const v1::DaemonConfig& patch,
+absl::StatusOr<ConfigUpdate> MergeConfigUpdate(const v1::DaemonConfig& running,
+                                               const v1::DaemonConfig& patch,
                                                const google::protobuf::FieldMask& mask);
 
 // The config's value at `path` as one line of text format, for logs

@@ -11,7 +11,8 @@ namespace legd {
 // A robot's LiDARs as source.sensors lists them. One LiDAR is the list of
 // one: the whole source config's `lidar` at robot.sensor_* (a name of ""
 // and robot.sensor_frame_id), so the daemon has one way to run them.
-using SourceUriParser = std::function<absl::Status(const std::string& uri, v1::SourceConfig* source)>;
+using SourceUriParser =
+    std::function<absl::Status(const std::string& uri, v1::SourceConfig* source)>;
 
 // Turns each sensor's lidar_uri into its typed kind with `parse` (the
 // registry's, on a SourceConfig; empty: the URIs stay), fills an empty frame_id with

@@ -15,7 +15,9 @@ std::string ComponentStateName(v1::ComponentState state) {
 namespace {
 
 // legd_component_state's `state` label: the enum's name in lower case.
-std::string StateLabel(v1::ComponentState state) { return absl::AsciiStrToLower(ComponentStateName(state)); }
+std::string StateLabel(v1::ComponentState state) {
+  return absl::AsciiStrToLower(ComponentStateName(state));
+}
 
 std::vector<std::string> StateLabels() {
   std::vector<std::string> out;
@@ -31,9 +33,10 @@ std::vector<std::string> StateLabels() {
 
 ComponentRegistry::ComponentRegistry(const Clock* clock, metrics::Registry* metrics)
     : clock_(clock),
-      state_gauge_(metrics->NewGaugeFamily(
-          "legd_component_state",
-          "1 for each component's current state (starting, running, degraded, failed, stopped), 0 for the others")),
+      state_gauge_(
+          metrics->NewGaugeFamily("legd_component_state",
+                                  "1 for each component's current state (starting, running, "
+                                  "degraded, failed, stopped), 0 for the others")),
       state_labels_(StateLabels()) {}
 
 int ComponentRegistry::AddChangeListener(ChangeListener listener) {
@@ -64,7 +67,10 @@ void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
     if (changed) {
       auto set = state_sets_.find(name);
       if (set == state_sets_.end()) {
-        set = state_sets_.try_emplace(name, state_gauge_, metrics::Labels{{"component", name}}, state_labels_).first;
+        set = state_sets_
+                  .try_emplace(name, state_gauge_, metrics::Labels{{"component", name}},
+                               state_labels_)
+                  .first;
       }
       set->second.Set(StateLabel(state));
     }

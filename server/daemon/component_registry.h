@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "base/mutex.h"
 #include "absl/time/time.h"
-#include "legd/v1/daemon.pb.h"
 #include "base/clock.h"
 #include "base/metrics.h"
+#include "base/mutex.h"
 #include "base/state_set.h"
+#include "legd/v1/daemon.pb.h"
 
 namespace legd {
 

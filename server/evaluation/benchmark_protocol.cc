@@ -43,7 +43,8 @@ std::string Stem(std::string path) {
 absl::StatusOr<Annotated> ParseAnnotated(const std::string& text) {
   if (text == "all") return Annotated::kAll;
   if (text == "target") return Annotated::kTarget;
-  return absl::InvalidArgumentError(absl::StrCat("--annotated: '", text, "' is neither all nor target"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("--annotated: '", text, "' is neither all nor target"));
 }
 
 absl::StatusOr<std::pair<double, double>> ParseBearingWindowDeg(const std::string& text) {
@@ -55,14 +56,15 @@ absl::StatusOr<std::pair<double, double>> ParseBearingWindowDeg(const std::strin
         absl::StrCat("--bearing_window_deg: '", text, "' is not LO,HI in degrees (e.g. -80,12)"));
   }
   if (lo < -180 || hi > 180 || lo >= hi) {
-    return absl::InvalidArgumentError(absl::StrCat("--bearing_window_deg: ", lo, ",", hi,
-                                                   " must have -180 <= LO < HI <= 180"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--bearing_window_deg: ", lo, ",", hi, " must have -180 <= LO < HI <= 180"));
   }
   return std::make_pair(lo, hi);
 }
 
 absl::StatusOr<BenchmarkProtocol> ResolveProtocol(const std::string& path, const std::string& name,
-                                                  const ScoringChoice& choice, bool refuse_unknown) {
+                                                  const ScoringChoice& choice,
+                                                  bool refuse_unknown) {
   BenchmarkProtocol p;
   p.name = name;
   if (name == "leigh2015") {
@@ -70,7 +72,8 @@ absl::StatusOr<BenchmarkProtocol> ResolveProtocol(const std::string& path, const
   } else if (name == "pymotmetrics") {
     p.conventions = MotConventions::PyMotMetrics(0.75);
   } else {
-    return absl::InvalidArgumentError(absl::StrCat("unknown protocol '", name, "' (want leigh2015 or pymotmetrics)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("unknown protocol '", name, "' (want leigh2015 or pymotmetrics)"));
   }
   std::optional<Annotated> annotated;
   std::optional<std::pair<double, double>> window;
@@ -101,7 +104,8 @@ absl::StatusOr<BenchmarkProtocol> ResolveProtocol(const std::string& path, const
     if (refuse_unknown) {
       return absl::InvalidArgumentError(absl::StrCat(
           "cannot tell how ", path,
-          " is annotated: give --annotated=all (every visible person) or --annotated=target (only the "
+          " is annotated: give --annotated=all (every visible person) or --annotated=target (only "
+          "the "
           "followed person), and --bearing_window_deg=LO,HI if only a sector is annotated"));
     }
     annotated = Annotated::kAll;
@@ -109,7 +113,9 @@ absl::StatusOr<BenchmarkProtocol> ResolveProtocol(const std::string& path, const
   }
   p.annotated = *annotated;
   p.bearing_window_deg = window;
-  if (window) p.conventions.bearing_window_rad = std::make_pair(window->first * kRadPerDeg, window->second * kRadPerDeg);
+  if (window)
+    p.conventions.bearing_window_rad =
+        std::make_pair(window->first * kRadPerDeg, window->second * kRadPerDeg);
   p.chosen_by = absl::StrJoin(from, ", ");
   return p;
 }

@@ -53,7 +53,8 @@ absl::StatusOr<std::pair<double, double>> ParseBearingWindowDeg(const std::strin
 // choice of who is annotated, is refused with INVALID_ARGUMENT when
 // `refuse_unknown` (legd-eval), or scored as annotated throughout (the
 // daemon's counters, which count only where ground truth comes).
-absl::StatusOr<BenchmarkProtocol> ResolveProtocol(const std::string& dataset_path, const std::string& name,
+absl::StatusOr<BenchmarkProtocol> ResolveProtocol(const std::string& dataset_path,
+                                                  const std::string& name,
                                                   const ScoringChoice& choice, bool refuse_unknown);
 
 }  // namespace legd::evaluation

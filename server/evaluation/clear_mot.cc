@@ -36,13 +36,20 @@ MotConventions MotConventions::Leigh2015() {
 
 const char* MotEventTypeName(MotEventType t) {
   switch (t) {
-    case MotEventType::kMatch: return "MATCH";
-    case MotEventType::kSwitch: return "SWITCH";
-    case MotEventType::kTransfer: return "TRANSFER";
-    case MotEventType::kAscend: return "ASCEND";
-    case MotEventType::kMigrate: return "MIGRATE";
-    case MotEventType::kMiss: return "MISS";
-    case MotEventType::kFalsePositive: return "FP";
+    case MotEventType::kMatch:
+      return "MATCH";
+    case MotEventType::kSwitch:
+      return "SWITCH";
+    case MotEventType::kTransfer:
+      return "TRANSFER";
+    case MotEventType::kAscend:
+      return "ASCEND";
+    case MotEventType::kMigrate:
+      return "MIGRATE";
+    case MotEventType::kMiss:
+      return "MISS";
+    case MotEventType::kFalsePositive:
+      return "FP";
   }
   return "?";
 }
@@ -102,8 +109,8 @@ void ClearMotAccumulator::UpdateDistances(int64_t frame, const std::vector<int64
   Eigen::MatrixXd dist(n, m);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < m; ++j) {
-      dist(i, j) = Pairable(dist_in(i, j)) ? dist_in(i, j)
-                                           : std::numeric_limits<double>::quiet_NaN();
+      dist(i, j) =
+          Pairable(dist_in(i, j)) ? dist_in(i, j) : std::numeric_limits<double>::quiet_NaN();
     }
   }
   ++frames_;

@@ -76,8 +76,8 @@ class ClearMotAccumulator {
  public:
   // What is kept besides the running counts.
   enum class Records {
-    kAll,          // every event and each object's per-frame history: events(), fragmentations
-    kCountsOnly,   // constant memory per object and hypothesis id, for a daemon that runs for days
+    kAll,         // every event and each object's per-frame history: events(), fragmentations
+    kCountsOnly,  // constant memory per object and hypothesis id, for a daemon that runs for days
   };
   explicit ClearMotAccumulator(const MotConventions& conventions, Records records = Records::kAll);
 
@@ -106,9 +106,9 @@ class ClearMotAccumulator {
   int64_t frames_ = 0;
   int64_t last_frame_ = 0;
   bool have_last_frame_ = false;
-  std::map<int64_t, int64_t> obj_to_hyp_;    // latest partner of each object (py: m)
-  std::map<int64_t, int64_t> hyp_to_obj_;    // latest partner of each hypothesis (py: res_m)
-  std::map<int64_t, int64_t> last_match_;    // frame of the object's latest correspondence
+  std::map<int64_t, int64_t> obj_to_hyp_;     // latest partner of each object (py: m)
+  std::map<int64_t, int64_t> hyp_to_obj_;     // latest partner of each hypothesis (py: res_m)
+  std::map<int64_t, int64_t> last_match_;     // frame of the object's latest correspondence
   std::map<int64_t, bool> hyp_seen_matched_;  // hypothesis ever matched (py: hypHistory)
   // Per object, tracked (true) or missed (false) in each frame it appeared, for fragmentations.
   std::map<int64_t, std::vector<bool>> tracked_history_;

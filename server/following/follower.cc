@@ -30,7 +30,8 @@ Follower::Output Follower::Step(absl::Time t, const std::vector<tracking::Tracke
   if (out.events.empty()) lock_.Update(t, people, &out.events);
   out.lock = lock_.status();
   if (out.lock.state == LockState::kLocked && !hold_ && enabled_) saw_target_ = true;
-  if (out.lock.state == LockState::kUnlocked || out.lock.state == LockState::kLost) saw_target_ = false;
+  if (out.lock.state == LockState::kUnlocked || out.lock.state == LockState::kLost)
+    saw_target_ = false;
   if (hold_ || !enabled_) {
     out.setpoint = controller_.Stop(t, hold_.value_or(LimitReason::kDisabled));
   } else {
@@ -60,7 +61,8 @@ std::optional<FollowTarget> Follower::Target(const LockStatus& lock,
     const double timeout_s = cfg_.lock().occluded_timeout_s();
     ft.max_linear_mps = lock.state == LockState::kSearching || !(timeout_s > 0)
                             ? 0.0
-                            : cfg_.controller().max_linear_mps() * std::clamp(1.0 - occluded_s / timeout_s, 0.0, 1.0);
+                            : cfg_.controller().max_linear_mps() *
+                                  std::clamp(1.0 - occluded_s / timeout_s, 0.0, 1.0);
   } else {
     return std::nullopt;
   }

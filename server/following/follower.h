@@ -39,8 +39,9 @@ class Follower {
   // On a robot with several LiDARs: `people` in the frame at sensor_on_base
   // (the base), `scan` the one this step comes from, and `stop_zone` the
   // latest scans of the LiDARs that watch the stop zone.
-  Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people, const LaserScan& scan,
-              const std::vector<MountedScan>& stop_zone, const std::optional<Rigid2>& sensor_pose);
+  Output Step(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
+              const LaserScan& scan, const std::vector<MountedScan>& stop_zone,
+              const std::optional<Rigid2>& sensor_pose);
 
   // On the latest Step's people, at its time. NOT_FOUND when the track is
   // not a confirmed person there (or, for nearest, nobody is in range).
@@ -80,7 +81,8 @@ class Follower {
  private:
   // The target as the controller sees it, in the base frame: the locked
   // one, or while OCCLUDED its prediction (follow_prediction, with a pose).
-  std::optional<FollowTarget> Target(const LockStatus& lock, const std::optional<Rigid2>& sensor_pose) const;
+  std::optional<FollowTarget> Target(const LockStatus& lock,
+                                     const std::optional<Rigid2>& sensor_pose) const;
 
   v1::FollowingConfig cfg_;
   const Rigid2 sensor_on_base_;

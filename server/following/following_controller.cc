@@ -56,20 +56,34 @@ void LimitToCap(double cap, double* v, double* w, LimitReason* reason) {
 
 const char* LimitReasonName(LimitReason r) {
   switch (r) {
-    case LimitReason::kNone: return "none";
-    case LimitReason::kNoTarget: return "no_target";
-    case LimitReason::kSpeedLimit: return "speed_limit";
-    case LimitReason::kAccelLimit: return "accel_limit";
-    case LimitReason::kTurnLimit: return "turn_limit";
-    case LimitReason::kSlowDown: return "slow_down";
-    case LimitReason::kObstacle: return "obstacle";
-    case LimitReason::kDetour: return "detour";
-    case LimitReason::kDisabled: return "disabled";
-    case LimitReason::kEmergencyStop: return "emergency_stop";
-    case LimitReason::kDriverFault: return "driver_fault";
-    case LimitReason::kStaleScan: return "stale_scan";
-    case LimitReason::kShutdown: return "shutdown";
-    case LimitReason::kInvalidSetpoint: return "invalid_setpoint";
+    case LimitReason::kNone:
+      return "none";
+    case LimitReason::kNoTarget:
+      return "no_target";
+    case LimitReason::kSpeedLimit:
+      return "speed_limit";
+    case LimitReason::kAccelLimit:
+      return "accel_limit";
+    case LimitReason::kTurnLimit:
+      return "turn_limit";
+    case LimitReason::kSlowDown:
+      return "slow_down";
+    case LimitReason::kObstacle:
+      return "obstacle";
+    case LimitReason::kDetour:
+      return "detour";
+    case LimitReason::kDisabled:
+      return "disabled";
+    case LimitReason::kEmergencyStop:
+      return "emergency_stop";
+    case LimitReason::kDriverFault:
+      return "driver_fault";
+    case LimitReason::kStaleScan:
+      return "stale_scan";
+    case LimitReason::kShutdown:
+      return "shutdown";
+    case LimitReason::kInvalidSetpoint:
+      return "invalid_setpoint";
   }
   return "?";
 }
@@ -97,7 +111,8 @@ SweptPath FollowingController::Path(const std::vector<MountedScan>& scans,
   std::optional<std::pair<double, double>> legs;
   if (target && target->seen) legs = std::make_pair(target->x_m, target->y_m);
   return SweptPath(scans, cfg_.footprint_radius_m() + cfg_.stop_margin_m(),
-                   cfg_.slow_down_distance_m() + kDetourHorizonS * cfg_.max_linear_mps(), legs, kTargetLegRadiusM);
+                   cfg_.slow_down_distance_m() + kDetourHorizonS * cfg_.max_linear_mps(), legs,
+                   kTargetLegRadiusM);
 }
 
 double FollowingController::FreeDistanceAhead(const LaserScan& scan,
@@ -111,7 +126,8 @@ double FollowingController::SpeedCap(double free_m, double max_mps) const {
   return std::min(max_mps, max_mps * free_m / cfg_.slow_down_distance_m());
 }
 
-NavigationField FollowingController::Field(const std::vector<MountedScan>& scans, const FollowTarget& target) const {
+NavigationField FollowingController::Field(const std::vector<MountedScan>& scans,
+                                           const FollowTarget& target) const {
   std::vector<std::pair<double, double>> obstacles;
   const double leg2 = kTargetLegRadiusM * kTargetLegRadiusM;
   for (const MountedScan& mounted : scans) {
@@ -132,7 +148,8 @@ NavigationField FollowingController::Field(const std::vector<MountedScan>& scans
   return NavigationField(obstacles, target.x_m, target.y_m, nav);
 }
 
-double FollowingController::Bearing(const FollowTarget& target, const std::function<const SweptPath&()>& path,
+double FollowingController::Bearing(const FollowTarget& target,
+                                    const std::function<const SweptPath&()>& path,
                                     const std::function<const NavigationField&()>& field) const {
   const double d = std::hypot(target.x_m, target.y_m);
   const double theta = std::atan2(target.y_m, target.x_m);
@@ -144,7 +161,8 @@ double FollowingController::Bearing(const FollowTarget& target, const std::funct
   // not take turns (the model turning back towards the post a detour has
   // just turned away from).
   const NavigationField& nav = field();
-  double best = nav.DistanceM(kCarrotM * std::cos(theta), kCarrotM * std::sin(theta)) - kCarrotGainM;
+  double best =
+      nav.DistanceM(kCarrotM * std::cos(theta), kCarrotM * std::sin(theta)) - kCarrotGainM;
   double heading = theta;
   for (int i = 0; i < kCarrotHeadings; ++i) {
     const double h = -M_PI + 2 * M_PI * i / kCarrotHeadings;
@@ -193,7 +211,8 @@ std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
   double best_cost = keep_cost;
   for (int i = 0; i < kDetourArcs; ++i) {
     Detour candidate;
-    const double cost = arc(-kMaxDetourCurvaturePerM + 2 * kMaxDetourCurvaturePerM * i / (kDetourArcs - 1), &candidate);
+    const double cost = arc(
+        -kMaxDetourCurvaturePerM + 2 * kMaxDetourCurvaturePerM * i / (kDetourArcs - 1), &candidate);
     if (candidate.speed_mps > 0 && cost < best_cost) {
       best_cost = cost;
       best = candidate;
@@ -237,7 +256,8 @@ std::optional<FollowingController::Detour> FollowingController::ChooseDetour(
   return turn ? turn : worth_it();
 }
 
-VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<FollowTarget>& target,
+VelocitySetpoint FollowingController::Update(absl::Time t,
+                                             const std::optional<FollowTarget>& target,
                                              const std::vector<MountedScan>& scans) {
   const double dt = last_ ? std::clamp(absl::ToDoubleSeconds(t - *last_), 0.0, kMaxStepS) : 0.0;
   last_ = t;
@@ -247,7 +267,10 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   const double turned = w_ * dt;
   if (turn_left_rad_ != 0) {
     const double left = turn_left_rad_ - turned;
-    turn_left_rad_ = (!target || !cfg_.detour() || left * turn_left_rad_ <= 0 || std::abs(left) < kTurnDoneRad) ? 0 : left;
+    turn_left_rad_ =
+        (!target || !cfg_.detour() || left * turn_left_rad_ <= 0 || std::abs(left) < kTurnDoneRad)
+            ? 0
+            : left;
   }
   // Built at most once per step, and only when needed.
   std::optional<SweptPath> path_cache;
@@ -269,9 +292,11 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     const double d = std::hypot(target->x_m, target->y_m);
     const double theta = Bearing(*target, path, field);
     const double force = cfg_.stiffness_npm() * (d - cfg_.safe_distance_m());
-    const double a_v = (force * std::cos(theta) - cfg_.damping_nspm() * (v_ - target->forward_speed_mps)) /
-                       cfg_.mass_kg();
-    const double a_w = (cfg_.turn_stiffness_nm() * std::sin(theta) - cfg_.turn_damping_nms() * w_) / cfg_.inertia_kgm2();
+    const double a_v =
+        (force * std::cos(theta) - cfg_.damping_nspm() * (v_ - target->forward_speed_mps)) /
+        cfg_.mass_kg();
+    const double a_w = (cfg_.turn_stiffness_nm() * std::sin(theta) - cfg_.turn_damping_nms() * w_) /
+                       cfg_.inertia_kgm2();
     v_want = v_ + a_v * dt;
     w_want = w_ + a_w * dt;
   } else {
@@ -289,9 +314,11 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   // Speed and turn-rate limits.
   // A target's own cap (an unseen one's) holds both ways.
   // NaN fails closed.
-  const double cap_mps = !target ? cfg_.max_linear_mps() : target->max_linear_mps >= 0 ? target->max_linear_mps : 0.0;
-  const double v_lim =
-      std::clamp(v, -std::min(cfg_.max_reverse_mps(), cap_mps), std::min(cfg_.max_linear_mps(), cap_mps));
+  const double cap_mps = !target                       ? cfg_.max_linear_mps()
+                         : target->max_linear_mps >= 0 ? target->max_linear_mps
+                                                       : 0.0;
+  const double v_lim = std::clamp(v, -std::min(cfg_.max_reverse_mps(), cap_mps),
+                                  std::min(cfg_.max_linear_mps(), cap_mps));
   if (v_lim != v && reason != LimitReason::kNoTarget) reason = LimitReason::kSpeedLimit;
   v = v_lim;
   const double w_lim = std::clamp(w, -cfg_.max_angular_radps(), cfg_.max_angular_radps());
@@ -305,8 +332,9 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     if (cap < v && target && cfg_.detour()) {
       // Something in the way: steer around it, on the free arc that brings
       // the robot closest to its place behind the target within the horizon.
-      const std::optional<Detour> d = turn_left_rad_ != 0 ? Detour{0, 0, turn_left_rad_}
-                                                          : ChooseDetour(path(), field(), *target, curvature, v, cap);
+      const std::optional<Detour> d =
+          turn_left_rad_ != 0 ? Detour{0, 0, turn_left_rad_}
+                              : ChooseDetour(path(), field(), *target, curvature, v, cap);
       if (d && d->turn_rad != 0) {
         // Turn towards the way out (proportionally, so it does not overshoot).
         v = 0;
@@ -325,8 +353,7 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
     // The target's own legs do not slow the robot (it follows at L_s), but
     // it never drives into them either.
     const bool touches_target =
-        target && v > 0 &&
-        Path(scans, std::nullopt).FreeLength(w / v, true) <= 0;
+        target && v > 0 && Path(scans, std::nullopt).FreeLength(w / v, true) <= 0;
     if (touches_target) {
       v = 0;
       reason = LimitReason::kObstacle;
@@ -336,7 +363,9 @@ VelocitySetpoint FollowingController::Update(absl::Time t, const std::optional<F
   } else if (v < 0) {
     // Backing off from a target that came too close: only into space the
     // scan saw free behind.
-    const double cap = path().sees_behind() ? SpeedCap(path().FreeLength(w / v, false), cfg_.max_reverse_mps()) : 0;
+    const double cap = path().sees_behind()
+                           ? SpeedCap(path().FreeLength(w / v, false), cfg_.max_reverse_mps())
+                           : 0;
     LimitToCap(cap, &v, &w, &reason);
   }
   // A turn in place is carried on only while the way forward stays blocked.

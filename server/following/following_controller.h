@@ -6,40 +6,40 @@
 #include <optional>
 
 #include "absl/time/time.h"
-#include "legd/v1/following.pb.h"
+#include "base/laser_scan.h"
 #include "base/rigid2.h"
+#include "legd/v1/following.pb.h"
 #include "server/following/navigation_field.h"
 #include "server/following/swept_path.h"
-#include "base/laser_scan.h"
 
 namespace legd::following {
 
 // Why a setpoint is what it is (the strongest limit that applied).
 enum class LimitReason {
-  kNone,           // the model's command, within every limit
-  kNoTarget,       // no locked target: coming to a stop
-  kSpeedLimit,     // max_linear_mps / max_reverse_mps
-  kAccelLimit,     // max_linear_accel_mps2
-  kTurnLimit,      // max_angular_radps or max_angular_accel_radps2
-  kSlowDown,       // something in the stop zone ahead: slowing
-  kObstacle,       // something too close ahead (or behind, reversing): stopped
-  kDetour,         // something in the way: steering around it
-  kDisabled,       // following switched off
+  kNone,        // the model's command, within every limit
+  kNoTarget,    // no locked target: coming to a stop
+  kSpeedLimit,  // max_linear_mps / max_reverse_mps
+  kAccelLimit,  // max_linear_accel_mps2
+  kTurnLimit,   // max_angular_radps or max_angular_accel_radps2
+  kSlowDown,    // something in the stop zone ahead: slowing
+  kObstacle,    // something too close ahead (or behind, reversing): stopped
+  kDetour,      // something in the way: steering around it
+  kDisabled,    // following switched off
   kEmergencyStop,
   kDriverFault,
-  kStaleScan,      // the latest scan arrived too long ago (setpoint_timeout_scan_periods)
+  kStaleScan,  // the latest scan arrived too long ago (setpoint_timeout_scan_periods)
   kShutdown,
   kInvalidSetpoint,  // the controller produced a non-finite number: zero instead
 };
 const char* LimitReasonName(LimitReason r);
 
 struct VelocitySetpoint {
-  absl::Time time;            // of the scan it was computed from (its last beam)
+  absl::Time time;  // of the scan it was computed from (its last beam)
   // The scan it came from (the latest one, for the motor loop's zeros).
   uint64_t scan_sequence = 0;
   absl::Time scan_acquisition_time;
   double linear_mps = 0;
-  double angular_radps = 0;   // counter-clockwise
+  double angular_radps = 0;  // counter-clockwise
   double left_wheel_mps = 0;
   double right_wheel_mps = 0;
   LimitReason limit_reason = LimitReason::kNone;
@@ -70,7 +70,8 @@ struct FollowTarget {
 // (robot.sensor_*; the default, at the base origin looking ahead).
 class FollowingController {
  public:
-  explicit FollowingController(const v1::FollowingControllerConfig& config, const Rigid2& sensor_on_base = {})
+  explicit FollowingController(const v1::FollowingControllerConfig& config,
+                               const Rigid2& sensor_on_base = {})
       : cfg_(config), sensor_on_base_(sensor_on_base) {}
   // New limits and stop zone from the next step on; the robot's current
   // velocity stays, so a change of the acceleration limits or a higher
@@ -104,7 +105,8 @@ class FollowingController {
     double turn_rad;  // non-zero: turn in place by this much first
   };
   VelocitySetpoint Make(absl::Time t, LimitReason reason) const;
-  SweptPath Path(const std::vector<MountedScan>& scans, const std::optional<FollowTarget>& target) const;
+  SweptPath Path(const std::vector<MountedScan>& scans,
+                 const std::optional<FollowTarget>& target) const;
   // The speed allowed with `free_m` of free path (SweptPath::FreeLength):
   // zero at none, rising linearly over the slow-down distance to `max_mps`.
   double SpeedCap(double free_m, double max_mps) const;
@@ -119,8 +121,8 @@ class FollowingController {
   // The way round what blocks the model's arc (at `v_mps`, capped to
   // `cap_mps` on it), or nullopt to keep that arc and slow down on it.
   std::optional<Detour> ChooseDetour(const SweptPath& path, const NavigationField& field,
-                                     const FollowTarget& target, double model_curvature_per_m, double v_mps,
-                                     double cap_mps) const;
+                                     const FollowTarget& target, double model_curvature_per_m,
+                                     double v_mps, double cap_mps) const;
 
   v1::FollowingControllerConfig cfg_;
   const Rigid2 sensor_on_base_;

@@ -1,8 +1,8 @@
 #include "server/following/navigation_field.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -14,8 +14,8 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 }  // namespace
 
-NavigationField::NavigationField(const std::vector<std::pair<double, double>>& obstacles, double goal_x_m,
-                                 double goal_y_m, const Options& o)
+NavigationField::NavigationField(const std::vector<std::pair<double, double>>& obstacles,
+                                 double goal_x_m, double goal_y_m, const Options& o)
     : resolution_m_(std::max(o.resolution_m, 1e-3)) {
   // The grid spans the robot and the goal (clipped to the maximum extent
   // around the robot) plus the border, so a way round behind either is in it.
@@ -60,7 +60,8 @@ NavigationField::NavigationField(const std::vector<std::pair<double, double>>& o
       }
     }
   }
-  const float straight = static_cast<float>(resolution_m_), diagonal = static_cast<float>(resolution_m_ * M_SQRT2);
+  const float straight = static_cast<float>(resolution_m_),
+              diagonal = static_cast<float>(resolution_m_ * M_SQRT2);
   while (!open.empty()) {
     const auto [d, k] = open.top();
     open.pop();
@@ -82,8 +83,12 @@ NavigationField::NavigationField(const std::vector<std::pair<double, double>>& o
   }
 }
 
-int NavigationField::Column(double x_m) const { return static_cast<int>(std::floor((x_m - x0_m_) / resolution_m_)); }
-int NavigationField::Row(double y_m) const { return static_cast<int>(std::floor((y_m - y0_m_) / resolution_m_)); }
+int NavigationField::Column(double x_m) const {
+  return static_cast<int>(std::floor((x_m - x0_m_) / resolution_m_));
+}
+int NavigationField::Row(double y_m) const {
+  return static_cast<int>(std::floor((y_m - y0_m_) / resolution_m_));
+}
 double NavigationField::CentreX(int i) const { return x0_m_ + (i + 0.5) * resolution_m_; }
 double NavigationField::CentreY(int j) const { return y0_m_ + (j + 0.5) * resolution_m_; }
 

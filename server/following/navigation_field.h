@@ -18,14 +18,14 @@ class NavigationField {
  public:
   struct Options {
     double resolution_m = 0.1;
-    double clearance_m = 0.45;    // footprint radius + margin
-    double goal_radius_m = 1.0;   // the goal region: within this of the goal
-    double border_m = 1.5;        // grid margin around the robot and the goal
+    double clearance_m = 0.45;     // footprint radius + margin
+    double goal_radius_m = 1.0;    // the goal region: within this of the goal
+    double border_m = 1.5;         // grid margin around the robot and the goal
     double max_half_extent_m = 8;  // a farther goal is clamped to this for the grid's extent
   };
 
-  NavigationField(const std::vector<std::pair<double, double>>& obstacles, double goal_x_m, double goal_y_m,
-                  const Options& options);
+  NavigationField(const std::vector<std::pair<double, double>>& obstacles, double goal_x_m,
+                  double goal_y_m, const Options& options);
 
   // Path length from (x, y) to the goal region; +inf where no free path
   // leads there, inside an inflated obstacle or outside the grid.

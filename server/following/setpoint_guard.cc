@@ -18,8 +18,8 @@ constexpr size_t kGaps = 9;  // odd: the median is one of them
 // Every number that goes to the wheels: a NaN would reach a motor driver's
 // integer conversion, where it is undefined.
 bool Finite(const VelocitySetpoint& s) {
-  return std::isfinite(s.linear_mps) && std::isfinite(s.angular_radps) && std::isfinite(s.left_wheel_mps) &&
-         std::isfinite(s.right_wheel_mps);
+  return std::isfinite(s.linear_mps) && std::isfinite(s.angular_radps) &&
+         std::isfinite(s.left_wheel_mps) && std::isfinite(s.right_wheel_mps);
 }
 
 }  // namespace
@@ -34,8 +34,8 @@ SetpointGuard::SetpointGuard(double timeout_scan_periods, std::vector<bool> watc
   if (feeds_.empty()) feeds_.push_back(Feed{});
 }
 
-bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period,
-                          uint64_t epoch, size_t sensor) {
+bool SetpointGuard::Offer(const VelocitySetpoint& s, MonoTime arrival,
+                          absl::Duration nominal_period, uint64_t epoch, size_t sensor) {
   if (epoch != epoch_ || sensor >= feeds_.size()) return false;
   Feed& f = feeds_[sensor];
   const bool runs_back = f.latest_arrival && arrival < *f.latest_arrival;
@@ -86,7 +86,8 @@ std::optional<MonoTime> SetpointGuard::latest_arrival() const {
 
 absl::Duration SetpointGuard::period(size_t sensor) const {
   const Feed& f = feeds_[std::min(sensor, feeds_.size() - 1)];
-  const absl::Duration p = f.nominal > absl::ZeroDuration() ? f.nominal : f.median_gap.value_or(kUnknownPeriod);
+  const absl::Duration p =
+      f.nominal > absl::ZeroDuration() ? f.nominal : f.median_gap.value_or(kUnknownPeriod);
   return std::min(p, kLongestPeriod);
 }
 

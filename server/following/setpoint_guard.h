@@ -15,11 +15,11 @@ namespace legd::following {
 // monotonic clock: the controller's latest setpoint while the scan it came
 // from arrived less than `timeout_scan_periods` (< 2) scan periods ago, and
 // zero - with the reason - otherwise (stale scans), on e-stop, on a driver
-// fault, after shutdown and for a setpoint with a non-finite number in it. Nothing the sensor says enters the decision:
-// the age runs from the scan's arrival on this host, and the period is the
-// one the source configured its sensor for, or, where it configured none
-// (recordings, fed scans), the median gap between recent arrivals (0.1 s
-// until two scans have come); never longer than 0.2 s, whatever either says.
+// fault, after shutdown and for a setpoint with a non-finite number in it. Nothing the sensor says
+// enters the decision: the age runs from the scan's arrival on this host, and the period is the one
+// the source configured its sensor for, or, where it configured none (recordings, fed scans), the
+// median gap between recent arrivals (0.1 s until two scans have come); never longer than 0.2 s,
+// whatever either says.
 //
 // On a robot with several LiDARs the rule holds per LiDAR that watches the
 // stop zone: a setpoint goes stale when the oldest of their latest scans
@@ -46,8 +46,8 @@ class SetpointGuard {
   // newer scan dated before it (each read's date is a bound of its own, and
   // one may be a wake's latency late where the next is exact) is taken,
   // aged from its own, earlier date.
-  bool Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period, uint64_t epoch,
-             size_t sensor = 0);
+  bool Offer(const VelocitySetpoint& s, MonoTime arrival, absl::Duration nominal_period,
+             uint64_t epoch, size_t sensor = 0);
 
   // LiDAR `sensor`'s scan period, and the age at which its data is stale.
   absl::Duration period(size_t sensor = 0) const;

@@ -16,7 +16,7 @@ double StraightContact(double x, double y, double c) {
   if (std::abs(y) >= c) return kInf;
   const double half_chord = std::sqrt(c * c - y * y);
   if (x - half_chord >= 0) return x - half_chord;  // ahead
-  return x > 0 ? 0.0 : kInf;  // inside: blocked only while it gets closer
+  return x > 0 ? 0.0 : kInf;                       // inside: blocked only while it gets closer
 }
 
 // The same along a circle of radius R = 1/curvature around (0, R).
@@ -33,9 +33,9 @@ double ArcContact(double x, double y, double c, double curvature) {
   const double cos_half = (r * r + rho * rho - c * c) / (2 * r * rho);
   if (cos_half >= 1) return kInf;  // the path never comes within c
   const double half = cos_half <= -1 ? M_PI : std::acos(cos_half);
-  if (phi - half >= 0) return (phi - half) * r;  // ahead
+  if (phi - half >= 0) return (phi - half) * r;     // ahead
   if (phi + half > 0) return phi > 0 ? 0.0 : kInf;  // inside now
-  return kInf;                                        // behind
+  return kInf;                                      // behind
 }
 
 // How far along the unit direction (ux, uy) from (sx, sy) the ray leaves
@@ -52,12 +52,15 @@ double ExitDistance(double sx, double sy, double ux, double uy, double c) {
 SweptPath::SweptPath(const std::vector<MountedScan>& scans, double clearance_m, double lookahead_m,
                      std::optional<std::pair<double, double>> ignore, double ignore_radius_m)
     : clearance_m_(clearance_m) {
-  for (const MountedScan& m : scans) AddScan(*m.scan, m.on_base, lookahead_m, ignore, ignore_radius_m);
-  std::sort(points_.begin(), points_.end(), [](const Point& a, const Point& b) { return a.norm < b.norm; });
+  for (const MountedScan& m : scans)
+    AddScan(*m.scan, m.on_base, lookahead_m, ignore, ignore_radius_m);
+  std::sort(points_.begin(), points_.end(),
+            [](const Point& a, const Point& b) { return a.norm < b.norm; });
 }
 
 void SweptPath::AddScan(const LaserScan& scan, const Rigid2& sensor_on_base, double lookahead_m,
-                        const std::optional<std::pair<double, double>>& ignore, double ignore_radius_m) {
+                        const std::optional<std::pair<double, double>>& ignore,
+                        double ignore_radius_m) {
   const double clearance_m = clearance_m_;
   const double reach_m = lookahead_m + clearance_m;
   // No point beyond this range from the LiDAR comes within reach of the base.
@@ -76,7 +79,8 @@ void SweptPath::AddScan(const LaserScan& scan, const Rigid2& sensor_on_base, dou
     // something may stand right at the footprint's edge along that beam.
     const bool unknown = std::isnan(r) || r < scan.range_min_m;
     if (!unknown && (!std::isfinite(r) || r > max_range_m)) return;
-    const double d = unknown ? ExitDistance(sensor_on_base.x, sensor_on_base.y, ux, uy, clearance_m) : r;
+    const double d =
+        unknown ? ExitDistance(sensor_on_base.x, sensor_on_base.y, ux, uy, clearance_m) : r;
     const double x = sensor_on_base.x + d * ux, y = sensor_on_base.y + d * uy;
     if (x * x + y * y > reach_m * reach_m) return;
     if (ignore && std::hypot(x - ignore->first, y - ignore->second) < ignore_radius_m) return;
@@ -98,8 +102,9 @@ double SweptPath::FreeLength(double curvature_per_m, bool forward, double headin
     // Driving backwards is driving forwards in the mirrored frame with the
     // same path curvature.
     if (!forward) x = -x;
-    free = std::min(free, std::abs(curvature_per_m) < kStraight ? StraightContact(x, y, clearance_m_)
-                                                                 : ArcContact(x, y, clearance_m_, curvature_per_m));
+    free = std::min(free, std::abs(curvature_per_m) < kStraight
+                              ? StraightContact(x, y, clearance_m_)
+                              : ArcContact(x, y, clearance_m_, curvature_per_m));
   }
   return free;
 }

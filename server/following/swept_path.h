@@ -4,8 +4,8 @@
 #include <utility>
 #include <vector>
 
-#include "base/rigid2.h"
 #include "base/laser_scan.h"
+#include "base/rigid2.h"
 
 namespace legd::following {
 
@@ -34,7 +34,8 @@ class SweptPath {
   SweptPath(const LaserScan& scan, double clearance_m, double lookahead_m,
             std::optional<std::pair<double, double>> ignore, double ignore_radius_m,
             const Rigid2& sensor_on_base = {})
-      : SweptPath({MountedScan{&scan, sensor_on_base}}, clearance_m, lookahead_m, ignore, ignore_radius_m) {}
+      : SweptPath({MountedScan{&scan, sensor_on_base}}, clearance_m, lookahead_m, ignore,
+                  ignore_radius_m) {}
   // The points of several LiDARs' scans, each at its mounting pose.
   SweptPath(const std::vector<MountedScan>& scans, double clearance_m, double lookahead_m,
             std::optional<std::pair<double, double>> ignore, double ignore_radius_m);

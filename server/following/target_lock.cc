@@ -17,7 +17,9 @@ namespace {
 // would read as a swap onto someone else.
 constexpr double kMinRateSpanS = 0.01;
 
-bool Confirmed(const tracking::TrackedPerson& p) { return p.state == tracking::PersonState::kConfirmed; }
+bool Confirmed(const tracking::TrackedPerson& p) {
+  return p.state == tracking::PersonState::kConfirmed;
+}
 constexpr absl::Duration kOthersMemory = absl::Seconds(10);
 // A track first seen this close to the locked target may be the target's
 // own legs under a new id: the tracker can leave the target's person on
@@ -46,23 +48,34 @@ constexpr double kLetGoFit = 0.5;
 
 const char* LockStateName(LockState s) {
   switch (s) {
-    case LockState::kUnlocked: return "UNLOCKED";
-    case LockState::kLocked: return "LOCKED";
-    case LockState::kOccluded: return "OCCLUDED";
-    case LockState::kLost: return "LOST";
-    case LockState::kSearching: return "SEARCHING";
+    case LockState::kUnlocked:
+      return "UNLOCKED";
+    case LockState::kLocked:
+      return "LOCKED";
+    case LockState::kOccluded:
+      return "OCCLUDED";
+    case LockState::kLost:
+      return "LOST";
+    case LockState::kSearching:
+      return "SEARCHING";
   }
   return "?";
 }
 
 const char* LockEventName(LockEvent::Kind k) {
   switch (k) {
-    case LockEvent::Kind::kLocked: return "locked";
-    case LockEvent::Kind::kReacquired: return "reacquired";
-    case LockEvent::Kind::kOccluded: return "occluded";
-    case LockEvent::Kind::kLost: return "lost";
-    case LockEvent::Kind::kSearching: return "searching";
-    case LockEvent::Kind::kReleased: return "released";
+    case LockEvent::Kind::kLocked:
+      return "locked";
+    case LockEvent::Kind::kReacquired:
+      return "reacquired";
+    case LockEvent::Kind::kOccluded:
+      return "occluded";
+    case LockEvent::Kind::kLost:
+      return "lost";
+    case LockEvent::Kind::kSearching:
+      return "searching";
+    case LockEvent::Kind::kReleased:
+      return "released";
   }
   return "?";
 }
@@ -106,8 +119,8 @@ absl::Status TargetLock::Lock(uint64_t track_id, const std::vector<tracking::Tra
   return absl::NotFoundError(absl::StrFormat("no confirmed person with track id %d", track_id));
 }
 
-absl::Status TargetLock::LockNearest(const std::vector<tracking::TrackedPerson>& people, absl::Time t,
-                                     std::vector<LockEvent>* events) {
+absl::Status TargetLock::LockNearest(const std::vector<tracking::TrackedPerson>& people,
+                                     absl::Time t, std::vector<LockEvent>* events) {
   const tracking::TrackedPerson* best = nullptr;
   double best_range = cfg_.max_lock_range_m();
   for (const auto& p : people) {
@@ -118,7 +131,8 @@ absl::Status TargetLock::LockNearest(const std::vector<tracking::TrackedPerson>&
     }
   }
   if (best == nullptr) {
-    return absl::NotFoundError(absl::StrFormat("no confirmed person within %.1f m", cfg_.max_lock_range_m()));
+    return absl::NotFoundError(
+        absl::StrFormat("no confirmed person within %.1f m", cfg_.max_lock_range_m()));
   }
   others_.clear();
   signature_.Reset();
@@ -127,7 +141,8 @@ absl::Status TargetLock::LockNearest(const std::vector<tracking::TrackedPerson>&
   Take(*best, t);
   status_.bearing_rate_radps = status_.displacement_m = 0;
   Enter(LockState::kLocked, t);
-  events->push_back({LockEvent::Kind::kLocked, best->id, 0, absl::StrFormat("nearest, %.2f m", best_range)});
+  events->push_back(
+      {LockEvent::Kind::kLocked, best->id, 0, absl::StrFormat("nearest, %.2f m", best_range)});
   return absl::OkStatus();
 }
 
@@ -143,7 +158,8 @@ void TargetLock::Release(absl::Time t, std::vector<LockEvent>* events) {
 }
 
 void TargetLock::WatchLooks(absl::Time t, const std::vector<tracking::TrackedPerson>& people) {
-  const double dt = last_update_ == absl::InfinitePast() ? 0.0 : absl::ToDoubleSeconds(t - last_update_);
+  const double dt =
+      last_update_ == absl::InfinitePast() ? 0.0 : absl::ToDoubleSeconds(t - last_update_);
   last_update_ = t;
   const double wide_above =
       SignatureReady() ? signature_.WideAbove() : std::numeric_limits<double>::infinity();
@@ -161,7 +177,8 @@ bool TargetLock::SignatureReady() const {
   return cfg_.use_signature() && signature_.Ready(cfg_.signature_learn_s());
 }
 
-bool TargetLock::LooksLikeTarget(const tracking::TrackedPerson& p, bool width_only, SignatureFit* fit) const {
+bool TargetLock::LooksLikeTarget(const tracking::TrackedPerson& p, bool width_only,
+                                 SignatureFit* fit) const {
   if (!SignatureReady()) return true;
   const auto look = looks_.find(p.id);
   // Too little seen of it yet to tell: not the target until it shows itself.
@@ -176,7 +193,8 @@ bool TargetLock::GaitSeen(const tracking::TrackedPerson& p) const {
 }
 
 bool TargetLock::LookMismatch(absl::Time t, const tracking::TrackedPerson& same,
-                              const std::vector<tracking::TrackedPerson>& people, SignatureFit* fit) {
+                              const std::vector<tracking::TrackedPerson>& people,
+                              SignatureFit* fit) {
   if (!cfg_.use_signature()) return false;
   const double dt = std::clamp(absl::ToDoubleSeconds(t - last_seen_), 0.0, 1.0);
   if (SignatureReady() && !LooksLikeTarget(same, /*width_only=*/true, fit) && !fit->cue.empty()) {
@@ -186,7 +204,8 @@ bool TargetLock::LookMismatch(absl::Time t, const tracking::TrackedPerson& same,
   mismatch_since_.reset();
   bool alone = same.updated;
   for (const auto& p : people) {
-    if (p.id != same.id && Confirmed(p) && std::hypot(p.x - same.x, p.y - same.y) < kSureAloneM) alone = false;
+    if (p.id != same.id && Confirmed(p) && std::hypot(p.x - same.x, p.y - same.y) < kSureAloneM)
+      alone = false;
   }
   if (alone) signature_.Learn(same, dt);
   return false;
@@ -205,7 +224,8 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
       // The tracker only predicts it: following a prediction for long is
       // following nobody.
       Enter(LockState::kOccluded, t);
-      events->push_back({LockEvent::Kind::kOccluded, status_.track_id, 0, "target not seen (track coasting)"});
+      events->push_back(
+          {LockEvent::Kind::kOccluded, status_.track_id, 0, "target not seen (track coasting)"});
       return;
     }
     if (same != nullptr) {
@@ -251,9 +271,10 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
       Enter(LockState::kOccluded, t);
       events->push_back({LockEvent::Kind::kOccluded, status_.track_id, 0,
                          lp >= cfg_.displacement_gate_m()
-                             ? absl::StrFormat("displacement %.2f m broke the %.2f m gate", lp, cfg_.displacement_gate_m())
-                             : absl::StrFormat("bearing rate %.2f rad/s broke the %.2f rad/s gate", rate,
-                                               cfg_.bearing_rate_gate_radps())});
+                             ? absl::StrFormat("displacement %.2f m broke the %.2f m gate", lp,
+                                               cfg_.displacement_gate_m())
+                             : absl::StrFormat("bearing rate %.2f rad/s broke the %.2f rad/s gate",
+                                               rate, cfg_.bearing_rate_gate_radps())});
       return;
     }
     Enter(LockState::kOccluded, t);
@@ -281,16 +302,18 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
   status_.predicted_x = status_.x + k * status_.vx * since_seen;
   status_.predicted_y = status_.y + k * status_.vy * since_seen;
   const double occluded_for = absl::ToDoubleSeconds(t - status_.since);
-  const double radius = std::min(cfg_.reacquire_radius_m() + cfg_.reacquire_growth_mps() * occluded_for,
-                                 std::max(cfg_.reacquire_max_radius_m(), cfg_.reacquire_radius_m()));
+  const double radius =
+      std::min(cfg_.reacquire_radius_m() + cfg_.reacquire_growth_mps() * occluded_for,
+               std::max(cfg_.reacquire_max_radius_m(), cfg_.reacquire_radius_m()));
   if (Reacquire(t, people, radius, events)) return;
   if (occluded_for >= cfg_.occluded_timeout_s()) {
     const std::string why = absl::StrFormat("occluded for %.1f s", cfg_.occluded_timeout_s());
     if (cfg_.search_timeout_s() > 0 && SignatureReady()) {
       // The prediction stops here: the search looks where it pointed.
       Enter(LockState::kSearching, t);
-      events->push_back({LockEvent::Kind::kSearching, status_.track_id, 0,
-                         absl::StrFormat("%s; searching for %.1f s", why, cfg_.search_timeout_s())});
+      events->push_back(
+          {LockEvent::Kind::kSearching, status_.track_id, 0,
+           absl::StrFormat("%s; searching for %.1f s", why, cfg_.search_timeout_s())});
     } else {
       Enter(LockState::kLost, t);
       events->push_back({LockEvent::Kind::kLost, status_.track_id, 0, why});
@@ -298,8 +321,8 @@ void TargetLock::Update(absl::Time t, const std::vector<tracking::TrackedPerson>
   }
 }
 
-bool TargetLock::Reacquire(absl::Time t, const std::vector<tracking::TrackedPerson>& people, double radius_m,
-                           std::vector<LockEvent>* events) {
+bool TargetLock::Reacquire(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
+                           double radius_m, std::vector<LockEvent>* events) {
   for (auto it = others_.begin(); it != others_.end();) {
     // Counted from the target's last sighting: while it is unseen nobody is
     // seen beside it, and a search 5-15 s later must still know them.
@@ -316,7 +339,8 @@ bool TargetLock::Reacquire(absl::Time t, const std::vector<tracking::TrackedPers
     const auto other = others_.find(p.id);
     SignatureFit fit;
     const bool let_go = let_go_.count(p.id) > 0;
-    if (Confirmed(p) && d <= best_d && (other == others_.end() || other->second.first_seen_beside) &&
+    if (Confirmed(p) && d <= best_d &&
+        (other == others_.end() || other->second.first_seen_beside) &&
         LooksLikeTarget(p, /*width_only=*/false, &fit) &&
         (status_.state != LockState::kSearching || GaitSeen(p)) &&
         (!let_go || fit.distance <= kLetGoFit * cfg_.signature_tolerance())) {
@@ -331,14 +355,17 @@ bool TargetLock::Reacquire(absl::Time t, const std::vector<tracking::TrackedPers
   Take(*best, t);
   status_.bearing_rate_radps = status_.displacement_m = 0;
   Enter(LockState::kLocked, t);
-  const std::string look = best_fit.cue.empty()
-                               ? std::string()
-                               : absl::StrFormat(", look %.2f of the tolerance (%s)", best_fit.distance, best_fit.cue);
+  const std::string look =
+      best_fit.cue.empty()
+          ? std::string()
+          : absl::StrFormat(", look %.2f of the tolerance (%s)", best_fit.distance, best_fit.cue);
   LockEvent e = best->id == before
                     ? LockEvent{LockEvent::Kind::kLocked, best->id, 0,
-                                absl::StrFormat("%sseen again %.2f m from the predicted position%s", where, best_d, look)}
+                                absl::StrFormat("%sseen again %.2f m from the predicted position%s",
+                                                where, best_d, look)}
                     : LockEvent{LockEvent::Kind::kReacquired, best->id, before,
-                                absl::StrFormat("%s%.2f m from the predicted position%s", where, best_d, look)};
+                                absl::StrFormat("%s%.2f m from the predicted position%s", where,
+                                                best_d, look)};
   e.prediction_distance_m = best_d;
   if (!best_fit.cue.empty()) e.signature_distance = best_fit.distance;
   events->push_back(e);

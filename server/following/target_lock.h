@@ -70,15 +70,16 @@ class TargetLock {
   void set_config(const v1::TargetLockConfig& config) { cfg_ = config; }
 
   // NOT_FOUND when the track is not a confirmed person of `people`.
-  absl::Status Lock(uint64_t track_id, const std::vector<tracking::TrackedPerson>& people, absl::Time t,
-                    std::vector<LockEvent>* events);
+  absl::Status Lock(uint64_t track_id, const std::vector<tracking::TrackedPerson>& people,
+                    absl::Time t, std::vector<LockEvent>* events);
   // The nearest confirmed person within max_lock_range_m; NOT_FOUND if none.
   absl::Status LockNearest(const std::vector<tracking::TrackedPerson>& people, absl::Time t,
                            std::vector<LockEvent>* events);
   void Release(absl::Time t, std::vector<LockEvent>* events);
 
   // One scan's people (fixed frame positions, sensor-frame positions).
-  void Update(absl::Time t, const std::vector<tracking::TrackedPerson>& people, std::vector<LockEvent>* events);
+  void Update(absl::Time t, const std::vector<tracking::TrackedPerson>& people,
+              std::vector<LockEvent>* events);
 
   const LockStatus& status() const { return status_; }
   const TargetSignature& signature() const { return signature_; }
@@ -91,8 +92,8 @@ class TargetLock {
   // LOCKED on `same` this scan, gates passed: learns the signature while
   // sure; true when its look has been off the signature signature_mismatch_s
   // long (then `fit` says how).
-  bool LookMismatch(absl::Time t, const tracking::TrackedPerson& same, const std::vector<tracking::TrackedPerson>& people,
-                    SignatureFit* fit);
+  bool LookMismatch(absl::Time t, const tracking::TrackedPerson& same,
+                    const std::vector<tracking::TrackedPerson>& people, SignatureFit* fit);
   // May `p` be the target by its look (`width_only`: by its leg width)?
   // Fills `fit` when judged.
   bool LooksLikeTarget(const tracking::TrackedPerson& p, bool width_only, SignatureFit* fit) const;

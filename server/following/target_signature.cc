@@ -63,11 +63,11 @@ std::string SignatureFit::Describe() const {
 
 double TargetSignature::WideAbove() const { return learned_.width_m() + kWideMarginM; }
 
-SignatureFit TargetSignature::Compare(const PersonLook& look, double min_weight_s, double min_gait_s,
-                                      bool width_only) const {
+SignatureFit TargetSignature::Compare(const PersonLook& look, double min_weight_s,
+                                      double min_gait_s, bool width_only) const {
   SignatureFit fit;
-  const auto cue = [&](const char* name, double learned_w, double learned, double spread, double floor, double w,
-                       double x) {
+  const auto cue = [&](const char* name, double learned_w, double learned, double spread,
+                       double floor, double w, double x) {
     if (learned_w < min_gait_s || w < min_gait_s) return;
     const double tol = std::max(kSpreads * spread, floor);
     const double off = std::abs(x - learned);
@@ -84,10 +84,10 @@ SignatureFit TargetSignature::Compare(const PersonLook& look, double min_weight_
     fit.cue = "width";
   }
   if (width_only) return fit;
-  cue("spacing", l.spacing_weight(), l.spacing_m(), l.spacing_spread_m(), kSpacingFloorM, look.spacing_weight(),
-      look.spacing_m());
-  cue("speed", l.speed_weight(), l.speed_mps(), l.speed_spread_mps(), kSpeedFloorMps, look.speed_weight(),
-      look.speed_mps());
+  cue("spacing", l.spacing_weight(), l.spacing_m(), l.spacing_spread_m(), kSpacingFloorM,
+      look.spacing_weight(), look.spacing_m());
+  cue("speed", l.speed_weight(), l.speed_mps(), l.speed_spread_mps(), kSpeedFloorMps,
+      look.speed_weight(), look.speed_mps());
   return fit;
 }
 

@@ -12,7 +12,8 @@ namespace {
 using nlohmann::json;
 
 std::optional<uint32_t> Uint32(const json& j) {
-  if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<int64_t>() >= 0)) return std::nullopt;
+  if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<int64_t>() >= 0))
+    return std::nullopt;
   const uint64_t v = j.get<uint64_t>();
   if (v > UINT32_MAX) return std::nullopt;
   return static_cast<uint32_t>(v);
@@ -52,7 +53,8 @@ std::string StatusJson(StatusLevel level, const std::string& message) {
   return json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}}.dump();
 }
 
-std::string MessageDataFrame(uint32_t subscription_id, uint64_t timestamp_ns, std::string_view payload) {
+std::string MessageDataFrame(uint32_t subscription_id, uint64_t timestamp_ns,
+                             std::string_view payload) {
   std::string out(13 + payload.size(), '\0');
   out[0] = 0x01;
   for (int i = 0; i < 4; ++i) out[1 + i] = static_cast<char>((subscription_id >> (8 * i)) & 0xff);
@@ -73,15 +75,19 @@ std::vector<std::string> ClientSession::HandleText(std::string_view text) {
     if (!subs.is_array()) return {Error("subscribe: \"subscriptions\" must be an array")};
     for (const json& s : subs) {
       const auto id = s.is_object() && s.contains("id") ? Uint32(s["id"]) : std::nullopt;
-      const auto channel = s.is_object() && s.contains("channelId") ? Uint32(s["channelId"]) : std::nullopt;
+      const auto channel =
+          s.is_object() && s.contains("channelId") ? Uint32(s["channelId"]) : std::nullopt;
       if (!id || !channel) {
-        replies.push_back(Error("subscribe: each subscription needs an \"id\" and a \"channelId\", unsigned 32-bit"));
+        replies.push_back(Error(
+            "subscribe: each subscription needs an \"id\" and a \"channelId\", unsigned 32-bit"));
       } else if (*channel == 0 || *channel > channels_) {
-        replies.push_back(Error(absl::StrCat("subscribe: channel ", *channel, " is not advertised")));
+        replies.push_back(
+            Error(absl::StrCat("subscribe: channel ", *channel, " is not advertised")));
       } else if (channel_of_subscription_.count(*id) != 0) {
         replies.push_back(Error(absl::StrCat("subscribe: subscription id ", *id, " is in use")));
       } else if (subscription_of_channel_.count(*channel - 1) != 0) {
-        replies.push_back(Error(absl::StrCat("subscribe: channel ", *channel, " is subscribed already")));
+        replies.push_back(
+            Error(absl::StrCat("subscribe: channel ", *channel, " is subscribed already")));
       } else {
         channel_of_subscription_[*id] = *channel - 1;
         subscription_of_channel_[*channel - 1] = *id;
@@ -101,7 +107,8 @@ std::vector<std::string> ClientSession::HandleText(std::string_view text) {
       channel_of_subscription_.erase(it);
     }
   } else {
-    replies.push_back(Error(absl::StrCat("legd does not support \"", op, "\": it only publishes its channels")));
+    replies.push_back(
+        Error(absl::StrCat("legd does not support \"", op, "\": it only publishes its channels")));
   }
   // One request answers with a few errors at most, however long it is.
   if (replies.size() > kMaxReplies) {

@@ -31,7 +31,8 @@ enum class StatusLevel { kInfo = 0, kWarning = 1, kError = 2 };
 std::string StatusJson(StatusLevel level, const std::string& message);
 // Message Data (opcode 0x01): the subscription id, the message's time in
 // ns since the epoch, then its bytes.
-std::string MessageDataFrame(uint32_t subscription_id, uint64_t timestamp_ns, std::string_view payload);
+std::string MessageDataFrame(uint32_t subscription_id, uint64_t timestamp_ns,
+                             std::string_view payload);
 
 // One client's subscriptions, from the text messages it sends. Pure.
 class ClientSession {

@@ -58,7 +58,8 @@ struct Pending {
 }  // namespace
 
 struct FoxgloveServer::Client {
-  Client(const mg_connection* c, size_t channels, size_t lidars) : conn(c), lidars(lidars), session(channels) {}
+  Client(const mg_connection* c, size_t channels, size_t lidars)
+      : conn(c), lidars(lidars), session(channels) {}
   const mg_connection* conn;
   const size_t lidars;
   legd::Mutex mu;
@@ -69,11 +70,13 @@ struct FoxgloveServer::Client {
   // A write failed (the client stopped reading for the write timeout):
   // nothing more is sent, and its next message closes it.
   bool broken ABSL_GUARDED_BY(mu) = false;
-  bool ready = false;  // under the server's mu_
+  bool ready = false;   // under the server's mu_
   std::mutex write_mu;  // held while writing to conn; closing waits for it
   std::thread thread;
 
-  bool HasWork() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu) { return closed || !text.empty() || !pending.empty(); }
+  bool HasWork() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu) {
+    return closed || !text.empty() || !pending.empty();
+  }
 
   // Queues a message of `channel` if the client subscribed to it; false
   // when an older one made way for it.
@@ -98,7 +101,8 @@ struct FoxgloveServer::Client {
 class FoxgloveServer::Fanout final : public recording::MessageSink {
  public:
   explicit Fanout(FoxgloveServer* server) : server_(server) {}
-  void Write(size_t channel, uint64_t log_time_ns, uint64_t /*publish_time_ns*/, std::string_view data) override {
+  void Write(size_t channel, uint64_t log_time_ns, uint64_t /*publish_time_ns*/,
+             std::string_view data) override {
     auto payload = std::make_shared<const std::string>(data);
     std::vector<std::shared_ptr<Client>> clients;
     {
@@ -118,28 +122,36 @@ class FoxgloveServer::Fanout final : public recording::MessageSink {
   FoxgloveServer* server_;
 };
 
-FoxgloveServer::FoxgloveServer(Options options, recording::ChannelFeeds* feeds, const rpc::AuthPolicy* auth,
-                               const Clock* clock, metrics::Registry* m)
+FoxgloveServer::FoxgloveServer(Options options, recording::ChannelFeeds* feeds,
+                               const rpc::AuthPolicy* auth, const Clock* clock,
+                               metrics::Registry* m)
     : options_(std::move(options)),
       feeds_(feeds),
       auth_(auth),
       clock_(clock),
       channels_(recording::RecordingChannels(/*foxglove=*/true)),
-      server_info_(ServerInfoJson(options_.name, SecureRandomHex(8).value_or(absl::StrCat(absl::ToUnixNanos(clock->Now()))))),
+      server_info_(ServerInfoJson(options_.name, SecureRandomHex(8).value_or(absl::StrCat(
+                                                     absl::ToUnixNanos(clock->Now()))))),
       advertise_(AdvertiseJson(channels_)),
-      clients_gauge_(m->NewGaugeFamily("legd_foxglove_clients", "Foxglove WebSocket clients connected")->Add({})),
-      sent_(m->NewCounterFamily("legd_foxglove_messages_sent_total", "Messages sent to Foxglove clients")->Add({})),
-      dropped_(m->NewCounterFamily("legd_foxglove_messages_dropped_total",
-                                   "Messages a Foxglove client missed: a newer one took its place, or the "
-                                   "encoder's queue was full")
+      clients_gauge_(
+          m->NewGaugeFamily("legd_foxglove_clients", "Foxglove WebSocket clients connected")
+              ->Add({})),
+      sent_(m->NewCounterFamily("legd_foxglove_messages_sent_total",
+                                "Messages sent to Foxglove clients")
+                ->Add({})),
+      dropped_(m->NewCounterFamily(
+                    "legd_foxglove_messages_dropped_total",
+                    "Messages a Foxglove client missed: a newer one took its place, or the "
+                    "encoder's queue was full")
                    ->Add({})) {}
 
-absl::StatusOr<std::unique_ptr<FoxgloveServer>> FoxgloveServer::Start(const Options& options,
-                                                                      recording::ChannelFeeds* feeds,
-                                                                      const rpc::AuthPolicy* auth, const Clock* clock,
-                                                                      metrics::Registry* metrics) {
+absl::StatusOr<std::unique_ptr<FoxgloveServer>> FoxgloveServer::Start(
+    const Options& options, recording::ChannelFeeds* feeds, const rpc::AuthPolicy* auth,
+    const Clock* clock, metrics::Registry* metrics) {
   auto hp = ParseHostPort(options.address);
-  if (!hp.ok()) return absl::InvalidArgumentError(absl::StrCat("server.foxglove_address: ", hp.status().message()));
+  if (!hp.ok())
+    return absl::InvalidArgumentError(
+        absl::StrCat("server.foxglove_address: ", hp.status().message()));
   std::unique_ptr<FoxgloveServer> f(new FoxgloveServer(options, feeds, auth, clock, metrics));
   f->host_ = hp->host;
   auto list = web::HostAllowList::ForListener(options.allowed_hosts, *hp);
@@ -151,22 +163,33 @@ absl::StatusOr<std::unique_ptr<FoxgloveServer>> FoxgloveServer::Start(const Opti
   const std::string threads = absl::StrCat(options.max_clients + kReserveWorkers);
   // Writes to a client that stopped reading give up after 2 s (the sender
   // alone waits); pings find a vanished client.
-  const char* mg_options[] = {"listening_ports", ports.c_str(), "num_threads", threads.c_str(), "request_timeout_ms",
-                              "2000", "websocket_timeout_ms", "2000", "enable_websocket_ping_pong", "yes",
-                              "enable_keep_alive", "no", nullptr};
+  const char* mg_options[] = {"listening_ports",
+                              ports.c_str(),
+                              "num_threads",
+                              threads.c_str(),
+                              "request_timeout_ms",
+                              "2000",
+                              "websocket_timeout_ms",
+                              "2000",
+                              "enable_websocket_ping_pong",
+                              "yes",
+                              "enable_keep_alive",
+                              "no",
+                              nullptr};
   mg_callbacks callbacks{};
   callbacks.begin_request = &FoxgloveServer::OnBeginRequest;
   callbacks.http_error = &web::ReplyHttpError;
   f->ctx_ = mg_start(&callbacks, f.get(), mg_options);
   if (f->ctx_ == nullptr) {
-    return absl::UnavailableError(
-        absl::StrCat("cannot serve the Foxglove connection on ", options.address, ": address in use or not available"));
+    return absl::UnavailableError(absl::StrCat("cannot serve the Foxglove connection on ",
+                                               options.address,
+                                               ": address in use or not available"));
   }
   static const char* kProtocols[] = {kSubprotocol};
   static mg_websocket_subprotocols kSubprotocols = {1, kProtocols};
-  mg_set_websocket_handler_with_subprotocols(f->ctx_, "/", &kSubprotocols, &FoxgloveServer::OnWsConnect,
-                                             &FoxgloveServer::OnWsReady, &FoxgloveServer::OnWsData,
-                                             &FoxgloveServer::OnWsClose, f.get());
+  mg_set_websocket_handler_with_subprotocols(
+      f->ctx_, "/", &kSubprotocols, &FoxgloveServer::OnWsConnect, &FoxgloveServer::OnWsReady,
+      &FoxgloveServer::OnWsData, &FoxgloveServer::OnWsClose, f.get());
   mg_server_port port{};
   if (mg_get_server_ports(f->ctx_, 1, &port) < 1 || port.port <= 0) {
     return absl::UnavailableError("Foxglove connection: civetweb bound no port");
@@ -202,9 +225,10 @@ int FoxgloveServer::OnBeginRequest(mg_connection* conn) {
   // Plain HTTP (a browser opening the address): say what this port is.
   const char* upgrade = mg_get_header(conn, "Upgrade");
   if (upgrade != nullptr) return 0;
-  web::Reply(conn, 426, "Upgrade Required", "text/plain; charset=utf-8",
-             "legd's Foxglove WebSocket (foxglove.websocket.v1): open it in Foxglove or Lichtblick as "
-             "ws://HOST:PORT (docs/foxglove.md)\n");
+  web::Reply(
+      conn, 426, "Upgrade Required", "text/plain; charset=utf-8",
+      "legd's Foxglove WebSocket (foxglove.websocket.v1): open it in Foxglove or Lichtblick as "
+      "ws://HOST:PORT (docs/foxglove.md)\n");
   return 426;
 }
 
@@ -218,46 +242,55 @@ absl::Status FoxgloveServer::Admit(const mg_connection* conn) const {
     bool allowed = std::string(origin) == kFoxgloveAppOrigin;
     for (const std::string& o : options_.allowed_origins) allowed = allowed || o == origin;
     if (!allowed) {
-      return absl::PermissionDeniedError(absl::StrCat("a web page from ", origin,
-                                                      " may not open the Foxglove connection (add it to "
-                                                      "server.foxglove_allowed_origins)"));
+      return absl::PermissionDeniedError(
+          absl::StrCat("a web page from ", origin,
+                       " may not open the Foxglove connection (add it to "
+                       "server.foxglove_allowed_origins)"));
     }
   }
   if (ri->acceptedWebSocketSubprotocol == nullptr) {
-    return absl::InvalidArgumentError(absl::StrCat("offer the WebSocket subprotocol ", kSubprotocol));
+    return absl::InvalidArgumentError(
+        absl::StrCat("offer the WebSocket subprotocol ", kSubprotocol));
   }
   std::optional<std::string> bearer;
   if (auto h = web::Authorization(conn)) bearer = std::string(*h);
-  if (const std::string token = web::QueryParam(ri, "token"); !token.empty()) bearer = absl::StrCat("Bearer ", token);
+  if (const std::string token = web::QueryParam(ri, "token"); !token.empty())
+    bearer = absl::StrCat("Bearer ", token);
   const std::string peer = web::PeerOf(ri);
-  if (absl::Status s = web::CheckPlaintextExposure(options_.tls_configured, rpc::Access::kRead, peer, bearer.has_value());
+  if (absl::Status s = web::CheckPlaintextExposure(options_.tls_configured, rpc::Access::kRead,
+                                                   peer, bearer.has_value());
       !s.ok()) {
     return s;
   }
-  return auth_->Check(rpc::Access::kRead, peer,
-                      bearer ? std::optional<absl::string_view>(*bearer) : std::optional<absl::string_view>());
+  return auth_->Check(
+      rpc::Access::kRead, peer,
+      bearer ? std::optional<absl::string_view>(*bearer) : std::optional<absl::string_view>());
 }
 
 int FoxgloveServer::OnWsConnect(const mg_connection* conn, void* self_ptr) {
   auto* self = static_cast<FoxgloveServer*>(self_ptr);
   if (absl::Status s = self->Admit(conn); !s.ok()) return web::RefuseUpgrade(conn, s);
-  if (!web::HandshakeKeyFits(conn)) return web::RefuseUpgrade(conn, absl::InvalidArgumentError("bad Sec-WebSocket-Key"));
+  if (!web::HandshakeKeyFits(conn))
+    return web::RefuseUpgrade(conn, absl::InvalidArgumentError("bad Sec-WebSocket-Key"));
   {
     legd::MutexLock l(&self->mu_);
     // A connection civetweb reuses may have left an entry that never became
     // ready (a handshake civetweb dropped after this said yes).
-    self->clients_.erase(std::remove_if(self->clients_.begin(), self->clients_.end(),
-                                        [conn](const auto& c) { return c->conn == conn && !c->ready; }),
-                         self->clients_.end());
+    self->clients_.erase(
+        std::remove_if(self->clients_.begin(), self->clients_.end(),
+                       [conn](const auto& c) { return c->conn == conn && !c->ready; }),
+        self->clients_.end());
     if (self->clients_.size() < self->options_.max_clients) {
-      self->clients_.push_back(std::make_shared<Client>(conn, self->channels_.size(), self->options_.lidars));
+      self->clients_.push_back(
+          std::make_shared<Client>(conn, self->channels_.size(), self->options_.lidars));
       self->clients_gauge_->Set(static_cast<double>(self->clients_.size()));
       return 0;
     }
   }
-  return web::RefuseUpgrade(conn, absl::ResourceExhaustedError(absl::StrCat(
-                                      "all ", self->options_.max_clients,
-                                      " Foxglove client slots are taken (server.foxglove_max_clients)")));
+  return web::RefuseUpgrade(
+      conn, absl::ResourceExhaustedError(
+                absl::StrCat("all ", self->options_.max_clients,
+                             " Foxglove client slots are taken (server.foxglove_max_clients)")));
 }
 
 void FoxgloveServer::OnWsReady(mg_connection* conn, void* self_ptr) {
@@ -278,7 +311,8 @@ void FoxgloveServer::OnWsReady(mg_connection* conn, void* self_ptr) {
   self->UpdateFeeds();
 }
 
-int FoxgloveServer::OnWsData(mg_connection* conn, int bits, char* data, size_t len, void* self_ptr) {
+int FoxgloveServer::OnWsData(mg_connection* conn, int bits, char* data, size_t len,
+                             void* self_ptr) {
   auto* self = static_cast<FoxgloveServer*>(self_ptr);
   const int opcode = bits & 0x0f;
   if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
@@ -298,11 +332,13 @@ int FoxgloveServer::OnWsData(mg_connection* conn, int bits, char* data, size_t l
     return 1;
   }
   const bool had_status = c->session.Subscribed(Channel::kStatus);
-  for (std::string& reply : c->session.HandleText(std::string_view(data, len))) c->text.push_back(std::move(reply));
+  for (std::string& reply : c->session.HandleText(std::string_view(data, len)))
+    c->text.push_back(std::move(reply));
   // A new subscriber to the states gets each component's as it is now.
   if (const auto sub = c->session.SubscriptionOf(Channel::kStatus); sub && !had_status) {
     const uint64_t now = recording::LogTimeNs(self->clock_->Now());
-    for (const auto& [name, status] : self->components_) c->Push(Channel::kStatus, {*sub, now, status});
+    for (const auto& [name, status] : self->components_)
+      c->Push(Channel::kStatus, {*sub, now, status});
   }
   return 1;
 }
@@ -343,7 +379,10 @@ void FoxgloveServer::UpdateFeeds() {
     return;
   }
   // The daemon may be stopping: then nothing more comes.
-  feeds_->Subscribe(/*foxglove=*/true, [this](size_t bytes, recording::MessageJob job) { Enqueue(bytes, std::move(job)); })
+  feeds_
+      ->Subscribe(
+          /*foxglove=*/true,
+          [this](size_t bytes, recording::MessageJob job) { Enqueue(bytes, std::move(job)); })
       .IgnoreError();
 }
 
@@ -364,7 +403,9 @@ void FoxgloveServer::EncodeLoop() {
     {
       legd::MutexLock l(&queue_mu_);
       queue_mu_.Await(absl::Condition(
-          +[](FoxgloveServer* s) ABSL_EXCLUSIVE_LOCKS_REQUIRED(s->queue_mu_) { return s->stopping_ || !s->queue_.empty(); },
+          +[](FoxgloveServer* s) ABSL_EXCLUSIVE_LOCKS_REQUIRED(s->queue_mu_) {
+            return s->stopping_ || !s->queue_.empty();
+          },
           this));
       if (stopping_) return;
       next = std::move(queue_.front());
@@ -397,12 +438,14 @@ void FoxgloveServer::SendLoop(std::shared_ptr<Client> c) {
       c->broken = true;
     };
     for (const std::string& t : text) {
-      if (mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_TEXT, t.data(), t.size()) <= 0) return broken();
+      if (mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_TEXT, t.data(), t.size()) <= 0)
+        return broken();
     }
     for (const auto& [channel, messages] : pending) {
       for (const Pending& p : messages) {
         const std::string frame = MessageDataFrame(p.subscription, p.time_ns, *p.payload);
-        if (mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_BINARY, frame.data(), frame.size()) <= 0) return broken();
+        if (mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_BINARY, frame.data(), frame.size()) <= 0)
+          return broken();
         sent_->Increment();
       }
     }

@@ -59,8 +59,10 @@ class FoxgloveServer {
 
   // `feeds` (whose jobs the encoder runs), `auth`, `clock`, `metrics`
   // outlive this. UNAVAILABLE naming the address when it cannot listen.
-  static absl::StatusOr<std::unique_ptr<FoxgloveServer>> Start(const Options& options, recording::ChannelFeeds* feeds,
-                                                               const rpc::AuthPolicy* auth, const Clock* clock,
+  static absl::StatusOr<std::unique_ptr<FoxgloveServer>> Start(const Options& options,
+                                                               recording::ChannelFeeds* feeds,
+                                                               const rpc::AuthPolicy* auth,
+                                                               const Clock* clock,
                                                                metrics::Registry* metrics);
   ~FoxgloveServer();  // unsubscribes, closes every client, stops civetweb
 
@@ -70,8 +72,8 @@ class FoxgloveServer {
  private:
   struct Client;
   class Fanout;
-  FoxgloveServer(Options options, recording::ChannelFeeds* feeds, const rpc::AuthPolicy* auth, const Clock* clock,
-                 metrics::Registry* metrics);
+  FoxgloveServer(Options options, recording::ChannelFeeds* feeds, const rpc::AuthPolicy* auth,
+                 const Clock* clock, metrics::Registry* metrics);
 
   static int OnBeginRequest(mg_connection* conn);
   static int OnWsConnect(const mg_connection* conn, void* self);

@@ -31,8 +31,8 @@ absl::StatusOr<v1::LegModel> BuiltInLegModel(v1::ClassifierKind kind) {
       bytes = absl::MakeConstSpan(embedded::model_dwsvdd, embedded::model_dwsvdd_size);
       break;
     default:
-      return absl::InvalidArgumentError(absl::StrCat("no built-in model for classifier ",
-                                                     perception::ClassifierName(kind)));
+      return absl::InvalidArgumentError(
+          absl::StrCat("no built-in model for classifier ", perception::ClassifierName(kind)));
   }
   return perception::DecodeLegModel(bytes);
 }
@@ -43,16 +43,17 @@ absl::StatusOr<v1::LegModel> ReadLegModelFile(const std::string& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) {
-    return absl::NotFoundError(absl::StrCat("cannot read leg model '", path, "': ",
-                                            ec ? ec.message() : std::string("No such file or directory")));
+    return absl::NotFoundError(
+        absl::StrCat("cannot read leg model '", path,
+                     "': ", ec ? ec.message() : std::string("No such file or directory")));
   }
   if (!std::filesystem::is_regular_file(status)) {
     return absl::InvalidArgumentError(absl::StrCat("leg model '", path, "' is not a regular file"));
   }
   constexpr uintmax_t kMaxModelBytes = 64 << 20;
   if (const uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxModelBytes) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("leg model '", path, "' is ", size, " bytes, more than a model's ", kMaxModelBytes));
+    return absl::InvalidArgumentError(absl::StrCat("leg model '", path, "' is ", size,
+                                                   " bytes, more than a model's ", kMaxModelBytes));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -64,7 +65,8 @@ absl::StatusOr<v1::LegModel> ReadLegModelFile(const std::string& path) {
   const std::string bytes = buf.str();
   auto m = perception::DecodeLegModel(
       absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
-  if (!m.ok()) return absl::Status(m.status().code(), absl::StrCat(path, ": ", m.status().message()));
+  if (!m.ok())
+    return absl::Status(m.status().code(), absl::StrCat(path, ": ", m.status().message()));
   return m;
 }
 
@@ -76,7 +78,7 @@ absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> LoadLegClass
                                             : ReadLegModelFile(config.model_path());
     if (!read.ok()) {
       return absl::Status(read.status().code(), absl::StrCat("perception.classifier.model_path: ",
-                                                              read.status().message()));
+                                                             read.status().message()));
     }
     model = std::move(*read);
   }

@@ -1,10 +1,9 @@
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "absl/status/statusor.h"
-#include <memory>
-
 #include "legd/v1/leg_model.pb.h"
 #include "legd/v1/perception.pb.h"
 #include "server/perception/leg_classifier_interface.h"

@@ -197,35 +197,73 @@ void AddRichFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatur
 std::vector<double> FeatureVector(const ClusterFeatures& f, FeatureSet set) {
   if (set == FeatureSet::kPaper) return {f.girth_m, f.width_m};
   if (set == FeatureSet::kShape) {
-    return {f.width_m,           f.occluded_right,      f.occluded_left,
-            f.shape_points,      f.shape_girth_m,       f.shape_std_m,
-            f.shape_linearity_m, f.shape_circularity_m, f.shape_radius_m,
-            f.shape_iav_rad,     f.shape_iav_std_rad,   f.shape_bulge,
+    return {f.width_m,
+            f.occluded_right,
+            f.occluded_left,
+            f.shape_points,
+            f.shape_girth_m,
+            f.shape_std_m,
+            f.shape_linearity_m,
+            f.shape_circularity_m,
+            f.shape_radius_m,
+            f.shape_iav_rad,
+            f.shape_iav_std_rad,
+            f.shape_bulge,
             f.shape_spacing_ratio};
   }
-  return {f.num_points,      f.std_m,          f.avg_median_dev_m,
-          f.occluded_right,  f.occluded_left,  f.width_m,
-          f.linearity_m2,    f.circularity_m2, f.radius_m,
-          f.boundary_length_m, f.boundary_regularity_m, f.mean_curvature,
-          f.mean_angular_difference_rad, f.iav_rad, f.iav_std_rad,
-          f.mean_spacing_m,  f.spacing_ratio};
+  return {f.num_points,
+          f.std_m,
+          f.avg_median_dev_m,
+          f.occluded_right,
+          f.occluded_left,
+          f.width_m,
+          f.linearity_m2,
+          f.circularity_m2,
+          f.radius_m,
+          f.boundary_length_m,
+          f.boundary_regularity_m,
+          f.mean_curvature,
+          f.mean_angular_difference_rad,
+          f.iav_rad,
+          f.iav_std_rad,
+          f.mean_spacing_m,
+          f.spacing_ratio};
 }
 
 std::vector<std::string> FeatureNames(FeatureSet set) {
   if (set == FeatureSet::kPaper) return {"girth_m", "width_m"};
   if (set == FeatureSet::kShape) {
-    return {"width_m",           "occluded_right",      "occluded_left",
-            "shape_points",      "shape_girth_m",       "shape_std_m",
-            "shape_linearity_m", "shape_circularity_m", "shape_radius_m",
-            "shape_iav_rad",     "shape_iav_std_rad",   "shape_bulge",
+    return {"width_m",
+            "occluded_right",
+            "occluded_left",
+            "shape_points",
+            "shape_girth_m",
+            "shape_std_m",
+            "shape_linearity_m",
+            "shape_circularity_m",
+            "shape_radius_m",
+            "shape_iav_rad",
+            "shape_iav_std_rad",
+            "shape_bulge",
             "shape_spacing_ratio"};
   }
-  return {"num_points",     "std_m",          "avg_median_dev_m",
-          "occluded_right", "occluded_left",  "width_m",
-          "linearity_m2",   "circularity_m2", "radius_m",
-          "boundary_length_m", "boundary_regularity_m", "mean_curvature",
-          "mean_angular_difference_rad", "iav_rad", "iav_std_rad",
-          "mean_spacing_m", "spacing_ratio"};
+  return {"num_points",
+          "std_m",
+          "avg_median_dev_m",
+          "occluded_right",
+          "occluded_left",
+          "width_m",
+          "linearity_m2",
+          "circularity_m2",
+          "radius_m",
+          "boundary_length_m",
+          "boundary_regularity_m",
+          "mean_curvature",
+          "mean_angular_difference_rad",
+          "iav_rad",
+          "iav_std_rad",
+          "mean_spacing_m",
+          "spacing_ratio"};
 }
 
 }  // namespace legd::perception

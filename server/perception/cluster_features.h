@@ -30,11 +30,11 @@ struct ClusterFeatures {
   double boundary_regularity_m = 0;  // std of consecutive distances (leg_tracker's formula)
   double mean_curvature = 0;         // 1/m
   double mean_angular_difference_rad = 0;
-  double iav_rad = 0;                // inscribed angle mean
+  double iav_rad = 0;  // inscribed angle mean
   double iav_std_rad = 0;
-  double median_x_m = 0;             // component-wise median of the points
+  double median_x_m = 0;  // component-wise median of the points
   double median_y_m = 0;
-  double distance_m = 0;             // |median|
+  double distance_m = 0;  // |median|
   double distance_per_point_m = 0;
 
   // Ours: point spacing relative to what the scanner gives at that range on a
@@ -53,8 +53,9 @@ struct ClusterFeatures {
   double shape_radius_m = 1;       // that circle's radius, at most 1 m (1: none, or a straight run)
   double shape_iav_rad = 3.141592653589793;  // mean inscribed angle (pi: a straight run)
   double shape_iav_std_rad = 0;
-  double shape_bulge = 0;          // largest distance from the chord over the chord's length
-  double shape_spacing_ratio = 0;  // mean spacing over the scanner's at that range, per averaged point
+  double shape_bulge = 0;  // largest distance from the chord over the chord's length
+  double shape_spacing_ratio =
+      0;  // mean spacing over the scanner's at that range, per averaged point
 };
 
 // Computes the features of `cluster`, taken from `scan` (needed for the
@@ -72,19 +73,22 @@ ClusterFeatures ComputeBasicFeatures(const PointCluster& cluster, const LaserSca
 
 // Adds the basic ones to `features`, which must be ComputeOutlineFeatures of
 // the same cluster (so a gate on the outline computes it once).
-void AddBasicFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
+void AddBasicFeatures(const PointCluster& cluster, const LaserScan& scan,
+                      ClusterFeatures* features);
 
 // Adds the rest to `features`, which must be ComputeBasicFeatures of the same
 // cluster and scan (so a gated pipeline computes the cheap part once): the
 // rich ones and the shape ones (shape_features.h).
-void CompleteFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
+void CompleteFeatures(const PointCluster& cluster, const LaserScan& scan,
+                      ClusterFeatures* features);
 
 // The two parts of CompleteFeatures, for a classifier that reads only one:
 // the occlusion flags and the Arras / leg_tracker set (FeatureSet::kRich),
 // and the occlusion flags alone (FeatureSet::kShape adds them to the shape
 // features).
 void AddRichFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
-void AddOcclusionFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
+void AddOcclusionFeatures(const PointCluster& cluster, const LaserScan& scan,
+                          ClusterFeatures* features);
 
 // Named feature vectors, the inputs of the kernel classifiers.
 enum class FeatureSet {

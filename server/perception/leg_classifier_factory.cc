@@ -9,10 +9,14 @@ namespace {
 
 v1::ModelKind ModelKindFor(v1::ClassifierKind kind) {
   switch (kind) {
-    case v1::CLASSIFIER_KIND_SVDD: return v1::MODEL_KIND_SVDD;
-    case v1::CLASSIFIER_KIND_DWSVDD: return v1::MODEL_KIND_DWSVDD;
-    case v1::CLASSIFIER_KIND_DEFAULT: return v1::MODEL_KIND_DEFAULT;
-    default: return v1::MODEL_KIND_UNSPECIFIED;
+    case v1::CLASSIFIER_KIND_SVDD:
+      return v1::MODEL_KIND_SVDD;
+    case v1::CLASSIFIER_KIND_DWSVDD:
+      return v1::MODEL_KIND_DWSVDD;
+    case v1::CLASSIFIER_KIND_DEFAULT:
+      return v1::MODEL_KIND_DEFAULT;
+    default:
+      return v1::MODEL_KIND_UNSPECIFIED;
   }
 }
 
@@ -43,7 +47,8 @@ std::string ClassifierName(v1::ClassifierKind kind) {
 
 absl::StatusOr<std::unique_ptr<LegClassifierInterface>> CreateLegClassifier(
     const v1::ClassifierConfig& config, const v1::LegModel* model) {
-  if (!ClassifierNeedsModel(config.kind())) return std::make_unique<GeometricClassifier>(config.geometric());
+  if (!ClassifierNeedsModel(config.kind()))
+    return std::make_unique<GeometricClassifier>(config.geometric());
   const v1::ModelKind want = ModelKindFor(config.kind());
   if (want == v1::MODEL_KIND_UNSPECIFIED) {
     return absl::InvalidArgumentError("classifier kind unspecified");
@@ -53,9 +58,9 @@ absl::StatusOr<std::unique_ptr<LegClassifierInterface>> CreateLegClassifier(
         absl::StrCat(v1::ClassifierKind_Name(config.kind()), " needs a model file"));
   }
   if (model->kind() != want) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "classifier ", v1::ClassifierKind_Name(config.kind()), " given a model of kind ",
-        v1::ModelKind_Name(model->kind())));
+    return absl::InvalidArgumentError(
+        absl::StrCat("classifier ", v1::ClassifierKind_Name(config.kind()),
+                     " given a model of kind ", v1::ModelKind_Name(model->kind())));
   }
   auto c = SvddClassifier::Create(*model, config.score_threshold());
   if (!c.ok()) return c.status();

@@ -3,9 +3,8 @@
 #include <memory>
 #include <string>
 
-#include "absl/strings/string_view.h"
-
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "legd/v1/leg_model.pb.h"
 #include "legd/v1/perception.pb.h"
 #include "server/perception/leg_classifier_interface.h"

@@ -7,7 +7,7 @@
 namespace legd::perception {
 
 struct LegScore {
-  double score = 0;           // calibrated, in [0, 1]
+  double score = 0;  // calibrated, in [0, 1]
   bool is_leg = false;
   double density_weight = 0;  // rho of the cluster against the training targets, [0, 1]
   // Uncalibrated decision value, larger = more leg-like (R^2 - D for the

@@ -12,7 +12,8 @@ std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
   return ClassifyClusters(SegmentScan(scan, segmentation), scan, classifier, max_candidate_width_m);
 }
 
-std::vector<LegCandidate> ClassifyClusters(std::vector<PointCluster> clusters, const LaserScan& scan,
+std::vector<LegCandidate> ClassifyClusters(std::vector<PointCluster> clusters,
+                                           const LaserScan& scan,
                                            const LegClassifierInterface& classifier,
                                            double max_candidate_width_m) {
   std::vector<LegCandidate> out;

@@ -2,9 +2,9 @@
 
 #include <vector>
 
+#include "base/laser_scan.h"
 #include "legd/v1/perception.pb.h"
 #include "server/perception/cluster_features.h"
-#include "base/laser_scan.h"
 #include "server/perception/leg_classifier_interface.h"
 #include "server/perception/point_cluster.h"
 
@@ -26,7 +26,8 @@ std::vector<LegCandidate> DetectLegClusters(const LaserScan& scan,
 
 // The second half of DetectLegClusters: features and classification of
 // clusters already segmented from `scan`.
-std::vector<LegCandidate> ClassifyClusters(std::vector<PointCluster> clusters, const LaserScan& scan,
+std::vector<LegCandidate> ClassifyClusters(std::vector<PointCluster> clusters,
+                                           const LaserScan& scan,
                                            const LegClassifierInterface& classifier,
                                            double max_candidate_width_m);
 

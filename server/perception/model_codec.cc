@@ -49,15 +49,15 @@ absl::StatusOr<v1::LegModel> DecodeLegModel(absl::Span<const uint8_t> bytes) {
   }
   const uint32_t version = GetU32(bytes.data() + 4);
   if (version != kLegModelFormatVersion) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "leg model: format version ", version, ", this legd reads version ",
-        kLegModelFormatVersion, "; retrain with this legd-train"));
+    return absl::FailedPreconditionError(
+        absl::StrCat("leg model: format version ", version, ", this legd reads version ",
+                     kLegModelFormatVersion, "; retrain with this legd-train"));
   }
   const uint32_t length = GetU32(bytes.data() + 8);
   if (bytes.size() - kHeaderSize != length) {
     return absl::DataLossError(absl::StrCat("leg model: header says ", length,
-                                            " payload bytes, file has ",
-                                            bytes.size() - kHeaderSize, " (truncated?)"));
+                                            " payload bytes, file has ", bytes.size() - kHeaderSize,
+                                            " (truncated?)"));
   }
   const uint8_t* payload = bytes.data() + kHeaderSize;
   if (Crc32(payload, length) != GetU32(bytes.data() + 12)) {

@@ -22,7 +22,8 @@ LaserScan DecimateScan(const LaserScan& scan, int stride) {
   for (size_t i = 0; i < scan.ranges_m.size(); i += static_cast<size_t>(stride)) {
     out.ranges_m.push_back(scan.ranges_m[i]);
     if (i < scan.intensities.size()) out.intensities.push_back(scan.intensities[i]);
-    if (i < scan.beam_time_offset_s.size()) out.beam_time_offset_s.push_back(scan.beam_time_offset_s[i]);
+    if (i < scan.beam_time_offset_s.size())
+      out.beam_time_offset_s.push_back(scan.beam_time_offset_s[i]);
   }
   return out;
 }

@@ -176,9 +176,10 @@ class Clustering {
     int pi = s.begin;
     if (bounded && !wrapped) {
       // The first point of s within reach of t's first beam.
-      pi = static_cast<int>(std::partition_point(points_.begin() + s.begin, points_.begin() + s.end,
-                                                 [&](const ScanPoint& p) { return p.beam < t_first - reach; }) -
-                            points_.begin());
+      pi = static_cast<int>(
+          std::partition_point(points_.begin() + s.begin, points_.begin() + s.end,
+                               [&](const ScanPoint& p) { return p.beam < t_first - reach; }) -
+          points_.begin());
     }
     for (; pi < s.end; ++pi) {
       const ScanPoint& p = points_[pi];
@@ -226,7 +227,8 @@ class Clustering {
     const int count = static_cast<int>(segments_.size());
     // The one-way pairs between components, by the reaching one's root.
     std::vector<std::vector<int>> reaches(count);
-    for (const OneWay& e : one_ways_) reaches[components->Find(e.from)].push_back(components->Find(e.to));
+    for (const OneWay& e : one_ways_)
+      reaches[components->Find(e.from)].push_back(components->Find(e.to));
     std::vector<int> cluster_of_root(count, -1);
     Labels labels;
     std::vector<int> stack;
@@ -333,8 +335,7 @@ std::vector<PointCluster> JumpDistanceClusters(const std::vector<ScanPoint>& poi
   return GatherAll(points, JumpDistanceLabels(points, distance_m));
 }
 
-std::vector<PointCluster> SegmentScan(const LaserScan& scan,
-                                      const v1::SegmentationConfig& config) {
+std::vector<PointCluster> SegmentScan(const LaserScan& scan, const v1::SegmentationConfig& config) {
   const std::vector<ScanPoint> points = ValidPoints(scan);
   const Labels labels =
       config.method() == v1::SEGMENTATION_METHOD_JUMP_DISTANCE

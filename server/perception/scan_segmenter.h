@@ -2,8 +2,8 @@
 
 #include <vector>
 
-#include "legd/v1/perception.pb.h"
 #include "base/laser_scan.h"
+#include "legd/v1/perception.pb.h"
 #include "server/perception/point_cluster.h"
 
 namespace legd::perception {

@@ -1,7 +1,7 @@
 #pragma once
 
-#include "legd/v1/perception.pb.h"
 #include "base/laser_scan.h"
+#include "legd/v1/perception.pb.h"
 
 namespace legd::perception {
 

@@ -105,8 +105,9 @@ void AddShapeFeatures(const PointCluster& c, const LaserScan& scan, ClusterFeatu
       const double ux = a.x[0] - a.x[i], uy = a.y[0] - a.y[i];
       const double vx = a.x[m - 1] - a.x[i], vy = a.y[m - 1] - a.y[i];
       const double nu = Norm(ux, uy), nv = Norm(vx, vy);
-      const double theta =
-          nu > 0 && nv > 0 ? std::acos(std::clamp((ux * vx + uy * vy) / (nu * nv), -1.0, 1.0)) : kPi;
+      const double theta = nu > 0 && nv > 0
+                               ? std::acos(std::clamp((ux * vx + uy * vy) / (nu * nv), -1.0, 1.0))
+                               : kPi;
       s += theta;
       s2 += theta * theta;
       if (chord > 0) bulge = std::max(bulge, std::abs(cx * uy - cy * ux) / chord);

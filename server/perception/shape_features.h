@@ -22,6 +22,7 @@ inline constexpr double kShapeSpacingM = 0.02;
 // hold ComputeBasicFeatures of the same cluster and scan (the distance is
 // the averaging's range). Every value is finite; a cluster of one or two
 // averaged points has its documented fallbacks (docs/algorithm.md).
-void AddShapeFeatures(const PointCluster& cluster, const LaserScan& scan, ClusterFeatures* features);
+void AddShapeFeatures(const PointCluster& cluster, const LaserScan& scan,
+                      ClusterFeatures* features);
 
 }  // namespace legd::perception

@@ -1,18 +1,17 @@
 #include "server/pipeline/perception_pipeline.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "server/perception/scan_decimation.h"
 #include "server/perception/scan_segmenter.h"
 #include "server/perception/shadow_filter.h"
 
-#include <chrono>
-
 namespace legd {
 
-PerceptionPipeline::PerceptionPipeline(const v1::PerceptionConfig& perception,
-                                       const v1::TrackerConfig& tracker,
-                                       std::unique_ptr<perception::LegClassifierInterface> classifier)
+PerceptionPipeline::PerceptionPipeline(
+    const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker,
+    std::unique_ptr<perception::LegClassifierInterface> classifier)
     : perception_(perception), classifier_(std::move(classifier)), tracker_(tracker) {}
 
 PipelineOutput PerceptionPipeline::Process(const LaserScan& scan,
@@ -47,10 +46,12 @@ PipelineOutput PerceptionPipeline::Process(const LaserScan& scan,
   dets.reserve(out.clusters.size());
   const int last_beam = static_cast<int>(scan.ranges_m.size()) - 1;
   for (const auto& c : out.clusters) {
-    tracking::LegDetection d{c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}, c.features.width_m};
+    tracking::LegDetection d{
+        c.cluster.mean_x, c.cluster.mean_y, c.score.score, {}, c.features.width_m};
     if (stride > 1 && !c.cluster.points.empty()) {
       // Every beam the cluster spans belongs to it, not only those detection saw.
-      const int from = c.cluster.points.front().beam, to = std::min(c.cluster.points.back().beam + stride - 1, last_beam);
+      const int from = c.cluster.points.front().beam,
+                to = std::min(c.cluster.points.back().beam + stride - 1, last_beam);
       for (int b = std::min(from, to); b <= std::max(from, to); ++b) d.beams.push_back(b);
     } else {
       d.beams.reserve(c.cluster.points.size());

@@ -34,8 +34,7 @@ class PerceptionPipeline {
   PerceptionPipeline(const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker,
                      std::unique_ptr<perception::LegClassifierInterface> classifier);
 
-  PipelineOutput Process(const LaserScan& scan,
-                         const std::optional<Rigid2>& pose);
+  PipelineOutput Process(const LaserScan& scan, const std::optional<Rigid2>& pose);
 
   const perception::LegClassifierInterface& classifier() const { return *classifier_; }
   // Daemon.UpdateConfig: new detection and tracker settings from the next

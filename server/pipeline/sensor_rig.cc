@@ -2,7 +2,8 @@
 
 namespace legd {
 
-SensorRig::SensorRig(std::vector<RigSensor> sensors, const std::string& base_frame_id, bool source_poses)
+SensorRig::SensorRig(std::vector<RigSensor> sensors, const std::string& base_frame_id,
+                     bool source_poses)
     : sensors_(std::move(sensors)), source_poses_(source_poses || sensors_.size() == 1) {
   if (sensors_.size() == 1) {
     reference_ = sensors_[0];

@@ -30,7 +30,8 @@ class SensorRig {
   // `source_poses`: whether the poses the sources bring with their scans
   // are in one frame (one LiDAR; simulated LiDARs of one world), else only
   // the wheels' odometry is (or none).
-  SensorRig(std::vector<RigSensor> sensors, const std::string& base_frame_id, bool source_poses = true);
+  SensorRig(std::vector<RigSensor> sensors, const std::string& base_frame_id,
+            bool source_poses = true);
 
   size_t size() const { return sensors_.size(); }
   const RigSensor& sensor(size_t k) const { return sensors_[k]; }

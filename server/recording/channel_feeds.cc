@@ -35,7 +35,8 @@ std::string WireBytes(const grpc::ByteBuffer& wire) {
   std::string out;
   if (!wire.Dump(&slices).ok()) return out;
   out.reserve(wire.Length());
-  for (const grpc::Slice& s : slices) out.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  for (const grpc::Slice& s : slices)
+    out.append(reinterpret_cast<const char*>(s.begin()), s.size());
   return out;
 }
 
@@ -43,12 +44,14 @@ std::string WireBytes(const grpc::ByteBuffer& wire) {
 // clock) and published at their scan's acquisition time.
 template <typename Msg>
 void WriteLegd(size_t channel, const rpc::TopicFrame<Msg>& f, MessageSink& out) {
-  out.Write(channel, Nanos(f.msg.publish_time()), Nanos(f.msg.acquisition_time()), WireBytes(f.wire));
+  out.Write(channel, Nanos(f.msg.publish_time()), Nanos(f.msg.acquisition_time()),
+            WireBytes(f.wire));
 }
 
 template <typename Msg, typename Foxglove>
 void WriteFoxglove(size_t channel, const Msg& frame, const Foxglove& m, MessageSink& out) {
-  out.Write(channel, Nanos(frame.publish_time()), Nanos(frame.acquisition_time()), m.SerializeAsString());
+  out.Write(channel, Nanos(frame.publish_time()), Nanos(frame.acquisition_time()),
+            m.SerializeAsString());
 }
 
 }  // namespace
@@ -70,7 +73,8 @@ template <typename Msg>
 class TopicFeed final : public rpc::Topic<Msg>::Subscriber {
  public:
   using Convert = std::function<void(const rpc::TopicFrame<Msg>& frame, MessageSink& out)>;
-  TopicFeed(int variant, std::shared_ptr<ChannelFeeds::Gate> gate, ChannelFeeds::Enqueue enqueue, Convert convert)
+  TopicFeed(int variant, std::shared_ptr<ChannelFeeds::Gate> gate, ChannelFeeds::Enqueue enqueue,
+            Convert convert)
       : variant_(variant),
         gate_(std::move(gate)),
         enqueue_(std::move(enqueue)),
@@ -114,18 +118,21 @@ std::vector<ChannelSpec> RecordingChannels(bool foxglove) {
   return specs;
 }
 
-ChannelFeeds::ChannelFeeds(const v1::DaemonConfig& config, const Clock* clock, rpc::LivePublisher* hub,
-                           ComponentRegistry* components)
+ChannelFeeds::ChannelFeeds(const v1::DaemonConfig& config, const Clock* clock,
+                           rpc::LivePublisher* hub, ComponentRegistry* components)
     : clock_(clock),
       hub_(hub),
       components_(components),
       base_frame_id_(config.robot().base_frame_id()),
       odom_frame_id_(config.robot().odom_frame_id()),
-      stop_radius_m_(std::make_shared<std::atomic<double>>(config.following().controller().footprint_radius_m() +
-                                                           config.following().controller().stop_margin_m())) {
-  sensors_on_base_[config.robot().sensor_frame_id()] = rpc::FrameTransform::SensorOnBase(config.robot());
+      stop_radius_m_(std::make_shared<std::atomic<double>>(
+          config.following().controller().footprint_radius_m() +
+          config.following().controller().stop_margin_m())) {
+  sensors_on_base_[config.robot().sensor_frame_id()] =
+      rpc::FrameTransform::SensorOnBase(config.robot());
   for (const v1::SensorConfig& s : config.source().sensors()) {
-    sensors_on_base_[s.frame_id().empty() ? s.name() : s.frame_id()] = Rigid2{s.x_m(), s.y_m(), s.yaw_rad()};
+    sensors_on_base_[s.frame_id().empty() ? s.name() : s.frame_id()] =
+        Rigid2{s.x_m(), s.y_m(), s.yaw_rad()};
   }
 }
 
@@ -137,8 +144,8 @@ absl::Status ChannelFeeds::Subscribe(bool fox, Enqueue enqueue) {
   auto gate = std::make_shared<Gate>();
   // The listener before the snapshot, so no change falls between them (one
   // may come twice; the later copy is as new as the first).
-  listener_ =
-      components_->AddChangeListener([this, enqueue](const ComponentRegistry::Entry& e) { PostComponent(e, enqueue); });
+  listener_ = components_->AddChangeListener(
+      [this, enqueue](const ComponentRegistry::Entry& e) { PostComponent(e, enqueue); });
   for (const ComponentRegistry::Entry& e : components_->Snapshot()) PostComponent(e, enqueue);
 
   auto scans = std::make_shared<TopicFeed<v1::Scan>>(
@@ -150,7 +157,8 @@ absl::Status ChannelFeeds::Subscribe(bool fox, Enqueue enqueue) {
         const Rigid2 mount = on_base != sensors_on_base_.end() ? on_base->second : Rigid2{};
         WriteFoxglove(kTransforms, f.msg, SensorOnBase(f.msg, base_frame_id_, mount), out);
         if (f.msg.has_odometry_pose()) {
-          WriteFoxglove(kTransforms, f.msg, BaseInOdom(f.msg, odom_frame_id_, base_frame_id_, mount), out);
+          WriteFoxglove(kTransforms, f.msg,
+                        BaseInOdom(f.msg, odom_frame_id_, base_frame_id_, mount), out);
         }
       });
   auto clusters = std::make_shared<TopicFeed<v1::LegClusterFrame>>(
@@ -173,7 +181,8 @@ absl::Status ChannelFeeds::Subscribe(bool fox, Enqueue enqueue) {
       });
   auto setpoints = std::make_shared<TopicFeed<v1::VelocitySetpoint>>(
       0, gate, enqueue,
-      [fox, stop_radius = stop_radius_m_](const rpc::TopicFrame<v1::VelocitySetpoint>& f, MessageSink& out) {
+      [fox, stop_radius = stop_radius_m_](const rpc::TopicFrame<v1::VelocitySetpoint>& f,
+                                          MessageSink& out) {
         WriteLegd(kSetpoints, f, out);
         if (fox) WriteFoxglove(kStopZone, f.msg, FoxgloveStopZone(f.msg, stop_radius->load()), out);
       });
@@ -184,7 +193,8 @@ absl::Status ChannelFeeds::Subscribe(bool fox, Enqueue enqueue) {
   subscribed.Update(hub_->target_lock().Subscribe(lock));
   subscribed.Update(hub_->setpoints().Subscribe(setpoints));
   gate_ = gate;
-  unsubscribe_ = [this, s = scans.get(), c = clusters.get(), t = tracks.get(), k = lock.get(), p = setpoints.get()] {
+  unsubscribe_ = [this, s = scans.get(), c = clusters.get(), t = tracks.get(), k = lock.get(),
+                  p = setpoints.get()] {
     hub_->scans().Unsubscribe(s);
     hub_->clusters().Unsubscribe(c);
     hub_->tracks().Unsubscribe(t);
@@ -208,7 +218,9 @@ void ChannelFeeds::PostComponent(const ComponentRegistry::Entry& e, const Enqueu
   // Logged when seen: a component's state may have begun long before.
   const uint64_t at = LogTimeNs(clock_->Now());
   const size_t bytes = m.ByteSizeLong() + 64;
-  enqueue(bytes, [m = std::move(m), at](MessageSink& out) { out.Write(kStatus, at, at, m.SerializeAsString()); });
+  enqueue(bytes, [m = std::move(m), at](MessageSink& out) {
+    out.Write(kStatus, at, at, m.SerializeAsString());
+  });
 }
 
 void ChannelFeeds::Unsubscribe() {
@@ -230,7 +242,8 @@ void ChannelFeeds::UnsubscribeLocked() {
 }
 
 void ChannelFeeds::SetFollowing(const v1::FollowingConfig& following) {
-  stop_radius_m_->store(following.controller().footprint_radius_m() + following.controller().stop_margin_m());
+  stop_radius_m_->store(following.controller().footprint_radius_m() +
+                        following.controller().stop_margin_m());
 }
 
 }  // namespace legd::recording

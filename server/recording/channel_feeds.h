@@ -1,8 +1,8 @@
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <map>
-#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,8 +14,8 @@
 #include "legd/v1/config.pb.h"
 #include "server/daemon/component_registry.h"
 #include "server/recording/message_sink.h"
-#include "server/rpc/live_publisher.h"
 #include "server/recording/split_mcap_writer.h"
+#include "server/rpc/live_publisher.h"
 
 namespace legd::recording {
 

@@ -55,8 +55,9 @@ foxglove::SceneUpdate Replacing(const google::protobuf::Timestamp& stamp) {
   return u;
 }
 
-foxglove::SceneEntity* AddEntity(const google::protobuf::Timestamp& stamp, const std::string& frame_id,
-                                 std::string id, foxglove::SceneUpdate* u) {
+foxglove::SceneEntity* AddEntity(const google::protobuf::Timestamp& stamp,
+                                 const std::string& frame_id, std::string id,
+                                 foxglove::SceneUpdate* u) {
   auto* e = u->add_entities();
   *e->mutable_timestamp() = stamp;
   e->set_frame_id(frame_id);
@@ -119,7 +120,8 @@ foxglove::FrameTransform SensorOnBase(const v1::Scan& scan, const std::string& b
 }
 
 foxglove::FrameTransform BaseInOdom(const v1::Scan& scan, const std::string& odom_frame_id,
-                                    const std::string& base_frame_id, const Rigid2& sensor_on_base) {
+                                    const std::string& base_frame_id,
+                                    const Rigid2& sensor_on_base) {
   const v1::SensorPose& p = scan.odometry_pose();
   const Rigid2 base = Rigid2{p.x_m(), p.y_m(), p.yaw_rad()} * sensor_on_base.Inverse();
   foxglove::FrameTransform out;
@@ -141,7 +143,8 @@ foxglove::SceneUpdate FoxglovePeople(const v1::TrackFrame& tracks) {
     c->mutable_size()->set_z(kPersonHeightM);
     c->set_bottom_scale(1);
     c->set_top_scale(1);
-    SetColor(t.state() == v1::TRACK_STATE_CONFIRMED ? kPersonBlue : kOccludedGrey, c->mutable_color());
+    SetColor(t.state() == v1::TRACK_STATE_CONFIRMED ? kPersonBlue : kOccludedGrey,
+             c->mutable_color());
     const double speed = std::hypot(t.vx_mps(), t.vy_mps());
     if (speed > 0.05) {
       auto* a = e->add_arrows();
@@ -161,7 +164,8 @@ foxglove::SceneUpdate FoxgloveClusters(const v1::LegClusterFrame& clusters) {
   foxglove::SceneUpdate u = Replacing(Stamp(clusters));
   for (const v1::LegCluster& c : clusters.clusters()) {
     auto* e = AddEntity(Stamp(clusters), clusters.frame_id(), absl::StrCat("cluster/", c.id()), &u);
-    AddDisc(c.x_m(), c.y_m(), std::max(0.05, c.width_m()), c.is_leg() ? kLegOrange : kClutterGrey, e);
+    AddDisc(c.x_m(), c.y_m(), std::max(0.05, c.width_m()), c.is_leg() ? kLegOrange : kClutterGrey,
+            e);
   }
   return u;
 }
@@ -169,11 +173,14 @@ foxglove::SceneUpdate FoxgloveClusters(const v1::LegClusterFrame& clusters) {
 foxglove::SceneUpdate FoxgloveTarget(const v1::TargetLock& lock) {
   foxglove::SceneUpdate u = Replacing(Stamp(lock));
   const v1::LockState s = lock.state();
-  if (s != v1::LOCK_STATE_LOCKED && s != v1::LOCK_STATE_OCCLUDED && s != v1::LOCK_STATE_SEARCHING) return u;
+  if (s != v1::LOCK_STATE_LOCKED && s != v1::LOCK_STATE_OCCLUDED && s != v1::LOCK_STATE_SEARCHING)
+    return u;
   auto* e = AddEntity(Stamp(lock), lock.frame_id(), "target", &u);
   AddDisc(lock.x_m(), lock.y_m(), 0.8, s == v1::LOCK_STATE_LOCKED ? kLockedGreen : kUnsureAmber, e);
-  AddLabel(lock.x_m(), lock.y_m(), kPersonHeightM + 0.4,
-           absl::StrCat(v1::LockState_Name(s).substr(sizeof("LOCK_STATE_") - 1), " ", lock.track_id()), e);
+  AddLabel(
+      lock.x_m(), lock.y_m(), kPersonHeightM + 0.4,
+      absl::StrCat(v1::LockState_Name(s).substr(sizeof("LOCK_STATE_") - 1), " ", lock.track_id()),
+      e);
   return u;
 }
 

@@ -34,8 +34,8 @@ class FrameRecorder {
   ~FrameRecorder();
 
   // Starts recording as `config` says (validated; "{time}" in its path
-  // expanded), beginning with every component's state. FAILED_PRECONDITION while recording; the file's
-  // errors name it.
+  // expanded), beginning with every component's state. FAILED_PRECONDITION while recording; the
+  // file's errors name it.
   absl::Status Start(const v1::RecordingConfig& config);
   // Stops and finishes the file; the recording's final status.
   absl::Status Stop();

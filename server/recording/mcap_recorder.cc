@@ -12,7 +12,8 @@ namespace {
 class WriterSink final : public MessageSink {
  public:
   explicit WriterSink(SplitMcapWriter* writer) : writer_(writer) {}
-  void Write(size_t channel, uint64_t log_time_ns, uint64_t publish_time_ns, std::string_view data) override {
+  void Write(size_t channel, uint64_t log_time_ns, uint64_t publish_time_ns,
+             std::string_view data) override {
     if (!error_.ok()) return;
     error_ = writer_->Write(channel, log_time_ns, publish_time_ns, data);
   }
@@ -27,20 +28,28 @@ class WriterSink final : public MessageSink {
 
 McapRecorder::McapRecorder(const Clock* clock, metrics::Registry* metrics)
     : clock_(clock),
-      messages_total_(metrics->NewCounterFamily("legd_recording_messages_total",
-                                                "Messages written to MCAP recordings")->Add({})),
-      bytes_total_(metrics->NewCounterFamily("legd_recording_written_bytes_total",
-                                             "Bytes of MCAP recordings written to disk")->Add({})),
-      dropped_total_(metrics->NewCounterFamily(
-                         "legd_recording_frames_dropped_total",
-                         "Frames not recorded because the recording's queue was full (a slow disk)")->Add({})),
-      recording_gauge_(metrics->NewGaugeFamily("legd_recording_active",
-                                               "1 while legd records to an MCAP file")->Add({})) {}
+      messages_total_(metrics
+                          ->NewCounterFamily("legd_recording_messages_total",
+                                             "Messages written to MCAP recordings")
+                          ->Add({})),
+      bytes_total_(metrics
+                       ->NewCounterFamily("legd_recording_written_bytes_total",
+                                          "Bytes of MCAP recordings written to disk")
+                       ->Add({})),
+      dropped_total_(
+          metrics
+              ->NewCounterFamily(
+                  "legd_recording_frames_dropped_total",
+                  "Frames not recorded because the recording's queue was full (a slow disk)")
+              ->Add({})),
+      recording_gauge_(
+          metrics->NewGaugeFamily("legd_recording_active", "1 while legd records to an MCAP file")
+              ->Add({})) {}
 
 McapRecorder::~McapRecorder() { Stop().IgnoreError(); }
 
-absl::Status McapRecorder::Start(const v1::RecordingConfig& config, std::vector<ChannelSpec> channels,
-                                 EndCallback on_end) {
+absl::Status McapRecorder::Start(const v1::RecordingConfig& config,
+                                 std::vector<ChannelSpec> channels, EndCallback on_end) {
   legd::MutexLock control(&control_mu_);
   {
     legd::MutexLock l(&mu_);
@@ -163,7 +172,9 @@ McapRecorder::Status McapRecorder::status() const {
   return s;
 }
 
-uint64_t LogTimeNs(absl::Time t) { return static_cast<uint64_t>(std::max<int64_t>(0, absl::ToUnixNanos(t))); }
+uint64_t LogTimeNs(absl::Time t) {
+  return static_cast<uint64_t>(std::max<int64_t>(0, absl::ToUnixNanos(t)));
+}
 
 v1::RecordingStatus StatusProto(const McapRecorder::Status& s) {
   v1::RecordingStatus m;

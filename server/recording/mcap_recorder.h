@@ -37,7 +37,7 @@ class McapRecorder {
     std::string current_file;  // the split being written
     uint64_t messages = 0;
     uint64_t bytes_on_disk = 0;
-    uint64_t bytes_written = 0;  // deleted splits too
+    uint64_t bytes_written = 0;   // deleted splits too
     uint64_t files = 0;           // splits started
     uint64_t files_deleted = 0;   // by when_full DELETE_OLDEST
     uint64_t frames_dropped = 0;  // the queue was full

@@ -11,7 +11,8 @@ namespace legd::recording {
 class MessageSink {
  public:
   virtual ~MessageSink() = default;
-  virtual void Write(size_t channel, uint64_t log_time_ns, uint64_t publish_time_ns, std::string_view data) = 0;
+  virtual void Write(size_t channel, uint64_t log_time_ns, uint64_t publish_time_ns,
+                     std::string_view data) = 0;
 };
 
 // A frame (or a state change) still to be turned into its messages, run

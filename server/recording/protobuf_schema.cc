@@ -10,7 +10,8 @@ namespace {
 void AddWithDependencies(const google::protobuf::FileDescriptor* file, std::set<std::string>* added,
                          google::protobuf::FileDescriptorSet* set) {
   if (!added->insert(file->name()).second) return;
-  for (int i = 0; i < file->dependency_count(); ++i) AddWithDependencies(file->dependency(i), added, set);
+  for (int i = 0; i < file->dependency_count(); ++i)
+    AddWithDependencies(file->dependency(i), added, set);
   file->CopyTo(set->add_file());
 }
 

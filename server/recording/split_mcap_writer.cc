@@ -35,7 +35,9 @@ uint64_t Seconds(double s) { return static_cast<uint64_t>(s * 1e9); }
 // Whether `later` is at least `span` after `start`. Messages come from
 // several threads and may be logged a little before the chunk or split they
 // land in began: such a one is not old, whatever unsigned arithmetic says.
-bool AtLeast(uint64_t start, uint64_t later, uint64_t span) { return later >= start && later - start >= span; }
+bool AtLeast(uint64_t start, uint64_t later, uint64_t span) {
+  return later >= start && later - start >= span;
+}
 
 }  // namespace
 
@@ -59,8 +61,9 @@ absl::Status SplitMcapWriter::Open() {
   if (absl::Status s = CheckRecording(config_); !s.ok()) return s;
   if (const auto there = drivers::McapRecordingFiles(config_.path());
       !there.empty() && there.front() != config_.path()) {
-    return absl::AlreadyExistsError(absl::StrCat("a recording is already at ", config_.path(), " (", there.front(),
-                                                 "): legd does not overwrite one (choose another path)"));
+    return absl::AlreadyExistsError(
+        absl::StrCat("a recording is already at ", config_.path(), " (", there.front(),
+                     "): legd does not overwrite one (choose another path)"));
   }
   return StartSplit(0);
 }
@@ -100,7 +103,8 @@ absl::Status SplitMcapWriter::CheckSink() {
 absl::Status SplitMcapWriter::Write(size_t channel, uint64_t log_time_ns, uint64_t publish_time_ns,
                                     std::string_view data) {
   if (failed_ || !open_) return absl::FailedPreconditionError("the recording is not open");
-  if (channel >= channel_ids_.size()) return absl::InvalidArgumentError("no such recording channel");
+  if (channel >= channel_ids_.size())
+    return absl::InvalidArgumentError("no such recording channel");
   if (!split_has_messages_) {
     split_has_messages_ = true;
     split_start_ns_ = log_time_ns;
@@ -152,7 +156,8 @@ absl::Status SplitMcapWriter::AfterWrite(uint64_t log_time_ns) {
 }
 
 absl::Status SplitMcapWriter::Tick(uint64_t now_ns) {
-  if (!open_ || !chunk_open_ || !AtLeast(chunk_start_ns_, now_ns, Seconds(config_.chunk_interval_s()))) {
+  if (!open_ || !chunk_open_ ||
+      !AtLeast(chunk_start_ns_, now_ns, Seconds(config_.chunk_interval_s()))) {
     return absl::OkStatus();
   }
   writer_.closeLastChunk();
@@ -191,8 +196,8 @@ absl::Status SplitMcapWriter::KeepWithinBudget() {
       const auto [path, size] = finished_.front();
       if (::unlink(path.c_str()) != 0 && errno != ENOENT) {
         failed_ = true;
-        return absl::InternalError(absl::StrCat("deleting ", path, " to stay within max_total_bytes: ",
-                                                std::strerror(errno)));
+        return absl::InternalError(absl::StrCat(
+            "deleting ", path, " to stay within max_total_bytes: ", std::strerror(errno)));
       }
       finished_.pop_front();
       ++stats_.files_deleted;
@@ -204,8 +209,8 @@ absl::Status SplitMcapWriter::KeepWithinBudget() {
   absl::Status finished = FinishSplit();
   failed_ = true;
   if (!finished.ok()) return finished;
-  return absl::ResourceExhaustedError(absl::StrCat("the recording reached max_total_bytes (", budget,
-                                                   " bytes); its files are kept"));
+  return absl::ResourceExhaustedError(absl::StrCat("the recording reached max_total_bytes (",
+                                                   budget, " bytes); its files are kept"));
 }
 
 absl::Status SplitMcapWriter::Close() {

@@ -52,7 +52,8 @@ class SplitMcapWriter {
   // Starts the first split. Errors name the file.
   absl::Status Open();
   // Writes one message on channel `channel` (an index into the specs).
-  absl::Status Write(size_t channel, uint64_t log_time_ns, uint64_t publish_time_ns, std::string_view data);
+  absl::Status Write(size_t channel, uint64_t log_time_ns, uint64_t publish_time_ns,
+                     std::string_view data);
   // Writes out the open chunk if it is chunk_interval_s old at `now_ns`
   // (log-time scale): what bounds the loss while nothing is written.
   absl::Status Tick(uint64_t now_ns);

@@ -1,7 +1,5 @@
 #include "server/rpc/auth_policy.h"
 
-#include "proto/status_details.h"
-
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -13,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
+#include "proto/status_details.h"
 
 namespace legd::rpc {
 namespace {
@@ -58,8 +57,8 @@ absl::StatusOr<AuthPolicy> AuthPolicy::FromConfig(const v1::ServerConfig& server
   // group (Kubernetes fsGroup), as /etc/ssl/private does.
   if ((st.st_mode & 0026) != 0) {
     return absl::PermissionDeniedError(absl::StrFormat(
-        "server.auth_token_file '%s' is open to others (mode %04o); run chmod 600 on it",
-        path, st.st_mode & 07777));
+        "server.auth_token_file '%s' is open to others (mode %04o); run chmod 600 on it", path,
+        st.st_mode & 07777));
   }
   std::ifstream in(path);
   std::string line;
@@ -69,9 +68,9 @@ absl::StatusOr<AuthPolicy> AuthPolicy::FromConfig(const v1::ServerConfig& server
   }
   const std::string token(absl::StripAsciiWhitespace(line));
   if (token.size() < kMinTokenLength) {
-    return absl::InvalidArgumentError(absl::StrCat("server.auth_token_file '", path,
-                                                   "': the token must be at least ", kMinTokenLength,
-                                                   " characters (e.g. openssl rand -hex 32)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("server.auth_token_file '", path, "': the token must be at least ",
+                     kMinTokenLength, " characters (e.g. openssl rand -hex 32)"));
   }
   return AuthPolicy(token, server.require_token_for_streams());
 }
@@ -82,16 +81,18 @@ absl::Status AuthPolicy::Check(Access access, absl::string_view peer,
   const bool needs_token = access == Access::kControl || streams_need_token_;
   if (!token_) {
     if (access == Access::kControl && !IsLoopbackPeer(peer)) {
-      return WithReason(absl::PermissionDeniedError(
-                            "control RPCs from other hosts need a token: start legd with --auth_token_file"),
-                        kReasonLoopbackOnly);
+      return WithReason(
+          absl::PermissionDeniedError(
+              "control RPCs from other hosts need a token: start legd with --auth_token_file"),
+          kReasonLoopbackOnly);
     }
     return absl::OkStatus();
   }
   if (!needs_token) return absl::OkStatus();
   if (!authorization) {
-    return WithReason(absl::UnauthenticatedError("missing 'authorization: Bearer <token>' metadata"),
-                      kReasonTokenMissing);
+    return WithReason(
+        absl::UnauthenticatedError("missing 'authorization: Bearer <token>' metadata"),
+        kReasonTokenMissing);
   }
   absl::string_view value = *authorization;
   if (!absl::ConsumePrefix(&value, "Bearer ")) {

@@ -13,7 +13,8 @@ namespace legd::rpc {
 // What an RPC does, for authorization.
 enum class Access {
   kRead,     // streams and status
-  kControl,  // LockTarget, ReleaseTarget, SetFollowing, ClearEmergencyStop, ReloadModel, PublishScans
+  kControl,  // LockTarget, ReleaseTarget, SetFollowing, ClearEmergencyStop, ReloadModel,
+             // PublishScans
   kStop,     // EmergencyStop: always allowed, stopping is safe
 };
 

@@ -13,7 +13,8 @@ absl::Status Admit(const CallEnv& env, Access access, const grpc::CallbackServer
                    const absl::Status& validation) {
   // Authorization first: an unauthorised caller learns nothing about the
   // request's validity.
-  if (absl::Status s = env.auth->Check(access, context->peer(), AuthorizationOf(context)); !s.ok()) {
+  if (absl::Status s = env.auth->Check(access, context->peer(), AuthorizationOf(context));
+      !s.ok()) {
     return s;
   }
   return validation;

@@ -5,11 +5,11 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "base/clock.h"
 #include "grpcpp/server_context.h"
 #include "grpcpp/support/server_callback.h"
-#include "base/clock.h"
-#include "server/rpc/auth_policy.h"
 #include "proto/grpc_status.h"
+#include "server/rpc/auth_policy.h"
 #include "server/rpc/request_validation.h"
 #include "server/rpc/stream_limiter.h"
 #include "server/rpc/topic.h"
@@ -45,9 +45,10 @@ class RefusedStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
 // What a streaming request asks for, once its fields are checked.
 struct StreamChoice {
   absl::Status validation;  // the request's field checks
-  int variant = 0;           // Topic variant
+  int variant = 0;          // Topic variant
   double max_rate_hz = 0;
-  std::shared_ptr<const void> variant_hold = nullptr;  // keeps a leased variant for the stream's life
+  std::shared_ptr<const void> variant_hold =
+      nullptr;  // keeps a leased variant for the stream's life
 };
 
 // A stream that takes only a rate.
@@ -96,7 +97,8 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* StartStream(const CallEnv& env,
   if (ticket == nullptr) {
     return new RefusedStream(env.limiter->TooManyStreams());
   }
-  return TopicWriter<Msg>::Start(topic, c.variant, c.max_rate_hz, std::move(ticket), env.clock, c.variant_hold);
+  return TopicWriter<Msg>::Start(topic, c.variant, c.max_rate_hz, std::move(ticket), env.clock,
+                                 c.variant_hold);
 }
 
 }  // namespace legd::rpc

@@ -10,7 +10,8 @@ namespace legd {
 class ConfigControlInterface {
  public:
   virtual ~ConfigControlInterface() = default;
-  virtual absl::StatusOr<v1::UpdateConfigResponse> UpdateConfig(const v1::UpdateConfigRequest& request) = 0;
+  virtual absl::StatusOr<v1::UpdateConfigResponse> UpdateConfig(
+      const v1::UpdateConfigRequest& request) = 0;
 };
 
 }  // namespace legd

@@ -15,7 +15,8 @@ grpc::ServerUnaryReactor* DaemonService::GetStatus(grpc::CallbackServerContext* 
 grpc::ServerUnaryReactor* DaemonService::ReloadModel(grpc::CallbackServerContext* context,
                                                      const v1::ReloadModelRequest* request,
                                                      v1::ReloadModelResponse* response) {
-  absl::Status s = rpc::Admit(env_, rpc::Access::kControl, context, rpc::CheckModelPath(request->model_path()));
+  absl::Status s =
+      rpc::Admit(env_, rpc::Access::kControl, context, rpc::CheckModelPath(request->model_path()));
   if (s.ok()) {
     auto done = models_->ReloadModel(request->model_path());
     s = done.status();
@@ -27,7 +28,8 @@ grpc::ServerUnaryReactor* DaemonService::ReloadModel(grpc::CallbackServerContext
 grpc::ServerUnaryReactor* DaemonService::StartRecording(grpc::CallbackServerContext* context,
                                                         const v1::StartRecordingRequest* request,
                                                         v1::StartRecordingResponse* response) {
-  absl::Status s = rpc::Admit(env_, rpc::Access::kControl, context, rpc::CheckStartRecording(*request));
+  absl::Status s =
+      rpc::Admit(env_, rpc::Access::kControl, context, rpc::CheckStartRecording(*request));
   if (s.ok() && recordings_ == nullptr) s = absl::UnimplementedError("this legd does not record");
   if (s.ok()) {
     auto started = recordings_->StartRecording(request->path());
@@ -50,7 +52,8 @@ grpc::ServerUnaryReactor* DaemonService::UpdateConfig(grpc::CallbackServerContex
                                                       const v1::UpdateConfigRequest* request,
                                                       v1::UpdateConfigResponse* response) {
   absl::Status s = rpc::Admit(env_, rpc::Access::kControl, context, absl::OkStatus());
-  if (s.ok() && configs_ == nullptr) s = absl::UnimplementedError("this legd takes no config updates");
+  if (s.ok() && configs_ == nullptr)
+    s = absl::UnimplementedError("this legd takes no config updates");
   if (s.ok()) {
     auto done = configs_->UpdateConfig(*request);
     s = done.status();

@@ -14,14 +14,16 @@ class DaemonService final : public v1::Daemon::CallbackService {
  public:
   // `recordings` null: the recording RPCs are UNIMPLEMENTED; `configs`
   // null: UpdateConfig is.
-  DaemonService(const StatusProviderInterface* status, ModelControlInterface* models, const rpc::CallEnv& env,
-                RecordingControlInterface* recordings = nullptr, ConfigControlInterface* configs = nullptr)
+  DaemonService(const StatusProviderInterface* status, ModelControlInterface* models,
+                const rpc::CallEnv& env, RecordingControlInterface* recordings = nullptr,
+                ConfigControlInterface* configs = nullptr)
       : status_(status), models_(models), recordings_(recordings), configs_(configs), env_(env) {}
 
   grpc::ServerUnaryReactor* GetStatus(grpc::CallbackServerContext* context,
                                       const v1::GetStatusRequest* request,
                                       v1::GetStatusResponse* response) override;
-  grpc::ServerUnaryReactor* ReloadModel(grpc::CallbackServerContext* context, const v1::ReloadModelRequest* request,
+  grpc::ServerUnaryReactor* ReloadModel(grpc::CallbackServerContext* context,
+                                        const v1::ReloadModelRequest* request,
                                         v1::ReloadModelResponse* response) override;
   grpc::ServerUnaryReactor* StartRecording(grpc::CallbackServerContext* context,
                                            const v1::StartRecordingRequest* request,
@@ -29,7 +31,8 @@ class DaemonService final : public v1::Daemon::CallbackService {
   grpc::ServerUnaryReactor* StopRecording(grpc::CallbackServerContext* context,
                                           const v1::StopRecordingRequest* request,
                                           v1::StopRecordingResponse* response) override;
-  grpc::ServerUnaryReactor* UpdateConfig(grpc::CallbackServerContext* context, const v1::UpdateConfigRequest* request,
+  grpc::ServerUnaryReactor* UpdateConfig(grpc::CallbackServerContext* context,
+                                         const v1::UpdateConfigRequest* request,
                                          v1::UpdateConfigResponse* response) override;
 
  private:

@@ -11,20 +11,22 @@ grpc::ServerUnaryReactor* FollowingService::LockTarget(grpc::CallbackServerConte
                                                        v1::LockTargetResponse* response) {
   absl::Status s = Admit(env_, Access::kControl, context, CheckLockTarget(*request));
   if (s.ok()) {
-    s = request->has_track_id() ? control_->LockTrack(request->track_id()) : control_->LockNearest();
+    s = request->has_track_id() ? control_->LockTrack(request->track_id())
+                                : control_->LockNearest();
     if (s.code() == absl::StatusCode::kNotFound) {
-      s = request->has_track_id()
-              ? WithReason(s, kReasonTrackNotFound, {{"track_id", absl::StrCat(request->track_id())}})
-              : WithReason(s, kReasonNoPersonNearby);
+      s = request->has_track_id() ? WithReason(s, kReasonTrackNotFound,
+                                               {{"track_id", absl::StrCat(request->track_id())}})
+                                  : WithReason(s, kReasonNoPersonNearby);
     }
   }
-  if (s.ok()) *response->mutable_lock() = hub_->TargetLockFrame(control_->Snapshot(), v1::FRAME_SENSOR);
+  if (s.ok())
+    *response->mutable_lock() = hub_->TargetLockFrame(control_->Snapshot(), v1::FRAME_SENSOR);
   return Reply(context, s);
 }
 
-grpc::ServerUnaryReactor* FollowingService::ReleaseTarget(grpc::CallbackServerContext* context,
-                                                          const v1::ReleaseTargetRequest* /*request*/,
-                                                          v1::ReleaseTargetResponse* response) {
+grpc::ServerUnaryReactor* FollowingService::ReleaseTarget(
+    grpc::CallbackServerContext* context, const v1::ReleaseTargetRequest* /*request*/,
+    v1::ReleaseTargetResponse* response) {
   const absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
   if (s.ok()) {
     control_->Release();
@@ -44,14 +46,15 @@ grpc::ServerUnaryReactor* FollowingService::GetTargetLock(grpc::CallbackServerCo
 grpc::ServerWriteReactor<grpc::ByteBuffer>* FollowingService::StreamTargetLock(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
   return StartStream<v1::StreamTargetLockRequest>(
-      env_, context, request, &hub_->target_lock(),
-      [](const v1::StreamTargetLockRequest& r) { return FramedChoice(r, FrameTransform::Index(r.frame())); });
+      env_, context, request, &hub_->target_lock(), [](const v1::StreamTargetLockRequest& r) {
+        return FramedChoice(r, FrameTransform::Index(r.frame()));
+      });
 }
 
 grpc::ServerWriteReactor<grpc::ByteBuffer>* FollowingService::StreamVelocitySetpoints(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
-  return StartStream<v1::StreamVelocitySetpointsRequest>(env_, context, request, &hub_->setpoints(),
-                                                         RateChoice<v1::StreamVelocitySetpointsRequest>);
+  return StartStream<v1::StreamVelocitySetpointsRequest>(
+      env_, context, request, &hub_->setpoints(), RateChoice<v1::StreamVelocitySetpointsRequest>);
 }
 
 grpc::ServerUnaryReactor* FollowingService::SetFollowing(grpc::CallbackServerContext* context,

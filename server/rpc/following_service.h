@@ -25,7 +25,8 @@ class FollowingService final : public FollowingBase {
   grpc::ServerUnaryReactor* ReleaseTarget(grpc::CallbackServerContext* context,
                                           const v1::ReleaseTargetRequest* request,
                                           v1::ReleaseTargetResponse* response) override;
-  grpc::ServerUnaryReactor* GetTargetLock(grpc::CallbackServerContext* context, const v1::GetTargetLockRequest* request,
+  grpc::ServerUnaryReactor* GetTargetLock(grpc::CallbackServerContext* context,
+                                          const v1::GetTargetLockRequest* request,
                                           v1::TargetLock* response) override;
   // Requests: StreamTargetLockRequest, StreamVelocitySetpointsRequest.
   grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamTargetLock(

@@ -12,17 +12,23 @@ Rigid2 FrameTransform::SensorOnBase(const v1::RobotConfig& robot) {
 
 int FrameTransform::Index(v1::CoordinateFrame frame) {
   switch (frame) {
-    case v1::FRAME_BASE: return 1;
-    case v1::FRAME_ODOM: return 2;
-    default: return 0;
+    case v1::FRAME_BASE:
+      return 1;
+    case v1::FRAME_ODOM:
+      return 2;
+    default:
+      return 0;
   }
 }
 
 v1::CoordinateFrame FrameTransform::FromIndex(int index) {
   switch (index) {
-    case 1: return v1::FRAME_BASE;
-    case 2: return v1::FRAME_ODOM;
-    default: return v1::FRAME_SENSOR;
+    case 1:
+      return v1::FRAME_BASE;
+    case 2:
+      return v1::FRAME_ODOM;
+    default:
+      return v1::FRAME_SENSOR;
   }
 }
 

@@ -3,9 +3,9 @@
 #include <optional>
 #include <string>
 
+#include "base/rigid2.h"
 #include "legd/v1/config.pb.h"
 #include "legd/v1/streams.pb.h"
-#include "base/rigid2.h"
 #include "server/following/target_lock.h"
 #include "server/tracking/people_tracker.h"
 
@@ -35,8 +35,8 @@ class FrameTransform {
   }
   // For a LiDAR other than the configured one (a robot with several): at
   // `on_base`, its frame called `sensor_frame_id`.
-  TargetFrame For(v1::CoordinateFrame frame, const std::optional<Rigid2>& sensor, const Rigid2& on_base,
-                  const std::string& sensor_frame_id) const;
+  TargetFrame For(v1::CoordinateFrame frame, const std::optional<Rigid2>& sensor,
+                  const Rigid2& on_base, const std::string& sensor_frame_id) const;
 
   const std::string& sensor_frame_id() const { return robot_.sensor_frame_id(); }
   const std::string& base_frame_id() const { return robot_.base_frame_id(); }

@@ -7,11 +7,11 @@
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "base/host_port.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
-#include "base/host_port.h"
 
 namespace legd {
 namespace {
@@ -25,7 +25,8 @@ constexpr int kMaxSendBytes = 16 << 20;
 absl::StatusOr<std::string> ReadPem(const std::string& field, const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    return absl::NotFoundError(absl::StrCat(field, ": cannot read '", path, "': ", std::strerror(errno)));
+    return absl::NotFoundError(
+        absl::StrCat(field, ": cannot read '", path, "': ", std::strerror(errno)));
   }
   std::ostringstream text;
   text << in.rdbuf();
@@ -77,8 +78,7 @@ absl::StatusOr<std::unique_ptr<GrpcServer>> GrpcServer::Start(
   // Keepalive: detect dead Wi-Fi clients and keep NAT/AP mappings alive, and
   // let well-behaved clients ping while idle without being disconnected.
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, Millis(config.keepalive_time_s()));
-  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
-                             Millis(config.keepalive_timeout_s()));
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, Millis(config.keepalive_timeout_s()));
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
                              Millis(config.keepalive_min_client_interval_s()));

@@ -18,7 +18,8 @@ google::protobuf::Timestamp ToProto(absl::Time t) {
 // The first fields every frame shares (streams.proto); the topic fills in
 // sequence and publish_time.
 template <typename Msg>
-void SetHeader(absl::Time acquisition, uint64_t scan_sequence, const std::string& frame_id, Msg* m) {
+void SetHeader(absl::Time acquisition, uint64_t scan_sequence, const std::string& frame_id,
+               Msg* m) {
   *m->mutable_acquisition_time() = ToProto(acquisition);
   m->set_scan_sequence(scan_sequence);
   m->set_frame_id(frame_id);
@@ -63,8 +64,8 @@ void BuildClusters(const std::vector<perception::LegCandidate>& clusters, const 
   }
 }
 
-void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const TargetFrame& f, const TrackFilter& only,
-                 v1::TrackFrame* m) {
+void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const TargetFrame& f,
+                 const TrackFilter& only, v1::TrackFrame* m) {
   const Rigid2 vel_rot{0, 0, f.fixed_to_frame_yaw};
   for (const auto& person : people) {
     const bool occluded = person.state == tracking::PersonState::kOccluded;
@@ -90,8 +91,8 @@ void BuildTracks(const std::vector<tracking::TrackedPerson>& people, const Targe
 
 // The frame StreamTracks and GetTracks send for `after`, filtered by `only`
 // in its frame.
-void BuildTrackFrame(const FrameTransform& transform, const PeopleAfterScan& after, const TrackFilter& only,
-                     v1::TrackFrame* m) {
+void BuildTrackFrame(const FrameTransform& transform, const PeopleAfterScan& after,
+                     const TrackFilter& only, v1::TrackFrame* m) {
   const TargetFrame f = transform.For(only.frame, after.pose);
   SetHeader(after.acquisition_time, after.scan_sequence, f.frame_id, m);
   BuildTracks(after.people, f, only, m);
@@ -112,9 +113,9 @@ LivePublisher::LivePublisher(const v1::RobotConfig& robot, const v1::TargetLockC
       target_lock_("StreamTargetLock", m),
       setpoints_("StreamVelocitySetpoints", m),
       flusher_([this] { FlushHeld(); }, absl::Milliseconds(1)) {
-  auto* lat = m->NewHistogramFamily("legd_stage_latency_seconds",
-                                    "Wall-clock time of each per-scan stage",
-                                    metrics::kStageLatencyBuckets);
+  auto* lat =
+      m->NewHistogramFamily("legd_stage_latency_seconds", "Wall-clock time of each per-scan stage",
+                            metrics::kStageLatencyBuckets);
   publish_latency_ = lat->Add({{"stage", "publish"}});
   end_to_end_latency_ =
       m->NewHistogramFamily("legd_end_to_end_latency_seconds",
@@ -145,7 +146,8 @@ int LivePublisher::TrackVariant(v1::CoordinateFrame frame, bool confirmed_only) 
 }
 
 absl::StatusOr<TrackFilterSet::Lease> LivePublisher::TrackLease(const TrackFilter& filter) {
-  if (!filter.by_place()) return TrackFilterSet::Lease{TrackVariant(filter.frame, filter.confirmed_only), nullptr};
+  if (!filter.by_place())
+    return TrackFilterSet::Lease{TrackVariant(filter.frame, filter.confirmed_only), nullptr};
   return track_filters_.Acquire(filter);
 }
 
@@ -157,7 +159,8 @@ std::optional<TrackFilter> LivePublisher::TrackFilterOf(int variant) const {
   return f;
 }
 
-absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(const v1::GetTracksRequest& request) const {
+absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(
+    const v1::GetTracksRequest& request) const {
   std::optional<PeopleAfterScan> latest;
   {
     legd::MutexLock l(&latest_mu_);
@@ -178,10 +181,12 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
   const absl::Time start = clock_->Now();
   // The scan and its clusters are in its LiDAR's frame.
   const std::string& sensor = origin != nullptr ? origin->sensor : kNoSensorName;
-  const std::string& scan_frame = origin != nullptr ? origin->frame_id : transform_.sensor_frame_id();
+  const std::string& scan_frame =
+      origin != nullptr ? origin->frame_id : transform_.sensor_frame_id();
   const auto clusters_in = [&](v1::CoordinateFrame frame) {
-    return origin != nullptr ? transform_.For(frame, origin->pose, origin->on_base, origin->frame_id)
-                             : transform_.For(frame, pose);
+    return origin != nullptr
+               ? transform_.For(frame, origin->pose, origin->on_base, origin->frame_id)
+               : transform_.For(frame, pose);
   };
   scans_.Publish(
       [&](int, v1::Scan* m) {
@@ -207,7 +212,8 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
   tracks_.Publish(
       [&](int variant, v1::TrackFrame* m) {
         // None: the variant's last stream ended meanwhile, and nobody reads it.
-        if (const std::optional<TrackFilter> only = TrackFilterOf(variant)) BuildTrackFrame(transform_, after, *only, m);
+        if (const std::optional<TrackFilter> only = TrackFilterOf(variant))
+          BuildTrackFrame(transform_, after, *only, m);
       },
       start);
   {
@@ -255,8 +261,10 @@ v1::TargetLock LivePublisher::TargetLockFrame(const following::LockSnapshot& s,
     e->set_previous_track_id(s.last_event->previous_track_id);
     e->set_reason(s.last_event->reason);
     *e->mutable_time() = ToProto(s.last_event_time);
-    if (s.last_event->prediction_distance_m >= 0) e->set_prediction_distance_m(s.last_event->prediction_distance_m);
-    if (s.last_event->signature_distance >= 0) e->set_signature_distance(s.last_event->signature_distance);
+    if (s.last_event->prediction_distance_m >= 0)
+      e->set_prediction_distance_m(s.last_event->prediction_distance_m);
+    if (s.last_event->signature_distance >= 0)
+      e->set_signature_distance(s.last_event->signature_distance);
   }
   m.set_following_enabled(s.following_enabled);
   m.set_emergency_stop(s.emergency_stop);
@@ -294,7 +302,8 @@ void LivePublisher::CloseAll(const absl::Status& why) {
 }
 
 std::vector<TopicStats> LivePublisher::Stats() const {
-  return {scans_.stats(), clusters_.stats(), tracks_.stats(), target_lock_.stats(), setpoints_.stats()};
+  return {scans_.stats(), clusters_.stats(), tracks_.stats(), target_lock_.stats(),
+          setpoints_.stats()};
 }
 
 }  // namespace legd::rpc

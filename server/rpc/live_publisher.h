@@ -7,14 +7,14 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "base/clock.h"
+#include "base/metrics.h"
 #include "base/mutex.h"
 #include "legd/v1/config.pb.h"
 #include "legd/v1/following.pb.h"
 #include "legd/v1/following_service.pb.h"
 #include "legd/v1/perception_service.pb.h"
-#include "base/clock.h"
 #include "server/following/following_listener.h"
-#include "base/metrics.h"
 #include "server/pipeline/perception_pipeline.h"
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/held_frame_flusher.h"
@@ -61,8 +61,8 @@ class LivePublisher final : public following::FollowingListener {
   // host's clock, for the end-to-end latency). `origin` null: the LiDAR
   // is the one `robot` places.
   void OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
-              const std::optional<Rigid2>& pose, const PipelineOutput& out,
-              absl::Time completed, const ScanOrigin* origin = nullptr);
+              const std::optional<Rigid2>& pose, const PipelineOutput& out, absl::Time completed,
+              const ScanOrigin* origin = nullptr);
   void OnTargetLock(const following::LockSnapshot& lock) override;
   void OnSetpoint(const following::VelocitySetpoint& sent) override;
 
@@ -70,7 +70,8 @@ class LivePublisher final : public following::FollowingListener {
   void CloseAll(const absl::Status& why);
 
   // For unary responses: the lock as a frame (no sequence, publish time now).
-  v1::TargetLock TargetLockFrame(const following::LockSnapshot& lock, v1::CoordinateFrame frame) const;
+  v1::TargetLock TargetLockFrame(const following::LockSnapshot& lock,
+                                 v1::CoordinateFrame frame) const;
   // Daemon.UpdateConfig: the gates TargetLock frames show from now on.
   void SetLockGates(const v1::TargetLockConfig& lock);
 

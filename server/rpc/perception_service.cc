@@ -23,8 +23,7 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamLegClusters
 grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamTracks(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
   return StartStream<v1::StreamTracksRequest>(
-      env_, context, request, &hub_->tracks(),
-      [this](const v1::StreamTracksRequest& r) {
+      env_, context, request, &hub_->tracks(), [this](const v1::StreamTracksRequest& r) {
         StreamChoice c = FramedChoice(r, 0);
         if (c.validation.ok()) {
           c.validation = CheckTrackFilter(r.max_range_m(), r.has_region() ? &r.region() : nullptr);
@@ -70,9 +69,10 @@ grpc::ServerReadReactor<v1::PublishScansRequest>* PerceptionService::PublishScan
     return new RefusedReader(s);
   }
   if (ingest_ == nullptr) {
-    return new RefusedReader(WithReason(
-        absl::FailedPreconditionError("legd's source takes no scans from clients; start it with --lidar=ingest:// to feed it"),
-        kReasonNotIngestSource));
+    return new RefusedReader(
+        WithReason(absl::FailedPreconditionError("legd's source takes no scans from clients; start "
+                                                 "it with --lidar=ingest:// to feed it"),
+                   kReasonNotIngestSource));
   }
   auto ticket = env_.limiter->Acquire(context->peer());
   if (ticket == nullptr) {
@@ -84,7 +84,8 @@ grpc::ServerReadReactor<v1::PublishScansRequest>* PerceptionService::PublishScan
     const bool busy = feed.status().code() == absl::StatusCode::kFailedPrecondition;
     return new RefusedReader(busy ? WithReason(feed.status(), kReasonFeederBusy) : feed.status());
   }
-  return new PublishScansReactor(*std::move(feed), std::move(ticket), sensor_frame_id_, env_.clock, &wall_, response);
+  return new PublishScansReactor(*std::move(feed), std::move(ticket), sensor_frame_id_, env_.clock,
+                                 &wall_, response);
 }
 
 }  // namespace legd::rpc

@@ -1,9 +1,9 @@
 #pragma once
 
-#include "legd/v1/perception_service.grpc.pb.h"
 #include <string>
 
 #include "drivers/source/scan_source.h"
+#include "legd/v1/perception_service.grpc.pb.h"
 #include "server/rpc/call_guard.h"
 #include "server/rpc/live_publisher.h"
 
@@ -23,19 +23,24 @@ class PerceptionService final : public PerceptionBase {
   // no client scans); `sensor_frame_id` the frame fed scans must be in.
   PerceptionService(LivePublisher* hub, const CallEnv& env, ScanIngestInterface* ingest = nullptr,
                     std::string sensor_frame_id = "laser")
-      : hub_(hub), env_(env), ingest_(ingest), sensor_frame_id_(std::move(sensor_frame_id)), wall_(*env.clock) {}
+      : hub_(hub),
+        env_(env),
+        ingest_(ingest),
+        sensor_frame_id_(std::move(sensor_frame_id)),
+        wall_(*env.clock) {}
 
   // Requests: StreamScansRequest, StreamLegClustersRequest, StreamTracksRequest.
   grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamScans(grpc::CallbackServerContext* context,
                                                           const grpc::ByteBuffer* request) override;
-  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamLegClusters(grpc::CallbackServerContext* context,
-                                                                const grpc::ByteBuffer* request) override;
-  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamTracks(grpc::CallbackServerContext* context,
-                                                           const grpc::ByteBuffer* request) override;
-  grpc::ServerUnaryReactor* GetTracks(grpc::CallbackServerContext* context, const v1::GetTracksRequest* request,
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamLegClusters(
+      grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) override;
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* StreamTracks(
+      grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) override;
+  grpc::ServerUnaryReactor* GetTracks(grpc::CallbackServerContext* context,
+                                      const v1::GetTracksRequest* request,
                                       v1::TrackFrame* response) override;
-  grpc::ServerReadReactor<v1::PublishScansRequest>* PublishScans(grpc::CallbackServerContext* context,
-                                                                 v1::PublishScansResponse* response) override;
+  grpc::ServerReadReactor<v1::PublishScansRequest>* PublishScans(
+      grpc::CallbackServerContext* context, v1::PublishScansResponse* response) override;
 
  private:
   LivePublisher* const hub_;

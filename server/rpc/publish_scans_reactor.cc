@@ -1,14 +1,15 @@
 #include "server/rpc/publish_scans_reactor.h"
 
 #include "absl/strings/str_cat.h"
-#include "proto/grpc_status.h"
 #include "drivers/source/scan_message.h"
+#include "proto/grpc_status.h"
 
 namespace legd::rpc {
 
 PublishScansReactor::PublishScansReactor(std::unique_ptr<ScanIngestInterface::Feed> feed,
-                                         std::unique_ptr<StreamLimiter::Ticket> ticket, std::string sensor_frame_id,
-                                         const Clock* clock, const SteadyWallTime* wall,
+                                         std::unique_ptr<StreamLimiter::Ticket> ticket,
+                                         std::string sensor_frame_id, const Clock* clock,
+                                         const SteadyWallTime* wall,
                                          v1::PublishScansResponse* response)
     : feed_(std::move(feed)),
       ticket_(std::move(ticket)),
@@ -33,9 +34,9 @@ void PublishScansReactor::OnReadDone(bool ok) {
   const absl::Time arrival_wall = wall_->At(arrival);
   const auto refuse = [this](const absl::Status& why) {
     feed_.reset();
-    Finish(ToGrpcStatus(absl::Status(
-        why.code(), absl::StrCat("scan #", accepted_, " of this call (the ", accepted_,
-                                 " before it were processed): ", why.message()))));
+    Finish(ToGrpcStatus(
+        absl::Status(why.code(), absl::StrCat("scan #", accepted_, " of this call (the ", accepted_,
+                                              " before it were processed): ", why.message()))));
   };
   auto frame = ScanFrameFromMessage(request_, sensor_frame_id_, arrival_wall, arrival);
   if (!frame.ok()) return refuse(frame.status());

@@ -23,8 +23,9 @@ class PublishScansReactor final : public grpc::ServerReadReactor<v1::PublishScan
  public:
   // `wall` dates undated scans: one for the service's life, so scans of
   // consecutive calls never run back across a wall-clock step.
-  PublishScansReactor(std::unique_ptr<ScanIngestInterface::Feed> feed, std::unique_ptr<StreamLimiter::Ticket> ticket,
-                      std::string sensor_frame_id, const Clock* clock, const SteadyWallTime* wall,
+  PublishScansReactor(std::unique_ptr<ScanIngestInterface::Feed> feed,
+                      std::unique_ptr<StreamLimiter::Ticket> ticket, std::string sensor_frame_id,
+                      const Clock* clock, const SteadyWallTime* wall,
                       v1::PublishScansResponse* response);
 
   void OnReadDone(bool ok) override;

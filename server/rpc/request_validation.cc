@@ -41,8 +41,8 @@ absl::Status CheckLockTarget(const v1::LockTargetRequest& request) {
 
 absl::Status CheckEmergencyStop(const v1::EmergencyStopRequest& request) {
   if (request.reason().size() > kMaxReasonBytes) {
-    return FieldError("reason", absl::StrCat("reason must be at most ", kMaxReasonBytes, " bytes, got ",
-                                             request.reason().size()));
+    return FieldError("reason", absl::StrCat("reason must be at most ", kMaxReasonBytes,
+                                             " bytes, got ", request.reason().size()));
   }
   return absl::OkStatus();
 }
@@ -51,7 +51,8 @@ namespace {
 
 absl::Status CheckPath(const char* field, const std::string& path) {
   if (path.size() > kMaxPathBytes) {
-    return FieldError(field, absl::StrCat(field, " must be at most ", kMaxPathBytes, " bytes, got ", path.size()));
+    return FieldError(field, absl::StrCat(field, " must be at most ", kMaxPathBytes, " bytes, got ",
+                                          path.size()));
   }
   for (char ch : path) {
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
@@ -76,21 +77,21 @@ absl::Status CheckStartRecording(const v1::StartRecordingRequest& request) {
 
 absl::Status CheckTrackFilter(double max_range_m, const v1::TrackRegion* region) {
   if (!(max_range_m >= 0 && max_range_m <= kMaxTrackRangeM)) {
-    return FieldError("max_range_m",
-                      absl::StrCat("max_range_m must be in [0, ", kMaxTrackRangeM, "], got ", max_range_m));
+    return FieldError("max_range_m", absl::StrCat("max_range_m must be in [0, ", kMaxTrackRangeM,
+                                                  "], got ", max_range_m));
   }
   if (region == nullptr) return absl::OkStatus();
   const auto bound = [](absl::string_view name, double v) {
     if (v >= -kMaxTrackRangeM && v <= kMaxTrackRangeM) return absl::OkStatus();
     return FieldError(absl::StrCat("region.", name),
-                      absl::StrCat("region.", name, " must be in [-", kMaxTrackRangeM, ", ", kMaxTrackRangeM,
-                                   "], got ", v));
+                      absl::StrCat("region.", name, " must be in [-", kMaxTrackRangeM, ", ",
+                                   kMaxTrackRangeM, "], got ", v));
   };
   const auto ordered = [](absl::string_view axis, double lo, double hi) {
     if (lo < hi) return absl::OkStatus();
     return FieldError(absl::StrCat("region.", axis, "_max_m"),
-                      absl::StrCat("region.", axis, "_min_m (", lo, ") must be below region.", axis, "_max_m (",
-                                   hi, ")"));
+                      absl::StrCat("region.", axis, "_min_m (", lo, ") must be below region.", axis,
+                                   "_max_m (", hi, ")"));
   };
   absl::Status s = bound("x_min_m", region->x_min_m());
   if (s.ok()) s = bound("x_max_m", region->x_max_m());
@@ -103,7 +104,8 @@ absl::Status CheckTrackFilter(double max_range_m, const v1::TrackRegion* region)
 
 absl::Status CheckGetTracks(const v1::GetTracksRequest& request) {
   if (absl::Status s = CheckFrame(request.frame()); !s.ok()) return s;
-  return CheckTrackFilter(request.max_range_m(), request.has_region() ? &request.region() : nullptr);
+  return CheckTrackFilter(request.max_range_m(),
+                          request.has_region() ? &request.region() : nullptr);
 }
 
 std::string LogSafeReason(const std::string& text) {

@@ -27,9 +27,10 @@ void StreamLimiter::Release(const std::string& peer) {
 }
 
 absl::Status StreamLimiter::TooManyStreams() const {
-  return WithReason(absl::ResourceExhaustedError(absl::StrCat(
-                        "too many streams on this connection (server.max_streams_per_connection = ", max_, ")")),
-                    kReasonTooManyStreams, {{"max_streams_per_connection", absl::StrCat(max_)}});
+  return WithReason(
+      absl::ResourceExhaustedError(absl::StrCat(
+          "too many streams on this connection (server.max_streams_per_connection = ", max_, ")")),
+      kReasonTooManyStreams, {{"max_streams_per_connection", absl::StrCat(max_)}});
 }
 
 }  // namespace legd::rpc

@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "base/mutex.h"
 #include "absl/time/time.h"
+#include "base/metrics.h"
+#include "base/mutex.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/impl/codegen/proto_utils.h"
 #include "grpcpp/support/byte_buffer.h"
-#include "base/metrics.h"
 
 namespace legd::rpc {
 
@@ -66,14 +66,17 @@ class Topic {
 
   Topic(std::string rpc, metrics::Registry* m)
       : rpc_(std::move(rpc)),
-        subscribers_gauge_(m->NewGaugeFamily("legd_stream_subscribers",
-                                             "Open streaming RPCs by RPC")->Add({{"rpc", rpc_}})),
+        subscribers_gauge_(
+            m->NewGaugeFamily("legd_stream_subscribers", "Open streaming RPCs by RPC")
+                ->Add({{"rpc", rpc_}})),
         sent_(m->NewCounterFamily("legd_stream_frames_sent_total",
-                                  "Frames written to subscribers by RPC")->Add({{"rpc", rpc_}})),
+                                  "Frames written to subscribers by RPC")
+                  ->Add({{"rpc", rpc_}})),
         dropped_(m->NewCounterFamily(
-                     "legd_stream_frames_dropped_total",
-                     "Frames a subscriber missed because it was still receiving the previous "
-                     "one (latest-wins), by RPC")->Add({{"rpc", rpc_}})) {}
+                      "legd_stream_frames_dropped_total",
+                      "Frames a subscriber missed because it was still receiving the previous "
+                      "one (latest-wins), by RPC")
+                     ->Add({{"rpc", rpc_}})) {}
 
   const std::string& rpc() const { return rpc_; }
 
@@ -122,7 +125,8 @@ class Topic {
     std::vector<std::pair<int, std::shared_ptr<const TopicFrame<Msg>>>> built;
     for (const auto& s : snapshot) {
       const int v = s->variant();
-      const auto made = std::find_if(built.begin(), built.end(), [v](const auto& b) { return b.first == v; });
+      const auto made =
+          std::find_if(built.begin(), built.end(), [v](const auto& b) { return b.first == v; });
       std::shared_ptr<const TopicFrame<Msg>> frame;
       if (made != built.end()) {
         frame = made->second;

@@ -6,10 +6,10 @@
 #include <utility>
 
 #include "absl/status/status.h"
-#include "base/mutex.h"
 #include "absl/time/time.h"
-#include "grpcpp/support/server_callback.h"
 #include "base/clock.h"
+#include "base/mutex.h"
+#include "grpcpp/support/server_callback.h"
 #include "proto/grpc_status.h"
 #include "server/rpc/stream_limiter.h"
 #include "server/rpc/topic.h"
@@ -23,8 +23,8 @@ namespace legd::rpc {
 // frame. max_rate_hz holds frames back (the newest is kept) until the
 // interval has passed; a held frame goes out with the next frame or, when
 // none comes, from FlushHeld at its slot. The rate runs on the clock's
-// monotonic reading: a wall-clock step neither stalls nor floods a stream. StartWrite and Finish are called outside the lock
-// (a reaction may run inline); Finish only when no write is in flight.
+// monotonic reading: a wall-clock step neither stalls nor floods a stream. StartWrite and Finish
+// are called outside the lock (a reaction may run inline); Finish only when no write is in flight.
 //
 // It writes each frame's wire form, serialised once by the topic (the
 // handlers are the services' raw methods, so gRPC sends the bytes as they
@@ -42,10 +42,10 @@ class TopicWriter final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   // topic is closed the stream finishes with UNAVAILABLE at once.
   // `variant_hold` keeps a leased variant (TrackFilterSet) until the writer
   // is gone.
-  static grpc::ServerWriteReactor<grpc::ByteBuffer>* Start(Topic<Msg>* topic, int variant, double max_rate_hz,
-                                              std::unique_ptr<StreamLimiter::Ticket> ticket,
-                                              const Clock* clock,
-                                              std::shared_ptr<const void> variant_hold = nullptr) {
+  static grpc::ServerWriteReactor<grpc::ByteBuffer>* Start(
+      Topic<Msg>* topic, int variant, double max_rate_hz,
+      std::unique_ptr<StreamLimiter::Ticket> ticket, const Clock* clock,
+      std::shared_ptr<const void> variant_hold = nullptr) {
     std::shared_ptr<TopicWriter> w(
         new TopicWriter(topic, variant, max_rate_hz, std::move(ticket), clock));
     w->variant_hold_ = std::move(variant_hold);
@@ -123,7 +123,9 @@ class TopicWriter final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
     if (finish) this->Finish(status);
   }
 
-  void OnCancel() override { FinishOrDefer(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled")); }
+  void OnCancel() override {
+    FinishOrDefer(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled"));
+  }
 
   void OnDone() override {
     topic_->Unsubscribe(this);
@@ -140,8 +142,8 @@ class TopicWriter final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
         ticket_(std::move(ticket)),
         clock_(clock) {}
 
-  const grpc::ByteBuffer* BeginWriteLocked(std::shared_ptr<const TopicFrame<Msg>> frame, MonoTime now)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+  const grpc::ByteBuffer* BeginWriteLocked(std::shared_ptr<const TopicFrame<Msg>> frame,
+                                           MonoTime now) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     current_ = std::move(frame);
     current_wire_ = current_->wire;
     pending_.reset();
@@ -151,8 +153,9 @@ class TopicWriter final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
     // one back would halve a rate equal to the scan rate), yet the grid
     // moves a whole interval per frame, so the long-run rate never exceeds
     // max_rate_hz.
-    next_allowed_ = !next_allowed_ ? now + min_interval_
-                                   : std::max(*next_allowed_ + min_interval_, now + min_interval_ * 0.75);
+    next_allowed_ = !next_allowed_
+                        ? now + min_interval_
+                        : std::max(*next_allowed_ + min_interval_, now + min_interval_ * 0.75);
     return &current_wire_;
   }
 

@@ -15,7 +15,8 @@ struct TrackFilter {
   struct Box {
     int32_t x_min_cm = 0, x_max_cm = 0, y_min_cm = 0, y_max_cm = 0;
     bool operator==(const Box& o) const {
-      return x_min_cm == o.x_min_cm && x_max_cm == o.x_max_cm && y_min_cm == o.y_min_cm && y_max_cm == o.y_max_cm;
+      return x_min_cm == o.x_min_cm && x_max_cm == o.x_max_cm && y_min_cm == o.y_min_cm &&
+             y_max_cm == o.y_max_cm;
     }
   };
 
@@ -36,8 +37,8 @@ struct TrackFilter {
   bool Keeps(bool occluded, double range_m, double x_m, double y_m) const;
 
   bool operator==(const TrackFilter& o) const {
-    return frame == o.frame && confirmed_only == o.confirmed_only && max_range_cm == o.max_range_cm &&
-           region == o.region;
+    return frame == o.frame && confirmed_only == o.confirmed_only &&
+           max_range_cm == o.max_range_cm && region == o.region;
   }
 };
 

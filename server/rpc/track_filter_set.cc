@@ -5,7 +5,8 @@
 
 namespace legd::rpc {
 
-TrackFilterSet::TrackFilterSet(size_t capacity) : capacity_(capacity), state_(std::make_shared<State>()) {}
+TrackFilterSet::TrackFilterSet(size_t capacity)
+    : capacity_(capacity), state_(std::make_shared<State>()) {}
 
 absl::StatusOr<TrackFilterSet::Lease> TrackFilterSet::Acquire(const TrackFilter& filter) {
   size_t index;
@@ -26,8 +27,9 @@ absl::StatusOr<TrackFilterSet::Lease> TrackFilterSet::Acquire(const TrackFilter&
       slots.emplace_back();
     } else {
       return WithReason(absl::ResourceExhaustedError(absl::StrCat(
-                            capacity_, " distinct StreamTracks range or region filters are in use; "
-                                       "ask for one of them, or close a stream")),
+                            capacity_,
+                            " distinct StreamTracks range or region filters are in use; "
+                            "ask for one of them, or close a stream")),
                         kReasonTooManyFilters, {{"max_track_filters", absl::StrCat(capacity_)}});
     }
     slots[index].filter = filter;

@@ -1,8 +1,8 @@
 #pragma once
 
-#include "base/mutex.h"
 #include "absl/time/time.h"
 #include "base/clock.h"
+#include "base/mutex.h"
 
 namespace legd::testing {
 

@@ -96,8 +96,8 @@ std::vector<std::pair<int, int>> SolveAssignment(const Eigen::MatrixXd& cost) {
   return out;
 }
 
-std::vector<std::pair<int, int>> SolveAssignmentWithMisses(const Eigen::MatrixXd& cost, double row_miss,
-                                                           double col_miss) {
+std::vector<std::pair<int, int>> SolveAssignmentWithMisses(const Eigen::MatrixXd& cost,
+                                                           double row_miss, double col_miss) {
   const int n = static_cast<int>(cost.rows()), m = static_cast<int>(cost.cols());
   // Rows and columns joined by allowed pairs form independent problems
   // (gating leaves a scan's tracks and clusters in small groups); solving

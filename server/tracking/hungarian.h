@@ -23,7 +23,7 @@ std::vector<std::pair<int, int>> SolveAssignment(const Eigen::MatrixXd& cost);
 // cheaper than leaving both alone, and a row never takes a poor column just
 // to raise the number of pairs (global nearest neighbour with a
 // non-assignment cost). NaN or infinite entries are forbidden.
-std::vector<std::pair<int, int>> SolveAssignmentWithMisses(const Eigen::MatrixXd& cost, double row_miss,
-                                                           double col_miss);
+std::vector<std::pair<int, int>> SolveAssignmentWithMisses(const Eigen::MatrixXd& cost,
+                                                           double row_miss, double col_miss);
 
 }  // namespace legd::tracking

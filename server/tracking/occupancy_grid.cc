@@ -44,7 +44,8 @@ void OccupancyGrid::Recentre(double sx, double sy) {
     if (oy < 0 || oy >= n_) continue;
     for (int x = 0; x < n_; ++x) {
       const int ox = x + dx;
-      if (ox >= 0 && ox < n_) moved[static_cast<size_t>(y) * n_ + x] = cells_[static_cast<size_t>(oy) * n_ + ox];
+      if (ox >= 0 && ox < n_)
+        moved[static_cast<size_t>(y) * n_ + x] = cells_[static_cast<size_t>(oy) * n_ + ox];
     }
   }
   cells_.swap(moved);
@@ -96,7 +97,8 @@ void OccupancyGrid::Integrate(double sx, double sy, const std::vector<Return>& r
   if (broken && !fan_.empty()) fan_.front().joined = false;  // the turn's seam was not finite
   const std::vector<float>& crossing = BeamsCrossingTable(max_reach);
   const double inc = std::abs(beam_increment_rad);
-  const double per_radian = inc > 0 ? 1 / inc : 0.0, all_beams = std::max(1.0, 2 * M_PI * per_radian);
+  const double per_radian = inc > 0 ? 1 / inc : 0.0,
+               all_beams = std::max(1.0, 2 * M_PI * per_radian);
   const float low = static_cast<float>(-clamp_), high = static_cast<float>(clamp_);
   auto lower = [&](float* c, double beams) {
     *c = std::clamp(*c + static_cast<float>(free_ * beams), low, high);
@@ -110,8 +112,8 @@ void OccupancyGrid::Integrate(double sx, double sy, const std::vector<Return>& r
           if (stamp_[base + ix] >= seen) continue;
           const double dx = ix + 0.5 - fx0;
           const double d2 = dx * dx + dy * dy;
-          const double per_inc = d2 < crossing.size() ? crossing[static_cast<size_t>(d2)]
-                                                      : kMeanWidth / std::sqrt(d2);
+          const double per_inc =
+              d2 < crossing.size() ? crossing[static_cast<size_t>(d2)] : kMeanWidth / std::sqrt(d2);
           lower(&cells_[base + ix], std::clamp(per_inc * per_radian, 1.0, all_beams));
           stamp_[base + ix] = lowered;
         }

@@ -9,7 +9,7 @@
 namespace legd::tracking {
 namespace {
 
-constexpr double kMaxLegStdM = 0.9;  // leg_tracker's max_std
+constexpr double kMaxLegStdM = 0.9;      // leg_tracker's max_std
 constexpr double kStaticRadiusM = 0.15;  // a leg that stays within this stands still
 
 struct Point2 {
@@ -21,7 +21,9 @@ struct Point2 {
 class ToFixed {
  public:
   explicit ToFixed(const Rigid2& p) : p_(p), c_(std::cos(p.yaw)), s_(std::sin(p.yaw)) {}
-  Point2 operator()(double x, double y) const { return {p_.x + c_ * x - s_ * y, p_.y + s_ * x + c_ * y}; }
+  Point2 operator()(double x, double y) const {
+    return {p_.x + c_ * x - s_ * y, p_.y + s_ * x + c_ * y};
+  }
 
  private:
   Rigid2 p_;
@@ -102,7 +104,8 @@ bool PeopleTracker::Occluded(double fx, double fy, const LaserScan& scan,
   if (r < 1e-6 || scan.ranges_m.empty() || scan.angle_increment_rad == 0) return false;
   const double beam = (std::atan2(s.y, s.x) - scan.angle_min_rad) / scan.angle_increment_rad;
   // Half a typical person width either side of the bearing.
-  const int half = static_cast<int>(std::ceil(std::atan2(0.15, r) / std::abs(scan.angle_increment_rad)));
+  const int half =
+      static_cast<int>(std::ceil(std::atan2(0.15, r) / std::abs(scan.angle_increment_rad)));
   const int centre = static_cast<int>(std::lround(beam));
   const int n = static_cast<int>(scan.ranges_m.size());
   for (int b = centre - half; b <= centre + half; ++b) {
@@ -184,7 +187,8 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
       }
       const Person& p = *person_of[i];
       const double beyond_reach =
-          std::max(0.0, std::hypot(fixed[j].x - p.kf.x(), fixed[j].y - p.kf.y()) - cfg_.person_leg_reach_m());
+          std::max(0.0, std::hypot(fixed[j].x - p.kf.x(), fixed[j].y - p.kf.y()) -
+                            cfg_.person_leg_reach_m());
       const double mp = beyond_reach / (p.kf.PositionStd() + cfg_.person_leg_spread_m());
       cost(i, j) = mp <= gate ? m + mp : nan;
     }
@@ -217,11 +221,11 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
   }
   for (size_t j = 0; j < dets.size(); ++j) {
     if (det_used[j]) continue;
-    auto l = std::make_unique<LegTrack>(LegTrack{
-        next_leg_id_++,
-        ConstantVelocityKalman(fixed[j].x, fixed[j].y, cfg_.leg_acceleration_noise_mps2(),
-                               cfg_.leg_measurement_noise_m()),
-        fixed[j].x, fixed[j].y, dets[j].score, time, time});
+    auto l = std::make_unique<LegTrack>(
+        LegTrack{next_leg_id_++,
+                 ConstantVelocityKalman(fixed[j].x, fixed[j].y, cfg_.leg_acceleration_noise_mps2(),
+                                        cfg_.leg_measurement_noise_m()),
+                 fixed[j].x, fixed[j].y, dets[j].score, time, time});
     l->detection = static_cast<int>(j);
     l->birth_log_odds = MapLogOdds(fixed[j].x, fixed[j].y);
     l->anchor_x = fixed[j].x;
@@ -233,18 +237,19 @@ void PeopleTracker::AssociateLegs(absl::Time time, const std::vector<LegDetectio
   }
 }
 
-void PeopleTracker::DropLostLegs(absl::Time time, const LaserScan& scan,
-                                 const Rigid2& pose) {
+void PeopleTracker::DropLostLegs(absl::Time time, const LaserScan& scan, const Rigid2& pose) {
   for (auto& l : legs_) {
     if (l->matched_now) continue;
     const double unseen = absl::ToDoubleSeconds(time - l->last_seen);
-    const double limit = Occluded(l->kf.x(), l->kf.y(), scan, pose) ? cfg_.leg_occluded_max_coast_s()
-                                                                      : cfg_.leg_max_coast_s();
+    const double limit = Occluded(l->kf.x(), l->kf.y(), scan, pose)
+                             ? cfg_.leg_occluded_max_coast_s()
+                             : cfg_.leg_max_coast_s();
     if (unseen > limit || l->kf.PositionStd() > kMaxLegStdM) l->hits = -1;  // mark dead
   }
   for (auto& p : people_) {
-    p->legs.erase(std::remove_if(p->legs.begin(), p->legs.end(), [](LegTrack* l) { return l->hits < 0; }),
-                  p->legs.end());
+    p->legs.erase(
+        std::remove_if(p->legs.begin(), p->legs.end(), [](LegTrack* l) { return l->hits < 0; }),
+        p->legs.end());
   }
   legs_.erase(std::remove_if(legs_.begin(), legs_.end(), [](const auto& l) { return l->hits < 0; }),
               legs_.end());
@@ -257,7 +262,8 @@ void PeopleTracker::AssignLegsToPeople(absl::Time time) {
     return s > 0 && absl::ToDoubleSeconds(time - l.anchor_time) >= s;
   };
   const auto static_doubted = [&](const LegTrack& l) {
-    return l.confidence < cfg_.min_leg_confidence_to_keep() && still_for(l, cfg_.release_static_doubted_leg_s());
+    return l.confidence < cfg_.min_leg_confidence_to_keep() &&
+           still_for(l, cfg_.release_static_doubted_leg_s());
   };
   // Still on a cell the map learned occupied while no one owned it.
   const auto on_clutter = [&](const LegTrack& l) {
@@ -267,8 +273,8 @@ void PeopleTracker::AssignLegsToPeople(absl::Time time) {
   for (auto& p : people_) {
     std::vector<LegTrack*> kept;
     for (LegTrack* l : p->legs) {
-      if (std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y()) <= pair_d && !static_doubted(*l) &&
-          !on_clutter(*l)) {
+      if (std::hypot(l->kf.x() - p->kf.x(), l->kf.y() - p->kf.y()) <= pair_d &&
+          !static_doubted(*l) && !on_clutter(*l)) {
         kept.push_back(l);
       } else {
         l->owner = 0;
@@ -323,8 +329,7 @@ void PeopleTracker::AssignLegsToPeople(absl::Time time) {
   }
 }
 
-void PeopleTracker::UpdatePeople(absl::Time time, const LaserScan& scan,
-                                 const Rigid2& pose) {
+void PeopleTracker::UpdatePeople(absl::Time time, const LaserScan& scan, const Rigid2& pose) {
   for (auto& p : people_) {
     // Measured by the legs seen in this scan only: a hidden leg's track
     // coasts on with its own (swing) velocity, and averaging its estimate
@@ -367,10 +372,12 @@ void PeopleTracker::UpdatePeople(absl::Time time, const LaserScan& scan,
   // Deletion, and duplicates (one person tracked twice): the younger goes.
   for (auto& p : people_) {
     const double unseen = absl::ToDoubleSeconds(time - p->last_update);
-    const double limit = p->occluded ? cfg_.person_occluded_max_coast_s() : cfg_.person_max_coast_s();
+    const double limit =
+        p->occluded ? cfg_.person_occluded_max_coast_s() : cfg_.person_max_coast_s();
     if (unseen > limit) p->updates = -1;
     if (p->unproven) {
-      if (std::hypot(p->kf.x() - p->start_x, p->kf.y() - p->start_y) >= cfg_.min_travel_to_start_m()) {
+      if (std::hypot(p->kf.x() - p->start_x, p->kf.y() - p->start_y) >=
+          cfg_.min_travel_to_start_m()) {
         p->unproven = false;
       } else if (absl::ToDoubleSeconds(time - p->started) > cfg_.max_unproven_standing_s()) {
         p->updates = -1;
@@ -386,8 +393,8 @@ void PeopleTracker::UpdatePeople(absl::Time time, const LaserScan& scan,
     for (size_t b = a + 1; b < people_.size(); ++b) {
       if (people_[a]->updates < 0 || people_[b]->updates < 0) continue;
       if (people_[a]->legs.size() + people_[b]->legs.size() > 2) continue;
-      if (std::hypot(people_[a]->kf.x() - people_[b]->kf.x(), people_[a]->kf.y() - people_[b]->kf.y()) <
-          0.3) {
+      if (std::hypot(people_[a]->kf.x() - people_[b]->kf.x(),
+                     people_[a]->kf.y() - people_[b]->kf.y()) < 0.3) {
         people_[b]->updates = -1;  // sorted by updates: b is younger or equal
       }
     }
@@ -396,8 +403,9 @@ void PeopleTracker::UpdatePeople(absl::Time time, const LaserScan& scan,
     if (p->updates >= 0) continue;
     for (LegTrack* l : p->legs) l->owner = 0;
   }
-  people_.erase(std::remove_if(people_.begin(), people_.end(), [](const auto& p) { return p->updates < 0; }),
-                people_.end());
+  people_.erase(
+      std::remove_if(people_.begin(), people_.end(), [](const auto& p) { return p->updates < 0; }),
+      people_.end());
 }
 
 bool PeopleTracker::NearPerson(double x, double y) const {
@@ -412,11 +420,13 @@ struct PeopleTracker::LegPair {
   size_t a, b;
 };
 
-std::vector<PeopleTracker::LegPair> PeopleTracker::ClosePairs(const std::vector<LegTrack*>& legs, double max_d) {
+std::vector<PeopleTracker::LegPair> PeopleTracker::ClosePairs(const std::vector<LegTrack*>& legs,
+                                                              double max_d) {
   std::vector<LegPair> out;
   for (size_t a = 0; a < legs.size(); ++a) {
     for (size_t b = a + 1; b < legs.size(); ++b) {
-      const double d = std::hypot(legs[a]->kf.x() - legs[b]->kf.x(), legs[a]->kf.y() - legs[b]->kf.y());
+      const double d =
+          std::hypot(legs[a]->kf.x() - legs[b]->kf.x(), legs[a]->kf.y() - legs[b]->kf.y());
       if (d <= max_d) out.push_back({d, a, b});
     }
   }
@@ -424,17 +434,19 @@ std::vector<PeopleTracker::LegPair> PeopleTracker::ClosePairs(const std::vector<
   return out;
 }
 
-void PeopleTracker::StartPerson(const std::vector<LegTrack*>& legs, bool unproven, absl::Time time) {
+void PeopleTracker::StartPerson(const std::vector<LegTrack*>& legs, bool unproven,
+                                absl::Time time) {
   double sx = 0, sy = 0;
   for (LegTrack* l : legs) {
     sx += l->kf.x();
     sy += l->kf.y();
   }
-  auto p = std::make_unique<Person>(Person{
-      next_person_id_++,
-      ConstantVelocityKalman(sx / legs.size(), sy / legs.size(), cfg_.person_acceleration_noise_mps2(),
-                             cfg_.person_measurement_noise_m(), 0.8),
-      legs, time});
+  auto p = std::make_unique<Person>(
+      Person{next_person_id_++,
+             ConstantVelocityKalman(sx / legs.size(), sy / legs.size(),
+                                    cfg_.person_acceleration_noise_mps2(),
+                                    cfg_.person_measurement_noise_m(), 0.8),
+             legs, time});
   for (LegTrack* l : legs) {
     l->owner = p->id;
     l->was_owned = true;
@@ -482,7 +494,8 @@ void PeopleTracker::StartPeople(absl::Time time) {
       // One leg alone is weak evidence: a track hopping between two chair
       // legs "travels", and a flickering return can clear its own cell. So
       // it needs both: it moved, and into a place the map saw free.
-      if (taken[a] || cand[a]->owner != 0 || !cand_strong[a] || NearPerson(cand[a]->kf.x(), cand[a]->kf.y())) {
+      if (taken[a] || cand[a]->owner != 0 || !cand_strong[a] ||
+          NearPerson(cand[a]->kf.x(), cand[a]->kf.y())) {
         continue;
       }
       StartPerson({cand[a]}, false, time);
@@ -497,8 +510,8 @@ void PeopleTracker::StartStandingPairs(absl::Time time) {
   std::vector<LegTrack*> standing;
   for (auto& l : legs_) {
     if (l->owner != 0 || l->was_owned || !l->matched_now || !OldEnough(*l, time) ||
-        l->confidence < cfg_.min_standing_leg_confidence() || l->birth_log_odds >= cfg_.map_occupied_log_odds() ||
-        NearPerson(l->kf.x(), l->kf.y())) {
+        l->confidence < cfg_.min_standing_leg_confidence() ||
+        l->birth_log_odds >= cfg_.map_occupied_log_odds() || NearPerson(l->kf.x(), l->kf.y())) {
       continue;
     }
     standing.push_back(l.get());
@@ -542,7 +555,8 @@ void PeopleTracker::LearnMap(const LaserScan& scan, const std::vector<LegDetecti
   map_.Integrate(pose.x, pose.y, returns, scan.angle_increment_rad, cfg_.map_max_ray_m());
 }
 
-void PeopleTracker::DescribeLegs(const Person& p, const std::vector<LegDetection>& dets, TrackedPerson* t) {
+void PeopleTracker::DescribeLegs(const Person& p, const std::vector<LegDetection>& dets,
+                                 TrackedPerson* t) {
   const LegDetection* seen[2] = {nullptr, nullptr};
   for (const LegTrack* l : p.legs) {
     if (l->detection >= 0 && t->legs_seen < 2) seen[t->legs_seen++] = &dets[l->detection];
@@ -563,7 +577,9 @@ std::vector<TrackedPerson> PeopleTracker::Report(absl::Time time, const Rigid2& 
     if (!Confirmed(*p, time)) continue;
     // Kept for re-association, not reported: a person unseen for a while
     // with nothing in front of it has most likely gone (or was never there).
-    if (!p->occluded && absl::ToDoubleSeconds(time - p->last_update) > cfg_.person_report_unseen_s()) continue;
+    if (!p->occluded &&
+        absl::ToDoubleSeconds(time - p->last_update) > cfg_.person_report_unseen_s())
+      continue;
     TrackedPerson t;
     t.id = p->id;
     t.state = p->occluded ? PersonState::kOccluded : PersonState::kConfirmed;

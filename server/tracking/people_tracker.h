@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "absl/time/time.h"
-#include "legd/v1/tracking.pb.h"
 #include "base/laser_scan.h"
 #include "base/rigid2.h"
+#include "legd/v1/tracking.pb.h"
 #include "server/tracking/constant_velocity_kalman.h"
 #include "server/tracking/occupancy_grid.h"
 
@@ -28,12 +28,12 @@ enum class PersonState { kTentative, kConfirmed, kOccluded };
 struct TrackedPerson {
   uint64_t id = 0;
   PersonState state = PersonState::kTentative;
-  double x = 0, y = 0;    // fixed frame, metres
-  double vx = 0, vy = 0;  // fixed frame, m/s
+  double x = 0, y = 0;                // fixed frame, metres
+  double vx = 0, vy = 0;              // fixed frame, m/s
   double sensor_x = 0, sensor_y = 0;  // in this scan's sensor frame
-  double confidence = 0;  // [0, 1]
-  int legs = 0;           // leg tracks feeding it now (0-2)
-  bool updated = false;   // its legs were seen in this scan (not coasting)
+  double confidence = 0;              // [0, 1]
+  int legs = 0;                       // leg tracks feeding it now (0-2)
+  bool updated = false;               // its legs were seen in this scan (not coasting)
   // What its legs looked like in this scan (docs/following.md, who the
   // target is): how many of its legs got a cluster, their mean width, and
   // the distance between the two clusters when both did (0 otherwise).
@@ -73,8 +73,7 @@ class PeopleTracker {
   bool OldEnough(const LegTrack& l, absl::Time time) const;
   // A person tracked confirm_s long is reported.
   bool Confirmed(const Person& p, absl::Time time) const;
-  bool Occluded(double fx, double fy, const LaserScan& scan,
-                const Rigid2& pose) const;
+  bool Occluded(double fx, double fy, const LaserScan& scan, const Rigid2& pose) const;
   // The local map's log-odds around a fixed-frame point (its cell and the
   // neighbours within half a cell).
   double MapLogOdds(double fx, double fy) const;
@@ -99,11 +98,11 @@ class PeopleTracker {
   // Pairs of `legs` at most `max_d` apart, closest first.
   static std::vector<LegPair> ClosePairs(const std::vector<LegTrack*>& legs, double max_d);
   // 6. The occupancy map learns from the scan, except from people's legs.
-  void LearnMap(const LaserScan& scan, const std::vector<LegDetection>& dets,
-                const Rigid2& pose);
+  void LearnMap(const LaserScan& scan, const std::vector<LegDetection>& dets, const Rigid2& pose);
   // 7. The people to report.
   // What the person's legs looked like in this scan (TrackedPerson::legs_seen on).
-  static void DescribeLegs(const Person& p, const std::vector<LegDetection>& dets, TrackedPerson* t);
+  static void DescribeLegs(const Person& p, const std::vector<LegDetection>& dets,
+                           TrackedPerson* t);
   std::vector<TrackedPerson> Report(absl::Time time, const Rigid2& pose,
                                     const std::vector<LegDetection>& dets) const;
 

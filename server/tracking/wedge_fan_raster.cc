@@ -82,7 +82,7 @@ void WedgeFanRaster::Fill(double sx, double sy, const std::vector<Vertex>& fan, 
       AddEdge(prev.x, prev.y, v.x, v.y, n);
     } else if (!next_joined) {
       lone.push_back(i);  // no wedge either side: its ray alone
-    } else {  // the previous chain has returned to the sensor; this one leaves it
+    } else {              // the previous chain has returned to the sensor; this one leaves it
       AddEdge(sx, sy, v.x, v.y, n);
     }
     if (v.joined && !next_joined) AddEdge(v.x, v.y, sx, sy, n);  // the chain's end

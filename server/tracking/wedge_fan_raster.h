@@ -37,7 +37,7 @@ class WedgeFanRaster {
  private:
   void AddEdge(double ax, double ay, double bx, double by, int n);
 
-  std::vector<std::vector<double>> line_crossings_;                // per line y = k
+  std::vector<std::vector<double>> line_crossings_;                 // per line y = k
   std::vector<std::vector<std::pair<double, double>>> row_ranges_;  // per row, x ranges
   std::vector<int> lines_touched_, rows_touched_;
 };

@@ -15,16 +15,19 @@ namespace {
 // from legd itself only.
 constexpr char kSecurityHeaders[] =
     "X-Content-Type-Options: nosniff\r\nX-Frame-Options: DENY\r\n"
-    "Content-Security-Policy: default-src 'self'; connect-src 'self'; frame-ancestors 'none'; base-uri 'none'; "
+    "Content-Security-Policy: default-src 'self'; connect-src 'self'; frame-ancestors 'none'; "
+    "base-uri 'none'; "
     "form-action 'none'\r\n";
 
 }  // namespace
 
-void Reply(mg_connection* conn, int code, const char* reason, const std::string& type, const std::string& body) {
-  mg_printf(conn,
-            "HTTP/1.1 %d %s\r\nContent-Type: %s\r\nContent-Length: %zu\r\nCache-Control: no-store\r\n%s"
-            "Connection: close\r\n\r\n",
-            code, reason, type.c_str(), body.size(), kSecurityHeaders);
+void Reply(mg_connection* conn, int code, const char* reason, const std::string& type,
+           const std::string& body) {
+  mg_printf(
+      conn,
+      "HTTP/1.1 %d %s\r\nContent-Type: %s\r\nContent-Length: %zu\r\nCache-Control: no-store\r\n%s"
+      "Connection: close\r\n\r\n",
+      code, reason, type.c_str(), body.size(), kSecurityHeaders);
   mg_write(conn, body.data(), body.size());
 }
 
@@ -68,7 +71,8 @@ int ReplyHttpError(mg_connection* conn, int status, const char* message) {
   // is still HTTP), and their Date header comes from gmtime(), which races
   // when two workers answer at once (ThreadSanitizer caught it in
   // web_server_test).
-  Reply(conn, status, mg_get_response_code_text(conn, status), "text/plain", absl::StrCat(message, "\n"));
+  Reply(conn, status, mg_get_response_code_text(conn, status), "text/plain",
+        absl::StrCat(message, "\n"));
   return 0;
 }
 

@@ -16,7 +16,8 @@ namespace legd::web {
 // Foxglove connection) with civetweb.
 
 // A whole reply, with legd's security headers, then the connection closes.
-void Reply(mg_connection* conn, int code, const char* reason, const std::string& type, const std::string& body);
+void Reply(mg_connection* conn, int code, const char* reason, const std::string& type,
+           const std::string& body);
 // `s` as an HTTP status and {"ok": ..., "error": ...} merged into `body`.
 void ReplyJson(mg_connection* conn, const absl::Status& s, nlohmann::json body = {});
 // A WebSocket handshake refused before the upgrade, as a plain reply;

@@ -11,13 +11,17 @@ namespace {
 
 bool IsIpLiteral(const std::string& host) {
   unsigned char addr[sizeof(in6_addr)];
-  return inet_pton(AF_INET, host.c_str(), addr) == 1 || inet_pton(AF_INET6, host.c_str(), addr) == 1;
+  return inet_pton(AF_INET, host.c_str(), addr) == 1 ||
+         inet_pton(AF_INET6, host.c_str(), addr) == 1;
 }
 
 }  // namespace
 
-absl::StatusOr<HostAllowList> HostAllowList::ForListener(std::vector<std::string> entries, const HostPort& address) {
-  const std::string host = address.host.find(':') != std::string::npos ? absl::StrCat("[", address.host, "]") : address.host;
+absl::StatusOr<HostAllowList> HostAllowList::ForListener(std::vector<std::string> entries,
+                                                         const HostPort& address) {
+  const std::string host = address.host.find(':') != std::string::npos
+                               ? absl::StrCat("[", address.host, "]")
+                               : address.host;
   entries.push_back(address.port == 0 ? host : absl::StrCat(host, ":", address.port));
   return Create(entries);
 }
@@ -26,7 +30,8 @@ absl::StatusOr<HostAllowList> HostAllowList::Create(const std::vector<std::strin
   HostAllowList list;
   for (const std::string& e : entries) {
     auto parsed = ParseHostMaybePort(e);
-    if (!parsed.ok()) return absl::InvalidArgumentError(absl::StrCat("allowed host: ", parsed.status().message()));
+    if (!parsed.ok())
+      return absl::InvalidArgumentError(absl::StrCat("allowed host: ", parsed.status().message()));
     list.entries_.push_back({absl::AsciiStrToLower(parsed->host), parsed->port});
   }
   return list;

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "base/host_port.h"
 #include "absl/strings/string_view.h"
+#include "base/host_port.h"
 
 namespace legd::web {
 
@@ -36,7 +36,8 @@ class HostAllowList {
   // port 0, on any port. That covers the bound address, known only once
   // the server listens, without changing the list while requests may be
   // read from it.
-  static absl::StatusOr<HostAllowList> ForListener(std::vector<std::string> entries, const HostPort& address);
+  static absl::StatusOr<HostAllowList> ForListener(std::vector<std::string> entries,
+                                                   const HostPort& address);
 
   // `host_header`: the request's Host header; nullptr when it has none,
   // which is refused (HTTP/1.1 requires it, and browsers always send it).

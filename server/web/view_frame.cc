@@ -34,11 +34,13 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
   std::vector<int> cluster_of(scan.ranges_m.size(), -1);
   for (size_t c = 0; c < in.out->clusters.size(); ++c) {
     for (const auto& p : in.out->clusters[c].cluster.points) {
-      if (p.beam >= 0 && static_cast<size_t>(p.beam) < cluster_of.size()) cluster_of[p.beam] = static_cast<int>(c);
+      if (p.beam >= 0 && static_cast<size_t>(p.beam) < cluster_of.size())
+        cluster_of[p.beam] = static_cast<int>(c);
     }
   }
   json px = json::array(), py = json::array(), pc = json::array();
-  const auto add_points = [&](const LaserScan& points, const Rigid2& on_base, const std::vector<int>* clusters) {
+  const auto add_points = [&](const LaserScan& points, const Rigid2& on_base,
+                              const std::vector<int>* clusters) {
     for (size_t i = 0; i < points.ranges_m.size(); ++i) {
       const float r = points.ranges_m[i];
       if (!points.IsValidRange(r)) continue;
@@ -60,7 +62,10 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
     const auto& cl = in.out->clusters[c];
     double x, y;
     scan_on_base.Apply(cl.cluster.mean_x, cl.cluster.mean_y, &x, &y);
-    clusters.push_back({{"id", c}, {"x", Mm(x)}, {"y", Mm(y)}, {"score", Mm(cl.score.score)},
+    clusters.push_back({{"id", c},
+                        {"x", Mm(x)},
+                        {"y", Mm(y)},
+                        {"score", Mm(cl.score.score)},
                         {"is_leg", cl.score.is_leg}});
   }
   j["clusters"] = clusters;
@@ -70,9 +75,14 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
     double x, y, vx, vy;
     base.from_sensor.Apply(p.sensor_x, p.sensor_y, &x, &y);
     vel.Rotate(p.vx, p.vy, &vx, &vy);
-    tracks.push_back({{"id", p.id}, {"x", Mm(x)}, {"y", Mm(y)}, {"vx", Mm(vx)}, {"vy", Mm(vy)},
-                      {"state", p.state == tracking::PersonState::kOccluded ? "OCCLUDED" : "CONFIRMED"},
-                      {"confidence", Mm(p.confidence)}});
+    tracks.push_back(
+        {{"id", p.id},
+         {"x", Mm(x)},
+         {"y", Mm(y)},
+         {"vx", Mm(vx)},
+         {"vy", Mm(vy)},
+         {"state", p.state == tracking::PersonState::kOccluded ? "OCCLUDED" : "CONFIRMED"},
+         {"confidence", Mm(p.confidence)}});
   }
   j["tracks"] = tracks;
 
@@ -112,7 +122,8 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
                    {"limit_reason", rpc::ShortName(in.setpoint.limit_reason)}};
 
   json components = json::array();
-  for (const auto& c : in.components) components.push_back({{"name", c.name}, {"state", c.state}, {"detail", c.detail}});
+  for (const auto& c : in.components)
+    components.push_back({{"name", c.name}, {"state", c.state}, {"detail", c.detail}});
   json status = {{"scan_rate_hz", Mm(in.scan_rate_hz)},
                  {"latency_p50_ms", Mm(in.latency_p50_ms)},
                  {"latency_p99_ms", Mm(in.latency_p99_ms)},
@@ -121,9 +132,12 @@ nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& f
                  {"mot", nullptr}};
   if (in.mot && in.mot->ground_truth > 0) {
     const auto& m = *in.mot;
-    status["mot"] = {{"ground_truth", m.ground_truth}, {"matches", m.detections()},
-                     {"misses", m.misses},           {"false_positives", m.false_positives},
-                     {"id_switches", m.switches},    {"mota", m.mota()},
+    status["mot"] = {{"ground_truth", m.ground_truth},
+                     {"matches", m.detections()},
+                     {"misses", m.misses},
+                     {"false_positives", m.false_positives},
+                     {"id_switches", m.switches},
+                     {"mota", m.mota()},
                      {"motp_m", m.detections() > 0 ? m.distance_sum / m.detections() : 0.0}};
   }
   j["status"] = status;

@@ -8,12 +8,12 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "absl/strings/str_split.h"
+#include "base/host_port.h"
 #include "civetweb.h"
 #include "drivers/net/socket.h"
 #include "nlohmann/json.hpp"
 #include "server/common/logging.h"
 #include "server/common/secure_random.h"
-#include "base/host_port.h"
 #include "server/rpc/request_validation.h"
 #include "server/web/civet_request.h"
 #include "server/web/plaintext_guard.h"
@@ -46,7 +46,8 @@ struct Asset {
 // index.html is served from WebServer::page_, with the secret in it.
 const Asset kAssets[] = {
     {"/app.js", "text/javascript; charset=utf-8", embedded::web_app_js, &embedded::web_app_js_size},
-    {"/style.css", "text/css; charset=utf-8", embedded::web_style_css, &embedded::web_style_css_size},
+    {"/style.css", "text/css; charset=utf-8", embedded::web_style_css,
+     &embedded::web_style_css_size},
 };
 
 // The request's JSON object body (none: {}), read within kBodyDeadline.
@@ -57,13 +58,16 @@ absl::StatusOr<nlohmann::json> ReadJsonBody(mg_connection* conn, const Clock* cl
   const MonoTime deadline = clock->Monotonic() + kBodyDeadline;
   std::string body(kMaxBodyBytes, '\0');
   int n = 0, r;
-  while (n < static_cast<int>(kMaxBodyBytes) && (r = mg_read(conn, &body[n], kMaxBodyBytes - n)) > 0) {
+  while (n < static_cast<int>(kMaxBodyBytes) &&
+         (r = mg_read(conn, &body[n], kMaxBodyBytes - n)) > 0) {
     n += r;
     if (clock->Monotonic() > deadline) return absl::InvalidArgumentError("request body too slow");
   }
   body.resize(n);
-  nlohmann::json req = body.empty() ? nlohmann::json::object() : nlohmann::json::parse(body, nullptr, false);
-  if (req.is_discarded() || !req.is_object()) return absl::InvalidArgumentError("body must be a JSON object");
+  nlohmann::json req =
+      body.empty() ? nlohmann::json::object() : nlohmann::json::parse(body, nullptr, false);
+  if (req.is_discarded() || !req.is_object())
+    return absl::InvalidArgumentError("body must be a JSON object");
   return req;
 }
 
@@ -81,21 +85,27 @@ struct WebServer::Viewer {
   std::thread thread;
 };
 
-WebServer::WebServer(Options options, const rpc::AuthPolicy* auth, rpc::FollowingControlInterface* control,
-                     const Clock* clock, metrics::Registry* m)
+WebServer::WebServer(Options options, const rpc::AuthPolicy* auth,
+                     rpc::FollowingControlInterface* control, const Clock* clock,
+                     metrics::Registry* m)
     : options_(std::move(options)),
       auth_(auth),
       control_(control),
       clock_(clock),
       tickets_(clock, kTicketCapacity, kTicketLifetime),
-      viewers_gauge_(m->NewGaugeFamily("legd_web_viewers", "Browsers connected to the live view")->Add({})),
-      sent_(m->NewCounterFamily("legd_web_frames_sent_total", "Live view frames sent to browsers")->Add({})),
+      viewers_gauge_(
+          m->NewGaugeFamily("legd_web_viewers", "Browsers connected to the live view")->Add({})),
+      sent_(m->NewCounterFamily("legd_web_frames_sent_total", "Live view frames sent to browsers")
+                ->Add({})),
       dropped_(m->NewCounterFamily("legd_web_frames_dropped_total",
-                                   "Live view frames a browser missed (latest-wins)")->Add({})) {}
+                                   "Live view frames a browser missed (latest-wins)")
+                   ->Add({})) {}
 
-absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& options, const rpc::AuthPolicy* auth,
+absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& options,
+                                                            const rpc::AuthPolicy* auth,
                                                             rpc::FollowingControlInterface* control,
-                                                            const Clock* clock, metrics::Registry* metrics) {
+                                                            const Clock* clock,
+                                                            metrics::Registry* metrics) {
   auto hp = ParseHostPort(options.address);
   if (!hp.ok()) return hp.status();
   std::unique_ptr<WebServer> w(new WebServer(options, auth, control, clock, metrics));
@@ -115,9 +125,19 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& optio
   // request_timeout_ms (civetweb bounds WebSocket writes by it as well, so
   // a browser on a slow link would lose its stream).
   const std::string threads = absl::StrCat(options.max_viewers + kReserveWorkers);
-  const char* mg_options[] = {"listening_ports", ports.c_str(), "num_threads", threads.c_str(),
-                              "request_timeout_ms", "2000", "websocket_timeout_ms", "2000", "enable_websocket_ping_pong", "yes",
-                              "enable_keep_alive", "no", nullptr};
+  const char* mg_options[] = {"listening_ports",
+                              ports.c_str(),
+                              "num_threads",
+                              threads.c_str(),
+                              "request_timeout_ms",
+                              "2000",
+                              "websocket_timeout_ms",
+                              "2000",
+                              "enable_websocket_ping_pong",
+                              "yes",
+                              "enable_keep_alive",
+                              "no",
+                              nullptr};
   mg_callbacks callbacks{};
   callbacks.begin_request = &WebServer::OnBeginRequest;
   callbacks.http_error = &WebServer::OnHttpError;
@@ -155,9 +175,10 @@ absl::Status WebServer::PreparePage(const HostPort& address) {
   auto secret = SecureRandomHex(32);
   if (!secret.ok()) return secret.status();
   csrf_secret_ = *secret;
-  page_ = absl::StrReplaceAll(
-      absl::string_view(reinterpret_cast<const char*>(embedded::web_index_html), embedded::web_index_html_size),
-      {{kCsrfPlaceholder, csrf_secret_}});
+  page_ =
+      absl::StrReplaceAll(absl::string_view(reinterpret_cast<const char*>(embedded::web_index_html),
+                                            embedded::web_index_html_size),
+                          {{kCsrfPlaceholder, csrf_secret_}});
   return absl::OkStatus();
 }
 
@@ -173,7 +194,8 @@ bool WebServer::WantsFrame() const {
   // A quarter of slack: scans come at the rate's period with jitter, and a
   // scan 1 ms early must not be skipped (each browser's sender holds its
   // own rate exactly).
-  return !viewers_.empty() && clock_->Now() - last_frame_ >= absl::Seconds(0.75 / options_.max_rate_hz);
+  return !viewers_.empty() &&
+         clock_->Now() - last_frame_ >= absl::Seconds(0.75 / options_.max_rate_hz);
 }
 
 size_t WebServer::viewers() const {
@@ -197,8 +219,10 @@ int WebServer::OnBeginRequest(mg_connection* conn) {
   // Before any handler, the WebSocket upgrade included.
   const auto* self = static_cast<const WebServer*>(mg_get_user_data(mg_get_context(conn)));
   if (self->hosts_.Allows(mg_get_header(conn, "Host"))) return 0;
-  ReplyJson(conn, absl::PermissionDeniedError(
-                      "this server does not answer to that Host name (add it to server.web_allowed_hosts)"));
+  ReplyJson(
+      conn,
+      absl::PermissionDeniedError(
+          "this server does not answer to that Host name (add it to server.web_allowed_hosts)"));
   return 1;
 }
 
@@ -256,9 +280,11 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
   }
   absl::Status s;
   if (path == "/api/lock") {
-    if (req.contains("track_id") && req["track_id"].is_number_unsigned() && req["track_id"].get<uint64_t>() > 0) {
+    if (req.contains("track_id") && req["track_id"].is_number_unsigned() &&
+        req["track_id"].get<uint64_t>() > 0) {
       s = self->control_->LockTrack(req["track_id"].get<uint64_t>());
-    } else if (req.contains("nearest") && req["nearest"].is_boolean() && req["nearest"].get<bool>()) {
+    } else if (req.contains("nearest") && req["nearest"].is_boolean() &&
+               req["nearest"].get<bool>()) {
       s = self->control_->LockNearest();
     } else {
       s = absl::InvalidArgumentError("give track_id (a positive integer) or nearest: true");
@@ -274,8 +300,9 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
   } else if (path == "/api/estop") {
     const auto reason = req.find("reason");
     s = self->control_->SetEmergencyStop(
-        true, rpc::LogSafeReason(reason != req.end() && reason->is_string() ? reason->get<std::string>()
-                                                                            : std::string("live view")));
+        true,
+        rpc::LogSafeReason(reason != req.end() && reason->is_string() ? reason->get<std::string>()
+                                                                      : std::string("live view")));
   } else if (path == "/api/estop/clear") {
     (void)self->control_->SetEmergencyStop(false, "");
   } else {
@@ -298,7 +325,8 @@ absl::Status WebServer::CheckFromPage(const mg_connection* conn) const {
   if (mg_get_header(conn, "X-Legd-Request") == nullptr || !SameOrigin(conn) || secret == nullptr ||
       !rpc::ConstantTimeEquals(secret, csrf_secret_)) {
     return absl::PermissionDeniedError(
-        "cross-site request refused (the page's X-Legd-Request and X-Legd-Csrf headers and its own origin "
+        "cross-site request refused (the page's X-Legd-Request and X-Legd-Csrf headers and its own "
+        "origin "
         "required; reload the page if legd restarted)");
   }
   return absl::OkStatus();
@@ -307,7 +335,8 @@ absl::Status WebServer::CheckFromPage(const mg_connection* conn) const {
 absl::Status WebServer::Authorize(const mg_connection* conn, rpc::Access access,
                                   const std::optional<absl::string_view>& authorization) const {
   const std::string peer = PeerOf(mg_get_request_info(conn));
-  if (absl::Status s = CheckPlaintextExposure(options_.tls_configured, access, peer, authorization.has_value());
+  if (absl::Status s =
+          CheckPlaintextExposure(options_.tls_configured, access, peer, authorization.has_value());
       !s.ok()) {
     return s;
   }
@@ -332,18 +361,22 @@ void WebServer::IssueTicket(mg_connection* conn) {
 int WebServer::OnWsConnect(const mg_connection* conn, void* self_ptr) {
   auto* self = static_cast<WebServer*>(self_ptr);
   const mg_request_info* ri = mg_get_request_info(conn);
-  if (!SameOrigin(conn)) return RefuseUpgrade(conn, absl::PermissionDeniedError("cross-site WebSocket refused"));
-  if (!HandshakeKeyFits(conn)) return RefuseUpgrade(conn, absl::InvalidArgumentError("bad Sec-WebSocket-Key"));
+  if (!SameOrigin(conn))
+    return RefuseUpgrade(conn, absl::PermissionDeniedError("cross-site WebSocket refused"));
+  if (!HandshakeKeyFits(conn))
+    return RefuseUpgrade(conn, absl::InvalidArgumentError("bad Sec-WebSocket-Key"));
   // The stream's authorization ran when the ticket was issued.
   if (!self->tickets_.Redeem(QueryParam(ri, "ticket"))) {
-    return RefuseUpgrade(conn, absl::PermissionDeniedError(
-                                   "the live stream needs a fresh ticket from POST /api/stream-ticket"));
+    return RefuseUpgrade(conn,
+                         absl::PermissionDeniedError(
+                             "the live stream needs a fresh ticket from POST /api/stream-ticket"));
   }
   double rate = self->options_.max_rate_hz;
   if (const std::string r = QueryParam(ri, "max_rate_hz"); !r.empty()) {
     double asked;
     if (!absl::SimpleAtod(r, &asked) || !(asked > 0)) {
-      return RefuseUpgrade(conn, absl::InvalidArgumentError("max_rate_hz must be a positive number"));
+      return RefuseUpgrade(conn,
+                           absl::InvalidArgumentError("max_rate_hz must be a positive number"));
     }
     rate = std::min(rate, asked);
   }
@@ -354,9 +387,10 @@ int WebServer::OnWsConnect(const mg_connection* conn, void* self_ptr) {
     legd::MutexLock l(&self->mu_);
     // A connection civetweb reuses may have left an entry that never became
     // ready (a handshake civetweb dropped after this said yes).
-    self->viewers_.erase(std::remove_if(self->viewers_.begin(), self->viewers_.end(),
-                                        [conn](const auto& x) { return x->conn == conn && !x->ready; }),
-                         self->viewers_.end());
+    self->viewers_.erase(
+        std::remove_if(self->viewers_.begin(), self->viewers_.end(),
+                       [conn](const auto& x) { return x->conn == conn && !x->ready; }),
+        self->viewers_.end());
     if (self->viewers_.size() < self->options_.max_viewers) {
       self->viewers_.push_back(v);
       self->viewers_gauge_->Set(static_cast<double>(self->viewers_.size()));
@@ -366,8 +400,9 @@ int WebServer::OnWsConnect(const mg_connection* conn, void* self_ptr) {
   // Refused before the upgrade, so the workers beyond max_viewers stay free
   // for plain requests (kReserveWorkers); written without mu_, which
   // Publish needs, since a slow client can stall the write.
-  return RefuseUpgrade(conn, absl::ResourceExhaustedError(
-                                 absl::StrCat("all ", self->options_.max_viewers, " live view slots are taken")));
+  return RefuseUpgrade(
+      conn, absl::ResourceExhaustedError(
+                absl::StrCat("all ", self->options_.max_viewers, " live view slots are taken")));
 }
 
 void WebServer::OnWsReady(mg_connection* conn, void* self_ptr) {
@@ -381,7 +416,8 @@ void WebServer::OnWsReady(mg_connection* conn, void* self_ptr) {
   }
 }
 
-int WebServer::OnWsData(mg_connection* /*conn*/, int bits, char* /*data*/, size_t /*len*/, void* /*self*/) {
+int WebServer::OnWsData(mg_connection* /*conn*/, int bits, char* /*data*/, size_t /*len*/,
+                        void* /*self*/) {
   // The page sends nothing but pings; a close frame ends the connection.
   return (bits & 0x0f) == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE ? 0 : 1;
 }
@@ -432,8 +468,8 @@ void WebServer::SendLoop(std::shared_ptr<Viewer> v) {
       std::lock_guard<std::mutex> l(v->mu);
       if (v->closed) return;
     }
-    if (mg_websocket_write(const_cast<mg_connection*>(v->conn), MG_WEBSOCKET_OPCODE_TEXT, frame->data(),
-                           frame->size()) <= 0) {
+    if (mg_websocket_write(const_cast<mg_connection*>(v->conn), MG_WEBSOCKET_OPCODE_TEXT,
+                           frame->data(), frame->size()) <= 0) {
       return;  // the browser is gone; OnWsClose follows
     }
     sent_->Increment();

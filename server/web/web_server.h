@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "base/mutex.h"
 #include "absl/time/time.h"
 #include "base/clock.h"
 #include "base/host_port.h"
 #include "base/metrics.h"
+#include "base/mutex.h"
 #include "server/rpc/auth_policy.h"
 #include "server/rpc/following_control_interface.h"
 #include "server/web/host_allow_list.h"
@@ -53,9 +53,11 @@ class WebServer {
   // they keep /api/estop answered while every viewer slot is held and a
   // few clients sit on connections without finishing a request (Start).
   static constexpr size_t kReserveWorkers = 16;
-  static absl::StatusOr<std::unique_ptr<WebServer>> Start(const Options& options, const rpc::AuthPolicy* auth,
+  static absl::StatusOr<std::unique_ptr<WebServer>> Start(const Options& options,
+                                                          const rpc::AuthPolicy* auth,
                                                           rpc::FollowingControlInterface* control,
-                                                          const Clock* clock, metrics::Registry* metrics);
+                                                          const Clock* clock,
+                                                          metrics::Registry* metrics);
   ~WebServer();  // closes every viewer, then stops civetweb
 
   const std::string& listen_address() const { return listen_address_; }

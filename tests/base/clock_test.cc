@@ -13,7 +13,8 @@ namespace {
 TEST(ClockTest, TheHostsClockPlacesARecentRealtimeStampOnItsMonotonicClock) {
   RealClock clock;
   const MonoTime before = RealClock::SteadyNow();
-  const std::optional<MonoTime> placed = clock.MonotonicOfRealtime(absl::Now() - absl::Milliseconds(10));
+  const std::optional<MonoTime> placed =
+      clock.MonotonicOfRealtime(absl::Now() - absl::Milliseconds(10));
   const MonoTime after = RealClock::SteadyNow();
   ASSERT_TRUE(placed.has_value());
   EXPECT_LE(*placed, after - absl::Milliseconds(10));

@@ -20,7 +20,8 @@ TEST(HostPortTest, ParsesV4NamesAndV6) {
 }
 
 TEST(HostPortTest, Rejects) {
-  for (const char* bad : {"", "x", ":1", "x:", "x:65536", "x:+1", "x: 1", "::1:1", "[::1:1", "[]:1"}) {
+  for (const char* bad :
+       {"", "x", ":1", "x:", "x:65536", "x:+1", "x: 1", "::1:1", "[::1:1", "[]:1"}) {
     EXPECT_FALSE(ParseHostPort(bad).ok()) << bad;
   }
 }
@@ -43,8 +44,8 @@ TEST(HostPortTest, ReadsHostHeaders) {
 }
 
 TEST(HostPortTest, RejectsWhatIsNotAHostHeader) {
-  for (const char* bad : {"", "[]", "[", "::1", "[::1", "[::1]:", "x:", "x:99999", "a b", "a/b", "http://x",
-                          "user@x", "x:80/", "[::g]", "x\r\nY: 1"}) {
+  for (const char* bad : {"", "[]", "[", "::1", "[::1", "[::1]:", "x:", "x:99999", "a b", "a/b",
+                          "http://x", "user@x", "x:80/", "[::g]", "x\r\nY: 1"}) {
     EXPECT_FALSE(ParseHostMaybePort(bad).ok()) << bad;
   }
 }

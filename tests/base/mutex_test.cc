@@ -66,7 +66,8 @@ TEST(MutexTest, AnInfiniteDeadlineWaitsForTheCondition) {
   });
   {
     MutexLock l(&mu);
-    mu.Await(absl::Condition(+[](int* s) { return *s == 3; }, &stage));
+    mu.Await(absl::Condition(
+        +[](int* s) { return *s == 3; }, &stage));
     EXPECT_EQ(stage, 3);
   }
   setter.join();
@@ -114,7 +115,8 @@ TEST(MutexTest, AMonotonicDeadlineIsWaitedFor) {
     MutexLock l2(&mu);
     ready = true;
   });
-  EXPECT_TRUE(mu.AwaitUntil(absl::Condition(&ready), MonoTime::FromEpoch(absl::InfiniteDuration())));
+  EXPECT_TRUE(
+      mu.AwaitUntil(absl::Condition(&ready), MonoTime::FromEpoch(absl::InfiniteDuration())));
   t.join();
 }
 

@@ -1,7 +1,6 @@
-#include "base/metrics.h"
-
 #include <cmath>
 
+#include "base/metrics.h"
 #include "gtest/gtest.h"
 
 namespace legd::metrics {

@@ -22,7 +22,7 @@ TEST(DeviceAddressTest, HostWithOrWithoutAPort) {
     const char* host;
     uint16_t port;
   } cases[] = {
-      {"x://10.0.0.1", "10.0.0.1", 99},     {"x://10.0.0.1:2112", "10.0.0.1", 2112},
+      {"x://10.0.0.1", "10.0.0.1", 99},       {"x://10.0.0.1:2112", "10.0.0.1", 2112},
       {"x://lidar.local", "lidar.local", 99}, {"x://[fe80::1]", "fe80::1", 99},
       {"x://[fe80::1]:80", "fe80::1", 80},
   };
@@ -39,12 +39,12 @@ TEST(DeviceAddressTest, BadAddressesSayWhy) {
     const char* uri;
     const char* says;
   } cases[] = {
-      {"x://10.0.0.1:0", "port 0"},
-      {"x://10.0.0.1:70000", "0..65535"}, {"x://fe80::1", "brackets"},
-      {"x://:80", "empty host"},          {"x://[fe80::1", "unclosed"},
+      {"x://10.0.0.1:0", "port 0"}, {"x://10.0.0.1:70000", "0..65535"}, {"x://fe80::1", "brackets"},
+      {"x://:80", "empty host"},    {"x://[fe80::1", "unclosed"},
   };
   // ParseSourceUri refuses an empty path; a caller building one gets this.
-  EXPECT_THAT(DeviceAddress(SourceUri{"x", "", {}}, 99).status().message(), HasSubstr("needs a host"));
+  EXPECT_THAT(DeviceAddress(SourceUri{"x", "", {}}, 99).status().message(),
+              HasSubstr("needs a host"));
   for (const auto& c : cases) {
     auto a = DeviceAddress(Uri(c.uri), 99);
     EXPECT_EQ(a.status().code(), absl::StatusCode::kInvalidArgument) << c.uri;

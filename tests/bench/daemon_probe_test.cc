@@ -31,9 +31,11 @@ TEST(DaemonProbeTest, HistogramQuantileCountsOnlyTheWindowAndInterpolates) {
   // In the window: 10 more below 1 ms, 10 in (1, 2] ms, none above.
   const std::map<std::string, double> after = {
       {b + "0.001\"}", 110}, {b + "0.002\"}", 120}, {b + "0.004\"}", 120}, {b + "+Inf\"}", 120}};
-  EXPECT_NEAR(HistogramQuantile(before, after, "lat", 0.5), 0.001, 1e-12);   // rank 10 of 20: the first bucket's top
-  EXPECT_NEAR(HistogramQuantile(before, after, "lat", 0.75), 0.0015, 1e-12);  // halfway through (1, 2] ms
-  EXPECT_TRUE(std::isnan(HistogramQuantile(after, after, "lat", 0.5)));     // nothing counted
+  EXPECT_NEAR(HistogramQuantile(before, after, "lat", 0.5), 0.001,
+              1e-12);  // rank 10 of 20: the first bucket's top
+  EXPECT_NEAR(HistogramQuantile(before, after, "lat", 0.75), 0.0015,
+              1e-12);  // halfway through (1, 2] ms
+  EXPECT_TRUE(std::isnan(HistogramQuantile(after, after, "lat", 0.5)));  // nothing counted
   EXPECT_TRUE(std::isnan(HistogramQuantile(before, after, "other", 0.5)));
 }
 

@@ -26,7 +26,8 @@ class BashCompletionTest : public ::testing::Test {
   void SetUp() override {
     dir_ = legd::testing::MakeTempDir();
     CompletionSpec spec;
-    spec.commands = {{"health", {}}, {"watch", {"scans", "tracks", "target"}}, {"follow", {"on", "off"}}};
+    spec.commands = {
+        {"health", {}}, {"watch", {"scans", "tracks", "target"}}, {"follow", {"on", "off"}}};
     spec.flags = {{"address", true}, {"json", false}, {"frame", true}, {"token_file", true}};
     spec.flag_values = {{"frame", {"sensor", "base", "odom"}}};
     script_ = dir_ + "/legctl.bash";
@@ -36,13 +37,15 @@ class BashCompletionTest : public ::testing::Test {
   std::vector<std::string> Complete(const std::vector<std::string>& words) {
     std::vector<std::string> quoted;
     for (const auto& w : words) quoted.push_back(absl::StrCat("'", w, "'"));
-    const std::string cmd = absl::StrCat("source '", script_, "'; COMP_WORDS=(", absl::StrJoin(quoted, " "),
-                                         "); COMP_CWORD=", words.size() - 1,
-                                         "; _legctl_complete; printf '%s\\n' \"${COMPREPLY[@]}\"");
+    const std::string cmd =
+        absl::StrCat("source '", script_, "'; COMP_WORDS=(", absl::StrJoin(quoted, " "),
+                     "); COMP_CWORD=", words.size() - 1,
+                     "; _legctl_complete; printf '%s\\n' \"${COMPREPLY[@]}\"");
     const auto r = legd::testing::RunCommand({"/bin/bash", "-c", cmd}, dir_);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     std::vector<std::string> out;
-    for (absl::string_view line : absl::StrSplit(r.out, '\n', absl::SkipEmpty())) out.emplace_back(line);
+    for (absl::string_view line : absl::StrSplit(r.out, '\n', absl::SkipEmpty()))
+      out.emplace_back(line);
     return out;
   }
 
@@ -69,12 +72,15 @@ TEST_F(BashCompletionTest, FlagsAndTheirValues) {
 // "--address=h:1" is five words. The command is still the first plain word.
 TEST_F(BashCompletionTest, TheCommandIsFoundPastFlagValuesHoweverBashSplitsThem) {
   EXPECT_THAT(Complete({"legctl", "--address", "=", "h", ":", "1", "wat"}), ElementsAre("watch"));
-  EXPECT_THAT(Complete({"legctl", "--address", "h", ":", "1", "watch", "t"}), UnorderedElementsAre("tracks", "target"));
-  EXPECT_THAT(Complete({"legctl", "watch", "--json", "t"}), UnorderedElementsAre("tracks", "target"))
+  EXPECT_THAT(Complete({"legctl", "--address", "h", ":", "1", "watch", "t"}),
+              UnorderedElementsAre("tracks", "target"));
+  EXPECT_THAT(Complete({"legctl", "watch", "--json", "t"}),
+              UnorderedElementsAre("tracks", "target"))
       << "a flag after the command";
   EXPECT_THAT(Complete({"legctl", "--frame", ""}), UnorderedElementsAre("sensor", "base", "odom"))
       << "a value in the next word";
-  EXPECT_THAT(Complete({"legctl", "--address", ""}), ElementsAre()) << "an address is not a command";
+  EXPECT_THAT(Complete({"legctl", "--address", ""}), ElementsAre())
+      << "an address is not a command";
 }
 
 // Where COMP_WORDBREAKS lacks '=', "--frame=o" is one word: the values come
@@ -85,8 +91,10 @@ TEST_F(BashCompletionTest, AFlagAndItsValueInOneWord) {
 
 TEST_F(BashCompletionTest, FileFlagsCompleteFileNamesSpacesAndAll) {
   std::ofstream(dir_ + "/token file.txt") << "x";
-  EXPECT_THAT(Complete({"legctl", "--token_file", "=", dir_ + "/tok"}), ElementsAre(dir_ + "/token file.txt"));
-  EXPECT_THAT(Complete({"legctl", "--token_file", dir_ + "/tok"}), ElementsAre(dir_ + "/token file.txt"));
+  EXPECT_THAT(Complete({"legctl", "--token_file", "=", dir_ + "/tok"}),
+              ElementsAre(dir_ + "/token file.txt"));
+  EXPECT_THAT(Complete({"legctl", "--token_file", dir_ + "/tok"}),
+              ElementsAre(dir_ + "/token file.txt"));
 }
 
 }  // namespace

@@ -9,8 +9,9 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(ConfigPatchTest, AssignmentsBecomeTheConfigAndItsMask) {
-  auto r = ParseConfigAssignments({"following.controller.max_linear_mps=0.8", "following.lock.occluded_timeout_s=4",
-                                   "logging.level=LOG_LEVEL_DEBUG", "following.enabled_on_start=true"});
+  auto r = ParseConfigAssignments(
+      {"following.controller.max_linear_mps=0.8", "following.lock.occluded_timeout_s=4",
+       "logging.level=LOG_LEVEL_DEBUG", "following.enabled_on_start=true"});
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_EQ(r->config().following().controller().max_linear_mps(), 0.8);
   EXPECT_EQ(r->config().following().lock().occluded_timeout_s(), 4);
@@ -34,9 +35,11 @@ TEST(ConfigPatchTest, WhatDoesNotParseIsRefusedNamingIt) {
   EXPECT_THAT(ParseConfigAssignments({}).status().message(), HasSubstr("PATH=VALUE"));
   EXPECT_THAT(ParseConfigAssignments({"following.controller.max_linear_mps"}).status().message(),
               HasSubstr("not PATH=VALUE"));
-  EXPECT_THAT(ParseConfigAssignments({"following.nope=1"}).status().message(), HasSubstr("not a field"));
-  EXPECT_THAT(ParseConfigAssignments({"following.controller.max_linear_mps=fast"}).status().message(),
-              HasSubstr("not a value for following.controller.max_linear_mps"));
+  EXPECT_THAT(ParseConfigAssignments({"following.nope=1"}).status().message(),
+              HasSubstr("not a field"));
+  EXPECT_THAT(
+      ParseConfigAssignments({"following.controller.max_linear_mps=fast"}).status().message(),
+      HasSubstr("not a value for following.controller.max_linear_mps"));
 }
 
 TEST(ConfigPatchTest, GetShowsTheWholeConfigOrThePartAtAPath) {

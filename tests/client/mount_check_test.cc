@@ -88,7 +88,8 @@ TEST(MountCheckTest, BadPlacesAndRadiiAreRefused) {
   EXPECT_EQ(MountCheck::Create(0.1, 0.1, 0.5).status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(MountCheck::Create(2, 0, 0).status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(MountCheck::Create(2, 0, NAN).status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(MountCheck::Create(INFINITY, 0, 0.5).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(MountCheck::Create(INFINITY, 0, 0.5).status().code(),
+            absl::StatusCode::kInvalidArgument);
   auto place = ParsePlace("2.5,-0.25");
   ASSERT_TRUE(place.ok());
   EXPECT_DOUBLE_EQ(place->first, 2.5);

@@ -17,7 +17,8 @@ TEST(ResultJsonTest, BytesThatAreNotUtf8AreReplacedNotThrown) {
 TEST(ResultJsonTest, AnErrorCarriesGrpcsCodeName) {
   EXPECT_EQ(ErrorJson(absl::NotFoundError("no track 7")),
             R"({"error":{"code":"NOT_FOUND","message":"no track 7"}})");
-  EXPECT_EQ(ErrorJson(absl::UnavailableError("x")), R"({"error":{"code":"UNAVAILABLE","message":"x"}})");
+  EXPECT_EQ(ErrorJson(absl::UnavailableError("x")),
+            R"({"error":{"code":"UNAVAILABLE","message":"x"}})");
 }
 
 }  // namespace

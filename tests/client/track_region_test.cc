@@ -15,7 +15,8 @@ TEST(TrackRegionTest, ParsesFourBoundsInOrder) {
 }
 
 TEST(TrackRegionTest, RefusesWhatIsNotFourNumbers) {
-  for (const char* bad : {"", "1,2,3", "1,2,3,4,5", "0,x,0,1", "0,inf,0,1", "0,nan,0,1", "0,,0,1"}) {
+  for (const char* bad :
+       {"", "1,2,3", "1,2,3,4,5", "0,x,0,1", "0,inf,0,1", "0,nan,0,1", "0,,0,1"}) {
     auto r = ParseTrackRegion(bad);
     EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument) << bad;
     EXPECT_NE(r.status().message().find("XMIN,XMAX,YMIN,YMAX"), absl::string_view::npos) << bad;

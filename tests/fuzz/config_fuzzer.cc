@@ -5,8 +5,8 @@
 #include <string>
 
 #include "legd/v1/config.pb.h"
-#include "server/config/config_loader.h"
 #include "proto/config_rules.h"
+#include "server/config/config_loader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   legd::v1::DaemonConfig config;

@@ -24,7 +24,8 @@ void CheckRoundTrip(const ScipReply& r) {
   const std::string bytes = legd::hokuyo::EncodeScipReply(r);
   auto again = legd::hokuyo::ParseScipReply(
       absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
-  if (!again.ok() || again->echo != r.echo || again->status != r.status || again->lines != r.lines) std::abort();
+  if (!again.ok() || again->echo != r.echo || again->status != r.status || again->lines != r.lines)
+    std::abort();
 }
 
 // The decoders a driver runs on a reply of this kind.
@@ -32,11 +33,13 @@ void Decode(const ScipReply& r, const legd::hokuyo::ScanCommand& command) {
   (void)legd::hokuyo::ParseVersionInfo(r);
   (void)legd::hokuyo::ParseKeyValues(r);
   auto params = legd::hokuyo::ParseSensorParameters(r);
-  if (params.ok() && !(params->dmin_mm < params->dmax_mm && params->amin <= params->amax)) std::abort();
+  if (params.ok() && !(params->dmin_mm < params->dmax_mm && params->amin <= params->amax))
+    std::abort();
   if (auto raw = legd::hokuyo::DecodeScanReply(r, command); raw.ok()) {
     if (raw->distance_mm.size() != command.values()) std::abort();
     for (uint32_t v : raw->distance_mm) {
-      if (legd::hokuyo::DecodeScipValue(legd::hokuyo::EncodeScipValue(v, 3)).value_or(~0u) != v) std::abort();
+      if (legd::hokuyo::DecodeScipValue(legd::hokuyo::EncodeScipValue(v, 3)).value_or(~0u) != v)
+        std::abort();
     }
   }
 }

@@ -1,13 +1,12 @@
 // libFuzzer target, stateful: bytes from the network arrive in pieces at
 // times the input chooses, through the R2000 ScanStream (framer, parser,
 // packet check against the negotiated settings, status flags, assembler,
-// sensor clock), as the live driver runs it; each scan becomes a frame whose arrival the daemon stamps
-// (ArrivalOf) and whose setpoint - moving, at speeds taken from
-// the input, NaN and infinities included - is offered to the setpoint
-// guard. Meanwhile the wall clock steps by up to a day either way, and
-// e-stops and driver faults come and go. After every piece the guard is
-// asked for the wheels' command at several instants, and the rule of
-// docs/reliability.md must hold on every answer:
+// sensor clock), as the live driver runs it; each scan becomes a frame whose arrival the daemon
+// stamps (ArrivalOf) and whose setpoint - moving, at speeds taken from the input, NaN and
+// infinities included - is offered to the setpoint guard. Meanwhile the wall clock steps by up to a
+// day either way, and e-stops and driver faults come and go. After every piece the guard is asked
+// for the wheels' command at several instants, and the rule of docs/reliability.md must hold on
+// every answer:
 //   a non-zero command only while the last usable data arrived less than
 //   two scan periods ago on the host's monotonic clock, never during an
 //   e-stop or a fault, never after shutdown, and never a non-finite one.
@@ -43,15 +42,19 @@ struct Choices {
 
 double SpeedFrom(uint32_t bits) {
   switch (bits % 8) {
-    case 0: return std::nan("");
-    case 1: return HUGE_VAL;
-    case 2: return -HUGE_VAL;
-    default: return (static_cast<double>(bits >> 8) / (1 << 24) - 0.5) * 4;  // -2..2 m/s
+    case 0:
+      return std::nan("");
+    case 1:
+      return HUGE_VAL;
+    case 2:
+      return -HUGE_VAL;
+    default:
+      return (static_cast<double>(bits >> 8) / (1 << 24) - 0.5) * 4;  // -2..2 m/s
   }
 }
 
-void Check(const SetpointGuard& g, MonoTime now, std::optional<MonoTime> last_arrival, absl::Duration period,
-           bool estop, bool fault, bool shutdown) {
+void Check(const SetpointGuard& g, MonoTime now, std::optional<MonoTime> last_arrival,
+           absl::Duration period, bool estop, bool fault, bool shutdown) {
   const VelocitySetpoint c = g.Command(now, absl::UnixEpoch());
   const double parts[] = {c.linear_mps, c.angular_radps, c.left_wheel_mps, c.right_wheel_mps};
   for (double v : parts) {
@@ -95,18 +98,30 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     now += period * ((r % 300) / 100.0);
     const size_t n = std::min<size_t>(stream_size - at, 1 + (r >> 12) % 1500);
     switch ((r >> 24) % 16) {
-      case 0: wall_offset += absl::Seconds(static_cast<int>(choose.Next() % 172801) - 86400); break;
+      case 0:
+        wall_offset += absl::Seconds(static_cast<int>(choose.Next() % 172801) - 86400);
+        break;
       // A new epoch: nothing offered before it may move the wheels after it.
-      case 1: estop = !estop; guard.SetEmergencyStop(estop); last_arrival.reset(); break;
-      case 2: fault = !fault; guard.SetDriverFault(fault); last_arrival.reset(); break;
-      default: break;
+      case 1:
+        estop = !estop;
+        guard.SetEmergencyStop(estop);
+        last_arrival.reset();
+        break;
+      case 2:
+        fault = !fault;
+        guard.SetDriverFault(fault);
+        last_arrival.reset();
+        break;
+      default:
+        break;
     }
     const absl::Time wall_now = absl::UnixEpoch() + wall_offset + now.since_epoch();
     stream.Add(absl::MakeConstSpan(data + at, n), wall_now, [&](legd::LaserScan scan) {
       legd::ScanFrame f;
       f.scan = std::move(scan);
-      f.completed_time = f.scan.acquisition_time +
-                         absl::Seconds(f.scan.beam_time_offset_s.empty() ? 0.0 : f.scan.beam_time_offset_s.back());
+      f.completed_time =
+          f.scan.acquisition_time +
+          absl::Seconds(f.scan.beam_time_offset_s.empty() ? 0.0 : f.scan.beam_time_offset_s.back());
       // The driver stamps the read that completed the scan; sometimes a
       // source stamps nothing and the daemon stamps it on receipt.
       if (choose.Next() % 4 != 0) f.arrival = now;
@@ -114,7 +129,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       MonoTime arrival = legd::ArrivalOf(f, now);
       // Now and then a date a little before the last one (a read dated by
       // the kernel's stamp after one dated by a late wake).
-      if (choose.Next() % 8 == 0 && last_arrival) arrival = *last_arrival - absl::Microseconds(choose.Next() % 2000);
+      if (choose.Next() % 8 == 0 && last_arrival)
+        arrival = *last_arrival - absl::Microseconds(choose.Next() % 2000);
       VelocitySetpoint s;
       s.time = f.completed_time;
       // Scans numbered as the daemon numbers them, now and then one late

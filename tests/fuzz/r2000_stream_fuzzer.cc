@@ -44,7 +44,8 @@ legd::r2000::NegotiatedSettings SettingsFor(const uint8_t* data, size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // UDP: the whole input is one datagram; TCP: framed from the stream.
-  if (auto p = legd::r2000::ParseScanPacket(absl::MakeConstSpan(data, size)); p.ok()) CheckRoundTrip(*p);
+  if (auto p = legd::r2000::ParseScanPacket(absl::MakeConstSpan(data, size)); p.ok())
+    CheckRoundTrip(*p);
   legd::r2000::StreamFramer framer;
   framer.Append(absl::MakeConstSpan(data, size));
   std::vector<uint8_t> packet;

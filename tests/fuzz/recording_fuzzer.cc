@@ -16,7 +16,8 @@
 namespace {
 
 std::string TempPath() {
-  static const std::string path = "/tmp/legd_recording_fuzzer_" + std::to_string(getpid()) + ".mcap";
+  static const std::string path =
+      "/tmp/legd_recording_fuzzer_" + std::to_string(getpid()) + ".mcap";
   return path;
 }
 

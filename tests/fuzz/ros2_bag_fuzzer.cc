@@ -40,10 +40,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   visitor.on_scan = [&](const std::string&, absl::Time, const std::string&, legd::LaserScan s) {
     scans += s.ranges_m.size();
   };
-  visitor.on_transforms = [&](const std::string&, absl::Time, const std::vector<legd::drivers::Transform2d>& t) {
+  visitor.on_transforms = [&](const std::string&, absl::Time,
+                              const std::vector<legd::drivers::Transform2d>& t) {
     scans += t.size();
   };
-  (void)legd::drivers::ReadRos2Bag(TempPath(), {"/scan", "/odom", "/tf", "/tf_static", "/poses", "/people"}, visitor);
+  (void)legd::drivers::ReadRos2Bag(
+      TempPath(), {"/scan", "/odom", "/tf", "/tf_static", "/poses", "/people"}, visitor);
   std::remove(TempPath().c_str());
   return 0;
 }

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string>
 
+#include "drivers/source/scan_message.h"
 #include "legd/v1/following_service.pb.h"
 #include "legd/v1/perception_service.pb.h"
-#include "drivers/source/scan_message.h"
 #include "server/rpc/request_validation.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -35,8 +35,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (scan.ParseFromArray(data, n)) {
     // A scan that passes the checks must be one the pipeline can take.
     auto frame = legd::ScanFrameFromMessage(scan, "laser", absl::UnixEpoch(), legd::MonoTime());
-    if (frame.ok() && (frame->scan.ranges_m.empty() || !std::isfinite(frame->scan.angle_increment_rad) ||
-                       (!frame->scan.intensities.empty() && frame->scan.intensities.size() != frame->scan.ranges_m.size()))) {
+    if (frame.ok() &&
+        (frame->scan.ranges_m.empty() || !std::isfinite(frame->scan.angle_increment_rad) ||
+         (!frame->scan.intensities.empty() &&
+          frame->scan.intensities.size() != frame->scan.ranges_m.size()))) {
       __builtin_trap();
     }
   }

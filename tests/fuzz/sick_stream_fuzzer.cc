@@ -65,8 +65,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       framer.Append(piece);
       while (framer.Next(&payload)) CheckPayload(d, payload);
       wall += absl::Microseconds(state % 30000);
-      stream.Add(piece, wall, [](legd::LaserScan s) { CheckScan(s, s.ranges_m.size()); },
-                 [](const legd::sick::Telegram&) {});
+      stream.Add(
+          piece, wall, [](legd::LaserScan s) { CheckScan(s, s.ranges_m.size()); },
+          [](const legd::sick::Telegram&) {});
       at += n;
     }
   }

@@ -11,9 +11,9 @@
 #include "absl/strings/match.h"
 #include "absl/time/clock.h"
 #include "client/legd_client.h"
+#include "gmock/gmock.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "grpcpp/create_channel.h"
-#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/notify_socket.h"
@@ -21,9 +21,9 @@
 namespace legd {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::BinaryPath;
 using testing::DaemonProcess;
+using ::testing::HasSubstr;
 using testing::RunCommand;
 
 class DaemonIntegrationTest : public ::testing::Test {
@@ -47,8 +47,8 @@ class DaemonIntegrationTest : public ::testing::Test {
 };
 
 TEST_F(DaemonIntegrationTest, LegctlHealthReportsServing) {
-  const auto r = RunCommand(
-      {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "health"}, dir_);
+  const auto r =
+      RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "health"}, dir_);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("SERVING"));
   const auto per_service = RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
@@ -82,8 +82,8 @@ TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
   EXPECT_EQ(states["grpc_server"], v1::COMPONENT_STATE_RUNNING);
   EXPECT_EQ(states["metrics"], v1::COMPONENT_STATE_RUNNING);
 
-  const auto text = RunCommand(
-      {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "status"}, dir_);
+  const auto text =
+      RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "status"}, dir_);
   EXPECT_EQ(text.exit_code, 0) << text.err;
   EXPECT_THAT(text.out, HasSubstr("grpc_server"));
   const auto json = RunCommand(
@@ -96,8 +96,9 @@ TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
                               {"LEGD_ADDRESS=" + daemon_->grpc_address()});
   EXPECT_EQ(env.exit_code, 0) << env.err;
   EXPECT_EQ(env.out, "{\"status\":\"SERVING\"}\n");
-  const auto flag_wins = RunCommand({BinaryPath("legctl"), "--address=127.0.0.1:1", "--timeout_seconds=1", "health"},
-                                    dir_, absl::Seconds(30), {"LEGD_ADDRESS=" + daemon_->grpc_address()});
+  const auto flag_wins =
+      RunCommand({BinaryPath("legctl"), "--address=127.0.0.1:1", "--timeout_seconds=1", "health"},
+                 dir_, absl::Seconds(30), {"LEGD_ADDRESS=" + daemon_->grpc_address()});
   EXPECT_EQ(flag_wins.exit_code, 3) << flag_wins.out;
 }
 
@@ -105,12 +106,13 @@ TEST_F(DaemonIntegrationTest, GetStatusDescribesTheDaemon) {
 // the reason and the field, not on the words of the message.
 TEST_F(DaemonIntegrationTest, LegctlJsonErrorsCarryTheReasonAndTheField) {
   const auto missing = RunCommand(
-      {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json", "lock", "99999999"}, dir_);
+      {BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json", "lock", "99999999"},
+      dir_);
   EXPECT_EQ(missing.exit_code, 1) << missing.err;
   EXPECT_THAT(missing.out, HasSubstr("\"code\":\"NOT_FOUND\""));
   EXPECT_THAT(missing.out, HasSubstr("\"reason\":\"TRACK_NOT_FOUND\""));
-  const auto bad = RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json", "record",
-                               "start", "relative.mcap"},
+  const auto bad = RunCommand({BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
+                               "--json", "record", "start", "relative.mcap"},
                               dir_);
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_THAT(bad.out, HasSubstr("\"reason\":\"INVALID_FIELD\""));
@@ -131,9 +133,10 @@ TEST_F(DaemonIntegrationTest, LegctlConfigSetChangesALimitWhileLegdRuns) {
   EXPECT_EQ(st->config().updates_total(), 0u);
   EXPECT_EQ(st->config().effective().following().controller().max_linear_mps(), 1.5);
 
-  const auto set = RunCommand({BinaryPath("legctl"), address, "config", "set", "following.controller.max_linear_mps=0.6",
-                               "following.lock.occluded_timeout_s=4"},
-                              dir_);
+  const auto set =
+      RunCommand({BinaryPath("legctl"), address, "config", "set",
+                  "following.controller.max_linear_mps=0.6", "following.lock.occluded_timeout_s=4"},
+                 dir_);
   EXPECT_EQ(set.exit_code, 0) << set.err;
   EXPECT_THAT(set.out, HasSubstr("max_linear_mps: 0.6"));
   EXPECT_THAT(set.out, HasSubstr("config update 1 applied"));
@@ -142,13 +145,18 @@ TEST_F(DaemonIntegrationTest, LegctlConfigSetChangesALimitWhileLegdRuns) {
   EXPECT_EQ(st->config().updates_total(), 1u);
   EXPECT_EQ(st->config().effective().following().controller().max_linear_mps(), 0.6);
   EXPECT_EQ(st->config().effective().following().lock().occluded_timeout_s(), 4);
-  EXPECT_THAT(std::vector<std::string>(st->config().last_update_paths().begin(), st->config().last_update_paths().end()),
-              ::testing::ElementsAre("following.controller.max_linear_mps", "following.lock.occluded_timeout_s"));
-  const auto get = RunCommand({BinaryPath("legctl"), address, "config", "get", "following.controller"}, dir_);
+  EXPECT_THAT(std::vector<std::string>(st->config().last_update_paths().begin(),
+                                       st->config().last_update_paths().end()),
+              ::testing::ElementsAre("following.controller.max_linear_mps",
+                                     "following.lock.occluded_timeout_s"));
+  const auto get =
+      RunCommand({BinaryPath("legctl"), address, "config", "get", "following.controller"}, dir_);
   EXPECT_EQ(get.exit_code, 0) << get.err;
   EXPECT_THAT(get.out, HasSubstr("max_linear_mps: 0.6"));
 
-  const auto refused = RunCommand({BinaryPath("legctl"), address, "--json", "config", "set", "server.grpc_address=0.0.0.0:1"}, dir_);
+  const auto refused = RunCommand(
+      {BinaryPath("legctl"), address, "--json", "config", "set", "server.grpc_address=0.0.0.0:1"},
+      dir_);
   EXPECT_EQ(refused.exit_code, 1) << refused.err;
   EXPECT_THAT(refused.out, HasSubstr("\"reason\":\"INVALID_FIELD\""));
   EXPECT_THAT(refused.out, HasSubstr("\"field\":\"update_mask\""));
@@ -186,14 +194,16 @@ TEST_F(DaemonIntegrationTest, ReflectionListsTheServices) {
 }
 
 TEST_F(DaemonIntegrationTest, MetricsEndpointPassesPromtool) {
-  auto body = testing::HttpGet("http://" + daemon_->metrics_address() + "/metrics",
-                               absl::Seconds(5));
+  auto body =
+      testing::HttpGet("http://" + daemon_->metrics_address() + "/metrics", absl::Seconds(5));
   ASSERT_TRUE(body.ok()) << body.status();
   EXPECT_THAT(*body, HasSubstr("legd_build_info{"));
   EXPECT_THAT(*body, HasSubstr("process_start_time_seconds "));
   // One series per state: the current one 1, the others 0.
-  EXPECT_THAT(*body, HasSubstr("legd_component_state{component=\"grpc_server\",state=\"running\"} 1"));
-  EXPECT_THAT(*body, HasSubstr("legd_component_state{component=\"grpc_server\",state=\"failed\"} 0"));
+  EXPECT_THAT(*body,
+              HasSubstr("legd_component_state{component=\"grpc_server\",state=\"running\"} 1"));
+  EXPECT_THAT(*body,
+              HasSubstr("legd_component_state{component=\"grpc_server\",state=\"failed\"} 0"));
   EXPECT_THAT(*body, HasSubstr("legd_lock_state{state=\"unlocked\"} 1"));
   EXPECT_THAT(*body, HasSubstr("legd_lock_state{state=\"lost\"} 0"));
   EXPECT_THAT(*body, HasSubstr("legd_emergency_stop 0"));
@@ -243,7 +253,8 @@ TEST_F(DaemonIntegrationTest, SigintAlsoStops) {
 
 TEST_F(DaemonIntegrationTest, SecondInstanceOnSamePortFails) {
   const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=" + daemon_->grpc_address(),
-                             "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0"},
+                             "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0",
+                             "--foxglove_address=127.0.0.1:0"},
                             dir_, absl::Seconds(10));
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_THAT(r.err, HasSubstr("address already in use"));
@@ -256,7 +267,8 @@ TEST_F(DaemonIntegrationTest, SecondInstanceOnSamePortFails) {
 
 TEST_F(DaemonIntegrationTest, SecondInstanceOnSameMetricsPortFails) {
   const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                             "--metrics_address=" + daemon_->metrics_address(), "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0"},
+                             "--metrics_address=" + daemon_->metrics_address(),
+                             "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0"},
                             dir_, absl::Seconds(10));
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_THAT(r.err, HasSubstr("cannot serve metrics"));
@@ -271,9 +283,10 @@ TEST_F(DaemonIntegrationTest, SecondInstanceOnSameWebPortFails) {
   }
   ASSERT_FALSE(web.empty());
   const std::string address = web.substr(7, web.size() - 8);
-  const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
-                             "--web_address=" + address, "--foxglove_address=127.0.0.1:0"},
-                            dir_, absl::Seconds(10));
+  const auto r =
+      RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+                  "--web_address=" + address, "--foxglove_address=127.0.0.1:0"},
+                 dir_, absl::Seconds(10));
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_THAT(r.err, HasSubstr("live view"));
 }
@@ -285,7 +298,8 @@ TEST_F(DaemonIntegrationTest, SecondInstanceOnSameFoxglovePortRunsWithoutIt) {
   ASSERT_TRUE(st.ok()) << st.status();
   std::string foxglove;
   for (const auto& c : st->components()) {
-    if (c.name() == "foxglove") foxglove = c.detail();  // ws://127.0.0.1:PORT (foxglove.websocket.v1)
+    if (c.name() == "foxglove")
+      foxglove = c.detail();  // ws://127.0.0.1:PORT (foxglove.websocket.v1)
   }
   ASSERT_THAT(foxglove, HasSubstr("ws://127.0.0.1:"));
   const std::string address = foxglove.substr(5, foxglove.find(' ') - 5);
@@ -314,7 +328,8 @@ TEST(DaemonStartupTest, UnderSystemdItSaysReadyFeedsTheWatchdogAndSaysStopping) 
   auto d = DaemonProcess::Start(dir, {}, absl::Seconds(20),
                                 {"NOTIFY_SOCKET=" + notify.path(), "WATCHDOG_USEC=400000"});
   ASSERT_TRUE(d.ok()) << d.status();
-  EXPECT_THAT(notify.Receive(), HasSubstr("READY=1\nSTATUS=serving gRPC on " + (*d)->grpc_address()));
+  EXPECT_THAT(notify.Receive(),
+              HasSubstr("READY=1\nSTATUS=serving gRPC on " + (*d)->grpc_address()));
   int keep_alives = 0;
   for (int i = 0; i < 50 && keep_alives < 3; ++i) {
     if (notify.Receive() == "WATCHDOG=1") ++keep_alives;
@@ -322,7 +337,8 @@ TEST(DaemonStartupTest, UnderSystemdItSaysReadyFeedsTheWatchdogAndSaysStopping) 
   EXPECT_EQ(keep_alives, 3) << "the watchdog is not fed (every 0.1 s here)";
   (*d)->process().Signal(SIGTERM);
   bool stopping = false;
-  for (int i = 0; i < 100 && !stopping; ++i) stopping = absl::StartsWith(notify.Receive(), "STOPPING=1");
+  for (int i = 0; i < 100 && !stopping; ++i)
+    stopping = absl::StartsWith(notify.Receive(), "STOPPING=1");
   EXPECT_TRUE(stopping);
   EXPECT_EQ((*d)->process().Wait(absl::Seconds(20)), 0);
   std::filesystem::remove_all(dir);
@@ -330,9 +346,10 @@ TEST(DaemonStartupTest, UnderSystemdItSaysReadyFeedsTheWatchdogAndSaysStopping) 
 
 TEST(DaemonStartupTest, AWatchdogTimeoutItCannotReadStopsItWithCodeTwo) {
   const std::string dir = testing::MakeTempDir();
-  const auto r = RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
-                             "--web_address=none", "--foxglove_address=none", "--lidar=none"},
-                            dir, absl::Seconds(20), {"WATCHDOG_USEC=soon"});
+  const auto r =
+      RunCommand({BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+                  "--web_address=none", "--foxglove_address=none", "--lidar=none"},
+                 dir, absl::Seconds(20), {"WATCHDOG_USEC=soon"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("WATCHDOG_USEC=soon"));
   std::filesystem::remove_all(dir);
@@ -369,8 +386,8 @@ TEST(DaemonStartupTest, BadConfigExitsWithCodeTwoNamingTheField) {
 
 TEST(DaemonStartupTest, PrintConfigShowsEveryDefaultAndFlagOverrides) {
   const std::string dir = testing::MakeTempDir();
-  const auto r = RunCommand(
-      {BinaryPath("legd"), "--print_config", "--grpc_address=0.0.0.0:6000"}, dir);
+  const auto r =
+      RunCommand({BinaryPath("legd"), "--print_config", "--grpc_address=0.0.0.0:6000"}, dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("grpc_address: \"0.0.0.0:6000\""));
   EXPECT_THAT(r.out, HasSubstr("metrics_address: \"127.0.0.1:9464\""));
@@ -383,7 +400,8 @@ TEST(DaemonStartupTest, PrintConfigShowsEveryDefaultAndFlagOverrides) {
 
 TEST(DaemonStartupTest, ALidarUriBecomesTypedOptionsHeldToTheirRules) {
   const std::string dir = testing::MakeTempDir();
-  auto r = RunCommand({BinaryPath("legd"), "--print_config", "--lidar=sick://10.0.0.3?dialect=a&data_timeout_ms=500"},
+  auto r = RunCommand({BinaryPath("legd"), "--print_config",
+                       "--lidar=sick://10.0.0.3?dialect=a&data_timeout_ms=500"},
                       dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("lidar_uri: \"\""));
@@ -392,7 +410,8 @@ TEST(DaemonStartupTest, ALidarUriBecomesTypedOptionsHeldToTheirRules) {
   EXPECT_THAT(r.out, HasSubstr("data_timeout_ms: 500"));
   EXPECT_THAT(r.out, HasSubstr("login_level: 3"));
   // A value out of its rule's range names the typed field.
-  r = RunCommand({BinaryPath("legd"), "--print_config", "--lidar=hokuyo://10.0.0.4?cluster=100"}, dir);
+  r = RunCommand({BinaryPath("legd"), "--print_config", "--lidar=hokuyo://10.0.0.4?cluster=100"},
+                 dir);
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_THAT(r.err, HasSubstr("source.hokuyo.cluster"));
   // The typed form in a file, and both forms at once.
@@ -433,7 +452,8 @@ TEST(LegctlTest, UnreachableDaemonGivesOneLineAndNonZero) {
   EXPECT_EQ(usage.exit_code, 2);
   // With --json the failure is also an object on stdout, its code gRPC's.
   const auto json = RunCommand(
-      {BinaryPath("legctl"), "--json", "--address=127.0.0.1:1", "--timeout_seconds=1", "status"}, dir);
+      {BinaryPath("legctl"), "--json", "--address=127.0.0.1:1", "--timeout_seconds=1", "status"},
+      dir);
   EXPECT_EQ(json.exit_code, 3);
   // Which of the two depends on when gRPC gives up connecting.
   EXPECT_THAT(json.out, ::testing::AnyOf(HasSubstr("{\"error\":{\"code\":\"UNAVAILABLE\""),
@@ -451,12 +471,15 @@ TEST(LegctlTest, SaysItsVersionAndPrintsACompletionScriptWithEveryFlag) {
   EXPECT_THAT(version.out, ::testing::StartsWith("legctl "));
   const auto script = RunCommand({BinaryPath("legctl"), "completion", "bash"}, dir);
   EXPECT_EQ(script.exit_code, 0) << script.err;
-  for (const char* word : {"complete -F _legctl_complete legctl", "--address=", "--token_file=", "--max_rate_hz=",
-                           "--json", "--legs_only", "--version", "scans clusters tracks target setpoints"}) {
+  for (const char* word : {"complete -F _legctl_complete legctl",
+                           "--address=", "--token_file=", "--max_rate_hz=", "--json", "--legs_only",
+                           "--version", "scans clusters tracks target setpoints"}) {
     EXPECT_THAT(script.out, HasSubstr(word));
   }
-  EXPECT_THAT(script.out, ::testing::Not(HasSubstr("--flagfile"))) << "absl's own flags are not legctl's";
-  EXPECT_EQ(RunCommand({BinaryPath("legctl"), "completion", "bash"}, dir).out, script.out) << "the same every run";
+  EXPECT_THAT(script.out, ::testing::Not(HasSubstr("--flagfile")))
+      << "absl's own flags are not legctl's";
+  EXPECT_EQ(RunCommand({BinaryPath("legctl"), "completion", "bash"}, dir).out, script.out)
+      << "the same every run";
   std::filesystem::remove_all(dir);
 }
 

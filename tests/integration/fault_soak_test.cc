@@ -29,8 +29,8 @@
 #include <signal.h>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -41,6 +41,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/mutex.h"
 #include "client/legd_client.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
@@ -48,12 +49,11 @@
 #include "gtest/gtest.h"
 #include "legd/v1/following_service.grpc.pb.h"
 #include "legd/v1/perception_service.grpc.pb.h"
-#include "base/mutex.h"
 #include "sim/scenario_loader.h"
 #include "sim/sim_scene.h"
 #include "tests/testing/daemon_process.h"
-#include "tests/testing/pacing_scenario.h"
 #include "tests/testing/metrics_text.h"
+#include "tests/testing/pacing_scenario.h"
 
 namespace legd {
 namespace {
@@ -85,10 +85,11 @@ constexpr absl::Duration kMonitorPause = absl::Milliseconds(20);
 // following always commands motion.
 
 struct WheelSample {
-  absl::Time t;      // before the emulators were read
+  absl::Time t;                // before the emulators were read
   absl::Time packets_read_at;  // once the packet count was read
   absl::Time after;            // once both were read
-  absl::Time line_read_at;  // the motor emulator's: the motion state holds legd's commands until then
+  absl::Time
+      line_read_at;  // the motor emulator's: the motion state holds legd's commands until then
   bool commanded_motion = false;  // the controller's last command was not zero
   // Usable packets the LiDAR emulator sent so far: not those a header lie
   // or an error flag spoils, which legd must not move on.
@@ -177,27 +178,33 @@ class FaultSoakTest : public ::testing::Test {
     motors_ = std::move(*rc);
     EmulatorThreadsRealtime(false);
     const std::string cfg = dir_ + "/legd.textproto";
-    std::ofstream(cfg) << "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n";
+    std::ofstream(cfg)
+        << "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n";
     // legd's wall clock is libfaketime's, offset by what the soak writes
     // to this file (read at most once a second); its monotonic clock is
     // the host's.
     wall_offset_file_ = dir_ + "/wall-offset";
-    ASSERT_TRUE(std::filesystem::exists(kLibFaketime)) << kLibFaketime << " (scripts/install-deps installs libfaketime)";
+    ASSERT_TRUE(std::filesystem::exists(kLibFaketime))
+        << kLibFaketime << " (scripts/install-deps installs libfaketime)";
     // The mechanism works here: a process under it an hour ahead sees so.
     std::ofstream(wall_offset_file_) << "+3600\n";
     const testing::CommandResult date = testing::RunCommand(
-        {"/usr/bin/env", "LD_PRELOAD=" + std::string(kLibFaketime), "FAKETIME_TIMESTAMP_FILE=" + wall_offset_file_,
-         "DONT_FAKE_MONOTONIC=1", "FAKETIME_DONT_FAKE_MONOTONIC=1", "/bin/date", "+%s"},
+        {"/usr/bin/env", "LD_PRELOAD=" + std::string(kLibFaketime),
+         "FAKETIME_TIMESTAMP_FILE=" + wall_offset_file_, "DONT_FAKE_MONOTONIC=1",
+         "FAKETIME_DONT_FAKE_MONOTONIC=1", "/bin/date", "+%s"},
         dir_);
     ASSERT_EQ(date.exit_code, 0) << date.err;
-    EXPECT_NEAR(std::atof(date.out.c_str()) - absl::ToUnixSeconds(absl::Now()), 3600, 60) << date.out << date.err;
+    EXPECT_NEAR(std::atof(date.out.c_str()) - absl::ToUnixSeconds(absl::Now()), 3600, 60)
+        << date.out << date.err;
     std::ofstream(wall_offset_file_) << "+0\n";
     auto d = testing::DaemonProcess::Start(
-        dir_, {"--config=" + cfg,
-               absl::StrCat("--lidar=r2000://127.0.0.1:", lidar_->http_port(),
-                            "?scan_frequency_hz=20&samples_per_scan=900&watchdog_timeout_ms=1000&data_timeout_ms=500",
-                            "&transport=", LidarTransport()),
-               "--motors=roboclaw://" + motors_->device() + "?serial_timeout_ms=300"},
+        dir_,
+        {"--config=" + cfg,
+         absl::StrCat("--lidar=r2000://127.0.0.1:", lidar_->http_port(),
+                      "?scan_frequency_hz=20&samples_per_scan=900&watchdog_timeout_ms=1000&data_"
+                      "timeout_ms=500",
+                      "&transport=", LidarTransport()),
+         "--motors=roboclaw://" + motors_->device() + "?serial_timeout_ms=300"},
         absl::Seconds(20),
         {"LD_PRELOAD=" + std::string(kLibFaketime), "FAKETIME_TIMESTAMP_FILE=" + wall_offset_file_,
          "FAKETIME_CACHE_DURATION=1", "FAKETIME_DONT_FAKE_MONOTONIC=1", "DONT_FAKE_MONOTONIC=1"});
@@ -246,7 +253,8 @@ class FaultSoakTest : public ::testing::Test {
             {},
             [this](const v1::VelocitySetpoint& sp) {
               legd::MutexLock l(&mu_);
-              setpoints_.push_back({absl::Now(), sp.left_wheel_mps() != 0 || sp.right_wheel_mps() != 0,
+              setpoints_.push_back({absl::Now(),
+                                    sp.left_wheel_mps() != 0 || sp.right_wheel_mps() != 0,
                                     sp.limit_reason()});
               return !stop_;
             },
@@ -268,18 +276,28 @@ class FaultSoakTest : public ::testing::Test {
         while (!stop_) {
           absl::Status s;
           switch (i % 5) {
-            case 0: s = c.WatchScans({}, frame, absl::Seconds(30)); break;
-            case 1: s = c.WatchLegClusters({}, frame, absl::Seconds(30)); break;
-            case 2: s = c.WatchTracks({}, frame, absl::Seconds(30)); break;
-            case 3: s = c.WatchTargetLock({}, frame, absl::Seconds(30)); break;
-            default: s = c.WatchVelocitySetpoints({}, frame, absl::Seconds(30)); break;
+            case 0:
+              s = c.WatchScans({}, frame, absl::Seconds(30));
+              break;
+            case 1:
+              s = c.WatchLegClusters({}, frame, absl::Seconds(30));
+              break;
+            case 2:
+              s = c.WatchTracks({}, frame, absl::Seconds(30));
+              break;
+            case 3:
+              s = c.WatchTargetLock({}, frame, absl::Seconds(30));
+              break;
+            default:
+              s = c.WatchVelocitySetpoints({}, frame, absl::Seconds(30));
+              break;
           }
           if (s.ok() || stop_) continue;
           if (stream_errors_++ == 0) {
             legd::MutexLock l(&mu_);
-            first_stream_error_ = absl::StrCat("subscriber ", i, " at ", absl::FormatDuration(absl::Now() - start_),
-                                               " during ", current_fault_.empty() ? "no fault" : current_fault_,
-                                               ": ", s.ToString());
+            first_stream_error_ = absl::StrCat(
+                "subscriber ", i, " at ", absl::FormatDuration(absl::Now() - start_), " during ",
+                current_fault_.empty() ? "no fault" : current_fault_, ": ", s.ToString());
           }
           // A real subscriber backs off; without it one broken channel is
           // thousands of errors in a tight loop.
@@ -295,7 +313,8 @@ class FaultSoakTest : public ::testing::Test {
         }
         client::LegdClient c(daemon_->grpc_address(), absl::Seconds(5));
         (void)c.GetStatus();
-        (void)c.WatchTracks({}, [](const v1::TrackFrame&) { return true; }, absl::Milliseconds(200));
+        (void)c.WatchTracks(
+            {}, [](const v1::TrackFrame&) { return true; }, absl::Milliseconds(200));
         ++churned_;
       }
     });
@@ -311,7 +330,8 @@ class FaultSoakTest : public ::testing::Test {
   // the packet count was read. (A pty hands the master what the slave
   // wrote through a kernel worker, so bytes written a moment before a
   // drain may miss it: a false alarm at worst, never a hidden one.)
-  int StaleMotionSamples(const std::vector<FaultRecord>& records = {}) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+  int StaleMotionSamples(const std::vector<FaultRecord>& records = {})
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     const auto during = [&](absl::Time t) {
       std::string name = "no fault";
       for (const auto& r : records) {
@@ -329,19 +349,25 @@ class FaultSoakTest : public ::testing::Test {
       longest_pause = std::max(longest_pause, w.t - wheels_[i - 1].after);
       if (w.commanded_motion) longest_lag = std::max(longest_lag, w.t - w.line_read_at);
       if (w.packets_sent != wheels_[i - 1].packets_sent) last_packet = w.packets_read_at;
-      if (w.commanded_motion && last_packet && w.line_read_at - *last_packet > 2 * kScanPeriod + kSlack) {
+      if (w.commanded_motion && last_packet &&
+          w.line_read_at - *last_packet > 2 * kScanPeriod + kSlack) {
         if (++stale_motion <= 5) {
-          ADD_FAILURE() << "motion commanded " << absl::FormatDuration(w.line_read_at - *last_packet)
-                        << " after the last LiDAR data, during " << during(w.t) << " (the motor emulator's line read "
+          ADD_FAILURE() << "motion commanded "
+                        << absl::FormatDuration(w.line_read_at - *last_packet)
+                        << " after the last LiDAR data, during " << during(w.t)
+                        << " (the motor emulator's line read "
                         << absl::FormatDuration(w.t - w.line_read_at) << " before the sample, "
-                        << absl::FormatDuration(w.t - wheels_[i - 1].t) << " after the sample before)";
+                        << absl::FormatDuration(w.t - wheels_[i - 1].t)
+                        << " after the sample before)";
         }
       }
     }
-    std::printf("monitor: %zu samples; %zu pauses over %s (longest %s); motor line read at most %s before a sample of "
-                "motion\n",
-                wheels_.size(), pauses, absl::FormatDuration(kMonitorPause).c_str(),
-                absl::FormatDuration(longest_pause).c_str(), absl::FormatDuration(longest_lag).c_str());
+    std::printf(
+        "monitor: %zu samples; %zu pauses over %s (longest %s); motor line read at most %s before "
+        "a sample of "
+        "motion\n",
+        wheels_.size(), pauses, absl::FormatDuration(kMonitorPause).c_str(),
+        absl::FormatDuration(longest_pause).c_str(), absl::FormatDuration(longest_lag).c_str());
     return stale_motion;
   }
 
@@ -378,7 +404,8 @@ class FaultSoakTest : public ::testing::Test {
     while (absl::Now() < give_up) {
       if (WheelsTurning()) return true;
       auto st = client_->GetStatus();
-      if (st.ok() && (st->following().lock_state() == v1::LOCK_STATE_LOST || st->following().lock_state() == v1::LOCK_STATE_UNLOCKED)) {
+      if (st.ok() && (st->following().lock_state() == v1::LOCK_STATE_LOST ||
+                      st->following().lock_state() == v1::LOCK_STATE_UNLOCKED)) {
         (void)client_->LockNearest();
       }
       absl::SleepFor(absl::Milliseconds(50));
@@ -394,8 +421,10 @@ class FaultSoakTest : public ::testing::Test {
     std::optional<absl::Time> since;
     while (absl::Now() < give_up) {
       auto st = client_->GetStatus();
-      const v1::LockState lock = st.ok() ? st->following().lock_state() : v1::LOCK_STATE_UNSPECIFIED;
-      if (lock == v1::LOCK_STATE_LOST || lock == v1::LOCK_STATE_UNLOCKED) (void)client_->LockNearest();
+      const v1::LockState lock =
+          st.ok() ? st->following().lock_state() : v1::LOCK_STATE_UNSPECIFIED;
+      if (lock == v1::LOCK_STATE_LOST || lock == v1::LOCK_STATE_UNLOCKED)
+        (void)client_->LockNearest();
       if (lock == v1::LOCK_STATE_LOCKED && WheelsTurning()) {
         if (!since) since = absl::Now();
         if (absl::Now() - *since >= absl::Seconds(1)) return true;
@@ -414,12 +443,15 @@ class FaultSoakTest : public ::testing::Test {
     auto st = client_->GetStatus();
     if (!st.ok()) return false;
     for (const auto& c : st->components()) {
-      if (side == Side::kLidar && c.name() == "source" && c.state() != v1::COMPONENT_STATE_RUNNING) return true;
-      if (side == Side::kMotors && c.name() == "motors" && c.state() == v1::COMPONENT_STATE_FAILED) return true;
+      if (side == Side::kLidar && c.name() == "source" && c.state() != v1::COMPONENT_STATE_RUNNING)
+        return true;
+      if (side == Side::kMotors && c.name() == "motors" && c.state() == v1::COMPONENT_STATE_FAILED)
+        return true;
     }
     auto m = testing::ScrapeMetrics(daemon_->metrics_address());
     if (!m.ok()) return false;
-    if (side == Side::kLidar) return m->count("legd_lidar_connected") && m->at("legd_lidar_connected") == 0;
+    if (side == Side::kLidar)
+      return m->count("legd_lidar_connected") && m->at("legd_lidar_connected") == 0;
     return m->count("legd_motor_fault") && m->at("legd_motor_fault") == 1;
   }
 
@@ -446,48 +478,57 @@ class FaultSoakTest : public ::testing::Test {
     const absl::Duration status_bound = 2 * kScanPeriod + kStatusReadBound;
     const absl::Duration ack_bound = 2 * kScanPeriod + kUnansweredCommand;
     return {
-        {"lidar_reboot", Side::kLidar, [lidar] { lidar->Reboot(absl::Seconds(2)); }, [] {}, now_bound},
-        {"cable_pull", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->unreachable = true; }),
-         no_lidar_faults, now_bound},
+        {"lidar_reboot", Side::kLidar, [lidar] { lidar->Reboot(absl::Seconds(2)); }, [] {},
+         now_bound},
+        {"cable_pull", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->unreachable = true; }), no_lidar_faults,
+         now_bound},
         {"watchdog_expiry", Side::kLidar,
-         lidar_faults([](r2000::EmulatorFaults* f) { f->ignore_watchdog_feeds = true; }), no_lidar_faults, now_bound,
-         absl::Milliseconds(1000)},
-        {"stalled_stream", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->stall = true; }),
-         no_lidar_faults, now_bound},
-        {"garbage", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) { f->garbage_probability = 0.3; }),
+         lidar_faults([](r2000::EmulatorFaults* f) { f->ignore_watchdog_feeds = true; }),
+         no_lidar_faults, now_bound, absl::Milliseconds(1000)},
+        {"stalled_stream", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->stall = true; }), no_lidar_faults,
+         now_bound},
+        {"garbage", Side::kLidar,
+         lidar_faults([](r2000::EmulatorFaults* f) { f->garbage_probability = 0.3; }),
          no_lidar_faults, now_bound},
         // Headers that lie about the scan legd configured, and scans the
         // sensor marks unusable: dropped, so the wheels stop.
         {"header_frequency_lie", Side::kLidar,
-         lidar_faults([](r2000::EmulatorFaults* f) { f->header_frequency_mhz = 1; }), no_lidar_faults, now_bound},
+         lidar_faults([](r2000::EmulatorFaults* f) { f->header_frequency_mhz = 1; }),
+         no_lidar_faults, now_bound},
         {"header_count_lie", Side::kLidar,
-         lidar_faults([](r2000::EmulatorFaults* f) { f->header_points_delta = 40; }), no_lidar_faults, now_bound},
-        {"error_flags", Side::kLidar,
-         lidar_faults([](r2000::EmulatorFaults* f) {
+         lidar_faults([](r2000::EmulatorFaults* f) { f->header_points_delta = 40; }),
+         no_lidar_faults, now_bound},
+        {"error_flags", Side::kLidar, lidar_faults([](r2000::EmulatorFaults* f) {
            f->status_flags = r2000::kInvalidData | r2000::kDeviceError;
          }),
          no_lidar_faults, now_bound},
         // The sensor's clock stepped far ahead or behind: its stamps feed
         // tracking only, the data stays usable and following goes on.
         {"sensor_clock_ahead", Side::kLidar,
-         lidar_faults([](r2000::EmulatorFaults* f) { f->timestamp_offset_s = 1000; }), no_lidar_faults, now_bound,
-         absl::ZeroDuration(), /*keeps_data=*/true},
+         lidar_faults([](r2000::EmulatorFaults* f) { f->timestamp_offset_s = 1000; }),
+         no_lidar_faults, now_bound, absl::ZeroDuration(), /*keeps_data=*/true},
         {"sensor_clock_behind", Side::kLidar,
-         lidar_faults([](r2000::EmulatorFaults* f) { f->timestamp_offset_s = -3600; }), no_lidar_faults, now_bound,
-         absl::ZeroDuration(), /*keeps_data=*/true},
+         lidar_faults([](r2000::EmulatorFaults* f) { f->timestamp_offset_s = -3600; }),
+         no_lidar_faults, now_bound, absl::ZeroDuration(), /*keeps_data=*/true},
         // legd's wall clock stepped an hour either way (libfaketime; its
         // monotonic clock untouched): following goes on. Takes effect within
         // the second libfaketime caches the offset.
         {"wall_clock_ahead", Side::kHost, [this] { SetWallOffset(absl::Hours(1)); },
-         [this] { SetWallOffset(absl::ZeroDuration()); }, now_bound, absl::Seconds(1), /*keeps_data=*/true},
+         [this] { SetWallOffset(absl::ZeroDuration()); }, now_bound, absl::Seconds(1),
+         /*keeps_data=*/true},
         {"wall_clock_behind", Side::kHost, [this] { SetWallOffset(-absl::Hours(1)); },
-         [this] { SetWallOffset(absl::ZeroDuration()); }, now_bound, absl::Seconds(1), /*keeps_data=*/true},
+         [this] { SetWallOffset(absl::ZeroDuration()); }, now_bound, absl::Seconds(1),
+         /*keeps_data=*/true},
         {"motors_unplugged", Side::kMotors, [motors] { motors->Unplug(); },
          [motors] { ASSERT_TRUE(motors->Replug().ok()); }, now_bound},
-        {"crc_errors", Side::kMotors, motor_faults(false, true), motor_faults(false, false), status_bound},
-        {"missing_acks", Side::kMotors, motor_faults(true, false), motor_faults(false, false), ack_bound},
-        {"estop_bit", Side::kMotors, [motors] { motors->SetEStop(true); }, [motors] { motors->SetEStop(false); },
+        {"crc_errors", Side::kMotors, motor_faults(false, true), motor_faults(false, false),
          status_bound},
+        {"missing_acks", Side::kMotors, motor_faults(true, false), motor_faults(false, false),
+         ack_bound},
+        {"estop_bit", Side::kMotors, [motors] { motors->SetEStop(true); },
+         [motors] { motors->SetEStop(false); }, status_bound},
     };
   }
 
@@ -497,7 +538,9 @@ class FaultSoakTest : public ::testing::Test {
     if (f.keeps_data) {
       EXPECT_TRUE(WaitForSteadyFollowing(absl::Seconds(20))) << "following before " << f.name;
     }
-    FaultRecord r{f.name, f.side, absl::Now(), absl::Now(), f.detection_bound, f.takes_effect_after, f.keeps_data};
+    FaultRecord r{
+        f.name,      f.side, absl::Now(), absl::Now(), f.detection_bound, f.takes_effect_after,
+        f.keeps_data};
     r.resyncs_before = Metric("legd_lidar_resyncs_total");
     r.log_from = daemon_->process().Stderr().size();
     r.injected = absl::Now();
@@ -510,7 +553,8 @@ class FaultSoakTest : public ::testing::Test {
     // least: long enough for a stalled loop to show (a watchdog of 1 s
     // expiring, then the data timeout).
     const absl::Time until =
-        r.injected + (f.keeps_data ? std::max(hold, f.takes_effect_after + absl::Seconds(3)) : hold);
+        r.injected +
+        (f.keeps_data ? std::max(hold, f.takes_effect_after + absl::Seconds(3)) : hold);
     while (absl::Now() < until) {
       if (!r.health_showed_it && HealthShows(f.side)) r.health_showed_it = true;
       absl::SleepFor(absl::Milliseconds(100));
@@ -527,7 +571,8 @@ class FaultSoakTest : public ::testing::Test {
 
   // Steps legd's wall clock by `offset` from the host's.
   void SetWallOffset(absl::Duration offset) {
-    std::ofstream(wall_offset_file_ + ".new") << absl::StrFormat("%+d\n", absl::ToInt64Seconds(offset));
+    std::ofstream(wall_offset_file_ + ".new")
+        << absl::StrFormat("%+d\n", absl::ToInt64Seconds(offset));
     std::filesystem::rename(wall_offset_file_ + ".new", wall_offset_file_);
   }
 
@@ -574,7 +619,8 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   absl::Time next_trace = absl::Now() + absl::Seconds(60);
   while (absl::Now() < end) {
     const Fault& f = faults[std::uniform_int_distribution<size_t>(0, faults.size() - 1)(rng)];
-    records.push_back(Run(f, absl::Milliseconds(std::uniform_int_distribution<int>(800, 2500)(rng))));
+    records.push_back(
+        Run(f, absl::Milliseconds(std::uniform_int_distribution<int>(800, 2500)(rng))));
     if (absl::Now() > next_trace) {
       std::printf("soak: %zu faults, RSS %zu kB\n", records.size(), ResidentKb(pid));
       std::fflush(stdout);
@@ -596,8 +642,9 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
   {
     legd::MutexLock l(&mu_);
     const std::string log = daemon_->process().Stderr();
-    EXPECT_EQ(stream_errors_.load(), 0u) << "the first: " << first_stream_error_ << "\nlegd's log ends:\n"
-                                         << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
+    EXPECT_EQ(stream_errors_.load(), 0u)
+        << "the first: " << first_stream_error_ << "\nlegd's log ends:\n"
+        << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
   }
   EXPECT_GT(churned_.load(), 10u);
 
@@ -616,7 +663,8 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
     EXPECT_TRUE(r.resumed) << "motion resumes after the fault";
     // Shorter random faults may end before legd's own timeouts notice them
     // or its once-a-second LiDAR counters report them.
-    const bool long_enough = r.cleared - r.injected > r.takes_effect_after + absl::Milliseconds(1500);
+    const bool long_enough =
+        r.cleared - r.injected > r.takes_effect_after + absl::Milliseconds(1500);
     if (r.name == "garbage") {
       if (long_enough) {
         EXPECT_GT(r.resyncs_after, r.resyncs_before) << "resynchronisations counted";
@@ -628,7 +676,9 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
       // data for a second or more; a scan the loaded host delays, for a
       // scan period or two.
       int moving = 0;
-      for (const auto& w : wheels_) moving += w.t > r.injected + absl::Milliseconds(500) && w.t < r.cleared && w.commanded_motion;
+      for (const auto& w : wheels_)
+        moving +=
+            w.t > r.injected + absl::Milliseconds(500) && w.t < r.cleared && w.commanded_motion;
       const absl::Duration longest_still = LongestStill(r.injected, r.cleared);
       if (r.cleared - r.injected > absl::Seconds(1)) {
         std::map<std::string, int> reasons;  // of legd's setpoints meanwhile
@@ -637,10 +687,13 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
         }
         std::string why;
         for (const auto& [name, n] : reasons) absl::StrAppend(&why, " ", name, " x", n);
-        EXPECT_GT(moving, 0) << "following goes on; legd's setpoints meanwhile:" << why << "; legd logged:\n"
-                             << daemon_->process().Stderr().substr(r.log_from, r.log_to - r.log_from);
-        EXPECT_LT(longest_still, kLongestStill) << "legd's setpoints meanwhile:" << why << "; legd logged:\n"
-                                                << daemon_->process().Stderr().substr(r.log_from, r.log_to - r.log_from);
+        EXPECT_GT(moving, 0) << "following goes on; legd's setpoints meanwhile:" << why
+                             << "; legd logged:\n"
+                             << daemon_->process().Stderr().substr(r.log_from,
+                                                                   r.log_to - r.log_from);
+        EXPECT_LT(longest_still, kLongestStill)
+            << "legd's setpoints meanwhile:" << why << "; legd logged:\n"
+            << daemon_->process().Stderr().substr(r.log_from, r.log_to - r.log_from);
       }
     } else if (long_enough) {
       EXPECT_TRUE(r.health_showed_it) << "health or metrics show the fault while it lasts";
@@ -661,7 +714,8 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
           continue;
         }
         if (w.t < r.injected || !last) continue;
-        if (to_zero == absl::InfiniteDuration() && !w.commanded_motion) to_zero = w.line_read_at - *last;
+        if (to_zero == absl::InfiniteDuration() && !w.commanded_motion)
+          to_zero = w.line_read_at - *last;
         if (w.t - *last > 3 * kScanPeriod) {
           cut = true;
           break;
@@ -670,7 +724,8 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
       if (r.cleared - r.injected > r.takes_effect_after + absl::Milliseconds(500)) {
         EXPECT_TRUE(cut) << "the fault cut the LiDAR data";
       }
-      if (cut && to_zero != absl::InfiniteDuration()) worst_lidar_stop = std::max(worst_lidar_stop, to_zero);
+      if (cut && to_zero != absl::InfiniteDuration())
+        worst_lidar_stop = std::max(worst_lidar_stop, to_zero);
       continue;
     }
     // Motor faults: nothing but zero from the detection bound until the
@@ -685,8 +740,10 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
     int moving = 0;
     absl::Duration to_zero = absl::InfiniteDuration();  // none yet
     for (const auto& [t, motion] : commands) {
-      if (t > r.injected && to_zero == absl::InfiniteDuration() && !motion) to_zero = t - r.injected;
-      if (t > r.injected + r.detection_bound + kSlack && t < r.cleared + kMotorFaultClear - kSlack && motion) {
+      if (t > r.injected && to_zero == absl::InfiniteDuration() && !motion)
+        to_zero = t - r.injected;
+      if (t > r.injected + r.detection_bound + kSlack &&
+          t < r.cleared + kMotorFaultClear - kSlack && motion) {
         ++moving;
       }
     }
@@ -697,12 +754,14 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
     }
   }
 
-  EXPECT_LT(rss_end, rss_start * 105 / 100) << "resident memory after the warm-up: " << rss_start << " kB -> "
-                                            << rss_end << " kB";
+  EXPECT_LT(rss_end, rss_start * 105 / 100)
+      << "resident memory after the warm-up: " << rss_start << " kB -> " << rss_end << " kB";
   EXPECT_LE(fds_end, fds_start) << "descriptors: " << fds_start << " -> " << fds_end;
-  std::printf("soak: %zu faults, %llu frames streamed, %llu client sessions, RSS %zu -> %zu kB, fds %zu -> %zu\n",
-              records.size(), static_cast<unsigned long long>(frames_.load()),
-              static_cast<unsigned long long>(churned_.load()), rss_start, rss_end, fds_start, fds_end);
+  std::printf(
+      "soak: %zu faults, %llu frames streamed, %llu client sessions, RSS %zu -> %zu kB, fds %zu -> "
+      "%zu\n",
+      records.size(), static_cast<unsigned long long>(frames_.load()),
+      static_cast<unsigned long long>(churned_.load()), rss_start, rss_end, fds_start, fds_end);
   std::printf("soak: wheels zero at most %s after the last LiDAR data\n",
               absl::FormatDuration(worst_lidar_stop).c_str());
   for (const auto& [name, d] : worst_motor_stop) {
@@ -710,7 +769,6 @@ TEST_F(FaultSoakTest, EveryFaultInTurnThenAtRandom) {
                 absl::FormatDuration(d).c_str());
   }
 }
-
 
 // UDP output losing and reordering datagrams: incomplete scans are dropped,
 // so the wheels stop whenever the gaps grow, and never move on stale data.
@@ -759,16 +817,18 @@ TEST_F(UdpFaultSoakTest, DatagramsFromAnotherAddressAreNoData) {
   o.scene = std::make_shared<sim::SimScene>(*scenario, 1);
   auto impostor = r2000::R2000Emulator::Start(o);
   ASSERT_TRUE(impostor.ok()) << impostor.status();
-  const auto command = [&](const std::string& name, std::vector<std::pair<std::string, std::string>> args) {
+  const auto command = [&](const std::string& name,
+                           std::vector<std::pair<std::string, std::string>> args) {
     auto reply = (*impostor)->HandleCommand(name, args);
     EXPECT_EQ(reply.body.value("error_code", -1), 0) << name << ": " << reply.body.dump();
     return reply.body;
   };
   command("set_parameter", {{"scan_frequency", "20"}, {"samples_per_scan", "900"}});
-  const auto handle = command("request_handle_udp", {{"address", "127.0.0.1"},
-                                                     {"port", absl::StrCat(ntohs(targets[0].sin_port))},
-                                                     {"packet_type", "C"},
-                                                     {"watchdog", "off"}});
+  const auto handle =
+      command("request_handle_udp", {{"address", "127.0.0.1"},
+                                     {"port", absl::StrCat(ntohs(targets[0].sin_port))},
+                                     {"packet_type", "C"},
+                                     {"watchdog", "off"}});
   ASSERT_TRUE(handle.contains("handle")) << handle.dump();
   command("start_scanoutput", {{"handle", handle["handle"].get<std::string>()}});
   // Following goes on over the real data meanwhile.
@@ -776,7 +836,8 @@ TEST_F(UdpFaultSoakTest, DatagramsFromAnotherAddressAreNoData) {
   absl::SleepFor(absl::Seconds(2));
   {
     legd::MutexLock l(&mu_);
-    EXPECT_LT(LongestStill(sending, absl::Now()), kLongestStill) << "the impostor does not disturb following";
+    EXPECT_LT(LongestStill(sending, absl::Now()), kLongestStill)
+        << "the impostor does not disturb following";
   }
   EXPECT_GT((*impostor)->stats().packets_sent, 100u) << "the impostor sends";
   r2000::EmulatorFaults stall;
@@ -803,7 +864,8 @@ TEST_F(FaultSoakTest, ARequestFloodIsRefusedAndHarmsNoOne) {
   threads_.emplace_back([this, &good_frames] {
     client::LegdClient c(daemon_->grpc_address(), absl::Seconds(5));
     while (!stop_) {
-      (void)c.WatchScans({}, [&](const v1::Scan&) { return ++good_frames, !stop_; }, absl::Seconds(30));
+      (void)c.WatchScans(
+          {}, [&](const v1::Scan&) { return ++good_frames, !stop_; }, absl::Seconds(30));
     }
   });
   for (int i = 0; i < 100 && good_frames == 0; ++i) absl::SleepFor(absl::Milliseconds(50));
@@ -819,7 +881,8 @@ TEST_F(FaultSoakTest, ARequestFloodIsRefusedAndHarmsNoOne) {
       // A channel of its own: one connection.
       grpc::ChannelArguments args;
       args.SetInt("grpc.use_local_subchannel_pool", 1);
-      auto channel = grpc::CreateCustomChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials(), args);
+      auto channel = grpc::CreateCustomChannel(daemon_->grpc_address(),
+                                               grpc::InsecureChannelCredentials(), args);
       auto perception = v1::Perception::NewStub(channel);
       auto following = v1::Following::NewStub(channel);
       std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
@@ -843,7 +906,8 @@ TEST_F(FaultSoakTest, ARequestFloodIsRefusedAndHarmsNoOne) {
         v1::EmergencyStopRequest stop;
         stop.set_reason(std::string(100000, 'x'));  // over server.max_request_bytes
         v1::EmergencyStopResponse resp;
-        if (following->EmergencyStop(&big, stop, &resp).error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+        if (following->EmergencyStop(&big, stop, &resp).error_code() ==
+            grpc::StatusCode::RESOURCE_EXHAUSTED) {
           ++oversized;
         }
         grpc::ClientContext bad;
@@ -851,7 +915,8 @@ TEST_F(FaultSoakTest, ARequestFloodIsRefusedAndHarmsNoOne) {
         nan.set_max_rate_hz(std::nan(""));
         auto r = perception->StreamScans(&bad, nan);
         v1::Scan frame;
-        if (!r->Read(&frame) && r->Finish().error_code() == grpc::StatusCode::INVALID_ARGUMENT) ++invalid;
+        if (!r->Read(&frame) && r->Finish().error_code() == grpc::StatusCode::INVALID_ARGUMENT)
+          ++invalid;
       }
       for (size_t i = 0; i < readers.size(); ++i) {
         if (!open[i]) continue;
@@ -887,8 +952,11 @@ TEST_F(FaultSoakTest, ARequestFloodIsRefusedAndHarmsNoOne) {
   auto st = client_->GetStatus();
   ASSERT_TRUE(st.ok());
   EXPECT_FALSE(st->following().emergency_stop());
-  std::printf("flood: %d streams accepted, %d refused, %d oversized and %d invalid requests refused; RSS %zu -> %zu kB\n",
-              accepted.load(), refused.load(), oversized.load(), invalid.load(), rss_before, ResidentKb(pid));
+  std::printf(
+      "flood: %d streams accepted, %d refused, %d oversized and %d invalid requests refused; RSS "
+      "%zu -> %zu kB\n",
+      accepted.load(), refused.load(), oversized.load(), invalid.load(), rss_before,
+      ResidentKb(pid));
 }
 
 }  // namespace

@@ -27,9 +27,9 @@ namespace legd {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using nlohmann::json;
 
 constexpr char kToken[] = "0123456789abcdef-foxglove";
 
@@ -38,7 +38,8 @@ class FoxgloveIntegrationTest : public ::testing::Test {
   void SetUp() override { dir_ = testing::MakeTempDir(); }
   void TearDown() override { fs::remove_all(dir_); }
 
-  std::unique_ptr<testing::DaemonProcess> Start(const std::string& config, std::vector<std::string> args = {}) {
+  std::unique_ptr<testing::DaemonProcess> Start(const std::string& config,
+                                                std::vector<std::string> args = {}) {
     std::ofstream(dir_ + "/legd.conf") << config;
     args.push_back("--config=" + dir_ + "/legd.conf");
     args.push_back("--lidar=sim://messy_indoor");
@@ -55,8 +56,8 @@ class FoxgloveIntegrationTest : public ::testing::Test {
       return json();
     }
     const char* node = std::getenv("LEGD_NODE");
-    std::vector<std::string> argv = {node != nullptr ? node : "/usr/bin/node", js + "/foxglove_client.mjs",
-                                     "ws://" + address};
+    std::vector<std::string> argv = {node != nullptr ? node : "/usr/bin/node",
+                                     js + "/foxglove_client.mjs", "ws://" + address};
     argv.insert(argv.end(), args.begin(), args.end());
     const auto r = testing::RunCommand(argv, dir_, absl::Seconds(40));
     EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -84,12 +85,18 @@ TEST_F(FoxgloveIntegrationTest, EveryChannelDecodesWithFoxglovesClient) {
   EXPECT_THAT(r["serverInfo"]["name"].get<std::string>(), StartsWith("legd "));
   EXPECT_TRUE(r["serverInfo"]["capabilities"].empty());
   const std::map<std::string, std::string> want = {
-      {"/legd/scans", "legd.v1.Scan"},           {"/legd/leg_clusters", "legd.v1.LegClusterFrame"},
-      {"/legd/tracks", "legd.v1.TrackFrame"},    {"/legd/target_lock", "legd.v1.TargetLock"},
-      {"/legd/setpoints", "legd.v1.VelocitySetpoint"}, {"/legd/status", "legd.v1.ComponentStatus"},
-      {"/scan", "foxglove.LaserScan"},           {"/tf", "foxglove.FrameTransform"},
-      {"/people", "foxglove.SceneUpdate"},       {"/leg_clusters", "foxglove.SceneUpdate"},
-      {"/target", "foxglove.SceneUpdate"},       {"/stop_zone", "foxglove.SceneUpdate"}};
+      {"/legd/scans", "legd.v1.Scan"},
+      {"/legd/leg_clusters", "legd.v1.LegClusterFrame"},
+      {"/legd/tracks", "legd.v1.TrackFrame"},
+      {"/legd/target_lock", "legd.v1.TargetLock"},
+      {"/legd/setpoints", "legd.v1.VelocitySetpoint"},
+      {"/legd/status", "legd.v1.ComponentStatus"},
+      {"/scan", "foxglove.LaserScan"},
+      {"/tf", "foxglove.FrameTransform"},
+      {"/people", "foxglove.SceneUpdate"},
+      {"/leg_clusters", "foxglove.SceneUpdate"},
+      {"/target", "foxglove.SceneUpdate"},
+      {"/stop_zone", "foxglove.SceneUpdate"}};
   std::map<std::string, std::string> got;
   for (const json& c : r["channels"]) {
     got[c["topic"]] = c["schemaName"];
@@ -111,9 +118,9 @@ TEST_F(FoxgloveIntegrationTest, EveryChannelDecodesWithFoxglovesClient) {
 TEST_F(FoxgloveIntegrationTest, UnsubscribedChannelsStopWhileOthersGoOn) {
   auto d = Start("");
   ASSERT_NE(d, nullptr);
-  const json r = Client(d->foxglove_address(), {"--topics=/legd/scans,/legd/tracks", "--count=15",
-                                                "--unsubscribe_after=2", "--unsubscribe_topic=/legd/scans",
-                                                "--timeout_ms=20000"});
+  const json r = Client(d->foxglove_address(),
+                        {"--topics=/legd/scans,/legd/tracks", "--count=15", "--unsubscribe_after=2",
+                         "--unsubscribe_topic=/legd/scans", "--timeout_ms=20000"});
   ASSERT_TRUE(r.is_object());
   EXPECT_FALSE(r.contains("timed_out")) << r.dump();
   // At most the one already on its way when the unsubscribe arrived.
@@ -128,7 +135,8 @@ TEST_F(FoxgloveIntegrationTest, WhoMayConnect) {
                  {"--auth_token_file=" + WriteToken()});
   ASSERT_NE(d, nullptr);
   const std::string a = d->foxglove_address();
-  const std::vector<std::string> quick = {"--topics=/legd/scans", "--count=1", "--timeout_ms=15000"};
+  const std::vector<std::string> quick = {"--topics=/legd/scans", "--count=1",
+                                          "--timeout_ms=15000"};
   auto with = [&](std::vector<std::string> extra) {
     extra.insert(extra.end(), quick.begin(), quick.end());
     return Client(a, extra);
@@ -142,7 +150,8 @@ TEST_F(FoxgloveIntegrationTest, WhoMayConnect) {
   EXPECT_EQ(r["topics"]["/legd/scans"]["count"], 1) << r.dump();
   // Web pages: Foxglove's app and the configured origins only.
   r = with({absl::StrCat("--token=", kToken), "--origin=https://evil.example"});
-  EXPECT_THAT(r["refused"].get<std::string>(), HasSubstr("https://evil.example may not open")) << r.dump();
+  EXPECT_THAT(r["refused"].get<std::string>(), HasSubstr("https://evil.example may not open"))
+      << r.dump();
   for (const char* origin : {"https://app.foxglove.dev", "https://lichtblick.example"}) {
     r = with({absl::StrCat("--token=", kToken), absl::StrCat("--origin=", origin)});
     EXPECT_EQ(r["topics"]["/legd/scans"]["count"], 1) << origin << r.dump();
@@ -156,7 +165,8 @@ TEST_F(FoxgloveIntegrationTest, WhoMayConnect) {
 // and then never reads again.
 class StalledClient {
  public:
-  explicit StalledClient(const std::string& address, const std::string& key = "dGhlIHNhbXBsZSBub25jZQ==") {
+  explicit StalledClient(const std::string& address,
+                         const std::string& key = "dGhlIHNhbXBsZSBub25jZQ==") {
     const size_t colon = address.rfind(':');
     int port = 0;
     if (!absl::SimpleAtoi(address.substr(colon + 1), &port)) return;
@@ -168,9 +178,10 @@ class StalledClient {
     sa.sin_port = htons(static_cast<uint16_t>(port));
     inet_pton(AF_INET, "127.0.0.1", &sa.sin_addr);
     if (connect(fd_, reinterpret_cast<sockaddr*>(&sa), sizeof(sa)) != 0) return;
-    Send(absl::StrCat("GET / HTTP/1.1\r\nHost: ", address,
-                      "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: ", key,
-                      "\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n"));
+    Send(absl::StrCat(
+        "GET / HTTP/1.1\r\nHost: ", address,
+        "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: ", key,
+        "\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n"));
     std::string reply;
     char c;
     while (reply.find("\r\n\r\n") == std::string::npos && read(fd_, &c, 1) == 1) reply += c;
@@ -178,12 +189,20 @@ class StalledClient {
     reply_ = reply;
     if (!upgraded_) return;
     std::string subscribe = R"({"op":"subscribe","subscriptions":[)";
-    for (int i = 1; i <= 12; ++i) absl::StrAppend(&subscribe, i > 1 ? "," : "", "{\"id\":", i, ",\"channelId\":", i, "}");
+    for (int i = 1; i <= 12; ++i)
+      absl::StrAppend(&subscribe, i > 1 ? "," : "", "{\"id\":", i, ",\"channelId\":", i, "}");
     subscribe += "]}";
     // A masked text frame (clients must mask), 16-bit length.
-    std::string frame = {static_cast<char>(0x81), static_cast<char>(0x80 | 126),
-                         static_cast<char>(subscribe.size() >> 8), static_cast<char>(subscribe.size() & 0xff), 1, 2, 3, 4};
-    for (size_t i = 0; i < subscribe.size(); ++i) frame += static_cast<char>(subscribe[i] ^ (1 + i % 4));
+    std::string frame = {static_cast<char>(0x81),
+                         static_cast<char>(0x80 | 126),
+                         static_cast<char>(subscribe.size() >> 8),
+                         static_cast<char>(subscribe.size() & 0xff),
+                         1,
+                         2,
+                         3,
+                         4};
+    for (size_t i = 0; i < subscribe.size(); ++i)
+      frame += static_cast<char>(subscribe[i] ^ (1 + i % 4));
     Send(frame);
   }
   ~StalledClient() {
@@ -206,21 +225,25 @@ TEST_F(FoxgloveIntegrationTest, AClientThatStopsReadingHoldsBackNobody) {
   ASSERT_TRUE(stalled.upgraded());
   // Its subscriptions hold frames for it while its socket fills; the others
   // get theirs all the same, and its slot counts against the limit.
-  json r = Client(d->foxglove_address(), {"--topics=/legd/scans,/scan", "--count=40", "--timeout_ms=20000"});
+  json r = Client(d->foxglove_address(),
+                  {"--topics=/legd/scans,/scan", "--count=40", "--timeout_ms=20000"});
   EXPECT_FALSE(r.contains("timed_out")) << r.dump();
   EXPECT_GE(r["topics"]["/scan"]["count"].get<int>(), 40);
   // Once its socket is full, the stalled client's slots keep only its
   // newest frames: the rest are dropped and counted.
   double dropped = 0;
-  for (const absl::Time until = absl::Now() + absl::Seconds(60); dropped == 0 && absl::Now() < until;) {
+  for (const absl::Time until = absl::Now() + absl::Seconds(60);
+       dropped == 0 && absl::Now() < until;) {
     absl::SleepFor(absl::Milliseconds(250));
-    auto metrics = testing::HttpGet("http://" + d->metrics_address() + "/metrics", absl::Seconds(5));
+    auto metrics =
+        testing::HttpGet("http://" + d->metrics_address() + "/metrics", absl::Seconds(5));
     ASSERT_TRUE(metrics.ok()) << metrics.status();
     const std::string key = "\nlegd_foxglove_messages_dropped_total ";
     const size_t at = metrics->find(key);
     ASSERT_NE(at, std::string::npos);
     const size_t from = at + key.size();
-    ASSERT_TRUE(absl::SimpleAtod(metrics->substr(from, metrics->find('\n', from) - from), &dropped));
+    ASSERT_TRUE(
+        absl::SimpleAtod(metrics->substr(from, metrics->find('\n', from) - from), &dropped));
   }
   EXPECT_GT(dropped, 0);
   // Still nobody else is held back.

@@ -23,8 +23,8 @@ namespace legd {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 class RecordingIntegrationTest : public ::testing::Test {
  protected:
@@ -37,7 +37,8 @@ class RecordingIntegrationTest : public ::testing::Test {
 
   std::unique_ptr<testing::DaemonProcess> StartRecording() {
     auto d = testing::DaemonProcess::Start(
-        dir_, {"--config=" + dir_ + "/legd.conf", "--record=" + dir_ + "/run.mcap", "--lidar=sim://messy_indoor"});
+        dir_, {"--config=" + dir_ + "/legd.conf", "--record=" + dir_ + "/run.mcap",
+               "--lidar=sim://messy_indoor"});
     EXPECT_TRUE(d.ok()) << d.status();
     return d.ok() ? std::move(*d) : nullptr;
   }
@@ -50,7 +51,8 @@ class RecordingIntegrationTest : public ::testing::Test {
     while (seen < scans && absl::Now() < until) {
       absl::SleepFor(absl::Milliseconds(100));
       std::error_code ec;
-      fs::copy_file(dir_ + "/" + file, dir_ + "/copy.mcap", fs::copy_options::overwrite_existing, ec);
+      fs::copy_file(dir_ + "/" + file, dir_ + "/copy.mcap", fs::copy_options::overwrite_existing,
+                    ec);
       if (!ec) seen = testing::ReadMcap(dir_ + "/copy.mcap").Count("/legd/scans");
     }
     return seen;
@@ -64,8 +66,9 @@ class RecordingIntegrationTest : public ::testing::Test {
       return json();
     }
     const char* node = std::getenv("LEGD_NODE");
-    const auto r = testing::RunCommand({node != nullptr ? node : "/usr/bin/node", js + "/mcap_summary.mjs", path, "--decode"}, dir_,
-                                       absl::Seconds(60));
+    const auto r = testing::RunCommand(
+        {node != nullptr ? node : "/usr/bin/node", js + "/mcap_summary.mjs", path, "--decode"},
+        dir_, absl::Seconds(60));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return json::parse(r.out, nullptr, /*allow_exceptions=*/false);
   }
@@ -103,8 +106,8 @@ TEST_F(RecordingIntegrationTest, AStoppedDaemonLeavesACompleteFileThatFoxglovesR
   EXPECT_TRUE(node["indexed"].get<bool>());
   EXPECT_EQ(node["messageCount"].get<size_t>(), ours.messages.size());
   EXPECT_THAT(node["chunkCompression"].dump(), HasSubstr("zstd"));
-  for (const char* topic : {"/legd/scans", "/legd/tracks", "/legd/setpoints", "/legd/status", "/scan", "/tf",
-                            "/people", "/stop_zone"}) {
+  for (const char* topic : {"/legd/scans", "/legd/tracks", "/legd/setpoints", "/legd/status",
+                            "/scan", "/tf", "/people", "/stop_zone"}) {
     const json* c = Channel(node, topic);
     ASSERT_NE(c, nullptr) << topic;
     EXPECT_EQ((*c)["count"].get<size_t>(), ours.Count(topic)) << topic;
@@ -131,7 +134,8 @@ TEST_F(RecordingIntegrationTest, AReplayedRecordingGivesTheSameTracks) {
              "--lidar=mcap://" + dir_ + "/run.mcap?rate=4"});
   ASSERT_TRUE(replay.ok()) << replay.status();
   const absl::Time until = absl::Now() + absl::Seconds(60);
-  while ((*replay)->process().Stderr().find("end of recording after") == std::string::npos && absl::Now() < until) {
+  while ((*replay)->process().Stderr().find("end of recording after") == std::string::npos &&
+         absl::Now() < until) {
     absl::SleepFor(absl::Milliseconds(100));
   }
   ASSERT_THAT((*replay)->process().Stderr(), HasSubstr("end of recording after"));
@@ -194,7 +198,8 @@ TEST_F(RecordingIntegrationTest, ADaemonKilledWithSigkillLeavesAFileReadToItsLas
 // legctl record start|status|stop over Daemon.StartRecording and
 // StopRecording, with what they refuse.
 TEST_F(RecordingIntegrationTest, LegctlStartsAndStopsARecordingAndNothingIsOverwritten) {
-  auto d = testing::DaemonProcess::Start(dir_, {"--config=" + dir_ + "/legd.conf", "--lidar=sim://messy_indoor"});
+  auto d = testing::DaemonProcess::Start(
+      dir_, {"--config=" + dir_ + "/legd.conf", "--lidar=sim://messy_indoor"});
   ASSERT_TRUE(d.ok()) << d.status();
   const auto legctl = [&](std::vector<std::string> args) {
     args.insert(args.begin(), {testing::BinaryPath("legctl"), "--address=" + (*d)->grpc_address()});
@@ -225,19 +230,21 @@ TEST_F(RecordingIntegrationTest, LegctlStartsAndStopsARecordingAndNothingIsOverw
   const auto relative = legctl({"record", "start", "live2.mcap"});
   EXPECT_EQ(relative.exit_code, 1);
   EXPECT_THAT(relative.err, HasSubstr("absolute"));
-  EXPECT_TRUE(testing::ReadMcap(dir_ + "/live_0.mcap").has_summary) << "the first recording is intact";
+  EXPECT_TRUE(testing::ReadMcap(dir_ + "/live_0.mcap").has_summary)
+      << "the first recording is intact";
 }
 
 TEST_F(RecordingIntegrationTest, ARecordingPathThatCannotBeWrittenStopsStartUpWithTheReason) {
   const auto r = testing::RunCommand(
       {testing::BinaryPath("legd"), "--record=" + dir_ + "/missing/run.mcap", "--lidar=none",
-       "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0", "--web_address=", "--foxglove_address="},
+       "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+       "--web_address=", "--foxglove_address="},
       dir_, absl::Seconds(30));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err + r.out, HasSubstr("missing/run_0.mcap"));
-  const auto bad = testing::RunCommand({testing::BinaryPath("legd"), "--record=" + dir_ + "/run.bag",
-                                        "--print_config"},
-                                       dir_, absl::Seconds(30));
+  const auto bad = testing::RunCommand(
+      {testing::BinaryPath("legd"), "--record=" + dir_ + "/run.bag", "--print_config"}, dir_,
+      absl::Seconds(30));
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_THAT(bad.err, HasSubstr("must end in .mcap"));
 }

@@ -12,13 +12,13 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
+#include "base/mutex.h"
 #include "client/legd_client.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
 #include "gtest/gtest.h"
-#include "base/mutex.h"
 #include "server/model_store/model_file.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/subprocess.h"
@@ -26,11 +26,11 @@
 namespace legd {
 namespace {
 
-using ::testing::HasSubstr;
-using ::testing::Not;
 using client::LegdClient;
 using google::protobuf::util::TimeUtil;
 using testing::DaemonProcess;
+using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::RunCommand;
 
 constexpr char kToken[] = "integration-test-token-0123456789";
@@ -77,12 +77,16 @@ class RpcIntegrationTest : public ::testing::Test {
   uint64_t AnyTrack(LegdClient& c) {
     uint64_t id = 0;
     absl::flat_hash_map<uint64_t, int> frames_confirmed;
-    (void)c.WatchTracks(v1::StreamTracksRequest(), [&](const v1::TrackFrame& f) {
-      for (const auto& t : f.tracks()) {
-        if (t.state() == v1::TRACK_STATE_CONFIRMED && ++frames_confirmed[t.id()] >= 10) id = t.id();
-      }
-      return id == 0;
-    }, absl::Seconds(15));
+    (void)c.WatchTracks(
+        v1::StreamTracksRequest(),
+        [&](const v1::TrackFrame& f) {
+          for (const auto& t : f.tracks()) {
+            if (t.state() == v1::TRACK_STATE_CONFIRMED && ++frames_confirmed[t.id()] >= 10)
+              id = t.id();
+          }
+          return id == 0;
+        },
+        absl::Seconds(15));
     return id;
   }
   // Locks a confirmed track seen just before. A short-lived track can end
@@ -109,28 +113,36 @@ TEST_F(RpcIntegrationTest, EveryRpcWorksAgainstTheSimulatedRobot) {
   // Streams: frames arrive in order, in the frame asked for, from one scan each.
   int scans = 0;
   uint64_t last = 0;
-  ASSERT_TRUE(c->WatchScans(v1::StreamScansRequest(), [&](const v1::Scan& s) {
-    EXPECT_GT(s.sequence(), last);
-    last = s.sequence();
-    EXPECT_EQ(s.frame_id(), "laser");
-    EXPECT_EQ(s.ranges_m_size(), 900);
-    EXPECT_GT(s.angle_increment_rad(), 0);
-    return ++scans < 5;
-  }, absl::Seconds(15)).ok());
+  ASSERT_TRUE(c->WatchScans(
+                   v1::StreamScansRequest(),
+                   [&](const v1::Scan& s) {
+                     EXPECT_GT(s.sequence(), last);
+                     last = s.sequence();
+                     EXPECT_EQ(s.frame_id(), "laser");
+                     EXPECT_EQ(s.ranges_m_size(), 900);
+                     EXPECT_GT(s.angle_increment_rad(), 0);
+                     return ++scans < 5;
+                   },
+                   absl::Seconds(15))
+                  .ok());
   EXPECT_EQ(scans, 5);
   v1::StreamLegClustersRequest cr;
   cr.set_frame(v1::FRAME_BASE);
   cr.set_legs_only(true);
   int leg_frames = 0;
-  ASSERT_TRUE(c->WatchLegClusters(cr, [&](const v1::LegClusterFrame& f) {
-    EXPECT_EQ(f.frame_id(), "base_link");
-    for (const auto& l : f.clusters()) {
-      EXPECT_TRUE(l.is_leg());
-      EXPECT_GE(l.num_points(), 3u);
-      EXPECT_GT(l.width_m(), 0);
-    }
-    return ++leg_frames < 5;
-  }, absl::Seconds(15)).ok());
+  ASSERT_TRUE(c->WatchLegClusters(
+                   cr,
+                   [&](const v1::LegClusterFrame& f) {
+                     EXPECT_EQ(f.frame_id(), "base_link");
+                     for (const auto& l : f.clusters()) {
+                       EXPECT_TRUE(l.is_leg());
+                       EXPECT_GE(l.num_points(), 3u);
+                       EXPECT_GT(l.width_m(), 0);
+                     }
+                     return ++leg_frames < 5;
+                   },
+                   absl::Seconds(15))
+                  .ok());
   EXPECT_EQ(leg_frames, 5);
   // Lock by id; the stream shows it; unknown ids are NOT_FOUND.
   auto locked = LockAnyTrack(*c);
@@ -141,10 +153,14 @@ TEST_F(RpcIntegrationTest, EveryRpcWorksAgainstTheSimulatedRobot) {
   v1::TargetLock streamed;
   v1::StreamTargetLockRequest lr;
   lr.set_frame(v1::FRAME_ODOM);
-  ASSERT_TRUE(c->WatchTargetLock(lr, [&](const v1::TargetLock& l) {
-    streamed = l;
-    return false;
-  }, absl::Seconds(10)).ok());
+  ASSERT_TRUE(c->WatchTargetLock(
+                   lr,
+                   [&](const v1::TargetLock& l) {
+                     streamed = l;
+                     return false;
+                   },
+                   absl::Seconds(10))
+                  .ok());
   EXPECT_EQ(streamed.frame_id(), "odom");
   // The stream shows the lock: its LOCKED event, or (the simulated person
   // walked behind something meanwhile, as on a loaded CI host) what came
@@ -178,26 +194,39 @@ TEST_F(RpcIntegrationTest, EveryRpcWorksAgainstTheSimulatedRobot) {
   v1::StreamTracksRequest confirmed;
   confirmed.set_confirmed_only(true);
   int track_frames = 0;
-  ASSERT_TRUE(c->WatchTracks(confirmed, [&](const v1::TrackFrame& f) {
-    for (const auto& t : f.tracks()) EXPECT_EQ(t.state(), v1::TRACK_STATE_CONFIRMED);
-    return ++track_frames < 10;
-  }, absl::Seconds(10)).ok());
+  ASSERT_TRUE(c->WatchTracks(
+                   confirmed,
+                   [&](const v1::TrackFrame& f) {
+                     for (const auto& t : f.tracks())
+                       EXPECT_EQ(t.state(), v1::TRACK_STATE_CONFIRMED);
+                     return ++track_frames < 10;
+                   },
+                   absl::Seconds(10))
+                  .ok());
 
   // Following on: the wheels get non-zero setpoints; off: zero, DISABLED.
   ASSERT_TRUE(*c->SetFollowing(true));
   bool moved = false;
-  ASSERT_TRUE(c->WatchVelocitySetpoints(v1::StreamVelocitySetpointsRequest(), [&](const v1::VelocitySetpoint& s) {
-    EXPECT_EQ(s.frame_id(), "base_link");
-    moved = std::abs(s.left_wheel_mps()) + std::abs(s.right_wheel_mps()) > 0.01;
-    return !moved;
-  }, absl::Seconds(10)).ok());
+  ASSERT_TRUE(c->WatchVelocitySetpoints(
+                   v1::StreamVelocitySetpointsRequest(),
+                   [&](const v1::VelocitySetpoint& s) {
+                     EXPECT_EQ(s.frame_id(), "base_link");
+                     moved = std::abs(s.left_wheel_mps()) + std::abs(s.right_wheel_mps()) > 0.01;
+                     return !moved;
+                   },
+                   absl::Seconds(10))
+                  .ok());
   EXPECT_TRUE(moved) << "following a locked person never moved the wheels";
   EXPECT_FALSE(*c->SetFollowing(false));
   v1::VelocitySetpoint off;
-  ASSERT_TRUE(c->WatchVelocitySetpoints(v1::StreamVelocitySetpointsRequest(), [&](const v1::VelocitySetpoint& s) {
-    off = s;
-    return s.limit_reason() != v1::LIMIT_REASON_DISABLED;
-  }, absl::Seconds(5)).ok());
+  ASSERT_TRUE(c->WatchVelocitySetpoints(
+                   v1::StreamVelocitySetpointsRequest(),
+                   [&](const v1::VelocitySetpoint& s) {
+                     off = s;
+                     return s.limit_reason() != v1::LIMIT_REASON_DISABLED;
+                   },
+                   absl::Seconds(5))
+                  .ok());
   EXPECT_EQ(off.limit_reason(), v1::LIMIT_REASON_DISABLED);
   EXPECT_EQ(off.linear_mps(), 0);
 
@@ -224,7 +253,8 @@ TEST_F(RpcIntegrationTest, EveryRpcWorksAgainstTheSimulatedRobot) {
 TEST_F(RpcIntegrationTest, LegctlDrivesEveryCommandWithScriptFriendlyExitCodes) {
   Start();
   const auto legctl = [&](std::vector<std::string> args) {
-    args.insert(args.begin(), {testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address()});
+    args.insert(args.begin(),
+                {testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address()});
     return RunCommand(args, dir_);
   };
   for (const std::string what : {"scans", "clusters", "tracks", "target", "setpoints"}) {
@@ -289,11 +319,14 @@ int LegsInNextFrames(LegdClient& c, int frames, uint64_t after_scan = 0) {
   int legs = 0, seen = 0;
   v1::StreamLegClustersRequest r;
   r.set_legs_only(true);
-  const absl::Status s = c.WatchLegClusters(r, [&](const v1::LegClusterFrame& f) {
-    if (f.scan_sequence() <= after_scan) return true;  // processed before the swap
-    legs += f.clusters_size();
-    return ++seen < frames;
-  }, absl::Seconds(15));
+  const absl::Status s = c.WatchLegClusters(
+      r,
+      [&](const v1::LegClusterFrame& f) {
+        if (f.scan_sequence() <= after_scan) return true;  // processed before the swap
+        legs += f.clusters_size();
+        return ++seen < frames;
+      },
+      absl::Seconds(15));
   return s.ok() && seen == frames ? legs : -1;
 }
 
@@ -323,9 +356,10 @@ TEST_F(RpcIntegrationTest, ReloadModelSwapsTheRunningModel) {
   EXPECT_EQ(st->pipeline().model(), path);
   // legctl: the same file again, now holding the shipped model.
   ASSERT_TRUE(WriteLegModelFile(path, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
-  const auto reload = RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json",
-                                  "model", "reload"},
-                                 dir_);
+  const auto reload =
+      RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json",
+                  "model", "reload"},
+                 dir_);
   EXPECT_EQ(reload.exit_code, 0) << reload.err;
   EXPECT_EQ(reload.out, absl::StrCat("{\"classifier\":\"default\",\"model\":\"", path, "\"}\n"));
   EXPECT_GT(LegsInNextFrames(*c, 20), 0);
@@ -350,19 +384,24 @@ TEST_F(RpcIntegrationTest, ThirtyTwoSubscribersOnEveryStreamAreAllServed) {
       if (!s.ok()) ++n->errors;
     };
     threads.emplace_back([=] {
-      check(c->WatchScans({}, [n](const v1::Scan&) { return ++n->scans > 0; }, kRun));
+      check(c->WatchScans(
+          {}, [n](const v1::Scan&) { return ++n->scans > 0; }, kRun));
     });
     threads.emplace_back([=] {
-      check(c->WatchLegClusters({}, [n](const v1::LegClusterFrame&) { return ++n->clusters > 0; }, kRun));
+      check(c->WatchLegClusters(
+          {}, [n](const v1::LegClusterFrame&) { return ++n->clusters > 0; }, kRun));
     });
     threads.emplace_back([=] {
-      check(c->WatchTracks({}, [n](const v1::TrackFrame&) { return ++n->tracks > 0; }, kRun));
+      check(c->WatchTracks(
+          {}, [n](const v1::TrackFrame&) { return ++n->tracks > 0; }, kRun));
     });
     threads.emplace_back([=] {
-      check(c->WatchTargetLock({}, [n](const v1::TargetLock&) { return ++n->lock > 0; }, kRun));
+      check(c->WatchTargetLock(
+          {}, [n](const v1::TargetLock&) { return ++n->lock > 0; }, kRun));
     });
     threads.emplace_back([=] {
-      check(c->WatchVelocitySetpoints({}, [n](const v1::VelocitySetpoint&) { return ++n->setpoints > 0; }, kRun));
+      check(c->WatchVelocitySetpoints(
+          {}, [n](const v1::VelocitySetpoint&) { return ++n->setpoints > 0; }, kRun));
     });
   }
   for (auto& t : threads) t.join();
@@ -402,10 +441,14 @@ TEST_F(RpcIntegrationTest, AStalledSubscriberDoesNotSlowTheOthers) {
   auto stalled = stub->StreamScans(&stalled_ctx, v1::StreamScansRequest());
   auto c = Client();
   std::vector<uint64_t> seqs;
-  ASSERT_TRUE(c->WatchScans({}, [&](const v1::Scan& s) {
-    seqs.push_back(s.sequence());
-    return true;
-  }, absl::Seconds(5)).ok());
+  ASSERT_TRUE(c->WatchScans(
+                   {},
+                   [&](const v1::Scan& s) {
+                     seqs.push_back(s.sequence());
+                     return true;
+                   },
+                   absl::Seconds(5))
+                  .ok());
   ASSERT_GE(seqs.size(), 90u) << "20 Hz for 5 s is 100 scans";
   EXPECT_LE(seqs.back() - seqs.front() + 1 - seqs.size(), 3u) << "the reader missed frames";
   auto st = c->GetStatus();
@@ -425,12 +468,14 @@ TEST_F(RpcIntegrationTest, ClientsDisconnectingMidStreamLeaveNothingBehind) {
         auto c = Client();
         int n = 0;
         // Cancel after a few frames, from the reading side.
-        (void)c->WatchTracks({}, [&](const v1::TrackFrame&) { return ++n < 2 + i; }, absl::Seconds(10));
+        (void)c->WatchTracks(
+            {}, [&](const v1::TrackFrame&) { return ++n < 2 + i; }, absl::Seconds(10));
       });
     }
     // And one that drops its channel with a stream open.
     {
-      auto channel = grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials());
+      auto channel =
+          grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials());
       auto stub = v1::Perception::NewStub(channel);
       grpc::ClientContext ctx;
       auto reader = stub->StreamScans(&ctx, v1::StreamScansRequest());
@@ -462,10 +507,12 @@ TEST_F(RpcIntegrationTest, ControlNeedsTheTokenAndAFailedCallChangesNothing) {
   EXPECT_EQ(anonymous->SetFollowing(true).status().code(), absl::StatusCode::kUnauthenticated);
   EXPECT_EQ(anonymous->LockTarget(track).status().code(), absl::StatusCode::kUnauthenticated);
   EXPECT_EQ(anonymous->ReloadModel("").status().code(), absl::StatusCode::kUnauthenticated);
-  EXPECT_TRUE(anonymous->GetTracks(v1::GetTracksRequest()).ok()) << "snapshots are read, open by default";
+  EXPECT_TRUE(anonymous->GetTracks(v1::GetTracksRequest()).ok())
+      << "snapshots are read, open by default";
   {
     // Feeding scans is control too: refused before anything else is looked at.
-    auto stub = v1::Perception::NewStub(grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
+    auto stub = v1::Perception::NewStub(
+        grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
     grpc::ClientContext ctx;
     v1::PublishScansResponse reply;
     auto writer = stub->PublishScans(&ctx, &reply);
@@ -496,24 +543,29 @@ TEST_F(RpcIntegrationTest, ControlNeedsTheTokenAndAFailedCallChangesNothing) {
   auto locked = LockAnyTrack(*good);
   EXPECT_TRUE(locked.ok()) << locked.status();
   // legctl says so in its exit code: 4 for not authorised.
-  const auto r = RunCommand({testing::BinaryPath("legctl"), absl::StrCat("--address=", daemon_->grpc_address()),
-                             "follow", "off"}, dir_);
+  const auto r = RunCommand({testing::BinaryPath("legctl"),
+                             absl::StrCat("--address=", daemon_->grpc_address()), "follow", "off"},
+                            dir_);
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_THAT(r.err, HasSubstr("token"));
-  const auto ok = RunCommand({testing::BinaryPath("legctl"), absl::StrCat("--address=", daemon_->grpc_address()),
-                              absl::StrCat("--token_file=", dir_, "/token"), "follow", "off"}, dir_);
+  const auto ok = RunCommand(
+      {testing::BinaryPath("legctl"), absl::StrCat("--address=", daemon_->grpc_address()),
+       absl::StrCat("--token_file=", dir_, "/token"), "follow", "off"},
+      dir_);
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   // The token never reaches the log.
   daemon_->process().Signal(SIGTERM);
   daemon_->process().Wait(absl::Seconds(5));
-  EXPECT_THAT(daemon_->process().Stderr() + daemon_->process().Stdout(), ::testing::Not(HasSubstr(kToken)));
+  EXPECT_THAT(daemon_->process().Stderr() + daemon_->process().Stdout(),
+              ::testing::Not(HasSubstr(kToken)));
 }
 
 TEST_F(RpcIntegrationTest, AWorldReadableTokenFileStopsStartUp) {
   const std::string token = WriteToken(0644);
   const std::string config = absl::StrCat(dir_, "/quiet.textproto");
   std::ofstream(config) << "heartbeat { period_s: 0 }\n";
-  auto d = DaemonProcess::Start(dir_, {absl::StrCat("--config=", config), absl::StrCat("--auth_token_file=", token)});
+  auto d = DaemonProcess::Start(
+      dir_, {absl::StrCat("--config=", config), absl::StrCat("--auth_token_file=", token)});
   ASSERT_FALSE(d.ok());
   EXPECT_THAT(d.status().message(), HasSubstr("chmod 600"));
 }
@@ -527,15 +579,19 @@ TEST_F(RpcIntegrationTest, AnEmergencyStopFromASecondClientZeroesTheWheelsWithin
   legd::Mutex mu;
   v1::VelocitySetpoint first_zero;
   std::thread watch([&] {
-    (void)watcher->WatchVelocitySetpoints({}, [&](const v1::VelocitySetpoint& s) {
-      if (std::abs(s.linear_mps()) + std::abs(s.angular_radps()) > 0.01) moving = true;
-      legd::MutexLock l(&mu);
-      if (requested != absl::InfiniteFuture() && s.limit_reason() == v1::LIMIT_REASON_EMERGENCY_STOP) {
-        first_zero = s;
-        return false;
-      }
-      return true;
-    }, absl::Seconds(30));
+    (void)watcher->WatchVelocitySetpoints(
+        {},
+        [&](const v1::VelocitySetpoint& s) {
+          if (std::abs(s.linear_mps()) + std::abs(s.angular_radps()) > 0.01) moving = true;
+          legd::MutexLock l(&mu);
+          if (requested != absl::InfiniteFuture() &&
+              s.limit_reason() == v1::LIMIT_REASON_EMERGENCY_STOP) {
+            first_zero = s;
+            return false;
+          }
+          return true;
+        },
+        absl::Seconds(30));
   });
   const absl::Time until = absl::Now() + absl::Seconds(20);
   while (!moving && absl::Now() < until) absl::SleepFor(absl::Milliseconds(10));
@@ -568,13 +624,15 @@ TEST_F(RpcIntegrationTest, StaleScansZeroTheWheelsWithinTwoScanPeriods) {
   std::string port;
   for (int i = 0; i < 500 && port.empty(); ++i) {
     const std::string json = testing::ReadFile(ready);
-    if (auto p = json.find(": "); p != std::string::npos) port = json.substr(p + 2, json.find('}') - p - 2);
+    if (auto p = json.find(": "); p != std::string::npos)
+      port = json.substr(p + 2, json.find('}') - p - 2);
     absl::SleepFor(absl::Milliseconds(10));
   }
   ASSERT_FALSE(port.empty()) << emulator.Stderr();
   const std::string config = absl::StrCat(dir_, "/follow.textproto");
-  std::ofstream(config) << "heartbeat { period_s: 0 }\n"
-                           "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n";
+  std::ofstream(config)
+      << "heartbeat { period_s: 0 }\n"
+         "following { enabled_on_start: true lock { lock_on_start: LOCK_ON_START_NEAREST } }\n";
   auto d = DaemonProcess::Start(dir_, {absl::StrCat("--config=", config), "--motors=none",
                                        absl::StrCat("--lidar=r2000://127.0.0.1:", port,
                                                     "?scan_frequency_hz=20&samples_per_scan=900")});
@@ -583,24 +641,29 @@ TEST_F(RpcIntegrationTest, StaleScansZeroTheWheelsWithinTwoScanPeriods) {
   auto c = Client();
   v1::VelocitySetpoint last_fresh, zero;
   bool frozen = false;
-  ASSERT_TRUE(c->WatchVelocitySetpoints({}, [&](const v1::VelocitySetpoint& s) {
-    const bool moving = std::abs(s.linear_mps()) + std::abs(s.angular_radps()) > 0.01;
-    if (!frozen) {
-      if (moving && s.limit_reason() != v1::LIMIT_REASON_STALE_SCAN) {
-        // Following: freeze the sensor right after this scan.
-        last_fresh = s;
-        emulator.Signal(SIGSTOP);
-        frozen = true;
-      }
-      return true;
-    }
-    if (s.limit_reason() == v1::LIMIT_REASON_STALE_SCAN) {
-      zero = s;
-      return false;
-    }
-    last_fresh = s;  // a scan already on its way when the sensor froze
-    return true;
-  }, absl::Seconds(30)).ok());
+  ASSERT_TRUE(c->WatchVelocitySetpoints(
+                   {},
+                   [&](const v1::VelocitySetpoint& s) {
+                     const bool moving =
+                         std::abs(s.linear_mps()) + std::abs(s.angular_radps()) > 0.01;
+                     if (!frozen) {
+                       if (moving && s.limit_reason() != v1::LIMIT_REASON_STALE_SCAN) {
+                         // Following: freeze the sensor right after this scan.
+                         last_fresh = s;
+                         emulator.Signal(SIGSTOP);
+                         frozen = true;
+                       }
+                       return true;
+                     }
+                     if (s.limit_reason() == v1::LIMIT_REASON_STALE_SCAN) {
+                       zero = s;
+                       return false;
+                     }
+                     last_fresh = s;  // a scan already on its way when the sensor froze
+                     return true;
+                   },
+                   absl::Seconds(30))
+                  .ok());
   emulator.Signal(SIGCONT);
   ASSERT_TRUE(frozen) << "the robot never started following";
   ASSERT_EQ(zero.limit_reason(), v1::LIMIT_REASON_STALE_SCAN);
@@ -609,7 +672,8 @@ TEST_F(RpcIntegrationTest, StaleScansZeroTheWheelsWithinTwoScanPeriods) {
   // From the last scan's setpoint (its scan's last beam) to the zero: at
   // most two scan periods of 50 ms.
   const absl::Duration gap = FromProto(zero.time()) - FromProto(last_fresh.time());
-  std::printf("stale scan: zero %.1f ms after the last scan's setpoint\n", absl::ToDoubleMilliseconds(gap));
+  std::printf("stale scan: zero %.1f ms after the last scan's setpoint\n",
+              absl::ToDoubleMilliseconds(gap));
   EXPECT_LE(gap, absl::Milliseconds(100)) << absl::FormatDuration(gap);
   EXPECT_GT(gap, absl::Milliseconds(50)) << "zeroed before a scan was even late";
 }
@@ -629,21 +693,33 @@ void MakeCertificates(const std::string& dir) {
     ASSERT_EQ(r.exit_code, 0) << argv[1] << ": " << r.err;
   };
   const auto f = [&](const std::string& name) { return absl::StrCat(dir, "/", name); };
-  const std::vector<std::string> ec = {"-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"};
+  const std::vector<std::string> ec = {"-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1",
+                                       "-nodes"};
   auto req = [&](std::vector<std::string> head, const std::vector<std::string>& tail) {
     head.insert(head.end(), ec.begin(), ec.end());
     head.insert(head.end(), tail.begin(), tail.end());
     return head;
   };
-  run(req({"/usr/bin/openssl", "req", "-x509"},
-          {"-keyout", f("ca.key"), "-out", f("ca.pem"), "-days", "2", "-subj", "/CN=legd test CA"}));
+  run(req({"/usr/bin/openssl", "req", "-x509"}, {"-keyout", f("ca.key"), "-out", f("ca.pem"),
+                                                 "-days", "2", "-subj", "/CN=legd test CA"}));
   std::ofstream(f("server.ext")) << "subjectAltName=IP:127.0.0.1,DNS:localhost\n";
   for (const std::string who : {"server", "client"}) {
     run(req({"/usr/bin/openssl", "req"},
             {"-keyout", f(who + ".key"), "-out", f(who + ".csr"), "-subj", "/CN=legd " + who}));
-    std::vector<std::string> sign = {"/usr/bin/openssl", "x509", "-req", "-in", f(who + ".csr"), "-CA",
-                                     f("ca.pem"), "-CAkey", f("ca.key"), "-CAcreateserial",
-                                     "-out", f(who + ".pem"), "-days", "2"};
+    std::vector<std::string> sign = {"/usr/bin/openssl",
+                                     "x509",
+                                     "-req",
+                                     "-in",
+                                     f(who + ".csr"),
+                                     "-CA",
+                                     f("ca.pem"),
+                                     "-CAkey",
+                                     f("ca.key"),
+                                     "-CAcreateserial",
+                                     "-out",
+                                     f(who + ".pem"),
+                                     "-days",
+                                     "2"};
     if (who == "server") {
       sign.push_back("-extfile");
       sign.push_back(f("server.ext"));
@@ -666,15 +742,17 @@ TEST_F(RpcIntegrationTest, TlsOnlyAndMutualTls) {
   ASSERT_TRUE(st.ok()) << st.status();
   EXPECT_THAT(GrpcDetail(*st), HasSubstr("(TLS)"));
   EXPECT_TRUE(c->SetFollowing(false).ok());
-  const auto legctl = RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
-                                  "--tls_ca_file=" + d + "ca.pem", "health"}, dir_);
+  const auto legctl =
+      RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(),
+                  "--tls_ca_file=" + d + "ca.pem", "health"},
+                 dir_);
   EXPECT_EQ(legctl.exit_code, 0) << legctl.err;
   // Protocol versions, with OpenSSL's own client: TLS 1.0 and 1.1 get no
   // cipher, 1.2 and 1.3 do.
   const auto handshake = [&](const std::string& version) {
     const auto r = RunCommand({"/bin/sh", "-c",
-                               "echo | openssl s_client -connect " + daemon_->grpc_address() + " -" + version +
-                                   " -alpn h2 -CAfile " + d + "ca.pem 2>&1"},
+                               "echo | openssl s_client -connect " + daemon_->grpc_address() +
+                                   " -" + version + " -alpn h2 -CAfile " + d + "ca.pem 2>&1"},
                               dir_, absl::Seconds(20));
     return r.out;
   };
@@ -702,7 +780,8 @@ TEST_F(RpcIntegrationTest, TlsOnlyAndMutualTls) {
 }
 
 TEST_F(RpcIntegrationTest, HalfATlsConfigurationIsAConfigError) {
-  const auto r = RunCommand({testing::BinaryPath("legd"), "--tls_cert_file=/tmp/x.pem", "--print_config"}, dir_);
+  const auto r = RunCommand(
+      {testing::BinaryPath("legd"), "--tls_cert_file=/tmp/x.pem", "--print_config"}, dir_);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("tls_key_file"));
 }
@@ -727,7 +806,8 @@ v1::PublishScansRequest WallScan(absl::Time t) {
 // at once could be refused as "another client").
 TEST_F(RpcIntegrationTest, AFeederThatHeardTheEndMayFeedAgainAtOnce) {
   Start({"--lidar=ingest://bench", "--motors=none"});
-  auto stub = v1::Perception::NewStub(grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
+  auto stub = v1::Perception::NewStub(
+      grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
   const absl::Time t0 = absl::Now();
   for (int i = 0; i < 30; ++i) {
     grpc::ClientContext ctx;
@@ -749,7 +829,9 @@ TEST_F(RpcIntegrationTest, PerceptionHealthFollowsTheSource) {
   using Health = grpc::health::v1::HealthCheckResponse;
   Start({"--lidar=ingest://bench", "--motors=none"});
   client::LegdClient c(daemon_->grpc_address(), absl::Seconds(5));
-  const auto perception = [&] { return c.CheckHealth(v1::Perception::service_full_name()).value_or(Health::UNKNOWN); };
+  const auto perception = [&] {
+    return c.CheckHealth(v1::Perception::service_full_name()).value_or(Health::UNKNOWN);
+  };
   // Bounded: the source's state reaches health from its own thread.
   const auto await_perception = [&](Health::ServingStatus want) {
     for (int i = 0; i < 500 && perception() != want; ++i) absl::SleepFor(absl::Milliseconds(10));
@@ -758,7 +840,8 @@ TEST_F(RpcIntegrationTest, PerceptionHealthFollowsTheSource) {
   EXPECT_EQ(*c.CheckHealth(), Health::SERVING);
   EXPECT_EQ(*c.CheckHealth(v1::Daemon::service_full_name()), Health::SERVING);
   EXPECT_EQ(perception(), Health::NOT_SERVING) << "no feeder yet: no LiDAR data";
-  auto stub = v1::Perception::NewStub(grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
+  auto stub = v1::Perception::NewStub(
+      grpc::CreateChannel(daemon_->grpc_address(), grpc::InsecureChannelCredentials()));
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
   v1::PublishScansResponse reply;

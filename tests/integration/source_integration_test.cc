@@ -7,14 +7,16 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <sstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "base/mutex.h"
+#include "base/rigid2.h"
 #include "client/legd_client.h"
 #include "drivers/roboclaw/packet.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
@@ -22,8 +24,6 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "base/mutex.h"
-#include "base/rigid2.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/metrics_text.h"
 #include "tests/testing/subprocess.h"
@@ -43,9 +43,7 @@ TEST(BagSourceIntegrationTest, OnlineMotCountersEqualLegdEval) {
   const std::string dir = testing::MakeTempDir();
   const std::string models = testing::SourceDir() + "/models/default.legmodel";
   const std::string cfg = dir + "/legd.textproto";
-  {
-    std::ofstream(cfg) << "perception { classifier { model_path: \"" << models << "\" } }\n";
-  }
+  { std::ofstream(cfg) << "perception { classifier { model_path: \"" << models << "\" } }\n"; }
   auto d = testing::DaemonProcess::Start(
       dir, {"--config=" + cfg, "--lidar=bag://" + Bag() + "?rate=40"});
   ASSERT_TRUE(d.ok()) << d.status();
@@ -95,40 +93,48 @@ TEST(BagSourceIntegrationTest, OnlineMotCountersEqualLegdEval) {
 
 TEST(BagSourceIntegrationTest, BadSourcesAreConfigErrors) {
   const std::string dir = testing::MakeTempDir();
-  auto r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                                "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0",
-                                "--lidar=r2000://127.0.0.1?samples_per_scan=1000"},
-                               dir, absl::Seconds(20));
+  auto r = testing::RunCommand(
+      {testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+       "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0",
+       "--lidar=r2000://127.0.0.1?samples_per_scan=1000"},
+      dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("source.r2000"));
   EXPECT_THAT(r.err, HasSubstr("samples_per_scan"));
-  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                           "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=capture:///no/such/capture.txt"},
-                          dir, absl::Seconds(20));
+  r = testing::RunCommand(
+      {testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+       "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0",
+       "--lidar=capture:///no/such/capture.txt"},
+      dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("/no/such/capture.txt"));
   const std::string junk = dir + "/junk.txt";
   std::ofstream(junk) << "5ca2zz\n";
-  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                           "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=capture://" + junk},
-                          dir, absl::Seconds(20));
+  r = testing::RunCommand(
+      {testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+       "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=capture://" + junk},
+      dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("junk.txt:1"));
   const std::string cfg = dir + "/missing_model.textproto";
   std::ofstream(cfg) << "perception { classifier { model_path: \"/no/such.legmodel\" } }\n";
-  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                           "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=bag://" + Bag(), "--config=" + cfg},
-                          dir, absl::Seconds(20));
+  r = testing::RunCommand(
+      {testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+       "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=bag://" + Bag(),
+       "--config=" + cfg},
+      dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("model_path"));
   EXPECT_THAT(r.err, HasSubstr("/no/such.legmodel"));
-  r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                           "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=sim://atlantis"},
-                          dir, absl::Seconds(20));
+  r = testing::RunCommand(
+      {testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0", "--metrics_address=127.0.0.1:0",
+       "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=sim://atlantis"},
+      dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("no built-in scenario 'atlantis'"));
   r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                           "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=sim://messy_indoor?speed=9"},
+                           "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0",
+                           "--foxglove_address=127.0.0.1:0", "--lidar=sim://messy_indoor?speed=9"},
                           dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("speed"));
@@ -145,7 +151,8 @@ TEST(CaptureSourceIntegrationTest, LoopedR2000CaptureStreamsScans) {
   double scans = 0;
   for (int i = 0; i < 200 && scans < 20; ++i) {
     absl::SleepFor(absl::Milliseconds(50));
-    auto body = testing::HttpGet("http://" + (*daemon)->metrics_address() + "/metrics", absl::Seconds(5));
+    auto body =
+        testing::HttpGet("http://" + (*daemon)->metrics_address() + "/metrics", absl::Seconds(5));
     ASSERT_TRUE(body.ok()) << body.status();
     const auto m = ParseMetrics(*body);
     if (m.count("legd_scans_total")) scans = m.at("legd_scans_total");
@@ -171,11 +178,12 @@ std::unique_ptr<testing::Subprocess> StartEmulator(const std::string& dir, int p
                                                    const std::string& scenario = "") {
   const std::string ready = dir + "/emulator.json";
   std::filesystem::remove(ready);
-  std::vector<std::string> args{testing::BinaryPath("r2000-emulator"), "--http_port=" + std::to_string(port),
-                                "--ready_file=" + ready};
+  std::vector<std::string> args{testing::BinaryPath("r2000-emulator"),
+                                "--http_port=" + std::to_string(port), "--ready_file=" + ready};
   if (!scenario.empty()) args.push_back("--scenario=" + scenario);
   auto p = std::make_unique<testing::Subprocess>(args, dir);
-  for (int i = 0; i < 200 && !std::filesystem::exists(ready); ++i) absl::SleepFor(absl::Milliseconds(20));
+  for (int i = 0; i < 200 && !std::filesystem::exists(ready); ++i)
+    absl::SleepFor(absl::Milliseconds(20));
   *bound = nlohmann::json::parse(testing::ReadFile(ready))["http_port"].get<int>();
   return p;
 }
@@ -205,8 +213,9 @@ v1::ComponentStatus SourceComponent(const std::string& grpc_address) {
 // The device vanishes: legd stays up, degraded, and says why; it comes
 // back on the same port (`restart`) and legd reconnects by itself; then
 // legd stops on SIGTERM within 3 s with a live source.
-void RideOutARestartAndStop(testing::DaemonProcess* daemon, std::unique_ptr<testing::Subprocess>* emulator, int port,
-                            const std::function<std::unique_ptr<testing::Subprocess>(int* bound)>& restart) {
+void RideOutARestartAndStop(
+    testing::DaemonProcess* daemon, std::unique_ptr<testing::Subprocess>* emulator, int port,
+    const std::function<std::unique_ptr<testing::Subprocess>(int* bound)>& restart) {
   (*emulator)->Signal(SIGKILL);
   (*emulator)->Wait(absl::Seconds(5));
   v1::ComponentStatus source = SourceComponent(daemon->grpc_address());
@@ -237,7 +246,8 @@ TEST(R2000SourceIntegrationTest, LegdStreamsFromTheEmulatorAndRidesOutItsRestart
   std::ofstream(cfg) << "perception { classifier { model_path: \"" << testing::SourceDir()
                      << "/models/default.legmodel\" } }\n";
   auto daemon = testing::DaemonProcess::Start(
-      dir, {"--config=" + cfg, "--lidar=r2000://127.0.0.1:" + std::to_string(port) + "?scan_frequency_hz=20"});
+      dir, {"--config=" + cfg,
+            "--lidar=r2000://127.0.0.1:" + std::to_string(port) + "?scan_frequency_hz=20"});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
   const std::string metrics = (*daemon)->metrics_address();
   EXPECT_GE(WaitForMetric(metrics, "legd_scans_total", 20), 20);
@@ -246,9 +256,8 @@ TEST(R2000SourceIntegrationTest, LegdStreamsFromTheEmulatorAndRidesOutItsRestart
   EXPECT_EQ(source.state(), v1::COMPONENT_STATE_RUNNING) << source.detail();
   EXPECT_THAT(source.detail(), HasSubstr("Pepperl+Fuchs"));
 
-  ASSERT_NO_FATAL_FAILURE(RideOutARestartAndStop(daemon->get(), &emulator, port, [&](int* bound) {
-    return StartEmulator(dir, port, bound);
-  }));
+  ASSERT_NO_FATAL_FAILURE(RideOutARestartAndStop(
+      daemon->get(), &emulator, port, [&](int* bound) { return StartEmulator(dir, port, bound); }));
   // legd released its handle on the way out.
   emulator->Signal(SIGTERM);
   ASSERT_TRUE(emulator->Wait(absl::Seconds(5)).has_value());
@@ -270,16 +279,21 @@ struct LiveLaser {
 
 class LiveLaserSourceTest : public ::testing::TestWithParam<LiveLaser> {};
 
-std::unique_ptr<testing::Subprocess> StartLaserEmulator(const std::string& dir, const LiveLaser& laser, int port,
+std::unique_ptr<testing::Subprocess> StartLaserEmulator(const std::string& dir,
+                                                        const LiveLaser& laser, int port,
                                                         int* bound) {
   const std::string ready = dir + "/laser.json";
   std::filesystem::remove(ready);
-  std::vector<std::string> args{testing::BinaryPath(laser.emulator), "--port=" + std::to_string(port),
-                                "--ready_file=" + ready, "--scenario=crossing"};
+  std::vector<std::string> args{testing::BinaryPath(laser.emulator),
+                                "--port=" + std::to_string(port), "--ready_file=" + ready,
+                                "--scenario=crossing"};
   args.insert(args.end(), laser.emulator_args.begin(), laser.emulator_args.end());
   auto p = std::make_unique<testing::Subprocess>(args, dir);
-  for (int i = 0; i < 250 && !std::filesystem::exists(ready); ++i) absl::SleepFor(absl::Milliseconds(20));
-  *bound = std::filesystem::exists(ready) ? nlohmann::json::parse(testing::ReadFile(ready))["port"].get<int>() : 0;
+  for (int i = 0; i < 250 && !std::filesystem::exists(ready); ++i)
+    absl::SleepFor(absl::Milliseconds(20));
+  *bound = std::filesystem::exists(ready)
+               ? nlohmann::json::parse(testing::ReadFile(ready))["port"].get<int>()
+               : 0;
   return p;
 }
 
@@ -290,7 +304,8 @@ TEST_P(LiveLaserSourceTest, LegdDetectsFromTheEmulatorAndRidesOutItsRestart) {
   auto emulator = StartLaserEmulator(dir, laser, 0, &port);
   ASSERT_GT(port, 0) << emulator->Stderr();
   auto daemon = testing::DaemonProcess::Start(
-      dir, {"--config=/dev/null", "--lidar=" + laser.uri_scheme + "://127.0.0.1:" + std::to_string(port) + laser.uri_params});
+      dir, {"--config=/dev/null", "--lidar=" + laser.uri_scheme +
+                                      "://127.0.0.1:" + std::to_string(port) + laser.uri_params});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
   const std::string metrics = (*daemon)->metrics_address();
   EXPECT_GE(WaitForMetric(metrics, "legd_scans_total", 20), 20) << (*daemon)->process().Stderr();
@@ -300,7 +315,8 @@ TEST_P(LiveLaserSourceTest, LegdDetectsFromTheEmulatorAndRidesOutItsRestart) {
   auto source = SourceComponent((*daemon)->grpc_address());
   EXPECT_EQ(source.state(), v1::COMPONENT_STATE_RUNNING) << source.detail();
   EXPECT_THAT(source.detail(), HasSubstr(laser.device_text));
-  EXPECT_THAT(source.detail(), HasSubstr(laser.uri_scheme + "://127.0.0.1:" + std::to_string(port)));
+  EXPECT_THAT(source.detail(),
+              HasSubstr(laser.uri_scheme + "://127.0.0.1:" + std::to_string(port)));
 
   ASSERT_NO_FATAL_FAILURE(RideOutARestartAndStop(daemon->get(), &emulator, port, [&](int* bound) {
     return StartLaserEmulator(dir, laser, port, bound);
@@ -312,11 +328,19 @@ TEST_P(LiveLaserSourceTest, LegdDetectsFromTheEmulatorAndRidesOutItsRestart) {
 
 INSTANTIATE_TEST_SUITE_P(
     Lasers, LiveLaserSourceTest,
-    ::testing::Values(LiveLaser{"TiM571ColaB", "sick-emulator", {"--model=tim571", "--dialect=b"}, "sick", "", "TiM"},
-                      LiveLaser{"Lms511ColaA", "sick-emulator", {"--model=lms511", "--dialect=a", "--require_login"}, "sick",
-                                "?dialect=a", "LMS"},
-                      LiveLaser{"Ust10lx", "hokuyo-emulator", {"--model=UST-10LX"}, "hokuyo", "", "UST-10LX"}),
-    [](const ::testing::TestParamInfo<LiveLaser>& laser_info) { return std::string(laser_info.param.name); });
+    ::testing::Values(
+        LiveLaser{
+            "TiM571ColaB", "sick-emulator", {"--model=tim571", "--dialect=b"}, "sick", "", "TiM"},
+        LiveLaser{"Lms511ColaA",
+                  "sick-emulator",
+                  {"--model=lms511", "--dialect=a", "--require_login"},
+                  "sick",
+                  "?dialect=a",
+                  "LMS"},
+        LiveLaser{"Ust10lx", "hokuyo-emulator", {"--model=UST-10LX"}, "hokuyo", "", "UST-10LX"}),
+    [](const ::testing::TestParamInfo<LiveLaser>& laser_info) {
+      return std::string(laser_info.param.name);
+    });
 
 TEST(SimSourceIntegrationTest, TheDefaultSourceIsTheSimulationThroughTheDriver) {
   const std::string dir = testing::MakeTempDir();
@@ -340,11 +364,13 @@ TEST(SimSourceIntegrationTest, TheDefaultSourceIsTheSimulationThroughTheDriver) 
 TEST(FollowingIntegrationTest, TheDemoConfigFollowsTheTargetInTheSimulation) {
   const std::string dir = testing::MakeTempDir();
   auto daemon = testing::DaemonProcess::Start(
-      dir, {"--config=" + testing::SourceDir() + "/deploy/demo.textproto", "--lidar=sim://crossing?seed=2"});
+      dir, {"--config=" + testing::SourceDir() + "/deploy/demo.textproto",
+            "--lidar=sim://crossing?seed=2"});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
   const std::string metrics = (*daemon)->metrics_address();
   EXPECT_EQ(WaitForMetric(metrics, "legd_lock_state{state=\"locked\"}", 1), 1) << "LOCKED";
-  EXPECT_GE(WaitForMetric(metrics, "legd_setpoint_linear_meters_per_second", 0.2), 0.2) << "the robot drives";
+  EXPECT_GE(WaitForMetric(metrics, "legd_setpoint_linear_meters_per_second", 0.2), 0.2)
+      << "the robot drives";
   EXPECT_GE(WaitForMetric(metrics, "legd_lock_events_total{kind=\"locked\"}", 1), 1);
   const auto motors = [&] {
     client::LegdClient client((*daemon)->grpc_address(), absl::Seconds(5));
@@ -362,7 +388,8 @@ TEST(FollowingIntegrationTest, TheDemoConfigFollowsTheTargetInTheSimulation) {
   EXPECT_EQ(*code, 0);
   // A LiDAR that is not simulated cannot drive the simulated robot.
   auto r = testing::RunCommand({testing::BinaryPath("legd"), "--grpc_address=127.0.0.1:0",
-                                "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0", "--foxglove_address=127.0.0.1:0", "--lidar=none", "--motors=sim"},
+                                "--metrics_address=127.0.0.1:0", "--web_address=127.0.0.1:0",
+                                "--foxglove_address=127.0.0.1:0", "--lidar=none", "--motors=sim"},
                                dir, absl::Seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("motors: sim moves the simulated robot"));
@@ -374,7 +401,8 @@ TEST(FollowingIntegrationTest, LegdDrivesARoboClawAndLeavesItStopped) {
   ASSERT_TRUE(emu.ok()) << emu.status();
   const std::string dir = testing::MakeTempDir();
   auto daemon = testing::DaemonProcess::Start(
-      dir, {"--config=" + testing::SourceDir() + "/deploy/demo.textproto", "--lidar=sim://crossing?seed=2",
+      dir, {"--config=" + testing::SourceDir() + "/deploy/demo.textproto",
+            "--lidar=sim://crossing?seed=2",
             "--motors=roboclaw://" + (*emu)->device() + "?serial_timeout_ms=300"});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
   // Following the target: the wheels are commanded forward.
@@ -401,7 +429,8 @@ TEST(FollowingIntegrationTest, LegdDrivesARoboClawAndLeavesItStopped) {
 // rigid transform taking their sensor-frame positions (the same scan's
 // FRAME_SENSOR frame, clusters matched by id) onto their odom positions,
 // from the two clusters farthest apart.
-std::optional<Rigid2> ImpliedSensorPose(const v1::LegClusterFrame& sensor, const v1::LegClusterFrame& odom) {
+std::optional<Rigid2> ImpliedSensorPose(const v1::LegClusterFrame& sensor,
+                                        const v1::LegClusterFrame& odom) {
   std::map<uint32_t, std::pair<double, double>> in_sensor;
   for (const auto& c : sensor.clusters()) in_sensor[c.id()] = {c.x_m(), c.y_m()};
   double best = 0;
@@ -414,7 +443,8 @@ std::optional<Rigid2> ImpliedSensorPose(const v1::LegClusterFrame& sensor, const
       const double d = std::hypot(sbx - sax, sby - say);
       if (d <= best) continue;
       best = d;
-      const double yaw = std::atan2(b.y_m() - a.y_m(), b.x_m() - a.x_m()) - std::atan2(sby - say, sbx - sax);
+      const double yaw =
+          std::atan2(b.y_m() - a.y_m(), b.x_m() - a.x_m()) - std::atan2(sby - say, sbx - sax);
       Rigid2 r{0, 0, yaw};
       double rx, ry;
       r.Rotate(sax, say, &rx, &ry);
@@ -438,12 +468,35 @@ TEST(FollowingIntegrationTest, ALiveLidarsScansArePosedByTheWheelsAndTheMount) {
     name: "pacing"
     target_id: 1
     lidar { samples_per_scan: 900 scan_frequency_hz: 20 range_noise_m: 0.01 max_range_m: 30 }
-    walls { from { x_m: -4 y_m: -4 } to { x_m: 8 y_m: -4 } }
-    walls { from { x_m: 8 y_m: -4 } to { x_m: 8 y_m: 4 } }
-    walls { from { x_m: 8 y_m: 4 } to { x_m: -4 y_m: 4 } }
-    walls { from { x_m: -4 y_m: 4 } to { x_m: -4 y_m: -4 } }
-    circles { center { x_m: 4 y_m: 2.5 } radius_m: 0.15 }
-    people { id: 1 speed_mps: 0.6 path { waypoints { x_m: 2.5 y_m: -1.2 } waypoints { x_m: 2.5 y_m: 1.2 } loop: true } }
+    walls {
+      from { x_m: -4 y_m: -4 }
+      to { x_m: 8 y_m: -4 }
+    }
+    walls {
+      from { x_m: 8 y_m: -4 }
+      to { x_m: 8 y_m: 4 }
+    }
+    walls {
+      from { x_m: 8 y_m: 4 }
+      to { x_m: -4 y_m: 4 }
+    }
+    walls {
+      from { x_m: -4 y_m: 4 }
+      to { x_m: -4 y_m: -4 }
+    }
+    circles {
+      center { x_m: 4 y_m: 2.5 }
+      radius_m: 0.15
+    }
+    people {
+      id: 1
+      speed_mps: 0.6
+      path {
+        waypoints { x_m: 2.5 y_m: -1.2 }
+        waypoints { x_m: 2.5 y_m: 1.2 }
+        loop: true
+      }
+    }
   )pb";
   int port = 0;
   auto emulator = StartEmulator(dir, 0, &port, scenario);
@@ -451,11 +504,13 @@ TEST(FollowingIntegrationTest, ALiveLidarsScansArePosedByTheWheelsAndTheMount) {
   ASSERT_TRUE(motors.ok()) << motors.status();
   const std::string cfg = dir + "/legd.textproto";
   // Following off until both streams run, so their first scans are at rest.
-  std::ofstream(cfg) << "following { enabled_on_start: false lock { lock_on_start: LOCK_ON_START_NEAREST } }\n"
-                        "robot { sensor_x_m: 0.2 }\n";
+  std::ofstream(cfg)
+      << "following { enabled_on_start: false lock { lock_on_start: LOCK_ON_START_NEAREST } }\n"
+         "robot { sensor_x_m: 0.2 }\n";
   auto daemon = testing::DaemonProcess::Start(
       dir, {"--config=" + cfg,
-            absl::StrCat("--lidar=r2000://127.0.0.1:", port, "?scan_frequency_hz=20&samples_per_scan=900"),
+            absl::StrCat("--lidar=r2000://127.0.0.1:", port,
+                         "?scan_frequency_hz=20&samples_per_scan=900"),
             "--motors=roboclaw://" + (*motors)->device() + "?serial_timeout_ms=300"});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
 
@@ -517,9 +572,9 @@ TEST(FollowingIntegrationTest, ALiveLidarsScansArePosedByTheWheelsAndTheMount) {
     return roboclaw::CountsToMetres(counts, o.wheel_radius_m, o.counts_per_rev, o.gear_ratio);
   };
   const double rolled_m = 0.5 * (metres(w.encoder[0]) + metres(w.encoder[1]));
-  std::cout << poses.size() << " scans posed; first (" << first.x << ", " << first.y << ", " << first.yaw
-            << "), last (" << last.x << ", " << last.y << ", " << last.yaw << "); moved " << moved_m
-            << " m, wheels rolled " << rolled_m << " m\n";
+  std::cout << poses.size() << " scans posed; first (" << first.x << ", " << first.y << ", "
+            << first.yaw << "), last (" << last.x << ", " << last.y << ", " << last.yaw
+            << "); moved " << moved_m << " m, wheels rolled " << rolled_m << " m\n";
   EXPECT_GT(rolled_m, 0.5) << "legd drove the wheels";
   EXPECT_GT(moved_m, 0.4 * rolled_m) << "rolled " << rolled_m << " m";
   EXPECT_LT(moved_m, rolled_m + 0.05) << "rolled " << rolled_m << " m";

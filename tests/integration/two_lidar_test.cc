@@ -8,8 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "client/legd_client.h"
@@ -35,7 +35,8 @@ const char* kPacing =
     "lidar { samples_per_scan: 1440 scan_frequency_hz: 20 range_noise_m: 0.008 max_range_m: 30 } "
     "walls { from { x_m: -8 y_m: -4 } to { x_m: 8 y_m: -4 } } "
     "walls { from { x_m: 8 y_m: 4 } to { x_m: -8 y_m: 4 } } "
-    "people { id: 1 speed_mps: 1.2 path { waypoints { x_m: 4.5 y_m: 1.3 } waypoints { x_m: -4.5 y_m: 1.3 } loop: true } }";
+    "people { id: 1 speed_mps: 1.2 path { waypoints { x_m: 4.5 y_m: 1.3 } waypoints { x_m: -4.5 "
+    "y_m: 1.3 } loop: true } }";
 
 const Rigid2 kFront{0.25, 0, 0};
 const Rigid2 kBack{-0.25, 0, M_PI};
@@ -100,12 +101,13 @@ TEST(TwoLidarTest, FrontAndBackEmulatorsKeepAPersonOnOneTrackAllRoundTheRobot) {
 
   const std::string dir = testing::MakeTempDir();
   const std::string cfg = dir + "/legd.textproto";
-  std::ofstream(cfg) << "source {\n"
-                     << "  sensors { name: \"front\" x_m: 0.25 lidar_uri: \"sick://127.0.0.1:" << (*front)->port()
-                     << "\" }\n"
-                     << "  sensors { name: \"back\" x_m: -0.25 yaw_rad: 3.14159265 frame_id: \"rear_laser\""
-                     << " hokuyo { host: \"127.0.0.1\" port: " << (*back)->port() << " } }\n"
-                     << "}\nmotors { uri: \"none\" }\n";
+  std::ofstream(cfg)
+      << "source {\n"
+      << "  sensors { name: \"front\" x_m: 0.25 lidar_uri: \"sick://127.0.0.1:" << (*front)->port()
+      << "\" }\n"
+      << "  sensors { name: \"back\" x_m: -0.25 yaw_rad: 3.14159265 frame_id: \"rear_laser\""
+      << " hokuyo { host: \"127.0.0.1\" port: " << (*back)->port() << " } }\n"
+      << "}\nmotors { uri: \"none\" }\n";
   auto daemon = testing::DaemonProcess::Start(dir, {"--config=" + cfg});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
   const std::string metrics = (*daemon)->metrics_address();
@@ -113,12 +115,15 @@ TEST(TwoLidarTest, FrontAndBackEmulatorsKeepAPersonOnOneTrackAllRoundTheRobot) {
       << (*daemon)->process().Stderr();
   EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected{sensor=\"back\"}", 1), 1);
   auto components = Components((*daemon)->grpc_address());
-  EXPECT_EQ(components["source.front"].state(), v1::COMPONENT_STATE_RUNNING) << components["source.front"].detail();
+  EXPECT_EQ(components["source.front"].state(), v1::COMPONENT_STATE_RUNNING)
+      << components["source.front"].detail();
   EXPECT_THAT(components["source.front"].detail(), HasSubstr("TiM"));
-  EXPECT_EQ(components["source.back"].state(), v1::COMPONENT_STATE_RUNNING) << components["source.back"].detail();
+  EXPECT_EQ(components["source.back"].state(), v1::COMPONENT_STATE_RUNNING)
+      << components["source.back"].detail();
   EXPECT_THAT(components["source.back"].detail(), HasSubstr("UST-10LX"));
   EXPECT_EQ(components.count("source"), 0u);
-  ASSERT_NO_FATAL_FAILURE(ExpectScansOfBoth((*daemon)->grpc_address(), "laser_front", "rear_laser"));
+  ASSERT_NO_FATAL_FAILURE(
+      ExpectScansOfBoth((*daemon)->grpc_address(), "laser_front", "rear_laser"));
 
   // 16 s on the base, more than her round: whenever it starts, she is at
   // both ends in it.
@@ -152,8 +157,9 @@ TEST(TwoLidarTest, FrontAndBackEmulatorsKeepAPersonOnOneTrackAllRoundTheRobot) {
                   .ok());
   EXPECT_EQ(sensors, (std::set<std::string>{"front", "back"}));
   ASSERT_FALSE(on_her_line.empty()) << "she was never tracked in " << frames << " track frames";
-  const auto longest = std::max_element(on_her_line.begin(), on_her_line.end(),
-                                        [](const auto& a, const auto& b) { return a.second.frames < b.second.frames; });
+  const auto longest = std::max_element(
+      on_her_line.begin(), on_her_line.end(),
+      [](const auto& a, const auto& b) { return a.second.frames < b.second.frames; });
   // Seen ahead by the front LiDAR only and behind by the back one only,
   // under one id.
   EXPECT_GT(longest->second.max_x, 3.0);
@@ -179,17 +185,20 @@ TEST(TwoLidarTest, FrontAndBackEmulatorsKeepAPersonOnOneTrackAllRoundTheRobot) {
 TEST(TwoLidarTest, TheSimulationRendersTwoMountedSensors) {
   const std::string dir = testing::MakeTempDir();
   const std::string cfg = dir + "/legd.textproto";
-  std::ofstream(cfg) << "source {\n"
-                     << "  sensors { name: \"front\" x_m: 0.2 lidar_uri: \"sim://crossing?seed=3\" }\n"
-                     << "  sensors { name: \"back\" x_m: -0.2 yaw_rad: 3.14159265 covers_stop_zone: false"
-                     << " sim { scenario: \"crossing\" seed: 3 } }\n"
-                     << "}\n";
+  std::ofstream(cfg)
+      << "source {\n"
+      << "  sensors { name: \"front\" x_m: 0.2 lidar_uri: \"sim://crossing?seed=3\" }\n"
+      << "  sensors { name: \"back\" x_m: -0.2 yaw_rad: 3.14159265 covers_stop_zone: false"
+      << " sim { scenario: \"crossing\" seed: 3 } }\n"
+      << "}\n";
   auto daemon = testing::DaemonProcess::Start(dir, {"--config=" + cfg});
   ASSERT_TRUE(daemon.ok()) << daemon.status();
   const std::string metrics = (*daemon)->metrics_address();
-  EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected{sensor=\"front\"}", 1), 1) << (*daemon)->process().Stderr();
+  EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected{sensor=\"front\"}", 1), 1)
+      << (*daemon)->process().Stderr();
   EXPECT_EQ(WaitForMetric(metrics, "legd_lidar_connected{sensor=\"back\"}", 1), 1);
-  ASSERT_NO_FATAL_FAILURE(ExpectScansOfBoth((*daemon)->grpc_address(), "laser_front", "laser_back"));
+  ASSERT_NO_FATAL_FAILURE(
+      ExpectScansOfBoth((*daemon)->grpc_address(), "laser_front", "laser_back"));
   // The simulation's ground truth scores the tracks both feed.
   EXPECT_GE(WaitForMetric(metrics, "legd_mot_ground_truth_total", 600), 600);
   const double gt = Metric(metrics, "legd_mot_ground_truth_total");

@@ -1,16 +1,16 @@
-#include "proto/grpc_status.h"
 #include "proto/status_details.h"
 
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
 #include "gtest/gtest.h"
+#include "proto/grpc_status.h"
 
 namespace legd {
 namespace {
 
 TEST(StatusDetailsTest, AReasonTravelsInTheTrailersGoogleRpcStatus) {
-  const absl::Status s = WithReason(absl::NotFoundError("no confirmed person with track id 7"), kReasonTrackNotFound,
-                                    {{"track_id", "7"}});
+  const absl::Status s = WithReason(absl::NotFoundError("no confirmed person with track id 7"),
+                                    kReasonTrackNotFound, {{"track_id", "7"}});
   EXPECT_EQ(ReasonOf(s), "TRACK_NOT_FOUND");
   const grpc::Status g = ToGrpcStatus(s);
   EXPECT_EQ(g.error_code(), grpc::StatusCode::NOT_FOUND);
@@ -46,7 +46,9 @@ TEST(StatusDetailsTest, AFieldErrorNamesTheFieldInABadRequest) {
   bool bad_request = false;
   for (const auto& any : rich.details()) {
     google::rpc::BadRequest b;
-    if (any.UnpackTo(&b)) bad_request = b.field_violations_size() == 1 && b.field_violations(0).field() == "max_rate_hz";
+    if (any.UnpackTo(&b))
+      bad_request =
+          b.field_violations_size() == 1 && b.field_violations(0).field() == "max_rate_hz";
   }
   EXPECT_TRUE(bad_request);
 }
@@ -60,12 +62,13 @@ TEST(StatusDetailsTest, PlainErrorsAndOkCarryNoDetails) {
   EXPECT_EQ(ReasonOf(FromGrpcStatus(g)), "");
   EXPECT_TRUE(FieldViolationsOf(FromGrpcStatus(g)).empty());
   // A trailer that is not a google.rpc.Status is ignored, not fatal.
-  EXPECT_EQ(ReasonOf(FromGrpcStatus(grpc::Status(grpc::StatusCode::INTERNAL, "x", "\xff\xff"))), "");
+  EXPECT_EQ(ReasonOf(FromGrpcStatus(grpc::Status(grpc::StatusCode::INTERNAL, "x", "\xff\xff"))),
+            "");
 }
 
 TEST(StatusDetailsTest, ANewReasonReplacesTheOld) {
-  const absl::Status s = WithReason(WithReason(absl::PermissionDeniedError("x"), kReasonTokenMissing),
-                                    kReasonLoopbackOnly);
+  const absl::Status s = WithReason(
+      WithReason(absl::PermissionDeniedError("x"), kReasonTokenMissing), kReasonLoopbackOnly);
   EXPECT_EQ(ReasonOf(s), "LOOPBACK_ONLY");
 }
 

@@ -14,14 +14,16 @@ using ::testing::HasSubstr;
 
 TEST(UriFieldsTest, EveryTypeAndEnumsByTheirShortNames) {
   v1::HokuyoSourceConfig h;
-  ASSERT_TRUE(SetFieldsFromUriParams("hokuyo", {{"intensities", "true"}, {"start_step", "-1"}, {"cluster", "3"}},
-                                     {"host", "port"}, &h)
+  ASSERT_TRUE(SetFieldsFromUriParams(
+                  "hokuyo", {{"intensities", "true"}, {"start_step", "-1"}, {"cluster", "3"}},
+                  {"host", "port"}, &h)
                   .ok());
   EXPECT_TRUE(h.intensities());
   EXPECT_EQ(h.start_step(), -1);
   EXPECT_EQ(h.cluster(), 3u);
   v1::SickSourceConfig s;
-  ASSERT_TRUE(SetFieldsFromUriParams("sick", {{"dialect", "a"}, {"range_max_m", "8.5"}}, {}, &s).ok());
+  ASSERT_TRUE(
+      SetFieldsFromUriParams("sick", {{"dialect", "a"}, {"range_max_m", "8.5"}}, {}, &s).ok());
   EXPECT_EQ(s.dialect(), v1::SICK_DIALECT_COLA_A);
   EXPECT_EQ(s.range_max_m(), 8.5);
   ASSERT_TRUE(SetFieldsFromUriParams("sick", {{"dialect", "COLA_B"}}, {}, &s).ok());
@@ -29,7 +31,8 @@ TEST(UriFieldsTest, EveryTypeAndEnumsByTheirShortNames) {
   ASSERT_TRUE(SetFieldsFromUriParams("sick", {{"dialect", "SICK_DIALECT_COLA_A"}}, {}, &s).ok());
   EXPECT_EQ(s.dialect(), v1::SICK_DIALECT_COLA_A);
   v1::R2000SourceConfig r;
-  ASSERT_TRUE(SetFieldsFromUriParams("r2000", {{"transport", "udp"}, {"packet_type", "B"}}, {}, &r).ok());
+  ASSERT_TRUE(
+      SetFieldsFromUriParams("r2000", {{"transport", "udp"}, {"packet_type", "B"}}, {}, &r).ok());
   EXPECT_EQ(r.transport(), v1::R2000_TRANSPORT_UDP);
   EXPECT_EQ(r.packet_type(), v1::R2000_PACKET_TYPE_B);
   v1::BagSourceConfig b;

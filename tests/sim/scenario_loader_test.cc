@@ -16,8 +16,9 @@ using ::testing::HasSubstr;
 
 TEST(ScenarioLoaderTest, EveryShippedScenarioLoads) {
   const auto names = BuiltInScenarioNames();
-  EXPECT_THAT(names, ::testing::UnorderedElementsAre("crossing", "crowd", "long_skirt", "messy_indoor", "occlusion",
-                                                     "open_field", "side_by_side"));
+  EXPECT_THAT(names,
+              ::testing::UnorderedElementsAre("crossing", "crowd", "long_skirt", "messy_indoor",
+                                              "occlusion", "open_field", "side_by_side"));
   for (const auto& n : names) {
     auto s = LoadScenario(n);
     ASSERT_TRUE(s.ok()) << n << ": " << s.status();
@@ -40,7 +41,8 @@ TEST(ScenarioLoaderTest, EveryShippedScenarioLoads) {
 TEST(ScenarioLoaderTest, FilesLoadAndMissingOnesAreNotFound) {
   const std::string dir = ::testing::TempDir();
   const std::string path = dir + "/mine.textproto";
-  std::ofstream(path) << "name: \"mine\" people { id: 1 path { waypoints { x_m: 1 } waypoints { x_m: 2 } } }\n";
+  std::ofstream(path)
+      << "name: \"mine\" people { id: 1 path { waypoints { x_m: 1 } waypoints { x_m: 2 } } }\n";
   auto s = LoadScenario(path);
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_EQ(s->people(0).gait().leg_radius_m(), 0.06);  // defaults made explicit
@@ -57,37 +59,43 @@ TEST(ScenarioLoaderTest, EveryValidationError) {
     const char* text;
     const char* says;
   } cases[] = {
-      {"name: \"x\" gravity: 9.8", "gravity"},                       // unknown field, with line:column
-      {"name: \"x\" people { id: 1 path { ", "<test>:1:"},          // syntax
-      {"", "name"},                                                  // nonempty
+      {"name: \"x\" gravity: 9.8", "gravity"},              // unknown field, with line:column
+      {"name: \"x\" people { id: 1 path { ", "<test>:1:"},  // syntax
+      {"", "name"},                                         // nonempty
       {"name: \"x\" walls { from { x_m: 1 } }", "walls[0]: needs from and to"},
       {"name: \"x\" walls { from { x_m: 1 } to { x_m: 1 } }", "walls[0]: has zero length"},
       {"name: \"x\" circles { radius_m: 1 }", "circles[0]: needs center and radius_m"},
       {"name: \"x\" circles { center { x_m: 1 } radius_m: 0 }", "radius_m"},
-      {"name: \"x\" polygons { vertices { x_m: 1 } vertices { x_m: 2 } }", "polygons[0]: needs at least 3"},
+      {"name: \"x\" polygons { vertices { x_m: 1 } vertices { x_m: 2 } }",
+       "polygons[0]: needs at least 3"},
       {"name: \"x\" polygons { vertices { x_m: 1 } vertices { x_m: 1 } vertices { y_m: 2 } }",
        "polygons[0].vertices[0]: repeats"},
       {"name: \"x\" people { path { waypoints { x_m: 1 } waypoints { x_m: 2 } } }", "people[0].id"},
       {"name: \"x\" people { id: 1 }", "people[0]: needs a motion"},
-      {"name: \"x\" people { id: 1 path { waypoints { x_m: 1 } } }", "people[0].path: needs at least 2"},
+      {"name: \"x\" people { id: 1 path { waypoints { x_m: 1 } } }",
+       "people[0].path: needs at least 2"},
       {"name: \"x\" people { id: 1 path { waypoints { x_m: 1 } waypoints { x_m: 1 } } }",
        "people[0].path.waypoints[1]: repeats"},
-      {"name: \"x\" people { id: 1 random_walk { start { x_m: 1 } } }", "needs start, area_min and area_max"},
+      {"name: \"x\" people { id: 1 random_walk { start { x_m: 1 } } }",
+       "needs start, area_min and area_max"},
       {"name: \"x\" people { id: 1 random_walk { start { x_m: 1 } area_min { x_m: 2 y_m: -1 } "
        "area_max { x_m: 0 y_m: 1 } } }",
        "area_min must be below area_max"},
       {"name: \"x\" people { id: 1 random_walk { start { x_m: 9 } area_min { x_m: -1 y_m: -1 } "
        "area_max { x_m: 1 y_m: 1 } } }",
        "start: is outside the area"},
-      {"name: \"x\" people { id: 1 speed_mps: 7 path { waypoints { x_m: 1 } waypoints { x_m: 2 } } }",
+      {"name: \"x\" people { id: 1 speed_mps: 7 path { waypoints { x_m: 1 } waypoints { x_m: 2 } } "
+       "}",
        "speed_mps"},
-      {"name: \"x\" people { id: 1 gait { leg_radius_m: 0.5 } path { waypoints { x_m: 1 } waypoints { x_m: 2 } } }",
+      {"name: \"x\" people { id: 1 gait { leg_radius_m: 0.5 } path { waypoints { x_m: 1 } "
+       "waypoints { x_m: 2 } } }",
        "leg_radius_m"},
       {"name: \"x\" lidar { samples_per_scan: 1000 }", "lidar: samples_per_scan 1000"},
       {"name: \"x\" lidar { samples_per_scan: 25200 scan_frequency_hz: 50 }", "sampling_rate_max"},
       {"name: \"x\" lidar { range_noise_m: -1 }", "range_noise_m"},
       {"name: \"x\" lidar { scan_frequency_hz: 5 }", "scan_frequency_hz 5 is outside 10..50"},
-      {"name: \"x\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 50 }", "samples_per_scan"},
+      {"name: \"x\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 50 }",
+       "samples_per_scan"},
       {"name: \"x\" lidar { model: SIM_LIDAR_MODEL_UNSPECIFIED }", "model"},
       {"name: \"x\" duration_s: 0", "duration_s"},
   };
@@ -105,7 +113,8 @@ TEST(ScenarioLoaderTest, AGenericLaserTakesAnyCountAndRate) {
   // 0.35° at 5 Hz: a Hokuyo's resolution at a slow laser's rate, neither of
   // which the R2000 has.
   const auto s = ParseScenario(
-      "name: \"x\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 1029 scan_frequency_hz: 5 }",
+      "name: \"x\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 1029 "
+      "scan_frequency_hz: 5 }",
       "<test>");
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_EQ(s->lidar().samples_per_scan(), 1029);

@@ -47,10 +47,11 @@ TEST(SimSceneTest, AMountedLidarScansFromItsMount) {
 TEST(SimSceneTest, LidarsOfOneWorldAgreeOnWhereEveryoneIsAndWhoIsThere) {
   // One person ahead, behind a screen that hides her from the back LiDAR,
   // which sits behind the screen's edge.
-  const v1::Scenario sc = ScenarioFromText(std::string(kCorridor) +
-                                " circles { center { x_m: -0.6 y_m: 0 } radius_m: 0.25 }"
-                                " people { id: 1 speed_mps: 0.5 path { waypoints { x_m: 2 y_m: 0.0 }"
-                                " waypoints { x_m: 2 y_m: 3 } } }");
+  const v1::Scenario sc =
+      ScenarioFromText(std::string(kCorridor) +
+                       " circles { center { x_m: -0.6 y_m: 0 } radius_m: 0.25 }"
+                       " people { id: 1 speed_mps: 0.5 path { waypoints { x_m: 2 y_m: 0.0 }"
+                       " waypoints { x_m: 2 y_m: 3 } } }");
   auto world = std::make_shared<SharedWorld>(sc, 1);
   SimScene front(world, sc.lidar(), Rigid2{0.3, 0, 0});
   SimScene back(world, sc.lidar(), Rigid2{-0.9, 0, M_PI});

@@ -13,7 +13,8 @@ namespace {
 
 TEST(SimSourceTest, AGenericLaserIsRefusedWithTheReason) {
   auto sc = ParseScenario(
-      "name: \"hokuyo\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 1029 scan_frequency_hz: 5 }",
+      "name: \"hokuyo\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 1029 "
+      "scan_frequency_hz: 5 }",
       "<test>");
   ASSERT_TRUE(sc.ok()) << sc.status();
   SimUri uri;
@@ -22,7 +23,8 @@ TEST(SimSourceTest, AGenericLaserIsRefusedWithTheReason) {
   const auto source = SimSource::Create(uri, SourceContext{});
   ASSERT_FALSE(source.ok());
   EXPECT_EQ(source.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(source.status().message()), ::testing::HasSubstr("SIM_LIDAR_MODEL_GENERIC"));
+  EXPECT_THAT(std::string(source.status().message()),
+              ::testing::HasSubstr("SIM_LIDAR_MODEL_GENERIC"));
 }
 
 }  // namespace

@@ -12,8 +12,8 @@
 #include "server/perception/scan_segmenter.h"
 #include "sim/lidar_simulator.h"
 #include "sim/scenario_loader.h"
-#include "tests/sim/scenario_text.h"
 #include "sim/sim_session.h"
+#include "tests/sim/scenario_text.h"
 
 namespace legd::sim {
 namespace {
@@ -50,7 +50,8 @@ TEST(LidarSimulatorTest, RangesToAWallAndACircleAndOcclusion) {
   // 6 degrees off +y the near circle (5.7 degrees wide) is missed and the far
   // one (7.2 degrees) hit.
   const double a = 6 * M_PI / 180;
-  const double far = RayCircle({0, 0}, {std::cos(M_PI / 2 + a), std::sin(M_PI / 2 + a)}, {0, 4}, 0.5);
+  const double far =
+      RayCircle({0, 0}, {std::cos(M_PI / 2 + a), std::sin(M_PI / 2 + a)}, {0, 4}, 0.5);
   EXPECT_NEAR(s.ranges_m[276], far, 1e-4);
   EXPECT_GT(far, 3.4);
   // Behind (-x) there is nothing within range: +inf, free space.
@@ -61,8 +62,10 @@ TEST(LidarSimulatorTest, GroundTruthIsInTheSensorFrameAndNeedsVisiblePoints) {
   // The robot at (1, 1) facing +y; a person at (1, 4) is 3 m straight ahead.
   const auto sc = ScenarioFromText(
       "robot { start { x_m: 1 y_m: 1 } heading_rad: 1.5707963267948966 } "
-      "people { id: 7 speed_mps: 0 skirt_radius_m: 0.4 path { waypoints { x_m: 1 y_m: 4 } waypoints { x_m: 2 y_m: 4 } } } "
-      "people { id: 8 speed_mps: 0 path { waypoints { x_m: 1 y_m: 7 } waypoints { x_m: 2 y_m: 7 } } } "
+      "people { id: 7 speed_mps: 0 skirt_radius_m: 0.4 path { waypoints { x_m: 1 y_m: 4 } "
+      "waypoints { x_m: 2 y_m: 4 } } } "
+      "people { id: 8 speed_mps: 0 path { waypoints { x_m: 1 y_m: 7 } waypoints { x_m: 2 y_m: 7 } "
+      "} } "
       "lidar { samples_per_scan: 1440 range_noise_m: 0 }");
   World w(sc, 1);
   LidarSimulator lidar(sc.lidar(), 1);
@@ -104,15 +107,18 @@ TEST(WalkerTest, TheStanceFootStaysOnTheGroundAndLegsAlternate) {
 TEST(WalkerTest, AStartOffsetPlacesTheWalkerAlongItsPathBySeed) {
   // A 4 m x 2 m loop; offsets up to its 12 m length, drawn per seed.
   const auto sc = ScenarioFromText(
-      "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 0 y_m: 0 } waypoints { x_m: 4 y_m: 0 } "
+      "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 0 y_m: 0 } waypoints { x_m: 4 y_m: 0 "
+      "} "
       "waypoints { x_m: 4 y_m: 2 } waypoints { x_m: 0 y_m: 2 } start_offset_max_m: 12 } }");
   std::set<std::pair<double, double>> starts;
   for (uint32_t seed = 1; seed <= 8; ++seed) {
     const World w(sc, seed);
     const Vec2 p = w.people()[0].position();
     // On the loop's outline, wherever it starts.
-    const bool on_x_edge = (std::abs(p.y) < 1e-9 || std::abs(p.y - 2) < 1e-9) && p.x >= -1e-9 && p.x <= 4 + 1e-9;
-    const bool on_y_edge = (std::abs(p.x) < 1e-9 || std::abs(p.x - 4) < 1e-9) && p.y >= -1e-9 && p.y <= 2 + 1e-9;
+    const bool on_x_edge =
+        (std::abs(p.y) < 1e-9 || std::abs(p.y - 2) < 1e-9) && p.x >= -1e-9 && p.x <= 4 + 1e-9;
+    const bool on_y_edge =
+        (std::abs(p.x) < 1e-9 || std::abs(p.x - 4) < 1e-9) && p.y >= -1e-9 && p.y <= 2 + 1e-9;
     EXPECT_TRUE(on_x_edge || on_y_edge) << p.x << ", " << p.y;
     starts.insert({p.x, p.y});
     const World again(sc, seed);
@@ -121,7 +127,8 @@ TEST(WalkerTest, AStartOffsetPlacesTheWalkerAlongItsPathBySeed) {
   EXPECT_GE(starts.size(), 7u) << "each seed starts elsewhere";
   // Without an offset every seed starts at the first waypoint.
   const auto plain = ScenarioFromText(
-      "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 0 y_m: 0 } waypoints { x_m: 4 y_m: 0 } } }");
+      "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 0 y_m: 0 } waypoints { x_m: 4 y_m: 0 "
+      "} } }");
   EXPECT_EQ(World(plain, 5).people()[0].position().x, 0.0);
 }
 
@@ -174,9 +181,11 @@ TEST(SimSessionTest, DeterministicBySeed) {
       const SimScan sa = a.Next(), sb = b.Next(), scc = c.Next();
       ASSERT_EQ(sa.ranges_m.size(), sb.ranges_m.size());
       for (size_t k = 0; k < sa.ranges_m.size(); ++k) {
-        ASSERT_TRUE(sa.ranges_m[k] == sb.ranges_m[k] || (std::isnan(sa.ranges_m[k]) && std::isnan(sb.ranges_m[k])))
+        ASSERT_TRUE(sa.ranges_m[k] == sb.ranges_m[k] ||
+                    (std::isnan(sa.ranges_m[k]) && std::isnan(sb.ranges_m[k])))
             << name << " scan " << i << " beam " << k;
-        differs |= !(sa.ranges_m[k] == scc.ranges_m[k] || (std::isnan(sa.ranges_m[k]) && std::isnan(scc.ranges_m[k])));
+        differs |= !(sa.ranges_m[k] == scc.ranges_m[k] ||
+                     (std::isnan(sa.ranges_m[k]) && std::isnan(scc.ranges_m[k])));
       }
       ASSERT_EQ(sa.ground_truth.size(), sb.ground_truth.size());
     }

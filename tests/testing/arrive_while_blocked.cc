@@ -20,7 +20,8 @@ bool BlockedInPoll(pid_t tid) {
   std::getline(stat, line);
   // "pid (comm) S ...": the name may hold spaces and parentheses.
   const size_t close = line.rfind(')');
-  if (close == std::string::npos || close + 2 >= line.size() || line[close + 2] != 'S') return false;
+  if (close == std::string::npos || close + 2 >= line.size() || line[close + 2] != 'S')
+    return false;
   std::ifstream syscall_file(dir + "syscall");
   long number = -1;
   syscall_file >> number;

@@ -17,8 +17,8 @@ size_t Append(char* data, size_t size, size_t n, void* out) {
 }  // namespace
 
 absl::StatusOr<HttpResponse> HttpRequest(const std::string& method, const std::string& url,
-                                         const std::vector<std::string>& headers, const std::string& body,
-                                         absl::Duration timeout) {
+                                         const std::vector<std::string>& headers,
+                                         const std::string& body, absl::Duration timeout) {
   std::unique_ptr<CURL, decltype(&curl_easy_cleanup)> curl(curl_easy_init(), curl_easy_cleanup);
   if (curl == nullptr) return absl::InternalError("curl_easy_init failed");
   curl_slist* list = nullptr;
@@ -40,7 +40,8 @@ absl::StatusOr<HttpResponse> HttpRequest(const std::string& method, const std::s
   curl_easy_setopt(c, CURLOPT_TIMEOUT_MS, static_cast<long>(absl::ToInt64Milliseconds(timeout)));
   curl_easy_setopt(c, CURLOPT_NOSIGNAL, 1L);
   const CURLcode rc = curl_easy_perform(c);
-  if (rc != CURLE_OK) return absl::UnavailableError(absl::StrCat(method, " ", url, ": ", curl_easy_strerror(rc)));
+  if (rc != CURLE_OK)
+    return absl::UnavailableError(absl::StrCat(method, " ", url, ": ", curl_easy_strerror(rc)));
   curl_easy_getinfo(c, CURLINFO_RESPONSE_CODE, &r.status);
   return r;
 }

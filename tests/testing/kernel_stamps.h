@@ -16,7 +16,8 @@ inline bool AwaitKernelStamps(int reader, int writer) {
   for (const absl::Time end = absl::Now() + absl::Seconds(1); absl::Now() < end;
        absl::SleepFor(absl::Milliseconds(1))) {
     char c = 'w';
-    if (write(writer, &c, 1) != 1 || !net::WaitReadable(reader, absl::Seconds(1)).value_or(false)) return false;
+    if (write(writer, &c, 1) != 1 || !net::WaitReadable(reader, absl::Seconds(1)).value_or(false))
+      return false;
     if (net::ReceiveStamped(reader, &c, 1).kernel_stamp) return true;
   }
   return false;

@@ -26,9 +26,9 @@ McapContents ReadMcap(const std::string& path) {
   c.has_summary = summary.ok();
   if (!c.has_summary) {
     c.problems.push_back("summary: " + summary.message);
-    const auto scanned = reader.readSummary(mcap::ReadSummaryMethod::ForceScan, [&](const mcap::Status& p) {
-      c.problems.push_back("scan: " + p.message);
-    });
+    const auto scanned = reader.readSummary(
+        mcap::ReadSummaryMethod::ForceScan,
+        [&](const mcap::Status& p) { c.problems.push_back("scan: " + p.message); });
     if (!scanned.ok()) c.problems.push_back("scan: " + scanned.message);
   }
   for (const auto& [id, channel] : reader.channels()) {
@@ -37,9 +37,10 @@ McapContents ReadMcap(const std::string& path) {
   }
   auto view = reader.readMessages([&](const mcap::Status& p) { c.problems.push_back(p.message); });
   for (const auto& m : view) {
-    c.messages.push_back({m.channel->topic, m.schema != nullptr ? m.schema->name : "", m.message.logTime,
-                          m.message.publishTime,
-                          std::string(reinterpret_cast<const char*>(m.message.data), m.message.dataSize)});
+    c.messages.push_back(
+        {m.channel->topic, m.schema != nullptr ? m.schema->name : "", m.message.logTime,
+         m.message.publishTime,
+         std::string(reinterpret_cast<const char*>(m.message.data), m.message.dataSize)});
   }
   reader.close();
   return c;

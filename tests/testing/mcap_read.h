@@ -17,7 +17,7 @@ struct McapContents {
     uint64_t publish_time_ns = 0;
     std::string data;
   };
-  bool opened = false;      // a header was read
+  bool opened = false;       // a header was read
   bool has_summary = false;  // footer and summary were intact
   std::vector<Message> messages;
   std::vector<std::string> problems;

@@ -26,7 +26,8 @@ inline std::function<void()> SlowEvery(int every, absl::Duration pause) {
 // it. `arrivals[i]` is scan i's date, `returned_at[i]` when its callback
 // returned.
 inline void ExpectDatedBeforeTheSlowCallsReturned(const std::vector<MonoTime>& arrivals,
-                                                  const std::vector<MonoTime>& returned_at, int every) {
+                                                  const std::vector<MonoTime>& returned_at,
+                                                  int every) {
   int checked = 0;
   for (size_t k = every - 1; k + 1 < arrivals.size() && k < returned_at.size(); k += every) {
     EXPECT_LT(arrivals[k + 1], returned_at[k]) << "the scan after slow callback " << k;

@@ -50,7 +50,8 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, const std::string& 
     const absl::string_view e(entry);
     for (const auto& x : env) {
       const size_t eq = x.find('=');
-      if (eq != std::string::npos && absl::StartsWith(e, absl::string_view(x).substr(0, eq + 1))) return true;
+      if (eq != std::string::npos && absl::StartsWith(e, absl::string_view(x).substr(0, eq + 1)))
+        return true;
     }
     return false;
   };

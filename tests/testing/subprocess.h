@@ -48,7 +48,8 @@ struct CommandResult {
 // Runs a command to completion (killed after `timeout`), with `env`
 // ("NAME=VALUE") added to this process's environment.
 CommandResult RunCommand(const std::vector<std::string>& argv, const std::string& work_dir,
-                         absl::Duration timeout = absl::Seconds(30), const std::vector<std::string>& env = {});
+                         absl::Duration timeout = absl::Seconds(30),
+                         const std::vector<std::string>& env = {});
 
 // A fresh directory under TEST_TMPDIR or /tmp, removed by the caller's fixture.
 std::string MakeTempDir();

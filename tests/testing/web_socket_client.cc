@@ -5,14 +5,15 @@
 
 namespace legd::testing {
 
-absl::StatusOr<std::unique_ptr<WebSocketClient>> WebSocketClient::Connect(const std::string& host, uint16_t port,
-                                                                          const std::string& path,
-                                                                          const std::string& origin) {
+absl::StatusOr<std::unique_ptr<WebSocketClient>> WebSocketClient::Connect(
+    const std::string& host, uint16_t port, const std::string& path, const std::string& origin) {
   std::unique_ptr<WebSocketClient> c(new WebSocketClient());
   char error[256] = "";
-  c->conn_ = mg_connect_websocket_client(host.c_str(), port, 0, error, sizeof(error), path.c_str(), origin.c_str(),
-                                         &WebSocketClient::OnData, &WebSocketClient::OnClose, c.get());
-  if (c->conn_ == nullptr) return absl::UnavailableError(absl::StrCat("ws://", host, ":", port, path, ": ", error));
+  c->conn_ = mg_connect_websocket_client(host.c_str(), port, 0, error, sizeof(error), path.c_str(),
+                                         origin.c_str(), &WebSocketClient::OnData,
+                                         &WebSocketClient::OnClose, c.get());
+  if (c->conn_ == nullptr)
+    return absl::UnavailableError(absl::StrCat("ws://", host, ":", port, path, ": ", error));
   return c;
 }
 
@@ -29,7 +30,8 @@ WebSocketClient::~WebSocketClient() {
   mg_close_connection(conn_);
 }
 
-int WebSocketClient::OnData(mg_connection* /*conn*/, int bits, char* data, size_t len, void* self_ptr) {
+int WebSocketClient::OnData(mg_connection* /*conn*/, int bits, char* data, size_t len,
+                            void* self_ptr) {
   auto* self = static_cast<WebSocketClient*>(self_ptr);
   if ((bits & 0x0f) == MG_WEBSOCKET_OPCODE_TEXT) {
     std::lock_guard<std::mutex> l(self->mu_);
@@ -48,7 +50,8 @@ void WebSocketClient::OnClose(const mg_connection* /*conn*/, void* self_ptr) {
 
 std::optional<std::string> WebSocketClient::Next(absl::Duration timeout) {
   std::unique_lock<std::mutex> l(mu_);
-  cv_.wait_for(l, absl::ToChronoMilliseconds(timeout), [this] { return closed_ || !messages_.empty(); });
+  cv_.wait_for(l, absl::ToChronoMilliseconds(timeout),
+               [this] { return closed_ || !messages_.empty(); });
   if (messages_.empty()) return std::nullopt;
   std::string m = std::move(messages_.front());
   messages_.pop_front();

@@ -20,9 +20,10 @@ namespace legd::testing {
 class WebSocketClient {
  public:
   // Opens ws://host:port/path; an error when the server refuses the upgrade.
-  static absl::StatusOr<std::unique_ptr<WebSocketClient>> Connect(const std::string& host, uint16_t port,
-                                                                   const std::string& path,
-                                                                   const std::string& origin);
+  static absl::StatusOr<std::unique_ptr<WebSocketClient>> Connect(const std::string& host,
+                                                                  uint16_t port,
+                                                                  const std::string& path,
+                                                                  const std::string& origin);
   ~WebSocketClient();  // says goodbye with a close frame
 
   // The next text message, or nullopt after `timeout` or once closed.

@@ -54,9 +54,9 @@ constexpr int kSeenBeams = 3;
 
 }  // namespace
 
-absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed, double duration_s,
-                                               const v1::DaemonConfig& config, double lock_after_s,
-                                               bool ground_truth_people) {
+absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed,
+                                               double duration_s, const v1::DaemonConfig& config,
+                                               double lock_after_s, bool ground_truth_people) {
   auto classifier = LoadLegClassifier(config.perception().classifier());
   if (!classifier.ok()) return classifier.status();
   PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
@@ -121,7 +121,8 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
     for (const auto& p : session.world().people()) {
       if (p.id() == target_id) continue;
       const double u = sim::Dot(p.position() - robot, e) / std::max(sim::Dot(e, e), 1e-9);
-      if (u > 0 && u < 1 && sim::PointSegmentDistance(p.position(), robot, target) < 0.3) ++r.between;
+      if (u > 0 && u < 1 && sim::PointSegmentDistance(p.position(), robot, target) < 0.3)
+        ++r.between;
     }
     const auto hits = s.hits.find(target_id);
     if (hits == s.hits.end() || hits->second < kSeenBeams) {
@@ -156,19 +157,22 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
 
 void PrintClosedLoop(const ClosedLoopResult& r, const std::string& label, std::ostream& out) {
   out << absl::StrFormat(
-      "%s: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d, at most %d in a row elsewhere%s), %s, "
+      "%s: %d scans, in band %d/%d (%.1f %%), locked %d (on target %d, at most %d in a row "
+      "elsewhere%s), %s, "
       "closest %.2f m, someone between robot and target in %d scans, target hidden at most %.1f s "
       "(%d times 1 s or more), %zu lock events\n",
-      label, r.scans, r.in_band, r.judged, 100.0 * r.in_band_fraction(), r.locked, r.locked_on_target,
-      r.longest_off_target_scans,
+      label, r.scans, r.in_band, r.judged, 100.0 * r.in_band_fraction(), r.locked,
+      r.locked_on_target, r.longest_off_target_scans,
       r.first_off_target_scan < 0
           ? std::string()
-          : absl::StrFormat(", first at scan %d on person %d", r.first_off_target_scan, r.first_off_target_person),
-      r.lost_at_scan < 0 ? std::string("never lost") : absl::StrFormat("lost at scan %d", r.lost_at_scan),
+          : absl::StrFormat(", first at scan %d on person %d", r.first_off_target_scan,
+                            r.first_off_target_person),
+      r.lost_at_scan < 0 ? std::string("never lost")
+                         : absl::StrFormat("lost at scan %d", r.lost_at_scan),
       r.closest_to_anyone_m, r.between, r.longest_hidden_s, r.hidden_over_1s, r.events.size());
   for (const auto& e : r.events) {
-    out << absl::StrFormat("  %s track %d (was %d): %s\n", following::LockEventName(e.kind), e.track_id,
-                           e.previous_track_id, e.reason);
+    out << absl::StrFormat("  %s track %d (was %d): %s\n", following::LockEventName(e.kind),
+                           e.track_id, e.previous_track_id, e.reason);
   }
 }
 

@@ -14,9 +14,9 @@ namespace legd::eval {
 // What one closed-loop run measures (the figures of docs/following.md).
 struct ClosedLoopResult {
   int scans = 0;
-  int judged = 0;   // scans after start-up (the robot, locked, first in the band)
-  int in_band = 0;  // of those, distance to the target within [L_s - 0.3, L_s + 0.7] m
-  int locked = 0;   // scans in state LOCKED
+  int judged = 0;            // scans after start-up (the robot, locked, first in the band)
+  int in_band = 0;           // of those, distance to the target within [L_s - 0.3, L_s + 0.7] m
+  int locked = 0;            // scans in state LOCKED
   int locked_on_target = 0;  // of those, the lock nearest to the scenario's target
   // The longest run of LOCKED scans with the lock nearest someone else: a
   // scan or two in a close pass versus a lock that went over to another.
@@ -25,9 +25,9 @@ struct ClosedLoopResult {
   // simulated person's id); -1 and 0 if never.
   int first_off_target_scan = -1;
   uint32_t first_off_target_person = 0;
-  int lost_at_scan = -1;     // the first scan in state LOST, -1 if never
+  int lost_at_scan = -1;             // the first scan in state LOST, -1 if never
   double closest_to_anyone_m = 1e9;  // while the robot drives (|v| > 0.05 m/s)
-  int between = 0;  // scans with someone else between the robot and the target
+  int between = 0;                   // scans with someone else between the robot and the target
   // Stretches of scans in which fewer than kSeenBeams beams hit the target
   // (it stands behind someone or something, or out of range): the longest,
   // and how many lasted 1 s or more.
@@ -35,7 +35,9 @@ struct ClosedLoopResult {
   int hidden_over_1s = 0;
   std::vector<following::LockEvent> events;
 
-  double in_band_fraction() const { return judged > 0 ? static_cast<double>(in_band) / judged : 0.0; }
+  double in_band_fraction() const {
+    return judged > 0 ? static_cast<double>(in_band) / judged : 0.0;
+  }
   // The closed-loop test, criterion by criterion (docs/following.md).
   bool in_band_enough() const { return in_band * 10 >= judged * 9; }  // >= 90 %
   bool lock_kept() const { return locked_on_target == locked && locked > scans / 2; }
@@ -52,8 +54,9 @@ struct ClosedLoopResult {
 // `ground_truth_people`: the lock sees the simulated people themselves
 // instead of the tracker's (the scan still drives the stop zone), which
 // measures the lock and controller apart from perception.
-absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed, double duration_s,
-                                               const v1::DaemonConfig& config, double lock_after_s = 1.0,
+absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed,
+                                               double duration_s, const v1::DaemonConfig& config,
+                                               double lock_after_s = 1.0,
                                                bool ground_truth_people = false);
 
 // One line per run plus its lock events, for logs and legd-eval --follow.

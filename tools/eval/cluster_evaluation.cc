@@ -7,10 +7,10 @@
 
 namespace legd::eval {
 
-absl::StatusOr<ClusterEvaluation> EvaluateOnClusters(const ClusterData& data,
-                                                     const perception::LegClassifierInterface& classifier,
-                                                     const v1::PerceptionConfig& perception,
-                                                     const std::function<void(const std::string&)>& progress) {
+absl::StatusOr<ClusterEvaluation> EvaluateOnClusters(
+    const ClusterData& data, const perception::LegClassifierInterface& classifier,
+    const v1::PerceptionConfig& perception,
+    const std::function<void(const std::string&)>& progress) {
   ClusterEvaluation out;
   std::vector<perception::ClusterFeatures> pos, neg;
   for (const std::string& path : data.positive_bags) {
@@ -37,13 +37,14 @@ absl::StatusOr<ClusterEvaluation> EvaluateOnClusters(const ClusterData& data,
     if (got.ok()) {
       for (const auto& c : *got) neg.push_back(c.features);
     }
-    progress(absl::StrFormat("%s: %d clutter clusters within %.1f m on %s", path, n, data.max_range_m,
-                             absl::StrJoin(data.negative_topics, ",")));
+    progress(absl::StrFormat("%s: %d clutter clusters within %.1f m on %s", path, n,
+                             data.max_range_m, absl::StrJoin(data.negative_topics, ",")));
   }
   if (neg.empty()) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "no negative cluster within ", data.max_range_m, " m on ", absl::StrJoin(data.negative_topics, ","),
-        " in ", absl::StrJoin(negative_bags, ", "), " (name the people-free scans with --negative_topics)"));
+        "no negative cluster within ", data.max_range_m, " m on ",
+        absl::StrJoin(data.negative_topics, ","), " in ", absl::StrJoin(negative_bags, ", "),
+        " (name the people-free scans with --negative_topics)"));
   }
   out.scores = train::Score(classifier, pos, neg);
   out.positives = pos.size();

@@ -34,9 +34,9 @@ struct ClusterEvaluation {
 // labelled leg or no negative cluster is found (naming the bags and topics);
 // a bag that cannot be read is its reader's error. `progress` gets a line
 // per bag read.
-absl::StatusOr<ClusterEvaluation> EvaluateOnClusters(const ClusterData& data,
-                                                     const perception::LegClassifierInterface& classifier,
-                                                     const v1::PerceptionConfig& perception,
-                                                     const std::function<void(const std::string&)>& progress);
+absl::StatusOr<ClusterEvaluation> EvaluateOnClusters(
+    const ClusterData& data, const perception::LegClassifierInterface& classifier,
+    const v1::PerceptionConfig& perception,
+    const std::function<void(const std::string&)>& progress);
 
 }  // namespace legd::eval

@@ -1,10 +1,10 @@
 #include "tools/eval/dataset_loader.h"
 
 #include "absl/strings/match.h"
-#include "sim/sim_uri.h"
 #include "drivers/mcap/mcap_files.h"
 #include "drivers/mcap/mcap_replay_source.h"
 #include "drivers/mcap/recorded_scans.h"
+#include "sim/sim_uri.h"
 #include "tools/eval/sim_dataset.h"
 
 namespace legd::eval {
@@ -37,7 +37,8 @@ absl::StatusOr<v1::McapSourceConfig> ParseRecordingUri(const std::string& uri) {
   SourceRegistry kinds;
   if (absl::Status s = drivers::RegisterMcapSource(&kinds); !s.ok()) return s;
   if (absl::Status s = kinds.ParseUri(uri, &source); !s.ok()) return s;
-  if (auto files = drivers::FindMcapRecording(source.mcap().path()); !files.ok()) return files.status();
+  if (auto files = drivers::FindMcapRecording(source.mcap().path()); !files.ok())
+    return files.status();
   return source.mcap();
 }
 

@@ -30,7 +30,8 @@ absl::StatusOr<EvalResult> Evaluate(const drivers::AnnotatedDataset& ds,
     const auto& people = o.people;
     ms.push_back(1000.0 * (o.times.detect_s + o.times.track_s));
     std::vector<PersonPosition> hyp;
-    for (const auto& p : people) hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
+    for (const auto& p : people)
+      hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
     acc.UpdatePositions(k, f.ground_truth, hyp);
     if (trace != nullptr && (!f.ground_truth.empty() || !hyp.empty())) {
       *trace << "frame " << k << " gt";
@@ -38,7 +39,8 @@ absl::StatusOr<EvalResult> Evaluate(const drivers::AnnotatedDataset& ds,
         // The best leg score among clusters within 0.4 m: can the detector see this person?
         double best = -1;
         for (const auto& c : cands) {
-          if (std::hypot(c.cluster.mean_x - g.x, c.cluster.mean_y - g.y) < 0.4) best = std::max(best, c.score.score);
+          if (std::hypot(c.cluster.mean_x - g.x, c.cluster.mean_y - g.y) < 0.4)
+            best = std::max(best, c.score.score);
         }
         *trace << " " << g.id << "@(" << g.x << "," << g.y << ")s" << best;
       }

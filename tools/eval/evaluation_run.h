@@ -5,12 +5,12 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "drivers/bag/annotated_bag.h"
 #include "legd/v1/perception.pb.h"
 #include "legd/v1/tracking.pb.h"
 #include "server/evaluation/benchmark_protocol.h"
 #include "server/evaluation/clear_mot.h"
 #include "server/perception/leg_classifier_interface.h"
-#include "drivers/bag/annotated_bag.h"
 
 namespace legd::eval {
 

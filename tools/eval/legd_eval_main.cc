@@ -9,65 +9,76 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
-#include "absl/strings/str_split.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "drivers/bag/annotated_bag.h"
 #include "legd/v1/config.pb.h"
 #include "nlohmann/json.hpp"
-#include "server/config/config_loader.h"
 #include "proto/config_rules.h"
+#include "server/config/config_loader.h"
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
-#include "drivers/bag/annotated_bag.h"
+#include "sim/sim_uri.h"
 #include "tools/eval/closed_loop_run.h"
 #include "tools/eval/cluster_evaluation.h"
 #include "tools/eval/dataset_loader.h"
 #include "tools/eval/evaluation_run.h"
-#include "sim/sim_uri.h"
 
 ABSL_FLAG(std::string, dataset, "",
           "bag://PATH[?topic=/scan] of an annotated leg_tracker_benchmarks bag, or "
           "sim://SCENARIO[?seed=N&duration_s=D] of a simulated scenario, or "
           "mcap://PATH.mcap[?sensor=NAME] of a legd recording (--record; no annotations)");
 ABSL_FLAG(std::string, detector, "",
-          "geometric | svdd | dwsvdd | default (empty: the classifier of --config as written, else default)");
+          "geometric | svdd | dwsvdd | default (empty: the classifier of --config as written, else "
+          "default)");
 ABSL_FLAG(std::string, models_dir, "",
           "Folder with svdd/dwsvdd/default.legmodel (empty: the models built into legd-eval)");
-ABSL_FLAG(std::string, config, "",
-          "Optional legd config: its perception and tracker sections are used; --detector, if given, "
-          "replaces its classifier kind and model");
+ABSL_FLAG(
+    std::string, config, "",
+    "Optional legd config: its perception and tracker sections are used; --detector, if given, "
+    "replaces its classifier kind and model");
 ABSL_FLAG(std::string, protocol, "leigh2015", "leigh2015 | pymotmetrics");
 ABSL_FLAG(std::string, annotated, "",
-          "Who the dataset annotates: all (every visible person; unannotated tracks are false positives) or "
-          "target (only the followed person). Empty: known from the dataset (the leg_tracker_benchmarks bags, "
+          "Who the dataset annotates: all (every visible person; unannotated tracks are false "
+          "positives) or "
+          "target (only the followed person). Empty: known from the dataset (the "
+          "leg_tracker_benchmarks bags, "
           "sim://), else refused");
-ABSL_FLAG(std::string, bearing_window_deg, "",
-          "LO,HI: score only people at bearings in [LO, HI] degrees (the sector the annotators covered). "
-          "Empty: the dataset's known window, else the whole scan");
+ABSL_FLAG(
+    std::string, bearing_window_deg, "",
+    "LO,HI: score only people at bearings in [LO, HI] degrees (the sector the annotators covered). "
+    "Empty: the dataset's known window, else the whole scan");
 ABSL_FLAG(int, first_frame, 0, "First scan to run (0-based)");
 ABSL_FLAG(int, frames, 0, "Number of scans to run (0 = to the end)");
 ABSL_FLAG(bool, json, false, "Print one JSON object instead of text");
-ABSL_FLAG(bool, follow, false,
-          "sim:// only: run the closed loop (lock the scenario's target after 1 s, follow it with the "
-          "config's following section) and report the distance band, the lock and the clearance");
+ABSL_FLAG(
+    bool, follow, false,
+    "sim:// only: run the closed loop (lock the scenario's target after 1 s, follow it with the "
+    "config's following section) and report the distance band, the lock and the clearance");
 ABSL_FLAG(bool, ground_truth_people, false,
-          "--follow: the lock sees the simulated people instead of the tracker's (the controller's ceiling)");
-ABSL_FLAG(std::string, seeds, "", "--follow: seeds to run, e.g. 1-20 or 1,4,7 (empty: the dataset's seed)");
+          "--follow: the lock sees the simulated people instead of the tracker's (the controller's "
+          "ceiling)");
+ABSL_FLAG(std::string, seeds, "",
+          "--follow: seeds to run, e.g. 1-20 or 1,4,7 (empty: the dataset's seed)");
 ABSL_FLAG(bool, trace, false, "Print ground truth and tracked people per frame on stderr");
 ABSL_FLAG(std::vector<std::string>, clusters, {},
-          "Score the classifier alone on labelled clusters: leg_tracker-style extracted bags (LaserScans on "
-          "/training_scan, leg cluster means as a PoseArray on /leg_cluster_positions); prints ROC AUC, TPR at "
+          "Score the classifier alone on labelled clusters: leg_tracker-style extracted bags "
+          "(LaserScans on "
+          "/training_scan, leg cluster means as a PoseArray on /leg_cluster_positions); prints ROC "
+          "AUC, TPR at "
           "1 % and 5 % FPR and TPR / FPR at the detector's decision");
-ABSL_FLAG(std::vector<std::string>, negatives, {},
-          "--clusters: people-free bags whose every cluster is clutter (empty: the --clusters bags)");
+ABSL_FLAG(
+    std::vector<std::string>, negatives, {},
+    "--clusters: people-free bags whose every cluster is clutter (empty: the --clusters bags)");
 ABSL_FLAG(std::vector<std::string>, negative_topics, std::vector<std::string>({"/neg_scan"}),
           "--clusters: the LaserScan topics of the negative bags");
 ABSL_FLAG(double, max_range_m, 5.0, "--clusters: negatives farther than this are dropped");
@@ -87,9 +98,10 @@ absl::StatusOr<std::vector<uint32_t>> ParseSeeds(const std::string& text) {
   for (absl::string_view part : absl::StrSplit(text, ',')) {
     const std::vector<std::string> ends = absl::StrSplit(part, absl::MaxSplits('-', 1));
     uint32_t lo = 0, hi = 0;
-    if (!absl::SimpleAtoi(ends[0], &lo) || !absl::SimpleAtoi(ends.size() > 1 ? ends[1] : ends[0], &hi) || hi < lo ||
-        hi - lo > 10000) {
-      return absl::InvalidArgumentError(absl::StrCat("--seeds: '", part, "' is not N or N-M (M >= N)"));
+    if (!absl::SimpleAtoi(ends[0], &lo) ||
+        !absl::SimpleAtoi(ends.size() > 1 ? ends[1] : ends[0], &hi) || hi < lo || hi - lo > 10000) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--seeds: '", part, "' is not N or N-M (M >= N)"));
     }
     for (uint32_t s = lo; s <= hi; ++s) out.push_back(s);
   }
@@ -98,8 +110,8 @@ absl::StatusOr<std::vector<uint32_t>> ParseSeeds(const std::string& text) {
 
 // --follow: one closed-loop run per seed, then what the test demands of
 // each (docs/following.md) counted over the runs.
-int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, const std::vector<uint32_t>& seeds,
-           bool json) {
+int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config,
+           const std::vector<uint32_t>& seeds, bool json) {
   std::vector<double> bands;
   int passed = 0, lock_kept = 0, never_lost = 0, clear = 0;
   nlohmann::json runs = nlohmann::json::array();
@@ -114,17 +126,23 @@ int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, c
     never_lost += r->lost_at_scan < 0;
     clear += r->clear_of_everyone();
     if (json) {
-      runs.push_back({{"seed", seed}, {"scans", r->scans}, {"in_band", r->in_band_fraction()},
-                      {"locked", r->locked}, {"locked_on_target", r->locked_on_target},
+      runs.push_back({{"seed", seed},
+                      {"scans", r->scans},
+                      {"in_band", r->in_band_fraction()},
+                      {"locked", r->locked},
+                      {"locked_on_target", r->locked_on_target},
                       {"longest_off_target_scans", r->longest_off_target_scans},
                       {"first_off_target_scan", r->first_off_target_scan},
                       {"first_off_target_person", r->first_off_target_person},
-                      {"lost_at_scan", r->lost_at_scan}, {"closest_m", r->closest_to_anyone_m},
-                      {"between", r->between}, {"longest_hidden_s", r->longest_hidden_s},
-                      {"hidden_over_1s", r->hidden_over_1s}, {"passed", ok}});
+                      {"lost_at_scan", r->lost_at_scan},
+                      {"closest_m", r->closest_to_anyone_m},
+                      {"between", r->between},
+                      {"longest_hidden_s", r->longest_hidden_s},
+                      {"hidden_over_1s", r->hidden_over_1s},
+                      {"passed", ok}});
     } else {
-      legd::eval::PrintClosedLoop(*r, absl::StrCat(uri.scenario_name, " seed ", seed, ok ? " PASS" : " FAIL"),
-                                  std::cout);
+      legd::eval::PrintClosedLoop(
+          *r, absl::StrCat(uri.scenario_name, " seed ", seed, ok ? " PASS" : " FAIL"), std::cout);
     }
   }
   std::vector<double> sorted = bands;
@@ -132,17 +150,22 @@ int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config, c
   const double median = sorted.empty() ? 0 : sorted[sorted.size() / 2];
   const int n = static_cast<int>(seeds.size());
   if (json) {
-    std::cout << nlohmann::json{{"dataset", uri.scenario_name}, {"runs", runs}, {"passed", passed},
-                                {"median_in_band", median}, {"lock_kept", lock_kept}, {"never_lost", never_lost},
+    std::cout << nlohmann::json{{"dataset", uri.scenario_name},
+                                {"runs", runs},
+                                {"passed", passed},
+                                {"median_in_band", median},
+                                {"lock_kept", lock_kept},
+                                {"never_lost", never_lost},
                                 {"clear", clear}}
                      .dump()
               << "\n";
   } else {
     std::cout << absl::StrFormat(
-        "%s, %d runs of %.0f s: passed %d | in band median %.1f %% (min %.1f, max %.1f) | lock kept on the "
+        "%s, %d runs of %.0f s: passed %d | in band median %.1f %% (min %.1f, max %.1f) | lock "
+        "kept on the "
         "target %d | never lost %d | never closer than 0.5 m %d\n",
-        uri.scenario_name, n, uri.duration_s, passed, 100 * median, 100 * sorted.front(), 100 * sorted.back(),
-        lock_kept, never_lost, clear);
+        uri.scenario_name, n, uri.duration_s, passed, 100 * median, 100 * sorted.front(),
+        100 * sorted.back(), lock_kept, never_lost, clear);
   }
   return 0;
 }
@@ -165,27 +188,32 @@ absl::StatusOr<legd::evaluation::ScoringChoice> ScoringChoiceFromFlags() {
 // "all visible people, bearing [-80, 12] deg" for the report.
 std::string DescribeScoring(const legd::evaluation::BenchmarkProtocol& p) {
   std::string s = p.ignore_false_positives() ? "the target only" : "everyone";
-  if (const auto& w = p.bearing_window_deg) absl::StrAppendFormat(&s, ", bearing [%g, %g] deg", w->first, w->second);
+  if (const auto& w = p.bearing_window_deg)
+    absl::StrAppendFormat(&s, ", bearing [%g, %g] deg", w->first, w->second);
   return s;
 }
 
 }  // namespace
 
 // --clusters: the classifier alone on labelled cluster data.
-int ScoreClusters(const legd::perception::LegClassifierInterface& classifier, const std::string& detector,
-                  const legd::v1::PerceptionConfig& perception, bool json) {
+int ScoreClusters(const legd::perception::LegClassifierInterface& classifier,
+                  const std::string& detector, const legd::v1::PerceptionConfig& perception,
+                  bool json) {
   legd::eval::ClusterData data;
   data.positive_bags = absl::GetFlag(FLAGS_clusters);
   data.negative_bags = absl::GetFlag(FLAGS_negatives);
   data.negative_topics = absl::GetFlag(FLAGS_negative_topics);
   data.max_range_m = absl::GetFlag(FLAGS_max_range_m);
   data.match_radius_m = absl::GetFlag(FLAGS_match_radius_m);
-  if (data.negative_topics.empty()) return Fail(absl::InvalidArgumentError("--negative_topics: none given"), 2);
+  if (data.negative_topics.empty())
+    return Fail(absl::InvalidArgumentError("--negative_topics: none given"), 2);
   if (!(data.max_range_m > 0) || !(data.match_radius_m > 0)) {
-    return Fail(absl::InvalidArgumentError("--max_range_m and --match_radius_m must be positive"), 2);
+    return Fail(absl::InvalidArgumentError("--max_range_m and --match_radius_m must be positive"),
+                2);
   }
-  auto r = legd::eval::EvaluateOnClusters(data, classifier, perception,
-                                          [](const std::string& line) { std::cerr << "legd-eval: " << line << "\n"; });
+  auto r = legd::eval::EvaluateOnClusters(
+      data, classifier, perception,
+      [](const std::string& line) { std::cerr << "legd-eval: " << line << "\n"; });
   if (!r.ok()) return Fail(r.status());
   const auto& e = r->scores;
   if (json) {
@@ -200,13 +228,15 @@ int ScoreClusters(const legd::perception::LegClassifierInterface& classifier, co
     std::cout << j.dump() << "\n";
     return 0;
   }
-  std::cout << absl::StrFormat("clusters  %d legs (of %d labels in %d scans), %d clutter clusters\n",
-                               r->positives, r->labels, r->scans, r->negatives)
+  std::cout << absl::StrFormat(
+                   "clusters  %d legs (of %d labels in %d scans), %d clutter clusters\n",
+                   r->positives, r->labels, r->scans, r->negatives)
             << absl::StrFormat("detector  %s\n", detector)
-            << absl::StrFormat("ROC AUC %.3f | TPR at 1 %% FPR %.1f %% | at 5 %% FPR %.1f %% | at its decision "
-                               "TPR %.1f %%, FPR %.1f %%\n",
-                               e.roc_auc, 100 * e.tpr_at_1pct, 100 * e.tpr_at_5pct, 100 * e.decision_tpr,
-                               100 * e.decision_fpr);
+            << absl::StrFormat(
+                   "ROC AUC %.3f | TPR at 1 %% FPR %.1f %% | at 5 %% FPR %.1f %% | at its decision "
+                   "TPR %.1f %%, FPR %.1f %%\n",
+                   e.roc_auc, 100 * e.tpr_at_1pct, 100 * e.tpr_at_5pct, 100 * e.decision_tpr,
+                   100 * e.decision_fpr);
   return 0;
 }
 
@@ -222,11 +252,15 @@ int main(int argc, char** argv) {
   const bool classifier_from_config = detector.empty() && !cfg_path.empty();
   if (detector.empty()) detector = "default";
   auto kind = legd::perception::ClassifierKindFromName(detector);
-  if (!kind.ok()) return Fail(absl::InvalidArgumentError(absl::StrCat("--detector: ", kind.status().message())), 2);
+  if (!kind.ok())
+    return Fail(absl::InvalidArgumentError(absl::StrCat("--detector: ", kind.status().message())),
+                2);
   const std::string dataset = absl::GetFlag(FLAGS_dataset);
   const bool clusters = !absl::GetFlag(FLAGS_clusters).empty();
   if (clusters && (!dataset.empty() || absl::GetFlag(FLAGS_follow))) {
-    return Fail(absl::InvalidArgumentError("--clusters scores the classifier alone: no --dataset or --follow"), 2);
+    return Fail(absl::InvalidArgumentError(
+                    "--clusters scores the classifier alone: no --dataset or --follow"),
+                2);
   }
   const bool simulated = absl::StartsWith(dataset, "sim://");
   absl::StatusOr<legd::drivers::BagUri> uri;
@@ -239,7 +273,9 @@ int main(int argc, char** argv) {
   } else if (absl::StartsWith(dataset, "mcap://")) {
     // A legd recording: its path, for the checks below (LoadDataset reads it).
     auto recording = legd::eval::ParseRecordingUri(dataset);
-    if (!recording.ok()) return Fail(recording.status(), recording.status().code() == absl::StatusCode::kNotFound ? 1 : 2);
+    if (!recording.ok())
+      return Fail(recording.status(),
+                  recording.status().code() == absl::StatusCode::kNotFound ? 1 : 2);
     uri = legd::drivers::BagUri{recording->path(), "", 1.0};
   } else {
     uri = legd::drivers::ParseBagUri(dataset);
@@ -250,17 +286,20 @@ int main(int argc, char** argv) {
   absl::StatusOr<legd::evaluation::BenchmarkProtocol> protocol;
   if (!clusters && !absl::GetFlag(FLAGS_follow)) {
     std::error_code no_access;
-    if (!simulated && !absl::StartsWith(dataset, "mcap://") && !std::filesystem::exists(uri->path, no_access)) {
+    if (!simulated && !absl::StartsWith(dataset, "mcap://") &&
+        !std::filesystem::exists(uri->path, no_access)) {
       return Fail(absl::NotFoundError(absl::StrCat("no bag at ", uri->path)));
     }
     auto choice = ScoringChoiceFromFlags();
     if (!choice.ok()) return Fail(choice.status(), 2);
-    protocol = legd::evaluation::ResolveProtocol(simulated ? dataset : uri->path, absl::GetFlag(FLAGS_protocol),
-                                                 *choice, /*refuse_unknown=*/true);
+    protocol = legd::evaluation::ResolveProtocol(simulated ? dataset : uri->path,
+                                                 absl::GetFlag(FLAGS_protocol), *choice,
+                                                 /*refuse_unknown=*/true);
     if (!protocol.ok()) return Fail(protocol.status(), 2);
   }
 
-  auto config = legd::BuildDaemonConfig(cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
+  auto config =
+      legd::BuildDaemonConfig(cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
   if (!config.ok()) return Fail(config.status(), 2);
   auto perception = config->perception();
   auto& classifier_config = *perception.mutable_classifier();
@@ -274,7 +313,8 @@ int main(int argc, char** argv) {
   }
   // --models_dir stands in for the models built in, never for a model the
   // config names.
-  if (!models_dir.empty() && legd::perception::ClassifierNeedsModel(*kind) && classifier_config.model_path().empty()) {
+  if (!models_dir.empty() && legd::perception::ClassifierNeedsModel(*kind) &&
+      classifier_config.model_path().empty()) {
     classifier_config.set_model_path(models_dir + "/" + detector + ".legmodel");
   }
   auto classifier = legd::LoadLegClassifier(classifier_config);
@@ -294,15 +334,17 @@ int main(int argc, char** argv) {
   }
 
   if (!absl::GetFlag(FLAGS_json)) {
-    std::cerr << (simulated ? absl::StrCat("legd-eval: simulating ", sim_uri->scenario_name, " (seed ", sim_uri->seed,
-                                           ", ", sim_uri->duration_s, " s)\n")
-                            : absl::StrCat("legd-eval: reading ", uri->path, "\n"));
+    std::cerr << (simulated
+                      ? absl::StrCat("legd-eval: simulating ", sim_uri->scenario_name, " (seed ",
+                                     sim_uri->seed, ", ", sim_uri->duration_s, " s)\n")
+                      : absl::StrCat("legd-eval: reading ", uri->path, "\n"));
   }
   auto ds = legd::eval::LoadDataset(dataset);
   if (!ds.ok()) return Fail(ds.status());
-  auto r = legd::eval::Evaluate(*ds, std::move(*classifier), perception, config->tracker(), *protocol,
-                                absl::GetFlag(FLAGS_first_frame), absl::GetFlag(FLAGS_frames),
-                                absl::GetFlag(FLAGS_trace) ? &std::cerr : nullptr);
+  auto r =
+      legd::eval::Evaluate(*ds, std::move(*classifier), perception, config->tracker(), *protocol,
+                           absl::GetFlag(FLAGS_first_frame), absl::GetFlag(FLAGS_frames),
+                           absl::GetFlag(FLAGS_trace) ? &std::cerr : nullptr);
   if (!r.ok()) return Fail(r.status(), 2);
 
   const auto& m = r->mot;
@@ -325,12 +367,14 @@ int main(int argc, char** argv) {
     j["gt"] = m.ground_truth;
     j["matches"] = m.detections();
     j["misses"] = m.misses;
-    j["false_positives"] = protocol->ignore_false_positives() ? nlohmann::json() : nlohmann::json(m.false_positives);
+    j["false_positives"] =
+        protocol->ignore_false_positives() ? nlohmann::json() : nlohmann::json(m.false_positives);
     j["id_switches"] = m.switches;
     j["fragmentations"] = m.fragmentations;
     j["mota"] = std::isfinite(mota) ? nlohmann::json(mota) : nlohmann::json();
     j["motp_m"] = std::isfinite(m.motp()) ? nlohmann::json(m.motp()) : nlohmann::json();
-    j["motp_percent_of_threshold"] = std::isfinite(m.motp()) ? nlohmann::json(100 * m.motp() / T) : nlohmann::json();
+    j["motp_percent_of_threshold"] =
+        std::isfinite(m.motp()) ? nlohmann::json(100 * m.motp() / T) : nlohmann::json();
     j["median_ms_per_scan"] = r->median_ms_per_scan;
     j["mean_ms_per_scan"] = r->mean_ms_per_scan;
     std::cout << j.dump() << "\n";
@@ -344,10 +388,9 @@ int main(int argc, char** argv) {
       "MOTA %s | MOTP %.3f m (%.1f %% of T) | fragmentations %d\n"
       "per scan  median %.3f ms, mean %.3f ms (detection + tracking)\n",
       ds->path, r->frames, m.ground_truth, ds->has_odometry ? "yes" : "no", detector,
-      protocol->name, T, DescribeScoring(*protocol), protocol->chosen_by,
-      m.switches, m.misses,
+      protocol->name, T, DescribeScoring(*protocol), protocol->chosen_by, m.switches, m.misses,
       protocol->ignore_false_positives() ? std::string("n/a (only the target is annotated)")
-                                       : std::to_string(m.false_positives),
+                                         : std::to_string(m.false_positives),
       m.detections(), m.ground_truth,
       std::isfinite(mota) ? absl::StrFormat("%.1f %%", 100 * mota) : std::string("n/a"), m.motp(),
       100 * m.motp() / T, m.fragmentations, r->median_ms_per_scan, r->mean_ms_per_scan);

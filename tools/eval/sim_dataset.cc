@@ -9,7 +9,8 @@ namespace legd::eval {
 
 drivers::AnnotatedDataset SimulateDataset(const sim::SimUri& uri) {
   drivers::AnnotatedDataset ds;
-  ds.path = absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed, "&duration_s=", uri.duration_s);
+  ds.path =
+      absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed, "&duration_s=", uri.duration_s);
   ds.scan_topic = "/scan";
   ds.frame_id = "laser";
   ds.has_odometry = true;

@@ -26,11 +26,13 @@ int main(int argc, char** argv) {
   if (absl::GetFlag(FLAGS_list)) {
     for (const auto& n : legd::sim::BuiltInScenarioNames()) {
       auto s = legd::sim::LoadScenario(n);
-      std::cout << n << "\t" << (s.ok() ? s->description() : std::string(s.status().message())) << "\n";
+      std::cout << n << "\t" << (s.ok() ? s->description() : std::string(s.status().message()))
+                << "\n";
     }
     return 0;
   }
-  std::string uri = absl::StrCat("sim://", absl::GetFlag(FLAGS_scenario), "?seed=", absl::GetFlag(FLAGS_seed));
+  std::string uri =
+      absl::StrCat("sim://", absl::GetFlag(FLAGS_scenario), "?seed=", absl::GetFlag(FLAGS_seed));
   if (absl::GetFlag(FLAGS_duration_seconds) != 0) {
     absl::StrAppend(&uri, "&duration_s=", absl::GetFlag(FLAGS_duration_seconds));
   }
@@ -47,7 +49,8 @@ int main(int argc, char** argv) {
   std::cerr << "legd-sim: simulating " << sim->scenario_name << " (seed " << sim->seed << ", "
             << sim->duration_s << " s)\n";
   const auto ds = legd::eval::SimulateDataset(*sim);
-  auto writer = legd::drivers::AnnotatedBagWriter::Open(path, 1.0 / sim->scenario.lidar().scan_frequency_hz());
+  auto writer = legd::drivers::AnnotatedBagWriter::Open(
+      path, 1.0 / sim->scenario.lidar().scan_frequency_hz());
   if (!writer.ok()) {
     std::cerr << "legd-sim: " << writer.status().message() << "\n";
     return 1;

@@ -9,7 +9,8 @@
 namespace legd::train {
 
 std::vector<LabelledCluster> Augment(const std::vector<LabelledCluster>& clusters,
-                                     const AugmentOptions& o, const v1::SegmentationConfig& segmentation,
+                                     const AugmentOptions& o,
+                                     const v1::SegmentationConfig& segmentation,
                                      AugmentStats* stats) {
   *stats = {};
   std::mt19937_64 rng(o.seed);
@@ -36,8 +37,8 @@ std::vector<LabelledCluster> Augment(const std::vector<LabelledCluster>& cluster
         view.range_m = std::max(view.range_m, original / view.angle_increment_rad);
         if (view.range_m > o.max_range_m) continue;
       }
-      const auto r = ResampleCluster(c.cluster, c.features.occluded_right == 0, c.features.occluded_left == 0,
-                                     view, segmentation, &rng);
+      const auto r = ResampleCluster(c.cluster, c.features.occluded_right == 0,
+                                     c.features.occluded_left == 0, view, segmentation, &rng);
       if (!r) continue;
       ++stats->kept;
       LabelledCluster a;

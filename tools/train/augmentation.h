@@ -32,8 +32,8 @@ struct AugmentOptions {
 };
 
 struct AugmentStats {
-  int drawn = 0;   // re-samplings tried
-  int kept = 0;    // that made one cluster
+  int drawn = 0;  // re-samplings tried
+  int kept = 0;   // that made one cluster
 };
 
 // The re-sampled copies of `clusters` (not the originals), each keeping its
@@ -42,6 +42,7 @@ struct AugmentStats {
 // would not see as one cluster of at least its min_points are dropped.
 std::vector<LabelledCluster> Augment(const std::vector<LabelledCluster>& clusters,
                                      const AugmentOptions& options,
-                                     const v1::SegmentationConfig& segmentation, AugmentStats* stats);
+                                     const v1::SegmentationConfig& segmentation,
+                                     AugmentStats* stats);
 
 }  // namespace legd::train

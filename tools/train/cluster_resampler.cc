@@ -34,11 +34,13 @@ std::optional<double> NearestCrossing(const std::vector<Xy>& line, Xy d) {
 }  // namespace
 
 std::optional<ResampledCluster> ResampleCluster(const perception::PointCluster& cluster,
-                                                bool free_before, bool free_after, const Viewpoint& view,
+                                                bool free_before, bool free_after,
+                                                const Viewpoint& view,
                                                 const v1::SegmentationConfig& segmentation,
                                                 std::mt19937_64* rng) {
   const auto& p = cluster.points;
-  if (p.size() < 2 || !(view.angle_increment_rad > 0) || !(view.range_m > 0) || !(view.range_noise_m >= 0)) {
+  if (p.size() < 2 || !(view.angle_increment_rad > 0) || !(view.range_m > 0) ||
+      !(view.range_noise_m >= 0)) {
     return std::nullopt;
   }
   const double mx = cluster.mean_x, my = cluster.mean_y;
@@ -68,7 +70,8 @@ std::optional<ResampledCluster> ResampleCluster(const perception::PointCluster& 
   scan.angle_min_rad = (first - 1 + view.phase) * inc;  // one beam before the first that may hit
   scan.range_min_m = 0.01;
   scan.range_max_m = 100;
-  scan.ranges_m.assign(static_cast<size_t>(last - first + 3), std::numeric_limits<float>::quiet_NaN());
+  scan.ranges_m.assign(static_cast<size_t>(last - first + 3),
+                       std::numeric_limits<float>::quiet_NaN());
   // A normal distribution needs a spread above 0; none means exact ranges.
   std::optional<std::normal_distribution<double>> noise;
   if (view.range_noise_m > 0) noise.emplace(0.0, view.range_noise_m);

@@ -39,7 +39,8 @@ struct ResampledCluster {
 // at), when the cluster has fewer than two points to make an outline, or
 // for a view without a positive range and increment or with negative noise.
 std::optional<ResampledCluster> ResampleCluster(const perception::PointCluster& cluster,
-                                                bool free_before, bool free_after, const Viewpoint& view,
+                                                bool free_before, bool free_after,
+                                                const Viewpoint& view,
                                                 const v1::SegmentationConfig& segmentation,
                                                 std::mt19937_64* rng);
 

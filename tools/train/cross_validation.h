@@ -26,7 +26,7 @@ std::vector<Fold> MakeFolds(const std::vector<LabelledCluster>& positives,
                             const std::vector<LabelledCluster>& train_only_negatives = {});
 
 struct Evaluation {
-  double roc_auc = 0;      // of CrossValidate: means over folds
+  double roc_auc = 0;  // of CrossValidate: means over folds
   double tpr_at_1pct = 0;
   double tpr_at_5pct = 0;
   double decision_tpr = 0;  // at the classifier's own decision (is_leg)
@@ -40,9 +40,10 @@ Evaluation Score(const perception::LegClassifierInterface& classifier,
                  const std::vector<perception::ClusterFeatures>& negatives);
 
 // Builds a classifier from a fold's training data.
-using ClassifierMaker = std::function<absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>>(
-    const std::vector<perception::ClusterFeatures>& train_pos,
-    const std::vector<perception::ClusterFeatures>& train_neg)>;
+using ClassifierMaker =
+    std::function<absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>>(
+        const std::vector<perception::ClusterFeatures>& train_pos,
+        const std::vector<perception::ClusterFeatures>& train_neg)>;
 
 // Trains on each fold and scores its held-out clusters by decision value.
 absl::StatusOr<Evaluation> CrossValidate(const std::vector<Fold>& folds,

@@ -10,8 +10,8 @@
 
 namespace legd::train {
 
-LabelledCluster DescribeCluster(const perception::PointCluster& cluster, const LaserScan& scan, bool is_leg,
-                                int group, bool with_points) {
+LabelledCluster DescribeCluster(const perception::PointCluster& cluster, const LaserScan& scan,
+                                bool is_leg, int group, bool with_points) {
   LabelledCluster c;
   c.features = perception::ComputeFeatures(cluster, scan);
   c.is_leg = is_leg;
@@ -70,8 +70,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
     const v1::PerceptionConfig& perception_config, double max_range_m) {
   std::vector<LabelledCluster> out;
   drivers::BagVisitor v;
-  v.on_scan = [&](const std::string& topic, absl::Time, const std::string&,
-                  LaserScan scan) {
+  v.on_scan = [&](const std::string& topic, absl::Time, const std::string&, LaserScan scan) {
     int index = 0;
     for (size_t i = 0; i < topics.size(); ++i) {
       if (topics[i] == topic) index = static_cast<int>(i);
@@ -83,7 +82,8 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
     }
   };
   if (auto s = drivers::ReadBag(path, topics, v); !s.ok()) return s;
-  if (out.empty()) return absl::NotFoundError(absl::StrCat(path, ": no clusters on ", topics.size(), " topics"));
+  if (out.empty())
+    return absl::NotFoundError(absl::StrCat(path, ": no clusters on ", topics.size(), " topics"));
   return out;
 }
 

@@ -25,8 +25,8 @@ struct LabelledCluster {
 
 // `cluster` of `scan` (filtered and segmented as detection does) with its
 // label and features; `with_points`: it keeps its points, for re-sampling.
-LabelledCluster DescribeCluster(const perception::PointCluster& cluster, const LaserScan& scan, bool is_leg,
-                                int group, bool with_points = true);
+LabelledCluster DescribeCluster(const perception::PointCluster& cluster, const LaserScan& scan,
+                                bool is_leg, int group, bool with_points = true);
 
 struct PositiveBagStats {
   int scans = 0;
@@ -45,8 +45,8 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
     double match_radius_m, PositiveBagStats* stats);
 
 // Negatives from a people-free bag, filtered and segmented the same way:
-// every cluster on each of `topics` whose mean lies within max_range_m; the group is base_group + the topic's index,
-// so negatives are held out by laser.
+// every cluster on each of `topics` whose mean lies within max_range_m; the group is base_group +
+// the topic's index, so negatives are held out by laser.
 absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
     const std::string& path, const std::vector<std::string>& topics, int base_group,
     const v1::PerceptionConfig& perception_config, double max_range_m);

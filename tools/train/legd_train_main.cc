@@ -18,13 +18,13 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/time/clock.h"
-#include "legd/version.h"
 #include "legd/v1/config.pb.h"
+#include "legd/version.h"
 #include "proto/config_rules.h"
 #include "server/model_store/model_file.h"
 #include "server/perception/geometric_classifier.h"
-#include "server/perception/svdd/svdd_classifier.h"
 #include "server/perception/leg_classifier_factory.h"
+#include "server/perception/svdd/svdd_classifier.h"
 #include "tools/eval/dataset_loader.h"
 #include "tools/train/augmentation.h"
 #include "tools/train/cross_validation.h"
@@ -34,7 +34,8 @@
 #include "tools/train/self_labeller.h"
 #include "tools/train/svdd_trainer.h"
 
-ABSL_FLAG(std::string, data_dir, "", "Shared data folder (default: $LEGD_DATA_DIR or ../shared/data)");
+ABSL_FLAG(std::string, data_dir, "",
+          "Shared data folder (default: $LEGD_DATA_DIR or ../shared/data)");
 ABSL_FLAG(std::string, output_dir, "models", "Where the .legmodel files are written");
 ABSL_FLAG(std::string, positive_bags,
           "positive_1_extracted,positive_2_extracted,positive_3_extracted,positive_4_extracted,"
@@ -47,40 +48,53 @@ ABSL_FLAG(int, max_negatives, 2000, "Outliers per training run (seeded subsample
 ABSL_FLAG(uint64_t, seed, 1, "Seed for every random choice");
 ABSL_FLAG(std::string, grid, "full", "full | quick (one setting per classifier, for tests)");
 ABSL_FLAG(std::string, report_file, "", "Also write the report as Markdown here");
-ABSL_FLAG(std::string, default_features, "shape",
-          "Feature set of the default model: shape (independent of the laser's resolution and the range) "
-          "or rich (the Arras / leg_tracker set, as the models before it)");
-ABSL_FLAG(int, augment_copies, 0,
-          "The default model also learns from this many copies of every labelled cluster re-sampled as "
-          "sparser lasers at other ranges see it (0.5-9 m, 0.08-0.6 degree beams, 5-20 mm noise; "
-          "held-out scores stay on the real clusters). 0 (the shipped model): none; docs/accuracy.md "
-          "has what it gains and costs");
+ABSL_FLAG(
+    std::string, default_features, "shape",
+    "Feature set of the default model: shape (independent of the laser's resolution and the range) "
+    "or rich (the Arras / leg_tracker set, as the models before it)");
+ABSL_FLAG(
+    int, augment_copies, 0,
+    "The default model also learns from this many copies of every labelled cluster re-sampled as "
+    "sparser lasers at other ranges see it (0.5-9 m, 0.08-0.6 degree beams, 5-20 mm noise; "
+    "held-out scores stay on the real clusters). 0 (the shipped model): none; docs/accuracy.md "
+    "has what it gains and costs");
 ABSL_FLAG(bool, augment_negatives, true,
           "--augment_copies also re-samples the clutter clusters (else only the legs)");
 ABSL_FLAG(bool, shadow_filter, false,
-          "Train on scans with veiling returns removed (perception.shadow_filter, default settings): for a "
+          "Train on scans with veiling returns removed (perception.shadow_filter, default "
+          "settings): for a "
           "daemon that runs with the filter on");
 
 ABSL_FLAG(std::vector<std::string>, adapt, {},
-          "Learn a new laser: recordings (bag://PATH[?topic=], a bare bag path, sim://SCENARIO[?...]), comma "
-          "separated, that label themselves (legs of tracked walkers, clusters on what stays occupied); the "
-          "default model is retrained on the shipped set plus those and written to --adapt_output. Only that "
+          "Learn a new laser: recordings (bag://PATH[?topic=], a bare bag path, "
+          "sim://SCENARIO[?...]), comma "
+          "separated, that label themselves (legs of tracked walkers, clusters on what stays "
+          "occupied); the "
+          "default model is retrained on the shipped set plus those and written to --adapt_output. "
+          "Only that "
           "model is trained");
 ABSL_FLAG(std::string, adapt_base_model, "",
-          "--adapt: the model that labels the recordings and whose settings the retraining keeps (empty: the "
+          "--adapt: the model that labels the recordings and whose settings the retraining keeps "
+          "(empty: the "
           "built-in default)");
-ABSL_FLAG(std::string, adapt_output, "adapted.legmodel", "--adapt: where the adapted model is written");
+ABSL_FLAG(std::string, adapt_output, "adapted.legmodel",
+          "--adapt: where the adapted model is written");
 ABSL_FLAG(double, adapt_share, 1.0,
-          "--adapt: use the first share (0-1] of each recording's scans (e.g. 0.5: the first half, to score on "
+          "--adapt: use the first share (0-1] of each recording's scans (e.g. 0.5: the first half, "
+          "to score on "
           "the second)");
 ABSL_FLAG(int, adapt_max_legs, 8000,
-          "--adapt: at most this many of the recordings' legs join the training set (a seeded draw; memory grows "
-          "with the square of the legs, about 1.1 GB at 8000 with the shipped 1852, and fewer legs measured worse)");
+          "--adapt: at most this many of the recordings' legs join the training set (a seeded "
+          "draw; memory grows "
+          "with the square of the legs, about 1.1 GB at 8000 with the shipped 1852, and fewer legs "
+          "measured worse)");
 ABSL_FLAG(int, adapt_max_clutter, 40000,
-          "--adapt: at most this many of the recordings' clutter clusters join the pool the training draws its "
+          "--adapt: at most this many of the recordings' clutter clusters join the pool the "
+          "training draws its "
           "2000 outliers from");
 ABSL_FLAG(double, adapt_holdout, 0.3,
-          "--adapt: the last share [0, 1) of the scans used is held out of training and scores the models");
+          "--adapt: the last share [0, 1) of the scans used is held out of training and scores the "
+          "models");
 
 namespace {
 
@@ -93,8 +107,8 @@ struct Candidate {
   std::string label;
 };
 
-std::vector<Candidate> Grid(legd::v1::ModelKind kind, p::FeatureSet default_set, bool quick, uint64_t seed,
-                            int max_neg) {
+std::vector<Candidate> Grid(legd::v1::ModelKind kind, p::FeatureSet default_set, bool quick,
+                            uint64_t seed, int max_neg) {
   const auto set = kind == legd::v1::MODEL_KIND_DEFAULT ? default_set : p::FeatureSet::kPaper;
   const double dims = static_cast<double>(p::FeatureNames(set).size());
   std::vector<double> nus = {0.05, 0.1, 0.2}, gs = {0.3, 1.0, 3.0};
@@ -129,8 +143,9 @@ std::vector<Candidate> Grid(legd::v1::ModelKind kind, p::FeatureSet default_set,
 
 // "AUC | TPR @ 1 % | TPR @ 5 % | TPR / FPR at its decision", the report's figures.
 std::string Figures(const Evaluation& e) {
-  return absl::StrFormat("%.3f | %5.1f %% | %5.1f %% | %5.1f %% / %5.1f %%", e.roc_auc, 100 * e.tpr_at_1pct,
-                         100 * e.tpr_at_5pct, 100 * e.decision_tpr, 100 * e.decision_fpr);
+  return absl::StrFormat("%.3f | %5.1f %% | %5.1f %% | %5.1f %% / %5.1f %%", e.roc_auc,
+                         100 * e.tpr_at_1pct, 100 * e.tpr_at_5pct, 100 * e.decision_tpr,
+                         100 * e.decision_fpr);
 }
 
 std::string Row(const std::string& name, const Evaluation& e, const std::string& params) {
@@ -142,8 +157,10 @@ int Fail(const absl::Status& s) {
   return 1;
 }
 
-void Append(std::vector<legd::train::LabelledCluster>* to, std::vector<legd::train::LabelledCluster>* from) {
-  to->insert(to->end(), std::make_move_iterator(from->begin()), std::make_move_iterator(from->end()));
+void Append(std::vector<legd::train::LabelledCluster>* to,
+            std::vector<legd::train::LabelledCluster>* from) {
+  to->insert(to->end(), std::make_move_iterator(from->begin()),
+             std::make_move_iterator(from->end()));
 }
 
 // A recording without odometry: the laser's motion from its scans, unless
@@ -156,12 +173,13 @@ void PlaceScans(const std::string& source, std::vector<legd::ScanFrame>* frames,
   for (const auto& f : *frames) poses.push_back(odometry.Add(f.scan));
   constexpr double kMaxFailedShare = 0.05;
   const bool placed = odometry.failed_matches() <= kMaxFailedShare * odometry.scans();
-  std::cout << absl::StrFormat("adapt: %s has no odometry: %d of %d scans failed to match their keyframe%s\n", source,
-                               odometry.failed_matches(), odometry.scans(),
-                               placed ? "; the laser's motion is estimated from its scans"
-                                      : absl::StrFormat(" (over %.0f %%: too few returns to place them); labelling "
-                                                        "without a fixed frame, from the tracker alone (weaker labels)",
-                                                        100 * kMaxFailedShare));
+  std::cout << absl::StrFormat(
+      "adapt: %s has no odometry: %d of %d scans failed to match their keyframe%s\n", source,
+      odometry.failed_matches(), odometry.scans(),
+      placed ? "; the laser's motion is estimated from its scans"
+             : absl::StrFormat(" (over %.0f %%: too few returns to place them); labelling "
+                               "without a fixed frame, from the tracker alone (weaker labels)",
+                               100 * kMaxFailedShare));
   options->fixed_frame = placed;
   if (!placed) return;
   for (size_t i = 0; i < frames->size(); ++i) (*frames)[i].sensor_pose = poses[i];
@@ -169,8 +187,9 @@ void PlaceScans(const std::string& source, std::vector<legd::ScanFrame>* frames,
 
 // --adapt: label the recordings with the base model, retrain, compare, write.
 int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
-          const std::vector<legd::train::LabelledCluster>& negatives, const std::vector<std::string>& files,
-          const legd::v1::DaemonConfig& defaults, const legd::v1::PerceptionConfig& perception) {
+          const std::vector<legd::train::LabelledCluster>& negatives,
+          const std::vector<std::string>& files, const legd::v1::DaemonConfig& defaults,
+          const legd::v1::PerceptionConfig& perception) {
   const std::string base_path = absl::GetFlag(FLAGS_adapt_base_model);
   auto base = base_path.empty() ? legd::BuiltInLegModel(legd::v1::CLASSIFIER_KIND_DEFAULT)
                                 : legd::ReadLegModelFile(base_path);
@@ -192,19 +211,24 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
     if (!ds->has_odometry) PlaceScans(source, &ds->frames, &options);
     auto classifier = legd::perception::CreateLegClassifier(classifier_config, &*base);
     if (!classifier.ok()) return Fail(classifier.status());
-    auto got = legd::train::SelfLabel(ds->frames, perception, defaults.tracker(), std::move(*classifier), options);
-    if (!got.ok()) return Fail(absl::Status(got.status().code(), absl::StrCat(source, ": ", got.status().message())));
+    auto got = legd::train::SelfLabel(ds->frames, perception, defaults.tracker(),
+                                      std::move(*classifier), options);
+    if (!got.ok())
+      return Fail(
+          absl::Status(got.status().code(), absl::StrCat(source, ": ", got.status().message())));
     const auto& st = got->stats;
-    std::cout << absl::StrFormat("adapt: %s: %d scans, %d tracked people, %d walkers: %d legs, %d clutter clusters "
-                                 "(%d and %d of them held out)\n",
-                                 source, st.scans, st.people, st.walkers, st.positives, st.negatives, got->held_out_positives.size(),
-                                 got->held_out_negatives.size());
+    std::cout << absl::StrFormat(
+        "adapt: %s: %d scans, %d tracked people, %d walkers: %d legs, %d clutter clusters "
+        "(%d and %d of them held out)\n",
+        source, st.scans, st.people, st.walkers, st.positives, st.negatives,
+        got->held_out_positives.size(), got->held_out_negatives.size());
     if (st.annotated) {
       std::cout << absl::StrFormat(
-          "adapt: %s: against its annotations (never read by the labelling): %d of %d legs within %.2f m of an "
+          "adapt: %s: against its annotations (never read by the labelling): %d of %d legs within "
+          "%.2f m of an "
           "annotated person, %d of %d clutter clusters within %.2f m of one\n",
-          source, st.positives_near_truth, st.positives, options.leg_radius_m, st.negatives_near_truth,
-          st.negatives, options.person_clearance_m);
+          source, st.positives_near_truth, st.positives, options.leg_radius_m,
+          st.negatives_near_truth, st.negatives, options.person_clearance_m);
     }
     Append(&labels.positives, &got->positives);
     Append(&labels.negatives, &got->negatives);
@@ -213,10 +237,13 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
   }
   const size_t legs = labels.positives.size(), clutter = labels.negatives.size();
   legd::train::ThinLabels(&labels, static_cast<size_t>(absl::GetFlag(FLAGS_adapt_max_legs)),
-                          static_cast<size_t>(absl::GetFlag(FLAGS_adapt_max_clutter)), absl::GetFlag(FLAGS_seed));
-  std::cout << absl::StrFormat("adapt: retraining on the shipped set plus %d of %d legs and %d of %d clutter clusters, "
-                               "then leave-one-bag-out twice\n",
-                               labels.positives.size(), legs, labels.negatives.size(), clutter)
+                          static_cast<size_t>(absl::GetFlag(FLAGS_adapt_max_clutter)),
+                          absl::GetFlag(FLAGS_seed));
+  std::cout << absl::StrFormat(
+                   "adapt: retraining on the shipped set plus %d of %d legs and %d of %d clutter "
+                   "clusters, "
+                   "then leave-one-bag-out twice\n",
+                   labels.positives.size(), legs, labels.negatives.size(), clutter)
             << std::flush;
   auto r = legd::train::AdaptModel(*base, positives, negatives, labels);
   if (!r.ok()) return Fail(r.status());
@@ -224,17 +251,19 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
   s->set_tool_version(absl::StrCat("legd-train ", legd::kVersion));
   s->set_cv_roc_auc(r->shipped_after.roc_auc);
   for (const auto& f : files) s->add_training_files(f);
-  for (const auto& f : absl::GetFlag(FLAGS_adapt)) s->add_training_files(absl::StrCat("adapt: ", f));
+  for (const auto& f : absl::GetFlag(FLAGS_adapt))
+    s->add_training_files(absl::StrCat("adapt: ", f));
   const std::string header =
-      "| model | scored on | ROC AUC | TPR @ 1 % FPR | TPR @ 5 % FPR | TPR / FPR at own decision |\n"
+      "| model | scored on | ROC AUC | TPR @ 1 % FPR | TPR @ 5 % FPR | TPR / FPR at own decision "
+      "|\n"
       "|---|---|---|---|---|---|";
   const auto row = [](const std::string& model, const std::string& on, const Evaluation& e) {
     return absl::StrFormat("| %s | %s | %s |", model, on, Figures(e));
   };
   std::vector<std::string> rows;
-  const std::string held = absl::StrFormat("recordings' last %.0f %% (%d legs, %d clutter)",
-                                           100 * absl::GetFlag(FLAGS_adapt_holdout), labels.held_out_positives.size(),
-                                           labels.held_out_negatives.size());
+  const std::string held = absl::StrFormat(
+      "recordings' last %.0f %% (%d legs, %d clutter)", 100 * absl::GetFlag(FLAGS_adapt_holdout),
+      labels.held_out_positives.size(), labels.held_out_negatives.size());
   if (!labels.held_out_positives.empty() && !labels.held_out_negatives.empty()) {
     rows.push_back(row("base", held, r->held_out_before));
     rows.push_back(row("adapted", held, r->held_out_after));
@@ -245,11 +274,13 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
   std::cout << "\n" << table;
   const std::string out = absl::GetFlag(FLAGS_adapt_output);
   if (auto w = legd::WriteLegModelFile(out, r->model); !w.ok()) return Fail(w);
-  std::cout << absl::StrFormat("wrote %s (%d support vectors, %d in the base model%s); run it with legd "
-                               "--model_path=%s\n",
-                               out, r->model.support_vectors_size(), base->support_vectors_size(),
-                               s->smo_converged() ? "" : "; the solver did NOT converge", out);
-  if (const std::string rf = absl::GetFlag(FLAGS_report_file); !rf.empty()) std::ofstream(rf) << table;
+  std::cout << absl::StrFormat(
+      "wrote %s (%d support vectors, %d in the base model%s); run it with legd "
+      "--model_path=%s\n",
+      out, r->model.support_vectors_size(), base->support_vectors_size(),
+      s->smo_converged() ? "" : "; the solver did NOT converge", out);
+  if (const std::string rf = absl::GetFlag(FLAGS_report_file); !rf.empty())
+    std::ofstream(rf) << table;
   return 0;
 }
 
@@ -261,14 +292,16 @@ int main(int argc, char** argv) {
       "leave-one-bag-out ROC AUC for geometric, svdd, dwsvdd and default.");
   absl::ParseCommandLine(argc, argv);
   std::string data = absl::GetFlag(FLAGS_data_dir);
-  if (data.empty()) data = std::getenv("LEGD_DATA_DIR") ? std::getenv("LEGD_DATA_DIR") : "../shared/data";
+  if (data.empty())
+    data = std::getenv("LEGD_DATA_DIR") ? std::getenv("LEGD_DATA_DIR") : "../shared/data";
   const bool quick = absl::GetFlag(FLAGS_grid) == "quick";
   const std::string feature_flag = absl::GetFlag(FLAGS_default_features);
   if (feature_flag != "shape" && feature_flag != "rich") {
     std::cerr << "legd-train: --default_features must be shape or rich\n";
     return 2;
   }
-  const p::FeatureSet default_set = feature_flag == "shape" ? p::FeatureSet::kShape : p::FeatureSet::kRich;
+  const p::FeatureSet default_set =
+      feature_flag == "shape" ? p::FeatureSet::kShape : p::FeatureSet::kRich;
   if (absl::GetFlag(FLAGS_augment_copies) < 0 || absl::GetFlag(FLAGS_augment_copies) > 20) {
     std::cerr << "legd-train: --augment_copies must be 0..20\n";
     return 2;
@@ -277,10 +310,12 @@ int main(int argc, char** argv) {
     std::cerr << "legd-train: --grid must be full or quick\n";
     return 2;
   }
-  const double share = absl::GetFlag(FLAGS_adapt_share), holdout = absl::GetFlag(FLAGS_adapt_holdout);
-  if (!(share > 0 && share <= 1) || !(holdout >= 0 && holdout < 1) || absl::GetFlag(FLAGS_adapt_max_legs) < 1 ||
-      absl::GetFlag(FLAGS_adapt_max_clutter) < 1) {
-    std::cerr << "legd-train: --adapt_share must be in (0, 1], --adapt_holdout in [0, 1), --adapt_max_legs and "
+  const double share = absl::GetFlag(FLAGS_adapt_share),
+               holdout = absl::GetFlag(FLAGS_adapt_holdout);
+  if (!(share > 0 && share <= 1) || !(holdout >= 0 && holdout < 1) ||
+      absl::GetFlag(FLAGS_adapt_max_legs) < 1 || absl::GetFlag(FLAGS_adapt_max_clutter) < 1) {
+    std::cerr << "legd-train: --adapt_share must be in (0, 1], --adapt_holdout in [0, 1), "
+                 "--adapt_max_legs and "
                  "--adapt_max_clutter at least 1\n";
     return 2;
   }
@@ -297,7 +332,8 @@ int main(int argc, char** argv) {
   std::vector<legd::train::LabelledCluster> positives, negatives;
   std::vector<std::string> files;
   int group = 0;
-  for (const auto& name : absl::StrSplit(absl::GetFlag(FLAGS_positive_bags), ',', absl::SkipEmpty())) {
+  for (const auto& name :
+       absl::StrSplit(absl::GetFlag(FLAGS_positive_bags), ',', absl::SkipEmpty())) {
     const std::string path = absl::StrCat(data, "/leg_tracker/", name, ".bag");
     legd::train::PositiveBagStats st;
     auto got = legd::train::LoadPositiveBag(path, group++, perception, 0.1, &st);
@@ -318,7 +354,8 @@ int main(int argc, char** argv) {
                                negatives.size(), absl::GetFlag(FLAGS_max_range_m));
   if (positives.empty()) return Fail(absl::InvalidArgumentError("no positives"));
 
-  if (!absl::GetFlag(FLAGS_adapt).empty()) return Adapt(positives, negatives, files, defaults, perception);
+  if (!absl::GetFlag(FLAGS_adapt).empty())
+    return Adapt(positives, negatives, files, defaults, perception);
 
   const auto folds = legd::train::MakeFolds(positives, negatives);
   // The default model's training data: the real clusters and their
@@ -327,10 +364,12 @@ int main(int argc, char** argv) {
   augment.copies = absl::GetFlag(FLAGS_augment_copies);
   augment.seed = seed;
   legd::train::AugmentStats pos_stats, neg_stats;
-  const auto augmented_pos = legd::train::Augment(positives, augment, perception.segmentation(), &pos_stats);
+  const auto augmented_pos =
+      legd::train::Augment(positives, augment, perception.segmentation(), &pos_stats);
   legd::train::AugmentOptions augment_neg = augment;
   if (!absl::GetFlag(FLAGS_augment_negatives)) augment_neg.copies = 0;
-  const auto augmented_neg = legd::train::Augment(negatives, augment_neg, perception.segmentation(), &neg_stats);
+  const auto augmented_neg =
+      legd::train::Augment(negatives, augment_neg, perception.segmentation(), &neg_stats);
   if (augment.copies > 0) {
     std::cout << absl::StrFormat(
         "augmented (default model): %d of %d re-sampled legs and %d of %d clutter clusters kept\n",
@@ -350,7 +389,9 @@ int main(int argc, char** argv) {
   {
     legd::v1::GeometricRules rules = defaults.perception().classifier().geometric();
     auto e = legd::train::CrossValidate(
-        folds, [&](const auto&, const auto&) -> absl::StatusOr<std::unique_ptr<p::LegClassifierInterface>> {
+        folds,
+        [&](const auto&,
+            const auto&) -> absl::StatusOr<std::unique_ptr<p::LegClassifierInterface>> {
           return std::make_unique<p::GeometricClassifier>(rules);
         });
     if (!e.ok()) return Fail(e.status());
@@ -358,8 +399,8 @@ int main(int argc, char** argv) {
   }
 
   std::vector<double> all_auc;
-  for (auto kind : {legd::v1::MODEL_KIND_SVDD, legd::v1::MODEL_KIND_DWSVDD,
-                    legd::v1::MODEL_KIND_DEFAULT}) {
+  for (auto kind :
+       {legd::v1::MODEL_KIND_SVDD, legd::v1::MODEL_KIND_DWSVDD, legd::v1::MODEL_KIND_DEFAULT}) {
     const std::string kname = kind == legd::v1::MODEL_KIND_SVDD     ? "svdd"
                               : kind == legd::v1::MODEL_KIND_DWSVDD ? "dwsvdd"
                                                                     : "default";
@@ -371,8 +412,9 @@ int main(int argc, char** argv) {
       const auto& cand = grid[gi];
       const absl::Time t0 = absl::Now();
       auto e = legd::train::CrossValidate(
-          is_default ? default_folds : folds, [&](const auto& tp, const auto& tn)
-                     -> absl::StatusOr<std::unique_ptr<p::LegClassifierInterface>> {
+          is_default ? default_folds : folds,
+          [&](const auto& tp,
+              const auto& tn) -> absl::StatusOr<std::unique_ptr<p::LegClassifierInterface>> {
             auto m = legd::train::TrainSvdd(tp, tn, cand.options);
             if (!m.ok()) return m.status();
             auto c = p::SvddClassifier::Create(*m, 0.5);
@@ -384,9 +426,8 @@ int main(int argc, char** argv) {
                                      cand.label, e.status().message());
         continue;
       }
-      std::cout << absl::StrFormat("[%s %d/%d] %s: AUC %.3f (%.1f s)\n", kname, gi + 1,
-                                   grid.size(), cand.label, e->roc_auc,
-                                   absl::ToDoubleSeconds(absl::Now() - t0))
+      std::cout << absl::StrFormat("[%s %d/%d] %s: AUC %.3f (%.1f s)\n", kname, gi + 1, grid.size(),
+                                   cand.label, e->roc_auc, absl::ToDoubleSeconds(absl::Now() - t0))
                 << std::flush;
       if (best < 0 || e->roc_auc > best_e.roc_auc) {
         best = static_cast<int>(gi);
@@ -410,11 +451,11 @@ int main(int argc, char** argv) {
     for (const auto& f : files) s->add_training_files(f);
     const std::string out = absl::StrCat(absl::GetFlag(FLAGS_output_dir), "/", kname, ".legmodel");
     if (auto w = legd::WriteLegModelFile(out, *model); !w.ok()) return Fail(w);
-    std::cout << absl::StrFormat("%s: chose %s; wrote %s (%d support vectors, R^2 %.4f, %d SMO "
-                                 "iterations%s)\n",
-                                 kname, grid[best].label, out, model->support_vectors_size(),
-                                 model->r_squared(), s->smo_iterations(),
-                                 s->smo_converged() ? "" : ", NOT converged");
+    std::cout << absl::StrFormat(
+        "%s: chose %s; wrote %s (%d support vectors, R^2 %.4f, %d SMO "
+        "iterations%s)\n",
+        kname, grid[best].label, out, model->support_vectors_size(), model->r_squared(),
+        s->smo_iterations(), s->smo_converged() ? "" : ", NOT converged");
     rows.push_back(Row(kname, best_e, grid[best].label));
   }
 

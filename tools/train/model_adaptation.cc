@@ -20,7 +20,8 @@ std::vector<perception::ClusterFeatures> FeaturesOf(const std::vector<LabelledCl
   return out;
 }
 
-absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> Classifier(const v1::LegModel& m) {
+absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> Classifier(
+    const v1::LegModel& m) {
   auto c = perception::SvddClassifier::Create(m, 0.5);
   if (!c.ok()) return c.status();
   return std::unique_ptr<perception::LegClassifierInterface>(std::move(*c));
@@ -50,7 +51,8 @@ void ThinLabels(SelfLabels* labels, size_t max_positives, size_t max_negatives, 
 absl::StatusOr<SvddTrainOptions> TrainOptionsOf(const v1::LegModel& model) {
   const auto& s = model.summary();
   if (model.kind() == v1::MODEL_KIND_UNSPECIFIED || s.num_positives() == 0 || !(s.c() > 0)) {
-    return absl::FailedPreconditionError("the base model records no training settings (kind, C, targets)");
+    return absl::FailedPreconditionError(
+        "the base model records no training settings (kind, C, targets)");
   }
   SvddTrainOptions o;
   o.kind = model.kind();
@@ -66,19 +68,20 @@ absl::StatusOr<SvddTrainOptions> TrainOptionsOf(const v1::LegModel& model) {
   return o;
 }
 
-absl::StatusOr<AdaptationResult> AdaptModel(const v1::LegModel& base, const std::vector<LabelledCluster>& positives,
+absl::StatusOr<AdaptationResult> AdaptModel(const v1::LegModel& base,
+                                            const std::vector<LabelledCluster>& positives,
                                             const std::vector<LabelledCluster>& negatives,
                                             const SelfLabels& recordings) {
   auto options = TrainOptionsOf(base);
   if (!options.ok()) return options.status();
   if (recordings.positives.empty() || recordings.negatives.empty()) {
-    return absl::FailedPreconditionError(absl::StrCat("the recordings gave ", recordings.positives.size(),
-                                                      " legs and ", recordings.negatives.size(),
-                                                      " clutter clusters to train on: both are needed"));
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the recordings gave ", recordings.positives.size(), " legs and ",
+        recordings.negatives.size(), " clutter clusters to train on: both are needed"));
   }
   AdaptationResult r;
-  auto trained = TrainSvdd(FeaturesOf(positives, recordings.positives), FeaturesOf(negatives, recordings.negatives),
-                           *options);
+  auto trained = TrainSvdd(FeaturesOf(positives, recordings.positives),
+                           FeaturesOf(negatives, recordings.negatives), *options);
   if (!trained.ok()) return trained.status();
   r.model = std::move(*trained);
 
@@ -86,22 +89,24 @@ absl::StatusOr<AdaptationResult> AdaptModel(const v1::LegModel& base, const std:
   if (!before.ok()) return before.status();
   auto after = Classifier(r.model);
   if (!after.ok()) return after.status();
-  const auto held_pos = FeaturesOf(recordings.held_out_positives), held_neg = FeaturesOf(recordings.held_out_negatives);
+  const auto held_pos = FeaturesOf(recordings.held_out_positives),
+             held_neg = FeaturesOf(recordings.held_out_negatives);
   if (!held_pos.empty() && !held_neg.empty()) {
     r.held_out_before = Score(**before, held_pos, held_neg);
     r.held_out_after = Score(**after, held_pos, held_neg);
   }
 
-  const ClassifierMaker make = [&](const auto& tp, const auto& tn)
-      -> absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> {
+  const ClassifierMaker make =
+      [&](const auto& tp,
+          const auto& tn) -> absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> {
     auto m = TrainSvdd(tp, tn, *options);
     if (!m.ok()) return m.status();
     return Classifier(*m);
   };
   auto shipped_before = CrossValidate(MakeFolds(positives, negatives), make);
   if (!shipped_before.ok()) return shipped_before.status();
-  auto shipped_after =
-      CrossValidate(MakeFolds(positives, negatives, recordings.positives, recordings.negatives), make);
+  auto shipped_after = CrossValidate(
+      MakeFolds(positives, negatives, recordings.positives, recordings.negatives), make);
   if (!shipped_after.ok()) return shipped_after.status();
   r.shipped_before = *shipped_before;
   r.shipped_after = *shipped_after;

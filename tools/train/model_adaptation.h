@@ -37,7 +37,8 @@ struct AdaptationResult {
 // Retrains `base`'s kind of model, with its hyper-parameters, on the shipped
 // labelled clusters plus the recordings' self-labelled training clusters,
 // and measures it against `base` as above.
-absl::StatusOr<AdaptationResult> AdaptModel(const v1::LegModel& base, const std::vector<LabelledCluster>& positives,
+absl::StatusOr<AdaptationResult> AdaptModel(const v1::LegModel& base,
+                                            const std::vector<LabelledCluster>& positives,
                                             const std::vector<LabelledCluster>& negatives,
                                             const SelfLabels& recordings);
 

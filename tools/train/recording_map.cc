@@ -21,7 +21,8 @@ RecordingMap::Place RecordingMap::Locate(int64_t ix, int64_t iy) {
   return {TileKey(tx, ty), static_cast<size_t>((iy - ty * kTile) * kTile + (ix - tx * kTile))};
 }
 
-RecordingMap::RecordingMap(double resolution_m, double max_ray_m) : res_(resolution_m), max_ray_m_(max_ray_m) {}
+RecordingMap::RecordingMap(double resolution_m, double max_ray_m)
+    : res_(resolution_m), max_ray_m_(max_ray_m) {}
 
 RecordingMap::Cell* RecordingMap::Touch(int64_t ix, int64_t iy) {
   const Place at = Locate(ix, iy);
@@ -49,7 +50,8 @@ void RecordingMap::Pass(double x0, double y0, double x1, double y1) {
   const double dx = x1 - x0, dy = y1 - y0;
   const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const double step_x = dx != 0 ? res_ / std::abs(dx) : kInf, step_y = dy != 0 ? res_ / std::abs(dy) : kInf;
+  const double step_x = dx != 0 ? res_ / std::abs(dx) : kInf,
+               step_y = dy != 0 ? res_ / std::abs(dy) : kInf;
   double next_x = dx != 0 ? ((sx > 0 ? (ix + 1) * res_ : ix * res_) - x0) / dx : kInf;
   double next_y = dy != 0 ? ((sy > 0 ? (iy + 1) * res_ : iy * res_) - y0) / dy : kInf;
   // A bound on the steps guards against rounding ever missing the end cell.

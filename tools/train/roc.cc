@@ -13,8 +13,7 @@ double RocAuc(const std::vector<double>& pos, const std::vector<double>& neg) {
   all.reserve(pos.size() + neg.size());
   for (double s : pos) all.push_back({s, true});
   for (double s : neg) all.push_back({s, false});
-  std::sort(all.begin(), all.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   double rank_sum = 0;
   for (size_t i = 0; i < all.size();) {
     size_t j = i;

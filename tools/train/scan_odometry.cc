@@ -23,7 +23,8 @@ struct ScanOdometry::Keyframe {
   bool kdtree_get_bbox(BBox&) const {
     return false;
   }
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Keyframe>, Keyframe, 2>;
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Keyframe>,
+                                                   Keyframe, 2>;
   std::unique_ptr<Tree> tree;
 };
 
@@ -64,7 +65,8 @@ void ScanOdometry::TakeKeyframe(const std::vector<Point>& points, const Rigid2& 
     key->normals.push_back(n);
   }
   if (key->points.size() < static_cast<size_t>(o_.min_pairs)) return;  // keep the old one
-  key->tree = std::make_unique<Keyframe::Tree>(2, *key, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  key->tree =
+      std::make_unique<Keyframe::Tree>(2, *key, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   key_ = std::move(key);
   key_pose_ = pose;
 }
@@ -105,7 +107,9 @@ bool ScanOdometry::Match(const std::vector<Point>& points, Rigid2* pose) const {
     pose->x += step.x();
     pose->y += step.y();
     pose->yaw = WrapAngle(pose->yaw + step.z());
-    if (step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-6 && gate <= o_.max_pair_distance_m / 4) break;
+    if (step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-6 &&
+        gate <= o_.max_pair_distance_m / 4)
+      break;
   }
   return inliers >= o_.min_inlier_share * static_cast<double>(points.size());
 }

@@ -19,8 +19,8 @@ namespace legd::train {
 class ScanOdometry {
  public:
   struct Options {
-    double max_range_m = 8;         // farther returns are not matched
-    int max_points = 720;           // evenly thinned to this many per scan
+    double max_range_m = 8;            // farther returns are not matched
+    int max_points = 720;              // evenly thinned to this many per scan
     double max_pair_distance_m = 0.4;  // the first iterations' gate, halved twice
     double huber_m = 0.05;
     int iterations = 30;

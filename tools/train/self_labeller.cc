@@ -43,7 +43,10 @@ class Labeller {
  public:
   Labeller(const std::vector<ScanFrame>& frames, const v1::PerceptionConfig& perception,
            const SelfLabelOptions& options)
-      : frames_(frames), perception_(perception), o_(options), map_(options.map_resolution_m, options.max_range_m) {}
+      : frames_(frames),
+        perception_(perception),
+        o_(options),
+        map_(options.map_resolution_m, options.max_range_m) {}
 
   // Pass 1: the tracker's people and the whole recording's map.
   void Track(PerceptionPipeline& pipeline) {
@@ -52,10 +55,11 @@ class Labeller {
       const ScanFrame& f = frames_[k];
       const PipelineOutput out = pipeline.Process(f.scan, f.sensor_pose);
       if (o_.fixed_frame) map_.Add(f.scan, PoseOf(f));
-      const double t = absl::ToDoubleSeconds(f.scan.acquisition_time - frames_.front().scan.acquisition_time);
+      const double t =
+          absl::ToDoubleSeconds(f.scan.acquisition_time - frames_.front().scan.acquisition_time);
       for (const auto& p : out.people) {
-        people_[k].push_back({p.id, p.state == tracking::PersonState::kConfirmed && p.updated, p.x, p.y, p.sensor_x,
-                              p.sensor_y});
+        people_[k].push_back({p.id, p.state == tracking::PersonState::kConfirmed && p.updated, p.x,
+                              p.y, p.sensor_x, p.sensor_y});
         auto [it, fresh] = walks_.try_emplace(p.id);
         Walk& w = it->second;
         if (fresh) {
@@ -67,9 +71,10 @@ class Labeller {
         w.travel_m = std::max(w.travel_m, std::hypot(p.x - w.start_x, p.y - w.start_y));
       }
     }
-    const double span_s = frames_.size() > 1 ? absl::ToDoubleSeconds(frames_.back().scan.acquisition_time -
-                                                                      frames_.front().scan.acquisition_time)
-                                             : 0;
+    const double span_s = frames_.size() > 1
+                              ? absl::ToDoubleSeconds(frames_.back().scan.acquisition_time -
+                                                      frames_.front().scan.acquisition_time)
+                              : 0;
     const double rate = span_s > 0 ? (frames_.size() - 1) / span_s : 10;
     min_static_hits_ = std::max(3.0, o_.min_static_s * rate);
     // Where the walkers stood, now that the map has seen everything.
@@ -108,7 +113,8 @@ class Labeller {
     st.scans = static_cast<int>(frames_.size());
     st.people = static_cast<int>(walks_.size());
     for (const auto& [id, w] : walks_) st.walkers += IsWalker(id);
-    const size_t first_held = static_cast<size_t>(std::ceil((1 - o_.holdout_share) * frames_.size()));
+    const size_t first_held =
+        static_cast<size_t>(std::ceil((1 - o_.holdout_share) * frames_.size()));
     for (size_t k = 0; k < frames_.size(); ++k) {
       const ScanFrame& f = frames_[k];
       st.annotated = st.annotated || f.annotated;
@@ -123,7 +129,8 @@ class Labeller {
         if (label[i] < 0) continue;
         // Not the points: --adapt reads only the features, and a long
         // recording's walls would hold hundreds of points each, every scan.
-        LabelledCluster c = DescribeCluster(clusters[i], scan, label[i] == 1, o_.group, /*with_points=*/false);
+        LabelledCluster c =
+            DescribeCluster(clusters[i], scan, label[i] == 1, o_.group, /*with_points=*/false);
         const double mx = clusters[i].mean_x, my = clusters[i].mean_y;
         if (c.is_leg) {
           ++st.positives;
@@ -146,22 +153,25 @@ class Labeller {
 
   // Each walker seen in scan k takes its nearest two clusters within reach
   // (a cluster goes to the nearest walker only).
-  void LabelLegs(size_t k, const std::vector<perception::PointCluster>& clusters, std::vector<int>* label) const {
+  void LabelLegs(size_t k, const std::vector<perception::PointCluster>& clusters,
+                 std::vector<int>* label) const {
     const Rigid2 pose = PoseOf(frames_[k]);
-    std::vector<std::pair<double, size_t>> nearest_walker(clusters.size(), {o_.leg_radius_m, SIZE_MAX});
+    std::vector<std::pair<double, size_t>> nearest_walker(clusters.size(),
+                                                          {o_.leg_radius_m, SIZE_MAX});
     const auto& people = people_[k];
     for (size_t j = 0; j < people.size(); ++j) {
       if (!people[j].seen || !IsWalker(people[j].id)) continue;
       for (size_t i = 0; i < clusters.size(); ++i) {
-        const double d = std::hypot(clusters[i].mean_x - people[j].sensor_x, clusters[i].mean_y - people[j].sensor_y);
+        const double d = std::hypot(clusters[i].mean_x - people[j].sensor_x,
+                                    clusters[i].mean_y - people[j].sensor_y);
         if (d <= nearest_walker[i].first) nearest_walker[i] = {d, j};
       }
     }
     for (size_t j = 0; j < people.size(); ++j) {
       std::vector<std::pair<double, size_t>> mine;
       for (size_t i = 0; i < clusters.size(); ++i) {
-        if (nearest_walker[i].second == j && InRange(clusters[i]) && Width(clusters[i]) <= o_.max_leg_width_m &&
-            !IsStatic(clusters[i], pose)) {
+        if (nearest_walker[i].second == j && InRange(clusters[i]) &&
+            Width(clusters[i]) <= o_.max_leg_width_m && !IsStatic(clusters[i], pose)) {
           mine.emplace_back(nearest_walker[i].first, i);
         }
       }
@@ -170,15 +180,18 @@ class Labeller {
     }
   }
 
-  void LabelClutter(size_t k, const std::vector<perception::PointCluster>& clusters, std::vector<int>* label) const {
+  void LabelClutter(size_t k, const std::vector<perception::PointCluster>& clusters,
+                    std::vector<int>* label) const {
     const Rigid2 pose = PoseOf(frames_[k]);
     for (size_t i = 0; i < clusters.size(); ++i) {
-      if ((*label)[i] >= 0 || !InRange(clusters[i]) || (o_.fixed_frame && !IsStatic(clusters[i], pose))) continue;
+      if ((*label)[i] >= 0 || !InRange(clusters[i]) ||
+          (o_.fixed_frame && !IsStatic(clusters[i], pose)))
+        continue;
       const double clearance = o_.fixed_frame ? o_.person_clearance_m : o_.unplaced_clearance_m;
       bool near_person = false;
       for (const auto& p : people_[k]) {
-        near_person =
-            near_person || std::hypot(clusters[i].mean_x - p.sensor_x, clusters[i].mean_y - p.sensor_y) <= clearance;
+        near_person = near_person || std::hypot(clusters[i].mean_x - p.sensor_x,
+                                                clusters[i].mean_y - p.sensor_y) <= clearance;
       }
       if (!near_person) (*label)[i] = 0;
     }
@@ -196,11 +209,13 @@ class Labeller {
 }  // namespace
 
 absl::StatusOr<SelfLabels> SelfLabel(const std::vector<ScanFrame>& frames,
-                                     const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker,
+                                     const v1::PerceptionConfig& perception,
+                                     const v1::TrackerConfig& tracker,
                                      std::unique_ptr<perception::LegClassifierInterface> classifier,
                                      const SelfLabelOptions& options) {
   if (frames.size() < 2) {
-    return absl::InvalidArgumentError(absl::StrCat("a recording of ", frames.size(), " scans labels nothing"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("a recording of ", frames.size(), " scans labels nothing"));
   }
   if (!(options.holdout_share >= 0 && options.holdout_share < 1)) {
     return absl::InvalidArgumentError("holdout share must be in [0, 1)");

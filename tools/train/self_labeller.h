@@ -74,8 +74,9 @@ struct SelfLabelStats {
 };
 
 struct SelfLabels {
-  std::vector<LabelledCluster> positives, negatives;                    // for training
-  std::vector<LabelledCluster> held_out_positives, held_out_negatives;  // the last holdout_share of scans
+  std::vector<LabelledCluster> positives, negatives;  // for training
+  std::vector<LabelledCluster> held_out_positives,
+      held_out_negatives;  // the last holdout_share of scans
   SelfLabelStats stats;
 };
 
@@ -87,7 +88,8 @@ struct SelfLabels {
 // (labelled_clusters.h), so they can join it. Frames without a pose are
 // taken in a fixed sensor frame (a moving robot needs odometry).
 absl::StatusOr<SelfLabels> SelfLabel(const std::vector<ScanFrame>& frames,
-                                     const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker,
+                                     const v1::PerceptionConfig& perception,
+                                     const v1::TrackerConfig& tracker,
                                      std::unique_ptr<perception::LegClassifierInterface> classifier,
                                      const SelfLabelOptions& options);
 

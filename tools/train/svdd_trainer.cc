@@ -143,7 +143,7 @@ absl::StatusOr<v1::LegModel> TrainSvddImpl(
     }
   }
   const auto ktype = o.kernel == v1::KERNEL_KIND_LINEAR ? perception::KernelType::kLinear
-                                                         : perception::KernelType::kRbf;
+                                                        : perception::KernelType::kRbf;
   problem.kernel = perception::GramMatrix(ktype, o.gamma, X);
   perception::SmoOptions so;
   so.tolerance = o.smo_tolerance;

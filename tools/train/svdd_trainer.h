@@ -18,9 +18,9 @@ struct SvddTrainOptions {
   double nu = 0.1;
   // RBF gamma in normalised feature units; K = exp(-gamma |z - z'|^2).
   double gamma = 0.5;
-  int knn_k = 10;             // for the density weights
+  int knn_k = 10;                 // for the density weights
   double negative_c_ratio = 1.0;  // outlier bound = ratio * C (default kind only)
-  int max_negatives = 2000;   // outliers are subsampled to this many (seeded)
+  int max_negatives = 2000;       // outliers are subsampled to this many (seeded)
   int density_reference_size = 256;
   uint64_t seed = 1;
   double smo_tolerance = 1e-5;

@@ -175,7 +175,8 @@ std::string HokuyoEmulator::Reply(const std::string& echo, const std::string& st
 
 std::string HokuyoEmulator::Handle(const std::string& line) {
   const std::string code = line.substr(0, line.find(';'));
-  if (time_adjust_ && code != "TM0" && code != "TM1" && code != "TM2" && code != "VV" && code != "II") {
+  if (time_adjust_ && code != "TM0" && code != "TM1" && code != "TM2" && code != "VV" &&
+      code != "II") {
     return Reply(line, "0E");  // only QT's 0E is sourced (§C2); the rest is a choice (✘)
   }
   const auto idle = [&] {
@@ -212,7 +213,8 @@ std::string HokuyoEmulator::Handle(const std::string& line) {
   if (code == "II") {
     // The UST's texts and TIME's format are not known (§C3 ✘).
     return Reply(line, "00",
-                 {absl::StrCat("MODL:", params_.model, ";"), absl::StrCat("LASR:", laser_on_ ? "ON" : "OFF", ";"),
+                 {absl::StrCat("MODL:", params_.model, ";"),
+                  absl::StrCat("LASR:", laser_on_ ? "ON" : "OFF", ";"),
                   absl::StrCat("SCSP:", params_.scan_rpm, ";"), "MESM:Measuring by Normal Mode;",
                   "SBPS:Ethernet 100 [Mbps];", absl::StrCat("TIME:", SensorMs(), ";"),
                   "STAT:Stable 000 no error.;"});
@@ -232,7 +234,8 @@ std::string HokuyoEmulator::Handle(const std::string& line) {
     time_adjust_ = false;
     return Reply(line, "00");
   }
-  if (code.size() >= 2 && (code.compare(0, 2, "MD") == 0 || code.compare(0, 2, "ME") == 0)) return StartScans(line);
+  if (code.size() >= 2 && (code.compare(0, 2, "MD") == 0 || code.compare(0, 2, "ME") == 0))
+    return StartScans(line);
   return Reply(line, "0E");  // undefined command (SCIP 2.0 table, §C2)
 }
 
@@ -257,8 +260,8 @@ void HokuyoEmulator::ServeScan(MonoTime now) {
   const absl::Duration period = absl::Seconds(params_.scan_period_s() * (s.command.interval + 1));
   s.next += period;
   if (s.next < now) s.next = now + period;  // fell behind (a slow machine): no burst
-  const RenderedScan r =
-      RenderScan(scene_.get(), absl::ToDoubleSeconds(now - boot_), scan_number_++, params_, s.command);
+  const RenderedScan r = RenderScan(scene_.get(), absl::ToDoubleSeconds(now - boot_),
+                                    scan_number_++, params_, s.command);
   std::uniform_real_distribution<double> u(0, 1);
   std::string status = "99";
   if (faults_.error_status_probability > 0 && u(rng_) < faults_.error_status_probability) {
@@ -268,9 +271,10 @@ void HokuyoEmulator::ServeScan(MonoTime now) {
   // The echo counts down N−1 … 0 for a finite MD, and shows 00 for an
   // endless one (§C4 ◐).
   const int shown = s.command.scans == 0 ? 0 : s.remaining - 1;
-  std::string block =
-      EncodeScipReply(MakeScanReply(s.command, s.tag, shown, SensorMs(), r.distance_mm, r.intensity, status));
-  if (status == "99" && faults_.bad_checksum_probability > 0 && u(rng_) < faults_.bad_checksum_probability) {
+  std::string block = EncodeScipReply(
+      MakeScanReply(s.command, s.tag, shown, SensorMs(), r.distance_mm, r.intensity, status));
+  if (status == "99" && faults_.bad_checksum_probability > 0 &&
+      u(rng_) < faults_.bad_checksum_probability) {
     // The last data line's sum sits before the final "\n\n".
     char& sum = block[block.size() - 3];
     sum = static_cast<char>(kMinScipChar + (sum - kMinScipChar + 1) % 64);
@@ -314,7 +318,8 @@ void HokuyoEmulator::Flush() {
   }
   while (!out_.empty()) {
     size_t n = out_.size();
-    if (faults_.split_writes) n = std::min<size_t>(n, std::uniform_int_distribution<size_t>(1, 40)(rng_));
+    if (faults_.split_writes)
+      n = std::min<size_t>(n, std::uniform_int_distribution<size_t>(1, 40)(rng_));
     const ssize_t sent = send(client_.get(), out_.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL);
     if (sent < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return;

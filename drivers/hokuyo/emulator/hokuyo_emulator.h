@@ -8,24 +8,24 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/clock.h"
+#include "base/mutex.h"
 #include "drivers/hokuyo/scan_command.h"
 #include "drivers/hokuyo/scip_reply.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/emulator/scan_scene.h"
-#include "base/clock.h"
-#include "base/mutex.h"
 
 namespace legd::hokuyo {
 
 // Faults the emulator can inject (device-protocols.md §C10's list and the
 // R2000 emulator's).
 struct HokuyoFaults {
-  bool split_writes = false;              // every reply in random 1..40-byte writes
-  double garbage_probability = 0;         // junk before a reply: binary bytes, or a "junk\n\n" block
-  double bad_checksum_probability = 0;    // one data line's sum of a scan reply corrupted
-  double error_status_probability = 0;    // a scan reply carries `error_status` instead of 99
-  std::string error_status = "50";        // 50..97: hardware trouble (§C2 ◐)
-  bool stall = false;                     // connection open, nothing sent
+  bool split_writes = false;            // every reply in random 1..40-byte writes
+  double garbage_probability = 0;       // junk before a reply: binary bytes, or a "junk\n\n" block
+  double bad_checksum_probability = 0;  // one data line's sum of a scan reply corrupted
+  double error_status_probability = 0;  // a scan reply carries `error_status` instead of 99
+  std::string error_status = "50";      // 50..97: hardware trouble (§C2 ◐)
+  bool stall = false;                   // connection open, nothing sent
   // The sensor's clock this far ahead (mod 2^24): near 16777215 it wraps
   // within seconds (§C6).
   uint32_t timestamp_offset_ms = 0;
@@ -99,7 +99,8 @@ class HokuyoEmulator {
   void Flush() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   std::string Handle(const std::string& line) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   std::string StartScans(const std::string& line) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  std::string Reply(const std::string& echo, const std::string& status, std::vector<std::string> lines = {}) const;
+  std::string Reply(const std::string& echo, const std::string& status,
+                    std::vector<std::string> lines = {}) const;
   uint32_t SensorMs() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void ResetClock() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
@@ -114,8 +115,8 @@ class HokuyoEmulator {
   mutable legd::Mutex mu_;
   HokuyoFaults faults_ ABSL_GUARDED_BY(mu_);
   net::UniqueFd client_ ABSL_GUARDED_BY(mu_);
-  std::string in_ ABSL_GUARDED_BY(mu_);       // command bytes not yet a line
-  std::string out_ ABSL_GUARDED_BY(mu_);      // reply bytes not yet accepted by the socket
+  std::string in_ ABSL_GUARDED_BY(mu_);   // command bytes not yet a line
+  std::string out_ ABSL_GUARDED_BY(mu_);  // reply bytes not yet accepted by the socket
   std::unique_ptr<Stream> stream_ ABSL_GUARDED_BY(mu_);
   bool laser_on_ ABSL_GUARDED_BY(mu_) = false;
   bool time_adjust_ ABSL_GUARDED_BY(mu_) = false;

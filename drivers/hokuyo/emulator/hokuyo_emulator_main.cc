@@ -11,22 +11,24 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "base/termination_signals.h"
 #include "drivers/hokuyo/emulator/hokuyo_emulator.h"
 #include "drivers/hokuyo/emulator/hokuyo_faults_flag.h"
-#include "base/termination_signals.h"
 #include "sim/sim_scene.h"
 #include "sim/sim_uri.h"
 
 ABSL_FLAG(std::string, host, "127.0.0.1", "Address the SCIP port binds to");
 ABSL_FLAG(int, port, 0, "SCIP TCP port (the device uses 10940; 0 picks a free one)");
 ABSL_FLAG(std::string, model, "UST-10LX", "UST-10LX or UTM-30LX-EW (their PP values)");
-ABSL_FLAG(std::string, faults, "",
-          "Faults to inject: split_writes,garbage=P,bad_checksum=P,error_status=P,error_code=XX,stall,"
-          "timestamp_offset_ms=N");
+ABSL_FLAG(
+    std::string, faults, "",
+    "Faults to inject: split_writes,garbage=P,bad_checksum=P,error_status=P,error_code=XX,stall,"
+    "timestamp_offset_ms=N");
 ABSL_FLAG(int, seed, 1, "Seed for fault injection");
 ABSL_FLAG(std::string, ready_file, "", "Once serving, write {\"port\": N} here");
 ABSL_FLAG(std::string, scenario, "",
-          "Serve a simulated scenario instead of the static room: a built-in name or SCENARIO?seed=N (as in sim://)");
+          "Serve a simulated scenario instead of the static room: a built-in name or "
+          "SCENARIO?seed=N (as in sim://)");
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage("Emulated Hokuyo UST-10LX / UTM-30LX-EW (SCIP 2.0 over TCP)");
@@ -67,15 +69,15 @@ int main(int argc, char** argv) {
     std::cerr << "hokuyo-emulator: " << emulator.status().message() << "\n";
     return 3;
   }
-  std::cout << "hokuyo-emulator: " << model << " speaking SCIP 2.0 on " << o.host << ":" << (*emulator)->port()
-            << std::endl;
+  std::cout << "hokuyo-emulator: " << model << " speaking SCIP 2.0 on " << o.host << ":"
+            << (*emulator)->port() << std::endl;
   if (const std::string ready = absl::GetFlag(FLAGS_ready_file); !ready.empty()) {
     std::ofstream(ready + ".tmp") << "{\"port\": " << (*emulator)->port() << "}\n";
     std::rename((ready + ".tmp").c_str(), ready.c_str());
   }
   legd::WaitForTerminationSignal();
   const auto stats = (*emulator)->stats();
-  std::cout << "hokuyo-emulator: stopping after " << stats.connections << " connections, " << stats.commands
-            << " commands, " << stats.scans_sent << " scans sent" << std::endl;
+  std::cout << "hokuyo-emulator: stopping after " << stats.connections << " connections, "
+            << stats.commands << " commands, " << stats.scans_sent << " scans sent" << std::endl;
   return 0;
 }

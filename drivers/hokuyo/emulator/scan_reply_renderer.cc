@@ -9,18 +9,20 @@ namespace legd::hokuyo {
 namespace {
 
 uint32_t Millimetres(float range_m, const SensorParameters& p) {
-  if (!std::isfinite(range_m) || range_m * 1000.0f > static_cast<float>(p.dmax_mm)) return kNoEchoMm;
+  if (!std::isfinite(range_m) || range_m * 1000.0f > static_cast<float>(p.dmax_mm))
+    return kNoEchoMm;
   const auto mm = static_cast<uint32_t>(std::lround(std::max(0.0f, range_m) * 1000.0f));
   return mm < static_cast<uint32_t>(p.dmin_mm) ? 1 : mm;
 }
 
 }  // namespace
 
-ScipReply MakeScanReply(const ScanCommand& command, const std::string& tag, int remaining, uint32_t timestamp_ms,
-                        const std::vector<uint32_t>& distance_mm, const std::vector<uint32_t>& intensity,
-                        const std::string& status) {
+ScipReply MakeScanReply(const ScanCommand& command, const std::string& tag, int remaining,
+                        uint32_t timestamp_ms, const std::vector<uint32_t>& distance_mm,
+                        const std::vector<uint32_t>& intensity, const std::string& status) {
   ScipReply r;
-  r.echo = absl::StrFormat("%s%02d%s%s", command.EchoPrefix(), remaining, tag.empty() ? "" : ";", tag);
+  r.echo =
+      absl::StrFormat("%s%02d%s%s", command.EchoPrefix(), remaining, tag.empty() ? "" : ";", tag);
   r.status = status;
   if (status != "99") return r;  // an error reply carries no data
   r.lines.push_back(EncodeScipValue(timestamp_ms & 0xFFFFFF, 4));
@@ -40,7 +42,8 @@ RenderedScan RenderScan(r2000::ScanSceneInterface* scene, double time_s, uint16_
   scene->Render(time_s, scan_number, params.ares, &ranges, &amplitudes);
   // Step s looks at (s − AFRT)·2π/ARES; the scene's beam i at −π + i·2π/ARES.
   const auto beam = [&](int step) {
-    const int i = ((step - params.afrt + params.ares / 2) % params.ares + params.ares) % params.ares;
+    const int i =
+        ((step - params.afrt + params.ares / 2) % params.ares + params.ares) % params.ares;
     return static_cast<size_t>(i);
   };
   RenderedScan out;

@@ -15,9 +15,9 @@ namespace legd::hokuyo {
 // remaining count in place of the requested one (and the tag), `status`
 // (99 for a scan), the 4-character timestamp and the values cut into
 // 64-character blocks. Pure, for the emulator and for tests.
-ScipReply MakeScanReply(const ScanCommand& command, const std::string& tag, int remaining, uint32_t timestamp_ms,
-                        const std::vector<uint32_t>& distance_mm, const std::vector<uint32_t>& intensity,
-                        const std::string& status = "99");
+ScipReply MakeScanReply(const ScanCommand& command, const std::string& tag, int remaining,
+                        uint32_t timestamp_ms, const std::vector<uint32_t>& distance_mm,
+                        const std::vector<uint32_t>& intensity, const std::string& status = "99");
 
 // Distances (and intensities) of `command`'s steps as a sensor with
 // `params` sees `scene` (r2000::ScanSceneInterface renders `ares` beams

@@ -5,9 +5,7 @@
 
 namespace legd::r2000 {
 
-int PointsPerPacket(PacketType type) {
-  return type == PacketType::kB ? 221 : 332;
-}
+int PointsPerPacket(PacketType type) { return type == PacketType::kB ? 221 : 332; }
 
 std::vector<ScanPacket> MakeScanPackets(const ScanOutputSettings& s, uint16_t scan_number,
                                         uint64_t timestamp_raw, const std::vector<float>& ranges_m,
@@ -37,7 +35,8 @@ std::vector<ScanPacket> MakeScanPackets(const ScanOutputSettings& s, uint16_t sc
     h.num_points_packet = static_cast<uint16_t>(n);
     h.first_index = static_cast<uint16_t>(first);
     // The sensor's own rounding: integer 1/10000 degree, wrapped to ±180°.
-    double angle = std::remainder(first_beam * std::abs(step) - 1800000.0 + first * step, 3600000.0);
+    double angle =
+        std::remainder(first_beam * std::abs(step) - 1800000.0 + first * step, 3600000.0);
     if (angle >= 1800000.0) angle -= 3600000.0;
     h.first_angle = static_cast<int32_t>(std::lround(angle));
     h.angular_increment = static_cast<int32_t>(std::lround(step));
@@ -47,7 +46,8 @@ std::vector<ScanPacket> MakeScanPackets(const ScanOutputSettings& s, uint16_t sc
       const float r = ranges_m[beam];
       const bool echo = std::isfinite(r) && r > 0;
       const uint32_t mm = echo ? static_cast<uint32_t>(std::lround(r * 1000.0f)) : 0;
-      const uint16_t amp = echo ? static_cast<uint16_t>(std::clamp(amplitudes[beam], 32.0f, 4095.0f)) : 6;
+      const uint16_t amp =
+          echo ? static_cast<uint16_t>(std::clamp(amplitudes[beam], 32.0f, 4095.0f)) : 6;
       switch (s.packet_type) {
         case PacketType::kA:
           p.distance_mm.push_back(echo ? mm : 0xFFFFFFFFu);

@@ -11,12 +11,12 @@ namespace legd::r2000 {
 // device currently scans.
 struct ScanOutputSettings {
   PacketType packet_type = PacketType::kC;
-  uint16_t header_size = 76;          // 60 for protocol 1.00
+  uint16_t header_size = 76;  // 60 for protocol 1.00
   int samples_per_scan = 3600;
   int scan_frequency_hz = 35;
   bool clockwise = false;
-  int32_t start_angle = -1800000;     // 1/10000 degree
-  int max_num_points_scan = 0;        // 0: the whole scan
+  int32_t start_angle = -1800000;  // 1/10000 degree
+  int max_num_points_scan = 0;     // 0: the whole scan
   uint32_t status_flags = 0;
 };
 

@@ -7,11 +7,13 @@
 
 namespace legd::r2000 {
 
-PfsdpCheck ParseIntegerArgument(const std::string& name, const std::string& text, int64_t lo, int64_t hi,
-                                int64_t* out) {
+PfsdpCheck ParseIntegerArgument(const std::string& name, const std::string& text, int64_t lo,
+                                int64_t hi, int64_t* out) {
   int64_t v;
-  if (!absl::SimpleAtoi(text, &v)) return {kPfsdpInvalidValue, absl::StrCat("'", text, "' is not an integer for ", name)};
-  if (v < lo || v > hi) return {kPfsdpOutOfRange, absl::StrCat(name, "=", v, " is outside ", lo, "..", hi)};
+  if (!absl::SimpleAtoi(text, &v))
+    return {kPfsdpInvalidValue, absl::StrCat("'", text, "' is not an integer for ", name)};
+  if (v < lo || v > hi)
+    return {kPfsdpOutOfRange, absl::StrCat(name, "=", v, " is outside ", lo, "..", hi)};
   *out = v;
   return {};
 }
@@ -65,7 +67,8 @@ ParameterStore::Result ParameterStore::Get(const std::vector<std::string>& names
   for (const auto& n : names) {
     if (n.empty()) continue;
     const auto it = params_.find(n);
-    if (it == params_.end()) return {kPfsdpUnknownParameter, absl::StrCat("unknown parameter '", n, "'")};
+    if (it == params_.end())
+      return {kPfsdpUnknownParameter, absl::StrCat("unknown parameter '", n, "'")};
     (*reply)[n] = it->second.value;
   }
   return {};
@@ -76,13 +79,15 @@ ParameterStore::Result ParameterStore::Parse(const std::string& name, const Para
   switch (p.kind) {
     case Kind::kInteger: {
       int64_t v = 0;
-      Result r = ParseIntegerArgument(name, text, static_cast<int64_t>(p.min), static_cast<int64_t>(p.max), &v);
+      Result r = ParseIntegerArgument(name, text, static_cast<int64_t>(p.min),
+                                      static_cast<int64_t>(p.max), &v);
       if (r.error_code == 0) *value = v;
       return r;
     }
     case Kind::kNumber: {
       double v;
-      if (!absl::SimpleAtod(text, &v)) return {kPfsdpInvalidValue, absl::StrCat("'", text, "' is not a number")};
+      if (!absl::SimpleAtod(text, &v))
+        return {kPfsdpInvalidValue, absl::StrCat("'", text, "' is not a number")};
       *value = v;
       return {};
     }
@@ -101,13 +106,16 @@ ParameterStore::Result ParameterStore::Parse(const std::string& name, const Para
   return {kPfsdpInternal, "unreachable"};
 }
 
-ParameterStore::Result ParameterStore::Set(const std::vector<std::pair<std::string, std::string>>& pairs) {
+ParameterStore::Result ParameterStore::Set(
+    const std::vector<std::pair<std::string, std::string>>& pairs) {
   if (pairs.empty()) return {kPfsdpArgumentMissing, "no parameter given"};
   std::map<std::string, nlohmann::json> staged;
   for (const auto& [name, text] : pairs) {
     const auto it = params_.find(name);
-    if (it == params_.end()) return {kPfsdpUnknownParameter, absl::StrCat("unknown parameter '", name, "'")};
-    if (!it->second.writable) return {kPfsdpReadOnly, absl::StrCat("parameter '", name, "' is read-only")};
+    if (it == params_.end())
+      return {kPfsdpUnknownParameter, absl::StrCat("unknown parameter '", name, "'")};
+    if (!it->second.writable)
+      return {kPfsdpReadOnly, absl::StrCat("parameter '", name, "' is read-only")};
     nlohmann::json v;
     if (Result r = Parse(name, it->second, text, &v); r.error_code != 0) return r;
     staged[name] = std::move(v);
@@ -136,8 +144,12 @@ void ParameterStore::SetDeviceValue(const std::string& name, nlohmann::json valu
   params_[name].value = std::move(value);
 }
 
-int ParameterStore::scan_frequency_hz() const { return params_.at("scan_frequency").value.get<int>(); }
-int ParameterStore::samples_per_scan() const { return params_.at("samples_per_scan").value.get<int>(); }
+int ParameterStore::scan_frequency_hz() const {
+  return params_.at("scan_frequency").value.get<int>();
+}
+int ParameterStore::samples_per_scan() const {
+  return params_.at("samples_per_scan").value.get<int>();
+}
 bool ParameterStore::clockwise() const { return params_.at("scan_direction").value == "cw"; }
 bool ParameterStore::emitter_on() const { return params_.at("operating_mode").value == "measure"; }
 

@@ -16,8 +16,8 @@ struct PfsdpCheck {
   int error_code = 0;
   std::string error_text = "success";
 };
-PfsdpCheck ParseIntegerArgument(const std::string& name, const std::string& text, int64_t lo, int64_t hi,
-                                int64_t* out);
+PfsdpCheck ParseIntegerArgument(const std::string& name, const std::string& text, int64_t lo,
+                                int64_t hi, int64_t* out);
 
 // The emulated sensor's global parameters (device-protocols.md §A6) with the
 // device's access and value rules: unknown names are error 110, writes to

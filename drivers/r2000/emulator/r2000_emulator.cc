@@ -63,8 +63,9 @@ bool CheckArgs(const std::map<std::string, std::string>& args,
 absl::StatusOr<std::unique_ptr<R2000Emulator>> R2000Emulator::Start(Options options) {
   std::unique_ptr<R2000Emulator> e(new R2000Emulator(std::move(options)));
   const std::string ports = absl::StrCat(e->options_.host, ":", e->options_.http_port);
-  const char* mg_options[] = {"listening_ports", ports.c_str(), "num_threads", "4",
-                              "request_timeout_ms", "2000", "enable_keep_alive", "no", nullptr};
+  const char* mg_options[] = {
+      "listening_ports",   ports.c_str(), "num_threads", "4", "request_timeout_ms", "2000",
+      "enable_keep_alive", "no",          nullptr};
   mg_callbacks callbacks{};
   e->http_ = mg_start(&callbacks, e.get(), mg_options);
   if (e->http_ == nullptr) {
@@ -88,7 +89,8 @@ R2000Emulator::R2000Emulator(Options options)
       rng_(options_.seed) {}
 
 R2000Emulator::~R2000Emulator() {
-  if (http_ != nullptr) net::StopWakingListener(options_.host, http_port_, [this] { mg_stop(http_); });
+  if (http_ != nullptr)
+    net::StopWakingListener(options_.host, http_port_, [this] { mg_stop(http_); });
   {
     legd::MutexLock l(&mu_);
     stop_ = true;
@@ -161,7 +163,10 @@ int R2000Emulator::OnHttp(mg_connection* conn, void* self_ptr) {
     body = std::move(r.body);
   }
   const std::string text = status == 200 ? body.dump() : "";
-  const char* reason = status == 200 ? "OK" : status == 404 ? "Not Found" : status == 405 ? "Method Not Allowed" : "Bad Request";
+  const char* reason = status == 200   ? "OK"
+                       : status == 404 ? "Not Found"
+                       : status == 405 ? "Method Not Allowed"
+                                       : "Bad Request";
   mg_printf(conn,
             "HTTP/1.0 %d %s\r\nContent-Type: application/json\r\nContent-Length: %zu\r\n"
             "Connection: close\r\n\r\n",
@@ -193,7 +198,8 @@ R2000Emulator::Reply R2000Emulator::HandleCommand(
     if (it == args.end()) return Error(kPfsdpArgumentMissing, "argument 'list' missing");
     const std::vector<std::string> names = absl::StrSplit(it->second, ';', absl::SkipEmpty());
     nlohmann::json reply = nlohmann::json::object();
-    params_.SetDeviceValue("up_time", static_cast<int64_t>(absl::ToInt64Seconds(absl::Now() - boot_time_)));
+    params_.SetDeviceValue("up_time",
+                           static_cast<int64_t>(absl::ToInt64Seconds(absl::Now() - boot_time_)));
     params_.SetDeviceValue("system_time_raw", NtpNow());
     ParameterStore::Result r = params_.Get(names, &reply);
     if (r.error_code != 0) return Error(r.error_code, r.error_text);
@@ -202,7 +208,8 @@ R2000Emulator::Reply R2000Emulator::HandleCommand(
       std::vector<std::pair<std::string, std::string>> pairs;
       nlohmann::json d;
       defaults.Get(names, &d);
-      for (const auto& [k, v] : d.items()) pairs.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
+      for (const auto& [k, v] : d.items())
+        pairs.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
       r = params_.Set(pairs);
       if (r.error_code != 0) return Error(r.error_code, r.error_text);
       return Ok();
@@ -214,7 +221,8 @@ R2000Emulator::Reply R2000Emulator::HandleCommand(
     const int before_samples = params_.samples_per_scan();
     const ParameterStore::Result r = params_.Set({args.begin(), args.end()});
     if (r.error_code != 0) return Error(r.error_code, r.error_text);
-    if (params_.scan_frequency_hz() != before_freq || params_.samples_per_scan() != before_samples) {
+    if (params_.scan_frequency_hz() != before_freq ||
+        params_.samples_per_scan() != before_samples) {
       settings_changed_scans_ = 5;  // the head spins up or down for a while
     }
     return Ok();
@@ -227,8 +235,9 @@ R2000Emulator::Reply R2000Emulator::HandleCommand(
   if (command == "request_handle_tcp" || command == "request_handle_udp") {
     return RequestHandle(command == "request_handle_tcp", args);
   }
-  if (command == "release_handle" || command == "start_scanoutput" || command == "stop_scanoutput" ||
-      command == "feed_watchdog" || command == "get_scanoutput_config") {
+  if (command == "release_handle" || command == "start_scanoutput" ||
+      command == "stop_scanoutput" || command == "feed_watchdog" ||
+      command == "get_scanoutput_config") {
     if (!CheckArgs(args, {"handle"}, &err)) return err;
     Handle* h = FindHandle(args, &err);
     if (h == nullptr) return err;
@@ -283,11 +292,12 @@ R2000Emulator::Handle* R2000Emulator::FindHandle(const std::map<std::string, std
   return h->second.get();
 }
 
-R2000Emulator::Reply R2000Emulator::ConfigureHandle(Handle* h,
-                                                    const std::map<std::string, std::string>& args) {
+R2000Emulator::Reply R2000Emulator::ConfigureHandle(
+    Handle* h, const std::map<std::string, std::string>& args) {
   Reply err;
-  if (!CheckArgs(args, {"packet_type", "watchdog", "watchdogtimeout", "start_angle",
-                        "max_num_points_scan", "skip_scans", "address", "port"},
+  if (!CheckArgs(args,
+                 {"packet_type", "watchdog", "watchdogtimeout", "start_angle",
+                  "max_num_points_scan", "skip_scans", "address", "port"},
                  &err)) {
     return err;
   }
@@ -307,21 +317,29 @@ R2000Emulator::Reply R2000Emulator::ConfigureHandle(Handle* h,
     return c.error_code == 0;
   };
   if (const auto it = args.find("packet_type"); it != args.end()) {
-    if (it->second == "A") next.packet_type = PacketType::kA;
-    else if (it->second == "B") next.packet_type = PacketType::kB;
-    else if (it->second == "C") next.packet_type = PacketType::kC;
-    else return Error(kPfsdpInvalidValue, absl::StrCat("packet_type '", it->second, "' is not A, B or C"));
+    if (it->second == "A")
+      next.packet_type = PacketType::kA;
+    else if (it->second == "B")
+      next.packet_type = PacketType::kB;
+    else if (it->second == "C")
+      next.packet_type = PacketType::kC;
+    else
+      return Error(kPfsdpInvalidValue,
+                   absl::StrCat("packet_type '", it->second, "' is not A, B or C"));
   }
   if (const auto it = args.find("watchdog"); it != args.end()) {
     if (it->second != "on" && it->second != "off") {
-      return Error(kPfsdpInvalidValue, absl::StrCat("watchdog '", it->second, "' is not on or off"));
+      return Error(kPfsdpInvalidValue,
+                   absl::StrCat("watchdog '", it->second, "' is not on or off"));
     }
     next.watchdog = it->second == "on";
   }
-  int64_t start_angle = next.start_angle, max_points = next.max_num_points_scan, skip = next.skip_scans;
+  int64_t start_angle = next.start_angle, max_points = next.max_num_points_scan,
+          skip = next.skip_scans;
   if (!integer("watchdogtimeout", 100, 3600000, &next.watchdog_timeout_ms) ||
       !integer("start_angle", -1800000, 1800000, &start_angle) ||
-      !integer("max_num_points_scan", 0, 25200, &max_points) || !integer("skip_scans", 0, 100, &skip)) {
+      !integer("max_num_points_scan", 0, 25200, &max_points) ||
+      !integer("skip_scans", 0, 100, &skip)) {
     return err;
   }
   h->packet_type = next.packet_type;
@@ -333,7 +351,8 @@ R2000Emulator::Reply R2000Emulator::ConfigureHandle(Handle* h,
   return Ok();
 }
 
-R2000Emulator::Reply R2000Emulator::RequestHandle(bool tcp, const std::map<std::string, std::string>& args) {
+R2000Emulator::Reply R2000Emulator::RequestHandle(bool tcp,
+                                                  const std::map<std::string, std::string>& args) {
   if (handles_.size() >= kMaxHandles) {
     return Error(kPfsdpInUse, "all 3 scan output handles are in use");
   }
@@ -343,7 +362,8 @@ R2000Emulator::Reply R2000Emulator::RequestHandle(bool tcp, const std::map<std::
   int64_t port = 0;
   if (const auto it = config.find("port"); it != config.end()) {
     if (!absl::SimpleAtoi(it->second, &port) || port < 0 || port > 65535) {
-      return Error(kPfsdpInvalidValue, absl::StrCat("port '", it->second, "' is not a port number"));
+      return Error(kPfsdpInvalidValue,
+                   absl::StrCat("port '", it->second, "' is not a port number"));
     }
     config.erase(it);
   }
@@ -353,7 +373,8 @@ R2000Emulator::Reply R2000Emulator::RequestHandle(bool tcp, const std::map<std::
       return Error(kPfsdpArgumentMissing, "request_handle_udp needs address and port");
     }
     auto target = net::ResolveIpv4(a->second, static_cast<uint16_t>(port));
-    if (!target.ok()) return Error(kPfsdpInvalidValue, absl::StrCat("address '", a->second, "' is not IPv4"));
+    if (!target.ok())
+      return Error(kPfsdpInvalidValue, absl::StrCat("address '", a->second, "' is not IPv4"));
     // From the device's own address, as a real sensor sends: a host that
     // filters by the sensor's address must see it.
     auto fd = net::BindUdp(options_.host, 0);
@@ -417,8 +438,10 @@ void R2000Emulator::SendTcp(Handle* h, const std::string& bytes) {
   }
   while (!h->pending.empty()) {
     size_t n = h->pending.size();
-    if (faults_.split_writes) n = std::min<size_t>(n, std::uniform_int_distribution<size_t>(1, 700)(rng_));
-    const ssize_t sent = send(h->client_fd.get(), h->pending.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL);
+    if (faults_.split_writes)
+      n = std::min<size_t>(n, std::uniform_int_distribution<size_t>(1, 700)(rng_));
+    const ssize_t sent =
+        send(h->client_fd.get(), h->pending.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL);
     if (sent < 0) {
       // A socket that is full keeps the rest for the next scan: those
       // packets are not sent yet (a test ageing data from the count must
@@ -442,8 +465,9 @@ void R2000Emulator::SendUdp(Handle* h, const std::string& bytes) {
     return;
   }
   const auto send_one = [&](const std::string& d) {
-    const ssize_t sent = sendto(h->udp_fd.get(), d.data(), d.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
-                                reinterpret_cast<const sockaddr*>(&h->udp_target), sizeof(h->udp_target));
+    const ssize_t sent =
+        sendto(h->udp_fd.get(), d.data(), d.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
+               reinterpret_cast<const sockaddr*>(&h->udp_target), sizeof(h->udp_target));
     if (sent == static_cast<ssize_t>(d.size())) {
       CountSent(&stats_.usable_packets_sent);
     } else {
@@ -468,18 +492,22 @@ void R2000Emulator::CountSent(uint64_t* usable) {
 }
 
 void R2000Emulator::Lie(ScanPacket* p) const {
-  if (faults_.header_frequency_mhz != 0) p->header.scan_frequency_mhz = faults_.header_frequency_mhz;
-  p->header.num_points_scan = static_cast<uint16_t>(p->header.num_points_scan + faults_.header_points_delta);
+  if (faults_.header_frequency_mhz != 0)
+    p->header.scan_frequency_mhz = faults_.header_frequency_mhz;
+  p->header.num_points_scan =
+      static_cast<uint16_t>(p->header.num_points_scan + faults_.header_points_delta);
   p->header.status_flags |= faults_.status_flags;
   // NTP 32.32 wraps like the device's own counter would.
-  p->header.timestamp_raw += static_cast<uint64_t>(std::llround(faults_.timestamp_offset_s * 4294967296.0));
+  p->header.timestamp_raw +=
+      static_cast<uint64_t>(std::llround(faults_.timestamp_offset_s * 4294967296.0));
 }
 
 void R2000Emulator::ServeScan() {
   const int samples = params_.samples_per_scan();
   std::vector<float> ranges, amplitudes;
   const uint16_t number = scan_number_++;
-  scene_->Render(absl::ToDoubleSeconds(absl::Now() - boot_time_), number, samples, &ranges, &amplitudes);
+  scene_->Render(absl::ToDoubleSeconds(absl::Now() - boot_time_), number, samples, &ranges,
+                 &amplitudes);
   if (!params_.emitter_on()) std::fill(ranges.begin(), ranges.end(), std::nanf(""));
   const uint64_t stamp = NtpNow();
   ++stats_.scans;

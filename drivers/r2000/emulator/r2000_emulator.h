@@ -1,8 +1,8 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <functional>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "base/mutex.h"
 #include "absl/time/time.h"
+#include "base/mutex.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/emulator/packet_generator.h"
 #include "drivers/r2000/emulator/parameter_store.h"
@@ -26,8 +26,8 @@ namespace legd::r2000 {
 
 // Faults the emulator can inject into its output (device-protocols.md §A12).
 struct EmulatorFaults {
-  bool split_writes = false;           // TCP: each packet written in random pieces
-  double garbage_probability = 0;      // TCP: random bytes before a packet
+  bool split_writes = false;       // TCP: each packet written in random pieces
+  double garbage_probability = 0;  // TCP: random bytes before a packet
   double udp_drop_probability = 0;
   double udp_reorder_probability = 0;  // UDP: a datagram held back behind the next
   bool v100_header = false;            // the 60-byte protocol 1.00 header
@@ -46,7 +46,9 @@ struct EmulatorFaults {
   // the data stays usable.
   double timestamp_offset_s = 0;
   // Whether the faults above leave the packets usable for legd.
-  bool CorruptsData() const { return header_frequency_mhz != 0 || header_points_delta != 0 || status_flags != 0; }
+  bool CorruptsData() const {
+    return header_frequency_mhz != 0 || header_points_delta != 0 || status_flags != 0;
+  }
 };
 
 // An emulated R2000: the PFSDP HTTP command interface (GET only, one reply
@@ -122,9 +124,9 @@ class R2000Emulator {
     sockaddr_in udp_target{};
     std::string udp_address;
     uint16_t udp_port = 0;
-    std::string pending;                 // TCP bytes not yet accepted by the socket
-    uint64_t pending_usable = 0;         // usable packets in `pending`: counted once it has gone
-    std::string held_datagram;           // UDP reorder
+    std::string pending;          // TCP bytes not yet accepted by the socket
+    uint64_t pending_usable = 0;  // usable packets in `pending`: counted once it has gone
+    std::string held_datagram;    // UDP reorder
   };
 
   explicit R2000Emulator(Options options);

@@ -12,16 +12,18 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "base/termination_signals.h"
 #include "drivers/r2000/emulator/emulator_faults_flag.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "sim/sim_scene.h"
 #include "sim/sim_uri.h"
-#include "base/termination_signals.h"
 
-ABSL_FLAG(std::string, host, "127.0.0.1", "Address the HTTP command interface and TCP data bind to");
+ABSL_FLAG(std::string, host, "127.0.0.1",
+          "Address the HTTP command interface and TCP data bind to");
 ABSL_FLAG(int, http_port, 0, "HTTP command port (the device uses 80; 0 picks a free one)");
 ABSL_FLAG(std::string, faults, "",
-          "Faults to inject: split_writes,garbage=P,udp_drop=P,udp_reorder=P,v100,stall,ignore_feeds,unreachable");
+          "Faults to inject: "
+          "split_writes,garbage=P,udp_drop=P,udp_reorder=P,v100,stall,ignore_feeds,unreachable");
 ABSL_FLAG(int, seed, 1, "Seed for fault injection");
 ABSL_FLAG(std::string, ready_file, "", "Once serving, write {\"http_port\": N} here");
 ABSL_FLAG(std::string, scenario, "",
@@ -29,7 +31,8 @@ ABSL_FLAG(std::string, scenario, "",
           "SCENARIO?seed=N (as in sim://)");
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("Emulated Pepperl+Fuchs R2000 (PFSDP over HTTP, scan data over TCP/UDP)");
+  absl::SetProgramUsageMessage(
+      "Emulated Pepperl+Fuchs R2000 (PFSDP over HTTP, scan data over TCP/UDP)");
   absl::ParseCommandLine(argc, argv);
   auto faults = legd::r2000::ParseEmulatorFaults(absl::GetFlag(FLAGS_faults));
   if (!faults.ok()) {

@@ -15,8 +15,8 @@ class ScanSceneInterface {
   // Called from the emulator's scan thread once per scan, `time_s` after the
   // emulator started; `scan_number` is the one the scan's packets carry, so
   // a scene can file what it rendered (ground truth) under it.
-  virtual void Render(double time_s, uint16_t scan_number, int samples, std::vector<float>* ranges_m,
-                      std::vector<float>* amplitudes) = 0;
+  virtual void Render(double time_s, uint16_t scan_number, int samples,
+                      std::vector<float>* ranges_m, std::vector<float>* amplitudes) = 0;
 };
 
 // A 10 m x 8 m room, the sensor 3 m from one wall, a pillar and a standing

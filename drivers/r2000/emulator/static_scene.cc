@@ -22,8 +22,8 @@ double RayCircle(double dx, double dy, const Circle& c) {
 
 }  // namespace
 
-void StaticScene::Render(double /*time_s*/, uint16_t /*scan_number*/, int samples, std::vector<float>* ranges_m,
-                         std::vector<float>* amplitudes) {
+void StaticScene::Render(double /*time_s*/, uint16_t /*scan_number*/, int samples,
+                         std::vector<float>* ranges_m, std::vector<float>* amplitudes) {
   // Room walls at x = -3, x = 7, y = -4, y = 4 (sensor at the origin).
   constexpr double kXMin = -3, kXMax = 7, kYMin = -4, kYMax = 4;
   static constexpr Circle kObjects[] = {{2.0, 1.5, 0.15}, {2.5, -0.95, 0.06}, {2.5, -0.70, 0.06}};

@@ -8,11 +8,11 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "base/clock.h"
 #include "drivers/sick/cola_reader.h"
 #include "drivers/sick/cola_telegram.h"
 #include "drivers/sick/cola_writer.h"
 #include "drivers/sick/sopas_commands.h"
-#include "base/clock.h"
 
 namespace legd::sick {
 namespace {
@@ -89,11 +89,14 @@ uint32_t SickEmulator::ScanMicros(const SickModel& m) {
   return static_cast<uint32_t>(m.points * 1e4 / m.measurement_frequency);
 }
 
-bool SickEmulator::Chance(double p) { return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
+bool SickEmulator::Chance(double p) {
+  return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p;
+}
 
 uint32_t SickEmulator::DeviceMicros() const {
   // µs since power-on, wrapping at 2^32 as the device's counter does.
-  const int64_t us = absl::ToInt64Microseconds(absl::Now() - boot_time_) + faults_.timestamp_offset_us;
+  const int64_t us =
+      absl::ToInt64Microseconds(absl::Now() - boot_time_) + faults_.timestamp_offset_us;
   return static_cast<uint32_t>(static_cast<uint64_t>(us));
 }
 
@@ -122,7 +125,8 @@ LmdScanData SickEmulator::RenderScanLocked(uint16_t telegram_counter, uint32_t n
   d.measurement_frequency = m.measurement_frequency;
   const int samples = std::max(1, static_cast<int>(std::lround(3600000.0 / m.angular_step)));
   std::vector<float> ranges, amplitudes;
-  scene_->Render(absl::ToDoubleSeconds(absl::Now() - boot_time_), scan_counter_, samples, &ranges, &amplitudes);
+  scene_->Render(absl::ToDoubleSeconds(absl::Now() - boot_time_), scan_counter_, samples, &ranges,
+                 &amplitudes);
   LmdChannel dist{"DIST1", 1.0f, 0.0f, m.start_angle, m.angular_step, {}};
   LmdChannel rssi{"RSSI1", 1.0f, 0.0f, m.start_angle, m.angular_step, {}};
   for (int i = 0; i < m.points; ++i) {
@@ -130,10 +134,11 @@ LmdScanData SickEmulator::RenderScanLocked(uint16_t telegram_counter, uint32_t n
     const float r = beam < static_cast<int>(ranges.size()) ? ranges[beam] : std::nanf("");
     // No echo (or beyond the device's range): 0, as the devices send it.
     const bool echo = std::isfinite(r) && r > 0 && r < m.range_max_m;
-    dist.data.push_back(echo ? static_cast<uint16_t>(std::clamp(std::lround(r * 1000.0), 1L, 65535L)) : 0);
+    dist.data.push_back(
+        echo ? static_cast<uint16_t>(std::clamp(std::lround(r * 1000.0), 1L, 65535L)) : 0);
     const float a = beam < static_cast<int>(amplitudes.size()) ? amplitudes[beam] : 0.0f;
-    rssi.data.push_back(static_cast<uint16_t>(std::clamp(m.rssi_16bit ? a * 16.0f : a / 16.0f, 0.0f,
-                                                         m.rssi_16bit ? 65535.0f : 255.0f)));
+    rssi.data.push_back(static_cast<uint16_t>(
+        std::clamp(m.rssi_16bit ? a * 16.0f : a / 16.0f, 0.0f, m.rssi_16bit ? 65535.0f : 255.0f)));
   }
   d.channels16.push_back(std::move(dist));
   (m.rssi_16bit ? d.channels16 : d.channels8).push_back(std::move(rssi));
@@ -164,12 +169,14 @@ void SickEmulator::Loop() {
       wait = std::min(next_scan - now, kIdlePoll);
       fds.push_back({listen_.get(), POLLIN, 0});
       for (const auto& c : clients_) {
-        fds.push_back({c->fd.get(), static_cast<short>(POLLIN | (c->pending.empty() ? 0 : POLLOUT)), 0});
+        fds.push_back(
+            {c->fd.get(), static_cast<short>(POLLIN | (c->pending.empty() ? 0 : POLLOUT)), 0});
       }
     }
     // Waits without the lock; what became ready is found by trying every
     // socket without blocking (a Reboot may have closed some meanwhile).
-    (void)poll(fds.data(), fds.size(), static_cast<int>(std::max<int64_t>(0, absl::ToInt64Milliseconds(wait))));
+    (void)poll(fds.data(), fds.size(),
+               static_cast<int>(std::max<int64_t>(0, absl::ToInt64Milliseconds(wait))));
     legd::MutexLock l(&mu_);
     AcceptAll();
     for (auto it = clients_.begin(); it != clients_.end();) {
@@ -189,7 +196,7 @@ void SickEmulator::AcceptAll() {
     if (fd < 0) return;
     net::UniqueFd owned(fd);
     if (absl::Now() < down_until_) continue;  // rebooting: closed at once
-    net::NoDelay(fd);  // a telegram goes out whole, never held for an ACK
+    net::NoDelay(fd);                         // a telegram goes out whole, never held for an ACK
     auto c = std::make_unique<Client>();
     c->fd = std::move(owned);
     c->framer = std::make_unique<ColaFramer>(options_.dialect);
@@ -207,7 +214,8 @@ bool SickEmulator::Serve(Client* c) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) break;
       return false;
     }
-    c->framer->Append(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(buf), static_cast<size_t>(n)));
+    c->framer->Append(
+        absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(buf), static_cast<size_t>(n)));
   }
   std::string request;
   while (c->framer->Next(&request)) {
@@ -260,7 +268,12 @@ std::string SickEmulator::Answer(Client* c, const std::string& request) {
     }
     if (t->name == "LMPscancfg") {
       const int32_t stop = m.start_angle + (m.points - 1) * m.angular_step;
-      return w.U32(m.scan_frequency).U16(1).U32(m.angular_step).I32(m.start_angle).I32(stop).payload();
+      return w.U32(m.scan_frequency)
+          .U16(1)
+          .U32(m.angular_step)
+          .I32(m.start_angle)
+          .I32(stop)
+          .payload();
     }
     if (t->name == "LMDscandata") {
       LmdScanData scan = RenderScanLocked(c->telegram_counter++, DeviceMicros());
@@ -270,7 +283,8 @@ std::string SickEmulator::Answer(Client* c, const std::string& request) {
     return Error(0x03);  // VARIABLE_UNKNOWNINDEX (✘)
   }
   if (t->type == "sWN") {
-    if (options_.require_login && !c->logged_in) return Error(0x0A);  // as a real device after a failed login
+    if (options_.require_login && !c->logged_in)
+      return Error(0x0A);  // as a real device after a failed login
     return w.TrailingSpace().payload();
   }
   if (t->type == "sEN") {
@@ -297,7 +311,8 @@ void SickEmulator::ServeScan() {
       ++stats_.dropped_scans;
       continue;
     }
-    std::string framed = FrameTelegram(options_.dialect, EncodeLmdScanData(options_.dialect, RenderScanLocked(counter, now_us)));
+    std::string framed = FrameTelegram(
+        options_.dialect, EncodeLmdScanData(options_.dialect, RenderScanLocked(counter, now_us)));
     if (options_.dialect == Dialect::kColaB && Chance(faults_.bad_checksum_probability)) {
       framed.back() = static_cast<char>(framed.back() ^ 0x5A);
       ++stats_.bad_checksums;
@@ -326,7 +341,8 @@ void SickEmulator::Send(Client* c, std::string framed) {
 void SickEmulator::Flush(Client* c) {
   while (!c->pending.empty()) {
     size_t n = c->pending.size();
-    if (faults_.split_writes) n = std::min<size_t>(n, std::uniform_int_distribution<size_t>(1, 300)(rng_));
+    if (faults_.split_writes)
+      n = std::min<size_t>(n, std::uniform_int_distribution<size_t>(1, 300)(rng_));
     const ssize_t sent = send(c->fd.get(), c->pending.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL);
     if (sent < 0) return;  // full (or gone: the next read finds out)
     c->pending.erase(0, static_cast<size_t>(sent));

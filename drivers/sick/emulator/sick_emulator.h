@@ -9,12 +9,12 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/mutex.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/emulator/scan_scene.h"
 #include "drivers/sick/cola_framing.h"
 #include "drivers/sick/emulator/sick_model.h"
 #include "drivers/sick/lmd_scandata.h"
-#include "base/mutex.h"
 
 namespace legd::sick {
 
@@ -58,14 +58,14 @@ class SickEmulator {
     bool require_login = false;
   };
   struct Stats {
-    uint64_t scans = 0;            // measured
-    uint64_t scan_telegrams = 0;   // sent
-    uint64_t dropped_scans = 0;    // by the drop fault
-    uint64_t bad_checksums = 0;    // sent
-    uint64_t garbage_bytes = 0;    // sent
+    uint64_t scans = 0;           // measured
+    uint64_t scan_telegrams = 0;  // sent
+    uint64_t dropped_scans = 0;   // by the drop fault
+    uint64_t bad_checksums = 0;   // sent
+    uint64_t garbage_bytes = 0;   // sent
     uint64_t requests = 0;
-    uint64_t errors = 0;           // sFA answers
-    uint64_t connections = 0;      // accepted
+    uint64_t errors = 0;       // sFA answers
+    uint64_t connections = 0;  // accepted
     int open_connections = 0;
     int streaming_connections = 0;
   };
@@ -88,7 +88,8 @@ class SickEmulator {
   LmdScanData RenderScan(uint16_t telegram_counter, uint32_t now_us) ABSL_LOCKS_EXCLUDED(mu_);
 
  private:
-  LmdScanData RenderScanLocked(uint16_t telegram_counter, uint32_t now_us) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  LmdScanData RenderScanLocked(uint16_t telegram_counter, uint32_t now_us)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   struct Client {
     net::UniqueFd fd;
     std::unique_ptr<ColaFramer> framer;

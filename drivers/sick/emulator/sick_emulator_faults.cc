@@ -22,7 +22,8 @@ absl::StatusOr<SickEmulatorFaults> ParseSickEmulatorFaults(const std::string& te
                        {"bad_checksum", &f.bad_checksum_probability},
                        {"drop", &f.drop_probability}};
   for (absl::string_view item : absl::StrSplit(text, ',', absl::SkipWhitespace())) {
-    const std::pair<absl::string_view, absl::string_view> kv = absl::StrSplit(item, absl::MaxSplits('=', 1));
+    const std::pair<absl::string_view, absl::string_view> kv =
+        absl::StrSplit(item, absl::MaxSplits('=', 1));
     bool known = false;
     for (const auto& fl : flags) {
       if (kv.first == fl.name) *fl.flag = known = true;
@@ -31,21 +32,23 @@ absl::StatusOr<SickEmulatorFaults> ParseSickEmulatorFaults(const std::string& te
       if (kv.first != pr.name) continue;
       known = true;
       if (!absl::SimpleAtod(kv.second, pr.p) || !(*pr.p >= 0 && *pr.p <= 1)) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("fault ", kv.first, " needs a probability in 0..1, got '", kv.second, "'"));
+        return absl::InvalidArgumentError(absl::StrCat(
+            "fault ", kv.first, " needs a probability in 0..1, got '", kv.second, "'"));
       }
     }
     if (kv.first == "timestamp_offset_us") {
       known = true;
       if (!absl::SimpleAtoi(kv.second, &f.timestamp_offset_us)) {
-        return absl::InvalidArgumentError(absl::StrCat("timestamp_offset_us needs an integer, got '", kv.second, "'"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("timestamp_offset_us needs an integer, got '", kv.second, "'"));
       }
     }
     if (!known) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "unknown fault '", kv.first,
-          "' (known: stall, split_writes, garbage=P, bad_checksum=P, drop=P, device_error, refuse_login, "
-          "timestamp_offset_us=N)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown fault '", kv.first,
+                       "' (known: stall, split_writes, garbage=P, bad_checksum=P, drop=P, "
+                       "device_error, refuse_login, "
+                       "timestamp_offset_us=N)"));
     }
   }
   return f;

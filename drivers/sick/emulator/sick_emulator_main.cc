@@ -11,22 +11,25 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
-#include "drivers/sick/emulator/sick_emulator.h"
 #include "base/termination_signals.h"
+#include "drivers/sick/emulator/sick_emulator.h"
 #include "sim/sim_scene.h"
 #include "sim/sim_uri.h"
 
 ABSL_FLAG(std::string, host, "127.0.0.1", "Address to listen on");
-ABSL_FLAG(int, port, 0, "TCP port (devices use 2111 for CoLa-A, 2112 for CoLa-B; 0 picks a free one)");
+ABSL_FLAG(int, port, 0,
+          "TCP port (devices use 2111 for CoLa-A, 2112 for CoLa-B; 0 picks a free one)");
 ABSL_FLAG(std::string, dialect, "b", "a (CoLa-A, ASCII) or b (CoLa-B, binary)");
 ABSL_FLAG(std::string, model, "tim571", "tim571, lms111 or lms511");
 ABSL_FLAG(std::string, faults, "",
-          "Faults to inject: stall,split_writes,garbage=P,bad_checksum=P,drop=P,device_error,refuse_login,"
+          "Faults to inject: "
+          "stall,split_writes,garbage=P,bad_checksum=P,drop=P,device_error,refuse_login,"
           "timestamp_offset_us=N");
 ABSL_FLAG(bool, require_login, false, "sWN and LMCstartmeas/LMCstopmeas need SetAccessMode first");
 ABSL_FLAG(int, seed, 1, "Seed for fault injection");
 ABSL_FLAG(std::string, ready_file, "", "Once listening, write {\"port\": N} here");
-ABSL_FLAG(std::string, scenario, "", "Serve a simulated scenario (as in sim://) instead of the static room");
+ABSL_FLAG(std::string, scenario, "",
+          "Serve a simulated scenario (as in sim://) instead of the static room");
 
 namespace {
 
@@ -67,8 +70,9 @@ int main(int argc, char** argv) {
     std::cerr << "sick-emulator: " << emulator.status().message() << "\n";
     return 3;
   }
-  std::cout << "sick-emulator: " << o.model.device_type << " speaking " << legd::sick::DialectName(o.dialect)
-            << " on " << o.host << ":" << (*emulator)->port() << std::endl;
+  std::cout << "sick-emulator: " << o.model.device_type << " speaking "
+            << legd::sick::DialectName(o.dialect) << " on " << o.host << ":" << (*emulator)->port()
+            << std::endl;
   if (const std::string ready = absl::GetFlag(FLAGS_ready_file); !ready.empty()) {
     std::ofstream(ready + ".tmp") << "{\"port\": " << (*emulator)->port() << "}\n";
     std::rename((ready + ".tmp").c_str(), ready.c_str());

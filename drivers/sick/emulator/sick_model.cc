@@ -47,7 +47,8 @@ absl::StatusOr<SickModel> SickModelByName(const std::string& name) {
   for (SickModel m : {Tim571Model(), Lms111Model(), Lms511Model()}) {
     if (m.name == name) return m;
   }
-  return absl::InvalidArgumentError(absl::StrCat("unknown SICK model '", name, "' (known: tim571, lms111, lms511)"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown SICK model '", name, "' (known: tim571, lms111, lms511)"));
 }
 
 }  // namespace legd::sick

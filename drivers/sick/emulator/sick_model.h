@@ -9,9 +9,9 @@ namespace legd::sick {
 
 // What an emulated SICK device scans like (device-protocols.md §D7, §D9).
 struct SickModel {
-  std::string name;          // "tim571"
-  std::string device_type;   // DeviceIdent's type
-  std::string version;       // DeviceIdent's version, FirmwareVersion
+  std::string name;         // "tim571"
+  std::string device_type;  // DeviceIdent's type
+  std::string version;      // DeviceIdent's version, FirmwareVersion
   uint32_t serial_number = 0;
   uint32_t scan_frequency = 1500;        // 1/100 Hz
   uint32_t measurement_frequency = 162;  // 100 Hz

@@ -3,9 +3,9 @@
 #include <exception>
 
 #include "absl/strings/str_cat.h"
-#include "prometheus/exposer.h"
 #include "base/host_port.h"
 #include "drivers/net/socket.h"
+#include "prometheus/exposer.h"
 
 namespace legd::metrics {
 
@@ -27,8 +27,8 @@ absl::StatusOr<std::unique_ptr<MetricsHttpServer>> MetricsHttpServer::Start(
   if (ports.empty() || ports.front() <= 0) {
     return absl::UnavailableError(absl::StrCat("metrics server on ", address, " bound no port"));
   }
-  return std::unique_ptr<MetricsHttpServer>(new MetricsHttpServer(
-      std::move(exposer), FormatHostPort(host_port->host, ports.front())));
+  return std::unique_ptr<MetricsHttpServer>(
+      new MetricsHttpServer(std::move(exposer), FormatHostPort(host_port->host, ports.front())));
 }
 
 MetricsHttpServer::MetricsHttpServer(std::unique_ptr<prometheus::Exposer> exposer,

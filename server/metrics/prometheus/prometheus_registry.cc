@@ -77,7 +77,8 @@ class PrometheusRegistry::Families {
 };
 
 PrometheusRegistry::PrometheusRegistry()
-    : registry_(std::make_shared<prometheus::Registry>()), families_(std::make_unique<Families>()) {}
+    : registry_(std::make_shared<prometheus::Registry>()),
+      families_(std::make_unique<Families>()) {}
 
 PrometheusRegistry::~PrometheusRegistry() = default;
 
@@ -85,8 +86,8 @@ Family<Counter>* PrometheusRegistry::NewCounterFamily(const std::string& name,
                                                       const std::string& help) {
   auto& family = prometheus::BuildCounter().Name(name).Help(help).Register(*registry_);
   std::lock_guard<std::mutex> lock(families_->mu);
-  families_->counters.push_back(std::make_unique<CounterFamily>(
-      [&family](const Labels& l) { return &family.Add(l); }));
+  families_->counters.push_back(
+      std::make_unique<CounterFamily>([&family](const Labels& l) { return &family.Add(l); }));
   return families_->counters.back().get();
 }
 
@@ -94,8 +95,8 @@ Family<Gauge>* PrometheusRegistry::NewGaugeFamily(const std::string& name,
                                                   const std::string& help) {
   auto& family = prometheus::BuildGauge().Name(name).Help(help).Register(*registry_);
   std::lock_guard<std::mutex> lock(families_->mu);
-  families_->gauges.push_back(std::make_unique<GaugeFamily>(
-      [&family](const Labels& l) { return &family.Add(l); }));
+  families_->gauges.push_back(
+      std::make_unique<GaugeFamily>([&family](const Labels& l) { return &family.Add(l); }));
   return families_->gauges.back().get();
 }
 

@@ -2,8 +2,8 @@
 
 #include <memory>
 
-#include "prometheus/registry.h"
 #include "base/metrics.h"
+#include "prometheus/registry.h"
 
 namespace legd::metrics {
 

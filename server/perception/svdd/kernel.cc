@@ -2,9 +2,9 @@
 
 namespace legd::perception {
 
-Eigen::MatrixXd GramMatrix(KernelType type, double gamma,
-                           const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                               Eigen::RowMajor>& X) {
+Eigen::MatrixXd GramMatrix(
+    KernelType type, double gamma,
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& X) {
   const int n = static_cast<int>(X.rows()), d = static_cast<int>(X.cols());
   Eigen::MatrixXd K(n, n);
   for (int i = 0; i < n; ++i) {

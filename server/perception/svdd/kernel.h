@@ -24,8 +24,8 @@ inline double KernelValue(KernelType type, double gamma, const double* a, const 
 }
 
 // Gram matrix of the rows of X (n x d, row-major samples).
-Eigen::MatrixXd GramMatrix(KernelType type, double gamma,
-                           const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                               Eigen::RowMajor>& X);
+Eigen::MatrixXd GramMatrix(
+    KernelType type, double gamma,
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& X);
 
 }  // namespace legd::perception

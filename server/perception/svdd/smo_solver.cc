@@ -24,15 +24,15 @@ absl::StatusOr<SmoResult> SolveSvddDual(const SmoProblem& pr, const SmoOptions& 
       return absl::InvalidArgumentError("SVDD: labels must be +1 or -1");
     }
     if (!(pr.upper[i] >= 0) || !std::isfinite(pr.upper[i])) {
-      return absl::InvalidArgumentError(absl::StrCat("SVDD: bound C_", i, " = ", pr.upper[i],
-                                                     " must be >= 0 and finite"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("SVDD: bound C_", i, " = ", pr.upper[i], " must be >= 0 and finite"));
     }
     if (pr.label[i] == 1) target_capacity += pr.upper[i];
   }
   if (target_capacity < 1.0 - 1e-12) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "SVDD: infeasible: the target bounds sum to ", target_capacity,
-        " < 1, so sum(alpha) = 1 cannot hold; raise C (C >= 1/n for n targets)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("SVDD: infeasible: the target bounds sum to ", target_capacity,
+                     " < 1, so sum(alpha) = 1 cannot hold; raise C (C >= 1/n for n targets)"));
   }
   if (!pr.kernel.allFinite()) return absl::InvalidArgumentError("SVDD: kernel has NaN or inf");
 
@@ -119,7 +119,8 @@ absl::StatusOr<SmoResult> SolveSvddDual(const SmoProblem& pr, const SmoOptions& 
   // with none free, take the middle of the feasible interval, as libsvm does.
   double sum_free = 0;
   int n_free = 0;
-  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  double lo = -std::numeric_limits<double>::infinity(),
+         hi = std::numeric_limits<double>::infinity();
   for (int t = 0; t < n; ++t) {
     const double v = -y[t] * G[t];
     if (a[t] > 0 && a[t] < C[t]) {

@@ -19,8 +19,8 @@ namespace legd::perception {
 // box. Stops when the KKT violation m(a) - M(a) <= tolerance or after
 // max_iterations.
 struct SmoProblem {
-  Eigen::MatrixXd kernel;  // K, n x n, symmetric
-  std::vector<int> label;  // +1 target, -1 outlier
+  Eigen::MatrixXd kernel;     // K, n x n, symmetric
+  std::vector<int> label;     // +1 target, -1 outlier
   std::vector<double> upper;  // C_i >= 0 (0 pins a_i to 0)
 };
 
@@ -35,7 +35,7 @@ struct SmoResult {
   double self_term = 0;       // sum_ij y_i a_i y_j a_j K_ij
   int iterations = 0;
   bool converged = false;
-  double kkt_violation = 0;   // m(a) - M(a) at exit
+  double kkt_violation = 0;  // m(a) - M(a) at exit
 };
 
 // Fails with INVALID_ARGUMENT on inconsistent sizes, a negative bound, no

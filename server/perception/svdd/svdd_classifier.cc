@@ -19,22 +19,34 @@ bool AllFinite(const google::protobuf::RepeatedField<double>& v) {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<SvddClassifier>> SvddClassifier::Create(
-    const v1::LegModel& model, double score_threshold) {
+absl::StatusOr<std::unique_ptr<SvddClassifier>> SvddClassifier::Create(const v1::LegModel& model,
+                                                                       double score_threshold) {
   auto bad = [](const std::string& why) {
     return absl::InvalidArgumentError(absl::StrCat("leg model: ", why));
   };
   std::unique_ptr<SvddClassifier> c(new SvddClassifier(model));
   switch (model.feature_set()) {
-    case v1::FEATURE_SET_PAPER: c->set_ = FeatureSet::kPaper; break;
-    case v1::FEATURE_SET_RICH: c->set_ = FeatureSet::kRich; break;
-    case v1::FEATURE_SET_SHAPE: c->set_ = FeatureSet::kShape; break;
-    default: return bad("unknown feature set");
+    case v1::FEATURE_SET_PAPER:
+      c->set_ = FeatureSet::kPaper;
+      break;
+    case v1::FEATURE_SET_RICH:
+      c->set_ = FeatureSet::kRich;
+      break;
+    case v1::FEATURE_SET_SHAPE:
+      c->set_ = FeatureSet::kShape;
+      break;
+    default:
+      return bad("unknown feature set");
   }
   switch (model.kernel()) {
-    case v1::KERNEL_KIND_RBF: c->kernel_ = KernelType::kRbf; break;
-    case v1::KERNEL_KIND_LINEAR: c->kernel_ = KernelType::kLinear; break;
-    default: return bad("unknown kernel");
+    case v1::KERNEL_KIND_RBF:
+      c->kernel_ = KernelType::kRbf;
+      break;
+    case v1::KERNEL_KIND_LINEAR:
+      c->kernel_ = KernelType::kLinear;
+      break;
+    default:
+      return bad("unknown kernel");
   }
   if (model.kind() == v1::MODEL_KIND_UNSPECIFIED) return bad("unknown model kind");
   c->dims_ = static_cast<int>(FeatureNames(c->set_).size());
@@ -80,9 +92,12 @@ absl::StatusOr<std::unique_ptr<SvddClassifier>> SvddClassifier::Create(
 
 std::string SvddClassifier::name() const {
   switch (model_.kind()) {
-    case v1::MODEL_KIND_SVDD: return "svdd";
-    case v1::MODEL_KIND_DWSVDD: return "dwsvdd";
-    default: return "default";
+    case v1::MODEL_KIND_SVDD:
+      return "svdd";
+    case v1::MODEL_KIND_DWSVDD:
+      return "dwsvdd";
+    default:
+      return "default";
   }
 }
 

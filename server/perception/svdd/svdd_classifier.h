@@ -17,7 +17,7 @@ class SvddClassifier final : public LegClassifierInterface {
  public:
   // Checks the model for consistency (sizes, finite values, known kinds).
   static absl::StatusOr<std::unique_ptr<SvddClassifier>> Create(const v1::LegModel& model,
-                                                                 double score_threshold);
+                                                                double score_threshold);
 
   LegScore Classify(const ClusterFeatures& f) const override;
   std::string name() const override;

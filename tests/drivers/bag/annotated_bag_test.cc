@@ -15,9 +15,7 @@
 namespace legd::drivers {
 namespace {
 
-std::string Bench() {
-  return legd::testing::DataDir() + "/leg_tracker_benchmarks/";
-}
+std::string Bench() { return legd::testing::DataDir() + "/leg_tracker_benchmarks/"; }
 
 struct GtRow {
   int scan;

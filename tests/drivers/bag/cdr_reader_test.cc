@@ -11,11 +11,14 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::vector<uint8_t> Bytes(std::initializer_list<int> b) { return std::vector<uint8_t>(b.begin(), b.end()); }
+std::vector<uint8_t> Bytes(std::initializer_list<int> b) {
+  return std::vector<uint8_t>(b.begin(), b.end());
+}
 
 TEST(CdrReaderTest, ReadsLittleEndianWithEightByteAlignmentAfterTheHeader) {
   // uint32 7, then (4 bytes of padding) a float64 1.5, then a string "ab".
-  auto m = Bytes({0, 1, 0, 0, 7, 0, 0, 0, 0xee, 0xee, 0xee, 0xee, 0, 0, 0, 0, 0, 0, 0xf8, 0x3f, 3, 0, 0, 0, 'a', 'b', 0});
+  auto m = Bytes({0, 1, 0, 0, 7,    0,    0, 0, 0xee, 0xee, 0xee, 0xee, 0, 0,
+                  0, 0, 0, 0, 0xf8, 0x3f, 3, 0, 0,    0,    'a',  'b',  0});
   CdrReader in(m);
   EXPECT_EQ(in.U32("a"), 7u);
   EXPECT_EQ(in.F64("b"), 1.5);
@@ -77,7 +80,8 @@ TEST(CdrReaderTest, SequenceLongerThanTheMessageAllocatesNothing) {
 }
 
 TEST(CdrReaderTest, FloatArraysAndSkips) {
-  auto m = Bytes({0, 1, 0, 0, 0, 0, 0x80, 0x3f, 0, 0, 0, 0x40, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  auto m = Bytes({0, 1, 0, 0, 0, 0, 0x80, 0x3f, 0, 0, 0, 0x40, 0, 0,
+                  0, 0, 0, 0, 0, 0, 0,    0,    0, 0, 0, 0,    0, 0});
   CdrReader in(m);
   float v[2];
   in.F32Array("ranges", 2, v);

@@ -24,9 +24,12 @@ class Ros2BagFilesTest : public ::testing::Test {
     return dir_ + "/" + name;
   }
   static void Sqlite(const std::string& path) {
-    std::ofstream(path, std::ios::binary) << std::string("SQLite format 3\0", 16) << std::string(84, '\0');
+    std::ofstream(path, std::ios::binary)
+        << std::string("SQLite format 3\0", 16) << std::string(84, '\0');
   }
-  static void Mcap(const std::string& path) { std::ofstream(path, std::ios::binary) << "\x89MCAP0\r\n" << std::string(8, '\0'); }
+  static void Mcap(const std::string& path) {
+    std::ofstream(path, std::ios::binary) << "\x89MCAP0\r\n" << std::string(8, '\0');
+  }
   static void Metadata(const std::string& dir, const std::string& body) {
     std::ofstream(dir + "/metadata.yaml") << "rosbag2_bagfile_information:\n" << body;
   }
@@ -38,8 +41,10 @@ TEST_F(Ros2BagFilesTest, FilesInTheOrderTheMetadataListsThem) {
   const std::string bag = Dir("walk");
   Sqlite(bag + "/walk_1.db3");
   Sqlite(bag + "/walk_0.db3");
-  Metadata(bag, "  version: 8\n  storage_identifier: sqlite3\n  compression_format: \"\"\n  compression_mode: \"\"\n"
-                "  relative_file_paths:\n    - walk_1.db3\n    - walk_0.db3\n");
+  Metadata(bag,
+           "  version: 8\n  storage_identifier: sqlite3\n  compression_format: \"\"\n  "
+           "compression_mode: \"\"\n"
+           "  relative_file_paths:\n    - walk_1.db3\n    - walk_0.db3\n");
   auto files = FindRos2BagFiles(bag);
   ASSERT_TRUE(files.ok()) << files.status();
   ASSERT_EQ(files->files.size(), 2u);
@@ -66,7 +71,8 @@ TEST_F(Ros2BagFilesTest, StorageIsToldByTheFirstBytes) {
   EXPECT_EQ(one->files[0].storage, Storage::kMcap);
   std::ofstream(bag + "/fake.db3") << "not sqlite";
   EXPECT_FALSE(IsRos2Bag(bag + "/fake.db3"));
-  EXPECT_THAT(std::string(FindRos2BagFiles(bag + "/fake.db3").status().message()), HasSubstr("neither"));
+  EXPECT_THAT(std::string(FindRos2BagFiles(bag + "/fake.db3").status().message()),
+              HasSubstr("neither"));
 }
 
 TEST_F(Ros2BagFilesTest, WithoutMetadataSplitsGoByNumber) {
@@ -84,26 +90,34 @@ TEST_F(Ros2BagFilesTest, WithoutMetadataSplitsGoByNumber) {
 TEST_F(Ros2BagFilesTest, CompressionPerMessageIsReadPerFileRefused) {
   const std::string message = Dir("message");
   Sqlite(message + "/message_0.db3");
-  Metadata(message, "  compression_format: zstd\n  compression_mode: MESSAGE\n  relative_file_paths: [message_0.db3]\n");
+  Metadata(message,
+           "  compression_format: zstd\n  compression_mode: MESSAGE\n  relative_file_paths: "
+           "[message_0.db3]\n");
   auto m = FindRos2BagFiles(message);
   ASSERT_TRUE(m.ok()) << m.status();
   EXPECT_TRUE(m->zstd_messages);
 
   const std::string file = Dir("file");
-  Metadata(file, "  compression_format: zstd\n  compression_mode: FILE\n  relative_file_paths: [file_0.db3.zstd]\n");
-  EXPECT_THAT(std::string(FindRos2BagFiles(file).status().message()), HasSubstr("ros2 bag convert"));
+  Metadata(file,
+           "  compression_format: zstd\n  compression_mode: FILE\n  relative_file_paths: "
+           "[file_0.db3.zstd]\n");
+  EXPECT_THAT(std::string(FindRos2BagFiles(file).status().message()),
+              HasSubstr("ros2 bag convert"));
 
   const std::string lz4 = Dir("lz4");
-  Metadata(lz4, "  compression_format: lz4\n  compression_mode: MESSAGE\n  relative_file_paths: [x.db3]\n");
+  Metadata(
+      lz4,
+      "  compression_format: lz4\n  compression_mode: MESSAGE\n  relative_file_paths: [x.db3]\n");
   EXPECT_THAT(std::string(FindRos2BagFiles(lz4).status().message()), HasSubstr("legd reads zstd"));
 }
 
 TEST_F(Ros2BagFilesTest, BadMetadataIsAnErrorNamingIt) {
-  for (const std::string& body : {std::string("  relative_file_paths: [unclosed\n"), std::string("  version: 8\n"),
-                                  std::string("  relative_file_paths: {a: b}\n"),
-                                  std::string("  relative_file_paths: [gone_0.db3]\n"),
-                                  std::string("  relative_file_paths: [../../etc/passwd]\n"),
-                                  std::string("  relative_file_paths: [/etc/passwd]\n")}) {
+  for (const std::string& body :
+       {std::string("  relative_file_paths: [unclosed\n"), std::string("  version: 8\n"),
+        std::string("  relative_file_paths: {a: b}\n"),
+        std::string("  relative_file_paths: [gone_0.db3]\n"),
+        std::string("  relative_file_paths: [../../etc/passwd]\n"),
+        std::string("  relative_file_paths: [/etc/passwd]\n")}) {
     const std::string bag = Dir("bad");
     Metadata(bag, body);
     auto files = FindRos2BagFiles(bag);
@@ -112,7 +126,8 @@ TEST_F(Ros2BagFilesTest, BadMetadataIsAnErrorNamingIt) {
   }
   const std::string not_info = Dir("not_info");
   std::ofstream(not_info + "/metadata.yaml") << "something_else: 1\n";
-  EXPECT_THAT(std::string(FindRos2BagFiles(not_info).status().message()), HasSubstr("rosbag2_bagfile_information"));
+  EXPECT_THAT(std::string(FindRos2BagFiles(not_info).status().message()),
+              HasSubstr("rosbag2_bagfile_information"));
 }
 
 }  // namespace

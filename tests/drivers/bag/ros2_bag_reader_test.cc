@@ -27,7 +27,9 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-std::string Ros1Bag() { return legd::testing::DataDir() + "/leg_tracker_benchmarks/general_tracking_moving_1.bag"; }
+std::string Ros1Bag() {
+  return legd::testing::DataDir() + "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
+}
 
 std::string Node() {
   const char* node = std::getenv("LEGD_NODE");
@@ -41,7 +43,9 @@ class Ros2BagReaderTest : public ::testing::Test {
     const std::string src = testing::SourceDir();
     jsonl_ = new std::string(*dir_ + "/messages.jsonl");
     const auto py = testing::RunCommand(
-        {"/bin/sh", "-c", "/usr/bin/python3 " + src + "/tests/drivers/bag/ros1_bag_to_jsonl.py " + Ros1Bag() + " > " + *jsonl_},
+        {"/bin/sh", "-c",
+         "/usr/bin/python3 " + src + "/tests/drivers/bag/ros1_bag_to_jsonl.py " + Ros1Bag() +
+             " > " + *jsonl_},
         *dir_, absl::Seconds(120));
     ASSERT_EQ(py.exit_code, 0) << py.err;
     Write("sqlite3", "db3_split", "--split=15000");
@@ -57,10 +61,12 @@ class Ros2BagReaderTest : public ::testing::Test {
   static void Write(const std::string& storage, const std::string& name, const std::string& extra,
                     const std::string& input = "") {
     const std::string js = testing::SourceDir() + "/tests/js";
-    ASSERT_TRUE(fs::exists(js + "/node_modules/sql.js")) << js << "/node_modules is missing: run scripts/install-deps";
+    ASSERT_TRUE(fs::exists(js + "/node_modules/sql.js"))
+        << js << "/node_modules is missing: run scripts/install-deps";
     const auto r = testing::RunCommand(
-        {"/bin/sh", "-c", Node() + " " + js + "/write_ros2_bag.mjs --storage=" + storage + " --out=" + *dir_ + "/" + name +
-                             " " + extra + " < " + (input.empty() ? *jsonl_ : input)},
+        {"/bin/sh", "-c",
+         Node() + " " + js + "/write_ros2_bag.mjs --storage=" + storage + " --out=" + *dir_ + "/" +
+             name + " " + extra + " < " + (input.empty() ? *jsonl_ : input)},
         *dir_, absl::Seconds(120));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
@@ -88,7 +94,9 @@ class Ros2BagReaderTest : public ::testing::Test {
       EXPECT_EQ(b.scan.range_max_m, a.scan.range_max_m);
       // Bit for bit: NaN and inf stay what the sensor wrote.
       ASSERT_EQ(b.scan.ranges_m.size(), a.scan.ranges_m.size());
-      EXPECT_EQ(std::memcmp(b.scan.ranges_m.data(), a.scan.ranges_m.data(), a.scan.ranges_m.size() * sizeof(float)), 0);
+      EXPECT_EQ(std::memcmp(b.scan.ranges_m.data(), a.scan.ranges_m.data(),
+                            a.scan.ranges_m.size() * sizeof(float)),
+                0);
       EXPECT_EQ(b.scan.intensities, a.scan.intensities);
       EXPECT_EQ(b.scan.beam_time_offset_s, a.scan.beam_time_offset_s);
       ASSERT_EQ(b.sensor_pose.has_value(), a.sensor_pose.has_value());
@@ -131,8 +139,8 @@ TEST_F(Ros2BagReaderTest, EachStorageGivesTheDatasetOfTheRos1Bag) {
 // the name only for the published bags).
 TEST_F(Ros2BagReaderTest, LegdEvalScoresTheRos2BagAsTheRos1Bag) {
   auto eval = [](const std::string& dataset) {
-    const auto r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=" + dataset, "--annotated=all",
-                                        "--bearing_window_deg=-80,12", "--json"},
+    const auto r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=" + dataset,
+                                        "--annotated=all", "--bearing_window_deg=-80,12", "--json"},
                                        *dir_, absl::Seconds(120));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     // Everything but the path and the time it took.
@@ -179,7 +187,8 @@ void Sql(const std::string& db_path, const std::string& sql) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
   char* error = nullptr;
-  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error), SQLITE_OK) << (error ? error : "");
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error), SQLITE_OK)
+      << (error ? error : "");
   sqlite3_free(error);
   sqlite3_close(db);
 }
@@ -190,23 +199,30 @@ TEST_F(Ros2BagReaderTest, ADamagedMessageIsAnErrorNamingIt) {
   fs::rename(copy + "/db3_split_0.db3", copy + "/damaged_0.db3");
   fs::remove(copy + "/metadata.yaml");
   const std::string db = copy + "/damaged_0.db3";
-  Sql(db, "UPDATE messages SET data = substr(data, 1, 40) WHERE id = (SELECT MIN(m.id) FROM messages m JOIN topics t "
-          "ON m.topic_id = t.id WHERE t.name = '/scan')");
+  Sql(db,
+      "UPDATE messages SET data = substr(data, 1, 40) WHERE id = (SELECT MIN(m.id) FROM messages m "
+      "JOIN topics t "
+      "ON m.topic_id = t.id WHERE t.name = '/scan')");
   auto ds = LoadAnnotatedBag(copy);
   ASSERT_FALSE(ds.ok());
   EXPECT_EQ(ds.status().code(), absl::StatusCode::kDataLoss);
-  EXPECT_THAT(std::string(ds.status().message()),
-              AllOf(HasSubstr("damaged_0.db3: message "), HasSubstr("/scan, sensor_msgs/msg/LaserScan"),
-                    HasSubstr("time_increment: needs 4 bytes at byte 40 of a 40-byte message")));
+  EXPECT_THAT(
+      std::string(ds.status().message()),
+      AllOf(HasSubstr("damaged_0.db3: message "), HasSubstr("/scan, sensor_msgs/msg/LaserScan"),
+            HasSubstr("time_increment: needs 4 bytes at byte 40 of a 40-byte message")));
 
   Sql(db, "UPDATE topics SET type = 'std_msgs/msg/String' WHERE name = '/odom'");
-  Sql(db, "UPDATE messages SET data = x'00' WHERE topic_id = (SELECT id FROM topics WHERE name = '/scan')");
+  Sql(db,
+      "UPDATE messages SET data = x'00' WHERE topic_id = (SELECT id FROM topics WHERE name = "
+      "'/scan')");
   BagVisitor v;
   auto odom = ReadBag(copy, {"/odom"}, v);
-  EXPECT_THAT(std::string(odom.message()), HasSubstr("/odom has unsupported type std_msgs/msg/String"));
+  EXPECT_THAT(std::string(odom.message()),
+              HasSubstr("/odom has unsupported type std_msgs/msg/String"));
 
   Sql(db, "UPDATE topics SET serialization_format = 'protobuf' WHERE name = '/tf'");
-  EXPECT_THAT(std::string(ReadBag(copy, {"/tf"}, v).message()), HasSubstr("/tf is stored as 'protobuf', not CDR"));
+  EXPECT_THAT(std::string(ReadBag(copy, {"/tf"}, v).message()),
+              HasSubstr("/tf is stored as 'protobuf', not CDR"));
 }
 
 TEST_F(Ros2BagReaderTest, RefusesWhatIsNotAReadableRos2Bag) {
@@ -234,7 +250,8 @@ TEST_F(Ros2BagReaderTest, RefusesWhatIsNotAReadableRos2Bag) {
   const std::string compressed = Bag("file_compressed");
   fs::create_directory(compressed);
   std::ofstream(compressed + "/metadata.yaml")
-      << "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n  compression_format: zstd\n"
+      << "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n  "
+         "compression_format: zstd\n"
          "  compression_mode: FILE\n  relative_file_paths:\n    - file_compressed_0.db3.zstd\n";
   EXPECT_THAT(ReadBag(compressed, {"/scan"}, v).message(), HasSubstr("ros2 bag convert"));
 

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <functional>
 
+#include "base/mutex.h"
 #include "drivers/hokuyo/emulator/hokuyo_emulator.h"
 #include "drivers/net/socket.h"
 #include "gtest/gtest.h"
-#include "tests/testing/slow_callback.h"
-#include "base/mutex.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/slow_callback.h"
 
 namespace legd::hokuyo {
 namespace {
@@ -61,7 +61,8 @@ class DriverHarness {
   }
   template <typename Pred>
   bool WaitForState(Pred pred) {
-    for (absl::Time end = absl::Now() + kWait; absl::Now() < end; absl::SleepFor(absl::Milliseconds(10))) {
+    for (absl::Time end = absl::Now() + kWait; absl::Now() < end;
+         absl::SleepFor(absl::Milliseconds(10))) {
       if (pred(driver->state())) return true;
     }
     return false;
@@ -123,7 +124,8 @@ TEST_P(HokuyoDriverFaultTest, StreamsWholeCorrectScansInOneSession) {
   EXPECT_EQ(s.phase, HokuyoDriver::Phase::kStopped);
   EXPECT_EQ(s.sessions, 1u) << s.last_error;
   EXPECT_EQ(s.stream.errors(), 0u) << s.last_reply_error;
-  EXPECT_EQ(s.parameters.model, GetParam().model == HokuyoModel::kUst10lx ? "UST-10LX" : "UTM-30LX-EW");
+  EXPECT_EQ(s.parameters.model,
+            GetParam().model == HokuyoModel::kUst10lx ? "UST-10LX" : "UTM-30LX-EW");
   EXPECT_NE(s.device.find(s.parameters.model), std::string::npos) << s.device;
   EXPECT_EQ(s.sensor_status, "Stable 000 no error.");
   if (GetParam().faults.garbage_probability > 0) {
@@ -209,7 +211,8 @@ TEST(HokuyoDriverTest, ADroppedConnectionIsReopenedAndTheOldStreamDrained) {
   h.emu->CloseConnection();
   ASSERT_TRUE(h.WaitForSessions(2));
   ASSERT_TRUE(h.Recovers()) << h.driver->state().last_error;
-  EXPECT_NE(h.driver->state().last_error.find("closed"), std::string::npos) << h.driver->state().last_error;
+  EXPECT_NE(h.driver->state().last_error.find("closed"), std::string::npos)
+      << h.driver->state().last_error;
   h.driver->Stop();
   h.ExpectSceneInEveryScan();
 }
@@ -255,11 +258,13 @@ class HokuyoDriverBudgetTest : public ::testing::TestWithParam<BudgetCase> {};
 TEST_P(HokuyoDriverBudgetTest, RefusedRepliesSpendTheBudgetThenReconnect) {
   DriverHarness h(GetParam().faults);
   h.Start();
-  ASSERT_TRUE(h.WaitForState([](const HokuyoDriver::State& s) { return s.sessions >= 2 && s.scans >= 5; }))
-      << h.driver->state().last_error;
+  ASSERT_TRUE(h.WaitForState([](const HokuyoDriver::State& s) {
+    return s.sessions >= 2 && s.scans >= 5;
+  })) << h.driver->state().last_error;
   const HokuyoDriver::State s = h.driver->state();
   EXPECT_NE(s.last_error.find("scan replies refused"), std::string::npos) << s.last_error;
-  EXPECT_NE(s.last_reply_error.find(GetParam().reply_error), std::string::npos) << s.last_reply_error;
+  EXPECT_NE(s.last_reply_error.find(GetParam().reply_error), std::string::npos)
+      << s.last_reply_error;
   EXPECT_GT(s.stream.errors(), 4u);
   h.driver->Stop();
   h.ExpectSceneInEveryScan();
@@ -267,9 +272,11 @@ TEST_P(HokuyoDriverBudgetTest, RefusedRepliesSpendTheBudgetThenReconnect) {
 
 INSTANTIATE_TEST_SUITE_P(
     Faults, HokuyoDriverBudgetTest,
-    ::testing::Values(BudgetCase{"bad_checksum", Faults([](HokuyoFaults* f) { f->bad_checksum_probability = 0.5; }),
+    ::testing::Values(BudgetCase{"bad_checksum",
+                                 Faults([](HokuyoFaults* f) { f->bad_checksum_probability = 0.5; }),
                                  "bad checksum"},
-                      BudgetCase{"error_status", Faults([](HokuyoFaults* f) { f->error_status_probability = 0.5; }),
+                      BudgetCase{"error_status",
+                                 Faults([](HokuyoFaults* f) { f->error_status_probability = 0.5; }),
                                  "status 50"}),
     [](const ::testing::TestParamInfo<BudgetCase>& i) { return std::string(i.param.name); });
 
@@ -277,7 +284,8 @@ TEST(HokuyoDriverTest, WithinTheBudgetRefusalsAreOnlyCounted) {
   DriverHarness h(Faults([](HokuyoFaults* f) { f->bad_checksum_probability = 0.2; }));
   h.options.error_limit = 10000;
   h.Start();
-  ASSERT_TRUE(h.WaitForState([](const HokuyoDriver::State& s) { return s.stream.bad_replies >= 3; }));
+  ASSERT_TRUE(
+      h.WaitForState([](const HokuyoDriver::State& s) { return s.stream.bad_replies >= 3; }));
   ASSERT_TRUE(h.Recovers(5));
   EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
 }
@@ -289,7 +297,8 @@ TEST(HokuyoDriverTest, RefusalsFarApartAreForgotten) {
   DriverHarness h(Faults([](HokuyoFaults* f) { f->bad_checksum_probability = 0.05; }));
   h.options.error_window = absl::Milliseconds(100);  // four scan periods
   h.Start();
-  ASSERT_TRUE(h.WaitForState([](const HokuyoDriver::State& s) { return s.stream.bad_replies >= 6; }));
+  ASSERT_TRUE(
+      h.WaitForState([](const HokuyoDriver::State& s) { return s.stream.bad_replies >= 6; }));
   EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
 }
 
@@ -346,10 +355,12 @@ TEST(HokuyoDriverTest, TheDataTimeoutRunsOnTheInjectedMonotonicClock) {
   ASSERT_TRUE(h.WaitForSessions(2));
   const std::string error = h.driver->state().last_error;
   EXPECT_NE(error.find("no complete scan for"), std::string::npos) << error;
-  EXPECT_EQ(error.find("no complete scan for 0."), std::string::npos) << "not by the fake clock: " << error;
+  EXPECT_EQ(error.find("no complete scan for 0."), std::string::npos)
+      << "not by the fake clock: " << error;
   legd::MutexLock l(&h.mu);
   for (const MonoTime& a : h.arrivals) {
-    EXPECT_EQ((a - MonoTime::FromEpoch(absl::Hours(1000))) % absl::Milliseconds(500), absl::ZeroDuration())
+    EXPECT_EQ((a - MonoTime::FromEpoch(absl::Hours(1000))) % absl::Milliseconds(500),
+              absl::ZeroDuration())
         << "not the fake's reading";
   }
 }
@@ -377,7 +388,8 @@ TEST(HokuyoDriverTest, OptionsOutOfRangeAreRefused) {
   o.host = "127.0.0.1";
   o.cluster = 100;
   RealClock clock;
-  auto d = HokuyoDriver::Create(o, &clock, [](LaserScan, MonoTime) {}, nullptr);
+  auto d = HokuyoDriver::Create(
+      o, &clock, [](LaserScan, MonoTime) {}, nullptr);
   EXPECT_EQ(d.status().code(), absl::StatusCode::kInvalidArgument);
 }
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,7 +17,9 @@ HokuyoOptions Valid() {
   return o;
 }
 
-TEST(HokuyoOptionsTest, TheDefaultsWithAHostAreValid) { EXPECT_TRUE(ValidateHokuyoOptions(Valid()).ok()); }
+TEST(HokuyoOptionsTest, TheDefaultsWithAHostAreValid) {
+  EXPECT_TRUE(ValidateHokuyoOptions(Valid()).ok());
+}
 
 TEST(HokuyoOptionsTest, EachFieldOutOfRangeIsNamed) {
   struct Case {
@@ -38,7 +39,11 @@ TEST(HokuyoOptionsTest, EachFieldOutOfRangeIsNamed) {
       {"error_window", [](HokuyoOptions* o) { o->error_window = absl::Seconds(-1); }},
       {"backoff_initial", [](HokuyoOptions* o) { o->backoff_initial = absl::ZeroDuration(); }},
       {"backoff_max", [](HokuyoOptions* o) { o->backoff_max = absl::Milliseconds(100); }},
-      {"end_step", [](HokuyoOptions* o) { o->start_step = 500; o->end_step = 400; }},
+      {"end_step",
+       [](HokuyoOptions* o) {
+         o->start_step = 500;
+         o->end_step = 400;
+       }},
   };
   for (const Case& c : cases) {
     HokuyoOptions o = Valid();
@@ -61,8 +66,9 @@ TEST(HokuyoOptionsTest, TheUriParsesIntoOptions) {
   EXPECT_EQ(o->host, "192.168.0.10");
   EXPECT_EQ(o->port, 10940);
   EXPECT_FALSE(o->intensities);
-  o = HokuyoOptionsFromUri(Uri("hokuyo://urg.local:10941?intensities=true&start_step=100&end_step=980&"
-                               "cluster=3&above_dmax_is_free=true&data_timeout_ms=800&error_limit=0"));
+  o = HokuyoOptionsFromUri(
+      Uri("hokuyo://urg.local:10941?intensities=true&start_step=100&end_step=980&"
+          "cluster=3&above_dmax_is_free=true&data_timeout_ms=800&error_limit=0"));
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_EQ(o->host, "urg.local");
   EXPECT_EQ(o->port, 10941);

@@ -24,7 +24,8 @@ class HokuyoStreamTest : public ::testing::Test {
  protected:
   // Scan n: every distance 1000 + n mm, intensity 7.
   std::string Scan(int n, uint32_t ts, const std::string& status = "99") const {
-    const std::vector<uint32_t> d(command.values(), static_cast<uint32_t>(1000 + n)), e(command.values(), 7);
+    const std::vector<uint32_t> d(command.values(), static_cast<uint32_t>(1000 + n)),
+        e(command.values(), 7);
     return EncodeScipReply(MakeScanReply(command, "", 0, ts, d, e, status));
   }
   // Feeds `bytes` as if they arrived `at` after kT0.
@@ -75,7 +76,10 @@ TEST_F(HokuyoStreamTest, TheClockWrapsWithoutAJump) {
   }
   ASSERT_EQ(scans.size(), 10u);
   for (size_t n = 1; n < scans.size(); ++n) {
-    EXPECT_NEAR(absl::ToDoubleMilliseconds(scans[n].acquisition_time - scans[n - 1].acquisition_time), 25, 1e-6) << n;
+    EXPECT_NEAR(
+        absl::ToDoubleMilliseconds(scans[n].acquisition_time - scans[n - 1].acquisition_time), 25,
+        1e-6)
+        << n;
   }
   EXPECT_EQ(stream.counters().clock_resets, 0u);
   EXPECT_EQ(stream.counters().timestamp_gaps, 0u);
@@ -86,22 +90,24 @@ TEST_F(HokuyoStreamTest, AResetClockIsMappedAfreshAndAGapIsCounted) {
   HokuyoStream stream(params, command);
   Feed(&stream, Scan(0, 500000), absl::Milliseconds(5));
   Feed(&stream, Scan(1, 500025), absl::Milliseconds(30));
-  Feed(&stream, Scan(2, 100), absl::Milliseconds(55));  // RS: the clock went back 500 s
+  Feed(&stream, Scan(2, 100), absl::Milliseconds(55));   // RS: the clock went back 500 s
   Feed(&stream, Scan(3, 200), absl::Milliseconds(155));  // three scans missing
   ASSERT_EQ(scans.size(), 4u);
   EXPECT_EQ(stream.counters().clock_resets, 1u);
   EXPECT_EQ(stream.counters().timestamp_gaps, 1u);
   // Stamped near their arrival, not 500 s in the past.
-  EXPECT_LT(absl::AbsDuration(scans[2].acquisition_time - (kT0 + absl::Milliseconds(55))), absl::Milliseconds(1));
-  EXPECT_NEAR(absl::ToDoubleMilliseconds(scans[3].acquisition_time - scans[2].acquisition_time), 100, 1e-6);
+  EXPECT_LT(absl::AbsDuration(scans[2].acquisition_time - (kT0 + absl::Milliseconds(55))),
+            absl::Milliseconds(1));
+  EXPECT_NEAR(absl::ToDoubleMilliseconds(scans[3].acquisition_time - scans[2].acquisition_time),
+              100, 1e-6);
 }
 
 TEST_F(HokuyoStreamTest, GarbageIsCutOutAndCountedApartFromErrors) {
   HokuyoStream stream(params, command);
-  std::string bytes = "JUNKJUNK\n\n";                  // a junk block
-  bytes += std::string("\x01\xfe\x7f") + Scan(0, 0);   // binary junk before an echo
-  bytes += "xyz" + Scan(1, 25);                        // printable junk glued to it
-  bytes += EncodeScipReply({"QT", "00", {}});          // not ours
+  std::string bytes = "JUNKJUNK\n\n";                 // a junk block
+  bytes += std::string("\x01\xfe\x7f") + Scan(0, 0);  // binary junk before an echo
+  bytes += "xyz" + Scan(1, 25);                       // printable junk glued to it
+  bytes += EncodeScipReply({"QT", "00", {}});         // not ours
   Feed(&stream, bytes, absl::Milliseconds(60));
   ASSERT_EQ(scans.size(), 2u);
   const HokuyoStream::Counters c = stream.counters();
@@ -127,7 +133,9 @@ TEST_F(HokuyoStreamTest, RefusedRepliesAreCountedByKind) {
   EXPECT_EQ(stream.counters().errors(), 2u);
   ScanCommand other = command;
   other.cluster = 2;  // a reply of another command is not ours
-  Feed(&stream, EncodeScipReply(MakeScanReply(other, "", 0, 75, std::vector<uint32_t>(other.values(), 1000), {})),
+  Feed(&stream,
+       EncodeScipReply(
+           MakeScanReply(other, "", 0, 75, std::vector<uint32_t>(other.values(), 1000), {})),
        absl::Milliseconds(80));
   EXPECT_EQ(stream.counters().other_replies, 1u);
   EXPECT_TRUE(scans.empty());

@@ -31,7 +31,8 @@ TEST(ScipCodecTest, WidthsHoldTheirRangeAndClampBeyondIt) {
   EXPECT_EQ(*DecodeScipValue(EncodeScipValue(262143, 3)), 262143u);
   EXPECT_EQ(*DecodeScipValue(EncodeScipValue(16777215, 4)), 16777215u);
   EXPECT_EQ(EncodeScipValue(4096, 2), "oo");  // the largest 2-character value
-  for (uint32_t v : {0u, 1u, 63u, 64u, 65533u, 100000u}) EXPECT_EQ(*DecodeScipValue(EncodeScipValue(v, 3)), v);
+  for (uint32_t v : {0u, 1u, 63u, 64u, 65533u, 100000u})
+    EXPECT_EQ(*DecodeScipValue(EncodeScipValue(v, 3)), v);
 }
 
 TEST(ScipCodecTest, CharactersOutsideTheAlphabetAndBadWidthsAreErrors) {
@@ -101,9 +102,9 @@ TEST(ScipCodecTest, CommandCodes) {
 }
 
 TEST(ScipCodecTest, MalformedBlocksAreErrorsNeverCrashes) {
-  for (const std::string& s : {std::string(""), std::string("\n\n"), std::string("QT\n\n"), std::string("QT\n00P\n"),
-                               std::string("QT\n0\n\n"), std::string("Q\x01\n00P\n\n"),
-                               std::string("MD\n99b\n\x7f\n\n")}) {
+  for (const std::string& s : {std::string(""), std::string("\n\n"), std::string("QT\n\n"),
+                               std::string("QT\n00P\n"), std::string("QT\n0\n\n"),
+                               std::string("Q\x01\n00P\n\n"), std::string("MD\n99b\n\x7f\n\n")}) {
     EXPECT_FALSE(ParseScipReply(Bytes(s)).ok()) << s;
   }
   std::mt19937 rng(7);

@@ -21,7 +21,8 @@ std::vector<std::string> Replies() {
                                   EncodeScipReply({"PP", "00", {"DMIN:23;", "ARES:1440;"}})};
   for (int i = 0; i < 5; ++i) {
     ScipReply r{"MD0000108000000", "99", {EncodeScipValue(static_cast<uint32_t>(25 * i), 4)}};
-    for (const std::string& b : SplitScipPayload(std::string(3243, static_cast<char>('0' + i)))) r.lines.push_back(b);
+    for (const std::string& b : SplitScipPayload(std::string(3243, static_cast<char>('0' + i))))
+      r.lines.push_back(b);
     out.push_back(EncodeScipReply(r));
   }
   return out;

@@ -16,8 +16,8 @@ namespace {
 ScipReply UtmPp() {
   return {"PP",
           "00",
-          {"MODL:UTM-30LX-EW;", "DMIN:23;", "DMAX:60000;", "ARES:1440;", "AMIN:0;", "AMAX:1080;", "AFRT:540;",
-           "SCAN:2400;"}};
+          {"MODL:UTM-30LX-EW;", "DMIN:23;", "DMAX:60000;", "ARES:1440;", "AMIN:0;", "AMAX:1080;",
+           "AFRT:540;", "SCAN:2400;"}};
 }
 
 ScipReply ScanReply(const ScanCommand& c, uint32_t ts, const std::vector<uint32_t>& d,
@@ -27,7 +27,8 @@ ScipReply ScanReply(const ScanCommand& c, uint32_t ts, const std::vector<uint32_
     payload += EncodeScipValue(d[j], 3);
     if (c.intensities) payload += EncodeScipValue(e[j], 3);
   }
-  ScipReply r{c.EchoPrefix() + (remaining < 10 ? "0" : "") + std::to_string(remaining), "99",
+  ScipReply r{c.EchoPrefix() + (remaining < 10 ? "0" : "") + std::to_string(remaining),
+              "99",
               {EncodeScipValue(ts, 4)}};
   for (std::string& b : SplitScipPayload(payload)) r.lines.push_back(std::move(b));
   return r;
@@ -66,12 +67,14 @@ TEST(ScipReplyTest, PpErrorsNameTheKey) {
 }
 
 TEST(ScipReplyTest, VvByKey) {
-  auto v = ParseVersionInfo({"VV", "00",
-                             {"SERI:H1234567;", "VEND:Hokuyo Automatic Co., Ltd.;", "PROD:UST-10LX;",
-                              "FIRM:4.0.2-A;", "PROT:SCIP 2.2;"}});
+  auto v = ParseVersionInfo({"VV",
+                             "00",
+                             {"SERI:H1234567;", "VEND:Hokuyo Automatic Co., Ltd.;",
+                              "PROD:UST-10LX;", "FIRM:4.0.2-A;", "PROT:SCIP 2.2;"}});
   ASSERT_TRUE(v.ok()) << v.status();
   EXPECT_EQ(v->product, "UST-10LX");
-  EXPECT_EQ(v->Describe(), "Hokuyo Automatic Co., Ltd. UST-10LX serial H1234567 fw 4.0.2-A, SCIP 2.2");
+  EXPECT_EQ(v->Describe(),
+            "Hokuyo Automatic Co., Ltd. UST-10LX serial H1234567 fw 4.0.2-A, SCIP 2.2");
 }
 
 TEST(ScipReplyTest, AFullMdScanStraddlesBlocksAndMapsToMetres) {
@@ -79,9 +82,9 @@ TEST(ScipReplyTest, AFullMdScanStraddlesBlocksAndMapsToMetres) {
   ScanCommand c;  // MD 0..1080, 1081 values = 3243 characters = 50 blocks + 43
   std::vector<uint32_t> d(1081);
   for (size_t j = 0; j < d.size(); ++j) d[j] = static_cast<uint32_t>(1000 + j);
-  d[10] = 1;       // an error code below DMIN
-  d[20] = 65533;   // a UST "nothing there" value above DMAX (◐)
-  d[30] = 23;      // DMIN itself is valid
+  d[10] = 1;      // an error code below DMIN
+  d[20] = 65533;  // a UST "nothing there" value above DMAX (◐)
+  d[30] = 23;     // DMIN itself is valid
   const ScipReply r = ScanReply(c, 123456, d);
   ASSERT_EQ(r.lines.size(), 1u + 51u);
   EXPECT_EQ(r.lines.back().size(), 43u);

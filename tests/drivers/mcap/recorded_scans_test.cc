@@ -40,7 +40,8 @@ class RecordedScansTest : public ::testing::Test {
   std::unique_ptr<PerceptionPipeline> Pipeline() {
     auto classifier = LoadLegClassifier(config_.perception().classifier());
     EXPECT_TRUE(classifier.ok()) << classifier.status();
-    return std::make_unique<PerceptionPipeline>(config_.perception(), config_.tracker(), std::move(*classifier));
+    return std::make_unique<PerceptionPipeline>(config_.perception(), config_.tracker(),
+                                                std::move(*classifier));
   }
 
   std::string dir_;
@@ -85,9 +86,11 @@ TEST_F(RecordedScansTest, ARecordedSimulationReplaysToTheSameTracks) {
     const ScanFrame& a = sim->frames[k];
     const ScanFrame& b = replay->frames[k];
     ASSERT_EQ(a.scan.ranges_m.size(), b.scan.ranges_m.size()) << k;
-    for (size_t i = 0; i < a.scan.ranges_m.size(); ++i) ASSERT_TRUE(SameRange(a.scan.ranges_m[i], b.scan.ranges_m[i]));
+    for (size_t i = 0; i < a.scan.ranges_m.size(); ++i)
+      ASSERT_TRUE(SameRange(a.scan.ranges_m[i], b.scan.ranges_m[i]));
     EXPECT_EQ(a.scan.angle_min_rad, b.scan.angle_min_rad);
-    EXPECT_EQ(absl::ToUnixNanos(a.scan.acquisition_time), absl::ToUnixNanos(b.scan.acquisition_time));
+    EXPECT_EQ(absl::ToUnixNanos(a.scan.acquisition_time),
+              absl::ToUnixNanos(b.scan.acquisition_time));
     ASSERT_EQ(a.sensor_pose.has_value(), b.sensor_pose.has_value());
     if (a.sensor_pose) {
       EXPECT_EQ(a.sensor_pose->x, b.sensor_pose->x);
@@ -162,7 +165,8 @@ TEST_F(RecordedScansTest, ReadsASplitRecordingInOrderAndSkipsOtherChannels) {
 
 TEST_F(RecordedScansTest, BadFilesAndMessagesAreErrorsNamingThem) {
   EXPECT_EQ(RecordedScans::Open(dir_ + "/none.mcap").status().code(), absl::StatusCode::kNotFound);
-  std::ofstream(dir_ + "/junk.mcap") << "this is not an mcap file, just text long enough to be read";
+  std::ofstream(dir_ + "/junk.mcap")
+      << "this is not an mcap file, just text long enough to be read";
   const auto junk = RecordedScans::Open(dir_ + "/junk.mcap");
   EXPECT_EQ(junk.status().code(), absl::StatusCode::kDataLoss);
   EXPECT_THAT(junk.status().message(), HasSubstr("junk.mcap"));
@@ -200,7 +204,8 @@ TEST(McapFilesTest, SplitsAreNumberedAfterTheStem) {
   EXPECT_EQ(McapSplitPath("/data/run.mcap", 0), "/data/run_0.mcap");
   EXPECT_EQ(McapSplitPath("/data/run.mcap", 12), "/data/run_12.mcap");
   const std::string dir = testing::MakeTempDir();
-  for (const char* f : {"run_2.mcap", "run_3.mcap", "run_5.mcap", "run_x.mcap", "run_04.mcap", "other_1.mcap"}) {
+  for (const char* f :
+       {"run_2.mcap", "run_3.mcap", "run_5.mcap", "run_x.mcap", "run_04.mcap", "other_1.mcap"}) {
     std::ofstream(dir + "/" + f) << "x";
   }
   // From the oldest kept split while the numbers run on.

@@ -62,7 +62,8 @@ TEST(MotorRegistryTest, SimNeedsASimulationAndNoneDrivesNothing) {
   m = Make(r, "none", WithSimulation());
   ASSERT_TRUE(m.ok()) << m.status();
   EXPECT_EQ((*m)->Describe(), "none");
-  EXPECT_EQ(Make(r, "none://x", {}).status().code(), absl::StatusCode::kInvalidArgument) << "a word takes nothing";
+  EXPECT_EQ(Make(r, "none://x", {}).status().code(), absl::StatusCode::kInvalidArgument)
+      << "a word takes nothing";
 }
 
 TEST(MotorRegistryTest, UrisGoByTheirSchemeAndUnknownKindsListTheKnown) {
@@ -77,7 +78,8 @@ TEST(MotorRegistryTest, UrisGoByTheirSchemeAndUnknownKindsListTheKnown) {
     c->mutable_roboclaw()->set_device("/dev/wheels");
     return absl::OkStatus();
   };
-  wheels.create = [](const v1::MotorsConfig& c, MotorContext) -> absl::StatusOr<std::unique_ptr<MotorInterface>> {
+  wheels.create = [](const v1::MotorsConfig& c,
+                     MotorContext) -> absl::StatusOr<std::unique_ptr<MotorInterface>> {
     EXPECT_EQ(c.roboclaw().device(), "/dev/wheels");
     return std::make_unique<NoMotors>();
   };

@@ -47,7 +47,8 @@ class ReadDatingTest : public ::testing::Test {
     return dating.Dated(reader_.get(), At(returned_ms));
   }
   // Reads once after an idle wait that `bytes` end at `wake_ms`.
-  MonoTime ReadAfterIdleWait(ReadDating& dating, size_t bytes, int wake_ms, size_t max, int returned_ms) {
+  MonoTime ReadAfterIdleWait(ReadDating& dating, size_t bytes, int wake_ms, size_t max,
+                             int returned_ms) {
     testing::ArriveWhileBlocked arrive([&] {
       SetTime(wake_ms);
       Send(bytes);
@@ -145,8 +146,8 @@ TEST(ReadDatingKernelTest, BytesReadLateAreDatedByTheKernelsStamp) {
   const MonoTime returned = RealClock::SteadyNow();
   ASSERT_EQ(r.bytes, 4);
   const MonoTime arrival = dating.Dated(client->get(), returned, r.kernel_stamp);
-  EXPECT_LE(arrival, sent + absl::Milliseconds(5)) << "dated " << absl::FormatDuration(returned - arrival)
-                                                   << " before the read";
+  EXPECT_LE(arrival, sent + absl::Milliseconds(5))
+      << "dated " << absl::FormatDuration(returned - arrival) << " before the read";
   EXPECT_GE(arrival, before - absl::Milliseconds(5)) << "dated before the bytes were sent";
 }
 

@@ -26,8 +26,8 @@ void SendFrom(const std::string& from_host, uint16_t to_port, const std::string&
   ASSERT_TRUE(fd.ok()) << fd.status();
   auto to = ResolveIpv4("127.0.0.1", to_port);
   ASSERT_TRUE(to.ok());
-  ASSERT_EQ(sendto(fd->get(), payload.data(), payload.size(), 0, reinterpret_cast<const sockaddr*>(&*to),
-                   sizeof(*to)),
+  ASSERT_EQ(sendto(fd->get(), payload.data(), payload.size(), 0,
+                   reinterpret_cast<const sockaddr*>(&*to), sizeof(*to)),
             static_cast<ssize_t>(payload.size()));
 }
 

@@ -89,7 +89,8 @@ TEST(PacketCheckTest, TheMismatchIsDescribed) {
   PacketHeader h = ReadCapturePackets("dump_r2000_C.txt").at(0).header;
   EXPECT_EQ(DescribeMismatch(CheckPacket(h, {50, kCaptureSamples}), h, {50, kCaptureSamples}),
             "scan_frequency 40000 mHz, not 50000");
-  EXPECT_EQ(DescribeMismatch(PacketCheck::kPointsPerScan, h, {40, 3600}), "num_points_scan 5040, not 3600");
+  EXPECT_EQ(DescribeMismatch(PacketCheck::kPointsPerScan, h, {40, 3600}),
+            "num_points_scan 5040, not 3600");
   h.angular_increment = 1000;
   EXPECT_EQ(DescribeMismatch(CheckPacket(h, kCaptureSettings), h, kCaptureSettings),
             "angular_increment 1000, not ±714.29");

@@ -14,14 +14,14 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "base/mutex.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/emulator/packet_generator.h"
 #include "drivers/r2000/emulator/r2000_emulator.h"
 #include "drivers/r2000/pfsdp_client.h"
 #include "gtest/gtest.h"
-#include "tests/testing/slow_callback.h"
-#include "base/mutex.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/slow_callback.h"
 
 namespace legd::r2000 {
 namespace {
@@ -74,7 +74,8 @@ class DriverHarness {
   }
   template <typename Pred>
   bool WaitForState(Pred pred) {
-    for (absl::Time end = absl::Now() + kWait; absl::Now() < end; absl::SleepFor(absl::Milliseconds(10))) {
+    for (absl::Time end = absl::Now() + kWait; absl::Now() < end;
+         absl::SleepFor(absl::Milliseconds(10))) {
       if (pred(driver->state())) return true;
     }
     return false;
@@ -107,8 +108,8 @@ class DriverHarness {
   std::unique_ptr<R2000Driver> driver;
   legd::Mutex mu;
   std::vector<LaserScan> scans ABSL_GUARDED_BY(mu);
-  std::vector<MonoTime> arrivals ABSL_GUARDED_BY(mu);   // as the driver stamped them
-  std::vector<MonoTime> called_at ABSL_GUARDED_BY(mu);  // the clock as each callback began
+  std::vector<MonoTime> arrivals ABSL_GUARDED_BY(mu);     // as the driver stamped them
+  std::vector<MonoTime> called_at ABSL_GUARDED_BY(mu);    // the clock as each callback began
   std::vector<MonoTime> returned_at ABSL_GUARDED_BY(mu);  // and as it returned
 };
 
@@ -154,18 +155,24 @@ EmulatorFaults Faults(void (*set)(EmulatorFaults*)) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllModes, R2000DriverFaultTest,
-    ::testing::Values(
-        FaultCase{"tcp", Transport::kTcp, {}}, FaultCase{"udp", Transport::kUdp, {}},
-        FaultCase{"tcp_type_a", Transport::kTcp, {}, PacketType::kA},
-        FaultCase{"udp_type_b", Transport::kUdp, {}, PacketType::kB},
-        FaultCase{"tcp_split", Transport::kTcp, Faults([](EmulatorFaults* f) { f->split_writes = true; })},
-        FaultCase{"tcp_garbage", Transport::kTcp,
-                  Faults([](EmulatorFaults* f) { f->garbage_probability = 0.3; f->split_writes = true; })},
-        FaultCase{"tcp_v100", Transport::kTcp, Faults([](EmulatorFaults* f) { f->v100_header = true; })},
-        FaultCase{"udp_v100", Transport::kUdp, Faults([](EmulatorFaults* f) { f->v100_header = true; })},
-        FaultCase{"udp_drop", Transport::kUdp, Faults([](EmulatorFaults* f) { f->udp_drop_probability = 0.02; })},
-        FaultCase{"udp_reorder", Transport::kUdp,
-                  Faults([](EmulatorFaults* f) { f->udp_reorder_probability = 0.3; })}),
+    ::testing::Values(FaultCase{"tcp", Transport::kTcp, {}}, FaultCase{"udp", Transport::kUdp, {}},
+                      FaultCase{"tcp_type_a", Transport::kTcp, {}, PacketType::kA},
+                      FaultCase{"udp_type_b", Transport::kUdp, {}, PacketType::kB},
+                      FaultCase{"tcp_split", Transport::kTcp,
+                                Faults([](EmulatorFaults* f) { f->split_writes = true; })},
+                      FaultCase{"tcp_garbage", Transport::kTcp, Faults([](EmulatorFaults* f) {
+                                  f->garbage_probability = 0.3;
+                                  f->split_writes = true;
+                                })},
+                      FaultCase{"tcp_v100", Transport::kTcp,
+                                Faults([](EmulatorFaults* f) { f->v100_header = true; })},
+                      FaultCase{"udp_v100", Transport::kUdp,
+                                Faults([](EmulatorFaults* f) { f->v100_header = true; })},
+                      FaultCase{"udp_drop", Transport::kUdp,
+                                Faults([](EmulatorFaults* f) { f->udp_drop_probability = 0.02; })},
+                      FaultCase{"udp_reorder", Transport::kUdp, Faults([](EmulatorFaults* f) {
+                                  f->udp_reorder_probability = 0.3;
+                                })}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return std::string(i.param.name); });
 
 TEST(R2000DriverTest, UdpReorderLosesNoScan) {
@@ -275,7 +282,9 @@ TEST_P(R2000DriverReconfiguredTest, PacketsOfOtherSettingsAreNotBelieved) {
   DriverHarness h;
   h.Start();
   ASSERT_TRUE(h.WaitForScans(5));
-  ASSERT_EQ(h.emu->HandleCommand("set_parameter", {{GetParam().parameter, GetParam().value}}).body["error_code"], 0);
+  ASSERT_EQ(h.emu->HandleCommand("set_parameter", {{GetParam().parameter, GetParam().value}})
+                .body["error_code"],
+            0);
   ASSERT_TRUE(h.WaitForState([](const R2000Driver::State& s) {
     return s.stream.mismatched_packets > 0 && s.sessions >= 2;
   })) << h.driver->state().last_error;
@@ -288,11 +297,14 @@ TEST_P(R2000DriverReconfiguredTest, PacketsOfOtherSettingsAreNotBelieved) {
   h.ExpectSceneInEveryScan();
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    FrequencyAndSamples, R2000DriverReconfiguredTest,
-    ::testing::Values(Reconfiguration{"scan_frequency", "50", "scan_frequency 50000 mHz, not 40000"},
-                      Reconfiguration{"samples_per_scan", "3600", "num_points_scan 3600, not 5040"}),
-    [](const ::testing::TestParamInfo<Reconfiguration>& i) { return std::string(i.param.parameter); });
+INSTANTIATE_TEST_SUITE_P(FrequencyAndSamples, R2000DriverReconfiguredTest,
+                         ::testing::Values(Reconfiguration{"scan_frequency", "50",
+                                                           "scan_frequency 50000 mHz, not 40000"},
+                                           Reconfiguration{"samples_per_scan", "3600",
+                                                           "num_points_scan 3600, not 5040"}),
+                         [](const ::testing::TestParamInfo<Reconfiguration>& i) {
+                           return std::string(i.param.parameter);
+                         });
 
 // A host at 127.0.0.2 sends well-formed scans of a wall at 1 m to the
 // driver's UDP port, numbered as the sensor's next ones and faster than
@@ -340,7 +352,8 @@ TEST(R2000DriverTest, UdpDatagramsFromAnotherAddressNeverReachAScan) {
   h.ExpectSceneInEveryScan();
   const auto s = h.driver->state();
   EXPECT_EQ(s.foreign_datagrams, 0u) << "none got past the kernel";
-  EXPECT_LE(s.stream.packets, h.emu->stats().packets_sent) << "a spoofed datagram counted as a packet";
+  EXPECT_LE(s.stream.packets, h.emu->stats().packets_sent)
+      << "a spoofed datagram counted as a packet";
   EXPECT_EQ(s.stream.lost_packets, 0u);
   EXPECT_EQ(s.sessions, 1u) << s.last_error;
 }
@@ -353,10 +366,12 @@ TEST(R2000DriverTest, ScansCompletedByOneReadShareItsArrival) {
   h.on_scan = [] { absl::SleepFor(absl::Milliseconds(30)); };  // scans come every 25 ms
   h.Start();
   ASSERT_TRUE(h.WaitForScans(30)) << h.driver->state().last_error;
-  EXPECT_TRUE(std::isfinite(h.driver->state().scan_rate_hz)) << "arrivals repeat: no division by zero";
+  EXPECT_TRUE(std::isfinite(h.driver->state().scan_rate_hz))
+      << "arrivals repeat: no division by zero";
   // The rate is positive once two reads have brought scans (the emulator
   // sends at once, so the first read may bring a backlog of them).
-  EXPECT_TRUE(h.WaitForState([](const auto& s) { return s.scan_rate_hz > 0 && std::isfinite(s.scan_rate_hz); }));
+  EXPECT_TRUE(h.WaitForState(
+      [](const auto& s) { return s.scan_rate_hz > 0 && std::isfinite(s.scan_rate_hz); }));
   h.driver->Stop();
   legd::MutexLock l(&h.mu);
   int shared = 0;
@@ -406,8 +421,11 @@ TEST_P(BurstArrival, AScanIsDatedFromItsBurstNotFromBeforeTheIdleWait) {
   EXPECT_LT(lead_ms[lead_ms.size() / 2], 10.0) << "median ms from arrival to the callback";
 }
 
-INSTANTIATE_TEST_SUITE_P(Transports, BurstArrival, ::testing::Values(Transport::kTcp, Transport::kUdp),
-                         [](const ::testing::TestParamInfo<Transport>& p) { return p.param == Transport::kTcp ? "tcp" : "udp"; });
+INSTANTIATE_TEST_SUITE_P(Transports, BurstArrival,
+                         ::testing::Values(Transport::kTcp, Transport::kUdp),
+                         [](const ::testing::TestParamInfo<Transport>& p) {
+                           return p.param == Transport::kTcp ? "tcp" : "udp";
+                         });
 
 // The driver's timeouts run on the clock it was given, and on its
 // monotonic reading. A fake clock that never moves never times out, so a
@@ -428,7 +446,8 @@ TEST(R2000DriverTest, TheDataTimeoutRunsOnTheInjectedMonotonicClock) {
   EXPECT_NE(h.driver->state().last_error.find("no complete scan for 500ms"), std::string::npos)
       << h.driver->state().last_error;
   legd::MutexLock l(&h.mu);
-  for (const MonoTime& a : h.arrivals) EXPECT_EQ(a, MonoTime::FromEpoch(absl::Hours(1000))) << "the fake's reading";
+  for (const MonoTime& a : h.arrivals)
+    EXPECT_EQ(a, MonoTime::FromEpoch(absl::Hours(1000))) << "the fake's reading";
 }
 
 // Steps of the wall clock (NTP, `date -s`) while streaming: the session
@@ -458,7 +477,8 @@ TEST(R2000DriverTest, AWallClockStepDoesNotInterruptTheStream) {
   legd::MutexLock l(&h.mu);
   for (size_t i = 1; i < h.arrivals.size(); ++i) {
     EXPECT_LE(h.arrivals[i - 1], h.arrivals[i]);
-    EXPECT_LT(h.arrivals[i] - h.arrivals[i - 1], absl::Seconds(1)) << "a step showed in the arrivals";
+    EXPECT_LT(h.arrivals[i] - h.arrivals[i - 1], absl::Seconds(1))
+        << "a step showed in the arrivals";
   }
 }
 
@@ -473,7 +493,8 @@ TEST(R2000DriverTest, ASensorClockSteppedEitherWayKeepsTheStreamAndItsStamps) {
     f.timestamp_offset_s = offset;
     h.emu->SetFaults(f);
     const size_t before = h.count();
-    ASSERT_TRUE(h.WaitForScans(before + 10)) << "offset " << offset << ": " << h.driver->state().last_error;
+    ASSERT_TRUE(h.WaitForScans(before + 10))
+        << "offset " << offset << ": " << h.driver->state().last_error;
     const absl::Time now = absl::Now();
     legd::MutexLock l(&h.mu);
     // From the first scan after the one before the step: one whose packets
@@ -490,7 +511,8 @@ TEST(R2000DriverTest, ASensorClockSteppedEitherWayKeepsTheStreamAndItsStamps) {
       EXPECT_LT(step, absl::Seconds(1)) << "offset " << offset << ", scan " << i;
     }
     // On the host's time: the newest scan was measured just now.
-    EXPECT_LT(absl::AbsDuration(now - h.scans.back().acquisition_time), absl::Seconds(1)) << "offset " << offset;
+    EXPECT_LT(absl::AbsDuration(now - h.scans.back().acquisition_time), absl::Seconds(1))
+        << "offset " << offset;
   }
   EXPECT_EQ(h.driver->state().sessions, 1u) << h.driver->state().last_error;
 }

@@ -9,8 +9,8 @@
 
 #include "drivers/r2000/scan_packet.h"
 #include "gtest/gtest.h"
-#include "tests/drivers/r2000/r2000_capture.h"
 #include "legd/v1/scenario.pb.h"
+#include "tests/drivers/r2000/r2000_capture.h"
 
 namespace legd::r2000 {
 namespace {
@@ -26,7 +26,8 @@ TEST(R2000NoiseTest, TheSimulatedLidarHasTheRealR2000sRangeNoise) {
   for (const auto& p : testing::ReadCapturePackets("dump_r2000_C_large.txt")) {
     for (size_t i = 0; i < p.distance_mm.size(); ++i) {
       const float r = PointRangeM(p, i);
-      if (std::isfinite(r)) scans[p.header.scan_number][p.header.first_index + static_cast<int>(i)] = r;
+      if (std::isfinite(r))
+        scans[p.header.scan_number][p.header.first_index + static_cast<int>(i)] = r;
     }
   }
   ASSERT_EQ(scans.size(), 2u) << "one full revolution and the start of the next";
@@ -44,7 +45,8 @@ TEST(R2000NoiseTest, TheSimulatedLidarHasTheRealR2000sRangeNoise) {
   std::vector<double> dev;
   for (double x : diffs) dev.push_back(std::abs(x - centre));
   const double sigma_m = 1.4826 * Median(dev) / std::sqrt(2.0);
-  std::printf("real R2000 range noise: sigma %.1f mm over %zu beams\n", sigma_m * 1000, diffs.size());
+  std::printf("real R2000 range noise: sigma %.1f mm over %zu beams\n", sigma_m * 1000,
+              diffs.size());
   EXPECT_GT(sigma_m, 0.004);
   EXPECT_LT(sigma_m, 0.013);
   // The simulator's default and the built-in scenarios use it (to 1 mm).

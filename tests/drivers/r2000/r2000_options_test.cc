@@ -19,8 +19,10 @@ TEST(R2000OptionsTest, DefaultsAndEveryKey) {
   EXPECT_EQ(o->http_port, 80);
   EXPECT_EQ(o->transport, Transport::kTcp);
   EXPECT_EQ(o->packet_type, PacketType::kC);
-  o = FromUri("r2000://127.0.0.1:8080?transport=udp&packet_type=B&scan_frequency_hz=50&samples_per_scan=5040"
-              "&watchdog_timeout_ms=2000&data_timeout_ms=500&publish_incomplete=true");
+  o = FromUri(
+      "r2000://"
+      "127.0.0.1:8080?transport=udp&packet_type=B&scan_frequency_hz=50&samples_per_scan=5040"
+      "&watchdog_timeout_ms=2000&data_timeout_ms=500&publish_incomplete=true");
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_EQ(o->http_port, 8080);
   EXPECT_EQ(o->transport, Transport::kUdp);
@@ -57,9 +59,11 @@ TEST(R2000OptionsTest, BadValuesNameTheKey) {
 }
 
 TEST(EmulatorFaultsFlagTest, ParsesAndRefuses) {
-  auto f = ParseEmulatorFaults("split_writes,garbage=0.2,udp_drop=0.1,udp_reorder=0.3,v100,stall,ignore_feeds,unreachable");
+  auto f = ParseEmulatorFaults(
+      "split_writes,garbage=0.2,udp_drop=0.1,udp_reorder=0.3,v100,stall,ignore_feeds,unreachable");
   ASSERT_TRUE(f.ok()) << f.status();
-  EXPECT_TRUE(f->split_writes && f->v100_header && f->stall && f->ignore_watchdog_feeds && f->unreachable);
+  EXPECT_TRUE(f->split_writes && f->v100_header && f->stall && f->ignore_watchdog_feeds &&
+              f->unreachable);
   EXPECT_DOUBLE_EQ(f->garbage_probability, 0.2);
   EXPECT_DOUBLE_EQ(f->udp_drop_probability, 0.1);
   EXPECT_DOUBLE_EQ(f->udp_reorder_probability, 0.3);

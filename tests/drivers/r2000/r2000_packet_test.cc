@@ -78,7 +78,8 @@ TEST(R2000PacketTest, ParseEncodeParseRoundTrips) {
       ASSERT_TRUE(p.ok()) << p.status();
       const std::string enc = EncodeScanPacket(*p);
       EXPECT_EQ(std::vector<uint8_t>(enc.begin(), enc.end()), r) << name;
-      auto again = ParseScanPacket(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(enc.data()), enc.size()));
+      auto again = ParseScanPacket(
+          absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(enc.data()), enc.size()));
       ASSERT_TRUE(again.ok());
       EXPECT_EQ(again->distance_mm, p->distance_mm);
     }
@@ -97,7 +98,8 @@ TEST(R2000PacketTest, ParseEncodeParseRoundTrips) {
       if (type == PacketType::kB) p.amplitude = {500, 600, 10};
       p.header.packet_size = static_cast<uint32_t>(hs + 3 * BytesPerPoint(type));
       const std::string enc = EncodeScanPacket(p);
-      auto back = ParseScanPacket(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(enc.data()), enc.size()));
+      auto back = ParseScanPacket(
+          absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(enc.data()), enc.size()));
       ASSERT_TRUE(back.ok()) << back.status();
       EXPECT_EQ(back->header.header_size, hs);
       EXPECT_EQ(back->header.angular_increment, -3600);
@@ -318,7 +320,7 @@ TEST(R2000AssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) 
   p.header.scan_number = 0;  // the sensor rebooted: numbering restarts
   EXPECT_TRUE(a.Add(p).has_value());
   EXPECT_EQ(a.rejected_packets(), 0u);
-  p.header.first_index = 2;   // 2 + 4 points > 4
+  p.header.first_index = 2;  // 2 + 4 points > 4
   EXPECT_FALSE(a.Add(p).has_value());
   EXPECT_EQ(a.rejected_packets(), 1u);
 }

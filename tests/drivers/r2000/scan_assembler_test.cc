@@ -43,8 +43,8 @@ std::vector<ScanPacket> Later(std::vector<ScanPacket> scan, int plus) {
 }
 
 // `stream`, then `scan` renumbered as each of scans first..last.
-std::vector<ScanPacket> FollowedBy(std::vector<ScanPacket> stream, const std::vector<ScanPacket>& scan, int first,
-                                   int last) {
+std::vector<ScanPacket> FollowedBy(std::vector<ScanPacket> stream,
+                                   const std::vector<ScanPacket>& scan, int first, int last) {
   for (int k = first; k <= last; ++k) {
     const auto next = Later(scan, k);
     stream.insert(stream.end(), next.begin(), next.end());
@@ -66,7 +66,9 @@ std::vector<LaserScan> Assemble(ScanAssembler* a, const std::vector<ScanPacket>&
   return out;
 }
 
-absl::Time SensorTime(const ScanPacket& p) { return absl::UnixEpoch() + absl::Seconds(p.header.timestamp_s()); }
+absl::Time SensorTime(const ScanPacket& p) {
+  return absl::UnixEpoch() + absl::Seconds(p.header.timestamp_s());
+}
 
 TEST(ScanAssemblerTest, AScanIsStampedWithItsFirstBeamWhateverOrderItsPacketsCameIn) {
   const auto scan = WholeScan();
@@ -96,7 +98,8 @@ TEST(ScanAssemblerTest, APartialScanIsStampedBackFromItsLowestPacketByTheNegotia
   all.insert(all.end(), lossy.begin(), lossy.end());
   ScanAssembler a(kCaptureSettings, /*publish_incomplete=*/true);
   const auto scans = Assemble(&a, FollowedBy(all, scan, 2, 3));
-  const auto partial = std::find_if(scans.begin(), scans.end(), [](const auto& s) { return s.sequence == 1; });
+  const auto partial =
+      std::find_if(scans.begin(), scans.end(), [](const auto& s) { return s.sequence == 1; });
   ASSERT_NE(partial, scans.end());
   EXPECT_TRUE(std::isnan(partial->ranges_m[0]));
   // Packet 2's time less 332 beams of 1/(40 x 5040) s: packet 1's time to
@@ -178,7 +181,8 @@ TEST(ScanAssemblerTest, AScanAcrossPlusMinus180DegreesHasItsIncrement) {
     ScanAssembler a(kCaptureSettings);
     const auto scans = Assemble(&a, MakeScanPackets(so, 0, 0, ranges, amplitudes));
     ASSERT_EQ(scans.size(), 1u);
-    EXPECT_NEAR(scans[0].angle_increment_rad, (c.clockwise ? -2 : 2) * M_PI / 5040, 1e-9) << c.start_angle;
+    EXPECT_NEAR(scans[0].angle_increment_rad, (c.clockwise ? -2 : 2) * M_PI / 5040, 1e-9)
+        << c.start_angle;
     EXPECT_NEAR(scans[0].angle_min_rad, c.angle_min_rad, 1e-6) << c.start_angle;
   }
 }
@@ -213,9 +217,11 @@ TEST_P(UnusableStatusTest, AFlaggedPartialScanIsNotPublishedEither) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EachUnusableFlag, UnusableStatusTest,
-                         ::testing::Values(kInvalidData, kUnstableRotation, kDeviceError, kLensContaminationError,
-                                           kLowTemperatureError, kHighTemperatureError, kDeviceOverloadError,
-                                           kDeviceDefect, kScanDataInfo | kNewSettings | kUnstableRotation),
+                         ::testing::Values(kInvalidData, kUnstableRotation, kDeviceError,
+                                           kLensContaminationError, kLowTemperatureError,
+                                           kHighTemperatureError, kDeviceOverloadError,
+                                           kDeviceDefect,
+                                           kScanDataInfo | kNewSettings | kUnstableRotation),
                          FlagsName);
 
 class HarmlessStatusTest : public ::testing::TestWithParam<uint32_t> {};
@@ -237,7 +243,8 @@ TEST_P(HarmlessStatusTest, ScansWithWarningsAreKeptAndCounted) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EachHarmlessFlag, HarmlessStatusTest,
-                         ::testing::Values(kScanDataInfo | kNewSettings, kScanDataInfo | kSkippedPackets,
+                         ::testing::Values(kScanDataInfo | kNewSettings,
+                                           kScanDataInfo | kSkippedPackets,
                                            kDeviceWarning | kLensContaminationWarning,
                                            kDeviceWarning | kLowTemperatureWarning,
                                            kDeviceWarning | kHighTemperatureWarning,

@@ -8,18 +8,21 @@ namespace legd::r2000 {
 namespace {
 
 TEST(ScanStatusTest, InvalidDataUnstableRotationErrorsAndDefectMakeAScanUnusable) {
-  for (uint32_t bit : {kInvalidData, kUnstableRotation, kDeviceError, kLensContaminationError,
-                       kLowTemperatureError, kHighTemperatureError, kDeviceOverloadError, kDeviceDefect}) {
+  for (uint32_t bit :
+       {kInvalidData, kUnstableRotation, kDeviceError, kLensContaminationError,
+        kLowTemperatureError, kHighTemperatureError, kDeviceOverloadError, kDeviceDefect}) {
     EXPECT_TRUE(StatusMakesScanUnusable(bit)) << DescribeStatus(bit);
     // Whatever else is set beside it.
-    EXPECT_TRUE(StatusMakesScanUnusable(bit | kScanDataInfo | kDeviceWarning)) << DescribeStatus(bit);
+    EXPECT_TRUE(StatusMakesScanUnusable(bit | kScanDataInfo | kDeviceWarning))
+        << DescribeStatus(bit);
   }
 }
 
 TEST(ScanStatusTest, WarningsNewSettingsAndSkippedPacketsDoNot) {
   EXPECT_FALSE(StatusMakesScanUnusable(0));
-  for (uint32_t bit : {kScanDataInfo, kNewSettings, kSkippedPackets, kDeviceWarning, kLensContaminationWarning,
-                       kLowTemperatureWarning, kHighTemperatureWarning, kDeviceOverloadWarning}) {
+  for (uint32_t bit :
+       {kScanDataInfo, kNewSettings, kSkippedPackets, kDeviceWarning, kLensContaminationWarning,
+        kLowTemperatureWarning, kHighTemperatureWarning, kDeviceOverloadWarning}) {
     EXPECT_FALSE(StatusMakesScanUnusable(bit)) << DescribeStatus(bit);
   }
   // Unnamed bits of the info and warning groups, and bits the table leaves
@@ -32,7 +35,8 @@ TEST(ScanStatusTest, WarningsNewSettingsAndSkippedPacketsDoNot) {
 
 TEST(ScanStatusTest, FlagsReadByNameWithoutTheirSummaryBits) {
   EXPECT_EQ(DescribeStatus(0), "");
-  EXPECT_EQ(DescribeStatus(kScanDataInfo | kNewSettings | kUnstableRotation), "new_settings,unstable_rotation");
+  EXPECT_EQ(DescribeStatus(kScanDataInfo | kNewSettings | kUnstableRotation),
+            "new_settings,unstable_rotation");
   EXPECT_EQ(DescribeStatus(kDeviceWarning | kLensContaminationWarning | kHighTemperatureWarning),
             "lens_contamination_warning,high_temperature_warning");
   EXPECT_EQ(DescribeStatus(kDeviceError | kDeviceOverloadError), "device_overload_error");

@@ -54,11 +54,13 @@ TEST(ScanStreamTest, ScanTimeIsTheFirstBeamOnTheHostsWallClock) {
   ScanStream stream(kCaptureSettings, false);
   std::vector<LaserScan> scans;
   for (size_t i = 0; i < raw.size(); ++i) {
-    const absl::Time read = kWall + absl::Seconds(packets[i].header.timestamp_s() - t0) + absl::Milliseconds(2);
+    const absl::Time read =
+        kWall + absl::Seconds(packets[i].header.timestamp_s() - t0) + absl::Milliseconds(2);
     stream.Add(raw[i], read, [&](LaserScan s) { scans.push_back(std::move(s)); });
   }
   ASSERT_EQ(scans.size(), 1u);
-  EXPECT_LT(absl::AbsDuration(scans[0].acquisition_time - (kWall + absl::Milliseconds(2))), absl::Microseconds(1));
+  EXPECT_LT(absl::AbsDuration(scans[0].acquisition_time - (kWall + absl::Milliseconds(2))),
+            absl::Microseconds(1));
 }
 
 TEST(ScanStreamTest, PacketsOfOtherSettingsAndGarbageAreCounted) {
@@ -121,17 +123,19 @@ std::vector<absl::Time> ScanTimesAcrossASensorClockStep(double step_s) {
   for (int scan = 0; scan < 6; ++scan) {
     const double sensor_s = scan * 0.05;
     auto packets = MakeScanPackets(out, static_cast<uint16_t>(scan),
-                                   sensor_start + static_cast<uint64_t>(sensor_s * 4294967296.0), ranges, amplitudes);
+                                   sensor_start + static_cast<uint64_t>(sensor_s * 4294967296.0),
+                                   ranges, amplitudes);
     EXPECT_EQ(packets.size(), 3u);
     for (size_t k = 0; k < packets.size(); ++k) {
       const double beam_s = packets[k].header.first_index / (20.0 * 900);
       const absl::Time read = kWall + absl::Seconds(sensor_s + beam_s) + absl::Milliseconds(1);
       if (scan > 3 || (scan == 3 && k >= 1)) {
-        packets[k].header.timestamp_raw += static_cast<uint64_t>(static_cast<int64_t>(step_s * 4294967296.0));
+        packets[k].header.timestamp_raw +=
+            static_cast<uint64_t>(static_cast<int64_t>(step_s * 4294967296.0));
       }
       const std::string bytes = EncodeScanPacket(packets[k]);
-      stream.Add(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()), read,
-                 [&](LaserScan s) { times.push_back(s.acquisition_time); });
+      stream.Add(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()),
+                 read, [&](LaserScan s) { times.push_back(s.acquisition_time); });
     }
   }
   return times;
@@ -143,7 +147,8 @@ TEST(ScanStreamTest, AScanAcrossASensorClockStepKeepsItsHostTime) {
     const std::vector<absl::Time> times = ScanTimesAcrossASensorClockStep(step_s);
     ASSERT_EQ(times.size(), 6u);
     for (size_t i = 0; i < times.size(); ++i) {
-      EXPECT_LT(absl::AbsDuration(times[i] - (kWall + absl::Milliseconds(50 * i + 1))), absl::Microseconds(10))
+      EXPECT_LT(absl::AbsDuration(times[i] - (kWall + absl::Milliseconds(50 * i + 1))),
+                absl::Microseconds(10))
           << "scan " << i;
     }
   }

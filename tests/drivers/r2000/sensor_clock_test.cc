@@ -32,21 +32,24 @@ TEST(SensorClockTest, ASensorClockSteppedBackIsFollowedAtOnce) {
   // The sensor's clock is set an hour back: its stamps map to the host's
   // time of the packet, not an hour before it.
   Feed(&c, 5000 - 3600, 3, 3.1);
-  EXPECT_NEAR(absl::ToDoubleSeconds(c.ToHost(5000 - 3600 + 3.05, kHost0) - kHost0), 3.05 + 0.0005, 0.002);
+  EXPECT_NEAR(absl::ToDoubleSeconds(c.ToHost(5000 - 3600 + 3.05, kHost0) - kHost0), 3.05 + 0.0005,
+              0.002);
 }
 
 TEST(SensorClockTest, ASensorClockSteppedForwardIsFollowedAtOnce) {
   SensorClock c;
   Feed(&c, 5000, 0, 3);
   Feed(&c, 5000 + 1000, 3, 3.1);
-  EXPECT_NEAR(absl::ToDoubleSeconds(c.ToHost(5000 + 1000 + 3.05, kHost0) - kHost0), 3.05 + 0.0005, 0.002);
+  EXPECT_NEAR(absl::ToDoubleSeconds(c.ToHost(5000 + 1000 + 3.05, kHost0) - kHost0), 3.05 + 0.0005,
+              0.002);
 }
 
 TEST(SensorClockTest, LatencyIsNotAStep) {
   SensorClock c;
   Feed(&c, 100, 0, 3);
   // A burst of packets 0.8 s late (a stalled network) moves nothing.
-  for (int i = 0; i < 10; ++i) c.Observe(100 + 3 + 0.025 * i, kHost0 + absl::Seconds(3.8 + 0.025 * i));
+  for (int i = 0; i < 10; ++i)
+    c.Observe(100 + 3 + 0.025 * i, kHost0 + absl::Seconds(3.8 + 0.025 * i));
   EXPECT_NEAR(absl::ToDoubleSeconds(c.ToHost(104, kHost0) - kHost0), 4.0005, 1e-6);
 }
 

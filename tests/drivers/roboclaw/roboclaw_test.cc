@@ -29,9 +29,12 @@ std::vector<uint8_t> Bytes(std::initializer_list<int> v) {
 
 TEST(RoboClawPacketTest, TheReferenceVectors) {
   const std::string check = "123456789";
-  EXPECT_EQ(Crc16(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(check.data()), check.size())), 0x31C3);
+  EXPECT_EQ(
+      Crc16(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(check.data()), check.size())),
+      0x31C3);
   // Set a 1.0 s serial timeout.
-  EXPECT_EQ(EncodeWrite(0x80, kSetSerialTimeout, Bytes({0x0A})), Bytes({0x80, 0x0E, 0x0A, 0xB9, 0x1F}));
+  EXPECT_EQ(EncodeWrite(0x80, kSetSerialTimeout, Bytes({0x0A})),
+            Bytes({0x80, 0x0E, 0x0A, 0xB9, 0x1F}));
   // Speed M1 = +1000, M2 = -1000.
   std::vector<uint8_t> d;
   PutU32(&d, 1000);
@@ -46,8 +49,10 @@ TEST(RoboClawPacketTest, TheReferenceVectors) {
   EXPECT_EQ(static_cast<int32_t>(GetU32(data->data() + 4)), -5);
   auto bad = reply;
   bad[3] ^= 1;
-  EXPECT_EQ(DecodeReadReply(0x80, kReadEncoders, bad, 8).status().code(), absl::StatusCode::kDataLoss);
-  EXPECT_EQ(DecodeReadReply(0x80, kReadEncoders, Bytes({0, 1}), 8).status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_EQ(DecodeReadReply(0x80, kReadEncoders, bad, 8).status().code(),
+            absl::StatusCode::kDataLoss);
+  EXPECT_EQ(DecodeReadReply(0x80, kReadEncoders, Bytes({0, 1}), 8).status().code(),
+            absl::StatusCode::kDataLoss);
 }
 
 TEST(RoboClawPacketTest, UnitConversions) {
@@ -56,7 +61,8 @@ TEST(RoboClawPacketTest, UnitConversions) {
   EXPECT_EQ(*SpeedToQpps(-0.5, 0.08, 2048, 30), -61115);
   // Nothing that is not a number, or does not fit 32 bits, is converted.
   for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, 1e5, -1e5}) {
-    EXPECT_EQ(SpeedToQpps(bad, 0.08, 2048, 30).status().code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_EQ(SpeedToQpps(bad, 0.08, 2048, 30).status().code(), absl::StatusCode::kInvalidArgument)
+        << bad;
   }
   EXPECT_NEAR(CountsToMetres(2048 * 30, 0.08, 2048, 30), 2 * M_PI * 0.08, 1e-12);
 }
@@ -121,14 +127,18 @@ TEST(RoboClawEmulatorTest, AnswersRawPacketsLikeTheDevice) {
   auto port = SerialPort::Open((*emu)->device(), 115200);
   ASSERT_TRUE(port.ok()) << port.status();
   // A valid write is acknowledged.
-  ASSERT_TRUE(port->Write(Bytes({0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}), kWriteTimeout).ok());
+  ASSERT_TRUE(
+      port->Write(Bytes({0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}),
+                  kWriteTimeout)
+          .ok());
   auto ack = port->Read(1, absl::Milliseconds(200));
   ASSERT_TRUE(ack.ok());
   EXPECT_EQ(*ack, Bytes({0xFF}));
   EXPECT_EQ((*emu)->wheels().target_qpps[0], 1000);
   EXPECT_EQ((*emu)->wheels().target_qpps[1], -1000);
   // A bad CRC gets no reply at all.
-  ASSERT_TRUE(port->Write(Bytes({0x80, 0x25, 0, 0, 0, 1, 0, 0, 0, 1, 0x12, 0x34}), kWriteTimeout).ok());
+  ASSERT_TRUE(
+      port->Write(Bytes({0x80, 0x25, 0, 0, 0, 1, 0, 0, 0, 1, 0x12, 0x34}), kWriteTimeout).ok());
   EXPECT_TRUE(port->Read(1, absl::Milliseconds(50))->empty());
   EXPECT_EQ((*emu)->wheels().bad_crc, 1u);
   // Another address is not answered either.
@@ -275,7 +285,8 @@ TEST(RoboClawPreemptTest, AStopAbandonsTheMotionCommandInProgressAndHoldsMotionU
   absl::Status in_progress;
   std::thread command([&] { in_progress = (*m)->SetWheelSpeeds(0.3, 0.3); });
   // Bounded wait for its first try to reach the controller.
-  for (int i = 0; i < 1000 && (*e)->wheels().valid_packets == before; ++i) absl::SleepFor(absl::Milliseconds(1));
+  for (int i = 0; i < 1000 && (*e)->wheels().valid_packets == before; ++i)
+    absl::SleepFor(absl::Milliseconds(1));
   (*m)->Preempt();
   command.join();
   EXPECT_EQ(in_progress.code(), absl::StatusCode::kCancelled) << in_progress;
@@ -295,7 +306,8 @@ TEST(RoboClawPreemptTest, AStopAbandonsTheMotionCommandInProgressAndHoldsMotionU
 // Packets the emulator has taken since `before`, once at least `n` have
 // come (bounded: its thread may run late on a loaded host).
 uint64_t PacketsSince(const RoboClawEmulator& emu, uint64_t before, uint64_t n) {
-  for (int i = 0; i < 2000 && emu.wheels().valid_packets - before < n; ++i) absl::SleepFor(absl::Milliseconds(1));
+  for (int i = 0; i < 2000 && emu.wheels().valid_packets - before < n; ++i)
+    absl::SleepFor(absl::Milliseconds(1));
   return emu.wheels().valid_packets - before;
 }
 
@@ -326,8 +338,10 @@ TEST_F(RoboClawDriverTest, ARetryOfMotionAsksTheGateFirst) {
   motors_->SetMotionGate([&] { return wire / 2; });
   EXPECT_EQ(motors_->SetWheelSpeeds(0.3, 0.3).code(), absl::StatusCode::kAborted);
   const absl::Status zero = motors_->SetWheelSpeeds(0, 0);
-  EXPECT_EQ(zero.code(), absl::StatusCode::kUnavailable) << "a zero is tried whatever the gate: " << zero;
-  EXPECT_EQ(PacketsSince(*emu_, before, 4), 4u) << "the zero's three tries, after the one motion try";
+  EXPECT_EQ(zero.code(), absl::StatusCode::kUnavailable)
+      << "a zero is tried whatever the gate: " << zero;
+  EXPECT_EQ(PacketsSince(*emu_, before, 4), 4u)
+      << "the zero's three tries, after the one motion try";
 }
 
 // While the wheels may run on a motion command, an encoder read gives way
@@ -336,7 +350,8 @@ TEST_F(RoboClawDriverTest, ARetryOfMotionAsksTheGateFirst) {
 // corrupt must still fail the command (the fault stops the wheels).
 TEST_F(RoboClawDriverTest, AnEncoderReadWhileMovingGivesWayToTheZero) {
   int open_for = 0;  // the gate's answers that leave a second, from now on
-  motors_->SetMotionGate([&open_for] { return open_for-- > 0 ? absl::Seconds(1) : absl::ZeroDuration(); });
+  motors_->SetMotionGate(
+      [&open_for] { return open_for-- > 0 ? absl::Seconds(1) : absl::ZeroDuration(); });
   open_for = 1;  // the write's check; shut for the status read (status_every = 1)
   ASSERT_TRUE(motors_->SetWheelSpeeds(0.3, 0.3).ok()) << "the status read was made";
   EXPECT_NE(emu_->wheels().target_qpps[0], 0);
@@ -346,8 +361,10 @@ TEST_F(RoboClawDriverTest, AnEncoderReadWhileMovingGivesWayToTheZero) {
   motors_->SetMotionGate([] { return absl::Milliseconds(30); });
   EXPECT_TRUE(motors_->ReadWheelTravel().ok());
   motors_->SetMotionGate([] { return absl::Microseconds(500); });
-  EXPECT_EQ(motors_->ReadWheelTravel().status().code(), absl::StatusCode::kAborted) << "less than its wire time";
-  motors_->SetMotionGate([&open_for] { return open_for-- > 0 ? absl::Seconds(1) : absl::ZeroDuration(); });
+  EXPECT_EQ(motors_->ReadWheelTravel().status().code(), absl::StatusCode::kAborted)
+      << "less than its wire time";
+  motors_->SetMotionGate(
+      [&open_for] { return open_for-- > 0 ? absl::Seconds(1) : absl::ZeroDuration(); });
   RoboClawEmulator::Faults f;
   f.corrupt_replies = true;
   emu_->SetFaults(f);
@@ -410,10 +427,12 @@ TEST(RoboClawOptionsTest, UriKeysAndErrors) {
   EXPECT_FALSE(RoboClawOptionsFromUri(*ParseSourceUri("roboclaw:///dev/x?colour=red")).ok());
   // NaN and infinities pass "v < lo || v > hi"; every range check refuses them.
   for (const char* bad : {"nan", "NaN", "inf", "-inf", "1e999"}) {
-    for (const char* key : {"wheel_radius_m", "gear_ratio", "counts_per_rev", "baud", "serial_timeout_ms"}) {
+    for (const char* key :
+         {"wheel_radius_m", "gear_ratio", "counts_per_rev", "baud", "serial_timeout_ms"}) {
       auto uri = ParseSourceUri(absl::StrCat("roboclaw:///dev/x?", key, "=", bad));
       ASSERT_TRUE(uri.ok());
-      EXPECT_EQ(RoboClawOptionsFromUri(*uri).status().code(), absl::StatusCode::kInvalidArgument) << key << "=" << bad;
+      EXPECT_EQ(RoboClawOptionsFromUri(*uri).status().code(), absl::StatusCode::kInvalidArgument)
+          << key << "=" << bad;
     }
   }
   RoboClawOptions missing;

@@ -7,8 +7,8 @@
 #include <thread>
 #include <vector>
 
-#include "gtest/gtest.h"
 #include "base/clock.h"
+#include "gtest/gtest.h"
 
 namespace legd::drivers {
 namespace {
@@ -31,8 +31,9 @@ TEST(SessionLoopTest, BacksOffAndStartsOverAfterProgress) {
   EXPECT_EQ(loop.sessions(), 6u);
   // Waits of at least 10, 20, 40, 40 ms; then 10 again after the session
   // that progressed. Lower bounds only: a loaded machine only adds.
-  const absl::Duration expected[] = {absl::Milliseconds(10), absl::Milliseconds(20), absl::Milliseconds(40),
-                                     absl::Milliseconds(10), absl::Milliseconds(20)};
+  const absl::Duration expected[] = {absl::Milliseconds(10), absl::Milliseconds(20),
+                                     absl::Milliseconds(40), absl::Milliseconds(10),
+                                     absl::Milliseconds(20)};
   for (size_t i = 0; i < 5; ++i) EXPECT_GE(starts[i + 1] - starts[i], expected[i]) << i;
 }
 
@@ -40,7 +41,12 @@ TEST(SessionLoopTest, AStopEndsTheWait) {
   SessionLoop loop(absl::Hours(1), absl::Hours(1));
   std::atomic<int> sessions{0};
   std::thread t([&] {
-    loop.Run([&] { ++sessions; return absl::OkStatus(); }, [] { return uint64_t{0}; }, [](const absl::Status&) {});
+    loop.Run(
+        [&] {
+          ++sessions;
+          return absl::OkStatus();
+        },
+        [] { return uint64_t{0}; }, [](const absl::Status&) {});
   });
   while (sessions == 0) absl::SleepFor(absl::Milliseconds(5));
   absl::SleepFor(absl::Milliseconds(20));  // now waiting out the hour

@@ -24,12 +24,14 @@ std::vector<std::string> FrameAll(ColaFramer* f, const std::string& bytes) {
 }
 
 // Feeds `bytes` in random pieces of 1..max bytes and collects the payloads.
-std::vector<std::string> FrameInPieces(ColaFramer* f, const std::string& bytes, uint32_t seed, size_t max) {
+std::vector<std::string> FrameInPieces(ColaFramer* f, const std::string& bytes, uint32_t seed,
+                                       size_t max) {
   std::mt19937 rng(seed);
   std::vector<std::string> out;
   std::string p;
   for (size_t at = 0; at < bytes.size();) {
-    const size_t n = std::min(bytes.size() - at, std::uniform_int_distribution<size_t>(1, max)(rng));
+    const size_t n =
+        std::min(bytes.size() - at, std::uniform_int_distribution<size_t>(1, max)(rng));
     f->Append(Bytes(bytes.substr(at, n)));
     at += n;
     while (f->Next(&p)) out.push_back(p);
@@ -45,7 +47,8 @@ TEST(ColaFramingTest, FramesTheManualsColaBVectors) {
             FromHex("020202020000000f73524e204c4d447363616e6461746105"));
   EXPECT_EQ(FrameTelegram(Dialect::kColaB, std::string("sEN LMDscandata \x01", 17)),
             FromHex("020202020000001173454e204c4d447363616e64617461200133"));
-  EXPECT_EQ(FrameTelegram(Dialect::kColaA, std::string("sRN LMDscandata")), "\x02sRN LMDscandata\x03");
+  EXPECT_EQ(FrameTelegram(Dialect::kColaA, std::string("sRN LMDscandata")),
+            "\x02sRN LMDscandata\x03");
 }
 
 TEST(ColaFramingTest, TheRealLms511FrameChecksAndYieldsItsPayload) {
@@ -109,7 +112,8 @@ TEST(ColaFramingTest, ColaAInRandomPiecesWithGarbageAndATornTelegram) {
   // Junk before STX, a telegram torn by a reconnect (STX with no ETX before
   // the next STX), and junk between telegrams.
   const std::string stream = "junk" + FrameTelegram(Dialect::kColaA, a) + "\x02sRA Dev" +
-                             FrameTelegram(Dialect::kColaA, b) + "xx" + FrameTelegram(Dialect::kColaA, a);
+                             FrameTelegram(Dialect::kColaA, b) + "xx" +
+                             FrameTelegram(Dialect::kColaA, a);
   for (uint32_t seed = 1; seed <= 20; ++seed) {
     ColaFramer f(Dialect::kColaA);
     const auto out = FrameInPieces(&f, stream, seed, 1 + seed % 7);

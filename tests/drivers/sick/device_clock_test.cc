@@ -12,7 +12,9 @@ namespace {
 const absl::Time kHost0 = absl::FromUnixSeconds(1'700'000'000);
 
 // Device times go through double seconds: equal to within a microsecond.
-void ExpectNear(absl::Time a, absl::Time b) { EXPECT_LT(absl::AbsDuration(a - b), absl::Microseconds(1)); }
+void ExpectNear(absl::Time a, absl::Time b) {
+  EXPECT_LT(absl::AbsDuration(a - b), absl::Microseconds(1));
+}
 
 TEST(DeviceClockTest, TheSmallestDelayIsTheOffset) {
   DeviceClock c;
@@ -33,19 +35,22 @@ TEST(DeviceClockTest, TheWrapMovesNothing) {
   // Starting 1 s before the counter wraps at 2^32 µs (71.6 min).
   const uint32_t start = 0xFFFFFFFFu - 1'000'000;
   for (int i = 0; i < 50; ++i) {
-    c.Observe(start + static_cast<uint32_t>(i * 40'000), kHost0 + absl::Milliseconds(40 * i) + absl::Milliseconds(1));
+    c.Observe(start + static_cast<uint32_t>(i * 40'000),
+              kHost0 + absl::Milliseconds(40 * i) + absl::Milliseconds(1));
   }
   // 2 s after the start the counter reads about 1 s past 0.
   const uint32_t after = start + 2'000'000u;
   EXPECT_LT(after, 2'000'000u) << "the counter wrapped";
   ExpectNear(c.ToHost(after, kHost0), kHost0 + absl::Seconds(2) + absl::Milliseconds(1));
   // And a scan that started before the wrap, transmitted after it.
-  ExpectNear(c.ToHost(start + 1'000'000u - 10, kHost0), kHost0 + absl::Seconds(1) + absl::Milliseconds(1) - absl::Microseconds(10));
+  ExpectNear(c.ToHost(start + 1'000'000u - 10, kHost0),
+             kHost0 + absl::Seconds(1) + absl::Milliseconds(1) - absl::Microseconds(10));
 }
 
 TEST(DeviceClockTest, AStepBackIsFollowed) {
   DeviceClock c;
-  for (int i = 0; i < 50; ++i) c.Observe(500'000'000 + i * 40'000, kHost0 + absl::Milliseconds(40 * i));
+  for (int i = 0; i < 50; ++i)
+    c.Observe(500'000'000 + i * 40'000, kHost0 + absl::Milliseconds(40 * i));
   // The device restarts its counter (a reboot within one session).
   for (int i = 50; i < 60; ++i) {
     c.Observe(static_cast<uint32_t>((i - 50) * 40'000), kHost0 + absl::Milliseconds(40 * i));

@@ -79,10 +79,10 @@ TEST(LmdScanDataTest, DecodesTheRealLms511ChannelsAndTail) {
   EXPECT_EQ(dist.start_angle, -50000);
   EXPECT_EQ(dist.angular_step, 1667);
   ASSERT_EQ(dist.data.size(), 1141u);
-  EXPECT_EQ(dist.data[0], 0x0519);     // bytes 77-78
+  EXPECT_EQ(dist.data[0], 0x0519);  // bytes 77-78
   EXPECT_EQ(dist.data[570], BigEndianAt(p, 77 + 2 * 570, 2));
-  EXPECT_EQ(dist.data[570], 913);      // bytes 1217-1218: 03 91
-  EXPECT_EQ(dist.data[1140], 624);     // bytes 2357-2358: 02 70
+  EXPECT_EQ(dist.data[570], 913);   // bytes 1217-1218: 03 91
+  EXPECT_EQ(dist.data[1140], 624);  // bytes 2357-2358: 02 70
   // 8-bit block: count at 77 + 2282 = 2359, "RSSI1" at 2361, data from 2382.
   ASSERT_EQ(d->channels8.size(), 1u);
   const LmdChannel& rssi = d->channels8[0];
@@ -147,8 +147,10 @@ TEST(LmdScanDataTest, TheRealLms511RoundTripsByteForByte) {
 // Header and footer of the real TiM561 telegram and an RSSI block as the
 // TiM551 sends it (device-protocols.md §D6 composite example), three points.
 const char kTimColaA[] =
-    "sSN LMDscandata 1 1 1078AAA 0 0 BFD BFF CFACE0D CFAE156 0 0 1 0 0 5DC A2 0 1 DIST1 3F800000 00000000 "
-    "FFF92230 D05 3 24B 0 2 1 RSSI1 3F800000 00000000 FFF92230 D05 3 9A 9D 9E 0 1 B not defined 0 0 0";
+    "sSN LMDscandata 1 1 1078AAA 0 0 BFD BFF CFACE0D CFAE156 0 0 1 0 0 5DC A2 0 1 DIST1 3F800000 "
+    "00000000 "
+    "FFF92230 D05 3 24B 0 2 1 RSSI1 3F800000 00000000 FFF92230 D05 3 9A 9D 9E 0 1 B not defined 0 "
+    "0 0";
 
 TEST(LmdScanDataTest, DecodesAColaATimTelegram) {
   auto d = DecodeLmdScanData(Dialect::kColaA, kTimColaA);
@@ -160,7 +162,7 @@ TEST(LmdScanDataTest, DecodesAColaATimTelegram) {
   // CFAE156 - CFACE0D = 4937 µs: the TiM's 3.8-4.9 ms of §D6.
   EXPECT_EQ(d->time_of_transmission_us - d->time_since_startup_us, 4937u);
   EXPECT_EQ(d->output_status[0], 1);
-  EXPECT_EQ(d->scan_frequency, 1500u);       // 5DC: 15 Hz
+  EXPECT_EQ(d->scan_frequency, 1500u);        // 5DC: 15 Hz
   EXPECT_EQ(d->measurement_frequency, 162u);  // A2: 16.2 kHz
   ASSERT_EQ(d->channels16.size(), 1u);
   EXPECT_EQ(d->channels16[0].start_angle, -450000);  // FFF92230, two's complement
@@ -193,7 +195,8 @@ TEST(LmdScanDataTest, DecimalAndHexNotationsMayBeMixed) {
   EXPECT_EQ(d->scan_frequency, 1500u);
   EXPECT_EQ(d->channels16[0].start_angle, -450000);
   // And the encoder's decimal mode decodes to the same telegram.
-  auto again = DecodeLmdScanData(Dialect::kColaA, EncodeLmdScanData(Dialect::kColaA, *d, /*decimal=*/true));
+  auto again =
+      DecodeLmdScanData(Dialect::kColaA, EncodeLmdScanData(Dialect::kColaA, *d, /*decimal=*/true));
   ASSERT_TRUE(again.ok()) << again.status();
   EXPECT_EQ(EncodeLmdScanData(Dialect::kColaA, *again), EncodeLmdScanData(Dialect::kColaA, *d));
 }

@@ -41,14 +41,16 @@ inline std::string ReadFile(const std::string& path) {
 // The whole frame (magic, length, payload, checksum) of the real telegram.
 inline std::string Lms511Frame() {
   std::string hex = ReadFile(SickDataPath("lms511_lmdscandata_cola_b.hex"));
-  while (!hex.empty() && (hex.back() == '\n' || hex.back() == '\r' || hex.back() == ' ')) hex.pop_back();
+  while (!hex.empty() && (hex.back() == '\n' || hex.back() == '\r' || hex.back() == ' '))
+    hex.pop_back();
   return FromHex(hex);
 }
 
 // Command ("sMN SetAccessMode") -> the whole recorded answer frame.
 inline std::map<std::string, std::string> Lms5xxAnswers() {
   std::map<std::string, std::string> out;
-  const auto j = nlohmann::json::parse(ReadFile(SickDataPath("lms5xx_cola_b_answers.json")), nullptr, false);
+  const auto j =
+      nlohmann::json::parse(ReadFile(SickDataPath("lms5xx_cola_b_answers.json")), nullptr, false);
   EXPECT_TRUE(j.is_object());
   if (!j.is_object()) return out;
   for (const auto& [k, v] : j.items()) out[k] = FromHex(v.get<std::string>());

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <functional>
 
+#include "base/mutex.h"
 #include "drivers/sick/emulator/sick_emulator.h"
 #include "gtest/gtest.h"
-#include "tests/testing/slow_callback.h"
-#include "base/mutex.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/slow_callback.h"
 
 namespace legd::sick {
 namespace {
@@ -66,14 +66,16 @@ class DriverHarness {
   }
   template <typename Pred>
   bool WaitForState(Pred pred) {
-    for (absl::Time end = absl::Now() + kWait; absl::Now() < end; absl::SleepFor(absl::Milliseconds(10))) {
+    for (absl::Time end = absl::Now() + kWait; absl::Now() < end;
+         absl::SleepFor(absl::Milliseconds(10))) {
       if (pred(driver->state())) return true;
     }
     return false;
   }
   // Until the latest session error says `text`.
   bool WaitForError(const std::string& text) {
-    return WaitForState([&](const SickDriver::State& s) { return s.last_error.find(text) != std::string::npos; });
+    return WaitForState(
+        [&](const SickDriver::State& s) { return s.last_error.find(text) != std::string::npos; });
   }
   size_t count() {
     legd::MutexLock l(&mu);
@@ -83,7 +85,8 @@ class DriverHarness {
   // SICK 90°.
   void ExpectSceneInEveryScan() {
     legd::MutexLock l(&mu);
-    const size_t ahead = static_cast<size_t>(std::lround((900000.0 - model.start_angle) / model.angular_step));
+    const size_t ahead =
+        static_cast<size_t>(std::lround((900000.0 - model.start_angle) / model.angular_step));
     for (const auto& s : scans) {
       ASSERT_EQ(s.ranges_m.size(), model.points);
       EXPECT_NEAR(s.BeamAngle(ahead), 0.0, 0.005);
@@ -146,19 +149,23 @@ SickEmulatorFaults Faults(void (*set)(SickEmulatorFaults*)) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllModes, SickDriverStreamTest,
-    ::testing::Values(
-        Case{"cola_b_tim571", Dialect::kColaB, Tim571Model, {}},
-        Case{"cola_a_tim571", Dialect::kColaA, Tim571Model, {}},
-        Case{"cola_b_lms111", Dialect::kColaB, Lms111Model, {}},
-        Case{"cola_a_lms511", Dialect::kColaA, Lms511Model, {}},
-        Case{"cola_b_split_garbage", Dialect::kColaB, Lms111Model,
-             Faults([](SickEmulatorFaults* f) { f->split_writes = true, f->garbage_probability = 0.3; })},
-        Case{"cola_a_split_garbage", Dialect::kColaA, Lms111Model,
-             Faults([](SickEmulatorFaults* f) { f->split_writes = true, f->garbage_probability = 0.3; })},
-        Case{"cola_b_bad_checksums", Dialect::kColaB, Lms111Model,
-             Faults([](SickEmulatorFaults* f) { f->bad_checksum_probability = 0.2; })},
-        Case{"cola_b_drops", Dialect::kColaB, Lms111Model,
-             Faults([](SickEmulatorFaults* f) { f->drop_probability = 0.2; })}),
+    ::testing::Values(Case{"cola_b_tim571", Dialect::kColaB, Tim571Model, {}},
+                      Case{"cola_a_tim571", Dialect::kColaA, Tim571Model, {}},
+                      Case{"cola_b_lms111", Dialect::kColaB, Lms111Model, {}},
+                      Case{"cola_a_lms511", Dialect::kColaA, Lms511Model, {}},
+                      Case{"cola_b_split_garbage", Dialect::kColaB, Lms111Model,
+                           Faults([](SickEmulatorFaults* f) {
+                             f->split_writes = true, f->garbage_probability = 0.3;
+                           })},
+                      Case{"cola_a_split_garbage", Dialect::kColaA, Lms111Model,
+                           Faults([](SickEmulatorFaults* f) {
+                             f->split_writes = true, f->garbage_probability = 0.3;
+                           })},
+                      Case{
+                          "cola_b_bad_checksums", Dialect::kColaB, Lms111Model,
+                          Faults([](SickEmulatorFaults* f) { f->bad_checksum_probability = 0.2; })},
+                      Case{"cola_b_drops", Dialect::kColaB, Lms111Model,
+                           Faults([](SickEmulatorFaults* f) { f->drop_probability = 0.2; })}),
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 TEST(SickDriverTest, ReconnectsAfterAReboot) {
@@ -181,7 +188,8 @@ TEST(SickDriverTest, AStalledStreamIsRestarted) {
   stall.stall = true;
   h.emu->SetFaults(stall);
   ASSERT_TRUE(h.WaitForState([](const SickDriver::State& s) { return s.sessions >= 2; }));
-  EXPECT_NE(h.driver->state().last_error.find("no scan for"), std::string::npos) << h.driver->state().last_error;
+  EXPECT_NE(h.driver->state().last_error.find("no scan for"), std::string::npos)
+      << h.driver->state().last_error;
   // Stalled, the next session gets no answer either.
   ASSERT_TRUE(h.WaitForError("no answer to"));
   h.emu->SetFaults({});
@@ -236,7 +244,8 @@ TEST(SickDriverTest, TheWrongDialectTimesOut) {
 TEST(SickDriverTest, InvalidOptionsDoNotStart) {
   DriverHarness h;
   h.options.range_max_m = std::nan("");
-  SickDriver d(h.options, h.clock, [](LaserScan, MonoTime) {}, nullptr);
+  SickDriver d(
+      h.options, h.clock, [](LaserScan, MonoTime) {}, nullptr);
   EXPECT_TRUE(absl::IsInvalidArgument(d.Start()));
 }
 
@@ -258,7 +267,8 @@ TEST(SickDriverTest, ADeviceClockAcrossItsWrapKeepsScansInOrder) {
     EXPECT_GE(step, absl::ZeroDuration()) << i;
     EXPECT_LT(step, absl::Seconds(1)) << i;
   }
-  EXPECT_GT(h.scans.back().acquisition_time - h.scans.front().acquisition_time, absl::Milliseconds(500));
+  EXPECT_GT(h.scans.back().acquisition_time - h.scans.front().acquisition_time,
+            absl::Milliseconds(500));
 }
 
 // The pipeline (here a callback that sleeps) takes longer than a scan
@@ -284,7 +294,8 @@ TEST(SickDriverTest, TimeoutsAndArrivalsRunOnTheInjectedClock) {
   ASSERT_TRUE(h.WaitForScans(5));
   {
     legd::MutexLock l(&h.mu);
-    for (MonoTime a : h.arrivals) EXPECT_EQ(a, fake.Monotonic()) << "stamped with the injected clock";
+    for (MonoTime a : h.arrivals)
+      EXPECT_EQ(a, fake.Monotonic()) << "stamped with the injected clock";
   }
   SickEmulatorFaults stall;
   stall.stall = true;
@@ -295,7 +306,8 @@ TEST(SickDriverTest, TimeoutsAndArrivalsRunOnTheInjectedClock) {
   EXPECT_EQ(h.driver->state().sessions, 1u);
   fake.Advance(absl::Seconds(1));
   ASSERT_TRUE(h.WaitForState([](const SickDriver::State& s) { return s.sessions >= 2; }));
-  EXPECT_NE(h.driver->state().last_error.find("no scan for 1s"), std::string::npos) << h.driver->state().last_error;
+  EXPECT_NE(h.driver->state().last_error.find("no scan for 1s"), std::string::npos)
+      << h.driver->state().last_error;
   // The next session's request may have gone to the stalled device, which
   // never answers it: its deadline too passes only on the injected clock.
   h.emu->SetFaults({});

@@ -4,7 +4,6 @@
 #include "drivers/sick/sick_options.h"
 
 #include <cmath>
-
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,8 +68,9 @@ TEST(SickOptionsTest, TheUriParsesIntoOptions) {
   EXPECT_EQ(o->host, "192.168.0.1");
   EXPECT_EQ(EffectivePort(*o), 2112);
   EXPECT_EQ(o->dialect, Dialect::kColaB);
-  o = SickOptionsFromUri(Uri("sick://[fe80::1]:2111?dialect=a&login_level=0&start_measurement=false&"
-                             "data_timeout_ms=500&range_max_m=8"));
+  o = SickOptionsFromUri(
+      Uri("sick://[fe80::1]:2111?dialect=a&login_level=0&start_measurement=false&"
+          "data_timeout_ms=500&range_max_m=8"));
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_EQ(o->host, "fe80::1");
   EXPECT_EQ(o->port, 2111);

@@ -36,8 +36,9 @@ TEST(SickScanStreamTest, ScansAndAnswersInterleaved) {
     bytes += FrameTelegram(dialect, EncodeLmdScanData(dialect, Scan(2, 1'040'000)));
     std::vector<LaserScan> scans;
     std::vector<Telegram> others;
-    stream.Add(Bytes(bytes), kWall0, [&](LaserScan s) { scans.push_back(std::move(s)); },
-               [&](const Telegram& t) { others.push_back(t); });
+    stream.Add(
+        Bytes(bytes), kWall0, [&](LaserScan s) { scans.push_back(std::move(s)); },
+        [&](const Telegram& t) { others.push_back(t); });
     ASSERT_EQ(scans.size(), 2u) << DialectName(dialect);
     ASSERT_EQ(others.size(), 1u);
     EXPECT_EQ(others[0].name, "Run");
@@ -45,7 +46,8 @@ TEST(SickScanStreamTest, ScansAndAnswersInterleaved) {
     EXPECT_FLOAT_EQ(scans[0].ranges_m[1], 2.0f);
     // Both arrived at kWall0: the second's transmission (1.04 s) maps to
     // it, and its start 40 ms before.
-    EXPECT_LT(absl::AbsDuration(scans[1].acquisition_time - (kWall0 - absl::Milliseconds(40))), absl::Microseconds(1));
+    EXPECT_LT(absl::AbsDuration(scans[1].acquisition_time - (kWall0 - absl::Milliseconds(40))),
+              absl::Microseconds(1));
     EXPECT_EQ(stream.counters().scans, 2u);
     EXPECT_EQ(stream.counters().lost_scans, 0u);
   }
@@ -58,7 +60,8 @@ TEST(SickScanStreamTest, AnErrorStatusIsNoScanAndGapsAreCounted) {
   bytes += FrameTelegram(b, EncodeLmdScanData(b, Scan(2, 1'040'000, /*status=*/1)));
   bytes += FrameTelegram(b, EncodeLmdScanData(b, Scan(5, 1'160'000, /*status=*/2)));  // 3, 4 lost
   int scans = 0;
-  stream.Add(Bytes(bytes), kWall0, [&](LaserScan) { ++scans; }, nullptr);
+  stream.Add(
+      Bytes(bytes), kWall0, [&](LaserScan) { ++scans; }, nullptr);
   EXPECT_EQ(scans, 2);
   const auto c = stream.counters();
   EXPECT_EQ(c.error_scans, 1u);
@@ -72,10 +75,13 @@ TEST(SickScanStreamTest, TheRealTelegramInPiecesAfterGarbage) {
   const std::string bytes = "garbage" + testing::Lms511Frame() + testing::Lms511Frame();
   int scans = 0;
   for (size_t at = 0; at < bytes.size(); at += 100) {
-    stream.Add(Bytes(bytes.substr(at, 100)), kWall0, [&](LaserScan s) {
-      EXPECT_EQ(s.ranges_m.size(), 1141u);
-      ++scans;
-    }, nullptr);
+    stream.Add(
+        Bytes(bytes.substr(at, 100)), kWall0,
+        [&](LaserScan s) {
+          EXPECT_EQ(s.ranges_m.size(), 1141u);
+          ++scans;
+        },
+        nullptr);
   }
   EXPECT_EQ(scans, 2);
   EXPECT_EQ(stream.counters().resyncs, 1u);
@@ -84,8 +90,10 @@ TEST(SickScanStreamTest, TheRealTelegramInPiecesAfterGarbage) {
 TEST(SickScanStreamTest, UndecodableTelegramsAreCounted) {
   const Dialect a = Dialect::kColaA;
   SickScanStream stream(a, {});
-  stream.Add(Bytes(FrameTelegram(a, std::string("sSN LMDscandata 1 1 zz")) + FrameTelegram(a, std::string("xyz"))),
-             kWall0, [](LaserScan) { FAIL(); }, nullptr);
+  stream.Add(
+      Bytes(FrameTelegram(a, std::string("sSN LMDscandata 1 1 zz")) +
+            FrameTelegram(a, std::string("xyz"))),
+      kWall0, [](LaserScan) { FAIL(); }, nullptr);
   EXPECT_EQ(stream.counters().invalid_telegrams, 2u);
   EXPECT_FALSE(stream.last_invalid().empty());
 }

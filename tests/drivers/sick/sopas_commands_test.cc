@@ -48,8 +48,10 @@ TEST(SopasCommandsTest, RequestsMatchTheManualAndTheStartupLog) {
     return std::make_pair(f.size() - 9, static_cast<uint8_t>(f.back()));
   };
   EXPECT_EQ(length_and_checksum(MethodRequest(b, "Run")), std::make_pair(size_t{7}, uint8_t{0x19}));
-  EXPECT_EQ(length_and_checksum(MethodRequest(b, "LMCstartmeas")), std::make_pair(size_t{16}, uint8_t{0x68}));
-  EXPECT_EQ(length_and_checksum(ReadRequest(b, "DeviceIdent")), std::make_pair(size_t{15}, uint8_t{0x25}));
+  EXPECT_EQ(length_and_checksum(MethodRequest(b, "LMCstartmeas")),
+            std::make_pair(size_t{16}, uint8_t{0x68}));
+  EXPECT_EQ(length_and_checksum(ReadRequest(b, "DeviceIdent")),
+            std::make_pair(size_t{15}, uint8_t{0x25}));
   // CoLa-A: the same in text (§D5).
   const Dialect a = Dialect::kColaA;
   EXPECT_EQ(SetAccessModeRequest(a, 3, kPasswordAuthorizedClient), "sMN SetAccessMode 3 F4724744");
@@ -146,7 +148,8 @@ TEST(SopasCommandsTest, ErrorsInBothDialects) {
 TEST(SopasCommandsTest, ColaAAnswersDecode) {
   const Dialect a = Dialect::kColaA;
   // §D5: the real LMS100 and TiM561 identities.
-  auto lms = DecodeDeviceIdent(a, *ParseTelegram(a, "sRA DeviceIdent 10 LMS10x_FieldEval 10 V1.36-21.10.2010"));
+  auto lms = DecodeDeviceIdent(
+      a, *ParseTelegram(a, "sRA DeviceIdent 10 LMS10x_FieldEval 10 V1.36-21.10.2010"));
   ASSERT_TRUE(lms.ok()) << lms.status();
   EXPECT_EQ(lms->type, "LMS10x_FieldEval");
   EXPECT_EQ(lms->version, "V1.36-21.10.2010");
@@ -158,7 +161,8 @@ TEST(SopasCommandsTest, ColaAAnswersDecode) {
   EXPECT_EQ((*range)[0].stop_angle, 2250000);
   // CoLa-B DeviceIdent: two u16-length strings, through the writer.
   const Dialect b = Dialect::kColaB;
-  const std::string payload = ColaWriter(b, "sRA", "DeviceIdent").String("TiM571").String("V2.60").payload();
+  const std::string payload =
+      ColaWriter(b, "sRA", "DeviceIdent").String("TiM571").String("V2.60").payload();
   auto tim = DecodeDeviceIdent(b, *ParseTelegram(b, payload));
   ASSERT_TRUE(tim.ok());
   EXPECT_EQ(tim->type, "TiM571");
@@ -169,7 +173,9 @@ TEST(SopasCommandsTest, GarbageIsNotATelegram) {
   EXPECT_FALSE(ParseTelegram(Dialect::kColaA, "xyz abc").ok());
   EXPECT_FALSE(ParseTelegram(Dialect::kColaA, "sRA").ok());
   EXPECT_FALSE(ParseTelegram(Dialect::kColaA, "sRA  x").ok());
-  EXPECT_FALSE(DecodeDeviceIdent(Dialect::kColaA, *ParseTelegram(Dialect::kColaA, "sRA DeviceIdent FF ab")).ok());
+  EXPECT_FALSE(
+      DecodeDeviceIdent(Dialect::kColaA, *ParseTelegram(Dialect::kColaA, "sRA DeviceIdent FF ab"))
+          .ok());
 }
 
 }  // namespace

@@ -20,10 +20,12 @@ class RecordingRegistry final : public metrics::Registry {
  public:
   std::map<std::string, double> values;
 
-  metrics::Family<metrics::Counter>* NewCounterFamily(const std::string& name, const std::string&) override {
+  metrics::Family<metrics::Counter>* NewCounterFamily(const std::string& name,
+                                                      const std::string&) override {
     return Keep<metrics::Counter, CounterImpl>(name);
   }
-  metrics::Family<metrics::Gauge>* NewGaugeFamily(const std::string& name, const std::string&) override {
+  metrics::Family<metrics::Gauge>* NewGaugeFamily(const std::string& name,
+                                                  const std::string&) override {
     return Keep<metrics::Gauge, GaugeImpl>(name);
   }
   metrics::Family<metrics::Histogram>* NewHistogramFamily(const std::string&, const std::string&,
@@ -50,7 +52,8 @@ class RecordingRegistry final : public metrics::Registry {
     auto f = std::make_unique<FamilyImpl<Metric, Impl>>();
     f->metric.v = &values[name];
     auto* raw = f.get();
-    owned_.push_back(std::shared_ptr<void>(f.release(), [](void* p) { delete static_cast<FamilyImpl<Metric, Impl>*>(p); }));
+    owned_.push_back(std::shared_ptr<void>(
+        f.release(), [](void* p) { delete static_cast<FamilyImpl<Metric, Impl>*>(p); }));
     return raw;
   }
   std::vector<std::shared_ptr<void>> owned_;
@@ -75,9 +78,12 @@ struct Reported {
 TEST(LidarReporterTest, PhasesBecomeStatesAndCountersIncrementOnce) {
   RecordingRegistry m;
   Reported last;
-  LidarReporter<FakeState> r(&m, "fake://10.0.0.9:7",
-                             {{"legd_lidar_lost_total", "lost", [](const FakeState& s) { return s.lost; }}},
-                             [&last](v1::ComponentState state, const std::string& detail) { last = {state, detail}; });
+  LidarReporter<FakeState> r(
+      &m, "fake://10.0.0.9:7",
+      {{"legd_lidar_lost_total", "lost", [](const FakeState& s) { return s.lost; }}},
+      [&last](v1::ComponentState state, const std::string& detail) {
+        last = {state, detail};
+      });
   FakeState s;
   r.Report(s, "");
   EXPECT_EQ(last.state, v1::COMPONENT_STATE_STARTING);
@@ -91,7 +97,8 @@ TEST(LidarReporterTest, PhasesBecomeStatesAndCountersIncrementOnce) {
   s.lost = 2;
   r.Report(s, "2 lost");
   EXPECT_EQ(last.state, v1::COMPONENT_STATE_RUNNING);
-  EXPECT_THAT(last.detail, HasSubstr("fake://10.0.0.9:7: Fake 3000 at 25.0 Hz, 10 scans, 0 reconnects, 2 lost"));
+  EXPECT_THAT(last.detail,
+              HasSubstr("fake://10.0.0.9:7: Fake 3000 at 25.0 Hz, 10 scans, 0 reconnects, 2 lost"));
   EXPECT_EQ(m.values["legd_lidar_connected"], 1);
   EXPECT_EQ(m.values["legd_lidar_scan_rate_hertz"], 25);
   EXPECT_EQ(m.values["legd_lidar_lost_total"], 2);

@@ -24,7 +24,8 @@ v1::PublishScansRequest Good() {
   s->set_angle_increment_rad(M_PI / 180);
   s->set_range_min_m(0.05);
   s->set_range_max_m(20);
-  for (int i = 0; i < 181; ++i) s->add_ranges_m(i == 90 ? std::numeric_limits<float>::quiet_NaN() : 2.0f);
+  for (int i = 0; i < 181; ++i)
+    s->add_ranges_m(i == 90 ? std::numeric_limits<float>::quiet_NaN() : 2.0f);
   s->set_scan_duration_s(0.025);
   s->mutable_acquisition_time()->set_seconds(1600000000);
   s->mutable_acquisition_time()->set_nanos(500000000);
@@ -68,23 +69,41 @@ TEST(IngestScanTest, BadScansNameTheirField) {
     void (*spoil)(v1::PublishScansRequest*);
   } cases[] = {
       {"ranges_m", [](v1::PublishScansRequest* r) { r->mutable_scan()->clear_ranges_m(); }},
-      {"ranges_m", [](v1::PublishScansRequest* r) { r->mutable_scan()->mutable_ranges_m()->Resize(100001, 1.0f); }},
-      {"angle_min_rad", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_min_rad(NAN); }},
-      {"angle_increment_rad", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(0); }},
-      {"angle_increment_rad", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(INFINITY); }},
-      {"angle_increment_rad", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(1e-300); }},
-      {"counter-clockwise", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(-0.01); }},
-      {"more than a turn", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(0.1); }},
+      {"ranges_m",
+       [](v1::PublishScansRequest* r) {
+         r->mutable_scan()->mutable_ranges_m()->Resize(100001, 1.0f);
+       }},
+      {"angle_min_rad",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_min_rad(NAN); }},
+      {"angle_increment_rad",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(0); }},
+      {"angle_increment_rad",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(INFINITY); }},
+      {"angle_increment_rad",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(1e-300); }},
+      {"counter-clockwise",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(-0.01); }},
+      {"more than a turn",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_angle_increment_rad(0.1); }},
       {"range_min_m", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_range_min_m(-1); }},
       {"range_max_m", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_range_max_m(0.01); }},
-      {"range_max_m", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_range_max_m(INFINITY); }},
+      {"range_max_m",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_range_max_m(INFINITY); }},
       {"intensities", [](v1::PublishScansRequest* r) { r->mutable_scan()->add_intensities(1); }},
-      {"scan_duration_s", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_scan_duration_s(-0.1); }},
-      {"frame_id", [](v1::PublishScansRequest* r) { r->mutable_scan()->set_frame_id("rear_laser"); }},
-      {"acquisition_time", [](v1::PublishScansRequest* r) { r->mutable_scan()->mutable_acquisition_time()->set_nanos(-1); }},
-      {"odometry_pose", [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_y_m(NAN); }},
-      {"odometry_pose", [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_x_m(1e300); }},
-      {"odometry_pose", [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_yaw_rad(1e9); }},
+      {"scan_duration_s",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_scan_duration_s(-0.1); }},
+      {"frame_id",
+       [](v1::PublishScansRequest* r) { r->mutable_scan()->set_frame_id("rear_laser"); }},
+      {"acquisition_time",
+       [](v1::PublishScansRequest* r) {
+         r->mutable_scan()->mutable_acquisition_time()->set_nanos(-1);
+       }},
+      {"odometry_pose",
+       [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_y_m(NAN); }},
+      {"odometry_pose",
+       [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_x_m(1e300); }},
+      {"odometry_pose",
+       [](v1::PublishScansRequest* r) { r->mutable_odometry_pose()->set_yaw_rad(1e9); }},
   };
   for (const auto& c : cases) {
     v1::PublishScansRequest r = Good();

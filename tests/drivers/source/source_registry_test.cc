@@ -31,7 +31,8 @@ SourceKind Ingest(int* made) {
         c.set_name(uri.path);
         return c;
       },
-      [made](const v1::IngestSourceConfig& c, SourceContext) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [made](const v1::IngestSourceConfig& c,
+             SourceContext) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         ++*made;
         return std::make_unique<Named>(c.name());
       });
@@ -39,13 +40,15 @@ SourceKind Ingest(int* made) {
 
 SourceKind Sim(int* made) {
   return TypedSourceKind<v1::SimSourceConfig>(
-      "sim", "sim://SCENARIO", v1::SourceConfig::kSim, &v1::SourceConfig::mutable_sim, &v1::SourceConfig::sim,
+      "sim", "sim://SCENARIO", v1::SourceConfig::kSim, &v1::SourceConfig::mutable_sim,
+      &v1::SourceConfig::sim,
       [](const SourceUri& uri) -> absl::StatusOr<v1::SimSourceConfig> {
         v1::SimSourceConfig c;
         c.set_scenario(uri.path);
         return c;
       },
-      [made](const v1::SimSourceConfig& c, SourceContext) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [made](const v1::SimSourceConfig& c,
+             SourceContext) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         ++*made;
         return std::make_unique<Named>(c.scenario());
       });

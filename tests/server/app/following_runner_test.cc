@@ -4,11 +4,11 @@
 #include "server/app/following_runner.h"
 
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <thread>
 #include <utility>
 #include <vector>
-#include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
@@ -37,10 +37,12 @@ class FlakyMotors final : public motors::MotorInterface {
 
 class FollowingRunnerTest : public ::testing::Test {
  protected:
-  FollowingRunnerTest() : metrics_(metrics::CreateNullRegistry()), components_(&clock_, metrics_.get()) {
+  FollowingRunnerTest()
+      : metrics_(metrics::CreateNullRegistry()), components_(&clock_, metrics_.get()) {
     v1::DaemonConfig config;
     MaterializeDefaults(&config);
-    runner_ = std::make_unique<FollowingRunner>(config.following(), config.robot(), std::make_unique<FlakyMotors>(&fail_every_),
+    runner_ = std::make_unique<FollowingRunner>(config.following(), config.robot(),
+                                                std::make_unique<FlakyMotors>(&fail_every_),
                                                 &clock_, metrics_.get(), &components_);
     runner_->Start();
   }
@@ -60,7 +62,9 @@ class FollowingRunnerTest : public ::testing::Test {
   // Bounded wait for the motion loop's next commands to carry (or not) the
   // driver-fault reason.
   bool WaitForFaultReason(bool faulted) const {
-    const auto is = [&] { return (runner_->LastSent().limit_reason == following::LimitReason::kDriverFault) == faulted; };
+    const auto is = [&] {
+      return (runner_->LastSent().limit_reason == following::LimitReason::kDriverFault) == faulted;
+    };
     for (int i = 0; i < 500 && !is(); ++i) absl::SleepFor(absl::Milliseconds(5));
     return is();
   }
@@ -107,10 +111,13 @@ TEST_F(FollowingRunnerTest, IntermittentErrorsKeepTheFault) {
 // Wheels with encoders whose travel the test sets.
 class EncoderMotors final : public motors::MotorInterface {
  public:
-  EncoderMotors(std::atomic<double>* left_m, std::atomic<double>* right_m) : left_m_(left_m), right_m_(right_m) {}
+  EncoderMotors(std::atomic<double>* left_m, std::atomic<double>* right_m)
+      : left_m_(left_m), right_m_(right_m) {}
   absl::Status SetWheelSpeeds(double, double) override { return absl::OkStatus(); }
   std::string Describe() const override { return "encoders"; }
-  absl::StatusOr<WheelTravel> ReadWheelTravel() override { return WheelTravel{left_m_->load(), right_m_->load()}; }
+  absl::StatusOr<WheelTravel> ReadWheelTravel() override {
+    return WheelTravel{left_m_->load(), right_m_->load()};
+  }
 
  private:
   std::atomic<double>* left_m_;
@@ -128,21 +135,23 @@ TEST(FollowingRunnerOdometryTest, TheLidarsPoseIsTheBasesPoseThenTheMount) {
   config.mutable_robot()->set_sensor_x_m(0.2);
   config.mutable_robot()->set_sensor_yaw_rad(M_PI / 2);  // looking left
   std::atomic<double> left{0}, right{0};
-  FollowingRunner runner(config.following(), config.robot(), std::make_unique<EncoderMotors>(&left, &right), &clock,
-                         metrics.get(), &components);
+  FollowingRunner runner(config.following(), config.robot(),
+                         std::make_unique<EncoderMotors>(&left, &right), &clock, metrics.get(),
+                         &components);
   runner.Start();
   // Polls (the loop reads the encoders at 20 Hz) until the pose is near.
   const auto pose_near = [&](double x, double y, double yaw) {
     for (int i = 0; i < 300; ++i) {
       const auto p = runner.OdometryPose();
-      if (p && std::hypot(p->x - x, p->y - y) < 1e-6 && std::abs(std::remainder(p->yaw - yaw, 2 * M_PI)) < 1e-6) {
+      if (p && std::hypot(p->x - x, p->y - y) < 1e-6 &&
+          std::abs(std::remainder(p->yaw - yaw, 2 * M_PI)) < 1e-6) {
         return true;
       }
       absl::SleepFor(absl::Milliseconds(5));
     }
     const auto p = runner.OdometryPose();
-    ADD_FAILURE() << "pose " << (p ? absl::StrCat(p->x, ", ", p->y, ", ", p->yaw) : "none") << ", want " << x
-                  << ", " << y << ", " << yaw;
+    ADD_FAILURE() << "pose " << (p ? absl::StrCat(p->x, ", ", p->y, ", ", p->yaw) : "none")
+                  << ", want " << x << ", " << y << ", " << yaw;
     return false;
   };
   EXPECT_TRUE(pose_near(0.2, 0, M_PI / 2)) << "at the start: the mount itself";
@@ -177,9 +186,11 @@ class RecordingMotors final : public motors::MotorInterface {
     int reads ABSL_GUARDED_BY(mu) = 0;
     absl::Status read_fail ABSL_GUARDED_BY(mu);  // returned by every read while set
     int Writes() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return static_cast<int>(commands.size()); }
-    MotionGate gate ABSL_GUARDED_BY(mu);  // as the runner set it
+    MotionGate gate ABSL_GUARDED_BY(mu);           // as the runner set it
     std::vector<char> events ABSL_GUARDED_BY(mu);  // 'W' write, 'R' read, in order
-    bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return !hold_writes && (!holding_one || preempted); }
+    bool WritesReleased() const ABSL_SHARED_LOCKS_REQUIRED(mu) {
+      return !hold_writes && (!holding_one || preempted);
+    }
     bool WriteWaiting() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return write_waiting; }
     bool SomeRead() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return reads > 0; }
     bool Preempted() const ABSL_SHARED_LOCKS_REQUIRED(mu) { return preempted; }
@@ -235,8 +246,8 @@ class FreshnessTest : public ::testing::Test {
     config.mutable_following()->set_enabled_on_start(true);
     config.mutable_following()->mutable_lock()->set_lock_on_start(v1::LOCK_ON_START_NEAREST);
     runner_ = std::make_unique<FollowingRunner>(config.following(), config.robot(),
-                                                std::make_unique<RecordingMotors>(&log_), &clock_, metrics_.get(),
-                                                &components_);
+                                                std::make_unique<RecordingMotors>(&log_), &clock_,
+                                                metrics_.get(), &components_);
     person_.id = 1;
     person_.state = tracking::PersonState::kConfirmed;
     person_.x = person_.sensor_x = 2.0;
@@ -320,7 +331,8 @@ TEST_P(FreshnessCases, TheWheelsStopWithinTwoScanPeriodsOfTheLastArrival) {
   const following::VelocitySetpoint moving = runner_->CommandNow();
   ASSERT_GT(moving.linear_mps, 0.05) << "the target is followed while scans come";
   clock_.Advance(kPeriod);
-  EXPECT_GT(runner_->CommandNow().linear_mps, 0) << "one period after the last scan it is still fresh";
+  EXPECT_GT(runner_->CommandNow().linear_mps, 0)
+      << "one period after the last scan it is still fresh";
   clock_.Advance(kPeriod * 0.5);  // 1.5 periods: the configured timeout
   const following::VelocitySetpoint stopped = runner_->CommandNow();
   EXPECT_EQ(stopped.left_wheel_mps, 0);
@@ -330,13 +342,14 @@ TEST_P(FreshnessCases, TheWheelsStopWithinTwoScanPeriodsOfTheLastArrival) {
 
 INSTANTIATE_TEST_SUITE_P(
     SensorAndWallClocks, FreshnessCases,
-    ::testing::Values(FreshnessCase{"OnTime", absl::ZeroDuration(), 0.05, absl::ZeroDuration()},
-                      FreshnessCase{"StampsInTheFuture", absl::Seconds(30), 0.05, absl::ZeroDuration()},
-                      FreshnessCase{"StampsInThePast", -absl::Hours(2), 0.05, absl::ZeroDuration()},
-                      // A header with scan_frequency 1 mHz: the last beam 1000 s on.
-                      FreshnessCase{"AScanStamped1000sAhead", absl::ZeroDuration(), 1000, absl::ZeroDuration()},
-                      FreshnessCase{"WallClockStepsBackAnHour", absl::ZeroDuration(), 0.05, -absl::Hours(1)},
-                      FreshnessCase{"WallClockStepsForwardAnHour", absl::ZeroDuration(), 0.05, absl::Hours(1)}),
+    ::testing::Values(
+        FreshnessCase{"OnTime", absl::ZeroDuration(), 0.05, absl::ZeroDuration()},
+        FreshnessCase{"StampsInTheFuture", absl::Seconds(30), 0.05, absl::ZeroDuration()},
+        FreshnessCase{"StampsInThePast", -absl::Hours(2), 0.05, absl::ZeroDuration()},
+        // A header with scan_frequency 1 mHz: the last beam 1000 s on.
+        FreshnessCase{"AScanStamped1000sAhead", absl::ZeroDuration(), 1000, absl::ZeroDuration()},
+        FreshnessCase{"WallClockStepsBackAnHour", absl::ZeroDuration(), 0.05, -absl::Hours(1)},
+        FreshnessCase{"WallClockStepsForwardAnHour", absl::ZeroDuration(), 0.05, absl::Hours(1)}),
     [](const ::testing::TestParamInfo<FreshnessCase>& i) { return std::string(i.param.name); });
 
 // The gate a driver asks before each try of a motion command (a retry
@@ -372,7 +385,8 @@ TEST_F(FreshnessTest, TheMotorsGateShutsWhenTheDataGoesStale) {
   EXPECT_LE(gate(), absl::ZeroDuration()) << "no data yet";
   Feed(40, clock_.Now(), 0.05);
   ASSERT_GT(runner_->CommandNow().linear_mps, 0.05);
-  EXPECT_EQ(gate(), kPeriod * 1.5) << "the timeout (1.5 periods) from the last arrival, which is now";
+  EXPECT_EQ(gate(), kPeriod * 1.5)
+      << "the timeout (1.5 periods) from the last arrival, which is now";
   clock_.Advance(kPeriod * 1.5 - absl::Milliseconds(3));
   EXPECT_EQ(gate(), absl::Milliseconds(3));
   clock_.Advance(absl::Milliseconds(4));
@@ -397,7 +411,8 @@ TEST_F(FreshnessTest, CommandsAndReadsThatGaveWayAreNoFault) {
     for (int i = 0; i < 2000; ++i) {
       clock_.Advance(kPeriod);  // a scan a period, as a 20 Hz LiDAR sends them
       Feed(1, clock_.Now(), 0.05);
-      faulted = faulted || runner_->CommandNow().limit_reason == following::LimitReason::kDriverFault;
+      faulted =
+          faulted || runner_->CommandNow().limit_reason == following::LimitReason::kDriverFault;
       {
         legd::MutexLock l(&log_.mu);
         if (done()) return true;
@@ -419,7 +434,8 @@ TEST_F(FreshnessTest, CommandsAndReadsThatGaveWayAreNoFault) {
     log_.fail = absl::AbortedError("given up: the data behind it went stale");
     writes = log_.Writes();
   }
-  ASSERT_TRUE(feed_until([&]() ABSL_NO_THREAD_SAFETY_ANALYSIS { return log_.Writes() >= writes + 20; }));
+  ASSERT_TRUE(
+      feed_until([&]() ABSL_NO_THREAD_SAFETY_ANALYSIS { return log_.Writes() >= writes + 20; }));
   EXPECT_FALSE(faulted) << "commands given up";
   EXPECT_GT(runner_->CommandNow().linear_mps, 0.05) << "still following";
   runner_->Stop();
@@ -446,9 +462,10 @@ class TwoLidarsTest : public FreshnessTest {
     config.mutable_following()->set_enabled_on_start(true);
     config.mutable_following()->mutable_lock()->set_lock_on_start(v1::LOCK_ON_START_NEAREST);
     runner_ = std::make_unique<FollowingRunner>(
-        config.following(), config.robot(), std::make_unique<RecordingMotors>(&log_), &clock_, metrics_.get(),
-        &components_, nullptr,
-        std::vector<FollowingRunner::Lidar>{{Rigid2{0.3, 0, 0}, true}, {Rigid2{-0.3, 0, M_PI}, true}});
+        config.following(), config.robot(), std::make_unique<RecordingMotors>(&log_), &clock_,
+        metrics_.get(), &components_, nullptr,
+        std::vector<FollowingRunner::Lidar>{{Rigid2{0.3, 0, 0}, true},
+                                            {Rigid2{-0.3, 0, M_PI}, true}});
   }
   // One scan of LiDAR `lidar`, arrived now.
   void Scan(size_t lidar) {
@@ -512,10 +529,12 @@ TEST_F(TwoLidarsTest, AnObstacleOneLidarSawStopsTheRobotAtTheOthersScan) {
 TEST_F(FreshnessTest, TheMotionLoopSendsTheZeroWhenTheDataStops) {
   runner_->Start();
   Feed(40, clock_.Now() + absl::Seconds(1000), 1000);
-  for (int i = 0; i < 200 && runner_->LastSent().linear_mps <= 0; ++i) absl::SleepFor(absl::Milliseconds(2));
+  for (int i = 0; i < 200 && runner_->LastSent().linear_mps <= 0; ++i)
+    absl::SleepFor(absl::Milliseconds(2));
   ASSERT_GT(runner_->LastSent().linear_mps, 0);
   clock_.Advance(kPeriod * 1.5);
-  for (int i = 0; i < 500 && runner_->LastSent().linear_mps != 0; ++i) absl::SleepFor(absl::Milliseconds(2));
+  for (int i = 0; i < 500 && runner_->LastSent().linear_mps != 0; ++i)
+    absl::SleepFor(absl::Milliseconds(2));
   EXPECT_EQ(runner_->LastSent().limit_reason, following::LimitReason::kStaleScan);
   legd::MutexLock l(&log_.mu);
   ASSERT_FALSE(log_.commands.empty());
@@ -543,7 +562,8 @@ TEST_F(FreshnessTest, AnEmergencyStopReturnsOnlyOnceItsZeroIsWritten) {
     absl::SleepFor(absl::Milliseconds(15));
     legd::MutexLock l(&log_.mu);
     for (size_t i = written_at_stop; i < log_.commands.size(); ++i) {
-      EXPECT_EQ(log_.commands[i], std::make_pair(0.0, 0.0)) << "round " << round << ", command " << i;
+      EXPECT_EQ(log_.commands[i], std::make_pair(0.0, 0.0))
+          << "round " << round << ", command " << i;
     }
   }
 }
@@ -584,7 +604,8 @@ TEST_F(FreshnessTest, AnEmergencyStopThatNoWriteAnswersTimesOutAndStaysSet) {
 // follows at once, and that is no motor fault.
 TEST_F(FreshnessTest, AMotionCommandInProgressWhenTheStopComesNeverReachesTheWire) {
   runner_->Start();
-  ASSERT_TRUE(HoldAMotionWrite([](RecordingMotors::Log*) {})) << "a motion command waits in the driver";
+  ASSERT_TRUE(HoldAMotionWrite([](RecordingMotors::Log*) {}))
+      << "a motion command waits in the driver";
   size_t written_before;
   {
     legd::MutexLock l(&log_.mu);
@@ -595,7 +616,8 @@ TEST_F(FreshnessTest, AMotionCommandInProgressWhenTheStopComesNeverReachesTheWir
   // Set under the motion lock (the status registry is updated off the
   // loop's thread, later); read before the log's lock, which the loop
   // holds while it writes and then takes the motion lock.
-  EXPECT_NE(runner_->LastSent().limit_reason, following::LimitReason::kDriverFault) << "no motor fault";
+  EXPECT_NE(runner_->LastSent().limit_reason, following::LimitReason::kDriverFault)
+      << "no motor fault";
   legd::MutexLock l(&log_.mu);
   ASSERT_GT(log_.commands.size(), written_before) << "the stop's zero was written";
   for (size_t i = written_before; i < log_.commands.size(); ++i) {
@@ -611,7 +633,8 @@ TEST_F(FreshnessTest, AfterAnAbandonedCommandAZeroGoesOutAndMotionResumes) {
   size_t written_before = 0;
   // A preemption of the driver's own, with no e-stop in the runner; what
   // comes after is counted from there.
-  ASSERT_TRUE(HoldAMotionWrite([&](RecordingMotors::Log* log) ABSL_EXCLUSIVE_LOCKS_REQUIRED(log->mu) {
+  ASSERT_TRUE(HoldAMotionWrite([&](RecordingMotors::Log* log) ABSL_EXCLUSIVE_LOCKS_REQUIRED(
+                                   log->mu) {
     log->preempted = true;
     written_before = log->commands.size();
   })) << "a motion command waits in the driver";
@@ -632,7 +655,8 @@ TEST_F(FreshnessTest, AfterAnAbandonedCommandAZeroGoesOutAndMotionResumes) {
   EXPECT_TRUE(resumed) << "motion resumed";
   legd::MutexLock l(&log_.mu);
   ASSERT_GT(log_.commands.size(), written_before);
-  EXPECT_EQ(log_.commands[written_before], std::make_pair(0.0, 0.0)) << "a zero first, after the abandoned command";
+  EXPECT_EQ(log_.commands[written_before], std::make_pair(0.0, 0.0))
+      << "a zero first, after the abandoned command";
 }
 
 // An e-stop set and cleared between two scans: the next scan's setpoint
@@ -669,8 +693,9 @@ TEST_F(FreshnessTest, AnEmergencyStopAfterShutdownSaysWhatTheLastWriteWas) {
     legd::MutexLock l(&failing.mu);
     failing.fail = absl::UnavailableError("roboclaw is gone");
   }
-  FollowingRunner never_stopped(config.following(), config.robot(), std::make_unique<RecordingMotors>(&failing),
-                                &clock_, metrics_.get(), &components_);
+  FollowingRunner never_stopped(config.following(), config.robot(),
+                                std::make_unique<RecordingMotors>(&failing), &clock_,
+                                metrics_.get(), &components_);
   never_stopped.Start();
   never_stopped.Stop();
   EXPECT_EQ(never_stopped.SetEmergencyStop(true, "late").code(), absl::StatusCode::kUnavailable);
@@ -694,8 +719,8 @@ TEST_F(FreshnessTest, TheLoopReportsItsTurnsAndNoneWhileAWriteHangs) {
   {
     legd::MutexLock l(&log_.mu);
     log_.hold_writes = true;
-    ASSERT_TRUE(log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::WriteWaiting),
-                                         absl::Seconds(2)));
+    ASSERT_TRUE(log_.mu.AwaitWithTimeout(
+        absl::Condition(&log_, &RecordingMotors::Log::WriteWaiting), absl::Seconds(2)));
     held_at = turns.load();
   }
   // Ten of the loop's periods in a write that does not return: no turn.
@@ -705,7 +730,8 @@ TEST_F(FreshnessTest, TheLoopReportsItsTurnsAndNoneWhileAWriteHangs) {
     legd::MutexLock l(&log_.mu);
     log_.hold_writes = false;
   }
-  while (turns.load() < held_at + 2 && absl::Now() < deadline) absl::SleepFor(absl::Milliseconds(1));
+  while (turns.load() < held_at + 2 && absl::Now() < deadline)
+    absl::SleepFor(absl::Milliseconds(1));
   EXPECT_GE(turns.load(), held_at + 2) << "turns resume once the write returns";
   runner_->Stop();
 }
@@ -723,8 +749,8 @@ TEST_F(FreshnessTest, ReadsAreSkippedWhileAStopIsPending) {
       log_.hold_writes = true;
       // The loop is now blocked in (or about to enter) a write; counted
       // from there, after any read the tick before it made.
-      ASSERT_TRUE(log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::WriteWaiting),
-                                           absl::Seconds(2)));
+      ASSERT_TRUE(log_.mu.AwaitWithTimeout(
+          absl::Condition(&log_, &RecordingMotors::Log::WriteWaiting), absl::Seconds(2)));
       before = log_.events.size();
     }
     std::thread stopper([&] { EXPECT_TRUE(runner_->SetEmergencyStop(true, "test").ok()); });
@@ -742,14 +768,16 @@ TEST_F(FreshnessTest, ReadsAreSkippedWhileAStopIsPending) {
       // The held write, then the stop's zero: no read between them.
       ASSERT_GE(log_.events.size(), before + 2);
       EXPECT_EQ(log_.events[before], 'W');
-      EXPECT_EQ(log_.events[before + 1], 'W') << "round " << round << ": a read went before the stop's zero";
+      EXPECT_EQ(log_.events[before + 1], 'W')
+          << "round " << round << ": a read went before the stop's zero";
     }
     ASSERT_TRUE(runner_->SetEmergencyStop(false, "").ok());
   }
   // Reads go on once no stop is pending (one every fifth tick; bounded
   // wait: the rounds above may leave no tick between stops for one).
   legd::MutexLock l(&log_.mu);
-  log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::SomeRead), absl::Seconds(2));
+  log_.mu.AwaitWithTimeout(absl::Condition(&log_, &RecordingMotors::Log::SomeRead),
+                           absl::Seconds(2));
   EXPECT_GT(log_.reads, 0) << "reads happen when no stop is pending";
 }
 

@@ -15,7 +15,8 @@ int CountLines(const std::string& s) {
 TEST(HeartbeatTest, OneLinePerCallAndNothingAfterStop) {
   std::ostringstream out;
   std::atomic<int> calls{0};
-  Heartbeat hb(absl::Milliseconds(5), [&] { return "beat " + std::to_string(++calls); }, &out);
+  Heartbeat hb(
+      absl::Milliseconds(5), [&] { return "beat " + std::to_string(++calls); }, &out);
   // Wait (bounded) for a few beats rather than asserting a rate.
   const absl::Time deadline = absl::Now() + absl::Seconds(30);
   while (calls.load() < 3 && absl::Now() < deadline) absl::SleepFor(absl::Milliseconds(5));
@@ -32,7 +33,8 @@ TEST(HeartbeatTest, StopDoesNotWaitForThePeriod) {
   std::ostringstream out;
   const absl::Time start = absl::Now();
   {
-    Heartbeat hb(absl::Hours(1), [] { return std::string("never"); }, &out);
+    Heartbeat hb(
+        absl::Hours(1), [] { return std::string("never"); }, &out);
   }
   // Not a speed assertion: waiting out the hour would hang the test instead.
   EXPECT_LT(absl::Now() - start, absl::Minutes(1));

@@ -19,7 +19,8 @@ bool WaitForCount(const std::atomic<int>& count, int n) {
 
 TEST(MotionWatchdogTest, TheLoopIsAliveUpToHalfTheTimeoutAfterItsLastTurn) {
   testing::FakeClock clock;
-  MotionWatchdog watchdog(absl::Hours(2), [] {}, &clock);
+  MotionWatchdog watchdog(
+      absl::Hours(2), [] {}, &clock);
   EXPECT_EQ(watchdog.ping_every(), absl::Minutes(30));
   EXPECT_EQ(watchdog.max_silence(), absl::Hours(1));
   const MonoTime t = clock.Monotonic();
@@ -39,7 +40,8 @@ TEST(MotionWatchdogTest, TheLoopIsAliveUpToHalfTheTimeoutAfterItsLastTurn) {
 TEST(MotionWatchdogTest, PingsWhileTheLoopTurnsAndStopsWhenItHangs) {
   testing::FakeClock clock;
   std::atomic<int> pings{0};
-  MotionWatchdog watchdog(kTimeout, [&] { ++pings; }, &clock);
+  MotionWatchdog watchdog(
+      kTimeout, [&] { ++pings; }, &clock);
   // Not before the first turn.
   absl::SleepFor(5 * watchdog.ping_every());
   EXPECT_EQ(pings.load(), 0);
@@ -64,7 +66,8 @@ TEST(MotionWatchdogTest, PingsWhileTheLoopTurnsAndStopsWhenItHangs) {
 TEST(MotionWatchdogTest, ShuttingDownKeepsPingingUntilStop) {
   testing::FakeClock clock;
   std::atomic<int> pings{0};
-  MotionWatchdog watchdog(kTimeout, [&] { ++pings; }, &clock);
+  MotionWatchdog watchdog(
+      kTimeout, [&] { ++pings; }, &clock);
   watchdog.Alive(clock.Monotonic());
   ASSERT_TRUE(WaitForCount(pings, 1));
   watchdog.ShuttingDown();
@@ -77,7 +80,10 @@ TEST(MotionWatchdogTest, ShuttingDownKeepsPingingUntilStop) {
 TEST(MotionWatchdogTest, StopDoesNotWaitForThePeriod) {
   testing::FakeClock clock;
   const absl::Time start = absl::Now();
-  { MotionWatchdog watchdog(absl::Hours(4), [] {}, &clock); }
+  {
+    MotionWatchdog watchdog(
+        absl::Hours(4), [] {}, &clock);
+  }
   // Not a speed assertion: waiting out the hour would hang the test instead.
   EXPECT_LT(absl::Now() - start, absl::Minutes(1));
 }

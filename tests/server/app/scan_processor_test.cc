@@ -11,9 +11,9 @@
 #include "prometheus/text_serializer.h"
 #include "proto/config_rules.h"
 #include "server/metrics/prometheus/prometheus_registry.h"
+#include "server/model_store/model_file.h"
 #include "sim/sim_uri.h"
 #include "tests/testing/metrics_text.h"
-#include "server/model_store/model_file.h"
 #include "tests/testing/subprocess.h"
 #include "tools/eval/sim_dataset.h"
 
@@ -68,13 +68,15 @@ TEST(ScanProcessorTest, CountsClearMotOnAnAnnotatedSource) {
 TEST(ScanProcessorTest, CountsNothingWithoutGroundTruth) {
   const Processed r = Process(true);
   EXPECT_GT(r.people_seen, 50u) << "there were tracks to miscount";
-  for (const char* name : {"legd_mot_ground_truth_total", "legd_mot_matches_total", "legd_mot_misses_total",
-                           "legd_mot_false_positives_total", "legd_mot_id_switches_total"}) {
+  for (const char* name :
+       {"legd_mot_ground_truth_total", "legd_mot_matches_total", "legd_mot_misses_total",
+        "legd_mot_false_positives_total", "legd_mot_id_switches_total"}) {
     ASSERT_EQ(r.metrics.count(name), 1u) << name << " is exported (dashboards expect the series)";
     EXPECT_EQ(r.metrics.at(name), 0) << name;
   }
   EXPECT_TRUE(std::isnan(r.mota));
-  EXPECT_EQ(r.metrics.at("legd_scans_total"), static_cast<double>(r.scans)) << "every scan still processed";
+  EXPECT_EQ(r.metrics.at("legd_scans_total"), static_cast<double>(r.scans))
+      << "every scan still processed";
 }
 
 // Classified legs in two seconds of the messy room from `first`.
@@ -179,7 +181,8 @@ TEST(ScanProcessorTest, TheGeometricClassifierHasNoModelToReload) {
   metrics::PrometheusRegistry registry;
   auto p = ScanProcessor::Create(config, "", &registry);
   ASSERT_TRUE(p.ok()) << p.status();
-  EXPECT_EQ((*p)->ReloadModel("/models/default.legmodel").code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ((*p)->ReloadModel("/models/default.legmodel").code(),
+            absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ((*p)->model(), "rules");
 }
 

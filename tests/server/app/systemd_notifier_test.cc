@@ -120,7 +120,8 @@ TEST(SystemdNotifierTest, ATimeoutSystemdWouldNeverSetIsRefusedNamingIt) {
   auto n = SystemdNotifier::FromEnvironment();
   ASSERT_FALSE(n.ok());
   EXPECT_EQ(n.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(n.status().message().find("WATCHDOG_USEC=two seconds"), std::string::npos) << n.status();
+  EXPECT_NE(n.status().message().find("WATCHDOG_USEC=two seconds"), std::string::npos)
+      << n.status();
 }
 
 }  // namespace

@@ -44,7 +44,8 @@ absl::Status ParseSimOnly(const std::string& uri, v1::SourceConfig* source) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<v1::DaemonConfig> WithSource(const std::string& text, const DaemonConfigOverrides& o = {}) {
+absl::StatusOr<v1::DaemonConfig> WithSource(const std::string& text,
+                                            const DaemonConfigOverrides& o = {}) {
   const std::string dir = testing::MakeTempDir();
   const std::string path = dir + "/c.textproto";
   std::ofstream(path) << text;
@@ -52,9 +53,12 @@ absl::StatusOr<v1::DaemonConfig> WithSource(const std::string& text, const Daemo
   parsers.source = ParseSimOnly;
   parsers.motors = [](const std::string& uri, v1::MotorsConfig* m) {
     m->clear_driver();
-    if (uri == "none") m->mutable_none();
-    else if (uri == "auto") m->mutable_automatic();
-    else return absl::InvalidArgumentError("want none or auto");
+    if (uri == "none")
+      m->mutable_none();
+    else if (uri == "auto")
+      m->mutable_automatic();
+    else
+      return absl::InvalidArgumentError("want none or auto");
     return absl::OkStatus();
   };
   auto c = BuildDaemonConfig(path, o, parsers);
@@ -115,7 +119,8 @@ TEST(ConfigLoaderTest, FileValuesAndFlagOverrides) {
   const std::string path = dir + "/c.textproto";
   {
     std::ofstream out(path);
-    out << "# comment\nserver { grpc_address: \"0.0.0.0:7000\" metrics_address: \"0.0.0.0:7001\" }\n"
+    out << "# comment\nserver { grpc_address: \"0.0.0.0:7000\" metrics_address: \"0.0.0.0:7001\" "
+           "}\n"
            "logging { level: LOG_LEVEL_DEBUG }\n"
            "perception { classifier { model_path: \"/models/site.legmodel\" } }\n";
   }
@@ -208,11 +213,9 @@ TEST(ConfigLoaderTest, OutOfRangeValuesNameFieldAndBound) {
       {"heartbeat { period_s: -1 }", "heartbeat.period_s", "minimum 0"},
       {"heartbeat { period_s: 4000 }", "heartbeat.period_s", "maximum 3600"},
       {"server { keepalive_time_s: 0.5 }", "server.keepalive_time_s", "minimum 1"},
-      {"server { shutdown_deadline_s: 5 }", "server.shutdown_deadline_s",
-       "maximum 2.5"},
+      {"server { shutdown_deadline_s: 5 }", "server.shutdown_deadline_s", "maximum 2.5"},
       {"server { keepalive_timeout_s: nan }", "server.keepalive_timeout_s", "NaN"},
-      {"server { keepalive_timeout_s: inf }", "server.keepalive_timeout_s",
-       "maximum"},
+      {"server { keepalive_timeout_s: inf }", "server.keepalive_timeout_s", "maximum"},
   };
   for (const auto& c : cases) {
     auto r = FromText(c.text);
@@ -223,8 +226,8 @@ TEST(ConfigLoaderTest, OutOfRangeValuesNameFieldAndBound) {
 }
 
 TEST(ConfigLoaderTest, BadAddresses) {
-  for (const char* a : {"", "localhost", ":80", "host:", "host:99999", "host:-1", "::1:80",
-                        "[::1:80", "host:8a"}) {
+  for (const char* a :
+       {"", "localhost", ":80", "host:", "host:99999", "host:-1", "::1:80", "[::1:80", "host:8a"}) {
     DaemonConfigOverrides o;
     o.grpc_address = a;
     auto r = BuildDaemonConfig(std::nullopt, o);
@@ -253,7 +256,8 @@ TEST(ConfigLoaderTest, FoxgloveAddressAndOrigins) {
   for (const char* bad : {"null", "file://", "lichtblick.example"}) {
     server.clear_foxglove_allowed_origins();
     server.add_foxglove_allowed_origins(bad);
-    EXPECT_THAT(std::string(CheckServerSecurity(server).message()), HasSubstr("not a web origin")) << bad;
+    EXPECT_THAT(std::string(CheckServerSecurity(server).message()), HasSubstr("not a web origin"))
+        << bad;
   }
 }
 

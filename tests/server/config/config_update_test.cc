@@ -36,10 +36,13 @@ TEST(ConfigUpdateTest, ANamedLimitChangesAndNothingElse) {
   auto u = MergeConfigUpdate(running, patch, Mask({"following.controller.max_linear_mps"}));
   ASSERT_TRUE(u.ok()) << u.status();
   EXPECT_EQ(u->config.following().controller().max_linear_mps(), 0.6);
-  EXPECT_EQ(u->config.following().controller().safe_distance_m(), running.following().controller().safe_distance_m());
+  EXPECT_EQ(u->config.following().controller().safe_distance_m(),
+            running.following().controller().safe_distance_m());
   v1::DaemonConfig back = u->config;
-  back.mutable_following()->mutable_controller()->set_max_linear_mps(running.following().controller().max_linear_mps());
-  EXPECT_EQ(back.SerializeAsString(), running.SerializeAsString()) << "only the named field changed";
+  back.mutable_following()->mutable_controller()->set_max_linear_mps(
+      running.following().controller().max_linear_mps());
+  EXPECT_EQ(back.SerializeAsString(), running.SerializeAsString())
+      << "only the named field changed";
   EXPECT_EQ(u->paths, std::vector<std::string>{"following.controller.max_linear_mps"});
   EXPECT_EQ(ValueText(u->config, "following.controller.max_linear_mps"), "0.6");
 }
@@ -47,7 +50,8 @@ TEST(ConfigUpdateTest, ANamedLimitChangesAndNothingElse) {
 TEST(ConfigUpdateTest, ANamedFieldLeftUnsetReturnsToItsDefault) {
   v1::DaemonConfig running = Running();
   running.mutable_following()->mutable_controller()->set_max_linear_mps(0.4);
-  auto u = MergeConfigUpdate(running, v1::DaemonConfig(), Mask({"following.controller.max_linear_mps"}));
+  auto u =
+      MergeConfigUpdate(running, v1::DaemonConfig(), Mask({"following.controller.max_linear_mps"}));
   ASSERT_TRUE(u.ok()) << u.status();
   EXPECT_EQ(u->config.following().controller().max_linear_mps(), 1.5);  // the schema's default
 }
@@ -67,7 +71,8 @@ TEST(ConfigUpdateTest, OnlyWhatTheDaemonReadsAfreshMayChange) {
   v1::DaemonConfig patch;
   patch.mutable_server()->set_grpc_address("0.0.0.0:1");
   patch.mutable_perception()->mutable_classifier()->set_score_threshold(0.9);
-  for (const char* path : {"server.grpc_address", "perception.classifier.score_threshold", "perception", "source"}) {
+  for (const char* path :
+       {"server.grpc_address", "perception.classifier.score_threshold", "perception", "source"}) {
     auto u = MergeConfigUpdate(running, patch, Mask({path}));
     ASSERT_FALSE(u.ok()) << path;
     EXPECT_EQ(u.status().code(), absl::StatusCode::kInvalidArgument);
@@ -92,7 +97,8 @@ TEST(ConfigUpdateTest, FieldsFixedAtStartAreRefusedEvenInsideAWholeMessage) {
   EXPECT_THAT(u.status().message(), HasSubstr("restart"));
   v1::DaemonConfig timeout;
   timeout.mutable_following()->mutable_controller()->set_setpoint_timeout_scan_periods(1.2);
-  auto t = MergeConfigUpdate(running, timeout, Mask({"following.controller.setpoint_timeout_scan_periods"}));
+  auto t = MergeConfigUpdate(running, timeout,
+                             Mask({"following.controller.setpoint_timeout_scan_periods"}));
   ASSERT_FALSE(t.ok());
   EXPECT_EQ(FieldOf(t.status()), "config.following.controller.setpoint_timeout_scan_periods");
   // The same value again is no change, and passes.

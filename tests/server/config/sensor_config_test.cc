@@ -32,7 +32,8 @@ absl::Status Parse(const std::string& uri, v1::SourceConfig* source) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<v1::DaemonConfig> Build(const std::string& text, const DaemonConfigOverrides& o = {}) {
+absl::StatusOr<v1::DaemonConfig> Build(const std::string& text,
+                                       const DaemonConfigOverrides& o = {}) {
   const std::string dir = testing::MakeTempDir();
   const std::string path = dir + "/c.textproto";
   std::ofstream(path) << text;
@@ -76,7 +77,9 @@ TEST(SensorConfigTest, EachSensorsUriBecomesItsTypedSource) {
 }
 
 TEST(SensorConfigTest, OneLidarIsTheListOfOneAtRobotSensor) {
-  auto c = Build("robot { sensor_x_m: 0.2 sensor_frame_id: \"front_laser\" } source { lidar_uri: \"sim://x\" }");
+  auto c = Build(
+      "robot { sensor_x_m: 0.2 sensor_frame_id: \"front_laser\" } source { lidar_uri: \"sim://x\" "
+      "}");
   ASSERT_TRUE(c.ok()) << c.status();
   const auto sensors = SensorsOf(*c);
   ASSERT_EQ(sensors.size(), 1u);
@@ -94,29 +97,43 @@ TEST(SensorConfigTest, TheRulesAcrossSensors) {
     std::string text;
     const char* says;
   } cases[] = {
-      {"source { lidar_uri: \"sim://x\" sensors { name: \"a\" lidar_uri: \"sim://x\" } }", "not both"},
-      {"robot { sensor_x_m: 0.1 } source { sensors { name: \"a\" lidar_uri: \"sim://x\" } }", "robot.sensor_x_m"},
-      {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"a\" lidar_uri: \"sim://x\" } }",
+      {"source { lidar_uri: \"sim://x\" sensors { name: \"a\" lidar_uri: \"sim://x\" } }",
+       "not both"},
+      {"robot { sensor_x_m: 0.1 } source { sensors { name: \"a\" lidar_uri: \"sim://x\" } }",
+       "robot.sensor_x_m"},
+      {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"a\" lidar_uri: "
+       "\"sim://x\" } }",
        "source.sensors[1].name: 'a' is taken"},
-      {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"b\" frame_id: \"laser_a\" "
+      {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"b\" frame_id: "
+       "\"laser_a\" "
        "lidar_uri: \"sim://x\" } }",
        "source.sensors[1].frame_id"},
-      {"source { sensors { name: \"a\" frame_id: \"base_link\" lidar_uri: \"sim://x\" } }", "base or odometry"},
-      {"source { sensors { name: \"a\" } }", "source.sensors[0].lidar_uri: a sensor needs a source"},
+      {"source { sensors { name: \"a\" frame_id: \"base_link\" lidar_uri: \"sim://x\" } }",
+       "base or odometry"},
+      {"source { sensors { name: \"a\" } }",
+       "source.sensors[0].lidar_uri: a sensor needs a source"},
       {"source { sensors { name: \"a\" lidar_uri: \"none\" } }", "needs a source"},
-      {"source { sensors { name: \"a\" lidar_uri: \"bag://x\" } }", "source.sensors[0].lidar_uri: want sim://"},
+      {"source { sensors { name: \"a\" lidar_uri: \"bag://x\" } }",
+       "source.sensors[0].lidar_uri: want sim://"},
       {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" sim { } } }", "not both"},
-      {"source { sensors { lidar_uri: \"sim://x\" } }", "source.sensors[0].name: must not be empty"},
-      {"source { sensors { name: \"a\" x_m: 11 lidar_uri: \"sim://x\" } }", "source.sensors[0].x_m"},
-      {"source { sensors { name: \"a\" covers_stop_zone: false lidar_uri: \"sim://x\" } }", "covers the stop zone"},
-      {"source { sensors { name: \"a\" lidar_uri: \"ingest://a\" } sensors { name: \"b\" lidar_uri: \"ingest://b\" } }",
+      {"source { sensors { lidar_uri: \"sim://x\" } }",
+       "source.sensors[0].name: must not be empty"},
+      {"source { sensors { name: \"a\" x_m: 11 lidar_uri: \"sim://x\" } }",
+       "source.sensors[0].x_m"},
+      {"source { sensors { name: \"a\" covers_stop_zone: false lidar_uri: \"sim://x\" } }",
+       "covers the stop zone"},
+      {"source { sensors { name: \"a\" lidar_uri: \"ingest://a\" } sensors { name: \"b\" "
+       "lidar_uri: \"ingest://b\" } }",
        "at most one sensor is fed"},
-      {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"b\" lidar_uri: \"ingest://b\" } }",
+      {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"b\" lidar_uri: "
+       "\"ingest://b\" } }",
        "do not mix them"},
-      {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"b\" lidar_uri: \"sim://y\" } }",
+      {"source { sensors { name: \"a\" lidar_uri: \"sim://x\" } sensors { name: \"b\" lidar_uri: "
+       "\"sim://y\" } }",
        "share one world"},
       {"source { sensors { name: \"a b\" lidar_uri: \"sim://x\" } }", "letters, digits"},
-      {"source { sensors { name: \"a\" bag { path: \"/x.bag\" } } }", "a recording carries one LiDAR"},
+      {"source { sensors { name: \"a\" bag { path: \"/x.bag\" } } }",
+       "a recording carries one LiDAR"},
       {"source { sensors { name: \"a\" hokuyo { host: \"10.0.0.2\" } } "
        "sensors { name: \"b\" hokuyo { host: \"10.0.0.2\" } } }",
        "source.sensors[1].lidar_uri: the same device"},
@@ -141,9 +158,12 @@ TEST(SensorConfigTest, TheLidarFlagReplacesTheSensors) {
 // SensorConfig's `lidar` is SourceConfig's: every kind registered for one
 // is there for the other.
 TEST(SensorConfigTest, TheSensorsOneofIsTheSourcesOneof) {
-  EXPECT_TRUE(SameOneof(*v1::SourceConfig::descriptor(), *v1::SensorConfig::descriptor(), "lidar").ok());
-  EXPECT_TRUE(SameOneof(*v1::SensorConfig::descriptor(), *v1::SourceConfig::descriptor(), "lidar").ok());
-  EXPECT_FALSE(SameOneof(*v1::SourceConfig::descriptor(), *v1::MotorsConfig::descriptor(), "lidar").ok());
+  EXPECT_TRUE(
+      SameOneof(*v1::SourceConfig::descriptor(), *v1::SensorConfig::descriptor(), "lidar").ok());
+  EXPECT_TRUE(
+      SameOneof(*v1::SensorConfig::descriptor(), *v1::SourceConfig::descriptor(), "lidar").ok());
+  EXPECT_FALSE(
+      SameOneof(*v1::SourceConfig::descriptor(), *v1::MotorsConfig::descriptor(), "lidar").ok());
   v1::SourceConfig source;
   source.mutable_hokuyo()->set_host("10.0.0.9");
   v1::SensorConfig sensor;

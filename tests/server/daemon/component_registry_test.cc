@@ -33,8 +33,10 @@ TEST(ComponentRegistryTest, EveryListenerHearsEachLoggedChangeUntilRemoved) {
   auto metrics = metrics::CreateNullRegistry();
   ComponentRegistry r(&clock, metrics.get());
   std::vector<std::string> a, b;
-  const int ida = r.AddChangeListener([&](const ComponentRegistry::Entry& e) { a.push_back(e.name + "=" + e.detail); });
-  const int idb = r.AddChangeListener([&](const ComponentRegistry::Entry& e) { b.push_back(e.name + "=" + e.detail); });
+  const int ida = r.AddChangeListener(
+      [&](const ComponentRegistry::Entry& e) { a.push_back(e.name + "=" + e.detail); });
+  const int idb = r.AddChangeListener(
+      [&](const ComponentRegistry::Entry& e) { b.push_back(e.name + "=" + e.detail); });
   EXPECT_NE(ida, idb);
   r.Set("source", v1::COMPONENT_STATE_STARTING, "x");
   r.Set("source", v1::COMPONENT_STATE_RUNNING, "1 Hz");

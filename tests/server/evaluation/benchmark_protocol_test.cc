@@ -9,7 +9,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-BenchmarkProtocol Resolve(const std::string& path, const ScoringChoice& choice = {}, bool refuse = true) {
+BenchmarkProtocol Resolve(const std::string& path, const ScoringChoice& choice = {},
+                          bool refuse = true) {
   auto p = ResolveProtocol(path, "leigh2015", choice, refuse);
   EXPECT_TRUE(p.ok()) << p.status();
   return p.value_or(BenchmarkProtocol{});
@@ -18,9 +19,10 @@ BenchmarkProtocol Resolve(const std::string& path, const ScoringChoice& choice =
 // The two annotated leg_tracker_benchmarks bags, found by file name in any
 // folder, zipped or not, with the scoring their authors' launch files use.
 TEST(BenchmarkProtocolTest, TheBenchmarkBagsAreKnownByName) {
-  for (const char* path : {"/data/leg_tracker_benchmarks/general_tracking_moving_1.bag",
-                           "general_tracking_moving_1.bag.zip", "bag:///x/general_tracking_moving_1.bag?topic=/scan",
-                           "/x/general_tracking_moving_1/"}) {
+  for (const char* path :
+       {"/data/leg_tracker_benchmarks/general_tracking_moving_1.bag",
+        "general_tracking_moving_1.bag.zip", "bag:///x/general_tracking_moving_1.bag?topic=/scan",
+        "/x/general_tracking_moving_1/"}) {
     const BenchmarkProtocol p = Resolve(path);
     EXPECT_EQ(p.annotated, Annotated::kAll) << path;
     ASSERT_TRUE(p.conventions.bearing_window_rad.has_value()) << path;
@@ -37,7 +39,8 @@ TEST(BenchmarkProtocolTest, TheBenchmarkBagsAreKnownByName) {
 // A name that merely contains the words is not the benchmark: it used to
 // be scored without false positives for holding "following".
 TEST(BenchmarkProtocolTest, AnUnknownBagIsRefusedWithoutAChoice) {
-  for (const char* path : {"/data/my_following_run.bag", "/data/general_tracking_moving_2.bag", "hallway.bag"}) {
+  for (const char* path :
+       {"/data/my_following_run.bag", "/data/general_tracking_moving_2.bag", "hallway.bag"}) {
     auto p = ResolveProtocol(path, "leigh2015", {}, /*refuse_unknown=*/true);
     ASSERT_FALSE(p.ok()) << path;
     EXPECT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument);
@@ -68,7 +71,8 @@ TEST(BenchmarkProtocolTest, ChoicesWinOverWhatIsKnown) {
   p = Resolve("person_following_outdoor_1.bag", w);
   EXPECT_EQ(p.annotated, Annotated::kTarget);
   EXPECT_NEAR(p.conventions.bearing_window_rad->second, 10 * kDeg, 1e-12);
-  EXPECT_FALSE(ResolveProtocol("hallway.bag", "leigh2015", w, true).ok()) << "a window says nothing of who";
+  EXPECT_FALSE(ResolveProtocol("hallway.bag", "leigh2015", w, true).ok())
+      << "a window says nothing of who";
 }
 
 TEST(BenchmarkProtocolTest, SimulatedDatasetsAnnotateEveryone) {

@@ -203,7 +203,8 @@ TEST(ClearMotConformanceTest, Clear2007ExamplePadded) {
   ASSERT_EQ(gt.size(), hy.size());
   for (const auto& conv : {MotConventions::Bernardin2007(500), MotConventions::PyMotMetrics(500)}) {
     ClearMotAccumulator acc(conv);
-    for (size_t f = 0; f < gt.size(); ++f) acc.UpdatePositions(static_cast<int64_t>(f), gt[f], hy[f]);
+    for (size_t f = 0; f < gt.size(); ++f)
+      acc.UpdatePositions(static_cast<int64_t>(f), gt[f], hy[f]);
     const MotSummary s = acc.Summary();
     EXPECT_EQ(s.ground_truth, 232);
     EXPECT_EQ(s.detections(), 220);
@@ -330,8 +331,9 @@ TEST(ClearMotConformanceTest, Laser2dPyMotMetrics) {
 
 TEST(ClearMotConformanceTest, Laser2dLeighPort) {
   const json exp = LoadJson("laser2d_conformance/expected.json")["expected"];
-  for (const auto& [key, t] : {std::pair<std::string, double>{"leg_tracker_clear_mot_port_thr_0.75", 0.75},
-                               {"leg_tracker_clear_mot_port_thr_0.5", 0.5}}) {
+  for (const auto& [key, t] :
+       {std::pair<std::string, double>{"leg_tracker_clear_mot_port_thr_0.75", 0.75},
+        {"leg_tracker_clear_mot_port_thr_0.5", 0.5}}) {
     MotConventions conv = MotConventions::Leigh2015();
     conv.threshold = t;
     const MotSummary s = RunLaser2d(conv);

@@ -14,7 +14,8 @@
 namespace legd::eval {
 namespace {
 
-ClosedLoopResult RunScenario(const std::string& scenario, uint32_t seed, bool ground_truth_people = false) {
+ClosedLoopResult RunScenario(const std::string& scenario, uint32_t seed,
+                             bool ground_truth_people = false) {
   auto sc = sim::LoadScenario(scenario);
   EXPECT_TRUE(sc.ok()) << sc.status();
   v1::DaemonConfig config;
@@ -27,8 +28,8 @@ ClosedLoopResult RunScenario(const std::string& scenario, uint32_t seed, bool gr
 
 ClosedLoopResult ExpectFollows(const std::string& scenario, uint32_t seed) {
   const ClosedLoopResult r = RunScenario(scenario, seed);
-  EXPECT_TRUE(r.in_band_enough()) << "distance to the target within [L_s - 0.3, L_s + 0.7] m: " << r.in_band
-                                  << " of " << r.judged << " scans";
+  EXPECT_TRUE(r.in_band_enough()) << "distance to the target within [L_s - 0.3, L_s + 0.7] m: "
+                                  << r.in_band << " of " << r.judged << " scans";
   EXPECT_GT(r.locked, r.scans / 2);
   EXPECT_EQ(r.locked_on_target, r.locked) << "the lock never moved onto someone else";
   EXPECT_TRUE(r.clear_of_everyone()) << "closest " << r.closest_to_anyone_m << " m";
@@ -73,7 +74,9 @@ TEST(ClosedLoopTest, FollowsTheTargetThroughTheMessyRoom) { ExpectFollows("messy
 // apart; with the leg filters alone the target's person took the
 // passer-by's legs and the lock went with it for 54 s. Each leg's cost now
 // takes in its person's prediction (docs/tracking.md).
-TEST(ClosedLoopTest, KeepsTheTargetWhenAPasserByWalksPastTheOtherWay) { ExpectFollows("messy_indoor", 37); }
+TEST(ClosedLoopTest, KeepsTheTargetWhenAPasserByWalksPastTheOtherWay) {
+  ExpectFollows("messy_indoor", 37);
+}
 
 // One seed shows no more than that seed. Over the first ten seeds, as the
 // issue's test counts a run (band, lock, clearance), at least 8 pass

@@ -23,7 +23,8 @@ constexpr double kEveryBeam = 1e-9;
 double TrackedShare(v1::ClassifierKind kind, double detection_increment_rad) {
   auto sc = sim::ParseScenario(
       "name: \"close\" lidar { samples_per_scan: 5040 } "
-      "people { id: 1 speed_mps: 0.8 path { waypoints { x_m: 0.9 y_m: -2 } waypoints { x_m: 0.9 y_m: 2 } } }",
+      "people { id: 1 speed_mps: 0.8 path { waypoints { x_m: 0.9 y_m: -2 } waypoints { x_m: 0.9 "
+      "y_m: 2 } } }",
       "<test>");
   EXPECT_TRUE(sc.ok()) << sc.status();
   v1::DaemonConfig config;

@@ -102,7 +102,8 @@ TEST(FollowerTest, TheTargetIsFollowedOnTheBaseWhereverTheLidarSits) {
     Rigid2 sensor_on_base;
     tracking::TrackedPerson seen;
   };
-  for (const Mount& m : {Mount{Rigid2{0.8, 0, 0}, StandingAt(0.8, 0)}, Mount{Rigid2{0, 0, M_PI}, StandingAt(-1.6, 0)}}) {
+  for (const Mount& m : {Mount{Rigid2{0.8, 0, 0}, StandingAt(0.8, 0)},
+                         Mount{Rigid2{0, 0, M_PI}, StandingAt(-1.6, 0)}}) {
     Follower f(cfg, m.sensor_on_base);
     f.Step(T(0), {m.seen}, scan, Rigid2{0, 0, m.sensor_on_base.yaw});
     std::vector<LockEvent> events;
@@ -114,7 +115,8 @@ TEST(FollowerTest, TheTargetIsFollowedOnTheBaseWhereverTheLidarSits) {
       v = out.setpoint.linear_mps;
       max_abs_w = std::max(max_abs_w, std::abs(out.setpoint.angular_radps));
     }
-    EXPECT_GT(v, 0.05) << "mount x " << m.sensor_on_base.x << " yaw " << m.sensor_on_base.yaw << ": drives forwards";
+    EXPECT_GT(v, 0.05) << "mount x " << m.sensor_on_base.x << " yaw " << m.sensor_on_base.yaw
+                       << ": drives forwards";
     EXPECT_LT(max_abs_w, 1e-6) << "straight ahead: no turn";
   }
 }
@@ -143,7 +145,7 @@ tracking::TrackedPerson WalkingAway(double t) {
 }
 
 struct HiddenRun {
-  std::vector<double> speeds;  // while OCCLUDED, one per step
+  std::vector<double> speeds;                         // while OCCLUDED, one per step
   std::vector<double> search_linear, search_angular;  // while SEARCHING
   LimitReason last_reason = LimitReason::kNone;
   LockState last_state = LockState::kUnlocked;
@@ -152,7 +154,8 @@ struct HiddenRun {
 // Locked for 3 s (its signature learnt), then the target vanishes for 17 s;
 // the robot stays put in the world (its pose is the origin throughout, or
 // unknown).
-HiddenRun HideTheTarget(v1::FollowingConfig cfg, const std::optional<Rigid2>& pose, const LaserScan& scan) {
+HiddenRun HideTheTarget(v1::FollowingConfig cfg, const std::optional<Rigid2>& pose,
+                        const LaserScan& scan) {
   cfg.set_enabled_on_start(true);
   Follower f(cfg, Rigid2{});
   HiddenRun run;
@@ -192,12 +195,14 @@ TEST(FollowerPredictionTest, AnOccludedTargetIsFollowedTowardsItsPredictionEverS
   const double timeout = cfg.lock().occluded_timeout_s();
   for (size_t i = 0; i < n; ++i) {
     const double occluded_s = 0.05 * static_cast<double>(i);
-    EXPECT_LE(run.speeds[i], cfg.controller().max_linear_mps() * std::max(0.0, 1 - occluded_s / timeout) + 1e-9)
+    EXPECT_LE(run.speeds[i],
+              cfg.controller().max_linear_mps() * std::max(0.0, 1 - occluded_s / timeout) + 1e-9)
         << i;
   }
   EXPECT_LT(run.speeds.back(), 0.1);
   // Then the search: 10 s standing (the target was straight ahead: no turn).
-  EXPECT_NEAR(0.05 * static_cast<double>(run.search_linear.size()), cfg.lock().search_timeout_s(), 0.06);
+  EXPECT_NEAR(0.05 * static_cast<double>(run.search_linear.size()), cfg.lock().search_timeout_s(),
+              0.06);
   for (double v : run.search_linear) EXPECT_EQ(v, 0.0);
   EXPECT_EQ(run.last_state, LockState::kLost);
   EXPECT_EQ(run.last_reason, LimitReason::kNoTarget) << "lost: a stop";
@@ -267,7 +272,8 @@ TEST(FollowerPredictionTest, AfterAnEStopTheRobotWaitsToSeeTheTargetBeforeDrivin
     EXPECT_EQ(out.setpoint.linear_mps, 0.0) << i;
   }
   double v = 0;
-  for (int i = 41; i <= 60; ++i) v = f.Step(T(0.05 * i), {WalkingAway(0.05 * i)}, scan, Rigid2{}).setpoint.linear_mps;
+  for (int i = 41; i <= 60; ++i)
+    v = f.Step(T(0.05 * i), {WalkingAway(0.05 * i)}, scan, Rigid2{}).setpoint.linear_mps;
   EXPECT_GT(v, 0.1);
 }
 
@@ -276,7 +282,8 @@ TEST(FollowerPredictionTest, WithoutOdometryOrWhenOffTheRobotStopsWhileTheTarget
   for (const bool with_pose : {false, true}) {
     auto cfg = FollowingDefaults();
     cfg.set_follow_prediction(!with_pose);  // on without a pose; off (the default) with one
-    const HiddenRun run = HideTheTarget(cfg, with_pose ? std::optional<Rigid2>(Rigid2{}) : std::nullopt, scan);
+    const HiddenRun run =
+        HideTheTarget(cfg, with_pose ? std::optional<Rigid2>(Rigid2{}) : std::nullopt, scan);
     ASSERT_GT(run.speeds.size(), 50u);
     // Decelerating from the locked speed within the limits, then zero.
     EXPECT_EQ(run.speeds[40], 0.0) << (with_pose ? "follow_prediction off" : "no odometry");

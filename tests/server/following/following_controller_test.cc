@@ -139,7 +139,8 @@ TEST(FollowingControllerTest, SlowsForAndStopsAtAnObstacleButNotForTheTargetsLeg
   EXPECT_EQ(s.linear_mps, 0);
   // The target's own legs in the corridor do not stop the robot.
   FollowingController d(cfg);
-  for (int i = 0; i < 60; ++i) s = d.Update(T(i * 0.05), FollowTarget{1.3, 0.0, 0.0}, WallAhead(1.3));
+  for (int i = 0; i < 60; ++i)
+    s = d.Update(T(i * 0.05), FollowTarget{1.3, 0.0, 0.0}, WallAhead(1.3));
   EXPECT_NE(s.limit_reason, LimitReason::kObstacle);
   EXPECT_GT(s.linear_mps, 0);
   EXPECT_TRUE(std::isinf(d.FreeDistanceAhead(WallAhead(5), FollowTarget{5.0, 0.0, 0.0})) ||
@@ -148,12 +149,16 @@ TEST(FollowingControllerTest, SlowsForAndStopsAtAnObstacleButNotForTheTargetsLeg
 
 // Returns at world points, seen from a robot at (rx, ry, yaw) (1° beams,
 // the nearest return per beam).
-LaserScan ScanFrom(double rx, double ry, double yaw, const std::vector<std::pair<double, double>>& world) {
+LaserScan ScanFrom(double rx, double ry, double yaw,
+                   const std::vector<std::pair<double, double>>& world) {
   auto s = EmptyScan();
   for (auto [wx, wy] : world) {
     const double dx = wx - rx, dy = wy - ry;
-    const double x = std::cos(yaw) * dx + std::sin(yaw) * dy, y = -std::sin(yaw) * dx + std::cos(yaw) * dy;
-    const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad)) % 360;
+    const double x = std::cos(yaw) * dx + std::sin(yaw) * dy,
+                 y = -std::sin(yaw) * dx + std::cos(yaw) * dy;
+    const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) /
+                                                  s.angle_increment_rad)) %
+                     360;
     const float r = static_cast<float>(std::hypot(x, y));
     if (!(s.ranges_m[beam] <= r)) s.ranges_m[beam] = r;
   }
@@ -163,7 +168,8 @@ LaserScan ScanFrom(double rx, double ry, double yaw, const std::vector<std::pair
 // A post (a 5 cm circle) at (x, y).
 std::vector<std::pair<double, double>> Post(double x, double y) {
   std::vector<std::pair<double, double>> pts;
-  for (int i = 0; i < 24; ++i) pts.emplace_back(x + 0.025 * std::cos(i * M_PI / 12), y + 0.025 * std::sin(i * M_PI / 12));
+  for (int i = 0; i < 24; ++i)
+    pts.emplace_back(x + 0.025 * std::cos(i * M_PI / 12), y + 0.025 * std::sin(i * M_PI / 12));
   return pts;
 }
 
@@ -197,7 +203,8 @@ Drive DriveAmong(const v1::FollowingControllerConfig& cfg, double tx,
 }
 
 // The same with one post at (px, py) in the way.
-Drive DriveTowards(const v1::FollowingControllerConfig& cfg, double tx, double px, double py, int steps) {
+Drive DriveTowards(const v1::FollowingControllerConfig& cfg, double tx, double px, double py,
+                   int steps) {
   return DriveAmong(cfg, tx, Post(px, py), steps);
 }
 
@@ -212,7 +219,8 @@ TEST(FollowingControllerTest, SteersAroundAPostInItsPathAndKeepsItsClearance) {
     EXPECT_GE(d.closest_m, clearance - 0.02) << "detour " << detour;
     if (detour) {
       EXPECT_TRUE(d.saw_detour);
-      EXPECT_NEAR(std::hypot(5 - d.x, d.y), cfg.safe_distance_m(), 0.25) << "got past the post to its place";
+      EXPECT_NEAR(std::hypot(5 - d.x, d.y), cfg.safe_distance_m(), 0.25)
+          << "got past the post to its place";
     } else {
       EXPECT_LT(d.x, 2.0 - clearance + 0.02) << "without detours it waits before the post";
     }
@@ -233,7 +241,8 @@ TEST(FollowingControllerTest, GoesRoundAPostItStoppedRightInFrontOf) {
   EXPECT_TRUE(d.saw_detour);
   EXPECT_GE(d.closest_m, clearance - 0.02);
   EXPECT_GT(d.x, post_x + 1.0) << "got past the post";
-  EXPECT_NEAR(std::hypot(post_x + 4.0 - d.x, d.y), cfg.safe_distance_m(), 0.3) << "and to its place";
+  EXPECT_NEAR(std::hypot(post_x + 4.0 - d.x, d.y), cfg.safe_distance_m(), 0.3)
+      << "and to its place";
 }
 
 // A post just off the straight line to the target's place, 1.2 m ahead:
@@ -262,11 +271,13 @@ TEST(FollowingControllerTest, TurnsFarEnoughToGoRoundAPostOnItsFarSide) {
   const double clearance = cfg.footprint_radius_m() + cfg.stop_margin_m();
   const double yaw0 = -59 * M_PI / 180;
   // (0.4, 0.35) in the robot's frame.
-  const double px = 0.4 * std::cos(yaw0) - 0.35 * std::sin(yaw0), py = 0.4 * std::sin(yaw0) + 0.35 * std::cos(yaw0);
+  const double px = 0.4 * std::cos(yaw0) - 0.35 * std::sin(yaw0),
+               py = 0.4 * std::sin(yaw0) + 0.35 * std::cos(yaw0);
   const Drive d = DriveAmong(cfg, 1.8, Post(px, py), 100, yaw0);
   EXPECT_TRUE(d.saw_detour);
   EXPECT_GE(d.closest_m, clearance - 0.02);
-  EXPECT_LT(std::hypot(1.8 - d.x, d.y), cfg.safe_distance_m() + 0.3) << "got to its place within 5 s";
+  EXPECT_LT(std::hypot(1.8 - d.x, d.y), cfg.safe_distance_m() + 0.3)
+      << "got to its place within 5 s";
 }
 
 TEST(FollowingControllerTest, TurnsInPlaceAwayFromAPostItCannotDriveFrom) {
@@ -290,7 +301,8 @@ TEST(FollowingControllerTest, BacksOffOnlyIntoSpaceItSawFree) {
   for (int i = -20; i <= 20; ++i) wall.emplace_back(-0.4, i * 0.05);
   FollowingController c(cfg);
   VelocitySetpoint s;
-  for (int i = 0; i < 40; ++i) s = c.Update(T(i * 0.05), FollowTarget{0.4, 0.0, 0.0}, ScanFrom(0, 0, 0, wall));
+  for (int i = 0; i < 40; ++i)
+    s = c.Update(T(i * 0.05), FollowTarget{0.4, 0.0, 0.0}, ScanFrom(0, 0, 0, wall));
   EXPECT_EQ(s.linear_mps, 0);
   EXPECT_EQ(s.limit_reason, LimitReason::kObstacle);
   // A scanner that does not see behind the robot: no reversing either.

@@ -75,7 +75,8 @@ TEST(NavigationFieldTest, APostRightAheadIsGoneRoundEitherSide) {
   // The robot stopped 0.5 m before a post, the target 4 m beyond: sideways
   // is progress, straight on is blocked.
   Points post;
-  for (int i = 0; i < 24; ++i) post.emplace_back(0.5 + 0.025 * std::cos(i * M_PI / 12), 0.025 * std::sin(i * M_PI / 12));
+  for (int i = 0; i < 24; ++i)
+    post.emplace_back(0.5 + 0.025 * std::cos(i * M_PI / 12), 0.025 * std::sin(i * M_PI / 12));
   const NavigationField f(post, 4.5, 0.0, Options());
   EXPECT_TRUE(std::isinf(f.DistanceM(0.2, 0.0)));
   EXPECT_LT(f.DistanceM(0.05, 0.3), f.DistanceM(0, 0));

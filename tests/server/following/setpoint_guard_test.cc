@@ -117,7 +117,8 @@ TEST(SetpointGuardTest, ANewerScanDatedBeforeTheLastIsTakenAndAgesFromItsOwnDate
   // (100 ms), the timeout 150 ms, from the earlier date.
   EXPECT_EQ(g.period(), absl::Milliseconds(100));
   EXPECT_EQ(g.Command(M(1.1485), kWall).linear_mps, 0.5);
-  EXPECT_EQ(g.Command(M(1.1495), kWall).limit_reason, LimitReason::kStaleScan) << "stale from 0.999, not 1.0";
+  EXPECT_EQ(g.Command(M(1.1495), kWall).limit_reason, LimitReason::kStaleScan)
+      << "stale from 0.999, not 1.0";
   // A newer scan's stop wins the same way.
   VelocitySetpoint stop;
   stop.scan_sequence = 9;
@@ -206,7 +207,8 @@ constexpr absl::Duration kBackPeriod = absl::Milliseconds(50);
 
 TEST(SetpointGuardSeveralLidarsTest, NoMotionBeforeEveryLidarOfTheStopZoneDelivered) {
   SetpointGuard g(1.5, {true, true});
-  for (int i = 0; i < 10; ++i) ASSERT_TRUE(g.Offer(Moving(), M(i * 0.1), kFrontPeriod, g.epoch(), 0));
+  for (int i = 0; i < 10; ++i)
+    ASSERT_TRUE(g.Offer(Moving(), M(i * 0.1), kFrontPeriod, g.epoch(), 0));
   const auto c = g.Command(M(0.91), kWall);
   EXPECT_EQ(c.linear_mps, 0) << "nothing is known yet of what is behind";
   EXPECT_EQ(c.limit_reason, LimitReason::kStaleScan);
@@ -214,16 +216,19 @@ TEST(SetpointGuardSeveralLidarsTest, NoMotionBeforeEveryLidarOfTheStopZoneDelive
   EXPECT_EQ(g.Command(M(0.93), kWall).linear_mps, 0.8);
 }
 
-TEST(SetpointGuardSeveralLidarsTest, OneSilentLidarOfTheStopZoneStopsTheWheelsWithinTwoOfItsPeriods) {
+TEST(SetpointGuardSeveralLidarsTest,
+     OneSilentLidarOfTheStopZoneStopsTheWheelsWithinTwoOfItsPeriods) {
   SetpointGuard g(1.5, {true, true});
   // Both stream until t = 1; then the back one falls silent at its last
   // scan, t = 1.0, while the front one goes on to t = 2.
-  for (int i = 0; i <= 20; ++i) ASSERT_TRUE(g.Offer(Moving(), M(i * 0.05), kBackPeriod, g.epoch(), 1));
+  for (int i = 0; i <= 20; ++i)
+    ASSERT_TRUE(g.Offer(Moving(), M(i * 0.05), kBackPeriod, g.epoch(), 1));
   for (int i = 0; i <= 20; ++i) {
     ASSERT_TRUE(g.Offer(Moving(), M(i * 0.1 + 0.01), kFrontPeriod, g.epoch(), 0));
     const MonoTime now = M(i * 0.1 + 0.011);
     const bool back_fresh = now < M(1.0) + 1.5 * kBackPeriod;
-    EXPECT_EQ(g.Command(now, kWall).linear_mps, back_fresh ? 0.8 : 0) << "at " << i * 0.1 + 0.011 << " s";
+    EXPECT_EQ(g.Command(now, kWall).linear_mps, back_fresh ? 0.8 : 0)
+        << "at " << i * 0.1 + 0.011 << " s";
   }
   EXPECT_EQ(g.Command(M(2.02), kWall).limit_reason, LimitReason::kStaleScan);
   // The age limit of the oldest watcher, for the motor loop to wake at.

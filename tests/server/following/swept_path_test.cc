@@ -16,7 +16,9 @@ namespace {
 LaserScan ScanOf(const std::vector<std::pair<double, double>>& points) {
   LaserScan s = perception::testing::EmptyScan(360, -M_PI, 2 * M_PI / 360);
   for (auto [x, y] : points) {
-    const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad)) % 360;
+    const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) /
+                                                  s.angle_increment_rad)) %
+                     360;
     s.ranges_m[beam] = static_cast<float>(std::hypot(x, y));
   }
   return s;
@@ -61,11 +63,13 @@ TEST(SweptPathTest, APointAlreadyInsideBlocksOnlyMotionTowardsIt) {
 }
 
 TEST(SweptPathTest, ReversingAndTheTargetsLegs) {
-  const SweptPath wall_behind(ScanOf({{-1.0, 0.0}, {-1.0, 0.2}, {-1.0, -0.2}}), kClearance, 5, std::nullopt, 0);
+  const SweptPath wall_behind(ScanOf({{-1.0, 0.0}, {-1.0, 0.2}, {-1.0, -0.2}}), kClearance, 5,
+                              std::nullopt, 0);
   EXPECT_TRUE(wall_behind.sees_behind());
   EXPECT_NEAR(wall_behind.FreeLength(0, false), 1.0 - kClearance, 0.05);
   // Points near the ignored position (the target's legs) are not obstacles.
-  const SweptPath legs(ScanOf({{1.0, 0.05}, {1.0, -0.05}}), kClearance, 5, std::make_pair(1.0, 0.0), 0.35);
+  const SweptPath legs(ScanOf({{1.0, 0.05}, {1.0, -0.05}}), kClearance, 5, std::make_pair(1.0, 0.0),
+                       0.35);
   EXPECT_TRUE(std::isinf(legs.FreeLength(0, true)));
   // A scanner that covers only the front half never sees behind.
   LaserScan front = ScanOf({});
@@ -85,7 +89,8 @@ TEST(SweptPathTest, ABeamWithoutAUsableReturnBlocksMotionTowardsIt) {
     const SweptPath p(s, kClearance, 5, std::nullopt, 0);
     EXPECT_LT(p.FreeLength(0, true), 0.01) << unknown;
     EXPECT_TRUE(std::isinf(p.FreeLength(0, false))) << "backing away from it is free; " << unknown;
-    EXPECT_TRUE(std::isinf(p.FreeLength(0, true, M_PI / 2))) << "so is driving off sideways; " << unknown;
+    EXPECT_TRUE(std::isinf(p.FreeLength(0, true, M_PI / 2)))
+        << "so is driving off sideways; " << unknown;
   }
   // A lost packet's worth of beams (33°) to the front left, from a LiDAR
   // mounted ahead of the base: the robot may not drive into the gap.
@@ -118,8 +123,8 @@ TEST(SweptPathTest, TheMountingPoseTakesScanPointsOntoTheBase) {
   half.ranges_m.assign(181, INFINITY);
   EXPECT_TRUE(SweptPath(half, kClearance, 5, std::nullopt, 0, Rigid2{0, 0, M_PI}).sees_behind());
   // The target's legs to ignore are given on the base too.
-  const SweptPath legs(ScanOf({{1.0, 0.05}, {1.0, -0.05}}), kClearance, 5, std::make_pair(1.3, 0.0), 0.35,
-                       Rigid2{0.3, 0, 0});
+  const SweptPath legs(ScanOf({{1.0, 0.05}, {1.0, -0.05}}), kClearance, 5, std::make_pair(1.3, 0.0),
+                       0.35, Rigid2{0.3, 0, 0});
   EXPECT_TRUE(std::isinf(legs.FreeLength(0, true)));
 }
 
@@ -128,7 +133,8 @@ TEST(SweptPathTest, TheMountingPoseTakesScanPointsOntoTheBase) {
 LaserScan HalfScanOf(const std::vector<std::pair<double, double>>& points) {
   LaserScan s = perception::testing::EmptyScan(181, -M_PI / 2, M_PI / 180);
   for (auto [x, y] : points) {
-    const int beam = static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad));
+    const int beam =
+        static_cast<int>(std::lround((std::atan2(y, x) - s.angle_min_rad) / s.angle_increment_rad));
     s.ranges_m[beam] = static_cast<float>(std::hypot(x, y));
   }
   return s;
@@ -140,8 +146,8 @@ TEST(SweptPathTest, SeveralLidarsEachAtItsMountMakeOneStopZone) {
   // a wall 1.5 m behind the base, seen by the back LiDAR 1.2 m ahead of it.
   const LaserScan front = HalfScanOf({{1.7, 0}});
   const LaserScan back = HalfScanOf({{1.2, 0}});
-  const SweptPath both({MountedScan{&front, front_mount}, MountedScan{&back, back_mount}}, kClearance, 5,
-                       std::nullopt, 0);
+  const SweptPath both({MountedScan{&front, front_mount}, MountedScan{&back, back_mount}},
+                       kClearance, 5, std::nullopt, 0);
   EXPECT_NEAR(both.FreeLength(0, true), 2.0 - kClearance, 0.01);
   EXPECT_NEAR(both.FreeLength(0, false), 1.5 - kClearance, 0.01);
   EXPECT_TRUE(both.sees_behind());

@@ -32,13 +32,15 @@ TEST(TargetLockTest, LocksByIdOrNearestAndFollowsSmoothMotion) {
   TargetLock lock(Defaults());
   std::vector<LockEvent> ev;
   EXPECT_EQ(lock.Lock(9, {P(1, 2, 0)}, T(0), &ev).code(), absl::StatusCode::kNotFound);
-  EXPECT_EQ(lock.Lock(1, {P(1, 2, 0, PersonState::kTentative)}, T(0), &ev).code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(lock.Lock(1, {P(1, 2, 0, PersonState::kTentative)}, T(0), &ev).code(),
+            absl::StatusCode::kNotFound);
   ASSERT_TRUE(lock.LockNearest({P(1, 3, 0), P(2, 1.5, 0.5), P(3, 9, 0)}, T(0), &ev).ok());
   EXPECT_EQ(lock.status().track_id, 2u);
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].kind, LockEvent::Kind::kLocked);
   ev.clear();
-  for (int i = 1; i <= 20; ++i) lock.Update(T(i * 0.05), {P(1, 3, 0), P(2, 1.5 + 0.05 * i, 0.5)}, &ev);
+  for (int i = 1; i <= 20; ++i)
+    lock.Update(T(i * 0.05), {P(1, 3, 0), P(2, 1.5 + 0.05 * i, 0.5)}, &ev);
   EXPECT_TRUE(ev.empty());
   EXPECT_EQ(lock.status().state, LockState::kLocked);
   EXPECT_NEAR(lock.status().x, 2.5, 1e-9);
@@ -227,7 +229,8 @@ TEST(TargetLockSignatureTest, ATrackThatTakesOverACoatLetsGoAndOnlyTheTargetsLoo
   // The coat's track, right on the prediction, does not get it back; a new
   // track with the target's legs beside it does, with its evidence.
   for (int k = 0; k < 10; ++k, ++i) {
-    lock.Update(T(0.05 * i), {Walking(1, 1 + 0.04 * i, 0, 0.55), Walking(7, 1.3 + 0.04 * i, 0.3, 0.11)}, &ev);
+    lock.Update(T(0.05 * i),
+                {Walking(1, 1 + 0.04 * i, 0, 0.55), Walking(7, 1.3 + 0.04 * i, 0.3, 0.11)}, &ev);
   }
   EXPECT_EQ(lock.status().track_id, 7u);
   EXPECT_EQ(lock.status().state, LockState::kLocked);
@@ -259,7 +262,8 @@ TEST(TargetLockSignatureTest, ItLearnsOnlyWhileNobodyElseIsNear) {
   // Someone walks 0.5 m beside the target the whole time: nothing learnt,
   // so nothing judged.
   for (int i = 1; i <= 100; ++i) {
-    lock.Update(T(0.05 * i), {Walking(1, 1 + 0.04 * i, 0, 0.11), Walking(2, 1 + 0.04 * i, 0.5, 0.11)}, &ev);
+    lock.Update(T(0.05 * i),
+                {Walking(1, 1 + 0.04 * i, 0, 0.11), Walking(2, 1 + 0.04 * i, 0.5, 0.11)}, &ev);
   }
   EXPECT_FALSE(lock.signature().Ready(Defaults().signature_learn_s()));
   EXPECT_EQ(lock.signature().learned().width_weight(), 0.0);
@@ -293,7 +297,8 @@ TEST(TargetLockSearchTest, AfterTheOcclusionItSearchesThenIsLost) {
   // 5.8 m on y = 0. Wearing a coat near there, or beyond the search radius
   // (3 m): not the target.
   lock.Update(T(8.2), {Walking(5, 6.5, 1.0, 0.55)}, &ev);
-  for (int i = 0; i < 10; ++i) lock.Update(T(8.25 + 0.05 * i), {Walking(5, 6.5, 1.0, 0.55), Walking(6, 11.0, 0, 0.11)}, &ev);
+  for (int i = 0; i < 10; ++i)
+    lock.Update(T(8.25 + 0.05 * i), {Walking(5, 6.5, 1.0, 0.55), Walking(6, 11.0, 0, 0.11)}, &ev);
   EXPECT_EQ(lock.status().state, LockState::kSearching);
   // The target's look 2 m from where it was expected: taken back once a
   // second of its gait is seen (not before).

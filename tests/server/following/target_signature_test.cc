@@ -99,7 +99,8 @@ TEST(TargetSignatureTest, IsReadyAfterTheLearningTime) {
 TEST(TargetSignatureTest, TheTargetFitsAndACoatOrAnotherPaceDoNot) {
   const TargetSignature sig = Learnt(5);
   const double wide = sig.WideAbove();
-  PersonLook same(0.25, 1.5), coat(0.25, 1.5), brisk(0.25, 1.5), narrow(0.25, 1.5), merged(0.25, 1.5);
+  PersonLook same(0.25, 1.5), coat(0.25, 1.5), brisk(0.25, 1.5), narrow(0.25, 1.5),
+      merged(0.25, 1.5);
   for (int i = 0; i < 40; ++i) {
     same.Add(Seen(0.12, Stride(i + 7), 0.85), 0.05, wide);
     coat.Add(Seen(0.55, 0, 0.8), 0.05, wide);
@@ -111,7 +112,8 @@ TEST(TargetSignatureTest, TheTargetFitsAndACoatOrAnotherPaceDoNot) {
   const SignatureFit fits = sig.Compare(same, 0.15, 1.0);
   EXPECT_LT(fits.distance, 1.0) << fits.Describe();
   EXPECT_LT(sig.Compare(merged, 0.15, 1.0).distance, 1.0);
-  EXPECT_LT(sig.Compare(narrow, 0.15, 1.0).distance, 1.0) << "a leg seen edge-on looks narrower, not someone else";
+  EXPECT_LT(sig.Compare(narrow, 0.15, 1.0).distance, 1.0)
+      << "a leg seen edge-on looks narrower, not someone else";
   const SignatureFit c = sig.Compare(coat, 0.15, 1.0, /*width_only=*/true);
   EXPECT_EQ(c.cue, "width");
   EXPECT_GT(c.distance, 1.0);

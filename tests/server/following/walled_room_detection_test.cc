@@ -23,7 +23,8 @@ double AcceptedLegShare(bool shadow_filter) {
   auto sc = sim::ParseScenario(
       "name: \"walled\" lidar { samples_per_scan: 900 range_noise_m: 0.01 } "
       "walls { from { x_m: 3 y_m: -4 } to { x_m: 3 y_m: 4 } } "
-      "people { id: 1 speed_mps: 0.8 path { waypoints { x_m: 1.5 y_m: -2 } waypoints { x_m: 1.2 y_m: 2 } } }",
+      "people { id: 1 speed_mps: 0.8 path { waypoints { x_m: 1.5 y_m: -2 } waypoints { x_m: 1.2 "
+      "y_m: 2 } } }",
       "<test>");
   EXPECT_TRUE(sc.ok()) << sc.status();
   v1::DaemonConfig config;
@@ -56,7 +57,8 @@ double AcceptedLegShare(bool shadow_filter) {
 TEST(WalledRoomDetectionTest, TheShadowFilterShowsTheModelLegsAsItLearntThem) {
   const double filtered = AcceptedLegShare(true);
   const double raw = AcceptedLegShare(false);
-  std::printf("legs accepted 1.2-1.5 m before a wall: %.0f %% filtered, %.0f %% raw\n", 100 * filtered, 100 * raw);
+  std::printf("legs accepted 1.2-1.5 m before a wall: %.0f %% filtered, %.0f %% raw\n",
+              100 * filtered, 100 * raw);
   EXPECT_GE(filtered, raw + 0.3);
 }
 

@@ -8,12 +8,13 @@
 namespace legd::foxglove_ws {
 namespace {
 
+using nlohmann::json;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using nlohmann::json;
 
 std::vector<recording::ChannelSpec> TwoChannels() {
-  return {{"/scan", "foxglove.LaserScan", std::string("\x0a\x01x", 3)}, {"/tf", "foxglove.FrameTransform", "abc"}};
+  return {{"/scan", "foxglove.LaserScan", std::string("\x0a\x01x", 3)},
+          {"/tf", "foxglove.FrameTransform", "abc"}};
 }
 
 TEST(FoxgloveProtocolTest, ServerInfoDeclaresNoCapabilities) {
@@ -50,15 +51,18 @@ TEST(FoxgloveProtocolTest, MessageDataIsOpcodeSubscriptionTimeAndPayloadLittleEn
 
 TEST(FoxgloveProtocolTest, SubscribeAndUnsubscribe) {
   ClientSession s(2);
-  EXPECT_TRUE(s.HandleText(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":2},{"id":7,"channelId":1}]})")
-                  .empty());
+  EXPECT_TRUE(
+      s.HandleText(
+           R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":2},{"id":7,"channelId":1}]})")
+          .empty());
   EXPECT_EQ(s.SubscriptionOf(1), 0u);
   EXPECT_EQ(s.SubscriptionOf(0), 7u);
   EXPECT_TRUE(s.HandleText(R"({"op":"unsubscribe","subscriptionIds":[7]})").empty());
   EXPECT_FALSE(s.Subscribed(0));
   EXPECT_TRUE(s.Subscribed(1));
   // The id may be used again once free.
-  EXPECT_TRUE(s.HandleText(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1}]})").empty());
+  EXPECT_TRUE(
+      s.HandleText(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1}]})").empty());
 }
 
 TEST(FoxgloveProtocolTest, BadRequestsGetAnErrorStatusAndTheRestStillApplies) {
@@ -82,14 +86,17 @@ TEST(FoxgloveProtocolTest, BadRequestsGetAnErrorStatusAndTheRestStillApplies) {
   EXPECT_EQ(s.SubscriptionOf(0), 3u);
   EXPECT_FALSE(s.Subscribed(1));
 
-  for (const char* bad : {"not json", "[1]", R"({"op":7})", R"({"op":"subscribe"})", R"({"op":"unsubscribe","subscriptionIds":5})",
-                          R"({"op":"unsubscribe","subscriptionIds":[99]})", R"({"op":"clientAdvertise","channels":[]})",
+  for (const char* bad : {"not json", "[1]", R"({"op":7})", R"({"op":"subscribe"})",
+                          R"({"op":"unsubscribe","subscriptionIds":5})",
+                          R"({"op":"unsubscribe","subscriptionIds":[99]})",
+                          R"({"op":"clientAdvertise","channels":[]})",
                           R"({"op":"getParameters","parameterNames":[]})"}) {
     const auto r = s.HandleText(bad);
     ASSERT_EQ(r.size(), 1u) << bad;
     EXPECT_EQ(json::parse(r[0])["level"], 2) << bad;
   }
-  EXPECT_THAT(json::parse(s.HandleBinary())["message"].get<std::string>(), HasSubstr("client publishing"));
+  EXPECT_THAT(json::parse(s.HandleBinary())["message"].get<std::string>(),
+              HasSubstr("client publishing"));
   // However long a request, a few errors answer it.
   std::string many = R"({"op":"subscribe","subscriptions":[)";
   for (int i = 0; i < 1000; ++i) many += i > 0 ? ",{}" : "{}";

@@ -52,7 +52,8 @@ class FoxgloveServerTest : public ::testing::Test {
         // A state change every ten scans (a running part's new detail is
         // not one).
         if (n % 10 == 0) {
-          components_.Set("source", n % 20 == 0 ? v1::COMPONENT_STATE_RUNNING : v1::COMPONENT_STATE_DEGRADED,
+          components_.Set("source",
+                          n % 20 == 0 ? v1::COMPONENT_STATE_RUNNING : v1::COMPONENT_STATE_DEGRADED,
                           absl::StrCat(n, " scans"));
         }
         absl::SleepFor(absl::Milliseconds(5));  // a scan thread's pace
@@ -69,7 +70,8 @@ class FoxgloveServerTest : public ::testing::Test {
   json Client(const std::vector<std::string>& args) {
     const std::string js = legd::testing::SourceDir() + "/tests/js";
     const char* node = std::getenv("LEGD_NODE");
-    std::vector<std::string> argv = {node != nullptr ? node : "/usr/bin/node", js + "/foxglove_client.mjs",
+    std::vector<std::string> argv = {node != nullptr ? node : "/usr/bin/node",
+                                     js + "/foxglove_client.mjs",
                                      "ws://" + server_->listen_address()};
     argv.insert(argv.end(), args.begin(), args.end());
     const auto r = legd::testing::RunCommand(argv, dir_, absl::Seconds(60));
@@ -94,7 +96,9 @@ TEST_F(FoxgloveServerTest, ClientsGetTheHubsFramesAndTheFeedsRunOnlyWhileOneIsCo
   EXPECT_EQ(hub_.scans().num_subscribers(), 0u);  // nobody connected: nothing computed
   // Two clients at once, each its own subscriptions.
   json a, b;
-  std::thread other([&] { b = Client({"--topics=/scan,/tf", "--count=20", "--timeout_ms=30000"}); });
+  std::thread other([&] {
+    b = Client({"--topics=/scan,/tf", "--count=20", "--timeout_ms=30000"});
+  });
   a = Client({"--topics=/legd/scans,/legd/status", "--count=5", "--timeout_ms=30000"});
   other.join();
   ASSERT_TRUE(a.is_object() && b.is_object());

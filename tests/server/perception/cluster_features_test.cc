@@ -47,7 +47,8 @@ TEST(ClusterFeaturesTest, RightAngleByHand) {
 
 TEST(ClusterFeaturesTest, CollinearPointsHaveZeroLinearityAndNoCircle) {
   const LaserScan scan = EmptyScan(100, -1.0, 0.01);
-  const ClusterFeatures f = ComputeFeatures(ClusterOf({{1, 0}, {1, 0.1}, {1, 0.2}, {1, 0.3}}), scan);
+  const ClusterFeatures f =
+      ComputeFeatures(ClusterOf({{1, 0}, {1, 0.1}, {1, 0.2}, {1, 0.3}}), scan);
   EXPECT_NEAR(f.linearity_m2, 0.0, 1e-12);
   EXPECT_DOUBLE_EQ(f.radius_m, 0.0);
   EXPECT_DOUBLE_EQ(f.circularity_m2, 0.0);

@@ -10,7 +10,8 @@ using ::testing::HasSubstr;
 
 TEST(LegClassifierFactoryTest, OnlyTheGeometricClassifierRunsWithoutAModel) {
   EXPECT_FALSE(ClassifierNeedsModel(v1::CLASSIFIER_KIND_GEOMETRIC));
-  for (auto kind : {v1::CLASSIFIER_KIND_SVDD, v1::CLASSIFIER_KIND_DWSVDD, v1::CLASSIFIER_KIND_DEFAULT}) {
+  for (auto kind :
+       {v1::CLASSIFIER_KIND_SVDD, v1::CLASSIFIER_KIND_DWSVDD, v1::CLASSIFIER_KIND_DEFAULT}) {
     EXPECT_TRUE(ClassifierNeedsModel(kind)) << v1::ClassifierKind_Name(kind);
     v1::ClassifierConfig config;
     config.set_kind(kind);
@@ -32,7 +33,8 @@ TEST(LegClassifierFactoryTest, AModelOfAnotherKindIsAnErrorNotASubstitution) {
   svdd.set_kind(v1::MODEL_KIND_SVDD);
   auto c = CreateLegClassifier(config, &svdd);
   ASSERT_FALSE(c.ok());
-  EXPECT_THAT(std::string(c.status().message()), HasSubstr("given a model of kind MODEL_KIND_SVDD"));
+  EXPECT_THAT(std::string(c.status().message()),
+              HasSubstr("given a model of kind MODEL_KIND_SVDD"));
   config.set_kind(v1::CLASSIFIER_KIND_UNSPECIFIED);
   EXPECT_FALSE(CreateLegClassifier(config, &svdd).ok());
 }
@@ -43,7 +45,8 @@ TEST(LegClassifierFactoryTest, NamesRoundTrip) {
     ASSERT_TRUE(kind.ok()) << name;
     EXPECT_EQ(ClassifierName(*kind), name);
   }
-  EXPECT_THAT(std::string(ClassifierKindFromName("rbf").status().message()), HasSubstr("unknown classifier 'rbf'"));
+  EXPECT_THAT(std::string(ClassifierKindFromName("rbf").status().message()),
+              HasSubstr("unknown classifier 'rbf'"));
   EXPECT_EQ(ClassifierName(v1::CLASSIFIER_KIND_UNSPECIFIED), "unspecified");
 }
 

@@ -41,8 +41,8 @@ LaserScan Room() {
 TEST(LegDetectorTest, EveryClassifierScoresTheFeaturesItIsGivenAsTheFullSet) {
   const LaserScan scan = Room();
   const auto seg = testing::LegSegmentation();
-  for (auto kind : {v1::CLASSIFIER_KIND_GEOMETRIC, v1::CLASSIFIER_KIND_SVDD, v1::CLASSIFIER_KIND_DWSVDD,
-                    v1::CLASSIFIER_KIND_DEFAULT}) {
+  for (auto kind : {v1::CLASSIFIER_KIND_GEOMETRIC, v1::CLASSIFIER_KIND_SVDD,
+                    v1::CLASSIFIER_KIND_DWSVDD, v1::CLASSIFIER_KIND_DEFAULT}) {
     v1::DaemonConfig config;
     MaterializeDefaults(&config);
     config.mutable_perception()->mutable_classifier()->set_kind(kind);
@@ -53,8 +53,8 @@ TEST(LegDetectorTest, EveryClassifierScoresTheFeaturesItIsGivenAsTheFullSet) {
     ASSERT_GE(candidates.size(), 6u);
     for (const auto& c : candidates) {
       const LegScore full = (*classifier)->Classify(ComputeFeatures(c.cluster, scan));
-      EXPECT_EQ(c.score.score, full.score) << (*classifier)->name() << " at " << c.cluster.mean_x << ", "
-                                           << c.cluster.mean_y;
+      EXPECT_EQ(c.score.score, full.score)
+          << (*classifier)->name() << " at " << c.cluster.mean_x << ", " << c.cluster.mean_y;
       EXPECT_EQ(c.score.decision_value, full.decision_value) << (*classifier)->name();
     }
   }

@@ -10,7 +10,8 @@
 namespace legd::perception::testing {
 
 // A cluster from explicit points (beams numbered from `first_beam`).
-inline PointCluster ClusterOf(const std::vector<std::pair<double, double>>& xy, int first_beam = 10) {
+inline PointCluster ClusterOf(const std::vector<std::pair<double, double>>& xy,
+                              int first_beam = 10) {
   PointCluster c;
   int beam = first_beam;
   for (const auto& [x, y] : xy) {

@@ -21,7 +21,7 @@ LaserScan Scan(int n) {
 }
 
 TEST(ScanDecimationTest, StridesTowardsTheModelsResolution) {
-  constexpr double kLegTracker = 0.0061359;  // 0.3516°
+  constexpr double kLegTracker = 0.0061359;                // 0.3516°
   EXPECT_EQ(DetectionStride(Scan(1024), kLegTracker), 1);  // 0.35°: as trained
   EXPECT_EQ(DetectionStride(Scan(1440), kLegTracker), 1);  // 0.25°: 1.4, nearest 1
   EXPECT_EQ(DetectionStride(Scan(3600), kLegTracker), 4);  // 0.1°: 3.5 -> 4

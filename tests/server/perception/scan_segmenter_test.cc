@@ -184,7 +184,8 @@ TEST(ScanSegmenterTest, EuclideanClustersAreLegTrackersOnRandomScenes) {
     }
     const auto points = ValidPoints(s);
     for (double d : {0.05, 0.13, 0.4}) {
-      ASSERT_EQ(Beams(EuclideanClusters(points, inc, d)), Beams(ReferenceClusters(points, inc, d), points))
+      ASSERT_EQ(Beams(EuclideanClusters(points, inc, d)),
+                Beams(ReferenceClusters(points, inc, d), points))
           << "trial " << trial << " beams " << n << " fov " << fov << " d " << d;
       ++scenes;
     }
@@ -202,8 +203,8 @@ TEST(ScanSegmenterTest, APointReachedOnlyOneWayJoinsTheClusterThatReachesIt) {
   // alone.
   LaserScan s = EmptyScan(61, 0.0, 0.01);
   for (int i = 0; i <= 22; ++i) s.ranges_m[i] = 0.3f;
-  s.ranges_m[10] = 1.0f;       // a
-  s.ranges_m[23] = 0.99156f;   // b
+  s.ranges_m[10] = 1.0f;      // a
+  s.ranges_m[23] = 0.99156f;  // b
   for (int i = 24; i <= 40; ++i) s.ranges_m[i] = static_cast<float>(0.99 - (i - 24) * (0.69 / 16));
   const auto points = ValidPoints(s);
   const auto clusters = EuclideanClusters(points, s.angle_increment_rad, 0.13);
@@ -231,7 +232,8 @@ TEST(ScanSegmenterTest, ALongSegmentThatStartsNearAnotherAndEndsAtTheSeamReaches
   for (const LaserScan* s : {&ccw, &cw}) {
     const auto points = ValidPoints(*s);
     const auto clusters = EuclideanClusters(points, s->angle_increment_rad, 0.13);
-    EXPECT_EQ(Beams(clusters), Beams(ReferenceClusters(points, s->angle_increment_rad, 0.13), points));
+    EXPECT_EQ(Beams(clusters),
+              Beams(ReferenceClusters(points, s->angle_increment_rad, 0.13), points));
     EXPECT_EQ(clusters.size(), 1u);
   }
 }

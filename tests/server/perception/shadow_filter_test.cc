@@ -25,8 +25,10 @@ v1::ShadowFilterConfig On(double min_angle_deg = 10, uint32_t neighbors = 0) {
 
 // Beams over ±30° with a wall x = wall_x_m facing the sensor.
 LaserScan WallScan(double wall_x_m, double inc = kInc) {
-  LaserScan s = EmptyScan(static_cast<int>(std::lround(1.0472 / std::abs(inc))), inc > 0 ? -0.5236 : 0.5236, inc);
-  for (size_t i = 0; i < s.ranges_m.size(); ++i) s.ranges_m[i] = static_cast<float>(wall_x_m / std::cos(s.BeamAngle(i)));
+  LaserScan s = EmptyScan(static_cast<int>(std::lround(1.0472 / std::abs(inc))),
+                          inc > 0 ? -0.5236 : 0.5236, inc);
+  for (size_t i = 0; i < s.ranges_m.size(); ++i)
+    s.ranges_m[i] = static_cast<float>(wall_x_m / std::cos(s.BeamAngle(i)));
   return s;
 }
 
@@ -113,7 +115,8 @@ TEST(ShadowFilterTest, AGrazingWallGoesBelowTheAngleAndStaysAboveIt) {
   // it at a grazing angle.
   for (const auto& [min_angle, expect_removed] : {std::pair{10.0, true}, std::pair{1.0, false}}) {
     LaserScan s = EmptyScan(200, 0.05, kInc);
-    for (size_t i = 0; i < s.ranges_m.size(); ++i) s.ranges_m[i] = static_cast<float>(0.3 / std::sin(s.BeamAngle(i)));
+    for (size_t i = 0; i < s.ranges_m.size(); ++i)
+      s.ranges_m[i] = static_cast<float>(0.3 / std::sin(s.BeamAngle(i)));
     // At beam 0 (2.9°) the wall makes ~2.9° with the beam.
     const int removed = RemoveShadowPoints(On(min_angle), &s);
     EXPECT_EQ(removed > 0, expect_removed) << min_angle << "°: " << removed;
@@ -134,7 +137,8 @@ TEST(ShadowFilterTest, OffChangesNothing) {
   const auto before = s.ranges_m;
   v1::ShadowFilterConfig off;
   EXPECT_EQ(RemoveShadowPoints(off, &s), 0);
-  for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(std::isnan(s.ranges_m[i]), std::isnan(before[i]));
+  for (size_t i = 0; i < before.size(); ++i)
+    EXPECT_EQ(std::isnan(s.ranges_m[i]), std::isnan(before[i]));
 }
 
 }  // namespace

@@ -67,7 +67,8 @@ TEST(ShapeFeaturesTest, AveragesRunsOfBeamsFinerThanTwoCentimetres) {
   // Coarser than 2 cm (5 m at 0.5°: 4.4 cm): every point kept.
   std::vector<std::pair<double, double>> far;
   for (int i = 0; i < 4; ++i) far.push_back({5.0, (i - 2) * 5.0 * std::tan(0.5 * kDeg)});
-  const ClusterFeatures g = ComputeFeatures(testing::ClusterOf(far), testing::EmptyScan(100, -0.1, 0.5 * kDeg));
+  const ClusterFeatures g =
+      ComputeFeatures(testing::ClusterOf(far), testing::EmptyScan(100, -0.1, 0.5 * kDeg));
   EXPECT_EQ(g.shape_points, 4);
 }
 

@@ -20,8 +20,8 @@ namespace legd {
 namespace {
 
 struct Tracked {
-  int scans = 0;      // with the walker in the ground truth
-  int found = 0;      // of those, with a reported person within 0.5 m
+  int scans = 0;           // with the walker in the ground truth
+  int found = 0;           // of those, with a reported person within 0.5 m
   std::set<uint64_t> ids;  // the ids that found it
 };
 
@@ -29,8 +29,11 @@ struct Tracked {
 Tracked TrackAt(int hz) {
   auto scenario = sim::ParseScenario(
       absl::StrCat("name: \"walker\" lidar { model: SIM_LIDAR_MODEL_GENERIC samples_per_scan: 900 "
-                   "scan_frequency_hz: ", hz, " } "
-                   "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 3 y_m: -2 } waypoints { x_m: 3 y_m: 2 } } }"),
+                   "scan_frequency_hz: ",
+                   hz,
+                   " } "
+                   "people { id: 1 speed_mps: 1.0 path { waypoints { x_m: 3 y_m: -2 } waypoints { "
+                   "x_m: 3 y_m: 2 } } }"),
       "<test>");
   EXPECT_TRUE(scenario.ok()) << scenario.status();
   v1::DaemonConfig config;
@@ -42,7 +45,8 @@ Tracked TrackAt(int hz) {
   Tracked t;
   for (int i = 0; i < 20 * hz; ++i) {
     const sim::SimScan s = session.Next();
-    const auto out = pipeline.Process(sim::ToLaserScan(s, i, scenario->lidar().max_range_m()), s.robot);
+    const auto out =
+        pipeline.Process(sim::ToLaserScan(s, i, scenario->lidar().max_range_m()), s.robot);
     if (s.ground_truth.empty()) continue;
     ++t.scans;
     const auto& g = s.ground_truth.front();

@@ -46,7 +46,8 @@ std::string Line(const PipelineOutput& out) {
     absl::StrAppend(&l, " ", c.cluster.points.size(), ":", absl::StrFormat("%.7f", c.score.score));
   }
   absl::StrAppend(&l, " | t");
-  for (const auto& p : out.people) absl::StrAppend(&l, " ", p.id, absl::StrFormat(":%.5f:%.5f", p.x, p.y));
+  for (const auto& p : out.people)
+    absl::StrAppend(&l, " ", p.id, absl::StrFormat(":%.5f:%.5f", p.x, p.y));
   return l;
 }
 
@@ -95,7 +96,9 @@ void Compare(const std::string& name, const std::vector<std::string>& lines) {
   int differing = 0;
   for (size_t i = 0; i < lines.size(); ++i) {
     if (Same(lines[i], golden[i])) continue;
-    if (++differing <= 3) ADD_FAILURE() << name << " scan " << i << ":\n  now  " << lines[i] << "\n  was  " << golden[i];
+    if (++differing <= 3)
+      ADD_FAILURE() << name << " scan " << i << ":\n  now  " << lines[i] << "\n  was  "
+                    << golden[i];
   }
   EXPECT_EQ(differing, 0) << name << ": scans whose outputs changed";
 }
@@ -116,12 +119,18 @@ std::vector<ScanFrame> Synthetic(int beams, int scans) {
   return frames;
 }
 
-TEST(PipelineGoldenTest, GeneralTrackingMoving1) { Compare("general_tracking_moving_1", Outputs(Bag("general_tracking_moving_1.bag"))); }
+TEST(PipelineGoldenTest, GeneralTrackingMoving1) {
+  Compare("general_tracking_moving_1", Outputs(Bag("general_tracking_moving_1.bag")));
+}
 TEST(PipelineGoldenTest, PersonFollowingOutdoor1) {
   Compare("person_following_outdoor_1", Outputs(Bag("person_following_outdoor_1.bag")));
 }
-TEST(PipelineGoldenTest, SyntheticR2000At3600Beams) { Compare("synthetic_r2000_3600", Outputs(Synthetic(3600, 60))); }
-TEST(PipelineGoldenTest, SyntheticR2000At8400Beams) { Compare("synthetic_r2000_8400", Outputs(Synthetic(8400, 30))); }
+TEST(PipelineGoldenTest, SyntheticR2000At3600Beams) {
+  Compare("synthetic_r2000_3600", Outputs(Synthetic(3600, 60)));
+}
+TEST(PipelineGoldenTest, SyntheticR2000At8400Beams) {
+  Compare("synthetic_r2000_8400", Outputs(Synthetic(8400, 30)));
+}
 
 }  // namespace
 }  // namespace legd

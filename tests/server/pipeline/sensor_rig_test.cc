@@ -22,7 +22,8 @@ const Rigid2 kFront{0.3, 0, 0};
 const Rigid2 kBack{-0.3, 0, M_PI};
 
 SensorRig FrontAndBack() {
-  return SensorRig({{"front", "laser_front", kFront, true}, {"back", "laser_back", kBack, true}}, "base_link");
+  return SensorRig({{"front", "laser_front", kFront, true}, {"back", "laser_back", kBack, true}},
+                   "base_link");
 }
 
 TEST(SensorRigTest, WithOneLidarPeopleStayInItsFrame) {
@@ -89,7 +90,8 @@ TEST(SensorRigTest, APersonWalkingFromTheFrontLidarsViewIntoTheBacksKeepsOneTrac
       "lidar { samples_per_scan: 900 scan_frequency_hz: 20 range_noise_m: 0.008 max_range_m: 30 } "
       "walls { from { x_m: -7 y_m: -4 } to { x_m: 7 y_m: -4 } } "
       "walls { from { x_m: 7 y_m: 4 } to { x_m: -7 y_m: 4 } } "
-      "people { id: 1 speed_mps: 0.9 path { waypoints { x_m: 4.5 y_m: 1.2 } waypoints { x_m: -4.5 y_m: 1.2 } } }",
+      "people { id: 1 speed_mps: 0.9 path { waypoints { x_m: 4.5 y_m: 1.2 } waypoints { x_m: -4.5 "
+      "y_m: 1.2 } } }",
       "<test>");
   ASSERT_TRUE(scenario.ok()) << scenario.status();
   auto world = std::make_shared<sim::SharedWorld>(*scenario, 3);

@@ -26,7 +26,8 @@ TEST(FoxgloveFramesTest, TheTargetIsDrawnOnlyWhileTheLockPlacesIt) {
   lock.set_state(v1::LOCK_STATE_SEARCHING);
   const auto searching = FoxgloveTarget(lock);
   EXPECT_EQ(searching.entities(0).texts(0).text(), "SEARCHING 4");
-  EXPECT_NE(searching.entities(0).cylinders(0).color().g(), locked.entities(0).cylinders(0).color().g());
+  EXPECT_NE(searching.entities(0).cylinders(0).color().g(),
+            locked.entities(0).cylinders(0).color().g());
 }
 
 TEST(FoxgloveFramesTest, TheStopZoneIsRedWhileTheRobotIsHeld) {

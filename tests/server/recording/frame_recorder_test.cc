@@ -101,8 +101,9 @@ TEST_F(FrameRecorderTest, RecordsEveryStreamAsLegdAndFoxgloveChannels) {
   for (const auto& spec : RecordingChannels(true)) {
     EXPECT_THAT(got.channels, Contains(Pair(spec.topic, spec.schema_name)));
   }
-  for (const char* topic : {"/legd/scans", "/legd/leg_clusters", "/legd/tracks", "/legd/target_lock",
-                            "/legd/setpoints", "/scan", "/people", "/leg_clusters", "/target", "/stop_zone"}) {
+  for (const char* topic :
+       {"/legd/scans", "/legd/leg_clusters", "/legd/tracks", "/legd/target_lock", "/legd/setpoints",
+        "/scan", "/people", "/leg_clusters", "/target", "/stop_zone"}) {
     EXPECT_EQ(got.Count(topic), 1u) << topic;
   }
 
@@ -116,7 +117,8 @@ TEST_F(FrameRecorderTest, RecordsEveryStreamAsLegdAndFoxgloveChannels) {
   EXPECT_TRUE(std::isinf(scan.ranges_m(5)));
   EXPECT_TRUE(std::isnan(scan.ranges_m(6)));
   // Logged when legd published it, published at the scan's time.
-  EXPECT_EQ(got.On("/legd/scans")[0]->log_time_ns, static_cast<uint64_t>(absl::ToUnixNanos(clock_.Now())));
+  EXPECT_EQ(got.On("/legd/scans")[0]->log_time_ns,
+            static_cast<uint64_t>(absl::ToUnixNanos(clock_.Now())));
   EXPECT_EQ(got.On("/legd/scans")[0]->publish_time_ns,
             static_cast<uint64_t>(absl::ToUnixNanos(clock_.Now() - absl::Milliseconds(30))));
 
@@ -157,7 +159,8 @@ TEST_F(FrameRecorderTest, RecordsEveryStreamAsLegdAndFoxgloveChannels) {
     ASSERT_TRUE(s.ParseFromString(m->data));
     states.push_back(s.name() + "=" + v1::ComponentState_Name(s.state()));
   }
-  EXPECT_THAT(states, ::testing::ElementsAre("recording=COMPONENT_STATE_RUNNING", "source=COMPONENT_STATE_RUNNING",
+  EXPECT_THAT(states, ::testing::ElementsAre("recording=COMPONENT_STATE_RUNNING",
+                                             "source=COMPONENT_STATE_RUNNING",
                                              "source=COMPONENT_STATE_DEGRADED"));
   EXPECT_EQ(components_.Snapshot()[0].state, v1::COMPONENT_STATE_STOPPED);
 }
@@ -212,7 +215,8 @@ TEST_F(FrameRecorderTest, ARecordingThatEndsByItselfFailsAndUnsubscribes) {
 TEST_F(FrameRecorderTest, ATimeInThePathNamesEachRecordingByItsStart) {
   EXPECT_EQ(ExpandRecordingPath("/r/run-{time}.mcap", absl::FromUnixSeconds(1'700'000'000)),
             "/r/run-20231114T221320Z.mcap");
-  EXPECT_EQ(ExpandRecordingPath("/r/run.mcap", absl::FromUnixSeconds(1'700'000'000)), "/r/run.mcap");
+  EXPECT_EQ(ExpandRecordingPath("/r/run.mcap", absl::FromUnixSeconds(1'700'000'000)),
+            "/r/run.mcap");
   recording_.set_path(dir_ + "/run-{time}.mcap");
   ASSERT_TRUE(frames_.Start(recording_).ok());
   ASSERT_TRUE(frames_.Stop().ok());

@@ -5,12 +5,12 @@
 #include "absl/synchronization/notification.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "legd/v1/daemon.pb.h"
 #include "proto/config_rules.h"
 #include "server/recording/protobuf_schema.h"
 #include "server/testing/fake_clock.h"
 #include "tests/testing/mcap_read.h"
 #include "tests/testing/subprocess.h"
-#include "legd/v1/daemon.pb.h"
 
 namespace legd::recording {
 namespace {
@@ -26,7 +26,8 @@ class McapRecorderTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::vector<ChannelSpec> Channels() const {
-    return {{"/status", "legd.v1.ComponentStatus", FileDescriptorSetOf(v1::ComponentStatus::descriptor())}};
+    return {{"/status", "legd.v1.ComponentStatus",
+             FileDescriptorSetOf(v1::ComponentStatus::descriptor())}};
   }
   static McapRecorder::Job Message(uint64_t i) {
     return [i](MessageSink& out) { out.Write(0, 1000 + i, 1000 + i, std::to_string(i)); };

@@ -8,10 +8,10 @@
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
+#include "drivers/mcap/mcap_files.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "legd/v1/perception_service.pb.h"
-#include "drivers/mcap/mcap_files.h"
 #include "server/recording/protobuf_schema.h"
 #include "tests/testing/mcap_read.h"
 #include "tests/testing/subprocess.h"
@@ -91,7 +91,8 @@ TEST_F(SplitMcapWriterTest, WritesEveryMessageWithItsChannelSchemaAndTimes) {
     SplitMcapWriter w(c, TwoChannels());
     ASSERT_TRUE(w.Open().ok());
     for (uint64_t i = 0; i < 100; ++i) {
-      ASSERT_TRUE(w.Write(i % 2, kT0 + i * 20 * kMs, kT0 + i * 20 * kMs - 5 * kMs, Payload(i, 500)).ok());
+      ASSERT_TRUE(
+          w.Write(i % 2, kT0 + i * 20 * kMs, kT0 + i * 20 * kMs - 5 * kMs, Payload(i, 500)).ok());
     }
     ASSERT_TRUE(w.Close().ok());
     EXPECT_EQ(w.stats().messages, 100u);
@@ -162,7 +163,8 @@ TEST_F(SplitMcapWriterTest, AnUnfinishedFileHoldsEveryChunkOlderThanTheInterval)
   SplitMcapWriter w(c, TwoChannels());
   ASSERT_TRUE(w.Open().ok());
   // 50 messages at 20 ms: 1 s of data, chunks closed every 100 ms.
-  for (uint64_t i = 0; i < 50; ++i) ASSERT_TRUE(w.Write(0, kT0 + i * 20 * kMs, kT0, Payload(i, 300)).ok());
+  for (uint64_t i = 0; i < 50; ++i)
+    ASSERT_TRUE(w.Write(0, kT0 + i * 20 * kMs, kT0, Payload(i, 300)).ok());
   fs::copy_file(dir_ + "/run_0.mcap", dir_ + "/killed.mcap");
   const auto killed = testing::ReadMcap(dir_ + "/killed.mcap");
   ASSERT_TRUE(killed.opened);
@@ -170,7 +172,8 @@ TEST_F(SplitMcapWriterTest, AnUnfinishedFileHoldsEveryChunkOlderThanTheInterval)
   // The open chunk began at the last multiple of 100 ms that closed one.
   EXPECT_GE(killed.messages.size(), 45u);
   EXPECT_LT(killed.messages.size(), 50u);
-  for (size_t i = 0; i < killed.messages.size(); ++i) EXPECT_EQ(killed.messages[i].data, Payload(i, 300));
+  for (size_t i = 0; i < killed.messages.size(); ++i)
+    EXPECT_EQ(killed.messages[i].data, Payload(i, 300));
 
   // Tick closes the open chunk once it is old, with no new message.
   ASSERT_TRUE(w.Tick(kT0 + 49 * 20 * kMs + 150 * kMs).ok());
@@ -185,7 +188,8 @@ TEST_F(SplitMcapWriterTest, SplitsBySizeAndByDurationEachFileComplete) {
   c.set_split_size_bytes(64 << 10);
   SplitMcapWriter w(c, TwoChannels());
   ASSERT_TRUE(w.Open().ok());
-  for (uint64_t i = 0; i < 200; ++i) ASSERT_TRUE(w.Write(i % 2, kT0 + i * kMs, kT0, Payload(i, 1000)).ok());
+  for (uint64_t i = 0; i < 200; ++i)
+    ASSERT_TRUE(w.Write(i % 2, kT0 + i * kMs, kT0, Payload(i, 1000)).ok());
   ASSERT_TRUE(w.Close().ok());
   const auto files = Files();
   ASSERT_GE(files.size(), 3u);  // 200 kB in 64 kB splits
@@ -206,7 +210,8 @@ TEST_F(SplitMcapWriterTest, SplitsBySizeAndByDurationEachFileComplete) {
   d.set_split_duration_s(1.0);
   SplitMcapWriter by_time(d, TwoChannels());
   ASSERT_TRUE(by_time.Open().ok());
-  for (uint64_t i = 0; i < 250; ++i) ASSERT_TRUE(by_time.Write(0, kT0 + i * 20 * kMs, kT0, "m").ok());
+  for (uint64_t i = 0; i < 250; ++i)
+    ASSERT_TRUE(by_time.Write(0, kT0 + i * 20 * kMs, kT0, "m").ok());
   ASSERT_TRUE(by_time.Close().ok());
   // 5 s of messages in 1 s splits.
   EXPECT_EQ(Files().size(), 5u);
@@ -230,7 +235,8 @@ TEST_F(SplitMcapWriterTest, DeletesTheOldestSplitsToStayWithinTheBudget) {
   EXPECT_FALSE(fs::exists(dir_ + "/run_0.mcap"));
   const uint64_t last = w.stats().files_started - 1;
   EXPECT_TRUE(fs::exists(dir_ + "/" + drivers::McapSplitPath("run.mcap", last)));
-  EXPECT_TRUE(testing::ReadMcap(dir_ + "/" + drivers::McapSplitPath("run.mcap", last - 1)).has_summary);
+  EXPECT_TRUE(
+      testing::ReadMcap(dir_ + "/" + drivers::McapSplitPath("run.mcap", last - 1)).has_summary);
 }
 
 TEST_F(SplitMcapWriterTest, StopsAtTheBudgetWhenToldToKeepingCompleteFiles) {
@@ -240,7 +246,8 @@ TEST_F(SplitMcapWriterTest, StopsAtTheBudgetWhenToldToKeepingCompleteFiles) {
   ASSERT_TRUE(w.Open().ok());
   absl::Status s;
   uint64_t written = 0;
-  for (; written < 1000 && s.ok(); ++written) s = w.Write(0, kT0 + written * kMs, kT0, Payload(written, 1000));
+  for (; written < 1000 && s.ok(); ++written)
+    s = w.Write(0, kT0 + written * kMs, kT0, Payload(written, 1000));
   EXPECT_EQ(s.code(), absl::StatusCode::kResourceExhausted);
   EXPECT_THAT(s.message(), HasSubstr("max_total_bytes"));
   EXPECT_LT(written, 300u);
@@ -282,7 +289,8 @@ TEST_F(SplitMcapWriterTest, ReportsAFullDiskAndKeepsWhatWasWritten) {
   EXPECT_TRUE(w.Close().ok());  // nothing more to finish
   const auto got = testing::ReadMcap(dir_ + "/run_0.mcap");
   EXPECT_GT(got.messages.size(), 50u);
-  for (size_t k = 0; k < got.messages.size(); ++k) ASSERT_EQ(got.messages[k].data, Payload(k, 1000));
+  for (size_t k = 0; k < got.messages.size(); ++k)
+    ASSERT_EQ(got.messages[k].data, Payload(k, 1000));
 }
 
 }  // namespace

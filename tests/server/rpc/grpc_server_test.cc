@@ -116,11 +116,13 @@ TEST(GrpcServerHealthTest, AServiceHeldDownIsNotServingAlone) {
   FakeModels models;
   DaemonService daemon{&status, &models, rpc::CallEnv{&auth, &limiter, &clock}};
   grpc::Service other;  // no methods: health checks go by the name it is given
-  auto s = GrpcServer::Start(LoopbackConfig(), {{"legd.v1.Daemon", &daemon}, {"legd.v1.Perception", &other}});
+  auto s = GrpcServer::Start(LoopbackConfig(),
+                             {{"legd.v1.Daemon", &daemon}, {"legd.v1.Perception", &other}});
   ASSERT_TRUE(s.ok()) << s.status();
   client::LegdClient client((*s)->listen_address(), absl::Seconds(5));
   (*s)->SetServiceUp("legd.v1.Perception", false);
-  EXPECT_EQ(*client.CheckHealth("legd.v1.Perception"), Serving::NOT_SERVING) << "the server is not serving yet";
+  EXPECT_EQ(*client.CheckHealth("legd.v1.Perception"), Serving::NOT_SERVING)
+      << "the server is not serving yet";
   (*s)->SetServing(true);
   EXPECT_EQ(*client.CheckHealth(), Serving::SERVING);
   EXPECT_EQ(*client.CheckHealth("legd.v1.Daemon"), Serving::SERVING);
@@ -134,8 +136,8 @@ TEST(GrpcServerHealthTest, AServiceHeldDownIsNotServingAlone) {
 TEST_F(GrpcServerTest, SecondServerOnTheSamePortIsRefused) {
   FakeStatus other_status;
   DaemonService other(&other_status, &models_, rpc::CallEnv{&auth_, &limiter_, &clock_});
-  auto s = GrpcServer::Start(LoopbackConfig(server_->listen_address()),
-                             {{"legd.v1.Daemon", &other}});
+  auto s =
+      GrpcServer::Start(LoopbackConfig(server_->listen_address()), {{"legd.v1.Daemon", &other}});
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.status().code(), absl::StatusCode::kUnavailable);
   EXPECT_THAT(s.status().message(), HasSubstr(server_->listen_address()));

@@ -1,21 +1,22 @@
 // The publish hub end to end in one process: the real Perception and
 // Following services on a real gRPC server over loopback, fed by the test.
 
+#include "server/rpc/live_publisher.h"
+
 #include <atomic>
 #include <thread>
 
+#include "base/metrics.h"
 #include "client/legd_client.h"
 #include "gmock/gmock.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/support/sync_stream.h"
 #include "gtest/gtest.h"
-#include "proto/status_details.h"
 #include "proto/config_rules.h"
-#include "base/metrics.h"
+#include "proto/status_details.h"
 #include "server/rpc/following_service.h"
 #include "server/rpc/grpc_server.h"
-#include "server/rpc/live_publisher.h"
 #include "server/rpc/perception_service.h"
 #include "server/testing/fake_clock.h"
 
@@ -132,7 +133,8 @@ class PublishHubTest : public ::testing::Test {
 TEST_F(PublishHubTest, AStalledSubscriberNeverHoldsBackTheOthers) {
   // The stalled client opens a stream and never reads: its frames pile up
   // in the transport until flow control stops the writes, then it drops.
-  auto stalled_channel = grpc::CreateChannel(server_->listen_address(), grpc::InsecureChannelCredentials());
+  auto stalled_channel =
+      grpc::CreateChannel(server_->listen_address(), grpc::InsecureChannelCredentials());
   auto stalled_stub = v1::Perception::NewStub(stalled_channel);
   grpc::ClientContext stalled_ctx;
   auto stalled = stalled_stub->StreamScans(&stalled_ctx, v1::StreamScansRequest());
@@ -143,11 +145,14 @@ TEST_F(PublishHubTest, AStalledSubscriberNeverHoldsBackTheOthers) {
   std::atomic<bool> in_order{true};
   std::thread reader([&] {
     // 25200 beams: the densest R2000 scan, ~100 kB per frame.
-    (void)fast.WatchScans(v1::StreamScansRequest(), [&](const v1::Scan& s) {
-      if (s.sequence() <= last_seq.load()) in_order = false;
-      last_seq = s.sequence();
-      return ++received < 1000000;
-    }, absl::Seconds(30));
+    (void)fast.WatchScans(
+        v1::StreamScansRequest(),
+        [&](const v1::Scan& s) {
+          if (s.sequence() <= last_seq.load()) in_order = false;
+          last_seq = s.sequence();
+          return ++received < 1000000;
+        },
+        absl::Seconds(30));
   });
   AwaitSubscribers(2);
   constexpr int kFrames = 400;
@@ -186,10 +191,13 @@ TEST_F(PublishHubOnFrameTimeTest, MaxRateHoldsFramesBackAndSequencesShowTheGaps)
   std::thread reader([&] {
     v1::StreamScansRequest r;
     r.set_max_rate_hz(10);
-    (void)c.WatchScans(r, [&](const v1::Scan& s) {
-      seqs.push_back(s.sequence());
-      return true;
-    }, absl::Seconds(20));
+    (void)c.WatchScans(
+        r,
+        [&](const v1::Scan& s) {
+          seqs.push_back(s.sequence());
+          return true;
+        },
+        absl::Seconds(20));
   });
   AwaitSubscribers(1);
   // 100 frames over one second at 100 Hz.
@@ -219,11 +227,14 @@ TEST_F(PublishHubOnFrameTimeTest, AHeldFrameIsSentAtItsSlotWhenNoNewerFrameComes
   std::thread reader([&] {
     v1::StreamVelocitySetpointsRequest r;
     r.set_max_rate_hz(5);
-    (void)c.WatchVelocitySetpoints(r, [&](const v1::VelocitySetpoint& s) {
-      legd::MutexLock l(&mu);
-      speeds.push_back(s.linear_mps());
-      return true;
-    }, absl::Seconds(20));
+    (void)c.WatchVelocitySetpoints(
+        r,
+        [&](const v1::VelocitySetpoint& s) {
+          legd::MutexLock l(&mu);
+          speeds.push_back(s.linear_mps());
+          return true;
+        },
+        absl::Seconds(20));
   });
   AwaitSubscribers(1, hub_->setpoints());
   const absl::Time until = absl::Now() + absl::Seconds(10);
@@ -258,10 +269,13 @@ TEST_F(PublishHubOnFrameTimeTest, AWallClockStepBackDoesNotStallARateLimitedStre
   std::thread reader([&] {
     v1::StreamScansRequest r;
     r.set_max_rate_hz(10);
-    (void)c.WatchScans(r, [&](const v1::Scan&) {
-      ++got;
-      return true;
-    }, absl::Seconds(20));
+    (void)c.WatchScans(
+        r,
+        [&](const v1::Scan&) {
+          ++got;
+          return true;
+        },
+        absl::Seconds(20));
   });
   AwaitSubscribers(1);
   PublishScan(1);
@@ -284,7 +298,8 @@ TEST_F(PublishHubTest, AMaxRateEqualToTheScanRateKeepsEveryScanDespiteJitter) {
   std::thread reader([&] {
     v1::StreamScansRequest r;
     r.set_max_rate_hz(20);
-    (void)c.WatchScans(r, [&](const v1::Scan&) { return ++got > 0; }, absl::Seconds(20));
+    (void)c.WatchScans(
+        r, [&](const v1::Scan&) { return ++got > 0; }, absl::Seconds(20));
   });
   AwaitSubscribers(1);
   // 40 scans at 20 Hz, each alternately 2 ms early and late.
@@ -306,15 +321,28 @@ TEST_F(PublishHubTest, FramesAreBuiltPerRequestedCoordinateFrame) {
   std::thread a([&] {
     v1::StreamTracksRequest r;
     r.set_frame(v1::FRAME_ODOM);
-    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) { odom = f; return false; }, absl::Seconds(10));
+    (void)c.WatchTracks(
+        r,
+        [&](const v1::TrackFrame& f) {
+          odom = f;
+          return false;
+        },
+        absl::Seconds(10));
   });
   std::thread b([&] {
     v1::StreamTracksRequest r;
     r.set_frame(v1::FRAME_BASE);
-    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) { base = f; return false; }, absl::Seconds(10));
+    (void)c.WatchTracks(
+        r,
+        [&](const v1::TrackFrame& f) {
+          base = f;
+          return false;
+        },
+        absl::Seconds(10));
   });
   const absl::Time until = absl::Now() + absl::Seconds(10);
-  while (hub_->tracks().num_subscribers() < 2 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  while (hub_->tracks().num_subscribers() < 2 && absl::Now() < until)
+    absl::SleepFor(absl::Milliseconds(5));
   for (int i = 1; i <= 20 && (odom.tracks_size() == 0 || base.tracks_size() == 0); ++i) {
     PublishScan(i);
     absl::SleepFor(absl::Milliseconds(20));
@@ -341,21 +369,28 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleWithinItsRange) {
   std::thread a([&] {
     v1::StreamTracksRequest r;
     r.set_max_range_m(2.0);  // the person stands sqrt(5) m away
-    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) {
-      near_tracks += f.tracks_size();
-      return ++near_frames < 3;
-    }, absl::Seconds(10));
+    (void)c.WatchTracks(
+        r,
+        [&](const v1::TrackFrame& f) {
+          near_tracks += f.tracks_size();
+          return ++near_frames < 3;
+        },
+        absl::Seconds(10));
   });
   std::thread b([&] {
     v1::StreamTracksRequest r;
     r.set_max_range_m(2.5);
-    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) {
-      far_tracks += f.tracks_size();
-      return far_tracks.load() == 0;
-    }, absl::Seconds(10));
+    (void)c.WatchTracks(
+        r,
+        [&](const v1::TrackFrame& f) {
+          far_tracks += f.tracks_size();
+          return far_tracks.load() == 0;
+        },
+        absl::Seconds(10));
   });
   const absl::Time until = absl::Now() + absl::Seconds(10);
-  while (hub_->tracks().num_subscribers() < 2 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  while (hub_->tracks().num_subscribers() < 2 && absl::Now() < until)
+    absl::SleepFor(absl::Milliseconds(5));
   for (int i = 1; i <= 40 && (near_frames.load() < 3 || far_tracks.load() == 0); ++i) {
     PublishScan(i);
     absl::SleepFor(absl::Milliseconds(20));
@@ -367,7 +402,8 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleWithinItsRange) {
   EXPECT_GT(far_tracks.load(), 0) << "a person within the range was not sent";
   v1::StreamTracksRequest bad;
   bad.set_max_range_m(2000);
-  const absl::Status s = c.WatchTracks(bad, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
+  const absl::Status s = c.WatchTracks(
+      bad, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   ASSERT_EQ(FieldViolationsOf(s).size(), 1u);
   EXPECT_EQ(FieldViolationsOf(s)[0].first, "max_range_m");
@@ -393,19 +429,25 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleInsideItsRegion) {
     v1::StreamTracksRequest r;
     r.set_frame(v1::FRAME_BASE);
     *r.mutable_region() = Box(1.5, 2.5, 0.5, 1.5);  // around the person at (2, 1)
-    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) {
-      around_tracks += f.tracks_size();
-      return around_tracks.load() == 0;
-    }, absl::Seconds(10));
+    (void)c.WatchTracks(
+        r,
+        [&](const v1::TrackFrame& f) {
+          around_tracks += f.tracks_size();
+          return around_tracks.load() == 0;
+        },
+        absl::Seconds(10));
   });
   std::thread b([&] {
     v1::StreamTracksRequest r;
     r.set_frame(v1::FRAME_BASE);
     *r.mutable_region() = Box(-1, 1.9, -1, 1.9);  // the person is 10 cm outside
-    (void)c.WatchTracks(r, [&](const v1::TrackFrame& f) {
-      elsewhere_tracks += f.tracks_size();
-      return ++elsewhere_frames < 3;
-    }, absl::Seconds(10));
+    (void)c.WatchTracks(
+        r,
+        [&](const v1::TrackFrame& f) {
+          elsewhere_tracks += f.tracks_size();
+          return ++elsewhere_frames < 3;
+        },
+        absl::Seconds(10));
   });
   AwaitSubscribers(2, hub_->tracks());
   EXPECT_EQ(hub_->track_filters_in_use(), 2u);
@@ -420,7 +462,8 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleInsideItsRegion) {
   EXPECT_EQ(elsewhere_tracks.load(), 0) << "a person outside the region was sent";
   // The streams are over: their variants are free again.
   const absl::Time until = absl::Now() + absl::Seconds(10);
-  while (hub_->track_filters_in_use() > 0 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  while (hub_->track_filters_in_use() > 0 && absl::Now() < until)
+    absl::SleepFor(absl::Milliseconds(5));
   EXPECT_EQ(hub_->track_filters_in_use(), 0u);
 
   v1::GetTracksRequest g;
@@ -436,7 +479,8 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleInsideItsRegion) {
 
   v1::StreamTracksRequest bad;
   *bad.mutable_region() = Box(1, 1, 0, 1);
-  const absl::Status s = c.WatchTracks(bad, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
+  const absl::Status s = c.WatchTracks(
+      bad, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   ASSERT_EQ(FieldViolationsOf(s).size(), 1u);
   EXPECT_EQ(FieldViolationsOf(s)[0].first, "region.x_max_m");
@@ -446,12 +490,14 @@ TEST_F(PublishHubTest, BadRequestsAreRefusedNamingTheField) {
   client::LegdClient c(server_->listen_address(), absl::Seconds(5));
   v1::StreamScansRequest r;
   r.set_max_rate_hz(-1);
-  const absl::Status s = c.WatchScans(r, [](const v1::Scan&) { return true; }, absl::Seconds(5));
+  const absl::Status s = c.WatchScans(
+      r, [](const v1::Scan&) { return true; }, absl::Seconds(5));
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(s.message(), HasSubstr("max_rate_hz"));
   v1::StreamTracksRequest t;
   t.set_frame(static_cast<v1::CoordinateFrame>(42));
-  const absl::Status f = c.WatchTracks(t, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
+  const absl::Status f = c.WatchTracks(
+      t, [](const v1::TrackFrame&) { return true; }, absl::Seconds(5));
   EXPECT_EQ(f.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(f.message(), HasSubstr("frame"));
   auto lock = c.LockTarget(99);
@@ -463,14 +509,16 @@ TEST_F(PublishHubTest, BadRequestsAreRefusedNamingTheField) {
 grpc::Status RawStreamCall(const std::string& address, const std::string& method_name,
                            const std::string& bytes, const std::string& token = "") {
   auto channel = grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
-  const grpc::internal::RpcMethod method(method_name.c_str(), grpc::internal::RpcMethod::SERVER_STREAMING);
+  const grpc::internal::RpcMethod method(method_name.c_str(),
+                                         grpc::internal::RpcMethod::SERVER_STREAMING);
   grpc::Slice slice(bytes.data(), bytes.size());
   const grpc::ByteBuffer request(&slice, 1);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
   if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
   std::unique_ptr<grpc::ClientReader<grpc::ByteBuffer>> reader(
-      grpc::internal::ClientReaderFactory<grpc::ByteBuffer>::Create(channel.get(), method, &context, request));
+      grpc::internal::ClientReaderFactory<grpc::ByteBuffer>::Create(channel.get(), method, &context,
+                                                                    request));
   grpc::ByteBuffer frame;
   while (reader->Read(&frame)) context.TryCancel();  // a stream that started: end it
   return reader->Finish();
@@ -495,7 +543,8 @@ TEST_F(PublishHubTest, StreamsNeedingATokenCheckItBeforeTheRequest) {
   const std::string token = "0123456789abcdef-token";
   StartServer(AuthPolicy(token, true));
   const std::string scans = "/legd.v1.Perception/StreamScans";
-  EXPECT_EQ(RawStreamCall(server_->listen_address(), scans, "").error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(RawStreamCall(server_->listen_address(), scans, "").error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
   EXPECT_EQ(RawStreamCall(server_->listen_address(), scans, kNotARequest).error_code(),
             grpc::StatusCode::UNAUTHENTICATED)
       << "who may call is decided before what they sent is read";
@@ -533,7 +582,8 @@ TEST_F(PublishHubTest, AConnectionMayHoldOnlySoManyStreams) {
   // Another connection has its own allowance.
   client::LegdClient other(server_->listen_address(), absl::Seconds(5));
   std::thread t([&] {
-    (void)other.WatchScans(v1::StreamScansRequest(), [](const v1::Scan&) { return false; }, absl::Seconds(10));
+    (void)other.WatchScans(
+        v1::StreamScansRequest(), [](const v1::Scan&) { return false; }, absl::Seconds(10));
   });
   AwaitSubscribers(3);
   PublishScan(1);
@@ -548,11 +598,13 @@ TEST_F(PublishHubTest, ShutdownEndsStreamsWithUnavailable) {
   client::LegdClient c(server_->listen_address(), absl::Seconds(5));
   absl::Status end;
   std::thread t([&] {
-    end = c.WatchVelocitySetpoints(v1::StreamVelocitySetpointsRequest(),
-                                   [](const v1::VelocitySetpoint&) { return true; }, absl::Seconds(20));
+    end = c.WatchVelocitySetpoints(
+        v1::StreamVelocitySetpointsRequest(), [](const v1::VelocitySetpoint&) { return true; },
+        absl::Seconds(20));
   });
   const absl::Time until = absl::Now() + absl::Seconds(10);
-  while (hub_->setpoints().num_subscribers() < 1 && absl::Now() < until) absl::SleepFor(absl::Milliseconds(5));
+  while (hub_->setpoints().num_subscribers() < 1 && absl::Now() < until)
+    absl::SleepFor(absl::Milliseconds(5));
   hub_->CloseAll(absl::UnavailableError("legd is shutting down"));
   t.join();
   EXPECT_EQ(end.code(), absl::StatusCode::kUnavailable);

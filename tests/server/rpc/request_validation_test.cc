@@ -54,7 +54,8 @@ TEST(RequestValidationTest, AModelPathIsBoundedAndPrintable) {
   EXPECT_TRUE(CheckModelPath("").ok());
   EXPECT_TRUE(CheckModelPath("/var/lib/legd/site model.legmodel").ok());
   EXPECT_TRUE(CheckModelPath(std::string(kMaxPathBytes, 'a')).ok());
-  EXPECT_EQ(CheckModelPath(std::string(kMaxPathBytes + 1, 'a')).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(CheckModelPath(std::string(kMaxPathBytes + 1, 'a')).code(),
+            absl::StatusCode::kInvalidArgument);
   EXPECT_FALSE(CheckModelPath(std::string("a\0b", 3)).ok());
   EXPECT_FALSE(CheckModelPath("a\x7f").ok());
   EXPECT_FALSE(CheckModelPath("a\nb").ok());
@@ -65,7 +66,8 @@ TEST(RequestValidationTest, GetTracksRangeIsAFiniteBoundedNumber) {
   EXPECT_TRUE(CheckGetTracks(r).ok());
   r.set_max_range_m(kMaxTrackRangeM);
   EXPECT_TRUE(CheckGetTracks(r).ok());
-  for (double bad : {-0.1, kMaxTrackRangeM + 1, std::nan(""), std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {-0.1, kMaxTrackRangeM + 1, std::nan(""), std::numeric_limits<double>::infinity()}) {
     r.set_max_range_m(bad);
     const absl::Status s = CheckGetTracks(r);
     EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << bad;

@@ -140,7 +140,8 @@ TEST(TopicTest, FansOutConcurrentlyWhileSubscribersComeAndGo) {
   for (const auto& s : {stay0, stay1}) {
     const auto seen = s->seen();
     EXPECT_GT(seen.frames, 0u);
-    EXPECT_EQ(seen.frames + seen.replaced, 3000u) << "every frame delivered or replaced by a newer one";
+    EXPECT_EQ(seen.frames + seen.replaced, 3000u)
+        << "every frame delivered or replaced by a newer one";
     EXPECT_EQ(seen.out_of_order, 0u);
     EXPECT_EQ(seen.wrong_variant, 0u);
     EXPECT_EQ(seen.wire_differs, 0u) << "the bytes written are the frame's own";

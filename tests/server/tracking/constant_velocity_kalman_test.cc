@@ -16,7 +16,8 @@ TEST(ConstantVelocityKalmanTest, TheTraceBoundNeverRejectsAPairInsideTheGate) {
   std::uniform_real_distribution<double> u(-1.0, 1.0), dt(0.01, 0.5);
   int near_bound = 0;
   for (int track = 0; track < 200; ++track) {
-    ConstantVelocityKalman kf(u(rng), u(rng), 0.5 + std::abs(u(rng)), 0.02 + 0.1 * std::abs(u(rng)));
+    ConstantVelocityKalman kf(u(rng), u(rng), 0.5 + std::abs(u(rng)),
+                              0.02 + 0.1 * std::abs(u(rng)));
     for (int step = 0; step < 30; ++step) {
       kf.Predict(dt(rng));
       if (step % 3 != 2) kf.Update(kf.x() + 0.2 * u(rng), kf.y() + 0.2 * u(rng));

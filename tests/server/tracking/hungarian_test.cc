@@ -15,7 +15,8 @@ constexpr double kNo = std::numeric_limits<double>::quiet_NaN();
 
 using Pairs = std::vector<std::pair<int, int>>;
 
-double CostWithMisses(const Eigen::MatrixXd& c, const Pairs& pairs, double row_miss, double col_miss) {
+double CostWithMisses(const Eigen::MatrixXd& c, const Pairs& pairs, double row_miss,
+                      double col_miss) {
   double total = row_miss * (c.rows() - static_cast<double>(pairs.size())) +
                  col_miss * (c.cols() - static_cast<double>(pairs.size()));
   for (const auto& [i, j] : pairs) total += c(i, j);
@@ -121,7 +122,8 @@ TEST(HungarianTest, BothAgreeWithExhaustiveSearchOnRandomMatrices) {
     EXPECT_NEAR(sum, most == 0 ? 0.0 : best_of_most, 1e-9) << "trial " << trial;
     const Pairs with = SolveAssignmentWithMisses(c, row_miss, col_miss);
     ASSERT_TRUE(IsMatching(c, with)) << "trial " << trial;
-    EXPECT_NEAR(CostWithMisses(c, with, row_miss, col_miss), best_with_misses, 1e-9) << "trial " << trial;
+    EXPECT_NEAR(CostWithMisses(c, with, row_miss, col_miss), best_with_misses, 1e-9)
+        << "trial " << trial;
   }
 }
 

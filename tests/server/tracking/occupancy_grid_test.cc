@@ -45,7 +45,8 @@ TEST(OccupancyGridTest, EachBeamCrossingACellLowersIt) {
       // table's bins are by squared distance in cells, so allow a bin's width.
       const double r = (x + 0.05) / kRes;
       const double want = std::max(kFree * std::max(1.0, 4 / M_PI / (r * inc)), -kClamp);
-      EXPECT_NEAR(grid.LogOdds(x + 0.05, 0.05), want, std::abs(want) * 0.06) << beams << " beams, x=" << x;
+      EXPECT_NEAR(grid.LogOdds(x + 0.05, 0.05), want, std::abs(want) * 0.06)
+          << beams << " beams, x=" << x;
     }
     EXPECT_FLOAT_EQ(grid.LogOdds(0.05, 0.05), -kClamp) << "every beam crosses the sensor's cell";
     EXPECT_FLOAT_EQ(grid.LogOdds(5.0, 0.02), kHit) << beams;

@@ -17,7 +17,6 @@
 namespace legd::tracking {
 namespace {
 
-
 struct Walker {
   std::function<std::pair<double, double>(double)> centre;  // position at time t
   double heading = 0;                                       // walking direction (rad)
@@ -47,10 +46,11 @@ struct Frame {
 };
 
 // Runs `seconds` at 10 Hz; `scene` draws each scan.
-std::vector<Frame> RunScene(double seconds, const std::function<void(LaserScan*, double)>& scene,
-                       const v1::TrackerConfig& cfg = Defaults().tracker(),
-                       const std::function<bool(int)>& keep_scan = nullptr,
-                       const std::function<double(double t, double x, double y)>& score_at = nullptr) {
+std::vector<Frame> RunScene(
+    double seconds, const std::function<void(LaserScan*, double)>& scene,
+    const v1::TrackerConfig& cfg = Defaults().tracker(),
+    const std::function<bool(int)>& keep_scan = nullptr,
+    const std::function<double(double t, double x, double y)>& score_at = nullptr) {
   PeopleTracker tracker(cfg);
   const auto seg = Defaults().perception().segmentation();
   std::vector<Frame> out;
@@ -72,8 +72,10 @@ std::vector<Frame> RunScene(double seconds, const std::function<void(LaserScan*,
     std::vector<LegDetection> dets;
     for (const auto& c : perception::SegmentScan(s, seg)) {
       if (c.points.size() > 60) continue;  // the walls
-      const double width = std::hypot(c.points.back().x - c.points.front().x, c.points.back().y - c.points.front().y);
-      LegDetection d{c.mean_x, c.mean_y, score_at ? score_at(t, c.mean_x, c.mean_y) : 0.9, {}, width};
+      const double width = std::hypot(c.points.back().x - c.points.front().x,
+                                      c.points.back().y - c.points.front().y);
+      LegDetection d{
+          c.mean_x, c.mean_y, score_at ? score_at(t, c.mean_x, c.mean_y) : 0.9, {}, width};
       for (const auto& p : c.points) d.beams.push_back(p.beam);
       dets.push_back(d);
     }
@@ -120,7 +122,8 @@ bool BothKeepTheirIds(const Walker& a, const Walker& b, double seconds, double e
 // When a walker at 2 m is first reported with `cfg`.
 double FirstReported(const v1::TrackerConfig& cfg) {
   const Walker w{[](double t) { return std::make_pair(2.0, -1.0 + 0.8 * t); }, M_PI / 2};
-  for (const auto& f : RunScene(4, [&](LaserScan* s, double t) { AddPerson(s, w, t); }, cfg)) {
+  for (const auto& f : RunScene(
+           4, [&](LaserScan*s, double t) { AddPerson(s, w, t); }, cfg)) {
     if (!f.people.empty()) return f.t;
   }
   return 1e9;
@@ -146,8 +149,9 @@ TEST(PeopleTrackerTest, TheWaitsToStartAndReportAPersonAreSeconds) {
 TEST(PeopleTrackerTest, UpdatedSaysWhetherThisScanSawThePerson) {
   const Walker w{[](double t) { return std::make_pair(2.0, -1.0 + 0.8 * t); }, M_PI / 2};
   // Detections of scans 20-22 dropped (a classifier that missed the legs).
-  const auto frames = RunScene(3, [&](LaserScan* s, double t) { AddPerson(s, w, t); }, Defaults().tracker(),
-                               [](int k) { return k < 20 || k > 22; });
+  const auto frames = RunScene(
+      3, [&](LaserScan* s, double t) { AddPerson(s, w, t); }, Defaults().tracker(),
+      [](int k) { return k < 20 || k > 22; });
   ASSERT_EQ(frames[19].people.size(), 1u);
   EXPECT_TRUE(frames[19].people[0].updated);
   ASSERT_EQ(frames[21].people.size(), 1u) << "reported on its prediction";
@@ -162,8 +166,9 @@ TEST(PeopleTrackerTest, UpdatedSaysWhetherThisScanSawThePerson) {
 // across and up to 0.3 m along the walk apart.
 TEST(PeopleTrackerTest, APersonReportsTheWidthAndSpacingOfTheLegsThisScanSaw) {
   const Walker w{[](double t) { return std::make_pair(2.0, -1.0 + 0.8 * t); }, M_PI / 2};
-  const auto frames = RunScene(3, [&](LaserScan* s, double t) { AddPerson(s, w, t); }, Defaults().tracker(),
-                               [](int k) { return k < 20 || k > 22; });
+  const auto frames = RunScene(
+      3, [&](LaserScan* s, double t) { AddPerson(s, w, t); }, Defaults().tracker(),
+      [](int k) { return k < 20 || k > 22; });
   int both = 0;
   for (size_t k = 10; k < frames.size(); ++k) {
     ASSERT_EQ(frames[k].people.size(), 1u) << k;
@@ -207,7 +212,8 @@ TEST(PeopleTrackerTest, TwoPeoplePassingCloseAreNotOnePersonTwice) {
   for (double b_start_y : {0.6, 0.65}) {
     SCOPED_TRACE(b_start_y);
     const Walker a{[](double t) { return std::make_pair(1.0 + 0.7 * t, 2.0); }, 0};
-    const Walker b{[b_start_y](double t) { return std::make_pair(3.0, b_start_y + 0.42 * t); }, M_PI / 2};
+    const Walker b{[b_start_y](double t) { return std::make_pair(3.0, b_start_y + 0.42 * t); },
+                   M_PI / 2};
     EXPECT_TRUE(BothKeepTheirIds(a, b, 6.0, 1.5));
   }
 }
@@ -265,17 +271,23 @@ v1::TrackerConfig MotionAndMapRulesOnly() {
 
 TEST(PeopleTrackerTest, ChairLegBesideAStandingPersonNeverBecomesAPerson) {
   // The person walks in, then stands 0.4 m beside a chair leg for 3 s.
-  const Walker p{[](double t) { return std::make_pair(2.5, std::min(0.0, -2.0 + 0.8 * t)); }, M_PI / 2};
-  const auto frames = RunScene(6.0, [&](LaserScan* s, double t) {
-    AddPerson(s, p, t);
-    perception::testing::AddCircle(s, 2.5, 0.55, 0.025);  // chair leg
-    perception::testing::AddCircle(s, 2.9, 0.55, 0.025);  // and its neighbour
-  }, MotionAndMapRulesOnly());
+  const Walker p{[](double t) { return std::make_pair(2.5, std::min(0.0, -2.0 + 0.8 * t)); },
+                 M_PI / 2};
+  const auto frames = RunScene(
+      6.0,
+      [&](LaserScan* s, double t) {
+        AddPerson(s, p, t);
+        perception::testing::AddCircle(s, 2.5, 0.55, 0.025);  // chair leg
+        perception::testing::AddCircle(s, 2.9, 0.55, 0.025);  // and its neighbour
+      },
+      MotionAndMapRulesOnly());
   int person_frames = 0;
   for (const auto& f : frames) {
     for (const auto& q : f.people) {
-      EXPECT_GT(std::hypot(q.sensor_x - 2.5, q.sensor_y - 0.55), 0.25) << "chair leg tracked at t=" << f.t;
-      EXPECT_GT(std::hypot(q.sensor_x - 2.9, q.sensor_y - 0.55), 0.25) << "chair leg tracked at t=" << f.t;
+      EXPECT_GT(std::hypot(q.sensor_x - 2.5, q.sensor_y - 0.55), 0.25)
+          << "chair leg tracked at t=" << f.t;
+      EXPECT_GT(std::hypot(q.sensor_x - 2.9, q.sensor_y - 0.55), 0.25)
+          << "chair leg tracked at t=" << f.t;
     }
     person_frames += IdNear(f, p.centre(f.t).first, p.centre(f.t).second) != 0;
   }
@@ -295,7 +307,8 @@ TEST(PeopleTrackerTest, APersonStandingFromFirstSightIsStartedOnAppearance) {
   for (const bool standing_rule : {true, false}) {
     auto cfg = Defaults().tracker();
     cfg.set_start_standing_pairs(standing_rule);
-    const auto frames = RunScene(3.0, [](LaserScan* s, double t) { AddStandingPerson(s, 3.0, 1.0, t); }, cfg);
+    const auto frames = RunScene(
+        3.0, [](LaserScan* s, double t) { AddStandingPerson(s, 3.0, 1.0, t); }, cfg);
     int reported = 0;
     for (const auto& f : frames) reported += IdNear(f, 3.0, 1.0, 0.2) != 0;
     if (standing_rule) {
@@ -310,7 +323,8 @@ TEST(PeopleTrackerTest, AStandingPersonWhoNeverMovesExpiresAndDoesNotReturn) {
   // Furniture the classifier takes for two legs is a person by appearance:
   // for max_unproven_standing_s (10 s), never again.
   const auto cfg = Defaults().tracker();
-  const auto frames = RunScene(16.0, [](LaserScan* s, double t) { AddStandingPerson(s, 3.0, 1.0, t); }, cfg);
+  const auto frames = RunScene(
+      16.0, [](LaserScan* s, double t) { AddStandingPerson(s, 3.0, 1.0, t); }, cfg);
   for (const auto& f : frames) {
     const bool reported = IdNear(f, 3.0, 1.0, 0.2) != 0;
     if (f.t > 0.5 && f.t < cfg.max_unproven_standing_s() - 0.5) {
@@ -336,7 +350,8 @@ TEST(PeopleTrackerTest, AStandingPersonWhoWalksOffIsKept) {
   const uint64_t id = IdNear(frames[20], 3.0, -3.0, 0.2);
   ASSERT_NE(id, 0u);
   const auto& last = frames.back();
-  EXPECT_EQ(IdNear(last, walk.centre(last.t).first, walk.centre(last.t).second), id) << "t=" << last.t;
+  EXPECT_EQ(IdNear(last, walk.centre(last.t).first, walk.centre(last.t).second), id)
+      << "t=" << last.t;
 }
 
 TEST(PeopleTrackerTest, LegLikeClutterRedetectedOnAKnownCellStartsNoStandingPerson) {
@@ -345,7 +360,8 @@ TEST(PeopleTrackerTest, LegLikeClutterRedetectedOnAKnownCellStartsNoStandingPers
   // scored 0.9: new leg tracks born on cells the map holds occupied.
   const auto frames = RunScene(
       6.0, [](LaserScan* s, double) { AddStandingPerson(s, 3.0, 1.0, 0.0); }, Defaults().tracker(),
-      [](int k) { return k < 20 || k >= 30; }, [](double t, double, double) { return t < 2.0 ? 0.1 : 0.9; });
+      [](int k) { return k < 20 || k >= 30; },
+      [](double t, double, double) { return t < 2.0 ? 0.1 : 0.9; });
   for (const auto& f : frames) EXPECT_TRUE(f.people.empty()) << "at t=" << f.t;
 }
 
@@ -355,7 +371,8 @@ TEST(PeopleTrackerTest, APersonLetsGoOfStillLegsTheClassifierRejects) {
   // person whose leg tracks were taken over by a chair's legs. The map
   // learns nothing from legs a person owns, so only letting go of still,
   // rejected legs (after release_static_doubted_leg_s) ends that person.
-  const Walker w{[](double t) { return std::make_pair(2.5, std::min(0.0, -2.0 + 0.8 * t)); }, M_PI / 2};
+  const Walker w{[](double t) { return std::make_pair(2.5, std::min(0.0, -2.0 + 0.8 * t)); },
+                 M_PI / 2};
   for (const bool release : {true, false}) {
     auto cfg = Defaults().tracker();
     if (!release) cfg.set_release_static_doubted_leg_s(0);
@@ -371,7 +388,8 @@ TEST(PeopleTrackerTest, APersonLetsGoOfStillLegsTheClassifierRejects) {
         },
         cfg, nullptr, [](double t, double, double) { return t < 3.0 ? 0.9 : 0.02; });
     ASSERT_NE(IdNear(frames[25], 2.5, 0.0), 0u);
-    EXPECT_EQ(IdNear(frames.back(), 2.5, 0.0) == 0, release) << (release ? "let go" : "the test must show the difference");
+    EXPECT_EQ(IdNear(frames.back(), 2.5, 0.0) == 0, release)
+        << (release ? "let go" : "the test must show the difference");
   }
 }
 
@@ -383,8 +401,9 @@ TEST(PeopleTrackerTest, APersonLetsGoOfALegLikePostItPickedUpInPassing) {
   // stayed on it (messy_indoor seeds 76, 81 and 178 left a person, and the
   // lock, on the room's coat stand for the rest of the run).
   for (const double offset : {0.15, 0.22, 0.3}) {
-    const Walker w{[=](double t) { return std::make_pair(3.0 + offset, std::min(4.0, -3.0 + 0.9 * t)); },
-                   M_PI / 2};
+    const Walker w{
+        [=](double t) { return std::make_pair(3.0 + offset, std::min(4.0, -3.0 + 0.9 * t)); },
+        M_PI / 2};
     for (const bool release : {true, false}) {
       auto cfg = Defaults().tracker();
       if (!release) cfg.set_release_leg_on_clutter_s(0);
@@ -398,7 +417,8 @@ TEST(PeopleTrackerTest, APersonLetsGoOfALegLikePostItPickedUpInPassing) {
       ASSERT_NE(IdNear(frames[15], 3.0 + offset, -1.65), 0u) << "the walker is tracked";
       EXPECT_EQ(IdNear(frames[10], 3.0, 0.0, 0.3), 0u) << "the post alone is no one";
       EXPECT_EQ(IdNear(frames.back(), 3.0, 0.0, 0.3) == 0, release)
-          << "offset " << offset << ": " << (release ? "let go" : "the test must show the difference");
+          << "offset " << offset << ": "
+          << (release ? "let go" : "the test must show the difference");
     }
   }
 }
@@ -423,8 +443,8 @@ TEST(PeopleTrackerTest, APersonDropsALegTakenBySomeoneElse) {
     if (k < 20) dets.push_back({3.0, 0.1, 0.9, {}});
     if (k >= 22) dets.push_back({3.0, 0.1, 0.9, {}});  // seen again: a new track
     if (k >= 20) dets.push_back({3.4 + 1.0 * (t - 2.0), 0.3, 0.9, {}});
-    const auto people = tracker.Update(absl::FromUnixSeconds(1000) + absl::Milliseconds(100 * k), empty, dets,
-                                       std::nullopt);
+    const auto people = tracker.Update(absl::FromUnixSeconds(1000) + absl::Milliseconds(100 * k),
+                                       empty, dets, std::nullopt);
     for (const auto& p : people) {
       if (id == 0 && std::hypot(p.x - 3.0, p.y) < 0.2) id = p.id;
       if (p.id == id) worst = std::max(worst, std::hypot(p.x - 3.0, p.y));
@@ -451,7 +471,8 @@ TEST(PeopleTrackerTest, APersonFollowsItsSeenLegNotAHiddenOneCoastingOn) {
   for (const auto& f : frames) {
     if (f.t < 2.05 || f.t > 2.6) continue;
     ASSERT_EQ(f.people.size(), 1u) << "t = " << f.t;
-    worst = std::max(worst, std::hypot(f.people[0].sensor_x - centre(f.t), f.people[0].sensor_y - 2.5));
+    worst =
+        std::max(worst, std::hypot(f.people[0].sensor_x - centre(f.t), f.people[0].sensor_y - 2.5));
   }
   EXPECT_LT(worst, 0.2) << "the person ran ahead of where it stopped";
 }
@@ -476,7 +497,8 @@ TEST(PeopleTrackerTest, APersonMissingALegForAScanStaysOnItsCentre) {
     for (const auto& f : frames) {
       if (f.t < 1.5) continue;
       if (f.people.size() != 1) return 1e9;
-      worst = std::max(worst, std::hypot(f.people[0].sensor_x - centre(f.t), f.people[0].sensor_y - 2.5));
+      worst = std::max(worst,
+                       std::hypot(f.people[0].sensor_x - centre(f.t), f.people[0].sensor_y - 2.5));
     }
     return worst;
   };
@@ -528,7 +550,8 @@ TEST(PeopleTrackerTest, EgoMotionKeepsAStaticSceneStatic) {
     perception::testing::AddCircle(&s, 3.0 - sx, 1.25, 0.06);
     s.acquisition_time = absl::FromUnixSeconds(1000) + absl::Milliseconds(100 * k);
     std::vector<LegDetection> dets;
-    for (const auto& c : perception::SegmentScan(s, seg)) dets.push_back({c.mean_x, c.mean_y, 0.95, {}});
+    for (const auto& c : perception::SegmentScan(s, seg))
+      dets.push_back({c.mean_x, c.mean_y, 0.95, {}});
     const auto people = tracker.Update(s.acquisition_time, s, dets, Rigid2{sx, 0, 0});
     EXPECT_TRUE(people.empty()) << "scan " << k;
   }

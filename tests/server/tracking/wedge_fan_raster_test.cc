@@ -65,14 +65,15 @@ Cells BruteForceWedges(double sx, double sy, const std::vector<Vertex>& fan, int
   return out;
 }
 
-std::multiset<std::pair<int, int>> BruteForceRays(double sx, double sy, const std::vector<Vertex>& fan,
-                                                  int n) {
+std::multiset<std::pair<int, int>> BruteForceRays(double sx, double sy,
+                                                  const std::vector<Vertex>& fan, int n) {
   std::multiset<std::pair<int, int>> out;
   for (size_t i = 0; i < fan.size(); ++i) {
     if (!Lone(fan, i)) continue;
     for (int row = 0; row < n; ++row) {
       for (int col = 0; col < n; ++col) {
-        if (TouchesCell(sx, sy, fan[i].x, fan[i].y, fan[i].x, fan[i].y, col, row)) out.insert({row, col});
+        if (TouchesCell(sx, sy, fan[i].x, fan[i].y, fan[i].x, fan[i].y, col, row))
+          out.insert({row, col});
       }
     }
   }
@@ -98,7 +99,8 @@ Rasterised Raster(WedgeFanRaster* raster, double sx, double sy, const std::vecto
       [&](int row, int begin, int end) {
         check(row, begin, end);
         for (int col = begin; col < end; ++col) {
-          EXPECT_TRUE(out.wedges.insert({row, col}).second) << "cell produced twice: " << row << "," << col;
+          EXPECT_TRUE(out.wedges.insert({row, col}).second)
+              << "cell produced twice: " << row << "," << col;
         }
       },
       [&](int row, int begin, int end) {
@@ -168,7 +170,8 @@ TEST(WedgeFanRasterTest, UnjoinedNeighboursLeaveTheirWedgeButNotTheirRays) {
   const Cells cells = Raster(&raster, 10, 10, fan, 60).wedges;
   auto at = [&](double deg, double r) {
     const double a = deg * M_PI / 180;
-    return cells.count({static_cast<int>(10 + r * std::sin(a)), static_cast<int>(10 + r * std::cos(a))}) > 0;
+    return cells.count({static_cast<int>(10 + r * std::sin(a)),
+                        static_cast<int>(10 + r * std::cos(a))}) > 0;
   };
   EXPECT_TRUE(at(20, 20));
   EXPECT_TRUE(at(110, 20));

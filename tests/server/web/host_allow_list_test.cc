@@ -7,8 +7,8 @@ namespace {
 
 TEST(HostAllowListTest, LocalhostAndIpLiteralsOnAnyPort) {
   const HostAllowList list;
-  for (const char* h : {"localhost", "LocalHost:8080", "127.0.0.1", "127.0.0.1:9000", "[::1]", "[::1]:8080",
-                        "10.0.0.5:8080", "[fe80::1]:80"}) {
+  for (const char* h : {"localhost", "LocalHost:8080", "127.0.0.1", "127.0.0.1:9000", "[::1]",
+                        "[::1]:8080", "10.0.0.5:8080", "[fe80::1]:80"}) {
     EXPECT_TRUE(list.Allows(h)) << h;
   }
 }
@@ -16,8 +16,8 @@ TEST(HostAllowListTest, LocalhostAndIpLiteralsOnAnyPort) {
 TEST(HostAllowListTest, RefusesOtherNamesAndNoHost) {
   const HostAllowList list;
   // The rebinding case: a name of the attacker's that resolves to loopback.
-  for (const char* h : {"evil.example", "evil.example:8080", "localhost.evil.example", "127.0.0.1.evil.example",
-                        "", "127.1", "[::1", "localhost:8080 "}) {
+  for (const char* h : {"evil.example", "evil.example:8080", "localhost.evil.example",
+                        "127.0.0.1.evil.example", "", "127.1", "[::1", "localhost:8080 "}) {
     EXPECT_FALSE(list.Allows(h)) << "'" << h << "'";
   }
   EXPECT_FALSE(list.Allows(nullptr));

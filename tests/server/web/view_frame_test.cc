@@ -46,7 +46,7 @@ class ViewFrameTest : public ::testing::Test {
 // and the other LiDAR's latest points drawn too.
 TEST_F(ViewFrameTest, EveryLidarsPointsAreDrawnAtItsMount) {
   v1::DaemonConfig config;
-  MaterializeDefaults(&config);  // the reference is the base
+  MaterializeDefaults(&config);              // the reference is the base
   in_.scan_on_base = Rigid2{-0.3, 0, M_PI};  // this scan: the back LiDAR's
   LaserScan front;
   front.angle_min_rad = 0;

@@ -6,25 +6,25 @@
 #include <regex>
 
 #include "absl/strings/str_cat.h"
+#include "base/metrics.h"
 #include "drivers/net/socket.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "base/metrics.h"
 #include "tests/testing/http_request.h"
 #include "tests/testing/web_socket_client.h"
 
 namespace legd::web {
 namespace {
 
+using legd::testing::HttpRequest;
+using legd::testing::HttpResponse;
+using legd::testing::WebSocketClient;
 using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::Not;
-using legd::testing::HttpRequest;
-using legd::testing::HttpResponse;
-using legd::testing::WebSocketClient;
 
 constexpr char kToken[] = "0123456789abcdef-token";
 
@@ -77,7 +77,8 @@ const ControlCall kControls[] = {{"/api/lock", R"({"nearest": true})", "lock nea
 absl::StatusOr<HttpResponse> RawExchange(uint16_t port, const std::string& request) {
   auto fd = net::ConnectTcp("127.0.0.1", port, absl::Seconds(5));
   if (!fd.ok()) return fd.status();
-  if (send(fd->get(), request.data(), request.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(request.size())) {
+  if (send(fd->get(), request.data(), request.size(), MSG_NOSIGNAL) !=
+      static_cast<ssize_t>(request.size())) {
     return absl::UnavailableError("send failed");
   }
   std::string reply;
@@ -91,7 +92,8 @@ absl::StatusOr<HttpResponse> RawExchange(uint16_t port, const std::string& reque
   }
   HttpResponse r;
   const size_t end = reply.find("\r\n\r\n");
-  if (reply.size() < 12 || end == std::string::npos) return absl::DataLossError("no HTTP reply: " + reply);
+  if (reply.size() < 12 || end == std::string::npos)
+    return absl::DataLossError("no HTTP reply: " + reply);
   r.status = std::stol(reply.substr(9, 3));
   r.headers = reply.substr(0, end);
   r.body = reply.substr(end + 4);
@@ -129,16 +131,18 @@ class WebServerTest : public ::testing::Test {
 
   // What the page sends with every POST.
   std::vector<std::string> PageHeaders() const {
-    return {absl::StrCat("Host: ", server_->listen_address()), absl::StrCat("Origin: ", base_), "X-Legd-Request: 1",
-            absl::StrCat("X-Legd-Csrf: ", secret_)};
+    return {absl::StrCat("Host: ", server_->listen_address()), absl::StrCat("Origin: ", base_),
+            "X-Legd-Request: 1", absl::StrCat("X-Legd-Csrf: ", secret_)};
   }
   // The same from a page under another name that resolves to loopback.
   std::vector<std::string> RebindingHeaders() const {
     const std::string evil = absl::StrCat("evil.example:", port_);
-    return {"Host: " + evil, "Origin: http://" + evil, "X-Legd-Request: 1", "X-Legd-Csrf: " + secret_};
+    return {"Host: " + evil, "Origin: http://" + evil, "X-Legd-Request: 1",
+            "X-Legd-Csrf: " + secret_};
   }
 
-  absl::StatusOr<HttpResponse> Post(const std::string& path, const std::vector<std::string>& headers,
+  absl::StatusOr<HttpResponse> Post(const std::string& path,
+                                    const std::vector<std::string>& headers,
                                     const std::string& body = "{}") const {
     return HttpRequest("POST", base_ + path, headers, body);
   }
@@ -151,10 +155,11 @@ class WebServerTest : public ::testing::Test {
     }
   }
   // A WebSocket handshake; a refused one is a plain HTTP reply.
-  absl::StatusOr<HttpResponse> Upgrade(const std::string& path, const std::vector<std::string>& headers) const {
+  absl::StatusOr<HttpResponse> Upgrade(const std::string& path,
+                                       const std::vector<std::string>& headers) const {
     std::vector<std::string> h = headers;
-    h.insert(h.end(), {"Upgrade: websocket", "Connection: Upgrade", "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==",
-                       "Sec-WebSocket-Version: 13"});
+    h.insert(h.end(), {"Upgrade: websocket", "Connection: Upgrade",
+                       "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==", "Sec-WebSocket-Version: 13"});
     return HttpRequest("GET", base_ + path, h, "", absl::Seconds(5));
   }
 
@@ -213,7 +218,8 @@ TEST_F(WebServerTest, NoHostIsRefused) {
   auto page = HttpRequest("GET", base_ + "/", {"Host:"});
   ASSERT_TRUE(page.ok()) << page.status();
   EXPECT_EQ(page->status, 403);
-  auto stop = Post("/api/estop", std::vector<std::string>{"Host:", "X-Legd-Request: 1", "X-Legd-Csrf: " + secret_});
+  auto stop = Post("/api/estop", std::vector<std::string>{"Host:", "X-Legd-Request: 1",
+                                                          "X-Legd-Csrf: " + secret_});
   ASSERT_TRUE(stop.ok()) << stop.status();
   EXPECT_EQ(stop->status, 403);
   EXPECT_THAT(control_.calls(), IsEmpty());
@@ -221,8 +227,9 @@ TEST_F(WebServerTest, NoHostIsRefused) {
 
 TEST_F(WebServerTest, LoopbackNamesAndTheBoundAddressAreServed) {
   Start();
-  for (const std::string& host : {server_->listen_address(), std::string("127.0.0.1"), std::string("localhost"),
-                                 absl::StrCat("localhost:", port_), std::string("[::1]:9000")}) {
+  for (const std::string& host :
+       {server_->listen_address(), std::string("127.0.0.1"), std::string("localhost"),
+        absl::StrCat("localhost:", port_), std::string("[::1]:9000")}) {
     auto page = HttpRequest("GET", base_ + "/", {"Host: " + host});
     ASSERT_TRUE(page.ok()) << page.status();
     EXPECT_EQ(page->status, 200) << host;
@@ -235,11 +242,12 @@ TEST_F(WebServerTest, ControlsNeedThePagesSecret) {
   wrong.back() = wrong.back() == '0' ? '1' : '0';
   const std::string host = absl::StrCat("Host: ", server_->listen_address());
   const std::vector<std::vector<std::string>> refused = {
-      {host, "X-Legd-Request: 1"},                                                  // no secret
-      {host, "X-Legd-Request: 1", "X-Legd-Csrf: " + wrong},                         // a wrong one
-      {host, "X-Legd-Request: 1", "X-Legd-Csrf: "},                                 // an empty one
-      {host, "X-Legd-Csrf: " + secret_},                                            // no X-Legd-Request
-      {host, "Origin: http://evil.example", "X-Legd-Request: 1", "X-Legd-Csrf: " + secret_},  // other origin
+      {host, "X-Legd-Request: 1"},                           // no secret
+      {host, "X-Legd-Request: 1", "X-Legd-Csrf: " + wrong},  // a wrong one
+      {host, "X-Legd-Request: 1", "X-Legd-Csrf: "},          // an empty one
+      {host, "X-Legd-Csrf: " + secret_},                     // no X-Legd-Request
+      {host, "Origin: http://evil.example", "X-Legd-Request: 1",
+       "X-Legd-Csrf: " + secret_},  // other origin
   };
   for (const auto& headers : refused) PostEveryControl(headers, 403);
   EXPECT_THAT(control_.calls(), IsEmpty());
@@ -248,16 +256,22 @@ TEST_F(WebServerTest, ControlsNeedThePagesSecret) {
 TEST_F(WebServerTest, ControlsFromThePageWork) {
   Start();
   PostEveryControl(PageHeaders(), 200);
-  EXPECT_THAT(control_.calls(), ElementsAre("lock nearest", "release", "follow on", "estop test", "estop clear"));
+  EXPECT_THAT(control_.calls(),
+              ElementsAre("lock nearest", "release", "follow on", "estop test", "estop clear"));
 }
 
 TEST_F(WebServerTest, ControlsStillNeedTheTokenWhenOneIsSet) {
   Start(rpc::AuthPolicy(kToken, /*streams_need_token=*/false));
   EXPECT_EQ(Post("/api/release", PageHeaders())->status, 401);
-  EXPECT_EQ(Post("/api/release", PageHeaders() + absl::StrCat("Authorization: Bearer ", kToken))->status, 200);
+  EXPECT_EQ(
+      Post("/api/release", PageHeaders() + absl::StrCat("Authorization: Bearer ", kToken))->status,
+      200);
   // Stopping needs no token, but still the page's secret.
   EXPECT_EQ(Post("/api/estop", PageHeaders())->status, 200);
-  EXPECT_EQ(Post("/api/estop", {absl::StrCat("Host: ", server_->listen_address()), "X-Legd-Request: 1"})->status, 403);
+  EXPECT_EQ(
+      Post("/api/estop", {absl::StrCat("Host: ", server_->listen_address()), "X-Legd-Request: 1"})
+          ->status,
+      403);
   EXPECT_THAT(control_.calls(), ElementsAre("release", "estop live view"));
 }
 
@@ -303,8 +317,9 @@ TEST_F(WebServerTest, EveryReplyCarriesTheSecurityHeaders) {
   for (const Case& c : cases) {
     ASSERT_TRUE(c.reply.ok()) << c.what << ": " << c.reply.status();
     EXPECT_EQ(c.reply->status, c.status) << c.what;
-    EXPECT_THAT(c.reply->headers, HasSubstr("Content-Security-Policy: default-src 'self'; connect-src 'self'; "
-                                            "frame-ancestors 'none'"))
+    EXPECT_THAT(c.reply->headers,
+                HasSubstr("Content-Security-Policy: default-src 'self'; connect-src 'self'; "
+                          "frame-ancestors 'none'"))
         << c.what;
     EXPECT_THAT(c.reply->headers, HasSubstr("X-Frame-Options: DENY")) << c.what;
     EXPECT_THAT(c.reply->headers, HasSubstr("X-Content-Type-Options: nosniff")) << c.what;
@@ -330,7 +345,9 @@ TEST_F(WebServerTest, StreamNeedsTheTokenWhenStreamsDo) {
   Start(rpc::AuthPolicy(kToken, /*streams_need_token=*/true));
   const std::string host = absl::StrCat("Host: ", server_->listen_address());
   EXPECT_EQ(Post("/api/stream-ticket", PageHeaders())->status, 401);
-  EXPECT_EQ(Post("/api/stream-ticket", PageHeaders() + "Authorization: Bearer not-the-token-at-all")->status, 401);
+  EXPECT_EQ(Post("/api/stream-ticket", PageHeaders() + "Authorization: Bearer not-the-token-at-all")
+                ->status,
+            401);
   // The token in the URL opens nothing.
   EXPECT_EQ(Upgrade(absl::StrCat("/ws?token=", kToken), {host})->status, 403);
   EXPECT_EQ(server_->viewers(), 0u);
@@ -352,25 +369,30 @@ TEST_F(WebServerTest, EmergencyStopAnswersWhileViewersAndSlowClientsHoldWorkers)
     viewers.push_back(*std::move(ws));
   }
   // One more viewer is refused before the upgrade: it cannot keep a worker.
-  auto extra = Upgrade("/ws?ticket=" + Ticket(), {absl::StrCat("Host: ", server_->listen_address())});
+  auto extra =
+      Upgrade("/ws?ticket=" + Ticket(), {absl::StrCat("Host: ", server_->listen_address())});
   ASSERT_TRUE(extra.ok()) << extra.status();
   EXPECT_EQ(extra->status, 429);
   // Clients that each hold a worker without finishing a request: silent,
   // half a header, a body that never comes. Accepted in this order, they
   // are ahead of the e-stop in civetweb's queue.
-  const std::string slow_body = absl::StrCat("POST /api/estop HTTP/1.1\r\nHost: ", server_->listen_address(),
-                                             "\r\nX-Legd-Request: 1\r\nX-Legd-Csrf: ", secret_,
-                                             "\r\nContent-Length: 100\r\n\r\n{");
+  const std::string slow_body = absl::StrCat(
+      "POST /api/estop HTTP/1.1\r\nHost: ", server_->listen_address(),
+      "\r\nX-Legd-Request: 1\r\nX-Legd-Csrf: ", secret_, "\r\nContent-Length: 100\r\n\r\n{");
   std::vector<net::UniqueFd> slow;
   for (size_t i = 0; i + 1 < WebServer::kReserveWorkers; ++i) {
     auto fd = net::ConnectTcp("127.0.0.1", port_, absl::Seconds(5));
     ASSERT_TRUE(fd.ok()) << fd.status();
-    const std::string start = i % 3 == 0 ? "" : i % 3 == 1 ? "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n" : slow_body;
-    ASSERT_EQ(send(fd->get(), start.data(), start.size(), MSG_NOSIGNAL), static_cast<ssize_t>(start.size()));
+    const std::string start = i % 3 == 0   ? ""
+                              : i % 3 == 1 ? "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                           : slow_body;
+    ASSERT_EQ(send(fd->get(), start.data(), start.size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(start.size()));
     slow.push_back(*std::move(fd));
   }
   const absl::Time sent = absl::Now();
-  auto stop = HttpRequest("POST", base_ + "/api/estop", PageHeaders(), R"({"reason": "test"})", absl::Seconds(5));
+  auto stop = HttpRequest("POST", base_ + "/api/estop", PageHeaders(), R"({"reason": "test"})",
+                          absl::Seconds(5));
   const absl::Duration took = absl::Now() - sent;
   ASSERT_TRUE(stop.ok()) << stop.status();
   EXPECT_EQ(stop->status, 200) << stop->body;

@@ -63,9 +63,13 @@ TEST(LegdEvalEndToEndTest, AnUnknownBagNeedsItsScoringSaid) {
   const std::string renamed = dir + "/hallway_following.bag";
   std::filesystem::create_symlink(Bag(), renamed);
   const auto run = [&](std::vector<std::string> extra) {
-    std::vector<std::string> argv = {testing::BinaryPath("legd-eval"), "--dataset=bag://" + renamed,
-                                     "--models_dir=" + testing::SourceDir() + "/models", "--json",
-                                     "--detector=default", "--first_frame=120", "--frames=300"};
+    std::vector<std::string> argv = {testing::BinaryPath("legd-eval"),
+                                     "--dataset=bag://" + renamed,
+                                     "--models_dir=" + testing::SourceDir() + "/models",
+                                     "--json",
+                                     "--detector=default",
+                                     "--first_frame=120",
+                                     "--frames=300"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return testing::RunCommand(argv, dir, absl::Minutes(5));
   };
@@ -83,7 +87,8 @@ TEST(LegdEvalEndToEndTest, AnUnknownBagNeedsItsScoringSaid) {
   EXPECT_EQ(said["annotated"], "all");
   EXPECT_EQ(said["bearing_window_deg"], nlohmann::json({-80.0, 12.0}));
   EXPECT_EQ(said["scoring_from"], "--annotated, --bearing_window_deg");
-  EXPECT_THAT(known["scoring_from"].get<std::string>(), ::testing::HasSubstr("general_tracking_moving_1"));
+  EXPECT_THAT(known["scoring_from"].get<std::string>(),
+              ::testing::HasSubstr("general_tracking_moving_1"));
   // Without the window every annotated person in the scan counts; as the
   // target-only protocol, false positives are not counted at all.
   r = run({"--annotated=target"});
@@ -117,13 +122,15 @@ TEST(LegdEvalEndToEndTest, ScoresAClassifierOnLabelledClusters) {
   std::map<std::string, nlohmann::json> by_detector;
   for (const std::string detector : {"geometric", "default"}) {
     const auto r = RunClusters({"--clusters=" + TrainingBag("positive_2_extracted"),
-                                "--negatives=" + TrainingBag("negative_2"), "--negative_topics=/left_scan",
-                                "--detector=" + detector, "--json"},
+                                "--negatives=" + TrainingBag("negative_2"),
+                                "--negative_topics=/left_scan", "--detector=" + detector, "--json"},
                                dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_THAT(r.err, ::testing::HasSubstr("positive_2_extracted.bag: 83 scans")) << "progress per bag";
+    EXPECT_THAT(r.err, ::testing::HasSubstr("positive_2_extracted.bag: 83 scans"))
+        << "progress per bag";
     const auto j = nlohmann::json::parse(r.out);
-    for (const char* key : {"auc", "tpr_at_fpr_0.01", "tpr_at_fpr_0.05", "tpr", "fpr", "positives", "negatives"}) {
+    for (const char* key :
+         {"auc", "tpr_at_fpr_0.01", "tpr_at_fpr_0.05", "tpr", "fpr", "positives", "negatives"}) {
       EXPECT_TRUE(j.contains(key)) << key;
     }
     EXPECT_GT(j["positives"].get<int>(), 90) << "most of the 116 labels match a cluster";
@@ -160,16 +167,16 @@ TEST(LegdEvalEndToEndTest, ClusterDataWithoutLabelsOrNegativesIsRefused) {
   r = RunClusters({"--clusters=" + TrainingBag("positive_2_extracted")}, dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err, ::testing::HasSubstr("/neg_scan"));
-  r = RunClusters({"--clusters=" + TrainingBag("positive_2_extracted"), "--dataset=bag://" + Bag()}, dir);
+  r = RunClusters({"--clusters=" + TrainingBag("positive_2_extracted"), "--dataset=bag://" + Bag()},
+                  dir);
   EXPECT_EQ(r.exit_code, 2);
   std::filesystem::remove_all(dir);
 }
 
 TEST(LegdEvalEndToEndTest, BadArgumentsAreUsageErrors) {
   const std::string dir = testing::MakeTempDir();
-  auto r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=bag://" + Bag(),
-                                "--detector=magic"},
-                               dir);
+  auto r = testing::RunCommand(
+      {testing::BinaryPath("legd-eval"), "--dataset=bag://" + Bag(), "--detector=magic"}, dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, ::testing::HasSubstr("--detector"));
   r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=bag:///no/such.bag",
@@ -186,8 +193,8 @@ TEST(LegdEvalEndToEndTest, TheConfigsClassifierIsHonoured) {
   const std::string dir = testing::MakeTempDir();
   const auto write_config = [&](const std::string& model_path) {
     const std::string path = dir + "/eval.textproto";
-    std::ofstream(path) << "perception { classifier { kind: CLASSIFIER_KIND_DWSVDD model_path: \"" << model_path
-                        << "\" } }\n";
+    std::ofstream(path) << "perception { classifier { kind: CLASSIFIER_KIND_DWSVDD model_path: \""
+                        << model_path << "\" } }\n";
     return path;
   };
   const std::vector<std::string> slice = {"--first_frame=120", "--frames=300"};
@@ -204,9 +211,10 @@ TEST(LegdEvalEndToEndTest, TheConfigsClassifierIsHonoured) {
   with.push_back("--detector=default");
   EXPECT_EQ(RunEval(with, dir)["detector"].get<std::string>(), "default");
   // A model the config names that is not there is an error, not a fallback.
-  const auto r = testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=bag://" + Bag(),
-                                      "--config=" + write_config(dir + "/no-such.legmodel"), "--frames=10"},
-                                     dir);
+  const auto r =
+      testing::RunCommand({testing::BinaryPath("legd-eval"), "--dataset=bag://" + Bag(),
+                           "--config=" + write_config(dir + "/no-such.legmodel"), "--frames=10"},
+                          dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err, ::testing::HasSubstr("model_path"));
   std::filesystem::remove_all(dir);

@@ -17,8 +17,8 @@ namespace {
 TEST(LegdSimExportTest, TheBagHoldsTheRunExactly) {
   const std::string dir = testing::MakeTempDir();
   const std::string bag = dir + "/side.bag";
-  auto r = testing::RunCommand({testing::BinaryPath("legd-sim"), "--scenario=side_by_side", "--seed=3",
-                                "--duration_seconds=5", "--bag=" + bag},
+  auto r = testing::RunCommand({testing::BinaryPath("legd-sim"), "--scenario=side_by_side",
+                                "--seed=3", "--duration_seconds=5", "--bag=" + bag},
                                dir, absl::Seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("100 scans"));
@@ -56,8 +56,8 @@ TEST(LegdSimExportTest, TheBagHoldsTheRunExactly) {
   const auto eval = [&](const std::string& dataset) {
     // The exported bag annotates every simulated person, as sim:// does.
     auto e = testing::RunCommand(
-        {testing::BinaryPath("legd-eval"), "--dataset=" + dataset, "--json", "--annotated=all"}, dir,
-        absl::Seconds(60));
+        {testing::BinaryPath("legd-eval"), "--dataset=" + dataset, "--json", "--annotated=all"},
+        dir, absl::Seconds(60));
     EXPECT_EQ(e.exit_code, 0) << e.err;
     return nlohmann::json::parse(e.out, nullptr, false);
   };
@@ -72,7 +72,8 @@ TEST(LegdSimExportTest, TheBagHoldsTheRunExactly) {
   EXPECT_NEAR(from_bag["motp_m"].get<double>(), from_sim["motp_m"].get<double>(), 1e-5);
   EXPECT_GT(from_sim["gt"].get<int>(), 100);
 
-  r = testing::RunCommand({testing::BinaryPath("legd-sim"), "--scenario=nowhere", "--bag=" + bag}, dir);
+  r = testing::RunCommand({testing::BinaryPath("legd-sim"), "--scenario=nowhere", "--bag=" + bag},
+                          dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, ::testing::HasSubstr("no built-in scenario 'nowhere'"));
   std::filesystem::remove_all(dir);

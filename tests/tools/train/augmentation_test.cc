@@ -20,7 +20,8 @@ std::vector<LabelledCluster> TwoLegsAndAWall() {
   perception::testing::AddCircle(&scan, 0, 3, 0.05);
   for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const double a = scan.BeamAngle(i);
-    if (a < -1.2 && a > -1.8) scan.ranges_m[i] = static_cast<float>(-2.5 / std::sin(a));  // y = -2.5
+    if (a < -1.2 && a > -1.8)
+      scan.ranges_m[i] = static_cast<float>(-2.5 / std::sin(a));  // y = -2.5
   }
   std::vector<LabelledCluster> out;
   int group = 0;
@@ -77,7 +78,8 @@ TEST(AugmentationTest, TheSameSeedGivesTheSameCopiesAndAnotherDoesNot) {
   o.seed = 2;
   const auto c = Augment(base, o, perception::testing::LegSegmentation(), &st);
   ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].features.shape_girth_m, b[i].features.shape_girth_m);
+  for (size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a[i].features.shape_girth_m, b[i].features.shape_girth_m);
   ASSERT_FALSE(c.empty());
   EXPECT_NE(a[0].features.shape_girth_m, c[0].features.shape_girth_m);
   o.copies = 0;

@@ -32,9 +32,11 @@ TEST(ClusterResamplerTest, TheSameLaserAtTheSameRangeSeesTheSameObject) {
   const auto leg = Leg();
   std::mt19937_64 rng(1);
   Viewpoint view{2.0, 0.35 * kDeg, 0.0, 0.5};
-  const auto r = ResampleCluster(leg, true, true, view, perception::testing::LegSegmentation(), &rng);
+  const auto r =
+      ResampleCluster(leg, true, true, view, perception::testing::LegSegmentation(), &rng);
   ASSERT_TRUE(r.has_value());
-  EXPECT_NEAR(static_cast<double>(r->cluster.points.size()), static_cast<double>(leg.points.size()), 1);
+  EXPECT_NEAR(static_cast<double>(r->cluster.points.size()), static_cast<double>(leg.points.size()),
+              1);
   const auto a = perception::ComputeFeatures(leg, LegScan());
   const auto b = perception::ComputeFeatures(r->cluster, r->scan);
   EXPECT_NEAR(a.width_m, b.width_m, 0.015);
@@ -46,14 +48,17 @@ TEST(ClusterResamplerTest, BeamsAndRangeSetHowManyPointsHit) {
   const size_t n = leg.points.size();
   std::mt19937_64 rng(1);
   // Twice as far: half the points; beams three times finer: three times more.
-  const auto far = ResampleCluster(leg, true, true, {4.0, 0.35 * kDeg, 0.0, 0.3}, perception::testing::LegSegmentation(), &rng);
+  const auto far = ResampleCluster(leg, true, true, {4.0, 0.35 * kDeg, 0.0, 0.3},
+                                   perception::testing::LegSegmentation(), &rng);
   ASSERT_TRUE(far.has_value());
   EXPECT_NEAR(static_cast<double>(far->cluster.points.size()), n / 2.0, 1.5);
-  const auto fine = ResampleCluster(leg, true, true, {2.0, 0.35 * kDeg / 3, 0.0, 0.3}, perception::testing::LegSegmentation(), &rng);
+  const auto fine = ResampleCluster(leg, true, true, {2.0, 0.35 * kDeg / 3, 0.0, 0.3},
+                                    perception::testing::LegSegmentation(), &rng);
   ASSERT_TRUE(fine.has_value());
   EXPECT_NEAR(static_cast<double>(fine->cluster.points.size()), 3.0 * n, 4);
   // So far that fewer than min_points hit: the segmentation drops it.
-  EXPECT_FALSE(ResampleCluster(leg, true, true, {30.0, 0.5 * kDeg, 0.0, 0.3}, perception::testing::LegSegmentation(), &rng));
+  EXPECT_FALSE(ResampleCluster(leg, true, true, {30.0, 0.5 * kDeg, 0.0, 0.3},
+                               perception::testing::LegSegmentation(), &rng));
 }
 
 TEST(ClusterResamplerTest, TheNeighboursKeepTheOcclusionFeatures) {
@@ -61,7 +66,8 @@ TEST(ClusterResamplerTest, TheNeighboursKeepTheOcclusionFeatures) {
   std::mt19937_64 rng(1);
   for (bool before : {false, true}) {
     for (bool after : {false, true}) {
-      const auto r = ResampleCluster(leg, before, after, {3.0, 0.25 * kDeg, 0.0, 0.0}, perception::testing::LegSegmentation(), &rng);
+      const auto r = ResampleCluster(leg, before, after, {3.0, 0.25 * kDeg, 0.0, 0.0},
+                                     perception::testing::LegSegmentation(), &rng);
       ASSERT_TRUE(r.has_value());
       const auto f = perception::ComputeFeatures(r->cluster, r->scan);
       EXPECT_EQ(f.occluded_right, before ? 0 : 1);
@@ -73,9 +79,12 @@ TEST(ClusterResamplerTest, TheNeighboursKeepTheOcclusionFeatures) {
 TEST(ClusterResamplerTest, NoiseBlursTheRangesAndBadInputGivesNothing) {
   const auto leg = Leg();
   std::mt19937_64 a(7), b(7);
-  const auto x = ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, 0.02, 0.1}, perception::testing::LegSegmentation(), &a);
-  const auto y = ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, 0.02, 0.1}, perception::testing::LegSegmentation(), &b);
-  const auto clean = ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, 0.0, 0.1}, perception::testing::LegSegmentation(), &a);
+  const auto x = ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, 0.02, 0.1},
+                                 perception::testing::LegSegmentation(), &a);
+  const auto y = ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, 0.02, 0.1},
+                                 perception::testing::LegSegmentation(), &b);
+  const auto clean = ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, 0.0, 0.1},
+                                     perception::testing::LegSegmentation(), &a);
   ASSERT_TRUE(x && y && clean);
   // Deterministic for a seed (beams with no return are NaN, never equal).
   const auto valid = [](const LaserScan& s) {
@@ -87,10 +96,14 @@ TEST(ClusterResamplerTest, NoiseBlursTheRangesAndBadInputGivesNothing) {
   EXPECT_NE(valid(x->scan), valid(clean->scan));
   perception::PointCluster one;
   one.points.push_back(leg.points.front());
-  EXPECT_FALSE(ResampleCluster(one, true, true, {2.0, 0.2 * kDeg, 0.0, 0.0}, perception::testing::LegSegmentation(), &a));
-  EXPECT_FALSE(ResampleCluster(leg, true, true, {2.0, 0.0, 0.0, 0.0}, perception::testing::LegSegmentation(), &a));
-  EXPECT_FALSE(ResampleCluster(leg, true, true, {0.0, 0.2 * kDeg, 0.0, 0.0}, perception::testing::LegSegmentation(), &a));
-  EXPECT_FALSE(ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, -0.01, 0.0}, perception::testing::LegSegmentation(), &a));
+  EXPECT_FALSE(ResampleCluster(one, true, true, {2.0, 0.2 * kDeg, 0.0, 0.0},
+                               perception::testing::LegSegmentation(), &a));
+  EXPECT_FALSE(ResampleCluster(leg, true, true, {2.0, 0.0, 0.0, 0.0},
+                               perception::testing::LegSegmentation(), &a));
+  EXPECT_FALSE(ResampleCluster(leg, true, true, {0.0, 0.2 * kDeg, 0.0, 0.0},
+                               perception::testing::LegSegmentation(), &a));
+  EXPECT_FALSE(ResampleCluster(leg, true, true, {2.0, 0.2 * kDeg, -0.01, 0.0},
+                               perception::testing::LegSegmentation(), &a));
 }
 
 }  // namespace

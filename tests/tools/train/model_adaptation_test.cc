@@ -10,7 +10,8 @@
 namespace legd::train {
 namespace {
 
-std::vector<LabelledCluster> Clusters(std::mt19937* rng, int n, double girth, double width, bool leg, int group) {
+std::vector<LabelledCluster> Clusters(std::mt19937* rng, int n, double girth, double width,
+                                      bool leg, int group) {
   std::normal_distribution<double> d(0, 0.02);
   std::vector<LabelledCluster> out(n);
   for (auto& c : out) {
@@ -43,7 +44,8 @@ SvddTrainOptions PaperDefault() {
 
 TEST(ModelAdaptationTest, TheSettingsAModelRecordsAreTheOnesItWasTrainedWith) {
   std::mt19937 rng(1);
-  const auto pos = Clusters(&rng, 60, 0.2, 0.12, true, 0), neg = Clusters(&rng, 60, 0.5, 0.3, false, 10);
+  const auto pos = Clusters(&rng, 60, 0.2, 0.12, true, 0),
+             neg = Clusters(&rng, 60, 0.5, 0.3, false, 10);
   auto m = TrainSvdd(Features(pos), Features(neg), PaperDefault());
   ASSERT_TRUE(m.ok()) << m.status();
   auto o = TrainOptionsOf(*m);
@@ -88,7 +90,8 @@ TEST(ModelAdaptationTest, ThinningKeepsASeededDrawInOrderAndTheHeldOutWhole) {
   std::mt19937 rng(4);
   SelfLabels rec;
   rec.positives = Clusters(&rng, 50, 0.3, 0.2, true, 1000);
-  for (size_t i = 0; i < rec.positives.size(); ++i) rec.positives[i].range_m = static_cast<double>(i);
+  for (size_t i = 0; i < rec.positives.size(); ++i)
+    rec.positives[i].range_m = static_cast<double>(i);
   rec.negatives = Clusters(&rng, 10, 0.5, 0.3, false, 1000);
   rec.held_out_positives = Clusters(&rng, 30, 0.3, 0.2, true, 1000);
   SelfLabels again = rec;
@@ -103,12 +106,14 @@ TEST(ModelAdaptationTest, ThinningKeepsASeededDrawInOrderAndTheHeldOutWhole) {
       EXPECT_LT(rec.positives[i - 1].range_m, rec.positives[i].range_m) << "in recording order";
     }
   }
-  EXPECT_GT(rec.positives.back().range_m - rec.positives.front().range_m, 30) << "drawn from the whole recording";
+  EXPECT_GT(rec.positives.back().range_m - rec.positives.front().range_m, 30)
+      << "drawn from the whole recording";
 }
 
 TEST(ModelAdaptationTest, RefusesRecordingsWithoutBothLabels) {
   std::mt19937 rng(3);
-  const auto pos = Clusters(&rng, 40, 0.2, 0.12, true, 0), neg = Clusters(&rng, 40, 0.5, 0.3, false, 10);
+  const auto pos = Clusters(&rng, 40, 0.2, 0.12, true, 0),
+             neg = Clusters(&rng, 40, 0.5, 0.3, false, 10);
   auto base = TrainSvdd(Features(pos), Features(neg), PaperDefault());
   ASSERT_TRUE(base.ok()) << base.status();
   SelfLabels rec;

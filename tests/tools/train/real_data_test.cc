@@ -67,9 +67,7 @@ TEST(RealDataTest, MissingAndCorruptBagsAreErrors) {
   EXPECT_FALSE(LoadPositiveBag("/nonexistent.bag", 0, Perception(), 0.1, &st).ok());
   const std::string dir = testing::MakeTempDir();
   const std::string path = dir + "/junk.bag";
-  {
-    std::ofstream(path) << "#ROSBAG V2.0\ngarbage";
-  }
+  { std::ofstream(path) << "#ROSBAG V2.0\ngarbage"; }
   EXPECT_FALSE(LoadPositiveBag(path, 0, Perception(), 0.1, &st).ok());
   std::filesystem::remove_all(dir);
 }
@@ -89,7 +87,8 @@ TEST(RealDataTest, ShippedModelsLoadAsTheirKind) {
     EXPECT_TRUE(perception::CreateLegClassifier(cfg, &*m).ok()) << file;
     EXPECT_EQ(m->summary().num_positives(), 1852u) << file;
     // The default model learns the leg's shape, not the laser's sampling.
-    EXPECT_EQ(m->feature_set(), kind == v1::CLASSIFIER_KIND_DEFAULT ? v1::FEATURE_SET_SHAPE : v1::FEATURE_SET_PAPER)
+    EXPECT_EQ(m->feature_set(),
+              kind == v1::CLASSIFIER_KIND_DEFAULT ? v1::FEATURE_SET_SHAPE : v1::FEATURE_SET_PAPER)
         << file;
   }
 }
@@ -145,20 +144,22 @@ TEST(RealDataTest, LegdTrainAdaptsToANewLaser) {
   v1::ClassifierConfig cfg;
   cfg.set_kind(v1::CLASSIFIER_KIND_DEFAULT);
   EXPECT_TRUE(perception::CreateLegClassifier(cfg, &*m).ok());
-  EXPECT_GT(m->summary().num_positives(), 425u);  // the two bags' legs and the recording's
+  EXPECT_GT(m->summary().num_positives(), 425u);       // the two bags' legs and the recording's
   EXPECT_EQ(m->summary().training_files().size(), 4);  // two bags, the negatives, the recording
   std::filesystem::remove_all(dir);
 }
 
 TEST(RealDataTest, LegdTrainAdaptRefusesWhatItCannotRead) {
   const std::string dir = testing::MakeTempDir();
-  const auto missing = testing::RunCommand({testing::BinaryPath("legd-train"), "--data_dir=" + DataDir(),
-                                            "--positive_bags=positive_2_extracted", "--adapt=bag://" + dir + "/no.bag"},
-                                           dir, absl::Minutes(2));
+  const auto missing = testing::RunCommand(
+      {testing::BinaryPath("legd-train"), "--data_dir=" + DataDir(),
+       "--positive_bags=positive_2_extracted", "--adapt=bag://" + dir + "/no.bag"},
+      dir, absl::Minutes(2));
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("no.bag"), std::string::npos) << missing.err;
   const auto share = testing::RunCommand(
-      {testing::BinaryPath("legd-train"), "--adapt=sim://messy_indoor", "--adapt_share=0"}, dir, absl::Minutes(1));
+      {testing::BinaryPath("legd-train"), "--adapt=sim://messy_indoor", "--adapt_share=0"}, dir,
+      absl::Minutes(1));
   EXPECT_EQ(share.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir + "/adapted.legmodel"));
   std::filesystem::remove_all(dir);
@@ -173,9 +174,9 @@ namespace {
 // The full run with the default flags writes exactly the shipped models.
 TEST(RealDataTest, LegdTrainReproducesTheShippedModels) {
   const std::string dir = testing::MakeTempDir();
-  const auto r = testing::RunCommand({testing::BinaryPath("legd-train"),
-                                      "--data_dir=" + DataDir(), "--output_dir=" + dir},
-                                     dir, absl::Minutes(15));
+  const auto r = testing::RunCommand(
+      {testing::BinaryPath("legd-train"), "--data_dir=" + DataDir(), "--output_dir=" + dir}, dir,
+      absl::Minutes(15));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   for (const char* file : {"svdd.legmodel", "dwsvdd.legmodel", "default.legmodel"}) {
     const std::string shipped = testing::ReadFile(testing::SourceDir() + "/models/" + file);

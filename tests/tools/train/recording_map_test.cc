@@ -80,7 +80,8 @@ TEST(RecordingMapTest, NoEchoIsFreeToTheReachAndLostPointsAreNothing) {
   const auto along = [&](double y) { return map.At(0.05, y).passes + map.At(-0.05, y).passes; };
   EXPECT_EQ(along(3.0), 1u);  // no echo: free as far as the reach
   EXPECT_EQ(along(5.0), 0u);  // beyond it
-  EXPECT_EQ(map.At(2.0, 0.05).passes + map.At(2.0, -0.05).passes, 0u);  // along the lost beam: unknown
+  EXPECT_EQ(map.At(2.0, 0.05).passes + map.At(2.0, -0.05).passes,
+            0u);  // along the lost beam: unknown
   EXPECT_EQ(map.At(0.05, 3.0).hits + map.At(-0.05, 3.0).hits, 0u);
   // A laser that sees 2 m at most says nothing of what lies beyond.
   RecordingMap short_sighted(0.1, 4);

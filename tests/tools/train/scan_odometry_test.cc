@@ -33,7 +33,8 @@ Drift DriveArcs(int samples, double seconds, ScanOdometry* odometry) {
   for (int i = 0; i < scans; ++i) {
     // Forward, then turning left, then right: 0.3-0.45 m/s.
     const int phase = (i / 40) % 3;
-    session.world().SetWheelSpeeds(phase == 1 ? 0.3 : 0.4, phase == 2 ? 0.3 : 0.4 + 0.05 * (phase == 1));
+    session.world().SetWheelSpeeds(phase == 1 ? 0.3 : 0.4,
+                                   phase == 2 ? 0.3 : 0.4 + 0.05 * (phase == 1));
     const sim::SimScan s = session.Next();
     const Rigid2 estimate = odometry->Add(sim::ToLaserScan(s, i, scenario->lidar().max_range_m()));
     if (i == 0) first = s.robot;

@@ -18,7 +18,8 @@ namespace {
 
 // The scenario's scans, its robot standing or (`drive`) going back and
 // forth at 0.3 m/s, turning a little.
-std::vector<ScanFrame> Simulate(const std::string& scenario_name, uint32_t seed, double seconds, bool drive = false) {
+std::vector<ScanFrame> Simulate(const std::string& scenario_name, uint32_t seed, double seconds,
+                                bool drive = false) {
   auto scenario = sim::LoadScenario(scenario_name);
   EXPECT_TRUE(scenario.ok()) << scenario.status();
   sim::SimSession session(*scenario, seed);
@@ -37,7 +38,8 @@ std::vector<ScanFrame> Simulate(const std::string& scenario_name, uint32_t seed,
   return frames;
 }
 
-absl::StatusOr<SelfLabels> Label(const std::vector<ScanFrame>& frames, const SelfLabelOptions& options = {}) {
+absl::StatusOr<SelfLabels> Label(const std::vector<ScanFrame>& frames,
+                                 const SelfLabelOptions& options = {}) {
   v1::DaemonConfig c;
   MaterializeDefaults(&c);
   auto classifier = LoadLegClassifier(c.perception().classifier());
@@ -47,7 +49,8 @@ absl::StatusOr<SelfLabels> Label(const std::vector<ScanFrame>& frames, const Sel
 
 // Enough labels of each kind, and (against the truth) at most the given
 // shares wrong: legs away from everyone, clutter near someone.
-void ExpectMostlyRight(const SelfLabelStats& st, int min_positives, double wrong_positives, double wrong_negatives) {
+void ExpectMostlyRight(const SelfLabelStats& st, int min_positives, double wrong_positives,
+                       double wrong_negatives) {
   EXPECT_GT(st.positives, min_positives);
   EXPECT_GT(st.negatives, 500);
   ASSERT_TRUE(st.annotated);
@@ -65,8 +68,10 @@ TEST(SelfLabellerTest, WalkersLegsArePositivesAndFurnitureIsClutter) {
   EXPECT_LE(st.walkers, st.people);
   ExpectMostlyRight(st, 1000, 0.03, 0.02);
   // The last 30 % of the scans are held out, each cluster once.
-  EXPECT_EQ(got->positives.size() + got->held_out_positives.size(), static_cast<size_t>(st.positives));
-  EXPECT_EQ(got->negatives.size() + got->held_out_negatives.size(), static_cast<size_t>(st.negatives));
+  EXPECT_EQ(got->positives.size() + got->held_out_positives.size(),
+            static_cast<size_t>(st.positives));
+  EXPECT_EQ(got->negatives.size() + got->held_out_negatives.size(),
+            static_cast<size_t>(st.negatives));
   EXPECT_GT(got->held_out_positives.size(), 0.15 * st.positives);
   EXPECT_LT(got->held_out_positives.size(), 0.45 * st.positives);
   for (const auto& c : got->positives) {
@@ -129,7 +134,8 @@ TEST(SelfLabellerTest, RefusesWhatCannotBeLabelled) {
   EXPECT_EQ(Label({}).status().code(), absl::StatusCode::kInvalidArgument);
   SelfLabelOptions o;
   o.holdout_share = 1;
-  EXPECT_EQ(Label(Simulate("messy_indoor", 1, 1), o).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(Label(Simulate("messy_indoor", 1, 1), o).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace

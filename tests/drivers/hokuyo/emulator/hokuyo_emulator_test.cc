@@ -81,7 +81,8 @@ TEST(HokuyoEmulatorTest, AFiniteMdCountsDownOverTheSocket) {
   auto fd = net::ConnectTcp("127.0.0.1", emu->port(), absl::Seconds(2));
   ASSERT_TRUE(fd.ok()) << fd.status();
   const std::string command = "MD0000108001003;abc\n";
-  ASSERT_EQ(send(fd->get(), command.data(), command.size(), MSG_NOSIGNAL), static_cast<ssize_t>(command.size()));
+  ASSERT_EQ(send(fd->get(), command.data(), command.size(), MSG_NOSIGNAL),
+            static_cast<ssize_t>(command.size()));
   ScipFramer framer;
   std::vector<ScipReply> replies;
   std::string block;
@@ -92,7 +93,8 @@ TEST(HokuyoEmulatorTest, AFiniteMdCountsDownOverTheSocket) {
     if (!*readable) continue;
     const ssize_t n = recv(fd->get(), buf, sizeof(buf), 0);
     ASSERT_GT(n, 0);
-    framer.Append(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(buf), static_cast<size_t>(n)));
+    framer.Append(
+        absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(buf), static_cast<size_t>(n)));
     while (framer.Next(&block)) replies.push_back(Parse(block));
   }
   ASSERT_EQ(replies.size(), 4u);
@@ -113,7 +115,8 @@ TEST(HokuyoEmulatorTest, AFiniteMdCountsDownOverTheSocket) {
 
 TEST(HokuyoFaultsFlagTest, ParsesEveryFaultAndNamesTheBadOnes) {
   auto f = ParseHokuyoFaults(
-      "split_writes,garbage=0.1,bad_checksum=0.02,error_status=0.5,error_code=0M,stall,timestamp_offset_ms=16776000");
+      "split_writes,garbage=0.1,bad_checksum=0.02,error_status=0.5,error_code=0M,stall,timestamp_"
+      "offset_ms=16776000");
   ASSERT_TRUE(f.ok()) << f.status();
   EXPECT_TRUE(f->split_writes);
   EXPECT_TRUE(f->stall);

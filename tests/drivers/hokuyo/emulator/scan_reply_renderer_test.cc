@@ -15,10 +15,12 @@ namespace {
 // Beam i (of the full circle from −180°) at 1 + i/1000 m, with exceptions.
 class RampScene final : public r2000::ScanSceneInterface {
  public:
-  void Render(double, uint16_t, int samples, std::vector<float>* ranges, std::vector<float>* amplitudes) override {
+  void Render(double, uint16_t, int samples, std::vector<float>* ranges,
+              std::vector<float>* amplitudes) override {
     ranges->resize(static_cast<size_t>(samples));
     amplitudes->assign(static_cast<size_t>(samples), 500.0f);
-    for (int i = 0; i < samples; ++i) (*ranges)[static_cast<size_t>(i)] = 1.0f + static_cast<float>(i) / 1000.0f;
+    for (int i = 0; i < samples; ++i)
+      (*ranges)[static_cast<size_t>(i)] = 1.0f + static_cast<float>(i) / 1000.0f;
     (*ranges)[720] = std::nanf("");  // straight ahead: no echo
     (*ranges)[721] = 0.005f;         // nearer than DMIN
     (*ranges)[722] = 40.0f;          // beyond DMAX (30 m)
@@ -49,7 +51,8 @@ TEST(ScanReplyRendererTest, AClusterReportsItsSmallestValidValue) {
   c.cluster = 3;  // {538, 539, 540} and {541, 542, 543}
   const RenderedScan r = RenderScan(&scene, 0, 0, p, c);
   ASSERT_EQ(r.distance_mm.size(), 2u);
-  EXPECT_EQ(r.distance_mm[0], 1718u);  // 538 → beam 718; 540's no-echo code is not the smallest valid
+  EXPECT_EQ(r.distance_mm[0],
+            1718u);  // 538 → beam 718; 540's no-echo code is not the smallest valid
   EXPECT_EQ(r.distance_mm[1], 1723u);  // only 543 is valid
   EXPECT_EQ(r.intensity, (std::vector<uint32_t>{500, 500}));
 }
@@ -57,7 +60,9 @@ TEST(ScanReplyRendererTest, AClusterReportsItsSmallestValidValue) {
 TEST(ScanReplyRendererTest, AnErrorReplyCarriesNoData) {
   ScanCommand c;
   const ScipReply r = MakeScanReply(c, "t", 3, 25, std::vector<uint32_t>(1081, 1000), {}, "50");
-  EXPECT_EQ(r.echo, "MD00001080010" "03;t");
+  EXPECT_EQ(r.echo,
+            "MD00001080010"
+            "03;t");
   EXPECT_EQ(r.status, "50");
   EXPECT_TRUE(r.lines.empty());
 }

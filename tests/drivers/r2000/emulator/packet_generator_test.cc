@@ -40,7 +40,8 @@ TEST_P(PacketGeneratorTest, ScanSurvivesEncodeParseAssemble) {
   const size_t per = GetParam() == PacketType::kB ? 221 : 332;
   EXPECT_EQ(packets.size(), (5040 + per - 1) / per);
   EXPECT_EQ(packets[0].header.num_points_packet, per);
-  EXPECT_EQ(packets[1].header.first_angle, -1800000 + static_cast<int>(std::lround(per * 3600000.0 / 5040)));
+  EXPECT_EQ(packets[1].header.first_angle,
+            -1800000 + static_cast<int>(std::lround(per * 3600000.0 / 5040)));
   EXPECT_EQ(packets[0].header.angular_increment, 714);
   EXPECT_LE(packets[0].header.packet_size, 1404u);
   const auto scan = Assemble(packets);

@@ -27,7 +27,8 @@ TEST(ParameterStoreTest, RefusesWithTheDevicesErrorCodes) {
   EXPECT_EQ(p.Set({{"scan_direction", "up"}}).error_code, kPfsdpInvalidValue);
   EXPECT_EQ(p.Set({}).error_code, kPfsdpArgumentMissing);
   // 50 Hz x 25200 = 1.26 MHz is past the 252 kHz sampling rate.
-  EXPECT_EQ(p.Set({{"scan_frequency", "50"}, {"samples_per_scan", "25200"}}).error_code, kPfsdpOutOfRange);
+  EXPECT_EQ(p.Set({{"scan_frequency", "50"}, {"samples_per_scan", "25200"}}).error_code,
+            kPfsdpOutOfRange);
   EXPECT_EQ(p.scan_frequency_hz(), 35);
   EXPECT_EQ(p.samples_per_scan(), 3600);
 }
@@ -36,7 +37,10 @@ TEST(ParameterStoreTest, SetIsAllOrNothing) {
   ParameterStore p;
   EXPECT_EQ(p.Set({{"scan_frequency", "20"}, {"angular_fov", "1"}}).error_code, kPfsdpReadOnly);
   EXPECT_EQ(p.scan_frequency_hz(), 35);
-  EXPECT_EQ(p.Set({{"scan_frequency", "50"}, {"samples_per_scan", "5040"}, {"scan_direction", "cw"}}).error_code, 0);
+  EXPECT_EQ(
+      p.Set({{"scan_frequency", "50"}, {"samples_per_scan", "5040"}, {"scan_direction", "cw"}})
+          .error_code,
+      0);
   EXPECT_EQ(p.scan_frequency_hz(), 50);
   EXPECT_EQ(p.samples_per_scan(), 5040);
   EXPECT_TRUE(p.clockwise());

@@ -55,7 +55,8 @@ class R2000EmulatorTest : public ::testing::Test {
 
 TEST_F(R2000EmulatorTest, Http10WithoutHostPercentEncodingAndATrailingSeparator) {
   const std::string reply = RawHttp(
-      emu_->http_port(), "GET /cmd/get_parameter?list=scan_frequency%3Bsamples_per_scan;vendor; HTTP/1.0\r\n\r\n");
+      emu_->http_port(),
+      "GET /cmd/get_parameter?list=scan_frequency%3Bsamples_per_scan;vendor; HTTP/1.0\r\n\r\n");
   EXPECT_TRUE(absl::StartsWith(reply, "HTTP/1.0 200")) << reply;
   const auto body = Body(reply);
   EXPECT_EQ(body["error_code"], 0);
@@ -65,25 +66,34 @@ TEST_F(R2000EmulatorTest, Http10WithoutHostPercentEncodingAndATrailingSeparator)
 }
 
 TEST_F(R2000EmulatorTest, HttpStatusCodes) {
-  EXPECT_TRUE(absl::StartsWith(RawHttp(emu_->http_port(), "GET /cmd/warp HTTP/1.0\r\n\r\n"), "HTTP/1.0 404"));
-  EXPECT_TRUE(absl::StartsWith(RawHttp(emu_->http_port(), "GET /index.html HTTP/1.0\r\n\r\n"), "HTTP/1.0 404"));
+  EXPECT_TRUE(absl::StartsWith(RawHttp(emu_->http_port(), "GET /cmd/warp HTTP/1.0\r\n\r\n"),
+                               "HTTP/1.0 404"));
+  EXPECT_TRUE(absl::StartsWith(RawHttp(emu_->http_port(), "GET /index.html HTTP/1.0\r\n\r\n"),
+                               "HTTP/1.0 404"));
   EXPECT_TRUE(absl::StartsWith(
-      RawHttp(emu_->http_port(), "POST /cmd/get_protocol_info HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n"),
+      RawHttp(emu_->http_port(),
+              "POST /cmd/get_protocol_info HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n"),
       "HTTP/1.0 405"));
 }
 
 TEST_F(R2000EmulatorTest, DeviceErrorCodes) {
-  EXPECT_EQ(emu_->HandleCommand("set_parameter", {{"angular_fov", "1"}}).body["error_code"], kPfsdpReadOnly);
-  EXPECT_EQ(emu_->HandleCommand("get_parameter", {{"list", "nope"}}).body["error_code"], kPfsdpUnknownParameter);
+  EXPECT_EQ(emu_->HandleCommand("set_parameter", {{"angular_fov", "1"}}).body["error_code"],
+            kPfsdpReadOnly);
+  EXPECT_EQ(emu_->HandleCommand("get_parameter", {{"list", "nope"}}).body["error_code"],
+            kPfsdpUnknownParameter);
   EXPECT_EQ(emu_->HandleCommand("get_parameter", {}).body["error_code"], kPfsdpArgumentMissing);
-  EXPECT_EQ(emu_->HandleCommand("get_protocol_info", {{"x", "1"}}).body["error_code"], kPfsdpUnknownArgument);
-  EXPECT_EQ(emu_->HandleCommand("feed_watchdog", {{"handle", "s99"}}).body["error_code"], kPfsdpInvalidHandle);
-  EXPECT_EQ(emu_->HandleCommand("request_handle_udp", {{"address", "127.0.0.1"}}).body["error_code"],
-            kPfsdpArgumentMissing);
+  EXPECT_EQ(emu_->HandleCommand("get_protocol_info", {{"x", "1"}}).body["error_code"],
+            kPfsdpUnknownArgument);
+  EXPECT_EQ(emu_->HandleCommand("feed_watchdog", {{"handle", "s99"}}).body["error_code"],
+            kPfsdpInvalidHandle);
+  EXPECT_EQ(
+      emu_->HandleCommand("request_handle_udp", {{"address", "127.0.0.1"}}).body["error_code"],
+      kPfsdpArgumentMissing);
   EXPECT_EQ(emu_->HandleCommand("request_handle_tcp", {{"packet_type", "Z"}}).body["error_code"],
             kPfsdpInvalidValue);
-  EXPECT_EQ(emu_->HandleCommand("request_handle_tcp", {{"watchdogtimeout", "5"}}).body["error_code"],
-            kPfsdpOutOfRange);
+  EXPECT_EQ(
+      emu_->HandleCommand("request_handle_tcp", {{"watchdogtimeout", "5"}}).body["error_code"],
+      kPfsdpOutOfRange);
   EXPECT_EQ(emu_->open_handles(), 0);  // refused requests leave nothing behind
 }
 
@@ -112,7 +122,8 @@ TEST_F(R2000EmulatorTest, AnUnfedWatchdogDropsTheHandle) {
   for (int i = 0; i < 100 && emu_->open_handles() > 0; ++i) absl::SleepFor(absl::Milliseconds(20));
   EXPECT_EQ(emu_->open_handles(), 0);
   EXPECT_EQ(emu_->stats().watchdog_expiries, 1u);
-  EXPECT_EQ(emu_->HandleCommand("feed_watchdog", {{"handle", id}}).body["error_code"], kPfsdpInvalidHandle);
+  EXPECT_EQ(emu_->HandleCommand("feed_watchdog", {{"handle", id}}).body["error_code"],
+            kPfsdpInvalidHandle);
 }
 
 TEST_F(R2000EmulatorTest, TcpOutputFlagsNewSettingsAfterAFrequencyChange) {
@@ -138,7 +149,8 @@ TEST_F(R2000EmulatorTest, TcpOutputFlagsNewSettingsAfterAFrequencyChange) {
       EXPECT_EQ(p->header.num_points_scan, 3600);
       if (p->header.scan_frequency_mhz == 50000) {
         at_50_hz = true;
-        flagged |= (p->header.status_flags & kNewSettings) && (p->header.status_flags & kUnstableRotation);
+        flagged |=
+            (p->header.status_flags & kNewSettings) && (p->header.status_flags & kUnstableRotation);
       }
     }
   }

@@ -91,7 +91,8 @@ TEST_P(SickEmulatorDialectTest, AnswersTheSessionCommands) {
   auto login = c.Ask(SetAccessModeRequest(d, 3, kPasswordAuthorizedClient));
   ASSERT_TRUE(login);
   EXPECT_EQ(*DecodeByteResult(d, *login), 1);
-  EXPECT_EQ(*DecodeByteResult(d, *c.Ask(SetAccessModeRequest(d, 3, 0x12345678))), 0) << "a wrong password";
+  EXPECT_EQ(*DecodeByteResult(d, *c.Ask(SetAccessModeRequest(d, 3, 0x12345678))), 0)
+      << "a wrong password";
   auto ident = c.Ask(ReadRequest(d, "DeviceIdent"));
   ASSERT_TRUE(ident);
   EXPECT_EQ(DecodeDeviceIdent(d, *ident)->type, "TiM571");
@@ -154,12 +155,14 @@ TEST_P(SickEmulatorDialectTest, RenderedScansRoundTripThroughTheDecoder) {
     for (bool decimal : {false, true}) {
       auto back = DecodeLmdScanData(d, EncodeLmdScanData(d, scan, decimal));
       ASSERT_TRUE(back.ok()) << m.name << ": " << back.status();
-      EXPECT_EQ(EncodeLmdScanData(Dialect::kColaB, *back), EncodeLmdScanData(Dialect::kColaB, scan)) << m.name;
+      EXPECT_EQ(EncodeLmdScanData(Dialect::kColaB, *back), EncodeLmdScanData(Dialect::kColaB, scan))
+          << m.name;
       EXPECT_EQ(*back->name, "my device");
     }
     const LmdChannel* rssi = FindChannel(scan, "RSSI1");
     ASSERT_NE(rssi, nullptr);
-    EXPECT_EQ(m.rssi_16bit, !scan.channels16.empty() && scan.channels16.back().content == "RSSI1") << m.name;
+    EXPECT_EQ(m.rssi_16bit, !scan.channels16.empty() && scan.channels16.back().content == "RSSI1")
+        << m.name;
     EXPECT_EQ(scan.channels16[0].data.size(), m.points);
   }
 }
@@ -202,12 +205,14 @@ TEST(SickEmulatorTest, DeviceErrorAndReboot) {
   emu->SetFaults(f);
   {
     RawClient c(Dialect::kColaA, emu->port());
-    EXPECT_EQ(*DecodeByteResult(Dialect::kColaA, *c.Ask(ReadRequest(Dialect::kColaA, "SCdevicestate"))),
-              kDeviceStateError);
+    EXPECT_EQ(
+        *DecodeByteResult(Dialect::kColaA, *c.Ask(ReadRequest(Dialect::kColaA, "SCdevicestate"))),
+        kDeviceStateError);
     ASSERT_TRUE(c.Ask(EventRequest(Dialect::kColaA, "LMDscandata", true)));
     std::string payload;
     ASSERT_TRUE(c.Read("sSN", &payload));
-    EXPECT_EQ(ClassifyDeviceStatus(*DecodeLmdScanData(Dialect::kColaA, payload)), DeviceStatus::kError);
+    EXPECT_EQ(ClassifyDeviceStatus(*DecodeLmdScanData(Dialect::kColaA, payload)),
+              DeviceStatus::kError);
     emu->Reboot(absl::Milliseconds(200));
     // What was sent before the reboot is still read; then the end.
     for (int i = 0; i < 100 && c.Read("sSN"); ++i) {
@@ -234,7 +239,8 @@ TEST(SickEmulatorTest, DeviceErrorAndReboot) {
 }
 
 TEST(SickEmulatorTest, ParsesFaults) {
-  auto f = ParseSickEmulatorFaults("stall,garbage=0.1,bad_checksum=1,drop=0,device_error,timestamp_offset_us=-5");
+  auto f = ParseSickEmulatorFaults(
+      "stall,garbage=0.1,bad_checksum=1,drop=0,device_error,timestamp_offset_us=-5");
   ASSERT_TRUE(f.ok()) << f.status();
   EXPECT_TRUE(f->stall);
   EXPECT_EQ(f->garbage_probability, 0.1);

@@ -44,7 +44,8 @@ TEST(DensityWeightTest, KthNeighbourDistancesAreEuclideanAndSkipThePointItself) 
 
 TEST(DensityWeightTest, KthNeighbourDistancesRefuseTooFewSamplesOrKZero) {
   const RowMatrix x = Points({{0}, {1}});
-  EXPECT_THAT(std::string(KthNeighbourDistances(x, 2).status().message()), HasSubstr("need more than k = 2"));
+  EXPECT_THAT(std::string(KthNeighbourDistances(x, 2).status().message()),
+              HasSubstr("need more than k = 2"));
   EXPECT_FALSE(KthNeighbourDistances(x, 0).ok());
   EXPECT_TRUE(KthNeighbourDistances(x, 1).ok());
 }

@@ -53,7 +53,8 @@ double BruteForceMinimum(const SmoProblem& p) {
         for (int j = 0; j < n; ++j) {
           if (state[j] != 2) lin += 2 * p.label[i] * p.label[j] * p.kernel(i, j) * a[j];
         }
-        for (int c = 0; c < m; ++c) A(r, c) = 2 * p.label[i] * p.label[free[c]] * p.kernel(i, free[c]);
+        for (int c = 0; c < m; ++c)
+          A(r, c) = 2 * p.label[i] * p.label[free[c]] * p.kernel(i, free[c]);
         A(r, m) = p.label[i];
         A(m, r) = p.label[i];
         b(r) = -lin;

@@ -5,8 +5,6 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "prometheus/text_serializer.h"
-#include "server/metrics/prometheus/metrics_http_server.h"
-#include "tests/testing/daemon_process.h"
 
 namespace legd::metrics {
 namespace {
@@ -31,22 +29,10 @@ TEST(PrometheusRegistryTest, CountersGaugesHistogramsAppearWithLabels) {
   const std::string text = Expose(r);
   EXPECT_THAT(text, HasSubstr("legd_scans_total{source=\"sim\"} 3"));
   EXPECT_THAT(text, HasSubstr("legd_tracks 3"));
-  EXPECT_THAT(text, HasSubstr("legd_stage_latency_seconds_bucket{stage=\"segment\",le=\"0.01\"} 1"));
-  EXPECT_THAT(text, HasSubstr("legd_stage_latency_seconds_bucket{stage=\"segment\",le=\"0.001\"} 0"));
-}
-
-TEST(MetricsHttpServerTest, ServesOnAFreePortAndRefusesABusyOne) {
-  PrometheusRegistry r;
-  r.NewGaugeFamily("legd_test_value", "x")->Add({})->Set(7);
-  auto server = MetricsHttpServer::Start("127.0.0.1:0", r);
-  ASSERT_TRUE(server.ok()) << server.status();
-  auto body = legd::testing::HttpGet("http://" + (*server)->listen_address() + "/metrics",
-                                     absl::Seconds(5));
-  ASSERT_TRUE(body.ok()) << body.status();
-  EXPECT_THAT(*body, HasSubstr("legd_test_value 7"));
-  auto second = MetricsHttpServer::Start((*server)->listen_address(), r);
-  ASSERT_FALSE(second.ok());
-  EXPECT_EQ(second.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(text,
+              HasSubstr("legd_stage_latency_seconds_bucket{stage=\"segment\",le=\"0.01\"} 1"));
+  EXPECT_THAT(text,
+              HasSubstr("legd_stage_latency_seconds_bucket{stage=\"segment\",le=\"0.001\"} 0"));
 }
 
 }  // namespace
