@@ -6,6 +6,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace legd {
 
@@ -37,9 +38,8 @@ absl::StatusOr<HostMaybePort> ParseHostMaybePort(absl::string_view text) {
   const bool has_port = bracketed ? !absl::EndsWith(text, "]") : absl::StrContains(text, ':');
   HostMaybePort out;
   if (has_port) {
-    auto hp = ParseHostPort(text);
-    if (!hp.ok()) return hp.status();
-    out = {std::move(hp->host), hp->port};
+    ASSIGN_OR_RETURN(auto hp, ParseHostPort(text));
+    out = {std::move(hp.host), hp.port};
   } else {
     out.host = std::string(bracketed ? text.substr(1, text.size() - 2) : text);
   }

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "base/status_macros.h"
 
 namespace legd {
 
@@ -122,9 +123,8 @@ absl::StatusOr<HostPort> DeviceAddress(const SourceUri& uri, uint16_t default_po
 absl::StatusOr<absl::Duration> MillisecondsParam(const SourceUri& uri, const std::string& key,
                                                  absl::Duration fallback, int64_t lo_ms,
                                                  int64_t hi_ms) {
-  auto ms = IntParam(uri, key, absl::ToInt64Milliseconds(fallback), lo_ms, hi_ms);
-  if (!ms.ok()) return ms.status();
-  return absl::Milliseconds(*ms);
+  ASSIGN_OR_RETURN(auto ms, IntParam(uri, key, absl::ToInt64Milliseconds(fallback), lo_ms, hi_ms));
+  return absl::Milliseconds(ms);
 }
 
 }  // namespace legd

@@ -5,6 +5,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
@@ -42,9 +43,8 @@ constexpr char kRetryUnavailable[] = R"json({
 absl::StatusOr<Connection> Connect(const ConnectionOptions& o) {
   Connection c;
   if (!o.token_file.empty()) {
-    auto text = ReadFile("token_file", o.token_file);
-    if (!text.ok()) return text.status();
-    c.token = std::string(absl::StripAsciiWhitespace(text->substr(0, text->find('\n'))));
+    ASSIGN_OR_RETURN(auto text, ReadFile("token_file", o.token_file));
+    c.token = std::string(absl::StripAsciiWhitespace(text.substr(0, text.find('\n'))));
     if (c.token.empty()) {
       return absl::InvalidArgumentError(
           absl::StrCat("--token_file: '", o.token_file, "' holds no token"));
@@ -78,16 +78,13 @@ absl::StatusOr<Connection> Connect(const ConnectionOptions& o) {
     creds = grpc::InsecureChannelCredentials();
   } else {
     grpc::SslCredentialsOptions ssl;
-    auto ca = ReadFile("tls_ca_file", o.tls_ca_file);
-    if (!ca.ok()) return ca.status();
-    ssl.pem_root_certs = *ca;
+    ASSIGN_OR_RETURN(auto ca, ReadFile("tls_ca_file", o.tls_ca_file));
+    ssl.pem_root_certs = ca;
     if (!o.tls_cert_file.empty()) {
-      auto cert = ReadFile("tls_cert_file", o.tls_cert_file);
-      if (!cert.ok()) return cert.status();
-      auto key = ReadFile("tls_key_file", o.tls_key_file);
-      if (!key.ok()) return key.status();
-      ssl.pem_cert_chain = *cert;
-      ssl.pem_private_key = *key;
+      ASSIGN_OR_RETURN(auto cert, ReadFile("tls_cert_file", o.tls_cert_file));
+      ASSIGN_OR_RETURN(auto key, ReadFile("tls_key_file", o.tls_key_file));
+      ssl.pem_cert_chain = cert;
+      ssl.pem_private_key = key;
     }
     creds = grpc::SslCredentials(ssl);
     if (!o.tls_server_name.empty()) args.SetSslTargetNameOverride(o.tls_server_name);

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
+#include "base/status_macros.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
@@ -50,10 +51,9 @@ LegdClient::LegdClient(std::string address, absl::Duration timeout, Connection c
       following_(v1::Following::NewStub(connection_.channel)) {}
 
 absl::StatusOr<std::unique_ptr<LegdClient>> LegdClient::Create(const ConnectionOptions& options) {
-  auto c = Connect(options);
-  if (!c.ok()) return c.status();
+  ASSIGN_OR_RETURN(auto c, Connect(options));
   return std::unique_ptr<LegdClient>(
-      new LegdClient(options.address, options.timeout, std::move(*c)));
+      new LegdClient(options.address, options.timeout, std::move(c)));
 }
 
 std::unique_ptr<grpc::ClientContext> LegdClient::Context(bool unary) const {
@@ -113,10 +113,10 @@ absl::StatusOr<v1::RecordingStatus> LegdClient::StartRecording(const std::string
 }
 
 absl::StatusOr<v1::RecordingStatus> LegdClient::StopRecording() {
-  auto r = Call<v1::StopRecordingResponse>("StopRecording", LEGD_STUB(daemon_, StopRecording),
-                                           v1::StopRecordingRequest());
-  if (!r.ok()) return r.status();
-  return r->recording();
+  ASSIGN_OR_RETURN(
+      auto r, Call<v1::StopRecordingResponse>("StopRecording", LEGD_STUB(daemon_, StopRecording),
+                                              v1::StopRecordingRequest()));
+  return r.recording();
 }
 
 absl::StatusOr<v1::UpdateConfigResponse> LegdClient::UpdateConfig(
@@ -133,32 +133,32 @@ absl::StatusOr<v1::ReloadModelResponse> LegdClient::ReloadModel(const std::strin
 absl::StatusOr<v1::TargetLock> LegdClient::LockTarget(uint64_t track_id) {
   v1::LockTargetRequest req;
   req.set_track_id(track_id);
-  auto r = Call<v1::LockTargetResponse>("LockTarget", LEGD_STUB(following_, LockTarget), req);
-  if (!r.ok()) return r.status();
-  return r->lock();
+  ASSIGN_OR_RETURN(
+      auto r, Call<v1::LockTargetResponse>("LockTarget", LEGD_STUB(following_, LockTarget), req));
+  return r.lock();
 }
 
 absl::StatusOr<v1::TargetLock> LegdClient::LockNearest() {
   v1::LockTargetRequest req;
   req.set_nearest(true);
-  auto r = Call<v1::LockTargetResponse>("LockTarget", LEGD_STUB(following_, LockTarget), req);
-  if (!r.ok()) return r.status();
-  return r->lock();
+  ASSIGN_OR_RETURN(
+      auto r, Call<v1::LockTargetResponse>("LockTarget", LEGD_STUB(following_, LockTarget), req));
+  return r.lock();
 }
 
 absl::StatusOr<v1::TargetLock> LegdClient::ReleaseTarget() {
-  auto r = Call<v1::ReleaseTargetResponse>("ReleaseTarget", LEGD_STUB(following_, ReleaseTarget),
-                                           v1::ReleaseTargetRequest());
-  if (!r.ok()) return r.status();
-  return r->lock();
+  ASSIGN_OR_RETURN(
+      auto r, Call<v1::ReleaseTargetResponse>("ReleaseTarget", LEGD_STUB(following_, ReleaseTarget),
+                                              v1::ReleaseTargetRequest()));
+  return r.lock();
 }
 
 absl::StatusOr<bool> LegdClient::SetFollowing(bool enabled) {
   v1::SetFollowingRequest req;
   req.set_enabled(enabled);
-  auto r = Call<v1::SetFollowingResponse>("SetFollowing", LEGD_STUB(following_, SetFollowing), req);
-  if (!r.ok()) return r.status();
-  return r->enabled();
+  ASSIGN_OR_RETURN(auto r, Call<v1::SetFollowingResponse>(
+                               "SetFollowing", LEGD_STUB(following_, SetFollowing), req));
+  return r.enabled();
 }
 
 absl::Status LegdClient::EmergencyStop(const std::string& reason) {

@@ -9,6 +9,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 #include "google/protobuf/descriptor.h"
 
 namespace legd {
@@ -143,7 +144,7 @@ absl::Status SetFieldsFromUriParams(const std::string& scheme,
           absl::StrCat(scheme, "://: unknown parameter '", key, "' (want ",
                        known.empty() ? "none" : absl::StrJoin(known, ", "), ")"));
     }
-    if (absl::Status s = SetOne(*f, key, value, message); !s.ok()) return s;
+    RETURN_IF_ERROR(SetOne(*f, key, value, message));
   }
   return absl::OkStatus();
 }

@@ -1,6 +1,7 @@
 #include "sim/sim_source.h"
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "proto/uri_fields.h"
 #include "sim/scenario_loader.h"
 #include "sim/sim_motors.h"
@@ -81,9 +82,8 @@ absl::Status RegisterSimSource(SourceRegistry* registry) {
         if (!scenario.ok()) return scenario.status();
         uri.scenario = *std::move(scenario);
         uri.seed = c.seed();
-        auto source = SimSource::Create(uri, std::move(context));
-        if (!source.ok()) return source.status();
-        return std::unique_ptr<ScanSourceInterface>(std::move(*source));
+        ASSIGN_OR_RETURN(auto source, SimSource::Create(uri, std::move(context)));
+        return std::unique_ptr<ScanSourceInterface>(std::move(source));
       }));
 }
 

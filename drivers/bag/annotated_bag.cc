@@ -10,6 +10,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "base/source_uri.h"
+#include "base/status_macros.h"
 #include "drivers/bag/bag_reader.h"
 
 namespace legd::drivers {
@@ -44,12 +45,11 @@ Rigid2 Compose(const Pose2d& a, const Pose2d& b) {
 }  // namespace
 
 absl::StatusOr<BagUri> ParseBagUri(const std::string& uri) {
-  auto u = ParseSourceUri(uri, "bag");
-  if (!u.ok()) return u.status();
-  if (u->scheme != "bag") {
+  ASSIGN_OR_RETURN(auto u, ParseSourceUri(uri, "bag"));
+  if (u.scheme != "bag") {
     return absl::InvalidArgumentError(absl::StrCat("'", uri, "': only bag:// datasets"));
   }
-  return BagUriFrom(*u);
+  return BagUriFrom(u);
 }
 
 absl::StatusOr<BagUri> BagUriFrom(const SourceUri& u) {

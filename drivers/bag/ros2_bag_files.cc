@@ -13,6 +13,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace legd::drivers {
 namespace {
@@ -134,9 +135,8 @@ absl::StatusOr<Ros2BagFiles> FromDirectory(const fs::path& dir) {
   std::sort(found.begin(), found.end());
   Ros2BagFiles out;
   for (const auto& [prefix, number, path] : found) {
-    auto f = BagFile(path);
-    if (!f.ok()) return f.status();
-    out.files.push_back(*f);
+    ASSIGN_OR_RETURN(auto f, BagFile(path));
+    out.files.push_back(f);
   }
   return out;
 }
@@ -151,9 +151,8 @@ bool IsRos2Bag(const std::string& path) {
 absl::StatusOr<Ros2BagFiles> FindRos2BagFiles(const std::string& path) {
   std::error_code ec;
   if (!fs::is_directory(path, ec)) {
-    auto f = BagFile(path);
-    if (!f.ok()) return f.status();
-    return Ros2BagFiles{{*f}, false};
+    ASSIGN_OR_RETURN(auto f, BagFile(path));
+    return Ros2BagFiles{{f}, false};
   }
   const fs::path metadata = fs::path(path) / "metadata.yaml";
   if (fs::exists(metadata, ec)) return FromMetadata(path, metadata);

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/bag/ros2_bag_files.h"
 #include "drivers/bag/ros2_mcap_storage.h"
 #include "drivers/bag/ros2_messages.h"
@@ -40,26 +41,21 @@ class Ros2Decoder {
     const std::string& type = *r.type;
     const absl::Time t = BagTime(r.time_ns);
     if (type == "sensor_msgs/msg/LaserScan") {
-      auto m = DecodeLaserScan(data);
-      if (!m.ok()) return m.status();
-      m->scan.sequence = scans_of_topic_[*r.topic]++;
-      if (visitor_.on_scan) visitor_.on_scan(*r.topic, t, m->frame_id, std::move(m->scan));
+      ASSIGN_OR_RETURN(auto m, DecodeLaserScan(data));
+      m.scan.sequence = scans_of_topic_[*r.topic]++;
+      if (visitor_.on_scan) visitor_.on_scan(*r.topic, t, m.frame_id, std::move(m.scan));
     } else if (type == "nav_msgs/msg/Odometry") {
-      auto m = DecodeOdometry(data);
-      if (!m.ok()) return m.status();
-      if (visitor_.on_odometry) visitor_.on_odometry(*r.topic, t, m->stamp, m->pose);
+      ASSIGN_OR_RETURN(auto m, DecodeOdometry(data));
+      if (visitor_.on_odometry) visitor_.on_odometry(*r.topic, t, m.stamp, m.pose);
     } else if (type == "tf2_msgs/msg/TFMessage") {
-      auto m = DecodeTfMessage(data);
-      if (!m.ok()) return m.status();
-      if (visitor_.on_transforms) visitor_.on_transforms(*r.topic, t, *m);
+      ASSIGN_OR_RETURN(auto m, DecodeTfMessage(data));
+      if (visitor_.on_transforms) visitor_.on_transforms(*r.topic, t, m);
     } else if (type == "geometry_msgs/msg/PoseArray") {
-      auto m = DecodePoseArray(data);
-      if (!m.ok()) return m.status();
-      if (visitor_.on_pose_array) visitor_.on_pose_array(*r.topic, t, *m);
+      ASSIGN_OR_RETURN(auto m, DecodePoseArray(data));
+      if (visitor_.on_pose_array) visitor_.on_pose_array(*r.topic, t, m);
     } else if (type == "leg_tracker/msg/Person") {
-      auto m = DecodePerson(data);
-      if (!m.ok()) return m.status();
-      if (visitor_.on_person) visitor_.on_person(*r.topic, t, *m);
+      ASSIGN_OR_RETURN(auto m, DecodePerson(data));
+      if (visitor_.on_person) visitor_.on_person(*r.topic, t, m);
     } else {
       return absl::InvalidArgumentError(
           absl::StrCat("topic ", *r.topic, " has unsupported type ", type));
@@ -91,14 +87,13 @@ absl::Status Decompress(absl::Span<const uint8_t> frame, std::vector<uint8_t>* o
 
 absl::Status ReadRos2Bag(const std::string& path, const std::vector<std::string>& topics,
                          const BagVisitor& visitor) {
-  auto bag = FindRos2BagFiles(path);
-  if (!bag.ok()) return bag.status();
+  ASSIGN_OR_RETURN(auto bag, FindRos2BagFiles(path));
   const std::set<std::string> wanted(topics.begin(), topics.end());
   Ros2Decoder decoder(visitor);
   std::vector<uint8_t> plain;
-  for (const Ros2BagFiles::File& file : bag->files) {
+  for (const Ros2BagFiles::File& file : bag.files) {
     auto on_record = [&](const Ros2Record& r) -> absl::Status {
-      if (!bag->zstd_messages) return decoder.Record(file.path, r, r.data);
+      if (!bag.zstd_messages) return decoder.Record(file.path, r, r.data);
       if (absl::Status st = Decompress(r.data, &plain); !st.ok()) {
         return absl::DataLossError(
             absl::StrCat(file.path, ": message ", r.number, " (", *r.topic, "): ", st.message()));

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "mcap/reader.hpp"
 
 namespace legd::drivers {
@@ -39,7 +40,7 @@ absl::Status ReadMcapStorage(const std::string& path, const std::set<std::string
     record.number = number;
     record.data =
         absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(m.message.data), m.message.dataSize);
-    if (absl::Status st = on_record(record); !st.ok()) return st;
+    RETURN_IF_ERROR(on_record(record));
   }
   reader.close();
   return problem;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/bag/cdr_reader.h"
 
 namespace legd::drivers {
@@ -60,7 +61,7 @@ absl::StatusOr<Ros2LaserScan> DecodeLaserScan(absl::Span<const uint8_t> cdr) {
   in.F32Array("ranges", s.ranges_m.size(), s.ranges_m.data());
   s.intensities.resize(in.SequenceLength("intensities", sizeof(float)));
   in.F32Array("intensities", s.intensities.size(), s.intensities.data());
-  if (absl::Status st = Finish(in, kType); !st.ok()) return st;
+  RETURN_IF_ERROR(Finish(in, kType));
   if (s.ranges_m.size() > kMaxBeams) {
     return Bad(kType, absl::StrCat(s.ranges_m.size(), " ranges; legd takes at most ", kMaxBeams));
   }
@@ -88,7 +89,7 @@ absl::StatusOr<Ros2Odometry> DecodeOdometry(absl::Span<const uint8_t> cdr) {
   in.SkipF64("pose.covariance", 36);
   in.SkipF64("twist.twist", 6);
   in.SkipF64("twist.covariance", 36);
-  if (absl::Status st = Finish(in, "nav_msgs/msg/Odometry"); !st.ok()) return st;
+  RETURN_IF_ERROR(Finish(in, "nav_msgs/msg/Odometry"));
   return out;
 }
 
@@ -105,7 +106,7 @@ absl::StatusOr<std::vector<Transform2d>> DecodeTfMessage(absl::Span<const uint8_
     t.pose = ReadPose(in);
     if (!in.ok()) break;
   }
-  if (absl::Status st = Finish(in, "tf2_msgs/msg/TFMessage"); !st.ok()) return st;
+  RETURN_IF_ERROR(Finish(in, "tf2_msgs/msg/TFMessage"));
   return out;
 }
 
@@ -119,7 +120,7 @@ absl::StatusOr<std::vector<Position2d>> DecodePoseArray(absl::Span<const uint8_t
     p = {pose.x, pose.y};
     if (!in.ok()) break;
   }
-  if (absl::Status st = Finish(in, "geometry_msgs/msg/PoseArray"); !st.ok()) return st;
+  RETURN_IF_ERROR(Finish(in, "geometry_msgs/msg/PoseArray"));
   return out;
 }
 
@@ -130,7 +131,7 @@ absl::StatusOr<PersonRecord> DecodePerson(absl::Span<const uint8_t> cdr) {
   out.y = in.F64("pose.position.y");
   in.SkipF64("pose (z and orientation)", 5);
   out.id = in.U32("id");
-  if (absl::Status st = Finish(in, "leg_tracker/msg/Person"); !st.ok()) return st;
+  RETURN_IF_ERROR(Finish(in, "leg_tracker/msg/Person"));
   return out;
 }
 

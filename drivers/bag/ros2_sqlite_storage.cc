@@ -7,6 +7,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace legd::drivers {
 namespace {
@@ -48,19 +49,19 @@ std::string Text(sqlite3_stmt* s, int column) {
 // The chosen topics by their id, each checked to be CDR.
 absl::StatusOr<std::map<int64_t, Topic>> ReadTopics(const std::string& path, sqlite3* db,
                                                     const std::set<std::string>& wanted) {
-  auto statement = Prepare(path, db, "SELECT id, name, type, serialization_format FROM topics");
-  if (!statement.ok()) return statement.status();
+  ASSIGN_OR_RETURN(auto statement,
+                   Prepare(path, db, "SELECT id, name, type, serialization_format FROM topics"));
   std::map<int64_t, Topic> topics;
   int rc;
-  while ((rc = sqlite3_step(statement->get())) == SQLITE_ROW) {
-    Topic t{Text(statement->get(), 1), Text(statement->get(), 2)};
+  while ((rc = sqlite3_step(statement.get())) == SQLITE_ROW) {
+    Topic t{Text(statement.get(), 1), Text(statement.get(), 2)};
     if (wanted.count(t.name) == 0) continue;
-    const std::string format = Text(statement->get(), 3);
+    const std::string format = Text(statement.get(), 3);
     if (format != "cdr") {
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": topic ", t.name, " is stored as '", format, "', not CDR"));
     }
-    topics.emplace(sqlite3_column_int64(statement->get(), 0), std::move(t));
+    topics.emplace(sqlite3_column_int64(statement.get(), 0), std::move(t));
   }
   if (rc != SQLITE_DONE) return SqliteError(path, db, "reading the topics");
   return topics;
@@ -76,19 +77,19 @@ absl::Status ReadSqliteStorage(const std::string& path, const std::set<std::stri
   const int opened = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
   Db db(raw);
   if (opened != SQLITE_OK) return SqliteError(path, db.get(), "opening");
-  auto chosen = ReadTopics(path, db.get(), topics);
-  if (!chosen.ok()) return chosen.status();
-  if (chosen->empty()) return absl::OkStatus();
+  ASSIGN_OR_RETURN(auto chosen, ReadTopics(path, db.get(), topics));
+  if (chosen.empty()) return absl::OkStatus();
   // rosbag2's own reader orders by timestamp; the id keeps messages
   // received in the same nanosecond in the order they were written.
-  auto statement = Prepare(
-      path, db.get(), "SELECT id, topic_id, timestamp, data FROM messages ORDER BY timestamp, id");
-  if (!statement.ok()) return statement.status();
-  sqlite3_stmt* s = statement->get();
+  ASSIGN_OR_RETURN(
+      auto statement,
+      Prepare(path, db.get(),
+              "SELECT id, topic_id, timestamp, data FROM messages ORDER BY timestamp, id"));
+  sqlite3_stmt* s = statement.get();
   int rc;
   while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
-    auto topic = chosen->find(sqlite3_column_int64(s, 1));
-    if (topic == chosen->end()) continue;
+    auto topic = chosen.find(sqlite3_column_int64(s, 1));
+    if (topic == chosen.end()) continue;
     const void* blob = sqlite3_column_blob(s, 3);
     const int bytes = sqlite3_column_bytes(s, 3);
     Ros2Record record;
@@ -98,7 +99,7 @@ absl::Status ReadSqliteStorage(const std::string& path, const std::set<std::stri
     record.number = static_cast<uint64_t>(sqlite3_column_int64(s, 0));
     record.data =
         absl::MakeConstSpan(static_cast<const uint8_t*>(blob), blob == nullptr ? 0 : bytes);
-    if (absl::Status st = on_record(record); !st.ok()) return st;
+    RETURN_IF_ERROR(on_record(record));
   }
   if (rc != SQLITE_DONE) return SqliteError(path, db.get(), "reading the messages");
   return absl::OkStatus();

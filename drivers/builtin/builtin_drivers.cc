@@ -3,6 +3,7 @@
 #include <functional>
 #include <initializer_list>
 
+#include "base/status_macros.h"
 #include "drivers/bag/bag_replay_source.h"
 #include "drivers/hokuyo/hokuyo_source.h"
 #include "drivers/ingest/ingest_source.h"
@@ -19,7 +20,7 @@ template <typename Registry>
 absl::Status RegisterAll(Registry* registry,
                          std::initializer_list<absl::Status (*)(Registry*)> kinds) {
   for (auto register_kind : kinds) {
-    if (absl::Status s = register_kind(registry); !s.ok()) return s;
+    RETURN_IF_ERROR(register_kind(registry));
   }
   return absl::OkStatus();
 }
@@ -41,7 +42,7 @@ absl::Status RegisterBuiltinSources(SourceRegistry* registry) {
 
 absl::Status ParseBuiltinSourceUri(const std::string& uri, v1::SourceConfig* source) {
   SourceRegistry kinds;
-  if (absl::Status s = RegisterBuiltinSources(&kinds); !s.ok()) return s;
+  RETURN_IF_ERROR(RegisterBuiltinSources(&kinds));
   return kinds.ParseUri(uri, source);
 }
 
@@ -55,7 +56,7 @@ absl::Status RegisterBuiltinMotors(motors::MotorRegistry* registry) {
 
 absl::Status ParseBuiltinMotorUri(const std::string& uri, v1::MotorsConfig* motors) {
   motors::MotorRegistry kinds;
-  if (absl::Status s = RegisterBuiltinMotors(&kinds); !s.ok()) return s;
+  RETURN_IF_ERROR(RegisterBuiltinMotors(&kinds));
   return kinds.ParseUri(uri, motors);
 }
 

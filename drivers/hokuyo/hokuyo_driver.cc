@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/realtime_priority.h"
+#include "base/status_macros.h"
 #include "drivers/hokuyo/scip_link.h"
 #include "drivers/net/socket.h"
 
@@ -113,9 +114,9 @@ void HokuyoDriver::Run() {
 }
 
 absl::Status HokuyoDriver::Session() {
-  auto fd = net::ConnectTcp(options_.host, options_.port, options_.connect_timeout);
-  if (!fd.ok()) return fd.status();
-  ScipLink link(std::move(*fd), clock_, [this] { return stopping(); });
+  ASSIGN_OR_RETURN(auto fd,
+                   net::ConnectTcp(options_.host, options_.port, options_.connect_timeout));
+  ScipLink link(std::move(fd), clock_, [this] { return stopping(); });
   SensorParameters params;
   absl::Status s = Handshake(&link, &params);
   if (s.ok()) {
@@ -139,9 +140,8 @@ absl::Status HokuyoDriver::Handshake(ScipLink* link, SensorParameters* params) {
   // A previous client may have left MD running: QT, and skip the scan
   // replies still in flight until QT's own (§C10 step 1). In time-adjust
   // mode QT is refused with 0E: leave it with TM2 first.
-  auto qt = link->Exchange("QT", options_.command_timeout);
-  if (!qt.ok()) return qt.status();
-  if (qt->status == "0E") {
+  ASSIGN_OR_RETURN(auto qt, link->Exchange("QT", options_.command_timeout));
+  if (qt.status == "0E") {
     (void)link->Exchange("TM2", options_.command_timeout);
     if (auto s = ExpectOk(link->Exchange("QT", options_.command_timeout), "QT after TM2"); !s.ok())
       return s;
@@ -149,15 +149,11 @@ absl::Status HokuyoDriver::Handshake(ScipLink* link, SensorParameters* params) {
   if (options_.reset_on_connect) {
     if (auto s = ExpectOk(link->Exchange("RS", options_.command_timeout), "RS"); !s.ok()) return s;
   }
-  auto vv = link->Exchange("VV", options_.command_timeout);
-  if (!vv.ok()) return vv.status();
-  auto version = ParseVersionInfo(*vv);
-  if (!version.ok()) return version.status();
-  auto pp = link->Exchange("PP", options_.command_timeout);
-  if (!pp.ok()) return pp.status();
-  auto parsed = ParseSensorParameters(*pp);
-  if (!parsed.ok()) return parsed.status();
-  *params = *parsed;
+  ASSIGN_OR_RETURN(auto vv, link->Exchange("VV", options_.command_timeout));
+  ASSIGN_OR_RETURN(auto version, ParseVersionInfo(vv));
+  ASSIGN_OR_RETURN(auto pp, link->Exchange("PP", options_.command_timeout));
+  ASSIGN_OR_RETURN(auto parsed, ParseSensorParameters(pp));
+  *params = parsed;
   // II's STAT texts differ by model and are not documented for the UST
   // (§C3 ✘): it is shown, never judged.
   std::string stat;
@@ -170,7 +166,7 @@ absl::Status HokuyoDriver::Handshake(ScipLink* link, SensorParameters* params) {
     stat = absl::StrCat("II: ", ii.status().message());
   }
   legd::MutexLock l(&mu_);
-  state_.device = version->Describe();
+  state_.device = version.Describe();
   state_.parameters = *params;
   state_.sensor_status = stat;
   return absl::OkStatus();
@@ -257,11 +253,10 @@ absl::Status HokuyoDriver::Stream(ScipLink* link, const SensorParameters& params
       Publish();
     }
     bytes.clear();
-    auto read = link->ReadSome(kPoll, &bytes);
-    if (!read.ok()) return read.status();
+    ASSIGN_OR_RETURN(auto read, link->ReadSome(kPoll, &bytes));
     now = clock_->Monotonic();
-    if (read->has_value()) {
-      read_times = **read;
+    if (read.has_value()) {
+      read_times = *read;
       now = read_times.returned;
     }
   }

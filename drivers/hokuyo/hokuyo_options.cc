@@ -1,6 +1,7 @@
 #include "drivers/hokuyo/hokuyo_options.h"
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "proto/config_rules.h"
 #include "proto/uri_fields.h"
 
@@ -78,10 +79,9 @@ absl::StatusOr<HokuyoOptions> HokuyoOptionsFrom(const v1::HokuyoSourceConfig& c)
 }
 
 absl::StatusOr<HokuyoOptions> HokuyoOptionsFromUri(const SourceUri& uri) {
-  auto c = HokuyoConfigFromUri(uri);
-  if (!c.ok()) return c.status();
-  if (auto s = ValidateConfig(*c); !s.ok()) return s;
-  return HokuyoOptionsFrom(*c);
+  ASSIGN_OR_RETURN(auto c, HokuyoConfigFromUri(uri));
+  if (auto s = ValidateConfig(c); !s.ok()) return s;
+  return HokuyoOptionsFrom(c);
 }
 
 }  // namespace legd::hokuyo

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/source/live_frame.h"
 
 namespace legd::hokuyo {
@@ -89,9 +90,9 @@ absl::Status RegisterHokuyoSource(SourceRegistry* registry) {
          SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
         auto options = HokuyoOptionsFrom(config);
         if (!options.ok()) return options.status();
-        auto source = HokuyoSource::Create(*std::move(options), std::move(context));
-        if (!source.ok()) return source.status();
-        return std::unique_ptr<ScanSourceInterface>(std::move(*source));
+        ASSIGN_OR_RETURN(auto source,
+                         HokuyoSource::Create(*std::move(options), std::move(context)));
+        return std::unique_ptr<ScanSourceInterface>(std::move(source));
       }));
 }
 

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "base/status_macros.h"
 
 namespace legd::hokuyo {
 namespace {
@@ -118,9 +119,8 @@ absl::StatusOr<ScipReply> ParseScipReply(absl::Span<const uint8_t> block) {
   r.status = std::string(status.substr(0, 2));
   const SumRule rule = SumRuleFor(r.echo);
   for (size_t i = 2; i < lines.size(); ++i) {
-    auto payload = CheckDataLine(lines[i], i + 1, rule);
-    if (!payload.ok()) return payload.status();
-    r.lines.push_back(std::move(*payload));
+    ASSIGN_OR_RETURN(auto payload, CheckDataLine(lines[i], i + 1, rule));
+    r.lines.push_back(std::move(payload));
   }
   return r;
 }

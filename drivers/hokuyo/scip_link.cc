@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace legd::hokuyo {
 namespace {
@@ -40,9 +41,8 @@ absl::Status ScipLink::Send(absl::string_view command) {
 
 absl::StatusOr<std::optional<ScipLink::ReadTimes>> ScipLink::ReadSome(absl::Duration poll,
                                                                       std::string* bytes) {
-  auto readable = dating_.AwaitReadable(fd_.get(), poll);
-  if (!readable.ok()) return readable.status();
-  if (!*readable) return std::optional<ReadTimes>();
+  ASSIGN_OR_RETURN(auto readable, dating_.AwaitReadable(fd_.get(), poll));
+  if (!readable) return std::optional<ReadTimes>();
   char buf[16 * 1024];
   const net::Received got = net::ReceiveStamped(fd_.get(), buf, sizeof(buf));
   const ssize_t n = got.bytes;
@@ -90,8 +90,7 @@ absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::D
     const absl::Duration left = std::max(deadline - clock_->Monotonic(), absl::ZeroDuration());
     last_look = left == absl::ZeroDuration();
     bytes.clear();
-    auto read = ReadSome(std::min(left, kPoll), &bytes);
-    if (!read.ok()) return read.status();
+    RETURN_IF_ERROR((ReadSome(std::min(left, kPoll), &bytes)).status());
     framer_.Append(
         absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
   }

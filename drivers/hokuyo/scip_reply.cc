@@ -6,6 +6,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace legd::hokuyo {
 namespace {
@@ -55,10 +56,9 @@ absl::StatusOr<std::map<std::string, std::string>> ParseKeyValues(const ScipRepl
 double SensorParameters::StepAngleRad(double step) const { return (step - afrt) * 2 * M_PI / ares; }
 
 absl::StatusOr<SensorParameters> ParseSensorParameters(const ScipReply& reply) {
-  auto kv = KeyValuesOf(reply, "PP");
-  if (!kv.ok()) return kv.status();
+  ASSIGN_OR_RETURN(auto kv, KeyValuesOf(reply, "PP"));
   SensorParameters p;
-  p.model = Key(*kv, "MODL");
+  p.model = Key(kv, "MODL");
   // Four decimal digits is all an MD request can name (§C3).
   for (const auto& [key, lo, hi, out] :
        {std::make_tuple("DMIN", 0, 1000000, &p.dmin_mm),
@@ -66,7 +66,7 @@ absl::StatusOr<SensorParameters> ParseSensorParameters(const ScipReply& reply) {
         std::make_tuple("AMIN", 0, 9999, &p.amin), std::make_tuple("AMAX", 0, 9999, &p.amax),
         std::make_tuple("AFRT", 0, 9999, &p.afrt),
         std::make_tuple("SCAN", 1, 100000, &p.scan_rpm)}) {
-    if (auto s = IntKey(*kv, key, lo, hi, out); !s.ok()) return s;
+    if (auto s = IntKey(kv, key, lo, hi, out); !s.ok()) return s;
   }
   if (!(p.dmin_mm < p.dmax_mm)) {
     return absl::DataLossError(
@@ -83,14 +83,13 @@ std::string VersionInfo::Describe() const {
 }
 
 absl::StatusOr<VersionInfo> ParseVersionInfo(const ScipReply& reply) {
-  auto kv = KeyValuesOf(reply, "VV");
-  if (!kv.ok()) return kv.status();
+  ASSIGN_OR_RETURN(auto kv, KeyValuesOf(reply, "VV"));
   VersionInfo v;
-  v.vendor = Key(*kv, "VEND");
-  v.product = Key(*kv, "PROD");
-  v.firmware = Key(*kv, "FIRM");
-  v.protocol = Key(*kv, "PROT");
-  v.serial = Key(*kv, "SERI");
+  v.vendor = Key(kv, "VEND");
+  v.product = Key(kv, "PROD");
+  v.firmware = Key(kv, "FIRM");
+  v.protocol = Key(kv, "PROT");
+  v.serial = Key(kv, "SERI");
   return v;
 }
 

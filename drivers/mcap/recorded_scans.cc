@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/mcap/mcap_files.h"
 #include "drivers/source/scan_message.h"
 #include "legd/v1/perception_service.pb.h"
@@ -29,10 +30,9 @@ RecordedScans::~RecordedScans() = default;
 
 absl::StatusOr<std::unique_ptr<RecordedScans>> RecordedScans::Open(const std::string& path,
                                                                    std::string sensor) {
-  auto files = FindMcapRecording(path);
-  if (!files.ok()) return files.status();
-  std::unique_ptr<RecordedScans> r(new RecordedScans(std::move(*files), std::move(sensor)));
-  if (absl::Status s = r->OpenFile(0); !s.ok()) return s;
+  ASSIGN_OR_RETURN(auto files, FindMcapRecording(path));
+  std::unique_ptr<RecordedScans> r(new RecordedScans(std::move(files), std::move(sensor)));
+  RETURN_IF_ERROR(r->OpenFile(0));
   return r;
 }
 
@@ -56,7 +56,7 @@ absl::StatusOr<std::optional<ScanFrame>> RecordedScans::Next() {
   for (;;) {
     if (*cursor_->at == cursor_->view->end()) {
       if (file_ + 1 >= files_.size()) return std::optional<ScanFrame>();
-      if (absl::Status s = OpenFile(file_ + 1); !s.ok()) return s;
+      RETURN_IF_ERROR(OpenFile(file_ + 1));
       continue;
     }
     const mcap::MessageView& m = **cursor_->at;

@@ -15,6 +15,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "base/status_macros.h"
 
 namespace legd::net {
 namespace {
@@ -77,14 +78,13 @@ std::string FormatIpv4(const sockaddr_in& addr) {
 }
 
 absl::StatusOr<UniqueFd> ListenTcp(const std::string& host, uint16_t port, int backlog) {
-  auto addr = ResolveIpv4(host, port);
-  if (!addr.ok()) return addr.status();
+  ASSIGN_OR_RETURN(auto addr, ResolveIpv4(host, port));
   UniqueFd fd(socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!fd.valid()) return Errno("socket");
   const int one = 1;
   setsockopt(fd.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
-  if (bind(fd.get(), reinterpret_cast<const sockaddr*>(&*addr), sizeof(*addr)) != 0) {
-    return Errno(absl::StrCat("bind ", FormatIpv4(*addr)));
+  if (bind(fd.get(), reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) != 0) {
+    return Errno(absl::StrCat("bind ", FormatIpv4(addr)));
   }
   if (listen(fd.get(), backlog) != 0) return Errno("listen");
   SetNonBlocking(fd.get(), true);
@@ -103,13 +103,12 @@ void QuickAck(int fd) {
 
 absl::StatusOr<UniqueFd> ConnectTcp(const std::string& host, uint16_t port,
                                     absl::Duration timeout) {
-  auto addr = ResolveIpv4(host, port);
-  if (!addr.ok()) return addr.status();
+  ASSIGN_OR_RETURN(auto addr, ResolveIpv4(host, port));
   UniqueFd fd(socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!fd.valid()) return Errno("socket");
   SetNonBlocking(fd.get(), true);
-  const std::string where = absl::StrCat("connect to ", FormatIpv4(*addr));
-  if (connect(fd.get(), reinterpret_cast<const sockaddr*>(&*addr), sizeof(*addr)) != 0) {
+  const std::string where = absl::StrCat("connect to ", FormatIpv4(addr));
+  if (connect(fd.get(), reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) != 0) {
     if (errno != EINPROGRESS) return Errno(where);
     pollfd p{fd.get(), POLLOUT, 0};
     const int rc = poll(&p, 1, static_cast<int>(absl::ToInt64Milliseconds(timeout)));
@@ -143,12 +142,11 @@ absl::StatusOr<UniqueFd> BindUdp(const std::string& host, uint16_t port) {
 }
 
 absl::StatusOr<sockaddr_in> ConnectUdp(int fd, const std::string& peer) {
-  auto addr = ResolveIpv4(peer, 0);
-  if (!addr.ok()) return addr.status();
-  if (connect(fd, reinterpret_cast<const sockaddr*>(&*addr), sizeof(*addr)) != 0) {
+  ASSIGN_OR_RETURN(auto addr, ResolveIpv4(peer, 0));
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) != 0) {
     return Errno(absl::StrCat("connect udp to ", peer));
   }
-  return *addr;
+  return addr;
 }
 
 absl::StatusOr<uint16_t> LocalPort(int fd) {
@@ -159,11 +157,10 @@ absl::StatusOr<uint16_t> LocalPort(int fd) {
 }
 
 absl::StatusOr<std::string> LocalAddressTowards(const std::string& host) {
-  auto addr = ResolveIpv4(host, 9);
-  if (!addr.ok()) return addr.status();
+  ASSIGN_OR_RETURN(auto addr, ResolveIpv4(host, 9));
   UniqueFd fd(socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   if (!fd.valid()) return Errno("socket");
-  if (connect(fd.get(), reinterpret_cast<const sockaddr*>(&*addr), sizeof(*addr)) != 0) {
+  if (connect(fd.get(), reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) != 0) {
     return Errno(absl::StrCat("route to ", host));
   }
   sockaddr_in local{};

@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 #include "drivers/r2000/pfsdp_reply.h"
 
 namespace legd::r2000 {
@@ -47,19 +48,18 @@ absl::StatusOr<nlohmann::json> PfsdpClient::Command(const std::string& command, 
 }
 
 absl::StatusOr<PfsdpClient::ProtocolInfo> PfsdpClient::GetProtocolInfo() {
-  auto reply = Command("get_protocol_info");
-  if (!reply.ok()) return reply.status();
+  ASSIGN_OR_RETURN(auto reply, Command("get_protocol_info"));
   ProtocolInfo info;
-  auto name = ReplyString(*reply, "protocol_name");
-  auto major = ReplyInteger(*reply, "version_major", 0, 1000);
-  auto minor = ReplyInteger(*reply, "version_minor", 0, 1000);
+  auto name = ReplyString(reply, "protocol_name");
+  auto major = ReplyInteger(reply, "version_major", 0, 1000);
+  auto minor = ReplyInteger(reply, "version_minor", 0, 1000);
   if (!name.ok()) return name.status();
   if (!major.ok()) return major.status();
   if (!minor.ok()) return minor.status();
   info.protocol_name = *name;
   info.version_major = static_cast<int>(*major);
   info.version_minor = static_cast<int>(*minor);
-  if (const auto c = reply->find("commands"); c != reply->end() && c->is_array()) {
+  if (const auto c = reply.find("commands"); c != reply.end() && c->is_array()) {
     for (const auto& v : *c) {
       if (v.is_string()) info.commands.push_back(v.get<std::string>());
     }
@@ -73,9 +73,8 @@ absl::StatusOr<std::map<std::string, std::string>> PfsdpClient::GetParameters(
   if (!reply.ok()) return reply.status();
   std::map<std::string, std::string> out;
   for (const auto& n : names) {
-    auto v = ReplyString(*reply, n);
-    if (!v.ok()) return v.status();
-    out[n] = *v;
+    ASSIGN_OR_RETURN(auto v, ReplyString(*reply, n));
+    out[n] = v;
   }
   return out;
 }
@@ -93,10 +92,9 @@ PfsdpClient::Args PfsdpClient::HandleArgs(const HandleOptions& o) {
 }
 
 absl::StatusOr<PfsdpClient::Handle> PfsdpClient::RequestHandleTcp(const HandleOptions& options) {
-  auto reply = Command("request_handle_tcp", HandleArgs(options));
-  if (!reply.ok()) return reply.status();
-  auto id = ReplyString(*reply, "handle");
-  auto port = ReplyInteger(*reply, "port", 1, 65535);
+  ASSIGN_OR_RETURN(auto reply, Command("request_handle_tcp", HandleArgs(options)));
+  auto id = ReplyString(reply, "handle");
+  auto port = ReplyInteger(reply, "port", 1, 65535);
   if (!id.ok()) return id.status();
   if (!port.ok())
     return absl::DataLossError(
@@ -109,11 +107,9 @@ absl::StatusOr<PfsdpClient::Handle> PfsdpClient::RequestHandleUdp(const HandleOp
                                                                   uint16_t port) {
   Args args = {{"address", address}, {"port", absl::StrCat(port)}};
   for (auto& a : HandleArgs(options)) args.push_back(std::move(a));
-  auto reply = Command("request_handle_udp", args);
-  if (!reply.ok()) return reply.status();
-  auto id = ReplyString(*reply, "handle");
-  if (!id.ok()) return id.status();
-  return Handle{*id, port};
+  ASSIGN_OR_RETURN(auto reply, Command("request_handle_udp", args));
+  ASSIGN_OR_RETURN(auto id, ReplyString(reply, "handle"));
+  return Handle{id, port};
 }
 
 absl::Status PfsdpClient::StartScanOutput(const std::string& handle) {

@@ -4,6 +4,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace legd::r2000 {
 
@@ -129,13 +130,12 @@ absl::StatusOr<double> ReplyNumber(const nlohmann::json& reply, const std::strin
 
 absl::StatusOr<int64_t> ReplyInteger(const nlohmann::json& reply, const std::string& key,
                                      int64_t lo, int64_t hi) {
-  auto v = ReplyNumber(reply, key);
-  if (!v.ok()) return v.status();
-  if (!(*v >= static_cast<double>(lo) && *v <= static_cast<double>(hi)) || *v != std::floor(*v)) {
+  ASSIGN_OR_RETURN(auto v, ReplyNumber(reply, key));
+  if (!(v >= static_cast<double>(lo) && v <= static_cast<double>(hi)) || v != std::floor(v)) {
     return absl::DataLossError(absl::StrCat("r2000 reply \"", key, "\" = ", reply.find(key)->dump(),
                                             " is not a whole number in ", lo, "..", hi));
   }
-  return static_cast<int64_t>(*v);
+  return static_cast<int64_t>(v);
 }
 
 }  // namespace legd::r2000

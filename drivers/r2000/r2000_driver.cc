@@ -12,6 +12,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "base/realtime_priority.h"
+#include "base/status_macros.h"
 #include "drivers/net/read_dating.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/pfsdp_client.h"
@@ -37,9 +38,8 @@ struct UdpChannel {
 // datagram on the kernel takes no one else's.
 absl::StatusOr<UdpChannel> OpenUdp(const std::string& host) {
   UdpChannel c;
-  auto local = net::LocalAddressTowards(host);
-  if (!local.ok()) return local.status();
-  auto fd = net::BindUdp(*local, 0);
+  ASSIGN_OR_RETURN(auto local, net::LocalAddressTowards(host));
+  auto fd = net::BindUdp(local, 0);
   if (!fd.ok()) return fd.status();
   // Before the sensor is told to send: the host turns stamping on a moment
   // after the first socket asks.
@@ -50,7 +50,7 @@ absl::StatusOr<UdpChannel> OpenUdp(const std::string& host) {
   if (!port.ok()) return port.status();
   c.fd = std::move(*fd);
   c.peer = *peer;
-  c.local_address = *local;
+  c.local_address = local;
   c.port = *port;
   return c;
 }
@@ -169,16 +169,15 @@ void R2000Driver::Run() {
 }
 
 absl::Status R2000Driver::Configure(PfsdpClient* client) {
-  auto info = client->GetProtocolInfo();
-  if (!info.ok()) return info.status();
-  if (info->protocol_name != "pfsdp" || info->version_major != 1) {
+  ASSIGN_OR_RETURN(auto info, client->GetProtocolInfo());
+  if (info.protocol_name != "pfsdp" || info.version_major != 1) {
     return absl::FailedPreconditionError(absl::StrCat("device at ", client->base_url(), " speaks ",
-                                                      info->protocol_name, " ", info->version_major,
-                                                      ".", info->version_minor, ", not pfsdp 1.x"));
+                                                      info.protocol_name, " ", info.version_major,
+                                                      ".", info.version_minor, ", not pfsdp 1.x"));
   }
   const char* request =
       options_.transport == Transport::kTcp ? "request_handle_tcp" : "request_handle_udp";
-  if (std::find(info->commands.begin(), info->commands.end(), request) == info->commands.end()) {
+  if (std::find(info.commands.begin(), info.commands.end(), request) == info.commands.end()) {
     return absl::FailedPreconditionError(absl::StrCat("device does not offer ", request));
   }
   auto params =
@@ -188,7 +187,7 @@ absl::Status R2000Driver::Configure(PfsdpClient* client) {
     legd::MutexLock l(&mu_);
     state_.device = absl::StrCat((*params)["vendor"], " ", (*params)["product"], " serial ",
                                  (*params)["serial"], " fw ", (*params)["revision_fw"], ", pfsdp ",
-                                 info->version_major, ".", info->version_minor);
+                                 info.version_major, ".", info.version_minor);
   }
   int rate_max = 0;
   if (!absl::SimpleAtoi((*params)["sampling_rate_max"], &rate_max)) rate_max = 252000;
@@ -213,11 +212,10 @@ absl::Status R2000Driver::Session() {
   if (options_.transport == Transport::kTcp) {
     handle = client.RequestHandleTcp(ho);
   } else {
-    auto udp = OpenUdp(options_.host);
-    if (!udp.ok()) return udp.status();
-    data = std::move(udp->fd);
-    udp_peer = udp->peer;
-    handle = client.RequestHandleUdp(ho, udp->local_address, udp->port);
+    ASSIGN_OR_RETURN(auto udp, OpenUdp(options_.host));
+    data = std::move(udp.fd);
+    udp_peer = udp.peer;
+    handle = client.RequestHandleUdp(ho, udp.local_address, udp.port);
   }
   if (!handle.ok()) return handle.status();
   // From here on the handle is released on every path, or the sensor's
@@ -233,10 +231,9 @@ absl::Status R2000Driver::Session() {
   } release{&cleanup, handle->id};
 
   if (options_.transport == Transport::kTcp) {
-    auto fd = net::ConnectTcp(options_.host, handle->port, options_.http_timeout);
-    if (!fd.ok()) return fd.status();
-    net::StampReceives(fd->get());  // before the sensor is told to send, as for UDP
-    data = std::move(*fd);
+    ASSIGN_OR_RETURN(auto fd, net::ConnectTcp(options_.host, handle->port, options_.http_timeout));
+    net::StampReceives(fd.get());  // before the sensor is told to send, as for UDP
+    data = std::move(fd);
   }
   // No scan data comes before the sensor is told to send it: what waits
   // in the socket when the stream starts arrived after this.
@@ -281,10 +278,9 @@ absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_p
     if (absl::Status s = feeder.first_error(); !s.ok()) {
       return absl::Status(s.code(), absl::StrCat("watchdog feed failed: ", s.message()));
     }
-    auto readable = dating.AwaitReadable(fd, kPoll);
-    if (!readable.ok()) return readable.status();
+    ASSIGN_OR_RETURN(auto readable, dating.AwaitReadable(fd, kPoll));
     MonoTime now = clock_->Monotonic();
-    if (*readable) {
+    if (readable) {
       Read r = ReadOnce(fd, udp_peer, *clock_, wall_, &buf);
       now = r.arrival;
       // Dated no later than its bytes arrived, never by when this thread

@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/host_port.h"
+#include "base/status_macros.h"
 #include "drivers/r2000/scan_settings.h"
 #include "proto/config_rules.h"
 #include "proto/uri_fields.h"
@@ -38,11 +39,10 @@ absl::StatusOr<R2000Options> R2000OptionsFrom(const v1::R2000SourceConfig& c) {
 }
 
 absl::StatusOr<R2000Options> R2000OptionsFromUri(const SourceUri& uri) {
-  auto c = R2000ConfigFromUri(uri);
-  if (!c.ok()) return c.status();
-  MaterializeDefaults(&*c);
-  if (auto s = ValidateConfig(*c); !s.ok()) return s;
-  return R2000OptionsFrom(*c);
+  ASSIGN_OR_RETURN(auto c, R2000ConfigFromUri(uri));
+  MaterializeDefaults(&c);
+  if (auto s = ValidateConfig(c); !s.ok()) return s;
+  return R2000OptionsFrom(c);
 }
 
 }  // namespace legd::r2000

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/status_macros.h"
 #include "drivers/roboclaw/packet.h"
 #include "proto/config_rules.h"
 #include "proto/uri_fields.h"
@@ -42,10 +43,9 @@ RoboClawOptions RoboClawOptionsFrom(const v1::RoboClawMotorsConfig& c) {
 }
 
 absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri) {
-  auto c = RoboClawConfigFromUri(uri);
-  if (!c.ok()) return c.status();
-  if (auto s = ValidateConfig(*c); !s.ok()) return s;
-  return RoboClawOptionsFrom(*c);
+  ASSIGN_OR_RETURN(auto c, RoboClawConfigFromUri(uri));
+  if (auto s = ValidateConfig(c); !s.ok()) return s;
+  return RoboClawOptionsFrom(c);
 }
 
 absl::StatusOr<SerialPort> RoboClawMotors::Connect(const RoboClawOptions& o) {
@@ -63,9 +63,8 @@ absl::StatusOr<SerialPort> RoboClawMotors::Connect(const RoboClawOptions& o) {
 
 absl::StatusOr<std::unique_ptr<RoboClawMotors>> RoboClawMotors::Open(
     const RoboClawOptions& options) {
-  auto port = Connect(options);
-  if (!port.ok()) return port.status();
-  return std::unique_ptr<RoboClawMotors>(new RoboClawMotors(options, std::move(*port)));
+  ASSIGN_OR_RETURN(auto port, Connect(options));
+  return std::unique_ptr<RoboClawMotors>(new RoboClawMotors(options, std::move(port)));
 }
 
 absl::Status RoboClawMotors::EnsurePort() {
@@ -236,24 +235,22 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
 }
 
 absl::StatusOr<std::pair<int32_t, int32_t>> RoboClawMotors::ReadEncoders() {
-  auto d = ReadCommand(kReadEncoders, 8, /*gives_way=*/true);
-  if (!d.ok()) return d.status();
-  return std::make_pair(static_cast<int32_t>(GetU32(d->data())),
-                        static_cast<int32_t>(GetU32(d->data() + 4)));
+  ASSIGN_OR_RETURN(auto d, ReadCommand(kReadEncoders, 8, /*gives_way=*/true));
+  return std::make_pair(static_cast<int32_t>(GetU32(d.data())),
+                        static_cast<int32_t>(GetU32(d.data() + 4)));
 }
 
 absl::StatusOr<motors::MotorInterface::WheelTravel> RoboClawMotors::ReadWheelTravel() {
-  auto counts = ReadEncoders();
-  if (!counts.ok()) return counts.status();
+  ASSIGN_OR_RETURN(auto counts, ReadEncoders());
   if (have_counts_) {
     // Differences in 32 bits survive the counters' wrap-around.
-    left_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts->first) -
+    left_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts.first) -
                                          static_cast<uint32_t>(last_counts_.first));
-    right_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts->second) -
+    right_counts_ += static_cast<int32_t>(static_cast<uint32_t>(counts.second) -
                                           static_cast<uint32_t>(last_counts_.second));
   }
   have_counts_ = true;
-  last_counts_ = *counts;
+  last_counts_ = counts;
   return WheelTravel{
       CountsToMetres(left_counts_, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio),
       CountsToMetres(right_counts_, o_.wheel_radius_m, o_.counts_per_rev, o_.gear_ratio)};
@@ -280,9 +277,8 @@ absl::StatusOr<uint32_t> RoboClawMotors::ReadStatus() {
 }
 
 absl::StatusOr<double> RoboClawMotors::ReadBatteryVolts() {
-  auto d = ReadCommand(kReadMainBattery, 2);
-  if (!d.ok()) return d.status();
-  return GetU16(d->data()) / 10.0;
+  ASSIGN_OR_RETURN(auto d, ReadCommand(kReadMainBattery, 2));
+  return GetU16(d.data()) / 10.0;
 }
 
 absl::Status RegisterRoboClawMotors(motors::MotorRegistry* registry) {
@@ -291,9 +287,8 @@ absl::Status RegisterRoboClawMotors(motors::MotorRegistry* registry) {
   k.form = "roboclaw://DEVICE?...";
   k.config_case = v1::MotorsConfig::kRoboclaw;
   k.parse = [](const std::string& uri, v1::MotorsConfig* config) -> absl::Status {
-    auto parsed = ParseSourceUri(uri);
-    if (!parsed.ok()) return parsed.status();
-    auto c = RoboClawConfigFromUri(*parsed);
+    ASSIGN_OR_RETURN(auto parsed, ParseSourceUri(uri));
+    auto c = RoboClawConfigFromUri(parsed);
     if (!c.ok()) return c.status();
     *config->mutable_roboclaw() = *std::move(c);
     return absl::OkStatus();

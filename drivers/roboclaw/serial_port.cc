@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/clock.h"
+#include "base/status_macros.h"
 
 namespace legd::roboclaw {
 namespace {
@@ -43,8 +44,7 @@ absl::StatusOr<speed_t> Baud(int baud) {
 }  // namespace
 
 absl::StatusOr<SerialPort> SerialPort::Open(const std::string& device, int baud) {
-  auto speed = Baud(baud);
-  if (!speed.ok()) return speed.status();
+  ASSIGN_OR_RETURN(auto speed, Baud(baud));
   net::UniqueFd fd(::open(device.c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC | O_NONBLOCK));
   if (!fd.valid()) {
     const std::string msg = absl::StrCat("cannot open ", device, ": ", std::strerror(errno));
@@ -60,8 +60,8 @@ absl::StatusOr<SerialPort> SerialPort::Open(const std::string& device, int baud)
   t.c_cflag &= ~(CSTOPB | PARENB | CRTSCTS);
   t.c_cc[VMIN] = 0;
   t.c_cc[VTIME] = 0;
-  cfsetispeed(&t, *speed);
-  cfsetospeed(&t, *speed);
+  cfsetispeed(&t, speed);
+  cfsetospeed(&t, speed);
   if (tcsetattr(fd.get(), TCSANOW, &t) != 0) {
     return absl::FailedPreconditionError(
         absl::StrCat("cannot configure ", device, ": ", std::strerror(errno)));

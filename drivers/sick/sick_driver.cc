@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/realtime_priority.h"
+#include "base/status_macros.h"
 #include "drivers/net/read_dating.h"
 #include "drivers/net/socket.h"
 #include "drivers/sick/sopas_commands.h"
@@ -74,7 +75,7 @@ SickDriver::SickDriver(SickOptions options, const Clock* clock, ScanCallback on_
 SickDriver::~SickDriver() { Stop(); }
 
 absl::Status SickDriver::Start() {
-  if (absl::Status s = ValidateSickOptions(options_); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateSickOptions(options_));
   if (!thread_.joinable()) thread_ = std::thread([this] { Run(); });
   return absl::OkStatus();
 }
@@ -145,57 +146,53 @@ absl::Status SickDriver::Handshake(Session* s) {
   const Dialect d = options_.dialect;
   if (options_.login_level > 0) {
     const uint8_t level = static_cast<uint8_t>(options_.login_level);
-    auto granted = ExchangeByte(s, SetAccessModeRequest(d, level, EffectivePasswordHash(options_)),
-                                "sMN", "SetAccessMode");
-    if (!granted.ok()) return granted.status();
-    if (*granted != 1) {
+    ASSIGN_OR_RETURN(
+        auto granted,
+        ExchangeByte(s, SetAccessModeRequest(d, level, EffectivePasswordHash(options_)), "sMN",
+                     "SetAccessMode"));
+    if (granted != 1) {
       return absl::PermissionDeniedError(
           absl::StrCat("SetAccessMode level ", options_.login_level,
                        " refused (password changed on the device?)"));
     }
   }
-  auto ident = Exchange(s, ReadRequest(d, "DeviceIdent"), "sRN", "DeviceIdent");
-  if (!ident.ok()) return ident.status();
-  auto id = DecodeDeviceIdent(d, *ident);
-  if (!id.ok()) return id.status();
+  ASSIGN_OR_RETURN(auto ident, Exchange(s, ReadRequest(d, "DeviceIdent"), "sRN", "DeviceIdent"));
+  ASSIGN_OR_RETURN(auto id, DecodeDeviceIdent(d, ident));
   {
     legd::MutexLock l(&mu_);
-    state_.device = absl::StrCat("SICK ", id->type, " ", id->version, " (", DialectName(d), " on ",
+    state_.device = absl::StrCat("SICK ", id.type, " ", id.version, " (", DialectName(d), " on ",
                                  options_.host, ":", EffectivePort(options_), ")");
   }
   // 0 busy, 1 ready, 2 error. A recorded LMS5xx answers 0 while it
   // streams, so only 2 stops the session.
-  auto device_state = ExchangeByte(s, ReadRequest(d, "SCdevicestate"), "sRN", "SCdevicestate");
-  if (!device_state.ok()) return device_state.status();
-  if (*device_state == kDeviceStateError) {
+  ASSIGN_OR_RETURN(auto device_state,
+                   ExchangeByte(s, ReadRequest(d, "SCdevicestate"), "sRN", "SCdevicestate"));
+  if (device_state == kDeviceStateError) {
     return absl::FailedPreconditionError("the device reports an error state (SCdevicestate 2)");
   }
   if (options_.login_level > 0 && options_.start_measurement) {
-    auto started = ExchangeByte(s, MethodRequest(d, "LMCstartmeas"), "sMN", "LMCstartmeas");
-    if (!started.ok()) return started.status();
-    if (*started != 0)
-      return absl::FailedPreconditionError(absl::StrCat("LMCstartmeas answered ", *started));
-    auto run = ExchangeByte(s, MethodRequest(d, "Run"), "sMN", "Run");
-    if (!run.ok()) return run.status();
-    if (*run != 1) return absl::FailedPreconditionError(absl::StrCat("Run answered ", *run));
+    ASSIGN_OR_RETURN(auto started,
+                     ExchangeByte(s, MethodRequest(d, "LMCstartmeas"), "sMN", "LMCstartmeas"));
+    if (started != 0)
+      return absl::FailedPreconditionError(absl::StrCat("LMCstartmeas answered ", started));
+    ASSIGN_OR_RETURN(auto run, ExchangeByte(s, MethodRequest(d, "Run"), "sMN", "Run"));
+    if (run != 1) return absl::FailedPreconditionError(absl::StrCat("Run answered ", run));
   }
-  auto registered = ExchangeByte(s, EventRequest(d, "LMDscandata", true), "sEN", "LMDscandata");
-  if (!registered.ok()) return registered.status();
-  if (*registered != 1) return absl::FailedPreconditionError("sEN LMDscandata 1 answered 0");
+  ASSIGN_OR_RETURN(auto registered,
+                   ExchangeByte(s, EventRequest(d, "LMDscandata", true), "sEN", "LMDscandata"));
+  if (registered != 1) return absl::FailedPreconditionError("sEN LMDscandata 1 answered 0");
   return absl::OkStatus();
 }
 
 absl::StatusOr<uint8_t> SickDriver::ExchangeByte(Session* s, const std::string& payload,
                                                  absl::string_view type, absl::string_view name) {
-  auto answer = Exchange(s, payload, type, name);
-  if (!answer.ok()) return answer.status();
-  return DecodeByteResult(options_.dialect, *answer);
+  ASSIGN_OR_RETURN(auto answer, Exchange(s, payload, type, name));
+  return DecodeByteResult(options_.dialect, answer);
 }
 
 absl::StatusOr<Telegram> SickDriver::Exchange(Session* s, const std::string& payload,
                                               absl::string_view type, absl::string_view name) {
-  if (absl::Status st = SendAll(s->fd.get(), FrameTelegram(options_.dialect, payload)); !st.ok())
-    return st;
+  RETURN_IF_ERROR(SendAll(s->fd.get(), FrameTelegram(options_.dialect, payload)));
   std::optional<absl::StatusOr<Telegram>> answer;
   const auto take = [&](const Telegram& t) {
     const absl::Status c = CheckAnswer(t, type, name);
@@ -208,7 +205,7 @@ absl::StatusOr<Telegram> SickDriver::Exchange(Session* s, const std::string& pay
   const MonoTime deadline = clock_->Monotonic() + options_.answer_timeout;
   while (!answer) {
     if (stopping()) return absl::CancelledError("stopping");
-    if (absl::Status st = Pump(s, take); !st.ok()) return st;
+    RETURN_IF_ERROR(Pump(s, take));
     if (!answer && clock_->Monotonic() > deadline) {
       return absl::DeadlineExceededError(
           absl::StrCat("no answer to ", type, " ", name, " within ",
@@ -220,9 +217,8 @@ absl::StatusOr<Telegram> SickDriver::Exchange(Session* s, const std::string& pay
 }
 
 absl::Status SickDriver::Pump(Session* s, const SickScanStream::OnTelegram& on_other) {
-  auto readable = s->dating.AwaitReadable(s->fd.get(), kPoll);
-  if (!readable.ok()) return readable.status();
-  if (!*readable) return absl::OkStatus();
+  ASSIGN_OR_RETURN(auto readable, s->dating.AwaitReadable(s->fd.get(), kPoll));
+  if (!readable) return absl::OkStatus();
   const net::Received got = net::ReceiveStamped(s->fd.get(), s->buf.data(), s->buf.size());
   const ssize_t n = got.bytes;
   const int error = got.error;
@@ -272,7 +268,7 @@ absl::Status SickDriver::Stream(Session* s) {
   bool streaming = false;
   const auto other = [s](const Telegram&) { ++s->other; };
   while (!stopping()) {
-    if (absl::Status st = Pump(s, other); !st.ok()) return st;
+    RETURN_IF_ERROR(Pump(s, other));
     const MonoTime now = clock_->Monotonic();
     if (now - s->last_scan > options_.data_timeout) {
       const SickScanStream::Counters c = s->stream.counters();

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/sick/sopas_commands.h"
 #include "proto/config_rules.h"
 #include "proto/uri_fields.h"
@@ -51,7 +52,7 @@ absl::Status ValidateSickOptions(const SickOptions& o) {
       {"range_max_m", o.range_max_m, o.range_min_m, 1000},
   };
   for (const auto& r : ranges) {
-    if (absl::Status s = InRange(r.name, r.value, r.lo, r.hi); !s.ok()) return s;
+    RETURN_IF_ERROR(InRange(r.name, r.value, r.lo, r.hi));
   }
   if (o.login_level > 0 && EffectivePasswordHash(o) == 0) {
     return absl::InvalidArgumentError(
@@ -94,10 +95,9 @@ absl::StatusOr<SickOptions> SickOptionsFrom(const v1::SickSourceConfig& c) {
 }
 
 absl::StatusOr<SickOptions> SickOptionsFromUri(const SourceUri& uri) {
-  auto c = SickConfigFromUri(uri);
-  if (!c.ok()) return c.status();
-  if (auto s = ValidateConfig(*c); !s.ok()) return s;
-  return SickOptionsFrom(*c);
+  ASSIGN_OR_RETURN(auto c, SickConfigFromUri(uri));
+  if (auto s = ValidateConfig(c); !s.ok()) return s;
+  return SickOptionsFrom(c);
 }
 
 }  // namespace legd::sick

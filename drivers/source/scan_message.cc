@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "google/protobuf/util/time_util.h"
 
 namespace legd {
@@ -58,7 +59,7 @@ absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& re
                                                absl::string_view sensor_frame_id,
                                                absl::Time received_wall, MonoTime received) {
   const v1::Scan& s = request.scan();
-  if (absl::Status g = CheckGeometry(s); !g.ok()) return g;
+  RETURN_IF_ERROR(CheckGeometry(s));
   if (!s.frame_id().empty() && s.frame_id() != sensor_frame_id) {
     return Invalid("frame_id", absl::StrCat("'", s.frame_id(), "' is not this robot's sensor ('",
                                             sensor_frame_id, "', robot.sensor_frame_id)"));

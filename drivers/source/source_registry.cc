@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 
 namespace legd {
 
@@ -16,15 +17,14 @@ absl::Status SourceRegistry::Register(SourceKind kind) {
 absl::Status SourceRegistry::ParseUri(const std::string& uri, v1::SourceConfig* config) const {
   config->clear_lidar();
   if (uri.empty() || uri == "none") return absl::OkStatus();
-  auto parsed = ParseSourceUri(uri);
-  if (!parsed.ok()) return parsed.status();
-  const SourceKind* kind = kinds_.Find(parsed->scheme);
+  ASSIGN_OR_RETURN(auto parsed, ParseSourceUri(uri));
+  const SourceKind* kind = kinds_.Find(parsed.scheme);
   if (kind == nullptr) {
-    return absl::InvalidArgumentError(absl::StrCat("unsupported scheme '", parsed->scheme,
+    return absl::InvalidArgumentError(absl::StrCat("unsupported scheme '", parsed.scheme,
                                                    "://' (want ", absl::StrJoin(Forms(), ", "),
                                                    " or none)"));
   }
-  return kind->parse(*parsed, config);
+  return kind->parse(parsed, config);
 }
 
 absl::StatusOr<std::unique_ptr<ScanSourceInterface>> SourceRegistry::Create(

@@ -9,6 +9,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "base/source_uri.h"
+#include "base/status_macros.h"
 #include "drivers/builtin/builtin_drivers.h"
 #include "google/protobuf/stubs/common.h"
 #include "google/protobuf/util/time_util.h"
@@ -182,11 +183,10 @@ absl::Status LegdApp::StartSource() {
   if (auto s = RegisterBuiltinSources(&kinds); !s.ok()) return s;
   SourceSharing sharing;
   for (size_t k = 0; k < sensors.size(); ++k) {
-    auto source = CreateSource(kinds, sensors[k], k, &sharing);
-    if (!source.ok()) return source.status();
+    ASSIGN_OR_RETURN(auto source, CreateSource(kinds, sensors[k], k, &sharing));
     // Owned by the app from here, so a failure below stops following before
     // the sources go (the motor loop is already running).
-    sources_.push_back(std::move(*source));
+    sources_.push_back(std::move(source));
   }
   // The MOT protocol's per-bag conventions go by the bag's name.
   const std::string dataset = sensors[0].has_bag() ? sensors[0].bag().path() : "";
@@ -454,7 +454,7 @@ absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(
 absl::StatusOr<v1::RecordingStatus> LegdApp::StartRecording(const std::string& path) {
   v1::RecordingConfig config = config_.recording();
   config.set_path(path);
-  if (absl::Status s = frame_recorder_.Start(config); !s.ok()) return s;
+  RETURN_IF_ERROR(frame_recorder_.Start(config));
   GetLogger("daemon")->info("recording to {} (Daemon.StartRecording)", path);
   return recording::StatusProto(frame_recorder_.status());
 }

@@ -3,6 +3,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 #include "google/protobuf/text_format.h"
 #include "google/protobuf/util/field_mask_util.h"
 #include "google/protobuf/util/message_differencer.h"
@@ -96,7 +97,7 @@ absl::StatusOr<ConfigUpdate> MergeConfigUpdate(const v1::DaemonConfig& running,
     return FieldError("update_mask", "update_mask: name at least one field to change");
   ConfigUpdate update;
   for (const std::string& path : mask.paths()) {
-    if (absl::Status s = CheckPath(path); !s.ok()) return s;
+    RETURN_IF_ERROR(CheckPath(path));
   }
   google::protobuf::FieldMask canonical;
   FieldMaskUtil::ToCanonicalForm(mask, &canonical);

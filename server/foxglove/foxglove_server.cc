@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/host_port.h"
+#include "base/status_macros.h"
 #include "civetweb.h"
 #include "drivers/net/socket.h"
 #include "legd/v1/daemon.pb.h"
@@ -257,11 +258,8 @@ absl::Status FoxgloveServer::Admit(const mg_connection* conn) const {
   if (const std::string token = web::QueryParam(ri, "token"); !token.empty())
     bearer = absl::StrCat("Bearer ", token);
   const std::string peer = web::PeerOf(ri);
-  if (absl::Status s = web::CheckPlaintextExposure(options_.tls_configured, rpc::Access::kRead,
-                                                   peer, bearer.has_value());
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(web::CheckPlaintextExposure(options_.tls_configured, rpc::Access::kRead, peer,
+                                              bearer.has_value()));
   return auth_->Check(
       rpc::Access::kRead, peer,
       bearer ? std::optional<absl::string_view>(*bearer) : std::optional<absl::string_view>());

@@ -1,6 +1,7 @@
 #include "server/perception/leg_classifier_factory.h"
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "server/perception/geometric_classifier.h"
 #include "server/perception/svdd/svdd_classifier.h"
 
@@ -62,9 +63,8 @@ absl::StatusOr<std::unique_ptr<LegClassifierInterface>> CreateLegClassifier(
         absl::StrCat("classifier ", v1::ClassifierKind_Name(config.kind()),
                      " given a model of kind ", v1::ModelKind_Name(model->kind())));
   }
-  auto c = SvddClassifier::Create(*model, config.score_threshold());
-  if (!c.ok()) return c.status();
-  return std::unique_ptr<LegClassifierInterface>(std::move(*c));
+  ASSIGN_OR_RETURN(auto c, SvddClassifier::Create(*model, config.score_threshold()));
+  return std::unique_ptr<LegClassifierInterface>(std::move(c));
 }
 
 }  // namespace legd::perception

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace legd::recording {
 namespace {
@@ -59,7 +60,7 @@ absl::Status McapRecorder::Start(const v1::RecordingConfig& config,
   }
   if (thread_.joinable()) thread_.join();  // a recording that ended by itself
   auto writer = std::make_unique<SplitMcapWriter>(config, std::move(channels));
-  if (absl::Status s = writer->Open(); !s.ok()) return s;
+  RETURN_IF_ERROR(writer->Open());
   writer_ = std::move(writer);
   on_end_ = std::move(on_end);
   {

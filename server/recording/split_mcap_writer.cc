@@ -8,6 +8,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/mcap/mcap_files.h"
 #include "server/config/config_loader.h"
 
@@ -58,7 +59,7 @@ SplitMcapWriter::~SplitMcapWriter() { Close().IgnoreError(); }
 
 absl::Status SplitMcapWriter::Open() {
   if (config_.path().empty()) return absl::InvalidArgumentError("recording.path is empty");
-  if (absl::Status s = CheckRecording(config_); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckRecording(config_));
   if (const auto there = drivers::McapRecordingFiles(config_.path());
       !there.empty() && there.front() != config_.path()) {
     return absl::AlreadyExistsError(
@@ -121,8 +122,8 @@ absl::Status SplitMcapWriter::Write(size_t channel, uint64_t log_time_ns, uint64
   m.publishTime = publish_time_ns;
   m.data = reinterpret_cast<const std::byte*>(data.data());
   m.dataSize = data.size();
-  if (absl::Status s = FromMcap(writer_.write(m), stats_.current_path); !s.ok()) return s;
-  if (absl::Status s = CheckSink(); !s.ok()) return s;
+  RETURN_IF_ERROR(FromMcap(writer_.write(m), stats_.current_path));
+  RETURN_IF_ERROR(CheckSink());
   ++stats_.messages;
   return AfterWrite(log_time_ns);
 }
@@ -140,17 +141,17 @@ absl::Status SplitMcapWriter::AfterWrite(uint64_t log_time_ns) {
     writer_.closeLastChunk();
     chunk_open_ = false;
     chunk_written = true;
-    if (absl::Status s = CheckSink(); !s.ok()) return s;
+    RETURN_IF_ERROR(CheckSink());
   }
   if (!chunk_written) return absl::OkStatus();
   CountBytes();
-  if (absl::Status s = KeepWithinBudget(); !s.ok()) return s;
+  RETURN_IF_ERROR(KeepWithinBudget());
   const bool too_big = sink_.size() >= config_.split_size_bytes();
   const bool too_long = config_.split_duration_s() > 0 &&
                         AtLeast(split_start_ns_, log_time_ns, Seconds(config_.split_duration_s()));
   if (!too_big && !too_long) return absl::OkStatus();
-  if (absl::Status s = FinishSplit(); !s.ok()) return s;
-  if (absl::Status s = StartSplit(log_time_ns); !s.ok()) return s;
+  RETURN_IF_ERROR(FinishSplit());
+  RETURN_IF_ERROR(StartSplit(log_time_ns));
   CountBytes();
   return KeepWithinBudget();
 }
@@ -162,7 +163,7 @@ absl::Status SplitMcapWriter::Tick(uint64_t now_ns) {
   }
   writer_.closeLastChunk();
   chunk_open_ = false;
-  if (absl::Status s = CheckSink(); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckSink());
   CountBytes();
   return KeepWithinBudget();
 }
@@ -171,7 +172,7 @@ absl::Status SplitMcapWriter::FinishSplit() {
   if (!open_) return absl::OkStatus();
   writer_.close();  // closes the chunk, writes the summary and footer, ends the sink
   open_ = false;
-  if (absl::Status s = CheckSink(); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckSink());
   KeepFinished();
   CountBytes();
   return absl::OkStatus();

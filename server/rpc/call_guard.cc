@@ -1,5 +1,7 @@
 #include "server/rpc/call_guard.h"
 
+#include "base/status_macros.h"
+
 namespace legd::rpc {
 
 std::optional<absl::string_view> AuthorizationOf(const grpc::CallbackServerContext* context) {
@@ -13,10 +15,7 @@ absl::Status Admit(const CallEnv& env, Access access, const grpc::CallbackServer
                    const absl::Status& validation) {
   // Authorization first: an unauthorised caller learns nothing about the
   // request's validity.
-  if (absl::Status s = env.auth->Check(access, context->peer(), AuthorizationOf(context));
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(env.auth->Check(access, context->peer(), AuthorizationOf(context)));
   return validation;
 }
 

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/host_port.h"
+#include "base/status_macros.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
 #include "grpcpp/security/server_credentials.h"
@@ -41,16 +42,13 @@ absl::StatusOr<std::string> ReadPem(const std::string& field, const std::string&
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFor(
     const v1::ServerConfig& config) {
   if (config.tls_cert_file().empty()) return grpc::InsecureServerCredentials();
-  auto cert = ReadPem("server.tls_cert_file", config.tls_cert_file());
-  if (!cert.ok()) return cert.status();
-  auto key = ReadPem("server.tls_key_file", config.tls_key_file());
-  if (!key.ok()) return key.status();
+  ASSIGN_OR_RETURN(auto cert, ReadPem("server.tls_cert_file", config.tls_cert_file()));
+  ASSIGN_OR_RETURN(auto key, ReadPem("server.tls_key_file", config.tls_key_file()));
   grpc::SslServerCredentialsOptions options(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
-  options.pem_key_cert_pairs.push_back({*key, *cert});
+  options.pem_key_cert_pairs.push_back({key, cert});
   if (!config.tls_client_ca_file().empty()) {
-    auto ca = ReadPem("server.tls_client_ca_file", config.tls_client_ca_file());
-    if (!ca.ok()) return ca.status();
-    options.pem_root_certs = *ca;
+    ASSIGN_OR_RETURN(auto ca, ReadPem("server.tls_client_ca_file", config.tls_client_ca_file()));
+    options.pem_root_certs = ca;
     options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
   }
   return grpc::SslServerCredentials(options);
@@ -58,19 +56,17 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFor(
 
 absl::StatusOr<std::unique_ptr<GrpcServer>> GrpcServer::Start(
     const v1::ServerConfig& config, const std::vector<NamedService>& services) {
-  auto host_port = ParseHostPort(config.grpc_address());
-  if (!host_port.ok()) return host_port.status();
+  ASSIGN_OR_RETURN(auto host_port, ParseHostPort(config.grpc_address()));
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
-  auto credentials = ServerCredentialsFor(config);
-  if (!credentials.ok()) return credentials.status();
+  ASSIGN_OR_RETURN(auto credentials, ServerCredentialsFor(config));
 
   std::unique_ptr<GrpcServer> self(new GrpcServer());
   grpc::ServerBuilder builder;
   // With TLS configured this is the only port: control never goes in plaintext.
-  builder.AddListeningPort(config.grpc_address(), *credentials, &self->port_);
+  builder.AddListeningPort(config.grpc_address(), credentials, &self->port_);
   builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_request_bytes()));
   builder.SetMaxSendMessageSize(kMaxSendBytes);
   // A second daemon on the same port must fail, not split the traffic.
@@ -94,7 +90,7 @@ absl::StatusOr<std::unique_ptr<GrpcServer>> GrpcServer::Start(
         "cannot listen for gRPC on ", config.grpc_address(),
         ": address already in use (another legd running?) or not available on this host"));
   }
-  self->listen_address_ = FormatHostPort(host_port->host, self->port_);
+  self->listen_address_ = FormatHostPort(host_port.host, self->port_);
   self->SetServing(false);
   return self;
 }

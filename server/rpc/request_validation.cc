@@ -4,6 +4,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "proto/status_details.h"
 
 namespace legd::rpc {
@@ -68,7 +69,7 @@ absl::Status CheckModelPath(const std::string& path) { return CheckPath("model_p
 
 absl::Status CheckStartRecording(const v1::StartRecordingRequest& request) {
   const std::string& path = request.path();
-  if (absl::Status s = CheckPath("path", path); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckPath("path", path));
   // The daemon's working directory is no client's business.
   if (path.empty() || path.front() != '/') return FieldError("path", "path must be absolute");
   if (!absl::EndsWith(path, ".mcap")) return FieldError("path", "path must end in .mcap");
@@ -103,7 +104,7 @@ absl::Status CheckTrackFilter(double max_range_m, const v1::TrackRegion* region)
 }
 
 absl::Status CheckGetTracks(const v1::GetTracksRequest& request) {
-  if (absl::Status s = CheckFrame(request.frame()); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckFrame(request.frame()));
   return CheckTrackFilter(request.max_range_m(),
                           request.has_region() ? &request.region() : nullptr);
 }

@@ -1,5 +1,6 @@
 #include "server/web/stream_tickets.h"
 
+#include "base/status_macros.h"
 #include "server/common/secure_random.h"
 #include "server/rpc/auth_policy.h"
 
@@ -15,13 +16,12 @@ void StreamTickets::DropExpired() {
 }
 
 absl::StatusOr<std::string> StreamTickets::Issue() {
-  auto value = SecureRandomHex(16);
-  if (!value.ok()) return value.status();
+  ASSIGN_OR_RETURN(auto value, SecureRandomHex(16));
   legd::MutexLock l(&mu_);
   DropExpired();
   while (tickets_.size() >= capacity_) tickets_.pop_front();
-  tickets_.push_back({*value, clock_->Monotonic() + lifetime_});
-  return *value;
+  tickets_.push_back({value, clock_->Monotonic() + lifetime_});
+  return value;
 }
 
 bool StreamTickets::Redeem(absl::string_view ticket) {

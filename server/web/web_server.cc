@@ -9,6 +9,7 @@
 #include "absl/strings/str_replace.h"
 #include "absl/strings/str_split.h"
 #include "base/host_port.h"
+#include "base/status_macros.h"
 #include "civetweb.h"
 #include "drivers/net/socket.h"
 #include "nlohmann/json.hpp"
@@ -106,12 +107,11 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& optio
                                                             rpc::FollowingControlInterface* control,
                                                             const Clock* clock,
                                                             metrics::Registry* metrics) {
-  auto hp = ParseHostPort(options.address);
-  if (!hp.ok()) return hp.status();
+  ASSIGN_OR_RETURN(auto hp, ParseHostPort(options.address));
   std::unique_ptr<WebServer> w(new WebServer(options, auth, control, clock, metrics));
-  w->host_ = hp->host;
-  if (absl::Status s = w->PreparePage(*hp); !s.ok()) return s;
-  const std::string ports = absl::StrCat(hp->host, ":", hp->port);
+  w->host_ = hp.host;
+  RETURN_IF_ERROR(w->PreparePage(hp));
+  const std::string ports = absl::StrCat(hp.host, ":", hp.port);
   // A WebSocket holds its civetweb worker for its whole life, and viewers
   // are capped at max_viewers before the upgrade (OnWsConnect), so the
   // kReserveWorkers beyond them are never taken by a WebSocket. They serve
@@ -157,7 +157,7 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& optio
     return absl::UnavailableError("live view: civetweb bound no port");
   }
   w->port_ = static_cast<uint16_t>(port.port);
-  w->listen_address_ = FormatHostPort(hp->host, w->port_);
+  w->listen_address_ = FormatHostPort(hp.host, w->port_);
   return w;
 }
 
@@ -172,9 +172,8 @@ absl::Status WebServer::PreparePage(const HostPort& address) {
   // check. A page that can read ours could load a fresh copy for a fresh
   // secret, so per load would add nothing, and would cost a bounded set of
   // secrets with expiry, with old tabs losing their e-stop button.
-  auto secret = SecureRandomHex(32);
-  if (!secret.ok()) return secret.status();
-  csrf_secret_ = *secret;
+  ASSIGN_OR_RETURN(auto secret, SecureRandomHex(32));
+  csrf_secret_ = secret;
   page_ =
       absl::StrReplaceAll(absl::string_view(reinterpret_cast<const char*>(embedded::web_index_html),
                                             embedded::web_index_html_size),

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_format.h"
+#include "base/status_macros.h"
 #include "server/following/follower.h"
 #include "server/model_store/model_file.h"
 #include "server/pipeline/perception_pipeline.h"
@@ -57,9 +58,8 @@ constexpr int kSeenBeams = 3;
 absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed,
                                                double duration_s, const v1::DaemonConfig& config,
                                                double lock_after_s, bool ground_truth_people) {
-  auto classifier = LoadLegClassifier(config.perception().classifier());
-  if (!classifier.ok()) return classifier.status();
-  PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
+  ASSIGN_OR_RETURN(auto classifier, LoadLegClassifier(config.perception().classifier()));
+  PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(classifier));
   v1::FollowingConfig following = config.following();
   following.set_enabled_on_start(true);
   // The simulated LiDAR sits at the base origin (scenario.proto RobotSpec).

@@ -3,6 +3,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 #include "tools/train/labelled_clusters.h"
 
 namespace legd::eval {
@@ -15,9 +16,9 @@ absl::StatusOr<ClusterEvaluation> EvaluateOnClusters(
   std::vector<perception::ClusterFeatures> pos, neg;
   for (const std::string& path : data.positive_bags) {
     train::PositiveBagStats st;
-    auto got = train::LoadPositiveBag(path, 0, perception, data.match_radius_m, &st);
-    if (!got.ok()) return got.status();
-    for (const auto& c : *got) pos.push_back(c.features);
+    ASSIGN_OR_RETURN(auto got,
+                     train::LoadPositiveBag(path, 0, perception, data.match_radius_m, &st));
+    for (const auto& c : got) pos.push_back(c.features);
     out.scans += st.scans;
     out.labels += st.labels;
     progress(absl::StrFormat("%s: %d scans, %d of %d leg labels matched a cluster", path, st.scans,

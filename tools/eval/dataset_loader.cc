@@ -1,6 +1,7 @@
 #include "tools/eval/dataset_loader.h"
 
 #include "absl/strings/match.h"
+#include "base/status_macros.h"
 #include "drivers/mcap/mcap_files.h"
 #include "drivers/mcap/mcap_replay_source.h"
 #include "drivers/mcap/recorded_scans.h"
@@ -13,19 +14,17 @@ namespace {
 
 // A legd recording's scans (mcap://PATH[?sensor=NAME]): no annotations.
 absl::StatusOr<drivers::AnnotatedDataset> LoadRecording(const std::string& uri) {
-  auto recording = ParseRecordingUri(uri);
-  if (!recording.ok()) return recording.status();
-  auto scans = drivers::RecordedScans::Open(recording->path(), recording->sensor());
+  ASSIGN_OR_RETURN(auto recording, ParseRecordingUri(uri));
+  auto scans = drivers::RecordedScans::Open(recording.path(), recording.sensor());
   if (!scans.ok()) return scans.status();
   drivers::AnnotatedDataset d;
-  d.path = recording->path();
+  d.path = recording.path();
   d.scan_topic = "/legd/scans";
   for (;;) {
-    auto next = (*scans)->Next();
-    if (!next.ok()) return next.status();
-    if (!next->has_value()) break;
-    d.has_odometry |= (*next)->sensor_pose.has_value();
-    d.frames.push_back(std::move(**next));
+    ASSIGN_OR_RETURN(auto next, (*scans)->Next());
+    if (!next.has_value()) break;
+    d.has_odometry |= (next)->sensor_pose.has_value();
+    d.frames.push_back(std::move(*next));
   }
   return d;
 }
@@ -35,8 +34,8 @@ absl::StatusOr<drivers::AnnotatedDataset> LoadRecording(const std::string& uri) 
 absl::StatusOr<v1::McapSourceConfig> ParseRecordingUri(const std::string& uri) {
   v1::SourceConfig source;
   SourceRegistry kinds;
-  if (absl::Status s = drivers::RegisterMcapSource(&kinds); !s.ok()) return s;
-  if (absl::Status s = kinds.ParseUri(uri, &source); !s.ok()) return s;
+  RETURN_IF_ERROR(drivers::RegisterMcapSource(&kinds));
+  RETURN_IF_ERROR(kinds.ParseUri(uri, &source));
   if (auto files = drivers::FindMcapRecording(source.mcap().path()); !files.ok())
     return files.status();
   return source.mcap();
@@ -44,14 +43,12 @@ absl::StatusOr<v1::McapSourceConfig> ParseRecordingUri(const std::string& uri) {
 
 absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri) {
   if (absl::StartsWith(uri, "sim://")) {
-    auto sim = sim::LoadSimUri(uri);
-    if (!sim.ok()) return sim.status();
-    return SimulateDataset(*sim);
+    ASSIGN_OR_RETURN(auto sim, sim::LoadSimUri(uri));
+    return SimulateDataset(sim);
   }
   if (absl::StartsWith(uri, "mcap://")) return LoadRecording(uri);
-  auto bag = drivers::ParseBagUri(uri);
-  if (!bag.ok()) return bag.status();
-  return drivers::LoadAnnotatedBag(bag->path, bag->topic);
+  ASSIGN_OR_RETURN(auto bag, drivers::ParseBagUri(uri));
+  return drivers::LoadAnnotatedBag(bag.path, bag.topic);
 }
 
 }  // namespace legd::eval

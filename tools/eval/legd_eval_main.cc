@@ -20,6 +20,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "base/status_macros.h"
 #include "drivers/bag/annotated_bag.h"
 #include "legd/v1/config.pb.h"
 #include "nlohmann/json.hpp"
@@ -173,14 +174,12 @@ int Follow(const legd::sim::SimUri& uri, const legd::v1::DaemonConfig& config,
 absl::StatusOr<legd::evaluation::ScoringChoice> ScoringChoiceFromFlags() {
   legd::evaluation::ScoringChoice c;
   if (const std::string a = absl::GetFlag(FLAGS_annotated); !a.empty()) {
-    auto parsed = legd::evaluation::ParseAnnotated(a);
-    if (!parsed.ok()) return parsed.status();
-    c.annotated = *parsed;
+    ASSIGN_OR_RETURN(auto parsed, legd::evaluation::ParseAnnotated(a));
+    c.annotated = parsed;
   }
   if (const std::string w = absl::GetFlag(FLAGS_bearing_window_deg); !w.empty()) {
-    auto parsed = legd::evaluation::ParseBearingWindowDeg(w);
-    if (!parsed.ok()) return parsed.status();
-    c.bearing_window_deg = *parsed;
+    ASSIGN_OR_RETURN(auto parsed, legd::evaluation::ParseBearingWindowDeg(w));
+    c.bearing_window_deg = parsed;
   }
   return c;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "base/status_macros.h"
 #include "tools/train/roc.h"
 
 namespace legd::train {
@@ -64,9 +65,8 @@ absl::StatusOr<Evaluation> CrossValidate(const std::vector<Fold>& folds,
   Evaluation e;
   if (folds.empty()) return e;
   for (const auto& f : folds) {
-    auto clf = make(f.train_pos, f.train_neg);
-    if (!clf.ok()) return clf.status();
-    const Evaluation fold = Score(**clf, f.test_pos, f.test_neg);
+    ASSIGN_OR_RETURN(auto clf, make(f.train_pos, f.train_neg));
+    const Evaluation fold = Score(*clf, f.test_pos, f.test_neg);
     e.roc_auc += fold.roc_auc;
     e.tpr_at_1pct += fold.tpr_at_1pct;
     e.tpr_at_5pct += fold.tpr_at_5pct;

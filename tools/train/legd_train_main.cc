@@ -18,6 +18,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/time/clock.h"
+#include "base/status_macros.h"
 #include "legd/v1/config.pb.h"
 #include "legd/version.h"
 #include "proto/config_rules.h"
@@ -415,11 +416,9 @@ int main(int argc, char** argv) {
           is_default ? default_folds : folds,
           [&](const auto& tp,
               const auto& tn) -> absl::StatusOr<std::unique_ptr<p::LegClassifierInterface>> {
-            auto m = legd::train::TrainSvdd(tp, tn, cand.options);
-            if (!m.ok()) return m.status();
-            auto c = p::SvddClassifier::Create(*m, 0.5);
-            if (!c.ok()) return c.status();
-            return std::unique_ptr<p::LegClassifierInterface>(std::move(*c));
+            ASSIGN_OR_RETURN(auto m, legd::train::TrainSvdd(tp, tn, cand.options));
+            ASSIGN_OR_RETURN(auto c, p::SvddClassifier::Create(m, 0.5));
+            return std::unique_ptr<p::LegClassifierInterface>(std::move(c));
           });
       if (!e.ok()) {
         std::cout << absl::StrFormat("[%s %d/%d] %s: skipped (%s)\n", kname, gi + 1, grid.size(),

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "server/perception/svdd/svdd_classifier.h"
 
 namespace legd::train {
@@ -22,9 +23,8 @@ std::vector<perception::ClusterFeatures> FeaturesOf(const std::vector<LabelledCl
 
 absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> Classifier(
     const v1::LegModel& m) {
-  auto c = perception::SvddClassifier::Create(m, 0.5);
-  if (!c.ok()) return c.status();
-  return std::unique_ptr<perception::LegClassifierInterface>(std::move(*c));
+  ASSIGN_OR_RETURN(auto c, perception::SvddClassifier::Create(m, 0.5));
+  return std::unique_ptr<perception::LegClassifierInterface>(std::move(c));
 }
 
 void KeepAtMost(std::vector<LabelledCluster>* v, size_t n, std::mt19937_64* rng) {
@@ -72,36 +72,31 @@ absl::StatusOr<AdaptationResult> AdaptModel(const v1::LegModel& base,
                                             const std::vector<LabelledCluster>& positives,
                                             const std::vector<LabelledCluster>& negatives,
                                             const SelfLabels& recordings) {
-  auto options = TrainOptionsOf(base);
-  if (!options.ok()) return options.status();
+  ASSIGN_OR_RETURN(auto options, TrainOptionsOf(base));
   if (recordings.positives.empty() || recordings.negatives.empty()) {
     return absl::FailedPreconditionError(absl::StrCat(
         "the recordings gave ", recordings.positives.size(), " legs and ",
         recordings.negatives.size(), " clutter clusters to train on: both are needed"));
   }
   AdaptationResult r;
-  auto trained = TrainSvdd(FeaturesOf(positives, recordings.positives),
-                           FeaturesOf(negatives, recordings.negatives), *options);
-  if (!trained.ok()) return trained.status();
-  r.model = std::move(*trained);
+  ASSIGN_OR_RETURN(auto trained, TrainSvdd(FeaturesOf(positives, recordings.positives),
+                                           FeaturesOf(negatives, recordings.negatives), options));
+  r.model = std::move(trained);
 
-  auto before = Classifier(base);
-  if (!before.ok()) return before.status();
-  auto after = Classifier(r.model);
-  if (!after.ok()) return after.status();
+  ASSIGN_OR_RETURN(auto before, Classifier(base));
+  ASSIGN_OR_RETURN(auto after, Classifier(r.model));
   const auto held_pos = FeaturesOf(recordings.held_out_positives),
              held_neg = FeaturesOf(recordings.held_out_negatives);
   if (!held_pos.empty() && !held_neg.empty()) {
-    r.held_out_before = Score(**before, held_pos, held_neg);
-    r.held_out_after = Score(**after, held_pos, held_neg);
+    r.held_out_before = Score(*before, held_pos, held_neg);
+    r.held_out_after = Score(*after, held_pos, held_neg);
   }
 
   const ClassifierMaker make =
       [&](const auto& tp,
           const auto& tn) -> absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> {
-    auto m = TrainSvdd(tp, tn, *options);
-    if (!m.ok()) return m.status();
-    return Classifier(*m);
+    ASSIGN_OR_RETURN(auto m, TrainSvdd(tp, tn, options));
+    return Classifier(m);
   };
   auto shipped_before = CrossValidate(MakeFolds(positives, negatives), make);
   if (!shipped_before.ok()) return shipped_before.status();

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "server/perception/svdd/density_weight.h"
 #include "server/perception/svdd/kernel.h"
 #include "server/perception/svdd/smo_solver.h"
@@ -108,15 +109,13 @@ absl::StatusOr<v1::LegModel> TrainSvddImpl(
   double dmax = 0;
   const int k = std::max(1, std::min(o.knn_k, n_t - 1));
   {
-    auto knn = perception::KthNeighbourDistances(T, k);
-    if (!knn.ok()) return knn.status();
-    dmax = *std::max_element(knn->begin(), knn->end());
-    if (o.kind != v1::MODEL_KIND_SVDD) rho_t = perception::DensityWeights(*knn);
+    ASSIGN_OR_RETURN(auto knn, perception::KthNeighbourDistances(T, k));
+    dmax = *std::max_element(knn.begin(), knn.end());
+    if (o.kind != v1::MODEL_KIND_SVDD) rho_t = perception::DensityWeights(knn);
   }
   if (use_negatives && N.rows() > k) {
-    auto knn = perception::KthNeighbourDistances(N, k);
-    if (!knn.ok()) return knn.status();
-    rho_n = perception::DensityWeights(*knn);
+    ASSIGN_OR_RETURN(auto knn, perception::KthNeighbourDistances(N, k));
+    rho_n = perception::DensityWeights(knn);
   }
   if (rho_override != nullptr) {
     if (rho_override->targets.size() != rho_t.size() ||
@@ -148,8 +147,7 @@ absl::StatusOr<v1::LegModel> TrainSvddImpl(
   perception::SmoOptions so;
   so.tolerance = o.smo_tolerance;
   so.max_iterations = o.smo_max_iterations;
-  auto solved = perception::SolveSvddDual(problem, so);
-  if (!solved.ok()) return solved.status();
+  ASSIGN_OR_RETURN(auto solved, perception::SolveSvddDual(problem, so));
 
   v1::LegModel m;
   m.set_kind(o.kind);
@@ -164,14 +162,14 @@ absl::StatusOr<v1::LegModel> TrainSvddImpl(
   m.set_kernel(o.kernel);
   m.set_gamma(o.gamma);
   for (int i = 0; i < n; ++i) {
-    const double coef = problem.label[i] * solved->alpha[i];
+    const double coef = problem.label[i] * solved.alpha[i];
     if (coef == 0) continue;
     auto* sv = m.add_support_vectors();
     for (int c = 0; c < d; ++c) sv->add_x(X(i, c));
     sv->set_coefficient(coef);
   }
-  m.set_r_squared(solved->r_squared);
-  m.set_self_term(solved->self_term);
+  m.set_r_squared(solved.r_squared);
+  m.set_self_term(solved.self_term);
   m.set_score_slope(10.0);  // replaced below when negatives exist to calibrate on
 
   // Density reference: a seeded sample of the normalised targets.
@@ -194,21 +192,20 @@ absl::StatusOr<v1::LegModel> TrainSvddImpl(
   s->set_c(C);
   s->set_negative_c_ratio(use_negatives ? o.negative_c_ratio : 0);
   s->set_knn_k(k);
-  s->set_smo_iterations(solved->iterations);
-  s->set_smo_converged(solved->converged);
+  s->set_smo_iterations(solved.iterations);
+  s->set_smo_converged(solved.converged);
 
   if (!negatives.empty()) {
-    auto clf = perception::SvddClassifier::Create(m, 0.5);
-    if (!clf.ok()) return clf.status();
+    ASSIGN_OR_RETURN(auto clf, perception::SvddClassifier::Create(m, 0.5));
     std::vector<double> margins;
     std::vector<int> labels;
     const double r2 = std::abs(m.r_squared()) > 1e-12 ? std::abs(m.r_squared()) : 1.0;
     for (int i = 0; i < n_t; ++i) {
-      margins.push_back((m.r_squared() - (*clf)->Distance2(T.row(i).data())) / r2);
+      margins.push_back((m.r_squared() - (clf)->Distance2(T.row(i).data())) / r2);
       labels.push_back(1);
     }
     for (int i = 0; i < N.rows(); ++i) {
-      margins.push_back((m.r_squared() - (*clf)->Distance2(N.row(i).data())) / r2);
+      margins.push_back((m.r_squared() - (clf)->Distance2(N.row(i).data())) / r2);
       labels.push_back(0);
     }
     m.set_score_slope(FitSlope(margins, labels));

@@ -6,6 +6,7 @@
 #include <cerrno>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/hokuyo/emulator/scan_reply_renderer.h"
 #include "drivers/hokuyo/scip_codec.h"
 
@@ -36,12 +37,10 @@ SensorParameters ModelParameters(HokuyoModel model) {
 
 absl::StatusOr<std::unique_ptr<HokuyoEmulator>> HokuyoEmulator::Start(Options options) {
   std::unique_ptr<HokuyoEmulator> e(new HokuyoEmulator(std::move(options)));
-  auto fd = net::ListenTcp(e->options_.host, e->options_.port);
-  if (!fd.ok()) return fd.status();
-  auto port = net::LocalPort(fd->get());
-  if (!port.ok()) return port.status();
-  e->listen_fd_ = std::move(*fd);
-  e->port_ = *port;
+  ASSIGN_OR_RETURN(auto fd, net::ListenTcp(e->options_.host, e->options_.port));
+  ASSIGN_OR_RETURN(auto port, net::LocalPort(fd.get()));
+  e->listen_fd_ = std::move(fd);
+  e->port_ = port;
   e->thread_ = std::thread([p = e.get()] { p->Loop(); });
   return e;
 }

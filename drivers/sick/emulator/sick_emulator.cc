@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/clock.h"
+#include "base/status_macros.h"
 #include "drivers/sick/cola_reader.h"
 #include "drivers/sick/cola_telegram.h"
 #include "drivers/sick/cola_writer.h"
@@ -34,11 +35,9 @@ int SceneBeam(int64_t angle, int samples) {
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<SickEmulator>> SickEmulator::Start(Options options) {
-  auto listen = net::ListenTcp(options.host, options.port);
-  if (!listen.ok()) return listen.status();
-  auto port = net::LocalPort(listen->get());
-  if (!port.ok()) return port.status();
-  std::unique_ptr<SickEmulator> e(new SickEmulator(std::move(options), std::move(*listen), *port));
+  ASSIGN_OR_RETURN(auto listen, net::ListenTcp(options.host, options.port));
+  ASSIGN_OR_RETURN(auto port, net::LocalPort(listen.get()));
+  std::unique_ptr<SickEmulator> e(new SickEmulator(std::move(options), std::move(listen), port));
   e->thread_ = std::thread([p = e.get()] { p->Loop(); });
   return e;
 }

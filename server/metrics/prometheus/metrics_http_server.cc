@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/host_port.h"
+#include "base/status_macros.h"
 #include "drivers/net/socket.h"
 #include "prometheus/exposer.h"
 
@@ -11,13 +12,12 @@ namespace legd::metrics {
 
 absl::StatusOr<std::unique_ptr<MetricsHttpServer>> MetricsHttpServer::Start(
     const std::string& address, const PrometheusRegistry& registry) {
-  auto host_port = ParseHostPort(address);
-  if (!host_port.ok()) return host_port.status();
+  ASSIGN_OR_RETURN(auto host_port, ParseHostPort(address));
   std::unique_ptr<prometheus::Exposer> exposer;
   try {
     // civetweb wants IPv6 literals in brackets, which FormatHostPort keeps.
-    exposer = std::make_unique<prometheus::Exposer>(
-        FormatHostPort(host_port->host, host_port->port), /*num_threads=*/2);
+    exposer = std::make_unique<prometheus::Exposer>(FormatHostPort(host_port.host, host_port.port),
+                                                    /*num_threads=*/2);
   } catch (const std::exception& e) {
     return absl::UnavailableError(absl::StrCat("cannot serve metrics on ", address,
                                                " (address in use or not local?): ", e.what()));
@@ -28,7 +28,7 @@ absl::StatusOr<std::unique_ptr<MetricsHttpServer>> MetricsHttpServer::Start(
     return absl::UnavailableError(absl::StrCat("metrics server on ", address, " bound no port"));
   }
   return std::unique_ptr<MetricsHttpServer>(
-      new MetricsHttpServer(std::move(exposer), FormatHostPort(host_port->host, ports.front())));
+      new MetricsHttpServer(std::move(exposer), FormatHostPort(host_port.host, ports.front())));
 }
 
 MetricsHttpServer::MetricsHttpServer(std::unique_ptr<prometheus::Exposer> exposer,
