@@ -1,9 +1,13 @@
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "base/clock.h"
 #include "grpcpp/server_context.h"
@@ -47,8 +51,10 @@ struct StreamChoice {
   absl::Status validation;  // the request's field checks
   int variant = 0;          // Topic variant
   double max_rate_hz = 0;
-  std::shared_ptr<const void> variant_hold =
-      nullptr;  // keeps a leased variant for the stream's life
+  // A variant taken only once the call is admitted and has its stream slot
+  // (a leased one, TrackFilterSet), so a refused call holds none: the
+  // variant and what keeps it for the stream's life. Unset: `variant`.
+  std::function<absl::StatusOr<std::pair<int, std::shared_ptr<const void>>>()> lease = nullptr;
 };
 
 // A stream that takes only a rate.
@@ -97,8 +103,16 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* StartStream(const CallEnv& env,
   if (ticket == nullptr) {
     return new RefusedStream(env.limiter->TooManyStreams());
   }
-  return TopicWriter<Msg>::Start(topic, c.variant, c.max_rate_hz, std::move(ticket), env.clock,
-                                 c.variant_hold);
+  int variant = c.variant;
+  std::shared_ptr<const void> hold;
+  if (c.lease) {
+    auto leased = c.lease();
+    if (!leased.ok()) return new RefusedStream(leased.status());
+    variant = leased->first;
+    hold = std::move(leased->second);
+  }
+  return TopicWriter<Msg>::Start(topic, variant, c.max_rate_hz, std::move(ticket), env.clock,
+                                 std::move(hold));
 }
 
 }  // namespace legd::rpc

@@ -211,7 +211,7 @@ void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64
   PeopleAfterScan after{out.people, pose, scan.acquisition_time, scan_sequence, sensor};
   tracks_.Publish(
       [&](int variant, v1::TrackFrame* m) {
-        // None: the variant's last stream ended meanwhile, and nobody reads it.
+        // Always found: a published variant has a subscriber holding it.
         if (const std::optional<TrackFilter> only = TrackFilterOf(variant))
           BuildTrackFrame(transform_, after, *only, m);
       },

@@ -1,5 +1,6 @@
 #include "server/rpc/perception_service.h"
 
+#include "base/status_macros.h"
 #include "proto/status_details.h"
 #include "server/rpc/publish_scans_reactor.h"
 #include "server/rpc/request_validation.h"
@@ -29,13 +30,11 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamTracks(
           c.validation = CheckTrackFilter(r.max_range_m(), r.has_region() ? &r.region() : nullptr);
         }
         if (!c.validation.ok()) return c;
-        absl::StatusOr<TrackFilterSet::Lease> lease = hub_->TrackLease(TrackFilter::Of(r));
-        if (!lease.ok()) {
-          c.validation = lease.status();
-          return c;
-        }
-        c.variant = lease->variant;
-        c.variant_hold = std::move(lease->hold);
+        c.lease = [hub = hub_, filter = TrackFilter::Of(r)]()
+            -> absl::StatusOr<std::pair<int, std::shared_ptr<const void>>> {
+          ASSIGN_OR_RETURN(TrackFilterSet::Lease lease, hub->TrackLease(filter));
+          return std::make_pair(lease.variant, std::move(lease.hold));
+        };
         return c;
       });
 }

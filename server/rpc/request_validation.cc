@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "proto/status_details.h"
+#include "server/rpc/track_filter.h"
 
 namespace legd::rpc {
 
@@ -88,11 +89,14 @@ absl::Status CheckTrackFilter(double max_range_m, const v1::TrackRegion* region)
                       absl::StrCat("region.", name, " must be in [-", kMaxTrackRangeM, ", ",
                                    kMaxTrackRangeM, "], got ", v));
   };
+  // Compared as the filter compares them, in whole centimetres: a box
+  // thinner than that would be a line.
   const auto ordered = [](absl::string_view axis, double lo, double hi) {
-    if (lo < hi) return absl::OkStatus();
-    return FieldError(absl::StrCat("region.", axis, "_max_m"),
-                      absl::StrCat("region.", axis, "_min_m (", lo, ") must be below region.", axis,
-                                   "_max_m (", hi, ")"));
+    if (FilterCentimetres(lo) < FilterCentimetres(hi)) return absl::OkStatus();
+    return FieldError(
+        absl::StrCat("region.", axis, "_max_m"),
+        absl::StrCat("region.", axis, "_min_m (", lo,
+                     ") must be at least a centimetre below region.", axis, "_max_m (", hi, ")"));
   };
   absl::Status s = bound("x_min_m", region->x_min_m());
   if (s.ok()) s = bound("x_max_m", region->x_max_m());

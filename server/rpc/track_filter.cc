@@ -3,22 +3,24 @@
 #include <algorithm>
 #include <cmath>
 
+#include "server/rpc/frame_transform.h"
+
 namespace legd::rpc {
 namespace {
-
-int32_t Centimetres(double m) { return static_cast<int32_t>(std::lround(m * 100)); }
 
 TrackFilter Make(v1::CoordinateFrame frame, bool confirmed_only, double max_range_m,
                  const v1::TrackRegion* region) {
   TrackFilter f;
-  f.frame = frame;
+  // Unset means the sensor's frame (streams.proto): one filter, not two.
+  f.frame = FrameTransform::FromIndex(FrameTransform::Index(frame));
   f.confirmed_only = confirmed_only;
   if (std::isfinite(max_range_m) && max_range_m > 0) {
-    f.max_range_cm = std::max(1, Centimetres(std::min(max_range_m, 1000.0)));
+    f.max_range_cm = std::max(1, FilterCentimetres(max_range_m));
   }
   if (region != nullptr) {
-    f.region = TrackFilter::Box{Centimetres(region->x_min_m()), Centimetres(region->x_max_m()),
-                                Centimetres(region->y_min_m()), Centimetres(region->y_max_m())};
+    f.region = TrackFilter::Box{
+        FilterCentimetres(region->x_min_m()), FilterCentimetres(region->x_max_m()),
+        FilterCentimetres(region->y_min_m()), FilterCentimetres(region->y_max_m())};
   }
   return f;
 }

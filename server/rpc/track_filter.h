@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 
@@ -7,6 +9,14 @@
 #include "legd/v1/streams.pb.h"
 
 namespace legd::rpc {
+
+// A length of a tracks filter in whole centimetres, clamped to +-1000 m (the
+// bounds CheckTrackFilter allows; NaN is 0): what filters compare, so the
+// check of a region's order is made on it too.
+inline int32_t FilterCentimetres(double m) {
+  if (!(m == m)) return 0;
+  return static_cast<int32_t>(std::lround(std::clamp(m, -1000.0, 1000.0) * 100));
+}
 
 // Which of the people a tracks frame holds (StreamTracks, GetTracks): the
 // request's filter with its lengths in whole centimetres, so two requests
@@ -20,7 +30,7 @@ struct TrackFilter {
     }
   };
 
-  v1::CoordinateFrame frame = v1::FRAME_SENSOR;
+  v1::CoordinateFrame frame = v1::FRAME_SENSOR;  // FRAME_UNSPECIFIED is FRAME_SENSOR
   bool confirmed_only = false;
   int32_t max_range_cm = 0;  // 0: any range; a range under 5 mm is 1 cm, not off
   std::optional<Box> region;

@@ -37,8 +37,9 @@ class TrackFilterSet {
   // filters are in use.
   absl::StatusOr<Lease> Acquire(const TrackFilter& filter);
 
-  // The filter of a leased variant; none when it is free (its last stream
-  // ended while a frame was being built).
+  // The filter of a leased variant; none for a free one. A variant being
+  // published always has a holder: the topic's snapshot of its subscribers
+  // keeps their writers, and with them their leases, until it is done.
   std::optional<TrackFilter> Find(int variant) const;
 
   // Filters in use.

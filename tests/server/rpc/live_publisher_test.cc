@@ -94,7 +94,9 @@ class PublishHubTest : public ::testing::Test {
     if (server_) server_->Shutdown(absl::Seconds(2));
   }
 
-  void PublishScan(uint64_t seq, int beams = 900) {
+  // One person at (2, 1) of the sensor's frame; `pose`: the sensor in the
+  // fixed frame.
+  void PublishScan(uint64_t seq, int beams = 900, std::optional<Rigid2> pose = std::nullopt) {
     PipelineOutput out;
     tracking::TrackedPerson p;
     p.id = 7;
@@ -102,7 +104,7 @@ class PublishHubTest : public ::testing::Test {
     p.sensor_x = p.x = 2;
     p.sensor_y = p.y = 1;
     out.people.push_back(p);
-    hub_->OnScan(Scan(beams), seq, seq, std::nullopt, out, absl::Now());
+    hub_->OnScan(Scan(beams), seq, seq, pose, out, absl::Now());
   }
 
   // Waits until `n` subscribers are registered on `t` (the scans topic
@@ -421,14 +423,19 @@ v1::TrackRegion Box(double x_min, double x_max, double y_min, double y_max) {
 // StreamTracks' region filter: a box of the request's frame; each distinct
 // box holds a numbered variant while a stream asks for it.
 TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleInsideItsRegion) {
+  // The sensor stands at (10, 0) of the fixed frame, so the person at (2, 1)
+  // of the sensor's frame is at (12, 1) of odom: a region is of its own
+  // frame, not of the sensor's.
+  const Rigid2 pose{10, 0, 0};
   client::LegdClient c(server_->listen_address(), absl::Seconds(5));
   std::atomic<int> around_tracks{0};
   std::atomic<int> elsewhere_frames{0};
   std::atomic<int> elsewhere_tracks{0};
+  std::atomic<int> unfiltered_tracks{0};
   std::thread a([&] {
     v1::StreamTracksRequest r;
-    r.set_frame(v1::FRAME_BASE);
-    *r.mutable_region() = Box(1.5, 2.5, 0.5, 1.5);  // around the person at (2, 1)
+    r.set_frame(v1::FRAME_ODOM);
+    *r.mutable_region() = Box(11.5, 12.5, 0.5, 1.5);  // around the person
     (void)c.WatchTracks(
         r,
         [&](const v1::TrackFrame& f) {
@@ -439,8 +446,8 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleInsideItsRegion) {
   });
   std::thread b([&] {
     v1::StreamTracksRequest r;
-    r.set_frame(v1::FRAME_BASE);
-    *r.mutable_region() = Box(-1, 1.9, -1, 1.9);  // the person is 10 cm outside
+    r.set_frame(v1::FRAME_ODOM);
+    *r.mutable_region() = Box(1.5, 2.5, 0.5, 1.5);  // where it is in the sensor's frame
     (void)c.WatchTracks(
         r,
         [&](const v1::TrackFrame& f) {
@@ -449,12 +456,29 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleInsideItsRegion) {
         },
         absl::Seconds(10));
   });
-  AwaitSubscribers(2, hub_->tracks());
+  // Beside them, a subscriber without a filter by place (a numbered
+  // variant below the leased ones) still gets everyone.
+  std::thread u([&] {
+    v1::StreamTracksRequest r;
+    r.set_frame(v1::FRAME_ODOM);
+    (void)c.WatchTracks(
+        r,
+        [&](const v1::TrackFrame& f) {
+          unfiltered_tracks += f.tracks_size();
+          return unfiltered_tracks.load() == 0;
+        },
+        absl::Seconds(10));
+  });
+  AwaitSubscribers(3, hub_->tracks());
   EXPECT_EQ(hub_->track_filters_in_use(), 2u);
-  for (int i = 1; i <= 40 && (elsewhere_frames.load() < 3 || around_tracks.load() == 0); ++i) {
-    PublishScan(i);
+  for (int i = 1; i <= 40 && (elsewhere_frames.load() < 3 || around_tracks.load() == 0 ||
+                              unfiltered_tracks.load() == 0);
+       ++i) {
+    PublishScan(i, 900, pose);
     absl::SleepFor(absl::Milliseconds(20));
   }
+  u.join();
+  EXPECT_GT(unfiltered_tracks.load(), 0);
   a.join();
   b.join();
   EXPECT_GT(around_tracks.load(), 0) << "a person inside the region was not sent";
@@ -467,12 +491,12 @@ TEST_F(PublishHubTest, EachTracksSubscriberGetsThePeopleInsideItsRegion) {
   EXPECT_EQ(hub_->track_filters_in_use(), 0u);
 
   v1::GetTracksRequest g;
-  g.set_frame(v1::FRAME_BASE);
-  *g.mutable_region() = Box(1.5, 2.5, 0.5, 1.5);
+  g.set_frame(v1::FRAME_ODOM);
+  *g.mutable_region() = Box(11.5, 12.5, 0.5, 1.5);
   auto inside = c.GetTracks(g);
   ASSERT_TRUE(inside.ok()) << inside.status();
   EXPECT_EQ(inside->tracks_size(), 1);
-  *g.mutable_region() = Box(-1, 1.9, -1, 1.9);
+  *g.mutable_region() = Box(1.5, 2.5, 0.5, 1.5);
   auto outside = c.GetTracks(g);
   ASSERT_TRUE(outside.ok()) << outside.status();
   EXPECT_EQ(outside->tracks_size(), 0);

@@ -103,6 +103,13 @@ TEST(RequestValidationTest, ATracksRegionIsAnOrderedBoundedBox) {
   EXPECT_EQ(violation(), "region.y_max_m");
   box->set_y_max_m(-std::numeric_limits<double>::infinity());
   EXPECT_EQ(violation(), "region.y_max_m");
+  // Thinner than a centimetre, the box the filter compares would be a line.
+  box->set_y_max_m(1);
+  box->set_x_min_m(0.001);
+  box->set_x_max_m(0.004);
+  EXPECT_EQ(violation(), "region.x_max_m");
+  box->set_x_max_m(0.011);
+  EXPECT_TRUE(CheckGetTracks(r).ok());
   // Present but left at zero is an empty box, not "everywhere".
   r.mutable_region()->Clear();
   EXPECT_EQ(CheckGetTracks(r).code(), absl::StatusCode::kInvalidArgument);

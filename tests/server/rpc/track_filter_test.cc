@@ -33,6 +33,23 @@ TEST(TrackFilterTest, LengthsAreWholeCentimetres) {
   EXPECT_FALSE(TrackFilter::Of(r) == f);
 }
 
+TEST(TrackFilterTest, AnUnsetFrameIsTheSensorsAndOneFilterWithIt) {
+  v1::StreamTracksRequest unset, sensor;
+  unset.set_max_range_m(3);
+  sensor.set_max_range_m(3);
+  sensor.set_frame(v1::FRAME_SENSOR);
+  EXPECT_EQ(TrackFilter::Of(unset).frame, v1::FRAME_SENSOR);
+  EXPECT_EQ(TrackFilter::Of(unset), TrackFilter::Of(sensor));
+}
+
+TEST(TrackFilterTest, LengthsAreClampedToTheCheckedBounds) {
+  EXPECT_EQ(FilterCentimetres(2000), 100000);
+  EXPECT_EQ(FilterCentimetres(-2000), -100000);
+  EXPECT_EQ(FilterCentimetres(std::nan("")), 0);
+  EXPECT_EQ(FilterCentimetres(0.004), 0);
+  EXPECT_EQ(FilterCentimetres(0.006), 1);
+}
+
 TEST(TrackFilterTest, ATinyRangeIsOneCentimetreNotOff) {
   v1::GetTracksRequest r;
   r.set_max_range_m(0.001);
