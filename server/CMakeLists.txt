@@ -34,6 +34,7 @@ add_library(legd_rpc STATIC
   rpc/auth_policy.cc
   rpc/call_guard.cc
   rpc/daemon_service.cc
+  rpc/following_commands.cc
   rpc/following_service.cc
   rpc/frame_transform.cc
   rpc/grpc_server.cc

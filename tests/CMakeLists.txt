@@ -88,6 +88,7 @@ legd_test(metrics_test LABELS unit SOURCES
   LIBS legd_metrics_prometheus)
 legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/auth_policy_test.cc
+  server/rpc/following_commands_test.cc
   server/rpc/frame_transform_test.cc
   server/rpc/grpc_server_test.cc
   server/rpc/live_publisher_test.cc

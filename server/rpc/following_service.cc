@@ -1,7 +1,5 @@
 #include "server/rpc/following_service.h"
 
-#include "absl/strings/str_cat.h"
-#include "proto/status_details.h"
 #include "server/rpc/request_validation.h"
 
 namespace legd::rpc {
@@ -9,16 +7,8 @@ namespace legd::rpc {
 grpc::ServerUnaryReactor* FollowingService::LockTarget(grpc::CallbackServerContext* context,
                                                        const v1::LockTargetRequest* request,
                                                        v1::LockTargetResponse* response) {
-  absl::Status s = Admit(env_, Access::kControl, context, CheckLockTarget(*request));
-  if (s.ok()) {
-    s = request->has_track_id() ? control_->LockTrack(request->track_id())
-                                : control_->LockNearest();
-    if (s.code() == absl::StatusCode::kNotFound) {
-      s = request->has_track_id() ? WithReason(s, kReasonTrackNotFound,
-                                               {{"track_id", absl::StrCat(request->track_id())}})
-                                  : WithReason(s, kReasonNoPersonNearby);
-    }
-  }
+  absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
+  if (s.ok()) s = commands_.LockTarget(*request);
   if (s.ok())
     *response->mutable_lock() = hub_->TargetLockFrame(control_->Snapshot(), v1::FRAME_SENSOR);
   return Reply(context, s);
@@ -29,7 +19,7 @@ grpc::ServerUnaryReactor* FollowingService::ReleaseTarget(
     v1::ReleaseTargetResponse* response) {
   const absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
   if (s.ok()) {
-    control_->Release();
+    commands_.ReleaseTarget();
     *response->mutable_lock() = hub_->TargetLockFrame(control_->Snapshot(), v1::FRAME_SENSOR);
   }
   return Reply(context, s);
@@ -62,7 +52,7 @@ grpc::ServerUnaryReactor* FollowingService::SetFollowing(grpc::CallbackServerCon
                                                          v1::SetFollowingResponse* response) {
   const absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
   if (s.ok()) {
-    control_->SetEnabled(request->enabled());
+    commands_.SetFollowing(*request);
     response->set_enabled(control_->Snapshot().following_enabled);
   }
   return Reply(context, s);
@@ -71,18 +61,15 @@ grpc::ServerUnaryReactor* FollowingService::SetFollowing(grpc::CallbackServerCon
 grpc::ServerUnaryReactor* FollowingService::EmergencyStop(grpc::CallbackServerContext* context,
                                                           const v1::EmergencyStopRequest* request,
                                                           v1::EmergencyStopResponse* /*response*/) {
-  // Stopping is always allowed, and a reason that is too long must not keep
-  // the robot moving: stop first, then report the bad field.
-  const absl::Status stopped = control_->SetEmergencyStop(true, LogSafeReason(request->reason()));
-  const absl::Status request_ok = CheckEmergencyStop(*request);
-  return Reply(context, stopped.ok() ? request_ok : stopped);
+  // Stopping is always allowed: no token, no loopback rule.
+  return Reply(context, commands_.EmergencyStop(*request));
 }
 
 grpc::ServerUnaryReactor* FollowingService::ClearEmergencyStop(
     grpc::CallbackServerContext* context, const v1::ClearEmergencyStopRequest* /*request*/,
     v1::ClearEmergencyStopResponse* /*response*/) {
   const absl::Status s = Admit(env_, Access::kControl, context, absl::OkStatus());
-  if (s.ok()) (void)control_->SetEmergencyStop(false, "");
+  if (s.ok()) commands_.ClearEmergencyStop();
   return Reply(context, s);
 }
 

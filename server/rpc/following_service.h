@@ -2,6 +2,7 @@
 
 #include "legd/v1/following_service.grpc.pb.h"
 #include "server/rpc/call_guard.h"
+#include "server/rpc/following_commands.h"
 #include "server/rpc/following_control_interface.h"
 #include "server/rpc/live_publisher.h"
 
@@ -17,7 +18,7 @@ using FollowingBase = v1::Following::WithRawCallbackMethod_StreamTargetLock<
 class FollowingService final : public FollowingBase {
  public:
   FollowingService(LivePublisher* hub, FollowingControlInterface* control, const CallEnv& env)
-      : hub_(hub), control_(control), env_(env) {}
+      : hub_(hub), control_(control), commands_(control), env_(env) {}
 
   grpc::ServerUnaryReactor* LockTarget(grpc::CallbackServerContext* context,
                                        const v1::LockTargetRequest* request,
@@ -46,6 +47,7 @@ class FollowingService final : public FollowingBase {
  private:
   LivePublisher* const hub_;
   FollowingControlInterface* const control_;
+  FollowingCommands commands_;
   const CallEnv env_;
 };
 

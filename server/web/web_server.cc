@@ -12,6 +12,7 @@
 #include "base/status_macros.h"
 #include "civetweb.h"
 #include "drivers/net/socket.h"
+#include "google/protobuf/util/json_util.h"
 #include "nlohmann/json.hpp"
 #include "server/common/logging.h"
 #include "server/common/secure_random.h"
@@ -52,6 +53,30 @@ const Asset kAssets[] = {
 };
 
 // The request's JSON object body (none: {}), read within kBodyDeadline.
+// A control's body as the Following service's request message (proto
+// JSON, unknown fields refused), so the page's controls are checked where
+// the RPCs' are (rpc::FollowingCommands).
+// protobuf's parser takes strings for booleans ("yes" among them); a
+// control's flag must be a JSON true or false.
+template <typename Request>
+absl::StatusOr<Request> BodyAs(const nlohmann::json& body) {
+  for (const auto& [key, value] : body.items()) {
+    const google::protobuf::FieldDescriptor* f = Request::descriptor()->FindFieldByName(key);
+    if (f == nullptr) f = Request::descriptor()->FindFieldByCamelcaseName(key);
+    if (f != nullptr && f->type() == google::protobuf::FieldDescriptor::TYPE_BOOL &&
+        !value.is_boolean()) {
+      return absl::InvalidArgumentError(absl::StrCat(key, " must be true or false"));
+    }
+  }
+  Request request;
+  const auto parsed = google::protobuf::util::JsonStringToMessage(body.dump(), &request);
+  if (!parsed.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "the body is no ", Request::descriptor()->full_name(), ": ", parsed.message().ToString()));
+  }
+  return request;
+}
+
 absl::StatusOr<nlohmann::json> ReadJsonBody(mg_connection* conn, const Clock* clock) {
   if (mg_get_request_info(conn)->content_length > static_cast<long long>(kMaxBodyBytes)) {
     return absl::InvalidArgumentError("request body too large");
@@ -92,6 +117,7 @@ WebServer::WebServer(Options options, const rpc::AuthPolicy* auth,
     : options_(std::move(options)),
       auth_(auth),
       control_(control),
+      commands_(control),
       clock_(clock),
       tickets_(clock, kTicketCapacity, kTicketLifetime),
       viewers_gauge_(
@@ -278,32 +304,30 @@ int WebServer::OnApi(mg_connection* conn, void* self_ptr) {
     return 1;
   }
   absl::Status s;
+  rpc::FollowingCommands& commands = self->commands_;
   if (path == "/api/lock") {
-    if (req.contains("track_id") && req["track_id"].is_number_unsigned() &&
-        req["track_id"].get<uint64_t>() > 0) {
-      s = self->control_->LockTrack(req["track_id"].get<uint64_t>());
-    } else if (req.contains("nearest") && req["nearest"].is_boolean() &&
-               req["nearest"].get<bool>()) {
-      s = self->control_->LockNearest();
-    } else {
-      s = absl::InvalidArgumentError("give track_id (a positive integer) or nearest: true");
-    }
+    auto request = BodyAs<v1::LockTargetRequest>(req);
+    s = request.ok() ? commands.LockTarget(*request) : request.status();
   } else if (path == "/api/release") {
-    self->control_->Release();
+    commands.ReleaseTarget();
   } else if (path == "/api/follow") {
-    if (!req.contains("enabled") || !req["enabled"].is_boolean()) {
-      s = absl::InvalidArgumentError("give enabled: true or false");
-    } else {
-      self->control_->SetEnabled(req["enabled"].get<bool>());
+    auto request = BodyAs<v1::SetFollowingRequest>(req);
+    // `enabled` is required here: an empty body must not switch following off.
+    if (request.ok() && !req.contains("enabled")) {
+      request = absl::InvalidArgumentError("give enabled: true or false");
     }
+    if (request.ok()) commands.SetFollowing(*request);
+    s = request.status();
   } else if (path == "/api/estop") {
-    const auto reason = req.find("reason");
-    s = self->control_->SetEmergencyStop(
-        true,
-        rpc::LogSafeReason(reason != req.end() && reason->is_string() ? reason->get<std::string>()
-                                                                      : std::string("live view")));
+    // Stops whatever the body holds; a body that is no request stops with
+    // the page's reason, and is then reported.
+    auto request = BodyAs<v1::EmergencyStopRequest>(req);
+    v1::EmergencyStopRequest stop = request.ok() ? *request : v1::EmergencyStopRequest();
+    if (stop.reason().empty()) stop.set_reason("live view");
+    s = commands.EmergencyStop(stop);
+    if (s.ok()) s = request.status();
   } else if (path == "/api/estop/clear") {
-    (void)self->control_->SetEmergencyStop(false, "");
+    commands.ClearEmergencyStop();
   } else {
     s = absl::NotFoundError(absl::StrCat("no such control: ", path));
   }

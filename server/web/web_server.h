@@ -16,6 +16,7 @@
 #include "base/metrics.h"
 #include "base/mutex.h"
 #include "server/rpc/auth_policy.h"
+#include "server/rpc/following_commands.h"
 #include "server/rpc/following_control_interface.h"
 #include "server/web/host_allow_list.h"
 #include "server/web/stream_tickets.h"
@@ -93,6 +94,7 @@ class WebServer {
   const Options options_;
   const rpc::AuthPolicy* auth_;
   rpc::FollowingControlInterface* control_;
+  rpc::FollowingCommands commands_;
   const Clock* clock_;
   mg_context* ctx_ = nullptr;
   std::string host_;

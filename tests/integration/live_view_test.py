@@ -314,9 +314,10 @@ class LiveViewInChromium(unittest.TestCase):
         self.assertEqual(control("/api/release", b"{}", {"X-Legd-Request": "1"})[0], 403)
         # A page under a name of its own that resolves to legd (DNS rebinding).
         self.assertEqual(control("/api/release", b"{}", dict(page, Host="evil.example"))[0], 403)
-        # A reason of the wrong type still stops the robot.
+        # A reason of the wrong type still stops the robot, and is then
+        # reported as the RPC reports a bad field.
         status, reply = control("/api/estop", b'{"reason": 5}')
-        self.assertEqual(status, 200)
+        self.assertEqual(status, 400)
         self.assertTrue(reply["emergency_stop"])
         self.assertEqual(control("/api/estop/clear", b"{}")[0], 200)
         with urllib.request.urlopen("http://%s/" % self.web, timeout=5) as r:

@@ -260,6 +260,35 @@ TEST_F(WebServerTest, ControlsFromThePageWork) {
               ElementsAre("lock nearest", "release", "follow on", "estop test", "estop clear"));
 }
 
+// The page's bodies are the Following service's request messages, checked
+// as the RPCs are (rpc::FollowingCommands): a bad one reaches no control,
+// and the answer names what is wrong.
+TEST_F(WebServerTest, BadControlBodiesAreRefusedAsTheRpcsRefuseThem) {
+  Start();
+  struct Bad {
+    const char* path;
+    const char* body;
+    const char* named;
+  };
+  for (const Bad& b :
+       {Bad{"/api/lock", "{}", "target"}, Bad{"/api/lock", R"({"track_id": 0})", "track_id"},
+        Bad{"/api/lock", R"({"track_id": -3})", "LockTargetRequest"},
+        Bad{"/api/lock", R"({"nearst": true})", "LockTargetRequest"},
+        Bad{"/api/lock", R"({"nearest": false})", "nearest"}, Bad{"/api/follow", "{}", "enabled"},
+        Bad{"/api/follow", R"({"enabled": "yes"})", "enabled"}}) {
+    auto r = Post(b.path, PageHeaders(), b.body);
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(r->status, 400) << b.path << " " << b.body << ": " << r->body;
+    EXPECT_THAT(r->body, ::testing::HasSubstr(b.named)) << b.path << " " << b.body;
+  }
+  EXPECT_TRUE(control_.calls().empty()) << "a refused body reached following";
+  // An e-stop stops whatever its body holds, then says what was wrong.
+  auto stop = Post("/api/estop", PageHeaders(), R"({"reason": 5})");
+  ASSERT_TRUE(stop.ok()) << stop.status();
+  EXPECT_EQ(stop->status, 400) << stop->body;
+  EXPECT_THAT(control_.calls(), ElementsAre("estop live view"));
+}
+
 TEST_F(WebServerTest, ControlsStillNeedTheTokenWhenOneIsSet) {
   Start(rpc::AuthPolicy(kToken, /*streams_need_token=*/false));
   EXPECT_EQ(Post("/api/release", PageHeaders())->status, 401);
