@@ -518,6 +518,9 @@ void FollowingRunner::Release() {
 }
 
 void FollowingRunner::SetLockStateLocked(following::LockState state) {
+  // Called every scan: only a change is worth the label and the stores.
+  if (state == shown_lock_state_) return;
+  shown_lock_state_ = state;
   lock_state_.Set(absl::AsciiStrToLower(following::LockStateName(state)));
 }
 

@@ -201,6 +201,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // legd_lock_state, one series per state; set under follow_mu_.
   void SetLockStateLocked(following::LockState state) ABSL_EXCLUSIVE_LOCKS_REQUIRED(follow_mu_);
   metrics::StateSet lock_state_;
+  std::optional<following::LockState> shown_lock_state_ ABSL_GUARDED_BY(follow_mu_);
   metrics::Gauge* emergency_stop_;
   metrics::Gauge* following_enabled_;
   metrics::Gauge* linear_;

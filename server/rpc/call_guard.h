@@ -18,6 +18,7 @@
 #include "server/rpc/stream_limiter.h"
 #include "server/rpc/topic.h"
 #include "server/rpc/topic_writer.h"
+#include "server/rpc/variant_lease.h"
 
 namespace legd::rpc {
 
@@ -54,7 +55,7 @@ struct StreamChoice {
   // A variant taken only once the call is admitted and has its stream slot
   // (a leased one, TrackFilterSet), so a refused call holds none: the
   // variant and what keeps it for the stream's life. Unset: `variant`.
-  std::function<absl::StatusOr<std::pair<int, std::shared_ptr<const void>>>()> lease = nullptr;
+  std::function<absl::StatusOr<VariantLease>()> lease = nullptr;
 };
 
 // A stream that takes only a rate.
@@ -108,8 +109,8 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* StartStream(const CallEnv& env,
   if (c.lease) {
     auto leased = c.lease();
     if (!leased.ok()) return new RefusedStream(leased.status());
-    variant = leased->first;
-    hold = std::move(leased->second);
+    variant = leased->variant;
+    hold = std::move(leased->hold);
   }
   return TopicWriter<Msg>::Start(topic, variant, c.max_rate_hz, std::move(ticket), env.clock,
                                  std::move(hold));

@@ -25,8 +25,6 @@ class FollowingCommands {
   absl::Status EmergencyStop(const v1::EmergencyStopRequest& request);
   void ClearEmergencyStop();
 
-  FollowingControlInterface* control() const { return control_; }
-
  private:
   FollowingControlInterface* control_;
 };

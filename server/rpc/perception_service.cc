@@ -1,6 +1,5 @@
 #include "server/rpc/perception_service.h"
 
-#include "base/status_macros.h"
 #include "proto/status_details.h"
 #include "server/rpc/publish_scans_reactor.h"
 #include "server/rpc/request_validation.h"
@@ -30,11 +29,7 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* PerceptionService::StreamTracks(
           c.validation = CheckTrackFilter(r.max_range_m(), r.has_region() ? &r.region() : nullptr);
         }
         if (!c.validation.ok()) return c;
-        c.lease = [hub = hub_, filter = TrackFilter::Of(r)]()
-            -> absl::StatusOr<std::pair<int, std::shared_ptr<const void>>> {
-          ASSIGN_OR_RETURN(TrackFilterSet::Lease lease, hub->TrackLease(filter));
-          return std::make_pair(lease.variant, std::move(lease.hold));
-        };
+        c.lease = [hub = hub_, filter = TrackFilter::Of(r)] { return hub->TrackLease(filter); };
         return c;
       });
 }

@@ -8,6 +8,7 @@
 #include "absl/status/statusor.h"
 #include "base/mutex.h"
 #include "server/rpc/track_filter.h"
+#include "server/rpc/variant_lease.h"
 
 namespace legd::rpc {
 
@@ -29,10 +30,7 @@ class TrackFilterSet {
   explicit TrackFilterSet(size_t capacity = kDefaultCapacity);
 
   // A topic variant for the filter, held while `hold` lives.
-  struct Lease {
-    int variant = 0;
-    std::shared_ptr<const void> hold;
-  };
+  using Lease = VariantLease;
   // RESOURCE_EXHAUSTED, reason TOO_MANY_FILTERS, when `capacity` other
   // filters are in use.
   absl::StatusOr<Lease> Acquire(const TrackFilter& filter);
