@@ -497,10 +497,16 @@ legd_test(following_test LABELS unit TIMEOUT 600 ARGS --gtest_filter=-${closed_l
   server/following/follower_test.cc
   server/following/setpoint_guard_test.cc
   server/following/following_controller_test.cc
+  server/following/detour_planner_test.cc
+  server/following/limit_reason_test.cc
   server/following/navigation_field_test.cc
+  server/following/spring_damper_test.cc
+  server/following/stop_zone_test.cc
+  server/following/surroundings_test.cc
   server/following/swept_path_test.cc
   server/following/target_lock_test.cc
   server/following/target_signature_test.cc
+  server/following/velocity_limiter_test.cc
   LIBS legd_eval legd_following legd_pipeline legd_model_store legd_sim legd_sim_scenarios legd_core)
 add_test(NAME closed_loop_survey_test COMMAND following_test --gtest_filter=${closed_loop_survey})
 set_tests_properties(closed_loop_survey_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 600 LABELS slow)

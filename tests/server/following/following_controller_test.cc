@@ -342,5 +342,37 @@ TEST(FollowingControllerTest, WithoutATargetItRampsDownAndStopIsImmediate) {
   EXPECT_EQ(s.limit_reason, LimitReason::kEmergencyStop);
 }
 
+// set_config reaches every stage from the next step on; the velocity
+// stays (a lower speed limit holds at once).
+TEST(FollowingControllerTest, ANewConfigReachesEveryStageAndTheVelocityStays) {
+  FollowingController c(Defaults());
+  RunUpToFullSpeed(&c);
+  auto slower = Defaults();
+  slower.set_max_linear_mps(0.5);
+  slower.set_detour(false);
+  c.set_config(slower);
+  const auto s = c.Update(T(3.0), FollowTarget{5.0, 0.0, 0.0}, EmptyScan());
+  EXPECT_EQ(s.linear_mps, 0.5);
+  EXPECT_EQ(s.limit_reason, LimitReason::kSpeedLimit);
+  // No detour round a post now: it slows on its arc.
+  auto post = EmptyScan();
+  perception::testing::AddCircle(&post, 1.0, 0.05, 0.1);
+  const auto p = c.Update(T(3.05), FollowTarget{5.0, 0.0, 0.0}, post);
+  EXPECT_EQ(p.limit_reason, LimitReason::kSlowDown);
+  // And the detour search's own config: with detours back on, the default
+  // search steers round the post; one held to arcs no tighter than
+  // 0.3 /m finds none worth it and slows.
+  FollowingController d = c;
+  auto detours = slower;
+  detours.set_detour(true);
+  d.set_config(detours);
+  EXPECT_EQ(d.Update(T(3.1), FollowTarget{5.0, 0.0, 0.0}, post).limit_reason, LimitReason::kDetour);
+  auto gentle = detours;
+  gentle.mutable_detour_planner()->set_max_curvature_per_m(0.3);
+  c.set_config(gentle);
+  EXPECT_EQ(c.Update(T(3.1), FollowTarget{5.0, 0.0, 0.0}, post).limit_reason,
+            LimitReason::kSlowDown);
+}
+
 }  // namespace
 }  // namespace legd::following
