@@ -59,6 +59,9 @@ class Clock {
     (void)stamp;
     return std::nullopt;
   }
+  // Whether Monotonic() is the host's steady clock, so that a wait for one
+  // of its deadlines can sleep on the host's clock (legd::Mutex::AwaitUntil).
+  virtual bool follows_host() const { return false; }
 };
 
 // The host's steady time shown as a wall time: the wall clock when this was
@@ -80,6 +83,7 @@ class RealClock final : public Clock {
  public:
   absl::Time Now() const override { return absl::Now(); }
   MonoTime Monotonic() const override { return SteadyNow(); }
+  bool follows_host() const override { return true; }
   // The stamp's age on CLOCK_REALTIME, read from the kernel as the stamp
   // was (absl::Now() is extrapolated from the TSC between kernel reads, and
   // can run ahead of the kernel by a step it has not yet seen), taken back
@@ -107,5 +111,12 @@ class RealClock final : public Clock {
         absl::FromChrono(std::chrono::steady_clock::now().time_since_epoch()));
   }
 };
+
+// The host's clocks, shared, for parts whose clock may be left unset (the
+// device emulators).
+inline const Clock& HostClock() {
+  static const RealClock clock;
+  return clock;
+}
 
 }  // namespace legd

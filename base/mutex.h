@@ -45,6 +45,18 @@ class ABSL_LOCKABLE Mutex {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
     return AwaitSteady(cond, Steady(deadline.since_epoch()));
   }
+  // The same with `deadline` on `clock`'s monotonic reading. A clock that
+  // does not follow the host's (a test's FakeClock) is read every
+  // millisecond of real time while waiting: advancing it past the deadline
+  // ends the wait, and only that does.
+  bool AwaitUntil(const absl::Condition& cond, MonoTime deadline, const Clock& clock)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
+    if (clock.follows_host()) return AwaitUntil(cond, deadline);
+    while (clock.Monotonic() < deadline) {
+      if (AwaitWithTimeout(cond, absl::Milliseconds(1))) return true;
+    }
+    return cond.Eval();
+  }
   bool AwaitWithTimeout(const absl::Condition& cond, absl::Duration timeout)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(this) {
     return AwaitSteady(

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <optional>
 #include <vector>
@@ -199,25 +198,41 @@ absl::Status R2000Driver::Configure(PfsdpClient* client) {
                                 {"samples_per_scan", absl::StrCat(settings_.samples_per_scan)}});
 }
 
-absl::Status R2000Driver::Session() {
-  PfsdpClient client(http_.get(), options_.host, options_.http_port, options_.http_timeout);
-  if (auto s = Configure(&client); !s.ok()) return s;
-
+absl::StatusOr<R2000Driver::DataChannel> R2000Driver::RequestHandle(PfsdpClient* client) {
   PfsdpClient::HandleOptions ho;
   ho.packet_type = options_.packet_type;
   ho.watchdog_timeout_ms = options_.watchdog_timeout_ms;
-  net::UniqueFd data;
-  std::optional<sockaddr_in> udp_peer;
+  DataChannel channel;
   absl::StatusOr<PfsdpClient::Handle> handle;
   if (options_.transport == Transport::kTcp) {
-    handle = client.RequestHandleTcp(ho);
+    handle = client->RequestHandleTcp(ho);
   } else {
     ASSIGN_OR_RETURN(auto udp, OpenUdp(options_.host));
-    data = std::move(udp.fd);
-    udp_peer = udp.peer;
-    handle = client.RequestHandleUdp(ho, udp.local_address, udp.port);
+    channel.fd = std::move(udp.fd);
+    channel.udp_peer = udp.peer;
+    handle = client->RequestHandleUdp(ho, udp.local_address, udp.port);
   }
   if (!handle.ok()) return handle.status();
+  channel.handle = *handle;
+  return channel;
+}
+
+absl::Status R2000Driver::ConnectTcp(DataChannel* channel) {
+  if (options_.transport != Transport::kTcp) return absl::OkStatus();
+  ASSIGN_OR_RETURN(auto fd,
+                   net::ConnectTcp(options_.host, channel->handle.port, options_.http_timeout));
+  net::StampReceives(fd.get());  // before the sensor is told to send, as for UDP
+  channel->fd = std::move(fd);
+  return absl::OkStatus();
+}
+
+// The session's steps: handshake and settings (Configure), a handle and its
+// data socket (RequestHandle, ConnectTcp), the output started, the watchdog
+// fed from a timer, then the stream until it ends (Stream).
+absl::Status R2000Driver::Session() {
+  PfsdpClient client(http_.get(), options_.host, options_.http_port, options_.http_timeout);
+  RETURN_IF_ERROR(Configure(&client));
+  ASSIGN_OR_RETURN(DataChannel channel, RequestHandle(&client));
   // From here on the handle is released on every path, or the sensor's
   // three slots fill with zombies.
   PfsdpClient cleanup(http_.get(), options_.host, options_.http_port, kCleanupTimeout);
@@ -228,21 +243,16 @@ absl::Status R2000Driver::Session() {
       (void)c->StopScanOutput(id);
       (void)c->ReleaseHandle(id);
     }
-  } release{&cleanup, handle->id};
-
-  if (options_.transport == Transport::kTcp) {
-    ASSIGN_OR_RETURN(auto fd, net::ConnectTcp(options_.host, handle->port, options_.http_timeout));
-    net::StampReceives(fd.get());  // before the sensor is told to send, as for UDP
-    data = std::move(fd);
-  }
+  } release{&cleanup, channel.handle.id};
+  RETURN_IF_ERROR(ConnectTcp(&channel));
   // No scan data comes before the sensor is told to send it: what waits
   // in the socket when the stream starts arrived after this.
   const MonoTime requested = clock_->Monotonic();
-  if (auto s = client.StartScanOutput(handle->id); !s.ok()) return s;
+  RETURN_IF_ERROR(client.StartScanOutput(channel.handle.id));
   WatchdogFeeder feeder(
       std::max(absl::Milliseconds(options_.watchdog_timeout_ms) / 3, absl::Milliseconds(100)),
-      [&client, id = handle->id] { return client.FeedWatchdog(id); });
-  return Stream(data.get(), udp_peer, feeder, requested);
+      [&client, id = channel.handle.id] { return client.FeedWatchdog(id); }, clock_);
+  return Stream(channel, feeder, requested);
 }
 
 void R2000Driver::Account(const State& before, const ScanStream& stream, uint64_t foreign) {
@@ -262,72 +272,99 @@ void R2000Driver::CountScan(MonoTime arrival) {
   state_.scan_rate_hz = rate_.hz();
 }
 
-absl::Status R2000Driver::Stream(int fd, const std::optional<sockaddr_in>& udp_peer,
-                                 const WatchdogFeeder& feeder, MonoTime requested) {
-  ScanStream stream(settings_, options_.publish_incomplete);
-  std::vector<uint8_t> buf(64 * 1024);
-  MonoTime last_scan = clock_->Monotonic();
-  MonoTime last_state = last_scan;
+// What one session's stream keeps between reads.
+struct R2000Driver::StreamState {
+  StreamState(const NegotiatedSettings& settings, bool publish_incomplete, const Clock& clock,
+              MonoTime requested, State before_session)
+      : stream(settings, publish_incomplete),
+        buf(64 * 1024),
+        last_scan(clock.Monotonic()),
+        last_state(last_scan),
+        before(std::move(before_session)),
+        dating(clock, requested) {}
+  ScanStream stream;
+  std::vector<uint8_t> buf;
+  MonoTime last_scan;   // when the latest scan was completed
+  MonoTime last_state;  // when the state was last published
   bool streaming = false;
   uint64_t session_scans = 0, foreign = 0;
   // Counters are cumulative over sessions; this session's parts add on.
-  const State before = state();
-  double decode_s = 0;  // of the scan being assembled
-  net::ReadDating dating(*clock_, requested);
+  const State before;
+  absl::Duration decode;  // spent on the scan being assembled
+  net::ReadDating dating;
+};
+
+absl::Status R2000Driver::Stream(const DataChannel& channel, const WatchdogFeeder& feeder,
+                                 MonoTime requested) {
+  StreamState st(settings_, options_.publish_incomplete, *clock_, requested, state());
   while (!stopping()) {
     if (absl::Status s = feeder.first_error(); !s.ok()) {
       return absl::Status(s.code(), absl::StrCat("watchdog feed failed: ", s.message()));
     }
-    ASSIGN_OR_RETURN(auto readable, dating.AwaitReadable(fd, kPoll));
+    ASSIGN_OR_RETURN(auto readable, st.dating.AwaitReadable(channel.fd.get(), kPoll));
     MonoTime now = clock_->Monotonic();
     if (readable) {
-      Read r = ReadOnce(fd, udp_peer, *clock_, wall_, &buf);
-      now = r.arrival;
-      // Dated no later than its bytes arrived, never by when this thread
-      // got round to them after running the pipeline.
-      r.arrival = dating.Dated(fd, r.arrival, r.kernel_stamp);
-      if (r.bytes == 0 && !udp_peer)
-        return absl::UnavailableError("the sensor closed the data connection");
-      if (r.bytes < 0) {
-        if (r.error == EINTR || r.error == EAGAIN) continue;
-        return absl::UnavailableError(absl::StrCat("reading scan data: ", std::strerror(r.error)));
-      }
-      if (r.foreign) {
-        ++foreign;
-      } else {
-        auto decode_start = std::chrono::steady_clock::now();
-        stream.Add(absl::MakeConstSpan(buf.data(), static_cast<size_t>(r.bytes)), r.wall,
-                   [&](LaserScan scan) {
-                     Account(before, stream, foreign);
-                     CountScan(r.arrival);
-                     last_scan = r.arrival;
-                     ++session_scans;
-                     const auto decoded = std::chrono::steady_clock::now();
-                     decode_s += std::chrono::duration<double>(decoded - decode_start).count();
-                     on_scan_(std::move(scan), r.arrival, decode_s);
-                     decode_s = 0;
-                     decode_start = std::chrono::steady_clock::now();
-                   });
-        decode_s +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - decode_start).count();
-      }
-      Account(before, stream, foreign);
+      ASSIGN_OR_RETURN(now, ReadAndDecode(channel, &st));
     }
-    if (now - last_scan > options_.data_timeout) {
-      return absl::DeadlineExceededError(absl::StrCat("no complete scan for ",
-                                                      absl::FormatDuration(now - last_scan),
-                                                      " (stream stalled or cable pulled)"));
-    }
-    if (!streaming && session_scans > 0) {
-      streaming = true;
-      SetPhase(Phase::kStreaming);
-      last_state = now;
-    } else if (now - last_state > kStatePeriod) {
-      last_state = now;
-      Publish();
-    }
+    RETURN_IF_ERROR(CheckStall(now, st));
+    ReportProgress(now, &st);
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<MonoTime> R2000Driver::ReadAndDecode(const DataChannel& channel, StreamState* st) {
+  const int fd = channel.fd.get();
+  Read r = ReadOnce(fd, channel.udp_peer, *clock_, wall_, &st->buf);
+  const MonoTime now = r.arrival;
+  // Dated no later than its bytes arrived, never by when this thread got
+  // round to them after running the pipeline.
+  r.arrival = st->dating.Dated(fd, r.arrival, r.kernel_stamp);
+  if (r.bytes == 0 && !channel.udp_peer) {
+    return absl::UnavailableError("the sensor closed the data connection");
+  }
+  if (r.bytes < 0) {
+    if (r.error == EINTR || r.error == EAGAIN) return now;
+    return absl::UnavailableError(absl::StrCat("reading scan data: ", std::strerror(r.error)));
+  }
+  if (r.foreign) {
+    ++st->foreign;
+  } else {
+    // The decode stage's cost, on the same clock: from the bytes (or the
+    // previous scan's hand-off) to each scan completed.
+    MonoTime decode_start = clock_->Monotonic();
+    st->stream.Add(absl::MakeConstSpan(st->buf.data(), static_cast<size_t>(r.bytes)), r.wall,
+                   [&](LaserScan scan) {
+                     Account(st->before, st->stream, st->foreign);
+                     CountScan(r.arrival);
+                     st->last_scan = r.arrival;
+                     ++st->session_scans;
+                     st->decode += clock_->Monotonic() - decode_start;
+                     on_scan_(std::move(scan), r.arrival, absl::ToDoubleSeconds(st->decode));
+                     st->decode = absl::ZeroDuration();
+                     decode_start = clock_->Monotonic();
+                   });
+    st->decode += clock_->Monotonic() - decode_start;
+  }
+  Account(st->before, st->stream, st->foreign);
+  return now;
+}
+
+absl::Status R2000Driver::CheckStall(MonoTime now, const StreamState& st) const {
+  if (now - st.last_scan <= options_.data_timeout) return absl::OkStatus();
+  return absl::DeadlineExceededError(absl::StrCat("no complete scan for ",
+                                                  absl::FormatDuration(now - st.last_scan),
+                                                  " (stream stalled or cable pulled)"));
+}
+
+void R2000Driver::ReportProgress(MonoTime now, StreamState* st) {
+  if (!st->streaming && st->session_scans > 0) {
+    st->streaming = true;
+    SetPhase(Phase::kStreaming);
+    st->last_state = now;
+  } else if (now - st->last_state > kStatePeriod) {
+    st->last_state = now;
+    Publish();
+  }
 }
 
 }  // namespace legd::r2000

@@ -14,6 +14,7 @@
 #include "base/clock.h"
 #include "base/laser_scan.h"
 #include "base/mutex.h"
+#include "drivers/net/socket.h"
 #include "drivers/r2000/http_client.h"
 #include "drivers/r2000/packet_check.h"
 #include "drivers/r2000/pfsdp_client.h"
@@ -82,14 +83,28 @@ class R2000Driver {
   State state() const;
 
  private:
+  // The sensor's handle and the socket its scans come on.
+  struct DataChannel {
+    PfsdpClient::Handle handle;
+    net::UniqueFd fd;
+    std::optional<sockaddr_in> udp_peer;  // UDP: the sensor's address, whose datagrams alone count
+  };
+  struct StreamState;
+
   void Run();
   absl::Status Session();
+  // Session's steps, in order.
   absl::Status Configure(PfsdpClient* client);
-  // Reads scans from the data socket until the session ends. `udp_peer`:
-  // the sensor's address, whose datagrams alone are taken (TCP: none).
-  // `requested`: when the sensor was told to start sending.
-  absl::Status Stream(int fd, const std::optional<sockaddr_in>& udp_peer,
-                      const WatchdogFeeder& feeder, MonoTime requested);
+  absl::StatusOr<DataChannel> RequestHandle(PfsdpClient* client);
+  absl::Status ConnectTcp(DataChannel* channel);  // TCP: the data connection; UDP: nothing
+  // Reads scans from the data socket until the session ends. `requested`:
+  // when the sensor was told to start sending.
+  absl::Status Stream(const DataChannel& channel, const WatchdogFeeder& feeder, MonoTime requested);
+  // Stream's steps, each turn of its loop: one read decoded into scans
+  // (returns the clock as the read returned), the stall check, the state.
+  absl::StatusOr<MonoTime> ReadAndDecode(const DataChannel& channel, StreamState* st);
+  absl::Status CheckStall(MonoTime now, const StreamState& st) const;
+  void ReportProgress(MonoTime now, StreamState* st);
   void Account(const State& before, const ScanStream& stream, uint64_t foreign);
   void CountScan(MonoTime arrival);
   bool stopping() const;
@@ -108,7 +123,7 @@ class R2000Driver {
   const ScanCallback on_scan_;
   const StateCallback on_state_;
 
-  drivers::SessionLoop loop_;
+  session::SessionLoop loop_;
   mutable legd::Mutex mu_;
   State state_ ABSL_GUARDED_BY(mu_);
   ScanRateMeter rate_ ABSL_GUARDED_BY(mu_);

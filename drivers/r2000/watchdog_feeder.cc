@@ -2,8 +2,13 @@
 
 namespace legd::r2000 {
 
-WatchdogFeeder::WatchdogFeeder(absl::Duration period, std::function<absl::Status()> feed)
-    : period_(period), feed_(std::move(feed)), thread_([this] { Run(); }) {}
+WatchdogFeeder::WatchdogFeeder(absl::Duration period, std::function<absl::Status()> feed,
+                               const Clock* clock)
+    : period_(period),
+      clock_(clock),
+      start_(clock->Monotonic()),
+      feed_(std::move(feed)),
+      thread_([this] { Run(); }) {}
 
 WatchdogFeeder::~WatchdogFeeder() {
   {
@@ -27,16 +32,16 @@ void WatchdogFeeder::Run() {
   // On the monotonic clock: with a wall-clock deadline, a step back of the
   // wall clock would hold the feeds until the sensor's watchdog stops the
   // data, and a step forward would send a burst of them.
-  MonoTime next = RealClock::SteadyNow() + period_;
+  MonoTime next = start_ + period_;
   for (;;) {
     {
       legd::MutexLock l(&mu_);
-      if (mu_.AwaitUntil(absl::Condition(&stop_), next)) return;
+      if (mu_.AwaitUntil(absl::Condition(&stop_), next, *clock_)) return;
     }
     next += period_;
     // A feed that took longer than a period (a slow HTTP reply) is not made
     // up for with a burst.
-    if (const MonoTime now = RealClock::SteadyNow(); next < now) next = now;
+    if (const MonoTime now = clock_->Monotonic(); next < now) next = now;
     // Outside the lock: a feed may take up to the HTTP timeout.
     const absl::Status s = feed_();
     legd::MutexLock l(&mu_);

@@ -5,6 +5,7 @@
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
+#include "base/clock.h"
 #include "base/mutex.h"
 
 namespace legd::r2000 {
@@ -15,7 +16,8 @@ namespace legd::r2000 {
 // is kept for the session to pick up; feeding goes on regardless.
 class WatchdogFeeder {
  public:
-  WatchdogFeeder(absl::Duration period, std::function<absl::Status()> feed);
+  WatchdogFeeder(absl::Duration period, std::function<absl::Status()> feed,
+                 const Clock* clock = &HostClock());
   ~WatchdogFeeder();  // stops and joins
   WatchdogFeeder(const WatchdogFeeder&) = delete;
   WatchdogFeeder& operator=(const WatchdogFeeder&) = delete;
@@ -27,6 +29,8 @@ class WatchdogFeeder {
  private:
   void Run();
   const absl::Duration period_;
+  const Clock* const clock_;
+  const MonoTime start_;  // the first feed is a period after this
   const std::function<absl::Status()> feed_;
   mutable legd::Mutex mu_;
   bool stop_ ABSL_GUARDED_BY(mu_) = false;

@@ -36,8 +36,9 @@ int WriteDataBytes(uint8_t cmd) {
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<RoboClawEmulator>> RoboClawEmulator::Start(uint8_t address,
-                                                                          std::string link_path) {
-  std::unique_ptr<RoboClawEmulator> e(new RoboClawEmulator(address, std::move(link_path)));
+                                                                          std::string link_path,
+                                                                          const Clock* clock) {
+  std::unique_ptr<RoboClawEmulator> e(new RoboClawEmulator(address, std::move(link_path), clock));
   {
     legd::MutexLock l(&e->mu_);
     if (auto s = e->OpenPty(); !s.ok()) return s;
@@ -72,13 +73,15 @@ absl::Status RoboClawEmulator::OpenPty() {
   master_ = m;
   pty_ = name;
   unplugged_ = false;
-  last_valid_ = absl::Now();
-  wheels_.line_read_at = last_valid_;
+  last_valid_ = clock_->Monotonic();
+  wheels_.line_read_at = clock_->Now();
   return absl::OkStatus();
 }
 
-RoboClawEmulator::RoboClawEmulator(uint8_t address, std::string link_path)
-    : address_(address), link_path_(std::move(link_path)) {}
+RoboClawEmulator::RoboClawEmulator(uint8_t address, std::string link_path, const Clock* clock)
+    : address_(address),
+      link_path_(std::move(link_path)),
+      clock_(clock != nullptr ? clock : &HostClock()) {}
 
 RoboClawEmulator::~RoboClawEmulator() {
   {
@@ -136,7 +139,7 @@ void RoboClawEmulator::Unplug() {
   // test sampling "the controller is commanded motion" must not see one).
   wheels_.target_qpps = {0, 0};
   wheels_.last_commanded_qpps = {0, 0};
-  wheels_.line_read_at = absl::Now();
+  wheels_.line_read_at = clock_->Now();
 }
 
 void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t>* reply,
@@ -188,7 +191,7 @@ void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t
     return;
   }
   ++wheels_.valid_packets;
-  last_valid_ = absl::Now();
+  last_valid_ = clock_->Monotonic();
   wheels_.serial_timed_out = false;
   const uint8_t* d = p.data() + 2;
   if (cmd == kSetSerialTimeout) {
@@ -205,7 +208,7 @@ void RoboClawEmulator::Handle(const std::vector<uint8_t>& p, std::vector<uint8_t
 
 void RoboClawEmulator::Loop() {
   std::vector<uint8_t> pending;
-  absl::Time last_byte = absl::Now(), last_step = absl::Now();
+  MonoTime last_byte = clock_->Monotonic(), last_step = last_byte;
   for (;;) {
     int fd;
     {
@@ -217,12 +220,13 @@ void RoboClawEmulator::Loop() {
     // check under the lock below ends the loop.
     pollfd pfd{fd, POLLIN, 0};
     poll(&pfd, 1, 2);
-    const absl::Time now = absl::Now();
+    const MonoTime now = clock_->Monotonic();
+    const absl::Time wall_now = clock_->Now();
     legd::MutexLock l(&mu_);
     if (unplugged_) return;
     uint8_t buf[256];
     const ssize_t got = read(master_, buf, sizeof(buf));
-    if (got < static_cast<ssize_t>(sizeof(buf))) wheels_.line_read_at = now;  // drained
+    if (got < static_cast<ssize_t>(sizeof(buf))) wheels_.line_read_at = wall_now;  // drained
     if (got > 0) {
       if (now - last_byte > kInterByteTimeout)
         pending.clear();  // a stale partial packet is discarded

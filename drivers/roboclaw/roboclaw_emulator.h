@@ -9,6 +9,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/clock.h"
 #include "base/mutex.h"
 
 namespace legd::roboclaw {
@@ -42,8 +43,12 @@ class RoboClawEmulator {
 
   // With `link_path`, also a symlink there to the pty (as udev makes
   // /dev/serial/by-id/...), which Replug re-points.
+  // `clock`: the device's time (its serial timeout and wheel physics on the
+  // monotonic reading, `line_read_at` on the wall reading); must outlive
+  // the emulator; nullptr: the host's.
   static absl::StatusOr<std::unique_ptr<RoboClawEmulator>> Start(uint8_t address = 0x80,
-                                                                 std::string link_path = "");
+                                                                 std::string link_path = "",
+                                                                 const Clock* clock = nullptr);
   ~RoboClawEmulator();
 
   // What the driver opens: the symlink when there is one, else the pty
@@ -59,7 +64,7 @@ class RoboClawEmulator {
   absl::Status Replug();
 
  private:
-  RoboClawEmulator(uint8_t address, std::string link_path);
+  RoboClawEmulator(uint8_t address, std::string link_path, const Clock* clock);
   // A new pty as the device (and the symlink pointed at it).
   absl::Status OpenPty() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void Loop();
@@ -68,6 +73,7 @@ class RoboClawEmulator {
 
   const uint8_t address_;
   const std::string link_path_;
+  const Clock* const clock_;
   mutable legd::Mutex mu_;
   int master_ ABSL_GUARDED_BY(mu_) = -1;
   std::string pty_ ABSL_GUARDED_BY(mu_);
@@ -75,7 +81,7 @@ class RoboClawEmulator {
   std::array<double, 2> encoder_exact_ ABSL_GUARDED_BY(mu_){};
   Faults faults_ ABSL_GUARDED_BY(mu_);
   uint32_t status_ ABSL_GUARDED_BY(mu_) = 0;
-  absl::Time last_valid_ ABSL_GUARDED_BY(mu_);
+  MonoTime last_valid_ ABSL_GUARDED_BY(mu_);
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   bool unplugged_ ABSL_GUARDED_BY(mu_) = false;
   std::thread thread_;

@@ -3,8 +3,12 @@
 namespace legd {
 
 Heartbeat::Heartbeat(absl::Duration period, std::function<std::string()> make_line,
-                     std::ostream* out)
-    : period_(period), make_line_(std::move(make_line)), out_(out) {
+                     std::ostream* out, const Clock* clock)
+    : period_(period),
+      clock_(clock),
+      start_(clock->Monotonic()),
+      make_line_(std::move(make_line)),
+      out_(out) {
   thread_ = std::thread([this] { Run(); });
 }
 
@@ -21,17 +25,17 @@ void Heartbeat::Stop() {
 void Heartbeat::Run() {
   // On the monotonic clock: a step of the wall clock neither bunches the
   // lines nor stops them.
-  MonoTime next = RealClock::SteadyNow() + period_;
+  MonoTime next = start_ + period_;
   while (true) {
     {
       legd::MutexLock lock(&mu_);
       // Await with a deadline wakes as soon as stop_ is set.
-      if (mu_.AwaitUntil(absl::Condition(&stop_), next)) return;
+      if (mu_.AwaitUntil(absl::Condition(&stop_), next, *clock_)) return;
     }
     *out_ << make_line_() << std::endl;
     // Fixed-rate, not fixed-delay, so the lines do not drift.
     next += period_;
-    const MonoTime now = RealClock::SteadyNow();
+    const MonoTime now = clock_->Monotonic();
     if (next < now) next = now + period_;
   }
 }

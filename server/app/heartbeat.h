@@ -6,16 +6,20 @@
 #include <thread>
 
 #include "absl/time/time.h"
+#include "base/clock.h"
 #include "base/mutex.h"
 
 namespace legd {
 
-// Prints one status line per period on its own thread until stopped. The line
-// comes from `make_line`, called on that thread. Stop() returns at once, not
-// after the rest of the period.
+// Prints one status line per period of `clock`'s monotonic reading on its
+// own thread until stopped, at a fixed rate (a late line does not shift the
+// next; a backlog is not caught up). The line comes from `make_line`, called
+// on that thread. Stop() returns at once, not after the rest of the period.
 class Heartbeat {
  public:
-  Heartbeat(absl::Duration period, std::function<std::string()> make_line, std::ostream* out);
+  // `clock` must outlive the heartbeat.
+  Heartbeat(absl::Duration period, std::function<std::string()> make_line, std::ostream* out,
+            const Clock* clock = &HostClock());
   ~Heartbeat();
   void Stop();
 
@@ -23,6 +27,8 @@ class Heartbeat {
   void Run();
 
   const absl::Duration period_;
+  const Clock* const clock_;
+  const MonoTime start_;  // the first line is a period after this
   const std::function<std::string()> make_line_;
   std::ostream* const out_;
   legd::Mutex mu_;

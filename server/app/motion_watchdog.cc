@@ -33,11 +33,14 @@ void MotionWatchdog::Stop() {
 
 void MotionWatchdog::Run() {
   for (;;) {
+    // Fixed-delay, on the clock: the next check a period after this one.
+    const MonoTime now = clock_->Monotonic();
+    const MonoTime next = now + ping_every();
     // Outside the lock: a keep-alive held up by its receiver must not hold
     // up Stop() past its own return.
-    if (LoopAlive(clock_->Monotonic())) ping_();
+    if (LoopAlive(now)) ping_();
     legd::MutexLock l(&mu_);
-    if (mu_.AwaitWithTimeout(absl::Condition(&stop_), ping_every())) return;
+    if (mu_.AwaitUntil(absl::Condition(&stop_), next, *clock_)) return;
   }
 }
 

@@ -14,7 +14,7 @@ namespace legd {
 // Feeds a service manager's watchdog (systemd's WatchdogSec=) from the
 // motion loop's progress: the loop marks each turn it completes (Alive),
 // and a thread of its own sends the keep-alive every timeout / 4 while the
-// last turn is at most timeout / 2 old on the monotonic clock. A loop stuck
+// last turn is at most timeout / 2 old, both on `clock`'s monotonic reading. A loop stuck
 // in a motor write or a deadlock stops the keep-alives within half the
 // timeout; systemd then kills legd and restarts it, and the motor
 // controller's own serial timeout stops the wheels. The keep-alive's

@@ -83,7 +83,8 @@ absl::StatusOr<std::unique_ptr<R2000Emulator>> R2000Emulator::Start(Options opti
 
 R2000Emulator::R2000Emulator(Options options)
     : options_(std::move(options)),
-      boot_time_(absl::Now()),
+      clock_(options_.clock != nullptr ? options_.clock : &HostClock()),
+      boot_time_(clock_->Monotonic()),
       scene_(options_.scene != nullptr ? options_.scene : std::make_shared<StaticScene>()),
       faults_(options_.faults),
       rng_(options_.seed) {}
@@ -125,12 +126,13 @@ void R2000Emulator::SetFaults(const EmulatorFaults& faults) {
 void R2000Emulator::Reboot(absl::Duration down) {
   legd::MutexLock l(&mu_);
   handles_.clear();  // closes every socket
-  down_until_ = absl::Now() + down;
+  down_until_ = clock_->Monotonic() + down;
 }
 
 uint64_t R2000Emulator::NtpNow() const {
   // The sensor's free-running clock: seconds since power-on, 32.32.
-  return static_cast<uint64_t>(absl::ToDoubleSeconds(absl::Now() - boot_time_) * 4294967296.0);
+  return static_cast<uint64_t>(absl::ToDoubleSeconds(clock_->Monotonic() - boot_time_) *
+                               4294967296.0);
 }
 
 int R2000Emulator::OnHttp(mg_connection* conn, void* self_ptr) {
@@ -140,7 +142,7 @@ int R2000Emulator::OnHttp(mg_connection* conn, void* self_ptr) {
     legd::MutexLock l(&self->mu_);
     ++self->stats_.http_requests;
     // Rebooting or unreachable: the connection closes with no reply at all.
-    if (absl::Now() < self->down_until_ || self->faults_.unreachable) return 1;
+    if (self->clock_->Monotonic() < self->down_until_ || self->faults_.unreachable) return 1;
   }
   int status = 200;
   nlohmann::json body;
@@ -198,8 +200,8 @@ R2000Emulator::Reply R2000Emulator::HandleCommand(
     if (it == args.end()) return Error(kPfsdpArgumentMissing, "argument 'list' missing");
     const std::vector<std::string> names = absl::StrSplit(it->second, ';', absl::SkipEmpty());
     nlohmann::json reply = nlohmann::json::object();
-    params_.SetDeviceValue("up_time",
-                           static_cast<int64_t>(absl::ToInt64Seconds(absl::Now() - boot_time_)));
+    params_.SetDeviceValue(
+        "up_time", static_cast<int64_t>(absl::ToInt64Seconds(clock_->Monotonic() - boot_time_)));
     params_.SetDeviceValue("system_time_raw", NtpNow());
     ParameterStore::Result r = params_.Get(names, &reply);
     if (r.error_code != 0) return Error(r.error_code, r.error_text);
@@ -229,7 +231,7 @@ R2000Emulator::Reply R2000Emulator::HandleCommand(
   }
   if (command == "reboot_device") {
     handles_.clear();
-    down_until_ = absl::Now() + options_.reboot_time;
+    down_until_ = clock_->Monotonic() + options_.reboot_time;
     return Ok();
   }
   if (command == "request_handle_tcp" || command == "request_handle_udp") {
@@ -247,7 +249,7 @@ R2000Emulator::Reply R2000Emulator::HandleCommand(
     }
     if (command == "start_scanoutput" ||
         (command == "feed_watchdog" && !faults_.ignore_watchdog_feeds)) {
-      h->last_feed = absl::Now();
+      h->last_feed = clock_->Monotonic();
     }
     if (command == "start_scanoutput") h->running = true;
     if (command == "stop_scanoutput") h->running = false;
@@ -394,14 +396,14 @@ R2000Emulator::Reply R2000Emulator::RequestHandle(bool tcp,
     h->listen_fd = std::move(*fd);
   }
   h->id = absl::StrCat("s", next_handle_++);
-  h->last_feed = absl::Now();
+  h->last_feed = clock_->Monotonic();
   reply["handle"] = h->id;
   ++stats_.handles_opened;
   handles_[h->id] = std::move(h);
   return Ok(std::move(reply));
 }
 
-void R2000Emulator::ExpireWatchdogs(absl::Time now) {
+void R2000Emulator::ExpireWatchdogs(MonoTime now) {
   for (auto it = handles_.begin(); it != handles_.end();) {
     const Handle& h = *it->second;
     if (h.watchdog && now - h.last_feed > absl::Milliseconds(h.watchdog_timeout_ms)) {
@@ -506,7 +508,7 @@ void R2000Emulator::ServeScan() {
   const int samples = params_.samples_per_scan();
   std::vector<float> ranges, amplitudes;
   const uint16_t number = scan_number_++;
-  scene_->Render(absl::ToDoubleSeconds(absl::Now() - boot_time_), number, samples, &ranges,
+  scene_->Render(absl::ToDoubleSeconds(clock_->Monotonic() - boot_time_), number, samples, &ranges,
                  &amplitudes);
   if (!params_.emitter_on()) std::fill(ranges.begin(), ranges.end(), std::nanf(""));
   const uint64_t stamp = NtpNow();
@@ -538,7 +540,7 @@ void R2000Emulator::ServeScan() {
       }
     }
   }
-  if (options_.on_scan_sent) options_.on_scan_sent(number, absl::Now());
+  if (options_.on_scan_sent) options_.on_scan_sent(number, clock_->Now());
 }
 
 void R2000Emulator::ScanLoop() {
@@ -548,7 +550,7 @@ void R2000Emulator::ScanLoop() {
     {
       legd::MutexLock l(&mu_);
       if (stop_) return;
-      const absl::Time now = absl::Now();
+      const MonoTime now = clock_->Monotonic();
       ExpireWatchdogs(now);
       if (now >= down_until_) ServeScan();
       period = absl::Seconds(1.0 / params_.scan_frequency_hz());

@@ -12,6 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/clock.h"
 #include "base/mutex.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/emulator/packet_generator.h"
@@ -68,6 +69,11 @@ class R2000Emulator {
     // emulator's thread, under its lock: keep it short). For load tools
     // that time a scan from the moment the sensor finished sending it.
     std::function<void(uint16_t scan_number, absl::Time sent)> on_scan_sent;
+    // The device's time: its up time, its clock, reboots and watchdogs
+    // (monotonic reading; `sent` above is the wall reading). Must outlive
+    // the emulator; nullptr: the host's. Scans are paced on the host's
+    // steady clock whatever this is: they go out over real sockets.
+    const Clock* clock = nullptr;
   };
   struct Reply {
     int http_status = 200;
@@ -118,7 +124,7 @@ class R2000Emulator {
     int max_num_points_scan = 0;
     int skip_scans = 0;
     PacketType packet_type = PacketType::kA;
-    absl::Time last_feed;
+    MonoTime last_feed;
     net::UniqueFd listen_fd, client_fd;  // TCP
     net::UniqueFd udp_fd;                // UDP
     sockaddr_in udp_target{};
@@ -140,7 +146,7 @@ class R2000Emulator {
   void CountSent(uint64_t* usable) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void SendTcp(Handle* h, const std::string& bytes) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void SendUdp(Handle* h, const std::string& bytes) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  void ExpireWatchdogs(absl::Time now) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void ExpireWatchdogs(MonoTime now) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   Reply RequestHandle(bool tcp, const std::map<std::string, std::string>& args)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   Reply ConfigureHandle(Handle* h, const std::map<std::string, std::string>& args)
@@ -150,7 +156,8 @@ class R2000Emulator {
   uint64_t NtpNow() const;
 
   const Options options_;
-  const absl::Time boot_time_;
+  const Clock* const clock_;
+  const MonoTime boot_time_;
   std::shared_ptr<ScanSceneInterface> scene_;
   mg_context* http_ = nullptr;
   uint16_t http_port_ = 0;
@@ -162,7 +169,7 @@ class R2000Emulator {
   uint64_t next_handle_ ABSL_GUARDED_BY(mu_) = 1;
   uint16_t scan_number_ ABSL_GUARDED_BY(mu_) = 0;
   int settings_changed_scans_ ABSL_GUARDED_BY(mu_) = 0;
-  absl::Time down_until_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
+  MonoTime down_until_ ABSL_GUARDED_BY(mu_) = MonoTime::FromEpoch(-absl::InfiniteDuration());
   Stats stats_ ABSL_GUARDED_BY(mu_);
   std::mt19937 rng_ ABSL_GUARDED_BY(mu_);
   bool stop_ ABSL_GUARDED_BY(mu_) = false;

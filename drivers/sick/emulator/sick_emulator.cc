@@ -48,7 +48,8 @@ SickEmulator::SickEmulator(Options options, net::UniqueFd listen, uint16_t port)
       port_(port),
       scene_(options_.scene != nullptr ? options_.scene : std::make_shared<r2000::StaticScene>()),
       faults_(options_.faults),
-      boot_time_(absl::Now()),
+      clock_(options_.clock != nullptr ? options_.clock : &HostClock()),
+      boot_time_(clock_->Monotonic()),
       rng_(options_.seed) {}
 
 SickEmulator::~SickEmulator() {
@@ -76,7 +77,7 @@ void SickEmulator::SetFaults(const SickEmulatorFaults& faults) {
 void SickEmulator::Reboot(absl::Duration down) {
   legd::MutexLock l(&mu_);
   clients_.clear();  // closes every connection
-  down_until_ = absl::Now() + down;
+  down_until_ = clock_->Monotonic() + down;
   boot_time_ = down_until_;
   scan_counter_ = 0;
   measuring_ = true;
@@ -95,7 +96,7 @@ bool SickEmulator::Chance(double p) {
 uint32_t SickEmulator::DeviceMicros() const {
   // µs since power-on, wrapping at 2^32 as the device's counter does.
   const int64_t us =
-      absl::ToInt64Microseconds(absl::Now() - boot_time_) + faults_.timestamp_offset_us;
+      absl::ToInt64Microseconds(clock_->Monotonic() - boot_time_) + faults_.timestamp_offset_us;
   return static_cast<uint32_t>(static_cast<uint64_t>(us));
 }
 
@@ -124,8 +125,8 @@ LmdScanData SickEmulator::RenderScanLocked(uint16_t telegram_counter, uint32_t n
   d.measurement_frequency = m.measurement_frequency;
   const int samples = std::max(1, static_cast<int>(std::lround(3600000.0 / m.angular_step)));
   std::vector<float> ranges, amplitudes;
-  scene_->Render(absl::ToDoubleSeconds(absl::Now() - boot_time_), scan_counter_, samples, &ranges,
-                 &amplitudes);
+  scene_->Render(absl::ToDoubleSeconds(clock_->Monotonic() - boot_time_), scan_counter_, samples,
+                 &ranges, &amplitudes);
   LmdChannel dist{"DIST1", 1.0f, 0.0f, m.start_angle, m.angular_step, {}};
   LmdChannel rssi{"RSSI1", 1.0f, 0.0f, m.start_angle, m.angular_step, {}};
   for (int i = 0; i < m.points; ++i) {
@@ -160,7 +161,7 @@ void SickEmulator::Loop() {
         // at its first point, so one sent sooner would be stamped before
         // power-on (the device counter wrapping to just under 2^32).
         const absl::Duration scan_time = absl::Microseconds(ScanMicros(options_.model));
-        if (absl::Now() >= boot_time_ + scan_time) ServeScan();
+        if (clock_->Monotonic() >= boot_time_ + scan_time) ServeScan();
         next_scan += period;
         // Never catch up a backlog: a late scan is simply late.
         if (next_scan < now) next_scan = now + period;
@@ -194,8 +195,8 @@ void SickEmulator::AcceptAll() {
     const int fd = accept4(listen_.get(), nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
     if (fd < 0) return;
     net::UniqueFd owned(fd);
-    if (absl::Now() < down_until_) continue;  // rebooting: closed at once
-    net::NoDelay(fd);                         // a telegram goes out whole, never held for an ACK
+    if (clock_->Monotonic() < down_until_) continue;  // rebooting: closed at once
+    net::NoDelay(fd);  // a telegram goes out whole, never held for an ACK
     auto c = std::make_unique<Client>();
     c->fd = std::move(owned);
     c->framer = std::make_unique<ColaFramer>(options_.dialect);

@@ -9,6 +9,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "base/clock.h"
 #include "base/mutex.h"
 #include "drivers/net/socket.h"
 #include "drivers/r2000/emulator/scan_scene.h"
@@ -56,6 +57,10 @@ class SickEmulator {
     uint32_t seed = 1;
     // sWN and LMCstartmeas/LMCstopmeas need a login first (sFA A / sFA 1).
     bool require_login = false;
+    // The device's time: its up time, its scan counter's clock and reboots
+    // (monotonic reading). Must outlive the emulator; nullptr: the host's.
+    // Scans are paced on the host's steady clock whatever this is.
+    const Clock* clock = nullptr;
   };
   struct Stats {
     uint64_t scans = 0;           // measured
@@ -122,8 +127,9 @@ class SickEmulator {
   mutable legd::Mutex mu_;
   SickEmulatorFaults faults_ ABSL_GUARDED_BY(mu_);
   std::vector<std::unique_ptr<Client>> clients_ ABSL_GUARDED_BY(mu_);
-  absl::Time boot_time_ ABSL_GUARDED_BY(mu_);
-  absl::Time down_until_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
+  const Clock* const clock_;
+  MonoTime boot_time_ ABSL_GUARDED_BY(mu_);
+  MonoTime down_until_ ABSL_GUARDED_BY(mu_) = MonoTime::FromEpoch(-absl::InfiniteDuration());
   bool measuring_ ABSL_GUARDED_BY(mu_) = true;  // a TiM measures from power-on (§D5)
   uint16_t scan_counter_ ABSL_GUARDED_BY(mu_) = 0;
   Stats stats_ ABSL_GUARDED_BY(mu_);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "gtest/gtest.h"
+#include "server/testing/fake_clock.h"
 
 namespace legd {
 namespace {
@@ -12,24 +13,73 @@ int CountLines(const std::string& s) {
   return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
-TEST(HeartbeatTest, OneLinePerCallAndNothingAfterStop) {
-  std::ostringstream out;
-  std::atomic<int> calls{0};
-  Heartbeat hb(
-      absl::Milliseconds(5), [&] { return "beat " + std::to_string(++calls); }, &out);
-  // Wait (bounded) for a few beats rather than asserting a rate.
-  const absl::Time deadline = absl::Now() + absl::Seconds(30);
-  while (calls.load() < 3 && absl::Now() < deadline) absl::SleepFor(absl::Milliseconds(5));
-  hb.Stop();
-  const int after_stop = calls.load();
-  EXPECT_GE(after_stop, 3);
-  EXPECT_EQ(CountLines(out.str()), after_stop);
-  EXPECT_NE(out.str().find("beat 1\n"), std::string::npos);
-  absl::SleepFor(absl::Milliseconds(30));
-  EXPECT_EQ(calls.load(), after_stop) << "printed after Stop()";
+// An hour: on the host's clock no line would come within a test's bounds.
+constexpr absl::Duration kPeriod = absl::Hours(1);
+
+// The heartbeat on a fake clock: a line is due when the clock says so,
+// whatever real time passes.
+class HeartbeatTest : public ::testing::Test {
+ protected:
+  // Waits (bounded, real time) until `n` lines were made.
+  bool WaitForCalls(int n) {
+    for (int i = 0; i < 5000 && calls_.load() < n; ++i) absl::SleepFor(absl::Milliseconds(1));
+    return calls_.load() >= n;
+  }
+  // Real time for the heartbeat's thread to act on the clock, if it would.
+  static void Settle() { absl::SleepFor(absl::Milliseconds(20)); }
+
+  legd::testing::FakeClock clock_;
+  std::ostringstream out_;
+  std::atomic<int> calls_{0};
+  Heartbeat hb_{kPeriod, [this] { return "beat " + std::to_string(++calls_); }, &out_, &clock_};
+};
+
+TEST_F(HeartbeatTest, OneLineEachPeriodOfItsClock) {
+  Settle();
+  EXPECT_EQ(calls_.load(), 0) << "no line before the first period";
+  clock_.Advance(kPeriod - absl::Milliseconds(1));
+  Settle();
+  EXPECT_EQ(calls_.load(), 0);
+  clock_.Advance(absl::Milliseconds(1));
+  ASSERT_TRUE(WaitForCalls(1));
+  clock_.Advance(kPeriod);
+  ASSERT_TRUE(WaitForCalls(2));
+  hb_.Stop();
+  EXPECT_EQ(calls_.load(), 2);
+  EXPECT_EQ(CountLines(out_.str()), 2);
+  EXPECT_NE(out_.str().find("beat 1\nbeat 2\n"), std::string::npos) << out_.str();
 }
 
-TEST(HeartbeatTest, StopDoesNotWaitForThePeriod) {
+TEST_F(HeartbeatTest, ABacklogIsNotCaughtUpAndTheWallClockDoesNotCount) {
+  clock_.StepWall(absl::Hours(1));
+  Settle();
+  EXPECT_EQ(calls_.load(), 0) << "a step of the wall clock is no period";
+  // 3.5 periods at once (the host was suspended): one line, the next a
+  // whole period after it.
+  clock_.Advance(kPeriod * 3.5);
+  ASSERT_TRUE(WaitForCalls(1));
+  Settle();
+  EXPECT_EQ(calls_.load(), 1);
+  clock_.Advance(kPeriod * 0.9);
+  Settle();
+  EXPECT_EQ(calls_.load(), 1);
+  clock_.Advance(kPeriod * 0.1);
+  ASSERT_TRUE(WaitForCalls(2));
+  hb_.Stop();
+  EXPECT_EQ(calls_.load(), 2);
+}
+
+TEST_F(HeartbeatTest, NothingAfterStop) {
+  clock_.Advance(kPeriod);
+  ASSERT_TRUE(WaitForCalls(1));
+  hb_.Stop();
+  clock_.Advance(kPeriod * 10);
+  Settle();
+  EXPECT_EQ(calls_.load(), 1) << "printed after Stop()";
+  EXPECT_EQ(CountLines(out_.str()), 1);
+}
+
+TEST(HeartbeatRealClockTest, StopDoesNotWaitForThePeriod) {
   std::ostringstream out;
   const absl::Time start = absl::Now();
   {

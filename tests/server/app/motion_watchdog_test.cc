@@ -8,14 +8,20 @@
 namespace legd {
 namespace {
 
-constexpr absl::Duration kTimeout = absl::Milliseconds(40);  // pings every 10 ms of real time
+// Checks every hour of the fake clock, silent after two: on the host's
+// clock nothing would happen within a test's bounds.
+constexpr absl::Duration kTimeout = absl::Hours(4);
+constexpr absl::Duration kPeriod = absl::Hours(1);  // kTimeout / 4
 
-// Waits (bounded, real time) until `count` reaches `n`.
+// Waits (bounded, real time) until `count` reaches `n`: the watchdog's own
+// thread acts on the clock.
 bool WaitForCount(const std::atomic<int>& count, int n) {
-  const absl::Time deadline = absl::Now() + absl::Seconds(20);
-  while (count.load() < n && absl::Now() < deadline) absl::SleepFor(absl::Milliseconds(1));
+  for (int i = 0; i < 5000 && count.load() < n; ++i) absl::SleepFor(absl::Milliseconds(1));
   return count.load() >= n;
 }
+
+// Real time for the watchdog's thread to act on the clock, if it would.
+void Settle() { absl::SleepFor(absl::Milliseconds(20)); }
 
 TEST(MotionWatchdogTest, TheLoopIsAliveUpToHalfTheTimeoutAfterItsLastTurn) {
   testing::FakeClock clock;
@@ -40,27 +46,31 @@ TEST(MotionWatchdogTest, TheLoopIsAliveUpToHalfTheTimeoutAfterItsLastTurn) {
 TEST(MotionWatchdogTest, PingsWhileTheLoopTurnsAndStopsWhenItHangs) {
   testing::FakeClock clock;
   std::atomic<int> pings{0};
+  const MonoTime t0 = clock.Monotonic();
   MotionWatchdog watchdog(
       kTimeout, [&] { ++pings; }, &clock);
-  // Not before the first turn.
-  absl::SleepFor(5 * watchdog.ping_every());
-  EXPECT_EQ(pings.load(), 0);
+  ASSERT_EQ(watchdog.ping_every(), kPeriod);
+  Settle();
+  EXPECT_EQ(pings.load(), 0) << "not before the first turn";
+  watchdog.Alive(t0);
+  clock.Advance(kPeriod);
+  ASSERT_TRUE(WaitForCount(pings, 1));
+  clock.Advance(kPeriod);  // the last turn two periods ago: the most silence allowed
+  ASSERT_TRUE(WaitForCount(pings, 2));
+  // The loop stops turning: past the silence, no keep-alive.
+  clock.Advance(kPeriod);
+  Settle();
+  EXPECT_EQ(pings.load(), 2) << "pinged for a loop that stopped turning";
+  // It turns again: the keep-alives resume, and there was none in between.
   watchdog.Alive(clock.Monotonic());
+  clock.Advance(kPeriod);
   ASSERT_TRUE(WaitForCount(pings, 3));
-  // The loop stops turning: past the silence, no more keep-alives (one
-  // decided just before the step may still land; then none).
-  clock.Advance(watchdog.max_silence() + absl::Milliseconds(1));
-  absl::SleepFor(5 * watchdog.ping_every());
-  const int after_hang = pings.load();
-  absl::SleepFor(5 * watchdog.ping_every());
-  EXPECT_EQ(pings.load(), after_hang) << "kept pinging for a loop that stopped turning";
-  // It turns again: the keep-alives resume.
-  watchdog.Alive(clock.Monotonic());
-  EXPECT_TRUE(WaitForCount(pings, after_hang + 2));
+  Settle();
+  EXPECT_EQ(pings.load(), 3);
   watchdog.Stop();
-  const int after_stop = pings.load();
-  absl::SleepFor(5 * watchdog.ping_every());
-  EXPECT_EQ(pings.load(), after_stop) << "pinged after Stop()";
+  clock.Advance(kPeriod * 5);
+  Settle();
+  EXPECT_EQ(pings.load(), 3) << "pinged after Stop()";
 }
 
 TEST(MotionWatchdogTest, ShuttingDownKeepsPingingUntilStop) {
@@ -69,12 +79,14 @@ TEST(MotionWatchdogTest, ShuttingDownKeepsPingingUntilStop) {
   MotionWatchdog watchdog(
       kTimeout, [&] { ++pings; }, &clock);
   watchdog.Alive(clock.Monotonic());
+  clock.Advance(kPeriod);
   ASSERT_TRUE(WaitForCount(pings, 1));
   watchdog.ShuttingDown();
-  // The motion loop has ended long ago, by design.
-  clock.Advance(absl::Hours(1));
-  const int at_shutdown = pings.load();
-  EXPECT_TRUE(WaitForCount(pings, at_shutdown + 3));
+  // The motion loop has ended long ago, by design: a keep-alive every period.
+  for (int n = 2; n <= 5; ++n) {
+    clock.Advance(kPeriod);
+    ASSERT_TRUE(WaitForCount(pings, n)) << n;
+  }
 }
 
 TEST(MotionWatchdogTest, StopDoesNotWaitForThePeriod) {

@@ -12,6 +12,7 @@
 #include "drivers/r2000/pfsdp_reply.h"
 #include "drivers/r2000/stream_framer.h"
 #include "gtest/gtest.h"
+#include "server/testing/fake_clock.h"
 
 namespace legd::r2000 {
 namespace {
@@ -115,15 +116,58 @@ TEST_F(R2000EmulatorTest, AtMostThreeHandlesAndReleaseFreesOne) {
   EXPECT_EQ(config["watchdogtimeout"], 60000);
 }
 
-TEST_F(R2000EmulatorTest, AnUnfedWatchdogDropsTheHandle) {
-  const auto r = emu_->HandleCommand("request_handle_tcp", {{"watchdogtimeout", "200"}});
+// The watchdog runs on the device's clock, here a fake one: the handle
+// lives exactly as long as its timeout after the last feed, however late
+// the emulator's scan loop looks.
+TEST(R2000EmulatorWatchdogTest, AnUnfedWatchdogDropsTheHandleAfterItsTimeout) {
+  legd::testing::FakeClock clock;
+  R2000Emulator::Options options;
+  options.clock = &clock;
+  auto e = R2000Emulator::Start(options);
+  ASSERT_TRUE(e.ok()) << e.status();
+  R2000Emulator& emu = **e;
+  // Two turns of the scan loop (which checks the watchdogs) after now.
+  const auto two_turns = [&] {
+    const uint64_t from = emu.stats().scans;
+    for (int i = 0; i < 500 && emu.stats().scans < from + 2; ++i) {
+      absl::SleepFor(absl::Milliseconds(2));
+    }
+    ASSERT_GE(emu.stats().scans, from + 2) << "the scan loop stopped";
+  };
+  const auto r = emu.HandleCommand("request_handle_tcp", {{"watchdogtimeout", "200"}});
   ASSERT_EQ(r.body["error_code"], 0);
   const std::string id = r.body["handle"];
-  for (int i = 0; i < 100 && emu_->open_handles() > 0; ++i) absl::SleepFor(absl::Milliseconds(20));
-  EXPECT_EQ(emu_->open_handles(), 0);
-  EXPECT_EQ(emu_->stats().watchdog_expiries, 1u);
-  EXPECT_EQ(emu_->HandleCommand("feed_watchdog", {{"handle", id}}).body["error_code"],
+  clock.Advance(absl::Milliseconds(200));
+  two_turns();
+  EXPECT_EQ(emu.open_handles(), 1) << "at its timeout, not past it";
+  ASSERT_EQ(emu.HandleCommand("feed_watchdog", {{"handle", id}}).body["error_code"], 0);
+  clock.Advance(absl::Milliseconds(200));
+  two_turns();
+  EXPECT_EQ(emu.open_handles(), 1) << "fed: 200 ms since the feed, 400 ms since the request";
+  clock.Advance(absl::Milliseconds(1));
+  two_turns();
+  EXPECT_EQ(emu.open_handles(), 0);
+  EXPECT_EQ(emu.stats().watchdog_expiries, 1u);
+  EXPECT_EQ(emu.HandleCommand("feed_watchdog", {{"handle", id}}).body["error_code"],
             kPfsdpInvalidHandle);
+}
+
+// A reboot lasts its time on the device's clock: no answer until then.
+TEST(R2000EmulatorWatchdogTest, ARebootLastsItsTimeOnTheDevicesClock) {
+  legd::testing::FakeClock clock;
+  R2000Emulator::Options options;
+  options.clock = &clock;
+  options.reboot_time = absl::Seconds(2);
+  auto e = R2000Emulator::Start(options);
+  ASSERT_TRUE(e.ok()) << e.status();
+  R2000Emulator& emu = **e;
+  const std::string get = "GET /cmd/get_protocol_info HTTP/1.0\r\n\r\n";
+  ASSERT_NE(RawHttp(emu.http_port(), get).find("200 OK"), std::string::npos);
+  emu.Reboot(absl::Seconds(2));
+  clock.Advance(absl::Milliseconds(1999));
+  EXPECT_EQ(RawHttp(emu.http_port(), get), "") << "still rebooting: closed unanswered";
+  clock.Advance(absl::Milliseconds(1));
+  EXPECT_NE(RawHttp(emu.http_port(), get).find("200 OK"), std::string::npos);
 }
 
 TEST_F(R2000EmulatorTest, TcpOutputFlagsNewSettingsAfterAFrequencyChange) {
