@@ -34,6 +34,8 @@ class Surroundings {
   Surroundings(const std::vector<MountedScan>& scans, const std::optional<FollowTarget>& target,
                const Config& config)
       : scans_(scans), target_(target), cfg_(config) {}
+  Surroundings(std::vector<MountedScan>&&, const std::optional<FollowTarget>&,
+               const Config&) = delete;  // would hold a dangling reference
 
   const SweptPath& path();
   // Only with a target.

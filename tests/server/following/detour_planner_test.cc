@@ -43,8 +43,7 @@ TEST(DetourPlannerTest, ChoosesAFreeArcRoundAPostAheadWithinItsCurvatureLimit) {
   ASSERT_TRUE(d.has_value());
   EXPECT_EQ(d->turn_rad, 0);
   EXPECT_GT(d->speed_mps, 0.2 + 0.05) << "worth it only for a real gain";
-  EXPECT_GT(std::abs(d->curvature_per_m), 0.1);
-  EXPECT_LE(std::abs(d->curvature_per_m), 2.0);
+  EXPECT_GT(std::abs(d->curvature_per_m), 0.8) << "the default search turns tighter than 0.8 /m";
   // A tighter configured limit holds.
   v1::FollowingControllerConfig c;
   c.mutable_detour_planner()->set_max_curvature_per_m(0.8);

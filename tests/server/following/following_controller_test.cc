@@ -294,6 +294,29 @@ TEST(FollowingControllerTest, TurnsInPlaceAwayFromAPostItCannotDriveFrom) {
   EXPECT_GT(s.angular_radps, 0);
 }
 
+// A turn in place under way is carried on through a config change (the
+// next step turns by what is left, not a fresh plan), and Stop forgets it.
+TEST(FollowingControllerTest, ATurnInPlaceSurvivesSetConfigAndStopForgetsIt) {
+  auto cfg = Defaults();
+  cfg.mutable_detour_planner()->set_turn_gain_per_s(1.0);  // ω = the turn left
+  const auto scan = ScanFrom(0, 0, 0, Post(0.25, -0.3));
+  const FollowTarget target{2.0, 0.5, 0.0};
+  FollowingController c(cfg);
+  c.Update(T(0), target, scan);
+  const auto first = c.Update(T(0.05), target, scan);
+  ASSERT_EQ(first.limit_reason, LimitReason::kDetour);
+  const double turn = first.angular_radps;  // a fresh plan's: the whole turn
+  ASSERT_GT(turn, 0.2);
+  auto changed = cfg;
+  changed.set_max_linear_mps(1.2);
+  c.set_config(changed);
+  const auto second = c.Update(T(0.1), target, scan);
+  EXPECT_NEAR(second.angular_radps, turn - turn * 0.05, 1e-12) << "carried on";
+  c.Stop(T(0.15), LimitReason::kDisabled);
+  const auto after = c.Update(T(0.2), target, scan);
+  EXPECT_NEAR(after.angular_radps, turn, 1e-12) << "planned afresh";
+}
+
 TEST(FollowingControllerTest, BacksOffOnlyIntoSpaceItSawFree) {
   const auto cfg = Defaults();
   // The target too close ahead, a wall 0.4 m behind: no reversing.

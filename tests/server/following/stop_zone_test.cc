@@ -110,8 +110,12 @@ TEST(StopZoneTest, ATurnInPlaceIsCarriedOnUntilDone) {
   zone.BeginStep(turn, true);
   const auto third = step.Apply(&zone, {0.1, 0.0});
   EXPECT_NEAR(third.velocity.angular_radps, turn, 1e-12) << "a new plan from the same place";
-  // Without a target the turn ends, and no detour is planned.
+  // A step without a target ends the turn: the next with one plans afresh.
+  zone.BeginStep(0.1, true);
+  ASSERT_NEAR(step.Apply(&zone, {0.1, 0.0}).velocity.angular_radps, turn - 0.1, 1e-12);
   zone.BeginStep(0.0, false);
+  EXPECT_NEAR(step.Apply(&zone, {0.1, 0.0}).velocity.angular_radps, turn, 1e-12);
+  // Without a target, no detour is planned.
   Step lost(PostAt(0.25, -0.3), std::nullopt, c);
   const auto r = lost.Apply(&zone, {0.1, 0.0});
   EXPECT_EQ(r.reason, LimitReason::kObstacle);

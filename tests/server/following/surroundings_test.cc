@@ -67,12 +67,31 @@ TEST(SurroundingsTest, TheFieldGoesRoundObstaclesToTheTargetsPlace) {
   const std::vector<MountedScan> scans = {MountedScan{&scan, {}}};
   Surroundings s(scans, FollowTarget{3.5, 0.0, 0.0}, Defaults());
   const NavigationField& field = s.field();
-  EXPECT_EQ(&field, &s.field()) << "built once per step";
   const double from_robot = field.DistanceM(0, 0);
   ASSERT_TRUE(std::isfinite(from_robot));
   // Round the wall's end, longer than straight to within L_s of the target.
   EXPECT_GT(from_robot, 3.5 - 1.0 + 0.3);
   EXPECT_LT(field.DistanceM(0, 1.2), from_robot) << "the side of the gap is nearer";
+}
+
+// The path and the field are built on first use and kept for the step: a
+// scan that changes after they were built (it does not, within a step)
+// changes neither.
+TEST(SurroundingsTest, PathAndFieldAreBuiltOncePerStep) {
+  auto scan = FullCircleScan();
+  const std::vector<MountedScan> scans = {MountedScan{&scan, {}}};
+  Surroundings s(scans, FollowTarget{3.0, 0.0, 0.0}, Defaults());
+  const double free = s.path().FreeLength(0, true);
+  const double to_go = s.field().DistanceM(0, 0);
+  ASSERT_TRUE(std::isinf(free));
+  AddCircle(&scan, 1.0, 0.0, 0.1);  // a post straight ahead, after the build
+  EXPECT_TRUE(std::isinf(s.path().FreeLength(0, true)));
+  EXPECT_EQ(s.field().DistanceM(0, 0), to_go);
+  // Built afresh, the post is there.
+  Surroundings next(scans, FollowTarget{3.0, 0.0, 0.0}, Defaults());
+  EXPECT_LT(next.path().FreeLength(0, true), 1.0);
+  EXPECT_GT(next.field().DistanceM(0, 0), to_go);
+  EXPECT_LT(s.PathThroughTarget().FreeLength(0, true), 1.0) << "built on each call";
 }
 
 }  // namespace
