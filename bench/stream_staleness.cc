@@ -131,7 +131,7 @@ int Main() {
   rpc::StreamLimiter limiter(64);
   rpc::LivePublisher hub(config.robot(), config.following().lock(), &clock, metrics.get());
   rpc::PerceptionService service(&hub, rpc::CallEnv{&auth, &limiter, &clock});
-  auto server = GrpcServer::Start(config.server(), {{"legd.v1.Perception", &service}});
+  auto server = rpc::GrpcServer::Start(config.server(), {{"legd.v1.Perception", &service}});
   if (!server.ok()) {
     std::fprintf(stderr, "legd-stream-staleness: %s\n",
                  std::string(server.status().message()).c_str());

@@ -319,7 +319,8 @@ legd_test(net_test LABELS unit SOURCES
   drivers/net/socket_test.cc
   LIBS legd_net)
 legd_test(r2000_test LABELS unit SOURCES
-  drivers/r2000/r2000_packet_test.cc
+  drivers/r2000/scan_packet_test.cc
+  drivers/r2000/stream_framer_test.cc
   drivers/r2000/r2000_noise_test.cc
   drivers/r2000/packet_check_test.cc
   drivers/r2000/pfsdp_reply_test.cc
@@ -511,7 +512,10 @@ legd_test(following_test LABELS unit TIMEOUT 600 ARGS --gtest_filter=-${closed_l
 add_test(NAME closed_loop_survey_test COMMAND following_test --gtest_filter=${closed_loop_survey})
 set_tests_properties(closed_loop_survey_test PROPERTIES ENVIRONMENT "${LEGD_TEST_ENV}" TIMEOUT 600 LABELS slow)
 legd_test(roboclaw_test LABELS integration SOURCES
-  drivers/roboclaw/roboclaw_test.cc
+  drivers/roboclaw/packet_test.cc
+  drivers/roboclaw/roboclaw_emulator_test.cc
+  drivers/roboclaw/roboclaw_motors_test.cc
+  drivers/roboclaw/serial_port_test.cc
   drivers/motors/diff_drive_odometry_test.cc
   LIBS legd_roboclaw legd_roboclaw_emulator legd_motors)
 # The source layer: the interface's registry, the shared LiDAR reporting, the

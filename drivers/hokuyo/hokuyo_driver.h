@@ -102,7 +102,7 @@ class HokuyoDriver {
   mutable legd::Mutex mu_;
   State state_ ABSL_GUARDED_BY(mu_);  // but sessions, which loop_ counts
   r2000::ScanRateMeter rate_ ABSL_GUARDED_BY(mu_);
-  drivers::SessionLoop loop_;
+  session::SessionLoop loop_;
   std::thread thread_;
 };
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace legd::drivers {
+namespace legd::session {
 
 void SessionLoop::Run(const std::function<absl::Status()>& session,
                       const std::function<uint64_t()>& delivered,
@@ -39,4 +39,4 @@ bool SessionLoop::stopping() const {
   return stop_;
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::session

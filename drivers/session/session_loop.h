@@ -7,7 +7,7 @@
 #include "absl/time/time.h"
 #include "base/mutex.h"
 
-namespace legd::drivers {
+namespace legd::session {
 
 // The reconnect loop of a live device driver (R2000, SICK, Hokuyo): one session
 // after another until stopped, with an exponential back-off between them
@@ -36,4 +36,4 @@ class SessionLoop {
   uint64_t sessions_ ABSL_GUARDED_BY(mu_) = 0;
 };
 
-}  // namespace legd::drivers
+}  // namespace legd::session

@@ -92,7 +92,7 @@ class SickDriver {
   const ScanCallback on_scan_;
   const StateCallback on_state_;
 
-  drivers::SessionLoop loop_;
+  session::SessionLoop loop_;
   mutable legd::Mutex mu_;
   State state_ ABSL_GUARDED_BY(mu_);
   r2000::ScanRateMeter rate_ ABSL_GUARDED_BY(mu_);

@@ -107,12 +107,12 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
   const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
   app->daemon_service_ =
-      std::make_unique<DaemonService>(app.get(), app.get(), env, app.get(), app.get());
+      std::make_unique<rpc::DaemonService>(app.get(), app.get(), env, app.get(), app.get());
   app->perception_service_ = std::make_unique<rpc::PerceptionService>(
       &app->publisher_, env, app->IngestDoor(), app->IngestFrameId());
   app->following_service_ =
       std::make_unique<rpc::FollowingService>(&app->publisher_, app->following_.get(), env);
-  auto grpc = GrpcServer::Start(
+  auto grpc = rpc::GrpcServer::Start(
       config.server(), {{v1::Daemon::service_full_name(), app->daemon_service_.get()},
                         {v1::Perception::service_full_name(), app->perception_service_.get()},
                         {v1::Following::service_full_name(), app->following_service_.get()}});

@@ -41,10 +41,10 @@ namespace legd {
 // The running daemon: builds its parts from the config, starts them in order
 // and stops them in reverse. main() only parses flags, calls Start, waits for
 // a signal and calls Stop.
-class LegdApp final : public StatusProviderInterface,
-                      public ModelControlInterface,
-                      public RecordingControlInterface,
-                      public ConfigControlInterface {
+class LegdApp final : public rpc::StatusProviderInterface,
+                      public rpc::ModelControlInterface,
+                      public rpc::RecordingControlInterface,
+                      public rpc::ConfigControlInterface {
  public:
   // Starts metrics, then gRPC, then marks the daemon SERVING. A port that
   // cannot be bound is UNAVAILABLE naming it. `motion_alive`, if set, hears
@@ -115,7 +115,7 @@ class LegdApp final : public StatusProviderInterface,
   // The Foxglove connection's own feeds (fed while a client is connected).
   recording::ChannelFeeds foxglove_feeds_;
   // Declared before grpc_, so they outlive the server that calls them.
-  std::unique_ptr<DaemonService> daemon_service_;
+  std::unique_ptr<rpc::DaemonService> daemon_service_;
   std::unique_ptr<rpc::PerceptionService> perception_service_;
   std::unique_ptr<rpc::FollowingService> following_service_;
   std::unique_ptr<metrics::MetricsHttpServer> metrics_http_;
@@ -124,9 +124,9 @@ class LegdApp final : public StatusProviderInterface,
   // `health_` is the server once it serves, until it stops.
   legd::Mutex health_mu_;
   std::map<std::string, v1::ComponentState> source_states_ ABSL_GUARDED_BY(health_mu_);
-  GrpcServer* health_ ABSL_GUARDED_BY(health_mu_) = nullptr;
+  rpc::GrpcServer* health_ ABSL_GUARDED_BY(health_mu_) = nullptr;
   bool perception_up_ ABSL_GUARDED_BY(health_mu_) = false;  // as last set
-  std::unique_ptr<GrpcServer> grpc_;
+  std::unique_ptr<rpc::GrpcServer> grpc_;
   std::unique_ptr<ScanProcessor> processor_;
   std::unique_ptr<FollowingRunner> following_;
   std::function<void(MonoTime)> motion_alive_;  // for following_

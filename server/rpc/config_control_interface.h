@@ -3,7 +3,7 @@
 #include "absl/status/statusor.h"
 #include "legd/v1/daemon.pb.h"
 
-namespace legd {
+namespace legd::rpc {
 
 // What Daemon.UpdateConfig needs from the daemon: the update checked,
 // merged and applied between two scans (LegdApp::UpdateConfig).
@@ -14,4 +14,4 @@ class ConfigControlInterface {
       const v1::UpdateConfigRequest& request) = 0;
 };
 
-}  // namespace legd
+}  // namespace legd::rpc

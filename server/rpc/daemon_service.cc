@@ -2,7 +2,7 @@
 
 #include "server/rpc/request_validation.h"
 
-namespace legd {
+namespace legd::rpc {
 
 grpc::ServerUnaryReactor* DaemonService::GetStatus(grpc::CallbackServerContext* context,
                                                    const v1::GetStatusRequest* /*request*/,
@@ -62,4 +62,4 @@ grpc::ServerUnaryReactor* DaemonService::UpdateConfig(grpc::CallbackServerContex
   return rpc::Reply(context, s);
 }
 
-}  // namespace legd
+}  // namespace legd::rpc

@@ -7,7 +7,7 @@
 #include "server/rpc/recording_control_interface.h"
 #include "server/rpc/status_provider_interface.h"
 
-namespace legd {
+namespace legd::rpc {
 
 // legd.v1.Daemon over the callback API.
 class DaemonService final : public v1::Daemon::CallbackService {
@@ -43,4 +43,4 @@ class DaemonService final : public v1::Daemon::CallbackService {
   const rpc::CallEnv env_;
 };
 
-}  // namespace legd
+}  // namespace legd::rpc

@@ -14,7 +14,7 @@
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
 
-namespace legd {
+namespace legd::rpc {
 namespace {
 
 int Millis(double seconds) { return static_cast<int>(seconds * 1000.0); }
@@ -128,4 +128,4 @@ void GrpcServer::Shutdown(absl::Duration deadline) {
   server_->Wait();
 }
 
-}  // namespace legd
+}  // namespace legd::rpc

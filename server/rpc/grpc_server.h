@@ -12,7 +12,7 @@
 #include "grpcpp/server.h"
 #include "legd/v1/config.pb.h"
 
-namespace legd {
+namespace legd::rpc {
 
 // The daemon's gRPC server: health checking (overall and per service),
 // reflection, keepalive for clients on flaky links, and an exclusive port.
@@ -69,4 +69,4 @@ class GrpcServer {
   bool shut_down_ = false;
 };
 
-}  // namespace legd
+}  // namespace legd::rpc

@@ -5,7 +5,7 @@
 #include "absl/status/statusor.h"
 #include "legd/v1/daemon.pb.h"
 
-namespace legd {
+namespace legd::rpc {
 
 // What Daemon.ReloadModel needs from the daemon. Injected, so the handler is
 // tested in a real in-process server against a fake.
@@ -17,4 +17,4 @@ class ModelControlInterface {
   virtual absl::StatusOr<v1::ReloadModelResponse> ReloadModel(const std::string& path) = 0;
 };
 
-}  // namespace legd
+}  // namespace legd::rpc

@@ -5,7 +5,7 @@
 #include "absl/status/statusor.h"
 #include "legd/v1/daemon.pb.h"
 
-namespace legd {
+namespace legd::rpc {
 
 // What Daemon.StartRecording and StopRecording need from the daemon.
 // Injected, so the handlers are tested against a fake.
@@ -18,4 +18,4 @@ class RecordingControlInterface {
   virtual v1::RecordingStatus StopRecording() = 0;
 };
 
-}  // namespace legd
+}  // namespace legd::rpc

@@ -2,7 +2,7 @@
 
 #include "legd/v1/daemon.pb.h"
 
-namespace legd {
+namespace legd::rpc {
 
 // What the GetStatus handler needs from the daemon. Injected, so the handler
 // is tested in a real in-process server against a fake.
@@ -12,4 +12,4 @@ class StatusProviderInterface {
   virtual v1::GetStatusResponse GetStatus() const = 0;
 };
 
-}  // namespace legd
+}  // namespace legd::rpc

@@ -20,6 +20,7 @@ namespace legd::r2000 {
 namespace {
 
 using testing::kCaptureSettings;
+using testing::ReadCapture;
 
 constexpr int kCaptureFrequencyHz = kCaptureSettings.scan_frequency_hz;
 constexpr int kCaptureSamples = kCaptureSettings.samples_per_scan;
@@ -250,6 +251,198 @@ INSTANTIATE_TEST_SUITE_P(EachHarmlessFlag, HarmlessStatusTest,
                                            kDeviceWarning | kHighTemperatureWarning,
                                            kDeviceWarning | kDeviceOverloadWarning),
                          FlagsName);
+
+// The assembler on the capture's packets: whole scans, loss, order, late
+// packets, skipped scans, extreme angles and wraps.
+
+TEST(ScanAssemblerTest, BuildsTheFullScanFromSixteenPackets) {
+  const auto raw = ReadCapture("dump_r2000_C_large.txt");
+  ScanAssembler a(kCaptureSettings);
+  std::vector<LaserScan> scans;
+  for (const auto& r : raw) {
+    if (auto s = a.Add(*ParseScanPacket(r))) scans.push_back(*s);
+  }
+  // 20 packets: a scan whose start is before the capture, then whole ones.
+  ASSERT_GE(scans.size(), 1u);
+  const auto& s = scans[0];
+  EXPECT_EQ(s.ranges_m.size(), 5040u);
+  EXPECT_NEAR(s.angle_min_rad, -M_PI, 1e-6);
+  EXPECT_NEAR(s.angle_increment_rad, 2 * M_PI / 5040, 1e-9);
+  int valid = 0;
+  for (float r : s.ranges_m) valid += std::isfinite(r);
+  EXPECT_GT(valid, 4000);
+  EXPECT_EQ(a.complete_scans(), scans.size());
+}
+
+TEST(ScanAssemblerTest, LossDropsTheScanOrPublishesItWithNaN) {
+  auto raw = ReadCapture("dump_r2000_C_large.txt");
+  std::vector<ScanPacket> packets;
+  for (const auto& r : raw) packets.push_back(*ParseScanPacket(r));
+  // Find one whole scan (packet 1 .. last) and drop its third packet.
+  size_t start = 0;
+  while (packets[start].header.packet_number != 1) ++start;
+  std::vector<ScanPacket> lossy(packets.begin() + start, packets.begin() + start + 16);
+  ASSERT_EQ(lossy.back().header.first_index + lossy.back().header.num_points_packet, 5040);
+  lossy.erase(lossy.begin() + 2);
+  // Packets may arrive out of order across one scan boundary, so it takes
+  // the scan after next to show that this one will not complete.
+  ScanPacket next = lossy.front();
+  ++next.header.scan_number;
+  lossy.push_back(next);
+  ++next.header.scan_number;
+  lossy.push_back(next);
+  for (bool publish : {false, true}) {
+    ScanAssembler a(kCaptureSettings, publish);
+    std::optional<LaserScan> got;
+    for (const auto& p : lossy) {
+      if (auto s = a.Add(p)) got = s;
+    }
+    EXPECT_EQ(got.has_value(), publish);
+    EXPECT_EQ(a.incomplete_scans(), 1u);
+    EXPECT_GE(a.lost_packets(), 1u);
+    if (got) {
+      int nan = 0;
+      for (float r : got->ranges_m) nan += std::isnan(r);
+      EXPECT_GE(nan, 332);
+    }
+  }
+}
+
+TEST(ScanAssemblerTest, PacketsOfOneScanInAnyOrder) {
+  auto raw = ReadCapture("dump_r2000_C_large.txt");
+  std::vector<ScanPacket> packets;
+  for (const auto& r : raw) packets.push_back(*ParseScanPacket(r));
+  size_t start = 0;
+  while (packets[start].header.packet_number != 1) ++start;
+  std::vector<ScanPacket> scan(packets.begin() + start, packets.begin() + start + 16);
+  ScanAssembler in_order(kCaptureSettings);
+  std::optional<LaserScan> expected;
+  for (const auto& p : scan) {
+    if (auto s = in_order.Add(p)) expected = s;
+  }
+  ASSERT_TRUE(expected.has_value());
+  std::mt19937 rng(5);
+  std::shuffle(scan.begin(), scan.end(), rng);
+  ScanAssembler a(kCaptureSettings);
+  std::optional<LaserScan> got;
+  for (const auto& p : scan) {
+    if (auto s = a.Add(p)) got = s;
+  }
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(a.lost_packets(), 0u);
+  EXPECT_NEAR(got->angle_min_rad, expected->angle_min_rad, 1e-12);
+  EXPECT_NEAR(got->angle_increment_rad, expected->angle_increment_rad, 1e-15);
+  for (size_t i = 0; i < got->ranges_m.size(); ++i) {
+    if (std::isnan(expected->ranges_m[i])) {
+      EXPECT_TRUE(std::isnan(got->ranges_m[i]));
+    } else {
+      EXPECT_EQ(got->ranges_m[i], expected->ranges_m[i]) << i;
+    }
+  }
+}
+
+TEST(ScanAssemblerTest, APacketLateAcrossTheScanBoundaryStillCompletesItsScan) {
+  auto raw = ReadCapture("dump_r2000_C_large.txt");
+  std::vector<ScanPacket> packets;
+  for (const auto& r : raw) packets.push_back(*ParseScanPacket(r));
+  size_t start = 0;
+  while (packets[start].header.packet_number != 1) ++start;
+  std::vector<ScanPacket> a(packets.begin() + start, packets.begin() + start + 16);
+  std::vector<ScanPacket> b = a;
+  for (auto& p : b) ++p.header.scan_number;
+  std::vector<ScanPacket> order(a.begin(), a.end() - 1);
+  order.push_back(b[0]);
+  order.push_back(a.back());  // late
+  order.insert(order.end(), b.begin() + 1, b.end());
+  ScanAssembler asm_(kCaptureSettings);
+  int scans = 0;
+  for (const auto& p : order) scans += asm_.Add(p).has_value();
+  EXPECT_EQ(scans, 2);
+  EXPECT_EQ(asm_.incomplete_scans(), 0u);
+  EXPECT_EQ(asm_.lost_packets(), 0u);
+  // A packet of a scan already given up is late and dropped.
+  std::vector<ScanPacket> c = a;
+  for (auto& p : c) p.header.scan_number = static_cast<uint16_t>(p.header.scan_number + 2);
+  for (const auto& p : c) asm_.Add(p);
+  EXPECT_FALSE(asm_.Add(a[3]).has_value());
+  EXPECT_EQ(asm_.rejected_packets(), 1u);
+}
+
+TEST(ScanAssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) {
+  ScanAssembler a({10, 4});
+  ScanPacket p;
+  p.header.type = PacketType::kA;
+  p.header.scan_frequency_mhz = 10000;
+  p.header.num_points_scan = 4;
+  p.header.packet_number = 1;
+  p.header.angular_increment = 900000;
+  p.distance_mm = {1000, 1000, 1000, 1000};
+  p.header.scan_number = 10;
+  EXPECT_TRUE(a.Add(p).has_value());
+  p.header.scan_number = 13;  // 11 and 12 never came
+  EXPECT_TRUE(a.Add(p).has_value());
+  EXPECT_EQ(a.lost_packets(), 2u);
+  p.header.scan_number = 0;  // the sensor rebooted: numbering restarts
+  EXPECT_TRUE(a.Add(p).has_value());
+  EXPECT_EQ(a.rejected_packets(), 0u);
+  p.header.first_index = 2;  // 2 + 4 points > 4
+  EXPECT_FALSE(a.Add(p).has_value());
+  EXPECT_EQ(a.rejected_packets(), 1u);
+}
+
+// Found by r2000_stream_fuzzer: first_angle extremes overflowed the
+// increment estimate, and |INT32_MIN| overflowed the full-circle check
+// (which CheckPacket now makes before the assembler: PacketCheckTest).
+TEST(ScanAssemblerTest, ExtremeAnglesDoNotOverflow) {
+  ScanAssembler a({10, 2});
+  ScanPacket p;
+  p.header.type = PacketType::kA;
+  p.header.scan_frequency_mhz = 10000;
+  p.header.num_points_scan = 2;
+  p.header.packet_number = 1;
+  p.header.first_angle = std::numeric_limits<int32_t>::min();
+  p.header.angular_increment = 1800000;
+  p.distance_mm = {1000};
+  EXPECT_FALSE(a.Add(p).has_value());
+  p.header.packet_number = 2;
+  p.header.first_index = 1;
+  p.header.first_angle = std::numeric_limits<int32_t>::max();
+  const auto s = a.Add(p);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_TRUE(std::isfinite(s->angle_increment_rad));
+  EXPECT_TRUE(std::isfinite(s->angle_min_rad));
+  ScanAssembler b({10, 1});
+  p.header.num_points_scan = 1;
+  p.header.first_index = 0;
+  p.header.angular_increment = -3600000;
+  EXPECT_TRUE(b.Add(p).has_value());
+}
+
+TEST(ScanAssemblerTest, ScanNumberWrapAndClockwiseRotation) {
+  ScanAssembler a({10, 8});
+  for (uint16_t scan : {uint16_t{65535}, uint16_t{0}}) {
+    for (uint16_t k = 0; k < 2; ++k) {
+      ScanPacket p;
+      p.header.type = PacketType::kA;
+      p.header.scan_number = scan;
+      p.header.packet_number = static_cast<uint16_t>(k + 1);
+      p.header.scan_frequency_mhz = 10000;
+      p.header.num_points_scan = 8;
+      p.header.first_index = static_cast<uint16_t>(4 * k);
+      p.header.angular_increment = -450000;  // clockwise, 45 degrees
+      p.header.first_angle = 1800000 - 4 * k * 450000;
+      p.distance_mm = {1000, 2000, 3000, 4000};
+      auto s = a.Add(p);
+      if (k == 1) {
+        ASSERT_TRUE(s.has_value()) << scan;
+        EXPECT_EQ(s->sequence, scan);
+        EXPECT_NEAR(s->angle_increment_rad, -M_PI / 4, 1e-12);
+        EXPECT_NEAR(s->angle_min_rad, M_PI, 1e-12);
+      }
+    }
+  }
+  EXPECT_EQ(a.complete_scans(), 2u);
+}
 
 }  // namespace
 }  // namespace legd::r2000

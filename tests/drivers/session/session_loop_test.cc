@@ -10,7 +10,7 @@
 #include "base/clock.h"
 #include "gtest/gtest.h"
 
-namespace legd::drivers {
+namespace legd::session {
 namespace {
 
 TEST(SessionLoopTest, BacksOffAndStartsOverAfterProgress) {
@@ -56,4 +56,4 @@ TEST(SessionLoopTest, AStopEndsTheWait) {
 }
 
 }  // namespace
-}  // namespace legd::drivers
+}  // namespace legd::session

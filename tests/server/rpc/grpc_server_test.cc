@@ -6,7 +6,7 @@
 #include "proto/config_rules.h"
 #include "server/rpc/daemon_service.h"
 
-namespace legd {
+namespace legd::rpc {
 namespace {
 
 using ::testing::HasSubstr;
@@ -152,4 +152,4 @@ TEST_F(GrpcServerTest, ShutdownEndsServingAndIsIdempotent) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::rpc

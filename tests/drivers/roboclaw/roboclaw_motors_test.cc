@@ -1,6 +1,8 @@
-// RoboClaw packet serial: the reference's CRC vectors, the emulator's
-// conformance on raw bytes, and the driver's behaviour on a missing ack, a
-// corrupt reply, the E-stop bit and the device going away.
+// The driver against the emulator: commands and odometry, a missing ack, a
+// corrupt reply, the E-stop bit, the device going away and coming back, the
+// stop that preempts motion, and the roboclaw:// options.
+
+#include "drivers/roboclaw/roboclaw_motors.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -14,163 +16,14 @@
 #include "absl/strings/str_cat.h"
 #include "drivers/roboclaw/packet.h"
 #include "drivers/roboclaw/roboclaw_emulator.h"
-#include "drivers/roboclaw/roboclaw_motors.h"
-#include "drivers/roboclaw/serial_port.h"
 #include "gtest/gtest.h"
+#include "tests/drivers/roboclaw/roboclaw_test_util.h"
 
 namespace legd::roboclaw {
 namespace {
 
-std::vector<uint8_t> Bytes(std::initializer_list<int> v) {
-  std::vector<uint8_t> out;
-  for (int b : v) out.push_back(static_cast<uint8_t>(b));
-  return out;
-}
-
-TEST(RoboClawPacketTest, TheReferenceVectors) {
-  const std::string check = "123456789";
-  EXPECT_EQ(
-      Crc16(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(check.data()), check.size())),
-      0x31C3);
-  // Set a 1.0 s serial timeout.
-  EXPECT_EQ(EncodeWrite(0x80, kSetSerialTimeout, Bytes({0x0A})),
-            Bytes({0x80, 0x0E, 0x0A, 0xB9, 0x1F}));
-  // Speed M1 = +1000, M2 = -1000.
-  std::vector<uint8_t> d;
-  PutU32(&d, 1000);
-  PutU32(&d, static_cast<uint32_t>(-1000));
-  EXPECT_EQ(EncodeWrite(0x80, kSpeedM1M2, d),
-            Bytes({0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}));
-  // Read both encoders: enc1 = 1234, enc2 = -5.
-  const auto reply = Bytes({0x00, 0x00, 0x04, 0xD2, 0xFF, 0xFF, 0xFF, 0xFB, 0x64, 0x11});
-  auto data = DecodeReadReply(0x80, kReadEncoders, reply, 8);
-  ASSERT_TRUE(data.ok()) << data.status();
-  EXPECT_EQ(static_cast<int32_t>(GetU32(data->data())), 1234);
-  EXPECT_EQ(static_cast<int32_t>(GetU32(data->data() + 4)), -5);
-  auto bad = reply;
-  bad[3] ^= 1;
-  EXPECT_EQ(DecodeReadReply(0x80, kReadEncoders, bad, 8).status().code(),
-            absl::StatusCode::kDataLoss);
-  EXPECT_EQ(DecodeReadReply(0x80, kReadEncoders, Bytes({0, 1}), 8).status().code(),
-            absl::StatusCode::kDataLoss);
-}
-
-TEST(RoboClawPacketTest, UnitConversions) {
-  // 1 m/s on a 0.08 m wheel, 2048 counts, 30:1.
-  EXPECT_EQ(*SpeedToQpps(1.0, 0.08, 2048, 30), 122231);  // 1.98944 rev/s x 61440
-  EXPECT_EQ(*SpeedToQpps(-0.5, 0.08, 2048, 30), -61115);
-  // Nothing that is not a number, or does not fit 32 bits, is converted.
-  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, 1e5, -1e5}) {
-    EXPECT_EQ(SpeedToQpps(bad, 0.08, 2048, 30).status().code(), absl::StatusCode::kInvalidArgument)
-        << bad;
-  }
-  EXPECT_NEAR(CountsToMetres(2048 * 30, 0.08, 2048, 30), 2 * M_PI * 0.08, 1e-12);
-}
-
-constexpr absl::Duration kWriteTimeout = absl::Milliseconds(200);
-
-// A pseudo-terminal: `master` is the device's end, `port` legd's.
-void OpenPty(int* master, std::optional<SerialPort>* port) {
-  *master = posix_openpt(O_RDWR | O_NOCTTY);
-  ASSERT_GE(*master, 0);
-  ASSERT_EQ(grantpt(*master), 0);
-  ASSERT_EQ(unlockpt(*master), 0);
-  auto opened = SerialPort::Open(ptsname(*master), 115200);
-  ASSERT_TRUE(opened.ok()) << opened.status();
-  port->emplace(std::move(*opened));
-}
-
-// A port whose other end stops reading fills its buffer: the write gives
-// up at its deadline with DEADLINE_EXCEEDED instead of hanging the loop.
-TEST(SerialPortTest, APortThatStopsDrainingFailsTheWriteAtItsDeadline) {
-  int master = -1;
-  std::optional<SerialPort> port;
-  ASSERT_NO_FATAL_FAILURE(OpenPty(&master, &port));
-  // Nobody reads the master side: a megabyte cannot drain.
-  const std::vector<uint8_t> lots(1 << 20, 0x55);
-  const absl::Time start = absl::Now();
-  const absl::Status s = port->Write(lots, absl::Milliseconds(50));
-  EXPECT_EQ(s.code(), absl::StatusCode::kDeadlineExceeded) << s;
-  EXPECT_LT(absl::Now() - start, absl::Seconds(5)) << "bounded, not a hang";
-  close(master);
-}
-
-// A reader the loaded host wakes after its deadline still takes the answer
-// that came in time (a RoboClaw ack sitting in the buffer is not "missing").
-// A zero timeout is the extreme case: the deadline has passed at the call.
-TEST(SerialPortTest, AnAnswerThatCameInTimeIsReadEvenWhenTheReaderIsLate) {
-  int master = -1;
-  std::optional<SerialPort> port;
-  ASSERT_NO_FATAL_FAILURE(OpenPty(&master, &port));
-  const uint8_t answer[] = {0xFF, 0x12, 0x34};
-  ASSERT_EQ(write(master, answer, sizeof(answer)), static_cast<ssize_t>(sizeof(answer)));
-  // The pty hands the bytes over asynchronously: late reads are retried
-  // (bounded) until all came. The old reader returned nothing every time.
-  std::vector<uint8_t> got;
-  for (int i = 0; i < 2000 && got.size() < 3; ++i) {
-    auto some = port->Read(3 - got.size(), absl::ZeroDuration());
-    ASSERT_TRUE(some.ok()) << some.status();
-    got.insert(got.end(), some->begin(), some->end());
-    if (got.size() < 3) absl::SleepFor(absl::Milliseconds(1));
-  }
-  EXPECT_EQ(got, Bytes({0xFF, 0x12, 0x34}));
-  // Nothing waiting and the deadline passed: an empty answer, at once.
-  auto none = port->Read(1, absl::ZeroDuration());
-  ASSERT_TRUE(none.ok()) << none.status();
-  EXPECT_TRUE(none->empty());
-  close(master);
-}
-
-TEST(RoboClawEmulatorTest, AnswersRawPacketsLikeTheDevice) {
-  auto emu = RoboClawEmulator::Start();
-  ASSERT_TRUE(emu.ok()) << emu.status();
-  auto port = SerialPort::Open((*emu)->device(), 115200);
-  ASSERT_TRUE(port.ok()) << port.status();
-  // A valid write is acknowledged.
-  ASSERT_TRUE(
-      port->Write(Bytes({0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}),
-                  kWriteTimeout)
-          .ok());
-  auto ack = port->Read(1, absl::Milliseconds(200));
-  ASSERT_TRUE(ack.ok());
-  EXPECT_EQ(*ack, Bytes({0xFF}));
-  EXPECT_EQ((*emu)->wheels().target_qpps[0], 1000);
-  EXPECT_EQ((*emu)->wheels().target_qpps[1], -1000);
-  // A bad CRC gets no reply at all.
-  ASSERT_TRUE(
-      port->Write(Bytes({0x80, 0x25, 0, 0, 0, 1, 0, 0, 0, 1, 0x12, 0x34}), kWriteTimeout).ok());
-  EXPECT_TRUE(port->Read(1, absl::Milliseconds(50))->empty());
-  EXPECT_EQ((*emu)->wheels().bad_crc, 1u);
-  // Another address is not answered either.
-  absl::SleepFor(absl::Milliseconds(15));
-  ASSERT_TRUE(port->Write(Bytes({0x81, 0x5A}), kWriteTimeout).ok());
-  EXPECT_TRUE(port->Read(6, absl::Milliseconds(50))->empty());
-  // Encoders advance with the wheel speed (first-order dynamics).
-  absl::SleepFor(absl::Milliseconds(300));
-  ASSERT_TRUE(port->Write(Bytes({0x80, 0x4E}), kWriteTimeout).ok());
-  auto enc = port->Read(10, absl::Milliseconds(200));
-  ASSERT_TRUE(enc.ok());
-  auto data = DecodeReadReply(0x80, kReadEncoders, *enc, 8);
-  ASSERT_TRUE(data.ok()) << data.status();
-  EXPECT_GT(static_cast<int32_t>(GetU32(data->data())), 100);
-  EXPECT_LT(static_cast<int32_t>(GetU32(data->data() + 4)), -100);
-}
-
-TEST(RoboClawEmulatorTest, ItsSerialTimeoutStopsTheMotors) {
-  auto emu = RoboClawEmulator::Start();
-  ASSERT_TRUE(emu.ok());
-  RoboClawOptions o;
-  o.device = (*emu)->device();
-  o.serial_timeout_ms = 200;
-  auto m = RoboClawMotors::Open(o);
-  ASSERT_TRUE(m.ok()) << m.status();
-  EXPECT_EQ((*emu)->wheels().serial_timeout_ms, 200);
-  ASSERT_TRUE((*m)->SetWheelSpeeds(0.5, 0.5).ok());
-  EXPECT_NE((*emu)->wheels().target_qpps[0], 0);
-  absl::SleepFor(absl::Milliseconds(400));  // the host goes quiet
-  EXPECT_TRUE((*emu)->wheels().serial_timed_out);
-  EXPECT_EQ((*emu)->wheels().target_qpps[0], 0);
-}
+using testing::Bytes;
+using testing::kWriteTimeout;
 
 class RoboClawDriverTest : public ::testing::Test {
  protected:
