@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
           (void)notifier->Status(line);
           return line;
         },
-        &std::cout);
+        &std::cout, &clock);
   }
 
   const int sig = legd::WaitForTerminationSignal();

@@ -323,6 +323,8 @@ absl::StatusOr<MonoTime> R2000Driver::ReadAndDecode(const DataChannel& channel, 
     return absl::UnavailableError("the sensor closed the data connection");
   }
   if (r.bytes < 0) {
+    // Nothing read: the stall check still runs, so a socket that keeps
+    // waking with nothing to read cannot hold a stalled session open.
     if (r.error == EINTR || r.error == EAGAIN) return now;
     return absl::UnavailableError(absl::StrCat("reading scan data: ", std::strerror(r.error)));
   }

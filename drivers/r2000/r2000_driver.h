@@ -40,8 +40,10 @@ namespace legd::r2000 {
 // released on every exit path, and a new session starts after an
 // exponential back-off.
 //
-// Time: every timeout and the scan rate run on the injected clock's
-// monotonic reading, and each scan is handed on with the reading taken as
+// Time: the data timeout (a stalled stream), the scan rate, the watchdog
+// feeds and the decode time run on the injected clock's monotonic reading
+// (the back-off between sessions, the socket poll and the HTTP and connect
+// timeouts on the host's), and each scan is handed on with the reading taken as
 // the read that completed it returned - or, when its bytes were already
 // waiting while this thread ran the last scan's callback, the reading when
 // the socket was last seen empty - so that whoever decides to move on it

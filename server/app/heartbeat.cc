@@ -32,11 +32,12 @@ void Heartbeat::Run() {
       // Await with a deadline wakes as soon as stop_ is set.
       if (mu_.AwaitUntil(absl::Condition(&stop_), next, *clock_)) return;
     }
-    *out_ << make_line_() << std::endl;
-    // Fixed-rate, not fixed-delay, so the lines do not drift.
-    next += period_;
+    // Fixed-rate, not fixed-delay, so the lines do not drift; the schedule
+    // is decided as the line falls due, before it is made.
     const MonoTime now = clock_->Monotonic();
+    next += period_;
     if (next < now) next = now + period_;
+    *out_ << make_line_() << std::endl;
   }
 }
 

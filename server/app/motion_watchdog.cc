@@ -33,7 +33,7 @@ void MotionWatchdog::Stop() {
 
 void MotionWatchdog::Run() {
   for (;;) {
-    // Fixed-delay, on the clock: the next check a period after this one.
+    // The next check a period after this one began, on the clock.
     const MonoTime now = clock_->Monotonic();
     const MonoTime next = now + ping_every();
     // Outside the lock: a keep-alive held up by its receiver must not hold

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "gtest/gtest.h"
+#include "server/testing/fake_clock.h"
 
 namespace legd {
 namespace {
@@ -118,6 +119,39 @@ TEST(MutexTest, AMonotonicDeadlineIsWaitedFor) {
   EXPECT_TRUE(
       mu.AwaitUntil(absl::Condition(&ready), MonoTime::FromEpoch(absl::InfiniteDuration())));
   t.join();
+}
+
+// A deadline on a clock that does not follow the host's (a test's): the
+// wait ends when that clock passes it, however little real time went by,
+// or when the condition holds; the host's clock waits as AwaitUntil does.
+TEST(MutexTest, ADeadlineOnAnotherClockEndsWhenThatClockPassesIt) {
+  testing::FakeClock clock;
+  EXPECT_FALSE(clock.follows_host());
+  EXPECT_TRUE(HostClock().follows_host());
+  Mutex mu;
+  bool ready = false;
+  MutexLock l(&mu);
+  const MonoTime deadline = clock.Monotonic() + absl::Hours(1);
+  std::thread advance([&] {
+    absl::SleepFor(absl::Milliseconds(5));
+    clock.Advance(absl::Minutes(59));
+    absl::SleepFor(absl::Milliseconds(5));
+    clock.Advance(absl::Minutes(1));
+  });
+  EXPECT_FALSE(mu.AwaitUntil(absl::Condition(&ready), deadline, clock));
+  EXPECT_GE(clock.Monotonic(), deadline) << "not before the fake clock got there";
+  advance.join();
+  std::thread set([&] {
+    MutexLock l2(&mu);
+    ready = true;
+  });
+  EXPECT_TRUE(mu.AwaitUntil(absl::Condition(&ready), clock.Monotonic() + absl::Hours(1), clock));
+  set.join();
+  // On the host's clock: a real deadline.
+  ready = false;
+  const MonoTime start = RealClock::SteadyNow();
+  EXPECT_FALSE(mu.AwaitUntil(absl::Condition(&ready), start + absl::Milliseconds(20), HostClock()));
+  EXPECT_GE(RealClock::SteadyNow() - start, absl::Milliseconds(20));
 }
 
 }  // namespace

@@ -434,6 +434,9 @@ TEST(R2000DriverTest, TheDataTimeoutRunsOnTheInjectedMonotonicClock) {
   legd::testing::FakeClock fake;
   DriverHarness h;
   h.clock = &fake;
+  // The watchdog feeder runs on the same fake clock, so it does not feed
+  // while the clock stands still: a watchdog that outlasts the test.
+  h.options.watchdog_timeout_ms = 3600000;
   h.Start();
   ASSERT_TRUE(h.WaitForScans(5));
   h.Stall();

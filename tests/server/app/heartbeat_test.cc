@@ -79,6 +79,28 @@ TEST_F(HeartbeatTest, NothingAfterStop) {
   EXPECT_EQ(CountLines(out_.str()), 1);
 }
 
+// Fixed rate: a line that takes long to make (here 0.3 periods of the
+// clock) does not push the next one back.
+TEST(HeartbeatFixedRateTest, ASlowLineDoesNotShiftTheNext) {
+  legd::testing::FakeClock clock;
+  std::ostringstream out;
+  std::atomic<int> calls{0};
+  Heartbeat hb(
+      kPeriod,
+      [&] {
+        clock.Advance(kPeriod * 0.3);
+        return "beat " + std::to_string(++calls);
+      },
+      &out, &clock);
+  clock.Advance(kPeriod);
+  for (int i = 0; i < 5000 && calls.load() < 1; ++i) absl::SleepFor(absl::Milliseconds(1));
+  ASSERT_EQ(calls.load(), 1);
+  clock.Advance(kPeriod * 0.7);  // 2 periods since the start
+  for (int i = 0; i < 5000 && calls.load() < 2; ++i) absl::SleepFor(absl::Milliseconds(1));
+  EXPECT_EQ(calls.load(), 2) << "due at 2 periods, not 2.3";
+  hb.Stop();
+}
+
 TEST(HeartbeatRealClockTest, StopDoesNotWaitForThePeriod) {
   std::ostringstream out;
   const absl::Time start = absl::Now();

@@ -89,12 +89,12 @@ TEST(MotionWatchdogTest, ShuttingDownKeepsPingingUntilStop) {
   }
 }
 
+// On the host's clock (the daemon's): the wait sleeps on it, and Stop wakes it.
 TEST(MotionWatchdogTest, StopDoesNotWaitForThePeriod) {
-  testing::FakeClock clock;
   const absl::Time start = absl::Now();
   {
     MotionWatchdog watchdog(
-        absl::Hours(4), [] {}, &clock);
+        absl::Hours(4), [] {}, &HostClock());
   }
   // Not a speed assertion: waiting out the hour would hang the test instead.
   EXPECT_LT(absl::Now() - start, absl::Minutes(1));
