@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 
 #include <cmath>
+#include <optional>
 
 #include "absl/time/clock.h"
 #include "drivers/net/socket.h"
@@ -14,6 +15,7 @@
 #include "drivers/sick/cola_writer.h"
 #include "drivers/sick/sopas_commands.h"
 #include "gtest/gtest.h"
+#include "server/testing/fake_clock.h"
 
 namespace legd::sick {
 namespace {
@@ -236,6 +238,47 @@ TEST(SickEmulatorTest, DeviceErrorAndReboot) {
     return;
   }
   FAIL() << "the emulator did not come back";
+}
+
+// The device's clock is the emulator's clock (here a fake one): a scan's
+// time since start-up is that clock's, and a reboot lasts its time on it
+// and restarts the count.
+TEST(SickEmulatorClockTest, TheDeviceClockAndRebootsRunOnTheEmulatorsClock) {
+  legd::testing::FakeClock clock;
+  SickEmulator::Options o;
+  o.dialect = Dialect::kColaB;
+  o.clock = &clock;
+  auto e = SickEmulator::Start(o);
+  ASSERT_TRUE(e.ok()) << e.status();
+  SickEmulator& emu = **e;
+  const auto first_scan_us = [&]() -> std::optional<uint32_t> {
+    RawClient c(Dialect::kColaB, emu.port());
+    if (!c.Ask(EventRequest(Dialect::kColaB, "LMDscandata", true))) return std::nullopt;
+    std::string payload;
+    if (!c.Read("sSN", &payload)) return std::nullopt;
+    auto scan = DecodeLmdScanData(Dialect::kColaB, payload);
+    if (!scan.ok()) return std::nullopt;
+    return scan->time_since_startup_us;
+  };
+  // A scan is stamped at its first point: a scan's duration (the TiM571's
+  // 811 points measured at 16.2 kHz: 50 ms) before it is sent.
+  const SickModel model = Tim571Model();
+  const uint32_t scan_us = static_cast<uint32_t>(model.points * 1e4 / model.measurement_frequency);
+  clock.Advance(absl::Seconds(10));
+  const auto up = first_scan_us();
+  ASSERT_TRUE(up.has_value());
+  EXPECT_EQ(*up, 10'000'000u - scan_us) << "10 s of the emulator's clock since power-on";
+  emu.Reboot(absl::Seconds(2));
+  clock.Advance(absl::Milliseconds(1999));
+  {
+    RawClient c(Dialect::kColaB, emu.port());
+    EXPECT_FALSE(c.Ask(ReadRequest(Dialect::kColaB, "SCdevicestate")).has_value());
+    EXPECT_TRUE(c.closed()) << "still rebooting: closed at once";
+  }
+  clock.Advance(absl::Milliseconds(1) + absl::Seconds(3));
+  const auto after = first_scan_us();
+  ASSERT_TRUE(after.has_value());
+  EXPECT_EQ(*after, 3'000'000u - scan_us) << "counted from when it came up again";
 }
 
 TEST(SickEmulatorTest, ParsesFaults) {
