@@ -29,8 +29,6 @@ class DetourPlanner {
   };
   explicit DetourPlanner(const Config& config) : cfg_(config) {}
 
-  const Config& config() const { return cfg_; }
-
   // Where the model steers: the target's bearing, or, when something stands
   // between the robot and its place, along the shortest way round it, so
   // that the model and the detours do not take turns.

@@ -11,7 +11,7 @@ constexpr double kMaxStepS = 0.2;  // a longer gap is not integrated in one step
 
 FollowingController::FollowingController(const v1::FollowingControllerConfig& config,
                                          const Rigid2& sensor_on_base)
-    : cfg_(config),
+    : track_width_m_(config.track_width_m()),
       sensor_on_base_(sensor_on_base),
       model_(SpringDamper::Config::From(config)),
       limiter_(VelocityLimiter::Config::From(config)),
@@ -20,7 +20,7 @@ FollowingController::FollowingController(const v1::FollowingControllerConfig& co
       stop_zone_(StopZone::Config::From(config)) {}
 
 void FollowingController::set_config(const v1::FollowingControllerConfig& config) {
-  cfg_ = config;
+  track_width_m_ = config.track_width_m();
   model_ = SpringDamper(SpringDamper::Config::From(config));
   limiter_ = VelocityLimiter(VelocityLimiter::Config::From(config));
   surroundings_ = Surroundings::Config::From(config);
@@ -33,8 +33,8 @@ VelocitySetpoint FollowingController::Make(absl::Time t, LimitReason reason) con
   s.time = t;
   s.linear_mps = velocity_.linear_mps;
   s.angular_radps = velocity_.angular_radps;
-  s.left_wheel_mps = velocity_.linear_mps - velocity_.angular_radps * cfg_.track_width_m() / 2;
-  s.right_wheel_mps = velocity_.linear_mps + velocity_.angular_radps * cfg_.track_width_m() / 2;
+  s.left_wheel_mps = velocity_.linear_mps - velocity_.angular_radps * track_width_m_ / 2;
+  s.right_wheel_mps = velocity_.linear_mps + velocity_.angular_radps * track_width_m_ / 2;
   s.limit_reason = reason;
   return s;
 }

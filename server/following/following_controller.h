@@ -72,7 +72,7 @@ class FollowingController {
  private:
   VelocitySetpoint Make(absl::Time t, LimitReason reason) const;
 
-  v1::FollowingControllerConfig cfg_;
+  double track_width_m_;  // for the wheel speeds; the stages hold the rest
   const Rigid2 sensor_on_base_;
   SpringDamper model_;
   VelocityLimiter limiter_;

@@ -5,6 +5,7 @@
 #include "absl/time/clock.h"
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/thread_wait.h"
 
 namespace legd::r2000 {
 namespace {
@@ -13,15 +14,8 @@ namespace {
 // so every feed below is the fake clock's doing.
 constexpr absl::Duration kPeriod = absl::Hours(1);
 
-// Waits (bounded, real time) until `done`: the feeder's own thread acts.
-template <typename Done>
-bool Eventually(Done done) {
-  for (int i = 0; i < 5000 && !done(); ++i) absl::SleepFor(absl::Milliseconds(1));
-  return done();
-}
-
-// Real time for the feeder's thread to act on the clock, if it would.
-void Settle() { absl::SleepFor(absl::Milliseconds(20)); }
+using legd::testing::Eventually;
+using legd::testing::Settle;
 
 TEST(WatchdogFeederTest, FeedsOncePerPeriodOfItsClock) {
   legd::testing::FakeClock clock;

@@ -8,6 +8,7 @@
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
 #include "tests/drivers/roboclaw/roboclaw_test_util.h"
+#include "tests/testing/thread_wait.h"
 
 namespace legd::roboclaw {
 namespace {
@@ -66,14 +67,12 @@ TEST(RoboClawEmulatorTest, ItsSerialTimeoutStopsTheMotors) {
   EXPECT_NE((*emu)->wheels().target_qpps[0], 0);
   // The host goes quiet. The emulator's loop turns every 2 ms of real time.
   clock.Advance(absl::Milliseconds(200));
-  absl::SleepFor(absl::Milliseconds(20));
+  legd::testing::Settle();
   EXPECT_FALSE((*emu)->wheels().serial_timed_out) << "at the timeout, not past it";
   EXPECT_NE((*emu)->wheels().target_qpps[0], 0);
   clock.Advance(absl::Milliseconds(1));
-  for (int i = 0; i < 2000 && !(*emu)->wheels().serial_timed_out; ++i) {
-    absl::SleepFor(absl::Milliseconds(1));
-  }
-  EXPECT_TRUE((*emu)->wheels().serial_timed_out);
+  EXPECT_TRUE(legd::testing::Eventually([&] { return (*emu)->wheels().serial_timed_out; },
+                                        absl::Seconds(2)));
   EXPECT_EQ((*emu)->wheels().target_qpps[0], 0);
 }
 

@@ -5,6 +5,7 @@
 
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/thread_wait.h"
 
 namespace legd {
 namespace {
@@ -22,11 +23,9 @@ class HeartbeatTest : public ::testing::Test {
  protected:
   // Waits (bounded, real time) until `n` lines were made.
   bool WaitForCalls(int n) {
-    for (int i = 0; i < 5000 && calls_.load() < n; ++i) absl::SleepFor(absl::Milliseconds(1));
-    return calls_.load() >= n;
+    return legd::testing::Eventually([&] { return calls_.load() >= n; });
   }
-  // Real time for the heartbeat's thread to act on the clock, if it would.
-  static void Settle() { absl::SleepFor(absl::Milliseconds(20)); }
+  static void Settle() { legd::testing::Settle(); }
 
   legd::testing::FakeClock clock_;
   std::ostringstream out_;
@@ -93,10 +92,10 @@ TEST(HeartbeatFixedRateTest, ASlowLineDoesNotShiftTheNext) {
       },
       &out, &clock);
   clock.Advance(kPeriod);
-  for (int i = 0; i < 5000 && calls.load() < 1; ++i) absl::SleepFor(absl::Milliseconds(1));
+  legd::testing::Eventually([&] { return calls.load() >= 1; });
   ASSERT_EQ(calls.load(), 1);
   clock.Advance(kPeriod * 0.7);  // 2 periods since the start
-  for (int i = 0; i < 5000 && calls.load() < 2; ++i) absl::SleepFor(absl::Milliseconds(1));
+  legd::testing::Eventually([&] { return calls.load() >= 2; });
   EXPECT_EQ(calls.load(), 2) << "due at 2 periods, not 2.3";
   hb.Stop();
 }

@@ -4,6 +4,7 @@
 
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/thread_wait.h"
 
 namespace legd {
 namespace {
@@ -16,12 +17,10 @@ constexpr absl::Duration kPeriod = absl::Hours(1);  // kTimeout / 4
 // Waits (bounded, real time) until `count` reaches `n`: the watchdog's own
 // thread acts on the clock.
 bool WaitForCount(const std::atomic<int>& count, int n) {
-  for (int i = 0; i < 5000 && count.load() < n; ++i) absl::SleepFor(absl::Milliseconds(1));
-  return count.load() >= n;
+  return testing::Eventually([&] { return count.load() >= n; });
 }
 
-// Real time for the watchdog's thread to act on the clock, if it would.
-void Settle() { absl::SleepFor(absl::Milliseconds(20)); }
+using testing::Settle;
 
 TEST(MotionWatchdogTest, TheLoopIsAliveUpToHalfTheTimeoutAfterItsLastTurn) {
   testing::FakeClock clock;

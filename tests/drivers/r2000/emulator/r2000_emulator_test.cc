@@ -13,6 +13,7 @@
 #include "drivers/r2000/stream_framer.h"
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
+#include "tests/testing/thread_wait.h"
 
 namespace legd::r2000 {
 namespace {
@@ -129,10 +130,9 @@ TEST(R2000EmulatorWatchdogTest, AnUnfedWatchdogDropsTheHandleAfterItsTimeout) {
   // Two turns of the scan loop (which checks the watchdogs) after now.
   const auto two_turns = [&] {
     const uint64_t from = emu.stats().scans;
-    for (int i = 0; i < 500 && emu.stats().scans < from + 2; ++i) {
-      absl::SleepFor(absl::Milliseconds(2));
-    }
-    ASSERT_GE(emu.stats().scans, from + 2) << "the scan loop stopped";
+    ASSERT_TRUE(
+        legd::testing::Eventually([&] { return emu.stats().scans >= from + 2; }, absl::Seconds(1)))
+        << "the scan loop stopped";
   };
   const auto r = emu.HandleCommand("request_handle_tcp", {{"watchdogtimeout", "200"}});
   ASSERT_EQ(r.body["error_code"], 0);
