@@ -4,8 +4,10 @@ add_library(legd_bench_scenes STATIC synthetic_scan.cc)
 target_include_directories(legd_bench_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_bench_scenes PUBLIC legd_perception PRIVATE legd_warnings)
 
-add_executable(legd-bench perception_bench.cc following_bench.cc tracking_bench.cc bench_models.cc bench_main.cc)
+add_executable(legd-bench perception_bench.cc following_bench.cc tracking_bench.cc view_bench.cc bench_models.cc
+  bench_main.cc)
 target_link_libraries(legd-bench PRIVATE legd_bench_scenes legd_bag legd_model_store legd_core legd_following legd_tracking
+  legd_web
   benchmark::benchmark legd_warnings)
 
 # Staleness of streamed frames for a slow client (docs/api.md).

@@ -12,7 +12,7 @@ add_library(legd_client STATIC
 target_include_directories(legd_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_client
   PUBLIC legd_proto legd_status_details gRPC::grpc++ absl::status absl::statusor absl::time
-  PRIVATE absl::strings absl::str_format absl::synchronization legd_warnings
+  PRIVATE absl::strings absl::str_format absl::synchronization legd_proto_config legd_warnings
   PUBLIC nlohmann_json::nlohmann_json)
 
 add_executable(legctl legctl_main.cc)

@@ -6,8 +6,8 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
 #include "absl/time/time.h"
-#include "google/protobuf/util/json_util.h"
 #include "google/protobuf/util/time_util.h"
+#include "proto/proto_json.h"
 
 namespace legd::client {
 namespace {
@@ -89,13 +89,6 @@ std::string FormatFrame(const v1::VelocitySetpoint& s) {
       absl::StripPrefix(v1::LimitReason_Name(s.limit_reason()), "LIMIT_REASON_"));
 }
 
-std::string FrameJson(const google::protobuf::Message& frame) {
-  google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;
-  options.always_print_primitive_fields = true;
-  std::string json;
-  (void)google::protobuf::util::MessageToJsonString(frame, &json, options);
-  return json;
-}
+std::string FrameJson(const google::protobuf::Message& frame) { return ProtoJson(frame); }
 
 }  // namespace legd::client

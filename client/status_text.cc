@@ -6,8 +6,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
-#include "google/protobuf/util/json_util.h"
 #include "google/protobuf/util/time_util.h"
+#include "proto/proto_json.h"
 
 namespace legd::client {
 namespace {
@@ -82,13 +82,7 @@ std::string FormatStatus(const v1::GetStatusResponse& st) {
 
 std::string FormatStatusJson(const v1::GetStatusResponse& st) {
   // One line, as every `legctl --json` answer is.
-  google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;
-  options.always_print_primitive_fields = true;
-  std::string json;
-  // Printing a well-formed message cannot fail; an empty result would show it.
-  (void)google::protobuf::util::MessageToJsonString(st, &json, options);
-  return json;
+  return ProtoJson(st);
 }
 
 }  // namespace legd::client

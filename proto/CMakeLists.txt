@@ -14,6 +14,7 @@ set(LEGD_PROTOS
   legd/v1/streams.proto
   legd/v1/perception_service.proto
   legd/v1/following_service.proto
+  legd/v1/live_view.proto
   grpc/health/v1/health.proto
 )
 set(LEGD_GRPC_PROTOS
@@ -69,10 +70,11 @@ add_library(legd_proto STATIC ${_srcs})
 target_include_directories(legd_proto PUBLIC ${_gen})
 target_link_libraries(legd_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 
-# The schema's companions: strict text-format loading and the checker of the
+# The schema's companions: strict text-format loading, the checker of the
 # (rules) options, for every config and scenario message (the daemon's,
-# the simulation's). Nothing of the daemon's.
-add_library(legd_proto_config STATIC config_rules.cc oneof_copy.cc text_config.cc uri_fields.cc)
+# the simulation's), and legd's JSON printing. Nothing of the daemon's.
+add_library(legd_proto_config STATIC config_rules.cc oneof_copy.cc proto_json.cc text_config.cc
+  uri_fields.cc)
 target_include_directories(legd_proto_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(legd_proto_config PUBLIC legd_proto absl::status absl::strings
   PRIVATE legd_base legd_warnings)

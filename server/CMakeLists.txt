@@ -36,6 +36,7 @@ add_library(legd_rpc STATIC
   rpc/daemon_service.cc
   rpc/following_commands.cc
   rpc/following_service.cc
+  rpc/frame_builders.cc
   rpc/frame_transform.cc
   rpc/grpc_server.cc
   rpc/live_publisher.cc
@@ -77,7 +78,7 @@ foreach(a index.html app.js style.css)
     COMMENT "Embedding server/web/assets/${a}")
   list(APPEND _web_srcs ${_out})
 endforeach()
-add_library(legd_web STATIC web/civet_request.cc web/host_allow_list.cc web/plaintext_guard.cc web/stream_tickets.cc web/view_frame.cc
+add_library(legd_web STATIC web/civet_request.cc web/frame_encoder.cc web/host_allow_list.cc web/plaintext_guard.cc web/stream_tickets.cc web/view_frame.cc
   web/web_server.cc ${_web_srcs})
 target_link_libraries(legd_web
   PUBLIC legd_rpc legd_evaluation nlohmann_json::nlohmann_json

@@ -62,6 +62,7 @@ legd_test(config_test LABELS unit SOURCES
   server/config/config_update_test.cc
   server/config/sensor_config_test.cc
   proto/config_rules_test.cc
+  proto/proto_json_test.cc
   proto/uri_fields_test.cc
   base/host_port_test.cc
   LIBS legd_core)
@@ -89,6 +90,7 @@ legd_test(metrics_test LABELS unit SOURCES
 legd_test(rpc_test LABELS "unit;grpc" SOURCES
   server/rpc/auth_policy_test.cc
   server/rpc/following_commands_test.cc
+  server/rpc/frame_builders_test.cc
   server/rpc/frame_transform_test.cc
   server/rpc/grpc_server_test.cc
   server/rpc/live_publisher_test.cc
@@ -119,6 +121,7 @@ legd_test(web_test LABELS unit SOURCES
   server/web/host_allow_list_test.cc
   server/web/plaintext_guard_test.cc
   server/web/stream_tickets_test.cc
+  server/web/frame_encoder_test.cc
   server/web/view_frame_test.cc
   LIBS legd_web)
 # The live view's server on loopback, driven over real sockets. No gRPC

@@ -486,13 +486,7 @@ v1::GetStatusResponse LegdApp::GetStatus() const {
   }
   c->set_grpc_listen_address(grpc_listen_address_);
   c->set_metrics_listen_address(metrics_listen_address_);
-  for (const auto& e : components_.Snapshot()) {
-    auto* s = r.add_components();
-    s->set_name(e.name);
-    s->set_state(e.state);
-    s->set_detail(e.detail);
-    *s->mutable_since() = ToProto(e.since);
-  }
+  for (const auto& e : components_.Snapshot()) *r.add_components() = e.ToProto();
   auto* pipeline = r.mutable_pipeline();
   pipeline->set_mota(std::numeric_limits<double>::quiet_NaN());
   if (processor_ != nullptr) {

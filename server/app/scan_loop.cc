@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "absl/strings/strip.h"
 #include "server/web/view_frame.h"
 
 namespace legd {
@@ -76,10 +75,14 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out,
   in.out = &out;
   if (p_.rig->size() > 1) {
     // The reference is the base: every LiDAR's points at its own mount.
-    in.scan_on_base = p_.rig->sensor(sensor).on_base;
+    const RigSensor& lidar = p_.rig->sensor(sensor);
+    in.sensor = lidar.name;
+    in.scan_frame_id = lidar.frame_id;
+    in.scan_on_base = lidar.on_base;
     for (size_t k = 0; k < latest_.size(); ++k) {
+      const RigSensor& other = p_.rig->sensor(k);
       if (k != sensor && latest_[k])
-        in.other_scans.push_back({&*latest_[k], p_.rig->sensor(k).on_base});
+        in.other_scans.push_back({&*latest_[k], other.on_base, other.frame_id});
     }
   }
   in.lock = p_.following->Snapshot();
@@ -88,15 +91,10 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out,
   in.latency_p50_ms = 1000 * view_latency_.Quantile(0.5);
   in.latency_p99_ms = 1000 * view_latency_.Quantile(0.99);
   for (const auto& t : p_.publisher->Stats()) in.dropped_frames += t.dropped;
-  for (const auto& c : p_.components->Snapshot()) {
-    in.components.push_back(
-        {c.name,
-         std::string(absl::StripPrefix(v1::ComponentState_Name(c.state), "COMPONENT_STATE_")),
-         c.detail});
-  }
+  for (const auto& c : p_.components->Snapshot()) in.components.push_back(c.ToProto());
   if (p_.processor->mot_running().ground_truth > 0) in.mot = p_.processor->mot_running();
   in.token_required = p_.token_required;
-  p_.web->Publish(web::BuildViewFrame(in, *p_.view_frames, following_config_).dump());
+  p_.web->Publish(web::BuildViewFrame(in, *p_.view_frames, following_config_));
 }
 
 void ScanLoop::Reconfigure(const v1::DaemonConfig& config) {

@@ -4,6 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
+#include "google/protobuf/util/time_util.h"
 #include "server/common/logging.h"
 
 namespace legd {
@@ -108,6 +109,16 @@ std::string ComponentRegistry::Summary() const {
   return absl::StrJoin(entries, " ", [](std::string* out, const Entry& e) {
     absl::StrAppend(out, e.name, "=", ComponentStateName(e.state));
   });
+}
+
+v1::ComponentStatus ComponentRegistry::Entry::ToProto() const {
+  v1::ComponentStatus m;
+  m.set_name(name);
+  m.set_state(state);
+  m.set_detail(detail);
+  *m.mutable_since() =
+      google::protobuf::util::TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(since));
+  return m;
 }
 
 }  // namespace legd

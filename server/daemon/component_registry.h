@@ -25,6 +25,8 @@ class ComponentRegistry {
     v1::ComponentState state = v1::COMPONENT_STATE_UNSPECIFIED;
     std::string detail;
     absl::Time since;
+    // As Daemon.GetStatus, the recording and the live view report it.
+    v1::ComponentStatus ToProto() const;
   };
 
   ComponentRegistry(const Clock* clock, metrics::Registry* metrics);

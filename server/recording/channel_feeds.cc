@@ -210,11 +210,7 @@ absl::Status ChannelFeeds::Subscribe(bool fox, Enqueue enqueue) {
 }
 
 void ChannelFeeds::PostComponent(const ComponentRegistry::Entry& e, const Enqueue& enqueue) const {
-  v1::ComponentStatus m;
-  m.set_name(e.name);
-  m.set_state(e.state);
-  m.set_detail(e.detail);
-  *m.mutable_since() = TimeUtil::NanosecondsToTimestamp(absl::ToUnixNanos(e.since));
+  v1::ComponentStatus m = e.ToProto();
   // Logged when seen: a component's state may have begun long before.
   const uint64_t at = LogTimeNs(clock_->Now());
   const size_t bytes = m.ByteSizeLong() + 64;

@@ -16,6 +16,7 @@
 #include "legd/v1/perception_service.pb.h"
 #include "server/following/following_listener.h"
 #include "server/pipeline/perception_pipeline.h"
+#include "server/rpc/frame_builders.h"
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/held_frame_flusher.h"
 #include "server/rpc/topic.h"
@@ -23,16 +24,6 @@
 #include "server/rpc/track_filter_set.h"
 
 namespace legd::rpc {
-
-// The people one scan left, with what places them: what a TrackFrame is
-// built from.
-struct PeopleAfterScan {
-  std::vector<tracking::TrackedPerson> people;
-  std::optional<Rigid2> pose;  // the sensor in the fixed frame
-  absl::Time acquisition_time;
-  uint64_t scan_sequence = 0;
-  std::string sensor;
-};
 
 // The publish hub of the API: one topic per streaming RPC, fed by the scan
 // thread (scans, clusters, tracks) and by following (lock, setpoints).
@@ -74,6 +65,10 @@ class LivePublisher final : public following::FollowingListener {
                                  v1::CoordinateFrame frame) const;
   // Daemon.UpdateConfig: the gates TargetLock frames show from now on.
   void SetLockGates(const v1::TargetLockConfig& lock);
+  // The gates TargetLock frames show now.
+  LockGates lock_gates() const;
+  // Where the streams' frames are placed.
+  const FrameTransform& transform() const { return transform_; }
 
   Topic<v1::Scan>& scans() { return scans_; }
   Topic<v1::LegClusterFrame>& clusters() { return clusters_; }

@@ -1,152 +1,120 @@
 #include "server/web/view_frame.h"
 
-#include <cmath>
+#include <cstring>
 
-#include "absl/strings/strip.h"
-#include "server/rpc/proto_enums.h"
+#include "proto/proto_json.h"
+#include "server/rpc/frame_builders.h"
 
 namespace legd::web {
 namespace {
 
-// Millimetres are plenty for drawing and keep the frame small.
-double Mm(double v) { return std::round(v * 1000.0) / 1000.0; }
+void SetPose(const Rigid2& p, v1::SensorPose* m) {
+  m->set_x_m(p.x);
+  m->set_y_m(p.y);
+  m->set_yaw_rad(p.yaw);
+}
+
+// Little-endian bytes of `values`, 4 a value (the page reads them with a
+// DataView).
+template <typename T>
+std::string PackLittleEndian(const T* values, size_t n) {
+  static_assert(sizeof(T) == 4);
+  std::string bytes(4 * n, '\0');
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t u;
+    std::memcpy(&u, &values[i], 4);
+    for (int k = 0; k < 4; ++k) bytes[4 * i + k] = static_cast<char>((u >> (8 * k)) & 0xff);
+  }
+  return bytes;
+}
+
+// A scan as StreamScans sends it, placed on the base; its ranges packed,
+// its intensities left out (the page draws points).
+v1::ViewScan* AddScan(const LaserScan& scan, uint64_t scan_sequence, const std::string& frame_id,
+                      const Rigid2& on_base, v1::ViewFrame* f) {
+  v1::ViewScan* s = f->add_scans();
+  v1::Scan* m = s->mutable_scan();
+  rpc::BuildScan(scan, scan_sequence, scan.sequence, frame_id, m);
+  m->clear_intensities();
+  s->set_ranges(PackLittleEndian(m->ranges_m().data(), m->ranges_m_size()));
+  m->clear_ranges_m();
+  SetPose(on_base, s->mutable_on_base());
+  return s;
+}
+
+// Per beam, the index of the cluster its point belongs to, or -1.
+void SetBeamClusters(const LaserScan& scan, const std::vector<perception::LegCandidate>& clusters,
+                     v1::ViewScan* s) {
+  std::vector<int32_t> of(scan.ranges_m.size(), -1);
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    for (const auto& p : clusters[c].cluster.points) {
+      if (p.beam >= 0 && static_cast<size_t>(p.beam) < of.size())
+        of[p.beam] = static_cast<int32_t>(c);
+    }
+  }
+  s->set_beam_cluster(PackLittleEndian(of.data(), of.size()));
+}
+
+void SetStatus(const ViewInputs& in, v1::ViewStatus* s) {
+  s->set_scan_rate_hz(in.scan_rate_hz);
+  s->set_latency_p50_ms(in.latency_p50_ms);
+  s->set_latency_p99_ms(in.latency_p99_ms);
+  s->set_dropped_frames(in.dropped_frames);
+  for (const auto& c : in.components) *s->add_components() = c;
+  if (!in.mot || in.mot->ground_truth == 0) return;
+  const evaluation::MotSummary& m = *in.mot;
+  v1::ViewMot* mot = s->mutable_mot();
+  mot->set_ground_truth(m.ground_truth);
+  mot->set_matches(m.detections());
+  mot->set_misses(m.misses);
+  mot->set_false_positives(m.false_positives);
+  mot->set_id_switches(m.switches);
+  mot->set_mota(m.mota());
+  mot->set_motp_m(m.detections() > 0 ? m.distance_sum / m.detections() : 0.0);
+}
 
 }  // namespace
 
-nlohmann::json BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& frames,
-                              const v1::FollowingConfig& following) {
-  using nlohmann::json;
+v1::ViewFrame BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& frames,
+                             const v1::FollowingConfig& following) {
+  v1::ViewFrame f;
   const rpc::TargetFrame base = frames.For(v1::FRAME_BASE, in.sensor_pose);
-  const Rigid2 vel{0, 0, base.fixed_to_frame_yaw};
-  json j;
-  j["scan_sequence"] = in.scan_sequence;
-  j["frame_id"] = base.frame_id;
-  // The base in the fixed frame, so the page keeps trails over ground.
-  {
-    const rpc::TargetFrame odom = frames.For(v1::FRAME_ODOM, in.sensor_pose);
-    // base -> fixed = (sensor -> fixed) * (base -> sensor) = odom.from_sensor * inverse(mount).
-    const Rigid2 p = odom.from_sensor * base.from_sensor.Inverse();
-    j["pose"] = {{"x", Mm(p.x)}, {"y", Mm(p.y)}, {"yaw", p.yaw}};
-  }
+  f.set_scan_sequence(in.scan_sequence);
+  f.set_frame_id(base.frame_id);
+  // base -> fixed = (sensor -> fixed) * (base -> sensor) = odom.from_sensor * inverse(mount).
+  const rpc::TargetFrame odom = frames.For(v1::FRAME_ODOM, in.sensor_pose);
+  SetPose(odom.from_sensor * base.from_sensor.Inverse(), f.mutable_pose());
 
-  // Points, coloured by cluster: parallel arrays (x, y, cluster index or -1).
-  const auto& scan = *in.scan;
-  std::vector<int> cluster_of(scan.ranges_m.size(), -1);
-  for (size_t c = 0; c < in.out->clusters.size(); ++c) {
-    for (const auto& p : in.out->clusters[c].cluster.points) {
-      if (p.beam >= 0 && static_cast<size_t>(p.beam) < cluster_of.size())
-        cluster_of[p.beam] = static_cast<int>(c);
-    }
-  }
-  json px = json::array(), py = json::array(), pc = json::array();
-  const auto add_points = [&](const LaserScan& points, const Rigid2& on_base,
-                              const std::vector<int>* clusters) {
-    for (size_t i = 0; i < points.ranges_m.size(); ++i) {
-      const float r = points.ranges_m[i];
-      if (!points.IsValidRange(r)) continue;
-      const double a = points.BeamAngle(i);
-      double x, y;
-      on_base.Apply(r * std::cos(a), r * std::sin(a), &x, &y);
-      px.push_back(Mm(x));
-      py.push_back(Mm(y));
-      pc.push_back(clusters != nullptr ? (*clusters)[i] : -1);
-    }
-  };
   const Rigid2 scan_on_base = in.scan_on_base.value_or(base.from_sensor);
-  add_points(scan, scan_on_base, &cluster_of);
-  for (const auto& [other, on_base] : in.other_scans) add_points(*other, on_base, nullptr);
-  j["points"] = {{"x", px}, {"y", py}, {"cluster", pc}};
+  const std::string& scan_frame =
+      in.scan_frame_id.empty() ? frames.sensor_frame_id() : in.scan_frame_id;
+  SetBeamClusters(*in.scan, in.out->clusters,
+                  AddScan(*in.scan, in.scan_sequence, scan_frame, scan_on_base, &f));
+  for (const auto& other : in.other_scans)
+    AddScan(*other.scan, in.scan_sequence, other.frame_id, other.on_base, &f);
 
-  json clusters = json::array();
-  for (size_t c = 0; c < in.out->clusters.size(); ++c) {
-    const auto& cl = in.out->clusters[c];
-    double x, y;
-    scan_on_base.Apply(cl.cluster.mean_x, cl.cluster.mean_y, &x, &y);
-    clusters.push_back({{"id", c},
-                        {"x", Mm(x)},
-                        {"y", Mm(y)},
-                        {"score", Mm(cl.score.score)},
-                        {"is_leg", cl.score.is_leg}});
-  }
-  j["clusters"] = clusters;
+  const rpc::TargetFrame clusters_on_base{scan_on_base, base.fixed_to_frame_yaw, base.frame_id};
+  rpc::BuildClusterFrame(*in.scan, in.scan_sequence, in.out->clusters, clusters_on_base,
+                         /*legs_only=*/false, in.sensor, f.mutable_clusters());
+  rpc::TrackFilter all;
+  all.frame = v1::FRAME_BASE;
+  const rpc::PeopleAfterScan after{in.out->people, in.sensor_pose, in.scan->acquisition_time,
+                                   in.scan_sequence, in.sensor};
+  rpc::BuildTrackFrame(frames, after, all, f.mutable_tracks());
+  const rpc::LockGates gates{following.lock().bearing_rate_gate_radps(),
+                             following.lock().displacement_gate_m()};
+  rpc::BuildTargetLock(in.lock, frames, v1::FRAME_BASE, gates, f.mutable_lock());
+  rpc::BuildSetpoint(in.setpoint, frames.base_frame_id(), f.mutable_setpoint());
 
-  json tracks = json::array();
-  for (const auto& p : in.out->people) {
-    double x, y, vx, vy;
-    base.from_sensor.Apply(p.sensor_x, p.sensor_y, &x, &y);
-    vel.Rotate(p.vx, p.vy, &vx, &vy);
-    tracks.push_back(
-        {{"id", p.id},
-         {"x", Mm(x)},
-         {"y", Mm(y)},
-         {"vx", Mm(vx)},
-         {"vy", Mm(vy)},
-         {"state", p.state == tracking::PersonState::kOccluded ? "OCCLUDED" : "CONFIRMED"},
-         {"confidence", Mm(p.confidence)}});
-  }
-  j["tracks"] = tracks;
-
-  const auto& l = in.lock.lock;
-  json lock = {{"state", rpc::ShortName(l.state)},
-               {"track_id", l.track_id},
-               {"following_enabled", in.lock.following_enabled},
-               {"emergency_stop", in.lock.emergency_stop},
-               {"bearing_rate_radps", Mm(l.bearing_rate_radps)},
-               {"displacement_m", Mm(l.displacement_m)},
-               {"bearing_rate_gate_radps", following.lock().bearing_rate_gate_radps()},
-               {"displacement_gate_m", following.lock().displacement_gate_m()}};
-  if (l.state == following::LockState::kLocked || l.state == following::LockState::kOccluded ||
-      l.state == following::LockState::kSearching) {
-    double sx, sy;
-    rpc::TargetInSensorFrame(l, in.sensor_pose, &sx, &sy);
-    double x, y;
-    base.from_sensor.Apply(sx, sy, &x, &y);
-    lock["x"] = Mm(x);
-    lock["y"] = Mm(y);
-    lock["range_m"] = Mm(std::hypot(sx, sy));
-    lock["bearing_rad"] = Mm(std::atan2(sy, sx));
-  }
-  if (in.lock.last_event) {
-    lock["last_event"] = {{"number", in.lock.event_count},
-                          {"kind", following::LockEventName(in.lock.last_event->kind)},
-                          {"track_id", in.lock.last_event->track_id},
-                          {"previous_track_id", in.lock.last_event->previous_track_id},
-                          {"reason", in.lock.last_event->reason}};
-  }
-  j["lock"] = lock;
-
-  j["setpoint"] = {{"linear_mps", Mm(in.setpoint.linear_mps)},
-                   {"angular_radps", Mm(in.setpoint.angular_radps)},
-                   {"left_wheel_mps", Mm(in.setpoint.left_wheel_mps)},
-                   {"right_wheel_mps", Mm(in.setpoint.right_wheel_mps)},
-                   {"limit_reason", rpc::ShortName(in.setpoint.limit_reason)}};
-
-  json components = json::array();
-  for (const auto& c : in.components)
-    components.push_back({{"name", c.name}, {"state", c.state}, {"detail", c.detail}});
-  json status = {{"scan_rate_hz", Mm(in.scan_rate_hz)},
-                 {"latency_p50_ms", Mm(in.latency_p50_ms)},
-                 {"latency_p99_ms", Mm(in.latency_p99_ms)},
-                 {"dropped_frames", in.dropped_frames},
-                 {"components", components},
-                 {"mot", nullptr}};
-  if (in.mot && in.mot->ground_truth > 0) {
-    const auto& m = *in.mot;
-    status["mot"] = {{"ground_truth", m.ground_truth},
-                     {"matches", m.detections()},
-                     {"misses", m.misses},
-                     {"false_positives", m.false_positives},
-                     {"id_switches", m.switches},
-                     {"mota", m.mota()},
-                     {"motp_m", m.detections() > 0 ? m.distance_sum / m.detections() : 0.0}};
-  }
-  j["status"] = status;
+  SetStatus(in, f.mutable_status());
   const auto& c = following.controller();
-  j["geometry"] = {{"safe_distance_m", c.safe_distance_m()},
-                   {"footprint_radius_m", c.footprint_radius_m()},
-                   {"stop_margin_m", c.stop_margin_m()}};
-  j["token_required"] = in.token_required;
-  return j;
+  f.mutable_geometry()->set_safe_distance_m(c.safe_distance_m());
+  f.mutable_geometry()->set_footprint_radius_m(c.footprint_radius_m());
+  f.mutable_geometry()->set_stop_margin_m(c.stop_margin_m());
+  f.set_token_required(in.token_required);
+  return f;
 }
+
+std::string ViewFrameJson(const v1::ViewFrame& frame) { return ProtoJson(frame); }
 
 }  // namespace legd::web

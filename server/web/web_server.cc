@@ -126,7 +126,10 @@ WebServer::WebServer(Options options, const rpc::AuthPolicy* auth,
                 ->Add({})),
       dropped_(m->NewCounterFamily("legd_web_frames_dropped_total",
                                    "Live view frames a browser missed (latest-wins)")
-                   ->Add({})) {}
+                   ->Add({})),
+      encoder_(std::make_unique<FrameEncoder>(
+          [this](std::string json) { Publish(std::move(json)); }, [this] { CountMissedByAll(); })) {
+}
 
 absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& options,
                                                             const rpc::AuthPolicy* auth,
@@ -208,6 +211,7 @@ absl::Status WebServer::PreparePage(const HostPort& address) {
 }
 
 WebServer::~WebServer() {
+  encoder_.reset();
   if (ctx_ == nullptr) return;
   // civetweb closes every WebSocket (OnWsClose ends its sender) and is
   // woken from its poll by a connection.
@@ -226,6 +230,19 @@ bool WebServer::WantsFrame() const {
 size_t WebServer::viewers() const {
   legd::MutexLock l(&mu_);
   return viewers_.size();
+}
+
+void WebServer::Publish(v1::ViewFrame frame) {
+  {
+    legd::MutexLock l(&mu_);
+    last_frame_ = clock_->Now();
+  }
+  encoder_->Submit(std::move(frame));
+}
+
+void WebServer::CountMissedByAll() {
+  legd::MutexLock l(&mu_);
+  dropped_->Increment(static_cast<double>(viewers_.size()));
 }
 
 void WebServer::Publish(std::string json) {

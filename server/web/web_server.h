@@ -18,6 +18,7 @@
 #include "server/rpc/auth_policy.h"
 #include "server/rpc/following_commands.h"
 #include "server/rpc/following_control_interface.h"
+#include "server/web/frame_encoder.h"
 #include "server/web/host_allow_list.h"
 #include "server/web/stream_tickets.h"
 
@@ -64,7 +65,10 @@ class WebServer {
   const std::string& listen_address() const { return listen_address_; }
   // Whether a frame published now would reach anyone (build it only then).
   bool WantsFrame() const;
-  // Hands one JSON frame to every viewer's slot.
+  // Hands one frame to the encoder, which prints it as JSON once, off the
+  // caller's thread, and puts it in every viewer's slot.
+  void Publish(v1::ViewFrame frame);
+  // Puts one JSON frame in every viewer's slot.
   void Publish(std::string json);
   size_t viewers() const;
 
@@ -84,6 +88,8 @@ class WebServer {
   static int OnWsData(mg_connection* conn, int bits, char* data, size_t len, void* self);
   static void OnWsClose(const mg_connection* conn, void* self);
   void SendLoop(std::shared_ptr<Viewer> v);
+  // A frame the encoder replaced before printing it: every viewer missed it.
+  void CountMissedByAll();
   // The /api/ guards: from the page (its headers, origin and secret), then
   // the RPCs' authorization for `access`.
   absl::Status CheckFromPage(const mg_connection* conn) const;
@@ -112,6 +118,8 @@ class WebServer {
   metrics::Gauge* viewers_gauge_;
   metrics::Counter* sent_;
   metrics::Counter* dropped_;
+  // Before civetweb stops (~WebServer): its sink writes to the viewers.
+  std::unique_ptr<FrameEncoder> encoder_;
 };
 
 }  // namespace legd::web

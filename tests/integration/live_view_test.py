@@ -29,6 +29,7 @@ ARTIFACTS = os.environ.get("LEGD_ARTIFACT_DIR", tempfile.gettempdir())
 WORK = tempfile.mkdtemp(prefix="legd_web_")
 legd_stubs.generate(WORK)
 import grpc  # noqa: E402
+from google.protobuf import json_format  # noqa: E402
 from legd.v1 import following_service_pb2 as fpb, following_service_pb2_grpc as fgrpc  # noqa: E402
 from legd.v1 import perception_service_pb2 as ppb, perception_service_pb2_grpc as pgrpc  # noqa: E402
 from legd.v1 import streams_pb2  # noqa: E402
@@ -159,7 +160,7 @@ class LiveViewInChromium(unittest.TestCase):
         return self.browser.js(
             "const v = window.legdView; if (!v || !v.latest) return null;"
             "return {frames: v.frames, seq: v.latest.scan_sequence, connected: v.connected,"
-            " tracks: v.latest.tracks.map(t => ({id: t.id, x: t.x, y: t.y, state: t.state}))};")
+            " tracks: v.latest.tracks.tracks};")
 
     def test_1_draws_the_tracks_stream_tracks_delivers_and_keeps_updating(self):
         wait_for(lambda: (self.page_frame() or {}).get("frames", 0) >= 20, 30, "live data in the page")
@@ -184,21 +185,19 @@ class LiveViewInChromium(unittest.TestCase):
         stop.set()
         stream.cancel()
         reader.join(timeout=5)
-        seqs = [s["seq"] for s in samples]
+        seqs = [int(s["seq"]) for s in samples]
         self.assertEqual(seqs, sorted(seqs))
         self.assertGreater(seqs[-1] - seqs[0], 20, "the page stopped updating: %s" % seqs)
         compared = 0
         for s in samples:
-            frame = by_scan.get(s["seq"])
+            frame = by_scan.get(int(s["seq"]))
             if frame is None:
                 continue
             compared += 1
-            drawn = {t["id"]: t for t in s["tracks"]}
-            streamed = {t.id: t for t in frame.tracks}
-            self.assertEqual(set(drawn), set(streamed), "scan %d" % s["seq"])
-            for tid, t in streamed.items():
-                self.assertAlmostEqual(drawn[tid]["x"], t.x_m, delta=0.0011)
-                self.assertAlmostEqual(drawn[tid]["y"], t.y_m, delta=0.0011)
+            # The page's tracks are the stream's messages, field for field
+            # and to the last bit (proto JSON prints doubles exactly).
+            drawn = json_format.ParseDict({"tracks": s["tracks"]}, ppb.TrackFrame())
+            self.assertEqual(list(drawn.tracks), list(frame.tracks), "scan %s" % s["seq"])
         self.assertGreaterEqual(compared, 4, "page scans %s not in the stream" % seqs)
         self.assertTrue(any(s["tracks"] for s in samples), "the simulation has people")
 
@@ -208,9 +207,9 @@ class LiveViewInChromium(unittest.TestCase):
         visible_track = (
             "const v = window.legdView, c = document.getElementById('canvas');"
             "if (!v.drawn) return null;"
-            "for (const t of v.drawn.tracks) {"
-            "  if (t.state !== 'CONFIRMED') continue;"
-            "  const p = v.screenOf(t.x, t.y);"
+            "for (const t of v.drawn.tracks.tracks) {"
+            "  if (t.state !== 'TRACK_STATE_CONFIRMED') continue;"
+            "  const p = v.screenOf(t.x_m, t.y_m);"
             "  if (p.x > 20 && p.x < c.clientWidth - 20 && p.y > 50 && p.y < c.clientHeight - 20)"
             "    return {id: t.id, sx: p.x, sy: p.y};"
             "}"
@@ -242,14 +241,14 @@ class LiveViewInChromium(unittest.TestCase):
         # already be hidden behind another for a scan or two (OCCLUDED keeps
         # the lock and its track id; seen on a loaded machine).
         self.assertIn(lock.state, (fpb.LOCK_STATE_LOCKED, fpb.LOCK_STATE_OCCLUDED), lock)
-        self.assertEqual(lock.track_id, track["id"])
+        self.assertEqual(str(lock.track_id), track["id"])
         self.browser.js("window.legdView.paused = false;")
         # The lock shows on the page too.
         wait_for(lambda: self.browser.js("return window.legdView.latest.lock.track_id;") == track["id"], 10,
                  "the lock on the page")
 
     def test_3_screenshot(self):
-        wait_for(lambda: self.browser.js("return window.legdView.latest.lock.state;") == "LOCKED", 10,
+        wait_for(lambda: self.browser.js("return window.legdView.latest.lock.state;") == "LOCK_STATE_LOCKED", 10,
                  "the lock to be drawn")
         time.sleep(0.5)
         os.makedirs(ARTIFACTS, exist_ok=True)

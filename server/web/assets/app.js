@@ -1,7 +1,9 @@
 // legd live view: draws the frames legd pushes over /ws, top-down in the
 // robot base frame (x ahead, y left), and sends the controls to /api/*.
-// window.legdView exposes the state for tests and for debugging in the
-// browser console.
+// Each frame is a legd.v1.ViewFrame in proto JSON (proto/legd/v1/
+// live_view.proto): the streams' own messages, so field names, enum names
+// and 64-bit ids (strings) are the API's. window.legdView exposes the state
+// for tests and for debugging in the browser console.
 "use strict";
 
 (function () {
@@ -17,6 +19,7 @@
     frames: 0,            // frames received
     latest: null,         // the latest frame
     drawn: null,          // the frame on screen (differs while paused)
+    points: null,         // its scan points: {x, y, cluster} in the base frame
     paused: false,
     scale: 80,            // pixels per metre
     panX: 0, panY: 0,     // pixels
@@ -48,33 +51,66 @@
   }
   window.addEventListener("resize", resize);
 
+  // An enum value's name without its type's prefix: "LOCKED" for
+  // "LOCK_STATE_LOCKED".
+  const short = (value, prefix) => (value.startsWith(prefix) ? value.slice(prefix.length) : value);
+
   // Fixed frame <-> base frame, through the robot's pose in the frame.
   function baseToFixed(pose, x, y) {
-    const c = Math.cos(pose.yaw), s = Math.sin(pose.yaw);
-    return { x: pose.x + c * x - s * y, y: pose.y + s * x + c * y };
+    const c = Math.cos(pose.yaw_rad), s = Math.sin(pose.yaw_rad);
+    return { x: pose.x_m + c * x - s * y, y: pose.y_m + s * x + c * y };
   }
   function fixedToBase(pose, p) {
-    const c = Math.cos(pose.yaw), s = Math.sin(pose.yaw), dx = p.x - pose.x, dy = p.y - pose.y;
+    const c = Math.cos(pose.yaw_rad), s = Math.sin(pose.yaw_rad), dx = p.x - pose.x_m, dy = p.y - pose.y_m;
     return [c * dx + s * dy, -s * dx + c * dy];
+  }
+
+  // The little-endian words the frame packs in base64 (ViewScan.ranges,
+  // .beam_cluster).
+  function words(base64) {
+    const text = atob(base64), bytes = new Uint8Array(text.length);
+    for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+    return new DataView(bytes.buffer);
+  }
+
+  // Every LiDAR's valid readings as points on the base, with the cluster of
+  // each (-1: none).
+  function scanPoints(f) {
+    const pts = { x: [], y: [], cluster: [] };
+    for (const { scan, on_base: m, ranges: packed, beam_cluster: packedClusters } of f.scans) {
+      const c = Math.cos(m.yaw_rad), s = Math.sin(m.yaw_rad);
+      const ranges = words(packed), clusters = words(packedClusters);
+      for (let i = 0; i < ranges.byteLength / 4; i++) {
+        const r = ranges.getFloat32(4 * i, true);  // NaN: missing, Infinity: no echo
+        if (!(r > scan.range_min_m && r < scan.range_max_m)) continue;
+        const a = scan.angle_min_rad + i * scan.angle_increment_rad, px = r * Math.cos(a), py = r * Math.sin(a);
+        pts.x.push(m.x_m + c * px - s * py);
+        pts.y.push(m.y_m + s * px + c * py);
+        pts.cluster.push(clusters.byteLength ? clusters.getInt32(4 * i, true) : -1);
+      }
+    }
+    return pts;
+  }
+  function show(f) {
+    view.drawn = f;
+    view.points = scanPoints(f);
+    draw();
+    panel(f);
   }
 
   function onFrame(f) {
     view.frames += 1;
     view.latest = f;
     const alive = new Set();
-    for (const t of f.tracks) {
+    for (const t of f.tracks.tracks) {
       alive.add(t.id);
       const trail = view.trails.get(t.id) || [];
-      trail.push(baseToFixed(f.pose, t.x, t.y));
+      trail.push(baseToFixed(f.pose, t.x_m, t.y_m));
       if (trail.length > TRAIL) trail.shift();
       view.trails.set(t.id, trail);
     }
     for (const id of [...view.trails.keys()]) if (!alive.has(id)) view.trails.delete(id);
-    if (!view.paused) {
-      view.drawn = f;
-      draw();
-      panel(f);
-    }
+    if (!view.paused) show(f);
   }
 
   function line(x0, y0, x1, y1) {
@@ -111,7 +147,7 @@
     ctx.setLineDash([]);
     // Stop zone: the circular footprint widened by the margin; red while
     // something slows, stops or diverts the robot.
-    const reason = f.setpoint.limit_reason;
+    const reason = short(f.setpoint.limit_reason, "LIMIT_REASON_");
     ctx.strokeStyle = reason === "OBSTACLE" || reason === "SLOW_DOWN" || reason === "DETOUR" ? "#e53" : "#a83";
     ctx.beginPath(); ctx.arc(cx, cy, (g.footprint_radius_m + g.stop_margin_m) * view.scale, 0, 2 * Math.PI); ctx.stroke();
     // The robot: a triangle pointing ahead.
@@ -128,7 +164,7 @@
     const dpr = window.devicePixelRatio || 1;
     drawRobot(f);
     // Scan points, coloured by cluster (grey: no cluster).
-    const pts = f.points;
+    const pts = view.points;
     for (let i = 0; i < pts.x.length; i++) {
       const c = pts.cluster[i];
       ctx.fillStyle = c < 0 ? "#777" : CLUSTER_COLOURS[c % CLUSTER_COLOURS.length];
@@ -137,16 +173,17 @@
     }
     // Leg clusters with their score.
     ctx.font = `${10 * dpr}px sans-serif`;
-    for (const c of f.clusters) {
+    for (const c of f.clusters.clusters) {
       if (!c.is_leg && c.score < 0.2) continue;
       ctx.strokeStyle = c.is_leg ? "#4fc3f7" : "#555"; ctx.lineWidth = dpr;
-      circle(c.x, c.y, 0.1 * view.scale, false);
+      circle(c.x_m, c.y_m, 0.1 * view.scale, false);
       ctx.fillStyle = c.is_leg ? "#4fc3f7" : "#777";
-      const [px, py] = toScreen(c.x, c.y);
+      const [px, py] = toScreen(c.x_m, c.y_m);
       ctx.fillText(c.score.toFixed(2), px + 0.11 * view.scale, py + 4 * dpr);
     }
     // Tracks: trail, velocity arrow, id.
-    for (const t of f.tracks) {
+    const l = f.lock, lockState = short(l.state, "LOCK_STATE_");
+    for (const t of f.tracks.tracks) {
       const trail = view.trails.get(t.id) || [];
       ctx.strokeStyle = "#8a8"; ctx.lineWidth = dpr;
       ctx.beginPath();
@@ -155,25 +192,27 @@
         if (k === 0) ctx.moveTo(px, py); else ctx.lineTo(px, py);
       });
       ctx.stroke();
-      const locked = f.lock.track_id === t.id && f.lock.state !== "UNLOCKED";
-      ctx.fillStyle = locked ? "#ff5252" : t.state === "OCCLUDED" ? "#777" : "#66bb6a";
-      circle(t.x, t.y, (locked ? 9 : 7) * dpr, true);
+      const locked = l.track_id === t.id && lockState !== "UNLOCKED";
+      ctx.fillStyle = locked ? "#ff5252" : t.state === "TRACK_STATE_OCCLUDED" ? "#777" : "#66bb6a";
+      circle(t.x_m, t.y_m, (locked ? 9 : 7) * dpr, true);
       ctx.strokeStyle = ctx.fillStyle; ctx.lineWidth = 2 * dpr;
-      line(t.x, t.y, t.x + t.vx, t.y + t.vy);
+      line(t.x_m, t.y_m, t.x_m + t.vx_mps, t.y_m + t.vy_mps);
       ctx.fillStyle = "#fff"; ctx.font = `bold ${11 * dpr}px sans-serif`;
-      const [px, py] = toScreen(t.x, t.y);
+      const [px, py] = toScreen(t.x_m, t.y_m);
       ctx.fillText(`#${t.id}`, px + 10 * dpr, py - 8 * dpr);
     }
     // The target and its gates: L_p as a circle of allowed displacement.
-    const l = f.lock;
-    if (l.x !== undefined) {
-      ctx.strokeStyle = l.state === "LOCKED" ? "#ff5252" : "#ffa000"; ctx.lineWidth = 1.5 * dpr;
+    if (hasTarget(l)) {
+      ctx.strokeStyle = lockState === "LOCKED" ? "#ff5252" : "#ffa000"; ctx.lineWidth = 1.5 * dpr;
       ctx.setLineDash([4, 4]);
-      circle(l.x, l.y, l.displacement_gate_m * view.scale, false);
+      circle(l.x_m, l.y_m, l.displacement_gate_m * view.scale, false);
       ctx.setLineDash([]);
-      line(0, 0, l.x, l.y);
+      line(0, 0, l.x_m, l.y_m);
     }
   }
+
+  // The lock has a place while it holds or predicts one.
+  const hasTarget = (l) => ["LOCKED", "OCCLUDED", "SEARCHING"].includes(short(l.state, "LOCK_STATE_"));
 
   function rows(table, entries) {
     table.innerHTML = "";
@@ -192,21 +231,21 @@
       ["scan rate", `${fmt(s.scan_rate_hz, 1)} Hz`],
       ["latency p50 / p99", `${fmt(s.latency_p50_ms)} / ${fmt(s.latency_p99_ms)} ms`],
       ["dropped frames", s.dropped_frames],
-      ["people", f.tracks.length],
+      ["people", f.tracks.tracks.length],
     ]);
     const l = f.lock;
     rows(document.getElementById("lock"), [
-      ["state", l.state + (l.track_id ? ` #${l.track_id}` : "")],
-      ["range / bearing", l.range_m !== undefined ? `${fmt(l.range_m)} m / ${fmt(l.bearing_rad * 180 / Math.PI, 0)}°` : "–"],
+      ["state", short(l.state, "LOCK_STATE_") + (l.track_id !== "0" ? ` #${l.track_id}` : "")],
+      ["range / bearing", hasTarget(l) ? `${fmt(l.range_m)} m / ${fmt(l.bearing_rad * 180 / Math.PI, 0)}°` : "–"],
       ["Δθ/Δt (gate)", `${fmt(l.bearing_rate_radps)} (${fmt(l.bearing_rate_gate_radps, 1)}) rad/s`],
       ["Lp (gate)", `${fmt(l.displacement_m)} (${fmt(l.displacement_gate_m)}) m`],
-      ["last event", l.last_event ? `${l.last_event.kind} #${l.last_event.track_id}` : "–"],
+      ["last event", l.last_event ? `${short(l.last_event.kind, "LOCK_EVENT_KIND_")} #${l.last_event.track_id}` : "–"],
     ]);
     const sp = f.setpoint;
     rows(document.getElementById("setpoint"), [
       ["v / ω", `${fmt(sp.linear_mps)} m/s / ${fmt(sp.angular_radps)} rad/s`],
       ["left / right", `${fmt(sp.left_wheel_mps)} / ${fmt(sp.right_wheel_mps)} m/s`],
-      ["limit", sp.limit_reason],
+      ["limit", short(sp.limit_reason, "LIMIT_REASON_")],
       ["following", l.following_enabled ? "on" : "off"],
       ["e-stop", l.emergency_stop ? "SET" : "clear"],
     ]);
@@ -216,7 +255,8 @@
       ["ground truth", m.ground_truth], ["matches", m.matches], ["misses", m.misses],
       ["false positives", m.false_positives], ["ID switches", m.id_switches],
     ] : [["", "no ground truth from this source"]]);
-    rows(document.getElementById("components"), s.components.map((c) => [c.name, `${c.state} ${c.detail}`]));
+    rows(document.getElementById("components"),
+      s.components.map((c) => [c.name, `${short(c.state, "COMPONENT_STATE_")} ${c.detail}`]));
     document.getElementById("follow").classList.toggle("on", l.following_enabled);
     document.getElementById("estop").textContent = l.emergency_stop ? "E-STOP (set)" : "E-STOP";
   }
@@ -262,7 +302,7 @@
   document.getElementById("pause").onclick = (e) => {
     view.paused = !view.paused;
     e.target.textContent = view.paused ? "Resume" : "Pause";
-    if (!view.paused && view.latest) { view.drawn = view.latest; draw(); panel(view.latest); }
+    if (!view.paused && view.latest) show(view.latest);
   };
   document.getElementById("reset").onclick = () => { view.panX = view.panY = 0; view.scale = 80; draw(); };
   document.getElementById("follow").onclick = () =>
@@ -297,8 +337,8 @@
     const rect = canvas.getBoundingClientRect(), ratio = canvas.width / canvas.clientWidth;
     const px = (e.clientX - rect.left) * ratio, py = (e.clientY - rect.top) * ratio;
     let best = null, bestD = 20 * ratio;
-    for (const t of f.tracks) {
-      const [tx, ty] = toScreen(t.x, t.y), d = Math.hypot(tx - px, ty - py);
+    for (const t of f.tracks.tracks) {
+      const [tx, ty] = toScreen(t.x_m, t.y_m), d = Math.hypot(tx - px, ty - py);
       if (d < bestD) { best = t; bestD = d; }
     }
     if (best) control("/api/lock", { track_id: best.id });

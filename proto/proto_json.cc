@@ -1,0 +1,18 @@
+#include "proto/proto_json.h"
+
+#include "google/protobuf/util/json_util.h"
+
+namespace legd {
+
+std::string ProtoJson(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  options.always_print_primitive_fields = true;
+  std::string json;
+  // Printing fails only for an Any whose type is unknown, which no legd
+  // message holds.
+  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
+  return json;
+}
+
+}  // namespace legd
