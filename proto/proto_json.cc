@@ -9,9 +9,7 @@ std::string ProtoJson(const google::protobuf::Message& message) {
   options.preserve_proto_field_names = true;
   options.always_print_primitive_fields = true;
   std::string json;
-  // Printing fails only for an Any whose type is unknown, which no legd
-  // message holds.
-  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
+  if (!google::protobuf::util::MessageToJsonString(message, &json, options).ok()) return "";
   return json;
 }
 

@@ -65,7 +65,7 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out,
   view_latency_.Add(latency_s);
   if (p_.rig->size() > 1) {
     latest_.resize(p_.rig->size());
-    latest_[sensor] = frame.scan;
+    latest_[sensor] = LatestScan{frame.scan, scan_sequence};
   }
   if (p_.web == nullptr || p_.following == nullptr || !p_.web->WantsFrame()) return;
   web::ViewInputs in;
@@ -73,16 +73,21 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out,
   in.scan_sequence = scan_sequence;
   in.sensor_pose = frame.sensor_pose;
   in.out = &out;
-  if (p_.rig->size() > 1) {
-    // The reference is the base: every LiDAR's points at its own mount.
-    const RigSensor& lidar = p_.rig->sensor(sensor);
+  // As LivePublisher names a LiDAR (OnFrame): by its name when it has one.
+  const RigSensor& lidar = p_.rig->sensor(sensor);
+  if (!lidar.name.empty()) {
     in.sensor = lidar.name;
     in.scan_frame_id = lidar.frame_id;
+  }
+  if (p_.rig->size() > 1) {
+    // The reference is the base: every LiDAR's points at its own mount.
     in.scan_on_base = lidar.on_base;
     for (size_t k = 0; k < latest_.size(); ++k) {
       const RigSensor& other = p_.rig->sensor(k);
-      if (k != sensor && latest_[k])
-        in.other_scans.push_back({&*latest_[k], other.on_base, other.frame_id});
+      if (k != sensor && latest_[k]) {
+        in.other_scans.push_back({&latest_[k]->scan, latest_[k]->scan_sequence, other.on_base,
+                                  other.name, other.frame_id});
+      }
     }
   }
   in.lock = p_.following->Snapshot();

@@ -58,7 +58,12 @@ class ScanLoop {
   web::LatencyWindow view_latency_ ABSL_GUARDED_BY(mu_);
   v1::FollowingConfig following_config_ ABSL_GUARDED_BY(mu_);
   // The other LiDARs' latest scans, for the live view.
-  std::vector<std::optional<LaserScan>> latest_ ABSL_GUARDED_BY(mu_);
+  // Each LiDAR's latest scan with its sequence, drawn with the others'.
+  struct LatestScan {
+    LaserScan scan;
+    uint64_t scan_sequence = 0;
+  };
+  std::vector<std::optional<LatestScan>> latest_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace legd

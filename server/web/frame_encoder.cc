@@ -39,7 +39,8 @@ void FrameEncoder::Run() {
       frame = std::move(*waiting_);
       waiting_.reset();
     }
-    sink_(ViewFrameJson(frame));
+    std::string json = ViewFrameJson(frame);
+    if (!json.empty()) sink_(std::move(json));
   }
 }
 

@@ -14,9 +14,10 @@ namespace legd::web {
 // Prints the live view's frames as JSON (ViewFrameJson) on a thread of its
 // own, once per frame for every browser, and hands each to `sink`. The scan
 // thread only moves a message in: printing an R2000 scan's frame takes
-// about 2 ms (docs/performance.md), building it a few microseconds. Newest
+// about 0.5 ms (docs/performance.md), building it about 15 µs. Newest
 // wins: a frame still waiting when the next comes is replaced, and
-// `on_replaced` is called for it.
+// `on_replaced` is called for it. A frame that cannot be printed (a string
+// that is not UTF-8) is skipped.
 class FrameEncoder {
  public:
   using Sink = std::function<void(std::string json)>;

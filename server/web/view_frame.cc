@@ -30,11 +30,12 @@ std::string PackLittleEndian(const T* values, size_t n) {
 
 // A scan as StreamScans sends it, placed on the base; its ranges packed,
 // its intensities left out (the page draws points).
-v1::ViewScan* AddScan(const LaserScan& scan, uint64_t scan_sequence, const std::string& frame_id,
-                      const Rigid2& on_base, v1::ViewFrame* f) {
+v1::ViewScan* AddScan(const LaserScan& scan, uint64_t scan_sequence, const std::string& sensor,
+                      const std::string& frame_id, const Rigid2& on_base, v1::ViewFrame* f) {
   v1::ViewScan* s = f->add_scans();
   v1::Scan* m = s->mutable_scan();
   rpc::BuildScan(scan, scan_sequence, scan.sequence, frame_id, m);
+  m->set_sensor(sensor);
   m->clear_intensities();
   s->set_ranges(PackLittleEndian(m->ranges_m().data(), m->ranges_m_size()));
   m->clear_ranges_m();
@@ -89,9 +90,9 @@ v1::ViewFrame BuildViewFrame(const ViewInputs& in, const rpc::FrameTransform& fr
   const std::string& scan_frame =
       in.scan_frame_id.empty() ? frames.sensor_frame_id() : in.scan_frame_id;
   SetBeamClusters(*in.scan, in.out->clusters,
-                  AddScan(*in.scan, in.scan_sequence, scan_frame, scan_on_base, &f));
+                  AddScan(*in.scan, in.scan_sequence, in.sensor, scan_frame, scan_on_base, &f));
   for (const auto& other : in.other_scans)
-    AddScan(*other.scan, in.scan_sequence, other.frame_id, other.on_base, &f);
+    AddScan(*other.scan, other.scan_sequence, other.sensor, other.frame_id, other.on_base, &f);
 
   const rpc::TargetFrame clusters_on_base{scan_on_base, base.fixed_to_frame_yaw, base.frame_id};
   rpc::BuildClusterFrame(*in.scan, in.scan_sequence, in.out->clusters, clusters_on_base,

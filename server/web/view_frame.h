@@ -26,8 +26,9 @@ struct ViewInputs {
   // The other LiDARs' latest scans, drawn with this one.
   struct OtherScan {
     const LaserScan* scan = nullptr;
+    uint64_t scan_sequence = 0;
     Rigid2 on_base;
-    std::string frame_id;
+    std::string sensor, frame_id;
   };
   std::vector<OtherScan> other_scans;
   uint64_t scan_sequence = 0;

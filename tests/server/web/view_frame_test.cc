@@ -72,14 +72,18 @@ TEST_F(ViewFrameTest, EveryLidarsScanIsPlacedAtItsMount) {
   front.angle_increment_rad = 1;
   front.range_max_m = 30;
   front.ranges_m = {1.0f};
-  in_.other_scans.push_back({&front, Rigid2{0.3, 0, 0}, "front_laser"});
+  in_.other_scans.push_back({&front, 41, Rigid2{0.3, 0, 0}, "front", "front_laser"});
   const v1::ViewFrame f =
       BuildViewFrame(in_, rpc::FrameTransform(config.robot()), config.following());
   ASSERT_EQ(f.scans_size(), 2);
   EXPECT_EQ(f.scans(0).scan().frame_id(), "back_laser");
+  EXPECT_EQ(f.scans(0).scan().sensor(), "back");
+  EXPECT_EQ(f.scans(0).scan().scan_sequence(), 42u);
   EXPECT_DOUBLE_EQ(f.scans(0).on_base().x_m(), -0.3);
   EXPECT_DOUBLE_EQ(f.scans(0).on_base().yaw_rad(), M_PI);
   EXPECT_EQ(f.scans(1).scan().frame_id(), "front_laser");
+  EXPECT_EQ(f.scans(1).scan().sensor(), "front");
+  EXPECT_EQ(f.scans(1).scan().scan_sequence(), 41u) << "its own scan's sequence";
   EXPECT_DOUBLE_EQ(f.scans(1).on_base().x_m(), 0.3);
   EXPECT_EQ(Unpack<float>(f.scans(1).ranges()), std::vector<float>{1.0f});
   EXPECT_TRUE(f.scans(1).beam_cluster().empty()) << "the clusters are the back LiDAR's";
