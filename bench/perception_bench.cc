@@ -36,11 +36,11 @@ const std::vector<LaserScan>& LegTrackerScans() {
     auto* out = new std::vector<LaserScan>();
     const std::string path = EnvOr("LEGD_DATA_DIR", "../shared/data") +
                              "/leg_tracker_benchmarks/general_tracking_moving_1.bag";
-    legd::drivers::BagVisitor v;
+    legd::bag::BagVisitor v;
     v.on_scan = [&](const std::string&, absl::Time, const std::string&, LaserScan s) {
       out->push_back(std::move(s));
     };
-    if (auto s = legd::drivers::ReadBag(path, {"/scan"}, v); !s.ok() || out->empty()) {
+    if (auto s = legd::bag::ReadBag(path, {"/scan"}, v); !s.ok() || out->empty()) {
       std::cerr << "legd-bench: " << s.message() << " (set LEGD_DATA_DIR)\n";
       std::exit(1);
     }

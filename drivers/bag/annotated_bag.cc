@@ -13,7 +13,7 @@
 #include "base/status_macros.h"
 #include "drivers/bag/bag_reader.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 struct StampedPose {
@@ -142,4 +142,4 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   return ds;
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -10,7 +10,7 @@
 #include "base/scan_frame.h"
 #include "base/source_uri.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 struct AnnotatedDataset {
   std::string path;
@@ -39,4 +39,4 @@ absl::StatusOr<BagUri> ParseBagUri(const std::string& uri);
 // The same from a parsed bag:// URI.
 absl::StatusOr<BagUri> BagUriFrom(const SourceUri& uri);
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -9,7 +9,7 @@
 #include "absl/time/time.h"
 #include "base/laser_scan.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // A 2D point from a geometry_msgs/PoseArray (orientation and z ignored).
 struct Position2d {
@@ -77,4 +77,4 @@ inline void SetBeamTimes(float time_increment_s, LaserScan* scan) {
   }
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

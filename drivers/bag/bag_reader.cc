@@ -14,7 +14,7 @@
 #include "sensor_msgs/LaserScan.h"
 #include "tf2_msgs/TFMessage.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 absl::Time ToAbsl(const ros::Time& t) {
@@ -100,4 +100,4 @@ absl::Status ReadBag(const std::string& path, const std::vector<std::string>& to
   return absl::OkStatus();
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

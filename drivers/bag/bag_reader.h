@@ -6,7 +6,7 @@
 #include "absl/status/status.h"
 #include "drivers/bag/bag_messages.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // Reads `topics` of a ROS 1 bag in bag order with Debian's rosbag_storage,
 // or of a ROS 2 bag (a rosbag2 directory, .db3 or .mcap file: told apart by
@@ -17,4 +17,4 @@ namespace legd::drivers {
 absl::Status ReadBag(const std::string& path, const std::vector<std::string>& topics,
                      const BagVisitor& visitor);
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

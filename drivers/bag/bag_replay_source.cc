@@ -6,7 +6,7 @@
 #include "absl/time/clock.h"
 #include "proto/uri_fields.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 void BagReplaySource::Run() {
   auto ds = LoadAnnotatedBag(uri_.path, uri_.topic);
@@ -52,4 +52,4 @@ absl::Status RegisterBagSource(SourceRegistry* registry) {
       }));
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

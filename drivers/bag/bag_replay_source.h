@@ -5,7 +5,7 @@
 #include "drivers/source/replay_source.h"
 #include "drivers/source/source_registry.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // Replays a recorded ROS 1 or ROS 2 bag (bag://PATH?topic=&rate=): scans at their
 // recorded spacing divided by `rate`, each with its odometry pose and ground
@@ -24,4 +24,4 @@ class BagReplaySource final : public ReplaySource {
 // bag://PATH[?topic=/scan&rate=1.0].
 absl::Status RegisterBagSource(SourceRegistry* registry);
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

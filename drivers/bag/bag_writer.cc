@@ -12,27 +12,27 @@
 
 // leg_tracker/Person (geometry_msgs/Pose pose, uint32 id; no header), with
 // the md5sum and definition its bags carry, so ROS tools accept the type.
-namespace legd::drivers {
+namespace legd::bag {
 struct PersonMsg {
   geometry_msgs::Pose pose;
   uint32_t id = 0;
 };
-}  // namespace legd::drivers
+}  // namespace legd::bag
 
 namespace ros {
 namespace message_traits {
 template <>
-struct MD5Sum<legd::drivers::PersonMsg> {
+struct MD5Sum<legd::bag::PersonMsg> {
   static const char* value() { return "4f334171b5664340c323a1982b554a22"; }
-  static const char* value(const legd::drivers::PersonMsg&) { return value(); }
+  static const char* value(const legd::bag::PersonMsg&) { return value(); }
 };
 template <>
-struct DataType<legd::drivers::PersonMsg> {
+struct DataType<legd::bag::PersonMsg> {
   static const char* value() { return "leg_tracker/Person"; }
-  static const char* value(const legd::drivers::PersonMsg&) { return value(); }
+  static const char* value(const legd::bag::PersonMsg&) { return value(); }
 };
 template <>
-struct Definition<legd::drivers::PersonMsg> {
+struct Definition<legd::bag::PersonMsg> {
   static const char* value() {
     static const std::string def =
         std::string(
@@ -42,12 +42,12 @@ struct Definition<legd::drivers::PersonMsg> {
         Definition<geometry_msgs::Pose>::value();
     return def.c_str();
   }
-  static const char* value(const legd::drivers::PersonMsg&) { return value(); }
+  static const char* value(const legd::bag::PersonMsg&) { return value(); }
 };
 }  // namespace message_traits
 namespace serialization {
 template <>
-struct Serializer<legd::drivers::PersonMsg> {
+struct Serializer<legd::bag::PersonMsg> {
   template <typename Stream, typename T>
   inline static void allInOne(Stream& stream, T m) {
     stream.next(m.pose);
@@ -58,7 +58,7 @@ struct Serializer<legd::drivers::PersonMsg> {
 }  // namespace serialization
 }  // namespace ros
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 ros::Time ToRos(absl::Time t, double offset_s) {
@@ -159,4 +159,4 @@ absl::Status AnnotatedBagWriter::Close() {
   return absl::OkStatus();
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

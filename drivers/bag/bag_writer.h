@@ -11,7 +11,7 @@ namespace rosbag {
 class Bag;
 }
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // Writes annotated frames as a ROS 1 bag laid out like the
 // leg_tracker_benchmarks bags (data README §1), so LoadAnnotatedBag, legd
@@ -40,4 +40,4 @@ class AnnotatedBagWriter {
   double offset_s_ = 0;
 };
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

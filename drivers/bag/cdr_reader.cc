@@ -5,7 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 constexpr size_t kHeaderBytes = 4;
@@ -149,4 +149,4 @@ void CdrReader::SkipF64(const char* what, size_t count) {
   at_ += 8 * count;
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -7,7 +7,7 @@
 #include "absl/status/status.h"
 #include "absl/types/span.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // Reads one CDR-serialised ROS 2 message (the rmw's wire and rosbag2's
 // storage format) field by field over its bytes.
@@ -59,4 +59,4 @@ class CdrReader {
   absl::Status status_;
 };
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -15,7 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 namespace fs = std::filesystem;
@@ -159,4 +159,4 @@ absl::StatusOr<Ros2BagFiles> FindRos2BagFiles(const std::string& path) {
   return FromDirectory(path);
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

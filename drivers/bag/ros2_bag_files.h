@@ -5,7 +5,7 @@
 
 #include "absl/status/statusor.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // The files of a rosbag2 recording and how its messages are stored.
 struct Ros2BagFiles {
@@ -32,4 +32,4 @@ bool IsRos2Bag(const std::string& path);
 // how to convert it; NOT_FOUND when there is no bag there.
 absl::StatusOr<Ros2BagFiles> FindRos2BagFiles(const std::string& path);
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -12,7 +12,7 @@
 #include "drivers/bag/ros2_messages.h"
 #include "drivers/bag/ros2_sqlite_storage.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 // A message decompressed may be no larger than this (a scan of 100 000
@@ -108,4 +108,4 @@ absl::Status ReadRos2Bag(const std::string& path, const std::vector<std::string>
   return absl::OkStatus();
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -6,7 +6,7 @@
 #include "absl/status/status.h"
 #include "drivers/bag/bag_messages.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // Reads `topics` of a rosbag2 recording (a bag directory, or one .db3 or
 // .mcap file of it; FindRos2BagFiles) in recording order, its files one
@@ -21,4 +21,4 @@ namespace legd::drivers {
 absl::Status ReadRos2Bag(const std::string& path, const std::vector<std::string>& topics,
                          const BagVisitor& visitor);
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -6,7 +6,7 @@
 #include "base/status_macros.h"
 #include "mcap/reader.hpp"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 absl::Status ReadMcapStorage(const std::string& path, const std::set<std::string>& topics,
                              const Ros2RecordCallback& on_record) {
@@ -46,4 +46,4 @@ absl::Status ReadMcapStorage(const std::string& path, const std::set<std::string
   return problem;
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

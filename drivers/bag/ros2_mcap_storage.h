@@ -6,7 +6,7 @@
 #include "absl/status/status.h"
 #include "drivers/bag/ros2_record.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // Reads the messages of `topics` from one file of rosbag2's MCAP storage
 // (ROS 2's default since Iron: profile "ros2", schemas named after their
@@ -17,4 +17,4 @@ namespace legd::drivers {
 absl::Status ReadMcapStorage(const std::string& path, const std::set<std::string>& topics,
                              const Ros2RecordCallback& on_record);
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -6,7 +6,7 @@
 #include "base/status_macros.h"
 #include "drivers/bag/cdr_reader.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 // As many beams as legd takes from a client (kMaxBeams).
@@ -135,4 +135,4 @@ absl::StatusOr<PersonRecord> DecodePerson(absl::Span<const uint8_t> cdr) {
   return out;
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -8,7 +8,7 @@
 #include "absl/types/span.h"
 #include "drivers/bag/bag_messages.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // Decoders of the CDR-serialised ROS 2 messages legd reads from rosbag2
 // recordings (the definitions of ROS 2 Humble to Jazzy, unchanged since
@@ -41,4 +41,4 @@ absl::StatusOr<std::vector<Position2d>> DecodePoseArray(absl::Span<const uint8_t
 // truth of the leg_tracker benchmarks carried over to ROS 2.
 absl::StatusOr<PersonRecord> DecodePerson(absl::Span<const uint8_t> cdr);
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

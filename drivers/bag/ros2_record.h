@@ -7,7 +7,7 @@
 #include "absl/status/status.h"
 #include "absl/types/span.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // One stored message of a rosbag2 recording, as its storage plugin holds
 // it: valid only during the callback that gets it.
@@ -23,4 +23,4 @@ struct Ros2Record {
 // reading and is returned.
 using Ros2RecordCallback = std::function<absl::Status(const Ros2Record&)>;
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -9,7 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 struct CloseDb {
@@ -105,4 +105,4 @@ absl::Status ReadSqliteStorage(const std::string& path, const std::set<std::stri
   return absl::OkStatus();
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

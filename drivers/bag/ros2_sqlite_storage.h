@@ -6,7 +6,7 @@
 #include "absl/status/status.h"
 #include "drivers/bag/ros2_record.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 
 // Reads the messages of `topics` from one file of rosbag2's SQLite storage
 // (sqlite3, a .db3 file: tables `topics` and `messages`, the same columns
@@ -16,4 +16,4 @@ namespace legd::drivers {
 absl::Status ReadSqliteStorage(const std::string& path, const std::set<std::string>& topics,
                                const Ros2RecordCallback& on_record);
 
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -30,13 +30,13 @@ absl::Status RegisterAll(Registry* registry,
 absl::Status RegisterBuiltinSources(SourceRegistry* registry) {
   return RegisterAll<SourceRegistry>(registry,
                                      {
-                                         sim::RegisterSimSource,        // sim://
-                                         r2000::RegisterR2000Sources,   // r2000://, capture://
-                                         sick::RegisterSickSource,      // sick://
-                                         hokuyo::RegisterHokuyoSource,  // hokuyo://
-                                         drivers::RegisterBagSource,    // bag://
-                                         drivers::RegisterMcapSource,   // mcap://
-                                         ingest::RegisterIngestSource,  // ingest://
+                                         sim::RegisterSimSource,           // sim://
+                                         r2000::RegisterR2000Sources,      // r2000://, capture://
+                                         sick::RegisterSickSource,         // sick://
+                                         hokuyo::RegisterHokuyoSource,     // hokuyo://
+                                         bag::RegisterBagSource,           // bag://
+                                         mcap_replay::RegisterMcapSource,  // mcap://
+                                         ingest::RegisterIngestSource,     // ingest://
                                      });
 }
 

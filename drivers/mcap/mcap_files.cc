@@ -9,7 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
 
-namespace legd::drivers {
+namespace legd::mcap_replay {
 namespace {
 
 namespace fs = std::filesystem;
@@ -60,4 +60,4 @@ absl::StatusOr<std::vector<std::string>> FindMcapRecording(const std::string& pa
   return files;
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::mcap_replay

@@ -6,7 +6,7 @@
 
 #include "absl/status/statusor.h"
 
-namespace legd::drivers {
+namespace legd::mcap_replay {
 
 // A legd recording at PATH.mcap is written as split files PATH_0.mcap,
 // PATH_1.mcap, ...: the name of split `index`.
@@ -21,4 +21,4 @@ std::vector<std::string> McapRecordingFiles(const std::string& path);
 // The recording's files, or NOT_FOUND naming the path and its first split.
 absl::StatusOr<std::vector<std::string>> FindMcapRecording(const std::string& path);
 
-}  // namespace legd::drivers
+}  // namespace legd::mcap_replay

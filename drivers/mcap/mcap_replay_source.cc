@@ -6,7 +6,7 @@
 #include "drivers/mcap/recorded_scans.h"
 #include "proto/uri_fields.h"
 
-namespace legd::drivers {
+namespace legd::mcap_replay {
 
 void McapReplaySource::Run() {
   const std::string name = absl::StrCat("mcap://", config_.path());
@@ -61,4 +61,4 @@ absl::Status RegisterMcapSource(SourceRegistry* registry) {
       }));
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::mcap_replay

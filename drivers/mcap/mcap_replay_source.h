@@ -7,7 +7,7 @@
 #include "drivers/source/source_registry.h"
 #include "legd/v1/sources.pb.h"
 
-namespace legd::drivers {
+namespace legd::mcap_replay {
 
 // Replays a legd recording (mcap://PATH.mcap?rate=&sensor=): its scans
 // with their odometry poses, at their recorded spacing divided by `rate`,
@@ -26,4 +26,4 @@ class McapReplaySource final : public ReplaySource {
 // mcap://PATH[?rate=1.0&sensor=NAME].
 absl::Status RegisterMcapSource(SourceRegistry* registry);
 
-}  // namespace legd::drivers
+}  // namespace legd::mcap_replay

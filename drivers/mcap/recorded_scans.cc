@@ -9,7 +9,7 @@
 #include "legd/v1/perception_service.pb.h"
 #include "mcap/reader.hpp"
 
-namespace legd::drivers {
+namespace legd::mcap_replay {
 namespace {
 
 constexpr char kScanTopic[] = "/legd/scans";
@@ -94,4 +94,4 @@ absl::StatusOr<std::optional<ScanFrame>> RecordedScans::Next() {
   }
 }
 
-}  // namespace legd::drivers
+}  // namespace legd::mcap_replay

@@ -13,7 +13,7 @@ class McapReader;
 struct LinearMessageView;
 }  // namespace mcap
 
-namespace legd::drivers {
+namespace legd::mcap_replay {
 
 // The scans of a legd recording (its /legd/scans channel, legd.v1.Scan
 // with the odometry pose each was tracked with), one at a time in file
@@ -54,4 +54,4 @@ class RecordedScans {
   std::vector<std::string> problems_;
 };
 
-}  // namespace legd::drivers
+}  // namespace legd::mcap_replay

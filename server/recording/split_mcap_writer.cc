@@ -60,7 +60,7 @@ SplitMcapWriter::~SplitMcapWriter() { Close().IgnoreError(); }
 absl::Status SplitMcapWriter::Open() {
   if (config_.path().empty()) return absl::InvalidArgumentError("recording.path is empty");
   RETURN_IF_ERROR(CheckRecording(config_));
-  if (const auto there = drivers::McapRecordingFiles(config_.path());
+  if (const auto there = mcap_replay::McapRecordingFiles(config_.path());
       !there.empty() && there.front() != config_.path()) {
     return absl::AlreadyExistsError(
         absl::StrCat("a recording is already at ", config_.path(), " (", there.front(),
@@ -70,7 +70,7 @@ absl::Status SplitMcapWriter::Open() {
 }
 
 absl::Status SplitMcapWriter::StartSplit(uint64_t first_log_time_ns) {
-  const std::string path = drivers::McapSplitPath(config_.path(), next_index_++);
+  const std::string path = mcap_replay::McapSplitPath(config_.path(), next_index_++);
   if (absl::Status s = sink_.Open(path); !s.ok()) {
     failed_ = true;
     return s;

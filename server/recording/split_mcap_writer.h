@@ -20,13 +20,12 @@ struct ChannelSpec {
   std::string schema_data;  // FileDescriptorSetOf(the type)
 };
 
-// Writes a recording as split MCAP files (drivers::McapSplitPath), each complete in itself (every
-// schema and channel in its summary): chunked and compressed, a chunk
-// closed once it is chunk_interval_s old so a killed process loses at most
-// that much, a new split at split_size_bytes or split_duration_s, and the
-// recording's files kept within max_total_bytes by deleting the oldest or
-// by stopping. Times are the messages' log times, so it is deterministic.
-// Not thread-safe: one writer thread owns it (McapRecorder).
+// Writes a recording as split MCAP files (mcap_replay::McapSplitPath), each complete in itself
+// (every schema and channel in its summary): chunked and compressed, a chunk closed once it is
+// chunk_interval_s old so a killed process loses at most that much, a new split at split_size_bytes
+// or split_duration_s, and the recording's files kept within max_total_bytes by deleting the oldest
+// or by stopping. Times are the messages' log times, so it is deterministic. Not thread-safe: one
+// writer thread owns it (McapRecorder).
 //
 // Every error is returned and final: RESOURCE_EXHAUSTED for a full disk or
 // the budget reached with when_full STOP, the others as the file system

@@ -22,7 +22,7 @@ std::string TempPath() {
 }
 
 void ReadAll(const std::string& path) {
-  auto scans = legd::drivers::RecordedScans::Open(path);
+  auto scans = legd::mcap_replay::RecordedScans::Open(path);
   if (!scans.ok()) return;
   // A bad message is an error; the reader may go on past it.
   for (int i = 0; i < 10000; ++i) {

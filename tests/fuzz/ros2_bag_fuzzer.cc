@@ -20,11 +20,11 @@ std::string TempPath() {
 }
 
 void DecodeAll(absl::Span<const uint8_t> cdr) {
-  (void)legd::drivers::DecodeLaserScan(cdr);
-  (void)legd::drivers::DecodeOdometry(cdr);
-  (void)legd::drivers::DecodeTfMessage(cdr);
-  (void)legd::drivers::DecodePoseArray(cdr);
-  (void)legd::drivers::DecodePerson(cdr);
+  (void)legd::bag::DecodeLaserScan(cdr);
+  (void)legd::bag::DecodeOdometry(cdr);
+  (void)legd::bag::DecodeTfMessage(cdr);
+  (void)legd::bag::DecodePoseArray(cdr);
+  (void)legd::bag::DecodePerson(cdr);
 }
 
 }  // namespace
@@ -35,16 +35,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (f == nullptr) return 0;
   std::fwrite(data, 1, size, f);
   std::fclose(f);
-  legd::drivers::BagVisitor visitor;
+  legd::bag::BagVisitor visitor;
   size_t scans = 0;
   visitor.on_scan = [&](const std::string&, absl::Time, const std::string&, legd::LaserScan s) {
     scans += s.ranges_m.size();
   };
   visitor.on_transforms = [&](const std::string&, absl::Time,
-                              const std::vector<legd::drivers::Transform2d>& t) {
-    scans += t.size();
-  };
-  (void)legd::drivers::ReadRos2Bag(
+                              const std::vector<legd::bag::Transform2d>& t) { scans += t.size(); };
+  (void)legd::bag::ReadRos2Bag(
       TempPath(), {"/scan", "/odom", "/tf", "/tf_static", "/poses", "/people"}, visitor);
   std::remove(TempPath().c_str());
   return 0;

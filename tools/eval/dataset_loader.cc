@@ -13,11 +13,11 @@ namespace legd::eval {
 namespace {
 
 // A legd recording's scans (mcap://PATH[?sensor=NAME]): no annotations.
-absl::StatusOr<drivers::AnnotatedDataset> LoadRecording(const std::string& uri) {
+absl::StatusOr<bag::AnnotatedDataset> LoadRecording(const std::string& uri) {
   ASSIGN_OR_RETURN(auto recording, ParseRecordingUri(uri));
-  auto scans = drivers::RecordedScans::Open(recording.path(), recording.sensor());
+  auto scans = mcap_replay::RecordedScans::Open(recording.path(), recording.sensor());
   if (!scans.ok()) return scans.status();
-  drivers::AnnotatedDataset d;
+  bag::AnnotatedDataset d;
   d.path = recording.path();
   d.scan_topic = "/legd/scans";
   for (;;) {
@@ -34,21 +34,21 @@ absl::StatusOr<drivers::AnnotatedDataset> LoadRecording(const std::string& uri) 
 absl::StatusOr<v1::McapSourceConfig> ParseRecordingUri(const std::string& uri) {
   v1::SourceConfig source;
   SourceRegistry kinds;
-  RETURN_IF_ERROR(drivers::RegisterMcapSource(&kinds));
+  RETURN_IF_ERROR(mcap_replay::RegisterMcapSource(&kinds));
   RETURN_IF_ERROR(kinds.ParseUri(uri, &source));
-  if (auto files = drivers::FindMcapRecording(source.mcap().path()); !files.ok())
+  if (auto files = mcap_replay::FindMcapRecording(source.mcap().path()); !files.ok())
     return files.status();
   return source.mcap();
 }
 
-absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri) {
+absl::StatusOr<bag::AnnotatedDataset> LoadDataset(const std::string& uri) {
   if (absl::StartsWith(uri, "sim://")) {
     ASSIGN_OR_RETURN(auto sim, sim::LoadSimUri(uri));
     return SimulateDataset(sim);
   }
   if (absl::StartsWith(uri, "mcap://")) return LoadRecording(uri);
-  ASSIGN_OR_RETURN(auto bag, drivers::ParseBagUri(uri));
-  return drivers::LoadAnnotatedBag(bag.path, bag.topic);
+  ASSIGN_OR_RETURN(auto bag, bag::ParseBagUri(uri));
+  return bag::LoadAnnotatedBag(bag.path, bag.topic);
 }
 
 }  // namespace legd::eval

@@ -14,7 +14,7 @@ namespace legd::eval {
 // leg_tracker_benchmarks' annotations when it has them), or
 // mcap://PATH.mcap[?sensor=] (a legd recording's scans and odometry, not
 // annotated).
-absl::StatusOr<drivers::AnnotatedDataset> LoadDataset(const std::string& uri);
+absl::StatusOr<bag::AnnotatedDataset> LoadDataset(const std::string& uri);
 
 // An mcap:// dataset URI as the mcap source's options (its path, sensor),
 // parsed as legd --lidar parses it; NOT_FOUND when no recording is there.

@@ -9,7 +9,7 @@
 
 namespace legd::eval {
 
-absl::StatusOr<EvalResult> Evaluate(const drivers::AnnotatedDataset& ds,
+absl::StatusOr<EvalResult> Evaluate(const bag::AnnotatedDataset& ds,
                                     std::unique_ptr<perception::LegClassifierInterface> classifier,
                                     const v1::PerceptionConfig& perception,
                                     const v1::TrackerConfig& tracker_config,

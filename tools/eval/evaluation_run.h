@@ -25,7 +25,7 @@ struct EvalResult {
 
 // Runs detection and tracking over frames [first, first + count) (count 0 =
 // to the end) and scores the people against the ground truth.
-absl::StatusOr<EvalResult> Evaluate(const drivers::AnnotatedDataset& ds,
+absl::StatusOr<EvalResult> Evaluate(const bag::AnnotatedDataset& ds,
                                     std::unique_ptr<perception::LegClassifierInterface> classifier,
                                     const v1::PerceptionConfig& perception,
                                     const v1::TrackerConfig& tracker, const EvalProtocol& protocol,

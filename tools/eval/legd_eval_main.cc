@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
                 2);
   }
   const bool simulated = absl::StartsWith(dataset, "sim://");
-  absl::StatusOr<legd::drivers::BagUri> uri;
+  absl::StatusOr<legd::bag::BagUri> uri;
   absl::StatusOr<legd::sim::SimUri> sim_uri;
   if (clusters) {
     // No dataset to parse.
@@ -275,9 +275,9 @@ int main(int argc, char** argv) {
     if (!recording.ok())
       return Fail(recording.status(),
                   recording.status().code() == absl::StatusCode::kNotFound ? 1 : 2);
-    uri = legd::drivers::BagUri{recording->path(), "", 1.0};
+    uri = legd::bag::BagUri{recording->path(), "", 1.0};
   } else {
-    uri = legd::drivers::ParseBagUri(dataset);
+    uri = legd::bag::ParseBagUri(dataset);
     if (!uri.ok()) return Fail(uri.status(), 2);
   }
 

@@ -7,8 +7,8 @@
 
 namespace legd::eval {
 
-drivers::AnnotatedDataset SimulateDataset(const sim::SimUri& uri) {
-  drivers::AnnotatedDataset ds;
+bag::AnnotatedDataset SimulateDataset(const sim::SimUri& uri) {
+  bag::AnnotatedDataset ds;
   ds.path =
       absl::StrCat("sim://", uri.scenario_name, "?seed=", uri.seed, "&duration_s=", uri.duration_s);
   ds.scan_topic = "/scan";

@@ -9,6 +9,6 @@ namespace legd::eval {
 // Runs a scenario in simulated time for uri.duration_s and returns it as an
 // annotated dataset, exactly like a benchmark bag: scans, the robot's
 // (perfect) odometry pose and the ground truth in the sensor frame.
-drivers::AnnotatedDataset SimulateDataset(const sim::SimUri& uri);
+bag::AnnotatedDataset SimulateDataset(const sim::SimUri& uri);
 
 }  // namespace legd::eval

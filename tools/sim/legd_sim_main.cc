@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
   std::cerr << "legd-sim: simulating " << sim->scenario_name << " (seed " << sim->seed << ", "
             << sim->duration_s << " s)\n";
   const auto ds = legd::eval::SimulateDataset(*sim);
-  auto writer = legd::drivers::AnnotatedBagWriter::Open(
-      path, 1.0 / sim->scenario.lidar().scan_frequency_hz());
+  auto writer =
+      legd::bag::AnnotatedBagWriter::Open(path, 1.0 / sim->scenario.lidar().scan_frequency_hz());
   if (!writer.ok()) {
     std::cerr << "legd-sim: " << writer.status().message() << "\n";
     return 1;

@@ -26,11 +26,11 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
     const std::string& path, int group, const v1::PerceptionConfig& perception_config,
     double match_radius_m, PositiveBagStats* stats) {
   std::vector<LabelledCluster> out;
-  std::vector<drivers::Position2d> labels;
+  std::vector<bag::Position2d> labels;
   bool have_labels = false;
   *stats = {};
-  drivers::BagVisitor v;
-  v.on_pose_array = [&](const std::string&, absl::Time, const std::vector<drivers::Position2d>& p) {
+  bag::BagVisitor v;
+  v.on_pose_array = [&](const std::string&, absl::Time, const std::vector<bag::Position2d>& p) {
     labels = p;
     have_labels = true;
   };
@@ -58,7 +58,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadPositiveBag(
       out.push_back(DescribeCluster(clusters[best], scan, /*is_leg=*/true, group));
     }
   };
-  if (auto s = drivers::ReadBag(path, {"/training_scan", "/leg_cluster_positions"}, v); !s.ok()) {
+  if (auto s = bag::ReadBag(path, {"/training_scan", "/leg_cluster_positions"}, v); !s.ok()) {
     return s;
   }
   if (stats->scans == 0) return absl::NotFoundError(absl::StrCat(path, ": no /training_scan"));
@@ -69,7 +69,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
     const std::string& path, const std::vector<std::string>& topics, int base_group,
     const v1::PerceptionConfig& perception_config, double max_range_m) {
   std::vector<LabelledCluster> out;
-  drivers::BagVisitor v;
+  bag::BagVisitor v;
   v.on_scan = [&](const std::string& topic, absl::Time, const std::string&, LaserScan scan) {
     int index = 0;
     for (size_t i = 0; i < topics.size(); ++i) {
@@ -81,7 +81,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
       out.push_back(DescribeCluster(c, scan, /*is_leg=*/false, base_group + index));
     }
   };
-  if (auto s = drivers::ReadBag(path, topics, v); !s.ok()) return s;
+  if (auto s = bag::ReadBag(path, topics, v); !s.ok()) return s;
   if (out.empty())
     return absl::NotFoundError(absl::StrCat(path, ": no clusters on ", topics.size(), " topics"));
   return out;

@@ -12,7 +12,7 @@
 #include "gtest/gtest.h"
 #include "tests/testing/subprocess.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 std::string Bench() { return legd::testing::DataDir() + "/leg_tracker_benchmarks/"; }
@@ -93,4 +93,4 @@ TEST(AnnotatedBagTest, UriParsingAndBadInput) {
 }
 
 }  // namespace
-}  // namespace legd::drivers
+}  // namespace legd::bag

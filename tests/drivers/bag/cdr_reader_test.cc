@@ -6,7 +6,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 using ::testing::HasSubstr;
@@ -94,4 +94,4 @@ TEST(CdrReaderTest, FloatArraysAndSkips) {
 }
 
 }  // namespace
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -7,7 +7,7 @@
 #include "gtest/gtest.h"
 #include "tests/testing/subprocess.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 namespace fs = std::filesystem;
@@ -131,4 +131,4 @@ TEST_F(Ros2BagFilesTest, BadMetadataIsAnErrorNamingIt) {
 }
 
 }  // namespace
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -20,7 +20,7 @@
 #include "mcap/writer.hpp"
 #include "tests/testing/subprocess.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 namespace fs = std::filesystem;
@@ -279,4 +279,4 @@ TEST_F(Ros2BagReaderTest, RefusesWhatIsNotAReadableRos2Bag) {
 }
 
 }  // namespace
-}  // namespace legd::drivers
+}  // namespace legd::bag

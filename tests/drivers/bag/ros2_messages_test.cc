@@ -7,7 +7,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace legd::drivers {
+namespace legd::bag {
 namespace {
 
 using ::testing::ElementsAre;
@@ -128,4 +128,4 @@ TEST(Ros2MessagesTest, OdometryAndPersonNeedTheirWholeLength) {
 }
 
 }  // namespace
-}  // namespace legd::drivers
+}  // namespace legd::bag

@@ -18,7 +18,7 @@
 #include "tests/testing/subprocess.h"
 #include "tools/eval/dataset_loader.h"
 
-namespace legd::drivers {
+namespace legd::mcap_replay {
 namespace {
 
 namespace fs = std::filesystem;
@@ -217,4 +217,4 @@ TEST(McapFilesTest, SplitsAreNumberedAfterTheStem) {
 }
 
 }  // namespace
-}  // namespace legd::drivers
+}  // namespace legd::mcap_replay

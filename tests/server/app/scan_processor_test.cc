@@ -32,7 +32,7 @@ struct Processed {
 Processed Process(bool as_live_sensor) {
   auto uri = sim::LoadSimUri("sim://messy_indoor?seed=3&duration_s=8");
   EXPECT_TRUE(uri.ok()) << uri.status();
-  drivers::AnnotatedDataset ds = eval::SimulateDataset(*uri);
+  bag::AnnotatedDataset ds = eval::SimulateDataset(*uri);
   v1::DaemonConfig config;
   MaterializeDefaults(&config);
   metrics::PrometheusRegistry registry;
@@ -80,7 +80,7 @@ TEST(ScanProcessorTest, CountsNothingWithoutGroundTruth) {
 }
 
 // Classified legs in two seconds of the messy room from `first`.
-int LegsIn(ScanProcessor* p, const drivers::AnnotatedDataset& ds, size_t first) {
+int LegsIn(ScanProcessor* p, const bag::AnnotatedDataset& ds, size_t first) {
   int legs = 0;
   for (size_t k = first; k < first + 40 && k < ds.frames.size(); ++k) {
     for (const auto& c : p->Process(ds.frames[k], k).clusters) legs += c.score.is_leg;
@@ -100,7 +100,7 @@ struct Room {
     EXPECT_TRUE(created.ok()) << created.status();
     processor = std::move(*created);
   }
-  drivers::AnnotatedDataset ds;
+  bag::AnnotatedDataset ds;
   metrics::PrometheusRegistry registry;
   std::unique_ptr<ScanProcessor> processor;
 };

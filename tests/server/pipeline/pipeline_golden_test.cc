@@ -104,7 +104,7 @@ void Compare(const std::string& name, const std::vector<std::string>& lines) {
 }
 
 std::vector<ScanFrame> Bag(const std::string& file) {
-  auto d = drivers::LoadAnnotatedBag(DataDir() + "/leg_tracker_benchmarks/" + file);
+  auto d = bag::LoadAnnotatedBag(DataDir() + "/leg_tracker_benchmarks/" + file);
   EXPECT_TRUE(d.ok()) << d.status();
   return d.ok() ? d->frames : std::vector<ScanFrame>();
 }

@@ -195,7 +195,7 @@ TEST_F(SplitMcapWriterTest, SplitsBySizeAndByDurationEachFileComplete) {
   ASSERT_GE(files.size(), 3u);  // 200 kB in 64 kB splits
   size_t total = 0;
   for (size_t k = 0; k < files.size(); ++k) {
-    const auto got = testing::ReadMcap(dir_ + "/" + drivers::McapSplitPath("run.mcap", k));
+    const auto got = testing::ReadMcap(dir_ + "/" + mcap_replay::McapSplitPath("run.mcap", k));
     ASSERT_TRUE(got.has_summary) << k;
     // Every split lists every channel, also one it has no message of.
     EXPECT_EQ(got.channels.size(), 2u);
@@ -234,9 +234,9 @@ TEST_F(SplitMcapWriterTest, DeletesTheOldestSplitsToStayWithinTheBudget) {
   const auto files = Files();
   EXPECT_FALSE(fs::exists(dir_ + "/run_0.mcap"));
   const uint64_t last = w.stats().files_started - 1;
-  EXPECT_TRUE(fs::exists(dir_ + "/" + drivers::McapSplitPath("run.mcap", last)));
+  EXPECT_TRUE(fs::exists(dir_ + "/" + mcap_replay::McapSplitPath("run.mcap", last)));
   EXPECT_TRUE(
-      testing::ReadMcap(dir_ + "/" + drivers::McapSplitPath("run.mcap", last - 1)).has_summary);
+      testing::ReadMcap(dir_ + "/" + mcap_replay::McapSplitPath("run.mcap", last - 1)).has_summary);
 }
 
 TEST_F(SplitMcapWriterTest, StopsAtTheBudgetWhenToldToKeepingCompleteFiles) {

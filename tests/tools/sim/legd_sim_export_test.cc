@@ -23,7 +23,7 @@ TEST(LegdSimExportTest, TheBagHoldsTheRunExactly) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("100 scans"));
 
-  auto read = drivers::LoadAnnotatedBag(bag);
+  auto read = bag::LoadAnnotatedBag(bag);
   ASSERT_TRUE(read.ok()) << read.status();
   auto uri = sim::LoadSimUri("sim://side_by_side?seed=3&duration_s=5");
   ASSERT_TRUE(uri.ok());
