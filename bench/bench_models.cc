@@ -31,7 +31,7 @@ ShippedClassifiers() {
       auto cfg = DefaultPerception().classifier();
       cfg.set_kind(*perception::ClassifierKindFromName(name));
       cfg.set_model_path(dir + "/" + name + ".legmodel");
-      auto clf = LoadLegClassifier(cfg);
+      auto clf = model_store::LoadLegClassifier(cfg);
       if (!clf.ok()) {
         std::cerr << "legd-bench: " << clf.status().message() << "\n";
         std::exit(1);

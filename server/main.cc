@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   legd::BlockTerminationSignals();
   legd::KeepFreedHeapMemory();
   absl::ParseCommandLine(argc, argv);
-  auto log = legd::GetLogger("legd");
+  auto log = legd::common::GetLogger("legd");
 
   legd::DaemonConfigOverrides overrides;
   overrides.grpc_address = absl::GetFlag(FLAGS_grpc_address);
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
   overrides.record_path = absl::GetFlag(FLAGS_record);
   if (const auto level = absl::GetFlag(FLAGS_log_level)) {
     legd::v1::LogLevel parsed;
-    if (auto s = legd::ParseLogLevel(*level, &parsed); !s.ok()) {
+    if (auto s = legd::common::ParseLogLevel(*level, &parsed); !s.ok()) {
       std::cerr << "legd: --log_level: " << s.message() << "\n";
       return legd::kExitConfigError;
     }
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
     std::cout << text;
     return legd::kExitOk;
   }
-  legd::SetLogLevel(config->logging().level());
+  legd::common::SetLogLevel(config->logging().level());
   log->info("legd {} ({}) starting, config {}", legd::kVersion, legd::kGitCommit,
             config_path.value_or("<built-in defaults>"));
 

@@ -69,7 +69,7 @@ bool IsZero(const following::VelocitySetpoint& s) {
 
 FollowingRunner::FollowingRunner(const v1::FollowingConfig& config, const v1::RobotConfig& robot,
                                  std::unique_ptr<motors::MotorInterface> motors, const Clock* clock,
-                                 metrics::Registry* m, ComponentRegistry* components,
+                                 metrics::Registry* m, daemon::ComponentRegistry* components,
                                  following::FollowingListener* listener, std::vector<Lidar> lidars)
     : clock_(clock),
       follow_time_(*clock),
@@ -178,10 +178,10 @@ void FollowingRunner::Loop() {
   const absl::Status realtime = RaiseThreadToRealtime(kMotionPriority);
   reports_.Push([realtime] {
     if (realtime.ok()) {
-      GetLogger("following")
+      common::GetLogger("following")
           ->info("motion loop at real-time priority (SCHED_FIFO {})", kMotionPriority);
     } else {
-      GetLogger("following")
+      common::GetLogger("following")
           ->info("motion loop at normal priority: {}", std::string(realtime.message()));
     }
   });
@@ -358,7 +358,7 @@ void FollowingRunner::SetDriverFaultLocked(const absl::Status& why) {
   // Logged and shown off this thread (the motion loop's): a log write or
   // the status registry's lock must not hold up the zero that follows.
   reports_.Push([this, first = !driver_fault_, detail = std::string(why.message())] {
-    if (first) GetLogger("following")->error("motor fault, wheels stopped: {}", detail);
+    if (first) common::GetLogger("following")->error("motor fault, wheels stopped: {}", detail);
     components_->Set("motors", v1::COMPONENT_STATE_FAILED, detail);
   });
   guard_.SetDriverFault(true);
@@ -379,7 +379,7 @@ void FollowingRunner::NoteMotorsHealthyLocked() {
   UpdateHoldLocked();
   reports_.Push([this, describe = motors_->Describe()] {
     components_->Set("motors", v1::COMPONENT_STATE_RUNNING, describe);
-    GetLogger("following")
+    common::GetLogger("following")
         ->info("motors answer again for {}: fault cleared", absl::FormatDuration(kFaultClearAfter));
   });
 }
@@ -454,7 +454,7 @@ std::vector<following::MountedScan> FollowingRunner::StopZoneLocked(const LaserS
 void FollowingRunner::RecordEventsLocked(const std::vector<following::LockEvent>& events) {
   snapshot_.lock = follower_.lock();
   snapshot_.following_enabled = follower_.enabled();
-  auto log = GetLogger("following");
+  auto log = common::GetLogger("following");
   for (const auto& e : events) {
     events_->Add({{"kind", following::LockEventName(e.kind)}})->Increment();
     if (e.kind == following::LockEvent::Kind::kReacquired) {
@@ -530,7 +530,7 @@ void FollowingRunner::SetEnabled(bool on) {
     follower_.SetEnabled(on);
     following_enabled_->Set(on ? 1 : 0);
   }
-  GetLogger("following")->info("following {}", on ? "enabled" : "disabled");
+  common::GetLogger("following")->info("following {}", on ? "enabled" : "disabled");
   Report({});
 }
 
@@ -553,7 +553,7 @@ absl::Status FollowingRunner::StopResultLocked(uint64_t ticket) const {
 }
 
 absl::Status FollowingRunner::SetEmergencyStop(bool on, const std::string& reason) {
-  auto log = GetLogger("following");
+  auto log = common::GetLogger("following");
   absl::Status result;
   const MonoTime asked = clock_->Monotonic();
   StopWait wait{this, 0};

@@ -53,7 +53,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // robot.sensor_*).
   FollowingRunner(const v1::FollowingConfig& config, const v1::RobotConfig& robot,
                   std::unique_ptr<motors::MotorInterface> motors, const Clock* clock,
-                  metrics::Registry* metrics, ComponentRegistry* components,
+                  metrics::Registry* metrics, daemon::ComponentRegistry* components,
                   following::FollowingListener* listener = nullptr, std::vector<Lidar> lidars = {});
   ~FollowingRunner() override;  // Stop()
 
@@ -150,7 +150,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   const SteadyWallTime follow_time_;
   const Rigid2 sensor_on_base_;
   const std::unique_ptr<motors::MotorInterface> motors_;
-  ComponentRegistry* components_;
+  daemon::ComponentRegistry* components_;
   following::FollowingListener* const listener_;
 
   // The scan side.

@@ -358,7 +358,7 @@ void LegdApp::RegisterBuildMetrics() {
 void LegdApp::Stop() {
   if (stopped_) return;
   stopped_ = true;
-  auto log = GetLogger("daemon");
+  auto log = common::GetLogger("daemon");
   log->info("stopping");
   // Health first, so load balancers and `legctl health` see NOT_SERVING while
   // the rest winds down.
@@ -398,7 +398,7 @@ void LegdApp::Stop() {
 }
 
 absl::StatusOr<v1::ReloadModelResponse> LegdApp::ReloadModel(const std::string& path) {
-  auto log = GetLogger("daemon");
+  auto log = common::GetLogger("daemon");
   if (processor_ == nullptr) {
     return absl::FailedPreconditionError("no scan source is configured: no classifier runs");
   }
@@ -420,7 +420,8 @@ absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(
   legd::MutexLock l(&config_mu_);  // one update at a time, each on the one before
   auto update = MergeConfigUpdate(effective_, request.config(), request.update_mask());
   if (!update.ok()) {
-    GetLogger("daemon")->warn("config update refused: {}", std::string(update.status().message()));
+    common::GetLogger("daemon")->warn("config update refused: {}",
+                                      std::string(update.status().message()));
     return update.status();
   }
   v1::UpdateConfigResponse response;
@@ -447,7 +448,8 @@ absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(
   std::vector<std::string> shown;
   for (const std::string& path : update->paths)
     shown.push_back(absl::StrCat(path, " = ", ValueText(effective_, path)));
-  GetLogger("daemon")->info("config updated ({}): {}", config_updates_, absl::StrJoin(shown, "; "));
+  common::GetLogger("daemon")->info("config updated ({}): {}", config_updates_,
+                                    absl::StrJoin(shown, "; "));
   return response;
 }
 
@@ -455,13 +457,14 @@ absl::StatusOr<v1::RecordingStatus> LegdApp::StartRecording(const std::string& p
   v1::RecordingConfig config = config_.recording();
   config.set_path(path);
   RETURN_IF_ERROR(frame_recorder_.Start(config));
-  GetLogger("daemon")->info("recording to {} (Daemon.StartRecording)", path);
+  common::GetLogger("daemon")->info("recording to {} (Daemon.StartRecording)", path);
   return recording::StatusProto(frame_recorder_.status());
 }
 
 v1::RecordingStatus LegdApp::StopRecording() {
   if (absl::Status s = frame_recorder_.Stop(); !s.ok()) {
-    GetLogger("daemon")->error("recording ended with an error: {}", std::string(s.message()));
+    common::GetLogger("daemon")->error("recording ended with an error: {}",
+                                       std::string(s.message()));
   }
   return recording::StatusProto(frame_recorder_.status());
 }

@@ -105,7 +105,7 @@ class LegdApp final : public rpc::StatusProviderInterface,
   const absl::Time start_time_;
   const MonoTime start_mono_;  // uptime: a wall-clock step does not change it
   metrics::PrometheusRegistry metrics_;
-  ComponentRegistry components_;
+  daemon::ComponentRegistry components_;
   const rpc::AuthPolicy auth_;
   rpc::StreamLimiter limiter_;
   rpc::LivePublisher publisher_;

@@ -34,7 +34,7 @@ class ScanLoop {
     rpc::LivePublisher* publisher = nullptr;
     FollowingRunner* following = nullptr;  // null: no following
     web::WebServer* web = nullptr;         // null: live view off
-    const ComponentRegistry* components = nullptr;
+    const daemon::ComponentRegistry* components = nullptr;
     const SensorRig* rig = nullptr;
     const rpc::FrameTransform* view_frames = nullptr;
     v1::FollowingConfig following_config;  // for the live view; Reconfigure changes it

@@ -20,7 +20,7 @@ std::string ModelName(const v1::ClassifierConfig& cc) {
 absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
     const v1::DaemonConfig& config, const std::string& dataset_path, metrics::Registry* m) {
   std::unique_ptr<ScanProcessor> p(new ScanProcessor());
-  auto classifier = LoadLegClassifier(config.perception().classifier());
+  auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   if (!classifier.ok()) return classifier.status();
   p->pipeline_ = std::make_unique<PerceptionPipeline>(config.perception(), config.tracker(),
                                                       std::move(*classifier));
@@ -87,7 +87,7 @@ absl::Status ScanProcessor::ReloadModel(const std::string& path, std::string* pr
   }
   if (!path.empty()) next.set_model_path(path);
   // Read and checked off the scan thread: a slow disk delays no scan.
-  auto classifier = LoadLegClassifier(next);
+  auto classifier = model_store::LoadLegClassifier(next);
   if (!classifier.ok()) {
     reloads_refused_->Increment();
     return absl::Status(classifier.status().code(), absl::StrCat("model ", ModelName(next), ": ",

@@ -7,7 +7,7 @@
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
-namespace legd {
+namespace legd::common {
 namespace {
 
 spdlog::level::level_enum ToSpdlog(v1::LogLevel level) {
@@ -64,4 +64,4 @@ absl::Status ParseLogLevel(absl::string_view text, v1::LogLevel* level) {
   return absl::OkStatus();
 }
 
-}  // namespace legd
+}  // namespace legd::common

@@ -8,7 +8,7 @@
 #include "legd/v1/config.pb.h"
 #include "spdlog/logger.h"
 
-namespace legd {
+namespace legd::common {
 
 // One spdlog logger per component ("rpc", "metrics", ...), all writing to the
 // same stderr sink with the same pattern, so every line names its component.
@@ -20,4 +20,4 @@ void SetLogLevel(v1::LogLevel level);
 // Parses "trace", "debug", "info", "warn", "error" or "off".
 absl::Status ParseLogLevel(absl::string_view text, v1::LogLevel* level);
 
-}  // namespace legd
+}  // namespace legd::common

@@ -8,7 +8,7 @@
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 
-namespace legd {
+namespace legd::common {
 
 absl::StatusOr<std::string> SecureRandomHex(size_t bytes) {
   std::string raw(bytes, '\0');
@@ -24,4 +24,4 @@ absl::StatusOr<std::string> SecureRandomHex(size_t bytes) {
   return absl::BytesToHexString(raw);
 }
 
-}  // namespace legd
+}  // namespace legd::common

@@ -5,7 +5,7 @@
 
 #include "absl/status/statusor.h"
 
-namespace legd {
+namespace legd::common {
 
 // `bytes` bytes from the kernel's CSPRNG (getrandom(2), which blocks only
 // until the pool is first seeded at boot), as lower-case hex: secrets that
@@ -13,4 +13,4 @@ namespace legd {
 // tickets. UNAVAILABLE when the kernel refuses.
 absl::StatusOr<std::string> SecureRandomHex(size_t bytes);
 
-}  // namespace legd
+}  // namespace legd::common

@@ -7,7 +7,7 @@
 #include "google/protobuf/util/time_util.h"
 #include "server/common/logging.h"
 
-namespace legd {
+namespace legd::daemon {
 
 std::string ComponentStateName(v1::ComponentState state) {
   return std::string(absl::StripPrefix(v1::ComponentState_Name(state), "COMPONENT_STATE_"));
@@ -84,7 +84,7 @@ void ComponentRegistry::Set(const std::string& name, v1::ComponentState state,
     legd::MutexLock lock(&listener_mu_);
     for (const auto& [id, listener] : listeners_) listener(now);
   }
-  auto log = GetLogger("daemon");
+  auto log = common::GetLogger("daemon");
   const std::string line =
       absl::StrCat(name, " is ", ComponentStateName(state), detail.empty() ? "" : ": ", detail);
   if (state == v1::COMPONENT_STATE_FAILED) {
@@ -121,4 +121,4 @@ v1::ComponentStatus ComponentRegistry::Entry::ToProto() const {
   return m;
 }
 
-}  // namespace legd
+}  // namespace legd::daemon

@@ -13,7 +13,7 @@
 #include "base/state_set.h"
 #include "legd/v1/daemon.pb.h"
 
-namespace legd {
+namespace legd::daemon {
 
 // The state of each part of the daemon, for GetStatus, the heartbeat and the
 // legd_component_state gauges (one series per state). Every change is logged once: one line per
@@ -64,4 +64,4 @@ class ComponentRegistry {
 // "RUNNING" for COMPONENT_STATE_RUNNING, etc.
 std::string ComponentStateName(v1::ComponentState state);
 
-}  // namespace legd
+}  // namespace legd::daemon

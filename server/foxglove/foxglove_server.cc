@@ -131,7 +131,7 @@ FoxgloveServer::FoxgloveServer(Options options, recording::ChannelFeeds* feeds,
       auth_(auth),
       clock_(clock),
       channels_(recording::RecordingChannels(/*foxglove=*/true)),
-      server_info_(ServerInfoJson(options_.name, SecureRandomHex(8).value_or(absl::StrCat(
+      server_info_(ServerInfoJson(options_.name, common::SecureRandomHex(8).value_or(absl::StrCat(
                                                      absl::ToUnixNanos(clock->Now()))))),
       advertise_(AdvertiseJson(channels_)),
       clients_gauge_(

@@ -11,12 +11,13 @@
 #include "server/perception/leg_classifier_factory.h"
 #include "server/perception/model_codec.h"
 
-namespace legd {
-namespace embedded {
+namespace legd::embedded {
 // Generated from models/*.legmodel (server/CMakeLists.txt).
 extern const unsigned char model_default[], model_svdd[], model_dwsvdd[];
 extern const size_t model_default_size, model_svdd_size, model_dwsvdd_size;
-}  // namespace embedded
+}  // namespace legd::embedded
+
+namespace legd::model_store {
 
 absl::StatusOr<v1::LegModel> BuiltInLegModel(v1::ClassifierKind kind) {
   absl::Span<const uint8_t> bytes;
@@ -99,4 +100,4 @@ absl::Status WriteLegModelFile(const std::string& path, const v1::LegModel& mode
   return absl::OkStatus();
 }
 
-}  // namespace legd
+}  // namespace legd::model_store

@@ -8,7 +8,7 @@
 #include "legd/v1/perception.pb.h"
 #include "server/perception/leg_classifier_interface.h"
 
-namespace legd {
+namespace legd::model_store {
 
 // Reads and checks a leg model file (see perception/model_codec.h): a missing
 // file is NOT_FOUND, a truncated or corrupt one DATA_LOSS, another format
@@ -29,4 +29,4 @@ absl::StatusOr<std::unique_ptr<perception::LegClassifierInterface>> LoadLegClass
 // Writes atomically (temp file + rename), so a reader never sees half a model.
 absl::Status WriteLegModelFile(const std::string& path, const v1::LegModel& model);
 
-}  // namespace legd
+}  // namespace legd::model_store

@@ -119,7 +119,7 @@ std::vector<ChannelSpec> RecordingChannels(bool foxglove) {
 }
 
 ChannelFeeds::ChannelFeeds(const v1::DaemonConfig& config, const Clock* clock,
-                           rpc::LivePublisher* hub, ComponentRegistry* components)
+                           rpc::LivePublisher* hub, daemon::ComponentRegistry* components)
     : clock_(clock),
       hub_(hub),
       components_(components),
@@ -145,8 +145,9 @@ absl::Status ChannelFeeds::Subscribe(bool fox, Enqueue enqueue) {
   // The listener before the snapshot, so no change falls between them (one
   // may come twice; the later copy is as new as the first).
   listener_ = components_->AddChangeListener(
-      [this, enqueue](const ComponentRegistry::Entry& e) { PostComponent(e, enqueue); });
-  for (const ComponentRegistry::Entry& e : components_->Snapshot()) PostComponent(e, enqueue);
+      [this, enqueue](const daemon::ComponentRegistry::Entry& e) { PostComponent(e, enqueue); });
+  for (const daemon::ComponentRegistry::Entry& e : components_->Snapshot())
+    PostComponent(e, enqueue);
 
   auto scans = std::make_shared<TopicFeed<v1::Scan>>(
       0, gate, enqueue, [this, fox](const rpc::TopicFrame<v1::Scan>& f, MessageSink& out) {
@@ -209,7 +210,8 @@ absl::Status ChannelFeeds::Subscribe(bool fox, Enqueue enqueue) {
   return absl::OkStatus();
 }
 
-void ChannelFeeds::PostComponent(const ComponentRegistry::Entry& e, const Enqueue& enqueue) const {
+void ChannelFeeds::PostComponent(const daemon::ComponentRegistry::Entry& e,
+                                 const Enqueue& enqueue) const {
   v1::ComponentStatus m = e.ToProto();
   // Logged when seen: a component's state may have begun long before.
   const uint64_t at = LogTimeNs(clock_->Now());

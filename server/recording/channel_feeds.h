@@ -56,7 +56,7 @@ class ChannelFeeds {
   // LiDAR mountings) and the stop zone's size. `clock`: when component
   // changes are logged.
   ChannelFeeds(const v1::DaemonConfig& config, const Clock* clock, rpc::LivePublisher* hub,
-               ComponentRegistry* components);
+               daemon::ComponentRegistry* components);
   ~ChannelFeeds();  // unsubscribes
 
   // Starts feeding (the Foxglove channels too when `foxglove`); replaces a
@@ -74,11 +74,11 @@ class ChannelFeeds {
 
  private:
   void UnsubscribeLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  void PostComponent(const ComponentRegistry::Entry& entry, const Enqueue& enqueue) const;
+  void PostComponent(const daemon::ComponentRegistry::Entry& entry, const Enqueue& enqueue) const;
 
   const Clock* clock_;
   rpc::LivePublisher* hub_;
-  ComponentRegistry* components_;
+  daemon::ComponentRegistry* components_;
   const std::string base_frame_id_;
   const std::string odom_frame_id_;
   // The stop zone drawn on /stop_zone: shared with the feeds' writers, so

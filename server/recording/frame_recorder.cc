@@ -15,7 +15,7 @@ constexpr char kComponent[] = "recording";
 }  // namespace
 
 FrameRecorder::FrameRecorder(const v1::DaemonConfig& config, const Clock* clock,
-                             rpc::LivePublisher* hub, ComponentRegistry* components,
+                             rpc::LivePublisher* hub, daemon::ComponentRegistry* components,
                              McapRecorder* recorder)
     : clock_(clock),
       components_(components),

@@ -30,7 +30,7 @@ class FrameRecorder {
   // frames and LiDAR mountings) and the stop zone's size.
   // `clock`: when component changes are logged.
   FrameRecorder(const v1::DaemonConfig& config, const Clock* clock, rpc::LivePublisher* hub,
-                ComponentRegistry* components, McapRecorder* recorder);
+                daemon::ComponentRegistry* components, McapRecorder* recorder);
   ~FrameRecorder();
 
   // Starts recording as `config` says (validated; "{time}" in its path
@@ -45,7 +45,7 @@ class FrameRecorder {
 
  private:
   const Clock* clock_;
-  ComponentRegistry* components_;
+  daemon::ComponentRegistry* components_;
   McapRecorder* recorder_;
   ChannelFeeds feeds_;
 };

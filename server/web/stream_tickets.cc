@@ -16,7 +16,7 @@ void StreamTickets::DropExpired() {
 }
 
 absl::StatusOr<std::string> StreamTickets::Issue() {
-  ASSIGN_OR_RETURN(auto value, SecureRandomHex(16));
+  ASSIGN_OR_RETURN(auto value, common::SecureRandomHex(16));
   legd::MutexLock l(&mu_);
   DropExpired();
   while (tickets_.size() >= capacity_) tickets_.pop_front();

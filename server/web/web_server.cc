@@ -201,7 +201,7 @@ absl::Status WebServer::PreparePage(const HostPort& address) {
   // check. A page that can read ours could load a fresh copy for a fresh
   // secret, so per load would add nothing, and would cost a bounded set of
   // secrets with expiry, with old tabs losing their e-stop button.
-  ASSIGN_OR_RETURN(auto secret, SecureRandomHex(32));
+  ASSIGN_OR_RETURN(auto secret, common::SecureRandomHex(32));
   csrf_secret_ = secret;
   page_ =
       absl::StrReplaceAll(absl::string_view(reinterpret_cast<const char*>(embedded::web_index_html),

@@ -336,11 +336,11 @@ TEST_F(RpcIntegrationTest, ReloadModelSwapsTheRunningModel) {
   Start();
   auto c = Client();
   ASSERT_GT(LegsInNextFrames(*c, 20), 0);
-  auto blind = BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
+  auto blind = model_store::BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
   ASSERT_TRUE(blind.ok());
   blind->set_r_squared(-1e6);  // takes nothing for a leg
   const std::string path = dir_ + "/site.legmodel";
-  ASSERT_TRUE(WriteLegModelFile(path, *blind).ok());
+  ASSERT_TRUE(model_store::WriteLegModelFile(path, *blind).ok());
   auto r = c->ReloadModel(path);
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_EQ(r->classifier(), "default");
@@ -355,7 +355,9 @@ TEST_F(RpcIntegrationTest, ReloadModelSwapsTheRunningModel) {
   ASSERT_TRUE(st.ok()) << st.status();
   EXPECT_EQ(st->pipeline().model(), path);
   // legctl: the same file again, now holding the shipped model.
-  ASSERT_TRUE(WriteLegModelFile(path, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
+  ASSERT_TRUE(model_store::WriteLegModelFile(
+                  path, *model_store::BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT))
+                  .ok());
   const auto reload =
       RunCommand({testing::BinaryPath("legctl"), "--address=" + daemon_->grpc_address(), "--json",
                   "model", "reload"},

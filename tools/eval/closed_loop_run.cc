@@ -58,7 +58,8 @@ constexpr int kSeenBeams = 3;
 absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uint32_t seed,
                                                double duration_s, const v1::DaemonConfig& config,
                                                double lock_after_s, bool ground_truth_people) {
-  ASSIGN_OR_RETURN(auto classifier, LoadLegClassifier(config.perception().classifier()));
+  ASSIGN_OR_RETURN(auto classifier,
+                   model_store::LoadLegClassifier(config.perception().classifier()));
   PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(classifier));
   v1::FollowingConfig following = config.following();
   following.set_enabled_on_start(true);

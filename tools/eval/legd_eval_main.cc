@@ -316,7 +316,7 @@ int main(int argc, char** argv) {
       classifier_config.model_path().empty()) {
     classifier_config.set_model_path(models_dir + "/" + detector + ".legmodel");
   }
-  auto classifier = legd::LoadLegClassifier(classifier_config);
+  auto classifier = legd::model_store::LoadLegClassifier(classifier_config);
   if (!classifier.ok()) return Fail(classifier.status());
   if (clusters) return ScoreClusters(**classifier, detector, perception, absl::GetFlag(FLAGS_json));
 

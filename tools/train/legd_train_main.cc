@@ -192,8 +192,9 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
           const std::vector<std::string>& files, const legd::v1::DaemonConfig& defaults,
           const legd::v1::PerceptionConfig& perception) {
   const std::string base_path = absl::GetFlag(FLAGS_adapt_base_model);
-  auto base = base_path.empty() ? legd::BuiltInLegModel(legd::v1::CLASSIFIER_KIND_DEFAULT)
-                                : legd::ReadLegModelFile(base_path);
+  auto base = base_path.empty()
+                  ? legd::model_store::BuiltInLegModel(legd::v1::CLASSIFIER_KIND_DEFAULT)
+                  : legd::model_store::ReadLegModelFile(base_path);
   if (!base.ok()) return Fail(base.status());
   legd::v1::ClassifierConfig classifier_config = perception.classifier();
   classifier_config.set_kind(legd::v1::CLASSIFIER_KIND_DEFAULT);
@@ -274,7 +275,7 @@ int Adapt(const std::vector<legd::train::LabelledCluster>& positives,
   const std::string table = absl::StrCat(header, "\n", absl::StrJoin(rows, "\n"), "\n");
   std::cout << "\n" << table;
   const std::string out = absl::GetFlag(FLAGS_adapt_output);
-  if (auto w = legd::WriteLegModelFile(out, r->model); !w.ok()) return Fail(w);
+  if (auto w = legd::model_store::WriteLegModelFile(out, r->model); !w.ok()) return Fail(w);
   std::cout << absl::StrFormat(
       "wrote %s (%d support vectors, %d in the base model%s); run it with legd "
       "--model_path=%s\n",
@@ -449,7 +450,7 @@ int main(int argc, char** argv) {
     s->set_cv_roc_auc(best_e.roc_auc);
     for (const auto& f : files) s->add_training_files(f);
     const std::string out = absl::StrCat(absl::GetFlag(FLAGS_output_dir), "/", kname, ".legmodel");
-    if (auto w = legd::WriteLegModelFile(out, *model); !w.ok()) return Fail(w);
+    if (auto w = legd::model_store::WriteLegModelFile(out, *model); !w.ok()) return Fail(w);
     std::cout << absl::StrFormat(
         "%s: chose %s; wrote %s (%d support vectors, R^2 %.4f, %d SMO "
         "iterations%s)\n",

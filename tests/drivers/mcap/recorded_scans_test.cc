@@ -38,7 +38,7 @@ class RecordedScansTest : public ::testing::Test {
     return c;
   }
   std::unique_ptr<PerceptionPipeline> Pipeline() {
-    auto classifier = LoadLegClassifier(config_.perception().classifier());
+    auto classifier = model_store::LoadLegClassifier(config_.perception().classifier());
     EXPECT_TRUE(classifier.ok()) << classifier.status();
     return std::make_unique<PerceptionPipeline>(config_.perception(), config_.tracker(),
                                                 std::move(*classifier));
@@ -61,7 +61,7 @@ TEST_F(RecordedScansTest, ARecordedSimulationReplaysToTheSameTracks) {
 
   legd::testing::FakeClock clock;
   auto metrics = metrics::CreateNullRegistry();
-  ComponentRegistry components(&clock, metrics.get());
+  daemon::ComponentRegistry components(&clock, metrics.get());
   rpc::LivePublisher hub(config_.robot(), config_.following().lock(), &clock, metrics.get());
   recording::McapRecorder recorder(&clock, metrics.get());
   recording::FrameRecorder frames(config_, &clock, &hub, &components, &recorder);

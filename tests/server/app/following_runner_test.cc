@@ -71,7 +71,7 @@ class FollowingRunnerTest : public ::testing::Test {
 
   testing::FakeClock clock_;
   std::unique_ptr<metrics::Registry> metrics_;
-  ComponentRegistry components_;
+  daemon::ComponentRegistry components_;
   std::atomic<int> fail_every_{0};
   std::unique_ptr<FollowingRunner> runner_;
 };
@@ -129,7 +129,7 @@ class EncoderMotors final : public motors::MotorInterface {
 TEST(FollowingRunnerOdometryTest, TheLidarsPoseIsTheBasesPoseThenTheMount) {
   testing::FakeClock clock;
   auto metrics = metrics::CreateNullRegistry();
-  ComponentRegistry components(&clock, metrics.get());
+  daemon::ComponentRegistry components(&clock, metrics.get());
   v1::DaemonConfig config;
   MaterializeDefaults(&config);
   config.mutable_robot()->set_sensor_x_m(0.2);
@@ -303,7 +303,7 @@ class FreshnessTest : public ::testing::Test {
 
   testing::FakeClock clock_;
   std::unique_ptr<metrics::Registry> metrics_;
-  ComponentRegistry components_;
+  daemon::ComponentRegistry components_;
   RecordingMotors::Log log_;
   std::unique_ptr<FollowingRunner> runner_;
   tracking::TrackedPerson person_;

@@ -118,10 +118,10 @@ TEST(ScanProcessorTest, ReloadModelSwapsBetweenScansAndRefusesWhatDoesNotLoad) {
 
   // A default model that takes nothing for a leg (its sphere shrunk away).
   const std::string dir = testing::MakeTempDir();
-  auto blind = BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
+  auto blind = model_store::BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
   ASSERT_TRUE(blind.ok());
   blind->set_r_squared(-1e6);
-  ASSERT_TRUE(WriteLegModelFile(dir + "/site.legmodel", *blind).ok());
+  ASSERT_TRUE(model_store::WriteLegModelFile(dir + "/site.legmodel", *blind).ok());
   ASSERT_TRUE(p->ReloadModel(dir + "/site.legmodel").ok());
   EXPECT_EQ(p->model(), dir + "/site.legmodel");
   EXPECT_EQ(LegsIn(p, ds, 40), 0);
@@ -130,17 +130,17 @@ TEST(ScanProcessorTest, ReloadModelSwapsBetweenScansAndRefusesWhatDoesNotLoad) {
   EXPECT_EQ(p->ReloadModel(dir + "/none.legmodel").code(), absl::StatusCode::kNotFound);
   std::ofstream(dir + "/junk.legmodel") << "not a model";
   EXPECT_FALSE(p->ReloadModel(dir + "/junk.legmodel").ok());
-  auto dwsvdd = BuiltInLegModel(v1::CLASSIFIER_KIND_DWSVDD);
+  auto dwsvdd = model_store::BuiltInLegModel(v1::CLASSIFIER_KIND_DWSVDD);
   ASSERT_TRUE(dwsvdd.ok());
-  ASSERT_TRUE(WriteLegModelFile(dir + "/dwsvdd.legmodel", *dwsvdd).ok());
+  ASSERT_TRUE(model_store::WriteLegModelFile(dir + "/dwsvdd.legmodel", *dwsvdd).ok());
   const absl::Status other_kind = p->ReloadModel(dir + "/dwsvdd.legmodel");
   EXPECT_EQ(other_kind.code(), absl::StatusCode::kInvalidArgument) << other_kind;
   EXPECT_EQ(p->model(), dir + "/site.legmodel");
   EXPECT_EQ(LegsIn(p, ds, 80), 0);
 
   // An empty path reads the running model's file again.
-  auto good = BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
-  ASSERT_TRUE(WriteLegModelFile(dir + "/site.legmodel", *good).ok());
+  auto good = model_store::BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT);
+  ASSERT_TRUE(model_store::WriteLegModelFile(dir + "/site.legmodel", *good).ok());
   ASSERT_TRUE(p->ReloadModel("").ok());
   EXPECT_GT(LegsIn(p, ds, 120), 20);
 
@@ -161,8 +161,12 @@ TEST(ScanProcessorTest, ReloadsFromAnotherThreadWhileScansRun) {
   ScanProcessor* const p = room.processor.get();
   const std::string dir = testing::MakeTempDir();
   const std::string a = dir + "/a.legmodel", b = dir + "/b.legmodel";
-  ASSERT_TRUE(WriteLegModelFile(a, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
-  ASSERT_TRUE(WriteLegModelFile(b, *BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT)).ok());
+  ASSERT_TRUE(
+      model_store::WriteLegModelFile(a, *model_store::BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT))
+          .ok());
+  ASSERT_TRUE(
+      model_store::WriteLegModelFile(b, *model_store::BuiltInLegModel(v1::CLASSIFIER_KIND_DEFAULT))
+          .ok());
   std::thread reloader([&] {
     for (int i = 0; i < 20; ++i) EXPECT_TRUE(p->ReloadModel(i % 2 == 0 ? a : b).ok());
   });

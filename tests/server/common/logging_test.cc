@@ -2,7 +2,7 @@
 
 #include "gtest/gtest.h"
 
-namespace legd {
+namespace legd::common {
 namespace {
 
 TEST(LoggingTest, ParsesLevelsCaseInsensitively) {
@@ -26,4 +26,4 @@ TEST(LoggingTest, ComponentLoggersAreSharedAndFollowTheGlobalLevel) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::common

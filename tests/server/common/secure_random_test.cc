@@ -2,7 +2,7 @@
 
 #include "gtest/gtest.h"
 
-namespace legd {
+namespace legd::common {
 namespace {
 
 TEST(SecureRandomTest, GivesTwoHexDigitsPerByte) {
@@ -26,4 +26,4 @@ TEST(SecureRandomTest, ReadsMoreThanOneGetrandomCallGives) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::common

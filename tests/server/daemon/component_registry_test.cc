@@ -3,7 +3,7 @@
 #include "gtest/gtest.h"
 #include "server/testing/fake_clock.h"
 
-namespace legd {
+namespace legd::daemon {
 namespace {
 
 TEST(ComponentRegistryTest, RecordsStateDetailAndTimeOfChange) {
@@ -53,4 +53,4 @@ TEST(ComponentRegistryTest, StateNames) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::daemon

@@ -31,7 +31,7 @@ double TrackedShare(v1::ClassifierKind kind, double detection_increment_rad) {
   MaterializeDefaults(&config);
   config.mutable_perception()->mutable_classifier()->set_kind(kind);
   config.mutable_perception()->set_detection_angle_increment_rad(detection_increment_rad);
-  auto classifier = LoadLegClassifier(config.perception().classifier());
+  auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   EXPECT_TRUE(classifier.ok());
   PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
   sim::SimSession session(*sc, 1);

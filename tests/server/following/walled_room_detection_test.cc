@@ -30,7 +30,7 @@ double AcceptedLegShare(bool shadow_filter) {
   v1::DaemonConfig config;
   MaterializeDefaults(&config);
   config.mutable_perception()->mutable_shadow_filter()->set_enabled(shadow_filter);
-  auto classifier = LoadLegClassifier(config.perception().classifier());
+  auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   EXPECT_TRUE(classifier.ok());
   PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
   sim::SimSession session(*sc, 1);

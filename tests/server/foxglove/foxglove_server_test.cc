@@ -83,7 +83,7 @@ class FoxgloveServerTest : public ::testing::Test {
   legd::testing::FakeClock clock_;
   std::unique_ptr<metrics::Registry> metrics_ = metrics::CreateNullRegistry();
   const v1::DaemonConfig config_ = Defaults();
-  ComponentRegistry components_{&clock_, metrics_.get()};
+  daemon::ComponentRegistry components_{&clock_, metrics_.get()};
   rpc::LivePublisher hub_{config_.robot(), config_.following().lock(), &clock_, metrics_.get()};
   recording::ChannelFeeds feeds_{config_, &clock_, &hub_, &components_};
   const rpc::AuthPolicy auth_;

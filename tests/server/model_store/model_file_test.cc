@@ -10,7 +10,7 @@
 #include "gtest/gtest.h"
 #include "tests/testing/subprocess.h"
 
-namespace legd {
+namespace legd::model_store {
 namespace {
 
 using ::testing::HasSubstr;
@@ -43,4 +43,4 @@ TEST(ModelFileTest, WrittenModelsReadBackAndWhatIsNoModelIsRefused) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::model_store

@@ -46,7 +46,7 @@ TEST(LegDetectorTest, EveryClassifierScoresTheFeaturesItIsGivenAsTheFullSet) {
     v1::DaemonConfig config;
     MaterializeDefaults(&config);
     config.mutable_perception()->mutable_classifier()->set_kind(kind);
-    auto classifier = LoadLegClassifier(config.perception().classifier());
+    auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
     ASSERT_TRUE(classifier.ok()) << classifier.status();
     // No candidate gate: every cluster is classified.
     const auto candidates = DetectLegClusters(scan, seg, **classifier, 0.0);

@@ -38,7 +38,7 @@ Tracked TrackAt(int hz) {
   EXPECT_TRUE(scenario.ok()) << scenario.status();
   v1::DaemonConfig config;
   MaterializeDefaults(&config);
-  auto classifier = LoadLegClassifier(config.perception().classifier());
+  auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   EXPECT_TRUE(classifier.ok()) << classifier.status();
   PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
   sim::SimSession session(*scenario, 1);

@@ -54,7 +54,7 @@ std::string Line(const PipelineOutput& out) {
 std::vector<std::string> Outputs(const std::vector<ScanFrame>& frames) {
   v1::DaemonConfig config;
   MaterializeDefaults(&config);
-  auto classifier = LoadLegClassifier(config.perception().classifier());
+  auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   EXPECT_TRUE(classifier.ok()) << classifier.status();
   if (!classifier.ok()) return {};
   PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));

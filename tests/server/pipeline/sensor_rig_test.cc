@@ -100,7 +100,7 @@ TEST(SensorRigTest, APersonWalkingFromTheFrontLidarsViewIntoTheBacksKeepsOneTrac
   const SensorRig rig = FrontAndBack();
   v1::DaemonConfig config;
   MaterializeDefaults(&config);
-  auto classifier = LoadLegClassifier(config.perception().classifier());
+  auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   ASSERT_TRUE(classifier.ok()) << classifier.status();
   PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
 

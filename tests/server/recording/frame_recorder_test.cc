@@ -81,7 +81,7 @@ class FrameRecorderTest : public ::testing::Test {
   legd::testing::FakeClock clock_;
   std::unique_ptr<metrics::Registry> metrics_ = metrics::CreateNullRegistry();
   const v1::DaemonConfig config_ = Defaults();
-  ComponentRegistry components_{&clock_, metrics_.get()};
+  daemon::ComponentRegistry components_{&clock_, metrics_.get()};
   rpc::LivePublisher hub_{config_.robot(), config_.following().lock(), &clock_, metrics_.get()};
   McapRecorder recorder_{&clock_, metrics_.get()};
   FrameRecorder frames_{config_, &clock_, &hub_, &components_, &recorder_};

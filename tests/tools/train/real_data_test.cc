@@ -79,7 +79,7 @@ TEST(RealDataTest, ShippedModelsLoadAsTheirKind) {
       {"dwsvdd.legmodel", v1::CLASSIFIER_KIND_DWSVDD},
       {"default.legmodel", v1::CLASSIFIER_KIND_DEFAULT}};
   for (const auto& [file, kind] : kinds) {
-    auto m = ReadLegModelFile(models + file);
+    auto m = model_store::ReadLegModelFile(models + file);
     ASSERT_TRUE(m.ok()) << m.status();
     v1::ClassifierConfig cfg;
     cfg.set_kind(kind);
@@ -139,7 +139,7 @@ TEST(RealDataTest, LegdTrainAdaptsToANewLaser) {
   const double before = auc_of("| base | recordings'"), after = auc_of("| adapted | recordings'");
   ASSERT_GT(before, 0) << r.out;
   EXPECT_GT(after, before) << r.out;
-  auto m = ReadLegModelFile(model);
+  auto m = model_store::ReadLegModelFile(model);
   ASSERT_TRUE(m.ok()) << m.status();
   v1::ClassifierConfig cfg;
   cfg.set_kind(v1::CLASSIFIER_KIND_DEFAULT);

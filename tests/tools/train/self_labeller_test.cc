@@ -42,7 +42,7 @@ absl::StatusOr<SelfLabels> Label(const std::vector<ScanFrame>& frames,
                                  const SelfLabelOptions& options = {}) {
   v1::DaemonConfig c;
   MaterializeDefaults(&c);
-  auto classifier = LoadLegClassifier(c.perception().classifier());
+  auto classifier = model_store::LoadLegClassifier(c.perception().classifier());
   if (!classifier.ok()) return classifier.status();
   return SelfLabel(frames, c.perception(), c.tracker(), std::move(*classifier), options);
 }
