@@ -145,7 +145,7 @@ int Main() {
     scan.range_max_m = 30;
     scan.ranges_m.assign(beams, 4.0f);
     scan.intensities.assign(beams, 1000.0f);
-    PipelineOutput out;
+    pipeline::PipelineOutput out;
     for (uint64_t seq = 1; !stop; ++seq) {
       scan.acquisition_time = absl::Now();
       hub.OnScan(scan, seq, seq, std::nullopt, out, absl::Now());

@@ -19,7 +19,7 @@ const legd::web::ViewInputs& R2000Inputs() {
   static const legd::web::ViewInputs* in = [] {
     auto* scan = new legd::LaserScan(legd::bench::SyntheticR2000Scan(3600, 1));
     const legd::v1::PerceptionConfig perception = legd::bench::DefaultPerception();
-    auto* out = new legd::PipelineOutput();
+    auto* out = new legd::pipeline::PipelineOutput();
     out->clusters = legd::perception::DetectLegClusters(
         *scan, perception.segmentation(), *legd::bench::ShippedClassifiers().back().second,
         perception.classifier().max_candidate_width_m());

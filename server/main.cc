@@ -78,7 +78,7 @@ ABSL_FLAG(std::string, ready_file, "",
 
 namespace {
 
-bool WriteReadyFile(const std::string& path, const legd::LegdApp& app) {
+bool WriteReadyFile(const std::string& path, const legd::app::LegdApp& app) {
   // Write then rename, so a reader never sees half a file.
   const std::string tmp = path + ".tmp";
   {
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   absl::ParseCommandLine(argc, argv);
   auto log = legd::common::GetLogger("legd");
 
-  legd::DaemonConfigOverrides overrides;
+  legd::config::DaemonConfigOverrides overrides;
   overrides.grpc_address = absl::GetFlag(FLAGS_grpc_address);
   overrides.metrics_address = absl::GetFlag(FLAGS_metrics_address);
   overrides.lidar_uri = absl::GetFlag(FLAGS_lidar);
@@ -129,22 +129,23 @@ int main(int argc, char** argv) {
     legd::v1::LogLevel parsed;
     if (auto s = legd::common::ParseLogLevel(*level, &parsed); !s.ok()) {
       std::cerr << "legd: --log_level: " << s.message() << "\n";
-      return legd::kExitConfigError;
+      return legd::app::kExitConfigError;
     }
     overrides.log_level = parsed;
   }
   const auto config_path = absl::GetFlag(FLAGS_config);
-  auto config = legd::BuildDaemonConfig(config_path, overrides,
-                                        {legd::ParseBuiltinSourceUri, legd::ParseBuiltinMotorUri});
+  auto config = legd::config::BuildDaemonConfig(
+      config_path, overrides,
+      {legd::builtin::ParseBuiltinSourceUri, legd::builtin::ParseBuiltinMotorUri});
   if (!config.ok()) {
     std::cerr << "legd: " << config.status().message() << "\n";
-    return legd::ExitCodeFor(config.status());
+    return legd::app::ExitCodeFor(config.status());
   }
   if (absl::GetFlag(FLAGS_print_config)) {
     std::string text;
     google::protobuf::TextFormat::PrintToString(*config, &text);
     std::cout << text;
-    return legd::kExitOk;
+    return legd::app::kExitOk;
   }
   legd::common::SetLogLevel(config->logging().level());
   log->info("legd {} ({}) starting, config {}", legd::kVersion, legd::kGitCommit,
@@ -153,13 +154,13 @@ int main(int argc, char** argv) {
   legd::RealClock clock;
   // Under systemd (Type=notify, WatchdogSec=): readiness, status and the
   // watchdog fed from the motion loop. Elsewhere it does nothing.
-  auto notifier = legd::SystemdNotifier::FromEnvironment();
+  auto notifier = legd::app::SystemdNotifier::FromEnvironment();
   if (!notifier.ok()) {
     std::cerr << "legd: " << notifier.status().message() << "\n";
-    return legd::kExitConfigError;
+    return legd::app::kExitConfigError;
   }
   // Outlives the app, whose motion loop feeds it.
-  std::optional<legd::MotionWatchdog> watchdog;
+  std::optional<legd::app::MotionWatchdog> watchdog;
   std::function<void(legd::MonoTime)> motion_alive;
   if (const auto timeout = notifier->watchdog_timeout()) {
     watchdog.emplace(
@@ -172,10 +173,10 @@ int main(int argc, char** argv) {
     log->info("systemd watchdog: {} s, fed while the motion loop turns",
               absl::ToDoubleSeconds(*timeout));
   }
-  auto app = legd::LegdApp::Start(*config, config_path.value_or(""), &clock, motion_alive);
+  auto app = legd::app::LegdApp::Start(*config, config_path.value_or(""), &clock, motion_alive);
   if (!app.ok()) {
     log->critical("cannot start: {}", std::string(app.status().message()));
-    return legd::ExitCodeFor(app.status());
+    return legd::app::ExitCodeFor(app.status());
   }
   log->info("serving gRPC on {} and metrics on http://{}/metrics", (*app)->grpc_listen_address(),
             (*app)->metrics_listen_address());
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
   if (const std::string ready = absl::GetFlag(FLAGS_ready_file); !ready.empty()) {
     if (!WriteReadyFile(ready, **app)) {
       log->critical("cannot write --ready_file {}", ready);
-      return legd::kExitRuntimeError;
+      return legd::app::kExitRuntimeError;
     }
   }
 
@@ -194,7 +195,7 @@ int main(int argc, char** argv) {
     log->warn("{}", std::string(s.message()));
   }
 
-  std::optional<legd::Heartbeat> heartbeat;
+  std::optional<legd::app::Heartbeat> heartbeat;
   if (const double period = config->heartbeat().period_s(); period > 0) {
     // The same line in `systemctl status legd`.
     heartbeat.emplace(
@@ -214,5 +215,5 @@ int main(int argc, char** argv) {
   heartbeat.reset();
   (*app)->Stop();
   if (watchdog) watchdog->Stop();
-  return legd::kExitOk;
+  return legd::app::kExitOk;
 }

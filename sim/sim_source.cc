@@ -9,7 +9,7 @@
 namespace legd::sim {
 
 absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri,
-                                                             SourceContext context) {
+                                                             source::SourceContext context) {
   if (uri.scenario.lidar().model() != v1::SIM_LIDAR_MODEL_R2000) {
     return absl::InvalidArgumentError(
         absl::StrCat("sim://", uri.scenario_name, ": lidar.model ",
@@ -62,8 +62,8 @@ std::unique_ptr<motors::MotorInterface> SimSource::SimulatedMotors() {
   return std::make_unique<SimMotors>(scene_);
 }
 
-absl::Status RegisterSimSource(SourceRegistry* registry) {
-  return registry->Register(TypedSourceKind<v1::SimSourceConfig>(
+absl::Status RegisterSimSource(source::SourceRegistry* registry) {
+  return registry->Register(source::TypedSourceKind<v1::SimSourceConfig>(
       "sim", "sim://SCENARIO[?seed=N]", v1::SourceConfig::kSim, &v1::SourceConfig::mutable_sim,
       &v1::SourceConfig::sim,
       [](const SourceUri& uri) -> absl::StatusOr<v1::SimSourceConfig> {
@@ -74,8 +74,8 @@ absl::Status RegisterSimSource(SourceRegistry* registry) {
         if (auto s = SetFieldsFromUriParams("sim", uri.params, {"scenario"}, &c); !s.ok()) return s;
         return c;
       },
-      [](const v1::SimSourceConfig& c,
-         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::SimSourceConfig& c, source::SourceContext context)
+          -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
         SimUri uri;
         uri.scenario_name = c.scenario();
         auto scenario = LoadScenario(c.scenario());
@@ -83,7 +83,7 @@ absl::Status RegisterSimSource(SourceRegistry* registry) {
         uri.scenario = *std::move(scenario);
         uri.seed = c.seed();
         ASSIGN_OR_RETURN(auto source, SimSource::Create(uri, std::move(context)));
-        return std::unique_ptr<ScanSourceInterface>(std::move(source));
+        return std::unique_ptr<source::ScanSourceInterface>(std::move(source));
       }));
 }
 

@@ -16,11 +16,11 @@ namespace legd::sim {
 // emulator on loopback, and the real R2000 driver streams from it, so the simulated scans take the
 // same path as a sensor's (HTTP commands, TCP packets, framing, assembly). Each frame gets the
 // simulation's ground truth and robot pose for its scan number, so the online MOT counters fill.
-class SimSource final : public ScanSourceInterface {
+class SimSource final : public source::ScanSourceInterface {
  public:
   // UNAVAILABLE when the emulator cannot listen on loopback.
   static absl::StatusOr<std::unique_ptr<SimSource>> Create(const SimUri& uri,
-                                                           SourceContext context);
+                                                           source::SourceContext context);
   ~SimSource() override { Stop(); }
 
   void Start() override { source_->Start(); }
@@ -39,6 +39,6 @@ class SimSource final : public ScanSourceInterface {
 
 // sim://SCENARIO[?seed=N], its LiDAR at the configured mounting pose. The
 // simulated LiDARs of a robot with several (source.sensors) scan one world.
-absl::Status RegisterSimSource(SourceRegistry* registry);
+absl::Status RegisterSimSource(source::SourceRegistry* registry);
 
 }  // namespace legd::sim

@@ -27,8 +27,8 @@ void BagReplaySource::Run() {
             absl::StrCat("bag://", uri_.path, ": end of bag after ", ds->frames.size(), " scans"));
 }
 
-absl::Status RegisterBagSource(SourceRegistry* registry) {
-  return registry->Register(TypedSourceKind<v1::BagSourceConfig>(
+absl::Status RegisterBagSource(source::SourceRegistry* registry) {
+  return registry->Register(source::TypedSourceKind<v1::BagSourceConfig>(
       "bag", "bag://PATH[?topic=/scan&rate=1.0]", v1::SourceConfig::kBag,
       &v1::SourceConfig::mutable_bag, &v1::SourceConfig::bag,
       [](const SourceUri& uri) -> absl::StatusOr<v1::BagSourceConfig> {
@@ -38,8 +38,8 @@ absl::Status RegisterBagSource(SourceRegistry* registry) {
         if (auto s = SetFieldsFromUriParams("bag", uri.params, {"path"}, &c); !s.ok()) return s;
         return c;
       },
-      [](const v1::BagSourceConfig& c,
-         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::BagSourceConfig& c, source::SourceContext context)
+          -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
         // Checked now so a wrong path stops start-up; the bag itself loads
         // on the source thread, so Start returns at once.
         std::error_code ec;

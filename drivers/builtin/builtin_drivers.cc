@@ -13,7 +13,7 @@
 #include "drivers/sick/sick_source.h"
 #include "sim/sim_source.h"
 
-namespace legd {
+namespace legd::builtin {
 namespace {
 
 template <typename Registry>
@@ -27,21 +27,22 @@ absl::Status RegisterAll(Registry* registry,
 
 }  // namespace
 
-absl::Status RegisterBuiltinSources(SourceRegistry* registry) {
-  return RegisterAll<SourceRegistry>(registry,
-                                     {
-                                         sim::RegisterSimSource,           // sim://
-                                         r2000::RegisterR2000Sources,      // r2000://, capture://
-                                         sick::RegisterSickSource,         // sick://
-                                         hokuyo::RegisterHokuyoSource,     // hokuyo://
-                                         bag::RegisterBagSource,           // bag://
-                                         mcap_replay::RegisterMcapSource,  // mcap://
-                                         ingest::RegisterIngestSource,     // ingest://
-                                     });
+absl::Status RegisterBuiltinSources(source::SourceRegistry* registry) {
+  return RegisterAll<source::SourceRegistry>(
+      registry,
+      {
+          sim::RegisterSimSource,           // sim://
+          r2000::RegisterR2000Sources,      // r2000://, capture://
+          sick::RegisterSickSource,         // sick://
+          hokuyo::RegisterHokuyoSource,     // hokuyo://
+          bag::RegisterBagSource,           // bag://
+          mcap_replay::RegisterMcapSource,  // mcap://
+          ingest::RegisterIngestSource,     // ingest://
+      });
 }
 
 absl::Status ParseBuiltinSourceUri(const std::string& uri, v1::SourceConfig* source) {
-  SourceRegistry kinds;
+  source::SourceRegistry kinds;
   RETURN_IF_ERROR(RegisterBuiltinSources(&kinds));
   return kinds.ParseUri(uri, source);
 }
@@ -60,4 +61,4 @@ absl::Status ParseBuiltinMotorUri(const std::string& uri, v1::MotorsConfig* moto
   return kinds.ParseUri(uri, motors);
 }
 
-}  // namespace legd
+}  // namespace legd::builtin

@@ -15,7 +15,7 @@ using State = HokuyoDriver::State;
 constexpr absl::Duration kShortestScanPeriod = absl::Milliseconds(10);
 constexpr absl::Duration kLongestScanPeriod = absl::Milliseconds(200);
 
-const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
+const std::vector<source::LidarReporter<State>::CounterSpec> kCounters = {
     {"legd_lidar_replies_total", "SCIP reply blocks framed from the LiDAR",
      [](const State& s) { return s.stream.replies; }},
     {"legd_lidar_bad_replies_total",
@@ -45,13 +45,13 @@ std::string ChecksDetail(const State& s) {
 
 }  // namespace
 
-HokuyoSource::HokuyoSource(std::string uri, SourceContext context)
+HokuyoSource::HokuyoSource(std::string uri, source::SourceContext context)
     : on_frame_(std::move(context.on_frame)),
       reporter_(context.metrics, std::move(uri), kCounters, std::move(context.on_state),
-                SensorLabels(context)) {}
+                source::SensorLabels(context)) {}
 
 absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions options,
-                                                                   SourceContext context) {
+                                                                   source::SourceContext context) {
   const Clock* clock = context.clock;
   std::unique_ptr<HokuyoSource> s(new HokuyoSource(
       absl::StrCat("hokuyo://", options.host, ":", options.port), std::move(context)));
@@ -60,7 +60,7 @@ absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions
       std::move(options), clock,
       [self](LaserScan scan, MonoTime arrival) {
         const absl::Duration period = absl::Nanoseconds(self->scan_period_ns_.load());
-        self->on_frame_(LiveFrame(std::move(scan), arrival, period), self->frames_++);
+        self->on_frame_(source::LiveFrame(std::move(scan), arrival, period), self->frames_++);
       },
       [self](const State& state) { self->OnState(state); });
   if (!driver.ok()) return driver.status();
@@ -82,17 +82,17 @@ absl::Duration ScanPeriodForMotion(const SensorParameters& pp) {
                                                                        : absl::ZeroDuration();
 }
 
-absl::Status RegisterHokuyoSource(SourceRegistry* registry) {
-  return registry->Register(TypedSourceKind<v1::HokuyoSourceConfig>(
+absl::Status RegisterHokuyoSource(source::SourceRegistry* registry) {
+  return registry->Register(source::TypedSourceKind<v1::HokuyoSourceConfig>(
       "hokuyo", "hokuyo://HOST[:PORT][?...]", v1::SourceConfig::kHokuyo,
       &v1::SourceConfig::mutable_hokuyo, &v1::SourceConfig::hokuyo, HokuyoConfigFromUri,
-      [](const v1::HokuyoSourceConfig& config,
-         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::HokuyoSourceConfig& config, source::SourceContext context)
+          -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
         auto options = HokuyoOptionsFrom(config);
         if (!options.ok()) return options.status();
         ASSIGN_OR_RETURN(auto source,
                          HokuyoSource::Create(*std::move(options), std::move(context)));
-        return std::unique_ptr<ScanSourceInterface>(std::move(source));
+        return std::unique_ptr<source::ScanSourceInterface>(std::move(source));
       }));
 }
 

@@ -16,11 +16,11 @@ namespace legd::hokuyo {
 // driver's scans become frames stamped with their arrival on the monotonic
 // clock and the scan period the sensor reports (PP SCAN), its phase the
 // "source" component's state, its counters legd_lidar_* metrics.
-class HokuyoSource final : public ScanSourceInterface {
+class HokuyoSource final : public source::ScanSourceInterface {
  public:
   // INVALID_ARGUMENT for options out of range.
   static absl::StatusOr<std::unique_ptr<HokuyoSource>> Create(HokuyoOptions options,
-                                                              SourceContext context);
+                                                              source::SourceContext context);
   ~HokuyoSource() override { Stop(); }
 
   void Start() override { driver_->Start(); }
@@ -30,11 +30,11 @@ class HokuyoSource final : public ScanSourceInterface {
 
  private:
   using State = HokuyoDriver::State;
-  HokuyoSource(std::string uri, SourceContext context);
+  HokuyoSource(std::string uri, source::SourceContext context);
   void OnState(const State& s);
 
   const FrameCallback on_frame_;
-  LidarReporter<State> reporter_;
+  source::LidarReporter<State> reporter_;
   // From the sensor's PP, once a session has read it; zero before.
   std::atomic<int64_t> scan_period_ns_{0};
   size_t frames_ = 0;                     // driver thread only
@@ -48,6 +48,6 @@ class HokuyoSource final : public ScanSourceInterface {
 absl::Duration ScanPeriodForMotion(const SensorParameters& pp);
 
 // hokuyo://HOST[:PORT][?...] (HokuyoConfigFromUri, HokuyoOptionsFrom).
-absl::Status RegisterHokuyoSource(SourceRegistry* registry);
+absl::Status RegisterHokuyoSource(source::SourceRegistry* registry);
 
 }  // namespace legd::hokuyo

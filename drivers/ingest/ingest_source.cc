@@ -5,7 +5,7 @@
 
 namespace legd::ingest {
 
-class IngestSource::OpenFeed final : public ScanIngestInterface::Feed {
+class IngestSource::OpenFeed final : public source::ScanIngestInterface::Feed {
  public:
   explicit OpenFeed(IngestSource* source) : source_(source) {}
   ~OpenFeed() override { source_->Close(scans_); }
@@ -20,7 +20,7 @@ class IngestSource::OpenFeed final : public ScanIngestInterface::Feed {
   uint64_t scans_ = 0;
 };
 
-IngestSource::IngestSource(std::string name, SourceContext context)
+IngestSource::IngestSource(std::string name, source::SourceContext context)
     : uri_(absl::StrCat("ingest://", name)),
       on_frame_(std::move(context.on_frame)),
       on_state_(std::move(context.on_state)) {}
@@ -37,7 +37,7 @@ void IngestSource::Stop() {
   on_state_(v1::COMPONENT_STATE_STOPPED, absl::StrCat(uri_, ": stopped"));
 }
 
-absl::StatusOr<std::unique_ptr<ScanIngestInterface::Feed>> IngestSource::Open(
+absl::StatusOr<std::unique_ptr<source::ScanIngestInterface::Feed>> IngestSource::Open(
     const std::string& feeder) {
   legd::MutexLock l(&mu_);
   if (stopped_) return absl::UnavailableError("legd is shutting down");
@@ -77,8 +77,8 @@ void IngestSource::Close(uint64_t scans) {
   feeder_.clear();
 }
 
-absl::Status RegisterIngestSource(SourceRegistry* registry) {
-  return registry->Register(TypedSourceKind<v1::IngestSourceConfig>(
+absl::Status RegisterIngestSource(source::SourceRegistry* registry) {
+  return registry->Register(source::TypedSourceKind<v1::IngestSourceConfig>(
       "ingest", "ingest://[NAME]", v1::SourceConfig::kIngest, &v1::SourceConfig::mutable_ingest,
       &v1::SourceConfig::ingest,
       [](const SourceUri& uri) -> absl::StatusOr<v1::IngestSourceConfig> {
@@ -87,8 +87,8 @@ absl::Status RegisterIngestSource(SourceRegistry* registry) {
         if (auto s = SetFieldsFromUriParams("ingest", uri.params, {"name"}, &c); !s.ok()) return s;
         return c;
       },
-      [](const v1::IngestSourceConfig& c,
-         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::IngestSourceConfig& c, source::SourceContext context)
+          -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
         return std::make_unique<IngestSource>(c.name(), std::move(context));
       }));
 }

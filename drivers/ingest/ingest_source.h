@@ -18,17 +18,17 @@ namespace legd::ingest {
 // the pipeline's pace (gRPC flow control) rather than legd queueing. The
 // scan period is measured from arrivals; arrivals are stamped by the RPC
 // layer when it read the scan.
-class IngestSource final : public ScanSourceInterface, public ScanIngestInterface {
+class IngestSource final : public source::ScanSourceInterface, public source::ScanIngestInterface {
  public:
   // `name` names the source in status ("ingest" by default).
-  IngestSource(std::string name, SourceContext context);
+  IngestSource(std::string name, source::SourceContext context);
   ~IngestSource() override { Stop(); }
 
   void Start() override;
   // Waits for a scan being processed; refuses every later one and every
   // new feed.
   void Stop() override;
-  ScanIngestInterface* Ingest() override { return this; }
+  source::ScanIngestInterface* Ingest() override { return this; }
 
   absl::StatusOr<std::unique_ptr<Feed>> Open(const std::string& feeder) override;
 
@@ -48,6 +48,6 @@ class IngestSource final : public ScanSourceInterface, public ScanIngestInterfac
 };
 
 // ingest://[NAME] (no keys).
-absl::Status RegisterIngestSource(SourceRegistry* registry);
+absl::Status RegisterIngestSource(source::SourceRegistry* registry);
 
 }  // namespace legd::ingest

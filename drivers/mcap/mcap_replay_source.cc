@@ -40,8 +40,8 @@ void McapReplaySource::Run() {
                    problems.empty() ? "" : absl::StrCat(" (", absl::StrJoin(problems, "; "), ")")));
 }
 
-absl::Status RegisterMcapSource(SourceRegistry* registry) {
-  return registry->Register(TypedSourceKind<v1::McapSourceConfig>(
+absl::Status RegisterMcapSource(source::SourceRegistry* registry) {
+  return registry->Register(source::TypedSourceKind<v1::McapSourceConfig>(
       "mcap", "mcap://PATH.mcap[?rate=1.0&sensor=NAME]", v1::SourceConfig::kMcap,
       &v1::SourceConfig::mutable_mcap, &v1::SourceConfig::mcap,
       [](const SourceUri& uri) -> absl::StatusOr<v1::McapSourceConfig> {
@@ -52,8 +52,8 @@ absl::Status RegisterMcapSource(SourceRegistry* registry) {
         if (auto s = SetFieldsFromUriParams("mcap", uri.params, {"path"}, &c); !s.ok()) return s;
         return c;
       },
-      [](const v1::McapSourceConfig& c,
-         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::McapSourceConfig& c, source::SourceContext context)
+          -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
         // Checked now so a wrong path stops start-up.
         if (auto files = FindMcapRecording(c.path()); !files.ok()) return files.status();
         return std::make_unique<McapReplaySource>(c, std::move(context.on_frame),

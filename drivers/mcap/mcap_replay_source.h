@@ -12,10 +12,11 @@ namespace legd::mcap_replay {
 // Replays a legd recording (mcap://PATH.mcap?rate=&sensor=): its scans
 // with their odometry poses, at their recorded spacing divided by `rate`,
 // through today's pipeline. Reads as it goes, on the source thread.
-class McapReplaySource final : public ReplaySource {
+class McapReplaySource final : public source::ReplaySource {
  public:
   McapReplaySource(v1::McapSourceConfig config, FrameCallback on_frame, StateCallback on_state)
-      : ReplaySource(std::move(on_frame), std::move(on_state)), config_(std::move(config)) {}
+      : source::ReplaySource(std::move(on_frame), std::move(on_state)),
+        config_(std::move(config)) {}
   ~McapReplaySource() override { Stop(); }
 
  private:
@@ -24,6 +25,6 @@ class McapReplaySource final : public ReplaySource {
 };
 
 // mcap://PATH[?rate=1.0&sensor=NAME].
-absl::Status RegisterMcapSource(SourceRegistry* registry);
+absl::Status RegisterMcapSource(source::SourceRegistry* registry);
 
 }  // namespace legd::mcap_replay

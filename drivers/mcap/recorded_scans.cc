@@ -84,7 +84,8 @@ absl::StatusOr<std::optional<ScanFrame>> RecordedScans::Next() {
     if (!scan.has_acquisition_time())
       return absl::DataLossError(absl::StrCat(where, " has no acquisition_time"));
     if (scan.has_odometry_pose()) *request.mutable_odometry_pose() = scan.odometry_pose();
-    auto made = ScanFrameFromMessage(request, scan.frame_id(), absl::UnixEpoch(), MonoTime());
+    auto made =
+        source::ScanFrameFromMessage(request, scan.frame_id(), absl::UnixEpoch(), MonoTime());
     if (!made.ok()) return absl::DataLossError(absl::StrCat(where, ": ", made.status().message()));
     // A recording's frame: latency counts from when it is replayed, and
     // the daemon stamps its arrival.

@@ -17,8 +17,8 @@ absl::StatusOr<v1::CaptureSourceConfig> CaptureReplaySource::ConfigFromUri(const
   return c;
 }
 
-absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CaptureReplaySource::Create(
-    const v1::CaptureSourceConfig& config, SourceContext context) {
+absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> CaptureReplaySource::Create(
+    const v1::CaptureSourceConfig& config, source::SourceContext context) {
   Options o;
   o.path = config.path();
   o.loop = config.loop();

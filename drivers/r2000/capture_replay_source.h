@@ -15,7 +15,7 @@ namespace legd::r2000 {
 // packet timestamps, divided by `rate`), once or in a loop so that a client
 // that subscribes late still sees scans. Scans are stamped with replay time,
 // which keeps increasing across loops.
-class CaptureReplaySource final : public ReplaySource {
+class CaptureReplaySource final : public source::ReplaySource {
  public:
   struct Options {
     std::string path;
@@ -26,12 +26,12 @@ class CaptureReplaySource final : public ReplaySource {
   static absl::StatusOr<v1::CaptureSourceConfig> ConfigFromUri(const SourceUri& uri);
   // Reads and checks the whole capture now (captures are small), so a bad
   // one stops start-up: NOT_FOUND, or INVALID_ARGUMENT naming the problem.
-  static absl::StatusOr<std::unique_ptr<ScanSourceInterface>> Create(
-      const v1::CaptureSourceConfig& config, SourceContext context);
+  static absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> Create(
+      const v1::CaptureSourceConfig& config, source::SourceContext context);
 
   CaptureReplaySource(Options options, std::vector<ScanPacket> packets, FrameCallback on_frame,
                       StateCallback on_state)
-      : ReplaySource(std::move(on_frame), std::move(on_state)),
+      : source::ReplaySource(std::move(on_frame), std::move(on_state)),
         options_(std::move(options)),
         packets_(std::move(packets)) {}
   ~CaptureReplaySource() override { Stop(); }

@@ -11,7 +11,7 @@ namespace {
 
 using State = R2000Driver::State;
 
-const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
+const std::vector<source::LidarReporter<State>::CounterSpec> kCounters = {
     {"legd_lidar_packets_total", "Scan data packets received",
      [](const State& s) { return s.stream.packets; }},
     {"legd_lidar_lost_packets_total", "Scan data packets that never arrived",
@@ -48,7 +48,7 @@ std::string ChecksDetail(const State& s) {
 
 }  // namespace
 
-R2000Source::R2000Source(R2000Options options, SourceContext context, Annotator annotate,
+R2000Source::R2000Source(R2000Options options, source::SourceContext context, Annotator annotate,
                          std::string label)
     : scan_period_(absl::Seconds(1.0 / options.scan_frequency_hz)),
       on_frame_(std::move(context.on_frame)),
@@ -56,7 +56,7 @@ R2000Source::R2000Source(R2000Options options, SourceContext context, Annotator 
       reporter_(context.metrics,
                 label.empty() ? absl::StrCat("r2000://", options.host, ":", options.http_port)
                               : std::move(label),
-                kCounters, std::move(context.on_state), SensorLabels(context)),
+                kCounters, std::move(context.on_state), source::SensorLabels(context)),
       decode_latency_(context.metrics
                           ->NewHistogramFamily("legd_stage_latency_seconds",
                                                "Wall-clock time of each per-scan stage",
@@ -71,17 +71,17 @@ R2000Source::R2000Source(R2000Options options, SourceContext context, Annotator 
 
 void R2000Source::OnScan(LaserScan scan, MonoTime arrival, double decode_s) {
   decode_latency_->Observe(decode_s);
-  ScanFrame f = LiveFrame(std::move(scan), arrival, scan_period_);
+  ScanFrame f = source::LiveFrame(std::move(scan), arrival, scan_period_);
   if (annotate_) annotate_(&f);
   on_frame_(f, frames_++);
 }
 
-absl::Status RegisterR2000Sources(SourceRegistry* registry) {
-  if (auto s = registry->Register(TypedSourceKind<v1::R2000SourceConfig>(
+absl::Status RegisterR2000Sources(source::SourceRegistry* registry) {
+  if (auto s = registry->Register(source::TypedSourceKind<v1::R2000SourceConfig>(
           "r2000", "r2000://HOST[:PORT][?...]", v1::SourceConfig::kR2000,
           &v1::SourceConfig::mutable_r2000, &v1::SourceConfig::r2000, R2000ConfigFromUri,
-          [](const v1::R2000SourceConfig& config,
-             SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+          [](const v1::R2000SourceConfig& config, source::SourceContext context)
+              -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
             auto options = R2000OptionsFrom(config);
             if (!options.ok()) return options.status();
             // A device that is not there yet is not a start-up error: the
@@ -91,7 +91,7 @@ absl::Status RegisterR2000Sources(SourceRegistry* registry) {
       !s.ok()) {
     return s;
   }
-  return registry->Register(TypedSourceKind<v1::CaptureSourceConfig>(
+  return registry->Register(source::TypedSourceKind<v1::CaptureSourceConfig>(
       "capture", "capture://FILE[?loop=true&rate=1.0]", v1::SourceConfig::kCapture,
       &v1::SourceConfig::mutable_capture, &v1::SourceConfig::capture,
       CaptureReplaySource::ConfigFromUri, CaptureReplaySource::Create));

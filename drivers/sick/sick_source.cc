@@ -11,7 +11,7 @@ namespace {
 
 using State = SickDriver::State;
 
-const std::vector<LidarReporter<State>::CounterSpec> kCounters = {
+const std::vector<source::LidarReporter<State>::CounterSpec> kCounters = {
     {"legd_lidar_telegrams_total", "CoLa telegrams framed from the LiDAR",
      [](const State& s) { return s.stream.telegrams; }},
     {"legd_lidar_invalid_telegrams_total", "Framed telegrams that failed to decode",
@@ -38,15 +38,15 @@ std::string ChecksDetail(const State& s) {
 
 }  // namespace
 
-SickSource::SickSource(SickOptions options, SourceContext context)
+SickSource::SickSource(SickOptions options, source::SourceContext context)
     : on_frame_(std::move(context.on_frame)),
       on_state_(context.on_state),
       reporter_(context.metrics, absl::StrCat("sick://", options.host, ":", EffectivePort(options)),
-                kCounters, std::move(context.on_state), SensorLabels(context)),
+                kCounters, std::move(context.on_state), source::SensorLabels(context)),
       driver_(
           std::move(options), context.clock,
           [this](LaserScan scan, MonoTime arrival) {
-            on_frame_(LiveFrame(std::move(scan), arrival, absl::ZeroDuration()), frames_++);
+            on_frame_(source::LiveFrame(std::move(scan), arrival, absl::ZeroDuration()), frames_++);
           },
           [this](const State& s) { reporter_.Report(s, ChecksDetail(s)); }) {}
 
@@ -56,12 +56,12 @@ void SickSource::Start() {
     on_state_(v1::COMPONENT_STATE_FAILED, std::string(s.message()));
 }
 
-absl::Status RegisterSickSource(SourceRegistry* registry) {
-  return registry->Register(TypedSourceKind<v1::SickSourceConfig>(
+absl::Status RegisterSickSource(source::SourceRegistry* registry) {
+  return registry->Register(source::TypedSourceKind<v1::SickSourceConfig>(
       "sick", "sick://HOST[:PORT][?...]", v1::SourceConfig::kSick, &v1::SourceConfig::mutable_sick,
       &v1::SourceConfig::sick, SickConfigFromUri,
-      [](const v1::SickSourceConfig& config,
-         SourceContext context) -> absl::StatusOr<std::unique_ptr<ScanSourceInterface>> {
+      [](const v1::SickSourceConfig& config, source::SourceContext context)
+          -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
         auto options = SickOptionsFrom(config);
         if (!options.ok()) return options.status();
         return std::make_unique<SickSource>(*std::move(options), std::move(context));

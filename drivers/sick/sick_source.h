@@ -13,10 +13,10 @@ namespace legd::sick {
 // driver's scans become frames stamped with their arrival on the monotonic
 // clock, its phase the "source" component's state, its counters
 // legd_lidar_* metrics. The scan period is measured from arrivals.
-class SickSource final : public ScanSourceInterface {
+class SickSource final : public source::ScanSourceInterface {
  public:
   // `options` must pass ValidateSickOptions (SickOptionsFrom checks).
-  SickSource(SickOptions options, SourceContext context);
+  SickSource(SickOptions options, source::SourceContext context);
   ~SickSource() override { Stop(); }
 
   void Start() override;
@@ -27,12 +27,12 @@ class SickSource final : public ScanSourceInterface {
 
   const FrameCallback on_frame_;
   const StateCallback on_state_;
-  LidarReporter<State> reporter_;
+  source::LidarReporter<State> reporter_;
   size_t frames_ = 0;  // driver thread only
   SickDriver driver_;  // last: its thread uses the members above
 };
 
 // sick://HOST[:PORT][?...] (SickConfigFromUri, SickOptionsFrom).
-absl::Status RegisterSickSource(SourceRegistry* registry);
+absl::Status RegisterSickSource(source::SourceRegistry* registry);
 
 }  // namespace legd::sick

@@ -11,7 +11,7 @@
 #include "base/metrics.h"
 #include "drivers/source/scan_source.h"
 
-namespace legd {
+namespace legd::source {
 
 // What every live LiDAR source does with its driver's state: the
 // legd_lidar_* metrics, and the driver's phase as the "source" component's
@@ -103,4 +103,4 @@ class LidarReporter {
   State reported_;  // counters already exported
 };
 
-}  // namespace legd
+}  // namespace legd::source

@@ -6,7 +6,7 @@
 #include "base/clock.h"
 #include "base/scan_frame.h"
 
-namespace legd {
+namespace legd::source {
 
 // A live sensor's scan as a frame: stamped with its arrival on the host's
 // monotonic clock (what motion safety ages it by), completed when its last
@@ -24,4 +24,4 @@ inline ScanFrame LiveFrame(LaserScan scan, MonoTime arrival, absl::Duration scan
   return f;
 }
 
-}  // namespace legd
+}  // namespace legd::source

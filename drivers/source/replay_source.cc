@@ -1,6 +1,6 @@
 #include "drivers/source/replay_source.h"
 
-namespace legd {
+namespace legd::source {
 
 void ReplaySource::Start() {
   thread_ = std::thread([this] { Run(); });
@@ -20,4 +20,4 @@ bool ReplaySource::SleepUntil(MonoTime t) {
   return !stop_;
 }
 
-}  // namespace legd
+}  // namespace legd::source

@@ -6,7 +6,7 @@
 #include "base/mutex.h"
 #include "drivers/source/scan_source.h"
 
-namespace legd {
+namespace legd::source {
 
 // The thread, stop flag and paced sleeping that recorded-data sources share.
 // Subclasses implement Run() and must call Stop() in their destructor (the
@@ -34,4 +34,4 @@ class ReplaySource : public ScanSourceInterface {
   std::thread thread_;
 };
 
-}  // namespace legd
+}  // namespace legd::source

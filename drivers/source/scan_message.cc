@@ -6,7 +6,7 @@
 #include "base/status_macros.h"
 #include "google/protobuf/util/time_util.h"
 
-namespace legd {
+namespace legd::source {
 namespace {
 
 absl::Status Invalid(absl::string_view field, absl::string_view why) {
@@ -114,4 +114,4 @@ absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& re
   return f;
 }
 
-}  // namespace legd
+}  // namespace legd::source

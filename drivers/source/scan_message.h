@@ -9,7 +9,7 @@
 #include "base/scan_frame.h"
 #include "legd/v1/perception_service.pb.h"
 
-namespace legd {
+namespace legd::source {
 
 // Limits of a scan legd takes as a message (a client's, fed through
 // Perception.PublishScans, or one replayed from a recording).
@@ -33,4 +33,4 @@ absl::StatusOr<ScanFrame> ScanFrameFromMessage(const v1::PublishScansRequest& re
                                                absl::string_view sensor_frame_id,
                                                absl::Time received_wall, MonoTime received);
 
-}  // namespace legd
+}  // namespace legd::source

@@ -11,7 +11,7 @@
 #include "drivers/motors/motor_interface.h"
 #include "legd/v1/daemon.pb.h"
 
-namespace legd {
+namespace legd::source {
 
 // Where a client's scans enter legd (ingest://, fed by the
 // Perception.PublishScans RPC).
@@ -52,4 +52,4 @@ class ScanSourceInterface {
   virtual ScanIngestInterface* Ingest() { return nullptr; }
 };
 
-}  // namespace legd
+}  // namespace legd::source

@@ -4,7 +4,7 @@
 #include "absl/strings/str_join.h"
 #include "base/status_macros.h"
 
-namespace legd {
+namespace legd::source {
 
 absl::Status SourceRegistry::Register(SourceKind kind) {
   const std::string scheme = kind.scheme;
@@ -39,4 +39,4 @@ absl::StatusOr<std::unique_ptr<ScanSourceInterface>> SourceRegistry::Create(
   return kind->create(config, std::move(context));
 }
 
-}  // namespace legd
+}  // namespace legd::source

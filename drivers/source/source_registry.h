@@ -15,7 +15,7 @@
 #include "drivers/source/scan_source.h"
 #include "legd/v1/config.pb.h"
 
-namespace legd {
+namespace legd::source {
 
 // What the sources of one daemon share, by key: the simulated world that
 // several simulated LiDARs scan. Used while the sources are created, on one
@@ -129,4 +129,4 @@ class SourceRegistry {
   KindRegistry<SourceKind, v1::SourceConfig::LidarCase> kinds_;
 };
 
-}  // namespace legd
+}  // namespace legd::source

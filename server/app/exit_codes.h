@@ -2,7 +2,7 @@
 
 #include "absl/status/status.h"
 
-namespace legd {
+namespace legd::app {
 
 // legd's exit codes, documented in docs/operations.md; supervisors and tests
 // rely on them.
@@ -28,4 +28,4 @@ inline int ExitCodeFor(const absl::Status& status) {
   }
 }
 
-}  // namespace legd
+}  // namespace legd::app

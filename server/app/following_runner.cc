@@ -11,7 +11,7 @@
 #include "server/common/logging.h"
 #include "server/rpc/frame_transform.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 // legd_lock_state's `state` values: the LockState names in lower case.
@@ -394,8 +394,8 @@ void FollowingRunner::UpdateHoldLocked() {
   }
 }
 
-void FollowingRunner::OnScan(const ScanFrame& f, const PipelineOutput& out, uint64_t scan_sequence,
-                             MonoTime arrived, size_t lidar) {
+void FollowingRunner::OnScan(const ScanFrame& f, const pipeline::PipelineOutput& out,
+                             uint64_t scan_sequence, MonoTime arrived, size_t lidar) {
   if (lidar >= lidars_.size()) return;
   // Data ages from when it arrived on this host, and never from later.
   const MonoTime arrival = std::min(arrived, clock_->Monotonic());
@@ -644,4 +644,4 @@ std::string FollowingRunner::Summary() const {
   return s;
 }
 
-}  // namespace legd
+}  // namespace legd::app

@@ -22,7 +22,7 @@
 #include "server/pipeline/perception_pipeline.h"
 #include "server/rpc/following_control_interface.h"
 
-namespace legd {
+namespace legd::app {
 
 // Following in the daemon. On the scan thread, the lock and the controller
 // turn each scan's people into a setpoint; on its own thread, the motion
@@ -69,7 +69,7 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   // the scan arrived on this host (ArrivalOf), the only time its setpoint
   // ages from. `lidar`: which LiDAR the scan is from; `frame.sensor_pose`
   // and the people are in the frame `robot` placed.
-  void OnScan(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
+  void OnScan(const ScanFrame& frame, const pipeline::PipelineOutput& out, uint64_t scan_sequence,
               MonoTime arrival, size_t lidar = 0);
 
   // Control (any thread). Locks act on the latest scan's people: NOT_FOUND
@@ -217,4 +217,4 @@ class FollowingRunner final : public rpc::FollowingControlInterface {
   metrics::Histogram* stop_latency_;
 };
 
-}  // namespace legd
+}  // namespace legd::app

@@ -1,6 +1,6 @@
 #include "server/app/heartbeat.h"
 
-namespace legd {
+namespace legd::app {
 
 Heartbeat::Heartbeat(absl::Duration period, std::function<std::string()> make_line,
                      std::ostream* out, const Clock* clock)
@@ -41,4 +41,4 @@ void Heartbeat::Run() {
   }
 }
 
-}  // namespace legd
+}  // namespace legd::app

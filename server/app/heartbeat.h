@@ -9,7 +9,7 @@
 #include "base/clock.h"
 #include "base/mutex.h"
 
-namespace legd {
+namespace legd::app {
 
 // Prints one status line per period of `clock`'s monotonic reading on its
 // own thread until stopped, at a fixed rate (a late line does not shift the
@@ -36,4 +36,4 @@ class Heartbeat {
   std::thread thread_;
 };
 
-}  // namespace legd
+}  // namespace legd::app

@@ -22,7 +22,7 @@
 #include "server/rpc/frame_transform.h"
 #include "server/rpc/proto_enums.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 google::protobuf::Timestamp ToProto(absl::Time t) {
@@ -33,7 +33,7 @@ google::protobuf::Timestamp ToProto(absl::Time t) {
 // people come in (the rig's reference) as its sensor.
 v1::RobotConfig ReferenceRobot(const v1::DaemonConfig& config) {
   v1::RobotConfig robot = config.robot();
-  const std::vector<v1::SensorConfig> sensors = SensorsOf(config);
+  const std::vector<v1::SensorConfig> sensors = config::SensorsOf(config);
   if (config.source().sensors_size() == 0 || sensors.empty()) return robot;
   if (sensors.size() == 1) {
     robot.set_sensor_x_m(sensors[0].x_m());
@@ -162,7 +162,7 @@ void LegdApp::NoteSourceState(const std::string& component, v1::ComponentState s
 LegdApp::~LegdApp() { Stop(); }
 
 absl::Status LegdApp::StartSource() {
-  const std::vector<v1::SensorConfig> sensors = SensorsOf(config_);
+  const std::vector<v1::SensorConfig> sensors = config::SensorsOf(config_);
   if (sensors.empty()) {
     // Without a source the pipeline has nothing to run on; say so rather
     // than pretend.
@@ -170,7 +170,7 @@ absl::Status LegdApp::StartSource() {
     if (auto s = StartFollowing(); !s.ok()) return s;
     return StartWeb();
   }
-  std::vector<RigSensor> rig;
+  std::vector<pipeline::RigSensor> rig;
   for (const auto& s : sensors) {
     rig.push_back(
         {s.name(), s.frame_id(), Rigid2{s.x_m(), s.y_m(), s.yaw_rad()}, s.covers_stop_zone()});
@@ -178,10 +178,11 @@ absl::Status LegdApp::StartSource() {
   // Simulated LiDARs' poses are one world's; other sources' are their own.
   const bool simulated = std::all_of(sensors.begin(), sensors.end(),
                                      [](const v1::SensorConfig& s) { return s.has_sim(); });
-  rig_ = std::make_unique<SensorRig>(std::move(rig), config_.robot().base_frame_id(), simulated);
-  SourceRegistry kinds;
-  if (auto s = RegisterBuiltinSources(&kinds); !s.ok()) return s;
-  SourceSharing sharing;
+  rig_ = std::make_unique<pipeline::SensorRig>(std::move(rig), config_.robot().base_frame_id(),
+                                               simulated);
+  source::SourceRegistry kinds;
+  if (auto s = builtin::RegisterBuiltinSources(&kinds); !s.ok()) return s;
+  source::SourceSharing sharing;
   for (size_t k = 0; k < sensors.size(); ++k) {
     ASSIGN_OR_RETURN(auto source, CreateSource(kinds, sensors[k], k, &sharing));
     // Owned by the app from here, so a failure below stops following before
@@ -215,8 +216,9 @@ absl::Status LegdApp::StartSource() {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(
-    const SourceRegistry& kinds, const v1::SensorConfig& sensor, size_t k, SourceSharing* sharing) {
+absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> LegdApp::CreateSource(
+    const source::SourceRegistry& kinds, const v1::SensorConfig& sensor, size_t k,
+    source::SourceSharing* sharing) {
   v1::SourceConfig one;
   if (auto s = CopyOneof(sensor, "lidar", &one); !s.ok()) return s;
   // What a source kind refuses is a config error (a capture that does not
@@ -226,7 +228,7 @@ absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(
                                 : std::string("source.");
   const std::string kind =
       one.GetDescriptor()->FindFieldByNumber(static_cast<int>(one.lidar_case()))->name();
-  SourceContext context;
+  source::SourceContext context;
   context.clock = clock_;
   context.metrics = &metrics_;
   context.sensor_on_base = Rigid2{sensor.x_m(), sensor.y_m(), sensor.yaw_rad()};
@@ -253,9 +255,9 @@ absl::StatusOr<std::unique_ptr<ScanSourceInterface>> LegdApp::CreateSource(
   return source;
 }
 
-ScanIngestInterface* LegdApp::IngestDoor() const {
+source::ScanIngestInterface* LegdApp::IngestDoor() const {
   for (const auto& s : sources_) {
-    if (ScanIngestInterface* door = s->Ingest()) return door;
+    if (source::ScanIngestInterface* door = s->Ingest()) return door;
   }
   return nullptr;
 }
@@ -269,7 +271,7 @@ std::string LegdApp::IngestFrameId() const {
 
 absl::Status LegdApp::StartFollowing() {
   motors::MotorRegistry kinds;
-  if (auto s = RegisterBuiltinMotors(&kinds); !s.ok()) return s;
+  if (auto s = builtin::RegisterBuiltinMotors(&kinds); !s.ok()) return s;
   motors::MotorContext context;
   // The simulated robot's wheels, from the simulated LiDAR(s) that see its world.
   for (const auto& source : sources_) {
@@ -325,7 +327,7 @@ absl::Status LegdApp::StartFoxglove() {
   o.allowed_origins.assign(server.foxglove_allowed_origins().begin(),
                            server.foxglove_allowed_origins().end());
   o.max_clients = server.foxglove_max_clients();
-  o.lidars = std::max<size_t>(1, SensorsOf(config_).size());
+  o.lidars = std::max<size_t>(1, config::SensorsOf(config_).size());
   o.tls_configured = !server.tls_cert_file().empty();
   o.name = absl::StrCat("legd ", kVersion);
   auto f = foxglove_ws::FoxgloveServer::Start(o, &foxglove_feeds_, &auth_, clock_, &metrics_);
@@ -418,7 +420,7 @@ absl::StatusOr<v1::ReloadModelResponse> LegdApp::ReloadModel(const std::string& 
 absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(
     const v1::UpdateConfigRequest& request) {
   legd::MutexLock l(&config_mu_);  // one update at a time, each on the one before
-  auto update = MergeConfigUpdate(effective_, request.config(), request.update_mask());
+  auto update = config::MergeConfigUpdate(effective_, request.config(), request.update_mask());
   if (!update.ok()) {
     common::GetLogger("daemon")->warn("config update refused: {}",
                                       std::string(update.status().message()));
@@ -447,7 +449,7 @@ absl::StatusOr<v1::UpdateConfigResponse> LegdApp::UpdateConfig(
   // Each changed path with its new value, so the log says what runs now.
   std::vector<std::string> shown;
   for (const std::string& path : update->paths)
-    shown.push_back(absl::StrCat(path, " = ", ValueText(effective_, path)));
+    shown.push_back(absl::StrCat(path, " = ", config::ValueText(effective_, path)));
   common::GetLogger("daemon")->info("config updated ({}): {}", config_updates_,
                                     absl::StrJoin(shown, "; "));
   return response;
@@ -544,4 +546,4 @@ std::string LegdApp::HeartbeatLine() const {
   return line;
 }
 
-}  // namespace legd
+}  // namespace legd::app

@@ -36,7 +36,7 @@
 #include "server/web/latency_window.h"
 #include "server/web/web_server.h"
 
-namespace legd {
+namespace legd::app {
 
 // The running daemon: builds its parts from the config, starts them in order
 // and stops them in reverse. main() only parses flags, calls Start, waits for
@@ -90,13 +90,12 @@ class LegdApp final : public rpc::StatusProviderInterface,
   absl::Status StartWeb();  // then StartFoxglove
   absl::Status StartFoxglove();
   // LiDAR k's source.
-  absl::StatusOr<std::unique_ptr<ScanSourceInterface>> CreateSource(const SourceRegistry& kinds,
-                                                                    const v1::SensorConfig& sensor,
-                                                                    size_t k,
-                                                                    SourceSharing* sharing);
+  absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> CreateSource(
+      const source::SourceRegistry& kinds, const v1::SensorConfig& sensor, size_t k,
+      source::SourceSharing* sharing);
   // The door of the LiDAR fed by clients (ingest://), and its frame; null
   // and robot.sensor_frame_id when none is.
-  ScanIngestInterface* IngestDoor() const;
+  source::ScanIngestInterface* IngestDoor() const;
   std::string IngestFrameId() const;
 
   const v1::DaemonConfig config_;
@@ -134,9 +133,9 @@ class LegdApp final : public rpc::StatusProviderInterface,
   std::unique_ptr<web::WebServer> web_;
   std::unique_ptr<foxglove_ws::FoxgloveServer> foxglove_;
   std::unique_ptr<ScanLoop> scan_loop_;  // before sources_: their threads run it
-  std::unique_ptr<SensorRig> rig_;
+  std::unique_ptr<pipeline::SensorRig> rig_;
   // One per LiDAR, by the rig's index.
-  std::vector<std::unique_ptr<ScanSourceInterface>> sources_;
+  std::vector<std::unique_ptr<source::ScanSourceInterface>> sources_;
   // Copied at start so status and heartbeat never touch a server being stopped.
   std::string grpc_listen_address_;
   std::string metrics_listen_address_;
@@ -155,4 +154,4 @@ class LegdApp final : public rpc::StatusProviderInterface,
   bool PerceptionUpLocked() const ABSL_SHARED_LOCKS_REQUIRED(health_mu_);
 };
 
-}  // namespace legd
+}  // namespace legd::app

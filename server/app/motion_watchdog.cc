@@ -2,7 +2,7 @@
 
 #include <utility>
 
-namespace legd {
+namespace legd::app {
 
 MotionWatchdog::MotionWatchdog(absl::Duration timeout, std::function<void()> ping,
                                const Clock* clock)
@@ -44,4 +44,4 @@ void MotionWatchdog::Run() {
   }
 }
 
-}  // namespace legd
+}  // namespace legd::app

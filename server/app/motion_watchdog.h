@@ -9,7 +9,7 @@
 #include "base/clock.h"
 #include "base/mutex.h"
 
-namespace legd {
+namespace legd::app {
 
 // Feeds a service manager's watchdog (systemd's WatchdogSec=) from the
 // motion loop's progress: the loop marks each turn it completes (Alive),
@@ -59,4 +59,4 @@ class MotionWatchdog {
   std::thread thread_;
 };
 
-}  // namespace legd
+}  // namespace legd::app

@@ -4,7 +4,7 @@
 
 #include "server/web/view_frame.h"
 
-namespace legd {
+namespace legd::app {
 
 void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
   // Stamped before the wait for another LiDAR's frame, so the wait ages it.
@@ -15,7 +15,7 @@ void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
   legd::MutexLock lock(&mu_);
   const absl::Time completed =
       std::min(f.completed_time == absl::InfinitePast() ? arrived : f.completed_time, arrived);
-  const RigSensor& lidar = p_.rig->sensor(sensor);
+  const pipeline::RigSensor& lidar = p_.rig->sensor(sensor);
   // Several LiDARs share one fixed frame: a pose one source brings (a fed
   // scan's odometry) would put its scans in a frame of its own.
   std::optional<Rigid2> pose = p_.rig->source_poses() ? f.sensor_pose : std::nullopt;
@@ -27,7 +27,7 @@ void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
   // The scan's LiDAR in the tracker's fixed frame.
   const std::optional<Rigid2> fixed = p_.rig->FixedPose(sensor, pose);
   // CLEAR MOT numbers frames: the daemon's count once several sources number their own.
-  PipelineOutput out =
+  pipeline::PipelineOutput out =
       p_.processor->Process(f, fixed, p_.rig->size() > 1 ? p_.processor->scans() : index);
   const uint64_t scan_sequence = p_.processor->scans();
   // From here on the people, and the pose with them, are the reference's;
@@ -60,7 +60,7 @@ void ScanLoop::OnFrame(const ScanFrame& f, size_t index, size_t sensor) {
               sensor);
 }
 
-void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out,
+void ScanLoop::PublishView(const ScanFrame& frame, const pipeline::PipelineOutput& out,
                            uint64_t scan_sequence, double latency_s, size_t sensor) {
   view_latency_.Add(latency_s);
   if (p_.rig->size() > 1) {
@@ -74,7 +74,7 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out,
   in.sensor_pose = frame.sensor_pose;
   in.out = &out;
   // As LivePublisher names a LiDAR (OnFrame): by its name when it has one.
-  const RigSensor& lidar = p_.rig->sensor(sensor);
+  const pipeline::RigSensor& lidar = p_.rig->sensor(sensor);
   if (!lidar.name.empty()) {
     in.sensor = lidar.name;
     in.scan_frame_id = lidar.frame_id;
@@ -83,7 +83,7 @@ void ScanLoop::PublishView(const ScanFrame& frame, const PipelineOutput& out,
     // The reference is the base: every LiDAR's points at its own mount.
     in.scan_on_base = lidar.on_base;
     for (size_t k = 0; k < latest_.size(); ++k) {
-      const RigSensor& other = p_.rig->sensor(k);
+      const pipeline::RigSensor& other = p_.rig->sensor(k);
       if (k != sensor && latest_[k]) {
         in.other_scans.push_back({&latest_[k]->scan, latest_[k]->scan_sequence, other.on_base,
                                   other.name, other.frame_id});
@@ -109,4 +109,4 @@ void ScanLoop::Reconfigure(const v1::DaemonConfig& config) {
   following_config_ = config.following();
 }
 
-}  // namespace legd
+}  // namespace legd::app

@@ -17,7 +17,7 @@
 #include "server/web/latency_window.h"
 #include "server/web/web_server.h"
 
-namespace legd {
+namespace legd::app {
 
 // The daemon's per-scan work, on the source's thread: each frame runs
 // through the pipeline, goes to the stream subscribers, to following (which
@@ -35,7 +35,7 @@ class ScanLoop {
     FollowingRunner* following = nullptr;  // null: no following
     web::WebServer* web = nullptr;         // null: live view off
     const daemon::ComponentRegistry* components = nullptr;
-    const SensorRig* rig = nullptr;
+    const pipeline::SensorRig* rig = nullptr;
     const rpc::FrameTransform* view_frames = nullptr;
     v1::FollowingConfig following_config;  // for the live view; Reconfigure changes it
     bool token_required = false;           // for the live view's controls
@@ -50,8 +50,9 @@ class ScanLoop {
 
  private:
   // The live view's frame of this scan, when a browser wants one.
-  void PublishView(const ScanFrame& frame, const PipelineOutput& out, uint64_t scan_sequence,
-                   double latency_s, size_t sensor) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void PublishView(const ScanFrame& frame, const pipeline::PipelineOutput& out,
+                   uint64_t scan_sequence, double latency_s, size_t sensor)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   const Parts p_;
   legd::Mutex mu_;  // one frame at a time
@@ -66,4 +67,4 @@ class ScanLoop {
   std::vector<std::optional<LatestScan>> latest_ ABSL_GUARDED_BY(mu_);
 };
 
-}  // namespace legd
+}  // namespace legd::app

@@ -6,7 +6,7 @@
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 std::string ModelName(const v1::ClassifierConfig& cc) {
@@ -22,8 +22,8 @@ absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
   std::unique_ptr<ScanProcessor> p(new ScanProcessor());
   auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   if (!classifier.ok()) return classifier.status();
-  p->pipeline_ = std::make_unique<PerceptionPipeline>(config.perception(), config.tracker(),
-                                                      std::move(*classifier));
+  p->pipeline_ = std::make_unique<pipeline::PerceptionPipeline>(
+      config.perception(), config.tracker(), std::move(*classifier));
   auto protocol = evaluation::ResolveProtocol(dataset_path, config.source().mot_protocol(), {},
                                               /*refuse_unknown=*/false);
   if (!protocol.ok()) {
@@ -104,9 +104,9 @@ absl::Status ScanProcessor::ReloadModel(const std::string& path, std::string* pr
   return absl::OkStatus();
 }
 
-PipelineOutput ScanProcessor::Process(const ScanFrame& f, const std::optional<Rigid2>& pose,
-                                      size_t index) {
-  PipelineOutput out;
+pipeline::PipelineOutput ScanProcessor::Process(const ScanFrame& f,
+                                                const std::optional<Rigid2>& pose, size_t index) {
+  pipeline::PipelineOutput out;
   {
     std::lock_guard<std::mutex> l(pipeline_mu_);
     out = pipeline_->Process(f.scan, pose);
@@ -129,7 +129,8 @@ PipelineOutput ScanProcessor::Process(const ScanFrame& f, const std::optional<Ri
   return out;
 }
 
-void ScanProcessor::CountMot(const ScanFrame& f, size_t index, const PipelineOutput& out) {
+void ScanProcessor::CountMot(const ScanFrame& f, size_t index,
+                             const pipeline::PipelineOutput& out) {
   std::vector<PersonPosition> hyp;
   for (const auto& p : out.people)
     hyp.push_back({static_cast<int64_t>(p.id), p.sensor_x, p.sensor_y});
@@ -160,4 +161,4 @@ void ScanProcessor::UpdateConfig(const v1::PerceptionConfig& perception,
   pipeline_->set_config(perception, tracker);
 }
 
-}  // namespace legd
+}  // namespace legd::app

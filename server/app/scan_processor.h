@@ -17,7 +17,7 @@
 #include "server/evaluation/clear_mot.h"
 #include "server/pipeline/perception_pipeline.h"
 
-namespace legd {
+namespace legd::app {
 
 // The daemon's per-scan work on the source thread: runs the pipeline,
 // records stage latencies, counts scans and people, and keeps the online
@@ -32,12 +32,13 @@ class ScanProcessor {
                                                                metrics::Registry* metrics);
 
   // Returns the pipeline's output for whoever acts on it (following).
-  PipelineOutput Process(const ScanFrame& frame, size_t index) {
+  pipeline::PipelineOutput Process(const ScanFrame& frame, size_t index) {
     return Process(frame, frame.sensor_pose, index);
   }
   // With the scan's LiDAR at `pose` in the tracker's fixed frame, in place of
   // the frame's own.
-  PipelineOutput Process(const ScanFrame& frame, const std::optional<Rigid2>& pose, size_t index);
+  pipeline::PipelineOutput Process(const ScanFrame& frame, const std::optional<Rigid2>& pose,
+                                   size_t index);
 
   uint64_t scans() const { return scans_.load(); }
   // Scans per second over the last 20 scans (by their acquisition times).
@@ -66,11 +67,11 @@ class ScanProcessor {
 
  private:
   ScanProcessor() = default;
-  void CountMot(const ScanFrame& f, size_t index, const PipelineOutput& out);
+  void CountMot(const ScanFrame& f, size_t index, const pipeline::PipelineOutput& out);
 
   // Held while a scan runs, so a model swap falls between two scans.
   std::mutex pipeline_mu_;
-  std::unique_ptr<PerceptionPipeline> pipeline_ ABSL_GUARDED_BY(pipeline_mu_);
+  std::unique_ptr<pipeline::PerceptionPipeline> pipeline_ ABSL_GUARDED_BY(pipeline_mu_);
   std::string classifier_;
   std::mutex reload_mu_;  // one reload at a time, so the name is the running model's
   mutable std::mutex model_mu_;
@@ -101,4 +102,4 @@ class ScanProcessor {
   metrics::Counter* reloads_refused_ = nullptr;
 };
 
-}  // namespace legd
+}  // namespace legd::app

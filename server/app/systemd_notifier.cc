@@ -9,7 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 // STATUS= is one line: a newline would start another assignment.
@@ -72,4 +72,4 @@ absl::Status SystemdNotifier::Send(std::string_view message) const {
   return absl::OkStatus();
 }
 
-}  // namespace legd
+}  // namespace legd::app

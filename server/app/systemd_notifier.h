@@ -7,7 +7,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 
-namespace legd {
+namespace legd::app {
 
 // legd's side of systemd's service protocol (sd_notify(3), through
 // libsystemd): READY=1 once it serves, STOPPING=1 when it shuts down, a
@@ -46,4 +46,4 @@ class SystemdNotifier {
   std::optional<absl::Duration> watchdog_timeout_;
 };
 
-}  // namespace legd
+}  // namespace legd::app

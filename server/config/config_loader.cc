@@ -6,7 +6,7 @@
 #include "proto/config_rules.h"
 #include "server/config/sensor_config.h"
 
-namespace legd {
+namespace legd::config {
 
 absl::Status CheckRecording(const v1::RecordingConfig& recording) {
   if (!recording.path().empty() && !absl::EndsWith(recording.path(), ".mcap")) {
@@ -166,4 +166,4 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
   return config;
 }
 
-}  // namespace legd
+}  // namespace legd::config

@@ -10,7 +10,7 @@
 #include "legd/v1/config.pb.h"
 #include "proto/text_config.h"  // callers of the daemon config load text too
 
-namespace legd {
+namespace legd::config {
 
 // Values given on the command line; each one, when present, wins over the file.
 struct DaemonConfigOverrides {
@@ -64,4 +64,4 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
                                                    const DaemonConfigOverrides& overrides,
                                                    const DeviceUriParsers& parsers = {});
 
-}  // namespace legd
+}  // namespace legd::config

@@ -11,7 +11,7 @@
 #include "proto/status_details.h"
 #include "server/config/config_loader.h"
 
-namespace legd {
+namespace legd::config {
 namespace {
 
 using google::protobuf::util::FieldMaskUtil;
@@ -148,4 +148,4 @@ std::string ValueText(const v1::DaemonConfig& config, const std::string& path) {
   return text;
 }
 
-}  // namespace legd
+}  // namespace legd::config

@@ -7,7 +7,7 @@
 #include "google/protobuf/field_mask.pb.h"
 #include "legd/v1/config.pb.h"
 
-namespace legd {
+namespace legd::config {
 
 // Daemon.UpdateConfig's rules, pure: which parts of the config may change
 // while legd runs, and the running config with an update merged in,
@@ -39,4 +39,4 @@ absl::StatusOr<ConfigUpdate> MergeConfigUpdate(const v1::DaemonConfig& running,
 // ("max_linear_mps: 0.8"; a message's fields in braces).
 std::string ValueText(const v1::DaemonConfig& config, const std::string& path);
 
-}  // namespace legd
+}  // namespace legd::config

@@ -7,7 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "proto/oneof_copy.h"
 
-namespace legd {
+namespace legd::config {
 
 namespace {
 
@@ -145,4 +145,4 @@ std::vector<v1::SensorConfig> SensorsOf(const v1::DaemonConfig& config) {
   return {one};
 }
 
-}  // namespace legd
+}  // namespace legd::config

@@ -6,7 +6,7 @@
 #include "absl/status/status.h"
 #include "legd/v1/config.pb.h"
 
-namespace legd {
+namespace legd::config {
 
 // A robot's LiDARs as source.sensors lists them. One LiDAR is the list of
 // one: the whole source config's `lidar` at robot.sensor_* (a name of ""
@@ -37,4 +37,4 @@ absl::Status CheckSensors(const v1::DaemonConfig& config);
 // no LiDAR.
 std::vector<v1::SensorConfig> SensorsOf(const v1::DaemonConfig& config);
 
-}  // namespace legd
+}  // namespace legd::config

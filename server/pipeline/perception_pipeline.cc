@@ -7,7 +7,7 @@
 #include "server/perception/scan_segmenter.h"
 #include "server/perception/shadow_filter.h"
 
-namespace legd {
+namespace legd::pipeline {
 
 PerceptionPipeline::PerceptionPipeline(
     const v1::PerceptionConfig& perception, const v1::TrackerConfig& tracker,
@@ -68,4 +68,4 @@ PipelineOutput PerceptionPipeline::Process(const LaserScan& scan,
   return out;
 }
 
-}  // namespace legd
+}  // namespace legd::pipeline

@@ -10,7 +10,7 @@
 #include "server/perception/leg_detector.h"
 #include "server/tracking/people_tracker.h"
 
-namespace legd {
+namespace legd::pipeline {
 
 // Wall-clock cost of each stage of one scan, for metrics and tools.
 struct StageTimes {
@@ -54,4 +54,4 @@ class PerceptionPipeline {
   tracking::PeopleTracker tracker_;
 };
 
-}  // namespace legd
+}  // namespace legd::pipeline

@@ -1,6 +1,6 @@
 #include "server/pipeline/sensor_rig.h"
 
-namespace legd {
+namespace legd::pipeline {
 
 SensorRig::SensorRig(std::vector<RigSensor> sensors, const std::string& base_frame_id,
                      bool source_poses)
@@ -33,4 +33,4 @@ std::optional<Rigid2> SensorRig::ToReference(size_t k, const std::optional<Rigid
   return *fixed * mount.Inverse();
 }
 
-}  // namespace legd
+}  // namespace legd::pipeline

@@ -8,7 +8,7 @@
 #include "base/rigid2.h"
 #include "server/tracking/people_tracker.h"
 
-namespace legd {
+namespace legd::pipeline {
 
 // One LiDAR of the robot: its name ("" on a robot with one), its frame in
 // the API, where it sits on the base, and whether it watches the stop zone.
@@ -57,4 +57,4 @@ class SensorRig {
   bool source_poses_;
 };
 
-}  // namespace legd
+}  // namespace legd::pipeline

@@ -59,7 +59,7 @@ SplitMcapWriter::~SplitMcapWriter() { Close().IgnoreError(); }
 
 absl::Status SplitMcapWriter::Open() {
   if (config_.path().empty()) return absl::InvalidArgumentError("recording.path is empty");
-  RETURN_IF_ERROR(CheckRecording(config_));
+  RETURN_IF_ERROR(config::CheckRecording(config_));
   if (const auto there = mcap_replay::McapRecordingFiles(config_.path());
       !there.empty() && there.front() != config_.path()) {
     return absl::AlreadyExistsError(

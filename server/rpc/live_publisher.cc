@@ -86,7 +86,7 @@ absl::StatusOr<v1::TrackFrame> LivePublisher::TracksFrame(
 }
 
 void LivePublisher::OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
-                           const std::optional<Rigid2>& pose, const PipelineOutput& out,
+                           const std::optional<Rigid2>& pose, const pipeline::PipelineOutput& out,
                            absl::Time completed, const ScanOrigin* origin) {
   const absl::Time start = clock_->Now();
   // The scan and its clusters are in its LiDAR's frame.

@@ -52,8 +52,8 @@ class LivePublisher final : public following::FollowingListener {
   // host's clock, for the end-to-end latency). `origin` null: the LiDAR
   // is the one `robot` places.
   void OnScan(const LaserScan& scan, uint64_t scan_sequence, uint64_t scan_number,
-              const std::optional<Rigid2>& pose, const PipelineOutput& out, absl::Time completed,
-              const ScanOrigin* origin = nullptr);
+              const std::optional<Rigid2>& pose, const pipeline::PipelineOutput& out,
+              absl::Time completed, const ScanOrigin* origin = nullptr);
   void OnTargetLock(const following::LockSnapshot& lock) override;
   void OnSetpoint(const following::VelocitySetpoint& sent) override;
 

@@ -21,7 +21,8 @@ class PerceptionService final : public PerceptionBase {
  public:
   // `ingest` is the source's door for PublishScans (null: the source takes
   // no client scans); `sensor_frame_id` the frame fed scans must be in.
-  PerceptionService(LivePublisher* hub, const CallEnv& env, ScanIngestInterface* ingest = nullptr,
+  PerceptionService(LivePublisher* hub, const CallEnv& env,
+                    source::ScanIngestInterface* ingest = nullptr,
                     std::string sensor_frame_id = "laser")
       : hub_(hub),
         env_(env),
@@ -45,7 +46,7 @@ class PerceptionService final : public PerceptionBase {
  private:
   LivePublisher* const hub_;
   const CallEnv env_;
-  ScanIngestInterface* const ingest_;
+  source::ScanIngestInterface* const ingest_;
   const std::string sensor_frame_id_;
   const SteadyWallTime wall_;  // dates undated fed scans
 };

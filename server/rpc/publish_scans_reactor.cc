@@ -6,7 +6,7 @@
 
 namespace legd::rpc {
 
-PublishScansReactor::PublishScansReactor(std::unique_ptr<ScanIngestInterface::Feed> feed,
+PublishScansReactor::PublishScansReactor(std::unique_ptr<source::ScanIngestInterface::Feed> feed,
                                          std::unique_ptr<StreamLimiter::Ticket> ticket,
                                          std::string sensor_frame_id, const Clock* clock,
                                          const SteadyWallTime* wall,
@@ -38,7 +38,7 @@ void PublishScansReactor::OnReadDone(bool ok) {
         absl::Status(why.code(), absl::StrCat("scan #", accepted_, " of this call (the ", accepted_,
                                               " before it were processed): ", why.message()))));
   };
-  auto frame = ScanFrameFromMessage(request_, sensor_frame_id_, arrival_wall, arrival);
+  auto frame = source::ScanFrameFromMessage(request_, sensor_frame_id_, arrival_wall, arrival);
   if (!frame.ok()) return refuse(frame.status());
   // A dated scan that waited in gRPC's buffers is as old as it waited.
   if (request_.scan().has_acquisition_time()) {

@@ -23,7 +23,7 @@ class PublishScansReactor final : public grpc::ServerReadReactor<v1::PublishScan
  public:
   // `wall` dates undated scans: one for the service's life, so scans of
   // consecutive calls never run back across a wall-clock step.
-  PublishScansReactor(std::unique_ptr<ScanIngestInterface::Feed> feed,
+  PublishScansReactor(std::unique_ptr<source::ScanIngestInterface::Feed> feed,
                       std::unique_ptr<StreamLimiter::Ticket> ticket, std::string sensor_frame_id,
                       const Clock* clock, const SteadyWallTime* wall,
                       v1::PublishScansResponse* response);
@@ -34,7 +34,7 @@ class PublishScansReactor final : public grpc::ServerReadReactor<v1::PublishScan
  private:
   // Closed before the call finishes, so a client that hears the end may
   // feed again at once.
-  std::unique_ptr<ScanIngestInterface::Feed> feed_;
+  std::unique_ptr<source::ScanIngestInterface::Feed> feed_;
   const std::unique_ptr<StreamLimiter::Ticket> ticket_;  // held for the call's life
   const std::string sensor_frame_id_;
   const Clock* const clock_;

@@ -33,7 +33,7 @@ struct ViewInputs {
   std::vector<OtherScan> other_scans;
   uint64_t scan_sequence = 0;
   std::optional<Rigid2> sensor_pose;  // fixed frame
-  const PipelineOutput* out = nullptr;
+  const pipeline::PipelineOutput* out = nullptr;
   following::LockSnapshot lock;
   following::VelocitySetpoint setpoint;
   // Status panel.

@@ -13,6 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   if (!legd::ParseTextConfig(text, "fuzz", &config).ok()) return 0;
   legd::MaterializeDefaults(&config);
-  if (legd::ValidateConfig(config).ok()) (void)legd::CheckServerSecurity(config.server());
+  if (legd::ValidateConfig(config).ok()) (void)legd::config::CheckServerSecurity(config.server());
   return 0;
 }

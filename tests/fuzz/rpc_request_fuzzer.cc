@@ -34,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   legd::v1::PublishScansRequest scan;
   if (scan.ParseFromArray(data, n)) {
     // A scan that passes the checks must be one the pipeline can take.
-    auto frame = legd::ScanFrameFromMessage(scan, "laser", absl::UnixEpoch(), legd::MonoTime());
+    auto frame =
+        legd::source::ScanFrameFromMessage(scan, "laser", absl::UnixEpoch(), legd::MonoTime());
     if (frame.ok() &&
         (frame->scan.ranges_m.empty() || !std::isfinite(frame->scan.angle_increment_rad) ||
          (!frame->scan.intensities.empty() &&

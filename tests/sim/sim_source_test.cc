@@ -20,7 +20,7 @@ TEST(SimSourceTest, AGenericLaserIsRefusedWithTheReason) {
   SimUri uri;
   uri.scenario_name = "hokuyo";
   uri.scenario = *sc;
-  const auto source = SimSource::Create(uri, SourceContext{});
+  const auto source = SimSource::Create(uri, source::SourceContext{});
   ASSERT_FALSE(source.ok());
   EXPECT_EQ(source.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(source.status().message()),

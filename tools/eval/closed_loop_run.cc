@@ -60,7 +60,8 @@ absl::StatusOr<ClosedLoopResult> RunClosedLoop(const v1::Scenario& scenario, uin
                                                double lock_after_s, bool ground_truth_people) {
   ASSIGN_OR_RETURN(auto classifier,
                    model_store::LoadLegClassifier(config.perception().classifier()));
-  PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(classifier));
+  pipeline::PerceptionPipeline pipeline(config.perception(), config.tracker(),
+                                        std::move(classifier));
   v1::FollowingConfig following = config.following();
   following.set_enabled_on_start(true);
   // The simulated LiDAR sits at the base origin (scenario.proto RobotSpec).

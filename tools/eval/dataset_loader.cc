@@ -33,7 +33,7 @@ absl::StatusOr<bag::AnnotatedDataset> LoadRecording(const std::string& uri) {
 
 absl::StatusOr<v1::McapSourceConfig> ParseRecordingUri(const std::string& uri) {
   v1::SourceConfig source;
-  SourceRegistry kinds;
+  source::SourceRegistry kinds;
   RETURN_IF_ERROR(mcap_replay::RegisterMcapSource(&kinds));
   RETURN_IF_ERROR(kinds.ParseUri(uri, &source));
   if (auto files = mcap_replay::FindMcapRecording(source.mcap().path()); !files.ok())

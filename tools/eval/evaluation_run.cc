@@ -20,12 +20,12 @@ absl::StatusOr<EvalResult> Evaluate(const bag::AnnotatedDataset& ds,
     return absl::OutOfRangeError(absl::StrCat("first frame ", first, " outside 0..", n - 1));
   }
   const int last = count > 0 ? std::min(n, first + count) : n;
-  PerceptionPipeline pipeline(perception, tracker_config, std::move(classifier));
+  pipeline::PerceptionPipeline pipeline(perception, tracker_config, std::move(classifier));
   evaluation::ClearMotAccumulator acc(protocol.conventions);
   std::vector<double> ms;
   for (int k = first; k < last; ++k) {
     const ScanFrame& f = ds.frames[k];
-    const PipelineOutput o = pipeline.Process(f.scan, f.sensor_pose);
+    const pipeline::PipelineOutput o = pipeline.Process(f.scan, f.sensor_pose);
     const auto& cands = o.clusters;
     const auto& people = o.people;
     ms.push_back(1000.0 * (o.times.detect_s + o.times.track_s));

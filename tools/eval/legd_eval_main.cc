@@ -297,8 +297,8 @@ int main(int argc, char** argv) {
     if (!protocol.ok()) return Fail(protocol.status(), 2);
   }
 
-  auto config =
-      legd::BuildDaemonConfig(cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
+  auto config = legd::config::BuildDaemonConfig(
+      cfg_path.empty() ? std::nullopt : std::optional(cfg_path), {});
   if (!config.ok()) return Fail(config.status(), 2);
   auto perception = config->perception();
   auto& classifier_config = *perception.mutable_classifier();

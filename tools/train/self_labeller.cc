@@ -49,11 +49,11 @@ class Labeller {
         map_(options.map_resolution_m, options.max_range_m) {}
 
   // Pass 1: the tracker's people and the whole recording's map.
-  void Track(PerceptionPipeline& pipeline) {
+  void Track(pipeline::PerceptionPipeline& pipeline) {
     people_.resize(frames_.size());
     for (size_t k = 0; k < frames_.size(); ++k) {
       const ScanFrame& f = frames_[k];
-      const PipelineOutput out = pipeline.Process(f.scan, f.sensor_pose);
+      const pipeline::PipelineOutput out = pipeline.Process(f.scan, f.sensor_pose);
       if (o_.fixed_frame) map_.Add(f.scan, PoseOf(f));
       const double t =
           absl::ToDoubleSeconds(f.scan.acquisition_time - frames_.front().scan.acquisition_time);
@@ -220,7 +220,7 @@ absl::StatusOr<SelfLabels> SelfLabel(const std::vector<ScanFrame>& frames,
   if (!(options.holdout_share >= 0 && options.holdout_share < 1)) {
     return absl::InvalidArgumentError("holdout share must be in [0, 1)");
   }
-  PerceptionPipeline pipeline(perception, tracker, std::move(classifier));
+  pipeline::PerceptionPipeline pipeline(perception, tracker, std::move(classifier));
   Labeller labeller(frames, perception, options);
   labeller.Track(pipeline);
   SelfLabels out;

@@ -8,14 +8,14 @@
 #include "gtest/gtest.h"
 #include "proto/config_rules.h"
 
-namespace legd {
+namespace legd::builtin {
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::UnorderedElementsAre;
 
 TEST(BuiltinDriversTest, EverySourceKindIsRegistered) {
-  SourceRegistry r;
+  source::SourceRegistry r;
   ASSERT_TRUE(RegisterBuiltinSources(&r).ok());
   EXPECT_THAT(r.Forms(),
               UnorderedElementsAre(
@@ -35,23 +35,23 @@ TEST(BuiltinDriversTest, EveryMotorKindIsRegistered) {
 
 // A URI through the three checks a daemon makes: the kind's parse, the
 // schema's rules, the kind's own when it builds the source.
-absl::Status Through(const SourceRegistry& r, const std::string& uri,
-                     const SourceContext& context) {
+absl::Status Through(const source::SourceRegistry& r, const std::string& uri,
+                     const source::SourceContext& context) {
   v1::SourceConfig c;
   if (absl::Status s = r.ParseUri(uri, &c); !s.ok()) return s;
   if (absl::Status s = ValidateConfig(c); !s.ok()) return s;
   return r.Create(c, context).status();
 }
 
-SourceContext Context(const Clock* clock, metrics::Registry* metrics) {
-  SourceContext context;
+source::SourceContext Context(const Clock* clock, metrics::Registry* metrics) {
+  source::SourceContext context;
   context.clock = clock;
   context.metrics = metrics;
   return context;
 }
 
 TEST(BuiltinDriversTest, EachKindChecksItsOwnUri) {
-  SourceRegistry r;
+  source::SourceRegistry r;
   ASSERT_TRUE(RegisterBuiltinSources(&r).ok());
   auto metrics = metrics::CreateNullRegistry();
   RealClock clock;
@@ -103,7 +103,7 @@ TEST(BuiltinDriversTest, EveryKindsUriFillsItsTypedOptions) {
       {"ingest://front", "ingest {\n  name: \"front\"\n}"},
       {"ingest://", "ingest {\n}"},
   };
-  SourceRegistry r;
+  source::SourceRegistry r;
   ASSERT_TRUE(RegisterBuiltinSources(&r).ok());
   for (const auto& c : cases) {
     v1::SourceConfig config;
@@ -113,4 +113,4 @@ TEST(BuiltinDriversTest, EveryKindsUriFillsItsTypedOptions) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::builtin

@@ -23,8 +23,8 @@ struct Recorder {
   std::vector<size_t> indices;
   v1::ComponentState state = v1::COMPONENT_STATE_UNSPECIFIED;
   std::string detail;
-  SourceContext Context() {
-    SourceContext c;
+  source::SourceContext Context() {
+    source::SourceContext c;
     c.on_frame = [this](const ScanFrame&, size_t k) { indices.push_back(k); };
     c.on_state = [this](v1::ComponentState s, const std::string& d) {
       state = s;

@@ -37,11 +37,11 @@ class RecordedScansTest : public ::testing::Test {
     MaterializeDefaults(&c);
     return c;
   }
-  std::unique_ptr<PerceptionPipeline> Pipeline() {
+  std::unique_ptr<pipeline::PerceptionPipeline> Pipeline() {
     auto classifier = model_store::LoadLegClassifier(config_.perception().classifier());
     EXPECT_TRUE(classifier.ok()) << classifier.status();
-    return std::make_unique<PerceptionPipeline>(config_.perception(), config_.tracker(),
-                                                std::move(*classifier));
+    return std::make_unique<pipeline::PerceptionPipeline>(config_.perception(), config_.tracker(),
+                                                          std::move(*classifier));
   }
 
   std::string dir_;
@@ -70,7 +70,7 @@ TEST_F(RecordedScansTest, ARecordedSimulationReplaysToTheSameTracks) {
   auto pipeline = Pipeline();
   for (size_t k = 0; k < sim->frames.size(); ++k) {
     const ScanFrame& f = sim->frames[k];
-    const PipelineOutput out = pipeline->Process(f.scan, f.sensor_pose);
+    const pipeline::PipelineOutput out = pipeline->Process(f.scan, f.sensor_pose);
     first_run.push_back(out.people);
     hub.OnScan(f.scan, k + 1, k, f.sensor_pose, out, clock.Now());
     clock.Advance(absl::Milliseconds(50));
@@ -96,7 +96,7 @@ TEST_F(RecordedScansTest, ARecordedSimulationReplaysToTheSameTracks) {
       EXPECT_EQ(a.sensor_pose->x, b.sensor_pose->x);
       EXPECT_EQ(a.sensor_pose->yaw, b.sensor_pose->yaw);
     }
-    const PipelineOutput out = again->Process(b.scan, b.sensor_pose);
+    const pipeline::PipelineOutput out = again->Process(b.scan, b.sensor_pose);
     ASSERT_EQ(out.people.size(), first_run[k].size()) << "scan " << k;
     for (size_t p = 0; p < out.people.size(); ++p) {
       EXPECT_EQ(out.people[p].id, first_run[k][p].id);

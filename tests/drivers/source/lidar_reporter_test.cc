@@ -10,7 +10,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace legd {
+namespace legd::source {
 namespace {
 
 using ::testing::HasSubstr;
@@ -126,4 +126,4 @@ TEST(LidarReporterTest, PhasesBecomeStatesAndCountersIncrementOnce) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::source

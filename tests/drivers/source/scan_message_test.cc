@@ -8,7 +8,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace legd {
+namespace legd::source {
 namespace {
 
 using ::testing::HasSubstr;
@@ -121,4 +121,4 @@ TEST(IngestScanTest, ItsOwnFrameIdIsAccepted) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::source

@@ -7,7 +7,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace legd {
+namespace legd::source {
 namespace {
 
 using ::testing::HasSubstr;
@@ -120,4 +120,4 @@ TEST(SourceRegistryTest, AnUnknownSchemeListsTheKnownForms) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::source

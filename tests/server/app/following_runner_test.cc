@@ -15,7 +15,7 @@
 #include "proto/config_rules.h"
 #include "server/testing/fake_clock.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 // Fails every call while `fail_every` is 1, every n-th call for n > 1, none
@@ -307,7 +307,7 @@ class FreshnessTest : public ::testing::Test {
   RecordingMotors::Log log_;
   std::unique_ptr<FollowingRunner> runner_;
   tracking::TrackedPerson person_;
-  PipelineOutput out_;
+  pipeline::PipelineOutput out_;
   ScanFrame frame_;
   uint64_t sequence_ = 0;
 };
@@ -782,4 +782,4 @@ TEST_F(FreshnessTest, ReadsAreSkippedWhileAStopIsPending) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::app

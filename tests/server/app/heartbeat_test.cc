@@ -7,7 +7,7 @@
 #include "server/testing/fake_clock.h"
 #include "tests/testing/thread_wait.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 int CountLines(const std::string& s) {
@@ -113,4 +113,4 @@ TEST(HeartbeatRealClockTest, StopDoesNotWaitForThePeriod) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::app

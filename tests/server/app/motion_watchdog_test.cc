@@ -6,7 +6,7 @@
 #include "server/testing/fake_clock.h"
 #include "tests/testing/thread_wait.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 // Checks every hour of the fake clock, silent after two: on the host's
@@ -100,4 +100,4 @@ TEST(MotionWatchdogTest, StopDoesNotWaitForThePeriod) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::app

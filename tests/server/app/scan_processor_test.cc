@@ -17,7 +17,7 @@
 #include "tests/testing/subprocess.h"
 #include "tools/eval/sim_dataset.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 struct Processed {
@@ -191,4 +191,4 @@ TEST(ScanProcessorTest, TheGeometricClassifierHasNoModelToReload) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::app

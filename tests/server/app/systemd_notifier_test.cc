@@ -9,7 +9,7 @@
 #include "gtest/gtest.h"
 #include "tests/testing/notify_socket.h"
 
-namespace legd {
+namespace legd::app {
 namespace {
 
 // Sets (or with nullptr unsets) an environment variable for one test.
@@ -125,4 +125,4 @@ TEST(SystemdNotifierTest, ATimeoutSystemdWouldNeverSetIsRefusedNamingIt) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::app

@@ -7,7 +7,7 @@
 #include "gtest/gtest.h"
 #include "tests/testing/subprocess.h"
 
-namespace legd {
+namespace legd::config {
 namespace {
 
 using ::testing::HasSubstr;
@@ -286,4 +286,4 @@ TEST(ConfigLoaderTest, EveryShippedConfigParses) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::config

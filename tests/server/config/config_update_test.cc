@@ -5,7 +5,7 @@
 #include "proto/config_rules.h"
 #include "proto/status_details.h"
 
-namespace legd {
+namespace legd::config {
 namespace {
 
 using ::testing::HasSubstr;
@@ -117,4 +117,4 @@ TEST(ConfigUpdateTest, AValueTheStartUpCheckRefusesIsRefusedNamingTheField) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::config

@@ -13,7 +13,7 @@
 #include "server/config/config_loader.h"
 #include "tests/testing/subprocess.h"
 
-namespace legd {
+namespace legd::config {
 namespace {
 
 using ::testing::HasSubstr;
@@ -176,4 +176,4 @@ TEST(SensorConfigTest, TheSensorsOneofIsTheSourcesOneof) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::config

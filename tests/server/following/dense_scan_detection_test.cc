@@ -33,7 +33,8 @@ double TrackedShare(v1::ClassifierKind kind, double detection_increment_rad) {
   config.mutable_perception()->set_detection_angle_increment_rad(detection_increment_rad);
   auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   EXPECT_TRUE(classifier.ok());
-  PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
+  pipeline::PerceptionPipeline pipeline(config.perception(), config.tracker(),
+                                        std::move(*classifier));
   sim::SimSession session(*sc, 1);
   int with_gt = 0, tracked = 0;
   for (int i = 0; i < 200; ++i) {  // 10 s

@@ -32,7 +32,8 @@ double AcceptedLegShare(bool shadow_filter) {
   config.mutable_perception()->mutable_shadow_filter()->set_enabled(shadow_filter);
   auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
   EXPECT_TRUE(classifier.ok());
-  PerceptionPipeline pipeline(config.perception(), config.tracker(), std::move(*classifier));
+  pipeline::PerceptionPipeline pipeline(config.perception(), config.tracker(),
+                                        std::move(*classifier));
   sim::SimSession session(*sc, 1);
   int legs = 0, accepted = 0;
   for (int i = 0; i < 100; ++i) {  // 5 s

@@ -48,7 +48,7 @@ class FoxgloveServerTest : public ::testing::Test {
         scan.angle_increment_rad = 0.01;
         scan.range_max_m = 30;
         scan.ranges_m.assign(201, 3.0f);
-        hub_.OnScan(scan, n, n, Rigid2{}, PipelineOutput(), clock_.Now());
+        hub_.OnScan(scan, n, n, Rigid2{}, pipeline::PipelineOutput(), clock_.Now());
         // A state change every ten scans (a running part's new detail is
         // not one).
         if (n % 10 == 0) {

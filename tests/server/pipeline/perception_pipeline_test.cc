@@ -16,7 +16,7 @@
 #include "sim/scenario_loader.h"
 #include "sim/sim_session.h"
 
-namespace legd {
+namespace legd::pipeline {
 namespace {
 
 struct Tracked {
@@ -71,4 +71,4 @@ TEST(PerceptionPipelineTest, OneConfigTracksAWalkerAtEveryScanRate) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::pipeline

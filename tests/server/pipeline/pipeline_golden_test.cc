@@ -30,7 +30,7 @@
 #include "server/pipeline/perception_pipeline.h"
 #include "tests/testing/subprocess.h"
 
-namespace legd {
+namespace legd::pipeline {
 namespace {
 
 using legd::testing::DataDir;
@@ -133,4 +133,4 @@ TEST(PipelineGoldenTest, SyntheticR2000At8400Beams) {
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::pipeline

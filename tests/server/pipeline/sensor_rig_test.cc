@@ -15,7 +15,7 @@
 #include "sim/scenario_loader.h"
 #include "sim/sim_scene.h"
 
-namespace legd {
+namespace legd::pipeline {
 namespace {
 
 const Rigid2 kFront{0.3, 0, 0};
@@ -149,4 +149,4 @@ TEST(SensorRigTest, APersonWalkingFromTheFrontLidarsViewIntoTheBacksKeepsOneTrac
 }
 
 }  // namespace
-}  // namespace legd
+}  // namespace legd::pipeline

@@ -53,7 +53,7 @@ class FrameRecorderTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   void PublishOneOfEach() {
-    PipelineOutput out;
+    pipeline::PipelineOutput out;
     tracking::TrackedPerson p;
     p.id = 7;
     p.state = tracking::PersonState::kConfirmed;

@@ -97,7 +97,7 @@ class PublishHubTest : public ::testing::Test {
   // One person at (2, 1) of the sensor's frame; `pose`: the sensor in the
   // fixed frame.
   void PublishScan(uint64_t seq, int beams = 900, std::optional<Rigid2> pose = std::nullopt) {
-    PipelineOutput out;
+    pipeline::PipelineOutput out;
     tracking::TrackedPerson p;
     p.id = 7;
     p.state = tracking::PersonState::kConfirmed;

@@ -54,7 +54,7 @@ class ViewFrameTest : public ::testing::Test {
   }
   v1::DaemonConfig config_;
   LaserScan scan_;
-  PipelineOutput out_;
+  pipeline::PipelineOutput out_;
   ViewInputs in_;
 };
 
