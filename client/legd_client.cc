@@ -106,10 +106,9 @@ absl::StatusOr<v1::TargetLock> LegdClient::GetTargetLock(v1::CoordinateFrame fra
 absl::StatusOr<v1::RecordingStatus> LegdClient::StartRecording(const std::string& path) {
   v1::StartRecordingRequest req;
   req.set_path(path);
-  auto r =
-      Call<v1::StartRecordingResponse>("StartRecording", LEGD_STUB(daemon_, StartRecording), req);
-  if (!r.ok()) return r.status();
-  return r->recording();
+  ASSIGN_OR_RETURN(auto r, Call<v1::StartRecordingResponse>(
+                               "StartRecording", LEGD_STUB(daemon_, StartRecording), req));
+  return r.recording();
 }
 
 absl::StatusOr<v1::RecordingStatus> LegdClient::StopRecording() {

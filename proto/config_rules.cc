@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/host_port.h"
+#include "base/status_macros.h"
 #include "google/protobuf/descriptor.h"
 #include "legd/v1/field_rules.pb.h"
 
@@ -85,7 +86,7 @@ absl::Status ValidateMessage(const Message& m, const std::string& prefix) {
     if (f.is_repeated()) {
       const int n = r.FieldSize(m, &f);
       for (int k = 0; k < n; ++k) {
-        if (auto s = CheckElement(m, f, k, absl::StrCat(path, "[", k, "]")); !s.ok()) return s;
+        RETURN_IF_ERROR(CheckElement(m, f, k, absl::StrCat(path, "[", k, "]")));
       }
       continue;
     }
@@ -93,7 +94,7 @@ absl::Status ValidateMessage(const Message& m, const std::string& prefix) {
     if (f.real_containing_oneof() != nullptr && !r.HasField(m, &f)) continue;
     // Unset sub-messages are all-defaults; they are validated too, through
     // GetMessage's default instance.
-    if (auto s = CheckElement(m, f, -1, path); !s.ok()) return s;
+    RETURN_IF_ERROR(CheckElement(m, f, -1, path));
   }
   return absl::OkStatus();
 }

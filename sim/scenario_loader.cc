@@ -3,6 +3,7 @@
 #include <set>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/r2000/scan_settings.h"
 #include "proto/config_rules.h"
 #include "proto/text_config.h"
@@ -111,9 +112,9 @@ std::vector<std::string> BuiltInScenarioNames() {
 
 absl::StatusOr<v1::Scenario> ParseScenario(const std::string& text, const std::string& source) {
   v1::Scenario s;
-  if (auto st = ParseTextConfig(text, source, &s); !st.ok()) return st;
+  RETURN_IF_ERROR(ParseTextConfig(text, source, &s));
   MaterializeDefaults(&s);
-  if (auto st = CheckScenario(s, source); !st.ok()) return st;
+  RETURN_IF_ERROR(CheckScenario(s, source));
   return s;
 }
 
@@ -132,9 +133,9 @@ absl::StatusOr<v1::Scenario> LoadScenario(const std::string& name_or_path) {
                                             "' (built in: ", names, "; or give a path)"));
   }
   v1::Scenario s;
-  if (auto st = LoadTextConfigFile(name_or_path, &s); !st.ok()) return st;
+  RETURN_IF_ERROR(LoadTextConfigFile(name_or_path, &s));
   MaterializeDefaults(&s);
-  if (auto st = CheckScenario(s, name_or_path); !st.ok()) return st;
+  RETURN_IF_ERROR(CheckScenario(s, name_or_path));
   return s;
 }
 

@@ -33,9 +33,8 @@ absl::StatusOr<std::unique_ptr<SimSource>> SimSource::Create(const SimUri& uri,
   eo.http_port = 0;
   eo.scene = s->scene_;
   eo.seed = uri.seed;
-  auto emulator = r2000::R2000Emulator::Start(eo);
-  if (!emulator.ok()) return emulator.status();
-  s->emulator_ = std::move(*emulator);
+  ASSIGN_OR_RETURN(auto emulator, r2000::R2000Emulator::Start(eo));
+  s->emulator_ = std::move(emulator);
 
   r2000::R2000Options ro;
   ro.host = "127.0.0.1";
@@ -71,16 +70,15 @@ absl::Status RegisterSimSource(source::SourceRegistry* registry) {
           return absl::InvalidArgumentError("sim:// needs a scenario: sim://SCENARIO");
         v1::SimSourceConfig c;
         c.set_scenario(uri.path);
-        if (auto s = SetFieldsFromUriParams("sim", uri.params, {"scenario"}, &c); !s.ok()) return s;
+        RETURN_IF_ERROR(SetFieldsFromUriParams("sim", uri.params, {"scenario"}, &c));
         return c;
       },
       [](const v1::SimSourceConfig& c, source::SourceContext context)
           -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
         SimUri uri;
         uri.scenario_name = c.scenario();
-        auto scenario = LoadScenario(c.scenario());
-        if (!scenario.ok()) return scenario.status();
-        uri.scenario = *std::move(scenario);
+        ASSIGN_OR_RETURN(auto scenario, LoadScenario(c.scenario()));
+        uri.scenario = std::move(scenario);
         uri.seed = c.seed();
         ASSIGN_OR_RETURN(auto source, SimSource::Create(uri, std::move(context)));
         return std::unique_ptr<source::ScanSourceInterface>(std::move(source));

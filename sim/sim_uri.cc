@@ -21,9 +21,8 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
   }
   SimUri out;
   out.scenario_name = uri.path;
-  auto scenario = LoadScenario(uri.path);
-  if (!scenario.ok()) return scenario.status();
-  out.scenario = std::move(*scenario);
+  ASSIGN_OR_RETURN(auto scenario, LoadScenario(uri.path));
+  out.scenario = std::move(scenario);
   if (const auto it = uri.params.find("seed"); it != uri.params.end()) {
     if (!absl::SimpleAtoi(it->second, &out.seed)) {
       return absl::InvalidArgumentError(
@@ -39,7 +38,7 @@ absl::StatusOr<SimUri> LoadSimUri(const std::string& text) {
   if (samples != lidar->samples_per_scan() || rate != lidar->scan_frequency_hz()) {
     lidar->set_samples_per_scan(static_cast<int32_t>(samples));
     lidar->set_scan_frequency_hz(static_cast<int32_t>(rate));
-    if (auto s = CheckScenario(out.scenario, text); !s.ok()) return s;
+    RETURN_IF_ERROR(CheckScenario(out.scenario, text));
   }
   ASSIGN_OR_RETURN(auto duration, PositiveParam(uri, "duration_s", out.scenario.duration_s()));
   out.duration_s = duration;

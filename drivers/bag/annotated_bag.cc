@@ -54,13 +54,12 @@ absl::StatusOr<BagUri> ParseBagUri(const std::string& uri) {
 
 absl::StatusOr<BagUri> BagUriFrom(const SourceUri& u) {
   if (u.path.empty()) return absl::InvalidArgumentError("bag:// needs a file: bag://PATH");
-  if (auto s = CheckUriKeys(u, {"topic", "rate"}); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckUriKeys(u, {"topic", "rate"}));
   BagUri out;
   out.path = u.path;
   if (auto it = u.params.find("topic"); it != u.params.end()) out.topic = it->second;
-  auto rate = PositiveParam(u, "rate", 1.0);
-  if (!rate.ok()) return rate.status();
-  out.rate = *rate;
+  ASSIGN_OR_RETURN(auto rate, PositiveParam(u, "rate", 1.0));
+  out.rate = rate;
   return out;
 }
 
@@ -97,7 +96,7 @@ absl::StatusOr<AnnotatedDataset> LoadAnnotatedBag(const std::string& path,
   } else {
     topics.push_back(scan_topic);
   }
-  if (auto s = ReadBag(path, topics, v); !s.ok()) return s;
+  RETURN_IF_ERROR(ReadBag(path, topics, v));
   if (scans.empty()) {
     return absl::NotFoundError(absl::StrCat(
         path, ": no LaserScan topic found",

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "base/status_macros.h"
 #include "proto/uri_fields.h"
 
 namespace legd::bag {
@@ -35,7 +36,7 @@ absl::Status RegisterBagSource(source::SourceRegistry* registry) {
         if (uri.path.empty()) return absl::InvalidArgumentError("bag:// needs a file: bag://PATH");
         v1::BagSourceConfig c;
         c.set_path(uri.path);
-        if (auto s = SetFieldsFromUriParams("bag", uri.params, {"path"}, &c); !s.ok()) return s;
+        RETURN_IF_ERROR(SetFieldsFromUriParams("bag", uri.params, {"path"}, &c));
         return c;
       },
       [](const v1::BagSourceConfig& c, source::SourceContext context)

@@ -50,7 +50,7 @@ absl::StatusOr<std::unique_ptr<HokuyoDriver>> HokuyoDriver::Create(HokuyoOptions
                                                                    const Clock* clock,
                                                                    ScanCallback on_scan,
                                                                    StateCallback on_state) {
-  if (auto s = ValidateHokuyoOptions(options); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateHokuyoOptions(options));
   return std::unique_ptr<HokuyoDriver>(
       new HokuyoDriver(std::move(options), clock, std::move(on_scan), std::move(on_state)));
 }
@@ -143,11 +143,10 @@ absl::Status HokuyoDriver::Handshake(ScipLink* link, SensorParameters* params) {
   ASSIGN_OR_RETURN(auto qt, link->Exchange("QT", options_.command_timeout));
   if (qt.status == "0E") {
     (void)link->Exchange("TM2", options_.command_timeout);
-    if (auto s = ExpectOk(link->Exchange("QT", options_.command_timeout), "QT after TM2"); !s.ok())
-      return s;
+    RETURN_IF_ERROR(ExpectOk(link->Exchange("QT", options_.command_timeout), "QT after TM2"));
   }
   if (options_.reset_on_connect) {
-    if (auto s = ExpectOk(link->Exchange("RS", options_.command_timeout), "RS"); !s.ok()) return s;
+    RETURN_IF_ERROR(ExpectOk(link->Exchange("RS", options_.command_timeout), "RS"));
   }
   ASSIGN_OR_RETURN(auto vv, link->Exchange("VV", options_.command_timeout));
   ASSIGN_OR_RETURN(auto version, ParseVersionInfo(vv));

@@ -50,13 +50,11 @@ absl::Status ValidateHokuyoOptions(const HokuyoOptions& o) {
 
 absl::StatusOr<v1::HokuyoSourceConfig> HokuyoConfigFromUri(const SourceUri& uri) {
   v1::HokuyoSourceConfig c;
-  auto address =
-      DeviceAddress(uri, static_cast<uint16_t>(c.port()));  // the schema's default, 10940
-  if (!address.ok()) return address.status();
-  c.set_host(address->host);
-  c.set_port(address->port);
-  if (auto s = SetFieldsFromUriParams("hokuyo", uri.params, {"host", "port"}, &c); !s.ok())
-    return s;
+  // c.port(): the schema's default, 10940.
+  ASSIGN_OR_RETURN(auto address, DeviceAddress(uri, static_cast<uint16_t>(c.port())));
+  c.set_host(address.host);
+  c.set_port(address.port);
+  RETURN_IF_ERROR(SetFieldsFromUriParams("hokuyo", uri.params, {"host", "port"}, &c));
   return c;
 }
 
@@ -74,13 +72,13 @@ absl::StatusOr<HokuyoOptions> HokuyoOptionsFrom(const v1::HokuyoSourceConfig& c)
   o.command_timeout = absl::Milliseconds(c.command_timeout_ms());
   o.data_timeout = absl::Milliseconds(c.data_timeout_ms());
   o.error_limit = static_cast<int>(c.error_limit());
-  if (auto s = ValidateHokuyoOptions(o); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateHokuyoOptions(o));
   return o;
 }
 
 absl::StatusOr<HokuyoOptions> HokuyoOptionsFromUri(const SourceUri& uri) {
   ASSIGN_OR_RETURN(auto c, HokuyoConfigFromUri(uri));
-  if (auto s = ValidateConfig(c); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateConfig(c));
   return HokuyoOptionsFrom(c);
 }
 

@@ -56,15 +56,15 @@ absl::StatusOr<std::unique_ptr<HokuyoSource>> HokuyoSource::Create(HokuyoOptions
   std::unique_ptr<HokuyoSource> s(new HokuyoSource(
       absl::StrCat("hokuyo://", options.host, ":", options.port), std::move(context)));
   HokuyoSource* self = s.get();
-  auto driver = HokuyoDriver::Create(
-      std::move(options), clock,
-      [self](LaserScan scan, MonoTime arrival) {
-        const absl::Duration period = absl::Nanoseconds(self->scan_period_ns_.load());
-        self->on_frame_(source::LiveFrame(std::move(scan), arrival, period), self->frames_++);
-      },
-      [self](const State& state) { self->OnState(state); });
-  if (!driver.ok()) return driver.status();
-  s->driver_ = std::move(*driver);
+  ASSIGN_OR_RETURN(
+      s->driver_,
+      HokuyoDriver::Create(
+          std::move(options), clock,
+          [self](LaserScan scan, MonoTime arrival) {
+            const absl::Duration period = absl::Nanoseconds(self->scan_period_ns_.load());
+            self->on_frame_(source::LiveFrame(std::move(scan), arrival, period), self->frames_++);
+          },
+          [self](const State& state) { self->OnState(state); }));
   return s;
 }
 
@@ -88,10 +88,8 @@ absl::Status RegisterHokuyoSource(source::SourceRegistry* registry) {
       &v1::SourceConfig::mutable_hokuyo, &v1::SourceConfig::hokuyo, HokuyoConfigFromUri,
       [](const v1::HokuyoSourceConfig& config, source::SourceContext context)
           -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
-        auto options = HokuyoOptionsFrom(config);
-        if (!options.ok()) return options.status();
-        ASSIGN_OR_RETURN(auto source,
-                         HokuyoSource::Create(*std::move(options), std::move(context)));
+        ASSIGN_OR_RETURN(auto options, HokuyoOptionsFrom(config));
+        ASSIGN_OR_RETURN(auto source, HokuyoSource::Create(std::move(options), std::move(context)));
         return std::unique_ptr<source::ScanSourceInterface>(std::move(source));
       }));
 }

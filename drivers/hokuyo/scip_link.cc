@@ -97,7 +97,7 @@ absl::StatusOr<ScipReply> ScipLink::Await(absl::string_view echo_prefix, absl::D
 }
 
 absl::StatusOr<ScipReply> ScipLink::Exchange(absl::string_view command, absl::Duration timeout) {
-  if (auto s = Send(command); !s.ok()) return s;
+  RETURN_IF_ERROR(Send(command));
   return Await(command, timeout);
 }
 

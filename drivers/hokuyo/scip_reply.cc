@@ -66,7 +66,7 @@ absl::StatusOr<SensorParameters> ParseSensorParameters(const ScipReply& reply) {
         std::make_tuple("AMIN", 0, 9999, &p.amin), std::make_tuple("AMAX", 0, 9999, &p.amax),
         std::make_tuple("AFRT", 0, 9999, &p.afrt),
         std::make_tuple("SCAN", 1, 100000, &p.scan_rpm)}) {
-    if (auto s = IntKey(kv, key, lo, hi, out); !s.ok()) return s;
+    RETURN_IF_ERROR(IntKey(kv, key, lo, hi, out));
   }
   if (!(p.dmin_mm < p.dmax_mm)) {
     return absl::DataLossError(

@@ -1,6 +1,7 @@
 #include "drivers/ingest/ingest_source.h"
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "proto/uri_fields.h"
 
 namespace legd::ingest {
@@ -84,7 +85,7 @@ absl::Status RegisterIngestSource(source::SourceRegistry* registry) {
       [](const SourceUri& uri) -> absl::StatusOr<v1::IngestSourceConfig> {
         v1::IngestSourceConfig c;
         if (!uri.path.empty()) c.set_name(uri.path);
-        if (auto s = SetFieldsFromUriParams("ingest", uri.params, {"name"}, &c); !s.ok()) return s;
+        RETURN_IF_ERROR(SetFieldsFromUriParams("ingest", uri.params, {"name"}, &c));
         return c;
       },
       [](const v1::IngestSourceConfig& c, source::SourceContext context)

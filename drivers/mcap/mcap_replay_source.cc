@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 #include "drivers/mcap/mcap_files.h"
 #include "drivers/mcap/recorded_scans.h"
 #include "proto/uri_fields.h"
@@ -49,7 +50,7 @@ absl::Status RegisterMcapSource(source::SourceRegistry* registry) {
           return absl::InvalidArgumentError("mcap:// needs a file: mcap://PATH.mcap");
         v1::McapSourceConfig c;
         c.set_path(uri.path);
-        if (auto s = SetFieldsFromUriParams("mcap", uri.params, {"path"}, &c); !s.ok()) return s;
+        RETURN_IF_ERROR(SetFieldsFromUriParams("mcap", uri.params, {"path"}, &c));
         return c;
       },
       [](const v1::McapSourceConfig& c, source::SourceContext context)

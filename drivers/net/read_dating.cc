@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "base/status_macros.h"
 #include "drivers/net/socket.h"
 
 namespace legd::net {
@@ -16,11 +17,10 @@ absl::StatusOr<bool> ReadDating::Look(int fd) {
 absl::StatusOr<bool> ReadDating::AwaitReadable(int fd, absl::Duration poll) {
   auto waiting = Look(fd);
   if (!waiting.ok() || *waiting) return waiting;
-  auto readable = WaitReadable(fd, poll);
-  if (!readable.ok()) return readable.status();
+  ASSIGN_OR_RETURN(auto readable, WaitReadable(fd, poll));
   // Woken by bytes: they came as the wait ended, and whatever the first
   // read leaves came with them or later.
-  if (*readable) empty_at_ = clock_.Monotonic();
+  if (readable) empty_at_ = clock_.Monotonic();
   return readable;
 }
 

@@ -128,15 +128,14 @@ absl::StatusOr<UniqueFd> ConnectTcp(const std::string& host, uint16_t port,
 }
 
 absl::StatusOr<UniqueFd> BindUdp(const std::string& host, uint16_t port) {
-  auto addr = ResolveIpv4(host, port);
-  if (!addr.ok()) return addr.status();
+  ASSIGN_OR_RETURN(auto addr, ResolveIpv4(host, port));
   UniqueFd fd(socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   if (!fd.valid()) return Errno("socket");
   // Room for a scan's worth of datagrams while the reader is busy.
   const int rcvbuf = 1 << 20;
   setsockopt(fd.get(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof(rcvbuf));
-  if (bind(fd.get(), reinterpret_cast<const sockaddr*>(&*addr), sizeof(*addr)) != 0) {
-    return Errno(absl::StrCat("bind udp ", FormatIpv4(*addr)));
+  if (bind(fd.get(), reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) != 0) {
+    return Errno(absl::StrCat("bind udp ", FormatIpv4(addr)));
   }
   return fd;
 }

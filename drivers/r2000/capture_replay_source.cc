@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "base/status_macros.h"
 #include "drivers/r2000/capture_file.h"
 #include "drivers/r2000/scan_assembler.h"
 #include "proto/uri_fields.h"
@@ -13,7 +14,7 @@ absl::StatusOr<v1::CaptureSourceConfig> CaptureReplaySource::ConfigFromUri(const
     return absl::InvalidArgumentError("capture:// needs a file: capture://FILE");
   v1::CaptureSourceConfig c;
   c.set_path(uri.path);
-  if (auto s = SetFieldsFromUriParams("capture", uri.params, {"path"}, &c); !s.ok()) return s;
+  RETURN_IF_ERROR(SetFieldsFromUriParams("capture", uri.params, {"path"}, &c));
   return c;
 }
 
@@ -23,10 +24,9 @@ absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> CaptureReplaySource
   o.path = config.path();
   o.loop = config.loop();
   o.rate = config.rate();
-  auto packets = ReadCaptureFile(o.path);
-  if (!packets.ok()) return packets.status();
+  ASSIGN_OR_RETURN(auto packets, ReadCaptureFile(o.path));
   return std::make_unique<CaptureReplaySource>(
-      std::move(o), *std::move(packets), std::move(context.on_frame), std::move(context.on_state));
+      std::move(o), std::move(packets), std::move(context.on_frame), std::move(context.on_state));
 }
 
 void CaptureReplaySource::Run() {

@@ -69,11 +69,10 @@ absl::StatusOr<PfsdpClient::ProtocolInfo> PfsdpClient::GetProtocolInfo() {
 
 absl::StatusOr<std::map<std::string, std::string>> PfsdpClient::GetParameters(
     const std::vector<std::string>& names) {
-  auto reply = Command("get_parameter", {{"list", absl::StrJoin(names, ";")}});
-  if (!reply.ok()) return reply.status();
+  ASSIGN_OR_RETURN(auto reply, Command("get_parameter", {{"list", absl::StrJoin(names, ";")}}));
   std::map<std::string, std::string> out;
   for (const auto& n : names) {
-    ASSIGN_OR_RETURN(auto v, ReplyString(*reply, n));
+    ASSIGN_OR_RETURN(auto v, ReplyString(reply, n));
     out[n] = v;
   }
   return out;

@@ -38,19 +38,16 @@ struct UdpChannel {
 absl::StatusOr<UdpChannel> OpenUdp(const std::string& host) {
   UdpChannel c;
   ASSIGN_OR_RETURN(auto local, net::LocalAddressTowards(host));
-  auto fd = net::BindUdp(local, 0);
-  if (!fd.ok()) return fd.status();
+  ASSIGN_OR_RETURN(auto fd, net::BindUdp(local, 0));
   // Before the sensor is told to send: the host turns stamping on a moment
   // after the first socket asks.
-  net::StampReceives(fd->get());
-  auto peer = net::ConnectUdp(fd->get(), host);
-  if (!peer.ok()) return peer.status();
-  auto port = net::LocalPort(fd->get());
-  if (!port.ok()) return port.status();
-  c.fd = std::move(*fd);
-  c.peer = *peer;
+  net::StampReceives(fd.get());
+  ASSIGN_OR_RETURN(auto peer, net::ConnectUdp(fd.get(), host));
+  ASSIGN_OR_RETURN(auto port, net::LocalPort(fd.get()));
+  c.fd = std::move(fd);
+  c.peer = peer;
   c.local_address = local;
-  c.port = *port;
+  c.port = port;
   return c;
 }
 
@@ -179,17 +176,16 @@ absl::Status R2000Driver::Configure(PfsdpClient* client) {
   if (std::find(info.commands.begin(), info.commands.end(), request) == info.commands.end()) {
     return absl::FailedPreconditionError(absl::StrCat("device does not offer ", request));
   }
-  auto params =
-      client->GetParameters({"vendor", "product", "serial", "revision_fw", "sampling_rate_max"});
-  if (!params.ok()) return params.status();
+  ASSIGN_OR_RETURN(auto params, client->GetParameters({"vendor", "product", "serial", "revision_fw",
+                                                       "sampling_rate_max"}));
   {
     legd::MutexLock l(&mu_);
-    state_.device = absl::StrCat((*params)["vendor"], " ", (*params)["product"], " serial ",
-                                 (*params)["serial"], " fw ", (*params)["revision_fw"], ", pfsdp ",
+    state_.device = absl::StrCat(params["vendor"], " ", params["product"], " serial ",
+                                 params["serial"], " fw ", params["revision_fw"], ", pfsdp ",
                                  info.version_major, ".", info.version_minor);
   }
   int rate_max = 0;
-  if (!absl::SimpleAtoi((*params)["sampling_rate_max"], &rate_max)) rate_max = 252000;
+  if (!absl::SimpleAtoi(params["sampling_rate_max"], &rate_max)) rate_max = 252000;
   if (auto s = CheckScanSettings(settings_.scan_frequency_hz, settings_.samples_per_scan, rate_max);
       !s.ok()) {
     return absl::FailedPreconditionError(absl::StrCat("this sensor cannot scan so: ", s.message()));

@@ -10,12 +10,11 @@
 namespace legd::r2000 {
 absl::StatusOr<v1::R2000SourceConfig> R2000ConfigFromUri(const SourceUri& uri) {
   v1::R2000SourceConfig c;
-  auto address = DeviceAddress(uri, 80);  // the device's default HTTP port
-  if (!address.ok()) return address.status();
-  c.set_host(address->host);
-  c.set_http_port(address->port);
-  if (auto s = SetFieldsFromUriParams("r2000", uri.params, {"host", "http_port"}, &c); !s.ok())
-    return s;
+  // 80: the device's default HTTP port.
+  ASSIGN_OR_RETURN(auto address, DeviceAddress(uri, 80));
+  c.set_host(address.host);
+  c.set_http_port(address.port);
+  RETURN_IF_ERROR(SetFieldsFromUriParams("r2000", uri.params, {"host", "http_port"}, &c));
   return c;
 }
 
@@ -41,7 +40,7 @@ absl::StatusOr<R2000Options> R2000OptionsFrom(const v1::R2000SourceConfig& c) {
 absl::StatusOr<R2000Options> R2000OptionsFromUri(const SourceUri& uri) {
   ASSIGN_OR_RETURN(auto c, R2000ConfigFromUri(uri));
   MaterializeDefaults(&c);
-  if (auto s = ValidateConfig(c); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateConfig(c));
   return R2000OptionsFrom(c);
 }
 

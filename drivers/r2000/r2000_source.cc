@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/status_macros.h"
 #include "drivers/r2000/capture_replay_source.h"
 #include "drivers/r2000/http_client.h"
 #include "drivers/source/live_frame.h"
@@ -82,11 +83,10 @@ absl::Status RegisterR2000Sources(source::SourceRegistry* registry) {
           &v1::SourceConfig::mutable_r2000, &v1::SourceConfig::r2000, R2000ConfigFromUri,
           [](const v1::R2000SourceConfig& config, source::SourceContext context)
               -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
-            auto options = R2000OptionsFrom(config);
-            if (!options.ok()) return options.status();
+            ASSIGN_OR_RETURN(auto options, R2000OptionsFrom(config));
             // A device that is not there yet is not a start-up error: the
             // source keeps trying (DEGRADED) until it answers.
-            return std::make_unique<R2000Source>(*std::move(options), std::move(context));
+            return std::make_unique<R2000Source>(std::move(options), std::move(context));
           }));
       !s.ok()) {
     return s;

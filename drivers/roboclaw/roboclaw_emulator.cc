@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/roboclaw/packet.h"
 
 namespace legd::roboclaw {
@@ -41,7 +42,7 @@ absl::StatusOr<std::unique_ptr<RoboClawEmulator>> RoboClawEmulator::Start(uint8_
   std::unique_ptr<RoboClawEmulator> e(new RoboClawEmulator(address, std::move(link_path), clock));
   {
     legd::MutexLock l(&e->mu_);
-    if (auto s = e->OpenPty(); !s.ok()) return s;
+    RETURN_IF_ERROR(e->OpenPty());
   }
   e->thread_ = std::thread([p = e.get()] { p->Loop(); });
   return e;
@@ -108,7 +109,7 @@ absl::Status RoboClawEmulator::Replug() {
     if (!unplugged_) return absl::FailedPreconditionError("replug: not unplugged");
     wheels_.serial_timed_out = false;
     wheels_.last_commanded_qpps = {0, 0};  // a fresh device has heard nothing yet
-    if (auto s = OpenPty(); !s.ok()) return s;
+    RETURN_IF_ERROR(OpenPty());
   }
   thread_ = std::thread([this] { Loop(); });
   return absl::OkStatus();

@@ -26,7 +26,7 @@ absl::StatusOr<v1::RoboClawMotorsConfig> RoboClawConfigFromUri(const SourceUri& 
         "roboclaw:///dev/serial/by-id/usb-03eb_USB_Roboclaw_2x30A-if00");
   v1::RoboClawMotorsConfig c;
   c.set_device(uri.path[0] == '/' ? uri.path : "/" + uri.path);
-  if (auto s = SetFieldsFromUriParams("roboclaw", uri.params, {"device"}, &c); !s.ok()) return s;
+  RETURN_IF_ERROR(SetFieldsFromUriParams("roboclaw", uri.params, {"device"}, &c));
   return c;
 }
 
@@ -44,16 +44,15 @@ RoboClawOptions RoboClawOptionsFrom(const v1::RoboClawMotorsConfig& c) {
 
 absl::StatusOr<RoboClawOptions> RoboClawOptionsFromUri(const SourceUri& uri) {
   ASSIGN_OR_RETURN(auto c, RoboClawConfigFromUri(uri));
-  if (auto s = ValidateConfig(c); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateConfig(c));
   return RoboClawOptionsFrom(c);
 }
 
 absl::StatusOr<SerialPort> RoboClawMotors::Connect(const RoboClawOptions& o) {
-  auto port = SerialPort::Open(o.device, o.baud);
-  if (!port.ok()) return port.status();
+  ASSIGN_OR_RETURN(auto port, SerialPort::Open(o.device, o.baud));
   // The device's own watchdog: motors stop if we go quiet.
   const int tenths = std::clamp((o.serial_timeout_ms + 99) / 100, 1, 255);
-  RoboClawMotors probe(o, std::move(*port));
+  RoboClawMotors probe(o, std::move(port));
   if (auto s = probe.WriteWithAck(kSetSerialTimeout, {static_cast<uint8_t>(tenths)}); !s.ok()) {
     return absl::UnavailableError(
         absl::StrCat("roboclaw on ", o.device, " does not answer: ", s.message()));
@@ -108,7 +107,7 @@ std::string RoboClawMotors::Describe() const {
 
 absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uint8_t>& data,
                                           bool motion) {
-  if (auto s = EnsurePort(); !s.ok()) return s;
+  RETURN_IF_ERROR(EnsurePort());
   const std::vector<uint8_t> packet = EncodeWrite(o_.address, command, data);
   const auto abandoned = [&] {
     port_->DiscardOutput();
@@ -162,7 +161,7 @@ absl::Status RoboClawMotors::WriteWithAck(uint8_t command, const std::vector<uin
 
 absl::StatusOr<std::vector<uint8_t>> RoboClawMotors::ReadCommand(uint8_t command, size_t data_bytes,
                                                                  bool gives_way) {
-  if (auto s = EnsurePort(); !s.ok()) return s;
+  RETURN_IF_ERROR(EnsurePort());
   absl::Status last;
   for (int attempt = 0; attempt <= o_.retries; ++attempt) {
     if (attempt > 0) absl::SleepFor(kQuietGap);
@@ -213,7 +212,7 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
   PutU32(&data, static_cast<uint32_t>(*left));
   PutU32(&data, static_cast<uint32_t>(*right));
   // M1 is the left wheel, M2 the right.
-  if (auto s = WriteWithAck(kSpeedM1M2, data, /*motion=*/!stop); !s.ok()) return s;
+  RETURN_IF_ERROR(WriteWithAck(kSpeedM1M2, data, /*motion=*/!stop));
   if (stop) {
     moving_ = false;
     preempts_answered_ = preempts;
@@ -222,13 +221,12 @@ absl::Status RoboClawMotors::SetWheelSpeeds(double left_mps, double right_mps) {
     // Never gives way: it is how a fault the controller reports (E-stop,
     // errors, a line that corrupts every reply) stops the wheels. Bounded by
     // its tries; a reply comes within a millisecond or two.
-    auto status = ReadStatus();
-    if (!status.ok()) return status.status();
-    if (*status & kStopBits) {
+    ASSIGN_OR_RETURN(auto status, ReadStatus());
+    if (status & kStopBits) {
       if (WriteWithAck(kSpeedM1M2, std::vector<uint8_t>(8, 0)).ok()) moving_ = false;
       return absl::FailedPreconditionError(
           absl::StrFormat("roboclaw reports %s (status 0x%08X)",
-                          (*status & kEStop) ? "E-stop" : "an error", *status));
+                          (status & kEStop) ? "E-stop" : "an error", status));
     }
   }
   return absl::OkStatus();
@@ -288,16 +286,14 @@ absl::Status RegisterRoboClawMotors(motors::MotorRegistry* registry) {
   k.config_case = v1::MotorsConfig::kRoboclaw;
   k.parse = [](const std::string& uri, v1::MotorsConfig* config) -> absl::Status {
     ASSIGN_OR_RETURN(auto parsed, ParseSourceUri(uri));
-    auto c = RoboClawConfigFromUri(parsed);
-    if (!c.ok()) return c.status();
-    *config->mutable_roboclaw() = *std::move(c);
+    ASSIGN_OR_RETURN(auto c, RoboClawConfigFromUri(parsed));
+    *config->mutable_roboclaw() = std::move(c);
     return absl::OkStatus();
   };
   k.create = [](const v1::MotorsConfig& config,
                 motors::MotorContext) -> absl::StatusOr<std::unique_ptr<motors::MotorInterface>> {
-    auto motors = RoboClawMotors::Open(RoboClawOptionsFrom(config.roboclaw()));
-    if (!motors.ok()) return motors.status();
-    return std::unique_ptr<motors::MotorInterface>(std::move(*motors));
+    ASSIGN_OR_RETURN(auto motors, RoboClawMotors::Open(RoboClawOptionsFrom(config.roboclaw())));
+    return std::unique_ptr<motors::MotorInterface>(std::move(motors));
   };
   return registry->Register(std::move(k));
 }

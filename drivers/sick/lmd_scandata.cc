@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/sick/cola_reader.h"
 #include "drivers/sick/cola_telegram.h"
 #include "drivers/sick/cola_writer.h"
@@ -106,15 +107,14 @@ DeviceStatus ClassifyDeviceStatus(const LmdScanData& scan) {
 }
 
 absl::StatusOr<LmdScanData> DecodeLmdScanData(Dialect dialect, absl::string_view payload) {
-  auto t = ParseTelegram(dialect, payload);
-  if (!t.ok()) return t.status();
-  if ((t->type != "sSN" && t->type != "sRA") || t->name != "LMDscandata") {
+  ASSIGN_OR_RETURN(auto t, ParseTelegram(dialect, payload));
+  if ((t.type != "sSN" && t.type != "sRA") || t.name != "LMDscandata") {
     return absl::InvalidArgumentError(
-        absl::StrCat("not an LMDscandata telegram: ", t->type, " ", t->name));
+        absl::StrCat("not an LMDscandata telegram: ", t.type, " ", t.name));
   }
   LmdScanData d;
-  d.polled = t->type == "sRA";
-  ColaReader r(dialect, t->params);
+  d.polled = t.type == "sRA";
+  ColaReader r(dialect, t.params);
   d.version = r.U16("version");
   d.device_number = r.U16("device number");
   d.serial_number = r.U32("serial number");

@@ -125,10 +125,10 @@ void SickDriver::Run() {
 }
 
 absl::Status SickDriver::RunSession() {
-  auto fd = net::ConnectTcp(options_.host, EffectivePort(options_), options_.connect_timeout);
-  if (!fd.ok()) return fd.status();
-  net::StampReceives(fd->get());
-  Session s{std::move(*fd),
+  ASSIGN_OR_RETURN(
+      auto fd, net::ConnectTcp(options_.host, EffectivePort(options_), options_.connect_timeout));
+  net::StampReceives(fd.get());
+  Session s{std::move(fd),
             SickScanStream(options_.dialect, {options_.range_min_m, options_.range_max_m}), state(),
             clock_->Monotonic(), net::ReadDating(*clock_)};
   absl::Status status = Handshake(&s);

@@ -64,11 +64,11 @@ absl::Status ValidateSickOptions(const SickOptions& o) {
 
 absl::StatusOr<v1::SickSourceConfig> SickConfigFromUri(const SourceUri& uri) {
   v1::SickSourceConfig c;
-  auto address = DeviceAddress(uri, 0);  // 0: the dialect's default port
-  if (!address.ok()) return address.status();
-  c.set_host(address->host);
-  c.set_port(address->port);
-  if (auto s = SetFieldsFromUriParams("sick", uri.params, {"host", "port"}, &c); !s.ok()) return s;
+  // 0: the dialect's default port.
+  ASSIGN_OR_RETURN(auto address, DeviceAddress(uri, 0));
+  c.set_host(address.host);
+  c.set_port(address.port);
+  RETURN_IF_ERROR(SetFieldsFromUriParams("sick", uri.params, {"host", "port"}, &c));
   return c;
 }
 
@@ -90,13 +90,13 @@ absl::StatusOr<SickOptions> SickOptionsFrom(const v1::SickSourceConfig& c) {
   o.data_timeout = absl::Milliseconds(c.data_timeout_ms());
   o.range_min_m = c.range_min_m();
   o.range_max_m = c.range_max_m();
-  if (auto s = ValidateSickOptions(o); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateSickOptions(o));
   return o;
 }
 
 absl::StatusOr<SickOptions> SickOptionsFromUri(const SourceUri& uri) {
   ASSIGN_OR_RETURN(auto c, SickConfigFromUri(uri));
-  if (auto s = ValidateConfig(c); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateConfig(c));
   return SickOptionsFrom(c);
 }
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/source/live_frame.h"
 
 namespace legd::sick {
@@ -62,9 +63,8 @@ absl::Status RegisterSickSource(source::SourceRegistry* registry) {
       &v1::SourceConfig::sick, SickConfigFromUri,
       [](const v1::SickSourceConfig& config, source::SourceContext context)
           -> absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> {
-        auto options = SickOptionsFrom(config);
-        if (!options.ok()) return options.status();
-        return std::make_unique<SickSource>(*std::move(options), std::move(context));
+        ASSIGN_OR_RETURN(auto options, SickOptionsFrom(config));
+        return std::make_unique<SickSource>(std::move(options), std::move(context));
       }));
 }
 

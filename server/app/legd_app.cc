@@ -77,9 +77,8 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(
     const v1::DaemonConfig& config, const std::string& config_file, const Clock* clock,
     std::function<void(MonoTime)> motion_alive) {
   // The token file is checked before anything listens.
-  auto auth = rpc::AuthPolicy::FromConfig(config.server());
-  if (!auth.ok()) return auth.status();
-  std::unique_ptr<LegdApp> app(new LegdApp(config, config_file, clock, std::move(*auth)));
+  ASSIGN_OR_RETURN(auto auth, rpc::AuthPolicy::FromConfig(config.server()));
+  std::unique_ptr<LegdApp> app(new LegdApp(config, config_file, clock, std::move(auth)));
   app->RegisterBuildMetrics();
   app->motion_alive_ = std::move(motion_alive);
 
@@ -98,11 +97,11 @@ absl::StatusOr<std::unique_ptr<LegdApp>> LegdApp::Start(
 
   // Recording starts before the first scan, so it holds them all.
   if (!config.recording().path().empty()) {
-    if (auto s = app->frame_recorder_.Start(config.recording()); !s.ok()) return s;
+    RETURN_IF_ERROR(app->frame_recorder_.Start(config.recording()));
   }
   // The live view controls following, so it starts once following has
   // (the source starts it), and before the source delivers the first scan.
-  if (auto s = app->StartSource(); !s.ok()) return s;
+  RETURN_IF_ERROR(app->StartSource());
 
   app->components_.Set("grpc_server", v1::COMPONENT_STATE_STARTING);
   const rpc::CallEnv env{&app->auth_, &app->limiter_, clock};
@@ -167,7 +166,7 @@ absl::Status LegdApp::StartSource() {
     // Without a source the pipeline has nothing to run on; say so rather
     // than pretend.
     components_.Set("source", v1::COMPONENT_STATE_DISABLED, "no scan source configured");
-    if (auto s = StartFollowing(); !s.ok()) return s;
+    RETURN_IF_ERROR(StartFollowing());
     return StartWeb();
   }
   std::vector<pipeline::RigSensor> rig;
@@ -181,7 +180,7 @@ absl::Status LegdApp::StartSource() {
   rig_ = std::make_unique<pipeline::SensorRig>(std::move(rig), config_.robot().base_frame_id(),
                                                simulated);
   source::SourceRegistry kinds;
-  if (auto s = builtin::RegisterBuiltinSources(&kinds); !s.ok()) return s;
+  RETURN_IF_ERROR(builtin::RegisterBuiltinSources(&kinds));
   source::SourceSharing sharing;
   for (size_t k = 0; k < sensors.size(); ++k) {
     ASSIGN_OR_RETURN(auto source, CreateSource(kinds, sensors[k], k, &sharing));
@@ -191,11 +190,10 @@ absl::Status LegdApp::StartSource() {
   }
   // The MOT protocol's per-bag conventions go by the bag's name.
   const std::string dataset = sensors[0].has_bag() ? sensors[0].bag().path() : "";
-  auto processor = ScanProcessor::Create(config_, dataset, &metrics_);
-  if (!processor.ok()) return processor.status();
-  processor_ = std::move(*processor);
-  if (auto s = StartFollowing(); !s.ok()) return s;
-  if (auto s = StartWeb(); !s.ok()) return s;
+  ASSIGN_OR_RETURN(auto processor, ScanProcessor::Create(config_, dataset, &metrics_));
+  processor_ = std::move(processor);
+  RETURN_IF_ERROR(StartFollowing());
+  RETURN_IF_ERROR(StartWeb());
   ScanLoop::Parts parts;
   parts.clock = clock_;
   parts.processor = processor_.get();
@@ -220,7 +218,7 @@ absl::StatusOr<std::unique_ptr<source::ScanSourceInterface>> LegdApp::CreateSour
     const source::SourceRegistry& kinds, const v1::SensorConfig& sensor, size_t k,
     source::SourceSharing* sharing) {
   v1::SourceConfig one;
-  if (auto s = CopyOneof(sensor, "lidar", &one); !s.ok()) return s;
+  RETURN_IF_ERROR(CopyOneof(sensor, "lidar", &one));
   // What a source kind refuses is a config error (a capture that does not
   // parse, say), except a missing file and a socket that cannot be bound.
   const std::string where = config_.source().sensors_size() > 0
@@ -271,7 +269,7 @@ std::string LegdApp::IngestFrameId() const {
 
 absl::Status LegdApp::StartFollowing() {
   motors::MotorRegistry kinds;
-  if (auto s = builtin::RegisterBuiltinMotors(&kinds); !s.ok()) return s;
+  RETURN_IF_ERROR(builtin::RegisterBuiltinMotors(&kinds));
   motors::MotorContext context;
   // The simulated robot's wheels, from the simulated LiDAR(s) that see its world.
   for (const auto& source : sources_) {

@@ -3,6 +3,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "base/status_macros.h"
 #include "server/model_store/model_file.h"
 #include "server/perception/leg_classifier_factory.h"
 
@@ -20,10 +21,10 @@ std::string ModelName(const v1::ClassifierConfig& cc) {
 absl::StatusOr<std::unique_ptr<ScanProcessor>> ScanProcessor::Create(
     const v1::DaemonConfig& config, const std::string& dataset_path, metrics::Registry* m) {
   std::unique_ptr<ScanProcessor> p(new ScanProcessor());
-  auto classifier = model_store::LoadLegClassifier(config.perception().classifier());
-  if (!classifier.ok()) return classifier.status();
+  ASSIGN_OR_RETURN(auto classifier,
+                   model_store::LoadLegClassifier(config.perception().classifier()));
   p->pipeline_ = std::make_unique<pipeline::PerceptionPipeline>(
-      config.perception(), config.tracker(), std::move(*classifier));
+      config.perception(), config.tracker(), std::move(classifier));
   auto protocol = evaluation::ResolveProtocol(dataset_path, config.source().mot_protocol(), {},
                                               /*refuse_unknown=*/false);
   if (!protocol.ok()) {

@@ -3,6 +3,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "base/host_port.h"
+#include "base/status_macros.h"
 #include "proto/config_rules.h"
 #include "server/config/sensor_config.h"
 
@@ -85,7 +86,7 @@ absl::Status Resolve(const std::function<absl::Status(const std::string&, Config
 }
 
 absl::Status ResolveDevices(const DeviceUriParsers& parsers, v1::DaemonConfig* config) {
-  if (auto st = ResolveSensors(parsers.source, config); !st.ok()) return st;
+  RETURN_IF_ERROR(ResolveSensors(parsers.source, config));
   if (parsers.source) {
     v1::SourceConfig* s = config->mutable_source();
     const bool has_uri = s->has_lidar_uri();
@@ -125,7 +126,7 @@ absl::StatusOr<v1::DaemonConfig> BuildDaemonConfig(const std::optional<std::stri
                                                    const DeviceUriParsers& parsers) {
   v1::DaemonConfig config;
   if (path.has_value()) {
-    if (auto s = LoadTextConfigFile(*path, &config); !s.ok()) return s;
+    RETURN_IF_ERROR(LoadTextConfigFile(*path, &config));
   }
   if (overrides.grpc_address) config.mutable_server()->set_grpc_address(*overrides.grpc_address);
   if (overrides.metrics_address) {

@@ -5,6 +5,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "proto/oneof_copy.h"
 
 namespace legd::config {
@@ -47,7 +48,7 @@ absl::Status ResolveSensors(const SourceUriParser& parse, v1::DaemonConfig* conf
     v1::SourceConfig parsed;
     if (auto st = parse(s->lidar_uri(), &parsed); !st.ok())
       return Invalid(Field(i, "lidar_uri"), std::string(st.message()));
-    if (auto st = CopyOneof(parsed, "lidar", s); !st.ok()) return st;
+    RETURN_IF_ERROR(CopyOneof(parsed, "lidar", s));
     s->clear_lidar_uri();
   }
   // The default sim:// URI is for a robot with one LiDAR.

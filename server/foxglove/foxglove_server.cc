@@ -155,9 +155,8 @@ absl::StatusOr<std::unique_ptr<FoxgloveServer>> FoxgloveServer::Start(
         absl::StrCat("server.foxglove_address: ", hp.status().message()));
   std::unique_ptr<FoxgloveServer> f(new FoxgloveServer(options, feeds, auth, clock, metrics));
   f->host_ = hp->host;
-  auto list = web::HostAllowList::ForListener(options.allowed_hosts, *hp);
-  if (!list.ok()) return list.status();
-  f->hosts_ = *std::move(list);
+  ASSIGN_OR_RETURN(auto list, web::HostAllowList::ForListener(options.allowed_hosts, *hp));
+  f->hosts_ = std::move(list);
   f->encoder_ = std::thread([self = f.get()] { self->EncodeLoop(); });
 
   const std::string ports = absl::StrCat(hp->host, ":", hp->port);

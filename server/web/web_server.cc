@@ -191,9 +191,8 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Start(const Options& optio
 }
 
 absl::Status WebServer::PreparePage(const HostPort& address) {
-  auto list = HostAllowList::ForListener(options_.allowed_hosts, address);
-  if (!list.ok()) return list.status();
-  hosts_ = *std::move(list);
+  ASSIGN_OR_RETURN(auto list, HostAllowList::ForListener(options_.allowed_hosts, address));
+  hosts_ = std::move(list);
   // One secret per run rather than per page load. It keeps out requests
   // from pages that cannot read ours, and those cannot read a per-load
   // secret either: other sites are kept from reading the page by the

@@ -15,13 +15,13 @@ namespace {
 // A legd recording's scans (mcap://PATH[?sensor=NAME]): no annotations.
 absl::StatusOr<bag::AnnotatedDataset> LoadRecording(const std::string& uri) {
   ASSIGN_OR_RETURN(auto recording, ParseRecordingUri(uri));
-  auto scans = mcap_replay::RecordedScans::Open(recording.path(), recording.sensor());
-  if (!scans.ok()) return scans.status();
+  ASSIGN_OR_RETURN(auto scans,
+                   mcap_replay::RecordedScans::Open(recording.path(), recording.sensor()));
   bag::AnnotatedDataset d;
   d.path = recording.path();
   d.scan_topic = "/legd/scans";
   for (;;) {
-    ASSIGN_OR_RETURN(auto next, (*scans)->Next());
+    ASSIGN_OR_RETURN(auto next, scans->Next());
     if (!next.has_value()) break;
     d.has_odometry |= (next)->sensor_pose.has_value();
     d.frames.push_back(std::move(*next));

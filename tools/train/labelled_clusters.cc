@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "drivers/bag/bag_reader.h"
 #include "server/perception/scan_segmenter.h"
 #include "server/perception/shadow_filter.h"
@@ -81,7 +82,7 @@ absl::StatusOr<std::vector<LabelledCluster>> LoadNegativeBag(
       out.push_back(DescribeCluster(c, scan, /*is_leg=*/false, base_group + index));
     }
   };
-  if (auto s = bag::ReadBag(path, topics, v); !s.ok()) return s;
+  RETURN_IF_ERROR(bag::ReadBag(path, topics, v));
   if (out.empty())
     return absl::NotFoundError(absl::StrCat(path, ": no clusters on ", topics.size(), " topics"));
   return out;

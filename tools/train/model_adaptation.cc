@@ -98,13 +98,13 @@ absl::StatusOr<AdaptationResult> AdaptModel(const v1::LegModel& base,
     ASSIGN_OR_RETURN(auto m, TrainSvdd(tp, tn, options));
     return Classifier(m);
   };
-  auto shipped_before = CrossValidate(MakeFolds(positives, negatives), make);
-  if (!shipped_before.ok()) return shipped_before.status();
-  auto shipped_after = CrossValidate(
-      MakeFolds(positives, negatives, recordings.positives, recordings.negatives), make);
-  if (!shipped_after.ok()) return shipped_after.status();
-  r.shipped_before = *shipped_before;
-  r.shipped_after = *shipped_after;
+  ASSIGN_OR_RETURN(auto shipped_before, CrossValidate(MakeFolds(positives, negatives), make));
+  ASSIGN_OR_RETURN(
+      auto shipped_after,
+      CrossValidate(MakeFolds(positives, negatives, recordings.positives, recordings.negatives),
+                    make));
+  r.shipped_before = shipped_before;
+  r.shipped_after = shipped_after;
   return r;
 }
 
