@@ -67,6 +67,18 @@ std::vector<LaserScan> Assemble(ScanAssembler* a, const std::vector<ScanPacket>&
   return out;
 }
 
+// Packet 1 of a made-up type-A scan at 10 Hz with `points_scan` points,
+// one every `angular_increment` (1/10 000 degree).
+ScanPacket MadeUpPacket(uint16_t points_scan, int32_t angular_increment) {
+  ScanPacket p;
+  p.header.type = PacketType::kA;
+  p.header.scan_frequency_mhz = 10000;
+  p.header.num_points_scan = points_scan;
+  p.header.packet_number = 1;
+  p.header.angular_increment = angular_increment;
+  return p;
+}
+
 absl::Time SensorTime(const ScanPacket& p) {
   return absl::UnixEpoch() + absl::Seconds(p.header.timestamp_s());
 }
@@ -370,12 +382,7 @@ TEST(ScanAssemblerTest, APacketLateAcrossTheScanBoundaryStillCompletesItsScan) {
 
 TEST(ScanAssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) {
   ScanAssembler a({10, 4});
-  ScanPacket p;
-  p.header.type = PacketType::kA;
-  p.header.scan_frequency_mhz = 10000;
-  p.header.num_points_scan = 4;
-  p.header.packet_number = 1;
-  p.header.angular_increment = 900000;
+  ScanPacket p = MadeUpPacket(4, 900000);
   p.distance_mm = {1000, 1000, 1000, 1000};
   p.header.scan_number = 10;
   EXPECT_TRUE(a.Add(p).has_value());
@@ -395,13 +402,8 @@ TEST(ScanAssemblerTest, SkippedScansCountAsLostAndOversizedPacketsAreRejected) {
 // (which CheckPacket now makes before the assembler: PacketCheckTest).
 TEST(ScanAssemblerTest, ExtremeAnglesDoNotOverflow) {
   ScanAssembler a({10, 2});
-  ScanPacket p;
-  p.header.type = PacketType::kA;
-  p.header.scan_frequency_mhz = 10000;
-  p.header.num_points_scan = 2;
-  p.header.packet_number = 1;
+  ScanPacket p = MadeUpPacket(2, 1800000);
   p.header.first_angle = std::numeric_limits<int32_t>::min();
-  p.header.angular_increment = 1800000;
   p.distance_mm = {1000};
   EXPECT_FALSE(a.Add(p).has_value());
   p.header.packet_number = 2;
@@ -422,14 +424,10 @@ TEST(ScanAssemblerTest, ScanNumberWrapAndClockwiseRotation) {
   ScanAssembler a({10, 8});
   for (uint16_t scan : {uint16_t{65535}, uint16_t{0}}) {
     for (uint16_t k = 0; k < 2; ++k) {
-      ScanPacket p;
-      p.header.type = PacketType::kA;
+      ScanPacket p = MadeUpPacket(8, -450000);  // clockwise, 45 degrees
       p.header.scan_number = scan;
       p.header.packet_number = static_cast<uint16_t>(k + 1);
-      p.header.scan_frequency_mhz = 10000;
-      p.header.num_points_scan = 8;
       p.header.first_index = static_cast<uint16_t>(4 * k);
-      p.header.angular_increment = -450000;  // clockwise, 45 degrees
       p.header.first_angle = 1800000 - 4 * k * 450000;
       p.distance_mm = {1000, 2000, 3000, 4000};
       auto s = a.Add(p);
