@@ -247,7 +247,6 @@ void WebServer::CountMissedByAll() {
 void WebServer::Publish(std::string json) {
   auto frame = std::make_shared<const std::string>(std::move(json));
   legd::MutexLock l(&mu_);
-  last_frame_ = clock_->Now();
   for (const auto& v : viewers_) {
     std::lock_guard<std::mutex> vl(v->mu);
     if (v->pending != nullptr) dropped_->Increment();

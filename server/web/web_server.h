@@ -63,7 +63,9 @@ class WebServer {
   ~WebServer();  // closes every viewer, then stops civetweb
 
   const std::string& listen_address() const { return listen_address_; }
-  // Whether a frame published now would reach anyone (build it only then).
+  // Whether a frame published now would reach anyone (build it only then):
+  // a viewer is connected and the last ViewFrame was handed over at least
+  // most of a period of max_rate_hz ago.
   bool WantsFrame() const;
   // Hands one frame to the encoder, which prints it as JSON once, off the
   // caller's thread, and puts it in every viewer's slot.
