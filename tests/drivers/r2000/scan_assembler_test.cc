@@ -287,13 +287,8 @@ TEST(ScanAssemblerTest, BuildsTheFullScanFromSixteenPackets) {
 }
 
 TEST(ScanAssemblerTest, LossDropsTheScanOrPublishesItWithNaN) {
-  auto raw = ReadCapture("dump_r2000_C_large.txt");
-  std::vector<ScanPacket> packets;
-  for (const auto& r : raw) packets.push_back(*ParseScanPacket(r));
-  // Find one whole scan (packet 1 .. last) and drop its third packet.
-  size_t start = 0;
-  while (packets[start].header.packet_number != 1) ++start;
-  std::vector<ScanPacket> lossy(packets.begin() + start, packets.begin() + start + 16);
+  // One whole scan (packet 1 .. last) without its third packet.
+  std::vector<ScanPacket> lossy = WholeScan();
   ASSERT_EQ(lossy.back().header.first_index + lossy.back().header.num_points_packet, 5040);
   lossy.erase(lossy.begin() + 2);
   // Packets may arrive out of order across one scan boundary, so it takes
@@ -321,12 +316,7 @@ TEST(ScanAssemblerTest, LossDropsTheScanOrPublishesItWithNaN) {
 }
 
 TEST(ScanAssemblerTest, PacketsOfOneScanInAnyOrder) {
-  auto raw = ReadCapture("dump_r2000_C_large.txt");
-  std::vector<ScanPacket> packets;
-  for (const auto& r : raw) packets.push_back(*ParseScanPacket(r));
-  size_t start = 0;
-  while (packets[start].header.packet_number != 1) ++start;
-  std::vector<ScanPacket> scan(packets.begin() + start, packets.begin() + start + 16);
+  std::vector<ScanPacket> scan = WholeScan();
   ScanAssembler in_order(kCaptureSettings);
   std::optional<LaserScan> expected;
   for (const auto& p : scan) {
@@ -354,12 +344,7 @@ TEST(ScanAssemblerTest, PacketsOfOneScanInAnyOrder) {
 }
 
 TEST(ScanAssemblerTest, APacketLateAcrossTheScanBoundaryStillCompletesItsScan) {
-  auto raw = ReadCapture("dump_r2000_C_large.txt");
-  std::vector<ScanPacket> packets;
-  for (const auto& r : raw) packets.push_back(*ParseScanPacket(r));
-  size_t start = 0;
-  while (packets[start].header.packet_number != 1) ++start;
-  std::vector<ScanPacket> a(packets.begin() + start, packets.begin() + start + 16);
+  const std::vector<ScanPacket> a = WholeScan();
   std::vector<ScanPacket> b = a;
   for (auto& p : b) ++p.header.scan_number;
   std::vector<ScanPacket> order(a.begin(), a.end() - 1);
