@@ -65,10 +65,6 @@ class LivePublisher final : public following::FollowingListener {
                                  v1::CoordinateFrame frame) const;
   // Daemon.UpdateConfig: the gates TargetLock frames show from now on.
   void SetLockGates(const v1::TargetLockConfig& lock);
-  // The gates TargetLock frames show now.
-  LockGates lock_gates() const;
-  // Where the streams' frames are placed.
-  const FrameTransform& transform() const { return transform_; }
 
   Topic<v1::Scan>& scans() { return scans_; }
   Topic<v1::LegClusterFrame>& clusters() { return clusters_; }
@@ -100,6 +96,8 @@ class LivePublisher final : public following::FollowingListener {
   absl::StatusOr<v1::TrackFrame> TracksFrame(const v1::GetTracksRequest& request) const;
 
  private:
+  // The gates TargetLock frames show now.
+  LockGates lock_gates() const;
   // The filter a tracks variant stands for; none for a freed one.
   std::optional<TrackFilter> TrackFilterOf(int variant) const;
 
